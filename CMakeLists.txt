@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because PCL's VTK pulls in MPI::MPI_C, which FindMPI only
+# provides with the C language on (see ../shared/design.md).
+project(pbpr VERSION 0.1.0 DESCRIPTION "Interactive point-based painterly rendering" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PBPR_BUILD_TESTS "Build the test suite" ON)
+option(PBPR_BUILD_VIEWER "Build pbpr-viewer (GLFW + Dear ImGui)" ON)
+option(PBPR_WERROR "Treat warnings as errors" OFF)
+set(PBPR_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder with the real scans (bunny_scans/, bunny_mesh/, pcl/); tests that need it skip when absent")
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(PbprWarnings)
+include(PbprEmbedFiles)
+
+find_package(OpenGL REQUIRED COMPONENTS EGL)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET osmesa)
+find_package(glfw3 3.3 REQUIRED)
+find_package(glm REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(third_party/glad)
+add_subdirectory(libpbpr)
+add_subdirectory(batch)
+if(PBPR_BUILD_VIEWER)
+  add_subdirectory(viewer)
+endif()
+
+if(PBPR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,35 @@
+# The two commands of the quick start:
+#   make demo   install what is missing, build, render the built-in scene to out/demo/
+#   make test   install what is missing, build, run the whole ctest suite
+# Other targets: deps, configure, build, clean.
+
+BUILD_DIR ?= build
+BUILD_TYPE ?= Release
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+CMAKE_ARGS ?=
+PBPR_BATCH := $(BUILD_DIR)/batch/pbpr-batch
+
+.PHONY: all deps configure build demo test clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_ARGS)
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+demo: build
+	@mkdir -p out/demo
+	@$(PBPR_BATCH) render builtin:sphere -o out/demo/sphere.png --width 512 --height 512
+	@echo "demo: the image is $(CURDIR)/out/demo/sphere.png"
+
+test: build
+	@$(PBPR_BATCH) gl-info || true
+	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+clean:
+	@rm -rf $(BUILD_DIR) out

@@ -1,0 +1,35 @@
+#pragma once
+// Helpers the pbpr-batch subcommands share: option parsing that maps to the
+// project's exit codes (0 ok, 1 runtime or input error, 2 usage error).
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <glm/glm.hpp>
+#include <optional>
+#include <string>
+
+#include <pbpr/context.h>
+
+namespace pbpr::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRuntime = 1;
+inline constexpr int kExitUsage = 2;
+
+/// Parses "x,y,z" (three finite numbers); throws CLI::ValidationError.
+glm::vec3 parseVec3(const std::string& text, const std::string& option);
+
+/// CLI11 validator for "x,y,z" strings.
+CLI::Validator vec3Validator();
+
+/// Adds --backend auto|egl|osmesa to `cmd`, storing into `backend`.
+CLI::Option* addBackendOption(CLI::App& cmd, std::string& backend);
+
+/// The backend to use: the flag when given, else PBPR_BACKEND, else auto.
+Backend chosenBackend(const std::string& flag);
+
+/// Runs `body`, mapping exceptions to exit codes and one "pbpr-batch: ..."
+/// line on stderr.
+int runGuarded(const char* program, const std::function<int()>& body);
+
+}  // namespace pbpr::cli

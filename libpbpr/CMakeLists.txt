@@ -1,0 +1,81 @@
+# libpbpr: the library. Public headers live in include/pbpr/ and are
+# included as <pbpr/...>; everything under src/ is private, and only src/
+# includes the GL loader.
+configure_file(include/pbpr/version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/pbpr/version.h" @ONLY)
+
+set(PBPR_SHADERS
+  src/shaders/points.vert
+  src/shaders/points.frag
+)
+pbpr_embed_files(
+  OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
+  NAMESPACE pbpr_shaders
+  BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}"
+  FILES ${PBPR_SHADERS})
+
+add_library(pbpr SHARED
+  src/version.cpp
+  src/camera.cpp
+  src/renderer.cpp
+  src/context/context.cpp
+  src/context/context_osmesa.cpp
+  src/context/context_egl.cpp
+  src/context/context_glfw.cpp
+  src/gl/check.cpp
+  src/gl/objects.cpp
+  src/gl/program.cpp
+  src/passes/gpu_point_cloud.cpp
+  src/passes/points_pass.cpp
+  src/io/builtin.cpp
+  src/io/load.cpp
+  src/image/image_io.cpp
+  "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
+)
+add_library(pbpr::pbpr ALIAS pbpr)
+set_target_properties(pbpr PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  EXPORT_NAME pbpr
+  OUTPUT_NAME pbpr)
+target_include_directories(pbpr
+  PUBLIC
+    "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
+    "$<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>"
+    "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>"
+  PRIVATE
+    "${CMAKE_CURRENT_SOURCE_DIR}/src")
+target_link_libraries(pbpr
+  PUBLIC
+    glm::glm
+    opencv_core
+  PRIVATE
+    pbpr_glad
+    opencv_imgproc
+    opencv_imgcodecs
+    OpenGL::EGL
+    PkgConfig::OSMesa
+    glfw
+    Threads::Threads
+    ${CMAKE_DL_LIBS})
+pbpr_warnings(pbpr)
+
+# Installation and the exported CMake package: find_package(pbpr) then link
+# pbpr::pbpr.
+include(CMakePackageConfigHelpers)
+install(TARGETS pbpr EXPORT pbprTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/pbpr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/generated/pbpr/version.h"
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pbpr)
+install(EXPORT pbprTargets NAMESPACE pbpr:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pbpr)
+configure_package_config_file("${PROJECT_SOURCE_DIR}/cmake/pbprConfig.cmake.in"
+  "${CMAKE_CURRENT_BINARY_DIR}/pbprConfig.cmake"
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pbpr)
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/pbprConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/pbprConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/pbprConfigVersion.cmake"
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pbpr)

@@ -1,0 +1,97 @@
+#pragma once
+// OpenGL contexts: one small interface, three implementations.
+//
+//   OSMesa  software, offscreen (Mesa llvmpipe), always headless
+//   EGL     headless: the device platform on a machine with a GPU, Mesa's
+//           surfaceless platform otherwise
+//   GLFW    a window (the viewer); needs a display
+//
+// `Backend::Auto` tries EGL, then OSMesa. Every context is OpenGL 3.3 core
+// or higher; the library's GL loader is fed by the context's own
+// getProcAddress when the context is made current.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+struct GLFWwindow;
+
+namespace pbpr {
+
+enum class Backend { Auto, Egl, OsMesa, Glfw };
+
+/// "auto", "egl", "osmesa", "glfw".
+std::string_view toString(Backend backend);
+
+/// Parses a backend name (case-insensitive); throws UsageError naming the
+/// valid choices when the name is unknown.
+Backend parseBackend(std::string_view name);
+
+/// The backend to use: `requested` when given, else the PBPR_BACKEND
+/// environment variable when set (an invalid value throws UsageError), else
+/// Backend::Auto.
+Backend resolveBackend(std::optional<Backend> requested);
+
+struct ContextOptions {
+  Backend backend = Backend::Auto;
+  int glMajor = 3;  ///< the minimum version asked for (core profile)
+  int glMinor = 3;
+  bool debug = false;  ///< a debug context, with GL debug output enabled
+
+  // GLFW only.
+  int windowWidth = 1024;
+  int windowHeight = 768;
+  std::string windowTitle = "libpbpr";
+  bool windowVisible = true;
+};
+
+struct GlInfo {
+  std::string backend;  ///< the context backend, e.g. "osmesa"
+  std::string vendor;
+  std::string renderer;
+  std::string version;
+  std::string glslVersion;
+  int major = 0;
+  int minor = 0;
+  bool coreProfile = false;
+  bool hasCompute = false;  ///< GL 4.3 or higher: compute shaders and SSBOs
+};
+
+using GlProc = void (*)();
+
+class Context {
+ public:
+  Context() = default;
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+  virtual ~Context();
+
+  virtual Backend backend() const = 0;
+
+  /// Makes the context current on the calling thread and points the GL
+  /// loader at it.
+  void makeCurrent();
+
+  /// Strings and version of the context (makes it current).
+  GlInfo info();
+
+  /// Binds the default framebuffer (the window, for GLFW) and clears it to an
+  /// RGB colour in [0, 1].
+  void clearDefaultFramebuffer(float r, float g, float b);
+
+  /// The window, for GLFW contexts; nullptr otherwise.
+  virtual GLFWwindow* window() const { return nullptr; }
+
+  /// Address of a GL function of this context; nullptr when it has none.
+  virtual GlProc getProcAddress(const char* name) const = 0;
+
+ protected:
+  virtual void makeCurrentImpl() = 0;
+};
+
+/// Creates a context; throws ContextError listing what was tried and why
+/// each attempt failed, UsageError for an impossible request.
+std::unique_ptr<Context> createContext(const ContextOptions& options = {});
+
+}  // namespace pbpr

@@ -1,0 +1,26 @@
+#pragma once
+// Writing images. Images leave the library as cv::Mat, top row first, in
+// OpenCV's channel order (BGR/BGRA).
+
+#include <opencv2/core.hpp>
+#include <string>
+
+namespace pbpr {
+
+/// Writes `image` to `path` (format from the extension: .png, .tif/.tiff,
+/// .jpg, ...). The bytes go to a temporary file in the same folder that is
+/// renamed into place, so a reader never sees a half-written file. Throws
+/// UsageError for an extension OpenCV cannot write and pbpr::Error naming the
+/// file when it cannot be written.
+void writeImage(const std::string& path, const cv::Mat& image);
+
+/// Throws UsageError unless OpenCV can write the extension of `path`, and
+/// pbpr::Error when the folder it names does not exist: the checks a program
+/// makes before it spends time rendering.
+void checkImageOutputPath(const std::string& path);
+
+/// Reads an image file unchanged (any depth and channel count); throws
+/// pbpr::Error naming the file when it cannot be read.
+cv::Mat readImage(const std::string& path);
+
+}  // namespace pbpr

@@ -1,0 +1,60 @@
+#pragma once
+// The renderer: owns the GPU copy of a point cloud and the passes, renders
+// frames into offscreen framebuffers and reads them back as cv::Mat.
+
+#include <pbpr/camera.h>
+#include <pbpr/context.h>
+#include <pbpr/point_cloud.h>
+
+#include <glm/glm.hpp>
+#include <memory>
+#include <opencv2/core.hpp>
+
+namespace pbpr {
+
+struct PointsSettings {
+  int width = 512;
+  int height = 512;
+  float pointSizePixels = 5.0f;
+  glm::vec3 background{1.0f, 1.0f, 1.0f};  ///< linear RGB in [0, 1]
+  glm::vec3 materialColor{0.80f, 0.62f, 0.42f};  ///< when the cloud has no colour
+
+  /// Throws UsageError for sizes outside [1, kMaxImageSize] or a point size
+  /// outside (0, 256].
+  void validate() const;
+};
+
+inline constexpr int kMaxImageSize = 16384;
+
+class Renderer {
+ public:
+  /// The context must outlive the renderer; it is made current here.
+  explicit Renderer(Context& context);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Uploads the cloud (validated first); replaces the previous one.
+  void setPointCloud(const PointCloud& cloud);
+  const Bounds& bounds() const;
+  const BoundingSphere& boundingSphere() const;
+
+  /// A camera that frames the current cloud at the given aspect ratio.
+  Camera defaultCamera(float aspect) const;
+
+  /// Draws the cloud as GL_POINTS, depth-tested, with a headlight-style
+  /// depth cue; returns BGR8 (CV_8UC3), top row first, settings.width x height.
+  cv::Mat renderPoints(const Camera& camera, const PointsSettings& settings);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Switches GL error checks on or off for this process (off by default;
+/// PBPR_GL_CHECKS=1 in the environment switches them on; tests turn them
+/// on). When on, every checked GL call site throws GlError on a GL error.
+void setGlErrorChecks(bool enabled);
+bool glErrorChecks();
+
+}  // namespace pbpr

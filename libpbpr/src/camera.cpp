@@ -1,0 +1,114 @@
+#include <pbpr/camera.h>
+#include <pbpr/error.h>
+#include <pbpr/point_cloud.h>
+
+#include <algorithm>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+#include <string>
+
+namespace pbpr {
+
+glm::mat4 Camera::view() const { return glm::lookAt(eye, target, up); }
+
+glm::mat4 Camera::projection(float aspect) const {
+  return glm::perspective(glm::radians(fovYDegrees), aspect, nearPlane, farPlane);
+}
+
+Camera Camera::withClipPlanesFor(const glm::vec3& centre, float radius) const {
+  Camera c = *this;
+  if (c.nearPlane > 0.0f && c.farPlane > c.nearPlane) return c;
+  const float r = std::max(radius, 1e-6f) * 1.05f;
+  const float dist = glm::length(eye - centre);
+  c.farPlane = dist + r;
+  // Inside (or nearly inside) the sphere the near plane cannot hug it; keep
+  // a 1:10^4 near/far ratio so 24-bit depth keeps its precision.
+  c.nearPlane = std::max(dist - r, c.farPlane * 1e-4f);
+  return c;
+}
+
+void Camera::validate() const {
+  auto finite = [](const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+  };
+  if (!finite(eye) || !finite(target) || !finite(up)) {
+    throw UsageError("camera: eye, target and up must be finite numbers");
+  }
+  if (!(fovYDegrees > 0.0f && fovYDegrees < 180.0f)) {
+    throw UsageError("camera: vertical field of view must be in (0, 180) degrees, got " +
+                     std::to_string(fovYDegrees));
+  }
+  const glm::vec3 forward = target - eye;
+  if (glm::length(forward) <= 1e-12f) throw UsageError("camera: eye and target are the same point");
+  if (glm::length(up) <= 1e-12f ||
+      glm::length(glm::cross(glm::normalize(forward), glm::normalize(up))) < 1e-6f) {
+    throw UsageError("camera: up must not be zero or parallel to the view direction");
+  }
+}
+
+Camera Camera::framing(const glm::vec3& centre, float radiusIn, float aspect, float fovY,
+                       const glm::vec3& direction, const glm::vec3& upVector) {
+  Camera c;
+  c.fovYDegrees = fovY;
+  c.up = upVector;
+  const float radius = std::max(radiusIn, 1e-6f);
+  const float halfY = glm::radians(fovY) * 0.5f;
+  const float halfX = std::atan(std::tan(halfY) * std::max(aspect, 1e-6f));
+  const float half = std::min(halfX, halfY);
+  const float distance = radius / std::sin(half) * 1.08f;  // a small margin
+  c.target = centre;
+  c.eye = centre - glm::normalize(direction) * distance;
+  return c.withClipPlanesFor(centre, radius);
+}
+
+void Bounds::extend(const glm::vec3& p) {
+  if (empty) {
+    min = max = p;
+    empty = false;
+  } else {
+    min = glm::min(min, p);
+    max = glm::max(max, p);
+  }
+}
+
+float Bounds::radius() const { return empty ? 0.0f : 0.5f * glm::length(max - min); }
+
+Bounds PointCloud::bounds() const {
+  Bounds b;
+  for (const glm::vec3& p : positions) b.extend(p);
+  return b;
+}
+
+BoundingSphere PointCloud::boundingSphere() const {
+  const Bounds b = bounds();
+  BoundingSphere s;
+  if (b.empty) return s;
+  s.centre = b.centre();
+  float r2 = 0.0f;
+  for (const glm::vec3& p : positions) {
+    const glm::vec3 d = p - s.centre;
+    r2 = std::max(r2, glm::dot(d, d));
+  }
+  s.radius = std::sqrt(r2);
+  return s;
+}
+
+void PointCloud::validate() const {
+  const std::string who = name.empty() ? std::string("point cloud") : name;
+  if (!colors.empty() && colors.size() != positions.size()) {
+    throw Error(who + ": " + std::to_string(colors.size()) + " colours for " +
+                std::to_string(positions.size()) + " points");
+  }
+  if (!scanIds.empty() && scanIds.size() != positions.size()) {
+    throw Error(who + ": " + std::to_string(scanIds.size()) + " scan ids for " +
+                std::to_string(positions.size()) + " points");
+  }
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const glm::vec3& p = positions[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+      throw Error(who + ": point " + std::to_string(i) + " is not finite");
+    }
+  }
+}
+
+}  // namespace pbpr

@@ -1,0 +1,165 @@
+#pragma once
+// Move-only RAII wrappers for GL objects.
+//
+// Each wrapper owns one GL name: copy is deleted, move is noexcept and
+// leaves the source empty, the destructor deletes. `Handle(NoCreate)` makes
+// an empty wrapper without touching any context; `wrap(id)` adopts a name;
+// `release()` gives the name up without deleting it. All of them must be
+// destroyed while their context is current.
+
+#include <initializer_list>
+#include <opencv2/core.hpp>
+#include <utility>
+#include <vector>
+
+#include "gl/gl.h"
+
+namespace pbpr::gl {
+
+struct NoCreateT {
+  explicit constexpr NoCreateT() = default;
+};
+inline constexpr NoCreateT NoCreate{};
+
+template <typename Traits>
+class Handle {
+ public:
+  /// Creates a new GL object.
+  Handle() : id_(Traits::create()) {}
+  explicit Handle(NoCreateT) noexcept {}
+  static Handle wrap(GLuint id) noexcept {
+    Handle h{NoCreate};
+    h.id_ = id;
+    return h;
+  }
+  ~Handle() { reset(); }
+
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, 0)) {}
+  Handle& operator=(Handle&& other) noexcept {
+    if (this != &other) {
+      reset();
+      id_ = std::exchange(other.id_, 0);
+    }
+    return *this;
+  }
+
+  GLuint id() const noexcept { return id_; }
+  explicit operator bool() const noexcept { return id_ != 0; }
+  GLuint release() noexcept { return std::exchange(id_, 0); }
+
+ private:
+  void reset() noexcept {
+    if (id_ != 0) Traits::destroy(id_);
+    id_ = 0;
+  }
+  GLuint id_ = 0;
+};
+
+struct BufferTraits {
+  static GLuint create() { GLuint id = 0; glGenBuffers(1, &id); return id; }
+  static void destroy(GLuint id) { glDeleteBuffers(1, &id); }
+};
+struct VertexArrayTraits {
+  static GLuint create() { GLuint id = 0; glGenVertexArrays(1, &id); return id; }
+  static void destroy(GLuint id) { glDeleteVertexArrays(1, &id); }
+};
+struct TextureTraits {
+  static GLuint create() { GLuint id = 0; glGenTextures(1, &id); return id; }
+  static void destroy(GLuint id) { glDeleteTextures(1, &id); }
+};
+struct FramebufferTraits {
+  static GLuint create() { GLuint id = 0; glGenFramebuffers(1, &id); return id; }
+  static void destroy(GLuint id) { glDeleteFramebuffers(1, &id); }
+};
+struct RenderbufferTraits {
+  static GLuint create() { GLuint id = 0; glGenRenderbuffers(1, &id); return id; }
+  static void destroy(GLuint id) { glDeleteRenderbuffers(1, &id); }
+};
+struct ProgramTraits {
+  static GLuint create() { return glCreateProgram(); }
+  static void destroy(GLuint id) { glDeleteProgram(id); }
+};
+struct QueryTraits {
+  static GLuint create() { GLuint id = 0; glGenQueries(1, &id); return id; }
+  static void destroy(GLuint id) { glDeleteQueries(1, &id); }
+};
+
+using VertexArray = Handle<VertexArrayTraits>;
+using Renderbuffer = Handle<RenderbufferTraits>;
+using Query = Handle<QueryTraits>;
+
+/// A buffer object with its size.
+class Buffer {
+ public:
+  Buffer() = default;
+  explicit Buffer(NoCreateT) noexcept : handle_(NoCreate) {}
+  GLuint id() const noexcept { return handle_.id(); }
+  std::size_t size() const noexcept { return size_; }
+
+  /// (Re)allocates and fills the buffer through `target`.
+  void setData(GLenum target, const void* data, std::size_t bytes, GLenum usage = GL_STATIC_DRAW);
+
+ private:
+  Handle<BufferTraits> handle_;
+  std::size_t size_ = 0;
+};
+
+/// A 2D texture with its format.
+class Texture2D {
+ public:
+  explicit Texture2D(NoCreateT) noexcept : handle_(NoCreate) {}
+  /// Allocates width x height storage of `internalFormat`, nearest filtering,
+  /// clamped to edge.
+  Texture2D(int width, int height, GLenum internalFormat);
+  GLuint id() const noexcept { return handle_.id(); }
+  int width() const noexcept { return width_; }
+  int height() const noexcept { return height_; }
+  GLenum internalFormat() const noexcept { return format_; }
+
+ private:
+  Handle<TextureTraits> handle_;
+  int width_ = 0;
+  int height_ = 0;
+  GLenum format_ = 0;
+};
+
+/// A framebuffer with colour textures and a depth renderbuffer.
+class Framebuffer {
+ public:
+  explicit Framebuffer(NoCreateT) noexcept : handle_(NoCreate), depth_(NoCreate) {}
+  /// One colour attachment per format (GL_RGBA8, GL_RGBA32F, ...) and a 24-bit
+  /// depth buffer; throws GlError when the framebuffer is incomplete.
+  Framebuffer(int width, int height, std::initializer_list<GLenum> colorFormats, bool withDepth = true);
+
+  GLuint id() const noexcept { return handle_.id(); }
+  explicit operator bool() const noexcept { return handle_.id() != 0; }
+  int width() const noexcept { return width_; }
+  int height() const noexcept { return height_; }
+  const Texture2D& color(std::size_t i) const { return colors_.at(i); }
+  std::size_t colorCount() const noexcept { return colors_.size(); }
+
+  /// Binds for drawing, sets the viewport and enables all colour attachments.
+  void bind() const;
+
+  /// Reads colour attachment `index` as BGRA8 (CV_8UC4), top row first.
+  cv::Mat readColor8(std::size_t index = 0) const;
+  /// Reads colour attachment `index` as 4 floats in GL order RGBA (CV_32FC4),
+  /// top row first.
+  cv::Mat readColor32F(std::size_t index = 0) const;
+
+ private:
+  Handle<FramebufferTraits> handle_;
+  Renderbuffer depth_;
+  std::vector<Texture2D> colors_;
+  int width_ = 0;
+  int height_ = 0;
+};
+
+/// Reads the bound read framebuffer's current read buffer into `type` pixels
+/// and flips it so that the top row comes first: the one place where GL's
+/// bottom-up rows are turned around.
+cv::Mat readPixels(int width, int height, GLenum format, GLenum type, int cvType);
+
+}  // namespace pbpr::gl

@@ -1,0 +1,54 @@
+#pragma once
+// Shader programs built from the shader files embedded at build time.
+//
+// Shader files under libpbpr/src/shaders carry no #version line: the one
+// mechanism that adds it, with feature switches as #defines, is ShaderSource.
+
+#include <glm/glm.hpp>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "gl/objects.h"
+
+namespace pbpr::gl {
+
+/// The text of an embedded shader file; throws GlError when unknown.
+std::string_view embeddedShader(std::string_view fileName);
+
+/// One stage's source: the #version line, #defines, then the file.
+struct ShaderSource {
+  GLenum stage;               ///< GL_VERTEX_SHADER, GL_FRAGMENT_SHADER, ...
+  std::string file;           ///< embedded file name, e.g. "points.vert"
+  std::vector<std::pair<std::string, std::string>> defines{};
+  int glslVersion = 330;      ///< 330 for the baseline, 430 for compute
+
+  std::string assemble() const;
+};
+
+class Program {
+ public:
+  explicit Program(NoCreateT) noexcept : handle_(NoCreate) {}
+  /// Compiles and links; throws GlError with the compiler's log and the
+  /// file name when a stage fails.
+  explicit Program(const std::vector<ShaderSource>& stages);
+
+  GLuint id() const noexcept { return handle_.id(); }
+  void use() const;
+
+  /// Uniform location, cached; -1 (ignored by GL) when inactive.
+  GLint uniform(const char* name) const;
+  void set(const char* name, float v) const;
+  void set(const char* name, int v) const;
+  void set(const char* name, const glm::vec2& v) const;
+  void set(const char* name, const glm::vec3& v) const;
+  void set(const char* name, const glm::vec4& v) const;
+  void set(const char* name, const glm::mat4& v) const;
+
+ private:
+  Handle<ProgramTraits> handle_;
+  mutable std::vector<std::pair<std::string, GLint>> locations_;
+};
+
+}  // namespace pbpr::gl

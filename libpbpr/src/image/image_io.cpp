@@ -1,0 +1,75 @@
+#include <pbpr/error.h>
+#include <pbpr/image_io.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <unistd.h>
+
+namespace pbpr {
+
+namespace fs = std::filesystem;
+
+void checkImageOutputPath(const std::string& path) {
+  const fs::path p(path);
+  const std::string ext = p.extension().string();
+  if (ext.empty()) throw UsageError(path + ": the file name needs an extension (.png, .tiff, ...)");
+  if (!cv::haveImageWriter(path)) throw UsageError(path + ": OpenCV cannot write '" + ext + "' files");
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw Error(path + ": folder " + dir.string() + " does not exist");
+  if (fs::is_directory(p, ec)) throw Error(path + ": is a folder");
+  if (::access(dir.c_str(), W_OK) != 0) {
+    throw Error(path + ": folder " + dir.string() + " is not writable: " + std::strerror(errno));
+  }
+}
+
+void writeImage(const std::string& path, const cv::Mat& image) {
+  if (image.empty()) throw Error(path + ": refusing to write an empty image");
+  checkImageOutputPath(path);
+  const fs::path p(path);
+  const std::string ext = p.extension().string();
+
+  std::vector<unsigned char> bytes;
+  try {
+    if (!cv::imencode(ext, image, bytes)) throw UsageError(path + ": OpenCV cannot encode " + ext);
+  } catch (const cv::Exception& e) {
+    throw UsageError(path + ": cannot encode this image as " + ext + " (" + e.err + ")");
+  }
+
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+
+  // Write beside the target, then rename: readers see the whole file or none.
+  const fs::path tmp = dir / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(path + ": cannot write in " + dir.string() + ": " + std::strerror(errno));
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) {
+      const std::string why = std::strerror(errno);
+      out.close();
+      fs::remove(tmp, ec);
+      throw Error(path + ": writing failed: " + why);
+    }
+  }
+  fs::rename(tmp, p, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw Error(path + ": cannot move the finished file into place: " + ec.message());
+  }
+}
+
+cv::Mat readImage(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw Error(path + ": no such file");
+  cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (m.empty()) throw Error(path + ": not an image OpenCV can read");
+  return m;
+}
+
+}  // namespace pbpr

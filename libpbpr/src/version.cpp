@@ -1,0 +1,5 @@
+#include <pbpr/version.h>
+
+namespace pbpr {
+const char* runtimeVersion() { return kVersionString; }
+}  // namespace pbpr

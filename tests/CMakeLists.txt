@@ -1,0 +1,85 @@
+# The test suite. Labels: `gl` (needs a GL context: ctest -L gl / -LE gl),
+# `cli` (runs the programs), `viewer` (needs Xvfb), `install`.
+find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs quality)
+
+add_library(pbpr_test_support STATIC
+  support/image_compare.cpp
+  support/run_process.cpp)
+target_include_directories(pbpr_test_support PUBLIC support)
+target_link_libraries(pbpr_test_support PUBLIC pbpr::pbpr GTest::gtest opencv_imgcodecs opencv_imgproc
+                                               opencv_quality)
+target_compile_definitions(pbpr_test_support PUBLIC
+  PBPR_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines"
+  PBPR_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  PBPR_TEST_DATA_DIR="${PBPR_DATA_DIR}")
+pbpr_warnings(pbpr_test_support)
+
+# GL tests reach into the library's private GL layer (libpbpr/src), whose
+# loader symbols live in libpbpr: they take the loader's headers, not its code.
+add_library(pbpr_gl_test_support STATIC support/gl_test_main.cpp)
+target_include_directories(pbpr_gl_test_support PUBLIC
+  "${PROJECT_SOURCE_DIR}/libpbpr/src"
+  "$<TARGET_PROPERTY:pbpr_glad,INTERFACE_INCLUDE_DIRECTORIES>")
+target_link_libraries(pbpr_gl_test_support PUBLIC pbpr_test_support)
+add_dependencies(pbpr_gl_test_support pbpr_glad)
+pbpr_warnings(pbpr_gl_test_support)
+
+function(pbpr_test name)
+  cmake_parse_arguments(ARG "GL" "" "SOURCES;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  if(ARG_GL)
+    target_link_libraries(${name} PRIVATE pbpr_gl_test_support)
+  else()
+    target_link_libraries(${name} PRIVATE pbpr_test_support GTest::gtest_main)
+  endif()
+  pbpr_warnings(${name})
+endfunction()
+
+pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp)
+add_test(NAME unit COMMAND pbpr_unit_tests)
+
+pbpr_test(pbpr_context_tests GL SOURCES test_contexts.cpp)
+foreach(backend osmesa egl)
+  add_test(NAME context_${backend} COMMAND pbpr_context_tests)
+  set_tests_properties(context_${backend} PROPERTIES LABELS gl
+    ENVIRONMENT "PBPR_BACKEND=${backend};PBPR_EXPECT_BACKEND=${backend}")
+endforeach()
+
+pbpr_test(pbpr_gl_tests GL SOURCES test_gl_core.cpp test_points_pass.cpp)
+foreach(backend osmesa egl)
+  add_test(NAME gl_${backend} COMMAND pbpr_gl_tests)
+  set_tests_properties(gl_${backend} PROPERTIES LABELS gl ENVIRONMENT "PBPR_BACKEND=${backend}")
+endforeach()
+
+pbpr_test(pbpr_cli_tests SOURCES test_cli.cpp)
+target_link_libraries(pbpr_cli_tests PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(pbpr_cli_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_cli_tests pbpr-batch)
+add_test(NAME cli COMMAND pbpr_cli_tests)
+set_tests_properties(cli PROPERTIES LABELS "gl;cli")
+
+add_test(NAME consumer_project
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(consumer_project PROPERTIES LABELS "gl;install" TIMEOUT 600)
+
+if(TARGET pbpr-viewer)
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    add_test(NAME viewer_window
+      COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:pbpr-viewer> --frames 5)
+    set_tests_properties(viewer_window PROPERTIES LABELS "gl;viewer" TIMEOUT 120)
+  else()
+    message(STATUS "xvfb-run not found: the viewer window test is left out")
+  endif()
+  # Without a display the viewer says why and exits 1.
+  add_test(NAME viewer_no_display
+    COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
+            $<TARGET_FILE:pbpr-viewer> --frames 1)
+  set_tests_properties(viewer_no_display PROPERTIES LABELS viewer
+    PASS_REGULAR_EXPRESSION "xvfb-run")
+endif()

@@ -1,0 +1,6 @@
+# A project outside libpbpr's tree that uses its installed CMake package.
+cmake_minimum_required(VERSION 3.22)
+project(pbpr_consumer LANGUAGES CXX)
+find_package(pbpr 0.1 REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE pbpr::pbpr)

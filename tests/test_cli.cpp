@@ -1,0 +1,125 @@
+// pbpr-batch as a user runs it: exit codes, stdout vs stderr, outputs.
+#include <gtest/gtest.h>
+#include <pbpr/version.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "image_compare.h"
+#include "run_process.h"
+
+using pbpr::test::ProcessResult;
+using pbpr::test::runProcess;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kBatch = PBPR_BATCH_EXE;
+
+ProcessResult batch(std::vector<std::string> args, std::map<std::string, std::string> env = {}) {
+  args.insert(args.begin(), kBatch);
+  return runProcess(args, env);
+}
+
+std::string out(const std::string& name) { return (fs::path(pbpr::test::outputDir()) / name).string(); }
+}  // namespace
+
+TEST(Cli, VersionOnStdout) {
+  const ProcessResult r = batch({"--version"});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find(pbpr::kVersionString), std::string::npos) << r.out;
+}
+
+TEST(Cli, HelpDocumentsTheExitCodes) {
+  const ProcessResult r = batch({"render", "--help"});
+  EXPECT_EQ(r.exitCode, 0);
+  EXPECT_NE(r.out.find("--backend"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--eye"), std::string::npos) << r.out;
+}
+
+TEST(Cli, GlInfoPlainAndJson) {
+  for (const char* backend : {"osmesa", "egl"}) {
+    const ProcessResult plain = batch({"gl-info", "--backend", backend});
+    ASSERT_EQ(plain.exitCode, 0) << plain.err;
+    EXPECT_NE(plain.out.find("GL_RENDERER: "), std::string::npos) << plain.out;
+    EXPECT_NE(plain.out.find(std::string("backend: ") + backend), std::string::npos) << plain.out;
+
+    const ProcessResult json = batch({"gl-info", "--backend", backend, "--json"});
+    ASSERT_EQ(json.exitCode, 0) << json.err;
+    const auto j = nlohmann::json::parse(json.out);  // stdout is one JSON object, nothing else
+    EXPECT_EQ(j.at("backend"), backend);
+    EXPECT_TRUE(j.at("core_profile").get<bool>());
+    EXPECT_GE(j.at("major").get<int>() * 10 + j.at("minor").get<int>(), 33);
+  }
+}
+
+TEST(Cli, UnknownBackendIsAUsageErrorNamingTheChoices) {
+  const ProcessResult r = batch({"gl-info", "--backend", "vulkan"});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("vulkan"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("osmesa"), std::string::npos) << r.err;
+}
+
+TEST(Cli, UnknownBackendInTheEnvironmentIsAUsageError) {
+  const ProcessResult r = batch({"gl-info"}, {{"PBPR_BACKEND", "vulkan"}});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("PBPR_BACKEND"), std::string::npos) << r.err;
+}
+
+TEST(Cli, EnvironmentPicksTheBackend) {
+  const ProcessResult r = batch({"gl-info", "--json"}, {{"PBPR_BACKEND", "osmesa"}});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("backend"), "osmesa");
+}
+
+TEST(Cli, UsageErrorsExit2) {
+  const std::vector<std::vector<std::string>> cases = {
+      {},                                                   // no subcommand
+      {"frobnicate"},                                       // unknown subcommand
+      {"render", "builtin:sphere"},                         // missing -o
+      {"render", "-o", out("x.png")},                       // missing INPUT
+      {"render", "builtin:sphere", "-o", out("x.png"), "--width", "0"},
+      {"render", "builtin:sphere", "-o", out("x.png"), "--width", "abc"},
+      {"render", "builtin:sphere", "-o", out("x.png"), "--eye", "1,2"},
+      {"render", "builtin:sphere", "-o", out("x.png"), "--fov", "200"},
+      {"render", "builtin:sphere", "-o", out("x.png"), "--no-such-flag"},
+      {"render", "builtin:sphere", "-o", out("x.notaformat")},
+      {"render", "builtin:teapot", "-o", out("x.png")},
+      {"render", "builtin:sphere", "-o", out("x.png"), "--eye=0,0,0", "--target=0,0,0"},
+  };
+  for (const auto& args : cases) {
+    const ProcessResult r = batch(args);
+    std::string joined;
+    for (const auto& a : args) joined += a + " ";
+    EXPECT_EQ(r.exitCode, 2) << joined << "\nstderr: " << r.err;
+    EXPECT_FALSE(r.err.empty()) << joined;
+    EXPECT_TRUE(r.out.empty()) << joined << "\nstdout: " << r.out;
+  }
+}
+
+TEST(Cli, RuntimeErrorsExit1AndNameTheFile) {
+  const ProcessResult missing = batch({"render", "/no/such/scan.ply", "-o", out("x.png")});
+  EXPECT_EQ(missing.exitCode, 1) << missing.err;
+  EXPECT_NE(missing.err.find("/no/such/scan.ply"), std::string::npos) << missing.err;
+
+  const ProcessResult badFolder = batch({"render", "builtin:sphere", "-o", "/no/such/dir/x.png"});
+  EXPECT_EQ(badFolder.exitCode, 1) << badFolder.err;
+  EXPECT_NE(badFolder.err.find("/no/such/dir"), std::string::npos) << badFolder.err;
+}
+
+TEST(Cli, RenderWritesThePng) {
+  const std::string path = out("cli_render.png");
+  fs::remove(path);
+  const ProcessResult r = batch({"render", "builtin:sphere", "-o", path, "--width", "200",
+                                 "--height", "100", "--eye=0,0,-4", "--backend", "osmesa"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(r.out.empty()) << "stdout carries only requested output: " << r.out;
+  const cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(img.empty());
+  EXPECT_EQ(img.cols, 200);
+  EXPECT_EQ(img.rows, 100);
+  EXPECT_EQ(img.channels(), 3);
+  // Something was drawn in the middle.
+  EXPECT_NE(img.at<cv::Vec3b>(50, 100), cv::Vec3b(255, 255, 255));
+}
