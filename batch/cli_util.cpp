@@ -45,8 +45,9 @@ CLI::Validator vec3Validator() {
 
 CLI::Option* addBackendOption(CLI::App& cmd, std::string& backend) {
   return cmd
-      .add_option("--backend", backend,
-                  "GL context: auto (EGL, then OSMesa), egl or osmesa; default: $PBPR_BACKEND, else auto")
+      .add_option(
+          "--backend", backend,
+          "GL context: auto (EGL, then OSMesa), egl or osmesa; default: $PBPR_BACKEND, else auto")
       ->check(CLI::IsMember({"auto", "egl", "osmesa"}, CLI::ignore_case));
 }
 

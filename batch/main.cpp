@@ -129,32 +129,43 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("pbpr-batch ") + pbpr::kVersionString +
                                         " (libpbpr " + pbpr::runtimeVersion() + ")");
   app.require_subcommand(1);
-  app.footer("Exit codes: 0 success, 1 runtime or input-data error, 2 usage error.\n"
-             "Environment: PBPR_BACKEND=auto|egl|osmesa picks the GL context when --backend is not given.");
+  app.footer(
+      "Exit codes: 0 success, 1 runtime or input-data error, 2 usage error.\n"
+      "Environment: PBPR_BACKEND=auto|egl|osmesa picks the GL context when --backend is not "
+      "given.");
 
   GlInfoArgs glInfo;
-  CLI::App* glInfoCmd = app.add_subcommand("gl-info", "Print the GL backend, vendor, renderer and versions");
+  CLI::App* glInfoCmd =
+      app.add_subcommand("gl-info", "Print the GL backend, vendor, renderer and versions");
   cli::addBackendOption(*glInfoCmd, glInfo.backend);
   glInfoCmd->add_flag("--json", glInfo.json, "One JSON object on stdout");
 
   RenderArgs render;
   CLI::App* renderCmd = app.add_subcommand("render", "Render one frame of INPUT to an image file");
-  renderCmd->add_option("INPUT", render.input, "A point file or builtin:NAME (builtin:sphere)")->required();
+  renderCmd->add_option("INPUT", render.input, "A point file or builtin:NAME (builtin:sphere)")
+      ->required();
   renderCmd->add_option("-o,--output", render.output, "Output image (.png)")->required();
   renderCmd->add_option("--width", render.width, "Image width in pixels")
-      ->check(CLI::Range(1, pbpr::kMaxImageSize))->capture_default_str();
+      ->check(CLI::Range(1, pbpr::kMaxImageSize))
+      ->capture_default_str();
   renderCmd->add_option("--height", render.height, "Image height in pixels")
-      ->check(CLI::Range(1, pbpr::kMaxImageSize))->capture_default_str();
-  renderCmd->add_option("--eye", render.eye, "Camera position x,y,z (default: frames the bounding sphere)")
+      ->check(CLI::Range(1, pbpr::kMaxImageSize))
+      ->capture_default_str();
+  renderCmd
+      ->add_option("--eye", render.eye,
+                   "Camera position x,y,z (default: frames the bounding sphere)")
       ->check(pbpr::cli::vec3Validator());
-  renderCmd->add_option("--target", render.target, "Point looked at x,y,z (default: the bounds' centre)")
+  renderCmd
+      ->add_option("--target", render.target, "Point looked at x,y,z (default: the bounds' centre)")
       ->check(pbpr::cli::vec3Validator());
   renderCmd->add_option("--up", render.up, "Up vector x,y,z (default: 0,1,0)")
       ->check(pbpr::cli::vec3Validator());
   renderCmd->add_option("--fov", render.fov, "Vertical field of view in degrees")
-      ->check(CLI::Range(0.01f, 179.0f))->capture_default_str();
+      ->check(CLI::Range(0.01f, 179.0f))
+      ->capture_default_str();
   renderCmd->add_option("--point-size", render.pointSize, "Point size in pixels")
-      ->check(CLI::Range(0.1f, 256.0f))->capture_default_str();
+      ->check(CLI::Range(0.1f, 256.0f))
+      ->capture_default_str();
   cli::addBackendOption(*renderCmd, render.backend);
 
   try {

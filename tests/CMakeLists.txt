@@ -83,3 +83,6 @@ if(TARGET pbpr-viewer)
   set_tests_properties(viewer_no_display PROPERTIES LABELS viewer
     PASS_REGULAR_EXPRESSION "xvfb-run")
 endif()
+
+add_test(NAME no_direct_gl_calls
+  COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:pbpr> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_direct_gl.cmake)

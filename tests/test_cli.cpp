@@ -21,7 +21,9 @@ ProcessResult batch(std::vector<std::string> args, std::map<std::string, std::st
   return runProcess(args, env);
 }
 
-std::string out(const std::string& name) { return (fs::path(pbpr::test::outputDir()) / name).string(); }
+std::string out(const std::string& name) {
+  return (fs::path(pbpr::test::outputDir()) / name).string();
+}
 }  // namespace
 
 TEST(Cli, VersionOnStdout) {
@@ -75,10 +77,10 @@ TEST(Cli, EnvironmentPicksTheBackend) {
 
 TEST(Cli, UsageErrorsExit2) {
   const std::vector<std::vector<std::string>> cases = {
-      {},                                                   // no subcommand
-      {"frobnicate"},                                       // unknown subcommand
-      {"render", "builtin:sphere"},                         // missing -o
-      {"render", "-o", out("x.png")},                       // missing INPUT
+      {},                              // no subcommand
+      {"frobnicate"},                  // unknown subcommand
+      {"render", "builtin:sphere"},    // missing -o
+      {"render", "-o", out("x.png")},  // missing INPUT
       {"render", "builtin:sphere", "-o", out("x.png"), "--width", "0"},
       {"render", "builtin:sphere", "-o", out("x.png"), "--width", "abc"},
       {"render", "builtin:sphere", "-o", out("x.png"), "--eye", "1,2"},

@@ -68,10 +68,10 @@ TEST_F(GlCore, ReadbackIsTopRowFirstAndBgra) {
   ASSERT_EQ(img.cols, w);
   ASSERT_EQ(img.rows, h);
   ASSERT_EQ(img.type(), CV_8UC4);
-  EXPECT_EQ(img.at<cv::Vec4b>(0, 0), cv::Vec4b(0, 0, 255, 255));            // top-left red (BGRA)
-  EXPECT_EQ(img.at<cv::Vec4b>(h - 1, w - 1), cv::Vec4b(0, 255, 0, 255));    // bottom-right green
-  EXPECT_EQ(img.at<cv::Vec4b>(h - 1, 0), cv::Vec4b(0, 0, 0, 255));          // bottom-left black
-  EXPECT_EQ(img.at<cv::Vec4b>(0, w - 1), cv::Vec4b(0, 0, 0, 255));          // top-right black
+  EXPECT_EQ(img.at<cv::Vec4b>(0, 0), cv::Vec4b(0, 0, 255, 255));          // top-left red (BGRA)
+  EXPECT_EQ(img.at<cv::Vec4b>(h - 1, w - 1), cv::Vec4b(0, 255, 0, 255));  // bottom-right green
+  EXPECT_EQ(img.at<cv::Vec4b>(h - 1, 0), cv::Vec4b(0, 0, 0, 255));        // bottom-left black
+  EXPECT_EQ(img.at<cv::Vec4b>(0, w - 1), cv::Vec4b(0, 0, 0, 255));        // top-right black
 
   const cv::Mat f = fb.readColor32F();
   ASSERT_EQ(f.type(), CV_32FC4);

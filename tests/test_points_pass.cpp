@@ -99,8 +99,7 @@ TEST_F(PointsPass, AnySizeFromOnePixelUp) {
     PointsSettings s;
     s.width = w;
     s.height = h;
-    const cv::Mat img =
-        renderer->renderPoints(renderer->defaultCamera(float(w) / float(h)), s);
+    const cv::Mat img = renderer->renderPoints(renderer->defaultCamera(float(w) / float(h)), s);
     EXPECT_EQ(img.cols, w);
     EXPECT_EQ(img.rows, h);
   }

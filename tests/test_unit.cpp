@@ -148,7 +148,8 @@ TEST(ImageIo, WritesAtomicallyAndLeavesNoTemporaryFile) {
 TEST(ImageIo, BadOutputPathsAreClearErrors) {
   cv::Mat img(4, 4, CV_8UC3, cv::Scalar::all(0));
   EXPECT_THROW(writeImage("/no/such/folder/x.png", img), Error);
-  EXPECT_THROW(writeImage((fs::path(test::outputDir()) / "x.notaformat").string(), img), UsageError);
+  EXPECT_THROW(writeImage((fs::path(test::outputDir()) / "x.notaformat").string(), img),
+               UsageError);
   EXPECT_THROW(writeImage((fs::path(test::outputDir()) / "noextension").string(), img), UsageError);
   EXPECT_THROW(writeImage(test::outputDir(), img), UsageError);  // a folder, no extension
   try {

@@ -22,10 +22,16 @@ int main(int argc, char** argv) {
   int frames = 0;
   int width = 1024;
   int height = 768;
-  app.add_option("--frames", frames, "Draw this many frames, then exit (0: until the window closes)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_option("--width", width, "Window width")->check(CLI::Range(1, 16384))->capture_default_str();
-  app.add_option("--height", height, "Window height")->check(CLI::Range(1, 16384))->capture_default_str();
+  app.add_option("--frames", frames,
+                 "Draw this many frames, then exit (0: until the window closes)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--width", width, "Window width")
+      ->check(CLI::Range(1, 16384))
+      ->capture_default_str();
+  app.add_option("--height", height, "Window height")
+      ->check(CLI::Range(1, 16384))
+      ->capture_default_str();
   app.footer("Exit codes: 0 success, 1 runtime error (e.g. no display), 2 usage error.");
   try {
     app.parse(argc, argv);
@@ -46,9 +52,11 @@ int main(int argc, char** argv) {
     const pbpr::GlInfo info = context->info();
     std::cerr << "pbpr-viewer: " << info.renderer << ", OpenGL " << info.version << "\n";
     glfwSwapInterval(1);
-    for (int frame = 0; !glfwWindowShouldClose(window) && (frames == 0 || frame < frames); ++frame) {
+    for (int frame = 0; !glfwWindowShouldClose(window) && (frames == 0 || frame < frames);
+         ++frame) {
       glfwPollEvents();
-      if (glfwGetKey(window, GLFW_KEY_ESCAPE) == GLFW_PRESS) glfwSetWindowShouldClose(window, GLFW_TRUE);
+      if (glfwGetKey(window, GLFW_KEY_ESCAPE) == GLFW_PRESS)
+        glfwSetWindowShouldClose(window, GLFW_TRUE);
       context->clearDefaultFramebuffer(0.16f, 0.17f, 0.20f);
       glfwSwapBuffers(window);
     }

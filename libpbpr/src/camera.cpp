@@ -9,7 +9,9 @@
 
 namespace pbpr {
 
-glm::mat4 Camera::view() const { return glm::lookAt(eye, target, up); }
+glm::mat4 Camera::view() const {
+  return glm::lookAt(eye, target, up);
+}
 
 glm::mat4 Camera::projection(float aspect) const {
   return glm::perspective(glm::radians(fovYDegrees), aspect, nearPlane, farPlane);
@@ -71,7 +73,9 @@ void Bounds::extend(const glm::vec3& p) {
   }
 }
 
-float Bounds::radius() const { return empty ? 0.0f : 0.5f * glm::length(max - min); }
+float Bounds::radius() const {
+  return empty ? 0.0f : 0.5f * glm::length(max - min);
+}
 
 Bounds PointCloud::bounds() const {
   Bounds b;

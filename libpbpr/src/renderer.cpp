@@ -19,7 +19,8 @@ void PointsSettings::validate() const {
                      " is outside 1 .. " + std::to_string(kMaxImageSize));
   }
   if (!(pointSizePixels > 0.0f && pointSizePixels <= 256.0f)) {
-    throw UsageError("point size must be in (0, 256] pixels, got " + std::to_string(pointSizePixels));
+    throw UsageError("point size must be in (0, 256] pixels, got " +
+                     std::to_string(pointSizePixels));
   }
 }
 
@@ -51,8 +52,12 @@ void Renderer::setPointCloud(const PointCloud& cloud) {
   impl_->sphere = cloud.empty() ? BoundingSphere{glm::vec3(0.0f), 1.0f} : cloud.boundingSphere();
 }
 
-const Bounds& Renderer::bounds() const { return impl_->bounds; }
-const BoundingSphere& Renderer::boundingSphere() const { return impl_->sphere; }
+const Bounds& Renderer::bounds() const {
+  return impl_->bounds;
+}
+const BoundingSphere& Renderer::boundingSphere() const {
+  return impl_->sphere;
+}
 
 Camera Renderer::defaultCamera(float aspect) const {
   return Camera::framing(impl_->sphere.centre, impl_->sphere.radius, aspect);

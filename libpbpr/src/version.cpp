@@ -1,5 +1,7 @@
 #include <pbpr/version.h>
 
 namespace pbpr {
-const char* runtimeVersion() { return kVersionString; }
+const char* runtimeVersion() {
+  return kVersionString;
+}
 }  // namespace pbpr

@@ -63,8 +63,8 @@ ImageDiff diffImages(const cv::Mat& actual, const cv::Mat& expected, int pixelTh
   for (int c = 0; c < absDiff.channels(); ++c) sum += meanPerChannel[c];
   d.meanAbsDiff = sum / absDiff.channels();
   cv::Mat failing = perPixelMax > pixelThreshold;
-  d.failingFraction = static_cast<double>(cv::countNonZero(failing)) /
-                      static_cast<double>(actual.total());
+  d.failingFraction =
+      static_cast<double>(cv::countNonZero(failing)) / static_cast<double>(actual.total());
   const cv::Mat a8 = to8Bit(actual);
   const cv::Mat e8 = to8Bit(expected);
   const cv::Scalar ssim = cv::quality::QualitySSIM::compute(a8, e8, cv::noArray());
@@ -81,7 +81,8 @@ ImageDiff diffImages(const cv::Mat& actual, const cv::Mat& expected, int pixelTh
                                                int line) {
   const fs::path baseline = fs::path(PBPR_BASELINE_DIR) / (name + ".png");
   const std::string where = std::string(file) + ":" + std::to_string(line);
-  if (actual.empty()) return ::testing::AssertionFailure() << where << ": image '" << name << "' is empty";
+  if (actual.empty())
+    return ::testing::AssertionFailure() << where << ": image '" << name << "' is empty";
 
   if (updating()) {
     fs::create_directories(baseline.parent_path());
@@ -129,10 +130,9 @@ ImageDiff diffImages(const cv::Mat& actual, const cv::Mat& expected, int pixelTh
   cv::Mat amplified;
   absDiff.convertTo(amplified, CV_8U, 4.0);  // small differences made visible
   cv::imwrite((dir / (name + ".diff.png")).string(), amplified);
-  return ::testing::AssertionFailure() << where << ": image '" << name
-                                       << "' differs from its baseline: " << figures.str()
-                                       << "; see " << dir.string() << "/" << name
-                                       << ".{actual,expected,diff}.png";
+  return ::testing::AssertionFailure()
+         << where << ": image '" << name << "' differs from its baseline: " << figures.str()
+         << "; see " << dir.string() << "/" << name << ".{actual,expected,diff}.png";
 }
 
 }  // namespace pbpr::test

@@ -27,8 +27,8 @@ std::string slurp(const std::string& path) {
 ProcessResult runProcess(const std::vector<std::string>& argv,
                          const std::map<std::string, std::string>& env, double timeoutSeconds) {
   static int counter = 0;
-  const std::string base = outputDir() + "/proc-" + std::to_string(::getpid()) + "-" +
-                           std::to_string(counter++);
+  const std::string base =
+      outputDir() + "/proc-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   const std::string outPath = base + ".out";
   const std::string errPath = base + ".err";
 

@@ -6,7 +6,6 @@
 
 namespace pbpr {
 
-
 struct Camera {
   glm::vec3 eye{0.0f, 0.0f, 3.0f};
   glm::vec3 target{0.0f, 0.0f, 0.0f};
@@ -31,8 +30,7 @@ struct Camera {
   /// toward the target), far enough that the sphere fills the smaller of the
   /// two fields of view.
   static Camera framing(const glm::vec3& centre, float radius, float aspect,
-                        float fovYDegrees = 40.0f,
-                        const glm::vec3& direction = {0.0f, 0.0f, -1.0f},
+                        float fovYDegrees = 40.0f, const glm::vec3& direction = {0.0f, 0.0f, -1.0f},
                         const glm::vec3& up = {0.0f, 1.0f, 0.0f});
 };
 

@@ -29,11 +29,11 @@ struct BoundingSphere {
 };
 
 struct PointCloud {
-  glm::dvec3 origin{0.0};               ///< world = origin + position
-  std::vector<glm::vec3> positions;     ///< relative to origin
-  std::vector<glm::u8vec3> colors;      ///< empty, or one RGB8 per point
-  std::vector<std::uint16_t> scanIds;   ///< empty, or one per point
-  std::string name;                     ///< where it came from (a path or builtin:NAME)
+  glm::dvec3 origin{0.0};              ///< world = origin + position
+  std::vector<glm::vec3> positions;    ///< relative to origin
+  std::vector<glm::u8vec3> colors;     ///< empty, or one RGB8 per point
+  std::vector<std::uint16_t> scanIds;  ///< empty, or one per point
+  std::string name;                    ///< where it came from (a path or builtin:NAME)
 
   std::size_t size() const { return positions.size(); }
   bool empty() const { return positions.empty(); }

@@ -114,11 +114,14 @@ std::unique_ptr<Context> contextOn(EGLDisplay display, const std::string& platfo
   if (!eglChooseConfig(display, configAttribs, &config, 1, &count) || count < 1) {
     fail("no EGLConfig for desktop OpenGL with pbuffers");
   }
-  const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, options.glMajor,
-                                   EGL_CONTEXT_MINOR_VERSION, options.glMinor,
+  const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                   options.glMajor,
+                                   EGL_CONTEXT_MINOR_VERSION,
+                                   options.glMinor,
                                    EGL_CONTEXT_OPENGL_PROFILE_MASK,
                                    EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                   EGL_CONTEXT_OPENGL_DEBUG, options.debug ? EGL_TRUE : EGL_FALSE,
+                                   EGL_CONTEXT_OPENGL_DEBUG,
+                                   options.debug ? EGL_TRUE : EGL_FALSE,
                                    EGL_NONE};
   EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, contextAttribs);
   if (context == EGL_NO_CONTEXT) {
@@ -158,7 +161,8 @@ std::unique_ptr<Context> createEglContext(const ContextOptions& options) {
       queryDevices(n, devices.data(), &n);
       for (EGLint i = 0; i < n; ++i) {
         const char* ext = queryDeviceString(devices[static_cast<std::size_t>(i)], EGL_EXTENSIONS);
-        if (hasExtension(ext, "EGL_MESA_device_software") || !hasExtension(ext, "EGL_EXT_device_drm")) {
+        if (hasExtension(ext, "EGL_MESA_device_software") ||
+            !hasExtension(ext, "EGL_EXT_device_drm")) {
           continue;  // software devices are reached through the surfaceless platform below
         }
         const std::string name = "device platform, device " + std::to_string(i);
@@ -173,10 +177,12 @@ std::unique_ptr<Context> createEglContext(const ContextOptions& options) {
     }
   }
   // 2. Mesa's surfaceless platform (software here).
-  if (getPlatformDisplay != nullptr && hasExtension(clientExtensions, "EGL_MESA_platform_surfaceless")) {
+  if (getPlatformDisplay != nullptr &&
+      hasExtension(clientExtensions, "EGL_MESA_platform_surfaceless")) {
     try {
-      return contextOn(getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr),
-                       "surfaceless platform", options);
+      return contextOn(
+          getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr),
+          "surfaceless platform", options);
     } catch (const ContextError& e) {
       failures += std::string(failures.empty() ? "" : "; ") + e.what();
     }

@@ -37,12 +37,18 @@ class OsMesaContext final : public Context {
 }  // namespace
 
 std::unique_ptr<Context> createOsMesaContext(const ContextOptions& options) {
-  const int attribs[] = {OSMESA_FORMAT,  OSMESA_RGBA,
-                         OSMESA_DEPTH_BITS, 24,
-                         OSMESA_STENCIL_BITS, 8,
-                         OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION, options.glMajor,
-                         OSMESA_CONTEXT_MINOR_VERSION, options.glMinor,
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_STENCIL_BITS,
+                         8,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         options.glMajor,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         options.glMinor,
                          0};
   OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, nullptr);
   if (ctx == nullptr) {

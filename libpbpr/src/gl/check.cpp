@@ -66,6 +66,10 @@ void enableDebugOutput() {
 }  // namespace pbpr::gl
 
 namespace pbpr {
-void setGlErrorChecks(bool enabled) { gl::gChecksEnabled.store(enabled); }
-bool glErrorChecks() { return gl::gChecksEnabled.load(); }
+void setGlErrorChecks(bool enabled) {
+  gl::gChecksEnabled.store(enabled);
+}
+bool glErrorChecks() {
+  return gl::gChecksEnabled.load();
+}
 }  // namespace pbpr

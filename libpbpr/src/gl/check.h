@@ -21,8 +21,8 @@ void enableDebugOutput();
 
 }  // namespace pbpr::gl
 
-#define PBPR_GL_CHECK(what)                                                  \
-  do {                                                                       \
-    if (::pbpr::gl::gChecksEnabled.load(std::memory_order_relaxed))          \
-      ::pbpr::gl::checkErrors((what), __FILE__, __LINE__);                   \
+#define PBPR_GL_CHECK(what)                                         \
+  do {                                                              \
+    if (::pbpr::gl::gChecksEnabled.load(std::memory_order_relaxed)) \
+      ::pbpr::gl::checkErrors((what), __FILE__, __LINE__);          \
   } while (0)

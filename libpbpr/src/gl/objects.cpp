@@ -20,12 +20,27 @@ void Buffer::setData(GLenum target, const void* data, std::size_t bytes, GLenum 
 namespace {
 void formatOf(GLenum internalFormat, GLenum& format, GLenum& type) {
   switch (internalFormat) {
-    case GL_R32F: format = GL_RED; type = GL_FLOAT; return;
-    case GL_RG32F: format = GL_RG; type = GL_FLOAT; return;
+    case GL_R32F:
+      format = GL_RED;
+      type = GL_FLOAT;
+      return;
+    case GL_RG32F:
+      format = GL_RG;
+      type = GL_FLOAT;
+      return;
     case GL_RGBA16F:
-    case GL_RGBA32F: format = GL_RGBA; type = GL_FLOAT; return;
-    case GL_R32UI: format = GL_RED_INTEGER; type = GL_UNSIGNED_INT; return;
-    default: format = GL_RGBA; type = GL_UNSIGNED_BYTE; return;
+    case GL_RGBA32F:
+      format = GL_RGBA;
+      type = GL_FLOAT;
+      return;
+    case GL_R32UI:
+      format = GL_RED_INTEGER;
+      type = GL_UNSIGNED_INT;
+      return;
+    default:
+      format = GL_RGBA;
+      type = GL_UNSIGNED_BYTE;
+      return;
   }
 }
 }  // namespace
@@ -65,11 +80,13 @@ Framebuffer::Framebuffer(int width, int height, std::initializer_list<GLenum> co
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE) {
     throw GlError("framebuffer of " + std::to_string(width) + " x " + std::to_string(height) +
-                  " is incomplete (status 0x" + [status] {
+                  " is incomplete (status 0x" +
+                  [status] {
                     char buf[16];
                     std::snprintf(buf, sizeof buf, "%04X", status);
                     return std::string(buf);
-                  }() + ")");
+                  }() +
+                  ")");
   }
   PBPR_GL_CHECK("creating a framebuffer");
 }

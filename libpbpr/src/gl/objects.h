@@ -58,23 +58,43 @@ class Handle {
 };
 
 struct BufferTraits {
-  static GLuint create() { GLuint id = 0; glGenBuffers(1, &id); return id; }
+  static GLuint create() {
+    GLuint id = 0;
+    glGenBuffers(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { glDeleteBuffers(1, &id); }
 };
 struct VertexArrayTraits {
-  static GLuint create() { GLuint id = 0; glGenVertexArrays(1, &id); return id; }
+  static GLuint create() {
+    GLuint id = 0;
+    glGenVertexArrays(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { glDeleteVertexArrays(1, &id); }
 };
 struct TextureTraits {
-  static GLuint create() { GLuint id = 0; glGenTextures(1, &id); return id; }
+  static GLuint create() {
+    GLuint id = 0;
+    glGenTextures(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { glDeleteTextures(1, &id); }
 };
 struct FramebufferTraits {
-  static GLuint create() { GLuint id = 0; glGenFramebuffers(1, &id); return id; }
+  static GLuint create() {
+    GLuint id = 0;
+    glGenFramebuffers(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { glDeleteFramebuffers(1, &id); }
 };
 struct RenderbufferTraits {
-  static GLuint create() { GLuint id = 0; glGenRenderbuffers(1, &id); return id; }
+  static GLuint create() {
+    GLuint id = 0;
+    glGenRenderbuffers(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { glDeleteRenderbuffers(1, &id); }
 };
 struct ProgramTraits {
@@ -82,7 +102,11 @@ struct ProgramTraits {
   static void destroy(GLuint id) { glDeleteProgram(id); }
 };
 struct QueryTraits {
-  static GLuint create() { GLuint id = 0; glGenQueries(1, &id); return id; }
+  static GLuint create() {
+    GLuint id = 0;
+    glGenQueries(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { glDeleteQueries(1, &id); }
 };
 
@@ -131,7 +155,8 @@ class Framebuffer {
   explicit Framebuffer(NoCreateT) noexcept : handle_(NoCreate), depth_(NoCreate) {}
   /// One colour attachment per format (GL_RGBA8, GL_RGBA32F, ...) and a 24-bit
   /// depth buffer; throws GlError when the framebuffer is incomplete.
-  Framebuffer(int width, int height, std::initializer_list<GLenum> colorFormats, bool withDepth = true);
+  Framebuffer(int width, int height, std::initializer_list<GLenum> colorFormats,
+              bool withDepth = true);
 
   GLuint id() const noexcept { return handle_.id(); }
   explicit operator bool() const noexcept { return handle_.id() != 0; }

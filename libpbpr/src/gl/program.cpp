@@ -87,7 +87,9 @@ Program::Program(const std::vector<ShaderSource>& stages) {
   PBPR_GL_CHECK("building a shader program");
 }
 
-void Program::use() const { glUseProgram(handle_.id()); }
+void Program::use() const {
+  glUseProgram(handle_.id());
+}
 
 GLint Program::uniform(const char* name) const {
   for (const auto& [n, loc] : locations_) {
@@ -98,11 +100,21 @@ GLint Program::uniform(const char* name) const {
   return loc;
 }
 
-void Program::set(const char* name, float v) const { glUniform1f(uniform(name), v); }
-void Program::set(const char* name, int v) const { glUniform1i(uniform(name), v); }
-void Program::set(const char* name, const glm::vec2& v) const { glUniform2fv(uniform(name), 1, glm::value_ptr(v)); }
-void Program::set(const char* name, const glm::vec3& v) const { glUniform3fv(uniform(name), 1, glm::value_ptr(v)); }
-void Program::set(const char* name, const glm::vec4& v) const { glUniform4fv(uniform(name), 1, glm::value_ptr(v)); }
+void Program::set(const char* name, float v) const {
+  glUniform1f(uniform(name), v);
+}
+void Program::set(const char* name, int v) const {
+  glUniform1i(uniform(name), v);
+}
+void Program::set(const char* name, const glm::vec2& v) const {
+  glUniform2fv(uniform(name), 1, glm::value_ptr(v));
+}
+void Program::set(const char* name, const glm::vec3& v) const {
+  glUniform3fv(uniform(name), 1, glm::value_ptr(v));
+}
+void Program::set(const char* name, const glm::vec4& v) const {
+  glUniform4fv(uniform(name), 1, glm::value_ptr(v));
+}
 void Program::set(const char* name, const glm::mat4& v) const {
   glUniformMatrix4fv(uniform(name), 1, GL_FALSE, glm::value_ptr(v));
 }

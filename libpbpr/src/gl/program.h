@@ -19,10 +19,10 @@ std::string_view embeddedShader(std::string_view fileName);
 
 /// One stage's source: the #version line, #defines, then the file.
 struct ShaderSource {
-  GLenum stage;               ///< GL_VERTEX_SHADER, GL_FRAGMENT_SHADER, ...
-  std::string file;           ///< embedded file name, e.g. "points.vert"
+  GLenum stage;      ///< GL_VERTEX_SHADER, GL_FRAGMENT_SHADER, ...
+  std::string file;  ///< embedded file name, e.g. "points.vert"
   std::vector<std::pair<std::string, std::string>> defines{};
-  int glslVersion = 330;      ///< 330 for the baseline, 430 for compute
+  int glslVersion = 330;  ///< 330 for the baseline, 430 for compute
 
   std::string assemble() const;
 };

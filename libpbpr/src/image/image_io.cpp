@@ -1,13 +1,13 @@
 #include <pbpr/error.h>
 #include <pbpr/image_io.h>
 
+#include <unistd.h>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
-#include <unistd.h>
 
 namespace pbpr {
 
@@ -17,10 +17,12 @@ void checkImageOutputPath(const std::string& path) {
   const fs::path p(path);
   const std::string ext = p.extension().string();
   if (ext.empty()) throw UsageError(path + ": the file name needs an extension (.png, .tiff, ...)");
-  if (!cv::haveImageWriter(path)) throw UsageError(path + ": OpenCV cannot write '" + ext + "' files");
+  if (!cv::haveImageWriter(path))
+    throw UsageError(path + ": OpenCV cannot write '" + ext + "' files");
   const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw Error(path + ": folder " + dir.string() + " does not exist");
+  if (!fs::is_directory(dir, ec))
+    throw Error(path + ": folder " + dir.string() + " does not exist");
   if (fs::is_directory(p, ec)) throw Error(path + ": is a folder");
   if (::access(dir.c_str(), W_OK) != 0) {
     throw Error(path + ": folder " + dir.string() + " is not writable: " + std::strerror(errno));
@@ -48,7 +50,8 @@ void writeImage(const std::string& path, const cv::Mat& image) {
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw Error(path + ": cannot write in " + dir.string() + ": " + std::strerror(errno));
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
     out.flush();
     if (!out) {
       const std::string why = std::strerror(errno);

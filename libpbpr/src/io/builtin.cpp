@@ -6,7 +6,9 @@
 
 namespace pbpr {
 
-std::vector<std::string> builtinNames() { return {"sphere"}; }
+std::vector<std::string> builtinNames() {
+  return {"sphere"};
+}
 
 PointCloud makeSphere(std::size_t pointCount, float radius) {
   PointCloud cloud;
@@ -37,8 +39,10 @@ PointCloud makeSphere(std::size_t pointCount, float radius) {
 PointCloud makeBuiltin(std::string_view name) {
   if (name == "sphere") return makeSphere(100000);
   std::string valid;
-  for (const std::string& n : builtinNames()) valid += (valid.empty() ? "builtin:" : ", builtin:") + n;
-  throw UsageError("unknown built-in point set 'builtin:" + std::string(name) + "': choose " + valid);
+  for (const std::string& n : builtinNames())
+    valid += (valid.empty() ? "builtin:" : ", builtin:") + n;
+  throw UsageError("unknown built-in point set 'builtin:" + std::string(name) + "': choose " +
+                   valid);
 }
 
 }  // namespace pbpr
