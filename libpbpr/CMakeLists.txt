@@ -16,6 +16,7 @@ pbpr_embed_files(
 add_library(pbpr SHARED
   src/version.cpp
   src/camera.cpp
+  src/point_cloud.cpp
   src/renderer.cpp
   src/context/context.cpp
   src/context/context_osmesa.cpp
@@ -27,6 +28,7 @@ add_library(pbpr SHARED
   src/passes/gpu_point_cloud.cpp
   src/passes/points_pass.cpp
   src/io/builtin.cpp
+  src/io/builtin_scene.cpp
   src/io/load.cpp
   src/image/image_io.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"

@@ -37,7 +37,7 @@ function(pbpr_test name)
   pbpr_warnings(${name})
 endfunction()
 
-pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp)
+pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp test_builtin_scene.cpp)
 add_test(NAME unit COMMAND pbpr_unit_tests)
 
 pbpr_test(pbpr_context_tests GL SOURCES test_contexts.cpp)

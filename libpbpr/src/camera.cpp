@@ -1,6 +1,5 @@
 #include <pbpr/camera.h>
 #include <pbpr/error.h>
-#include <pbpr/point_cloud.h>
 
 #include <algorithm>
 #include <cmath>
@@ -61,58 +60,6 @@ Camera Camera::framing(const glm::vec3& centre, float radiusIn, float aspect, fl
   c.target = centre;
   c.eye = centre - glm::normalize(direction) * distance;
   return c.withClipPlanesFor(centre, radius);
-}
-
-void Bounds::extend(const glm::vec3& p) {
-  if (empty) {
-    min = max = p;
-    empty = false;
-  } else {
-    min = glm::min(min, p);
-    max = glm::max(max, p);
-  }
-}
-
-float Bounds::radius() const {
-  return empty ? 0.0f : 0.5f * glm::length(max - min);
-}
-
-Bounds PointCloud::bounds() const {
-  Bounds b;
-  for (const glm::vec3& p : positions) b.extend(p);
-  return b;
-}
-
-BoundingSphere PointCloud::boundingSphere() const {
-  const Bounds b = bounds();
-  BoundingSphere s;
-  if (b.empty) return s;
-  s.centre = b.centre();
-  float r2 = 0.0f;
-  for (const glm::vec3& p : positions) {
-    const glm::vec3 d = p - s.centre;
-    r2 = std::max(r2, glm::dot(d, d));
-  }
-  s.radius = std::sqrt(r2);
-  return s;
-}
-
-void PointCloud::validate() const {
-  const std::string who = name.empty() ? std::string("point cloud") : name;
-  if (!colors.empty() && colors.size() != positions.size()) {
-    throw Error(who + ": " + std::to_string(colors.size()) + " colours for " +
-                std::to_string(positions.size()) + " points");
-  }
-  if (!scanIds.empty() && scanIds.size() != positions.size()) {
-    throw Error(who + ": " + std::to_string(scanIds.size()) + " scan ids for " +
-                std::to_string(positions.size()) + " points");
-  }
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    const glm::vec3& p = positions[i];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-      throw Error(who + ": point " + std::to_string(i) + " is not finite");
-    }
-  }
 }
 
 }  // namespace pbpr

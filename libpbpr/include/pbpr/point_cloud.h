@@ -1,7 +1,8 @@
 #pragma once
 // The library's point set: float positions relative to a double-precision
-// origin (so scans in large coordinates keep their precision), optional
-// per-point colour and a scan id per point.
+// origin (so scans in large coordinates, such as UTM, keep their precision),
+// optional per-point colour and intensity, a scan id per point, the
+// range-grid cell a point came from, and the sampling interval.
 
 #include <cstdint>
 #include <glm/glm.hpp>
@@ -18,7 +19,7 @@ struct Bounds {
 
   void extend(const glm::vec3& p);
   glm::vec3 centre() const { return 0.5f * (min + max); }
-  /// Radius of the bounding sphere around centre() (half the diagonal).
+  /// Radius of the sphere through the box's corners (half the diagonal).
   float radius() const;
 };
 
@@ -28,24 +29,52 @@ struct BoundingSphere {
   float radius = 0.0f;
 };
 
+/// One scan of a cloud (a file, or one view of a built-in scanner).
+struct ScanInfo {
+  std::string source;       ///< path or builtin:NAME, plus "#k" for views
+  std::size_t points = 0;   ///< finite points kept from this scan
+  int gridWidth = 0;        ///< range-grid columns, 0 when the scan has no grid
+  int gridHeight = 0;       ///< range-grid rows
+  double samplingInterval = 0.0;  ///< median nearest-neighbour distance, world units; 0: unknown
+};
+
 struct PointCloud {
-  glm::dvec3 origin{0.0};              ///< world = origin + position
-  std::vector<glm::vec3> positions;    ///< relative to origin
-  std::vector<glm::u8vec3> colors;     ///< empty, or one RGB8 per point
-  std::vector<std::uint16_t> scanIds;  ///< empty, or one per point
-  std::string name;                    ///< where it came from (a path or builtin:NAME)
+  glm::dvec3 origin{0.0};                 ///< world = origin + position
+  std::vector<glm::vec3> positions;       ///< relative to origin
+  std::vector<glm::u8vec3> colors;        ///< empty, or one RGB8 per point
+  std::vector<float> intensities;         ///< empty, or one per point
+  std::vector<std::uint16_t> scanIds;     ///< empty (all scan 0), or one per point: index into scans
+  std::vector<std::int32_t> gridRows;     ///< empty, or one per point (-1: not from a grid)
+  std::vector<std::int32_t> gridCols;     ///< empty, or one per point (-1: not from a grid)
+  std::vector<ScanInfo> scans;            ///< one per scan id
+  double samplingInterval = 0.0;          ///< median NN distance within scans; 0: not computed
+  std::string name;                       ///< where it came from (paths or builtin:NAME)
 
   std::size_t size() const { return positions.size(); }
   bool empty() const { return positions.empty(); }
   bool hasColor() const { return !colors.empty(); }
+  bool hasIntensity() const { return !intensities.empty(); }
+  bool hasGrid() const { return !gridRows.empty(); }
+  std::size_t scanCount() const { return scans.empty() ? (empty() ? 0 : 1) : scans.size(); }
 
   /// Bounds of the positions (local frame).
   Bounds bounds() const;
   /// The sphere around bounds().centre() through the farthest point.
   BoundingSphere boundingSphere() const;
+  /// World coordinates of point i (origin + position, in double).
+  glm::dvec3 world(std::size_t i) const { return origin + glm::dvec3(positions[i]); }
+
+  /// Keeps the points whose indices are listed (ascending), in every
+  /// per-point array, and recounts ScanInfo::points.
+  void keep(const std::vector<std::size_t>& indices);
+
+  /// Appends `other` as further scans: positions re-expressed relative to
+  /// this cloud's origin (in double), scan ids offset, attribute arrays
+  /// filled with defaults where only one side has them.
+  void append(const PointCloud& other);
 
   /// Throws pbpr::Error naming the cloud when the per-point arrays disagree
-  /// in length or a position is not finite.
+  /// in length, a scan id has no ScanInfo or a position is not finite.
   void validate() const;
 };
 

@@ -32,7 +32,7 @@ PointCloud makeSphere(std::size_t pointCount, float radius) {
                               static_cast<std::uint8_t>(std::lround(c.g * 255.0f)),
                               static_cast<std::uint8_t>(std::lround(c.b * 255.0f)));
   }
-  cloud.scanIds.assign(pointCount, 0);
+  cloud.scans.push_back({cloud.name, pointCount, 0, 0, 0.0});
   return cloud;
 }
 

@@ -1,0 +1,1 @@
+// builtin:scene: placeholder, being written.

@@ -1,0 +1,170 @@
+#include <pbpr/error.h>
+#include <pbpr/point_cloud.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace pbpr {
+
+void Bounds::extend(const glm::vec3& p) {
+  if (empty) {
+    min = max = p;
+    empty = false;
+  } else {
+    min = glm::min(min, p);
+    max = glm::max(max, p);
+  }
+}
+
+float Bounds::radius() const { return empty ? 0.0f : 0.5f * glm::length(max - min); }
+
+Bounds PointCloud::bounds() const {
+  Bounds b;
+  for (const glm::vec3& p : positions) b.extend(p);
+  return b;
+}
+
+BoundingSphere PointCloud::boundingSphere() const {
+  const Bounds b = bounds();
+  BoundingSphere s;
+  if (b.empty) return s;
+  s.centre = b.centre();
+  float r2 = 0.0f;
+  for (const glm::vec3& p : positions) {
+    const glm::vec3 d = p - s.centre;
+    r2 = std::max(r2, glm::dot(d, d));
+  }
+  s.radius = std::sqrt(r2);
+  return s;
+}
+
+namespace {
+template <typename T>
+void keepIn(std::vector<T>& v, const std::vector<std::size_t>& indices) {
+  if (v.empty()) return;
+  std::vector<T> out;
+  out.reserve(indices.size());
+  for (std::size_t i : indices) out.push_back(v[i]);
+  v.swap(out);
+}
+}  // namespace
+
+void PointCloud::keep(const std::vector<std::size_t>& indices) {
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    if (indices[k] >= positions.size() || (k > 0 && indices[k] <= indices[k - 1])) {
+      throw Error((name.empty() ? std::string("point cloud") : name) +
+                  ": keep() needs ascending indices of existing points");
+    }
+  }
+  keepIn(positions, indices);
+  keepIn(colors, indices);
+  keepIn(intensities, indices);
+  keepIn(scanIds, indices);
+  keepIn(gridRows, indices);
+  keepIn(gridCols, indices);
+  for (ScanInfo& s : scans) s.points = 0;
+  if (!scans.empty()) {
+    if (scanIds.empty()) {
+      scans[0].points = positions.size();
+    } else {
+      for (std::uint16_t id : scanIds) ++scans[id].points;
+    }
+  }
+}
+
+void PointCloud::append(const PointCloud& other) {
+  if (other.empty() && other.scans.empty()) return;
+  if (empty() && scans.empty()) {
+    const std::string keepName = name;
+    *this = other;
+    if (!keepName.empty()) name = keepName + " + " + other.name;
+    if (scans.empty()) scans.push_back({other.name, other.size(), 0, 0, other.samplingInterval});
+    return;
+  }
+  const std::size_t n0 = size();
+  const std::size_t n1 = other.size();
+  if (scans.empty()) scans.push_back({name, n0, 0, 0, samplingInterval});
+  const std::size_t scanOffset = scans.size();
+  if (scanOffset + std::max<std::size_t>(other.scanCount(), 1) > 65535) {
+    throw Error("too many scans to merge (at most 65535)");
+  }
+
+  const glm::dvec3 shift = other.origin - origin;
+  positions.reserve(n0 + n1);
+  for (const glm::vec3& p : other.positions) positions.push_back(glm::vec3(glm::dvec3(p) + shift));
+
+  if (hasColor() || other.hasColor()) {
+    colors.resize(n0, glm::u8vec3(0));
+    if (other.hasColor()) {
+      colors.insert(colors.end(), other.colors.begin(), other.colors.end());
+    } else {
+      colors.resize(n0 + n1, glm::u8vec3(0));
+    }
+  }
+  if (hasIntensity() || other.hasIntensity()) {
+    intensities.resize(n0, 0.0f);
+    if (other.hasIntensity()) {
+      intensities.insert(intensities.end(), other.intensities.begin(), other.intensities.end());
+    } else {
+      intensities.resize(n0 + n1, 0.0f);
+    }
+  }
+  if (hasGrid() || other.hasGrid()) {
+    gridRows.resize(n0, -1);
+    gridCols.resize(n0, -1);
+    if (other.hasGrid()) {
+      gridRows.insert(gridRows.end(), other.gridRows.begin(), other.gridRows.end());
+      gridCols.insert(gridCols.end(), other.gridCols.begin(), other.gridCols.end());
+    } else {
+      gridRows.resize(n0 + n1, -1);
+      gridCols.resize(n0 + n1, -1);
+    }
+  }
+  scanIds.resize(n0, 0);
+  for (std::size_t i = 0; i < n1; ++i) {
+    const std::size_t id = other.scanIds.empty() ? 0 : other.scanIds[i];
+    scanIds.push_back(static_cast<std::uint16_t>(scanOffset + id));
+  }
+  if (other.scans.empty()) {
+    scans.push_back({other.name, n1, 0, 0, other.samplingInterval});
+  } else {
+    scans.insert(scans.end(), other.scans.begin(), other.scans.end());
+  }
+  name = name.empty() ? other.name : name + " + " + other.name;
+  samplingInterval = 0.0;  // no longer known for the merged set: recompute
+}
+
+void PointCloud::validate() const {
+  const std::string who = name.empty() ? std::string("point cloud") : name;
+  auto sameLength = [&](std::size_t n, const char* what) {
+    if (n != 0 && n != positions.size()) {
+      throw Error(who + ": " + std::to_string(n) + " " + what + " for " +
+                  std::to_string(positions.size()) + " points");
+    }
+  };
+  sameLength(colors.size(), "colours");
+  sameLength(intensities.size(), "intensities");
+  sameLength(scanIds.size(), "scan ids");
+  sameLength(gridRows.size(), "grid rows");
+  sameLength(gridCols.size(), "grid columns");
+  if (gridRows.size() != gridCols.size()) throw Error(who + ": grid rows and columns disagree");
+  if (!scanIds.empty()) {
+    for (std::uint16_t id : scanIds) {
+      if (id >= std::max<std::size_t>(scans.size(), 1)) {
+        throw Error(who + ": scan id " + std::to_string(id) + " has no scan");
+      }
+    }
+  }
+  if (!std::isfinite(origin.x) || !std::isfinite(origin.y) || !std::isfinite(origin.z)) {
+    throw Error(who + ": origin is not finite");
+  }
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const glm::vec3& p = positions[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+      throw Error(who + ": point " + std::to_string(i) + " is not finite");
+    }
+  }
+}
+
+}  // namespace pbpr

@@ -1,0 +1,1 @@
+// Tests of builtin:scene: placeholder, being written.
