@@ -55,6 +55,57 @@ Backend chosenBackend(const std::string& flag) {
   return resolveBackend(flag.empty() ? std::nullopt : std::optional<Backend>(parseBackend(flag)));
 }
 
+void addInputOptions(CLI::App& cmd, InputArgs& args) {
+  cmd.add_option("INPUT", args.inputs,
+                 "Point files (.ply .pcd .obj .xyz .txt .pts .csv), Stanford .conf alignments or builtin:NAME "
+                 "(builtin:scene, builtin:sphere); several are merged, each file a scan")
+      ->required();
+  cmd.add_option("--denoise", args.denoise,
+                 "Denoising: none, light (sor), strong (sor,ror,mls) or a comma list of sor, ror, voxel, mls")
+      ->capture_default_str();
+  DenoiseOptions& t = args.tuning;
+  cmd.add_option("--sor-k", t.sorNeighbors, "Statistical outlier removal: neighbours k")->capture_default_str();
+  cmd.add_option("--sor-std", t.sorStddevs, "Statistical outlier removal: remove beyond mean + this x stddev")
+      ->capture_default_str();
+  cmd.add_option("--ror-radius", t.rorRadius, "Radius outlier removal: radius in sampling intervals")
+      ->capture_default_str();
+  cmd.add_option("--ror-min", t.rorMinNeighbors, "Radius outlier removal: minimum neighbours within the radius")
+      ->capture_default_str();
+  cmd.add_option("--voxel-size", t.voxelSize, "Voxel grid: cell edge in sampling intervals")->capture_default_str();
+  cmd.add_option("--mls-radius", t.mlsRadius, "Moving least squares: radius in sampling intervals")
+      ->capture_default_str();
+  cmd.add_option("--mls-order", t.mlsOrder, "Moving least squares: polynomial order")->capture_default_str();
+}
+
+PointCloud loadFromArgs(const InputArgs& args, LoadReport* reportOut, bool quiet) {
+  LoadOptions options;
+  const DenoiseOptions steps = DenoiseOptions::parse(args.denoise);
+  options.denoise = args.tuning;
+  options.denoise.statisticalOutliers = steps.statisticalOutliers;
+  options.denoise.radiusOutliers = steps.radiusOutliers;
+  options.denoise.voxelGrid = steps.voxelGrid;
+  options.denoise.movingLeastSquares = steps.movingLeastSquares;
+  LoadReport local;
+  LoadReport& report = reportOut != nullptr ? *reportOut : local;
+  PointCloud cloud = loadInputs(args.inputs, options, &report);
+  if (!quiet) {
+    for (const std::string& w : report.warnings) std::cerr << "warning: " << w << "\n";
+    for (const LoadReport::Input& in : report.inputs) {
+      if (in.droppedNonFinite > 0) {
+        std::cerr << "note: " << in.input << ": dropped " << in.droppedNonFinite
+                  << " non-finite entries (NaN/Inf: range-grid holes or bad points)\n";
+      }
+    }
+    for (const DenoiseStepReport& d : report.denoise) {
+      std::cerr << "denoise " << d.step << " (" << d.parameters << "): " << d.pointsBefore << " -> " << d.pointsAfter
+                << " points (" << (d.pointsBefore - d.pointsAfter) << " removed";
+      if (d.moved > 0) std::cerr << ", " << d.moved << " moved by " << d.meanDisplacement << " on average";
+      std::cerr << ", " << static_cast<long>(d.milliseconds) << " ms)\n";
+    }
+  }
+  return cloud;
+}
+
 int runGuarded(const char* program, const std::function<int()>& body) {
   try {
     return body();

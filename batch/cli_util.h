@@ -9,6 +9,9 @@
 #include <string>
 
 #include <pbpr/context.h>
+#include <pbpr/denoise.h>
+#include <pbpr/io.h>
+#include <vector>
 
 namespace pbpr::cli {
 
@@ -27,6 +30,19 @@ CLI::Option* addBackendOption(CLI::App& cmd, std::string& backend);
 
 /// The backend to use: the flag when given, else PBPR_BACKEND, else auto.
 Backend chosenBackend(const std::string& flag);
+
+/// The inputs and denoising options shared by render, info and later
+/// commands: INPUT... then --denoise and the step parameters.
+struct InputArgs {
+  std::vector<std::string> inputs;
+  std::string denoise = "none";
+  DenoiseOptions tuning;  ///< step parameters; which steps run comes from `denoise`
+};
+void addInputOptions(CLI::App& cmd, InputArgs& args);
+
+/// Loads the inputs as asked, printing warnings and what denoising did on
+/// stderr (unless quiet).
+PointCloud loadFromArgs(const InputArgs& args, LoadReport* report = nullptr, bool quiet = false);
 
 /// Runs `body`, mapping exceptions to exit codes and one "pbpr-batch: ..."
 /// line on stderr.

@@ -1,7 +1,8 @@
 // pbpr-batch: headless frames from the command line.
 //
 //   pbpr-batch gl-info [--backend auto|egl|osmesa] [--json]
-//   pbpr-batch render INPUT -o FILE.png [--width W] [--height H] [--eye x,y,z]
+//   pbpr-batch info INPUT... [--denoise ...] [--json]
+//   pbpr-batch render INPUT... -o FILE.png [--width W] [--height H] [--eye x,y,z]
 //                     [--target x,y,z] [--up x,y,z] [--fov DEG] [--backend ...]
 //
 // Exit codes: 0 success, 1 runtime or input-data error, 2 usage error. Logs
@@ -16,6 +17,8 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <iomanip>
+#include <nlohmann/json.hpp>
 #include <iostream>
 #include <string>
 
@@ -30,23 +33,6 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-std::string jsonEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 struct GlInfoArgs {
   std::string backend;
   bool json = false;
@@ -58,13 +44,12 @@ int runGlInfo(const GlInfoArgs& args) {
   auto context = createContext(options);
   const GlInfo info = context->info();
   if (args.json) {
-    std::cout << "{\"backend\": \"" << jsonEscape(info.backend) << "\", \"vendor\": \""
-              << jsonEscape(info.vendor) << "\", \"renderer\": \"" << jsonEscape(info.renderer)
-              << "\", \"version\": \"" << jsonEscape(info.version) << "\", \"glsl_version\": \""
-              << jsonEscape(info.glslVersion) << "\", \"major\": " << info.major
-              << ", \"minor\": " << info.minor
-              << ", \"core_profile\": " << (info.coreProfile ? "true" : "false")
-              << ", \"compute\": " << (info.hasCompute ? "true" : "false") << "}\n";
+    const nlohmann::json j = {{"backend", info.backend},   {"vendor", info.vendor},
+                              {"renderer", info.renderer}, {"version", info.version},
+                              {"glsl_version", info.glslVersion}, {"major", info.major},
+                              {"minor", info.minor},       {"core_profile", info.coreProfile},
+                              {"compute", info.hasCompute}};
+    std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "backend: " << info.backend << "\n"
               << "GL_VENDOR: " << info.vendor << "\n"
@@ -77,8 +62,84 @@ int runGlInfo(const GlInfoArgs& args) {
   return cli::kExitOk;
 }
 
+struct InfoArgs {
+  cli::InputArgs input;
+  bool json = false;
+};
+
+nlohmann::json vec3Json(const glm::dvec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
+
+int runInfo(const InfoArgs& args) {
+  LoadReport report;
+  const PointCloud cloud = cli::loadFromArgs(args.input, &report, args.json);
+  const Bounds b = cloud.bounds();
+  const glm::dvec3 lo = cloud.origin + glm::dvec3(b.min);
+  const glm::dvec3 hi = cloud.origin + glm::dvec3(b.max);
+  if (args.json) {
+    nlohmann::json j;
+    j["points"] = cloud.size();
+    j["scans"] = cloud.scanCount();
+    j["bounds"] = {{"min", vec3Json(lo)}, {"max", vec3Json(hi)}};
+    j["sampling_interval"] = cloud.samplingInterval;
+    j["has_color"] = cloud.hasColor();
+    j["has_intensity"] = cloud.hasIntensity();
+    j["has_grid"] = cloud.hasGrid();
+    j["origin"] = vec3Json(cloud.origin);
+    j["load_ms"] = report.totalMilliseconds;
+    j["sampling_ms"] = report.samplingMilliseconds;
+    j["inputs"] = nlohmann::json::array();
+    for (const LoadReport::Input& in : report.inputs) {
+      j["inputs"].push_back({{"input", in.input}, {"points", in.points}, {"scans", in.scans},
+                             {"dropped_non_finite", in.droppedNonFinite}, {"ms", in.milliseconds}});
+    }
+    j["scan_details"] = nlohmann::json::array();
+    for (const ScanInfo& s : cloud.scans) {
+      j["scan_details"].push_back({{"source", s.source}, {"points", s.points},
+                                   {"grid", {s.gridWidth, s.gridHeight}},
+                                   {"sampling_interval", s.samplingInterval}});
+    }
+    j["denoise"] = nlohmann::json::array();
+    for (const DenoiseStepReport& d : report.denoise) {
+      j["denoise"].push_back({{"step", d.step}, {"parameters", d.parameters}, {"points_before", d.pointsBefore},
+                              {"points_after", d.pointsAfter}, {"removed", d.pointsBefore - d.pointsAfter},
+                              {"moved", d.moved}, {"mean_displacement", d.meanDisplacement},
+                              {"ms", d.milliseconds}});
+    }
+    j["warnings"] = report.warnings;
+    std::cout << j.dump(2) << "\n";
+    return cli::kExitOk;
+  }
+  std::cout << std::setprecision(6);
+  std::cout << "points: " << cloud.size() << "\n"
+            << "scans: " << cloud.scanCount() << "\n"
+            << "bounds: min " << lo.x << " " << lo.y << " " << lo.z << ", max " << hi.x << " " << hi.y << " "
+            << hi.z << "\n"
+            << "sampling interval: " << cloud.samplingInterval << "\n"
+            << "colour: " << (cloud.hasColor() ? "yes" : "no") << ", intensity: "
+            << (cloud.hasIntensity() ? "yes" : "no") << ", range grid: " << (cloud.hasGrid() ? "yes" : "no") << "\n"
+            << "load time: " << std::fixed << std::setprecision(1) << report.totalMilliseconds << " ms (sampling interval "
+            << report.samplingMilliseconds << " ms)\n";
+  std::cout.unsetf(std::ios::fixed);
+  std::cout << std::setprecision(6);
+  if (cloud.scans.size() > 1) {
+    for (const ScanInfo& s : cloud.scans) {
+      std::cout << "  scan " << s.source << ": " << s.points << " points";
+      if (s.gridWidth > 0) std::cout << ", grid " << s.gridWidth << " x " << s.gridHeight;
+      std::cout << ", sampling interval " << s.samplingInterval << "\n";
+    }
+  }
+  if (report.denoise.empty()) {
+    std::cout << "denoise: none\n";
+  }
+  for (const DenoiseStepReport& d : report.denoise) {
+    std::cout << "denoise " << d.step << " (" << d.parameters << "): removed " << (d.pointsBefore - d.pointsAfter)
+              << " of " << d.pointsBefore << ", moved " << d.moved << "\n";
+  }
+  return cli::kExitOk;
+}
+
 struct RenderArgs {
-  std::string input;
+  cli::InputArgs input;
   std::string output;
   int width = 512;
   int height = 512;
@@ -91,8 +152,7 @@ struct RenderArgs {
 int runRender(const RenderArgs& args) {
   checkImageOutputPath(args.output);  // before any work: a bad -o fails at once
   const auto t0 = Clock::now();
-  const PointCloud cloud = loadInput(args.input);
-  if (cloud.empty()) throw Error(args.input + ": the point set is empty");
+  const PointCloud cloud = cli::loadFromArgs(args.input);
 
   ContextOptions options;
   options.backend = cli::chosenBackend(args.backend);
@@ -105,8 +165,11 @@ int runRender(const RenderArgs& args) {
   Camera camera = Camera::framing(sphere.centre, sphere.radius, aspect, args.fov);
   if (!args.eye.empty() || !args.target.empty() || !args.up.empty()) {
     // Explicit placement overrides the framing; clip planes follow it.
-    if (!args.eye.empty()) camera.eye = cli::parseVec3(args.eye, "--eye");
-    if (!args.target.empty()) camera.target = cli::parseVec3(args.target, "--target");
+    // The user speaks world coordinates; the renderer works relative to the
+    // cloud's origin.
+    const glm::vec3 origin(cloud.origin);
+    if (!args.eye.empty()) camera.eye = cli::parseVec3(args.eye, "--eye") - origin;
+    if (!args.target.empty()) camera.target = cli::parseVec3(args.target, "--target") - origin;
     if (!args.up.empty()) camera.up = cli::parseVec3(args.up, "--up");
     camera.nearPlane = camera.farPlane = 0.0f;
   }
@@ -140,10 +203,14 @@ int main(int argc, char** argv) {
   cli::addBackendOption(*glInfoCmd, glInfo.backend);
   glInfoCmd->add_flag("--json", glInfo.json, "One JSON object on stdout");
 
+  InfoArgs info;
+  CLI::App* infoCmd = app.add_subcommand("info", "Load INPUT... and describe it: points, scans, bounds, sampling interval");
+  cli::addInputOptions(*infoCmd, info.input);
+  infoCmd->add_flag("--json", info.json, "One JSON object on stdout");
+
   RenderArgs render;
   CLI::App* renderCmd = app.add_subcommand("render", "Render one frame of INPUT to an image file");
-  renderCmd->add_option("INPUT", render.input, "A point file or builtin:NAME (builtin:sphere)")
-      ->required();
+  cli::addInputOptions(*renderCmd, render.input);
   renderCmd->add_option("-o,--output", render.output, "Output image (.png)")->required();
   renderCmd->add_option("--width", render.width, "Image width in pixels")
       ->check(CLI::Range(1, pbpr::kMaxImageSize))
@@ -178,6 +245,7 @@ int main(int argc, char** argv) {
 
   return pbpr::cli::runGuarded("pbpr-batch", [&] {
     if (*glInfoCmd) return runGlInfo(glInfo);
+    if (*infoCmd) return runInfo(info);
     return runRender(render);
   });
 }

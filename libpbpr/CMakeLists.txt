@@ -30,10 +30,26 @@ add_library(pbpr SHARED
   src/io/builtin.cpp
   src/io/builtin_scene.cpp
   src/io/load.cpp
+  src/io/text_reader.cpp
+  src/io/pcd_header.cpp
+  src/io/denoise_options.cpp
   src/image/image_io.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
 )
 add_library(pbpr::pbpr ALIAS pbpr)
+
+# PCL stays behind two translation units (its headers are slow to compile):
+# an object library of their own, so that they build in parallel with the
+# rest and PCL's include paths reach nothing else.
+add_library(pbpr_pcl OBJECT
+  src/io/pcl_readers.cpp
+  src/io/pcl_processing.cpp)
+target_include_directories(pbpr_pcl PRIVATE include "${CMAKE_CURRENT_BINARY_DIR}/generated" src)
+target_include_directories(pbpr_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(pbpr_pcl PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(pbpr_pcl PRIVATE glm::glm)
+pbpr_warnings(pbpr_pcl)
+target_sources(pbpr PRIVATE $<TARGET_OBJECTS:pbpr_pcl>)
 set_target_properties(pbpr PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}
@@ -52,6 +68,7 @@ target_link_libraries(pbpr
     opencv_core
   PRIVATE
     pbpr_glad
+    ${PCL_LIBRARIES}
     opencv_imgproc
     opencv_imgcodecs
     OpenGL::EGL

@@ -3,13 +3,15 @@
 
 #include <pbpr/point_cloud.h>
 
+#include <cstdint>
+#include <glm/glm.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace pbpr {
 
-/// The names accepted after "builtin:".
+/// The names accepted after "builtin:"; the first is the default input.
 std::vector<std::string> builtinNames();
 
 /// Makes builtin:NAME (without the prefix); throws UsageError listing the
@@ -19,5 +21,35 @@ PointCloud makeBuiltin(std::string_view name);
 /// A unit sphere sampled on a Fibonacci spiral, coloured by latitude and
 /// longitude (so that orientation is visible in images).
 PointCloud makeSphere(std::size_t pointCount = 40000, float radius = 1.0f);
+
+/// Settings of the virtual range scanner behind builtin:scene. The defaults
+/// give about 230,000 points, which is what builtin:scene returns.
+struct ScannedSceneOptions {
+  int views = 6;         ///< scans, each from its own viewpoint around the scene (1-64)
+  int gridWidth = 256;   ///< range-image columns of each view (2-4096)
+  int gridHeight = 256;  ///< range-image rows of each view (2-4096)
+  /// Standard deviation of the range noise along each ray, as a fraction of
+  /// the grid step (the spacing of neighbouring cells at the hit's distance).
+  double noise = 0.2;
+  /// Probability that a kept point is an outlier: a mixed pixel between the
+  /// two depths at a depth edge, elsewhere a point pushed along its ray.
+  double outlierFraction = 0.002;
+  std::uint32_t seed = 1;  ///< drives noise and outliers; viewpoints do not depend on it
+};
+
+/// Scans a procedural still life (a fluted vase with a twisted ridge pattern,
+/// a ring, a pumpkin, a pear and a small box on a round plinth; y up, about
+/// 1.6 units tall, ground top at y = 0) from `views` viewpoints into
+/// perspective range images, one scan per view ("builtin:scene#k"), with
+/// colour, intensity (return strength, falling with the incidence angle),
+/// grid cells, range noise and outliers; rays that miss leave holes. Same
+/// options, same output (bit for bit on one machine). The origin is zero.
+/// Throws UsageError naming the option that is out of range.
+PointCloud makeScannedScene(const ScannedSceneOptions& options = {});
+
+/// Signed distance (world units, negative inside) from `p` to the true
+/// surface of builtin:scene: the ground truth to measure scans, denoising
+/// and normals against. Exact at the surface, a close estimate near it.
+float scannedSceneDistance(const glm::vec3& p);
 
 }  // namespace pbpr

@@ -1,16 +1,51 @@
 #pragma once
-// Reading point sets: INPUT strings are a file path or builtin:NAME.
+// Reading point sets. An INPUT string is a file path or builtin:NAME.
+//
+// Files: PLY (ASCII or binary; Stanford range scans keep their grid rows and
+// columns), PCD (ascii, binary, binary_compressed; packed rgb/rgba), plain
+// text XYZ[RGB] (.xyz .txt .pts .csv), the vertices of OBJ files, and
+// Stanford .conf alignment files (`bmesh FILE tx ty tz qx qy qz qw` lines,
+// world = R(q)^T p + t, paths relative to the .conf). Several inputs are
+// merged, each file a scan.
 
+#include <pbpr/denoise.h>
 #include <pbpr/point_cloud.h>
 
 #include <string>
+#include <vector>
 
 namespace pbpr {
 
 /// True for "builtin:..." strings.
 bool isBuiltinInput(const std::string& input);
 
-/// Loads INPUT; throws pbpr::Error naming the input and the problem.
+struct LoadOptions {
+  DenoiseOptions denoise;              ///< off unless asked for
+  bool computeSamplingInterval = true;
+};
+
+struct LoadReport {
+  struct Input {
+    std::string input;
+    std::size_t points = 0;  ///< finite points read
+    std::size_t scans = 0;
+    std::size_t droppedNonFinite = 0;
+    double milliseconds = 0.0;
+  };
+  std::vector<Input> inputs;
+  std::vector<std::string> warnings;  ///< e.g. skipped .conf lines
+  std::vector<DenoiseStepReport> denoise;
+  double samplingMilliseconds = 0.0;
+  double totalMilliseconds = 0.0;
+};
+
+/// Loads and merges the inputs, then (optionally) denoises and measures the
+/// sampling interval. Throws pbpr::Error naming the file (and the line, for a
+/// .conf) and the problem; UsageError for an unknown builtin name.
+PointCloud loadInputs(const std::vector<std::string>& inputs, const LoadOptions& options = {},
+                      LoadReport* report = nullptr);
+
+/// One input, no denoising.
 PointCloud loadInput(const std::string& input);
 
 }  // namespace pbpr

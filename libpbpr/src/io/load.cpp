@@ -1,28 +1,222 @@
+// INPUT strings to PointClouds: dispatch on builtin:NAME or the file type,
+// Stanford .conf alignment, merging, then denoising and the sampling
+// interval.
 #include <pbpr/builtin.h>
+#include <pbpr/denoise.h>
 #include <pbpr/error.h>
 #include <pbpr/io.h>
 
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "io/raw_scan.h"
 
 namespace pbpr {
+namespace fs = std::filesystem;
 
 namespace {
+
 constexpr std::string_view kBuiltinPrefix = "builtin:";
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+std::string lowerExtension(const fs::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
 }
 
-bool isBuiltinInput(const std::string& input) {
-  return input.rfind(kBuiltinPrefix, 0) == 0;
+// The checks every file gets before a reader opens it: exists, is a regular
+// file (a FIFO would block a reader forever), is not empty, can be opened.
+void checkReadableFile(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw Error(path + ": no such file");
+  if (fs::is_directory(st)) throw Error(path + ": is a folder, not a point file");
+  if (!fs::is_regular_file(st)) throw Error(path + ": not a regular file");
+  if (fs::file_size(path, ec) == 0) throw Error(path + ": the file is empty (0 bytes)");
+  std::ifstream probe(path, std::ios::binary);
+  if (!probe) throw Error(path + ": cannot open for reading: " + std::strerror(errno));
+  char c = 0;
+  if (!probe.read(&c, 1)) throw Error(path + ": cannot read: " + std::strerror(errno));
+}
+
+io::RawScan readFile(const std::string& path) {
+  checkReadableFile(path);
+  const std::string ext = lowerExtension(path);
+  if (ext == ".ply") return io::readPly(path);
+  if (ext == ".pcd") return io::readPcd(path);
+  if (ext == ".obj") return io::readObj(path);
+  if (ext == ".xyz" || ext == ".txt" || ext == ".pts" || ext == ".csv") return io::readText(path);
+  throw Error(path + ": unknown point file type '" + ext + "' (known: .ply .pcd .obj .xyz .txt .pts .csv .conf)");
+}
+
+// world = R(q)^T p + t, R(q) the rotation of the unit quaternion (x, y, z, w).
+void applyConfTransform(io::RawScan& scan, const glm::dvec3& t, glm::dvec4 q) {
+  const double len = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  q /= len;
+  const double x = q.x, y = q.y, z = q.z, w = q.w;
+  // Row-major R(q).
+  const double r[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+                          {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+                          {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+  for (glm::dvec3& p : scan.xyz) {
+    // R^T p: column i of R dotted with p.
+    const glm::dvec3 rp(r[0][0] * p.x + r[1][0] * p.y + r[2][0] * p.z, r[0][1] * p.x + r[1][1] * p.y + r[2][1] * p.z,
+                        r[0][2] * p.x + r[1][2] * p.y + r[2][2] * p.z);
+    p = rp + t;
+  }
+}
+
+PointCloud loadConf(const std::string& path, LoadReport::Input& info, std::vector<std::string>& warnings) {
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot open for reading");
+  const fs::path dir = fs::path(path).parent_path();
+  PointCloud merged;
+  std::string line;
+  int lineNo = 0;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string where = path + ":" + std::to_string(lineNo);
+    std::istringstream words(line);
+    std::string key;
+    if (!(words >> key) || key[0] == '#') continue;
+    if (key == "camera") continue;  // the scanner's viewpoint; not needed to place the points
+    if (key == "mesh") {
+      std::string name;
+      words >> name;
+      warnings.push_back(where + ": skipped 'mesh " + name + "' (a scan that was never distributed)");
+      continue;
+    }
+    if (key != "bmesh") throw Error(where + ": unknown entry '" + key + "' (expected camera, bmesh or mesh)");
+    std::string file;
+    double v[7];
+    if (!(words >> file)) throw Error(where + ": bmesh needs a file name and 7 numbers (tx ty tz qx qy qz qw)");
+    for (double& x : v) {
+      std::string tok;
+      if (!(words >> tok)) throw Error(where + ": bmesh " + file + " needs 7 numbers (tx ty tz qx qy qz qw)");
+      char* end = nullptr;
+      x = std::strtod(tok.c_str(), &end);
+      if (end != tok.c_str() + tok.size() || !std::isfinite(x)) throw Error(where + ": '" + tok + "' is not a number");
+    }
+    std::string extra;
+    if (words >> extra) throw Error(where + ": unexpected '" + extra + "' after the 7 numbers");
+    const glm::dvec4 q(v[3], v[4], v[5], v[6]);
+    if (std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w) < 1e-12) throw Error(where + ": the quaternion is zero");
+    const fs::path scanPath = fs::path(file).is_absolute() ? fs::path(file) : dir / file;
+    std::error_code ec;
+    if (!fs::exists(scanPath, ec)) throw Error(where + ": scan file " + scanPath.string() + " does not exist");
+    io::RawScan scan;
+    try {
+      scan = readFile(scanPath.string());
+    } catch (const Error& e) {
+      throw Error(where + ": " + e.what());
+    }
+    applyConfTransform(scan, glm::dvec3(v[0], v[1], v[2]), q);
+    info.droppedNonFinite += scan.droppedNonFinite;
+    merged.append(io::toPointCloud(std::move(scan)));
+  }
+  if (in.bad()) throw Error(path + ": read error");
+  if (merged.scans.empty()) throw Error(path + ": no bmesh lines: the .conf names no scan");
+  merged.name = path;
+  return merged;
+}
+
+PointCloud loadOne(const std::string& input, LoadReport::Input& info, std::vector<std::string>& warnings) {
+  if (isBuiltinInput(input)) return makeBuiltin(std::string_view(input).substr(kBuiltinPrefix.size()));
+  if (lowerExtension(input) == ".conf") {
+    checkReadableFile(input);
+    return loadConf(input, info, warnings);
+  }
+  io::RawScan scan = readFile(input);
+  info.droppedNonFinite += scan.droppedNonFinite;
+  return io::toPointCloud(std::move(scan));
+}
+
+}  // namespace
+
+namespace io {
+
+PointCloud toPointCloud(RawScan&& scan) {
+  PointCloud cloud;
+  cloud.name = scan.source;
+  glm::dvec3 lo(0.0), hi(0.0);
+  for (std::size_t i = 0; i < scan.xyz.size(); ++i) {
+    lo = i == 0 ? scan.xyz[i] : glm::min(lo, scan.xyz[i]);
+    hi = i == 0 ? scan.xyz[i] : glm::max(hi, scan.xyz[i]);
+  }
+  // Keep the data's own frame unless its coordinates are large next to its
+  // extent (geo-referenced scans): then floats relative to the centre.
+  const glm::dvec3 centre = 0.5 * (lo + hi);
+  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30});
+  const double magnitude = std::max({std::abs(centre.x), std::abs(centre.y), std::abs(centre.z)});
+  if (magnitude > 10.0 * extent && magnitude > 1000.0) cloud.origin = centre;
+  cloud.positions.reserve(scan.xyz.size());
+  for (const glm::dvec3& p : scan.xyz) cloud.positions.push_back(glm::vec3(p - cloud.origin));
+  cloud.colors = std::move(scan.colors);
+  cloud.intensities = std::move(scan.intensities);
+  cloud.gridRows = std::move(scan.rows);
+  cloud.gridCols = std::move(scan.cols);
+  cloud.scans.push_back({scan.source, cloud.positions.size(), scan.gridWidth, scan.gridHeight, 0.0});
+  return cloud;
+}
+
+}  // namespace io
+
+bool isBuiltinInput(const std::string& input) { return input.rfind(kBuiltinPrefix, 0) == 0; }
+
+PointCloud loadInputs(const std::vector<std::string>& inputs, const LoadOptions& options, LoadReport* report) {
+  if (inputs.empty()) throw UsageError("no input given");
+  options.denoise.validate();
+  const auto t0 = Clock::now();
+  LoadReport local;
+  LoadReport& r = report != nullptr ? *report : local;
+  r = LoadReport{};
+  PointCloud cloud;
+  for (const std::string& input : inputs) {
+    const auto t1 = Clock::now();
+    LoadReport::Input info;
+    info.input = input;
+    PointCloud one = loadOne(input, info, r.warnings);
+    info.points = one.size();
+    info.scans = one.scanCount();
+    info.milliseconds = msSince(t1);
+    r.inputs.push_back(info);
+    if (inputs.size() == 1) {
+      cloud = std::move(one);
+    } else {
+      cloud.append(one);
+    }
+  }
+  if (cloud.empty()) {
+    throw Error((inputs.size() == 1 ? inputs[0] : std::string("the inputs")) + ": no finite points");
+  }
+  cloud.validate();
+  if (options.computeSamplingInterval || options.denoise.any()) {
+    const auto t2 = Clock::now();
+    computeSamplingInterval(cloud);
+    r.samplingMilliseconds = msSince(t2);
+  }
+  if (options.denoise.any()) {
+    r.denoise = denoise(cloud, options.denoise);
+    if (cloud.empty()) throw Error(cloud.name + ": denoising removed every point");
+  }
+  r.totalMilliseconds = msSince(t0);
+  return cloud;
 }
 
 PointCloud loadInput(const std::string& input) {
-  if (isBuiltinInput(input))
-    return makeBuiltin(std::string_view(input).substr(kBuiltinPrefix.size()));
-  std::error_code ec;
-  if (!std::filesystem::exists(input, ec)) throw Error(input + ": no such file");
-  // Scan files (PLY, PCD, XYZ, .conf) are read through PCL; that reader is
-  // not part of this build yet.
-  throw Error(input + ": reading scan files is not supported by this build yet; use builtin:" +
-              builtinNames().front());
+  LoadOptions options;
+  return loadInputs({input}, options);
 }
 
 }  // namespace pbpr

@@ -1,0 +1,239 @@
+// The PCL side of processing clouds: the sampling interval (kd-tree nearest
+// neighbours) and the denoising filters. Kept apart from pcl_readers.cpp so
+// that each of the two heavy PCL translation units compiles on its own core.
+#include <pbpr/denoise.h>
+#include <pbpr/error.h>
+#include <pcl/console/print.h>
+#include <pcl/filters/radius_outlier_removal.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/surface/mls.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace pbpr {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr toPcl(const PointCloud& cloud, const std::vector<std::size_t>* subset = nullptr) {
+  auto out = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  const std::size_t n = subset != nullptr ? subset->size() : cloud.size();
+  out->points.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const glm::vec3& p = cloud.positions[subset != nullptr ? (*subset)[k] : k];
+    out->points.emplace_back(p.x, p.y, p.z);
+  }
+  out->width = static_cast<std::uint32_t>(n);
+  out->height = 1;
+  out->is_dense = true;
+  return out;
+}
+
+std::vector<std::size_t> toKeep(const pcl::Indices& kept) {
+  std::vector<std::size_t> out(kept.begin(), kept.end());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+double median(std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  return v[mid];
+}
+
+}  // namespace
+
+double computeSamplingInterval(PointCloud& cloud, std::size_t maxQueries) {
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  if (cloud.scans.empty() && !cloud.empty()) cloud.scans.push_back({cloud.name, cloud.size(), 0, 0, 0.0});
+  std::vector<std::vector<std::size_t>> byScan(cloud.scans.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) byScan[cloud.scanIds.empty() ? 0 : cloud.scanIds[i]].push_back(i);
+
+  std::vector<double> pooled;
+  for (std::size_t s = 0; s < byScan.size(); ++s) {
+    const std::vector<std::size_t>& idx = byScan[s];
+    cloud.scans[s].samplingInterval = 0.0;
+    if (idx.size() < 2) continue;
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+    auto pts = toPcl(cloud, &idx);
+    tree.setInputCloud(pts);
+    // A deterministic, evenly spread subsample of query points.
+    const std::size_t queries = std::min(maxQueries, idx.size());
+    std::vector<double> d;
+    d.reserve(queries);
+    pcl::Indices nn(2);
+    std::vector<float> d2(2);
+    for (std::size_t q = 0; q < queries; ++q) {
+      const std::size_t k = q * idx.size() / queries;
+      // k = 2: the point itself, then its nearest neighbour; skip exact
+      // duplicates by asking for more only when needed.
+      if (tree.nearestKSearch(pts->points[k], 2, nn, d2) == 2) {
+        double dist = std::sqrt(static_cast<double>(d2[1]));
+        if (dist == 0.0) {
+          pcl::Indices nn8(8);
+          std::vector<float> d8(8);
+          const int found = tree.nearestKSearch(pts->points[k], 8, nn8, d8);
+          for (int j = 1; j < found; ++j) {
+            if (d8[static_cast<std::size_t>(j)] > 0.0f) {
+              dist = std::sqrt(static_cast<double>(d8[static_cast<std::size_t>(j)]));
+              break;
+            }
+          }
+        }
+        if (dist > 0.0) d.push_back(dist);
+      }
+    }
+    pooled.insert(pooled.end(), d.begin(), d.end());
+    cloud.scans[s].samplingInterval = median(d);
+  }
+  cloud.samplingInterval = median(pooled);
+  return cloud.samplingInterval;
+}
+
+std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& options) {
+  options.validate();
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  std::vector<DenoiseStepReport> reports;
+  if (!options.any() || cloud.empty()) return reports;
+  if (cloud.samplingInterval <= 0.0) computeSamplingInterval(cloud);
+  const double h = cloud.samplingInterval > 0.0 ? cloud.samplingInterval : 1.0;
+
+  if (options.statisticalOutliers) {
+    const auto t0 = Clock::now();
+    DenoiseStepReport r{"sor", "k=" + std::to_string(options.sorNeighbors) + " stddev=" + fmt(options.sorStddevs), cloud.size()};
+    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> f;
+    f.setInputCloud(toPcl(cloud));
+    f.setMeanK(options.sorNeighbors);
+    f.setStddevMulThresh(options.sorStddevs);
+    pcl::Indices kept;
+    f.filter(kept);
+    cloud.keep(toKeep(kept));
+    r.pointsAfter = cloud.size();
+    r.milliseconds = msSince(t0);
+    reports.push_back(r);
+  }
+  if (options.radiusOutliers && !cloud.empty()) {
+    const auto t0 = Clock::now();
+    const double radius = options.rorRadius * h;
+    DenoiseStepReport r{"ror", "radius=" + fmt(radius) + " min=" + std::to_string(options.rorMinNeighbors), cloud.size()};
+    pcl::RadiusOutlierRemoval<pcl::PointXYZ> f;
+    f.setInputCloud(toPcl(cloud));
+    f.setRadiusSearch(radius);
+    f.setMinNeighborsInRadius(options.rorMinNeighbors);
+    pcl::Indices kept;
+    f.filter(kept);
+    cloud.keep(toKeep(kept));
+    r.pointsAfter = cloud.size();
+    r.milliseconds = msSince(t0);
+    reports.push_back(r);
+  }
+  if (options.voxelGrid && !cloud.empty()) {
+    const auto t0 = Clock::now();
+    const float leaf = static_cast<float>(options.voxelSize * h);
+    DenoiseStepReport r{"voxel", "leaf=" + fmt(leaf), cloud.size()};
+    auto input = toPcl(cloud);
+    pcl::VoxelGrid<pcl::PointXYZ> f;
+    f.setInputCloud(input);
+    f.setLeafSize(leaf, leaf, leaf);
+    f.setSaveLeafLayout(true);
+    pcl::PointCloud<pcl::PointXYZ> centroids;
+    f.filter(centroids);
+    if (centroids.empty()) throw Error(cloud.name + ": the voxel grid of " + fmt(leaf) + " gives no cells (leaf too small for PCL's index range?)");
+    // Each cell keeps its first point's attributes (colour, scan, grid cell)
+    // at the cell's centroid.
+    std::vector<std::size_t> representative(centroids.size(), SIZE_MAX);
+    for (std::size_t i = 0; i < input->size(); ++i) {
+      const int cell = f.getCentroidIndex((*input)[i]);
+      if (cell >= 0 && static_cast<std::size_t>(cell) < representative.size() && representative[static_cast<std::size_t>(cell)] == SIZE_MAX) {
+        representative[static_cast<std::size_t>(cell)] = i;
+      }
+    }
+    std::vector<std::pair<std::size_t, std::size_t>> order;  // (input index, cell)
+    for (std::size_t c = 0; c < representative.size(); ++c) {
+      if (representative[c] != SIZE_MAX) order.emplace_back(representative[c], c);
+    }
+    std::sort(order.begin(), order.end());
+    std::vector<std::size_t> keepIdx;
+    keepIdx.reserve(order.size());
+    for (const auto& o : order) keepIdx.push_back(o.first);
+    cloud.keep(keepIdx);
+    double moved = 0.0;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const pcl::PointXYZ& c = centroids[order[k].second];
+      const glm::vec3 p(c.x, c.y, c.z);
+      const double d = glm::length(glm::dvec3(p - cloud.positions[k]));
+      if (d > 0.0) {
+        ++r.moved;
+        moved += d;
+      }
+      cloud.positions[k] = p;
+    }
+    r.meanDisplacement = r.moved > 0 ? moved / static_cast<double>(r.moved) : 0.0;
+    r.pointsAfter = cloud.size();
+    r.milliseconds = msSince(t0);
+    reports.push_back(r);
+  }
+  if (options.movingLeastSquares && !cloud.empty()) {
+    const auto t0 = Clock::now();
+    const double radius = options.mlsRadius * h;
+    DenoiseStepReport r{"mls", "radius=" + fmt(radius) + " order=" + std::to_string(options.mlsOrder), cloud.size()};
+    auto input = toPcl(cloud);
+    pcl::MovingLeastSquares<pcl::PointXYZ, pcl::PointXYZ> f;
+    f.setInputCloud(input);
+    f.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
+    f.setSearchRadius(radius);
+    f.setPolynomialOrder(options.mlsOrder);
+    f.setComputeNormals(false);
+    pcl::PointCloud<pcl::PointXYZ> smoothed;
+    f.process(smoothed);
+    // Output point k came from input point corresponding[k]; points MLS
+    // could not fit (too few neighbours) are dropped.
+    const pcl::PointIndicesPtr corresponding = f.getCorrespondingIndices();
+    std::vector<std::pair<std::size_t, std::size_t>> order;  // (input index, output index)
+    for (std::size_t k = 0; k < smoothed.size() && corresponding && k < corresponding->indices.size(); ++k) {
+      order.emplace_back(static_cast<std::size_t>(corresponding->indices[k]), k);
+    }
+    std::sort(order.begin(), order.end());
+    order.erase(std::unique(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first == b.first; }), order.end());
+    std::vector<std::size_t> keepIdx;
+    for (const auto& o : order) keepIdx.push_back(o.first);
+    cloud.keep(keepIdx);
+    double moved = 0.0;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const pcl::PointXYZ& s = smoothed[order[k].second];
+      const glm::vec3 p(s.x, s.y, s.z);
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+      const double d = glm::length(glm::dvec3(p - cloud.positions[k]));
+      if (d > 0.0) {
+        ++r.moved;
+        moved += d;
+      }
+      cloud.positions[k] = p;
+    }
+    r.meanDisplacement = r.moved > 0 ? moved / static_cast<double>(r.moved) : 0.0;
+    r.pointsAfter = cloud.size();
+    r.milliseconds = msSince(t0);
+    reports.push_back(r);
+  }
+  computeSamplingInterval(cloud);
+  return reports;
+}
+
+}  // namespace pbpr

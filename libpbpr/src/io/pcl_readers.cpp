@@ -1,0 +1,176 @@
+// The PCL side of reading scans: PLY, PCD and OBJ into pcl::PCLPointCloud2,
+// whose fields keep their file types (doubles stay doubles), then into a
+// RawScan. This is the one translation unit that includes PCL's io headers
+// (they take ~10 s to compile).
+#include <pbpr/error.h>
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/console/print.h>
+#include <pcl/io/obj_io.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <mutex>
+
+#include "io/pcd_header.h"
+#include "io/raw_scan.h"
+
+namespace pbpr::io {
+namespace {
+
+// PCL prints to the console; the library reports through exceptions and the
+// load report instead.
+void quietPcl() {
+  static std::once_flag once;
+  std::call_once(once, [] { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); });
+}
+
+const pcl::PCLPointField* field(const pcl::PCLPointCloud2& blob, const char* name) {
+  for (const auto& f : blob.fields) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+std::size_t typeSize(std::uint8_t type) {
+  switch (type) {
+    case pcl::PCLPointField::INT8:
+    case pcl::PCLPointField::UINT8: return 1;
+    case pcl::PCLPointField::INT16:
+    case pcl::PCLPointField::UINT16: return 2;
+    case pcl::PCLPointField::INT32:
+    case pcl::PCLPointField::UINT32:
+    case pcl::PCLPointField::FLOAT32: return 4;
+    case pcl::PCLPointField::INT64:
+    case pcl::PCLPointField::UINT64:
+    case pcl::PCLPointField::FLOAT64: return 8;
+    default: return 0;
+  }
+}
+
+double readAsDouble(const std::uint8_t* p, std::uint8_t type) {
+  switch (type) {
+    case pcl::PCLPointField::INT8: { std::int8_t v; std::memcpy(&v, p, 1); return v; }
+    case pcl::PCLPointField::UINT8: return *p;
+    case pcl::PCLPointField::INT16: { std::int16_t v; std::memcpy(&v, p, 2); return v; }
+    case pcl::PCLPointField::UINT16: { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
+    case pcl::PCLPointField::INT32: { std::int32_t v; std::memcpy(&v, p, 4); return v; }
+    case pcl::PCLPointField::UINT32: { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
+    case pcl::PCLPointField::FLOAT32: { float v; std::memcpy(&v, p, 4); return v; }
+    case pcl::PCLPointField::INT64: { std::int64_t v; std::memcpy(&v, p, 8); return static_cast<double>(v); }
+    case pcl::PCLPointField::UINT64: { std::uint64_t v; std::memcpy(&v, p, 8); return static_cast<double>(v); }
+    case pcl::PCLPointField::FLOAT64: { double v; std::memcpy(&v, p, 8); return v; }
+    default: return std::nan("");
+  }
+}
+
+// The blob's points as a RawScan. `organized` keeps rows and columns.
+RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
+  const pcl::PCLPointField* fx = field(blob, "x");
+  const pcl::PCLPointField* fy = field(blob, "y");
+  const pcl::PCLPointField* fz = field(blob, "z");
+  if (fx == nullptr || fy == nullptr || fz == nullptr) {
+    throw Error(path + ": the points have no x, y and z fields");
+  }
+  const std::uint64_t n = static_cast<std::uint64_t>(blob.width) * blob.height;
+  if (blob.point_step == 0 || blob.data.size() < n * blob.point_step) {
+    throw Error(path + ": the point data is shorter than its header promises");
+  }
+  for (const pcl::PCLPointField* f : {fx, fy, fz}) {
+    if (typeSize(f->datatype) == 0 || f->offset + typeSize(f->datatype) > blob.point_step) {
+      throw Error(path + ": field " + f->name + " has an unusable type or offset");
+    }
+  }
+  // Colour: PCL packs PLY red/green/blue and PCD rgb/rgba into one 32-bit
+  // field, 0x00RRGGBB (float bits or uint32).
+  const pcl::PCLPointField* frgb = field(blob, "rgb");
+  if (frgb == nullptr) frgb = field(blob, "rgba");
+  if (frgb != nullptr && (typeSize(frgb->datatype) != 4 || frgb->offset + 4 > blob.point_step)) frgb = nullptr;
+  const pcl::PCLPointField* fint = field(blob, "intensity");
+  if (fint != nullptr && (typeSize(fint->datatype) == 0 || fint->offset + typeSize(fint->datatype) > blob.point_step)) {
+    fint = nullptr;
+  }
+  const bool organized = blob.height > 1;
+
+  RawScan scan;
+  scan.source = path;
+  if (organized) {
+    scan.gridWidth = static_cast<int>(blob.width);
+    scan.gridHeight = static_cast<int>(blob.height);
+  }
+  scan.xyz.reserve(n);
+  for (std::uint64_t i = 0; i < n; ++i) {
+    const std::uint8_t* p = blob.data.data() + i * blob.point_step;
+    const glm::dvec3 v(readAsDouble(p + fx->offset, fx->datatype), readAsDouble(p + fy->offset, fy->datatype),
+                       readAsDouble(p + fz->offset, fz->datatype));
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+      // In an organized cloud NaN marks an empty grid cell, not a bad point.
+      if (!organized) ++scan.droppedNonFinite;
+      continue;
+    }
+    scan.xyz.push_back(v);
+    if (frgb != nullptr) {
+      std::uint32_t packed = 0;
+      std::memcpy(&packed, p + frgb->offset, 4);
+      scan.colors.emplace_back((packed >> 16) & 0xff, (packed >> 8) & 0xff, packed & 0xff);
+    }
+    if (fint != nullptr) scan.intensities.push_back(static_cast<float>(readAsDouble(p + fint->offset, fint->datatype)));
+    if (organized) {
+      scan.rows.push_back(static_cast<std::int32_t>(i / blob.width));
+      scan.cols.push_back(static_cast<std::int32_t>(i % blob.width));
+    }
+  }
+  return scan;
+}
+
+}  // namespace
+
+RawScan readPly(const std::string& path) {
+  quietPcl();
+  pcl::PCLPointCloud2 blob;
+  pcl::PLYReader reader;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0;
+  int result = -1;
+  try {
+    result = reader.read(path, blob, origin, orientation, version, 0);
+  } catch (const std::exception& e) {
+    throw Error(path + ": not a readable PLY file (" + e.what() + ")");
+  }
+  if (result < 0) throw Error(path + ": not a readable PLY file (PCL's PLY reader failed)");
+  return fromBlob(blob, path);
+}
+
+RawScan readPcd(const std::string& path) {
+  quietPcl();
+  checkPcdFile(path);
+  pcl::PCLPointCloud2 blob;
+  pcl::PCDReader reader;
+  int result = -1;
+  try {
+    result = reader.read(path, blob);
+  } catch (const std::exception& e) {
+    throw Error(path + ": not a readable PCD file (" + e.what() + ")");
+  }
+  if (result < 0) throw Error(path + ": not a readable PCD file (PCL's PCD reader failed)");
+  return fromBlob(blob, path);
+}
+
+RawScan readObj(const std::string& path) {
+  quietPcl();
+  pcl::PCLPointCloud2 blob;
+  pcl::OBJReader reader;
+  int result = -1;
+  try {
+    result = reader.read(path, blob);
+  } catch (const std::exception& e) {
+    throw Error(path + ": not a readable OBJ file (" + e.what() + ")");
+  }
+  if (result < 0) throw Error(path + ": not a readable OBJ file (PCL's OBJ reader failed)");
+  return fromBlob(blob, path);
+}
+
+}  // namespace pbpr::io

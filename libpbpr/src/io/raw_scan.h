@@ -1,0 +1,43 @@
+#pragma once
+// What the file readers produce: one scan in double-precision world
+// coordinates, before a transform (from a .conf) and before the choice of
+// the cloud's origin. Only finite points are kept; a scan read from a range
+// grid keeps each point's row and column.
+
+#include <pbpr/point_cloud.h>
+
+#include <glm/glm.hpp>
+#include <string>
+#include <vector>
+
+namespace pbpr::io {
+
+struct RawScan {
+  std::string source;
+  std::vector<glm::dvec3> xyz;
+  std::vector<glm::u8vec3> colors;  ///< empty or one per point
+  std::vector<float> intensities;   ///< empty or one per point
+  std::vector<std::int32_t> rows;   ///< empty or one per point
+  std::vector<std::int32_t> cols;
+  int gridWidth = 0;
+  int gridHeight = 0;
+  std::size_t droppedNonFinite = 0;  ///< NaN/Inf points dropped (empty range-grid cells not counted)
+};
+
+/// PLY (ASCII or binary; Stanford range grids become rows/cols), PCD (after
+/// our own header check: PCL 1.13 crashes on some malformed files) and the
+/// vertices of OBJ files, through PCL. Throws pbpr::Error naming the file.
+RawScan readPly(const std::string& path);
+RawScan readPcd(const std::string& path);
+RawScan readObj(const std::string& path);
+
+/// Plain text: one point a line, "x y z" or "x y z r g b" (spaces, tabs or
+/// commas; '#' comments; r g b as 0-255 integers or 0-1 floats).
+RawScan readText(const std::string& path);
+
+/// The cloud for one scan: origin chosen so that float positions keep their
+/// precision (the bounds' centre when the coordinates are large compared
+/// with the extent, else 0).
+PointCloud toPointCloud(RawScan&& scan);
+
+}  // namespace pbpr::io
