@@ -58,6 +58,12 @@ target_link_libraries(pbpr_cli_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(pbpr_cli_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_cli_tests pbpr-batch)
 add_test(NAME cli COMMAND pbpr_cli_tests)
+
+pbpr_test(pbpr_bad_input_tests SOURCES test_bad_input.cpp)
+target_compile_definitions(pbpr_bad_input_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_bad_input_tests pbpr-batch)
+add_test(NAME bad_input COMMAND pbpr_bad_input_tests)
+set_tests_properties(bad_input PROPERTIES LABELS "cli;io;gl" TIMEOUT 600)
 set_tests_properties(cli PROPERTIES LABELS "gl;cli")
 
 add_test(NAME consumer_project

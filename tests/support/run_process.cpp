@@ -25,7 +25,8 @@ std::string slurp(const std::string& path) {
 }  // namespace
 
 ProcessResult runProcess(const std::vector<std::string>& argv,
-                         const std::map<std::string, std::string>& env, double timeoutSeconds) {
+                         const std::map<std::string, std::string>& env, double timeoutSeconds,
+                         int runAsUid) {
   static int counter = 0;
   const std::string base =
       outputDir() + "/proc-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
@@ -47,6 +48,9 @@ ProcessResult runProcess(const std::vector<std::string>& argv,
       } else {
         ::setenv(k.c_str(), v.c_str(), 1);
       }
+    }
+    if (runAsUid >= 0 && (::setgid(static_cast<gid_t>(runAsUid)) != 0 || ::setuid(static_cast<uid_t>(runAsUid)) != 0)) {
+      ::_exit(126);
     }
     std::vector<char*> args;
     for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));

@@ -23,11 +23,11 @@ PointCloud makeBuiltin(std::string_view name);
 PointCloud makeSphere(std::size_t pointCount = 40000, float radius = 1.0f);
 
 /// Settings of the virtual range scanner behind builtin:scene. The defaults
-/// give about 230,000 points, which is what builtin:scene returns.
+/// give about 200,000 points, which is what builtin:scene returns.
 struct ScannedSceneOptions {
   int views = 6;         ///< scans, each from its own viewpoint around the scene (1-64)
-  int gridWidth = 256;   ///< range-image columns of each view (2-4096)
-  int gridHeight = 256;  ///< range-image rows of each view (2-4096)
+  int gridWidth = 352;   ///< range-image columns of each view (2-4096)
+  int gridHeight = 352;  ///< range-image rows of each view (2-4096)
   /// Standard deviation of the range noise along each ray, as a fraction of
   /// the grid step (the spacing of neighbouring cells at the hit's distance).
   double noise = 0.2;
@@ -37,13 +37,14 @@ struct ScannedSceneOptions {
   std::uint32_t seed = 1;  ///< drives noise and outliers; viewpoints do not depend on it
 };
 
-/// Scans a procedural still life (a fluted vase with a twisted ridge pattern,
-/// a ring, a pumpkin, a pear and a small box on a round plinth; y up, about
-/// 1.6 units tall, ground top at y = 0) from `views` viewpoints into
-/// perspective range images, one scan per view ("builtin:scene#k"), with
-/// colour, intensity (return strength, falling with the incidence angle),
-/// grid cells, range noise and outliers; rays that miss leave holes. Same
-/// options, same output (bit for bit on one machine). The origin is zero.
+/// Scans a procedural still life (a fluted vase with a twisted ridge
+/// pattern, a ring, a pumpkin, a pear and a small box on a round plinth of
+/// radius 0.9; y up, about 1.8 units tall, the plinth's top at y = 0) from
+/// `views` viewpoints into perspective range images, one scan per view
+/// ("builtin:scene#k"), with colour, intensity (return strength, falling
+/// with the incidence angle), grid cells, range noise and outliers; rays
+/// that miss or graze leave holes. Same options, same output (bit for bit on
+/// one machine). The origin is zero; samplingInterval is left 0.
 /// Throws UsageError naming the option that is out of range.
 PointCloud makeScannedScene(const ScannedSceneOptions& options = {});
 

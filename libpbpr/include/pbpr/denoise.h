@@ -14,7 +14,7 @@ namespace pbpr {
 struct DenoiseOptions {
   bool statisticalOutliers = false;  ///< "sor": pcl::StatisticalOutlierRemoval
   int sorNeighbors = 16;             ///< k of the mean-distance statistic
-  double sorStddevs = 2.0;           ///< remove beyond mean + this x stddev
+  double sorStddevs = 3.0;           ///< remove beyond mean + this x stddev
 
   bool radiusOutliers = false;  ///< "ror": pcl::RadiusOutlierRemoval
   double rorRadius = 4.0;       ///< x sampling interval

@@ -7,7 +7,9 @@
 namespace pbpr {
 
 std::vector<std::string> builtinNames() {
-  return {"sphere"};
+  // The scanned scene comes first: it is the default input, and it looks
+  // like what the pipeline is for (several noisy range scans).
+  return {"scene", "sphere"};
 }
 
 PointCloud makeSphere(std::size_t pointCount, float radius) {
@@ -37,6 +39,7 @@ PointCloud makeSphere(std::size_t pointCount, float radius) {
 }
 
 PointCloud makeBuiltin(std::string_view name) {
+  if (name == "scene") return makeScannedScene();
   if (name == "sphere") return makeSphere(100000);
   std::string valid;
   for (const std::string& n : builtinNames())

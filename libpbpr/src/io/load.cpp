@@ -201,6 +201,13 @@ PointCloud loadInputs(const std::vector<std::string>& inputs, const LoadOptions&
     throw Error((inputs.size() == 1 ? inputs[0] : std::string("the inputs")) + ": no finite points");
   }
   cloud.validate();
+  if (cloud.size() >= 2) {
+    const Bounds b = cloud.bounds();
+    if (b.min == b.max) {
+      throw Error(cloud.name + ": all " + std::to_string(cloud.size()) +
+                  " points are at the same position: there is no surface to render");
+    }
+  }
   if (options.computeSamplingInterval || options.denoise.any()) {
     const auto t2 = Clock::now();
     computeSamplingInterval(cloud);
