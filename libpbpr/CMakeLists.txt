@@ -32,6 +32,7 @@ add_library(pbpr SHARED
   src/io/load.cpp
   src/io/text_reader.cpp
   src/io/pcd_header.cpp
+  src/io/ply_header.cpp
   src/io/denoise_options.cpp
   src/image/image_io.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"

@@ -38,6 +38,10 @@ function(pbpr_test name)
 endfunction()
 
 pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp test_builtin_scene.cpp)
+
+pbpr_test(pbpr_io_tests SOURCES test_io.cpp)
+add_test(NAME io COMMAND pbpr_io_tests)
+set_tests_properties(io PROPERTIES LABELS io TIMEOUT 600)
 add_test(NAME unit COMMAND pbpr_unit_tests)
 
 pbpr_test(pbpr_context_tests GL SOURCES test_contexts.cpp)

@@ -139,6 +139,13 @@ PointCloud loadOne(const std::string& input, LoadReport::Input& info, std::vecto
   }
   io::RawScan scan = readFile(input);
   info.droppedNonFinite += scan.droppedNonFinite;
+  if (scan.xyz.empty()) {
+    if (scan.droppedNonFinite > 0) {
+      throw Error(input + ": none of its " + std::to_string(scan.droppedNonFinite) +
+                  " points has finite coordinates (all NaN or Inf)");
+    }
+    throw Error(input + ": the file holds no points");
+  }
   return io::toPointCloud(std::move(scan));
 }
 

@@ -15,6 +15,7 @@
 #include <mutex>
 
 #include "io/pcd_header.h"
+#include "io/ply_header.h"
 #include "io/raw_scan.h"
 
 namespace pbpr::io {
@@ -129,6 +130,7 @@ RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
 
 RawScan readPly(const std::string& path) {
   quietPcl();
+  checkPlyFile(path);
   pcl::PCLPointCloud2 blob;
   pcl::PLYReader reader;
   Eigen::Vector4f origin;
@@ -140,7 +142,7 @@ RawScan readPly(const std::string& path) {
   } catch (const std::exception& e) {
     throw Error(path + ": not a readable PLY file (" + e.what() + ")");
   }
-  if (result < 0) throw Error(path + ": not a readable PLY file (PCL's PLY reader failed)");
+  if (result < 0) throw Error(path + ": not a readable PLY file (PCL's PLY reader rejected its contents)");
   return fromBlob(blob, path);
 }
 
