@@ -24,8 +24,8 @@ build: configure
 
 demo: build
 	@mkdir -p out/demo
-	@$(PBPR_BATCH) render builtin:sphere -o out/demo/sphere.png --width 512 --height 512
-	@echo "demo: the image is $(CURDIR)/out/demo/sphere.png"
+	@$(PBPR_BATCH) render builtin:scene -o out/demo/scene.png --width 512 --height 512
+	@echo "demo: the image is $(CURDIR)/out/demo/scene.png"
 
 test: build
 	@$(PBPR_BATCH) gl-info || true

@@ -125,3 +125,57 @@ TEST(Cli, RenderWritesThePng) {
   // Something was drawn in the middle.
   EXPECT_NE(img.at<cv::Vec3b>(50, 100), cv::Vec3b(255, 255, 255));
 }
+
+TEST(CliInfo, JsonHasTheDocumentedKeys) {
+  const ProcessResult r = batch({"info", "builtin:scene", "--json"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j.at("points").get<long>(), 100000);
+  EXPECT_EQ(j.at("scans").get<int>(), 6);
+  EXPECT_EQ(j.at("bounds").at("min").size(), 3u);
+  EXPECT_EQ(j.at("bounds").at("max").size(), 3u);
+  EXPECT_GT(j.at("sampling_interval").get<double>(), 0.0);
+  EXPECT_TRUE(j.at("has_color").get<bool>());
+  EXPECT_TRUE(j.at("denoise").empty());
+}
+
+TEST(CliInfo, DenoisingIsReportedPerStep) {
+  const ProcessResult r = batch({"info", "builtin:scene", "--json", "--denoise", "sor,ror"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.at("denoise").size(), 2u);
+  EXPECT_EQ(j["denoise"][0]["step"], "sor");
+  EXPECT_EQ(j["denoise"][1]["step"], "ror");
+  EXPECT_GT(j["denoise"][0]["removed"].get<long>(), 0) << "the scene has outliers to remove";
+  EXPECT_EQ(j.at("points").get<long>(), j["denoise"][1]["points_after"].get<long>());
+  const ProcessResult bad = batch({"info", "builtin:scene", "--denoise", "blur"});
+  EXPECT_EQ(bad.exitCode, 2) << bad.err;
+}
+
+TEST(CliInfo, SeveralInputsMerge) {
+  const ProcessResult r = batch({"info", "builtin:sphere", "builtin:scene", "--json"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("scans").get<int>(), 7);
+}
+
+TEST(CliInfo, BunnyConf) {
+  const std::string conf = pbpr::test::dataDir().empty() ? "" : pbpr::test::dataDir() + "/bunny_scans/bun.conf";
+  if (conf.empty() || !fs::exists(conf)) GTEST_SKIP() << "real data not found (PBPR_DATA_DIR)";
+  const ProcessResult r = batch({"info", conf, "--json"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("points").get<long>(), 362272);
+  EXPECT_EQ(j.at("scans").get<int>(), 10);
+  EXPECT_FALSE(j.at("has_color").get<bool>());
+  EXPECT_NEAR(j["bounds"]["min"][0].get<double>(), -0.1143, 1e-3);
+  EXPECT_NEAR(j["bounds"]["max"][1].get<double>(), 0.1879, 1e-3);
+}
+
+TEST(Cli, RenderTheBuiltinScene) {
+  const std::string path = out("cli_scene.png");
+  const ProcessResult r = batch({"render", "builtin:scene", "-o", path, "--width", "128", "--height", "128"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const cv::Mat img = cv::imread(path);
+  ASSERT_FALSE(img.empty());
+  EXPECT_NE(img.at<cv::Vec3b>(64, 64), cv::Vec3b(255, 255, 255));
+}
