@@ -57,24 +57,32 @@ Backend chosenBackend(const std::string& flag) {
 
 void addInputOptions(CLI::App& cmd, InputArgs& args) {
   cmd.add_option("INPUT", args.inputs,
-                 "Point files (.ply .pcd .obj .xyz .txt .pts .csv), Stanford .conf alignments or builtin:NAME "
+                 "Point files (.ply .pcd .obj .xyz .txt .pts .csv), Stanford .conf alignments or "
+                 "builtin:NAME "
                  "(builtin:scene, builtin:sphere); several are merged, each file a scan")
       ->required();
   cmd.add_option("--denoise", args.denoise,
-                 "Denoising: none, light (sor), strong (sor,ror,mls) or a comma list of sor, ror, voxel, mls")
+                 "Denoising: none, light (sor), strong (sor,ror,mls) or a comma list of sor, ror, "
+                 "voxel, mls")
       ->capture_default_str();
   DenoiseOptions& t = args.tuning;
-  cmd.add_option("--sor-k", t.sorNeighbors, "Statistical outlier removal: neighbours k")->capture_default_str();
-  cmd.add_option("--sor-std", t.sorStddevs, "Statistical outlier removal: remove beyond mean + this x stddev")
+  cmd.add_option("--sor-k", t.sorNeighbors, "Statistical outlier removal: neighbours k")
       ->capture_default_str();
-  cmd.add_option("--ror-radius", t.rorRadius, "Radius outlier removal: radius in sampling intervals")
+  cmd.add_option("--sor-std", t.sorStddevs,
+                 "Statistical outlier removal: remove beyond mean + this x stddev")
       ->capture_default_str();
-  cmd.add_option("--ror-min", t.rorMinNeighbors, "Radius outlier removal: minimum neighbours within the radius")
+  cmd.add_option("--ror-radius", t.rorRadius,
+                 "Radius outlier removal: radius in sampling intervals")
       ->capture_default_str();
-  cmd.add_option("--voxel-size", t.voxelSize, "Voxel grid: cell edge in sampling intervals")->capture_default_str();
+  cmd.add_option("--ror-min", t.rorMinNeighbors,
+                 "Radius outlier removal: minimum neighbours within the radius")
+      ->capture_default_str();
+  cmd.add_option("--voxel-size", t.voxelSize, "Voxel grid: cell edge in sampling intervals")
+      ->capture_default_str();
   cmd.add_option("--mls-radius", t.mlsRadius, "Moving least squares: radius in sampling intervals")
       ->capture_default_str();
-  cmd.add_option("--mls-order", t.mlsOrder, "Moving least squares: polynomial order")->capture_default_str();
+  cmd.add_option("--mls-order", t.mlsOrder, "Moving least squares: polynomial order")
+      ->capture_default_str();
 }
 
 PointCloud loadFromArgs(const InputArgs& args, LoadReport* reportOut, bool quiet) {
@@ -97,9 +105,10 @@ PointCloud loadFromArgs(const InputArgs& args, LoadReport* reportOut, bool quiet
       }
     }
     for (const DenoiseStepReport& d : report.denoise) {
-      std::cerr << "denoise " << d.step << " (" << d.parameters << "): " << d.pointsBefore << " -> " << d.pointsAfter
-                << " points (" << (d.pointsBefore - d.pointsAfter) << " removed";
-      if (d.moved > 0) std::cerr << ", " << d.moved << " moved by " << d.meanDisplacement << " on average";
+      std::cerr << "denoise " << d.step << " (" << d.parameters << "): " << d.pointsBefore << " -> "
+                << d.pointsAfter << " points (" << (d.pointsBefore - d.pointsAfter) << " removed";
+      if (d.moved > 0)
+        std::cerr << ", " << d.moved << " moved by " << d.meanDisplacement << " on average";
       std::cerr << ", " << static_cast<long>(d.milliseconds) << " ms)\n";
     }
   }

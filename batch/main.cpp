@@ -16,10 +16,13 @@
 #include <pbpr/version.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <filesystem>
 #include <iomanip>
-#include <nlohmann/json.hpp>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli_util.h"
@@ -44,10 +47,14 @@ int runGlInfo(const GlInfoArgs& args) {
   auto context = createContext(options);
   const GlInfo info = context->info();
   if (args.json) {
-    const nlohmann::json j = {{"backend", info.backend},   {"vendor", info.vendor},
-                              {"renderer", info.renderer}, {"version", info.version},
-                              {"glsl_version", info.glslVersion}, {"major", info.major},
-                              {"minor", info.minor},       {"core_profile", info.coreProfile},
+    const nlohmann::json j = {{"backend", info.backend},
+                              {"vendor", info.vendor},
+                              {"renderer", info.renderer},
+                              {"version", info.version},
+                              {"glsl_version", info.glslVersion},
+                              {"major", info.major},
+                              {"minor", info.minor},
+                              {"core_profile", info.coreProfile},
                               {"compute", info.hasCompute}};
     std::cout << j.dump(2) << "\n";
   } else {
@@ -67,7 +74,9 @@ struct InfoArgs {
   bool json = false;
 };
 
-nlohmann::json vec3Json(const glm::dvec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
+nlohmann::json vec3Json(const glm::dvec3& v) {
+  return nlohmann::json::array({v.x, v.y, v.z});
+}
 
 int runInfo(const InfoArgs& args) {
   LoadReport report;
@@ -89,20 +98,28 @@ int runInfo(const InfoArgs& args) {
     j["sampling_ms"] = report.samplingMilliseconds;
     j["inputs"] = nlohmann::json::array();
     for (const LoadReport::Input& in : report.inputs) {
-      j["inputs"].push_back({{"input", in.input}, {"points", in.points}, {"scans", in.scans},
-                             {"dropped_non_finite", in.droppedNonFinite}, {"ms", in.milliseconds}});
+      j["inputs"].push_back({{"input", in.input},
+                             {"points", in.points},
+                             {"scans", in.scans},
+                             {"dropped_non_finite", in.droppedNonFinite},
+                             {"ms", in.milliseconds}});
     }
     j["scan_details"] = nlohmann::json::array();
     for (const ScanInfo& s : cloud.scans) {
-      j["scan_details"].push_back({{"source", s.source}, {"points", s.points},
+      j["scan_details"].push_back({{"source", s.source},
+                                   {"points", s.points},
                                    {"grid", {s.gridWidth, s.gridHeight}},
                                    {"sampling_interval", s.samplingInterval}});
     }
     j["denoise"] = nlohmann::json::array();
     for (const DenoiseStepReport& d : report.denoise) {
-      j["denoise"].push_back({{"step", d.step}, {"parameters", d.parameters}, {"points_before", d.pointsBefore},
-                              {"points_after", d.pointsAfter}, {"removed", d.pointsBefore - d.pointsAfter},
-                              {"moved", d.moved}, {"mean_displacement", d.meanDisplacement},
+      j["denoise"].push_back({{"step", d.step},
+                              {"parameters", d.parameters},
+                              {"points_before", d.pointsBefore},
+                              {"points_after", d.pointsAfter},
+                              {"removed", d.pointsBefore - d.pointsAfter},
+                              {"moved", d.moved},
+                              {"mean_displacement", d.meanDisplacement},
                               {"ms", d.milliseconds}});
     }
     j["warnings"] = report.warnings;
@@ -112,13 +129,14 @@ int runInfo(const InfoArgs& args) {
   std::cout << std::setprecision(6);
   std::cout << "points: " << cloud.size() << "\n"
             << "scans: " << cloud.scanCount() << "\n"
-            << "bounds: min " << lo.x << " " << lo.y << " " << lo.z << ", max " << hi.x << " " << hi.y << " "
-            << hi.z << "\n"
+            << "bounds: min " << lo.x << " " << lo.y << " " << lo.z << ", max " << hi.x << " "
+            << hi.y << " " << hi.z << "\n"
             << "sampling interval: " << cloud.samplingInterval << "\n"
-            << "colour: " << (cloud.hasColor() ? "yes" : "no") << ", intensity: "
-            << (cloud.hasIntensity() ? "yes" : "no") << ", range grid: " << (cloud.hasGrid() ? "yes" : "no") << "\n"
-            << "load time: " << std::fixed << std::setprecision(1) << report.totalMilliseconds << " ms (sampling interval "
-            << report.samplingMilliseconds << " ms)\n";
+            << "colour: " << (cloud.hasColor() ? "yes" : "no")
+            << ", intensity: " << (cloud.hasIntensity() ? "yes" : "no")
+            << ", range grid: " << (cloud.hasGrid() ? "yes" : "no") << "\n"
+            << "load time: " << std::fixed << std::setprecision(1) << report.totalMilliseconds
+            << " ms (sampling interval " << report.samplingMilliseconds << " ms)\n";
   std::cout.unsetf(std::ios::fixed);
   std::cout << std::setprecision(6);
   if (cloud.scans.size() > 1) {
@@ -132,8 +150,9 @@ int runInfo(const InfoArgs& args) {
     std::cout << "denoise: none\n";
   }
   for (const DenoiseStepReport& d : report.denoise) {
-    std::cout << "denoise " << d.step << " (" << d.parameters << "): removed " << (d.pointsBefore - d.pointsAfter)
-              << " of " << d.pointsBefore << ", moved " << d.moved << "\n";
+    std::cout << "denoise " << d.step << " (" << d.parameters << "): removed "
+              << (d.pointsBefore - d.pointsAfter) << " of " << d.pointsBefore << ", moved "
+              << d.moved << "\n";
   }
   return cli::kExitOk;
 }
@@ -147,9 +166,40 @@ struct RenderArgs {
   float fov = 40.0f;
   float pointSize = 5.0f;
   std::string backend;
+  std::string effect = "normal";
+  std::string aov = "color";
+  EibprSettings eibpr;
+  std::string normals = "pca";
+  std::string surface = "hybrid";
+  std::string pointPath = "auto";
+  bool stats = false;
 };
 
-int runRender(const RenderArgs& args) {
+// The AOV decides the file format: an -o extension that does not fit is a
+// usage error, found before any work.
+void checkAovExtension(Aov aov, const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const bool tiff = ext == ".tif" || ext == ".tiff";
+  if (aov == Aov::Depth && !tiff)
+    throw UsageError(path + ": --aov depth writes a 32-bit float TIFF: use .tiff");
+  if ((aov == Aov::Normal || aov == Aov::E1 || aov == Aov::Count) && ext != ".png") {
+    throw UsageError(path + ": --aov " + std::string(toString(aov)) +
+                     " writes a 16-bit PNG: use .png");
+  }
+}
+
+int runRender(RenderArgs args) {
+  const Aov aov = parseAov(args.aov);
+  args.eibpr.normals = parseNormalMode(args.normals);
+  args.eibpr.surface = parseSurfaceMode(args.surface);
+  args.eibpr.pointPath = parsePointPath(args.pointPath);
+  if (args.effect != "points" && args.effect != "normal") {
+    throw UsageError("unknown effect '" + args.effect + "': choose normal or points");
+  }
+  if (args.effect == "points" && aov != Aov::Color) throw UsageError("--aov needs --effect normal");
+  checkAovExtension(aov, args.output);
   checkImageOutputPath(args.output);  // before any work: a bad -o fails at once
   const auto t0 = Clock::now();
   const PointCloud cloud = cli::loadFromArgs(args.input);
@@ -173,11 +223,32 @@ int runRender(const RenderArgs& args) {
     if (!args.up.empty()) camera.up = cli::parseVec3(args.up, "--up");
     camera.nearPlane = camera.farPlane = 0.0f;
   }
-  PointsSettings settings;
-  settings.width = args.width;
-  settings.height = args.height;
-  settings.pointSizePixels = args.pointSize;
-  const cv::Mat image = renderer.renderPoints(camera, settings);
+  cv::Mat image;
+  if (args.effect == "points") {
+    PointsSettings settings;
+    settings.width = args.width;
+    settings.height = args.height;
+    settings.pointSizePixels = args.pointSize;
+    image = renderer.renderPoints(camera, settings);
+  } else {
+    args.eibpr.width = args.width;
+    args.eibpr.height = args.height;
+    args.eibpr.validate();
+    const Frame frame = renderer.render(camera, args.eibpr);
+    image = aov == Aov::Color ? frame.color : encodeAov(aov, renderer.readAov(aov));
+    if (args.stats) {
+      args.eibpr.profile = true;
+      const Frame again =
+          renderer.render(camera, args.eibpr);  // warm: shaders compiled, buffers sized
+      const FrameStats& st = again.stats;
+      for (const auto& [pass, ms] : st.passMs)
+        std::cerr << "pbpr-batch:   " << pass << " " << ms << " ms\n";
+      std::cerr << "pbpr-batch: s " << st.bufferRatio << " (buffer " << st.bufferWidth << " x "
+                << st.bufferHeight << "), gamma " << st.gamma << ", point path "
+                << toString(st.pointPath) << ", " << st.pointDraws << " point draws, " << st.totalMs
+                << " ms\n";
+    }
+  }
   writeImage(args.output, image);
   std::cerr << "pbpr-batch: wrote " << args.output << " (" << args.width << " x " << args.height
             << ", " << cloud.size() << " points, " << context->info().backend << ", "
@@ -204,7 +275,8 @@ int main(int argc, char** argv) {
   glInfoCmd->add_flag("--json", glInfo.json, "One JSON object on stdout");
 
   InfoArgs info;
-  CLI::App* infoCmd = app.add_subcommand("info", "Load INPUT... and describe it: points, scans, bounds, sampling interval");
+  CLI::App* infoCmd = app.add_subcommand(
+      "info", "Load INPUT... and describe it: points, scans, bounds, sampling interval");
   cli::addInputOptions(*infoCmd, info.input);
   infoCmd->add_flag("--json", info.json, "One JSON object on stdout");
 
@@ -230,9 +302,49 @@ int main(int argc, char** argv) {
   renderCmd->add_option("--fov", render.fov, "Vertical field of view in degrees")
       ->check(CLI::Range(0.01f, 179.0f))
       ->capture_default_str();
-  renderCmd->add_option("--point-size", render.pointSize, "Point size in pixels")
+  renderCmd->add_option("--point-size", render.pointSize, "Point size in pixels (--effect points)")
       ->check(CLI::Range(0.1f, 256.0f))
       ->capture_default_str();
+  renderCmd
+      ->add_option("--effect", render.effect, "normal (E-IBPR, shaded) or points (plain GL points)")
+      ->capture_default_str();
+  renderCmd
+      ->add_option(
+          "--aov", render.aov,
+          "What -o receives: color, normal (16-bit PNG, RGB = (n+1)/2), depth (32-bit float TIFF), "
+          "e1 (16-bit PNG), count (16-bit PNG)")
+      ->capture_default_str();
+  renderCmd
+      ->add_option(
+          "-s,--buffer-ratio", render.eibpr.bufferRatio,
+          "Buffer ratio s = screen / buffer size (0: automatic, hole-free for the density)")
+      ->capture_default_str();
+  renderCmd
+      ->add_option("--gamma", render.eibpr.gamma,
+                   "Depth threshold, world units (0: gamma-factor x sampling interval)")
+      ->capture_default_str();
+  renderCmd
+      ->add_option("--gamma-factor", render.eibpr.gammaFactor,
+                   "Automatic gamma in sampling intervals")
+      ->capture_default_str();
+  renderCmd
+      ->add_option("-k,--neighbourhood", render.eibpr.neighbourhood,
+                   "PCA neighbourhood k x k (1, 3, 5, 7)")
+      ->capture_default_str();
+  renderCmd->add_option("--tau", render.eibpr.edgeTau, "Edges: |n.v| below tau get splats")
+      ->capture_default_str();
+  renderCmd->add_option("--normals", render.normals, "Normal estimate: pca or average")
+      ->capture_default_str();
+  renderCmd
+      ->add_option("--surface", render.surface,
+                   "hybrid (mesh + edge splats), mesh, or splats (every point)")
+      ->capture_default_str();
+  renderCmd
+      ->add_option("--point-path", render.pointPath,
+                   "Point passes: auto, raster (GL 3.3) or compute (GL 4.3)")
+      ->capture_default_str();
+  renderCmd->add_flag("--stats", render.stats,
+                      "Print s, gamma, the point path and the frame time on stderr");
   cli::addBackendOption(*renderCmd, render.backend);
 
   try {

@@ -4,8 +4,20 @@
 configure_file(include/pbpr/version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/pbpr/version.h" @ONLY)
 
 set(PBPR_SHADERS
+  src/shaders/common.glsl
   src/shaders/points.vert
   src/shaders/points.frag
+  src/shaders/visibility.vert
+  src/shaders/visibility.frag
+  src/shaders/moments.vert
+  src/shaders/moments.frag
+  src/shaders/fullscreen.vert
+  src/shaders/resolve.frag
+  src/shaders/mesh.vert
+  src/shaders/splat.vert
+  src/shaders/splat.geom
+  src/shaders/pointsplat.vert
+  src/shaders/surface.frag
 )
 pbpr_embed_files(
   OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
@@ -27,6 +39,10 @@ add_library(pbpr SHARED
   src/gl/program.cpp
   src/passes/gpu_point_cloud.cpp
   src/passes/points_pass.cpp
+  src/passes/cluster_buffer.cpp
+  src/passes/point_passes.cpp
+  src/passes/surface_passes.cpp
+  src/eibpr.cpp
   src/io/builtin.cpp
   src/io/builtin_scene.cpp
   src/io/load.cpp

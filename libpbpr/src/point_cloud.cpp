@@ -17,7 +17,9 @@ void Bounds::extend(const glm::vec3& p) {
   }
 }
 
-float Bounds::radius() const { return empty ? 0.0f : 0.5f * glm::length(max - min); }
+float Bounds::radius() const {
+  return empty ? 0.0f : 0.5f * glm::length(max - min);
+}
 
 Bounds PointCloud::bounds() const {
   Bounds b;

@@ -1,5 +1,8 @@
+#include <pbpr/denoise.h>
 #include <pbpr/error.h>
 #include <pbpr/renderer.h>
+
+#include <chrono>
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -8,8 +11,11 @@
 
 #include "gl/check.h"
 #include "gl/objects.h"
+#include "passes/cluster_buffer.h"
 #include "passes/gpu_point_cloud.h"
+#include "passes/point_passes.h"
 #include "passes/points_pass.h"
+#include "passes/surface_passes.h"
 
 namespace pbpr {
 
@@ -25,13 +31,23 @@ void PointsSettings::validate() const {
 }
 
 struct Renderer::Impl {
-  explicit Impl(Context& c) : context(c) {}
+  explicit Impl(Context& c) : context(c), info(c.info()) {}
   Context& context;
+  GlInfo info;
   PointsPass pointsPass;
   std::optional<GpuPointCloud> cloud;
   Bounds bounds;
   BoundingSphere sphere{glm::vec3(0.0f), 1.0f};  // for an empty renderer: the unit sphere
+  double samplingInterval = 0.0;
   gl::Framebuffer target{gl::NoCreate};
+
+  // E-IBPR, created on first use.
+  std::unique_ptr<RasterPointPasses> rasterPoints;
+  std::unique_ptr<PointPasses> computePoints;
+  std::unique_ptr<PcaResolvePass> resolve;
+  std::unique_ptr<SurfacePass> surface;
+  std::unique_ptr<ClusterBuffer> buffer;
+  std::unique_ptr<ScreenTargets> screen;
 };
 
 Renderer::Renderer(Context& context) {
@@ -50,6 +66,15 @@ void Renderer::setPointCloud(const PointCloud& cloud) {
   impl_->cloud.emplace(cloud);
   impl_->bounds = cloud.bounds();
   impl_->sphere = cloud.empty() ? BoundingSphere{glm::vec3(0.0f), 1.0f} : cloud.boundingSphere();
+  impl_->samplingInterval = cloud.samplingInterval;
+  if (impl_->samplingInterval <= 0.0 && cloud.size() >= 2) {
+    PointCloud copy = cloud;
+    impl_->samplingInterval = computeSamplingInterval(copy);
+  }
+  if (impl_->samplingInterval <= 0.0) {
+    // One point, or all at one place: a scale from the extent, or unity.
+    impl_->samplingInterval = impl_->sphere.radius > 0.0f ? impl_->sphere.radius * 1e-2 : 1e-2;
+  }
 }
 
 const Bounds& Renderer::bounds() const {
@@ -61,6 +86,162 @@ const BoundingSphere& Renderer::boundingSphere() const {
 
 Camera Renderer::defaultCamera(float aspect) const {
   return Camera::framing(impl_->sphere.centre, impl_->sphere.radius, aspect);
+}
+
+double Renderer::samplingInterval() const {
+  return impl_->samplingInterval;
+}
+
+bool Renderer::computeAvailable() const {
+  return impl_->info.hasCompute;
+}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double msBetween(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+}  // namespace
+
+Frame Renderer::render(const Camera& cameraIn, const EibprSettings& settings) {
+  settings.validate();
+  cameraIn.validate();
+  Impl& s = *impl_;
+  s.context.makeCurrent();
+  const auto start = Clock::now();
+  Frame frame;
+  FrameStats& stats = frame.stats;
+  auto last = start;
+  auto mark = [&](const char* name) {
+    if (!settings.profile) return;
+    glFinish();
+    const auto now = Clock::now();
+    stats.passMs.emplace_back(name, msBetween(last, now));
+    last = now;
+  };
+
+  const glm::vec3 centre = s.sphere.centre;
+  const float radius = s.sphere.radius;
+  const Camera camera = cameraIn.withClipPlanesFor(centre, radius);
+  const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
+  const glm::mat4 view = camera.view();
+  const glm::mat4 projection = camera.projection(aspect);
+  const double h = s.samplingInterval;
+
+  // s: a buffer pixel at the cloud's centre spans `autoSamples` sampling
+  // intervals, which leaves a few points in each (hole-free), unless given.
+  float ratio = settings.bufferRatio;
+  if (ratio <= 0.0f) {
+    const float dist = std::max(glm::length(camera.eye - centre), camera.nearPlane);
+    const float screenPixel = 2.0f * dist * std::tan(glm::radians(camera.fovYDegrees) * 0.5f) /
+                              static_cast<float>(settings.height);
+    ratio = static_cast<float>(settings.autoSamples * h) / std::max(screenPixel, 1e-30f);
+  }
+  ratio = std::clamp(
+      ratio, 1.0f, static_cast<float>(std::max(1, std::min(settings.width, settings.height) / 2)));
+  const int bw = std::max(2, static_cast<int>(std::lround(settings.width / ratio)));
+  const int bh = std::max(2, static_cast<int>(std::lround(settings.height / ratio)));
+  const float gamma =
+      settings.gamma > 0.0f ? settings.gamma : static_cast<float>(settings.gammaFactor * h);
+  stats.bufferRatio = ratio;
+  stats.gamma = gamma;
+  stats.bufferWidth = bw;
+  stats.bufferHeight = bh;
+
+  if (!s.rasterPoints) s.rasterPoints = std::make_unique<RasterPointPasses>();
+  if (!s.resolve) s.resolve = std::make_unique<PcaResolvePass>();
+  if (!s.surface) s.surface = std::make_unique<SurfacePass>();
+  if (!s.buffer || s.buffer->width != bw || s.buffer->height != bh)
+    s.buffer = std::make_unique<ClusterBuffer>(bw, bh);
+  if (!s.screen || s.screen->surface.width() != settings.width ||
+      s.screen->surface.height() != settings.height) {
+    s.screen = std::make_unique<ScreenTargets>(settings.width, settings.height);
+  }
+  if (!s.cloud) s.cloud.emplace(PointCloud{});
+
+  PointPasses* points = s.rasterPoints.get();
+  stats.pointPath = PointPath::Raster;
+  if (settings.pointPath == PointPath::Compute && !s.info.hasCompute) {
+    throw UsageError("the compute point path needs OpenGL 4.3; this context has " + s.info.version);
+  }
+  if (settings.pointPath != PointPath::Raster && s.info.hasCompute && s.computePoints) {
+    points = s.computePoints.get();
+    stats.pointPath = PointPath::Compute;
+  }
+  PointPassParams pp;
+  pp.view = view;
+  pp.projection = projection;
+  pp.gamma = gamma;
+  pp.materialColor = settings.materialColor;
+  points->run(*s.cloud, pp, *s.buffer, mark);
+  stats.pointDraws = points->pointDraws();
+
+  ResolveParams rp;
+  rp.projection = projection;
+  rp.gamma = gamma;
+  rp.neighbourhood = settings.neighbourhood;
+  rp.normals = settings.normals;
+  s.resolve->execute(*s.buffer, rp);
+  mark("resolve");
+
+  SurfaceParams sp;
+  sp.view = view;
+  sp.projection = projection;
+  sp.gamma = gamma;
+  sp.edgeTau = settings.edgeTau;
+  sp.splatScale = settings.splatScale;
+  sp.pointRadius = static_cast<float>(settings.splatScale * h);
+  sp.surface = settings.surface;
+  sp.background = settings.background;
+  sp.materialColor = settings.materialColor;
+  sp.lighting =
+      glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
+  s.surface->execute(*s.buffer, *s.cloud, *s.screen, sp);
+  if (settings.surface == SurfaceMode::Splats) ++stats.pointDraws;
+  mark("surface");
+
+  cv::cvtColor(s.screen->surface.readColor8(0), frame.color, cv::COLOR_BGRA2BGR);
+  mark("readback");
+  stats.totalMs = msBetween(start, Clock::now());
+  return frame;
+}
+
+cv::Mat Renderer::readAov(Aov aov) const {
+  const Impl& s = *impl_;
+  if (!s.screen) throw Error("readAov: nothing rendered yet");
+  s.context.makeCurrent();
+  const gl::Framebuffer& fb = s.screen->surface;
+  switch (aov) {
+    case Aov::Color: {
+      cv::Mat bgr;
+      cv::cvtColor(fb.readColor8(0), bgr, cv::COLOR_BGRA2BGR);
+      return bgr;
+    }
+    case Aov::Normal:
+    case Aov::E1: {
+      const cv::Mat rgba = fb.readColor32F(aov == Aov::Normal ? 1 : 3);
+      cv::Mat xyz;
+      cv::cvtColor(rgba, xyz, cv::COLOR_RGBA2RGB);  // drops w; keeps x, y, z order
+      return xyz;
+    }
+    case Aov::Depth:
+    case Aov::Count: {
+      const cv::Mat rgba = fb.readColor32F(aov == Aov::Depth ? 2 : 4);
+      cv::Mat one;
+      cv::extractChannel(rgba, one, 0);
+      return one;
+    }
+  }
+  throw Error("readAov: unknown AOV");
+}
+
+std::vector<cv::Mat> Renderer::readClusterBuffer() const {
+  const Impl& s = *impl_;
+  if (!s.buffer) throw Error("readClusterBuffer: nothing rendered yet");
+  s.context.makeCurrent();
+  std::vector<cv::Mat> out;
+  for (std::size_t i = 0; i < 5; ++i) out.push_back(s.buffer->resolved.readColor32F(i));
+  return out;
 }
 
 cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& settings) {

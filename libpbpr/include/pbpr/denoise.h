@@ -27,7 +27,9 @@ struct DenoiseOptions {
   double mlsRadius = 4.0;           ///< x sampling interval
   int mlsOrder = 2;                 ///< polynomial order
 
-  bool any() const { return statisticalOutliers || radiusOutliers || voxelGrid || movingLeastSquares; }
+  bool any() const {
+    return statisticalOutliers || radiusOutliers || voxelGrid || movingLeastSquares;
+  }
 
   /// Parses "none", a preset ("light" = sor, "strong" = sor,ror,mls) or a
   /// comma list of steps (sor, ror, voxel, mls); throws UsageError.
@@ -43,8 +45,8 @@ struct DenoiseStepReport {
   std::string parameters;  ///< e.g. "k=16 stddev=2"
   std::size_t pointsBefore = 0;
   std::size_t pointsAfter = 0;
-  std::size_t moved = 0;           ///< points whose position changed (mls, voxel)
-  double meanDisplacement = 0.0;   ///< world units, over moved points
+  std::size_t moved = 0;          ///< points whose position changed (mls, voxel)
+  double meanDisplacement = 0.0;  ///< world units, over moved points
   double milliseconds = 0.0;
 };
 

@@ -20,7 +20,7 @@ namespace pbpr {
 bool isBuiltinInput(const std::string& input);
 
 struct LoadOptions {
-  DenoiseOptions denoise;              ///< off unless asked for
+  DenoiseOptions denoise;  ///< off unless asked for
   bool computeSamplingInterval = true;
 };
 

@@ -31,24 +31,24 @@ struct BoundingSphere {
 
 /// One scan of a cloud (a file, or one view of a built-in scanner).
 struct ScanInfo {
-  std::string source;       ///< path or builtin:NAME, plus "#k" for views
-  std::size_t points = 0;   ///< finite points kept from this scan
-  int gridWidth = 0;        ///< range-grid columns, 0 when the scan has no grid
-  int gridHeight = 0;       ///< range-grid rows
+  std::string source;             ///< path or builtin:NAME, plus "#k" for views
+  std::size_t points = 0;         ///< finite points kept from this scan
+  int gridWidth = 0;              ///< range-grid columns, 0 when the scan has no grid
+  int gridHeight = 0;             ///< range-grid rows
   double samplingInterval = 0.0;  ///< median nearest-neighbour distance, world units; 0: unknown
 };
 
 struct PointCloud {
-  glm::dvec3 origin{0.0};                 ///< world = origin + position
-  std::vector<glm::vec3> positions;       ///< relative to origin
-  std::vector<glm::u8vec3> colors;        ///< empty, or one RGB8 per point
-  std::vector<float> intensities;         ///< empty, or one per point
-  std::vector<std::uint16_t> scanIds;     ///< empty (all scan 0), or one per point: index into scans
-  std::vector<std::int32_t> gridRows;     ///< empty, or one per point (-1: not from a grid)
-  std::vector<std::int32_t> gridCols;     ///< empty, or one per point (-1: not from a grid)
-  std::vector<ScanInfo> scans;            ///< one per scan id
-  double samplingInterval = 0.0;          ///< median NN distance within scans; 0: not computed
-  std::string name;                       ///< where it came from (paths or builtin:NAME)
+  glm::dvec3 origin{0.0};              ///< world = origin + position
+  std::vector<glm::vec3> positions;    ///< relative to origin
+  std::vector<glm::u8vec3> colors;     ///< empty, or one RGB8 per point
+  std::vector<float> intensities;      ///< empty, or one per point
+  std::vector<std::uint16_t> scanIds;  ///< empty (all scan 0), or one per point: index into scans
+  std::vector<std::int32_t> gridRows;  ///< empty, or one per point (-1: not from a grid)
+  std::vector<std::int32_t> gridCols;  ///< empty, or one per point (-1: not from a grid)
+  std::vector<ScanInfo> scans;         ///< one per scan id
+  double samplingInterval = 0.0;       ///< median NN distance within scans; 0: not computed
+  std::string name;                    ///< where it came from (paths or builtin:NAME)
 
   std::size_t size() const { return positions.size(); }
   bool empty() const { return positions.empty(); }

@@ -4,6 +4,7 @@
 
 #include <pbpr/camera.h>
 #include <pbpr/context.h>
+#include <pbpr/eibpr.h>
 #include <pbpr/point_cloud.h>
 
 #include <glm/glm.hpp>
@@ -45,6 +46,29 @@ class Renderer {
   /// Draws the cloud as GL_POINTS, depth-tested, with a headlight-style
   /// depth cue; returns BGR8 (CV_8UC3), top row first, settings.width x height.
   cv::Mat renderPoints(const Camera& camera, const PointsSettings& settings);
+
+  /// Pass one, E-IBPR: visibility, moments, PCA resolve, surface. Returns
+  /// the shaded image and the frame's figures; the AOVs stay readable
+  /// through readAov() until the next render.
+  Frame render(const Camera& camera, const EibprSettings& settings);
+
+  /// An AOV of the last render(), width x height, top row first, raw:
+  /// Color CV_8UC3 (BGR); Normal and E1 CV_32FC3 eye-space (x, y, z), zero
+  /// on the background; Depth CV_32FC1 linear eye depth (0 background);
+  /// Count CV_32FC1 points in the cluster behind each pixel.
+  cv::Mat readAov(Aov aov) const;
+
+  /// The resolved cluster buffer of the last render(), buffer resolution,
+  /// top row first, CV_32FC4 each: position (xyz eye, own count), normal
+  /// (xyz, variation), e1 (xyz, anisotropy), colour (rgb, valid),
+  /// eigenvalues (ascending, points).
+  std::vector<cv::Mat> readClusterBuffer() const;
+
+  /// True when the context offers OpenGL 4.3 (the compute point path).
+  bool computeAvailable() const;
+
+  /// The sampling interval in use (the cloud's, or estimated when it had none).
+  double samplingInterval() const;
 
  private:
   struct Impl;

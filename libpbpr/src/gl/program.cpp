@@ -45,6 +45,11 @@ std::string_view embeddedShader(std::string_view fileName) {
 std::string ShaderSource::assemble() const {
   std::string out = "#version " + std::to_string(glslVersion) + " core\n";
   for (const auto& [name, value] : defines) out += "#define " + name + " " + value + "\n";
+  for (const std::string& inc : includes) {
+    out += "#line 1\n";
+    out += embeddedShader(inc);
+    out += "\n";
+  }
   out += "#line 1\n";
   out += embeddedShader(file);
   return out;
@@ -109,6 +114,7 @@ void Program::set(const char* name, int v) const {
 void Program::set(const char* name, const glm::vec2& v) const {
   glUniform2fv(uniform(name), 1, glm::value_ptr(v));
 }
+void Program::set(const char* name, const glm::ivec2& v) const { glUniform2iv(uniform(name), 1, glm::value_ptr(v)); }
 void Program::set(const char* name, const glm::vec3& v) const {
   glUniform3fv(uniform(name), 1, glm::value_ptr(v));
 }

@@ -17,12 +17,14 @@ namespace pbpr::gl {
 /// The text of an embedded shader file; throws GlError when unknown.
 std::string_view embeddedShader(std::string_view fileName);
 
-/// One stage's source: the #version line, #defines, then the file.
+/// One stage's source: the #version line, #defines, the included files,
+/// then the file.
 struct ShaderSource {
   GLenum stage;      ///< GL_VERTEX_SHADER, GL_FRAGMENT_SHADER, ...
   std::string file;  ///< embedded file name, e.g. "points.vert"
   std::vector<std::pair<std::string, std::string>> defines{};
   int glslVersion = 330;  ///< 330 for the baseline, 430 for compute
+  std::vector<std::string> includes{};  ///< embedded files placed before `file` (e.g. common.glsl)
 
   std::string assemble() const;
 };
@@ -42,6 +44,7 @@ class Program {
   void set(const char* name, float v) const;
   void set(const char* name, int v) const;
   void set(const char* name, const glm::vec2& v) const;
+  void set(const char* name, const glm::ivec2& v) const;
   void set(const char* name, const glm::vec3& v) const;
   void set(const char* name, const glm::vec4& v) const;
   void set(const char* name, const glm::mat4& v) const;

@@ -1,0 +1,94 @@
+#pragma once
+// Pass one of the paper: enhanced image-based point rendering (E-IBPR).
+//
+//   1. visibility   points -> buffer of (W/s) x (H/s): nearest eye depth per pixel
+//   2. moments      points within gamma of that depth -> count, sum q, sum q q^T,
+//                   sum colour per pixel, q relative to the pixel's visible point
+//   3. PCA resolve  k x k neighbourhood within gamma -> mean, normal (toward the
+//                   eye), principal direction e1, eigenvalues, colour, count
+//   4. surface      the buffer magnified to W x H as a mesh where neighbouring
+//                   depths differ by less than gamma, plus splats behind it on
+//                   edges (|n.v| < tau) and silhouettes; Blinn-Phong headlight
+//
+// Steps 1 and 2 run on one of two point paths: raster (OpenGL 3.3: GL_POINTS,
+// depth test, additive float blending) or compute (OpenGL 4.3: atomics on
+// 32-bit fixed point, order-independent).
+
+#include <glm/glm.hpp>
+#include <opencv2/core.hpp>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace pbpr {
+
+enum class NormalMode { Pca, Average };
+enum class SurfaceMode { Hybrid, Mesh, Splats };
+enum class PointPath { Auto, Raster, Compute };
+enum class Aov { Color, Normal, Depth, E1, Count };
+
+std::string_view toString(NormalMode m);
+std::string_view toString(SurfaceMode m);
+std::string_view toString(PointPath m);
+std::string_view toString(Aov a);
+/// Parsers; each throws UsageError naming the valid choices.
+NormalMode parseNormalMode(std::string_view s);
+SurfaceMode parseSurfaceMode(std::string_view s);
+PointPath parsePointPath(std::string_view s);
+Aov parseAov(std::string_view s);
+
+struct EibprSettings {
+  int width = 512;
+  int height = 512;
+  /// Buffer ratio s (screen / buffer size). <= 0: automatic, so that a buffer
+  /// pixel at the cloud's centre spans `autoSamples` sampling intervals.
+  float bufferRatio = 0.0f;
+  float autoSamples = 2.5f;
+  /// Depth threshold gamma, world units. <= 0: gammaFactor x sampling interval.
+  float gamma = 0.0f;
+  float gammaFactor = 3.0f;
+  int neighbourhood = 3;    ///< k of the k x k PCA neighbourhood (odd, 1..7)
+  float edgeTau = 0.3f;     ///< |n.v| below this is an "edge": splats there
+  float splatScale = 1.0f;  ///< splat radius in buffer-pixel footprints
+  NormalMode normals = NormalMode::Pca;
+  SurfaceMode surface = SurfaceMode::Hybrid;
+  PointPath pointPath = PointPath::Auto;
+
+  glm::vec3 background{1.0f, 1.0f, 1.0f};
+  glm::vec3 materialColor{0.80f, 0.62f, 0.42f};  ///< when the cloud has no colour
+  float ambient = 0.18f;
+  float diffuse = 0.82f;
+  float specular = 0.18f;
+  float shininess = 32.0f;
+
+  bool profile = false;  ///< glFinish around each pass: per-pass times in the frame
+
+  /// Throws UsageError for values outside their ranges.
+  void validate() const;
+};
+
+/// What a frame cost and which parameters it ran with.
+struct FrameStats {
+  std::vector<std::pair<std::string, double>> passMs;  ///< when profiling
+  double totalMs = 0.0;
+  PointPath pointPath = PointPath::Raster;
+  int pointDraws = 0;  ///< times the points were submitted this frame
+  float bufferRatio = 0.0f;
+  float gamma = 0.0f;
+  int bufferWidth = 0;
+  int bufferHeight = 0;
+};
+
+/// One frame's outputs, all width x height, top row first.
+struct Frame {
+  cv::Mat color;  ///< CV_8UC3 (BGR)
+  FrameStats stats;
+};
+
+/// Encodes AOVs as files hold them: normal and e1 as 16-bit RGB = (v + 1) / 2
+/// (CV_16UC3 in OpenCV's BGR order), depth as CV_32FC1 linear eye depth,
+/// count as CV_16UC1; background 0.
+cv::Mat encodeAov(Aov aov, const cv::Mat& raw);
+
+}  // namespace pbpr

@@ -1,0 +1,123 @@
+#include "passes/surface_passes.h"
+
+#include "gl/check.h"
+
+namespace pbpr {
+
+PcaResolvePass::PcaResolvePass()
+    : program_({{GL_VERTEX_SHADER, "fullscreen.vert"},
+                {GL_FRAGMENT_SHADER, "resolve.frag", {}, 330, {"common.glsl"}}}) {}
+
+void PcaResolvePass::execute(ClusterBuffer& buffer, const ResolveParams& params) const {
+  buffer.resolved.bind();
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  program_.use();
+  const char* names[5] = {"uVisible", "uM0", "uM1", "uM2", "uM3"};
+  const GLuint textures[5] = {buffer.visibility.color(0).id(), buffer.moments.color(0).id(),
+                              buffer.moments.color(1).id(), buffer.moments.color(2).id(),
+                              buffer.moments.color(3).id()};
+  for (int i = 0; i < 5; ++i) {
+    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
+    glBindTexture(GL_TEXTURE_2D, textures[i]);
+    program_.set(names[i], i);
+  }
+  program_.set("uGamma", params.gamma);
+  program_.set("uBufferSize", glm::vec2(buffer.width, buffer.height));
+  program_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
+  program_.set("uRadius", (params.neighbourhood - 1) / 2);
+  program_.set("uNormalMode", params.normals == NormalMode::Average ? 1 : 0);
+  glBindVertexArray(empty_.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  PBPR_GL_CHECK("the PCA resolve pass");
+}
+
+SurfacePass::SurfacePass()
+    : mesh_({{GL_VERTEX_SHADER, "mesh.vert", {}, 330, {"common.glsl"}},
+             {GL_FRAGMENT_SHADER, "surface.frag"}}),
+      splats_({{GL_VERTEX_SHADER, "splat.vert", {}, 330, {"common.glsl"}},
+               {GL_GEOMETRY_SHADER, "splat.geom"},
+               {GL_FRAGMENT_SHADER, "surface.frag", {{"SPLAT", "1"}}}}),
+      pointSprites_({{GL_VERTEX_SHADER, "pointsplat.vert"},
+                     {GL_FRAGMENT_SHADER, "surface.frag", {{"POINT_SPRITE", "1"}}}}) {}
+
+void SurfacePass::bindResolved(const gl::Program& program, const ClusterBuffer& buffer) const {
+  const char* names[4] = {"uPosition", "uNormal", "uE1", "uColor"};
+  for (int i = 0; i < 4; ++i) {
+    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
+    glBindTexture(GL_TEXTURE_2D, buffer.resolved.color(static_cast<std::size_t>(i)).id());
+    program.set(names[i], i);
+  }
+  program.set("uBufferSize", glm::ivec2(buffer.width, buffer.height));
+}
+
+void SurfacePass::execute(const ClusterBuffer& buffer, const GpuPointCloud& cloud,
+                          ScreenTargets& targets, const SurfaceParams& params) const {
+  targets.surface.bind();
+  const float background[4] = {params.background.r, params.background.g, params.background.b, 1.0f};
+  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  glClearBufferfv(GL_COLOR, 0, background);
+  for (int i = 1; i < 5; ++i) glClearBufferfv(GL_COLOR, i, zero);
+  glClearDepth(1.0);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  const glm::vec2 footprint(2.0f / (params.projection[0][0] * static_cast<float>(buffer.width)),
+                            2.0f / (params.projection[1][1] * static_cast<float>(buffer.height)));
+
+  if (params.surface == SurfaceMode::Hybrid || params.surface == SurfaceMode::Mesh) {
+    mesh_.use();
+    bindResolved(mesh_, buffer);
+    mesh_.set("uProjection", params.projection);
+    mesh_.set("uGamma", params.gamma);
+    mesh_.set("uLighting", params.lighting);
+    glBindVertexArray(empty_.id());
+    if (buffer.width > 1 && buffer.height > 1) {
+      glDrawArrays(GL_TRIANGLES, 0, (buffer.width - 1) * (buffer.height - 1) * 6);
+    }
+    PBPR_GL_CHECK("the mesh of the surface pass");
+  }
+  if (params.surface == SurfaceMode::Hybrid) {
+    splats_.use();
+    bindResolved(splats_, buffer);
+    splats_.set("uProjection", params.projection);
+    splats_.set("uGamma", params.gamma);
+    splats_.set("uTau", params.edgeTau);
+    splats_.set("uAllPixels", 0);
+    splats_.set("uFootprintScale", footprint);
+    splats_.set("uSplatScale", params.splatScale);
+    splats_.set("uLighting", params.lighting);
+    glBindVertexArray(empty_.id());
+    glDrawArrays(GL_POINTS, 0, buffer.width * buffer.height * 2);
+    PBPR_GL_CHECK("the splats of the surface pass");
+  }
+  if (params.surface == SurfaceMode::Splats) {
+    pointSprites_.use();
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, buffer.resolved.color(1).id());
+    pointSprites_.set("uNormal", 0);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, buffer.resolved.color(2).id());
+    pointSprites_.set("uE1", 1);
+    pointSprites_.set("uBufferSize", glm::ivec2(buffer.width, buffer.height));
+    pointSprites_.set("uView", params.view);
+    pointSprites_.set("uProjection", params.projection);
+    pointSprites_.set("uHasColor", cloud.hasColor() ? 1 : 0);
+    pointSprites_.set("uMaterial", params.materialColor);
+    pointSprites_.set("uRadius", params.pointRadius);
+    pointSprites_.set("uViewportHeight", static_cast<float>(targets.surface.height()));
+    pointSprites_.set("uLighting", params.lighting);
+    glEnable(GL_PROGRAM_POINT_SIZE);
+    cloud.bind();
+    glDrawArrays(GL_POINTS, 0, cloud.count());
+    glDisable(GL_PROGRAM_POINT_SIZE);
+    PBPR_GL_CHECK("the point sprites of the splats baseline");
+  }
+  glBindVertexArray(0);
+}
+
+}  // namespace pbpr

@@ -1,0 +1,17 @@
+// Moments pass (raster path): the points again, each adding its moments to
+// the pixel it falls in when it lies within gamma of the visible depth.
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aColor;
+uniform mat4 uView;
+uniform mat4 uProjection;
+uniform int uHasColor;
+uniform vec3 uMaterial;
+out vec3 vEye;
+out vec3 vColor;
+void main() {
+  vec4 eye = uView * vec4(aPosition, 1.0);
+  vEye = eye.xyz;
+  vColor = uHasColor != 0 ? aColor : uMaterial;
+  gl_Position = uProjection * eye;
+  gl_PointSize = 1.0;
+}

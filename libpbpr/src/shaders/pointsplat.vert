@@ -1,0 +1,36 @@
+// The plain splatting baseline: every point as a round point sprite whose
+// size covers `uRadius` world units, shaded with the normal of the buffer
+// pixel it falls in (PCA of pass one) and its own colour.
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aColor;
+uniform mat4 uView;
+uniform mat4 uProjection;
+uniform int uHasColor;
+uniform vec3 uMaterial;
+uniform float uRadius;        // world units
+uniform float uViewportHeight;
+uniform sampler2D uNormal;    // resolved buffer
+uniform sampler2D uE1;
+uniform ivec2 uBufferSize;
+
+out vec3 vEye;
+out vec3 vNormal;
+out vec3 vE1;
+out vec3 vColor;
+out float vCount;
+
+void main() {
+  vec4 eye = uView * vec4(aPosition, 1.0);
+  vec4 clip = uProjection * eye;
+  gl_Position = clip;
+  vEye = eye.xyz;
+  vColor = uHasColor != 0 ? aColor : uMaterial;
+  vCount = 1.0;
+  float depth = max(-eye.z, 1e-6);
+  gl_PointSize = clamp(2.0 * uRadius * uProjection[1][1] * 0.5 * uViewportHeight / depth, 1.0, 64.0);
+  vec2 ndc = clip.xy / max(clip.w, 1e-12);
+  ivec2 pixel = clamp(ivec2((ndc * 0.5 + 0.5) * vec2(uBufferSize)), ivec2(0), uBufferSize - 1);
+  vec3 n = texelFetch(uNormal, pixel, 0).xyz;
+  vNormal = length(n) > 0.0 ? n : normalize(-eye.xyz);
+  vE1 = texelFetch(uE1, pixel, 0).xyz;
+}

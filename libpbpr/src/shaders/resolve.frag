@@ -1,0 +1,187 @@
+// PCA resolve: one fragment per buffer pixel. Sums the moments of the k x k
+// neighbourhood that lie within gamma in depth (each shifted from its own
+// reference point to this pixel's), forms the covariance and solves the 3x3
+// symmetric eigenproblem (cyclic Jacobi, fixed sweeps: deterministic).
+uniform sampler2D uVisible;
+uniform sampler2D uM0;
+uniform sampler2D uM1;
+uniform sampler2D uM2;
+uniform sampler2D uM3;
+uniform float uGamma;
+uniform vec2 uBufferSize;
+uniform vec2 uProjScale;
+uniform int uRadius;      // (k - 1) / 2
+uniform int uNormalMode;  // 0 PCA, 1 average (differences of neighbouring positions)
+
+layout(location = 0) out vec4 outPosition;  // eye xyz, own cluster count
+layout(location = 1) out vec4 outNormal;    // unit normal toward the eye, surface variation
+layout(location = 2) out vec4 outE1;        // principal direction, anisotropy
+layout(location = 3) out vec4 outColor;     // mean colour, valid (1) or empty (0)
+layout(location = 4) out vec4 outEigen;     // eigenvalues ascending, points in the neighbourhood
+
+float visibleAt(ivec2 p) {
+  if (any(lessThan(p, ivec2(0))) || any(greaterThanEqual(p, ivec2(uBufferSize)))) return 0.0;
+  return texelFetch(uVisible, p, 0).r;
+}
+
+void eigenSymmetric(mat3 a, out vec3 values, out mat3 vectors) {
+  vectors = mat3(1.0);
+  for (int sweep = 0; sweep < 6; ++sweep) {
+    for (int p = 0; p < 2; ++p) {
+      for (int q = p + 1; q < 3; ++q) {
+        float apq = a[q][p];
+        if (abs(apq) <= 1e-20 * (abs(a[p][p]) + abs(a[q][q])) + 1e-30) continue;
+        float theta = (a[q][q] - a[p][p]) / (2.0 * apq);
+        float t = (theta >= 0.0 ? 1.0 : -1.0) / (abs(theta) + sqrt(theta * theta + 1.0));
+        float c = inversesqrt(t * t + 1.0);
+        float s = t * c;
+        mat3 j = mat3(1.0);
+        j[p][p] = c;
+        j[q][q] = c;
+        j[q][p] = s;   // row p, column q
+        j[p][q] = -s;  // row q, column p
+        a = transpose(j) * a * j;
+        vectors = vectors * j;
+      }
+    }
+  }
+  values = vec3(a[0][0], a[1][1], a[2][2]);
+  // Ascending order, vectors along.
+  for (int i = 0; i < 2; ++i) {
+    for (int k = 0; k < 2 - i; ++k) {
+      if (values[k] > values[k + 1]) {
+        float tv = values[k];
+        values[k] = values[k + 1];
+        values[k + 1] = tv;
+        vec3 tc = vectors[k];
+        vectors[k] = vectors[k + 1];
+        vectors[k + 1] = tc;
+      }
+    }
+  }
+}
+
+vec3 anyPerpendicular(vec3 n) {
+  vec3 a = abs(n.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+  return normalize(cross(a, n));
+}
+
+// The pixel's own cluster centroid (eye space); false when it has no points.
+bool centroidAt(ivec2 p, float referenceDepth, out vec3 result) {
+  float d = visibleAt(p);
+  if (d <= 0.0 || abs(d - referenceDepth) > uGamma) return false;
+  vec4 m0 = texelFetch(uM0, p, 0);
+  if (m0.w <= 0.0) return false;
+  result = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uProjScale) + m0.xyz / m0.w;
+  return true;
+}
+
+void main() {
+  ivec2 c = ivec2(gl_FragCoord.xy);
+  float dc = visibleAt(c);
+  bool own = dc > 0.0;
+  if (!own) {
+    // A hole in the buffer (no point landed here): fill it from the
+    // neighbourhood when it is surrounded, so that sparse spots do not
+    // become holes in the image; the silhouette does not grow (5 of 8).
+    int valid = 0;
+    float nearest = 1e30;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        float d = visibleAt(c + ivec2(dx, dy));
+        if (d > 0.0) {
+          ++valid;
+          nearest = min(nearest, d);
+        }
+      }
+    }
+    if (valid < 5) {
+      outPosition = vec4(0.0);
+      outNormal = vec4(0.0);
+      outE1 = vec4(0.0);
+      outColor = vec4(0.0);
+      outEigen = vec4(0.0);
+      return;
+    }
+    dc = nearest;
+  }
+  vec3 refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uProjScale);
+  int radius = own ? uRadius : max(uRadius, 1);
+
+  float n = 0.0;
+  vec3 s1 = vec3(0.0);
+  mat3 s2 = mat3(0.0);
+  vec3 colour = vec3(0.0);
+  for (int dy = -radius; dy <= radius; ++dy) {
+    for (int dx = -radius; dx <= radius; ++dx) {
+      ivec2 p = c + ivec2(dx, dy);
+      float d = visibleAt(p);
+      if (d <= 0.0 || abs(d - dc) > uGamma) continue;
+      vec4 m0 = texelFetch(uM0, p, 0);
+      if (m0.w <= 0.0) continue;
+      vec4 m1 = texelFetch(uM1, p, 0);
+      vec4 m2 = texelFetch(uM2, p, 0);
+      vec4 m3 = texelFetch(uM3, p, 0);
+      vec3 delta = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uProjScale) - refc;
+      vec3 S1 = m0.xyz;
+      mat3 S2 = mat3(m1.x, m1.w, m2.x, m1.w, m1.y, m2.y, m2.x, m2.y, m1.z);
+      s1 += S1 + m0.w * delta;
+      s2 += S2 + outerProduct(S1, delta) + outerProduct(delta, S1) + m0.w * outerProduct(delta, delta);
+      n += m0.w;
+      colour += vec3(m2.z, m2.w, m3.x);
+    }
+  }
+  if (n <= 0.0) {
+    outPosition = vec4(0.0);
+    outNormal = vec4(0.0);
+    outE1 = vec4(0.0);
+    outColor = vec4(0.0);
+    outEigen = vec4(0.0);
+    return;
+  }
+  vec3 mean = s1 / n;
+  mat3 cov = s2 / n - outerProduct(mean, mean);
+  float trace = cov[0][0] + cov[1][1] + cov[2][2];
+
+  vec3 ownCentroid;
+  vec3 position = centroidAt(c, dc, ownCentroid) ? ownCentroid : refc + mean;
+  vec3 toEye = normalize(-position);
+
+  vec3 values = vec3(0.0);
+  vec3 normal = toEye;
+  vec3 e1 = anyPerpendicular(toEye);
+  if (n >= 3.0 && trace > 0.0 && !isnan(trace) && !isinf(trace)) {
+    mat3 vectors;
+    eigenSymmetric(cov / trace, values, vectors);  // scale-free: trace 1
+    values = max(values, vec3(0.0));
+    if (values.y > 1e-5 * values.z) {  // a spread in two directions: a surface
+      normal = normalize(vectors[0]);
+      e1 = normalize(vectors[2]);
+    }
+    values *= trace;
+  }
+  if (uNormalMode == 1) {
+    // The older estimate: central differences of neighbouring centroids.
+    vec3 l, r, u, d;
+    bool hasL = centroidAt(c + ivec2(-1, 0), dc, l);
+    bool hasR = centroidAt(c + ivec2(1, 0), dc, r);
+    bool hasD = centroidAt(c + ivec2(0, -1), dc, d);
+    bool hasU = centroidAt(c + ivec2(0, 1), dc, u);
+    vec3 dx = (hasR ? r : position) - (hasL ? l : position);
+    vec3 dy = (hasU ? u : position) - (hasD ? d : position);
+    vec3 cr = cross(dx, dy);
+    if ((hasL || hasR) && (hasU || hasD) && length(cr) > 0.0) {
+      normal = normalize(cr);
+      e1 = normalize(dx);
+    } else {
+      normal = toEye;
+    }
+  }
+  if (dot(normal, toEye) < 0.0) normal = -normal;
+  float sum = values.x + values.y + values.z;
+  outPosition = vec4(position, own ? texelFetch(uM0, c, 0).w : 0.0);
+  outNormal = vec4(normal, sum > 0.0 ? values.x / sum : 0.0);
+  outE1 = vec4(e1, values.z > 0.0 ? (values.z - values.y) / values.z : 0.0);
+  outColor = vec4(colour / n, 1.0);
+  outEigen = vec4(values, n);
+}

@@ -1,0 +1,40 @@
+// Shading of pass one's surface (mesh, splats, point sprites) and its AOVs:
+// a Blinn-Phong headlight (the light at the eye) times the surface colour.
+in vec3 vEye;
+in vec3 vNormal;
+in vec3 vE1;
+in vec3 vColor;
+in float vCount;
+#if defined(SPLAT)
+in vec2 vDisc;
+#endif
+
+uniform vec4 uLighting;  // ambient, diffuse, specular, shininess
+
+layout(location = 0) out vec4 outColor;
+layout(location = 1) out vec4 outNormal;  // eye-space unit normal, 1
+layout(location = 2) out vec4 outDepth;   // linear eye depth
+layout(location = 3) out vec4 outE1;      // principal direction, 1
+layout(location = 4) out vec4 outCount;   // cluster count
+
+void main() {
+#if defined(SPLAT)
+  if (dot(vDisc, vDisc) > 1.0) discard;
+#elif defined(POINT_SPRITE)
+  vec2 d = gl_PointCoord * 2.0 - 1.0;
+  if (dot(d, d) > 1.0) discard;
+#endif
+  vec3 v = normalize(-vEye);
+  vec3 n = length(vNormal) > 0.0 ? normalize(vNormal) : v;
+  if (dot(n, v) < 0.0) n = -n;  // interpolation may tip a grazing normal over
+  float ndotv = max(dot(n, v), 0.0);
+  // With the light at the eye, the half vector is the view vector.
+  float shade = uLighting.x + uLighting.y * ndotv;
+  float spec = uLighting.z * pow(ndotv, uLighting.w);
+  outColor = vec4(clamp(vColor * shade + vec3(spec), 0.0, 1.0), 1.0);
+  outNormal = vec4(n, 1.0);
+  outDepth = vec4(-vEye.z, 0.0, 0.0, 1.0);
+  vec3 e1 = length(vE1) > 0.0 ? normalize(vE1 - dot(vE1, n) * n + 1e-12 * n) : vec3(0.0);
+  outE1 = vec4(e1, 1.0);
+  outCount = vec4(vCount, 0.0, 0.0, 1.0);
+}
