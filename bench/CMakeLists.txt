@@ -1,0 +1,1 @@
+# pbpr-bench: being written.
