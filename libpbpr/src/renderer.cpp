@@ -164,7 +164,10 @@ Frame Renderer::render(const Camera& cameraIn, const EibprSettings& settings) {
   if (settings.pointPath == PointPath::Compute && !s.info.hasCompute) {
     throw UsageError("the compute point path needs OpenGL 4.3; this context has " + s.info.version);
   }
-  if (settings.pointPath != PointPath::Raster && s.info.hasCompute && s.computePoints) {
+  if (settings.pointPath != PointPath::Raster && s.info.hasCompute && !s.computePoints) {
+    s.computePoints = std::make_unique<ComputePointPasses>();
+  }
+  if (settings.pointPath != PointPath::Raster && s.info.hasCompute) {
     points = s.computePoints.get();
     stats.pointPath = PointPath::Compute;
   }

@@ -3,6 +3,7 @@
 #include <pbpr/error.h>
 
 #include <limits>
+#include <vector>
 
 #include "gl/check.h"
 
@@ -20,7 +21,11 @@ GpuPointCloud::GpuPointCloud(const PointCloud& cloud)
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
   if (hasColor_) {
     colors_ = gl::Buffer();
-    colors_.setData(GL_ARRAY_BUFFER, cloud.colors.data(), cloud.size() * sizeof(glm::u8vec3));
+    // Padded to whole 32-bit words: the compute path reads it as uints.
+    const std::size_t bytes = (cloud.size() * 3 + 3) / 4 * 4;
+    std::vector<glm::u8vec3> padded(cloud.colors);
+    padded.resize(cloud.size() + 1, glm::u8vec3(0));  // >= bytes
+    colors_.setData(GL_ARRAY_BUFFER, padded.data(), bytes);
     glEnableVertexAttribArray(1);
     glVertexAttribPointer(1, 3, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(glm::u8vec3), nullptr);
   } else {

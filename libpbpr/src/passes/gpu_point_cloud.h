@@ -15,6 +15,11 @@ class GpuPointCloud {
   void bind() const { glBindVertexArray(vao_.id()); }
   GLsizei count() const { return count_; }
   bool hasColor() const { return hasColor_; }
+  /// The vertex buffers, for the compute path to bind as storage buffers:
+  /// positions as 3 floats a point; colours as 3 bytes a point, padded to
+  /// a whole number of 32-bit words (0 when the cloud has no colour).
+  GLuint positionBuffer() const { return positions_.id(); }
+  GLuint colorBuffer() const { return colors_.id(); }
 
  private:
   gl::VertexArray vao_;

@@ -58,4 +58,91 @@ void RasterPointPasses::run(const GpuPointCloud& cloud, const PointPassParams& p
   mark("moments");
 }
 
+namespace {
+gl::ShaderSource computeStage(const char* file) {
+  return {GL_COMPUTE_SHADER, file, {}, 430, {"common.glsl", "point_compute.glsl"}};
+}
+constexpr int kMomentsPerPixel = 13;
+constexpr GLuint kGroup = 256;
+}  // namespace
+
+ComputePointPasses::ComputePointPasses()
+    : visibility_({computeStage("visibility.comp")}),
+      moments_({computeStage("moments.comp")}),
+      store_({computeStage("moments_store.comp")}) {}
+
+void ComputePointPasses::resize(int pixels) {
+  if (pixels == pixels_) return;
+  depths_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, static_cast<std::size_t>(pixels) * 4, GL_DYNAMIC_COPY);
+  counts_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, static_cast<std::size_t>(pixels) * 4, GL_DYNAMIC_COPY);
+  maxCount_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, 4, GL_DYNAMIC_COPY);
+  momentSums_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, static_cast<std::size_t>(pixels) * 4 * kMomentsPerPixel,
+                        GL_DYNAMIC_COPY);
+  pixels_ = pixels;
+}
+
+void ComputePointPasses::run(const GpuPointCloud& cloud, const PointPassParams& params, ClusterBuffer& buffer,
+                             const PassMark& mark) {
+  const int pixels = buffer.width * buffer.height;
+  resize(pixels);
+  const GLuint empty = 0xffffffffu;
+  const GLuint zero = 0;
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, depths_.id());
+  glClearBufferData(GL_SHADER_STORAGE_BUFFER, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &empty);
+  for (GLuint b : {counts_.id(), maxCount_.id(), momentSums_.id()}) {
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, b);
+    glClearBufferData(GL_SHADER_STORAGE_BUFFER, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+  }
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cloud.positionBuffer());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, cloud.hasColor() ? cloud.colorBuffer() : cloud.positionBuffer());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, depths_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, counts_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, maxCount_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, momentSums_.id());
+
+  const glm::ivec2 size(buffer.width, buffer.height);
+  const glm::vec2 footprint(2.0f / (params.projection[0][0] * static_cast<float>(buffer.width)),
+                            2.0f / (params.projection[1][1] * static_cast<float>(buffer.height)));
+  const GLuint count = static_cast<GLuint>(cloud.count());
+  const GLuint groups = (count + kGroup - 1) / kGroup;
+
+  // 1. Visibility.
+  visibility_.use();
+  visibility_.set("uView", params.view);
+  visibility_.set("uProjection", params.projection);
+  visibility_.set("uBufferSize", size);
+  glUniform1ui(visibility_.uniform("uPointCount"), count);
+  if (groups > 0) glDispatchCompute(groups, 1, 1);
+  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+  PBPR_GL_CHECK("the compute visibility pass");
+  mark("visibility");
+
+  // 2. Moments, then into the textures the resolve reads.
+  moments_.use();
+  moments_.set("uView", params.view);
+  moments_.set("uProjection", params.projection);
+  moments_.set("uBufferSize", size);
+  glUniform1ui(moments_.uniform("uPointCount"), count);
+  moments_.set("uGamma", params.gamma);
+  moments_.set("uFootprintPerDepth", footprint);
+  moments_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
+  moments_.set("uHasColor", cloud.hasColor() ? 1 : 0);
+  moments_.set("uMaterial", params.materialColor);
+  if (groups > 0) glDispatchCompute(groups, 1, 1);
+  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+
+  store_.use();
+  store_.set("uBufferSize", size);
+  store_.set("uGamma", params.gamma);
+  store_.set("uFootprintPerDepth", footprint);
+  glBindImageTexture(0, buffer.visibility.color(0).id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
+  for (GLuint i = 0; i < 4; ++i) {
+    glBindImageTexture(1 + i, buffer.moments.color(i).id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+  }
+  glDispatchCompute((static_cast<GLuint>(pixels) + kGroup - 1) / kGroup, 1, 1);
+  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+  PBPR_GL_CHECK("the compute moments pass");
+  mark("moments");
+}
+
 }  // namespace pbpr

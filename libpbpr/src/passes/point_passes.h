@@ -40,4 +40,23 @@ class RasterPointPasses final : public PointPasses {
   gl::Program moments_;
 };
 
+class ComputePointPasses final : public PointPasses {
+ public:
+  ComputePointPasses();
+  void run(const GpuPointCloud& cloud, const PointPassParams& params, ClusterBuffer& buffer,
+           const PassMark& mark) override;
+  int pointDraws() const override { return 2; }
+
+ private:
+  void resize(int pixels);
+  gl::Program visibility_;
+  gl::Program moments_;
+  gl::Program store_;
+  gl::Buffer depths_;
+  gl::Buffer counts_;
+  gl::Buffer maxCount_;
+  gl::Buffer momentSums_;
+  int pixels_ = 0;
+};
+
 }  // namespace pbpr

@@ -1,0 +1,51 @@
+// Moments, compute path: each point within gamma of its pixel's visible
+// depth adds count, q, q q^T and colour as 32-bit fixed point (q relative to
+// the pixel's visible point, scaled by the bound L), so that the sums do not
+// depend on the order the threads run in.
+uniform float uGamma;
+uniform vec2 uFootprintPerDepth;
+uniform vec2 uProjScale;
+uniform int uHasColor;
+uniform vec3 uMaterial;
+
+vec3 colourOf(uint i) {
+  if (uHasColor == 0) return uMaterial;
+  vec3 c;
+  for (uint k = 0u; k < 3u; ++k) {
+    uint byteIndex = 3u * i + k;
+    uint word = colours[byteIndex >> 2u];
+    c[k] = float((word >> ((byteIndex & 3u) * 8u)) & 0xffu) / 255.0;
+  }
+  return c;
+}
+
+void main() {
+  uint i = gl_GlobalInvocationID.x;
+  if (i >= uPointCount) return;
+  vec3 eye;
+  int pixel;
+  if (!projectPoint(i, eye, pixel)) return;
+  float visible = uintBitsToFloat(depths[pixel]);
+  if (-eye.z > visible + uGamma) return;
+  ivec2 px = ivec2(pixel % uBufferSize.x, pixel / uBufferSize.x);
+  vec3 ref = eyeOnPixelRay(vec2(px) + 0.5, visible, vec2(uBufferSize), uProjScale);
+  float bound = momentBound(visible, uGamma, uFootprintPerDepth, vec2(uBufferSize));
+  vec3 q = clamp((eye - ref) / bound, vec3(-1.0), vec3(1.0));
+  float scale = exp2(float(fixedPointBits(2u * maxCount)));
+  float colourScale = exp2(float(min(fixedPointBits(2u * maxCount), 8)));
+  vec3 c = colourOf(i);
+  int base = pixel * kMomentsPerPixel;
+  atomicAdd(moments[base + 0], 1);
+  atomicAdd(moments[base + 1], int(round(q.x * scale)));
+  atomicAdd(moments[base + 2], int(round(q.y * scale)));
+  atomicAdd(moments[base + 3], int(round(q.z * scale)));
+  atomicAdd(moments[base + 4], int(round(q.x * q.x * scale)));
+  atomicAdd(moments[base + 5], int(round(q.y * q.y * scale)));
+  atomicAdd(moments[base + 6], int(round(q.z * q.z * scale)));
+  atomicAdd(moments[base + 7], int(round(q.x * q.y * scale)));
+  atomicAdd(moments[base + 8], int(round(q.x * q.z * scale)));
+  atomicAdd(moments[base + 9], int(round(q.y * q.z * scale)));
+  atomicAdd(moments[base + 10], int(round(c.r * colourScale)));
+  atomicAdd(moments[base + 11], int(round(c.g * colourScale)));
+  atomicAdd(moments[base + 12], int(round(c.b * colourScale)));
+}

@@ -1,0 +1,50 @@
+// Shared by the compute point passes: the points (the vertex buffers bound
+// as storage buffers), the per-pixel storage of the buffer, and the
+// projection of a point to its buffer pixel, matching what GL_POINTS of
+// size 1 rasterize to.
+layout(local_size_x = 256) in;
+
+layout(std430, binding = 0) readonly buffer Positions { float positions[]; };
+layout(std430, binding = 1) readonly buffer Colours { uint colours[]; };  // RGB8 packed, 3 bytes a point
+layout(std430, binding = 2) buffer Depths { uint depths[]; };             // float bits of eye depth; ~0u empty
+layout(std430, binding = 3) buffer Counts { uint counts[]; };             // every point per pixel (a bound)
+layout(std430, binding = 4) buffer MaxCount { uint maxCount; };
+layout(std430, binding = 5) buffer Moments { int moments[]; };            // 13 per pixel
+
+uniform mat4 uView;
+uniform mat4 uProjection;
+uniform ivec2 uBufferSize;
+uniform uint uPointCount;
+
+const uint kEmpty = 0xffffffffu;
+const int kMomentsPerPixel = 13;
+
+// Eye position and pixel index of point i; false when it is clipped.
+bool projectPoint(uint i, out vec3 eye, out int pixel) {
+  vec3 p = vec3(positions[3u * i], positions[3u * i + 1u], positions[3u * i + 2u]);
+  eye = (uView * vec4(p, 1.0)).xyz;
+  vec4 clip = uProjection * vec4(eye, 1.0);
+  if (clip.w <= 0.0) return false;
+  vec3 ndc = clip.xyz / clip.w;
+  if (any(lessThan(ndc, vec3(-1.0))) || any(greaterThan(ndc, vec3(1.0)))) return false;
+  ivec2 px = ivec2(floor((ndc.xy * 0.5 + 0.5) * vec2(uBufferSize)));
+  px = clamp(px, ivec2(0), uBufferSize - 1);
+  pixel = px.y * uBufferSize.x + px.x;
+  return true;
+}
+
+// The fixed-point scale: every sum of quantities in [-1, 1] over at most
+// maxCount points stays below 2^30, so 32-bit atomics cannot overflow.
+int fixedPointBits(uint maxPoints) {
+  int bits = 30 - int(ceil(log2(float(max(maxPoints, 1u)) + 0.5)));
+  return clamp(bits, 0, 20);
+}
+
+// The bound L on |q| per component for a pixel whose visible depth is
+// `visible`: half a footprint at the far end of the gamma slab, plus the
+// ray's lateral drift over gamma, plus gamma in depth.
+float momentBound(float visible, float gamma, vec2 footprintPerDepth, vec2 bufferSize) {
+  float footprint = max(footprintPerDepth.x, footprintPerDepth.y) * (visible + gamma);
+  float drift = gamma * (1.0 + max(footprintPerDepth.x * bufferSize.x, footprintPerDepth.y * bufferSize.y));
+  return footprint + drift + gamma;
+}
