@@ -31,7 +31,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
-find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search filters surface)
+find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search filters surface features)
 
 add_subdirectory(third_party/glad)
 add_subdirectory(libpbpr)

@@ -18,6 +18,7 @@ set(PBPR_SHADERS
   src/shaders/splat.geom
   src/shaders/pointsplat.vert
   src/shaders/surface.frag
+  src/shaders/refmesh.vert
   src/shaders/point_compute.glsl
   src/shaders/visibility.comp
   src/shaders/moments.comp

@@ -39,7 +39,9 @@ struct Renderer::Impl {
   Bounds bounds;
   BoundingSphere sphere{glm::vec3(0.0f), 1.0f};  // for an empty renderer: the unit sphere
   double samplingInterval = 0.0;
+  glm::dvec3 origin{0.0};
   gl::Framebuffer target{gl::NoCreate};
+  std::unique_ptr<gl::Program> meshProgram;
 
   // E-IBPR, created on first use.
   std::unique_ptr<RasterPointPasses> rasterPoints;
@@ -67,6 +69,7 @@ void Renderer::setPointCloud(const PointCloud& cloud) {
   impl_->bounds = cloud.bounds();
   impl_->sphere = cloud.empty() ? BoundingSphere{glm::vec3(0.0f), 1.0f} : cloud.boundingSphere();
   impl_->samplingInterval = cloud.samplingInterval;
+  impl_->origin = cloud.origin;
   if (impl_->samplingInterval <= 0.0 && cloud.size() >= 2) {
     PointCloud copy = cloud;
     impl_->samplingInterval = computeSamplingInterval(copy);
@@ -206,6 +209,60 @@ Frame Renderer::render(const Camera& cameraIn, const EibprSettings& settings) {
   cv::cvtColor(s.screen->surface.readColor8(0), frame.color, cv::COLOR_BGRA2BGR);
   mark("readback");
   stats.totalMs = msBetween(start, Clock::now());
+  return frame;
+}
+
+Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn, const EibprSettings& settings) {
+  settings.validate();
+  cameraIn.validate();
+  Impl& s = *impl_;
+  s.context.makeCurrent();
+  const auto start = Clock::now();
+  const Camera camera = cameraIn.withClipPlanesFor(s.sphere.centre, s.sphere.radius);
+  const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
+  if (!s.screen || s.screen->surface.width() != settings.width || s.screen->surface.height() != settings.height) {
+    s.screen = std::make_unique<ScreenTargets>(settings.width, settings.height);
+  }
+  if (!s.meshProgram) {
+    s.meshProgram = std::make_unique<gl::Program>(std::vector<gl::ShaderSource>{
+        {GL_VERTEX_SHADER, "refmesh.vert"}, {GL_FRAGMENT_SHADER, "surface.frag", {{"FLAT_NORMAL", "1"}}}});
+  }
+  // Into the cloud's local frame, as render() draws.
+  std::vector<glm::vec3> local;
+  local.reserve(mesh.vertices.size());
+  for (const glm::vec3& v : mesh.vertices) local.emplace_back(glm::dvec3(v) - s.origin);
+  gl::VertexArray vao;
+  gl::Buffer vertices;
+  gl::Buffer indices;
+  glBindVertexArray(vao.id());
+  vertices.setData(GL_ARRAY_BUFFER, local.data(), local.size() * sizeof(glm::vec3));
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
+  indices.setData(GL_ELEMENT_ARRAY_BUFFER, mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
+
+  s.screen->surface.bind();
+  const float background[4] = {settings.background.r, settings.background.g, settings.background.b, 1.0f};
+  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  glClearBufferfv(GL_COLOR, 0, background);
+  for (int i = 1; i < 5; ++i) glClearBufferfv(GL_COLOR, i, zero);
+  glClearDepth(1.0);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  const gl::Program& p = *s.meshProgram;
+  p.use();
+  p.set("uView", camera.view());
+  p.set("uProjection", camera.projection(aspect));
+  p.set("uMaterial", settings.materialColor);
+  p.set("uLighting", glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess));
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.triangles.size() * 3), GL_UNSIGNED_INT, nullptr);
+  glBindVertexArray(0);
+  PBPR_GL_CHECK("drawing a reference mesh");
+  Frame frame;
+  cv::cvtColor(s.screen->surface.readColor8(0), frame.color, cv::COLOR_BGRA2BGR);
+  frame.stats.totalMs = msBetween(start, Clock::now());
   return frame;
 }
 

@@ -55,6 +55,10 @@ struct DenoiseStepReport {
 /// (computeSamplingInterval) when a distance-based step is on.
 std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& options);
 
+/// Per-point normals by PCL's NormalEstimation over the k nearest
+/// neighbours (unoriented; a reference to measure pass one against).
+std::vector<glm::vec3> estimateNormalsPcl(const PointCloud& cloud, int k = 16);
+
 /// Median nearest-neighbour distance within each scan (a PCL kd-tree per
 /// scan, queried on a deterministic subsample of at most `maxQueries` points
 /// per scan), stored in each ScanInfo and, pooled over scans, in

@@ -11,6 +11,7 @@
 #include <pbpr/denoise.h>
 #include <pbpr/point_cloud.h>
 
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,17 @@ struct LoadReport {
 /// .conf) and the problem; UsageError for an unknown builtin name.
 PointCloud loadInputs(const std::vector<std::string>& inputs, const LoadOptions& options = {},
                       LoadReport* report = nullptr);
+
+/// A triangle mesh (a reference surface such as Stanford's reconstruction).
+struct TriangleMesh {
+  std::vector<glm::vec3> vertices;
+  std::vector<glm::uvec3> triangles;
+  std::string name;
+};
+
+/// Reads the triangles of a mesh file (PLY or OBJ) through PCL; throws
+/// pbpr::Error naming the file when it has none or cannot be read.
+TriangleMesh loadMesh(const std::string& path);
 
 /// One input, no denoising.
 PointCloud loadInput(const std::string& input);

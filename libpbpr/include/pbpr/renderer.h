@@ -5,6 +5,7 @@
 #include <pbpr/camera.h>
 #include <pbpr/context.h>
 #include <pbpr/eibpr.h>
+#include <pbpr/io.h>
 #include <pbpr/point_cloud.h>
 
 #include <glm/glm.hpp>
@@ -51,6 +52,12 @@ class Renderer {
   /// the shaded image and the frame's figures; the AOVs stay readable
   /// through readAov() until the next render.
   Frame render(const Camera& camera, const EibprSettings& settings);
+
+  /// Draws a triangle mesh (world coordinates; e.g. loadMesh() of a
+  /// reconstruction) with face normals into the same targets and with the
+  /// same camera conventions, lighting and material as render(): the
+  /// reference that pass one is measured against. readAov() then reads it.
+  Frame renderMesh(const TriangleMesh& mesh, const Camera& camera, const EibprSettings& settings);
 
   /// An AOV of the last render(), width x height, top row first, raw:
   /// Color CV_8UC3 (BGR); Normal and E1 CV_32FC3 eye-space (x, y, z), zero

@@ -4,6 +4,7 @@
 #include <pbpr/denoise.h>
 #include <pbpr/error.h>
 #include <pcl/console/print.h>
+#include <pcl/features/normal_3d_omp.h>
 #include <pcl/filters/radius_outlier_removal.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
@@ -105,6 +106,21 @@ double computeSamplingInterval(PointCloud& cloud, std::size_t maxQueries) {
   }
   cloud.samplingInterval = median(pooled);
   return cloud.samplingInterval;
+}
+
+std::vector<glm::vec3> estimateNormalsPcl(const PointCloud& cloud, int k) {
+  if (k < 3) throw UsageError("normal estimation needs k >= 3");
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setInputCloud(toPcl(cloud));
+  ne.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
+  ne.setKSearch(k);
+  pcl::PointCloud<pcl::Normal> normals;
+  ne.compute(normals);
+  std::vector<glm::vec3> out;
+  out.reserve(normals.size());
+  for (const pcl::Normal& n : normals) out.emplace_back(n.normal_x, n.normal_y, n.normal_z);
+  return out;
 }
 
 std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& options) {

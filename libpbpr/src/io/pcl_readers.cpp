@@ -12,21 +12,26 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <cctype>
 #include <mutex>
+#include <pbpr/io.h>
+#include <pcl/PolygonMesh.h>
+#include <pcl/exceptions.h>
 
 #include "io/pcd_header.h"
 #include "io/ply_header.h"
 #include "io/raw_scan.h"
 
 namespace pbpr::io {
-namespace {
 
 // PCL prints to the console; the library reports through exceptions and the
 // load report instead.
-void quietPcl() {
+void quietPclConsole() {
   static std::once_flag once;
   std::call_once(once, [] { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); });
 }
+
+namespace {
 
 const pcl::PCLPointField* field(const pcl::PCLPointCloud2& blob, const char* name) {
   for (const auto& f : blob.fields) {
@@ -128,8 +133,9 @@ RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
 
 }  // namespace
 
+
 RawScan readPly(const std::string& path) {
-  quietPcl();
+  quietPclConsole();
   checkPlyFile(path);
   pcl::PCLPointCloud2 blob;
   pcl::PLYReader reader;
@@ -147,7 +153,7 @@ RawScan readPly(const std::string& path) {
 }
 
 RawScan readPcd(const std::string& path) {
-  quietPcl();
+  quietPclConsole();
   checkPcdFile(path);
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
@@ -162,7 +168,7 @@ RawScan readPcd(const std::string& path) {
 }
 
 RawScan readObj(const std::string& path) {
-  quietPcl();
+  quietPclConsole();
   pcl::PCLPointCloud2 blob;
   pcl::OBJReader reader;
   int result = -1;
@@ -176,3 +182,49 @@ RawScan readObj(const std::string& path) {
 }
 
 }  // namespace pbpr::io
+
+namespace pbpr {
+
+TriangleMesh loadMesh(const std::string& path) {
+  io::quietPclConsole();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such file");
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  pcl::PolygonMesh mesh;
+  int result = -1;
+  try {
+    if (ext == ".ply") {
+      io::checkPlyFile(path);
+      result = pcl::io::loadPLYFile(path, mesh);
+    } else if (ext == ".obj") {
+      pcl::OBJReader reader;
+      result = reader.read(path, mesh);
+    } else {
+      throw Error(path + ": meshes are read from .ply or .obj files");
+    }
+  } catch (const pcl::PCLException& e) {
+    throw Error(path + ": not a readable mesh (" + e.what() + ")");
+  }
+  if (result < 0) throw Error(path + ": not a readable mesh");
+  io::RawScan vertices = io::fromBlob(mesh.cloud, path);
+  TriangleMesh out;
+  out.name = path;
+  out.vertices.reserve(vertices.xyz.size());
+  for (const glm::dvec3& v : vertices.xyz) out.vertices.emplace_back(v);
+  if (vertices.droppedNonFinite > 0) throw Error(path + ": the mesh has non-finite vertices");
+  for (const pcl::Vertices& poly : mesh.polygons) {
+    // Fans for polygons with more than three corners.
+    for (std::size_t k = 2; k < poly.vertices.size(); ++k) {
+      const glm::uvec3 t(poly.vertices[0], poly.vertices[k - 1], poly.vertices[k]);
+      if (t.x >= out.vertices.size() || t.y >= out.vertices.size() || t.z >= out.vertices.size()) {
+        throw Error(path + ": a face refers to a vertex that does not exist");
+      }
+      out.triangles.push_back(t);
+    }
+  }
+  if (out.triangles.empty()) throw Error(path + ": the file has no faces");
+  return out;
+}
+
+}  // namespace pbpr

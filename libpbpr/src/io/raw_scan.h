@@ -24,6 +24,9 @@ struct RawScan {
   std::size_t droppedNonFinite = 0;  ///< NaN/Inf points dropped (empty range-grid cells not counted)
 };
 
+/// Silences PCL's console output (once per process).
+void quietPclConsole();
+
 /// PLY (ASCII or binary; Stanford range grids become rows/cols), PCD (after
 /// our own header check: PCL 1.13 crashes on some malformed files) and the
 /// vertices of OBJ files, through PCL. Throws pbpr::Error naming the file.

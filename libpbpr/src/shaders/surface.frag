@@ -25,7 +25,11 @@ void main() {
   if (dot(d, d) > 1.0) discard;
 #endif
   vec3 v = normalize(-vEye);
+#if defined(FLAT_NORMAL)
+  vec3 n = normalize(cross(dFdx(vEye), dFdy(vEye)));
+#else
   vec3 n = length(vNormal) > 0.0 ? normalize(vNormal) : v;
+#endif
   if (dot(n, v) < 0.0) n = -n;  // interpolation may tip a grazing normal over
   float ndotv = max(dot(n, v), 0.0);
   // With the light at the eye, the half vector is the view vector.

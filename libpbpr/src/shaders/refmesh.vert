@@ -1,0 +1,21 @@
+// A reference triangle mesh (e.g. Stanford's reconstruction) drawn into the
+// same targets as pass one's surface, for comparisons; the fragment stage
+// takes the face normal from the derivatives of the eye position.
+layout(location = 0) in vec3 aPosition;
+uniform mat4 uView;
+uniform mat4 uProjection;
+uniform vec3 uMaterial;
+out vec3 vEye;
+out vec3 vNormal;
+out vec3 vE1;
+out vec3 vColor;
+out float vCount;
+void main() {
+  vec4 eye = uView * vec4(aPosition, 1.0);
+  vEye = eye.xyz;
+  vNormal = vec3(0.0);
+  vE1 = vec3(0.0);
+  vColor = uMaterial;
+  vCount = 0.0;
+  gl_Position = uProjection * eye;
+}
