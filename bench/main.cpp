@@ -129,7 +129,9 @@ double median(std::vector<double> v) {
   return 0.5 * (lower + upper);
 }
 
-double rounded(double v, double step = 1e-3) { return std::round(v / step) * step; }
+double rounded(double v, double step = 1e-3) {
+  return std::round(v / step) * step;
+}
 
 std::string fixed(double v, int digits) {
   std::ostringstream out;
@@ -227,7 +229,7 @@ std::vector<Model> modelsFrom(const Args& args) {
     std::cerr << kProgram << ": --no-data: not measuring the bunny\n";
   } else {
     const std::filesystem::path conf =
-        std::filesystem::path(args.dataDir) / "bunny_scans" / "bun.conf";
+        (std::filesystem::path(args.dataDir) / "bunny_scans" / "bun.conf").lexically_normal();
     std::error_code ec;
     if (!args.dataDir.empty() && std::filesystem::is_regular_file(conf, ec)) {
       models.push_back({"bunny", conf.string()});
@@ -298,8 +300,8 @@ std::vector<std::string> ratioLines(const std::vector<Row>& rows) {
                       fixed(p->normalSeconds, 2) + " s / ours " + fixed(ours, 3) +
                       " s = " + fixed(p->normalSeconds / ours, 1) + "x  (paper: " + p->model +
                       ", " + std::to_string(p->points) + " points, s " + fixed(p->s, 2) +
-                      ", normal effect, " + kPaperMachine + "; ours: " +
-                      std::to_string(hybrid.points) + " points, s " +
+                      ", normal effect, " + kPaperMachine +
+                      "; ours: " + std::to_string(hybrid.points) + " points, s " +
                       fixed(hybrid.stats.bufferRatio, 2) + ")");
     }
   }
@@ -315,8 +317,8 @@ void printTable(const std::vector<Row>& rows, const Args& args, std::ostream& ou
         passNames.push_back(name);
     }
   }
-  std::vector<std::string> header = {"model",  "points", "s",    "WxH",      "effect",
-                                     "surface", "path",  "median ms"};
+  std::vector<std::string> header = {"model",  "points",  "s",    "WxH",
+                                     "effect", "surface", "path", "median ms"};
   for (const std::string& name : passNames) header.push_back(name);
   header.push_back("fps");
   std::vector<std::vector<std::string>> cells{header};
@@ -355,7 +357,7 @@ void printTable(const std::vector<Row>& rows, const Args& args, std::ostream& ou
     out << line << "\n";
   }
   out << "(times in ms: medians over " << args.frames << " turntable frames after " << args.warmup
-      << " warm-up frames; passes timed with glFinish)\n";
+      << " warm-up frame(s) per row; passes timed with glFinish)\n";
 }
 
 int run(const Args& args) {
@@ -371,11 +373,18 @@ int run(const Args& args) {
             << info.version << "\n";
   pbpr::Renderer renderer(*context);
 
-  std::vector<Row> rows;
+  // Every input is read before any timing, so that a bad one fails at once.
+  std::vector<pbpr::PointCloud> clouds;
   for (const Model& model : models) {
     std::cerr << kProgram << ": loading " << model.name
               << (model.input != model.name ? " (" + model.input + ")" : std::string()) << "\n";
-    const pbpr::PointCloud cloud = pbpr::loadInputs({model.input});
+    clouds.push_back(pbpr::loadInputs({model.input}));
+  }
+
+  std::vector<Row> rows;
+  for (std::size_t m = 0; m < models.size(); ++m) {
+    const Model& model = models[m];
+    const pbpr::PointCloud& cloud = clouds[m];
     renderer.setPointCloud(cloud);
     std::vector<RowSpec> specs = {{pbpr::SurfaceMode::Hybrid, pbpr::PointPath::Raster}};
     if (renderer.computeAvailable()) {
@@ -429,8 +438,7 @@ int run(const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"pbpr-bench: the paper's timing table (E-IBPR pass one) on this machine",
-               kProgram};
+  CLI::App app{"pbpr-bench: the paper's timing table (E-IBPR pass one) on this machine", kProgram};
   app.set_version_flag("--version", std::string("pbpr-bench ") + pbpr::kVersionString +
                                         " (libpbpr " + pbpr::runtimeVersion() + ")");
   app.footer(
@@ -462,7 +470,8 @@ int main(int argc, char** argv) {
   app.add_option("--backend", args.backend,
                  "GL context: auto, egl or osmesa (default: PBPR_BACKEND, else auto)")
       ->check(CLI::IsMember({"auto", "egl", "osmesa"}, CLI::ignore_case));
-  app.add_flag("--json", args.json, "One JSON object on stdout: {\"rows\": [...], \"machine\": {...}}");
+  app.add_flag("--json", args.json,
+               "One JSON object on stdout: {\"rows\": [...], \"machine\": {...}}");
 
   try {
     app.parse(argc, argv);

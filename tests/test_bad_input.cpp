@@ -50,7 +50,8 @@ std::string floats(std::initializer_list<float> v) {
 }
 
 const std::string kPlyAsciiHeader3 =
-    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
+    "z\nend_header\n";
 
 struct Case {
   std::string what;
@@ -61,61 +62,78 @@ struct Case {
 std::vector<Case> catalogue() {
   std::vector<Case> c;
   // PLY
-  c.push_back({"truncated ASCII PLY", write("truncated_ascii.ply", kPlyAsciiHeader3 + "0 0 0\n1 0 0\n"), ""});
+  c.push_back({"truncated ASCII PLY",
+               write("truncated_ascii.ply", kPlyAsciiHeader3 + "0 0 0\n1 0 0\n"), ""});
   c.push_back({"truncated binary PLY",
                write("truncated_binary.ply",
-                     "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\nproperty float y\n"
-                     "property float z\nend_header\n" + floats({0, 0, 0, 1, 0, 0, 0, 1})),
+                     "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float "
+                     "x\nproperty float y\n"
+                     "property float z\nend_header\n" +
+                         floats({0, 0, 0, 1, 0, 0, 0, 1})),
                ""});
-  c.push_back({"PLY header that lies about the count",
-               write("lying_count.ply",
-                     "ply\nformat ascii 1.0\nelement vertex 1000000\nproperty float x\nproperty float y\n"
-                     "property float z\nend_header\n0 0 0\n1 1 1\n"),
-               ""});
-  c.push_back({"PLY with a wrong property type",
-               write("wrong_type.ply",
-                     "ply\nformat ascii 1.0\nelement vertex 2\nproperty quaternion x\nproperty float y\n"
-                     "property float z\nend_header\n0 0 0\n1 1 1\n"),
-               ""});
+  c.push_back(
+      {"PLY header that lies about the count",
+       write("lying_count.ply",
+             "ply\nformat ascii 1.0\nelement vertex 1000000\nproperty float x\nproperty float y\n"
+             "property float z\nend_header\n0 0 0\n1 1 1\n"),
+       ""});
+  c.push_back(
+      {"PLY with a wrong property type",
+       write("wrong_type.ply",
+             "ply\nformat ascii 1.0\nelement vertex 2\nproperty quaternion x\nproperty float y\n"
+             "property float z\nend_header\n0 0 0\n1 1 1\n"),
+       ""});
   c.push_back({"PLY without x y z",
-               write("no_xyz.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float a\nproperty float b\n"
-                                   "property float c\nend_header\n0 0 0\n1 1 1\n"),
+               write("no_xyz.ply",
+                     "ply\nformat ascii 1.0\nelement vertex 2\nproperty float a\nproperty float b\n"
+                     "property float c\nend_header\n0 0 0\n1 1 1\n"),
                ""});
   c.push_back({"PLY with NaN and Inf coordinates only",
                write("nan_inf.ply", kPlyAsciiHeader3 + "nan 0 0\ninf 1 1\n-inf nan 2\n"), ""});
   c.push_back({"PLY with no vertices",
-               write("empty.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
-                                  "property float z\nend_header\n"),
+               write("empty.ply",
+                     "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+                     "property float z\nend_header\n"),
                ""});
   c.push_back({"PLY whose points are all identical",
-               write("identical.ply", kPlyAsciiHeader3 + "1 2 3\n1 2 3\n1 2 3\n"), "same position"});
+               write("identical.ply", kPlyAsciiHeader3 + "1 2 3\n1 2 3\n1 2 3\n"),
+               "same position"});
   c.push_back({"0-byte PLY", write("zero.ply", ""), "empty"});
   // PCD
   const std::string pcdHeader =
-      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4\nHEIGHT 1\n"
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
+      "4\nHEIGHT 1\n"
       "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\n";
-  c.push_back({"truncated binary PCD", write("truncated.pcd", pcdHeader + "DATA binary\n" + floats({0, 0, 0, 1, 1})),
+  c.push_back({"truncated binary PCD",
+               write("truncated.pcd", pcdHeader + "DATA binary\n" + floats({0, 0, 0, 1, 1})),
                "truncated"});
-  c.push_back({"truncated binary_compressed PCD",
-               write("truncated_compressed.pcd", pcdHeader + "DATA binary_compressed\n" + std::string("\x40\0\0\0\x30\0\0\0", 8) + "abc"),
-               "truncated"});
+  c.push_back(
+      {"truncated binary_compressed PCD",
+       write("truncated_compressed.pcd", pcdHeader + "DATA binary_compressed\n" +
+                                             std::string("\x40\0\0\0\x30\0\0\0", 8) + "abc"),
+       "truncated"});
   c.push_back({"PCD whose WIDTH x HEIGHT disagrees with POINTS",
                write("lying_count.pcd",
-                     "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 10\nHEIGHT 1\nPOINTS 1000\n"
+                     "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
+                     "10\nHEIGHT 1\nPOINTS 1000\n"
                      "DATA ascii\n0 0 0\n"),
                "POINTS"});
   c.push_back({"PCD with a wrong TYPE",
                write("wrong_type.pcd",
-                     "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F Q F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n"
+                     "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F Q F\nCOUNT 1 1 1\nWIDTH "
+                     "1\nHEIGHT 1\nPOINTS 1\n"
                      "DATA ascii\n0 0 0\n"),
                "TYPE"});
   c.push_back({"PCD with fewer ascii points than promised",
                write("short_ascii.pcd", pcdHeader + "DATA ascii\n0 0 0\n1 1 1\n"), ""});
-  c.push_back({"PCD with NaN coordinates only",
-               write("nan.pcd", pcdHeader + "DATA ascii\nnan nan nan\nnan nan nan\nnan 0 0\n0 nan 0\n"), ""});
+  c.push_back(
+      {"PCD with NaN coordinates only",
+       write("nan.pcd", pcdHeader + "DATA ascii\nnan nan nan\nnan nan nan\nnan 0 0\n0 nan 0\n"),
+       ""});
   c.push_back({"PCD with no points",
                write("empty.pcd",
-                     "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\nPOINTS 0\n"
+                     "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
+                     "0\nHEIGHT 1\nPOINTS 0\n"
                      "DATA ascii\n"),
                ""});
   c.push_back({"0-byte PCD", write("zero.pcd", ""), "empty"});
@@ -124,16 +142,22 @@ std::vector<Case> catalogue() {
   c.push_back({"text with a short line", write("short.xyz", "0 0 0\n1 1\n"), ":2"});
   c.push_back({"text with Inf coordinates only", write("inf.xyz", "inf 0 0\n0 -inf 0\n"), ""});
   c.push_back({"text with comments only", write("comments.xyz", "# nothing\n# here\n"), ""});
-  c.push_back({"text whose points are all identical", write("identical.xyz", "1 1 1\n1 1 1\n"), "same position"});
+  c.push_back({"text whose points are all identical", write("identical.xyz", "1 1 1\n1 1 1\n"),
+               "same position"});
   // .conf
   write("one.ply", kPlyAsciiHeader3 + "0 0 0\n1 0 0\n0 1 0\n");
-  c.push_back({".conf naming a missing file", write("missing.conf", "camera 0 0 0 0 0 0 1\nbmesh nothere.ply 0 0 0 0 0 0 1\n"),
+  c.push_back({".conf naming a missing file",
+               write("missing.conf", "camera 0 0 0 0 0 0 1\nbmesh nothere.ply 0 0 0 0 0 0 1\n"),
                "missing.conf:2"});
-  c.push_back({"malformed .conf line", write("malformed.conf", "bmesh one.ply 0 0 0 0 0 0 1\nbmesh one.ply 0 zero 0 0 0 0 1\n"),
-               "malformed.conf:2"});
-  c.push_back({".conf with an unknown entry", write("unknown.conf", "camera 0 0 0 0 0 0 1\nscan one.ply\n"), "unknown.conf:2"});
+  c.push_back(
+      {"malformed .conf line",
+       write("malformed.conf", "bmesh one.ply 0 0 0 0 0 0 1\nbmesh one.ply 0 zero 0 0 0 0 1\n"),
+       "malformed.conf:2"});
+  c.push_back({".conf with an unknown entry",
+               write("unknown.conf", "camera 0 0 0 0 0 0 1\nscan one.ply\n"), "unknown.conf:2"});
   c.push_back({".conf with no scans", write("noscans.conf", "camera 0 0 0 0 0 0 1\n"), ""});
-  c.push_back({".conf whose scan is broken", write("brokenscan.conf", "bmesh truncated_ascii.ply 0 0 0 0 0 0 1\n"),
+  c.push_back({".conf whose scan is broken",
+               write("brokenscan.conf", "bmesh truncated_ascii.ply 0 0 0 0 0 0 1\n"),
                "brokenscan.conf:1"});
   // Files that are not files, random bytes, unknown types
   fs::create_directories(dir() / "folder.ply");
@@ -142,11 +166,13 @@ std::vector<Case> catalogue() {
   for (const char* ext : {".ply", ".pcd", ".xyz", ".obj"}) {
     for (std::uint32_t seed = 1; seed <= 3; ++seed) {
       c.push_back({std::string("random bytes as ") + ext,
-                   write("random" + std::to_string(seed) + ext, randomBytes(4096 * seed, seed)), ""});
+                   write("random" + std::to_string(seed) + ext, randomBytes(4096 * seed, seed)),
+                   ""});
     }
   }
-  c.push_back({"random bytes after a PCD header", write("random_body.pcd", pcdHeader + "DATA binary_compressed\n" + randomBytes(200, 9)),
-               ""});
+  c.push_back(
+      {"random bytes after a PCD header",
+       write("random_body.pcd", pcdHeader + "DATA binary_compressed\n" + randomBytes(200, 9)), ""});
   return c;
 }
 
@@ -156,9 +182,11 @@ void expectCleanFailure(const Case& c, const ProcessResult& r) {
   EXPECT_EQ(r.exitCode, 1) << c.what << "\nstderr: " << r.err;
   EXPECT_TRUE(r.out.empty()) << c.what << ": stdout should stay empty: " << r.out;
   const std::string file = fs::path(c.path).filename().string();
-  EXPECT_NE(r.err.find(file), std::string::npos) << c.what << ": the error should name " << file << ": " << r.err;
+  EXPECT_NE(r.err.find(file), std::string::npos)
+      << c.what << ": the error should name " << file << ": " << r.err;
   if (!c.mustMention.empty()) {
-    EXPECT_NE(r.err.find(c.mustMention), std::string::npos) << c.what << ": expected '" << c.mustMention << "' in: " << r.err;
+    EXPECT_NE(r.err.find(c.mustMention), std::string::npos)
+        << c.what << ": expected '" << c.mustMention << "' in: " << r.err;
   }
 }
 
@@ -174,7 +202,9 @@ TEST(BadInput, EveryFileOfTheCatalogueFailsCleanly) {
 TEST(BadInput, RenderFailsCleanlyTooAndWritesNothing) {
   const std::string out = (dir() / "never.png").string();
   for (const Case& c : catalogue()) {
-    if (c.what.find("random bytes as") != std::string::npos && c.path.find("random1") == std::string::npos) continue;
+    if (c.what.find("random bytes as") != std::string::npos &&
+        c.path.find("random1") == std::string::npos)
+      continue;
     SCOPED_TRACE(c.what);
     expectCleanFailure(c, runProcess({PBPR_BATCH_EXE, "render", c.path, "-o", out}, {}, 60.0));
     EXPECT_FALSE(fs::exists(out)) << "a failed render left " << out;
@@ -187,7 +217,8 @@ TEST(BadInput, UnreadableFile) {
   // Root reads anything: drop to 'nobody' in the child to see the refusal.
   const int uid = ::geteuid() == 0 ? 65534 : -1;
   const ProcessResult r = runProcess({PBPR_BATCH_EXE, "info", path}, {}, 60.0, uid);
-  if (r.exitCode == 126 || r.exitCode == 127) GTEST_SKIP() << "cannot run pbpr-batch as an unprivileged user here";
+  if (r.exitCode == 126 || r.exitCode == 127)
+    GTEST_SKIP() << "cannot run pbpr-batch as an unprivileged user here";
   expectCleanFailure({"unreadable file", path, ""}, r);
   EXPECT_NE(r.err.find("ermission"), std::string::npos) << r.err;
 }

@@ -159,7 +159,8 @@ TEST(CliInfo, SeveralInputsMerge) {
 }
 
 TEST(CliInfo, BunnyConf) {
-  const std::string conf = pbpr::test::dataDir().empty() ? "" : pbpr::test::dataDir() + "/bunny_scans/bun.conf";
+  const std::string conf =
+      pbpr::test::dataDir().empty() ? "" : pbpr::test::dataDir() + "/bunny_scans/bun.conf";
   if (conf.empty() || !fs::exists(conf)) GTEST_SKIP() << "real data not found (PBPR_DATA_DIR)";
   const ProcessResult r = batch({"info", conf, "--json"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -173,9 +174,54 @@ TEST(CliInfo, BunnyConf) {
 
 TEST(Cli, RenderTheBuiltinScene) {
   const std::string path = out("cli_scene.png");
-  const ProcessResult r = batch({"render", "builtin:scene", "-o", path, "--width", "128", "--height", "128"});
+  const ProcessResult r =
+      batch({"render", "builtin:scene", "-o", path, "--width", "128", "--height", "128"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const cv::Mat img = cv::imread(path);
   ASSERT_FALSE(img.empty());
   EXPECT_NE(img.at<cv::Vec3b>(64, 64), cv::Vec3b(255, 255, 255));
+}
+
+TEST(CliRender, AovsHaveTheirFormats) {
+  const std::string normal = out("aov_normal.png"), depth = out("aov_depth.tiff"),
+                    count = out("aov_count.png");
+  ASSERT_EQ(batch({"render", "builtin:sphere", "--aov", "normal", "-o", normal, "--width", "64",
+                   "--height", "48"})
+                .exitCode,
+            0);
+  ASSERT_EQ(batch({"render", "builtin:sphere", "--aov", "depth", "-o", depth, "--width", "64",
+                   "--height", "48"})
+                .exitCode,
+            0);
+  ASSERT_EQ(batch({"render", "builtin:sphere", "--aov", "count", "-o", count, "--width", "64",
+                   "--height", "48"})
+                .exitCode,
+            0);
+  const cv::Mat n = cv::imread(normal, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(n.type(), CV_16UC3);
+  EXPECT_EQ(n.cols, 64);
+  EXPECT_EQ(n.at<cv::Vec3w>(0, 0), cv::Vec3w(0, 0, 0)) << "background 0";
+  const cv::Vec3w centre =
+      n.at<cv::Vec3w>(24, 32);  // facing the camera: n ~ (0, 0, 1) -> RGB ~ (0.5, 0.5, 1)
+  EXPECT_GT(centre[0], 60000) << "B = z";
+  EXPECT_NEAR(centre[2], 32768, 4000) << "R = x";
+  const cv::Mat d = cv::imread(depth, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(d.type(), CV_32FC1);
+  EXPECT_EQ(d.at<float>(0, 0), 0.0f);
+  EXPECT_GT(d.at<float>(24, 32), 1.0f) << "linear eye depth in world units";
+  EXPECT_EQ(cv::imread(count, cv::IMREAD_UNCHANGED).type(), CV_16UC1);
+}
+
+TEST(CliRender, AovExtensionMismatchAndBadModesAreUsageErrors) {
+  EXPECT_EQ(batch({"render", "builtin:sphere", "--aov", "depth", "-o", out("d.png")}).exitCode, 2);
+  EXPECT_EQ(batch({"render", "builtin:sphere", "--aov", "normal", "-o", out("n.tiff")}).exitCode,
+            2);
+  EXPECT_EQ(batch({"render", "builtin:sphere", "--aov", "albedo", "-o", out("n.png")}).exitCode, 2);
+  EXPECT_EQ(batch({"render", "builtin:sphere", "--surface", "voxels", "-o", out("n.png")}).exitCode,
+            2);
+  EXPECT_EQ(batch({"render", "builtin:sphere", "--normals", "magic", "-o", out("n.png")}).exitCode,
+            2);
+  EXPECT_EQ(batch({"render", "builtin:sphere", "-k", "4", "-o", out("n.png")}).exitCode, 2);
+  EXPECT_EQ(
+      batch({"render", "builtin:sphere", "--point-path", "warp", "-o", out("n.png")}).exitCode, 2);
 }

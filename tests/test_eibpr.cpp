@@ -40,7 +40,8 @@ AngleStats stats(std::vector<double> a) {
 }
 
 double angleDeg(const glm::vec3& a, const glm::vec3& b) {
-  return glm::degrees(std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0f, 1.0f)));
+  return glm::degrees(
+      std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0f, 1.0f)));
 }
 
 // Eye-space position of pixel (x, y) (top row first) at linear depth d.
@@ -56,7 +57,8 @@ glm::vec3 gaussian3(std::mt19937& rng, float sigma) {
 }
 
 PointCloud noisySphere(float radius, float spacing, std::uint32_t seed) {
-  const auto n = static_cast<std::size_t>(4.0f * glm::pi<float>() * radius * radius / (spacing * spacing));
+  const auto n =
+      static_cast<std::size_t>(4.0f * glm::pi<float>() * radius * radius / (spacing * spacing));
   PointCloud c = makeSphere(n, radius);
   c.colors.clear();
   std::mt19937 rng(seed);
@@ -73,9 +75,11 @@ PointCloud noisyCylinder(float radius, float height, float spacing, std::uint32_
   const int along = static_cast<int>(height / spacing);
   for (int j = 0; j <= along; ++j) {
     for (int i = 0; i < around; ++i) {
-      const float t = 2.0f * glm::pi<float>() * (static_cast<float>(i) + 0.5f * static_cast<float>(j % 2)) /
+      const float t = 2.0f * glm::pi<float>() *
+                      (static_cast<float>(i) + 0.5f * static_cast<float>(j % 2)) /
                       static_cast<float>(around);
-      const glm::vec3 p(radius * std::cos(t), -0.5f * height + static_cast<float>(j) * spacing, radius * std::sin(t));
+      const glm::vec3 p(radius * std::cos(t), -0.5f * height + static_cast<float>(j) * spacing,
+                        radius * std::sin(t));
       c.positions.push_back(p + gaussian3(rng, 0.2f * spacing));
     }
   }
@@ -138,14 +142,16 @@ TEST_F(Eibpr, NormalsOnAnalyticShapes) {
     std::function<glm::vec3(const glm::vec3&)> truth;
   };
   std::vector<Shape> shapes;
-  shapes.push_back({"sphere", noisySphere(0.5f, spacing, 3), [](const glm::vec3& p) { return glm::normalize(p); }});
+  shapes.push_back({"sphere", noisySphere(0.5f, spacing, 3),
+                    [](const glm::vec3& p) { return glm::normalize(p); }});
   shapes.push_back({"cylinder", noisyCylinder(0.4f, 1.0f, spacing, 4),
                     [](const glm::vec3& p) { return glm::normalize(glm::vec3(p.x, 0.0f, p.z)); }});
   for (Shape& shape : shapes) {
     renderer->setPointCloud(shape.cloud);
     Camera camera = renderer->defaultCamera(1.0f);
     if (std::string(shape.name) == "cylinder") {  // look from the side, slightly above
-      camera.eye = camera.target + glm::vec3(0.0f, 0.3f, 1.0f) * glm::length(camera.eye - camera.target);
+      camera.eye =
+          camera.target + glm::vec3(0.0f, 0.3f, 1.0f) * glm::length(camera.eye - camera.target);
     }
     EibprSettings s;
     s.width = s.height = 256;
@@ -154,8 +160,8 @@ TEST_F(Eibpr, NormalsOnAnalyticShapes) {
         s.neighbourhood = k;
         s.normals = mode;
         const AngleStats a = normalError(*renderer, camera, s, shape.truth);
-        std::cout << shape.name << " k=" << k << " " << toString(mode) << ": median " << a.median << " deg, p95 "
-                  << a.p95 << " deg over " << a.pixels << " pixels\n";
+        std::cout << shape.name << " k=" << k << " " << toString(mode) << ": median " << a.median
+                  << " deg, p95 " << a.p95 << " deg over " << a.pixels << " pixels\n";
       }
     }
     s = EibprSettings{};
@@ -186,8 +192,9 @@ const BunnyData* bunny() {
   }();
   return data;
 }
-#define REQUIRE_BUNNY() \
-  if (bunny() == nullptr) GTEST_SKIP() << "the bunny scans or mesh are absent (PBPR_DATA_DIR=" PBPR_TEST_DATA_DIR ")"
+#define REQUIRE_BUNNY()   \
+  if (bunny() == nullptr) \
+  GTEST_SKIP() << "the bunny scans or mesh are absent (PBPR_DATA_DIR=" PBPR_TEST_DATA_DIR ")"
 
 // Views of the bunny: the default framing from a few directions.
 std::vector<Camera> bunnyViews(const Renderer& r) {
@@ -243,7 +250,8 @@ TEST_F(Eibpr, BunnyAgainstTheReconstruction) {
         vsMesh.push_back(angleDeg({a[0], a[1], a[2]}, {r[0], r[1], r[2]}));
       }
     // PCL's normals of the points seen in the image, in eye space.
-    const Camera cam = camera.withClipPlanesFor(renderer->boundingSphere().centre, renderer->boundingSphere().radius);
+    const Camera cam = camera.withClipPlanesFor(renderer->boundingSphere().centre,
+                                                renderer->boundingSphere().radius);
     const glm::mat4 viewM = cam.view();
     const glm::mat4 proj = cam.projection(1.0f);
     std::vector<double> vsPcl;
@@ -265,12 +273,13 @@ TEST_F(Eibpr, BunnyAgainstTheReconstruction) {
     const AngleStats m = stats(vsMesh), p = stats(vsPcl);
     const cv::Mat shaded = f.color;
     const double ssim = test::diffImages(shaded, refColor, 0).ssim;
-    std::cout << "bunny view " << view << ": s " << f.stats.bufferRatio << ", gamma " << f.stats.gamma
-              << "; normal vs mesh median " << m.median << " p95 " << m.p95 << " deg (" << m.pixels
-              << " px); vs PCL k=16 median " << p.median << " p95 " << p.p95 << " deg (" << p.pixels
-              << " points); holes hybrid " << holes[SurfaceMode::Hybrid] * 100 << "%, mesh "
-              << holes[SurfaceMode::Mesh] * 100 << "%, splats " << holes[SurfaceMode::Splats] * 100
-              << "%; SSIM vs mesh " << ssim << "\n";
+    std::cout << "bunny view " << view << ": s " << f.stats.bufferRatio << ", gamma "
+              << f.stats.gamma << "; normal vs mesh median " << m.median << " p95 " << m.p95
+              << " deg (" << m.pixels << " px); vs PCL k=16 median " << p.median << " p95 " << p.p95
+              << " deg (" << p.pixels << " points); holes hybrid "
+              << holes[SurfaceMode::Hybrid] * 100 << "%, mesh " << holes[SurfaceMode::Mesh] * 100
+              << "%, splats " << holes[SurfaceMode::Splats] * 100 << "%; SSIM vs mesh " << ssim
+              << "\n";
     cv::imwrite(test::outputDir() + "/bunny_view" + std::to_string(view) + "_eibpr.png", shaded);
     cv::imwrite(test::outputDir() + "/bunny_view" + std::to_string(view) + "_mesh.png", refColor);
     // Thresholds from the measurements in the note, with a margin.
@@ -278,5 +287,169 @@ TEST_F(Eibpr, BunnyAgainstTheReconstruction) {
     EXPECT_LT(m.median, 15.0) << "view " << view;
     EXPECT_GT(ssim, 0.80) << "view " << view;
     ++view;
+  }
+}
+
+TEST_F(Eibpr, RasterAndComputePathsAgree) {
+  if (!renderer->computeAvailable())
+    GTEST_SKIP() << "no OpenGL 4.3: only the raster path exists here";
+  renderer->setPointCloud(makeScannedScene());
+  EibprSettings s;
+  s.width = s.height = 256;
+  for (float angle : {0.0f, 130.0f}) {
+    const BoundingSphere& b = renderer->boundingSphere();
+    const Camera camera =
+        Camera::framing(b.centre, b.radius, 1.0f, 40.0f,
+                        {std::sin(glm::radians(angle)), -0.3f, -std::cos(glm::radians(angle))});
+    s.pointPath = PointPath::Raster;
+    const Frame fr = renderer->render(camera, s);
+    ASSERT_EQ(fr.stats.pointPath, PointPath::Raster);
+    const cv::Mat nr = renderer->readAov(Aov::Normal), dr = renderer->readAov(Aov::Depth),
+                  cr = renderer->readAov(Aov::Count);
+    s.pointPath = PointPath::Compute;
+    const Frame fc = renderer->render(camera, s);
+    ASSERT_EQ(fc.stats.pointPath, PointPath::Compute);
+    const cv::Mat nc = renderer->readAov(Aov::Normal), dc = renderer->readAov(Aov::Depth),
+                  cc = renderer->readAov(Aov::Count);
+    // The paths differ only in how a point finds its pixel at pixel borders
+    // (rasterization rule vs floor) and in fixed-point rounding, so the
+    // G-buffers agree almost everywhere: compare where both cover.
+    std::size_t both = 0, coverageDiffers = 0, normalOff = 0, depthOff = 0, countOff = 0;
+    std::vector<double> angles;
+    for (int y = 0; y < s.height; ++y)
+      for (int x = 0; x < s.width; ++x) {
+        const bool a = dr.at<float>(y, x) > 0.0f, c = dc.at<float>(y, x) > 0.0f;
+        if (a != c) ++coverageDiffers;
+        if (!a || !c) continue;
+        ++both;
+        const cv::Vec3f u = nr.at<cv::Vec3f>(y, x), v = nc.at<cv::Vec3f>(y, x);
+        const double ang = angleDeg({u[0], u[1], u[2]}, {v[0], v[1], v[2]});
+        angles.push_back(ang);
+        normalOff += ang > 5.0 ? 1 : 0;
+        depthOff += std::abs(dr.at<float>(y, x) - dc.at<float>(y, x)) > fr.stats.gamma ? 1 : 0;
+        // A point on a pixel border may land on either side: counts agree
+        // within a point and a quarter.
+        const float ca = cr.at<float>(y, x), cb = cc.at<float>(y, x);
+        countOff += std::abs(ca - cb) > 1.0f + 0.25f * std::max(ca, cb) ? 1 : 0;
+      }
+    const AngleStats a = stats(angles);
+    std::cout << "raster vs compute at " << angle << " deg: " << both << " px, coverage differs "
+              << 100.0 * coverageDiffers / both << "%, normals median " << a.median
+              << " deg, >5 deg " << 100.0 * normalOff / both << "%, depth > gamma "
+              << 100.0 * depthOff / both << "%, count differs " << 100.0 * countOff / both
+              << "%; frame " << fr.stats.totalMs << " vs " << fc.stats.totalMs << " ms\n";
+    EXPECT_LT(double(coverageDiffers) / both, 0.01);
+    EXPECT_LT(a.median, 0.5);
+    EXPECT_LT(double(normalOff) / both, 0.02);
+    EXPECT_LT(double(depthOff) / both, 0.01);
+    EXPECT_LT(double(countOff) / both, 0.05);
+  }
+}
+
+TEST_F(Eibpr, DegenerateInputNeverGivesNaN) {
+  auto check = [&](const PointCloud& cloud, const Camera* camera, EibprSettings s,
+                   const char* what) {
+    SCOPED_TRACE(what);
+    renderer->setPointCloud(cloud);
+    const Camera cam =
+        camera != nullptr ? *camera : renderer->defaultCamera(float(s.width) / float(s.height));
+    for (PointPath path : {PointPath::Raster, PointPath::Compute}) {
+      if (path == PointPath::Compute && !renderer->computeAvailable()) continue;
+      s.pointPath = path;
+      const Frame f = renderer->render(cam, s);
+      EXPECT_EQ(f.color.cols, s.width);
+      for (Aov aov : {Aov::Normal, Aov::Depth, Aov::E1, Aov::Count}) {
+        EXPECT_FALSE(hasNaN(renderer->readAov(aov))) << toString(aov) << " " << toString(path);
+      }
+      for (const cv::Mat& m : renderer->readClusterBuffer())
+        EXPECT_FALSE(hasNaN(m)) << toString(path);
+    }
+  };
+  EibprSettings s;
+  s.width = s.height = 64;
+  PointCloud one;
+  one.positions = {{0.0f, 0.0f, 0.0f}};
+  check(one, nullptr, s, "one point");
+  PointCloud two;
+  two.positions = {{0.0f, 0.0f, 0.0f}, {0.1f, 0.0f, 0.0f}};
+  check(two, nullptr, s, "two points");
+  PointCloud line;
+  for (int i = 0; i < 500; ++i) line.positions.emplace_back(0.01f * i, 0.0f, 0.0f);
+  check(line, nullptr, s, "collinear points");
+  PointCloud lump;
+  for (int i = 0; i < 1000; ++i)
+    lump.positions.emplace_back(1e-7f * float(i % 10), 1e-7f * float(i / 10 % 10), 0.0f);
+  check(lump, nullptr, s, "all points in one buffer pixel");
+  const PointCloud sphere = makeSphere(20000);
+  Camera inside;
+  inside.eye = {0.1f, 0.0f, 0.2f};
+  inside.target = {0.0f, 0.0f, -1.0f};
+  check(sphere, &inside, s, "camera inside the cloud");
+  Camera behind;
+  behind.eye = {0.0f, 0.0f, 1.5f};
+  behind.target = {0.0f, 0.0f, 5.0f};  // looking away: every point behind the camera
+  check(sphere, &behind, s, "points behind the camera");
+  EibprSettings tiny = s;
+  tiny.width = tiny.height = 1;
+  check(sphere, nullptr, tiny, "1 x 1 target");
+  EibprSettings big = s;
+  big.width = big.height = 4096;
+  check(makeSphere(50000), nullptr, big, "4096 x 4096 target");
+  EibprSettings ratio = s;
+  ratio.bufferRatio = 0.25f;  // below 1: clamped to 1 (the buffer never exceeds the screen)
+  check(sphere, nullptr, ratio, "s below 1");
+  ratio.bufferRatio = 1000.0f;  // huge: clamped so that the buffer keeps 2 x 2 pixels
+  check(sphere, nullptr, ratio, "s huge");
+  EibprSettings gamma = s;
+  gamma.gamma = -1.0f;  // <= 0 means automatic (gamma-factor x sampling interval)
+  check(sphere, nullptr, gamma, "gamma negative");
+}
+
+TEST_F(Eibpr, AbsurdSettingsAreUsageErrors) {
+  renderer->setPointCloud(makeSphere(1000));
+  const Camera c = renderer->defaultCamera(1.0f);
+  auto bad = [&](auto change) {
+    EibprSettings s;
+    s.width = s.height = 16;
+    change(s);
+    EXPECT_THROW(renderer->render(c, s), UsageError);
+  };
+  bad([](EibprSettings& s) { s.neighbourhood = 4; });
+  bad([](EibprSettings& s) { s.bufferRatio = 5000.0f; });
+  bad([](EibprSettings& s) { s.gammaFactor = 0.0f; });
+  bad([](EibprSettings& s) { s.edgeTau = 2.0f; });
+  bad([](EibprSettings& s) { s.width = 0; });
+  bad([](EibprSettings& s) { s.gamma = std::nanf(""); });
+}
+
+TEST_F(Eibpr, Goldens) {
+  // llvmpipe is deterministic on one machine; elsewhere (another SIMD width
+  // or Mesa) shading can move by a few levels along silhouettes.
+  const test::ImageTolerance tolerance{24, 0.02, 0.95};
+  renderer->setPointCloud(makeScannedScene());
+  EibprSettings s;
+  s.width = s.height = 256;
+  s.pointPath = PointPath::Raster;
+  const BoundingSphere& b = renderer->boundingSphere();
+  int i = 0;
+  for (float angle : {0.0f, 150.0f}) {
+    const Camera camera =
+        Camera::framing(b.centre, b.radius, 1.0f, 40.0f,
+                        {std::sin(glm::radians(angle)), -0.35f, -std::cos(glm::radians(angle))});
+    EXPECT_IMAGE_MATCHES(renderer->render(camera, s).color, "eibpr_scene_view" + std::to_string(i),
+                         tolerance);
+    EXPECT_IMAGE_MATCHES(encodeAov(Aov::Normal, renderer->readAov(Aov::Normal)),
+                         "eibpr_scene_normal_view" + std::to_string(i),
+                         (test::ImageTolerance{3000, 0.02, 0.95}));
+    ++i;
+  }
+  if (bunny() == nullptr) return;
+  renderer->setPointCloud(bunny()->cloud);
+  i = 0;
+  for (const Camera& camera : bunnyViews(*renderer)) {
+    if (i == 1) break;  // two views are enough for the golden set
+    EXPECT_IMAGE_MATCHES(renderer->render(camera, s).color, "eibpr_bunny_view" + std::to_string(i),
+                         tolerance);
+    ++i;
   }
 }

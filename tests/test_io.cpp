@@ -50,8 +50,8 @@ std::string data(const std::string& rel) {
   return d.empty() ? std::string() : (fs::path(d) / rel).string();
 }
 
-#define REQUIRE_DATA(path)                                                                     \
-  if (test::dataDir().empty() || !fs::exists(path))                                             \
+#define REQUIRE_DATA(path)                          \
+  if (test::dataDir().empty() || !fs::exists(path)) \
   GTEST_SKIP() << "real data not found (PBPR_DATA_DIR=" PBPR_TEST_DATA_DIR "): " << (path)
 
 // A square grid of points on z = 0, spacing h, with optional noise in z.
@@ -94,7 +94,8 @@ TEST(TextReader, ErrorsNameFileAndLine) {
 
 TEST(Loader, NanPointsAreDroppedAndCounted) {
   LoadReport report;
-  const PointCloud c = loadInputs({write("somenan.xyz", "0 0 0\nnan 0 0\n1 0 0\n0 1 0\ninf 1 1\n")}, {}, &report);
+  const PointCloud c =
+      loadInputs({write("somenan.xyz", "0 0 0\nnan 0 0\n1 0 0\n0 1 0\ninf 1 1\n")}, {}, &report);
   EXPECT_EQ(c.size(), 3u);
   ASSERT_EQ(report.inputs.size(), 1u);
   EXPECT_EQ(report.inputs[0].droppedNonFinite, 2u);
@@ -104,7 +105,8 @@ TEST(Loader, LargeCoordinatesKeepTheirPrecision) {
   // UTM-like coordinates: a float could not hold 1 mm at 4,000,000.
   std::ostringstream s;
   s.precision(17);
-  for (int i = 0; i < 10; ++i) s << 500000.0 + 0.001 * i << " " << 4000000.0 + 0.002 * i << " " << 100.0 << "\n";
+  for (int i = 0; i < 10; ++i)
+    s << 500000.0 + 0.001 * i << " " << 4000000.0 + 0.002 * i << " " << 100.0 << "\n";
   const PointCloud c = loadInput(write("utm.xyz", s.str()));
   ASSERT_EQ(c.size(), 10u);
   EXPECT_GT(glm::length(c.origin), 1e6);
@@ -139,8 +141,10 @@ TEST(Loader, PcdAsciiWithPackedRgb) {
   std::memcpy(&f, &packed, 4);
   std::ostringstream s;
   s.precision(9);
-  s << "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT 1\n"
-       "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 0 " << f << "\n1 2 3 " << f << "\n";
+  s << "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT "
+       "1\n"
+       "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 0 "
+    << f << "\n1 2 3 " << f << "\n";
   const PointCloud c = loadInput(write("rgb.pcd", s.str()));
   ASSERT_EQ(c.size(), 2u);
   ASSERT_TRUE(c.hasColor());
@@ -151,9 +155,11 @@ TEST(Loader, PcdAsciiWithPackedRgb) {
 TEST(Loader, PcdBinary) {
   std::string body;
   for (float v : {0.f, 0.f, 0.f, 1.f, 2.f, 3.f}) body.append(reinterpret_cast<const char*>(&v), 4);
-  const PointCloud c = loadInput(write("bin.pcd",
-                                       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
-                                       "POINTS 2\nDATA binary\n" + body));
+  const PointCloud c = loadInput(
+      write("bin.pcd",
+            "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+            "POINTS 2\nDATA binary\n" +
+                body));
   ASSERT_EQ(c.size(), 2u);
   EXPECT_FLOAT_EQ(c.positions[1].y, 2.0f);
 }
@@ -199,11 +205,13 @@ PointCloud noisyPlaneWithOutliers(std::size_t& outliers) {
   std::ostringstream s;
   s.precision(9);
   const double h = 0.01;
-  for (const auto& p : plane(80, h, 0.2 * h)) s << p.x << " " << p.y << " " << p.z << " 100 150 200\n";
+  for (const auto& p : plane(80, h, 0.2 * h))
+    s << p.x << " " << p.y << " " << p.z << " 100 150 200\n";
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 0.8);
   outliers = 40;
-  for (std::size_t i = 0; i < outliers; ++i) s << u(rng) << " " << u(rng) << " " << 0.1 + u(rng) << " 255 0 0\n";
+  for (std::size_t i = 0; i < outliers; ++i)
+    s << u(rng) << " " << u(rng) << " " << 0.1 + u(rng) << " 255 0 0\n";
   return loadInputs({write("noisy.xyz", s.str())});
 }
 double rmsZ(const PointCloud& c) {
@@ -290,9 +298,9 @@ TEST(RealData, BunnyConfLoadsTenAlignedScans) {
   EXPECT_GT(c.samplingInterval, 0.0005);
   EXPECT_LT(c.samplingInterval, 0.00058);
   EXPECT_TRUE(c.hasGrid());
-  std::cout << "bun.conf: " << c.size() << " points, " << c.scanCount() << " scans, load " << report.totalMilliseconds
-            << " ms (sampling interval " << report.samplingMilliseconds << " ms), sampling interval "
-            << c.samplingInterval << "\n";
+  std::cout << "bun.conf: " << c.size() << " points, " << c.scanCount() << " scans, load "
+            << report.totalMilliseconds << " ms (sampling interval " << report.samplingMilliseconds
+            << " ms), sampling interval " << c.samplingInterval << "\n";
 }
 
 TEST(RealData, BunnyScansAreAligned) {
@@ -308,18 +316,22 @@ TEST(RealData, BunnyScansAreAligned) {
   ASSERT_NE(idx045, 99u);
   const double r = 0.001;
   std::unordered_map<long long, std::vector<glm::vec3>> cells;
-  auto key = [&](int x, int y, int z) { return (long long)(x + 1000) * 4000000LL + (long long)(y + 1000) * 2000LL + (z + 1000); };
+  auto key = [&](int x, int y, int z) {
+    return (long long)(x + 1000) * 4000000LL + (long long)(y + 1000) * 2000LL + (z + 1000);
+  };
   for (std::size_t i = 0; i < c.size(); ++i) {
     if (c.scanIds[i] == idx045) continue;
     const glm::vec3 p = c.positions[i];
-    cells[key(int(std::floor(p.x / r)), int(std::floor(p.y / r)), int(std::floor(p.z / r)))].push_back(p);
+    cells[key(int(std::floor(p.x / r)), int(std::floor(p.y / r)), int(std::floor(p.z / r)))]
+        .push_back(p);
   }
   std::size_t total = 0, close = 0;
   for (std::size_t i = 0; i < c.size(); ++i) {
     if (c.scanIds[i] != idx045) continue;
     ++total;
     const glm::vec3 p = c.positions[i];
-    const int cx = int(std::floor(p.x / r)), cy = int(std::floor(p.y / r)), cz = int(std::floor(p.z / r));
+    const int cx = int(std::floor(p.x / r)), cy = int(std::floor(p.y / r)),
+              cz = int(std::floor(p.z / r));
     bool found = false;
     for (int dx = -1; dx <= 1 && !found; ++dx)
       for (int dy = -1; dy <= 1 && !found; ++dy)
@@ -335,7 +347,8 @@ TEST(RealData, BunnyScansAreAligned) {
     close += found ? 1 : 0;
   }
   const double fraction = double(close) / double(total);
-  std::cout << "bun045: " << fraction * 100.0 << "% of " << total << " points within 0.001 of another scan\n";
+  std::cout << "bun045: " << fraction * 100.0 << "% of " << total
+            << " points within 0.001 of another scan\n";
   EXPECT_GE(fraction, 0.85);
 }
 

@@ -212,7 +212,8 @@ Frame Renderer::render(const Camera& cameraIn, const EibprSettings& settings) {
   return frame;
 }
 
-Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn, const EibprSettings& settings) {
+Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
+                           const EibprSettings& settings) {
   settings.validate();
   cameraIn.validate();
   Impl& s = *impl_;
@@ -220,12 +221,14 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn, con
   const auto start = Clock::now();
   const Camera camera = cameraIn.withClipPlanesFor(s.sphere.centre, s.sphere.radius);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-  if (!s.screen || s.screen->surface.width() != settings.width || s.screen->surface.height() != settings.height) {
+  if (!s.screen || s.screen->surface.width() != settings.width ||
+      s.screen->surface.height() != settings.height) {
     s.screen = std::make_unique<ScreenTargets>(settings.width, settings.height);
   }
   if (!s.meshProgram) {
     s.meshProgram = std::make_unique<gl::Program>(std::vector<gl::ShaderSource>{
-        {GL_VERTEX_SHADER, "refmesh.vert"}, {GL_FRAGMENT_SHADER, "surface.frag", {{"FLAT_NORMAL", "1"}}}});
+        {GL_VERTEX_SHADER, "refmesh.vert"},
+        {GL_FRAGMENT_SHADER, "surface.frag", {{"FLAT_NORMAL", "1"}}}});
   }
   // Into the cloud's local frame, as render() draws.
   std::vector<glm::vec3> local;
@@ -238,10 +241,12 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn, con
   vertices.setData(GL_ARRAY_BUFFER, local.data(), local.size() * sizeof(glm::vec3));
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
-  indices.setData(GL_ELEMENT_ARRAY_BUFFER, mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
+  indices.setData(GL_ELEMENT_ARRAY_BUFFER, mesh.triangles.data(),
+                  mesh.triangles.size() * sizeof(glm::uvec3));
 
   s.screen->surface.bind();
-  const float background[4] = {settings.background.r, settings.background.g, settings.background.b, 1.0f};
+  const float background[4] = {settings.background.r, settings.background.g, settings.background.b,
+                               1.0f};
   const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   glClearBufferfv(GL_COLOR, 0, background);
   for (int i = 1; i < 5; ++i) glClearBufferfv(GL_COLOR, i, zero);
@@ -256,8 +261,10 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn, con
   p.set("uView", camera.view());
   p.set("uProjection", camera.projection(aspect));
   p.set("uMaterial", settings.materialColor);
-  p.set("uLighting", glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess));
-  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.triangles.size() * 3), GL_UNSIGNED_INT, nullptr);
+  p.set("uLighting",
+        glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess));
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.triangles.size() * 3), GL_UNSIGNED_INT,
+                 nullptr);
   glBindVertexArray(0);
   PBPR_GL_CHECK("drawing a reference mesh");
   Frame frame;

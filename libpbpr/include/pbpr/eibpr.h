@@ -48,9 +48,10 @@ struct EibprSettings {
   /// Depth threshold gamma, world units. <= 0: gammaFactor x sampling interval.
   float gamma = 0.0f;
   float gammaFactor = 3.0f;
-  int neighbourhood = 3;    ///< k of the k x k PCA neighbourhood (odd, 1..7)
-  float edgeTau = 0.3f;     ///< |n.v| below this is an "edge": splats there
-  float splatScale = 1.0f;  ///< splat radius in buffer-pixel footprints
+  int neighbourhood = 3;  ///< k of the k x k PCA neighbourhood (odd, 1..7)
+  float edgeTau = 0.3f;   ///< |n.v| below this is an "edge": splats there
+  float splatScale =
+      1.25f;  ///< splat radius in buffer-pixel footprints (x 0.75: through the corners at 1)
   NormalMode normals = NormalMode::Pca;
   SurfaceMode surface = SurfaceMode::Hybrid;
   PointPath pointPath = PointPath::Auto;

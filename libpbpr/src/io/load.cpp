@@ -8,8 +8,8 @@
 
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -26,11 +26,14 @@ namespace {
 constexpr std::string_view kBuiltinPrefix = "builtin:";
 using Clock = std::chrono::steady_clock;
 
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 std::string lowerExtension(const fs::path& p) {
   std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(e.begin(), e.end(), e.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return e;
 }
 
@@ -56,7 +59,8 @@ io::RawScan readFile(const std::string& path) {
   if (ext == ".pcd") return io::readPcd(path);
   if (ext == ".obj") return io::readObj(path);
   if (ext == ".xyz" || ext == ".txt" || ext == ".pts" || ext == ".csv") return io::readText(path);
-  throw Error(path + ": unknown point file type '" + ext + "' (known: .ply .pcd .obj .xyz .txt .pts .csv .conf)");
+  throw Error(path + ": unknown point file type '" + ext +
+              "' (known: .ply .pcd .obj .xyz .txt .pts .csv .conf)");
 }
 
 // world = R(q)^T p + t, R(q) the rotation of the unit quaternion (x, y, z, w).
@@ -70,13 +74,15 @@ void applyConfTransform(io::RawScan& scan, const glm::dvec3& t, glm::dvec4 q) {
                           {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
   for (glm::dvec3& p : scan.xyz) {
     // R^T p: column i of R dotted with p.
-    const glm::dvec3 rp(r[0][0] * p.x + r[1][0] * p.y + r[2][0] * p.z, r[0][1] * p.x + r[1][1] * p.y + r[2][1] * p.z,
+    const glm::dvec3 rp(r[0][0] * p.x + r[1][0] * p.y + r[2][0] * p.z,
+                        r[0][1] * p.x + r[1][1] * p.y + r[2][1] * p.z,
                         r[0][2] * p.x + r[1][2] * p.y + r[2][2] * p.z);
     p = rp + t;
   }
 }
 
-PointCloud loadConf(const std::string& path, LoadReport::Input& info, std::vector<std::string>& warnings) {
+PointCloud loadConf(const std::string& path, LoadReport::Input& info,
+                    std::vector<std::string>& warnings) {
   std::ifstream in(path);
   if (!in) throw Error(path + ": cannot open for reading");
   const fs::path dir = fs::path(path).parent_path();
@@ -94,27 +100,34 @@ PointCloud loadConf(const std::string& path, LoadReport::Input& info, std::vecto
     if (key == "mesh") {
       std::string name;
       words >> name;
-      warnings.push_back(where + ": skipped 'mesh " + name + "' (a scan that was never distributed)");
+      warnings.push_back(where + ": skipped 'mesh " + name +
+                         "' (a scan that was never distributed)");
       continue;
     }
-    if (key != "bmesh") throw Error(where + ": unknown entry '" + key + "' (expected camera, bmesh or mesh)");
+    if (key != "bmesh")
+      throw Error(where + ": unknown entry '" + key + "' (expected camera, bmesh or mesh)");
     std::string file;
     double v[7];
-    if (!(words >> file)) throw Error(where + ": bmesh needs a file name and 7 numbers (tx ty tz qx qy qz qw)");
+    if (!(words >> file))
+      throw Error(where + ": bmesh needs a file name and 7 numbers (tx ty tz qx qy qz qw)");
     for (double& x : v) {
       std::string tok;
-      if (!(words >> tok)) throw Error(where + ": bmesh " + file + " needs 7 numbers (tx ty tz qx qy qz qw)");
+      if (!(words >> tok))
+        throw Error(where + ": bmesh " + file + " needs 7 numbers (tx ty tz qx qy qz qw)");
       char* end = nullptr;
       x = std::strtod(tok.c_str(), &end);
-      if (end != tok.c_str() + tok.size() || !std::isfinite(x)) throw Error(where + ": '" + tok + "' is not a number");
+      if (end != tok.c_str() + tok.size() || !std::isfinite(x))
+        throw Error(where + ": '" + tok + "' is not a number");
     }
     std::string extra;
     if (words >> extra) throw Error(where + ": unexpected '" + extra + "' after the 7 numbers");
     const glm::dvec4 q(v[3], v[4], v[5], v[6]);
-    if (std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w) < 1e-12) throw Error(where + ": the quaternion is zero");
+    if (std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w) < 1e-12)
+      throw Error(where + ": the quaternion is zero");
     const fs::path scanPath = fs::path(file).is_absolute() ? fs::path(file) : dir / file;
     std::error_code ec;
-    if (!fs::exists(scanPath, ec)) throw Error(where + ": scan file " + scanPath.string() + " does not exist");
+    if (!fs::exists(scanPath, ec))
+      throw Error(where + ": scan file " + scanPath.string() + " does not exist");
     io::RawScan scan;
     try {
       scan = readFile(scanPath.string());
@@ -131,8 +144,10 @@ PointCloud loadConf(const std::string& path, LoadReport::Input& info, std::vecto
   return merged;
 }
 
-PointCloud loadOne(const std::string& input, LoadReport::Input& info, std::vector<std::string>& warnings) {
-  if (isBuiltinInput(input)) return makeBuiltin(std::string_view(input).substr(kBuiltinPrefix.size()));
+PointCloud loadOne(const std::string& input, LoadReport::Input& info,
+                   std::vector<std::string>& warnings) {
+  if (isBuiltinInput(input))
+    return makeBuiltin(std::string_view(input).substr(kBuiltinPrefix.size()));
   if (lowerExtension(input) == ".conf") {
     checkReadableFile(input);
     return loadConf(input, info, warnings);
@@ -173,15 +188,19 @@ PointCloud toPointCloud(RawScan&& scan) {
   cloud.intensities = std::move(scan.intensities);
   cloud.gridRows = std::move(scan.rows);
   cloud.gridCols = std::move(scan.cols);
-  cloud.scans.push_back({scan.source, cloud.positions.size(), scan.gridWidth, scan.gridHeight, 0.0});
+  cloud.scans.push_back(
+      {scan.source, cloud.positions.size(), scan.gridWidth, scan.gridHeight, 0.0});
   return cloud;
 }
 
 }  // namespace io
 
-bool isBuiltinInput(const std::string& input) { return input.rfind(kBuiltinPrefix, 0) == 0; }
+bool isBuiltinInput(const std::string& input) {
+  return input.rfind(kBuiltinPrefix, 0) == 0;
+}
 
-PointCloud loadInputs(const std::vector<std::string>& inputs, const LoadOptions& options, LoadReport* report) {
+PointCloud loadInputs(const std::vector<std::string>& inputs, const LoadOptions& options,
+                      LoadReport* report) {
   if (inputs.empty()) throw UsageError("no input given");
   options.denoise.validate();
   const auto t0 = Clock::now();
@@ -205,7 +224,8 @@ PointCloud loadInputs(const std::vector<std::string>& inputs, const LoadOptions&
     }
   }
   if (cloud.empty()) {
-    throw Error((inputs.size() == 1 ? inputs[0] : std::string("the inputs")) + ": no finite points");
+    throw Error((inputs.size() == 1 ? inputs[0] : std::string("the inputs")) +
+                ": no finite points");
   }
   cloud.validate();
   if (cloud.size() >= 2) {

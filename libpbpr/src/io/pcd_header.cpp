@@ -52,7 +52,8 @@ void checkPcdFile(const std::string& path) {
     if (line.size() > 65536 || lineNo > 1000) fail(path, "no PCD header found");
     if (!line.empty() && line.back() == '\r') line.pop_back();
     for (char c : line) {
-      if (static_cast<unsigned char>(c) < 0x09 || (static_cast<unsigned char>(c) > 0x0d && static_cast<unsigned char>(c) < 0x20) ||
+      if (static_cast<unsigned char>(c) < 0x09 ||
+          (static_cast<unsigned char>(c) > 0x0d && static_cast<unsigned char>(c) < 0x20) ||
           static_cast<unsigned char>(c) >= 0x7f) {
         fail(path, "line " + std::to_string(lineNo) + " of the header is not text");
       }
@@ -92,7 +93,8 @@ void checkPcdFile(const std::string& path) {
       counts.clear();
       for (const std::string& v : values) {
         std::uint64_t c = 0;
-        if (!parseCount(v, c) || c == 0 || c > 100000) fail(path, "COUNT '" + v + "' is not a positive integer");
+        if (!parseCount(v, c) || c == 0 || c > 100000)
+          fail(path, "COUNT '" + v + "' is not a positive integer");
         counts.push_back(c);
       }
     } else if (key == "WIDTH") {
@@ -118,22 +120,31 @@ void checkPcdFile(const std::string& path) {
   }
 
   if (fields.empty()) fail(path, "no FIELDS line");
-  if (sizes.size() != fields.size()) fail(path, std::to_string(fields.size()) + " FIELDS but " + std::to_string(sizes.size()) + " SIZE entries");
-  if (types.size() != fields.size()) fail(path, std::to_string(fields.size()) + " FIELDS but " + std::to_string(types.size()) + " TYPE entries");
+  if (sizes.size() != fields.size())
+    fail(path, std::to_string(fields.size()) + " FIELDS but " + std::to_string(sizes.size()) +
+                   " SIZE entries");
+  if (types.size() != fields.size())
+    fail(path, std::to_string(fields.size()) + " FIELDS but " + std::to_string(types.size()) +
+                   " TYPE entries");
   if (counts.empty()) counts.assign(fields.size(), 1);
-  if (counts.size() != fields.size()) fail(path, std::to_string(fields.size()) + " FIELDS but " + std::to_string(counts.size()) + " COUNT entries");
+  if (counts.size() != fields.size())
+    fail(path, std::to_string(fields.size()) + " FIELDS but " + std::to_string(counts.size()) +
+                   " COUNT entries");
   for (std::size_t i = 0; i < fields.size(); ++i) {
-    if (types[i] == 'F' && sizes[i] != 4 && sizes[i] != 8) fail(path, "field " + fields[i] + " is F with SIZE " + std::to_string(sizes[i]));
+    if (types[i] == 'F' && sizes[i] != 4 && sizes[i] != 8)
+      fail(path, "field " + fields[i] + " is F with SIZE " + std::to_string(sizes[i]));
   }
   if (!haveWidth) fail(path, "no WIDTH line");
   if (!haveHeight) height = 1;
   if (!havePoints) points = width * height;
   if (width * height != points) {
-    fail(path, "WIDTH x HEIGHT = " + std::to_string(width * height) + " but POINTS = " + std::to_string(points));
+    fail(path, "WIDTH x HEIGHT = " + std::to_string(width * height) +
+                   " but POINTS = " + std::to_string(points));
   }
   std::uint64_t pointSize = 0;
   for (std::size_t i = 0; i < fields.size(); ++i) pointSize += sizes[i] * counts[i];
-  if (points > 0 && pointSize > std::numeric_limits<std::uint64_t>::max() / points) fail(path, "POINTS is absurdly large");
+  if (points > 0 && pointSize > std::numeric_limits<std::uint64_t>::max() / points)
+    fail(path, "POINTS is absurdly large");
   const std::uint64_t dataBytes = points * pointSize;
   if (dataBytes > (std::uint64_t(1) << 34)) fail(path, "the data would take more than 16 GiB");
 
@@ -141,19 +152,23 @@ void checkPcdFile(const std::string& path) {
   const std::uint64_t remaining = fileSize > headerEnd ? fileSize - headerEnd : 0;
   if (data == "binary") {
     if (remaining < dataBytes) {
-      fail(path, "truncated: " + std::to_string(points) + " points of " + std::to_string(pointSize) +
-                     " bytes need " + std::to_string(dataBytes) + " bytes, the file has " + std::to_string(remaining));
+      fail(path, "truncated: " + std::to_string(points) + " points of " +
+                     std::to_string(pointSize) + " bytes need " + std::to_string(dataBytes) +
+                     " bytes, the file has " + std::to_string(remaining));
     }
   } else if (data == "binary_compressed") {
     std::uint32_t sizesWord[2] = {0, 0};
-    if (remaining < 8 || !in.read(reinterpret_cast<char*>(sizesWord), 8)) fail(path, "truncated before the compressed sizes");
+    if (remaining < 8 || !in.read(reinterpret_cast<char*>(sizesWord), 8))
+      fail(path, "truncated before the compressed sizes");
     const std::uint64_t compressed = sizesWord[0];
     const std::uint64_t uncompressed = sizesWord[1];
     if (compressed > remaining - 8) {
-      fail(path, "truncated: compressed data of " + std::to_string(compressed) + " bytes, the file has " + std::to_string(remaining - 8));
+      fail(path, "truncated: compressed data of " + std::to_string(compressed) +
+                     " bytes, the file has " + std::to_string(remaining - 8));
     }
     if (uncompressed != dataBytes) {
-      fail(path, "the compressed data unpacks to " + std::to_string(uncompressed) + " bytes, the header promises " + std::to_string(dataBytes));
+      fail(path, "the compressed data unpacks to " + std::to_string(uncompressed) +
+                     " bytes, the header promises " + std::to_string(dataBytes));
     }
     if (points > 0 && compressed == 0) fail(path, "no compressed data");
   }

@@ -24,9 +24,12 @@ namespace pbpr {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
-pcl::PointCloud<pcl::PointXYZ>::Ptr toPcl(const PointCloud& cloud, const std::vector<std::size_t>* subset = nullptr) {
+pcl::PointCloud<pcl::PointXYZ>::Ptr toPcl(const PointCloud& cloud,
+                                          const std::vector<std::size_t>* subset = nullptr) {
   auto out = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   const std::size_t n = subset != nullptr ? subset->size() : cloud.size();
   out->points.reserve(n);
@@ -63,9 +66,11 @@ double median(std::vector<double>& v) {
 
 double computeSamplingInterval(PointCloud& cloud, std::size_t maxQueries) {
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-  if (cloud.scans.empty() && !cloud.empty()) cloud.scans.push_back({cloud.name, cloud.size(), 0, 0, 0.0});
+  if (cloud.scans.empty() && !cloud.empty())
+    cloud.scans.push_back({cloud.name, cloud.size(), 0, 0, 0.0});
   std::vector<std::vector<std::size_t>> byScan(cloud.scans.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) byScan[cloud.scanIds.empty() ? 0 : cloud.scanIds[i]].push_back(i);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    byScan[cloud.scanIds.empty() ? 0 : cloud.scanIds[i]].push_back(i);
 
   std::vector<double> pooled;
   for (std::size_t s = 0; s < byScan.size(); ++s) {
@@ -133,7 +138,9 @@ std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& 
 
   if (options.statisticalOutliers) {
     const auto t0 = Clock::now();
-    DenoiseStepReport r{"sor", "k=" + std::to_string(options.sorNeighbors) + " stddev=" + fmt(options.sorStddevs), cloud.size()};
+    DenoiseStepReport r{
+        "sor", "k=" + std::to_string(options.sorNeighbors) + " stddev=" + fmt(options.sorStddevs),
+        cloud.size()};
     pcl::StatisticalOutlierRemoval<pcl::PointXYZ> f;
     f.setInputCloud(toPcl(cloud));
     f.setMeanK(options.sorNeighbors);
@@ -148,7 +155,9 @@ std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& 
   if (options.radiusOutliers && !cloud.empty()) {
     const auto t0 = Clock::now();
     const double radius = options.rorRadius * h;
-    DenoiseStepReport r{"ror", "radius=" + fmt(radius) + " min=" + std::to_string(options.rorMinNeighbors), cloud.size()};
+    DenoiseStepReport r{"ror",
+                        "radius=" + fmt(radius) + " min=" + std::to_string(options.rorMinNeighbors),
+                        cloud.size()};
     pcl::RadiusOutlierRemoval<pcl::PointXYZ> f;
     f.setInputCloud(toPcl(cloud));
     f.setRadiusSearch(radius);
@@ -171,13 +180,16 @@ std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& 
     f.setSaveLeafLayout(true);
     pcl::PointCloud<pcl::PointXYZ> centroids;
     f.filter(centroids);
-    if (centroids.empty()) throw Error(cloud.name + ": the voxel grid of " + fmt(leaf) + " gives no cells (leaf too small for PCL's index range?)");
+    if (centroids.empty())
+      throw Error(cloud.name + ": the voxel grid of " + fmt(leaf) +
+                  " gives no cells (leaf too small for PCL's index range?)");
     // Each cell keeps its first point's attributes (colour, scan, grid cell)
     // at the cell's centroid.
     std::vector<std::size_t> representative(centroids.size(), SIZE_MAX);
     for (std::size_t i = 0; i < input->size(); ++i) {
       const int cell = f.getCentroidIndex((*input)[i]);
-      if (cell >= 0 && static_cast<std::size_t>(cell) < representative.size() && representative[static_cast<std::size_t>(cell)] == SIZE_MAX) {
+      if (cell >= 0 && static_cast<std::size_t>(cell) < representative.size() &&
+          representative[static_cast<std::size_t>(cell)] == SIZE_MAX) {
         representative[static_cast<std::size_t>(cell)] = i;
       }
     }
@@ -209,7 +221,9 @@ std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& 
   if (options.movingLeastSquares && !cloud.empty()) {
     const auto t0 = Clock::now();
     const double radius = options.mlsRadius * h;
-    DenoiseStepReport r{"mls", "radius=" + fmt(radius) + " order=" + std::to_string(options.mlsOrder), cloud.size()};
+    DenoiseStepReport r{"mls",
+                        "radius=" + fmt(radius) + " order=" + std::to_string(options.mlsOrder),
+                        cloud.size()};
     auto input = toPcl(cloud);
     pcl::MovingLeastSquares<pcl::PointXYZ, pcl::PointXYZ> f;
     f.setInputCloud(input);
@@ -223,11 +237,14 @@ std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& 
     // could not fit (too few neighbours) are dropped.
     const pcl::PointIndicesPtr corresponding = f.getCorrespondingIndices();
     std::vector<std::pair<std::size_t, std::size_t>> order;  // (input index, output index)
-    for (std::size_t k = 0; k < smoothed.size() && corresponding && k < corresponding->indices.size(); ++k) {
+    for (std::size_t k = 0;
+         k < smoothed.size() && corresponding && k < corresponding->indices.size(); ++k) {
       order.emplace_back(static_cast<std::size_t>(corresponding->indices[k]), k);
     }
     std::sort(order.begin(), order.end());
-    order.erase(std::unique(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first == b.first; }), order.end());
+    order.erase(std::unique(order.begin(), order.end(),
+                            [](const auto& a, const auto& b) { return a.first == b.first; }),
+                order.end());
     std::vector<std::size_t> keepIdx;
     for (const auto& o : order) keepIdx.push_back(o.first);
     cloud.keep(keepIdx);

@@ -9,14 +9,14 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
-#include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <cctype>
-#include <mutex>
 #include <pbpr/io.h>
 #include <pcl/PolygonMesh.h>
 #include <pcl/exceptions.h>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <mutex>
 
 #include "io/pcd_header.h"
 #include "io/ply_header.h"
@@ -58,16 +58,52 @@ std::size_t typeSize(std::uint8_t type) {
 
 double readAsDouble(const std::uint8_t* p, std::uint8_t type) {
   switch (type) {
-    case pcl::PCLPointField::INT8: { std::int8_t v; std::memcpy(&v, p, 1); return v; }
+    case pcl::PCLPointField::INT8: {
+      std::int8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
     case pcl::PCLPointField::UINT8: return *p;
-    case pcl::PCLPointField::INT16: { std::int16_t v; std::memcpy(&v, p, 2); return v; }
-    case pcl::PCLPointField::UINT16: { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
-    case pcl::PCLPointField::INT32: { std::int32_t v; std::memcpy(&v, p, 4); return v; }
-    case pcl::PCLPointField::UINT32: { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
-    case pcl::PCLPointField::FLOAT32: { float v; std::memcpy(&v, p, 4); return v; }
-    case pcl::PCLPointField::INT64: { std::int64_t v; std::memcpy(&v, p, 8); return static_cast<double>(v); }
-    case pcl::PCLPointField::UINT64: { std::uint64_t v; std::memcpy(&v, p, 8); return static_cast<double>(v); }
-    case pcl::PCLPointField::FLOAT64: { double v; std::memcpy(&v, p, 8); return v; }
+    case pcl::PCLPointField::INT16: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::UINT16: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::INT32: {
+      std::int32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::UINT32: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::FLOAT32: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::INT64: {
+      std::int64_t v;
+      std::memcpy(&v, p, 8);
+      return static_cast<double>(v);
+    }
+    case pcl::PCLPointField::UINT64: {
+      std::uint64_t v;
+      std::memcpy(&v, p, 8);
+      return static_cast<double>(v);
+    }
+    case pcl::PCLPointField::FLOAT64: {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
     default: return std::nan("");
   }
 }
@@ -93,9 +129,11 @@ RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
   // field, 0x00RRGGBB (float bits or uint32).
   const pcl::PCLPointField* frgb = field(blob, "rgb");
   if (frgb == nullptr) frgb = field(blob, "rgba");
-  if (frgb != nullptr && (typeSize(frgb->datatype) != 4 || frgb->offset + 4 > blob.point_step)) frgb = nullptr;
+  if (frgb != nullptr && (typeSize(frgb->datatype) != 4 || frgb->offset + 4 > blob.point_step))
+    frgb = nullptr;
   const pcl::PCLPointField* fint = field(blob, "intensity");
-  if (fint != nullptr && (typeSize(fint->datatype) == 0 || fint->offset + typeSize(fint->datatype) > blob.point_step)) {
+  if (fint != nullptr && (typeSize(fint->datatype) == 0 ||
+                          fint->offset + typeSize(fint->datatype) > blob.point_step)) {
     fint = nullptr;
   }
   const bool organized = blob.height > 1;
@@ -109,7 +147,8 @@ RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
   scan.xyz.reserve(n);
   for (std::uint64_t i = 0; i < n; ++i) {
     const std::uint8_t* p = blob.data.data() + i * blob.point_step;
-    const glm::dvec3 v(readAsDouble(p + fx->offset, fx->datatype), readAsDouble(p + fy->offset, fy->datatype),
+    const glm::dvec3 v(readAsDouble(p + fx->offset, fx->datatype),
+                       readAsDouble(p + fy->offset, fy->datatype),
                        readAsDouble(p + fz->offset, fz->datatype));
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
       // In an organized cloud NaN marks an empty grid cell, not a bad point.
@@ -122,7 +161,9 @@ RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
       std::memcpy(&packed, p + frgb->offset, 4);
       scan.colors.emplace_back((packed >> 16) & 0xff, (packed >> 8) & 0xff, packed & 0xff);
     }
-    if (fint != nullptr) scan.intensities.push_back(static_cast<float>(readAsDouble(p + fint->offset, fint->datatype)));
+    if (fint != nullptr)
+      scan.intensities.push_back(
+          static_cast<float>(readAsDouble(p + fint->offset, fint->datatype)));
     if (organized) {
       scan.rows.push_back(static_cast<std::int32_t>(i / blob.width));
       scan.cols.push_back(static_cast<std::int32_t>(i % blob.width));
@@ -132,7 +173,6 @@ RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
 }
 
 }  // namespace
-
 
 RawScan readPly(const std::string& path) {
   quietPclConsole();
@@ -148,7 +188,8 @@ RawScan readPly(const std::string& path) {
   } catch (const std::exception& e) {
     throw Error(path + ": not a readable PLY file (" + e.what() + ")");
   }
-  if (result < 0) throw Error(path + ": not a readable PLY file (PCL's PLY reader rejected its contents)");
+  if (result < 0)
+    throw Error(path + ": not a readable PLY file (PCL's PLY reader rejected its contents)");
   return fromBlob(blob, path);
 }
 

@@ -19,7 +19,8 @@ namespace {
 int scalarSize(const std::string& t) {
   if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
   if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
+  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32")
+    return 4;
   if (t == "double" || t == "float64") return 8;
   return 0;
 }
@@ -41,7 +42,8 @@ void checkPlyFile(const std::string& path) {
   if (!in) throw Error(path + ": cannot open for reading");
 
   std::string line;
-  if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) fail(path, "it does not start with 'ply'");
+  if (!std::getline(in, line) || (line != "ply" && line != "ply\r"))
+    fail(path, "it does not start with 'ply'");
   std::string format;
   std::vector<Element> elements;
   int lineNo = 1;
@@ -109,8 +111,8 @@ void checkPlyFile(const std::string& path) {
     }
     if (lines < expected) {
       fail(path, "truncated: the header promises " + std::to_string(expected) + " data lines (" +
-                     std::to_string(elements.front().count) + " " + elements.front().name + "...), the file has " +
-                     std::to_string(lines));
+                     std::to_string(elements.front().count) + " " + elements.front().name +
+                     "...), the file has " + std::to_string(lines));
     }
     return;
   }
@@ -118,13 +120,14 @@ void checkPlyFile(const std::string& path) {
   std::uint64_t need = 0;
   for (const Element& e : elements) {
     if (e.hasList) break;
-    if (e.fixedSize > 0 && e.count > (std::uint64_t(1) << 40) / e.fixedSize) fail(path, "the element counts are absurdly large");
+    if (e.fixedSize > 0 && e.count > (std::uint64_t(1) << 40) / e.fixedSize)
+      fail(path, "the element counts are absurdly large");
     need += e.count * e.fixedSize;
   }
   const std::uint64_t have = fileSize > headerEnd ? fileSize - headerEnd : 0;
   if (have < need) {
-    fail(path, "truncated: the header promises " + std::to_string(need) + " bytes of " + elements.front().name +
-                   " data, the file has " + std::to_string(have));
+    fail(path, "truncated: the header promises " + std::to_string(need) + " bytes of " +
+                   elements.front().name + " data, the file has " + std::to_string(have));
   }
 }
 

@@ -5,8 +5,8 @@
 #include <pbpr/error.h>
 
 #include <charconv>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <string>
 
@@ -53,7 +53,8 @@ RawScan readText(const std::string& path) {
     while (p < end) {
       while (p < end && (*p == ' ' || *p == '\t' || *p == ',' || *p == '\r' || *p == ';')) ++p;
       if (p >= end) break;
-      if (n == 8) throw Error(path + ":" + std::to_string(lineNo) + ": more than 7 numbers on a line");
+      if (n == 8)
+        throw Error(path + ":" + std::to_string(lineNo) + ": more than 7 numbers on a line");
       const char* start = p;
       if (*p == '+') ++p;  // from_chars takes no leading '+'
       const auto r = std::from_chars(p, end, v[n]);
@@ -61,20 +62,22 @@ RawScan readText(const std::string& path) {
                                   *r.ptr != '\r' && *r.ptr != ';')) {
         const char* stop = start;
         while (stop < end && *stop != ' ' && *stop != '\t' && *stop != ',') ++stop;
-        throw Error(path + ":" + std::to_string(lineNo) + ": '" + shown(start, stop) + "' is not a number");
+        throw Error(path + ":" + std::to_string(lineNo) + ": '" + shown(start, stop) +
+                    "' is not a number");
       }
       p = r.ptr;
       ++n;
     }
     if (n == 0) continue;
     if (n != 3 && n != 4 && n != 6) {
-      throw Error(path + ":" + std::to_string(lineNo) + ": expected 3 (x y z), 4 (x y z i) or 6 (x y z r g b) numbers, got " +
+      throw Error(path + ":" + std::to_string(lineNo) +
+                  ": expected 3 (x y z), 4 (x y z i) or 6 (x y z r g b) numbers, got " +
                   std::to_string(n));
     }
     if (columns == 0) columns = n;
     if (n != columns) {
-      throw Error(path + ":" + std::to_string(lineNo) + ": " + std::to_string(n) + " numbers, earlier lines had " +
-                  std::to_string(columns));
+      throw Error(path + ":" + std::to_string(lineNo) + ": " + std::to_string(n) +
+                  " numbers, earlier lines had " + std::to_string(columns));
     }
     const glm::dvec3 xyz(v[0], v[1], v[2]);
     if (!std::isfinite(xyz.x) || !std::isfinite(xyz.y) || !std::isfinite(xyz.z)) {
@@ -87,7 +90,8 @@ RawScan readText(const std::string& path) {
       const glm::dvec3 c(v[3], v[4], v[5]);
       for (int k = 0; k < 3; ++k) {
         if (!(c[k] >= 0.0 && c[k] <= 255.0)) {
-          throw Error(path + ":" + std::to_string(lineNo) + ": colour " + std::to_string(c[k]) + " is outside 0..255");
+          throw Error(path + ":" + std::to_string(lineNo) + ": colour " + std::to_string(c[k]) +
+                      " is outside 0..255");
         }
         if (c[k] > 1.0) colourAsUnitFloats = false;
       }
@@ -98,7 +102,8 @@ RawScan readText(const std::string& path) {
   const double scale = colourAsUnitFloats ? 255.0 : 1.0;
   scan.colors.reserve(rgb.size());
   for (const glm::dvec3& c : rgb) {
-    scan.colors.emplace_back(static_cast<std::uint8_t>(std::lround(c.r * scale)), static_cast<std::uint8_t>(std::lround(c.g * scale)),
+    scan.colors.emplace_back(static_cast<std::uint8_t>(std::lround(c.r * scale)),
+                             static_cast<std::uint8_t>(std::lround(c.g * scale)),
                              static_cast<std::uint8_t>(std::lround(c.b * scale)));
   }
   return scan;

@@ -13,6 +13,8 @@ uniform vec2 uProjScale;
 uniform int uRadius;      // (k - 1) / 2
 uniform int uNormalMode;  // 0 PCA, 1 average (differences of neighbouring positions)
 
+const float kMinSupport = 3.0;  // points a cluster needs to be a surface
+
 layout(location = 0) out vec4 outPosition;  // eye xyz, own cluster count
 layout(location = 1) out vec4 outNormal;    // unit normal toward the eye, surface variation
 layout(location = 2) out vec4 outE1;        // principal direction, anisotropy
@@ -76,47 +78,18 @@ bool centroidAt(ivec2 p, float referenceDepth, out vec3 result) {
   return true;
 }
 
-void main() {
-  ivec2 c = ivec2(gl_FragCoord.xy);
-  float dc = visibleAt(c);
-  bool own = dc > 0.0;
-  if (!own) {
-    // A hole in the buffer (no point landed here): fill it from the
-    // neighbourhood when it is surrounded, so that sparse spots do not
-    // become holes in the image; the silhouette does not grow (5 of 8).
-    int valid = 0;
-    float nearest = 1e30;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        float d = visibleAt(c + ivec2(dx, dy));
-        if (d > 0.0) {
-          ++valid;
-          nearest = min(nearest, d);
-        }
-      }
-    }
-    if (valid < 5) {
-      outPosition = vec4(0.0);
-      outNormal = vec4(0.0);
-      outE1 = vec4(0.0);
-      outColor = vec4(0.0);
-      outEigen = vec4(0.0);
-      return;
-    }
-    dc = nearest;
-  }
-  vec3 refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uProjScale);
-  int radius = own ? uRadius : max(uRadius, 1);
-
+// Sums the moments of the (2 radius + 1)^2 neighbourhood within gamma of
+// `depth`, shifted to the reference point `refc`.
+float gather(ivec2 c, float depth, vec3 refc, int radius, out vec3 s1, out mat3 s2, out vec3 colour) {
   float n = 0.0;
-  vec3 s1 = vec3(0.0);
-  mat3 s2 = mat3(0.0);
-  vec3 colour = vec3(0.0);
+  s1 = vec3(0.0);
+  s2 = mat3(0.0);
+  colour = vec3(0.0);
   for (int dy = -radius; dy <= radius; ++dy) {
     for (int dx = -radius; dx <= radius; ++dx) {
       ivec2 p = c + ivec2(dx, dy);
       float d = visibleAt(p);
-      if (d <= 0.0 || abs(d - dc) > uGamma) continue;
+      if (d <= 0.0 || abs(d - depth) > uGamma) continue;
       vec4 m0 = texelFetch(uM0, p, 0);
       if (m0.w <= 0.0) continue;
       vec4 m1 = texelFetch(uM1, p, 0);
@@ -131,26 +104,73 @@ void main() {
       colour += vec3(m2.z, m2.w, m3.x);
     }
   }
-  if (n <= 0.0) {
-    outPosition = vec4(0.0);
-    outNormal = vec4(0.0);
-    outE1 = vec4(0.0);
-    outColor = vec4(0.0);
-    outEigen = vec4(0.0);
-    return;
+  return n;
+}
+
+void writeEmpty() {
+  outPosition = vec4(0.0);
+  outNormal = vec4(0.0);
+  outE1 = vec4(0.0);
+  outColor = vec4(0.0);
+  outEigen = vec4(0.0);
+}
+
+// The nearest visible depth among the 8 neighbours, when at least 5 of them
+// have points (0 otherwise): a hole inside a surface, not its silhouette.
+float surroundingDepth(ivec2 c) {
+  int valid = 0;
+  float nearest = 1e30;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (dx == 0 && dy == 0) continue;
+      float d = visibleAt(c + ivec2(dx, dy));
+      if (d > 0.0) {
+        ++valid;
+        nearest = min(nearest, d);
+      }
+    }
+  }
+  return valid >= 5 ? nearest : 0.0;
+}
+
+void main() {
+  ivec2 c = ivec2(gl_FragCoord.xy);
+  float dc = visibleAt(c);
+  bool own = dc > 0.0;
+  vec3 refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uProjScale);
+  vec3 s1;
+  mat3 s2;
+  vec3 colour;
+  float n = own ? gather(c, dc, refc, uRadius, s1, s2, colour) : 0.0;
+  // Fewer than 3 points around the visible one: a stray point (a scanner
+  // outlier in front of the surface, or noise in empty space), not a
+  // surface. Treat the pixel as a hole, which the neighbourhood may fill.
+  if (n < kMinSupport) {
+    own = false;
+    dc = surroundingDepth(c);
+    if (dc <= 0.0) {
+      writeEmpty();
+      return;
+    }
+    refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uProjScale);
+    n = gather(c, dc, refc, max(uRadius, 1), s1, s2, colour);
+    if (n < kMinSupport) {
+      writeEmpty();
+      return;
+    }
   }
   vec3 mean = s1 / n;
   mat3 cov = s2 / n - outerProduct(mean, mean);
   float trace = cov[0][0] + cov[1][1] + cov[2][2];
 
   vec3 ownCentroid;
-  vec3 position = centroidAt(c, dc, ownCentroid) ? ownCentroid : refc + mean;
+  vec3 position = own && centroidAt(c, dc, ownCentroid) ? ownCentroid : refc + mean;
   vec3 toEye = normalize(-position);
 
   vec3 values = vec3(0.0);
   vec3 normal = toEye;
   vec3 e1 = anyPerpendicular(toEye);
-  if (n >= 3.0 && trace > 0.0 && !isnan(trace) && !isinf(trace)) {
+  if (trace > 0.0 && !isnan(trace) && !isinf(trace)) {
     mat3 vectors;
     eigenSymmetric(cov / trace, values, vectors);  // scale-free: trace 1
     values = max(values, vec3(0.0));

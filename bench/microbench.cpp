@@ -1,0 +1,152 @@
+// pbpr-microbench: Google Benchmark timings of library functions that need
+// no GL context: the built-in scanner, the sampling-interval estimate,
+// bounds, and reading a text point file.
+//
+//   build/bench/pbpr-microbench [--benchmark_filter=REGEX] [--benchmark_format=json]
+
+#include <pbpr/builtin.h>
+#include <pbpr/denoise.h>
+#include <pbpr/io.h>
+#include <pbpr/point_cloud.h>
+
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+
+namespace {
+
+// builtin:scene, made once and shared by the benchmarks that only read it.
+const pbpr::PointCloud& scene() {
+  static const pbpr::PointCloud cloud = pbpr::makeScannedScene();
+  return cloud;
+}
+
+void BM_MakeScannedScene(benchmark::State& state) {
+  pbpr::ScannedSceneOptions options;
+  options.views = static_cast<int>(state.range(0));
+  std::size_t points = 0;
+  for (auto _ : state) {
+    pbpr::PointCloud cloud = pbpr::makeScannedScene(options);
+    points = cloud.size();
+    benchmark::DoNotOptimize(cloud.positions.data());
+  }
+  state.counters["points"] = static_cast<double>(points);
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(points));
+}
+BENCHMARK(BM_MakeScannedScene)->Arg(1)->Arg(6)->Unit(benchmark::kMillisecond);
+
+void BM_MakeSphere(benchmark::State& state) {
+  const auto count = static_cast<std::size_t>(state.range(0));
+  for (auto _ : state) {
+    pbpr::PointCloud cloud = pbpr::makeSphere(count);
+    benchmark::DoNotOptimize(cloud.positions.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_MakeSphere)->Arg(40000)->Arg(400000)->Unit(benchmark::kMillisecond);
+
+// The kd-tree per scan plus the median nearest-neighbour query; the argument
+// is maxQueries per scan (the library's default is 20000).
+void BM_ComputeSamplingInterval(benchmark::State& state) {
+  pbpr::PointCloud cloud = scene();  // a copy: the call writes ScanInfo fields
+  const auto maxQueries = static_cast<std::size_t>(state.range(0));
+  double h = 0.0;
+  for (auto _ : state) {
+    h = pbpr::computeSamplingInterval(cloud, maxQueries);
+    benchmark::DoNotOptimize(h);
+  }
+  state.counters["interval"] = h;
+  state.counters["points"] = static_cast<double>(cloud.size());
+}
+BENCHMARK(BM_ComputeSamplingInterval)->Arg(2000)->Arg(20000)->Unit(benchmark::kMillisecond);
+
+void BM_Bounds(benchmark::State& state) {
+  const pbpr::PointCloud& cloud = scene();
+  for (auto _ : state) {
+    pbpr::Bounds b = cloud.bounds();
+    benchmark::DoNotOptimize(b);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(cloud.size()));
+}
+BENCHMARK(BM_Bounds)->Unit(benchmark::kMicrosecond);
+
+void BM_BoundingSphere(benchmark::State& state) {
+  const pbpr::PointCloud& cloud = scene();
+  for (auto _ : state) {
+    pbpr::BoundingSphere s = cloud.boundingSphere();
+    benchmark::DoNotOptimize(s);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(cloud.size()));
+}
+BENCHMARK(BM_BoundingSphere)->Unit(benchmark::kMicrosecond);
+
+// A folder of its own under the system temp dir, removed at exit.
+class TempDir {
+ public:
+  TempDir() {
+    const auto base = std::filesystem::temp_directory_path();
+    for (int i = 0; i < 1000; ++i) {
+      const auto candidate =
+          base / ("pbpr-microbench-" + std::to_string(::getpid()) + "-" + std::to_string(i));
+      std::error_code ec;
+      if (std::filesystem::create_directory(candidate, ec)) {
+        path_ = candidate;
+        return;
+      }
+    }
+    throw std::runtime_error("pbpr-microbench: cannot create a folder under " + base.string());
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// "x y z r g b" lines for a sphere of `count` points, written once per size.
+std::string textFile(std::size_t count) {
+  static TempDir dir;
+  const auto path = dir.path() / ("sphere-" + std::to_string(count) + ".xyz");
+  if (!std::filesystem::exists(path)) {
+    const pbpr::PointCloud cloud = pbpr::makeSphere(count);
+    std::ofstream out(path);
+    char line[128];
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      const glm::vec3& p = cloud.positions[i];
+      const glm::u8vec3 c = cloud.hasColor() ? cloud.colors[i] : glm::u8vec3(200);
+      std::snprintf(line, sizeof line, "%.6f %.6f %.6f %d %d %d\n", p.x, p.y, p.z, c.r, c.g, c.b);
+      out << line;
+    }
+    if (!out) throw std::runtime_error("pbpr-microbench: cannot write " + path.string());
+  }
+  return path.string();
+}
+
+// Parsing only (the sampling interval off); the file stays in the page cache.
+void BM_LoadTextXyz(benchmark::State& state) {
+  const std::string path = textFile(static_cast<std::size_t>(state.range(0)));
+  pbpr::LoadOptions options;
+  options.computeSamplingInterval = false;
+  for (auto _ : state) {
+    pbpr::PointCloud cloud = pbpr::loadInputs({path}, options);
+    benchmark::DoNotOptimize(cloud.positions.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.SetBytesProcessed(state.iterations() *
+                          static_cast<int64_t>(std::filesystem::file_size(path)));
+}
+BENCHMARK(BM_LoadTextXyz)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
