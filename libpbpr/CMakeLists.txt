@@ -18,11 +18,11 @@ set(PBPR_SHADERS
   src/shaders/splat.geom
   src/shaders/pointsplat.vert
   src/shaders/surface.frag
+  src/shaders/topology.frag
   src/shaders/refmesh.vert
   src/shaders/point_compute.glsl
   src/shaders/visibility.comp
   src/shaders/moments.comp
-  src/shaders/moments_store.comp
 )
 pbpr_embed_files(
   OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"

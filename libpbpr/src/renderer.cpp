@@ -187,6 +187,9 @@ Frame Renderer::render(const Camera& cameraIn, const EibprSettings& settings) {
   rp.gamma = gamma;
   rp.neighbourhood = settings.neighbourhood;
   rp.normals = settings.normals;
+  rp.momentsInStorage = points->momentsInStorage();
+  rp.hasColor = s.cloud->hasColor();
+  rp.materialColor = settings.materialColor;
   s.resolve->execute(*s.buffer, rp);
   mark("resolve");
 
@@ -197,14 +200,14 @@ Frame Renderer::render(const Camera& cameraIn, const EibprSettings& settings) {
   sp.edgeTau = settings.edgeTau;
   sp.splatScale = settings.splatScale;
   sp.pointRadius = static_cast<float>(settings.splatScale * h);
+  sp.fallbackDepth = std::max(glm::length(camera.eye - centre), camera.nearPlane * 2.0f);
   sp.surface = settings.surface;
   sp.background = settings.background;
   sp.materialColor = settings.materialColor;
   sp.lighting =
       glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
-  s.surface->execute(*s.buffer, *s.cloud, *s.screen, sp);
+  s.surface->execute(*s.buffer, *s.cloud, *s.screen, sp, mark);
   if (settings.surface == SurfaceMode::Splats) ++stats.pointDraws;
-  mark("surface");
 
   cv::cvtColor(s.screen->surface.readColor8(0), frame.color, cv::COLOR_BGRA2BGR);
   mark("readback");

@@ -1,5 +1,8 @@
 #include "passes/cluster_buffer.h"
 
+#include <algorithm>
+#include <vector>
+
 namespace pbpr {
 
 ClusterBuffer::ClusterBuffer(int w, int h)
@@ -7,7 +10,27 @@ ClusterBuffer::ClusterBuffer(int w, int h)
       height(h),
       visibility(w, h, {GL_R32F}, true),
       moments(w, h, {GL_RGBA32F, GL_RGBA32F, GL_RGBA32F, GL_RGBA32F}, false),
-      resolved(w, h, {GL_RGBA32F, GL_RGBA32F, GL_RGBA32F, GL_RGBA32F, GL_RGBA32F}, false) {}
+      resolved(w, h, {GL_RGBA32F, GL_RGBA32F, GL_RGBA32F, GL_RGBA32F, GL_RGBA32F}, false),
+      links(w, h, {GL_R32F}, false) {
+  // Triangle 2c of cell c: (0,0) (1,0) (1,1); 2c + 1: (0,0) (1,1) (0,1), in
+  // the order surface.frag decodes gl_PrimitiveID with.
+  std::vector<GLuint> indices;
+  indices.reserve(static_cast<std::size_t>(std::max(w - 1, 0)) *
+                  static_cast<std::size_t>(std::max(h - 1, 0)) * 6);
+  for (int y = 0; y + 1 < h; ++y) {
+    for (int x = 0; x + 1 < w; ++x) {
+      const GLuint a = static_cast<GLuint>(y * w + x);
+      const GLuint b = a + 1;
+      const GLuint c = a + static_cast<GLuint>(w) + 1;
+      const GLuint d = a + static_cast<GLuint>(w);
+      indices.insert(indices.end(), {a, b, c, a, c, d});
+    }
+  }
+  glBindVertexArray(meshGrid.id());
+  meshIndices.setData(GL_ELEMENT_ARRAY_BUFFER, indices.data(), indices.size() * sizeof(GLuint));
+  glBindVertexArray(0);
+  meshIndexCount = static_cast<GLsizei>(indices.size());
+}
 
 ScreenTargets::ScreenTargets(int w, int h)
     : surface(w, h, {GL_RGBA8, GL_RGBA16F, GL_R32F, GL_RGBA16F, GL_R32F}, true) {}

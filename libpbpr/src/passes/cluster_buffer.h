@@ -21,6 +21,10 @@ struct ClusterBuffer {
   gl::Framebuffer visibility;
   gl::Framebuffer moments;
   gl::Framebuffer resolved;
+  gl::Framebuffer links;     ///< R32F topology bits of each pixel (topology.frag)
+  gl::VertexArray meshGrid;  ///< no attributes; its element buffer: 2 triangles per 2 x 2 block
+  gl::Buffer meshIndices;
+  GLsizei meshIndexCount = 0;
 };
 
 /// The screen-resolution targets of the surface pass: colour (RGBA8),

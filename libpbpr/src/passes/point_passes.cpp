@@ -67,22 +67,22 @@ constexpr GLuint kGroup = 256;
 }  // namespace
 
 ComputePointPasses::ComputePointPasses()
-    : visibility_({computeStage("visibility.comp")}),
-      moments_({computeStage("moments.comp")}),
-      store_({computeStage("moments_store.comp")}) {}
+    : visibility_({computeStage("visibility.comp")}), moments_({computeStage("moments.comp")}) {}
 
 void ComputePointPasses::resize(int pixels) {
   if (pixels == pixels_) return;
-  depths_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, static_cast<std::size_t>(pixels) * 4, GL_DYNAMIC_COPY);
-  counts_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, static_cast<std::size_t>(pixels) * 4, GL_DYNAMIC_COPY);
+  depths_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, static_cast<std::size_t>(pixels) * 4,
+                  GL_DYNAMIC_COPY);
+  counts_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, static_cast<std::size_t>(pixels) * 4,
+                  GL_DYNAMIC_COPY);
   maxCount_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, 4, GL_DYNAMIC_COPY);
-  momentSums_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, static_cast<std::size_t>(pixels) * 4 * kMomentsPerPixel,
-                        GL_DYNAMIC_COPY);
+  momentSums_.setData(GL_SHADER_STORAGE_BUFFER, nullptr,
+                      static_cast<std::size_t>(pixels) * 4 * kMomentsPerPixel, GL_DYNAMIC_COPY);
   pixels_ = pixels;
 }
 
-void ComputePointPasses::run(const GpuPointCloud& cloud, const PointPassParams& params, ClusterBuffer& buffer,
-                             const PassMark& mark) {
+void ComputePointPasses::run(const GpuPointCloud& cloud, const PointPassParams& params,
+                             ClusterBuffer& buffer, const PassMark& mark) {
   const int pixels = buffer.width * buffer.height;
   resize(pixels);
   const GLuint empty = 0xffffffffu;
@@ -94,7 +94,8 @@ void ComputePointPasses::run(const GpuPointCloud& cloud, const PointPassParams& 
     glClearBufferData(GL_SHADER_STORAGE_BUFFER, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
   }
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cloud.positionBuffer());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, cloud.hasColor() ? cloud.colorBuffer() : cloud.positionBuffer());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1,
+                   cloud.hasColor() ? cloud.colorBuffer() : cloud.positionBuffer());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, depths_.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, counts_.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, maxCount_.id());
@@ -117,7 +118,7 @@ void ComputePointPasses::run(const GpuPointCloud& cloud, const PointPassParams& 
   PBPR_GL_CHECK("the compute visibility pass");
   mark("visibility");
 
-  // 2. Moments, then into the textures the resolve reads.
+  // 2. Moments, left in storage for the resolve.
   moments_.use();
   moments_.set("uView", params.view);
   moments_.set("uProjection", params.projection);
@@ -130,17 +131,7 @@ void ComputePointPasses::run(const GpuPointCloud& cloud, const PointPassParams& 
   moments_.set("uMaterial", params.materialColor);
   if (groups > 0) glDispatchCompute(groups, 1, 1);
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-
-  store_.use();
-  store_.set("uBufferSize", size);
-  store_.set("uGamma", params.gamma);
-  store_.set("uFootprintPerDepth", footprint);
-  glBindImageTexture(0, buffer.visibility.color(0).id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
-  for (GLuint i = 0; i < 4; ++i) {
-    glBindImageTexture(1 + i, buffer.moments.color(i).id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
-  }
-  glDispatchCompute((static_cast<GLuint>(pixels) + kGroup - 1) / kGroup, 1, 1);
-  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
   PBPR_GL_CHECK("the compute moments pass");
   mark("moments");
 }

@@ -4,7 +4,8 @@
 //   RasterPointPasses   OpenGL 3.3: GL_POINTS, depth test, additive blending
 //   ComputePointPasses  OpenGL 4.3: compute shaders, atomicMin on depth and
 //                       atomicAdd on 32-bit fixed-point moments
-// Both leave the cluster buffer's visibility and moments textures filled.
+// The raster path leaves the cluster buffer's visibility and moments
+// textures filled, the compute path its storage buffers (read in place).
 
 #include <functional>
 #include <glm/glm.hpp>
@@ -26,6 +27,10 @@ class PointPasses {
                    const PassMark& mark) = 0;
   /// How many times run() submits the points.
   virtual int pointDraws() const = 0;
+  /// True when the moments stay in storage buffers bound at 2 (depths),
+  /// 4 (max count) and 5 (fixed-point moments) for the resolve to read in
+  /// place, instead of the cluster buffer's textures.
+  virtual bool momentsInStorage() const { return false; }
 };
 
 class RasterPointPasses final : public PointPasses {
@@ -46,12 +51,12 @@ class ComputePointPasses final : public PointPasses {
   void run(const GpuPointCloud& cloud, const PointPassParams& params, ClusterBuffer& buffer,
            const PassMark& mark) override;
   int pointDraws() const override { return 2; }
+  bool momentsInStorage() const override { return true; }
 
  private:
   void resize(int pixels);
   gl::Program visibility_;
   gl::Program moments_;
-  gl::Program store_;
   gl::Buffer depths_;
   gl::Buffer counts_;
   gl::Buffer maxCount_;

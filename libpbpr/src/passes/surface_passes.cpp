@@ -12,21 +12,35 @@ void PcaResolvePass::execute(ClusterBuffer& buffer, const ResolveParams& params)
   buffer.resolved.bind();
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_BLEND);
-  program_.use();
-  const char* names[5] = {"uVisible", "uM0", "uM1", "uM2", "uM3"};
-  const GLuint textures[5] = {buffer.visibility.color(0).id(), buffer.moments.color(0).id(),
-                              buffer.moments.color(1).id(), buffer.moments.color(2).id(),
-                              buffer.moments.color(3).id()};
-  for (int i = 0; i < 5; ++i) {
-    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
-    glBindTexture(GL_TEXTURE_2D, textures[i]);
-    program_.set(names[i], i);
+  if (params.momentsInStorage && !storageProgram_) {
+    storageProgram_ = std::make_unique<gl::Program>(std::vector<gl::ShaderSource>{
+        {GL_VERTEX_SHADER, "fullscreen.vert", {}, 430},
+        {GL_FRAGMENT_SHADER, "resolve.frag", {{"STORAGE_MOMENTS", "1"}}, 430, {"common.glsl"}}});
   }
-  program_.set("uGamma", params.gamma);
-  program_.set("uBufferSize", glm::vec2(buffer.width, buffer.height));
-  program_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
-  program_.set("uRadius", (params.neighbourhood - 1) / 2);
-  program_.set("uNormalMode", params.normals == NormalMode::Average ? 1 : 0);
+  const gl::Program& program = params.momentsInStorage ? *storageProgram_ : program_;
+  program.use();
+  if (params.momentsInStorage) {
+    program.set("uFootprintPerDepth",
+                glm::vec2(2.0f / (params.projection[0][0] * static_cast<float>(buffer.width)),
+                          2.0f / (params.projection[1][1] * static_cast<float>(buffer.height))));
+    program.set("uHasColor", params.hasColor ? 1 : 0);
+    program.set("uMaterial", params.materialColor);
+  } else {
+    const char* names[5] = {"uVisible", "uM0", "uM1", "uM2", "uM3"};
+    const GLuint textures[5] = {buffer.visibility.color(0).id(), buffer.moments.color(0).id(),
+                                buffer.moments.color(1).id(), buffer.moments.color(2).id(),
+                                buffer.moments.color(3).id()};
+    for (int i = 0; i < 5; ++i) {
+      glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
+      glBindTexture(GL_TEXTURE_2D, textures[i]);
+      program.set(names[i], i);
+    }
+  }
+  program.set("uGamma", params.gamma);
+  program.set("uBufferSize", glm::vec2(buffer.width, buffer.height));
+  program.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
+  program.set("uRadius", (params.neighbourhood - 1) / 2);
+  program.set("uNormalMode", params.normals == NormalMode::Average ? 1 : 0);
   glBindVertexArray(empty_.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
@@ -34,9 +48,11 @@ void PcaResolvePass::execute(ClusterBuffer& buffer, const ResolveParams& params)
 }
 
 SurfacePass::SurfacePass()
-    : mesh_({{GL_VERTEX_SHADER, "mesh.vert", {}, 330, {"common.glsl"}},
-             {GL_FRAGMENT_SHADER, "surface.frag"}}),
-      splats_({{GL_VERTEX_SHADER, "splat.vert", {}, 330, {"common.glsl"}},
+    : topology_({{GL_VERTEX_SHADER, "fullscreen.vert"},
+                 {GL_FRAGMENT_SHADER, "topology.frag", {}, 330, {"common.glsl"}}}),
+      mesh_({{GL_VERTEX_SHADER, "mesh.vert", {}, 330, {"common.glsl"}},
+             {GL_FRAGMENT_SHADER, "surface.frag", {{"MESH", "1"}}}}),
+      splats_({{GL_VERTEX_SHADER, "splat.vert"},
                {GL_GEOMETRY_SHADER, "splat.geom"},
                {GL_FRAGMENT_SHADER, "surface.frag", {{"SPLAT", "1"}}}}),
       pointSprites_({{GL_VERTEX_SHADER, "pointsplat.vert"},
@@ -52,8 +68,28 @@ void SurfacePass::bindResolved(const gl::Program& program, const ClusterBuffer& 
   program.set("uBufferSize", glm::ivec2(buffer.width, buffer.height));
 }
 
+void SurfacePass::bindLinks(const gl::Program& program, const ClusterBuffer& buffer) const {
+  glActiveTexture(GL_TEXTURE4);
+  glBindTexture(GL_TEXTURE_2D, buffer.links.color(0).id());
+  program.set("uLinks", 4);
+}
+
 void SurfacePass::execute(const ClusterBuffer& buffer, const GpuPointCloud& cloud,
-                          ScreenTargets& targets, const SurfaceParams& params) const {
+                          ScreenTargets& targets, const SurfaceParams& params,
+                          const std::function<void(const char*)>& mark) const {
+  // Topology first: which neighbours join, which pixels need splats.
+  buffer.links.bind();
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  topology_.use();
+  bindResolved(topology_, buffer);
+  topology_.set("uGamma", params.gamma);
+  topology_.set("uTau", params.edgeTau);
+  glBindVertexArray(empty_.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  PBPR_GL_CHECK("the topology pass");
+  mark("topology");
+
   targets.surface.bind();
   const float background[4] = {params.background.r, params.background.g, params.background.b, 1.0f};
   const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
@@ -72,28 +108,30 @@ void SurfacePass::execute(const ClusterBuffer& buffer, const GpuPointCloud& clou
   if (params.surface == SurfaceMode::Hybrid || params.surface == SurfaceMode::Mesh) {
     mesh_.use();
     bindResolved(mesh_, buffer);
+    bindLinks(mesh_, buffer);
     mesh_.set("uProjection", params.projection);
-    mesh_.set("uGamma", params.gamma);
+    mesh_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
+    mesh_.set("uFallbackDepth", params.fallbackDepth);
     mesh_.set("uLighting", params.lighting);
-    glBindVertexArray(empty_.id());
-    if (buffer.width > 1 && buffer.height > 1) {
-      glDrawArrays(GL_TRIANGLES, 0, (buffer.width - 1) * (buffer.height - 1) * 6);
-    }
+    glBindVertexArray(buffer.meshGrid.id());
+    glDrawElements(GL_TRIANGLES, buffer.meshIndexCount, GL_UNSIGNED_INT, nullptr);
     PBPR_GL_CHECK("the mesh of the surface pass");
+    mark("mesh");
   }
   if (params.surface == SurfaceMode::Hybrid) {
     splats_.use();
     bindResolved(splats_, buffer);
+    bindLinks(splats_, buffer);
     splats_.set("uProjection", params.projection);
     splats_.set("uGamma", params.gamma);
-    splats_.set("uTau", params.edgeTau);
     splats_.set("uAllPixels", 0);
     splats_.set("uFootprintScale", footprint);
     splats_.set("uSplatScale", params.splatScale);
     splats_.set("uLighting", params.lighting);
     glBindVertexArray(empty_.id());
-    glDrawArrays(GL_POINTS, 0, buffer.width * buffer.height * 2);
+    glDrawArrays(GL_POINTS, 0, buffer.width * buffer.height);
     PBPR_GL_CHECK("the splats of the surface pass");
+    mark("splats");
   }
   if (params.surface == SurfaceMode::Splats) {
     pointSprites_.use();
@@ -116,6 +154,7 @@ void SurfacePass::execute(const ClusterBuffer& buffer, const GpuPointCloud& clou
     glDrawArrays(GL_POINTS, 0, cloud.count());
     glDisable(GL_PROGRAM_POINT_SIZE);
     PBPR_GL_CHECK("the point sprites of the splats baseline");
+    mark("point-splats");
   }
   glBindVertexArray(0);
 }

@@ -4,7 +4,9 @@
 
 #include <pbpr/eibpr.h>
 
+#include <functional>
 #include <glm/glm.hpp>
+#include <memory>
 
 #include "gl/program.h"
 #include "passes/cluster_buffer.h"
@@ -14,6 +16,9 @@ namespace pbpr {
 
 struct ResolveParams {
   glm::mat4 projection{1.0f};
+  bool momentsInStorage = false;  ///< the compute path's buffers (bound), not textures
+  bool hasColor = false;
+  glm::vec3 materialColor{0.8f};
   float gamma = 0.0f;
   int neighbourhood = 3;
   NormalMode normals = NormalMode::Pca;
@@ -27,6 +32,7 @@ class PcaResolvePass {
 
  private:
   gl::Program program_;
+  mutable std::unique_ptr<gl::Program> storageProgram_;  // GL 4.3, made on first use
   gl::VertexArray empty_;
 };
 
@@ -36,7 +42,8 @@ struct SurfaceParams {
   float gamma = 0.0f;
   float edgeTau = 0.3f;
   float splatScale = 1.0f;
-  float pointRadius = 0.0f;  ///< world radius of the splats-only baseline's sprites
+  float fallbackDepth = 1.0f;  ///< eye depth for the vertices of empty buffer pixels
+  float pointRadius = 0.0f;    ///< world radius of the splats-only baseline's sprites
   SurfaceMode surface = SurfaceMode::Hybrid;
   glm::vec3 background{1.0f};
   glm::vec3 materialColor{0.8f};
@@ -49,10 +56,12 @@ class SurfacePass {
   /// Draws into `targets` (cleared first) from buffer.resolved; the splats
   /// baseline also draws `cloud`'s points.
   void execute(const ClusterBuffer& buffer, const GpuPointCloud& cloud, ScreenTargets& targets,
-               const SurfaceParams& params) const;
+               const SurfaceParams& params, const std::function<void(const char*)>& mark) const;
 
  private:
   void bindResolved(const gl::Program& program, const ClusterBuffer& buffer) const;
+  void bindLinks(const gl::Program& program, const ClusterBuffer& buffer) const;
+  gl::Program topology_;
   gl::Program mesh_;
   gl::Program splats_;
   gl::Program pointSprites_;

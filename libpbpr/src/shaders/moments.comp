@@ -33,7 +33,6 @@ void main() {
   vec3 q = clamp((eye - ref) / bound, vec3(-1.0), vec3(1.0));
   float scale = exp2(float(fixedPointBits(2u * maxCount)));
   float colourScale = exp2(float(min(fixedPointBits(2u * maxCount), 8)));
-  vec3 c = colourOf(i);
   int base = pixel * kMomentsPerPixel;
   atomicAdd(moments[base + 0], 1);
   atomicAdd(moments[base + 1], int(round(q.x * scale)));
@@ -45,7 +44,11 @@ void main() {
   atomicAdd(moments[base + 7], int(round(q.x * q.y * scale)));
   atomicAdd(moments[base + 8], int(round(q.x * q.z * scale)));
   atomicAdd(moments[base + 9], int(round(q.y * q.z * scale)));
-  atomicAdd(moments[base + 10], int(round(c.r * colourScale)));
-  atomicAdd(moments[base + 11], int(round(c.g * colourScale)));
-  atomicAdd(moments[base + 12], int(round(c.b * colourScale)));
+  // Without scan colour every pixel's mean is the material: no atomics.
+  if (uHasColor != 0) {
+    vec3 c = colourOf(i);
+    atomicAdd(moments[base + 10], int(round(c.r * colourScale)));
+    atomicAdd(moments[base + 11], int(round(c.g * colourScale)));
+    atomicAdd(moments[base + 12], int(round(c.b * colourScale)));
+  }
 }

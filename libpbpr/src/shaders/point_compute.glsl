@@ -33,18 +33,3 @@ bool projectPoint(uint i, out vec3 eye, out int pixel) {
   return true;
 }
 
-// The fixed-point scale: every sum of quantities in [-1, 1] over at most
-// maxCount points stays below 2^30, so 32-bit atomics cannot overflow.
-int fixedPointBits(uint maxPoints) {
-  int bits = 30 - int(ceil(log2(float(max(maxPoints, 1u)) + 0.5)));
-  return clamp(bits, 0, 20);
-}
-
-// The bound L on |q| per component for a pixel whose visible depth is
-// `visible`: half a footprint at the far end of the gamma slab, plus the
-// ray's lateral drift over gamma, plus gamma in depth.
-float momentBound(float visible, float gamma, vec2 footprintPerDepth, vec2 bufferSize) {
-  float footprint = max(footprintPerDepth.x, footprintPerDepth.y) * (visible + gamma);
-  float drift = gamma * (1.0 + max(footprintPerDepth.x * bufferSize.x, footprintPerDepth.y * bufferSize.y));
-  return footprint + drift + gamma;
-}

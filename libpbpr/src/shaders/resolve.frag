@@ -2,11 +2,21 @@
 // neighbourhood that lie within gamma in depth (each shifted from its own
 // reference point to this pixel's), forms the covariance and solves the 3x3
 // symmetric eigenproblem (cyclic Jacobi, fixed sweeps: deterministic).
+#if defined(STORAGE_MOMENTS)
+// The compute path's storage, read in place (no copy into textures).
+layout(std430, binding = 2) readonly buffer Depths { uint depths[]; };
+layout(std430, binding = 4) readonly buffer MaxCount { uint maxCount; };
+layout(std430, binding = 5) readonly buffer Moments { int moments[]; };
+uniform vec2 uFootprintPerDepth;
+uniform int uHasColor;
+uniform vec3 uMaterial;
+#else
 uniform sampler2D uVisible;
 uniform sampler2D uM0;
 uniform sampler2D uM1;
 uniform sampler2D uM2;
 uniform sampler2D uM3;
+#endif
 uniform float uGamma;
 uniform vec2 uBufferSize;
 uniform vec2 uProjScale;
@@ -23,29 +33,84 @@ layout(location = 4) out vec4 outEigen;     // eigenvalues ascending, points in 
 
 float visibleAt(ivec2 p) {
   if (any(lessThan(p, ivec2(0))) || any(greaterThanEqual(p, ivec2(uBufferSize)))) return 0.0;
+#if defined(STORAGE_MOMENTS)
+  uint bits = depths[p.y * int(uBufferSize.x) + p.x];
+  return bits == 0xffffffffu ? 0.0 : uintBitsToFloat(bits);
+#else
   return texelFetch(uVisible, p, 0).r;
+#endif
 }
 
+// The moments of pixel p (visible depth `visible`) in the raster path's
+// layout: m0 (sum q, count), m1 (qx qx, qy qy, qz qz, qx qy),
+// m2 (qx qz, qy qz, colour r, g), m3 (colour b).
+void momentsAt(ivec2 p, float visible, out vec4 m0, out vec4 m1, out vec4 m2, out vec4 m3) {
+#if defined(STORAGE_MOMENTS)
+  int base = (p.y * int(uBufferSize.x) + p.x) * 13;
+  float n = float(moments[base]);
+  float bound = momentBound(visible, uGamma, uFootprintPerDepth, uBufferSize);
+  float s1 = bound / exp2(float(fixedPointBits(2u * maxCount)));
+  float s2 = bound * s1;
+  float sc = 1.0 / exp2(float(min(fixedPointBits(2u * maxCount), 8)));
+  vec3 colour = uHasColor != 0 ? vec3(moments[base + 10], moments[base + 11], moments[base + 12]) * sc : uMaterial * n;
+  m0 = vec4(vec3(moments[base + 1], moments[base + 2], moments[base + 3]) * s1, n);
+  m1 = vec4(vec4(moments[base + 4], moments[base + 5], moments[base + 6], moments[base + 7]) * s2);
+  m2 = vec4(float(moments[base + 8]) * s2, float(moments[base + 9]) * s2, colour.r, colour.g);
+  m3 = vec4(colour.b, 0.0, 0.0, 0.0);
+#else
+  m0 = texelFetch(uM0, p, 0);
+  m1 = texelFetch(uM1, p, 0);
+  m2 = texelFetch(uM2, p, 0);
+  m3 = texelFetch(uM3, p, 0);
+#endif
+}
+
+float countAt(ivec2 p) {
+#if defined(STORAGE_MOMENTS)
+  return float(moments[(p.y * int(uBufferSize.x) + p.x) * 13]);
+#else
+  return texelFetch(uM0, p, 0).w;
+#endif
+}
+
+// One Jacobi rotation in the plane (p, q) that zeroes a[q][p]; a stays
+// symmetric, so only rows and columns p and q change (Numerical Recipes'
+// update, far cheaper than two matrix products).
+void jacobiRotate(inout mat3 a, inout mat3 v, int p, int q) {
+  float apq = a[q][p];
+  if (abs(apq) <= 1e-20 * (abs(a[p][p]) + abs(a[q][q])) + 1e-30) return;
+  float theta = (a[q][q] - a[p][p]) / (2.0 * apq);
+  float t = (theta >= 0.0 ? 1.0 : -1.0) / (abs(theta) + sqrt(theta * theta + 1.0));
+  float c = inversesqrt(t * t + 1.0);
+  float s = t * c;
+  int r = 3 - p - q;  // the third index
+  float arp = a[p][r];
+  float arq = a[q][r];
+  a[p][p] -= t * apq;
+  a[q][q] += t * apq;
+  a[q][p] = 0.0;
+  a[p][q] = 0.0;
+  a[p][r] = c * arp - s * arq;
+  a[r][p] = a[p][r];
+  a[q][r] = s * arp + c * arq;
+  a[r][q] = a[q][r];
+  for (int k = 0; k < 3; ++k) {
+    float vkp = v[p][k];
+    float vkq = v[q][k];
+    v[p][k] = c * vkp - s * vkq;
+    v[q][k] = s * vkp + c * vkq;
+  }
+}
+
+// Eigenvalues (ascending) and eigenvectors (columns) of a symmetric 3x3
+// matrix: cyclic Jacobi, a fixed number of sweeps (deterministic; 3x3
+// converges quadratically, five sweeps reach float precision).
 void eigenSymmetric(mat3 a, out vec3 values, out mat3 vectors) {
   vectors = mat3(1.0);
-  for (int sweep = 0; sweep < 6; ++sweep) {
-    for (int p = 0; p < 2; ++p) {
-      for (int q = p + 1; q < 3; ++q) {
-        float apq = a[q][p];
-        if (abs(apq) <= 1e-20 * (abs(a[p][p]) + abs(a[q][q])) + 1e-30) continue;
-        float theta = (a[q][q] - a[p][p]) / (2.0 * apq);
-        float t = (theta >= 0.0 ? 1.0 : -1.0) / (abs(theta) + sqrt(theta * theta + 1.0));
-        float c = inversesqrt(t * t + 1.0);
-        float s = t * c;
-        mat3 j = mat3(1.0);
-        j[p][p] = c;
-        j[q][q] = c;
-        j[q][p] = s;   // row p, column q
-        j[p][q] = -s;  // row q, column p
-        a = transpose(j) * a * j;
-        vectors = vectors * j;
-      }
-    }
+  for (int sweep = 0; sweep < 5; ++sweep) {
+    jacobiRotate(a, vectors, 0, 1);
+    jacobiRotate(a, vectors, 0, 2);
+    jacobiRotate(a, vectors, 1, 2);
   }
   values = vec3(a[0][0], a[1][1], a[2][2]);
   // Ascending order, vectors along.
@@ -72,7 +137,8 @@ vec3 anyPerpendicular(vec3 n) {
 bool centroidAt(ivec2 p, float referenceDepth, out vec3 result) {
   float d = visibleAt(p);
   if (d <= 0.0 || abs(d - referenceDepth) > uGamma) return false;
-  vec4 m0 = texelFetch(uM0, p, 0);
+  vec4 m0, m1, m2, m3;
+  momentsAt(p, d, m0, m1, m2, m3);
   if (m0.w <= 0.0) return false;
   result = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uProjScale) + m0.xyz / m0.w;
   return true;
@@ -90,11 +156,9 @@ float gather(ivec2 c, float depth, vec3 refc, int radius, out vec3 s1, out mat3 
       ivec2 p = c + ivec2(dx, dy);
       float d = visibleAt(p);
       if (d <= 0.0 || abs(d - depth) > uGamma) continue;
-      vec4 m0 = texelFetch(uM0, p, 0);
-      if (m0.w <= 0.0) continue;
-      vec4 m1 = texelFetch(uM1, p, 0);
-      vec4 m2 = texelFetch(uM2, p, 0);
-      vec4 m3 = texelFetch(uM3, p, 0);
+      if (countAt(p) <= 0.0) continue;
+      vec4 m0, m1, m2, m3;
+      momentsAt(p, d, m0, m1, m2, m3);
       vec3 delta = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uProjScale) - refc;
       vec3 S1 = m0.xyz;
       mat3 S2 = mat3(m1.x, m1.w, m2.x, m1.w, m1.y, m2.y, m2.x, m2.y, m1.z);
@@ -198,8 +262,11 @@ void main() {
     }
   }
   if (dot(normal, toEye) < 0.0) normal = -normal;
+  // e1 has no sign: a canonical one (toward +x, then +y on the eye's
+  // screen axes) lets neighbours interpolate without cancelling.
+  if (e1.x < 0.0 || (e1.x == 0.0 && e1.y < 0.0)) e1 = -e1;
   float sum = values.x + values.y + values.z;
-  outPosition = vec4(position, own ? texelFetch(uM0, c, 0).w : 0.0);
+  outPosition = vec4(position, own ? countAt(c) : 0.0);
   outNormal = vec4(normal, sum > 0.0 ? values.x / sum : 0.0);
   outE1 = vec4(e1, values.z > 0.0 ? (values.z - values.y) / values.z : 0.0);
   outColor = vec4(colour / n, 1.0);

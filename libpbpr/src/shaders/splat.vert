@@ -1,6 +1,6 @@
-// Splats of the hybrid surface, one candidate per buffer pixel and kind:
-// kind 0, the pixel's own splat; kind 1, the splat in the middle of the cell
-// to its upper right, with the average of the cell's four corners. A
+// Splats of the hybrid surface, two candidates per buffer pixel: the
+// pixel's own splat, and the splat in the middle of the cell to its upper
+// right, with the average of the cell's four corners. A
 // candidate becomes a splat (the geometry shader expands it) when its pixel,
 // or one of the cell's corners, is on an edge (|n.v| < tau) or on the
 // silhouette (a neighbour empty or not on the same piece of surface).
@@ -8,66 +8,56 @@ uniform sampler2D uPosition;
 uniform sampler2D uNormal;
 uniform sampler2D uE1;
 uniform sampler2D uColor;
+uniform sampler2D uLinks;  // the topology pass: bit 0 valid, bit 4 needs a splat
 uniform float uGamma;
-uniform float uTau;
 uniform ivec2 uBufferSize;
 uniform int uAllPixels;  // 1: every valid pixel gets its splat (a splats-only surface)
 
-out vec3 gEye;
-out vec3 gNormal;
-out vec3 gE1;
-out vec3 gColor;
-out float gCount;
-out float gKind;
-out float gEmit;
+// Two splat candidates per pixel: [0] the pixel's own, [1] the one in the
+// middle of the cell to its upper right.
+out SplatCandidates {
+  vec3 eye[2];
+  vec3 normal[2];
+  vec3 e1[2];
+  vec3 color[2];
+  float count[2];
+  float emit[2];
+} g;
 
-bool validAt(ivec2 p) {
-  if (any(lessThan(p, ivec2(0))) || any(greaterThanEqual(p, uBufferSize))) return false;
-  return texelFetch(uColor, p, 0).a > 0.5;
+int linksAt(ivec2 p) {
+  if (any(lessThan(p, ivec2(0))) || any(greaterThanEqual(p, uBufferSize))) return 0;
+  return int(texelFetch(uLinks, p, 0).r);
 }
-
+bool validAt(ivec2 p) { return (linksAt(p) & 1) != 0; }
 bool needsSplat(ivec2 p) {
-  if (!validAt(p)) return false;
-  if (uAllPixels != 0) return true;
-  vec3 pos = texelFetch(uPosition, p, 0).xyz;
-  vec3 n = texelFetch(uNormal, p, 0).xyz;
-  if (abs(dot(n, normalize(-pos))) < uTau) return true;
-  const ivec2 kNeighbours[4] = ivec2[4](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
-  for (int i = 0; i < 4; ++i) {
-    ivec2 q = p + kNeighbours[i];
-    if (!validAt(q)) return true;
-    if (!connectedPixels(pos, n, texelFetch(uPosition, q, 0).xyz, texelFetch(uNormal, q, 0).xyz, uGamma)) return true;
-  }
-  return false;
+  int links = linksAt(p);
+  return (links & 1) != 0 && (uAllPixels != 0 || (links & 16) != 0);
 }
 
 void main() {
-  int pixels = uBufferSize.x * uBufferSize.y;
-  int kind = gl_VertexID / pixels;
-  int index = gl_VertexID - kind * pixels;
-  ivec2 p = ivec2(index - (index / uBufferSize.x) * uBufferSize.x, index / uBufferSize.x);
-  gKind = float(kind);
-  gEmit = 0.0;
-  gEye = vec3(0.0);
-  gNormal = vec3(0.0, 0.0, 1.0);
-  gE1 = vec3(1.0, 0.0, 0.0);
-  gColor = vec3(0.0);
-  gCount = 0.0;
-  if (kind == 0) {
-    if (!needsSplat(p)) return;
-    vec4 pos = texelFetch(uPosition, p, 0);
-    gEye = pos.xyz;
-    gCount = pos.w;
-    gNormal = texelFetch(uNormal, p, 0).xyz;
-    gE1 = texelFetch(uE1, p, 0).xyz;
-    gColor = texelFetch(uColor, p, 0).rgb;
-    gEmit = 1.0;
-    return;
+  ivec2 p = ivec2(gl_VertexID % uBufferSize.x, gl_VertexID / uBufferSize.x);
+  for (int kind = 0; kind < 2; ++kind) {
+    g.emit[kind] = 0.0;
+    g.eye[kind] = vec3(0.0);
+    g.normal[kind] = vec3(0.0, 0.0, 1.0);
+    g.e1[kind] = vec3(1.0, 0.0, 0.0);
+    g.color[kind] = vec3(0.0);
+    g.count[kind] = 0.0;
   }
+  if (needsSplat(p)) {
+    vec4 pos = texelFetch(uPosition, p, 0);
+    g.eye[0] = pos.xyz;
+    g.count[0] = pos.w;
+    g.normal[0] = texelFetch(uNormal, p, 0).xyz;
+    g.e1[0] = texelFetch(uE1, p, 0).xyz;
+    g.color[0] = texelFetch(uColor, p, 0).rgb;
+    g.emit[0] = 1.0;
+  }
+  if (uAllPixels != 0) return;
   const ivec2 kCell[4] = ivec2[4](ivec2(0, 0), ivec2(1, 0), ivec2(0, 1), ivec2(1, 1));
-  bool anyEdge = false;
-  for (int i = 0; i < 4; ++i) anyEdge = anyEdge || needsSplat(p + kCell[i]);
-  if (!anyEdge || uAllPixels != 0) return;
+  bool anyEdge = g.emit[0] > 0.5;
+  for (int i = 1; i < 4; ++i) anyEdge = anyEdge || needsSplat(p + kCell[i]);
+  if (!anyEdge) return;
   // The average of the valid corners near the nearest one.
   float nearest = 1e30;
   for (int i = 0; i < 4; ++i) {
@@ -92,10 +82,10 @@ void main() {
     w += 1.0;
   }
   if (w < 2.0) return;  // a lone corner has its own splat already
-  gEye = eye / w;
-  gColor = colour / w;
-  gCount = count / w;
-  gNormal = length(normal) > 0.0 ? normalize(normal) : normalize(-gEye);
-  gE1 = length(e1Sum) > 0.0 ? normalize(e1Sum) : vec3(1.0, 0.0, 0.0);
-  gEmit = 1.0;
+  g.eye[1] = eye / w;
+  g.color[1] = colour / w;
+  g.count[1] = count / w;
+  g.normal[1] = length(normal) > 0.0 ? normalize(normal) : normalize(-g.eye[1]);
+  g.e1[1] = length(e1Sum) > 0.0 ? normalize(e1Sum) : vec3(1.0, 0.0, 0.0);
+  g.emit[1] = 1.0;
 }

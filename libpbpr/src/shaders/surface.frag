@@ -10,6 +10,10 @@ in vec2 vDisc;
 #endif
 
 uniform vec4 uLighting;  // ambient, diffuse, specular, shininess
+#if defined(MESH)
+uniform sampler2D uLinks;
+uniform ivec2 uBufferSize;
+#endif
 
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out vec4 outNormal;  // eye-space unit normal, 1
@@ -18,6 +22,18 @@ layout(location = 3) out vec4 outE1;      // principal direction, 1
 layout(location = 4) out vec4 outCount;   // cluster count
 
 void main() {
+#if defined(MESH)
+  // Triangle 2c of cell c is (0,0) (1,0) (1,1); 2c + 1 is (0,0) (1,1) (0,1).
+  // It exists when its three corners are joined pairwise.
+  int cell = gl_PrimitiveID / 2;
+  int cellsPerRow = uBufferSize.x - 1;
+  ivec2 base = ivec2(cell % cellsPerRow, cell / cellsPerRow);
+  int here = int(texelFetch(uLinks, base, 0).r);
+  bool exists = (gl_PrimitiveID & 1) == 0
+                    ? (here & 2) != 0 && (int(texelFetch(uLinks, base + ivec2(1, 0), 0).r) & 4) != 0 && (here & 8) != 0
+                    : (here & 8) != 0 && (int(texelFetch(uLinks, base + ivec2(0, 1), 0).r) & 2) != 0 && (here & 4) != 0;
+  if (!exists) discard;
+#endif
 #if defined(SPLAT)
   if (dot(vDisc, vDisc) > 1.0) discard;
 #elif defined(POINT_SPRITE)
