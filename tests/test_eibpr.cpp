@@ -447,7 +447,7 @@ TEST_F(Eibpr, Goldens) {
   renderer->setPointCloud(bunny()->cloud);
   i = 0;
   for (const Camera& camera : bunnyViews(*renderer)) {
-    if (i == 1) break;  // two views are enough for the golden set
+    if (i == 2) break;  // two views are enough for the golden set
     EXPECT_IMAGE_MATCHES(renderer->render(camera, s).color, "eibpr_bunny_view" + std::to_string(i),
                          tolerance);
     ++i;
