@@ -48,6 +48,11 @@ add_library(pbpr SHARED
   src/passes/point_passes.cpp
   src/passes/surface_passes.cpp
   src/eibpr.cpp
+  src/painterly/painterly_settings.cpp
+  src/painterly/brushes.cpp
+  src/painterly/post.cpp
+  src/painterly/style.cpp
+  src/painterly/coherence.cpp
   src/io/builtin.cpp
   src/io/builtin_scene.cpp
   src/io/load.cpp
@@ -93,6 +98,7 @@ target_link_libraries(pbpr
     ${PCL_LIBRARIES}
     opencv_imgproc
     opencv_imgcodecs
+    nlohmann_json::nlohmann_json
     OpenGL::EGL
     PkgConfig::OSMesa
     glfw

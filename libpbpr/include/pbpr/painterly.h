@@ -1,0 +1,70 @@
+#pragma once
+// Pass two of the paper: painterly strokes. Each stroke is an oriented,
+// textured billboard in 3D: its centre on pass one's surface, its plane
+// spanned by the principal direction e1 and n x e1, its colour taken from
+// pass one there, its alpha from a brush. Strokes are hidden where pass
+// one's surface is nearer, drawn in a deterministic order and alpha-blended
+// over a canvas (or over pass one's image). A frame depends only on the
+// input, the camera, the settings and the seed.
+
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <string>
+#include <string_view>
+
+namespace pbpr {
+
+enum class StrokePlacement {
+  Anchored,  ///< a seeded subset of the points, stable ids: strokes stay on the surface as the camera moves
+  Pixels,    ///< the paper: one stroke per buffer pixel (or spacing cell), in screen space
+};
+enum class SizeUnit {
+  Pixels,   ///< on screen, at the stroke's distance: size in pixels
+  Samples,  ///< multiples of the cloud's sampling interval
+  World,    ///< world units
+};
+
+std::string_view toString(StrokePlacement p);
+std::string_view toString(SizeUnit u);
+StrokePlacement parseStrokePlacement(std::string_view s);  ///< throws UsageError
+SizeUnit parseSizeUnit(std::string_view s);                ///< throws UsageError
+
+/// Post-processing of the painted image (OpenCV), each step switchable.
+struct PostSettings {
+  bool canvasGrain = true;       ///< procedural canvas/paper texture
+  float grainStrength = 0.06f;   ///< 0..1
+  float grainScale = 1.0f;       ///< weave size in multiples of 4 pixels
+  bool edgeDarkening = true;     ///< darken depth and normal discontinuities
+  float edgeStrength = 0.45f;    ///< 0..1
+  int quantizeLevels = 0;        ///< colour levels per channel; 0: off
+  float saturation = 1.08f;      ///< 1: unchanged
+
+  void validate() const;  ///< throws UsageError
+};
+
+struct PainterlySettings {
+  StrokePlacement placement = StrokePlacement::Anchored;
+  int layers = 2;                 ///< 1 to 3, coarse to fine; each finer layer halves the size
+  float strokeSize = 14.0f;       ///< width of the coarse layer's strokes, in `sizeUnit`
+  SizeUnit sizeUnit = SizeUnit::Pixels;
+  float aspect = 2.2f;            ///< length / width, along e1
+  bool anisotropic = false;       ///< stretch the length by the eigenvalue ratio (the paper's future work)
+  float spacing = 0.55f;          ///< stroke spacing on screen, as a fraction of the stroke width
+  float opacity = 0.9f;           ///< 0..1
+  float sizeJitter = 0.25f;       ///< relative, 0..1
+  float angleJitter = 12.0f;      ///< degrees
+  float hueJitter = 0.015f;       ///< fraction of the hue circle
+  float saturationJitter = 0.06f; ///< relative
+  float valueJitter = 0.06f;      ///< relative
+  float detailThreshold = 0.12f;  ///< finer layers go where pass one's detail is above this (0..1)
+  std::string brush = "flat";     ///< a built-in brush (round, flat, dry) or a PNG file
+  bool overPassOne = false;       ///< paint over pass one's image instead of the canvas
+  glm::vec3 canvas{0.95f, 0.93f, 0.87f};  ///< linear RGB 0..1
+  float depthTolerance = 3.0f;    ///< a stroke is hidden where pass one is nearer by more than this x gamma
+  std::uint32_t seed = 1;
+  PostSettings post;
+
+  void validate() const;  ///< throws UsageError
+};
+
+}  // namespace pbpr
