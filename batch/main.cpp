@@ -13,6 +13,7 @@
 #include <pbpr/image_io.h>
 #include <pbpr/io.h>
 #include <pbpr/renderer.h>
+#include <pbpr/style.h>
 #include <pbpr/version.h>
 
 #include <CLI/CLI.hpp>
@@ -157,6 +158,12 @@ int runInfo(const InfoArgs& args) {
   return cli::kExitOk;
 }
 
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
 struct RenderArgs {
   cli::InputArgs input;
   std::string output;
@@ -166,8 +173,12 @@ struct RenderArgs {
   float fov = 40.0f;
   float pointSize = 5.0f;
   std::string backend;
-  std::string effect = "normal";
+  std::string effect = "painterly";
   std::string aov = "color";
+  std::string style = "default";
+  std::vector<std::string> sets;
+  std::uint32_t seed = 1;
+  const CLI::App* cmd = nullptr;  ///< to tell options given from defaults
   EibprSettings eibpr;
   std::string normals = "pca";
   std::string surface = "hybrid";
@@ -190,15 +201,42 @@ void checkAovExtension(Aov aov, const std::string& path) {
   }
 }
 
+// The settings of a render: the style first, then the options given on the
+// command line, then --set overrides, then --seed.
+Style resolveStyle(const RenderArgs& args) {
+  Style style = loadStyle(args.style);
+  EibprSettings& e = style.eibpr;
+  auto given = [&](const char* option) {
+    return args.cmd != nullptr && args.cmd->count(option) > 0;
+  };
+  if (given("--buffer-ratio")) e.bufferRatio = args.eibpr.bufferRatio;
+  if (given("--gamma")) e.gamma = args.eibpr.gamma;
+  if (given("--gamma-factor")) e.gammaFactor = args.eibpr.gammaFactor;
+  if (given("--neighbourhood")) e.neighbourhood = args.eibpr.neighbourhood;
+  if (given("--tau")) e.edgeTau = args.eibpr.edgeTau;
+  if (given("--normals")) e.normals = parseNormalMode(args.normals);
+  if (given("--surface")) e.surface = parseSurfaceMode(args.surface);
+  if (given("--point-path")) e.pointPath = parsePointPath(args.pointPath);
+  if (given("--width") || !style.hasSize) e.width = args.width;
+  if (given("--height") || !style.hasSize) e.height = args.height;
+  applyOverrides(style, args.sets);
+  if (given("--seed")) style.painterly.seed = args.seed;
+  e.validate();
+  style.painterly.validate();
+  return style;
+}
+
 int runRender(RenderArgs args) {
   const Aov aov = parseAov(args.aov);
-  args.eibpr.normals = parseNormalMode(args.normals);
-  args.eibpr.surface = parseSurfaceMode(args.surface);
-  args.eibpr.pointPath = parsePointPath(args.pointPath);
-  if (args.effect != "points" && args.effect != "normal") {
-    throw UsageError("unknown effect '" + args.effect + "': choose normal or points");
+  if (args.effect != "points" && args.effect != "normal" && args.effect != "painterly") {
+    throw UsageError("unknown effect '" + args.effect + "': choose painterly, normal or points");
   }
-  if (args.effect == "points" && aov != Aov::Color) throw UsageError("--aov needs --effect normal");
+  if (args.effect == "points" && aov != Aov::Color)
+    throw UsageError("--aov needs --effect painterly or normal");
+  const Style style = resolveStyle(args);
+  args.eibpr = style.eibpr;
+  args.width = style.eibpr.width;
+  args.height = style.eibpr.height;
   checkAovExtension(aov, args.output);
   checkImageOutputPath(args.output);  // before any work: a bad -o fails at once
   const auto t0 = Clock::now();
@@ -222,6 +260,10 @@ int runRender(RenderArgs args) {
     if (!args.target.empty()) camera.target = cli::parseVec3(args.target, "--target") - origin;
     if (!args.up.empty()) camera.up = cli::parseVec3(args.up, "--up");
     camera.nearPlane = camera.farPlane = 0.0f;
+  } else if (style.camera) {
+    camera = *style.camera;
+    camera.eye -= glm::vec3(cloud.origin);
+    camera.target -= glm::vec3(cloud.origin);
   }
   cv::Mat image;
   if (args.effect == "points") {
@@ -231,15 +273,15 @@ int runRender(RenderArgs args) {
     settings.pointSizePixels = args.pointSize;
     image = renderer.renderPoints(camera, settings);
   } else {
-    args.eibpr.width = args.width;
-    args.eibpr.height = args.height;
-    args.eibpr.validate();
-    const Frame frame = renderer.render(camera, args.eibpr);
+    const bool painterly = args.effect == "painterly";
+    const Frame frame = painterly ? renderer.renderPainterly(camera, args.eibpr, style.painterly)
+                                  : renderer.render(camera, args.eibpr);
     image = aov == Aov::Color ? frame.color : encodeAov(aov, renderer.readAov(aov));
     if (args.stats) {
       args.eibpr.profile = true;
-      const Frame again =
-          renderer.render(camera, args.eibpr);  // warm: shaders compiled, buffers sized
+      // A second, warm frame: shaders compiled, buffers sized.
+      const Frame again = painterly ? renderer.renderPainterly(camera, args.eibpr, style.painterly)
+                                    : renderer.render(camera, args.eibpr);
       const FrameStats& st = again.stats;
       for (const auto& [pass, ms] : st.passMs)
         std::cerr << "pbpr-batch:   " << pass << " " << ms << " ms\n";
@@ -343,6 +385,16 @@ int main(int argc, char** argv) {
       ->add_option("--point-path", render.pointPath,
                    "Point passes: auto, raster (GL 3.3) or compute (GL 4.3)")
       ->capture_default_str();
+  renderCmd
+      ->add_option(
+          "--style", render.style,
+          "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file")
+      ->capture_default_str();
+  renderCmd->add_option("--set", render.sets,
+                        "Override a style key: KEY=VALUE, e.g. painterly.layers=3 (repeatable)");
+  renderCmd->add_option("--seed", render.seed, "Seed of the strokes' jitter and placement")
+      ->capture_default_str();
+  render.cmd = renderCmd;
   renderCmd->add_flag("--stats", render.stats,
                       "Print s, gamma, the point path and the frame time on stderr");
   cli::addBackendOption(*renderCmd, render.backend);

@@ -104,7 +104,8 @@ struct Model {
 // One row of the table: a surface mode on a point path, as requested.
 struct RowSpec {
   pbpr::SurfaceMode surface;
-  pbpr::PointPath path;  ///< Auto: the best path the renderer has
+  pbpr::PointPath path;    ///< Auto: the best path the renderer has
+  bool painterly = false;  ///< pass two too (the default style)
 };
 
 struct Row {
@@ -173,12 +174,16 @@ std::optional<Row> measureRow(pbpr::Renderer& renderer, const Model& model, std:
   settings.validate();
   const float aspect = static_cast<float>(args.width) / static_cast<float>(args.height);
   const pbpr::BoundingSphere sphere = renderer.boundingSphere();
-  const std::string label = model.name + " " + std::string(pbpr::toString(spec.surface)) + " " +
+  const std::string label = model.name + (spec.painterly ? " painterly " : " ") +
+                            std::string(pbpr::toString(spec.surface)) + " " +
                             std::string(pbpr::toString(spec.path));
 
   auto renderOne = [&](int i) -> std::optional<pbpr::Frame> {
     try {
-      pbpr::Frame f = renderer.render(turntableCamera(sphere, aspect, i, args.frames), settings);
+      const pbpr::Camera camera = turntableCamera(sphere, aspect, i, args.frames);
+      pbpr::Frame f = spec.painterly
+                          ? renderer.renderPainterly(camera, settings, pbpr::PainterlySettings{})
+                          : renderer.render(camera, settings);
       if (spec.path != pbpr::PointPath::Auto && f.stats.pointPath != spec.path) {
         std::cerr << kProgram << ": skipping " << label << ": the renderer ran the "
                   << pbpr::toString(f.stats.pointPath) << " point path instead\n";
@@ -201,6 +206,7 @@ std::optional<Row> measureRow(pbpr::Renderer& renderer, const Model& model, std:
   row.model = model.name;
   row.points = points;
   row.surface = spec.surface;
+  row.effect = spec.painterly ? "painterly" : "normal";
   row.frames = args.frames;
   std::vector<double> totals;
   std::vector<std::string> passOrder;
@@ -282,7 +288,7 @@ std::vector<std::string> ratioLines(const std::vector<Row>& rows) {
       if (splats.model != model || splats.surface != pbpr::SurfaceMode::Splats) continue;
       for (const Row& hybrid : rows) {
         if (hybrid.model != model || hybrid.surface != pbpr::SurfaceMode::Hybrid ||
-            hybrid.path != splats.path || splats.medianMs <= 0.0)
+            hybrid.effect != "normal" || hybrid.path != splats.path || splats.medianMs <= 0.0)
           continue;
         lines.push_back(model + ": hybrid / splats (" + std::string(pbpr::toString(splats.path)) +
                         ") = " + fixed(hybrid.medianMs, 1) + " ms / " + fixed(splats.medianMs, 1) +
@@ -296,11 +302,13 @@ std::vector<std::string> ratioLines(const std::vector<Row>& rows) {
           hybrid.medianMs <= 0.0)
         continue;
       const double ours = hybrid.medianMs / 1000.0;
-      lines.push_back(model + " (" + std::string(pbpr::toString(hybrid.path)) + "): paper " +
-                      fixed(p->normalSeconds, 2) + " s / ours " + fixed(ours, 3) +
-                      " s = " + fixed(p->normalSeconds / ours, 1) + "x  (paper: " + p->model +
-                      ", " + std::to_string(p->points) + " points, s " + fixed(p->s, 2) +
-                      ", normal effect, " + kPaperMachine +
+      const bool painterly = hybrid.effect == "painterly";
+      const double paper = painterly ? p->painterlySeconds : p->normalSeconds;
+      lines.push_back(model + " " + hybrid.effect + " (" +
+                      std::string(pbpr::toString(hybrid.path)) + "): paper " + fixed(paper, 2) +
+                      " s / ours " + fixed(ours, 3) + " s = " + fixed(paper / ours, 1) +
+                      "x  (paper: " + p->model + ", " + std::to_string(p->points) + " points, s " +
+                      fixed(p->s, 2) + ", " + hybrid.effect + " effect, " + kPaperMachine +
                       "; ours: " + std::to_string(hybrid.points) + " points, s " +
                       fixed(hybrid.stats.bufferRatio, 2) + ")");
     }
@@ -395,6 +403,10 @@ int run(const Args& args) {
     }
     specs.push_back({pbpr::SurfaceMode::Mesh, pbpr::PointPath::Auto});
     specs.push_back({pbpr::SurfaceMode::Splats, pbpr::PointPath::Auto});
+    // The paper's painterly rows: pass one (hybrid) then the strokes.
+    specs.push_back({pbpr::SurfaceMode::Hybrid, pbpr::PointPath::Raster, true});
+    if (renderer.computeAvailable())
+      specs.push_back({pbpr::SurfaceMode::Hybrid, pbpr::PointPath::Compute, true});
     for (const RowSpec& spec : specs) {
       if (std::optional<Row> row = measureRow(renderer, model, cloud.size(), spec, args))
         rows.push_back(std::move(*row));

@@ -19,6 +19,10 @@ set(PBPR_SHADERS
   src/shaders/pointsplat.vert
   src/shaders/surface.frag
   src/shaders/topology.frag
+  src/shaders/stroke_common.glsl
+  src/shaders/strokes.vert
+  src/shaders/strokes.geom
+  src/shaders/strokes.frag
   src/shaders/refmesh.vert
   src/shaders/point_compute.glsl
   src/shaders/visibility.comp
@@ -49,6 +53,7 @@ add_library(pbpr SHARED
   src/passes/surface_passes.cpp
   src/eibpr.cpp
   src/painterly/painterly_settings.cpp
+  src/painterly/strokes.cpp
   src/painterly/brushes.cpp
   src/painterly/post.cpp
   src/painterly/style.cpp

@@ -61,6 +61,10 @@ pbpr_test(pbpr_eibpr_tests GL SOURCES test_eibpr.cpp)
 add_test(NAME eibpr COMMAND pbpr_eibpr_tests)
 set_tests_properties(eibpr PROPERTIES LABELS gl TIMEOUT 900)
 
+pbpr_test(pbpr_painterly_tests GL SOURCES test_painterly.cpp)
+add_test(NAME painterly COMMAND pbpr_painterly_tests)
+set_tests_properties(painterly PROPERTIES LABELS gl TIMEOUT 900)
+
 pbpr_test(pbpr_cli_tests SOURCES test_cli.cpp)
 target_link_libraries(pbpr_cli_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(pbpr_cli_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")

@@ -1,1 +1,610 @@
-// placeholder: being written
+// Brushes (built-in patterns, PNG brushes, the atlas) and the post-processing
+// steps, measured on synthetic inputs: no GL context.
+#include <gtest/gtest.h>
+#include <pbpr/brush.h>
+#include <pbpr/error.h>
+#include <pbpr/post.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "image_compare.h"
+
+using namespace pbpr;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string outPath(const std::string& name) {
+  const fs::path dir = fs::path(test::outputDir()) / "brushes_post";
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+bool identical(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0.0;
+}
+
+/// Share of `region` darker than a quarter of full paint.
+double holeFraction(const cv::Mat& brush, const cv::Rect& region) {
+  const cv::Mat holes = brush(region) < 64;
+  return static_cast<double>(cv::countNonZero(holes)) / region.area();
+}
+
+/// The stroke's core: the middle 60% of its length, 30% of the width.
+cv::Rect core(int size) {
+  return {size / 5, size / 2 - size * 3 / 20, size * 3 / 5, size * 3 / 10};
+}
+
+bool sharesMemory(const cv::Mat& a, const cv::Mat& b) {
+  return a.datastart < b.dataend && b.datastart < a.dataend;
+}
+
+PostSettings allOff() {
+  PostSettings p;
+  p.canvasGrain = false;
+  p.edgeDarkening = false;
+  p.quantizeLevels = 0;
+  p.saturation = 1.0f;
+  return p;
+}
+
+/// A colourful test image: hue across x, saturation down y, a grey band.
+cv::Mat colourChart(int w = 96, int h = 64) {
+  cv::Mat hsv(h, w, CV_8UC3);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      hsv.at<cv::Vec3b>(y, x) =
+          cv::Vec3b(static_cast<uchar>(x * 180 / w), static_cast<uchar>(y * 255 / (h - 1)),
+                    static_cast<uchar>(80 + (x * 7 + y * 3) % 170));
+    }
+  }
+  cv::Mat bgr;
+  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+  bgr(cv::Rect(0, 0, w, 4)).setTo(cv::Scalar(128, 128, 128));
+  return bgr;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- brushes
+
+TEST(Brushes, BuiltinNames) {
+  EXPECT_EQ(builtinBrushNames(), (std::vector<std::string>{"round", "flat", "dry"}));
+}
+
+TEST(Brushes, BuiltinsAreCleanDeterministicMasks) {
+  for (const std::string& name : builtinBrushNames()) {
+    SCOPED_TRACE(name);
+    for (int size : {8, 32, 128, 1024}) {
+      SCOPED_TRACE(size);
+      const cv::Mat b = makeBrush(name, size);
+      ASSERT_EQ(b.type(), CV_8UC1);
+      ASSERT_EQ(b.size(), cv::Size(size, size));
+      // Zero border: a clamped texture lookup shows no edge.
+      EXPECT_EQ(cv::countNonZero(b.row(0)), 0);
+      EXPECT_EQ(cv::countNonZero(b.row(size - 1)), 0);
+      EXPECT_EQ(cv::countNonZero(b.col(0)), 0);
+      EXPECT_EQ(cv::countNonZero(b.col(size - 1)), 0);
+      double peak = 0.0;
+      cv::minMaxLoc(b, nullptr, &peak);
+      EXPECT_GE(peak, 250.0);
+      const double coverage = cv::mean(b)[0] / 255.0;
+      EXPECT_GT(coverage, 0.05);
+      EXPECT_LT(coverage, 0.6);
+      EXPECT_TRUE(identical(b, makeBrush(name, size))) << "not deterministic";
+    }
+  }
+}
+
+TEST(Brushes, BuiltinsLookTheSameAtEverySize) {
+  // Drawn in normalised coordinates and box-filtered: a 256 brush shrunk to
+  // 128 is the 128 brush up to filtering.
+  for (const std::string& name : builtinBrushNames()) {
+    SCOPED_TRACE(name);
+    cv::Mat shrunk;
+    cv::resize(makeBrush(name, 256), shrunk, cv::Size(128, 128), 0, 0, cv::INTER_AREA);
+    cv::Mat diff;
+    cv::absdiff(shrunk, makeBrush(name, 128), diff);
+    EXPECT_LT(cv::mean(diff)[0], 2.0);
+  }
+}
+
+TEST(Brushes, FlatAndDryAreLongerThanWideRoundIsRound) {
+  // Second central moments: the paint spreads along x (the stroke's length).
+  for (const char* name : {"flat", "dry"}) {
+    const cv::Moments m = cv::moments(makeBrush(name, 128));
+    EXPECT_GT(m.mu20, 2.0 * m.mu02) << name;
+  }
+  const cv::Moments r = cv::moments(makeBrush("round", 128));
+  EXPECT_NEAR(r.mu20 / r.mu02, 1.0, 0.15);
+  // Centred: the mass centre within 3% of the cell's middle across the stroke.
+  for (const std::string& name : builtinBrushNames()) {
+    const cv::Moments m = cv::moments(makeBrush(name, 128));
+    EXPECT_NEAR(m.m01 / m.m00, 64.0, 4.0) << name;
+  }
+}
+
+TEST(Brushes, RoundFallsOffSmoothly) {
+  const cv::Mat b = makeBrush("round", 128);
+  auto ringMean = [&](double r0, double r1) {
+    cv::Mat mask = cv::Mat::zeros(b.size(), CV_8U);
+    cv::circle(mask, {64, 64}, static_cast<int>(r1 * 64), cv::Scalar(255), cv::FILLED);
+    cv::circle(mask, {64, 64}, static_cast<int>(r0 * 64), cv::Scalar(0), cv::FILLED);
+    return cv::mean(b, mask)[0];
+  };
+  const double centre = ringMean(0.0, 0.2), middle = ringMean(0.45, 0.6),
+               rim = ringMean(0.75, 0.85);
+  EXPECT_GT(centre, 230.0);
+  EXPECT_GT(centre, middle + 20.0);
+  EXPECT_GT(middle, rim + 20.0);
+  EXPECT_LT(ringMean(0.96, 1.0), 1.0);  // nothing in the cell's corners' ring
+}
+
+TEST(Brushes, DryHasHolesFlatDoesNotAndDryFadesToTheTail) {
+  const cv::Mat flat = makeBrush("flat", 128), dry = makeBrush("dry", 128);
+  const double flatHoles = holeFraction(flat, core(128)), dryHoles = holeFraction(dry, core(128));
+  EXPECT_LT(flatHoles, 0.02);
+  EXPECT_GT(dryHoles, 0.2);
+  EXPECT_GT(dryHoles, 10.0 * flatHoles + 0.1);
+  // Lighter at the tail (right) than at the head (left).
+  const cv::Rect head(16, 40, 32, 48), tail(80, 40, 32, 48);
+  EXPECT_GT(cv::mean(dry(head))[0], 1.8 * cv::mean(dry(tail))[0]);
+}
+
+TEST(Brushes, FlatHasStreaksAlongX) {
+  // Bristles: across the stroke (down a column) the paint varies much more
+  // than along it (across a row), in the stroke's middle.
+  const cv::Mat b = makeBrush("flat", 128);
+  cv::Mat mid;
+  b(cv::Rect(32, 40, 48, 48)).convertTo(mid, CV_32F);
+  cv::Mat dx, dy;
+  cv::Sobel(mid, dx, CV_32F, 1, 0);
+  cv::Sobel(mid, dy, CV_32F, 0, 1);
+  EXPECT_GT(cv::mean(cv::abs(dy))[0], 3.0 * cv::mean(cv::abs(dx))[0]);
+}
+
+TEST(Brushes, GoldenImages) {
+  // CPU-generated and deterministic: 2 levels for libm and OpenCV's SIMD
+  // resize rounding on other CPUs.
+  for (const std::string& name : builtinBrushNames()) {
+    const cv::Mat b = makeBrush(name, 128);
+    cv::imwrite(outPath("brush_" + name + ".png"), b);
+    EXPECT_IMAGE_MATCHES(b, "brush_" + name, (test::ImageTolerance{2, 0.0, 0.99}));
+  }
+}
+
+TEST(Brushes, SizeOutOfRangeIsAUsageError) {
+  EXPECT_THROW(makeBrush("round", 7), UsageError);
+  EXPECT_THROW(makeBrush("flat", 1025), UsageError);
+  EXPECT_THROW(makeBrush("dry", -1), UsageError);
+  EXPECT_THROW(makeBrushAtlas({"round"}, 4), UsageError);
+}
+
+TEST(Brushes, UnknownNameIsAUsageErrorListingTheBuiltins) {
+  for (const char* name : {"sponge", "Round", ""}) {
+    try {
+      makeBrush(name);
+      FAIL() << "no exception for '" << name << "'";
+    } catch (const UsageError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("round"), std::string::npos) << m;
+      EXPECT_NE(m.find("flat"), std::string::npos) << m;
+      EXPECT_NE(m.find("dry"), std::string::npos) << m;
+    }
+  }
+}
+
+TEST(Brushes, PngWithAlphaUsesTheAlphaChannelLetterboxed) {
+  // 64 x 32, colours random (they must not matter), alpha an opaque ellipse.
+  cv::Mat bgra(32, 64, CV_8UC4);
+  cv::randu(bgra, 0, 256);
+  cv::Mat alpha = cv::Mat::zeros(32, 64, CV_8U);
+  cv::ellipse(alpha, {32, 16}, {28, 12}, 0, 0, 360, cv::Scalar(255), cv::FILLED);
+  cv::insertChannel(alpha, bgra, 3);
+  const std::string path = outPath("user_alpha.png");
+  ASSERT_TRUE(cv::imwrite(path, bgra));
+
+  const cv::Mat b = makeBrush(path, 64);
+  ASSERT_EQ(b.type(), CV_8UC1);
+  ASSERT_EQ(b.size(), cv::Size(64, 64));
+  // Fitted into 62 x 31 inside a 1-pixel border, centred: rows 16..46.
+  cv::Mat expected = cv::Mat::zeros(64, 64, CV_8U);
+  cv::resize(alpha, expected(cv::Rect(1, 16, 62, 31)), cv::Size(62, 31), 0, 0, cv::INTER_AREA);
+  cv::Mat diff;
+  cv::absdiff(b, expected, diff);
+  double worst = 0.0;
+  cv::minMaxLoc(diff, nullptr, &worst);
+  EXPECT_LE(worst, 1.0);
+  EXPECT_EQ(cv::countNonZero(b(cv::Rect(0, 0, 64, 16))), 0);   // letterbox, top
+  EXPECT_EQ(cv::countNonZero(b(cv::Rect(0, 48, 64, 16))), 0);  // and bottom
+  EXPECT_EQ(b.at<uchar>(32, 32), 255);
+}
+
+TEST(Brushes, PngWithoutAlphaUsesInvertedLuminance) {
+  // A dark disc on white, as grey and as colour: dark is paint.
+  cv::Mat grey(40, 40, CV_8U, cv::Scalar(255));
+  cv::circle(grey, {20, 20}, 12, cv::Scalar(0), cv::FILLED);
+  cv::Mat colour;
+  cv::cvtColor(grey, colour, cv::COLOR_GRAY2BGR);
+  colour.setTo(cv::Scalar(0, 0, 40), grey == 0);  // dark red: still dark
+  for (const auto& [name, image] : std::vector<std::pair<std::string, cv::Mat>>{
+           {"user_grey.png", grey}, {"user_bgr.png", colour}}) {
+    SCOPED_TRACE(name);
+    const std::string path = outPath(name);
+    ASSERT_TRUE(cv::imwrite(path, image));
+    const cv::Mat b = makeBrush(path, 40);
+    ASSERT_EQ(b.size(), cv::Size(40, 40));
+    EXPECT_GE(b.at<uchar>(20, 20), 240);  // the disc: paint
+    EXPECT_EQ(b.at<uchar>(3, 3), 0);      // the white corner: none
+    EXPECT_EQ(cv::countNonZero(b.row(0)) + cv::countNonZero(b.col(0)), 0);
+  }
+}
+
+TEST(Brushes, UnreadableFilesAreErrorsNamingThePath) {
+  const std::string missing = outPath("no_such_brush.png");
+  fs::remove(missing);
+  const std::string garbage = outPath("garbage.png");
+  {
+    std::ofstream f(garbage, std::ios::binary);
+    f << "this is not a PNG file at all";
+  }
+  const std::string blank = outPath("blank.png");
+  ASSERT_TRUE(cv::imwrite(blank, cv::Mat(16, 16, CV_8UC4, cv::Scalar(0, 0, 0, 0))));
+  for (const std::string& path : {missing, garbage, blank}) {
+    try {
+      makeBrush(path);
+      FAIL() << "no exception for " << path;
+    } catch (const UsageError& e) {
+      FAIL() << "a file that cannot be used is an input error, not a usage error: " << e.what();
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Brushes, AtlasPlacesCellsSideBySide) {
+  const std::string user = outPath("user_atlas.png");
+  cv::Mat grey(20, 30, CV_8U, cv::Scalar(255));
+  cv::rectangle(grey, {5, 5}, {24, 14}, cv::Scalar(0), cv::FILLED);
+  ASSERT_TRUE(cv::imwrite(user, grey));
+
+  const std::vector<std::string> names{"round", "flat", "dry", user, "round"};
+  const BrushAtlas atlas = makeBrushAtlas(names, 64);
+  ASSERT_EQ(atlas.image.type(), CV_8UC1);
+  EXPECT_EQ(atlas.image.size(), cv::Size(64 * 5, 64));
+  EXPECT_EQ(atlas.cellSize, 64);
+  EXPECT_EQ(atlas.names, names);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    SCOPED_TRACE(names[i]);
+    const cv::Mat cell = atlas.image(cv::Rect(static_cast<int>(i) * 64, 0, 64, 64));
+    EXPECT_TRUE(identical(cell, makeBrush(names[i], 64)));
+  }
+  EXPECT_THROW(makeBrushAtlas({}, 64), UsageError);
+  EXPECT_THROW(makeBrushAtlas({"round", "sponge"}, 64), UsageError);
+}
+
+// ---------------------------------------------------------------- post
+
+TEST(Post, AllOffReturnsAnIdenticalNewImage) {
+  const cv::Mat in = colourChart();
+  const cv::Mat out = postProcess(in, {}, {}, allOff());
+  EXPECT_TRUE(identical(out, in));
+  EXPECT_FALSE(sharesMemory(out, in));
+}
+
+TEST(Post, NeverTouchesOrSharesTheInputs) {
+  const cv::Mat in = colourChart();
+  cv::Mat depth(in.size(), CV_32F, cv::Scalar(2.0f));
+  depth(cv::Rect(0, 0, 40, in.rows)).setTo(0.0f);
+  cv::Mat normal(in.size(), CV_32FC3, cv::Scalar(0, 0, 1));
+  const cv::Mat inCopy = in.clone(), depthCopy = depth.clone(), normalCopy = normal.clone();
+  PostSettings p;
+  p.quantizeLevels = 5;
+  p.saturation = 1.4f;
+  const cv::Mat out = postProcess(in, depth, normal, p, 3);
+  EXPECT_EQ(out.size(), in.size());
+  EXPECT_EQ(out.type(), CV_8UC3);
+  EXPECT_TRUE(identical(in, inCopy));
+  EXPECT_TRUE(identical(depth, depthCopy));
+  EXPECT_TRUE(identical(normal, normalCopy));
+  EXPECT_FALSE(sharesMemory(out, in));
+  // A second call gives a second buffer, equal to the first.
+  const cv::Mat again = postProcess(in, depth, normal, p, 3);
+  EXPECT_FALSE(sharesMemory(out, again));
+  EXPECT_TRUE(identical(out, again));
+  // A view into a larger image is read through its step.
+  cv::Mat big(in.rows + 10, in.cols + 10, CV_8UC3, cv::Scalar(1, 2, 3));
+  in.copyTo(big(cv::Rect(5, 5, in.cols, in.rows)));
+  EXPECT_TRUE(identical(postProcess(big(cv::Rect(5, 5, in.cols, in.rows)), {}, {}, allOff()), in));
+}
+
+TEST(Post, SaturationScalesHsvSaturationAndNothingElse) {
+  const cv::Mat in = colourChart();
+  for (float k : {0.0f, 0.5f, 1.08f, 1.6f, 4.0f}) {
+    SCOPED_TRACE(k);
+    PostSettings p = allOff();
+    p.saturation = k;
+    const cv::Mat out = postProcess(in, {}, {}, p);
+    // OpenCV's float HSV as the reference: S scaled and clamped, H and V kept.
+    cv::Mat f, hsv;
+    in.convertTo(f, CV_32F, 1.0 / 255.0);
+    cv::cvtColor(f, hsv, cv::COLOR_BGR2HSV);
+    std::vector<cv::Mat> ch;
+    cv::split(hsv, ch);
+    ch[1] = cv::min(ch[1] * k, 1.0);
+    cv::merge(ch, hsv);
+    cv::cvtColor(hsv, f, cv::COLOR_HSV2BGR);
+    cv::Mat expected;
+    f.convertTo(expected, CV_8U, 255.0);
+    EXPECT_LE(cv::norm(out, expected, cv::NORM_INF), 1.0);
+    // The grey band stays grey and unchanged.
+    EXPECT_TRUE(identical(out(cv::Rect(0, 0, in.cols, 4)), in(cv::Rect(0, 0, in.cols, 4))));
+  }
+}
+
+TEST(Post, QuantizeGivesAtMostNLevelsPerChannel) {
+  cv::Mat ramp(16, 256, CV_8UC3);
+  for (int x = 0; x < 256; ++x) ramp.col(x).setTo(cv::Scalar(x, 255 - x, (x * 5) % 256));
+  for (int levels : {2, 4, 7}) {
+    SCOPED_TRACE(levels);
+    PostSettings p = allOff();
+    p.quantizeLevels = levels;
+    const cv::Mat out = postProcess(ramp, {}, {}, p);
+    std::vector<cv::Mat> ch;
+    cv::split(out, ch);
+    for (const cv::Mat& c : ch) {
+      std::set<int> values(c.begin<uchar>(), c.end<uchar>());
+      EXPECT_EQ(static_cast<int>(values.size()), levels);
+      EXPECT_EQ(*values.begin(), 0);
+      EXPECT_EQ(*values.rbegin(), 255);
+    }
+    // Each value goes to its nearest level.
+    cv::Mat diff;
+    cv::absdiff(out, ramp, diff);
+    EXPECT_LE(cv::norm(diff, cv::NORM_INF), 255.0 / (levels - 1) / 2.0 + 1.0);
+  }
+  // Quantisation comes after saturation: still only the levels.
+  PostSettings p = allOff();
+  p.quantizeLevels = 4;
+  p.saturation = 1.5f;
+  const cv::Mat out = postProcess(colourChart(), {}, {}, p);
+  for (auto it = out.begin<cv::Vec3b>(); it != out.end<cv::Vec3b>(); ++it) {
+    for (int c = 0; c < 3; ++c) ASSERT_EQ((*it)[c] % 85, 0);
+  }
+}
+
+TEST(Post, EdgeDarkeningAtADepthStepLeavesFlatAreas) {
+  const int w = 64, h = 48;
+  const cv::Mat in(h, w, CV_8UC3, cv::Scalar(200, 180, 160));
+  // Left half nearer (2.0) than the right (3.0); a gentle slope on both.
+  cv::Mat depth(h, w, CV_32F);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) depth.at<float>(y, x) = (x < 32 ? 2.0f : 3.0f) + 0.002f * y;
+  }
+  PostSettings p = allOff();
+  p.edgeDarkening = true;
+  p.edgeStrength = 0.5f;
+  const cv::Mat out = postProcess(in, depth, {}, p);
+  cv::Mat grey;
+  cv::cvtColor(out, grey, cv::COLOR_BGR2GRAY);
+  const double flat = cv::mean(grey(cv::Rect(0, 0, 8, h)))[0];
+  for (int x : {31, 32}) EXPECT_LT(cv::mean(grey.col(x))[0], 0.65 * flat) << "column " << x;
+  // Away from the step nothing changes at all.
+  EXPECT_TRUE(identical(out(cv::Rect(0, 0, 26, h)), in(cv::Rect(0, 0, 26, h))));
+  EXPECT_TRUE(identical(out(cv::Rect(38, 0, 26, h)), in(cv::Rect(38, 0, 26, h))));
+  // Stronger darkens more.
+  p.edgeStrength = 1.0f;
+  cv::Mat strong;
+  cv::cvtColor(postProcess(in, depth, {}, p), strong, cv::COLOR_BGR2GRAY);
+  EXPECT_LT(cv::mean(strong.col(31))[0], cv::mean(grey.col(31))[0] - 10.0);
+}
+
+TEST(Post, EdgeDarkeningAtTheSilhouetteAndAtCreases) {
+  const int n = 64;
+  const cv::Mat in(n, n, CV_8UC3, cv::Scalar(220, 220, 220));
+  // A square object (depth 2) on background (0); its normals fold by 90
+  // degrees down the middle and by 10 degrees a quarter in.
+  cv::Mat depth(n, n, CV_32F, cv::Scalar(0.0f));
+  cv::Mat normal(n, n, CV_32FC3, cv::Scalar::all(0));
+  const cv::Rect object(8, 8, 48, 48);
+  depth(object).setTo(2.0f);
+  const float s10 = std::sin(10.0f * 3.14159265f / 180.0f),
+              c10 = std::cos(10.0f * 3.14159265f / 180.0f);
+  normal(cv::Rect(8, 8, 12, 48)).setTo(cv::Scalar(0, 0, 1));
+  normal(cv::Rect(20, 8, 12, 48)).setTo(cv::Scalar(s10, 0, c10));
+  normal(cv::Rect(32, 8, 24, 48)).setTo(cv::Scalar(1, 0, 0));
+  PostSettings p = allOff();
+  p.edgeDarkening = true;
+  p.edgeStrength = 0.6f;
+
+  auto luma = [](const cv::Mat& bgr, cv::Rect r) {
+    cv::Mat g;
+    cv::cvtColor(bgr(r), g, cv::COLOR_BGR2GRAY);
+    return cv::mean(g)[0];
+  };
+  for (int variant = 0; variant < 3; ++variant) {
+    const bool useDepth = variant != 1, useNormal = variant != 0;
+    SCOPED_TRACE(useDepth ? (useNormal ? "depth + normal" : "depth") : "normal");
+    const cv::Mat out =
+        postProcess(in, useDepth ? depth : cv::Mat(), useNormal ? normal : cv::Mat(), p);
+    // The silhouette, on the object's side and on the background's.
+    EXPECT_LT(luma(out, cv::Rect(8, 20, 1, 24)), 180.0);
+    EXPECT_LT(luma(out, cv::Rect(7, 20, 1, 24)), 180.0);
+    // Far from it, on the background and inside the flat part: untouched.
+    EXPECT_DOUBLE_EQ(luma(out, cv::Rect(0, 0, 4, n)), 220.0);
+    EXPECT_DOUBLE_EQ(luma(out, cv::Rect(12, 14, 4, 36)), 220.0);
+    // The 90 degree crease only where normals are used; 10 degrees is no edge.
+    if (useNormal) {
+      EXPECT_LT(luma(out, cv::Rect(31, 20, 2, 24)), 180.0);
+    } else {
+      EXPECT_DOUBLE_EQ(luma(out, cv::Rect(26, 14, 12, 36)), 220.0);
+    }
+    EXPECT_DOUBLE_EQ(luma(out, cv::Rect(17, 14, 6, 36)), 220.0);
+  }
+}
+
+TEST(Post, EdgeDarkeningNeedsAovsOfTheImagesSize) {
+  const cv::Mat in(32, 32, CV_8UC3, cv::Scalar(100, 100, 100));
+  PostSettings p = allOff();
+  p.edgeDarkening = true;
+  // No AOVs: the step is skipped.
+  EXPECT_TRUE(identical(postProcess(in, {}, {}, p), in));
+  EXPECT_THROW(postProcess(in, cv::Mat(16, 16, CV_32F, cv::Scalar(1)), {}, p), UsageError);
+  EXPECT_THROW(postProcess(in, {}, cv::Mat(32, 32, CV_32F, cv::Scalar(1)), p), UsageError);
+  // Off, they are not even looked at.
+  EXPECT_NO_THROW(postProcess(in, cv::Mat(16, 16, CV_32F), {}, allOff()));
+}
+
+TEST(Post, GrainIsDeterministicPerSeedAndKeepsTheMean) {
+  const cv::Mat in(128, 160, CV_8UC3, cv::Scalar(180, 170, 150));
+  PostSettings p = allOff();
+  p.canvasGrain = true;
+  p.grainStrength = 0.1f;
+  const cv::Mat a = postProcess(in, {}, {}, p, 1);
+  EXPECT_TRUE(identical(a, postProcess(in, {}, {}, p, 1)));
+  const cv::Mat b = postProcess(in, {}, {}, p, 2);
+  EXPECT_FALSE(identical(a, b));
+  // Multiplicative, mean about 0, bounded by the strength.
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(cv::mean(a)[c], cv::mean(in)[c], 1.0);
+  cv::Mat diff;
+  cv::absdiff(a, in, diff);
+  EXPECT_LE(cv::norm(diff, cv::NORM_INF), 0.1 * 180 + 1);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(a, mean, sd);
+  EXPECT_GT(sd[0], 2.0);  // visible
+  // Stronger is rougher; another scale is another pattern.
+  p.grainStrength = 0.2f;
+  cv::Scalar mean2, sd2;
+  cv::meanStdDev(postProcess(in, {}, {}, p, 1), mean2, sd2);
+  EXPECT_GT(sd2[0], 1.7 * sd[0]);
+  p.grainStrength = 0.1f;
+  p.grainScale = 2.5f;
+  EXPECT_FALSE(identical(a, postProcess(in, {}, {}, p, 1)));
+  // A black image stays black (multiplicative), strength 0 changes nothing.
+  const cv::Mat black(32, 32, CV_8UC3, cv::Scalar::all(0));
+  EXPECT_TRUE(identical(postProcess(black, {}, {}, p, 1), black));
+  p.grainStrength = 0.0f;
+  EXPECT_TRUE(identical(postProcess(in, {}, {}, p, 1), in));
+}
+
+TEST(Post, GrainIsAPeriodicWeave) {
+  // At scale 2 the weave repeats every 8 pixels: the grain's correlation
+  // with itself shifted by 8 is much higher than by 4 (half a repeat).
+  const cv::Mat in(256, 256, CV_8UC3, cv::Scalar(200, 200, 200));
+  PostSettings p = allOff();
+  p.canvasGrain = true;
+  p.grainStrength = 0.2f;
+  p.grainScale = 2.0f;
+  cv::Mat g;
+  cv::cvtColor(postProcess(in, {}, {}, p, 7), g, cv::COLOR_BGR2GRAY);
+  g.convertTo(g, CV_32F);
+  g -= cv::mean(g)[0];
+  auto corr = [&](int dx) {
+    const cv::Mat a = g(cv::Rect(0, 0, 240, 256)), b = g(cv::Rect(dx, 0, 240, 256));
+    return a.dot(b) / std::sqrt(a.dot(a) * b.dot(b));
+  };
+  EXPECT_GT(corr(8), 0.5);
+  EXPECT_GT(corr(8), corr(4) + 0.3);
+}
+
+TEST(Post, OddSettingsNeverCrash) {
+  const cv::Mat in = colourChart(40, 30);
+  const cv::Mat depth(in.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  const cv::Mat normal(in.size(), CV_32FC3,
+                       cv::Scalar::all(std::numeric_limits<float>::infinity()));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (float v : {nan, -1.0f, 0.0f, 1e9f, -1e9f}) {
+    SCOPED_TRACE(v);
+    PostSettings p;
+    p.saturation = v;
+    p.grainStrength = v;
+    p.grainScale = v;
+    p.edgeStrength = v;
+    for (int levels : {-3, 1, 256, 100000}) {
+      p.quantizeLevels = levels;
+      const cv::Mat out = postProcess(in, depth, normal, p, 0xFFFFFFFFu);
+      EXPECT_EQ(out.size(), in.size());
+      EXPECT_EQ(out.type(), CV_8UC3);
+    }
+  }
+  // Levels that mean "off" leave the image as it is.
+  PostSettings p = allOff();
+  for (int levels : {-3, 0, 1, 256}) {
+    p.quantizeLevels = levels;
+    EXPECT_TRUE(identical(postProcess(in, {}, {}, p), in)) << levels;
+  }
+}
+
+TEST(Post, WrongColourImageIsAUsageError) {
+  EXPECT_THROW(postProcess(cv::Mat(), {}, {}, allOff()), UsageError);
+  EXPECT_THROW(postProcess(cv::Mat(8, 8, CV_8UC1), {}, {}, allOff()), UsageError);
+  EXPECT_THROW(postProcess(cv::Mat(8, 8, CV_32FC3), {}, {}, allOff()), UsageError);
+  EXPECT_NO_THROW(postProcess(cv::Mat(1, 1, CV_8UC3, cv::Scalar(9, 9, 9)), cv::Mat(1, 1, CV_32F),
+                              cv::Mat(1, 1, CV_32FC3), PostSettings{}));
+}
+
+TEST(Post, GoldenImageOfTheDefaults) {
+  // A sphere with a box in front of it and a crease in the box, the default
+  // settings (saturation, edge darkening, grain). CPU only and deterministic:
+  // 2 levels for rounding differences of other CPUs' SIMD paths.
+  const int n = 160;
+  cv::Mat color(n, n, CV_8UC3, cv::Scalar(222, 237, 242));
+  cv::Mat depth(n, n, CV_32F, cv::Scalar(0.0f)), normal(n, n, CV_32FC3, cv::Scalar::all(0));
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const float u = (x + 0.5f) / n * 2 - 1, v = (y + 0.5f) / n * 2 - 1;
+      const float r2 = (u * u + v * v) / 0.6f;
+      if (r2 < 1.0f) {
+        const float z = std::sqrt(1.0f - r2);
+        depth.at<float>(y, x) = 3.0f - z;
+        normal.at<cv::Vec3f>(y, x) = cv::Vec3f(u / 0.775f, -v / 0.775f, z);
+        color.at<cv::Vec3b>(y, x) =
+            cv::Vec3b(cv::saturate_cast<uchar>(60 + 100 * z), cv::saturate_cast<uchar>(90 + 80 * z),
+                      cv::saturate_cast<uchar>(180 + 60 * z));
+      }
+      if (u > 0.1f && u < 0.7f && v > 0.2f && v < 0.8f) {
+        depth.at<float>(y, x) = 1.5f;
+        const bool side = u > 0.4f;
+        normal.at<cv::Vec3f>(y, x) = side ? cv::Vec3f(0.7071f, 0, 0.7071f) : cv::Vec3f(0, 0, 1);
+        color.at<cv::Vec3b>(y, x) = side ? cv::Vec3b(30, 120, 70) : cv::Vec3b(40, 160, 90);
+      }
+    }
+  }
+  const cv::Mat out = postProcess(color, depth, normal, PostSettings{}, 1);
+  cv::imwrite(outPath("post_defaults.png"), out);
+  EXPECT_IMAGE_MATCHES(out, "post_defaults", (test::ImageTolerance{2, 0.0, 0.99}));
+}
+
+TEST(Post, TimingAt512IsPrinted) {
+  // Printed, not asserted (shared CI machines): the budget is well under
+  // 10 ms per 512 x 512 frame with every step on.
+  const int n = 512;
+  cv::Mat color(n, n, CV_8UC3);
+  cv::randu(color, 0, 256);
+  cv::Mat depth(n, n, CV_32F, cv::Scalar(2.0f));
+  cv::circle(depth, {n / 2, n / 2}, n / 3, cv::Scalar(1.5), cv::FILLED);
+  depth(cv::Rect(0, 0, n / 4, n)).setTo(0.0f);
+  cv::Mat normal(n, n, CV_32FC3, cv::Scalar(0, 0, 1));
+  normal(cv::Rect(0, 0, n / 4, n)).setTo(cv::Scalar::all(0));
+  PostSettings p;
+  p.quantizeLevels = 6;
+  postProcess(color, depth, normal, p, 1);  // builds the grain once
+  const int frames = 20;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < frames; ++i) postProcess(color, depth, normal, p, 1);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+      frames;
+  std::cout << "[ timing   ] postProcess 512 x 512, every step on: " << ms << " ms per frame\n";
+  RecordProperty("post_ms_512", std::to_string(ms));
+}

@@ -1,1 +1,580 @@
-// placeholder: being written
+// Styles (JSON presets, built-ins, overrides), the painterly settings'
+// names and ranges, and the warping error of two frames. No GL context.
+#include <gtest/gtest.h>
+#include <pbpr/coherence.h>
+#include <pbpr/error.h>
+#include <pbpr/painterly.h>
+#include <pbpr/style.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <glm/glm.hpp>
+#include <string>
+#include <vector>
+
+using namespace pbpr;
+namespace fs = std::filesystem;
+
+namespace {
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// The message of the exception `body` throws, which must be of type E.
+template <typename E>
+std::string messageOf(const std::function<void()>& body) {
+  try {
+    body();
+  } catch (const E& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "wrong exception type: " << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "no exception";
+  return "";
+}
+
+fs::path writeFile(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::path(PBPR_TEST_BINARY_DIR) / "style_tests";
+  fs::create_directories(dir);
+  const fs::path path = dir / name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+}  // namespace
+
+// ---- names and ranges -------------------------------------------------------
+
+TEST(PainterlyNames, RoundTripAndListTheChoices) {
+  for (StrokePlacement p : {StrokePlacement::Anchored, StrokePlacement::Pixels}) {
+    EXPECT_EQ(parseStrokePlacement(toString(p)), p);
+  }
+  for (SizeUnit u : {SizeUnit::Pixels, SizeUnit::Samples, SizeUnit::World}) {
+    EXPECT_EQ(parseSizeUnit(toString(u)), u);
+  }
+  EXPECT_EQ(toString(StrokePlacement::Anchored), "anchored");
+  EXPECT_EQ(toString(StrokePlacement::Pixels), "pixels");
+  EXPECT_EQ(toString(SizeUnit::Samples), "samples");
+  EXPECT_EQ(toString(SizeUnit::World), "world");
+
+  std::string m = messageOf<UsageError>([] { parseStrokePlacement("random"); });
+  EXPECT_TRUE(contains(m, "random") && contains(m, "anchored") && contains(m, "pixels")) << m;
+  m = messageOf<UsageError>([] { parseSizeUnit("inches"); });
+  EXPECT_TRUE(contains(m, "inches") && contains(m, "pixels") && contains(m, "samples") &&
+              contains(m, "world"))
+      << m;
+}
+
+TEST(PainterlySettings, DefaultsAreValid) {
+  EXPECT_NO_THROW(PainterlySettings{}.validate());
+  EXPECT_NO_THROW(PostSettings{}.validate());
+}
+
+TEST(PainterlySettings, ValidateCatchesEachBadField) {
+  struct Case {
+    const char* key;  // named in the message
+    std::function<void(PainterlySettings&)> spoil;
+  };
+  const float nan = std::nanf("");
+  const std::vector<Case> cases = {
+      {"painterly.layers", [](auto& p) { p.layers = 0; }},
+      {"painterly.layers", [](auto& p) { p.layers = 4; }},
+      {"painterly.stroke_size", [](auto& p) { p.strokeSize = 0.0f; }},
+      {"painterly.stroke_size", [](auto& p) { p.strokeSize = 2e6f; }},
+      {"painterly.stroke_size", [nan](auto& p) { p.strokeSize = nan; }},
+      {"painterly.aspect", [](auto& p) { p.aspect = 0.1f; }},
+      {"painterly.aspect", [](auto& p) { p.aspect = 21.0f; }},
+      {"painterly.spacing", [](auto& p) { p.spacing = 0.04f; }},
+      {"painterly.spacing", [](auto& p) { p.spacing = 10.5f; }},
+      {"painterly.opacity", [](auto& p) { p.opacity = -0.1f; }},
+      {"painterly.opacity", [](auto& p) { p.opacity = 1.1f; }},
+      {"painterly.size_jitter", [](auto& p) { p.sizeJitter = 1.5f; }},
+      {"painterly.angle_jitter", [](auto& p) { p.angleJitter = 181.0f; }},
+      {"painterly.angle_jitter", [](auto& p) { p.angleJitter = -1.0f; }},
+      {"painterly.hue_jitter", [](auto& p) { p.hueJitter = 2.0f; }},
+      {"painterly.saturation_jitter", [](auto& p) { p.saturationJitter = -0.5f; }},
+      {"painterly.value_jitter", [](auto& p) { p.valueJitter = 1.01f; }},
+      {"painterly.detail_threshold", [](auto& p) { p.detailThreshold = 1.5f; }},
+      {"painterly.brush", [](auto& p) { p.brush.clear(); }},
+      {"painterly.canvas", [](auto& p) { p.canvas.g = 1.2f; }},
+      {"painterly.canvas", [](auto& p) { p.canvas.b = -0.01f; }},
+      {"painterly.depth_tolerance", [](auto& p) { p.depthTolerance = 0.0f; }},
+      {"painterly.post.grain_strength", [](auto& p) { p.post.grainStrength = 1.5f; }},
+      {"painterly.post.grain_scale", [](auto& p) { p.post.grainScale = 0.0f; }},
+      {"painterly.post.grain_scale", [](auto& p) { p.post.grainScale = 17.0f; }},
+      {"painterly.post.edge_strength", [](auto& p) { p.post.edgeStrength = -0.2f; }},
+      {"painterly.post.quantize_levels", [](auto& p) { p.post.quantizeLevels = 1; }},
+      {"painterly.post.quantize_levels", [](auto& p) { p.post.quantizeLevels = 257; }},
+      {"painterly.post.quantize_levels", [](auto& p) { p.post.quantizeLevels = -2; }},
+      {"painterly.post.saturation", [](auto& p) { p.post.saturation = 4.5f; }},
+      {"painterly.post.saturation", [](auto& p) { p.post.saturation = -1.0f; }},
+  };
+  for (const Case& c : cases) {
+    PainterlySettings p;
+    c.spoil(p);
+    const std::string m = messageOf<UsageError>([&] { p.validate(); });
+    EXPECT_TRUE(contains(m, c.key)) << c.key << ": " << m;
+  }
+  // The edges of the ranges are valid.
+  PainterlySettings p;
+  p.layers = 3;
+  p.aspect = 20.0f;
+  p.spacing = 0.05f;
+  p.opacity = 0.0f;
+  p.angleJitter = 180.0f;
+  p.post.quantizeLevels = 2;
+  p.post.grainScale = 16.0f;
+  p.post.saturation = 0.0f;
+  EXPECT_NO_THROW(p.validate());
+  p.post.quantizeLevels = 256;
+  EXPECT_NO_THROW(p.validate());
+  // post.validate() runs as part of the painterly settings.
+  p.post.edgeStrength = 2.0f;
+  EXPECT_THROW(p.validate(), UsageError);
+  EXPECT_THROW(p.post.validate(), UsageError);
+}
+
+// ---- built-in styles and the JSON format -------------------------------------
+
+TEST(Style, BuiltinsLoadAndValidate) {
+  const std::vector<std::string> names = builtinStyleNames();
+  for (const char* required : {"default", "impasto", "watercolour", "pointillist", "sketch"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), required), names.end()) << required;
+  }
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    const Style s = loadStyle(name);
+    EXPECT_EQ(s.name, name);
+    EXPECT_NO_THROW(s.eibpr.validate());
+    EXPECT_NO_THROW(s.painterly.validate());
+    EXPECT_FALSE(s.hasSize);  // the command line's size stays in charge
+    EXPECT_FALSE(s.camera.has_value());
+    if (s.painterly.sizeUnit == SizeUnit::Pixels) {
+      EXPECT_GE(s.painterly.strokeSize, 8.0f);
+      EXPECT_LE(s.painterly.strokeSize, 30.0f);
+    }
+  }
+  EXPECT_EQ(toJson(loadStyle("default")), toJson(Style{}));
+
+  const Style impasto = loadStyle("impasto");
+  EXPECT_EQ(impasto.painterly.layers, 3);
+  EXPECT_EQ(impasto.painterly.brush, "flat");
+  EXPECT_GE(impasto.painterly.opacity, 0.95f);
+  EXPECT_FALSE(impasto.painterly.overPassOne);
+  EXPECT_GT(impasto.painterly.post.edgeStrength, PostSettings{}.edgeStrength);
+
+  const Style water = loadStyle("watercolour");
+  EXPECT_EQ(water.painterly.brush, "round");
+  EXPECT_LE(water.painterly.opacity, 0.5f);
+  EXPECT_GT(water.painterly.strokeSize, PainterlySettings{}.strokeSize);
+  EXPECT_LT(water.painterly.post.saturation, 1.0f);
+  EXPECT_GT(water.painterly.post.grainStrength, PostSettings{}.grainStrength);
+  EXPECT_EQ(water.painterly.post.quantizeLevels, 0);
+
+  const Style dots = loadStyle("pointillist");
+  EXPECT_EQ(dots.painterly.brush, "round");
+  EXPECT_EQ(dots.painterly.layers, 1);
+  EXPECT_NEAR(dots.painterly.aspect, 1.0f, 0.2f);
+  EXPECT_LT(dots.painterly.strokeSize, PainterlySettings{}.strokeSize);
+  EXPECT_LT(dots.painterly.spacing, PainterlySettings{}.spacing);
+  EXPECT_GT(dots.painterly.post.saturation, 1.2f);
+
+  EXPECT_EQ(loadStyle("sketch").painterly.brush, "dry");
+}
+
+TEST(Style, UnknownNameListsTheBuiltins) {
+  const std::string m = messageOf<UsageError>([] { loadStyle("no-such-style"); });
+  EXPECT_TRUE(contains(m, "no-such-style")) << m;
+  for (const std::string& name : builtinStyleNames()) EXPECT_TRUE(contains(m, name)) << m;
+}
+
+TEST(Style, JsonWritesEveryKey) {
+  const std::string j = toJson(Style{});
+  for (const char* key : {"\"name\"",          "\"eibpr\"",
+                          "\"buffer_ratio\"",  "\"auto_samples\"",
+                          "\"gamma\"",         "\"gamma_factor\"",
+                          "\"neighbourhood\"", "\"edge_tau\"",
+                          "\"splat_scale\"",   "\"normals\"",
+                          "\"surface\"",       "\"point_path\"",
+                          "\"background\"",    "\"material_color\"",
+                          "\"ambient\"",       "\"diffuse\"",
+                          "\"specular\"",      "\"shininess\"",
+                          "\"profile\"",       "\"painterly\"",
+                          "\"placement\"",     "\"layers\"",
+                          "\"stroke_size\"",   "\"size_unit\"",
+                          "\"aspect\"",        "\"anisotropic\"",
+                          "\"spacing\"",       "\"opacity\"",
+                          "\"size_jitter\"",   "\"angle_jitter\"",
+                          "\"hue_jitter\"",    "\"saturation_jitter\"",
+                          "\"value_jitter\"",  "\"detail_threshold\"",
+                          "\"brush\"",         "\"over_pass_one\"",
+                          "\"canvas\"",        "\"depth_tolerance\"",
+                          "\"seed\"",          "\"post\"",
+                          "\"canvas_grain\"",  "\"grain_strength\"",
+                          "\"grain_scale\"",   "\"edge_darkening\"",
+                          "\"edge_strength\"", "\"quantize_levels\"",
+                          "\"saturation\""}) {
+    EXPECT_TRUE(contains(j, key)) << key << "\n" << j;
+  }
+  EXPECT_TRUE(contains(j, "\"normals\": \"pca\"")) << j;
+  EXPECT_TRUE(contains(j, "\"grain_strength\": 0.06")) << j;  // shortest float, not 0.0599999...
+  EXPECT_TRUE(contains(j, "\n  \"eibpr\": {")) << j;          // 2-space indentation
+  // Optional parts are left out when not set.
+  EXPECT_FALSE(contains(j, "\"camera\"")) << j;
+  EXPECT_FALSE(contains(j, "\"width\"")) << j;
+}
+
+TEST(Style, JsonRoundTripsExactly) {
+  std::vector<Style> styles;
+  for (const std::string& name : builtinStyleNames()) styles.push_back(loadStyle(name));
+  Style odd;
+  odd.name = "odd \"quoted\" name";
+  odd.hasSize = true;
+  odd.eibpr.width = 640;
+  odd.eibpr.height = 360;
+  odd.eibpr.normals = NormalMode::Average;
+  odd.eibpr.surface = SurfaceMode::Splats;
+  odd.eibpr.pointPath = PointPath::Compute;
+  odd.eibpr.gamma = 0.0123456789f;
+  odd.eibpr.background = {0.1f, 0.2f, 0.3f};
+  odd.eibpr.profile = true;
+  odd.painterly.placement = StrokePlacement::Pixels;
+  odd.painterly.sizeUnit = SizeUnit::World;
+  odd.painterly.strokeSize = 1.0f / 3.0f;
+  odd.painterly.seed = 4294967295u;
+  odd.painterly.brush = "/tmp/brush one.png";
+  odd.painterly.post.quantizeLevels = 7;
+  Camera cam;
+  cam.eye = {-1.5f, 2.25f, 3.1f};
+  cam.target = {0.1f, 0.0f, -0.2f};
+  cam.fovYDegrees = 33.3f;
+  cam.nearPlane = 0.05f;
+  cam.farPlane = 50.0f;
+  odd.camera = cam;
+  styles.push_back(odd);
+
+  for (const Style& s : styles) {
+    SCOPED_TRACE(s.name);
+    const std::string text = toJson(s);
+    const Style back = styleFromJson(text, "round-trip");
+    EXPECT_EQ(toJson(back), text);
+    EXPECT_EQ(back.hasSize, s.hasSize);
+    EXPECT_EQ(back.camera.has_value(), s.camera.has_value());
+  }
+  const Style back = styleFromJson(toJson(odd), "round-trip");
+  EXPECT_EQ(back.painterly.strokeSize, odd.painterly.strokeSize);  // bit-exact
+  EXPECT_EQ(back.eibpr.gamma, odd.eibpr.gamma);
+  EXPECT_EQ(back.painterly.seed, 4294967295u);
+  ASSERT_TRUE(back.camera);
+  EXPECT_EQ(back.camera->eye, cam.eye);
+  EXPECT_EQ(back.camera->farPlane, 50.0f);
+}
+
+TEST(Style, SavedFileLoads) {
+  Style s = loadStyle("watercolour");
+  s.name = "my watercolour";
+  s.painterly.layers = 3;
+  const fs::path path = writeFile("saved.json", toJson(s));
+  const Style loaded = loadStyle(path.string());
+  EXPECT_EQ(toJson(loaded), toJson(s));
+  EXPECT_EQ(loaded.painterly.layers, 3);
+}
+
+TEST(Style, MissingKeysKeepTheirDefaults) {
+  const Style s = styleFromJson(
+      R"({"painterly": {"layers": 3, "post": {"saturation": 1.5}}, "width": 800})", "partial");
+  EXPECT_EQ(s.painterly.layers, 3);
+  EXPECT_FLOAT_EQ(s.painterly.post.saturation, 1.5f);
+  EXPECT_TRUE(s.hasSize);
+  EXPECT_EQ(s.eibpr.width, 800);
+  EXPECT_EQ(s.eibpr.height, 512);
+  EXPECT_EQ(s.name, "default");
+  EXPECT_FLOAT_EQ(s.painterly.strokeSize, PainterlySettings{}.strokeSize);
+  EXPECT_FLOAT_EQ(s.painterly.post.grainStrength, PostSettings{}.grainStrength);
+  EXPECT_FALSE(s.camera);
+
+  const Style withCamera = styleFromJson(R"({"camera": {"eye": [0, 1, 4]}})", "cam");
+  ASSERT_TRUE(withCamera.camera);
+  EXPECT_EQ(withCamera.camera->eye, glm::vec3(0.0f, 1.0f, 4.0f));
+  EXPECT_EQ(withCamera.camera->target, Camera{}.target);
+
+  EXPECT_TRUE(styleFromJson(R"({"camera": {}})", "empty camera").camera);
+
+  // Comments are allowed in a preset.
+  EXPECT_EQ(styleFromJson("{ // a note\n \"painterly\": {\"layers\": 1} }", "c").painterly.layers,
+            1);
+}
+
+TEST(Style, FileErrorsNameTheFileAndTheKey) {
+  struct Case {
+    const char* file;
+    const char* json;
+    std::vector<std::string> mentions;
+  };
+  const std::vector<Case> cases = {
+      {"unknown_key.json", R"({"painterly": {"layerz": 2}})", {"painterly.layerz", "unknown"}},
+      {"unknown_top.json", R"({"colour": 2})", {"colour", "unknown"}},
+      {"unknown_post.json", R"({"painterly": {"post": {"blur": 1}}})", {"painterly.post.blur"}},
+      {"wrong_type.json", R"({"painterly": {"layers": "two"}})", {"painterly.layers", "integer"}},
+      {"wrong_bool.json", R"({"eibpr": {"profile": 1}})", {"eibpr.profile", "true or false"}},
+      {"wrong_float.json", R"({"painterly": {"opacity": true}})", {"painterly.opacity", "number"}},
+      {"wrong_array.json", R"({"eibpr": {"background": [1, 1]}})", {"eibpr.background", "3"}},
+      {"wrong_group.json", R"({"painterly": 3})", {"painterly", "object"}},
+      {"fraction.json", R"({"painterly": {"layers": 2.5}})", {"painterly.layers", "integer"}},
+      {"range.json", R"({"painterly": {"layers": 5}})", {"painterly.layers", "1..3"}},
+      {"range_post.json",
+       R"({"painterly": {"post": {"quantize_levels": 1}}})",
+       {"painterly.post.quantize_levels", "2..256"}},
+      {"range_eibpr.json", R"({"eibpr": {"neighbourhood": 4}})", {"eibpr.neighbourhood"}},
+      {"range_size.json", R"({"width": 0})", {"width"}},
+      {"bad_enum.json", R"({"eibpr": {"normals": "magic"}})", {"eibpr.normals", "pca", "average"}},
+      {"bad_unit.json", R"({"painterly": {"size_unit": "cm"}})", {"painterly.size_unit", "world"}},
+      {"bad_seed.json", R"({"painterly": {"seed": -1}})", {"painterly.seed"}},
+      {"bad_camera.json", R"({"camera": {"eye": [0, 0, 0]}})", {"camera"}},
+      {"not_object.json", R"([1, 2, 3])", {"object"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.file);
+    const fs::path path = writeFile(c.file, c.json);
+    const std::string m = messageOf<Error>([&] { loadStyle(path.string()); });
+    EXPECT_TRUE(contains(m, path.string())) << m;
+    for (const std::string& part : c.mentions) EXPECT_TRUE(contains(m, part)) << m;
+  }
+  // The example of the docs, as a message: "FILE: painterly.layers must be 1..3, got 5".
+  const fs::path path = writeFile("style.json", R"({"painterly": {"layers": 5}})");
+  const std::string m = messageOf<Error>([&] { loadStyle(path.string()); });
+  EXPECT_TRUE(contains(m, path.string() + ": painterly.layers")) << m;
+}
+
+TEST(Style, NotJsonNamesTheFileAndThePosition) {
+  const fs::path path = writeFile("broken.json", "{\n  \"painterly\": {\"layers\": 2,,}\n}\n");
+  const std::string m = messageOf<Error>([&] { loadStyle(path.string()); });
+  EXPECT_TRUE(contains(m, path.string())) << m;
+  EXPECT_TRUE(contains(m, "line 2")) << m;
+  EXPECT_TRUE(contains(m, "column")) << m;
+  EXPECT_THROW(styleFromJson("", "empty"), Error);
+}
+
+TEST(Style, OverridesSetNumbersBoolsStringsArraysAndNestedKeys) {
+  Style s = loadStyle("impasto");
+  applyOverrides(
+      s, {"painterly.stroke_size=20", "painterly.anisotropic=true", "painterly.brush=dry",
+          "painterly.canvas=[1,0,0]", "painterly.post.saturation=1.3", "eibpr.normals=average",
+          "painterly.post.canvas_grain=false", "name=2024", " painterly.layers = 1 "});
+  EXPECT_FLOAT_EQ(s.painterly.strokeSize, 20.0f);
+  EXPECT_TRUE(s.painterly.anisotropic);
+  EXPECT_EQ(s.painterly.brush, "dry");
+  EXPECT_EQ(s.painterly.canvas, glm::vec3(1.0f, 0.0f, 0.0f));
+  EXPECT_FLOAT_EQ(s.painterly.post.saturation, 1.3f);
+  EXPECT_FALSE(s.painterly.post.canvasGrain);
+  EXPECT_EQ(s.eibpr.normals, NormalMode::Average);
+  EXPECT_EQ(s.name, "2024");
+  EXPECT_EQ(s.painterly.layers, 1);
+  EXPECT_FALSE(s.hasSize);
+  EXPECT_FALSE(s.camera);
+
+  applyOverrides(s, {"width=640", "camera.eye=-1,0,3", "camera.fov_y_degrees=30",
+                     "painterly.post={\"quantize_levels\": 8}", "painterly.brush=\"round\""});
+  EXPECT_TRUE(s.hasSize);
+  EXPECT_EQ(s.eibpr.width, 640);
+  ASSERT_TRUE(s.camera);
+  EXPECT_EQ(s.camera->eye, glm::vec3(-1.0f, 0.0f, 3.0f));
+  EXPECT_FLOAT_EQ(s.camera->fovYDegrees, 30.0f);
+  EXPECT_EQ(s.painterly.post.quantizeLevels, 8);
+  EXPECT_FLOAT_EQ(s.painterly.post.saturation, 1.3f);  // the rest of post is kept
+  EXPECT_EQ(s.painterly.brush, "round");
+}
+
+TEST(Style, BadOverridesAreUsageErrorsNamingTheKey) {
+  const Style before = loadStyle("pointillist");
+  struct Case {
+    const char* item;
+    std::vector<std::string> mentions;
+  };
+  const std::vector<Case> cases = {
+      {"painterly.layerz=2", {"painterly.layerz", "layers"}},
+      {"paint.layers=2", {"paint.layers"}},
+      {"painterly.post.blur=1", {"painterly.post.blur", "saturation"}},
+      {"painterly.layers=many", {"painterly.layers", "integer"}},
+      {"painterly.layers=7", {"painterly.layers", "1..3"}},
+      {"painterly.opacity=2", {"painterly.opacity", "[0, 1]"}},
+      {"painterly.anisotropic=yes", {"painterly.anisotropic", "true or false"}},
+      {"painterly.canvas=[1,0]", {"painterly.canvas", "3 numbers"}},
+      {"painterly.placement=everywhere", {"painterly.placement", "anchored"}},
+      {"painterly.brush=", {"painterly.brush"}},
+      {"painterly.post.grain_scale=0", {"painterly.post.grain_scale"}},
+      {"painterly.stroke_size", {"key=value"}},
+      {"camera.eye=[0,0,0]", {"camera"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.item);
+    Style s = before;
+    const std::string m = messageOf<UsageError>([&] { applyOverrides(s, {c.item}); });
+    for (const std::string& part : c.mentions) EXPECT_TRUE(contains(m, part)) << m;
+    EXPECT_EQ(toJson(s), toJson(before));  // nothing changed
+  }
+  // All or nothing: a good override before a bad one is not applied either.
+  Style s = before;
+  EXPECT_THROW(applyOverrides(s, {"painterly.layers=2", "painterly.layers=9"}), UsageError);
+  EXPECT_EQ(s.painterly.layers, before.painterly.layers);
+}
+
+// ---- warping error ------------------------------------------------------------
+
+namespace {
+
+constexpr int kW = 160;
+constexpr int kH = 120;
+
+// A smooth colour pattern on the plane z = 0, a function of the world
+// position (periods of 0.55 to 0.9 world units: 30 to 50 pixels here, so
+// bilinear sampling adds well under one grey level).
+cv::Vec3b planeColour(double x, double y) {
+  const double pi = 3.14159265358979;
+  auto c = [](double v) { return static_cast<uchar>(std::lround(128.0 + 90.0 * v)); };
+  return {c(std::sin(2 * pi * x / 0.7)), c(std::sin(2 * pi * y / 0.55)),
+          c(std::sin(2 * pi * (x + y) / 0.9 + 1.0))};
+}
+
+Camera testCamera(const glm::vec3& eye, const glm::vec3& target) {
+  Camera c;
+  c.eye = eye;
+  c.target = target;
+  c.fovYDegrees = 40.0f;
+  c.nearPlane = 0.1f;
+  c.farPlane = 20.0f;
+  return c;
+}
+
+struct TestFrame {
+  cv::Mat color;  // CV_8UC3
+  cv::Mat depth;  // CV_32FC1, 0: background
+};
+
+// Ray-traces the square |x|, |y| < 0.9 of the plane z = 0 (the pattern
+// shifted by `shift` world units: a "shower door" pattern when the shift
+// changes between frames) and optionally an occluder, the black square
+// |x|, |y| < 0.2 at z = 0.5.
+TestFrame traceFrame(const Camera& cam, glm::dvec2 shift = {0.0, 0.0}, bool occluder = false) {
+  TestFrame f{cv::Mat(kH, kW, CV_8UC3, cv::Scalar::all(255)),
+              cv::Mat(kH, kW, CV_32FC1, cv::Scalar(0.0f))};
+  const glm::dmat4 p(cam.projection(static_cast<float>(kW) / kH));
+  const glm::dmat4 eyeToWorld = glm::inverse(glm::dmat4(cam.view()));
+  const glm::dvec3 origin(cam.eye);
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 0; x < kW; ++x) {
+      const double ndcX = (x + 0.5) / kW * 2.0 - 1.0;
+      const double ndcY = 1.0 - (y + 0.5) / kH * 2.0;
+      // Eye-space direction with z = -1: the ray parameter is the eye depth.
+      const glm::dvec3 dir(eyeToWorld * glm::dvec4(ndcX / p[0][0], ndcY / p[1][1], -1.0, 0.0));
+      if (occluder) {
+        const double t = (0.5 - origin.z) / dir.z;
+        const glm::dvec3 hit = origin + t * dir;
+        if (t > 0 && std::abs(hit.x) < 0.2 && std::abs(hit.y) < 0.2) {
+          f.color.at<cv::Vec3b>(y, x) = cv::Vec3b(0, 0, 0);
+          f.depth.at<float>(y, x) = static_cast<float>(t);
+          continue;
+        }
+      }
+      const double t = -origin.z / dir.z;
+      const glm::dvec3 hit = origin + t * dir;
+      if (t <= 0 || std::abs(hit.x) >= 0.9 || std::abs(hit.y) >= 0.9) continue;
+      f.color.at<cv::Vec3b>(y, x) = planeColour(hit.x + shift.x, hit.y + shift.y);
+      f.depth.at<float>(y, x) = static_cast<float>(t);
+    }
+  }
+  return f;
+}
+
+const Camera kCamPrev = testCamera({0.0f, 0.0f, 3.0f}, {0.0f, 0.0f, 0.0f});
+const Camera kCamNext = testCamera({0.25f, 0.1f, 2.9f}, {0.03f, 0.0f, 0.0f});
+constexpr float kTolerance = 0.05f;  // world units; the plane is 3 units away
+
+}  // namespace
+
+TEST(WarpingError, SameFrameIsZero) {
+  const TestFrame f = traceFrame(kCamPrev);
+  const WarpingError e =
+      warpingError(f.color, f.depth, kCamPrev, f.color, f.depth, kCamPrev, kTolerance);
+  EXPECT_EQ(e.pixels, static_cast<std::size_t>(cv::countNonZero(f.depth)));
+  EXPECT_LT(e.meanAbsDiff, 0.01);  // the float round trip moves taps by ~1e-6 pixel
+}
+
+TEST(WarpingError, SurfaceFixedPatternIsSmallShowerDoorIsLarge) {
+  const TestFrame prev = traceFrame(kCamPrev);
+  const TestFrame next = traceFrame(kCamNext);
+  const WarpingError exact =
+      warpingError(prev.color, prev.depth, kCamPrev, next.color, next.depth, kCamNext, kTolerance);
+  const int surfacePixels = cv::countNonZero(next.depth);
+  EXPECT_GT(exact.pixels, static_cast<std::size_t>(0.8 * surfacePixels));
+  EXPECT_LE(exact.pixels, static_cast<std::size_t>(surfacePixels));
+  // 8-bit rounding of both frames plus bilinear sampling of a smooth pattern.
+  EXPECT_LT(exact.meanAbsDiff, 2.0);
+
+  // The same camera motion, but the pattern slid over the surface.
+  const TestFrame swum = traceFrame(kCamNext, {0.17, 0.11});
+  const WarpingError shower =
+      warpingError(prev.color, prev.depth, kCamPrev, swum.color, swum.depth, kCamNext, kTolerance);
+  EXPECT_EQ(shower.pixels, exact.pixels);  // same geometry
+  EXPECT_GT(shower.meanAbsDiff, 20.0);
+  EXPECT_GT(shower.meanAbsDiff, 10.0 * exact.meanAbsDiff);
+}
+
+TEST(WarpingError, OccludedAndBackgroundPixelsAreLeftOut) {
+  const TestFrame next = traceFrame(kCamNext);
+  const TestFrame prev = traceFrame(kCamPrev);
+  const TestFrame prevOccluded = traceFrame(kCamPrev, {0.0, 0.0}, /*occluder=*/true);
+  const WarpingError clear =
+      warpingError(prev.color, prev.depth, kCamPrev, next.color, next.depth, kCamNext, kTolerance);
+  const WarpingError hidden = warpingError(prevOccluded.color, prevOccluded.depth, kCamPrev,
+                                           next.color, next.depth, kCamNext, kTolerance);
+  // The occluder (about 30 x 30 pixels in frame t) hides part of the plane:
+  // those pixels are not compared, so its black does not count either.
+  EXPECT_LT(hidden.pixels + 500, clear.pixels);
+  EXPECT_GT(hidden.pixels, clear.pixels / 2);
+  EXPECT_LT(hidden.meanAbsDiff, 2.0);
+
+  // Frame t+1 all background: nothing to compare.
+  const cv::Mat none(kH, kW, CV_32FC1, cv::Scalar(0.0f));
+  const WarpingError empty =
+      warpingError(prev.color, prev.depth, kCamPrev, next.color, none, kCamNext, kTolerance);
+  EXPECT_EQ(empty.pixels, 0u);
+  EXPECT_EQ(empty.meanAbsDiff, 0.0);
+
+  // A camera turned away in frame t: the points land off its image.
+  const Camera away = testCamera({0.0f, 0.0f, 3.0f}, {10.0f, 0.0f, 3.0f});
+  const TestFrame awayFrame = traceFrame(away);
+  EXPECT_EQ(warpingError(awayFrame.color, awayFrame.depth, away, next.color, next.depth, kCamNext,
+                         kTolerance)
+                .pixels,
+            0u);
+}
+
+TEST(WarpingError, BadInputsAreUsageErrors) {
+  const TestFrame f = traceFrame(kCamPrev);
+  const cv::Mat small(kH / 2, kW, CV_8UC3, cv::Scalar::all(0));
+  EXPECT_THROW(warpingError(f.color, f.depth, kCamPrev, small, f.depth, kCamPrev, kTolerance),
+               UsageError);
+  cv::Mat depth16;
+  f.depth.convertTo(depth16, CV_16UC1);
+  EXPECT_THROW(warpingError(f.color, f.depth, kCamPrev, f.color, depth16, kCamPrev, kTolerance),
+               UsageError);
+  cv::Mat gray(kH, kW, CV_8UC1, cv::Scalar(0));
+  EXPECT_THROW(warpingError(gray, f.depth, kCamPrev, f.color, f.depth, kCamPrev, kTolerance),
+               UsageError);
+  EXPECT_THROW(warpingError(f.color, f.depth, kCamPrev, f.color, f.depth, kCamPrev, 0.0f),
+               UsageError);
+  Camera noClip = kCamPrev;
+  noClip.nearPlane = 0.0f;
+  noClip.farPlane = 0.0f;
+  EXPECT_THROW(warpingError(f.color, f.depth, noClip, f.color, f.depth, kCamPrev, kTolerance),
+               UsageError);
+  EXPECT_THROW(warpingError(cv::Mat(), f.depth, kCamPrev, f.color, f.depth, kCamPrev, kTolerance),
+               UsageError);
+}

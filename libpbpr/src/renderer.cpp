@@ -1,5 +1,6 @@
 #include <pbpr/denoise.h>
 #include <pbpr/error.h>
+#include <pbpr/post.h>
 #include <pbpr/renderer.h>
 
 #include <chrono>
@@ -16,6 +17,7 @@
 #include "passes/point_passes.h"
 #include "passes/points_pass.h"
 #include "passes/surface_passes.h"
+#include "painterly/strokes.h"
 
 namespace pbpr {
 
@@ -50,6 +52,16 @@ struct Renderer::Impl {
   std::unique_ptr<SurfacePass> surface;
   std::unique_ptr<ClusterBuffer> buffer;
   std::unique_ptr<ScreenTargets> screen;
+
+  // What the last render() ran with, for pass two.
+  glm::mat4 lastView{1.0f};
+  glm::mat4 lastProjection{1.0f};
+  float lastReferenceDepth = 1.0f;
+  std::size_t pointCount = 0;
+
+  // Pass two, created on first use.
+  std::unique_ptr<StrokePass> strokes;
+  gl::Framebuffer canvas{gl::NoCreate};
 };
 
 Renderer::Renderer(Context& context) {
@@ -70,6 +82,7 @@ void Renderer::setPointCloud(const PointCloud& cloud) {
   impl_->sphere = cloud.empty() ? BoundingSphere{glm::vec3(0.0f), 1.0f} : cloud.boundingSphere();
   impl_->samplingInterval = cloud.samplingInterval;
   impl_->origin = cloud.origin;
+  impl_->pointCount = cloud.size();
   if (impl_->samplingInterval <= 0.0 && cloud.size() >= 2) {
     PointCloud copy = cloud;
     impl_->samplingInterval = computeSamplingInterval(copy);
@@ -148,6 +161,9 @@ Frame Renderer::render(const Camera& cameraIn, const EibprSettings& settings) {
       settings.gamma > 0.0f ? settings.gamma : static_cast<float>(settings.gammaFactor * h);
   stats.bufferRatio = ratio;
   stats.gamma = gamma;
+  s.lastView = view;
+  s.lastProjection = projection;
+  s.lastReferenceDepth = std::max(glm::length(camera.eye - centre), camera.nearPlane);
   stats.bufferWidth = bw;
   stats.bufferHeight = bh;
 
@@ -212,6 +228,68 @@ Frame Renderer::render(const Camera& cameraIn, const EibprSettings& settings) {
   cv::cvtColor(s.screen->surface.readColor8(0), frame.color, cv::COLOR_BGRA2BGR);
   mark("readback");
   stats.totalMs = msBetween(start, Clock::now());
+  return frame;
+}
+
+Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr, const PainterlySettings& painterly) {
+  painterly.validate();
+  const auto start = Clock::now();
+  Frame frame = render(camera, eibpr);
+  Impl& s = *impl_;
+  auto last = Clock::now();
+  auto mark = [&](const char* name) {
+    if (!eibpr.profile) return;
+    glFinish();
+    const auto now = Clock::now();
+    frame.stats.passMs.emplace_back(name, msBetween(last, now));
+    last = now;
+  };
+  if (eibpr.profile) {
+    // render() ended with its readback of pass one's colour, not needed here.
+    auto& passes = frame.stats.passMs;
+    passes.erase(std::remove_if(passes.begin(), passes.end(), [](const auto& p) { return p.first == "readback"; }),
+                 passes.end());
+  }
+  if (!s.strokes) s.strokes = std::make_unique<StrokePass>();
+  if (!s.canvas || s.canvas.width() != eibpr.width || s.canvas.height() != eibpr.height) {
+    s.canvas = gl::Framebuffer(eibpr.width, eibpr.height, {GL_RGBA8}, false);
+  }
+  // Points per buffer pixel at a low quantile: how much of the anchor
+  // order the densest stroke layer may need.
+  const cv::Mat eigen = s.buffer->resolved.readColor32F(4);
+  std::vector<float> perPixel;
+  perPixel.reserve(eigen.total());
+  const float cells = static_cast<float>((eibpr.neighbourhood) * (eibpr.neighbourhood));
+  for (int y = 0; y < eigen.rows; ++y) {
+    for (int x = 0; x < eigen.cols; ++x) {
+      const float n = eigen.at<cv::Vec4f>(y, x)[3];
+      if (n > 0.0f) perPixel.push_back(n / cells);
+    }
+  }
+  float low = 1.0f;
+  if (!perPixel.empty()) {
+    const std::size_t q = perPixel.size() / 10;
+    std::nth_element(perPixel.begin(), perPixel.begin() + static_cast<std::ptrdiff_t>(q), perPixel.end());
+    low = std::max(perPixel[q], 1.0f);
+  }
+  StrokeFrame sf;
+  sf.view = s.lastView;
+  sf.projection = s.lastProjection;
+  sf.gamma = frame.stats.gamma;
+  sf.bufferRatio = frame.stats.bufferRatio;
+  sf.samplingInterval = s.samplingInterval;
+  sf.referenceDepth = s.lastReferenceDepth;
+  sf.lowPointsPerPixel = low;
+  if (s.cloud) s.strokes->execute(*s.cloud, s.pointCount, *s.buffer, *s.screen, s.canvas, sf, painterly);
+  mark("strokes");
+  cv::Mat painted;
+  cv::cvtColor(s.canvas.readColor8(0), painted, cv::COLOR_BGRA2BGR);
+  const bool needsAovs = painterly.post.edgeDarkening;
+  const cv::Mat depth = needsAovs ? readAov(Aov::Depth) : cv::Mat();
+  const cv::Mat normal = needsAovs ? readAov(Aov::Normal) : cv::Mat();
+  frame.color = postProcess(painted, depth, normal, painterly.post, painterly.seed);
+  mark("post");
+  frame.stats.totalMs = msBetween(start, Clock::now());
   return frame;
 }
 

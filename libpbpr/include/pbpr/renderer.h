@@ -6,6 +6,7 @@
 #include <pbpr/context.h>
 #include <pbpr/eibpr.h>
 #include <pbpr/io.h>
+#include <pbpr/painterly.h>
 #include <pbpr/point_cloud.h>
 
 #include <glm/glm.hpp>
@@ -52,6 +53,11 @@ class Renderer {
   /// the shaded image and the frame's figures; the AOVs stay readable
   /// through readAov() until the next render.
   Frame render(const Camera& camera, const EibprSettings& settings);
+
+  /// Pass one, then pass two: painterly strokes over a canvas, then the
+  /// post-processing; Frame::color is the painting. The AOVs stay those of
+  /// pass one. Per-pass times (profile) include "strokes" and "post".
+  Frame renderPainterly(const Camera& camera, const EibprSettings& eibpr, const PainterlySettings& painterly);
 
   /// Draws a triangle mesh (world coordinates; e.g. loadMesh() of a
   /// reconstruction) with face normals into the same targets and with the

@@ -142,6 +142,9 @@ class Texture2D {
   int height() const noexcept { return height_; }
   GLenum internalFormat() const noexcept { return format_; }
 
+  /// A GL_R8 texture holding `gray` (CV_8UC1), linear filtering, clamped.
+  static Texture2D fromGray8(const cv::Mat& gray);
+
  private:
   Handle<TextureTraits> handle_;
   int width_ = 0;

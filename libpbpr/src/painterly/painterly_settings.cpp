@@ -1,1 +1,124 @@
-// placeholder: being written
+// Names and range checks of the painterly settings. Validation messages name
+// each setting by its style key (the JSON key of docs/styles.md, which is
+// also what `--set` takes), so one message serves the C++ API, the JSON
+// presets and the command line.
+
+#include <pbpr/error.h>
+#include <pbpr/painterly.h>
+
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <utility>
+
+namespace pbpr {
+
+namespace {
+
+// The same choice tables as the E-IBPR enums (eibpr.cpp): one list gives
+// both the names and the "choose one of" message.
+template <typename E, std::size_t N>
+E parseChoice(std::string_view s, const char* what, const std::pair<const char*, E> (&choices)[N]) {
+  std::string list;
+  for (const auto& [name, value] : choices) {
+    if (s == name) return value;
+    list += (list.empty() ? "" : ", ") + std::string(name);
+  }
+  throw UsageError("unknown " + std::string(what) + " '" + std::string(s) + "': choose one of " +
+                   list);
+}
+template <typename E, std::size_t N>
+std::string_view nameOf(E v, const std::pair<const char*, E> (&choices)[N]) {
+  for (const auto& [name, value] : choices)
+    if (value == v) return name;
+  return "unknown";
+}
+constexpr std::pair<const char*, StrokePlacement> kPlacements[] = {
+    {"anchored", StrokePlacement::Anchored}, {"pixels", StrokePlacement::Pixels}};
+constexpr std::pair<const char*, SizeUnit> kSizeUnits[] = {
+    {"pixels", SizeUnit::Pixels}, {"samples", SizeUnit::Samples}, {"world", SizeUnit::World}};
+
+std::string str(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+// `key` must be in [lo, hi] (and finite).
+void requireRange(const char* key, float v, double lo, double hi) {
+  if (!std::isfinite(v) || v < lo || v > hi) {
+    throw UsageError(std::string(key) + " must be in [" + str(lo) + ", " + str(hi) + "], got " +
+                     str(v));
+  }
+}
+
+}  // namespace
+
+std::string_view toString(StrokePlacement p) {
+  return nameOf(p, kPlacements);
+}
+std::string_view toString(SizeUnit u) {
+  return nameOf(u, kSizeUnits);
+}
+StrokePlacement parseStrokePlacement(std::string_view s) {
+  return parseChoice(s, "stroke placement", kPlacements);
+}
+SizeUnit parseSizeUnit(std::string_view s) {
+  return parseChoice(s, "size unit", kSizeUnits);
+}
+
+void PostSettings::validate() const {
+  requireRange("painterly.post.grain_strength", grainStrength, 0.0, 1.0);
+  if (!std::isfinite(grainScale) || grainScale <= 0.0f || grainScale > 16.0f) {
+    throw UsageError("painterly.post.grain_scale must be in (0, 16] (multiples of 4 pixels), got " +
+                     str(grainScale));
+  }
+  requireRange("painterly.post.edge_strength", edgeStrength, 0.0, 1.0);
+  if (quantizeLevels != 0 && (quantizeLevels < 2 || quantizeLevels > 256)) {
+    throw UsageError("painterly.post.quantize_levels must be 0 (off) or 2..256, got " +
+                     std::to_string(quantizeLevels));
+  }
+  requireRange("painterly.post.saturation", saturation, 0.0, 4.0);
+}
+
+void PainterlySettings::validate() const {
+  if (toString(placement) == "unknown") {
+    throw UsageError("painterly.placement must be one of anchored, pixels");
+  }
+  if (layers < 1 || layers > 3) {
+    throw UsageError("painterly.layers must be 1..3, got " + std::to_string(layers));
+  }
+  if (!std::isfinite(strokeSize) || strokeSize <= 0.0f || strokeSize > 1e6f) {
+    throw UsageError("painterly.stroke_size must be > 0 and <= 1e6 (in " +
+                     std::string(toString(sizeUnit)) + "), got " + str(strokeSize));
+  }
+  if (toString(sizeUnit) == "unknown") {
+    throw UsageError("painterly.size_unit must be one of pixels, samples, world");
+  }
+  requireRange("painterly.aspect", aspect, 0.2, 20.0);
+  requireRange("painterly.spacing", spacing, 0.05, 10.0);
+  requireRange("painterly.opacity", opacity, 0.0, 1.0);
+  requireRange("painterly.size_jitter", sizeJitter, 0.0, 1.0);
+  requireRange("painterly.angle_jitter", angleJitter, 0.0, 180.0);
+  requireRange("painterly.hue_jitter", hueJitter, 0.0, 1.0);
+  requireRange("painterly.saturation_jitter", saturationJitter, 0.0, 1.0);
+  requireRange("painterly.value_jitter", valueJitter, 0.0, 1.0);
+  requireRange("painterly.detail_threshold", detailThreshold, 0.0, 1.0);
+  if (brush.empty()) {
+    throw UsageError(
+        "painterly.brush must not be empty: a built-in brush (round, flat, dry) or a "
+        "PNG file");
+  }
+  for (int c = 0; c < 3; ++c) {
+    if (!std::isfinite(canvas[c]) || canvas[c] < 0.0f || canvas[c] > 1.0f) {
+      throw UsageError("painterly.canvas components must be in [0, 1], got " + str(canvas[c]));
+    }
+  }
+  if (!std::isfinite(depthTolerance) || depthTolerance <= 0.0f) {
+    throw UsageError("painterly.depth_tolerance must be > 0 (multiples of gamma), got " +
+                     str(depthTolerance));
+  }
+  post.validate();
+}
+
+}  // namespace pbpr

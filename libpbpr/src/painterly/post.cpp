@@ -1,1 +1,392 @@
-// placeholder: being written
+// Post-processing of the painted image: saturation, quantisation, edge
+// darkening, canvas grain (design.md step 6), each only when it is on.
+//
+// Edge darkening and grain are both per-pixel gains on the colour, so they
+// are applied together in one pass; the result is the same as applying them
+// one after the other (edges only darken, so no intermediate clamps), up to
+// one rounding.
+//
+// Settings are used as given but clamped to sane ranges (NaN counts as the
+// step's neutral value): PostSettings::validate() is where bad values are
+// reported, this code only has to never misbehave on them.
+#include <pbpr/error.h>
+#include <pbpr/post.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
+
+namespace pbpr {
+
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+// Depth edges: the depth range over a pixel's 3 x 3 neighbourhood relative
+// to its farthest depth. A plane seen at 85 degrees from its normal spans up
+// to about 5% over such a window at 512 x 512 and a 45 degree field of view;
+// an occlusion jumps by more. 0 at 6%, full at 14%. A background neighbour
+// (depth 0) gives 1: that is the silhouette, on both sides of it.
+constexpr double kDepthEdgeStart = 0.06;
+constexpr double kDepthEdgeFull = 0.14;
+// Normal edges: the angle to a 4-neighbour's normal, 0 at 30 degrees, full
+// at 60 (creases; the smooth curvature of a surface stays below). A valid
+// normal next to background counts as full.
+constexpr float kNormalEdgeStartCos = 0.8660254f;  // cos 30
+constexpr float kNormalEdgeFullCos = 0.5f;         // cos 60
+// A normal is valid (not background) when its length is above 0.5.
+constexpr float kMinNormalLength2 = 0.25f;
+// The edge mask is blurred (sigma in pixels) to soften the line, then
+// boosted so that the blurred two-pixel line's peak is dark again.
+constexpr double kEdgeBlurSigma = 1.0;
+constexpr double kEdgeBoost = 1.4;
+// Scratch images of frames up to this many pixels (16 bytes each) stay
+// allocated per thread.
+constexpr std::size_t kKeepWorkspacePixels = 2560u * 1440u;
+
+float finiteOr(float v, float fallback) {
+  return std::isfinite(v) ? v : fallback;
+}
+
+class SplitMix64 {
+ public:
+  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next() {
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  float uniform() { return static_cast<float>(next() >> 40) * (1.0f / 16777216.0f); }
+
+ private:
+  std::uint64_t state_;
+};
+
+/// HSV saturation times k, clamped to 1, hue and value kept. In HSV every
+/// channel is c = V - S V f(H), so scaling S by k moves each channel to
+/// V - k (V - c); the clamp S' <= 1 caps k at V / (V - min), which is needed
+/// only where the smallest channel would go below 0. One exact pass: an
+/// 8-bit cvtColor round trip to HSV quantises the hue and shifts colours by a
+/// few levels, the float one costs about eight passes.
+void scaleSaturation(cv::Mat& bgr, float k) {
+  // k (V - c) for every difference V - c, in 1/16 levels.
+  std::array<int, 256> scaled{};
+  for (int d = 0; d < 256; ++d)
+    scaled[static_cast<std::size_t>(d)] = static_cast<int>(std::lround(k * 16.0f * d));
+  cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
+      for (int x = 0; x < bgr.cols; ++x, p += 3) {
+        const int hi = std::max({p[0], p[1], p[2]});
+        const int lo = std::min({p[0], p[1], p[2]});
+        if (16 * hi >= scaled[static_cast<std::size_t>(hi - lo)]) {
+          for (int c = 0; c < 3; ++c) {
+            p[c] = static_cast<std::uint8_t>(
+                hi - ((scaled[static_cast<std::size_t>(hi - p[c])] + 8) >> 4));
+          }
+        } else {  // S' clamped to 1: the smallest channel goes to 0
+          const int range = hi - lo;
+          for (int c = 0; c < 3; ++c) {
+            p[c] = static_cast<std::uint8_t>(hi - (hi * (hi - p[c]) + range / 2) / range);
+          }
+        }
+      }
+    }
+  });
+}
+
+/// `levels` evenly spaced values per channel, 0 and 255 included.
+void quantize(cv::Mat& bgr, int levels) {
+  cv::Mat lut(1, 256, CV_8U);
+  const double steps = levels - 1;
+  for (int i = 0; i < 256; ++i) {
+    lut.at<std::uint8_t>(i) =
+        cv::saturate_cast<std::uint8_t>(std::round(std::round(i * steps / 255.0) * 255.0 / steps));
+  }
+  cv::LUT(bgr, lut, bgr);
+}
+
+/// Scratch images reused from call to call on one thread: a renderer
+/// post-processes every frame at the same size, and fresh buffers of that
+/// size cost more in page faults than the arithmetic on them.
+struct Workspace {
+  cv::Mat depth, far, near;           // depth edges
+  cv::Mat right, below, normalEdges;  // normal edges
+  cv::Mat edges, gain, grainGain;     // the gain map
+};
+
+Workspace& workspace() {
+  thread_local Workspace ws;
+  return ws;
+}
+
+/// Depth edges into ws.edges, CV_8UC1 0..255 (see kDepthEdgeStart).
+void depthEdges(const cv::Mat& depthIn, Workspace& ws) {
+  cv::max(depthIn, 0.0, ws.depth);  // a copy; negative depth: background
+  if (ws.depth.depth() != CV_32F) ws.depth.convertTo(ws.depth, CV_32F);
+  cv::patchNaNs(ws.depth, 0.0);  // NaN depth: background
+  cv::dilate(ws.depth, ws.far, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+  cv::erode(ws.depth, ws.near, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+  cv::Mat& range = ws.near;
+  cv::subtract(ws.far, ws.near, range);
+  cv::max(ws.far, 1e-30, ws.far);  // all-background windows: range 0, so 0
+  cv::divide(range, ws.far, range);
+  const double scale = 255.0 / (kDepthEdgeFull - kDepthEdgeStart);
+  range.convertTo(ws.edges, CV_8U, scale, -kDepthEdgeStart * scale);  // saturates to 0..255
+}
+
+/// Normal edge 0..255 between two neighbouring normals (see
+/// kNormalEdgeStartCos); a NaN normal counts as background.
+inline std::uint8_t normalEdge(const cv::Vec3f& a, const cv::Vec3f& b) {
+  const float la = a.dot(a), lb = b.dot(b);
+  const bool va = la > kMinNormalLength2, vb = lb > kMinNormalLength2;
+  if (va != vb) return 255;  // the silhouette
+  if (!va) return 0;         // both background
+  const float d = a.dot(b);
+  // Most pairs lie on a smooth surface: no square root for them.
+  if (d > 0.0f && d * d >= kNormalEdgeStartCos * kNormalEdgeStartCos * la * lb) return 0;
+  const float c = d / std::sqrt(la * lb);
+  return cv::saturate_cast<std::uint8_t>((kNormalEdgeStartCos - c) * 255.0f /
+                                         (kNormalEdgeStartCos - kNormalEdgeFullCos));
+}
+
+/// Normal edges, CV_8UC1 0..255: per pixel the strongest edge to one of its
+/// 4-neighbours. A loop over each neighbouring pair once (with an early exit
+/// on smooth surfaces) is about twice as fast as the same from whole-image
+/// OpenCV arithmetic (products, channel sums, validity masks).
+void normalEdges(const cv::Mat& normalIn, Workspace& ws) {
+  cv::Mat normal = normalIn;
+  if (normal.depth() != CV_32F) normalIn.convertTo(normal, CV_32F);
+  const int w = normal.cols, h = normal.rows;
+  // The edge between each pixel and its right / lower neighbour.
+  ws.right.create(h, w, CV_8U);
+  ws.below.create(h, w, CV_8U);
+  cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const cv::Vec3f* n = normal.ptr<cv::Vec3f>(y);
+      std::uint8_t* r = ws.right.ptr<std::uint8_t>(y);
+      for (int x = 0; x + 1 < w; ++x) r[x] = normalEdge(n[x], n[x + 1]);
+      r[w - 1] = 0;
+      std::uint8_t* b = ws.below.ptr<std::uint8_t>(y);
+      if (y + 1 < h) {
+        const cv::Vec3f* next = normal.ptr<cv::Vec3f>(y + 1);
+        for (int x = 0; x < w; ++x) b[x] = normalEdge(n[x], next[x]);
+      } else {
+        std::fill(b, b + w, std::uint8_t{0});
+      }
+    }
+  });
+  // A pixel takes the strongest of its four pairs.
+  cv::Mat& edges = ws.normalEdges;
+  cv::max(ws.right, ws.below, edges);
+  if (w > 1) {
+    cv::Mat toRight = edges(cv::Rect(1, 0, w - 1, h));
+    cv::max(toRight, ws.right(cv::Rect(0, 0, w - 1, h)), toRight);
+  }
+  if (h > 1) {
+    cv::Mat toBelow = edges(cv::Rect(0, 1, w, h - 1));
+    cv::max(toBelow, ws.below(cv::Rect(0, 0, w, h - 1)), toBelow);
+  }
+}
+
+/// The edge mask into ws.edges (CV_8UC1 0..255), from depth and normals
+/// (either may be empty, not both), softened and boosted.
+void edgeMask(const cv::Mat& depth, const cv::Mat& normal, Workspace& ws) {
+  if (!normal.empty()) normalEdges(normal, ws);
+  if (depth.empty()) {
+    ws.normalEdges.copyTo(ws.edges);
+  } else {
+    depthEdges(depth, ws);
+    if (!normal.empty()) cv::max(ws.edges, ws.normalEdges, ws.edges);
+  }
+  cv::GaussianBlur(ws.edges, ws.edges, cv::Size(5, 5), kEdgeBlurSigma, kEdgeBlurSigma,
+                   cv::BORDER_REPLICATE);
+  ws.edges.convertTo(ws.edges, CV_8U, kEdgeBoost);  // saturates at 255
+}
+
+/// Box-filtered thread profile across a thread: 0.5 - 0.5 cos(2 pi t) (0 in
+/// the gap between threads, 1 at the thread's middle) averaged over a pixel
+/// that is `footprint` threads wide, so fine weaves do not alias.
+float threadProfile(float t, float footprint) {
+  const float a = kPi * footprint;
+  const float sinc = a > 1e-6f ? std::sin(a) / a : 1.0f;
+  return 0.5f - 0.5f * std::cos(2.0f * kPi * t) * sinc;
+}
+
+/// Smooth value noise about 0..1 with features about `feature` pixels wide.
+cv::Mat smoothNoise(cv::Size size, float feature, SplitMix64& rng) {
+  const int cols = std::max(2, static_cast<int>(std::ceil(size.width / feature)) + 1);
+  const int rows = std::max(2, static_cast<int>(std::ceil(size.height / feature)) + 1);
+  cv::Mat grid(rows, cols, CV_32F);
+  for (int y = 0; y < rows; ++y) {
+    float* p = grid.ptr<float>(y);
+    for (int x = 0; x < cols; ++x) p[x] = rng.uniform();
+  }
+  cv::Mat out;
+  cv::resize(grid, out, size, 0, 0, cv::INTER_CUBIC);
+  return out;
+}
+
+/// The canvas pattern, CV_32FC1, mean 0, largest |value| 1: a plain weave
+/// (warp threads along y and weft threads along x, over and under in a
+/// checker; each thread light in its middle and dipping at the crossings)
+/// with a repeat of 4 x `scale` pixels, its contrast modulated by noise a
+/// few threads wide (uneven threads), plus blotchy low-frequency paper noise.
+cv::Mat makeGrain(cv::Size size, std::uint32_t seed, float scale) {
+  SplitMix64 rng(0x4772616E ^ (static_cast<std::uint64_t>(seed) << 32));  // "Gran"
+  const float thread = 2.0f * scale;                                      // two threads per repeat
+  const float footprint = 1.0f / thread;
+  // Whole-pixel shifts move the weave per seed without changing how it
+  // falls on the pixel grid.
+  const float shiftX = std::floor(rng.uniform() * 4.0f * scale);
+  const float shiftY = std::floor(rng.uniform() * 4.0f * scale);
+
+  // The weave is separable: per column and per row, the thread (cell) index
+  // and the profile, which serves across a thread (light in its middle, dark
+  // in the gap) and along it (high mid-cell, low where it passes under).
+  auto axis = [&](int n, float shift, std::vector<int>& cell, std::vector<float>& profile) {
+    for (int i = 0; i < n; ++i) {
+      const float t = (static_cast<float>(i) + shift) / thread;
+      cell.push_back(static_cast<int>(std::floor(t)));
+      profile.push_back(threadProfile(t, footprint));
+    }
+  };
+  std::vector<int> cellX, cellY;
+  std::vector<float> profX, profY;
+  axis(size.width, shiftX, cellX, profX);
+  axis(size.height, shiftY, cellY, profY);
+
+  const cv::Mat uneven = smoothNoise(size, 3.0f * thread, rng);
+  const cv::Mat paper = smoothNoise(size, 48.0f, rng);
+  cv::Mat grain(size, CV_32F);
+  for (int y = 0; y < size.height; ++y) {
+    float* out = grain.ptr<float>(y);
+    const float* u = uneven.ptr<float>(y);
+    const float* p = paper.ptr<float>(y);
+    const auto ky = static_cast<std::size_t>(y);
+    for (int x = 0; x < size.width; ++x) {
+      const auto kx = static_cast<std::size_t>(x);
+      const bool warpOnTop = ((cellX[kx] + cellY[ky]) & 1) == 0;
+      const float weave =
+          warpOnTop ? profX[kx] * (0.7f + 0.3f * profY[ky]) : profY[ky] * (0.7f + 0.3f * profX[kx]);
+      const float fibre = rng.uniform() - 0.5f;
+      out[x] = (weave - 0.5f) * (0.5f + 0.7f * u[x]) + 0.35f * (p[x] - 0.5f) + 0.12f * fibre;
+    }
+  }
+  grain -= cv::mean(grain)[0];
+  double lo = 0.0, hi = 0.0;
+  cv::minMaxLoc(grain, &lo, &hi);
+  const double peak = std::max(-lo, hi);
+  if (peak > 0.0) grain *= 1.0 / peak;
+  return grain;
+}
+
+/// makeGrain, cached: a renderer asks for the same one every frame.
+cv::Mat cachedGrain(cv::Size size, std::uint32_t seed, float scale) {
+  struct Entry {
+    cv::Size size;
+    std::uint32_t seed;
+    float scale;
+    cv::Mat grain;  // never written after it is made: shared read-only
+  };
+  static std::mutex mutex;
+  static std::deque<Entry> cache;
+  constexpr std::size_t kCapacity = 4;
+
+  std::lock_guard<std::mutex> lock(mutex);
+  for (auto it = cache.begin(); it != cache.end(); ++it) {
+    if (it->size == size && it->seed == seed && it->scale == scale) {
+      Entry e = *it;
+      cache.erase(it);
+      cache.push_front(e);
+      return e.grain;
+    }
+  }
+  Entry e{size, seed, scale, makeGrain(size, seed, scale)};
+  cache.push_front(e);
+  if (cache.size() > kCapacity) cache.pop_back();
+  return e.grain;
+}
+
+/// The multiplicative steps in one pass: colour x (1 - edgeStrength x edge)
+/// x (1 + grainStrength x grain), rounded and clamped; either map may be
+/// empty. OpenCV would need the gain as a three-channel float image first
+/// (three more passes and as many buffers), about three times slower here.
+void applyGains(cv::Mat& bgr, const cv::Mat& edges, float edgeStrength, const cv::Mat& grain,
+                float grainStrength) {
+  const float edgeScale = edgeStrength / 255.0f;
+  cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
+      const std::uint8_t* e = edges.empty() ? nullptr : edges.ptr<std::uint8_t>(y);
+      const float* g = grain.empty() ? nullptr : grain.ptr<float>(y);
+      for (int x = 0; x < bgr.cols; ++x, p += 3) {
+        float gain = 1.0f;
+        if (e) gain -= edgeScale * static_cast<float>(e[x]);
+        if (g) gain *= 1.0f + grainStrength * g[x];
+        for (int c = 0; c < 3; ++c) p[c] = cv::saturate_cast<std::uint8_t>(p[c] * gain);
+      }
+    }
+  });
+}
+
+void checkAov(const cv::Mat& aov, const cv::Mat& color, int channels, const char* what) {
+  if (aov.empty()) return;
+  if (aov.size() != color.size()) {
+    throw UsageError(std::string("postProcess: the ") + what + " image is " +
+                     std::to_string(aov.cols) + " x " + std::to_string(aov.rows) +
+                     ", the colour image " + std::to_string(color.cols) + " x " +
+                     std::to_string(color.rows));
+  }
+  if (aov.channels() != channels) {
+    throw UsageError(std::string("postProcess: the ") + what + " image needs " +
+                     std::to_string(channels) + " channel(s), it has " +
+                     std::to_string(aov.channels()));
+  }
+}
+
+}  // namespace
+
+cv::Mat postProcess(const cv::Mat& color, const cv::Mat& depth, const cv::Mat& normal,
+                    const PostSettings& post, std::uint32_t seed) {
+  if (color.empty() || color.type() != CV_8UC3) {
+    throw UsageError("postProcess: the colour image must be a non-empty CV_8UC3 (BGR) image");
+  }
+  cv::Mat out = color.clone();  // a new buffer even when every step is off
+
+  const float saturation = std::clamp(finiteOr(post.saturation, 1.0f), 0.0f, 16.0f);
+  if (std::abs(saturation - 1.0f) > 1e-4f) scaleSaturation(out, saturation);
+
+  if (post.quantizeLevels >= 2 && post.quantizeLevels < 256) quantize(out, post.quantizeLevels);
+
+  Workspace& ws = workspace();
+  cv::Mat edges;  // CV_8UC1: edge darkening, when on
+  const float edgeStrength = std::clamp(finiteOr(post.edgeStrength, 0.0f), 0.0f, 1.0f);
+  if (post.edgeDarkening && edgeStrength > 0.0f && !(depth.empty() && normal.empty())) {
+    checkAov(depth, color, 1, "depth");
+    checkAov(normal, color, 3, "normal");
+    edgeMask(depth, normal, ws);
+    edges = ws.edges;
+  }
+
+  cv::Mat grain;  // CV_32FC1: canvas grain, when on
+  const float grainStrength = std::clamp(finiteOr(post.grainStrength, 0.0f), 0.0f, 1.0f);
+  if (post.canvasGrain && grainStrength > 0.0f) {
+    const float scale = std::clamp(finiteOr(post.grainScale, 1.0f), 0.25f, 64.0f);
+    grain = cachedGrain(out.size(), seed, scale);
+  }
+
+  if (!edges.empty() || !grain.empty()) applyGains(out, edges, edgeStrength, grain, grainStrength);
+  // Keep the scratch images for the next frame, unless they are big.
+  if (out.total() > kKeepWorkspacePixels) ws = Workspace{};
+  return out;
+}
+
+}  // namespace pbpr

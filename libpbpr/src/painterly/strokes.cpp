@@ -1,0 +1,223 @@
+#include "painterly/strokes.h"
+
+#include <pbpr/brush.h>
+#include <pbpr/error.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+#include "gl/check.h"
+
+namespace pbpr {
+
+std::uint32_t strokeHash32(std::uint32_t x) {
+  x ^= x >> 16u;
+  x *= 0x7feb352du;
+  x ^= x >> 15u;
+  x *= 0x846ca68bu;
+  x ^= x >> 16u;
+  return x;
+}
+
+std::uint32_t strokeHash(std::uint32_t id, std::uint32_t seed, std::uint32_t layer) {
+  return strokeHash32(id ^ strokeHash32(seed * 0x9e3779b9u + layer * 0x85ebca6bu));
+}
+
+namespace {
+gl::ShaderSource strokeStage(GLenum stage, const char* file, bool pixels) {
+  gl::ShaderSource s{stage, file, {}, 330, {"stroke_common.glsl"}};
+  if (pixels) s.defines.emplace_back("PIXELS", "1");
+  return s;
+}
+
+// Ids 0..count-1 ordered by their hash: the painting order (deterministic,
+// and unrelated to where a stroke sits, so no direction of overlap shows).
+std::vector<GLuint> hashOrder(std::size_t count, std::uint32_t seed, std::uint32_t layer) {
+  std::vector<GLuint> ids(count);
+  std::iota(ids.begin(), ids.end(), 0u);
+  std::vector<std::uint32_t> keys(count);
+  for (std::size_t i = 0; i < count; ++i)
+    keys[i] = strokeHash(static_cast<std::uint32_t>(i), seed, layer);
+  std::sort(ids.begin(), ids.end(),
+            [&](GLuint a, GLuint b) { return keys[a] != keys[b] ? keys[a] < keys[b] : a < b; });
+  return ids;
+}
+}  // namespace
+
+StrokePass::StrokePass()
+    : anchored_({strokeStage(GL_VERTEX_SHADER, "strokes.vert", false),
+                 strokeStage(GL_GEOMETRY_SHADER, "strokes.geom", false),
+                 {GL_FRAGMENT_SHADER, "strokes.frag"}}),
+      pixels_({strokeStage(GL_VERTEX_SHADER, "strokes.vert", true),
+               strokeStage(GL_GEOMETRY_SHADER, "strokes.geom", true),
+               {GL_FRAGMENT_SHADER, "strokes.frag"}}) {}
+
+const gl::Buffer& StrokePass::anchorOrder(std::size_t pointCount, std::uint32_t seed,
+                                          std::uint32_t layer) {
+  Order& o = anchorOrders_[layer];
+  if (o.count != pointCount || o.seed != seed) {
+    const std::vector<GLuint> ids = hashOrder(pointCount, seed, layer);
+    o.buffer.setData(GL_ELEMENT_ARRAY_BUFFER, ids.data(), ids.size() * sizeof(GLuint));
+    o.count = pointCount;
+    o.seed = seed;
+  }
+  return o.buffer;
+}
+
+const gl::Buffer& StrokePass::gridOrder(int candidates, std::uint32_t seed, std::uint32_t layer) {
+  Order& o = gridOrders_[layer];
+  if (o.count != static_cast<std::size_t>(candidates) || o.seed != seed) {
+    const std::vector<GLuint> ids = hashOrder(static_cast<std::size_t>(candidates), seed, layer);
+    o.buffer.setData(GL_ELEMENT_ARRAY_BUFFER, ids.data(), ids.size() * sizeof(GLuint));
+    o.count = static_cast<std::size_t>(candidates);
+    o.seed = seed;
+  }
+  return o.buffer;
+}
+
+const gl::Texture2D& StrokePass::brush(const std::string& name) {
+  if (brush_.id() == 0 || brushName_ != name) {
+    const cv::Mat alpha = makeBrush(name, 128);
+    brush_ = gl::Texture2D::fromGray8(alpha.isContinuous() ? alpha : alpha.clone());
+    brushName_ = name;
+    // The stroke's quad maps the painted part of the brush, so that a
+    // stroke's width and length are those of its paint, whatever margin the
+    // brush image leaves.
+    cv::Mat painted = alpha > 24;
+    const cv::Rect box = cv::boundingRect(painted);
+    brushRect_ = box.area() > 0
+                     ? glm::vec4(float(box.x) / float(alpha.cols), float(box.y) / float(alpha.rows),
+                                 float(box.x + box.width) / float(alpha.cols),
+                                 float(box.y + box.height) / float(alpha.rows))
+                     : glm::vec4(0.0f, 0.0f, 1.0f, 1.0f);
+  }
+  return brush_;
+}
+
+int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
+                        const ClusterBuffer& buffer, const ScreenTargets& screen,
+                        gl::Framebuffer& canvas, const StrokeFrame& frame,
+                        const PainterlySettings& settings) {
+  const gl::Texture2D& brushTexture = brush(settings.brush);
+  const int width = canvas.width();
+  const int height = canvas.height();
+
+  // The canvas: its colour, or pass one's image underneath.
+  if (settings.overPassOne) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, screen.surface.id());
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, canvas.id());
+    glDrawBuffer(GL_COLOR_ATTACHMENT0);
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    canvas.bind();
+  } else {
+    canvas.bind();
+    const float c[4] = {settings.canvas.r, settings.canvas.g, settings.canvas.b, 1.0f};
+    glClearBufferfv(GL_COLOR, 0, c);
+  }
+  glDisable(GL_DEPTH_TEST);
+  glDepthMask(GL_FALSE);
+  glEnable(GL_BLEND);
+  glBlendEquation(GL_FUNC_ADD);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+
+  const bool pixels = settings.placement == StrokePlacement::Pixels;
+  const gl::Program& p = pixels ? pixels_ : anchored_;
+  p.use();
+  const struct {
+    const char* name;
+    GLuint texture;
+  } textures[] = {{"uPosition", buffer.resolved.color(0).id()},
+                  {"uNormal", buffer.resolved.color(1).id()},
+                  {"uE1", buffer.resolved.color(2).id()},
+                  {"uEigen", buffer.resolved.color(4).id()},
+                  {"uColorImage", screen.surface.color(0).id()},
+                  {"uSurfaceDepth", screen.surface.color(2).id()},
+                  {"uBrush", brushTexture.id()}};
+  for (int i = 0; i < 7; ++i) {
+    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
+    glBindTexture(GL_TEXTURE_2D, textures[i].texture);
+    p.set(textures[i].name, i);
+  }
+  p.set("uView", frame.view);
+  p.set("uProjection", frame.projection);
+  p.set("uBufferSize", glm::ivec2(buffer.width, buffer.height));
+  p.set("uScreenSize", glm::vec2(width, height));
+  const float tolerance = settings.depthTolerance * frame.gamma;
+  p.set("uDepthTolerance", tolerance);
+  glUniform1ui(p.uniform("uSeed"), settings.seed);
+  p.set("uAspect", settings.aspect);
+  p.set("uAnisotropic", settings.anisotropic ? 1 : 0);
+  p.set("uSizeJitter", settings.sizeJitter);
+  p.set("uAngleJitter", glm::radians(settings.angleJitter));
+  p.set("uHsvJitter",
+        glm::vec3(settings.hueJitter, settings.saturationJitter, settings.valueJitter));
+  p.set("uOpacity", settings.opacity);
+  p.set("uBrushRect", brushRect_);
+
+  // Width of a screen pixel in eye space at unit depth.
+  const float pixelPerDepth = 2.0f / (frame.projection[1][1] * static_cast<float>(height));
+  int submitted = 0;
+  for (int layer = 0; layer < settings.layers; ++layer) {
+    const float scale = std::ldexp(1.0f, -layer);  // each finer layer halves the size
+    // The stroke width in world units (or per unit depth, for pixels) and
+    // in pixels at the cloud's centre, which sets the spacing.
+    float widthPx = 0.0f;
+    switch (settings.sizeUnit) {
+      case SizeUnit::Pixels:
+        p.set("uWidth", settings.strokeSize * scale * pixelPerDepth);
+        p.set("uWidthPerDepth", 1);
+        widthPx = settings.strokeSize * scale;
+        break;
+      case SizeUnit::Samples:
+      case SizeUnit::World: {
+        const float world =
+            settings.strokeSize * scale *
+            (settings.sizeUnit == SizeUnit::Samples ? static_cast<float>(frame.samplingInterval)
+                                                    : 1.0f);
+        p.set("uWidth", world);
+        p.set("uWidthPerDepth", 0);
+        widthPx = world / (pixelPerDepth * std::max(frame.referenceDepth, 1e-12f));
+        break;
+      }
+    }
+    const float spacingPx = std::max(settings.spacing * widthPx, 0.5f);
+    const float wanted = (frame.bufferRatio / spacingPx) * (frame.bufferRatio / spacingPx);
+    glUniform1ui(p.uniform("uLayer"), static_cast<GLuint>(layer));
+    p.set("uDetailThreshold", layer == 0 ? -1.0f : settings.detailThreshold);
+    p.set("uWantedPerBufferPixel", wanted);
+    if (pixels) {
+      const int step = std::max(1, static_cast<int>(std::lround(spacingPx / frame.bufferRatio)));
+      const int cols = (buffer.width + step - 1) / step;
+      const int rows = (buffer.height + step - 1) / step;
+      p.set("uGridStep", step);
+      glBindVertexArray(empty_.id());
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER,
+                   gridOrder(cols * rows, settings.seed, static_cast<std::uint32_t>(layer)).id());
+      glDrawElements(GL_POINTS, cols * rows, GL_UNSIGNED_INT, nullptr);
+      submitted += cols * rows;
+    } else {
+      // Only a prefix of the hash order can pass the density test: the
+      // points whose hash is below the largest keep probability any pixel
+      // asks for (at a low quantile of points per pixel).
+      const double keepMax = std::min(1.0, 1.5 * wanted / std::max(frame.lowPointsPerPixel, 1e-3f));
+      const auto count = static_cast<GLsizei>(
+          std::min<double>(static_cast<double>(pointCount),
+                           std::ceil(keepMax * static_cast<double>(pointCount)) + 64.0));
+      cloud.bind();
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER,
+                   anchorOrder(pointCount, settings.seed, static_cast<std::uint32_t>(layer)).id());
+      glDrawElements(GL_POINTS, count, GL_UNSIGNED_INT, nullptr);
+      submitted += count;
+    }
+    PBPR_GL_CHECK("the stroke pass");
+  }
+  glBindVertexArray(0);
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+  return submitted;
+}
+
+}  // namespace pbpr

@@ -1,0 +1,65 @@
+#pragma once
+// The stroke pass (pass two): strokes from pass one's buffers, painted over
+// a canvas. Inputs: the point cloud (anchors), pass one's resolved buffer
+// and screen targets, the camera, the settings. Output: the canvas target.
+
+#include <pbpr/painterly.h>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gl/objects.h"
+#include "gl/program.h"
+#include "passes/cluster_buffer.h"
+#include "passes/gpu_point_cloud.h"
+
+namespace pbpr {
+
+/// lowbias32, identical to hash32() in stroke_common.glsl.
+std::uint32_t strokeHash32(std::uint32_t x);
+std::uint32_t strokeHash(std::uint32_t id, std::uint32_t seed, std::uint32_t layer);
+
+struct StrokeFrame {
+  glm::mat4 view{1.0f};
+  glm::mat4 projection{1.0f};
+  float gamma = 0.0f;
+  float bufferRatio = 1.0f;  ///< s: screen pixels per buffer pixel
+  double samplingInterval = 0.0;
+  float referenceDepth =
+      1.0f;  ///< eye depth of the cloud's centre (sizes in samples/world -> pixels)
+  float lowPointsPerPixel = 1.0f;  ///< a low quantile of points per buffer pixel (anchor budget)
+};
+
+class StrokePass {
+ public:
+  StrokePass();
+  /// Paints into `canvas` (cleared to the canvas colour or pass one's image
+  /// first); returns the number of stroke candidates submitted.
+  int execute(const GpuPointCloud& cloud, std::size_t pointCount, const ClusterBuffer& buffer,
+              const ScreenTargets& screen, gl::Framebuffer& canvas, const StrokeFrame& frame,
+              const PainterlySettings& settings);
+
+ private:
+  const gl::Buffer& anchorOrder(std::size_t pointCount, std::uint32_t seed, std::uint32_t layer);
+  const gl::Buffer& gridOrder(int candidates, std::uint32_t seed, std::uint32_t layer);
+  const gl::Texture2D& brush(const std::string& name);
+
+  gl::Program anchored_;
+  gl::Program pixels_;
+  gl::VertexArray empty_;
+  struct Order {
+    std::size_t count = 0;
+    std::uint32_t seed = 0;
+    gl::Buffer buffer;
+  };
+  std::map<std::uint32_t, Order> anchorOrders_;  // by layer
+  std::map<std::uint32_t, Order> gridOrders_;    // by layer
+  std::string brushName_;
+  gl::Texture2D brush_{gl::NoCreate};
+  glm::vec4 brushRect_{0.0f, 0.0f, 1.0f, 1.0f};  ///< the painted part of the brush (uv min, max)
+};
+
+}  // namespace pbpr

@@ -1,0 +1,106 @@
+// Stroke candidates. Anchored (default): each vertex is a point of the
+// cloud, drawn in its seeded hash order; it becomes a stroke when it lies on
+// pass one's visible surface and its hash passes the local density test
+// (keep probability = wanted strokes / points in its buffer pixel), so the
+// on-screen spacing stays near the requested one however near the camera
+// is, and the kept set only grows or shrinks at its margin. PIXELS: each
+// vertex is a buffer pixel on a spacing grid (the paper's placement), which
+// moves with the screen.
+#if !defined(PIXELS)
+layout(location = 0) in vec3 aPosition;
+#endif
+
+uniform mat4 uView;
+uniform mat4 uProjection;
+uniform sampler2D uPosition;  // resolved buffer: eye xyz, own count
+uniform sampler2D uNormal;    // normal, surface variation
+uniform sampler2D uE1;        // e1, anisotropy
+uniform sampler2D uEigen;     // eigenvalues, points in the neighbourhood
+uniform sampler2D uColorImage;    // pass one's shaded image (screen)
+uniform sampler2D uSurfaceDepth;  // pass one's depth (screen)
+uniform ivec2 uBufferSize;
+uniform vec2 uScreenSize;
+uniform float uWantedPerBufferPixel;  // strokes per buffer pixel the spacing asks for
+uniform float uDepthTolerance;
+uniform uint uSeed;
+uniform uint uLayer;
+uniform float uDetailThreshold;  // < 0: no detail test (the first layer)
+uniform int uGridStep;           // PIXELS: candidates every this many buffer pixels
+
+out Stroke {
+  vec3 eye;
+  vec3 normal;
+  vec3 e1;
+  vec3 color;
+  float anisotropy;
+  float emit;
+  flat uint id;
+} s;
+
+ivec2 bufferPixelOf(vec4 clip) {
+  vec2 ndc = clip.xy / clip.w;
+  return clamp(ivec2((ndc * 0.5 + 0.5) * vec2(uBufferSize)), ivec2(0), uBufferSize - 1);
+}
+
+// Detail of pass one at buffer pixel p: how much normals and colours change
+// across it (0 flat and even .. 1 busy).
+float detailAt(ivec2 p) {
+  vec3 n = texelFetch(uNormal, p, 0).xyz;
+  float bend = 0.0;
+  const ivec2 kAround[4] = ivec2[4](ivec2(2, 0), ivec2(-2, 0), ivec2(0, 2), ivec2(0, -2));
+  for (int i = 0; i < 4; ++i) {
+    ivec2 q = clamp(p + kAround[i], ivec2(0), uBufferSize - 1);
+    vec3 m = texelFetch(uNormal, q, 0).xyz;
+    bend = max(bend, length(m) > 0.0 ? 1.0 - dot(n, m) : 1.0);
+  }
+  return clamp(bend * 4.0 + 8.0 * texelFetch(uNormal, p, 0).w, 0.0, 1.0);
+}
+
+void main() {
+  s.emit = 0.0;
+  s.eye = vec3(0.0);
+  s.normal = vec3(0.0, 0.0, 1.0);
+  s.e1 = vec3(1.0, 0.0, 0.0);
+  s.color = vec3(0.0);
+  s.anisotropy = 1.0;
+  s.id = 0u;
+#if defined(PIXELS)
+  int cols = (uBufferSize.x + uGridStep - 1) / uGridStep;
+  ivec2 p = ivec2(gl_VertexID % cols, gl_VertexID / cols) * uGridStep;
+  if (p.y >= uBufferSize.y) return;
+  vec4 pos = texelFetch(uPosition, p, 0);
+  if (texelFetch(uEigen, p, 0).w <= 0.0) return;
+  vec3 eye = pos.xyz;
+  uint id = uint(p.y * uBufferSize.x + p.x);
+  vec4 clip = uProjection * vec4(eye, 1.0);
+#else
+  vec3 eye = (uView * vec4(aPosition, 1.0)).xyz;
+  vec4 clip = uProjection * vec4(eye, 1.0);
+  if (clip.w <= 0.0 || any(greaterThan(abs(clip.xyz), vec3(clip.w)))) return;
+  ivec2 p = bufferPixelOf(clip);
+  uint id = uint(gl_VertexID);
+  vec4 eigen = texelFetch(uEigen, p, 0);
+  if (eigen.w <= 0.0) return;
+  // Points per buffer pixel here (the neighbourhood's mean): the keep
+  // probability that leaves the wanted number of strokes in the pixel.
+  float radius = 1.0;  // the resolve's k = 3 neighbourhood, an estimate of local density
+  float perPixel = max(eigen.w / ((2.0 * radius + 1.0) * (2.0 * radius + 1.0)), 1.0);
+  float keep = uWantedPerBufferPixel / perPixel;
+  if (unitRandom(strokeHash(id, uSeed, uLayer)) >= keep) return;
+#endif
+  // On pass one's visible surface, not behind it.
+  vec2 screen = (clip.xy / clip.w * 0.5 + 0.5) * uScreenSize;
+  ivec2 sp = clamp(ivec2(screen), ivec2(0), ivec2(uScreenSize) - 1);
+  float surface = texelFetch(uSurfaceDepth, sp, 0).r;
+  if (surface <= 0.0 || -eye.z > surface + uDepthTolerance) return;
+  if (uDetailThreshold >= 0.0 && detailAt(p) < uDetailThreshold) return;
+
+  s.eye = eye;
+  s.normal = texelFetch(uNormal, p, 0).xyz;
+  s.e1 = texelFetch(uE1, p, 0).xyz;
+  vec4 eig = texelFetch(uEigen, p, 0);
+  s.anisotropy = eig.y > 0.0 ? sqrt(eig.z / eig.y) : 1.0;
+  s.color = texelFetch(uColorImage, sp, 0).rgb;
+  s.id = id;
+  s.emit = 1.0;
+}
