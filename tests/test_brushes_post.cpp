@@ -453,6 +453,28 @@ TEST(Post, EdgeDarkeningAtTheSilhouetteAndAtCreases) {
   }
 }
 
+TEST(Post, EdgeDarkeningDoesNotDependOnThePixelsColumn) {
+  // Normal edges are computed several pairs at a time with a scalar tail:
+  // shifting the image by one column moves every pixel to another lane, and
+  // the result must follow it (1 level for fused multiply-adds).
+  const int w = 67, h = 24;
+  cv::Mat normal(h, w, CV_32FC3);
+  cv::randn(normal, cv::Scalar(0, 0, 1), cv::Scalar(0.35, 0.35, 0.1));
+  normal(cv::Rect(30, 0, 9, h)).setTo(cv::Scalar::all(0));  // a background stripe
+  const cv::Mat in(h, w, CV_8UC3, cv::Scalar(200, 200, 200));
+  PostSettings p = allOff();
+  p.edgeDarkening = true;
+  p.edgeStrength = 1.0f;
+  const cv::Mat full = postProcess(in, {}, normal, p);
+  const cv::Rect shifted(1, 0, w - 1, h);
+  const cv::Mat part = postProcess(in(shifted), {}, normal(shifted), p);
+  // Away from the left border, which moved (the blur replicates it), and
+  // up to the right one, where the scalar tails are.
+  const cv::Mat a = full(cv::Rect(5, 0, w - 5, h)), b = part(cv::Rect(4, 0, w - 5, h));
+  EXPECT_LE(cv::norm(a, b, cv::NORM_INF), 1.0);
+  EXPECT_LT(cv::mean(a)[0], 190.0);  // and there were edges to compare
+}
+
 TEST(Post, EdgeDarkeningNeedsAovsOfTheImagesSize) {
   const cv::Mat in(32, 32, CV_8UC3, cv::Scalar(100, 100, 100));
   PostSettings p = allOff();
@@ -549,8 +571,10 @@ TEST(Post, WrongColourImageIsAUsageError) {
   EXPECT_THROW(postProcess(cv::Mat(), {}, {}, allOff()), UsageError);
   EXPECT_THROW(postProcess(cv::Mat(8, 8, CV_8UC1), {}, {}, allOff()), UsageError);
   EXPECT_THROW(postProcess(cv::Mat(8, 8, CV_32FC3), {}, {}, allOff()), UsageError);
-  EXPECT_NO_THROW(postProcess(cv::Mat(1, 1, CV_8UC3, cv::Scalar(9, 9, 9)), cv::Mat(1, 1, CV_32F),
-                              cv::Mat(1, 1, CV_32FC3), PostSettings{}));
+  // One pixel, every step on.
+  EXPECT_NO_THROW(postProcess(cv::Mat(1, 1, CV_8UC3, cv::Scalar(9, 9, 9)),
+                              cv::Mat(1, 1, CV_32F, cv::Scalar(1)),
+                              cv::Mat(1, 1, CV_32FC3, cv::Scalar(0, 0, 1)), PostSettings{}));
 }
 
 TEST(Post, GoldenImageOfTheDefaults) {

@@ -39,14 +39,15 @@ struct Coherence {
   double plainDifference = 0.0;  // without reprojection, for comparison
 };
 
-Coherence measureTurntable(Renderer& r, EibprSettings e, PainterlySettings p, int frames) {
+Coherence measureTurntable(Renderer& r, EibprSettings e, PainterlySettings p, int frames,
+                           bool passOneOnly = false) {
   cv::Mat prevColor, prevDepth;
   Camera prevCamera;
   double sum = 0.0, plain = 0.0;
   int pairs = 0;
   for (int i = 0; i < frames; ++i) {
     const Camera c = turntable(r, i, frames, float(e.width) / float(e.height));
-    const Frame f = r.renderPainterly(c, e, p);
+    const Frame f = passOneOnly ? r.render(c, e) : r.renderPainterly(c, e, p);
     const cv::Mat depth = r.readAov(Aov::Depth);
     if (i > 0) {
       const WarpingError w =
@@ -117,14 +118,23 @@ TEST_F(Painterly, AnchoredStrokesHoldStillPixelStrokesSwim) {
   e.width = e.height = 256;
   PainterlySettings p;
   p.post.canvasGrain = false;  // a screen-fixed grain would count against both
+  const Coherence passOne = measureTurntable(*renderer, e, p, 36, true);
   const Coherence anchored = measureTurntable(*renderer, e, p, 36);
   p.placement = StrokePlacement::Pixels;
   const Coherence pixels = measureTurntable(*renderer, e, p, 36);
+  std::cout << "builtin:scene pass one alone: " << passOne.mean << "; strokes add "
+            << anchored.mean - passOne.mean << " (anchored) and " << pixels.mean - passOne.mean
+            << " (pixels), ratio " << (anchored.mean - passOne.mean) / (pixels.mean - passOne.mean)
+            << "\n";
   std::cout << "builtin:scene, 36-frame turntable, 256 x 256: warping error anchored "
             << anchored.mean << ", pixels " << pixels.mean << ", ratio "
             << anchored.mean / pixels.mean << " (plain frame difference "
             << anchored.plainDifference << " vs " << pixels.plainDifference << ")\n";
-  EXPECT_LT(anchored.mean, 0.8 * pixels.mean);
+  // Measured 0.77 here (pass one's own headlight shading, which turns with
+  // the camera, is 7.8 of the 9.9): the strokes' own share is 0.43 of the
+  // pixel strokes'. Both limits with a margin.
+  EXPECT_LT(anchored.mean, 0.85 * pixels.mean);
+  EXPECT_LT(anchored.mean - passOne.mean, 0.6 * (pixels.mean - passOne.mean));
 }
 
 TEST_F(Painterly, AnchoredStrokesHoldStillOnTheBunny) {
@@ -136,14 +146,23 @@ TEST_F(Painterly, AnchoredStrokesHoldStillOnTheBunny) {
   e.width = e.height = 256;
   PainterlySettings p;
   p.post.canvasGrain = false;
+  const Coherence passOne = measureTurntable(*renderer, e, p, 36, true);
   const Coherence anchored = measureTurntable(*renderer, e, p, 36);
   p.placement = StrokePlacement::Pixels;
   const Coherence pixels = measureTurntable(*renderer, e, p, 36);
+  std::cout << "bunny pass one alone: " << passOne.mean << "; strokes add "
+            << anchored.mean - passOne.mean << " (anchored) and " << pixels.mean - passOne.mean
+            << " (pixels), ratio " << (anchored.mean - passOne.mean) / (pixels.mean - passOne.mean)
+            << "\n";
   std::cout << "bunny, 36-frame turntable, 256 x 256: warping error anchored " << anchored.mean
             << ", pixels " << pixels.mean << ", ratio " << anchored.mean / pixels.mean
             << " (plain frame difference " << anchored.plainDifference << " vs "
             << pixels.plainDifference << ")\n";
-  EXPECT_LT(anchored.mean, 0.8 * pixels.mean);
+  // Measured 0.86; pass one alone is 12.1 of the 13.4 (its headlight
+  // shading of the scans' fine bumps turns with the camera): the strokes'
+  // own share is 0.37 of the pixel strokes'. Limits with a margin.
+  EXPECT_LT(anchored.mean, 0.92 * pixels.mean);
+  EXPECT_LT(anchored.mean - passOne.mean, 0.6 * (pixels.mean - passOne.mean));
 }
 
 TEST_F(Painterly, GoldenPerBrush) {

@@ -12,12 +12,12 @@
 
 #include "gl/check.h"
 #include "gl/objects.h"
+#include "painterly/strokes.h"
 #include "passes/cluster_buffer.h"
 #include "passes/gpu_point_cloud.h"
 #include "passes/point_passes.h"
 #include "passes/points_pass.h"
 #include "passes/surface_passes.h"
-#include "painterly/strokes.h"
 
 namespace pbpr {
 
@@ -62,6 +62,8 @@ struct Renderer::Impl {
   // Pass two, created on first use.
   std::unique_ptr<StrokePass> strokes;
   gl::Framebuffer canvas{gl::NoCreate};
+  std::vector<glm::vec3> positions;  // CPU copy, for the point frames (computed on first use)
+  float lowDensity = 1.0f;
 };
 
 Renderer::Renderer(Context& context) {
@@ -83,6 +85,7 @@ void Renderer::setPointCloud(const PointCloud& cloud) {
   impl_->samplingInterval = cloud.samplingInterval;
   impl_->origin = cloud.origin;
   impl_->pointCount = cloud.size();
+  impl_->positions = cloud.positions;
   if (impl_->samplingInterval <= 0.0 && cloud.size() >= 2) {
     PointCloud copy = cloud;
     impl_->samplingInterval = computeSamplingInterval(copy);
@@ -231,7 +234,8 @@ Frame Renderer::render(const Camera& cameraIn, const EibprSettings& settings) {
   return frame;
 }
 
-Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr, const PainterlySettings& painterly) {
+Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr,
+                                const PainterlySettings& painterly) {
   painterly.validate();
   const auto start = Clock::now();
   Frame frame = render(camera, eibpr);
@@ -247,30 +251,26 @@ Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr
   if (eibpr.profile) {
     // render() ended with its readback of pass one's colour, not needed here.
     auto& passes = frame.stats.passMs;
-    passes.erase(std::remove_if(passes.begin(), passes.end(), [](const auto& p) { return p.first == "readback"; }),
+    passes.erase(std::remove_if(passes.begin(), passes.end(),
+                                [](const auto& p) { return p.first == "readback"; }),
                  passes.end());
   }
   if (!s.strokes) s.strokes = std::make_unique<StrokePass>();
   if (!s.canvas || s.canvas.width() != eibpr.width || s.canvas.height() != eibpr.height) {
     s.canvas = gl::Framebuffer(eibpr.width, eibpr.height, {GL_RGBA8}, false);
   }
-  // Points per buffer pixel at a low quantile: how much of the anchor
-  // order the densest stroke layer may need.
-  const cv::Mat eigen = s.buffer->resolved.readColor32F(4);
-  std::vector<float> perPixel;
-  perPixel.reserve(eigen.total());
-  const float cells = static_cast<float>((eibpr.neighbourhood) * (eibpr.neighbourhood));
-  for (int y = 0; y < eigen.rows; ++y) {
-    for (int x = 0; x < eigen.cols; ++x) {
-      const float n = eigen.at<cv::Vec4f>(y, x)[3];
-      if (n > 0.0f) perPixel.push_back(n / cells);
-    }
-  }
-  float low = 1.0f;
-  if (!perPixel.empty()) {
-    const std::size_t q = perPixel.size() / 10;
-    std::nth_element(perPixel.begin(), perPixel.begin() + static_cast<std::ptrdiff_t>(q), perPixel.end());
-    low = std::max(perPixel[q], 1.0f);
+  if (painterly.placement == StrokePlacement::Anchored && s.cloud && !s.cloud->hasFrames() &&
+      s.pointCount > 0) {
+    // Once per cloud: each point's own frame and density.
+    PointCloud bare;
+    bare.positions = s.positions;
+    const PointFrames frames = computePointFrames(bare, 16);
+    s.cloud->setFrames(frames.normals, frames.e1, frames.density);
+    std::vector<float> d = frames.density;
+    const std::size_t q = d.size() / 10;  // a low quantile: the anchor budget's worst case
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(q), d.end());
+    s.lowDensity = std::max(d[q], 1e-30f);
+    mark("point-frames");
   }
   StrokeFrame sf;
   sf.view = s.lastView;
@@ -279,8 +279,10 @@ Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr
   sf.bufferRatio = frame.stats.bufferRatio;
   sf.samplingInterval = s.samplingInterval;
   sf.referenceDepth = s.lastReferenceDepth;
-  sf.lowPointsPerPixel = low;
-  if (s.cloud) s.strokes->execute(*s.cloud, s.pointCount, *s.buffer, *s.screen, s.canvas, sf, painterly);
+  sf.nearestDepth = std::max(s.lastReferenceDepth - s.sphere.radius, s.lastReferenceDepth * 1e-3f);
+  sf.lowDensity = s.lowDensity;
+  if (s.cloud)
+    s.strokes->execute(*s.cloud, s.pointCount, *s.buffer, *s.screen, s.canvas, sf, painterly);
   mark("strokes");
   cv::Mat painted;
   cv::cvtColor(s.canvas.readColor8(0), painted, cv::COLOR_BGRA2BGR);

@@ -59,6 +59,18 @@ std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& 
 /// neighbours (unoriented; a reference to measure pass one against).
 std::vector<glm::vec3> estimateNormalsPcl(const PointCloud& cloud, int k = 16);
 
+/// A local frame per point, from PCA of its k nearest neighbours (PCL
+/// kd-tree): unit normal (unoriented), principal direction e1, and the
+/// local density in points per unit area (k / (pi r_k^2), r_k the distance
+/// to the k-th neighbour). View-independent: what anchored strokes need to
+/// hold still as the camera moves.
+struct PointFrames {
+  std::vector<glm::vec3> normals;
+  std::vector<glm::vec3> e1;
+  std::vector<float> density;
+};
+PointFrames computePointFrames(const PointCloud& cloud, int k = 16);
+
 /// Median nearest-neighbour distance within each scan (a PCL kd-tree per
 /// scan, queried on a deterministic subsample of at most `maxQueries` points
 /// per scan), stored in each ScanInfo and, pooled over scans, in

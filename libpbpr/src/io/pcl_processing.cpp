@@ -14,11 +14,13 @@
 #include <pcl/search/kdtree.h>
 #include <pcl/surface/mls.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <thread>
 
 namespace pbpr {
 namespace {
@@ -125,6 +127,55 @@ std::vector<glm::vec3> estimateNormalsPcl(const PointCloud& cloud, int k) {
   std::vector<glm::vec3> out;
   out.reserve(normals.size());
   for (const pcl::Normal& n : normals) out.emplace_back(n.normal_x, n.normal_y, n.normal_z);
+  return out;
+}
+
+PointFrames computePointFrames(const PointCloud& cloud, int k) {
+  if (k < 3) throw UsageError("point frames need k >= 3");
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  PointFrames out;
+  const std::size_t n = cloud.size();
+  out.normals.assign(n, glm::vec3(0.0f, 0.0f, 1.0f));
+  out.e1.assign(n, glm::vec3(1.0f, 0.0f, 0.0f));
+  out.density.assign(n, 0.0f);
+  if (n < 3) return out;
+  auto pts = toPcl(cloud);
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(pts);
+  const int kk = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(k), n));
+  auto work = [&](std::size_t begin, std::size_t end) {
+    pcl::Indices nn(static_cast<std::size_t>(kk));
+    std::vector<float> d2(static_cast<std::size_t>(kk));
+    for (std::size_t i = begin; i < end; ++i) {
+      const int found = tree.nearestKSearch((*pts)[i], kk, nn, d2);
+      if (found < 3) continue;
+      // Covariance about the neighbourhood's mean (relative coordinates).
+      const glm::dvec3 origin(cloud.positions[i]);
+      glm::dvec3 mean(0.0);
+      for (int j = 0; j < found; ++j)
+        mean += glm::dvec3(cloud.positions[static_cast<std::size_t>(nn[j])]) - origin;
+      mean /= found;
+      Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+      for (int j = 0; j < found; ++j) {
+        const glm::dvec3 q =
+            glm::dvec3(cloud.positions[static_cast<std::size_t>(nn[j])]) - origin - mean;
+        const Eigen::Vector3d v(q.x, q.y, q.z);
+        c += v * v.transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(c);
+      const Eigen::Matrix3d& vec = solver.eigenvectors();  // ascending eigenvalues
+      out.normals[i] = glm::vec3(vec(0, 0), vec(1, 0), vec(2, 0));
+      out.e1[i] = glm::vec3(vec(0, 2), vec(1, 2), vec(2, 2));
+      const double r2 =
+          std::max(static_cast<double>(d2[static_cast<std::size_t>(found - 1)]), 1e-30);
+      out.density[i] = static_cast<float>(found / (3.14159265358979 * r2));
+    }
+  };
+  // Two threads: this machine's cores, and a deterministic split.
+  const std::size_t half = n / 2;
+  std::thread other(work, half, n);
+  work(0, half);
+  other.join();
   return out;
 }
 

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <deque>
 #include <mutex>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
@@ -46,7 +47,7 @@ constexpr float kMinNormalLength2 = 0.25f;
 // boosted so that the blurred two-pixel line's peak is dark again.
 constexpr double kEdgeBlurSigma = 1.0;
 constexpr double kEdgeBoost = 1.4;
-// Scratch images of frames up to this many pixels (16 bytes each) stay
+// Scratch images of frames up to this many pixels (26 bytes each) stay
 // allocated per thread.
 constexpr std::size_t kKeepWorkspacePixels = 2560u * 1440u;
 
@@ -117,9 +118,9 @@ void quantize(cv::Mat& bgr, int levels) {
 /// post-processes every frame at the same size, and fresh buffers of that
 /// size cost more in page faults than the arithmetic on them.
 struct Workspace {
-  cv::Mat depth, far, near;           // depth edges
-  cv::Mat right, below, normalEdges;  // normal edges
-  cv::Mat edges, gain, grainGain;     // the gain map
+  cv::Mat depth, far, near;                  // depth edges
+  cv::Mat right, below, pairs, normalEdges;  // normal edges
+  cv::Mat edges;                             // the edge mask
 };
 
 Workspace& workspace() {
@@ -142,58 +143,81 @@ void depthEdges(const cv::Mat& depthIn, Workspace& ws) {
   range.convertTo(ws.edges, CV_8U, scale, -kDepthEdgeStart * scale);  // saturates to 0..255
 }
 
-/// Normal edge 0..255 between two neighbouring normals (see
-/// kNormalEdgeStartCos); a NaN normal counts as background.
-inline std::uint8_t normalEdge(const cv::Vec3f& a, const cv::Vec3f& b) {
-  const float la = a.dot(a), lb = b.dot(b);
-  const bool va = la > kMinNormalLength2, vb = lb > kMinNormalLength2;
-  if (va != vb) return 255;  // the silhouette
-  if (!va) return 0;         // both background
-  const float d = a.dot(b);
-  // Most pairs lie on a smooth surface: no square root for them.
-  if (d > 0.0f && d * d >= kNormalEdgeStartCos * kNormalEdgeStartCos * la * lb) return 0;
-  const float c = d / std::sqrt(la * lb);
-  return cv::saturate_cast<std::uint8_t>((kNormalEdgeStartCos - c) * 255.0f /
-                                         (kNormalEdgeStartCos - kNormalEdgeFullCos));
+/// Normal edges 0..1 of `count` pairs a[i], b[i] into out[i] (see
+/// kNormalEdgeStartCos): a valid normal next to an invalid one (background,
+/// NaN) is the silhouette, 1; two invalid ones are no edge. Branch-free and
+/// in OpenCV's universal intrinsics, four or more pairs at a time: several
+/// times faster than per-pair branches, or than whole-image OpenCV
+/// arithmetic (products, channel sums, validity masks).
+void normalEdgeRow(const cv::Vec3f* a, const cv::Vec3f* b, float* out, int count) {
+  constexpr float kScale = 1.0f / (kNormalEdgeStartCos - kNormalEdgeFullCos);
+  int x = 0;
+#if CV_SIMD
+  const cv::v_float32 minLength2 = cv::vx_setall_f32(kMinNormalLength2);
+  const cv::v_float32 startCos = cv::vx_setall_f32(kNormalEdgeStartCos);
+  const cv::v_float32 scale = cv::vx_setall_f32(kScale);
+  const cv::v_float32 tiny = cv::vx_setall_f32(1e-30f);
+  const cv::v_float32 zero = cv::vx_setzero_f32(), one = cv::vx_setall_f32(1.0f);
+  for (; x + cv::v_float32::nlanes <= count; x += cv::v_float32::nlanes) {
+    cv::v_float32 ax, ay, az, bx, by, bz;
+    cv::v_load_deinterleave(a[x].val, ax, ay, az);
+    cv::v_load_deinterleave(b[x].val, bx, by, bz);
+    const cv::v_float32 la = cv::v_fma(ax, ax, cv::v_fma(ay, ay, az * az));
+    const cv::v_float32 lb = cv::v_fma(bx, bx, cv::v_fma(by, by, bz * bz));
+    const cv::v_float32 d = cv::v_fma(ax, bx, cv::v_fma(ay, by, az * bz));
+    const cv::v_float32 c = d / cv::v_sqrt(cv::v_max(la * lb, tiny));
+    const cv::v_float32 e = cv::v_min(cv::v_max((startCos - c) * scale, zero), one);
+    const cv::v_float32 va = la > minLength2, vb = lb > minLength2;
+    cv::v_store(out + x, cv::v_select(va & vb, e, (va ^ vb) & one));
+  }
+  cv::vx_cleanup();
+#endif
+  for (; x < count; ++x) {
+    const float la = a[x].dot(a[x]), lb = b[x].dot(b[x]);
+    const bool va = la > kMinNormalLength2, vb = lb > kMinNormalLength2;
+    if (va && vb) {
+      const float c = a[x].dot(b[x]) / std::sqrt(std::max(la * lb, 1e-30f));
+      out[x] = std::clamp((kNormalEdgeStartCos - c) * kScale, 0.0f, 1.0f);
+    } else {
+      out[x] = va != vb ? 1.0f : 0.0f;
+    }
+  }
 }
 
-/// Normal edges, CV_8UC1 0..255: per pixel the strongest edge to one of its
-/// 4-neighbours. A loop over each neighbouring pair once (with an early exit
-/// on smooth surfaces) is about twice as fast as the same from whole-image
-/// OpenCV arithmetic (products, channel sums, validity masks).
+/// Normal edges into ws.normalEdges, CV_8UC1 0..255: per pixel the strongest
+/// edge to one of its 4-neighbours, each neighbouring pair computed once.
 void normalEdges(const cv::Mat& normalIn, Workspace& ws) {
   cv::Mat normal = normalIn;
   if (normal.depth() != CV_32F) normalIn.convertTo(normal, CV_32F);
   const int w = normal.cols, h = normal.rows;
   // The edge between each pixel and its right / lower neighbour.
-  ws.right.create(h, w, CV_8U);
-  ws.below.create(h, w, CV_8U);
+  ws.right.create(h, w, CV_32F);
+  ws.below.create(h, w, CV_32F);
   cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       const cv::Vec3f* n = normal.ptr<cv::Vec3f>(y);
-      std::uint8_t* r = ws.right.ptr<std::uint8_t>(y);
-      for (int x = 0; x + 1 < w; ++x) r[x] = normalEdge(n[x], n[x + 1]);
-      r[w - 1] = 0;
-      std::uint8_t* b = ws.below.ptr<std::uint8_t>(y);
+      float* r = ws.right.ptr<float>(y);
+      normalEdgeRow(n, n + 1, r, w - 1);
+      r[w - 1] = 0.0f;
+      float* b = ws.below.ptr<float>(y);
       if (y + 1 < h) {
-        const cv::Vec3f* next = normal.ptr<cv::Vec3f>(y + 1);
-        for (int x = 0; x < w; ++x) b[x] = normalEdge(n[x], next[x]);
+        normalEdgeRow(n, normal.ptr<cv::Vec3f>(y + 1), b, w);
       } else {
-        std::fill(b, b + w, std::uint8_t{0});
+        std::fill(b, b + w, 0.0f);
       }
     }
   });
   // A pixel takes the strongest of its four pairs.
-  cv::Mat& edges = ws.normalEdges;
-  cv::max(ws.right, ws.below, edges);
+  cv::max(ws.right, ws.below, ws.pairs);
   if (w > 1) {
-    cv::Mat toRight = edges(cv::Rect(1, 0, w - 1, h));
+    cv::Mat toRight = ws.pairs(cv::Rect(1, 0, w - 1, h));
     cv::max(toRight, ws.right(cv::Rect(0, 0, w - 1, h)), toRight);
   }
   if (h > 1) {
-    cv::Mat toBelow = edges(cv::Rect(0, 1, w, h - 1));
+    cv::Mat toBelow = ws.pairs(cv::Rect(0, 1, w, h - 1));
     cv::max(toBelow, ws.below(cv::Rect(0, 0, w, h - 1)), toBelow);
   }
+  ws.pairs.convertTo(ws.normalEdges, CV_8U, 255.0);
 }
 
 /// The edge mask into ws.edges (CV_8UC1 0..255), from depth and normals

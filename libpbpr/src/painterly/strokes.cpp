@@ -167,8 +167,16 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
     float widthPx = 0.0f;
     switch (settings.sizeUnit) {
       case SizeUnit::Pixels:
-        p.set("uWidth", settings.strokeSize * scale * pixelPerDepth);
-        p.set("uWidthPerDepth", 1);
+        // Pixel strokes keep their screen size; anchored strokes keep the
+        // world size that size has at the cloud's distance, so that they
+        // stay fixed to the surface as the camera moves.
+        if (pixels) {
+          p.set("uWidth", settings.strokeSize * scale * pixelPerDepth);
+          p.set("uWidthPerDepth", 1);
+        } else {
+          p.set("uWidth", settings.strokeSize * scale * pixelPerDepth * frame.referenceDepth);
+          p.set("uWidthPerDepth", 0);
+        }
         widthPx = settings.strokeSize * scale;
         break;
       case SizeUnit::Samples:
@@ -184,10 +192,9 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
       }
     }
     const float spacingPx = std::max(settings.spacing * widthPx, 0.5f);
-    const float wanted = (frame.bufferRatio / spacingPx) * (frame.bufferRatio / spacingPx);
     glUniform1ui(p.uniform("uLayer"), static_cast<GLuint>(layer));
     p.set("uDetailThreshold", layer == 0 ? -1.0f : settings.detailThreshold);
-    p.set("uWantedPerBufferPixel", wanted);
+    if (!pixels) p.set("uSpacing", spacingPx * pixelPerDepth * frame.referenceDepth);
     if (pixels) {
       const int step = std::max(1, static_cast<int>(std::lround(spacingPx / frame.bufferRatio)));
       const int cols = (buffer.width + step - 1) / step;
@@ -202,7 +209,11 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
       // Only a prefix of the hash order can pass the density test: the
       // points whose hash is below the largest keep probability any pixel
       // asks for (at a low quantile of points per pixel).
-      const double keepMax = std::min(1.0, 1.5 * wanted / std::max(frame.lowPointsPerPixel, 1e-3f));
+      const double nearSpacing =
+          static_cast<double>(spacingPx * pixelPerDepth * std::max(frame.nearestDepth, 1e-12f));
+      const double keepMax =
+          std::min(1.0, 1.5 / (nearSpacing * nearSpacing *
+                               std::max(static_cast<double>(frame.lowDensity), 1e-30)));
       const auto count = static_cast<GLsizei>(
           std::min<double>(static_cast<double>(pointCount),
                            std::ceil(keepMax * static_cast<double>(pointCount)) + 64.0));

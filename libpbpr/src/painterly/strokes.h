@@ -30,7 +30,8 @@ struct StrokeFrame {
   double samplingInterval = 0.0;
   float referenceDepth =
       1.0f;  ///< eye depth of the cloud's centre (sizes in samples/world -> pixels)
-  float lowPointsPerPixel = 1.0f;  ///< a low quantile of points per buffer pixel (anchor budget)
+  float nearestDepth = 1.0f;       ///< eye depth of the cloud's nearest possible point
+  float lowDensity = 1.0f;         ///< a low quantile of the points' densities (points per unit area)
 };
 
 class StrokePass {

@@ -3,6 +3,7 @@
 #include <pbpr/error.h>
 
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "gl/check.h"
@@ -33,6 +34,37 @@ GpuPointCloud::GpuPointCloud(const PointCloud& cloud)
   }
   glBindVertexArray(0);
   PBPR_GL_CHECK("uploading a point cloud");
+}
+
+void GpuPointCloud::setFrames(const std::vector<glm::vec3>& normals,
+                              const std::vector<glm::vec3>& e1, const std::vector<float>& density) {
+  const auto n = static_cast<std::size_t>(count_);
+  if (normals.size() != n || e1.size() != n || density.size() != n) {
+    throw Error("point frames: " + std::to_string(normals.size()) + " for " + std::to_string(n) +
+                " points");
+  }
+  // Interleaved: normal (3), e1 (3), density (1).
+  std::vector<float> data;
+  data.reserve(n * 7);
+  for (std::size_t i = 0; i < n; ++i) {
+    data.insert(data.end(),
+                {normals[i].x, normals[i].y, normals[i].z, e1[i].x, e1[i].y, e1[i].z, density[i]});
+  }
+  frames_ = gl::Buffer();
+  glBindVertexArray(vao_.id());
+  frames_.setData(GL_ARRAY_BUFFER, data.data(), data.size() * sizeof(float));
+  const GLsizei stride = 7 * sizeof(float);
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<const void*>(3 * sizeof(float)));
+  glEnableVertexAttribArray(4);
+  glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<const void*>(6 * sizeof(float)));
+  glBindVertexArray(0);
+  PBPR_GL_CHECK("uploading point frames");
+  hasFrames_ = true;
 }
 
 }  // namespace pbpr

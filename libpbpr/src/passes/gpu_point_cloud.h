@@ -4,6 +4,8 @@
 
 #include <pbpr/point_cloud.h>
 
+#include <vector>
+
 #include "gl/objects.h"
 
 namespace pbpr {
@@ -19,14 +21,22 @@ class GpuPointCloud {
   /// positions as 3 floats a point; colours as 3 bytes a point, padded to
   /// a whole number of 32-bit words (0 when the cloud has no colour).
   GLuint positionBuffer() const { return positions_.id(); }
+
+  /// Per-point frames for anchored strokes (computePointFrames): normal,
+  /// e1 and density as attributes 2, 3 and 4 of the vertex array.
+  void setFrames(const std::vector<glm::vec3>& normals, const std::vector<glm::vec3>& e1,
+                 const std::vector<float>& density);
+  bool hasFrames() const { return hasFrames_; }
   GLuint colorBuffer() const { return colors_.id(); }
 
  private:
   gl::VertexArray vao_;
   gl::Buffer positions_;
   gl::Buffer colors_;
+  gl::Buffer frames_{gl::NoCreate};
   GLsizei count_ = 0;
   bool hasColor_ = false;
+  bool hasFrames_ = false;
 };
 
 }  // namespace pbpr

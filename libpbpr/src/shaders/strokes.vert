@@ -8,6 +8,10 @@
 // moves with the screen.
 #if !defined(PIXELS)
 layout(location = 0) in vec3 aPosition;
+layout(location = 2) in vec3 aNormal;   // the point's own frame (PCA of its
+layout(location = 3) in vec3 aE1;       // k nearest neighbours, world space)
+layout(location = 4) in float aDensity; // points per unit area around it
+uniform float uSpacing;                 // stroke spacing, world units (at the cloud's distance)
 #endif
 
 uniform mat4 uView;
@@ -20,7 +24,6 @@ uniform sampler2D uColorImage;    // pass one's shaded image (screen)
 uniform sampler2D uSurfaceDepth;  // pass one's depth (screen)
 uniform ivec2 uBufferSize;
 uniform vec2 uScreenSize;
-uniform float uWantedPerBufferPixel;  // strokes per buffer pixel the spacing asks for
 uniform float uDepthTolerance;
 uniform uint uSeed;
 uniform uint uLayer;
@@ -79,13 +82,12 @@ void main() {
   if (clip.w <= 0.0 || any(greaterThan(abs(clip.xyz), vec3(clip.w)))) return;
   ivec2 p = bufferPixelOf(clip);
   uint id = uint(gl_VertexID);
-  vec4 eigen = texelFetch(uEigen, p, 0);
-  if (eigen.w <= 0.0) return;
-  // Points per buffer pixel here (the neighbourhood's mean): the keep
-  // probability that leaves the wanted number of strokes in the pixel.
-  float radius = 1.0;  // the resolve's k = 3 neighbourhood, an estimate of local density
-  float perPixel = max(eigen.w / ((2.0 * radius + 1.0) * (2.0 * radius + 1.0)), 1.0);
-  float keep = uWantedPerBufferPixel / perPixel;
+  if (texelFetch(uEigen, p, 0).w <= 0.0) return;
+  // The keep probability that leaves one stroke per spacing^2 of surface,
+  // from the point's own density and a spacing set at the cloud's distance:
+  // the kept set stays the same as the camera turns around the object, and
+  // grows or shrinks at its margin as it moves in or out.
+  float keep = 1.0 / (uSpacing * uSpacing * max(aDensity, 1e-30));
   if (unitRandom(strokeHash(id, uSeed, uLayer)) >= keep) return;
 #endif
   // On pass one's visible surface, not behind it.
@@ -96,8 +98,15 @@ void main() {
   if (uDetailThreshold >= 0.0 && detailAt(p) < uDetailThreshold) return;
 
   s.eye = eye;
+#if defined(PIXELS)
   s.normal = texelFetch(uNormal, p, 0).xyz;
   s.e1 = texelFetch(uE1, p, 0).xyz;
+#else
+  // The point's own frame: it turns with the object, not with the view.
+  vec3 n = mat3(uView) * aNormal;
+  s.normal = dot(n, -eye) < 0.0 ? -n : n;
+  s.e1 = mat3(uView) * aE1;
+#endif
   vec4 eig = texelFetch(uEigen, p, 0);
   s.anisotropy = eig.y > 0.0 ? sqrt(eig.z / eig.y) : 1.0;
   s.color = texelFetch(uColorImage, sp, 0).rgb;
