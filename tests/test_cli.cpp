@@ -3,6 +3,7 @@
 #include <pbpr/version.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -224,4 +225,35 @@ TEST(CliRender, AovExtensionMismatchAndBadModesAreUsageErrors) {
   EXPECT_EQ(batch({"render", "builtin:sphere", "-k", "4", "-o", out("n.png")}).exitCode, 2);
   EXPECT_EQ(
       batch({"render", "builtin:sphere", "--point-path", "warp", "-o", out("n.png")}).exitCode, 2);
+}
+
+TEST(CliPainterly, DefaultEffectStylesSetsAndSeedsAreDeterministic) {
+  const std::string a = out("paint_a.png"), b = out("paint_b.png"), c = out("paint_c.png");
+  ASSERT_EQ(batch({"render", "builtin:scene", "-o", a, "--width", "160", "--height", "160"}).exitCode, 0);
+  ASSERT_EQ(batch({"render", "builtin:scene", "-o", b, "--width", "160", "--height", "160"}).exitCode, 0);
+  auto bytes = [](const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_EQ(bytes(a), bytes(b)) << "two runs, identical PNG bytes";
+  ASSERT_EQ(batch({"render", "builtin:scene", "-o", c, "--width", "160", "--height", "160", "--seed", "7"}).exitCode, 0);
+  EXPECT_NE(bytes(a), bytes(c)) << "another seed, another painting";
+  const ProcessResult styled = batch({"render", "builtin:scene", "-o", out("paint_d.png"), "--width", "96", "--height",
+                                      "96", "--style", "impasto", "--set", "painterly.layers=1", "--set",
+                                      "painterly.brush=dry"});
+  EXPECT_EQ(styled.exitCode, 0) << styled.err;
+}
+
+TEST(CliPainterly, BadStylesAndOverridesAreUsageErrors) {
+  EXPECT_EQ(batch({"render", "builtin:sphere", "-o", out("x.png"), "--style", "cubism"}).exitCode, 2);
+  const ProcessResult badKey = batch({"render", "builtin:sphere", "-o", out("x.png"), "--set", "painterly.nope=1"});
+  EXPECT_EQ(badKey.exitCode, 2);
+  EXPECT_NE(badKey.err.find("painterly.nope"), std::string::npos) << badKey.err;
+  EXPECT_EQ(batch({"render", "builtin:sphere", "-o", out("x.png"), "--set", "painterly.layers=9"}).exitCode, 2);
+  EXPECT_EQ(batch({"render", "builtin:sphere", "-o", out("x.png"), "--effect", "cubist"}).exitCode, 2);
+  const std::string broken = out("broken_style.json");
+  std::ofstream(broken) << "{ \"painterly\": { \"layers\": ";
+  const ProcessResult r = batch({"render", "builtin:sphere", "-o", out("x.png"), "--style", broken});
+  EXPECT_EQ(r.exitCode, 1) << r.err;  // a file that cannot be read as a style: an input error
+  EXPECT_NE(r.err.find("broken_style.json"), std::string::npos) << r.err;
 }
