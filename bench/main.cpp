@@ -15,6 +15,7 @@
 // carries only the table (or, with --json, one JSON object).
 
 #include <pbpr/camera.h>
+#include <pbpr/coherence.h>
 #include <pbpr/context.h>
 #include <pbpr/eibpr.h>
 #include <pbpr/error.h>
@@ -92,6 +93,7 @@ struct Args {
   float s = 2.72f;
   int frames = 20;
   int warmup = 3;
+  int coherenceFrames = 36;  ///< turntable frames of the coherence measurement; 0: skip it
   std::string backend;
   bool json = false;
 };
@@ -276,6 +278,53 @@ nlohmann::json rowJson(const Row& r, const Args& args) {
 
 // The ratio lines under the plain table: E-IBPR hybrid against the splat
 // baseline on the same point path, and the paper's figure against ours.
+// Temporal coherence of the painterly effect: the mean warping error
+// between consecutive frames of a turntable (library: pbpr::warpingError),
+// anchored strokes against the paper's pixel strokes. Untimed.
+struct Coherence {
+  std::string model;
+  int frames = 0;
+  double anchored = 0.0;
+  double pixels = 0.0;
+};
+
+Coherence measureCoherence(pbpr::Renderer& renderer, const Model& model, const Args& args) {
+  Coherence c;
+  c.model = model.name;
+  c.frames = args.coherenceFrames;
+  pbpr::EibprSettings e;
+  e.width = args.width;
+  e.height = args.height;
+  e.bufferRatio = args.s;
+  const float aspect = static_cast<float>(args.width) / static_cast<float>(args.height);
+  const pbpr::BoundingSphere sphere = renderer.boundingSphere();
+  std::cerr << kProgram << ": " << model.name << ": coherence over " << c.frames << " frames\n";
+  for (pbpr::StrokePlacement placement :
+       {pbpr::StrokePlacement::Anchored, pbpr::StrokePlacement::Pixels}) {
+    pbpr::PainterlySettings p;
+    p.placement = placement;
+    p.post.canvasGrain = false;  // a screen-fixed grain would count against both
+    cv::Mat prevColor, prevDepth;
+    pbpr::Camera prevCamera;
+    double sum = 0.0;
+    for (int i = 0; i < c.frames; ++i) {
+      const pbpr::Camera camera = turntableCamera(sphere, aspect, i, c.frames);
+      const pbpr::Frame f = renderer.renderPainterly(camera, e, p);
+      const cv::Mat depth = renderer.readAov(pbpr::Aov::Depth);
+      if (i > 0) {
+        sum += pbpr::warpingError(prevColor, prevDepth, prevCamera, f.color, depth, camera,
+                                  3.0f * f.stats.gamma)
+                   .meanAbsDiff;
+      }
+      prevColor = f.color;
+      prevDepth = depth;
+      prevCamera = camera;
+    }
+    (placement == pbpr::StrokePlacement::Anchored ? c.anchored : c.pixels) = sum / (c.frames - 1);
+  }
+  return c;
+}
+
 std::vector<std::string> ratioLines(const std::vector<Row>& rows) {
   std::vector<std::string> lines;
   std::vector<std::string> modelOrder;
@@ -390,6 +439,7 @@ int run(const Args& args) {
   }
 
   std::vector<Row> rows;
+  std::vector<Coherence> coherence;
   for (std::size_t m = 0; m < models.size(); ++m) {
     const Model& model = models[m];
     const pbpr::PointCloud& cloud = clouds[m];
@@ -411,6 +461,7 @@ int run(const Args& args) {
       if (std::optional<Row> row = measureRow(renderer, model, cloud.size(), spec, args))
         rows.push_back(std::move(*row));
     }
+    if (args.coherenceFrames > 1) coherence.push_back(measureCoherence(renderer, model, args));
   }
 
   if (args.json) {
@@ -435,6 +486,14 @@ int run(const Args& args) {
                        {"painterly_s", p.painterlySeconds}});
     }
     j["paper"] = {{"machine", kPaperMachine}, {"rows", paper}};
+    j["coherence"] = nlohmann::json::array();
+    for (const Coherence& c : coherence) {
+      j["coherence"].push_back({{"model", c.model},
+                                {"frames", c.frames},
+                                {"warping_error_anchored", c.anchored},
+                                {"warping_error_pixels", c.pixels},
+                                {"ratio", c.pixels > 0.0 ? c.anchored / c.pixels : 0.0}});
+    }
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
@@ -444,6 +503,12 @@ int run(const Args& args) {
   const std::vector<std::string> ratios = ratioLines(rows);
   if (!ratios.empty()) std::cout << "\n";
   for (const std::string& line : ratios) std::cout << line << "\n";
+  for (const Coherence& c : coherence) {
+    std::cout << c.model << ": warping error over a " << c.frames
+              << "-frame turntable (painterly, grain off): anchored " << fixed(c.anchored, 2)
+              << ", pixels " << fixed(c.pixels, 2) << ", ratio "
+              << fixed(c.pixels > 0.0 ? c.anchored / c.pixels : 0.0, 2) << "\n";
+  }
   return kExitOk;
 }
 
@@ -475,6 +540,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--frames", args.frames, "Timed frames per row (one turntable turn)")
       ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--coherence-frames", args.coherenceFrames,
+                 "Turntable frames of the painterly warping-error measurement (0: skip)")
+      ->check(CLI::Range(0, 3600))
       ->capture_default_str();
   app.add_option("--warmup", args.warmup, "Untimed frames per row before the timed ones")
       ->check(CLI::Range(0, 100000))

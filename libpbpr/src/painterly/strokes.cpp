@@ -79,19 +79,31 @@ const gl::Buffer& StrokePass::gridOrder(int candidates, std::uint32_t seed, std:
 
 const gl::Texture2D& StrokePass::brush(const std::string& name) {
   if (brush_.id() == 0 || brushName_ != name) {
-    const cv::Mat alpha = makeBrush(name, 128);
-    brush_ = gl::Texture2D::fromGray8(alpha.isContinuous() ? alpha : alpha.clone());
-    brushName_ = name;
-    // The stroke's quad maps the painted part of the brush, so that a
+    // One atlas holds the built-in brushes and, when asked for, the user's;
+    // a stroke's quad maps the painted part of its brush's cell, so that a
     // stroke's width and length are those of its paint, whatever margin the
     // brush image leaves.
-    cv::Mat painted = alpha > 24;
-    const cv::Rect box = cv::boundingRect(painted);
-    brushRect_ = box.area() > 0
-                     ? glm::vec4(float(box.x) / float(alpha.cols), float(box.y) / float(alpha.rows),
-                                 float(box.x + box.width) / float(alpha.cols),
-                                 float(box.y + box.height) / float(alpha.rows))
-                     : glm::vec4(0.0f, 0.0f, 1.0f, 1.0f);
+    std::vector<std::string> names = builtinBrushNames();
+    auto at = std::find(names.begin(), names.end(), name);
+    if (at == names.end()) {
+      names.push_back(name);
+      at = names.end() - 1;
+    }
+    const std::size_t index = static_cast<std::size_t>(at - names.begin());
+    const BrushAtlas atlas = makeBrushAtlas(names, 128);
+    brush_ =
+        gl::Texture2D::fromGray8(atlas.image.isContinuous() ? atlas.image : atlas.image.clone());
+    brushName_ = name;
+    const int cell = atlas.cellSize;
+    const cv::Mat alpha = atlas.image(cv::Rect(static_cast<int>(index) * cell, 0, cell, cell));
+    const cv::Rect box = cv::boundingRect(alpha > 24);
+    const cv::Rect painted = box.area() > 0 ? box : cv::Rect(0, 0, cell, cell);
+    const float width = static_cast<float>(atlas.image.cols);
+    const float height = static_cast<float>(atlas.image.rows);
+    const float x0 = static_cast<float>(static_cast<int>(index) * cell + painted.x);
+    brushRect_ = glm::vec4(x0 / width, static_cast<float>(painted.y) / height,
+                           (x0 + static_cast<float>(painted.width)) / width,
+                           static_cast<float>(painted.y + painted.height) / height);
   }
   return brush_;
 }
