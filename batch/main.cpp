@@ -27,6 +27,7 @@
 #include <string>
 
 #include "cli_util.h"
+#include "compare.h"
 
 namespace {
 
@@ -399,6 +400,11 @@ int main(int argc, char** argv) {
                       "Print s, gamma, the point path and the frame time on stderr");
   cli::addBackendOption(*renderCmd, render.backend);
 
+  pbpr::cli::CompareArgs compare;
+  CLI::App* compareCmd =
+      app.add_subcommand("compare", "Compare two images: PSNR, SSIM, max and mean absolute difference, a diff image");
+  pbpr::cli::addCompareOptions(*compareCmd, compare);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -410,6 +416,7 @@ int main(int argc, char** argv) {
   return pbpr::cli::runGuarded("pbpr-batch", [&] {
     if (*glInfoCmd) return runGlInfo(glInfo);
     if (*infoCmd) return runInfo(info);
+    if (*compareCmd) return pbpr::cli::runCompare(compare);
     return runRender(render);
   });
 }

@@ -65,6 +65,12 @@ pbpr_test(pbpr_painterly_tests GL SOURCES test_painterly.cpp)
 add_test(NAME painterly COMMAND pbpr_painterly_tests)
 set_tests_properties(painterly PROPERTIES LABELS gl TIMEOUT 900)
 
+pbpr_test(pbpr_compare_tests SOURCES test_compare.cpp)
+target_compile_definitions(pbpr_compare_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_compare_tests pbpr-batch)
+add_test(NAME compare COMMAND pbpr_compare_tests)
+set_tests_properties(compare PROPERTIES LABELS cli)
+
 pbpr_test(pbpr_cli_tests SOURCES test_cli.cpp)
 target_link_libraries(pbpr_cli_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(pbpr_cli_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")

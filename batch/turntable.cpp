@@ -1,0 +1,1 @@
+// turntable: being written
