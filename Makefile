@@ -1,5 +1,5 @@
 # The two commands of the quick start:
-#   make demo   install what is missing, build, render the built-in scene to out/demo/
+#   make demo   install what is missing, build, render a painterly turntable of the built-in scene to out/demo/
 #   make test   install what is missing, build, run the whole ctest suite
 # Other targets: deps, configure, build, clean.
 
@@ -24,8 +24,12 @@ build: configure
 
 demo: build
 	@mkdir -p out/demo
-	@$(PBPR_BATCH) render builtin:scene -o out/demo/scene.png --width 512 --height 512
-	@echo "demo: the image is $(CURDIR)/out/demo/scene.png"
+	@start=$$(date +%s); \
+	$(PBPR_BATCH) turntable builtin:scene -o out/demo --frames 36 --width 512 --height 512 \
+	  --contact-sheet out/demo/contact-sheet.png --video out/demo/turntable.mp4 && \
+	echo "demo: 36 painterly frames in $(CURDIR)/out/demo (frame_0000.png ...), contact sheet" \
+	     "$(CURDIR)/out/demo/contact-sheet.png, video $(CURDIR)/out/demo/turntable.mp4," \
+	     "in $$(( $$(date +%s) - start )) s"
 
 test: build
 	@$(PBPR_BATCH) gl-info || true

@@ -16,18 +16,24 @@
 #include <pbpr/style.h>
 #include <pbpr/version.h>
 
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
+#include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 
 #include "cli_util.h"
 #include "compare.h"
+#include "turntable.h"
 
 namespace {
 
@@ -299,7 +305,330 @@ int runRender(RenderArgs args) {
   return cli::kExitOk;
 }
 
+struct TurntableArgs {
+  std::string outputDir;
+  int frames = 36;
+  std::string axis = "y";
+  float elevation = 15.0f;
+  std::string distance = "auto";
+  std::vector<std::string> aovs;
+  std::string video;
+  std::string contactSheet;
+  std::string framesRange;
+  std::string shard;
+  bool resume = false;
+  bool quiet = false;
+  double fps = 12.0;
+};
+
+std::string frameName(const char* prefix, int frame, const char* ext) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s_%04d%s", prefix, frame, ext);
+  return buf;
+}
+
+// A frame counts as complete when it is a PNG OpenCV reads at the right size.
+bool frameComplete(const std::filesystem::path& path, int width, int height) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  const cv::Mat img = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  return !img.empty() && img.cols == width && img.rows == height;
+}
+
+void writeJsonAtomically(const std::filesystem::path& path, const nlohmann::json& j) {
+  const std::filesystem::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp");
+  {
+    std::ofstream out(tmp);
+    out << j.dump(2) << "\n";
+    if (!out) throw Error(path.string() + ": cannot write the manifest");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error(path.string() + ": cannot move the manifest into place: " + ec.message());
+}
+
+// The camera of frame f: around `axis` through the bounding sphere's centre,
+// `elevation` degrees above the plane normal to the axis.
+Camera turntableCamera(const BoundingSphere& sphere, float aspect, float fov,
+                       const std::string& axis, float elevation, float distance, int frame,
+                       int frames) {
+  glm::vec3 a(0.0f, 1.0f, 0.0f), u(0.0f, 0.0f, 1.0f), w(1.0f, 0.0f, 0.0f);
+  if (axis == "x") {
+    a = {1, 0, 0};
+    u = {0, 1, 0};
+    w = {0, 0, 1};
+  } else if (axis == "z") {
+    a = {0, 0, 1};
+    u = {1, 0, 0};
+    w = {0, 1, 0};
+  }
+  const float theta = glm::radians(360.0f * static_cast<float>(frame) / static_cast<float>(frames));
+  const float e = glm::radians(elevation);
+  const glm::vec3 fromCentre =
+      std::cos(e) * (std::cos(theta) * u + std::sin(theta) * w) + std::sin(e) * a;
+  Camera c = Camera::framing(sphere.centre, sphere.radius, aspect, fov, -fromCentre, a);
+  if (distance > 0.0f) {
+    c.eye = sphere.centre + fromCentre * distance;
+    c.nearPlane = c.farPlane = 0.0f;
+  }
+  return c;
+}
+
+int runTurntable(RenderArgs args, const TurntableArgs& t) {
+  if (t.frames < 1) throw UsageError("--frames must be at least 1");
+  if (t.axis != "x" && t.axis != "y" && t.axis != "z")
+    throw UsageError("--axis must be x, y or z, got '" + t.axis + "'");
+  if (!(t.elevation > -90.0f && t.elevation < 90.0f))
+    throw UsageError("--elevation must be in (-90, 90) degrees");
+  float distance = 0.0f;
+  if (t.distance != "auto") {
+    char* end = nullptr;
+    distance = std::strtof(t.distance.c_str(), &end);
+    if (end != t.distance.c_str() + t.distance.size() || !(distance > 0.0f) ||
+        !std::isfinite(distance)) {
+      throw UsageError("--distance must be auto or a positive number, got '" + t.distance + "'");
+    }
+  }
+  if (args.effect != "painterly" && args.effect != "normal") {
+    throw UsageError("turntable --effect must be painterly or normal, got '" + args.effect + "'");
+  }
+  std::vector<Aov> aovs;
+  for (const std::string& name : t.aovs) {
+    const Aov aov = parseAov(name);
+    if (aov == Aov::Color) continue;  // the frames themselves
+    aovs.push_back(aov);
+  }
+  const cli::Shard shard = t.shard.empty() ? cli::Shard{} : cli::parseShard(t.shard);
+  const auto range = t.framesRange.empty() ? std::pair<int, int>{0, t.frames}
+                                           : cli::parseFrameRange(t.framesRange, t.frames);
+  const Style style = resolveStyle(args);
+  args.eibpr = style.eibpr;
+  const int width = style.eibpr.width;
+  const int height = style.eibpr.height;
+
+  // The output folder: created, and proven writable before any rendering.
+  namespace fs = std::filesystem;
+  const fs::path dir(t.outputDir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw Error(t.outputDir + ": cannot create the output folder: " + ec.message());
+  {
+    const fs::path probe = dir / (".pbpr-write-test-" + std::to_string(::getpid()));
+    std::ofstream out(probe);
+    out << "probe";
+    out.flush();
+    const bool ok = static_cast<bool>(out);
+    out.close();
+    fs::remove(probe, ec);
+    if (!ok) throw Error(t.outputDir + ": the output folder is not writable (or the disk is full)");
+  }
+  if (!t.video.empty()) {
+    std::string ext = fs::path(t.video).extension().string();
+    for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (ext != ".mp4" && ext != ".avi") throw UsageError(t.video + ": --video writes .mp4 or .avi");
+    checkImageOutputPath(
+        (fs::path(t.video).parent_path() / "probe.png").string());  // its folder exists, writable
+  }
+  if (!t.contactSheet.empty()) checkImageOutputPath(t.contactSheet);
+
+  // This run's frames: the range, thinned to the shard.
+  std::vector<int> mine;
+  for (int f = range.first; f < range.second; ++f) {
+    if (f % shard.count == shard.index) mine.push_back(f);
+  }
+  const std::string manifestName =
+      shard.count > 1
+          ? "run-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json"
+      : !t.framesRange.empty() ? "run-frames-" + std::to_string(range.first) + "-" +
+                                     std::to_string(range.second) + ".json"
+                               : std::string("run.json");
+  const fs::path manifestPath = dir / manifestName;
+
+  // What the frames depend on (not which of them this run renders).
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const std::string& in : args.input.inputs) {
+    inputs.push_back({{"input", in},
+                      {"hash", isBuiltinInput(in) ? "fnv1a64:" + cli::textHash(in)
+                                                  : "fnv1a64:" + cli::fileHash(in)}});
+  }
+  nlohmann::json settings = {
+      {"inputs", inputs},         {"denoise", args.input.denoise},
+      {"frames", t.frames},       {"axis", t.axis},
+      {"elevation", t.elevation}, {"distance", t.distance},
+      {"fov", args.fov},          {"width", width},
+      {"height", height},         {"effect", args.effect},
+      {"aovs", t.aovs},           {"style", nlohmann::json::parse(toJson(style))}};
+  const std::string settingsHash = cli::textHash(settings.dump());
+  nlohmann::json manifest;
+  if (fs::exists(manifestPath)) {
+    try {
+      std::ifstream in(manifestPath);
+      manifest = nlohmann::json::parse(in);
+    } catch (const std::exception& e) {
+      throw Error(manifestPath.string() + ": not a readable manifest (" + e.what() + ")");
+    }
+    if (t.resume && manifest.value("settings_hash", std::string()) != settingsHash) {
+      throw Error(t.outputDir + ": its frames were rendered with other settings (" +
+                  manifestPath.string() + "): use another folder, or remove it to start again");
+    }
+  }
+  if (!t.resume || !manifest.is_object()) manifest = nlohmann::json::object();
+  manifest["program"] = std::string("pbpr-batch ") + kVersionString;
+  manifest["settings"] = settings;
+  manifest["settings_hash"] = settingsHash;
+  manifest["seed"] = style.painterly.seed;
+  manifest["shard"] = {{"index", shard.index}, {"count", shard.count}};
+  manifest["frames_range"] = {range.first, range.second};
+  manifest["frames_of_this_run"] = mine;
+  if (!manifest.contains("frame_ms")) manifest["frame_ms"] = nlohmann::json::object();
+  manifest["status"] = "running";
+
+  const PointCloud cloud = cli::loadFromArgs(args.input, nullptr, t.quiet);
+  ContextOptions options;
+  options.backend = cli::chosenBackend(args.backend);
+  auto context = createContext(options);
+  const GlInfo info = context->info();
+  manifest["renderer"] = {{"backend", info.backend},
+                          {"vendor", info.vendor},
+                          {"renderer", info.renderer},
+                          {"version", info.version}};
+  writeJsonAtomically(manifestPath, manifest);
+  Renderer renderer(*context);
+  renderer.setPointCloud(cloud);
+  const float aspect = static_cast<float>(width) / static_cast<float>(height);
+
+  cli::installStopHandlers();
+  cli::Progress progress(static_cast<int>(mine.size()), t.quiet);
+  const auto t0 = Clock::now();
+  int done = 0;
+  int rendered = 0;
+  for (int f : mine) {
+    const fs::path colorPath = dir / frameName("frame", f, ".png");
+    bool complete = t.resume && frameComplete(colorPath, width, height);
+    for (Aov aov : aovs) {
+      if (!complete) break;
+      const std::string ext = aov == Aov::Depth ? ".tiff" : ".png";
+      complete = frameComplete(dir / frameName(std::string(toString(aov)).c_str(), f, ext.c_str()),
+                               width, height);
+    }
+    if (!complete) {
+      const auto f0 = Clock::now();
+      const Camera camera = turntableCamera(renderer.boundingSphere(), aspect, args.fov, t.axis,
+                                            t.elevation, distance, f, t.frames);
+      const Frame frame = args.effect == "painterly"
+                              ? renderer.renderPainterly(camera, args.eibpr, style.painterly)
+                              : renderer.render(camera, args.eibpr);
+      writeImage(colorPath.string(), frame.color);  // a temporary file, renamed into place
+      for (Aov aov : aovs) {
+        const std::string ext = aov == Aov::Depth ? ".tiff" : ".png";
+        writeImage((dir / frameName(std::string(toString(aov)).c_str(), f, ext.c_str())).string(),
+                   encodeAov(aov, renderer.readAov(aov)));
+      }
+      manifest["frame_ms"][std::to_string(f)] = msSince(f0);
+      ++rendered;
+    }
+    ++done;
+    manifest["complete"] = done;
+    writeJsonAtomically(manifestPath, manifest);
+    progress.update(done, rendered, msSince(t0) / 1000.0);
+    if (cli::stopRequested()) {
+      manifest["status"] = "interrupted";
+      writeJsonAtomically(manifestPath, manifest);
+      progress.finish(done, rendered, msSince(t0) / 1000.0);
+      std::cerr << "pbpr-batch: stopped by "
+                << (cli::stopSignal() == SIGTERM ? "SIGTERM" : "SIGINT") << " after " << done
+                << " of " << mine.size()
+                << " frames (every written frame is complete); run the same command with --resume "
+                   "to render the rest\n";
+      return 128 + cli::stopSignal();
+    }
+  }
+  manifest["status"] = "complete";
+  writeJsonAtomically(manifestPath, manifest);
+  progress.finish(done, rendered, msSince(t0) / 1000.0);
+
+  // The whole sequence, once every frame of it is there (after the last shard).
+  std::vector<std::string> all;
+  for (int f = 0; f < t.frames; ++f) {
+    const fs::path pth = dir / frameName("frame", f, ".png");
+    if (frameComplete(pth, width, height)) all.push_back(pth.string());
+  }
+  const bool whole = static_cast<int>(all.size()) == t.frames;
+  if (!t.contactSheet.empty()) {
+    if (whole) {
+      const int columns =
+          std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(t.frames)))));
+      writeImage(t.contactSheet, cli::contactSheet(all, columns, std::min(width, 160)));
+      if (!t.quiet) std::cerr << "pbpr-batch: contact sheet " << t.contactSheet << "\n";
+    } else {
+      std::cerr << "pbpr-batch: no contact sheet yet: " << all.size() << " of " << t.frames
+                << " frames are in " << t.outputDir
+                << " (it is made by the run that completes the sequence)\n";
+    }
+  }
+  if (!t.video.empty()) {
+    if (whole) {
+      cli::writeVideo(all, t.video, t.fps);
+      if (!t.quiet)
+        std::cerr << "pbpr-batch: video " << t.video << " (OpenCV VideoWriter, " << t.fps
+                  << " fps)\n";
+    } else {
+      std::cerr << "pbpr-batch: no video yet: " << all.size() << " of " << t.frames
+                << " frames are in " << t.outputDir << "\n";
+    }
+  }
+  return cli::kExitOk;
+}
+
 }  // namespace
+
+// Options that mean the same in render and turntable.
+void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
+  cmd.add_option("--width", render.width, "Image width in pixels")
+      ->check(CLI::Range(1, pbpr::kMaxImageSize))
+      ->capture_default_str();
+  cmd.add_option("--height", render.height, "Image height in pixels")
+      ->check(CLI::Range(1, pbpr::kMaxImageSize))
+      ->capture_default_str();
+  cmd.add_option("--fov", render.fov, "Vertical field of view in degrees")
+      ->check(CLI::Range(0.01f, 179.0f))
+      ->capture_default_str();
+  cmd.add_option(
+         "--effect", render.effect,
+         "painterly (strokes over pass one), normal (E-IBPR, shaded) or points (plain GL points)")
+      ->capture_default_str();
+  cmd.add_option("-s,--buffer-ratio", render.eibpr.bufferRatio,
+                 "Buffer ratio s = screen / buffer size (0: automatic, hole-free for the density)")
+      ->capture_default_str();
+  cmd.add_option("--gamma", render.eibpr.gamma,
+                 "Depth threshold, world units (0: gamma-factor x sampling interval)")
+      ->capture_default_str();
+  cmd.add_option("--gamma-factor", render.eibpr.gammaFactor,
+                 "Automatic gamma in sampling intervals")
+      ->capture_default_str();
+  cmd.add_option("-k,--neighbourhood", render.eibpr.neighbourhood,
+                 "PCA neighbourhood k x k (1, 3, 5, 7)")
+      ->capture_default_str();
+  cmd.add_option("--tau", render.eibpr.edgeTau, "Edges: |n.v| below tau get splats")
+      ->capture_default_str();
+  cmd.add_option("--normals", render.normals, "Normal estimate: pca or average")
+      ->capture_default_str();
+  cmd.add_option("--surface", render.surface,
+                 "hybrid (mesh + edge splats), mesh, or splats (every point)")
+      ->capture_default_str();
+  cmd.add_option("--point-path", render.pointPath,
+                 "Point passes: auto, raster (GL 3.3) or compute (GL 4.3)")
+      ->capture_default_str();
+  cmd.add_option("--style", render.style,
+                 "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file")
+      ->capture_default_str();
+  cmd.add_option("--set", render.sets,
+                 "Override a style key: KEY=VALUE, e.g. painterly.layers=3 (repeatable)");
+  cmd.add_option("--seed", render.seed, "Seed of the strokes' jitter and placement")
+      ->capture_default_str();
+  render.cmd = &cmd;
+}
 
 int main(int argc, char** argv) {
   CLI::App app{"pbpr-batch: headless point-based painterly rendering (libpbpr)", "pbpr-batch"};
@@ -327,12 +656,6 @@ int main(int argc, char** argv) {
   CLI::App* renderCmd = app.add_subcommand("render", "Render one frame of INPUT to an image file");
   cli::addInputOptions(*renderCmd, render.input);
   renderCmd->add_option("-o,--output", render.output, "Output image (.png)")->required();
-  renderCmd->add_option("--width", render.width, "Image width in pixels")
-      ->check(CLI::Range(1, pbpr::kMaxImageSize))
-      ->capture_default_str();
-  renderCmd->add_option("--height", render.height, "Image height in pixels")
-      ->check(CLI::Range(1, pbpr::kMaxImageSize))
-      ->capture_default_str();
   renderCmd
       ->add_option("--eye", render.eye,
                    "Camera position x,y,z (default: frames the bounding sphere)")
@@ -342,14 +665,8 @@ int main(int argc, char** argv) {
       ->check(pbpr::cli::vec3Validator());
   renderCmd->add_option("--up", render.up, "Up vector x,y,z (default: 0,1,0)")
       ->check(pbpr::cli::vec3Validator());
-  renderCmd->add_option("--fov", render.fov, "Vertical field of view in degrees")
-      ->check(CLI::Range(0.01f, 179.0f))
-      ->capture_default_str();
   renderCmd->add_option("--point-size", render.pointSize, "Point size in pixels (--effect points)")
       ->check(CLI::Range(0.1f, 256.0f))
-      ->capture_default_str();
-  renderCmd
-      ->add_option("--effect", render.effect, "normal (E-IBPR, shaded) or points (plain GL points)")
       ->capture_default_str();
   renderCmd
       ->add_option(
@@ -357,52 +674,57 @@ int main(int argc, char** argv) {
           "What -o receives: color, normal (16-bit PNG, RGB = (n+1)/2), depth (32-bit float TIFF), "
           "e1 (16-bit PNG), count (16-bit PNG)")
       ->capture_default_str();
-  renderCmd
-      ->add_option(
-          "-s,--buffer-ratio", render.eibpr.bufferRatio,
-          "Buffer ratio s = screen / buffer size (0: automatic, hole-free for the density)")
-      ->capture_default_str();
-  renderCmd
-      ->add_option("--gamma", render.eibpr.gamma,
-                   "Depth threshold, world units (0: gamma-factor x sampling interval)")
-      ->capture_default_str();
-  renderCmd
-      ->add_option("--gamma-factor", render.eibpr.gammaFactor,
-                   "Automatic gamma in sampling intervals")
-      ->capture_default_str();
-  renderCmd
-      ->add_option("-k,--neighbourhood", render.eibpr.neighbourhood,
-                   "PCA neighbourhood k x k (1, 3, 5, 7)")
-      ->capture_default_str();
-  renderCmd->add_option("--tau", render.eibpr.edgeTau, "Edges: |n.v| below tau get splats")
-      ->capture_default_str();
-  renderCmd->add_option("--normals", render.normals, "Normal estimate: pca or average")
-      ->capture_default_str();
-  renderCmd
-      ->add_option("--surface", render.surface,
-                   "hybrid (mesh + edge splats), mesh, or splats (every point)")
-      ->capture_default_str();
-  renderCmd
-      ->add_option("--point-path", render.pointPath,
-                   "Point passes: auto, raster (GL 3.3) or compute (GL 4.3)")
-      ->capture_default_str();
-  renderCmd
-      ->add_option(
-          "--style", render.style,
-          "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file")
-      ->capture_default_str();
-  renderCmd->add_option("--set", render.sets,
-                        "Override a style key: KEY=VALUE, e.g. painterly.layers=3 (repeatable)");
-  renderCmd->add_option("--seed", render.seed, "Seed of the strokes' jitter and placement")
-      ->capture_default_str();
-  render.cmd = renderCmd;
+  addFrameOptions(*renderCmd, render);
   renderCmd->add_flag("--stats", render.stats,
                       "Print s, gamma, the point path and the frame time on stderr");
   cli::addBackendOption(*renderCmd, render.backend);
 
+  RenderArgs turn;
+  TurntableArgs turntable;
+  CLI::App* turntableCmd = app.add_subcommand(
+      "turntable",
+      "Render a turntable sequence of INPUT into a folder: frames, manifest, sheet, video");
+  cli::addInputOptions(*turntableCmd, turn.input);
+  turntableCmd
+      ->add_option("-o,--output", turntable.outputDir,
+                   "Output folder (created): frame_0000.png, ..., run.json")
+      ->required();
+  turntableCmd->add_option("--frames", turntable.frames, "Frames in one turn")
+      ->capture_default_str();
+  turntableCmd->add_option("--axis", turntable.axis, "Axis of the turn: x, y or z")
+      ->capture_default_str();
+  turntableCmd
+      ->add_option("--elevation", turntable.elevation,
+                   "Camera elevation above the turn's plane, degrees")
+      ->capture_default_str();
+  turntableCmd
+      ->add_option("--distance", turntable.distance,
+                   "Camera distance from the centre: auto (frames the cloud) or D")
+      ->capture_default_str();
+  turntableCmd->add_option(
+      "--aov", turntable.aovs,
+      "Also write AOV sequences: normal, depth, e1, count (repeatable; e.g. depth_0000.tiff)");
+  turntableCmd->add_option("--video", turntable.video,
+                           "Also encode the frames as a video (.mp4 or .avi, OpenCV VideoWriter)");
+  turntableCmd->add_option("--fps", turntable.fps, "Frames per second of the video")
+      ->capture_default_str();
+  turntableCmd->add_option("--contact-sheet", turntable.contactSheet,
+                           "Also write the frames as a grid in one PNG");
+  turntableCmd->add_option("--frames-range", turntable.framesRange,
+                           "Only frames A up to (not including) B: A:B");
+  turntableCmd->add_option(
+      "--shard", turntable.shard,
+      "Shard I/N renders frames f with f mod N = I; auto/N reads I from SLURM_ARRAY_TASK_ID or "
+      "JOB_COMPLETION_INDEX");
+  turntableCmd->add_flag("--resume", turntable.resume,
+                         "Skip frames already complete (same settings), render the rest");
+  turntableCmd->add_flag("-q,--quiet", turntable.quiet, "No progress on stderr");
+  addFrameOptions(*turntableCmd, turn);
+  cli::addBackendOption(*turntableCmd, turn.backend);
+
   pbpr::cli::CompareArgs compare;
-  CLI::App* compareCmd =
-      app.add_subcommand("compare", "Compare two images: PSNR, SSIM, max and mean absolute difference, a diff image");
+  CLI::App* compareCmd = app.add_subcommand(
+      "compare", "Compare two images: PSNR, SSIM, max and mean absolute difference, a diff image");
   pbpr::cli::addCompareOptions(*compareCmd, compare);
 
   try {
@@ -417,6 +739,7 @@ int main(int argc, char** argv) {
     if (*glInfoCmd) return runGlInfo(glInfo);
     if (*infoCmd) return runInfo(info);
     if (*compareCmd) return pbpr::cli::runCompare(compare);
+    if (*turntableCmd) return runTurntable(turn, turntable);
     return runRender(render);
   });
 }
