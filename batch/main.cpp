@@ -731,7 +731,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::cerr << "pbpr-batch: " << e.what() << "\nRun 'pbpr-batch --help' for usage.\n";
+    std::cerr << "pbpr-batch: " << e.what() << " (run 'pbpr-batch --help' for usage)\n";
     return pbpr::cli::kExitUsage;
   }
 

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <pbpr/version.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -97,6 +98,7 @@ TEST(Cli, UsageErrorsExit2) {
     for (const auto& a : args) joined += a + " ";
     EXPECT_EQ(r.exitCode, 2) << joined << "\nstderr: " << r.err;
     EXPECT_FALSE(r.err.empty()) << joined;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
     EXPECT_TRUE(r.out.empty()) << joined << "\nstdout: " << r.out;
   }
 }

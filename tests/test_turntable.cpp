@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -183,6 +184,7 @@ TEST(Turntable, UsageAndRuntimeErrors) {
     const ProcessResult r = runProcess(
         turntableArgs(d, extra), {{"-SLURM_ARRAY_TASK_ID", ""}, {"-JOB_COMPLETION_INDEX", ""}});
     EXPECT_EQ(r.exitCode, 2) << extra[0] << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one clear line: " << r.err;
   }
   const ProcessResult noEnv =
       runProcess(turntableArgs(d, {"--shard", "auto/4"}),

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "pbpr-viewer: " << e.what() << "\nRun 'pbpr-viewer --help' for usage.\n";
+    std::cerr << "pbpr-viewer: " << e.what() << " (run 'pbpr-viewer --help' for usage)\n";
     return 2;
   }
 
