@@ -19,6 +19,8 @@ set(PBPR_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
+# Installed programs find the installed libpbpr next to them.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 include(PbprWarnings)
 include(PbprEmbedFiles)
 

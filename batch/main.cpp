@@ -29,6 +29,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <random>
 #include <string>
 
 #include "cli_util.h"
@@ -336,7 +337,10 @@ bool frameComplete(const std::filesystem::path& path, int width, int height) {
 }
 
 void writeJsonAtomically(const std::filesystem::path& path, const nlohmann::json& j) {
-  const std::filesystem::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp");
+  std::random_device entropy;  // unique among processes sharing the folder
+  const std::filesystem::path tmp =
+      path.parent_path() / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) +
+                            "-" + std::to_string(entropy()));
   {
     std::ofstream out(tmp);
     out << j.dump(2) << "\n";

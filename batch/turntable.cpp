@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <random>
 
 namespace pbpr::cli {
 namespace {
@@ -185,7 +186,9 @@ void writeVideo(const std::vector<std::string>& frames, const std::string& path,
                                    : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
   const std::filesystem::path tmp =
       std::filesystem::path(path).parent_path() /
-      ("." + std::filesystem::path(path).filename().string() + ".tmp" + ext);
+      ("." + std::filesystem::path(path).filename().string() + ".tmp-" +
+       std::to_string(::getpid()) + "-" + std::to_string(std::random_device{}()) +
+       ext);  // unique among shards sharing the folder
   cv::VideoWriter writer(tmp.string(), fourcc, fps, first.size());
   if (!writer.isOpened()) {
     throw Error(

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <random>
 
 namespace pbpr {
 
@@ -46,7 +47,11 @@ void writeImage(const std::string& path, const cv::Mat& image) {
   std::error_code ec;
 
   // Write beside the target, then rename: readers see the whole file or none.
-  const fs::path tmp = dir / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  // Unique among processes that share the folder (shards on other hosts,
+  // containers that all run as PID 1): the pid and a random token.
+  std::random_device entropy;
+  const fs::path tmp = dir / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid()) +
+                              "-" + std::to_string(entropy()) + ext);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw Error(path + ": cannot write in " + dir.string() + ": " + std::strerror(errno));
