@@ -36,6 +36,7 @@ pbpr_embed_files(
 
 add_library(pbpr SHARED
   src/version.cpp
+  src/display.cpp
   src/camera.cpp
   src/point_cloud.cpp
   src/renderer.cpp

@@ -1,0 +1,82 @@
+// pbpr-viewer under Xvfb, scripted: the screenshot holds the rendered object
+// and the UI panel; a preset the viewer saves renders the same image in
+// pbpr-batch; a load that fails exits 1.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "image_compare.h"
+#include "run_process.h"
+
+namespace fs = std::filesystem;
+using pbpr::test::ProcessResult;
+using pbpr::test::runProcess;
+
+namespace {
+std::string out(const std::string& n) {
+  return (fs::path(pbpr::test::outputDir()) / n).string();
+}
+
+ProcessResult viewer(std::vector<std::string> args) {
+  args.insert(args.begin(), {PBPR_XVFB_RUN, "-a", "-s", "-screen 0 1280x1024x24", PBPR_VIEWER_EXE});
+  return runProcess(args, {}, 300.0);
+}
+}  // namespace
+
+TEST(Viewer, ScreenshotShowsTheObjectAndThePanel) {
+  const std::string shot = out("viewer_shot.png");
+  fs::remove(shot);
+  const ProcessResult r = viewer({"builtin:scene", "--frames", "3", "--screenshot", shot, "--width",
+                                  "800", "--height", "600"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const cv::Mat img = cv::imread(shot);
+  ASSERT_FALSE(img.empty());
+  EXPECT_EQ(img.cols, 800);
+  EXPECT_EQ(img.rows, 600);
+  // The panel: ImGui's dark window at the top left.
+  const cv::Scalar panel = cv::mean(img(cv::Rect(20, 60, 200, 200)));
+  EXPECT_LT(panel[0] + panel[1] + panel[2], 3 * 90.0) << "the UI panel should be dark there";
+  // The object: saturated paint right of the panel (the canvas and the UI
+  // are grey or cream).
+  cv::Mat hsv;
+  cv::cvtColor(img(cv::Rect(400, 0, 400, 600)), hsv, cv::COLOR_BGR2HSV);
+  std::vector<cv::Mat> channels;
+  cv::split(hsv, channels);
+  const double saturated = cv::countNonZero(channels[1] > 80) / double(hsv.total());
+  EXPECT_GT(saturated, 0.05)
+      << "the painted object should cover part of the window";  // measured 0.11
+  // Not a single-colour frame.
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(img, mean, stddev);
+  EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 30.0);
+}
+
+TEST(Viewer, SavedPresetRendersTheSameInPbprBatch) {
+  const std::string style = out("viewer_style.json"), render = out("viewer_render.png"),
+                    batch = out("viewer_batch.png");
+  const ProcessResult r =
+      viewer({"builtin:scene", "--frames", "2", "--save-style", style, "--save-render", render,
+              "--width", "480", "--height", "360", "--style", "impasto"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const ProcessResult b =
+      runProcess({PBPR_BATCH_EXE, "render", "builtin:scene", "--style", style, "-o", batch});
+  ASSERT_EQ(b.exitCode, 0) << b.err;
+  const cv::Mat a = cv::imread(render), c = cv::imread(batch);
+  ASSERT_EQ(a.size(), c.size());
+  // The same pipeline and settings on the same driver: tiny differences
+  // only (the viewer renders with profiling marks, the batch without).
+  const pbpr::test::ImageDiff d = pbpr::test::diffImages(a, c, 8);
+  std::cout << "viewer vs batch: " << d.failingFraction * 100 << "% of pixels over 8 levels, SSIM "
+            << d.ssim << "\n";
+  EXPECT_LT(d.failingFraction, 0.01);
+  EXPECT_GT(d.ssim, 0.98);
+}
+
+TEST(Viewer, FailedLoadExits1) {
+  const ProcessResult r =
+      viewer({"/no/such/scan.ply", "--frames", "2", "--screenshot", out("never.png")});
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_NE(r.err.find("/no/such/scan.ply"), std::string::npos) << r.err;
+}
