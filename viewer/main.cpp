@@ -510,8 +510,12 @@ int main(int argc, char** argv) {
       }
       if (app.turntable) app.orbit.yaw += 2.0f;
 
-      app.style.eibpr.width = std::max(fbw, 1);
+      // The view fills the window right of the panel.
+      const int x0 = std::min(390, fbw / 2);
+      const int viewWidth = std::max(fbw - x0, 1);
+      app.style.eibpr.width = viewWidth;
       app.style.eibpr.height = std::max(fbh, 1);
+      const float viewAspect = float(viewWidth) / float(std::max(fbh, 1));
       cv::Mat shown;
       if (app.hasCloud) {
         const auto t0 = Clock::now();
@@ -529,7 +533,7 @@ int main(int argc, char** argv) {
         if (!shown.empty()) {
           display.upload(shown);
           ImGui::GetBackgroundDrawList()->AddImage(
-              reinterpret_cast<ImTextureID>(display.id()), ImVec2(0, 0),
+              reinterpret_cast<ImTextureID>(display.id()), ImVec2(float(x0) / io.DisplayFramebufferScale.x, 0),
               ImVec2(float(fbw) / io.DisplayFramebufferScale.x,
                      float(fbh) / io.DisplayFramebufferScale.y));
         }
@@ -558,7 +562,7 @@ int main(int argc, char** argv) {
           if (!saveRender.empty() && !shown.empty()) pbpr::writeImage(saveRender, shown);
           if (!saveStyle.empty()) {
             pbpr::Style s = app.style;
-            s.camera = cameraFor(app, renderer, float(fbw) / float(std::max(fbh, 1)));
+            s.camera = cameraFor(app, renderer, viewAspect);
             s.hasSize = true;
             std::ofstream(saveStyle) << pbpr::toJson(s);
           }
