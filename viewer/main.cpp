@@ -522,8 +522,7 @@ int main(int argc, char** argv) {
         try {
           app.style.eibpr.validate();
           app.style.painterly.validate();
-          const pbpr::Camera camera =
-              cameraFor(app, renderer, float(fbw) / float(std::max(fbh, 1)));
+          const pbpr::Camera camera = cameraFor(app, renderer, viewAspect);
           shown = renderView(app, renderer, camera);
           app.status.clear();
         } catch (const std::exception& e) {
@@ -533,7 +532,8 @@ int main(int argc, char** argv) {
         if (!shown.empty()) {
           display.upload(shown);
           ImGui::GetBackgroundDrawList()->AddImage(
-              reinterpret_cast<ImTextureID>(display.id()), ImVec2(float(x0) / io.DisplayFramebufferScale.x, 0),
+              reinterpret_cast<ImTextureID>(display.id()),
+              ImVec2(float(x0) / io.DisplayFramebufferScale.x, 0),
               ImVec2(float(fbw) / io.DisplayFramebufferScale.x,
                      float(fbh) / io.DisplayFramebufferScale.y));
         }
