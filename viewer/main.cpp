@@ -360,9 +360,6 @@ cv::Mat renderView(App& app, pbpr::Renderer& renderer, const pbpr::Camera& camer
     cv::Mat valid;
     cv::extractChannel(buffer[3], valid, 3);
     small.setTo(cv::Scalar::all(0), valid < 0.5f);
-    cv::flip(small, small,
-             0);  // the buffer reads bottom-up as GL stores it... readClusterBuffer is top-first
-    cv::flip(small, small, 0);
     cv::resize(small, out, f.color.size(), 0, 0, cv::INTER_NEAREST);
   }
   return out;
