@@ -5,19 +5,14 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "choices.h"
+
 namespace pbpr {
 
+using detail::nameOf;
+using detail::parseChoice;
+
 namespace {
-template <typename E, std::size_t N>
-E parseChoice(std::string_view s, const char* what, const std::pair<const char*, E> (&choices)[N]) {
-  std::string list;
-  for (const auto& [name, value] : choices) {
-    if (s == name) return value;
-    list += (list.empty() ? "" : ", ") + std::string(name);
-  }
-  throw UsageError("unknown " + std::string(what) + " '" + std::string(s) + "': choose one of " +
-                   list);
-}
 constexpr std::pair<const char*, NormalMode> kNormals[] = {{"pca", NormalMode::Pca},
                                                            {"average", NormalMode::Average}};
 constexpr std::pair<const char*, SurfaceMode> kSurfaces[] = {
@@ -29,12 +24,6 @@ constexpr std::pair<const char*, Aov> kAovs[] = {{"color", Aov::Color},
                                                  {"depth", Aov::Depth},
                                                  {"e1", Aov::E1},
                                                  {"count", Aov::Count}};
-template <typename E, std::size_t N>
-std::string_view nameOf(E v, const std::pair<const char*, E> (&choices)[N]) {
-  for (const auto& [name, value] : choices)
-    if (value == v) return name;
-  return "unknown";
-}
 }  // namespace
 
 std::string_view toString(NormalMode m) {

@@ -327,18 +327,7 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   indices.setData(GL_ELEMENT_ARRAY_BUFFER, mesh.triangles.data(),
                   mesh.triangles.size() * sizeof(glm::uvec3));
 
-  s.screen->surface.bind();
-  const float background[4] = {settings.background.r, settings.background.g, settings.background.b,
-                               1.0f};
-  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  glClearBufferfv(GL_COLOR, 0, background);
-  for (int i = 1; i < 5; ++i) glClearBufferfv(GL_COLOR, i, zero);
-  glClearDepth(1.0);
-  glClear(GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDisable(GL_BLEND);
-  glDisable(GL_CULL_FACE);
+  s.screen->beginSurface(settings.background);
   const gl::Program& p = *s.meshProgram;
   p.use();
   p.set("uView", camera.view());

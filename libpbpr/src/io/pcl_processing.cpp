@@ -57,6 +57,34 @@ std::string fmt(double v) {
   return s.str();
 }
 
+// After a filter that outputs new positions: keeps the input points that
+// produced an output (`order`: input index, output index; sorted here, one
+// output per input), moves each to its output and reports the moves.
+void moveTo(PointCloud& cloud, std::vector<std::pair<std::size_t, std::size_t>> order,
+            const pcl::PointCloud<pcl::PointXYZ>& outputs, DenoiseStepReport& r) {
+  std::sort(order.begin(), order.end());
+  order.erase(std::unique(order.begin(), order.end(),
+                          [](const auto& a, const auto& b) { return a.first == b.first; }),
+              order.end());
+  std::vector<std::size_t> keep;
+  keep.reserve(order.size());
+  for (const auto& o : order) keep.push_back(o.first);
+  cloud.keep(keep);
+  double moved = 0.0;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const pcl::PointXYZ& o = outputs[order[k].second];
+    const glm::vec3 p(o.x, o.y, o.z);
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    const double d = glm::length(glm::dvec3(p - cloud.positions[k]));
+    if (d > 0.0) {
+      ++r.moved;
+      moved += d;
+    }
+    cloud.positions[k] = p;
+  }
+  r.meanDisplacement = r.moved > 0 ? moved / static_cast<double>(r.moved) : 0.0;
+}
+
 double median(std::vector<double>& v) {
   if (v.empty()) return 0.0;
   const std::size_t mid = v.size() / 2;
@@ -248,23 +276,7 @@ std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& 
     for (std::size_t c = 0; c < representative.size(); ++c) {
       if (representative[c] != SIZE_MAX) order.emplace_back(representative[c], c);
     }
-    std::sort(order.begin(), order.end());
-    std::vector<std::size_t> keepIdx;
-    keepIdx.reserve(order.size());
-    for (const auto& o : order) keepIdx.push_back(o.first);
-    cloud.keep(keepIdx);
-    double moved = 0.0;
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      const pcl::PointXYZ& c = centroids[order[k].second];
-      const glm::vec3 p(c.x, c.y, c.z);
-      const double d = glm::length(glm::dvec3(p - cloud.positions[k]));
-      if (d > 0.0) {
-        ++r.moved;
-        moved += d;
-      }
-      cloud.positions[k] = p;
-    }
-    r.meanDisplacement = r.moved > 0 ? moved / static_cast<double>(r.moved) : 0.0;
+    moveTo(cloud, order, centroids, r);
     r.pointsAfter = cloud.size();
     r.milliseconds = msSince(t0);
     reports.push_back(r);
@@ -292,26 +304,7 @@ std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& 
          k < smoothed.size() && corresponding && k < corresponding->indices.size(); ++k) {
       order.emplace_back(static_cast<std::size_t>(corresponding->indices[k]), k);
     }
-    std::sort(order.begin(), order.end());
-    order.erase(std::unique(order.begin(), order.end(),
-                            [](const auto& a, const auto& b) { return a.first == b.first; }),
-                order.end());
-    std::vector<std::size_t> keepIdx;
-    for (const auto& o : order) keepIdx.push_back(o.first);
-    cloud.keep(keepIdx);
-    double moved = 0.0;
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      const pcl::PointXYZ& s = smoothed[order[k].second];
-      const glm::vec3 p(s.x, s.y, s.z);
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-      const double d = glm::length(glm::dvec3(p - cloud.positions[k]));
-      if (d > 0.0) {
-        ++r.moved;
-        moved += d;
-      }
-      cloud.positions[k] = p;
-    }
-    r.meanDisplacement = r.moved > 0 ? moved / static_cast<double>(r.moved) : 0.0;
+    moveTo(cloud, order, smoothed, r);
     r.pointsAfter = cloud.size();
     r.milliseconds = msSince(t0);
     reports.push_back(r);

@@ -7,32 +7,19 @@
 #include <pbpr/painterly.h>
 
 #include <cmath>
+
 #include <sstream>
 #include <string>
 #include <utility>
+#include "choices.h"
 
 namespace pbpr {
 
+using detail::nameOf;
+using detail::parseChoice;
+
 namespace {
 
-// The same choice tables as the E-IBPR enums (eibpr.cpp): one list gives
-// both the names and the "choose one of" message.
-template <typename E, std::size_t N>
-E parseChoice(std::string_view s, const char* what, const std::pair<const char*, E> (&choices)[N]) {
-  std::string list;
-  for (const auto& [name, value] : choices) {
-    if (s == name) return value;
-    list += (list.empty() ? "" : ", ") + std::string(name);
-  }
-  throw UsageError("unknown " + std::string(what) + " '" + std::string(s) + "': choose one of " +
-                   list);
-}
-template <typename E, std::size_t N>
-std::string_view nameOf(E v, const std::pair<const char*, E> (&choices)[N]) {
-  for (const auto& [name, value] : choices)
-    if (value == v) return name;
-  return "unknown";
-}
 constexpr std::pair<const char*, StrokePlacement> kPlacements[] = {
     {"anchored", StrokePlacement::Anchored}, {"pixels", StrokePlacement::Pixels}};
 constexpr std::pair<const char*, SizeUnit> kSizeUnits[] = {

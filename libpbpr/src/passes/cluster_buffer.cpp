@@ -32,6 +32,21 @@ ClusterBuffer::ClusterBuffer(int w, int h)
   meshIndexCount = static_cast<GLsizei>(indices.size());
 }
 
+void ScreenTargets::beginSurface(const glm::vec3& background) {
+  surface.bind();
+  const float colour[4] = {background.r, background.g, background.b, 1.0f};
+  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  glClearBufferfv(GL_COLOR, 0, colour);
+  for (int i = 1; i < 5; ++i) glClearBufferfv(GL_COLOR, i, zero);
+  glClearDepth(1.0);
+  glDepthMask(GL_TRUE);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+}
+
 ScreenTargets::ScreenTargets(int w, int h)
     : surface(w, h, {GL_RGBA8, GL_RGBA16F, GL_R32F, GL_RGBA16F, GL_R32F}, true) {}
 

@@ -31,6 +31,9 @@ struct ClusterBuffer {
 /// normal (RGBA16F), depth (R32F), e1 (RGBA16F), count (R32F) and depth.
 struct ScreenTargets {
   ScreenTargets(int w, int h);
+  /// Binds the targets and clears them for a surface: colour to the
+  /// background, the AOVs to 0, depth to far; depth test on, no blending.
+  void beginSurface(const glm::vec3& background);
   gl::Framebuffer surface;
 };
 

@@ -90,18 +90,7 @@ void SurfacePass::execute(const ClusterBuffer& buffer, const GpuPointCloud& clou
   PBPR_GL_CHECK("the topology pass");
   mark("topology");
 
-  targets.surface.bind();
-  const float background[4] = {params.background.r, params.background.g, params.background.b, 1.0f};
-  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  glClearBufferfv(GL_COLOR, 0, background);
-  for (int i = 1; i < 5; ++i) glClearBufferfv(GL_COLOR, i, zero);
-  glClearDepth(1.0);
-  glClear(GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDepthMask(GL_TRUE);
-  glDisable(GL_BLEND);
-  glDisable(GL_CULL_FACE);
+  targets.beginSurface(params.background);
   const glm::vec2 footprint(2.0f / (params.projection[0][0] * static_cast<float>(buffer.width)),
                             2.0f / (params.projection[1][1] * static_cast<float>(buffer.height)));
 
