@@ -122,7 +122,12 @@ double msBetween(Clock::time_point a, Clock::time_point b) {
 }
 }  // namespace
 
-Frame Renderer::render(const Camera& cameraIn, const EibprSettings& settings) {
+Frame Renderer::render(const Camera& camera, const EibprSettings& settings) {
+  return renderPassOne(camera, settings, true);
+}
+
+Frame Renderer::renderPassOne(const Camera& cameraIn, const EibprSettings& settings,
+                              bool readColor) {
   settings.validate();
   cameraIn.validate();
   Impl& s = *impl_;
@@ -228,8 +233,10 @@ Frame Renderer::render(const Camera& cameraIn, const EibprSettings& settings) {
   s.surface->execute(*s.buffer, *s.cloud, *s.screen, sp, mark);
   if (settings.surface == SurfaceMode::Splats) ++stats.pointDraws;
 
-  cv::cvtColor(s.screen->surface.readColor8(0), frame.color, cv::COLOR_BGRA2BGR);
-  mark("readback");
+  if (readColor) {
+    cv::cvtColor(s.screen->surface.readColor8(0), frame.color, cv::COLOR_BGRA2BGR);
+    mark("readback");
+  }
   stats.totalMs = msBetween(start, Clock::now());
   return frame;
 }
@@ -238,7 +245,7 @@ Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr
                                 const PainterlySettings& painterly) {
   painterly.validate();
   const auto start = Clock::now();
-  Frame frame = render(camera, eibpr);
+  Frame frame = renderPassOne(camera, eibpr, false);
   Impl& s = *impl_;
   auto last = Clock::now();
   auto mark = [&](const char* name) {
@@ -248,13 +255,6 @@ Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr
     frame.stats.passMs.emplace_back(name, msBetween(last, now));
     last = now;
   };
-  if (eibpr.profile) {
-    // render() ended with its readback of pass one's colour, not needed here.
-    auto& passes = frame.stats.passMs;
-    passes.erase(std::remove_if(passes.begin(), passes.end(),
-                                [](const auto& p) { return p.first == "readback"; }),
-                 passes.end());
-  }
   if (!s.strokes) s.strokes = std::make_unique<StrokePass>();
   if (!s.canvas || s.canvas.width() != eibpr.width || s.canvas.height() != eibpr.height) {
     s.canvas = gl::Framebuffer(eibpr.width, eibpr.height, {GL_RGBA8}, false);

@@ -57,7 +57,8 @@ class Renderer {
   /// Pass one, then pass two: painterly strokes over a canvas, then the
   /// post-processing; Frame::color is the painting. The AOVs stay those of
   /// pass one. Per-pass times (profile) include "strokes" and "post".
-  Frame renderPainterly(const Camera& camera, const EibprSettings& eibpr, const PainterlySettings& painterly);
+  Frame renderPainterly(const Camera& camera, const EibprSettings& eibpr,
+                        const PainterlySettings& painterly);
 
   /// Draws a triangle mesh (world coordinates; e.g. loadMesh() of a
   /// reconstruction) with face normals into the same targets and with the
@@ -84,6 +85,10 @@ class Renderer {
   double samplingInterval() const;
 
  private:
+  /// render() without its readback when `readColor` is false (pass two
+  /// paints its own image).
+  Frame renderPassOne(const Camera& camera, const EibprSettings& settings, bool readColor);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
