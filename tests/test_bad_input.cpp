@@ -20,20 +20,12 @@ using pbpr::test::runProcess;
 
 namespace {
 
-const fs::path& dir() {
-  static const fs::path d = [] {
-    fs::path p = fs::path(pbpr::test::outputDir()) / "bad_input";
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-  }();
-  return d;
+fs::path dir() {
+  return pbpr::test::scratchDir("bad_input");
 }
 
 std::string write(const std::string& name, const std::string& bytes) {
-  const fs::path p = dir() / name;
-  std::ofstream(p, std::ios::binary) << bytes;
-  return p.string();
+  return pbpr::test::writeScratchFile("bad_input", name, bytes);
 }
 
 std::string randomBytes(std::size_t n, std::uint32_t seed) {

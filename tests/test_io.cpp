@@ -21,19 +21,11 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path dir() {
-  static const fs::path d = [] {
-    fs::path p = fs::path(test::outputDir()) / "io";
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-  }();
-  return d;
+  return pbpr::test::scratchDir("io");
 }
 
 std::string write(const std::string& name, const std::string& bytes) {
-  const fs::path p = dir() / name;
-  std::ofstream(p, std::ios::binary) << bytes;
-  return p.string();
+  return pbpr::test::writeScratchFile("io", name, bytes);
 }
 
 std::string asciiPly(const std::vector<glm::dvec3>& pts) {

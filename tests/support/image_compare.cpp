@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <mutex>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -41,6 +43,25 @@ std::string outputDir() {
   fs::path d = fs::path(PBPR_TEST_BINARY_DIR) / "output";
   fs::create_directories(d);
   return d.string();
+}
+
+std::string scratchDir(const std::string& name) {
+  static std::mutex mutex;
+  static std::map<std::string, std::string> made;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = made.find(name);
+  if (it != made.end()) return it->second;
+  const fs::path p = fs::path(outputDir()) / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return made[name] = p.string();
+}
+
+std::string writeScratchFile(const std::string& folder, const std::string& name,
+                             const std::string& bytes) {
+  const fs::path p = fs::path(scratchDir(folder)) / name;
+  std::ofstream(p, std::ios::binary) << bytes;
+  return p.string();
 }
 
 std::string dataDir() {

@@ -47,6 +47,14 @@ ImageDiff diffImages(const cv::Mat& actual, const cv::Mat& expected, int pixelTh
 /// Where tests write what they make: <build>/tests/output (created).
 std::string outputDir();
 
+/// An empty folder <build>/tests/output/NAME, made anew on first use in
+/// this process (later calls return the same one).
+std::string scratchDir(const std::string& name);
+
+/// Writes `bytes` to scratchDir(folder)/name; returns the path.
+std::string writeScratchFile(const std::string& folder, const std::string& name,
+                             const std::string& bytes);
+
 /// Folder of the real scans (PBPR_DATA_DIR); empty when absent.
 std::string dataDir();
 

@@ -29,26 +29,23 @@
 #include <thread>
 #include <vector>
 
+#include "random.h"
+
 namespace pbpr {
 
 namespace {
 
 // ---------------------------------------------------------------- random --
 
-/// splitmix64: tiny, fast, and the same numbers with every standard library
-/// (std:: distributions are not), so the scene is reproducible.
+/// The library's SplitMix64 (random.h), so the scene is reproducible, plus
+/// Box-Muller normals.
 class Random {
  public:
-  explicit Random(std::uint64_t seed) : state_(seed) {}
+  explicit Random(std::uint64_t seed) : bits_(seed) {}
 
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
+  std::uint64_t next() { return bits_.next(); }
   /// Uniform in [0, 1).
-  double uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }
+  double uniform() { return bits_.uniform53(); }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   /// Standard normal (Box-Muller, both values of a pair used).
   double gaussian() {
@@ -66,7 +63,7 @@ class Random {
   }
 
  private:
-  std::uint64_t state_;
+  detail::SplitMix64 bits_;
   double spare_ = 0.0;
   bool hasSpare_ = false;
 };

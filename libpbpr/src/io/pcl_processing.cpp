@@ -85,6 +85,22 @@ void moveTo(PointCloud& cloud, std::vector<std::pair<std::size_t, std::size_t>> 
   r.meanDisplacement = r.moved > 0 ? moved / static_cast<double>(r.moved) : 0.0;
 }
 
+// Runs a PCL filter that keeps a subset of the points (by index) and keeps
+// the same subset of every per-point array.
+template <typename Filter>
+DenoiseStepReport removeWith(PointCloud& cloud, Filter& filter, std::string step,
+                             std::string parameters) {
+  const auto t0 = Clock::now();
+  DenoiseStepReport r{std::move(step), std::move(parameters), cloud.size()};
+  filter.setInputCloud(toPcl(cloud));
+  pcl::Indices kept;
+  filter.filter(kept);
+  cloud.keep(toKeep(kept));
+  r.pointsAfter = cloud.size();
+  r.milliseconds = msSince(t0);
+  return r;
+}
+
 double median(std::vector<double>& v) {
   if (v.empty()) return 0.0;
   const std::size_t mid = v.size() / 2;
@@ -216,37 +232,21 @@ std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& 
   const double h = cloud.samplingInterval > 0.0 ? cloud.samplingInterval : 1.0;
 
   if (options.statisticalOutliers) {
-    const auto t0 = Clock::now();
-    DenoiseStepReport r{
-        "sor", "k=" + std::to_string(options.sorNeighbors) + " stddev=" + fmt(options.sorStddevs),
-        cloud.size()};
     pcl::StatisticalOutlierRemoval<pcl::PointXYZ> f;
-    f.setInputCloud(toPcl(cloud));
     f.setMeanK(options.sorNeighbors);
     f.setStddevMulThresh(options.sorStddevs);
-    pcl::Indices kept;
-    f.filter(kept);
-    cloud.keep(toKeep(kept));
-    r.pointsAfter = cloud.size();
-    r.milliseconds = msSince(t0);
-    reports.push_back(r);
+    reports.push_back(removeWith(
+        cloud, f, "sor",
+        "k=" + std::to_string(options.sorNeighbors) + " stddev=" + fmt(options.sorStddevs)));
   }
   if (options.radiusOutliers && !cloud.empty()) {
-    const auto t0 = Clock::now();
     const double radius = options.rorRadius * h;
-    DenoiseStepReport r{"ror",
-                        "radius=" + fmt(radius) + " min=" + std::to_string(options.rorMinNeighbors),
-                        cloud.size()};
     pcl::RadiusOutlierRemoval<pcl::PointXYZ> f;
-    f.setInputCloud(toPcl(cloud));
     f.setRadiusSearch(radius);
     f.setMinNeighborsInRadius(options.rorMinNeighbors);
-    pcl::Indices kept;
-    f.filter(kept);
-    cloud.keep(toKeep(kept));
-    r.pointsAfter = cloud.size();
-    r.milliseconds = msSince(t0);
-    reports.push_back(r);
+    reports.push_back(
+        removeWith(cloud, f, "ror",
+                   "radius=" + fmt(radius) + " min=" + std::to_string(options.rorMinNeighbors)));
   }
   if (options.voxelGrid && !cloud.empty()) {
     const auto t0 = Clock::now();

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "random.h"
+
 namespace pbpr {
 
 namespace {
@@ -29,24 +31,7 @@ constexpr int kMinBrushSize = 8;
 constexpr int kMaxBrushSize = 1024;
 constexpr float kPi = 3.14159265358979f;
 
-/// SplitMix64 (Steele, Lea, Flood 2014): small, fast, and the same stream
-/// everywhere.
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [0, 1), 24 bits.
-  float uniform() { return static_cast<float>(next() >> 40) * (1.0f / 16777216.0f); }
-  float uniform(float lo, float hi) { return lo + (hi - lo) * uniform(); }
-
- private:
-  std::uint64_t state_;
-};
+using detail::SplitMix64;
 
 float smoothstep(float e0, float e1, float x) {
   const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);

@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "random.h"
+
 namespace pbpr {
 
 namespace {
@@ -55,20 +57,7 @@ float finiteOr(float v, float fallback) {
   return std::isfinite(v) ? v : fallback;
 }
 
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  float uniform() { return static_cast<float>(next() >> 40) * (1.0f / 16777216.0f); }
-
- private:
-  std::uint64_t state_;
-};
+using detail::SplitMix64;
 
 /// HSV saturation times k, clamped to 1, hue and value kept. In HSV every
 /// channel is c = V - S V f(H), so scaling S by k moves each channel to
