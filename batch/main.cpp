@@ -225,6 +225,7 @@ Style resolveStyle(const RenderArgs& args) {
   if (given("--normals")) e.normals = parseNormalMode(args.normals);
   if (given("--surface")) e.surface = parseSurfaceMode(args.surface);
   if (given("--point-path")) e.pointPath = parsePointPath(args.pointPath);
+  if (given("--point-budget")) e.pointBudget = args.eibpr.pointBudget;
   if (given("--width") || !style.hasSize) e.width = args.width;
   if (given("--height") || !style.hasSize) e.height = args.height;
   applyOverrides(style, args.sets);
@@ -295,8 +296,12 @@ int runRender(RenderArgs args) {
         std::cerr << "pbpr-batch:   " << pass << " " << ms << " ms\n";
       std::cerr << "pbpr-batch: s " << st.bufferRatio << " (buffer " << st.bufferWidth << " x "
                 << st.bufferHeight << "), gamma " << st.gamma << ", point path "
-                << toString(st.pointPath) << ", " << st.pointDraws << " point draws, " << st.totalMs
-                << " ms\n";
+                << toString(st.pointPath) << ", " << st.pointDraws << " point draws ("
+                << st.pointSubmissions << " submissions), " << st.totalMs << " ms\n";
+      std::cerr << "pbpr-batch: level of detail: " << st.pointsSelected << " of "
+                << st.pointsInView << " points in " << st.chunksInView
+                << " chunks in view, spacing " << st.samplingInterval << "; GPU memory "
+                << (st.gpuBytes + (1u << 19)) / (1u << 20) << " MiB\n";
     }
   }
   writeImage(args.output, image);
@@ -623,6 +628,10 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
       ->capture_default_str();
   cmd.add_option("--point-path", render.pointPath,
                  "Point passes: auto, raster (GL 3.3) or compute (GL 4.3)")
+      ->capture_default_str();
+  cmd.add_option("--point-budget", render.eibpr.pointBudget,
+                 "At most this many points a frame (-1: automatic, from the buffer size; 0: "
+                 "every point)")
       ->capture_default_str();
   cmd.add_option("--style", render.style,
                  "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file")

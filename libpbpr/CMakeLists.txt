@@ -47,6 +47,9 @@ add_library(pbpr SHARED
   src/gl/check.cpp
   src/gl/objects.cpp
   src/gl/program.cpp
+  src/gl/compute.cpp
+  src/lod/point_lod.cpp
+  src/passes/pass_one_params.cpp
   src/passes/gpu_point_cloud.cpp
   src/passes/points_pass.cpp
   src/passes/cluster_buffer.cpp

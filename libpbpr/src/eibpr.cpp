@@ -73,6 +73,14 @@ void EibprSettings::validate() const {
     throw UsageError("the PCA neighbourhood k must be 1, 3, 5 or 7, got " +
                      std::to_string(neighbourhood));
   }
+  if (!finite(lodPointsPerPixel) || lodPointsPerPixel > 1e6f) {
+    throw UsageError("LOD points per pixel must be at most 1000000 (<= 0: every point), got " +
+                     std::to_string(lodPointsPerPixel));
+  }
+  if (pointBudget < -1) {
+    throw UsageError("the point budget must be -1 (automatic), 0 (no limit) or a point count, got " +
+                     std::to_string(pointBudget));
+  }
   if (!finite(edgeTau) || edgeTau < 0.0f || edgeTau > 1.0f)
     throw UsageError("edge tau must be in [0, 1]");
   if (!finite(splatScale) || splatScale <= 0.0f || splatScale > 16.0f)

@@ -11,10 +11,13 @@
 #include <string>
 
 #include "gl/check.h"
+#include "gl/compute.h"
 #include "gl/objects.h"
+#include "lod/point_lod.h"
 #include "painterly/strokes.h"
 #include "passes/cluster_buffer.h"
 #include "passes/gpu_point_cloud.h"
+#include "passes/pass_one_params.h"
 #include "passes/point_passes.h"
 #include "passes/points_pass.h"
 #include "passes/surface_passes.h"
@@ -37,6 +40,8 @@ struct Renderer::Impl {
   Context& context;
   GlInfo info;
   PointsPass pointsPass;
+  PointCloud host;  ///< the cloud, reordered by the LOD build (anchors are drawn from it)
+  PointLod lod;
   std::optional<GpuPointCloud> cloud;
   Bounds bounds;
   BoundingSphere sphere{glm::vec3(0.0f), 1.0f};  // for an empty renderer: the unit sphere
@@ -62,9 +67,24 @@ struct Renderer::Impl {
   // Pass two, created on first use.
   std::unique_ptr<StrokePass> strokes;
   gl::Framebuffer canvas{gl::NoCreate};
-  std::vector<glm::vec3> positions;  // CPU copy, for the point frames (computed on first use)
+  /// The points strokes are anchored to: the cloud itself up to
+  /// kAnchorPoolPoints, else a uniform subsample of it (the prefixes of the
+  /// LOD's chunks), with their frames; prepared on the first painterly frame.
+  std::optional<GpuPointCloud> anchorCloud;
+  PointCloud anchorSource;  ///< up to kAnchorPoolPoints: the cloud in its input order
+  std::size_t anchorCount = 0;
+  bool anchorsReady = false;
   float lowDensity = 1.0f;
+
+  GpuPointCloud& anchors() { return *anchorCloud; }
 };
+
+namespace {
+// Anchored strokes need a point pool whose per-point frames (16 nearest
+// neighbours each) are computed once. A million points hold strokes for
+// images far beyond 1024 x 1024 at every layer, in about two seconds.
+constexpr std::size_t kAnchorPoolPoints = 1000000;
+}  // namespace
 
 Renderer::Renderer(Context& context) {
   context.makeCurrent();
@@ -77,23 +97,43 @@ Renderer::~Renderer() {
 
 void Renderer::setPointCloud(const PointCloud& cloud) {
   cloud.validate();
-  impl_->context.makeCurrent();
-  impl_->cloud.reset();
-  impl_->cloud.emplace(cloud);
-  impl_->bounds = cloud.bounds();
-  impl_->sphere = cloud.empty() ? BoundingSphere{glm::vec3(0.0f), 1.0f} : cloud.boundingSphere();
-  impl_->samplingInterval = cloud.samplingInterval;
-  impl_->origin = cloud.origin;
-  impl_->pointCount = cloud.size();
-  impl_->positions = cloud.positions;
-  if (impl_->samplingInterval <= 0.0 && cloud.size() >= 2) {
-    PointCloud copy = cloud;
-    impl_->samplingInterval = computeSamplingInterval(copy);
+  PointCloud copy = cloud;
+  setPointCloud(std::move(copy));
+}
+
+void Renderer::setPointCloud(PointCloud&& cloud) {
+  cloud.validate();
+  Impl& s = *impl_;
+  s.context.makeCurrent();
+  s.cloud.reset();
+  s.anchorCloud.reset();
+  s.anchorsReady = false;
+  s.anchorCount = 0;
+  s.host = PointCloud{};  // the previous cloud's memory goes first
+  s.bounds = cloud.bounds();
+  s.sphere = cloud.empty() ? BoundingSphere{glm::vec3(0.0f), 1.0f} : cloud.boundingSphere();
+  s.origin = cloud.origin;
+  s.pointCount = cloud.size();
+  if (cloud.samplingInterval <= 0.0 && cloud.size() >= 2) computeSamplingInterval(cloud);
+  s.samplingInterval = cloud.samplingInterval;
+  s.anchorSource = PointCloud{};
+  if (cloud.size() <= kAnchorPoolPoints) {
+    // The anchors keep the input's order: a cloud's strokes do not depend
+    // on how the level of detail binned its points.
+    s.anchorSource.positions = cloud.positions;
+    s.anchorSource.colors = cloud.colors;
   }
-  if (impl_->samplingInterval <= 0.0) {
+  s.host = std::move(cloud);
+  s.lod = buildPointLod(s.host);
+  s.cloud.emplace(s.host);
+  if (s.samplingInterval <= 0.0) {
     // One point, or all at one place: a scale from the extent, or unity.
-    impl_->samplingInterval = impl_->sphere.radius > 0.0f ? impl_->sphere.radius * 1e-2 : 1e-2;
+    s.samplingInterval = s.sphere.radius > 0.0f ? s.sphere.radius * 1e-2 : 1e-2;
   }
+}
+
+const glm::dvec3& Renderer::origin() const {
+  return impl_->origin;
 }
 
 const Bounds& Renderer::bounds() const {
@@ -150,28 +190,27 @@ Frame Renderer::renderPassOne(const Camera& cameraIn, const EibprSettings& setti
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
   const glm::mat4 view = camera.view();
   const glm::mat4 projection = camera.projection(aspect);
-  const double h = s.samplingInterval;
 
-  // s: a buffer pixel at the cloud's centre spans `autoSamples` sampling
-  // intervals, which leaves a few points in each (hole-free), unless given.
-  float ratio = settings.bufferRatio;
-  if (ratio <= 0.0f) {
-    const float dist = std::max(glm::length(camera.eye - centre), camera.nearPlane);
-    const float screenPixel = 2.0f * dist * std::tan(glm::radians(camera.fovYDegrees) * 0.5f) /
-                              static_cast<float>(settings.height);
-    ratio = static_cast<float>(settings.autoSamples * h) / std::max(screenPixel, 1e-30f);
-  }
-  ratio = std::clamp(
-      ratio, 1.0f, static_cast<float>(std::max(1, std::min(settings.width, settings.height) / 2)));
-  const int bw = std::max(2, static_cast<int>(std::lround(settings.width / ratio)));
-  const int bh = std::max(2, static_cast<int>(std::lround(settings.height / ratio)));
+  // s, the buffer, and what the level of detail gives the point passes;
+  // gamma and the splats follow the spacing of the points selected.
+  const PassOneParams params =
+      derivePassOneParams(settings, camera, s.sphere, s.samplingInterval, s.pointCount);
+  const PointSelection selection = selectPoints(s.lod, params.lodView);
+  const double h = selectedSpacing(params, selection, s.samplingInterval);
+  const float ratio = params.ratio;
+  const int bw = params.bufferWidth;
+  const int bh = params.bufferHeight;
   const float gamma =
       settings.gamma > 0.0f ? settings.gamma : static_cast<float>(settings.gammaFactor * h);
   stats.bufferRatio = ratio;
   stats.gamma = gamma;
+  stats.samplingInterval = static_cast<float>(h);
+  stats.pointsSelected = selection.total;
+  stats.pointsInView = selection.inView;
+  stats.chunksInView = selection.chunksInView;
   s.lastView = view;
   s.lastProjection = projection;
-  s.lastReferenceDepth = std::max(glm::length(camera.eye - centre), camera.nearPlane);
+  s.lastReferenceDepth = params.referenceDepth;
   stats.bufferWidth = bw;
   stats.bufferHeight = bh;
 
@@ -203,8 +242,9 @@ Frame Renderer::renderPassOne(const Camera& cameraIn, const EibprSettings& setti
   pp.projection = projection;
   pp.gamma = gamma;
   pp.materialColor = settings.materialColor;
-  points->run(*s.cloud, pp, *s.buffer, mark);
+  points->run(*s.cloud, selection, pp, *s.buffer, mark);
   stats.pointDraws = points->pointDraws();
+  stats.pointSubmissions = points->submissions();
 
   ResolveParams rp;
   rp.projection = projection;
@@ -223,7 +263,8 @@ Frame Renderer::renderPassOne(const Camera& cameraIn, const EibprSettings& setti
   sp.gamma = gamma;
   sp.edgeTau = settings.edgeTau;
   sp.splatScale = settings.splatScale;
-  sp.pointRadius = static_cast<float>(settings.splatScale * h);
+  // The splats baseline draws every point: their own spacing.
+  sp.pointRadius = static_cast<float>(settings.splatScale * s.samplingInterval);
   sp.fallbackDepth = std::max(glm::length(camera.eye - centre), camera.nearPlane * 2.0f);
   sp.surface = settings.surface;
   sp.background = settings.background;
@@ -233,12 +274,49 @@ Frame Renderer::renderPassOne(const Camera& cameraIn, const EibprSettings& setti
   s.surface->execute(*s.buffer, *s.cloud, *s.screen, sp, mark);
   if (settings.surface == SurfaceMode::Splats) ++stats.pointDraws;
 
+  // Never a silent blank: points in view that reached no buffer pixel mean
+  // the point passes failed (a GL limit, a driver error), not an empty view.
+  if (selection.total > 0 && !points->coveredAny()) {
+    const glm::mat4 vp = projection * view;
+    std::size_t inView = 0;
+    for (std::uint32_t i : sampleSelection(selection, 4096)) {
+      const glm::vec4 c = vp * glm::vec4(s.host.positions[i], 1.0f);
+      if (c.w > 0.0f && std::abs(c.x) < 0.98f * c.w && std::abs(c.y) < 0.98f * c.w &&
+          std::abs(c.z) < 0.98f * c.w)
+        ++inView;
+    }
+    if (inView > 0) {
+      throw Error("pass one drew nothing although points are in view (" +
+                  std::to_string(selection.total) + " points submitted on the " +
+                  std::string(toString(stats.pointPath)) +
+                  " point path): the GL driver refused the point passes; try --point-path " +
+                  (stats.pointPath == PointPath::Compute ? "raster" : "compute") +
+                  " or PBPR_GL_CHECKS=1 for the GL error");
+    }
+  }
+
   if (readColor) {
     cv::cvtColor(s.screen->surface.readColor8(0), frame.color, cv::COLOR_BGRA2BGR);
     mark("readback");
   }
+  stats.gpuBytes = gpuBytes();
   stats.totalMs = msBetween(start, Clock::now());
   return frame;
+}
+
+std::size_t Renderer::gpuBytes() const {
+  const Impl& s = *impl_;
+  std::size_t b = 0;
+  if (s.cloud) b += s.cloud->gpuBytes();
+  if (s.anchorCloud) b += s.anchorCloud->gpuBytes();
+  // The buffer's and the screen's targets: their formats' bytes a pixel.
+  if (s.buffer) b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (4 + 4 + 64 + 80 + 4);
+  if (s.buffer && s.computePoints) b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (12 + 52);
+  if (s.screen)
+    b += static_cast<std::size_t>(s.screen->surface.width()) * s.screen->surface.height() *
+         (4 + 8 + 4 + 8 + 4 + 4);
+  if (s.canvas) b += static_cast<std::size_t>(s.canvas.width()) * s.canvas.height() * 4;
+  return b;
 }
 
 Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr,
@@ -259,17 +337,9 @@ Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr
   if (!s.canvas || s.canvas.width() != eibpr.width || s.canvas.height() != eibpr.height) {
     s.canvas = gl::Framebuffer(eibpr.width, eibpr.height, {GL_RGBA8}, false);
   }
-  if (painterly.placement == StrokePlacement::Anchored && s.cloud && !s.cloud->hasFrames() &&
+  if (painterly.placement == StrokePlacement::Anchored && s.cloud && !s.anchorsReady &&
       s.pointCount > 0) {
-    // Once per cloud: each point's own frame and density.
-    PointCloud bare;
-    bare.positions = s.positions;
-    const PointFrames frames = computePointFrames(bare, 16);
-    s.cloud->setFrames(frames.normals, frames.e1, frames.density);
-    std::vector<float> d = frames.density;
-    const std::size_t q = d.size() / 10;  // a low quantile: the anchor budget's worst case
-    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(q), d.end());
-    s.lowDensity = std::max(d[q], 1e-30f);
+    prepareAnchors();
     mark("point-frames");
   }
   StrokeFrame sf;
@@ -281,8 +351,11 @@ Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr
   sf.referenceDepth = s.lastReferenceDepth;
   sf.nearestDepth = std::max(s.lastReferenceDepth - s.sphere.radius, s.lastReferenceDepth * 1e-3f);
   sf.lowDensity = s.lowDensity;
-  if (s.cloud)
-    s.strokes->execute(*s.cloud, s.pointCount, *s.buffer, *s.screen, s.canvas, sf, painterly);
+  if (s.cloud) {
+    const bool anchored = painterly.placement == StrokePlacement::Anchored;
+    s.strokes->execute(anchored ? s.anchors() : *s.cloud, anchored ? s.anchorCount : s.pointCount,
+                       *s.buffer, *s.screen, s.canvas, sf, painterly);
+  }
   mark("strokes");
   cv::Mat painted;
   cv::cvtColor(s.canvas.readColor8(0), painted, cv::COLOR_BGRA2BGR);
@@ -293,6 +366,38 @@ Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr
   mark("post");
   frame.stats.totalMs = msBetween(start, Clock::now());
   return frame;
+}
+
+void Renderer::prepareAnchors() {
+  Impl& s = *impl_;
+  s.context.makeCurrent();
+  // Once per cloud: the anchor pool and each anchor's own frame and density.
+  PointCloud pool;
+  if (s.host.size() > kAnchorPoolPoints) {
+    // The same fraction of every chunk's prefix: a uniform subsample.
+    const double f = static_cast<double>(kAnchorPoolPoints) / static_cast<double>(s.host.size());
+    pool.positions.reserve(kAnchorPoolPoints + s.lod.chunks.size());
+    if (s.host.hasColor()) pool.colors.reserve(pool.positions.capacity());
+    for (const LodChunk& c : s.lod.chunks) {
+      const auto take = static_cast<std::uint32_t>(std::ceil(c.count * f));
+      for (std::uint32_t k = 0; k < std::min(take, c.count); ++k) {
+        pool.positions.push_back(s.host.positions[c.first + k]);
+        if (s.host.hasColor()) pool.colors.push_back(s.host.colors[c.first + k]);
+      }
+    }
+  } else {
+    pool = std::move(s.anchorSource);
+    s.anchorSource = PointCloud{};
+  }
+  const PointFrames frames = computePointFrames(pool, 16);
+  s.anchorCloud.emplace(pool);
+  s.anchorCloud->setFrames(frames.normals, frames.e1, frames.density);
+  s.anchorCount = pool.size();
+  std::vector<float> d = frames.density;
+  const std::size_t q = d.size() / 10;  // a low quantile: the anchor budget's worst case
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(q), d.end());
+  s.lowDensity = std::max(d[q], 1e-30f);
+  s.anchorsReady = true;
 }
 
 Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,

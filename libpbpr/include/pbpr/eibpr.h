@@ -14,6 +14,8 @@
 // depth test, additive float blending) or compute (OpenGL 4.3: atomics on
 // 32-bit fixed point, order-independent).
 
+#include <cstddef>
+#include <cstdint>
 #include <glm/glm.hpp>
 #include <opencv2/core.hpp>
 #include <string>
@@ -55,6 +57,14 @@ struct EibprSettings {
   NormalMode normals = NormalMode::Pca;
   SurfaceMode surface = SurfaceMode::Hybrid;
   PointPath pointPath = PointPath::Auto;
+  /// Level of detail: where the cloud is denser than the buffer needs, each
+  /// buffer pixel gets about this many points (a uniform subsample of the
+  /// cloud there); <= 0: every point of the chunks in view.
+  float lodPointsPerPixel = 8.0f;
+  /// At most this many points a frame. -1: automatic (lodPointsPerPixel x
+  /// the pixels of a buffer at s = 2); 0: no limit. A cloud larger than the
+  /// budget is also drawn with s of at least 2 when s is automatic.
+  std::int64_t pointBudget = -1;
 
   glm::vec3 background{1.0f, 1.0f, 1.0f};
   glm::vec3 materialColor{0.80f, 0.62f, 0.42f};  ///< when the cloud has no colour
@@ -79,6 +89,12 @@ struct FrameStats {
   float gamma = 0.0f;
   int bufferWidth = 0;
   int bufferHeight = 0;
+  std::uint64_t pointsSelected = 0;  ///< points the level of detail gave pass one
+  std::uint64_t pointsInView = 0;    ///< points of the chunks in view
+  std::size_t chunksInView = 0;
+  int pointSubmissions = 0;          ///< dispatches or draws of the point passes
+  float samplingInterval = 0.0f;     ///< the spacing gamma and s refer to (of the selected points)
+  std::size_t gpuBytes = 0;          ///< GPU memory the renderer holds (points, buffers, targets)
 };
 
 /// One frame's outputs, all width x height, top row first.

@@ -37,8 +37,14 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  /// Uploads the cloud (validated first); replaces the previous one.
+  /// Uploads the cloud (validated first); replaces the previous one. The
+  /// renderer keeps its own copy, binned into the chunks of its level of
+  /// detail (the points reordered); the rvalue overload takes the caller's
+  /// cloud without a copy (what large clouds want).
   void setPointCloud(const PointCloud& cloud);
+  void setPointCloud(PointCloud&& cloud);
+  /// The cloud's origin: world = origin + local position.
+  const glm::dvec3& origin() const;
   const Bounds& bounds() const;
   const BoundingSphere& boundingSphere() const;
 
@@ -78,6 +84,10 @@ class Renderer {
   /// eigenvalues (ascending, points).
   std::vector<cv::Mat> readClusterBuffer() const;
 
+  /// Bytes of GPU memory the renderer holds: the points, the anchors, the
+  /// buffer and the screen targets.
+  std::size_t gpuBytes() const;
+
   /// True when the context offers OpenGL 4.3 (the compute point path).
   bool computeAvailable() const;
 
@@ -88,6 +98,8 @@ class Renderer {
   /// render() without its readback when `readColor` is false (pass two
   /// paints its own image).
   Frame renderPassOne(const Camera& camera, const EibprSettings& settings, bool readColor);
+  /// The anchored strokes' point pool and frames (once per cloud).
+  void prepareAnchors();
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

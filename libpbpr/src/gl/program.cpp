@@ -111,6 +111,9 @@ void Program::set(const char* name, float v) const {
 void Program::set(const char* name, int v) const {
   glUniform1i(uniform(name), v);
 }
+void Program::set(const char* name, unsigned v) const {
+  glUniform1ui(uniform(name), v);
+}
 void Program::set(const char* name, const glm::vec2& v) const {
   glUniform2fv(uniform(name), 1, glm::value_ptr(v));
 }

@@ -145,6 +145,15 @@ struct Codec<std::uint32_t> {
   }
 };
 template <>
+struct Codec<std::int64_t> {
+  static constexpr Kind kind = Kind::Integer;
+  static Json write(std::int64_t v) { return Json(v); }
+  static std::int64_t read(const Json& j) {
+    return static_cast<std::int64_t>(readInteger(j, std::numeric_limits<std::int64_t>::min(),
+                                                 std::numeric_limits<std::int64_t>::max()));
+  }
+};
+template <>
 struct Codec<bool> {
   static constexpr Kind kind = Kind::Bool;
   static Json write(bool v) { return Json(v); }
@@ -265,6 +274,8 @@ const std::vector<Field>& fields() {
     eib("normals", &E::normals, EnumCodec<NormalMode, parseNormalMode>{});
     eib("surface", &E::surface, EnumCodec<SurfaceMode, parseSurfaceMode>{});
     eib("point_path", &E::pointPath, EnumCodec<PointPath, parsePointPath>{});
+    eib("lod_points_per_pixel", &E::lodPointsPerPixel, Codec<float>{});
+    eib("point_budget", &E::pointBudget, Codec<std::int64_t>{});
     eib("background", &E::background, Codec<glm::vec3>{});
     eib("material_color", &E::materialColor, Codec<glm::vec3>{});
     eib("ambient", &E::ambient, Codec<float>{});

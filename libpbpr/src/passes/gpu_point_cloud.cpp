@@ -7,11 +7,11 @@
 #include <vector>
 
 #include "gl/check.h"
+#include "gl/compute.h"
 
 namespace pbpr {
 
-GpuPointCloud::GpuPointCloud(const PointCloud& cloud)
-    : colors_(gl::NoCreate), hasColor_(cloud.hasColor()) {
+GpuPointCloud::GpuPointCloud(const PointCloud& cloud) : hasColor_(cloud.hasColor()) {
   if (cloud.size() > static_cast<std::size_t>(std::numeric_limits<GLsizei>::max())) {
     throw Error(cloud.name + ": too many points for one draw call");
   }
@@ -23,10 +23,15 @@ GpuPointCloud::GpuPointCloud(const PointCloud& cloud)
   if (hasColor_) {
     colors_ = gl::Buffer();
     // Padded to whole 32-bit words: the compute path reads it as uints.
+    // Allocated, then filled from the cloud's own array: no host copy.
     const std::size_t bytes = (cloud.size() * 3 + 3) / 4 * 4;
-    std::vector<glm::u8vec3> padded(cloud.colors);
-    padded.resize(cloud.size() + 1, glm::u8vec3(0));  // >= bytes
-    colors_.setData(GL_ARRAY_BUFFER, padded.data(), bytes);
+    colors_.setData(GL_ARRAY_BUFFER, nullptr, bytes);
+    gl::writeBuffer(colors_, 0, cloud.colors.data(), cloud.size() * 3);
+    const std::uint32_t zero = 0;
+    if (bytes > cloud.size() * 3)
+      gl::writeBuffer(colors_, cloud.size() * 3, &zero, bytes - cloud.size() * 3);
+    glBindVertexArray(vao_.id());
+    glBindBuffer(GL_ARRAY_BUFFER, colors_.id());
     glEnableVertexAttribArray(1);
     glVertexAttribPointer(1, 3, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(glm::u8vec3), nullptr);
   } else {
@@ -34,6 +39,10 @@ GpuPointCloud::GpuPointCloud(const PointCloud& cloud)
   }
   glBindVertexArray(0);
   PBPR_GL_CHECK("uploading a point cloud");
+}
+
+void GpuPointCloud::bind() const {
+  glBindVertexArray(vao_.id());
 }
 
 void GpuPointCloud::setFrames(const std::vector<glm::vec3>& normals,

@@ -14,25 +14,28 @@ class GpuPointCloud {
  public:
   explicit GpuPointCloud(const PointCloud& cloud);
 
-  void bind() const { glBindVertexArray(vao_.id()); }
+  void bind() const;
   GLsizei count() const { return count_; }
   bool hasColor() const { return hasColor_; }
   /// The vertex buffers, for the compute path to bind as storage buffers:
   /// positions as 3 floats a point; colours as 3 bytes a point, padded to
-  /// a whole number of 32-bit words (0 when the cloud has no colour).
-  GLuint positionBuffer() const { return positions_.id(); }
+  /// a whole number of 32-bit words (empty when the cloud has no colour).
+  const gl::Buffer& positions() const { return positions_; }
+  const gl::Buffer& colors() const { return colors_; }
 
   /// Per-point frames for anchored strokes (computePointFrames): normal,
   /// e1 and density as attributes 2, 3 and 4 of the vertex array.
   void setFrames(const std::vector<glm::vec3>& normals, const std::vector<glm::vec3>& e1,
                  const std::vector<float>& density);
   bool hasFrames() const { return hasFrames_; }
-  GLuint colorBuffer() const { return colors_.id(); }
+
+  /// Bytes of GPU memory the copy holds.
+  std::size_t gpuBytes() const { return positions_.size() + colors_.size() + frames_.size(); }
 
  private:
   gl::VertexArray vao_;
   gl::Buffer positions_;
-  gl::Buffer colors_;
+  gl::Buffer colors_{gl::NoCreate};
   gl::Buffer frames_{gl::NoCreate};
   GLsizei count_ = 0;
   bool hasColor_ = false;

@@ -1,5 +1,10 @@
 #include "passes/point_passes.h"
 
+#include <pbpr/error.h>
+
+#include <algorithm>
+#include <string>
+
 #include "gl/check.h"
 
 namespace pbpr {
@@ -9,8 +14,9 @@ RasterPointPasses::RasterPointPasses()
       moments_({{GL_VERTEX_SHADER, "moments.vert"},
                 {GL_FRAGMENT_SHADER, "moments.frag", {}, 330, {"common.glsl"}}}) {}
 
-void RasterPointPasses::run(const GpuPointCloud& cloud, const PointPassParams& params,
-                            ClusterBuffer& buffer, const PassMark& mark) {
+void RasterPointPasses::run(const GpuPointCloud& cloud, const PointSelection& selection,
+                            const PointPassParams& params, ClusterBuffer& buffer,
+                            const PassMark& mark) {
   glDisable(GL_BLEND);
   glDisable(GL_PROGRAM_POINT_SIZE);
   glPointSize(1.0f);
@@ -28,7 +34,9 @@ void RasterPointPasses::run(const GpuPointCloud& cloud, const PointPassParams& p
   visibility_.set("uView", params.view);
   visibility_.set("uProjection", params.projection);
   cloud.bind();
-  glDrawArrays(GL_POINTS, 0, cloud.count());
+  covered_.begin();
+  gl::drawPointRanges(selection.first, selection.count);
+  covered_.end();
   PBPR_GL_CHECK("the visibility pass");
   mark("visibility");
 
@@ -51,7 +59,7 @@ void RasterPointPasses::run(const GpuPointCloud& cloud, const PointPassParams& p
   glBindTexture(GL_TEXTURE_2D, buffer.visibility.color(0).id());
   moments_.set("uVisible", 0);
   cloud.bind();
-  glDrawArrays(GL_POINTS, 0, cloud.count());
+  gl::drawPointRanges(selection.first, selection.count);
   glDisable(GL_BLEND);
   glBindVertexArray(0);
   PBPR_GL_CHECK("the moments pass");
@@ -63,58 +71,138 @@ gl::ShaderSource computeStage(const char* file) {
   return {GL_COMPUTE_SHADER, file, {}, 430, {"common.glsl", "point_compute.glsl"}};
 }
 constexpr int kMomentsPerPixel = 13;
-constexpr GLuint kGroup = 256;
+constexpr std::uint32_t kGroup = 256;  // local_size_x of point_compute.glsl
+constexpr std::size_t kPositionBytes = 12;
+
+std::string bytesText(std::int64_t b) {
+  return std::to_string(b) + " bytes (" + std::to_string(b >> 20) + " MiB)";
+}
 }  // namespace
 
 ComputePointPasses::ComputePointPasses()
-    : visibility_({computeStage("visibility.comp")}), moments_({computeStage("moments.comp")}) {}
+    : limits_(gl::queryLimits(true)),
+      visibility_({computeStage("visibility.comp")}),
+      moments_({computeStage("moments.comp")}) {
+  const std::int64_t unit = 4 * limits_.storageOffsetAlignment;  // points a window starts on
+  if (limits_.maxStorageBlockBytes < unit * static_cast<std::int64_t>(kPositionBytes)) {
+    throw Error("the compute point path cannot bind points: GL_MAX_SHADER_STORAGE_BLOCK_SIZE is " +
+                bytesText(limits_.maxStorageBlockBytes) + " (use --point-path raster)");
+  }
+}
 
 void ComputePointPasses::resize(int pixels) {
   if (pixels == pixels_) return;
+  const std::int64_t momentBytes = static_cast<std::int64_t>(pixels) * 4 * kMomentsPerPixel;
+  if (momentBytes > limits_.maxStorageBlockBytes) {
+    throw Error("the compute point path needs " + bytesText(momentBytes) + " of moments for " +
+                std::to_string(pixels) +
+                " buffer pixels; GL_MAX_SHADER_STORAGE_BLOCK_SIZE is " +
+                bytesText(limits_.maxStorageBlockBytes) +
+                " (raise -s, render smaller, or use --point-path raster)");
+  }
   depths_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, static_cast<std::size_t>(pixels) * 4,
                   GL_DYNAMIC_COPY);
   counts_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, static_cast<std::size_t>(pixels) * 4,
                   GL_DYNAMIC_COPY);
   maxCount_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, 4, GL_DYNAMIC_COPY);
-  momentSums_.setData(GL_SHADER_STORAGE_BUFFER, nullptr,
-                      static_cast<std::size_t>(pixels) * 4 * kMomentsPerPixel, GL_DYNAMIC_COPY);
+  covered_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, 4, GL_DYNAMIC_COPY);
+  momentSums_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, static_cast<std::size_t>(momentBytes),
+                      GL_DYNAMIC_COPY);
   pixels_ = pixels;
 }
 
-void ComputePointPasses::run(const GpuPointCloud& cloud, const PointPassParams& params,
-                             ClusterBuffer& buffer, const PassMark& mark) {
+std::vector<ComputePointPasses::Window> ComputePointPasses::windowsFor(
+    const GpuPointCloud& cloud, const PointSelection& selection) const {
+  // A window is as many points as one storage block holds, starting on a
+  // point whose position and colour offsets both meet the offset alignment
+  // (12 and 3 bytes a point: a multiple of 4 x alignment points does).
+  const auto n = static_cast<std::size_t>(cloud.count());
+  const auto unit = static_cast<std::size_t>(4 * limits_.storageOffsetAlignment);
+  std::size_t span = static_cast<std::size_t>(limits_.maxStorageBlockBytes) / kPositionBytes;
+  if (span < n) span = span / unit * unit;
+  span = std::max<std::size_t>(span, unit);
+  std::vector<Window> windows;
+  std::size_t r = 0;
+  std::uint32_t done = 0;  // points of range r already placed
+  for (std::size_t base = 0; base < n && r < selection.first.size(); base += span) {
+    Window w;
+    w.base = base;
+    w.count = std::min(span, n - base);
+    const std::size_t end = base + w.count;
+    while (r < selection.first.size()) {
+      const std::size_t start = static_cast<std::size_t>(selection.first[r]) + done;
+      const std::size_t stop =
+          static_cast<std::size_t>(selection.first[r]) + selection.count[r];
+      if (start >= end) break;
+      const std::size_t take = std::min(stop, end) - start;
+      w.table.push_back(static_cast<std::uint32_t>(start - base));
+      w.table.push_back(static_cast<std::uint32_t>(w.threads));
+      w.threads += take;
+      if (start + take == stop) {
+        ++r;
+        done = 0;
+      } else {
+        done += static_cast<std::uint32_t>(take);
+      }
+    }
+    if (w.threads > 0) windows.push_back(std::move(w));
+  }
+  return windows;
+}
+
+void ComputePointPasses::bindWindow(const GpuPointCloud& cloud, const Window& w,
+                                    std::size_t index) {
+  gl::bindStorageRange(0, cloud.positions(), w.base * kPositionBytes, w.count * kPositionBytes);
+  if (cloud.hasColor()) {
+    const std::size_t offset = w.base * 3;
+    const std::size_t bytes = std::min((w.count * 3 + 3) / 4 * 4, cloud.colors().size() - offset);
+    gl::bindStorageRange(1, cloud.colors(), offset, bytes);
+  } else {
+    gl::bindStorageRange(1, cloud.positions(), 0, 16);  // unread; GL wants something bound
+  }
+  gl::bindStorage(6, tables_[index]);
+}
+
+void ComputePointPasses::run(const GpuPointCloud& cloud, const PointSelection& selection,
+                             const PointPassParams& params, ClusterBuffer& buffer,
+                             const PassMark& mark) {
   const int pixels = buffer.width * buffer.height;
   resize(pixels);
-  const GLuint empty = 0xffffffffu;
-  const GLuint zero = 0;
-  glBindBuffer(GL_SHADER_STORAGE_BUFFER, depths_.id());
-  glClearBufferData(GL_SHADER_STORAGE_BUFFER, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &empty);
-  for (GLuint b : {counts_.id(), maxCount_.id(), momentSums_.id()}) {
-    glBindBuffer(GL_SHADER_STORAGE_BUFFER, b);
-    glClearBufferData(GL_SHADER_STORAGE_BUFFER, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+  gl::clearStorage(depths_, 0xffffffffu);
+  for (const gl::Buffer* b : {&counts_, &maxCount_, &momentSums_, &covered_}) gl::clearStorage(*b, 0);
+  gl::bindStorage(2, depths_);
+  gl::bindStorage(3, counts_);
+  gl::bindStorage(4, maxCount_);
+  gl::bindStorage(5, momentSums_);
+  gl::bindStorage(7, covered_);
+
+  const std::vector<Window> windows = windowsFor(cloud, selection);
+  if (tables_.size() < windows.size()) tables_.resize(windows.size());
+  for (std::size_t k = 0; k < windows.size(); ++k) {
+    tables_[k].setData(GL_SHADER_STORAGE_BUFFER, windows[k].table.data(),
+                       windows[k].table.size() * 4, GL_STREAM_DRAW);
   }
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cloud.positionBuffer());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1,
-                   cloud.hasColor() ? cloud.colorBuffer() : cloud.positionBuffer());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, depths_.id());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, counts_.id());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, maxCount_.id());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, momentSums_.id());
 
   const glm::ivec2 size(buffer.width, buffer.height);
   const glm::vec2 footprint(2.0f / (params.projection[0][0] * static_cast<float>(buffer.width)),
                             2.0f / (params.projection[1][1] * static_cast<float>(buffer.height)));
-  const GLuint count = static_cast<GLuint>(cloud.count());
-  const GLuint groups = (count + kGroup - 1) / kGroup;
+  submissions_ = 0;
+  auto runOver = [&](const gl::Program& p) {
+    for (std::size_t k = 0; k < windows.size(); ++k) {
+      bindWindow(cloud, windows[k], k);
+      p.set("uRangeCount", static_cast<std::uint32_t>(windows[k].table.size() / 2));
+      p.set("uThreadCount", static_cast<std::uint32_t>(windows[k].threads));
+      submissions_ += gl::dispatch1D(p, "uThreadBase", windows[k].threads, kGroup, limits_);
+    }
+    gl::storageBarrier();
+  };
 
   // 1. Visibility.
   visibility_.use();
   visibility_.set("uView", params.view);
   visibility_.set("uProjection", params.projection);
   visibility_.set("uBufferSize", size);
-  glUniform1ui(visibility_.uniform("uPointCount"), count);
-  if (groups > 0) glDispatchCompute(groups, 1, 1);
-  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+  runOver(visibility_);
   PBPR_GL_CHECK("the compute visibility pass");
   mark("visibility");
 
@@ -123,17 +211,18 @@ void ComputePointPasses::run(const GpuPointCloud& cloud, const PointPassParams& 
   moments_.set("uView", params.view);
   moments_.set("uProjection", params.projection);
   moments_.set("uBufferSize", size);
-  glUniform1ui(moments_.uniform("uPointCount"), count);
   moments_.set("uGamma", params.gamma);
   moments_.set("uFootprintPerDepth", footprint);
   moments_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
   moments_.set("uHasColor", cloud.hasColor() ? 1 : 0);
   moments_.set("uMaterial", params.materialColor);
-  if (groups > 0) glDispatchCompute(groups, 1, 1);
-  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+  runOver(moments_);
   PBPR_GL_CHECK("the compute moments pass");
   mark("moments");
+}
+
+bool ComputePointPasses::coveredAny() const {
+  return gl::readWords(covered_, 1)[0] > 0;
 }
 
 }  // namespace pbpr

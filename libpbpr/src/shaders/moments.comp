@@ -20,8 +20,8 @@ vec3 colourOf(uint i) {
 }
 
 void main() {
-  uint i = gl_GlobalInvocationID.x;
-  if (i >= uPointCount) return;
+  uint i;
+  if (!selectedPoint(i)) return;
   vec3 eye;
   int pixel;
   if (!projectPoint(i, eye, pixel)) return;

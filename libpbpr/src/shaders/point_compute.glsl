@@ -10,14 +10,34 @@ layout(std430, binding = 2) buffer Depths { uint depths[]; };             // flo
 layout(std430, binding = 3) buffer Counts { uint counts[]; };             // every point per pixel (a bound)
 layout(std430, binding = 4) buffer MaxCount { uint maxCount; };
 layout(std430, binding = 5) buffer Moments { int moments[]; };            // 13 per pixel
+// The selected points of the bound span: (start, running total) pairs.
+layout(std430, binding = 6) readonly buffer Ranges { uint ranges[]; };
+layout(std430, binding = 7) buffer Covered { uint coveredPixels; };       // pixels reached (the guard)
 
 uniform mat4 uView;
 uniform mat4 uProjection;
 uniform ivec2 uBufferSize;
-uniform uint uPointCount;
+uniform uint uThreadBase;   // first invocation of this dispatch (dispatches split at the limit)
+uniform uint uThreadCount;  // selected points in the bound span
+uniform uint uRangeCount;
 
 const uint kEmpty = 0xffffffffu;
 const int kMomentsPerPixel = 13;
+
+// The point (index into the bound span) this invocation handles; false
+// past the end. The range is found by binary search over the running totals.
+bool selectedPoint(out uint i) {
+  uint t = uThreadBase + gl_GlobalInvocationID.x;
+  if (t >= uThreadCount) return false;
+  uint lo = 0u;
+  uint hi = uRangeCount - 1u;
+  while (lo < hi) {
+    uint mid = (lo + hi + 1u) >> 1u;
+    if (ranges[2u * mid + 1u] <= t) lo = mid; else hi = mid - 1u;
+  }
+  i = ranges[2u * lo] + (t - ranges[2u * lo + 1u]);
+  return true;
+}
 
 // Eye position and pixel index of point i; false when it is clipped.
 bool projectPoint(uint i, out vec3 eye, out int pixel) {

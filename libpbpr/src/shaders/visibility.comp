@@ -5,12 +5,13 @@
 // single address every thread would otherwise fight over), so maxCount is
 // within a factor 2 below the true maximum: the readers double it.
 void main() {
-  uint i = gl_GlobalInvocationID.x;
-  if (i >= uPointCount) return;
+  uint i;
+  if (!selectedPoint(i)) return;
   vec3 eye;
   int pixel;
   if (!projectPoint(i, eye, pixel)) return;
   atomicMin(depths[pixel], floatBitsToUint(-eye.z));
   uint after = atomicAdd(counts[pixel], 1u) + 1u;
+  if (after == 1u) atomicAdd(coveredPixels, 1u);
   if ((after & (after - 1u)) == 0u) atomicMax(maxCount, after);
 }
