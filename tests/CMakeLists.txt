@@ -123,3 +123,7 @@ endif()
 
 add_test(NAME no_direct_gl_calls
   COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:pbpr> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_direct_gl.cmake)
+
+pbpr_test(pbpr_scale_tests GL SOURCES test_scale.cpp)
+add_test(NAME scale COMMAND pbpr_scale_tests)
+set_tests_properties(scale PROPERTIES LABELS gl TIMEOUT 600)

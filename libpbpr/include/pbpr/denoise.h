@@ -75,6 +75,11 @@ PointFrames computePointFrames(const PointCloud& cloud, int k = 16);
 /// scan, queried on a deterministic subsample of at most `maxQueries` points
 /// per scan), stored in each ScanInfo and, pooled over scans, in
 /// cloud.samplingInterval. Returns the latter; 0 for fewer than 2 points.
-double computeSamplingInterval(PointCloud& cloud, std::size_t maxQueries = 20000);
+/// A scan of more than `exactLimit` points is measured from a sample: 16
+/// windows around evenly spread points, gathered in one pass, a kd-tree
+/// each (seconds instead of minutes at 20 million points; the tests hold
+/// it within a few percent of the exact figure).
+double computeSamplingInterval(PointCloud& cloud, std::size_t maxQueries = 20000,
+                               std::size_t exactLimit = 1000000);
 
 }  // namespace pbpr

@@ -25,6 +25,11 @@ std::int64_t envLimit(const char* name) {
 }
 }  // namespace
 
+bool dropPointSubmissions() {
+  const char* v = std::getenv("PBPR_GL_FAULT_DROP_POINTS");
+  return v != nullptr && std::string(v) == "1";
+}
+
 Limits queryLimits(bool compute) {
   Limits l;
   if (!compute) return l;
@@ -97,6 +102,7 @@ int dispatch1D(const Program& program, const char* baseUniform, std::uint64_t th
   const auto perDispatch = static_cast<std::uint64_t>(limits.maxWorkGroupsX);
   const GLint base = program.uniform(baseUniform);
   int dispatches = 0;
+  if (dropPointSubmissions()) return 0;
   for (std::uint64_t g = 0; g < groups; g += perDispatch) {
     const std::uint64_t n = std::min(perDispatch, groups - g);
     glUniform1ui(base, static_cast<GLuint>(g * localSize));
@@ -129,7 +135,7 @@ void drawPointRanges(const std::vector<std::uint32_t>& first,
       c.push_back(static_cast<GLsizei>(std::min(kMaxDraw, count[i] - done)));
     }
   }
-  if (f.empty()) return;
+  if (f.empty() || dropPointSubmissions()) return;
   glMultiDrawArrays(GL_POINTS, f.data(), c.data(), static_cast<GLsizei>(f.size()));
   PBPR_GL_CHECK("drawing point ranges");
 }

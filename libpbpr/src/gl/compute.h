@@ -28,6 +28,11 @@ struct Limits {
 /// million points take.
 Limits queryLimits(bool compute);
 
+/// True when PBPR_GL_FAULT_DROP_POINTS=1: dispatch1D and drawPointRanges
+/// then submit nothing, as a driver that refuses them would (fault
+/// injection for the test of the blank-frame guard).
+bool dropPointSubmissions();
+
 /// Binds `bytes` of `buffer` from `offset` to storage binding `index`
 /// (offset a multiple of Limits::storageOffsetAlignment).
 void bindStorageRange(GLuint index, const Buffer& buffer, std::size_t offset, std::size_t bytes);

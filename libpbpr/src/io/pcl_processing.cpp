@@ -110,47 +110,132 @@ double median(std::vector<double>& v) {
 
 }  // namespace
 
-double computeSamplingInterval(PointCloud& cloud, std::size_t maxQueries) {
+namespace {
+
+// Nearest-neighbour distances of `queries` points of `pts` (indices into
+// it), from a kd-tree over all of `pts`: the median's samples.
+void nearestDistances(const pcl::PointCloud<pcl::PointXYZ>::Ptr& pts,
+                      const std::vector<std::size_t>& queries, std::vector<double>& out) {
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(pts);
+  pcl::Indices nn(2);
+  std::vector<float> d2(2);
+  for (std::size_t k : queries) {
+    // k = 2: the point itself, then its nearest neighbour; skip exact
+    // duplicates by asking for more only when needed.
+    if (tree.nearestKSearch(pts->points[k], 2, nn, d2) != 2) continue;
+    double dist = std::sqrt(static_cast<double>(d2[1]));
+    if (dist == 0.0) {
+      pcl::Indices nn8(8);
+      std::vector<float> d8(8);
+      const int found = tree.nearestKSearch(pts->points[k], 8, nn8, d8);
+      for (int j = 1; j < found; ++j) {
+        if (d8[static_cast<std::size_t>(j)] > 0.0f) {
+          dist = std::sqrt(static_cast<double>(d8[static_cast<std::size_t>(j)]));
+          break;
+        }
+      }
+    }
+    if (dist > 0.0) out.push_back(dist);
+  }
+}
+
+// The sampled estimate for a large scan: a few windows (cubes around
+// evenly spread seed points) gathered in one pass over the scan, a kd-tree
+// per window, and queries from each window's inner half only (whose nearest
+// neighbour is inside the window). The cost is one read of every point and
+// a few small trees, instead of a tree over millions of points.
+void windowedDistances(const PointCloud& cloud, const std::vector<std::uint32_t>& idx,
+                       std::size_t maxQueries, std::vector<double>& out) {
+  constexpr std::size_t kWindows = 16;
+  constexpr double kPointsPerWindow = 20000.0;
+  const std::size_t n = idx.size();
+  Bounds b;
+  for (std::uint32_t i : idx) b.extend(cloud.positions[i]);
+  const glm::vec3 extent = b.max - b.min;
+  const double longest = std::max({extent.x, extent.y, extent.z, 1e-30f});
+  // A surface spread over the box meets about (L / c)^2 cubes of side c.
+  double side = longest * std::sqrt(kPointsPerWindow / static_cast<double>(n));
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    std::vector<glm::vec3> seeds;
+    for (std::size_t q = 0; q < kWindows; ++q) seeds.push_back(cloud.positions[idx[(2 * q + 1) * n / (2 * kWindows)]]);
+    const float half = static_cast<float>(side * 0.5);
+    std::vector<std::vector<std::size_t>> members(kWindows);
+    std::size_t gathered = 0;
+    for (std::uint32_t i : idx) {
+      const glm::vec3& p = cloud.positions[i];
+      for (std::size_t w = 0; w < kWindows; ++w) {
+        const glm::vec3 d = glm::abs(p - seeds[w]);
+        if (d.x <= half && d.y <= half && d.z <= half) {  // windows may overlap: in each
+          members[w].push_back(i);
+          ++gathered;
+        }
+      }
+    }
+    // Too few points to measure (a sparse or thin scan): larger windows.
+    if (gathered < kWindows * 200 && attempt + 1 < 6) {
+      side *= 3.0;
+      continue;
+    }
+    const std::size_t perWindow = std::max<std::size_t>(1, maxQueries / kWindows);
+    for (std::size_t w = 0; w < kWindows; ++w) {
+      if (members[w].size() < 2) continue;
+      auto pts = toPcl(cloud, &members[w]);
+      std::vector<std::size_t> inner;
+      const float quarter = half * 0.5f;
+      for (std::size_t k = 0; k < members[w].size(); ++k) {
+        const glm::vec3 d = glm::abs(cloud.positions[members[w][k]] - seeds[w]);
+        if (d.x <= quarter && d.y <= quarter && d.z <= quarter) inner.push_back(k);
+      }
+      std::vector<std::size_t> queries;
+      const std::size_t m = std::min(perWindow, inner.size());
+      for (std::size_t q = 0; q < m; ++q) queries.push_back(inner[q * inner.size() / m]);
+      nearestDistances(pts, queries, out);
+    }
+    return;
+  }
+}
+
+}  // namespace
+
+double computeSamplingInterval(PointCloud& cloud, std::size_t maxQueries,
+                               std::size_t exactLimit) {
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   if (cloud.scans.empty() && !cloud.empty())
     cloud.scans.push_back({cloud.name, cloud.size(), 0, 0, 0.0});
-  std::vector<std::vector<std::size_t>> byScan(cloud.scans.size());
+  // The points of each scan, grouped by one counting sort (4 bytes a point).
+  const std::size_t scans = cloud.scans.size();
+  std::vector<std::size_t> start(scans + 1, 0);
   for (std::size_t i = 0; i < cloud.size(); ++i)
-    byScan[cloud.scanIds.empty() ? 0 : cloud.scanIds[i]].push_back(i);
-
+    ++start[(cloud.scanIds.empty() ? 0 : cloud.scanIds[i]) + 1];
+  for (std::size_t s = 0; s < scans; ++s) start[s + 1] += start[s];
+  std::vector<std::uint32_t> grouped(cloud.size());
+  {
+    std::vector<std::size_t> next(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+      grouped[next[cloud.scanIds.empty() ? 0 : cloud.scanIds[i]]++] = static_cast<std::uint32_t>(i);
+  }
   std::vector<double> pooled;
-  for (std::size_t s = 0; s < byScan.size(); ++s) {
-    const std::vector<std::size_t>& idx = byScan[s];
+  for (std::size_t s = 0; s < scans; ++s) {
+    std::vector<std::uint32_t> idx;
+    if (scans == 1)
+      idx.swap(grouped);  // one scan (the common large case): no copy
+    else
+      idx.assign(grouped.begin() + static_cast<std::ptrdiff_t>(start[s]),
+                 grouped.begin() + static_cast<std::ptrdiff_t>(start[s + 1]));
     cloud.scans[s].samplingInterval = 0.0;
     if (idx.size() < 2) continue;
-    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-    auto pts = toPcl(cloud, &idx);
-    tree.setInputCloud(pts);
-    // A deterministic, evenly spread subsample of query points.
-    const std::size_t queries = std::min(maxQueries, idx.size());
     std::vector<double> d;
-    d.reserve(queries);
-    pcl::Indices nn(2);
-    std::vector<float> d2(2);
-    for (std::size_t q = 0; q < queries; ++q) {
-      const std::size_t k = q * idx.size() / queries;
-      // k = 2: the point itself, then its nearest neighbour; skip exact
-      // duplicates by asking for more only when needed.
-      if (tree.nearestKSearch(pts->points[k], 2, nn, d2) == 2) {
-        double dist = std::sqrt(static_cast<double>(d2[1]));
-        if (dist == 0.0) {
-          pcl::Indices nn8(8);
-          std::vector<float> d8(8);
-          const int found = tree.nearestKSearch(pts->points[k], 8, nn8, d8);
-          for (int j = 1; j < found; ++j) {
-            if (d8[static_cast<std::size_t>(j)] > 0.0f) {
-              dist = std::sqrt(static_cast<double>(d8[static_cast<std::size_t>(j)]));
-              break;
-            }
-          }
-        }
-        if (dist > 0.0) d.push_back(dist);
-      }
+    if (idx.size() > exactLimit) {
+      windowedDistances(cloud, idx, maxQueries, d);
+    } else {
+      std::vector<std::size_t> all(idx.begin(), idx.end());
+      auto pts = toPcl(cloud, &all);
+      // A deterministic, evenly spread subsample of query points.
+      const std::size_t queries = std::min(maxQueries, idx.size());
+      std::vector<std::size_t> q(queries);
+      for (std::size_t k = 0; k < queries; ++k) q[k] = k * idx.size() / queries;
+      nearestDistances(pts, q, d);
     }
     pooled.insert(pooled.end(), d.begin(), d.end());
     cloud.scans[s].samplingInterval = median(d);

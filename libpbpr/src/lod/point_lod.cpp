@@ -68,17 +68,26 @@ void binRange(const std::vector<glm::vec3>& positions, std::vector<std::uint32_t
   }
 }
 
-// Cells per axis for `cells` cells in all over a box, in proportion to its
-// extents (a flat terrain gets one layer, not a cube of empty cells).
+// Cells per axis for about `cells` cells in all over a box, in proportion
+// to its extents; an axis with next to no extent (a flat terrain, a wall)
+// gets one layer, not a cube of empty cells.
 glm::ivec3 gridFor(const glm::vec3& extent, double cells) {
   const float longest = std::max({extent.x, extent.y, extent.z, 1e-30f});
-  const glm::vec3 rel = extent / longest;
-  // n^3 * rx * ry * rz = cells, with each axis at least one cell.
-  const double volume = std::max(1e-9, static_cast<double>(rel.x) * rel.y * rel.z);
-  const double n = std::cbrt(cells / volume);
+  double volume = 1.0;
+  int dims = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (extent[a] > 1e-3f * longest) {
+      volume *= extent[a] / longest;
+      ++dims;
+    }
+  }
+  // n^dims * volume = cells, n the cells along the longest axis.
+  const double n = std::pow(std::max(1.0, cells) / volume, 1.0 / std::max(1, dims));
   glm::ivec3 d;
-  for (int a = 0; a < 3; ++a)
-    d[a] = static_cast<int>(std::clamp(std::lround(n * rel[a]), 1l, 64l));
+  for (int a = 0; a < 3; ++a) {
+    const double along = extent[a] > 1e-3f * longest ? n * extent[a] / longest : 1.0;
+    d[a] = static_cast<int>(std::clamp(std::lround(along), 1l, 64l));
+  }
   return d;
 }
 
@@ -138,9 +147,10 @@ PointLod buildPointLod(PointCloud& cloud, const LodBuildOptions& options) {
   for (std::uint32_t i = 0; i < n; ++i) perm[i] = i;
   std::vector<std::uint32_t> scratch;
 
-  // A first grid sized so that a surface spreads over about n / target
-  // cells (a surface meets about g^2 of g^3 cells), then crowded cells split
-  // into octants until they hold at most maxChunkPoints (or stop shrinking).
+  // A first grid of about n / target cells, then crowded cells split into
+  // octants until they hold at most maxChunkPoints (or stop shrinking): a
+  // surface meets only some of the first grid's cells, and those it meets
+  // are split where they hold too many points.
   Cell root;
   root.begin = 0;
   root.end = static_cast<std::uint32_t>(n);
@@ -149,7 +159,7 @@ PointLod buildPointLod(PointCloud& cloud, const LodBuildOptions& options) {
   const double surfaceCells = static_cast<double>(n) / std::max(1u, options.targetChunkPoints);
   std::vector<Cell> pending;
   binRange(cloud.positions, perm, scratch, root,
-           gridFor(bounds.max - bounds.min, std::pow(std::max(1.0, surfaceCells), 1.5)), pending);
+           gridFor(bounds.max - bounds.min, surfaceCells), pending);
   std::vector<Cell> leaves;
   // Depth-first, children in cell order: chunks come out in spatial order.
   std::reverse(pending.begin(), pending.end());
