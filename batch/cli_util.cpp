@@ -59,7 +59,7 @@ void addInputOptions(CLI::App& cmd, InputArgs& args) {
   cmd.add_option("INPUT", args.inputs,
                  "Point files (.ply .pcd .obj .xyz .txt .pts .csv), Stanford .conf alignments or "
                  "builtin:NAME "
-                 "(builtin:scene, builtin:sphere); several are merged, each file a scan")
+                 "(builtin:scene, builtin:sphere, builtin:dense:N); several are merged, each file a scan")
       ->required();
   cmd.add_option("--denoise", args.denoise,
                  "Denoising: none, light (sor), strong (sor,ror,mls) or a comma list of sor, ror, "

@@ -61,6 +61,7 @@ add_library(pbpr SHARED
   src/painterly/coherence.cpp
   src/io/builtin.cpp
   src/io/builtin_scene.cpp
+  src/io/builtin_dense.cpp
   src/io/load.cpp
   src/io/text_reader.cpp
   src/io/pcd_header.cpp

@@ -37,7 +37,7 @@ function(pbpr_test name)
   pbpr_warnings(${name})
 endfunction()
 
-pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp test_builtin_scene.cpp test_brushes_post.cpp test_style.cpp)
+pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp test_builtin_scene.cpp test_builtin_dense.cpp test_brushes_post.cpp test_style.cpp)
 
 pbpr_test(pbpr_io_tests SOURCES test_io.cpp)
 add_test(NAME io COMMAND pbpr_io_tests)

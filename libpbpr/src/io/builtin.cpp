@@ -9,7 +9,8 @@ namespace pbpr {
 std::vector<std::string> builtinNames() {
   // The scanned scene comes first: it is the default input, and it looks
   // like what the pipeline is for (several noisy range scans).
-  return {"scene", "sphere"};
+  // dense:N takes its point count after a second colon.
+  return {"scene", "sphere", "dense:N"};
 }
 
 PointCloud makeSphere(std::size_t pointCount, float radius) {
@@ -41,6 +42,15 @@ PointCloud makeSphere(std::size_t pointCount, float radius) {
 PointCloud makeBuiltin(std::string_view name) {
   if (name == "scene") return makeScannedScene();
   if (name == "sphere") return makeSphere(100000);
+  if (name == "dense" || name.rfind("dense:", 0) == 0) {
+    const std::string input = "builtin:" + std::string(name);
+    if (name.size() <= 6) {
+      throw UsageError(input + ": give the number of points, e.g. builtin:dense:20M");
+    }
+    DenseSurfaceOptions options;
+    options.points = parsePointCount(name.substr(6), input);
+    return makeDenseSurface(options);
+  }
   std::string valid;
   for (const std::string& n : builtinNames())
     valid += (valid.empty() ? "builtin:" : ", builtin:") + n;

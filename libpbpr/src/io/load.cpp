@@ -235,7 +235,8 @@ PointCloud loadInputs(const std::vector<std::string>& inputs, const LoadOptions&
                   " points are at the same position: there is no surface to render");
     }
   }
-  if (options.computeSamplingInterval || options.denoise.any()) {
+  // A cloud that knows its sampling (builtin:dense) skips the k-NN pass.
+  if ((options.computeSamplingInterval && cloud.samplingInterval <= 0.0) || options.denoise.any()) {
     const auto t2 = Clock::now();
     computeSamplingInterval(cloud);
     r.samplingMilliseconds = msSince(t2);
