@@ -58,8 +58,8 @@ Backend chosenBackend(const std::string& flag) {
 void addInputOptions(CLI::App& cmd, InputArgs& args) {
   cmd.add_option("INPUT", args.inputs,
                  "Point files (.ply .pcd .obj .xyz .txt .pts .csv), Stanford .conf alignments or "
-                 "builtin:NAME "
-                 "(builtin:scene, builtin:sphere, builtin:dense:N); several are merged, each file a scan")
+                 "builtin:NAME (builtin:scene, builtin:sphere, builtin:dense:N); several are "
+                 "merged, each file a scan")
       ->required();
   cmd.add_option("--denoise", args.denoise,
                  "Denoising: none, light (sor), strong (sor,ror,mls) or a comma list of sor, ror, "
@@ -87,6 +87,7 @@ void addInputOptions(CLI::App& cmd, InputArgs& args) {
 
 PointCloud loadFromArgs(const InputArgs& args, LoadReport* reportOut, bool quiet) {
   LoadOptions options;
+  options.computeSamplingInterval = args.samplingInterval;
   const DenoiseOptions steps = DenoiseOptions::parse(args.denoise);
   options.denoise = args.tuning;
   options.denoise.statisticalOutliers = steps.statisticalOutliers;

@@ -37,6 +37,9 @@ struct InputArgs {
   std::vector<std::string> inputs;
   std::string denoise = "none";
   DenoiseOptions tuning;  ///< step parameters; which steps run comes from `denoise`
+  /// Measure the sampling interval (a k-NN pass; denoising does it anyway).
+  /// convert turns it off: a file does not store it.
+  bool samplingInterval = true;
 };
 void addInputOptions(CLI::App& cmd, InputArgs& args);
 

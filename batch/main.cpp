@@ -4,6 +4,7 @@
 //   pbpr-batch info INPUT... [--denoise ...] [--json]
 //   pbpr-batch render INPUT... -o FILE.png [--width W] [--height H] [--eye x,y,z]
 //                     [--target x,y,z] [--up x,y,z] [--fov DEG] [--backend ...]
+//   pbpr-batch convert INPUT... -o FILE.ply [--denoise ...]
 //
 // Exit codes: 0 success, 1 runtime or input-data error, 2 usage error. Logs
 // and errors go to stderr; stdout carries only requested output.
@@ -163,6 +164,39 @@ int runInfo(const InfoArgs& args) {
               << (d.pointsBefore - d.pointsAfter) << " of " << d.pointsBefore << ", moved "
               << d.moved << "\n";
   }
+  return cli::kExitOk;
+}
+
+struct ConvertArgs {
+  cli::InputArgs input;
+  std::string output;
+};
+
+// Loads (and, when asked, denoises) the inputs and writes them as one binary
+// PLY: e.g. a large builtin:dense cloud as a file, to time reading it back.
+int runConvert(ConvertArgs args) {
+  std::string ext = std::filesystem::path(args.output).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext != ".ply") throw UsageError(args.output + ": convert writes binary PLY: use .ply");
+  // The folder is checked before the work: a bad -o fails at once.
+  const std::filesystem::path out(args.output);
+  const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw Error(args.output + ": folder " + dir.string() + " does not exist");
+  const auto t0 = Clock::now();
+  args.input.samplingInterval = false;  // a PLY file does not keep it
+  const PointCloud cloud = cli::loadFromArgs(args.input);
+  const double loadMs = msSince(t0);
+  writePointCloudPly(args.output, cloud);
+  std::error_code sizeError;
+  const auto bytes = std::filesystem::file_size(args.output, sizeError);
+  std::cerr << "pbpr-batch: wrote " << args.output << " (" << cloud.size() << " points"
+            << (cloud.hasColor() ? ", colour" : "") << (cloud.hasIntensity() ? ", intensity" : "")
+            << ", " << (sizeError ? 0 : bytes / 1000000) << " MB; loading "
+            << static_cast<long>(loadMs) << " ms, writing "
+            << static_cast<long>(msSince(t0) - loadMs) << " ms)\n";
   return cli::kExitOk;
 }
 
@@ -726,6 +760,16 @@ int main(int argc, char** argv) {
   addFrameOptions(*turntableCmd, turn);
   cli::addBackendOption(*turntableCmd, turn.backend);
 
+  ConvertArgs convert;
+  CLI::App* convertCmd = app.add_subcommand(
+      "convert", "Load INPUT... (merged, optionally denoised) and write one binary PLY file");
+  cli::addInputOptions(*convertCmd, convert.input);
+  convertCmd
+      ->add_option("-o,--output", convert.output,
+                   "Output file (.ply): binary little-endian, x y z (float, or double for "
+                   "geo-referenced clouds), red green blue and intensity when present")
+      ->required();
+
   pbpr::cli::CompareArgs compare;
   CLI::App* compareCmd = app.add_subcommand(
       "compare", "Compare two images: PSNR, SSIM, max and mean absolute difference, a diff image");
@@ -743,6 +787,7 @@ int main(int argc, char** argv) {
     if (*glInfoCmd) return runGlInfo(glInfo);
     if (*infoCmd) return runInfo(info);
     if (*compareCmd) return pbpr::cli::runCompare(compare);
+    if (*convertCmd) return runConvert(convert);
     if (*turntableCmd) return runTurntable(turn, turntable);
     return runRender(render);
   });

@@ -63,6 +63,7 @@ add_library(pbpr SHARED
   src/io/builtin_scene.cpp
   src/io/builtin_dense.cpp
   src/io/load.cpp
+  src/io/ply_writer.cpp
   src/io/text_reader.cpp
   src/io/pcd_header.cpp
   src/io/ply_header.cpp

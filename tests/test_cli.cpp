@@ -1,5 +1,6 @@
 // pbpr-batch as a user runs it: exit codes, stdout vs stderr, outputs.
 #include <gtest/gtest.h>
+#include <pbpr/io.h>
 #include <pbpr/version.h>
 
 #include <algorithm>
@@ -258,4 +259,57 @@ TEST(CliPainterly, BadStylesAndOverridesAreUsageErrors) {
   const ProcessResult r = batch({"render", "builtin:sphere", "-o", out("x.png"), "--style", broken});
   EXPECT_EQ(r.exitCode, 1) << r.err;  // a file that cannot be read as a style: an input error
   EXPECT_NE(r.err.find("broken_style.json"), std::string::npos) << r.err;
+}
+
+TEST(CliConvert, WritesABinaryPlyTheLoaderReadsBack) {
+  const std::string path = out("convert_dense.ply");
+  fs::remove(path);
+  const ProcessResult r = batch({"convert", "builtin:dense:4000", "-o", path});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(r.out.empty()) << "stdout carries only requested output: " << r.out;
+  EXPECT_NE(r.err.find("4000 points"), std::string::npos) << r.err;
+  const pbpr::PointCloud written = pbpr::loadInput("builtin:dense:4000");
+  const pbpr::PointCloud back = pbpr::loadInput(path);
+  ASSERT_EQ(back.size(), written.size());
+  ASSERT_TRUE(back.hasColor());
+  std::size_t different = 0;
+  for (std::size_t i = 0; i < back.size(); ++i)
+    different += back.positions[i] != written.positions[i] || back.colors[i] != written.colors[i];
+  EXPECT_EQ(different, 0u) << "the same points, bit for bit";
+}
+
+TEST(CliConvert, MergesInputsAndDenoises) {
+  const std::string path = out("convert_merged.ply");
+  const ProcessResult r =
+      batch({"convert", "builtin:sphere", "builtin:dense:20k", "--denoise", "sor", "-o", path});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("denoise sor"), std::string::npos) << r.err;
+  const pbpr::PointCloud back = pbpr::loadInput(path);
+  EXPECT_GT(back.size(), 100000u) << "both inputs (100,000 + 20,000 points, less what sor removed)";
+  EXPECT_LE(back.size(), 120000u);
+  EXPECT_TRUE(back.hasColor());
+  EXPECT_EQ(back.scanCount(), 1u) << "one file, one scan";
+}
+
+TEST(CliConvert, ExitCodesFollowTheConventions) {
+  const std::vector<std::vector<std::string>> usage = {
+      {"convert", "builtin:sphere"},                      // no -o
+      {"convert", "-o", out("c.ply")},                    // no INPUT
+      {"convert", "builtin:sphere", "-o", out("c.png")},  // not a PLY
+      {"convert", "builtin:dense:0", "-o", out("c.ply")},
+      {"convert", "builtin:dense:12x", "-o", out("c.ply")},
+      {"convert", "builtin:sphere", "--denoise", "blur", "-o", out("c.ply")},
+  };
+  for (const auto& args : usage) {
+    const ProcessResult r = batch(args);
+    EXPECT_EQ(r.exitCode, 2) << args.back() << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
+  const ProcessResult noFolder = batch({"convert", "builtin:sphere", "-o", "/no/such/dir/c.ply"});
+  EXPECT_EQ(noFolder.exitCode, 1) << noFolder.err;
+  EXPECT_NE(noFolder.err.find("/no/such/dir"), std::string::npos) << noFolder.err;
+  const ProcessResult missing = batch({"convert", "/no/such/scan.ply", "-o", out("c.ply")});
+  EXPECT_EQ(missing.exitCode, 1) << missing.err;
+  EXPECT_NE(missing.err.find("/no/such/scan.ply"), std::string::npos) << missing.err;
 }

@@ -386,3 +386,107 @@ TEST(RealData, DenoisingRemovesTheBunnysScannerOutliers) {
   EXPECT_EQ(outside, 0u);
   EXPECT_GT(c.size(), 362272u * 99 / 100) << "and keeps the surface";
 }
+
+// ------------------------------------------------------------ PLY writer --
+
+namespace {
+
+std::string fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+TEST(PlyWriter, RoundTripThroughTheLoaderGivesTheSamePoints) {
+  DenseSurfaceOptions o;
+  o.points = 3000;
+  PointCloud cloud = makeDenseSurface(o);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    cloud.intensities.push_back(static_cast<float>(i % 97) / 97.0f);
+  const std::string path = (dir() / "roundtrip.ply").string();
+  writePointCloudPly(path, cloud);
+
+  const std::string bytes = fileBytes(path);
+  EXPECT_EQ(bytes.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+  EXPECT_NE(bytes.find("property float x\n"), std::string::npos);
+  EXPECT_NE(bytes.find("property uchar red\n"), std::string::npos);
+  EXPECT_NE(bytes.find("property float intensity\n"), std::string::npos);
+  const std::size_t header = bytes.find("end_header\n") + 11;
+  EXPECT_EQ(bytes.size() - header, cloud.size() * (12 + 3 + 4)) << "fixed-size records";
+
+  const PointCloud back = loadInput(path);
+  ASSERT_EQ(back.size(), cloud.size());
+  EXPECT_EQ(back.origin, glm::dvec3(0.0));
+  ASSERT_TRUE(back.hasColor());
+  ASSERT_TRUE(back.hasIntensity());
+  std::size_t different = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    // Floats written and read as floats: bit for bit.
+    different += back.positions[i] != cloud.positions[i] || back.colors[i] != cloud.colors[i] ||
+                 back.intensities[i] != cloud.intensities[i];
+  }
+  EXPECT_EQ(different, 0u);
+}
+
+TEST(PlyWriter, WithoutColourOrIntensityOnlyCoordinatesAreWritten) {
+  PointCloud cloud;
+  cloud.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0.5f}};
+  const std::string path = (dir() / "plain.ply").string();
+  writePointCloudPly(path, cloud);
+  const std::string bytes = fileBytes(path);
+  EXPECT_EQ(bytes.find("red"), std::string::npos);
+  EXPECT_EQ(bytes.find("intensity"), std::string::npos);
+  const PointCloud back = loadInput(path);
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_FALSE(back.hasColor());
+  EXPECT_EQ(back.positions[2], glm::vec3(0, 1, 0.5f));
+}
+
+TEST(PlyWriter, GeoReferencedCloudsAreWrittenInDoubleWorldCoordinates) {
+  PointCloud cloud;
+  cloud.origin = glm::dvec3(500000.0, 4000000.0, 100.0);
+  for (int i = 0; i < 10; ++i)
+    cloud.positions.emplace_back(0.001f * static_cast<float>(i), 0.002f * static_cast<float>(i),
+                                 0.0f);
+  const std::string path = (dir() / "utm.ply").string();
+  writePointCloudPly(path, cloud);
+  EXPECT_NE(fileBytes(path).find("property double x\n"), std::string::npos);
+  const PointCloud back = loadInput(path);
+  ASSERT_EQ(back.size(), cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const glm::dvec3 a = cloud.world(i), b = back.world(i);
+    EXPECT_NEAR(a.x, b.x, 1e-6);
+    EXPECT_NEAR(a.y, b.y, 1e-6);
+    EXPECT_NEAR(a.z, b.z, 1e-6);
+  }
+}
+
+TEST(PlyWriter, ReplacesTheFileWholeAndLeavesNoTemporary) {
+  const fs::path folder = dir() / "replace";
+  fs::create_directories(folder);
+  const std::string path = (folder / "cloud.ply").string();
+  PointCloud first;
+  first.positions = {{0, 0, 0}, {1, 1, 1}};
+  writePointCloudPly(path, first);
+  PointCloud second;
+  second.positions = {{0, 0, 0}, {2, 0, 0}, {0, 2, 0}};
+  writePointCloudPly(path, second);
+  EXPECT_EQ(loadInput(path).size(), 3u);
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(folder)) names.push_back(e.path().filename());
+  EXPECT_EQ(names, std::vector<std::string>{"cloud.ply"});
+}
+
+TEST(PlyWriter, ErrorsNameTheFile) {
+  PointCloud cloud;
+  cloud.positions = {{0, 0, 0}, {1, 0, 0}};
+  for (const std::string& bad : {std::string("/no/such/folder/x.ply"), dir().string()}) {
+    try {
+      writePointCloudPly(bad, cloud);
+      ADD_FAILURE() << bad << " was written";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+}
