@@ -35,6 +35,7 @@
 
 #include "cli_util.h"
 #include "compare.h"
+#include "step_progress.h"
 #include "turntable.h"
 
 namespace {
@@ -283,13 +284,19 @@ int runRender(RenderArgs args) {
   checkAovExtension(aov, args.output);
   checkImageOutputPath(args.output);  // before any work: a bad -o fails at once
   const auto t0 = Clock::now();
-  const PointCloud cloud = cli::loadFromArgs(args.input);
+  PointCloud cloud = cli::loadFromArgs(args.input);
+  const std::size_t points = cloud.size();
 
   ContextOptions options;
   options.backend = cli::chosenBackend(args.backend);
   auto context = createContext(options);
   Renderer renderer(*context);
-  renderer.setPointCloud(cloud);
+  {
+    const cli::StepProgress step("preparing " + std::to_string(points) +
+                                     " points (level of detail, upload)",
+                                 false);
+    renderer.setPointCloud(std::move(cloud));  // the renderer keeps it: no copy
+  }
 
   const float aspect = static_cast<float>(args.width) / static_cast<float>(args.height);
   const BoundingSphere& sphere = renderer.boundingSphere();
@@ -298,15 +305,15 @@ int runRender(RenderArgs args) {
     // Explicit placement overrides the framing; clip planes follow it.
     // The user speaks world coordinates; the renderer works relative to the
     // cloud's origin.
-    const glm::vec3 origin(cloud.origin);
+    const glm::vec3 origin(renderer.origin());
     if (!args.eye.empty()) camera.eye = cli::parseVec3(args.eye, "--eye") - origin;
     if (!args.target.empty()) camera.target = cli::parseVec3(args.target, "--target") - origin;
     if (!args.up.empty()) camera.up = cli::parseVec3(args.up, "--up");
     camera.nearPlane = camera.farPlane = 0.0f;
   } else if (style.camera) {
     camera = *style.camera;
-    camera.eye -= glm::vec3(cloud.origin);
-    camera.target -= glm::vec3(cloud.origin);
+    camera.eye -= glm::vec3(renderer.origin());
+    camera.target -= glm::vec3(renderer.origin());
   }
   cv::Mat image;
   if (args.effect == "points") {
@@ -317,8 +324,13 @@ int runRender(RenderArgs args) {
     image = renderer.renderPoints(camera, settings);
   } else {
     const bool painterly = args.effect == "painterly";
-    const Frame frame = painterly ? renderer.renderPainterly(camera, args.eibpr, style.painterly)
-                                  : renderer.render(camera, args.eibpr);
+    Frame frame;
+    {
+      const cli::StepProgress step(
+          painterly ? "first frame (shaders, anchor frames)" : "first frame (shaders)", false);
+      frame = painterly ? renderer.renderPainterly(camera, args.eibpr, style.painterly)
+                        : renderer.render(camera, args.eibpr);
+    }
     image = aov == Aov::Color ? frame.color : encodeAov(aov, renderer.readAov(aov));
     if (args.stats) {
       args.eibpr.profile = true;
@@ -340,7 +352,7 @@ int runRender(RenderArgs args) {
   }
   writeImage(args.output, image);
   std::cerr << "pbpr-batch: wrote " << args.output << " (" << args.width << " x " << args.height
-            << ", " << cloud.size() << " points, " << context->info().backend << ", "
+            << ", " << points << " points, " << context->info().backend << ", "
             << static_cast<long>(msSince(t0)) << " ms)\n";
   return cli::kExitOk;
 }
@@ -527,7 +539,7 @@ int runTurntable(RenderArgs args, const TurntableArgs& t) {
   if (!manifest.contains("frame_ms")) manifest["frame_ms"] = nlohmann::json::object();
   manifest["status"] = "running";
 
-  const PointCloud cloud = cli::loadFromArgs(args.input, nullptr, t.quiet);
+  PointCloud cloud = cli::loadFromArgs(args.input, nullptr, t.quiet);
   ContextOptions options;
   options.backend = cli::chosenBackend(args.backend);
   auto context = createContext(options);
@@ -538,7 +550,12 @@ int runTurntable(RenderArgs args, const TurntableArgs& t) {
                           {"version", info.version}};
   writeJsonAtomically(manifestPath, manifest);
   Renderer renderer(*context);
-  renderer.setPointCloud(cloud);
+  {
+    const cli::StepProgress step("preparing " + std::to_string(cloud.size()) +
+                                     " points (level of detail, upload)",
+                                 t.quiet);
+    renderer.setPointCloud(std::move(cloud));
+  }
   const float aspect = static_cast<float>(width) / static_cast<float>(height);
 
   cli::installStopHandlers();

@@ -72,6 +72,10 @@ struct Renderer::Impl {
   /// LOD's chunks), with their frames; prepared on the first painterly frame.
   std::optional<GpuPointCloud> anchorCloud;
   PointCloud anchorSource;  ///< up to kAnchorPoolPoints: the cloud in its input order
+  PointCloud anchorPool;    ///< the anchors' positions (the estimator's kd-tree is over them)
+  std::unique_ptr<PointFrameEstimator> frameEstimator;
+  PointFrames anchorFrames;        ///< computed where anchorHasFrame is set
+  std::vector<bool> anchorHasFrame;
   std::size_t anchorCount = 0;
   bool anchorsReady = false;
   float lowDensity = 1.0f;
@@ -84,6 +88,13 @@ namespace {
 // neighbours each) are computed once. A million points hold strokes for
 // images far beyond 1024 x 1024 at every layer, in about two seconds.
 constexpr std::size_t kAnchorPoolPoints = 1000000;
+}  // namespace
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double msBetween(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
 }  // namespace
 
 Renderer::Renderer(Context& context) {
@@ -107,6 +118,10 @@ void Renderer::setPointCloud(PointCloud&& cloud) {
   s.context.makeCurrent();
   s.cloud.reset();
   s.anchorCloud.reset();
+  s.frameEstimator.reset();
+  s.anchorPool = PointCloud{};
+  s.anchorFrames = PointFrames{};
+  s.anchorHasFrame.clear();
   s.anchorsReady = false;
   s.anchorCount = 0;
   s.host = PointCloud{};  // the previous cloud's memory goes first
@@ -155,12 +170,6 @@ bool Renderer::computeAvailable() const {
   return impl_->info.hasCompute;
 }
 
-namespace {
-using Clock = std::chrono::steady_clock;
-double msBetween(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
-}  // namespace
 
 Frame Renderer::render(const Camera& camera, const EibprSettings& settings) {
   return renderPassOne(camera, settings, true);
@@ -354,7 +363,10 @@ Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr
   if (s.cloud) {
     const bool anchored = painterly.placement == StrokePlacement::Anchored;
     s.strokes->execute(anchored ? s.anchors() : *s.cloud, anchored ? s.anchorCount : s.pointCount,
-                       *s.buffer, *s.screen, s.canvas, sf, painterly);
+                       *s.buffer, *s.screen, s.canvas, sf, painterly,
+                       [this](const std::vector<GLuint>& ids, std::size_t count) {
+                         ensureAnchorFrames(ids, count);
+                       });
   }
   mark("strokes");
   cv::Mat painted;
@@ -371,8 +383,11 @@ Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr
 void Renderer::prepareAnchors() {
   Impl& s = *impl_;
   s.context.makeCurrent();
-  // Once per cloud: the anchor pool and each anchor's own frame and density.
-  PointCloud pool;
+  // Once per cloud: the anchor pool, a kd-tree over it, and the frames of
+  // an evenly spread sample for the density quantile that sizes each
+  // layer's candidate prefix. The other anchors get their frames when a
+  // frame first submits them (ensureAnchorFrames).
+  PointCloud& pool = s.anchorPool;
   if (s.host.size() > kAnchorPoolPoints) {
     // The same fraction of every chunk's prefix: a uniform subsample.
     const double f = static_cast<double>(kAnchorPoolPoints) / static_cast<double>(s.host.size());
@@ -389,15 +404,37 @@ void Renderer::prepareAnchors() {
     pool = std::move(s.anchorSource);
     s.anchorSource = PointCloud{};
   }
-  const PointFrames frames = computePointFrames(pool, 16);
+  s.frameEstimator = std::make_unique<PointFrameEstimator>(pool, 16);
+  s.anchorHasFrame.assign(pool.size(), false);
+  constexpr std::size_t kDensitySample = 20000;
+  std::vector<std::uint32_t> sample;
+  const std::size_t m = std::min(kDensitySample, pool.size());
+  for (std::size_t k = 0; k < m; ++k) sample.push_back(static_cast<std::uint32_t>(k * pool.size() / m));
+  s.frameEstimator->compute(sample.data(), sample.size(), s.anchorFrames);
+  std::vector<float> d;
+  d.reserve(sample.size());
+  for (std::uint32_t i : sample) {
+    s.anchorHasFrame[i] = true;
+    d.push_back(s.anchorFrames.density[i]);
+  }
   s.anchorCloud.emplace(pool);
-  s.anchorCloud->setFrames(frames.normals, frames.e1, frames.density);
+  s.anchorCloud->setFrames(s.anchorFrames.normals, s.anchorFrames.e1, s.anchorFrames.density);
   s.anchorCount = pool.size();
-  std::vector<float> d = frames.density;
   const std::size_t q = d.size() / 10;  // a low quantile: the anchor budget's worst case
   std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(q), d.end());
   s.lowDensity = std::max(d[q], 1e-30f);
   s.anchorsReady = true;
+}
+
+void Renderer::ensureAnchorFrames(const std::vector<std::uint32_t>& ids, std::size_t count) {
+  Impl& s = *impl_;
+  std::vector<std::uint32_t> missing;
+  for (std::size_t k = 0; k < std::min(count, ids.size()); ++k)
+    if (!s.anchorHasFrame[ids[k]]) missing.push_back(ids[k]);
+  if (missing.empty()) return;
+  s.frameEstimator->compute(missing.data(), missing.size(), s.anchorFrames);
+  for (std::uint32_t i : missing) s.anchorHasFrame[i] = true;
+  s.anchorCloud->setFrames(s.anchorFrames.normals, s.anchorFrames.e1, s.anchorFrames.density);
 }
 
 Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,

@@ -7,6 +7,8 @@
 
 #include <string>
 #include <string_view>
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace pbpr {
@@ -70,6 +72,26 @@ struct PointFrames {
   std::vector<float> density;
 };
 PointFrames computePointFrames(const PointCloud& cloud, int k = 16);
+
+/// The same frames for chosen points only: the kd-tree is built once over
+/// the whole cloud (which must outlive the estimator), and compute() fills
+/// the frames of the listed points (on two threads), leaving the others as
+/// they are. Anchored strokes need the frames of the points they may draw,
+/// not of every point.
+class PointFrameEstimator {
+ public:
+  explicit PointFrameEstimator(const PointCloud& cloud, int k = 16);
+  ~PointFrameEstimator();
+  PointFrameEstimator(const PointFrameEstimator&) = delete;
+  PointFrameEstimator& operator=(const PointFrameEstimator&) = delete;
+  /// `out` is sized to the cloud (defaults: normal +z, e1 +x, density 0)
+  /// on first use.
+  void compute(const std::uint32_t* ids, std::size_t n, PointFrames& out) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// Median nearest-neighbour distance within each scan (a PCL kd-tree per
 /// scan, queried on a deterministic subsample of at most `maxQueries` points

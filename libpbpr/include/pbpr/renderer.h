@@ -11,6 +11,7 @@
 
 #include <glm/glm.hpp>
 #include <memory>
+#include <vector>
 #include <opencv2/core.hpp>
 
 namespace pbpr {
@@ -100,6 +101,8 @@ class Renderer {
   Frame renderPassOne(const Camera& camera, const EibprSettings& settings, bool readColor);
   /// The anchored strokes' point pool and frames (once per cloud).
   void prepareAnchors();
+  /// Frames for the first `count` anchors of `ids` that lack one.
+  void ensureAnchorFrames(const std::vector<std::uint32_t>& ids, std::size_t count);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -259,52 +259,87 @@ std::vector<glm::vec3> estimateNormalsPcl(const PointCloud& cloud, int k) {
   return out;
 }
 
-PointFrames computePointFrames(const PointCloud& cloud, int k) {
+struct PointFrameEstimator::Impl {
+  const PointCloud* cloud = nullptr;
+  int k = 16;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr pts;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+
+  // Point i's frame from PCA of its k nearest neighbours.
+  void frameOf(std::size_t i, pcl::Indices& nn, std::vector<float>& d2, PointFrames& out) const {
+    const int found = tree.nearestKSearch((*pts)[i], k, nn, d2);
+    if (found < 3) return;
+    // Covariance about the neighbourhood's mean (relative coordinates).
+    const glm::dvec3 origin(cloud->positions[i]);
+    glm::dvec3 mean(0.0);
+    for (int j = 0; j < found; ++j)
+      mean += glm::dvec3(cloud->positions[static_cast<std::size_t>(nn[j])]) - origin;
+    mean /= found;
+    Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+    for (int j = 0; j < found; ++j) {
+      const glm::dvec3 q =
+          glm::dvec3(cloud->positions[static_cast<std::size_t>(nn[j])]) - origin - mean;
+      const Eigen::Vector3d v(q.x, q.y, q.z);
+      c += v * v.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(c);
+    const Eigen::Matrix3d& vec = solver.eigenvectors();  // ascending eigenvalues
+    out.normals[i] = glm::vec3(vec(0, 0), vec(1, 0), vec(2, 0));
+    out.e1[i] = glm::vec3(vec(0, 2), vec(1, 2), vec(2, 2));
+    const double r2 = std::max(static_cast<double>(d2[static_cast<std::size_t>(found - 1)]), 1e-30);
+    out.density[i] = static_cast<float>(found / (3.14159265358979 * r2));
+  }
+};
+
+PointFrameEstimator::PointFrameEstimator(const PointCloud& cloud, int k)
+    : impl_(std::make_unique<Impl>()) {
   if (k < 3) throw UsageError("point frames need k >= 3");
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  impl_->cloud = &cloud;
+  impl_->k = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(k), cloud.size()));
+  impl_->pts = toPcl(cloud);
+  if (cloud.size() >= 3) impl_->tree.setInputCloud(impl_->pts);
+}
+
+PointFrameEstimator::~PointFrameEstimator() = default;
+
+void PointFrameEstimator::compute(const std::uint32_t* ids, std::size_t n, PointFrames& out) const {
+  const std::size_t points = impl_->cloud->size();
+  if (out.normals.size() != points) {
+    out.normals.assign(points, glm::vec3(0.0f, 0.0f, 1.0f));
+    out.e1.assign(points, glm::vec3(1.0f, 0.0f, 0.0f));
+    out.density.assign(points, 0.0f);
+  }
+  if (points < 3 || n == 0) return;
+  auto work = [&](std::size_t begin, std::size_t end) {
+    pcl::Indices nn(static_cast<std::size_t>(impl_->k));
+    std::vector<float> d2(static_cast<std::size_t>(impl_->k));
+    for (std::size_t j = begin; j < end; ++j) impl_->frameOf(ids[j], nn, d2, out);
+  };
+  // Two threads: this machine's cores; each point's frame is its own, so
+  // the split does not change the result.
+  if (n < 2048) {
+    work(0, n);
+    return;
+  }
+  const std::size_t half = n / 2;
+  std::thread other(work, half, n);
+  work(0, half);
+  other.join();
+}
+
+PointFrames computePointFrames(const PointCloud& cloud, int k) {
+  if (k < 3) throw UsageError("point frames need k >= 3");
   PointFrames out;
   const std::size_t n = cloud.size();
   out.normals.assign(n, glm::vec3(0.0f, 0.0f, 1.0f));
   out.e1.assign(n, glm::vec3(1.0f, 0.0f, 0.0f));
   out.density.assign(n, 0.0f);
   if (n < 3) return out;
-  auto pts = toPcl(cloud);
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(pts);
-  const int kk = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(k), n));
-  auto work = [&](std::size_t begin, std::size_t end) {
-    pcl::Indices nn(static_cast<std::size_t>(kk));
-    std::vector<float> d2(static_cast<std::size_t>(kk));
-    for (std::size_t i = begin; i < end; ++i) {
-      const int found = tree.nearestKSearch((*pts)[i], kk, nn, d2);
-      if (found < 3) continue;
-      // Covariance about the neighbourhood's mean (relative coordinates).
-      const glm::dvec3 origin(cloud.positions[i]);
-      glm::dvec3 mean(0.0);
-      for (int j = 0; j < found; ++j)
-        mean += glm::dvec3(cloud.positions[static_cast<std::size_t>(nn[j])]) - origin;
-      mean /= found;
-      Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
-      for (int j = 0; j < found; ++j) {
-        const glm::dvec3 q =
-            glm::dvec3(cloud.positions[static_cast<std::size_t>(nn[j])]) - origin - mean;
-        const Eigen::Vector3d v(q.x, q.y, q.z);
-        c += v * v.transpose();
-      }
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(c);
-      const Eigen::Matrix3d& vec = solver.eigenvectors();  // ascending eigenvalues
-      out.normals[i] = glm::vec3(vec(0, 0), vec(1, 0), vec(2, 0));
-      out.e1[i] = glm::vec3(vec(0, 2), vec(1, 2), vec(2, 2));
-      const double r2 =
-          std::max(static_cast<double>(d2[static_cast<std::size_t>(found - 1)]), 1e-30);
-      out.density[i] = static_cast<float>(found / (3.14159265358979 * r2));
-    }
-  };
-  // Two threads: this machine's cores, and a deterministic split.
-  const std::size_t half = n / 2;
-  std::thread other(work, half, n);
-  work(0, half);
-  other.join();
+  const PointFrameEstimator estimator(cloud, k);
+  std::vector<std::uint32_t> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = static_cast<std::uint32_t>(i);
+  estimator.compute(all.data(), n, out);
   return out;
 }
 

@@ -10,6 +10,8 @@
 #include <string>
 #include <thread>
 #include <utility>
+#include <cstdlib>
+#include <iostream>
 
 #include "random.h"
 
@@ -17,7 +19,7 @@ namespace pbpr {
 
 namespace {
 
-// A range of the permutation and the box it was binned in.
+// A range of the (binned) points and the box it was binned in.
 struct Cell {
   std::uint32_t begin = 0;
   std::uint32_t end = 0;
@@ -26,30 +28,58 @@ struct Cell {
   int depth = 0;
 };
 
-// Counting sort of perm[begin, end) into `dims` cells of the box [lo, hi);
-// appends the non-empty cells, in cell order, to `out`.
-void binRange(const std::vector<glm::vec3>& positions, std::vector<std::uint32_t>& perm,
-              std::vector<std::uint32_t>& scratch, const Cell& cell, const glm::ivec3& dims,
-              std::vector<Cell>& out) {
+// The per-point arrays of a cloud, moved together: binning and shuffling
+// move the points themselves (sequential reads, a few thousand sequential
+// write streams, shuffles inside a chunk that fits in cache) rather than
+// building a permutation and gathering through it afterwards, which jumps
+// about gigabytes of memory at 20 million points.
+struct Attributes {
+  PointCloud& c;
+  template <typename F>
+  void each(F&& f) {
+    f(c.positions);
+    f(c.colors);
+    f(c.intensities);
+    f(c.scanIds);
+    f(c.gridRows);
+    f(c.gridCols);
+  }
+  void swap(std::size_t a, std::size_t b) {
+    each([&](auto& v) {
+      if (!v.empty()) std::swap(v[a], v[b]);
+    });
+  }
+};
+
+// Counting sort of the points [begin, end) into `dims` cells of the box
+// [lo, hi), in place (through `scratch`); appends the non-empty cells, in
+// cell order, to `out`.
+void binRange(Attributes attrs, std::vector<std::uint32_t>& cellIds, const Cell& cell,
+              const glm::ivec3& dims, std::vector<Cell>& out) {
+  const std::vector<glm::vec3>& positions = attrs.c.positions;
   const glm::vec3 extent = glm::max(cell.hi - cell.lo, glm::vec3(1e-30f));
   const glm::vec3 scale = glm::vec3(dims) / extent;
   const std::size_t cells = static_cast<std::size_t>(dims.x) * dims.y * dims.z;
-  auto cellOf = [&](std::uint32_t i) {
-    const glm::ivec3 c =
-        glm::clamp(glm::ivec3(glm::floor((positions[i] - cell.lo) * scale)), glm::ivec3(0), dims - 1);
-    return static_cast<std::size_t>((c.z * dims.y + c.y) * dims.x + c.x);
-  };
-  std::vector<std::uint32_t> starts(cells + 1, 0);
-  for (std::uint32_t k = cell.begin; k < cell.end; ++k) ++starts[cellOf(perm[k]) + 1];
-  for (std::size_t c = 0; c < cells; ++c) starts[c + 1] += starts[c];
-  std::vector<std::uint32_t> next(starts.begin(), starts.end() - 1);
   const std::uint32_t n = cell.end - cell.begin;
-  if (scratch.size() < n) scratch.resize(n);
-  for (std::uint32_t k = cell.begin; k < cell.end; ++k) {
-    const std::uint32_t i = perm[k];
-    scratch[next[cellOf(i)]++] = i;
+  if (cellIds.size() < n) cellIds.resize(n);
+  std::vector<std::uint32_t> starts(cells + 1, 0);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const glm::ivec3 c = glm::clamp(
+        glm::ivec3(glm::floor((positions[cell.begin + k] - cell.lo) * scale)), glm::ivec3(0),
+        dims - 1);
+    const auto id = static_cast<std::uint32_t>((c.z * dims.y + c.y) * dims.x + c.x);
+    cellIds[k] = id;
+    ++starts[id + 1];
   }
-  std::copy(scratch.begin(), scratch.begin() + n, perm.begin() + cell.begin);
+  for (std::size_t c = 0; c < cells; ++c) starts[c + 1] += starts[c];
+  attrs.each([&](auto& v) {
+    if (v.empty()) return;
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    std::vector<T> moved(n);
+    std::vector<std::uint32_t> next(starts.begin(), starts.end() - 1);
+    for (std::uint32_t k = 0; k < n; ++k) moved[next[cellIds[k]]++] = v[cell.begin + k];
+    std::copy(moved.begin(), moved.end(), v.begin() + cell.begin);
+  });
   const glm::vec3 step = extent / glm::vec3(dims);
   for (int z = 0; z < dims.z; ++z) {
     for (int y = 0; y < dims.y; ++y) {
@@ -89,14 +119,6 @@ glm::ivec3 gridFor(const glm::vec3& extent, double cells) {
     d[a] = static_cast<int>(std::clamp(std::lround(along), 1l, 64l));
   }
   return d;
-}
-
-template <typename T>
-void applyPermutation(std::vector<T>& v, const std::vector<std::uint32_t>& perm) {
-  if (v.empty()) return;
-  std::vector<T> out(v.size());
-  for (std::size_t k = 0; k < perm.size(); ++k) out[k] = v[perm[k]];
-  v.swap(out);
 }
 
 // Points per unit area of a chunk: from the distance r to the 8th nearest
@@ -143,9 +165,8 @@ PointLod buildPointLod(PointCloud& cloud, const LodBuildOptions& options) {
                 std::to_string(n) + " points; the renderer takes fewer than 2^32");
   }
   const Bounds bounds = cloud.bounds();
-  std::vector<std::uint32_t> perm(n);
-  for (std::uint32_t i = 0; i < n; ++i) perm[i] = i;
-  std::vector<std::uint32_t> scratch;
+  Attributes attrs{cloud};
+  std::vector<std::uint32_t> cellIds;
 
   // A first grid of about n / target cells, then crowded cells split into
   // octants until they hold at most maxChunkPoints (or stop shrinking): a
@@ -156,10 +177,12 @@ PointLod buildPointLod(PointCloud& cloud, const LodBuildOptions& options) {
   root.end = static_cast<std::uint32_t>(n);
   root.lo = bounds.min;
   root.hi = bounds.max;
-  const double surfaceCells = static_cast<double>(n) / std::max(1u, options.targetChunkPoints);
+  // At most 512 cells a pass: more write streams than that thrash the
+  // caches; the octant splits refine where the points are.
+  const double surfaceCells = std::min(
+      512.0, static_cast<double>(n) / std::max(1u, options.targetChunkPoints));
   std::vector<Cell> pending;
-  binRange(cloud.positions, perm, scratch, root,
-           gridFor(bounds.max - bounds.min, surfaceCells), pending);
+  binRange(attrs, cellIds, root, gridFor(bounds.max - bounds.min, surfaceCells), pending);
   std::vector<Cell> leaves;
   // Depth-first, children in cell order: chunks come out in spatial order.
   std::reverse(pending.begin(), pending.end());
@@ -173,40 +196,36 @@ PointLod buildPointLod(PointCloud& cloud, const LodBuildOptions& options) {
       continue;
     }
     std::vector<Cell> children;
-    binRange(cloud.positions, perm, scratch, c, glm::ivec3(2), children);
-    if (children.size() == 1 && children[0].begin == c.begin && children[0].end == c.end &&
-        glm::all(glm::equal(children[0].lo, c.lo)) && c.depth >= 11) {
-      leaves.push_back(c);
-      continue;
-    }
+    binRange(attrs, cellIds, c, glm::ivec3(2), children);
     for (auto it = children.rbegin(); it != children.rend(); ++it) pending.push_back(*it);
   }
-  scratch.clear();
-  scratch.shrink_to_fit();
+  cellIds.clear();
+  cellIds.shrink_to_fit();
 
-  // Each chunk in a seeded random order: its prefixes are uniform subsamples.
-  lod.chunks.reserve(leaves.size());
-  for (std::size_t c = 0; c < leaves.size(); ++c) {
-    detail::SplitMix64 rng(options.seed ^ (0x9E3779B97F4A7C15ull * (c + 1)));
-    const std::uint32_t b = leaves[c].begin;
-    const std::uint32_t count = leaves[c].end - leaves[c].begin;
-    for (std::uint32_t k = count; k > 1; --k) {
-      const auto j = static_cast<std::uint32_t>(rng.next() % k);
-      std::swap(perm[b + k - 1], perm[b + j]);
+  // Each chunk in a seeded random order: its prefixes are uniform
+  // subsamples. A chunk is small enough to shuffle in cache.
+  lod.chunks.resize(leaves.size());
+  auto shuffle = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c) {
+      detail::SplitMix64 rng(options.seed ^ (0x9E3779B97F4A7C15ull * (c + 1)));
+      const std::uint32_t b = leaves[c].begin;
+      const std::uint32_t count = leaves[c].end - leaves[c].begin;
+      for (std::uint32_t k = count; k > 1; --k) {
+        const auto j = static_cast<std::uint32_t>(rng.next() % k);
+        attrs.swap(b + k - 1, b + j);
+      }
+      lod.chunks[c].first = b;
+      lod.chunks[c].count = count;
     }
-    LodChunk chunk;
-    chunk.first = b;
-    chunk.count = count;
-    lod.chunks.push_back(chunk);
+  };
+  const std::size_t mid = leaves.size() / 2;
+  if (leaves.size() > 64) {
+    std::thread other(shuffle, mid, leaves.size());
+    shuffle(0, mid);
+    other.join();
+  } else {
+    shuffle(0, leaves.size());
   }
-  applyPermutation(cloud.positions, perm);
-  applyPermutation(cloud.colors, perm);
-  applyPermutation(cloud.intensities, perm);
-  applyPermutation(cloud.scanIds, perm);
-  applyPermutation(cloud.gridRows, perm);
-  applyPermutation(cloud.gridCols, perm);
-  perm.clear();
-  perm.shrink_to_fit();
 
   // Boxes and densities, over two threads (a deterministic split).
   auto measure = [&](std::size_t begin, std::size_t end) {

@@ -58,8 +58,8 @@ const gl::Buffer& StrokePass::anchorOrder(std::size_t pointCount, std::uint32_t 
                                           std::uint32_t layer) {
   Order& o = anchorOrders_[layer];
   if (o.count != pointCount || o.seed != seed) {
-    const std::vector<GLuint> ids = hashOrder(pointCount, seed, layer);
-    o.buffer.setData(GL_ELEMENT_ARRAY_BUFFER, ids.data(), ids.size() * sizeof(GLuint));
+    o.ids = hashOrder(pointCount, seed, layer);
+    o.buffer.setData(GL_ELEMENT_ARRAY_BUFFER, o.ids.data(), o.ids.size() * sizeof(GLuint));
     o.count = pointCount;
     o.seed = seed;
   }
@@ -111,7 +111,8 @@ const gl::Texture2D& StrokePass::brush(const std::string& name) {
 int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
                         const ClusterBuffer& buffer, const ScreenTargets& screen,
                         gl::Framebuffer& canvas, const StrokeFrame& frame,
-                        const PainterlySettings& settings) {
+                        const PainterlySettings& settings,
+                        const AnchorFramesNeeded& framesNeeded) {
   const gl::Texture2D& brushTexture = brush(settings.brush);
   const int width = canvas.width();
   const int height = canvas.height();
@@ -229,9 +230,15 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
       const auto count = static_cast<GLsizei>(
           std::min<double>(static_cast<double>(pointCount),
                            std::ceil(keepMax * static_cast<double>(pointCount)) + 64.0));
+      const gl::Buffer& order =
+          anchorOrder(pointCount, settings.seed, static_cast<std::uint32_t>(layer));
+      if (framesNeeded) {
+        framesNeeded(anchorOrders_[static_cast<std::uint32_t>(layer)].ids,
+                     static_cast<std::size_t>(count));
+        p.use();  // the hook may upload; the program and its state stay ours
+      }
       cloud.bind();
-      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER,
-                   anchorOrder(pointCount, settings.seed, static_cast<std::uint32_t>(layer)).id());
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, order.id());
       glDrawElements(GL_POINTS, count, GL_UNSIGNED_INT, nullptr);
       submitted += count;
     }

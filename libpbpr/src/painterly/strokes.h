@@ -6,6 +6,7 @@
 #include <pbpr/painterly.h>
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -34,6 +35,10 @@ struct StrokeFrame {
   float lowDensity = 1.0f;         ///< a low quantile of the points' densities (points per unit area)
 };
 
+/// Called before an anchored layer is drawn with the anchors it submits
+/// (ids[0..count)): their frames must be on the GPU by the time it returns.
+using AnchorFramesNeeded = std::function<void(const std::vector<GLuint>& ids, std::size_t count)>;
+
 class StrokePass {
  public:
   StrokePass();
@@ -41,7 +46,7 @@ class StrokePass {
   /// first); returns the number of stroke candidates submitted.
   int execute(const GpuPointCloud& cloud, std::size_t pointCount, const ClusterBuffer& buffer,
               const ScreenTargets& screen, gl::Framebuffer& canvas, const StrokeFrame& frame,
-              const PainterlySettings& settings);
+              const PainterlySettings& settings, const AnchorFramesNeeded& framesNeeded = {});
 
  private:
   const gl::Buffer& anchorOrder(std::size_t pointCount, std::uint32_t seed, std::uint32_t layer);
@@ -55,6 +60,7 @@ class StrokePass {
     std::size_t count = 0;
     std::uint32_t seed = 0;
     gl::Buffer buffer;
+    std::vector<GLuint> ids;  ///< the CPU copy (anchored layers: which frames a prefix needs)
   };
   std::map<std::uint32_t, Order> anchorOrders_;  // by layer
   std::map<std::uint32_t, Order> gridOrders_;    // by layer
