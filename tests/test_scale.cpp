@@ -200,7 +200,7 @@ TEST(PassOneParams, DenseCloudsGetABufferFromTheBudget) {
   const PassOneParams dense = derivePassOneParams(s, cam, sphere, 1e-5, 20000000);
   EXPECT_FLOAT_EQ(dense.ratio, kDenseMinRatio);
   EXPECT_EQ(dense.bufferWidth, 256);
-  EXPECT_GE(dense.budget, kMinAutoBudget);
+  EXPECT_EQ(dense.budget, static_cast<std::uint64_t>(s.lodPointsPerPixel * 256 * 256));
   // Dense but small: the screen-sized buffer it had before.
   const PassOneParams small = derivePassOneParams(s, cam, sphere, 1e-5, 100000);
   EXPECT_FLOAT_EQ(small.ratio, 1.0f);
@@ -218,6 +218,11 @@ TEST(PassOneParams, DenseCloudsGetABufferFromTheBudget) {
   const double h = selectedSpacing(dense, thinned, 1e-5);
   const double footprint = dense.lodView.footprintPerDistance * dense.referenceDepth;
   EXPECT_NEAR(h, footprint / std::sqrt(s.lodPointsPerPixel), 1e-9);
+  // A budget that halved the prefixes: half the points a pixel.
+  thinned.budgetScale = 0.5;
+  EXPECT_NEAR(selectedSpacing(dense, thinned, 1e-5),
+              footprint / std::sqrt(0.5 * s.lodPointsPerPixel), 1e-9);
+  thinned.budgetScale = 1.0;
   thinned.thinned = false;
   EXPECT_DOUBLE_EQ(selectedSpacing(dense, thinned, 1e-5), 1e-5);
 }

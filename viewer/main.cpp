@@ -55,12 +55,28 @@ struct Orbit {
   glm::vec3 pan{0.0f};  // offset of the target, world units
 };
 
+// A loaded cloud as the loading thread hands it over: prepared (sampling
+// interval, level of detail), with what the Scene panel shows.
+struct Loaded {
+  pbpr::PreparedCloud cloud;
+  std::size_t points = 0;  ///< of the whole cloud (a first level holds fewer)
+  std::size_t scans = 0;
+};
+
 struct Loader {
-  std::future<pbpr::PointCloud> job;
+  std::future<Loaded> job;
+  /// A large cloud's first level (an even subsample), ready before the
+  /// whole cloud is: shown at once, then refined when `job` is done.
+  std::future<Loaded> firstLevel;
+  bool showingFirstLevel = false;
   std::vector<std::string> inputs;
   Clock::time_point started;
   bool busy() const { return job.valid(); }
 };
+
+// Clouds above this many points show a first level of about this size
+// while the rest is prepared.
+constexpr std::size_t kFirstLevelPoints = 1000000;
 
 struct App {
   pbpr::Style style;
@@ -89,10 +105,34 @@ void startLoad(App& app, const std::vector<std::string>& inputs) {
   app.loader.inputs = inputs;
   app.loader.started = Clock::now();
   const std::string denoise = app.denoise;
-  app.loader.job = std::async(std::launch::async, [inputs, denoise] {
+  auto first = std::make_shared<std::promise<Loaded>>();
+  app.loader.firstLevel = first->get_future();
+  app.loader.showingFirstLevel = false;
+  app.loader.job = std::async(std::launch::async, [inputs, denoise, first] {
     pbpr::LoadOptions options;
     options.denoise = pbpr::DenoiseOptions::parse(denoise);
-    return pbpr::loadInputs(inputs, options);
+    pbpr::PointCloud cloud = pbpr::loadInputs(inputs, options);
+    const std::size_t points = cloud.size();
+    const std::size_t scans = cloud.scanCount();
+    if (points > 2 * kFirstLevelPoints) {
+      // Every k-th point: an even subsample whose spacing is sqrt(k) times
+      // the cloud's, on screen in a fraction of the time the whole takes.
+      const std::size_t k = points / kFirstLevelPoints;
+      pbpr::PointCloud coarse;
+      coarse.name = cloud.name;
+      coarse.origin = cloud.origin;
+      coarse.samplingInterval = cloud.samplingInterval * std::sqrt(static_cast<double>(k));
+      for (std::size_t i = 0; i < points; i += k) {
+        coarse.positions.push_back(cloud.positions[i]);
+        if (cloud.hasColor()) coarse.colors.push_back(cloud.colors[i]);
+      }
+      try {
+        first->set_value(Loaded{pbpr::PreparedCloud(std::move(coarse)), points, scans});
+      } catch (...) {
+        first->set_exception(std::current_exception());
+      }
+    }
+    return Loaded{pbpr::PreparedCloud(std::move(cloud)), points, scans};
   });
 }
 
@@ -142,8 +182,9 @@ void panels(App& app, pbpr::Renderer& renderer) {
     ImGui::InputText("denoise", &app.denoise);
     tooltip("none, light, strong or sor,ror,voxel,mls: applied on the next load");
     if (app.loader.busy()) {
-      ImGui::Text("loading %s ... %.1f s", app.loader.inputs.front().c_str(),
-                  msSince(app.loader.started) / 1000.0);
+      ImGui::Text(app.loader.showingFirstLevel ? "refining %s ... %.1f s (a first level shown)"
+                                               : "loading %s ... %.1f s",
+                  app.loader.inputs.front().c_str(), msSince(app.loader.started) / 1000.0);
     } else if (!app.loadError.empty()) {
       ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", app.loadError.c_str());
     }
@@ -184,6 +225,16 @@ void panels(App& app, pbpr::Renderer& renderer) {
     const pbpr::PointPath paths[] = {pbpr::PointPath::Auto, pbpr::PointPath::Raster,
                                      pbpr::PointPath::Compute};
     combo("point path", e.pointPath, paths, "raster (GL 3.3 points) or compute (GL 4.3 atomics)");
+    ImGui::SliderFloat("LOD points/pixel", &e.lodPointsPerPixel, 0.0f, 64.0f, "%.1f");
+    tooltip("Level of detail: points a buffer pixel gets where the cloud is denser (0: every "
+            "point of the chunks in view)");
+    {
+      int budget = static_cast<int>(std::clamp<std::int64_t>(e.pointBudget, -1, 1 << 30));
+      if (ImGui::InputInt("point budget", &budget, 100000, 1000000))
+        e.pointBudget = std::max(-1, budget);
+      tooltip("At most this many points a frame (-1: automatic, from the buffer size; 0: no "
+              "limit)");
+    }
     ImGui::SliderFloat("ambient", &e.ambient, 0.0f, 1.0f);
     ImGui::SliderFloat("diffuse", &e.diffuse, 0.0f, 1.5f);
     ImGui::SliderFloat("specular", &e.specular, 0.0f, 1.0f);
@@ -276,7 +327,7 @@ void panels(App& app, pbpr::Renderer& renderer) {
   ImGui::End();
 
   // The timing overlay.
-  ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x - 250, 10), ImGuiCond_Always);
+  ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x - 320, 10), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.6f);
   ImGui::Begin(
       "timing", nullptr,
@@ -288,6 +339,9 @@ void panels(App& app, pbpr::Renderer& renderer) {
               app.stats.bufferRatio);
   ImGui::Text("buffer %d x %d, gamma %.3g", app.stats.bufferWidth, app.stats.bufferHeight,
               app.stats.gamma);
+  ImGui::Text("LOD: %.2f M of %.2f M points in view", app.stats.pointsSelected / 1e6,
+              app.stats.pointsInView / 1e6);
+  ImGui::Text("GPU memory %.0f MiB", app.stats.gpuBytes / 1048576.0);
   for (const auto& [pass, ms] : app.stats.passMs) ImGui::Text("  %-13s %6.1f ms", pass.c_str(), ms);
   ImGui::End();
 }
@@ -455,22 +509,37 @@ int main(int argc, char** argv) {
         }
       }
       // A finished load replaces the scene; a failed one keeps it and says why.
-      if (app.loader.busy() &&
-          app.loader.job.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+      auto ready = [](const std::future<Loaded>& f) {
+        return f.valid() && f.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+      };
+      auto show = [&](Loaded loaded, bool firstLevel) {
+        renderer.setPointCloud(std::move(loaded.cloud));
+        app.hasCloud = true;
+        app.points = loaded.points;
+        app.scans = loaded.scans;
+        app.samplingInterval = renderer.samplingInterval();
+        app.loadError.clear();
+        if (!app.loader.showingFirstLevel) app.orbit = Orbit{};  // a refinement keeps the view
+        app.loader.showingFirstLevel = firstLevel;
+      };
+      if (app.loader.busy() && ready(app.loader.firstLevel)) {
         try {
-          pbpr::PointCloud cloud = app.loader.job.get();
-          renderer.setPointCloud(cloud);
-          app.hasCloud = true;
-          app.points = cloud.size();
-          app.scans = cloud.scanCount();
-          app.samplingInterval = renderer.samplingInterval();
-          app.loadError.clear();
-          app.orbit = Orbit{};
+          show(app.loader.firstLevel.get(), true);
+        } catch (const std::exception&) {
+          // The whole cloud's job reports the same failure.
+        }
+        app.loader.firstLevel = {};
+      }
+      if (app.loader.busy() && ready(app.loader.job)) {
+        try {
+          show(app.loader.job.get(), false);
         } catch (const std::exception& e) {
           app.loadError = e.what();
+          app.loader.showingFirstLevel = false;
           if (scripted) scriptedFailed = true;
         }
         app.loader.job = {};
+        app.loader.firstLevel = {};
       }
 
       int fbw = 0, fbh = 0;

@@ -112,9 +112,42 @@ void Renderer::setPointCloud(const PointCloud& cloud) {
   setPointCloud(std::move(copy));
 }
 
-void Renderer::setPointCloud(PointCloud&& cloud) {
+struct PreparedCloud::Impl {
+  PointCloud cloud;
+  PointLod lod;
+  PointCloud anchorSource;  ///< up to kAnchorPoolPoints: positions and colours in input order
+};
+
+PreparedCloud::PreparedCloud(PointCloud&& cloud) : impl_(std::make_unique<Impl>()) {
   cloud.validate();
+  if (cloud.samplingInterval <= 0.0 && cloud.size() >= 2) computeSamplingInterval(cloud);
+  if (cloud.size() <= kAnchorPoolPoints) {
+    // The anchors keep the input's order: a cloud's strokes do not depend
+    // on how the level of detail binned its points.
+    impl_->anchorSource.positions = cloud.positions;
+    impl_->anchorSource.colors = cloud.colors;
+  }
+  impl_->cloud = std::move(cloud);
+  impl_->lod = buildPointLod(impl_->cloud);
+}
+PreparedCloud::~PreparedCloud() = default;
+PreparedCloud::PreparedCloud(PreparedCloud&&) noexcept = default;
+PreparedCloud& PreparedCloud::operator=(PreparedCloud&&) noexcept = default;
+std::size_t PreparedCloud::size() const {
+  return impl_ ? impl_->cloud.size() : 0;
+}
+const PointCloud& PreparedCloud::cloud() const {
+  return impl_->cloud;
+}
+
+void Renderer::setPointCloud(PointCloud&& cloud) {
+  setPointCloud(PreparedCloud(std::move(cloud)));
+}
+
+void Renderer::setPointCloud(PreparedCloud&& prepared) {
+  if (!prepared.impl_) throw Error("setPointCloud: a moved-from PreparedCloud");
   Impl& s = *impl_;
+  PreparedCloud::Impl& p = *prepared.impl_;
   s.context.makeCurrent();
   s.cloud.reset();
   s.anchorCloud.reset();
@@ -124,22 +157,15 @@ void Renderer::setPointCloud(PointCloud&& cloud) {
   s.anchorHasFrame.clear();
   s.anchorsReady = false;
   s.anchorCount = 0;
-  s.host = PointCloud{};  // the previous cloud's memory goes first
-  s.bounds = cloud.bounds();
-  s.sphere = cloud.empty() ? BoundingSphere{glm::vec3(0.0f), 1.0f} : cloud.boundingSphere();
-  s.origin = cloud.origin;
-  s.pointCount = cloud.size();
-  if (cloud.samplingInterval <= 0.0 && cloud.size() >= 2) computeSamplingInterval(cloud);
-  s.samplingInterval = cloud.samplingInterval;
-  s.anchorSource = PointCloud{};
-  if (cloud.size() <= kAnchorPoolPoints) {
-    // The anchors keep the input's order: a cloud's strokes do not depend
-    // on how the level of detail binned its points.
-    s.anchorSource.positions = cloud.positions;
-    s.anchorSource.colors = cloud.colors;
-  }
-  s.host = std::move(cloud);
-  s.lod = buildPointLod(s.host);
+  s.host = std::move(p.cloud);
+  s.lod = std::move(p.lod);
+  s.anchorSource = std::move(p.anchorSource);
+  prepared.impl_.reset();
+  s.bounds = s.host.bounds();
+  s.sphere = s.host.empty() ? BoundingSphere{glm::vec3(0.0f), 1.0f} : s.host.boundingSphere();
+  s.origin = s.host.origin;
+  s.pointCount = s.host.size();
+  s.samplingInterval = s.host.samplingInterval;
   s.cloud.emplace(s.host);
   if (s.samplingInterval <= 0.0) {
     // One point, or all at one place: a scale from the extent, or unity.

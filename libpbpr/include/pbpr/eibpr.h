@@ -62,8 +62,8 @@ struct EibprSettings {
   /// cloud there); <= 0: every point of the chunks in view.
   float lodPointsPerPixel = 8.0f;
   /// At most this many points a frame. -1: automatic (lodPointsPerPixel x
-  /// the pixels of a buffer at s = 2); 0: no limit. A cloud larger than the
-  /// budget is also drawn with s of at least 2 when s is automatic.
+  /// the buffer's pixels); 0: no limit. With an automatic s, a cloud with
+  /// more points than the buffer can use is drawn with s of at least 2.
   std::int64_t pointBudget = -1;
 
   glm::vec3 background{1.0f, 1.0f, 1.0f};

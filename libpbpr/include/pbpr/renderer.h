@@ -30,6 +30,27 @@ struct PointsSettings {
 
 inline constexpr int kMaxImageSize = 16384;
 
+/// A cloud made ready for a Renderer: its sampling interval measured and
+/// its level of detail built (the points binned into chunks and reordered).
+/// This is the CPU work of Renderer::setPointCloud; doing it here, on any
+/// thread, leaves the GL thread only the upload (the viewer prepares a
+/// large cloud on its loading thread and keeps drawing meanwhile).
+class PreparedCloud {
+ public:
+  /// Validates (throws Error naming the cloud) and prepares.
+  explicit PreparedCloud(PointCloud&& cloud);
+  ~PreparedCloud();
+  PreparedCloud(PreparedCloud&&) noexcept;
+  PreparedCloud& operator=(PreparedCloud&&) noexcept;
+  std::size_t size() const;
+  const PointCloud& cloud() const;  ///< reordered
+
+ private:
+  friend class Renderer;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 class Renderer {
  public:
   /// The context must outlive the renderer; it is made current here.
@@ -44,6 +65,7 @@ class Renderer {
   /// cloud without a copy (what large clouds want).
   void setPointCloud(const PointCloud& cloud);
   void setPointCloud(PointCloud&& cloud);
+  void setPointCloud(PreparedCloud&& prepared);
   /// The cloud's origin: world = origin + local position.
   const glm::dvec3& origin() const;
   const Bounds& bounds() const;

@@ -10,8 +10,6 @@
 #include <string>
 #include <thread>
 #include <utility>
-#include <cstdlib>
-#include <iostream>
 
 #include "random.h"
 
@@ -309,6 +307,7 @@ PointSelection selectPoints(const PointLod& lod, const LodView& view) {
   }
   const double scale =
       view.budget > 0 && wanted > static_cast<double>(view.budget) ? view.budget / wanted : 1.0;
+  s.budgetScale = scale;
   bool previousWhole = false;
   for (const auto& [c, keep] : kept) {
     const LodChunk& chunk = lod.chunks[c];

@@ -69,6 +69,7 @@ struct PointSelection {
   std::uint64_t inView = 0;      ///< points of the chunks in view
   std::size_t chunksInView = 0;  ///< chunks that intersect the view volume
   bool thinned = false;          ///< fewer points than the chunks in view hold
+  double budgetScale = 1.0;      ///< < 1 when the budget shrank the prefixes (by this factor)
 };
 
 /// Every point as one range (no LOD): what a cloud without chunks draws.

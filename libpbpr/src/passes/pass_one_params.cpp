@@ -14,28 +14,35 @@ PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& c
   const float tanHalf = std::tan(glm::radians(camera.fovYDegrees) * 0.5f);
   const float screenPixel = 2.0f * dist * tanHalf / static_cast<float>(settings.height);
 
-  const double autoBudget = std::max(
-      static_cast<double>(kMinAutoBudget),
-      std::max(0.0f, settings.lodPointsPerPixel) *
-          (static_cast<double>(settings.width) * settings.height) /
-          (kDenseMinRatio * kDenseMinRatio));
-  if (settings.pointBudget < 0)
-    p.budget = settings.lodPointsPerPixel > 0.0f ? static_cast<std::uint64_t>(autoBudget) : 0;
-  else
-    p.budget = static_cast<std::uint64_t>(settings.pointBudget);
-
   // s: a buffer pixel at the cloud's centre spans `autoSamples` sampling
   // intervals, which leaves a few points in each (hole-free), unless given.
+  // A cloud with more points than such a buffer can use (lodPointsPerPixel
+  // a pixel) is thinned by the LOD anyway, so its buffer need not follow
+  // its sampling interval below s = kDenseMinRatio.
+  const float t = std::max(0.0f, settings.lodPointsPerPixel);
+  auto bufferPixels = [&](float r) {
+    return (static_cast<double>(settings.width) / r) * (static_cast<double>(settings.height) / r);
+  };
   float ratio = settings.bufferRatio;
   if (ratio <= 0.0f) {
     ratio = static_cast<float>(settings.autoSamples * samplingInterval) /
             std::max(screenPixel, 1e-30f);
-    if (p.budget > 0 && points > p.budget) ratio = std::max(ratio, kDenseMinRatio);
+    const float natural = std::max(ratio, 1.0f);
+    if (t > 0.0f && settings.pointBudget != 0 && ratio < kDenseMinRatio &&
+        static_cast<double>(points) > t * bufferPixels(natural))
+      ratio = kDenseMinRatio;
   }
   p.ratio = std::clamp(
       ratio, 1.0f, static_cast<float>(std::max(1, std::min(settings.width, settings.height) / 2)));
   p.bufferWidth = std::max(2, static_cast<int>(std::lround(settings.width / p.ratio)));
   p.bufferHeight = std::max(2, static_cast<int>(std::lround(settings.height / p.ratio)));
+  // The budget: lodPointsPerPixel for every buffer pixel.
+  if (settings.pointBudget < 0)
+    p.budget = t > 0.0f ? static_cast<std::uint64_t>(
+                              t * static_cast<double>(p.bufferWidth) * p.bufferHeight)
+                        : 0;
+  else
+    p.budget = static_cast<std::uint64_t>(settings.pointBudget);
 
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
   p.lodView.viewProjection = camera.projection(aspect) * camera.view();
@@ -52,14 +59,10 @@ double selectedSpacing(const PassOneParams& params, const PointSelection& select
   if (!selection.thinned || params.lodView.pointsPerPixel <= 0.0f) return samplingInterval;
   const double footprint =
       static_cast<double>(params.lodView.footprintPerDistance) * params.referenceDepth;
-  double spacing = footprint / std::sqrt(static_cast<double>(params.lodView.pointsPerPixel));
   // A budget below what the density asks for thins further.
-  if (selection.inView > 0 && selection.total > 0 && params.budget > 0 &&
-      selection.total >= params.budget) {
-    spacing = std::max(spacing, samplingInterval * std::sqrt(static_cast<double>(selection.inView) /
-                                                             static_cast<double>(selection.total)));
-  }
-  return std::max(samplingInterval, spacing);
+  const double perPixel =
+      static_cast<double>(params.lodView.pointsPerPixel) * std::max(selection.budgetScale, 1e-6);
+  return std::max(samplingInterval, footprint / std::sqrt(perPixel));
 }
 
 }  // namespace pbpr

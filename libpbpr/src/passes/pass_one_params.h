@@ -24,17 +24,16 @@ struct PassOneParams {
 };
 
 /// s, the buffer and the LOD view. `camera` has its clip planes set.
-/// `points` is the cloud's size: a cloud larger than the budget is drawn
-/// with an automatic s of at least kDenseMinRatio (its density is chosen by
-/// the LOD, so the buffer need not follow the sampling interval down).
+/// `points` is the cloud's size: a cloud with more points than the
+/// automatic s's buffer can use (lodPointsPerPixel a pixel) is drawn with an
+/// automatic s of at least kDenseMinRatio (its density is chosen by the LOD,
+/// so the buffer need not follow the sampling interval down). The automatic
+/// budget is lodPointsPerPixel x the buffer's pixels.
 PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& camera,
                                   const BoundingSphere& sphere, double samplingInterval,
                                   std::size_t points);
 
 inline constexpr float kDenseMinRatio = 2.0f;
-/// The automatic budget never goes below this: a million points cost a
-/// software rasterizer about 15 ms a point pass, a GPU nothing to speak of.
-inline constexpr std::uint64_t kMinAutoBudget = 1u << 20;
 
 /// The spacing that gamma and the splats refer to: the cloud's sampling
 /// interval, or, where the LOD thinned the cloud, the spacing of
