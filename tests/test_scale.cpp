@@ -193,21 +193,40 @@ TEST(PassOneParams, DenseCloudsGetABufferFromTheBudget) {
   const BoundingSphere sphere{glm::vec3(0.0f), 1.0f};
   const Camera cam = Camera::framing(sphere.centre, sphere.radius, 1.0f);
   // A sparse cloud: s from the sampling interval, as before the LOD.
-  const PassOneParams sparse = derivePassOneParams(s, cam, sphere, 0.02, 50000);
+  const PassOneParams sparse = derivePassOneParams(s, cam, sphere, 0.02);
   EXPECT_GT(sparse.ratio, 2.0f);
-  // Dense and large: s would be 1 (a buffer the size of the screen); the
-  // LOD chooses the density, so s stays at kDenseMinRatio.
-  const PassOneParams dense = derivePassOneParams(s, cam, sphere, 1e-5, 20000000);
+  // Dense: s would be 1 (a buffer the size of the screen); the LOD chooses
+  // the density, so s stays at kDenseMinRatio.
+  const PassOneParams dense = derivePassOneParams(s, cam, sphere, 1e-5, true);
   EXPECT_FLOAT_EQ(dense.ratio, kDenseMinRatio);
   EXPECT_EQ(dense.bufferWidth, 256);
   EXPECT_EQ(dense.budget, static_cast<std::uint64_t>(s.lodPointsPerPixel * 256 * 256));
-  // Dense but small: the screen-sized buffer it had before.
-  const PassOneParams small = derivePassOneParams(s, cam, sphere, 1e-5, 100000);
-  EXPECT_FLOAT_EQ(small.ratio, 1.0f);
+  EXPECT_FLOAT_EQ(derivePassOneParams(s, cam, sphere, 1e-5, false).ratio, 1.0f);
+
+  // planPassOne decides "dense" from what the selection keeps: of 2 M
+  // points on a unit sphere at 128 x 128 the LOD would keep about an
+  // eighth at s = 1; of 100,000 all.
+  EibprSettings small = s;
+  small.width = small.height = 128;
+  for (std::size_t n : {std::size_t(2000000), std::size_t(100000)}) {
+    PointCloud c = randomSphere(n, 0.0f);
+    computeSamplingInterval(c);
+    const PointLod lod = buildPointLod(c);
+    const PassOnePlan plan = planPassOne(small, cam, sphere, c.samplingInterval, lod);
+    std::cout << n << " points: s " << plan.params.ratio << ", " << plan.selection.total
+              << " selected of " << plan.selection.inView << "\n";
+    if (n > 1000000) {
+      EXPECT_FLOAT_EQ(plan.params.ratio, kDenseMinRatio);
+      EXPECT_LE(plan.selection.total, plan.params.budget + lod.chunks.size());
+    } else {
+      EXPECT_LT(plan.params.ratio, kDenseMinRatio);
+    }
+  }
+
   // Given values win; 0 = no budget.
   s.bufferRatio = 3.0f;
   s.pointBudget = 0;
-  const PassOneParams given = derivePassOneParams(s, cam, sphere, 1e-5, 20000000);
+  const PassOneParams given = derivePassOneParams(s, cam, sphere, 1e-5, true);
   EXPECT_FLOAT_EQ(given.ratio, 3.0f);
   EXPECT_EQ(given.budget, 0u);
   // A thinned selection's spacing is that of pointsPerPixel points a pixel.

@@ -228,9 +228,9 @@ Frame Renderer::renderPassOne(const Camera& cameraIn, const EibprSettings& setti
 
   // s, the buffer, and what the level of detail gives the point passes;
   // gamma and the splats follow the spacing of the points selected.
-  const PassOneParams params =
-      derivePassOneParams(settings, camera, s.sphere, s.samplingInterval, s.pointCount);
-  const PointSelection selection = selectPoints(s.lod, params.lodView);
+  const PassOnePlan plan = planPassOne(settings, camera, s.sphere, s.samplingInterval, s.lod);
+  const PassOneParams& params = plan.params;
+  const PointSelection& selection = plan.selection;
   const double h = selectedSpacing(params, selection, s.samplingInterval);
   const float ratio = params.ratio;
   const int bw = params.bufferWidth;

@@ -308,6 +308,7 @@ PointSelection selectPoints(const PointLod& lod, const LodView& view) {
   const double scale =
       view.budget > 0 && wanted > static_cast<double>(view.budget) ? view.budget / wanted : 1.0;
   s.budgetScale = scale;
+  s.wanted = wanted;
   bool previousWhole = false;
   for (const auto& [c, keep] : kept) {
     const LodChunk& chunk = lod.chunks[c];

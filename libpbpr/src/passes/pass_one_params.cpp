@@ -7,7 +7,7 @@ namespace pbpr {
 
 PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& camera,
                                   const BoundingSphere& sphere, double samplingInterval,
-                                  std::size_t points) {
+                                  bool dense) {
   PassOneParams p;
   const float dist = std::max(glm::length(camera.eye - sphere.centre), camera.nearPlane);
   p.referenceDepth = dist;
@@ -15,22 +15,14 @@ PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& c
   const float screenPixel = 2.0f * dist * tanHalf / static_cast<float>(settings.height);
 
   // s: a buffer pixel at the cloud's centre spans `autoSamples` sampling
-  // intervals, which leaves a few points in each (hole-free), unless given.
-  // A cloud with more points than such a buffer can use (lodPointsPerPixel
-  // a pixel) is thinned by the LOD anyway, so its buffer need not follow
-  // its sampling interval below s = kDenseMinRatio.
+  // intervals, which leaves a few points in each (hole-free), unless given;
+  // a dense cloud's at least kDenseMinRatio (planPassOne).
   const float t = std::max(0.0f, settings.lodPointsPerPixel);
-  auto bufferPixels = [&](float r) {
-    return (static_cast<double>(settings.width) / r) * (static_cast<double>(settings.height) / r);
-  };
   float ratio = settings.bufferRatio;
   if (ratio <= 0.0f) {
     ratio = static_cast<float>(settings.autoSamples * samplingInterval) /
             std::max(screenPixel, 1e-30f);
-    const float natural = std::max(ratio, 1.0f);
-    if (t > 0.0f && settings.pointBudget != 0 && ratio < kDenseMinRatio &&
-        static_cast<double>(points) > t * bufferPixels(natural))
-      ratio = kDenseMinRatio;
+    if (dense) ratio = std::max(ratio, kDenseMinRatio);
   }
   p.ratio = std::clamp(
       ratio, 1.0f, static_cast<float>(std::max(1, std::min(settings.width, settings.height) / 2)));
@@ -52,6 +44,22 @@ PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& c
   p.lodView.pointsPerPixel = settings.lodPointsPerPixel;
   p.lodView.budget = p.budget;
   return p;
+}
+
+PassOnePlan planPassOne(const EibprSettings& settings, const Camera& camera,
+                        const BoundingSphere& sphere, double samplingInterval,
+                        const PointLod& lod) {
+  PassOnePlan plan;
+  plan.params = derivePassOneParams(settings, camera, sphere, samplingInterval, false);
+  plan.selection = selectPoints(lod, plan.params.lodView);
+  // Dense: the LOD would leave out more than half the points in view.
+  if (settings.bufferRatio <= 0.0f && settings.lodPointsPerPixel > 0.0f &&
+      settings.pointBudget != 0 && plan.params.ratio < kDenseMinRatio &&
+      plan.selection.wanted < kDenseKeptShare * static_cast<double>(plan.selection.inView)) {
+    plan.params = derivePassOneParams(settings, camera, sphere, samplingInterval, true);
+    plan.selection = selectPoints(lod, plan.params.lodView);
+  }
+  return plan;
 }
 
 double selectedSpacing(const PassOneParams& params, const PointSelection& selection,

@@ -24,16 +24,29 @@ struct PassOneParams {
 };
 
 /// s, the buffer and the LOD view. `camera` has its clip planes set.
-/// `points` is the cloud's size: a cloud with more points than the
-/// automatic s's buffer can use (lodPointsPerPixel a pixel) is drawn with an
-/// automatic s of at least kDenseMinRatio (its density is chosen by the LOD,
-/// so the buffer need not follow the sampling interval down). The automatic
-/// budget is lodPointsPerPixel x the buffer's pixels.
+/// `dense`: the cloud is denser than the automatic s's buffer needs (see
+/// planPassOne), so an automatic s is at least kDenseMinRatio. The
+/// automatic budget is lodPointsPerPixel x the buffer's pixels.
 PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& camera,
                                   const BoundingSphere& sphere, double samplingInterval,
-                                  std::size_t points);
+                                  bool dense = false);
+
+/// The parameters and the LOD's selection of a frame. A cloud of which the
+/// LOD would draw less than kDenseKeptShare of the points in view at the
+/// automatic s is denser than that buffer needs: its sampling interval no
+/// longer describes what is drawn, so it is drawn with s of at least
+/// kDenseMinRatio (a 20 M-point scan gets 2 instead of 1; the bunny, of
+/// which the LOD keeps about 80%, keeps its s).
+struct PassOnePlan {
+  PassOneParams params;
+  PointSelection selection;
+};
+PassOnePlan planPassOne(const EibprSettings& settings, const Camera& camera,
+                        const BoundingSphere& sphere, double samplingInterval,
+                        const PointLod& lod);
 
 inline constexpr float kDenseMinRatio = 2.0f;
+inline constexpr double kDenseKeptShare = 0.5;
 
 /// The spacing that gamma and the splats refer to: the cloud's sampling
 /// interval, or, where the LOD thinned the cloud, the spacing of
