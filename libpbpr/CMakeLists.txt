@@ -65,6 +65,11 @@ add_library(pbpr SHARED
   src/io/text_reader.cpp
   src/io/pcd_header.cpp
   src/io/ply_header.cpp
+  src/io/block_file.cpp
+  src/io/memory_check.cpp
+  src/io/fast_readers.cpp
+  src/io/fast_ply.cpp
+  src/io/fast_pcd.cpp
   src/io/denoise_options.cpp
   src/image/image_io.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"

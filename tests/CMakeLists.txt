@@ -44,6 +44,10 @@ add_test(NAME io COMMAND pbpr_io_tests)
 set_tests_properties(io PROPERTIES LABELS io TIMEOUT 600)
 add_test(NAME unit COMMAND pbpr_unit_tests)
 
+pbpr_test(pbpr_fast_reader_tests SOURCES test_fast_readers.cpp)
+add_test(NAME fast_readers COMMAND pbpr_fast_reader_tests)
+set_tests_properties(fast_readers PROPERTIES LABELS io TIMEOUT 600)
+
 pbpr_test(pbpr_context_tests GL SOURCES test_contexts.cpp)
 foreach(backend osmesa egl)
   add_test(NAME context_${backend} COMMAND pbpr_context_tests)

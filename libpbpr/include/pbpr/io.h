@@ -11,6 +11,8 @@
 #include <pbpr/denoise.h>
 #include <pbpr/point_cloud.h>
 
+#include <cstddef>
+#include <functional>
 #include <glm/glm.hpp>
 #include <string>
 #include <vector>
@@ -20,9 +22,27 @@ namespace pbpr {
 /// True for "builtin:..." strings.
 bool isBuiltinInput(const std::string& input);
 
+/// How far the reading of one file has got (see LoadOptions::progress).
+struct LoadProgress {
+  std::string input;            ///< the file being read (a .conf's scans one by one)
+  std::string stage;            ///< "reading"; "re-reading" (a second pass); "done" once at the end
+  double fraction = 0.0;        ///< of this stage, 0..1
+  std::size_t bytesDone = 0;    ///< of bytesTotal
+  std::size_t bytesTotal = 0;   ///< the bytes the load reads: header and the data it needs
+  double elapsedSeconds = 0.0;  ///< since the reading of this file began
+};
+
 struct LoadOptions {
   DenoiseOptions denoise;  ///< off unless asked for
   bool computeSamplingInterval = true;
+  /// Called while each file is read: by the fast readers (binary and
+  /// vertex-only ASCII PLY, binary PCD) after every block of about 32 MB,
+  /// by the others when they start; always once with stage "done". On the
+  /// loading thread; keep it cheap.
+  std::function<void(const LoadProgress&)> progress;
+  /// false: every PLY and PCD file goes through PCL's readers, as before the
+  /// fast readers existed (slower, about 3x the memory); for comparisons.
+  bool fastReaders = true;
 };
 
 struct LoadReport {
@@ -32,9 +52,10 @@ struct LoadReport {
     std::size_t scans = 0;
     std::size_t droppedNonFinite = 0;
     double milliseconds = 0.0;
+    std::string reader;  ///< which reader read it, e.g. "fast binary PLY", "PCL PLYReader"
   };
   std::vector<Input> inputs;
-  std::vector<std::string> warnings;  ///< e.g. skipped .conf lines
+  std::vector<std::string> warnings;  ///< e.g. skipped .conf lines, ignored trailing bytes
   std::vector<DenoiseStepReport> denoise;
   double samplingMilliseconds = 0.0;
   double totalMilliseconds = 0.0;
@@ -42,7 +63,10 @@ struct LoadReport {
 
 /// Loads and merges the inputs, then (optionally) denoises and measures the
 /// sampling interval. Throws pbpr::Error naming the file (and the line, for a
-/// .conf) and the problem; UsageError for an unknown builtin name.
+/// .conf) and the problem; UsageError for an unknown builtin name. A file
+/// whose points would not fit in the memory available (its header's count,
+/// against MemAvailable and any cgroup limit) is refused before anything is
+/// allocated, with the sizes in the message.
 PointCloud loadInputs(const std::vector<std::string>& inputs, const LoadOptions& options = {},
                       LoadReport* report = nullptr);
 

@@ -1,6 +1,6 @@
-// INPUT strings to PointClouds: dispatch on builtin:NAME or the file type,
-// Stanford .conf alignment, merging, then denoising and the sampling
-// interval.
+// INPUT strings to PointClouds: dispatch on builtin:NAME or the file type
+// (the fast readers first, then PCL's or the text reader), Stanford .conf
+// alignment, merging, then denoising and the sampling interval.
 #include <pbpr/builtin.h>
 #include <pbpr/denoise.h>
 #include <pbpr/error.h>
@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/fast_readers.h"
 #include "io/raw_scan.h"
 
 namespace pbpr {
@@ -52,15 +53,89 @@ void checkReadableFile(const std::string& path) {
   if (!probe.read(&c, 1)) throw Error(path + ": cannot read: " + std::strerror(errno));
 }
 
-io::RawScan readFile(const std::string& path) {
-  checkReadableFile(path);
+bool isTextExtension(const std::string& ext) {
+  return ext == ".xyz" || ext == ".txt" || ext == ".pts" || ext == ".csv";
+}
+
+// The readers that are not the fast ones: PCL's, and the text reader.
+io::RawScan readFile(const std::string& path, io::ReadContext& context) {
   const std::string ext = lowerExtension(path);
-  if (ext == ".ply") return io::readPly(path);
-  if (ext == ".pcd") return io::readPcd(path);
-  if (ext == ".obj") return io::readObj(path);
-  if (ext == ".xyz" || ext == ".txt" || ext == ".pts" || ext == ".csv") return io::readText(path);
+  if (ext == ".ply") {
+    context.reader = "PCL PLYReader";
+    return io::readPly(path);
+  }
+  if (ext == ".pcd") {
+    context.reader = "PCL PCDReader";
+    return io::readPcd(path);
+  }
+  if (ext == ".obj") {
+    context.reader = "PCL OBJReader";
+    return io::readObj(path);
+  }
+  if (isTextExtension(ext)) {
+    context.reader = "text";
+    return io::readText(path);
+  }
   throw Error(path + ": unknown point file type '" + ext +
               "' (known: .ply .pcd .obj .xyz .txt .pts .csv .conf)");
+}
+
+// What the reading of one file shares: progress, warnings, and the reader's
+// name for the report (a .conf lists the readers of its scans).
+io::ReadContext contextFor(const LoadOptions& options, std::vector<std::string>& warnings) {
+  io::ReadContext context;
+  context.progress = &options.progress;
+  context.warnings = &warnings;
+  return context;
+}
+
+void finishFile(const std::string& path, const io::ReadContext& context, LoadReport::Input& info) {
+  const std::uint64_t total = context.bytesTotal;
+  context.report(path, "done", total, total);
+  if (info.reader.find(context.reader) == std::string::npos)
+    info.reader += (info.reader.empty() ? "" : ", ") + context.reader;
+}
+
+// One file as a RawScan in double (a .conf's scan, to be transformed).
+io::RawScan readScan(const std::string& path, const LoadOptions& options, LoadReport::Input& info,
+                     std::vector<std::string>& warnings) {
+  checkReadableFile(path);
+  io::ReadContext context = contextFor(options, warnings);
+  io::RawScan scan;
+  if (!options.fastReaders || !io::readFastIntoScan(path, context, scan)) {
+    std::error_code ec;
+    context.report(path, "reading", 0, fs::file_size(path, ec));
+    scan = readFile(path, context);
+  }
+  finishFile(path, context, info);
+  return scan;
+}
+
+// One file as a cloud of its own: the fast readers fill the cloud's arrays
+// directly; the other readers go through a RawScan.
+PointCloud readCloud(const std::string& path, const LoadOptions& options, LoadReport::Input& info,
+                     std::vector<std::string>& warnings) {
+  checkReadableFile(path);
+  io::ReadContext context = contextFor(options, warnings);
+  PointCloud cloud;
+  std::size_t dropped = 0;
+  if (!options.fastReaders || !io::readFastIntoCloud(path, context, cloud, dropped)) {
+    std::error_code ec;
+    context.report(path, "reading", 0, fs::file_size(path, ec));
+    io::RawScan scan = readFile(path, context);
+    dropped = scan.droppedNonFinite;
+    if (!scan.xyz.empty()) cloud = io::toPointCloud(std::move(scan));
+  }
+  info.droppedNonFinite += dropped;
+  if (cloud.empty()) {
+    if (dropped > 0) {
+      throw Error(path + ": none of its " + std::to_string(dropped) +
+                  " points has finite coordinates (all NaN or Inf)");
+    }
+    throw Error(path + ": the file holds no points");
+  }
+  finishFile(path, context, info);
+  return cloud;
 }
 
 // world = R(q)^T p + t, R(q) the rotation of the unit quaternion (x, y, z, w).
@@ -81,7 +156,7 @@ void applyConfTransform(io::RawScan& scan, const glm::dvec3& t, glm::dvec4 q) {
   }
 }
 
-PointCloud loadConf(const std::string& path, LoadReport::Input& info,
+PointCloud loadConf(const std::string& path, const LoadOptions& options, LoadReport::Input& info,
                     std::vector<std::string>& warnings) {
   std::ifstream in(path);
   if (!in) throw Error(path + ": cannot open for reading");
@@ -130,7 +205,7 @@ PointCloud loadConf(const std::string& path, LoadReport::Input& info,
       throw Error(where + ": scan file " + scanPath.string() + " does not exist");
     io::RawScan scan;
     try {
-      scan = readFile(scanPath.string());
+      scan = readScan(scanPath.string(), options, info, warnings);
     } catch (const Error& e) {
       throw Error(where + ": " + e.what());
     }
@@ -144,29 +219,31 @@ PointCloud loadConf(const std::string& path, LoadReport::Input& info,
   return merged;
 }
 
-PointCloud loadOne(const std::string& input, LoadReport::Input& info,
+PointCloud loadOne(const std::string& input, const LoadOptions& options, LoadReport::Input& info,
                    std::vector<std::string>& warnings) {
-  if (isBuiltinInput(input))
+  if (isBuiltinInput(input)) {
+    info.reader = "builtin";
     return makeBuiltin(std::string_view(input).substr(kBuiltinPrefix.size()));
+  }
   if (lowerExtension(input) == ".conf") {
     checkReadableFile(input);
-    return loadConf(input, info, warnings);
+    return loadConf(input, options, info, warnings);
   }
-  io::RawScan scan = readFile(input);
-  info.droppedNonFinite += scan.droppedNonFinite;
-  if (scan.xyz.empty()) {
-    if (scan.droppedNonFinite > 0) {
-      throw Error(input + ": none of its " + std::to_string(scan.droppedNonFinite) +
-                  " points has finite coordinates (all NaN or Inf)");
-    }
-    throw Error(input + ": the file holds no points");
-  }
-  return io::toPointCloud(std::move(scan));
+  return readCloud(input, options, info, warnings);
 }
 
 }  // namespace
 
 namespace io {
+
+glm::dvec3 chooseOrigin(const glm::dvec3& lo, const glm::dvec3& hi) {
+  // Keep the data's own frame unless its coordinates are large next to its
+  // extent (geo-referenced scans): then floats relative to the centre.
+  const glm::dvec3 centre = 0.5 * (lo + hi);
+  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30});
+  const double magnitude = std::max({std::abs(centre.x), std::abs(centre.y), std::abs(centre.z)});
+  return magnitude > 10.0 * extent && magnitude > 1000.0 ? centre : glm::dvec3(0.0);
+}
 
 PointCloud toPointCloud(RawScan&& scan) {
   PointCloud cloud;
@@ -176,12 +253,7 @@ PointCloud toPointCloud(RawScan&& scan) {
     lo = i == 0 ? scan.xyz[i] : glm::min(lo, scan.xyz[i]);
     hi = i == 0 ? scan.xyz[i] : glm::max(hi, scan.xyz[i]);
   }
-  // Keep the data's own frame unless its coordinates are large next to its
-  // extent (geo-referenced scans): then floats relative to the centre.
-  const glm::dvec3 centre = 0.5 * (lo + hi);
-  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30});
-  const double magnitude = std::max({std::abs(centre.x), std::abs(centre.y), std::abs(centre.z)});
-  if (magnitude > 10.0 * extent && magnitude > 1000.0) cloud.origin = centre;
+  cloud.origin = chooseOrigin(lo, hi);
   cloud.positions.reserve(scan.xyz.size());
   for (const glm::dvec3& p : scan.xyz) cloud.positions.push_back(glm::vec3(p - cloud.origin));
   cloud.colors = std::move(scan.colors);
@@ -212,7 +284,7 @@ PointCloud loadInputs(const std::vector<std::string>& inputs, const LoadOptions&
     const auto t1 = Clock::now();
     LoadReport::Input info;
     info.input = input;
-    PointCloud one = loadOne(input, info, r.warnings);
+    PointCloud one = loadOne(input, options, info, r.warnings);
     info.points = one.size();
     info.scans = one.scanCount();
     info.milliseconds = msSince(t1);

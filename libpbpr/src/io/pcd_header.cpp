@@ -30,7 +30,14 @@ bool parseCount(const std::string& s, std::uint64_t& out) {
 
 }  // namespace
 
-void checkPcdFile(const std::string& path) {
+const PcdField* PcdHeader::find(const std::string& fieldName) const {
+  for (const PcdField& f : fields) {
+    if (f.name == fieldName) return &f;
+  }
+  return nullptr;
+}
+
+PcdHeader checkPcdFile(const std::string& path) {
   std::error_code ec;
   const std::uint64_t fileSize = std::filesystem::file_size(path, ec);
   if (ec) throw Error(path + ": cannot read: " + ec.message());
@@ -146,17 +153,18 @@ void checkPcdFile(const std::string& path) {
   if (points > 0 && pointSize > std::numeric_limits<std::uint64_t>::max() / points)
     fail(path, "POINTS is absurdly large");
   const std::uint64_t dataBytes = points * pointSize;
-  if (dataBytes > (std::uint64_t(1) << 34)) fail(path, "the data would take more than 16 GiB");
 
   const std::uint64_t headerEnd = static_cast<std::uint64_t>(in.tellg());
   const std::uint64_t remaining = fileSize > headerEnd ? fileSize - headerEnd : 0;
-  if (data == "binary") {
-    if (remaining < dataBytes) {
-      fail(path, "truncated: " + std::to_string(points) + " points of " +
-                     std::to_string(pointSize) + " bytes need " + std::to_string(dataBytes) +
-                     " bytes, the file has " + std::to_string(remaining));
-    }
-  } else if (data == "binary_compressed") {
+  // A binary body is compared with the file first: a count no file could
+  // hold is a truncation, whatever its size.
+  if (data == "binary" && remaining < dataBytes) {
+    fail(path, "truncated: " + std::to_string(points) + " points of " + std::to_string(pointSize) +
+                   " bytes need " + std::to_string(dataBytes) + " bytes, the file has " +
+                   std::to_string(remaining));
+  }
+  if (dataBytes > (std::uint64_t(1) << 34)) fail(path, "the data would take more than 16 GiB");
+  if (data == "binary_compressed") {
     std::uint32_t sizesWord[2] = {0, 0};
     if (remaining < 8 || !in.read(reinterpret_cast<char*>(sizesWord), 8))
       fail(path, "truncated before the compressed sizes");
@@ -172,6 +180,27 @@ void checkPcdFile(const std::string& path) {
     }
     if (points > 0 && compressed == 0) fail(path, "no compressed data");
   }
+
+  PcdHeader h;
+  std::uint64_t offset = 0;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    PcdField f;
+    f.name = fields[i];
+    f.size = static_cast<std::uint32_t>(sizes[i]);
+    f.type = types[i];
+    f.count = static_cast<std::uint32_t>(counts[i]);
+    f.offset = offset;
+    offset += sizes[i] * counts[i];
+    h.fields.push_back(f);
+  }
+  h.width = width;
+  h.height = height;
+  h.points = points;
+  h.pointSize = pointSize;
+  h.data = data;
+  h.dataOffset = headerEnd;
+  h.fileSize = fileSize;
+  return h;
 }
 
 }  // namespace pbpr::io

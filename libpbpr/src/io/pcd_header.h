@@ -2,12 +2,37 @@
 // A check of PCD headers and sizes that runs before PCL sees a file: PCL
 // 1.13's loadPCDFile crashes (segmentation fault) on some malformed files,
 // random bytes among them. Throws pbpr::Error naming the file and the
-// problem; returns normally when PCL can be trusted with the file.
+// problem; returns the header when PCL (or the fast binary reader) can be
+// trusted with the file.
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace pbpr::io {
 
-void checkPcdFile(const std::string& path);
+struct PcdField {
+  std::string name;
+  std::uint32_t size = 4;    ///< bytes of one value: 1, 2, 4 or 8
+  char type = 'F';           ///< F, I or U
+  std::uint32_t count = 1;   ///< values per point
+  std::uint64_t offset = 0;  ///< within a point, as PCL lays it out
+};
+
+struct PcdHeader {
+  std::vector<PcdField> fields;
+  std::uint64_t width = 0;
+  std::uint64_t height = 1;
+  std::uint64_t points = 0;
+  std::uint64_t pointSize = 0;   ///< bytes of one point
+  std::string data;              ///< ascii, binary or binary_compressed
+  std::uint64_t dataOffset = 0;  ///< bytes before the body
+  std::uint64_t fileSize = 0;
+
+  /// The first field called `name`, or nullptr.
+  const PcdField* find(const std::string& name) const;
+};
+
+PcdHeader checkPcdFile(const std::string& path);
 
 }  // namespace pbpr::io

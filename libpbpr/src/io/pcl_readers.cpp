@@ -12,12 +12,14 @@
 #include <pbpr/io.h>
 #include <pcl/PolygonMesh.h>
 #include <pcl/exceptions.h>
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
 
+#include "io/fast_readers.h"
 #include "io/pcd_header.h"
 #include "io/ply_header.h"
 #include "io/raw_scan.h"
@@ -172,11 +174,41 @@ RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
   return scan;
 }
 
+// PCL's blob holds every vertex (for a range grid every cell, then a copy
+// of them), then fromBlob's doubles: refuse a file whose load would not fit
+// before PCL allocates.
+void checkPclPlyMemory(const std::string& path, const PlyHeader& header) {
+  std::uint64_t points = 0, cells = 0, stride = 0;
+  bool color = false, intensity = false, grid = false;
+  for (const PlyElement& e : header.elements) {
+    if (e.name == "vertex") {
+      points = e.count;
+      stride = e.fixedSize;
+      color = e.find("red") != nullptr || e.find("diffuse_red") != nullptr;
+      intensity = e.find("intensity") != nullptr;
+    } else if (e.name == "range_grid") {
+      cells = e.count;
+      grid = true;
+    }
+  }
+  const std::uint64_t blob = std::max(points, cells) * stride * (grid ? 2 : 1);
+  checkMemory(path, points, pclPathBytes(points, blob, color, intensity, grid));
+}
+
+void checkPclPcdMemory(const std::string& path, const PcdHeader& header) {
+  std::uint64_t blob = header.points * header.pointSize;
+  if (header.data == "binary_compressed") blob += header.fileSize;  // and the packed bytes
+  checkMemory(path, header.points,
+              pclPathBytes(header.points, blob,
+                           header.find("rgb") != nullptr || header.find("rgba") != nullptr,
+                           header.find("intensity") != nullptr, header.height > 1));
+}
+
 }  // namespace
 
 RawScan readPly(const std::string& path) {
   quietPclConsole();
-  checkPlyFile(path);
+  checkPclPlyMemory(path, checkPlyFile(path));
   pcl::PCLPointCloud2 blob;
   pcl::PLYReader reader;
   Eigen::Vector4f origin;
@@ -195,7 +227,7 @@ RawScan readPly(const std::string& path) {
 
 RawScan readPcd(const std::string& path) {
   quietPclConsole();
-  checkPcdFile(path);
+  checkPclPcdMemory(path, checkPcdFile(path));
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
   int result = -1;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -15,28 +16,71 @@ namespace {
   throw Error(path + ": not a valid PLY file: " + why);
 }
 
-// Bytes of a scalar PLY type; 0 when unknown.
-int scalarSize(const std::string& t) {
-  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32")
-    return 4;
-  if (t == "double" || t == "float64") return 8;
-  return 0;
+// The scalar type a PLY header names; false when unknown.
+bool parseType(const std::string& t, PlyType& out) {
+  if (t == "char" || t == "int8") {
+    out = PlyType::Int8;
+  } else if (t == "uchar" || t == "uint8") {
+    out = PlyType::UInt8;
+  } else if (t == "short" || t == "int16") {
+    out = PlyType::Int16;
+  } else if (t == "ushort" || t == "uint16") {
+    out = PlyType::UInt16;
+  } else if (t == "int" || t == "int32") {
+    out = PlyType::Int32;
+  } else if (t == "uint" || t == "uint32") {
+    out = PlyType::UInt32;
+  } else if (t == "float" || t == "float32") {
+    out = PlyType::Float32;
+  } else if (t == "double" || t == "float64") {
+    out = PlyType::Float64;
+  } else {
+    return false;
+  }
+  return true;
 }
-
-struct Element {
-  std::string name;
-  std::uint64_t count = 0;
-  std::uint64_t fixedSize = 0;  ///< bytes per element when it has no list property
-  bool hasList = false;
-};
 
 }  // namespace
 
-void checkPlyFile(const std::string& path) {
+int plyTypeSize(PlyType t) {
+  switch (t) {
+    case PlyType::Int8:
+    case PlyType::UInt8: return 1;
+    case PlyType::Int16:
+    case PlyType::UInt16: return 2;
+    case PlyType::Int32:
+    case PlyType::UInt32:
+    case PlyType::Float32: return 4;
+    case PlyType::Float64: return 8;
+  }
+  return 0;
+}
+
+const char* plyTypeName(PlyType t) {
+  switch (t) {
+    case PlyType::Int8: return "char";
+    case PlyType::UInt8: return "uchar";
+    case PlyType::Int16: return "short";
+    case PlyType::UInt16: return "ushort";
+    case PlyType::Int32: return "int";
+    case PlyType::UInt32: return "uint";
+    case PlyType::Float32: return "float";
+    case PlyType::Float64: return "double";
+  }
+  return "?";
+}
+
+const PlyProperty* PlyElement::find(const std::string& propertyName) const {
+  for (const PlyProperty& p : properties) {
+    if (p.name == propertyName) return &p;
+  }
+  return nullptr;
+}
+
+PlyHeader readPlyHeader(const std::string& path) {
   std::error_code ec;
-  const std::uint64_t fileSize = std::filesystem::file_size(path, ec);
+  PlyHeader h;
+  h.fileSize = std::filesystem::file_size(path, ec);
   if (ec) throw Error(path + ": cannot read: " + ec.message());
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open for reading");
@@ -45,7 +89,6 @@ void checkPlyFile(const std::string& path) {
   if (!std::getline(in, line) || (line != "ply" && line != "ply\r"))
     fail(path, "it does not start with 'ply'");
   std::string format;
-  std::vector<Element> elements;
   int lineNo = 1;
   for (;;) {
     if (!std::getline(in, line)) fail(path, "the header has no end_header line");
@@ -56,79 +99,118 @@ void checkPlyFile(const std::string& path) {
     std::string key;
     if (!(words >> key)) continue;
     if (key == "end_header") break;
-    if (key == "comment" || key == "obj_info") continue;
+    if (key == "comment") continue;
+    if (key == "obj_info") {
+      std::string what;
+      words >> what;
+      h.gridDimensions = h.gridDimensions || what == "num_cols" || what == "num_rows";
+      continue;
+    }
     const std::string where = "header line " + std::to_string(lineNo);
     if (key == "format") {
       std::string version;
       words >> format >> version;
-      if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") {
+      if (format == "ascii") {
+        h.format = PlyHeader::Format::Ascii;
+      } else if (format == "binary_little_endian") {
+        h.format = PlyHeader::Format::BinaryLittleEndian;
+      } else if (format == "binary_big_endian") {
+        h.format = PlyHeader::Format::BinaryBigEndian;
+      } else {
         fail(path, where + ": unknown format '" + format + "'");
       }
     } else if (key == "element") {
-      Element e;
+      PlyElement e;
       std::string count;
       if (!(words >> e.name >> count) || count.empty() || count.size() > 12 ||
           count.find_first_not_of("0123456789") != std::string::npos) {
         fail(path, where + ": 'element' needs a name and a non-negative count");
       }
       e.count = std::stoull(count);
-      elements.push_back(e);
+      h.elements.push_back(e);
     } else if (key == "property") {
-      if (elements.empty()) fail(path, where + ": a property before any element");
+      if (h.elements.empty()) fail(path, where + ": a property before any element");
       std::string type;
       words >> type;
-      Element& e = elements.back();
+      PlyElement& e = h.elements.back();
+      PlyProperty p;
       if (type == "list") {
         std::string countType, itemType;
         words >> countType >> itemType;
-        if (scalarSize(countType) == 0 || scalarSize(itemType) == 0) {
+        if (!parseType(countType, p.countType) || !parseType(itemType, p.type)) {
           fail(path, where + ": list of unknown types '" + countType + " " + itemType + "'");
         }
+        p.isList = true;
         e.hasList = true;
       } else {
-        const int size = scalarSize(type);
-        if (size == 0) fail(path, where + ": unknown property type '" + type + "'");
-        e.fixedSize += static_cast<std::uint64_t>(size);
+        if (!parseType(type, p.type)) fail(path, where + ": unknown property type '" + type + "'");
+        e.fixedSize += static_cast<std::uint64_t>(plyTypeSize(p.type));
       }
+      words >> p.name;
+      e.properties.push_back(p);
     }
     // Other lines (PCL accepts stray ones, e.g. Stanford's own) are passed on.
   }
   if (format.empty()) fail(path, "no format line");
-  if (elements.empty() || elements.front().name != "vertex") {
-    bool any = false;
-    for (const Element& e : elements) any = any || e.name == "vertex";
-    if (!any) fail(path, "no 'element vertex'");
-  }
+  bool anyVertex = false;
+  for (const PlyElement& e : h.elements) anyVertex = anyVertex || e.name == "vertex";
+  if (!anyVertex) fail(path, "no 'element vertex'");
+  h.dataOffset = static_cast<std::uint64_t>(in.tellg());
+  h.headerLines = lineNo;
+  return h;
+}
 
-  const std::uint64_t headerEnd = static_cast<std::uint64_t>(in.tellg());
-  if (format == "ascii") {
+std::uint64_t plyFixedBytes(const PlyHeader& header) {
+  constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
+  std::uint64_t need = 0;
+  for (const PlyElement& e : header.elements) {
+    if (e.hasList) break;
+    if (e.fixedSize > 0 && e.count > (kMax - need) / e.fixedSize) return kMax;
+    need += e.count * e.fixedSize;
+  }
+  return need;
+}
+
+void checkPlyBody(const std::string& path, const PlyHeader& header) {
+  if (header.format == PlyHeader::Format::Ascii) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path + ": cannot open for reading");
+    in.seekg(static_cast<std::streamoff>(header.dataOffset));
     // Every element is one line; count the non-empty lines the data holds.
     std::uint64_t expected = 0;
-    for (const Element& e : elements) expected += e.count;
+    for (const PlyElement& e : header.elements) expected += e.count;
     std::uint64_t lines = 0;
-    while (std::getline(in, line) && lines < expected) {
+    std::string line;
+    while (lines < expected && std::getline(in, line)) {
       if (line.find_first_not_of(" \t\r") != std::string::npos) ++lines;
     }
     if (lines < expected) {
       fail(path, "truncated: the header promises " + std::to_string(expected) + " data lines (" +
-                     std::to_string(elements.front().count) + " " + elements.front().name +
-                     "...), the file has " + std::to_string(lines));
+                     std::to_string(header.elements.front().count) + " " +
+                     header.elements.front().name + "...), the file has " + std::to_string(lines));
     }
     return;
   }
   // Binary: the fixed-size elements before the first list element must fit.
-  std::uint64_t need = 0;
-  for (const Element& e : elements) {
-    if (e.hasList) break;
-    if (e.fixedSize > 0 && e.count > (std::uint64_t(1) << 40) / e.fixedSize)
-      fail(path, "the element counts are absurdly large");
-    need += e.count * e.fixedSize;
-  }
-  const std::uint64_t have = fileSize > headerEnd ? fileSize - headerEnd : 0;
+  // Compared with the file size first, so that a count no file could hold
+  // reads as the truncation it is.
+  const std::uint64_t need = plyFixedBytes(header);
+  const std::uint64_t have =
+      header.fileSize > header.dataOffset ? header.fileSize - header.dataOffset : 0;
   if (have < need) {
-    fail(path, "truncated: the header promises " + std::to_string(need) + " bytes of " +
-                   elements.front().name + " data, the file has " + std::to_string(have));
+    fail(path, "truncated: the header promises " +
+                   (need == std::numeric_limits<std::uint64_t>::max() ? std::string("over 2^64")
+                                                                      : std::to_string(need)) +
+                   " bytes of " + header.elements.front().name + " data, the file has " +
+                   std::to_string(have));
   }
+  if (need > (std::uint64_t(1) << 40)) fail(path, "the element counts are absurdly large");
+}
+
+PlyHeader checkPlyFile(const std::string& path) {
+  PlyHeader h = readPlyHeader(path);
+  checkPlyBody(path, h);
+  return h;
 }
 
 }  // namespace pbpr::io

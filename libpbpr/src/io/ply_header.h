@@ -1,13 +1,69 @@
 #pragma once
-// A check of PLY headers and sizes before PCL's reader runs: PCL reports a
-// broken PLY file only as "failed" (and prints the reason to the console),
-// so the cases a user meets (truncation, a count the data does not hold, an
-// unknown property type) are found here and named. Throws pbpr::Error.
+// PLY headers, parsed once for two users: the check that runs before PCL's
+// reader (PCL reports a broken PLY file only as "failed" and prints the
+// reason to the console, so the cases a user meets, truncation, a count the
+// data does not hold, an unknown property type, are found here and named),
+// and the fast readers, which need the elements and their properties.
+// Throws pbpr::Error naming the file.
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace pbpr::io {
 
-void checkPlyFile(const std::string& path);
+enum class PlyType : std::uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+
+/// Bytes of one value of `t`.
+int plyTypeSize(PlyType t);
+/// The header's spelling of `t` (uchar, float, ...).
+const char* plyTypeName(PlyType t);
+
+struct PlyProperty {
+  std::string name;
+  PlyType type = PlyType::Float32;  ///< the scalar type, or a list's item type
+  bool isList = false;
+  PlyType countType = PlyType::UInt8;  ///< a list's count type
+};
+
+struct PlyElement {
+  std::string name;
+  std::uint64_t count = 0;
+  std::vector<PlyProperty> properties;
+  std::uint64_t fixedSize = 0;  ///< bytes per element of the scalar properties
+  bool hasList = false;
+
+  /// The first property called `name`, or nullptr.
+  const PlyProperty* find(const std::string& name) const;
+};
+
+struct PlyHeader {
+  enum class Format { Ascii, BinaryLittleEndian, BinaryBigEndian };
+  Format format = Format::Ascii;
+  std::vector<PlyElement> elements;
+  std::uint64_t dataOffset = 0;  ///< bytes before the body (the header with end_header's newline)
+  std::uint64_t fileSize = 0;
+  int headerLines = 0;  ///< lines up to and including end_header
+  /// An `obj_info num_cols` or `num_rows` line: PCL then reads the file as
+  /// an organized cloud of those dimensions.
+  bool gridDimensions = false;
+};
+
+/// The header alone, with its checks (format, element counts, property
+/// types, an 'element vertex'); does not look at the body.
+PlyHeader readPlyHeader(const std::string& path);
+
+/// The body against the header: an ASCII file must hold as many non-empty
+/// lines as the elements promise, a binary one the bytes of its fixed-size
+/// elements before the first one with a list.
+void checkPlyBody(const std::string& path, const PlyHeader& header);
+
+/// readPlyHeader then checkPlyBody: everything PCL's reader is not trusted
+/// to report.
+PlyHeader checkPlyFile(const std::string& path);
+
+/// Bytes of the fixed-size elements before the first element with a list
+/// (what checkPlyBody requires of a binary body), saturating at 2^64 - 1.
+std::uint64_t plyFixedBytes(const PlyHeader& header);
 
 }  // namespace pbpr::io

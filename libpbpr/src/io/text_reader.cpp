@@ -11,26 +11,9 @@
 #include <string>
 
 #include "io/raw_scan.h"
+#include "io/text_token.h"
 
 namespace pbpr::io {
-namespace {
-// A token for an error message: printable, short.
-std::string shown(const char* begin, const char* end) {
-  std::string out;
-  for (const char* p = begin; p < end && out.size() < 24; ++p) {
-    const unsigned char c = static_cast<unsigned char>(*p);
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      out += buf;
-    }
-  }
-  if (end - begin > 24) out += "...";
-  return out;
-}
-}  // namespace
 
 RawScan readText(const std::string& path) {
   std::ifstream in(path);
@@ -62,7 +45,7 @@ RawScan readText(const std::string& path) {
                                   *r.ptr != '\r' && *r.ptr != ';')) {
         const char* stop = start;
         while (stop < end && *stop != ' ' && *stop != '\t' && *stop != ',') ++stop;
-        throw Error(path + ":" + std::to_string(lineNo) + ": '" + shown(start, stop) +
+        throw Error(path + ":" + std::to_string(lineNo) + ": '" + printableToken(start, stop) +
                     "' is not a number");
       }
       p = r.ptr;

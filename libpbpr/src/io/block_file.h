@@ -1,0 +1,38 @@
+#pragma once
+// A file read from an offset in large blocks with read(2): the fast readers'
+// only way to the disk. The kernel's read-ahead does the rest; nothing is
+// mapped, so the process's resident size stays the cloud plus one block.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace pbpr::io {
+
+/// Bytes per block the fast readers ask for.
+inline constexpr std::size_t kReadBlockBytes = std::size_t(32) << 20;
+
+class BlockFile {
+ public:
+  /// Opens `path` and positions it at `offset`; throws pbpr::Error naming the file.
+  BlockFile(const std::string& path, std::uint64_t offset);
+  ~BlockFile();
+  BlockFile(const BlockFile&) = delete;
+  BlockFile& operator=(const BlockFile&) = delete;
+
+  /// Reads up to `n` bytes into `dst`; fewer only at the end of the file.
+  /// Throws pbpr::Error naming the file and the offset on a read error.
+  std::size_t read(char* dst, std::size_t n);
+  /// Reads exactly `n` bytes, else throws pbpr::Error naming the file, the
+  /// offset the body should reach and where the file ends.
+  void readExactly(char* dst, std::size_t n);
+
+  std::uint64_t position() const { return position_; }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  std::uint64_t position_ = 0;
+};
+
+}  // namespace pbpr::io

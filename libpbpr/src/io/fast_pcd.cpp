@@ -1,0 +1,166 @@
+// The fast PCD reader: `DATA binary` with float or double x y z, optional
+// packed rgb/rgba and intensity, read in blocks into the cloud. It keeps
+// what PCL's path makes of such a file (pcl_readers.cpp, fromBlob): the
+// colour is the low 24 bits of the first of rgb or rgba when that field has
+// 4 bytes; HEIGHT > 1 is an organized cloud whose points keep their row and
+// column, and whose NaN points are empty cells, not counted as dropped.
+// ascii and binary_compressed files, and x y z of other types, go to PCL.
+#include <pbpr/error.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include "io/binary_values.h"
+#include "io/block_file.h"
+#include "io/fast_readers.h"
+#include "io/pcd_header.h"
+#include "io/point_sink.h"
+
+namespace pbpr::io {
+namespace {
+
+std::optional<ValueType> valueType(const PcdField& f) {
+  if (f.type == 'F') {
+    if (f.size == 4) return ValueType::Float32;
+    if (f.size == 8) return ValueType::Float64;
+    return std::nullopt;
+  }
+  const bool u = f.type == 'U';
+  switch (f.size) {
+    case 1: return u ? ValueType::UInt8 : ValueType::Int8;
+    case 2: return u ? ValueType::UInt16 : ValueType::Int16;
+    case 4: return u ? ValueType::UInt32 : ValueType::Int32;
+    case 8: return u ? ValueType::UInt64 : ValueType::Int64;
+    default: return std::nullopt;
+  }
+}
+
+struct Field {
+  std::uint64_t offset = 0;
+  ValueType type = ValueType::Float32;
+};
+
+struct PcdLayout {
+  Field x, y, z;
+  std::optional<std::uint64_t> rgbOffset;  ///< a packed 0x00RRGGBB word
+  std::optional<Field> intensity;
+  std::uint64_t stride = 0;
+  bool floatCoordinates = false;
+  bool organized = false;
+};
+
+std::optional<PcdLayout> planPoints(const PcdHeader& h) {
+  if (h.data != "binary" || h.pointSize == 0 || h.pointSize > (std::uint64_t(1) << 20))
+    return std::nullopt;
+  PcdLayout L;
+  L.stride = h.pointSize;
+  L.organized = h.height > 1;
+  if (L.organized && (h.width > 0x7fffffff || h.height > 0x7fffffff)) return std::nullopt;
+  Field* coords[3] = {&L.x, &L.y, &L.z};
+  const char* names[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    const PcdField* f = h.find(names[k]);
+    if (f == nullptr || f->type != 'F' || f->count != 1) return std::nullopt;
+    const auto t = valueType(*f);
+    if (!t) return std::nullopt;
+    *coords[k] = Field{f->offset, *t};
+  }
+  L.floatCoordinates = L.x.type == ValueType::Float32 && L.y.type == ValueType::Float32 &&
+                       L.z.type == ValueType::Float32;
+  const PcdField* rgb = h.find("rgb");
+  if (rgb == nullptr) rgb = h.find("rgba");
+  if (rgb != nullptr && rgb->size == 4) L.rgbOffset = rgb->offset;
+  if (const PcdField* in = h.find("intensity")) {
+    const auto t = valueType(*in);
+    if (!t) return std::nullopt;
+    L.intensity = Field{in->offset, *t};
+  }
+  return L;
+}
+
+template <class Sink>
+void decode(const char* data, std::uint64_t first, std::size_t count, std::uint64_t width,
+            const PcdLayout& L, Sink& sink) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const char* v = data + k * L.stride;
+    const glm::dvec3 p(loadAsDouble<false>(v + L.x.offset, L.x.type),
+                       loadAsDouble<false>(v + L.y.offset, L.y.type),
+                       loadAsDouble<false>(v + L.z.offset, L.z.type));
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+      // In an organized cloud NaN marks an empty grid cell, not a bad point.
+      if (!L.organized) sink.dropNonFinite();
+      continue;
+    }
+    sink.add(p);
+    if (L.rgbOffset) {
+      std::uint32_t packed = 0;
+      std::memcpy(&packed, v + *L.rgbOffset, 4);
+      sink.addColor(glm::u8vec3((packed >> 16) & 0xff, (packed >> 8) & 0xff, packed & 0xff));
+    }
+    if (L.intensity) {
+      sink.addIntensity(
+          static_cast<float>(loadAsDouble<false>(v + L.intensity->offset, L.intensity->type)));
+    }
+    if (L.organized) {
+      const std::uint64_t i = first + k;
+      sink.addCell(static_cast<std::int32_t>(i / width), static_cast<std::int32_t>(i % width));
+    }
+  }
+}
+
+template <class Sink>
+void readPass(const std::string& path, const PcdHeader& h, const PcdLayout& L,
+              const ReadContext& context, Sink& sink, const char* stage) {
+  static_assert(!kHostBigEndian, "binary PCD is the writer's byte order: little endian here");
+  const std::uint64_t total = h.dataOffset + h.points * L.stride;
+  const std::uint64_t perBlock = std::max<std::uint64_t>(1, kReadBlockBytes / L.stride);
+  std::vector<char> block(static_cast<std::size_t>(std::min(h.points, perBlock) * L.stride));
+  BlockFile file(path, h.dataOffset);
+  context.report(path, stage, h.dataOffset, total);
+  for (std::uint64_t done = 0; done < h.points;) {
+    const std::size_t n = static_cast<std::size_t>(std::min(perBlock, h.points - done));
+    file.readExactly(block.data(), n * L.stride);
+    decode(block.data(), done, n, h.width, L, sink);
+    done += n;
+    context.report(path, stage, h.dataOffset + done * L.stride, total);
+  }
+}
+
+}  // namespace
+
+template <class Sink>
+bool readPcdFast(const std::string& path, ReadContext& context, Sink& sink) {
+  const PcdHeader h = checkPcdFile(path);  // every check of PCL's path, truncation included
+  const std::optional<PcdLayout> layout = planPoints(h);
+  if (!layout) return false;
+  const PcdLayout& L = *layout;
+  const std::uint64_t dataBytes = h.points * L.stride;
+  const std::uint64_t body = h.fileSize - h.dataOffset;
+  if (body > dataBytes) {
+    context.warn(path + ": " + std::to_string(body - dataBytes) + " bytes after the " +
+                 std::to_string(h.points) + " points (" + std::to_string(dataBytes) +
+                 " bytes) that the header does not describe; ignored");
+  }
+  SinkAttributes a;
+  a.color = L.rgbOffset.has_value();
+  a.intensity = L.intensity.has_value();
+  a.grid = L.organized;
+  checkMemory(path, h.points, Sink::bytesFor(h.points, a));
+  context.reader = "fast binary PCD";
+  sink.begin(h.points, a);
+  readPass(path, h, L, context, sink, "reading");
+  if (sink.endPass(L.floatCoordinates)) {
+    readPass(path, h, L, context, sink, "re-reading");
+    sink.endPass(true);
+  }
+  sink.finish(path, L.organized ? static_cast<int>(h.width) : 0,
+              L.organized ? static_cast<int>(h.height) : 0);
+  return true;
+}
+
+template bool readPcdFast<CloudSink>(const std::string&, ReadContext&, CloudSink&);
+template bool readPcdFast<ScanSink>(const std::string&, ReadContext&, ScanSink&);
+
+}  // namespace pbpr::io

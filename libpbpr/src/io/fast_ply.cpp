@@ -1,0 +1,419 @@
+// The fast PLY readers: binary PLY (little or big endian) whose first
+// element is `vertex` with scalar properties only, and ASCII PLY whose only
+// element is `vertex`. Anything else, a range grid (Stanford's scans, which
+// PCL turns into an organized cloud), `obj_info num_cols` (the same), lists
+// in the vertex element, x y z that are not float or double in a binary
+// file, colour channels of other types, is declined and read by PCL.
+#include <pbpr/error.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+#include <vector>
+
+#include "io/binary_values.h"
+#include "io/block_file.h"
+#include "io/fast_readers.h"
+#include "io/ply_header.h"
+#include "io/point_sink.h"
+#include "io/text_token.h"
+
+namespace pbpr::io {
+namespace {
+
+ValueType valueType(PlyType t) {
+  switch (t) {
+    case PlyType::Int8: return ValueType::Int8;
+    case PlyType::UInt8: return ValueType::UInt8;
+    case PlyType::Int16: return ValueType::Int16;
+    case PlyType::UInt16: return ValueType::UInt16;
+    case PlyType::Int32: return ValueType::Int32;
+    case PlyType::UInt32: return ValueType::UInt32;
+    case PlyType::Float32: return ValueType::Float32;
+    case PlyType::Float64: return ValueType::Float64;
+  }
+  return ValueType::Float32;
+}
+
+// One property the readers use: its place in the vertex (byte offset for
+// binary files, column for ASCII ones) and type.
+struct Field {
+  std::uint32_t offset = 0;
+  std::uint32_t column = 0;
+  ValueType type = ValueType::Float32;
+};
+
+struct VertexLayout {
+  Field x, y, z;
+  ChannelKind color = ChannelKind::None;
+  Field red, green, blue;
+  std::optional<Field> intensity;
+  std::uint32_t stride = 0;       ///< bytes per vertex
+  bool floatCoordinates = false;  ///< x, y and z all float32: exact in the cloud's floats
+  std::vector<PlyProperty> properties;
+};
+
+std::optional<Field> fieldOf(const PlyElement& e, const std::string& name) {
+  std::uint32_t offset = 0;
+  for (std::uint32_t i = 0; i < e.properties.size(); ++i) {
+    const PlyProperty& p = e.properties[i];
+    if (p.name == name) return Field{offset, i, valueType(p.type)};
+    offset += static_cast<std::uint32_t>(plyTypeSize(p.type));
+  }
+  return std::nullopt;
+}
+
+ChannelKind channelKind(PlyType t) {
+  switch (t) {
+    case PlyType::UInt8: return ChannelKind::UInt8;
+    case PlyType::UInt16: return ChannelKind::UInt16;
+    case PlyType::Float32:
+    case PlyType::Float64: return ChannelKind::UnitFloat;
+    default: return ChannelKind::None;
+  }
+}
+
+// The layout the fast readers use for this header, or nothing when the
+// file is PCL's.
+std::optional<VertexLayout> planVertices(const PlyHeader& h) {
+  if (h.gridDimensions || h.elements.empty()) return std::nullopt;
+  const PlyElement& v = h.elements.front();
+  if (v.name != "vertex" || v.hasList) return std::nullopt;
+  for (const PlyElement& e : h.elements) {
+    if (e.name == "range_grid") return std::nullopt;
+  }
+  const bool ascii = h.format == PlyHeader::Format::Ascii;
+  if (ascii && h.elements.size() != 1) return std::nullopt;
+  if (v.fixedSize == 0 || v.fixedSize > (std::uint64_t(1) << 20)) return std::nullopt;
+
+  VertexLayout L;
+  L.properties = v.properties;
+  L.stride = static_cast<std::uint32_t>(v.fixedSize);
+  const auto x = fieldOf(v, "x"), y = fieldOf(v, "y"), z = fieldOf(v, "z");
+  if (!x || !y || !z) return std::nullopt;  // PCL's path names the problem
+  L.x = *x;
+  L.y = *y;
+  L.z = *z;
+  auto isFloat = [](const Field& f) {
+    return f.type == ValueType::Float32 || f.type == ValueType::Float64;
+  };
+  if (!ascii && !(isFloat(L.x) && isFloat(L.y) && isFloat(L.z))) return std::nullopt;
+  L.floatCoordinates = L.x.type == ValueType::Float32 && L.y.type == ValueType::Float32 &&
+                       L.z.type == ValueType::Float32;
+
+  // Colour: all three channels of one family, of a type we convert.
+  static const char* const kFamilies[3][3] = {
+      {"red", "green", "blue"}, {"r", "g", "b"}, {"diffuse_red", "diffuse_green", "diffuse_blue"}};
+  for (const auto& family : kFamilies) {
+    const PlyProperty* pr = v.find(family[0]);
+    const PlyProperty* pg = v.find(family[1]);
+    const PlyProperty* pb = v.find(family[2]);
+    const int present = (pr != nullptr) + (pg != nullptr) + (pb != nullptr);
+    if (present == 0) continue;
+    if (present != 3 || pr->type != pg->type || pr->type != pb->type) return std::nullopt;
+    const ChannelKind kind = channelKind(pr->type);
+    if (kind == ChannelKind::None) return std::nullopt;
+    L.color = kind;
+    L.red = *fieldOf(v, family[0]);
+    L.green = *fieldOf(v, family[1]);
+    L.blue = *fieldOf(v, family[2]);
+    break;
+  }
+  L.intensity = fieldOf(v, "intensity");
+  if (!L.intensity) L.intensity = fieldOf(v, "scalar_intensity");
+  return L;
+}
+
+SinkAttributes attributesOf(const VertexLayout& L) {
+  SinkAttributes a;
+  a.color = L.color != ChannelKind::None;
+  a.intensity = L.intensity.has_value();
+  return a;
+}
+
+// --- binary ------------------------------------------------------------------
+
+template <bool Swap, class Sink>
+void decodeBinary(const char* data, std::size_t count, const VertexLayout& L, Sink& sink) {
+  const bool color = L.color != ChannelKind::None;
+  for (std::size_t i = 0; i < count; ++i) {
+    const char* v = data + i * L.stride;
+    const glm::dvec3 p(loadAsDouble<Swap>(v + L.x.offset, L.x.type),
+                       loadAsDouble<Swap>(v + L.y.offset, L.y.type),
+                       loadAsDouble<Swap>(v + L.z.offset, L.z.type));
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+      sink.dropNonFinite();
+      continue;
+    }
+    sink.add(p);
+    if (color) {
+      sink.addColor(
+          glm::u8vec3(channelTo8Bit(loadAsDouble<Swap>(v + L.red.offset, L.red.type), L.color),
+                      channelTo8Bit(loadAsDouble<Swap>(v + L.green.offset, L.green.type), L.color),
+                      channelTo8Bit(loadAsDouble<Swap>(v + L.blue.offset, L.blue.type), L.color)));
+    }
+    if (L.intensity) {
+      sink.addIntensity(
+          static_cast<float>(loadAsDouble<Swap>(v + L.intensity->offset, L.intensity->type)));
+    }
+  }
+}
+
+template <class Sink>
+void readBinaryPass(const std::string& path, const PlyHeader& h, const VertexLayout& L,
+                    const ReadContext& context, Sink& sink, const char* stage) {
+  const std::uint64_t count = h.elements.front().count;
+  const std::uint64_t total = h.dataOffset + count * L.stride;
+  const bool swap = (h.format == PlyHeader::Format::BinaryBigEndian) != kHostBigEndian;
+  const std::uint64_t perBlock = std::max<std::uint64_t>(1, kReadBlockBytes / L.stride);
+  std::vector<char> block(static_cast<std::size_t>(std::min(count, perBlock) * L.stride));
+  BlockFile file(path, h.dataOffset);
+  context.report(path, stage, h.dataOffset, total);
+  for (std::uint64_t done = 0; done < count;) {
+    const std::size_t n = static_cast<std::size_t>(std::min(perBlock, count - done));
+    file.readExactly(block.data(), n * L.stride);
+    if (swap) {
+      decodeBinary<true>(block.data(), n, L, sink);
+    } else {
+      decodeBinary<false>(block.data(), n, L, sink);
+    }
+    done += n;
+    context.report(path, stage, h.dataOffset + done * L.stride, total);
+  }
+}
+
+template <class Sink>
+void readBinaryPly(const std::string& path, const PlyHeader& h, const VertexLayout& L,
+                   ReadContext& context, Sink& sink) {
+  checkPlyBody(path, h);  // a body shorter than the header promises, with the byte counts
+  const std::uint64_t count = h.elements.front().count;
+  const std::uint64_t vertexBytes = count * L.stride;
+  const std::uint64_t body = h.fileSize - h.dataOffset;
+  if (h.elements.size() == 1 && body > vertexBytes) {
+    context.warn(path + ": " + std::to_string(body - vertexBytes) + " bytes after the " +
+                 std::to_string(count) + " vertices (" + std::to_string(vertexBytes) +
+                 " bytes) belong to no element of the header; ignored");
+  }
+  const SinkAttributes a = attributesOf(L);
+  checkMemory(path, count, Sink::bytesFor(count, a));
+  context.reader = h.format == PlyHeader::Format::BinaryBigEndian ? "fast binary PLY (big endian)"
+                                                                  : "fast binary PLY";
+  sink.begin(count, a);
+  readBinaryPass(path, h, L, context, sink, "reading");
+  if (sink.endPass(L.floatCoordinates)) {
+    readBinaryPass(path, h, L, context, sink, "re-reading");
+    sink.endPass(true);
+  }
+}
+
+// --- ASCII -------------------------------------------------------------------
+
+bool isBlank(char c) {
+  return c == ' ' || c == '\t' || c == '\r';
+}
+
+// The ASCII body, line by line, in blocks. `lineNo` counts the file's own
+// lines (the header's included), as an editor shows them.
+template <class Sink>
+class AsciiVertexParser {
+ public:
+  AsciiVertexParser(const std::string& path, const PlyHeader& h, const VertexLayout& L, Sink& sink)
+      : path_(path), h_(h), L_(L), sink_(sink), values_(L.properties.size()) {}
+
+  void run(const ReadContext& context, const char* stage) {
+    lineNo_ = static_cast<std::uint64_t>(h_.headerLines);
+    vertices_ = extraLines_ = firstExtraLine_ = 0;
+    std::vector<char> buf(kReadBlockBytes);
+    std::size_t have = 0;
+    bool eof = false;
+    BlockFile file(path_, h_.dataOffset);
+    context.report(path_, stage, h_.dataOffset, h_.fileSize);
+    while (!eof) {
+      const std::size_t got = file.read(buf.data() + have, buf.size() - have);
+      eof = got == 0;
+      have += got;
+      const char* p = buf.data();
+      const char* end = p + have;
+      for (;;) {
+        const char* nl = static_cast<const char*>(std::memchr(p, '\n', end - p));
+        if (nl == nullptr) {
+          if (!eof || p == end) break;
+          nl = end;  // the last line, without a newline
+        }
+        ++lineNo_;
+        line(p, nl);
+        p = nl == end ? end : nl + 1;
+      }
+      have = static_cast<std::size_t>(end - p);
+      std::memmove(buf.data(), p, have);
+      if (!eof && have == buf.size()) {
+        throw Error(path_ + ":" + std::to_string(lineNo_ + 1) + ": a line longer than " +
+                    std::to_string(buf.size() >> 20) + " MB");
+      }
+      context.report(path_, stage, file.position() - have, h_.fileSize);
+    }
+  }
+
+  std::uint64_t vertices() const { return vertices_; }
+  std::uint64_t extraLines() const { return extraLines_; }
+  std::uint64_t firstExtraLine() const { return firstExtraLine_; }
+
+ private:
+  [[noreturn]] void fail(const std::string& why) const {
+    throw Error(path_ + ":" + std::to_string(lineNo_) + ": " + why);
+  }
+
+  std::string propertyList() const {
+    std::string names;
+    for (const PlyProperty& p : L_.properties) names += (names.empty() ? "" : " ") + p.name;
+    return names;
+  }
+
+  [[noreturn]] void wrongCount(const char* q, const char* e, std::size_t parsed) const {
+    std::size_t n = parsed;
+    while (q < e) {
+      while (q < e && isBlank(*q)) ++q;
+      if (q == e) break;
+      ++n;
+      while (q < e && !isBlank(*q)) ++q;
+    }
+    fail(std::to_string(n) + " values, the vertex element has " +
+         std::to_string(L_.properties.size()) + " properties (" + propertyList() + ")");
+  }
+
+  // One token of property k, parsed as its type reads it: floats as floats
+  // (so that values equal PCL's reading of them), the rest as doubles.
+  const char* parse(const char* q, const char* e, std::size_t k) {
+    const char* start = q;
+    if (*q == '+') ++q;  // from_chars takes no leading '+'
+    double v = 0.0;
+    std::from_chars_result r{q, std::errc::invalid_argument};
+    if (L_.properties[k].type == PlyType::Float32) {
+      float f = 0.0f;
+      r = std::from_chars(q, e, f);
+      v = f;
+      if (r.ec == std::errc::result_out_of_range) {
+        r = std::from_chars(q, e, v);  // under- or overflows a float: what the double rounds to
+        v = static_cast<float>(v);
+      }
+    } else {
+      r = std::from_chars(q, e, v);
+    }
+    if (r.ec != std::errc() || (r.ptr < e && !isBlank(*r.ptr))) {
+      const char* stop = start;
+      while (stop < e && !isBlank(*stop)) ++stop;
+      fail("'" + printableToken(start, stop) + "' is not a number (property " +
+           L_.properties[k].name + ")");
+    }
+    values_[k] = v;
+    return r.ptr;
+  }
+
+  std::uint8_t channel(const Field& f) const {
+    const double v = values_[f.column];
+    if (L_.color == ChannelKind::UInt8 || L_.color == ChannelKind::UInt16) {
+      const double top = L_.color == ChannelKind::UInt8 ? 255.0 : 65535.0;
+      if (!(v >= 0.0 && v <= top) || v != std::floor(v)) {
+        char shown[32];
+        std::snprintf(shown, sizeof shown, "%.9g", v);
+        fail(L_.properties[f.column].name + " " + shown + " is not an integer in 0.." +
+             std::to_string(static_cast<int>(top)));
+      }
+    }
+    return channelTo8Bit(v, L_.color);
+  }
+
+  void line(const char* b, const char* e) {
+    const char* q = b;
+    while (q < e && isBlank(*q)) ++q;
+    if (q == e) return;  // blank lines are not vertices
+    if (vertices_ == h_.elements.front().count) {
+      if (extraLines_++ == 0) firstExtraLine_ = lineNo_;
+      return;
+    }
+    const std::size_t n = values_.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      while (q < e && isBlank(*q)) ++q;
+      if (q == e) wrongCount(q, e, k);
+      q = parse(q, e, k);
+    }
+    while (q < e && isBlank(*q)) ++q;
+    if (q != e) wrongCount(q, e, n);
+    ++vertices_;
+    const glm::dvec3 p(values_[L_.x.column], values_[L_.y.column], values_[L_.z.column]);
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+      sink_.dropNonFinite();
+      return;
+    }
+    sink_.add(p);
+    if (L_.color != ChannelKind::None)
+      sink_.addColor(glm::u8vec3(channel(L_.red), channel(L_.green), channel(L_.blue)));
+    if (L_.intensity) sink_.addIntensity(static_cast<float>(values_[L_.intensity->column]));
+  }
+
+  const std::string& path_;
+  const PlyHeader& h_;
+  const VertexLayout& L_;
+  Sink& sink_;
+  std::vector<double> values_;
+  std::uint64_t lineNo_ = 0;
+  std::uint64_t vertices_ = 0;
+  std::uint64_t extraLines_ = 0;
+  std::uint64_t firstExtraLine_ = 0;
+};
+
+template <class Sink>
+void readAsciiPly(const std::string& path, const PlyHeader& h, const VertexLayout& L,
+                  ReadContext& context, Sink& sink) {
+  const std::uint64_t count = h.elements.front().count;
+  // A vertex line holds at least "0 0 0\n": a count beyond that is not in
+  // the file, and is never reserved.
+  const std::uint64_t body = h.fileSize - h.dataOffset;
+  const std::uint64_t fits = (body + 1) / 6;
+  if (count > fits) checkPlyBody(path, h);  // counts the lines, names the truncation
+  const std::uint64_t capacity = std::min(count, fits);
+  const SinkAttributes a = attributesOf(L);
+  checkMemory(path, capacity, Sink::bytesFor(capacity, a));
+  context.reader = "fast ASCII PLY";
+  sink.begin(capacity, a);
+  AsciiVertexParser<Sink> parser(path, h, L, sink);
+  parser.run(context, "reading");
+  if (parser.vertices() < count) {
+    throw Error(path + ": not a valid PLY file: truncated: the header promises " +
+                std::to_string(count) + " data lines (" + std::to_string(count) +
+                " vertex...), the file has " + std::to_string(parser.vertices()));
+  }
+  if (parser.extraLines() > 0) {
+    context.warn(path + ":" + std::to_string(parser.firstExtraLine()) + ": " +
+                 std::to_string(parser.extraLines()) + " more lines after the " +
+                 std::to_string(count) + " vertices the header declares; ignored");
+  }
+  if (sink.endPass(L.floatCoordinates)) {
+    parser.run(context, "re-reading");
+    sink.endPass(true);
+  }
+}
+
+}  // namespace
+
+template <class Sink>
+bool readPlyFast(const std::string& path, ReadContext& context, Sink& sink) {
+  const PlyHeader h = readPlyHeader(path);
+  const std::optional<VertexLayout> layout = planVertices(h);
+  if (!layout) return false;
+  if (h.format == PlyHeader::Format::Ascii) {
+    readAsciiPly(path, h, *layout, context, sink);
+  } else {
+    readBinaryPly(path, h, *layout, context, sink);
+  }
+  sink.finish(path, 0, 0);
+  return true;
+}
+
+template bool readPlyFast<CloudSink>(const std::string&, ReadContext&, CloudSink&);
+template bool readPlyFast<ScanSink>(const std::string&, ReadContext&, ScanSink&);
+
+}  // namespace pbpr::io

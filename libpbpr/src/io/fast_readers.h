@@ -1,0 +1,73 @@
+#pragma once
+// Readers of our own for the formats big clouds come in: binary PLY (the
+// vertex element; elements after it, such as faces, are not read), ASCII PLY
+// whose only element is `vertex`, and `DATA binary` PCD. They read the file
+// in blocks of about 32 MB straight into the cloud's arrays: no
+// pcl::PCLPointCloud2 blob of the whole file and no double-precision copy,
+// which is what made PCL's path slow and about 3x the cloud's size at 20 to
+// 100 million points. Anything else (range grids, lists in the vertex
+// element, binary_compressed or ascii PCD, types they do not take) is
+// declined, untouched, and goes through PCL as before. No PCL headers here.
+
+#include <pbpr/io.h>
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "io/raw_scan.h"
+
+namespace pbpr::io {
+
+/// What one file's reading shares with its caller: where progress goes, the
+/// warnings it adds, which reader took it.
+struct ReadContext {
+  using Clock = std::chrono::steady_clock;
+
+  const std::function<void(const LoadProgress&)>* progress = nullptr;  ///< may be null
+  std::vector<std::string>* warnings = nullptr;                        ///< may be null
+  std::string reader;  ///< set by the reader that took the file
+  Clock::time_point start = Clock::now();
+  mutable std::uint64_t bytesTotal = 0;  ///< the last report's total: what the load reads
+
+  /// Calls the progress callback, if any.
+  void report(const std::string& path, const char* stage, std::uint64_t done,
+              std::uint64_t total) const;
+  void warn(const std::string& message) const;
+};
+
+/// Reads `path` (a .ply or .pcd) into `cloud` when a fast reader handles its
+/// format, with the origin chosen as toPointCloud chooses it and positions
+/// bit-identical to PCL's path; `droppedNonFinite` counts the NaN/Inf points
+/// left out. Returns false, having read no data, when the file is for PCL.
+/// Throws pbpr::Error naming the file.
+bool readFastIntoCloud(const std::string& path, ReadContext& context, PointCloud& cloud,
+                       std::size_t& droppedNonFinite);
+
+/// The same into a RawScan in double (a .conf's scan, to be transformed).
+bool readFastIntoScan(const std::string& path, ReadContext& context, RawScan& scan);
+
+/// The origin toPointCloud gives a scan with these bounds: the centre when
+/// the coordinates are large next to the extent (geo-referenced scans), else 0.
+glm::dvec3 chooseOrigin(const glm::dvec3& lo, const glm::dvec3& hi);
+
+/// Bytes a cloud of `points` needs in memory: positions (12 B), colours
+/// (3 B), intensities (4 B), grid cells (8 B) as present, plus the
+/// renderer's GPU copy of positions and colours.
+std::uint64_t cloudBytes(std::uint64_t points, bool color, bool intensity, bool grid);
+
+/// Bytes PCL's path needs at its peak: its blob of the file's points
+/// (`blobBytes`), the RawScan in double, then the cloud and its GPU copy.
+std::uint64_t pclPathBytes(std::uint64_t points, std::uint64_t blobBytes, bool color,
+                           bool intensity, bool grid);
+
+/// Bytes free for this process: MemAvailable from /proc/meminfo, lowered to
+/// the cgroup's limit minus its usage where one is set; 0 when unknown.
+std::uint64_t availableMemoryBytes();
+
+/// Throws pbpr::Error naming the file, the point count, the bytes needed and
+/// the bytes available when `bytesNeeded` exceeds availableMemoryBytes().
+void checkMemory(const std::string& path, std::uint64_t points, std::uint64_t bytesNeeded);
+
+}  // namespace pbpr::io

@@ -1,0 +1,147 @@
+#pragma once
+// Where the fast readers put points, one finite point at a time: straight
+// into a PointCloud's float arrays (a file loaded on its own), or into a
+// RawScan in double (a .conf's scan, transformed before its origin is
+// chosen). Both take the same calls, so one decoding loop serves both.
+
+#include <pbpr/point_cloud.h>
+
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <string>
+
+#include "io/fast_readers.h"
+#include "io/raw_scan.h"
+
+namespace pbpr::io {
+
+struct SinkAttributes {
+  bool color = false;
+  bool intensity = false;
+  bool grid = false;  ///< rows and columns (organized PCD)
+};
+
+class CloudSink {
+ public:
+  explicit CloudSink(PointCloud& cloud) : cloud_(cloud) {}
+
+  /// Bytes this sink will hold for `points` (for the memory check).
+  static std::uint64_t bytesFor(std::uint64_t points, const SinkAttributes& a) {
+    return cloudBytes(points, a.color, a.intensity, a.grid);
+  }
+
+  /// `capacity` must be bounded by what the file can hold, never a bare
+  /// header count.
+  void begin(std::uint64_t capacity, const SinkAttributes& a) {
+    cloud_ = PointCloud{};
+    cloud_.positions.reserve(capacity);
+    if (a.color) cloud_.colors.reserve(capacity);
+    if (a.intensity) cloud_.intensities.reserve(capacity);
+    if (a.grid) {
+      cloud_.gridRows.reserve(capacity);
+      cloud_.gridCols.reserve(capacity);
+    }
+  }
+
+  void add(const glm::dvec3& p) {
+    if (firstPass_) {
+      lo_ = cloud_.positions.empty() ? p : glm::min(lo_, p);
+      hi_ = cloud_.positions.empty() ? p : glm::max(hi_, p);
+    }
+    cloud_.positions.push_back(glm::vec3(p - origin_));
+  }
+  void addColor(const glm::u8vec3& c) { cloud_.colors.push_back(c); }
+  void addIntensity(float v) { cloud_.intensities.push_back(v); }
+  void addCell(std::int32_t row, std::int32_t col) {
+    cloud_.gridRows.push_back(row);
+    cloud_.gridCols.push_back(col);
+  }
+  void dropNonFinite() { ++dropped_; }
+
+  /// Ends a pass. The first is read with origin 0; when the scan's bounds
+  /// call for another origin, floats read from floats are re-expressed in
+  /// place (exactly what PCL's path computes), while coordinates read from
+  /// doubles need a second pass, as float(p) lost what float(p - origin)
+  /// keeps. Returns true when that second pass must run.
+  bool endPass(bool coordinatesAreFloats) {
+    if (!firstPass_) return false;
+    firstPass_ = false;
+    if (cloud_.positions.empty()) return false;
+    const glm::dvec3 origin = chooseOrigin(lo_, hi_);
+    if (origin == glm::dvec3(0.0)) return false;
+    origin_ = origin;
+    if (!coordinatesAreFloats) {
+      cloud_.positions.clear();  // keeps the capacity
+      cloud_.colors.clear();
+      cloud_.intensities.clear();
+      cloud_.gridRows.clear();
+      cloud_.gridCols.clear();
+      dropped_ = 0;
+      return true;
+    }
+    for (glm::vec3& p : cloud_.positions) p = glm::vec3(glm::dvec3(p) - origin_);
+    return false;
+  }
+
+  void finish(const std::string& source, int gridWidth, int gridHeight) {
+    cloud_.origin = origin_;
+    cloud_.name = source;
+    cloud_.scans.push_back({source, cloud_.positions.size(), gridWidth, gridHeight, 0.0});
+  }
+
+  std::size_t dropped() const { return dropped_; }
+
+ private:
+  PointCloud& cloud_;
+  glm::dvec3 origin_{0.0};
+  glm::dvec3 lo_{0.0}, hi_{0.0};
+  bool firstPass_ = true;
+  std::size_t dropped_ = 0;
+};
+
+class ScanSink {
+ public:
+  explicit ScanSink(RawScan& scan) : scan_(scan) {}
+
+  /// The doubles, then the cloud they become.
+  static std::uint64_t bytesFor(std::uint64_t points, const SinkAttributes& a) {
+    return points * 24 + cloudBytes(points, a.color, a.intensity, a.grid);
+  }
+
+  void begin(std::uint64_t capacity, const SinkAttributes& a) {
+    scan_ = RawScan{};
+    scan_.xyz.reserve(capacity);
+    if (a.color) scan_.colors.reserve(capacity);
+    if (a.intensity) scan_.intensities.reserve(capacity);
+    if (a.grid) {
+      scan_.rows.reserve(capacity);
+      scan_.cols.reserve(capacity);
+    }
+  }
+  void add(const glm::dvec3& p) { scan_.xyz.push_back(p); }
+  void addColor(const glm::u8vec3& c) { scan_.colors.push_back(c); }
+  void addIntensity(float v) { scan_.intensities.push_back(v); }
+  void addCell(std::int32_t row, std::int32_t col) {
+    scan_.rows.push_back(row);
+    scan_.cols.push_back(col);
+  }
+  void dropNonFinite() { ++scan_.droppedNonFinite; }
+  bool endPass(bool /*coordinatesAreFloats*/) { return false; }
+  void finish(const std::string& source, int gridWidth, int gridHeight) {
+    scan_.source = source;
+    scan_.gridWidth = gridWidth;
+    scan_.gridHeight = gridHeight;
+  }
+
+ private:
+  RawScan& scan_;
+};
+
+/// The readers of fast_ply.cpp and fast_pcd.cpp, instantiated for both
+/// sinks: false when the file is not one they take (nothing read).
+template <class Sink>
+bool readPlyFast(const std::string& path, ReadContext& context, Sink& sink);
+template <class Sink>
+bool readPcdFast(const std::string& path, ReadContext& context, Sink& sink);
+
+}  // namespace pbpr::io
