@@ -3,8 +3,10 @@
 #include <pbpr/error.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 namespace pbpr::cli {
@@ -85,8 +87,37 @@ void addInputOptions(CLI::App& cmd, InputArgs& args) {
       ->capture_default_str();
 }
 
-PointCloud loadFromArgs(const InputArgs& args, LoadReport* reportOut, bool quiet) {
+std::function<void(const LoadProgress&)> loadProgressPrinter() {
+  // A load of a few seconds says nothing: lines start once a file has taken
+  // kQuiet seconds, then come at most every kQuiet seconds, and a last one
+  // gives the rate. Whole lines, not a redrawn bar: they read the same in a
+  // log as on a terminal.
+  constexpr double kQuiet = 2.0;
+  auto lastLine = std::make_shared<double>(-1.0);
+  return [lastLine](const LoadProgress& p) {
+    const double mb = 1e-6;
+    if (p.stage == "done") {
+      if (p.elapsedSeconds > kQuiet) {
+        std::fprintf(stderr, "loaded %s: %.0f MB in %.1f s (%.0f MB/s)\n", p.input.c_str(),
+                     static_cast<double>(p.bytesTotal) * mb, p.elapsedSeconds,
+                     static_cast<double>(p.bytesTotal) * mb / p.elapsedSeconds);
+      }
+      *lastLine = -1.0;
+      return;
+    }
+    if (p.elapsedSeconds <= kQuiet) return;
+    if (*lastLine >= 0.0 && p.elapsedSeconds - *lastLine < kQuiet) return;
+    *lastLine = p.elapsedSeconds;
+    const std::string stage = p.stage == "reading" ? std::string() : " (" + p.stage + ")";
+    std::fprintf(stderr, "loading %s%s: %.0f%% (%.0f of %.0f MB, %.1f s)\n", p.input.c_str(),
+                 stage.c_str(), 100.0 * p.fraction, static_cast<double>(p.bytesDone) * mb,
+                 static_cast<double>(p.bytesTotal) * mb, p.elapsedSeconds);
+  };
+}
+
+PointCloud loadFromArgs(const InputArgs& args, LoadReport* reportOut, bool quiet, bool progress) {
   LoadOptions options;
+  if (progress) options.progress = loadProgressPrinter();
   const DenoiseOptions steps = DenoiseOptions::parse(args.denoise);
   options.denoise = args.tuning;
   options.denoise.statisticalOutliers = steps.statisticalOutliers;

@@ -41,8 +41,16 @@ struct InputArgs {
 void addInputOptions(CLI::App& cmd, InputArgs& args);
 
 /// Loads the inputs as asked, printing warnings and what denoising did on
-/// stderr (unless quiet).
-PointCloud loadFromArgs(const InputArgs& args, LoadReport* report = nullptr, bool quiet = false);
+/// stderr (unless quiet) and, with `progress`, the progress of loads that
+/// take over 2 s (loadProgressPrinter). Nothing goes to stdout.
+PointCloud loadFromArgs(const InputArgs& args, LoadReport* report = nullptr, bool quiet = false,
+                        bool progress = true);
+
+/// LoadOptions::progress for the command line: on stderr, silent for the
+/// first 2 s of a file, then `loading FILE: 45% (110 of 240 MB, 2.1 s)` at
+/// most every 2 s, and `loaded FILE: 240 MB in 3.1 s (77 MB/s)` at the end
+/// of a load that took over 2 s.
+std::function<void(const LoadProgress&)> loadProgressPrinter();
 
 /// Runs `body`, mapping exceptions to exit codes and one "pbpr-batch: ..."
 /// line on stderr.

@@ -89,7 +89,8 @@ nlohmann::json vec3Json(const glm::dvec3& v) {
 
 int runInfo(const InfoArgs& args) {
   LoadReport report;
-  const PointCloud cloud = cli::loadFromArgs(args.input, &report, args.json);
+  // --json carries the warnings itself; progress still goes to stderr.
+  const PointCloud cloud = cli::loadFromArgs(args.input, &report, args.json, true);
   const Bounds b = cloud.bounds();
   const glm::dvec3 lo = cloud.origin + glm::dvec3(b.min);
   const glm::dvec3 hi = cloud.origin + glm::dvec3(b.max);
@@ -111,6 +112,7 @@ int runInfo(const InfoArgs& args) {
                              {"points", in.points},
                              {"scans", in.scans},
                              {"dropped_non_finite", in.droppedNonFinite},
+                             {"reader", in.reader},
                              {"ms", in.milliseconds}});
     }
     j["scan_details"] = nlohmann::json::array();
@@ -488,7 +490,7 @@ int runTurntable(RenderArgs args, const TurntableArgs& t) {
   if (!manifest.contains("frame_ms")) manifest["frame_ms"] = nlohmann::json::object();
   manifest["status"] = "running";
 
-  const PointCloud cloud = cli::loadFromArgs(args.input, nullptr, t.quiet);
+  const PointCloud cloud = cli::loadFromArgs(args.input, nullptr, t.quiet, !t.quiet);
   ContextOptions options;
   options.backend = cli::chosenBackend(args.backend);
   auto context = createContext(options);

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -91,6 +92,40 @@ std::vector<Case> catalogue() {
                write("identical.ply", kPlyAsciiHeader3 + "1 2 3\n1 2 3\n1 2 3\n"),
                "same position"});
   c.push_back({"0-byte PLY", write("zero.ply", ""), "empty"});
+  // PLY through the fast readers (binary, vertex-only ASCII)
+  const std::string binaryXyz =
+      "element vertex 4\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  c.push_back({"truncated big-endian binary PLY",
+               write("truncated_be.ply", "ply\nformat binary_big_endian 1.0\n" + binaryXyz +
+                                             floats({0, 0, 0, 1, 0, 0, 0, 1})),
+               "truncated"});
+  c.push_back({"binary PLY whose vertex count no file could hold",
+               write("huge_count.ply",
+                     "ply\nformat binary_little_endian 1.0\nelement vertex 999999999999\n"
+                     "property float x\nproperty float y\nproperty float z\nend_header\n" +
+                         std::string(1024, '\0')),
+               "truncated"});
+  c.push_back({"binary PLY with a property type nobody knows",
+               write("int128.ply",
+                     "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float "
+                     "x\nproperty float y\nproperty float z\nproperty int128 w\nend_header\n" +
+                         floats({0, 0, 0, 0, 0, 0, 0})),
+               "int128"});
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  c.push_back(
+      {"binary PLY with NaN coordinates only",
+       write("nan_binary.ply", "ply\nformat binary_little_endian 1.0\n" + binaryXyz +
+                                   floats({nan, 0, 0, 0, nan, 0, 0, 0, nan, nan, nan, nan})),
+       "NaN"});
+  c.push_back({"ASCII vertex PLY with a word among the numbers",
+               write("garbage.ply", kPlyAsciiHeader3 + "0 0 0\n0 garbage 1\n1 1 1\n"),
+               "garbage.ply:9"});
+  c.push_back({"ASCII vertex PLY with a short line",
+               write("short_line.ply", kPlyAsciiHeader3 + "0 0 0\n1 1\n1 1 1\n"),
+               "short_line.ply:9"});
+  c.push_back({"ASCII vertex PLY with a line of too many values",
+               write("long_line.ply", kPlyAsciiHeader3 + "0 0 0\n1 1 1\n1 1 1 1\n"),
+               "long_line.ply:10"});
   // PCD
   const std::string pcdHeader =
       "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
@@ -129,6 +164,24 @@ std::vector<Case> catalogue() {
                      "DATA ascii\n"),
                ""});
   c.push_back({"0-byte PCD", write("zero.pcd", ""), "empty"});
+  c.push_back({"binary PCD whose POINTS no file could hold",
+               write("huge_count.pcd",
+                     "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
+                     "100000000000\nHEIGHT 1\nPOINTS 100000000000\nDATA binary\n" +
+                         std::string(1024, '\0')),
+               "truncated"});
+  c.push_back({"truncated organized binary PCD",
+               write("truncated_organized.pcd",
+                     "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
+                     "2\nHEIGHT 2\nPOINTS 4\nDATA binary\n" +
+                         floats({0, 0, 0, 1, 1, 1, 2})),
+               "truncated"});
+  c.push_back({"binary PCD with NaN coordinates only",
+               write("nan_binary.pcd",
+                     "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
+                     "2\nHEIGHT 1\nPOINTS 2\nDATA binary\n" +
+                         floats({nan, 0, 0, 0, 0, nan})),
+               "NaN"});
   // Text
   c.push_back({"text with a word among the numbers", write("word.xyz", "0 0 0\n1 one 1\n"), ":2"});
   c.push_back({"text with a short line", write("short.xyz", "0 0 0\n1 1\n"), ":2"});
@@ -201,6 +254,41 @@ TEST(BadInput, RenderFailsCleanlyTooAndWritesNothing) {
     expectCleanFailure(c, runProcess({PBPR_BATCH_EXE, "render", c.path, "-o", out}, {}, 60.0));
     EXPECT_FALSE(fs::exists(out)) << "a failed render left " << out;
   }
+}
+
+TEST(BadInput, ACloudTooBigForMemoryFailsBeforeAllocating) {
+  // A sparse PLY whose header promises 4x the points MemAvailable holds (24
+  // bytes each: the cloud and its GPU copy): exit 1 with the sizes, never
+  // an out-of-memory kill. 4x, so that a broken check fails to allocate
+  // rather than swap the machine.
+  std::uint64_t availableKb = 0;
+  {
+    std::ifstream meminfo("/proc/meminfo");
+    for (std::string key; meminfo >> key;) {
+      if (key == "MemAvailable:") {
+        meminfo >> availableKb;
+        break;
+      }
+      meminfo.ignore(1 << 10, '\n');
+    }
+  }
+  if (availableKb == 0) GTEST_SKIP() << "no MemAvailable in /proc/meminfo";
+  const std::uint64_t points = 4 * availableKb * 1024 / 24;
+  const std::string path =
+      write("too_big.ply", "ply\nformat binary_little_endian 1.0\nelement vertex " +
+                               std::to_string(points) +
+                               "\nproperty float x\nproperty float y\nproperty float z\n"
+                               "end_header\n");
+  std::error_code ec;
+  fs::resize_file(path, fs::file_size(path) + points * 12, ec);
+  if (ec) GTEST_SKIP() << "cannot make a sparse file here: " << ec.message();
+  const Case c{"a cloud too big for memory", path, std::to_string(points) + " points need"};
+  expectCleanFailure(c, runProcess({PBPR_BATCH_EXE, "info", path}, {}, 60.0));
+  const ProcessResult r =
+      runProcess({PBPR_BATCH_EXE, "render", path, "-o", (dir() / "never.png").string()}, {}, 60.0);
+  expectCleanFailure(c, r);
+  EXPECT_NE(r.err.find("available"), std::string::npos) << r.err;
+  fs::remove(path);  // a file of twice the machine's memory, if only in name
 }
 
 TEST(BadInput, UnreadableFile) {

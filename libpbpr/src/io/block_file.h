@@ -5,12 +5,35 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 namespace pbpr::io {
 
 /// Bytes per block the fast readers ask for.
 inline constexpr std::size_t kReadBlockBytes = std::size_t(32) << 20;
+
+/// Asks the kernel to back [data, data + bytes) with huge pages where it
+/// can (Linux transparent huge pages in "madvise" mode). Filling a fresh
+/// array of hundreds of MB costs one page fault per 4 KB otherwise, which
+/// on a virtual machine took more time than decoding the points. Small
+/// arrays are left alone; harmless where huge pages are off.
+void adviseHugePages(const void* data, std::size_t bytes);
+
+/// An uninitialised buffer for blocks: read() fills it, so zeroing it first
+/// (as std::vector does) would only add a pass over 32 MB.
+class BlockBuffer {
+ public:
+  explicit BlockBuffer(std::size_t bytes) : data_(new char[bytes]), size_(bytes) {
+    adviseHugePages(data_.get(), bytes);
+  }
+  char* data() { return data_.get(); }
+  std::size_t size() const { return size_; }
+
+ private:
+  std::unique_ptr<char[]> data_;
+  std::size_t size_;
+};
 
 class BlockFile {
  public:

@@ -116,7 +116,7 @@ void readPass(const std::string& path, const PcdHeader& h, const PcdLayout& L,
   static_assert(!kHostBigEndian, "binary PCD is the writer's byte order: little endian here");
   const std::uint64_t total = h.dataOffset + h.points * L.stride;
   const std::uint64_t perBlock = std::max<std::uint64_t>(1, kReadBlockBytes / L.stride);
-  std::vector<char> block(static_cast<std::size_t>(std::min(h.points, perBlock) * L.stride));
+  BlockBuffer block(static_cast<std::size_t>(std::min(h.points, perBlock) * L.stride));
   BlockFile file(path, h.dataOffset);
   context.report(path, stage, h.dataOffset, total);
   for (std::uint64_t done = 0; done < h.points;) {

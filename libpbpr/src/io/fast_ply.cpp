@@ -169,7 +169,7 @@ void readBinaryPass(const std::string& path, const PlyHeader& h, const VertexLay
   const std::uint64_t total = h.dataOffset + count * L.stride;
   const bool swap = (h.format == PlyHeader::Format::BinaryBigEndian) != kHostBigEndian;
   const std::uint64_t perBlock = std::max<std::uint64_t>(1, kReadBlockBytes / L.stride);
-  std::vector<char> block(static_cast<std::size_t>(std::min(count, perBlock) * L.stride));
+  BlockBuffer block(static_cast<std::size_t>(std::min(count, perBlock) * L.stride));
   BlockFile file(path, h.dataOffset);
   context.report(path, stage, h.dataOffset, total);
   for (std::uint64_t done = 0; done < count;) {
@@ -226,7 +226,7 @@ class AsciiVertexParser {
   void run(const ReadContext& context, const char* stage) {
     lineNo_ = static_cast<std::uint64_t>(h_.headerLines);
     vertices_ = extraLines_ = firstExtraLine_ = 0;
-    std::vector<char> buf(kReadBlockBytes);
+    BlockBuffer buf(kReadBlockBytes);
     std::size_t have = 0;
     bool eof = false;
     BlockFile file(path_, h_.dataOffset);

@@ -9,11 +9,19 @@
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <string>
+#include <vector>
 
+#include "io/block_file.h"
 #include "io/fast_readers.h"
 #include "io/raw_scan.h"
 
 namespace pbpr::io {
+
+template <typename T>
+void reserve(std::vector<T>& v, std::uint64_t capacity) {
+  v.reserve(static_cast<std::size_t>(capacity));
+  adviseHugePages(v.data(), v.capacity() * sizeof(T));
+}
 
 struct SinkAttributes {
   bool color = false;
@@ -34,12 +42,12 @@ class CloudSink {
   /// header count.
   void begin(std::uint64_t capacity, const SinkAttributes& a) {
     cloud_ = PointCloud{};
-    cloud_.positions.reserve(capacity);
-    if (a.color) cloud_.colors.reserve(capacity);
-    if (a.intensity) cloud_.intensities.reserve(capacity);
+    reserve(cloud_.positions, capacity);
+    if (a.color) reserve(cloud_.colors, capacity);
+    if (a.intensity) reserve(cloud_.intensities, capacity);
     if (a.grid) {
-      cloud_.gridRows.reserve(capacity);
-      cloud_.gridCols.reserve(capacity);
+      reserve(cloud_.gridRows, capacity);
+      reserve(cloud_.gridCols, capacity);
     }
   }
 
@@ -110,12 +118,12 @@ class ScanSink {
 
   void begin(std::uint64_t capacity, const SinkAttributes& a) {
     scan_ = RawScan{};
-    scan_.xyz.reserve(capacity);
-    if (a.color) scan_.colors.reserve(capacity);
-    if (a.intensity) scan_.intensities.reserve(capacity);
+    reserve(scan_.xyz, capacity);
+    if (a.color) reserve(scan_.colors, capacity);
+    if (a.intensity) reserve(scan_.intensities, capacity);
     if (a.grid) {
-      scan_.rows.reserve(capacity);
-      scan_.cols.reserve(capacity);
+      reserve(scan_.rows, capacity);
+      reserve(scan_.cols, capacity);
     }
   }
   void add(const glm::dvec3& p) { scan_.xyz.push_back(p); }
