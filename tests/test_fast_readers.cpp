@@ -341,6 +341,27 @@ TEST(FastPly, LargeCoordinatesGetTheSameOriginAsPclsPath) {
   }
 }
 
+TEST(FastPly, ConfScansAreReadFastInDoubleAndAgreeWithPcl) {
+  // A .conf transforms each scan in double before the origin is chosen:
+  // the fast reader fills a RawScan there, and must agree with PCL's.
+  const std::vector<Prop> props = {{"double", "x"},  {"double", "y"},    {"double", "z"},
+                                   {"uchar", "red"}, {"uchar", "green"}, {"uchar", "blue"}};
+  write("conf_a.ply", ply(Format::BigEndian, props, rowsFor(props, 700, 3)));
+  write("conf_b.ply", ply(Format::LittleEndian, props, rowsFor(props, 500, 4)));
+  const std::string conf = write("scans.conf",
+                                 "bmesh conf_a.ply 1000 2000 3000 0 0 0.3826834 0.9238795\n"
+                                 "bmesh conf_b.ply 1000.5 2000 3000 0.5 0.5 0.5 0.5\n");
+  const Loaded fast = load(conf, true);
+  const Loaded pcl = load(conf, false);
+  EXPECT_EQ(fast.report.inputs[0].reader, "fast binary PLY (big endian), fast binary PLY");
+  EXPECT_EQ(pcl.report.inputs[0].reader, "PCL PLYReader");
+  ASSERT_EQ(fast.cloud.scanCount(), 2u);
+  EXPECT_EQ(fast.cloud.origin, pcl.cloud.origin);
+  EXPECT_EQ(fast.cloud.positions, pcl.cloud.positions);
+  EXPECT_EQ(fast.cloud.colors, pcl.cloud.colors);
+  EXPECT_EQ(fast.cloud.scanIds, pcl.cloud.scanIds);
+}
+
 TEST(FastPly, TrailingBytesAreAWarningNamingThem) {
   const std::vector<Prop> props = {{"float", "x"}, {"float", "y"}, {"float", "z"}};
   const std::string path =

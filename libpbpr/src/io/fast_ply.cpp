@@ -136,20 +136,32 @@ SinkAttributes attributesOf(const VertexLayout& L) {
 
 // --- binary ------------------------------------------------------------------
 
-template <bool Swap, class Sink>
+// The common layouts (float x y z, uchar colour) are their own
+// instantiations: loads of a known type instead of a switch per value.
+template <bool Swap, bool FloatXyz, bool ByteColor, class Sink>
 void decodeBinary(const char* data, std::size_t count, const VertexLayout& L, Sink& sink) {
   const bool color = L.color != ChannelKind::None;
   for (std::size_t i = 0; i < count; ++i) {
     const char* v = data + i * L.stride;
-    const glm::dvec3 p(loadAsDouble<Swap>(v + L.x.offset, L.x.type),
-                       loadAsDouble<Swap>(v + L.y.offset, L.y.type),
-                       loadAsDouble<Swap>(v + L.z.offset, L.z.type));
+    glm::dvec3 p;
+    if constexpr (FloatXyz) {
+      p = glm::dvec3(loadRaw<float, Swap>(v + L.x.offset), loadRaw<float, Swap>(v + L.y.offset),
+                     loadRaw<float, Swap>(v + L.z.offset));
+    } else {
+      p = glm::dvec3(loadAsDouble<Swap>(v + L.x.offset, L.x.type),
+                     loadAsDouble<Swap>(v + L.y.offset, L.y.type),
+                     loadAsDouble<Swap>(v + L.z.offset, L.z.type));
+    }
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
       sink.dropNonFinite();
       continue;
     }
     sink.add(p);
-    if (color) {
+    if constexpr (ByteColor) {
+      sink.addColor(glm::u8vec3(static_cast<std::uint8_t>(v[L.red.offset]),
+                                static_cast<std::uint8_t>(v[L.green.offset]),
+                                static_cast<std::uint8_t>(v[L.blue.offset])));
+    } else if (color) {
       sink.addColor(
           glm::u8vec3(channelTo8Bit(loadAsDouble<Swap>(v + L.red.offset, L.red.type), L.color),
                       channelTo8Bit(loadAsDouble<Swap>(v + L.green.offset, L.green.type), L.color),
@@ -160,6 +172,17 @@ void decodeBinary(const char* data, std::size_t count, const VertexLayout& L, Si
           static_cast<float>(loadAsDouble<Swap>(v + L.intensity->offset, L.intensity->type)));
     }
   }
+}
+
+template <bool Swap, class Sink>
+void decodeBinary(const char* data, std::size_t count, const VertexLayout& L, Sink& sink) {
+  const bool byteColor = L.color == ChannelKind::UInt8;
+  if (L.floatCoordinates) {
+    if (byteColor) return decodeBinary<Swap, true, true>(data, count, L, sink);
+    return decodeBinary<Swap, true, false>(data, count, L, sink);
+  }
+  if (byteColor) return decodeBinary<Swap, false, true>(data, count, L, sink);
+  decodeBinary<Swap, false, false>(data, count, L, sink);
 }
 
 template <class Sink>

@@ -92,7 +92,8 @@ io::ReadContext contextFor(const LoadOptions& options, std::vector<std::string>&
 void finishFile(const std::string& path, const io::ReadContext& context, LoadReport::Input& info) {
   const std::uint64_t total = context.bytesTotal;
   context.report(path, "done", total, total);
-  if (info.reader.find(context.reader) == std::string::npos)
+  // A .conf lists each reader of its scans once.
+  if ((", " + info.reader + ", ").find(", " + context.reader + ", ") == std::string::npos)
     info.reader += (info.reader.empty() ? "" : ", ") + context.reader;
 }
 

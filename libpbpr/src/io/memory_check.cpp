@@ -74,7 +74,7 @@ void checkMemory(const std::string& path, std::uint64_t points, std::uint64_t by
   if (available == 0 || bytesNeeded <= available) return;
   throw Error(path + ": " + std::to_string(points) + " points need about " +
               gigabytes(bytesNeeded) + " of memory (" + std::to_string(bytesNeeded) +
-              " bytes for the cloud and its GPU copy), but only " + gigabytes(available) + " (" +
+              " bytes, with the renderer's copy), but only " + gigabytes(available) + " (" +
               std::to_string(available) +
               " bytes) are available: free memory, or load a subsampled file");
 }
