@@ -6,7 +6,9 @@
 // text XYZ[RGB] (.xyz .txt .pts .csv), the vertices of OBJ files, and
 // Stanford .conf alignment files (`bmesh FILE tx ty tz qx qy qz qw` lines,
 // world = R(q)^T p + t, paths relative to the .conf). Several inputs are
-// merged, each file a scan.
+// merged, each file a scan. Binary PLY, vertex-only ASCII PLY and binary
+// PCD are read by libpbpr's own readers, in blocks straight into the cloud;
+// the rest through PCL (docs/input.md, "Big files").
 
 #include <pbpr/denoise.h>
 #include <pbpr/point_cloud.h>
