@@ -170,6 +170,11 @@ std::vector<Case> catalogue() {
                      "100000000000\nHEIGHT 1\nPOINTS 100000000000\nDATA binary\n" +
                          std::string(1024, '\0')),
                "truncated"});
+  c.push_back({"ascii PCD whose POINTS no file could hold",
+               write("huge_count_ascii.pcd",
+                     "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
+                     "1000000000\nHEIGHT 1\nPOINTS 1000000000\nDATA ascii\n0 0 0\n1 1 1\n"),
+               "truncated"});
   c.push_back({"truncated organized binary PCD",
                write("truncated_organized.pcd",
                      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "

@@ -163,6 +163,18 @@ PcdHeader checkPcdFile(const std::string& path) {
                    " bytes need " + std::to_string(dataBytes) + " bytes, the file has " +
                    std::to_string(remaining));
   }
+  if (data == "ascii" && points > 0) {
+    // Every value takes a character and a separator at least: a count
+    // beyond that is not in the file (and PCL would allocate it first).
+    std::uint64_t values = 0;
+    for (std::uint64_t c : counts) values += c;
+    if (values > 0 && points > (remaining + 1) / (2 * values)) {
+      fail(path, "truncated: " + std::to_string(points) + " points of " + std::to_string(values) +
+                     " values need at least " + std::to_string(points) + " x " +
+                     std::to_string(2 * values) + " bytes of text, the file has " +
+                     std::to_string(remaining));
+    }
+  }
   if (dataBytes > (std::uint64_t(1) << 34)) fail(path, "the data would take more than 16 GiB");
   if (data == "binary_compressed") {
     std::uint32_t sizesWord[2] = {0, 0};
