@@ -1,9 +1,14 @@
 # pbpr-bench: the paper's timing table (E-IBPR pass one) on this machine, and
 # pbpr-microbench: Google Benchmark timings of library functions without GL.
-# Neither is part of the test suite; bench_smoke only proves pbpr-bench runs.
-add_executable(pbpr-bench main.cpp)
-target_link_libraries(pbpr-bench PRIVATE pbpr::pbpr CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(pbpr-bench PRIVATE PBPR_BENCH_DATA_DIR="${PBPR_DATA_DIR}")
+# Neither is part of the test suite; bench_smoke only proves pbpr-bench runs,
+# bench_scale_smoke that a scale row (a child process) reports its figures.
+add_executable(pbpr-bench main.cpp scale.cpp plot.cpp)
+target_link_libraries(pbpr-bench PRIVATE pbpr::pbpr CLI11::CLI11 nlohmann_json::nlohmann_json
+                                         opencv_imgproc)
+# The --scale-file PLY (300 MB at 20 M points) lives in the build tree, where
+# later runs find it.
+target_compile_definitions(pbpr-bench PRIVATE PBPR_BENCH_DATA_DIR="${PBPR_DATA_DIR}"
+                                              PBPR_BENCH_SCRATCH_DIR="${PROJECT_BINARY_DIR}/bench-scratch")
 pbpr_warnings(pbpr-bench)
 install(TARGETS pbpr-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -21,4 +26,9 @@ if(PBPR_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "\"rows\""
     LABELS gl
     TIMEOUT 300)
+  # One tiny scale row, measured in its child process (about 3 s here).
+  add_test(NAME bench_scale_smoke
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:pbpr-bench>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/scale_smoke.cmake)
+  set_tests_properties(bench_scale_smoke PROPERTIES LABELS gl TIMEOUT 60)
 endif()

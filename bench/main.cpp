@@ -2,6 +2,8 @@
 //
 //   pbpr-bench [INPUT...] [--data-dir DIR] [--no-data] [--width 512] [--height 512]
 //              [--s 2.72] [--frames 20] [--warmup 3] [--backend auto|egl|osmesa] [--json]
+//              [--scale LIST [--scale-raster]] [--scale-file] [--scale-only] [--plot FILE.png]
+//              [--save-frames DIR]
 //
 // For each model (builtin:scene, the Stanford bunny from DIR/bunny_scans/bun.conf
 // when present, then every INPUT) it renders pass one of the paper (E-IBPR,
@@ -10,15 +12,21 @@
 // point path and on the compute point path (when the context has GL 4.3),
 // the mesh-only surface and the plain splat baseline on the best path.
 //
+// Scale rows (--scale 1M,5M,20M, --scale-file; scale.h): builtin:dense:N,
+// painterly, each in a child process of its own: the median frame, the
+// first frame from the child's start, the peak RSS.
+//
 // Exit codes: 0 success, 1 runtime or input-data error (no GL context, an
 // unreadable input), 2 usage error. Progress and notes go to stderr; stdout
 // carries only the table (or, with --json, one JSON object).
 
+#include <pbpr/builtin.h>
 #include <pbpr/camera.h>
 #include <pbpr/coherence.h>
 #include <pbpr/context.h>
 #include <pbpr/eibpr.h>
 #include <pbpr/error.h>
+#include <pbpr/image_io.h>
 #include <pbpr/io.h>
 #include <pbpr/point_cloud.h>
 #include <pbpr/renderer.h>
@@ -29,8 +37,10 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -41,16 +51,25 @@
 #include <thread>
 #include <vector>
 
+#include "common.h"
+#include "plot.h"
+#include "scale.h"
+
 #ifndef PBPR_BENCH_DATA_DIR
 #define PBPR_BENCH_DATA_DIR ""
+#endif
+#ifndef PBPR_BENCH_SCRATCH_DIR
+#define PBPR_BENCH_SCRATCH_DIR "/tmp"
 #endif
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitRuntime = 1;
-constexpr int kExitUsage = 2;
-constexpr const char* kProgram = "pbpr-bench";
+using pbpr::bench::kExitOk;
+using pbpr::bench::kExitRuntime;
+using pbpr::bench::kExitUsage;
+using pbpr::bench::kProgram;
+using pbpr::bench::median;
+using pbpr::bench::turntableCamera;
 
 // The paper's timing table: 512 x 512, Pentium 4 3.2 GHz, software
 // rendering. `match` holds lower-case substrings of a model name that mean
@@ -96,7 +115,72 @@ struct Args {
   int coherenceFrames = 36;  ///< turntable frames of the coherence measurement; 0: skip it
   std::string backend;
   bool json = false;
+
+  // Scale rows (scale.h), each in a child process.
+  std::string scale;  ///< --scale LIST of point counts, e.g. 1M,5M,20M
+  bool scaleRaster = false;
+  bool scaleFile = false;
+  std::string scaleFilePoints = "20M";
+  std::string scratchDir = PBPR_BENCH_SCRATCH_DIR;  ///< where the --scale-file PLY is kept
+  int scaleFrames = 0;                              ///< timed frames of a scale row; 0: --frames
+  bool scaleOnly = false;
+  bool scaleForce = false;
+  std::string saveFrames;  ///< folder for the scale rows' first frames
+  std::string plot;        ///< PNG of frame time against points
 };
+
+/// The scale work asked for, checked before anything is measured.
+struct ScalePlan {
+  std::vector<std::size_t> sizes;  ///< ascending, no repeats
+  std::vector<pbpr::PointPath> paths;
+  std::size_t filePoints = 0;  ///< 0: no --scale-file
+  std::string saveDir;         ///< empty: frames not saved
+};
+
+ScalePlan planScale(const Args& args) {
+  ScalePlan plan;
+  std::string item;
+  std::istringstream list(args.scale);
+  while (std::getline(list, item, ',')) {
+    if (item.empty()) continue;
+    plan.sizes.push_back(pbpr::parsePointCount(item, "--scale " + item));
+  }
+  if (!args.scale.empty() && plan.sizes.empty())
+    throw pbpr::UsageError("--scale '" + args.scale +
+                           "': no point counts (e.g. --scale 1M,5M,20M)");
+  std::sort(plan.sizes.begin(), plan.sizes.end());
+  plan.sizes.erase(std::unique(plan.sizes.begin(), plan.sizes.end()), plan.sizes.end());
+  plan.paths.push_back(pbpr::PointPath::Compute);
+  if (args.scaleRaster) plan.paths.push_back(pbpr::PointPath::Raster);
+  if (args.scaleRaster && plan.sizes.empty())
+    throw pbpr::UsageError("--scale-raster adds raster rows to --scale: give --scale LIST too");
+  if (args.scaleFile) {
+    plan.filePoints =
+        pbpr::parsePointCount(args.scaleFilePoints, "--scale-file-points " + args.scaleFilePoints);
+  }
+  if (args.scaleOnly && plan.sizes.empty() && !args.scaleFile)
+    throw pbpr::UsageError("--scale-only needs --scale LIST or --scale-file");
+  if (!args.plot.empty()) {
+    if (plan.sizes.empty()) throw pbpr::UsageError("--plot draws the --scale rows: give --scale");
+    pbpr::checkImageOutputPath(args.plot);
+  }
+  if (!args.saveFrames.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(args.saveFrames, ec);
+    if (!std::filesystem::is_directory(args.saveFrames, ec))
+      throw pbpr::Error(args.saveFrames + ": cannot make the folder for --save-frames");
+    plan.saveDir = args.saveFrames;
+  }
+  return plan;
+}
+
+/// 20000000 -> "20M", 500000 -> "500k", 1234567 -> "1234567".
+std::string shortCount(std::size_t n) {
+  if (n >= 1000000000 && n % 1000000000 == 0) return std::to_string(n / 1000000000) + "G";
+  if (n >= 1000000 && n % 1000000 == 0) return std::to_string(n / 1000000) + "M";
+  if (n >= 1000 && n % 1000 == 0) return std::to_string(n / 1000) + "k";
+  return std::to_string(n);
+}
 
 struct Model {
   std::string name;
@@ -120,16 +204,35 @@ struct Row {
   std::vector<std::pair<std::string, double>> passes;  ///< name -> median ms, in pass order
   pbpr::FrameStats stats;                              ///< of the last timed frame
   int frames = 0;
+  /// model: measured in this process; scale (builtin:dense:N), file (the
+  /// --scale-file PLY) and end-to-end (the bunny's whole render): each in a
+  /// child process, whose figures `child` holds.
+  std::string kind = "model";
+  bool timed = true;  ///< has timed frames; false: the first frame only
+  std::optional<pbpr::bench::ChildResult> child;
 };
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const std::size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
-  const double upper = v[mid];
-  if (v.size() % 2 == 1) return upper;
-  const double lower = *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid));
-  return 0.5 * (lower + upper);
+Row rowFromChild(const std::string& model, const std::string& kind,
+                 const pbpr::bench::ChildResult& c, bool timed) {
+  Row row;
+  row.model = model;
+  row.kind = kind;
+  row.points = c.points;
+  row.effect = "painterly";
+  row.surface = pbpr::SurfaceMode::Hybrid;
+  row.path = c.pathRan;
+  row.medianMs = c.medianMs;
+  row.passes = c.passes;
+  row.frames = c.frames;
+  row.timed = timed;
+  row.stats.pointPath = c.pathRan;
+  row.stats.bufferRatio = c.bufferRatio;
+  row.stats.bufferWidth = c.bufferWidth;
+  row.stats.bufferHeight = c.bufferHeight;
+  row.stats.gamma = c.gamma;
+  row.stats.pointDraws = c.pointDraws;
+  row.child = c;
+  return row;
 }
 
 double rounded(double v, double step = 1e-3) {
@@ -149,16 +252,6 @@ std::string utcNow() {
   std::ostringstream out;
   out << std::put_time(&tm, "%Y-%m-%dT%H:%M:%SZ");
   return out.str();
-}
-
-// A turntable around +y through the bounding sphere's centre, at the default
-// framing distance: frame i of n looks from 360 i / n degrees.
-pbpr::Camera turntableCamera(const pbpr::BoundingSphere& sphere, float aspect, int i, int n) {
-  const float angle = glm::radians(360.0f * static_cast<float>(i) / static_cast<float>(n));
-  // The default framing looks along -z; rotate that direction about +y.
-  const glm::vec3 direction(-std::sin(angle), 0.0f, -std::cos(angle));
-  return pbpr::Camera::framing(sphere.centre, sphere.radius, aspect, 40.0f, direction,
-                               glm::vec3(0.0f, 1.0f, 0.0f));
 }
 
 // Renders warm-up frames (untimed) then `frames` timed frames of one row.
@@ -231,21 +324,25 @@ std::optional<Row> measureRow(pbpr::Renderer& renderer, const Model& model, std:
   return row;
 }
 
-std::vector<Model> modelsFrom(const Args& args) {
-  std::vector<Model> models{{"builtin:scene", "builtin:scene"}};
+/// DIR/bunny_scans/bun.conf, or nothing (with a note) when it is not there
+/// or --no-data says not to use it.
+std::optional<std::string> bunnyConf(const Args& args) {
   if (args.noData) {
     std::cerr << kProgram << ": --no-data: not measuring the bunny\n";
-  } else {
-    const std::filesystem::path conf =
-        (std::filesystem::path(args.dataDir) / "bunny_scans" / "bun.conf").lexically_normal();
-    std::error_code ec;
-    if (!args.dataDir.empty() && std::filesystem::is_regular_file(conf, ec)) {
-      models.push_back({"bunny", conf.string()});
-    } else {
-      std::cerr << kProgram << ": no bunny at " << conf.string()
-                << " (give --data-dir DIR with bunny_scans/bun.conf): skipped\n";
-    }
+    return std::nullopt;
   }
+  const std::filesystem::path conf =
+      (std::filesystem::path(args.dataDir) / "bunny_scans" / "bun.conf").lexically_normal();
+  std::error_code ec;
+  if (!args.dataDir.empty() && std::filesystem::is_regular_file(conf, ec)) return conf.string();
+  std::cerr << kProgram << ": no bunny at " << conf.string()
+            << " (give --data-dir DIR with bunny_scans/bun.conf): skipped\n";
+  return std::nullopt;
+}
+
+std::vector<Model> modelsFrom(const Args& args) {
+  std::vector<Model> models{{"builtin:scene", "builtin:scene"}};
+  if (const std::optional<std::string> conf = bunnyConf(args)) models.push_back({"bunny", *conf});
   for (const std::string& input : args.inputs) models.push_back({input, input});
   return models;
 }
@@ -267,7 +364,25 @@ nlohmann::json rowJson(const Row& r, const Args& args) {
                       {"point_draws", r.stats.pointDraws},
                       {"buffer", {r.stats.bufferWidth, r.stats.bufferHeight}},
                       {"gamma", r.stats.gamma},
-                      {"frames", r.frames}};
+                      {"frames", r.frames},
+                      {"kind", r.kind}};
+  if (!r.timed) {
+    j["median_ms"] = nullptr;  // the first frame only
+    j["fps"] = nullptr;
+  }
+  if (r.child) {
+    const pbpr::bench::ChildResult& c = *r.child;
+    j["first_frame_ms"] = rounded(c.firstFrameMs);
+    j["peak_rss_mb"] = rounded(c.peakRssMb, 0.1);
+    j["start_ms"] = rounded(c.startMs);
+    j["load_ms"] = rounded(c.loadMs);
+    j["setup_ms"] = rounded(c.setupMs);
+    j["first_render_ms"] = rounded(c.firstRenderMs);
+    j["wall_ms"] = rounded(c.wallMs);
+    j["coverage"] = rounded(c.coverage, 1e-4);
+    j["blank"] = c.blank();
+    j["sampling_interval"] = c.samplingInterval;
+  }
   if (const PaperFigure* p = paperFigureFor(r.model); p && r.medianMs > 0.0) {
     j["paper"] = {{"model", p->model},
                   {"normal_s", p->normalSeconds},
@@ -378,91 +493,322 @@ void printTable(const std::vector<Row>& rows, const Args& args, std::ostream& ou
                                      "effect", "surface", "path", "median ms"};
   for (const std::string& name : passNames) header.push_back(name);
   header.push_back("fps");
+  // The child rows' own figures, when there are any.
+  const bool children =
+      std::any_of(rows.begin(), rows.end(), [](const Row& r) { return r.child.has_value(); });
+  if (children) {
+    for (const char* h : {"first ms", "peak MB", "note"}) header.push_back(h);
+  }
   std::vector<std::vector<std::string>> cells{header};
   for (const Row& r : rows) {
-    std::vector<std::string> c = {r.model,
+    const std::string model = r.kind == "end-to-end" ? r.model + " (end to end)" : r.model;
+    std::vector<std::string> c = {model,
                                   std::to_string(r.points),
                                   fixed(r.stats.bufferRatio, 2),
                                   std::to_string(args.width) + "x" + std::to_string(args.height),
                                   r.effect,
                                   std::string(pbpr::toString(r.surface)),
                                   std::string(pbpr::toString(r.path)),
-                                  fixed(r.medianMs, 1)};
+                                  r.timed ? fixed(r.medianMs, 1) : "-"};
     for (const std::string& name : passNames) {
       auto it = std::find_if(r.passes.begin(), r.passes.end(),
                              [&](const auto& p) { return p.first == name; });
       c.push_back(it == r.passes.end() ? "-" : fixed(it->second, 1));
     }
     c.push_back(r.medianMs > 0.0 ? fixed(1000.0 / r.medianMs, 1) : "-");
+    if (children) {
+      c.push_back(r.child ? fixed(r.child->firstFrameMs, 0) : "-");
+      c.push_back(r.child ? fixed(r.child->peakRssMb, 0) : "-");
+      c.push_back(!r.child            ? ""
+                  : r.child->blank()  ? "BLANK: nothing drawn"
+                  : r.kind == "scale" ? ""
+                                      : "first frame only");
+    }
     cells.push_back(std::move(c));
   }
   std::vector<std::size_t> widths(header.size(), 0);
   for (const auto& c : cells) {
     for (std::size_t i = 0; i < c.size(); ++i) widths[i] = std::max(widths[i], c[i].size());
   }
-  // Text columns (model .. path) left-aligned, numbers right-aligned.
+  // Text columns (model .. path, note) left-aligned, numbers right-aligned.
   const std::size_t firstNumeric = 7;
   for (const auto& c : cells) {
     std::string line;
     for (std::size_t i = 0; i < c.size(); ++i) {
       const std::string pad(widths[i] - c[i].size(), ' ');
-      const bool text = i < firstNumeric && i != 1 && i != 2;
+      const bool text = (i < firstNumeric && i != 1 && i != 2) || (children && i + 1 == c.size());
       line += text ? c[i] + pad : pad + c[i];
       if (i + 1 < c.size()) line += "  ";
     }
     while (!line.empty() && line.back() == ' ') line.pop_back();
     out << line << "\n";
   }
-  out << "(times in ms: medians over " << args.frames << " turntable frames after " << args.warmup
-      << " warm-up frame(s) per row; passes timed with glFinish)\n";
+  if (std::any_of(rows.begin(), rows.end(), [](const Row& r) { return r.kind == "model"; })) {
+    out << "(times in ms: medians over " << args.frames << " turntable frames after " << args.warmup
+        << " warm-up frame(s) per row; passes timed with glFinish)\n";
+  }
+  if (children) {
+    const int scaleFrames = args.scaleFrames > 0 ? args.scaleFrames : args.frames;
+    out << "(scale, file and end-to-end rows: each a child process; painterly, " << scaleFrames
+        << " timed frames after " << std::max(args.warmup, 1)
+        << " warm-up frame(s) for the scale rows; first ms = from the child's start to the first "
+           "painterly frame: start-up, load or generation, GL context, upload, the frame; peak "
+           "MB = the child's peak RSS)\n";
+  }
+}
+
+// What the scale part found besides its rows.
+struct ScaleReport {
+  std::vector<std::string> errors;   ///< children that failed: the run exits 1
+  std::vector<std::string> skipped;  ///< rows not measured, with why (path missing, memory)
+  std::string plyPath;               ///< the --scale-file PLY
+  std::optional<pbpr::bench::ChildResult> file, bunny;  ///< the first-frame comparison
+};
+
+/// True when `path` holds the binary PLY writePointCloudPly makes for
+/// builtin:dense:N (checked by its header and size), so it can be reused.
+bool plyIsDense(const std::string& path, std::size_t points) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  std::ifstream in(path, std::ios::binary);
+  std::string line, header;
+  while (std::getline(in, line) && header.size() < 4096) {
+    header += line + "\n";
+    if (line == "end_header") break;
+  }
+  const bool ok =
+      header.find("format binary_little_endian 1.0\n") != std::string::npos &&
+      header.find("element vertex " + std::to_string(points) + "\n") != std::string::npos &&
+      header.find("property float x\n") != std::string::npos &&
+      header.find("property uchar red\n") != std::string::npos &&
+      header.find("intensity") == std::string::npos && line == "end_header";
+  return ok && std::filesystem::file_size(path, ec) == header.size() + points * 15;
+}
+
+/// The PLY of builtin:dense:N under the scratch folder, written once
+/// (writePointCloudPly) and reused by later runs.
+std::string densePly(const Args& args, std::size_t points) {
+  std::error_code ec;
+  std::filesystem::create_directories(args.scratchDir, ec);
+  const std::string path =
+      (std::filesystem::path(args.scratchDir) / ("dense-" + shortCount(points) + ".ply")).string();
+  if (plyIsDense(path, points)) {
+    std::cerr << kProgram << ": reusing " << path << "\n";
+    return path;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::cerr << kProgram << ": writing builtin:dense:" << shortCount(points) << " to " << path
+            << " (once; later runs reuse it)\n";
+  pbpr::DenseSurfaceOptions o;
+  o.points = points;
+  pbpr::writePointCloudPly(path, pbpr::makeDenseSurface(o));
+  std::cerr << kProgram << ": wrote " << path << " in "
+            << fixed(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                     1)
+            << " s\n";
+  return path;
+}
+
+// The scale rows, the --scale-file row and the bunny's end-to-end row, each
+// measured in a child process.
+ScaleReport measureScale(const Args& args, const ScalePlan& plan, std::vector<Row>& rows) {
+  ScaleReport report;
+  pbpr::bench::FrameSettings fs;
+  fs.width = args.width;
+  fs.height = args.height;
+  fs.s = args.s;
+  fs.frames = args.scaleFrames > 0 ? args.scaleFrames : args.frames;
+  fs.warmup = args.warmup;
+  fs.backend = args.backend;
+  const auto framePath = [&](const std::string& name) {
+    return plan.saveDir.empty() ? std::string()
+                                : (std::filesystem::path(plan.saveDir) / (name + ".png")).string();
+  };
+  // Memory a child will need: a fixed part plus a cost per point, learnt
+  // from the largest row so far (about 150 B a point today, design.md). A
+  // row that would not fit in what the machine has free is not started
+  // (unless --scale-force): the machine is shared.
+  double fixedMb = 300.0, perPointBytes = 160.0;
+  const auto fits = [&](std::size_t points, const std::string& label) {
+    const double needMb = fixedMb + perPointBytes * static_cast<double>(points) / 1e6;
+    const std::optional<double> freeMb = pbpr::bench::availableMemoryMb();
+    if (args.scaleForce || !freeMb || needMb < 0.9 * *freeMb) return true;
+    const std::string why = label + ": needs about " + fixed(needMb / 1000.0, 1) + " GB, " +
+                            fixed(*freeMb / 1000.0, 1) +
+                            " GB is available: not started (--scale-force starts it anyway)";
+    std::cerr << kProgram << ": " << why << "\n";
+    report.skipped.push_back(why);
+    return false;
+  };
+  const auto run =
+      [&](const pbpr::bench::ChildSpec& spec) -> std::optional<pbpr::bench::ChildResult> {
+    std::cerr << kProgram << ": " << spec.label << ": child process\n";
+    pbpr::bench::ChildResult c = pbpr::bench::runChild(spec, fs);
+    if (c.ok) {
+      if (c.points > 1000000 && c.peakRssMb > fixedMb)
+        perPointBytes = (c.peakRssMb - fixedMb) * 1e6 / static_cast<double>(c.points);
+      if (c.blank()) {
+        std::cerr << kProgram << ": warning: " << spec.label
+                  << ": the first frame is blank (pass one drew no surface)\n";
+      }
+      return c;
+    }
+    const std::string why = spec.label + ": " + c.error;
+    std::cerr << kProgram << ": " << (c.skipped ? "skipped " : "failed: ") << why << "\n";
+    (c.skipped ? report.skipped : report.errors).push_back(why);
+    return std::nullopt;
+  };
+
+  for (const std::size_t n : plan.sizes) {
+    for (const pbpr::PointPath path : plan.paths) {
+      const std::string model = "builtin:dense:" + shortCount(n);
+      const std::string pathName(pbpr::toString(path));
+      if (!fits(n, model + " " + pathName)) continue;
+      pbpr::bench::ChildSpec spec;
+      spec.input = model;
+      spec.label = model + " " + pathName;
+      spec.path = path;
+      spec.timedFrames = true;
+      spec.saveFrame = framePath("scale-dense-" + shortCount(n) + "-" + pathName);
+      if (auto c = run(spec)) rows.push_back(rowFromChild(model, "scale", *c, true));
+    }
+  }
+
+  if (plan.filePoints > 0) {
+    // "The first frame of 20 M points from a binary PLY at most 5x the
+    // bunny's whole render": both through the same child, on the path a
+    // user's command gets (auto), one after the other.
+    if (const std::optional<std::string> conf = bunnyConf(args)) {
+      pbpr::bench::ChildSpec spec;
+      spec.input = *conf;
+      spec.label = "bunny end to end";
+      spec.timedFrames = false;
+      spec.saveFrame = framePath("bunny-first");
+      if (auto c = run(spec)) {
+        rows.push_back(rowFromChild("bunny", "end-to-end", *c, false));
+        report.bunny = c;
+      }
+    }
+    report.plyPath = densePly(args, plan.filePoints);
+    const std::string name = std::filesystem::path(report.plyPath).filename().string();
+    if (fits(plan.filePoints, name)) {
+      pbpr::bench::ChildSpec spec;
+      spec.input = report.plyPath;
+      spec.label = name;
+      spec.timedFrames = false;
+      spec.saveFrame = framePath("file-" + std::filesystem::path(name).stem().string());
+      if (auto c = run(spec)) {
+        rows.push_back(rowFromChild(name, "file", *c, false));
+        report.file = c;
+      }
+    }
+  }
+  return report;
+}
+
+/// The scale rows as lines on the plot: per path, the median frame (solid)
+/// and the first frame from the start (dashed).
+void writePlot(const Args& args, const ScalePlan& plan, const std::vector<Row>& rows,
+               const pbpr::GlInfo& info) {
+  using pbpr::bench::PlotPoint;
+  using pbpr::bench::PlotSeries;
+  std::vector<PlotSeries> series;
+  for (const pbpr::PointPath path : plan.paths) {
+    const bool compute = path == pbpr::PointPath::Compute;
+    const cv::Scalar colour = compute ? cv::Scalar(180, 105, 30) : cv::Scalar(30, 130, 235);
+    const std::string name(pbpr::toString(path));
+    PlotSeries frame{name + ": frame (median)", {}, colour, false};
+    PlotSeries first{name + ": first frame from start", {}, colour, true};
+    for (const Row& r : rows) {
+      if (r.kind != "scale" || r.path != path || !r.child) continue;
+      const double points = static_cast<double>(r.points);
+      frame.values.push_back({points, r.medianMs, r.child->blank()});
+      first.values.push_back({points, r.child->firstFrameMs, r.child->blank()});
+    }
+    series.push_back(frame);
+    series.push_back(first);
+  }
+  const int frames = args.scaleFrames > 0 ? args.scaleFrames : args.frames;
+  const std::string title = "pbpr-bench --scale: builtin:dense:N, painterly, " +
+                            std::to_string(args.width) + " x " + std::to_string(args.height) +
+                            ", s " + fixed(args.s, 2);
+  const std::string note =
+      info.renderer + ", " + std::to_string(std::thread::hardware_concurrency()) + " threads, " +
+      utcNow().substr(0, 10) + "; frame: median of " + std::to_string(frames) + " turntable frames";
+  pbpr::bench::writeScalePlot(args.plot, series, title, note);
+  std::cerr << kProgram << ": plot " << args.plot << "\n";
+}
+
+/// "first frame of N points from a binary PLY / the bunny's whole render".
+std::string comparisonLine(const ScaleReport& report) {
+  const pbpr::bench::ChildResult& f = *report.file;
+  const pbpr::bench::ChildResult& b = *report.bunny;
+  const double ratio = f.firstFrameMs / b.firstFrameMs;
+  return "first frame of " + std::to_string(f.points) + " points from a binary PLY / the bunny's " +
+         "whole render (" + std::to_string(b.points) +
+         " points from bun.conf) = " + fixed(f.firstFrameMs / 1000.0, 2) + " s / " +
+         fixed(b.firstFrameMs / 1000.0, 2) + " s = " + fixed(ratio, 1) +
+         "x (target: at most 5x: " + (ratio <= 5.0 ? "met" : "not met") + ")";
 }
 
 int run(const Args& args) {
-  const std::vector<Model> models = modelsFrom(args);
+  // Every option is checked before anything is measured.
+  const ScalePlan plan = planScale(args);
+  const bool scaleRows = !plan.sizes.empty() || plan.filePoints > 0;
 
   pbpr::ContextOptions options;
   std::optional<pbpr::Backend> requested;
   if (!args.backend.empty()) requested = pbpr::parseBackend(args.backend);
   options.backend = pbpr::resolveBackend(requested);
-  auto context = pbpr::createContext(options);
-  const pbpr::GlInfo info = context->info();
-  std::cerr << kProgram << ": " << info.backend << ", " << info.renderer << ", OpenGL "
-            << info.version << "\n";
-  pbpr::Renderer renderer(*context);
-
-  // Every input is read before any timing, so that a bad one fails at once.
-  std::vector<pbpr::PointCloud> clouds;
-  for (const Model& model : models) {
-    std::cerr << kProgram << ": loading " << model.name
-              << (model.input != model.name ? " (" + model.input + ")" : std::string()) << "\n";
-    clouds.push_back(pbpr::loadInputs({model.input}));
-  }
-
   std::vector<Row> rows;
   std::vector<Coherence> coherence;
-  for (std::size_t m = 0; m < models.size(); ++m) {
-    const Model& model = models[m];
-    const pbpr::PointCloud& cloud = clouds[m];
-    renderer.setPointCloud(cloud);
-    std::vector<RowSpec> specs = {{pbpr::SurfaceMode::Hybrid, pbpr::PointPath::Raster}};
-    if (renderer.computeAvailable()) {
-      specs.push_back({pbpr::SurfaceMode::Hybrid, pbpr::PointPath::Compute});
-    } else {
-      std::cerr << kProgram << ": no compute row for " << model.name << ": the context has OpenGL "
-                << info.version << ", the compute path needs 4.3\n";
+  pbpr::GlInfo info;
+  {
+    const std::vector<Model> models = args.scaleOnly ? std::vector<Model>{} : modelsFrom(args);
+    auto context = pbpr::createContext(options);
+    info = context->info();
+    std::cerr << kProgram << ": " << info.backend << ", " << info.renderer << ", OpenGL "
+              << info.version << "\n";
+    pbpr::Renderer renderer(*context);
+
+    // Every input is read before any timing, so that a bad one fails at once.
+    std::vector<pbpr::PointCloud> clouds;
+    for (const Model& model : models) {
+      std::cerr << kProgram << ": loading " << model.name
+                << (model.input != model.name ? " (" + model.input + ")" : std::string()) << "\n";
+      clouds.push_back(pbpr::loadInputs({model.input}));
     }
-    specs.push_back({pbpr::SurfaceMode::Mesh, pbpr::PointPath::Auto});
-    specs.push_back({pbpr::SurfaceMode::Splats, pbpr::PointPath::Auto});
-    // The paper's painterly rows: pass one (hybrid) then the strokes.
-    specs.push_back({pbpr::SurfaceMode::Hybrid, pbpr::PointPath::Raster, true});
-    if (renderer.computeAvailable())
-      specs.push_back({pbpr::SurfaceMode::Hybrid, pbpr::PointPath::Compute, true});
-    for (const RowSpec& spec : specs) {
-      if (std::optional<Row> row = measureRow(renderer, model, cloud.size(), spec, args))
-        rows.push_back(std::move(*row));
+
+    for (std::size_t m = 0; m < models.size(); ++m) {
+      const Model& model = models[m];
+      const pbpr::PointCloud& cloud = clouds[m];
+      renderer.setPointCloud(cloud);
+      std::vector<RowSpec> specs = {{pbpr::SurfaceMode::Hybrid, pbpr::PointPath::Raster}};
+      if (renderer.computeAvailable()) {
+        specs.push_back({pbpr::SurfaceMode::Hybrid, pbpr::PointPath::Compute});
+      } else {
+        std::cerr << kProgram << ": no compute row for " << model.name
+                  << ": the context has OpenGL " << info.version
+                  << ", the compute path needs 4.3\n";
+      }
+      specs.push_back({pbpr::SurfaceMode::Mesh, pbpr::PointPath::Auto});
+      specs.push_back({pbpr::SurfaceMode::Splats, pbpr::PointPath::Auto});
+      // The paper's painterly rows: pass one (hybrid) then the strokes.
+      specs.push_back({pbpr::SurfaceMode::Hybrid, pbpr::PointPath::Raster, true});
+      if (renderer.computeAvailable())
+        specs.push_back({pbpr::SurfaceMode::Hybrid, pbpr::PointPath::Compute, true});
+      for (const RowSpec& spec : specs) {
+        if (std::optional<Row> row = measureRow(renderer, model, cloud.size(), spec, args))
+          rows.push_back(std::move(*row));
+      }
+      if (args.coherenceFrames > 1) coherence.push_back(measureCoherence(renderer, model, args));
     }
-    if (args.coherenceFrames > 1) coherence.push_back(measureCoherence(renderer, model, args));
-  }
+  }  // the models' clouds and GL objects are gone before the children start
+
+  ScaleReport scale;
+  if (scaleRows) scale = measureScale(args, plan, rows);
+  if (!args.plot.empty()) writePlot(args, plan, rows, info);
+  const bool comparison = scale.file && scale.bunny;
 
   if (args.json) {
     nlohmann::json j;
@@ -494,13 +840,32 @@ int run(const Args& args) {
                                 {"warping_error_pixels", c.pixels},
                                 {"ratio", c.pixels > 0.0 ? c.anchored / c.pixels : 0.0}});
     }
+    if (scaleRows) {
+      nlohmann::json sj = {{"sizes", plan.sizes},
+                           {"errors", scale.errors},
+                           {"skipped", scale.skipped},
+                           {"frames", args.scaleFrames > 0 ? args.scaleFrames : args.frames}};
+      if (!scale.plyPath.empty()) sj["ply"] = scale.plyPath;
+      if (!args.plot.empty()) sj["plot"] = args.plot;
+      if (comparison) {
+        sj["file_vs_bunny"] = {
+            {"file_points", scale.file->points},
+            {"file_first_frame_ms", rounded(scale.file->firstFrameMs)},
+            {"bunny_points", scale.bunny->points},
+            {"bunny_first_frame_ms", rounded(scale.bunny->firstFrameMs)},
+            {"ratio", rounded(scale.file->firstFrameMs / scale.bunny->firstFrameMs, 0.01)},
+            {"target_ratio", 5.0}};
+      }
+      j["scale"] = sj;
+    }
     std::cout << j.dump(2) << "\n";
-    return kExitOk;
+    return scale.errors.empty() ? kExitOk : kExitRuntime;
   }
   std::cout << "GL: " << info.renderer << ", OpenGL " << info.version << " (" << info.backend
             << "), " << utcNow() << "\n";
   printTable(rows, args, std::cout);
-  const std::vector<std::string> ratios = ratioLines(rows);
+  std::vector<std::string> ratios = ratioLines(rows);
+  if (comparison) ratios.push_back(comparisonLine(scale));
   if (!ratios.empty()) std::cout << "\n";
   for (const std::string& line : ratios) std::cout << line << "\n";
   for (const Coherence& c : coherence) {
@@ -509,7 +874,9 @@ int run(const Args& args) {
               << ", pixels " << fixed(c.pixels, 2) << ", ratio "
               << fixed(c.pixels > 0.0 ? c.anchored / c.pixels : 0.0, 2) << "\n";
   }
-  return kExitOk;
+  for (const std::string& e : scale.errors) std::cout << "not measured: " << e << "\n";
+  for (const std::string& e : scale.skipped) std::cout << "skipped: " << e << "\n";
+  return scale.errors.empty() ? kExitOk : kExitRuntime;
 }
 
 }  // namespace
@@ -553,6 +920,40 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "egl", "osmesa"}, CLI::ignore_case));
   app.add_flag("--json", args.json,
                "One JSON object on stdout: {\"rows\": [...], \"machine\": {...}}");
+  app.add_option("--scale", args.scale,
+                 "Scale rows: builtin:dense:N for each N of the list (e.g. 1M,5M,20M; 100M when "
+                 "asked), painterly, compute path, each in a child process: median frame, first "
+                 "frame from the start, peak RSS");
+  app.add_flag("--scale-raster", args.scaleRaster, "Scale rows on the raster point path as well");
+  app.add_flag("--scale-file", args.scaleFile,
+               "Also: builtin:dense:20M written once to a binary PLY (reused), its first frame "
+               "from the file, against the bunny's whole render (load bun.conf, first frame)");
+  app.add_option("--scale-file-points", args.scaleFilePoints, "Points of the --scale-file PLY")
+      ->capture_default_str();
+  app.add_option("--scratch-dir", args.scratchDir, "Where the --scale-file PLY is kept")
+      ->capture_default_str();
+  app.add_option("--scale-frames", args.scaleFrames,
+                 "Timed frames of each scale row (default: --frames)")
+      ->check(CLI::Range(1, 100000));
+  app.add_flag("--scale-only", args.scaleOnly,
+               "Only the scale rows: not builtin:scene, the bunny's table rows or INPUTs");
+  app.add_flag("--scale-force", args.scaleForce,
+               "Start scale rows even when they look larger than the free memory");
+  app.add_option("--save-frames", args.saveFrames,
+                 "Write each scale row's first frame as a PNG into this folder (made if missing)");
+  app.add_option("--plot", args.plot,
+                 "Draw the scale rows' frame and first-frame times against points (log axes) "
+                 "into this PNG");
+
+  // A scale row's child process: pbpr-bench run again with these (hidden).
+  pbpr::bench::ChildArgs child;
+  child.spec.timedFrames = false;  // --child-timed turns the timed frames on
+  app.add_option("--child-input", child.spec.input)->group("");
+  app.add_option("--child-label", child.spec.label)->group("");
+  app.add_option("--child-path", child.path)->group("");
+  app.add_flag("--child-timed", child.spec.timedFrames)->group("");
+  app.add_option("--child-save", child.spec.saveFrame)->group("");
+  app.add_option("--child-spawn-ns", child.spawnNs)->group("");
 
   try {
     app.parse(argc, argv);
@@ -563,6 +964,16 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (!child.spec.input.empty()) {
+      pbpr::bench::FrameSettings settings;
+      settings.width = args.width;
+      settings.height = args.height;
+      settings.s = args.s;
+      settings.frames = args.frames;
+      settings.warmup = args.warmup;
+      settings.backend = args.backend;
+      return pbpr::bench::childMain(child, settings);
+    }
     return run(args);
   } catch (const pbpr::UsageError& e) {
     std::cerr << kProgram << ": " << e.what() << "\n";

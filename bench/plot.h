@@ -1,0 +1,31 @@
+#pragma once
+// A line chart of times against point counts, both axes logarithmic, drawn
+// with OpenCV: pbpr-bench --plot.
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace pbpr::bench {
+
+struct PlotPoint {
+  double points = 0.0;
+  double ms = 0.0;
+  bool blank = false;  ///< the frame drew nothing: marked with a red cross
+};
+
+struct PlotSeries {
+  std::string label;
+  std::vector<PlotPoint> values;  ///< in ascending points
+  cv::Scalar colour;              ///< BGR
+  bool dashed = false;
+};
+
+/// Draws the series on log-log axes (points; milliseconds) with ticks,
+/// labels, a title, a note line under it and a legend, and writes the PNG
+/// (pbpr::writeImage: atomic, error naming the file). Series without
+/// values are left out; throws pbpr::Error when none has any.
+void writeScalePlot(const std::string& path, const std::vector<PlotSeries>& series,
+                    const std::string& title, const std::string& note);
+
+}  // namespace pbpr::bench

@@ -1,0 +1,321 @@
+#include "scale.h"
+
+#include <pbpr/context.h>
+#include <pbpr/error.h>
+#include <pbpr/image_io.h>
+#include <pbpr/io.h>
+#include <pbpr/renderer.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/time.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <sstream>
+
+#include "common.h"
+
+extern char** environ;  // POSIX: the environment posix_spawn passes on
+
+namespace pbpr::bench {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+double peakRssMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) * 1024.0 / 1e6;  // Linux: ru_maxrss in KiB
+}
+
+nlohmann::json toJson(const ChildResult& r) {
+  nlohmann::json passes = nlohmann::json::array();
+  for (const auto& [name, ms] : r.passes) passes.push_back({name, ms});
+  return {{"ok", r.ok},
+          {"error", r.error},
+          {"skipped", r.skipped},
+          {"points", r.points},
+          {"point_path", std::string(toString(r.pathRan))},
+          {"first_frame_ms", r.firstFrameMs},
+          {"start_ms", r.startMs},
+          {"load_ms", r.loadMs},
+          {"setup_ms", r.setupMs},
+          {"first_render_ms", r.firstRenderMs},
+          {"median_ms", r.medianMs},
+          {"passes", passes},
+          {"frames", r.frames},
+          {"peak_rss_mb", r.peakRssMb},
+          {"coverage", r.coverage},
+          {"s", r.bufferRatio},
+          {"buffer", {r.bufferWidth, r.bufferHeight}},
+          {"gamma", r.gamma},
+          {"point_draws", r.pointDraws},
+          {"sampling_interval", r.samplingInterval}};
+}
+
+ChildResult fromJson(const nlohmann::json& j) {
+  ChildResult r;
+  r.ok = j.at("ok").get<bool>();
+  r.error = j.at("error").get<std::string>();
+  r.skipped = j.at("skipped").get<bool>();
+  r.points = j.at("points").get<std::size_t>();
+  r.pathRan = parsePointPath(j.at("point_path").get<std::string>());
+  r.firstFrameMs = j.at("first_frame_ms").get<double>();
+  r.startMs = j.at("start_ms").get<double>();
+  r.loadMs = j.at("load_ms").get<double>();
+  r.setupMs = j.at("setup_ms").get<double>();
+  r.firstRenderMs = j.at("first_render_ms").get<double>();
+  r.medianMs = j.at("median_ms").get<double>();
+  for (const auto& p : j.at("passes")) r.passes.emplace_back(p.at(0), p.at(1).get<double>());
+  r.frames = j.at("frames").get<int>();
+  r.peakRssMb = j.at("peak_rss_mb").get<double>();
+  r.coverage = j.at("coverage").get<double>();
+  r.bufferRatio = j.at("s").get<float>();
+  r.bufferWidth = j.at("buffer").at(0).get<int>();
+  r.bufferHeight = j.at("buffer").at(1).get<int>();
+  r.gamma = j.at("gamma").get<float>();
+  r.pointDraws = j.at("point_draws").get<int>();
+  r.samplingInterval = j.at("sampling_interval").get<double>();
+  return r;
+}
+
+std::string fixed1(double v) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(1);
+  out << v;
+  return out.str();
+}
+
+}  // namespace
+
+std::int64_t steadyNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+      .count();
+}
+
+std::optional<double> availableMemoryMb() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kb = 0.0;
+  std::string unit;
+  while (in >> key >> kb >> unit) {
+    if (key == "MemAvailable:") return kb * 1024.0 / 1e6;
+  }
+  return std::nullopt;
+}
+
+int childMain(const ChildArgs& args, const FrameSettings& fs) {
+  const std::int64_t t0 = args.spawnNs > 0 ? args.spawnNs : steadyNowNs();
+  const auto msFromSpawn = [&] { return static_cast<double>(steadyNowNs() - t0) / 1e6; };
+  const ChildSpec& spec = args.spec;
+  const std::string who = std::string(kProgram) + " [" + spec.label + "]";
+  ChildResult r;
+  r.startMs = msFromSpawn();
+  const PointPath path = parsePointPath(args.path);
+
+  auto t = Clock::now();
+  // What a user's command does: loadInputs with its defaults (a file gets
+  // its sampling interval measured; builtin:dense carries its own). The
+  // cloud stays alive for the whole run, as in pbpr-batch render.
+  const PointCloud cloud = loadInputs({spec.input});
+  r.loadMs = msSince(t);
+  r.points = cloud.size();
+  r.samplingInterval = cloud.samplingInterval;
+  std::cerr << who << ": " << cloud.size() << " points loaded in " << fixed1(r.loadMs) << " ms\n";
+
+  t = Clock::now();
+  ContextOptions options;
+  std::optional<Backend> requested;
+  if (!fs.backend.empty()) requested = parseBackend(fs.backend);
+  options.backend = resolveBackend(requested);
+  auto context = createContext(options);
+  Renderer renderer(*context);
+  renderer.setPointCloud(cloud);
+  r.setupMs = msSince(t);
+
+  EibprSettings e;
+  e.width = fs.width;
+  e.height = fs.height;
+  e.bufferRatio = fs.s;
+  e.surface = SurfaceMode::Hybrid;
+  e.pointPath = path;
+  e.profile = true;  // per-pass times for the timed frames
+  e.validate();
+  const PainterlySettings painterly;
+  const float aspect = static_cast<float>(fs.width) / static_cast<float>(fs.height);
+  const BoundingSphere sphere = renderer.boundingSphere();
+
+  const auto skip = [&](const std::string& why) {
+    r.skipped = true;
+    r.error = why;
+    std::cerr << who << ": skipped: " << why << "\n";
+    std::cout << toJson(r).dump() << "\n";
+    return kExitOk;
+  };
+  t = Clock::now();
+  Frame first;
+  try {
+    first = renderer.renderPainterly(turntableCamera(sphere, aspect, 0, fs.frames), e, painterly);
+  } catch (const UsageError& error) {
+    if (path != PointPath::Compute) throw;
+    return skip(error.what());
+  }
+  r.firstRenderMs = msSince(t);
+  r.firstFrameMs = msFromSpawn();
+  if (path != PointPath::Auto && first.stats.pointPath != path) {
+    return skip("the renderer ran the " + std::string(toString(first.stats.pointPath)) +
+                " point path instead");
+  }
+  r.pathRan = first.stats.pointPath;
+  r.bufferRatio = first.stats.bufferRatio;
+  r.bufferWidth = first.stats.bufferWidth;
+  r.bufferHeight = first.stats.bufferHeight;
+  r.gamma = first.stats.gamma;
+  r.pointDraws = first.stats.pointDraws;
+  // Blank or not, from pass one's depth (0 on the background): the painted
+  // canvas has grain everywhere, so its pixels cannot say.
+  const cv::Mat depth = renderer.readAov(Aov::Depth);
+  r.coverage =
+      static_cast<double>(cv::countNonZero(depth > 0.0f)) / static_cast<double>(depth.total());
+  std::cerr << who << ": first frame " << fixed1(r.firstFrameMs) << " ms after the start (load "
+            << fixed1(r.loadMs) << ", set-up " << fixed1(r.setupMs) << ", frame "
+            << fixed1(r.firstRenderMs) << "), " << toString(r.pathRan) << " path, coverage "
+            << fixed1(100.0 * r.coverage) << "%"
+            << (r.coverage <= 0.0 ? ": BLANK (no surface drawn)" : "") << "\n";
+  if (!spec.saveFrame.empty()) writeImage(spec.saveFrame, first.color);
+
+  if (spec.timedFrames) {
+    for (int i = 1; i < fs.warmup; ++i)
+      renderer.renderPainterly(turntableCamera(sphere, aspect, 0, fs.frames), e, painterly);
+    std::vector<double> totals;
+    std::vector<std::string> order;
+    std::map<std::string, std::vector<double>> times;
+    for (int i = 0; i < fs.frames; ++i) {
+      const Frame f =
+          renderer.renderPainterly(turntableCamera(sphere, aspect, i, fs.frames), e, painterly);
+      totals.push_back(f.stats.totalMs);
+      for (const auto& [name, ms] : f.stats.passMs) {
+        if (times.find(name) == times.end()) order.push_back(name);
+        times[name].push_back(ms);
+      }
+    }
+    r.frames = fs.frames;
+    r.medianMs = median(totals);
+    for (const std::string& name : order) r.passes.emplace_back(name, median(times[name]));
+    std::cerr << who << ": median " << fixed1(r.medianMs) << " ms over " << fs.frames
+              << " frames\n";
+  }
+  r.ok = true;
+  r.peakRssMb = peakRssMb();
+  std::cout << toJson(r).dump() << "\n";
+  return kExitOk;
+}
+
+ChildResult runChild(const ChildSpec& spec, const FrameSettings& fs) {
+  ChildResult failed;
+  const auto fail = [&](const std::string& why) {
+    failed.error = why;
+    return failed;
+  };
+  std::vector<std::string> args = {"/proc/self/exe",
+                                   "--child-input",
+                                   spec.input,
+                                   "--child-label",
+                                   spec.label,
+                                   "--child-path",
+                                   std::string(toString(spec.path)),
+                                   "--width",
+                                   std::to_string(fs.width),
+                                   "--height",
+                                   std::to_string(fs.height),
+                                   "--s",
+                                   std::to_string(fs.s),
+                                   "--frames",
+                                   std::to_string(fs.frames),
+                                   "--warmup",
+                                   std::to_string(fs.warmup)};
+  if (spec.timedFrames) args.push_back("--child-timed");
+  if (!spec.saveFrame.empty()) {
+    args.push_back("--child-save");
+    args.push_back(spec.saveFrame);
+  }
+  if (!fs.backend.empty()) {
+    args.push_back("--backend");
+    args.push_back(fs.backend);
+  }
+  int pipeFds[2];
+  if (::pipe(pipeFds) != 0) return fail(std::string("cannot make a pipe: ") + std::strerror(errno));
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addclose(&actions, pipeFds[0]);
+  posix_spawn_file_actions_adddup2(&actions, pipeFds[1], STDOUT_FILENO);
+  posix_spawn_file_actions_addclose(&actions, pipeFds[1]);
+
+  const std::int64_t spawnNs = steadyNowNs();
+  args.push_back("--child-spawn-ns");
+  args.push_back(std::to_string(spawnNs));
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  // /proc/self/exe: this very program, even if its file was rebuilt meanwhile.
+  const int spawned = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(pipeFds[1]);
+  if (spawned != 0) {
+    ::close(pipeFds[0]);
+    return fail(std::string("cannot start a child process: ") + std::strerror(spawned));
+  }
+  std::string out;
+  char buffer[4096];
+  for (;;) {
+    const ssize_t n = ::read(pipeFds[0], buffer, sizeof buffer);
+    if (n > 0) {
+      out.append(buffer, static_cast<std::size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      break;
+    }
+  }
+  ::close(pipeFds[0]);
+  int status = 0;
+  rusage usage{};
+  while (::wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
+  }
+  const double wallMs = static_cast<double>(steadyNowNs() - spawnNs) / 1e6;
+  failed.wallMs = wallMs;
+  failed.peakRssMb = static_cast<double>(usage.ru_maxrss) * 1024.0 / 1e6;
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    return fail("the child was killed by signal " + std::to_string(sig) +
+                (sig == SIGKILL ? " (SIGKILL: out of memory?)" : "") + " after " +
+                fixed1(wallMs / 1000.0) + " s, at a peak RSS of " + fixed1(failed.peakRssMb) +
+                " MB");
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    return fail("the child exited with code " + std::to_string(WEXITSTATUS(status)) +
+                " (its message is above)");
+  }
+  try {
+    ChildResult r = fromJson(nlohmann::json::parse(out));
+    r.wallMs = wallMs;
+    return r;
+  } catch (const std::exception& e) {
+    return fail(std::string("the child's result could not be read (") + e.what() + ")");
+  }
+}
+
+}  // namespace pbpr::bench
