@@ -127,6 +127,7 @@ struct Args {
   bool scaleForce = false;
   std::string saveFrames;  ///< folder for the scale rows' first frames
   std::string plot;        ///< PNG of frame time against points
+  std::string plotFrom;    ///< a saved --json document to plot instead of measuring
 };
 
 /// The scale work asked for, checked before anything is measured.
@@ -706,37 +707,73 @@ ScaleReport measureScale(const Args& args, const ScalePlan& plan, std::vector<Ro
   return report;
 }
 
-/// The scale rows as lines on the plot: per path, the median frame (solid)
-/// and the first frame from the start (dashed).
-void writePlot(const Args& args, const ScalePlan& plan, const std::vector<Row>& rows,
-               const pbpr::GlInfo& info) {
+/// The plot of a run's JSON document (this run's, or a saved one with
+/// --plot-from): per point path, the scale rows' median frame (solid) and
+/// first frame from the start (dashed); the --scale-file and end-to-end
+/// rows' first frames as single points.
+void writePlot(const std::string& path, const nlohmann::json& doc) {
   using pbpr::bench::PlotPoint;
   using pbpr::bench::PlotSeries;
   std::vector<PlotSeries> series;
-  for (const pbpr::PointPath path : plan.paths) {
-    const bool compute = path == pbpr::PointPath::Compute;
-    const cv::Scalar colour = compute ? cv::Scalar(180, 105, 30) : cv::Scalar(30, 130, 235);
-    const std::string name(pbpr::toString(path));
-    PlotSeries frame{name + ": frame (median)", {}, colour, false};
-    PlotSeries first{name + ": first frame from start", {}, colour, true};
-    for (const Row& r : rows) {
-      if (r.kind != "scale" || r.path != path || !r.child) continue;
-      const double points = static_cast<double>(r.points);
-      frame.values.push_back({points, r.medianMs, r.child->blank()});
-      first.values.push_back({points, r.child->firstFrameMs, r.child->blank()});
+  const nlohmann::json& rows = doc.at("rows");
+  const auto blank = [](const nlohmann::json& r) { return r.value("blank", false); };
+  for (const char* name : {"compute", "raster"}) {
+    const cv::Scalar colour =
+        std::string(name) == "compute" ? cv::Scalar(180, 105, 30) : cv::Scalar(30, 130, 235);
+    PlotSeries frame{std::string(name) + ": frame (median)", {}, colour, false, false};
+    PlotSeries first{std::string(name) + ": first frame from start", {}, colour, true, false};
+    for (const nlohmann::json& r : rows) {
+      if (r.value("kind", "") != "scale" || r.value("point_path", "") != name) continue;
+      const double points = r.at("points").get<double>();
+      if (r.at("median_ms").is_number())
+        frame.values.push_back({points, r.at("median_ms").get<double>(), blank(r)});
+      first.values.push_back({points, r.at("first_frame_ms").get<double>(), blank(r)});
     }
+    if (frame.values.empty() && first.values.empty()) continue;
     series.push_back(frame);
     series.push_back(first);
   }
-  const int frames = args.scaleFrames > 0 ? args.scaleFrames : args.frames;
-  const std::string title = "pbpr-bench --scale: builtin:dense:N, painterly, " +
-                            std::to_string(args.width) + " x " + std::to_string(args.height) +
-                            ", s " + fixed(args.s, 2);
-  const std::string note =
-      info.renderer + ", " + std::to_string(std::thread::hardware_concurrency()) + " threads, " +
-      utcNow().substr(0, 10) + "; frame: median of " + std::to_string(frames) + " turntable frames";
-  pbpr::bench::writeScalePlot(args.plot, series, title, note);
-  std::cerr << kProgram << ": plot " << args.plot << "\n";
+  for (const nlohmann::json& r : rows) {
+    const std::string kind = r.value("kind", "");
+    if (kind != "file" && kind != "end-to-end") continue;
+    const std::string label = kind == "file"
+                                  ? "first frame from " + r.at("model").get<std::string>()
+                                  : r.at("model").get<std::string>() + " end to end (first frame)";
+    const cv::Scalar colour = kind == "file" ? cv::Scalar(60, 150, 40) : cv::Scalar(120, 120, 120);
+    series.push_back(
+        {label,
+         {{r.at("points").get<double>(), r.at("first_frame_ms").get<double>(), blank(r)}},
+         colour,
+         false,
+         true});
+  }
+  std::string size = "?", ratio = "?";
+  for (const nlohmann::json& r : rows) {
+    if (r.value("kind", "") == "model") continue;
+    size = std::to_string(r.at("width").get<int>()) + " x " +
+           std::to_string(r.at("height").get<int>());
+    ratio = fixed(r.at("s").get<double>(), 2);
+    break;
+  }
+  const nlohmann::json& machine = doc.at("machine");
+  const int frames = doc.contains("scale") ? doc["scale"].value("frames", 0) : 0;
+  const std::string title =
+      "pbpr-bench --scale: builtin:dense:N, painterly, " + size + ", s " + ratio;
+  const std::string note = machine.value("renderer", std::string("?")) + ", " +
+                           std::to_string(machine.value("hardware_threads", 0)) + " threads, " +
+                           machine.value("date", std::string("?")).substr(0, 10) +
+                           "; frame: median of " + std::to_string(frames) + " turntable frames";
+  // The scale issue's target for the file row: 5 x the bunny's whole render.
+  pbpr::bench::PlotReference target;
+  for (const nlohmann::json& r : rows) {
+    if (r.value("kind", "") == "end-to-end") {
+      target.ms = 5.0 * r.at("first_frame_ms").get<double>();
+      target.label = "target for the file: 5 x " + r.at("model").get<std::string>();
+      target.colour = cv::Scalar(60, 150, 40);
+    }
+  }
+  pbpr::bench::writeScalePlot(path, series, title, note, target);
+  std::cerr << kProgram << ": plot " << path << "\n";
 }
 
 /// "first frame of N points from a binary PLY / the bunny's whole render".
@@ -751,7 +788,24 @@ std::string comparisonLine(const ScaleReport& report) {
          "x (target: at most 5x: " + (ratio <= 5.0 ? "met" : "not met") + ")";
 }
 
+/// --plot-from: the plot of a saved --json document, nothing measured.
+int replot(const Args& args) {
+  if (args.plot.empty()) throw pbpr::UsageError("--plot-from needs --plot FILE.png");
+  pbpr::checkImageOutputPath(args.plot);
+  std::ifstream in(args.plotFrom);
+  if (!in) throw pbpr::Error(args.plotFrom + ": cannot open for reading");
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+    writePlot(args.plot, doc);
+  } catch (const nlohmann::json::exception& e) {
+    throw pbpr::Error(args.plotFrom + ": not a pbpr-bench --json document (" + e.what() + ")");
+  }
+  return kExitOk;
+}
+
 int run(const Args& args) {
+  if (!args.plotFrom.empty()) return replot(args);
   // Every option is checked before anything is measured.
   const ScalePlan plan = planScale(args);
   const bool scaleRows = !plan.sizes.empty() || plan.filePoints > 0;
@@ -807,11 +861,11 @@ int run(const Args& args) {
 
   ScaleReport scale;
   if (scaleRows) scale = measureScale(args, plan, rows);
-  if (!args.plot.empty()) writePlot(args, plan, rows, info);
   const bool comparison = scale.file && scale.bunny;
 
-  if (args.json) {
-    nlohmann::json j;
+  // The JSON document: printed with --json, drawn with --plot.
+  nlohmann::json j;
+  {
     j["rows"] = nlohmann::json::array();
     for (const Row& r : rows) j["rows"].push_back(rowJson(r, args));
     j["machine"] = {{"backend", info.backend},
@@ -858,6 +912,9 @@ int run(const Args& args) {
       }
       j["scale"] = sj;
     }
+  }
+  if (!args.plot.empty()) writePlot(args.plot, j);
+  if (args.json) {
     std::cout << j.dump(2) << "\n";
     return scale.errors.empty() ? kExitOk : kExitRuntime;
   }
@@ -944,6 +1001,8 @@ int main(int argc, char** argv) {
   app.add_option("--plot", args.plot,
                  "Draw the scale rows' frame and first-frame times against points (log axes) "
                  "into this PNG");
+  app.add_option("--plot-from", args.plotFrom,
+                 "Measure nothing: draw --plot from a saved --json document");
 
   // A scale row's child process: pbpr-bench run again with these (hidden).
   pbpr::bench::ChildArgs child;

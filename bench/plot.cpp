@@ -74,7 +74,8 @@ void decadeRange(double minV, double maxV, int& lo, int& hi) {
 }  // namespace
 
 void writeScalePlot(const std::string& path, const std::vector<PlotSeries>& series,
-                    const std::string& title, const std::string& note) {
+                    const std::string& title, const std::string& note,
+                    const PlotReference& reference) {
   double minP = 0.0, maxP = 0.0, minMs = 0.0, maxMs = 0.0;
   bool any = false, anyBlank = false;
   for (const PlotSeries& s : series) {
@@ -89,6 +90,10 @@ void writeScalePlot(const std::string& path, const std::vector<PlotSeries>& seri
     }
   }
   if (!any) throw Error(path + ": nothing to plot (no scale row was measured)");
+  if (reference.ms > 0.0) {
+    minMs = std::min(minMs, reference.ms);
+    maxMs = std::max(maxMs, reference.ms);
+  }
   int x0, x1, y0, y1;
   decadeRange(minP, maxP, x0, x1);
   decadeRange(minMs, maxMs, y0, y1);
@@ -148,13 +153,22 @@ void writeScalePlot(const std::string& path, const std::vector<PlotSeries>& seri
   text(img, title, {kLeft, 30}, 0.65, kInk, 2);
   text(img, note, {kLeft, 56}, 0.48, cv::Scalar(90, 90, 90));
 
+  if (reference.ms > 0.0) {
+    const double y = py(reference.ms);
+    dashedLine(img, {double(area.x), y}, {double(area.x + area.width), y}, reference.colour, 1);
+  }
+
   // The lines, then their markers on top.
   for (const PlotSeries& s : series) {
     std::vector<cv::Point2d> pts;
+    std::vector<bool> blank;
     for (const PlotPoint& p : s.values) {
-      if (p.points > 0.0 && p.ms > 0.0) pts.emplace_back(px(p.points), py(p.ms));
+      if (!(p.points > 0.0 && p.ms > 0.0)) continue;
+      pts.emplace_back(px(p.points), py(p.ms));
+      blank.push_back(p.blank);
     }
-    for (std::size_t i = 1; i < pts.size(); ++i) {
+    for (std::size_t i = 1; i < pts.size() && !s.markerOnly; ++i) {
+      if (blank[i - 1] || blank[i]) continue;
       if (s.dashed) {
         dashedLine(img, pts[i - 1], pts[i], s.colour, 2);
       } else {
@@ -182,12 +196,20 @@ void writeScalePlot(const std::string& path, const std::vector<PlotSeries>& seri
   const int x = area.x + area.width + 24;
   for (const PlotSeries& s : series) {
     if (s.values.empty()) continue;
-    if (s.dashed) {
+    if (s.markerOnly) {
+      cv::circle(img, {x + 20, y - 4}, 5, s.colour, cv::FILLED, cv::LINE_AA);
+    } else if (s.dashed) {
       dashedLine(img, {double(x), double(y - 4)}, {double(x + 40), double(y - 4)}, s.colour, 2);
     } else {
       cv::line(img, {x, y - 4}, {x + 40, y - 4}, s.colour, 2, cv::LINE_AA);
     }
     text(img, s.label, {x + 50, y});
+    y += 26;
+  }
+  if (reference.ms > 0.0) {
+    dashedLine(img, {double(x), double(y - 4)}, {double(x + 40), double(y - 4)}, reference.colour,
+               1);
+    text(img, reference.label, {x + 50, y});
     y += 26;
   }
   if (anyBlank) {

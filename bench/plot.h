@@ -19,13 +19,23 @@ struct PlotSeries {
   std::vector<PlotPoint> values;  ///< in ascending points
   cv::Scalar colour;              ///< BGR
   bool dashed = false;
+  bool markerOnly = false;  ///< points with no line (single measurements)
+};
+
+/// A horizontal line across the plot: a target time.
+struct PlotReference {
+  double ms = 0.0;  ///< 0: none
+  std::string label;
+  cv::Scalar colour;
 };
 
 /// Draws the series on log-log axes (points; milliseconds) with ticks,
 /// labels, a title, a note line under it and a legend, and writes the PNG
-/// (pbpr::writeImage: atomic, error naming the file). Series without
+/// (pbpr::writeImage: atomic, error naming the file). A line does not run
+/// to or from a blank point (its time measures no drawing). Series without
 /// values are left out; throws pbpr::Error when none has any.
 void writeScalePlot(const std::string& path, const std::vector<PlotSeries>& series,
-                    const std::string& title, const std::string& note);
+                    const std::string& title, const std::string& note,
+                    const PlotReference& reference = {});
 
 }  // namespace pbpr::bench

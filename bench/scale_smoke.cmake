@@ -30,3 +30,15 @@ foreach(key first_frame_ms peak_rss_mb median_ms coverage)
 endforeach()
 message(STATUS "scale row: first frame ${first_frame_ms} ms, peak RSS ${peak_rss_mb} MB, "
                "median ${median_ms} ms, coverage ${coverage}")
+
+# The same document drawn by --plot-from (nothing measured again).
+get_filename_component(dir "${BENCH}" DIRECTORY)
+set(json "${dir}/scale_smoke.json")
+set(plot "${dir}/scale_smoke.png")
+file(WRITE "${json}" "${out}")
+file(REMOVE "${plot}")
+execute_process(COMMAND "${BENCH}" --plot "${plot}" --plot-from "${json}"
+  ERROR_VARIABLE err RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0 OR NOT EXISTS "${plot}")
+  message(FATAL_ERROR "--plot-from exited with ${rc} and wrote no ${plot}:\n${err}")
+endif()
