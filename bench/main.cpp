@@ -3,7 +3,7 @@
 //   pbpr-bench [INPUT...] [--data-dir DIR] [--no-data] [--width 512] [--height 512]
 //              [--s 2.72] [--frames 20] [--warmup 3] [--backend auto|egl|osmesa] [--json]
 //              [--scale LIST [--scale-raster]] [--scale-file] [--scale-only] [--plot FILE.png]
-//              [--save-frames DIR]
+//              [--save-frames DIR] [--plot-from SAVED.json]
 //
 // For each model (builtin:scene, the Stanford bunny from DIR/bunny_scans/bun.conf
 // when present, then every INPUT) it renders pass one of the paper (E-IBPR,
@@ -641,7 +641,7 @@ ScaleReport measureScale(const Args& args, const ScalePlan& plan, std::vector<Ro
     report.skipped.push_back(why);
     return false;
   };
-  const auto run =
+  const auto measure =
       [&](const pbpr::bench::ChildSpec& spec) -> std::optional<pbpr::bench::ChildResult> {
     std::cerr << kProgram << ": " << spec.label << ": child process\n";
     pbpr::bench::ChildResult c = pbpr::bench::runChild(spec, fs);
@@ -671,7 +671,7 @@ ScaleReport measureScale(const Args& args, const ScalePlan& plan, std::vector<Ro
       spec.path = path;
       spec.timedFrames = true;
       spec.saveFrame = framePath("scale-dense-" + shortCount(n) + "-" + pathName);
-      if (auto c = run(spec)) rows.push_back(rowFromChild(model, "scale", *c, true));
+      if (auto c = measure(spec)) rows.push_back(rowFromChild(model, "scale", *c, true));
     }
   }
 
@@ -685,7 +685,7 @@ ScaleReport measureScale(const Args& args, const ScalePlan& plan, std::vector<Ro
       spec.label = "bunny end to end";
       spec.timedFrames = false;
       spec.saveFrame = framePath("bunny-first");
-      if (auto c = run(spec)) {
+      if (auto c = measure(spec)) {
         rows.push_back(rowFromChild("bunny", "end-to-end", *c, false));
         report.bunny = c;
       }
@@ -698,7 +698,7 @@ ScaleReport measureScale(const Args& args, const ScalePlan& plan, std::vector<Ro
       spec.label = name;
       spec.timedFrames = false;
       spec.saveFrame = framePath("file-" + std::filesystem::path(name).stem().string());
-      if (auto c = run(spec)) {
+      if (auto c = measure(spec)) {
         rows.push_back(rowFromChild(name, "file", *c, false));
         report.file = c;
       }
