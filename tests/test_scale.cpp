@@ -7,6 +7,7 @@
 #include <pbpr/builtin.h>
 #include <pbpr/denoise.h>
 #include <pbpr/error.h>
+#include <pbpr/io.h>
 #include <pbpr/renderer.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include <random>
 
 #include "gl_fixture.h"
+#include "io/fast_readers.h"
 #include "lod/point_lod.h"
 #include "passes/pass_one_params.h"
 
@@ -393,5 +395,19 @@ TEST(ScaleGl, PassOneThatDrewNothingIsAnError) {
     Camera away = camera;
     away.target = camera.eye + (camera.eye - camera.target);
     EXPECT_NO_THROW(r.render(away, s));
+  }
+}
+
+TEST(ScaleMemory, ABuiltinCloudTooBigForTheMachineIsRefusedBeforeAllocating) {
+  const std::uint64_t n = 2000000000;  // the largest builtin:dense takes
+  if (io::availableMemoryBytes() > io::cloudBytes(n, true, false, false))
+    GTEST_SKIP() << "this machine holds 2e9 points: nothing to refuse";
+  try {
+    loadInputs({"builtin:dense:2000000000"});
+    ADD_FAILURE() << "2e9 points were not refused";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("builtin:dense:2000000000"), std::string::npos) << m;
+    EXPECT_NE(m.find("available"), std::string::npos) << m;
   }
 }

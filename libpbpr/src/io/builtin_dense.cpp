@@ -32,6 +32,7 @@
 #include <thread>
 #include <vector>
 
+#include "io/fast_readers.h"
 #include "random.h"
 
 namespace pbpr {
@@ -225,6 +226,9 @@ PointCloud makeDenseSurface(const DenseSurfaceOptions& options) {
   const double spacing = std::sqrt(constants.area / static_cast<double>(n));
   const double sigma = kNoise * spacing;
 
+  // Refused with the sizes before anything is allocated when the machine
+  // cannot hold it (with the renderer's copy), as the file readers do.
+  io::checkMemory(name, n, io::cloudBytes(n, true, false, false));
   PointCloud cloud;
   cloud.name = name;
   try {
