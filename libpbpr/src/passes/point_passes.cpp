@@ -145,7 +145,19 @@ std::vector<ComputePointPasses::Window> ComputePointPasses::windowsFor(
         done += static_cast<std::uint32_t>(take);
       }
     }
-    if (w.threads > 0) windows.push_back(std::move(w));
+    if (w.threads == 0) continue;
+    // Then, per work group, the range of its first invocation (and one past
+    // the last group): an invocation searches only the ranges its group
+    // spans, mostly one, instead of all of them.
+    w.ranges = static_cast<std::uint32_t>(w.table.size() / 2);
+    const std::uint64_t groups = (w.threads + kGroup - 1) / kGroup;
+    std::uint32_t j = 0;
+    for (std::uint64_t g = 0; g <= groups; ++g) {
+      const std::uint64_t t = std::min<std::uint64_t>(g * kGroup, w.threads - 1);
+      while (j + 1 < w.ranges && w.table[2 * (j + 1) + 1] <= t) ++j;
+      w.table.push_back(j);
+    }
+    windows.push_back(std::move(w));
   }
   return windows;
 }
@@ -190,7 +202,7 @@ void ComputePointPasses::run(const GpuPointCloud& cloud, const PointSelection& s
   auto runOver = [&](const gl::Program& p) {
     for (std::size_t k = 0; k < windows.size(); ++k) {
       bindWindow(cloud, windows[k], k);
-      p.set("uRangeCount", static_cast<std::uint32_t>(windows[k].table.size() / 2));
+      p.set("uRangeCount", windows[k].ranges);
       p.set("uThreadCount", static_cast<std::uint32_t>(windows[k].threads));
       submissions_ += gl::dispatch1D(p, "uThreadBase", windows[k].threads, kGroup, limits_);
     }

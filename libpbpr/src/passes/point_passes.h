@@ -78,7 +78,8 @@ class ComputePointPasses final : public PointPasses {
     std::size_t base = 0;   ///< first point of the span
     std::size_t count = 0;  ///< points in the span
     std::uint64_t threads = 0;
-    std::vector<std::uint32_t> table;  ///< (start, prefix) pairs
+    std::vector<std::uint32_t> table;  ///< (start, prefix) pairs, then each group's first range
+    std::uint32_t ranges = 0;
   };
   std::vector<Window> windowsFor(const GpuPointCloud& cloud, const PointSelection& selection) const;
   void bindWindow(const GpuPointCloud& cloud, const Window& w, std::size_t index);

@@ -10,7 +10,9 @@ layout(std430, binding = 2) buffer Depths { uint depths[]; };             // flo
 layout(std430, binding = 3) buffer Counts { uint counts[]; };             // every point per pixel (a bound)
 layout(std430, binding = 4) buffer MaxCount { uint maxCount; };
 layout(std430, binding = 5) buffer Moments { int moments[]; };            // 13 per pixel
-// The selected points of the bound span: (start, running total) pairs.
+// The selected points of the bound span: uRangeCount (start, running
+// total) pairs, then for each work group the range of its first invocation
+// (and one entry past the last group).
 layout(std430, binding = 6) readonly buffer Ranges { uint ranges[]; };
 layout(std430, binding = 7) buffer Covered { uint coveredPixels; };       // pixels reached (the guard)
 
@@ -25,12 +27,14 @@ const uint kEmpty = 0xffffffffu;
 const int kMomentsPerPixel = 13;
 
 // The point (index into the bound span) this invocation handles; false
-// past the end. The range is found by binary search over the running totals.
+// past the end. The range is found by binary search over the running
+// totals, among the ranges this invocation's work group spans.
 bool selectedPoint(out uint i) {
   uint t = uThreadBase + gl_GlobalInvocationID.x;
   if (t >= uThreadCount) return false;
-  uint lo = 0u;
-  uint hi = uRangeCount - 1u;
+  uint group = t / gl_WorkGroupSize.x;
+  uint lo = ranges[2u * uRangeCount + group];
+  uint hi = ranges[2u * uRangeCount + group + 1u];
   while (lo < hi) {
     uint mid = (lo + hi + 1u) >> 1u;
     if (ranges[2u * mid + 1u] <= t) lo = mid; else hi = mid - 1u;
