@@ -294,9 +294,8 @@ int runRender(RenderArgs args) {
   auto context = createContext(options);
   Renderer renderer(*context);
   {
-    const cli::StepProgress step("preparing " + std::to_string(points) +
-                                     " points (level of detail, upload)",
-                                 false);
+    const cli::StepProgress step(
+        "preparing " + std::to_string(points) + " points (level of detail, upload)", false);
     renderer.setPointCloud(std::move(cloud));  // the renderer keeps it: no copy
   }
 
@@ -346,10 +345,10 @@ int runRender(RenderArgs args) {
                 << st.bufferHeight << "), gamma " << st.gamma << ", point path "
                 << toString(st.pointPath) << ", " << st.pointDraws << " point draws ("
                 << st.pointSubmissions << " submissions), " << st.totalMs << " ms\n";
-      std::cerr << "pbpr-batch: level of detail: " << st.pointsSelected << " of "
-                << st.pointsInView << " points in " << st.chunksInView
-                << " chunks in view, spacing " << st.samplingInterval << "; GPU memory "
-                << (st.gpuBytes + (1u << 19)) / (1u << 20) << " MiB\n";
+      std::cerr << "pbpr-batch: level of detail: " << st.pointsSelected << " of " << st.pointsInView
+                << " points in " << st.chunksInView << " chunks in view, spacing "
+                << st.samplingInterval << "; GPU memory " << (st.gpuBytes + (1u << 19)) / (1u << 20)
+                << " MiB\n";
     }
   }
   writeImage(args.output, image);
@@ -553,9 +552,8 @@ int runTurntable(RenderArgs args, const TurntableArgs& t) {
   writeJsonAtomically(manifestPath, manifest);
   Renderer renderer(*context);
   {
-    const cli::StepProgress step("preparing " + std::to_string(cloud.size()) +
-                                     " points (level of detail, upload)",
-                                 t.quiet);
+    const cli::StepProgress step(
+        "preparing " + std::to_string(cloud.size()) + " points (level of detail, upload)", t.quiet);
     renderer.setPointCloud(std::move(cloud));
   }
   const float aspect = static_cast<float>(width) / static_cast<float>(height);

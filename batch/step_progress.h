@@ -33,9 +33,7 @@ class StepProgress {
 
  private:
   using Clock = std::chrono::steady_clock;
-  double seconds() const {
-    return std::chrono::duration<double>(Clock::now() - start_).count();
-  }
+  double seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
   static std::string fixed(double s) {
     const long tenths = static_cast<long>(s * 10.0 + 0.5);
     return std::to_string(tenths / 10) + "." + std::to_string(tenths % 10);

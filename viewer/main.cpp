@@ -226,14 +226,16 @@ void panels(App& app, pbpr::Renderer& renderer) {
                                      pbpr::PointPath::Compute};
     combo("point path", e.pointPath, paths, "raster (GL 3.3 points) or compute (GL 4.3 atomics)");
     ImGui::SliderFloat("LOD points/pixel", &e.lodPointsPerPixel, 0.0f, 64.0f, "%.1f");
-    tooltip("Level of detail: points a buffer pixel gets where the cloud is denser (0: every "
-            "point of the chunks in view)");
+    tooltip(
+        "Level of detail: points a buffer pixel gets where the cloud is denser (0: every "
+        "point of the chunks in view)");
     {
       int budget = static_cast<int>(std::clamp<std::int64_t>(e.pointBudget, -1, 1 << 30));
       if (ImGui::InputInt("point budget", &budget, 100000, 1000000))
         e.pointBudget = std::max(-1, budget);
-      tooltip("At most this many points a frame (-1: automatic, from the buffer size; 0: no "
-              "limit)");
+      tooltip(
+          "At most this many points a frame (-1: automatic, from the buffer size; 0: no "
+          "limit)");
     }
     ImGui::SliderFloat("ambient", &e.ambient, 0.0f, 1.0f);
     ImGui::SliderFloat("diffuse", &e.diffuse, 0.0f, 1.5f);

@@ -74,7 +74,7 @@ struct Renderer::Impl {
   PointCloud anchorSource;  ///< up to kAnchorPoolPoints: the cloud in its input order
   PointCloud anchorPool;    ///< the anchors' positions (the estimator's kd-tree is over them)
   std::unique_ptr<PointFrameEstimator> frameEstimator;
-  PointFrames anchorFrames;        ///< computed where anchorHasFrame is set
+  PointFrames anchorFrames;  ///< computed where anchorHasFrame is set
   std::vector<bool> anchorHasFrame;
   std::size_t anchorCount = 0;
   bool anchorsReady = false;
@@ -195,7 +195,6 @@ double Renderer::samplingInterval() const {
 bool Renderer::computeAvailable() const {
   return impl_->info.hasCompute;
 }
-
 
 Frame Renderer::render(const Camera& camera, const EibprSettings& settings) {
   return renderPassOne(camera, settings, true);
@@ -345,8 +344,10 @@ std::size_t Renderer::gpuBytes() const {
   if (s.cloud) b += s.cloud->gpuBytes();
   if (s.anchorCloud) b += s.anchorCloud->gpuBytes();
   // The buffer's and the screen's targets: their formats' bytes a pixel.
-  if (s.buffer) b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (4 + 4 + 64 + 80 + 4);
-  if (s.buffer && s.computePoints) b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (12 + 52);
+  if (s.buffer)
+    b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (4 + 4 + 64 + 80 + 4);
+  if (s.buffer && s.computePoints)
+    b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (12 + 52);
   if (s.screen)
     b += static_cast<std::size_t>(s.screen->surface.width()) * s.screen->surface.height() *
          (4 + 8 + 4 + 8 + 4 + 4);
@@ -435,7 +436,8 @@ void Renderer::prepareAnchors() {
   constexpr std::size_t kDensitySample = 20000;
   std::vector<std::uint32_t> sample;
   const std::size_t m = std::min(kDensitySample, pool.size());
-  for (std::size_t k = 0; k < m; ++k) sample.push_back(static_cast<std::uint32_t>(k * pool.size() / m));
+  for (std::size_t k = 0; k < m; ++k)
+    sample.push_back(static_cast<std::uint32_t>(k * pool.size() / m));
   s.frameEstimator->compute(sample.data(), sample.size(), s.anchorFrames);
   std::vector<float> d;
   d.reserve(sample.size());

@@ -5,10 +5,10 @@
 
 #include <pbpr/point_cloud.h>
 
-#include <string>
-#include <string_view>
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <vector>
 
 namespace pbpr {

@@ -92,9 +92,9 @@ struct FrameStats {
   std::uint64_t pointsSelected = 0;  ///< points the level of detail gave pass one
   std::uint64_t pointsInView = 0;    ///< points of the chunks in view
   std::size_t chunksInView = 0;
-  int pointSubmissions = 0;          ///< dispatches or draws of the point passes
-  float samplingInterval = 0.0f;     ///< the spacing gamma and s refer to (of the selected points)
-  std::size_t gpuBytes = 0;          ///< GPU memory the renderer holds (points, buffers, targets)
+  int pointSubmissions = 0;       ///< dispatches or draws of the point passes
+  float samplingInterval = 0.0f;  ///< the spacing gamma and s refer to (of the selected points)
+  std::size_t gpuBytes = 0;       ///< GPU memory the renderer holds (points, buffers, targets)
 };
 
 /// One frame's outputs, all width x height, top row first.

@@ -11,8 +11,8 @@
 
 #include <glm/glm.hpp>
 #include <memory>
-#include <vector>
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace pbpr {
 

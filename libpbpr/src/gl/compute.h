@@ -15,7 +15,7 @@
 namespace pbpr::gl {
 
 struct Limits {
-  std::int64_t maxStorageBlockBytes = 0;  ///< GL_MAX_SHADER_STORAGE_BLOCK_SIZE
+  std::int64_t maxStorageBlockBytes = 0;    ///< GL_MAX_SHADER_STORAGE_BLOCK_SIZE
   std::int64_t storageOffsetAlignment = 1;  ///< GL_SHADER_STORAGE_BUFFER_OFFSET_ALIGNMENT
   std::int64_t maxWorkGroupsX = 0;          ///< GL_MAX_COMPUTE_WORK_GROUP_COUNT[0]
   bool forced = false;                      ///< lowered by PBPR_GL_MAX_* variables

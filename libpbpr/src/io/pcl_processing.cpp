@@ -158,7 +158,8 @@ void windowedDistances(const PointCloud& cloud, const std::vector<std::uint32_t>
   double side = longest * std::sqrt(kPointsPerWindow / static_cast<double>(n));
   for (int attempt = 0; attempt < 6; ++attempt) {
     std::vector<glm::vec3> seeds;
-    for (std::size_t q = 0; q < kWindows; ++q) seeds.push_back(cloud.positions[idx[(2 * q + 1) * n / (2 * kWindows)]]);
+    for (std::size_t q = 0; q < kWindows; ++q)
+      seeds.push_back(cloud.positions[idx[(2 * q + 1) * n / (2 * kWindows)]]);
     const float half = static_cast<float>(side * 0.5);
     std::vector<std::vector<std::size_t>> members(kWindows);
     std::size_t gathered = 0;
@@ -198,8 +199,7 @@ void windowedDistances(const PointCloud& cloud, const std::vector<std::uint32_t>
 
 }  // namespace
 
-double computeSamplingInterval(PointCloud& cloud, std::size_t maxQueries,
-                               std::size_t exactLimit) {
+double computeSamplingInterval(PointCloud& cloud, std::size_t maxQueries, std::size_t exactLimit) {
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   if (cloud.scans.empty() && !cloud.empty())
     cloud.scans.push_back({cloud.name, cloud.size(), 0, 0, 0.0});

@@ -62,9 +62,9 @@ void binRange(Attributes attrs, std::vector<std::uint32_t>& cellIds, const Cell&
   if (cellIds.size() < n) cellIds.resize(n);
   std::vector<std::uint32_t> starts(cells + 1, 0);
   for (std::uint32_t k = 0; k < n; ++k) {
-    const glm::ivec3 c = glm::clamp(
-        glm::ivec3(glm::floor((positions[cell.begin + k] - cell.lo) * scale)), glm::ivec3(0),
-        dims - 1);
+    const glm::ivec3 c =
+        glm::clamp(glm::ivec3(glm::floor((positions[cell.begin + k] - cell.lo) * scale)),
+                   glm::ivec3(0), dims - 1);
     const auto id = static_cast<std::uint32_t>((c.z * dims.y + c.y) * dims.x + c.x);
     cellIds[k] = id;
     ++starts[id + 1];
@@ -146,7 +146,8 @@ float chunkDensity(const std::vector<glm::vec3>& positions, const LodChunk& c) {
     if (r2 > 0.0f) est.push_back(static_cast<float>(kNeighbour) / (3.14159265f * r2));
   }
   if (est.empty()) return 0.0f;  // all at one place: no area to speak of
-  std::nth_element(est.begin(), est.begin() + static_cast<std::ptrdiff_t>(est.size() / 2), est.end());
+  std::nth_element(est.begin(), est.begin() + static_cast<std::ptrdiff_t>(est.size() / 2),
+                   est.end());
   return est[est.size() / 2] * static_cast<float>(c.count) / static_cast<float>(m);
 }
 
@@ -177,8 +178,8 @@ PointLod buildPointLod(PointCloud& cloud, const LodBuildOptions& options) {
   root.hi = bounds.max;
   // At most 512 cells a pass: more write streams than that thrash the
   // caches; the octant splits refine where the points are.
-  const double surfaceCells = std::min(
-      512.0, static_cast<double>(n) / std::max(1u, options.targetChunkPoints));
+  const double surfaceCells =
+      std::min(512.0, static_cast<double>(n) / std::max(1u, options.targetChunkPoints));
   std::vector<Cell> pending;
   binRange(attrs, cellIds, root, gridFor(bounds.max - bounds.min, surfaceCells), pending);
   std::vector<Cell> leaves;
@@ -229,7 +230,8 @@ PointLod buildPointLod(PointCloud& cloud, const LodBuildOptions& options) {
   auto measure = [&](std::size_t begin, std::size_t end) {
     for (std::size_t c = begin; c < end; ++c) {
       LodChunk& chunk = lod.chunks[c];
-      for (std::uint32_t k = 0; k < chunk.count; ++k) chunk.box.extend(cloud.positions[chunk.first + k]);
+      for (std::uint32_t k = 0; k < chunk.count; ++k)
+        chunk.box.extend(cloud.positions[chunk.first + k]);
       chunk.density = chunkDensity(cloud.positions, chunk);
     }
   };

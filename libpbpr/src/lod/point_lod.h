@@ -37,7 +37,7 @@ struct PointLod {
 };
 
 struct LodBuildOptions {
-  std::uint32_t maxChunkPoints = 32768;  ///< crowded cells are split below this
+  std::uint32_t maxChunkPoints = 32768;    ///< crowded cells are split below this
   std::uint32_t targetChunkPoints = 2048;  ///< sets the first grid's resolution
   std::uint64_t seed = 0x5eed;
 };

@@ -111,8 +111,7 @@ const gl::Texture2D& StrokePass::brush(const std::string& name) {
 int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
                         const ClusterBuffer& buffer, const ScreenTargets& screen,
                         gl::Framebuffer& canvas, const StrokeFrame& frame,
-                        const PainterlySettings& settings,
-                        const AnchorFramesNeeded& framesNeeded) {
+                        const PainterlySettings& settings, const AnchorFramesNeeded& framesNeeded) {
   const gl::Texture2D& brushTexture = brush(settings.brush);
   const int width = canvas.width();
   const int height = canvas.height();

@@ -31,8 +31,8 @@ struct StrokeFrame {
   double samplingInterval = 0.0;
   float referenceDepth =
       1.0f;  ///< eye depth of the cloud's centre (sizes in samples/world -> pixels)
-  float nearestDepth = 1.0f;       ///< eye depth of the cloud's nearest possible point
-  float lowDensity = 1.0f;         ///< a low quantile of the points' densities (points per unit area)
+  float nearestDepth = 1.0f;  ///< eye depth of the cloud's nearest possible point
+  float lowDensity = 1.0f;    ///< a low quantile of the points' densities (points per unit area)
 };
 
 /// Called before an anchored layer is drawn with the anchors it submits

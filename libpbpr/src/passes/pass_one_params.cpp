@@ -20,8 +20,8 @@ PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& c
   const float t = std::max(0.0f, settings.lodPointsPerPixel);
   float ratio = settings.bufferRatio;
   if (ratio <= 0.0f) {
-    ratio = static_cast<float>(settings.autoSamples * samplingInterval) /
-            std::max(screenPixel, 1e-30f);
+    ratio =
+        static_cast<float>(settings.autoSamples * samplingInterval) / std::max(screenPixel, 1e-30f);
     if (dense) ratio = std::max(ratio, kDenseMinRatio);
   }
   p.ratio = std::clamp(
@@ -30,9 +30,10 @@ PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& c
   p.bufferHeight = std::max(2, static_cast<int>(std::lround(settings.height / p.ratio)));
   // The budget: lodPointsPerPixel for every buffer pixel.
   if (settings.pointBudget < 0)
-    p.budget = t > 0.0f ? static_cast<std::uint64_t>(
-                              t * static_cast<double>(p.bufferWidth) * p.bufferHeight)
-                        : 0;
+    p.budget =
+        t > 0.0f
+            ? static_cast<std::uint64_t>(t * static_cast<double>(p.bufferWidth) * p.bufferHeight)
+            : 0;
   else
     p.budget = static_cast<std::uint64_t>(settings.pointBudget);
 

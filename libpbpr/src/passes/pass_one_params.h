@@ -18,8 +18,8 @@ struct PassOneParams {
   float ratio = 1.0f;  ///< s
   int bufferWidth = 2;
   int bufferHeight = 2;
-  std::uint64_t budget = 0;  ///< points a frame may draw (0: no limit)
-  LodView lodView;           ///< what selectPoints() needs
+  std::uint64_t budget = 0;     ///< points a frame may draw (0: no limit)
+  LodView lodView;              ///< what selectPoints() needs
   float referenceDepth = 1.0f;  ///< distance from the eye to the cloud's centre
 };
 
@@ -42,8 +42,7 @@ struct PassOnePlan {
   PointSelection selection;
 };
 PassOnePlan planPassOne(const EibprSettings& settings, const Camera& camera,
-                        const BoundingSphere& sphere, double samplingInterval,
-                        const PointLod& lod);
+                        const BoundingSphere& sphere, double samplingInterval, const PointLod& lod);
 
 inline constexpr float kDenseMinRatio = 2.0f;
 inline constexpr double kDenseKeptShare = 0.5;

@@ -95,8 +95,7 @@ void ComputePointPasses::resize(int pixels) {
   const std::int64_t momentBytes = static_cast<std::int64_t>(pixels) * 4 * kMomentsPerPixel;
   if (momentBytes > limits_.maxStorageBlockBytes) {
     throw Error("the compute point path needs " + bytesText(momentBytes) + " of moments for " +
-                std::to_string(pixels) +
-                " buffer pixels; GL_MAX_SHADER_STORAGE_BLOCK_SIZE is " +
+                std::to_string(pixels) + " buffer pixels; GL_MAX_SHADER_STORAGE_BLOCK_SIZE is " +
                 bytesText(limits_.maxStorageBlockBytes) +
                 " (raise -s, render smaller, or use --point-path raster)");
   }
@@ -131,8 +130,7 @@ std::vector<ComputePointPasses::Window> ComputePointPasses::windowsFor(
     const std::size_t end = base + w.count;
     while (r < selection.first.size()) {
       const std::size_t start = static_cast<std::size_t>(selection.first[r]) + done;
-      const std::size_t stop =
-          static_cast<std::size_t>(selection.first[r]) + selection.count[r];
+      const std::size_t stop = static_cast<std::size_t>(selection.first[r]) + selection.count[r];
       if (start >= end) break;
       const std::size_t take = std::min(stop, end) - start;
       w.table.push_back(static_cast<std::uint32_t>(start - base));
@@ -181,7 +179,8 @@ void ComputePointPasses::run(const GpuPointCloud& cloud, const PointSelection& s
   const int pixels = buffer.width * buffer.height;
   resize(pixels);
   gl::clearStorage(depths_, 0xffffffffu);
-  for (const gl::Buffer* b : {&counts_, &maxCount_, &momentSums_, &covered_}) gl::clearStorage(*b, 0);
+  for (const gl::Buffer* b : {&counts_, &maxCount_, &momentSums_, &covered_})
+    gl::clearStorage(*b, 0);
   gl::bindStorage(2, depths_);
   gl::bindStorage(3, counts_);
   gl::bindStorage(4, maxCount_);
