@@ -1,6 +1,7 @@
 // pbpr-microbench: Google Benchmark timings of library functions that need
-// no GL context: the built-in scanner, the sampling-interval estimate,
-// bounds, and reading a text point file.
+// no GL context: the built-in scanner, the sampling-interval estimate (exact
+// and sampled), bounds, preparing a large cloud (the level of detail), and
+// reading a text point file.
 //
 //   build/bench/pbpr-microbench [--benchmark_filter=REGEX] [--benchmark_format=json]
 
@@ -8,6 +9,7 @@
 #include <pbpr/denoise.h>
 #include <pbpr/io.h>
 #include <pbpr/point_cloud.h>
+#include <pbpr/renderer.h>
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -112,6 +114,40 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// What setPointCloud does on the CPU for a large cloud: the level of
+// detail's binning, shuffle and chunk densities (builtin:dense carries its
+// sampling interval, so none is measured here).
+void BM_PrepareCloud(benchmark::State& state) {
+  pbpr::DenseSurfaceOptions options;
+  options.points = static_cast<std::size_t>(state.range(0));
+  const pbpr::PointCloud source = pbpr::makeDenseSurface(options);
+  for (auto _ : state) {
+    state.PauseTiming();
+    pbpr::PointCloud copy = source;
+    state.ResumeTiming();
+    pbpr::PreparedCloud prepared(std::move(copy));
+    benchmark::DoNotOptimize(prepared.size());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_PrepareCloud)->Arg(1000000)->Arg(5000000)->Unit(benchmark::kMillisecond);
+
+// The sampling interval of one large scan: from 16 windows (above a
+// million points) rather than a kd-tree over every point.
+void BM_SampledSamplingInterval(benchmark::State& state) {
+  pbpr::DenseSurfaceOptions options;
+  options.points = static_cast<std::size_t>(state.range(0));
+  pbpr::PointCloud cloud = pbpr::makeDenseSurface(options);
+  double h = 0.0;
+  for (auto _ : state) {
+    h = pbpr::computeSamplingInterval(cloud);
+    benchmark::DoNotOptimize(h);
+  }
+  state.counters["interval"] = h;
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_SampledSamplingInterval)->Arg(5000000)->Unit(benchmark::kMillisecond);
 
 // "x y z r g b" lines for a sphere of `count` points, written once per size.
 std::string textFile(std::size_t count) {
