@@ -53,6 +53,24 @@ TEST(Viewer, ScreenshotShowsTheObjectAndThePanel) {
   EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 30.0);
 }
 
+TEST(Viewer, ALargeCloudShowsAFirstLevelThenTheWhole) {
+  // Above 2 M points the loading thread hands over a first level (every
+  // k-th point) before the whole cloud is prepared; the scripted
+  // screenshot waits for the whole one.
+  const std::string shot = out("viewer_large.png");
+  fs::remove(shot);
+  const ProcessResult r = viewer({"builtin:dense:2500000", "--frames", "2", "--screenshot", shot,
+                                  "--width", "640", "--height", "480"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("first level of"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("2500000 points)"), std::string::npos) << r.err;
+  cv::Mat img = cv::imread(shot);
+  ASSERT_FALSE(img.empty());
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(img(cv::Rect(400, 0, 240, 480)), mean, stddev);
+  EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 30.0) << "the cloud should be drawn";
+}
+
 TEST(Viewer, SavedPresetRendersTheSameInPbprBatch) {
   const std::string style = out("viewer_style.json"), render = out("viewer_render.png"),
                     batch = out("viewer_batch.png");

@@ -526,7 +526,11 @@ int main(int argc, char** argv) {
       };
       if (app.loader.busy() && ready(app.loader.firstLevel)) {
         try {
-          show(app.loader.firstLevel.get(), true);
+          Loaded first = app.loader.firstLevel.get();
+          const std::size_t shown = first.cloud.size();
+          show(std::move(first), true);
+          std::cerr << "pbpr-viewer: showing a first level of " << shown << " of "
+                    << app.points << " points while the rest is prepared\n";
         } catch (const std::exception&) {
           // The whole cloud's job reports the same failure.
         }
