@@ -48,6 +48,7 @@ add_library(pbpr SHARED
   src/gl/objects.cpp
   src/gl/program.cpp
   src/gl/compute.cpp
+  src/gl/state.cpp
   src/lod/point_lod.cpp
   src/passes/pass_one_params.cpp
   src/passes/gpu_point_cloud.cpp

@@ -127,6 +127,8 @@ endif()
 
 add_test(NAME no_direct_gl_calls
   COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:pbpr> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_direct_gl.cmake)
+add_test(NAME gl_calls_in_gl_layer
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gl_calls_in_gl_layer.cmake)
 
 pbpr_test(pbpr_scale_tests GL SOURCES test_scale.cpp)
 add_test(NAME scale COMMAND pbpr_scale_tests)

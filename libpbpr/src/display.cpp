@@ -5,6 +5,7 @@
 
 #include "gl/check.h"
 #include "gl/objects.h"
+#include "gl/state.h"
 
 namespace pbpr {
 
@@ -28,14 +29,8 @@ void DisplayTexture::upload(const cv::Mat& bgr) {
       impl_->texture.height() != bgr.rows) {
     impl_->texture = gl::Texture2D(bgr.cols, bgr.rows, GL_RGBA8);
   }
-  glBindTexture(GL_TEXTURE_2D, impl_->texture.id());
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   // Rows stay top first: the UI draws the texture with v = 0 at the top.
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, rgba.cols, rgba.rows, GL_RGBA, GL_UNSIGNED_BYTE,
-                  rgba.data);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  PBPR_GL_CHECK("uploading a display texture");
+  gl::uploadRgba8(impl_->texture, rgba);
 }
 
 std::uintptr_t DisplayTexture::id() const {
@@ -50,8 +45,7 @@ int DisplayTexture::height() const {
 
 cv::Mat readWindowPixels(Context& context, int width, int height) {
   context.makeCurrent();
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-  glReadBuffer(GL_BACK);
+  gl::readFromWindow();
   const cv::Mat bgra = gl::readPixels(width, height, GL_BGRA, GL_UNSIGNED_BYTE, CV_8UC4);
   cv::Mat bgr;
   cv::cvtColor(bgra, bgr, cv::COLOR_BGRA2BGR);

@@ -13,6 +13,7 @@
 #include "gl/check.h"
 #include "gl/compute.h"
 #include "gl/objects.h"
+#include "gl/state.h"
 #include "lod/point_lod.h"
 #include "painterly/strokes.h"
 #include "passes/cluster_buffer.h"
@@ -107,8 +108,7 @@ Renderer::~Renderer() {
 }
 
 void Renderer::setPointCloud(const PointCloud& cloud) {
-  cloud.validate();
-  PointCloud copy = cloud;
+  PointCloud copy = cloud;  // PreparedCloud validates it
   setPointCloud(std::move(copy));
 }
 
@@ -212,7 +212,7 @@ Frame Renderer::renderPassOne(const Camera& cameraIn, const EibprSettings& setti
   auto last = start;
   auto mark = [&](const char* name) {
     if (!settings.profile) return;
-    glFinish();
+    gl::finish();
     const auto now = Clock::now();
     stats.passMs.emplace_back(name, msBetween(last, now));
     last = now;
@@ -364,7 +364,7 @@ Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr
   auto last = Clock::now();
   auto mark = [&](const char* name) {
     if (!eibpr.profile) return;
-    glFinish();
+    gl::finish();
     const auto now = Clock::now();
     frame.stats.passMs.emplace_back(name, msBetween(last, now));
     last = now;
@@ -490,10 +490,9 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   gl::VertexArray vao;
   gl::Buffer vertices;
   gl::Buffer indices;
-  glBindVertexArray(vao.id());
+  gl::bind(vao);
   vertices.setData(GL_ARRAY_BUFFER, local.data(), local.size() * sizeof(glm::vec3));
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
+  gl::vertexAttribute(0, 3, GL_FLOAT, false, sizeof(glm::vec3), 0);
   indices.setData(GL_ELEMENT_ARRAY_BUFFER, mesh.triangles.data(),
                   mesh.triangles.size() * sizeof(glm::uvec3));
 
@@ -505,9 +504,8 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   p.set("uMaterial", settings.materialColor);
   p.set("uLighting",
         glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess));
-  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.triangles.size() * 3), GL_UNSIGNED_INT,
-                 nullptr);
-  glBindVertexArray(0);
+  gl::drawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.triangles.size() * 3));
+  gl::unbindVertexArray();
   PBPR_GL_CHECK("drawing a reference mesh");
   Frame frame;
   cv::cvtColor(s.screen->surface.readColor8(0), frame.color, cv::COLOR_BGRA2BGR);
@@ -567,9 +565,8 @@ cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& set
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
 
   s.target.bind();
-  glClearColor(settings.background.r, settings.background.g, settings.background.b, 1.0f);
-  glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl::clearColor(0, glm::vec4(settings.background, 1.0f));
+  gl::clearDepth();
   if (s.cloud && s.cloud->count() > 0) {
     PointsPassParams params;
     params.view = camera.view();

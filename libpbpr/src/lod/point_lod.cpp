@@ -248,17 +248,6 @@ PointLod buildPointLod(PointCloud& cloud, const LodBuildOptions& options) {
   return lod;
 }
 
-PointSelection selectAll(std::size_t points) {
-  PointSelection s;
-  if (points == 0) return s;
-  s.first.push_back(0);
-  s.count.push_back(static_cast<std::uint32_t>(points));
-  s.total = points;
-  s.inView = points;
-  s.chunksInView = 1;
-  return s;
-}
-
 namespace {
 bool boxOutside(const Bounds& box, const glm::mat4& vp) {
   std::array<glm::vec4, 8> c;

@@ -73,9 +73,6 @@ struct PointSelection {
   double wanted = 0.0;           ///< points the density rule asked for, before the budget
 };
 
-/// Every point as one range (no LOD): what a cloud without chunks draws.
-PointSelection selectAll(std::size_t points);
-
 PointSelection selectPoints(const PointLod& lod, const LodView& view);
 
 /// A few points of the selection, spread over its ranges (at most `max`):

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "gl/check.h"
+#include "gl/state.h"
 
 namespace pbpr {
 
@@ -118,39 +119,32 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
 
   // The canvas: its colour, or pass one's image underneath.
   if (settings.overPassOne) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, screen.surface.id());
-    glReadBuffer(GL_COLOR_ATTACHMENT0);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, canvas.id());
-    glDrawBuffer(GL_COLOR_ATTACHMENT0);
-    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gl::blitColor(screen.surface, canvas);
     canvas.bind();
   } else {
     canvas.bind();
-    const float c[4] = {settings.canvas.r, settings.canvas.g, settings.canvas.b, 1.0f};
-    glClearBufferfv(GL_COLOR, 0, c);
+    gl::clearColor(0, glm::vec4(settings.canvas, 1.0f));
   }
-  glDisable(GL_DEPTH_TEST);
-  glDepthMask(GL_FALSE);
-  glEnable(GL_BLEND);
-  glBlendEquation(GL_FUNC_ADD);
-  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  gl::PipelineState paint;
+  paint.depthWrite = false;
+  paint.blend = gl::Blend::Over;
+  gl::apply(paint);
 
   const bool pixels = settings.placement == StrokePlacement::Pixels;
   const gl::Program& p = pixels ? pixels_ : anchored_;
   p.use();
   const struct {
     const char* name;
-    GLuint texture;
-  } textures[] = {{"uPosition", buffer.resolved.color(0).id()},
-                  {"uNormal", buffer.resolved.color(1).id()},
-                  {"uE1", buffer.resolved.color(2).id()},
-                  {"uEigen", buffer.resolved.color(4).id()},
-                  {"uColorImage", screen.surface.color(0).id()},
-                  {"uSurfaceDepth", screen.surface.color(2).id()},
-                  {"uBrush", brushTexture.id()}};
+    const gl::Texture2D& texture;
+  } textures[] = {{"uPosition", buffer.resolved.color(0)},
+                  {"uNormal", buffer.resolved.color(1)},
+                  {"uE1", buffer.resolved.color(2)},
+                  {"uEigen", buffer.resolved.color(4)},
+                  {"uColorImage", screen.surface.color(0)},
+                  {"uSurfaceDepth", screen.surface.color(2)},
+                  {"uBrush", brushTexture}};
   for (int i = 0; i < 7; ++i) {
-    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
-    glBindTexture(GL_TEXTURE_2D, textures[i].texture);
+    gl::bindTexture(static_cast<unsigned>(i), textures[i].texture);
     p.set(textures[i].name, i);
   }
   p.set("uView", frame.view);
@@ -159,7 +153,7 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   p.set("uScreenSize", glm::vec2(width, height));
   const float tolerance = settings.depthTolerance * frame.gamma;
   p.set("uDepthTolerance", tolerance);
-  glUniform1ui(p.uniform("uSeed"), settings.seed);
+  p.set("uSeed", static_cast<unsigned>(settings.seed));
   p.set("uAspect", settings.aspect);
   p.set("uAnisotropic", settings.anisotropic ? 1 : 0);
   p.set("uSizeJitter", settings.sizeJitter);
@@ -204,7 +198,7 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
       }
     }
     const float spacingPx = std::max(settings.spacing * widthPx, 0.5f);
-    glUniform1ui(p.uniform("uLayer"), static_cast<GLuint>(layer));
+    p.set("uLayer", static_cast<unsigned>(layer));
     p.set("uDetailThreshold", layer == 0 ? -1.0f : settings.detailThreshold);
     if (!pixels) p.set("uSpacing", spacingPx * pixelPerDepth * frame.referenceDepth);
     if (pixels) {
@@ -212,10 +206,10 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
       const int cols = (buffer.width + step - 1) / step;
       const int rows = (buffer.height + step - 1) / step;
       p.set("uGridStep", step);
-      glBindVertexArray(empty_.id());
-      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER,
-                   gridOrder(cols * rows, settings.seed, static_cast<std::uint32_t>(layer)).id());
-      glDrawElements(GL_POINTS, cols * rows, GL_UNSIGNED_INT, nullptr);
+      gl::bind(empty_);
+      gl::bindElementBuffer(
+          gridOrder(cols * rows, settings.seed, static_cast<std::uint32_t>(layer)));
+      gl::drawElements(GL_POINTS, cols * rows);
       submitted += cols * rows;
     } else {
       // Only a prefix of the hash order can pass the density test: the
@@ -237,15 +231,14 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
         p.use();  // the hook may upload; the program and its state stay ours
       }
       cloud.bind();
-      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, order.id());
-      glDrawElements(GL_POINTS, count, GL_UNSIGNED_INT, nullptr);
+      gl::bindElementBuffer(order);
+      gl::drawElements(GL_POINTS, count);
       submitted += count;
     }
     PBPR_GL_CHECK("the stroke pass");
   }
-  glBindVertexArray(0);
-  glDisable(GL_BLEND);
-  glDepthMask(GL_TRUE);
+  gl::unbindVertexArray();
+  gl::apply(gl::PipelineState{});
   return submitted;
 }
 

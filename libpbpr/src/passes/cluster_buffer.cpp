@@ -1,4 +1,5 @@
 #include "passes/cluster_buffer.h"
+#include "gl/state.h"
 
 #include <algorithm>
 #include <vector>
@@ -26,25 +27,20 @@ ClusterBuffer::ClusterBuffer(int w, int h)
       indices.insert(indices.end(), {a, b, c, a, c, d});
     }
   }
-  glBindVertexArray(meshGrid.id());
+  gl::bind(meshGrid);  // the element buffer belongs to the vertex array bound
   meshIndices.setData(GL_ELEMENT_ARRAY_BUFFER, indices.data(), indices.size() * sizeof(GLuint));
-  glBindVertexArray(0);
+  gl::unbindVertexArray();
   meshIndexCount = static_cast<GLsizei>(indices.size());
 }
 
 void ScreenTargets::beginSurface(const glm::vec3& background) {
   surface.bind();
-  const float colour[4] = {background.r, background.g, background.b, 1.0f};
-  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  glClearBufferfv(GL_COLOR, 0, colour);
-  for (int i = 1; i < 5; ++i) glClearBufferfv(GL_COLOR, i, zero);
-  glClearDepth(1.0);
-  glDepthMask(GL_TRUE);
-  glClear(GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDisable(GL_BLEND);
-  glDisable(GL_CULL_FACE);
+  gl::clearColor(0, glm::vec4(background, 1.0f));
+  for (int i = 1; i < 5; ++i) gl::clearColor(i, glm::vec4(0.0f));
+  gl::clearDepth();
+  gl::PipelineState state;
+  state.depthTest = true;
+  gl::apply(state);
 }
 
 ScreenTargets::ScreenTargets(int w, int h)

@@ -1,4 +1,5 @@
 #include "passes/gpu_point_cloud.h"
+#include "gl/state.h"
 
 #include <pbpr/error.h>
 
@@ -16,10 +17,9 @@ GpuPointCloud::GpuPointCloud(const PointCloud& cloud) : hasColor_(cloud.hasColor
     throw Error(cloud.name + ": too many points for one draw call");
   }
   count_ = static_cast<GLsizei>(cloud.size());
-  glBindVertexArray(vao_.id());
+  gl::bind(vao_);
   positions_.setData(GL_ARRAY_BUFFER, cloud.positions.data(), cloud.size() * sizeof(glm::vec3));
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
+  gl::vertexAttribute(0, 3, GL_FLOAT, false, sizeof(glm::vec3), 0);
   if (hasColor_) {
     colors_ = gl::Buffer();
     // Padded to whole 32-bit words: the compute path reads it as uints.
@@ -30,19 +30,18 @@ GpuPointCloud::GpuPointCloud(const PointCloud& cloud) : hasColor_(cloud.hasColor
     const std::uint32_t zero = 0;
     if (bytes > cloud.size() * 3)
       gl::writeBuffer(colors_, cloud.size() * 3, &zero, bytes - cloud.size() * 3);
-    glBindVertexArray(vao_.id());
-    glBindBuffer(GL_ARRAY_BUFFER, colors_.id());
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(glm::u8vec3), nullptr);
+    gl::bind(vao_);
+    gl::bindArrayBuffer(colors_);
+    gl::vertexAttribute(1, 3, GL_UNSIGNED_BYTE, true, sizeof(glm::u8vec3), 0);
   } else {
-    glDisableVertexAttribArray(1);
+    gl::disableVertexAttribute(1);
   }
-  glBindVertexArray(0);
+  gl::unbindVertexArray();
   PBPR_GL_CHECK("uploading a point cloud");
 }
 
 void GpuPointCloud::bind() const {
-  glBindVertexArray(vao_.id());
+  gl::bind(vao_);
 }
 
 void GpuPointCloud::setFrames(const std::vector<glm::vec3>& normals,
@@ -60,18 +59,13 @@ void GpuPointCloud::setFrames(const std::vector<glm::vec3>& normals,
                 {normals[i].x, normals[i].y, normals[i].z, e1[i].x, e1[i].y, e1[i].z, density[i]});
   }
   frames_ = gl::Buffer();
-  glBindVertexArray(vao_.id());
+  gl::bind(vao_);
   frames_.setData(GL_ARRAY_BUFFER, data.data(), data.size() * sizeof(float));
-  const GLsizei stride = 7 * sizeof(float);
-  glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
-  glEnableVertexAttribArray(3);
-  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<const void*>(3 * sizeof(float)));
-  glEnableVertexAttribArray(4);
-  glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<const void*>(6 * sizeof(float)));
-  glBindVertexArray(0);
+  const std::size_t stride = 7 * sizeof(float);
+  gl::vertexAttribute(2, 3, GL_FLOAT, false, stride, 0);
+  gl::vertexAttribute(3, 3, GL_FLOAT, false, stride, 3 * sizeof(float));
+  gl::vertexAttribute(4, 1, GL_FLOAT, false, stride, 6 * sizeof(float));
+  gl::unbindVertexArray();
   PBPR_GL_CHECK("uploading point frames");
   hasFrames_ = true;
 }

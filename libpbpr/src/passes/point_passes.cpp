@@ -1,4 +1,5 @@
 #include "passes/point_passes.h"
+#include "gl/state.h"
 
 #include <pbpr/error.h>
 
@@ -17,19 +18,13 @@ RasterPointPasses::RasterPointPasses()
 void RasterPointPasses::run(const GpuPointCloud& cloud, const PointSelection& selection,
                             const PointPassParams& params, ClusterBuffer& buffer,
                             const PassMark& mark) {
-  glDisable(GL_BLEND);
-  glDisable(GL_PROGRAM_POINT_SIZE);
-  glPointSize(1.0f);
-
   // 1. Visibility: nearest linear depth per buffer pixel.
   buffer.visibility.bind();
-  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  glClearBufferfv(GL_COLOR, 0, zero);
-  glClearDepth(1.0);
-  glClear(GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDepthMask(GL_TRUE);
+  gl::clearColor(0, glm::vec4(0.0f));
+  gl::clearDepth();
+  gl::PipelineState nearest;
+  nearest.depthTest = true;
+  gl::apply(nearest);
   visibility_.use();
   visibility_.set("uView", params.view);
   visibility_.set("uProjection", params.projection);
@@ -42,11 +37,10 @@ void RasterPointPasses::run(const GpuPointCloud& cloud, const PointSelection& se
 
   // 2. Moments: additive float blending of every point within gamma.
   buffer.moments.bind();
-  for (int i = 0; i < 4; ++i) glClearBufferfv(GL_COLOR, i, zero);
-  glDisable(GL_DEPTH_TEST);
-  glEnable(GL_BLEND);
-  glBlendEquation(GL_FUNC_ADD);
-  glBlendFunc(GL_ONE, GL_ONE);
+  for (int i = 0; i < 4; ++i) gl::clearColor(i, glm::vec4(0.0f));
+  gl::PipelineState sums;
+  sums.blend = gl::Blend::Additive;
+  gl::apply(sums);
   moments_.use();
   moments_.set("uView", params.view);
   moments_.set("uProjection", params.projection);
@@ -55,13 +49,12 @@ void RasterPointPasses::run(const GpuPointCloud& cloud, const PointSelection& se
   moments_.set("uGamma", params.gamma);
   moments_.set("uBufferSize", glm::vec2(buffer.width, buffer.height));
   moments_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, buffer.visibility.color(0).id());
+  gl::bindTexture(0, buffer.visibility.color(0));
   moments_.set("uVisible", 0);
   cloud.bind();
   gl::drawPointRanges(selection.first, selection.count);
-  glDisable(GL_BLEND);
-  glBindVertexArray(0);
+  gl::apply(gl::PipelineState{});
+  gl::unbindVertexArray();
   PBPR_GL_CHECK("the moments pass");
   mark("moments");
 }

@@ -1,4 +1,5 @@
 #include "passes/points_pass.h"
+#include "gl/state.h"
 
 #include "gl/check.h"
 
@@ -15,12 +16,14 @@ void PointsPass::execute(const GpuPointCloud& cloud, const PointsPassParams& par
   program_.set("uMaterial", params.materialColor);
   program_.set("uHasColor", cloud.hasColor() ? 1 : 0);
   program_.set("uDepthRange", params.depthRange);
-  glEnable(GL_PROGRAM_POINT_SIZE);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
+  gl::PipelineState state;
+  state.depthTest = true;
+  state.programPointSize = true;
+  gl::apply(state);
   cloud.bind();
-  glDrawArrays(GL_POINTS, 0, cloud.count());
-  glBindVertexArray(0);
+  gl::drawArrays(GL_POINTS, 0, cloud.count());
+  gl::unbindVertexArray();
+  gl::apply(gl::PipelineState{});
   PBPR_GL_CHECK("drawing the points pass");
 }
 

@@ -1,6 +1,7 @@
 #include "passes/surface_passes.h"
 
 #include "gl/check.h"
+#include "gl/state.h"
 
 namespace pbpr {
 
@@ -10,8 +11,7 @@ PcaResolvePass::PcaResolvePass()
 
 void PcaResolvePass::execute(ClusterBuffer& buffer, const ResolveParams& params) const {
   buffer.resolved.bind();
-  glDisable(GL_DEPTH_TEST);
-  glDisable(GL_BLEND);
+  gl::apply(gl::PipelineState{});
   if (params.momentsInStorage && !storageProgram_) {
     storageProgram_ = std::make_unique<gl::Program>(std::vector<gl::ShaderSource>{
         {GL_VERTEX_SHADER, "fullscreen.vert", {}, 430},
@@ -27,12 +27,11 @@ void PcaResolvePass::execute(ClusterBuffer& buffer, const ResolveParams& params)
     program.set("uMaterial", params.materialColor);
   } else {
     const char* names[5] = {"uVisible", "uM0", "uM1", "uM2", "uM3"};
-    const GLuint textures[5] = {buffer.visibility.color(0).id(), buffer.moments.color(0).id(),
-                                buffer.moments.color(1).id(), buffer.moments.color(2).id(),
-                                buffer.moments.color(3).id()};
+    const gl::Texture2D* textures[5] = {&buffer.visibility.color(0), &buffer.moments.color(0),
+                                        &buffer.moments.color(1), &buffer.moments.color(2),
+                                        &buffer.moments.color(3)};
     for (int i = 0; i < 5; ++i) {
-      glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
-      glBindTexture(GL_TEXTURE_2D, textures[i]);
+      gl::bindTexture(static_cast<unsigned>(i), *textures[i]);
       program.set(names[i], i);
     }
   }
@@ -41,9 +40,9 @@ void PcaResolvePass::execute(ClusterBuffer& buffer, const ResolveParams& params)
   program.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
   program.set("uRadius", (params.neighbourhood - 1) / 2);
   program.set("uNormalMode", params.normals == NormalMode::Average ? 1 : 0);
-  glBindVertexArray(empty_.id());
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glBindVertexArray(0);
+  gl::bind(empty_);
+  gl::drawArrays(GL_TRIANGLES, 0, 3);
+  gl::unbindVertexArray();
   PBPR_GL_CHECK("the PCA resolve pass");
 }
 
@@ -61,16 +60,14 @@ SurfacePass::SurfacePass()
 void SurfacePass::bindResolved(const gl::Program& program, const ClusterBuffer& buffer) const {
   const char* names[4] = {"uPosition", "uNormal", "uE1", "uColor"};
   for (int i = 0; i < 4; ++i) {
-    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
-    glBindTexture(GL_TEXTURE_2D, buffer.resolved.color(static_cast<std::size_t>(i)).id());
+    gl::bindTexture(static_cast<unsigned>(i), buffer.resolved.color(static_cast<std::size_t>(i)));
     program.set(names[i], i);
   }
   program.set("uBufferSize", glm::ivec2(buffer.width, buffer.height));
 }
 
 void SurfacePass::bindLinks(const gl::Program& program, const ClusterBuffer& buffer) const {
-  glActiveTexture(GL_TEXTURE4);
-  glBindTexture(GL_TEXTURE_2D, buffer.links.color(0).id());
+  gl::bindTexture(4, buffer.links.color(0));
   program.set("uLinks", 4);
 }
 
@@ -79,14 +76,13 @@ void SurfacePass::execute(const ClusterBuffer& buffer, const GpuPointCloud& clou
                           const std::function<void(const char*)>& mark) const {
   // Topology first: which neighbours join, which pixels need splats.
   buffer.links.bind();
-  glDisable(GL_DEPTH_TEST);
-  glDisable(GL_BLEND);
+  gl::apply(gl::PipelineState{});
   topology_.use();
   bindResolved(topology_, buffer);
   topology_.set("uGamma", params.gamma);
   topology_.set("uTau", params.edgeTau);
-  glBindVertexArray(empty_.id());
-  glDrawArrays(GL_TRIANGLES, 0, 3);
+  gl::bind(empty_);
+  gl::drawArrays(GL_TRIANGLES, 0, 3);
   PBPR_GL_CHECK("the topology pass");
   mark("topology");
 
@@ -102,8 +98,8 @@ void SurfacePass::execute(const ClusterBuffer& buffer, const GpuPointCloud& clou
     mesh_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
     mesh_.set("uFallbackDepth", params.fallbackDepth);
     mesh_.set("uLighting", params.lighting);
-    glBindVertexArray(buffer.meshGrid.id());
-    glDrawElements(GL_TRIANGLES, buffer.meshIndexCount, GL_UNSIGNED_INT, nullptr);
+    gl::bind(buffer.meshGrid);
+    gl::drawElements(GL_TRIANGLES, buffer.meshIndexCount);
     PBPR_GL_CHECK("the mesh of the surface pass");
     mark("mesh");
   }
@@ -117,18 +113,16 @@ void SurfacePass::execute(const ClusterBuffer& buffer, const GpuPointCloud& clou
     splats_.set("uFootprintScale", footprint);
     splats_.set("uSplatScale", params.splatScale);
     splats_.set("uLighting", params.lighting);
-    glBindVertexArray(empty_.id());
-    glDrawArrays(GL_POINTS, 0, buffer.width * buffer.height);
+    gl::bind(empty_);
+    gl::drawArrays(GL_POINTS, 0, buffer.width * buffer.height);
     PBPR_GL_CHECK("the splats of the surface pass");
     mark("splats");
   }
   if (params.surface == SurfaceMode::Splats) {
     pointSprites_.use();
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, buffer.resolved.color(1).id());
+    gl::bindTexture(0, buffer.resolved.color(1));
     pointSprites_.set("uNormal", 0);
-    glActiveTexture(GL_TEXTURE1);
-    glBindTexture(GL_TEXTURE_2D, buffer.resolved.color(2).id());
+    gl::bindTexture(1, buffer.resolved.color(2));
     pointSprites_.set("uE1", 1);
     pointSprites_.set("uBufferSize", glm::ivec2(buffer.width, buffer.height));
     pointSprites_.set("uView", params.view);
@@ -138,14 +132,18 @@ void SurfacePass::execute(const ClusterBuffer& buffer, const GpuPointCloud& clou
     pointSprites_.set("uRadius", params.pointRadius);
     pointSprites_.set("uViewportHeight", static_cast<float>(targets.surface.height()));
     pointSprites_.set("uLighting", params.lighting);
-    glEnable(GL_PROGRAM_POINT_SIZE);
+    gl::PipelineState sprites;
+    sprites.depthTest = true;
+    sprites.programPointSize = true;
+    gl::apply(sprites);
     cloud.bind();
-    glDrawArrays(GL_POINTS, 0, cloud.count());
-    glDisable(GL_PROGRAM_POINT_SIZE);
+    gl::drawArrays(GL_POINTS, 0, cloud.count());
+    sprites.programPointSize = false;
+    gl::apply(sprites);
     PBPR_GL_CHECK("the point sprites of the splats baseline");
     mark("point-splats");
   }
-  glBindVertexArray(0);
+  gl::unbindVertexArray();
 }
 
 }  // namespace pbpr
