@@ -52,11 +52,13 @@ add_library(pbpr SHARED
   src/lod/point_lod.cpp
   src/passes/pass_one_params.cpp
   src/passes/gpu_point_cloud.cpp
-  src/passes/points_pass.cpp
+  src/passes/point_preview_pass.cpp
   src/passes/cluster_buffer.cpp
-  src/passes/point_passes.cpp
+  src/passes/point_accumulation.cpp
   src/passes/surface_passes.cpp
-  src/eibpr.cpp
+  src/eibpr_settings.cpp
+  src/aov.cpp
+  src/settings_names.cpp
   src/painterly/painterly_settings.cpp
   src/painterly/strokes.cpp
   src/painterly/brushes.cpp

@@ -55,7 +55,7 @@ foreach(backend osmesa egl)
     ENVIRONMENT "PBPR_BACKEND=${backend};PBPR_EXPECT_BACKEND=${backend}")
 endforeach()
 
-pbpr_test(pbpr_gl_tests GL SOURCES test_gl_core.cpp test_points_pass.cpp)
+pbpr_test(pbpr_gl_tests GL SOURCES test_gl_core.cpp test_point_preview_pass.cpp)
 foreach(backend osmesa egl)
   add_test(NAME gl_${backend} COMMAND pbpr_gl_tests)
   set_tests_properties(gl_${backend} PROPERTIES LABELS gl ENVIRONMENT "PBPR_BACKEND=${backend}")

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <pbpr/builtin.h>
 #include <pbpr/denoise.h>
+#include <pbpr/point_frames.h>
 #include <pbpr/error.h>
 #include <pbpr/io.h>
 #include <pbpr/renderer.h>

@@ -1,6 +1,6 @@
 #pragma once
 // Enum <-> name tables for the settings' enums: one list gives the name, the
-// parser and the "choose one of" message (eibpr.cpp, painterly_settings.cpp).
+// parser and the "choose one of" message (settings_names.cpp).
 
 #include <pbpr/error.h>
 

@@ -1,4 +1,4 @@
-#include <pbpr/denoise.h>
+#include <pbpr/point_frames.h>
 #include <pbpr/error.h>
 #include <pbpr/post.h>
 #include <pbpr/renderer.h>
@@ -19,8 +19,8 @@
 #include "passes/cluster_buffer.h"
 #include "passes/gpu_point_cloud.h"
 #include "passes/pass_one_params.h"
-#include "passes/point_passes.h"
-#include "passes/points_pass.h"
+#include "passes/point_accumulation.h"
+#include "passes/point_preview_pass.h"
 #include "passes/surface_passes.h"
 
 namespace pbpr {
@@ -40,7 +40,7 @@ struct Renderer::Impl {
   explicit Impl(Context& c) : context(c), info(c.info()) {}
   Context& context;
   GlInfo info;
-  PointsPass pointsPass;
+  PointPreviewPass pointsPass;
   PointCloud host;  ///< the cloud, reordered by the LOD build (anchors are drawn from it)
   PointLod lod;
   std::optional<GpuPointCloud> cloud;
@@ -52,8 +52,8 @@ struct Renderer::Impl {
   std::unique_ptr<gl::Program> meshProgram;
 
   // E-IBPR, created on first use.
-  std::unique_ptr<RasterPointPasses> rasterPoints;
-  std::unique_ptr<PointPasses> computePoints;
+  std::unique_ptr<RasterPointAccumulation> rasterPoints;
+  std::unique_ptr<PointAccumulation> computePoints;
   std::unique_ptr<PcaResolvePass> resolve;
   std::unique_ptr<SurfacePass> surface;
   std::unique_ptr<ClusterBuffer> buffer;
@@ -248,7 +248,7 @@ Frame Renderer::renderPassOne(const Camera& cameraIn, const EibprSettings& setti
   stats.bufferWidth = bw;
   stats.bufferHeight = bh;
 
-  if (!s.rasterPoints) s.rasterPoints = std::make_unique<RasterPointPasses>();
+  if (!s.rasterPoints) s.rasterPoints = std::make_unique<RasterPointAccumulation>();
   if (!s.resolve) s.resolve = std::make_unique<PcaResolvePass>();
   if (!s.surface) s.surface = std::make_unique<SurfacePass>();
   if (!s.buffer || s.buffer->width != bw || s.buffer->height != bh)
@@ -259,19 +259,19 @@ Frame Renderer::renderPassOne(const Camera& cameraIn, const EibprSettings& setti
   }
   if (!s.cloud) s.cloud.emplace(PointCloud{});
 
-  PointPasses* points = s.rasterPoints.get();
+  PointAccumulation* points = s.rasterPoints.get();
   stats.pointPath = PointPath::Raster;
   if (settings.pointPath == PointPath::Compute && !s.info.hasCompute) {
     throw UsageError("the compute point path needs OpenGL 4.3; this context has " + s.info.version);
   }
   if (settings.pointPath != PointPath::Raster && s.info.hasCompute && !s.computePoints) {
-    s.computePoints = std::make_unique<ComputePointPasses>();
+    s.computePoints = std::make_unique<ComputePointAccumulation>();
   }
   if (settings.pointPath != PointPath::Raster && s.info.hasCompute) {
     points = s.computePoints.get();
     stats.pointPath = PointPath::Compute;
   }
-  PointPassParams pp;
+  AccumulationParams pp;
   pp.view = view;
   pp.projection = projection;
   pp.gamma = gamma;
@@ -568,7 +568,7 @@ cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& set
   gl::clearColor(0, glm::vec4(settings.background, 1.0f));
   gl::clearDepth();
   if (s.cloud && s.cloud->count() > 0) {
-    PointsPassParams params;
+    PointPreviewParams params;
     params.view = camera.view();
     params.projection = camera.projection(aspect);
     params.pointSizePixels = settings.pointSizePixels;

@@ -94,4 +94,10 @@ class Context {
 /// each attempt failed, UsageError for an impossible request.
 std::unique_ptr<Context> createContext(const ContextOptions& options = {});
 
+/// Switches GL error checks on or off for this process (off by default;
+/// PBPR_GL_CHECKS=1 in the environment switches them on; tests turn them
+/// on). When on, every checked GL call site throws GlError on a GL error.
+void setGlErrorChecks(bool enabled);
+bool glErrorChecks();
+
 }  // namespace pbpr

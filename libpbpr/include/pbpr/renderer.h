@@ -130,10 +130,4 @@ class Renderer {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Switches GL error checks on or off for this process (off by default;
-/// PBPR_GL_CHECKS=1 in the environment switches them on; tests turn them
-/// on). When on, every checked GL call site throws GlError on a GL error.
-void setGlErrorChecks(bool enabled);
-bool glErrorChecks();
-
 }  // namespace pbpr

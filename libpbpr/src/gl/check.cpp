@@ -1,7 +1,7 @@
 #include "gl/check.h"
 
 #include <pbpr/error.h>
-#include <pbpr/renderer.h>
+#include <pbpr/context.h>
 
 #include <cstdio>
 #include <cstdlib>

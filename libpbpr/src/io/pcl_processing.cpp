@@ -2,6 +2,7 @@
 // neighbours) and the denoising filters. Kept apart from pcl_readers.cpp so
 // that each of the two heavy PCL translation units compiles on its own core.
 #include <pbpr/denoise.h>
+#include <pbpr/point_frames.h>
 #include <pbpr/error.h>
 #include <pcl/console/print.h>
 #include <pcl/features/normal_3d_omp.h>

@@ -1,4 +1,4 @@
-// Names and range checks of the painterly settings. Validation messages name
+// Range checks of the painterly settings. Validation messages name
 // each setting by its style key (the JSON key of docs/styles.md, which is
 // also what `--set` takes), so one message serves the C++ API, the JSON
 // presets and the command line.
@@ -11,19 +11,10 @@
 #include <sstream>
 #include <string>
 #include <utility>
-#include "choices.h"
 
 namespace pbpr {
 
-using detail::nameOf;
-using detail::parseChoice;
-
 namespace {
-
-constexpr std::pair<const char*, StrokePlacement> kPlacements[] = {
-    {"anchored", StrokePlacement::Anchored}, {"pixels", StrokePlacement::Pixels}};
-constexpr std::pair<const char*, SizeUnit> kSizeUnits[] = {
-    {"pixels", SizeUnit::Pixels}, {"samples", SizeUnit::Samples}, {"world", SizeUnit::World}};
 
 std::string str(double v) {
   std::ostringstream out;
@@ -40,19 +31,6 @@ void requireRange(const char* key, float v, double lo, double hi) {
 }
 
 }  // namespace
-
-std::string_view toString(StrokePlacement p) {
-  return nameOf(p, kPlacements);
-}
-std::string_view toString(SizeUnit u) {
-  return nameOf(u, kSizeUnits);
-}
-StrokePlacement parseStrokePlacement(std::string_view s) {
-  return parseChoice(s, "stroke placement", kPlacements);
-}
-SizeUnit parseSizeUnit(std::string_view s) {
-  return parseChoice(s, "size unit", kSizeUnits);
-}
 
 void PostSettings::validate() const {
   requireRange("painterly.post.grain_strength", grainStrength, 0.0, 1.0);

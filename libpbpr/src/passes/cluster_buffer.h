@@ -38,7 +38,7 @@ struct ScreenTargets {
 };
 
 /// What the point passes need about the frame.
-struct PointPassParams {
+struct AccumulationParams {
   glm::mat4 view{1.0f};
   glm::mat4 projection{1.0f};
   float gamma = 0.0f;

@@ -1,5 +1,5 @@
 #pragma once
-// PointsPass: draws a GpuPointCloud as depth-tested GL_POINTS into the bound
+// PointPreviewPass: draws a GpuPointCloud as depth-tested GL_POINTS into the bound
 // framebuffer. Input: the cloud, the camera matrices, a point size and the
 // colour fallback. Output: colour + depth of the bound framebuffer.
 
@@ -10,7 +10,7 @@
 
 namespace pbpr {
 
-struct PointsPassParams {
+struct PointPreviewParams {
   glm::mat4 view{1.0f};
   glm::mat4 projection{1.0f};
   float pointSizePixels = 2.0f;
@@ -18,10 +18,10 @@ struct PointsPassParams {
   glm::vec2 depthRange{0.0f, 1.0f};  ///< eye depth of the bounds' nearest and farthest point
 };
 
-class PointsPass {
+class PointPreviewPass {
  public:
-  PointsPass();
-  void execute(const GpuPointCloud& cloud, const PointsPassParams& params) const;
+  PointPreviewPass();
+  void execute(const GpuPointCloud& cloud, const PointPreviewParams& params) const;
 
  private:
   gl::Program program_;

@@ -1,8 +1,8 @@
 #pragma once
 // Steps 1 and 2 of E-IBPR (visibility and moments) behind one interface,
 // in two implementations that the tests hold to the same results:
-//   RasterPointPasses   OpenGL 3.3: GL_POINTS, depth test, additive blending
-//   ComputePointPasses  OpenGL 4.3: compute shaders, atomicMin on depth and
+//   RasterPointAccumulation   OpenGL 3.3: GL_POINTS, depth test, additive blending
+//   ComputePointAccumulation  OpenGL 4.3: compute shaders, atomicMin on depth and
 //                       atomicAdd on 32-bit fixed-point moments
 // Both draw the ranges of a PointSelection (the LOD's choice for the frame).
 // The raster path leaves the cluster buffer's visibility and moments
@@ -22,14 +22,14 @@ namespace pbpr {
 
 using PassMark = std::function<void(const char*)>;
 
-class PointPasses {
+class PointAccumulation {
  public:
-  virtual ~PointPasses() = default;
+  virtual ~PointAccumulation() = default;
   /// Fills buffer.visibility and buffer.moments from the selected points;
   /// `mark` is called after each of the two steps with its name (the
   /// profiler's hook).
   virtual void run(const GpuPointCloud& cloud, const PointSelection& selection,
-                   const PointPassParams& params, ClusterBuffer& buffer, const PassMark& mark) = 0;
+                   const AccumulationParams& params, ClusterBuffer& buffer, const PassMark& mark) = 0;
   /// How many times run() submits the points.
   virtual int pointDraws() const = 0;
   /// True when the moments stay in storage buffers bound at 2 (depths),
@@ -44,11 +44,11 @@ class PointPasses {
   virtual int submissions() const { return 2; }
 };
 
-class RasterPointPasses final : public PointPasses {
+class RasterPointAccumulation final : public PointAccumulation {
  public:
-  RasterPointPasses();
+  RasterPointAccumulation();
   void run(const GpuPointCloud& cloud, const PointSelection& selection,
-           const PointPassParams& params, ClusterBuffer& buffer, const PassMark& mark) override;
+           const AccumulationParams& params, ClusterBuffer& buffer, const PassMark& mark) override;
   int pointDraws() const override { return 2; }
   bool coveredAny() const override { return covered_.anyPassed(); }
 
@@ -58,13 +58,13 @@ class RasterPointPasses final : public PointPasses {
   gl::AnySamplesQuery covered_;
 };
 
-class ComputePointPasses final : public PointPasses {
+class ComputePointAccumulation final : public PointAccumulation {
  public:
   /// Throws Error naming the limit when the context's limits leave no way
   /// to bind the points.
-  ComputePointPasses();
+  ComputePointAccumulation();
   void run(const GpuPointCloud& cloud, const PointSelection& selection,
-           const PointPassParams& params, ClusterBuffer& buffer, const PassMark& mark) override;
+           const AccumulationParams& params, ClusterBuffer& buffer, const PassMark& mark) override;
   int pointDraws() const override { return 2; }
   bool momentsInStorage() const override { return true; }
   bool coveredAny() const override;

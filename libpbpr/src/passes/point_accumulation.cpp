@@ -1,4 +1,4 @@
-#include "passes/point_passes.h"
+#include "passes/point_accumulation.h"
 #include "gl/state.h"
 
 #include <pbpr/error.h>
@@ -10,13 +10,13 @@
 
 namespace pbpr {
 
-RasterPointPasses::RasterPointPasses()
+RasterPointAccumulation::RasterPointAccumulation()
     : visibility_({{GL_VERTEX_SHADER, "visibility.vert"}, {GL_FRAGMENT_SHADER, "visibility.frag"}}),
       moments_({{GL_VERTEX_SHADER, "moments.vert"},
                 {GL_FRAGMENT_SHADER, "moments.frag", {}, 330, {"common.glsl"}}}) {}
 
-void RasterPointPasses::run(const GpuPointCloud& cloud, const PointSelection& selection,
-                            const PointPassParams& params, ClusterBuffer& buffer,
+void RasterPointAccumulation::run(const GpuPointCloud& cloud, const PointSelection& selection,
+                            const AccumulationParams& params, ClusterBuffer& buffer,
                             const PassMark& mark) {
   // 1. Visibility: nearest linear depth per buffer pixel.
   buffer.visibility.bind();
@@ -72,7 +72,7 @@ std::string bytesText(std::int64_t b) {
 }
 }  // namespace
 
-ComputePointPasses::ComputePointPasses()
+ComputePointAccumulation::ComputePointAccumulation()
     : limits_(gl::queryLimits(true)),
       visibility_({computeStage("visibility.comp")}),
       moments_({computeStage("moments.comp")}) {
@@ -83,7 +83,7 @@ ComputePointPasses::ComputePointPasses()
   }
 }
 
-void ComputePointPasses::resize(int pixels) {
+void ComputePointAccumulation::resize(int pixels) {
   if (pixels == pixels_) return;
   const std::int64_t momentBytes = static_cast<std::int64_t>(pixels) * 4 * kMomentsPerPixel;
   if (momentBytes > limits_.maxStorageBlockBytes) {
@@ -103,7 +103,7 @@ void ComputePointPasses::resize(int pixels) {
   pixels_ = pixels;
 }
 
-std::vector<ComputePointPasses::Window> ComputePointPasses::windowsFor(
+std::vector<ComputePointAccumulation::Window> ComputePointAccumulation::windowsFor(
     const GpuPointCloud& cloud, const PointSelection& selection) const {
   // A window is as many points as one storage block holds, starting on a
   // point whose position and colour offsets both meet the offset alignment
@@ -153,7 +153,7 @@ std::vector<ComputePointPasses::Window> ComputePointPasses::windowsFor(
   return windows;
 }
 
-void ComputePointPasses::bindWindow(const GpuPointCloud& cloud, const Window& w,
+void ComputePointAccumulation::bindWindow(const GpuPointCloud& cloud, const Window& w,
                                     std::size_t index) {
   gl::bindStorageRange(0, cloud.positions(), w.base * kPositionBytes, w.count * kPositionBytes);
   if (cloud.hasColor()) {
@@ -166,8 +166,8 @@ void ComputePointPasses::bindWindow(const GpuPointCloud& cloud, const Window& w,
   gl::bindStorage(6, tables_[index]);
 }
 
-void ComputePointPasses::run(const GpuPointCloud& cloud, const PointSelection& selection,
-                             const PointPassParams& params, ClusterBuffer& buffer,
+void ComputePointAccumulation::run(const GpuPointCloud& cloud, const PointSelection& selection,
+                             const AccumulationParams& params, ClusterBuffer& buffer,
                              const PassMark& mark) {
   const int pixels = buffer.width * buffer.height;
   resize(pixels);
@@ -225,7 +225,7 @@ void ComputePointPasses::run(const GpuPointCloud& cloud, const PointSelection& s
   mark("moments");
 }
 
-bool ComputePointPasses::coveredAny() const {
+bool ComputePointAccumulation::coveredAny() const {
   return gl::readWords(covered_, 1)[0] > 0;
 }
 

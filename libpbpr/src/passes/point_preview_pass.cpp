@@ -1,14 +1,14 @@
-#include "passes/points_pass.h"
+#include "passes/point_preview_pass.h"
 #include "gl/state.h"
 
 #include "gl/check.h"
 
 namespace pbpr {
 
-PointsPass::PointsPass()
+PointPreviewPass::PointPreviewPass()
     : program_({{GL_VERTEX_SHADER, "points.vert"}, {GL_FRAGMENT_SHADER, "points.frag"}}) {}
 
-void PointsPass::execute(const GpuPointCloud& cloud, const PointsPassParams& params) const {
+void PointPreviewPass::execute(const GpuPointCloud& cloud, const PointPreviewParams& params) const {
   program_.use();
   program_.set("uView", params.view);
   program_.set("uProjection", params.projection);

@@ -29,7 +29,7 @@ double coveredFraction(const cv::Mat& bgr, const cv::Vec3b& background) {
 
 }  // namespace
 
-class PointsPass : public ::testing::Test {
+class PointPreviewPass : public ::testing::Test {
  protected:
   void SetUp() override {
     renderer = std::make_unique<Renderer>(test::glContext());
@@ -38,7 +38,7 @@ class PointsPass : public ::testing::Test {
   std::unique_ptr<Renderer> renderer;
 };
 
-TEST_F(PointsPass, SphereGolden) {
+TEST_F(PointPreviewPass, SphereGolden) {
   PointsSettings s;
   s.width = 160;
   s.height = 120;
@@ -50,7 +50,7 @@ TEST_F(PointsPass, SphereGolden) {
   EXPECT_IMAGE_MATCHES(img, "points_sphere_160x120", kPointsTolerance);
 }
 
-TEST_F(PointsPass, SphereFromAnExplicitCameraGolden) {
+TEST_F(PointPreviewPass, SphereFromAnExplicitCameraGolden) {
   PointsSettings s;
   s.width = 128;
   s.height = 128;
@@ -62,7 +62,7 @@ TEST_F(PointsPass, SphereFromAnExplicitCameraGolden) {
   EXPECT_IMAGE_MATCHES(img, "points_sphere_oblique_128", kPointsTolerance);
 }
 
-TEST_F(PointsPass, ImageIsUprightAndNotMirrored) {
+TEST_F(PointPreviewPass, ImageIsUprightAndNotMirrored) {
   // The sphere's colour follows its direction (+x red, +y green): seen from
   // +z with +y up, the top of the image is greener than the bottom and the
   // right is redder than the left.
@@ -77,7 +77,7 @@ TEST_F(PointsPass, ImageIsUprightAndNotMirrored) {
   EXPECT_GT(right[2], left[2] + 20) << "red (BGR index 2): right vs left";
 }
 
-TEST_F(PointsPass, DefaultCameraFramesTheWholeCloud) {
+TEST_F(PointPreviewPass, DefaultCameraFramesTheWholeCloud) {
   PointsSettings s;
   s.width = 200;
   s.height = 100;  // wide: the height limits the framing
@@ -94,7 +94,7 @@ TEST_F(PointsPass, DefaultCameraFramesTheWholeCloud) {
   EXPECT_LT(covered, 0.40);
 }
 
-TEST_F(PointsPass, AnySizeFromOnePixelUp) {
+TEST_F(PointPreviewPass, AnySizeFromOnePixelUp) {
   for (auto [w, h] : {std::pair{1, 1}, std::pair{3, 517}, std::pair{1031, 7}}) {
     PointsSettings s;
     s.width = w;
@@ -105,7 +105,7 @@ TEST_F(PointsPass, AnySizeFromOnePixelUp) {
   }
 }
 
-TEST_F(PointsPass, AbsurdSettingsAreUsageErrors) {
+TEST_F(PointPreviewPass, AbsurdSettingsAreUsageErrors) {
   PointsSettings s;
   s.width = 0;
   EXPECT_THROW(renderer->renderPoints(renderer->defaultCamera(1.0f), s), UsageError);
@@ -117,7 +117,7 @@ TEST_F(PointsPass, AbsurdSettingsAreUsageErrors) {
   EXPECT_THROW(renderer->renderPoints(renderer->defaultCamera(1.0f), s), UsageError);
 }
 
-TEST_F(PointsPass, EmptyCloudGivesTheBackground) {
+TEST_F(PointPreviewPass, EmptyCloudGivesTheBackground) {
   renderer->setPointCloud(PointCloud{});
   PointsSettings s;
   s.width = s.height = 16;
