@@ -27,6 +27,7 @@ set(PBPR_SHADERS
   src/shaders/point_compute.glsl
   src/shaders/visibility.comp
   src/shaders/moments.comp
+  src/shaders/bindings.h
 )
 pbpr_embed_files(
   OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
@@ -56,11 +57,15 @@ add_library(pbpr SHARED
   src/passes/cluster_buffer.cpp
   src/passes/point_accumulation.cpp
   src/passes/surface_passes.cpp
+  src/passes/frame_graph.cpp
+  src/passes/profiler.cpp
+  src/passes/reference_mesh_pass.cpp
   src/eibpr_settings.cpp
   src/aov.cpp
   src/settings_names.cpp
   src/painterly/painterly_settings.cpp
   src/painterly/strokes.cpp
+  src/painterly/anchors.cpp
   src/painterly/brushes.cpp
   src/painterly/post.cpp
   src/painterly/style.cpp

@@ -1,9 +1,12 @@
-#include <pbpr/point_frames.h>
+// The renderer: the cloud, the passes and their targets, and the frame as
+// one list of passes (FrameGraph) in the order of design.md. What a frame's
+// parameters are is decided elsewhere (passes/pass_one_params.h, a pure
+// function); what each pass does lives in passes/ and painterly/. Here: the
+// order, which resource each pass reads and writes, and the readbacks.
+
 #include <pbpr/error.h>
 #include <pbpr/post.h>
 #include <pbpr/renderer.h>
-
-#include <chrono>
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -11,19 +14,23 @@
 #include <string>
 
 #include "gl/check.h"
-#include "gl/compute.h"
-#include "gl/objects.h"
 #include "gl/state.h"
 #include "lod/point_lod.h"
+#include "painterly/anchors.h"
 #include "painterly/strokes.h"
 #include "passes/cluster_buffer.h"
+#include "passes/frame_graph.h"
 #include "passes/gpu_point_cloud.h"
 #include "passes/pass_one_params.h"
 #include "passes/point_accumulation.h"
 #include "passes/point_preview_pass.h"
+#include "passes/profiler.h"
+#include "passes/reference_mesh_pass.h"
 #include "passes/surface_passes.h"
 
 namespace pbpr {
+
+using Clock = PassProfiler::Clock;
 
 void PointsSettings::validate() const {
   if (width < 1 || height < 1 || width > kMaxImageSize || height > kMaxImageSize) {
@@ -36,67 +43,317 @@ void PointsSettings::validate() const {
   }
 }
 
+// ---- the prepared cloud ------------------------------------------------------
+
+struct PreparedCloud::Impl {
+  PointCloud cloud;
+  PointLod lod;
+  StrokeAnchors anchors;
+};
+
+PreparedCloud::PreparedCloud(PointCloud&& cloud) : impl_(std::make_unique<Impl>()) {
+  cloud.validate();
+  if (cloud.samplingInterval <= 0.0 && cloud.size() >= 2) computeSamplingInterval(cloud);
+  // The anchors keep the input's order (a cloud's strokes do not depend on
+  // how the level of detail binned its points) up to kAnchorPoolPoints.
+  PointCloud pool;
+  if (cloud.size() <= kAnchorPoolPoints) {
+    pool.positions = cloud.positions;
+    pool.colors = cloud.colors;
+  }
+  impl_->cloud = std::move(cloud);
+  impl_->lod = buildPointLod(impl_->cloud);
+  if (impl_->cloud.size() > kAnchorPoolPoints)
+    pool = StrokeAnchors::poolFromLod(impl_->cloud, impl_->lod);
+  impl_->anchors = StrokeAnchors(std::move(pool));
+}
+PreparedCloud::~PreparedCloud() = default;
+PreparedCloud::PreparedCloud(PreparedCloud&&) noexcept = default;
+PreparedCloud& PreparedCloud::operator=(PreparedCloud&&) noexcept = default;
+std::size_t PreparedCloud::size() const {
+  return impl_ ? impl_->cloud.size() : 0;
+}
+const PointCloud& PreparedCloud::cloud() const {
+  return impl_->cloud;
+}
+
+// ---- the renderer's state ----------------------------------------------------
+
 struct Renderer::Impl {
   explicit Impl(Context& c) : context(c), info(c.info()) {}
   Context& context;
   GlInfo info;
-  PointPreviewPass pointsPass;
-  PointCloud host;  ///< the cloud, reordered by the LOD build (anchors are drawn from it)
+
+  // The cloud, reordered by the LOD build, and what was measured of it.
+  PointCloud host;
   PointLod lod;
+  StrokeAnchors anchors;
   std::optional<GpuPointCloud> cloud;
   Bounds bounds;
   BoundingSphere sphere{glm::vec3(0.0f), 1.0f};  // for an empty renderer: the unit sphere
   double samplingInterval = 0.0;
   glm::dvec3 origin{0.0};
-  gl::Framebuffer target{gl::NoCreate};
-  std::unique_ptr<gl::Program> meshProgram;
 
-  // E-IBPR, created on first use.
+  // The passes, made on first use.
+  std::unique_ptr<PointPreviewPass> preview;
   std::unique_ptr<RasterPointAccumulation> rasterPoints;
-  std::unique_ptr<PointAccumulation> computePoints;
+  std::unique_ptr<ComputePointAccumulation> computePoints;
   std::unique_ptr<PcaResolvePass> resolve;
+  std::unique_ptr<TopologyPass> topology;
   std::unique_ptr<SurfacePass> surface;
+  std::unique_ptr<ReferenceMeshPass> referenceMesh;
+  std::unique_ptr<StrokePass> strokes;
+
+  // The targets, made for the size asked.
   std::unique_ptr<ClusterBuffer> buffer;
   std::unique_ptr<ScreenTargets> screen;
-
-  // What the last render() ran with, for pass two.
-  glm::mat4 lastView{1.0f};
-  glm::mat4 lastProjection{1.0f};
-  float lastReferenceDepth = 1.0f;
-  std::size_t pointCount = 0;
-
-  // Pass two, created on first use.
-  std::unique_ptr<StrokePass> strokes;
   gl::Framebuffer canvas{gl::NoCreate};
-  /// The points strokes are anchored to: the cloud itself up to
-  /// kAnchorPoolPoints, else a uniform subsample of it (the prefixes of the
-  /// LOD's chunks), with their frames; prepared on the first painterly frame.
-  std::optional<GpuPointCloud> anchorCloud;
-  PointCloud anchorSource;  ///< up to kAnchorPoolPoints: the cloud in its input order
-  PointCloud anchorPool;    ///< the anchors' positions (the estimator's kd-tree is over them)
-  std::unique_ptr<PointFrameEstimator> frameEstimator;
-  PointFrames anchorFrames;  ///< computed where anchorHasFrame is set
-  std::vector<bool> anchorHasFrame;
-  std::size_t anchorCount = 0;
-  bool anchorsReady = false;
-  float lowDensity = 1.0f;
+  gl::Framebuffer previewTarget{gl::NoCreate};
 
-  GpuPointCloud& anchors() { return *anchorCloud; }
+  template <typename T>
+  static T& made(std::unique_ptr<T>& pass) {
+    if (!pass) pass = std::make_unique<T>();
+    return *pass;
+  }
+  ClusterBuffer& bufferOf(int w, int h) {
+    if (!buffer || buffer->width != w || buffer->height != h)
+      buffer = std::make_unique<ClusterBuffer>(w, h);
+    return *buffer;
+  }
+  ScreenTargets& screenOf(int w, int h) {
+    if (!screen || screen->width() != w || screen->height() != h)
+      screen = std::make_unique<ScreenTargets>(w, h);
+    return *screen;
+  }
+  static gl::Framebuffer& targetOf(gl::Framebuffer& fb, int w, int h, bool withDepth) {
+    if (!fb || fb.width() != w || fb.height() != h)
+      fb = gl::Framebuffer(w, h, {GL_RGBA8}, withDepth);
+    return fb;
+  }
+  /// The compute path when asked and offered (Auto: when offered).
+  PointAccumulation& accumulation(PointPath path, FrameStats& stats);
+  /// The camera in the cloud's local frame, its clip planes set.
+  Camera local(const Camera& camera) const {
+    return camera.withClipPlanesFor(sphere.centre, sphere.radius);
+  }
+  Frame frame(const Camera& camera, const EibprSettings& settings,
+              const PainterlySettings* painterly);
+  /// Throws when points in view reached no buffer pixel.
+  void guardAgainstBlank(const PointAccumulation& points, const PointSelection& selection,
+                         const glm::mat4& viewProjection, PointPath path) const;
+  cv::Mat readAov(Aov aov) const;
 };
 
-namespace {
-// Anchored strokes need a point pool whose per-point frames (16 nearest
-// neighbours each) are computed once. A million points hold strokes for
-// images far beyond 1024 x 1024 at every layer, in about two seconds.
-constexpr std::size_t kAnchorPoolPoints = 1000000;
-}  // namespace
-
-namespace {
-using Clock = std::chrono::steady_clock;
-double msBetween(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
+PointAccumulation& Renderer::Impl::accumulation(PointPath path, FrameStats& stats) {
+  if (path == PointPath::Compute && !info.hasCompute) {
+    throw UsageError("the compute point path needs OpenGL 4.3; this context has " + info.version);
+  }
+  if (path != PointPath::Raster && info.hasCompute) {
+    stats.pointPath = PointPath::Compute;
+    return made(computePoints);
+  }
+  stats.pointPath = PointPath::Raster;
+  return made(rasterPoints);
 }
-}  // namespace
+
+// ---- the frame ---------------------------------------------------------------
+
+Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& settings,
+                            const PainterlySettings* painterly) {
+  settings.validate();
+  cameraIn.validate();
+  if (painterly) painterly->validate();
+  context.makeCurrent();
+  const auto start = Clock::now();
+  Frame frame;
+  FrameStats& stats = frame.stats;
+
+  const Camera camera = local(cameraIn);
+  const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
+  const glm::mat4 view = camera.view();
+  const glm::mat4 projection = camera.projection(aspect);
+
+  // What the frame is drawn with: s, the buffer, the LOD's selection, gamma.
+  const PassOnePlan plan = planPassOne(settings, camera, sphere, samplingInterval, lod);
+  const PassOneParams& params = plan.params;
+  const PointSelection& selection = plan.selection;
+  const float gamma = plan.gamma;
+  stats.bufferRatio = params.ratio;
+  stats.gamma = gamma;
+  stats.samplingInterval = static_cast<float>(plan.spacing);
+  stats.pointsSelected = selection.total;
+  stats.pointsInView = selection.inView;
+  stats.chunksInView = selection.chunksInView;
+  stats.bufferWidth = params.bufferWidth;
+  stats.bufferHeight = params.bufferHeight;
+
+  if (!cloud) cloud.emplace(PointCloud{});
+  const GpuPointCloud& points = *cloud;
+  ClusterBuffer& buf = bufferOf(params.bufferWidth, params.bufferHeight);
+  ScreenTargets& scr = screenOf(settings.width, settings.height);
+  PointAccumulation& accumulate = accumulation(settings.pointPath, stats);
+  PcaResolvePass& resolvePass = made(resolve);
+  TopologyPass& topologyPass = made(topology);
+  SurfacePass& surfacePass = made(surface);
+
+  AccumulationParams ap;
+  ap.view = view;
+  ap.projection = projection;
+  ap.gamma = gamma;
+  ap.materialColor = settings.materialColor;
+
+  ResolveParams rp;
+  rp.projection = projection;
+  rp.gamma = gamma;
+  rp.neighbourhood = settings.neighbourhood;
+  rp.normals = settings.normals;
+  rp.hasColor = points.hasColor();
+  rp.materialColor = settings.materialColor;
+
+  SurfaceParams sp;
+  sp.view = view;
+  sp.projection = projection;
+  sp.gamma = gamma;
+  sp.splatScale = settings.splatScale;
+  // The splats baseline draws every point: their own spacing.
+  sp.pointRadius = static_cast<float>(settings.splatScale * samplingInterval);
+  sp.fallbackDepth = std::max(glm::length(camera.eye - sphere.centre), camera.nearPlane * 2.0f);
+  sp.background = settings.background;
+  sp.materialColor = settings.materialColor;
+  sp.lighting =
+      glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
+
+  // The pipeline of design.md, in order: each pass, what it reads, what it
+  // writes. The graph drops what no output needs (the topology of the
+  // splats baseline, pass one's readback under pass two).
+  using R = Resource;
+  FrameGraph graph;
+  graph.import(R::Points).import(R::Selection).output(R::Screen).output(R::Image);
+  graph.add("visibility", {R::Points, R::Selection}, {R::NearestDepth},
+            [&] { accumulate.visibility(points, selection, ap, buf.depth); });
+  graph.add("moments", {R::Points, R::Selection, R::NearestDepth}, {R::MomentSums},
+            [&] { accumulate.moments(points, selection, ap, buf.depth, buf.moments); });
+  graph.add("resolve", {R::NearestDepth, R::MomentSums}, {R::Resolved},
+            [&] { resolvePass.execute(buf.depth, buf.moments, rp, buf.resolved); });
+  graph.add("topology", {R::Resolved}, {R::Links},
+            [&] { topologyPass.execute(buf.resolved, gamma, settings.edgeTau, buf.links); });
+  if (settings.surface == SurfaceMode::Hybrid || settings.surface == SurfaceMode::Mesh) {
+    graph.add("mesh", {R::Resolved, R::Links}, {R::Screen},
+              [&] { surfacePass.mesh(buf.resolved, buf.links, sp, scr); });
+  }
+  if (settings.surface == SurfaceMode::Hybrid) {
+    graph.add("splats", {R::Resolved, R::Links, R::Screen}, {R::Screen},
+              [&] { surfacePass.splats(buf.resolved, buf.links, sp, scr); });
+  }
+  if (settings.surface == SurfaceMode::Splats) {
+    graph.add("point-splats", {R::Points, R::Resolved}, {R::Screen},
+              [&] { surfacePass.pointSprites(points, buf.resolved, sp, scr); });
+    ++stats.pointDraws;
+  }
+  graph.add("readback", {R::Screen}, {R::Image}, [&] {
+    cv::cvtColor(scr.surface.readColor8(static_cast<std::size_t>(ScreenTarget::Color)),
+                 frame.color, cv::COLOR_BGRA2BGR);
+  });
+
+  // Pass two: strokes over a canvas from pass one's buffers, then the post.
+  StrokeFrame sf;
+  if (painterly) {
+    const bool anchored = painterly->placement == StrokePlacement::Anchored && !anchors.empty();
+    StrokePass& strokePass = made(strokes);
+    gl::Framebuffer& canvasTarget = targetOf(canvas, settings.width, settings.height, false);
+    sf.view = view;
+    sf.projection = projection;
+    sf.gamma = gamma;
+    sf.bufferRatio = params.ratio;
+    sf.samplingInterval = samplingInterval;
+    sf.referenceDepth = params.referenceDepth;
+    sf.nearestDepth =
+        std::max(params.referenceDepth - sphere.radius, params.referenceDepth * 1e-3f);
+    sf.lowDensity = anchors.lowDensity();
+    if (anchored) graph.import(R::Anchors);
+    graph.add("strokes", {anchored ? R::Anchors : R::Points, R::Resolved, R::Screen}, {R::Canvas},
+              [&, anchored] {
+                strokePass.execute(
+                    anchored ? anchors.gpu() : points,
+                    anchored ? anchors.count() : static_cast<std::size_t>(points.count()),
+                    buf.resolved, scr, canvasTarget, sf, *painterly,
+                    [this](const std::vector<GLuint>& ids, std::size_t count) {
+                      anchors.ensureFrames(ids, count);
+                    });
+              });
+    graph.add("post", {R::Canvas, R::Screen}, {R::Image}, [&] {
+      cv::Mat painted;
+      cv::cvtColor(canvasTarget.readColor8(0), painted, cv::COLOR_BGRA2BGR);
+      const bool needsAovs = painterly->post.edgeDarkening;
+      const cv::Mat depth = needsAovs ? readAov(Aov::Depth) : cv::Mat();
+      const cv::Mat normal = needsAovs ? readAov(Aov::Normal) : cv::Mat();
+      frame.color = postProcess(painted, depth, normal, painterly->post, painterly->seed);
+    });
+  }
+
+  PassProfiler profiler(settings.profile, stats.passMs);
+  graph.execute(profiler);
+  stats.pointDraws += accumulate.pointDraws();
+  stats.pointSubmissions = accumulate.submissions();
+  guardAgainstBlank(accumulate, selection, projection * view, stats.pointPath);
+  stats.totalMs = msBetween(start, Clock::now());
+  return frame;
+}
+
+void Renderer::Impl::guardAgainstBlank(const PointAccumulation& points,
+                                       const PointSelection& selection,
+                                       const glm::mat4& viewProjection, PointPath path) const {
+  // Never a silent blank: points in view that reached no buffer pixel mean
+  // the point passes failed (a GL limit, a driver error), not an empty view.
+  if (selection.total == 0 || points.coveredAny()) return;
+  std::size_t inView = 0;
+  for (std::uint32_t i : sampleSelection(selection, 4096)) {
+    const glm::vec4 c = viewProjection * glm::vec4(host.positions[i], 1.0f);
+    if (c.w > 0.0f && std::abs(c.x) < 0.98f * c.w && std::abs(c.y) < 0.98f * c.w &&
+        std::abs(c.z) < 0.98f * c.w)
+      ++inView;
+  }
+  if (inView == 0) return;
+  throw Error("pass one drew nothing although points are in view (" +
+              std::to_string(selection.total) + " points submitted on the " +
+              std::string(toString(path)) +
+              " point path): the GL driver refused the point passes; try --point-path " +
+              (path == PointPath::Compute ? "raster" : "compute") +
+              " or PBPR_GL_CHECKS=1 for the GL error");
+}
+
+cv::Mat Renderer::Impl::readAov(Aov aov) const {
+  if (!screen) throw Error("readAov: nothing rendered yet");
+  context.makeCurrent();
+  const gl::Framebuffer& fb = screen->surface;
+  auto index = [](ScreenTarget t) { return static_cast<std::size_t>(t); };
+  switch (aov) {
+    case Aov::Color: {
+      cv::Mat bgr;
+      cv::cvtColor(fb.readColor8(index(ScreenTarget::Color)), bgr, cv::COLOR_BGRA2BGR);
+      return bgr;
+    }
+    case Aov::Normal:
+    case Aov::E1: {
+      const cv::Mat rgba =
+          fb.readColor32F(index(aov == Aov::Normal ? ScreenTarget::Normal : ScreenTarget::E1));
+      cv::Mat xyz;
+      cv::cvtColor(rgba, xyz, cv::COLOR_RGBA2RGB);  // drops w; keeps x, y, z order
+      return xyz;
+    }
+    case Aov::Depth:
+    case Aov::Count: {
+      const cv::Mat rgba =
+          fb.readColor32F(index(aov == Aov::Depth ? ScreenTarget::Depth : ScreenTarget::Count));
+      cv::Mat one;
+      cv::extractChannel(rgba, one, 0);
+      return one;
+    }
+  }
+  throw Error("readAov: unknown AOV");
+}
+
+// ---- the public interface ----------------------------------------------------
 
 Renderer::Renderer(Context& context) {
   context.makeCurrent();
@@ -112,34 +369,6 @@ void Renderer::setPointCloud(const PointCloud& cloud) {
   setPointCloud(std::move(copy));
 }
 
-struct PreparedCloud::Impl {
-  PointCloud cloud;
-  PointLod lod;
-  PointCloud anchorSource;  ///< up to kAnchorPoolPoints: positions and colours in input order
-};
-
-PreparedCloud::PreparedCloud(PointCloud&& cloud) : impl_(std::make_unique<Impl>()) {
-  cloud.validate();
-  if (cloud.samplingInterval <= 0.0 && cloud.size() >= 2) computeSamplingInterval(cloud);
-  if (cloud.size() <= kAnchorPoolPoints) {
-    // The anchors keep the input's order: a cloud's strokes do not depend
-    // on how the level of detail binned its points.
-    impl_->anchorSource.positions = cloud.positions;
-    impl_->anchorSource.colors = cloud.colors;
-  }
-  impl_->cloud = std::move(cloud);
-  impl_->lod = buildPointLod(impl_->cloud);
-}
-PreparedCloud::~PreparedCloud() = default;
-PreparedCloud::PreparedCloud(PreparedCloud&&) noexcept = default;
-PreparedCloud& PreparedCloud::operator=(PreparedCloud&&) noexcept = default;
-std::size_t PreparedCloud::size() const {
-  return impl_ ? impl_->cloud.size() : 0;
-}
-const PointCloud& PreparedCloud::cloud() const {
-  return impl_->cloud;
-}
-
 void Renderer::setPointCloud(PointCloud&& cloud) {
   setPointCloud(PreparedCloud(std::move(cloud)));
 }
@@ -150,21 +379,13 @@ void Renderer::setPointCloud(PreparedCloud&& prepared) {
   PreparedCloud::Impl& p = *prepared.impl_;
   s.context.makeCurrent();
   s.cloud.reset();
-  s.anchorCloud.reset();
-  s.frameEstimator.reset();
-  s.anchorPool = PointCloud{};
-  s.anchorFrames = PointFrames{};
-  s.anchorHasFrame.clear();
-  s.anchorsReady = false;
-  s.anchorCount = 0;
   s.host = std::move(p.cloud);
   s.lod = std::move(p.lod);
-  s.anchorSource = std::move(p.anchorSource);
+  s.anchors = std::move(p.anchors);
   prepared.impl_.reset();
   s.bounds = s.host.bounds();
   s.sphere = s.host.empty() ? BoundingSphere{glm::vec3(0.0f), 1.0f} : s.host.boundingSphere();
   s.origin = s.host.origin;
-  s.pointCount = s.host.size();
   s.samplingInterval = s.host.samplingInterval;
   s.cloud.emplace(s.host);
   if (s.samplingInterval <= 0.0) {
@@ -176,7 +397,6 @@ void Renderer::setPointCloud(PreparedCloud&& prepared) {
 const glm::dvec3& Renderer::origin() const {
   return impl_->origin;
 }
-
 const Bounds& Renderer::bounds() const {
   return impl_->bounds;
 }
@@ -197,272 +417,37 @@ bool Renderer::computeAvailable() const {
 }
 
 Frame Renderer::render(const Camera& camera, const EibprSettings& settings) {
-  return renderPassOne(camera, settings, true);
+  return impl_->frame(camera, settings, nullptr);
 }
 
-Frame Renderer::renderPassOne(const Camera& cameraIn, const EibprSettings& settings,
-                              bool readColor) {
-  settings.validate();
-  cameraIn.validate();
-  Impl& s = *impl_;
-  s.context.makeCurrent();
-  const auto start = Clock::now();
-  Frame frame;
-  FrameStats& stats = frame.stats;
-  auto last = start;
-  auto mark = [&](const char* name) {
-    if (!settings.profile) return;
-    gl::finish();
-    const auto now = Clock::now();
-    stats.passMs.emplace_back(name, msBetween(last, now));
-    last = now;
-  };
+Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr,
+                                const PainterlySettings& painterly) {
+  return impl_->frame(camera, eibpr, &painterly);
+}
 
-  const glm::vec3 centre = s.sphere.centre;
-  const float radius = s.sphere.radius;
-  const Camera camera = cameraIn.withClipPlanesFor(centre, radius);
-  const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-  const glm::mat4 view = camera.view();
-  const glm::mat4 projection = camera.projection(aspect);
+Frame Renderer::render(const Camera& camera, const Style& style) {
+  return impl_->frame(camera, style.eibpr, nullptr);
+}
 
-  // s, the buffer, and what the level of detail gives the point passes;
-  // gamma and the splats follow the spacing of the points selected.
-  const PassOnePlan plan = planPassOne(settings, camera, s.sphere, s.samplingInterval, s.lod);
-  const PassOneParams& params = plan.params;
-  const PointSelection& selection = plan.selection;
-  const double h = selectedSpacing(params, selection, s.samplingInterval);
-  const float ratio = params.ratio;
-  const int bw = params.bufferWidth;
-  const int bh = params.bufferHeight;
-  const float gamma =
-      settings.gamma > 0.0f ? settings.gamma : static_cast<float>(settings.gammaFactor * h);
-  stats.bufferRatio = ratio;
-  stats.gamma = gamma;
-  stats.samplingInterval = static_cast<float>(h);
-  stats.pointsSelected = selection.total;
-  stats.pointsInView = selection.inView;
-  stats.chunksInView = selection.chunksInView;
-  s.lastView = view;
-  s.lastProjection = projection;
-  s.lastReferenceDepth = params.referenceDepth;
-  stats.bufferWidth = bw;
-  stats.bufferHeight = bh;
-
-  if (!s.rasterPoints) s.rasterPoints = std::make_unique<RasterPointAccumulation>();
-  if (!s.resolve) s.resolve = std::make_unique<PcaResolvePass>();
-  if (!s.surface) s.surface = std::make_unique<SurfacePass>();
-  if (!s.buffer || s.buffer->width != bw || s.buffer->height != bh)
-    s.buffer = std::make_unique<ClusterBuffer>(bw, bh);
-  if (!s.screen || s.screen->surface.width() != settings.width ||
-      s.screen->surface.height() != settings.height) {
-    s.screen = std::make_unique<ScreenTargets>(settings.width, settings.height);
-  }
-  if (!s.cloud) s.cloud.emplace(PointCloud{});
-
-  PointAccumulation* points = s.rasterPoints.get();
-  stats.pointPath = PointPath::Raster;
-  if (settings.pointPath == PointPath::Compute && !s.info.hasCompute) {
-    throw UsageError("the compute point path needs OpenGL 4.3; this context has " + s.info.version);
-  }
-  if (settings.pointPath != PointPath::Raster && s.info.hasCompute && !s.computePoints) {
-    s.computePoints = std::make_unique<ComputePointAccumulation>();
-  }
-  if (settings.pointPath != PointPath::Raster && s.info.hasCompute) {
-    points = s.computePoints.get();
-    stats.pointPath = PointPath::Compute;
-  }
-  AccumulationParams pp;
-  pp.view = view;
-  pp.projection = projection;
-  pp.gamma = gamma;
-  pp.materialColor = settings.materialColor;
-  points->run(*s.cloud, selection, pp, *s.buffer, mark);
-  stats.pointDraws = points->pointDraws();
-  stats.pointSubmissions = points->submissions();
-
-  ResolveParams rp;
-  rp.projection = projection;
-  rp.gamma = gamma;
-  rp.neighbourhood = settings.neighbourhood;
-  rp.normals = settings.normals;
-  rp.momentsInStorage = points->momentsInStorage();
-  rp.hasColor = s.cloud->hasColor();
-  rp.materialColor = settings.materialColor;
-  s.resolve->execute(*s.buffer, rp);
-  mark("resolve");
-
-  SurfaceParams sp;
-  sp.view = view;
-  sp.projection = projection;
-  sp.gamma = gamma;
-  sp.edgeTau = settings.edgeTau;
-  sp.splatScale = settings.splatScale;
-  // The splats baseline draws every point: their own spacing.
-  sp.pointRadius = static_cast<float>(settings.splatScale * s.samplingInterval);
-  sp.fallbackDepth = std::max(glm::length(camera.eye - centre), camera.nearPlane * 2.0f);
-  sp.surface = settings.surface;
-  sp.background = settings.background;
-  sp.materialColor = settings.materialColor;
-  sp.lighting =
-      glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
-  s.surface->execute(*s.buffer, *s.cloud, *s.screen, sp, mark);
-  if (settings.surface == SurfaceMode::Splats) ++stats.pointDraws;
-
-  // Never a silent blank: points in view that reached no buffer pixel mean
-  // the point passes failed (a GL limit, a driver error), not an empty view.
-  if (selection.total > 0 && !points->coveredAny()) {
-    const glm::mat4 vp = projection * view;
-    std::size_t inView = 0;
-    for (std::uint32_t i : sampleSelection(selection, 4096)) {
-      const glm::vec4 c = vp * glm::vec4(s.host.positions[i], 1.0f);
-      if (c.w > 0.0f && std::abs(c.x) < 0.98f * c.w && std::abs(c.y) < 0.98f * c.w &&
-          std::abs(c.z) < 0.98f * c.w)
-        ++inView;
-    }
-    if (inView > 0) {
-      throw Error("pass one drew nothing although points are in view (" +
-                  std::to_string(selection.total) + " points submitted on the " +
-                  std::string(toString(stats.pointPath)) +
-                  " point path): the GL driver refused the point passes; try --point-path " +
-                  (stats.pointPath == PointPath::Compute ? "raster" : "compute") +
-                  " or PBPR_GL_CHECKS=1 for the GL error");
-    }
-  }
-
-  if (readColor) {
-    cv::cvtColor(s.screen->surface.readColor8(0), frame.color, cv::COLOR_BGRA2BGR);
-    mark("readback");
-  }
-  stats.gpuBytes = gpuBytes();
-  stats.totalMs = msBetween(start, Clock::now());
-  return frame;
+Frame Renderer::renderPainterly(const Camera& camera, const Style& style) {
+  return impl_->frame(camera, style.eibpr, &style.painterly);
 }
 
 std::size_t Renderer::gpuBytes() const {
   const Impl& s = *impl_;
   std::size_t b = 0;
   if (s.cloud) b += s.cloud->gpuBytes();
-  if (s.anchorCloud) b += s.anchorCloud->gpuBytes();
+  b += s.anchors.gpuBytes();
   // The buffer's and the screen's targets: their formats' bytes a pixel.
   if (s.buffer)
     b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (4 + 4 + 64 + 80 + 4);
   if (s.buffer && s.computePoints)
     b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (12 + 52);
   if (s.screen)
-    b += static_cast<std::size_t>(s.screen->surface.width()) * s.screen->surface.height() *
+    b += static_cast<std::size_t>(s.screen->width()) * s.screen->height() *
          (4 + 8 + 4 + 8 + 4 + 4);
   if (s.canvas) b += static_cast<std::size_t>(s.canvas.width()) * s.canvas.height() * 4;
   return b;
-}
-
-Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr,
-                                const PainterlySettings& painterly) {
-  painterly.validate();
-  const auto start = Clock::now();
-  Frame frame = renderPassOne(camera, eibpr, false);
-  Impl& s = *impl_;
-  auto last = Clock::now();
-  auto mark = [&](const char* name) {
-    if (!eibpr.profile) return;
-    gl::finish();
-    const auto now = Clock::now();
-    frame.stats.passMs.emplace_back(name, msBetween(last, now));
-    last = now;
-  };
-  if (!s.strokes) s.strokes = std::make_unique<StrokePass>();
-  if (!s.canvas || s.canvas.width() != eibpr.width || s.canvas.height() != eibpr.height) {
-    s.canvas = gl::Framebuffer(eibpr.width, eibpr.height, {GL_RGBA8}, false);
-  }
-  if (painterly.placement == StrokePlacement::Anchored && s.cloud && !s.anchorsReady &&
-      s.pointCount > 0) {
-    prepareAnchors();
-    mark("point-frames");
-  }
-  StrokeFrame sf;
-  sf.view = s.lastView;
-  sf.projection = s.lastProjection;
-  sf.gamma = frame.stats.gamma;
-  sf.bufferRatio = frame.stats.bufferRatio;
-  sf.samplingInterval = s.samplingInterval;
-  sf.referenceDepth = s.lastReferenceDepth;
-  sf.nearestDepth = std::max(s.lastReferenceDepth - s.sphere.radius, s.lastReferenceDepth * 1e-3f);
-  sf.lowDensity = s.lowDensity;
-  if (s.cloud) {
-    const bool anchored = painterly.placement == StrokePlacement::Anchored;
-    s.strokes->execute(anchored ? s.anchors() : *s.cloud, anchored ? s.anchorCount : s.pointCount,
-                       *s.buffer, *s.screen, s.canvas, sf, painterly,
-                       [this](const std::vector<GLuint>& ids, std::size_t count) {
-                         ensureAnchorFrames(ids, count);
-                       });
-  }
-  mark("strokes");
-  cv::Mat painted;
-  cv::cvtColor(s.canvas.readColor8(0), painted, cv::COLOR_BGRA2BGR);
-  const bool needsAovs = painterly.post.edgeDarkening;
-  const cv::Mat depth = needsAovs ? readAov(Aov::Depth) : cv::Mat();
-  const cv::Mat normal = needsAovs ? readAov(Aov::Normal) : cv::Mat();
-  frame.color = postProcess(painted, depth, normal, painterly.post, painterly.seed);
-  mark("post");
-  frame.stats.totalMs = msBetween(start, Clock::now());
-  return frame;
-}
-
-void Renderer::prepareAnchors() {
-  Impl& s = *impl_;
-  s.context.makeCurrent();
-  // Once per cloud: the anchor pool, a kd-tree over it, and the frames of
-  // an evenly spread sample for the density quantile that sizes each
-  // layer's candidate prefix. The other anchors get their frames when a
-  // frame first submits them (ensureAnchorFrames).
-  PointCloud& pool = s.anchorPool;
-  if (s.host.size() > kAnchorPoolPoints) {
-    // The same fraction of every chunk's prefix: a uniform subsample.
-    const double f = static_cast<double>(kAnchorPoolPoints) / static_cast<double>(s.host.size());
-    pool.positions.reserve(kAnchorPoolPoints + s.lod.chunks.size());
-    if (s.host.hasColor()) pool.colors.reserve(pool.positions.capacity());
-    for (const LodChunk& c : s.lod.chunks) {
-      const auto take = static_cast<std::uint32_t>(std::ceil(c.count * f));
-      for (std::uint32_t k = 0; k < std::min(take, c.count); ++k) {
-        pool.positions.push_back(s.host.positions[c.first + k]);
-        if (s.host.hasColor()) pool.colors.push_back(s.host.colors[c.first + k]);
-      }
-    }
-  } else {
-    pool = std::move(s.anchorSource);
-    s.anchorSource = PointCloud{};
-  }
-  s.frameEstimator = std::make_unique<PointFrameEstimator>(pool, 16);
-  s.anchorHasFrame.assign(pool.size(), false);
-  constexpr std::size_t kDensitySample = 20000;
-  std::vector<std::uint32_t> sample;
-  const std::size_t m = std::min(kDensitySample, pool.size());
-  for (std::size_t k = 0; k < m; ++k)
-    sample.push_back(static_cast<std::uint32_t>(k * pool.size() / m));
-  s.frameEstimator->compute(sample.data(), sample.size(), s.anchorFrames);
-  std::vector<float> d;
-  d.reserve(sample.size());
-  for (std::uint32_t i : sample) {
-    s.anchorHasFrame[i] = true;
-    d.push_back(s.anchorFrames.density[i]);
-  }
-  s.anchorCloud.emplace(pool);
-  s.anchorCloud->setFrames(s.anchorFrames.normals, s.anchorFrames.e1, s.anchorFrames.density);
-  s.anchorCount = pool.size();
-  const std::size_t q = d.size() / 10;  // a low quantile: the anchor budget's worst case
-  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(q), d.end());
-  s.lowDensity = std::max(d[q], 1e-30f);
-  s.anchorsReady = true;
-}
-
-void Renderer::ensureAnchorFrames(const std::vector<std::uint32_t>& ids, std::size_t count) {
-  Impl& s = *impl_;
-  std::vector<std::uint32_t> missing;
-  for (std::size_t k = 0; k < std::min(count, ids.size()); ++k)
-    if (!s.anchorHasFrame[ids[k]]) missing.push_back(ids[k]);
-  if (missing.empty()) return;
-  s.frameEstimator->compute(missing.data(), missing.size(), s.anchorFrames);
-  for (std::uint32_t i : missing) s.anchorHasFrame[i] = true;
-  s.anchorCloud->setFrames(s.anchorFrames.normals, s.anchorFrames.e1, s.anchorFrames.density);
 }
 
 Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
@@ -472,74 +457,29 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   Impl& s = *impl_;
   s.context.makeCurrent();
   const auto start = Clock::now();
-  const Camera camera = cameraIn.withClipPlanesFor(s.sphere.centre, s.sphere.radius);
+  const Camera camera = s.local(cameraIn);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-  if (!s.screen || s.screen->surface.width() != settings.width ||
-      s.screen->surface.height() != settings.height) {
-    s.screen = std::make_unique<ScreenTargets>(settings.width, settings.height);
-  }
-  if (!s.meshProgram) {
-    s.meshProgram = std::make_unique<gl::Program>(std::vector<gl::ShaderSource>{
-        {GL_VERTEX_SHADER, "refmesh.vert"},
-        {GL_FRAGMENT_SHADER, "surface.frag", {{"FLAT_NORMAL", "1"}}}});
-  }
+  ScreenTargets& screen = s.screenOf(settings.width, settings.height);
   // Into the cloud's local frame, as render() draws.
   std::vector<glm::vec3> local;
   local.reserve(mesh.vertices.size());
   for (const glm::vec3& v : mesh.vertices) local.emplace_back(glm::dvec3(v) - s.origin);
-  gl::VertexArray vao;
-  gl::Buffer vertices;
-  gl::Buffer indices;
-  gl::bind(vao);
-  vertices.setData(GL_ARRAY_BUFFER, local.data(), local.size() * sizeof(glm::vec3));
-  gl::vertexAttribute(0, 3, GL_FLOAT, false, sizeof(glm::vec3), 0);
-  indices.setData(GL_ELEMENT_ARRAY_BUFFER, mesh.triangles.data(),
-                  mesh.triangles.size() * sizeof(glm::uvec3));
-
-  s.screen->beginSurface(settings.background);
-  const gl::Program& p = *s.meshProgram;
-  p.use();
-  p.set("uView", camera.view());
-  p.set("uProjection", camera.projection(aspect));
-  p.set("uMaterial", settings.materialColor);
-  p.set("uLighting",
-        glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess));
-  gl::drawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.triangles.size() * 3));
-  gl::unbindVertexArray();
-  PBPR_GL_CHECK("drawing a reference mesh");
+  ReferenceMeshParams params;
+  params.view = camera.view();
+  params.projection = camera.projection(aspect);
+  params.background = settings.background;
+  params.materialColor = settings.materialColor;
+  params.lighting =
+      glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
+  Impl::made(s.referenceMesh).execute(local, mesh.triangles, params, screen);
   Frame frame;
-  cv::cvtColor(s.screen->surface.readColor8(0), frame.color, cv::COLOR_BGRA2BGR);
+  frame.color = s.readAov(Aov::Color);
   frame.stats.totalMs = msBetween(start, Clock::now());
   return frame;
 }
 
 cv::Mat Renderer::readAov(Aov aov) const {
-  const Impl& s = *impl_;
-  if (!s.screen) throw Error("readAov: nothing rendered yet");
-  s.context.makeCurrent();
-  const gl::Framebuffer& fb = s.screen->surface;
-  switch (aov) {
-    case Aov::Color: {
-      cv::Mat bgr;
-      cv::cvtColor(fb.readColor8(0), bgr, cv::COLOR_BGRA2BGR);
-      return bgr;
-    }
-    case Aov::Normal:
-    case Aov::E1: {
-      const cv::Mat rgba = fb.readColor32F(aov == Aov::Normal ? 1 : 3);
-      cv::Mat xyz;
-      cv::cvtColor(rgba, xyz, cv::COLOR_RGBA2RGB);  // drops w; keeps x, y, z order
-      return xyz;
-    }
-    case Aov::Depth:
-    case Aov::Count: {
-      const cv::Mat rgba = fb.readColor32F(aov == Aov::Depth ? 2 : 4);
-      cv::Mat one;
-      cv::extractChannel(rgba, one, 0);
-      return one;
-    }
-  }
-  throw Error("readAov: unknown AOV");
+  return impl_->readAov(aov);
 }
 
 std::vector<cv::Mat> Renderer::readClusterBuffer() const {
@@ -547,7 +487,8 @@ std::vector<cv::Mat> Renderer::readClusterBuffer() const {
   if (!s.buffer) throw Error("readClusterBuffer: nothing rendered yet");
   s.context.makeCurrent();
   std::vector<cv::Mat> out;
-  for (std::size_t i = 0; i < 5; ++i) out.push_back(s.buffer->resolved.readColor32F(i));
+  for (std::size_t i = 0; i < kResolvedTargets; ++i)
+    out.push_back(s.buffer->resolved.targets.readColor32F(i));
   return out;
 }
 
@@ -556,15 +497,11 @@ cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& set
   cameraIn.validate();
   Impl& s = *impl_;
   s.context.makeCurrent();
-  if (!s.target || s.target.width() != settings.width || s.target.height() != settings.height) {
-    s.target = gl::Framebuffer(settings.width, settings.height, {GL_RGBA8});
-  }
-  const glm::vec3 centre = s.sphere.centre;
-  const float radius = s.sphere.radius;
-  const Camera camera = cameraIn.withClipPlanesFor(centre, radius);
+  gl::Framebuffer& target = Impl::targetOf(s.previewTarget, settings.width, settings.height, true);
+  const Camera camera = s.local(cameraIn);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
 
-  s.target.bind();
+  target.bind();
   gl::clearColor(0, glm::vec4(settings.background, 1.0f));
   gl::clearDepth();
   if (s.cloud && s.cloud->count() > 0) {
@@ -573,12 +510,12 @@ cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& set
     params.projection = camera.projection(aspect);
     params.pointSizePixels = settings.pointSizePixels;
     params.materialColor = settings.materialColor;
-    const float dist = glm::length(camera.eye - centre);
-    params.depthRange = {std::max(dist - radius, 0.0f), dist + radius};
-    s.pointsPass.execute(*s.cloud, params);
+    const float dist = glm::length(camera.eye - s.sphere.centre);
+    params.depthRange = {std::max(dist - s.sphere.radius, 0.0f), dist + s.sphere.radius};
+    Impl::made(s.preview).execute(*s.cloud, params);
   }
   cv::Mat bgr;
-  cv::cvtColor(s.target.readColor8(0), bgr, cv::COLOR_BGRA2BGR);
+  cv::cvtColor(target.readColor8(0), bgr, cv::COLOR_BGRA2BGR);
   return bgr;
 }
 

@@ -8,6 +8,7 @@
 #include <pbpr/io.h>
 #include <pbpr/painterly.h>
 #include <pbpr/point_cloud.h>
+#include <pbpr/style.h>
 
 #include <glm/glm.hpp>
 #include <memory>
@@ -89,6 +90,10 @@ class Renderer {
   Frame renderPainterly(const Camera& camera, const EibprSettings& eibpr,
                         const PainterlySettings& painterly);
 
+  /// The same two, with a style's settings (Style::eibpr, Style::painterly).
+  Frame render(const Camera& camera, const Style& style);
+  Frame renderPainterly(const Camera& camera, const Style& style);
+
   /// Draws a triangle mesh (world coordinates; e.g. loadMesh() of a
   /// reconstruction) with face normals into the same targets and with the
   /// same camera conventions, lighting and material as render(): the
@@ -118,14 +123,6 @@ class Renderer {
   double samplingInterval() const;
 
  private:
-  /// render() without its readback when `readColor` is false (pass two
-  /// paints its own image).
-  Frame renderPassOne(const Camera& camera, const EibprSettings& settings, bool readColor);
-  /// The anchored strokes' point pool and frames (once per cloud).
-  void prepareAnchors();
-  /// Frames for the first `count` anchors of `ids` that lack one.
-  void ensureAnchorFrames(const std::vector<std::uint32_t>& ids, std::size_t count);
-
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -45,6 +45,10 @@ std::string_view embeddedShader(std::string_view fileName) {
 std::string ShaderSource::assemble() const {
   std::string out = "#version " + std::to_string(glslVersion) + " core\n";
   for (const auto& [name, value] : defines) out += "#define " + name + " " + value + "\n";
+  // The binding table every stage shares with C++ (shaders/bindings.h).
+  out += "#line 1\n";
+  out += embeddedShader("bindings.h");
+  out += "\n";
   for (const std::string& inc : includes) {
     out += "#line 1\n";
     out += embeddedShader(inc);

@@ -17,7 +17,8 @@ namespace pbpr::gl {
 /// The text of an embedded shader file; throws GlError when unknown.
 std::string_view embeddedShader(std::string_view fileName);
 
-/// One stage's source: the #version line, #defines, the included files,
+/// One stage's source: the #version line, #defines, the binding table
+/// (shaders/bindings.h), the included files,
 /// then the file.
 struct ShaderSource {
   GLenum stage;      ///< GL_VERTEX_SHADER, GL_FRAGMENT_SHADER, ...

@@ -110,7 +110,7 @@ const gl::Texture2D& StrokePass::brush(const std::string& name) {
 }
 
 int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
-                        const ClusterBuffer& buffer, const ScreenTargets& screen,
+                        const ResolvedBuffer& resolved, const ScreenTargets& screen,
                         gl::Framebuffer& canvas, const StrokeFrame& frame,
                         const PainterlySettings& settings, const AnchorFramesNeeded& framesNeeded) {
   const gl::Texture2D& brushTexture = brush(settings.brush);
@@ -136,12 +136,12 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   const struct {
     const char* name;
     const gl::Texture2D& texture;
-  } textures[] = {{"uPosition", buffer.resolved.color(0)},
-                  {"uNormal", buffer.resolved.color(1)},
-                  {"uE1", buffer.resolved.color(2)},
-                  {"uEigen", buffer.resolved.color(4)},
-                  {"uColorImage", screen.surface.color(0)},
-                  {"uSurfaceDepth", screen.surface.color(2)},
+  } textures[] = {{"uPosition", resolved[ResolvedTarget::Position]},
+                  {"uNormal", resolved[ResolvedTarget::Normal]},
+                  {"uE1", resolved[ResolvedTarget::E1]},
+                  {"uEigen", resolved[ResolvedTarget::Eigen]},
+                  {"uColorImage", screen[ScreenTarget::Color]},
+                  {"uSurfaceDepth", screen[ScreenTarget::Depth]},
                   {"uBrush", brushTexture}};
   for (int i = 0; i < 7; ++i) {
     gl::bindTexture(static_cast<unsigned>(i), textures[i].texture);
@@ -149,7 +149,7 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   }
   p.set("uView", frame.view);
   p.set("uProjection", frame.projection);
-  p.set("uBufferSize", glm::ivec2(buffer.width, buffer.height));
+  p.set("uBufferSize", glm::ivec2(resolved.targets.width(), resolved.targets.height()));
   p.set("uScreenSize", glm::vec2(width, height));
   const float tolerance = settings.depthTolerance * frame.gamma;
   p.set("uDepthTolerance", tolerance);
@@ -203,8 +203,8 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
     if (!pixels) p.set("uSpacing", spacingPx * pixelPerDepth * frame.referenceDepth);
     if (pixels) {
       const int step = std::max(1, static_cast<int>(std::lround(spacingPx / frame.bufferRatio)));
-      const int cols = (buffer.width + step - 1) / step;
-      const int rows = (buffer.height + step - 1) / step;
+      const int cols = (resolved.targets.width() + step - 1) / step;
+      const int rows = (resolved.targets.height() + step - 1) / step;
       p.set("uGridStep", step);
       gl::bind(empty_);
       gl::bindElementBuffer(

@@ -44,7 +44,7 @@ class StrokePass {
   StrokePass();
   /// Paints into `canvas` (cleared to the canvas colour or pass one's image
   /// first); returns the number of stroke candidates submitted.
-  int execute(const GpuPointCloud& cloud, std::size_t pointCount, const ClusterBuffer& buffer,
+  int execute(const GpuPointCloud& cloud, std::size_t pointCount, const ResolvedBuffer& resolved,
               const ScreenTargets& screen, gl::Framebuffer& canvas, const StrokeFrame& frame,
               const PainterlySettings& settings, const AnchorFramesNeeded& framesNeeded = {});
 

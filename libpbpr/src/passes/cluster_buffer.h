@@ -1,39 +1,82 @@
 #pragma once
-// The reduced buffer of E-IBPR and what each step leaves in it.
+// The resources pass one's steps hand each other, each a named type: what a
+// pass reads it takes as `const`, what it writes as non-const (the frame's
+// pass list in renderer.cpp reads them off the signatures).
 //
-//   visibility  R32F linear eye depth of the nearest point (0: empty), with
-//               a depth attachment for the raster path's depth test
-//   moments     4 x RGBA32F: sum q (3) + count, sum q q^T (6), sum colour (3)
-//   resolved    5 targets: position + own count, normal + variation,
-//               e1 + anisotropy, colour + valid, eigenvalues + points
+//   NearestDepth   step 1: linear eye depth of the nearest point per buffer
+//                  pixel (0 / ~0u: empty)
+//   MomentSums     step 2: sum q, sum q q^T, sum colour, count per pixel
+//   ResolvedBuffer step 3: the PCA per cluster (ResolvedTarget)
+//   LinkTarget     the topology: which neighbours join, which need splats
+//   ScreenTargets  step 4: the shaded surface and its AOVs (ScreenTarget)
+//
+// The raster path keeps steps 1 and 2 in textures, the compute path in
+// storage buffers; each resource holds both forms and says which is filled.
 
 #include <glm/glm.hpp>
 
 #include "gl/objects.h"
+#include "passes/resources.h"
 
 namespace pbpr {
 
-struct ClusterBuffer {
-  ClusterBuffer(int w, int h);
-
-  int width;
-  int height;
-  gl::Framebuffer visibility;
-  gl::Framebuffer moments;
-  gl::Framebuffer resolved;
-  gl::Framebuffer links;     ///< R32F topology bits of each pixel (topology.frag)
-  gl::VertexArray meshGrid;  ///< no attributes; its element buffer: 2 triangles per 2 x 2 block
-  gl::Buffer meshIndices;
-  GLsizei meshIndexCount = 0;
+struct NearestDepth {
+  NearestDepth(int w, int h);
+  gl::Framebuffer target;  ///< raster: R32F and a depth attachment for the depth test
+  /// Compute: float bits per pixel (~0u empty), points per pixel and their
+  /// maximum (what sizes the moments' fixed point).
+  gl::Buffer words{gl::NoCreate};
+  gl::Buffer counts{gl::NoCreate};
+  gl::Buffer maxCount{gl::NoCreate};
+  bool inStorage = false;  ///< the last accumulation filled the storage form
 };
 
-/// The screen-resolution targets of the surface pass: colour (RGBA8),
-/// normal (RGBA16F), depth (R32F), e1 (RGBA16F), count (R32F) and depth.
+struct MomentSums {
+  MomentSums(int w, int h);
+  /// Raster: kMomentTargets RGBA32F targets (PBPR_MOMENTS_*).
+  gl::Framebuffer targets;
+  /// Compute: 13 fixed-point sums a pixel.
+  gl::Buffer sums{gl::NoCreate};
+  bool inStorage = false;  ///< the last accumulation filled the storage form
+};
+
+struct ResolvedBuffer {
+  ResolvedBuffer(int w, int h);
+  const gl::Texture2D& operator[](ResolvedTarget t) const {
+    return targets.color(static_cast<std::size_t>(t));
+  }
+  gl::Framebuffer targets;  ///< kResolvedTargets RGBA32F
+};
+
+struct LinkTarget {
+  LinkTarget(int w, int h);
+  gl::Framebuffer target;  ///< R32F topology bits (topology.frag)
+};
+
+/// The reduced buffer of E-IBPR: what steps 1 to 3 and the topology leave.
+struct ClusterBuffer {
+  ClusterBuffer(int w, int h);
+  int width;
+  int height;
+  NearestDepth depth;
+  MomentSums moments;
+  ResolvedBuffer resolved;
+  LinkTarget links;
+};
+
+/// The screen-resolution targets of the surface pass (ScreenTarget):
+/// colour RGBA8, normal RGBA16F, depth R32F, e1 RGBA16F, count R32F, and
+/// a depth attachment.
 struct ScreenTargets {
   ScreenTargets(int w, int h);
   /// Binds the targets and clears them for a surface: colour to the
   /// background, the AOVs to 0, depth to far; depth test on, no blending.
   void beginSurface(const glm::vec3& background);
+  const gl::Texture2D& operator[](ScreenTarget t) const {
+    return surface.color(static_cast<std::size_t>(t));
+  }
+  int width() const { return surface.width(); }
+  int height() const { return surface.height(); }
   gl::Framebuffer surface;
 };
 

@@ -9,6 +9,7 @@
 
 #include "gl/check.h"
 #include "gl/compute.h"
+#include "passes/resources.h"
 
 namespace pbpr {
 
@@ -19,7 +20,7 @@ GpuPointCloud::GpuPointCloud(const PointCloud& cloud) : hasColor_(cloud.hasColor
   count_ = static_cast<GLsizei>(cloud.size());
   gl::bind(vao_);
   positions_.setData(GL_ARRAY_BUFFER, cloud.positions.data(), cloud.size() * sizeof(glm::vec3));
-  gl::vertexAttribute(0, 3, GL_FLOAT, false, sizeof(glm::vec3), 0);
+  gl::vertexAttribute(location(PointAttribute::Position), 3, GL_FLOAT, false, sizeof(glm::vec3), 0);
   if (hasColor_) {
     colors_ = gl::Buffer();
     // Padded to whole 32-bit words: the compute path reads it as uints.
@@ -32,9 +33,9 @@ GpuPointCloud::GpuPointCloud(const PointCloud& cloud) : hasColor_(cloud.hasColor
       gl::writeBuffer(colors_, cloud.size() * 3, &zero, bytes - cloud.size() * 3);
     gl::bind(vao_);
     gl::bindArrayBuffer(colors_);
-    gl::vertexAttribute(1, 3, GL_UNSIGNED_BYTE, true, sizeof(glm::u8vec3), 0);
+    gl::vertexAttribute(location(PointAttribute::Color), 3, GL_UNSIGNED_BYTE, true, sizeof(glm::u8vec3), 0);
   } else {
-    gl::disableVertexAttribute(1);
+    gl::disableVertexAttribute(location(PointAttribute::Color));
   }
   gl::unbindVertexArray();
   PBPR_GL_CHECK("uploading a point cloud");
@@ -62,9 +63,9 @@ void GpuPointCloud::setFrames(const std::vector<glm::vec3>& normals,
   gl::bind(vao_);
   frames_.setData(GL_ARRAY_BUFFER, data.data(), data.size() * sizeof(float));
   const std::size_t stride = 7 * sizeof(float);
-  gl::vertexAttribute(2, 3, GL_FLOAT, false, stride, 0);
-  gl::vertexAttribute(3, 3, GL_FLOAT, false, stride, 3 * sizeof(float));
-  gl::vertexAttribute(4, 1, GL_FLOAT, false, stride, 6 * sizeof(float));
+  gl::vertexAttribute(location(PointAttribute::Normal), 3, GL_FLOAT, false, stride, 0);
+  gl::vertexAttribute(location(PointAttribute::E1), 3, GL_FLOAT, false, stride, 3 * sizeof(float));
+  gl::vertexAttribute(location(PointAttribute::Density), 1, GL_FLOAT, false, stride, 6 * sizeof(float));
   gl::unbindVertexArray();
   PBPR_GL_CHECK("uploading point frames");
   hasFrames_ = true;

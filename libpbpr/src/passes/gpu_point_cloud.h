@@ -24,7 +24,7 @@ class GpuPointCloud {
   const gl::Buffer& colors() const { return colors_; }
 
   /// Per-point frames for anchored strokes (computePointFrames): normal,
-  /// e1 and density as attributes 2, 3 and 4 of the vertex array.
+  /// e1 and density as the vertex array's PointAttribute Normal, E1, Density.
   void setFrames(const std::vector<glm::vec3>& normals, const std::vector<glm::vec3>& e1,
                  const std::vector<float>& density);
   bool hasFrames() const { return hasFrames_; }

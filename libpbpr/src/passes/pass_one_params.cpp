@@ -60,6 +60,9 @@ PassOnePlan planPassOne(const EibprSettings& settings, const Camera& camera,
     plan.params = derivePassOneParams(settings, camera, sphere, samplingInterval, true);
     plan.selection = selectPoints(lod, plan.params.lodView);
   }
+  plan.spacing = selectedSpacing(plan.params, plan.selection, samplingInterval);
+  plan.gamma = settings.gamma > 0.0f ? settings.gamma
+                                     : static_cast<float>(settings.gammaFactor * plan.spacing);
   return plan;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // The parameters pass one derives per frame from the cloud, the camera and
 // the settings: the buffer ratio s and the buffer's size, what the level of
-// detail selects, and the spacing (so gamma) of the points it selected.
+// detail selects, the spacing of the points it selected and so gamma: the
+// renderer's policy, apart from its orchestration.
 // Pure CPU code: tested without a context.
 
 #include <pbpr/camera.h>
@@ -40,6 +41,8 @@ PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& c
 struct PassOnePlan {
   PassOneParams params;
   PointSelection selection;
+  double spacing = 0.0;  ///< selectedSpacing(): what gamma and the splats refer to
+  float gamma = 0.0f;    ///< settings.gamma, or gammaFactor x spacing
 };
 PassOnePlan planPassOne(const EibprSettings& settings, const Camera& camera,
                         const BoundingSphere& sphere, double samplingInterval, const PointLod& lod);

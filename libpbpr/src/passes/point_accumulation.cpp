@@ -1,5 +1,4 @@
 #include "passes/point_accumulation.h"
-#include "gl/state.h"
 
 #include <pbpr/error.h>
 
@@ -7,6 +6,7 @@
 #include <string>
 
 #include "gl/check.h"
+#include "gl/state.h"
 
 namespace pbpr {
 
@@ -15,11 +15,11 @@ RasterPointAccumulation::RasterPointAccumulation()
       moments_({{GL_VERTEX_SHADER, "moments.vert"},
                 {GL_FRAGMENT_SHADER, "moments.frag", {}, 330, {"common.glsl"}}}) {}
 
-void RasterPointAccumulation::run(const GpuPointCloud& cloud, const PointSelection& selection,
-                            const AccumulationParams& params, ClusterBuffer& buffer,
-                            const PassMark& mark) {
-  // 1. Visibility: nearest linear depth per buffer pixel.
-  buffer.visibility.bind();
+void RasterPointAccumulation::visibility(const GpuPointCloud& cloud,
+                                         const PointSelection& selection,
+                                         const AccumulationParams& params, NearestDepth& depth) {
+  // The nearest linear depth per buffer pixel, by the depth test.
+  depth.target.bind();
   gl::clearColor(0, glm::vec4(0.0f));
   gl::clearDepth();
   gl::PipelineState nearest;
@@ -32,12 +32,19 @@ void RasterPointAccumulation::run(const GpuPointCloud& cloud, const PointSelecti
   covered_.begin();
   gl::drawPointRanges(selection.first, selection.count);
   covered_.end();
+  gl::apply(gl::PipelineState{});
+  gl::unbindVertexArray();
+  depth.inStorage = false;
   PBPR_GL_CHECK("the visibility pass");
-  mark("visibility");
+}
 
-  // 2. Moments: additive float blending of every point within gamma.
-  buffer.moments.bind();
-  for (int i = 0; i < 4; ++i) gl::clearColor(i, glm::vec4(0.0f));
+void RasterPointAccumulation::moments(const GpuPointCloud& cloud, const PointSelection& selection,
+                                      const AccumulationParams& params, const NearestDepth& depth,
+                                      MomentSums& moments) {
+  // Additive float blending of every point within gamma of the nearest.
+  moments.targets.bind();
+  for (std::size_t i = 0; i < kMomentTargets; ++i)
+    gl::clearColor(static_cast<int>(i), glm::vec4(0.0f));
   gl::PipelineState sums;
   sums.blend = gl::Blend::Additive;
   gl::apply(sums);
@@ -47,28 +54,35 @@ void RasterPointAccumulation::run(const GpuPointCloud& cloud, const PointSelecti
   moments_.set("uHasColor", cloud.hasColor() ? 1 : 0);
   moments_.set("uMaterial", params.materialColor);
   moments_.set("uGamma", params.gamma);
-  moments_.set("uBufferSize", glm::vec2(buffer.width, buffer.height));
+  moments_.set("uBufferSize", glm::vec2(moments.targets.width(), moments.targets.height()));
   moments_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
-  gl::bindTexture(0, buffer.visibility.color(0));
+  gl::bindTexture(0, depth.target.color(0));
   moments_.set("uVisible", 0);
   cloud.bind();
   gl::drawPointRanges(selection.first, selection.count);
   gl::apply(gl::PipelineState{});
   gl::unbindVertexArray();
+  moments.inStorage = false;
   PBPR_GL_CHECK("the moments pass");
-  mark("moments");
 }
 
 namespace {
 gl::ShaderSource computeStage(const char* file) {
   return {GL_COMPUTE_SHADER, file, {}, 430, {"common.glsl", "point_compute.glsl"}};
 }
-constexpr int kMomentsPerPixel = 13;
+constexpr std::size_t kMomentsPerPixel = 13;
 constexpr std::uint32_t kGroup = 256;  // local_size_x of point_compute.glsl
 constexpr std::size_t kPositionBytes = 12;
 
 std::string bytesText(std::int64_t b) {
   return std::to_string(b) + " bytes (" + std::to_string(b >> 20) + " MiB)";
+}
+
+/// A storage buffer of `bytes`, allocated when it is missing or of another size.
+void ensureStorage(gl::Buffer& buffer, std::size_t bytes) {
+  if (buffer.id() != 0 && buffer.size() == bytes) return;
+  buffer = gl::Buffer();
+  buffer.setData(GL_SHADER_STORAGE_BUFFER, nullptr, bytes, GL_DYNAMIC_COPY);
 }
 }  // namespace
 
@@ -81,26 +95,19 @@ ComputePointAccumulation::ComputePointAccumulation()
     throw Error("the compute point path cannot bind points: GL_MAX_SHADER_STORAGE_BLOCK_SIZE is " +
                 bytesText(limits_.maxStorageBlockBytes) + " (use --point-path raster)");
   }
+  covered_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, 4, GL_DYNAMIC_COPY);
 }
 
-void ComputePointAccumulation::resize(int pixels) {
-  if (pixels == pixels_) return;
-  const std::int64_t momentBytes = static_cast<std::int64_t>(pixels) * 4 * kMomentsPerPixel;
-  if (momentBytes > limits_.maxStorageBlockBytes) {
-    throw Error("the compute point path needs " + bytesText(momentBytes) + " of moments for " +
+std::size_t ComputePointAccumulation::momentBytes(int pixels) const {
+  const std::int64_t bytes =
+      static_cast<std::int64_t>(pixels) * 4 * static_cast<std::int64_t>(kMomentsPerPixel);
+  if (bytes > limits_.maxStorageBlockBytes) {
+    throw Error("the compute point path needs " + bytesText(bytes) + " of moments for " +
                 std::to_string(pixels) + " buffer pixels; GL_MAX_SHADER_STORAGE_BLOCK_SIZE is " +
                 bytesText(limits_.maxStorageBlockBytes) +
                 " (raise -s, render smaller, or use --point-path raster)");
   }
-  depths_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, static_cast<std::size_t>(pixels) * 4,
-                  GL_DYNAMIC_COPY);
-  counts_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, static_cast<std::size_t>(pixels) * 4,
-                  GL_DYNAMIC_COPY);
-  maxCount_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, 4, GL_DYNAMIC_COPY);
-  covered_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, 4, GL_DYNAMIC_COPY);
-  momentSums_.setData(GL_SHADER_STORAGE_BUFFER, nullptr, static_cast<std::size_t>(momentBytes),
-                      GL_DYNAMIC_COPY);
-  pixels_ = pixels;
+  return static_cast<std::size_t>(bytes);
 }
 
 std::vector<ComputePointAccumulation::Window> ComputePointAccumulation::windowsFor(
@@ -154,75 +161,89 @@ std::vector<ComputePointAccumulation::Window> ComputePointAccumulation::windowsF
 }
 
 void ComputePointAccumulation::bindWindow(const GpuPointCloud& cloud, const Window& w,
-                                    std::size_t index) {
-  gl::bindStorageRange(0, cloud.positions(), w.base * kPositionBytes, w.count * kPositionBytes);
+                                          std::size_t index) const {
+  gl::bindStorageRange(slot(StorageSlot::Positions), cloud.positions(), w.base * kPositionBytes,
+                       w.count * kPositionBytes);
   if (cloud.hasColor()) {
     const std::size_t offset = w.base * 3;
     const std::size_t bytes = std::min((w.count * 3 + 3) / 4 * 4, cloud.colors().size() - offset);
-    gl::bindStorageRange(1, cloud.colors(), offset, bytes);
+    gl::bindStorageRange(slot(StorageSlot::Colors), cloud.colors(), offset, bytes);
   } else {
-    gl::bindStorageRange(1, cloud.positions(), 0, 16);  // unread; GL wants something bound
+    // Unread; GL wants something bound.
+    gl::bindStorageRange(slot(StorageSlot::Colors), cloud.positions(), 0, 16);
   }
-  gl::bindStorage(6, tables_[index]);
+  gl::bindStorage(slot(StorageSlot::Ranges), tables_[index]);
 }
 
-void ComputePointAccumulation::run(const GpuPointCloud& cloud, const PointSelection& selection,
-                             const AccumulationParams& params, ClusterBuffer& buffer,
-                             const PassMark& mark) {
-  const int pixels = buffer.width * buffer.height;
-  resize(pixels);
-  gl::clearStorage(depths_, 0xffffffffu);
-  for (const gl::Buffer* b : {&counts_, &maxCount_, &momentSums_, &covered_})
-    gl::clearStorage(*b, 0);
-  gl::bindStorage(2, depths_);
-  gl::bindStorage(3, counts_);
-  gl::bindStorage(4, maxCount_);
-  gl::bindStorage(5, momentSums_);
-  gl::bindStorage(7, covered_);
-
-  const std::vector<Window> windows = windowsFor(cloud, selection);
-  if (tables_.size() < windows.size()) tables_.resize(windows.size());
-  for (std::size_t k = 0; k < windows.size(); ++k) {
-    tables_[k].setData(GL_SHADER_STORAGE_BUFFER, windows[k].table.data(),
-                       windows[k].table.size() * 4, GL_STREAM_DRAW);
+void ComputePointAccumulation::runOverWindows(const gl::Program& p, const GpuPointCloud& cloud) {
+  for (std::size_t k = 0; k < windows_.size(); ++k) {
+    bindWindow(cloud, windows_[k], k);
+    p.set("uRangeCount", windows_[k].ranges);
+    p.set("uThreadCount", static_cast<std::uint32_t>(windows_[k].threads));
+    submissions_ += gl::dispatch1D(p, "uThreadBase", windows_[k].threads, kGroup, limits_);
   }
+  gl::storageBarrier();
+}
 
-  const glm::ivec2 size(buffer.width, buffer.height);
-  const glm::vec2 footprint(2.0f / (params.projection[0][0] * static_cast<float>(buffer.width)),
-                            2.0f / (params.projection[1][1] * static_cast<float>(buffer.height)));
+void ComputePointAccumulation::visibility(const GpuPointCloud& cloud,
+                                          const PointSelection& selection,
+                                          const AccumulationParams& params, NearestDepth& depth) {
+  const int w = depth.target.width();
+  const int h = depth.target.height();
+  const auto pixels = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  ensureStorage(depth.words, pixels * 4);
+  ensureStorage(depth.counts, pixels * 4);
+  ensureStorage(depth.maxCount, 4);
+  gl::clearStorage(depth.words, 0xffffffffu);
+  for (const gl::Buffer* b : {&depth.counts, &depth.maxCount, &covered_}) gl::clearStorage(*b, 0);
+  gl::bindStorage(slot(StorageSlot::Depths), depth.words);
+  gl::bindStorage(slot(StorageSlot::Counts), depth.counts);
+  gl::bindStorage(slot(StorageSlot::MaxCount), depth.maxCount);
+  gl::bindStorage(slot(StorageSlot::Covered), covered_);
+
+  windows_ = windowsFor(cloud, selection);
+  if (tables_.size() < windows_.size()) tables_.resize(windows_.size());
+  for (std::size_t k = 0; k < windows_.size(); ++k) {
+    tables_[k].setData(GL_SHADER_STORAGE_BUFFER, windows_[k].table.data(),
+                       windows_[k].table.size() * 4, GL_STREAM_DRAW);
+  }
   submissions_ = 0;
-  auto runOver = [&](const gl::Program& p) {
-    for (std::size_t k = 0; k < windows.size(); ++k) {
-      bindWindow(cloud, windows[k], k);
-      p.set("uRangeCount", windows[k].ranges);
-      p.set("uThreadCount", static_cast<std::uint32_t>(windows[k].threads));
-      submissions_ += gl::dispatch1D(p, "uThreadBase", windows[k].threads, kGroup, limits_);
-    }
-    gl::storageBarrier();
-  };
-
-  // 1. Visibility.
   visibility_.use();
   visibility_.set("uView", params.view);
   visibility_.set("uProjection", params.projection);
-  visibility_.set("uBufferSize", size);
-  runOver(visibility_);
+  visibility_.set("uBufferSize", glm::ivec2(w, h));
+  runOverWindows(visibility_, cloud);
+  depth.inStorage = true;
   PBPR_GL_CHECK("the compute visibility pass");
-  mark("visibility");
+}
 
-  // 2. Moments, left in storage for the resolve.
+void ComputePointAccumulation::moments(const GpuPointCloud& cloud, const PointSelection&,
+                                       const AccumulationParams& params, const NearestDepth& depth,
+                                       MomentSums& moments) {
+  const int w = depth.target.width();
+  const int h = depth.target.height();
+  ensureStorage(moments.sums, momentBytes(w * h));
+  gl::clearStorage(moments.sums, 0);
+  gl::bindStorage(slot(StorageSlot::Depths), depth.words);
+  gl::bindStorage(slot(StorageSlot::Counts), depth.counts);
+  gl::bindStorage(slot(StorageSlot::MaxCount), depth.maxCount);
+  gl::bindStorage(slot(StorageSlot::Moments), moments.sums);
+  gl::bindStorage(slot(StorageSlot::Covered), covered_);
+
+  const glm::vec2 footprint(2.0f / (params.projection[0][0] * static_cast<float>(w)),
+                            2.0f / (params.projection[1][1] * static_cast<float>(h)));
   moments_.use();
   moments_.set("uView", params.view);
   moments_.set("uProjection", params.projection);
-  moments_.set("uBufferSize", size);
+  moments_.set("uBufferSize", glm::ivec2(w, h));
   moments_.set("uGamma", params.gamma);
   moments_.set("uFootprintPerDepth", footprint);
   moments_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
   moments_.set("uHasColor", cloud.hasColor() ? 1 : 0);
   moments_.set("uMaterial", params.materialColor);
-  runOver(moments_);
+  runOverWindows(moments_, cloud);
+  moments.inStorage = true;
   PBPR_GL_CHECK("the compute moments pass");
-  mark("moments");
 }
 
 bool ComputePointAccumulation::coveredAny() const {

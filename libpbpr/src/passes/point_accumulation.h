@@ -1,14 +1,14 @@
 #pragma once
-// Steps 1 and 2 of E-IBPR (visibility and moments) behind one interface,
-// in two implementations that the tests hold to the same results:
-//   RasterPointAccumulation   OpenGL 3.3: GL_POINTS, depth test, additive blending
-//   ComputePointAccumulation  OpenGL 4.3: compute shaders, atomicMin on depth and
-//                       atomicAdd on 32-bit fixed-point moments
+// Steps 1 and 2 of E-IBPR (visibility and moments): the selected points
+// into the reduced buffer, behind one interface, in two implementations
+// that the tests hold to the same results:
+//   RasterPointAccumulation   OpenGL 3.3: GL_POINTS, depth test, additive
+//                             blending, into the resources' textures
+//   ComputePointAccumulation  OpenGL 4.3: compute shaders, atomicMin on depth
+//                             and atomicAdd on 32-bit fixed-point moments,
+//                             into the resources' storage buffers
 // Both draw the ranges of a PointSelection (the LOD's choice for the frame).
-// The raster path leaves the cluster buffer's visibility and moments
-// textures filled, the compute path its storage buffers (read in place).
 
-#include <functional>
 #include <glm/glm.hpp>
 #include <vector>
 
@@ -20,35 +20,34 @@
 
 namespace pbpr {
 
-using PassMark = std::function<void(const char*)>;
-
 class PointAccumulation {
  public:
   virtual ~PointAccumulation() = default;
-  /// Fills buffer.visibility and buffer.moments from the selected points;
-  /// `mark` is called after each of the two steps with its name (the
-  /// profiler's hook).
-  virtual void run(const GpuPointCloud& cloud, const PointSelection& selection,
-                   const AccumulationParams& params, ClusterBuffer& buffer, const PassMark& mark) = 0;
-  /// How many times run() submits the points.
+  /// Step 1: reads the points, writes `depth`.
+  virtual void visibility(const GpuPointCloud& cloud, const PointSelection& selection,
+                          const AccumulationParams& params, NearestDepth& depth) = 0;
+  /// Step 2: reads the points and `depth`, writes `moments`.
+  virtual void moments(const GpuPointCloud& cloud, const PointSelection& selection,
+                       const AccumulationParams& params, const NearestDepth& depth,
+                       MomentSums& moments) = 0;
+  /// How many times a frame submits the points.
   virtual int pointDraws() const = 0;
-  /// True when the moments stay in storage buffers bound at 2 (depths),
-  /// 4 (max count) and 5 (fixed-point moments) for the resolve to read in
-  /// place, instead of the cluster buffer's textures.
-  virtual bool momentsInStorage() const { return false; }
-  /// Whether the last run's visibility step reached any buffer pixel (waits
-  /// for the GPU): the guard against a pass that silently drew nothing.
+  /// Whether the last visibility step reached any buffer pixel (waits for
+  /// the GPU): the guard against a pass that silently drew nothing.
   virtual bool coveredAny() const = 0;
-  /// Dispatches or draws the last run needed (more than 2 when a GL limit
-  /// split the points).
+  /// Dispatches or draws the last frame needed (more than 2 when a GL
+  /// limit split the points).
   virtual int submissions() const { return 2; }
 };
 
 class RasterPointAccumulation final : public PointAccumulation {
  public:
   RasterPointAccumulation();
-  void run(const GpuPointCloud& cloud, const PointSelection& selection,
-           const AccumulationParams& params, ClusterBuffer& buffer, const PassMark& mark) override;
+  void visibility(const GpuPointCloud& cloud, const PointSelection& selection,
+                  const AccumulationParams& params, NearestDepth& depth) override;
+  void moments(const GpuPointCloud& cloud, const PointSelection& selection,
+               const AccumulationParams& params, const NearestDepth& depth,
+               MomentSums& moments) override;
   int pointDraws() const override { return 2; }
   bool coveredAny() const override { return covered_.anyPassed(); }
 
@@ -63,10 +62,12 @@ class ComputePointAccumulation final : public PointAccumulation {
   /// Throws Error naming the limit when the context's limits leave no way
   /// to bind the points.
   ComputePointAccumulation();
-  void run(const GpuPointCloud& cloud, const PointSelection& selection,
-           const AccumulationParams& params, ClusterBuffer& buffer, const PassMark& mark) override;
+  void visibility(const GpuPointCloud& cloud, const PointSelection& selection,
+                  const AccumulationParams& params, NearestDepth& depth) override;
+  void moments(const GpuPointCloud& cloud, const PointSelection& selection,
+               const AccumulationParams& params, const NearestDepth& depth,
+               MomentSums& moments) override;
   int pointDraws() const override { return 2; }
-  bool momentsInStorage() const override { return true; }
   bool coveredAny() const override;
   int submissions() const override { return submissions_; }
   const gl::Limits& limits() const { return limits_; }
@@ -82,19 +83,19 @@ class ComputePointAccumulation final : public PointAccumulation {
     std::uint32_t ranges = 0;
   };
   std::vector<Window> windowsFor(const GpuPointCloud& cloud, const PointSelection& selection) const;
-  void bindWindow(const GpuPointCloud& cloud, const Window& w, std::size_t index);
-  void resize(int pixels);
+  void bindWindow(const GpuPointCloud& cloud, const Window& w, std::size_t index) const;
+  /// The windows of the last visibility() (moments() follows it with the
+  /// same selection) through `program`, set up and in use.
+  void runOverWindows(const gl::Program& program, const GpuPointCloud& cloud);
+  /// The moments' bytes for `pixels`; throws Error naming the limit.
+  std::size_t momentBytes(int pixels) const;
 
   gl::Limits limits_;
   gl::Program visibility_;
   gl::Program moments_;
-  gl::Buffer depths_;
-  gl::Buffer counts_;
-  gl::Buffer maxCount_;
-  gl::Buffer momentSums_;
   gl::Buffer covered_;
+  std::vector<Window> windows_;
   std::vector<gl::Buffer> tables_;
-  int pixels_ = 0;
   int submissions_ = 2;
 };
 

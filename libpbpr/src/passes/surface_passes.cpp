@@ -1,43 +1,64 @@
 #include "passes/surface_passes.h"
 
+#include <algorithm>
+#include <vector>
+
 #include "gl/check.h"
+#include "gl/compute.h"
 #include "gl/state.h"
 
 namespace pbpr {
+
+namespace {
+glm::vec2 bufferSize(const ResolvedBuffer& r) {
+  return glm::vec2(r.targets.width(), r.targets.height());
+}
+glm::ivec2 bufferPixels(const ResolvedBuffer& r) {
+  return glm::ivec2(r.targets.width(), r.targets.height());
+}
+glm::vec2 projScale(const glm::mat4& projection) {
+  return glm::vec2(projection[0][0], projection[1][1]);
+}
+}  // namespace
 
 PcaResolvePass::PcaResolvePass()
     : program_({{GL_VERTEX_SHADER, "fullscreen.vert"},
                 {GL_FRAGMENT_SHADER, "resolve.frag", {}, 330, {"common.glsl"}}}) {}
 
-void PcaResolvePass::execute(ClusterBuffer& buffer, const ResolveParams& params) const {
-  buffer.resolved.bind();
+void PcaResolvePass::execute(const NearestDepth& depth, const MomentSums& moments,
+                             const ResolveParams& params, ResolvedBuffer& resolved) const {
+  const bool storage = moments.inStorage;
+  resolved.targets.bind();
   gl::apply(gl::PipelineState{});
-  if (params.momentsInStorage && !storageProgram_) {
+  if (storage && !storageProgram_) {
     storageProgram_ = std::make_unique<gl::Program>(std::vector<gl::ShaderSource>{
         {GL_VERTEX_SHADER, "fullscreen.vert", {}, 430},
         {GL_FRAGMENT_SHADER, "resolve.frag", {{"STORAGE_MOMENTS", "1"}}, 430, {"common.glsl"}}});
   }
-  const gl::Program& program = params.momentsInStorage ? *storageProgram_ : program_;
+  const gl::Program& program = storage ? *storageProgram_ : program_;
   program.use();
-  if (params.momentsInStorage) {
-    program.set("uFootprintPerDepth",
-                glm::vec2(2.0f / (params.projection[0][0] * static_cast<float>(buffer.width)),
-                          2.0f / (params.projection[1][1] * static_cast<float>(buffer.height))));
+  const glm::vec2 size = bufferSize(resolved);
+  if (storage) {
+    gl::bindStorage(slot(StorageSlot::Depths), depth.words);
+    gl::bindStorage(slot(StorageSlot::MaxCount), depth.maxCount);
+    gl::bindStorage(slot(StorageSlot::Moments), moments.sums);
+    program.set("uFootprintPerDepth", glm::vec2(2.0f / (params.projection[0][0] * size.x),
+                                                2.0f / (params.projection[1][1] * size.y)));
     program.set("uHasColor", params.hasColor ? 1 : 0);
     program.set("uMaterial", params.materialColor);
   } else {
     const char* names[5] = {"uVisible", "uM0", "uM1", "uM2", "uM3"};
-    const gl::Texture2D* textures[5] = {&buffer.visibility.color(0), &buffer.moments.color(0),
-                                        &buffer.moments.color(1), &buffer.moments.color(2),
-                                        &buffer.moments.color(3)};
+    const gl::Texture2D* textures[5] = {&depth.target.color(0), &moments.targets.color(0),
+                                        &moments.targets.color(1), &moments.targets.color(2),
+                                        &moments.targets.color(3)};
     for (int i = 0; i < 5; ++i) {
       gl::bindTexture(static_cast<unsigned>(i), *textures[i]);
       program.set(names[i], i);
     }
   }
   program.set("uGamma", params.gamma);
-  program.set("uBufferSize", glm::vec2(buffer.width, buffer.height));
-  program.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
+  program.set("uBufferSize", size);
+  program.set("uProjScale", projScale(params.projection));
   program.set("uRadius", (params.neighbourhood - 1) / 2);
   program.set("uNormalMode", params.normals == NormalMode::Average ? 1 : 0);
   gl::bind(empty_);
@@ -46,10 +67,46 @@ void PcaResolvePass::execute(ClusterBuffer& buffer, const ResolveParams& params)
   PBPR_GL_CHECK("the PCA resolve pass");
 }
 
+namespace {
+// The samplers of the resolved buffer a surface shader reads, on units 0-3.
+constexpr struct {
+  const char* uniform;
+  ResolvedTarget target;
+} kResolvedSamplers[] = {{"uPosition", ResolvedTarget::Position},
+                         {"uNormal", ResolvedTarget::Normal},
+                         {"uE1", ResolvedTarget::E1},
+                         {"uColor", ResolvedTarget::Color}};
+constexpr unsigned kLinksUnit = 4;
+
+void bindResolvedSamplers(const gl::Program& program, const ResolvedBuffer& resolved) {
+  for (unsigned i = 0; i < 4; ++i) {
+    gl::bindTexture(i, resolved[kResolvedSamplers[i].target]);
+    program.set(kResolvedSamplers[i].uniform, static_cast<int>(i));
+  }
+  program.set("uBufferSize", bufferPixels(resolved));
+}
+}  // namespace
+
+TopologyPass::TopologyPass()
+    : program_({{GL_VERTEX_SHADER, "fullscreen.vert"},
+                {GL_FRAGMENT_SHADER, "topology.frag", {}, 330, {"common.glsl"}}}) {}
+
+void TopologyPass::execute(const ResolvedBuffer& resolved, float gamma, float edgeTau,
+                           LinkTarget& links) const {
+  links.target.bind();
+  gl::apply(gl::PipelineState{});
+  program_.use();
+  bindResolvedSamplers(program_, resolved);
+  program_.set("uGamma", gamma);
+  program_.set("uTau", edgeTau);
+  gl::bind(empty_);
+  gl::drawArrays(GL_TRIANGLES, 0, 3);
+  gl::unbindVertexArray();
+  PBPR_GL_CHECK("the topology pass");
+}
+
 SurfacePass::SurfacePass()
-    : topology_({{GL_VERTEX_SHADER, "fullscreen.vert"},
-                 {GL_FRAGMENT_SHADER, "topology.frag", {}, 330, {"common.glsl"}}}),
-      mesh_({{GL_VERTEX_SHADER, "mesh.vert", {}, 330, {"common.glsl"}},
+    : mesh_({{GL_VERTEX_SHADER, "mesh.vert", {}, 330, {"common.glsl"}},
              {GL_FRAGMENT_SHADER, "surface.frag", {{"MESH", "1"}}}}),
       splats_({{GL_VERTEX_SHADER, "splat.vert"},
                {GL_GEOMETRY_SHADER, "splat.geom"},
@@ -57,93 +114,100 @@ SurfacePass::SurfacePass()
       pointSprites_({{GL_VERTEX_SHADER, "pointsplat.vert"},
                      {GL_FRAGMENT_SHADER, "surface.frag", {{"POINT_SPRITE", "1"}}}}) {}
 
-void SurfacePass::bindResolved(const gl::Program& program, const ClusterBuffer& buffer) const {
-  const char* names[4] = {"uPosition", "uNormal", "uE1", "uColor"};
-  for (int i = 0; i < 4; ++i) {
-    gl::bindTexture(static_cast<unsigned>(i), buffer.resolved.color(static_cast<std::size_t>(i)));
-    program.set(names[i], i);
-  }
-  program.set("uBufferSize", glm::ivec2(buffer.width, buffer.height));
+void SurfacePass::bindResolved(const gl::Program& program, const ResolvedBuffer& resolved) const {
+  bindResolvedSamplers(program, resolved);
 }
 
-void SurfacePass::bindLinks(const gl::Program& program, const ClusterBuffer& buffer) const {
-  gl::bindTexture(4, buffer.links.color(0));
-  program.set("uLinks", 4);
-}
-
-void SurfacePass::execute(const ClusterBuffer& buffer, const GpuPointCloud& cloud,
-                          ScreenTargets& targets, const SurfaceParams& params,
-                          const std::function<void(const char*)>& mark) const {
-  // Topology first: which neighbours join, which pixels need splats.
-  buffer.links.bind();
-  gl::apply(gl::PipelineState{});
-  topology_.use();
-  bindResolved(topology_, buffer);
-  topology_.set("uGamma", params.gamma);
-  topology_.set("uTau", params.edgeTau);
-  gl::bind(empty_);
-  gl::drawArrays(GL_TRIANGLES, 0, 3);
-  PBPR_GL_CHECK("the topology pass");
-  mark("topology");
-
-  targets.beginSurface(params.background);
-  const glm::vec2 footprint(2.0f / (params.projection[0][0] * static_cast<float>(buffer.width)),
-                            2.0f / (params.projection[1][1] * static_cast<float>(buffer.height)));
-
-  if (params.surface == SurfaceMode::Hybrid || params.surface == SurfaceMode::Mesh) {
-    mesh_.use();
-    bindResolved(mesh_, buffer);
-    bindLinks(mesh_, buffer);
-    mesh_.set("uProjection", params.projection);
-    mesh_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
-    mesh_.set("uFallbackDepth", params.fallbackDepth);
-    mesh_.set("uLighting", params.lighting);
-    gl::bind(buffer.meshGrid);
-    gl::drawElements(GL_TRIANGLES, buffer.meshIndexCount);
-    PBPR_GL_CHECK("the mesh of the surface pass");
-    mark("mesh");
+void SurfacePass::mesh(const ResolvedBuffer& resolved, const LinkTarget& links,
+                       const SurfaceParams& params, ScreenTargets& screen) {
+  const glm::ivec2 size = bufferPixels(resolved);
+  if (size != gridSize_) {
+    // Triangle 2c of cell c: (0,0) (1,0) (1,1); 2c + 1: (0,0) (1,1) (0,1),
+    // in the order surface.frag decodes gl_PrimitiveID with.
+    const int w = size.x;
+    const int h = size.y;
+    std::vector<GLuint> indices;
+    indices.reserve(static_cast<std::size_t>(std::max(w - 1, 0)) *
+                    static_cast<std::size_t>(std::max(h - 1, 0)) * 6);
+    for (int y = 0; y + 1 < h; ++y) {
+      for (int x = 0; x + 1 < w; ++x) {
+        const GLuint a = static_cast<GLuint>(y * w + x);
+        const GLuint b = a + 1;
+        const GLuint c = a + static_cast<GLuint>(w) + 1;
+        const GLuint d = a + static_cast<GLuint>(w);
+        indices.insert(indices.end(), {a, b, c, a, c, d});
+      }
+    }
+    gl::bind(grid_);  // the element buffer belongs to the vertex array bound
+    gridIndices_.setData(GL_ELEMENT_ARRAY_BUFFER, indices.data(), indices.size() * sizeof(GLuint));
+    gl::unbindVertexArray();
+    gridIndexCount_ = static_cast<GLsizei>(indices.size());
+    gridSize_ = size;
   }
-  if (params.surface == SurfaceMode::Hybrid) {
-    splats_.use();
-    bindResolved(splats_, buffer);
-    bindLinks(splats_, buffer);
-    splats_.set("uProjection", params.projection);
-    splats_.set("uGamma", params.gamma);
-    splats_.set("uAllPixels", 0);
-    splats_.set("uFootprintScale", footprint);
-    splats_.set("uSplatScale", params.splatScale);
-    splats_.set("uLighting", params.lighting);
-    gl::bind(empty_);
-    gl::drawArrays(GL_POINTS, 0, buffer.width * buffer.height);
-    PBPR_GL_CHECK("the splats of the surface pass");
-    mark("splats");
-  }
-  if (params.surface == SurfaceMode::Splats) {
-    pointSprites_.use();
-    gl::bindTexture(0, buffer.resolved.color(1));
-    pointSprites_.set("uNormal", 0);
-    gl::bindTexture(1, buffer.resolved.color(2));
-    pointSprites_.set("uE1", 1);
-    pointSprites_.set("uBufferSize", glm::ivec2(buffer.width, buffer.height));
-    pointSprites_.set("uView", params.view);
-    pointSprites_.set("uProjection", params.projection);
-    pointSprites_.set("uHasColor", cloud.hasColor() ? 1 : 0);
-    pointSprites_.set("uMaterial", params.materialColor);
-    pointSprites_.set("uRadius", params.pointRadius);
-    pointSprites_.set("uViewportHeight", static_cast<float>(targets.surface.height()));
-    pointSprites_.set("uLighting", params.lighting);
-    gl::PipelineState sprites;
-    sprites.depthTest = true;
-    sprites.programPointSize = true;
-    gl::apply(sprites);
-    cloud.bind();
-    gl::drawArrays(GL_POINTS, 0, cloud.count());
-    sprites.programPointSize = false;
-    gl::apply(sprites);
-    PBPR_GL_CHECK("the point sprites of the splats baseline");
-    mark("point-splats");
-  }
+  screen.beginSurface(params.background);
+  mesh_.use();
+  bindResolved(mesh_, resolved);
+  gl::bindTexture(kLinksUnit, links.target.color(0));
+  mesh_.set("uLinks", static_cast<int>(kLinksUnit));
+  mesh_.set("uProjection", params.projection);
+  mesh_.set("uProjScale", projScale(params.projection));
+  mesh_.set("uFallbackDepth", params.fallbackDepth);
+  mesh_.set("uLighting", params.lighting);
+  gl::bind(grid_);
+  gl::drawElements(GL_TRIANGLES, gridIndexCount_);
   gl::unbindVertexArray();
+  PBPR_GL_CHECK("the mesh of the surface pass");
+}
+
+void SurfacePass::splats(const ResolvedBuffer& resolved, const LinkTarget& links,
+                         const SurfaceParams& params, ScreenTargets& screen) const {
+  const glm::vec2 size = bufferSize(resolved);
+  screen.surface.bind();
+  gl::PipelineState state;
+  state.depthTest = true;
+  gl::apply(state);
+  splats_.use();
+  bindResolved(splats_, resolved);
+  gl::bindTexture(kLinksUnit, links.target.color(0));
+  splats_.set("uLinks", static_cast<int>(kLinksUnit));
+  splats_.set("uProjection", params.projection);
+  splats_.set("uGamma", params.gamma);
+  splats_.set("uAllPixels", 0);
+  splats_.set("uFootprintScale", glm::vec2(2.0f / (params.projection[0][0] * size.x),
+                                           2.0f / (params.projection[1][1] * size.y)));
+  splats_.set("uSplatScale", params.splatScale);
+  splats_.set("uLighting", params.lighting);
+  gl::bind(empty_);
+  gl::drawArrays(GL_POINTS, 0, resolved.targets.width() * resolved.targets.height());
+  gl::unbindVertexArray();
+  PBPR_GL_CHECK("the splats of the surface pass");
+}
+
+void SurfacePass::pointSprites(const GpuPointCloud& cloud, const ResolvedBuffer& resolved,
+                               const SurfaceParams& params, ScreenTargets& screen) const {
+  screen.beginSurface(params.background);
+  pointSprites_.use();
+  gl::bindTexture(0, resolved[ResolvedTarget::Normal]);
+  pointSprites_.set("uNormal", 0);
+  gl::bindTexture(1, resolved[ResolvedTarget::E1]);
+  pointSprites_.set("uE1", 1);
+  pointSprites_.set("uBufferSize", bufferPixels(resolved));
+  pointSprites_.set("uView", params.view);
+  pointSprites_.set("uProjection", params.projection);
+  pointSprites_.set("uHasColor", cloud.hasColor() ? 1 : 0);
+  pointSprites_.set("uMaterial", params.materialColor);
+  pointSprites_.set("uRadius", params.pointRadius);
+  pointSprites_.set("uViewportHeight", static_cast<float>(screen.height()));
+  pointSprites_.set("uLighting", params.lighting);
+  gl::PipelineState sprites;
+  sprites.depthTest = true;
+  sprites.programPointSize = true;
+  gl::apply(sprites);
+  cloud.bind();
+  gl::drawArrays(GL_POINTS, 0, cloud.count());
+  gl::unbindVertexArray();
+  gl::apply(gl::PipelineState{});
+  PBPR_GL_CHECK("the point sprites of the splats baseline");
 }
 
 }  // namespace pbpr

@@ -1,10 +1,11 @@
 #pragma once
-// Steps 3 and 4 of E-IBPR: the PCA resolve over the buffer, then the
-// surface magnified to the screen (mesh, splats, or both), shaded.
+// Steps 3 and 4 of E-IBPR: the PCA resolve over the buffer, the topology
+// (which buffer neighbours join into the mesh), then the surface magnified
+// to the screen (mesh, splats, or the splats-only baseline), shaded. Each
+// step takes what it reads as const and what it writes as non-const.
 
 #include <pbpr/eibpr.h>
 
-#include <functional>
 #include <glm/glm.hpp>
 #include <memory>
 
@@ -16,7 +17,6 @@ namespace pbpr {
 
 struct ResolveParams {
   glm::mat4 projection{1.0f};
-  bool momentsInStorage = false;  ///< the compute path's buffers (bound), not textures
   bool hasColor = false;
   glm::vec3 materialColor{0.8f};
   float gamma = 0.0f;
@@ -27,8 +27,10 @@ struct ResolveParams {
 class PcaResolvePass {
  public:
   PcaResolvePass();
-  /// Reads buffer.visibility and buffer.moments, writes buffer.resolved.
-  void execute(ClusterBuffer& buffer, const ResolveParams& params) const;
+  /// Reads steps 1 and 2 (textures or storage, as they were filled),
+  /// writes `resolved`.
+  void execute(const NearestDepth& depth, const MomentSums& moments, const ResolveParams& params,
+               ResolvedBuffer& resolved) const;
 
  private:
   gl::Program program_;
@@ -36,36 +38,57 @@ class PcaResolvePass {
   gl::VertexArray empty_;
 };
 
+class TopologyPass {
+ public:
+  TopologyPass();
+  /// Reads `resolved`, writes `links`: bit 0 valid, the joins to the
+  /// neighbours, bit 4 "needs a splat" (topology.frag).
+  void execute(const ResolvedBuffer& resolved, float gamma, float edgeTau, LinkTarget& links) const;
+
+ private:
+  gl::Program program_;
+  gl::VertexArray empty_;
+};
+
 struct SurfaceParams {
   glm::mat4 view{1.0f};
   glm::mat4 projection{1.0f};
   float gamma = 0.0f;
-  float edgeTau = 0.3f;
   float splatScale = 1.0f;
   float fallbackDepth = 1.0f;  ///< eye depth for the vertices of empty buffer pixels
   float pointRadius = 0.0f;    ///< world radius of the splats-only baseline's sprites
-  SurfaceMode surface = SurfaceMode::Hybrid;
   glm::vec3 background{1.0f};
   glm::vec3 materialColor{0.8f};
   glm::vec4 lighting{0.18f, 0.82f, 0.18f, 32.0f};
 };
 
+/// The surface on the screen. mesh() and pointSprites() clear `screen`
+/// first; splats() draws over the mesh.
 class SurfacePass {
  public:
   SurfacePass();
-  /// Draws into `targets` (cleared first) from buffer.resolved; the splats
-  /// baseline also draws `cloud`'s points.
-  void execute(const ClusterBuffer& buffer, const GpuPointCloud& cloud, ScreenTargets& targets,
-               const SurfaceParams& params, const std::function<void(const char*)>& mark) const;
+  /// Reads `resolved` and `links`: two triangles per joined 2 x 2 block.
+  void mesh(const ResolvedBuffer& resolved, const LinkTarget& links, const SurfaceParams& params,
+            ScreenTargets& screen);
+  /// Reads `resolved` and `links`: oriented splats where the mesh has holes.
+  void splats(const ResolvedBuffer& resolved, const LinkTarget& links,
+              const SurfaceParams& params, ScreenTargets& screen) const;
+  /// The splats-only baseline: reads every point of `cloud` and `resolved`.
+  void pointSprites(const GpuPointCloud& cloud, const ResolvedBuffer& resolved,
+                    const SurfaceParams& params, ScreenTargets& screen) const;
 
  private:
-  void bindResolved(const gl::Program& program, const ClusterBuffer& buffer) const;
-  void bindLinks(const gl::Program& program, const ClusterBuffer& buffer) const;
-  gl::Program topology_;
+  void bindResolved(const gl::Program& program, const ResolvedBuffer& resolved) const;
   gl::Program mesh_;
   gl::Program splats_;
   gl::Program pointSprites_;
   gl::VertexArray empty_;
+  // The buffer's grid as triangles: no attributes, an element buffer of 2
+  // triangles per 2 x 2 block, made for the buffer's size.
+  gl::VertexArray grid_;
+  gl::Buffer gridIndices_;
+  GLsizei gridIndexCount_ = 0;
+  glm::ivec2 gridSize_{0, 0};
 };
 
 }  // namespace pbpr

@@ -7,10 +7,10 @@ uniform sampler2D uVisible;  // R32F linear depth
 uniform float uGamma;
 uniform vec2 uBufferSize;
 uniform vec2 uProjScale;
-layout(location = 0) out vec4 outM0;  // sum q.xyz, count
-layout(location = 1) out vec4 outM1;  // sum qx qx, qy qy, qz qz, qx qy
-layout(location = 2) out vec4 outM2;  // sum qx qz, qy qz, colour r, colour g
-layout(location = 3) out vec4 outM3;  // sum colour b, 0, 0, 0
+layout(location = PBPR_MOMENTS_0) out vec4 outM0;  // sum q.xyz, count
+layout(location = PBPR_MOMENTS_1) out vec4 outM1;  // sum qx qx, qy qy, qz qz, qx qy
+layout(location = PBPR_MOMENTS_2) out vec4 outM2;  // sum qx qz, qy qz, colour r, colour g
+layout(location = PBPR_MOMENTS_3) out vec4 outM3;  // sum colour b, 0, 0, 0
 void main() {
   float visible = texelFetch(uVisible, ivec2(gl_FragCoord.xy), 0).r;
   float depth = -vEye.z;

@@ -1,7 +1,7 @@
 // Moments pass (raster path): the points again, each adding its moments to
 // the pixel it falls in when it lies within gamma of the visible depth.
-layout(location = 0) in vec3 aPosition;
-layout(location = 1) in vec3 aColor;
+layout(location = PBPR_ATTRIBUTE_POSITION) in vec3 aPosition;
+layout(location = PBPR_ATTRIBUTE_COLOR) in vec3 aColor;
 uniform mat4 uView;
 uniform mat4 uProjection;
 uniform int uHasColor;

@@ -4,17 +4,17 @@
 // size 1 rasterize to.
 layout(local_size_x = 256) in;
 
-layout(std430, binding = 0) readonly buffer Positions { float positions[]; };
-layout(std430, binding = 1) readonly buffer Colours { uint colours[]; };  // RGB8 packed, 3 bytes a point
-layout(std430, binding = 2) buffer Depths { uint depths[]; };             // float bits of eye depth; ~0u empty
-layout(std430, binding = 3) buffer Counts { uint counts[]; };             // every point per pixel (a bound)
-layout(std430, binding = 4) buffer MaxCount { uint maxCount; };
-layout(std430, binding = 5) buffer Moments { int moments[]; };            // 13 per pixel
+layout(std430, binding = PBPR_STORAGE_POSITIONS) readonly buffer Positions { float positions[]; };
+layout(std430, binding = PBPR_STORAGE_COLORS) readonly buffer Colours { uint colours[]; };  // RGB8 packed, 3 bytes a point
+layout(std430, binding = PBPR_STORAGE_DEPTHS) buffer Depths { uint depths[]; };             // float bits of eye depth; ~0u empty
+layout(std430, binding = PBPR_STORAGE_COUNTS) buffer Counts { uint counts[]; };             // every point per pixel (a bound)
+layout(std430, binding = PBPR_STORAGE_MAX_COUNT) buffer MaxCount { uint maxCount; };
+layout(std430, binding = PBPR_STORAGE_MOMENTS) buffer Moments { int moments[]; };            // 13 per pixel
 // The selected points of the bound span: uRangeCount (start, running
 // total) pairs, then for each work group the range of its first invocation
 // (and one entry past the last group).
-layout(std430, binding = 6) readonly buffer Ranges { uint ranges[]; };
-layout(std430, binding = 7) buffer Covered { uint coveredPixels; };       // pixels reached (the guard)
+layout(std430, binding = PBPR_STORAGE_RANGES) readonly buffer Ranges { uint ranges[]; };
+layout(std430, binding = PBPR_STORAGE_COVERED) buffer Covered { uint coveredPixels; };       // pixels reached (the guard)
 
 uniform mat4 uView;
 uniform mat4 uProjection;

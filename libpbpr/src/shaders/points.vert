@@ -1,6 +1,6 @@
 // Points pass: each point drawn as one GL_POINTS sprite of a fixed pixel size.
-layout(location = 0) in vec3 aPosition;
-layout(location = 1) in vec3 aColor;  // normalised RGB8; unused when !uHasColor
+layout(location = PBPR_ATTRIBUTE_POSITION) in vec3 aPosition;
+layout(location = PBPR_ATTRIBUTE_COLOR) in vec3 aColor;  // normalised RGB8; unused when !uHasColor
 
 uniform mat4 uView;
 uniform mat4 uProjection;

@@ -1,8 +1,8 @@
 // The plain splatting baseline: every point as a round point sprite whose
 // size covers `uRadius` world units, shaded with the normal of the buffer
 // pixel it falls in (PCA of pass one) and its own colour.
-layout(location = 0) in vec3 aPosition;
-layout(location = 1) in vec3 aColor;
+layout(location = PBPR_ATTRIBUTE_POSITION) in vec3 aPosition;
+layout(location = PBPR_ATTRIBUTE_COLOR) in vec3 aColor;
 uniform mat4 uView;
 uniform mat4 uProjection;
 uniform int uHasColor;

@@ -1,7 +1,7 @@
 // A reference triangle mesh (e.g. Stanford's reconstruction) drawn into the
 // same targets as pass one's surface, for comparisons; the fragment stage
 // takes the face normal from the derivatives of the eye position.
-layout(location = 0) in vec3 aPosition;
+layout(location = PBPR_ATTRIBUTE_POSITION) in vec3 aPosition;
 uniform mat4 uView;
 uniform mat4 uProjection;
 uniform vec3 uMaterial;

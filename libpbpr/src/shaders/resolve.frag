@@ -4,9 +4,9 @@
 // symmetric eigenproblem (cyclic Jacobi, fixed sweeps: deterministic).
 #if defined(STORAGE_MOMENTS)
 // The compute path's storage, read in place (no copy into textures).
-layout(std430, binding = 2) readonly buffer Depths { uint depths[]; };
-layout(std430, binding = 4) readonly buffer MaxCount { uint maxCount; };
-layout(std430, binding = 5) readonly buffer Moments { int moments[]; };
+layout(std430, binding = PBPR_STORAGE_DEPTHS) readonly buffer Depths { uint depths[]; };
+layout(std430, binding = PBPR_STORAGE_MAX_COUNT) readonly buffer MaxCount { uint maxCount; };
+layout(std430, binding = PBPR_STORAGE_MOMENTS) readonly buffer Moments { int moments[]; };
 uniform vec2 uFootprintPerDepth;
 uniform int uHasColor;
 uniform vec3 uMaterial;
@@ -25,11 +25,11 @@ uniform int uNormalMode;  // 0 PCA, 1 average (differences of neighbouring posit
 
 const float kMinSupport = 3.0;  // points a cluster needs to be a surface
 
-layout(location = 0) out vec4 outPosition;  // eye xyz, own cluster count
-layout(location = 1) out vec4 outNormal;    // unit normal toward the eye, surface variation
-layout(location = 2) out vec4 outE1;        // principal direction, anisotropy
-layout(location = 3) out vec4 outColor;     // mean colour, valid (1) or empty (0)
-layout(location = 4) out vec4 outEigen;     // eigenvalues ascending, points in the neighbourhood
+layout(location = PBPR_RESOLVED_POSITION) out vec4 outPosition;  // eye xyz, own cluster count
+layout(location = PBPR_RESOLVED_NORMAL) out vec4 outNormal;    // unit normal toward the eye, surface variation
+layout(location = PBPR_RESOLVED_E1) out vec4 outE1;        // principal direction, anisotropy
+layout(location = PBPR_RESOLVED_COLOR) out vec4 outColor;     // mean colour, valid (1) or empty (0)
+layout(location = PBPR_RESOLVED_EIGEN) out vec4 outEigen;     // eigenvalues ascending, points in the neighbourhood
 
 float visibleAt(ivec2 p) {
   if (any(lessThan(p, ivec2(0))) || any(greaterThanEqual(p, ivec2(uBufferSize)))) return 0.0;

@@ -7,10 +7,10 @@
 // vertex is a buffer pixel on a spacing grid (the paper's placement), which
 // moves with the screen.
 #if !defined(PIXELS)
-layout(location = 0) in vec3 aPosition;
-layout(location = 2) in vec3 aNormal;   // the point's own frame (PCA of its
-layout(location = 3) in vec3 aE1;       // k nearest neighbours, world space)
-layout(location = 4) in float aDensity; // points per unit area around it
+layout(location = PBPR_ATTRIBUTE_POSITION) in vec3 aPosition;
+layout(location = PBPR_ATTRIBUTE_NORMAL) in vec3 aNormal;   // the point's own frame (PCA of its
+layout(location = PBPR_ATTRIBUTE_E1) in vec3 aE1;       // k nearest neighbours, world space)
+layout(location = PBPR_ATTRIBUTE_DENSITY) in float aDensity; // points per unit area around it
 uniform float uSpacing;                 // stroke spacing, world units (at the cloud's distance)
 #endif
 

@@ -15,11 +15,11 @@ uniform sampler2D uLinks;
 uniform ivec2 uBufferSize;
 #endif
 
-layout(location = 0) out vec4 outColor;
-layout(location = 1) out vec4 outNormal;  // eye-space unit normal, 1
-layout(location = 2) out vec4 outDepth;   // linear eye depth
-layout(location = 3) out vec4 outE1;      // principal direction, 1
-layout(location = 4) out vec4 outCount;   // cluster count
+layout(location = PBPR_SCREEN_COLOR) out vec4 outColor;
+layout(location = PBPR_SCREEN_NORMAL) out vec4 outNormal;  // eye-space unit normal, 1
+layout(location = PBPR_SCREEN_DEPTH) out vec4 outDepth;   // linear eye depth
+layout(location = PBPR_SCREEN_E1) out vec4 outE1;      // principal direction, 1
+layout(location = PBPR_SCREEN_COUNT) out vec4 outCount;   // cluster count
 
 void main() {
 #if defined(MESH)

@@ -1,6 +1,6 @@
 // Visibility pass (raster path): each point as a 1-pixel GL_POINT into the
 // reduced buffer; the depth test keeps the nearest.
-layout(location = 0) in vec3 aPosition;
+layout(location = PBPR_ATTRIBUTE_POSITION) in vec3 aPosition;
 uniform mat4 uView;
 uniform mat4 uProjection;
 out float vDepth;
