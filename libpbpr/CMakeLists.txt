@@ -34,6 +34,24 @@ pbpr_embed_files(
   BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}"
   FILES ${PBPR_SHADERS})
 
+# The data the library ships, from assets/ at the top level, embedded the
+# same way (src/assets.h): the built-in styles (docs/styles.md), in the
+# order builtinStyleNames() lists them. A test checks that every file in
+# assets/styles/ is listed here.
+set(PBPR_ASSETS
+  styles/default.json
+  styles/impasto.json
+  styles/watercolour.json
+  styles/pointillist.json
+  styles/sketch.json
+)
+pbpr_embed_files(
+  OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/generated/assets_embedded.cpp"
+  NAMESPACE pbpr::assets
+  BASE_DIR "${PROJECT_SOURCE_DIR}/assets"
+  RELATIVE_NAMES
+  FILES ${PBPR_ASSETS})
+
 add_library(pbpr SHARED
   src/version.cpp
   src/display.cpp
@@ -62,6 +80,7 @@ add_library(pbpr SHARED
   src/painterly/brushes.cpp
   src/painterly/post.cpp
   src/painterly/style.cpp
+  src/painterly/style_fields.cpp
   src/painterly/coherence.cpp
   src/io/builtin.cpp
   src/io/builtin_scene.cpp
@@ -79,6 +98,7 @@ add_library(pbpr SHARED
   src/io/denoise_options.cpp
   src/image/image_io.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
+  "${CMAKE_CURRENT_BINARY_DIR}/generated/assets_embedded.cpp"
 )
 add_library(pbpr::pbpr ALIAS pbpr)
 

@@ -38,6 +38,7 @@ function(pbpr_test name)
 endfunction()
 
 pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp test_builtin_scene.cpp test_builtin_dense.cpp test_brushes_post.cpp test_style.cpp)
+target_compile_definitions(pbpr_unit_tests PRIVATE PBPR_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 pbpr_test(pbpr_io_tests SOURCES test_io.cpp)
 add_test(NAME io COMMAND pbpr_io_tests)

@@ -12,6 +12,8 @@
 #include <fstream>
 #include <functional>
 #include <glm/glm.hpp>
+#include <iterator>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -186,6 +188,34 @@ TEST(Style, BuiltinsLoadAndValidate) {
   EXPECT_GT(dots.painterly.post.saturation, 1.2f);
 
   EXPECT_EQ(loadStyle("sketch").painterly.brush, "dry");
+}
+
+// The built-ins are the files of assets/styles/, embedded at build time.
+TEST(Style, EveryPresetFileIsABuiltinThatLoadsAsTheFileSays) {
+  std::set<std::string> files;
+  for (const auto& entry : fs::directory_iterator(fs::path(PBPR_ASSETS_DIR) / "styles")) {
+    if (entry.path().extension() == ".json") files.insert(entry.path().stem().string());
+  }
+  const std::vector<std::string> names = builtinStyleNames();
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()), files)
+      << "every assets/styles/*.json is listed in libpbpr/CMakeLists.txt (PBPR_ASSETS)";
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());
+  for (const std::string& name : files) {
+    SCOPED_TRACE(name);
+    const fs::path path = fs::path(PBPR_ASSETS_DIR) / "styles" / (name + ".json");
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const Style builtin = loadStyle(name);
+    // The embedded copy is the file as it stands.
+    EXPECT_EQ(toJson(builtin), toJson(styleFromJson(text, path.string())));
+    EXPECT_EQ(toJson(styleFromJson(toJson(builtin), "round-trip")), toJson(builtin));
+    // A built-in sets its name and pass two only: pass one, the size and
+    // the camera are the command line's.
+    Style passTwoOnly;
+    passTwoOnly.name = builtin.name;
+    passTwoOnly.painterly = builtin.painterly;
+    EXPECT_EQ(toJson(builtin), toJson(passTwoOnly));
+  }
 }
 
 TEST(Style, UnknownNameListsTheBuiltins) {

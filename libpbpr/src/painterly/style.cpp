@@ -1,9 +1,8 @@
-// Styles as JSON (docs/styles.md). One table of fields drives all three
-// directions: writing (toJson), reading (styleFromJson) and `key=value`
-// overrides, so a key cannot be written under one name and read under
-// another. Every field has a dotted key path ("painterly.post.saturation"),
-// a kind (how its JSON value is read) and the settings group whose
-// validate() covers it.
+// Styles as JSON (docs/styles.md): reading (styleFromJson, loadStyle),
+// writing (toJson) and `key=value` overrides, all through one table of
+// fields (style_fields.h), so a key cannot be written under one name and
+// read under another. The built-in styles are JSON files too, in
+// assets/styles/, embedded at build time (assets.h).
 //
 // Range errors name the key: fields are set one at a time and the group is
 // validated after each, so the first failure belongs to the field just set
@@ -13,347 +12,22 @@
 #include <pbpr/style.h>
 
 #include <algorithm>
-#include <cctype>
-#include <charconv>
 #include <cmath>
-#include <cstdint>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <functional>
-#include <limits>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "assets.h"
+#include "painterly/style_fields.h"
 
 namespace pbpr {
 
 namespace {
 
-// Ordered: a written style keeps the table's order (name, size, camera,
-// eibpr, painterly, post), so it reads top to bottom like the pipeline.
-using Json = nlohmann::ordered_json;
-
-/// A value that does not fit its field; the caller adds the source and key.
-struct BadValue {
-  std::string message;
-};
-
-enum class Kind { Number, Integer, Unsigned, Bool, String, Enum, Vec3 };
-enum class Group { None, Eibpr, Painterly, Camera };
-
-struct Field {
-  std::string path;  // dotted key path
-  Kind kind;
-  Group group;
-  std::function<bool(const Style&)> present;  // written by toJson?
-  std::function<Json(const Style&)> get;
-  std::function<void(Style&, const Json&)> set;  // throws BadValue
-};
-
-// The groups (JSON objects) of the format, parents before children.
-const std::vector<std::string>& groupPaths() {
-  static const std::vector<std::string> groups = {"camera", "eibpr", "painterly", "painterly.post"};
-  return groups;
-}
-
-std::string shortDump(const Json& j) {
-  std::string s = j.dump();
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return s;
-}
-
-// Floats are written as the shortest decimal that reads back as the same
-// float (0.06, not 0.059999998658895493), so that presets stay readable and
-// the round trip is exact.
-Json floatJson(float v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return Json(std::strtod(std::string(buf, r.ptr).c_str(), nullptr));
-}
-
-float readFloat(const Json& j) {
-  if (!j.is_number()) throw BadValue{"must be a number, got " + shortDump(j)};
-  const double d = j.get<double>();
-  if (!std::isfinite(d) || std::abs(d) > std::numeric_limits<float>::max()) {
-    throw BadValue{"must be a finite number, got " + shortDump(j)};
-  }
-  return static_cast<float>(d);
-}
-
-// An integer in [lo, hi]; 3.0 counts as 3, 2.5 does not.
-long long readInteger(const Json& j, long long lo, long long hi) {
-  long long v = 0;
-  if (j.is_number_unsigned()) {
-    const auto u = j.get<std::uint64_t>();
-    if (u > static_cast<std::uint64_t>(hi)) throw BadValue{"is too large: " + shortDump(j)};
-    v = static_cast<long long>(u);
-  } else if (j.is_number_integer()) {
-    v = j.get<long long>();
-  } else if (j.is_number_float() && std::isfinite(j.get<double>()) &&
-             std::floor(j.get<double>()) == j.get<double>() && std::abs(j.get<double>()) < 1e18) {
-    v = static_cast<long long>(j.get<double>());
-  } else {
-    throw BadValue{"must be an integer, got " + shortDump(j)};
-  }
-  if (v < lo || v > hi) {
-    throw BadValue{"must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
-                   ", got " + shortDump(j)};
-  }
-  return v;
-}
-
-glm::vec3 readVec3(const Json& j) {
-  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() ||
-      !j[2].is_number()) {
-    throw BadValue{"must be an array of 3 numbers, got " + shortDump(j)};
-  }
-  return {readFloat(j[0]), readFloat(j[1]), readFloat(j[2])};
-}
-
-Json vec3Json(const glm::vec3& v) {
-  return Json::array({floatJson(v.x), floatJson(v.y), floatJson(v.z)});
-}
-
-// Typed access to one member of a settings struct. `owner(s)` gives the
-// struct for reading (const Style&) and writing (Style&); `writeOwner` may
-// do more (create the optional camera, mark the size as set).
-template <typename T>
-struct Codec;
-template <>
-struct Codec<float> {
-  static constexpr Kind kind = Kind::Number;
-  static Json write(float v) { return floatJson(v); }
-  static float read(const Json& j) { return readFloat(j); }
-};
-template <>
-struct Codec<int> {
-  static constexpr Kind kind = Kind::Integer;
-  static Json write(int v) { return Json(v); }
-  static int read(const Json& j) {
-    return static_cast<int>(
-        readInteger(j, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
-  }
-};
-template <>
-struct Codec<std::uint32_t> {
-  static constexpr Kind kind = Kind::Unsigned;
-  static Json write(std::uint32_t v) { return Json(v); }
-  static std::uint32_t read(const Json& j) {
-    return static_cast<std::uint32_t>(readInteger(j, 0, std::numeric_limits<std::uint32_t>::max()));
-  }
-};
-template <>
-struct Codec<std::int64_t> {
-  static constexpr Kind kind = Kind::Integer;
-  static Json write(std::int64_t v) { return Json(v); }
-  static std::int64_t read(const Json& j) {
-    return static_cast<std::int64_t>(readInteger(j, std::numeric_limits<std::int64_t>::min(),
-                                                 std::numeric_limits<std::int64_t>::max()));
-  }
-};
-template <>
-struct Codec<bool> {
-  static constexpr Kind kind = Kind::Bool;
-  static Json write(bool v) { return Json(v); }
-  static bool read(const Json& j) {
-    if (!j.is_boolean()) throw BadValue{"must be true or false, got " + shortDump(j)};
-    return j.get<bool>();
-  }
-};
-template <>
-struct Codec<std::string> {
-  static constexpr Kind kind = Kind::String;
-  static Json write(const std::string& v) { return Json(v); }
-  static std::string read(const Json& j) {
-    if (!j.is_string()) throw BadValue{"must be a string, got " + shortDump(j)};
-    return j.get<std::string>();
-  }
-};
-template <>
-struct Codec<glm::vec3> {
-  static constexpr Kind kind = Kind::Vec3;
-  static Json write(const glm::vec3& v) { return vec3Json(v); }
-  static glm::vec3 read(const Json& j) { return readVec3(j); }
-};
-
-// An enum as its name, through the library's toString/parse pair.
-template <typename E, E (*Parse)(std::string_view)>
-struct EnumCodec {
-  static constexpr Kind kind = Kind::Enum;
-  static Json write(E v) { return Json(std::string(toString(v))); }
-  static E read(const Json& j) {
-    if (!j.is_string()) throw BadValue{"must be a string, got " + shortDump(j)};
-    try {
-      return Parse(j.get<std::string>());
-    } catch (const UsageError& e) {
-      throw BadValue{e.what()};
-    }
-  }
-};
-
-template <typename C, typename Owner, typename T, typename ReadOwner, typename WriteOwner>
-Field makeField(std::string path, Group group, ReadOwner readOwner, WriteOwner writeOwner,
-                T Owner::*member, std::function<bool(const Style&)> present) {
-  Field f;
-  f.path = std::move(path);
-  f.kind = C::kind;
-  f.group = group;
-  f.present = std::move(present);
-  f.get = [readOwner, member](const Style& s) { return C::write(readOwner(s).*member); };
-  f.set = [writeOwner, member](Style& s, const Json& j) {
-    const T v = C::read(j);  // read first: a bad value changes nothing
-    writeOwner(s).*member = v;
-  };
-  return f;
-}
-
-bool always(const Style&) {
-  return true;
-}
-
-const std::vector<Field>& fields() {
-  static const std::vector<Field> table = [] {
-    std::vector<Field> t;
-    auto style = [](auto& s) -> auto& {
-      return s;
-    };
-    auto eibpr = [](auto& s) -> auto& {
-      return s.eibpr;
-    };
-    auto sized = [](Style& s) -> EibprSettings& {
-      s.hasSize = true;
-      return s.eibpr;
-    };
-    auto hasSize = [](const Style& s) { return s.hasSize; };
-    auto camera = [](const Style& s) -> const Camera& { return *s.camera; };
-    auto cameraW = [](Style& s) -> Camera& {
-      if (!s.camera) s.camera.emplace();
-      return *s.camera;
-    };
-    auto hasCamera = [](const Style& s) { return s.camera.has_value(); };
-    auto paint = [](auto& s) -> auto& {
-      return s.painterly;
-    };
-    auto post = [](auto& s) -> auto& {
-      return s.painterly.post;
-    };
-
-    auto add = [&t](Field f) { t.push_back(std::move(f)); };
-    add(makeField<Codec<std::string>>("name", Group::None, style, style, &Style::name, always));
-    add(makeField<Codec<int>>("width", Group::Eibpr, eibpr, sized, &EibprSettings::width, hasSize));
-    add(makeField<Codec<int>>("height", Group::Eibpr, eibpr, sized, &EibprSettings::height,
-                              hasSize));
-
-    add(makeField<Codec<glm::vec3>>("camera.eye", Group::Camera, camera, cameraW, &Camera::eye,
-                                    hasCamera));
-    add(makeField<Codec<glm::vec3>>("camera.target", Group::Camera, camera, cameraW,
-                                    &Camera::target, hasCamera));
-    add(makeField<Codec<glm::vec3>>("camera.up", Group::Camera, camera, cameraW, &Camera::up,
-                                    hasCamera));
-    add(makeField<Codec<float>>("camera.fov_y_degrees", Group::Camera, camera, cameraW,
-                                &Camera::fovYDegrees, hasCamera));
-    add(makeField<Codec<float>>("camera.near", Group::Camera, camera, cameraW, &Camera::nearPlane,
-                                hasCamera));
-    add(makeField<Codec<float>>("camera.far", Group::Camera, camera, cameraW, &Camera::farPlane,
-                                hasCamera));
-
-    using E = EibprSettings;
-    auto eib = [&](const char* key, auto member, auto codec) {
-      using C = decltype(codec);
-      add(makeField<C>(std::string("eibpr.") + key, Group::Eibpr, eibpr, eibpr, member, always));
-    };
-    eib("buffer_ratio", &E::bufferRatio, Codec<float>{});
-    eib("auto_samples", &E::autoSamples, Codec<float>{});
-    eib("gamma", &E::gamma, Codec<float>{});
-    eib("gamma_factor", &E::gammaFactor, Codec<float>{});
-    eib("neighbourhood", &E::neighbourhood, Codec<int>{});
-    eib("edge_tau", &E::edgeTau, Codec<float>{});
-    eib("splat_scale", &E::splatScale, Codec<float>{});
-    eib("normals", &E::normals, EnumCodec<NormalMode, parseNormalMode>{});
-    eib("surface", &E::surface, EnumCodec<SurfaceMode, parseSurfaceMode>{});
-    eib("point_path", &E::pointPath, EnumCodec<PointPath, parsePointPath>{});
-    eib("lod_points_per_pixel", &E::lodPointsPerPixel, Codec<float>{});
-    eib("point_budget", &E::pointBudget, Codec<std::int64_t>{});
-    eib("background", &E::background, Codec<glm::vec3>{});
-    eib("material_color", &E::materialColor, Codec<glm::vec3>{});
-    eib("ambient", &E::ambient, Codec<float>{});
-    eib("diffuse", &E::diffuse, Codec<float>{});
-    eib("specular", &E::specular, Codec<float>{});
-    eib("shininess", &E::shininess, Codec<float>{});
-    eib("profile", &E::profile, Codec<bool>{});
-
-    using P = PainterlySettings;
-    auto pnt = [&](const char* key, auto member, auto codec) {
-      using C = decltype(codec);
-      add(makeField<C>(std::string("painterly.") + key, Group::Painterly, paint, paint, member,
-                       always));
-    };
-    pnt("placement", &P::placement, EnumCodec<StrokePlacement, parseStrokePlacement>{});
-    pnt("layers", &P::layers, Codec<int>{});
-    pnt("stroke_size", &P::strokeSize, Codec<float>{});
-    pnt("size_unit", &P::sizeUnit, EnumCodec<SizeUnit, parseSizeUnit>{});
-    pnt("aspect", &P::aspect, Codec<float>{});
-    pnt("anisotropic", &P::anisotropic, Codec<bool>{});
-    pnt("spacing", &P::spacing, Codec<float>{});
-    pnt("opacity", &P::opacity, Codec<float>{});
-    pnt("size_jitter", &P::sizeJitter, Codec<float>{});
-    pnt("angle_jitter", &P::angleJitter, Codec<float>{});
-    pnt("hue_jitter", &P::hueJitter, Codec<float>{});
-    pnt("saturation_jitter", &P::saturationJitter, Codec<float>{});
-    pnt("value_jitter", &P::valueJitter, Codec<float>{});
-    pnt("detail_threshold", &P::detailThreshold, Codec<float>{});
-    pnt("brush", &P::brush, Codec<std::string>{});
-    pnt("over_pass_one", &P::overPassOne, Codec<bool>{});
-    pnt("canvas", &P::canvas, Codec<glm::vec3>{});
-    pnt("depth_tolerance", &P::depthTolerance, Codec<float>{});
-    pnt("seed", &P::seed, Codec<std::uint32_t>{});
-
-    using S = PostSettings;
-    auto pst = [&](const char* key, auto member, auto codec) {
-      using C = decltype(codec);
-      add(makeField<C>(std::string("painterly.post.") + key, Group::Painterly, post, post, member,
-                       always));
-    };
-    pst("canvas_grain", &S::canvasGrain, Codec<bool>{});
-    pst("grain_strength", &S::grainStrength, Codec<float>{});
-    pst("grain_scale", &S::grainScale, Codec<float>{});
-    pst("edge_darkening", &S::edgeDarkening, Codec<bool>{});
-    pst("edge_strength", &S::edgeStrength, Codec<float>{});
-    pst("quantize_levels", &S::quantizeLevels, Codec<int>{});
-    pst("saturation", &S::saturation, Codec<float>{});
-    return t;
-  }();
-  return table;
-}
-
-const Field* findField(const std::string& path) {
-  for (const Field& f : fields())
-    if (f.path == path) return &f;
-  return nullptr;
-}
-
-bool isGroup(const std::string& path) {
-  const auto& g = groupPaths();
-  return std::find(g.begin(), g.end(), path) != g.end();
-}
-
-// The keys directly under `group` ("" for the top level), for messages.
-std::string keysUnder(const std::string& group) {
-  const std::string prefix = group.empty() ? "" : group + ".";
-  std::vector<std::string> keys;
-  auto consider = [&](const std::string& path) {
-    if (path.compare(0, prefix.size(), prefix) != 0) return;
-    const std::string rest = path.substr(prefix.size());
-    const std::string key = rest.substr(0, rest.find('.'));
-    if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
-  };
-  for (const Field& f : fields()) consider(f.path);
-  std::string list;
-  for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k;
-  return list;
-}
+using namespace style_detail;
 
 // "source: key: message", without repeating the key when the message (a
 // validate() message) starts with it already.
@@ -445,131 +119,15 @@ std::string trim(const std::string& s) {
 }
 
 // ---- the built-in styles ---------------------------------------------------
-// Stroke sizes are in pixels for a 512 x 512 frame of one object; each finer
-// layer halves the size (painterly.h).
+// assets/styles/NAME.json, embedded; builtinStyleNames() lists them in the
+// order of libpbpr/CMakeLists.txt.
 
-Style impasto() {
-  Style s;
-  s.name = "impasto";
-  PainterlySettings& p = s.painterly;
-  p.layers = 3;  // 26, 13, 6.5 px
-  p.strokeSize = 26.0f;
-  p.aspect = 2.6f;
-  p.spacing = 0.45f;  // overlapping: a thick, closed paint layer
-  p.opacity = 0.98f;
-  p.sizeJitter = 0.3f;
-  p.angleJitter = 15.0f;
-  p.hueJitter = 0.02f;
-  p.saturationJitter = 0.08f;
-  p.valueJitter = 0.1f;
-  p.detailThreshold = 0.08f;
-  p.brush = "flat";
-  p.overPassOne = false;
-  p.canvas = {0.93f, 0.90f, 0.83f};
-  p.post.canvasGrain = true;
-  p.post.grainStrength = 0.08f;
-  p.post.grainScale = 1.5f;
-  p.post.edgeDarkening = true;
-  p.post.edgeStrength = 0.8f;
-  p.post.quantizeLevels = 0;
-  p.post.saturation = 1.15f;
-  return s;
-}
-
-Style watercolour() {
-  Style s;
-  s.name = "watercolour";
-  PainterlySettings& p = s.painterly;
-  p.layers = 2;  // 30, 15 px
-  p.strokeSize = 30.0f;
-  p.aspect = 1.4f;
-  p.spacing = 0.6f;
-  p.opacity = 0.4f;  // washes: layers glaze over each other
-  p.sizeJitter = 0.35f;
-  p.angleJitter = 35.0f;
-  p.hueJitter = 0.01f;
-  p.saturationJitter = 0.05f;
-  p.valueJitter = 0.04f;
-  p.detailThreshold = 0.2f;
-  p.brush = "round";
-  p.canvas = {0.98f, 0.97f, 0.94f};  // white paper
-  p.post.canvasGrain = true;
-  p.post.grainStrength = 0.2f;  // cold-pressed paper
-  p.post.grainScale = 2.0f;
-  p.post.edgeDarkening = true;  // pigment pooling at the rims
-  p.post.edgeStrength = 0.3f;
-  p.post.quantizeLevels = 0;
-  p.post.saturation = 0.75f;
-  return s;
-}
-
-Style pointillist() {
-  Style s;
-  s.name = "pointillist";
-  PainterlySettings& p = s.painterly;
-  p.layers = 1;
-  p.strokeSize = 8.0f;
-  p.aspect = 1.0f;  // dots
-  p.spacing = 0.4f;
-  p.opacity = 0.95f;
-  p.sizeJitter = 0.15f;
-  p.angleJitter = 180.0f;  // a dot has no direction
-  p.hueJitter = 0.04f;     // neighbouring dots of slightly different hues
-  p.saturationJitter = 0.12f;
-  p.valueJitter = 0.08f;
-  p.detailThreshold = 0.12f;
-  p.brush = "round";
-  p.canvas = {0.97f, 0.96f, 0.92f};
-  p.post.canvasGrain = true;
-  p.post.grainStrength = 0.04f;
-  p.post.grainScale = 1.0f;
-  p.post.edgeDarkening = false;  // no outlines: the dots make the forms
-  p.post.edgeStrength = 0.2f;
-  p.post.quantizeLevels = 0;
-  p.post.saturation = 1.4f;
-  return s;
-}
-
-Style sketch() {
-  Style s;
-  s.name = "sketch";
-  PainterlySettings& p = s.painterly;
-  p.layers = 2;  // 12, 6 px
-  p.strokeSize = 12.0f;
-  p.aspect = 4.0f;       // long hatching strokes
-  p.anisotropic = true;  // longer along elongated surface features
-  p.spacing = 0.8f;      // sparse: the paper shows through
-  p.opacity = 0.8f;
-  p.sizeJitter = 0.3f;
-  p.angleJitter = 6.0f;  // follow the principal direction closely
-  p.hueJitter = 0.0f;
-  p.saturationJitter = 0.05f;
-  p.valueJitter = 0.12f;
-  p.detailThreshold = 0.1f;
-  p.brush = "dry";
-  p.canvas = {0.96f, 0.95f, 0.91f};
-  p.post.canvasGrain = true;
-  p.post.grainStrength = 0.12f;
-  p.post.grainScale = 1.25f;
-  p.post.edgeDarkening = true;
-  p.post.edgeStrength = 0.9f;  // strong contour lines
-  p.post.quantizeLevels = 0;
-  p.post.saturation = 0.3f;  // nearly monochrome
-  return s;
-}
-
-struct Builtin {
-  const char* name;
-  Style (*make)();
-};
-const Builtin kBuiltins[] = {
-    {"default", [] { return Style{}; }}, {"impasto", impasto}, {"watercolour", watercolour},
-    {"pointillist", pointillist},        {"sketch", sketch},
-};
+constexpr std::string_view kStylesDir = "styles/";
+constexpr std::string_view kStyleExtension = ".json";
 
 std::string builtinList() {
   std::string list;
-  for (const Builtin& b : kBuiltins) list += (list.empty() ? "" : ", ") + std::string(b.name);
+  for (const std::string& name : builtinStyleNames()) list += (list.empty() ? "" : ", ") + name;
   return list;
 }
 
@@ -602,13 +160,25 @@ void writePretty(const Json& j, int indent, std::string& out) {
 
 std::vector<std::string> builtinStyleNames() {
   std::vector<std::string> names;
-  for (const Builtin& b : kBuiltins) names.emplace_back(b.name);
+  for (const std::string_view file : assets::names()) {
+    if (file.size() <= kStylesDir.size() + kStyleExtension.size() ||
+        file.substr(0, kStylesDir.size()) != kStylesDir ||
+        file.substr(file.size() - kStyleExtension.size()) != kStyleExtension) {
+      continue;
+    }
+    const std::string_view name =
+        file.substr(kStylesDir.size(), file.size() - kStylesDir.size() - kStyleExtension.size());
+    if (name.find('/') == std::string_view::npos) names.emplace_back(name);
+  }
   return names;
 }
 
 Style loadStyle(const std::string& nameOrPath) {
-  for (const Builtin& b : kBuiltins) {
-    if (nameOrPath == b.name) return b.make();
+  const std::vector<std::string> builtins = builtinStyleNames();
+  if (std::find(builtins.begin(), builtins.end(), nameOrPath) != builtins.end()) {
+    // A preset's errors name it by its path in the source tree.
+    const std::string file = std::string(kStylesDir) + nameOrPath + std::string(kStyleExtension);
+    return styleFromJson(std::string(assets::find(file)), "assets/" + file);
   }
   namespace fs = std::filesystem;
   std::error_code ec;
