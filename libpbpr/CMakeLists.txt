@@ -84,6 +84,7 @@ add_library(pbpr SHARED
   src/painterly/coherence.cpp
   src/io/builtin.cpp
   src/io/builtin_scene.cpp
+  src/io/scene_model.cpp
   src/io/builtin_dense.cpp
   src/io/load.cpp
   src/io/ply_writer.cpp
