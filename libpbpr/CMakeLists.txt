@@ -79,6 +79,7 @@ add_library(pbpr SHARED
   src/painterly/strokes.cpp
   src/painterly/brushes.cpp
   src/painterly/post.cpp
+  src/painterly/noise.cpp
   src/painterly/style.cpp
   src/painterly/style_fields.cpp
   src/painterly/coherence.cpp

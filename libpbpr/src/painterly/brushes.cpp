@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "painterly/noise.h"
 #include "random.h"
 
 namespace pbpr {
@@ -38,19 +39,10 @@ float smoothstep(float e0, float e1, float x) {
   return t * t * (3.0f - 2.0f * t);
 }
 
-/// Smooth 2D value noise in about 0..1: a cols x rows grid of random values,
-/// cubic-interpolated by cv::resize to `size`. The grid's shape sets the
-/// feature size: few columns and many rows give streaks along x.
+/// Smooth value noise (noise.h) from a generator of its own, seeded `seed`.
 cv::Mat smoothNoise(cv::Size size, int cols, int rows, std::uint64_t seed) {
-  cv::Mat grid(rows, cols, CV_32F);
   SplitMix64 rng(seed);
-  for (int y = 0; y < rows; ++y) {
-    float* p = grid.ptr<float>(y);
-    for (int x = 0; x < cols; ++x) p[x] = rng.uniform();
-  }
-  cv::Mat out;
-  cv::resize(grid, out, size, 0, 0, cv::INTER_CUBIC);
-  return out;
+  return detail::smoothNoise(size, cols, rows, rng);
 }
 
 /// Smooth 1D value noise over t in 0..1 (Catmull-Rom through random knots),

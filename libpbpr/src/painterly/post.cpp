@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "painterly/noise.h"
 #include "random.h"
 
 namespace pbpr {
@@ -237,14 +238,7 @@ float threadProfile(float t, float footprint) {
 cv::Mat smoothNoise(cv::Size size, float feature, SplitMix64& rng) {
   const int cols = std::max(2, static_cast<int>(std::ceil(size.width / feature)) + 1);
   const int rows = std::max(2, static_cast<int>(std::ceil(size.height / feature)) + 1);
-  cv::Mat grid(rows, cols, CV_32F);
-  for (int y = 0; y < rows; ++y) {
-    float* p = grid.ptr<float>(y);
-    for (int x = 0; x < cols; ++x) p[x] = rng.uniform();
-  }
-  cv::Mat out;
-  cv::resize(grid, out, size, 0, 0, cv::INTER_CUBIC);
-  return out;
+  return detail::smoothNoise(size, cols, rows, rng);
 }
 
 /// The canvas pattern, CV_32FC1, mean 0, largest |value| 1: a plain weave
