@@ -6,7 +6,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs quality)
 
 add_library(pbpr_test_support STATIC
   support/image_compare.cpp
-  support/run_process.cpp)
+  support/run_process.cpp
+  support/sparse_cloud.cpp)
 target_include_directories(pbpr_test_support PUBLIC support)
 target_link_libraries(pbpr_test_support PUBLIC pbpr::pbpr GTest::gtest opencv_imgcodecs opencv_imgproc
                                                opencv_quality)
@@ -37,7 +38,8 @@ function(pbpr_test name)
   pbpr_warnings(${name})
 endfunction()
 
-pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp test_builtin_scene.cpp test_builtin_dense.cpp test_brushes_post.cpp test_style.cpp)
+pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp test_builtin_scene.cpp test_builtin_dense.cpp
+  test_brushes.cpp test_post.cpp test_style.cpp test_coherence.cpp)
 target_compile_definitions(pbpr_unit_tests PRIVATE PBPR_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 pbpr_test(pbpr_io_tests SOURCES test_io.cpp)
@@ -45,7 +47,7 @@ add_test(NAME io COMMAND pbpr_io_tests)
 set_tests_properties(io PROPERTIES LABELS io TIMEOUT 600)
 add_test(NAME unit COMMAND pbpr_unit_tests)
 
-pbpr_test(pbpr_fast_reader_tests SOURCES test_fast_readers.cpp)
+pbpr_test(pbpr_fast_reader_tests SOURCES test_fast_ply.cpp test_fast_pcd.cpp fast_readers_common.cpp)
 add_test(NAME fast_readers COMMAND pbpr_fast_reader_tests)
 set_tests_properties(fast_readers PROPERTIES LABELS io TIMEOUT 600)
 

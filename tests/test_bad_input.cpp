@@ -14,6 +14,7 @@
 
 #include "image_compare.h"
 #include "run_process.h"
+#include "sparse_cloud.h"
 
 namespace fs = std::filesystem;
 using pbpr::test::ProcessResult;
@@ -262,38 +263,18 @@ TEST(BadInput, RenderFailsCleanlyTooAndWritesNothing) {
 }
 
 TEST(BadInput, ACloudTooBigForMemoryFailsBeforeAllocating) {
-  // A sparse PLY whose header promises 4x the points MemAvailable holds (24
-  // bytes each: the cloud and its GPU copy): exit 1 with the sizes, never
-  // an out-of-memory kill. 4x, so that a broken check fails to allocate
-  // rather than swap the machine.
-  std::uint64_t availableKb = 0;
-  {
-    std::ifstream meminfo("/proc/meminfo");
-    for (std::string key; meminfo >> key;) {
-      if (key == "MemAvailable:") {
-        meminfo >> availableKb;
-        break;
-      }
-      meminfo.ignore(1 << 10, '\n');
-    }
-  }
-  if (availableKb == 0) GTEST_SKIP() << "no MemAvailable in /proc/meminfo";
-  const std::uint64_t points = 4 * availableKb * 1024 / 24;
-  const std::string path =
-      write("too_big.ply", "ply\nformat binary_little_endian 1.0\nelement vertex " +
-                               std::to_string(points) +
-                               "\nproperty float x\nproperty float y\nproperty float z\n"
-                               "end_header\n");
-  std::error_code ec;
-  fs::resize_file(path, fs::file_size(path) + points * 12, ec);
-  if (ec) GTEST_SKIP() << "cannot make a sparse file here: " << ec.message();
-  const Case c{"a cloud too big for memory", path, std::to_string(points) + " points need"};
-  expectCleanFailure(c, runProcess({PBPR_BATCH_EXE, "info", path}, {}, 60.0));
-  const ProcessResult r =
-      runProcess({PBPR_BATCH_EXE, "render", path, "-o", (dir() / "never.png").string()}, {}, 60.0);
+  // A sparse PLY whose header promises 4x the points memory holds: exit 1
+  // with the sizes, never an out-of-memory kill.
+  const pbpr::test::SparseCloud big =
+      pbpr::test::writeCloudBeyondMemory("bad_input", "too_big.ply");
+  if (big.path.empty()) GTEST_SKIP() << big.whyNot;
+  const Case c{"a cloud too big for memory", big.path, std::to_string(big.points) + " points need"};
+  expectCleanFailure(c, runProcess({PBPR_BATCH_EXE, "info", big.path}, {}, 60.0));
+  const ProcessResult r = runProcess(
+      {PBPR_BATCH_EXE, "render", big.path, "-o", (dir() / "never.png").string()}, {}, 60.0);
   expectCleanFailure(c, r);
   EXPECT_NE(r.err.find("available"), std::string::npos) << r.err;
-  fs::remove(path);  // a file of twice the machine's memory, if only in name
+  fs::remove(big.path);  // a file of twice the machine's memory, if only in name
 }
 
 TEST(BadInput, UnreadableFile) {

@@ -69,6 +69,10 @@ std::string dataDir() {
   return fs::is_directory(PBPR_TEST_DATA_DIR, ec) ? std::string(PBPR_TEST_DATA_DIR) : std::string();
 }
 
+bool identical(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0.0;
+}
+
 ImageDiff diffImages(const cv::Mat& actual, const cv::Mat& expected, int pixelThreshold) {
   CV_Assert(actual.size() == expected.size() && actual.type() == expected.type());
   ImageDiff d;

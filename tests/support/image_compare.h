@@ -37,6 +37,9 @@ struct ImageDiff {
   double psnr = 0.0;  ///< dB; +inf for identical images
 };
 
+/// Whether two images are the same: size, type and every value.
+bool identical(const cv::Mat& a, const cv::Mat& b);
+
 /// The figures for two images of equal size and type (throws otherwise).
 ImageDiff diffImages(const cv::Mat& actual, const cv::Mat& expected, int pixelThreshold);
 
