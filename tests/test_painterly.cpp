@@ -66,6 +66,34 @@ Coherence measureTurntable(Renderer& r, EibprSettings e, PainterlySettings p, in
   return {sum / pairs, plain / pairs};
 }
 
+struct Placements {
+  Coherence passOne, anchored, pixels;
+};
+
+/// The warping error of 36-frame turntables at 256 x 256 of pass one
+/// alone, of anchored and of pixel strokes, printed under `label`. No
+/// canvas grain: a screen-fixed grain would count against both placements.
+Placements comparePlacements(Renderer& r, const std::string& label) {
+  EibprSettings e;
+  e.width = e.height = 256;
+  PainterlySettings p;
+  p.post.canvasGrain = false;
+  Placements m;
+  m.passOne = measureTurntable(r, e, p, 36, true);
+  m.anchored = measureTurntable(r, e, p, 36);
+  p.placement = StrokePlacement::Pixels;
+  m.pixels = measureTurntable(r, e, p, 36);
+  const double own = m.passOne.mean;
+  std::cout << label << " pass one alone: " << own << "; strokes add " << m.anchored.mean - own
+            << " (anchored) and " << m.pixels.mean - own << " (pixels), ratio "
+            << (m.anchored.mean - own) / (m.pixels.mean - own) << "\n";
+  std::cout << label << ", 36-frame turntable, 256 x 256: warping error anchored "
+            << m.anchored.mean << ", pixels " << m.pixels.mean << ", ratio "
+            << m.anchored.mean / m.pixels.mean << " (plain frame difference "
+            << m.anchored.plainDifference << " vs " << m.pixels.plainDifference << ")\n";
+  return m;
+}
+
 }  // namespace
 
 class Painterly : public ::testing::Test {
@@ -114,27 +142,12 @@ TEST_F(Painterly, ItPaintsOverTheCanvas) {
 }
 
 TEST_F(Painterly, AnchoredStrokesHoldStillPixelStrokesSwim) {
-  EibprSettings e;
-  e.width = e.height = 256;
-  PainterlySettings p;
-  p.post.canvasGrain = false;  // a screen-fixed grain would count against both
-  const Coherence passOne = measureTurntable(*renderer, e, p, 36, true);
-  const Coherence anchored = measureTurntable(*renderer, e, p, 36);
-  p.placement = StrokePlacement::Pixels;
-  const Coherence pixels = measureTurntable(*renderer, e, p, 36);
-  std::cout << "builtin:scene pass one alone: " << passOne.mean << "; strokes add "
-            << anchored.mean - passOne.mean << " (anchored) and " << pixels.mean - passOne.mean
-            << " (pixels), ratio " << (anchored.mean - passOne.mean) / (pixels.mean - passOne.mean)
-            << "\n";
-  std::cout << "builtin:scene, 36-frame turntable, 256 x 256: warping error anchored "
-            << anchored.mean << ", pixels " << pixels.mean << ", ratio "
-            << anchored.mean / pixels.mean << " (plain frame difference "
-            << anchored.plainDifference << " vs " << pixels.plainDifference << ")\n";
+  const Placements m = comparePlacements(*renderer, "builtin:scene");
   // Measured 0.77 here (pass one's own headlight shading, which turns with
   // the camera, is 7.8 of the 9.9): the strokes' own share is 0.43 of the
   // pixel strokes'. Both limits with a margin.
-  EXPECT_LT(anchored.mean, 0.85 * pixels.mean);
-  EXPECT_LT(anchored.mean - passOne.mean, 0.6 * (pixels.mean - passOne.mean));
+  EXPECT_LT(m.anchored.mean, 0.85 * m.pixels.mean);
+  EXPECT_LT(m.anchored.mean - m.passOne.mean, 0.6 * (m.pixels.mean - m.passOne.mean));
 }
 
 TEST_F(Painterly, AnchoredStrokesHoldStillOnTheBunny) {
@@ -142,27 +155,12 @@ TEST_F(Painterly, AnchoredStrokesHoldStillOnTheBunny) {
   if (conf.empty() || !fs::exists(conf))
     GTEST_SKIP() << "the bunny scans are absent (PBPR_DATA_DIR)";
   renderer->setPointCloud(loadInputs({conf}));
-  EibprSettings e;
-  e.width = e.height = 256;
-  PainterlySettings p;
-  p.post.canvasGrain = false;
-  const Coherence passOne = measureTurntable(*renderer, e, p, 36, true);
-  const Coherence anchored = measureTurntable(*renderer, e, p, 36);
-  p.placement = StrokePlacement::Pixels;
-  const Coherence pixels = measureTurntable(*renderer, e, p, 36);
-  std::cout << "bunny pass one alone: " << passOne.mean << "; strokes add "
-            << anchored.mean - passOne.mean << " (anchored) and " << pixels.mean - passOne.mean
-            << " (pixels), ratio " << (anchored.mean - passOne.mean) / (pixels.mean - passOne.mean)
-            << "\n";
-  std::cout << "bunny, 36-frame turntable, 256 x 256: warping error anchored " << anchored.mean
-            << ", pixels " << pixels.mean << ", ratio " << anchored.mean / pixels.mean
-            << " (plain frame difference " << anchored.plainDifference << " vs "
-            << pixels.plainDifference << ")\n";
+  const Placements m = comparePlacements(*renderer, "bunny");
   // Measured 0.86; pass one alone is 12.1 of the 13.4 (its headlight
   // shading of the scans' fine bumps turns with the camera): the strokes'
   // own share is 0.37 of the pixel strokes'. Limits with a margin.
-  EXPECT_LT(anchored.mean, 0.92 * pixels.mean);
-  EXPECT_LT(anchored.mean - passOne.mean, 0.6 * (pixels.mean - passOne.mean));
+  EXPECT_LT(m.anchored.mean, 0.92 * m.pixels.mean);
+  EXPECT_LT(m.anchored.mean - m.passOne.mean, 0.6 * (m.pixels.mean - m.passOne.mean));
 }
 
 TEST_F(Painterly, GoldenPerBrush) {
