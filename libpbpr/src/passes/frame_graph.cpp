@@ -58,13 +58,17 @@ FrameGraph& FrameGraph::add(std::string name, std::initializer_list<Resource> re
 
 void FrameGraph::execute(PassProfiler& profiler) {
   // Backwards from the outputs: a pass is needed when it writes something
-  // needed later; what a needed pass reads is needed before it.
+  // needed after it. Its write is then the one that counts (an earlier
+  // writer of the same resource is needed only if something reads it in
+  // between), and what it reads is needed before it.
   std::vector<Resource> needed = outputs_;
   for (auto p = passes_.rbegin(); p != passes_.rend(); ++p) {
     const bool useful = std::any_of(p->writes.begin(), p->writes.end(),
                                     [&](Resource r) { return contains(needed, r); });
     p->culled = !useful;
-    if (useful) needed.insert(needed.end(), p->reads.begin(), p->reads.end());
+    if (!useful) continue;
+    for (Resource r : p->writes) needed.erase(std::remove(needed.begin(), needed.end(), r), needed.end());
+    needed.insert(needed.end(), p->reads.begin(), p->reads.end());
   }
   for (Pass& p : passes_) {
     if (p.culled) continue;
