@@ -152,7 +152,7 @@ TEST_F(Eibpr, NormalsOnAnalyticShapes) {
     Camera camera = renderer->defaultCamera(1.0f);
     if (std::string(shape.name) == "cylinder") {  // look from the side, slightly above
       camera.eye =
-          camera.target + glm::vec3(0.0f, 0.3f, 1.0f) * glm::length(camera.eye - camera.target);
+          camera.target + glm::dvec3(0.0, 0.3, 1.0) * glm::length(camera.eye - camera.target);
     }
     EibprSettings s;
     s.width = s.height = 256;
@@ -202,7 +202,7 @@ std::vector<Camera> bunnyViews(const Renderer& r) {
   std::vector<Camera> views;
   for (float a : {0.0f, 90.0f, 200.0f}) {
     const glm::vec3 dir(std::sin(glm::radians(a)), -0.15f, -std::cos(glm::radians(a)));
-    const BoundingSphere& b = r.boundingSphere();
+    const WorldSphere b = r.boundingSphere();
     views.push_back(Camera::framing(b.centre, b.radius, 1.0f, 40.0f, dir));
   }
   return views;
@@ -298,7 +298,7 @@ TEST_F(Eibpr, RasterAndComputePathsAgree) {
   EibprSettings s;
   s.width = s.height = 256;
   for (float angle : {0.0f, 130.0f}) {
-    const BoundingSphere& b = renderer->boundingSphere();
+    const WorldSphere b = renderer->boundingSphere();
     const Camera camera =
         Camera::framing(b.centre, b.radius, 1.0f, 40.0f,
                         {std::sin(glm::radians(angle)), -0.3f, -std::cos(glm::radians(angle))});
@@ -431,7 +431,7 @@ TEST_F(Eibpr, Goldens) {
   EibprSettings s;
   s.width = s.height = 256;
   s.pointPath = PointPath::Raster;
-  const BoundingSphere& b = renderer->boundingSphere();
+  const WorldSphere b = renderer->boundingSphere();
   int i = 0;
   for (float angle : {0.0f, 150.0f}) {
     const Camera camera =
@@ -453,4 +453,33 @@ TEST_F(Eibpr, Goldens) {
                          tolerance);
     ++i;
   }
+}
+
+TEST_F(Eibpr, CamerasAreInWorldCoordinatesFarFromTheOrigin) {
+  // The same points at 0 and moved 4,000 km away (a georeferenced scan):
+  // cameras are world coordinates, the renderer moves them into the cloud's
+  // frame, so the default camera and an explicit world-space camera give
+  // the same image as at 0. In float, 4e6 would leave 0.25-unit steps.
+  PointCloud near = noisySphere(1.0f, 0.02f, 7);
+  PointCloud far = near;
+  far.origin = glm::dvec3(500000.0, 4000000.0, 100.0);
+  EibprSettings s;
+  s.width = s.height = 96;
+  renderer->setPointCloud(near);
+  const cv::Mat atZero = renderer->render(renderer->defaultCamera(1.0f), s).color;
+  Camera side;
+  side.eye = {2.5, 0.5, 1.0};
+  side.target = {0.0, 0.1, 0.0};
+  const cv::Mat sideAtZero = renderer->render(side, s).color;
+
+  renderer->setPointCloud(far);
+  EXPECT_NEAR(renderer->boundingSphere().centre.y, 4000000.0, 1.0);
+  const cv::Mat atFar = renderer->render(renderer->defaultCamera(1.0f), s).color;
+  Camera sideFar = side;
+  sideFar.eye += far.origin;
+  sideFar.target += far.origin;
+  const cv::Mat sideAtFar = renderer->render(sideFar, s).color;
+  EXPECT_GT(cv::countNonZero(cv::Mat(atZero != 255).reshape(1)), 1000);
+  EXPECT_LE(cv::norm(atZero, atFar, cv::NORM_INF), 2.0);
+  EXPECT_LE(cv::norm(sideAtZero, sideAtFar, cv::NORM_INF), 2.0);
 }

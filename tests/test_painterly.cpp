@@ -29,7 +29,7 @@ const test::ImageTolerance kPaintingTolerance{40, 0.03, 0.90};
 
 Camera turntable(const Renderer& r, int i, int n, float aspect, float elevation = -0.35f) {
   const float a = 2.0f * glm::pi<float>() * static_cast<float>(i) / static_cast<float>(n);
-  const BoundingSphere& b = r.boundingSphere();
+  const WorldSphere b = r.boundingSphere();
   return Camera::framing(b.centre, b.radius, aspect, 40.0f, {-std::sin(a), elevation, -std::cos(a)})
       .withClipPlanesFor(b.centre, b.radius);
 }

@@ -154,7 +154,7 @@ TEST(Lod, SelectionFollowsTheImageNotThePoints) {
   far.nearPlane = far.farPlane = 0.0f;
   far = far.withClipPlanesFor(glm::vec3(0.0f), 1.0f);
   Camera away = near;
-  away.target = near.eye * 2.0f;  // looking away from the sphere
+  away.target = near.eye * 2.0;  // looking away from the sphere
   away.nearPlane = 0.01f;
   away.farPlane = 0.5f;
 
@@ -350,7 +350,7 @@ TEST(ScaleGl, ThinnedSelectionAgreesOnBothPaths) {
   EibprSettings s;
   s.width = s.height = 256;
   s.pointBudget = 60000;  // thinned: many ranges, multi-draw on the raster path
-  const BoundingSphere& b = r.boundingSphere();
+  const WorldSphere b = r.boundingSphere();
   const Camera camera = Camera::framing(b.centre, b.radius, 1.0f);
   s.pointPath = PointPath::Raster;
   const Frame fr = r.render(camera, s);
@@ -379,7 +379,7 @@ TEST(ScaleGl, PassOneThatDrewNothingIsAnError) {
   r.setPointCloud(makeScannedScene());
   EibprSettings s;
   s.width = s.height = 128;
-  const BoundingSphere& b = r.boundingSphere();
+  const WorldSphere b = r.boundingSphere();
   const Camera camera = Camera::framing(b.centre, b.radius, 1.0f);
   const ScopedEnv fault("PBPR_GL_FAULT_DROP_POINTS", "1");
   for (PointPath path : {PointPath::Raster, PointPath::Compute}) {

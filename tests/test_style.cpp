@@ -330,7 +330,7 @@ TEST(Style, MissingKeysKeepTheirDefaults) {
 
   const Style withCamera = styleFromJson(R"({"camera": {"eye": [0, 1, 4]}})", "cam");
   ASSERT_TRUE(withCamera.camera);
-  EXPECT_EQ(withCamera.camera->eye, glm::vec3(0.0f, 1.0f, 4.0f));
+  EXPECT_EQ(withCamera.camera->eye, glm::dvec3(0.0, 1.0, 4.0));
   EXPECT_EQ(withCamera.camera->target, Camera{}.target);
 
   EXPECT_TRUE(styleFromJson(R"({"camera": {}})", "empty camera").camera);
@@ -413,7 +413,7 @@ TEST(Style, OverridesSetNumbersBoolsStringsArraysAndNestedKeys) {
   EXPECT_TRUE(s.hasSize);
   EXPECT_EQ(s.eibpr.width, 640);
   ASSERT_TRUE(s.camera);
-  EXPECT_EQ(s.camera->eye, glm::vec3(-1.0f, 0.0f, 3.0f));
+  EXPECT_EQ(s.camera->eye, glm::dvec3(-1.0, 0.0, 3.0));
   EXPECT_FLOAT_EQ(s.camera->fovYDegrees, 30.0f);
   EXPECT_EQ(s.painterly.post.quantizeLevels, 8);
   EXPECT_FLOAT_EQ(s.painterly.post.saturation, 1.3f);  // the rest of post is kept

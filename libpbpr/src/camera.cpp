@@ -8,19 +8,26 @@
 
 namespace pbpr {
 
-glm::mat4 Camera::view() const {
-  return glm::lookAt(eye, target, up);
+glm::mat4 Camera::view(const glm::dvec3& origin) const {
+  return glm::lookAt(glm::vec3(eye - origin), glm::vec3(target - origin), up);
+}
+
+Camera Camera::relativeTo(const glm::dvec3& origin) const {
+  Camera c = *this;
+  c.eye -= origin;
+  c.target -= origin;
+  return c;
 }
 
 glm::mat4 Camera::projection(float aspect) const {
   return glm::perspective(glm::radians(fovYDegrees), aspect, nearPlane, farPlane);
 }
 
-Camera Camera::withClipPlanesFor(const glm::vec3& centre, float radius) const {
+Camera Camera::withClipPlanesFor(const glm::dvec3& centre, double radius) const {
   Camera c = *this;
   if (c.nearPlane > 0.0f && c.farPlane > c.nearPlane) return c;
-  const float r = std::max(radius, 1e-6f) * 1.05f;
-  const float dist = glm::length(eye - centre);
+  const float r = std::max(static_cast<float>(radius), 1e-6f) * 1.05f;
+  const auto dist = static_cast<float>(glm::length(eye - centre));
   c.farPlane = dist + r;
   // Inside (or nearly inside) the sphere the near plane cannot hug it; keep
   // a 1:10^4 near/far ratio so 24-bit depth keeps its precision.
@@ -29,7 +36,7 @@ Camera Camera::withClipPlanesFor(const glm::vec3& centre, float radius) const {
 }
 
 void Camera::validate() const {
-  auto finite = [](const glm::vec3& v) {
+  auto finite = [](const auto& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
   };
   if (!finite(eye) || !finite(target) || !finite(up)) {
@@ -39,7 +46,7 @@ void Camera::validate() const {
     throw UsageError("camera: vertical field of view must be in (0, 180) degrees, got " +
                      std::to_string(fovYDegrees));
   }
-  const glm::vec3 forward = target - eye;
+  const glm::vec3 forward(target - eye);
   if (glm::length(forward) <= 1e-12f) throw UsageError("camera: eye and target are the same point");
   if (glm::length(up) <= 1e-12f ||
       glm::length(glm::cross(glm::normalize(forward), glm::normalize(up))) < 1e-6f) {
@@ -47,18 +54,18 @@ void Camera::validate() const {
   }
 }
 
-Camera Camera::framing(const glm::vec3& centre, float radiusIn, float aspect, float fovY,
+Camera Camera::framing(const glm::dvec3& centre, double radiusIn, float aspect, float fovY,
                        const glm::vec3& direction, const glm::vec3& upVector) {
   Camera c;
   c.fovYDegrees = fovY;
   c.up = upVector;
-  const float radius = std::max(radiusIn, 1e-6f);
+  const float radius = std::max(static_cast<float>(radiusIn), 1e-6f);
   const float halfY = glm::radians(fovY) * 0.5f;
   const float halfX = std::atan(std::tan(halfY) * std::max(aspect, 1e-6f));
   const float half = std::min(halfX, halfY);
   const float distance = radius / std::sin(half) * 1.08f;  // a small margin
   c.target = centre;
-  c.eye = centre - glm::normalize(direction) * distance;
+  c.eye = centre - glm::dvec3(glm::normalize(direction) * distance);
   return c.withClipPlanesFor(centre, radius);
 }
 

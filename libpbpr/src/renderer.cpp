@@ -134,7 +134,7 @@ struct Renderer::Impl {
   PointAccumulation& accumulation(PointPath path, FrameStats& stats);
   /// The camera in the cloud's local frame, its clip planes set.
   Camera local(const Camera& camera) const {
-    return camera.withClipPlanesFor(sphere.centre, sphere.radius);
+    return camera.relativeTo(origin).withClipPlanesFor(sphere.centre, sphere.radius);
   }
   Frame frame(const Camera& camera, const EibprSettings& settings,
               const PainterlySettings* painterly);
@@ -217,7 +217,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   sp.splatScale = settings.splatScale;
   // The splats baseline draws every point: their own spacing.
   sp.pointRadius = static_cast<float>(settings.splatScale * samplingInterval);
-  sp.fallbackDepth = std::max(glm::length(camera.eye - sphere.centre), camera.nearPlane * 2.0f);
+  sp.fallbackDepth = std::max(glm::length(glm::vec3(camera.eye) - sphere.centre), camera.nearPlane * 2.0f);
   sp.background = settings.background;
   sp.materialColor = settings.materialColor;
   sp.lighting =
@@ -400,12 +400,13 @@ const glm::dvec3& Renderer::origin() const {
 const Bounds& Renderer::bounds() const {
   return impl_->bounds;
 }
-const BoundingSphere& Renderer::boundingSphere() const {
-  return impl_->sphere;
+WorldSphere Renderer::boundingSphere() const {
+  return {impl_->origin + glm::dvec3(impl_->sphere.centre), impl_->sphere.radius};
 }
 
 Camera Renderer::defaultCamera(float aspect) const {
-  return Camera::framing(impl_->sphere.centre, impl_->sphere.radius, aspect);
+  const WorldSphere s = boundingSphere();
+  return Camera::framing(s.centre, s.radius, aspect);
 }
 
 double Renderer::samplingInterval() const {
@@ -510,7 +511,7 @@ cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& set
     params.projection = camera.projection(aspect);
     params.pointSizePixels = settings.pointSizePixels;
     params.materialColor = settings.materialColor;
-    const float dist = glm::length(camera.eye - s.sphere.centre);
+    const float dist = glm::length(glm::vec3(camera.eye) - s.sphere.centre);
     params.depthRange = {std::max(dist - s.sphere.radius, 0.0f), dist + s.sphere.radius};
     Impl::made(s.preview).execute(*s.cloud, params);
   }

@@ -1,26 +1,35 @@
 #pragma once
 // A right-handed, OpenGL-style camera: eye, target, up and a vertical field
-// of view. Eye space looks down -Z.
+// of view. Eye space looks down -Z. Eye and target are world coordinates in
+// double precision (a georeferenced scan sits millions of units from 0);
+// the renderer moves them into its cloud's frame, so callers never subtract
+// the cloud's origin.
 
 #include <glm/glm.hpp>
 
 namespace pbpr {
 
 struct Camera {
-  glm::vec3 eye{0.0f, 0.0f, 3.0f};
-  glm::vec3 target{0.0f, 0.0f, 0.0f};
+  glm::dvec3 eye{0.0, 0.0, 3.0};
+  glm::dvec3 target{0.0, 0.0, 0.0};
   glm::vec3 up{0.0f, 1.0f, 0.0f};
   float fovYDegrees = 40.0f;
   /// Clip planes; <= 0 means "derive from the scene bounds" at render time.
   float nearPlane = 0.0f;
   float farPlane = 0.0f;
 
-  glm::mat4 view() const;
+  /// The view matrix; with `origin`, of the frame whose 0 is at `origin`
+  /// (eye and target minus origin, in double, then to float).
+  glm::mat4 view(const glm::dvec3& origin = glm::dvec3(0.0)) const;
   glm::mat4 projection(float aspect) const;
 
   /// A copy with near/far set to enclose a sphere (centre, radius) seen from
   /// the eye, when they were not set explicitly.
-  Camera withClipPlanesFor(const glm::vec3& centre, float radius) const;
+  Camera withClipPlanesFor(const glm::dvec3& centre, double radius) const;
+
+  /// The same camera in a frame whose 0 is at `origin` (eye and target
+  /// minus origin).
+  Camera relativeTo(const glm::dvec3& origin) const;
 
   /// Throws UsageError when the camera cannot form a view (eye at target,
   /// up parallel to the view direction, fov outside (0, 180)).
@@ -29,7 +38,7 @@ struct Camera {
   /// Frames a sphere: looks at its centre along `direction` (from the eye
   /// toward the target), far enough that the sphere fills the smaller of the
   /// two fields of view.
-  static Camera framing(const glm::vec3& centre, float radius, float aspect,
+  static Camera framing(const glm::dvec3& centre, double radius, float aspect,
                         float fovYDegrees = 40.0f, const glm::vec3& direction = {0.0f, 0.0f, -1.0f},
                         const glm::vec3& up = {0.0f, 1.0f, 0.0f});
 };

@@ -23,10 +23,18 @@ struct Bounds {
   float radius() const;
 };
 
-/// A sphere enclosing every point (centred on the bounds; not the minimal one).
+/// A sphere enclosing every point (centred on the bounds; not the minimal
+/// one), in the cloud's local frame (relative to PointCloud::origin).
 struct BoundingSphere {
   glm::vec3 centre{0.0f};
   float radius = 0.0f;
+};
+
+/// The same in world coordinates (double: a georeferenced scan sits far
+/// from 0): what cameras are placed against (Renderer::boundingSphere).
+struct WorldSphere {
+  glm::dvec3 centre{0.0};
+  double radius = 0.0;
 };
 
 /// One scan of a cloud (a file, or one view of a built-in scanner).

@@ -69,10 +69,15 @@ class Renderer {
   void setPointCloud(PreparedCloud&& prepared);
   /// The cloud's origin: world = origin + local position.
   const glm::dvec3& origin() const;
+  /// The cloud's bounds in its local frame (relative to origin()).
   const Bounds& bounds() const;
-  const BoundingSphere& boundingSphere() const;
+  /// The sphere around the cloud, world coordinates (a unit sphere at 0
+  /// before any cloud).
+  WorldSphere boundingSphere() const;
 
-  /// A camera that frames the current cloud at the given aspect ratio.
+  /// A camera, world coordinates, that frames the current cloud at the
+  /// given aspect ratio. Every camera the renderer takes is in world
+  /// coordinates: it moves it into the cloud's frame itself.
   Camera defaultCamera(float aspect) const;
 
   /// Draws the cloud as GL_POINTS, depth-tested, with a headlight-style

@@ -82,6 +82,21 @@ Json vec3Json(const glm::vec3& v) {
   return Json::array({floatJson(v.x), floatJson(v.y), floatJson(v.z)});
 }
 
+// World positions (the camera's eye and target) keep double precision: a
+// georeferenced scan sits millions of units from 0.
+glm::dvec3 readDVec3(const Json& j) {
+  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() ||
+      !j[2].is_number()) {
+    throw BadValue{"must be an array of 3 numbers, got " + shortDump(j)};
+  }
+  glm::dvec3 v;
+  for (int i = 0; i < 3; ++i) {
+    v[i] = j[static_cast<std::size_t>(i)].get<double>();
+    if (!std::isfinite(v[i])) throw BadValue{"must be finite numbers, got " + shortDump(j)};
+  }
+  return v;
+}
+
 // Typed access to one member of a settings struct. `owner(s)` gives the
 // struct for reading (const Style&) and writing (Style&); `writeOwner` may
 // do more (create the optional camera, mark the size as set).
@@ -142,6 +157,12 @@ struct Codec<glm::vec3> {
   static constexpr Kind kind = Kind::Vec3;
   static Json write(const glm::vec3& v) { return vec3Json(v); }
   static glm::vec3 read(const Json& j) { return readVec3(j); }
+};
+template <>
+struct Codec<glm::dvec3> {
+  static constexpr Kind kind = Kind::Vec3;
+  static Json write(const glm::dvec3& v) { return Json::array({v.x, v.y, v.z}); }
+  static glm::dvec3 read(const Json& j) { return readDVec3(j); }
 };
 
 // An enum as its name, through the library's toString/parse pair.
@@ -214,9 +235,9 @@ const std::vector<Field>& fields() {
     add(makeField<Codec<int>>("height", Group::Eibpr, eibpr, sized, &EibprSettings::height,
                               hasSize));
 
-    add(makeField<Codec<glm::vec3>>("camera.eye", Group::Camera, camera, cameraW, &Camera::eye,
+    add(makeField<Codec<glm::dvec3>>("camera.eye", Group::Camera, camera, cameraW, &Camera::eye,
                                     hasCamera));
-    add(makeField<Codec<glm::vec3>>("camera.target", Group::Camera, camera, cameraW,
+    add(makeField<Codec<glm::dvec3>>("camera.target", Group::Camera, camera, cameraW,
                                     &Camera::target, hasCamera));
     add(makeField<Codec<glm::vec3>>("camera.up", Group::Camera, camera, cameraW, &Camera::up,
                                     hasCamera));

@@ -9,7 +9,7 @@ PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& c
                                   const BoundingSphere& sphere, double samplingInterval,
                                   bool dense) {
   PassOneParams p;
-  const float dist = std::max(glm::length(camera.eye - sphere.centre), camera.nearPlane);
+  const float dist = std::max(glm::length(glm::vec3(camera.eye) - sphere.centre), camera.nearPlane);
   p.referenceDepth = dist;
   const float tanHalf = std::tan(glm::radians(camera.fovYDegrees) * 0.5f);
   const float screenPixel = 2.0f * dist * tanHalf / static_cast<float>(settings.height);
