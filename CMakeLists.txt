@@ -37,6 +37,7 @@ find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search filters surfac
 
 add_subdirectory(third_party/glad)
 add_subdirectory(libpbpr)
+add_subdirectory(common)
 add_subdirectory(batch)
 add_subdirectory(bench)
 if(PBPR_BUILD_VIEWER)

@@ -1,13 +1,17 @@
+// pbpr-batch's shared helpers (cli_util.h).
+
 #include "cli_util.h"
 
-#include <pbpr/error.h>
-
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
+
+#include "common/options.h"
 
 namespace pbpr::cli {
 
@@ -45,16 +49,10 @@ CLI::Validator vec3Validator() {
       "X,Y,Z");
 }
 
-CLI::Option* addBackendOption(CLI::App& cmd, std::string& backend) {
-  return cmd
-      .add_option(
-          "--backend", backend,
-          "GL context: auto (EGL, then OSMesa), egl or osmesa; default: $PBPR_BACKEND, else auto")
-      ->check(CLI::IsMember({"auto", "egl", "osmesa"}, CLI::ignore_case));
-}
-
-Backend chosenBackend(const std::string& flag) {
-  return resolveBackend(flag.empty() ? std::nullopt : std::optional<Backend>(parseBackend(flag)));
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
 void addInputOptions(CLI::App& cmd, InputArgs& args) {
@@ -63,28 +61,21 @@ void addInputOptions(CLI::App& cmd, InputArgs& args) {
                  "builtin:NAME (builtin:scene, builtin:sphere, builtin:dense:N); several are "
                  "merged, each file a scan")
       ->required();
-  cmd.add_option("--denoise", args.denoise,
+  app::addOption(cmd, "--denoise", args.denoise,
                  "Denoising: none, light (sor), strong (sor,ror,mls) or a comma list of sor, ror, "
-                 "voxel, mls")
-      ->capture_default_str();
+                 "voxel, mls");
   DenoiseOptions& t = args.tuning;
-  cmd.add_option("--sor-k", t.sorNeighbors, "Statistical outlier removal: neighbours k")
-      ->capture_default_str();
-  cmd.add_option("--sor-std", t.sorStddevs,
-                 "Statistical outlier removal: remove beyond mean + this x stddev")
-      ->capture_default_str();
-  cmd.add_option("--ror-radius", t.rorRadius,
-                 "Radius outlier removal: radius in sampling intervals")
-      ->capture_default_str();
-  cmd.add_option("--ror-min", t.rorMinNeighbors,
-                 "Radius outlier removal: minimum neighbours within the radius")
-      ->capture_default_str();
-  cmd.add_option("--voxel-size", t.voxelSize, "Voxel grid: cell edge in sampling intervals")
-      ->capture_default_str();
-  cmd.add_option("--mls-radius", t.mlsRadius, "Moving least squares: radius in sampling intervals")
-      ->capture_default_str();
-  cmd.add_option("--mls-order", t.mlsOrder, "Moving least squares: polynomial order")
-      ->capture_default_str();
+  app::addOption(cmd, "--sor-k", t.sorNeighbors, "Statistical outlier removal: neighbours k");
+  app::addOption(cmd, "--sor-std", t.sorStddevs,
+                 "Statistical outlier removal: remove beyond mean + this x stddev");
+  app::addOption(cmd, "--ror-radius", t.rorRadius,
+                 "Radius outlier removal: radius in sampling intervals");
+  app::addOption(cmd, "--ror-min", t.rorMinNeighbors,
+                 "Radius outlier removal: minimum neighbours within the radius");
+  app::addOption(cmd, "--voxel-size", t.voxelSize, "Voxel grid: cell edge in sampling intervals");
+  app::addOption(cmd, "--mls-radius", t.mlsRadius,
+                 "Moving least squares: radius in sampling intervals");
+  app::addOption(cmd, "--mls-order", t.mlsOrder, "Moving least squares: polynomial order");
 }
 
 std::function<void(const LoadProgress&)> loadProgressPrinter() {
@@ -145,18 +136,6 @@ PointCloud loadFromArgs(const InputArgs& args, LoadReport* reportOut, bool quiet
     }
   }
   return cloud;
-}
-
-int runGuarded(const char* program, const std::function<int()>& body) {
-  try {
-    return body();
-  } catch (const UsageError& e) {
-    std::cerr << program << ": " << e.what() << "\n";
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    std::cerr << program << ": " << e.what() << "\n";
-    return kExitRuntime;
-  }
 }
 
 }  // namespace pbpr::cli

@@ -1,6 +1,7 @@
 #pragma once
-// Helpers the pbpr-batch subcommands share: option parsing that maps to the
-// project's exit codes (0 ok, 1 runtime or input error, 2 usage error).
+// Helpers the pbpr-batch subcommands share: x,y,z values, the INPUT and
+// denoising options and loading them, file extensions. What all three
+// programs share (exit codes, --backend, timing) is in common/.
 
 #include <CLI/CLI.hpp>
 #include <functional>
@@ -8,16 +9,11 @@
 #include <optional>
 #include <string>
 
-#include <pbpr/context.h>
 #include <pbpr/denoise.h>
 #include <pbpr/io.h>
 #include <vector>
 
 namespace pbpr::cli {
-
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitRuntime = 1;
-inline constexpr int kExitUsage = 2;
 
 /// Parses "x,y,z" (three finite numbers); throws CLI::ValidationError.
 glm::vec3 parseVec3(const std::string& text, const std::string& option);
@@ -25,11 +21,8 @@ glm::vec3 parseVec3(const std::string& text, const std::string& option);
 /// CLI11 validator for "x,y,z" strings.
 CLI::Validator vec3Validator();
 
-/// Adds --backend auto|egl|osmesa to `cmd`, storing into `backend`.
-CLI::Option* addBackendOption(CLI::App& cmd, std::string& backend);
-
-/// The backend to use: the flag when given, else PBPR_BACKEND, else auto.
-Backend chosenBackend(const std::string& flag);
+/// A path's extension in lower case, with its dot: ".png" for "A.PNG".
+std::string lowerExtension(const std::string& path);
 
 /// The inputs and denoising options shared by render, info and later
 /// commands: INPUT... then --denoise and the step parameters.
@@ -54,9 +47,5 @@ PointCloud loadFromArgs(const InputArgs& args, LoadReport* report = nullptr, boo
 /// most every 2 s, and `loaded FILE: 240 MB in 3.1 s (77 MB/s)` at the end
 /// of a load that took over 2 s.
 std::function<void(const LoadProgress&)> loadProgressPrinter();
-
-/// Runs `body`, mapping exceptions to exit codes and one "pbpr-batch: ..."
-/// line on stderr.
-int runGuarded(const char* program, const std::function<int()>& body);
 
 }  // namespace pbpr::cli

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "cli_util.h"
+#include "common/main.h"
 
 namespace pbpr::cli {
 namespace {
@@ -298,7 +298,7 @@ int runCompare(const CompareArgs& args) {
   }
   std::cout.flush();
   for (const std::string& m : missed) std::cerr << "pbpr-batch: compare: " << m << "\n";
-  return passed ? kExitOk : kExitRuntime;
+  return passed ? app::kExitOk : app::kExitRuntime;
 }
 
 }  // namespace pbpr::cli

@@ -1,23 +1,44 @@
+// pbpr-batch turntable: the run (its options checked before any work, the
+// manifest, the frame loop that stops cleanly between frames, the sheet and
+// video of a whole sequence) and its helpers: shards and frame ranges,
+// progress on stderr, stop signals, frame names. The files it writes besides
+// the frames are made in turntable_files.cpp.
+
 #include "turntable.h"
 
+#include <pbpr/context.h>
 #include <pbpr/error.h>
+#include <pbpr/image_io.h>
+#include <pbpr/io.h>
+#include <pbpr/renderer.h>
+#include <pbpr/version.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
-#include <cinttypes>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
-#include <random>
+#include <utility>
+
+#include "common/gl_info_json.h"
+#include "common/main.h"
+#include "common/options.h"
+#include "common/timing.h"
+#include "common/turntable_camera.h"
+#include "step_progress.h"
+#include "turntable_files.h"
 
 namespace pbpr::cli {
 namespace {
+
+namespace fs = std::filesystem;
 
 bool parseInt(const std::string& s, int& out) {
   if (s.empty() || s.size() > 9 || s.find_first_not_of("0123456789") != std::string::npos)
@@ -26,14 +47,13 @@ bool parseInt(const std::string& s, int& out) {
   return true;
 }
 
-std::atomic<int> gStopSignal{0};
+/// Shard I of N: renders the frames f with f mod N = I.
+struct Shard {
+  int index = 0;
+  int count = 1;
+};
 
-extern "C" void onStopSignal(int sig) {
-  gStopSignal.store(sig);
-}
-
-}  // namespace
-
+// "I/N" or "auto/N" (I from SLURM_ARRAY_TASK_ID, else JOB_COMPLETION_INDEX).
 Shard parseShard(const std::string& text) {
   const std::size_t slash = text.find('/');
   Shard s;
@@ -63,6 +83,7 @@ Shard parseShard(const std::string& text) {
   return s;
 }
 
+// "A:B", frames A (inclusive) to B (exclusive), clamped to [0, frames).
 std::pair<int, int> parseFrameRange(const std::string& text, int frames) {
   const std::size_t colon = text.find(':');
   int a = 0;
@@ -79,31 +100,50 @@ std::pair<int, int> parseFrameRange(const std::string& text, int frames) {
   return {a, std::min(b, frames)};
 }
 
-Progress::Progress(int total, bool quiet) : total_(total), quiet_(quiet), tty_(::isatty(2) == 1) {}
+/// Progress on stderr: a live bar on a terminal, plain periodic lines
+/// otherwise, nothing when quiet.
+class Progress {
+ public:
+  Progress(int total, bool quiet) : total_(total), quiet_(quiet), tty_(::isatty(2) == 1) {}
 
-void Progress::update(int done, int rendered, double seconds) {
-  if (quiet_) return;
-  const double fps = seconds > 0.0 ? rendered / seconds : 0.0;
-  const double eta = fps > 0.0 ? (total_ - done) / fps : 0.0;
-  if (tty_) {
-    const int width = 30;
-    const int filled = total_ > 0 ? width * done / total_ : width;
-    std::fprintf(stderr, "\r[%s%s] %d/%d frames, %.1f fps, ETA %.0f s   ",
-                 std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done,
-                 total_, fps, eta);
-    std::fflush(stderr);
-  } else if (lastPrint_ < 0.0 || seconds - lastPrint_ >= 2.0 || done == total_) {
-    std::fprintf(stderr, "pbpr-batch: %d/%d frames, %.1f fps, ETA %.0f s\n", done, total_, fps,
-                 eta);
-    lastPrint_ = seconds;
+  void update(int done, int rendered, double seconds) {
+    if (quiet_) return;
+    const double fps = seconds > 0.0 ? rendered / seconds : 0.0;
+    const double eta = fps > 0.0 ? (total_ - done) / fps : 0.0;
+    if (tty_) {
+      const int width = 30;
+      const int filled = total_ > 0 ? width * done / total_ : width;
+      std::fprintf(stderr, "\r[%s%s] %d/%d frames, %.1f fps, ETA %.0f s   ",
+                   std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+                   done, total_, fps, eta);
+      std::fflush(stderr);
+    } else if (lastPrint_ < 0.0 || seconds - lastPrint_ >= 2.0 || done == total_) {
+      std::fprintf(stderr, "pbpr-batch: %d/%d frames, %.1f fps, ETA %.0f s\n", done, total_, fps,
+                   eta);
+      lastPrint_ = seconds;
+    }
   }
-}
 
-void Progress::finish(int done, int rendered, double seconds) {
-  if (quiet_) return;
-  if (tty_) std::fprintf(stderr, "\n");
-  std::fprintf(stderr, "pbpr-batch: %d/%d frames done (%d rendered) in %.1f s\n", done, total_,
-               rendered, seconds);
+  void finish(int done, int rendered, double seconds) {
+    if (quiet_) return;
+    if (tty_) std::fprintf(stderr, "\n");
+    std::fprintf(stderr, "pbpr-batch: %d/%d frames done (%d rendered) in %.1f s\n", done, total_,
+                 rendered, seconds);
+  }
+
+ private:
+  int total_;
+  bool quiet_;
+  bool tty_;
+  double lastPrint_ = -1.0;
+};
+
+// SIGINT and SIGTERM set a flag instead of killing the process, so that a
+// frame is never left half-written; the loop checks it between frames.
+std::atomic<int> gStopSignal{0};
+
+extern "C" void onStopSignal(int sig) {
+  gStopSignal.store(sig);
 }
 
 void installStopHandlers() {
@@ -114,97 +154,268 @@ void installStopHandlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-bool stopRequested() {
-  return gStopSignal.load() != 0;
-}
-int stopSignal() {
-  return gStopSignal.load();
-}
-
-namespace {
-std::uint64_t fnv1a(const char* data, std::size_t n, std::uint64_t h = 1469598103934665603ull) {
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-std::string hex(std::uint64_t h) {
-  char buf[20];
-  std::snprintf(buf, sizeof buf, "%016" PRIx64, h);
+std::string frameName(const char* prefix, int frame, const char* ext) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s_%04d%s", prefix, frame, ext);
   return buf;
 }
+
+fs::path colorPath(const fs::path& dir, int frame) {
+  return dir / frameName("frame", frame, ".png");
+}
+
+// An AOV's frame: depth_0000.tiff, normal_0000.png, ...
+fs::path aovPath(const fs::path& dir, Aov aov, int frame) {
+  return dir / frameName(std::string(toString(aov)).c_str(), frame,
+                         aov == Aov::Depth ? ".tiff" : ".png");
+}
+
+// A frame counts as complete when it is an image OpenCV reads at the right size.
+bool frameComplete(const fs::path& path, int width, int height) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return false;
+  const cv::Mat img = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  return !img.empty() && img.cols == width && img.rows == height;
+}
+
+// What a run does, from its options, all checked before any work.
+struct Plan {
+  app::TurntableOrbit orbit;
+  std::vector<Aov> aovs;  ///< besides the colour frames
+  Shard shard;
+  std::pair<int, int> range;
+  std::vector<int> mine;  ///< this run's frames: the range, thinned to the shard
+  Style style;
+  int width = 0;
+  int height = 0;
+};
+
+Plan planRun(RenderArgs& args, const TurntableArgs& t) {
+  if (t.frames < 1) throw UsageError("--frames must be at least 1");
+  if (t.axis != "x" && t.axis != "y" && t.axis != "z")
+    throw UsageError("--axis must be x, y or z, got '" + t.axis + "'");
+  if (!(t.elevation > -90.0f && t.elevation < 90.0f))
+    throw UsageError("--elevation must be in (-90, 90) degrees");
+  Plan plan;
+  plan.orbit.axis = t.axis.front();
+  plan.orbit.elevationDegrees = t.elevation;
+  plan.orbit.fovDegrees = args.fov;
+  if (t.distance != "auto") {
+    char* end = nullptr;
+    const float distance = std::strtof(t.distance.c_str(), &end);
+    if (end != t.distance.c_str() + t.distance.size() || !(distance > 0.0f) ||
+        !std::isfinite(distance)) {
+      throw UsageError("--distance must be auto or a positive number, got '" + t.distance + "'");
+    }
+    plan.orbit.distance = distance;
+  }
+  if (args.effect != "painterly" && args.effect != "normal") {
+    throw UsageError("turntable --effect must be painterly or normal, got '" + args.effect + "'");
+  }
+  for (const std::string& name : t.aovs) {
+    const Aov aov = parseAov(name);
+    if (aov == Aov::Color) continue;  // the frames themselves
+    plan.aovs.push_back(aov);
+  }
+  if (!t.shard.empty()) plan.shard = parseShard(t.shard);
+  plan.range = t.framesRange.empty() ? std::pair<int, int>{0, t.frames}
+                                     : parseFrameRange(t.framesRange, t.frames);
+  plan.style = resolveStyle(args);
+  args.eibpr = plan.style.eibpr;
+  plan.width = plan.style.eibpr.width;
+  plan.height = plan.style.eibpr.height;
+  for (int f = plan.range.first; f < plan.range.second; ++f) {
+    if (f % plan.shard.count == plan.shard.index) plan.mine.push_back(f);
+  }
+  return plan;
+}
+
+// The output folder: created, and proven writable before any rendering;
+// the video's and the contact sheet's paths checked too.
+void checkOutputs(const TurntableArgs& t) {
+  const fs::path dir(t.outputDir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw Error(t.outputDir + ": cannot create the output folder: " + ec.message());
+  {
+    const fs::path probe = dir / (".pbpr-write-test-" + std::to_string(::getpid()));
+    std::ofstream out(probe);
+    out << "probe";
+    out.flush();
+    const bool ok = static_cast<bool>(out);
+    out.close();
+    fs::remove(probe, ec);
+    if (!ok) throw Error(t.outputDir + ": the output folder is not writable (or the disk is full)");
+  }
+  if (!t.video.empty()) {
+    const std::string ext = lowerExtension(t.video);
+    if (ext != ".mp4" && ext != ".avi") throw UsageError(t.video + ": --video writes .mp4 or .avi");
+    checkImageOutputPath(
+        (fs::path(t.video).parent_path() / "probe.png").string());  // its folder exists, writable
+  }
+  if (!t.contactSheet.empty()) checkImageOutputPath(t.contactSheet);
+}
+
+// run.json, or run-I-of-N.json for a shard, run-frames-A-B.json for a range.
+std::string manifestName(const Plan& plan, const TurntableArgs& t) {
+  if (plan.shard.count > 1) {
+    return "run-" + std::to_string(plan.shard.index) + "-of-" + std::to_string(plan.shard.count) +
+           ".json";
+  }
+  if (!t.framesRange.empty()) {
+    return "run-frames-" + std::to_string(plan.range.first) + "-" +
+           std::to_string(plan.range.second) + ".json";
+  }
+  return "run.json";
+}
+
+// The manifest this run starts from: what the frames depend on (not which of
+// them this run renders) and its hash; with --resume, the frame times of
+// earlier runs, which must have had the same settings.
+nlohmann::json startManifest(const fs::path& path, const RenderArgs& args, const TurntableArgs& t,
+                             const Plan& plan) {
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const std::string& in : args.input.inputs) {
+    inputs.push_back(
+        {{"input", in},
+         {"hash", isBuiltinInput(in) ? "fnv1a64:" + textHash(in) : "fnv1a64:" + fileHash(in)}});
+  }
+  nlohmann::json settings = {
+      {"inputs", inputs},         {"denoise", args.input.denoise},
+      {"frames", t.frames},       {"axis", t.axis},
+      {"elevation", t.elevation}, {"distance", t.distance},
+      {"fov", args.fov},          {"width", plan.width},
+      {"height", plan.height},    {"effect", args.effect},
+      {"aovs", t.aovs},           {"style", nlohmann::json::parse(toJson(plan.style))}};
+  const std::string settingsHash = textHash(settings.dump());
+  nlohmann::json manifest;
+  if (fs::exists(path)) {
+    try {
+      std::ifstream in(path);
+      manifest = nlohmann::json::parse(in);
+    } catch (const std::exception& e) {
+      throw Error(path.string() + ": not a readable manifest (" + e.what() + ")");
+    }
+    if (t.resume && manifest.value("settings_hash", std::string()) != settingsHash) {
+      throw Error(t.outputDir + ": its frames were rendered with other settings (" +
+                  path.string() + "): use another folder, or remove it to start again");
+    }
+  }
+  if (!t.resume || !manifest.is_object()) manifest = nlohmann::json::object();
+  manifest["program"] = std::string("pbpr-batch ") + kVersionString;
+  manifest["settings"] = settings;
+  manifest["settings_hash"] = settingsHash;
+  manifest["seed"] = plan.style.painterly.seed;
+  manifest["shard"] = {{"index", plan.shard.index}, {"count", plan.shard.count}};
+  manifest["frames_range"] = {plan.range.first, plan.range.second};
+  manifest["frames_of_this_run"] = plan.mine;
+  if (!manifest.contains("frame_ms")) manifest["frame_ms"] = nlohmann::json::object();
+  manifest["status"] = "running";
+  return manifest;
+}
+
+// The whole sequence's contact sheet and video, once every frame of it is
+// there (made by the run that completes it, e.g. the last shard).
+void writeSequence(const TurntableArgs& t, const Plan& plan) {
+  std::vector<std::string> all;
+  for (int f = 0; f < t.frames; ++f) {
+    const fs::path path = colorPath(t.outputDir, f);
+    if (frameComplete(path, plan.width, plan.height)) all.push_back(path.string());
+  }
+  const bool whole = static_cast<int>(all.size()) == t.frames;
+  if (!t.contactSheet.empty()) {
+    if (whole) {
+      const int columns =
+          std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(t.frames)))));
+      writeImage(t.contactSheet, contactSheet(all, columns, std::min(plan.width, 160)));
+      if (!t.quiet) std::cerr << "pbpr-batch: contact sheet " << t.contactSheet << "\n";
+    } else {
+      std::cerr << "pbpr-batch: no contact sheet yet: " << all.size() << " of " << t.frames
+                << " frames are in " << t.outputDir
+                << " (it is made by the run that completes the sequence)\n";
+    }
+  }
+  if (!t.video.empty()) {
+    if (whole) {
+      writeVideo(all, t.video, t.fps);
+      if (!t.quiet)
+        std::cerr << "pbpr-batch: video " << t.video << " (OpenCV VideoWriter, " << t.fps
+                  << " fps)\n";
+    } else {
+      std::cerr << "pbpr-batch: no video yet: " << all.size() << " of " << t.frames
+                << " frames are in " << t.outputDir << "\n";
+    }
+  }
+}
+
 }  // namespace
 
-std::string fileHash(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot read it to hash it");
-  std::uint64_t h = 1469598103934665603ull;
-  std::vector<char> buf(1 << 16);
-  while (in) {
-    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-    h = fnv1a(buf.data(), static_cast<std::size_t>(in.gcount()), h);
-  }
-  return hex(h);
-}
+int runTurntable(RenderArgs args, const TurntableArgs& t) {
+  const Plan plan = planRun(args, t);
+  checkOutputs(t);
+  const fs::path dir(t.outputDir);
+  const fs::path manifestPath = dir / manifestName(plan, t);
+  nlohmann::json manifest = startManifest(manifestPath, args, t, plan);
 
-std::string textHash(const std::string& text) {
-  return hex(fnv1a(text.data(), text.size()));
-}
+  PointCloud cloud = loadFromArgs(args.input, nullptr, t.quiet, !t.quiet);
+  ContextOptions options;
+  options.backend = app::chosenBackend(args.backend);
+  auto context = createContext(options);
+  manifest["renderer"] = app::toJson(context->info());
+  writeJsonAtomically(manifestPath, manifest);
+  Renderer renderer(*context);
+  {
+    const StepProgress step(
+        "preparing " + std::to_string(cloud.size()) + " points (level of detail, upload)", t.quiet);
+    renderer.setPointCloud(std::move(cloud));
+  }
+  const float aspect = static_cast<float>(plan.width) / static_cast<float>(plan.height);
 
-cv::Mat contactSheet(const std::vector<std::string>& frames, int columns, int thumbWidth) {
-  if (frames.empty()) throw Error("contact sheet: no frames");
-  std::vector<cv::Mat> thumbs;
-  int thumbHeight = 0;
-  for (const std::string& f : frames) {
-    const cv::Mat img = cv::imread(f, cv::IMREAD_COLOR);
-    if (img.empty()) throw Error(f + ": cannot read this frame for the contact sheet");
-    cv::Mat t;
-    const int h = std::max(1, img.rows * thumbWidth / std::max(img.cols, 1));
-    cv::resize(img, t, cv::Size(thumbWidth, h), 0, 0, cv::INTER_AREA);
-    thumbHeight = std::max(thumbHeight, h);
-    thumbs.push_back(t);
+  installStopHandlers();
+  Progress progress(static_cast<int>(plan.mine.size()), t.quiet);
+  const auto t0 = app::Clock::now();
+  int done = 0;
+  int rendered = 0;
+  for (int f : plan.mine) {
+    bool complete = t.resume && frameComplete(colorPath(dir, f), plan.width, plan.height);
+    for (Aov aov : plan.aovs) {
+      if (!complete) break;
+      complete = frameComplete(aovPath(dir, aov, f), plan.width, plan.height);
+    }
+    if (!complete) {
+      const auto f0 = app::Clock::now();
+      const Camera camera = app::turntableCamera(renderer.boundingSphere(), aspect, plan.orbit,
+                                                 app::turntableAngle(f, t.frames));
+      const Frame frame = args.effect == "painterly"
+                              ? renderer.renderPainterly(camera, args.eibpr, plan.style.painterly)
+                              : renderer.render(camera, args.eibpr);
+      writeImage(colorPath(dir, f).string(), frame.color);  // a temporary file, renamed into place
+      for (Aov aov : plan.aovs)
+        writeImage(aovPath(dir, aov, f).string(), encodeAov(aov, renderer.readAov(aov)));
+      manifest["frame_ms"][std::to_string(f)] = app::msSince(f0);
+      ++rendered;
+    }
+    ++done;
+    manifest["complete"] = done;
+    writeJsonAtomically(manifestPath, manifest);
+    progress.update(done, rendered, app::msSince(t0) / 1000.0);
+    if (const int stopSignal = gStopSignal.load(); stopSignal != 0) {
+      manifest["status"] = "interrupted";
+      writeJsonAtomically(manifestPath, manifest);
+      progress.finish(done, rendered, app::msSince(t0) / 1000.0);
+      std::cerr << "pbpr-batch: stopped by " << (stopSignal == SIGTERM ? "SIGTERM" : "SIGINT")
+                << " after " << done << " of " << plan.mine.size()
+                << " frames (every written frame is complete); run the same command with --resume "
+                   "to render the rest\n";
+      return 128 + stopSignal;
+    }
   }
-  const int rows = (static_cast<int>(thumbs.size()) + columns - 1) / columns;
-  cv::Mat sheet(rows * thumbHeight, columns * thumbWidth, CV_8UC3, cv::Scalar(255, 255, 255));
-  for (std::size_t i = 0; i < thumbs.size(); ++i) {
-    const int r = static_cast<int>(i) / columns;
-    const int c = static_cast<int>(i) % columns;
-    thumbs[i].copyTo(
-        sheet(cv::Rect(c * thumbWidth, r * thumbHeight, thumbs[i].cols, thumbs[i].rows)));
-  }
-  return sheet;
-}
-
-void writeVideo(const std::vector<std::string>& frames, const std::string& path, double fps) {
-  if (frames.empty()) throw Error(path + ": no frames for the video");
-  const cv::Mat first = cv::imread(frames.front(), cv::IMREAD_COLOR);
-  if (first.empty()) throw Error(frames.front() + ": cannot read this frame for the video");
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  const int fourcc = ext == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
-                                   : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-  const std::filesystem::path tmp =
-      std::filesystem::path(path).parent_path() /
-      ("." + std::filesystem::path(path).filename().string() + ".tmp-" +
-       std::to_string(::getpid()) + "-" + std::to_string(std::random_device{}()) +
-       ext);  // unique among shards sharing the folder
-  cv::VideoWriter writer(tmp.string(), fourcc, fps, first.size());
-  if (!writer.isOpened()) {
-    throw Error(
-        path + ": OpenCV's VideoWriter could not open an encoder for " + ext +
-        " (this OpenCV build may lack FFmpeg; use --contact-sheet or encode the PNGs yourself)");
-  }
-  for (const std::string& f : frames) {
-    const cv::Mat img = cv::imread(f, cv::IMREAD_COLOR);
-    if (img.empty() || img.size() != first.size())
-      throw Error(f + ": cannot add this frame to the video");
-    writer.write(img);
-  }
-  writer.release();
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error(path + ": cannot move the finished video into place: " + ec.message());
+  manifest["status"] = "complete";
+  writeJsonAtomically(manifestPath, manifest);
+  progress.finish(done, rendered, app::msSince(t0) / 1000.0);
+  writeSequence(t, plan);
+  return app::kExitOk;
 }
 
 }  // namespace pbpr::cli

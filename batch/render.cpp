@@ -1,0 +1,159 @@
+// pbpr-batch render: loads INPUT, renders one frame (painterly, normal or
+// points; the colour or an AOV) and writes it; --stats times a warm frame.
+
+#include "render.h"
+
+#include <pbpr/context.h>
+#include <pbpr/error.h>
+#include <pbpr/image_io.h>
+#include <pbpr/renderer.h>
+
+#include <iostream>
+#include <string>
+#include <utility>
+
+#include "common/main.h"
+#include "common/options.h"
+#include "common/timing.h"
+#include "step_progress.h"
+
+namespace pbpr::cli {
+namespace {
+
+// The AOV decides the file format: an -o extension that does not fit is a
+// usage error, found before any work.
+void checkAovExtension(Aov aov, const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  const bool tiff = ext == ".tif" || ext == ".tiff";
+  if (aov == Aov::Depth && !tiff)
+    throw UsageError(path + ": --aov depth writes a 32-bit float TIFF: use .tiff");
+  if ((aov == Aov::Normal || aov == Aov::E1 || aov == Aov::Count) && ext != ".png") {
+    throw UsageError(path + ": --aov " + std::string(toString(aov)) +
+                     " writes a 16-bit PNG: use .png");
+  }
+}
+
+// The camera: framing the bounding sphere, unless --eye/--target/--up or the
+// style place it.
+Camera placeCamera(const RenderArgs& args, const Style& style, const Renderer& renderer) {
+  const float aspect = static_cast<float>(args.width) / static_cast<float>(args.height);
+  const BoundingSphere& sphere = renderer.boundingSphere();
+  Camera camera = Camera::framing(sphere.centre, sphere.radius, aspect, args.fov);
+  if (!args.eye.empty() || !args.target.empty() || !args.up.empty()) {
+    // Explicit placement overrides the framing; clip planes follow it.
+    // The user speaks world coordinates; the renderer works relative to the
+    // cloud's origin.
+    const glm::vec3 origin(renderer.origin());
+    if (!args.eye.empty()) camera.eye = parseVec3(args.eye, "--eye") - origin;
+    if (!args.target.empty()) camera.target = parseVec3(args.target, "--target") - origin;
+    if (!args.up.empty()) camera.up = parseVec3(args.up, "--up");
+    camera.nearPlane = camera.farPlane = 0.0f;
+  } else if (style.camera) {
+    camera = *style.camera;
+    camera.eye -= glm::vec3(renderer.origin());
+    camera.target -= glm::vec3(renderer.origin());
+  }
+  return camera;
+}
+
+// --stats: the passes, pass one's parameters and the level of detail of a frame.
+void printStats(const FrameStats& st) {
+  for (const auto& [pass, ms] : st.passMs)
+    std::cerr << "pbpr-batch:   " << pass << " " << ms << " ms\n";
+  std::cerr << "pbpr-batch: s " << st.bufferRatio << " (buffer " << st.bufferWidth << " x "
+            << st.bufferHeight << "), gamma " << st.gamma << ", point path "
+            << toString(st.pointPath) << ", " << st.pointDraws << " point draws ("
+            << st.pointSubmissions << " submissions), " << st.totalMs << " ms\n";
+  std::cerr << "pbpr-batch: level of detail: " << st.pointsSelected << " of " << st.pointsInView
+            << " points in " << st.chunksInView << " chunks in view, spacing "
+            << st.samplingInterval << "; GPU memory " << (st.gpuBytes + (1u << 19)) / (1u << 20)
+            << " MiB\n";
+}
+
+}  // namespace
+
+Style resolveStyle(const RenderArgs& args) {
+  Style style = loadStyle(args.style);
+  EibprSettings& e = style.eibpr;
+  auto given = [&](const char* option) {
+    return args.cmd != nullptr && args.cmd->count(option) > 0;
+  };
+  if (given("--buffer-ratio")) e.bufferRatio = args.eibpr.bufferRatio;
+  if (given("--gamma")) e.gamma = args.eibpr.gamma;
+  if (given("--gamma-factor")) e.gammaFactor = args.eibpr.gammaFactor;
+  if (given("--neighbourhood")) e.neighbourhood = args.eibpr.neighbourhood;
+  if (given("--tau")) e.edgeTau = args.eibpr.edgeTau;
+  if (given("--normals")) e.normals = parseNormalMode(args.normals);
+  if (given("--surface")) e.surface = parseSurfaceMode(args.surface);
+  if (given("--point-path")) e.pointPath = parsePointPath(args.pointPath);
+  if (given("--point-budget")) e.pointBudget = args.eibpr.pointBudget;
+  if (given("--width") || !style.hasSize) e.width = args.width;
+  if (given("--height") || !style.hasSize) e.height = args.height;
+  applyOverrides(style, args.sets);
+  if (given("--seed")) style.painterly.seed = args.seed;
+  e.validate();
+  style.painterly.validate();
+  return style;
+}
+
+int runRender(RenderArgs args) {
+  const Aov aov = parseAov(args.aov);
+  if (args.effect != "points" && args.effect != "normal" && args.effect != "painterly") {
+    throw UsageError("unknown effect '" + args.effect + "': choose painterly, normal or points");
+  }
+  if (args.effect == "points" && aov != Aov::Color)
+    throw UsageError("--aov needs --effect painterly or normal");
+  const Style style = resolveStyle(args);
+  args.eibpr = style.eibpr;
+  args.width = style.eibpr.width;
+  args.height = style.eibpr.height;
+  checkAovExtension(aov, args.output);
+  checkImageOutputPath(args.output);  // before any work: a bad -o fails at once
+  const auto t0 = app::Clock::now();
+  PointCloud cloud = loadFromArgs(args.input);
+  const std::size_t points = cloud.size();
+
+  ContextOptions options;
+  options.backend = app::chosenBackend(args.backend);
+  auto context = createContext(options);
+  Renderer renderer(*context);
+  {
+    const StepProgress step(
+        "preparing " + std::to_string(points) + " points (level of detail, upload)", false);
+    renderer.setPointCloud(std::move(cloud));  // the renderer keeps it: no copy
+  }
+
+  const Camera camera = placeCamera(args, style, renderer);
+  cv::Mat image;
+  if (args.effect == "points") {
+    PointsSettings settings;
+    settings.width = args.width;
+    settings.height = args.height;
+    settings.pointSizePixels = args.pointSize;
+    image = renderer.renderPoints(camera, settings);
+  } else {
+    const bool painterly = args.effect == "painterly";
+    const auto renderFrame = [&] {
+      return painterly ? renderer.renderPainterly(camera, args.eibpr, style.painterly)
+                       : renderer.render(camera, args.eibpr);
+    };
+    Frame frame;
+    {
+      const StepProgress step(
+          painterly ? "first frame (shaders, anchor frames)" : "first frame (shaders)", false);
+      frame = renderFrame();
+    }
+    image = aov == Aov::Color ? frame.color : encodeAov(aov, renderer.readAov(aov));
+    if (args.stats) {
+      args.eibpr.profile = true;
+      printStats(renderFrame().stats);  // a second, warm frame: shaders compiled, buffers sized
+    }
+  }
+  writeImage(args.output, image);
+  std::cerr << "pbpr-batch: wrote " << args.output << " (" << args.width << " x " << args.height
+            << ", " << points << " points, " << context->info().backend << ", "
+            << static_cast<long>(app::msSince(t0)) << " ms)\n";
+  return app::kExitOk;
+}
+
+}  // namespace pbpr::cli

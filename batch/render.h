@@ -1,0 +1,47 @@
+#pragma once
+// pbpr-batch render: one frame of INPUT to an image file. Also what render
+// and turntable share: the frame options (RenderArgs) and the style they
+// resolve to.
+
+#include <pbpr/eibpr.h>
+#include <pbpr/style.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cli_util.h"
+
+namespace pbpr::cli {
+
+struct RenderArgs {
+  InputArgs input;
+  std::string output;
+  int width = 512;
+  int height = 512;
+  std::string eye, target, up;
+  float fov = 40.0f;
+  float pointSize = 5.0f;
+  std::string backend;
+  std::string effect = "painterly";
+  std::string aov = "color";
+  std::string style = "default";
+  std::vector<std::string> sets;
+  std::uint32_t seed = 1;
+  const CLI::App* cmd = nullptr;  ///< to tell options given from defaults
+  EibprSettings eibpr;
+  std::string normals = "pca";
+  std::string surface = "hybrid";
+  std::string pointPath = "auto";
+  bool stats = false;
+};
+
+/// The settings of a frame: the style first, then the options given on the
+/// command line, then --set overrides, then --seed; validated.
+Style resolveStyle(const RenderArgs& args);
+
+/// Runs `render`; returns the exit code (usage and runtime errors throw).
+int runRender(RenderArgs args);
+
+}  // namespace pbpr::cli

@@ -1,0 +1,28 @@
+// The shared command-line options (options.h).
+
+#include "common/options.h"
+
+#include <pbpr/renderer.h>
+
+#include <optional>
+
+namespace pbpr::app {
+
+CLI::Option* addBackendOption(CLI::App& cmd, std::string& backend) {
+  return cmd
+      .add_option(
+          "--backend", backend,
+          "GL context: auto (EGL, then OSMesa), egl or osmesa; default: $PBPR_BACKEND, else auto")
+      ->check(CLI::IsMember({"auto", "egl", "osmesa"}, CLI::ignore_case));
+}
+
+Backend chosenBackend(const std::string& flag) {
+  return resolveBackend(flag.empty() ? std::nullopt : std::optional<Backend>(parseBackend(flag)));
+}
+
+void addImageSizeOptions(CLI::App& cmd, int& width, int& height) {
+  addOption(cmd, "--width", width, "Image width in pixels")->check(CLI::Range(1, kMaxImageSize));
+  addOption(cmd, "--height", height, "Image height in pixels")->check(CLI::Range(1, kMaxImageSize));
+}
+
+}  // namespace pbpr::app

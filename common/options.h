@@ -1,0 +1,30 @@
+#pragma once
+// Command-line options the programs share (CLI11): --backend and the
+// backend it picks, the image size, options whose --help shows the default.
+
+#include <pbpr/context.h>
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace pbpr::app {
+
+/// Adds --backend auto|egl|osmesa to `cmd`, storing the name into `backend`
+/// (empty when not given).
+CLI::Option* addBackendOption(CLI::App& cmd, std::string& backend);
+
+/// The backend to use: `flag` (a --backend value) when given, else
+/// PBPR_BACKEND, else auto; throws UsageError for an unknown name.
+Backend chosenBackend(const std::string& flag);
+
+/// An option whose --help shows its default value.
+template <typename T>
+CLI::Option* addOption(CLI::App& cmd, const std::string& name, T& value,
+                       const std::string& help) {
+  return cmd.add_option(name, value, help)->capture_default_str();
+}
+
+/// --width and --height of a rendered image, 1 to kMaxImageSize pixels.
+void addImageSizeOptions(CLI::App& cmd, int& width, int& height);
+
+}  // namespace pbpr::app

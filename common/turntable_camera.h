@@ -1,0 +1,31 @@
+#pragma once
+// The turntable camera: a camera circling a cloud's bounding sphere about an
+// axis through its centre. pbpr-batch turntable renders its frames, the
+// bench times them, the viewer's orbit is one with the mouse for the angle.
+
+#include <pbpr/camera.h>
+#include <pbpr/point_cloud.h>
+
+namespace pbpr::app {
+
+/// The circle the camera runs on.
+struct TurntableOrbit {
+  char axis = 'y';                ///< the axis of the turn: 'x', 'y' or 'z' (up on screen)
+  float elevationDegrees = 0.0f;  ///< above the plane normal to the axis
+  float distance = 0.0f;          ///< from the centre; <= 0: the framing distance
+  float fovDegrees = 40.0f;
+};
+
+/// The camera at `angleDegrees` round the orbit: at 0 it looks along -z for
+/// the y axis (the default framing), along -y for x and along -x for z.
+/// With the framing distance the clip planes enclose the sphere; with an
+/// explicit one they are left to the renderer (0).
+Camera turntableCamera(const BoundingSphere& sphere, float aspect, const TurntableOrbit& orbit,
+                       float angleDegrees);
+
+/// Frame `frame` of a turn of `frames` frames, in degrees: 360 frame / frames.
+inline float turntableAngle(int frame, int frames) {
+  return 360.0f * static_cast<float>(frame) / static_cast<float>(frames);
+}
+
+}  // namespace pbpr::app
