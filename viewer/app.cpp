@@ -1,0 +1,103 @@
+// pbpr-viewer's loads (app.h): loading and preparing off the render thread,
+// a large cloud's first level shown while the rest is prepared.
+
+#include "app.h"
+
+#include <pbpr/io.h>
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <iostream>
+#include <memory>
+#include <utility>
+
+namespace pbpr::viewer {
+namespace {
+
+// Clouds above this many points show a first level of about this size
+// while the rest is prepared.
+constexpr std::size_t kFirstLevelPoints = 1000000;
+
+bool ready(const std::future<Loaded>& f) {
+  return f.valid() && f.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+}
+
+void show(App& app, Renderer& renderer, Loaded loaded, bool firstLevel) {
+  renderer.setPointCloud(std::move(loaded.cloud));
+  app.hasCloud = true;
+  app.points = loaded.points;
+  app.scans = loaded.scans;
+  app.samplingInterval = renderer.samplingInterval();
+  app.loadError.clear();
+  if (!app.loader.showingFirstLevel) app.orbit = Orbit{};  // a refinement keeps the view
+  app.loader.showingFirstLevel = firstLevel;
+}
+
+}  // namespace
+
+void startLoad(App& app, const std::vector<std::string>& inputs) {
+  if (app.loader.busy()) return;
+  app.loader.inputs = inputs;
+  app.loader.started = Clock::now();
+  const std::string denoise = app.denoise;
+  auto first = std::make_shared<std::promise<Loaded>>();
+  app.loader.firstLevel = first->get_future();
+  app.loader.showingFirstLevel = false;
+  app.loader.job = std::async(std::launch::async, [inputs, denoise, first] {
+    LoadOptions options;
+    options.denoise = DenoiseOptions::parse(denoise);
+    PointCloud cloud = loadInputs(inputs, options);
+    const std::size_t points = cloud.size();
+    const std::size_t scans = cloud.scanCount();
+    if (points > 2 * kFirstLevelPoints) {
+      // Every k-th point: an even subsample whose spacing is sqrt(k) times
+      // the cloud's, on screen in a fraction of the time the whole takes.
+      const std::size_t k = points / kFirstLevelPoints;
+      PointCloud coarse;
+      coarse.name = cloud.name;
+      coarse.origin = cloud.origin;
+      coarse.samplingInterval = cloud.samplingInterval * std::sqrt(static_cast<double>(k));
+      for (std::size_t i = 0; i < points; i += k) {
+        coarse.positions.push_back(cloud.positions[i]);
+        if (cloud.hasColor()) coarse.colors.push_back(cloud.colors[i]);
+      }
+      try {
+        first->set_value(Loaded{PreparedCloud(std::move(coarse)), points, scans});
+      } catch (...) {
+        first->set_exception(std::current_exception());
+      }
+    }
+    return Loaded{PreparedCloud(std::move(cloud)), points, scans};
+  });
+}
+
+bool takeFinishedLoads(App& app, Renderer& renderer) {
+  if (app.loader.busy() && ready(app.loader.firstLevel)) {
+    try {
+      Loaded first = app.loader.firstLevel.get();
+      const std::size_t shown = first.cloud.size();
+      show(app, renderer, std::move(first), true);
+      std::cerr << "pbpr-viewer: showing a first level of " << shown << " of " << app.points
+                << " points while the rest is prepared\n";
+    } catch (const std::exception&) {
+      // The whole cloud's job reports the same failure.
+    }
+    app.loader.firstLevel = {};
+  }
+  bool ok = true;
+  if (app.loader.busy() && ready(app.loader.job)) {
+    try {
+      show(app, renderer, app.loader.job.get(), false);
+    } catch (const std::exception& e) {
+      app.loadError = e.what();
+      app.loader.showingFirstLevel = false;
+      ok = false;
+    }
+    app.loader.job = {};
+    app.loader.firstLevel = {};
+  }
+  return ok;
+}
+
+}  // namespace pbpr::viewer

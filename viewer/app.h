@@ -1,0 +1,85 @@
+#pragma once
+// pbpr-viewer's state (App): the style being tuned, the view and the orbit,
+// the loaded cloud's figures, the loads running off the render thread, and
+// what the panels say. panels.cpp edits it, views.cpp renders from it,
+// main.cpp runs the loop around both.
+
+#include <pbpr/renderer.h>
+#include <pbpr/style.h>
+
+#include <cstddef>
+#include <future>
+#include <glm/glm.hpp>
+#include <string>
+#include <vector>
+
+#include "common/timing.h"
+
+namespace pbpr::viewer {
+
+using app::Clock;
+using app::msSince;
+
+enum class View { Painting, PassOne, Normals, Depth, E1Field, Counts, StrokesAlone, Buffer };
+inline constexpr const char* kViewNames[] = {"painting",      "pass one (shaded)", "normals",
+                                             "depth",         "e1 line field",     "cluster counts",
+                                             "strokes alone", "buffer (normals)"};
+
+struct Orbit {
+  float yaw = 0.0f;     // degrees around +y
+  float pitch = 12.0f;  // degrees above the horizon
+  float zoom = 1.0f;    // distance factor on the framing distance
+  glm::vec3 pan{0.0f};  // offset of the target, world units
+};
+
+// A loaded cloud as the loading thread hands it over: prepared (sampling
+// interval, level of detail), with what the Scene panel shows.
+struct Loaded {
+  PreparedCloud cloud;
+  std::size_t points = 0;  ///< of the whole cloud (a first level holds fewer)
+  std::size_t scans = 0;
+};
+
+struct Loader {
+  std::future<Loaded> job;
+  /// A large cloud's first level (an even subsample), ready before the
+  /// whole cloud is: shown at once, then refined when `job` is done.
+  std::future<Loaded> firstLevel;
+  bool showingFirstLevel = false;
+  std::vector<std::string> inputs;
+  Clock::time_point started;
+  bool busy() const { return job.valid(); }
+};
+
+struct App {
+  Style style;
+  View view = View::Painting;
+  bool turntable = false;
+  Orbit orbit;
+  Loader loader;
+  std::string loadError;
+  std::string styleError;
+  std::string status;
+  std::vector<std::string> inputs{"builtin:scene"};
+  std::string pathField = "builtin:scene";
+  std::string stylePath = "style.json";
+  std::string denoise = "none";
+  bool hasCloud = false;
+  std::size_t points = 0;
+  std::size_t scans = 0;
+  double samplingInterval = 0.0;
+  FrameStats stats;
+  double frameMs = 0.0;
+  int screenshots = 0;
+};
+
+/// Starts loading `inputs` (with app.denoise) on a thread of its own, unless
+/// a load is running.
+void startLoad(App& app, const std::vector<std::string>& inputs);
+
+/// Hands a finished first level or load to the renderer: it replaces the
+/// scene (a refinement keeps the view); a failed load keeps the scene and
+/// sets app.loadError. Returns false when a load failed.
+bool takeFinishedLoads(App& app, Renderer& renderer);
+
+}  // namespace pbpr::viewer

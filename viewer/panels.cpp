@@ -1,0 +1,237 @@
+// pbpr-viewer's ImGui panels (panels.h): one function a section of the
+// settings window (Scene, View, Pass one, Strokes, Post, Style file) and
+// the timing overlay.
+
+#include "panels.h"
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+#include <pbpr/brush.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <exception>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "views.h"
+
+namespace pbpr::viewer {
+namespace {
+
+void tooltip(const char* text) {
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
+}
+
+template <typename E, std::size_t N>
+bool combo(const char* label, E& value, const E (&values)[N], const char* help) {
+  int current = 0;
+  for (std::size_t i = 0; i < N; ++i)
+    if (values[i] == value) current = static_cast<int>(i);
+  std::string names;
+  for (std::size_t i = 0; i < N; ++i) names += std::string(toString(values[i])) + '\0';
+  const bool changed = ImGui::Combo(label, &current, names.c_str());
+  tooltip(help);
+  if (changed) value = values[current];
+  return changed;
+}
+
+void scenePanel(App& app) {
+  ImGui::InputText("input", &app.pathField);
+  tooltip(
+      "A point file (.ply .pcd .obj .xyz), a Stanford .conf or builtin:scene / builtin:sphere; "
+      "or drop files on the window");
+  ImGui::SameLine();
+  if (ImGui::Button("Load") && !app.loader.busy()) startLoad(app, {app.pathField});
+  ImGui::InputText("denoise", &app.denoise);
+  tooltip("none, light, strong or sor,ror,voxel,mls: applied on the next load");
+  if (app.loader.busy()) {
+    ImGui::Text(app.loader.showingFirstLevel ? "refining %s ... %.1f s (a first level shown)"
+                                             : "loading %s ... %.1f s",
+                app.loader.inputs.front().c_str(), msSince(app.loader.started) / 1000.0);
+  } else if (!app.loadError.empty()) {
+    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", app.loadError.c_str());
+  }
+  ImGui::Text("%zu points, %zu scans, sampling interval %.4g", app.points, app.scans,
+              app.samplingInterval);
+}
+
+void viewPanel(App& app) {
+  int v = static_cast<int>(app.view);
+  if (ImGui::Combo("show", &v, kViewNames, IM_ARRAYSIZE(kViewNames)))
+    app.view = static_cast<View>(v);
+  tooltip(
+      "What the window shows: the painting, pass one, its AOVs, the strokes without pass one, "
+      "the reduced buffer");
+  ImGui::Checkbox("turntable preview (T)", &app.turntable);
+  ImGui::Text("F frame all, 1/3/7 views, P screenshot");
+}
+
+void passOnePanel(EibprSettings& e) {
+  ImGui::SliderFloat("s (buffer ratio)", &e.bufferRatio, 0.0f, 8.0f, "%.2f");
+  tooltip(
+      "Screen / buffer size; 0: automatic (a buffer pixel spans auto-samples sampling "
+      "intervals)");
+  ImGui::SliderFloat("auto samples", &e.autoSamples, 0.5f, 8.0f, "%.2f");
+  tooltip("Sampling intervals per buffer pixel when s is automatic");
+  ImGui::SliderFloat("gamma factor", &e.gammaFactor, 0.5f, 12.0f, "%.2f");
+  tooltip("Depth threshold gamma in sampling intervals (the paper: 1 to 3)");
+  ImGui::SliderInt("k", &e.neighbourhood, 1, 7);
+  if (e.neighbourhood % 2 == 0) e.neighbourhood += 1;
+  tooltip("PCA neighbourhood k x k (odd); 1 is the paper's cluster");
+  ImGui::SliderFloat("tau", &e.edgeTau, 0.0f, 1.0f, "%.2f");
+  tooltip("Edges, where |n.v| < tau, get splats behind the mesh");
+  ImGui::SliderFloat("splat scale", &e.splatScale, 0.25f, 3.0f, "%.2f");
+  const NormalMode normals[] = {NormalMode::Pca, NormalMode::Average};
+  combo("normals", e.normals, normals, "pca (the paper) or average (older IBPR estimate)");
+  const SurfaceMode surfaces[] = {SurfaceMode::Hybrid, SurfaceMode::Mesh, SurfaceMode::Splats};
+  combo("surface", e.surface, surfaces,
+        "hybrid (mesh + edge splats), mesh alone, splats of every point (baseline)");
+  const PointPath paths[] = {PointPath::Auto, PointPath::Raster, PointPath::Compute};
+  combo("point path", e.pointPath, paths, "raster (GL 3.3 points) or compute (GL 4.3 atomics)");
+  ImGui::SliderFloat("LOD points/pixel", &e.lodPointsPerPixel, 0.0f, 64.0f, "%.1f");
+  tooltip(
+      "Level of detail: points a buffer pixel gets where the cloud is denser (0: every "
+      "point of the chunks in view)");
+  {
+    int budget = static_cast<int>(std::clamp<std::int64_t>(e.pointBudget, -1, 1 << 30));
+    if (ImGui::InputInt("point budget", &budget, 100000, 1000000))
+      e.pointBudget = std::max(-1, budget);
+    tooltip(
+        "At most this many points a frame (-1: automatic, from the buffer size; 0: no "
+        "limit)");
+  }
+  ImGui::SliderFloat("ambient", &e.ambient, 0.0f, 1.0f);
+  ImGui::SliderFloat("diffuse", &e.diffuse, 0.0f, 1.5f);
+  ImGui::SliderFloat("specular", &e.specular, 0.0f, 1.0f);
+  ImGui::SliderFloat("shininess", &e.shininess, 1.0f, 128.0f);
+  ImGui::ColorEdit3("background", &e.background.r);
+  ImGui::ColorEdit3("material", &e.materialColor.r);
+  tooltip("Colour of clouds without scan colour");
+}
+
+void strokesPanel(PainterlySettings& p) {
+  const StrokePlacement placements[] = {StrokePlacement::Anchored, StrokePlacement::Pixels};
+  combo("placement", p.placement, placements,
+        "anchored to the points (hold still) or one per buffer cell (the paper; swims)");
+  static std::vector<std::string> brushes = builtinBrushNames();
+  if (ImGui::BeginCombo("brush", p.brush.c_str())) {
+    for (const std::string& b : brushes)
+      if (ImGui::Selectable(b.c_str(), b == p.brush)) p.brush = b;
+    ImGui::EndCombo();
+  }
+  tooltip("A built-in brush; a PNG brush can be set in a style file (painterly.brush)");
+  ImGui::SliderInt("layers", &p.layers, 1, 3);
+  tooltip("Coarse to fine; each finer layer halves the size and goes where detail is high");
+  ImGui::SliderFloat("size", &p.strokeSize, 2.0f, 60.0f, "%.1f");
+  const SizeUnit units[] = {SizeUnit::Pixels, SizeUnit::Samples, SizeUnit::World};
+  combo("size unit", p.sizeUnit, units, "pixels, sampling intervals or world units");
+  ImGui::SliderFloat("aspect", &p.aspect, 0.5f, 8.0f);
+  tooltip("Length / width, along the principal direction e1");
+  ImGui::Checkbox("anisotropic", &p.anisotropic);
+  tooltip("Stretch strokes by the eigenvalue ratio (the paper's future work)");
+  ImGui::SliderFloat("spacing", &p.spacing, 0.1f, 2.0f);
+  tooltip("Stroke spacing on screen, as a fraction of the stroke width (density)");
+  ImGui::SliderFloat("opacity", &p.opacity, 0.05f, 1.0f);
+  ImGui::SliderFloat("size jitter", &p.sizeJitter, 0.0f, 1.0f);
+  ImGui::SliderFloat("angle jitter", &p.angleJitter, 0.0f, 90.0f, "%.0f deg");
+  ImGui::SliderFloat("hue jitter", &p.hueJitter, 0.0f, 0.2f);
+  ImGui::SliderFloat("saturation jitter", &p.saturationJitter, 0.0f, 0.5f);
+  ImGui::SliderFloat("value jitter", &p.valueJitter, 0.0f, 0.5f);
+  ImGui::SliderFloat("detail threshold", &p.detailThreshold, 0.0f, 1.0f);
+  tooltip("Finer layers go where pass one's detail is above this");
+  ImGui::Checkbox("over pass one", &p.overPassOne);
+  ImGui::ColorEdit3("canvas", &p.canvas.r);
+  int seed = static_cast<int>(p.seed);
+  if (ImGui::InputInt("seed", &seed)) p.seed = static_cast<std::uint32_t>(std::max(seed, 0));
+}
+
+void postPanel(PostSettings& post) {
+  ImGui::Checkbox("canvas grain", &post.canvasGrain);
+  ImGui::SliderFloat("grain strength", &post.grainStrength, 0.0f, 1.0f);
+  ImGui::SliderFloat("grain scale", &post.grainScale, 0.25f, 8.0f);
+  ImGui::Checkbox("edge darkening", &post.edgeDarkening);
+  ImGui::SliderFloat("edge strength", &post.edgeStrength, 0.0f, 1.0f);
+  ImGui::SliderInt("quantize levels", &post.quantizeLevels, 0, 32);
+  if (post.quantizeLevels == 1) post.quantizeLevels = 2;
+  ImGui::SliderFloat("saturation", &post.saturation, 0.0f, 2.5f);
+}
+
+// Saves the style (with the camera and size) or loads one; a built-in one
+// replaces the settings at once.
+void styleFilePanel(App& app, const Renderer& renderer) {
+  const EibprSettings& e = app.style.eibpr;
+  static int builtin = 0;
+  static std::vector<std::string> styles = builtinStyleNames();
+  std::string names;
+  for (const std::string& s : styles) names += s + '\0';
+  if (ImGui::Combo("built-in", &builtin, names.c_str())) {
+    app.style = loadStyle(styles[static_cast<std::size_t>(builtin)]);
+  }
+  ImGui::InputText("file", &app.stylePath);
+  if (ImGui::Button("Save")) {
+    try {
+      Style s = app.style;
+      s.camera = orbitCamera(app.orbit, renderer, float(e.width) / float(e.height));
+      s.hasSize = true;
+      std::ofstream(app.stylePath) << toJson(s);
+      app.styleError = "saved " + app.stylePath;
+    } catch (const std::exception& ex) {
+      app.styleError = ex.what();
+    }
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Load style")) {
+    try {
+      Style s = loadStyle(app.stylePath);
+      s.eibpr.width = e.width;
+      s.eibpr.height = e.height;
+      app.style = s;
+      app.styleError = "loaded " + app.stylePath;
+    } catch (const std::exception& ex) {
+      app.styleError = ex.what();
+    }
+  }
+  if (!app.styleError.empty()) ImGui::TextWrapped("%s", app.styleError.c_str());
+}
+
+// The timing overlay, top right: the frame, pass one's figures, the passes.
+void timingOverlay(const App& app) {
+  ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x - 320, 10), ImGuiCond_Always);
+  ImGui::SetNextWindowBgAlpha(0.6f);
+  ImGui::Begin(
+      "timing", nullptr,
+      ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove);
+  ImGui::Text("%.1f ms a frame (%.1f fps)", app.frameMs,
+              app.frameMs > 0 ? 1000.0 / app.frameMs : 0.0);
+  ImGui::Text("%s path, %d point draws, s %.2f", std::string(toString(app.stats.pointPath)).c_str(),
+              app.stats.pointDraws, app.stats.bufferRatio);
+  ImGui::Text("buffer %d x %d, gamma %.3g", app.stats.bufferWidth, app.stats.bufferHeight,
+              app.stats.gamma);
+  ImGui::Text("LOD: %.2f M of %.2f M points in view", app.stats.pointsSelected / 1e6,
+              app.stats.pointsInView / 1e6);
+  ImGui::Text("GPU memory %.0f MiB", app.stats.gpuBytes / 1048576.0);
+  for (const auto& [pass, ms] : app.stats.passMs) ImGui::Text("  %-13s %6.1f ms", pass.c_str(), ms);
+  ImGui::End();
+}
+
+}  // namespace
+
+void panels(App& app, const Renderer& renderer) {
+  ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(370, 0), ImGuiCond_FirstUseEver);
+  ImGui::Begin("libpbpr");
+  if (ImGui::CollapsingHeader("Scene", ImGuiTreeNodeFlags_DefaultOpen)) scenePanel(app);
+  if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) viewPanel(app);
+  if (ImGui::CollapsingHeader("Pass one (E-IBPR)", ImGuiTreeNodeFlags_DefaultOpen))
+    passOnePanel(app.style.eibpr);
+  if (ImGui::CollapsingHeader("Strokes", ImGuiTreeNodeFlags_DefaultOpen))
+    strokesPanel(app.style.painterly);
+  if (ImGui::CollapsingHeader("Post")) postPanel(app.style.painterly.post);
+  if (ImGui::CollapsingHeader("Style file")) styleFilePanel(app, renderer);
+  ImGui::End();
+  timingOverlay(app);
+}
+
+}  // namespace pbpr::viewer

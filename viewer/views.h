@@ -1,0 +1,27 @@
+#pragma once
+// What pbpr-viewer's window shows: the orbit camera the mouse moves, and the
+// chosen view (the painting, pass one, an AOV, the buffer) rendered through it.
+
+#include <pbpr/camera.h>
+#include <pbpr/renderer.h>
+
+#include <opencv2/core.hpp>
+
+#include "app.h"
+
+namespace pbpr::viewer {
+
+/// The orbit's camera: a turntable camera (common/turntable_camera.h) about
+/// +y through the cloud's centre moved by the pan, at the orbit's yaw and
+/// pitch, the zoom scaling its distance; clip planes left to the renderer.
+Camera orbitCamera(const Orbit& orbit, const Renderer& renderer, float aspect);
+
+/// Moves the orbit with the mouse: left drag orbits, right or middle drag
+/// pans (with a cloud shown), the wheel zooms. `aspect` is the window's.
+void orbitWithMouse(App& app, const Renderer& renderer, float aspect);
+
+/// The chosen view through `camera`, as a BGR image of the frame's size;
+/// sets app.stats.
+cv::Mat renderView(App& app, Renderer& renderer, const Camera& camera);
+
+}  // namespace pbpr::viewer
