@@ -2,8 +2,8 @@
 # pbpr-microbench: Google Benchmark timings of library functions without GL.
 # Neither is part of the test suite; bench_smoke only proves pbpr-bench runs,
 # bench_scale_smoke that a scale row (a child process) reports its figures.
-add_executable(pbpr-bench main.cpp scale.cpp plot.cpp)
-target_link_libraries(pbpr-bench PRIVATE pbpr::pbpr CLI11::CLI11 nlohmann_json::nlohmann_json
+add_executable(pbpr-bench main.cpp measure.cpp report.cpp scale.cpp plot.cpp)
+target_link_libraries(pbpr-bench PRIVATE pbpr_app pbpr::pbpr CLI11::CLI11 nlohmann_json::nlohmann_json
                                          opencv_imgproc)
 # The --scale-file PLY (300 MB at 20 M points) lives in the build tree, where
 # later runs find it.

@@ -1,3 +1,6 @@
+// pbpr-bench's scale rows (scale.h): the child's main, and the parent's
+// side that spawns it and reads back what it measured.
+
 #include "scale.h"
 
 #include <pbpr/context.h>
@@ -16,12 +19,15 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <sstream>
 
-#include "common.h"
+#include "common/main.h"
+#include "common/options.h"
+#include "common/timing.h"
+#include "common/turntable_camera.h"
+#include "measure.h"
 
 extern char** environ;  // POSIX: the environment posix_spawn passes on
 
@@ -29,11 +35,8 @@ namespace pbpr::bench {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using app::Clock;
+using app::msSince;
 
 double peakRssMb() {
   rusage usage{};
@@ -92,15 +95,13 @@ ChildResult fromJson(const nlohmann::json& j) {
   return r;
 }
 
-std::string fixed1(double v) {
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(1);
-  out << v;
-  return out.str();
-}
-
 }  // namespace
+
+EibprSettings benchEibprSettings() {
+  EibprSettings e;
+  e.bufferRatio = 2.72f;
+  return e;
+}
 
 std::int64_t steadyNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
@@ -135,28 +136,23 @@ int childMain(const ChildArgs& args, const FrameSettings& fs) {
   r.loadMs = msSince(t);
   r.points = cloud.size();
   r.samplingInterval = cloud.samplingInterval;
-  std::cerr << who << ": " << cloud.size() << " points loaded in " << fixed1(r.loadMs) << " ms\n";
+  std::cerr << who << ": " << cloud.size() << " points loaded in " << fixed(r.loadMs, 1) << " ms\n";
 
   t = Clock::now();
   ContextOptions options;
-  std::optional<Backend> requested;
-  if (!fs.backend.empty()) requested = parseBackend(fs.backend);
-  options.backend = resolveBackend(requested);
+  options.backend = app::chosenBackend(fs.backend);
   auto context = createContext(options);
   Renderer renderer(*context);
   renderer.setPointCloud(cloud);
   r.setupMs = msSince(t);
 
-  EibprSettings e;
-  e.width = fs.width;
-  e.height = fs.height;
-  e.bufferRatio = fs.s;
+  EibprSettings e = fs.eibpr;
   e.surface = SurfaceMode::Hybrid;
   e.pointPath = path;
   e.profile = true;  // per-pass times for the timed frames
   e.validate();
   const PainterlySettings painterly;
-  const float aspect = static_cast<float>(fs.width) / static_cast<float>(fs.height);
+  const float aspect = static_cast<float>(e.width) / static_cast<float>(e.height);
   const BoundingSphere sphere = renderer.boundingSphere();
 
   const auto skip = [&](const std::string& why) {
@@ -164,12 +160,12 @@ int childMain(const ChildArgs& args, const FrameSettings& fs) {
     r.error = why;
     std::cerr << who << ": skipped: " << why << "\n";
     std::cout << toJson(r).dump() << "\n";
-    return kExitOk;
+    return app::kExitOk;
   };
   t = Clock::now();
   Frame first;
   try {
-    first = renderer.renderPainterly(turntableCamera(sphere, aspect, 0, fs.frames), e, painterly);
+    first = renderer.renderPainterly(turntableFrame(sphere, aspect, 0, fs.frames), e, painterly);
   } catch (const UsageError& error) {
     if (path != PointPath::Compute) throw;
     return skip(error.what());
@@ -191,38 +187,30 @@ int childMain(const ChildArgs& args, const FrameSettings& fs) {
   const cv::Mat depth = renderer.readAov(Aov::Depth);
   r.coverage =
       static_cast<double>(cv::countNonZero(depth > 0.0f)) / static_cast<double>(depth.total());
-  std::cerr << who << ": first frame " << fixed1(r.firstFrameMs) << " ms after the start (load "
-            << fixed1(r.loadMs) << ", set-up " << fixed1(r.setupMs) << ", frame "
-            << fixed1(r.firstRenderMs) << "), " << toString(r.pathRan) << " path, coverage "
-            << fixed1(100.0 * r.coverage) << "%"
+  std::cerr << who << ": first frame " << fixed(r.firstFrameMs, 1) << " ms after the start (load "
+            << fixed(r.loadMs, 1) << ", set-up " << fixed(r.setupMs, 1) << ", frame "
+            << fixed(r.firstRenderMs, 1) << "), " << toString(r.pathRan) << " path, coverage "
+            << fixed(100.0 * r.coverage, 1) << "%"
             << (r.coverage <= 0.0 ? ": BLANK (no surface drawn)" : "") << "\n";
   if (!spec.saveFrame.empty()) writeImage(spec.saveFrame, first.color);
 
   if (spec.timedFrames) {
     for (int i = 1; i < fs.warmup; ++i)
-      renderer.renderPainterly(turntableCamera(sphere, aspect, 0, fs.frames), e, painterly);
-    std::vector<double> totals;
-    std::vector<std::string> order;
-    std::map<std::string, std::vector<double>> times;
-    for (int i = 0; i < fs.frames; ++i) {
-      const Frame f =
-          renderer.renderPainterly(turntableCamera(sphere, aspect, i, fs.frames), e, painterly);
-      totals.push_back(f.stats.totalMs);
-      for (const auto& [name, ms] : f.stats.passMs) {
-        if (times.find(name) == times.end()) order.push_back(name);
-        times[name].push_back(ms);
-      }
-    }
+      renderer.renderPainterly(turntableFrame(sphere, aspect, 0, fs.frames), e, painterly);
+    PassTimes times;
+    for (int i = 0; i < fs.frames; ++i)
+      times.add(renderer.renderPainterly(turntableFrame(sphere, aspect, i, fs.frames), e, painterly)
+                    .stats);
     r.frames = fs.frames;
-    r.medianMs = median(totals);
-    for (const std::string& name : order) r.passes.emplace_back(name, median(times[name]));
-    std::cerr << who << ": median " << fixed1(r.medianMs) << " ms over " << fs.frames
+    r.medianMs = times.medianTotal();
+    r.passes = times.medians();
+    std::cerr << who << ": median " << fixed(r.medianMs, 1) << " ms over " << fs.frames
               << " frames\n";
   }
   r.ok = true;
   r.peakRssMb = peakRssMb();
   std::cout << toJson(r).dump() << "\n";
-  return kExitOk;
+  return app::kExitOk;
 }
 
 ChildResult runChild(const ChildSpec& spec, const FrameSettings& fs) {
@@ -239,11 +227,11 @@ ChildResult runChild(const ChildSpec& spec, const FrameSettings& fs) {
                                    "--child-path",
                                    std::string(toString(spec.path)),
                                    "--width",
-                                   std::to_string(fs.width),
+                                   std::to_string(fs.eibpr.width),
                                    "--height",
-                                   std::to_string(fs.height),
+                                   std::to_string(fs.eibpr.height),
                                    "--s",
-                                   std::to_string(fs.s),
+                                   std::to_string(fs.eibpr.bufferRatio),
                                    "--frames",
                                    std::to_string(fs.frames),
                                    "--warmup",
@@ -302,7 +290,7 @@ ChildResult runChild(const ChildSpec& spec, const FrameSettings& fs) {
     const int sig = WTERMSIG(status);
     return fail("the child was killed by signal " + std::to_string(sig) +
                 (sig == SIGKILL ? " (SIGKILL: out of memory?)" : "") + " after " +
-                fixed1(wallMs / 1000.0) + " s, at a peak RSS of " + fixed1(failed.peakRssMb) +
+                fixed(wallMs / 1000.0, 1) + " s, at a peak RSS of " + fixed(failed.peakRssMb, 1) +
                 " MB");
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {

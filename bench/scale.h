@@ -18,14 +18,17 @@
 
 namespace pbpr::bench {
 
+/// Pass one's settings of the bench's rows: s = 2.72 (the paper's for the
+/// bunny), the library's defaults (512 x 512) otherwise.
+EibprSettings benchEibprSettings();
+
 /// The frame settings every row shares (the bench's options).
 struct FrameSettings {
-  int width = 512;
-  int height = 512;
-  float s = 2.72f;
-  int frames = 20;  ///< timed turntable frames
-  int warmup = 3;   ///< untimed frames before them; the first frame counts as one
-  std::string backend;
+  /// --width, --height and --s (bufferRatio); every row starts from these.
+  EibprSettings eibpr = benchEibprSettings();
+  int frames = 20;      ///< timed turntable frames
+  int warmup = 3;       ///< untimed frames before them; the first frame counts as one
+  std::string backend;  ///< --backend; empty: PBPR_BACKEND, else auto
 };
 
 /// What one child measures.

@@ -3,7 +3,7 @@
 # Run with -DROOT=the source tree. Tests of the GL layer itself
 # (tests/test_gl_core.cpp) check it with raw calls and are not scanned.
 set(found "")
-foreach(dir libpbpr/src libpbpr/include batch viewer bench)
+foreach(dir libpbpr/src libpbpr/include common batch viewer bench)
   file(GLOB_RECURSE files "${ROOT}/${dir}/*.cpp" "${ROOT}/${dir}/*.h")
   foreach(f ${files})
     if(f MATCHES "/libpbpr/src/(gl|context)/")
