@@ -163,7 +163,8 @@ struct ConvertArgs {
 // Loads (and, when asked, denoises) the inputs and writes them as one binary
 // PLY: e.g. a large builtin:dense cloud as a file, to time reading it back.
 int runConvert(ConvertArgs args) {
-  if (cli::lowerExtension(args.output) != ".ply") throw UsageError(args.output + ": convert writes binary PLY: use .ply");
+  if (cli::lowerExtension(args.output) != ".ply")
+    throw UsageError(args.output + ": convert writes binary PLY: use .ply");
   // The folder is checked before the work: a bad -o fails at once.
   const std::filesystem::path out(args.output);
   const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : ".";
@@ -193,33 +194,32 @@ std::string joinNames(const std::vector<std::string>& names) {
 
 // Options that mean the same in render and turntable.
 void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
-  app::addImageSizeOptions(cmd, render.width, render.height);
-  app::addOption(cmd, "--fov", render.fov, "Vertical field of view in degrees")
-      ->check(CLI::Range(0.01f, 179.0f));
-  app::addOption(
-      cmd, "--effect", render.effect,
-      "painterly (strokes over pass one), normal (E-IBPR, shaded) or points (plain GL points)");
+  const auto option = [&cmd](const std::string& name, auto& value, const std::string& help) {
+    return app::addOption(cmd, name, value, help);
+  };
   EibprSettings& e = render.eibpr;
-  app::addOption(cmd, "-s,--buffer-ratio", e.bufferRatio,
-                 "Buffer ratio s = screen / buffer size (0: automatic, hole-free for the density)");
-  app::addOption(cmd, "--gamma", e.gamma,
-                 "Depth threshold, world units (0: gamma-factor x sampling interval)");
-  app::addOption(cmd, "--gamma-factor", e.gammaFactor, "Automatic gamma in sampling intervals");
-  app::addOption(cmd, "-k,--neighbourhood", e.neighbourhood, "PCA neighbourhood k x k (1, 3, 5, 7)");
-  app::addOption(cmd, "--tau", e.edgeTau, "Edges: |n.v| below tau get splats");
-  app::addOption(cmd, "--normals", render.normals, "Normal estimate: pca or average");
-  app::addOption(cmd, "--surface", render.surface,
-                 "hybrid (mesh + edge splats), mesh, or splats (every point)");
-  app::addOption(cmd, "--point-path", render.pointPath,
-                 "Point passes: auto, raster (GL 3.3) or compute (GL 4.3)");
-  app::addOption(cmd, "--point-budget", e.pointBudget,
-                 "At most this many points a frame (-1: automatic, from the buffer size; 0: "
-                 "every point)");
-  app::addOption(cmd, "--style", render.style,
-                 "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file");
+  app::addImageSizeOptions(cmd, render.width, render.height);
+  option("--fov", render.fov, "Vertical field of view in degrees")
+      ->check(CLI::Range(0.01f, 179.0f));
+  option("--effect", render.effect,
+         "painterly (strokes over pass one), normal (E-IBPR, shaded) or points (plain GL points)");
+  option("-s,--buffer-ratio", e.bufferRatio,
+         "Buffer ratio s = screen / buffer size (0: automatic, hole-free for the density)");
+  option("--gamma", e.gamma, "Depth threshold, world units (0: gamma-factor x sampling interval)");
+  option("--gamma-factor", e.gammaFactor, "Automatic gamma in sampling intervals");
+  option("-k,--neighbourhood", e.neighbourhood, "PCA neighbourhood k x k (1, 3, 5, 7)");
+  option("--tau", e.edgeTau, "Edges: |n.v| below tau get splats");
+  option("--normals", render.normals, "Normal estimate: pca or average");
+  option("--surface", render.surface, "hybrid (mesh + edge splats), mesh, or splats (every point)");
+  option("--point-path", render.pointPath,
+         "Point passes: auto, raster (GL 3.3) or compute (GL 4.3)");
+  option("--point-budget", e.pointBudget,
+         "At most this many points a frame (-1: automatic, from the buffer size; 0: every point)");
+  option("--style", render.style,
+         "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file");
   cmd.add_option("--set", render.sets,
                  "Override a style key: KEY=VALUE, e.g. painterly.layers=3 (repeatable)");
-  app::addOption(cmd, "--seed", render.seed, "Seed of the strokes' jitter and placement");
+  option("--seed", render.seed, "Seed of the strokes' jitter and placement");
   render.cmd = &cmd;
 }
 

@@ -114,8 +114,8 @@ class Progress {
       const int width = 30;
       const int filled = total_ > 0 ? width * done / total_ : width;
       std::fprintf(stderr, "\r[%s%s] %d/%d frames, %.1f fps, ETA %.0f s   ",
-                   std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
-                   done, total_, fps, eta);
+                   std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done,
+                   total_, fps, eta);
       std::fflush(stderr);
     } else if (lastPrint_ < 0.0 || seconds - lastPrint_ >= 2.0 || done == total_) {
       std::fprintf(stderr, "pbpr-batch: %d/%d frames, %.1f fps, ETA %.0f s\n", done, total_, fps,
@@ -166,8 +166,8 @@ fs::path colorPath(const fs::path& dir, int frame) {
 
 // An AOV's frame: depth_0000.tiff, normal_0000.png, ...
 fs::path aovPath(const fs::path& dir, Aov aov, int frame) {
-  return dir / frameName(std::string(toString(aov)).c_str(), frame,
-                         aov == Aov::Depth ? ".tiff" : ".png");
+  return dir /
+         frameName(std::string(toString(aov)).c_str(), frame, aov == Aov::Depth ? ".tiff" : ".png");
 }
 
 // A frame counts as complete when it is an image OpenCV reads at the right size.
@@ -298,8 +298,8 @@ nlohmann::json startManifest(const fs::path& path, const RenderArgs& args, const
       throw Error(path.string() + ": not a readable manifest (" + e.what() + ")");
     }
     if (t.resume && manifest.value("settings_hash", std::string()) != settingsHash) {
-      throw Error(t.outputDir + ": its frames were rendered with other settings (" +
-                  path.string() + "): use another folder, or remove it to start again");
+      throw Error(t.outputDir + ": its frames were rendered with other settings (" + path.string() +
+                  "): use another folder, or remove it to start again");
     }
   }
   if (!t.resume || !manifest.is_object()) manifest = nlohmann::json::object();

@@ -39,9 +39,9 @@ std::string hex(std::uint64_t h) {
 
 // A name no other process sharing the folder uses: ".NAME.tmp-PID-RANDOM".
 fs::path temporaryBeside(const fs::path& path) {
-  return path.parent_path() / ("." + path.filename().string() + ".tmp-" +
-                               std::to_string(::getpid()) + "-" +
-                               std::to_string(std::random_device{}()));
+  return path.parent_path() /
+         ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+          std::to_string(std::random_device{}()));
 }
 
 }  // namespace

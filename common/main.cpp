@@ -11,8 +11,8 @@
 namespace pbpr::app {
 
 void addVersionFlag(CLI::App& app) {
-  app.set_version_flag("--version", app.get_name() + " " + kVersionString + " (libpbpr " +
-                                        runtimeVersion() + ")");
+  app.set_version_flag(
+      "--version", app.get_name() + " " + kVersionString + " (libpbpr " + runtimeVersion() + ")");
 }
 
 int runMain(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {

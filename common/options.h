@@ -19,8 +19,7 @@ Backend chosenBackend(const std::string& flag);
 
 /// An option whose --help shows its default value.
 template <typename T>
-CLI::Option* addOption(CLI::App& cmd, const std::string& name, T& value,
-                       const std::string& help) {
+CLI::Option* addOption(CLI::App& cmd, const std::string& name, T& value, const std::string& help) {
   return cmd.add_option(name, value, help)->capture_default_str();
 }
 

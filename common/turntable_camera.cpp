@@ -24,7 +24,8 @@ Camera turntableCamera(const BoundingSphere& sphere, float aspect, const Turntab
   const float e = glm::radians(orbit.elevationDegrees);
   const glm::vec3 fromCentre =
       std::cos(e) * (std::cos(theta) * u + std::sin(theta) * w) + std::sin(e) * a;
-  Camera c = Camera::framing(sphere.centre, sphere.radius, aspect, orbit.fovDegrees, -fromCentre, a);
+  Camera c =
+      Camera::framing(sphere.centre, sphere.radius, aspect, orbit.fovDegrees, -fromCentre, a);
   if (orbit.distance > 0.0f) {
     c.eye = sphere.centre + fromCentre * orbit.distance;
     c.nearPlane = c.farPlane = 0.0f;
