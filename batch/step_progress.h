@@ -10,6 +10,8 @@
 #include <string>
 #include <thread>
 
+#include "common/timing.h"
+
 namespace pbpr::cli {
 
 class StepProgress {
@@ -32,8 +34,8 @@ class StepProgress {
   StepProgress& operator=(const StepProgress&) = delete;
 
  private:
-  using Clock = std::chrono::steady_clock;
-  double seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  using Clock = app::Clock;
+  double seconds() const { return app::secondsSince(start_); }
   static std::string fixed(double s) {
     const long tenths = static_cast<long>(s * 10.0 + 0.5);
     return std::to_string(tenths / 10) + "." + std::to_string(tenths % 10);
