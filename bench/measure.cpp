@@ -200,6 +200,7 @@ std::string densePly(const Args& args, std::size_t points) {
   return path;
 }
 
+// A row of the table from what a child process measured (painterly, hybrid).
 Row rowFromChild(const std::string& model, const std::string& kind, const ChildResult& c,
                  bool timed) {
   Row row;
