@@ -209,17 +209,12 @@ Row rowFromChild(const std::string& model, const std::string& kind, const ChildR
   row.points = c.points;
   row.effect = "painterly";
   row.surface = SurfaceMode::Hybrid;
-  row.path = c.pathRan;
+  row.path = c.firstFrame.pointPath;
   row.medianMs = c.medianMs;
   row.passes = c.passes;
   row.frames = c.frames;
   row.timed = timed;
-  row.stats.pointPath = c.pathRan;
-  row.stats.bufferRatio = c.bufferRatio;
-  row.stats.bufferWidth = c.bufferWidth;
-  row.stats.bufferHeight = c.bufferHeight;
-  row.stats.gamma = c.gamma;
-  row.stats.pointDraws = c.pointDraws;
+  row.stats = c.firstFrame;
   row.child = c;
   return row;
 }

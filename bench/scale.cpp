@@ -51,7 +51,7 @@ nlohmann::json toJson(const ChildResult& r) {
           {"error", r.error},
           {"skipped", r.skipped},
           {"points", r.points},
-          {"point_path", std::string(toString(r.pathRan))},
+          {"point_path", std::string(toString(r.firstFrame.pointPath))},
           {"first_frame_ms", r.firstFrameMs},
           {"start_ms", r.startMs},
           {"load_ms", r.loadMs},
@@ -62,10 +62,10 @@ nlohmann::json toJson(const ChildResult& r) {
           {"frames", r.frames},
           {"peak_rss_mb", r.peakRssMb},
           {"coverage", r.coverage},
-          {"s", r.bufferRatio},
-          {"buffer", {r.bufferWidth, r.bufferHeight}},
-          {"gamma", r.gamma},
-          {"point_draws", r.pointDraws},
+          {"s", r.firstFrame.bufferRatio},
+          {"buffer", {r.firstFrame.bufferWidth, r.firstFrame.bufferHeight}},
+          {"gamma", r.firstFrame.gamma},
+          {"point_draws", r.firstFrame.pointDraws},
           {"sampling_interval", r.samplingInterval}};
 }
 
@@ -75,7 +75,7 @@ ChildResult fromJson(const nlohmann::json& j) {
   r.error = j.at("error").get<std::string>();
   r.skipped = j.at("skipped").get<bool>();
   r.points = j.at("points").get<std::size_t>();
-  r.pathRan = parsePointPath(j.at("point_path").get<std::string>());
+  r.firstFrame.pointPath = parsePointPath(j.at("point_path").get<std::string>());
   r.firstFrameMs = j.at("first_frame_ms").get<double>();
   r.startMs = j.at("start_ms").get<double>();
   r.loadMs = j.at("load_ms").get<double>();
@@ -86,11 +86,11 @@ ChildResult fromJson(const nlohmann::json& j) {
   r.frames = j.at("frames").get<int>();
   r.peakRssMb = j.at("peak_rss_mb").get<double>();
   r.coverage = j.at("coverage").get<double>();
-  r.bufferRatio = j.at("s").get<float>();
-  r.bufferWidth = j.at("buffer").at(0).get<int>();
-  r.bufferHeight = j.at("buffer").at(1).get<int>();
-  r.gamma = j.at("gamma").get<float>();
-  r.pointDraws = j.at("point_draws").get<int>();
+  r.firstFrame.bufferRatio = j.at("s").get<float>();
+  r.firstFrame.bufferWidth = j.at("buffer").at(0).get<int>();
+  r.firstFrame.bufferHeight = j.at("buffer").at(1).get<int>();
+  r.firstFrame.gamma = j.at("gamma").get<float>();
+  r.firstFrame.pointDraws = j.at("point_draws").get<int>();
   r.samplingInterval = j.at("sampling_interval").get<double>();
   return r;
 }
@@ -176,12 +176,7 @@ int childMain(const ChildArgs& args, const FrameSettings& fs) {
     return skip("the renderer ran the " + std::string(toString(first.stats.pointPath)) +
                 " point path instead");
   }
-  r.pathRan = first.stats.pointPath;
-  r.bufferRatio = first.stats.bufferRatio;
-  r.bufferWidth = first.stats.bufferWidth;
-  r.bufferHeight = first.stats.bufferHeight;
-  r.gamma = first.stats.gamma;
-  r.pointDraws = first.stats.pointDraws;
+  r.firstFrame = first.stats;
   // Blank or not, from pass one's depth (0 on the background): the painted
   // canvas has grain everywhere, so its pixels cannot say.
   const cv::Mat depth = renderer.readAov(Aov::Depth);
@@ -189,8 +184,8 @@ int childMain(const ChildArgs& args, const FrameSettings& fs) {
       static_cast<double>(cv::countNonZero(depth > 0.0f)) / static_cast<double>(depth.total());
   std::cerr << who << ": first frame " << fixed(r.firstFrameMs, 1) << " ms after the start (load "
             << fixed(r.loadMs, 1) << ", set-up " << fixed(r.setupMs, 1) << ", frame "
-            << fixed(r.firstRenderMs, 1) << "), " << toString(r.pathRan) << " path, coverage "
-            << fixed(100.0 * r.coverage, 1) << "%"
+            << fixed(r.firstRenderMs, 1) << "), " << toString(r.firstFrame.pointPath)
+            << " path, coverage " << fixed(100.0 * r.coverage, 1) << "%"
             << (r.coverage <= 0.0 ? ": BLANK (no surface drawn)" : "") << "\n";
   if (!spec.saveFrame.empty()) writeImage(spec.saveFrame, first.color);
 

@@ -45,7 +45,10 @@ struct ChildResult {
   std::string error;     ///< why not, when !ok
   bool skipped = false;  ///< the point path is not available (ok is false too)
   std::size_t points = 0;
-  PointPath pathRan = PointPath::Raster;
+  /// The first frame's figures: the point path that ran, s, the buffer
+  /// size, gamma, the point draws (what crosses the process boundary; the
+  /// rest keeps its defaults in the parent).
+  FrameStats firstFrame;
   /// From the parent's spawn to the first painterly frame's pixels in the
   /// child's memory: process start, load (or generation) with its sampling
   /// interval, GL context, renderer and upload, the frame.
@@ -61,11 +64,6 @@ struct ChildResult {
   /// Pass one's coverage of the first frame: the fraction of pixels with a
   /// surface depth. 0 is a blank frame (nothing drawn).
   double coverage = 0.0;
-  float bufferRatio = 0.0f;
-  int bufferWidth = 0;
-  int bufferHeight = 0;
-  float gamma = 0.0f;
-  int pointDraws = 0;
   double samplingInterval = 0.0;
   double wallMs = 0.0;  ///< the child's whole run, seen by the parent
 
