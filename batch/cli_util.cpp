@@ -15,8 +15,8 @@
 
 namespace pbpr::cli {
 
-glm::vec3 parseVec3(const std::string& text, const std::string& option) {
-  glm::vec3 v(0.0f);
+glm::dvec3 parseVec3(const std::string& text, const std::string& option) {
+  glm::dvec3 v(0.0);
   std::size_t start = 0;
   for (int i = 0; i < 3; ++i) {
     const std::size_t comma = text.find(',', start);
@@ -26,7 +26,7 @@ glm::vec3 parseVec3(const std::string& text, const std::string& option) {
     }
     const std::string part = text.substr(start, last ? std::string::npos : comma - start);
     char* end = nullptr;
-    const float f = std::strtof(part.c_str(), &end);
+    const double f = std::strtod(part.c_str(), &end);
     if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(f)) {
       throw CLI::ValidationError(option, "'" + part + "' in '" + text + "' is not a finite number");
     }

@@ -16,7 +16,7 @@
 namespace pbpr::cli {
 
 /// Parses "x,y,z" (three finite numbers); throws CLI::ValidationError.
-glm::vec3 parseVec3(const std::string& text, const std::string& option);
+glm::dvec3 parseVec3(const std::string& text, const std::string& option);
 
 /// CLI11 validator for "x,y,z" strings.
 CLI::Validator vec3Validator();

@@ -37,21 +37,17 @@ void checkAovExtension(Aov aov, const std::string& path) {
 // style place it.
 Camera placeCamera(const RenderArgs& args, const Style& style, const Renderer& renderer) {
   const float aspect = static_cast<float>(args.width) / static_cast<float>(args.height);
-  const BoundingSphere& sphere = renderer.boundingSphere();
+  const WorldSphere sphere = renderer.boundingSphere();
   Camera camera = Camera::framing(sphere.centre, sphere.radius, aspect, args.fov);
   if (!args.eye.empty() || !args.target.empty() || !args.up.empty()) {
     // Explicit placement overrides the framing; clip planes follow it.
-    // The user speaks world coordinates; the renderer works relative to the
-    // cloud's origin.
-    const glm::vec3 origin(renderer.origin());
-    if (!args.eye.empty()) camera.eye = parseVec3(args.eye, "--eye") - origin;
-    if (!args.target.empty()) camera.target = parseVec3(args.target, "--target") - origin;
-    if (!args.up.empty()) camera.up = parseVec3(args.up, "--up");
+    // World coordinates, as the renderer takes them.
+    if (!args.eye.empty()) camera.eye = parseVec3(args.eye, "--eye");
+    if (!args.target.empty()) camera.target = parseVec3(args.target, "--target");
+    if (!args.up.empty()) camera.up = glm::vec3(parseVec3(args.up, "--up"));
     camera.nearPlane = camera.farPlane = 0.0f;
   } else if (style.camera) {
     camera = *style.camera;
-    camera.eye -= glm::vec3(renderer.origin());
-    camera.target -= glm::vec3(renderer.origin());
   }
   return camera;
 }

@@ -38,7 +38,7 @@ std::string fixed(double v, int digits);
 
 /// Frame i of an n-frame turn about +y at the framing distance, no
 /// elevation (common/turntable_camera.h): the bench's turntable.
-Camera turntableFrame(const BoundingSphere& sphere, float aspect, int i, int n);
+Camera turntableFrame(const WorldSphere& sphere, float aspect, int i, int n);
 
 /// The median frame and the median of each pass over frames, the passes in
 /// the order they first ran.

@@ -7,7 +7,7 @@
 
 namespace pbpr::app {
 
-Camera turntableCamera(const BoundingSphere& sphere, float aspect, const TurntableOrbit& orbit,
+Camera turntableCamera(const WorldSphere& sphere, float aspect, const TurntableOrbit& orbit,
                        float angleDegrees) {
   // a: the axis; u, w: the plane of the turn, u where the angle is 0.
   glm::vec3 a(0.0f, 1.0f, 0.0f), u(0.0f, 0.0f, 1.0f), w(1.0f, 0.0f, 0.0f);
@@ -27,7 +27,7 @@ Camera turntableCamera(const BoundingSphere& sphere, float aspect, const Turntab
   Camera c =
       Camera::framing(sphere.centre, sphere.radius, aspect, orbit.fovDegrees, -fromCentre, a);
   if (orbit.distance > 0.0f) {
-    c.eye = sphere.centre + fromCentre * orbit.distance;
+    c.eye = sphere.centre + glm::dvec3(fromCentre * orbit.distance);
     c.nearPlane = c.farPlane = 0.0f;
   }
   return c;

@@ -20,7 +20,7 @@ struct TurntableOrbit {
 /// the y axis (the default framing), along -y for x and along -x for z.
 /// With the framing distance the clip planes enclose the sphere; with an
 /// explicit one they are left to the renderer (0).
-Camera turntableCamera(const BoundingSphere& sphere, float aspect, const TurntableOrbit& orbit,
+Camera turntableCamera(const WorldSphere& sphere, float aspect, const TurntableOrbit& orbit,
                        float angleDegrees);
 
 /// Frame `frame` of a turn of `frames` frames, in degrees: 360 frame / frames.

@@ -15,12 +15,12 @@
 namespace pbpr::viewer {
 
 Camera orbitCamera(const Orbit& orbit, const Renderer& renderer, float aspect) {
-  const BoundingSphere& b = renderer.boundingSphere();
+  const WorldSphere b = renderer.boundingSphere();
   app::TurntableOrbit turn;
   turn.axis = 'y';
   turn.elevationDegrees = orbit.pitch;
-  Camera c = app::turntableCamera({b.centre + orbit.pan, b.radius}, aspect, turn, orbit.yaw);
-  c.eye = c.target + (c.eye - c.target) * orbit.zoom;
+  Camera c = app::turntableCamera({b.centre + glm::dvec3(orbit.pan), b.radius}, aspect, turn, orbit.yaw);
+  c.eye = c.target + (c.eye - c.target) * static_cast<double>(orbit.zoom);
   c.nearPlane = c.farPlane = 0.0f;
   return c;
 }
