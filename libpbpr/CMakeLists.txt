@@ -28,6 +28,7 @@ set(PBPR_SHADERS
   src/shaders/visibility.comp
   src/shaders/moments.comp
   src/shaders/bindings.h
+  src/shaders/hash.h
 )
 pbpr_embed_files(
   OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
@@ -59,6 +60,7 @@ add_library(pbpr SHARED
   src/camera.cpp
   src/point_cloud.cpp
   src/renderer.cpp
+  src/prepared_cloud.cpp
   src/context/context.cpp
   src/context/context_osmesa.cpp
   src/context/context_egl.cpp

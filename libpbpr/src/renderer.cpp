@@ -18,6 +18,7 @@
 #include "lod/point_lod.h"
 #include "painterly/anchors.h"
 #include "painterly/strokes.h"
+#include "prepared_cloud.h"
 #include "passes/cluster_buffer.h"
 #include "passes/frame_graph.h"
 #include "passes/gpu_point_cloud.h"
@@ -41,40 +42,6 @@ void PointsSettings::validate() const {
     throw UsageError("point size must be in (0, 256] pixels, got " +
                      std::to_string(pointSizePixels));
   }
-}
-
-// ---- the prepared cloud ------------------------------------------------------
-
-struct PreparedCloud::Impl {
-  PointCloud cloud;
-  PointLod lod;
-  StrokeAnchors anchors;
-};
-
-PreparedCloud::PreparedCloud(PointCloud&& cloud) : impl_(std::make_unique<Impl>()) {
-  cloud.validate();
-  if (cloud.samplingInterval <= 0.0 && cloud.size() >= 2) computeSamplingInterval(cloud);
-  // The anchors keep the input's order (a cloud's strokes do not depend on
-  // how the level of detail binned its points) up to kAnchorPoolPoints.
-  PointCloud pool;
-  if (cloud.size() <= kAnchorPoolPoints) {
-    pool.positions = cloud.positions;
-    pool.colors = cloud.colors;
-  }
-  impl_->cloud = std::move(cloud);
-  impl_->lod = buildPointLod(impl_->cloud);
-  if (impl_->cloud.size() > kAnchorPoolPoints)
-    pool = StrokeAnchors::poolFromLod(impl_->cloud, impl_->lod);
-  impl_->anchors = StrokeAnchors(std::move(pool));
-}
-PreparedCloud::~PreparedCloud() = default;
-PreparedCloud::PreparedCloud(PreparedCloud&&) noexcept = default;
-PreparedCloud& PreparedCloud::operator=(PreparedCloud&&) noexcept = default;
-std::size_t PreparedCloud::size() const {
-  return impl_ ? impl_->cloud.size() : 0;
-}
-const PointCloud& PreparedCloud::cloud() const {
-  return impl_->cloud;
 }
 
 // ---- the renderer's state ----------------------------------------------------
@@ -201,6 +168,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   ap.projection = projection;
   ap.gamma = gamma;
   ap.materialColor = settings.materialColor;
+  const PointInput pointInput{points, selection, ap};
 
   ResolveParams rp;
   rp.projection = projection;
@@ -230,9 +198,9 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   FrameGraph graph;
   graph.import(R::Points).import(R::Selection).output(R::Screen).output(R::Image);
   graph.add("visibility", {R::Points, R::Selection}, {R::NearestDepth},
-            [&] { accumulate.visibility(points, selection, ap, buf.depth); });
+            [&] { accumulate.visibility(pointInput, buf.depth); });
   graph.add("moments", {R::Points, R::Selection, R::NearestDepth}, {R::MomentSums},
-            [&] { accumulate.moments(points, selection, ap, buf.depth, buf.moments); });
+            [&] { accumulate.moments(pointInput, buf.depth, buf.moments); });
   graph.add("resolve", {R::NearestDepth, R::MomentSums}, {R::Resolved},
             [&] { resolvePass.execute(buf.depth, buf.moments, rp, buf.resolved); });
   graph.add("topology", {R::Resolved}, {R::Links},
@@ -465,7 +433,7 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   std::vector<glm::vec3> local;
   local.reserve(mesh.vertices.size());
   for (const glm::vec3& v : mesh.vertices) local.emplace_back(glm::dvec3(v) - s.origin);
-  ReferenceMeshParams params;
+  SurfaceParams params;
   params.view = camera.view();
   params.projection = camera.projection(aspect);
   params.background = settings.background;

@@ -33,41 +33,21 @@ constexpr std::pair<const char*, SizeUnit> kSizeUnits[] = {
     {"pixels", SizeUnit::Pixels}, {"samples", SizeUnit::Samples}, {"world", SizeUnit::World}};
 }  // namespace
 
-std::string_view toString(NormalMode m) {
-  return nameOf(m, kNormals);
-}
-std::string_view toString(SurfaceMode m) {
-  return nameOf(m, kSurfaces);
-}
-std::string_view toString(PointPath m) {
-  return nameOf(m, kPaths);
-}
-std::string_view toString(Aov a) {
-  return nameOf(a, kAovs);
-}
-NormalMode parseNormalMode(std::string_view s) {
-  return parseChoice(s, "normal mode", kNormals);
-}
+std::string_view toString(NormalMode m) { return nameOf(m, kNormals); }
+std::string_view toString(SurfaceMode m) { return nameOf(m, kSurfaces); }
+std::string_view toString(PointPath m) { return nameOf(m, kPaths); }
+std::string_view toString(Aov a) { return nameOf(a, kAovs); }
+NormalMode parseNormalMode(std::string_view s) { return parseChoice(s, "normal mode", kNormals); }
 SurfaceMode parseSurfaceMode(std::string_view s) {
   return parseChoice(s, "surface mode", kSurfaces);
 }
-PointPath parsePointPath(std::string_view s) {
-  return parseChoice(s, "point path", kPaths);
-}
-Aov parseAov(std::string_view s) {
-  return parseChoice(s, "AOV", kAovs);
-}
-std::string_view toString(StrokePlacement p) {
-  return nameOf(p, kPlacements);
-}
-std::string_view toString(SizeUnit u) {
-  return nameOf(u, kSizeUnits);
-}
+PointPath parsePointPath(std::string_view s) { return parseChoice(s, "point path", kPaths); }
+Aov parseAov(std::string_view s) { return parseChoice(s, "AOV", kAovs); }
+std::string_view toString(StrokePlacement p) { return nameOf(p, kPlacements); }
+std::string_view toString(SizeUnit u) { return nameOf(u, kSizeUnits); }
 StrokePlacement parseStrokePlacement(std::string_view s) {
   return parseChoice(s, "stroke placement", kPlacements);
 }
-SizeUnit parseSizeUnit(std::string_view s) {
-  return parseChoice(s, "size unit", kSizeUnits);
-}
+SizeUnit parseSizeUnit(std::string_view s) { return parseChoice(s, "size unit", kSizeUnits); }
 
 }  // namespace pbpr

@@ -13,22 +13,22 @@
 
 namespace pbpr {
 
+namespace shader {
+using uint = std::uint32_t;
+#include "shaders/hash.h"
+}  // namespace shader
+
 std::uint32_t strokeHash32(std::uint32_t x) {
-  x ^= x >> 16u;
-  x *= 0x7feb352du;
-  x ^= x >> 15u;
-  x *= 0x846ca68bu;
-  x ^= x >> 16u;
-  return x;
+  return shader::hash32(x);
 }
 
 std::uint32_t strokeHash(std::uint32_t id, std::uint32_t seed, std::uint32_t layer) {
-  return strokeHash32(id ^ strokeHash32(seed * 0x9e3779b9u + layer * 0x85ebca6bu));
+  return shader::strokeHash(id, seed, layer);
 }
 
 namespace {
 gl::ShaderSource strokeStage(GLenum stage, const char* file, bool pixels) {
-  gl::ShaderSource s{stage, file, {}, 330, {"stroke_common.glsl"}};
+  gl::ShaderSource s{stage, file, {}, 330, {"hash.h", "stroke_common.glsl"}};
   if (pixels) s.defines.emplace_back("PIXELS", "1");
   return s;
 }

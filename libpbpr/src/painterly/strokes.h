@@ -19,7 +19,7 @@
 
 namespace pbpr {
 
-/// lowbias32, identical to hash32() in stroke_common.glsl.
+/// hash32() and strokeHash() of shaders/hash.h, the text the stroke shaders include.
 std::uint32_t strokeHash32(std::uint32_t x);
 std::uint32_t strokeHash(std::uint32_t id, std::uint32_t seed, std::uint32_t layer);
 

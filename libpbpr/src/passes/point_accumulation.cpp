@@ -15,9 +15,8 @@ RasterPointAccumulation::RasterPointAccumulation()
       moments_({{GL_VERTEX_SHADER, "moments.vert"},
                 {GL_FRAGMENT_SHADER, "moments.frag", {}, 330, {"common.glsl"}}}) {}
 
-void RasterPointAccumulation::visibility(const GpuPointCloud& cloud,
-                                         const PointSelection& selection,
-                                         const AccumulationParams& params, NearestDepth& depth) {
+void RasterPointAccumulation::visibility(const PointInput& in, NearestDepth& depth) {
+  const AccumulationParams& params = in.params;
   // The nearest linear depth per buffer pixel, by the depth test.
   depth.target.bind();
   gl::clearColor(0, glm::vec4(0.0f));
@@ -28,9 +27,9 @@ void RasterPointAccumulation::visibility(const GpuPointCloud& cloud,
   visibility_.use();
   visibility_.set("uView", params.view);
   visibility_.set("uProjection", params.projection);
-  cloud.bind();
+  in.cloud.bind();
   covered_.begin();
-  gl::drawPointRanges(selection.first, selection.count);
+  gl::drawPointRanges(in.selection.first, in.selection.count);
   covered_.end();
   gl::apply(gl::PipelineState{});
   gl::unbindVertexArray();
@@ -38,9 +37,9 @@ void RasterPointAccumulation::visibility(const GpuPointCloud& cloud,
   PBPR_GL_CHECK("the visibility pass");
 }
 
-void RasterPointAccumulation::moments(const GpuPointCloud& cloud, const PointSelection& selection,
-                                      const AccumulationParams& params, const NearestDepth& depth,
+void RasterPointAccumulation::moments(const PointInput& in, const NearestDepth& depth,
                                       MomentSums& moments) {
+  const AccumulationParams& params = in.params;
   // Additive float blending of every point within gamma of the nearest.
   moments.targets.bind();
   for (std::size_t i = 0; i < kMomentTargets; ++i)
@@ -51,15 +50,15 @@ void RasterPointAccumulation::moments(const GpuPointCloud& cloud, const PointSel
   moments_.use();
   moments_.set("uView", params.view);
   moments_.set("uProjection", params.projection);
-  moments_.set("uHasColor", cloud.hasColor() ? 1 : 0);
+  moments_.set("uHasColor", in.cloud.hasColor() ? 1 : 0);
   moments_.set("uMaterial", params.materialColor);
   moments_.set("uGamma", params.gamma);
   moments_.set("uBufferSize", glm::vec2(moments.targets.width(), moments.targets.height()));
   moments_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
   gl::bindTexture(0, depth.target.color(0));
   moments_.set("uVisible", 0);
-  cloud.bind();
-  gl::drawPointRanges(selection.first, selection.count);
+  in.cloud.bind();
+  gl::drawPointRanges(in.selection.first, in.selection.count);
   gl::apply(gl::PipelineState{});
   gl::unbindVertexArray();
   moments.inStorage = false;
@@ -185,9 +184,8 @@ void ComputePointAccumulation::runOverWindows(const gl::Program& p, const GpuPoi
   gl::storageBarrier();
 }
 
-void ComputePointAccumulation::visibility(const GpuPointCloud& cloud,
-                                          const PointSelection& selection,
-                                          const AccumulationParams& params, NearestDepth& depth) {
+void ComputePointAccumulation::visibility(const PointInput& in, NearestDepth& depth) {
+  const AccumulationParams& params = in.params;
   const int w = depth.target.width();
   const int h = depth.target.height();
   const auto pixels = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
@@ -201,7 +199,7 @@ void ComputePointAccumulation::visibility(const GpuPointCloud& cloud,
   gl::bindStorage(slot(StorageSlot::MaxCount), depth.maxCount);
   gl::bindStorage(slot(StorageSlot::Covered), covered_);
 
-  windows_ = windowsFor(cloud, selection);
+  windows_ = windowsFor(in.cloud, in.selection);
   if (tables_.size() < windows_.size()) tables_.resize(windows_.size());
   for (std::size_t k = 0; k < windows_.size(); ++k) {
     tables_[k].setData(GL_SHADER_STORAGE_BUFFER, windows_[k].table.data(),
@@ -212,14 +210,14 @@ void ComputePointAccumulation::visibility(const GpuPointCloud& cloud,
   visibility_.set("uView", params.view);
   visibility_.set("uProjection", params.projection);
   visibility_.set("uBufferSize", glm::ivec2(w, h));
-  runOverWindows(visibility_, cloud);
+  runOverWindows(visibility_, in.cloud);
   depth.inStorage = true;
   PBPR_GL_CHECK("the compute visibility pass");
 }
 
-void ComputePointAccumulation::moments(const GpuPointCloud& cloud, const PointSelection&,
-                                       const AccumulationParams& params, const NearestDepth& depth,
+void ComputePointAccumulation::moments(const PointInput& in, const NearestDepth& depth,
                                        MomentSums& moments) {
+  const AccumulationParams& params = in.params;
   const int w = depth.target.width();
   const int h = depth.target.height();
   ensureStorage(moments.sums, momentBytes(w * h));
@@ -239,9 +237,9 @@ void ComputePointAccumulation::moments(const GpuPointCloud& cloud, const PointSe
   moments_.set("uGamma", params.gamma);
   moments_.set("uFootprintPerDepth", footprint);
   moments_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
-  moments_.set("uHasColor", cloud.hasColor() ? 1 : 0);
+  moments_.set("uHasColor", in.cloud.hasColor() ? 1 : 0);
   moments_.set("uMaterial", params.materialColor);
-  runOverWindows(moments_, cloud);
+  runOverWindows(moments_, in.cloud);
   moments.inStorage = true;
   PBPR_GL_CHECK("the compute moments pass");
 }

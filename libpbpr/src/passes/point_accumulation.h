@@ -20,18 +20,23 @@
 
 namespace pbpr {
 
+/// What both steps read: the points, the frame's selection of them, the
+/// camera and gamma.
+struct PointInput {
+  const GpuPointCloud& cloud;
+  const PointSelection& selection;
+  const AccumulationParams& params;
+};
+
 class PointAccumulation {
  public:
   virtual ~PointAccumulation() = default;
   /// Step 1: reads the points, writes `depth`.
-  virtual void visibility(const GpuPointCloud& cloud, const PointSelection& selection,
-                          const AccumulationParams& params, NearestDepth& depth) = 0;
+  virtual void visibility(const PointInput& in, NearestDepth& depth) = 0;
   /// Step 2: reads the points and `depth`, writes `moments`.
-  virtual void moments(const GpuPointCloud& cloud, const PointSelection& selection,
-                       const AccumulationParams& params, const NearestDepth& depth,
-                       MomentSums& moments) = 0;
-  /// How many times a frame submits the points.
-  virtual int pointDraws() const = 0;
+  virtual void moments(const PointInput& in, const NearestDepth& depth, MomentSums& moments) = 0;
+  /// How many times a frame submits the points: twice, once a step.
+  int pointDraws() const { return 2; }
   /// Whether the last visibility step reached any buffer pixel (waits for
   /// the GPU): the guard against a pass that silently drew nothing.
   virtual bool coveredAny() const = 0;
@@ -43,12 +48,8 @@ class PointAccumulation {
 class RasterPointAccumulation final : public PointAccumulation {
  public:
   RasterPointAccumulation();
-  void visibility(const GpuPointCloud& cloud, const PointSelection& selection,
-                  const AccumulationParams& params, NearestDepth& depth) override;
-  void moments(const GpuPointCloud& cloud, const PointSelection& selection,
-               const AccumulationParams& params, const NearestDepth& depth,
-               MomentSums& moments) override;
-  int pointDraws() const override { return 2; }
+  void visibility(const PointInput& in, NearestDepth& depth) override;
+  void moments(const PointInput& in, const NearestDepth& depth, MomentSums& moments) override;
   bool coveredAny() const override { return covered_.anyPassed(); }
 
  private:
@@ -62,12 +63,8 @@ class ComputePointAccumulation final : public PointAccumulation {
   /// Throws Error naming the limit when the context's limits leave no way
   /// to bind the points.
   ComputePointAccumulation();
-  void visibility(const GpuPointCloud& cloud, const PointSelection& selection,
-                  const AccumulationParams& params, NearestDepth& depth) override;
-  void moments(const GpuPointCloud& cloud, const PointSelection& selection,
-               const AccumulationParams& params, const NearestDepth& depth,
-               MomentSums& moments) override;
-  int pointDraws() const override { return 2; }
+  void visibility(const PointInput& in, NearestDepth& depth) override;
+  void moments(const PointInput& in, const NearestDepth& depth, MomentSums& moments) override;
   bool coveredAny() const override;
   int submissions() const override { return submissions_; }
   const gl::Limits& limits() const { return limits_; }

@@ -11,7 +11,7 @@ ReferenceMeshPass::ReferenceMeshPass()
 
 void ReferenceMeshPass::execute(const std::vector<glm::vec3>& vertices,
                                 const std::vector<glm::uvec3>& triangles,
-                                const ReferenceMeshParams& params, ScreenTargets& screen) const {
+                                const SurfaceParams& params, ScreenTargets& screen) const {
   gl::VertexArray vao;
   gl::Buffer positions;
   gl::Buffer indices;

@@ -31,20 +31,14 @@ enum class StorageSlot : GLuint {
 };
 
 enum class ResolvedTarget : std::size_t {
-  Position = PBPR_RESOLVED_POSITION,
-  Normal = PBPR_RESOLVED_NORMAL,
-  E1 = PBPR_RESOLVED_E1,
-  Color = PBPR_RESOLVED_COLOR,
-  Eigen = PBPR_RESOLVED_EIGEN,
+  Position = PBPR_RESOLVED_POSITION, Normal = PBPR_RESOLVED_NORMAL, E1 = PBPR_RESOLVED_E1,
+  Color = PBPR_RESOLVED_COLOR, Eigen = PBPR_RESOLVED_EIGEN,
 };
 inline constexpr std::size_t kResolvedTargets = 5;
 
 enum class ScreenTarget : std::size_t {
-  Color = PBPR_SCREEN_COLOR,
-  Normal = PBPR_SCREEN_NORMAL,
-  Depth = PBPR_SCREEN_DEPTH,
-  E1 = PBPR_SCREEN_E1,
-  Count = PBPR_SCREEN_COUNT,
+  Color = PBPR_SCREEN_COLOR, Normal = PBPR_SCREEN_NORMAL, Depth = PBPR_SCREEN_DEPTH,
+  E1 = PBPR_SCREEN_E1, Count = PBPR_SCREEN_COUNT,
 };
 inline constexpr std::size_t kScreenTargets = 5;
 

@@ -1,16 +1,7 @@
-// Shared by the stroke stages: hashing (the same function as the C++ side's
-// anchor order, painterly/strokes.cpp) and the outputs of the vertex stage.
+// Shared by the stroke stages: random numbers from the hashes of hash.h
+// (the same text as the C++ side's anchor order) and the outputs of the
+// vertex stage.
 
-// lowbias32 (Chris Wellons): a well-mixed 32-bit integer hash.
-uint hash32(uint x) {
-  x ^= x >> 16u;
-  x *= 0x7feb352du;
-  x ^= x >> 15u;
-  x *= 0x846ca68bu;
-  x ^= x >> 16u;
-  return x;
-}
-uint strokeHash(uint id, uint seed, uint layer) { return hash32(id ^ hash32(seed * 0x9e3779b9u + layer * 0x85ebca6bu)); }
 float unitRandom(uint h) { return float(h >> 8u) / 16777216.0; }  // [0, 1)
 
 vec3 rgbToHsv(vec3 c) {

@@ -1,0 +1,36 @@
+// PreparedCloud: the CPU work of Renderer::setPointCloud, on any thread:
+// validation, the sampling interval, the level of detail and the anchors.
+
+#include "prepared_cloud.h"
+
+#include <pbpr/denoise.h>
+
+namespace pbpr {
+
+PreparedCloud::PreparedCloud(PointCloud&& cloud) : impl_(std::make_unique<Impl>()) {
+  cloud.validate();
+  if (cloud.samplingInterval <= 0.0 && cloud.size() >= 2) computeSamplingInterval(cloud);
+  // The anchors keep the input's order (a cloud's strokes do not depend on
+  // how the level of detail binned its points) up to kAnchorPoolPoints.
+  PointCloud pool;
+  if (cloud.size() <= kAnchorPoolPoints) {
+    pool.positions = cloud.positions;
+    pool.colors = cloud.colors;
+  }
+  impl_->cloud = std::move(cloud);
+  impl_->lod = buildPointLod(impl_->cloud);
+  if (impl_->cloud.size() > kAnchorPoolPoints)
+    pool = StrokeAnchors::poolFromLod(impl_->cloud, impl_->lod);
+  impl_->anchors = StrokeAnchors(std::move(pool));
+}
+PreparedCloud::~PreparedCloud() = default;
+PreparedCloud::PreparedCloud(PreparedCloud&&) noexcept = default;
+PreparedCloud& PreparedCloud::operator=(PreparedCloud&&) noexcept = default;
+std::size_t PreparedCloud::size() const {
+  return impl_ ? impl_->cloud.size() : 0;
+}
+const PointCloud& PreparedCloud::cloud() const {
+  return impl_->cloud;
+}
+
+}  // namespace pbpr
