@@ -478,7 +478,10 @@ TEST_F(Eibpr, CamerasAreInWorldCoordinatesFarFromTheOrigin) {
   Camera sideFar = side;
   sideFar.eye += far.origin;
   sideFar.target += far.origin;
-  const cv::Mat sideAtFar = renderer->render(sideFar, s).color;
+  const Frame sideFrame = renderer->render(sideFar, s);
+  const cv::Mat sideAtFar = sideFrame.color;
+  EXPECT_EQ(sideFrame.stats.gpuBytes, renderer->gpuBytes());
+  EXPECT_GT(sideFrame.stats.gpuBytes, far.size() * 12);
   EXPECT_GT(cv::countNonZero(cv::Mat(atZero != 255).reshape(1)), 1000);
   EXPECT_LE(cv::norm(atZero, atFar, cv::NORM_INF), 2.0);
   EXPECT_LE(cv::norm(sideAtZero, sideAtFar, cv::NORM_INF), 2.0);

@@ -181,7 +181,7 @@ TEST_F(Painterly, GoldenPerStyle) {
     Style style = loadStyle(name);
     style.eibpr.width = style.eibpr.height = 256;
     const Camera c = renderer->defaultCamera(1.0f);
-    const cv::Mat img = renderer->renderPainterly(c, style.eibpr, style.painterly).color;
+    const cv::Mat img = renderer->renderPainterly(c, style).color;  // the Style overload
     cv::imwrite(test::outputDir() + "/painterly_style_" + name + ".png", img);
     EXPECT_IMAGE_MATCHES(img, "painterly_style_" + name, kPaintingTolerance);
   }

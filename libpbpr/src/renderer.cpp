@@ -109,6 +109,7 @@ struct Renderer::Impl {
   void guardAgainstBlank(const PointAccumulation& points, const PointSelection& selection,
                          const glm::mat4& viewProjection, PointPath path) const;
   cv::Mat readAov(Aov aov) const;
+  std::size_t gpuBytes() const;
 };
 
 PointAccumulation& Renderer::Impl::accumulation(PointPath path, FrameStats& stats) {
@@ -264,6 +265,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   stats.pointDraws += accumulate.pointDraws();
   stats.pointSubmissions = accumulate.submissions();
   guardAgainstBlank(accumulate, selection, projection * view, stats.pointPath);
+  stats.gpuBytes = gpuBytes();
   stats.totalMs = msBetween(start, Clock::now());
   return frame;
 }
@@ -319,6 +321,23 @@ cv::Mat Renderer::Impl::readAov(Aov aov) const {
     }
   }
   throw Error("readAov: unknown AOV");
+}
+
+std::size_t Renderer::Impl::gpuBytes() const {
+  const Impl& s = *this;
+  std::size_t b = 0;
+  if (s.cloud) b += s.cloud->gpuBytes();
+  b += s.anchors.gpuBytes();
+  // The buffer's and the screen's targets: their formats' bytes a pixel.
+  if (s.buffer)
+    b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (4 + 4 + 64 + 80 + 4);
+  if (s.buffer && s.computePoints)
+    b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (12 + 52);
+  if (s.screen)
+    b += static_cast<std::size_t>(s.screen->width()) * s.screen->height() *
+         (4 + 8 + 4 + 8 + 4 + 4);
+  if (s.canvas) b += static_cast<std::size_t>(s.canvas.width()) * s.canvas.height() * 4;
+  return b;
 }
 
 // ---- the public interface ----------------------------------------------------
@@ -403,20 +422,7 @@ Frame Renderer::renderPainterly(const Camera& camera, const Style& style) {
 }
 
 std::size_t Renderer::gpuBytes() const {
-  const Impl& s = *impl_;
-  std::size_t b = 0;
-  if (s.cloud) b += s.cloud->gpuBytes();
-  b += s.anchors.gpuBytes();
-  // The buffer's and the screen's targets: their formats' bytes a pixel.
-  if (s.buffer)
-    b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (4 + 4 + 64 + 80 + 4);
-  if (s.buffer && s.computePoints)
-    b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (12 + 52);
-  if (s.screen)
-    b += static_cast<std::size_t>(s.screen->width()) * s.screen->height() *
-         (4 + 8 + 4 + 8 + 4 + 4);
-  if (s.canvas) b += static_cast<std::size_t>(s.canvas.width()) * s.canvas.height() * 4;
-  return b;
+  return impl_->gpuBytes();
 }
 
 Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
