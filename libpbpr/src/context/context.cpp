@@ -156,4 +156,12 @@ std::unique_ptr<Context> createContext(const ContextOptions& options) {
                      std::string(toString(options.backend)) + "); tried:" + failures);
 }
 
+// The GL core's switch (gl/check.h), offered with the contexts it checks.
+void setGlErrorChecks(bool enabled) {
+  gl::gChecksEnabled.store(enabled);
+}
+bool glErrorChecks() {
+  return gl::gChecksEnabled.load();
+}
+
 }  // namespace pbpr

@@ -1,7 +1,6 @@
 #include "gl/check.h"
 
 #include <pbpr/error.h>
-#include <pbpr/context.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -64,12 +63,3 @@ void enableDebugOutput() {
 }
 
 }  // namespace pbpr::gl
-
-namespace pbpr {
-void setGlErrorChecks(bool enabled) {
-  gl::gChecksEnabled.store(enabled);
-}
-bool glErrorChecks() {
-  return gl::gChecksEnabled.load();
-}
-}  // namespace pbpr
