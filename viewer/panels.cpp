@@ -77,9 +77,10 @@ void passOnePanel(EibprSettings& e) {
   tooltip("Sampling intervals per buffer pixel when s is automatic");
   ImGui::SliderFloat("gamma factor", &e.gammaFactor, 0.5f, 12.0f, "%.2f");
   tooltip("Depth threshold gamma in sampling intervals (the paper: 1 to 3)");
-  ImGui::SliderInt("k", &e.neighbourhood, 1, 7);
-  if (e.neighbourhood % 2 == 0) e.neighbourhood += 1;
-  tooltip("PCA neighbourhood k x k (odd); 1 is the paper's cluster");
+  ImGui::SliderInt("k", &e.neighbourhood, 0, 7);
+  if (e.neighbourhood > 0 && e.neighbourhood % 2 == 0) e.neighbourhood += 1;
+  tooltip("PCA neighbourhood k x k (odd); 0 chooses it per pixel from the data; 1 is the "
+          "paper's cluster");
   ImGui::SliderFloat("tau", &e.edgeTau, 0.0f, 1.0f, "%.2f");
   tooltip("Edges, where |n.v| < tau, get splats behind the mesh");
   ImGui::SliderFloat("splat scale", &e.splatScale, 0.25f, 3.0f, "%.2f");

@@ -26,9 +26,13 @@ void EibprSettings::validate() const {
     throw UsageError("gamma factor must be in (0, 10000] sampling intervals, got " +
                      std::to_string(gammaFactor));
   }
-  if (neighbourhood < 1 || neighbourhood > 7 || neighbourhood % 2 == 0) {
-    throw UsageError("the PCA neighbourhood k must be 1, 3, 5 or 7, got " +
+  if (neighbourhood < 0 || neighbourhood > 7 || (neighbourhood > 0 && neighbourhood % 2 == 0)) {
+    throw UsageError("the PCA neighbourhood k must be 0 (adaptive), 1, 3, 5 or 7, got " +
                      std::to_string(neighbourhood));
+  }
+  if (!finite(neighbourhoodPoints) || neighbourhoodPoints < 3.0f || neighbourhoodPoints > 10000.0f) {
+    throw UsageError("the adaptive neighbourhood's points must be in [3, 10000], got " +
+                     std::to_string(neighbourhoodPoints));
   }
   if (!finite(lodPointsPerPixel) || lodPointsPerPixel > 1e6f) {
     throw UsageError("LOD points per pixel must be at most 1000000 (<= 0: every point), got " +

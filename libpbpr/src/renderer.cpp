@@ -175,6 +175,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   rp.projection = projection;
   rp.gamma = gamma;
   rp.neighbourhood = settings.neighbourhood;
+  rp.neighbourhoodPoints = settings.neighbourhoodPoints;
   rp.normals = settings.normals;
   rp.hasColor = points.hasColor();
   rp.materialColor = settings.materialColor;

@@ -50,7 +50,11 @@ struct EibprSettings {
   /// Depth threshold gamma, world units. <= 0: gammaFactor x sampling interval.
   float gamma = 0.0f;
   float gammaFactor = 3.0f;
-  int neighbourhood = 3;  ///< k of the k x k PCA neighbourhood (odd, 1..7)
+  /// k of a fixed k x k PCA neighbourhood (odd, 1..7); 0: chosen per
+  /// pixel from the data, growing until the fit holds neighbourhoodPoints
+  /// points (at most 7 x 7).
+  int neighbourhood = 0;
+  float neighbourhoodPoints = 40.0f;  ///< the adaptive neighbourhood's points per fit
   float edgeTau = 0.3f;   ///< |n.v| below this is an "edge": splats there
   float splatScale =
       1.25f;  ///< splat radius in buffer-pixel footprints (x 0.75: through the corners at 1)

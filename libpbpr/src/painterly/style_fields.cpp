@@ -258,6 +258,7 @@ const std::vector<Field>& fields() {
     eib("gamma", &E::gamma, Codec<float>{});
     eib("gamma_factor", &E::gammaFactor, Codec<float>{});
     eib("neighbourhood", &E::neighbourhood, Codec<int>{});
+    eib("neighbourhood_points", &E::neighbourhoodPoints, Codec<float>{});
     eib("edge_tau", &E::edgeTau, Codec<float>{});
     eib("splat_scale", &E::splatScale, Codec<float>{});
     eib("normals", &E::normals, EnumCodec<NormalMode, parseNormalMode>{});

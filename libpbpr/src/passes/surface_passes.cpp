@@ -59,7 +59,10 @@ void PcaResolvePass::execute(const NearestDepth& depth, const MomentSums& moment
   program.set("uGamma", params.gamma);
   program.set("uBufferSize", size);
   program.set("uProjScale", projScale(params.projection));
-  program.set("uRadius", (params.neighbourhood - 1) / 2);
+  const bool adaptive = params.neighbourhood <= 0;
+  program.set("uRadius", adaptive ? 0 : (params.neighbourhood - 1) / 2);
+  program.set("uTargetPoints", adaptive ? params.neighbourhoodPoints : 0.0f);
+  program.set("uMaxRadius", 3);  // up to 7 x 7
   program.set("uNormalMode", params.normals == NormalMode::Average ? 1 : 0);
   gl::bind(empty_);
   gl::drawArrays(GL_TRIANGLES, 0, 3);

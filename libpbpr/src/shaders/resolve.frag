@@ -20,7 +20,9 @@ uniform sampler2D uM3;
 uniform float uGamma;
 uniform vec2 uBufferSize;
 uniform vec2 uProjScale;
-uniform int uRadius;      // (k - 1) / 2
+uniform int uRadius;      // (k - 1) / 2 of a fixed k; 0 with a target below
+uniform float uTargetPoints;  // > 0: grow the neighbourhood per pixel to this many points
+uniform int uMaxRadius;       // the largest ring the growth may reach
 uniform int uNormalMode;  // 0 PCA, 1 average (differences of neighbouring positions)
 
 const float kMinSupport = 3.0;  // points a cluster needs to be a surface
@@ -144,6 +146,41 @@ bool centroidAt(ivec2 p, float referenceDepth, out vec3 result) {
   return true;
 }
 
+// Adds the moments of ring r around c (the pixels at Chebyshev distance r;
+// r = 0 is c itself) that lie within gamma of `depth`, shifted to the
+// reference point `refc` and weighted by w. Returns the ring's points.
+// With a plane (a unit normal and a point on it; plane.w > 0), a pixel
+// joins when its visible point lies within gamma of that plane instead of
+// within gamma in depth: a ring far from c on a slanted surface keeps all
+// of that surface, not a strip at c's depth, and no other surface.
+float addRing(ivec2 c, int r, float w, float depth, vec3 refc, vec4 plane, vec3 onPlane,
+              inout float n, inout vec3 s1, inout mat3 s2, inout vec3 colour) {
+  float ringPoints = 0.0;
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      if (max(abs(dx), abs(dy)) != r) continue;
+      ivec2 p = c + ivec2(dx, dy);
+      float d = visibleAt(p);
+      if (d <= 0.0) continue;
+      vec3 q = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uProjScale);
+      if (plane.w > 0.0 ? abs(dot(q - onPlane, plane.xyz)) > uGamma : abs(d - depth) > uGamma)
+        continue;
+      if (countAt(p) <= 0.0) continue;
+      vec4 m0, m1, m2, m3;
+      momentsAt(p, d, m0, m1, m2, m3);
+      vec3 delta = q - refc;
+      vec3 S1 = m0.xyz;
+      mat3 S2 = mat3(m1.x, m1.w, m2.x, m1.w, m1.y, m2.y, m2.x, m2.y, m1.z);
+      s1 += w * (S1 + m0.w * delta);
+      s2 += w * (S2 + outerProduct(S1, delta) + outerProduct(delta, S1) + m0.w * outerProduct(delta, delta));
+      n += w * m0.w;
+      colour += w * vec3(m2.z, m2.w, m3.x);
+      ringPoints += m0.w;
+    }
+  }
+  return ringPoints;
+}
+
 // Sums the moments of the (2 radius + 1)^2 neighbourhood within gamma of
 // `depth`, shifted to the reference point `refc`.
 float gather(ivec2 c, float depth, vec3 refc, int radius, out vec3 s1, out mat3 s2, out vec3 colour) {
@@ -151,24 +188,62 @@ float gather(ivec2 c, float depth, vec3 refc, int radius, out vec3 s1, out mat3 
   s1 = vec3(0.0);
   s2 = mat3(0.0);
   colour = vec3(0.0);
-  for (int dy = -radius; dy <= radius; ++dy) {
-    for (int dx = -radius; dx <= radius; ++dx) {
-      ivec2 p = c + ivec2(dx, dy);
-      float d = visibleAt(p);
-      if (d <= 0.0 || abs(d - depth) > uGamma) continue;
-      if (countAt(p) <= 0.0) continue;
-      vec4 m0, m1, m2, m3;
-      momentsAt(p, d, m0, m1, m2, m3);
-      vec3 delta = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uProjScale) - refc;
-      vec3 S1 = m0.xyz;
-      mat3 S2 = mat3(m1.x, m1.w, m2.x, m1.w, m1.y, m2.y, m2.x, m2.y, m1.z);
-      s1 += S1 + m0.w * delta;
-      s2 += S2 + outerProduct(S1, delta) + outerProduct(delta, S1) + m0.w * outerProduct(delta, delta);
-      n += m0.w;
-      colour += vec3(m2.z, m2.w, m3.x);
-    }
+  for (int r = 0; r <= radius; ++r)
+    addRing(c, r, 1.0, depth, refc, vec4(0.0), vec3(0.0), n, s1, s2, colour);
+  return n;
+}
+
+// The neighbourhood the data asks for: the 3 x 3 block, then further rings
+// around c until the fit holds uTargetPoints points (or ring uMaxRadius),
+// the last ring weighted by the share of it that is needed, so the support
+// grows smoothly. Where the
+// points are dense (a scanner's lines) one ring suffices and detail stays
+// sharp; where they are sparse (random samples) the fit reaches further.
+// Depth within gamma keeps it on one surface either way.
+float gatherAdaptive(ivec2 c, float depth, vec3 refc, out vec3 s1, out mat3 s2, out vec3 colour) {
+  float n = 0.0;
+  s1 = vec3(0.0);
+  s2 = mat3(0.0);
+  colour = vec3(0.0);
+  // At least the 3 x 3 block: one pixel's points can lie on one scan line,
+  // which fixes no plane.
+  addRing(c, 0, 1.0, depth, refc, vec4(0.0), vec3(0.0), n, s1, s2, colour);
+  addRing(c, 1, 1.0, depth, refc, vec4(0.0), vec3(0.0), n, s1, s2, colour);
+  if (n >= uTargetPoints || n < 3.0) return n;
+  // The block's plane decides which pixels further out belong to it.
+  vec3 mean = s1 / n;
+  mat3 cov = s2 / n - outerProduct(mean, mean);
+  float trace = cov[0][0] + cov[1][1] + cov[2][2];
+  if (!(trace > 0.0) || isinf(trace)) return n;
+  vec3 values;
+  mat3 vectors;
+  eigenSymmetric(cov / trace, values, vectors);
+  if (!(values.y > 1e-5 * values.z)) return n;  // a line: no plane to grow along
+  // A block much longer than wide (anisotropic scan lines) fixes its plane
+  // poorly: then rings join by depth, as a fixed k does.
+  vec4 plane = vec4(normalize(vectors[0]), values.y > 0.1 * values.z ? 1.0 : 0.0);
+  vec3 onPlane = refc + mean;
+  for (int r = 2; r <= uMaxRadius && n < uTargetPoints; ++r) {
+    // The ring's points at weight 1 first, to learn how many it has.
+    float n1 = 0.0;
+    vec3 r1 = vec3(0.0);
+    mat3 r2 = mat3(0.0);
+    vec3 rc = vec3(0.0);
+    float ring = addRing(c, r, 1.0, depth, refc, plane, onPlane, n1, r1, r2, rc);
+    if (ring <= 0.0) continue;
+    float w = clamp((uTargetPoints - n) / ring, 0.0, 1.0);
+    n += w * n1;
+    s1 += w * r1;
+    s2 += w * r2;
+    colour += w * rc;
   }
   return n;
+}
+
+float gatherAround(ivec2 c, float depth, vec3 refc, int minRadius, out vec3 s1, out mat3 s2,
+                   out vec3 colour) {
+  if (uTargetPoints > 0.0 && minRadius == 0) return gatherAdaptive(c, depth, refc, s1, s2, colour);
+  return gather(c, depth, refc, max(uRadius, minRadius), s1, s2, colour);
 }
 
 void writeEmpty() {
@@ -205,7 +280,7 @@ void main() {
   vec3 s1;
   mat3 s2;
   vec3 colour;
-  float n = own ? gather(c, dc, refc, uRadius, s1, s2, colour) : 0.0;
+  float n = own ? gatherAround(c, dc, refc, 0, s1, s2, colour) : 0.0;
   // Fewer than 3 points around the visible one: a stray point (a scanner
   // outlier in front of the surface, or noise in empty space), not a
   // surface. Treat the pixel as a hole, which the neighbourhood may fill.
@@ -217,7 +292,8 @@ void main() {
       return;
     }
     refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uProjScale);
-    n = gather(c, dc, refc, max(uRadius, 1), s1, s2, colour);
+    n = uTargetPoints > 0.0 ? gatherAdaptive(c, dc, refc, s1, s2, colour)
+                            : gather(c, dc, refc, max(uRadius, 1), s1, s2, colour);
     if (n < kMinSupport) {
       writeEmpty();
       return;
