@@ -198,9 +198,9 @@ TEST_F(Neighbourhood, SpheresSampledFourWays) {
     renderer->setPointCloud(sampledSphere(sampling));
     for (int k : {0, 3, 7}) {
       EibprSettings s;
-      if (k > 0) s.neighbourhood = k;
+      s.neighbourhood = k;  // 0: adaptive
       const Errors e = sphereError(*renderer, s);
-      std::cout << "support " << medianSupport(*renderer) << "; " << name(sampling) << " k " << (k == 0 ? std::string("default") : std::to_string(k))
+      std::cout << "support " << medianSupport(*renderer) << "; " << name(sampling) << " k " << (k == 0 ? std::string("adaptive") : std::to_string(k))
                 << ": median " << e.median << " p95 " << e.p95 << " (" << e.pixels << " px)\n";
     }
   }
@@ -215,7 +215,7 @@ TEST_F(Neighbourhood, BunnyAgainstItsReconstruction) {
   const TriangleMesh zipper = loadMesh(mesh);
   for (int k : {0, 3}) {
     EibprSettings s;
-    if (k > 0) s.neighbourhood = k;
+    s.neighbourhood = k;  // 0: adaptive
     double support = 0.0;
     const Errors e = bunnyError(*renderer, zipper, s, &support);
     if (k == 0) {
@@ -226,7 +226,7 @@ TEST_F(Neighbourhood, BunnyAgainstItsReconstruction) {
       EXPECT_GE(support, 40.0);
     }
     std::cout << "support " << support << "; bunny k "
-              << (k == 0 ? std::string("default") : std::to_string(k)) << ": median " << e.median
+              << (k == 0 ? std::string("adaptive") : std::to_string(k)) << ": median " << e.median
               << " p95 " << e.p95 << " (" << e.pixels << " px)\n";
   }
 }

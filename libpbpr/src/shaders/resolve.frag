@@ -182,14 +182,29 @@ float addRing(ivec2 c, int r, float w, float depth, vec3 refc, vec4 plane, vec3 
 }
 
 // Sums the moments of the (2 radius + 1)^2 neighbourhood within gamma of
-// `depth`, shifted to the reference point `refc`.
+// `depth`, shifted to the reference point `refc` (a fixed k).
 float gather(ivec2 c, float depth, vec3 refc, int radius, out vec3 s1, out mat3 s2, out vec3 colour) {
   float n = 0.0;
   s1 = vec3(0.0);
   s2 = mat3(0.0);
   colour = vec3(0.0);
-  for (int r = 0; r <= radius; ++r)
-    addRing(c, r, 1.0, depth, refc, vec4(0.0), vec3(0.0), n, s1, s2, colour);
+  for (int dy = -radius; dy <= radius; ++dy) {
+    for (int dx = -radius; dx <= radius; ++dx) {
+      ivec2 p = c + ivec2(dx, dy);
+      float d = visibleAt(p);
+      if (d <= 0.0 || abs(d - depth) > uGamma) continue;
+      if (countAt(p) <= 0.0) continue;
+      vec4 m0, m1, m2, m3;
+      momentsAt(p, d, m0, m1, m2, m3);
+      vec3 delta = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uProjScale) - refc;
+      vec3 S1 = m0.xyz;
+      mat3 S2 = mat3(m1.x, m1.w, m2.x, m1.w, m1.y, m2.y, m2.x, m2.y, m1.z);
+      s1 += S1 + m0.w * delta;
+      s2 += S2 + outerProduct(S1, delta) + outerProduct(delta, S1) + m0.w * outerProduct(delta, delta);
+      n += m0.w;
+      colour += vec3(m2.z, m2.w, m3.x);
+    }
+  }
   return n;
 }
 
@@ -201,14 +216,9 @@ float gather(ivec2 c, float depth, vec3 refc, int radius, out vec3 s1, out mat3 
 // sharp; where they are sparse (random samples) the fit reaches further.
 // Depth within gamma keeps it on one surface either way.
 float gatherAdaptive(ivec2 c, float depth, vec3 refc, out vec3 s1, out mat3 s2, out vec3 colour) {
-  float n = 0.0;
-  s1 = vec3(0.0);
-  s2 = mat3(0.0);
-  colour = vec3(0.0);
   // At least the 3 x 3 block: one pixel's points can lie on one scan line,
   // which fixes no plane.
-  addRing(c, 0, 1.0, depth, refc, vec4(0.0), vec3(0.0), n, s1, s2, colour);
-  addRing(c, 1, 1.0, depth, refc, vec4(0.0), vec3(0.0), n, s1, s2, colour);
+  float n = gather(c, depth, refc, 1, s1, s2, colour);
   if (n >= uTargetPoints || n < 3.0) return n;
   // The block's plane decides which pixels further out belong to it.
   vec3 mean = s1 / n;
