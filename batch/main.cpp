@@ -250,7 +250,7 @@ int main(int argc, char** argv) {
   renderCmd->add_option("-o,--output", render.output, "Output image (.png)")->required();
   renderCmd
       ->add_option("--eye", render.eye,
-                   "Camera position x,y,z (default: frames the bounding sphere)")
+                   "Camera position x,y,z (default: frames the cloud's framing sphere)")
       ->check(pbpr::cli::vec3Validator());
   renderCmd
       ->add_option("--target", render.target, "Point looked at x,y,z (default: the bounds' centre)")

@@ -33,11 +33,11 @@ void checkAovExtension(Aov aov, const std::string& path) {
   }
 }
 
-// The camera: framing the bounding sphere, unless --eye/--target/--up or the
-// style place it.
+// The camera: framing the cloud's dense part (Renderer::framingSphere),
+// unless --eye/--target/--up or the style place it.
 Camera placeCamera(const RenderArgs& args, const Style& style, const Renderer& renderer) {
   const float aspect = static_cast<float>(args.width) / static_cast<float>(args.height);
-  const WorldSphere sphere = renderer.boundingSphere();
+  const WorldSphere sphere = renderer.framingSphere();
   Camera camera = Camera::framing(sphere.centre, sphere.radius, aspect, args.fov);
   if (!args.eye.empty() || !args.target.empty() || !args.up.empty()) {
     // Explicit placement overrides the framing; clip planes follow it.

@@ -385,7 +385,7 @@ int runTurntable(RenderArgs args, const TurntableArgs& t) {
     }
     if (!complete) {
       const auto f0 = app::Clock::now();
-      const Camera camera = app::turntableCamera(renderer.boundingSphere(), aspect, plan.orbit,
+      const Camera camera = app::turntableCamera(renderer.framingSphere(), aspect, plan.orbit,
                                                  app::turntableAngle(f, t.frames));
       const Frame frame = args.effect == "painterly"
                               ? renderer.renderPainterly(camera, args.eibpr, plan.style.painterly)

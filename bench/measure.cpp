@@ -51,7 +51,7 @@ std::optional<Row> measureRow(Renderer& renderer, const Model& model, std::size_
   settings.validate();
   const int frames = args.frame.frames;
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-  const WorldSphere sphere = renderer.boundingSphere();
+  const WorldSphere sphere = renderer.framingSphere();
   const std::string label = model.name + (spec.painterly ? " painterly " : " ") +
                             std::string(toString(spec.surface)) + " " +
                             std::string(toString(spec.path));
@@ -107,7 +107,7 @@ Coherence measureCoherence(Renderer& renderer, const Model& model, const Args& a
   c.frames = args.coherenceFrames;
   const EibprSettings& e = args.frame.eibpr;
   const float aspect = static_cast<float>(e.width) / static_cast<float>(e.height);
-  const WorldSphere sphere = renderer.boundingSphere();
+  const WorldSphere sphere = renderer.framingSphere();
   std::cerr << kProgram << ": " << model.name << ": coherence over " << c.frames << " frames\n";
   for (StrokePlacement placement : {StrokePlacement::Anchored, StrokePlacement::Pixels}) {
     PainterlySettings p;

@@ -153,7 +153,7 @@ int childMain(const ChildArgs& args, const FrameSettings& fs) {
   e.validate();
   const PainterlySettings painterly;
   const float aspect = static_cast<float>(e.width) / static_cast<float>(e.height);
-  const WorldSphere sphere = renderer.boundingSphere();
+  const WorldSphere sphere = renderer.framingSphere();
 
   const auto skip = [&](const std::string& why) {
     r.skipped = true;

@@ -1,6 +1,6 @@
 #pragma once
-// The turntable camera: a camera circling a cloud's bounding sphere about an
-// axis through its centre. pbpr-batch turntable renders its frames, the
+// The turntable camera: a camera circling a cloud's framing sphere
+// (Renderer::framingSphere) about an axis through its centre. pbpr-batch turntable renders its frames, the
 // bench times them, the viewer's orbit is one with the mouse for the angle.
 
 #include <pbpr/camera.h>

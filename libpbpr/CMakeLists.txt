@@ -58,6 +58,7 @@ add_library(pbpr SHARED
   src/version.cpp
   src/display.cpp
   src/camera.cpp
+  src/framing.cpp
   src/point_cloud.cpp
   src/renderer.cpp
   src/prepared_cloud.cpp

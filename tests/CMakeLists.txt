@@ -7,7 +7,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs quality)
 add_library(pbpr_test_support STATIC
   support/image_compare.cpp
   support/run_process.cpp
-  support/sparse_cloud.cpp)
+  support/sparse_cloud.cpp
+  support/stray_cloud.cpp)
 target_include_directories(pbpr_test_support PUBLIC support)
 target_link_libraries(pbpr_test_support PUBLIC pbpr::pbpr GTest::gtest opencv_imgcodecs opencv_imgproc
                                                opencv_quality)

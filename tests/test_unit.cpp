@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "image_compare.h"
+#include "stray_cloud.h"
 
 using namespace pbpr;
 namespace fs = std::filesystem;
@@ -98,6 +99,43 @@ TEST(Builtin, SphereIsOnTheUnitSphereWithColour) {
   const BoundingSphere b = s.boundingSphere();
   EXPECT_NEAR(b.radius, 1.0f, 1e-3f);
   EXPECT_NO_THROW(s.validate());
+}
+
+TEST(Framing, StrayClustersNeitherShiftNorShrinkTheFramingSphere) {
+  // A sphere of radius 1 at 0 and 48 strays in two clusters 4 and 5 radii
+  // to its -x side: the bounding sphere reaches over them (centre near
+  // x = -2, radius above 3), the framing sphere stays on the object.
+  const PointCloud c = test::sphereWithStrays();
+  const BoundingSphere all = c.boundingSphere();
+  const BoundingSphere f = c.framingSphere();
+  EXPECT_GT(all.radius, 2.5f);
+  // Measured: centre 0.000, radius 1.000 (every object point is in the dense
+  // part, so its sphere is the object's own). 2% leaves room for a sample.
+  EXPECT_LT(glm::length(f.centre), 0.02f) << f.centre.x << " " << f.centre.y << " " << f.centre.z;
+  EXPECT_NEAR(f.radius, 1.0f, 0.02f);
+  // Strays near the object (1.2 radii) are part of it: nothing to leave out.
+  test::StrayCloudOptions near;
+  near.strayDistance = 1.2f;
+  const PointCloud n = test::sphereWithStrays(near);
+  EXPECT_EQ(n.framingSphere().radius, n.boundingSphere().radius);
+}
+
+TEST(Framing, CleanCloudsAreFramedByTheirBoundingSphere) {
+  // Exactly: the images framed by the bounding sphere (the goldens) stay.
+  DenseSurfaceOptions dense;
+  dense.points = 300000;
+  for (const PointCloud& c : {makeSphere(), test::sphereWithStrays({}, false),
+                              makeScannedScene(), makeDenseSurface(dense)}) {
+    const BoundingSphere all = c.boundingSphere();
+    const BoundingSphere f = c.framingSphere();
+    EXPECT_EQ(f.centre, all.centre) << c.name;
+    EXPECT_EQ(f.radius, all.radius) << c.name;
+  }
+  const std::string data = test::dataDir();
+  if (data.empty()) return;
+  const PointCloud bunny = loadInputs({(fs::path(data) / "bunny_scans/bun.conf").string()});
+  EXPECT_EQ(bunny.framingSphere().centre, bunny.boundingSphere().centre);
+  EXPECT_EQ(bunny.framingSphere().radius, bunny.boundingSphere().radius);
 }
 
 TEST(Builtin, UnknownNameIsAUsageErrorListingTheNames) {

@@ -15,7 +15,7 @@
 namespace pbpr::viewer {
 
 Camera orbitCamera(const Orbit& orbit, const Renderer& renderer, float aspect) {
-  const WorldSphere b = renderer.boundingSphere();
+  const WorldSphere b = renderer.framingSphere();
   app::TurntableOrbit turn;
   turn.axis = 'y';
   turn.elevationDegrees = orbit.pitch;

@@ -1,9 +1,12 @@
 // PreparedCloud: the CPU work of Renderer::setPointCloud, on any thread:
-// validation, the sampling interval, the level of detail and the anchors.
+// validation, the sampling interval, the level of detail, the anchors and
+// the bounding and framing spheres.
 
 #include "prepared_cloud.h"
 
 #include <pbpr/denoise.h>
+
+#include "framing.h"
 
 namespace pbpr {
 
@@ -22,6 +25,10 @@ PreparedCloud::PreparedCloud(PointCloud&& cloud) : impl_(std::make_unique<Impl>(
   if (impl_->cloud.size() > kAnchorPoolPoints)
     pool = StrokeAnchors::poolFromLod(impl_->cloud, impl_->lod);
   impl_->anchors = StrokeAnchors(std::move(pool));
+  const PointCloud& c = impl_->cloud;
+  impl_->bounds = c.bounds();
+  impl_->sphere = c.empty() ? BoundingSphere{glm::vec3(0.0f), 1.0f} : c.boundingSphere();
+  impl_->framing = c.empty() ? impl_->sphere : framingSphere(c.positions, impl_->sphere);
 }
 PreparedCloud::~PreparedCloud() = default;
 PreparedCloud::PreparedCloud(PreparedCloud&&) noexcept = default;

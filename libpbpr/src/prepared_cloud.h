@@ -1,6 +1,7 @@
 #pragma once
 // What a PreparedCloud holds (renderer.h): the cloud, reordered by its level
-// of detail, the level of detail and the strokes' anchors. The renderer
+// of detail, the level of detail, the strokes' anchors and
+// the cloud's spheres. The renderer
 // takes them over in setPointCloud.
 
 #include <pbpr/renderer.h>
@@ -14,6 +15,9 @@ struct PreparedCloud::Impl {
   PointCloud cloud;
   PointLod lod;
   StrokeAnchors anchors;
+  Bounds bounds;
+  BoundingSphere sphere;   ///< around every point (clip planes, pass one's plan)
+  BoundingSphere framing;  ///< around the dense part (framing.h: default cameras)
 };
 
 }  // namespace pbpr

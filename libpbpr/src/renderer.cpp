@@ -58,6 +58,7 @@ struct Renderer::Impl {
   std::optional<GpuPointCloud> cloud;
   Bounds bounds;
   BoundingSphere sphere{glm::vec3(0.0f), 1.0f};  // for an empty renderer: the unit sphere
+  BoundingSphere framing{glm::vec3(0.0f), 1.0f};  // the dense part's (framing.h)
   double samplingInterval = 0.0;
   glm::dvec3 origin{0.0};
 
@@ -369,11 +370,12 @@ void Renderer::setPointCloud(PreparedCloud&& prepared) {
   s.host = std::move(p.cloud);
   s.lod = std::move(p.lod);
   s.anchors = std::move(p.anchors);
-  prepared.impl_.reset();
-  s.bounds = s.host.bounds();
-  s.sphere = s.host.empty() ? BoundingSphere{glm::vec3(0.0f), 1.0f} : s.host.boundingSphere();
+  s.bounds = p.bounds;
+  s.sphere = p.sphere;
+  s.framing = p.framing;
   s.origin = s.host.origin;
   s.samplingInterval = s.host.samplingInterval;
+  prepared.impl_.reset();
   s.cloud.emplace(s.host);
   if (s.samplingInterval <= 0.0) {
     // One point, or all at one place: a scale from the extent, or unity.
@@ -391,8 +393,12 @@ WorldSphere Renderer::boundingSphere() const {
   return {impl_->origin + glm::dvec3(impl_->sphere.centre), impl_->sphere.radius};
 }
 
+WorldSphere Renderer::framingSphere() const {
+  return {impl_->origin + glm::dvec3(impl_->framing.centre), impl_->framing.radius};
+}
+
 Camera Renderer::defaultCamera(float aspect) const {
-  const WorldSphere s = boundingSphere();
+  const WorldSphere s = framingSphere();
   return Camera::framing(s.centre, s.radius, aspect);
 }
 

@@ -74,9 +74,13 @@ class Renderer {
   /// The sphere around the cloud, world coordinates (a unit sphere at 0
   /// before any cloud).
   WorldSphere boundingSphere() const;
+  /// The sphere around the cloud's dense part, world coordinates
+  /// (PointCloud::framingSphere: the bounding sphere unless a few stray
+  /// points make that clearly larger): what default cameras frame.
+  WorldSphere framingSphere() const;
 
-  /// A camera, world coordinates, that frames the current cloud at the
-  /// given aspect ratio. Every camera the renderer takes is in world
+  /// A camera, world coordinates, that frames the current cloud (its
+  /// framingSphere()) at the given aspect ratio. Every camera the renderer takes is in world
   /// coordinates: it moves it into the cloud's frame itself.
   Camera defaultCamera(float aspect) const;
 

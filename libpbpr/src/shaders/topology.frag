@@ -1,6 +1,6 @@
 // Topology of the resolved buffer, once per pixel, so that the mesh and
 // splat stages read one value instead of re-deriving it for every vertex:
-//   bit 0  the pixel holds a surface sample
+//   bit 0  the pixel holds a surface sample (not on a small island)
 //   bit 1  joined to the pixel at +x       (connectedPixels)
 //   bit 2  joined to the pixel at +y
 //   bit 3  joined to the pixel at +x+y
@@ -23,9 +23,43 @@ bool joined(ivec2 p, vec3 pos, vec3 n, ivec2 q) {
   return validAt(q) && connectedPixels(pos, n, texelFetch(uPosition, q, 0).xyz, texelFetch(uNormal, q, 0).xyz, uGamma);
 }
 
+// A small island is not surface: a piece of the buffer at most kIsland
+// pixels across with empty pixels all round, such as a small cluster of
+// stray points far from the object resolves to. The first empty ring
+// around p (Chebyshev radius r <= kIsland) encloses p's whole 8-connected
+// piece, so the bounds of the valid pixels inside it decide, the same way
+// for every pixel of the piece: an island goes whole or stays whole. An
+// object's pixels find no empty ring within kIsland, or one around more
+// than kIsland pixels, and are left as they were.
+const int kIsland = 8;
+
+bool ringEmpty(ivec2 p, int r) {
+  for (int i = -r; i <= r; ++i) {
+    if (validAt(p + ivec2(i, -r)) || validAt(p + ivec2(i, r))) return false;
+    if (validAt(p + ivec2(-r, i)) || validAt(p + ivec2(r, i))) return false;
+  }
+  return true;
+}
+
+bool onSmallIsland(ivec2 p) {
+  for (int r = 1; r <= kIsland; ++r) {
+    if (!ringEmpty(p, r)) continue;
+    ivec2 lo = ivec2(r), hi = ivec2(-r);
+    for (int dy = 1 - r; dy < r; ++dy) {
+      for (int dx = 1 - r; dx < r; ++dx) {
+        if (!validAt(p + ivec2(dx, dy))) continue;
+        lo = min(lo, ivec2(dx, dy));
+        hi = max(hi, ivec2(dx, dy));
+      }
+    }
+    return all(lessThan(hi - lo, ivec2(kIsland)));
+  }
+  return false;
+}
+
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
-  if (!validAt(p)) {
+  if (!validAt(p) || onSmallIsland(p)) {
     outLinks = vec4(0.0);
     return;
   }
