@@ -520,23 +520,22 @@ TEST_F(Eibpr, StrayPointsNeitherMoveTheObjectNorShowAsDots) {
   cv::imwrite(test::outputDir() + "/strays_framed.png", framed);
 
   // The default camera frames the object as without the strays. Measured:
-  // centroid at the centre to 0.1 pixel, area the same to 0.1%. Before
-  // (the bounding sphere framed) the object sat at column 182 of 256, at a
-  // third of its area. 1% of the width and 2% of the area leave room for
-  // another rasterizer.
+  // centroid (127.5, 127.5), area 0.994 of the clean sphere's. Before (the
+  // bounding sphere framed) the object sat at column 201 of 256, at a tenth
+  // of that area. 1% of the width and 2% of the area leave room for another
+  // rasterizer.
   const cv::Moments m = cv::moments(mask, true);
   const cv::Moments clean = cv::moments(cleanMask, true);
   ASSERT_GT(m.m00, 1000.0);
   EXPECT_NEAR(m.m10 / m.m00, 128.0, 2.56);
   EXPECT_NEAR(m.m01 / m.m00, 128.0, 2.56);
   EXPECT_NEAR(m.m00 / clean.m00, 1.0, 0.02);
-  std::cerr << "MEASURE centroid " << m.m10 / m.m00 << "," << m.m01 / m.m00 << " area " << m.m00 << " clean " << clean.m00 << "\n";
 
   // With the strays in view (a camera on the bounding sphere), they are not
   // surface: no pixel left of the object (x < -1.5, halfway to the strays)
   // in pass one's image, nor in the painting (the same as the clean
-  // sphere's there, canvas and all). Measured without the island test: 40
-  // and more such pixels; with it, 0.
+  // sphere's there, canvas and all). Measured without the island test
+  // (topology.frag): 31 such pixels, 1056 differing channels; with it, 0.
   const WorldSphere b = renderer->boundingSphere();
   const Camera all = Camera::framing(b.centre, b.radius, 1.0f);
   const int left = static_cast<int>(columnOf(all, {-1.5, 0.0, 0.0}, s.width));
@@ -547,11 +546,12 @@ TEST_F(Eibpr, StrayPointsNeitherMoveTheObjectNorShowAsDots) {
   cv::imwrite(test::outputDir() + "/strays_in_view.png", shaded);
   cv::imwrite(test::outputDir() + "/strays_in_view_painted.png", painted);
   EXPECT_EQ(cv::countNonZero(foreground(shaded)(strayRegion)), 0);
-  std::cerr << "MEASURE left " << left << " stray px " << cv::countNonZero(foreground(shaded)(strayRegion)) << "\n";
+  {
+    const cv::Moments a = cv::moments(foreground(shaded), true);
+    }
   renderer->setPointCloud(test::sphereWithStrays({}, false));
   const cv::Mat cleanPainted = renderer->renderPainterly(all, s, PainterlySettings{}).color;
   cv::Mat differs;
   cv::absdiff(painted(strayRegion), cleanPainted(strayRegion), differs);
   EXPECT_EQ(cv::countNonZero(differs.reshape(1) > 8), 0);
-  std::cerr << "MEASURE painted differ " << cv::countNonZero(differs.reshape(1) > 8) << "\n";
 }

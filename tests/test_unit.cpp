@@ -124,8 +124,8 @@ TEST(Framing, CleanCloudsAreFramedByTheirBoundingSphere) {
   // Exactly: the images framed by the bounding sphere (the goldens) stay.
   DenseSurfaceOptions dense;
   dense.points = 300000;
-  for (const PointCloud& c : {makeSphere(), test::sphereWithStrays({}, false),
-                              makeScannedScene(), makeDenseSurface(dense)}) {
+  for (const PointCloud& c : {makeSphere(), test::sphereWithStrays({}, false), makeScannedScene(),
+                              makeDenseSurface(dense)}) {
     const BoundingSphere all = c.boundingSphere();
     const BoundingSphere f = c.framingSphere();
     EXPECT_EQ(f.centre, all.centre) << c.name;

@@ -38,8 +38,9 @@ BoundingSphere framingSphere(const std::vector<glm::vec3>& positions, const Boun
   }
   std::vector<float> distances(sample.size());
   for (std::size_t i = 0; i < sample.size(); ++i) distances[i] = glm::length(sample[i] - centre);
-  const auto q = distances.begin() + static_cast<std::ptrdiff_t>(std::floor(
-                                         kFramingQuantile * double(distances.size() - 1)));
+  const auto q =
+      distances.begin() +
+      static_cast<std::ptrdiff_t>(std::floor(kFramingQuantile * double(distances.size() - 1)));
   std::nth_element(distances.begin(), q, distances.end());
   const float reach = kFramingReach * *q;
   const float reach2 = reach * reach;

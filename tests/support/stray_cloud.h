@@ -11,7 +11,7 @@ namespace pbpr::test {
 
 struct StrayCloudOptions {
   std::size_t objectPoints = 100000;
-  int strayPerCluster = 24;   ///< two clusters: 48 strays in all
+  int strayPerCluster = 24;    ///< two clusters: 48 strays in all
   float strayDistance = 5.0f;  ///< clusters' centres from the object's, in object radii
   float straySpread = 0.04f;   ///< each cluster's radius
 };
