@@ -546,9 +546,6 @@ TEST_F(Eibpr, StrayPointsNeitherMoveTheObjectNorShowAsDots) {
   cv::imwrite(test::outputDir() + "/strays_in_view.png", shaded);
   cv::imwrite(test::outputDir() + "/strays_in_view_painted.png", painted);
   EXPECT_EQ(cv::countNonZero(foreground(shaded)(strayRegion)), 0);
-  {
-    const cv::Moments a = cv::moments(foreground(shaded), true);
-    }
   renderer->setPointCloud(test::sphereWithStrays({}, false));
   const cv::Mat cleanPainted = renderer->renderPainterly(all, s, PainterlySettings{}).color;
   cv::Mat differs;
