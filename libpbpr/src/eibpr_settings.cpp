@@ -1,7 +1,9 @@
-// Range checks of pass one's settings (EibprSettings::validate).
+// Range checks of pass one's settings (EibprSettings::validate) and of the
+// plain point preview's (PointsSettings::validate).
 
 #include <pbpr/eibpr.h>
 #include <pbpr/error.h>
+#include <pbpr/renderer.h>
 
 #include <cmath>
 #include <string>
@@ -55,6 +57,17 @@ void EibprSettings::validate() const {
   }
   if (!finite(shininess) || shininess < 1.0f || shininess > 1024.0f)
     throw UsageError("shininess must be in [1, 1024]");
+}
+
+void PointsSettings::validate() const {
+  if (width < 1 || height < 1 || width > kMaxImageSize || height > kMaxImageSize) {
+    throw UsageError("image size " + std::to_string(width) + " x " + std::to_string(height) +
+                     " is outside 1 .. " + std::to_string(kMaxImageSize));
+  }
+  if (!(pointSizePixels > 0.0f && pointSizePixels <= 256.0f)) {
+    throw UsageError("point size must be in (0, 256] pixels, got " +
+                     std::to_string(pointSizePixels));
+  }
 }
 
 }  // namespace pbpr

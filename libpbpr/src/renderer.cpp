@@ -33,17 +33,6 @@ namespace pbpr {
 
 using Clock = PassProfiler::Clock;
 
-void PointsSettings::validate() const {
-  if (width < 1 || height < 1 || width > kMaxImageSize || height > kMaxImageSize) {
-    throw UsageError("image size " + std::to_string(width) + " x " + std::to_string(height) +
-                     " is outside 1 .. " + std::to_string(kMaxImageSize));
-  }
-  if (!(pointSizePixels > 0.0f && pointSizePixels <= 256.0f)) {
-    throw UsageError("point size must be in (0, 256] pixels, got " +
-                     std::to_string(pointSizePixels));
-  }
-}
-
 // ---- the renderer's state ----------------------------------------------------
 
 struct Renderer::Impl {
