@@ -21,21 +21,31 @@ glm::vec2 projScale(const glm::mat4& projection) {
 }
 }  // namespace
 
-PcaResolvePass::PcaResolvePass()
-    : program_({{GL_VERTEX_SHADER, "fullscreen.vert"},
-                {GL_FRAGMENT_SHADER, "resolve.frag", {}, 330, {"common.glsl"}}}) {}
+PcaResolvePass::PcaResolvePass() {
+  program(false, false);  // the baseline's, at once: a shader error shows on construction
+}
+
+const gl::Program& PcaResolvePass::program(bool storage, bool adaptive) const {
+  std::unique_ptr<gl::Program>& p = programs_[storage ? 1 : 0][adaptive ? 1 : 0];
+  if (!p) {
+    std::vector<std::pair<std::string, std::string>> defines;
+    if (storage) defines.emplace_back("STORAGE_MOMENTS", "1");
+    if (adaptive) defines.emplace_back("ADAPTIVE", "1");
+    const int version = storage ? 430 : 330;
+    p = std::make_unique<gl::Program>(std::vector<gl::ShaderSource>{
+        {GL_VERTEX_SHADER, "fullscreen.vert", {}, version},
+        {GL_FRAGMENT_SHADER, "resolve.frag", defines, version, {"common.glsl"}}});
+  }
+  return *p;
+}
 
 void PcaResolvePass::execute(const NearestDepth& depth, const MomentSums& moments,
                              const ResolveParams& params, ResolvedBuffer& resolved) const {
   const bool storage = moments.inStorage;
   resolved.targets.bind();
   gl::apply(gl::PipelineState{});
-  if (storage && !storageProgram_) {
-    storageProgram_ = std::make_unique<gl::Program>(std::vector<gl::ShaderSource>{
-        {GL_VERTEX_SHADER, "fullscreen.vert", {}, 430},
-        {GL_FRAGMENT_SHADER, "resolve.frag", {{"STORAGE_MOMENTS", "1"}}, 430, {"common.glsl"}}});
-  }
-  const gl::Program& program = storage ? *storageProgram_ : program_;
+  const bool adaptive = params.neighbourhood <= 0;
+  const gl::Program& program = this->program(storage, adaptive);
   program.use();
   const glm::vec2 size = bufferSize(resolved);
   if (storage) {
@@ -59,10 +69,12 @@ void PcaResolvePass::execute(const NearestDepth& depth, const MomentSums& moment
   program.set("uGamma", params.gamma);
   program.set("uBufferSize", size);
   program.set("uProjScale", projScale(params.projection));
-  const bool adaptive = params.neighbourhood <= 0;
-  program.set("uRadius", adaptive ? 0 : (params.neighbourhood - 1) / 2);
-  program.set("uTargetPoints", adaptive ? params.neighbourhoodPoints : 0.0f);
-  program.set("uMaxRadius", 3);  // up to 7 x 7
+  if (adaptive) {
+    program.set("uTargetPoints", params.neighbourhoodPoints);
+    program.set("uMaxRadius", 3);  // up to 7 x 7
+  } else {
+    program.set("uRadius", (params.neighbourhood - 1) / 2);
+  }
   program.set("uNormalMode", params.normals == NormalMode::Average ? 1 : 0);
   gl::bind(empty_);
   gl::drawArrays(GL_TRIANGLES, 0, 3);

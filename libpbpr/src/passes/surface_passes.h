@@ -34,8 +34,10 @@ class PcaResolvePass {
                ResolvedBuffer& resolved) const;
 
  private:
-  gl::Program program_;
-  mutable std::unique_ptr<gl::Program> storageProgram_;  // GL 4.3, made on first use
+  /// The program for the moments' form (textures, or GL 4.3 storage) and
+  /// the neighbourhood (fixed k, or adaptive), each made on first use.
+  const gl::Program& program(bool storage, bool adaptive) const;
+  mutable std::unique_ptr<gl::Program> programs_[2][2];
   gl::VertexArray empty_;
 };
 

@@ -21,8 +21,11 @@ uniform float uGamma;
 uniform vec2 uBufferSize;
 uniform vec2 uProjScale;
 uniform int uRadius;      // (k - 1) / 2 of a fixed k; 0 with a target below
-uniform float uTargetPoints;  // > 0: grow the neighbourhood per pixel to this many points
+#if defined(ADAPTIVE)
+// A program of its own (the fixed k's stays as small and as fast as before).
+uniform float uTargetPoints;  // grow the neighbourhood per pixel to this many points
 uniform int uMaxRadius;       // the largest ring the growth may reach
+#endif
 uniform int uNormalMode;  // 0 PCA, 1 average (differences of neighbouring positions)
 
 const float kMinSupport = 3.0;  // points a cluster needs to be a surface
@@ -146,6 +149,34 @@ bool centroidAt(ivec2 p, float referenceDepth, out vec3 result) {
   return true;
 }
 
+// Sums the moments of the (2 radius + 1)^2 neighbourhood within gamma of
+// `depth`, shifted to the reference point `refc` (a fixed k).
+float gather(ivec2 c, float depth, vec3 refc, int radius, out vec3 s1, out mat3 s2, out vec3 colour) {
+  float n = 0.0;
+  s1 = vec3(0.0);
+  s2 = mat3(0.0);
+  colour = vec3(0.0);
+  for (int dy = -radius; dy <= radius; ++dy) {
+    for (int dx = -radius; dx <= radius; ++dx) {
+      ivec2 p = c + ivec2(dx, dy);
+      float d = visibleAt(p);
+      if (d <= 0.0 || abs(d - depth) > uGamma) continue;
+      if (countAt(p) <= 0.0) continue;
+      vec4 m0, m1, m2, m3;
+      momentsAt(p, d, m0, m1, m2, m3);
+      vec3 delta = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uProjScale) - refc;
+      vec3 S1 = m0.xyz;
+      mat3 S2 = mat3(m1.x, m1.w, m2.x, m1.w, m1.y, m2.y, m2.x, m2.y, m1.z);
+      s1 += S1 + m0.w * delta;
+      s2 += S2 + outerProduct(S1, delta) + outerProduct(delta, S1) + m0.w * outerProduct(delta, delta);
+      n += m0.w;
+      colour += vec3(m2.z, m2.w, m3.x);
+    }
+  }
+  return n;
+}
+
+#if defined(ADAPTIVE)
 // Adds the moments of ring r around c (the pixels at Chebyshev distance r;
 // r = 0 is c itself) that lie within gamma of `depth`, shifted to the
 // reference point `refc` and weighted by w. Returns the ring's points.
@@ -179,33 +210,6 @@ float addRing(ivec2 c, int r, float w, float depth, vec3 refc, vec4 plane, vec3 
     }
   }
   return ringPoints;
-}
-
-// Sums the moments of the (2 radius + 1)^2 neighbourhood within gamma of
-// `depth`, shifted to the reference point `refc` (a fixed k).
-float gather(ivec2 c, float depth, vec3 refc, int radius, out vec3 s1, out mat3 s2, out vec3 colour) {
-  float n = 0.0;
-  s1 = vec3(0.0);
-  s2 = mat3(0.0);
-  colour = vec3(0.0);
-  for (int dy = -radius; dy <= radius; ++dy) {
-    for (int dx = -radius; dx <= radius; ++dx) {
-      ivec2 p = c + ivec2(dx, dy);
-      float d = visibleAt(p);
-      if (d <= 0.0 || abs(d - depth) > uGamma) continue;
-      if (countAt(p) <= 0.0) continue;
-      vec4 m0, m1, m2, m3;
-      momentsAt(p, d, m0, m1, m2, m3);
-      vec3 delta = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uProjScale) - refc;
-      vec3 S1 = m0.xyz;
-      mat3 S2 = mat3(m1.x, m1.w, m2.x, m1.w, m1.y, m2.y, m2.x, m2.y, m1.z);
-      s1 += S1 + m0.w * delta;
-      s2 += S2 + outerProduct(S1, delta) + outerProduct(delta, S1) + m0.w * outerProduct(delta, delta);
-      n += m0.w;
-      colour += vec3(m2.z, m2.w, m3.x);
-    }
-  }
-  return n;
 }
 
 // The neighbourhood the data asks for: the 3 x 3 block, then further rings
@@ -250,10 +254,17 @@ float gatherAdaptive(ivec2 c, float depth, vec3 refc, out vec3 s1, out mat3 s2, 
   return n;
 }
 
+#endif
+
+// The neighbourhood of a pixel: the adaptive one, or a fixed k of at least
+// 2 minRadius + 1.
 float gatherAround(ivec2 c, float depth, vec3 refc, int minRadius, out vec3 s1, out mat3 s2,
                    out vec3 colour) {
-  if (uTargetPoints > 0.0 && minRadius == 0) return gatherAdaptive(c, depth, refc, s1, s2, colour);
+#if defined(ADAPTIVE)
+  return gatherAdaptive(c, depth, refc, s1, s2, colour);
+#else
   return gather(c, depth, refc, max(uRadius, minRadius), s1, s2, colour);
+#endif
 }
 
 void writeEmpty() {
@@ -302,8 +313,7 @@ void main() {
       return;
     }
     refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uProjScale);
-    n = uTargetPoints > 0.0 ? gatherAdaptive(c, dc, refc, s1, s2, colour)
-                            : gather(c, dc, refc, max(uRadius, 1), s1, s2, colour);
+    n = gatherAround(c, dc, refc, 1, s1, s2, colour);
     if (n < kMinSupport) {
       writeEmpty();
       return;
