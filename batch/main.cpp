@@ -208,7 +208,7 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
   option("--gamma", e.gamma, "Depth threshold, world units (0: gamma-factor x sampling interval)");
   option("--gamma-factor", e.gammaFactor, "Automatic gamma in sampling intervals");
   option("-k,--neighbourhood", e.neighbourhood,
-         "PCA neighbourhood k x k (1, 3, 5, 7); 0 chooses it per pixel from the data");
+         "PCA neighbourhood k x k: 0 chooses it per pixel from the data (default), 1, 3, 5, 7 fix it");
   option("--tau", e.edgeTau, "Edges: |n.v| below tau get splats");
   option("--normals", render.normals, "Normal estimate: pca or average");
   option("--surface", render.surface, "hybrid (mesh + edge splats), mesh, or splats (every point)");

@@ -220,7 +220,7 @@ TEST_F(Neighbourhood, BunnyAgainstItsReconstruction) {
     const Errors e = bunnyError(*renderer, zipper, s, &support);
     if (k == 0) {
       // The bunny's scans are dense (70 points in the 3 x 3 block), so the
-      // adaptive neighbourhood stays at 3 x 3: the same 3.9 degrees as k = 3
+      // adaptive neighbourhood (the default) stays at 3 x 3: the same 3.9 degrees as k = 3
       // (the target of 3.0 is not met; docs/eibpr.md says why).
       EXPECT_LE(e.median, 4.2);
       EXPECT_GE(support, 40.0);

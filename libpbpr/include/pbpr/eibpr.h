@@ -52,9 +52,8 @@ struct EibprSettings {
   float gammaFactor = 3.0f;
   /// k of a fixed k x k PCA neighbourhood (odd, 1..7); 0: chosen per
   /// pixel from the data, growing until the fit holds neighbourhoodPoints
-  /// points (at most 7 x 7; docs/eibpr.md: far better on sparse or random
-  /// samplings, not yet the default because its resolve costs 2.5x).
-  int neighbourhood = 3;
+  /// points (at most 7 x 7; docs/eibpr.md).
+  int neighbourhood = 0;
   float neighbourhoodPoints = 40.0f;  ///< the adaptive neighbourhood's points per fit
   float edgeTau = 0.3f;   ///< |n.v| below this is an "edge": splats there
   float splatScale =

@@ -20,7 +20,7 @@ struct ResolveParams {
   bool hasColor = false;
   glm::vec3 materialColor{0.8f};
   float gamma = 0.0f;
-  int neighbourhood = 3;            ///< fixed k; 0: adaptive
+  int neighbourhood = 0;            ///< fixed k; 0: adaptive
   float neighbourhoodPoints = 40.0f;  ///< the adaptive neighbourhood's target
   NormalMode normals = NormalMode::Pca;
 };
