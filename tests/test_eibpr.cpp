@@ -16,8 +16,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "gl_fixture.h"
+#include "angle_stats.h"
 #include "image_compare.h"
 
 using namespace pbpr;
@@ -25,25 +28,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct AngleStats {
-  double median = 0.0;
-  double p95 = 0.0;
-  std::size_t pixels = 0;
-};
+using test::AngleStats;
+using test::angleDeg;
 
 AngleStats stats(std::vector<double> a) {
-  AngleStats s;
-  s.pixels = a.size();
-  if (a.empty()) return s;
-  std::sort(a.begin(), a.end());
-  s.median = a[a.size() / 2];
-  s.p95 = a[std::min(a.size() - 1, a.size() * 95 / 100)];
-  return s;
-}
-
-double angleDeg(const glm::vec3& a, const glm::vec3& b) {
-  return glm::degrees(
-      std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0f, 1.0f)));
+  return test::angleStats(std::move(a));
 }
 
 // Eye-space position of pixel (x, y) (top row first) at linear depth d.

@@ -16,8 +16,10 @@
 #include <iostream>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "support/angle_stats.h"
 #include "support/gl_fixture.h"
 #include "support/image_compare.h"
 
@@ -26,25 +28,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Errors {
-  double median = 0.0;
-  double p95 = 0.0;
-  std::size_t pixels = 0;
-};
+using Errors = test::AngleStats;
+using test::angleDeg;
 
 Errors summary(std::vector<double> a) {
-  Errors e;
-  e.pixels = a.size();
-  if (a.empty()) return e;
-  std::sort(a.begin(), a.end());
-  e.median = a[a.size() / 2];
-  e.p95 = a[std::min(a.size() - 1, a.size() * 95 / 100)];
-  return e;
-}
-
-double angleDeg(const glm::vec3& a, const glm::vec3& b) {
-  return glm::degrees(
-      std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0f, 1.0f)));
+  return test::angleStats(std::move(a));
 }
 
 constexpr std::size_t kPoints = 300000;

@@ -129,10 +129,6 @@ SurfacePass::SurfacePass()
       pointSprites_({{GL_VERTEX_SHADER, "pointsplat.vert"},
                      {GL_FRAGMENT_SHADER, "surface.frag", {{"POINT_SPRITE", "1"}}}}) {}
 
-void SurfacePass::bindResolved(const gl::Program& program, const ResolvedBuffer& resolved) const {
-  bindResolvedSamplers(program, resolved);
-}
-
 void SurfacePass::mesh(const ResolvedBuffer& resolved, const LinkTarget& links,
                        const SurfaceParams& params, ScreenTargets& screen) {
   const glm::ivec2 size = bufferPixels(resolved);
@@ -161,7 +157,7 @@ void SurfacePass::mesh(const ResolvedBuffer& resolved, const LinkTarget& links,
   }
   screen.beginSurface(params.background);
   mesh_.use();
-  bindResolved(mesh_, resolved);
+  bindResolvedSamplers(mesh_, resolved);
   gl::bindTexture(kLinksUnit, links.target.color(0));
   mesh_.set("uLinks", static_cast<int>(kLinksUnit));
   mesh_.set("uProjection", params.projection);
@@ -182,7 +178,7 @@ void SurfacePass::splats(const ResolvedBuffer& resolved, const LinkTarget& links
   state.depthTest = true;
   gl::apply(state);
   splats_.use();
-  bindResolved(splats_, resolved);
+  bindResolvedSamplers(splats_, resolved);
   gl::bindTexture(kLinksUnit, links.target.color(0));
   splats_.set("uLinks", static_cast<int>(kLinksUnit));
   splats_.set("uProjection", params.projection);

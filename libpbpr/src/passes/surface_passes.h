@@ -81,7 +81,6 @@ class SurfacePass {
                     const SurfaceParams& params, ScreenTargets& screen) const;
 
  private:
-  void bindResolved(const gl::Program& program, const ResolvedBuffer& resolved) const;
   gl::Program mesh_;
   gl::Program splats_;
   gl::Program pointSprites_;
