@@ -212,6 +212,8 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
   option("--tau", e.edgeTau, "Edges: |n.v| below tau get splats");
   option("--normals", render.normals, "Normal estimate: pca or average");
   option("--surface", render.surface, "hybrid (mesh + edge splats), mesh, or splats (every point)");
+  option("--light", render.light,
+         "key (a light fixed in the world: shading holds still as the camera moves) or headlight");
   option("--point-path", render.pointPath,
          "Point passes: auto, raster (GL 3.3) or compute (GL 4.3)");
   option("--point-budget", e.pointBudget,

@@ -82,6 +82,7 @@ Style resolveStyle(const RenderArgs& args) {
   if (given("--normals")) e.normals = parseNormalMode(args.normals);
   if (given("--surface")) e.surface = parseSurfaceMode(args.surface);
   if (given("--point-path")) e.pointPath = parsePointPath(args.pointPath);
+  if (given("--light")) e.light = parseLightMode(args.light);
   if (given("--point-budget")) e.pointBudget = args.eibpr.pointBudget;
   if (given("--width") || !style.hasSize) e.width = args.width;
   if (given("--height") || !style.hasSize) e.height = args.height;

@@ -34,6 +34,7 @@ struct RenderArgs {
   std::string normals = "pca";
   std::string surface = "hybrid";
   std::string pointPath = "auto";
+  std::string light = "key";
   bool stats = false;
 };
 

@@ -5,6 +5,7 @@ configure_file(include/pbpr/version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/
 
 set(PBPR_SHADERS
   src/shaders/common.glsl
+  src/shaders/lighting.glsl
   src/shaders/points.vert
   src/shaders/points.frag
   src/shaders/visibility.vert

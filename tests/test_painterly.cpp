@@ -11,6 +11,7 @@
 #include <pbpr/style.h>
 
 #include <filesystem>
+#include <iostream>
 #include <glm/gtc/constants.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -27,70 +28,97 @@ namespace {
 // levels, and a stroke or two may appear or vanish at a visibility margin.
 const test::ImageTolerance kPaintingTolerance{40, 0.03, 0.90};
 
-Camera turntable(const Renderer& r, int i, int n, float aspect, float elevation = -0.35f) {
-  const float a = 2.0f * glm::pi<float>() * static_cast<float>(i) / static_cast<float>(n);
+// The camera `degrees` around the y axis from the default view (which
+// looks down -z), a little from above, framing the cloud.
+Camera orbit(const Renderer& r, float degrees, float aspect, float elevation = -0.35f) {
+  const float a = glm::radians(degrees);
   const WorldSphere b = r.boundingSphere();
   return Camera::framing(b.centre, b.radius, aspect, 40.0f, {-std::sin(a), elevation, -std::cos(a)})
       .withClipPlanesFor(b.centre, b.radius);
 }
 
+Camera turntable(const Renderer& r, int i, int n, float aspect) {
+  return orbit(r, 360.0f * static_cast<float>(i) / static_cast<float>(n), aspect);
+}
+
 struct Coherence {
-  double mean = 0.0;
+  double mean = 0.0;             // warping error, mean over the frame pairs
+  double jumps = 0.0;            // share of compared pixels that jumped (WarpingError)
   double plainDifference = 0.0;  // without reprojection, for comparison
 };
 
-Coherence measureTurntable(Renderer& r, EibprSettings e, PainterlySettings p, int frames,
-                           bool passOneOnly = false) {
+// The orbit of issue 12: 8 frames 3 degrees apart, 384 x 384, seed 7; no
+// canvas grain (a screen-fixed grain would count against every placement).
+constexpr int kOrbitFrames = 8;
+constexpr float kOrbitStep = 3.0f;
+constexpr int kOrbitSize = 384;
+
+Coherence measureOrbit(Renderer& r, const EibprSettings& e, const PainterlySettings& p,
+                       bool passOneOnly = false) {
   cv::Mat prevColor, prevDepth;
   Camera prevCamera;
-  double sum = 0.0, plain = 0.0;
-  int pairs = 0;
-  for (int i = 0; i < frames; ++i) {
-    const Camera c = turntable(r, i, frames, float(e.width) / float(e.height));
-    const Frame f = passOneOnly ? r.render(c, e) : r.renderPainterly(c, e, p);
+  Coherence c;
+  for (int i = 0; i < kOrbitFrames; ++i) {
+    const Camera cam = orbit(r, kOrbitStep * static_cast<float>(i), 1.0f);
+    const Frame f = passOneOnly ? r.render(cam, e) : r.renderPainterly(cam, e, p);
     const cv::Mat depth = r.readAov(Aov::Depth);
     if (i > 0) {
       const WarpingError w =
-          warpingError(prevColor, prevDepth, prevCamera, f.color, depth, c, 3.0f * f.stats.gamma);
-      sum += w.meanAbsDiff;
+          warpingError(prevColor, prevDepth, prevCamera, f.color, depth, cam, 3.0f * f.stats.gamma);
+      c.mean += w.meanAbsDiff;
+      c.jumps += w.jumpFraction;
       cv::Mat d;
       cv::absdiff(prevColor, f.color, d);
       const cv::Scalar m = cv::mean(d);
-      plain += (m[0] + m[1] + m[2]) / 3.0;
-      ++pairs;
+      c.plainDifference += (m[0] + m[1] + m[2]) / 3.0;
     }
     prevColor = f.color.clone();
     prevDepth = depth.clone();
-    prevCamera = c;
+    prevCamera = cam;
   }
-  return {sum / pairs, plain / pairs};
+  const double pairs = kOrbitFrames - 1;
+  c.mean /= pairs;
+  c.jumps /= pairs;
+  c.plainDifference /= pairs;
+  return c;
+}
+
+EibprSettings orbitSettings(LightMode light = LightMode::Key) {
+  EibprSettings e;
+  e.width = e.height = kOrbitSize;
+  e.light = light;
+  return e;
+}
+
+PainterlySettings orbitStrokes(StrokePlacement placement = StrokePlacement::Anchored) {
+  PainterlySettings p;
+  p.seed = 7;
+  p.post.canvasGrain = false;
+  p.placement = placement;
+  return p;
 }
 
 struct Placements {
   Coherence passOne, anchored, pixels;
 };
 
-/// The warping error of 36-frame turntables at 256 x 256 of pass one
-/// alone, of anchored and of pixel strokes, printed under `label`. No
-/// canvas grain: a screen-fixed grain would count against both placements.
-Placements comparePlacements(Renderer& r, const std::string& label) {
-  EibprSettings e;
-  e.width = e.height = 256;
-  PainterlySettings p;
-  p.post.canvasGrain = false;
+/// The warping error on the orbit of pass one alone, of anchored and of
+/// pixel strokes, printed under `label`.
+Placements comparePlacements(Renderer& r, const std::string& label,
+                             LightMode light = LightMode::Key) {
+  const EibprSettings e = orbitSettings(light);
   Placements m;
-  m.passOne = measureTurntable(r, e, p, 36, true);
-  m.anchored = measureTurntable(r, e, p, 36);
-  p.placement = StrokePlacement::Pixels;
-  m.pixels = measureTurntable(r, e, p, 36);
-  const double own = m.passOne.mean;
-  std::cout << label << " pass one alone: " << own << "; strokes add " << m.anchored.mean - own
-            << " (anchored) and " << m.pixels.mean - own << " (pixels), ratio "
-            << (m.anchored.mean - own) / (m.pixels.mean - own) << "\n";
-  std::cout << label << ", 36-frame turntable, 256 x 256: warping error anchored "
-            << m.anchored.mean << ", pixels " << m.pixels.mean << ", ratio "
-            << m.anchored.mean / m.pixels.mean << " (plain frame difference "
-            << m.anchored.plainDifference << " vs " << m.pixels.plainDifference << ")\n";
+  m.passOne = measureOrbit(r, e, orbitStrokes(), true);
+  m.anchored = measureOrbit(r, e, orbitStrokes());
+  m.pixels = measureOrbit(r, e, orbitStrokes(StrokePlacement::Pixels));
+  std::cout << label << " (" << toString(light) << " light), " << kOrbitFrames << "-frame orbit, "
+            << kOrbitStep << " deg a step, " << kOrbitSize << " x " << kOrbitSize
+            << ": warping error pass one " << m.passOne.mean << ", anchored " << m.anchored.mean
+            << ", pixels " << m.pixels.mean << "; anchored / pixels "
+            << m.anchored.mean / m.pixels.mean << ", anchored / pass one "
+            << m.anchored.mean / m.passOne.mean << "; jumps " << m.anchored.jumps << " vs "
+            << m.pixels.jumps << " (plain frame difference " << m.anchored.plainDifference
+            << " vs " << m.pixels.plainDifference << ")\n";
   return m;
 }
 
@@ -143,11 +171,11 @@ TEST_F(Painterly, ItPaintsOverTheCanvas) {
 
 TEST_F(Painterly, AnchoredStrokesHoldStillPixelStrokesSwim) {
   const Placements m = comparePlacements(*renderer, "builtin:scene");
-  // Measured 0.77 here (pass one's own headlight shading, which turns with
-  // the camera, is 7.8 of the 9.9): the strokes' own share is 0.43 of the
-  // pixel strokes'. Both limits with a margin.
-  EXPECT_LT(m.anchored.mean, 0.85 * m.pixels.mean);
-  EXPECT_LT(m.anchored.mean - m.passOne.mean, 0.6 * (m.pixels.mean - m.passOne.mean));
+  // Measured: pass one 2.99, anchored 3.56, pixels 7.75 (the scene's pixel
+  // strokes swim less than the bunny's: its surfaces are evenly coloured).
+  // Limits with a small margin for another CPU or Mesa.
+  EXPECT_LT(m.anchored.mean, 0.5 * m.pixels.mean);
+  EXPECT_LT(m.anchored.mean, 1.25 * m.passOne.mean);
 }
 
 TEST_F(Painterly, AnchoredStrokesHoldStillOnTheBunny) {
@@ -156,11 +184,34 @@ TEST_F(Painterly, AnchoredStrokesHoldStillOnTheBunny) {
     GTEST_SKIP() << "the bunny scans are absent (PBPR_DATA_DIR)";
   renderer->setPointCloud(loadInputs({conf}));
   const Placements m = comparePlacements(*renderer, "bunny");
-  // Measured 0.86; pass one alone is 12.1 of the 13.4 (its headlight
-  // shading of the scans' fine bumps turns with the camera): the strokes'
-  // own share is 0.37 of the pixel strokes'. Limits with a margin.
-  EXPECT_LT(m.anchored.mean, 0.92 * m.pixels.mean);
-  EXPECT_LT(m.anchored.mean - m.passOne.mean, 0.6 * (m.pixels.mean - m.passOne.mean));
+  // Issue 12's targets: 0.3 x the pixel strokes', 1.2 x pass one's own.
+  // Measured 0.295 and 1.20 (pass one 2.13, anchored 2.55, pixels 8.67;
+  // most of the excess over pass one is at the silhouettes, where the edge
+  // darkening's line moves with the view); limits with a small margin for
+  // another CPU or Mesa.
+  EXPECT_LT(m.anchored.mean, 0.31 * m.pixels.mean);
+  EXPECT_LT(m.anchored.mean, 1.25 * m.passOne.mean);
+}
+
+TEST_F(Painterly, TheHeadlightTurnsWithTheCameraTheKeyLightDoesNot) {
+  const Coherence key = measureOrbit(*renderer, orbitSettings(LightMode::Key), orbitStrokes(), true);
+  const Coherence head =
+      measureOrbit(*renderer, orbitSettings(LightMode::Headlight), orbitStrokes(), true);
+  std::cout << "builtin:scene pass one on the orbit: warping error " << key.mean
+            << " under the key light, " << head.mean << " under the headlight\n";
+  EXPECT_LT(key.mean, 0.85 * head.mean);
+}
+
+TEST_F(Painterly, StrokesFadeRatherThanPop) {
+  PainterlySettings fading = orbitStrokes();
+  PainterlySettings popping = orbitStrokes();
+  popping.fade = 0.0f;
+  const EibprSettings e = orbitSettings();
+  const Coherence a = measureOrbit(*renderer, e, fading);
+  const Coherence b = measureOrbit(*renderer, e, popping);
+  std::cout << "builtin:scene anchored strokes on the orbit: jumps " << a.jumps << " fading, "
+            << b.jumps << " popping; warping error " << a.mean << " vs " << b.mean << "\n";
+  EXPECT_LT(a.jumps, 0.8 * b.jumps);
 }
 
 TEST_F(Painterly, GoldenPerBrush) {
@@ -197,3 +248,4 @@ TEST_F(Painterly, BadSettingsAreUsageErrors) {
   p.brush = "no-such-brush";
   EXPECT_THROW(renderer->renderPainterly(renderer->defaultCamera(1.0f), e, p), UsageError);
 }
+

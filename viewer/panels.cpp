@@ -103,6 +103,14 @@ void passOnePanel(EibprSettings& e) {
         "At most this many points a frame (-1: automatic, from the buffer size; 0: no "
         "limit)");
   }
+  const LightMode lights[] = {LightMode::Key, LightMode::Headlight};
+  combo("light", e.light, lights,
+        "key: fixed in the world (shading holds still as you orbit); headlight: at the eye");
+  if (e.light == LightMode::Key) {
+    ImGui::SliderFloat3("key light", &e.keyLight.x, -1.0f, 1.0f, "%.2f");
+    tooltip("Direction toward the key light, world coordinates");
+    if (!(glm::length(e.keyLight) > 1e-3f)) e.keyLight = EibprSettings{}.keyLight;
+  }
   ImGui::SliderFloat("ambient", &e.ambient, 0.0f, 1.0f);
   ImGui::SliderFloat("diffuse", &e.diffuse, 0.0f, 1.5f);
   ImGui::SliderFloat("specular", &e.specular, 0.0f, 1.0f);
@@ -142,6 +150,9 @@ void strokesPanel(PainterlySettings& p) {
   ImGui::SliderFloat("value jitter", &p.valueJitter, 0.0f, 0.5f);
   ImGui::SliderFloat("detail threshold", &p.detailThreshold, 0.0f, 1.0f);
   tooltip("Finer layers go where pass one's detail is above this");
+  ImGui::SliderFloat("fade", &p.fade, 0.0f, 1.0f);
+  tooltip("Strokes that come and go as the view changes fade over this share of each test's "
+          "range (0: they pop)");
   ImGui::Checkbox("over pass one", &p.overPassOne);
   ImGui::ColorEdit3("canvas", &p.canvas.r);
   int seed = static_cast<int>(p.seed);

@@ -57,6 +57,10 @@ void EibprSettings::validate() const {
   }
   if (!finite(shininess) || shininess < 1.0f || shininess > 1024.0f)
     throw UsageError("shininess must be in [1, 1024]");
+  if (!finite(keyLight.x) || !finite(keyLight.y) || !finite(keyLight.z) ||
+      !(glm::length(keyLight) > 1e-6f)) {
+    throw UsageError("the key light needs a direction: three finite numbers, not all 0");
+  }
 }
 
 void PointsSettings::validate() const {

@@ -182,6 +182,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   sp.materialColor = settings.materialColor;
   sp.lighting =
       glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
+  sp.light = eyeSpaceLight(settings, view);
 
   // The pipeline of design.md, in order: each pass, what it reads, what it
   // writes. The graph drops what no output needs (the topology of the
@@ -230,6 +231,9 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
     sf.nearestDepth =
         std::max(params.referenceDepth - sphere.radius, params.referenceDepth * 1e-3f);
     sf.lowDensity = anchors.lowDensity();
+    sf.lighting = sp.lighting;
+    sf.light = sp.light;
+    sf.materialColor = settings.materialColor;
     if (anchored) graph.import(R::Anchors);
     graph.add("strokes", {anchored ? R::Anchors : R::Points, R::Resolved, R::Screen}, {R::Canvas},
               [&, anchored] {
@@ -442,6 +446,7 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   params.materialColor = settings.materialColor;
   params.lighting =
       glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
+  params.light = eyeSpaceLight(settings, params.view);
   Impl::made(s.referenceMesh).execute(local, mesh.triangles, params, screen);
   Frame frame;
   frame.color = s.readAov(Aov::Color);

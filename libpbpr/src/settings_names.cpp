@@ -27,6 +27,8 @@ constexpr std::pair<const char*, Aov> kAovs[] = {{"color", Aov::Color},
                                                  {"depth", Aov::Depth},
                                                  {"e1", Aov::E1},
                                                  {"count", Aov::Count}};
+constexpr std::pair<const char*, LightMode> kLights[] = {{"key", LightMode::Key},
+                                                         {"headlight", LightMode::Headlight}};
 constexpr std::pair<const char*, StrokePlacement> kPlacements[] = {
     {"anchored", StrokePlacement::Anchored}, {"pixels", StrokePlacement::Pixels}};
 constexpr std::pair<const char*, SizeUnit> kSizeUnits[] = {
@@ -37,12 +39,14 @@ std::string_view toString(NormalMode m) { return nameOf(m, kNormals); }
 std::string_view toString(SurfaceMode m) { return nameOf(m, kSurfaces); }
 std::string_view toString(PointPath m) { return nameOf(m, kPaths); }
 std::string_view toString(Aov a) { return nameOf(a, kAovs); }
+std::string_view toString(LightMode m) { return nameOf(m, kLights); }
 NormalMode parseNormalMode(std::string_view s) { return parseChoice(s, "normal mode", kNormals); }
 SurfaceMode parseSurfaceMode(std::string_view s) {
   return parseChoice(s, "surface mode", kSurfaces);
 }
 PointPath parsePointPath(std::string_view s) { return parseChoice(s, "point path", kPaths); }
 Aov parseAov(std::string_view s) { return parseChoice(s, "AOV", kAovs); }
+LightMode parseLightMode(std::string_view s) { return parseChoice(s, "light", kLights); }
 std::string_view toString(StrokePlacement p) { return nameOf(p, kPlacements); }
 std::string_view toString(SizeUnit u) { return nameOf(u, kSizeUnits); }
 StrokePlacement parseStrokePlacement(std::string_view s) {

@@ -12,7 +12,14 @@ namespace pbpr {
 struct WarpingError {
   double meanAbsDiff = 0.0;  ///< mean absolute colour difference (0..255 per channel, averaged)
   std::size_t pixels = 0;    ///< pixels compared (visible in both frames, not occluded)
+  /// Share of the compared pixels whose colour jumped by more than
+  /// kWarpingJump levels (mean over the channels): strokes that pop in or
+  /// out rather than fade.
+  double jumpFraction = 0.0;
 };
+
+/// What counts as a jump in WarpingError::jumpFraction (0..255 levels).
+inline constexpr double kWarpingJump = 64.0;
 
 /// For each pixel of frame t+1 on the surface (depthNext > 0): its world
 /// point (from depthNext and cameraNext), projected into frame t; compared

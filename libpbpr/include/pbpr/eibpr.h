@@ -8,7 +8,8 @@
 //                   eye), principal direction e1, eigenvalues, colour, count
 //   4. surface      the buffer magnified to W x H as a mesh where neighbouring
 //                   depths differ by less than gamma, plus splats behind it on
-//                   edges (|n.v| < tau) and silhouettes; Blinn-Phong headlight
+//                   edges (|n.v| < tau) and silhouettes; Blinn-Phong, a key
+//                   light fixed in the world or a headlight
 //
 // Steps 1 and 2 run on one of two point paths: raster (OpenGL 3.3: GL_POINTS,
 // depth test, additive float blending) or compute (OpenGL 4.3: atomics on
@@ -29,16 +30,22 @@ enum class NormalMode { Pca, Average };
 enum class SurfaceMode { Hybrid, Mesh, Splats };
 enum class PointPath { Auto, Raster, Compute };
 enum class Aov { Color, Normal, Depth, E1, Count };
+/// Key: a light fixed in the world (EibprSettings::keyLight), so shading
+/// holds still as the camera moves; Headlight: the light at the eye (the
+/// paper's), which turns with the camera.
+enum class LightMode { Key, Headlight };
 
 std::string_view toString(NormalMode m);
 std::string_view toString(SurfaceMode m);
 std::string_view toString(PointPath m);
 std::string_view toString(Aov a);
+std::string_view toString(LightMode m);
 /// Parsers; each throws UsageError naming the valid choices.
 NormalMode parseNormalMode(std::string_view s);
 SurfaceMode parseSurfaceMode(std::string_view s);
 PointPath parsePointPath(std::string_view s);
 Aov parseAov(std::string_view s);
+LightMode parseLightMode(std::string_view s);
 
 struct EibprSettings {
   int width = 512;
@@ -76,6 +83,12 @@ struct EibprSettings {
   float diffuse = 0.82f;
   float specular = 0.18f;
   float shininess = 32.0f;
+  LightMode light = LightMode::Key;
+  /// Direction toward the key light in world coordinates (any length > 0):
+  /// by default from the upper left, in front of the default view (which
+  /// looks down -z with y up). Surfaces that face away from it get a fill
+  /// from the opposite side (docs/eibpr.md).
+  glm::vec3 keyLight{-0.4f, 0.5f, 0.77f};
 
   bool profile = false;  ///< glFinish around each pass: per-pass times in the frame
 

@@ -61,6 +61,10 @@ struct PainterlySettings {
   bool overPassOne = false;       ///< paint over pass one's image instead of the canvas
   glm::vec3 canvas{0.95f, 0.93f, 0.87f};  ///< linear RGB 0..1
   float depthTolerance = 3.0f;    ///< a stroke is hidden where pass one is nearer by more than this x gamma
+  /// Strokes that come and go as the view changes fade over this share of
+  /// each test's range (density margin, depth tolerance, facing, detail)
+  /// instead of popping; 0: they pop, as in the paper. 0..1.
+  float fade = 0.6f;
   std::uint32_t seed = 1;
   PostSettings post;
 

@@ -142,8 +142,10 @@ class Texture2D {
   int height() const noexcept { return height_; }
   GLenum internalFormat() const noexcept { return format_; }
 
-  /// A GL_R8 texture holding `gray` (CV_8UC1), linear filtering, clamped.
-  static Texture2D fromGray8(const cv::Mat& gray);
+  /// A GL_R8 texture holding `gray` (CV_8UC1), linear filtering, clamped;
+  /// with `mipLevels` > 0 that many mipmap levels below the base as well,
+  /// filtered trilinearly (for images drawn much smaller than they are).
+  static Texture2D fromGray8(const cv::Mat& gray, int mipLevels = 0);
 
  private:
   Handle<TextureTraits> handle_;

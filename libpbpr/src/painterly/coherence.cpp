@@ -73,6 +73,7 @@ WarpingError warpingError(const cv::Mat& colorPrev, const cv::Mat& depthPrev,
 
   double sum = 0.0;
   std::size_t pixels = 0;
+  std::size_t jumps = 0;
   for (int y = 0; y < h; ++y) {
     const float* depthRow = depthNext.ptr<float>(y);
     const cv::Vec3b* colorRow = colorNext.ptr<cv::Vec3b>(y);
@@ -121,12 +122,14 @@ WarpingError warpingError(const cv::Mat& colorPrev, const cv::Mat& depthPrev,
       double diff = 0.0;
       for (int k = 0; k < 3; ++k) diff += std::abs(colour[k] / weightSum - colorRow[x][k]);
       sum += diff / 3.0;
+      if (diff / 3.0 > kWarpingJump) ++jumps;
       ++pixels;
     }
   }
   WarpingError result;
   result.pixels = pixels;
   result.meanAbsDiff = pixels ? sum / static_cast<double>(pixels) : 0.0;
+  result.jumpFraction = pixels ? static_cast<double>(jumps) / static_cast<double>(pixels) : 0.0;
   return result;
 }
 

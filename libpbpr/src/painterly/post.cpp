@@ -47,8 +47,10 @@ constexpr float kNormalEdgeFullCos = 0.5f;         // cos 60
 // A normal is valid (not background) when its length is above 0.5.
 constexpr float kMinNormalLength2 = 0.25f;
 // The edge mask is blurred (sigma in pixels) to soften the line, then
-// boosted so that the blurred two-pixel line's peak is dark again.
-constexpr double kEdgeBlurSigma = 1.0;
+// boosted so that the blurred two-pixel line's peak is dark again (to 0.7
+// of it: a sigma of 1.5 rather than 1 keeps a line that moves by a pixel
+// between frames from flickering; issue 12's coherence figures).
+constexpr double kEdgeBlurSigma = 1.5;
 constexpr double kEdgeBoost = 1.4;
 // Scratch images of frames up to this many pixels (26 bytes each) stay
 // allocated per thread.
@@ -220,7 +222,7 @@ void edgeMask(const cv::Mat& depth, const cv::Mat& normal, Workspace& ws) {
     depthEdges(depth, ws);
     if (!normal.empty()) cv::max(ws.edges, ws.normalEdges, ws.edges);
   }
-  cv::GaussianBlur(ws.edges, ws.edges, cv::Size(5, 5), kEdgeBlurSigma, kEdgeBlurSigma,
+  cv::GaussianBlur(ws.edges, ws.edges, cv::Size(7, 7), kEdgeBlurSigma, kEdgeBlurSigma,
                    cv::BORDER_REPLICATE);
   ws.edges.convertTo(ws.edges, CV_8U, kEdgeBoost);  // saturates at 255
 }

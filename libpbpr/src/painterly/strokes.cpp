@@ -28,7 +28,7 @@ std::uint32_t strokeHash(std::uint32_t id, std::uint32_t seed, std::uint32_t lay
 
 namespace {
 gl::ShaderSource strokeStage(GLenum stage, const char* file, bool pixels) {
-  gl::ShaderSource s{stage, file, {}, 330, {"hash.h", "stroke_common.glsl"}};
+  gl::ShaderSource s{stage, file, {}, 330, {"hash.h", "lighting.glsl", "stroke_common.glsl"}};
   if (pixels) s.defines.emplace_back("PIXELS", "1");
   return s;
 }
@@ -92,8 +92,11 @@ const gl::Texture2D& StrokePass::brush(const std::string& name) {
     }
     const std::size_t index = static_cast<std::size_t>(at - names.begin());
     const BrushAtlas atlas = makeBrushAtlas(names, 128);
-    brush_ =
-        gl::Texture2D::fromGray8(atlas.image.isContinuous() ? atlas.image : atlas.image.clone());
+    // Mipmapped down to 8-pixel cells: strokes are drawn 5 to 20 times
+    // smaller than a cell, where a single-level texture shimmers from frame
+    // to frame.
+    brush_ = gl::Texture2D::fromGray8(
+        atlas.image.isContinuous() ? atlas.image : atlas.image.clone(), 4);
     brushName_ = name;
     const int cell = atlas.cellSize;
     const cv::Mat alpha = atlas.image(cv::Rect(static_cast<int>(index) * cell, 0, cell, cell));
@@ -162,6 +165,13 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
         glm::vec3(settings.hueJitter, settings.saturationJitter, settings.valueJitter));
   p.set("uOpacity", settings.opacity);
   p.set("uBrushRect", brushRect_);
+  p.set("uFadeBand", settings.fade);
+  if (!pixels) {
+    p.set("uHasColor", cloud.hasColor() ? 1 : 0);
+    p.set("uMaterial", frame.materialColor);
+    p.set("uLighting", frame.lighting);
+    p.set("uLight", frame.light);
+  }
 
   // Width of a screen pixel in eye space at unit depth.
   const float pixelPerDepth = 2.0f / (frame.projection[1][1] * static_cast<float>(height));
@@ -217,8 +227,9 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
       // asks for (at a low quantile of points per pixel).
       const double nearSpacing =
           static_cast<double>(spacingPx * pixelPerDepth * std::max(frame.nearestDepth, 1e-12f));
+      // (1.5: headroom; the range widened for the strokes that fade, strokes.vert)
       const double keepMax =
-          std::min(1.0, 1.5 / (nearSpacing * nearSpacing *
+          std::min(1.0, 1.5 / (1.0 - 0.5 * settings.fade) / (nearSpacing * nearSpacing *
                                std::max(static_cast<double>(frame.lowDensity), 1e-30)));
       const auto count = static_cast<GLsizei>(
           std::min<double>(static_cast<double>(pointCount),

@@ -33,6 +33,10 @@ struct StrokeFrame {
       1.0f;  ///< eye depth of the cloud's centre (sizes in samples/world -> pixels)
   float nearestDepth = 1.0f;  ///< eye depth of the cloud's nearest possible point
   float lowDensity = 1.0f;    ///< a low quantile of the points' densities (points per unit area)
+  // Pass one's lighting (SurfaceParams), for the anchored strokes' colour.
+  glm::vec4 lighting{0.18f, 0.82f, 0.18f, 32.0f};
+  glm::vec4 light{0.0f, 0.0f, 1.0f, 1.0f};
+  glm::vec3 materialColor{0.8f};
 };
 
 /// Called before an anchored layer is drawn with the anchors it submits

@@ -272,6 +272,8 @@ const std::vector<Field>& fields() {
     eib("diffuse", &E::diffuse, Codec<float>{});
     eib("specular", &E::specular, Codec<float>{});
     eib("shininess", &E::shininess, Codec<float>{});
+    eib("light", &E::light, EnumCodec<LightMode, parseLightMode>{});
+    eib("key_light", &E::keyLight, Codec<glm::vec3>{});
     eib("profile", &E::profile, Codec<bool>{});
 
     using P = PainterlySettings;
@@ -298,6 +300,7 @@ const std::vector<Field>& fields() {
     pnt("over_pass_one", &P::overPassOne, Codec<bool>{});
     pnt("canvas", &P::canvas, Codec<glm::vec3>{});
     pnt("depth_tolerance", &P::depthTolerance, Codec<float>{});
+    pnt("fade", &P::fade, Codec<float>{});
     pnt("seed", &P::seed, Codec<std::uint32_t>{});
 
     using S = PostSettings;

@@ -7,7 +7,7 @@ namespace pbpr {
 
 ReferenceMeshPass::ReferenceMeshPass()
     : program_({{GL_VERTEX_SHADER, "refmesh.vert"},
-                {GL_FRAGMENT_SHADER, "surface.frag", {{"FLAT_NORMAL", "1"}}}}) {}
+                {GL_FRAGMENT_SHADER, "surface.frag", {{"FLAT_NORMAL", "1"}}, 330, {"lighting.glsl"}}}) {}
 
 void ReferenceMeshPass::execute(const std::vector<glm::vec3>& vertices,
                                 const std::vector<glm::uvec3>& triangles,
@@ -27,6 +27,7 @@ void ReferenceMeshPass::execute(const std::vector<glm::vec3>& vertices,
   program_.set("uProjection", params.projection);
   program_.set("uMaterial", params.materialColor);
   program_.set("uLighting", params.lighting);
+  program_.set("uLight", params.light);
   gl::drawElements(GL_TRIANGLES, static_cast<GLsizei>(triangles.size() * 3));
   gl::unbindVertexArray();
   gl::apply(gl::PipelineState{});

@@ -120,14 +120,19 @@ void TopologyPass::execute(const ResolvedBuffer& resolved, float gamma, float ed
   PBPR_GL_CHECK("the topology pass");
 }
 
+glm::vec4 eyeSpaceLight(const EibprSettings& settings, const glm::mat4& view) {
+  if (settings.light == LightMode::Headlight) return {0.0f, 0.0f, 1.0f, 0.0f};
+  return glm::vec4(glm::normalize(glm::mat3(view) * glm::normalize(settings.keyLight)), 1.0f);
+}
+
 SurfacePass::SurfacePass()
     : mesh_({{GL_VERTEX_SHADER, "mesh.vert", {}, 330, {"common.glsl"}},
-             {GL_FRAGMENT_SHADER, "surface.frag", {{"MESH", "1"}}}}),
+             {GL_FRAGMENT_SHADER, "surface.frag", {{"MESH", "1"}}, 330, {"lighting.glsl"}}}),
       splats_({{GL_VERTEX_SHADER, "splat.vert"},
                {GL_GEOMETRY_SHADER, "splat.geom"},
-               {GL_FRAGMENT_SHADER, "surface.frag", {{"SPLAT", "1"}}}}),
+               {GL_FRAGMENT_SHADER, "surface.frag", {{"SPLAT", "1"}}, 330, {"lighting.glsl"}}}),
       pointSprites_({{GL_VERTEX_SHADER, "pointsplat.vert"},
-                     {GL_FRAGMENT_SHADER, "surface.frag", {{"POINT_SPRITE", "1"}}}}) {}
+                     {GL_FRAGMENT_SHADER, "surface.frag", {{"POINT_SPRITE", "1"}}, 330, {"lighting.glsl"}}}) {}
 
 void SurfacePass::mesh(const ResolvedBuffer& resolved, const LinkTarget& links,
                        const SurfaceParams& params, ScreenTargets& screen) {
@@ -164,6 +169,7 @@ void SurfacePass::mesh(const ResolvedBuffer& resolved, const LinkTarget& links,
   mesh_.set("uProjScale", projScale(params.projection));
   mesh_.set("uFallbackDepth", params.fallbackDepth);
   mesh_.set("uLighting", params.lighting);
+  mesh_.set("uLight", params.light);
   gl::bind(grid_);
   gl::drawElements(GL_TRIANGLES, gridIndexCount_);
   gl::unbindVertexArray();
@@ -188,6 +194,7 @@ void SurfacePass::splats(const ResolvedBuffer& resolved, const LinkTarget& links
                                            2.0f / (params.projection[1][1] * size.y)));
   splats_.set("uSplatScale", params.splatScale);
   splats_.set("uLighting", params.lighting);
+  splats_.set("uLight", params.light);
   gl::bind(empty_);
   gl::drawArrays(GL_POINTS, 0, resolved.targets.width() * resolved.targets.height());
   gl::unbindVertexArray();
@@ -210,6 +217,7 @@ void SurfacePass::pointSprites(const GpuPointCloud& cloud, const ResolvedBuffer&
   pointSprites_.set("uRadius", params.pointRadius);
   pointSprites_.set("uViewportHeight", static_cast<float>(screen.height()));
   pointSprites_.set("uLighting", params.lighting);
+  pointSprites_.set("uLight", params.light);
   gl::PipelineState sprites;
   sprites.depthTest = true;
   sprites.programPointSize = true;

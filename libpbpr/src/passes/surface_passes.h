@@ -63,7 +63,12 @@ struct SurfaceParams {
   glm::vec3 background{1.0f};
   glm::vec3 materialColor{0.8f};
   glm::vec4 lighting{0.18f, 0.82f, 0.18f, 32.0f};
+  glm::vec4 light{0.0f, 0.0f, 1.0f, 0.0f};  ///< eyeSpaceLight(): toward it, 1 key / 0 headlight
 };
+
+/// The light as the shaders take it (lighting.glsl): the unit direction
+/// toward the key light in the eye space of `view`, w = 1; a headlight: w = 0.
+glm::vec4 eyeSpaceLight(const EibprSettings& settings, const glm::mat4& view);
 
 /// The surface on the screen. mesh() and pointSprites() clear `screen`
 /// first; splats() draws over the mesh.

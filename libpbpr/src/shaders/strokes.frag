@@ -11,7 +11,7 @@ layout(location = 0) out vec4 outColor;
 void main() {
   float surface = texelFetch(uSurfaceDepth, ivec2(gl_FragCoord.xy), 0).r;
   if (surface > 0.0 && vDepth > surface + vTolerance) discard;
-  float alpha = texture(uBrush, vBrushUv).r * uOpacity;
+  float alpha = texture(uBrush, vBrushUv).r * uOpacity * vColor.a;
   if (alpha <= 0.002) discard;
   outColor = vec4(vColor.rgb, alpha);
 }

@@ -12,6 +12,7 @@ in Stroke {
   vec3 color;
   float anisotropy;
   float emit;
+  float fade;
   flat uint id;
 } s[];
 
@@ -58,7 +59,7 @@ void main() {
   hsv.x = fract(hsv.x + uHsvJitter.x * (r2 * 2.0 - 1.0) + 1.0);
   hsv.y = clamp(hsv.y * (1.0 + uHsvJitter.y * (r3 * 2.0 - 1.0)), 0.0, 1.0);
   hsv.z = clamp(hsv.z * (1.0 + uHsvJitter.z * (r4 * 2.0 - 1.0)), 0.0, 1.0);
-  vec4 colour = vec4(hsvToRgb(hsv), 1.0);
+  vec4 colour = vec4(hsvToRgb(hsv), s[0].fade);
 
   const vec2 kCorners[4] = vec2[4](vec2(-1.0, -1.0), vec2(1.0, -1.0), vec2(-1.0, 1.0), vec2(1.0, 1.0));
   for (int i = 0; i < 4; ++i) {

@@ -6,12 +6,25 @@
 // is, and the kept set only grows or shrinks at its margin. PIXELS: each
 // vertex is a buffer pixel on a spacing grid (the paper's placement), which
 // moves with the screen.
+//
+// An anchored stroke's colour is its point's own colour lit by pass one's
+// key light from the point's own normal, diffuse only (lighting.glsl): it
+// does not change as the camera moves. A pixel stroke takes pass one's
+// shaded image under it. Strokes that come and go as the view changes (at
+// the density test's margin, behind pass one's surface, edge-on, at the
+// detail threshold) fade in and out over a band instead of popping: `fade`
+// scales their opacity.
 #if !defined(PIXELS)
 layout(location = PBPR_ATTRIBUTE_POSITION) in vec3 aPosition;
 layout(location = PBPR_ATTRIBUTE_NORMAL) in vec3 aNormal;   // the point's own frame (PCA of its
 layout(location = PBPR_ATTRIBUTE_E1) in vec3 aE1;       // k nearest neighbours, world space)
 layout(location = PBPR_ATTRIBUTE_DENSITY) in float aDensity; // points per unit area around it
+layout(location = PBPR_ATTRIBUTE_COLOR) in vec3 aColor;
 uniform float uSpacing;                 // stroke spacing, world units (at the cloud's distance)
+uniform int uHasColor;                  // 0: the points have no colour, uMaterial instead
+uniform vec3 uMaterial;
+uniform vec4 uLighting;                 // pass one's: ambient, diffuse, specular, shininess
+uniform vec4 uLight;                    // toward the light, eye space; w 1: key, 0: headlight
 #endif
 
 uniform mat4 uView;
@@ -37,8 +50,14 @@ out Stroke {
   vec3 color;
   float anisotropy;
   float emit;
+  float fade;
   flat uint id;
 } s;
+
+uniform float uFadeBand;  // the share of each test's range strokes fade over (0: they pop)
+
+// 0 below lo, 1 above hi, smooth between; a step at hi when the band is empty.
+float ramp(float lo, float hi, float x) { return hi > lo ? smoothstep(lo, hi, x) : step(hi, x); }
 
 ivec2 bufferPixelOf(vec4 clip) {
   vec2 ndc = clip.xy / clip.w;
@@ -66,7 +85,9 @@ void main() {
   s.e1 = vec3(1.0, 0.0, 0.0);
   s.color = vec3(0.0);
   s.anisotropy = 1.0;
+  s.fade = 1.0;
   s.id = 0u;
+  float fade = 1.0;
 #if defined(PIXELS)
   int cols = (uBufferSize.x + uGridStep - 1) / uGridStep;
   ivec2 p = ivec2(gl_VertexID % cols, gl_VertexID / cols) * uGridStep;
@@ -86,16 +107,27 @@ void main() {
   // The keep probability that leaves one stroke per spacing^2 of surface,
   // from the point's own density and a spacing set at the cloud's distance:
   // the kept set stays the same as the camera turns around the object, and
-  // grows or shrinks at its margin as it moves in or out.
-  float keep = 1.0 / (uSpacing * uSpacing * max(aDensity, 1e-30));
-  if (unitRandom(strokeHash(id, uSeed, uLayer)) >= keep) return;
+  // grows or shrinks at its margin as it moves in or out, where strokes
+  // fade (the range widened so that the strokes' mean cover stays one per
+  // spacing^2).
+  float keep = 1.0 / (uSpacing * uSpacing * max(aDensity, 1e-30)) / (1.0 - 0.5 * uFadeBand);
+  float r = unitRandom(strokeHash(id, uSeed, uLayer));
+  if (r >= keep) return;
+  fade = 1.0 - ramp((1.0 - uFadeBand) * keep, keep, r);
 #endif
   // On pass one's visible surface, not behind it.
   vec2 screen = (clip.xy / clip.w * 0.5 + 0.5) * uScreenSize;
   ivec2 sp = clamp(ivec2(screen), ivec2(0), ivec2(uScreenSize) - 1);
   float surface = texelFetch(uSurfaceDepth, sp, 0).r;
-  if (surface <= 0.0 || -eye.z > surface + uDepthTolerance) return;
-  if (uDetailThreshold >= 0.0 && detailAt(p) < uDetailThreshold) return;
+  float behind = -eye.z - surface;
+  if (surface <= 0.0 || behind > uDepthTolerance) return;
+  fade *= 1.0 - ramp((1.0 - uFadeBand) * uDepthTolerance, uDepthTolerance, behind);
+  if (uDetailThreshold >= 0.0) {
+    float band = 0.5 * uFadeBand * max(uDetailThreshold, 0.05);
+    float detail = detailAt(p);
+    if (detail < uDetailThreshold - band) return;
+    fade *= ramp(uDetailThreshold - band, uDetailThreshold + band, detail);
+  }
 
   s.eye = eye;
 #if defined(PIXELS)
@@ -107,9 +139,21 @@ void main() {
   s.normal = dot(n, -eye) < 0.0 ? -n : n;
   s.e1 = mat3(uView) * aE1;
 #endif
+  vec3 toEye = normalize(-eye);
+  // Edge-on strokes fade as they turn away.
+  float facing = length(s.normal) > 0.0 ? abs(dot(normalize(s.normal), toEye)) : 1.0;
+  fade *= ramp(0.0, uFadeBand, facing);
+  if (fade <= 0.0) return;
   vec4 eig = texelFetch(uEigen, p, 0);
   s.anisotropy = eig.y > 0.0 ? sqrt(eig.z / eig.y) : 1.0;
+#if defined(PIXELS)
   s.color = texelFetch(uColorImage, sp, 0).rgb;
+#else
+  vec3 albedo = uHasColor != 0 ? aColor : uMaterial;
+  vec3 lit = length(s.normal) > 0.0 ? normalize(s.normal) : toEye;
+  s.color = clamp(albedo * diffuseShade(uLighting, uLight, lit, toEye), 0.0, 1.0);
+#endif
+  s.fade = fade;
   s.id = id;
   s.emit = 1.0;
 }

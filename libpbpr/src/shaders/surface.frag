@@ -1,5 +1,6 @@
 // Shading of pass one's surface (mesh, splats, point sprites) and its AOVs:
-// a Blinn-Phong headlight (the light at the eye) times the surface colour.
+// Blinn-Phong (lighting.glsl: a key light fixed in the world, or a
+// headlight) times the surface colour.
 in vec3 vEye;
 in vec3 vNormal;
 in vec3 vE1;
@@ -10,6 +11,7 @@ in vec2 vDisc;
 #endif
 
 uniform vec4 uLighting;  // ambient, diffuse, specular, shininess
+uniform vec4 uLight;     // toward the light (eye space), 1: key, 0: headlight
 #if defined(MESH)
 uniform sampler2D uLinks;
 uniform ivec2 uBufferSize;
@@ -47,10 +49,8 @@ void main() {
   vec3 n = length(vNormal) > 0.0 ? normalize(vNormal) : v;
 #endif
   if (dot(n, v) < 0.0) n = -n;  // interpolation may tip a grazing normal over
-  float ndotv = max(dot(n, v), 0.0);
-  // With the light at the eye, the half vector is the view vector.
-  float shade = uLighting.x + uLighting.y * ndotv;
-  float spec = uLighting.z * pow(ndotv, uLighting.w);
+  float shade = diffuseShade(uLighting, uLight, n, v);
+  float spec = specularShade(uLighting, uLight, n, v);
   outColor = vec4(clamp(vColor * shade + vec3(spec), 0.0, 1.0), 1.0);
   outNormal = vec4(n, 1.0);
   outDepth = vec4(-vEye.z, 0.0, 0.0, 1.0);
