@@ -248,6 +248,34 @@ TEST(CliRender, AovExtensionMismatchAndBadModesAreUsageErrors) {
   EXPECT_EQ(batch({"render", "builtin:sphere", "-k", "4", "-o", out("n.png")}).exitCode, 2);
   EXPECT_EQ(
       batch({"render", "builtin:sphere", "--point-path", "warp", "-o", out("n.png")}).exitCode, 2);
+  EXPECT_EQ(batch({"render", "builtin:sphere", "--light", "sun", "-o", out("n.png")}).exitCode, 2);
+  EXPECT_EQ(batch({"render", "builtin:sphere", "--set", "eibpr.key_light=[0,0,0]", "-o",
+                   out("n.png")}).exitCode,
+            2);
+  EXPECT_EQ(batch({"render", "builtin:sphere", "--set", "painterly.fade=2", "-o", out("n.png")})
+                .exitCode,
+            2);
+}
+
+TEST(CliRender, TheLightIsAKeyLightOrAHeadlight) {
+  const std::string key = out("light_key.png"), head = out("light_head.png");
+  ASSERT_EQ(batch({"render", "builtin:sphere", "--effect", "normal", "-o", key, "--width", "96",
+                   "--height", "96"})
+                .exitCode,
+            0);
+  ASSERT_EQ(batch({"render", "builtin:sphere", "--effect", "normal", "--light", "headlight", "-o",
+                   head, "--width", "96", "--height", "96"})
+                .exitCode,
+            0);
+  // The key light comes from the upper left: the sphere's upper left is
+  // brighter than its lower right; under the headlight they match.
+  const cv::Mat k = cv::imread(key, cv::IMREAD_GRAYSCALE), h = cv::imread(head, cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(k.empty() || h.empty());
+  const auto at = [](const cv::Mat& m, double fx, double fy) {
+    return static_cast<int>(m.at<uchar>(static_cast<int>(fy * m.rows), static_cast<int>(fx * m.cols)));
+  };
+  EXPECT_GT(at(k, 0.38, 0.38), at(k, 0.62, 0.62) + 40);
+  EXPECT_NEAR(at(h, 0.38, 0.38), at(h, 0.62, 0.62), 12);
 }
 
 TEST(CliPainterly, DefaultEffectStylesSetsAndSeedsAreDeterministic) {

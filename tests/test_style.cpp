@@ -273,6 +273,9 @@ TEST(Style, JsonRoundTripsExactly) {
   odd.eibpr.gamma = 0.0123456789f;
   odd.eibpr.background = {0.1f, 0.2f, 0.3f};
   odd.eibpr.profile = true;
+  odd.eibpr.light = LightMode::Headlight;
+  odd.eibpr.keyLight = {0.25f, -1.0f / 3.0f, 2.0f};
+  odd.painterly.fade = 0.0f;
   odd.painterly.placement = StrokePlacement::Pixels;
   odd.painterly.sizeUnit = SizeUnit::World;
   odd.painterly.strokeSize = 1.0f / 3.0f;
