@@ -65,7 +65,8 @@ foreach(backend osmesa egl)
   set_tests_properties(gl_${backend} PROPERTIES LABELS gl ENVIRONMENT "PBPR_BACKEND=${backend}")
 endforeach()
 
-pbpr_test(pbpr_eibpr_tests GL SOURCES test_eibpr.cpp test_neighbourhood.cpp test_cameras.cpp)
+pbpr_test(pbpr_eibpr_tests GL SOURCES test_eibpr.cpp test_neighbourhood.cpp test_cameras.cpp
+          test_holes.cpp)
 add_test(NAME eibpr COMMAND pbpr_eibpr_tests)
 set_tests_properties(eibpr PROPERTIES LABELS gl TIMEOUT 900)
 

@@ -274,7 +274,10 @@ TEST_F(Eibpr, BunnyAgainstTheReconstruction) {
     cv::imwrite(test::outputDir() + "/bunny_view" + std::to_string(view) + "_eibpr.png", shaded);
     cv::imwrite(test::outputDir() + "/bunny_view" + std::to_string(view) + "_mesh.png", refColor);
     // Thresholds from the measurements in the note, with a margin.
-    EXPECT_LE(holes[SurfaceMode::Hybrid], 0.005) << "view " << view;
+    // Issue 12: at most 0.1%. Measured 0.009%, 0.009% and 0.035% (0.14%,
+    // 0.20% and 0.33% before the cells without a joined diagonal got
+    // splats and the splats behind occluders reached under them).
+    EXPECT_LE(holes[SurfaceMode::Hybrid], 0.001) << "view " << view;
     EXPECT_LT(m.median, 15.0) << "view " << view;
     EXPECT_GT(ssim, 0.80) << "view " << view;
     ++view;

@@ -37,7 +37,10 @@ void main() {
     vec3 pushed = centre * ((depth + push) / depth);
     // A disc through the pixel's corners (radius 0.75 footprint at scale 1)
     // at the pushed depth.
-    vec2 radius = 0.75 * uSplatScale * uFootprintScale * (depth + push);
+    // A splat behind an occluder (emit 2) is twice as large: it reaches
+    // under the occluder across the gap between the two meshes.
+    float scale = g[0].emit[kind] > 1.5 ? 2.0 : 1.0;
+    vec2 radius = 0.75 * scale * uSplatScale * uFootprintScale * (depth + push);
     for (int i = 0; i < 4; ++i) {
       vec3 eye = pushed + vec3(kCorners[i] * radius, 0.0);
       gl_Position = uProjection * vec4(eye, 1.0);

@@ -51,7 +51,7 @@ void main() {
     g.normal[0] = texelFetch(uNormal, p, 0).xyz;
     g.e1[0] = texelFetch(uE1, p, 0).xyz;
     g.color[0] = texelFetch(uColor, p, 0).rgb;
-    g.emit[0] = 1.0;
+    g.emit[0] = (linksAt(p) & 32) != 0 ? 2.0 : 1.0;  // 2: behind an occluder (topology.frag)
   }
   if (uAllPixels != 0) return;
   const ivec2 kCell[4] = ivec2[4](ivec2(0, 0), ivec2(1, 0), ivec2(0, 1), ivec2(1, 1));

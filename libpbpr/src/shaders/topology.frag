@@ -4,8 +4,13 @@
 //   bit 1  joined to the pixel at +x       (connectedPixels)
 //   bit 2  joined to the pixel at +y
 //   bit 3  joined to the pixel at +x+y
-//   bit 4  needs a splat: an edge (|n.v| < tau) or a silhouette (a
-//          4-neighbour empty or not joined)
+//   bit 4  needs a splat: an edge (|n.v| < tau), a silhouette (a
+//          4-neighbour empty or not joined) or a cell without triangles
+//          (its diagonal to +x+y not joined)
+//   bit 5  a larger splat: behind an occluder (a 4-neighbour holds a
+//          nearer surface it is not joined to: the splat reaches under the
+//          occluder) or beside a one-pixel gap, and not on the outer
+//          silhouette
 uniform sampler2D uPosition;
 uniform sampler2D uNormal;
 uniform sampler2D uColor;
@@ -71,7 +76,31 @@ void main() {
   bool left = joined(p, pos, n, p + ivec2(-1, 0));
   bool down = joined(p, pos, n, p + ivec2(0, -1));
   bool edge = abs(dot(n, normalize(-pos))) < uTau;
-  bool splat = edge || !(right && up && left && down);
-  int bits = 1 | (right ? 2 : 0) | (up ? 4 : 0) | (diagonal ? 8 : 0) | (splat ? 16 : 0);
+  // A cell whose diagonal does not join (a tilted or bent patch) has no
+  // triangles even when its sides all join: its splats cover it instead.
+  bool splat = edge || !(right && up && left && down && diagonal);
+  // Behind an occluder: the gap between the two surfaces' meshes is a
+  // buffer pixel or more wide, which the occluded side's splat fills
+  // (under the occluder: where that one is drawn it hides the splat).
+  // Not on the outer silhouette (an empty neighbour), where a larger
+  // splat would stick out; but an empty neighbour with surface beyond it
+  // is a one-pixel gap (a scan's shadow, too few points), which the
+  // larger splats of its sides close.
+  bool behind = false, outer = false, gap = false;
+  const ivec2 kSides[4] = ivec2[4](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
+  bool sideJoined[4] = bool[4](right, left, up, down);
+  for (int i = 0; i < 4; ++i) {
+    ivec2 q = p + kSides[i];
+    if (!validAt(q)) {
+      if (validAt(q + kSides[i])) gap = true;
+      else outer = true;
+      continue;
+    }
+    if (sideJoined[i]) continue;
+    behind = behind || -texelFetch(uPosition, q, 0).z < -pos.z - uGamma;
+  }
+  behind = (behind && !outer) || (gap && !outer);
+  int bits = 1 | (right ? 2 : 0) | (up ? 4 : 0) | (diagonal ? 8 : 0) | (splat ? 16 : 0) |
+             (behind ? 32 : 0);
   outLinks = vec4(float(bits), 0.0, 0.0, 0.0);
 }

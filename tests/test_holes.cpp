@@ -1,0 +1,82 @@
+// Holes in pass one's surface (issue 12): pin-holes, small pieces of
+// background enclosed by surface, on the built-in scene's deep folds (the
+// fluted vase, the pumpkin's ribs, the torus), seen from several sides.
+// The bunny's hole figures against the reconstruction are in test_eibpr.
+
+#include <gtest/gtest.h>
+#include <pbpr/builtin.h>
+#include <pbpr/renderer.h>
+
+#include <glm/gtc/constants.hpp>
+#include <iostream>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "gl_fixture.h"
+#include "image_compare.h"
+
+using namespace pbpr;
+
+namespace {
+
+/// Background components (4-connected) of `depth` (CV_32FC1, 0 background)
+/// that do not touch the image's border and hold at most `maxArea` pixels:
+/// pin-holes, not the gaps one sees through between objects.
+int pinHoles(const cv::Mat& depth, int maxArea, cv::Mat* mask = nullptr) {
+  const cv::Mat background = depth <= 0.0f;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(background, labels, stats, centroids, 4);
+  int holes = 0;
+  if (mask) *mask = cv::Mat::zeros(depth.size(), CV_8U);
+  for (int i = 1; i < n; ++i) {
+    const int x = stats.at<int>(i, cv::CC_STAT_LEFT), y = stats.at<int>(i, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
+    const bool border = x == 0 || y == 0 || x + w == depth.cols || y + h == depth.rows;
+    if (border || stats.at<int>(i, cv::CC_STAT_AREA) > maxArea) continue;
+    ++holes;
+    if (mask) mask->setTo(255, labels == i);
+  }
+  return holes;
+}
+
+}  // namespace
+
+class Holes : public ::testing::Test {
+ protected:
+  void SetUp() override { renderer = std::make_unique<Renderer>(test::glContext()); }
+  std::unique_ptr<Renderer> renderer;
+};
+
+TEST_F(Holes, NoPinHolesInTheScenesFolds) {
+  renderer->setPointCloud(makeScannedScene());
+  EibprSettings s;  // defaults, 512 x 512
+  const WorldSphere b = renderer->framingSphere();
+  int total = 0;
+  for (float a : {0.0f, 60.0f, 150.0f, 250.0f}) {
+    for (float elevation : {-0.15f, -0.8f}) {
+      const glm::vec3 dir(std::sin(glm::radians(a)), elevation, -std::cos(glm::radians(a)));
+      const Camera c = Camera::framing(b.centre, b.radius, 1.0f, 40.0f, dir);
+      renderer->render(c, s);
+      cv::Mat mask;
+      const int holes = pinHoles(renderer->readAov(Aov::Depth), 16, &mask);
+      std::cout << "builtin:scene from " << a << " deg, elevation " << elevation << ": " << holes
+                << " pin-holes\n";
+      if (holes > 0) {
+        cv::Mat img = renderer->readAov(Aov::Color).clone();
+        img.setTo(cv::Scalar(0, 0, 255), mask);
+        cv::imwrite(test::outputDir() + "/holes_scene_" + std::to_string(int(a)) + "_" +
+                        std::to_string(int(-elevation * 100)) + ".png",
+                    img);
+      }
+      total += holes;
+    }
+  }
+  // Measured 20 in the 8 views before issue 12 (cells whose diagonal did
+  // not join had no triangles and no splat; the gap behind an occluder and
+  // one-pixel gaps were wider than the splats), 5 after: 1 to 4 pixels
+  // each, where an empty buffer pixel lies beside a silhouette or a crease.
+  EXPECT_LE(total, 6);
+}
