@@ -42,6 +42,18 @@ BoundingSphere PointCloud::boundingSphere() const {
 }
 
 namespace {
+// Appends `b` (of n1 points) to `a` (of n0): defaults where one side has none.
+template <typename T>
+void appendIn(std::vector<T>& a, const std::vector<T>& b, std::size_t n0, std::size_t n1, T none) {
+  if (a.empty() && b.empty()) return;
+  a.resize(n0, none);
+  if (b.empty()) {
+    a.resize(n0 + n1, none);
+  } else {
+    a.insert(a.end(), b.begin(), b.end());
+  }
+}
+
 template <typename T>
 void keepIn(std::vector<T>& v, const std::vector<std::size_t>& indices) {
   if (v.empty()) return;
@@ -62,6 +74,9 @@ void PointCloud::keep(const std::vector<std::size_t>& indices) {
   keepIn(positions, indices);
   keepIn(colors, indices);
   keepIn(intensities, indices);
+  keepIn(classifications, indices);
+  keepIn(returnNumbers, indices);
+  keepIn(gpsTimes, indices);
   keepIn(scanIds, indices);
   keepIn(gridRows, indices);
   keepIn(gridCols, indices);
@@ -96,33 +111,13 @@ void PointCloud::append(const PointCloud& other) {
   positions.reserve(n0 + n1);
   for (const glm::vec3& p : other.positions) positions.push_back(glm::vec3(glm::dvec3(p) + shift));
 
-  if (hasColor() || other.hasColor()) {
-    colors.resize(n0, glm::u8vec3(0));
-    if (other.hasColor()) {
-      colors.insert(colors.end(), other.colors.begin(), other.colors.end());
-    } else {
-      colors.resize(n0 + n1, glm::u8vec3(0));
-    }
-  }
-  if (hasIntensity() || other.hasIntensity()) {
-    intensities.resize(n0, 0.0f);
-    if (other.hasIntensity()) {
-      intensities.insert(intensities.end(), other.intensities.begin(), other.intensities.end());
-    } else {
-      intensities.resize(n0 + n1, 0.0f);
-    }
-  }
-  if (hasGrid() || other.hasGrid()) {
-    gridRows.resize(n0, -1);
-    gridCols.resize(n0, -1);
-    if (other.hasGrid()) {
-      gridRows.insert(gridRows.end(), other.gridRows.begin(), other.gridRows.end());
-      gridCols.insert(gridCols.end(), other.gridCols.begin(), other.gridCols.end());
-    } else {
-      gridRows.resize(n0 + n1, -1);
-      gridCols.resize(n0 + n1, -1);
-    }
-  }
+  appendIn(colors, other.colors, n0, n1, glm::u8vec3(0));
+  appendIn(intensities, other.intensities, n0, n1, 0.0f);
+  appendIn(classifications, other.classifications, n0, n1, std::uint8_t(0));
+  appendIn(returnNumbers, other.returnNumbers, n0, n1, std::uint8_t(0));
+  appendIn(gpsTimes, other.gpsTimes, n0, n1, 0.0);
+  appendIn(gridRows, other.gridRows, n0, n1, std::int32_t(-1));
+  appendIn(gridCols, other.gridCols, n0, n1, std::int32_t(-1));
   scanIds.resize(n0, 0);
   for (std::size_t i = 0; i < n1; ++i) {
     const std::size_t id = other.scanIds.empty() ? 0 : other.scanIds[i];
@@ -147,6 +142,9 @@ void PointCloud::validate() const {
   };
   sameLength(colors.size(), "colours");
   sameLength(intensities.size(), "intensities");
+  sameLength(classifications.size(), "classifications");
+  sameLength(returnNumbers.size(), "return numbers");
+  sameLength(gpsTimes.size(), "GPS times");
   sameLength(scanIds.size(), "scan ids");
   sameLength(gridRows.size(), "grid rows");
   sameLength(gridCols.size(), "grid columns");

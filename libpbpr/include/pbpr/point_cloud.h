@@ -1,7 +1,8 @@
 #pragma once
 // The library's point set: float positions relative to a double-precision
 // origin (so scans in large coordinates, such as UTM, keep their precision),
-// optional per-point colour and intensity, a scan id per point, the
+// optional per-point colour and intensity, what LiDAR files carry besides
+// (classification, return number, GPS time), a scan id per point, the
 // range-grid cell a point came from, and the sampling interval.
 
 #include <cstdint>
@@ -47,10 +48,23 @@ struct ScanInfo {
 };
 
 struct PointCloud {
-  glm::dvec3 origin{0.0};              ///< world = origin + position
-  std::vector<glm::vec3> positions;    ///< relative to origin
-  std::vector<glm::u8vec3> colors;     ///< empty, or one RGB8 per point
-  std::vector<float> intensities;      ///< empty, or one per point
+  glm::dvec3 origin{0.0};            ///< world = origin + position
+  std::vector<glm::vec3> positions;  ///< relative to origin
+  std::vector<glm::u8vec3> colors;   ///< empty, or one RGB8 per point
+  /// Empty, or one per point, as the file gives it: LAS's uint16 value
+  /// (0..65535) as a float, PTX's and text files' value as written
+  /// (typically 0..1), PLY's and PCD's field converted to float.
+  std::vector<float> intensities;
+  /// Empty, or one per point: the LAS class (ASPRS codes: 2 ground, 6
+  /// building...; 5 bits in point formats 0-5, 8 in 6-10). 0 where a
+  /// merged scan had none.
+  std::vector<std::uint8_t> classifications;
+  /// Empty, or one per point: which return of its pulse the point is (1 the
+  /// first; LAS). 0 where a merged scan had none.
+  std::vector<std::uint8_t> returnNumbers;
+  /// Empty, or one per point: the LAS GPS time (seconds, as the file's
+  /// global encoding defines them). 0 where a merged scan had none.
+  std::vector<double> gpsTimes;
   std::vector<std::uint16_t> scanIds;  ///< empty (all scan 0), or one per point: index into scans
   std::vector<std::int32_t> gridRows;  ///< empty, or one per point (-1: not from a grid)
   std::vector<std::int32_t> gridCols;  ///< empty, or one per point (-1: not from a grid)
@@ -63,6 +77,9 @@ struct PointCloud {
   bool hasColor() const { return !colors.empty(); }
   bool hasIntensity() const { return !intensities.empty(); }
   bool hasGrid() const { return !gridRows.empty(); }
+  bool hasClassification() const { return !classifications.empty(); }
+  bool hasReturnNumber() const { return !returnNumbers.empty(); }
+  bool hasGpsTime() const { return !gpsTimes.empty(); }
   std::size_t scanCount() const { return scans.empty() ? (empty() ? 0 : 1) : scans.size(); }
 
   /// Bounds of the positions (local frame).

@@ -259,6 +259,9 @@ PointCloud toPointCloud(RawScan&& scan) {
   for (const glm::dvec3& p : scan.xyz) cloud.positions.push_back(glm::vec3(p - cloud.origin));
   cloud.colors = std::move(scan.colors);
   cloud.intensities = std::move(scan.intensities);
+  cloud.classifications = std::move(scan.classifications);
+  cloud.returnNumbers = std::move(scan.returnNumbers);
+  cloud.gpsTimes = std::move(scan.gpsTimes);
   cloud.gridRows = std::move(scan.rows);
   cloud.gridCols = std::move(scan.cols);
   cloud.scans.push_back(

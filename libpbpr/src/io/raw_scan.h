@@ -15,13 +15,17 @@ namespace pbpr::io {
 struct RawScan {
   std::string source;
   std::vector<glm::dvec3> xyz;
-  std::vector<glm::u8vec3> colors;  ///< empty or one per point
-  std::vector<float> intensities;   ///< empty or one per point
-  std::vector<std::int32_t> rows;   ///< empty or one per point
+  std::vector<glm::u8vec3> colors;            ///< empty or one per point
+  std::vector<float> intensities;             ///< empty or one per point
+  std::vector<std::uint8_t> classifications;  ///< empty or one per point (LAS)
+  std::vector<std::uint8_t> returnNumbers;    ///< empty or one per point (LAS)
+  std::vector<double> gpsTimes;               ///< empty or one per point (LAS)
+  std::vector<std::int32_t> rows;             ///< empty or one per point
   std::vector<std::int32_t> cols;
   int gridWidth = 0;
   int gridHeight = 0;
-  std::size_t droppedNonFinite = 0;  ///< NaN/Inf points dropped (empty range-grid cells not counted)
+  /// NaN/Inf points dropped (empty range-grid cells are not counted).
+  std::size_t droppedNonFinite = 0;
 };
 
 /// Silences PCL's console output (once per process).

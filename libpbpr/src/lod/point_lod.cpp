@@ -38,6 +38,9 @@ struct Attributes {
     f(c.positions);
     f(c.colors);
     f(c.intensities);
+    f(c.classifications);
+    f(c.returnNumbers);
+    f(c.gpsTimes);
     f(c.scanIds);
     f(c.gridRows);
     f(c.gridCols);
