@@ -17,6 +17,7 @@
 #include "io/binary_values.h"
 #include "io/block_file.h"
 #include "io/fast_readers.h"
+#include "io/line_reader.h"
 #include "io/ply_header.h"
 #include "io/point_sink.h"
 #include "io/text_token.h"
@@ -247,37 +248,21 @@ class AsciiVertexParser {
       : path_(path), h_(h), L_(L), sink_(sink), values_(L.properties.size()) {}
 
   void run(const ReadContext& context, const char* stage) {
-    lineNo_ = static_cast<std::uint64_t>(h_.headerLines);
     vertices_ = extraLines_ = firstExtraLine_ = 0;
-    BlockBuffer buf(kReadBlockBytes);
-    std::size_t have = 0;
-    bool eof = false;
-    BlockFile file(path_, h_.dataOffset);
+    LineReader lines(path_, h_.dataOffset, static_cast<std::uint64_t>(h_.headerLines));
     context.report(path_, stage, h_.dataOffset, h_.fileSize);
-    while (!eof) {
-      const std::size_t got = file.read(buf.data() + have, buf.size() - have);
-      eof = got == 0;
-      have += got;
-      const char* p = buf.data();
-      const char* end = p + have;
-      for (;;) {
-        const char* nl = static_cast<const char*>(std::memchr(p, '\n', end - p));
-        if (nl == nullptr) {
-          if (!eof || p == end) break;
-          nl = end;  // the last line, without a newline
-        }
-        ++lineNo_;
-        line(p, nl);
-        p = nl == end ? end : nl + 1;
+    std::uint64_t reported = 0;
+    const char* b = nullptr;
+    const char* e = nullptr;
+    while (lines.next(b, e)) {
+      lineNo_ = lines.lineNo();
+      line(b, e);
+      if (lines.blocks() != reported) {
+        reported = lines.blocks();
+        context.report(path_, stage, lines.position(), h_.fileSize);
       }
-      have = static_cast<std::size_t>(end - p);
-      std::memmove(buf.data(), p, have);
-      if (!eof && have == buf.size()) {
-        throw Error(path_ + ":" + std::to_string(lineNo_ + 1) + ": a line longer than " +
-                    std::to_string(buf.size() >> 20) + " MB");
-      }
-      context.report(path_, stage, file.position() - have, h_.fileSize);
     }
+    context.report(path_, stage, h_.fileSize, h_.fileSize);
   }
 
   std::uint64_t vertices() const { return vertices_; }
