@@ -107,6 +107,9 @@ add_library(pbpr SHARED
   src/io/fast_readers.cpp
   src/io/fast_ply.cpp
   src/io/fast_pcd.cpp
+  src/io/las_header.cpp
+  src/io/fast_las.cpp
+  src/io/ptx_reader.cpp
   src/io/denoise_options.cpp
   src/image/image_io.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"

@@ -6,6 +6,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs quality)
 
 add_library(pbpr_test_support STATIC
   support/image_compare.cpp
+  support/las_writer.cpp
   support/run_process.cpp
   support/sparse_cloud.cpp
   support/stray_cloud.cpp)
@@ -51,6 +52,15 @@ add_test(NAME unit COMMAND pbpr_unit_tests)
 pbpr_test(pbpr_fast_reader_tests SOURCES test_fast_ply.cpp test_fast_pcd.cpp fast_readers_common.cpp)
 add_test(NAME fast_readers COMMAND pbpr_fast_reader_tests)
 set_tests_properties(fast_readers PROPERTIES LABELS io TIMEOUT 600)
+
+# LAS and PTX: laspy's files under PBPR_DATA_DIR/las, and files written here.
+pbpr_test(pbpr_scan_format_tests SOURCES test_las.cpp test_ptx.cpp)
+target_link_libraries(pbpr_scan_format_tests PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(pbpr_scan_format_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_scan_format_tests pbpr-batch)
+add_test(NAME las COMMAND pbpr_scan_format_tests --gtest_filter=Las*:PointCloudLidar*)
+add_test(NAME ptx COMMAND pbpr_scan_format_tests --gtest_filter=Ptx*)
+set_tests_properties(las ptx PROPERTIES LABELS "io;cli" TIMEOUT 600)
 
 pbpr_test(pbpr_context_tests GL SOURCES test_contexts.cpp)
 foreach(backend osmesa egl)

@@ -2,20 +2,24 @@
 // Reading point sets. An INPUT string is a file path or builtin:NAME.
 //
 // Files: PLY (ASCII or binary; Stanford range scans keep their grid rows and
-// columns), PCD (ascii, binary, binary_compressed; packed rgb/rgba), plain
-// text XYZ[RGB] (.xyz .txt .pts .csv), the vertices of OBJ files, and
-// Stanford .conf alignment files (`bmesh FILE tx ty tz qx qy qz qw` lines,
-// world = R(q)^T p + t, paths relative to the .conf). Several inputs are
-// merged, each file a scan. Binary PLY, vertex-only ASCII PLY and binary
-// PCD are read by libpbpr's own readers, in blocks straight into the cloud;
-// the rest through PCL (docs/input.md, "Big files").
+// columns), PCD (ascii, binary, binary_compressed; packed rgb/rgba), LAS 1.0
+// to 1.4 (point formats 0 to 10; LAZ is refused with the way to decompress
+// it), PTX (one or more registered scans, each with its grid), plain text
+// XYZ[RGB] (.xyz .txt .pts .csv), the vertices of OBJ files, and Stanford
+// .conf alignment files (`bmesh FILE tx ty tz qx qy qz qw` lines, world =
+// R(q)^T p + t, paths relative to the .conf). Several inputs are merged,
+// each file a scan (a PTX file's scans stay scans). Binary PLY, vertex-only
+// ASCII PLY, binary PCD and LAS are read by libpbpr's own readers, in blocks
+// straight into the cloud; the rest through PCL (docs/input.md).
 
 #include <pbpr/denoise.h>
 #include <pbpr/point_cloud.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <glm/glm.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,13 +42,31 @@ struct LoadOptions {
   DenoiseOptions denoise;  ///< off unless asked for
   bool computeSamplingInterval = true;
   /// Called while each file is read: by the fast readers (binary and
-  /// vertex-only ASCII PLY, binary PCD) after every block of about 32 MB,
+  /// vertex-only ASCII PLY, binary PCD, LAS, PTX) after every block of about 32 MB,
   /// by the others when they start; always once with stage "done". On the
   /// loading thread; keep it cheap.
   std::function<void(const LoadProgress&)> progress;
   /// false: every PLY and PCD file goes through PCL's readers, as before the
   /// fast readers existed (slower, about 3x the memory); for comparisons.
+  /// LAS and PTX files have no other reader and are read by libpbpr's.
   bool fastReaders = true;
+};
+
+/// What the public header of a LAS file says (LoadReport::Input::las).
+struct LasHeaderInfo {
+  int versionMajor = 1;
+  int versionMinor = 0;
+  int pointFormat = 0;             ///< point data record format, 0..10
+  int recordLength = 0;            ///< bytes per point record, extra bytes included
+  int extraBytes = 0;              ///< of each record, past the format's own (skipped)
+  std::uint64_t headerPoints = 0;  ///< the header's point count (LAS 1.4: the 64-bit one)
+  std::uint32_t vlrs = 0;          ///< variable length records before the points (skipped)
+  std::uint32_t evlrs = 0;         ///< extended VLRs after the points (LAS 1.4; skipped)
+  glm::dvec3 scale{1.0};           ///< coordinate = record's int32 * scale + offset
+  glm::dvec3 offset{0.0};
+  glm::dvec3 boundsMin{0.0};  ///< as the header states them (file coordinates)
+  glm::dvec3 boundsMax{0.0};
+  bool waveform = false;  ///< formats 4, 5, 9, 10: wave packets, not read (a warning says so)
 };
 
 struct LoadReport {
@@ -55,6 +77,7 @@ struct LoadReport {
     std::size_t droppedNonFinite = 0;
     double milliseconds = 0.0;
     std::string reader;  ///< which reader read it, e.g. "fast binary PLY", "PCL PLYReader"
+    std::optional<LasHeaderInfo> las;  ///< a LAS file's header (a .conf's: its last LAS scan)
   };
   std::vector<Input> inputs;
   std::vector<std::string> warnings;  ///< e.g. skipped .conf lines, ignored trailing bytes

@@ -57,6 +57,13 @@ bool isTextExtension(const std::string& ext) {
   return ext == ".xyz" || ext == ".txt" || ext == ".pts" || ext == ".csv";
 }
 
+// LoadOptions::fastReaders chooses between libpbpr's readers and PCL's for
+// PLY and PCD; LAS and PTX have only libpbpr's.
+bool useFastReaders(const std::string& path, const LoadOptions& options) {
+  const std::string ext = lowerExtension(path);
+  return options.fastReaders || (ext != ".ply" && ext != ".pcd");
+}
+
 // The readers that are not the fast ones: PCL's, and the text reader.
 io::RawScan readFile(const std::string& path, io::ReadContext& context) {
   const std::string ext = lowerExtension(path);
@@ -77,7 +84,7 @@ io::RawScan readFile(const std::string& path, io::ReadContext& context) {
     return io::readText(path);
   }
   throw Error(path + ": unknown point file type '" + ext +
-              "' (known: .ply .pcd .obj .xyz .txt .pts .csv .conf)");
+              "' (known: .ply .pcd .las .ptx .obj .xyz .txt .pts .csv .conf)");
 }
 
 // What the reading of one file shares: progress, warnings, and the reader's
@@ -92,6 +99,7 @@ io::ReadContext contextFor(const LoadOptions& options, std::vector<std::string>&
 void finishFile(const std::string& path, const io::ReadContext& context, LoadReport::Input& info) {
   const std::uint64_t total = context.bytesTotal;
   context.report(path, "done", total, total);
+  if (context.las) info.las = context.las;
   // A .conf lists each reader of its scans once.
   if ((", " + info.reader + ", ").find(", " + context.reader + ", ") == std::string::npos)
     info.reader += (info.reader.empty() ? "" : ", ") + context.reader;
@@ -103,7 +111,7 @@ io::RawScan readScan(const std::string& path, const LoadOptions& options, LoadRe
   checkReadableFile(path);
   io::ReadContext context = contextFor(options, warnings);
   io::RawScan scan;
-  if (!options.fastReaders || !io::readFastIntoScan(path, context, scan)) {
+  if (!useFastReaders(path, options) || !io::readFastIntoScan(path, context, scan)) {
     std::error_code ec;
     context.report(path, "reading", 0, fs::file_size(path, ec));
     scan = readFile(path, context);
@@ -120,7 +128,7 @@ PointCloud readCloud(const std::string& path, const LoadOptions& options, LoadRe
   io::ReadContext context = contextFor(options, warnings);
   PointCloud cloud;
   std::size_t dropped = 0;
-  if (!options.fastReaders || !io::readFastIntoCloud(path, context, cloud, dropped)) {
+  if (!useFastReaders(path, options) || !io::readFastIntoCloud(path, context, cloud, dropped)) {
     std::error_code ec;
     context.report(path, "reading", 0, fs::file_size(path, ec));
     io::RawScan scan = readFile(path, context);

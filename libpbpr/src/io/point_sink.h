@@ -6,6 +6,7 @@
 
 #include <pbpr/point_cloud.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <string>
@@ -26,7 +27,12 @@ void reserve(std::vector<T>& v, std::uint64_t capacity) {
 struct SinkAttributes {
   bool color = false;
   bool intensity = false;
-  bool grid = false;  ///< rows and columns (organized PCD)
+  bool grid = false;     ///< rows and columns (organized PCD)
+  bool lidar = false;    ///< classification and return number (LAS)
+  bool gpsTime = false;  ///< LAS
+
+  /// The bytes a point's LiDAR arrays take (cloudBytes counts the rest).
+  std::uint64_t lidarBytes() const { return (lidar ? 2 : 0) + (gpsTime ? 8 : 0); }
 };
 
 class CloudSink {
@@ -35,7 +41,7 @@ class CloudSink {
 
   /// Bytes this sink will hold for `points` (for the memory check).
   static std::uint64_t bytesFor(std::uint64_t points, const SinkAttributes& a) {
-    return cloudBytes(points, a.color, a.intensity, a.grid);
+    return cloudBytes(points, a.color, a.intensity, a.grid) + points * a.lidarBytes();
   }
 
   /// `capacity` must be bounded by what the file can hold, never a bare
@@ -49,7 +55,17 @@ class CloudSink {
       reserve(cloud_.gridRows, capacity);
       reserve(cloud_.gridCols, capacity);
     }
+    if (a.lidar) {
+      reserve(cloud_.classifications, capacity);
+      reserve(cloud_.returnNumbers, capacity);
+    }
+    if (a.gpsTime) reserve(cloud_.gpsTimes, capacity);
   }
+
+  /// Where the first pass puts the origin (a LAS header's bounds say where
+  /// the points are): when they turn out to be there, no second pass is
+  /// needed even for coordinates computed in double. Default 0.
+  void hintOrigin(const glm::dvec3& origin) { origin_ = origin; }
 
   void add(const glm::dvec3& p) {
     if (firstPass_) {
@@ -64,6 +80,16 @@ class CloudSink {
     cloud_.gridRows.push_back(row);
     cloud_.gridCols.push_back(col);
   }
+  void addLidar(std::uint8_t classification, std::uint8_t returnNumber) {
+    cloud_.classifications.push_back(classification);
+    cloud_.returnNumbers.push_back(returnNumber);
+  }
+  void addGpsTime(double t) { cloud_.gpsTimes.push_back(t); }
+  /// Rewrites the colours added so far (LAS: 8-bit values turn out 16-bit).
+  template <typename F>
+  void mapColors(F f) {
+    for (glm::u8vec3& c : cloud_.colors) c = f(c);
+  }
   void dropNonFinite() { ++dropped_; }
 
   /// Ends a pass. The first is read with origin 0; when the scan's bounds
@@ -76,7 +102,8 @@ class CloudSink {
     firstPass_ = false;
     if (cloud_.positions.empty()) return false;
     const glm::dvec3 origin = chooseOrigin(lo_, hi_);
-    if (origin == glm::dvec3(0.0)) return false;
+    if (!worseOrigin(origin_, origin)) return false;
+    const glm::dvec3 firstOrigin = origin_;
     origin_ = origin;
     if (!coordinatesAreFloats) {
       cloud_.positions.clear();  // keeps the capacity
@@ -84,10 +111,14 @@ class CloudSink {
       cloud_.intensities.clear();
       cloud_.gridRows.clear();
       cloud_.gridCols.clear();
+      cloud_.classifications.clear();
+      cloud_.returnNumbers.clear();
+      cloud_.gpsTimes.clear();
       dropped_ = 0;
       return true;
     }
-    for (glm::vec3& p : cloud_.positions) p = glm::vec3(glm::dvec3(p) - origin_);
+    // Floats read from floats with origin 0 (no hint): exact in double.
+    for (glm::vec3& p : cloud_.positions) p = glm::vec3(glm::dvec3(p) + firstOrigin - origin_);
     return false;
   }
 
@@ -100,6 +131,18 @@ class CloudSink {
   std::size_t dropped() const { return dropped_; }
 
  private:
+  // Whether positions relative to `used` are coarser than relative to
+  // `chosen` (the origin the bounds call for): the farthest point more than
+  // twice as far from it, so its floats lose more than a bit.
+  bool worseOrigin(const glm::dvec3& used, const glm::dvec3& chosen) const {
+    if (used == chosen) return false;
+    const auto reach = [this](const glm::dvec3& o) {
+      const glm::dvec3 d = glm::max(glm::abs(lo_ - o), glm::abs(hi_ - o));
+      return std::max({d.x, d.y, d.z});
+    };
+    return reach(used) > 2.0 * reach(chosen);
+  }
+
   PointCloud& cloud_;
   glm::dvec3 origin_{0.0};
   glm::dvec3 lo_{0.0}, hi_{0.0};
@@ -113,7 +156,7 @@ class ScanSink {
 
   /// The doubles, then the cloud they become.
   static std::uint64_t bytesFor(std::uint64_t points, const SinkAttributes& a) {
-    return points * 24 + cloudBytes(points, a.color, a.intensity, a.grid);
+    return points * (24 + a.lidarBytes()) + cloudBytes(points, a.color, a.intensity, a.grid);
   }
 
   void begin(std::uint64_t capacity, const SinkAttributes& a) {
@@ -125,13 +168,28 @@ class ScanSink {
       reserve(scan_.rows, capacity);
       reserve(scan_.cols, capacity);
     }
+    if (a.lidar) {
+      reserve(scan_.classifications, capacity);
+      reserve(scan_.returnNumbers, capacity);
+    }
+    if (a.gpsTime) reserve(scan_.gpsTimes, capacity);
   }
+  void hintOrigin(const glm::dvec3& /*origin*/) {}  // doubles need none
   void add(const glm::dvec3& p) { scan_.xyz.push_back(p); }
   void addColor(const glm::u8vec3& c) { scan_.colors.push_back(c); }
   void addIntensity(float v) { scan_.intensities.push_back(v); }
   void addCell(std::int32_t row, std::int32_t col) {
     scan_.rows.push_back(row);
     scan_.cols.push_back(col);
+  }
+  void addLidar(std::uint8_t classification, std::uint8_t returnNumber) {
+    scan_.classifications.push_back(classification);
+    scan_.returnNumbers.push_back(returnNumber);
+  }
+  void addGpsTime(double t) { scan_.gpsTimes.push_back(t); }
+  template <typename F>
+  void mapColors(F f) {
+    for (glm::u8vec3& c : scan_.colors) c = f(c);
   }
   void dropNonFinite() { ++scan_.droppedNonFinite; }
   bool endPass(bool /*coordinatesAreFloats*/) { return false; }
@@ -145,11 +203,14 @@ class ScanSink {
   RawScan& scan_;
 };
 
-/// The readers of fast_ply.cpp and fast_pcd.cpp, instantiated for both
-/// sinks: false when the file is not one they take (nothing read).
+/// The readers of fast_ply.cpp, fast_pcd.cpp and fast_las.cpp,
+/// instantiated for both sinks: false when the file is not one they take
+/// (nothing read). The LAS reader takes every LAS file or throws.
 template <class Sink>
 bool readPlyFast(const std::string& path, ReadContext& context, Sink& sink);
 template <class Sink>
 bool readPcdFast(const std::string& path, ReadContext& context, Sink& sink);
+template <class Sink>
+bool readLasFast(const std::string& path, ReadContext& context, Sink& sink);
 
 }  // namespace pbpr::io

@@ -1,0 +1,166 @@
+// The LAS public header (LAS 1.4 specification, R15, table 3) and the
+// point record formats (tables 7 to 17), with every check a reader needs
+// before it trusts a size.
+#include "io/las_header.h"
+
+#include <pbpr/error.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "io/binary_values.h"
+
+namespace pbpr::io {
+namespace {
+
+// Header bytes each version defines: 1.0 to 1.2, 1.3 (the waveform
+// start), 1.4 (EVLRs and the 64-bit counts).
+constexpr std::uint64_t kHeaderBytes12 = 227;
+constexpr std::uint64_t kHeaderBytes13 = 235;
+constexpr std::uint64_t kHeaderBytes14 = 375;
+
+template <typename T>
+T at(const char* header, std::size_t offset) {
+  static_assert(!kHostBigEndian, "LAS is little endian; so is this machine");
+  return loadRaw<T, false>(header + offset);
+}
+
+glm::dvec3 vec3At(const char* header, std::size_t offset) {
+  return {at<double>(header, offset), at<double>(header, offset + 8),
+          at<double>(header, offset + 16)};
+}
+
+std::string versionText(const LasHeaderInfo& i) {
+  return std::to_string(i.versionMajor) + "." + std::to_string(i.versionMinor);
+}
+
+}  // namespace
+
+LasRecordLayout lasRecordLayout(int pointFormat) {
+  LasRecordLayout L;
+  if (pointFormat >= 6) {  // the 1.4 formats: a byte more for returns, class on its own
+    L.classification = 16;
+    L.classMask = 0xff;
+    L.returnMask = 0x0f;
+    L.gpsTime = 22;
+  }
+  switch (pointFormat) {
+    case 0: L.size = 20; break;
+    case 1: L.size = 28, L.gpsTime = 20; break;
+    case 2: L.size = 26, L.rgb = 20; break;
+    case 3: L.size = 34, L.gpsTime = 20, L.rgb = 28; break;
+    case 4: L.size = 57, L.gpsTime = 20, L.waveform = true; break;
+    case 5: L.size = 63, L.gpsTime = 20, L.rgb = 28, L.waveform = true; break;
+    case 6: L.size = 30; break;
+    case 7: L.size = 36, L.rgb = 30; break;
+    case 8: L.size = 38, L.rgb = 30; break;  // and near infrared at 36, not kept
+    case 9: L.size = 59, L.waveform = true; break;
+    case 10: L.size = 67, L.rgb = 30, L.waveform = true; break;
+    default: break;
+  }
+  return L;
+}
+
+std::string lazRefusal(const std::string& path) {
+  return path +
+         ": the file is LAZ-compressed (LASzip; COPC files are LAZ too), which libpbpr does not "
+         "read: decompress it to LAS first, e.g. `laszip -i in.laz -o out.las` or `pdal "
+         "translate in.laz out.las`";
+}
+
+LasHeader readLasHeader(const std::string& path) {
+  LasHeader h;
+  std::error_code ec;
+  h.fileSize = std::filesystem::file_size(path, ec);
+  if (ec) throw Error(path + ": cannot read the file's size: " + ec.message());
+  char header[kHeaderBytes14] = {};
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open for reading");
+  in.read(header, static_cast<std::streamsize>(sizeof header));
+  const auto got = static_cast<std::uint64_t>(in.gcount());
+  if (got < 4 || std::memcmp(header, "LASF", 4) != 0)
+    throw Error(path + ": not a LAS file: it does not start with the signature 'LASF'");
+  const auto truncated = [&](std::uint64_t needed, const std::string& what) {
+    throw Error(path + ": truncated header: " + what + " needs " + std::to_string(needed) +
+                " bytes, the file has " + std::to_string(h.fileSize));
+  };
+  if (got < kHeaderBytes12) truncated(kHeaderBytes12, "a LAS public header");
+
+  LasHeaderInfo& i = h.info;
+  i.versionMajor = static_cast<std::uint8_t>(header[24]);
+  i.versionMinor = static_cast<std::uint8_t>(header[25]);
+  const auto formatByte = static_cast<std::uint8_t>(header[104]);
+  if ((formatByte & 0xc0) != 0) throw Error(lazRefusal(path));
+  if (i.versionMajor != 1 || i.versionMinor > 4)
+    throw Error(path + ": LAS version " + versionText(i) +
+                " is not one libpbpr reads (1.0 to 1.4)");
+  const std::uint64_t headerSize = at<std::uint16_t>(header, 94);
+  const std::uint64_t needed = i.versionMinor >= 4   ? kHeaderBytes14
+                               : i.versionMinor == 3 ? kHeaderBytes13
+                                                     : kHeaderBytes12;
+  if (headerSize < needed) {
+    throw Error(path + ": the header size is " + std::to_string(headerSize) + " bytes; LAS " +
+                versionText(i) + "'s public header has " + std::to_string(needed));
+  }
+  if (h.fileSize < headerSize) truncated(headerSize, "the LAS " + versionText(i) + " header");
+
+  h.pointDataOffset = at<std::uint32_t>(header, 96);
+  i.vlrs = at<std::uint32_t>(header, 100);
+  i.pointFormat = formatByte;
+  i.recordLength = at<std::uint16_t>(header, 105);
+  i.headerPoints = at<std::uint32_t>(header, 107);
+  i.scale = vec3At(header, 131);
+  i.offset = vec3At(header, 155);
+  // Stored as max x, min x, max y, min y, max z, min z.
+  i.boundsMax = {at<double>(header, 179), at<double>(header, 195), at<double>(header, 211)};
+  i.boundsMin = {at<double>(header, 187), at<double>(header, 203), at<double>(header, 219)};
+  if (i.versionMinor >= 4) {
+    i.evlrs = at<std::uint32_t>(header, 243);
+    const auto count64 = at<std::uint64_t>(header, 247);
+    if (count64 != 0 || i.headerPoints == 0) i.headerPoints = count64;
+  }
+
+  if (i.pointFormat > 10) {
+    throw Error(path + ": point data record format " + std::to_string(i.pointFormat) +
+                " is not defined (LAS 1.4 has formats 0 to 10)");
+  }
+  h.layout = lasRecordLayout(i.pointFormat);
+  i.waveform = h.layout.waveform;
+  if (i.recordLength < h.layout.size) {
+    throw Error(path + ": the record length is " + std::to_string(i.recordLength) +
+                " bytes, shorter than point format " + std::to_string(i.pointFormat) + " needs (" +
+                std::to_string(h.layout.size) + " bytes)");
+  }
+  i.extraBytes = i.recordLength - h.layout.size;
+  for (int k = 0; k < 3; ++k) {
+    const char axis = "xyz"[k];
+    if (!std::isfinite(i.scale[k]) || i.scale[k] == 0.0) {
+      throw Error(path + ": the " + axis + " scale is " + std::to_string(i.scale[k]) +
+                  ": coordinates are X * scale + offset, so a scale must be a finite non-zero "
+                  "number");
+    }
+    if (!std::isfinite(i.offset[k]))
+      throw Error(path + ": the " + axis + " offset is not a finite number");
+  }
+  if (h.pointDataOffset < headerSize) {
+    throw Error(path + ": the point data would start at byte " + std::to_string(h.pointDataOffset) +
+                ", inside the " + std::to_string(headerSize) + "-byte header");
+  }
+  if (h.pointDataOffset > h.fileSize) {
+    throw Error(path + ": truncated: the point data should start at byte " +
+                std::to_string(h.pointDataOffset) + ", the file ends at byte " +
+                std::to_string(h.fileSize));
+  }
+  const std::uint64_t room = (h.fileSize - h.pointDataOffset) / i.recordLength;
+  if (i.headerPoints > room) {
+    throw Error(path + ": truncated: the header promises " + std::to_string(i.headerPoints) +
+                " points of " + std::to_string(i.recordLength) + " bytes from byte " +
+                std::to_string(h.pointDataOffset) + ", the file ends at byte " +
+                std::to_string(h.fileSize) + " (room for " + std::to_string(room) + ")");
+  }
+  return h;
+}
+
+}  // namespace pbpr::io
