@@ -57,9 +57,9 @@ std::string lowerExtension(const std::string& path) {
 
 void addInputOptions(CLI::App& cmd, InputArgs& args) {
   cmd.add_option("INPUT", args.inputs,
-                 "Point files (.ply .pcd .obj .xyz .txt .pts .csv), Stanford .conf alignments or "
-                 "builtin:NAME (builtin:scene, builtin:sphere, builtin:dense:N); several are "
-                 "merged, each file a scan")
+                 "Point files (.ply .pcd .las .ptx .obj .xyz .txt .pts .csv), Stanford .conf "
+                 "alignments or builtin:NAME (builtin:scene, builtin:sphere, builtin:dense:N); "
+                 "several are merged, each file a scan")
       ->required();
   app::addOption(cmd, "--denoise", args.denoise,
                  "Denoising: none, light (sor), strong (sor,ror,mls) or a comma list of sor, ror, "

@@ -74,6 +74,31 @@ nlohmann::json vec3Json(const glm::dvec3& v) {
   return nlohmann::json::array({v.x, v.y, v.z});
 }
 
+nlohmann::json lasJson(const LasHeaderInfo& las) {
+  return {{"version", std::to_string(las.versionMajor) + "." + std::to_string(las.versionMinor)},
+          {"point_format", las.pointFormat},
+          {"record_length", las.recordLength},
+          {"extra_bytes", las.extraBytes},
+          {"header_points", las.headerPoints},
+          {"vlrs", las.vlrs},
+          {"evlrs", las.evlrs},
+          {"scale", vec3Json(las.scale)},
+          {"offset", vec3Json(las.offset)},
+          {"header_bounds", {{"min", vec3Json(las.boundsMin)}, {"max", vec3Json(las.boundsMax)}}},
+          {"waveform", las.waveform}};
+}
+
+// One line per LAS input: what its header says.
+void printLas(const std::string& input, const LasHeaderInfo& las) {
+  std::cout << "LAS " << las.versionMajor << "." << las.versionMinor << " " << input
+            << ": point format " << las.pointFormat << ", " << las.recordLength << "-byte records ("
+            << las.extraBytes << " extra bytes), " << las.headerPoints << " points in the header, "
+            << las.vlrs << " VLRs, " << las.evlrs << " EVLRs, scale " << las.scale.x << " "
+            << las.scale.y << " " << las.scale.z << ", offset " << las.offset.x << " "
+            << las.offset.y << " " << las.offset.z
+            << (las.waveform ? ", waveform packets (not read)" : "") << "\n";
+}
+
 int runInfo(const InfoArgs& args) {
   LoadReport report;
   // --json carries the warnings itself; progress still goes to stderr.
@@ -90,6 +115,9 @@ int runInfo(const InfoArgs& args) {
     j["has_color"] = cloud.hasColor();
     j["has_intensity"] = cloud.hasIntensity();
     j["has_grid"] = cloud.hasGrid();
+    j["has_classification"] = cloud.hasClassification();
+    j["has_return_number"] = cloud.hasReturnNumber();
+    j["has_gps_time"] = cloud.hasGpsTime();
     j["origin"] = vec3Json(cloud.origin);
     j["load_ms"] = report.totalMilliseconds;
     j["sampling_ms"] = report.samplingMilliseconds;
@@ -101,6 +129,7 @@ int runInfo(const InfoArgs& args) {
                              {"dropped_non_finite", in.droppedNonFinite},
                              {"reader", in.reader},
                              {"ms", in.milliseconds}});
+      if (in.las) j["inputs"].back()["las"] = lasJson(*in.las);
     }
     j["scan_details"] = nlohmann::json::array();
     for (const ScanInfo& s : cloud.scans) {
@@ -124,15 +153,25 @@ int runInfo(const InfoArgs& args) {
     std::cout << j.dump(2) << "\n";
     return app::kExitOk;
   }
-  std::cout << std::setprecision(6);
   std::cout << "points: " << cloud.size() << "\n"
-            << "scans: " << cloud.scanCount() << "\n"
-            << "bounds: min " << lo.x << " " << lo.y << " " << lo.z << ", max " << hi.x << " "
-            << hi.y << " " << hi.z << "\n"
-            << "sampling interval: " << cloud.samplingInterval << "\n"
+            << "scans: " << cloud.scanCount() << "\n";
+  // A cloud stored relative to an origin (geo-referenced: millions of
+  // metres) shows its bounds to the millimetre; others to 6 digits.
+  if (cloud.origin != glm::dvec3(0.0)) {
+    std::cout << std::fixed << std::setprecision(3);
+  } else {
+    std::cout << std::setprecision(6);
+  }
+  std::cout << "bounds: min " << lo.x << " " << lo.y << " " << lo.z << ", max " << hi.x << " "
+            << hi.y << " " << hi.z << "\n";
+  std::cout.unsetf(std::ios::fixed);
+  std::cout << std::setprecision(6) << "sampling interval: " << cloud.samplingInterval << "\n"
             << "colour: " << (cloud.hasColor() ? "yes" : "no")
             << ", intensity: " << (cloud.hasIntensity() ? "yes" : "no")
             << ", range grid: " << (cloud.hasGrid() ? "yes" : "no") << "\n"
+            << "classification: " << (cloud.hasClassification() ? "yes" : "no")
+            << ", return number: " << (cloud.hasReturnNumber() ? "yes" : "no")
+            << ", GPS time: " << (cloud.hasGpsTime() ? "yes" : "no") << "\n"
             << "load time: " << std::fixed << std::setprecision(1) << report.totalMilliseconds
             << " ms (sampling interval " << report.samplingMilliseconds << " ms)\n";
   std::cout.unsetf(std::ios::fixed);
@@ -143,6 +182,9 @@ int runInfo(const InfoArgs& args) {
       if (s.gridWidth > 0) std::cout << ", grid " << s.gridWidth << " x " << s.gridHeight;
       std::cout << ", sampling interval " << s.samplingInterval << "\n";
     }
+  }
+  for (const LoadReport::Input& in : report.inputs) {
+    if (in.las) printLas(in.input, *in.las);
   }
   if (report.denoise.empty()) {
     std::cout << "denoise: none\n";

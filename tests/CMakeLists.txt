@@ -54,7 +54,7 @@ add_test(NAME fast_readers COMMAND pbpr_fast_reader_tests)
 set_tests_properties(fast_readers PROPERTIES LABELS io TIMEOUT 600)
 
 # LAS and PTX: laspy's files under PBPR_DATA_DIR/las, and files written here.
-pbpr_test(pbpr_scan_format_tests SOURCES test_las.cpp test_ptx.cpp)
+pbpr_test(pbpr_scan_format_tests SOURCES test_las.cpp test_las_cli.cpp test_ptx.cpp)
 target_link_libraries(pbpr_scan_format_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(pbpr_scan_format_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_scan_format_tests pbpr-batch)

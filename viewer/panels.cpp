@@ -40,8 +40,8 @@ bool combo(const char* label, E& value, const E (&values)[N], const char* help) 
 void scenePanel(App& app) {
   ImGui::InputText("input", &app.pathField);
   tooltip(
-      "A point file (.ply .pcd .obj .xyz), a Stanford .conf or builtin:scene / builtin:sphere; "
-      "or drop files on the window");
+      "A point file (.ply .pcd .las .ptx .obj .xyz), a Stanford .conf or builtin:scene / "
+      "builtin:sphere; or drop files on the window");
   ImGui::SameLine();
   if (ImGui::Button("Load") && !app.loader.busy()) startLoad(app, {app.pathField});
   ImGui::InputText("denoise", &app.denoise);
@@ -79,8 +79,9 @@ void passOnePanel(EibprSettings& e) {
   tooltip("Depth threshold gamma in sampling intervals (the paper: 1 to 3)");
   ImGui::SliderInt("k", &e.neighbourhood, 0, 7);
   if (e.neighbourhood > 0 && e.neighbourhood % 2 == 0) e.neighbourhood += 1;
-  tooltip("PCA neighbourhood k x k (odd); 0 chooses it per pixel from the data; 1 is the "
-          "paper's cluster");
+  tooltip(
+      "PCA neighbourhood k x k (odd); 0 chooses it per pixel from the data; 1 is the "
+      "paper's cluster");
   ImGui::SliderFloat("tau", &e.edgeTau, 0.0f, 1.0f, "%.2f");
   tooltip("Edges, where |n.v| < tau, get splats behind the mesh");
   ImGui::SliderFloat("splat scale", &e.splatScale, 0.25f, 3.0f, "%.2f");
