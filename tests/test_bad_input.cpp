@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "image_compare.h"
+#include "las_writer.h"
 #include "run_process.h"
 #include "sparse_cloud.h"
 
@@ -210,11 +212,75 @@ std::vector<Case> catalogue() {
   c.push_back({".conf whose scan is broken",
                write("brokenscan.conf", "bmesh truncated_ascii.ply 0 0 0 0 0 0 1\n"),
                "brokenscan.conf:1"});
+  // LAS
+  std::vector<pbpr::test::LasPoint> lasPoints(20);
+  for (std::size_t i = 0; i < lasPoints.size(); ++i) lasPoints[i].xyz = {double(i), 0.5 * i, 1.0};
+  const std::string las = pbpr::test::lasBytes(pbpr::test::LasSpec{}, lasPoints);
+  namespace at = pbpr::test::las_offsets;
+  const auto patched = [&](std::size_t offset, auto value) {
+    std::string b = las;
+    std::memcpy(&b[offset], &value, sizeof value);
+    return b;
+  };
+  c.push_back({"LAS with a truncated header", write("cut_header.las", las.substr(0, 150)),
+               "truncated header"});
+  c.push_back({"LAS with truncated records",
+               write("cut_records.las", las.substr(0, las.size() - 7)), "truncated"});
+  c.push_back({"LAS whose point count is larger than the file",
+               write("lying_count.las", patched(at::kLegacyCount, std::uint32_t(4000000000u))),
+               "promises 4000000000 points"});
+  pbpr::test::LasSpec v14;
+  v14.versionMinor = 4;
+  v14.pointFormat = 6;
+  std::string las14 = pbpr::test::lasBytes(v14, lasPoints);
+  const std::uint64_t count64 = 1ull << 40;
+  std::memcpy(&las14[at::kCount64], &count64, sizeof count64);
+  c.push_back({"LAS 1.4 whose 64-bit point count is larger than the file",
+               write("lying_count64.las", las14), "promises 1099511627776 points"});
+  c.push_back({"LAS whose record length is too short for its format",
+               write("short_record.las", patched(at::kRecordLength, std::uint16_t(28))),
+               "shorter than point format 3 needs (34 bytes)"});
+  c.push_back(
+      {"LAS with a scale of 0", write("scale0.las", patched(at::kScale + 8, 0.0)), "y scale"});
+  c.push_back({"LAS with an undefined point format",
+               write("format11.las", patched(at::kPointFormat, std::uint8_t(11))), "format 11"});
+  pbpr::test::LasSpec laz;
+  laz.formatByteFlags = 0x80;
+  c.push_back({"LAZ (compressed)", write("compressed.laz", pbpr::test::lasBytes(laz, lasPoints)),
+               "laszip -i"});
+  c.push_back({"LAZ bytes named .las",
+               write("compressed_named.las", pbpr::test::lasBytes(laz, lasPoints)),
+               "LAZ-compressed"});
+  // PTX
+  const std::string ptxHeader =
+      "2\n2\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n";
+  c.push_back({"PTX with fewer point lines than its counts",
+               write("few_lines.ptx", ptxHeader + "1 1 1 0.5\n1 2 1 0.5\n1 1 2 0.5\n"),
+               "truncated"});
+  c.push_back({"PTX with more point lines than its counts",
+               write("many_lines.ptx",
+                     ptxHeader + "1 1 1 0.5\n1 2 1 0.5\n1 1 2 0.5\n2 2 2 0.5\n3 3 3 0.5\n"),
+               "many_lines.ptx:15"});
+  c.push_back({"PTX with a short point line",
+               write("short_line.ptx", ptxHeader + "1 1 1 0.5\n1 2 1\n1 1 2 0.5\n2 2 2 0.5\n"),
+               "short_line.ptx:12"});
+  c.push_back({"PTX with a malformed matrix",
+               write("bad_matrix.ptx",
+                     "2\n2\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0\n0 0 1 0\n0 0 0 1\n"),
+               "bad_matrix.ptx:8"});
+  c.push_back(
+      {"PTX whose matrix is not a rotation",
+       write("scaled_matrix.ptx",
+             "1\n1\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n1 1 1 1\n"),
+       "malformed registration matrix"});
+  c.push_back({"PTX of missing returns only",
+               write("all_missing.ptx", ptxHeader + "0 0 0 0.5\n0 0 0 0.5\n0 0 0 0.5\n0 0 0 0.5\n"),
+               "no points"});
   // Files that are not files, random bytes, unknown types
   fs::create_directories(dir() / "folder.ply");
   c.push_back({"a folder instead of a file", (dir() / "folder.ply").string(), "folder"});
-  c.push_back({"an unknown file type", write("points.las", "not really\n"), ".las"});
-  for (const char* ext : {".ply", ".pcd", ".xyz", ".obj"}) {
+  c.push_back({"an unknown file type", write("points.dat", "not really\n"), ".dat"});
+  for (const char* ext : {".ply", ".pcd", ".xyz", ".obj", ".las", ".ptx"}) {
     for (std::uint32_t seed = 1; seed <= 3; ++seed) {
       c.push_back({std::string("random bytes as ") + ext,
                    write("random" + std::to_string(seed) + ext, randomBytes(4096 * seed, seed)),
