@@ -73,6 +73,17 @@ std::vector<test::LasPoint> knownPoints(std::size_t n, const glm::dvec3& base = 
   return out;
 }
 
+// The largest coordinate difference between the cloud's points (world
+// coordinates, in double) and the points written.
+double worstError(const PointCloud& c, const std::vector<test::LasPoint>& points) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const glm::dvec3 d = glm::abs(c.world(i) - points[i].xyz);
+    worst = std::max({worst, d.x, d.y, d.z});
+  }
+  return worst;
+}
+
 struct RealFile {
   const char* name;
   int versionMinor;
@@ -257,10 +268,9 @@ TEST(Las, EveryPointFormatAndVersionReadsItsKnownPoints) {
       EXPECT_EQ(report.warnings.size(), waveform ? 1u : 0u);
       EXPECT_EQ(report.inputs[0].las->extraBytes, spec.extraBytes);
       EXPECT_EQ(report.inputs[0].las->vlrs, 2u);
+      EXPECT_LT(worstError(c, points), 1e-3);
       for (std::size_t i = 0; i < points.size(); ++i) {
         const test::LasPoint& p = points[i];
-        const glm::dvec3 d = glm::abs(c.world(i) - p.xyz);
-        ASSERT_LT(std::max({d.x, d.y, d.z}), 1e-3) << "point " << i;
         ASSERT_EQ(c.intensities[i], static_cast<float>(p.intensity));
         ASSERT_EQ(c.returnNumbers[i], p.returnNumber);
         // Formats 0 to 5 have 5 bits of class.
@@ -279,45 +289,51 @@ TEST(Las, EveryPointFormatAndVersionReadsItsKnownPoints) {
   }
 }
 
-TEST(Las, UtmCoordinatesKeepTheirMillimetres) {
-  // A mobile-mapping strip in UTM: x 500 km, y 5,400 km, millimetre scale.
+namespace {
+
+// Points around `base` in UTM-sized coordinates, written as LAS and read back,
+// with the stages the load went through.
+struct GeoRead {
+  std::vector<test::LasPoint> points;
+  PointCloud cloud;
+  std::vector<std::string> stages;
+};
+
+GeoRead readGeo(const std::string& name, const glm::dvec3& offset, const glm::dvec3& base,
+                std::size_t n, bool zeroHeaderBounds) {
   test::LasSpec spec;
   spec.pointFormat = 1;
-  spec.offset = glm::dvec3(500000.0, 5400000.0, 0.0);
-  const glm::dvec3 base(512345.678, 5412345.678, 321.5);
-  const std::vector<test::LasPoint> points = knownPoints(5000, base);
-  const std::string path = write("utm.las", test::lasBytes(spec, points));
-  std::vector<std::string> stages;
-  const PointCloud c = loadLas(path, nullptr, &stages);
-  ASSERT_EQ(c.size(), points.size());
-  EXPECT_GT(glm::length(c.origin), 5e6);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const glm::dvec3 d = glm::abs(c.world(i) - points[i].xyz);
-    ASSERT_LT(std::max({d.x, d.y, d.z}), 1e-4) << "point " << i << ": the millimetre is lost";
-  }
+  spec.offset = offset;
+  GeoRead r;
+  r.points = knownPoints(n, base);
+  std::string bytes = test::lasBytes(spec, r.points);
+  if (zeroHeaderBounds) std::memset(&bytes[179], 0, 48);
+  r.cloud = loadLas(write(name, bytes), nullptr, &r.stages);
+  return r;
+}
+
+}  // namespace
+
+TEST(Las, UtmCoordinatesKeepTheirMillimetres) {
+  // A mobile-mapping strip in UTM: x 500 km, y 5,400 km, millimetre scale.
+  const GeoRead r = readGeo("utm.las", glm::dvec3(500000.0, 5400000.0, 0.0),
+                            glm::dvec3(512345.678, 5412345.678, 321.5), 5000, false);
+  ASSERT_EQ(r.cloud.size(), r.points.size());
+  EXPECT_GT(glm::length(r.cloud.origin), 5e6);
+  EXPECT_LT(worstError(r.cloud, r.points), 1e-4) << "the millimetre is lost";
   // The first pass was read relative to the header's centre: no second one.
-  EXPECT_FALSE(hasStage(stages, "re-reading"));
-  EXPECT_TRUE(hasStage(stages, "reading"));
-  EXPECT_LT(glm::length(glm::dvec3(c.bounds().centre())), 1.0);
+  EXPECT_FALSE(hasStage(r.stages, "re-reading"));
+  EXPECT_TRUE(hasStage(r.stages, "reading"));
+  EXPECT_LT(glm::length(glm::dvec3(r.cloud.bounds().centre())), 1.0);
 }
 
 TEST(Las, HeaderBoundsThatLieDoNotCostPrecision) {
   // A writer that left the header's bounds at 0: the origin comes from the
   // points themselves (a second pass), not from the header.
-  test::LasSpec spec;
-  spec.pointFormat = 0;
-  spec.offset = glm::dvec3(4000000.0, 250000.0, 0.0);
-  const glm::dvec3 base(4000000.0, 250000.0, 10.0);
-  const std::vector<test::LasPoint> points = knownPoints(300, base);
-  std::string bytes = test::lasBytes(spec, points);
-  std::memset(&bytes[179], 0, 48);
-  std::vector<std::string> stages;
-  const PointCloud c = loadLas(write("zero_bounds.las", bytes), nullptr, &stages);
-  EXPECT_TRUE(hasStage(stages, "re-reading"));
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const glm::dvec3 d = glm::abs(c.world(i) - points[i].xyz);
-    ASSERT_LT(std::max({d.x, d.y, d.z}), 1e-4) << "point " << i;
-  }
+  const GeoRead r = readGeo("zero_bounds.las", glm::dvec3(4000000.0, 250000.0, 0.0),
+                            glm::dvec3(4000000.0, 250000.0, 10.0), 300, true);
+  EXPECT_TRUE(hasStage(r.stages, "re-reading"));
+  EXPECT_LT(worstError(r.cloud, r.points), 1e-4);
 }
 
 TEST(Las, EightBitColourInSixteenBitChannelsIsKept) {

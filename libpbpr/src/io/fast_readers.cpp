@@ -39,7 +39,12 @@ bool readFastIntoCloud(const std::string& path, ReadContext& context, PointCloud
     droppedNonFinite = 0;
     const int scans = readPtx(path, context, [&](RawScan&& scan) {
       droppedNonFinite += scan.droppedNonFinite;
-      cloud.append(toPointCloud(std::move(scan)));  // a scan of missing returns only stays a scan
+      PointCloud one = toPointCloud(std::move(scan));  // a scan of missing returns stays a scan
+      if (cloud.scans.empty()) {
+        cloud = std::move(one);  // append() would copy the first scan
+      } else {
+        cloud.append(one);
+      }
     });
     cloud.name = path;
     if (scans == 1 && cloud.scans.size() == 1) cloud.scans[0].source = path;

@@ -35,9 +35,43 @@ struct SinkAttributes {
   std::uint64_t lidarBytes() const { return (lidar ? 2 : 0) + (gpsTime ? 8 : 0); }
 };
 
-class CloudSink {
+// The calls both sinks answer alike, on the arrays that PointCloud and
+// RawScan name the same.
+template <class Arrays>
+class AttributeSink {
  public:
-  explicit CloudSink(PointCloud& cloud) : cloud_(cloud) {}
+  explicit AttributeSink(Arrays& arrays) : arrays_(arrays) {}
+
+  void addColor(const glm::u8vec3& c) { arrays_.colors.push_back(c); }
+  void addIntensity(float v) { arrays_.intensities.push_back(v); }
+  void addLidar(std::uint8_t classification, std::uint8_t returnNumber) {
+    arrays_.classifications.push_back(classification);
+    arrays_.returnNumbers.push_back(returnNumber);
+  }
+  void addGpsTime(double t) { arrays_.gpsTimes.push_back(t); }
+  /// Rewrites the colours added so far (LAS: 8-bit values turn out 16-bit).
+  template <typename F>
+  void mapColors(F f) {
+    for (glm::u8vec3& c : arrays_.colors) c = f(c);
+  }
+
+ protected:
+  void reserveAttributes(std::uint64_t capacity, const SinkAttributes& a) {
+    if (a.color) reserve(arrays_.colors, capacity);
+    if (a.intensity) reserve(arrays_.intensities, capacity);
+    if (a.lidar) {
+      reserve(arrays_.classifications, capacity);
+      reserve(arrays_.returnNumbers, capacity);
+    }
+    if (a.gpsTime) reserve(arrays_.gpsTimes, capacity);
+  }
+
+  Arrays& arrays_;
+};
+
+class CloudSink : public AttributeSink<PointCloud> {
+ public:
+  explicit CloudSink(PointCloud& cloud) : AttributeSink(cloud), cloud_(cloud) {}
 
   /// Bytes this sink will hold for `points` (for the memory check).
   static std::uint64_t bytesFor(std::uint64_t points, const SinkAttributes& a) {
@@ -49,17 +83,11 @@ class CloudSink {
   void begin(std::uint64_t capacity, const SinkAttributes& a) {
     cloud_ = PointCloud{};
     reserve(cloud_.positions, capacity);
-    if (a.color) reserve(cloud_.colors, capacity);
-    if (a.intensity) reserve(cloud_.intensities, capacity);
+    reserveAttributes(capacity, a);
     if (a.grid) {
       reserve(cloud_.gridRows, capacity);
       reserve(cloud_.gridCols, capacity);
     }
-    if (a.lidar) {
-      reserve(cloud_.classifications, capacity);
-      reserve(cloud_.returnNumbers, capacity);
-    }
-    if (a.gpsTime) reserve(cloud_.gpsTimes, capacity);
   }
 
   /// Where the first pass puts the origin (a LAS header's bounds say where
@@ -74,21 +102,9 @@ class CloudSink {
     }
     cloud_.positions.push_back(glm::vec3(p - origin_));
   }
-  void addColor(const glm::u8vec3& c) { cloud_.colors.push_back(c); }
-  void addIntensity(float v) { cloud_.intensities.push_back(v); }
   void addCell(std::int32_t row, std::int32_t col) {
     cloud_.gridRows.push_back(row);
     cloud_.gridCols.push_back(col);
-  }
-  void addLidar(std::uint8_t classification, std::uint8_t returnNumber) {
-    cloud_.classifications.push_back(classification);
-    cloud_.returnNumbers.push_back(returnNumber);
-  }
-  void addGpsTime(double t) { cloud_.gpsTimes.push_back(t); }
-  /// Rewrites the colours added so far (LAS: 8-bit values turn out 16-bit).
-  template <typename F>
-  void mapColors(F f) {
-    for (glm::u8vec3& c : cloud_.colors) c = f(c);
   }
   void dropNonFinite() { ++dropped_; }
 
@@ -150,9 +166,9 @@ class CloudSink {
   std::size_t dropped_ = 0;
 };
 
-class ScanSink {
+class ScanSink : public AttributeSink<RawScan> {
  public:
-  explicit ScanSink(RawScan& scan) : scan_(scan) {}
+  explicit ScanSink(RawScan& scan) : AttributeSink(scan), scan_(scan) {}
 
   /// The doubles, then the cloud they become.
   static std::uint64_t bytesFor(std::uint64_t points, const SinkAttributes& a) {
@@ -162,34 +178,17 @@ class ScanSink {
   void begin(std::uint64_t capacity, const SinkAttributes& a) {
     scan_ = RawScan{};
     reserve(scan_.xyz, capacity);
-    if (a.color) reserve(scan_.colors, capacity);
-    if (a.intensity) reserve(scan_.intensities, capacity);
+    reserveAttributes(capacity, a);
     if (a.grid) {
       reserve(scan_.rows, capacity);
       reserve(scan_.cols, capacity);
     }
-    if (a.lidar) {
-      reserve(scan_.classifications, capacity);
-      reserve(scan_.returnNumbers, capacity);
-    }
-    if (a.gpsTime) reserve(scan_.gpsTimes, capacity);
   }
   void hintOrigin(const glm::dvec3& /*origin*/) {}  // doubles need none
   void add(const glm::dvec3& p) { scan_.xyz.push_back(p); }
-  void addColor(const glm::u8vec3& c) { scan_.colors.push_back(c); }
-  void addIntensity(float v) { scan_.intensities.push_back(v); }
   void addCell(std::int32_t row, std::int32_t col) {
     scan_.rows.push_back(row);
     scan_.cols.push_back(col);
-  }
-  void addLidar(std::uint8_t classification, std::uint8_t returnNumber) {
-    scan_.classifications.push_back(classification);
-    scan_.returnNumbers.push_back(returnNumber);
-  }
-  void addGpsTime(double t) { scan_.gpsTimes.push_back(t); }
-  template <typename F>
-  void mapColors(F f) {
-    for (glm::u8vec3& c : scan_.colors) c = f(c);
   }
   void dropNonFinite() { ++scan_.droppedNonFinite; }
   bool endPass(bool /*coordinatesAreFloats*/) { return false; }
