@@ -13,7 +13,9 @@ pbpr_warnings(pbpr-bench)
 install(TARGETS pbpr-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 find_package(benchmark REQUIRED)
-add_executable(pbpr-microbench microbench.cpp)
+# The LAS benchmark writes its file with the tests' LAS writer.
+add_executable(pbpr-microbench microbench.cpp ${PROJECT_SOURCE_DIR}/tests/support/las_writer.cpp)
+target_include_directories(pbpr-microbench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(pbpr-microbench PRIVATE pbpr::pbpr benchmark::benchmark)
 pbpr_warnings(pbpr-microbench)
 

@@ -1,7 +1,7 @@
 // pbpr-microbench: Google Benchmark timings of library functions that need
 // no GL context: the built-in scanner, the sampling-interval estimate (exact
 // and sampled), bounds, preparing a large cloud (the level of detail), and
-// reading a text point file.
+// reading a text point file and a LAS file.
 //
 //   build/bench/pbpr-microbench [--benchmark_filter=REGEX] [--benchmark_format=json]
 
@@ -19,6 +19,8 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+
+#include "las_writer.h"
 
 namespace {
 
@@ -168,9 +170,10 @@ std::string textFile(std::size_t count) {
   return path.string();
 }
 
-// Parsing only (the sampling interval off); the file stays in the page cache.
-void BM_LoadTextXyz(benchmark::State& state) {
-  const std::string path = textFile(static_cast<std::size_t>(state.range(0)));
+// Loading `path` of state.range(0) points, the reading only (the sampling
+// interval off); the file stays in the page cache, so this is the decoding
+// and the arrays, not the disk.
+void benchmarkLoad(benchmark::State& state, const std::string& path) {
   pbpr::LoadOptions options;
   options.computeSamplingInterval = false;
   for (auto _ : state) {
@@ -181,7 +184,37 @@ void BM_LoadTextXyz(benchmark::State& state) {
   state.SetBytesProcessed(state.iterations() *
                           static_cast<int64_t>(std::filesystem::file_size(path)));
 }
+
+void BM_LoadTextXyz(benchmark::State& state) {
+  benchmarkLoad(state, textFile(static_cast<std::size_t>(state.range(0))));
+}
 BENCHMARK(BM_LoadTextXyz)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+// A LAS file (point format 3: 34 bytes a point) of `count` points on a
+// plane in UTM coordinates, written once per size by the tests' writer.
+std::string lasFile(std::size_t count) {
+  static TempDir dir;
+  const auto path = dir.path() / ("plane-" + std::to_string(count) + ".las");
+  if (!std::filesystem::exists(path)) {
+    pbpr::test::LasSpec spec;
+    spec.offset = glm::dvec3(500000.0, 5400000.0, 0.0);
+    pbpr::test::writeLas(path.string(), spec, count, [&](std::uint64_t i) {
+      pbpr::test::LasPoint p;
+      p.xyz = spec.offset + glm::dvec3(0.01 * static_cast<double>(i % 1000),
+                                       0.01 * static_cast<double>(i / 1000), 50.0);
+      p.intensity = static_cast<std::uint16_t>(i);
+      p.gpsTime = static_cast<double>(i);
+      p.rgb = glm::u16vec3(static_cast<std::uint16_t>(i), 30000, 60000);
+      return p;
+    });
+  }
+  return path.string();
+}
+
+void BM_LoadLas(benchmark::State& state) {
+  benchmarkLoad(state, lasFile(static_cast<std::size_t>(state.range(0))));
+}
+BENCHMARK(BM_LoadLas)->Arg(100000)->Arg(2000000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

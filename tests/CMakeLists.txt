@@ -62,6 +62,13 @@ add_test(NAME las COMMAND pbpr_scan_format_tests --gtest_filter=Las*:PointCloudL
 add_test(NAME ptx COMMAND pbpr_scan_format_tests --gtest_filter=Ptx*)
 set_tests_properties(las ptx PROPERTIES LABELS "io;cli" TIMEOUT 600)
 
+# Writes a large LAS file with the tests' writer, to time its loading
+# (docs/input.md); not a test.
+add_executable(pbpr_write_las support/write_las_main.cpp support/las_writer.cpp)
+target_include_directories(pbpr_write_las PRIVATE support)
+target_link_libraries(pbpr_write_las PRIVATE glm::glm)
+pbpr_warnings(pbpr_write_las)
+
 pbpr_test(pbpr_context_tests GL SOURCES test_contexts.cpp)
 foreach(backend osmesa egl)
   add_test(NAME context_${backend} COMMAND pbpr_context_tests)
