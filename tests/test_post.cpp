@@ -161,7 +161,9 @@ TEST(Post, EdgeDarkeningAtADepthStepLeavesFlatAreas) {
   cv::Mat grey;
   cv::cvtColor(out, grey, cv::COLOR_BGR2GRAY);
   const double flat = cv::mean(grey(cv::Rect(0, 0, 8, h)))[0];
-  for (int x : {31, 32}) EXPECT_LT(cv::mean(grey.col(x))[0], 0.65 * flat) << "column " << x;
+  // The line's peak: 1 - 0.5 x 0.69 (the blurred two-pixel line's 0.49 at
+  // sigma 1.5, boosted 1.4) = 0.65 of the flat grey.
+  for (int x : {31, 32}) EXPECT_LT(cv::mean(grey.col(x))[0], 0.7 * flat) << "column " << x;
   // Away from the step nothing changes at all.
   EXPECT_TRUE(identical(out(cv::Rect(0, 0, 26, h)), in(cv::Rect(0, 0, 26, h))));
   EXPECT_TRUE(identical(out(cv::Rect(38, 0, 26, h)), in(cv::Rect(38, 0, 26, h))));
