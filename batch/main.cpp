@@ -210,6 +210,8 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
   option("-k,--neighbourhood", e.neighbourhood,
          "PCA neighbourhood k x k: 0 chooses it per pixel from the data (default), 1, 3, 5, 7 fix it");
   option("--tau", e.edgeTau, "Edges: |n.v| below tau get splats");
+  option("--ssaa", e.ssaa,
+         "Supersampling 1 (off), 2 or 4: drawn N x N larger, reduced in linear light");
   option("--normals", render.normals, "Normal estimate: pca or average");
   option("--surface", render.surface, "hybrid (mesh + edge splats), mesh, or splats (every point)");
   option("--point-path", render.pointPath,

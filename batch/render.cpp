@@ -57,7 +57,7 @@ void printStats(const FrameStats& st) {
   for (const auto& [pass, ms] : st.passMs)
     std::cerr << "pbpr-batch:   " << pass << " " << ms << " ms\n";
   std::cerr << "pbpr-batch: s " << st.bufferRatio << " (buffer " << st.bufferWidth << " x "
-            << st.bufferHeight << "), gamma " << st.gamma << ", point path "
+            << st.bufferHeight << "), ssaa " << st.ssaa << ", gamma " << st.gamma << ", point path "
             << toString(st.pointPath) << ", " << st.pointDraws << " point draws ("
             << st.pointSubmissions << " submissions), " << st.totalMs << " ms\n";
   std::cerr << "pbpr-batch: level of detail: " << st.pointsSelected << " of " << st.pointsInView
@@ -79,6 +79,7 @@ Style resolveStyle(const RenderArgs& args) {
   if (given("--gamma-factor")) e.gammaFactor = args.eibpr.gammaFactor;
   if (given("--neighbourhood")) e.neighbourhood = args.eibpr.neighbourhood;
   if (given("--tau")) e.edgeTau = args.eibpr.edgeTau;
+  if (given("--ssaa")) e.ssaa = args.eibpr.ssaa;
   if (given("--normals")) e.normals = parseNormalMode(args.normals);
   if (given("--surface")) e.surface = parseSurfaceMode(args.surface);
   if (given("--point-path")) e.pointPath = parsePointPath(args.pointPath);

@@ -3,7 +3,8 @@
 // rows' child processes, scale.cpp), reporting in report.cpp and plot.cpp.
 //
 //   pbpr-bench [INPUT...] [--data-dir DIR] [--no-data] [--width 512] [--height 512]
-//              [--s 2.72] [--frames 20] [--warmup 3] [--backend auto|egl|osmesa] [--json]
+//              [--s 2.72] [--ssaa 1] [--frames 20] [--warmup 3] [--backend auto|egl|osmesa]
+//              [--json]
 //              [--scale LIST [--scale-raster]] [--scale-file] [--scale-only] [--plot FILE.png]
 //              [--save-frames DIR] [--plot-from SAVED.json]
 //
@@ -47,6 +48,8 @@ void addOptions(CLI::App& program, Args& args) {
   app::addOption(program, "--s", frame.eibpr.bufferRatio,
                  "Buffer ratio s = screen / buffer size, every row (0: automatic)")
       ->check(CLI::Range(0.0f, 1000.0f));
+  app::addOption(program, "--ssaa", frame.eibpr.ssaa, "Supersampling 1, 2 or 4, every row")
+      ->check(CLI::IsMember({1, 2, 4}));
   app::addOption(program, "--frames", frame.frames, "Timed frames per row (one turntable turn)")
       ->check(CLI::Range(1, 100000));
   app::addOption(program, "--coherence-frames", args.coherenceFrames,

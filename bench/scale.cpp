@@ -227,6 +227,8 @@ ChildResult runChild(const ChildSpec& spec, const FrameSettings& fs) {
                                    std::to_string(fs.eibpr.height),
                                    "--s",
                                    std::to_string(fs.eibpr.bufferRatio),
+                                   "--ssaa",
+                                   std::to_string(fs.eibpr.ssaa),
                                    "--frames",
                                    std::to_string(fs.frames),
                                    "--warmup",

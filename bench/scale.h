@@ -24,7 +24,7 @@ EibprSettings benchEibprSettings();
 
 /// The frame settings every row shares (the bench's options).
 struct FrameSettings {
-  /// --width, --height and --s (bufferRatio); every row starts from these.
+  /// --width, --height, --s (bufferRatio) and --ssaa; every row starts from these.
   EibprSettings eibpr = benchEibprSettings();
   int frames = 20;      ///< timed turntable frames
   int warmup = 3;       ///< untimed frames before them; the first frame counts as one

@@ -5,6 +5,8 @@ configure_file(include/pbpr/version.h.in "${CMAKE_CURRENT_BINARY_DIR}/generated/
 
 set(PBPR_SHADERS
   src/shaders/common.glsl
+  src/shaders/color.glsl
+  src/shaders/downsample.frag
   src/shaders/points.vert
   src/shaders/points.frag
   src/shaders/visibility.vert
@@ -81,6 +83,7 @@ add_library(pbpr SHARED
   src/passes/frame_graph.cpp
   src/passes/profiler.cpp
   src/passes/reference_mesh_pass.cpp
+  src/passes/downsample_pass.cpp
   src/eibpr_settings.cpp
   src/aov.cpp
   src/settings_names.cpp

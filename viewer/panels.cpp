@@ -84,6 +84,14 @@ void passOnePanel(EibprSettings& e) {
   ImGui::SliderFloat("tau", &e.edgeTau, 0.0f, 1.0f, "%.2f");
   tooltip("Edges, where |n.v| < tau, get splats behind the mesh");
   ImGui::SliderFloat("splat scale", &e.splatScale, 0.25f, 3.0f, "%.2f");
+  {
+    const int factors[] = {1, 2, 4};
+    int current = e.ssaa == 4 ? 2 : e.ssaa == 2 ? 1 : 0;
+    if (ImGui::Combo("ssaa", &current, "1 (off)\0" "2\0" "4\0")) e.ssaa = factors[current];
+    tooltip(
+        "Supersampling: the frame drawn N x N times larger and reduced in linear light "
+        "(smoother edges; costs up to N^2)");
+  }
   const NormalMode normals[] = {NormalMode::Pca, NormalMode::Average};
   combo("normals", e.normals, normals, "pca (the paper) or average (older IBPR estimate)");
   const SurfaceMode surfaces[] = {SurfaceMode::Hybrid, SurfaceMode::Mesh, SurfaceMode::Splats};

@@ -57,6 +57,9 @@ void EibprSettings::validate() const {
   }
   if (!finite(shininess) || shininess < 1.0f || shininess > 1024.0f)
     throw UsageError("shininess must be in [1, 1024]");
+  if (ssaa != 1 && ssaa != 2 && ssaa != 4) {
+    throw UsageError("ssaa (supersampling) must be 1, 2 or 4, got " + std::to_string(ssaa));
+  }
 }
 
 void PointsSettings::validate() const {

@@ -15,11 +15,13 @@
 
 #include "gl/check.h"
 #include "gl/state.h"
+#include "image/srgb.h"
 #include "lod/point_lod.h"
 #include "painterly/anchors.h"
 #include "painterly/strokes.h"
 #include "prepared_cloud.h"
 #include "passes/cluster_buffer.h"
+#include "passes/downsample_pass.h"
 #include "passes/frame_graph.h"
 #include "passes/gpu_point_cloud.h"
 #include "passes/pass_one_params.h"
@@ -36,9 +38,10 @@ using Clock = PassProfiler::Clock;
 // ---- the renderer's state ----------------------------------------------------
 
 struct Renderer::Impl {
-  explicit Impl(Context& c) : context(c), info(c.info()) {}
+  explicit Impl(Context& c) : context(c), info(c.info()), limits(gl::queryTargetLimits()) {}
   Context& context;
   GlInfo info;
+  gl::TargetLimits limits;
 
   // The cloud, reordered by the LOD build, and what was measured of it.
   PointCloud host;
@@ -60,12 +63,18 @@ struct Renderer::Impl {
   std::unique_ptr<SurfacePass> surface;
   std::unique_ptr<ReferenceMeshPass> referenceMesh;
   std::unique_ptr<StrokePass> strokes;
+  std::unique_ptr<DownsamplePass> downsample;
 
-  // The targets, made for the size asked.
+  // The targets, made for the size asked. `screen` and `canvas` are drawn
+  // at ssaa x the output size; with ssaa > 1 they are reduced into
+  // `output` and `outputCanvas`, at the output size.
   std::unique_ptr<ClusterBuffer> buffer;
   std::unique_ptr<ScreenTargets> screen;
+  std::unique_ptr<ScreenTargets> output;
   gl::Framebuffer canvas{gl::NoCreate};
+  gl::Framebuffer outputCanvas{gl::NoCreate};
   gl::Framebuffer previewTarget{gl::NoCreate};
+  bool aovsReduced = false;  ///< readAov reads `output` (the last frame was supersampled)
 
   template <typename T>
   static T& made(std::unique_ptr<T>& pass) {
@@ -82,11 +91,25 @@ struct Renderer::Impl {
       screen = std::make_unique<ScreenTargets>(w, h);
     return *screen;
   }
-  static gl::Framebuffer& targetOf(gl::Framebuffer& fb, int w, int h, bool withDepth) {
-    if (!fb || fb.width() != w || fb.height() != h)
-      fb = gl::Framebuffer(w, h, {GL_RGBA8}, withDepth);
+  ScreenTargets& outputOf(int w, int h) {
+    if (!output || output->width() != w || output->height() != h)
+      output = std::make_unique<ScreenTargets>(w, h, false);
+    return *output;
+  }
+  static gl::Framebuffer& targetOf(gl::Framebuffer& fb, int w, int h, bool withDepth,
+                                   GLenum format = GL_RGBA8) {
+    if (!fb || fb.width() != w || fb.height() != h || fb.color(0).internalFormat() != format)
+      fb = gl::Framebuffer(w, h, {format}, withDepth);
     return fb;
   }
+  /// The screen targets for a frame of `settings`, ssaa x its size; throws
+  /// UsageError when that is beyond the context's render targets. Without
+  /// supersampling the output targets are freed.
+  ScreenTargets& screenFor(const EibprSettings& settings);
+  /// With ssaa > 1: `from` reduced into the output targets, which readAov
+  /// then reads; otherwise readAov reads `from` itself.
+  void reduceScreen(const ScreenTargets& from, int ssaa);
+  const ScreenTargets& aovTargets() const { return aovsReduced ? *output : *screen; }
   /// The compute path when asked and offered (Auto: when offered).
   PointAccumulation& accumulation(PointPath path, FrameStats& stats);
   /// The camera in the cloud's local frame, its clip planes set.
@@ -101,6 +124,36 @@ struct Renderer::Impl {
   cv::Mat readAov(Aov aov) const;
   std::size_t gpuBytes() const;
 };
+
+ScreenTargets& Renderer::Impl::screenFor(const EibprSettings& settings) {
+  const int n = settings.ssaa;
+  const int w = settings.width * n;
+  const int h = settings.height * n;
+  const int maxSide = std::min({limits.maxTextureSize, limits.maxRenderbufferSize,
+                                limits.maxViewportWidth, limits.maxViewportHeight});
+  if (w > maxSide || h > maxSide) {
+    throw UsageError(
+        "ssaa " + std::to_string(n) + " draws " + std::to_string(settings.width) + " x " +
+        std::to_string(settings.height) + " at " + std::to_string(w) + " x " + std::to_string(h) +
+        ", beyond this context's render targets (GL_MAX_TEXTURE_SIZE " +
+        std::to_string(limits.maxTextureSize) + ", GL_MAX_RENDERBUFFER_SIZE " +
+        std::to_string(limits.maxRenderbufferSize) + ", GL_MAX_VIEWPORT_DIMS " +
+        std::to_string(limits.maxViewportWidth) + " x " + std::to_string(limits.maxViewportHeight) +
+        "): use a smaller ssaa or image size");
+  }
+  if (n == 1) {
+    output.reset();
+    outputCanvas = gl::Framebuffer(gl::NoCreate);
+  }
+  aovsReduced = false;
+  return screenOf(w, h);
+}
+
+void Renderer::Impl::reduceScreen(const ScreenTargets& from, int ssaa) {
+  aovsReduced = ssaa > 1;
+  if (!aovsReduced) return;
+  made(downsample).screen(from, ssaa, outputOf(from.width() / ssaa, from.height() / ssaa));
+}
 
 PointAccumulation& Renderer::Impl::accumulation(PointPath path, FrameStats& stats) {
   if (path == PointPath::Compute && !info.hasCompute) {
@@ -132,6 +185,11 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   const glm::mat4 projection = camera.projection(aspect);
 
   // What the frame is drawn with: s, the buffer, the LOD's selection, gamma.
+  // Planned at the output size, whatever the supersampling: s and the
+  // buffer are chosen in world terms (a buffer pixel spans so many sampling
+  // intervals), so the buffer and all of steps 1 to 3 are the same at any
+  // ssaa; only the screen and the canvas are drawn ssaa times larger, and s
+  // stays in output pixels.
   const PassOnePlan plan = planPassOne(settings, camera, sphere, samplingInterval, lod);
   const PassOneParams& params = plan.params;
   const PointSelection& selection = plan.selection;
@@ -144,11 +202,14 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   stats.chunksInView = selection.chunksInView;
   stats.bufferWidth = params.bufferWidth;
   stats.bufferHeight = params.bufferHeight;
+  const int ssaa = settings.ssaa;
+  const bool supersampled = ssaa > 1;
+  stats.ssaa = ssaa;
 
   if (!cloud) cloud.emplace(PointCloud{});
   const GpuPointCloud& points = *cloud;
   ClusterBuffer& buf = bufferOf(params.bufferWidth, params.bufferHeight);
-  ScreenTargets& scr = screenOf(settings.width, settings.height);
+  ScreenTargets& scr = screenFor(settings);
   PointAccumulation& accumulate = accumulation(settings.pointPath, stats);
   PcaResolvePass& resolvePass = made(resolve);
   TopologyPass& topologyPass = made(topology);
@@ -158,7 +219,9 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   ap.view = view;
   ap.projection = projection;
   ap.gamma = gamma;
-  ap.materialColor = settings.materialColor;
+  // Colours given sRGB-encoded enter shading and blending in linear light.
+  const glm::vec3 material = srgbToLinear(settings.materialColor);
+  ap.materialColor = material;
   const PointInput pointInput{points, selection, ap};
 
   ResolveParams rp;
@@ -168,7 +231,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   rp.neighbourhoodPoints = settings.neighbourhoodPoints;
   rp.normals = settings.normals;
   rp.hasColor = points.hasColor();
-  rp.materialColor = settings.materialColor;
+  rp.materialColor = material;
 
   SurfaceParams sp;
   sp.view = view;
@@ -178,17 +241,21 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   // The splats baseline draws every point: their own spacing.
   sp.pointRadius = static_cast<float>(settings.splatScale * samplingInterval);
   sp.fallbackDepth = std::max(glm::length(glm::vec3(camera.eye) - sphere.centre), camera.nearPlane * 2.0f);
-  sp.background = settings.background;
-  sp.materialColor = settings.materialColor;
+  sp.pixelScale = static_cast<float>(ssaa);
+  sp.background = srgbToLinear(settings.background);
+  sp.materialColor = material;
   sp.lighting =
       glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
 
   // The pipeline of design.md, in order: each pass, what it reads, what it
   // writes. The graph drops what no output needs (the topology of the
-  // splats baseline, pass one's readback under pass two).
+  // splats baseline, pass one's readback under pass two). Supersampled,
+  // the screen is reduced to the output size (`shown`), which the readback
+  // and readAov read.
   using R = Resource;
+  const R shown = supersampled ? R::OutputScreen : R::Screen;
   FrameGraph graph;
-  graph.import(R::Points).import(R::Selection).output(R::Screen).output(R::Image);
+  graph.import(R::Points).import(R::Selection).output(shown).output(R::Image);
   graph.add("visibility", {R::Points, R::Selection}, {R::NearestDepth},
             [&] { accumulate.visibility(pointInput, buf.depth); });
   graph.add("moments", {R::Points, R::Selection, R::NearestDepth}, {R::MomentSums},
@@ -210,17 +277,24 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
               [&] { surfacePass.pointSprites(points, buf.resolved, sp, scr); });
     ++stats.pointDraws;
   }
-  graph.add("readback", {R::Screen}, {R::Image}, [&] {
-    cv::cvtColor(scr.surface.readColor8(static_cast<std::size_t>(ScreenTarget::Color)),
-                 frame.color, cv::COLOR_BGRA2BGR);
-  });
+  if (supersampled) {
+    graph.add("downsample", {R::Screen}, {R::OutputScreen}, [&] { reduceScreen(scr, ssaa); });
+  }
+  graph.add("readback", {shown}, {R::Image}, [&] { frame.color = readAov(Aov::Color); });
 
   // Pass two: strokes over a canvas from pass one's buffers, then the post.
   StrokeFrame sf;
   if (painterly) {
     const bool anchored = painterly->placement == StrokePlacement::Anchored && !anchors.empty();
     StrokePass& strokePass = made(strokes);
-    gl::Framebuffer& canvasTarget = targetOf(canvas, settings.width, settings.height, false);
+    gl::Framebuffer& canvasTarget =
+        targetOf(canvas, scr.width(), scr.height(), false, GL_SRGB8_ALPHA8);
+    // What the post reads: the canvas, or its reduction (the passes run
+    // after this block: references, which name the targets themselves).
+    gl::Framebuffer& painted =
+        supersampled
+            ? targetOf(outputCanvas, settings.width, settings.height, false, GL_SRGB8_ALPHA8)
+            : canvasTarget;
     sf.view = view;
     sf.projection = projection;
     sf.gamma = gamma;
@@ -230,6 +304,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
     sf.nearestDepth =
         std::max(params.referenceDepth - sphere.radius, params.referenceDepth * 1e-3f);
     sf.lowDensity = anchors.lowDensity();
+    sf.pixelScale = ssaa;
     if (anchored) graph.import(R::Anchors);
     graph.add("strokes", {anchored ? R::Anchors : R::Points, R::Resolved, R::Screen}, {R::Canvas},
               [&, anchored] {
@@ -241,13 +316,23 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
                       anchors.ensureFrames(ids, count);
                     });
               });
-    graph.add("post", {R::Canvas, R::Screen}, {R::Image}, [&] {
-      cv::Mat painted;
-      cv::cvtColor(canvasTarget.readColor8(0), painted, cv::COLOR_BGRA2BGR);
+    const R canvasShown = supersampled ? R::OutputCanvas : R::Canvas;
+    if (supersampled) {
+      graph.add("downsample-canvas", {R::Canvas}, {R::OutputCanvas},
+                [&] { made(downsample).color(canvasTarget, ssaa, painted); });
+    }
+    // The post-processing runs at the output size, after the reduction:
+    // its sizes are output pixels (the grain's weave, the edge lines and
+    // their blur), and it reads the AOVs readAov gives, so the painting's
+    // post looks the same at any ssaa. Scaling its radii by ssaa and
+    // reducing afterwards would cost ssaa^2 more and change the grain.
+    graph.add("post", {canvasShown, shown}, {R::Image}, [&] {
+      cv::Mat image;
+      cv::cvtColor(painted.readColor8(0), image, cv::COLOR_BGRA2BGR);
       const bool needsAovs = painterly->post.edgeDarkening;
       const cv::Mat depth = needsAovs ? readAov(Aov::Depth) : cv::Mat();
       const cv::Mat normal = needsAovs ? readAov(Aov::Normal) : cv::Mat();
-      frame.color = postProcess(painted, depth, normal, painterly->post, painterly->seed);
+      frame.color = postProcess(image, depth, normal, painterly->post, painterly->seed);
     });
   }
 
@@ -286,7 +371,7 @@ void Renderer::Impl::guardAgainstBlank(const PointAccumulation& points,
 cv::Mat Renderer::Impl::readAov(Aov aov) const {
   if (!screen) throw Error("readAov: nothing rendered yet");
   context.makeCurrent();
-  const gl::Framebuffer& fb = screen->surface;
+  const gl::Framebuffer& fb = aovTargets().surface;
   auto index = [](ScreenTarget t) { return static_cast<std::size_t>(t); };
   switch (aov) {
     case Aov::Color: {
@@ -327,7 +412,11 @@ std::size_t Renderer::Impl::gpuBytes() const {
   if (s.screen)
     b += static_cast<std::size_t>(s.screen->width()) * s.screen->height() *
          (4 + 8 + 4 + 8 + 4 + 4);
+  if (s.output)  // no depth attachment
+    b += static_cast<std::size_t>(s.output->width()) * s.output->height() * (4 + 8 + 4 + 8 + 4);
   if (s.canvas) b += static_cast<std::size_t>(s.canvas.width()) * s.canvas.height() * 4;
+  if (s.outputCanvas)
+    b += static_cast<std::size_t>(s.outputCanvas.width()) * s.outputCanvas.height() * 4;
   return b;
 }
 
@@ -430,7 +519,7 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   const auto start = Clock::now();
   const Camera camera = s.local(cameraIn);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-  ScreenTargets& screen = s.screenOf(settings.width, settings.height);
+  ScreenTargets& screen = s.screenFor(settings);  // supersampled as render() is
   // Into the cloud's local frame, as render() draws.
   std::vector<glm::vec3> local;
   local.reserve(mesh.vertices.size());
@@ -438,13 +527,15 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   SurfaceParams params;
   params.view = camera.view();
   params.projection = camera.projection(aspect);
-  params.background = settings.background;
-  params.materialColor = settings.materialColor;
+  params.background = srgbToLinear(settings.background);
+  params.materialColor = srgbToLinear(settings.materialColor);
   params.lighting =
       glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
   Impl::made(s.referenceMesh).execute(local, mesh.triangles, params, screen);
+  s.reduceScreen(screen, settings.ssaa);
   Frame frame;
   frame.color = s.readAov(Aov::Color);
+  frame.stats.ssaa = settings.ssaa;
   frame.stats.totalMs = msBetween(start, Clock::now());
   return frame;
 }

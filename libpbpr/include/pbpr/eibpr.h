@@ -70,12 +70,21 @@ struct EibprSettings {
   /// more points than the buffer can use is drawn with s of at least 2.
   std::int64_t pointBudget = -1;
 
+  /// Colours are sRGB-encoded, as the points' RGB8 are; shading and blending
+  /// decode them and work in linear light, and images come out sRGB.
   glm::vec3 background{1.0f, 1.0f, 1.0f};
   glm::vec3 materialColor{0.80f, 0.62f, 0.42f};  ///< when the cloud has no colour
   float ambient = 0.18f;
   float diffuse = 0.82f;
   float specular = 0.18f;
   float shininess = 32.0f;
+
+  /// Supersampling: 1, 2 or 4. The screen (pass one's surface and pass
+  /// two's canvas) is drawn at ssaa x width by ssaa x height and reduced to
+  /// width x height with a box filter in linear light. Everything sized in
+  /// pixels (s, stroke sizes, the post-processing) keeps its size in output
+  /// pixels, so the image looks the same apart from smoother edges.
+  int ssaa = 1;
 
   bool profile = false;  ///< glFinish around each pass: per-pass times in the frame
 
@@ -99,6 +108,7 @@ struct FrameStats {
   int pointSubmissions = 0;       ///< dispatches or draws of the point passes
   float samplingInterval = 0.0f;  ///< the spacing gamma and s refer to (of the selected points)
   std::size_t gpuBytes = 0;       ///< GPU memory the renderer holds (points, buffers, targets)
+  int ssaa = 1;  ///< the supersampling it was drawn with (bufferRatio is in output pixels)
 };
 
 /// One frame's outputs, all width x height, top row first.

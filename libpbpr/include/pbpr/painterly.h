@@ -59,7 +59,7 @@ struct PainterlySettings {
   float detailThreshold = 0.12f;  ///< finer layers go where pass one's detail is above this (0..1)
   std::string brush = "flat";     ///< a built-in brush (round, flat, dry) or a PNG file
   bool overPassOne = false;       ///< paint over pass one's image instead of the canvas
-  glm::vec3 canvas{0.95f, 0.93f, 0.87f};  ///< linear RGB 0..1
+  glm::vec3 canvas{0.95f, 0.93f, 0.87f};  ///< sRGB-encoded 0..1 (strokes blend in linear light)
   float depthTolerance = 3.0f;    ///< a stroke is hidden where pass one is nearer by more than this x gamma
   std::uint32_t seed = 1;
   PostSettings post;

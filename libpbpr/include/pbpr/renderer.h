@@ -21,7 +21,7 @@ struct PointsSettings {
   int width = 512;
   int height = 512;
   float pointSizePixels = 5.0f;
-  glm::vec3 background{1.0f, 1.0f, 1.0f};        ///< linear RGB in [0, 1]
+  glm::vec3 background{1.0f, 1.0f, 1.0f};        ///< RGB in [0, 1] as the image gets it (sRGB)
   glm::vec3 materialColor{0.80f, 0.62f, 0.42f};  ///< when the cloud has no colour
 
   /// Throws UsageError for sizes outside [1, kMaxImageSize] or a point size

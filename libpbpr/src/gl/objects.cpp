@@ -112,6 +112,18 @@ void Framebuffer::bind() const {
   glDrawBuffers(static_cast<GLsizei>(n), buffers);
 }
 
+TargetLimits queryTargetLimits() {
+  TargetLimits l;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &l.maxTextureSize);
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &l.maxRenderbufferSize);
+  GLint viewport[2] = {0, 0};
+  glGetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport);
+  l.maxViewportWidth = viewport[0];
+  l.maxViewportHeight = viewport[1];
+  PBPR_GL_CHECK("querying the render target limits");
+  return l;
+}
+
 cv::Mat readPixels(int width, int height, GLenum format, GLenum type, int cvType) {
   cv::Mat bottomUp(height, width, cvType);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);

@@ -185,6 +185,17 @@ class Framebuffer {
   int height_ = 0;
 };
 
+/// The largest width and height a render target may have in the current
+/// context: GL_MAX_TEXTURE_SIZE (colour attachments), GL_MAX_RENDERBUFFER_SIZE
+/// (the depth attachment) and GL_MAX_VIEWPORT_DIMS.
+struct TargetLimits {
+  int maxTextureSize = 0;
+  int maxRenderbufferSize = 0;
+  int maxViewportWidth = 0;
+  int maxViewportHeight = 0;
+};
+TargetLimits queryTargetLimits();
+
 /// Reads the bound read framebuffer's current read buffer into `type` pixels
 /// and flips it so that the top row comes first: the one place where GL's
 /// bottom-up rows are turned around.

@@ -20,6 +20,7 @@ void apply(const PipelineState& s) {
   setCap(GL_CULL_FACE, false);
   setCap(GL_PROGRAM_POINT_SIZE, s.programPointSize);
   glPointSize(s.pointSize);
+  setCap(GL_FRAMEBUFFER_SRGB, s.srgbWrites);
   switch (s.blend) {
     case Blend::Off: glDisable(GL_BLEND); break;
     case Blend::Additive:
@@ -81,6 +82,7 @@ void clearDepth() {
 }
 
 void blitColor(const Framebuffer& from, const Framebuffer& to) {
+  glDisable(GL_FRAMEBUFFER_SRGB);  // a copy of the encoded values, not a decode and encode
   glBindFramebuffer(GL_READ_FRAMEBUFFER, from.id());
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to.id());

@@ -27,6 +27,10 @@ struct PipelineState {
   Blend blend = Blend::Off;
   bool programPointSize = false;  ///< gl_PointSize from the vertex shader
   float pointSize = 1.0f;         ///< when programPointSize is off
+  /// Writes (clears included) to GL_SRGB8_ALPHA8 attachments encode linear
+  /// values to sRGB, and blending there happens in linear light
+  /// (GL_FRAMEBUFFER_SRGB). Off, such attachments take values as they are.
+  bool srgbWrites = false;
 };
 void apply(const PipelineState& state);
 
@@ -52,7 +56,8 @@ void clearColor(int index, const glm::vec4& value);
 /// Clears the bound framebuffer's depth to far (depth writes on).
 void clearDepth();
 
-/// Colour attachment 0 of `from` into colour attachment 0 of `to`, same size.
+/// Colour attachment 0 of `from` into colour attachment 0 of `to`, same
+/// size: the stored values as they are (sRGB writes off for the copy).
 void blitColor(const Framebuffer& from, const Framebuffer& to);
 /// The default framebuffer's back buffer as the read buffer (readPixels).
 void readFromWindow();

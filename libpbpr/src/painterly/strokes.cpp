@@ -10,6 +10,7 @@
 
 #include "gl/check.h"
 #include "gl/state.h"
+#include "image/srgb.h"
 
 namespace pbpr {
 
@@ -28,7 +29,7 @@ std::uint32_t strokeHash(std::uint32_t id, std::uint32_t seed, std::uint32_t lay
 
 namespace {
 gl::ShaderSource strokeStage(GLenum stage, const char* file, bool pixels) {
-  gl::ShaderSource s{stage, file, {}, 330, {"hash.h", "stroke_common.glsl"}};
+  gl::ShaderSource s{stage, file, {}, 330, {"hash.h", "color.glsl", "stroke_common.glsl"}};
   if (pixels) s.defines.emplace_back("PIXELS", "1");
   return s;
 }
@@ -117,18 +118,22 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   const int width = canvas.width();
   const int height = canvas.height();
 
-  // The canvas: its colour, or pass one's image underneath.
-  if (settings.overPassOne) {
-    gl::blitColor(screen.surface, canvas);
-    canvas.bind();
-  } else {
-    canvas.bind();
-    gl::clearColor(0, glm::vec4(settings.canvas, 1.0f));
-  }
+  // The canvas: its colour, or pass one's image underneath. Strokes blend
+  // in linear light: the canvas is sRGB, written with sRGB writes on (the
+  // clear included, so the canvas colour is decoded first).
   gl::PipelineState paint;
   paint.depthWrite = false;
   paint.blend = gl::Blend::Over;
-  gl::apply(paint);
+  paint.srgbWrites = true;
+  if (settings.overPassOne) {
+    gl::blitColor(screen.surface, canvas);  // both sRGB: the encoded values copied
+    canvas.bind();
+    gl::apply(paint);
+  } else {
+    canvas.bind();
+    gl::apply(paint);
+    gl::clearColor(0, glm::vec4(srgbToLinear(settings.canvas), 1.0f));
+  }
 
   const bool pixels = settings.placement == StrokePlacement::Pixels;
   const gl::Program& p = pixels ? pixels_ : anchored_;
@@ -163,8 +168,11 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   p.set("uOpacity", settings.opacity);
   p.set("uBrushRect", brushRect_);
 
-  // Width of a screen pixel in eye space at unit depth.
-  const float pixelPerDepth = 2.0f / (frame.projection[1][1] * static_cast<float>(height));
+  // Width of an output pixel in eye space at unit depth: sizes in pixels
+  // mean output pixels, whatever the supersampling (the canvas is
+  // pixelScale x the output's height).
+  const float outputHeight = static_cast<float>(height) / static_cast<float>(frame.pixelScale);
+  const float pixelPerDepth = 2.0f / (frame.projection[1][1] * outputHeight);
   int submitted = 0;
   for (int layer = 0; layer < settings.layers; ++layer) {
     const float scale = std::ldexp(1.0f, -layer);  // each finer layer halves the size

@@ -33,6 +33,9 @@ struct StrokeFrame {
       1.0f;  ///< eye depth of the cloud's centre (sizes in samples/world -> pixels)
   float nearestDepth = 1.0f;  ///< eye depth of the cloud's nearest possible point
   float lowDensity = 1.0f;    ///< a low quantile of the points' densities (points per unit area)
+  /// Canvas pixels per output pixel along x and y (EibprSettings::ssaa):
+  /// sizes in pixels are output pixels, the canvas is this much larger.
+  int pixelScale = 1;
 };
 
 /// Called before an anchored layer is drawn with the anchors it submits
@@ -43,7 +46,8 @@ class StrokePass {
  public:
   StrokePass();
   /// Paints into `canvas` (cleared to the canvas colour or pass one's image
-  /// first); returns the number of stroke candidates submitted.
+  /// first), blending in linear light (an sRGB canvas, sRGB writes on);
+  /// returns the number of stroke candidates submitted.
   int execute(const GpuPointCloud& cloud, std::size_t pointCount, const ResolvedBuffer& resolved,
               const ScreenTargets& screen, gl::Framebuffer& canvas, const StrokeFrame& frame,
               const PainterlySettings& settings, const AnchorFramesNeeded& framesNeeded = {});

@@ -272,6 +272,7 @@ const std::vector<Field>& fields() {
     eib("diffuse", &E::diffuse, Codec<float>{});
     eib("specular", &E::specular, Codec<float>{});
     eib("shininess", &E::shininess, Codec<float>{});
+    eib("ssaa", &E::ssaa, Codec<int>{});
     eib("profile", &E::profile, Codec<bool>{});
 
     using P = PainterlySettings;

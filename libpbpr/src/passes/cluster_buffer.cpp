@@ -17,19 +17,20 @@ LinkTarget::LinkTarget(int w, int h) : target(w, h, {GL_R32F}, false) {}
 ClusterBuffer::ClusterBuffer(int w, int h)
     : width(w), height(h), depth(w, h), moments(w, h), resolved(w, h), links(w, h) {}
 
-ScreenTargets::ScreenTargets(int w, int h)
-    : surface(w, h, {GL_RGBA8, GL_RGBA16F, GL_R32F, GL_RGBA16F, GL_R32F}, true) {}
+ScreenTargets::ScreenTargets(int w, int h, bool withDepth)
+    : surface(w, h, {GL_SRGB8_ALPHA8, GL_RGBA16F, GL_R32F, GL_RGBA16F, GL_R32F}, withDepth) {}
 
 void ScreenTargets::beginSurface(const glm::vec3& background) {
   surface.bind();
+  gl::PipelineState state;
+  state.depthTest = true;
+  state.srgbWrites = true;  // the clear too: the background is linear
+  gl::apply(state);
   gl::clearColor(static_cast<int>(ScreenTarget::Color), glm::vec4(background, 1.0f));
   for (ScreenTarget t : {ScreenTarget::Normal, ScreenTarget::Depth, ScreenTarget::E1,
                          ScreenTarget::Count})
     gl::clearColor(static_cast<int>(t), glm::vec4(0.0f));
   gl::clearDepth();
-  gl::PipelineState state;
-  state.depthTest = true;
-  gl::apply(state);
 }
 
 }  // namespace pbpr

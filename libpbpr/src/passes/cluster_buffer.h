@@ -65,12 +65,14 @@ struct ClusterBuffer {
 };
 
 /// The screen-resolution targets of the surface pass (ScreenTarget):
-/// colour RGBA8, normal RGBA16F, depth R32F, e1 RGBA16F, count R32F, and
-/// a depth attachment.
+/// colour SRGB8_ALPHA8 (linear light stored sRGB-encoded), normal RGBA16F,
+/// depth R32F, e1 RGBA16F, count R32F, and a depth attachment (unless
+/// `withDepth` is false: the supersampled screen's reduction).
 struct ScreenTargets {
-  ScreenTargets(int w, int h);
+  ScreenTargets(int w, int h, bool withDepth = true);
   /// Binds the targets and clears them for a surface: colour to the
-  /// background, the AOVs to 0, depth to far; depth test on, no blending.
+  /// background (linear), the AOVs to 0, depth to far; depth test on, no
+  /// blending, sRGB writes on.
   void beginSurface(const glm::vec3& background);
   const gl::Texture2D& operator[](ScreenTarget t) const {
     return surface.color(static_cast<std::size_t>(t));

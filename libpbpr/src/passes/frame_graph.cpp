@@ -18,6 +18,8 @@ const char* resourceName(Resource r) {
     case Resource::Image: return "image";
     case Resource::Anchors: return "anchors";
     case Resource::Canvas: return "canvas";
+    case Resource::OutputScreen: return "output-screen";
+    case Resource::OutputCanvas: return "output-canvas";
   }
   return "unknown";
 }

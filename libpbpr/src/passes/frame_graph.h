@@ -30,6 +30,8 @@ enum class Resource {
   Image,         ///< the frame's image on the CPU
   Anchors,       ///< the strokes' points with their frames (imported)
   Canvas,        ///< pass two: the painting
+  OutputScreen,  ///< the screen reduced to the output size (ssaa > 1)
+  OutputCanvas,  ///< the canvas reduced to the output size (ssaa > 1)
 };
 const char* resourceName(Resource r);
 

@@ -12,7 +12,7 @@ namespace pbpr {
 
 RasterPointAccumulation::RasterPointAccumulation()
     : visibility_({{GL_VERTEX_SHADER, "visibility.vert"}, {GL_FRAGMENT_SHADER, "visibility.frag"}}),
-      moments_({{GL_VERTEX_SHADER, "moments.vert"},
+      moments_({{GL_VERTEX_SHADER, "moments.vert", {}, 330, {"color.glsl"}},
                 {GL_FRAGMENT_SHADER, "moments.frag", {}, 330, {"common.glsl"}}}) {}
 
 void RasterPointAccumulation::visibility(const PointInput& in, NearestDepth& depth) {
@@ -67,7 +67,7 @@ void RasterPointAccumulation::moments(const PointInput& in, const NearestDepth& 
 
 namespace {
 gl::ShaderSource computeStage(const char* file) {
-  return {GL_COMPUTE_SHADER, file, {}, 430, {"common.glsl", "point_compute.glsl"}};
+  return {GL_COMPUTE_SHADER, file, {}, 430, {"common.glsl", "color.glsl", "point_compute.glsl"}};
 }
 constexpr std::size_t kMomentsPerPixel = 13;
 constexpr std::uint32_t kGroup = 256;  // local_size_x of point_compute.glsl

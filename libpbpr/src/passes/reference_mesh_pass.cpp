@@ -6,8 +6,9 @@
 namespace pbpr {
 
 ReferenceMeshPass::ReferenceMeshPass()
-    : program_({{GL_VERTEX_SHADER, "refmesh.vert"},
-                {GL_FRAGMENT_SHADER, "surface.frag", {{"FLAT_NORMAL", "1"}}}}) {}
+    : program_(
+          {{GL_VERTEX_SHADER, "refmesh.vert"},
+           {GL_FRAGMENT_SHADER, "surface.frag", {{"FLAT_NORMAL", "1"}}, 330, {"color.glsl"}}}) {}
 
 void ReferenceMeshPass::execute(const std::vector<glm::vec3>& vertices,
                                 const std::vector<glm::uvec3>& triangles,

@@ -122,12 +122,13 @@ void TopologyPass::execute(const ResolvedBuffer& resolved, float gamma, float ed
 
 SurfacePass::SurfacePass()
     : mesh_({{GL_VERTEX_SHADER, "mesh.vert", {}, 330, {"common.glsl"}},
-             {GL_FRAGMENT_SHADER, "surface.frag", {{"MESH", "1"}}}}),
+             {GL_FRAGMENT_SHADER, "surface.frag", {{"MESH", "1"}}, 330, {"color.glsl"}}}),
       splats_({{GL_VERTEX_SHADER, "splat.vert"},
                {GL_GEOMETRY_SHADER, "splat.geom"},
-               {GL_FRAGMENT_SHADER, "surface.frag", {{"SPLAT", "1"}}}}),
-      pointSprites_({{GL_VERTEX_SHADER, "pointsplat.vert"},
-                     {GL_FRAGMENT_SHADER, "surface.frag", {{"POINT_SPRITE", "1"}}}}) {}
+               {GL_FRAGMENT_SHADER, "surface.frag", {{"SPLAT", "1"}}, 330, {"color.glsl"}}}),
+      pointSprites_(
+          {{GL_VERTEX_SHADER, "pointsplat.vert", {}, 330, {"color.glsl"}},
+           {GL_FRAGMENT_SHADER, "surface.frag", {{"POINT_SPRITE", "1"}}, 330, {"color.glsl"}}}) {}
 
 void SurfacePass::mesh(const ResolvedBuffer& resolved, const LinkTarget& links,
                        const SurfaceParams& params, ScreenTargets& screen) {
@@ -176,6 +177,7 @@ void SurfacePass::splats(const ResolvedBuffer& resolved, const LinkTarget& links
   screen.surface.bind();
   gl::PipelineState state;
   state.depthTest = true;
+  state.srgbWrites = true;
   gl::apply(state);
   splats_.use();
   bindResolvedSamplers(splats_, resolved);
@@ -209,10 +211,12 @@ void SurfacePass::pointSprites(const GpuPointCloud& cloud, const ResolvedBuffer&
   pointSprites_.set("uMaterial", params.materialColor);
   pointSprites_.set("uRadius", params.pointRadius);
   pointSprites_.set("uViewportHeight", static_cast<float>(screen.height()));
+  pointSprites_.set("uPixelScale", params.pixelScale);
   pointSprites_.set("uLighting", params.lighting);
   gl::PipelineState sprites;
   sprites.depthTest = true;
   sprites.programPointSize = true;
+  sprites.srgbWrites = true;
   gl::apply(sprites);
   cloud.bind();
   gl::drawArrays(GL_POINTS, 0, cloud.count());

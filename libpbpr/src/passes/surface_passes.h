@@ -60,8 +60,9 @@ struct SurfaceParams {
   float splatScale = 1.0f;
   float fallbackDepth = 1.0f;  ///< eye depth for the vertices of empty buffer pixels
   float pointRadius = 0.0f;    ///< world radius of the splats-only baseline's sprites
-  glm::vec3 background{1.0f};
-  glm::vec3 materialColor{0.8f};
+  float pixelScale = 1.0f;     ///< target pixels per output pixel along x and y (ssaa)
+  glm::vec3 background{1.0f};     ///< linear
+  glm::vec3 materialColor{0.8f};  ///< linear
   glm::vec4 lighting{0.18f, 0.82f, 0.18f, 32.0f};
 };
 

@@ -6,7 +6,7 @@ uniform float uGamma;
 uniform vec2 uFootprintPerDepth;
 uniform vec2 uProjScale;
 uniform int uHasColor;
-uniform vec3 uMaterial;
+uniform vec3 uMaterial;  // linear
 
 vec3 colourOf(uint i) {
   if (uHasColor == 0) return uMaterial;
@@ -16,7 +16,7 @@ vec3 colourOf(uint i) {
     uint word = colours[byteIndex >> 2u];
     c[k] = float((word >> ((byteIndex & 3u) * 8u)) & 0xffu) / 255.0;
   }
-  return c;
+  return srgbToLinear(c);  // the sums are of linear light
 }
 
 void main() {
@@ -32,7 +32,9 @@ void main() {
   float bound = momentBound(visible, uGamma, uFootprintPerDepth, vec2(uBufferSize));
   vec3 q = clamp((eye - ref) / bound, vec3(-1.0), vec3(1.0));
   float scale = exp2(float(fixedPointBits(2u * maxCount)));
-  float colourScale = exp2(float(min(fixedPointBits(2u * maxCount), 8)));
+  // Up to 12 bits for colour (at most the moments' bits, so no overflow):
+  // linear values of dark sRGB colours need more than the 8 bits of RGB8.
+  float colourScale = exp2(float(min(fixedPointBits(2u * maxCount), 12)));
   int base = pixel * kMomentsPerPixel;
   atomicAdd(moments[base + 0], 1);
   atomicAdd(moments[base + 1], int(round(q.x * scale)));

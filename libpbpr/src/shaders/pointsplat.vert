@@ -6,9 +6,10 @@ layout(location = PBPR_ATTRIBUTE_COLOR) in vec3 aColor;
 uniform mat4 uView;
 uniform mat4 uProjection;
 uniform int uHasColor;
-uniform vec3 uMaterial;
+uniform vec3 uMaterial;       // linear
 uniform float uRadius;        // world units
 uniform float uViewportHeight;
+uniform float uPixelScale;    // target pixels per output pixel (ssaa): size limits in output pixels
 uniform sampler2D uNormal;    // resolved buffer
 uniform sampler2D uE1;
 uniform ivec2 uBufferSize;
@@ -24,10 +25,11 @@ void main() {
   vec4 clip = uProjection * eye;
   gl_Position = clip;
   vEye = eye.xyz;
-  vColor = uHasColor != 0 ? aColor : uMaterial;
+  vColor = uHasColor != 0 ? srgbToLinear(aColor) : uMaterial;  // linear light
   vCount = 1.0;
   float depth = max(-eye.z, 1e-6);
-  gl_PointSize = clamp(2.0 * uRadius * uProjection[1][1] * 0.5 * uViewportHeight / depth, 1.0, 64.0);
+  gl_PointSize = clamp(2.0 * uRadius * uProjection[1][1] * 0.5 * uViewportHeight / depth,
+                       uPixelScale, 64.0 * uPixelScale);
   vec2 ndc = clip.xy / max(clip.w, 1e-12);
   ivec2 pixel = clamp(ivec2((ndc * 0.5 + 0.5) * vec2(uBufferSize)), ivec2(0), uBufferSize - 1);
   vec3 n = texelFetch(uNormal, pixel, 0).xyz;

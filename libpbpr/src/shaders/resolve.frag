@@ -56,7 +56,7 @@ void momentsAt(ivec2 p, float visible, out vec4 m0, out vec4 m1, out vec4 m2, ou
   float bound = momentBound(visible, uGamma, uFootprintPerDepth, uBufferSize);
   float s1 = bound / exp2(float(fixedPointBits(2u * maxCount)));
   float s2 = bound * s1;
-  float sc = 1.0 / exp2(float(min(fixedPointBits(2u * maxCount), 8)));
+  float sc = 1.0 / exp2(float(min(fixedPointBits(2u * maxCount), 12)));  // as moments.comp
   vec3 colour = uHasColor != 0 ? vec3(moments[base + 10], moments[base + 11], moments[base + 12]) * sc : uMaterial * n;
   m0 = vec4(vec3(moments[base + 1], moments[base + 2], moments[base + 3]) * s1, n);
   m1 = vec4(vec4(moments[base + 4], moments[base + 5], moments[base + 6], moments[base + 7]) * s2);

@@ -54,11 +54,13 @@ void main() {
   float width = uWidth * (uWidthPerDepth != 0 ? -centre.z : 1.0) * (1.0 + uSizeJitter * (r0 * 2.0 - 1.0));
   float length = width * uAspect * (uAnisotropic != 0 ? clamp(s[0].anisotropy, 1.0, 3.0) : 1.0);
 
-  vec3 hsv = rgbToHsv(clamp(s[0].color, 0.0, 1.0));
+  // The jitter is perceptual: on the sRGB-encoded colour (pass one's image
+  // is linear), then back to linear for the blending.
+  vec3 hsv = rgbToHsv(linearToSrgb(s[0].color));
   hsv.x = fract(hsv.x + uHsvJitter.x * (r2 * 2.0 - 1.0) + 1.0);
   hsv.y = clamp(hsv.y * (1.0 + uHsvJitter.y * (r3 * 2.0 - 1.0)), 0.0, 1.0);
   hsv.z = clamp(hsv.z * (1.0 + uHsvJitter.z * (r4 * 2.0 - 1.0)), 0.0, 1.0);
-  vec4 colour = vec4(hsvToRgb(hsv), 1.0);
+  vec4 colour = vec4(srgbToLinear(hsvToRgb(hsv)), 1.0);
 
   const vec2 kCorners[4] = vec2[4](vec2(-1.0, -1.0), vec2(1.0, -1.0), vec2(-1.0, 1.0), vec2(1.0, 1.0));
   for (int i = 0; i < 4; ++i) {

@@ -20,7 +20,7 @@ uniform sampler2D uPosition;  // resolved buffer: eye xyz, own count
 uniform sampler2D uNormal;    // normal, surface variation
 uniform sampler2D uE1;        // e1, anisotropy
 uniform sampler2D uEigen;     // eigenvalues, points in the neighbourhood
-uniform sampler2D uColorImage;    // pass one's shaded image (screen)
+uniform sampler2D uColorImage;    // pass one's shaded image (screen; sRGB, read as linear)
 uniform sampler2D uSurfaceDepth;  // pass one's depth (screen)
 uniform ivec2 uBufferSize;
 uniform vec2 uScreenSize;

@@ -1,5 +1,8 @@
 // Shading of pass one's surface (mesh, splats, point sprites) and its AOVs:
-// a Blinn-Phong headlight (the light at the eye) times the surface colour.
+// a Blinn-Phong headlight (the light at the eye) times the surface colour,
+// in linear light: vColor is linear (the mean of the points' decoded
+// colours, or the decoded material), and the colour target (GL_SRGB8_ALPHA8,
+// sRGB writes on) encodes what is written here.
 in vec3 vEye;
 in vec3 vNormal;
 in vec3 vE1;
@@ -49,7 +52,14 @@ void main() {
   if (dot(n, v) < 0.0) n = -n;  // interpolation may tip a grazing normal over
   float ndotv = max(dot(n, v), 0.0);
   // With the light at the eye, the half vector is the view vector.
-  float shade = uLighting.x + uLighting.y * ndotv;
+  // The shade, ambient + diffuse n.v, is a perceptual darkening: its weights
+  // were tuned when shading multiplied sRGB-encoded colours, and as a linear
+  // factor they would wash pass one out (the bunny's relief, the spread of
+  // its grey levels, halved). Decoded, it darkens the linear colour as much
+  // as it used to darken the encoded one, so pass one keeps its look, while
+  // colours mix in linear light (the points' means, the specular light, the
+  // supersampling's reduction, the strokes).
+  float shade = srgbToLinear(vec3(uLighting.x + uLighting.y * ndotv)).x;
   float spec = uLighting.z * pow(ndotv, uLighting.w);
   outColor = vec4(clamp(vColor * shade + vec3(spec), 0.0, 1.0), 1.0);
   outNormal = vec4(n, 1.0);

@@ -1,0 +1,28 @@
+#pragma once
+// Supersampling's last step (EibprSettings::ssaa): a target drawn `factor`
+// times the output size in each direction, reduced to the output size
+// (shaders/downsample.frag). Colour: a box filter in linear light, encoded
+// to sRGB. The screen's AOVs: depth and count from one sample per output
+// pixel (the nearest), normal and e1 averaged and renormalised.
+
+#include "gl/objects.h"
+#include "gl/program.h"
+#include "passes/cluster_buffer.h"
+
+namespace pbpr {
+
+class DownsamplePass {
+ public:
+  DownsamplePass();
+  /// Reads `from` (factor x the size of `to`), writes every target of `to`.
+  void screen(const ScreenTargets& from, int factor, ScreenTargets& to) const;
+  /// Reads colour attachment 0 of `from`, writes colour attachment 0 of `to`.
+  void color(const gl::Framebuffer& from, int factor, gl::Framebuffer& to) const;
+
+ private:
+  gl::Program screen_;
+  gl::Program color_;
+  gl::VertexArray empty_;
+};
+
+}  // namespace pbpr
