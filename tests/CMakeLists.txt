@@ -69,6 +69,10 @@ pbpr_test(pbpr_eibpr_tests GL SOURCES test_eibpr.cpp test_neighbourhood.cpp test
 add_test(NAME eibpr COMMAND pbpr_eibpr_tests)
 set_tests_properties(eibpr PROPERTIES LABELS gl TIMEOUT 900)
 
+pbpr_test(pbpr_antialias_tests GL SOURCES test_antialias.cpp)
+add_test(NAME antialias COMMAND pbpr_antialias_tests)
+set_tests_properties(antialias PROPERTIES LABELS gl TIMEOUT 600)
+
 pbpr_test(pbpr_painterly_tests GL SOURCES test_painterly.cpp)
 add_test(NAME painterly COMMAND pbpr_painterly_tests)
 set_tests_properties(painterly PROPERTIES LABELS gl TIMEOUT 900)

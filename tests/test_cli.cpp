@@ -250,6 +250,20 @@ TEST(CliRender, AovExtensionMismatchAndBadModesAreUsageErrors) {
       batch({"render", "builtin:sphere", "--point-path", "warp", "-o", out("n.png")}).exitCode, 2);
 }
 
+TEST(CliRender, SsaaTakesOneTwoOrFour) {
+  const std::string path = out("ssaa2.png");
+  const ProcessResult two = batch({"render", "builtin:sphere", "--effect", "normal", "--ssaa", "2",
+                                   "-o", path, "--width", "64", "--height", "48"});
+  ASSERT_EQ(two.exitCode, 0) << two.err;
+  const cv::Mat img = cv::imread(path);
+  EXPECT_EQ(img.size(), cv::Size(64, 48)) << "the output size, not the supersampled one";
+  const ProcessResult three = batch({"render", "builtin:sphere", "--ssaa", "3", "-o", path});
+  EXPECT_EQ(three.exitCode, 2) << three.err;
+  EXPECT_NE(three.err.find("1, 2 or 4"), std::string::npos) << three.err;
+  // The style key through --set, as every eibpr key.
+  EXPECT_EQ(batch({"render", "builtin:sphere", "--set", "eibpr.ssaa=8", "-o", path}).exitCode, 2);
+}
+
 TEST(CliPainterly, DefaultEffectStylesSetsAndSeedsAreDeterministic) {
   const std::string a = out("paint_a.png"), b = out("paint_b.png"), c = out("paint_c.png");
   ASSERT_EQ(batch({"render", "builtin:scene", "-o", a, "--width", "160", "--height", "160"}).exitCode, 0);
