@@ -66,15 +66,20 @@ struct Renderer::Impl {
   std::unique_ptr<DownsamplePass> downsample;
 
   // The targets, made for the size asked. `screen` and `canvas` are drawn
-  // at ssaa x the output size; with ssaa > 1 they are reduced into
-  // `output` and `outputCanvas`, at the output size.
+  // at ssaa x the output size. With ssaa > 1 the frame reduces the
+  // screen's colour into `outputColor` and the canvas into `outputCanvas`;
+  // the screen's AOVs are reduced into `output` the first time readAov asks
+  // for one after the frame (a cache: a frame whose AOVs nobody reads, such
+  // as pass one's image alone, does not pay for them).
   std::unique_ptr<ClusterBuffer> buffer;
   std::unique_ptr<ScreenTargets> screen;
-  std::unique_ptr<ScreenTargets> output;
+  gl::Framebuffer outputColor{gl::NoCreate};
+  mutable std::unique_ptr<ScreenTargets> output;
+  mutable bool aovsPending = false;  ///< `output` not yet reduced from this frame's screen
+  int screenFactor = 1;              ///< the ssaa the screen was last drawn with
   gl::Framebuffer canvas{gl::NoCreate};
   gl::Framebuffer outputCanvas{gl::NoCreate};
   gl::Framebuffer previewTarget{gl::NoCreate};
-  bool aovsReduced = false;  ///< readAov reads `output` (the last frame was supersampled)
 
   template <typename T>
   static T& made(std::unique_ptr<T>& pass) {
@@ -91,11 +96,6 @@ struct Renderer::Impl {
       screen = std::make_unique<ScreenTargets>(w, h);
     return *screen;
   }
-  ScreenTargets& outputOf(int w, int h) {
-    if (!output || output->width() != w || output->height() != h)
-      output = std::make_unique<ScreenTargets>(w, h, false);
-    return *output;
-  }
   static gl::Framebuffer& targetOf(gl::Framebuffer& fb, int w, int h, bool withDepth,
                                    GLenum format = GL_RGBA8) {
     if (!fb || fb.width() != w || fb.height() != h || fb.color(0).internalFormat() != format)
@@ -106,10 +106,12 @@ struct Renderer::Impl {
   /// UsageError when that is beyond the context's render targets. Without
   /// supersampling the output targets are freed.
   ScreenTargets& screenFor(const EibprSettings& settings);
-  /// With ssaa > 1: `from` reduced into the output targets, which readAov
-  /// then reads; otherwise readAov reads `from` itself.
-  void reduceScreen(const ScreenTargets& from, int ssaa);
-  const ScreenTargets& aovTargets() const { return aovsReduced ? *output : *screen; }
+  /// Supersampled: the screen's colour reduced into `outputColor`, its AOVs
+  /// left for aovTargets().
+  void reduceScreenColor();
+  /// What readAov reads the AOVs from: the screen itself, or (supersampled)
+  /// its reduction, made here when this frame's is still pending.
+  const ScreenTargets& aovTargets() const;
   /// The compute path when asked and offered (Auto: when offered).
   PointAccumulation& accumulation(PointPath path, FrameStats& stats);
   /// The camera in the cloud's local frame, its clip planes set.
@@ -143,16 +145,34 @@ ScreenTargets& Renderer::Impl::screenFor(const EibprSettings& settings) {
   }
   if (n == 1) {
     output.reset();
+    outputColor = gl::Framebuffer(gl::NoCreate);
     outputCanvas = gl::Framebuffer(gl::NoCreate);
   }
-  aovsReduced = false;
+  screenFactor = n;
+  aovsPending = false;
   return screenOf(w, h);
 }
 
-void Renderer::Impl::reduceScreen(const ScreenTargets& from, int ssaa) {
-  aovsReduced = ssaa > 1;
-  if (!aovsReduced) return;
-  made(downsample).screen(from, ssaa, outputOf(from.width() / ssaa, from.height() / ssaa));
+void Renderer::Impl::reduceScreenColor() {
+  if (screenFactor == 1) return;
+  const int w = screen->width() / screenFactor;
+  const int h = screen->height() / screenFactor;
+  made(downsample).color(screen->surface, screenFactor,
+                         targetOf(outputColor, w, h, false, GL_SRGB8_ALPHA8));
+  aovsPending = true;
+}
+
+const ScreenTargets& Renderer::Impl::aovTargets() const {
+  if (screenFactor == 1) return *screen;
+  if (aovsPending) {
+    const int w = screen->width() / screenFactor;
+    const int h = screen->height() / screenFactor;
+    if (!output || output->width() != w || output->height() != h)
+      output = std::make_unique<ScreenTargets>(w, h, false);
+    downsample->screen(*screen, screenFactor, *output);
+    aovsPending = false;
+  }
+  return *output;
 }
 
 PointAccumulation& Renderer::Impl::accumulation(PointPath path, FrameStats& stats) {
@@ -250,8 +270,8 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   // The pipeline of design.md, in order: each pass, what it reads, what it
   // writes. The graph drops what no output needs (the topology of the
   // splats baseline, pass one's readback under pass two). Supersampled,
-  // the screen is reduced to the output size (`shown`), which the readback
-  // and readAov read.
+  // the screen is reduced to the output size (`shown`: the colour now, the
+  // AOVs when readAov first asks), which the readback and readAov read.
   using R = Resource;
   const R shown = supersampled ? R::OutputScreen : R::Screen;
   FrameGraph graph;
@@ -278,7 +298,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
     ++stats.pointDraws;
   }
   if (supersampled) {
-    graph.add("downsample", {R::Screen}, {R::OutputScreen}, [&] { reduceScreen(scr, ssaa); });
+    graph.add("downsample", {R::Screen}, {R::OutputScreen}, [&] { reduceScreenColor(); });
   }
   graph.add("readback", {shown}, {R::Image}, [&] { frame.color = readAov(Aov::Color); });
 
@@ -338,6 +358,9 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
 
   PassProfiler profiler(settings.profile, stats.passMs);
   graph.execute(profiler);
+  // The default state for whatever draws next (sRGB writes off: a window's
+  // framebuffer, the viewer's UI, must not be encoded).
+  gl::apply(gl::PipelineState{});
   stats.pointDraws += accumulate.pointDraws();
   stats.pointSubmissions = accumulate.submissions();
   guardAgainstBlank(accumulate, selection, projection * view, stats.pointPath);
@@ -371,14 +394,19 @@ void Renderer::Impl::guardAgainstBlank(const PointAccumulation& points,
 cv::Mat Renderer::Impl::readAov(Aov aov) const {
   if (!screen) throw Error("readAov: nothing rendered yet");
   context.makeCurrent();
+  if (aov == Aov::Color) {  // supersampled, the frame has reduced it already
+    const bool reduced = screenFactor > 1;
+    const cv::Mat bgra = reduced ? outputColor.readColor8(0)
+                                 : screen->surface.readColor8(
+                                       static_cast<std::size_t>(ScreenTarget::Color));
+    cv::Mat bgr;
+    cv::cvtColor(bgra, bgr, cv::COLOR_BGRA2BGR);
+    return bgr;
+  }
   const gl::Framebuffer& fb = aovTargets().surface;
   auto index = [](ScreenTarget t) { return static_cast<std::size_t>(t); };
   switch (aov) {
-    case Aov::Color: {
-      cv::Mat bgr;
-      cv::cvtColor(fb.readColor8(index(ScreenTarget::Color)), bgr, cv::COLOR_BGRA2BGR);
-      return bgr;
-    }
+    case Aov::Color: break;  // above
     case Aov::Normal:
     case Aov::E1: {
       const cv::Mat rgba =
@@ -414,6 +442,8 @@ std::size_t Renderer::Impl::gpuBytes() const {
          (4 + 8 + 4 + 8 + 4 + 4);
   if (s.output)  // no depth attachment
     b += static_cast<std::size_t>(s.output->width()) * s.output->height() * (4 + 8 + 4 + 8 + 4);
+  if (s.outputColor)
+    b += static_cast<std::size_t>(s.outputColor.width()) * s.outputColor.height() * 4;
   if (s.canvas) b += static_cast<std::size_t>(s.canvas.width()) * s.canvas.height() * 4;
   if (s.outputCanvas)
     b += static_cast<std::size_t>(s.outputCanvas.width()) * s.outputCanvas.height() * 4;
@@ -532,7 +562,7 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   params.lighting =
       glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
   Impl::made(s.referenceMesh).execute(local, mesh.triangles, params, screen);
-  s.reduceScreen(screen, settings.ssaa);
+  s.reduceScreenColor();
   Frame frame;
   frame.color = s.readAov(Aov::Color);
   frame.stats.ssaa = settings.ssaa;

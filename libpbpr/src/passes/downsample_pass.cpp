@@ -3,6 +3,8 @@
 #include <pbpr/error.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "gl/check.h"
 #include "gl/state.h"
@@ -11,7 +13,7 @@ namespace pbpr {
 
 namespace {
 void checkSizes(int fromW, int fromH, int factor, int toW, int toH) {
-  if (factor < 1 || fromW != toW * factor || fromH != toH * factor) {
+  if ((factor != 2 && factor != 4) || fromW != toW * factor || fromH != toH * factor) {
     throw Error("downsample: " + std::to_string(fromW) + " x " + std::to_string(fromH) +
                 " is not " + std::to_string(factor) + " x " + std::to_string(toW) + " x " +
                 std::to_string(toH));
@@ -28,15 +30,24 @@ void beginReduction(const gl::Framebuffer& to) {
 }
 }  // namespace
 
-DownsamplePass::DownsamplePass()
-    : screen_({{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "downsample.frag"}}),
-      color_({{GL_VERTEX_SHADER, "fullscreen.vert"},
-              {GL_FRAGMENT_SHADER, "downsample.frag", {{"COLOR_ONLY", "1"}}}}) {}
+DownsamplePass::DownsamplePass() = default;
+
+const gl::Program& DownsamplePass::program(int factor, bool colorOnly) const {
+  std::unique_ptr<gl::Program>& p = programs_[factor == 4 ? 1 : 0][colorOnly ? 1 : 0];
+  if (!p) {
+    std::vector<std::pair<std::string, std::string>> defines{{"FACTOR", std::to_string(factor)}};
+    if (colorOnly) defines.emplace_back("COLOR_ONLY", "1");
+    p = std::make_unique<gl::Program>(std::vector<gl::ShaderSource>{
+        {GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "downsample.frag", defines}});
+  }
+  return *p;
+}
 
 void DownsamplePass::screen(const ScreenTargets& from, int factor, ScreenTargets& to) const {
   checkSizes(from.width(), from.height(), factor, to.width(), to.height());
   beginReduction(to.surface);
-  screen_.use();
+  const gl::Program& program = this->program(factor, false);
+  program.use();
   const struct {
     const char* uniform;
     ScreenTarget target;
@@ -47,9 +58,8 @@ void DownsamplePass::screen(const ScreenTargets& from, int factor, ScreenTargets
                   {"uCount", ScreenTarget::Count}};
   for (unsigned i = 0; i < 5; ++i) {
     gl::bindTexture(i, from[samplers[i].target]);
-    screen_.set(samplers[i].uniform, static_cast<int>(i));
+    program.set(samplers[i].uniform, static_cast<int>(i));
   }
-  screen_.set("uFactor", factor);
   gl::bind(empty_);
   gl::drawArrays(GL_TRIANGLES, 0, 3);
   gl::unbindVertexArray();
@@ -60,10 +70,10 @@ void DownsamplePass::screen(const ScreenTargets& from, int factor, ScreenTargets
 void DownsamplePass::color(const gl::Framebuffer& from, int factor, gl::Framebuffer& to) const {
   checkSizes(from.width(), from.height(), factor, to.width(), to.height());
   beginReduction(to);
-  color_.use();
+  const gl::Program& program = this->program(factor, true);
+  program.use();
   gl::bindTexture(0, from.color(0));
-  color_.set("uColor", 0);
-  color_.set("uFactor", factor);
+  program.set("uColor", 0);
   gl::bind(empty_);
   gl::drawArrays(GL_TRIANGLES, 0, 3);
   gl::unbindVertexArray();

@@ -5,6 +5,8 @@
 // to sRGB. The screen's AOVs: depth and count from one sample per output
 // pixel (the nearest), normal and e1 averaged and renormalised.
 
+#include <memory>
+
 #include "gl/objects.h"
 #include "gl/program.h"
 #include "passes/cluster_buffer.h"
@@ -14,14 +16,16 @@ namespace pbpr {
 class DownsamplePass {
  public:
   DownsamplePass();
-  /// Reads `from` (factor x the size of `to`), writes every target of `to`.
+  /// Reads `from` (factor 2 or 4 x the size of `to`), writes every target of `to`.
   void screen(const ScreenTargets& from, int factor, ScreenTargets& to) const;
   /// Reads colour attachment 0 of `from`, writes colour attachment 0 of `to`.
   void color(const gl::Framebuffer& from, int factor, gl::Framebuffer& to) const;
 
  private:
-  gl::Program screen_;
-  gl::Program color_;
+  /// The program for a factor (2 or 4), the screen's or the colour's, made
+  /// on first use.
+  const gl::Program& program(int factor, bool colorOnly) const;
+  mutable std::unique_ptr<gl::Program> programs_[2][2];
   gl::VertexArray empty_;
 };
 
