@@ -59,7 +59,7 @@ void main() {
   // as it used to darken the encoded one, so pass one keeps its look, while
   // colours mix in linear light (the points' means, the specular light, the
   // supersampling's reduction, the strokes).
-  float shade = srgbToLinear(vec3(uLighting.x + uLighting.y * ndotv)).x;
+  float shade = srgbToLinearFast(max(uLighting.x + uLighting.y * ndotv, 0.0));
   float spec = uLighting.z * pow(ndotv, uLighting.w);
   outColor = vec4(clamp(vColor * shade + vec3(spec), 0.0, 1.0), 1.0);
   outNormal = vec4(n, 1.0);
