@@ -10,7 +10,9 @@
 #include <pbpr/renderer.h>
 #include <pbpr/style.h>
 
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <glm/gtc/constants.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -53,13 +55,15 @@ constexpr int kOrbitFrames = 8;
 constexpr float kOrbitStep = 3.0f;
 constexpr int kOrbitSize = 384;
 
+// `camera(i)`: frame i's camera; by default the orbit's.
 Coherence measureOrbit(Renderer& r, const EibprSettings& e, const PainterlySettings& p,
-                       bool passOneOnly = false) {
+                       bool passOneOnly = false,
+                       const std::function<Camera(int)>& camera = nullptr) {
   cv::Mat prevColor, prevDepth;
   Camera prevCamera;
   Coherence c;
   for (int i = 0; i < kOrbitFrames; ++i) {
-    const Camera cam = orbit(r, kOrbitStep * static_cast<float>(i), 1.0f);
+    const Camera cam = camera ? camera(i) : orbit(r, kOrbitStep * static_cast<float>(i), 1.0f);
     const Frame f = passOneOnly ? r.render(cam, e) : r.renderPainterly(cam, e, p);
     const cv::Mat depth = r.readAov(Aov::Depth);
     if (i > 0) {
@@ -171,7 +175,7 @@ TEST_F(Painterly, ItPaintsOverTheCanvas) {
 
 TEST_F(Painterly, AnchoredStrokesHoldStillPixelStrokesSwim) {
   const Placements m = comparePlacements(*renderer, "builtin:scene");
-  // Measured: pass one 2.99, anchored 3.56, pixels 7.75 (the scene's pixel
+  // Measured: pass one 3.67, anchored 4.23, pixels 9.65 (the scene's pixel
   // strokes swim less than the bunny's: its surfaces are evenly coloured).
   // Limits with a small margin for another CPU or Mesa.
   EXPECT_LT(m.anchored.mean, 0.5 * m.pixels.mean);
@@ -185,12 +189,11 @@ TEST_F(Painterly, AnchoredStrokesHoldStillOnTheBunny) {
   renderer->setPointCloud(loadInputs({conf}));
   const Placements m = comparePlacements(*renderer, "bunny");
   // Issue 12's targets: 0.3 x the pixel strokes', 1.2 x pass one's own.
-  // Measured 0.295 and 1.20 (pass one 2.13, anchored 2.55, pixels 8.67;
+  // Measured 0.285 and 1.14 (pass one 2.22, anchored 2.53, pixels 8.90;
   // most of the excess over pass one is at the silhouettes, where the edge
-  // darkening's line moves with the view); limits with a small margin for
-  // another CPU or Mesa.
-  EXPECT_LT(m.anchored.mean, 0.31 * m.pixels.mean);
-  EXPECT_LT(m.anchored.mean, 1.25 * m.passOne.mean);
+  // darkening's line moves with the view). The limits are the targets.
+  EXPECT_LT(m.anchored.mean, 0.3 * m.pixels.mean);
+  EXPECT_LT(m.anchored.mean, 1.2 * m.passOne.mean);
 }
 
 TEST_F(Painterly, TheHeadlightTurnsWithTheCameraTheKeyLightDoesNot) {
@@ -207,11 +210,23 @@ TEST_F(Painterly, StrokesFadeRatherThanPop) {
   PainterlySettings popping = orbitStrokes();
   popping.fade = 0.0f;
   const EibprSettings e = orbitSettings();
-  const Coherence a = measureOrbit(*renderer, e, fading);
-  const Coherence b = measureOrbit(*renderer, e, popping);
-  std::cout << "builtin:scene anchored strokes on the orbit: jumps " << a.jumps << " fading, "
+  // A dolly: the camera moves in by 4% a frame, so strokes come in at the
+  // density test's margin (an orbit at one distance keeps the same set).
+  const Camera start = orbit(*renderer, 20.0f, 1.0f);
+  const auto dolly = [&](int i) {
+    Camera c = start;
+    c.eye = c.target + (c.eye - c.target) * std::pow(0.96, i);
+    const WorldSphere b = renderer->boundingSphere();
+    return c.withClipPlanesFor(b.centre, b.radius);
+  };
+  const Coherence a = measureOrbit(*renderer, e, fading, false, dolly);
+  const Coherence b = measureOrbit(*renderer, e, popping, false, dolly);
+  std::cout << "builtin:scene anchored strokes on a dolly: jumps " << a.jumps << " fading, "
             << b.jumps << " popping; warping error " << a.mean << " vs " << b.mean << "\n";
-  EXPECT_LT(a.jumps, 0.8 * b.jumps);
+  // Measured 0.16% against 0.36% of the pixels (warping error 4.7 against
+  // 6.6).
+  EXPECT_LT(a.jumps, 0.6 * b.jumps);
+  EXPECT_LT(a.mean, b.mean);
 }
 
 TEST_F(Painterly, GoldenPerBrush) {

@@ -61,6 +61,9 @@ void EibprSettings::validate() const {
       !(glm::length(keyLight) > 1e-6f)) {
     throw UsageError("the key light needs a direction: three finite numbers, not all 0");
   }
+  if (ssaa != 1 && ssaa != 2 && ssaa != 4) {
+    throw UsageError("ssaa (supersampling) must be 1, 2 or 4, got " + std::to_string(ssaa));
+  }
 }
 
 void PointsSettings::validate() const {

@@ -15,11 +15,13 @@
 
 #include "gl/check.h"
 #include "gl/state.h"
+#include "image/srgb.h"
 #include "lod/point_lod.h"
 #include "painterly/anchors.h"
 #include "painterly/strokes.h"
 #include "prepared_cloud.h"
 #include "passes/cluster_buffer.h"
+#include "passes/downsample_pass.h"
 #include "passes/frame_graph.h"
 #include "passes/gpu_point_cloud.h"
 #include "passes/pass_one_params.h"
@@ -36,9 +38,10 @@ using Clock = PassProfiler::Clock;
 // ---- the renderer's state ----------------------------------------------------
 
 struct Renderer::Impl {
-  explicit Impl(Context& c) : context(c), info(c.info()) {}
+  explicit Impl(Context& c) : context(c), info(c.info()), limits(gl::queryTargetLimits()) {}
   Context& context;
   GlInfo info;
+  gl::TargetLimits limits;
 
   // The cloud, reordered by the LOD build, and what was measured of it.
   PointCloud host;
@@ -60,11 +63,22 @@ struct Renderer::Impl {
   std::unique_ptr<SurfacePass> surface;
   std::unique_ptr<ReferenceMeshPass> referenceMesh;
   std::unique_ptr<StrokePass> strokes;
+  std::unique_ptr<DownsamplePass> downsample;
 
-  // The targets, made for the size asked.
+  // The targets, made for the size asked. `screen` and `canvas` are drawn
+  // at ssaa x the output size. With ssaa > 1 the frame reduces the
+  // screen's colour into `outputColor` and the canvas into `outputCanvas`;
+  // the screen's AOVs are reduced into `output` the first time readAov asks
+  // for one after the frame (a cache: a frame whose AOVs nobody reads, such
+  // as pass one's image alone, does not pay for them).
   std::unique_ptr<ClusterBuffer> buffer;
   std::unique_ptr<ScreenTargets> screen;
+  gl::Framebuffer outputColor{gl::NoCreate};
+  mutable std::unique_ptr<ScreenTargets> output;
+  mutable bool aovsPending = false;  ///< `output` not yet reduced from this frame's screen
+  int screenFactor = 1;              ///< the ssaa the screen was last drawn with
   gl::Framebuffer canvas{gl::NoCreate};
+  gl::Framebuffer outputCanvas{gl::NoCreate};
   gl::Framebuffer previewTarget{gl::NoCreate};
 
   template <typename T>
@@ -82,11 +96,22 @@ struct Renderer::Impl {
       screen = std::make_unique<ScreenTargets>(w, h);
     return *screen;
   }
-  static gl::Framebuffer& targetOf(gl::Framebuffer& fb, int w, int h, bool withDepth) {
-    if (!fb || fb.width() != w || fb.height() != h)
-      fb = gl::Framebuffer(w, h, {GL_RGBA8}, withDepth);
+  static gl::Framebuffer& targetOf(gl::Framebuffer& fb, int w, int h, bool withDepth,
+                                   GLenum format = GL_RGBA8) {
+    if (!fb || fb.width() != w || fb.height() != h || fb.color(0).internalFormat() != format)
+      fb = gl::Framebuffer(w, h, {format}, withDepth);
     return fb;
   }
+  /// The screen targets for a frame of `settings`, ssaa x its size; throws
+  /// UsageError when that is beyond the context's render targets. Without
+  /// supersampling the output targets are freed.
+  ScreenTargets& screenFor(const EibprSettings& settings);
+  /// Supersampled: the screen's colour reduced into `outputColor`, its AOVs
+  /// left for aovTargets().
+  void reduceScreenColor();
+  /// What readAov reads the AOVs from: the screen itself, or (supersampled)
+  /// its reduction, made here when this frame's is still pending.
+  const ScreenTargets& aovTargets() const;
   /// The compute path when asked and offered (Auto: when offered).
   PointAccumulation& accumulation(PointPath path, FrameStats& stats);
   /// The camera in the cloud's local frame, its clip planes set.
@@ -101,6 +126,54 @@ struct Renderer::Impl {
   cv::Mat readAov(Aov aov) const;
   std::size_t gpuBytes() const;
 };
+
+ScreenTargets& Renderer::Impl::screenFor(const EibprSettings& settings) {
+  const int n = settings.ssaa;
+  const int w = settings.width * n;
+  const int h = settings.height * n;
+  const int maxSide = std::min({limits.maxTextureSize, limits.maxRenderbufferSize,
+                                limits.maxViewportWidth, limits.maxViewportHeight});
+  if (w > maxSide || h > maxSide) {
+    throw UsageError(
+        "ssaa " + std::to_string(n) + " draws " + std::to_string(settings.width) + " x " +
+        std::to_string(settings.height) + " at " + std::to_string(w) + " x " + std::to_string(h) +
+        ", beyond this context's render targets (GL_MAX_TEXTURE_SIZE " +
+        std::to_string(limits.maxTextureSize) + ", GL_MAX_RENDERBUFFER_SIZE " +
+        std::to_string(limits.maxRenderbufferSize) + ", GL_MAX_VIEWPORT_DIMS " +
+        std::to_string(limits.maxViewportWidth) + " x " + std::to_string(limits.maxViewportHeight) +
+        "): use a smaller ssaa or image size");
+  }
+  if (n == 1) {
+    output.reset();
+    outputColor = gl::Framebuffer(gl::NoCreate);
+    outputCanvas = gl::Framebuffer(gl::NoCreate);
+  }
+  screenFactor = n;
+  aovsPending = false;
+  return screenOf(w, h);
+}
+
+void Renderer::Impl::reduceScreenColor() {
+  if (screenFactor == 1) return;
+  const int w = screen->width() / screenFactor;
+  const int h = screen->height() / screenFactor;
+  made(downsample).color(screen->surface, screenFactor,
+                         targetOf(outputColor, w, h, false, GL_SRGB8_ALPHA8));
+  aovsPending = true;
+}
+
+const ScreenTargets& Renderer::Impl::aovTargets() const {
+  if (screenFactor == 1) return *screen;
+  if (aovsPending) {
+    const int w = screen->width() / screenFactor;
+    const int h = screen->height() / screenFactor;
+    if (!output || output->width() != w || output->height() != h)
+      output = std::make_unique<ScreenTargets>(w, h, false);
+    downsample->screen(*screen, screenFactor, *output);
+    aovsPending = false;
+  }
+  return *output;
+}
 
 PointAccumulation& Renderer::Impl::accumulation(PointPath path, FrameStats& stats) {
   if (path == PointPath::Compute && !info.hasCompute) {
@@ -132,6 +205,11 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   const glm::mat4 projection = camera.projection(aspect);
 
   // What the frame is drawn with: s, the buffer, the LOD's selection, gamma.
+  // Planned at the output size, whatever the supersampling: s and the
+  // buffer are chosen in world terms (a buffer pixel spans so many sampling
+  // intervals), so the buffer and all of steps 1 to 3 are the same at any
+  // ssaa; only the screen and the canvas are drawn ssaa times larger, and s
+  // stays in output pixels.
   const PassOnePlan plan = planPassOne(settings, camera, sphere, samplingInterval, lod);
   const PassOneParams& params = plan.params;
   const PointSelection& selection = plan.selection;
@@ -144,11 +222,14 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   stats.chunksInView = selection.chunksInView;
   stats.bufferWidth = params.bufferWidth;
   stats.bufferHeight = params.bufferHeight;
+  const int ssaa = settings.ssaa;
+  const bool supersampled = ssaa > 1;
+  stats.ssaa = ssaa;
 
   if (!cloud) cloud.emplace(PointCloud{});
   const GpuPointCloud& points = *cloud;
   ClusterBuffer& buf = bufferOf(params.bufferWidth, params.bufferHeight);
-  ScreenTargets& scr = screenOf(settings.width, settings.height);
+  ScreenTargets& scr = screenFor(settings);
   PointAccumulation& accumulate = accumulation(settings.pointPath, stats);
   PcaResolvePass& resolvePass = made(resolve);
   TopologyPass& topologyPass = made(topology);
@@ -158,7 +239,9 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   ap.view = view;
   ap.projection = projection;
   ap.gamma = gamma;
-  ap.materialColor = settings.materialColor;
+  // Colours given sRGB-encoded enter shading and blending in linear light.
+  const glm::vec3 material = srgbToLinear(settings.materialColor);
+  ap.materialColor = material;
   const PointInput pointInput{points, selection, ap};
 
   ResolveParams rp;
@@ -168,7 +251,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   rp.neighbourhoodPoints = settings.neighbourhoodPoints;
   rp.normals = settings.normals;
   rp.hasColor = points.hasColor();
-  rp.materialColor = settings.materialColor;
+  rp.materialColor = material;
 
   SurfaceParams sp;
   sp.view = view;
@@ -178,18 +261,22 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   // The splats baseline draws every point: their own spacing.
   sp.pointRadius = static_cast<float>(settings.splatScale * samplingInterval);
   sp.fallbackDepth = std::max(glm::length(glm::vec3(camera.eye) - sphere.centre), camera.nearPlane * 2.0f);
-  sp.background = settings.background;
-  sp.materialColor = settings.materialColor;
+  sp.pixelScale = static_cast<float>(ssaa);
+  sp.background = srgbToLinear(settings.background);
+  sp.materialColor = material;
   sp.lighting =
       glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
   sp.light = eyeSpaceLight(settings, view);
 
   // The pipeline of design.md, in order: each pass, what it reads, what it
   // writes. The graph drops what no output needs (the topology of the
-  // splats baseline, pass one's readback under pass two).
+  // splats baseline, pass one's readback under pass two). Supersampled,
+  // the screen is reduced to the output size (`shown`: the colour now, the
+  // AOVs when readAov first asks), which the readback and readAov read.
   using R = Resource;
+  const R shown = supersampled ? R::OutputScreen : R::Screen;
   FrameGraph graph;
-  graph.import(R::Points).import(R::Selection).output(R::Screen).output(R::Image);
+  graph.import(R::Points).import(R::Selection).output(shown).output(R::Image);
   graph.add("visibility", {R::Points, R::Selection}, {R::NearestDepth},
             [&] { accumulate.visibility(pointInput, buf.depth); });
   graph.add("moments", {R::Points, R::Selection, R::NearestDepth}, {R::MomentSums},
@@ -211,17 +298,24 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
               [&] { surfacePass.pointSprites(points, buf.resolved, sp, scr); });
     ++stats.pointDraws;
   }
-  graph.add("readback", {R::Screen}, {R::Image}, [&] {
-    cv::cvtColor(scr.surface.readColor8(static_cast<std::size_t>(ScreenTarget::Color)),
-                 frame.color, cv::COLOR_BGRA2BGR);
-  });
+  if (supersampled) {
+    graph.add("downsample", {R::Screen}, {R::OutputScreen}, [&] { reduceScreenColor(); });
+  }
+  graph.add("readback", {shown}, {R::Image}, [&] { frame.color = readAov(Aov::Color); });
 
   // Pass two: strokes over a canvas from pass one's buffers, then the post.
   StrokeFrame sf;
   if (painterly) {
     const bool anchored = painterly->placement == StrokePlacement::Anchored && !anchors.empty();
     StrokePass& strokePass = made(strokes);
-    gl::Framebuffer& canvasTarget = targetOf(canvas, settings.width, settings.height, false);
+    gl::Framebuffer& canvasTarget =
+        targetOf(canvas, scr.width(), scr.height(), false, GL_SRGB8_ALPHA8);
+    // What the post reads: the canvas, or its reduction (the passes run
+    // after this block: references, which name the targets themselves).
+    gl::Framebuffer& painted =
+        supersampled
+            ? targetOf(outputCanvas, settings.width, settings.height, false, GL_SRGB8_ALPHA8)
+            : canvasTarget;
     sf.view = view;
     sf.projection = projection;
     sf.gamma = gamma;
@@ -234,6 +328,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
     sf.lighting = sp.lighting;
     sf.light = sp.light;
     sf.materialColor = settings.materialColor;
+    sf.pixelScale = ssaa;
     if (anchored) graph.import(R::Anchors);
     graph.add("strokes", {anchored ? R::Anchors : R::Points, R::Resolved, R::Screen}, {R::Canvas},
               [&, anchored] {
@@ -245,18 +340,31 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
                       anchors.ensureFrames(ids, count);
                     });
               });
-    graph.add("post", {R::Canvas, R::Screen}, {R::Image}, [&] {
-      cv::Mat painted;
-      cv::cvtColor(canvasTarget.readColor8(0), painted, cv::COLOR_BGRA2BGR);
+    const R canvasShown = supersampled ? R::OutputCanvas : R::Canvas;
+    if (supersampled) {
+      graph.add("downsample-canvas", {R::Canvas}, {R::OutputCanvas},
+                [&] { made(downsample).color(canvasTarget, ssaa, painted); });
+    }
+    // The post-processing runs at the output size, after the reduction:
+    // its sizes are output pixels (the grain's weave, the edge lines and
+    // their blur), and it reads the AOVs readAov gives, so the painting's
+    // post looks the same at any ssaa. Scaling its radii by ssaa and
+    // reducing afterwards would cost ssaa^2 more and change the grain.
+    graph.add("post", {canvasShown, shown}, {R::Image}, [&] {
+      cv::Mat image;
+      cv::cvtColor(painted.readColor8(0), image, cv::COLOR_BGRA2BGR);
       const bool needsAovs = painterly->post.edgeDarkening;
       const cv::Mat depth = needsAovs ? readAov(Aov::Depth) : cv::Mat();
       const cv::Mat normal = needsAovs ? readAov(Aov::Normal) : cv::Mat();
-      frame.color = postProcess(painted, depth, normal, painterly->post, painterly->seed);
+      frame.color = postProcess(image, depth, normal, painterly->post, painterly->seed);
     });
   }
 
   PassProfiler profiler(settings.profile, stats.passMs);
   graph.execute(profiler);
+  // The default state for whatever draws next (sRGB writes off: a window's
+  // framebuffer, the viewer's UI, must not be encoded).
+  gl::apply(gl::PipelineState{});
   stats.pointDraws += accumulate.pointDraws();
   stats.pointSubmissions = accumulate.submissions();
   guardAgainstBlank(accumulate, selection, projection * view, stats.pointPath);
@@ -290,14 +398,19 @@ void Renderer::Impl::guardAgainstBlank(const PointAccumulation& points,
 cv::Mat Renderer::Impl::readAov(Aov aov) const {
   if (!screen) throw Error("readAov: nothing rendered yet");
   context.makeCurrent();
-  const gl::Framebuffer& fb = screen->surface;
+  if (aov == Aov::Color) {  // supersampled, the frame has reduced it already
+    const bool reduced = screenFactor > 1;
+    const cv::Mat bgra = reduced ? outputColor.readColor8(0)
+                                 : screen->surface.readColor8(
+                                       static_cast<std::size_t>(ScreenTarget::Color));
+    cv::Mat bgr;
+    cv::cvtColor(bgra, bgr, cv::COLOR_BGRA2BGR);
+    return bgr;
+  }
+  const gl::Framebuffer& fb = aovTargets().surface;
   auto index = [](ScreenTarget t) { return static_cast<std::size_t>(t); };
   switch (aov) {
-    case Aov::Color: {
-      cv::Mat bgr;
-      cv::cvtColor(fb.readColor8(index(ScreenTarget::Color)), bgr, cv::COLOR_BGRA2BGR);
-      return bgr;
-    }
+    case Aov::Color: break;  // above
     case Aov::Normal:
     case Aov::E1: {
       const cv::Mat rgba =
@@ -331,7 +444,13 @@ std::size_t Renderer::Impl::gpuBytes() const {
   if (s.screen)
     b += static_cast<std::size_t>(s.screen->width()) * s.screen->height() *
          (4 + 8 + 4 + 8 + 4 + 4);
+  if (s.output)  // no depth attachment
+    b += static_cast<std::size_t>(s.output->width()) * s.output->height() * (4 + 8 + 4 + 8 + 4);
+  if (s.outputColor)
+    b += static_cast<std::size_t>(s.outputColor.width()) * s.outputColor.height() * 4;
   if (s.canvas) b += static_cast<std::size_t>(s.canvas.width()) * s.canvas.height() * 4;
+  if (s.outputCanvas)
+    b += static_cast<std::size_t>(s.outputCanvas.width()) * s.outputCanvas.height() * 4;
   return b;
 }
 
@@ -434,7 +553,7 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   const auto start = Clock::now();
   const Camera camera = s.local(cameraIn);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-  ScreenTargets& screen = s.screenOf(settings.width, settings.height);
+  ScreenTargets& screen = s.screenFor(settings);  // supersampled as render() is
   // Into the cloud's local frame, as render() draws.
   std::vector<glm::vec3> local;
   local.reserve(mesh.vertices.size());
@@ -442,14 +561,16 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   SurfaceParams params;
   params.view = camera.view();
   params.projection = camera.projection(aspect);
-  params.background = settings.background;
-  params.materialColor = settings.materialColor;
+  params.background = srgbToLinear(settings.background);
+  params.materialColor = srgbToLinear(settings.materialColor);
   params.lighting =
       glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
   params.light = eyeSpaceLight(settings, params.view);
   Impl::made(s.referenceMesh).execute(local, mesh.triangles, params, screen);
+  s.reduceScreenColor();
   Frame frame;
   frame.color = s.readAov(Aov::Color);
+  frame.stats.ssaa = settings.ssaa;
   frame.stats.totalMs = msBetween(start, Clock::now());
   return frame;
 }

@@ -274,6 +274,7 @@ const std::vector<Field>& fields() {
     eib("shininess", &E::shininess, Codec<float>{});
     eib("light", &E::light, EnumCodec<LightMode, parseLightMode>{});
     eib("key_light", &E::keyLight, Codec<glm::vec3>{});
+    eib("ssaa", &E::ssaa, Codec<int>{});
     eib("profile", &E::profile, Codec<bool>{});
 
     using P = PainterlySettings;

@@ -127,12 +127,15 @@ glm::vec4 eyeSpaceLight(const EibprSettings& settings, const glm::mat4& view) {
 
 SurfacePass::SurfacePass()
     : mesh_({{GL_VERTEX_SHADER, "mesh.vert", {}, 330, {"common.glsl"}},
-             {GL_FRAGMENT_SHADER, "surface.frag", {{"MESH", "1"}}, 330, {"lighting.glsl"}}}),
+             {GL_FRAGMENT_SHADER, "surface.frag", {{"MESH", "1"}}, 330,
+              {"color.glsl", "lighting.glsl"}}}),
       splats_({{GL_VERTEX_SHADER, "splat.vert"},
                {GL_GEOMETRY_SHADER, "splat.geom"},
-               {GL_FRAGMENT_SHADER, "surface.frag", {{"SPLAT", "1"}}, 330, {"lighting.glsl"}}}),
-      pointSprites_({{GL_VERTEX_SHADER, "pointsplat.vert"},
-                     {GL_FRAGMENT_SHADER, "surface.frag", {{"POINT_SPRITE", "1"}}, 330, {"lighting.glsl"}}}) {}
+               {GL_FRAGMENT_SHADER, "surface.frag", {{"SPLAT", "1"}}, 330,
+                {"color.glsl", "lighting.glsl"}}}),
+      pointSprites_({{GL_VERTEX_SHADER, "pointsplat.vert", {}, 330, {"color.glsl"}},
+                     {GL_FRAGMENT_SHADER, "surface.frag", {{"POINT_SPRITE", "1"}}, 330,
+                      {"color.glsl", "lighting.glsl"}}}) {}
 
 void SurfacePass::mesh(const ResolvedBuffer& resolved, const LinkTarget& links,
                        const SurfaceParams& params, ScreenTargets& screen) {
@@ -182,6 +185,7 @@ void SurfacePass::splats(const ResolvedBuffer& resolved, const LinkTarget& links
   screen.surface.bind();
   gl::PipelineState state;
   state.depthTest = true;
+  state.srgbWrites = true;
   gl::apply(state);
   splats_.use();
   bindResolvedSamplers(splats_, resolved);
@@ -216,11 +220,13 @@ void SurfacePass::pointSprites(const GpuPointCloud& cloud, const ResolvedBuffer&
   pointSprites_.set("uMaterial", params.materialColor);
   pointSprites_.set("uRadius", params.pointRadius);
   pointSprites_.set("uViewportHeight", static_cast<float>(screen.height()));
+  pointSprites_.set("uPixelScale", params.pixelScale);
   pointSprites_.set("uLighting", params.lighting);
   pointSprites_.set("uLight", params.light);
   gl::PipelineState sprites;
   sprites.depthTest = true;
   sprites.programPointSize = true;
+  sprites.srgbWrites = true;
   gl::apply(sprites);
   cloud.bind();
   gl::drawArrays(GL_POINTS, 0, cloud.count());

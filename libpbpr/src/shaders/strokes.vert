@@ -33,7 +33,7 @@ uniform sampler2D uPosition;  // resolved buffer: eye xyz, own count
 uniform sampler2D uNormal;    // normal, surface variation
 uniform sampler2D uE1;        // e1, anisotropy
 uniform sampler2D uEigen;     // eigenvalues, points in the neighbourhood
-uniform sampler2D uColorImage;    // pass one's shaded image (screen)
+uniform sampler2D uColorImage;    // pass one's shaded image (screen; sRGB, read as linear)
 uniform sampler2D uSurfaceDepth;  // pass one's depth (screen)
 uniform ivec2 uBufferSize;
 uniform vec2 uScreenSize;
@@ -149,9 +149,12 @@ void main() {
 #if defined(PIXELS)
   s.color = texelFetch(uColorImage, sp, 0).rgb;
 #else
-  vec3 albedo = uHasColor != 0 ? aColor : uMaterial;
+  // Linear, as pass one's surface.frag: the decoded colour times the
+  // decoded shade.
+  vec3 albedo = srgbToLinear(uHasColor != 0 ? aColor : uMaterial);
   vec3 lit = length(s.normal) > 0.0 ? normalize(s.normal) : toEye;
-  s.color = clamp(albedo * diffuseShade(uLighting, uLight, lit, toEye), 0.0, 1.0);
+  float shade = srgbToLinearFast(max(diffuseShade(uLighting, uLight, lit, toEye), 0.0));
+  s.color = clamp(albedo * shade, 0.0, 1.0);
 #endif
   s.fade = fade;
   s.id = id;

@@ -1,6 +1,9 @@
 // Shading of pass one's surface (mesh, splats, point sprites) and its AOVs:
 // Blinn-Phong (lighting.glsl: a key light fixed in the world, or a
-// headlight) times the surface colour.
+// headlight) times the surface colour, in linear light: vColor is linear
+// (the mean of the points' decoded colours, or the decoded material), and
+// the colour target (GL_SRGB8_ALPHA8, sRGB writes on) encodes what is
+// written here.
 in vec3 vEye;
 in vec3 vNormal;
 in vec3 vE1;
@@ -49,7 +52,14 @@ void main() {
   vec3 n = length(vNormal) > 0.0 ? normalize(vNormal) : v;
 #endif
   if (dot(n, v) < 0.0) n = -n;  // interpolation may tip a grazing normal over
-  float shade = diffuseShade(uLighting, uLight, n, v);
+  // The shade (lighting.glsl: ambient + diffuse) is a perceptual darkening:
+  // its weights were tuned when shading multiplied sRGB-encoded colours,
+  // and as a linear factor they would wash pass one out (the bunny's
+  // relief, the spread of its grey levels, halved). Decoded, it darkens the
+  // linear colour as much as it used to darken the encoded one, so pass one
+  // keeps its look, while colours mix in linear light (the points' means,
+  // the specular light, the supersampling's reduction, the strokes).
+  float shade = srgbToLinearFast(max(diffuseShade(uLighting, uLight, n, v), 0.0));
   float spec = specularShade(uLighting, uLight, n, v);
   outColor = vec4(clamp(vColor * shade + vec3(spec), 0.0, 1.0), 1.0);
   outNormal = vec4(n, 1.0);
