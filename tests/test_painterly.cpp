@@ -175,7 +175,7 @@ TEST_F(Painterly, ItPaintsOverTheCanvas) {
 
 TEST_F(Painterly, AnchoredStrokesHoldStillPixelStrokesSwim) {
   const Placements m = comparePlacements(*renderer, "builtin:scene");
-  // Measured: pass one 3.67, anchored 4.23, pixels 9.65 (the scene's pixel
+  // Measured: pass one 3.67, anchored 4.13, pixels 9.19 (the scene's pixel
   // strokes swim less than the bunny's: its surfaces are evenly coloured).
   // Limits with a small margin for another CPU or Mesa.
   EXPECT_LT(m.anchored.mean, 0.5 * m.pixels.mean);
@@ -189,7 +189,7 @@ TEST_F(Painterly, AnchoredStrokesHoldStillOnTheBunny) {
   renderer->setPointCloud(loadInputs({conf}));
   const Placements m = comparePlacements(*renderer, "bunny");
   // Issue 12's targets: 0.3 x the pixel strokes', 1.2 x pass one's own.
-  // Measured 0.285 and 1.14 (pass one 2.22, anchored 2.53, pixels 8.90;
+  // Measured 0.282 and 1.13 (pass one 2.22, anchored 2.52, pixels 8.93;
   // most of the excess over pass one is at the silhouettes, where the edge
   // darkening's line moves with the view). The limits are the targets.
   EXPECT_LT(m.anchored.mean, 0.3 * m.pixels.mean);

@@ -11,7 +11,14 @@ layout(location = 0) out vec4 outColor;
 void main() {
   float surface = texelFetch(uSurfaceDepth, ivec2(gl_FragCoord.xy), 0).r;
   if (surface > 0.0 && vDepth > surface + vTolerance) discard;
-  float alpha = texture(uBrush, vBrushUv).r * uOpacity * vColor.a;
+  // The brush's mipmap level from the stroke's less minified axis: a
+  // stroke seen edge-on is minified far more across than along, and the
+  // usual level (from the more minified axis) would blur it into a faint
+  // smear that lets the canvas through.
+  vec2 texels = vec2(textureSize(uBrush, 0));
+  vec2 dx = dFdx(vBrushUv) * texels, dy = dFdy(vBrushUv) * texels;
+  float lod = max(0.5 * log2(max(min(dot(dx, dx), dot(dy, dy)), 1e-8)), 0.0);
+  float alpha = textureLod(uBrush, vBrushUv, lod).r * uOpacity * vColor.a;
   if (alpha <= 0.002) discard;
   outColor = vec4(vColor.rgb, alpha);
 }

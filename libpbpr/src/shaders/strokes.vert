@@ -142,7 +142,7 @@ void main() {
   vec3 toEye = normalize(-eye);
   // Edge-on strokes fade as they turn away.
   float facing = length(s.normal) > 0.0 ? abs(dot(normalize(s.normal), toEye)) : 1.0;
-  fade *= ramp(0.0, uFadeBand, facing);
+  fade *= ramp(0.0, 0.25 * uFadeBand, facing);  // opaque from |n.v| = 0.15 at the default
   if (fade <= 0.0) return;
   vec4 eig = texelFetch(uEigen, p, 0);
   s.anisotropy = eig.y > 0.0 ? sqrt(eig.z / eig.y) : 1.0;
