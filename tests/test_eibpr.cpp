@@ -245,7 +245,7 @@ TEST_F(Eibpr, BunnyAgainstTheReconstruction) {
                                                 renderer->boundingSphere().radius);
     const glm::mat4 viewM = cam.view();
     const glm::mat4 proj = cam.projection(1.0f);
-    std::vector<double> vsPcl;
+    std::vector<double> vsPcl, pclVsMesh;
     for (std::size_t i = 0; i < b.cloud.size(); i += 7) {
       const glm::vec3 eye = glm::vec3(viewM * glm::vec4(b.cloud.positions[i], 1.0f));
       const glm::vec4 clip = proj * glm::vec4(eye, 1.0f);
@@ -260,14 +260,20 @@ TEST_F(Eibpr, BunnyAgainstTheReconstruction) {
       if (glm::dot(n, -eye) < 0.0f) n = -n;
       const cv::Vec3f a = normal.at<cv::Vec3f>(y, x);
       vsPcl.push_back(angleDeg({a[0], a[1], a[2]}, n));
+      // PCL's own normal against the mesh's there: how near the scans'
+      // best local fit comes to the reconstruction at all.
+      const cv::Vec3f r = refNormal.at<cv::Vec3f>(y, x);
+      if (refDepth.at<float>(y, x) > 0.0f && std::abs(refDepth.at<float>(y, x) - d) < f.stats.gamma)
+        pclVsMesh.push_back(angleDeg({r[0], r[1], r[2]}, n));
     }
-    const AngleStats m = stats(vsMesh), p = stats(vsPcl);
+    const AngleStats m = stats(vsMesh), p = stats(vsPcl), pm = stats(pclVsMesh);
     const cv::Mat shaded = f.color;
     const double ssim = test::diffImages(shaded, refColor, 0).ssim;
     std::cout << "bunny view " << view << ": s " << f.stats.bufferRatio << ", gamma "
               << f.stats.gamma << "; normal vs mesh median " << m.median << " p95 " << m.p95
               << " deg (" << m.pixels << " px); vs PCL k=16 median " << p.median << " p95 " << p.p95
-              << " deg (" << p.pixels << " points); holes hybrid "
+              << " deg (" << p.pixels << " points); PCL k=16 vs mesh median " << pm.median
+              << " deg; holes hybrid "
               << holes[SurfaceMode::Hybrid] * 100 << "%, mesh " << holes[SurfaceMode::Mesh] * 100
               << "%, splats " << holes[SurfaceMode::Splats] * 100 << "%; SSIM vs mesh " << ssim
               << "\n";
