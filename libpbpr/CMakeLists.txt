@@ -84,6 +84,7 @@ add_library(pbpr SHARED
   src/passes/profiler.cpp
   src/passes/reference_mesh_pass.cpp
   src/passes/downsample_pass.cpp
+  src/passes/frame_targets.cpp
   src/eibpr_settings.cpp
   src/aov.cpp
   src/settings_names.cpp

@@ -21,8 +21,8 @@
 #include "painterly/strokes.h"
 #include "prepared_cloud.h"
 #include "passes/cluster_buffer.h"
-#include "passes/downsample_pass.h"
 #include "passes/frame_graph.h"
+#include "passes/frame_targets.h"
 #include "passes/gpu_point_cloud.h"
 #include "passes/pass_one_params.h"
 #include "passes/point_accumulation.h"
@@ -38,10 +38,9 @@ using Clock = PassProfiler::Clock;
 // ---- the renderer's state ----------------------------------------------------
 
 struct Renderer::Impl {
-  explicit Impl(Context& c) : context(c), info(c.info()), limits(gl::queryTargetLimits()) {}
+  explicit Impl(Context& c) : context(c), info(c.info()), targets(gl::queryTargetLimits()) {}
   Context& context;
   GlInfo info;
-  gl::TargetLimits limits;
 
   // The cloud, reordered by the LOD build, and what was measured of it.
   PointCloud host;
@@ -63,22 +62,12 @@ struct Renderer::Impl {
   std::unique_ptr<SurfacePass> surface;
   std::unique_ptr<ReferenceMeshPass> referenceMesh;
   std::unique_ptr<StrokePass> strokes;
-  std::unique_ptr<DownsamplePass> downsample;
 
-  // The targets, made for the size asked. `screen` and `canvas` are drawn
-  // at ssaa x the output size. With ssaa > 1 the frame reduces the
-  // screen's colour into `outputColor` and the canvas into `outputCanvas`;
-  // the screen's AOVs are reduced into `output` the first time readAov asks
-  // for one after the frame (a cache: a frame whose AOVs nobody reads, such
-  // as pass one's image alone, does not pay for them).
+  // The targets, made for the size asked: the buffer, the screen and the
+  // canvas at ssaa x the output size and their reductions (frame_targets.h),
+  // the points preview's.
   std::unique_ptr<ClusterBuffer> buffer;
-  std::unique_ptr<ScreenTargets> screen;
-  gl::Framebuffer outputColor{gl::NoCreate};
-  mutable std::unique_ptr<ScreenTargets> output;
-  mutable bool aovsPending = false;  ///< `output` not yet reduced from this frame's screen
-  int screenFactor = 1;              ///< the ssaa the screen was last drawn with
-  gl::Framebuffer canvas{gl::NoCreate};
-  gl::Framebuffer outputCanvas{gl::NoCreate};
+  FrameTargets targets;
   gl::Framebuffer previewTarget{gl::NoCreate};
 
   template <typename T>
@@ -91,27 +80,6 @@ struct Renderer::Impl {
       buffer = std::make_unique<ClusterBuffer>(w, h);
     return *buffer;
   }
-  ScreenTargets& screenOf(int w, int h) {
-    if (!screen || screen->width() != w || screen->height() != h)
-      screen = std::make_unique<ScreenTargets>(w, h);
-    return *screen;
-  }
-  static gl::Framebuffer& targetOf(gl::Framebuffer& fb, int w, int h, bool withDepth,
-                                   GLenum format = GL_RGBA8) {
-    if (!fb || fb.width() != w || fb.height() != h || fb.color(0).internalFormat() != format)
-      fb = gl::Framebuffer(w, h, {format}, withDepth);
-    return fb;
-  }
-  /// The screen targets for a frame of `settings`, ssaa x its size; throws
-  /// UsageError when that is beyond the context's render targets. Without
-  /// supersampling the output targets are freed.
-  ScreenTargets& screenFor(const EibprSettings& settings);
-  /// Supersampled: the screen's colour reduced into `outputColor`, its AOVs
-  /// left for aovTargets().
-  void reduceScreenColor();
-  /// What readAov reads the AOVs from: the screen itself, or (supersampled)
-  /// its reduction, made here when this frame's is still pending.
-  const ScreenTargets& aovTargets() const;
   /// The compute path when asked and offered (Auto: when offered).
   PointAccumulation& accumulation(PointPath path, FrameStats& stats);
   /// The camera in the cloud's local frame, its clip planes set.
@@ -126,54 +94,6 @@ struct Renderer::Impl {
   cv::Mat readAov(Aov aov) const;
   std::size_t gpuBytes() const;
 };
-
-ScreenTargets& Renderer::Impl::screenFor(const EibprSettings& settings) {
-  const int n = settings.ssaa;
-  const int w = settings.width * n;
-  const int h = settings.height * n;
-  const int maxSide = std::min({limits.maxTextureSize, limits.maxRenderbufferSize,
-                                limits.maxViewportWidth, limits.maxViewportHeight});
-  if (w > maxSide || h > maxSide) {
-    throw UsageError(
-        "ssaa " + std::to_string(n) + " draws " + std::to_string(settings.width) + " x " +
-        std::to_string(settings.height) + " at " + std::to_string(w) + " x " + std::to_string(h) +
-        ", beyond this context's render targets (GL_MAX_TEXTURE_SIZE " +
-        std::to_string(limits.maxTextureSize) + ", GL_MAX_RENDERBUFFER_SIZE " +
-        std::to_string(limits.maxRenderbufferSize) + ", GL_MAX_VIEWPORT_DIMS " +
-        std::to_string(limits.maxViewportWidth) + " x " + std::to_string(limits.maxViewportHeight) +
-        "): use a smaller ssaa or image size");
-  }
-  if (n == 1) {
-    output.reset();
-    outputColor = gl::Framebuffer(gl::NoCreate);
-    outputCanvas = gl::Framebuffer(gl::NoCreate);
-  }
-  screenFactor = n;
-  aovsPending = false;
-  return screenOf(w, h);
-}
-
-void Renderer::Impl::reduceScreenColor() {
-  if (screenFactor == 1) return;
-  const int w = screen->width() / screenFactor;
-  const int h = screen->height() / screenFactor;
-  made(downsample).color(screen->surface, screenFactor,
-                         targetOf(outputColor, w, h, false, GL_SRGB8_ALPHA8));
-  aovsPending = true;
-}
-
-const ScreenTargets& Renderer::Impl::aovTargets() const {
-  if (screenFactor == 1) return *screen;
-  if (aovsPending) {
-    const int w = screen->width() / screenFactor;
-    const int h = screen->height() / screenFactor;
-    if (!output || output->width() != w || output->height() != h)
-      output = std::make_unique<ScreenTargets>(w, h, false);
-    downsample->screen(*screen, screenFactor, *output);
-    aovsPending = false;
-  }
-  return *output;
-}
 
 PointAccumulation& Renderer::Impl::accumulation(PointPath path, FrameStats& stats) {
   if (path == PointPath::Compute && !info.hasCompute) {
@@ -229,7 +149,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   if (!cloud) cloud.emplace(PointCloud{});
   const GpuPointCloud& points = *cloud;
   ClusterBuffer& buf = bufferOf(params.bufferWidth, params.bufferHeight);
-  ScreenTargets& scr = screenFor(settings);
+  ScreenTargets& scr = targets.screenFor(settings);
   PointAccumulation& accumulate = accumulation(settings.pointPath, stats);
   PcaResolvePass& resolvePass = made(resolve);
   TopologyPass& topologyPass = made(topology);
@@ -298,7 +218,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
     ++stats.pointDraws;
   }
   if (supersampled) {
-    graph.add("downsample", {R::Screen}, {R::OutputScreen}, [&] { reduceScreenColor(); });
+    graph.add("downsample", {R::Screen}, {R::OutputScreen}, [&] { targets.reduceScreenColor(); });
   }
   graph.add("readback", {shown}, {R::Image}, [&] { frame.color = readAov(Aov::Color); });
 
@@ -307,14 +227,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   if (painterly) {
     const bool anchored = painterly->placement == StrokePlacement::Anchored && !anchors.empty();
     StrokePass& strokePass = made(strokes);
-    gl::Framebuffer& canvasTarget =
-        targetOf(canvas, scr.width(), scr.height(), false, GL_SRGB8_ALPHA8);
-    // What the post reads: the canvas, or its reduction (the passes run
-    // after this block: references, which name the targets themselves).
-    gl::Framebuffer& painted =
-        supersampled
-            ? targetOf(outputCanvas, settings.width, settings.height, false, GL_SRGB8_ALPHA8)
-            : canvasTarget;
+    gl::Framebuffer& canvasTarget = targets.canvas();
     sf.view = view;
     sf.projection = projection;
     sf.gamma = gamma;
@@ -339,7 +252,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
     const R canvasShown = supersampled ? R::OutputCanvas : R::Canvas;
     if (supersampled) {
       graph.add("downsample-canvas", {R::Canvas}, {R::OutputCanvas},
-                [&] { made(downsample).color(canvasTarget, ssaa, painted); });
+                [&] { targets.reduceCanvas(); });
     }
     // The post-processing runs at the output size, after the reduction:
     // its sizes are output pixels (the grain's weave, the edge lines and
@@ -347,8 +260,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
     // post looks the same at any ssaa. Scaling its radii by ssaa and
     // reducing afterwards would cost ssaa^2 more and change the grain.
     graph.add("post", {canvasShown, shown}, {R::Image}, [&] {
-      cv::Mat image;
-      cv::cvtColor(painted.readColor8(0), image, cv::COLOR_BGRA2BGR);
+      const cv::Mat image = targets.readPainted();
       const bool needsAovs = painterly->post.edgeDarkening;
       const cv::Mat depth = needsAovs ? readAov(Aov::Depth) : cv::Mat();
       const cv::Mat normal = needsAovs ? readAov(Aov::Normal) : cv::Mat();
@@ -392,39 +304,9 @@ void Renderer::Impl::guardAgainstBlank(const PointAccumulation& points,
 }
 
 cv::Mat Renderer::Impl::readAov(Aov aov) const {
-  if (!screen) throw Error("readAov: nothing rendered yet");
+  if (targets.empty()) throw Error("readAov: nothing rendered yet");
   context.makeCurrent();
-  if (aov == Aov::Color) {  // supersampled, the frame has reduced it already
-    const bool reduced = screenFactor > 1;
-    const cv::Mat bgra = reduced ? outputColor.readColor8(0)
-                                 : screen->surface.readColor8(
-                                       static_cast<std::size_t>(ScreenTarget::Color));
-    cv::Mat bgr;
-    cv::cvtColor(bgra, bgr, cv::COLOR_BGRA2BGR);
-    return bgr;
-  }
-  const gl::Framebuffer& fb = aovTargets().surface;
-  auto index = [](ScreenTarget t) { return static_cast<std::size_t>(t); };
-  switch (aov) {
-    case Aov::Color: break;  // above
-    case Aov::Normal:
-    case Aov::E1: {
-      const cv::Mat rgba =
-          fb.readColor32F(index(aov == Aov::Normal ? ScreenTarget::Normal : ScreenTarget::E1));
-      cv::Mat xyz;
-      cv::cvtColor(rgba, xyz, cv::COLOR_RGBA2RGB);  // drops w; keeps x, y, z order
-      return xyz;
-    }
-    case Aov::Depth:
-    case Aov::Count: {
-      const cv::Mat rgba =
-          fb.readColor32F(index(aov == Aov::Depth ? ScreenTarget::Depth : ScreenTarget::Count));
-      cv::Mat one;
-      cv::extractChannel(rgba, one, 0);
-      return one;
-    }
-  }
-  throw Error("readAov: unknown AOV");
+  return targets.readAov(aov);
 }
 
 std::size_t Renderer::Impl::gpuBytes() const {
@@ -432,21 +314,12 @@ std::size_t Renderer::Impl::gpuBytes() const {
   std::size_t b = 0;
   if (s.cloud) b += s.cloud->gpuBytes();
   b += s.anchors.gpuBytes();
-  // The buffer's and the screen's targets: their formats' bytes a pixel.
+  // The buffer's targets, their formats' bytes a pixel; the screen's and the canvas's.
   if (s.buffer)
     b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (4 + 4 + 64 + 80 + 4);
   if (s.buffer && s.computePoints)
     b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (12 + 52);
-  if (s.screen)
-    b += static_cast<std::size_t>(s.screen->width()) * s.screen->height() *
-         (4 + 8 + 4 + 8 + 4 + 4);
-  if (s.output)  // no depth attachment
-    b += static_cast<std::size_t>(s.output->width()) * s.output->height() * (4 + 8 + 4 + 8 + 4);
-  if (s.outputColor)
-    b += static_cast<std::size_t>(s.outputColor.width()) * s.outputColor.height() * 4;
-  if (s.canvas) b += static_cast<std::size_t>(s.canvas.width()) * s.canvas.height() * 4;
-  if (s.outputCanvas)
-    b += static_cast<std::size_t>(s.outputCanvas.width()) * s.outputCanvas.height() * 4;
+  b += s.targets.gpuBytes();
   return b;
 }
 
@@ -549,7 +422,7 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   const auto start = Clock::now();
   const Camera camera = s.local(cameraIn);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-  ScreenTargets& screen = s.screenFor(settings);  // supersampled as render() is
+  ScreenTargets& screen = s.targets.screenFor(settings);  // supersampled as render() is
   // Into the cloud's local frame, as render() draws.
   std::vector<glm::vec3> local;
   local.reserve(mesh.vertices.size());
@@ -562,7 +435,7 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   params.lighting =
       glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
   Impl::made(s.referenceMesh).execute(local, mesh.triangles, params, screen);
-  s.reduceScreenColor();
+  s.targets.reduceScreenColor();
   Frame frame;
   frame.color = s.readAov(Aov::Color);
   frame.stats.ssaa = settings.ssaa;
@@ -589,7 +462,7 @@ cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& set
   cameraIn.validate();
   Impl& s = *impl_;
   s.context.makeCurrent();
-  gl::Framebuffer& target = Impl::targetOf(s.previewTarget, settings.width, settings.height, true);
+  gl::Framebuffer& target = sizedTarget(s.previewTarget, settings.width, settings.height, true);
   const Camera camera = s.local(cameraIn);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
 
