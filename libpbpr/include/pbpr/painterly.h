@@ -64,7 +64,7 @@ struct PainterlySettings {
   /// Strokes that come and go as the view changes fade over this share of
   /// each test's range (density margin, depth tolerance, facing, detail)
   /// instead of popping; 0: they pop, as in the paper. 0..1.
-  float fade = 0.6f;
+  float fade = 0.5f;
   std::uint32_t seed = 1;
   PostSettings post;
 

@@ -172,6 +172,7 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   p.set("uOpacity", settings.opacity);
   p.set("uBrushRect", brushRect_);
   p.set("uFadeBand", settings.fade);
+  p.set("uBrushTexels", glm::vec2(brushTexture.width(), brushTexture.height()));
   if (!pixels) {
     p.set("uHasColor", cloud.hasColor() ? 1 : 0);
     p.set("uMaterial", frame.materialColor);
