@@ -39,7 +39,7 @@ struct StrokeFrame {
   // Pass one's lighting (SurfaceParams), for the anchored strokes' colour.
   glm::vec4 lighting{0.18f, 0.82f, 0.18f, 32.0f};
   glm::vec4 light{0.0f, 0.0f, 1.0f, 1.0f};
-  glm::vec3 materialColor{0.8f};
+  glm::vec3 materialColor{0.8f};  ///< sRGB-encoded, as the settings give it (strokes.vert decodes)
 };
 
 /// Called before an anchored layer is drawn with the anchors it submits

@@ -99,8 +99,8 @@ void main() {
     if (sideJoined[i]) continue;
     behind = behind || -texelFetch(uPosition, q, 0).z < -pos.z - uGamma;
   }
-  behind = (behind && !outer) || (gap && !outer);
+  bool larger = (behind || gap) && !outer;
   int bits = 1 | (right ? 2 : 0) | (up ? 4 : 0) | (diagonal ? 8 : 0) | (splat ? 16 : 0) |
-             (behind ? 32 : 0);
+             (larger ? 32 : 0);
   outLinks = vec4(float(bits), 0.0, 0.0, 0.0);
 }
