@@ -175,7 +175,7 @@ TEST_F(Painterly, ItPaintsOverTheCanvas) {
 
 TEST_F(Painterly, AnchoredStrokesHoldStillPixelStrokesSwim) {
   const Placements m = comparePlacements(*renderer, "builtin:scene");
-  // Measured: pass one 3.67, anchored 4.21, pixels 9.12 (the scene's pixel
+  // Measured: pass one 3.67, anchored 4.12, pixels 9.12 (the scene's pixel
   // strokes swim less than the bunny's: its surfaces are evenly coloured).
   // Limits with a small margin for another CPU or Mesa.
   EXPECT_LT(m.anchored.mean, 0.5 * m.pixels.mean);
@@ -189,7 +189,7 @@ TEST_F(Painterly, AnchoredStrokesHoldStillOnTheBunny) {
   renderer->setPointCloud(loadInputs({conf}));
   const Placements m = comparePlacements(*renderer, "bunny");
   // Issue 12's targets: 0.3 x the pixel strokes', 1.2 x pass one's own.
-  // Measured 0.290 and 1.17 (pass one 2.22, anchored 2.60, pixels 8.96;
+  // Measured 0.285 and 1.15 (pass one 2.22, anchored 2.56, pixels 8.99;
   // most of the excess over pass one is at the silhouettes, where the edge
   // darkening's line moves with the view). The limits are the targets.
   EXPECT_LT(m.anchored.mean, 0.3 * m.pixels.mean);
@@ -223,8 +223,8 @@ TEST_F(Painterly, StrokesFadeRatherThanPop) {
   const Coherence b = measureOrbit(*renderer, e, popping, false, dolly);
   std::cout << "builtin:scene anchored strokes on a dolly: jumps " << a.jumps << " fading, "
             << b.jumps << " popping; warping error " << a.mean << " vs " << b.mean << "\n";
-  // Measured 0.17% against 0.40% of the pixels (warping error 4.9 against
-  // 6.6).
+  // Measured 0.17% against 0.39% of the pixels (warping error 4.8 against
+  // 6.5).
   EXPECT_LT(a.jumps, 0.6 * b.jumps);
   EXPECT_LT(a.mean, b.mean);
 }

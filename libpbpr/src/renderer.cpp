@@ -235,8 +235,6 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
     sf.bufferRatio = params.ratio;
     sf.samplingInterval = samplingInterval;
     sf.referenceDepth = params.referenceDepth;
-    sf.nearestDepth =
-        std::max(params.referenceDepth - sphere.radius, params.referenceDepth * 1e-3f);
     sf.lowDensity = anchors.lowDensity();
     sf.lighting = sp.lighting;
     sf.light = sp.light;

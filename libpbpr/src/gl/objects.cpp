@@ -60,12 +60,24 @@ Texture2D::Texture2D(int width, int height, GLenum internalFormat)
   PBPR_GL_CHECK("allocating a 2D texture");
 }
 
+void Texture2D::sampleOnlyLevel(int level) {
+  GLint bound = 0;
+  glGetIntegerv(GL_TEXTURE_BINDING_2D, &bound);
+  glBindTexture(GL_TEXTURE_2D, id());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, level);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, level);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(bound));
+  PBPR_GL_CHECK("choosing a texture's mipmap level");
+}
+
 Texture2D Texture2D::fromGray8(const cv::Mat& gray, int mipLevels) {
   CV_Assert(gray.type() == CV_8UC1 && gray.isContinuous());
   Texture2D t(gray.cols, gray.rows, GL_R8);
   glBindTexture(GL_TEXTURE_2D, t.id());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, gray.cols, gray.rows, GL_RED, GL_UNSIGNED_BYTE, gray.data);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, gray.cols, gray.rows, GL_RED, GL_UNSIGNED_BYTE,
+                  gray.data);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   if (mipLevels > 0) {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, mipLevels);

@@ -147,6 +147,12 @@ class Texture2D {
   /// filtered trilinearly (for images drawn much smaller than they are).
   static Texture2D fromGray8(const cv::Mat& gray, int mipLevels = 0);
 
+  /// Samples mipmap level `level` alone, filtered bilinearly: for draws
+  /// whose minification the caller knows, cheaper than a trilinear lookup
+  /// per fragment (notably on a software rasterizer). Leaves the texture
+  /// bindings as they were.
+  void sampleOnlyLevel(int level);
+
  private:
   Handle<TextureTraits> handle_;
   int width_ = 0;

@@ -42,7 +42,11 @@ StrokeAnchors::StrokeAnchors(PointCloud&& pool)
     hasFrame_[i] = true;
     d.push_back(frames_.density[i]);
   }
-  const std::size_t q = d.size() / 10;  // a low quantile: the anchor budget's worst case
+  // A low quantile (2%): the stroke pass submits the prefix of the hash
+  // order that a density this low asks for (with headroom), so the sparse
+  // parts of a scan (grazing surfaces, the edges of scans) keep their
+  // strokes; 10% lost about 4% of the painting's pixels to missing strokes.
+  const std::size_t q = d.size() / 50;
   std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(q), d.end());
   lowDensity_ = std::max(d[q], 1e-30f);
 }

@@ -29,10 +29,27 @@ std::uint32_t strokeHash(std::uint32_t id, std::uint32_t seed, std::uint32_t lay
 
 namespace {
 gl::ShaderSource strokeStage(GLenum stage, const char* file, bool pixels) {
-  gl::ShaderSource s{stage, file, {}, 330,
-                     {"hash.h", "color.glsl", "lighting.glsl", "stroke_common.glsl"}};
+  gl::ShaderSource s{
+      stage, file, {}, 330, {"hash.h", "color.glsl", "lighting.glsl", "stroke_common.glsl"}};
   if (pixels) s.defines.emplace_back("PIXELS", "1");
   return s;
+}
+
+// The brush's mipmap levels below its 128-texel cells (down to 8).
+constexpr int kBrushMipLevels = 4;
+
+// The mipmap level for strokes `widthPx` wide (canvas pixels) and `aspect`
+// times as long: the one nearest to a texel a pixel along the less minified
+// of the two axes. One level for a whole layer, whose strokes' pixel sizes
+// vary only with the jitter and the depth: a trilinear lookup per fragment
+// cost llvmpipe a fifth of the stroke pass. A stroke seen edge-on (much
+// thinner than wide) keeps its layer's level, so it stays opaque instead of
+// blurring into a faint smear.
+int brushLevel(float widthPx, float aspect, glm::vec2 paintedTexels) {
+  const float along = paintedTexels.x / std::max(widthPx * aspect, 1e-3f);
+  const float across = paintedTexels.y / std::max(widthPx, 1e-3f);
+  const float minification = std::max(std::min(along, across), 1.0f);
+  return std::clamp(static_cast<int>(std::lround(std::log2(minification))), 0, kBrushMipLevels);
 }
 
 // Ids 0..count-1 ordered by their hash: the painting order (deterministic,
@@ -80,7 +97,7 @@ const gl::Buffer& StrokePass::gridOrder(int candidates, std::uint32_t seed, std:
   return o.buffer;
 }
 
-const gl::Texture2D& StrokePass::brush(const std::string& name) {
+gl::Texture2D& StrokePass::brush(const std::string& name) {
   if (brush_.id() == 0 || brushName_ != name) {
     // One atlas holds the built-in brushes and, when asked for, the user's;
     // a stroke's quad maps the painted part of its brush's cell, so that a
@@ -95,10 +112,10 @@ const gl::Texture2D& StrokePass::brush(const std::string& name) {
     const std::size_t index = static_cast<std::size_t>(at - names.begin());
     const BrushAtlas atlas = makeBrushAtlas(names, 128);
     // Mipmapped down to 8-pixel cells: strokes are drawn 5 to 20 times
-    // smaller than a cell, where a single-level texture shimmers from frame
-    // to frame.
+    // smaller than a cell, where the base level alone shimmers from frame to
+    // frame. Each layer samples the level of its strokes' size (execute).
     brush_ = gl::Texture2D::fromGray8(
-        atlas.image.isContinuous() ? atlas.image : atlas.image.clone(), 4);
+        atlas.image.isContinuous() ? atlas.image : atlas.image.clone(), kBrushMipLevels);
     brushName_ = name;
     const int cell = atlas.cellSize;
     const cv::Mat alpha = atlas.image(cv::Rect(static_cast<int>(index) * cell, 0, cell, cell));
@@ -110,6 +127,7 @@ const gl::Texture2D& StrokePass::brush(const std::string& name) {
     brushRect_ = glm::vec4(x0 / width, static_cast<float>(painted.y) / height,
                            (x0 + static_cast<float>(painted.width)) / width,
                            static_cast<float>(painted.y + painted.height) / height);
+    brushTexels_ = glm::vec2(painted.width, painted.height);
   }
   return brush_;
 }
@@ -118,7 +136,7 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
                         const ResolvedBuffer& resolved, const ScreenTargets& screen,
                         gl::Framebuffer& canvas, const StrokeFrame& frame,
                         const PainterlySettings& settings, const AnchorFramesNeeded& framesNeeded) {
-  const gl::Texture2D& brushTexture = brush(settings.brush);
+  gl::Texture2D& brushTexture = brush(settings.brush);
   const int width = canvas.width();
   const int height = canvas.height();
 
@@ -172,7 +190,6 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   p.set("uOpacity", settings.opacity);
   p.set("uBrushRect", brushRect_);
   p.set("uFadeBand", settings.fade);
-  p.set("uBrushTexels", glm::vec2(brushTexture.width(), brushTexture.height()));
   if (!pixels) {
     p.set("uHasColor", cloud.hasColor() ? 1 : 0);
     p.set("uMaterial", frame.materialColor);
@@ -218,6 +235,8 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
       }
     }
     const float spacingPx = std::max(settings.spacing * widthPx, 0.5f);
+    brushTexture.sampleOnlyLevel(
+        brushLevel(widthPx * static_cast<float>(frame.pixelScale), settings.aspect, brushTexels_));
     p.set("uLayer", static_cast<unsigned>(layer));
     p.set("uDetailThreshold", layer == 0 ? -1.0f : settings.detailThreshold);
     if (!pixels) p.set("uSpacing", spacingPx * pixelPerDepth * frame.referenceDepth);
@@ -233,14 +252,15 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
       submitted += cols * rows;
     } else {
       // Only a prefix of the hash order can pass the density test: the
-      // points whose hash is below the largest keep probability any pixel
-      // asks for (at a low quantile of points per pixel).
-      const double nearSpacing =
-          static_cast<double>(spacingPx * pixelPerDepth * std::max(frame.nearestDepth, 1e-12f));
-      // (1.5: headroom; the range widened for the strokes that fade, strokes.vert)
-      const double keepMax =
-          std::min(1.0, 1.5 / (1.0 - 0.5 * settings.fade) / (nearSpacing * nearSpacing *
-                               std::max(static_cast<double>(frame.lowDensity), 1e-30)));
+      // points whose hash is below the largest keep probability any point
+      // asks for, at a low quantile of the density (1.5: headroom; the
+      // range widened for the strokes that fade, strokes.vert). The spacing
+      // is strokes.vert's: world units at the cloud's distance, whatever a
+      // point's depth.
+      const double spacing = static_cast<double>(spacingPx * pixelPerDepth * frame.referenceDepth);
+      const double keepMax = std::min(
+          1.0, 1.5 / (1.0 - 0.5 * settings.fade) /
+                   (spacing * spacing * std::max(static_cast<double>(frame.lowDensity), 1e-30)));
       const auto count = static_cast<GLsizei>(
           std::min<double>(static_cast<double>(pointCount),
                            std::ceil(keepMax * static_cast<double>(pointCount)) + 64.0));

@@ -30,9 +30,8 @@ struct StrokeFrame {
   float bufferRatio = 1.0f;  ///< s: screen pixels per buffer pixel
   double samplingInterval = 0.0;
   float referenceDepth =
-      1.0f;  ///< eye depth of the cloud's centre (sizes in samples/world -> pixels)
-  float nearestDepth = 1.0f;  ///< eye depth of the cloud's nearest possible point
-  float lowDensity = 1.0f;    ///< a low quantile of the points' densities (points per unit area)
+      1.0f;                 ///< eye depth of the cloud's centre (sizes in samples/world -> pixels)
+  float lowDensity = 1.0f;  ///< a low quantile of the points' densities (points per unit area)
   /// Canvas pixels per output pixel along x and y (EibprSettings::ssaa):
   /// sizes in pixels are output pixels, the canvas is this much larger.
   int pixelScale = 1;
@@ -59,7 +58,7 @@ class StrokePass {
  private:
   const gl::Buffer& anchorOrder(std::size_t pointCount, std::uint32_t seed, std::uint32_t layer);
   const gl::Buffer& gridOrder(int candidates, std::uint32_t seed, std::uint32_t layer);
-  const gl::Texture2D& brush(const std::string& name);
+  gl::Texture2D& brush(const std::string& name);
 
   gl::Program anchored_;
   gl::Program pixels_;
@@ -75,6 +74,7 @@ class StrokePass {
   std::string brushName_;
   gl::Texture2D brush_{gl::NoCreate};
   glm::vec4 brushRect_{0.0f, 0.0f, 1.0f, 1.0f};  ///< the painted part of the brush (uv min, max)
+  glm::vec2 brushTexels_{1.0f};                  ///< its size in texels of the atlas's base level
 };
 
 }  // namespace pbpr

@@ -9,7 +9,7 @@ in Stroke {
   vec3 eye;
   vec3 normal;
   vec3 e1;
-  vec3 color;
+  vec3 color;  // sRGB-encoded
   float anisotropy;
   float emit;
   float fade;
@@ -55,9 +55,9 @@ void main() {
   float width = uWidth * (uWidthPerDepth != 0 ? -centre.z : 1.0) * (1.0 + uSizeJitter * (r0 * 2.0 - 1.0));
   float length = width * uAspect * (uAnisotropic != 0 ? clamp(s[0].anisotropy, 1.0, 3.0) : 1.0);
 
-  // The jitter is perceptual: on the sRGB-encoded colour (pass one's image
-  // is linear), then back to linear for the blending.
-  vec3 hsv = rgbToHsv(linearToSrgb(s[0].color));
+  // The jitter is perceptual: on the sRGB-encoded colour, then decoded
+  // for the blending (in linear light).
+  vec3 hsv = rgbToHsv(s[0].color);
   hsv.x = fract(hsv.x + uHsvJitter.x * (r2 * 2.0 - 1.0) + 1.0);
   hsv.y = clamp(hsv.y * (1.0 + uHsvJitter.y * (r3 * 2.0 - 1.0)), 0.0, 1.0);
   hsv.z = clamp(hsv.z * (1.0 + uHsvJitter.z * (r4 * 2.0 - 1.0)), 0.0, 1.0);

@@ -47,7 +47,7 @@ out Stroke {
   vec3 eye;
   vec3 normal;
   vec3 e1;
-  vec3 color;
+  vec3 color;  // sRGB-encoded
   float anisotropy;
   float emit;
   float fade;
@@ -146,15 +146,18 @@ void main() {
   if (fade <= 0.0) return;
   vec4 eig = texelFetch(uEigen, p, 0);
   s.anisotropy = eig.y > 0.0 ? sqrt(eig.z / eig.y) : 1.0;
+  // The colour goes to the geometry stage sRGB-encoded, where its jitter
+  // is perceptual.
 #if defined(PIXELS)
-  s.color = texelFetch(uColorImage, sp, 0).rgb;
+  s.color = linearToSrgb(texelFetch(uColorImage, sp, 0).rgb);
 #else
-  // Linear, as pass one's surface.frag: the decoded colour times the
-  // decoded shade.
-  vec3 albedo = srgbToLinear(uHasColor != 0 ? aColor : uMaterial);
+  // Pass one's surface.frag multiplies the decoded colour by the decoded
+  // shade; encoded, that is the encoded colour times the shade as
+  // diffuseShade gives it (exactly so for a pure power law, within a level
+  // for sRGB's), without a decode and an encode per candidate.
+  vec3 albedo = uHasColor != 0 ? aColor : uMaterial;
   vec3 lit = length(s.normal) > 0.0 ? normalize(s.normal) : toEye;
-  float shade = srgbToLinearFast(max(diffuseShade(uLighting, uLight, lit, toEye), 0.0));
-  s.color = clamp(albedo * shade, 0.0, 1.0);
+  s.color = clamp(albedo * max(diffuseShade(uLighting, uLight, lit, toEye), 0.0), 0.0, 1.0);
 #endif
   s.fade = fade;
   s.id = id;
