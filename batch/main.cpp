@@ -114,6 +114,7 @@ int runInfo(const InfoArgs& args) {
     j["sampling_interval"] = cloud.samplingInterval;
     j["has_color"] = cloud.hasColor();
     j["has_intensity"] = cloud.hasIntensity();
+    j["has_normals"] = cloud.hasNormals();
     j["has_grid"] = cloud.hasGrid();
     j["has_classification"] = cloud.hasClassification();
     j["has_return_number"] = cloud.hasReturnNumber();
@@ -168,6 +169,7 @@ int runInfo(const InfoArgs& args) {
   std::cout << std::setprecision(6) << "sampling interval: " << cloud.samplingInterval << "\n"
             << "colour: " << (cloud.hasColor() ? "yes" : "no")
             << ", intensity: " << (cloud.hasIntensity() ? "yes" : "no")
+            << ", normals: " << (cloud.hasNormals() ? "yes" : "no")
             << ", range grid: " << (cloud.hasGrid() ? "yes" : "no") << "\n"
             << "classification: " << (cloud.hasClassification() ? "yes" : "no")
             << ", return number: " << (cloud.hasReturnNumber() ? "yes" : "no")
@@ -254,7 +256,9 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
   option("--tau", e.edgeTau, "Edges: |n.v| below tau get splats");
   option("--ssaa", e.ssaa,
          "Supersampling 1 (off), 2 or 4: drawn N x N larger, reduced in linear light");
-  option("--normals", render.normals, "Normal estimate: pca or average");
+  option(
+      "--normals", render.normals,
+      "Normal estimate: pca, average, or file (the cloud's own: PLY nx ny nz, PCD normal_x ...)");
   option("--surface", render.surface, "hybrid (mesh + edge splats), mesh, or splats (every point)");
   option("--light", render.light,
          "key (a light fixed in the world: shading holds still as the camera moves) or headlight");

@@ -41,7 +41,7 @@ function(pbpr_test name)
 endfunction()
 
 pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp test_builtin_scene.cpp test_builtin_dense.cpp
-  test_brushes.cpp test_post.cpp test_style.cpp test_coherence.cpp)
+  test_brushes.cpp test_post.cpp test_style.cpp test_coherence.cpp test_attributes.cpp)
 target_compile_definitions(pbpr_unit_tests PRIVATE PBPR_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 pbpr_test(pbpr_io_tests SOURCES test_io.cpp)
@@ -83,7 +83,7 @@ foreach(backend osmesa egl)
 endforeach()
 
 pbpr_test(pbpr_eibpr_tests GL SOURCES test_eibpr.cpp test_neighbourhood.cpp test_cameras.cpp
-          test_holes.cpp)
+          test_holes.cpp test_file_normals.cpp)
 add_test(NAME eibpr COMMAND pbpr_eibpr_tests)
 set_tests_properties(eibpr PROPERTIES LABELS gl TIMEOUT 900)
 

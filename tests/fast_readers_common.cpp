@@ -123,6 +123,7 @@ void expectSameCloud(const PointCloud& fast, const PointCloud& pcl) {
   EXPECT_EQ(differing, 0u) << "positions differ";
   EXPECT_EQ(fast.colors, pcl.colors);
   EXPECT_EQ(fast.intensities, pcl.intensities);
+  EXPECT_EQ(fast.normals, pcl.normals);
   EXPECT_EQ(fast.gridRows, pcl.gridRows);
   EXPECT_EQ(fast.gridCols, pcl.gridCols);
   ASSERT_EQ(fast.scans.size(), pcl.scans.size());

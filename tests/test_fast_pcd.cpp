@@ -120,6 +120,16 @@ TEST(FastPcd, BinaryFilesEqualPcl) {
        1500,
        1},
       {"double_xyz", {{"x", 'F', 8}, {"y", 'F', 8}, {"z", 'F', 8}, {"rgb", 'U', 4}}, 1500, 1},
+      {"normals",
+       {{"x", 'F', 4},
+        {"y", 'F', 4},
+        {"z", 'F', 4},
+        {"normal_x", 'F', 4},
+        {"normal_y", 'F', 4},
+        {"normal_z", 'F', 8},
+        {"curvature", 'F', 4}},
+       1500,
+       1},
       {"organized",
        {{"x", 'F', 4}, {"y", 'F', 4}, {"z", 'F', 4}, {"rgb", 'F', 4}, {"intensity", 'F', 4}},
        64,
@@ -140,6 +150,13 @@ TEST(FastPcd, BinaryFilesEqualPcl) {
     const Loaded fast = expectFastEqualsPcl(path);
     EXPECT_EQ(fast.report.inputs[0].reader, "fast binary PCD");
     EXPECT_EQ(fast.cloud.hasGrid(), cases[c].height > 1);
+    // normal_x alone (rgba_uint_extra_fields) is no normal.
+    ASSERT_EQ(fast.cloud.hasNormals(), cases[c].name == "normals");
+    if (fast.cloud.hasNormals()) {
+      const std::size_t i = 5;              // a finite point: the file's row 5
+      EXPECT_EQ(fast.cloud.normals[i - 1],  // row 3 was NaN, dropped
+                glm::vec3(float(rows[i][3]), float(rows[i][4]), float(rows[i][5])));
+    }
   }
 }
 
@@ -165,6 +182,23 @@ TEST(FastPcd, PclsOwnPlainBinaryCloudsEqualPcl) {
     expectFastEqualsPcl(entry.path().string());
   }
   EXPECT_GE(binary, 1) << "colored_cloud.pcd is DATA binary";
+}
+
+// normal_x normal_y normal_z as PCL writes them: colored_cloud.pcd (binary,
+// the fast reader) and bun0.pcd (ascii, PCL's path).
+TEST(FastPcd, PclsCloudsWithNormalsKeepThem) {
+  const std::string dir = test::dataDir();
+  if (dir.empty() || !fs::is_directory(fs::path(dir) / "pcl"))
+    GTEST_SKIP() << "real data not found (PBPR_DATA_DIR=" PBPR_TEST_DATA_DIR ")";
+  for (const char* name : {"colored_cloud.pcd", "bun0.pcd"}) {
+    SCOPED_TRACE(name);
+    const Loaded l = load((fs::path(dir) / "pcl" / name).string(), true);
+    ASSERT_TRUE(l.cloud.hasNormals());
+    ASSERT_EQ(l.cloud.normals.size(), l.cloud.size());
+    std::size_t unit = 0;
+    for (const glm::vec3& n : l.cloud.normals) unit += std::abs(glm::length(n) - 1.0f) < 1e-3f;
+    EXPECT_GT(unit, l.cloud.size() * 9 / 10) << "unit normals, as PCL estimates them";
+  }
 }
 
 TEST(FastPcd, BrokenFilesAreErrorsNamingFileAndSizes) {

@@ -30,8 +30,9 @@ TEST(FastPly, BinaryFilesEqualPclAndTheValuesWritten) {
   std::string faceData;
   for (Format f : {Format::LittleEndian, Format::BigEndian}) {
     for (const std::string coord : {"float", "double"}) {
-      // Plain; colour and intensity; other properties around x y z in an odd
-      // order, then a face element the reader must not need.
+      // Plain; colour, intensity and normals; other properties around x y z
+      // in an odd order (nx alone is no normal), then a face element the
+      // reader must not need.
       const std::vector<std::vector<Prop>> layouts = {
           {{coord, "x"}, {coord, "y"}, {coord, "z"}},
           {{coord, "x"},
@@ -40,7 +41,10 @@ TEST(FastPly, BinaryFilesEqualPclAndTheValuesWritten) {
            {"uchar", "red"},
            {"uchar", "green"},
            {"uchar", "blue"},
-           {"float", "intensity"}},
+           {"float", "intensity"},
+           {"float", "nx"},
+           {"double", "ny"},
+           {"float", "nz"}},
           {{"uchar", "flags"},
            {coord, "z"},
            {"float", "nx"},
@@ -87,8 +91,18 @@ TEST(FastPly, BinaryFilesEqualPclAndTheValuesWritten) {
           EXPECT_EQ(fast.cloud.colors[7].r, rows[7][cr]);
           EXPECT_EQ(fast.cloud.intensities[7], float(rows[7][ci]));
         } else {
+          EXPECT_FALSE(fast.cloud.hasNormals());
           EXPECT_FALSE(fast.cloud.hasColor());
           EXPECT_FALSE(fast.cloud.hasIntensity());
+        }
+        if (l == 1) {
+          ASSERT_TRUE(fast.cloud.hasNormals());
+          const std::size_t nx = column(props, "nx"), ny = column(props, "ny"),
+                            nz = column(props, "nz");
+          EXPECT_EQ(fast.cloud.normals[7],
+                    glm::vec3(float(rows[7][nx]), float(rows[7][ny]), float(rows[7][nz])));
+        } else {
+          EXPECT_FALSE(fast.cloud.hasNormals());  // none, or nx alone
         }
       }
     }
@@ -297,9 +311,10 @@ TEST(FastPly, BrokenFilesAreErrorsNamingFileAndSizes) {
 // --- ASCII PLY -----------------------------------------------------------------
 
 TEST(AsciiPly, VertexOnlyFilesEqualPclAndTheValuesWritten) {
-  const std::vector<Prop> props = {{"float", "x"},         {"float", "y"},       {"float", "z"},
-                                   {"uchar", "red"},       {"uchar", "green"},   {"uchar", "blue"},
-                                   {"float", "intensity"}, {"double", "quality"}};
+  const std::vector<Prop> props = {{"float", "x"},         {"float", "y"},        {"float", "z"},
+                                   {"uchar", "red"},       {"uchar", "green"},    {"uchar", "blue"},
+                                   {"float", "intensity"}, {"double", "quality"}, {"float", "nx"},
+                                   {"float", "ny"},        {"float", "nz"}};
   const auto rows = rowsFor(props, 3000, 5);
   const std::string path = write("ascii.ply", ply(Format::Ascii, props, rows));
   const Loaded fast = expectFastEqualsPcl(path);
@@ -309,6 +324,9 @@ TEST(AsciiPly, VertexOnlyFilesEqualPclAndTheValuesWritten) {
               glm::vec3(float(rows[i][0]), float(rows[i][1]), float(rows[i][2])));
   }
   EXPECT_EQ(fast.cloud.colors[11], glm::u8vec3(rows[11][3], rows[11][4], rows[11][5]));
+  ASSERT_TRUE(fast.cloud.hasNormals());
+  EXPECT_EQ(fast.cloud.normals[11],
+            glm::vec3(float(rows[11][8]), float(rows[11][9]), float(rows[11][10])));
   // Double coordinates, CRLF lines, blank lines, tabs, '+' signs and NaN.
   const std::string odd =
       plyHeader(Format::Ascii, {{"double", "x"}, {"double", "y"}, {"double", "z"}}, 4) +

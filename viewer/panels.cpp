@@ -93,8 +93,10 @@ void passOnePanel(EibprSettings& e) {
         "Supersampling: the frame drawn N x N times larger and reduced in linear light "
         "(smoother edges; costs up to N^2)");
   }
-  const NormalMode normals[] = {NormalMode::Pca, NormalMode::Average};
-  combo("normals", e.normals, normals, "pca (the paper) or average (older IBPR estimate)");
+  const NormalMode normals[] = {NormalMode::Pca, NormalMode::Average, NormalMode::File};
+  combo("normals", e.normals, normals,
+        "pca (the paper), average (older IBPR estimate) or file (the cloud's own normals, "
+        "averaged per pixel)");
   const SurfaceMode surfaces[] = {SurfaceMode::Hybrid, SurfaceMode::Mesh, SurfaceMode::Splats};
   combo("surface", e.surface, surfaces,
         "hybrid (mesh + edge splats), mesh alone, splats of every point (baseline)");

@@ -74,6 +74,7 @@ void PointCloud::keep(const std::vector<std::size_t>& indices) {
   keepIn(positions, indices);
   keepIn(colors, indices);
   keepIn(intensities, indices);
+  keepIn(normals, indices);
   keepIn(classifications, indices);
   keepIn(returnNumbers, indices);
   keepIn(gpsTimes, indices);
@@ -113,6 +114,7 @@ void PointCloud::append(const PointCloud& other) {
 
   appendIn(colors, other.colors, n0, n1, glm::u8vec3(0));
   appendIn(intensities, other.intensities, n0, n1, 0.0f);
+  appendIn(normals, other.normals, n0, n1, glm::vec3(0.0f));
   appendIn(classifications, other.classifications, n0, n1, std::uint8_t(0));
   appendIn(returnNumbers, other.returnNumbers, n0, n1, std::uint8_t(0));
   appendIn(gpsTimes, other.gpsTimes, n0, n1, 0.0);
@@ -142,6 +144,7 @@ void PointCloud::validate() const {
   };
   sameLength(colors.size(), "colours");
   sameLength(intensities.size(), "intensities");
+  sameLength(normals.size(), "normals");
   sameLength(classifications.size(), "classifications");
   sameLength(returnNumbers.size(), "return numbers");
   sameLength(gpsTimes.size(), "GPS times");

@@ -93,7 +93,19 @@ struct Renderer::Impl {
                          const glm::mat4& viewProjection, PointPath path) const;
   cv::Mat readAov(Aov aov) const;
   std::size_t gpuBytes() const;
+  /// The file's normals on the GPU for NormalMode::File (the first frame
+  /// that asks uploads them); throws Error naming a cloud that has none.
+  void uploadFileNormals();
 };
+
+void Renderer::Impl::uploadFileNormals() {
+  if (!host.hasNormals()) {
+    throw Error((host.name.empty() ? std::string("the point cloud") : host.name) +
+                " has no normals: --normals file (eibpr.normals \"file\") needs nx ny nz in a "
+                "PLY file or normal_x normal_y normal_z in a PCD file; use pca or average");
+  }
+  if (!cloud->hasNormals()) cloud->setNormals(host.normals);
+}
 
 PointAccumulation& Renderer::Impl::accumulation(PointPath path, FrameStats& stats) {
   if (path == PointPath::Compute && !info.hasCompute) {
@@ -147,6 +159,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   stats.ssaa = ssaa;
 
   if (!cloud) cloud.emplace(PointCloud{});
+  if (settings.normals == NormalMode::File) uploadFileNormals();
   const GpuPointCloud& points = *cloud;
   ClusterBuffer& buf = bufferOf(params.bufferWidth, params.bufferHeight);
   ScreenTargets& scr = targets.screenFor(settings);
@@ -162,6 +175,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   // Colours given sRGB-encoded enter shading and blending in linear light.
   const glm::vec3 material = srgbToLinear(settings.materialColor);
   ap.materialColor = material;
+  ap.fileNormals = settings.normals == NormalMode::File;
   const PointInput pointInput{points, selection, ap};
 
   ResolveParams rp;

@@ -16,8 +16,8 @@ using detail::nameOf;
 using detail::parseChoice;
 
 namespace {
-constexpr std::pair<const char*, NormalMode> kNormals[] = {{"pca", NormalMode::Pca},
-                                                           {"average", NormalMode::Average}};
+constexpr std::pair<const char*, NormalMode> kNormals[] = {
+    {"pca", NormalMode::Pca}, {"average", NormalMode::Average}, {"file", NormalMode::File}};
 constexpr std::pair<const char*, SurfaceMode> kSurfaces[] = {
     {"hybrid", SurfaceMode::Hybrid}, {"mesh", SurfaceMode::Mesh}, {"splats", SurfaceMode::Splats}};
 constexpr std::pair<const char*, PointPath> kPaths[] = {

@@ -26,7 +26,11 @@
 
 namespace pbpr {
 
-enum class NormalMode { Pca, Average };
+/// Pca: the paper's, from the moments; Average: central differences of
+/// neighbouring centroids (older IBPR); File: the cloud's own normals
+/// (PointCloud::normals, from the file) averaged over the same
+/// neighbourhood, for comparison with PCA (docs/eibpr.md).
+enum class NormalMode { Pca, Average, File };
 enum class SurfaceMode { Hybrid, Mesh, Splats };
 enum class PointPath { Auto, Raster, Compute };
 enum class Aov { Color, Normal, Depth, E1, Count };

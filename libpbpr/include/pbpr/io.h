@@ -113,8 +113,9 @@ PointCloud loadInput(const std::string& input);
 /// reads back: per point x y z in world coordinates (origin + position;
 /// float, or double when the origin is not zero, so geo-referenced clouds
 /// keep their precision), then uchar red green blue when the cloud has
-/// colour and float intensity when it has intensity. One element, so one
-/// scan: scan ids, grid cells and the sampling interval are not written.
+/// colour, float intensity when it has intensity and float nx ny nz when it
+/// has normals. One element, so one scan: scan ids, grid cells and the
+/// sampling interval are not written.
 /// The bytes go to a temporary file in the same folder that is renamed into
 /// place. Throws pbpr::Error naming the file when it cannot be written.
 void writePointCloudPly(const std::string& path, const PointCloud& cloud);

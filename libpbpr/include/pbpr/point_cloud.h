@@ -55,6 +55,12 @@ struct PointCloud {
   /// (0..65535) as a float, PTX's and text files' value as written
   /// (typically 0..1), PLY's and PCD's field converted to float.
   std::vector<float> intensities;
+  /// Empty, or one per point: the normal the file gives (PLY `nx ny nz`,
+  /// PCD `normal_x normal_y normal_z`), world axes, as written (normally
+  /// unit length; not oriented by the library). (0, 0, 0) where a merged
+  /// scan had none or the file's value was not finite: such a point adds
+  /// nothing to pass one's average (NormalMode::File).
+  std::vector<glm::vec3> normals;
   /// Empty, or one per point: the LAS class (ASPRS codes: 2 ground, 6
   /// building...; 5 bits in point formats 0-5, 8 in 6-10). 0 where a
   /// merged scan had none.
@@ -76,6 +82,7 @@ struct PointCloud {
   bool empty() const { return positions.empty(); }
   bool hasColor() const { return !colors.empty(); }
   bool hasIntensity() const { return !intensities.empty(); }
+  bool hasNormals() const { return !normals.empty(); }
   bool hasGrid() const { return !gridRows.empty(); }
   bool hasClassification() const { return !classifications.empty(); }
   bool hasReturnNumber() const { return !returnNumbers.empty(); }

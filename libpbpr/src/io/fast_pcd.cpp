@@ -46,6 +46,7 @@ struct PcdLayout {
   Field x, y, z;
   std::optional<std::uint64_t> rgbOffset;  ///< a packed 0x00RRGGBB word
   std::optional<Field> intensity;
+  std::optional<Field> normal[3];  ///< normal_x, normal_y, normal_z: all or none
   std::uint64_t stride = 0;
   bool floatCoordinates = false;
   bool organized = false;
@@ -77,6 +78,15 @@ std::optional<PcdLayout> planPoints(const PcdHeader& h) {
     if (!t) return std::nullopt;
     L.intensity = Field{in->offset, *t};
   }
+  const char* normalNames[3] = {"normal_x", "normal_y", "normal_z"};
+  for (int k = 0; k < 3; ++k) {
+    const PcdField* f = h.find(normalNames[k]);
+    if (f == nullptr) break;
+    const auto t = valueType(*f);
+    if (!t) return std::nullopt;
+    L.normal[k] = Field{f->offset, *t};
+  }
+  if (!L.normal[2]) L.normal[0] = L.normal[1] = std::nullopt;  // all three or none
   return L;
 }
 
@@ -102,6 +112,11 @@ void decode(const char* data, std::uint64_t first, std::size_t count, std::uint6
     if (L.intensity) {
       sink.addIntensity(
           static_cast<float>(loadAsDouble<false>(v + L.intensity->offset, L.intensity->type)));
+    }
+    if (L.normal[0]) {
+      sink.addNormal(glm::dvec3(loadAsDouble<false>(v + L.normal[0]->offset, L.normal[0]->type),
+                                loadAsDouble<false>(v + L.normal[1]->offset, L.normal[1]->type),
+                                loadAsDouble<false>(v + L.normal[2]->offset, L.normal[2]->type)));
     }
     if (L.organized) {
       const std::uint64_t i = first + k;
@@ -146,6 +161,7 @@ bool readPcdFast(const std::string& path, ReadContext& context, Sink& sink) {
   SinkAttributes a;
   a.color = L.rgbOffset.has_value();
   a.intensity = L.intensity.has_value();
+  a.normals = L.normal[0].has_value();
   a.grid = L.organized;
   checkMemory(path, h.points, Sink::bytesFor(h.points, a));
   context.reader = "fast binary PCD";

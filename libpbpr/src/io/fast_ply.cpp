@@ -52,6 +52,8 @@ struct VertexLayout {
   ChannelKind color = ChannelKind::None;
   Field red, green, blue;
   std::optional<Field> intensity;
+  bool normals = false;  ///< nx ny nz, any scalar type
+  Field nx, ny, nz;
   std::uint32_t stride = 0;       ///< bytes per vertex
   bool floatCoordinates = false;  ///< x, y and z all float32: exact in the cloud's floats
   std::vector<PlyProperty> properties;
@@ -125,6 +127,13 @@ std::optional<VertexLayout> planVertices(const PlyHeader& h) {
   }
   L.intensity = fieldOf(v, "intensity");
   if (!L.intensity) L.intensity = fieldOf(v, "scalar_intensity");
+  const auto nx = fieldOf(v, "nx"), ny = fieldOf(v, "ny"), nz = fieldOf(v, "nz");
+  if (nx && ny && nz) {
+    L.normals = true;
+    L.nx = *nx;
+    L.ny = *ny;
+    L.nz = *nz;
+  }
   return L;
 }
 
@@ -132,6 +141,7 @@ SinkAttributes attributesOf(const VertexLayout& L) {
   SinkAttributes a;
   a.color = L.color != ChannelKind::None;
   a.intensity = L.intensity.has_value();
+  a.normals = L.normals;
   return a;
 }
 
@@ -171,6 +181,11 @@ void decodeBinary(const char* data, std::size_t count, const VertexLayout& L, Si
     if (L.intensity) {
       sink.addIntensity(
           static_cast<float>(loadAsDouble<Swap>(v + L.intensity->offset, L.intensity->type)));
+    }
+    if (L.normals) {
+      sink.addNormal(glm::dvec3(loadAsDouble<Swap>(v + L.nx.offset, L.nx.type),
+                                loadAsDouble<Swap>(v + L.ny.offset, L.ny.type),
+                                loadAsDouble<Swap>(v + L.nz.offset, L.nz.type)));
     }
   }
 }
@@ -360,6 +375,10 @@ class AsciiVertexParser {
     if (L_.color != ChannelKind::None)
       sink_.addColor(glm::u8vec3(channel(L_.red), channel(L_.green), channel(L_.blue)));
     if (L_.intensity) sink_.addIntensity(static_cast<float>(values_[L_.intensity->column]));
+    if (L_.normals) {
+      sink_.addNormal(
+          glm::dvec3(values_[L_.nx.column], values_[L_.ny.column], values_[L_.nz.column]));
+    }
   }
 
   const std::string& path_;

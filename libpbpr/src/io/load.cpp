@@ -163,6 +163,13 @@ void applyConfTransform(io::RawScan& scan, const glm::dvec3& t, glm::dvec4 q) {
                         r[0][2] * p.x + r[1][2] * p.y + r[2][2] * p.z);
     p = rp + t;
   }
+  // The file's normals turn with the scan (no translation).
+  for (glm::vec3& n : scan.normals) {
+    const glm::dvec3 m(n);
+    n = glm::vec3(r[0][0] * m.x + r[1][0] * m.y + r[2][0] * m.z,
+                  r[0][1] * m.x + r[1][1] * m.y + r[2][1] * m.z,
+                  r[0][2] * m.x + r[1][2] * m.y + r[2][2] * m.z);
+  }
 }
 
 PointCloud loadConf(const std::string& path, const LoadOptions& options, LoadReport::Input& info,
@@ -267,6 +274,7 @@ PointCloud toPointCloud(RawScan&& scan) {
   for (const glm::dvec3& p : scan.xyz) cloud.positions.push_back(glm::vec3(p - cloud.origin));
   cloud.colors = std::move(scan.colors);
   cloud.intensities = std::move(scan.intensities);
+  cloud.normals = std::move(scan.normals);
   cloud.classifications = std::move(scan.classifications);
   cloud.returnNumbers = std::move(scan.returnNumbers);
   cloud.gpsTimes = std::move(scan.gpsTimes);

@@ -138,6 +138,20 @@ RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
                           fint->offset + typeSize(fint->datatype) > blob.point_step)) {
     fint = nullptr;
   }
+  // Normals: PCD's normal_x .. normal_z, PLY's nx ny nz (PCL's PLY reader
+  // renames them normal_x ...).
+  const pcl::PCLPointField* fn[3] = {field(blob, "normal_x"), field(blob, "normal_y"),
+                                     field(blob, "normal_z")};
+  if (fn[0] == nullptr) {
+    fn[0] = field(blob, "nx");
+    fn[1] = field(blob, "ny");
+    fn[2] = field(blob, "nz");
+  }
+  bool normals = true;
+  for (const pcl::PCLPointField* f : fn) {
+    normals = normals && f != nullptr && typeSize(f->datatype) != 0 &&
+              f->offset + typeSize(f->datatype) <= blob.point_step;
+  }
   const bool organized = blob.height > 1;
 
   RawScan scan;
@@ -166,6 +180,13 @@ RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
     if (fint != nullptr)
       scan.intensities.push_back(
           static_cast<float>(readAsDouble(p + fint->offset, fint->datatype)));
+    if (normals) {
+      const glm::dvec3 nv(readAsDouble(p + fn[0]->offset, fn[0]->datatype),
+                          readAsDouble(p + fn[1]->offset, fn[1]->datatype),
+                          readAsDouble(p + fn[2]->offset, fn[2]->datatype));
+      const bool finite = std::isfinite(nv.x) && std::isfinite(nv.y) && std::isfinite(nv.z);
+      scan.normals.push_back(finite ? glm::vec3(nv) : glm::vec3(0.0f));
+    }
     if (organized) {
       scan.rows.push_back(static_cast<std::int32_t>(i / blob.width));
       scan.cols.push_back(static_cast<std::int32_t>(i % blob.width));

@@ -99,6 +99,7 @@ void writePointCloudPly(const std::string& path, const PointCloud& cloud) {
   const bool doubles = cloud.origin != glm::dvec3(0.0);
   const bool colour = cloud.hasColor();
   const bool intensity = cloud.hasIntensity();
+  const bool normals = cloud.hasNormals();
   std::string header = "ply\nformat binary_little_endian 1.0\ncomment written by libpbpr ";
   header += kVersionString;
   header += "\nelement vertex " + std::to_string(cloud.size()) + "\n";
@@ -106,6 +107,7 @@ void writePointCloudPly(const std::string& path, const PointCloud& cloud) {
     header += std::string("property ") + (doubles ? "double " : "float ") + axis + "\n";
   if (colour) header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   if (intensity) header += "property float intensity\n";
+  if (normals) header += "property float nx\nproperty float ny\nproperty float nz\n";
   header += "end_header\n";
 
   TemporaryFile tmp(target);
@@ -120,8 +122,8 @@ void writePointCloudPly(const std::string& path, const PointCloud& cloud) {
     throw failed("writing failed");
 
   const bool swap = !hostIsLittleEndian();
-  const std::size_t record =
-      (doubles ? 3 * sizeof(double) : 3 * sizeof(float)) + (colour ? 3 : 0) + (intensity ? 4 : 0);
+  const std::size_t record = (doubles ? 3 * sizeof(double) : 3 * sizeof(float)) + (colour ? 3 : 0) +
+                             (intensity ? 4 : 0) + (normals ? 12 : 0);
   constexpr std::size_t kBlockPoints = 1 << 16;
   std::vector<unsigned char> block(kBlockPoints * record);
   for (std::size_t begin = 0; begin < cloud.size(); begin += kBlockPoints) {
@@ -144,6 +146,11 @@ void writePointCloudPly(const std::string& path, const PointCloud& cloud) {
         p += 3;
       }
       if (intensity) p = put(p, cloud.intensities[i], swap);
+      if (normals) {
+        p = put(p, cloud.normals[i].x, swap);
+        p = put(p, cloud.normals[i].y, swap);
+        p = put(p, cloud.normals[i].z, swap);
+      }
     }
     const std::size_t bytes = static_cast<std::size_t>(p - block.data());
     if (std::fwrite(block.data(), 1, bytes, out) != bytes) throw failed("writing failed");

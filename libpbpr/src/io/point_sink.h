@@ -7,6 +7,7 @@
 #include <pbpr/point_cloud.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <string>
@@ -27,12 +28,16 @@ void reserve(std::vector<T>& v, std::uint64_t capacity) {
 struct SinkAttributes {
   bool color = false;
   bool intensity = false;
+  bool normals = false;  ///< nx ny nz (PLY), normal_x ... (PCD)
   bool grid = false;     ///< rows and columns (organized PCD)
   bool lidar = false;    ///< classification and return number (LAS)
   bool gpsTime = false;  ///< LAS
 
-  /// The bytes a point's LiDAR arrays take (cloudBytes counts the rest).
-  std::uint64_t lidarBytes() const { return (lidar ? 2 : 0) + (gpsTime ? 8 : 0); }
+  /// The bytes a point's LiDAR arrays and normals take (cloudBytes counts
+  /// the rest).
+  std::uint64_t extraBytes() const {
+    return (lidar ? 2 : 0) + (gpsTime ? 8 : 0) + (normals ? 12 : 0);
+  }
 };
 
 // The calls both sinks answer alike, on the arrays that PointCloud and
@@ -44,6 +49,11 @@ class AttributeSink {
 
   void addColor(const glm::u8vec3& c) { arrays_.colors.push_back(c); }
   void addIntensity(float v) { arrays_.intensities.push_back(v); }
+  /// A file's normal; not finite: (0, 0, 0), which pass one's average skips.
+  void addNormal(const glm::dvec3& n) {
+    const bool finite = std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z);
+    arrays_.normals.push_back(finite ? glm::vec3(n) : glm::vec3(0.0f));
+  }
   void addLidar(std::uint8_t classification, std::uint8_t returnNumber) {
     arrays_.classifications.push_back(classification);
     arrays_.returnNumbers.push_back(returnNumber);
@@ -59,6 +69,7 @@ class AttributeSink {
   void reserveAttributes(std::uint64_t capacity, const SinkAttributes& a) {
     if (a.color) reserve(arrays_.colors, capacity);
     if (a.intensity) reserve(arrays_.intensities, capacity);
+    if (a.normals) reserve(arrays_.normals, capacity);
     if (a.lidar) {
       reserve(arrays_.classifications, capacity);
       reserve(arrays_.returnNumbers, capacity);
@@ -75,7 +86,7 @@ class CloudSink : public AttributeSink<PointCloud> {
 
   /// Bytes this sink will hold for `points` (for the memory check).
   static std::uint64_t bytesFor(std::uint64_t points, const SinkAttributes& a) {
-    return cloudBytes(points, a.color, a.intensity, a.grid) + points * a.lidarBytes();
+    return cloudBytes(points, a.color, a.intensity, a.grid) + points * a.extraBytes();
   }
 
   /// `capacity` must be bounded by what the file can hold, never a bare
@@ -125,6 +136,7 @@ class CloudSink : public AttributeSink<PointCloud> {
       cloud_.positions.clear();  // keeps the capacity
       cloud_.colors.clear();
       cloud_.intensities.clear();
+      cloud_.normals.clear();
       cloud_.gridRows.clear();
       cloud_.gridCols.clear();
       cloud_.classifications.clear();
@@ -172,7 +184,7 @@ class ScanSink : public AttributeSink<RawScan> {
 
   /// The doubles, then the cloud they become.
   static std::uint64_t bytesFor(std::uint64_t points, const SinkAttributes& a) {
-    return points * (24 + a.lidarBytes()) + cloudBytes(points, a.color, a.intensity, a.grid);
+    return points * (24 + a.extraBytes()) + cloudBytes(points, a.color, a.intensity, a.grid);
   }
 
   void begin(std::uint64_t capacity, const SinkAttributes& a) {

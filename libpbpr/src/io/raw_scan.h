@@ -17,6 +17,7 @@ struct RawScan {
   std::vector<glm::dvec3> xyz;
   std::vector<glm::u8vec3> colors;            ///< empty or one per point
   std::vector<float> intensities;             ///< empty or one per point
+  std::vector<glm::vec3> normals;             ///< empty or one per point (the file's)
   std::vector<std::uint8_t> classifications;  ///< empty or one per point (LAS)
   std::vector<std::uint8_t> returnNumbers;    ///< empty or one per point (LAS)
   std::vector<double> gpsTimes;               ///< empty or one per point (LAS)

@@ -38,6 +38,7 @@ struct Attributes {
     f(c.positions);
     f(c.colors);
     f(c.intensities);
+    f(c.normals);
     f(c.classifications);
     f(c.returnNumbers);
     f(c.gpsTimes);

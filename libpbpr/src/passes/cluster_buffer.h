@@ -6,6 +6,7 @@
 //   NearestDepth   step 1: linear eye depth of the nearest point per buffer
 //                  pixel (0 / ~0u: empty)
 //   MomentSums     step 2: sum q, sum q q^T, sum colour, count per pixel
+//                  (and the sum of the file's normals, NormalMode::File)
 //   ResolvedBuffer step 3: the PCA per cluster (ResolvedTarget)
 //   LinkTarget     the topology: which neighbours join, which need splats
 //   ScreenTargets  step 4: the shaded surface and its AOVs (ScreenTarget)
@@ -35,7 +36,7 @@ struct MomentSums {
   MomentSums(int w, int h);
   /// Raster: kMomentTargets RGBA32F targets (PBPR_MOMENTS_*).
   gl::Framebuffer targets;
-  /// Compute: 13 fixed-point sums a pixel.
+  /// Compute: PBPR_MOMENTS_PER_PIXEL (16) fixed-point sums a pixel.
   gl::Buffer sums{gl::NoCreate};
   bool inStorage = false;  ///< the last accumulation filled the storage form
 };
@@ -88,6 +89,7 @@ struct AccumulationParams {
   glm::mat4 projection{1.0f};
   float gamma = 0.0f;
   glm::vec3 materialColor{0.8f};
+  bool fileNormals = false;  ///< sum the cloud's own normals too (NormalMode::File)
 };
 
 }  // namespace pbpr

@@ -45,6 +45,20 @@ void GpuPointCloud::bind() const {
   gl::bind(vao_);
 }
 
+void GpuPointCloud::setNormals(const std::vector<glm::vec3>& normals) {
+  if (normals.size() != static_cast<std::size_t>(count_)) {
+    throw Error("point normals: " + std::to_string(normals.size()) + " for " +
+                std::to_string(count_) + " points");
+  }
+  normals_ = gl::Buffer();
+  gl::bind(vao_);
+  normals_.setData(GL_ARRAY_BUFFER, normals.data(), normals.size() * sizeof(glm::vec3));
+  gl::vertexAttribute(location(PointAttribute::Normal), 3, GL_FLOAT, false, sizeof(glm::vec3), 0);
+  gl::unbindVertexArray();
+  PBPR_GL_CHECK("uploading point normals");
+  hasNormals_ = true;
+}
+
 void GpuPointCloud::setFrames(const std::vector<glm::vec3>& normals,
                               const std::vector<glm::vec3>& e1, const std::vector<float>& density) {
   const auto n = static_cast<std::size_t>(count_);

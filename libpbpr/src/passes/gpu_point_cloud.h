@@ -23,6 +23,13 @@ class GpuPointCloud {
   const gl::Buffer& positions() const { return positions_; }
   const gl::Buffer& colors() const { return colors_; }
 
+  /// The file's normals (PointCloud::normals) as PointAttribute::Normal and
+  /// a storage buffer of 3 floats a point, uploaded when a frame first asks
+  /// for them (NormalMode::File). Throws Error when the count differs.
+  void setNormals(const std::vector<glm::vec3>& normals);
+  bool hasNormals() const { return hasNormals_; }
+  const gl::Buffer& normals() const { return normals_; }
+
   /// Per-point frames for anchored strokes (computePointFrames): normal,
   /// e1 and density as the vertex array's PointAttribute Normal, E1, Density.
   void setFrames(const std::vector<glm::vec3>& normals, const std::vector<glm::vec3>& e1,
@@ -30,16 +37,20 @@ class GpuPointCloud {
   bool hasFrames() const { return hasFrames_; }
 
   /// Bytes of GPU memory the copy holds.
-  std::size_t gpuBytes() const { return positions_.size() + colors_.size() + frames_.size(); }
+  std::size_t gpuBytes() const {
+    return positions_.size() + colors_.size() + frames_.size() + normals_.size();
+  }
 
  private:
   gl::VertexArray vao_;
   gl::Buffer positions_;
   gl::Buffer colors_{gl::NoCreate};
   gl::Buffer frames_{gl::NoCreate};
+  gl::Buffer normals_{gl::NoCreate};
   GLsizei count_ = 0;
   bool hasColor_ = false;
   bool hasFrames_ = false;
+  bool hasNormals_ = false;
 };
 
 }  // namespace pbpr

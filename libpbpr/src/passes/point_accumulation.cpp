@@ -52,6 +52,7 @@ void RasterPointAccumulation::moments(const PointInput& in, const NearestDepth& 
   moments_.set("uProjection", params.projection);
   moments_.set("uHasColor", in.cloud.hasColor() ? 1 : 0);
   moments_.set("uMaterial", params.materialColor);
+  moments_.set("uFileNormals", params.fileNormals ? 1 : 0);
   moments_.set("uGamma", params.gamma);
   moments_.set("uBufferSize", glm::vec2(moments.targets.width(), moments.targets.height()));
   moments_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
@@ -69,7 +70,7 @@ namespace {
 gl::ShaderSource computeStage(const char* file) {
   return {GL_COMPUTE_SHADER, file, {}, 430, {"common.glsl", "color.glsl", "point_compute.glsl"}};
 }
-constexpr std::size_t kMomentsPerPixel = 13;
+constexpr std::size_t kMomentsPerPixel = PBPR_MOMENTS_PER_PIXEL;
 constexpr std::uint32_t kGroup = 256;  // local_size_x of point_compute.glsl
 constexpr std::size_t kPositionBytes = 12;
 
@@ -171,6 +172,12 @@ void ComputePointAccumulation::bindWindow(const GpuPointCloud& cloud, const Wind
     // Unread; GL wants something bound.
     gl::bindStorageRange(slot(StorageSlot::Colors), cloud.positions(), 0, 16);
   }
+  if (cloud.hasNormals()) {
+    gl::bindStorageRange(slot(StorageSlot::Normals), cloud.normals(), w.base * kPositionBytes,
+                         w.count * kPositionBytes);
+  } else {
+    gl::bindStorageRange(slot(StorageSlot::Normals), cloud.positions(), 0, 16);  // unread
+  }
   gl::bindStorage(slot(StorageSlot::Ranges), tables_[index]);
 }
 
@@ -239,6 +246,7 @@ void ComputePointAccumulation::moments(const PointInput& in, const NearestDepth&
   moments_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
   moments_.set("uHasColor", in.cloud.hasColor() ? 1 : 0);
   moments_.set("uMaterial", params.materialColor);
+  moments_.set("uFileNormals", params.fileNormals && in.cloud.hasNormals() ? 1 : 0);
   runOverWindows(moments_, in.cloud);
   moments.inStorage = true;
   PBPR_GL_CHECK("the compute moments pass");

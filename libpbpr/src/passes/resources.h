@@ -28,6 +28,7 @@ enum class StorageSlot : GLuint {
   Moments = PBPR_STORAGE_MOMENTS,
   Ranges = PBPR_STORAGE_RANGES,
   Covered = PBPR_STORAGE_COVERED,
+  Normals = PBPR_STORAGE_NORMALS,
 };
 
 enum class ResolvedTarget : std::size_t {

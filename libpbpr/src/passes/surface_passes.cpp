@@ -75,7 +75,9 @@ void PcaResolvePass::execute(const NearestDepth& depth, const MomentSums& moment
   } else {
     program.set("uRadius", (params.neighbourhood - 1) / 2);
   }
-  program.set("uNormalMode", params.normals == NormalMode::Average ? 1 : 0);
+  program.set("uNormalMode", params.normals == NormalMode::Average ? 1
+                             : params.normals == NormalMode::File  ? 2
+                                                                   : 0);
   gl::bind(empty_);
   gl::drawArrays(GL_TRIANGLES, 0, 3);
   gl::unbindVertexArray();

@@ -6,7 +6,9 @@
 #ifndef PBPR_SHADER_BINDINGS_H
 #define PBPR_SHADER_BINDINGS_H
 
-// Vertex attributes of a point cloud on the GPU (GpuPointCloud).
+// Vertex attributes of a point cloud on the GPU (GpuPointCloud). The
+// cloud's own Normal is the file's (NormalMode::File); the anchors' is
+// their frame's.
 #define PBPR_ATTRIBUTE_POSITION 0  // vec3, cloud-local coordinates
 #define PBPR_ATTRIBUTE_COLOR 1     // normalised RGB8
 #define PBPR_ATTRIBUTE_NORMAL 2    // the point's frame (anchors): unit normal
@@ -22,6 +24,11 @@
 #define PBPR_STORAGE_MOMENTS 5    // 13 fixed-point sums per buffer pixel
 #define PBPR_STORAGE_RANGES 6     // the selected ranges of a window
 #define PBPR_STORAGE_COVERED 7    // buffer pixels reached (the blank-frame guard)
+#define PBPR_STORAGE_NORMALS 8    // the file's normals (3 floats a point; NormalMode::File)
+
+// The compute path's fixed-point sums a buffer pixel: count, q (3), q q^T
+// (6), colour (3), the file's normal (3).
+#define PBPR_MOMENTS_PER_PIXEL 16
 
 // The resolved cluster buffer's colour attachments (resolve.frag writes).
 #define PBPR_RESOLVED_POSITION 0  // eye xyz, own cluster count
@@ -34,7 +41,7 @@
 #define PBPR_MOMENTS_0 0  // sum q (xyz), count
 #define PBPR_MOMENTS_1 1  // sum qx qx, qy qy, qz qz, qx qy
 #define PBPR_MOMENTS_2 2  // sum qx qz, qy qz, colour r, g
-#define PBPR_MOMENTS_3 3  // sum colour b
+#define PBPR_MOMENTS_3 3  // sum colour b, sum of the file's normals (xyz, eye space)
 
 // The screen targets of the surface pass (surface.frag writes): the AOVs.
 #define PBPR_SCREEN_COLOR 0   // shaded RGBA8

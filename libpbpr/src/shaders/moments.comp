@@ -7,6 +7,7 @@ uniform vec2 uFootprintPerDepth;
 uniform vec2 uProjScale;
 uniform int uHasColor;
 uniform vec3 uMaterial;  // linear
+uniform int uFileNormals;  // 1: sum the file's normals too (NormalMode::File)
 
 vec3 colourOf(uint i) {
   if (uHasColor == 0) return uMaterial;
@@ -52,5 +53,15 @@ void main() {
     atomicAdd(moments[base + 10], int(round(c.r * colourScale)));
     atomicAdd(moments[base + 11], int(round(c.g * colourScale)));
     atomicAdd(moments[base + 12], int(round(c.b * colourScale)));
+  }
+  if (uFileNormals != 0) {
+    // Eye space, turned toward the eye (as moments.vert does); unit
+    // components, so the moments' scale cannot overflow.
+    vec3 n = mat3(uView) * vec3(normals[3u * i], normals[3u * i + 1u], normals[3u * i + 2u]);
+    if (dot(n, eye) > 0.0) n = -n;
+    n = clamp(n, vec3(-1.0), vec3(1.0));
+    atomicAdd(moments[base + 13], int(round(n.x * scale)));
+    atomicAdd(moments[base + 14], int(round(n.y * scale)));
+    atomicAdd(moments[base + 15], int(round(n.z * scale)));
   }
 }

@@ -3,6 +3,7 @@
 // squares of absolute positions would cancel catastrophically.
 in vec3 vEye;
 in vec3 vColor;
+in vec3 vNormal;
 uniform sampler2D uVisible;  // R32F linear depth
 uniform float uGamma;
 uniform vec2 uBufferSize;
@@ -10,7 +11,7 @@ uniform vec2 uProjScale;
 layout(location = PBPR_MOMENTS_0) out vec4 outM0;  // sum q.xyz, count
 layout(location = PBPR_MOMENTS_1) out vec4 outM1;  // sum qx qx, qy qy, qz qz, qx qy
 layout(location = PBPR_MOMENTS_2) out vec4 outM2;  // sum qx qz, qy qz, colour r, colour g
-layout(location = PBPR_MOMENTS_3) out vec4 outM3;  // sum colour b, 0, 0, 0
+layout(location = PBPR_MOMENTS_3) out vec4 outM3;  // sum colour b, sum normal (the file's)
 void main() {
   float visible = texelFetch(uVisible, ivec2(gl_FragCoord.xy), 0).r;
   float depth = -vEye.z;
@@ -20,5 +21,5 @@ void main() {
   outM0 = vec4(q, 1.0);
   outM1 = vec4(q.x * q.x, q.y * q.y, q.z * q.z, q.x * q.y);
   outM2 = vec4(q.x * q.z, q.y * q.z, vColor.r, vColor.g);
-  outM3 = vec4(vColor.b, 0.0, 0.0, 0.0);
+  outM3 = vec4(vColor.b, vNormal);
 }

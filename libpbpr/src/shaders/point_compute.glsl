@@ -9,7 +9,8 @@ layout(std430, binding = PBPR_STORAGE_COLORS) readonly buffer Colours { uint col
 layout(std430, binding = PBPR_STORAGE_DEPTHS) buffer Depths { uint depths[]; };             // float bits of eye depth; ~0u empty
 layout(std430, binding = PBPR_STORAGE_COUNTS) buffer Counts { uint counts[]; };             // every point per pixel (a bound)
 layout(std430, binding = PBPR_STORAGE_MAX_COUNT) buffer MaxCount { uint maxCount; };
-layout(std430, binding = PBPR_STORAGE_MOMENTS) buffer Moments { int moments[]; };            // 13 per pixel
+layout(std430, binding = PBPR_STORAGE_MOMENTS) buffer Moments { int moments[]; };            // PBPR_MOMENTS_PER_PIXEL a pixel
+layout(std430, binding = PBPR_STORAGE_NORMALS) readonly buffer Normals { float normals[]; };  // the file's, 3 floats a point
 // The selected points of the bound span: uRangeCount (start, running
 // total) pairs, then for each work group the range of its first invocation
 // (and one entry past the last group).
@@ -24,7 +25,7 @@ uniform uint uThreadCount;  // selected points in the bound span
 uniform uint uRangeCount;
 
 const uint kEmpty = 0xffffffffu;
-const int kMomentsPerPixel = 13;
+const int kMomentsPerPixel = PBPR_MOMENTS_PER_PIXEL;
 
 // The point (index into the bound span) this invocation handles; false
 // past the end. The range is found by binary search over the running

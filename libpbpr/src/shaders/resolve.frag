@@ -26,7 +26,8 @@ uniform int uRadius;      // (k - 1) / 2 of a fixed k; 0 with a target below
 uniform float uTargetPoints;  // grow the neighbourhood per pixel to this many points
 uniform int uMaxRadius;       // the largest ring the growth may reach
 #endif
-uniform int uNormalMode;  // 0 PCA, 1 average (differences of neighbouring positions)
+uniform int uNormalMode;  // 0 PCA, 1 average (differences of neighbouring positions), 2 the
+                          // file's normals, averaged (moments.vert)
 
 const float kMinSupport = 3.0;  // points a cluster needs to be a surface
 
@@ -48,10 +49,10 @@ float visibleAt(ivec2 p) {
 
 // The moments of pixel p (visible depth `visible`) in the raster path's
 // layout: m0 (sum q, count), m1 (qx qx, qy qy, qz qz, qx qy),
-// m2 (qx qz, qy qz, colour r, g), m3 (colour b).
+// m2 (qx qz, qy qz, colour r, g), m3 (colour b, the file's normals' sum).
 void momentsAt(ivec2 p, float visible, out vec4 m0, out vec4 m1, out vec4 m2, out vec4 m3) {
 #if defined(STORAGE_MOMENTS)
-  int base = (p.y * int(uBufferSize.x) + p.x) * 13;
+  int base = (p.y * int(uBufferSize.x) + p.x) * PBPR_MOMENTS_PER_PIXEL;
   float n = float(moments[base]);
   float bound = momentBound(visible, uGamma, uFootprintPerDepth, uBufferSize);
   float s1 = bound / exp2(float(fixedPointBits(2u * maxCount)));
@@ -61,7 +62,8 @@ void momentsAt(ivec2 p, float visible, out vec4 m0, out vec4 m1, out vec4 m2, ou
   m0 = vec4(vec3(moments[base + 1], moments[base + 2], moments[base + 3]) * s1, n);
   m1 = vec4(vec4(moments[base + 4], moments[base + 5], moments[base + 6], moments[base + 7]) * s2);
   m2 = vec4(float(moments[base + 8]) * s2, float(moments[base + 9]) * s2, colour.r, colour.g);
-  m3 = vec4(colour.b, 0.0, 0.0, 0.0);
+  vec3 normalSum = vec3(moments[base + 13], moments[base + 14], moments[base + 15]) * (s1 / bound);
+  m3 = vec4(colour.b, normalSum);
 #else
   m0 = texelFetch(uM0, p, 0);
   m1 = texelFetch(uM1, p, 0);
@@ -72,7 +74,7 @@ void momentsAt(ivec2 p, float visible, out vec4 m0, out vec4 m1, out vec4 m2, ou
 
 float countAt(ivec2 p) {
 #if defined(STORAGE_MOMENTS)
-  return float(moments[(p.y * int(uBufferSize.x) + p.x) * 13]);
+  return float(moments[(p.y * int(uBufferSize.x) + p.x) * PBPR_MOMENTS_PER_PIXEL]);
 #else
   return texelFetch(uM0, p, 0).w;
 #endif
@@ -151,11 +153,13 @@ bool centroidAt(ivec2 p, float referenceDepth, out vec3 result) {
 
 // Sums the moments of the (2 radius + 1)^2 neighbourhood within gamma of
 // `depth`, shifted to the reference point `refc` (a fixed k).
-float gather(ivec2 c, float depth, vec3 refc, int radius, out vec3 s1, out mat3 s2, out vec3 colour) {
+float gather(ivec2 c, float depth, vec3 refc, int radius, out vec3 s1, out mat3 s2, out vec3 colour,
+             out vec3 normal) {
   float n = 0.0;
   s1 = vec3(0.0);
   s2 = mat3(0.0);
   colour = vec3(0.0);
+  normal = vec3(0.0);
   for (int dy = -radius; dy <= radius; ++dy) {
     for (int dx = -radius; dx <= radius; ++dx) {
       ivec2 p = c + ivec2(dx, dy);
@@ -171,6 +175,7 @@ float gather(ivec2 c, float depth, vec3 refc, int radius, out vec3 s1, out mat3 
       s2 += S2 + outerProduct(S1, delta) + outerProduct(delta, S1) + m0.w * outerProduct(delta, delta);
       n += m0.w;
       colour += vec3(m2.z, m2.w, m3.x);
+      normal += m3.yzw;
     }
   }
   return n;
@@ -185,7 +190,7 @@ float gather(ivec2 c, float depth, vec3 refc, int radius, out vec3 s1, out mat3 
 // within gamma in depth: a ring far from c on a slanted surface keeps all
 // of that surface, not a strip at c's depth, and no other surface.
 float addRing(ivec2 c, int r, float w, float depth, vec3 refc, vec4 plane, vec3 onPlane,
-              inout float n, inout vec3 s1, inout mat3 s2, inout vec3 colour) {
+              inout float n, inout vec3 s1, inout mat3 s2, inout vec3 colour, inout vec3 normal) {
   float ringPoints = 0.0;
   for (int dy = -r; dy <= r; ++dy) {
     for (int dx = -r; dx <= r; ++dx) {
@@ -206,6 +211,7 @@ float addRing(ivec2 c, int r, float w, float depth, vec3 refc, vec4 plane, vec3 
       s2 += w * (S2 + outerProduct(S1, delta) + outerProduct(delta, S1) + m0.w * outerProduct(delta, delta));
       n += w * m0.w;
       colour += w * vec3(m2.z, m2.w, m3.x);
+      normal += w * m3.yzw;
       ringPoints += m0.w;
     }
   }
@@ -219,10 +225,11 @@ float addRing(ivec2 c, int r, float w, float depth, vec3 refc, vec4 plane, vec3 
 // points are dense (a scanner's lines) one ring suffices and detail stays
 // sharp; where they are sparse (random samples) the fit reaches further.
 // Depth within gamma keeps it on one surface either way.
-float gatherAdaptive(ivec2 c, float depth, vec3 refc, out vec3 s1, out mat3 s2, out vec3 colour) {
+float gatherAdaptive(ivec2 c, float depth, vec3 refc, out vec3 s1, out mat3 s2, out vec3 colour,
+                     out vec3 normal) {
   // At least the 3 x 3 block: one pixel's points can lie on one scan line,
   // which fixes no plane.
-  float n = gather(c, depth, refc, 1, s1, s2, colour);
+  float n = gather(c, depth, refc, 1, s1, s2, colour, normal);
   if (n >= uTargetPoints || n < 3.0) return n;
   // The block's plane decides which pixels further out belong to it.
   vec3 mean = s1 / n;
@@ -243,13 +250,15 @@ float gatherAdaptive(ivec2 c, float depth, vec3 refc, out vec3 s1, out mat3 s2, 
     vec3 r1 = vec3(0.0);
     mat3 r2 = mat3(0.0);
     vec3 rc = vec3(0.0);
-    float ring = addRing(c, r, 1.0, depth, refc, plane, onPlane, n1, r1, r2, rc);
+    vec3 rn = vec3(0.0);
+    float ring = addRing(c, r, 1.0, depth, refc, plane, onPlane, n1, r1, r2, rc, rn);
     if (ring <= 0.0) continue;
     float w = clamp((uTargetPoints - n) / ring, 0.0, 1.0);
     n += w * n1;
     s1 += w * r1;
     s2 += w * r2;
     colour += w * rc;
+    normal += w * rn;
   }
   return n;
 }
@@ -259,11 +268,11 @@ float gatherAdaptive(ivec2 c, float depth, vec3 refc, out vec3 s1, out mat3 s2, 
 // The neighbourhood of a pixel: the adaptive one, or a fixed k of at least
 // 2 minRadius + 1.
 float gatherAround(ivec2 c, float depth, vec3 refc, int minRadius, out vec3 s1, out mat3 s2,
-                   out vec3 colour) {
+                   out vec3 colour, out vec3 normal) {
 #if defined(ADAPTIVE)
-  return gatherAdaptive(c, depth, refc, s1, s2, colour);
+  return gatherAdaptive(c, depth, refc, s1, s2, colour, normal);
 #else
-  return gather(c, depth, refc, max(uRadius, minRadius), s1, s2, colour);
+  return gather(c, depth, refc, max(uRadius, minRadius), s1, s2, colour, normal);
 #endif
 }
 
@@ -301,7 +310,8 @@ void main() {
   vec3 s1;
   mat3 s2;
   vec3 colour;
-  float n = own ? gatherAround(c, dc, refc, 0, s1, s2, colour) : 0.0;
+  vec3 fileNormal;  // the sum of the file's normals (uNormalMode 2), else 0
+  float n = own ? gatherAround(c, dc, refc, 0, s1, s2, colour, fileNormal) : 0.0;
   // Fewer than 3 points around the visible one: a stray point (a scanner
   // outlier in front of the surface, or noise in empty space), not a
   // surface. Treat the pixel as a hole, which the neighbourhood may fill.
@@ -313,7 +323,7 @@ void main() {
       return;
     }
     refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uProjScale);
-    n = gatherAround(c, dc, refc, 1, s1, s2, colour);
+    n = gatherAround(c, dc, refc, 1, s1, s2, colour, fileNormal);
     if (n < kMinSupport) {
       writeEmpty();
       return;
@@ -356,6 +366,13 @@ void main() {
     } else {
       normal = toEye;
     }
+  }
+  if (uNormalMode == 2 && dot(fileNormal, fileNormal) > 0.0) {
+    // The file's normals averaged over the neighbourhood the PCA fitted;
+    // e1 stays the PCA's, made perpendicular to them.
+    normal = normalize(fileNormal);
+    vec3 t = e1 - dot(e1, normal) * normal;
+    e1 = dot(t, t) > 1e-12 ? normalize(t) : anyPerpendicular(normal);
   }
   if (dot(normal, toEye) < 0.0) normal = -normal;
   // e1 has no sign: a canonical one (toward +x, then +y on the eye's
