@@ -262,6 +262,17 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
   option("--surface", render.surface, "hybrid (mesh + edge splats), mesh, or splats (every point)");
   option("--light", render.light,
          "key (a light fixed in the world: shading holds still as the camera moves) or headlight");
+  option("--color", render.color,
+         "What colours the points: auto (rgb, else intensity, else the material), rgb, "
+         "intensity, elevation, classification (ASPRS), scan, normal or material");
+  option("--colormap", render.colormap,
+         "Colour map of intensity and elevation: turbo, viridis, inferno, magma, plasma, "
+         "cividis, grey... (OpenCV's)");
+  option("--color-range", render.colorRange,
+         "The map's range as percentiles LOW,HIGH of the cloud's values (robust to outliers)");
+  option("--color-values", render.colorValues,
+         "The map's range as absolute values MIN,MAX instead (0,0: the percentiles)");
+  option("--elevation-axis", render.elevationAxis, "The up axis of --color elevation: x, y or z");
   option("--point-path", render.pointPath,
          "Point passes: auto, raster (GL 3.3) or compute (GL 4.3)");
   option("--point-budget", e.pointBudget,

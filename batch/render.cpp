@@ -8,6 +8,8 @@
 #include <pbpr/image_io.h>
 #include <pbpr/renderer.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <utility>
@@ -31,6 +33,23 @@ void checkAovExtension(Aov aov, const std::string& path) {
     throw UsageError(path + ": --aov " + std::string(toString(aov)) +
                      " writes a 16-bit PNG: use .png");
   }
+}
+
+// "A,B": two finite numbers, else a usage error naming the option.
+glm::vec2 parsePair(const std::string& text, const char* option, const char* form) {
+  const std::size_t comma = text.find(',');
+  float v[2] = {0.0f, 0.0f};
+  bool ok = comma != std::string::npos && text.find(',', comma + 1) == std::string::npos;
+  for (int i = 0; ok && i < 2; ++i) {
+    const std::string part = i == 0 ? text.substr(0, comma) : text.substr(comma + 1);
+    char* end = nullptr;
+    v[i] = std::strtof(part.c_str(), &end);
+    ok = !part.empty() && end == part.c_str() + part.size() && std::isfinite(v[i]);
+  }
+  if (!ok) {
+    throw UsageError(std::string(option) + " expects two numbers " + form + ", got '" + text + "'");
+  }
+  return {v[0], v[1]};
 }
 
 // The camera: framing the cloud's dense part (Renderer::framingSphere),
@@ -84,6 +103,13 @@ Style resolveStyle(const RenderArgs& args) {
   if (given("--surface")) e.surface = parseSurfaceMode(args.surface);
   if (given("--point-path")) e.pointPath = parsePointPath(args.pointPath);
   if (given("--light")) e.light = parseLightMode(args.light);
+  if (given("--color")) e.color.mode = parseColorMode(args.color);
+  if (given("--colormap")) e.color.colormap = parseColormap(args.colormap);
+  if (given("--color-range"))
+    e.color.percentiles = parsePair(args.colorRange, "--color-range", "LOW,HIGH (percent)");
+  if (given("--color-values"))
+    e.color.values = parsePair(args.colorValues, "--color-values", "MIN,MAX");
+  if (given("--elevation-axis")) e.color.elevationAxis = parseElevationAxis(args.elevationAxis);
   if (given("--point-budget")) e.pointBudget = args.eibpr.pointBudget;
   if (given("--width") || !style.hasSize) e.width = args.width;
   if (given("--height") || !style.hasSize) e.height = args.height;
@@ -128,6 +154,7 @@ int runRender(RenderArgs args) {
     settings.width = args.width;
     settings.height = args.height;
     settings.pointSizePixels = args.pointSize;
+    settings.color = args.eibpr.color;
     image = renderer.renderPoints(camera, settings);
   } else {
     const bool painterly = args.effect == "painterly";

@@ -35,6 +35,11 @@ struct RenderArgs {
   std::string surface = "hybrid";
   std::string pointPath = "auto";
   std::string light = "key";
+  std::string color = "auto";
+  std::string colormap = "turbo";
+  std::string colorRange = "2,98";
+  std::string colorValues = "0,0";
+  std::string elevationAxis = "z";
   bool stats = false;
 };
 

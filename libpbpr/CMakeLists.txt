@@ -65,6 +65,7 @@ add_library(pbpr SHARED
   src/point_cloud.cpp
   src/renderer.cpp
   src/prepared_cloud.cpp
+  src/attribute_colors.cpp
   src/context/context.cpp
   src/context/context_osmesa.cpp
   src/context/context_egl.cpp

@@ -1,14 +1,21 @@
 // Per-point attributes without a GL context: the file's normals kept through
 // keep(), append(), validate(), the level of detail's reordering, a .conf's
-// rotation and the PLY writer.
+// rotation and the PLY writer; colour by attribute (pbpr/coloring.h): which
+// mode auto picks, the missing-attribute errors, colour maps and robust
+// ranges, the class and scan colours, the style keys and their errors.
 #include <gtest/gtest.h>
+#include <pbpr/coloring.h>
 #include <pbpr/error.h>
 #include <pbpr/io.h>
 #include <pbpr/renderer.h>
+#include <pbpr/style.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <glm/gtc/constants.hpp>
 #include <map>
+#include <opencv2/imgproc.hpp>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -90,4 +97,209 @@ TEST(PointCloudNormals, WrittenToPlyReadBackAndTurnedByAConf) {
   EXPECT_NEAR(turned.normals[0].y, -1.0f, 1e-6f);
   const glm::vec3 n1 = turned.normals[1], want = glm::normalize(glm::vec3(1.0f, -1.0f, 0.0f));
   EXPECT_NEAR(glm::length(n1 - want), 0.0f, 1e-6f) << n1.x << " " << n1.y;
+}
+
+// --- colour by attribute ---------------------------------------------------------
+
+namespace {
+
+PointCloud line(std::size_t n, const std::string& name) {
+  PointCloud c;
+  c.name = name;
+  for (std::size_t i = 0; i < n; ++i) c.positions.emplace_back(static_cast<float>(i), 0.0f, 0.0f);
+  c.scans.push_back({name, n, 0, 0, 0.0});
+  return c;
+}
+
+// OpenCV's own colour at level `level` of a map.
+glm::u8vec3 cvColor(int map, int level) {
+  cv::Mat one(1, 1, CV_8UC1, cv::Scalar(level)), bgr;
+  cv::applyColorMap(one, bgr, map);
+  const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
+  return {c[2], c[1], c[0]};
+}
+
+ColorSettings mode(ColorMode m) {
+  ColorSettings s;
+  s.mode = m;
+  return s;
+}
+
+std::string errorOf(const PointCloud& c, ColorMode m) {
+  try {
+    attributeColors(c, mode(m));
+  } catch (const UsageError& e) {
+    return std::string("usage error: ") + e.what();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST(ColorByAttribute, AutoPicksRgbThenIntensityThenTheMaterial) {
+  PointCloud c = line(10, "c");
+  EXPECT_EQ(resolveColorMode(c, ColorMode::Auto), ColorMode::Material);
+  EXPECT_TRUE(attributeColors(c, ColorSettings{}).empty()) << "the material colour";
+  c.intensities.assign(10, 1.0f);
+  EXPECT_EQ(resolveColorMode(c, ColorMode::Auto), ColorMode::Intensity);
+  c.colors.assign(10, glm::u8vec3(1, 2, 3));
+  EXPECT_EQ(resolveColorMode(c, ColorMode::Auto), ColorMode::Rgb);
+  EXPECT_EQ(attributeColors(c, ColorSettings{}), c.colors);
+}
+
+TEST(ColorByAttribute, AMissingAttributeIsADataErrorNamingTheCloudAndWhatItHas) {
+  PointCloud c = line(10, "x.ply");
+  c.colors.assign(10, glm::u8vec3(9));
+  const std::string e = errorOf(c, ColorMode::Intensity);
+  EXPECT_EQ(e.rfind("x.ply has no intensity (it has: rgb, scan", 0), 0u) << e;
+  EXPECT_NE(errorOf(c, ColorMode::Classification).find("x.ply has no classification"),
+            std::string::npos);
+  c.colors.clear();
+  EXPECT_NE(errorOf(c, ColorMode::Rgb).find("x.ply has no rgb"), std::string::npos);
+  // Any cloud has these.
+  for (ColorMode m :
+       {ColorMode::Elevation, ColorMode::Scan, ColorMode::Normal, ColorMode::Material})
+    EXPECT_EQ(errorOf(c, m), "(no error)") << toString(m);
+}
+
+TEST(ColorByAttribute, KnownIntensitiesGiveTheColourMapsKnownColours) {
+  PointCloud c = line(256, "ramp");
+  for (int i = 0; i < 256; ++i) c.intensities.push_back(static_cast<float>(i) * 10.0f);
+  ColorSettings s = mode(ColorMode::Intensity);
+  s.percentiles = {0.0f, 100.0f};
+  for (auto [map, cvMap] : {std::pair{Colormap::Turbo, int(cv::COLORMAP_TURBO)},
+                            std::pair{Colormap::Viridis, int(cv::COLORMAP_VIRIDIS)},
+                            std::pair{Colormap::Inferno, int(cv::COLORMAP_INFERNO)}}) {
+    s.colormap = map;
+    const std::vector<glm::u8vec3> colors = attributeColors(c, s);
+    ASSERT_EQ(colors.size(), 256u);
+    for (int level : {0, 64, 128, 255})
+      EXPECT_EQ(colors[static_cast<std::size_t>(level)], cvColor(cvMap, level))
+          << toString(map) << " level " << level;
+  }
+  s.colormap = parseColormap("gray");
+  EXPECT_EQ(attributeColors(c, s)[100], glm::u8vec3(100));
+  // An absolute range: 0..1270 spans the map, 2550 is beyond it (clamped).
+  s.values = {0.0f, 1270.0f};
+  EXPECT_EQ(attributeColors(c, s)[127], glm::u8vec3(255));
+  EXPECT_EQ(attributeColors(c, s)[64], glm::u8vec3(129));  // 640 / 1270 x 255 = 128.5
+}
+
+TEST(ColorByAttribute, PercentilesClipOutliers) {
+  // 1000 intensities in 0..999 and one of 10^6 (a specular return).
+  PointCloud c = line(1001, "scan");
+  for (int i = 0; i < 1000; ++i) c.intensities.push_back(static_cast<float>(i));
+  c.intensities.push_back(1e6f);
+  ColorSettings s = mode(ColorMode::Intensity);
+  s.colormap = Colormap::Grey;
+  const std::vector<glm::u8vec3> robust = attributeColors(c, s);  // [2, 98]
+  EXPECT_EQ(robust[0].r, 0);
+  EXPECT_EQ(robust[999].r, 255);
+  EXPECT_NEAR(robust[500].r, 128, 2) << "the middle value in the middle of the map";
+  EXPECT_EQ(robust[1000].r, 255) << "the outlier clamped";
+  s.percentiles = {0.0f, 100.0f};
+  const std::vector<glm::u8vec3> washed = attributeColors(c, s);
+  EXPECT_EQ(washed[999].r, 0) << "without the percentiles one outlier darkens the rest";
+}
+
+TEST(ColorByAttribute, ElevationFollowsTheWorldAxisOfAGeoReferencedCloud) {
+  PointCloud c = line(3, "utm");
+  c.origin = glm::dvec3(600000.0, 4800000.0, 400.0);
+  c.positions = {{0, 0, -10}, {0, 5, 0}, {0, 10, 10}};  // world z 390, 400, 410
+  ColorSettings s = mode(ColorMode::Elevation);
+  s.colormap = Colormap::Grey;
+  s.percentiles = {0.0f, 100.0f};
+  EXPECT_EQ(attributeColors(c, s)[1], glm::u8vec3(128));
+  s.values = {400.0f, 420.0f};  // world units
+  EXPECT_EQ(attributeColors(c, s)[0], glm::u8vec3(0));
+  EXPECT_EQ(attributeColors(c, s)[2], glm::u8vec3(128));
+  s.values = {0.0f, 0.0f};
+  s.elevationAxis = ElevationAxis::Y;
+  EXPECT_EQ(attributeColors(c, s)[2], glm::u8vec3(255));
+  EXPECT_EQ(attributeColors(c, s)[0], glm::u8vec3(0));
+}
+
+TEST(ColorByAttribute, AsprsClassesAndScansGetTheirColours) {
+  PointCloud c = line(4, "las");
+  c.classifications = {2, 6, 9, 200};
+  const std::vector<glm::u8vec3> k = attributeColors(c, mode(ColorMode::Classification));
+  EXPECT_EQ(k[0], classificationColor(2));
+  EXPECT_GT(k[0].r, k[0].g);  // ground: brown
+  EXPECT_GT(k[0].g, k[0].b);
+  EXPECT_GT(k[1].r, 2 * k[1].g);  // building: red
+  EXPECT_GT(k[2].b, 2 * k[2].r);  // water: blue
+  EXPECT_EQ(k[3], glm::u8vec3(128)) << "an unknown class is grey";
+  EXPECT_GT(classificationColor(5).g, classificationColor(5).r) << "high vegetation: green";
+
+  // Scan ids: each its own colour, the first dozen far apart.
+  for (std::size_t a = 0; a < 12; ++a) {
+    for (std::size_t b = a + 1; b < 12; ++b) {
+      const glm::ivec3 d = glm::ivec3(scanColor(a)) - glm::ivec3(scanColor(b));
+      EXPECT_GT(std::abs(d.x) + std::abs(d.y) + std::abs(d.z), 24) << a << " " << b;
+    }
+  }
+  PointCloud two = line(2, "a");
+  two.append(line(2, "b"));
+  const std::vector<glm::u8vec3> s = attributeColors(two, mode(ColorMode::Scan));
+  EXPECT_EQ(s[0], scanColor(0));
+  EXPECT_EQ(s[3], scanColor(1));
+}
+
+TEST(ColorByAttribute, StyleKeysRoundTripAndBadValuesAreErrors) {
+  Style style;
+  applyOverrides(style,
+                 {"eibpr.color=intensity", "eibpr.colormap=viridis", "eibpr.color_range=5,95",
+                  "eibpr.color_values=[10, 20]", "eibpr.elevation_axis=y"});
+  const ColorSettings& c = style.eibpr.color;
+  EXPECT_EQ(c.mode, ColorMode::Intensity);
+  EXPECT_EQ(c.colormap, Colormap::Viridis);
+  EXPECT_EQ(c.percentiles, glm::vec2(5.0f, 95.0f));
+  EXPECT_EQ(c.values, glm::vec2(10.0f, 20.0f));
+  EXPECT_EQ(c.elevationAxis, ElevationAxis::Y);
+  const Style back = styleFromJson(toJson(style), "round trip");
+  EXPECT_EQ(back.eibpr.color.mode, ColorMode::Intensity);
+  EXPECT_EQ(back.eibpr.color.percentiles, c.percentiles);
+  EXPECT_EQ(back.eibpr.color.values, c.values);
+  EXPECT_EQ(toJson(back), toJson(style));
+
+  for (const char* bad :
+       {"eibpr.colormap=nope", "eibpr.color=height", "eibpr.color_range=50,10",
+        "eibpr.color_range=0,101", "eibpr.color_values=5,1", "eibpr.color_range=[1]"}) {
+    Style s;
+    EXPECT_THROW(applyOverrides(s, {bad}), UsageError) << bad;
+  }
+  try {
+    parseColormap("nope");
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("turbo, viridis, inferno"), std::string::npos) << e.what();
+  }
+}
+
+// The cost of the percentiles and the mapping on 20 M points (printed; the
+// bound only catches a cost gone wrong by an order of magnitude).
+TEST(ColorByAttribute, TwentyMillionPointsAreColouredQuickly) {
+  PointCloud c;
+  c.name = "20M";
+  const std::size_t n = 20000000;
+  c.positions.assign(n, glm::vec3(0.0f));
+  c.intensities.resize(n);
+  std::uint32_t x = 1;
+  for (float& v : c.intensities) {
+    x = x * 1664525u + 1013904223u;
+    v = static_cast<float>(x >> 16);
+  }
+  ColorSettings s = mode(ColorMode::Intensity);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<glm::u8vec3> colors = attributeColors(c, s);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::printf(
+      "[ figures  ] intensity colours of 20 M points (percentiles of a 1 M sample, "
+      "turbo): %.0f ms\n",
+      ms);
+  ASSERT_EQ(colors.size(), n);
+  EXPECT_LT(ms, 5000.0);
 }

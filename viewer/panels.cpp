@@ -9,6 +9,7 @@
 #include <pbpr/brush.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <exception>
 #include <fstream>
@@ -66,6 +67,41 @@ void viewPanel(App& app) {
       "the reduced buffer");
   ImGui::Checkbox("turntable preview (T)", &app.turntable);
   ImGui::Text("F frame all, 1/3/7 views, P screenshot");
+}
+
+// Colour by attribute (pbpr/coloring.h): what colours the points, and the
+// map and range of the scalar ones. The renderer makes the colours again
+// when these change.
+void colorPanel(ColorSettings& c) {
+  const ColorMode modes[] = {
+      ColorMode::Auto,           ColorMode::Rgb,  ColorMode::Intensity, ColorMode::Elevation,
+      ColorMode::Classification, ColorMode::Scan, ColorMode::Normal,    ColorMode::Material};
+  combo("colour", c.mode, modes,
+        "auto: rgb, else intensity, else the material; classification: the ASPRS classes; "
+        "normal: the world normal as colour");
+  if (c.mode != ColorMode::Intensity && c.mode != ColorMode::Elevation && c.mode != ColorMode::Auto)
+    return;
+  const Colormap maps[] = {Colormap::Turbo,     Colormap::Viridis,  Colormap::Inferno,
+                           Colormap::Magma,     Colormap::Plasma,   Colormap::Cividis,
+                           Colormap::Parula,    Colormap::Jet,      Colormap::Hot,
+                           Colormap::Bone,      Colormap::Autumn,   Colormap::Winter,
+                           Colormap::Rainbow,   Colormap::Ocean,    Colormap::Summer,
+                           Colormap::Spring,    Colormap::Cool,     Colormap::Hsv,
+                           Colormap::Pink,      Colormap::Twilight, Colormap::TwilightShifted,
+                           Colormap::DeepGreen, Colormap::Grey};
+  combo("colormap", c.colormap, maps, "OpenCV's colour map for intensity and elevation");
+  ImGui::DragFloatRange2("range (%)", &c.percentiles.x, &c.percentiles.y, 0.25f, 0.0f, 100.0f,
+                         "%.1f", "%.1f", ImGuiSliderFlags_AlwaysClamp);
+  if (!(c.percentiles.x < c.percentiles.y)) c.percentiles = ColorSettings{}.percentiles;
+  tooltip("The map spans these percentiles of the cloud's values (outliers beyond are clamped)");
+  ImGui::InputFloat2("values", &c.values.x, "%.6g");
+  if (!(c.values.x <= c.values.y) || !std::isfinite(c.values.x) || !std::isfinite(c.values.y))
+    c.values = ColorSettings{}.values;
+  tooltip("An absolute range MIN, MAX instead of the percentiles (0, 0: the percentiles)");
+  if (c.mode == ColorMode::Elevation) {
+    const ElevationAxis axes[] = {ElevationAxis::X, ElevationAxis::Y, ElevationAxis::Z};
+    combo("elevation axis", c.elevationAxis, axes, "The world axis elevation follows");
+  }
 }
 
 void passOnePanel(EibprSettings& e) {
@@ -128,7 +164,8 @@ void passOnePanel(EibprSettings& e) {
   ImGui::SliderFloat("shininess", &e.shininess, 1.0f, 128.0f);
   ImGui::ColorEdit3("background", &e.background.r);
   ImGui::ColorEdit3("material", &e.materialColor.r);
-  tooltip("Colour of clouds without scan colour");
+  tooltip("Colour of points that are not coloured (no rgb, or colour: material)");
+  colorPanel(e.color);
 }
 
 void strokesPanel(PainterlySettings& p) {

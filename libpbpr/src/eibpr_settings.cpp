@@ -64,6 +64,7 @@ void EibprSettings::validate() const {
   if (ssaa != 1 && ssaa != 2 && ssaa != 4) {
     throw UsageError("ssaa (supersampling) must be 1, 2 or 4, got " + std::to_string(ssaa));
   }
+  color.validate();
 }
 
 void PointsSettings::validate() const {
@@ -75,6 +76,7 @@ void PointsSettings::validate() const {
     throw UsageError("point size must be in (0, 256] pixels, got " +
                      std::to_string(pointSizePixels));
   }
+  color.validate();
 }
 
 }  // namespace pbpr

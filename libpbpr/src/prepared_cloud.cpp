@@ -19,6 +19,10 @@ PreparedCloud::PreparedCloud(PointCloud&& cloud) : impl_(std::make_unique<Impl>(
   if (cloud.size() <= kAnchorPoolPoints) {
     pool.positions = cloud.positions;
     pool.colors = cloud.colors;
+    // What colour by attribute reads (attribute_colors.h).
+    pool.intensities = cloud.intensities;
+    pool.classifications = cloud.classifications;
+    pool.scanIds = cloud.scanIds;
   }
   impl_->cloud = std::move(cloud);
   impl_->lod = buildPointLod(impl_->cloud);

@@ -13,13 +13,13 @@
 #include <optional>
 #include <string>
 
+#include "attribute_colors.h"
 #include "gl/check.h"
 #include "gl/state.h"
 #include "image/srgb.h"
 #include "lod/point_lod.h"
 #include "painterly/anchors.h"
 #include "painterly/strokes.h"
-#include "prepared_cloud.h"
 #include "passes/cluster_buffer.h"
 #include "passes/frame_graph.h"
 #include "passes/frame_targets.h"
@@ -30,6 +30,7 @@
 #include "passes/profiler.h"
 #include "passes/reference_mesh_pass.h"
 #include "passes/surface_passes.h"
+#include "prepared_cloud.h"
 
 namespace pbpr {
 
@@ -52,6 +53,7 @@ struct Renderer::Impl {
   BoundingSphere framing{glm::vec3(0.0f), 1.0f};  // the dense part's (framing.h)
   double samplingInterval = 0.0;
   glm::dvec3 origin{0.0};
+  ShownAttributes attributes;  // colour by attribute, the file's normals (attribute_colors.h)
 
   // The passes, made on first use.
   std::unique_ptr<PointPreviewPass> preview;
@@ -93,19 +95,7 @@ struct Renderer::Impl {
                          const glm::mat4& viewProjection, PointPath path) const;
   cv::Mat readAov(Aov aov) const;
   std::size_t gpuBytes() const;
-  /// The file's normals on the GPU for NormalMode::File (the first frame
-  /// that asks uploads them); throws Error naming a cloud that has none.
-  void uploadFileNormals();
 };
-
-void Renderer::Impl::uploadFileNormals() {
-  if (!host.hasNormals()) {
-    throw Error((host.name.empty() ? std::string("the point cloud") : host.name) +
-                " has no normals: --normals file (eibpr.normals \"file\") needs nx ny nz in a "
-                "PLY file or normal_x normal_y normal_z in a PCD file; use pca or average");
-  }
-  if (!cloud->hasNormals()) cloud->setNormals(host.normals);
-}
 
 PointAccumulation& Renderer::Impl::accumulation(PointPath path, FrameStats& stats) {
   if (path == PointPath::Compute && !info.hasCompute) {
@@ -159,7 +149,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   stats.ssaa = ssaa;
 
   if (!cloud) cloud.emplace(PointCloud{});
-  if (settings.normals == NormalMode::File) uploadFileNormals();
+  attributes.show(settings, host, *cloud, anchors);
   const GpuPointCloud& points = *cloud;
   ClusterBuffer& buf = bufferOf(params.bufferWidth, params.bufferHeight);
   ScreenTargets& scr = targets.screenFor(settings);
@@ -201,6 +191,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   sp.lighting =
       glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
   sp.light = eyeSpaceLight(settings, view);
+  sp.normalColor = attributes.normalColor();
 
   // The pipeline of design.md, in order: each pass, what it reads, what it
   // writes. The graph drops what no output needs (the topology of the
@@ -255,6 +246,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
     sf.lighting = sp.lighting;
     sf.light = sp.light;
     sf.materialColor = settings.materialColor;
+    sf.normalColor = sp.normalColor;
     sf.pixelScale = ssaa;
     if (anchored) graph.import(R::Anchors);
     graph.add("strokes", {anchored ? R::Anchors : R::Points, R::Resolved, R::Screen}, {R::Canvas},
@@ -377,6 +369,7 @@ void Renderer::setPointCloud(PreparedCloud&& prepared) {
   s.samplingInterval = s.host.samplingInterval;
   prepared.impl_.reset();
   s.cloud.emplace(s.host);
+  s.attributes.reset(s.host);
   if (s.samplingInterval <= 0.0) {
     // One point, or all at one place: a scale from the extent, or unity.
     s.samplingInterval = s.sphere.radius > 0.0f ? s.sphere.radius * 1e-2 : 1e-2;
@@ -485,6 +478,7 @@ cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& set
   const Camera camera = s.local(cameraIn);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
 
+  if (s.cloud) s.attributes.showColors(settings.color, s.host, *s.cloud, s.anchors);
   target.bind();
   gl::clearColor(0, glm::vec4(settings.background, 1.0f));
   gl::clearDepth();

@@ -2,6 +2,7 @@
 // a command-line option and a message use, its parser and the "choose one
 // of" message (choices.h), for pass one's and pass two's settings alike.
 
+#include <pbpr/coloring.h>
 #include <pbpr/eibpr.h>
 #include <pbpr/painterly.h>
 
@@ -29,6 +30,42 @@ constexpr std::pair<const char*, Aov> kAovs[] = {{"color", Aov::Color},
                                                  {"count", Aov::Count}};
 constexpr std::pair<const char*, LightMode> kLights[] = {{"key", LightMode::Key},
                                                          {"headlight", LightMode::Headlight}};
+constexpr std::pair<const char*, ColorMode> kColorModes[] = {
+    {"auto", ColorMode::Auto},
+    {"rgb", ColorMode::Rgb},
+    {"intensity", ColorMode::Intensity},
+    {"elevation", ColorMode::Elevation},
+    {"classification", ColorMode::Classification},
+    {"scan", ColorMode::Scan},
+    {"normal", ColorMode::Normal},
+    {"material", ColorMode::Material}};
+constexpr std::pair<const char*, Colormap> kColormaps[] = {
+    {"turbo", Colormap::Turbo},
+    {"viridis", Colormap::Viridis},
+    {"inferno", Colormap::Inferno},
+    {"magma", Colormap::Magma},
+    {"plasma", Colormap::Plasma},
+    {"cividis", Colormap::Cividis},
+    {"parula", Colormap::Parula},
+    {"jet", Colormap::Jet},
+    {"hot", Colormap::Hot},
+    {"bone", Colormap::Bone},
+    {"autumn", Colormap::Autumn},
+    {"winter", Colormap::Winter},
+    {"rainbow", Colormap::Rainbow},
+    {"ocean", Colormap::Ocean},
+    {"summer", Colormap::Summer},
+    {"spring", Colormap::Spring},
+    {"cool", Colormap::Cool},
+    {"hsv", Colormap::Hsv},
+    {"pink", Colormap::Pink},
+    {"twilight", Colormap::Twilight},
+    {"twilight_shifted", Colormap::TwilightShifted},
+    {"deepgreen", Colormap::DeepGreen},
+    {"grey", Colormap::Grey},
+    {"gray", Colormap::Grey}};
+constexpr std::pair<const char*, ElevationAxis> kAxes[] = {
+    {"x", ElevationAxis::X}, {"y", ElevationAxis::Y}, {"z", ElevationAxis::Z}};
 constexpr std::pair<const char*, StrokePlacement> kPlacements[] = {
     {"anchored", StrokePlacement::Anchored}, {"pixels", StrokePlacement::Pixels}};
 constexpr std::pair<const char*, SizeUnit> kSizeUnits[] = {
@@ -47,6 +84,24 @@ SurfaceMode parseSurfaceMode(std::string_view s) {
 PointPath parsePointPath(std::string_view s) { return parseChoice(s, "point path", kPaths); }
 Aov parseAov(std::string_view s) { return parseChoice(s, "AOV", kAovs); }
 LightMode parseLightMode(std::string_view s) { return parseChoice(s, "light", kLights); }
+std::string_view toString(ColorMode m) {
+  return nameOf(m, kColorModes);
+}
+std::string_view toString(Colormap m) {
+  return nameOf(m, kColormaps);
+}
+std::string_view toString(ElevationAxis a) {
+  return nameOf(a, kAxes);
+}
+ColorMode parseColorMode(std::string_view s) {
+  return parseChoice(s, "colour mode", kColorModes);
+}
+Colormap parseColormap(std::string_view s) {
+  return parseChoice(s, "colormap", kColormaps);
+}
+ElevationAxis parseElevationAxis(std::string_view s) {
+  return parseChoice(s, "elevation axis", kAxes);
+}
 std::string_view toString(StrokePlacement p) { return nameOf(p, kPlacements); }
 std::string_view toString(SizeUnit u) { return nameOf(u, kSizeUnits); }
 StrokePlacement parseStrokePlacement(std::string_view s) {

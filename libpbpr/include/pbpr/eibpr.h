@@ -15,6 +15,8 @@
 // depth test, additive float blending) or compute (OpenGL 4.3: atomics on
 // 32-bit fixed point, order-independent).
 
+#include <pbpr/coloring.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <glm/glm.hpp>
@@ -84,7 +86,11 @@ struct EibprSettings {
   /// Colours are sRGB-encoded, as the points' RGB8 are; shading and blending
   /// decode them and work in linear light, and images come out sRGB.
   glm::vec3 background{1.0f, 1.0f, 1.0f};
-  glm::vec3 materialColor{0.80f, 0.62f, 0.42f};  ///< when the cloud has no colour
+  glm::vec3 materialColor{0.80f, 0.62f, 0.42f};  ///< when the points are not coloured
+  /// What colours the points (rgb, intensity, elevation, classification,
+  /// scan, normal, material; auto by default), with the scalar ones' map
+  /// and range (pbpr/coloring.h).
+  ColorSettings color;
   float ambient = 0.18f;
   float diffuse = 0.82f;
   float specular = 0.18f;

@@ -22,10 +22,13 @@ struct PointsSettings {
   int height = 512;
   float pointSizePixels = 5.0f;
   glm::vec3 background{1.0f, 1.0f, 1.0f};        ///< RGB in [0, 1] as the image gets it (sRGB)
-  glm::vec3 materialColor{0.80f, 0.62f, 0.42f};  ///< when the cloud has no colour
+  glm::vec3 materialColor{0.80f, 0.62f, 0.42f};  ///< when the points are not coloured
+  /// As EibprSettings::color; Normal draws the material colour here (the
+  /// preview fits no normals).
+  ColorSettings color;
 
   /// Throws UsageError for sizes outside [1, kMaxImageSize] or a point size
-  /// outside (0, 256].
+  /// outside (0, 256], and for colour settings as ColorSettings::validate.
   void validate() const;
 };
 

@@ -18,8 +18,13 @@ PointCloud StrokeAnchors::poolFromLod(const PointCloud& cloud, const PointLod& l
   for (const LodChunk& c : lod.chunks) {
     const auto take = static_cast<std::uint32_t>(std::ceil(c.count * f));
     for (std::uint32_t k = 0; k < std::min(take, c.count); ++k) {
-      pool.positions.push_back(cloud.positions[c.first + k]);
-      if (cloud.hasColor()) pool.colors.push_back(cloud.colors[c.first + k]);
+      const std::size_t i = c.first + k;
+      pool.positions.push_back(cloud.positions[i]);
+      if (cloud.hasColor()) pool.colors.push_back(cloud.colors[i]);
+      // What colour by attribute reads.
+      if (cloud.hasIntensity()) pool.intensities.push_back(cloud.intensities[i]);
+      if (cloud.hasClassification()) pool.classifications.push_back(cloud.classifications[i]);
+      if (!cloud.scanIds.empty()) pool.scanIds.push_back(cloud.scanIds[i]);
     }
   }
   return pool;
@@ -52,8 +57,19 @@ const GpuPointCloud& StrokeAnchors::gpu() {
     if (!pool_) pool_ = std::make_unique<PointCloud>();
     gpu_.emplace(*pool_);
     gpu_->setFrames(frames_.normals, frames_.e1, frames_.density);
+    if (shownColors_) gpu_->setColors(*shownColors_);
   }
   return *gpu_;
+}
+
+const PointCloud& StrokeAnchors::pool() const {
+  static const PointCloud none;
+  return pool_ ? *pool_ : none;
+}
+
+void StrokeAnchors::setColors(std::vector<glm::u8vec3> colors) {
+  shownColors_ = std::move(colors);
+  if (gpu_) gpu_->setColors(*shownColors_);
 }
 
 void StrokeAnchors::ensureFrames(const std::vector<std::uint32_t>& ids, std::size_t n) {

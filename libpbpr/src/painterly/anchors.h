@@ -47,6 +47,12 @@ class StrokeAnchors {
   /// Frames for the first `n` of `ids` that lack one, uploaded.
   void ensureFrames(const std::vector<std::uint32_t>& ids, std::size_t n);
   std::size_t gpuBytes() const { return gpu_ ? gpu_->gpuBytes() : 0; }
+  /// The anchors' points: positions, colours and what colour by attribute
+  /// reads (intensities, classes, scan ids).
+  const PointCloud& pool() const;
+  /// The colours the strokes show (colour by attribute; empty: the
+  /// material colour), uploaded now or with the GPU copy.
+  void setColors(std::vector<glm::u8vec3> colors);
 
  private:
   // Behind a pointer: the estimator holds the pool's address, which a move
@@ -57,6 +63,7 @@ class StrokeAnchors {
   std::vector<bool> hasFrame_;
   float lowDensity_ = 1.0f;
   std::optional<GpuPointCloud> gpu_;
+  std::optional<std::vector<glm::u8vec3>> shownColors_;  // when set: instead of the pool's
 };
 
 }  // namespace pbpr

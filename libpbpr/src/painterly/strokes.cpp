@@ -176,6 +176,7 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   if (!pixels) {
     p.set("uHasColor", cloud.hasColor() ? 1 : 0);
     p.set("uMaterial", frame.materialColor);
+    p.set("uNormalColor", frame.normalColor ? 1 : 0);
     p.set("uLighting", frame.lighting);
     p.set("uLight", frame.light);
   }

@@ -40,6 +40,7 @@ struct StrokeFrame {
   glm::vec4 lighting{0.18f, 0.82f, 0.18f, 32.0f};
   glm::vec4 light{0.0f, 0.0f, 1.0f, 1.0f};
   glm::vec3 materialColor{0.8f};  ///< sRGB-encoded, as the settings give it (strokes.vert decodes)
+  bool normalColor = false;  ///< anchored strokes coloured by their world normal (--color normal)
 };
 
 /// Called before an anchored layer is drawn with the anchors it submits

@@ -224,7 +224,7 @@ void applyOverrides(Style& style, const std::vector<std::string>& overrides) {
       if (!isJson || !value.is_string()) value = Json(text);
     } else if (!isJson) {
       value = Json(text);
-      if (f && f->kind == Kind::Vec3) {  // also x,y,z without brackets
+      if (f && (f->kind == Kind::Vec2 || f->kind == Kind::Vec3)) {  // also x,y,z without brackets
         try {
           value = Json::parse("[" + text + "]");
         } catch (const Json::parse_error&) {

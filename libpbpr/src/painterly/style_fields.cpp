@@ -78,6 +78,13 @@ glm::vec3 readVec3(const Json& j) {
   return {readFloat(j[0]), readFloat(j[1]), readFloat(j[2])};
 }
 
+glm::vec2 readVec2(const Json& j) {
+  if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) {
+    throw BadValue{"must be an array of 2 numbers, got " + shortDump(j)};
+  }
+  return {readFloat(j[0]), readFloat(j[1])};
+}
+
 Json vec3Json(const glm::vec3& v) {
   return Json::array({floatJson(v.x), floatJson(v.y), floatJson(v.z)});
 }
@@ -151,6 +158,12 @@ struct Codec<std::string> {
     if (!j.is_string()) throw BadValue{"must be a string, got " + shortDump(j)};
     return j.get<std::string>();
   }
+};
+template <>
+struct Codec<glm::vec2> {
+  static constexpr Kind kind = Kind::Vec2;
+  static Json write(const glm::vec2& v) { return Json::array({floatJson(v.x), floatJson(v.y)}); }
+  static glm::vec2 read(const Json& j) { return readVec2(j); }
 };
 template <>
 struct Codec<glm::vec3> {
@@ -274,6 +287,20 @@ const std::vector<Field>& fields() {
     eib("shininess", &E::shininess, Codec<float>{});
     eib("light", &E::light, EnumCodec<LightMode, parseLightMode>{});
     eib("key_light", &E::keyLight, Codec<glm::vec3>{});
+    // Colour by attribute: EibprSettings::color's members, under eibpr.
+    using CS = ColorSettings;
+    auto color = [](auto& s) -> auto& {
+      return s.eibpr.color;
+    };
+    auto col = [&](const char* key, auto member, auto codec) {
+      using Co = decltype(codec);
+      add(makeField<Co>(std::string("eibpr.") + key, Group::Eibpr, color, color, member, always));
+    };
+    col("color", &CS::mode, EnumCodec<ColorMode, parseColorMode>{});
+    col("colormap", &CS::colormap, EnumCodec<Colormap, parseColormap>{});
+    col("color_range", &CS::percentiles, Codec<glm::vec2>{});
+    col("color_values", &CS::values, Codec<glm::vec2>{});
+    col("elevation_axis", &CS::elevationAxis, EnumCodec<ElevationAxis, parseElevationAxis>{});
     eib("ssaa", &E::ssaa, Codec<int>{});
     eib("profile", &E::profile, Codec<bool>{});
 

@@ -22,7 +22,7 @@ struct BadValue {
   std::string message;
 };
 
-enum class Kind { Number, Integer, Unsigned, Bool, String, Enum, Vec3 };
+enum class Kind { Number, Integer, Unsigned, Bool, String, Enum, Vec2, Vec3 };
 enum class Group { None, Eibpr, Painterly, Camera };
 
 struct Field {

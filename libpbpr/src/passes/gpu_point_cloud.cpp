@@ -13,7 +13,7 @@
 
 namespace pbpr {
 
-GpuPointCloud::GpuPointCloud(const PointCloud& cloud) : hasColor_(cloud.hasColor()) {
+GpuPointCloud::GpuPointCloud(const PointCloud& cloud) {
   if (cloud.size() > static_cast<std::size_t>(std::numeric_limits<GLsizei>::max())) {
     throw Error(cloud.name + ": too many points for one draw call");
   }
@@ -21,24 +21,39 @@ GpuPointCloud::GpuPointCloud(const PointCloud& cloud) : hasColor_(cloud.hasColor
   gl::bind(vao_);
   positions_.setData(GL_ARRAY_BUFFER, cloud.positions.data(), cloud.size() * sizeof(glm::vec3));
   gl::vertexAttribute(location(PointAttribute::Position), 3, GL_FLOAT, false, sizeof(glm::vec3), 0);
-  if (hasColor_) {
-    colors_ = gl::Buffer();
-    // Padded to whole 32-bit words: the compute path reads it as uints.
-    // Allocated, then filled from the cloud's own array: no host copy.
-    const std::size_t bytes = (cloud.size() * 3 + 3) / 4 * 4;
-    colors_.setData(GL_ARRAY_BUFFER, nullptr, bytes);
-    gl::writeBuffer(colors_, 0, cloud.colors.data(), cloud.size() * 3);
-    const std::uint32_t zero = 0;
-    if (bytes > cloud.size() * 3)
-      gl::writeBuffer(colors_, cloud.size() * 3, &zero, bytes - cloud.size() * 3);
-    gl::bind(vao_);
-    gl::bindArrayBuffer(colors_);
-    gl::vertexAttribute(location(PointAttribute::Color), 3, GL_UNSIGNED_BYTE, true, sizeof(glm::u8vec3), 0);
-  } else {
-    gl::disableVertexAttribute(location(PointAttribute::Color));
-  }
   gl::unbindVertexArray();
+  setColors(cloud.colors);
   PBPR_GL_CHECK("uploading a point cloud");
+}
+
+void GpuPointCloud::setColors(const std::vector<glm::u8vec3>& colors) {
+  const auto n = static_cast<std::size_t>(count_);
+  if (!colors.empty() && colors.size() != n) {
+    throw Error("point colours: " + std::to_string(colors.size()) + " for " + std::to_string(n) +
+                " points");
+  }
+  hasColor_ = !colors.empty();
+  if (!hasColor_) {
+    colors_ = gl::Buffer(gl::NoCreate);
+    gl::bind(vao_);
+    gl::disableVertexAttribute(location(PointAttribute::Color));
+    gl::unbindVertexArray();
+    return;
+  }
+  colors_ = gl::Buffer();
+  // Padded to whole 32-bit words: the compute path reads it as uints.
+  // Allocated, then filled from the caller's array: no host copy.
+  const std::size_t bytes = (n * 3 + 3) / 4 * 4;
+  colors_.setData(GL_ARRAY_BUFFER, nullptr, bytes);
+  gl::writeBuffer(colors_, 0, colors.data(), n * 3);
+  const std::uint32_t zero = 0;
+  if (bytes > n * 3) gl::writeBuffer(colors_, n * 3, &zero, bytes - n * 3);
+  gl::bind(vao_);
+  gl::bindArrayBuffer(colors_);
+  gl::vertexAttribute(location(PointAttribute::Color), 3, GL_UNSIGNED_BYTE, true,
+                      sizeof(glm::u8vec3), 0);
+  gl::unbindVertexArray();
+  PBPR_GL_CHECK("uploading point colours");
 }
 
 void GpuPointCloud::bind() const {

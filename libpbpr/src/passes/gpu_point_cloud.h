@@ -22,6 +22,10 @@ class GpuPointCloud {
   /// a whole number of 32-bit words (empty when the cloud has no colour).
   const gl::Buffer& positions() const { return positions_; }
   const gl::Buffer& colors() const { return colors_; }
+  /// Replaces the colours (one RGB8 a point, e.g. colour by attribute), or
+  /// drops them (empty: the material colour). Throws Error when the count
+  /// differs.
+  void setColors(const std::vector<glm::u8vec3>& colors);
 
   /// The file's normals (PointCloud::normals) as PointAttribute::Normal and
   /// a storage buffer of 3 floats a point, uploaded when a frame first asks

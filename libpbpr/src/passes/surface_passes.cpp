@@ -175,6 +175,8 @@ void SurfacePass::mesh(const ResolvedBuffer& resolved, const LinkTarget& links,
   mesh_.set("uFallbackDepth", params.fallbackDepth);
   mesh_.set("uLighting", params.lighting);
   mesh_.set("uLight", params.light);
+  mesh_.set("uNormalColor", params.normalColor ? 1 : 0);
+  mesh_.set("uEyeToWorld", glm::inverse(params.view));
   gl::bind(grid_);
   gl::drawElements(GL_TRIANGLES, gridIndexCount_);
   gl::unbindVertexArray();
@@ -201,6 +203,8 @@ void SurfacePass::splats(const ResolvedBuffer& resolved, const LinkTarget& links
   splats_.set("uSplatScale", params.splatScale);
   splats_.set("uLighting", params.lighting);
   splats_.set("uLight", params.light);
+  splats_.set("uNormalColor", params.normalColor ? 1 : 0);
+  splats_.set("uEyeToWorld", glm::inverse(params.view));
   gl::bind(empty_);
   gl::drawArrays(GL_POINTS, 0, resolved.targets.width() * resolved.targets.height());
   gl::unbindVertexArray();
@@ -225,6 +229,8 @@ void SurfacePass::pointSprites(const GpuPointCloud& cloud, const ResolvedBuffer&
   pointSprites_.set("uPixelScale", params.pixelScale);
   pointSprites_.set("uLighting", params.lighting);
   pointSprites_.set("uLight", params.light);
+  pointSprites_.set("uNormalColor", params.normalColor ? 1 : 0);
+  pointSprites_.set("uEyeToWorld", glm::inverse(params.view));
   gl::PipelineState sprites;
   sprites.depthTest = true;
   sprites.programPointSize = true;

@@ -65,6 +65,7 @@ struct SurfaceParams {
   glm::vec3 materialColor{0.8f};  ///< linear
   glm::vec4 lighting{0.18f, 0.82f, 0.18f, 32.0f};
   glm::vec4 light{0.0f, 0.0f, 1.0f, 0.0f};  ///< eyeSpaceLight(): toward it, 1 key / 0 headlight
+  bool normalColor = false;  ///< colour = the world normal, 0.5 + 0.5 n (ColorMode::Normal)
 };
 
 /// The light as the shaders take it (lighting.glsl): the unit direction

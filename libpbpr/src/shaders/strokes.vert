@@ -23,6 +23,7 @@ layout(location = PBPR_ATTRIBUTE_COLOR) in vec3 aColor;
 uniform float uSpacing;                 // stroke spacing, world units (at the cloud's distance)
 uniform int uHasColor;                  // 0: the points have no colour, uMaterial instead
 uniform vec3 uMaterial;
+uniform int uNormalColor;               // 1: the world normal's colour, 0.5 + 0.5 n (as pass one)
 uniform vec4 uLighting;                 // pass one's: ambient, diffuse, specular, shininess
 uniform vec4 uLight;                    // toward the light, eye space; w 1: key, 0: headlight
 #endif
@@ -151,7 +152,10 @@ void main() {
 #else
   // Linear, as pass one's surface.frag: the decoded colour times the
   // decoded shade.
-  vec3 albedo = srgbToLinear(uHasColor != 0 ? aColor : uMaterial);
+  vec3 worldNormal = transpose(mat3(uView)) * s.normal;  // the view is rigid
+  vec3 albedo = srgbToLinear(uNormalColor != 0 && length(worldNormal) > 0.0
+                                 ? 0.5 + 0.5 * normalize(worldNormal)
+                                 : uHasColor != 0 ? aColor : uMaterial);
   vec3 lit = length(s.normal) > 0.0 ? normalize(s.normal) : toEye;
   float shade = srgbToLinearFast(max(diffuseShade(uLighting, uLight, lit, toEye), 0.0));
   s.color = clamp(albedo * shade, 0.0, 1.0);

@@ -15,6 +15,8 @@ in vec2 vDisc;
 
 uniform vec4 uLighting;  // ambient, diffuse, specular, shininess
 uniform vec4 uLight;     // toward the light (eye space), 1: key, 0: headlight
+uniform int uNormalColor;  // 1: coloured by the normal, 0.5 + 0.5 n in world space (--color normal)
+uniform mat4 uEyeToWorld;  // the inverse view: its rotation turns eye-space normals to the world's
 #if defined(MESH)
 uniform sampler2D uLinks;
 uniform ivec2 uBufferSize;
@@ -61,7 +63,10 @@ void main() {
   // the specular light, the supersampling's reduction, the strokes).
   float shade = srgbToLinearFast(max(diffuseShade(uLighting, uLight, n, v), 0.0));
   float spec = specularShade(uLighting, uLight, n, v);
-  outColor = vec4(clamp(vColor * shade + vec3(spec), 0.0, 1.0), 1.0);
+  // The normal's colour is sRGB-encoded like the points' own, so an
+  // unlit surface shows 0.5 + 0.5 n in the image.
+  vec3 albedo = uNormalColor != 0 ? srgbToLinear(0.5 + 0.5 * normalize(mat3(uEyeToWorld) * n)) : vColor;
+  outColor = vec4(clamp(albedo * shade + vec3(spec), 0.0, 1.0), 1.0);
   outNormal = vec4(n, 1.0);
   outDepth = vec4(-vEye.z, 0.0, 0.0, 1.0);
   vec3 e1 = length(vE1) > 0.0 ? normalize(vE1 - dot(vE1, n) * n + 1e-12 * n) : vec3(0.0);
