@@ -58,9 +58,19 @@ void startLoad(App& app, const std::vector<std::string>& inputs) {
       coarse.name = cloud.name;
       coarse.origin = cloud.origin;
       coarse.samplingInterval = cloud.samplingInterval * std::sqrt(static_cast<double>(k));
+      // With what colour by attribute and file normals read, so that the
+      // first level is drawn as the whole will be.
+      coarse.scans = cloud.scans;
+      const auto take = [](auto& to, const auto& from, std::size_t i) {
+        if (!from.empty()) to.push_back(from[i]);
+      };
       for (std::size_t i = 0; i < points; i += k) {
         coarse.positions.push_back(cloud.positions[i]);
-        if (cloud.hasColor()) coarse.colors.push_back(cloud.colors[i]);
+        take(coarse.colors, cloud.colors, i);
+        take(coarse.intensities, cloud.intensities, i);
+        take(coarse.normals, cloud.normals, i);
+        take(coarse.classifications, cloud.classifications, i);
+        take(coarse.scanIds, cloud.scanIds, i);
       }
       try {
         first->set_value(Loaded{PreparedCloud(std::move(coarse)), points, scans});
