@@ -13,13 +13,13 @@
 #include <optional>
 #include <string>
 
+#include "attribute_colors.h"
 #include "gl/check.h"
 #include "gl/state.h"
 #include "image/srgb.h"
 #include "lod/point_lod.h"
 #include "painterly/anchors.h"
 #include "painterly/strokes.h"
-#include "prepared_cloud.h"
 #include "passes/cluster_buffer.h"
 #include "passes/frame_graph.h"
 #include "passes/frame_targets.h"
@@ -30,6 +30,7 @@
 #include "passes/profiler.h"
 #include "passes/reference_mesh_pass.h"
 #include "passes/surface_passes.h"
+#include "prepared_cloud.h"
 
 namespace pbpr {
 
@@ -52,6 +53,7 @@ struct Renderer::Impl {
   BoundingSphere framing{glm::vec3(0.0f), 1.0f};  // the dense part's (framing.h)
   double samplingInterval = 0.0;
   glm::dvec3 origin{0.0};
+  ShownAttributes attributes;  // colour by attribute, the file's normals (attribute_colors.h)
 
   // The passes, made on first use.
   std::unique_ptr<PointPreviewPass> preview;
@@ -147,6 +149,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   stats.ssaa = ssaa;
 
   if (!cloud) cloud.emplace(PointCloud{});
+  attributes.show(settings, host, *cloud, anchors);
   const GpuPointCloud& points = *cloud;
   ClusterBuffer& buf = bufferOf(params.bufferWidth, params.bufferHeight);
   ScreenTargets& scr = targets.screenFor(settings);
@@ -162,6 +165,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   // Colours given sRGB-encoded enter shading and blending in linear light.
   const glm::vec3 material = srgbToLinear(settings.materialColor);
   ap.materialColor = material;
+  ap.fileNormals = settings.normals == NormalMode::File;
   const PointInput pointInput{points, selection, ap};
 
   ResolveParams rp;
@@ -187,6 +191,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   sp.lighting =
       glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
   sp.light = eyeSpaceLight(settings, view);
+  sp.normalColor = attributes.normalColor();
 
   // The pipeline of design.md, in order: each pass, what it reads, what it
   // writes. The graph drops what no output needs (the topology of the
@@ -239,6 +244,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
     sf.lighting = sp.lighting;
     sf.light = sp.light;
     sf.materialColor = settings.materialColor;
+    sf.normalColor = sp.normalColor;
     sf.pixelScale = ssaa;
     if (anchored) graph.import(R::Anchors);
     graph.add("strokes", {anchored ? R::Anchors : R::Points, R::Resolved, R::Screen}, {R::Canvas},
@@ -361,6 +367,7 @@ void Renderer::setPointCloud(PreparedCloud&& prepared) {
   s.samplingInterval = s.host.samplingInterval;
   prepared.impl_.reset();
   s.cloud.emplace(s.host);
+  s.attributes.reset(s.host);
   if (s.samplingInterval <= 0.0) {
     // One point, or all at one place: a scale from the extent, or unity.
     s.samplingInterval = s.sphere.radius > 0.0f ? s.sphere.radius * 1e-2 : 1e-2;
@@ -469,6 +476,7 @@ cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& set
   const Camera camera = s.local(cameraIn);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
 
+  if (s.cloud) s.attributes.showColors(settings.color, s.host, *s.cloud, s.anchors);
   target.bind();
   gl::clearColor(0, glm::vec4(settings.background, 1.0f));
   gl::clearDepth();

@@ -22,6 +22,17 @@ class GpuPointCloud {
   /// a whole number of 32-bit words (empty when the cloud has no colour).
   const gl::Buffer& positions() const { return positions_; }
   const gl::Buffer& colors() const { return colors_; }
+  /// Replaces the colours (one RGB8 a point, e.g. colour by attribute), or
+  /// drops them (empty: the material colour). Throws Error when the count
+  /// differs.
+  void setColors(const std::vector<glm::u8vec3>& colors);
+
+  /// The file's normals (PointCloud::normals) as PointAttribute::Normal and
+  /// a storage buffer of 3 floats a point, uploaded when a frame first asks
+  /// for them (NormalMode::File). Throws Error when the count differs.
+  void setNormals(const std::vector<glm::vec3>& normals);
+  bool hasNormals() const { return hasNormals_; }
+  const gl::Buffer& normals() const { return normals_; }
 
   /// Per-point frames for anchored strokes (computePointFrames): normal,
   /// e1 and density as the vertex array's PointAttribute Normal, E1, Density.
@@ -30,16 +41,20 @@ class GpuPointCloud {
   bool hasFrames() const { return hasFrames_; }
 
   /// Bytes of GPU memory the copy holds.
-  std::size_t gpuBytes() const { return positions_.size() + colors_.size() + frames_.size(); }
+  std::size_t gpuBytes() const {
+    return positions_.size() + colors_.size() + frames_.size() + normals_.size();
+  }
 
  private:
   gl::VertexArray vao_;
   gl::Buffer positions_;
   gl::Buffer colors_{gl::NoCreate};
   gl::Buffer frames_{gl::NoCreate};
+  gl::Buffer normals_{gl::NoCreate};
   GLsizei count_ = 0;
   bool hasColor_ = false;
   bool hasFrames_ = false;
+  bool hasNormals_ = false;
 };
 
 }  // namespace pbpr
