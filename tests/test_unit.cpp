@@ -165,6 +165,25 @@ TEST(PointCloud, NonFinitePointIsRejected) {
   EXPECT_THROW(c.validate(), Error);
 }
 
+TEST(PointCloud, AppendingManyScansGrowsGeometrically) {
+  // Issue 14: a .conf of 2,000 small scans took 109 s, each append
+  // reallocating the positions to their exact new size (quadratic copying).
+  // Counted, not timed: the positions move O(log n) times, not once a scan.
+  PointCloud merged;
+  PointCloud scan = makeSphere(10);
+  int moves = 0;
+  const glm::vec3* at = nullptr;
+  for (int i = 0; i < 2000; ++i) {
+    merged.append(scan);
+    if (merged.positions.data() != at) ++moves;
+    at = merged.positions.data();
+  }
+  EXPECT_EQ(merged.size(), 2000 * scan.size());
+  EXPECT_EQ(merged.scanCount(), 2000u);
+  EXPECT_LE(moves, 40) << "the positions were reallocated " << moves << " times for 2000 appends";
+  merged.validate();
+}
+
 TEST(ImageIo, WritesAtomicallyAndLeavesNoTemporaryFile) {
   const fs::path dir = fs::path(test::outputDir()) / "image_io";
   fs::remove_all(dir);

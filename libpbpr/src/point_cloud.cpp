@@ -109,7 +109,11 @@ void PointCloud::append(const PointCloud& other) {
   }
 
   const glm::dvec3 shift = other.origin - origin;
-  positions.reserve(n0 + n1);
+  // Grown geometrically, as push_back would: an exact reserve per append
+  // made a .conf of many scans quadratic (2,000 scans of 1,000 points:
+  // 109 s, issue 14).
+  if (positions.capacity() < n0 + n1)
+    positions.reserve(std::max(n0 + n1, 2 * positions.capacity()));
   for (const glm::vec3& p : other.positions) positions.push_back(glm::vec3(glm::dvec3(p) + shift));
 
   appendIn(colors, other.colors, n0, n1, glm::u8vec3(0));
