@@ -95,6 +95,21 @@ std::vector<Case> catalogue() {
                write("identical.ply", kPlyAsciiHeader3 + "1 2 3\n1 2 3\n1 2 3\n"),
                "same position"});
   c.push_back({"0-byte PLY", write("zero.ply", ""), "empty"});
+  // Issue 14: a range grid of 0 cells under a 2 x 3 obj_info gave 6 points
+  // for 4 vertices, exit 0.
+  const std::string gridVertices =
+      "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
+  c.push_back({"range-grid PLY whose range_grid count disagrees with num_cols x num_rows",
+               write("grid_count.ply",
+                     "ply\nformat ascii 1.0\nobj_info num_cols 2\nobj_info num_rows 3\n" +
+                         gridVertices +
+                         "element range_grid 0\nproperty list uchar int vertex_indices\n"
+                         "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n"),
+               "range_grid has 0 cells, but obj_info gives a grid of 2 x 3 = 6"});
+  c.push_back({"range-grid PLY with num_cols but no num_rows",
+               write("grid_half.ply", "ply\nformat ascii 1.0\nobj_info num_cols 2\n" + gridVertices +
+                                          "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n"),
+               "not both"});
   // PLY through the fast readers (binary, vertex-only ASCII)
   const std::string binaryXyz =
       "element vertex 4\nproperty float x\nproperty float y\nproperty float z\nend_header\n";

@@ -103,7 +103,16 @@ PlyHeader readPlyHeader(const std::string& path) {
     if (key == "obj_info") {
       std::string what;
       words >> what;
-      h.gridDimensions = h.gridDimensions || what == "num_cols" || what == "num_rows";
+      if (what == "num_cols" || what == "num_rows") {
+        h.gridDimensions = true;
+        std::string value;
+        words >> value;
+        if (value.empty() || value.size() > 9 ||
+            value.find_first_not_of("0123456789") != std::string::npos || std::stoull(value) == 0)
+          fail(path, "header line " + std::to_string(lineNo) + ": obj_info " + what +
+                         " needs a positive whole number, not '" + value + "'");
+        (what == "num_cols" ? h.gridCols : h.gridRows) = std::stoull(value);
+      }
       continue;
     }
     const std::string where = "header line " + std::to_string(lineNo);
@@ -155,6 +164,20 @@ PlyHeader readPlyHeader(const std::string& path) {
   bool anyVertex = false;
   for (const PlyElement& e : h.elements) anyVertex = anyVertex || e.name == "vertex";
   if (!anyVertex) fail(path, "no 'element vertex'");
+  // A range grid's cells, one per obj_info column x row: PCL reads them as
+  // an organized cloud, and a count that disagrees (0, say) gave points
+  // that are not in the file.
+  if (h.gridDimensions) {
+    if (h.gridCols == 0 || h.gridRows == 0)
+      fail(path, "obj_info gives num_cols or num_rows but not both");
+    for (const PlyElement& e : h.elements) {
+      if (e.name == "range_grid" && e.count != h.gridCols * h.gridRows)
+        fail(path, "element range_grid has " + std::to_string(e.count) +
+                       " cells, but obj_info gives a grid of " + std::to_string(h.gridCols) +
+                       " x " + std::to_string(h.gridRows) + " = " +
+                       std::to_string(h.gridCols * h.gridRows));
+    }
+  }
   h.dataOffset = static_cast<std::uint64_t>(in.tellg());
   h.headerLines = lineNo;
   return h;

@@ -47,6 +47,8 @@ struct PlyHeader {
   /// An `obj_info num_cols` or `num_rows` line: PCL then reads the file as
   /// an organized cloud of those dimensions.
   bool gridDimensions = false;
+  std::uint64_t gridCols = 0;  ///< obj_info num_cols (0: none given)
+  std::uint64_t gridRows = 0;  ///< obj_info num_rows (0: none given)
 };
 
 /// The header alone, with its checks (format, element counts, property
