@@ -113,6 +113,10 @@ Style resolveStyle(const RenderArgs& args) {
   if (given("--point-budget")) e.pointBudget = args.eibpr.pointBudget;
   if (given("--width") || !style.hasSize) e.width = args.width;
   if (given("--height") || !style.hasSize) e.height = args.height;
+  // The flags' values checked before --set's, so that an error names what
+  // the user typed (a bad -k said "--set: ...", issue 14).
+  e.validate();
+  style.painterly.validate();
   applyOverrides(style, args.sets);
   if (given("--seed")) style.painterly.seed = args.seed;
   e.validate();

@@ -104,6 +104,26 @@ TEST(Cli, UsageErrorsExit2) {
   }
 }
 
+TEST(Cli, AFlagsBadValueIsNotCalledASetError) {
+  // Issue 14: -k 4 and --tau 5 said "--set: ..." though no --set was given;
+  // a bad --set still says --set.
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"-k", "4"}, "neighbourhood k"},
+      {{"--tau", "5"}, "tau"},
+      {{"--set", "eibpr.edge_tau=5"}, "--set"},
+  };
+  for (const auto& [flags, mention] : cases) {
+    std::vector<std::string> args = {"render", "builtin:sphere", "-o", out("x.png")};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const ProcessResult r = batch(args);
+    EXPECT_EQ(r.exitCode, 2) << flags[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(mention), std::string::npos) << r.err;
+    if (flags[0] != "--set") {
+      EXPECT_EQ(r.err.find("--set"), std::string::npos) << r.err;
+    }
+  }
+}
+
 TEST(Cli, RuntimeErrorsExit1AndNameTheFile) {
   const ProcessResult missing = batch({"render", "/no/such/scan.ply", "-o", out("x.png")});
   EXPECT_EQ(missing.exitCode, 1) << missing.err;

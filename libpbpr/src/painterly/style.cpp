@@ -194,6 +194,7 @@ Style loadStyle(const std::string& nameOrPath) {
 }
 
 void applyOverrides(Style& style, const std::vector<std::string>& overrides) {
+  if (overrides.empty()) return;  // nothing of --set's to check
   Style s = style;  // all or nothing
   for (const std::string& item : overrides) {
     const auto eq = item.find('=');
