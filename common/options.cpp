@@ -4,6 +4,8 @@
 
 #include <pbpr/renderer.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <optional>
 
 namespace pbpr::app {
@@ -18,6 +20,18 @@ CLI::Option* addBackendOption(CLI::App& cmd, std::string& backend) {
 
 Backend chosenBackend(const std::string& flag) {
   return resolveBackend(flag.empty() ? std::nullopt : std::optional<Backend>(parseBackend(flag)));
+}
+
+CLI::Validator finiteNumber() {
+  return CLI::Validator(
+      [](std::string& text) {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || !std::isfinite(v))
+          return "must be a finite number, not '" + text + "'";
+        return std::string();
+      },
+      "");
 }
 
 void addImageSizeOptions(CLI::App& cmd, int& width, int& height) {

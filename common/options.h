@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <type_traits>
 
 namespace pbpr::app {
 
@@ -17,10 +18,17 @@ CLI::Option* addBackendOption(CLI::App& cmd, std::string& backend);
 /// PBPR_BACKEND, else auto; throws UsageError for an unknown name.
 Backend chosenBackend(const std::string& flag);
 
-/// An option whose --help shows its default value.
+/// Refuses nan and inf: a range check lets nan through (every comparison
+/// with it is false), and it failed later, far from the flag (issue 14).
+CLI::Validator finiteNumber();
+
+/// An option whose --help shows its default value; a floating-point one
+/// takes finite numbers only.
 template <typename T>
 CLI::Option* addOption(CLI::App& cmd, const std::string& name, T& value, const std::string& help) {
-  return cmd.add_option(name, value, help)->capture_default_str();
+  CLI::Option* option = cmd.add_option(name, value, help)->capture_default_str();
+  if constexpr (std::is_floating_point_v<T>) option->check(finiteNumber());
+  return option;
 }
 
 /// --width and --height of a rendered image, 1 to kMaxImageSize pixels.

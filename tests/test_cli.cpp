@@ -88,6 +88,8 @@ TEST(Cli, UsageErrorsExit2) {
       {"render", "builtin:sphere", "-o", out("x.png"), "--width", "abc"},
       {"render", "builtin:sphere", "-o", out("x.png"), "--eye", "1,2"},
       {"render", "builtin:sphere", "-o", out("x.png"), "--fov", "200"},
+      {"render", "builtin:sphere", "-o", out("x.png"), "--fov", "nan"},  // issue 14: failed later
+      {"render", "builtin:sphere", "-o", out("x.png"), "--tau", "inf"},
       {"render", "builtin:sphere", "-o", out("x.png"), "--no-such-flag"},
       {"render", "builtin:sphere", "-o", out("x.notaformat")},
       {"render", "builtin:teapot", "-o", out("x.png")},
