@@ -480,3 +480,37 @@ TEST(Style, BadOverridesAreUsageErrorsNamingTheKey) {
   EXPECT_THROW(applyOverrides(s, {"painterly.layers=2", "painterly.layers=9"}), UsageError);
   EXPECT_EQ(s.painterly.layers, before.painterly.layers);
 }
+
+// Issue 14: 100,000 nested arrays crashed (SIGSEGV), 300,000 keys ran for
+// minutes (an ordered object finds its keys one by one). Limits, each with
+// an error naming the source.
+TEST(Style, HostileJsonMeetsTheLimitsWithAClearError) {
+  const auto message = [](const std::string& text, const std::string& source) {
+    try {
+      styleFromJson(text, source);
+    } catch (const UsageError& e) {
+      return std::string("usage error: ") + e.what();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string nested = std::string(100000, '[') + std::string(100000, ']');
+  EXPECT_EQ(message(nested, "deep.json"),
+            "deep.json: nested more than 16 levels deep; a style is at most that");
+  std::string keys = "{\"painterly\": {";
+  for (int i = 0; i < 5000; ++i) keys += (i ? ",\"k" : "\"k") + std::to_string(i) + "\": 1";
+  keys += "}}";
+  EXPECT_EQ(message(keys, "keys.json"),
+            "keys.json: an object with more than 1000 keys; a style has at most that many");
+  const std::string big = "{\"name\": \"" + std::string(2 << 20, 'a') + "\"}";
+  EXPECT_NE(message(big, "big.json").find("big.json: 2097164 bytes; a style is at most 1 MiB"),
+            std::string::npos)
+      << message(big, "big.json");
+  // A real style nests three levels and is far from the limits.
+  EXPECT_EQ(message(toJson(loadStyle("impasto")), "impasto"), "accepted");
+  // --set values meet them too, as usage errors.
+  Style s = loadStyle("default");
+  EXPECT_THROW(applyOverrides(s, {"painterly=" + std::string(40, '[') + std::string(40, ']')}),
+               UsageError);
+}

@@ -37,6 +37,37 @@ std::string located(const std::string& where, const std::string& path, const std
   return out + path + ": " + message;
 }
 
+// The limits of a style (docs/styles.md): far above any real one (the
+// built-in styles are under 2 KB, 3 levels deep, 20 keys an object), and
+// below what hurts: 100,000 nested arrays crashed the parser's caller, and
+// an ordered object's keys are found one by one (300,000 took minutes).
+constexpr std::size_t kMaxStyleBytes = std::size_t(1) << 20;
+constexpr int kMaxStyleDepth = 16;
+constexpr std::size_t kMaxStyleKeys = 1000;
+
+// JSON with the limits above, comments allowed (presets may explain
+// themselves). Throws E naming `source`; Json::parse_error for bad syntax.
+template <typename E>
+Json parseStyleJson(const std::string& text, const std::string& source) {
+  if (text.size() > kMaxStyleBytes) {
+    throw E(source + ": " + std::to_string(text.size()) +
+            " bytes; a style is at most 1 MiB (is this a style file?)");
+  }
+  std::vector<std::size_t> keys;  // per open object
+  const auto limit = [&](int depth, Json::parse_event_t event, Json&) {
+    if (depth > kMaxStyleDepth)
+      throw E(source + ": nested more than " + std::to_string(kMaxStyleDepth) +
+              " levels deep; a style is at most that");
+    if (event == Json::parse_event_t::object_start) keys.push_back(0);
+    if (event == Json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+    if (event == Json::parse_event_t::key && !keys.empty() && ++keys.back() > kMaxStyleKeys)
+      throw E(source + ": an object with more than " + std::to_string(kMaxStyleKeys) +
+              " keys; a style has at most that many");
+    return true;
+  };
+  return Json::parse(text, limit, /*allow_exceptions=*/true, /*ignore_comments=*/true);
+}
+
 void validateGroup(const Style& s, Group group) {
   switch (group) {
     case Group::None: break;
@@ -195,7 +226,7 @@ Style loadStyle(const std::string& nameOrPath) {
 
 void applyOverrides(Style& style, const std::vector<std::string>& overrides) {
   if (overrides.empty()) return;  // nothing of --set's to check
-  Style s = style;  // all or nothing
+  Style s = style;                // all or nothing
   for (const std::string& item : overrides) {
     const auto eq = item.find('=');
     if (eq == std::string::npos) {
@@ -217,7 +248,7 @@ void applyOverrides(Style& style, const std::vector<std::string>& overrides) {
     Json value;
     bool isJson = true;
     try {
-      value = Json::parse(text);
+      value = parseStyleJson<UsageError>(text, "--set " + key);
     } catch (const Json::parse_error&) {
       isJson = false;
     }
@@ -262,8 +293,7 @@ std::string toJson(const Style& style) {
 Style styleFromJson(const std::string& text, const std::string& source) {
   Json root;
   try {
-    // Comments (// and /* */) are allowed: presets may explain themselves.
-    root = Json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
+    root = parseStyleJson<Error>(text, source);
   } catch (const Json::parse_error& e) {
     throw Error(source + ": not valid JSON: " + e.what());
   }
