@@ -99,17 +99,18 @@ std::vector<Case> catalogue() {
   // for 4 vertices, exit 0.
   const std::string gridVertices =
       "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
-  c.push_back({"range-grid PLY whose range_grid count disagrees with num_cols x num_rows",
-               write("grid_count.ply",
-                     "ply\nformat ascii 1.0\nobj_info num_cols 2\nobj_info num_rows 3\n" +
-                         gridVertices +
-                         "element range_grid 0\nproperty list uchar int vertex_indices\n"
-                         "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n"),
-               "range_grid has 0 cells, but obj_info gives a grid of 2 x 3 = 6"});
-  c.push_back({"range-grid PLY with num_cols but no num_rows",
-               write("grid_half.ply", "ply\nformat ascii 1.0\nobj_info num_cols 2\n" + gridVertices +
-                                          "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n"),
-               "not both"});
+  c.push_back(
+      {"range-grid PLY whose range_grid count disagrees with num_cols x num_rows",
+       write("grid_count.ply", "ply\nformat ascii 1.0\nobj_info num_cols 2\nobj_info num_rows 3\n" +
+                                   gridVertices +
+                                   "element range_grid 0\nproperty list uchar int vertex_indices\n"
+                                   "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n"),
+       "range_grid has 0 cells, but obj_info gives a grid of 2 x 3 = 6"});
+  c.push_back(
+      {"range-grid PLY with num_cols but no num_rows",
+       write("grid_half.ply", "ply\nformat ascii 1.0\nobj_info num_cols 2\n" + gridVertices +
+                                  "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n"),
+       "not both"});
   // PLY through the fast readers (binary, vertex-only ASCII)
   const std::string binaryXyz =
       "element vertex 4\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
@@ -117,6 +118,29 @@ std::vector<Case> catalogue() {
                write("truncated_be.ply", "ply\nformat binary_big_endian 1.0\n" + binaryXyz +
                                              floats({0, 0, 0, 1, 0, 0, 0, 1})),
                "truncated"});
+  // Issue 14: values of 1e15 to 1e37 among normal ones tripped a FLANN
+  // assertion (SIGABRT), and one far point made the default camera
+  // non-finite (exit 2, no file named).
+  std::string swapped;  // little-endian floats under a big-endian header
+  for (int i = 0; i < 40; ++i)
+    swapped +=
+        floats({0.01f * static_cast<float>(i), 0.5f, 0.25f + 0.001f * static_cast<float>(i)});
+  c.push_back({"binary PLY whose header says big-endian over little-endian data",
+               write("swapped_endian.ply",
+                     "ply\nformat binary_big_endian 1.0\nelement vertex 40\nproperty float x\n"
+                     "property float y\nproperty float z\nend_header\n" +
+                         swapped),
+               "32-bit positions"});
+  std::string farPoint;
+  for (int i = 0; i < 199; ++i)
+    farPoint += std::to_string(i % 7 / 7.0) + " " + std::to_string(i % 11 / 11.0) + " " +
+                std::to_string(i % 13 / 13.0) + "\n";
+  farPoint += "0.5 3.4e38 0.5\n";
+  c.push_back({"text cloud with one point at 3.4e38", write("far_point.xyz", farPoint),
+               "32-bit positions"});
+  c.push_back({"ASCII PLY with huge values among normal ones",
+               write("huge_values.ply", kPlyAsciiHeader3 + "0 0 0\n1e15 2e30 1e37\n1 1 1\n"),
+               "32-bit positions"});
   c.push_back({"binary PLY whose vertex count no file could hold",
                write("huge_count.ply",
                      "ply\nformat binary_little_endian 1.0\nelement vertex 999999999999\n"

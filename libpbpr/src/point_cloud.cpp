@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 namespace pbpr {
@@ -170,6 +171,15 @@ void PointCloud::validate() const {
     const glm::vec3& p = positions[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
       throw Error(who + ": point " + std::to_string(i) + " is not finite");
+    }
+    const float far = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    if (static_cast<double>(far) > kMaxCoordinate) {
+      std::ostringstream what;
+      what << who << ": point " << i << " lies at (" << p.x << ", " << p.y << ", " << p.z
+           << ") from the cloud's origin, beyond the " << kMaxCoordinate
+           << " that 32-bit positions hold beside the rest (a corrupt file, or binary data "
+              "read with the wrong byte order?)";
+      throw Error(what.str());
     }
   }
 }

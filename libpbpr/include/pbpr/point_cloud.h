@@ -111,8 +111,17 @@ struct PointCloud {
   void append(const PointCloud& other);
 
   /// Throws pbpr::Error naming the cloud when the per-point arrays disagree
-  /// in length, a scan id has no ScanInfo or a position is not finite.
+  /// in length, a scan id has no ScanInfo, or a position is not finite or
+  /// lies farther than kMaxCoordinate from the origin.
   void validate() const;
 };
+
+/// The farthest a point may lie from its cloud's origin, in any axis
+/// (world units): 32-bit positions beyond it cannot hold the detail of the
+/// rest beside it, and such values are what a corrupt file or binary data
+/// read with the wrong byte order gives (1e15 to 1e38). A billion metres is
+/// 80 Earth diameters; a geo-referenced scan keeps its large coordinates in
+/// the double-precision origin.
+constexpr double kMaxCoordinate = 1e9;
 
 }  // namespace pbpr

@@ -305,6 +305,7 @@ PointCloud loadInputs(const std::vector<std::string>& inputs, const LoadOptions&
     LoadReport::Input info;
     info.input = input;
     PointCloud one = loadOne(input, options, info, r.warnings);
+    one.validate();  // each input's problems named with its own file
     info.points = one.size();
     info.scans = one.scanCount();
     info.milliseconds = msSince(t1);
