@@ -233,6 +233,11 @@ Plan planRun(RenderArgs& args, const TurntableArgs& t) {
 // The output folder: created, and proven writable before any rendering;
 // the video's and the contact sheet's paths checked too.
 void checkOutputs(const TurntableArgs& t) {
+  // The video's format first: a usage error makes no folder.
+  if (!t.video.empty()) {
+    const std::string ext = lowerExtension(t.video);
+    if (ext != ".mp4" && ext != ".avi") throw UsageError(t.video + ": --video writes .mp4 or .avi");
+  }
   const fs::path dir(t.outputDir);
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -249,8 +254,6 @@ void checkOutputs(const TurntableArgs& t) {
     if (!ok) throw Error(t.outputDir + ": the output folder is not writable (or the disk is full)");
   }
   if (!t.video.empty()) {
-    const std::string ext = lowerExtension(t.video);
-    if (ext != ".mp4" && ext != ".avi") throw UsageError(t.video + ": --video writes .mp4 or .avi");
     checkImageOutputPath(
         (fs::path(t.video).parent_path() / "probe.png").string());  // its folder exists, writable
   }

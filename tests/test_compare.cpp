@@ -156,6 +156,15 @@ TEST(Compare, MaxDiffMissedExits1AndSaysByHowMuch) {
   EXPECT_EQ(parseLines(met.out).at("passed"), "true");
 }
 
+TEST(Compare, AFolderIsNotAnImage) {
+  // Issue 14: `compare A FOLDER` said "no such file".
+  const std::string pa = write("folder_a.png", pattern8());
+  const ProcessResult r = compare({pa, pbpr::test::outputDir()});
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, "is a folder, not an image")) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
 TEST(Compare, MinSsimMissedExits1) {
   const cv::Mat a = pattern8();
   cv::Mat b = a.clone();

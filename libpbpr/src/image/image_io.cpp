@@ -74,6 +74,7 @@ void writeImage(const std::string& path, const cv::Mat& image) {
 
 cv::Mat readImage(const std::string& path) {
   std::error_code ec;
+  if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not an image");
   if (!fs::is_regular_file(path, ec)) throw Error(path + ": no such file");
   cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
   if (m.empty()) throw Error(path + ": not an image OpenCV can read");
