@@ -92,6 +92,7 @@ TEST(Cli, UsageErrorsExit2) {
       {"render", "builtin:sphere", "-o", out("x.png"), "--tau", "inf"},
       {"render", "builtin:sphere", "-o", out("x.png"), "--no-such-flag"},
       {"render", "builtin:sphere", "-o", out("x.notaformat")},
+      {"render", "builtin:sphere", "-o", out("x.exr")},  // issue 14: refused after rendering
       {"render", "builtin:teapot", "-o", out("x.png")},
       {"render", "builtin:sphere", "-o", out("x.png"), "--eye=0,0,0", "--target=0,0,0"},
   };

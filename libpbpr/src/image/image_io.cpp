@@ -20,6 +20,18 @@ void checkImageOutputPath(const std::string& path) {
   if (ext.empty()) throw UsageError(path + ": the file name needs an extension (.png, .tiff, ...)");
   if (!cv::haveImageWriter(path))
     throw UsageError(path + ": OpenCV cannot write '" + ext + "' files");
+  // A writer may exist and still refuse what is written here (8-bit
+  // colour; OpenEXR takes floats only): probed on one pixel, so -o x.exr
+  // fails before the rendering rather than after it (issue 14).
+  bool encodes = false;
+  try {
+    std::vector<unsigned char> probe;
+    encodes = cv::imencode(ext, cv::Mat(1, 1, CV_8UC3, cv::Scalar::all(0)), probe);
+  } catch (const cv::Exception&) {
+  }
+  if (!encodes)
+    throw UsageError(path + ": OpenCV cannot write 8-bit images as '" + ext +
+                     "' (use .png or .tiff)");
   const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
