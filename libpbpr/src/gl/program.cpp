@@ -121,7 +121,9 @@ void Program::set(const char* name, unsigned v) const {
 void Program::set(const char* name, const glm::vec2& v) const {
   glUniform2fv(uniform(name), 1, glm::value_ptr(v));
 }
-void Program::set(const char* name, const glm::ivec2& v) const { glUniform2iv(uniform(name), 1, glm::value_ptr(v)); }
+void Program::set(const char* name, const glm::ivec2& v) const {
+  glUniform2iv(uniform(name), 1, glm::value_ptr(v));
+}
 void Program::set(const char* name, const glm::vec3& v) const {
   glUniform3fv(uniform(name), 1, glm::value_ptr(v));
 }
@@ -130,6 +132,23 @@ void Program::set(const char* name, const glm::vec4& v) const {
 }
 void Program::set(const char* name, const glm::mat4& v) const {
   glUniformMatrix4fv(uniform(name), 1, GL_FALSE, glm::value_ptr(v));
+}
+
+ProgramVariants::ProgramVariants(std::vector<ShaderSource> stages,
+                                 std::vector<std::string> switches)
+    : stages_(std::move(stages)), switches_(std::move(switches)) {}
+
+const Program& ProgramVariants::get(unsigned mask) const {
+  std::unique_ptr<Program>& p = programs_[mask];
+  if (!p) {
+    std::vector<ShaderSource> stages = stages_;
+    for (ShaderSource& s : stages) {
+      for (std::size_t i = 0; i < switches_.size(); ++i)
+        if (mask & (1u << i)) s.defines.emplace_back(switches_[i], "1");
+    }
+    p = std::make_unique<Program>(stages);
+  }
+  return *p;
 }
 
 }  // namespace pbpr::gl

@@ -5,6 +5,8 @@
 // mechanism that adds it, with feature switches as #defines, is ShaderSource.
 
 #include <glm/glm.hpp>
+#include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -24,7 +26,7 @@ struct ShaderSource {
   GLenum stage;      ///< GL_VERTEX_SHADER, GL_FRAGMENT_SHADER, ...
   std::string file;  ///< embedded file name, e.g. "points.vert"
   std::vector<std::pair<std::string, std::string>> defines{};
-  int glslVersion = 330;  ///< 330 for the baseline, 430 for compute
+  int glslVersion = 330;                ///< 330 for the baseline, 430 for compute
   std::vector<std::string> includes{};  ///< embedded files placed before `file` (e.g. common.glsl)
 
   std::string assemble() const;
@@ -54,6 +56,22 @@ class Program {
  private:
   Handle<ProgramTraits> handle_;
   mutable std::vector<std::pair<std::string, GLint>> locations_;
+};
+
+/// A program's compile-time variants: each switch of `switches` is a
+/// #define (value 1) that a variant's every stage gets when the switch's bit
+/// is set. A runtime switch (a uniform `if`) costs a software rasterizer
+/// both of its sides, a variant only its own. Compiled on first use.
+class ProgramVariants {
+ public:
+  ProgramVariants(std::vector<ShaderSource> stages, std::vector<std::string> switches);
+  /// The variant with switch i on where bit i of `mask` is set.
+  const Program& get(unsigned mask) const;
+
+ private:
+  std::vector<ShaderSource> stages_;
+  std::vector<std::string> switches_;
+  mutable std::map<unsigned, std::unique_ptr<Program>> programs_;
 };
 
 }  // namespace pbpr::gl

@@ -69,10 +69,13 @@ std::vector<GLuint> hashOrder(std::size_t count, std::uint32_t seed, std::uint32
 StrokePass::StrokePass()
     : anchored_({strokeStage(GL_VERTEX_SHADER, "strokes.vert", false),
                  strokeStage(GL_GEOMETRY_SHADER, "strokes.geom", false),
-                 {GL_FRAGMENT_SHADER, "strokes.frag"}}),
+                 {GL_FRAGMENT_SHADER, "strokes.frag"}},
+                {"NORMAL_COLOR"}),
       pixels_({strokeStage(GL_VERTEX_SHADER, "strokes.vert", true),
                strokeStage(GL_GEOMETRY_SHADER, "strokes.geom", true),
-               {GL_FRAGMENT_SHADER, "strokes.frag"}}) {}
+               {GL_FRAGMENT_SHADER, "strokes.frag"}}) {
+  anchored_.get(0);  // at once: a shader error shows on construction
+}
 
 const gl::Buffer& StrokePass::anchorOrder(std::size_t pointCount, std::uint32_t seed,
                                           std::uint32_t layer) {
@@ -158,7 +161,7 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   }
 
   const bool pixels = settings.placement == StrokePlacement::Pixels;
-  const gl::Program& p = pixels ? pixels_ : anchored_;
+  const gl::Program& p = pixels ? pixels_ : anchored_.get(frame.normalColor ? 1u : 0u);
   p.use();
   const struct {
     const char* name;
@@ -193,7 +196,6 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   if (!pixels) {
     p.set("uHasColor", cloud.hasColor() ? 1 : 0);
     p.set("uMaterial", frame.materialColor);
-    p.set("uNormalColor", frame.normalColor ? 1 : 0);
     p.set("uLighting", frame.lighting);
     p.set("uLight", frame.light);
   }

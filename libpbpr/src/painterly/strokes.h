@@ -61,7 +61,7 @@ class StrokePass {
   const gl::Buffer& gridOrder(int candidates, std::uint32_t seed, std::uint32_t layer);
   gl::Texture2D& brush(const std::string& name);
 
-  gl::Program anchored_;
+  gl::ProgramVariants anchored_;  // switch NORMAL_COLOR
   gl::Program pixels_;
   gl::VertexArray empty_;
   struct Order {

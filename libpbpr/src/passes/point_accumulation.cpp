@@ -13,7 +13,10 @@ namespace pbpr {
 RasterPointAccumulation::RasterPointAccumulation()
     : visibility_({{GL_VERTEX_SHADER, "visibility.vert"}, {GL_FRAGMENT_SHADER, "visibility.frag"}}),
       moments_({{GL_VERTEX_SHADER, "moments.vert", {}, 330, {"color.glsl"}},
-                {GL_FRAGMENT_SHADER, "moments.frag", {}, 330, {"common.glsl"}}}) {}
+                {GL_FRAGMENT_SHADER, "moments.frag", {}, 330, {"common.glsl"}}},
+               {"FILE_NORMALS"}) {
+  moments_.get(0);  // at once: a shader error shows on construction
+}
 
 void RasterPointAccumulation::visibility(const PointInput& in, NearestDepth& depth) {
   const AccumulationParams& params = in.params;
@@ -47,17 +50,17 @@ void RasterPointAccumulation::moments(const PointInput& in, const NearestDepth& 
   gl::PipelineState sums;
   sums.blend = gl::Blend::Additive;
   gl::apply(sums);
-  moments_.use();
-  moments_.set("uView", params.view);
-  moments_.set("uProjection", params.projection);
-  moments_.set("uHasColor", in.cloud.hasColor() ? 1 : 0);
-  moments_.set("uMaterial", params.materialColor);
-  moments_.set("uFileNormals", params.fileNormals ? 1 : 0);
-  moments_.set("uGamma", params.gamma);
-  moments_.set("uBufferSize", glm::vec2(moments.targets.width(), moments.targets.height()));
-  moments_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
+  const gl::Program& program = moments_.get(params.fileNormals ? 1u : 0u);
+  program.use();
+  program.set("uView", params.view);
+  program.set("uProjection", params.projection);
+  program.set("uHasColor", in.cloud.hasColor() ? 1 : 0);
+  program.set("uMaterial", params.materialColor);
+  program.set("uGamma", params.gamma);
+  program.set("uBufferSize", glm::vec2(moments.targets.width(), moments.targets.height()));
+  program.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
   gl::bindTexture(0, depth.target.color(0));
-  moments_.set("uVisible", 0);
+  program.set("uVisible", 0);
   in.cloud.bind();
   gl::drawPointRanges(in.selection.first, in.selection.count);
   gl::apply(gl::PipelineState{});
@@ -89,7 +92,8 @@ void ensureStorage(gl::Buffer& buffer, std::size_t bytes) {
 ComputePointAccumulation::ComputePointAccumulation()
     : limits_(gl::queryLimits(true)),
       visibility_({computeStage("visibility.comp")}),
-      moments_({computeStage("moments.comp")}) {
+      moments_({computeStage("moments.comp")}, {"FILE_NORMALS"}) {
+  moments_.get(0);
   const std::int64_t unit = 4 * limits_.storageOffsetAlignment;  // points a window starts on
   if (limits_.maxStorageBlockBytes < unit * static_cast<std::int64_t>(kPositionBytes)) {
     throw Error("the compute point path cannot bind points: GL_MAX_SHADER_STORAGE_BLOCK_SIZE is " +
@@ -237,17 +241,17 @@ void ComputePointAccumulation::moments(const PointInput& in, const NearestDepth&
 
   const glm::vec2 footprint(2.0f / (params.projection[0][0] * static_cast<float>(w)),
                             2.0f / (params.projection[1][1] * static_cast<float>(h)));
-  moments_.use();
-  moments_.set("uView", params.view);
-  moments_.set("uProjection", params.projection);
-  moments_.set("uBufferSize", glm::ivec2(w, h));
-  moments_.set("uGamma", params.gamma);
-  moments_.set("uFootprintPerDepth", footprint);
-  moments_.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
-  moments_.set("uHasColor", in.cloud.hasColor() ? 1 : 0);
-  moments_.set("uMaterial", params.materialColor);
-  moments_.set("uFileNormals", params.fileNormals && in.cloud.hasNormals() ? 1 : 0);
-  runOverWindows(moments_, in.cloud);
+  const gl::Program& program = moments_.get(params.fileNormals && in.cloud.hasNormals() ? 1u : 0u);
+  program.use();
+  program.set("uView", params.view);
+  program.set("uProjection", params.projection);
+  program.set("uBufferSize", glm::ivec2(w, h));
+  program.set("uGamma", params.gamma);
+  program.set("uFootprintPerDepth", footprint);
+  program.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
+  program.set("uHasColor", in.cloud.hasColor() ? 1 : 0);
+  program.set("uMaterial", params.materialColor);
+  runOverWindows(program, in.cloud);
   moments.inStorage = true;
   PBPR_GL_CHECK("the compute moments pass");
 }

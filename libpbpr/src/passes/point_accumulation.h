@@ -54,7 +54,7 @@ class RasterPointAccumulation final : public PointAccumulation {
 
  private:
   gl::Program visibility_;
-  gl::Program moments_;
+  gl::ProgramVariants moments_;  // switch FILE_NORMALS (NormalMode::File)
   gl::AnySamplesQuery covered_;
 };
 
@@ -89,7 +89,7 @@ class ComputePointAccumulation final : public PointAccumulation {
 
   gl::Limits limits_;
   gl::Program visibility_;
-  gl::Program moments_;
+  gl::ProgramVariants moments_;  // switch FILE_NORMALS (NormalMode::File)
   gl::Buffer covered_;
   std::vector<Window> windows_;
   std::vector<gl::Buffer> tables_;

@@ -21,22 +21,26 @@ glm::vec2 projScale(const glm::mat4& projection) {
 }
 }  // namespace
 
-PcaResolvePass::PcaResolvePass() {
-  program(false, false);  // the baseline's, at once: a shader error shows on construction
-}
+namespace {
+// The resolve's switches: the neighbourhood and the normals' source.
+constexpr unsigned kAdaptive = 1u;
+constexpr unsigned kAverageNormals = 2u;
+constexpr unsigned kFileNormals = 4u;
+const std::vector<std::string> kResolveSwitches{"ADAPTIVE", "AVERAGE_NORMALS", "FILE_NORMALS"};
 
-const gl::Program& PcaResolvePass::program(bool storage, bool adaptive) const {
-  std::unique_ptr<gl::Program>& p = programs_[storage ? 1 : 0][adaptive ? 1 : 0];
-  if (!p) {
-    std::vector<std::pair<std::string, std::string>> defines;
-    if (storage) defines.emplace_back("STORAGE_MOMENTS", "1");
-    if (adaptive) defines.emplace_back("ADAPTIVE", "1");
-    const int version = storage ? 430 : 330;
-    p = std::make_unique<gl::Program>(std::vector<gl::ShaderSource>{
-        {GL_VERTEX_SHADER, "fullscreen.vert", {}, version},
-        {GL_FRAGMENT_SHADER, "resolve.frag", defines, version, {"common.glsl"}}});
-  }
-  return *p;
+std::vector<gl::ShaderSource> resolveStages(bool storage) {
+  const int version = storage ? 430 : 330;
+  std::vector<std::pair<std::string, std::string>> defines;
+  if (storage) defines.emplace_back("STORAGE_MOMENTS", "1");
+  return {{GL_VERTEX_SHADER, "fullscreen.vert", {}, version},
+          {GL_FRAGMENT_SHADER, "resolve.frag", defines, version, {"common.glsl"}}};
+}
+}  // namespace
+
+PcaResolvePass::PcaResolvePass()
+    : textures_(resolveStages(false), kResolveSwitches),
+      storage_(resolveStages(true), kResolveSwitches) {
+  textures_.get(0);  // the baseline's, at once: a shader error shows on construction
 }
 
 void PcaResolvePass::execute(const NearestDepth& depth, const MomentSums& moments,
@@ -45,7 +49,10 @@ void PcaResolvePass::execute(const NearestDepth& depth, const MomentSums& moment
   resolved.targets.bind();
   gl::apply(gl::PipelineState{});
   const bool adaptive = params.neighbourhood <= 0;
-  const gl::Program& program = this->program(storage, adaptive);
+  const unsigned variant = (adaptive ? kAdaptive : 0u) |
+                           (params.normals == NormalMode::Average ? kAverageNormals : 0u) |
+                           (params.normals == NormalMode::File ? kFileNormals : 0u);
+  const gl::Program& program = (storage ? storage_ : textures_).get(variant);
   program.use();
   const glm::vec2 size = bufferSize(resolved);
   if (storage) {
@@ -75,9 +82,6 @@ void PcaResolvePass::execute(const NearestDepth& depth, const MomentSums& moment
   } else {
     program.set("uRadius", (params.neighbourhood - 1) / 2);
   }
-  program.set("uNormalMode", params.normals == NormalMode::Average ? 1
-                             : params.normals == NormalMode::File  ? 2
-                                                                   : 0);
   gl::bind(empty_);
   gl::drawArrays(GL_TRIANGLES, 0, 3);
   gl::unbindVertexArray();
@@ -127,17 +131,27 @@ glm::vec4 eyeSpaceLight(const EibprSettings& settings, const glm::mat4& view) {
   return glm::vec4(glm::normalize(glm::mat3(view) * glm::normalize(settings.keyLight)), 1.0f);
 }
 
+namespace {
+gl::ShaderSource surfaceFragment(const char* kind) {
+  return {GL_FRAGMENT_SHADER, "surface.frag", {{kind, "1"}}, 330, {"color.glsl", "lighting.glsl"}};
+}
+const std::vector<std::string> kSurfaceSwitches{"NORMAL_COLOR"};  // --color normal
+}  // namespace
+
 SurfacePass::SurfacePass()
-    : mesh_({{GL_VERTEX_SHADER, "mesh.vert", {}, 330, {"common.glsl"}},
-             {GL_FRAGMENT_SHADER, "surface.frag", {{"MESH", "1"}}, 330,
-              {"color.glsl", "lighting.glsl"}}}),
+    : mesh_({{GL_VERTEX_SHADER, "mesh.vert", {}, 330, {"common.glsl"}}, surfaceFragment("MESH")},
+            kSurfaceSwitches),
       splats_({{GL_VERTEX_SHADER, "splat.vert"},
                {GL_GEOMETRY_SHADER, "splat.geom"},
-               {GL_FRAGMENT_SHADER, "surface.frag", {{"SPLAT", "1"}}, 330,
-                {"color.glsl", "lighting.glsl"}}}),
+               surfaceFragment("SPLAT")},
+              kSurfaceSwitches),
       pointSprites_({{GL_VERTEX_SHADER, "pointsplat.vert", {}, 330, {"color.glsl"}},
-                     {GL_FRAGMENT_SHADER, "surface.frag", {{"POINT_SPRITE", "1"}}, 330,
-                      {"color.glsl", "lighting.glsl"}}}) {}
+                     surfaceFragment("POINT_SPRITE")},
+                    kSurfaceSwitches) {
+  mesh_.get(0);  // at once: a shader error shows on construction
+  splats_.get(0);
+  pointSprites_.get(0);
+}
 
 void SurfacePass::mesh(const ResolvedBuffer& resolved, const LinkTarget& links,
                        const SurfaceParams& params, ScreenTargets& screen) {
@@ -166,17 +180,17 @@ void SurfacePass::mesh(const ResolvedBuffer& resolved, const LinkTarget& links,
     gridSize_ = size;
   }
   screen.beginSurface(params.background);
-  mesh_.use();
-  bindResolvedSamplers(mesh_, resolved);
+  const gl::Program& program = mesh_.get(params.normalColor ? 1u : 0u);
+  program.use();
+  bindResolvedSamplers(program, resolved);
   gl::bindTexture(kLinksUnit, links.target.color(0));
-  mesh_.set("uLinks", static_cast<int>(kLinksUnit));
-  mesh_.set("uProjection", params.projection);
-  mesh_.set("uProjScale", projScale(params.projection));
-  mesh_.set("uFallbackDepth", params.fallbackDepth);
-  mesh_.set("uLighting", params.lighting);
-  mesh_.set("uLight", params.light);
-  mesh_.set("uNormalColor", params.normalColor ? 1 : 0);
-  mesh_.set("uEyeToWorld", glm::inverse(params.view));
+  program.set("uLinks", static_cast<int>(kLinksUnit));
+  program.set("uProjection", params.projection);
+  program.set("uProjScale", projScale(params.projection));
+  program.set("uFallbackDepth", params.fallbackDepth);
+  program.set("uLighting", params.lighting);
+  program.set("uLight", params.light);
+  program.set("uEyeToWorld", glm::inverse(params.view));
   gl::bind(grid_);
   gl::drawElements(GL_TRIANGLES, gridIndexCount_);
   gl::unbindVertexArray();
@@ -191,20 +205,20 @@ void SurfacePass::splats(const ResolvedBuffer& resolved, const LinkTarget& links
   state.depthTest = true;
   state.srgbWrites = true;
   gl::apply(state);
-  splats_.use();
-  bindResolvedSamplers(splats_, resolved);
+  const gl::Program& program = splats_.get(params.normalColor ? 1u : 0u);
+  program.use();
+  bindResolvedSamplers(program, resolved);
   gl::bindTexture(kLinksUnit, links.target.color(0));
-  splats_.set("uLinks", static_cast<int>(kLinksUnit));
-  splats_.set("uProjection", params.projection);
-  splats_.set("uGamma", params.gamma);
-  splats_.set("uAllPixels", 0);
-  splats_.set("uFootprintScale", glm::vec2(2.0f / (params.projection[0][0] * size.x),
+  program.set("uLinks", static_cast<int>(kLinksUnit));
+  program.set("uProjection", params.projection);
+  program.set("uGamma", params.gamma);
+  program.set("uAllPixels", 0);
+  program.set("uFootprintScale", glm::vec2(2.0f / (params.projection[0][0] * size.x),
                                            2.0f / (params.projection[1][1] * size.y)));
-  splats_.set("uSplatScale", params.splatScale);
-  splats_.set("uLighting", params.lighting);
-  splats_.set("uLight", params.light);
-  splats_.set("uNormalColor", params.normalColor ? 1 : 0);
-  splats_.set("uEyeToWorld", glm::inverse(params.view));
+  program.set("uSplatScale", params.splatScale);
+  program.set("uLighting", params.lighting);
+  program.set("uLight", params.light);
+  program.set("uEyeToWorld", glm::inverse(params.view));
   gl::bind(empty_);
   gl::drawArrays(GL_POINTS, 0, resolved.targets.width() * resolved.targets.height());
   gl::unbindVertexArray();
@@ -214,23 +228,23 @@ void SurfacePass::splats(const ResolvedBuffer& resolved, const LinkTarget& links
 void SurfacePass::pointSprites(const GpuPointCloud& cloud, const ResolvedBuffer& resolved,
                                const SurfaceParams& params, ScreenTargets& screen) const {
   screen.beginSurface(params.background);
-  pointSprites_.use();
+  const gl::Program& program = pointSprites_.get(params.normalColor ? 1u : 0u);
+  program.use();
   gl::bindTexture(0, resolved[ResolvedTarget::Normal]);
-  pointSprites_.set("uNormal", 0);
+  program.set("uNormal", 0);
   gl::bindTexture(1, resolved[ResolvedTarget::E1]);
-  pointSprites_.set("uE1", 1);
-  pointSprites_.set("uBufferSize", bufferPixels(resolved));
-  pointSprites_.set("uView", params.view);
-  pointSprites_.set("uProjection", params.projection);
-  pointSprites_.set("uHasColor", cloud.hasColor() ? 1 : 0);
-  pointSprites_.set("uMaterial", params.materialColor);
-  pointSprites_.set("uRadius", params.pointRadius);
-  pointSprites_.set("uViewportHeight", static_cast<float>(screen.height()));
-  pointSprites_.set("uPixelScale", params.pixelScale);
-  pointSprites_.set("uLighting", params.lighting);
-  pointSprites_.set("uLight", params.light);
-  pointSprites_.set("uNormalColor", params.normalColor ? 1 : 0);
-  pointSprites_.set("uEyeToWorld", glm::inverse(params.view));
+  program.set("uE1", 1);
+  program.set("uBufferSize", bufferPixels(resolved));
+  program.set("uView", params.view);
+  program.set("uProjection", params.projection);
+  program.set("uHasColor", cloud.hasColor() ? 1 : 0);
+  program.set("uMaterial", params.materialColor);
+  program.set("uRadius", params.pointRadius);
+  program.set("uViewportHeight", static_cast<float>(screen.height()));
+  program.set("uPixelScale", params.pixelScale);
+  program.set("uLighting", params.lighting);
+  program.set("uLight", params.light);
+  program.set("uEyeToWorld", glm::inverse(params.view));
   gl::PipelineState sprites;
   sprites.depthTest = true;
   sprites.programPointSize = true;

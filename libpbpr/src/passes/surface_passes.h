@@ -20,7 +20,7 @@ struct ResolveParams {
   bool hasColor = false;
   glm::vec3 materialColor{0.8f};
   float gamma = 0.0f;
-  int neighbourhood = 0;            ///< fixed k; 0: adaptive
+  int neighbourhood = 0;              ///< fixed k; 0: adaptive
   float neighbourhoodPoints = 40.0f;  ///< the adaptive neighbourhood's target
   NormalMode normals = NormalMode::Pca;
 };
@@ -34,10 +34,11 @@ class PcaResolvePass {
                ResolvedBuffer& resolved) const;
 
  private:
-  /// The program for the moments' form (textures, or GL 4.3 storage) and
-  /// the neighbourhood (fixed k, or adaptive), each made on first use.
-  const gl::Program& program(bool storage, bool adaptive) const;
-  mutable std::unique_ptr<gl::Program> programs_[2][2];
+  // The programs for the moments' form (textures, or GL 4.3 storage), each
+  // with the switches of the neighbourhood (fixed k, or adaptive) and the
+  // normals (PCA, average, the file's).
+  gl::ProgramVariants textures_;
+  gl::ProgramVariants storage_;
   gl::VertexArray empty_;
 };
 
@@ -58,9 +59,9 @@ struct SurfaceParams {
   glm::mat4 projection{1.0f};
   float gamma = 0.0f;
   float splatScale = 1.0f;
-  float fallbackDepth = 1.0f;  ///< eye depth for the vertices of empty buffer pixels
-  float pointRadius = 0.0f;    ///< world radius of the splats-only baseline's sprites
-  float pixelScale = 1.0f;     ///< target pixels per output pixel along x and y (ssaa)
+  float fallbackDepth = 1.0f;     ///< eye depth for the vertices of empty buffer pixels
+  float pointRadius = 0.0f;       ///< world radius of the splats-only baseline's sprites
+  float pixelScale = 1.0f;        ///< target pixels per output pixel along x and y (ssaa)
   glm::vec3 background{1.0f};     ///< linear
   glm::vec3 materialColor{0.8f};  ///< linear
   glm::vec4 lighting{0.18f, 0.82f, 0.18f, 32.0f};
@@ -81,16 +82,17 @@ class SurfacePass {
   void mesh(const ResolvedBuffer& resolved, const LinkTarget& links, const SurfaceParams& params,
             ScreenTargets& screen);
   /// Reads `resolved` and `links`: oriented splats where the mesh has holes.
-  void splats(const ResolvedBuffer& resolved, const LinkTarget& links,
-              const SurfaceParams& params, ScreenTargets& screen) const;
+  void splats(const ResolvedBuffer& resolved, const LinkTarget& links, const SurfaceParams& params,
+              ScreenTargets& screen) const;
   /// The splats-only baseline: reads every point of `cloud` and `resolved`.
   void pointSprites(const GpuPointCloud& cloud, const ResolvedBuffer& resolved,
                     const SurfaceParams& params, ScreenTargets& screen) const;
 
  private:
-  gl::Program mesh_;
-  gl::Program splats_;
-  gl::Program pointSprites_;
+  // Each with the switch NORMAL_COLOR (--color normal).
+  gl::ProgramVariants mesh_;
+  gl::ProgramVariants splats_;
+  gl::ProgramVariants pointSprites_;
   gl::VertexArray empty_;
   // The buffer's grid as triangles: no attributes, an element buffer of 2
   // triangles per 2 x 2 block, made for the buffer's size.

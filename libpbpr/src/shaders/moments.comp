@@ -7,7 +7,6 @@ uniform vec2 uFootprintPerDepth;
 uniform vec2 uProjScale;
 uniform int uHasColor;
 uniform vec3 uMaterial;  // linear
-uniform int uFileNormals;  // 1: sum the file's normals too (NormalMode::File)
 
 vec3 colourOf(uint i) {
   if (uHasColor == 0) return uMaterial;
@@ -54,7 +53,8 @@ void main() {
     atomicAdd(moments[base + 11], int(round(c.g * colourScale)));
     atomicAdd(moments[base + 12], int(round(c.b * colourScale)));
   }
-  if (uFileNormals != 0) {
+#if defined(FILE_NORMALS)  // NormalMode::File: the file's normals summed too
+  {
     // Eye space, turned toward the eye (as moments.vert does); unit
     // components, so the moments' scale cannot overflow.
     vec3 n = mat3(uView) * vec3(normals[3u * i], normals[3u * i + 1u], normals[3u * i + 2u]);
@@ -64,4 +64,5 @@ void main() {
     atomicAdd(moments[base + 14], int(round(n.y * scale)));
     atomicAdd(moments[base + 15], int(round(n.z * scale)));
   }
+#endif
 }

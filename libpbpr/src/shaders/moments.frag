@@ -3,7 +3,9 @@
 // squares of absolute positions would cancel catastrophically.
 in vec3 vEye;
 in vec3 vColor;
+#if defined(FILE_NORMALS)
 in vec3 vNormal;
+#endif
 uniform sampler2D uVisible;  // R32F linear depth
 uniform float uGamma;
 uniform vec2 uBufferSize;
@@ -21,5 +23,9 @@ void main() {
   outM0 = vec4(q, 1.0);
   outM1 = vec4(q.x * q.x, q.y * q.y, q.z * q.z, q.x * q.y);
   outM2 = vec4(q.x * q.z, q.y * q.z, vColor.r, vColor.g);
+#if defined(FILE_NORMALS)
   outM3 = vec4(vColor.b, vNormal);
+#else
+  outM3 = vec4(vColor.b, 0.0, 0.0, 0.0);
+#endif
 }

@@ -26,8 +26,10 @@ uniform int uRadius;      // (k - 1) / 2 of a fixed k; 0 with a target below
 uniform float uTargetPoints;  // grow the neighbourhood per pixel to this many points
 uniform int uMaxRadius;       // the largest ring the growth may reach
 #endif
-uniform int uNormalMode;  // 0 PCA, 1 average (differences of neighbouring positions), 2 the
-                          // file's normals, averaged (moments.vert)
+// The normals: the PCA's; with AVERAGE_NORMALS the older estimate
+// (differences of neighbouring centroids); with FILE_NORMALS the file's,
+// averaged (moments.vert). Compile-time: a uniform branch costs a software
+// rasterizer both of its sides.
 
 const float kMinSupport = 3.0;  // points a cluster needs to be a surface
 
@@ -62,8 +64,12 @@ void momentsAt(ivec2 p, float visible, out vec4 m0, out vec4 m1, out vec4 m2, ou
   m0 = vec4(vec3(moments[base + 1], moments[base + 2], moments[base + 3]) * s1, n);
   m1 = vec4(vec4(moments[base + 4], moments[base + 5], moments[base + 6], moments[base + 7]) * s2);
   m2 = vec4(float(moments[base + 8]) * s2, float(moments[base + 9]) * s2, colour.r, colour.g);
+#if defined(FILE_NORMALS)
   vec3 normalSum = vec3(moments[base + 13], moments[base + 14], moments[base + 15]) * (s1 / bound);
   m3 = vec4(colour.b, normalSum);
+#else
+  m3 = vec4(colour.b, 0.0, 0.0, 0.0);
+#endif
 #else
   m0 = texelFetch(uM0, p, 0);
   m1 = texelFetch(uM1, p, 0);
@@ -175,7 +181,9 @@ float gather(ivec2 c, float depth, vec3 refc, int radius, out vec3 s1, out mat3 
       s2 += S2 + outerProduct(S1, delta) + outerProduct(delta, S1) + m0.w * outerProduct(delta, delta);
       n += m0.w;
       colour += vec3(m2.z, m2.w, m3.x);
+#if defined(FILE_NORMALS)
       normal += m3.yzw;
+#endif
     }
   }
   return n;
@@ -211,7 +219,9 @@ float addRing(ivec2 c, int r, float w, float depth, vec3 refc, vec4 plane, vec3 
       s2 += w * (S2 + outerProduct(S1, delta) + outerProduct(delta, S1) + m0.w * outerProduct(delta, delta));
       n += w * m0.w;
       colour += w * vec3(m2.z, m2.w, m3.x);
+#if defined(FILE_NORMALS)
       normal += w * m3.yzw;
+#endif
       ringPoints += m0.w;
     }
   }
@@ -258,7 +268,9 @@ float gatherAdaptive(ivec2 c, float depth, vec3 refc, out vec3 s1, out mat3 s2, 
     s1 += w * r1;
     s2 += w * r2;
     colour += w * rc;
+#if defined(FILE_NORMALS)
     normal += w * rn;
+#endif
   }
   return n;
 }
@@ -310,7 +322,7 @@ void main() {
   vec3 s1;
   mat3 s2;
   vec3 colour;
-  vec3 fileNormal;  // the sum of the file's normals (uNormalMode 2), else 0
+  vec3 fileNormal;  // the sum of the file's normals (FILE_NORMALS), else 0
   float n = own ? gatherAround(c, dc, refc, 0, s1, s2, colour, fileNormal) : 0.0;
   // Fewer than 3 points around the visible one: a stray point (a scanner
   // outlier in front of the surface, or noise in empty space), not a
@@ -350,7 +362,8 @@ void main() {
     }
     values *= trace;
   }
-  if (uNormalMode == 1) {
+#if defined(AVERAGE_NORMALS)
+  {
     // The older estimate: central differences of neighbouring centroids.
     vec3 l, r, u, d;
     bool hasL = centroidAt(c + ivec2(-1, 0), dc, l);
@@ -367,13 +380,16 @@ void main() {
       normal = toEye;
     }
   }
-  if (uNormalMode == 2 && dot(fileNormal, fileNormal) > 0.0) {
+#endif
+#if defined(FILE_NORMALS)
+  if (dot(fileNormal, fileNormal) > 0.0) {
     // The file's normals averaged over the neighbourhood the PCA fitted;
     // e1 stays the PCA's, made perpendicular to them.
     normal = normalize(fileNormal);
     vec3 t = e1 - dot(e1, normal) * normal;
     e1 = dot(t, t) > 1e-12 ? normalize(t) : anyPerpendicular(normal);
   }
+#endif
   if (dot(normal, toEye) < 0.0) normal = -normal;
   // e1 has no sign: a canonical one (toward +x, then +y on the eye's
   // screen axes) lets neighbours interpolate without cancelling.

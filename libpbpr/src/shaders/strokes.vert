@@ -23,7 +23,6 @@ layout(location = PBPR_ATTRIBUTE_COLOR) in vec3 aColor;
 uniform float uSpacing;                 // stroke spacing, world units (at the cloud's distance)
 uniform int uHasColor;                  // 0: the points have no colour, uMaterial instead
 uniform vec3 uMaterial;
-uniform int uNormalColor;               // 1: the world normal's colour, 0.5 + 0.5 n (as pass one)
 uniform vec4 uLighting;                 // pass one's: ambient, diffuse, specular, shininess
 uniform vec4 uLight;                    // toward the light, eye space; w 1: key, 0: headlight
 #endif
@@ -156,10 +155,13 @@ void main() {
   // shade; encoded, that is the encoded colour times the shade as
   // diffuseShade gives it (exactly so for a pure power law, within a level
   // for sRGB's), without a decode and an encode per candidate.
+#if defined(NORMAL_COLOR)  // the world normal's colour, 0.5 + 0.5 n (as pass one)
   vec3 worldNormal = transpose(mat3(uView)) * s.normal;  // the view is rigid
-  vec3 albedo = uNormalColor != 0 && length(worldNormal) > 0.0
-                    ? 0.5 + 0.5 * normalize(worldNormal)
-                    : uHasColor != 0 ? aColor : uMaterial;
+  vec3 albedo = length(worldNormal) > 0.0 ? 0.5 + 0.5 * normalize(worldNormal)
+                                          : uHasColor != 0 ? aColor : uMaterial;
+#else
+  vec3 albedo = uHasColor != 0 ? aColor : uMaterial;
+#endif
   vec3 lit = length(s.normal) > 0.0 ? normalize(s.normal) : toEye;
   s.color = clamp(albedo * max(diffuseShade(uLighting, uLight, lit, toEye), 0.0), 0.0, 1.0);
 #endif

@@ -15,8 +15,9 @@ in vec2 vDisc;
 
 uniform vec4 uLighting;  // ambient, diffuse, specular, shininess
 uniform vec4 uLight;     // toward the light (eye space), 1: key, 0: headlight
-uniform int uNormalColor;  // 1: coloured by the normal, 0.5 + 0.5 n in world space (--color normal)
+#if defined(NORMAL_COLOR)  // coloured by the normal, 0.5 + 0.5 n in world space (--color normal)
 uniform mat4 uEyeToWorld;  // the inverse view: its rotation turns eye-space normals to the world's
+#endif
 #if defined(MESH)
 uniform sampler2D uLinks;
 uniform ivec2 uBufferSize;
@@ -65,7 +66,11 @@ void main() {
   float spec = specularShade(uLighting, uLight, n, v);
   // The normal's colour is sRGB-encoded like the points' own, so an
   // unlit surface shows 0.5 + 0.5 n in the image.
-  vec3 albedo = uNormalColor != 0 ? srgbToLinear(0.5 + 0.5 * normalize(mat3(uEyeToWorld) * n)) : vColor;
+#if defined(NORMAL_COLOR)
+  vec3 albedo = srgbToLinear(0.5 + 0.5 * normalize(mat3(uEyeToWorld) * n));
+#else
+  vec3 albedo = vColor;
+#endif
   outColor = vec4(clamp(albedo * shade + vec3(spec), 0.0, 1.0), 1.0);
   outNormal = vec4(n, 1.0);
   outDepth = vec4(-vEye.z, 0.0, 0.0, 1.0);
