@@ -107,7 +107,10 @@ add_library(pbpr SHARED
   src/io/ply_writer.cpp
   src/io/text_reader.cpp
   src/io/pcd_header.cpp
+  src/io/pcd_body.cpp
   src/io/ply_header.cpp
+  src/io/ply_body.cpp
+  src/io/body_checks.cpp
   src/io/block_file.cpp
   src/io/memory_check.cpp
   src/io/fast_readers.cpp

@@ -119,6 +119,14 @@ target_compile_definitions(pbpr_bad_input_tests PRIVATE PBPR_BATCH_EXE="$<TARGET
 add_dependencies(pbpr_bad_input_tests pbpr-batch)
 add_test(NAME bad_input COMMAND pbpr_bad_input_tests)
 set_tests_properties(bad_input PROPERTIES LABELS "cli;io;gl" TIMEOUT 600)
+
+pbpr_test(pbpr_bad_input_format_tests SOURCES test_bad_input_formats.cpp)
+target_link_libraries(pbpr_bad_input_format_tests PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(pbpr_bad_input_format_tests PRIVATE
+  PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_bad_input_format_tests pbpr-batch)
+add_test(NAME bad_input_formats COMMAND pbpr_bad_input_format_tests)
+set_tests_properties(bad_input_formats PROPERTIES LABELS "cli;io" TIMEOUT 300)
 set_tests_properties(cli PROPERTIES LABELS "gl;cli")
 
 add_test(NAME consumer_project

@@ -186,22 +186,24 @@ TEST(CliInfo, SeveralInputsMerge) {
 }
 
 TEST(CliInfo, JsonNamesTheReaderAndWarnsInsideTheJson) {
-  // A binary PLY with 5 bytes past its vertices: the fast reader, a warning
-  // in the JSON, stdout nothing but the JSON (a load this small prints no
-  // progress).
+  // A .conf with a 'mesh' line (a warning) over a binary PLY: the fast
+  // reader, the warning in the JSON, stdout nothing but the JSON (a load
+  // this small prints no progress).
   std::string ply =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty "
       "float y\nproperty float z\nend_header\n";
   for (float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f})
     ply.append(reinterpret_cast<const char*>(&v), 4);
-  const std::string path = pbpr::test::writeScratchFile("cli", "trailing.ply", ply + "extra");
+  pbpr::test::writeScratchFile("cli", "three.ply", ply);
+  const std::string path = pbpr::test::writeScratchFile(
+      "cli", "warns.conf", "bmesh three.ply 0 0 0 0 0 0 1\nmesh lost.ply 0 0 0 0 0 0 1\n");
   const ProcessResult r = batch({"info", path, "--json"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("points").get<int>(), 3);
   EXPECT_EQ(j["inputs"][0]["reader"], "fast binary PLY");
   ASSERT_EQ(j.at("warnings").size(), 1u);
-  EXPECT_NE(j["warnings"][0].get<std::string>().find("5 bytes"), std::string::npos);
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("warns.conf:2"), std::string::npos);
   EXPECT_EQ(r.err.find("loading"), std::string::npos) << r.err;
 }
 

@@ -208,15 +208,18 @@ TEST(FastPly, ConfScansAreReadFastInDoubleAndAgreeWithPcl) {
   EXPECT_EQ(fast.cloud.scanIds, pcl.cloud.scanIds);
 }
 
-TEST(FastPly, TrailingBytesAreAWarningNamingThem) {
+TEST(FastPly, TrailingBytesAreAnErrorNamingThemAndWhitespaceIsNot) {
+  // Issue 14: bytes after the last element were a warning, and ignored.
   const std::vector<Prop> props = {{"float", "x"}, {"float", "y"}, {"float", "z"}};
-  const std::string path =
-      write("trailing.ply", ply(Format::LittleEndian, props, rowsFor(props, 10), "", "garbage"));
-  const Loaded l = load(path, true);
+  const std::string e = errorOf(
+      write("trailing.ply", ply(Format::LittleEndian, props, rowsFor(props, 10), "", "garbage")));
+  EXPECT_NE(e.find("trailing.ply"), std::string::npos) << e;
+  EXPECT_NE(e.find("7 bytes after the last element"), std::string::npos) << e;
+  const Loaded l = load(
+      write("trailing_newline.ply", ply(Format::LittleEndian, props, rowsFor(props, 10), "", "\n")),
+      true);
   EXPECT_EQ(l.cloud.size(), 10u);
-  ASSERT_EQ(l.report.warnings.size(), 1u);
-  EXPECT_NE(l.report.warnings[0].find("trailing.ply"), std::string::npos) << l.report.warnings[0];
-  EXPECT_NE(l.report.warnings[0].find("7 bytes"), std::string::npos) << l.report.warnings[0];
+  EXPECT_TRUE(l.report.warnings.empty());
 }
 
 TEST(FastPly, ElementsAfterTheVerticesAreNotRead) {
@@ -365,12 +368,14 @@ TEST(AsciiPly, ErrorsNameTheLineAndTheToken) {
   EXPECT_NE(e.find("red300.ply:12: red 300 is not an integer in 0..255"), std::string::npos) << e;
 }
 
-TEST(AsciiPly, MoreLinesThanTheHeaderDeclaresAreAWarningNamingTheLine) {
+TEST(AsciiPly, MoreLinesThanTheHeaderDeclaresAreAnErrorNamingTheLine) {
   const std::string header =
       plyHeader(Format::Ascii, {{"float", "x"}, {"float", "y"}, {"float", "z"}}, 2);  // 8 lines
-  const Loaded l = load(write("extra.ply", header + "0 0 0\n1 1 1\n2 2 2\n3 3 3\n"), true);
+  const std::string e = errorOf(write("extra.ply", header + "0 0 0\n1 1 1\n2 2 2\n3 3 3\n"));
+  EXPECT_NE(e.find("extra.ply:11: more lines than the header's vertex count (2)"),
+            std::string::npos)
+      << e;
+  const Loaded l = load(write("blank_tail.ply", header + "0 0 0\n1 1 1\n\n \t\n"), true);
   EXPECT_EQ(l.cloud.size(), 2u);
-  ASSERT_EQ(l.report.warnings.size(), 1u);
-  EXPECT_NE(l.report.warnings[0].find("extra.ply:11: 2 more lines"), std::string::npos)
-      << l.report.warnings[0];
+  EXPECT_TRUE(l.report.warnings.empty());
 }

@@ -147,17 +147,11 @@ void readPass(const std::string& path, const PcdHeader& h, const PcdLayout& L,
 
 template <class Sink>
 bool readPcdFast(const std::string& path, ReadContext& context, Sink& sink) {
-  const PcdHeader h = checkPcdFile(path);  // every check of PCL's path, truncation included
+  // Every check of PCL's path: truncation, a text body, trailing data.
+  const PcdHeader h = checkPcdFile(path);
   const std::optional<PcdLayout> layout = planPoints(h);
   if (!layout) return false;
   const PcdLayout& L = *layout;
-  const std::uint64_t dataBytes = h.points * L.stride;
-  const std::uint64_t body = h.fileSize - h.dataOffset;
-  if (body > dataBytes) {
-    context.warn(path + ": " + std::to_string(body - dataBytes) + " bytes after the " +
-                 std::to_string(h.points) + " points (" + std::to_string(dataBytes) +
-                 " bytes) that the header does not describe; ignored");
-  }
   SinkAttributes a;
   a.color = L.rgbOffset.has_value();
   a.intensity = L.intensity.has_value();

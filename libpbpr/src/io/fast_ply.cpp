@@ -227,15 +227,11 @@ void readBinaryPass(const std::string& path, const PlyHeader& h, const VertexLay
 template <class Sink>
 void readBinaryPly(const std::string& path, const PlyHeader& h, const VertexLayout& L,
                    ReadContext& context, Sink& sink) {
-  checkPlyBody(path, h);  // a body shorter than the header promises, with the byte counts
+  // A body shorter than the header promises, with the byte counts; a text
+  // body; data after the last element, when the elements' sizes tell
+  // where it ends.
+  checkPlyBinaryLayout(path, h);
   const std::uint64_t count = h.elements.front().count;
-  const std::uint64_t vertexBytes = count * L.stride;
-  const std::uint64_t body = h.fileSize - h.dataOffset;
-  if (h.elements.size() == 1 && body > vertexBytes) {
-    context.warn(path + ": " + std::to_string(body - vertexBytes) + " bytes after the " +
-                 std::to_string(count) + " vertices (" + std::to_string(vertexBytes) +
-                 " bytes) belong to no element of the header; ignored");
-  }
   const SinkAttributes a = attributesOf(L);
   checkMemory(path, count, Sink::bytesFor(count, a));
   context.reader = h.format == PlyHeader::Format::BinaryBigEndian ? "fast binary PLY (big endian)"
@@ -263,7 +259,7 @@ class AsciiVertexParser {
       : path_(path), h_(h), L_(L), sink_(sink), values_(L.properties.size()) {}
 
   void run(const ReadContext& context, const char* stage) {
-    vertices_ = extraLines_ = firstExtraLine_ = 0;
+    vertices_ = 0;
     LineReader lines(path_, h_.dataOffset, static_cast<std::uint64_t>(h_.headerLines));
     context.report(path_, stage, h_.dataOffset, h_.fileSize);
     std::uint64_t reported = 0;
@@ -281,8 +277,6 @@ class AsciiVertexParser {
   }
 
   std::uint64_t vertices() const { return vertices_; }
-  std::uint64_t extraLines() const { return extraLines_; }
-  std::uint64_t firstExtraLine() const { return firstExtraLine_; }
 
  private:
   [[noreturn]] void fail(const std::string& why) const {
@@ -354,8 +348,8 @@ class AsciiVertexParser {
     while (q < e && isBlank(*q)) ++q;
     if (q == e) return;  // blank lines are not vertices
     if (vertices_ == h_.elements.front().count) {
-      if (extraLines_++ == 0) firstExtraLine_ = lineNo_;
-      return;
+      fail("more lines than the header's vertex count (" + std::to_string(vertices_) + "): '" +
+           printableToken(q, e) + "'");
     }
     const std::size_t n = values_.size();
     for (std::size_t k = 0; k < n; ++k) {
@@ -388,8 +382,6 @@ class AsciiVertexParser {
   std::vector<double> values_;
   std::uint64_t lineNo_ = 0;
   std::uint64_t vertices_ = 0;
-  std::uint64_t extraLines_ = 0;
-  std::uint64_t firstExtraLine_ = 0;
 };
 
 template <class Sink>
@@ -412,11 +404,6 @@ void readAsciiPly(const std::string& path, const PlyHeader& h, const VertexLayou
     throw Error(path + ": not a valid PLY file: truncated: the header promises " +
                 std::to_string(count) + " data lines (" + std::to_string(count) +
                 " vertex...), the file has " + std::to_string(parser.vertices()));
-  }
-  if (parser.extraLines() > 0) {
-    context.warn(path + ":" + std::to_string(parser.firstExtraLine()) + ": " +
-                 std::to_string(parser.extraLines()) + " more lines after the " +
-                 std::to_string(count) + " vertices the header declares; ignored");
   }
   if (sink.endPass(L.floatCoordinates)) {
     parser.run(context, "re-reading");

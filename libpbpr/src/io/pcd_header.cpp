@@ -2,13 +2,17 @@
 
 #include <pbpr/error.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <vector>
+
+#include "io/body_checks.h"
 
 namespace pbpr::io {
 namespace {
@@ -26,6 +30,12 @@ bool parseCount(const std::string& s, std::uint64_t& out) {
   }
   out = v;
   return true;
+}
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string s;
+  for (const std::string& w : words) s += (s.empty() ? "" : " ") + w;
+  return s;
 }
 
 }  // namespace
@@ -52,6 +62,7 @@ PcdHeader checkPcdFile(const std::string& path) {
   std::string data;
   std::string line;
   int lineNo = 0;
+  std::map<std::string, int> seen;  // header key -> its line (FIELDS and COLUMNS are one)
   // A header is short: refuse to scan megabytes of binary for one.
   while (data.empty()) {
     if (!std::getline(in, line)) fail(path, "the header ends before its DATA line");
@@ -70,6 +81,11 @@ PcdHeader checkPcdFile(const std::string& path) {
     if (!(words >> key) || key[0] == '#') continue;
     std::vector<std::string> values;
     for (std::string w; words >> w;) values.push_back(w);
+    const std::string entry = key == "COLUMNS" ? "FIELDS" : key;
+    if (const auto [first, fresh] = seen.emplace(entry, lineNo); !fresh) {
+      fail(path, "line " + std::to_string(lineNo) + ": a second " + key +
+                     " line (the first is line " + std::to_string(first->second) + ")");
+    }
     auto one = [&](std::uint64_t& out) {
       if (values.size() != 1 || !parseCount(values[0], out)) {
         fail(path, key + " on line " + std::to_string(lineNo) + " needs one non-negative integer");
@@ -114,7 +130,17 @@ PcdHeader checkPcdFile(const std::string& path) {
       one(points);
       havePoints = true;
     } else if (key == "VIEWPOINT") {
-      if (values.size() != 7) fail(path, "VIEWPOINT needs 7 numbers");
+      // tx ty tz qw qx qy qz: PCL reads them with atof, garbage as 0.
+      bool numbers = values.size() == 7;
+      for (const std::string& v : values) {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        numbers = numbers && !v.empty() && end == v.c_str() + v.size() && std::isfinite(x);
+      }
+      if (!numbers) {
+        fail(path, "VIEWPOINT on line " + std::to_string(lineNo) +
+                       " needs 7 numbers (tx ty tz qw qx qy qz), got '" + joined(values) + "'");
+      }
     } else if (key == "DATA") {
       if (values.size() != 1) fail(path, "DATA needs one word");
       data = values[0];
@@ -191,6 +217,11 @@ PcdHeader checkPcdFile(const std::string& path) {
                      " bytes, the header promises " + std::to_string(dataBytes));
     }
     if (points > 0 && compressed == 0) fail(path, "no compressed data");
+    refuseTrailingData(path, "PCD", headerEnd + 8 + compressed, fileSize);
+  }
+  if (data == "binary") {
+    refuseTextBody(path, "PCD", headerEnd, remaining);
+    refuseTrailingData(path, "PCD", headerEnd + dataBytes, fileSize);
   }
 
   PcdHeader h;
@@ -212,6 +243,7 @@ PcdHeader checkPcdFile(const std::string& path) {
   h.data = data;
   h.dataOffset = headerEnd;
   h.fileSize = fileSize;
+  if (data == "ascii") checkPcdAsciiBody(path, h, static_cast<std::uint64_t>(lineNo));
   return h;
 }
 

@@ -33,6 +33,18 @@ struct PcdHeader {
   const PcdField* find(const std::string& name) const;
 };
 
+/// The header, then the body against it: a binary body's size, that it is
+/// not text, and that nothing but whitespace or zero padding follows it
+/// (PCL's binary_compressed writer pads); an ascii body's lines
+/// (checkPcdAsciiBody). Duplicate header lines and a VIEWPOINT that is not 7
+/// numbers are errors.
 PcdHeader checkPcdFile(const std::string& path);
+
+/// An ascii body (pcd_body.cpp): one line per point, each with a value per
+/// field and count, F fields numbers (nan and inf included), I and U fields
+/// whole numbers in their type's range, then nothing but blank lines: PCL
+/// reads a token that is not a number as 0 and skips lines beyond POINTS.
+/// `headerLines` numbers the lines as an editor does.
+void checkPcdAsciiBody(const std::string& path, const PcdHeader& header, std::uint64_t headerLines);
 
 }  // namespace pbpr::io

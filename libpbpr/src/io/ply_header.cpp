@@ -86,8 +86,7 @@ PlyHeader readPlyHeader(const std::string& path) {
   if (!in) throw Error(path + ": cannot open for reading");
 
   std::string line;
-  if (!std::getline(in, line) || (line != "ply" && line != "ply\r"))
-    fail(path, "it does not start with 'ply'");
+  if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) fail(path, "it does not start with 'ply'");
   std::string format;
   int lineNo = 1;
   for (;;) {
@@ -192,42 +191,6 @@ std::uint64_t plyFixedBytes(const PlyHeader& header) {
     need += e.count * e.fixedSize;
   }
   return need;
-}
-
-void checkPlyBody(const std::string& path, const PlyHeader& header) {
-  if (header.format == PlyHeader::Format::Ascii) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path + ": cannot open for reading");
-    in.seekg(static_cast<std::streamoff>(header.dataOffset));
-    // Every element is one line; count the non-empty lines the data holds.
-    std::uint64_t expected = 0;
-    for (const PlyElement& e : header.elements) expected += e.count;
-    std::uint64_t lines = 0;
-    std::string line;
-    while (lines < expected && std::getline(in, line)) {
-      if (line.find_first_not_of(" \t\r") != std::string::npos) ++lines;
-    }
-    if (lines < expected) {
-      fail(path, "truncated: the header promises " + std::to_string(expected) + " data lines (" +
-                     std::to_string(header.elements.front().count) + " " +
-                     header.elements.front().name + "...), the file has " + std::to_string(lines));
-    }
-    return;
-  }
-  // Binary: the fixed-size elements before the first list element must fit.
-  // Compared with the file size first, so that a count no file could hold
-  // reads as the truncation it is.
-  const std::uint64_t need = plyFixedBytes(header);
-  const std::uint64_t have =
-      header.fileSize > header.dataOffset ? header.fileSize - header.dataOffset : 0;
-  if (have < need) {
-    fail(path, "truncated: the header promises " +
-                   (need == std::numeric_limits<std::uint64_t>::max() ? std::string("over 2^64")
-                                                                      : std::to_string(need)) +
-                   " bytes of " + header.elements.front().name + " data, the file has " +
-                   std::to_string(have));
-  }
-  if (need > (std::uint64_t(1) << 40)) fail(path, "the element counts are absurdly large");
 }
 
 PlyHeader checkPlyFile(const std::string& path) {

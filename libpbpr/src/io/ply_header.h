@@ -55,10 +55,21 @@ struct PlyHeader {
 /// types, an 'element vertex'); does not look at the body.
 PlyHeader readPlyHeader(const std::string& path);
 
-/// The body against the header: an ASCII file must hold as many non-empty
-/// lines as the elements promise, a binary one the bytes of its fixed-size
-/// elements before the first one with a list.
+/// The body against the header (ply_body.cpp), everything PCL's reader
+/// takes without a word: an ASCII file must hold one line per element, each
+/// token a number of its property's type (nan and inf are numbers; an
+/// integer property takes whole numbers in its type's range), and after the
+/// last element nothing but blank lines; a binary one the bytes of every
+/// element (lists walked), nothing but whitespace after them, and no text
+/// body under its binary header. Errors name the file (and the line).
 void checkPlyBody(const std::string& path, const PlyHeader& header);
+
+/// What the fast binary reader needs of a binary body without reading the
+/// elements after the vertices: the fixed-size elements before the first
+/// element with a list fit in the file, the body is not text, and, when no
+/// element has a list (so that the end is known), nothing but whitespace
+/// follows the last element.
+void checkPlyBinaryLayout(const std::string& path, const PlyHeader& header);
 
 /// readPlyHeader then checkPlyBody: everything PCL's reader is not trusted
 /// to report.

@@ -1,0 +1,222 @@
+// The bad-input catalogue, part two (test_bad_input.cpp is part one): files
+// that were accepted with exit 0 though they hold garbage (issue 14 item 6),
+// on the fast readers' paths and on PCL's. Each must
+// fail in its own `pbpr-batch info` process with exit 1 and one error
+// naming the file (and the line, for text). Beside them, the near misses
+// that must stay accepted: trailing whitespace, PCL's zero padding.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "image_compare.h"
+#include "run_process.h"
+
+namespace fs = std::filesystem;
+using pbpr::test::ProcessResult;
+using pbpr::test::runProcess;
+
+namespace {
+
+std::string write(const std::string& name, const std::string& bytes) {
+  return pbpr::test::writeScratchFile("bad_input_formats", name, bytes);
+}
+
+std::string floats(std::initializer_list<float> v) {
+  std::string s;
+  for (float f : v) s.append(reinterpret_cast<const char*>(&f), sizeof f);
+  return s;
+}
+
+std::string plyHeader(const std::string& format, int vertices, const std::string& more = "") {
+  return "ply\nformat " + format + " 1.0\nelement vertex " + std::to_string(vertices) +
+         "\nproperty float x\nproperty float y\nproperty float z\n" + more + "end_header\n";
+}
+
+// 7 lines of header: the first data line is line 8.
+const std::string kAscii3 = plyHeader("ascii", 3);
+// A face element sends an ASCII PLY to PCL's reader (9 header lines).
+const std::string kAsciiFace =
+    plyHeader("ascii", 3, "element face 1\nproperty list uchar int vertex_indices\n");
+const std::string kBinary3 = plyHeader("binary_little_endian", 3);
+const std::string kXyz3 = floats({0, 0, 0, 1, 0, 0, 0, 1, 0});
+// Integer coordinates send a binary PLY to PCL's reader; the fast one
+// reads no element after the vertices, so only PCL's path walks the faces.
+const std::string kIntFace =
+    "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty int x\nproperty int y\n"
+    "property int z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+std::string intXyz3() {
+  std::string s;
+  for (std::int32_t v : {0, 0, 0, 1, 0, 0, 0, 1, 0}) s.append(reinterpret_cast<const char*>(&v), 4);
+  return s;
+}
+
+std::string binaryFace() {
+  std::string face(1, '\3');
+  for (std::int32_t i : {0, 1, 2}) face.append(reinterpret_cast<const char*>(&i), 4);
+  return face;
+}
+
+// 11 header lines: the first data line is line 12.
+std::string pcdHeader(const std::string& data, int points = 3,
+                      const std::string& viewpoint = "0 0 0 1 0 0 0") {
+  return "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " +
+         std::to_string(points) + "\nHEIGHT 1\nVIEWPOINT " + viewpoint + "\nPOINTS " +
+         std::to_string(points) + "\nDATA " + data + "\n";
+}
+
+// Lines of numbers, 2,000 points' worth: what a text body under a binary
+// header looked like (2,000 points of about 1e-33).
+std::string textBody(int points) {
+  std::string s;
+  for (int i = 0; i < points; ++i)
+    s += std::to_string(i % 10) + ".25 -" + std::to_string(i % 7) + ".5 1e-3\n";
+  return s;
+}
+
+struct Case {
+  std::string what;
+  std::string path;
+  std::string mustMention;  ///< besides the file name
+};
+
+std::vector<Case> catalogue() {
+  std::vector<Case> c;
+  // Item 6.1: a word among the numbers, on PCL's path (the fast reader's is in part one).
+  c.push_back({"ASCII PLY with a face element and a word among the numbers",
+               write("garbage_face.ply", kAsciiFace + "0 0 0\n0 garbage 1\n0 1 0\n3 0 1 2\n"),
+               "garbage_face.ply:11: 'garbage' is not a number"});
+  c.push_back({"ASCII PLY with a face index that is not a whole number",
+               write("half_index.ply", kAsciiFace + "0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n"),
+               "half_index.ply:13: '1.5' is not int"});
+  c.push_back(
+      {"ASCII PLY with a line beyond its elements, PCL's path",
+       write("extra_face.ply", kAsciiFace + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 2 1 0\n"),
+       "extra_face.ply:14: more lines than the header's element counts (3 vertex, 1 face)"});
+  c.push_back({"range-grid PLY with a word among the numbers",
+               write("garbage_grid.ply",
+                     "ply\nformat ascii 1.0\nobj_info num_cols 2\nobj_info num_rows 1\n" +
+                         plyHeader("ascii", 2,
+                                   "element range_grid 2\nproperty list uchar int "
+                                   "vertex_indices\n")
+                             .substr(std::string("ply\nformat ascii 1.0\n").size()) +
+                         "0 0 0\n1 x 0\n1 0\n1 1\n"),
+               "garbage_grid.ply:13: 'x' is not a number"});
+  // Item 6.2: a text body under a binary header.
+  c.push_back({"binary PLY header over an ASCII body",
+               write("text_body.ply", plyHeader("binary_little_endian", 2000) + textBody(2000)),
+               "the header says binary but the body is text"});
+  c.push_back({"binary PLY header with a face element over an ASCII body",
+               write("text_body_face.ply",
+                     plyHeader("binary_little_endian", 200,
+                               "element face 1\nproperty list uchar int vertex_indices\n") +
+                         textBody(600)),
+               "the header says binary but the body is text"});
+  c.push_back({"binary PCD header over an ASCII body",
+               write("text_body.pcd", pcdHeader("binary", 200) + textBody(400)),
+               "the header says binary but the body is text"});
+  // Item 6.3: data after the last element.
+  c.push_back({"ASCII vertex PLY with more lines than its vertex count",
+               write("extra_lines.ply", kAscii3 + "0 0 0\n1 0 0\n0 1 0\n\n2 2 2\n"),
+               "extra_lines.ply:12: more lines than the header's vertex count (3)"});
+  c.push_back({"binary PLY with bytes after its vertices",
+               write("trailing.ply", kBinary3 + kXyz3 + "garbage"),
+               "7 bytes after the last element"});
+  c.push_back({"binary PLY with a vertex more than its count",
+               write("extra_vertex.ply", kBinary3 + kXyz3 + floats({1, 1, 1})),
+               "12 bytes after the last element"});
+  c.push_back({"binary PLY with a face element and bytes after it (PCL's path)",
+               write("trailing_face.ply", kIntFace + intXyz3() + binaryFace() + "xyz"),
+               "3 bytes after the last element"});
+  c.push_back({"binary PLY whose face element is cut short (PCL's path)",
+               write("cut_face.ply", kIntFace + intXyz3() + binaryFace().substr(0, 6)),
+               "truncated: the file ends at byte"});
+  c.push_back({"binary PCD with bytes after its points",
+               write("trailing.pcd", pcdHeader("binary") + kXyz3 + "more"),
+               "4 bytes after the last element"});
+  c.push_back({"ascii PCD with more lines than POINTS",
+               write("extra_lines.pcd", pcdHeader("ascii") + "0 0 0\n1 0 0\n0 1 0\n5 5 5\n"),
+               "extra_lines.pcd:15: more lines than the header's POINTS (3)"});
+  c.push_back({"ascii PCD with a word among the numbers",
+               write("garbage.pcd", pcdHeader("ascii") + "0 0 0\n1 zero 0\n0 1 0\n"),
+               "garbage.pcd:13: 'zero' is not a number (field y"});
+  c.push_back({"ascii PCD with a short line",
+               write("short_line.pcd", pcdHeader("ascii") + "0.5 0.5 0.5\n1.5 0.5\n0.5 1.5 0.5\n"),
+               "short_line.pcd:13: 2 values, the fields need 3"});
+  // Item 6.4: a header line twice.
+  std::string twoFields = pcdHeader("ascii");
+  twoFields.insert(twoFields.find("SIZE"), "FIELDS a b c\n");
+  c.push_back({"PCD with two FIELDS lines",
+               write("two_fields.pcd", twoFields + "0 0 0\n1 0 0\n0 1 0\n"),
+               "line 4: a second FIELDS line (the first is line 3)"});
+  std::string twoPoints = pcdHeader("ascii");
+  twoPoints.insert(twoPoints.find("DATA"), "POINTS 3\n");
+  c.push_back({"PCD with two POINTS lines",
+               write("two_points.pcd", twoPoints + "0 0 0\n1 0 0\n0 1 0\n"),
+               "line 11: a second POINTS line (the first is line 10)"});
+  std::string columns = pcdHeader("ascii");
+  columns.insert(columns.find("SIZE"), "COLUMNS x y z\n");
+  c.push_back({"PCD with FIELDS and COLUMNS",
+               write("columns.pcd", columns + "0 0 0\n1 0 0\n0 1 0\n"), "a second COLUMNS line"});
+  // Item 6.5: VIEWPOINT garbage.
+  c.push_back({"PCD whose VIEWPOINT holds a word",
+               write("viewpoint_word.pcd",
+                     pcdHeader("ascii", 3, "0 0 zero 1 0 0 0") + "0 0 0\n1 0 0\n0 1 0\n"),
+               "VIEWPOINT on line 9 needs 7 numbers"});
+  c.push_back({"PCD whose VIEWPOINT has 6 numbers",
+               write("viewpoint_six.pcd", pcdHeader("binary", 3, "0 0 0 1 0 0") + kXyz3),
+               "VIEWPOINT on line 9 needs 7 numbers"});
+  return c;
+}
+
+void expectCleanFailure(const Case& c, const ProcessResult& r) {
+  EXPECT_FALSE(r.timedOut) << c.what << ": hung";
+  EXPECT_EQ(r.signal, 0) << c.what << ": killed by signal " << r.signal << "\n" << r.err;
+  EXPECT_EQ(r.exitCode, 1) << c.what << "\nstderr: " << r.err;
+  EXPECT_TRUE(r.out.empty()) << c.what << ": stdout should stay empty: " << r.out;
+  const std::string file = fs::path(c.path).filename().string();
+  EXPECT_NE(r.err.find(file), std::string::npos)
+      << c.what << ": the error should name " << file << ": " << r.err;
+  EXPECT_NE(r.err.find(c.mustMention), std::string::npos)
+      << c.what << ": expected '" << c.mustMention << "' in: " << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << c.what << ": " << r.err;
+}
+
+// `info --json` of `path`: exit 0 and the JSON.
+nlohmann::json infoOf(const std::string& path) {
+  const ProcessResult r = runProcess({PBPR_BATCH_EXE, "info", path, "--json"}, {}, 60.0);
+  EXPECT_EQ(r.exitCode, 0) << path << "\n" << r.err;
+  if (r.exitCode != 0) return nlohmann::json::object({{"points", -1}, {"warnings", {}}});
+  return nlohmann::json::parse(r.out);
+}
+
+}  // namespace
+
+TEST(BadInputFormats, EveryFileOfTheCatalogueFailsCleanly) {
+  for (const Case& c : catalogue()) {
+    SCOPED_TRACE(c.what);
+    expectCleanFailure(c, runProcess({PBPR_BATCH_EXE, "info", c.path}, {}, 60.0));
+  }
+}
+
+TEST(BadInputFormats, TrailingWhitespaceAndZeroPaddingStayAccepted) {
+  const std::vector<std::string> files = {
+      write("newline.ply", kBinary3 + kXyz3 + "\n"),
+      write("zeros.ply", kBinary3 + kXyz3 + std::string(100, '\0')),
+      write("newline_face.ply", kIntFace + intXyz3() + binaryFace() + "\r\n"),
+      write("blank_lines.ply", kAscii3 + "0 0 0\n1 0 0\n0 1 0\n\n  \n"),
+      write("blank_lines_face.ply", kAsciiFace + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n\n"),
+      write("newline.pcd", pcdHeader("binary") + kXyz3 + "\n"),
+      write("blank_lines.pcd", pcdHeader("ascii") + "0 0 0\n1 0 0\n0 1 0\n\n"),
+      write("nan_words.pcd", pcdHeader("ascii", 4) + "0 0 0\n1 0 0\nnan nan nan\n0 1 0\n"),
+  };
+  for (const std::string& path : files) {
+    SCOPED_TRACE(path);
+    const nlohmann::json j = infoOf(path);
+    EXPECT_GE(j.at("points").get<int>(), 2);
+    EXPECT_TRUE(j.at("warnings").empty()) << j.at("warnings");
+  }
+}
