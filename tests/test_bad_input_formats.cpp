@@ -1,9 +1,10 @@
 // The bad-input catalogue, part two (test_bad_input.cpp is part one): files
 // that were accepted with exit 0 though they hold garbage (issue 14 item 6),
-// on the fast readers' paths and on PCL's. Each must
+// on the fast readers' paths and on PCL's, and the .conf mistakes. Each must
 // fail in its own `pbpr-batch info` process with exit 1 and one error
 // naming the file (and the line, for text). Beside them, the near misses
-// that must stay accepted: trailing whitespace, PCL's zero padding.
+// that must stay accepted: trailing whitespace, PCL's zero padding, a UTF-8
+// byte order mark, a quoted .conf name with a space (issue 14 item 10).
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -30,6 +31,8 @@ std::string floats(std::initializer_list<float> v) {
   for (float f : v) s.append(reinterpret_cast<const char*>(&f), sizeof f);
   return s;
 }
+
+const std::string kBom = "\xEF\xBB\xBF";
 
 std::string plyHeader(const std::string& format, int vertices, const std::string& more = "") {
   return "ply\nformat " + format + " 1.0\nelement vertex " + std::to_string(vertices) +
@@ -169,6 +172,19 @@ std::vector<Case> catalogue() {
   c.push_back({"PCD whose VIEWPOINT has 6 numbers",
                write("viewpoint_six.pcd", pcdHeader("binary", 3, "0 0 0 1 0 0") + kXyz3),
                "VIEWPOINT on line 9 needs 7 numbers"});
+  // Item 10 d, e: .conf mistakes.
+  write("one.ply", kAscii3 + "0 0 0\n1 0 0\n0 1 0\n");
+  write("inner.conf", "bmesh one.ply 0 0 0 0 0 0 1\n");
+  c.push_back({".conf naming another .conf",
+               write("outer.conf", "# scans\nbmesh inner.conf 0 0 0 0 0 0 1\n"),
+               "outer.conf:2: bmesh inner.conf is a .conf"});
+  c.push_back({".conf with an unclosed quote",
+               write("open_quote.conf", "bmesh \"one.ply 0 0 0 0 0 0 1\n"),
+               "open_quote.conf:1: a quoted name without its closing"});
+  c.push_back({".conf with a name with a space, unquoted",
+               write("unquoted.conf", "bmesh my scan.ply 0 0 0 0 0 0 1\n"),
+               "unquoted.conf:1: 'scan.ply' is not a number (a file name with spaces goes in "
+               "double quotes"});
   return c;
 }
 
@@ -219,4 +235,39 @@ TEST(BadInputFormats, TrailingWhitespaceAndZeroPaddingStayAccepted) {
     EXPECT_GE(j.at("points").get<int>(), 2);
     EXPECT_TRUE(j.at("warnings").empty()) << j.at("warnings");
   }
+}
+
+TEST(BadInputFormats, AUtf8ByteOrderMarkIsAcceptedByEveryTextFormat) {
+  // Issue 14: PLY, PCD, XYZ and .conf refused it, OBJ took it.
+  const std::string ascii = "0 0 0\n1 0 0\n0 1 0\n";
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"bom.xyz", kBom + ascii},
+      {"bom_ascii.ply", kBom + kAscii3 + ascii},
+      {"bom_face.ply", kBom + kAsciiFace + ascii + "3 0 1 2\n"},
+      {"bom_binary.ply", kBom + kBinary3 + kXyz3},
+      {"bom_ascii.pcd", kBom + pcdHeader("ascii") + ascii},
+      {"bom_binary.pcd", kBom + pcdHeader("binary") + kXyz3},
+      {"bom.obj", kBom + "v 0 0 0\nv 1 0 0\nv 0 1 0\n"},
+  };
+  for (const auto& [name, bytes] : files) {
+    SCOPED_TRACE(name);
+    const nlohmann::json j = infoOf(write(name, bytes));
+    EXPECT_EQ(j.at("points").get<int>(), 3);  // OBJ lost its first vertex to the mark
+  }
+  write("plain.xyz", ascii);
+  const nlohmann::json conf = infoOf(write("bom.conf", kBom + "bmesh plain.xyz 0 0 0 0 0 0 1\n"));
+  EXPECT_EQ(conf.at("points").get<int>(), 3);
+}
+
+TEST(BadInputFormats, AQuotedConfNameMayHoldSpaces) {
+  write("my scan.xyz", "0 0 0\n1 0 0\n0 1 0\n0 0 1\n");
+  const nlohmann::json j =
+      infoOf(write("quoted.conf",
+                   "camera 0 0 0 0 0 0 1\nbmesh \"my scan.xyz\" 1 0 0 0 0 0 1\n"
+                   "mesh \"never distributed.ply\"\n"));
+  EXPECT_EQ(j.at("points").get<int>(), 4);
+  EXPECT_EQ(j.at("bounds").at("min")[0].get<double>(), 1.0);  // placed by its line
+  ASSERT_EQ(j.at("warnings").size(), 1u);
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("never distributed.ply"), std::string::npos)
+      << j["warnings"][0];
 }

@@ -14,10 +14,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "io/fast_readers.h"
 #include "io/raw_scan.h"
+#include "io/utf8_bom.h"
 
 namespace pbpr {
 namespace fs = std::filesystem;
@@ -172,6 +172,35 @@ void applyConfTransform(io::RawScan& scan, const glm::dvec3& t, glm::dvec4 q) {
   }
 }
 
+// The words of a .conf line: split at blanks, except that a word in double
+// quotes ("my scan.ply") is one word, quotes removed (no escapes: a name
+// cannot hold a '"').
+std::vector<std::string> confWords(const std::string& line, const std::string& where) {
+  std::vector<std::string> words;
+  const auto blank = [](char c) { return c == ' ' || c == '\t'; };
+  for (std::size_t i = 0; i < line.size();) {
+    if (blank(line[i])) {
+      ++i;
+      continue;
+    }
+    if (line[i] != '"') {
+      const std::size_t start = i;
+      while (i < line.size() && !blank(line[i])) ++i;
+      words.push_back(line.substr(start, i - start));
+      continue;
+    }
+    const std::size_t close = line.find('"', i + 1);
+    if (close == std::string::npos)
+      throw Error(where + ": a quoted name without its closing '\"': " + line.substr(i));
+    if (close + 1 < line.size() && !blank(line[close + 1]))
+      throw Error(where + ": a blank must follow the closing '\"' of " +
+                  line.substr(i, close + 1 - i));
+    words.push_back(line.substr(i + 1, close - i - 1));
+    i = close + 1;
+  }
+  return words;
+}
+
 PointCloud loadConf(const std::string& path, const LoadOptions& options, LoadReport::Input& info,
                     std::vector<std::string>& warnings) {
   std::ifstream in(path);
@@ -183,38 +212,43 @@ PointCloud loadConf(const std::string& path, const LoadOptions& options, LoadRep
   while (std::getline(in, line)) {
     ++lineNo;
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (lineNo == 1) io::stripUtf8Bom(line);
     const std::string where = path + ":" + std::to_string(lineNo);
-    std::istringstream words(line);
-    std::string key;
-    if (!(words >> key) || key[0] == '#') continue;
+    const std::size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::vector<std::string> words = confWords(line, where);
+    const std::string& key = words[0];
     if (key == "camera") continue;  // the scanner's viewpoint; not needed to place the points
     if (key == "mesh") {
-      std::string name;
-      words >> name;
-      warnings.push_back(where + ": skipped 'mesh " + name +
+      warnings.push_back(where + ": skipped 'mesh " + (words.size() > 1 ? words[1] : "") +
                          "' (a scan that was never distributed)");
       continue;
     }
     if (key != "bmesh")
       throw Error(where + ": unknown entry '" + key + "' (expected camera, bmesh or mesh)");
-    std::string file;
-    double v[7];
-    if (!(words >> file))
+    if (words.size() < 2)
       throw Error(where + ": bmesh needs a file name and 7 numbers (tx ty tz qx qy qz qw)");
-    for (double& x : v) {
-      std::string tok;
-      if (!(words >> tok))
-        throw Error(where + ": bmesh " + file + " needs 7 numbers (tx ty tz qx qy qz qw)");
+    const std::string& file = words[1];
+    if (words.size() < 9)
+      throw Error(where + ": bmesh " + file + " needs 7 numbers (tx ty tz qx qy qz qw)");
+    double v[7];
+    for (int k = 0; k < 7; ++k) {
+      const std::string& tok = words[static_cast<std::size_t>(k) + 2];
       char* end = nullptr;
-      x = std::strtod(tok.c_str(), &end);
-      if (end != tok.c_str() + tok.size() || !std::isfinite(x))
-        throw Error(where + ": '" + tok + "' is not a number");
+      v[k] = std::strtod(tok.c_str(), &end);
+      if (tok.empty() || end != tok.c_str() + tok.size() || !std::isfinite(v[k]))
+        throw Error(
+            where + ": '" + tok + "' is not a number" +
+            (k == 0 ? " (a file name with spaces goes in double quotes: \"my scan.ply\")" : ""));
     }
-    std::string extra;
-    if (words >> extra) throw Error(where + ": unexpected '" + extra + "' after the 7 numbers");
+    if (words.size() > 9)
+      throw Error(where + ": unexpected '" + words[9] + "' after the 7 numbers");
     const glm::dvec4 q(v[3], v[4], v[5], v[6]);
     if (std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w) < 1e-12)
       throw Error(where + ": the quaternion is zero");
+    if (lowerExtension(file) == ".conf")
+      throw Error(where + ": bmesh " + file +
+                  " is a .conf: a .conf names point files (.ply, .pcd, ...), not another .conf");
     const fs::path scanPath = fs::path(file).is_absolute() ? fs::path(file) : dir / file;
     std::error_code ec;
     if (!fs::exists(scanPath, ec))

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "io/body_checks.h"
+#include "io/utf8_bom.h"
 
 namespace pbpr::io {
 namespace {
@@ -69,6 +70,7 @@ PcdHeader checkPcdFile(const std::string& path) {
     ++lineNo;
     if (line.size() > 65536 || lineNo > 1000) fail(path, "no PCD header found");
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (lineNo == 1) stripUtf8Bom(line);
     for (char c : line) {
       if (static_cast<unsigned char>(c) < 0x09 ||
           (static_cast<unsigned char>(c) > 0x0d && static_cast<unsigned char>(c) < 0x20) ||

@@ -37,7 +37,7 @@ struct PcdHeader {
 /// not text, and that nothing but whitespace or zero padding follows it
 /// (PCL's binary_compressed writer pads); an ascii body's lines
 /// (checkPcdAsciiBody). Duplicate header lines and a VIEWPOINT that is not 7
-/// numbers are errors.
+/// numbers are errors; a leading UTF-8 byte order mark is skipped.
 PcdHeader checkPcdFile(const std::string& path);
 
 /// An ascii body (pcd_body.cpp): one line per point, each with a value per

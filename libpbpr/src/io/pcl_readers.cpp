@@ -12,17 +12,22 @@
 #include <pbpr/io.h>
 #include <pcl/PolygonMesh.h>
 #include <pcl/exceptions.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
+#include <random>
 
 #include "io/fast_readers.h"
 #include "io/pcd_header.h"
 #include "io/ply_header.h"
 #include "io/raw_scan.h"
+#include "io/utf8_bom.h"
 
 namespace pbpr::io {
 
@@ -34,6 +39,46 @@ void quietPclConsole() {
 }
 
 namespace {
+
+// PCL's readers take a path, and a file that starts with a UTF-8 byte order
+// mark is refused (PLY: "does not start with ply") or misread by them: they
+// read a copy without the mark, in the temporary folder, removed afterwards.
+class WithoutBom {
+ public:
+  explicit WithoutBom(const std::string& path) : path_(path) {
+    if (!startsWithUtf8Bom(path)) return;
+    std::error_code ec;
+    const std::filesystem::path dir = std::filesystem::temp_directory_path(ec);
+    std::random_device entropy;
+    copy_ = (dir / (".pbpr-" + std::to_string(::getpid()) + "-" + std::to_string(entropy()) + "-" +
+                    std::filesystem::path(path).filename().string()))
+                .string();
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(kUtf8Bom.size()));
+    std::ofstream out(copy_, std::ios::binary | std::ios::trunc);
+    if (in && out) out << in.rdbuf();
+    if (!in || !out.flush()) {
+      const std::string why = std::strerror(errno);
+      out.close();
+      std::filesystem::remove(copy_, ec);
+      throw Error(path + ": cannot copy it without its UTF-8 byte order mark into " + dir.string() +
+                  ": " + why);
+    }
+  }
+  ~WithoutBom() {
+    std::error_code ec;
+    if (!copy_.empty()) std::filesystem::remove(copy_, ec);
+  }
+  WithoutBom(const WithoutBom&) = delete;
+  WithoutBom& operator=(const WithoutBom&) = delete;
+
+  /// What PCL reads: the file, or its copy without the mark.
+  const std::string& path() const { return copy_.empty() ? path_ : copy_; }
+
+ private:
+  std::string path_;
+  std::string copy_;
+};
 
 const pcl::PCLPointField* field(const pcl::PCLPointCloud2& blob, const char* name) {
   for (const auto& f : blob.fields) {
@@ -236,8 +281,9 @@ RawScan readPly(const std::string& path) {
   Eigen::Quaternionf orientation;
   int version = 0;
   int result = -1;
+  const WithoutBom source(path);
   try {
-    result = reader.read(path, blob, origin, orientation, version, 0);
+    result = reader.read(source.path(), blob, origin, orientation, version, 0);
   } catch (const std::exception& e) {
     throw Error(path + ": not a readable PLY file (" + e.what() + ")");
   }
@@ -252,8 +298,9 @@ RawScan readPcd(const std::string& path) {
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
   int result = -1;
+  const WithoutBom source(path);
   try {
-    result = reader.read(path, blob);
+    result = reader.read(source.path(), blob);
   } catch (const std::exception& e) {
     throw Error(path + ": not a readable PCD file (" + e.what() + ")");
   }
@@ -266,8 +313,9 @@ RawScan readObj(const std::string& path) {
   pcl::PCLPointCloud2 blob;
   pcl::OBJReader reader;
   int result = -1;
+  const WithoutBom source(path);
   try {
-    result = reader.read(path, blob);
+    result = reader.read(source.path(), blob);
   } catch (const std::exception& e) {
     throw Error(path + ": not a readable OBJ file (" + e.what() + ")");
   }
@@ -288,12 +336,13 @@ TriangleMesh loadMesh(const std::string& path) {
   pcl::PolygonMesh mesh;
   int result = -1;
   try {
+    const io::WithoutBom source(path);
     if (ext == ".ply") {
       io::checkPlyFile(path);
-      result = pcl::io::loadPLYFile(path, mesh);
+      result = pcl::io::loadPLYFile(source.path(), mesh);
     } else if (ext == ".obj") {
       pcl::OBJReader reader;
-      result = reader.read(path, mesh);
+      result = reader.read(source.path(), mesh);
     } else {
       throw Error(path + ": meshes are read from .ply or .obj files");
     }

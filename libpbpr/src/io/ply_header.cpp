@@ -9,6 +9,8 @@
 #include <sstream>
 #include <vector>
 
+#include "io/utf8_bom.h"
+
 namespace pbpr::io {
 namespace {
 
@@ -86,7 +88,8 @@ PlyHeader readPlyHeader(const std::string& path) {
   if (!in) throw Error(path + ": cannot open for reading");
 
   std::string line;
-  if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) fail(path, "it does not start with 'ply'");
+  if (std::getline(in, line)) stripUtf8Bom(line);
+  if (!in || (line != "ply" && line != "ply\r")) fail(path, "it does not start with 'ply'");
   std::string format;
   int lineNo = 1;
   for (;;) {

@@ -12,6 +12,7 @@
 
 #include "io/raw_scan.h"
 #include "io/text_token.h"
+#include "io/utf8_bom.h"
 
 namespace pbpr::io {
 
@@ -27,6 +28,7 @@ RawScan readText(const std::string& path) {
   std::size_t lineNo = 0;
   while (std::getline(in, line)) {
     ++lineNo;
+    if (lineNo == 1) stripUtf8Bom(line);
     const std::size_t hash = line.find('#');
     if (hash != std::string::npos) line.resize(hash);
     double v[8];

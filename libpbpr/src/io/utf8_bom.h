@@ -1,0 +1,30 @@
+#pragma once
+// A UTF-8 byte order mark at the start of a text file (or a text header):
+// editors on Windows write one. Every reader of text accepts it (issue 14:
+// OBJ took it, PLY, PCD, XYZ and .conf did not).
+
+#include <cstddef>
+#include <fstream>
+#include <string>
+#include <string_view>
+
+namespace pbpr::io {
+
+inline constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+
+/// Removes a leading UTF-8 byte order mark from `line` (a file's first
+/// line); returns whether there was one.
+inline bool stripUtf8Bom(std::string& line) {
+  if (line.compare(0, kUtf8Bom.size(), kUtf8Bom) != 0) return false;
+  line.erase(0, kUtf8Bom.size());
+  return true;
+}
+
+/// Whether the file at `path` starts with a UTF-8 byte order mark.
+inline bool startsWithUtf8Bom(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[3] = {0, 0, 0};
+  return in.read(head, 3) && std::string_view(head, 3) == kUtf8Bom;
+}
+
+}  // namespace pbpr::io
