@@ -49,6 +49,22 @@ CLI::Validator vec3Validator() {
       "X,Y,Z");
 }
 
+CLI::Validator fpsValidator() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || end != s.c_str() + s.size() || !(v > 0.0 && v <= kMaxFps)) {
+          char top[16];
+          std::snprintf(top, sizeof top, "%g", kMaxFps);
+          return "frames per second must be above 0 and at most " + std::string(top) + ", got '" +
+                 s + "'";
+        }
+        return {};
+      },
+      "FPS");
+}
+
 std::string lowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

@@ -21,6 +21,13 @@ glm::dvec3 parseVec3(const std::string& text, const std::string& option);
 /// CLI11 validator for "x,y,z" strings.
 CLI::Validator vec3Validator();
 
+/// The most frames per second --fps takes: beyond any player's rate.
+inline constexpr double kMaxFps = 1000.0;
+
+/// CLI11 validator for --fps: a number above 0 and at most kMaxFps. OpenCV's
+/// VideoWriter refused 0 only after every frame was rendered (issue 14).
+CLI::Validator fpsValidator();
+
 /// A path's extension in lower case, with its dot: ".png" for "A.PNG".
 std::string lowerExtension(const std::string& path);
 

@@ -352,7 +352,9 @@ int main(int argc, char** argv) {
       "Also write AOV sequences: normal, depth, e1, count (repeatable; e.g. depth_0000.tiff)");
   turntableCmd->add_option("--video", turntable.video,
                            "Also encode the frames as a video (.mp4 or .avi, OpenCV VideoWriter)");
-  pbpr::app::addOption(*turntableCmd, "--fps", turntable.fps, "Frames per second of the video");
+  pbpr::app::addOption(*turntableCmd, "--fps", turntable.fps,
+                       "Frames per second of the video (above 0, at most 1000)")
+      ->check(pbpr::cli::fpsValidator());
   turntableCmd->add_option("--contact-sheet", turntable.contactSheet,
                            "Also write the frames as a grid in one PNG");
   turntableCmd->add_option("--frames-range", turntable.framesRange,

@@ -192,6 +192,8 @@ struct Plan {
 
 Plan planRun(RenderArgs& args, const TurntableArgs& t) {
   if (t.frames < 1) throw UsageError("--frames must be at least 1");
+  if (!(t.fps > 0.0 && t.fps <= kMaxFps))
+    throw UsageError("--fps must be above 0 and at most 1000, got " + std::to_string(t.fps));
   if (t.axis != "x" && t.axis != "y" && t.axis != "z")
     throw UsageError("--axis must be x, y or z, got '" + t.axis + "'");
   if (!(t.elevation > -90.0f && t.elevation < 90.0f))

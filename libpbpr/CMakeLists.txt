@@ -120,6 +120,7 @@ add_library(pbpr SHARED
   src/io/fast_las.cpp
   src/io/ptx_reader.cpp
   src/io/denoise_options.cpp
+  src/io/voxel_limit.cpp
   src/image/image_io.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/generated/assets_embedded.cpp"

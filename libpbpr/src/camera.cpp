@@ -1,8 +1,10 @@
 #include <pbpr/camera.h>
 #include <pbpr/error.h>
+#include <pbpr/point_cloud.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <glm/gtc/matrix_transform.hpp>
 #include <string>
 
@@ -46,10 +48,20 @@ void Camera::validate() const {
     throw UsageError("camera: vertical field of view must be in (0, 180) degrees, got " +
                      std::to_string(fovYDegrees));
   }
-  const glm::vec3 forward(target - eye);
-  if (glm::length(forward) <= 1e-12f) throw UsageError("camera: eye and target are the same point");
-  if (glm::length(up) <= 1e-12f ||
-      glm::length(glm::cross(glm::normalize(forward), glm::normalize(up))) < 1e-6f) {
+  // In double: a far eye (1e30) overflowed the float lengths and read as
+  // "up parallel" (issue 14).
+  const glm::dvec3 forward = target - eye;
+  const double distance = glm::length(forward);
+  if (distance <= 1e-12) throw UsageError("camera: eye and target are the same point");
+  if (!(distance <= kMaxCoordinate)) {
+    char shown[64];
+    std::snprintf(shown, sizeof shown, "%g from the target; at most %g", distance, kMaxCoordinate);
+    throw UsageError(std::string("camera: the eye is ") + shown +
+                     " (the renderer's 32-bit positions hold no more)");
+  }
+  const glm::dvec3 upD(up);
+  if (glm::length(upD) <= 1e-12 ||
+      glm::length(glm::cross(forward / distance, glm::normalize(upD))) < 1e-6) {
     throw UsageError("camera: up must not be zero or parallel to the view direction");
   }
 }

@@ -19,9 +19,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <sstream>
 #include <thread>
+
+#include "io/voxel_limit.h"
 
 namespace pbpr {
 namespace {
@@ -373,25 +376,44 @@ std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& 
     const auto t0 = Clock::now();
     const float leaf = static_cast<float>(options.voxelSize * h);
     DenoiseStepReport r{"voxel", "leaf=" + fmt(leaf), cloud.size()};
+    io::refuseVoxelOverflow(cloud, options.voxelSize, leaf);
     auto input = toPcl(cloud);
     pcl::VoxelGrid<pcl::PointXYZ> f;
     f.setInputCloud(input);
     f.setLeafSize(leaf, leaf, leaf);
-    f.setSaveLeafLayout(true);
     pcl::PointCloud<pcl::PointXYZ> centroids;
     f.filter(centroids);
-    if (centroids.empty())
-      throw Error(cloud.name + ": the voxel grid of " + fmt(leaf) +
-                  " gives no cells (leaf too small for PCL's index range?)");
+    // Each point's cell numbered as PCL numbers it; the centroids come in
+    // ascending cell order, so a point's centroid is its cell's rank. (PCL's
+    // leaf layout gives the same at 4 bytes for every cell of the grid: 8 GB
+    // near its 2^31 cells.)
+    const Eigen::Vector3i minB = f.getMinBoxCoordinates();
+    const Eigen::Vector3i mul = f.getDivisionMultiplier();
+    const float inverse = 1.0f / leaf;  // PCL's inverse_leaf_size_
+    std::vector<std::uint32_t> cellOf(input->size());
+    for (std::size_t i = 0; i < input->size(); ++i) {
+      const pcl::PointXYZ& p = (*input)[i];
+      const auto index = [&](float v, int k) {
+        return static_cast<std::int64_t>(
+            static_cast<int>(std::floor(v * inverse) - static_cast<float>(minB[k])));
+      };
+      cellOf[i] = static_cast<std::uint32_t>(index(p.x, 0) * mul[0] + index(p.y, 1) * mul[1] +
+                                             index(p.z, 2) * mul[2]);
+    }
+    std::vector<std::uint32_t> cells = cellOf;
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    if (centroids.empty() || cells.size() != centroids.size())
+      throw Error(cloud.name + ": the voxel grid of " + fmt(leaf) + " gave " +
+                  std::to_string(centroids.size()) + " cells for " + std::to_string(cells.size()) +
+                  " occupied ones");
     // Each cell keeps its first point's attributes (colour, scan, grid cell)
     // at the cell's centroid.
     std::vector<std::size_t> representative(centroids.size(), SIZE_MAX);
     for (std::size_t i = 0; i < input->size(); ++i) {
-      const int cell = f.getCentroidIndex((*input)[i]);
-      if (cell >= 0 && static_cast<std::size_t>(cell) < representative.size() &&
-          representative[static_cast<std::size_t>(cell)] == SIZE_MAX) {
-        representative[static_cast<std::size_t>(cell)] = i;
-      }
+      const auto cell = static_cast<std::size_t>(
+          std::lower_bound(cells.begin(), cells.end(), cellOf[i]) - cells.begin());
+      if (representative[cell] == SIZE_MAX) representative[cell] = i;
     }
     std::vector<std::pair<std::size_t, std::size_t>> order;  // (input index, cell)
     for (std::size_t c = 0; c < representative.size(); ++c) {

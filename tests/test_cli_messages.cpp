@@ -1,0 +1,76 @@
+// pbpr-batch's messages for the mistakes of issue 14 item 10: each a clear
+// line naming what was wrong, with the exit code of its kind (2 for a flag,
+// 1 for the data), never a library's internals.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "image_compare.h"
+#include "run_process.h"
+
+using pbpr::test::ProcessResult;
+using pbpr::test::runProcess;
+namespace fs = std::filesystem;
+
+namespace {
+
+ProcessResult batch(std::vector<std::string> args) {
+  args.insert(args.begin(), PBPR_BATCH_EXE);
+  return runProcess(args, {}, 300.0);
+}
+
+std::string scratch(const std::string& name) {
+  return (fs::path(pbpr::test::scratchDir("cli_messages")) / name).string();
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+}  // namespace
+
+TEST(CliMessages, AVoxelSizeTooSmallForPclsGridNamesItAndTheExtent) {
+  // It printed "vector::_M_range_check: __n (which is 0) >= this->size()".
+  const ProcessResult r =
+      batch({"info", "builtin:sphere", "--denoise", "voxel", "--voxel-size", "1e-12"});
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_TRUE(contains(r.err, "--voxel-size 1e-12")) << r.err;
+  EXPECT_TRUE(contains(r.err, "extent")) << r.err;
+  EXPECT_FALSE(contains(r.err, "range_check")) << r.err;
+  // The size it suggests is one that works.
+  const std::size_t at = r.err.find("use --voxel-size ");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  std::istringstream rest(r.err.substr(at + 17));
+  std::string suggestion;
+  rest >> suggestion;
+  const ProcessResult ok =
+      batch({"info", "builtin:sphere", "--denoise", "voxel", "--voxel-size", suggestion});
+  EXPECT_EQ(ok.exitCode, 0) << suggestion << "\n" << ok.err;
+}
+
+TEST(CliMessages, AFarEyeSaysHowFarNotThatUpIsParallel) {
+  const std::string png = scratch("far.png");
+  const ProcessResult r = batch({"render", "builtin:sphere", "--eye=1e30,0,0", "-o", png});
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "1e+30 from the target; at most 1e+09")) << r.err;
+  EXPECT_FALSE(contains(r.err, "parallel")) << r.err;
+  EXPECT_FALSE(fs::exists(png));
+}
+
+TEST(CliMessages, FpsIsCheckedBeforeAnyFrame) {
+  // --fps 0 rendered every frame, then OpenCV printed nine lines of errors.
+  for (const char* fps : {"0", "-2", "nan", "inf", "1e6"}) {
+    SCOPED_TRACE(fps);
+    const std::string dir = scratch(std::string("fps_") + fps);
+    const ProcessResult r = batch({"turntable", "builtin:sphere", "-o", dir, "--frames", "2",
+                                   "--video", scratch("v.mp4"), "--fps", fps});
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(contains(r.err, "--fps")) << r.err;
+    EXPECT_FALSE(contains(r.err, "OpenCV")) << r.err;
+    EXPECT_FALSE(fs::exists(dir)) << "no frame, no folder before the flags are good";
+  }
+}
