@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_util.h"
 #include "common/main.h"
 
 namespace pbpr::cli {
@@ -162,6 +163,13 @@ cv::Mat diffImage(const Figures& f) {
 }
 
 void validate(const CompareArgs& args) {
+  // The heat map's levels are its message: a lossy format (JPEG) would
+  // smear them, and the help promised FILE.png (issue 14).
+  if (!args.diff.empty() && lowerExtension(args.diff) != ".png") {
+    throw UsageError(args.diff +
+                     ": --diff writes a PNG (lossless, so that equal pixels stay "
+                     "black): give a .png name");
+  }
   if (std::isnan(args.maxDiff) || args.maxDiff > kMaxDiffLimit) {
     throw UsageError("--max-diff " + std::to_string(args.maxDiff) +
                      ": give 0 to 255 (8-bit levels; 16-bit images count 257 units a level)");
@@ -206,9 +214,10 @@ void addCompareOptions(CLI::App& cmd, CompareArgs& args) {
       ->required()
       ->type_name("FILE");
   cmd.add_option("B", args.b, "Second image, the same size as A")->required()->type_name("FILE");
-  cmd.add_option("--diff", args.diff,
-                 "Write an 8-bit heat map of the differences to FILE.png: black where equal, "
-                 "else 32 + 4 x the largest channel difference in 8-bit levels (default: none)")
+  cmd.add_option(
+         "--diff", args.diff,
+         "Write an 8-bit heat map of the differences to FILE.png (PNG only): black where equal, "
+         "else 32 + 4 x the largest channel difference in 8-bit levels (default: none)")
       ->type_name("FILE.png");
   cmd.add_flag("--json", args.json, "One JSON object on stdout instead of key: value lines");
   cmd.add_option("--max-diff", args.maxDiff,

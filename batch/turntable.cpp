@@ -174,7 +174,7 @@ fs::path aovPath(const fs::path& dir, Aov aov, int frame) {
 bool frameComplete(const fs::path& path, int width, int height) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return false;
-  const cv::Mat img = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat img = tryReadImage(path.string(), cv::IMREAD_UNCHANGED);
   return !img.empty() && img.cols == width && img.rows == height;
 }
 

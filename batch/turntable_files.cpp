@@ -3,6 +3,7 @@
 #include "turntable_files.h"
 
 #include <pbpr/error.h>
+#include <pbpr/image_io.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -69,7 +70,7 @@ cv::Mat contactSheet(const std::vector<std::string>& frames, int columns, int th
   std::vector<cv::Mat> thumbs;
   int thumbHeight = 0;
   for (const std::string& f : frames) {
-    const cv::Mat img = cv::imread(f, cv::IMREAD_COLOR);
+    const cv::Mat img = tryReadImage(f, cv::IMREAD_COLOR);
     if (img.empty()) throw Error(f + ": cannot read this frame for the contact sheet");
     cv::Mat t;
     const int h = std::max(1, img.rows * thumbWidth / std::max(img.cols, 1));
@@ -92,7 +93,7 @@ cv::Mat contactSheet(const std::vector<std::string>& frames, int columns, int th
 // for .avi), written under a temporary name and renamed into place.
 void writeVideo(const std::vector<std::string>& frames, const std::string& path, double fps) {
   if (frames.empty()) throw Error(path + ": no frames for the video");
-  const cv::Mat first = cv::imread(frames.front(), cv::IMREAD_COLOR);
+  const cv::Mat first = tryReadImage(frames.front(), cv::IMREAD_COLOR);
   if (first.empty()) throw Error(frames.front() + ": cannot read this frame for the video");
   const std::string ext = lowerExtension(path);
   const int fourcc = ext == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
@@ -105,7 +106,7 @@ void writeVideo(const std::vector<std::string>& frames, const std::string& path,
         " (this OpenCV build may lack FFmpeg; use --contact-sheet or encode the PNGs yourself)");
   }
   for (const std::string& f : frames) {
-    const cv::Mat img = cv::imread(f, cv::IMREAD_COLOR);
+    const cv::Mat img = tryReadImage(f, cv::IMREAD_COLOR);
     if (img.empty() || img.size() != first.size())
       throw Error(f + ": cannot add this frame to the video");
     writer.write(img);

@@ -1,9 +1,11 @@
 // pbpr-batch's messages for the mistakes of issue 14 item 10: each a clear
 // line naming what was wrong, with the exit code of its kind (2 for a flag,
-// 1 for the data), never a library's internals.
+// 1 for the data), never a library's internals or a codec's own lines.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -28,6 +30,14 @@ std::string scratch(const std::string& name) {
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
+}
+
+std::vector<std::string> linesOf(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  return lines;
 }
 
 }  // namespace
@@ -73,4 +83,26 @@ TEST(CliMessages, FpsIsCheckedBeforeAnyFrame) {
     EXPECT_FALSE(contains(r.err, "OpenCV")) << r.err;
     EXPECT_FALSE(fs::exists(dir)) << "no frame, no folder before the flags are good";
   }
+}
+
+TEST(CliMessages, ATruncatedBrushPngIsOneLineNamingIt) {
+  // A PNG cut in its image data: libpng's own "libpng error" line came
+  // before ours.
+  const std::string whole = scratch("brush.png");
+  ASSERT_TRUE(cv::imwrite(whole, cv::Mat(64, 64, CV_8UC4, cv::Scalar(10, 20, 30, 200))));
+  std::string bytes;
+  {
+    std::ifstream in(whole, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string cut = scratch("cut_brush.png");
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  const ProcessResult r = batch({"render", "builtin:sphere", "--set", "painterly.brush=" + cut,
+                                 "-o", scratch("brushed.png")});
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  const std::vector<std::string> lines = linesOf(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_TRUE(contains(lines[0], "cut_brush.png")) << lines[0];
+  EXPECT_TRUE(contains(lines[0], "truncated")) << lines[0];
+  EXPECT_FALSE(fs::exists(scratch("brushed.png")));
 }

@@ -3,6 +3,7 @@
 // figure follows from the change the test makes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -299,6 +300,7 @@ TEST(Compare, UsageErrorsExit2) {
       {a, a, "--min-ssim=-0.5"},          // negative
       {a, a, "--min-ssim", "nan"},        // not a number
       {a, a, "--diff", out("diff.xyz")},  // OpenCV cannot write it
+      {a, a, "--diff", out("diff.jpg")},  // lossy: the help says FILE.png (issue 14)
   };
   for (const auto& args : cases) {
     const ProcessResult r = compare(args);
@@ -307,6 +309,31 @@ TEST(Compare, UsageErrorsExit2) {
     EXPECT_EQ(r.exitCode, 2) << "compare" << joined << "\n" << r.err;
     EXPECT_TRUE(r.out.empty()) << "compare" << joined << "\n" << r.out;
     EXPECT_FALSE(r.err.empty()) << "compare" << joined;
+  }
+}
+
+TEST(Compare, ATruncatedPngIsOneErrorLineNamingIt) {
+  // Issue 14: libpng's own "libpng error" line came before ours.
+  const std::string a = write("whole.png", pattern8());
+  std::string bytes;
+  {
+    std::ifstream in(a, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string cut = out("cut.png");
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 20);  // into IDAT or IEND
+  std::string damaged = bytes;
+  damaged[damaged.size() / 2] ^= 0x55;  // a flipped byte: a chunk's CRC is wrong
+  const std::string flipped = out("flipped.png");
+  std::ofstream(flipped, std::ios::binary) << damaged;
+  for (const std::string& bad : {cut, flipped}) {
+    const ProcessResult r = compare({a, bad});
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    const std::string name = fs::path(bad).filename().string();
+    EXPECT_TRUE(contains(r.err, name)) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(contains(r.err, "libpng")) << r.err;
   }
 }
 

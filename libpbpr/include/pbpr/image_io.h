@@ -3,6 +3,7 @@
 // OpenCV's channel order (BGR/BGRA).
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 
 namespace pbpr {
@@ -20,7 +21,14 @@ void writeImage(const std::string& path, const cv::Mat& image);
 void checkImageOutputPath(const std::string& path);
 
 /// Reads an image file unchanged (any depth and channel count); throws
-/// pbpr::Error naming the file when it cannot be read.
+/// pbpr::Error naming the file when it cannot be read. A PNG or JPEG file
+/// is checked whole first (a PNG's chunks and their CRCs up to IEND, a
+/// JPEG's end marker), so that a truncated or damaged one is this one
+/// error, without the codec's own lines on stderr (issue 14).
 cv::Mat readImage(const std::string& path);
+
+/// The same, quietly: an empty image when the file is missing, incomplete
+/// or unreadable. `flags` as cv::imread's.
+cv::Mat tryReadImage(const std::string& path, int flags = cv::IMREAD_UNCHANGED);
 
 }  // namespace pbpr

@@ -2,13 +2,16 @@
 #include <pbpr/image_io.h>
 
 #include <unistd.h>
+#include <array>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
+#include <vector>
 
 namespace pbpr {
 
@@ -84,13 +87,131 @@ void writeImage(const std::string& path, const cv::Mat& image) {
   }
 }
 
-cv::Mat readImage(const std::string& path) {
+namespace {
+
+std::uint32_t crc32(const unsigned char* p, std::size_t n) {
+  static const auto table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1u) != 0 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < n; ++i) c = table[(c ^ p[i]) & 0xFFu] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+std::uint32_t bigEndian32(const unsigned char* p) {
+  return (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) | (std::uint32_t(p[2]) << 8) |
+         std::uint32_t(p[3]);
+}
+
+const unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+
+// Why `b` is not a whole PNG file, or "": the signature, then chunks
+// (length, type, data, CRC) from IHDR to IEND, each inside the file and
+// with its CRC right. What libpng would otherwise report on stderr.
+std::string pngProblem(const std::vector<unsigned char>& b) {
+  std::size_t at = sizeof kPngSignature;
+  bool first = true;
+  while (at < b.size()) {
+    if (b.size() - at < 12)
+      return "truncated: a chunk at byte " + std::to_string(at) + " is cut off";
+    const std::uint32_t length = bigEndian32(&b[at]);
+    const std::string type(reinterpret_cast<const char*>(&b[at + 4]), 4);
+    if (length > b.size() - at - 12) {
+      return "truncated: chunk " + type + " at byte " + std::to_string(at) + " needs " +
+             std::to_string(length) + " bytes, the file ends " +
+             std::to_string(b.size() - at - 12) + " bytes after its header";
+    }
+    if (first && type != "IHDR") return "the first chunk is not IHDR";
+    first = false;
+    if (crc32(&b[at + 4], length + 4) != bigEndian32(&b[at + 8 + length]))
+      return "chunk " + type + " at byte " + std::to_string(at) + " is damaged (its CRC is wrong)";
+    at += 12 + std::size_t(length);
+    if (type == "IEND") return {};
+  }
+  return "truncated: no IEND chunk (the file ends at byte " + std::to_string(b.size()) + ")";
+}
+
+// A JPEG file ends with the EOI marker (FF D9); a few bytes of padding
+// after it are allowed. libjpeg would say "Premature end of JPEG file".
+std::string jpegProblem(const std::vector<unsigned char>& b) {
+  std::size_t end = b.size();
+  while (end > 2 && b.size() - end < 64 &&
+         (b[end - 1] == 0x00 || b[end - 1] == '\n' || b[end - 1] == '\r' || b[end - 1] == ' '))
+    --end;
+  if (end < 4 || b[end - 2] != 0xFF || b[end - 1] != 0xD9)
+    return "truncated: no end-of-image marker (FF D9) at the end";
+  return {};
+}
+
+// The image at `path`, or an empty one with `why` set. Reads the file
+// itself and decodes it with cv::imdecode after the checks above, so that
+// no codec writes to stderr.
+cv::Mat decodeFile(const std::string& path, int flags, std::string& why) {
   std::error_code ec;
-  if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not an image");
-  if (!fs::is_regular_file(path, ec)) throw Error(path + ": no such file");
-  cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (m.empty()) throw Error(path + ": not an image OpenCV can read");
+  if (fs::is_directory(path, ec)) {
+    why = "is a folder, not an image";
+    return {};
+  }
+  if (!fs::is_regular_file(path, ec)) {
+    why = "no such file";
+    return {};
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::vector<unsigned char> bytes;
+  if (in) {
+    const auto size = fs::file_size(path, ec);
+    bytes.resize(ec ? 0 : static_cast<std::size_t>(size));
+    in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  }
+  if (!in) {
+    why = std::string("cannot read: ") + std::strerror(errno);
+    return {};
+  }
+  if (bytes.empty()) {
+    why = "the file is empty (0 bytes)";
+    return {};
+  }
+  std::string problem;
+  if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPngSignature, 8) == 0) {
+    problem = pngProblem(bytes);
+    if (!problem.empty()) problem = "not a complete PNG image: " + problem;
+  } else if (bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) {
+    problem = jpegProblem(bytes);
+    if (!problem.empty()) problem = "not a complete JPEG image: " + problem;
+  }
+  if (!problem.empty()) {
+    why = problem;
+    return {};
+  }
+  cv::Mat m;
+  try {
+    m = cv::imdecode(bytes, flags);
+  } catch (const cv::Exception& e) {
+    why = "not an image OpenCV can read (" + e.err + ")";
+    return {};
+  }
+  if (m.empty()) why = "not an image OpenCV can read";
   return m;
+}
+
+}  // namespace
+
+cv::Mat readImage(const std::string& path) {
+  std::string why;
+  cv::Mat m = decodeFile(path, cv::IMREAD_UNCHANGED, why);
+  if (m.empty()) throw Error(path + ": " + why);
+  return m;
+}
+
+cv::Mat tryReadImage(const std::string& path, int flags) {
+  std::string why;
+  return decodeFile(path, flags, why);
 }
 
 }  // namespace pbpr
