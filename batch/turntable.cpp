@@ -174,7 +174,7 @@ fs::path aovPath(const fs::path& dir, Aov aov, int frame) {
 bool frameComplete(const fs::path& path, int width, int height) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return false;
-  const cv::Mat img = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat img = tryReadImage(path.string(), cv::IMREAD_UNCHANGED);
   return !img.empty() && img.cols == width && img.rows == height;
 }
 
@@ -192,6 +192,8 @@ struct Plan {
 
 Plan planRun(RenderArgs& args, const TurntableArgs& t) {
   if (t.frames < 1) throw UsageError("--frames must be at least 1");
+  if (!(t.fps > 0.0 && t.fps <= kMaxFps))
+    throw UsageError("--fps must be above 0 and at most 1000, got " + std::to_string(t.fps));
   if (t.axis != "x" && t.axis != "y" && t.axis != "z")
     throw UsageError("--axis must be x, y or z, got '" + t.axis + "'");
   if (!(t.elevation > -90.0f && t.elevation < 90.0f))

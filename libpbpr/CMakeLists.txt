@@ -107,7 +107,10 @@ add_library(pbpr SHARED
   src/io/ply_writer.cpp
   src/io/text_reader.cpp
   src/io/pcd_header.cpp
+  src/io/pcd_body.cpp
   src/io/ply_header.cpp
+  src/io/ply_body.cpp
+  src/io/body_checks.cpp
   src/io/block_file.cpp
   src/io/memory_check.cpp
   src/io/fast_readers.cpp
@@ -117,6 +120,7 @@ add_library(pbpr SHARED
   src/io/fast_las.cpp
   src/io/ptx_reader.cpp
   src/io/denoise_options.cpp
+  src/io/voxel_limit.cpp
   src/image/image_io.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/generated/assets_embedded.cpp"
