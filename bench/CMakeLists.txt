@@ -1,8 +1,9 @@
 # pbpr-bench: the paper's timing table (E-IBPR pass one) on this machine, and
 # pbpr-microbench: Google Benchmark timings of library functions without GL.
 # Neither is part of the test suite; bench_smoke only proves pbpr-bench runs,
-# bench_scale_smoke that a scale row (a child process) reports its figures.
-add_executable(pbpr-bench main.cpp measure.cpp report.cpp scale.cpp plot.cpp)
+# bench_scale_smoke that a scale row (a child process) reports its figures,
+# bench_soak_smoke that a short --soak reports no growth.
+add_executable(pbpr-bench main.cpp measure.cpp report.cpp scale.cpp plot.cpp soak.cpp)
 target_link_libraries(pbpr-bench PRIVATE pbpr_app pbpr::pbpr CLI11::CLI11 nlohmann_json::nlohmann_json
                                          opencv_imgproc)
 # The --scale-file PLY (300 MB at 20 M points) lives in the build tree, where
@@ -28,6 +29,13 @@ if(PBPR_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "\"rows\""
     LABELS gl
     TIMEOUT 300)
+  # A few soak frames: the sampling and the leak verdict run (the 10,000-frame
+  # soak itself is not a test; docs/benchmarks.md).
+  add_test(NAME bench_soak_smoke COMMAND pbpr-bench --soak 6 --width 64 --height 64 --json)
+  set_tests_properties(bench_soak_smoke PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"ok\": true"
+    LABELS gl
+    TIMEOUT 120)
   # One tiny scale row, measured in its child process (about 3 s here).
   add_test(NAME bench_scale_smoke
     COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:pbpr-bench>

@@ -7,6 +7,7 @@
 //              [--json]
 //              [--scale LIST [--scale-raster]] [--scale-file] [--scale-only] [--plot FILE.png]
 //              [--save-frames DIR] [--plot-from SAVED.json]
+//   pbpr-bench --soak N [INPUT] [--soak-rss-growth MIB] [--width W] [--height H] [--json]
 //
 // For each model (builtin:scene, the Stanford bunny from DIR/bunny_scans/bun.conf
 // when present, then every INPUT) it renders pass one of the paper (E-IBPR,
@@ -19,9 +20,15 @@
 // painterly, each in a child process of its own: the median frame, the
 // first frame from the child's start, the peak RSS.
 //
+// --soak N (soak.h): N painterly turntable frames of one model (builtin:scene
+// or INPUT), RSS and live GL objects at the start, middle and end; exit 1
+// when GL objects or (beyond the bound) RSS grow from the middle to the end.
+//
 // Exit codes: 0 success, 1 runtime or input-data error (no GL context, an
 // unreadable input), 2 usage error. Progress and notes go to stderr; stdout
 // carries only the table (or, with --json, one JSON object).
+
+#include <pbpr/error.h>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -32,13 +39,14 @@
 #include "measure.h"
 #include "report.h"
 #include "scale.h"
+#include "soak.h"
 
 namespace {
 
 using namespace pbpr;
 using namespace pbpr::bench;
 
-void addOptions(CLI::App& program, Args& args) {
+void addOptions(CLI::App& program, Args& args, SoakArgs& soak) {
   FrameSettings& frame = args.frame;
   program.add_option("INPUT", args.inputs, "Further models: a file path or builtin:NAME each");
   app::addOption(program, "--data-dir", args.dataDir, "Folder with bunny_scans/bun.conf");
@@ -86,8 +94,20 @@ void addOptions(CLI::App& program, Args& args) {
   program.add_option("--plot", args.plot,
                      "Draw the scale rows' frame and first-frame times against points (log axes) "
                      "into this PNG");
-  program.add_option("--plot-from", args.plotFrom,
-                     "Measure nothing: draw --plot from a saved --json document");
+  CLI::Option* plotFrom = program.add_option(
+      "--plot-from", args.plotFrom, "Measure nothing: draw --plot from a saved --json document");
+  CLI::Option* soakFrames =
+      app::addOption(program, "--soak", soak.frames,
+                     "Soak instead of the table: N painterly turntable frames of one model "
+                     "(builtin:scene or INPUT); RSS and live GL objects at the start, middle and "
+                     "end; exit 1 when they grow from the middle to the end")
+          ->check(CLI::Range(3, 100000000));
+  app::addOption(program, "--soak-rss-growth", soak.rssGrowthBoundMiB,
+                 "With --soak: the most the RSS may grow from the middle to the end, MiB")
+      ->check(CLI::Range(0.0, 1e6));
+  for (const char* other : {"--scale", "--scale-file", "--scale-only", "--plot", "--save-frames"})
+    soakFrames->excludes(program.get_option(other));
+  soakFrames->excludes(plotFrom);
 }
 
 // A scale row's child process: pbpr-bench run again with these (hidden).
@@ -101,7 +121,21 @@ void addChildOptions(CLI::App& program, ChildArgs& child) {
   program.add_option("--child-spawn-ns", child.spawnNs)->group("");
 }
 
-int run(const Args& args) {
+int runSoakOnly(const Args& args, const SoakArgs& soak) {
+  if (args.inputs.size() > 1) throw UsageError("--soak runs one model: give at most one INPUT");
+  const SoakResult r =
+      runSoak(soak, args.frame, args.inputs.empty() ? std::string() : args.inputs.front());
+  if (args.json) {
+    std::cout << soakJson(r).dump(2) << "\n";
+  } else {
+    printSoak(r, std::cout);
+  }
+  for (const std::string& f : r.failures) std::cerr << kProgram << ": soak: " << f << "\n";
+  return r.failures.empty() ? app::kExitOk : app::kExitRuntime;
+}
+
+int run(const Args& args, const SoakArgs& soak) {
+  if (soak.frames > 0) return runSoakOnly(args, soak);
   if (!args.plotFrom.empty()) {
     replot(args);
     return app::kExitOk;
@@ -130,11 +164,12 @@ int main(int argc, char** argv) {
                   "then each INPUT.\n") +
       pbpr::app::kExitCodesFooter + "\n" + pbpr::app::kBackendFooter);
   Args args;
-  addOptions(program, args);
+  SoakArgs soak;
+  addOptions(program, args, soak);
   ChildArgs child;
   addChildOptions(program, child);
   return pbpr::app::runMain(program, argc, argv, [&] {
     if (!child.spec.input.empty()) return childMain(child, args.frame);
-    return run(args);
+    return run(args, soak);
   });
 }

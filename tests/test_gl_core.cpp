@@ -1,6 +1,7 @@
 // The GL layer: RAII wrappers, readback orientation, error checks, shaders.
 #include <gtest/gtest.h>
 #include <pbpr/error.h>
+#include <pbpr/gl_objects.h>
 #include <pbpr/renderer.h>
 
 #include <type_traits>
@@ -9,6 +10,7 @@
 #include "gl/objects.h"
 #include "gl/program.h"
 #include "gl_fixture.h"
+#include "stray_cloud.h"
 
 using namespace pbpr;
 
@@ -106,4 +108,40 @@ TEST_F(GlCore, IncompleteFramebufferIsAnError) {
   EXPECT_THROW(gl::Framebuffer(4, 4, {GL_DEPTH_COMPONENT24}, false), Error);
   while (glGetError() != GL_NO_ERROR) {
   }
+}
+
+TEST_F(GlCore, LiveObjectCountsFollowTheWrappers) {
+  // pbpr-bench --soak's leak check: each wrapper counts its object while it
+  // owns it (created, moved, adopted by wrap(), given up by release()).
+  const GlObjectCounts before = liveGlObjects();
+  {
+    gl::Handle<gl::TextureTraits> t;
+    gl::Buffer b;
+    EXPECT_EQ(liveGlObjects().textures, before.textures + 1);
+    EXPECT_EQ(liveGlObjects().buffers, before.buffers + 1);
+    gl::Handle<gl::TextureTraits> moved = std::move(t);
+    EXPECT_EQ(liveGlObjects().textures, before.textures + 1) << "a move counts nothing";
+    const GLuint id = moved.release();
+    EXPECT_EQ(liveGlObjects().textures, before.textures);
+    auto adopted = gl::Handle<gl::TextureTraits>::wrap(id);
+    EXPECT_EQ(liveGlObjects().textures, before.textures + 1);
+  }
+  EXPECT_EQ(liveGlObjects().total(), before.total());
+
+  // A renderer's frames make passes and targets; the second frame of the
+  // same size makes no more, and the renderer gives them all back.
+  {
+    Renderer renderer(test::glContext());
+    renderer.setPointCloud(test::sphereWithStrays({}, false));
+    EibprSettings s;
+    s.width = s.height = 64;
+    const Camera camera = renderer.defaultCamera(1.0f);
+    renderer.renderPainterly(camera, s, PainterlySettings{});
+    const GlObjectCounts first = liveGlObjects();
+    EXPECT_GT(first.textures, before.textures);
+    EXPECT_GT(first.programs, before.programs);
+    renderer.renderPainterly(camera, s, PainterlySettings{});
+    EXPECT_EQ(liveGlObjects().total(), first.total());
+  }
+  EXPECT_EQ(liveGlObjects().total(), before.total()) << "the renderer leaked GL objects";
 }

@@ -1,14 +1,28 @@
 #include "gl/objects.h"
 
 #include <pbpr/error.h>
+#include <pbpr/gl_objects.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <string>
 
 #include "gl/check.h"
 
 namespace pbpr::gl {
+
+namespace {
+std::atomic<long> gLive[kObjectKinds];
+
+long live(ObjectKind kind) {
+  return gLive[static_cast<int>(kind)].load(std::memory_order_relaxed);
+}
+}  // namespace
+
+void countLive(ObjectKind kind, int delta) noexcept {
+  gLive[static_cast<int>(kind)].fetch_add(delta, std::memory_order_relaxed);
+}
 
 void Buffer::setData(GLenum target, const void* data, std::size_t bytes, GLenum usage) {
   glBindBuffer(target, handle_.id());
@@ -165,3 +179,20 @@ cv::Mat Framebuffer::readColor32F(std::size_t index) const {
 }
 
 }  // namespace pbpr::gl
+
+namespace pbpr {
+
+GlObjectCounts liveGlObjects() {
+  using gl::ObjectKind;
+  GlObjectCounts c;
+  c.textures = gl::live(ObjectKind::Texture);
+  c.buffers = gl::live(ObjectKind::Buffer);
+  c.framebuffers = gl::live(ObjectKind::Framebuffer);
+  c.renderbuffers = gl::live(ObjectKind::Renderbuffer);
+  c.programs = gl::live(ObjectKind::Program);
+  c.vertexArrays = gl::live(ObjectKind::VertexArray);
+  c.queries = gl::live(ObjectKind::Query);
+  return c;
+}
+
+}  // namespace pbpr

@@ -16,6 +16,13 @@
 
 namespace pbpr::gl {
 
+/// The kinds of GL object the wrappers count (pbpr/gl_objects.h).
+enum class ObjectKind { Texture, Buffer, Framebuffer, Renderbuffer, Program, VertexArray, Query };
+inline constexpr int kObjectKinds = 7;
+
+/// Adds `delta` to the live count of `kind` (thread-safe, no GL).
+void countLive(ObjectKind kind, int delta) noexcept;
+
 struct NoCreateT {
   explicit constexpr NoCreateT() = default;
 };
@@ -25,11 +32,15 @@ template <typename Traits>
 class Handle {
  public:
   /// Creates a new GL object.
-  Handle() : id_(Traits::create()) {}
+  Handle() : id_(Traits::create()) {
+    if (id_ != 0) countLive(Traits::kKind, 1);
+  }
   explicit Handle(NoCreateT) noexcept {}
+  /// Adopts `id`: the handle deletes it (and counts it while it lives).
   static Handle wrap(GLuint id) noexcept {
     Handle h{NoCreate};
     h.id_ = id;
+    if (id != 0) countLive(Traits::kKind, 1);
     return h;
   }
   ~Handle() { reset(); }
@@ -47,17 +58,25 @@ class Handle {
 
   GLuint id() const noexcept { return id_; }
   explicit operator bool() const noexcept { return id_ != 0; }
-  GLuint release() noexcept { return std::exchange(id_, 0); }
+  /// Gives the name up without deleting it (no longer counted).
+  GLuint release() noexcept {
+    if (id_ != 0) countLive(Traits::kKind, -1);
+    return std::exchange(id_, 0);
+  }
 
  private:
   void reset() noexcept {
-    if (id_ != 0) Traits::destroy(id_);
+    if (id_ != 0) {
+      Traits::destroy(id_);
+      countLive(Traits::kKind, -1);
+    }
     id_ = 0;
   }
   GLuint id_ = 0;
 };
 
 struct BufferTraits {
+  static constexpr ObjectKind kKind = ObjectKind::Buffer;
   static GLuint create() {
     GLuint id = 0;
     glGenBuffers(1, &id);
@@ -66,6 +85,7 @@ struct BufferTraits {
   static void destroy(GLuint id) { glDeleteBuffers(1, &id); }
 };
 struct VertexArrayTraits {
+  static constexpr ObjectKind kKind = ObjectKind::VertexArray;
   static GLuint create() {
     GLuint id = 0;
     glGenVertexArrays(1, &id);
@@ -74,6 +94,7 @@ struct VertexArrayTraits {
   static void destroy(GLuint id) { glDeleteVertexArrays(1, &id); }
 };
 struct TextureTraits {
+  static constexpr ObjectKind kKind = ObjectKind::Texture;
   static GLuint create() {
     GLuint id = 0;
     glGenTextures(1, &id);
@@ -82,6 +103,7 @@ struct TextureTraits {
   static void destroy(GLuint id) { glDeleteTextures(1, &id); }
 };
 struct FramebufferTraits {
+  static constexpr ObjectKind kKind = ObjectKind::Framebuffer;
   static GLuint create() {
     GLuint id = 0;
     glGenFramebuffers(1, &id);
@@ -90,6 +112,7 @@ struct FramebufferTraits {
   static void destroy(GLuint id) { glDeleteFramebuffers(1, &id); }
 };
 struct RenderbufferTraits {
+  static constexpr ObjectKind kKind = ObjectKind::Renderbuffer;
   static GLuint create() {
     GLuint id = 0;
     glGenRenderbuffers(1, &id);
@@ -98,10 +121,12 @@ struct RenderbufferTraits {
   static void destroy(GLuint id) { glDeleteRenderbuffers(1, &id); }
 };
 struct ProgramTraits {
+  static constexpr ObjectKind kKind = ObjectKind::Program;
   static GLuint create() { return glCreateProgram(); }
   static void destroy(GLuint id) { glDeleteProgram(id); }
 };
 struct QueryTraits {
+  static constexpr ObjectKind kKind = ObjectKind::Query;
   static GLuint create() {
     GLuint id = 0;
     glGenQueries(1, &id);
