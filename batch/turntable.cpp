@@ -315,6 +315,7 @@ nlohmann::json startManifest(const fs::path& path, const RenderArgs& args, const
   manifest["frames_of_this_run"] = plan.mine;
   if (!manifest.contains("frame_ms")) manifest["frame_ms"] = nlohmann::json::object();
   manifest["status"] = "running";
+  manifest.erase("error");  // an earlier run's failure
   return manifest;
 }
 
@@ -352,15 +353,11 @@ void writeSequence(const TurntableArgs& t, const Plan& plan) {
   }
 }
 
-}  // namespace
-
-int runTurntable(RenderArgs args, const TurntableArgs& t) {
-  const Plan plan = planRun(args, t);
-  checkOutputs(t);
+// The frames, the manifest after each, the sheet and video: the run once its
+// options and folder are checked.
+int renderSequence(const RenderArgs& args, const TurntableArgs& t, const Plan& plan,
+                   const fs::path& manifestPath, nlohmann::json& manifest) {
   const fs::path dir(t.outputDir);
-  const fs::path manifestPath = dir / manifestName(plan, t);
-  nlohmann::json manifest = startManifest(manifestPath, args, t, plan);
-
   PointCloud cloud = loadFromArgs(args.input, nullptr, t.quiet, !t.quiet);
   ContextOptions options;
   options.backend = app::chosenBackend(args.backend);
@@ -419,6 +416,58 @@ int runTurntable(RenderArgs args, const TurntableArgs& t) {
   progress.finish(done, rendered, app::msSince(t0) / 1000.0);
   writeSequence(t, plan);
   return app::kExitOk;
+}
+
+// What a failed run leaves in its manifest, once there is one: status
+// "failed" and the error; when even that cannot be written (a full disk),
+// stderr says so.
+void recordFailure(const fs::path& manifestPath, nlohmann::json& manifest,
+                   const std::string& error) {
+  std::error_code ec;
+  if (!fs::exists(manifestPath, ec)) return;
+  manifest["status"] = "failed";
+  manifest["error"] = error;
+  try {
+    writeJsonAtomically(manifestPath, manifest);
+  } catch (const std::exception& e) {
+    std::cerr << "pbpr-batch: " << manifestPath.string()
+              << ": could not record that the run failed, the manifest may still say "
+                 "\"running\" ("
+              << e.what() << ")\n";
+  }
+}
+
+// This run's own temporary files left by an earlier run that died or hit a
+// full disk (its manifest's and its frames'; other shards' stay).
+void removeStaleTemporaries(const fs::path& dir, const Plan& plan, const TurntableArgs& t) {
+  std::vector<std::string> targets = {manifestName(plan, t)};
+  for (int f : plan.mine) {
+    targets.push_back(colorPath(dir, f).filename().string());
+    for (Aov aov : plan.aovs) targets.push_back(aovPath(dir, aov, f).filename().string());
+  }
+  const std::vector<fs::path> removed = removeTemporaryFiles(dir, targets);
+  if (!removed.empty() && !t.quiet) {
+    std::cerr << "pbpr-batch: removed " << removed.size() << " stale temporary file"
+              << (removed.size() == 1 ? "" : "s") << " (" << removed.front().filename().string()
+              << (removed.size() > 1 ? ", ..." : "") << ")\n";
+  }
+}
+
+}  // namespace
+
+int runTurntable(RenderArgs args, const TurntableArgs& t) {
+  const Plan plan = planRun(args, t);
+  checkOutputs(t);
+  const fs::path dir(t.outputDir);
+  removeStaleTemporaries(dir, plan, t);
+  const fs::path manifestPath = dir / manifestName(plan, t);
+  nlohmann::json manifest = startManifest(manifestPath, args, t, plan);
+  try {
+    return renderSequence(args, t, plan, manifestPath, manifest);
+  } catch (const std::exception& e) {
+    recordFailure(manifestPath, manifest, e.what());
+    throw;
+  }
 }
 
 }  // namespace pbpr::cli

@@ -2,13 +2,16 @@
 
 #include "turntable_files.h"
 
+#include <fcntl.h>
 #include <pbpr/error.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cinttypes>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -104,28 +107,92 @@ void writeVideo(const std::vector<std::string>& frames, const std::string& path,
         path + ": OpenCV's VideoWriter could not open an encoder for " + ext +
         " (this OpenCV build may lack FFmpeg; use --contact-sheet or encode the PNGs yourself)");
   }
+  std::error_code ec;
   for (const std::string& f : frames) {
     const cv::Mat img = cv::imread(f, cv::IMREAD_COLOR);
-    if (img.empty() || img.size() != first.size())
+    if (img.empty() || img.size() != first.size()) {
+      writer.release();
+      fs::remove(tmp, ec);
       throw Error(f + ": cannot add this frame to the video");
+    }
     writer.write(img);
   }
   writer.release();
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    fs::remove(tmp, ec);
+    throw Error(path + ": cannot move the finished video into place: " + why);
+  }
+}
+
+void writeFileAtomically(const fs::path& path, const std::string& bytes, const std::string& what) {
+  const fs::path tmp = temporaryBeside(path);
+  // POSIX calls, not a stream: each failure keeps its errno (a full disk
+  // shows at write() or close(), EFBIG under a file size limit), and the
+  // temporary file goes on every way out.
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw Error(path.string() + ": cannot write the " + what + " (creating " + tmp.string() + ": " +
+                std::strerror(errno) + ")");
+  }
+  auto fail = [&](const char* step, int err) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw Error(path.string() + ": cannot write the " + what + " (" + step + ": " +
+                std::strerror(err) + ")");
+  };
+  std::size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : ENOSPC;
+      ::close(fd);
+      fail("writing", err);
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) fail("closing", errno);
   std::error_code ec;
   fs::rename(tmp, path, ec);
-  if (ec) throw Error(path + ": cannot move the finished video into place: " + ec.message());
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw Error(path.string() + ": cannot move the " + what + " into place: " + ec.message());
+  }
 }
 
 void writeJsonAtomically(const fs::path& path, const nlohmann::json& j) {
-  const fs::path tmp = temporaryBeside(path);
-  {
-    std::ofstream out(tmp);
-    out << j.dump(2) << "\n";
-    if (!out) throw Error(path.string() + ": cannot write the manifest");
-  }
+  writeFileAtomically(path, j.dump(2) + "\n", "manifest");
+}
+
+std::vector<fs::path> removeTemporaryFiles(const fs::path& dir,
+                                           const std::vector<std::string>& targets) {
+  std::vector<fs::path> removed;
   std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw Error(path.string() + ": cannot move the manifest into place: " + ec.message());
+  fs::directory_iterator it(dir, ec);
+  if (ec) throw Error(dir.string() + ": cannot list the folder: " + ec.message());
+  std::vector<std::string> sorted = targets;
+  std::sort(sorted.begin(), sorted.end());
+  for (; it != fs::directory_iterator(); it.increment(ec)) {
+    // ".TARGET.tmp-PID-N" (with the target's extension again for images):
+    // TARGET lies between the leading dot and the last ".tmp-".
+    const std::string name = it->path().filename().string();
+    const std::size_t tmp = name.rfind(".tmp-");
+    if (name.empty() || name[0] != '.' || tmp == std::string::npos || tmp < 1) continue;
+    const std::string target = name.substr(1, tmp - 1);
+    if (!std::binary_search(sorted.begin(), sorted.end(), target)) continue;
+    std::error_code rm;
+    if (fs::remove(it->path(), rm)) {
+      removed.push_back(it->path());
+    } else if (rm) {
+      throw Error(it->path().string() +
+                  ": cannot remove this stale temporary file: " + rm.message());
+    }
+  }
+  if (ec) throw Error(dir.string() + ": cannot list the folder: " + ec.message());
+  return removed;
 }
 
 }  // namespace pbpr::cli

@@ -17,9 +17,22 @@ namespace pbpr::cli {
 std::string fileHash(const std::string& path);
 std::string textHash(const std::string& text);
 
-/// Writes `j` (indented) to `path` through a temporary file; throws
-/// pbpr::Error.
+/// Writes `bytes` to `path` through a temporary file beside it
+/// (".NAME.tmp-PID-N") renamed into place. On any failure the temporary file
+/// is removed, `path` is left as it was, and pbpr::Error names `path`, the
+/// `what` ("manifest") and the reason ("No space left on device").
+void writeFileAtomically(const std::filesystem::path& path, const std::string& bytes,
+                         const std::string& what);
+
+/// Writes `j` (indented) to `path` with writeFileAtomically.
 void writeJsonAtomically(const std::filesystem::path& path, const nlohmann::json& j);
+
+/// Removes the temporary files that writes of `targets` (file names in
+/// `dir`) left when a process died or a write failed: ".TARGET.tmp-*".
+/// Only the caller's own targets, so that shards sharing the folder keep
+/// theirs. Returns the files removed; throws pbpr::Error.
+std::vector<std::filesystem::path> removeTemporaryFiles(const std::filesystem::path& dir,
+                                                        const std::vector<std::string>& targets);
 
 /// Thumbnails of `frames` (image files) in a grid, `columns` wide, each
 /// `thumbWidth` pixels wide; throws pbpr::Error naming a frame it cannot read.
