@@ -112,6 +112,27 @@ TEST(WarpingError, SurfaceFixedPatternIsSmallShowerDoorIsLarge) {
   EXPECT_GT(shower.meanAbsDiff, 10.0 * exact.meanAbsDiff);
 }
 
+TEST(WarpingError, CamerasAtGeoReferencedCoordinatesGiveTheSameError) {
+  // The same frames, their cameras in world coordinates 4,000 km from 0 (a
+  // UTM scan): as at 0. With the views built from world coordinates in
+  // float, the eyes moved in steps of 0.25 (y = 4e6) and the reprojection
+  // missed (measured: 10,088 pixels compared instead of 10,159).
+  const glm::dvec3 utm(500000.0, 4000000.0, 50.0);
+  auto moved = [&](Camera c) {
+    c.eye += utm;
+    c.target += utm;
+    return c;
+  };
+  const TestFrame prev = traceFrame(kCamPrev);
+  const TestFrame next = traceFrame(kCamNext);
+  const WarpingError atZero =
+      warpingError(prev.color, prev.depth, kCamPrev, next.color, next.depth, kCamNext, kTolerance);
+  const WarpingError far = warpingError(prev.color, prev.depth, moved(kCamPrev), next.color,
+                                        next.depth, moved(kCamNext), kTolerance);
+  EXPECT_EQ(far.pixels, atZero.pixels);
+  EXPECT_NEAR(far.meanAbsDiff, atZero.meanAbsDiff, 0.01);
+}
+
 TEST(WarpingError, OccludedAndBackgroundPixelsAreLeftOut) {
   const TestFrame next = traceFrame(kCamNext);
   const TestFrame prev = traceFrame(kCamPrev);

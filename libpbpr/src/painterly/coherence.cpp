@@ -59,10 +59,14 @@ WarpingError warpingError(const cv::Mat& colorPrev, const cv::Mat& depthPrev,
   const int h = colorNext.rows;
   const double aspect = static_cast<double>(w) / static_cast<double>(h);
   // Double precision: the round trip pixel -> world -> pixel should not add
-  // an error of its own at large depths.
+  // an error of its own at large depths. The views are of a frame whose 0 is
+  // frame t+1's target (the cameras' world coordinates less it, in double),
+  // so that cameras at geo-referenced coordinates keep their millimetres:
+  // the "world" points of the round trip are relative to it.
+  const glm::dvec3 frameOrigin = cameraNext.target;
   const glm::dmat4 projNext(cameraNext.projection(static_cast<float>(aspect)));
-  const glm::dmat4 eyeToWorldNext = glm::inverse(glm::dmat4(cameraNext.view()));
-  const glm::dmat4 worldToEyePrev(cameraPrev.view());
+  const glm::dmat4 eyeToWorldNext = glm::inverse(glm::dmat4(cameraNext.view(frameOrigin)));
+  const glm::dmat4 worldToEyePrev(cameraPrev.view(frameOrigin));
   const glm::dmat4 projPrev(cameraPrev.projection(static_cast<float>(aspect)));
 
   // Frame t's depth at pixel (x, y) agrees with `d` (> 0, within the tolerance).
