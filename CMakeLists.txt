@@ -23,6 +23,7 @@ include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 include(PbprWarnings)
 include(PbprEmbedFiles)
+include(PbprPython)  # PBPR_PYTHON: on when pybind11 and the Python headers are found
 
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(PkgConfig REQUIRED)
@@ -42,6 +43,9 @@ add_subdirectory(batch)
 add_subdirectory(bench)
 if(PBPR_BUILD_VIEWER)
   add_subdirectory(viewer)
+endif()
+if(PBPR_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(PBPR_BUILD_TESTS)

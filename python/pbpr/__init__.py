@@ -1,0 +1,47 @@
+"""libpbpr from Python: point clouds from numpy arrays or files, painterly
+renders back as numpy images (docs/python.md).
+
+    import numpy as np, pbpr
+    cloud = pbpr.PointCloud(points, colors)        # N x 3 float, N x 3 uint8
+    r = pbpr.Renderer()                            # headless: EGL, else OSMesa
+    r.set_point_cloud(cloud)
+    image = r.render(r.default_camera(4 / 3), 640, 480, style="impasto")  # 480 x 640 x 3 uint8
+
+The compiled part is pbpr._pbpr; this file adds turntable().
+"""
+
+from ._pbpr import Camera, PointCloud, Renderer, Style, __version__, load
+
+__all__ = ["Camera", "PointCloud", "Renderer", "Style", "load", "turntable", "__version__"]
+
+
+def turntable(renderer, frames=36, width=512, height=512, *, axis="y", elevation=15.0,
+              distance=None, fov=40.0, effect="painterly", style="default", seed=1,
+              overrides=None, **kwargs):
+    """The frames of a turn round the renderer's cloud, as pbpr-batch turntable
+    renders them: a generator of `frames` images (H x W x 3 uint8 RGB), frame f
+    seen from 360 f / frames degrees about `axis` ("x", "y" or "z"), `elevation`
+    degrees above the turn's plane, at `distance` (None: framing the cloud).
+    effect, style, seed, overrides and keywords as Renderer.render.
+
+    The arguments are checked here, before the first frame: a bad one raises
+    ValueError at the call, not at the first next().
+    """
+    if effect not in ("painterly", "normal"):
+        raise ValueError(f"turntable effect must be painterly or normal, got '{effect}'")
+    if not isinstance(frames, int) or frames < 1:
+        raise ValueError(f"frames must be an integer of at least 1, got {frames!r}")
+    if not isinstance(style, Style):
+        style = Style.load(style)  # once, not per frame
+    aspect = width / height if height > 0 else 1.0
+    # The first camera checks axis, elevation and distance now.
+    renderer.turntable_camera(0.0, aspect, axis, elevation, distance, fov)
+
+    def frames_of_the_turn():
+        for f in range(frames):
+            camera = renderer.turntable_camera(360.0 * f / frames, aspect, axis, elevation,
+                                               distance, fov)
+            yield renderer.render(camera, width, height, effect=effect, style=style, seed=seed,
+                                  overrides=overrides, **kwargs)
+
+    return frames_of_the_turn()

@@ -1,0 +1,47 @@
+#pragma once
+// The Python module pbpr._pbpr (pybind11): what its parts share. Each part
+// registers its names on the module: cloud.cpp (PointCloud, load), style.cpp
+// (Style), renderer.cpp (Camera, Renderer, the turntable camera);
+// arrays.cpp converts images between cv::Mat and numpy; module.cpp maps the
+// library's exceptions to Python's.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <pbpr/point_cloud.h>
+#include <pbpr/style.h>
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace pbpr::python {
+
+namespace py = pybind11;
+
+void bindCloud(py::module_& m);
+void bindStyle(py::module_& m);
+void bindRenderer(py::module_& m);
+
+/// The cloud a Python PointCloud holds. Shared, so that a Renderer given it
+/// copies it while the GIL is released without the Python object going away.
+using CloudPtr = std::shared_ptr<const PointCloud>;
+
+/// A numpy array of an image: CV_8UC3 (BGR) -> H x W x 3 uint8 RGB, CV_8UC4
+/// (BGRA) -> H x W x 4 uint8 RGBA, CV_32FC1 -> H x W float32, CV_32FC3 ->
+/// H x W x 3 float32 (channels as stored). Needs the GIL.
+py::array toNumpy(const cv::Mat& image);
+
+/// Style overrides from Python: `overrides` (a dict, or None) and the
+/// keyword arguments (`painterly__layers=2` is "painterly.layers"), as
+/// applyOverrides' "key=value" strings; values that are not strings are
+/// written as JSON (True -> true, [1, 0, 0] -> [1, 0, 0]). A key given in
+/// both is a ValueError. Needs the GIL.
+std::vector<std::string> overrideStrings(const py::object& overrides, const py::kwargs& kwargs);
+
+/// A style from Python: a Style object (copied), or a built-in name or a
+/// JSON file's path, loaded with loadStyle(). Needs the GIL.
+Style styleFrom(const py::object& style);
+
+}  // namespace pbpr::python

@@ -1,0 +1,280 @@
+// pbpr.PointCloud and pbpr.load(): clouds from numpy arrays and from files.
+
+#include <unistd.h>
+
+#include <pbpr/denoise.h>
+#include <pbpr/error.h>
+#include <pbpr/io.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "bindings.h"
+
+namespace pbpr::python {
+namespace {
+
+// The origin the library's readers give a cloud with these bounds (io's
+// chooseOrigin, private to the library): the centre when the coordinates
+// are large next to the extent (geo-referenced data), else 0, so that the
+// float positions keep the detail of float64 input.
+glm::dvec3 originFor(const glm::dvec3& lo, const glm::dvec3& hi) {
+  const glm::dvec3 centre = 0.5 * (lo + hi);
+  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30});
+  const double magnitude = std::max({std::abs(centre.x), std::abs(centre.y), std::abs(centre.z)});
+  return magnitude > 10.0 * extent && magnitude > 1000.0 ? centre : glm::dvec3(0.0);
+}
+
+std::string shapeText(const py::array& a) {
+  std::ostringstream s;
+  s << "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s << (i ? ", " : "") << a.shape(i);
+  s << (a.ndim() == 1 ? ",)" : ")");
+  return s.str();
+}
+
+std::string dtypeText(const py::array& a) {
+  return py::str(a.dtype()).cast<std::string>();
+}
+
+// `obj` as a numpy array (lists too), else a ValueError naming `name`.
+py::array asArray(const py::object& obj, const char* name) {
+  py::array a = py::array::ensure(obj);  // null, the error cleared, when numpy cannot
+  if (a) return a;
+  throw py::value_error(std::string(name) + ": expected a numpy array, got " +
+                        py::str(py::type::of(obj).attr("__name__")).cast<std::string>());
+}
+
+bool isReal(const py::array& a) {
+  const char kind = a.dtype().kind();
+  return kind == 'f' || kind == 'i' || kind == 'u';
+}
+
+std::vector<glm::dvec3> readPoints(const py::object& obj) {
+  const py::array a = asArray(obj, "points");
+  if (a.ndim() != 2 || a.shape(1) != 3)
+    throw py::value_error("points: expected an N x 3 array, got shape " + shapeText(a));
+  if (!isReal(a))
+    throw py::value_error("points: expected float32 or float64 values, got " + dtypeText(a));
+  if (a.shape(0) == 0) throw py::value_error("points: the array holds no point (shape (0, 3))");
+  const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+  std::vector<glm::dvec3> out(static_cast<std::size_t>(a.shape(0)));
+  std::copy_n(d.data(), 3 * out.size(), &out[0].x);
+  return out;
+}
+
+std::vector<glm::u8vec3> readColors(const py::object& obj, std::size_t n) {
+  const py::array a = asArray(obj, "colors");
+  if (a.ndim() != 2 || a.shape(1) != 3 || static_cast<std::size_t>(a.shape(0)) != n) {
+    throw py::value_error("colors: expected an N x 3 array for " + std::to_string(n) +
+                          " points, got shape " + shapeText(a));
+  }
+  if (a.dtype().kind() != 'u' || a.itemsize() != 1) {
+    throw py::value_error("colors: expected uint8 RGB (0..255), got " + dtypeText(a) +
+                          " (for floats in [0, 1]: (c * 255).round().astype(numpy.uint8))");
+  }
+  const auto c = py::array_t<std::uint8_t, py::array::c_style>::ensure(a);
+  std::vector<glm::u8vec3> out(n);
+  std::copy_n(c.data(), 3 * n, &out[0].x);
+  return out;
+}
+
+std::vector<float> readIntensity(const py::object& obj, std::size_t n) {
+  const py::array a = asArray(obj, "intensity");
+  if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n) {
+    throw py::value_error("intensity: expected " + std::to_string(n) +
+                          " values (shape (N,)), got shape " + shapeText(a));
+  }
+  if (!isReal(a)) throw py::value_error("intensity: expected numbers, got " + dtypeText(a));
+  const auto v = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+  return std::vector<float>(v.data(), v.data() + n);
+}
+
+std::shared_ptr<PointCloud> cloudFromArrays(const py::object& points, const py::object& colors,
+                                            const py::object& intensity) {
+  const std::vector<glm::dvec3> world = readPoints(points);
+  auto cloud = std::make_shared<PointCloud>();
+  cloud->name = "points";  // what validate() names in its errors
+  if (!colors.is_none()) cloud->colors = readColors(colors, world.size());
+  if (!intensity.is_none()) cloud->intensities = readIntensity(intensity, world.size());
+  {
+    py::gil_scoped_release release;
+    glm::dvec3 lo = world[0], hi = world[0];
+    for (const glm::dvec3& p : world) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+    cloud->origin = originFor(lo, hi);
+    cloud->positions.reserve(world.size());
+    for (const glm::dvec3& p : world) cloud->positions.emplace_back(p - cloud->origin);
+    cloud->scans.push_back({"numpy array", world.size(), 0, 0, 0.0});
+  }
+  try {
+    cloud->validate();
+  } catch (const Error& e) {
+    throw py::value_error(e.what());  // a value of the caller's array: not finite, too far
+  }
+  py::gil_scoped_release release;
+  computeSamplingInterval(*cloud);  // as loadInputs does: pass one's gamma and s depend on it
+  return cloud;
+}
+
+// The library reports a missing or unreadable file as pbpr::Error; Python
+// code expects OSError for that. Raises FileNotFoundError, IsADirectoryError
+// or PermissionError with the library's message when one of the inputs it
+// names is such a file; returns otherwise.
+void raiseIfFileProblem(const std::vector<std::string>& inputs, const Error& e) {
+  namespace fs = std::filesystem;
+  const std::string message = e.what();
+  for (const std::string& input : inputs) {
+    if (isBuiltinInput(input) || message.find(input) == std::string::npos) continue;
+    std::error_code ec;
+    const fs::file_status st = fs::status(input, ec);
+    PyObject* type = nullptr;
+    if (!fs::exists(st)) {
+      type = PyExc_FileNotFoundError;
+    } else if (fs::is_directory(st)) {
+      type = PyExc_IsADirectoryError;
+    } else if (::access(input.c_str(), R_OK) != 0) {
+      type = PyExc_PermissionError;
+    }
+    if (type != nullptr) {
+      PyErr_SetString(type, message.c_str());
+      throw py::error_already_set();
+    }
+  }
+}
+
+std::vector<std::string> inputList(const py::object& path) {
+  const py::object fspath = py::module_::import("os").attr("fspath");
+  std::vector<std::string> inputs;
+  if (py::isinstance<py::list>(path) || py::isinstance<py::tuple>(path)) {
+    for (const py::handle item : path) inputs.push_back(fspath(item).cast<std::string>());
+    if (inputs.empty()) throw py::value_error("path: an empty list of inputs");
+  } else {
+    inputs.push_back(fspath(path).cast<std::string>());
+  }
+  return inputs;
+}
+
+std::shared_ptr<PointCloud> load(const py::object& path, const py::object& denoise) {
+  const std::vector<std::string> inputs = inputList(path);
+  LoadOptions options;
+  if (!denoise.is_none()) {
+    options.denoise = DenoiseOptions::parse(py::str(denoise).cast<std::string>());
+    options.denoise.validate();
+  }
+  auto cloud = std::make_shared<PointCloud>();
+  LoadReport report;
+  try {
+    py::gil_scoped_release release;
+    *cloud = loadInputs(inputs, options, &report);
+  } catch (const UsageError&) {
+    throw;
+  } catch (const Error& e) {
+    raiseIfFileProblem(inputs, e);
+    throw;
+  }
+  const py::object warn = py::module_::import("warnings").attr("warn");
+  for (const std::string& w : report.warnings) warn(w, py::arg("stacklevel") = 2);
+  return cloud;
+}
+
+// World coordinates of the points, N x 3 float64.
+py::array_t<double> worldPoints(const PointCloud& c) {
+  py::array_t<double> out({static_cast<py::ssize_t>(c.size()), py::ssize_t{3}});
+  double* d = out.mutable_data();
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const glm::dvec3 p = c.world(i);
+    d[3 * i] = p.x;
+    d[3 * i + 1] = p.y;
+    d[3 * i + 2] = p.z;
+  }
+  return out;
+}
+
+template <typename T, int N>
+py::object vectorArray(const std::vector<glm::vec<N, T>>& v) {
+  if (v.empty()) return py::none();
+  py::array_t<T> out({static_cast<py::ssize_t>(v.size()), py::ssize_t{N}});
+  std::copy_n(&v[0].x, N * v.size(), out.mutable_data());
+  return std::move(out);
+}
+
+std::string cloudRepr(const PointCloud& c) {
+  std::ostringstream s;
+  s << "<pbpr.PointCloud " << c.name << ": " << c.size() << " points";
+  if (c.hasColor()) s << ", colours";
+  if (c.hasIntensity()) s << ", intensity";
+  if (c.hasNormals()) s << ", normals";
+  s << ", sampling interval " << c.samplingInterval << ">";
+  return s.str();
+}
+
+}  // namespace
+
+void bindCloud(py::module_& m) {
+  py::class_<PointCloud, std::shared_ptr<PointCloud>>(m, "PointCloud", R"doc(
+A point set: positions (float64 world coordinates in and out; stored as
+float32 relative to a float64 origin, as the library's readers store a
+file), optional RGB colours and intensities.
+
+PointCloud(points, colors=None, intensity=None): points N x 3 (float32 or
+float64), colors N x 3 uint8 RGB, intensity N numbers. Bad shapes, types or
+non-finite points raise ValueError naming the argument.)doc")
+      .def(py::init(&cloudFromArrays), py::arg("points"), py::arg("colors") = py::none(),
+           py::arg("intensity") = py::none())
+      .def("__len__", &PointCloud::size)
+      .def("__repr__", &cloudRepr)
+      .def_property_readonly(
+          "bounds",
+          [](const PointCloud& c) {
+            const Bounds b = c.bounds();
+            py::array_t<double> out({py::ssize_t{2}, py::ssize_t{3}});
+            auto r = out.mutable_unchecked<2>();
+            for (int k = 0; k < 3; ++k) {
+              r(0, k) = b.empty ? 0.0 : c.origin[k] + b.min[k];
+              r(1, k) = b.empty ? 0.0 : c.origin[k] + b.max[k];
+            }
+            return out;
+          },
+          "2 x 3 float64: the minimum and maximum corner, world coordinates (lo, hi = "
+          "cloud.bounds)")
+      .def_property_readonly("points", &worldPoints, "N x 3 float64, world coordinates (a copy)")
+      .def_property_readonly(
+          "colors", [](const PointCloud& c) { return vectorArray(c.colors); },
+          "N x 3 uint8 RGB, or None")
+      .def_property_readonly(
+          "intensity",
+          [](const PointCloud& c) -> py::object {
+            if (c.intensities.empty()) return py::none();
+            return py::array_t<float>(static_cast<py::ssize_t>(c.size()), c.intensities.data());
+          },
+          "N float32, or None")
+      .def_property_readonly(
+          "normals", [](const PointCloud& c) { return vectorArray(c.normals); },
+          "N x 3 float32, the file's own normals, or None")
+      .def_property_readonly(
+          "origin",
+          [](const PointCloud& c) { return py::make_tuple(c.origin.x, c.origin.y, c.origin.z); },
+          "The float64 origin the positions are stored relative to")
+      .def_property_readonly(
+          "sampling_interval", [](const PointCloud& c) { return c.samplingInterval; },
+          "Median nearest-neighbour distance (world units)")
+      .def_property_readonly("name", [](const PointCloud& c) { return c.name; });
+
+  m.def("load", &load, py::arg("path"), py::arg("denoise") = py::none(), R"doc(
+Loads a point file (PLY, PCD, LAS, PTX, XYZ/TXT/PTS/CSV, OBJ vertices,
+Stanford .conf), a list of them (merged, each a scan) or builtin:NAME
+(e.g. "builtin:scene"), as pbpr-batch does. denoise: None, or a spec as
+--denoise takes ("light", "strong", "sor,ror", ...).
+
+A missing file raises FileNotFoundError (a folder IsADirectoryError, an
+unreadable file PermissionError), a file the readers refuse RuntimeError,
+an unknown builtin or denoise step ValueError; the messages name the file.
+The reader's warnings are Python warnings.)doc");
+}
+
+}  // namespace pbpr::python
