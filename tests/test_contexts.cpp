@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <string>
+#include <thread>
 
 #include "gl_fixture.h"
 
@@ -49,6 +50,32 @@ TEST(Context, TwoContextsInOneProcessTakeTurns) {
   EXPECT_EQ(a.renderer, b.renderer);
   second.reset();
   EXPECT_EQ(glContext().info().renderer, b.renderer);
+}
+
+TEST(Context, ReleasedOnOneThreadItIsCurrentOnAnother) {
+  // EGL refuses a context still current on another thread (EGL_BAD_ACCESS);
+  // released, it moves: what the Python module's renderer does between calls.
+  ContextOptions options;
+  options.backend = resolveBackend(std::nullopt);
+  auto context = createContext(options);
+  const std::string renderer = context->info().renderer;  // current here
+  context->releaseCurrent();
+  std::string seen, error;
+  std::thread other([&] {
+    try {
+      seen = context->info().renderer;
+      context->releaseCurrent();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  });
+  other.join();
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(seen, renderer);
+  EXPECT_EQ(context->info().renderer, renderer);  // and back on this thread
+  context->releaseCurrent();
+  context->releaseCurrent();  // twice: nothing to release, no error
+  glContext().makeCurrent();
 }
 
 TEST(Context, AskingForBelow33IsAUsageError) {

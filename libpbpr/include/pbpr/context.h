@@ -73,6 +73,13 @@ class Context {
   /// loader at it.
   void makeCurrent();
 
+  /// Releases the context from the calling thread (nothing current there
+  /// after), so that another thread can make it current: EGL refuses a
+  /// context that is still current on another thread. Callers that move a
+  /// context between threads (the Python module's renderer) release it at
+  /// the end of each use.
+  void releaseCurrent();
+
   /// Strings and version of the context (makes it current).
   GlInfo info();
 
@@ -88,6 +95,7 @@ class Context {
 
  protected:
   virtual void makeCurrentImpl() = 0;
+  virtual void releaseCurrentImpl() = 0;
 };
 
 /// Creates a context; throws ContextError listing what was tried and why

@@ -85,6 +85,10 @@ void Context::makeCurrent() {
   gLoadedFor = this;
 }
 
+void Context::releaseCurrent() {
+  releaseCurrentImpl();  // the loader keeps its entry points: they hold for the context
+}
+
 GlInfo Context::info() {
   makeCurrent();
   GlInfo info;

@@ -80,6 +80,13 @@ class EglContext final : public Context {
     }
   }
 
+  void releaseCurrentImpl() override {
+    if (eglGetCurrentContext() != context_) return;  // not current here: nothing to release
+    if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT)) {
+      throw ContextError("eglMakeCurrent (release) failed: " + eglErrorName(eglGetError()));
+    }
+  }
+
  private:
   EGLDisplay display_;
   EGLContext context_;

@@ -39,6 +39,9 @@ class GlfwContext final : public Context {
 
  protected:
   void makeCurrentImpl() override { glfwMakeContextCurrent(window_); }
+  void releaseCurrentImpl() override {
+    if (glfwGetCurrentContext() == window_) glfwMakeContextCurrent(nullptr);
+  }
 
  private:
   GLFWwindow* window_;

@@ -29,6 +29,11 @@ class OsMesaContext final : public Context {
     }
   }
 
+  void releaseCurrentImpl() override {
+    // Mesa: no context and no buffer unbinds the calling thread's context.
+    if (OSMesaGetCurrentContext() == ctx_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+  }
+
  private:
   OSMesaContext ctx_;
   std::array<unsigned char, 4> pixel_{};
