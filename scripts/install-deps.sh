@@ -12,6 +12,7 @@ packages=(
   libglfw3-dev libglm-dev libimgui-dev python3-glad
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest
   xvfb xauth
 )
 

@@ -159,3 +159,15 @@ add_test(NAME gl_calls_in_gl_layer
 pbpr_test(pbpr_scale_tests GL SOURCES test_scale.cpp test_frame_graph.cpp)
 add_test(NAME scale COMMAND pbpr_scale_tests)
 set_tests_properties(scale PROPERTIES LABELS gl TIMEOUT 600)
+
+# The Python bindings (tests/python, pytest) against the module in
+# build/python. No cache and no bytecode: the tests write under the build
+# tree only (pytest's --basetemp).
+if(PBPR_PYTHON)
+  add_test(NAME python
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+            --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python-tmp ${CMAKE_CURRENT_SOURCE_DIR}/python
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python PROPERTIES LABELS "gl;python" TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${PBPR_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;PBPR_BATCH=$<TARGET_FILE:pbpr-batch>")
+endif()

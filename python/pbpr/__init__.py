@@ -10,9 +10,12 @@ renders back as numpy images (docs/python.md).
 The compiled part is pbpr._pbpr; this file adds turntable().
 """
 
-from ._pbpr import Camera, PointCloud, Renderer, Style, __version__, load
+from ._pbpr import Camera, PointCloud, Renderer, Style, __version__, load, read_image, write_image
 
-__all__ = ["Camera", "PointCloud", "Renderer", "Style", "load", "turntable", "__version__"]
+__all__ = [
+    "Camera", "PointCloud", "Renderer", "Style", "load", "read_image", "turntable", "write_image",
+    "__version__"
+]
 
 
 def turntable(renderer, frames=36, width=512, height=512, *, axis="y", elevation=15.0,

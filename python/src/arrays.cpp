@@ -1,40 +1,106 @@
 // Images between OpenCV and numpy (bindings.h): the library's BGR(A) as
-// RGB(A), the float AOVs as they are; one copy, into the array's memory.
+// RGB(A), single-channel and float images as they are; one copy, into the
+// array's memory. Also pbpr.write_image() and pbpr.read_image(), through the
+// library's image I/O (pbpr/image_io.h), so that a script needs no imaging
+// package to save a frame.
 
 #include <pbpr/error.h>
+#include <pbpr/image_io.h>
 
 #include <opencv2/imgproc.hpp>
 
 #include "bindings.h"
 
 namespace pbpr::python {
+namespace {
+
+template <typename T>
+py::array copyOut(const cv::Mat& image) {
+  const int channels = image.channels();
+  std::vector<py::ssize_t> shape{image.rows, image.cols};
+  if (channels > 1) shape.push_back(channels);
+  py::array_t<T> out(shape);
+  cv::Mat view(image.rows, image.cols, image.type(), out.mutable_data());
+  if (channels == 3 && image.depth() != CV_32F) {
+    cv::cvtColor(image, view, cv::COLOR_BGR2RGB);
+  } else if (channels == 4 && image.depth() != CV_32F) {
+    cv::cvtColor(image, view, cv::COLOR_BGRA2RGBA);
+  } else {
+    image.copyTo(view);
+  }
+  return std::move(out);
+}
+
+// A numpy image as a cv::Mat in OpenCV's order (RGB(A) -> BGR(A)).
+cv::Mat fromNumpy(const py::array& in) {
+  const py::array a = py::array::ensure(in, py::array::c_style);
+  if (!a || a.ndim() < 2 || a.ndim() > 3)
+    throw py::value_error("image: expected an H x W or H x W x C array");
+  const int channels = a.ndim() == 3 ? static_cast<int>(a.shape(2)) : 1;
+  if (channels != 1 && channels != 3 && channels != 4)
+    throw py::value_error("image: expected 1, 3 or 4 channels, got " + std::to_string(channels));
+  int depth = -1;
+  if (a.dtype().is(py::dtype::of<std::uint8_t>())) depth = CV_8U;
+  if (a.dtype().is(py::dtype::of<std::uint16_t>())) depth = CV_16U;
+  if (a.dtype().is(py::dtype::of<float>())) depth = CV_32F;
+  if (depth < 0) {
+    throw py::value_error("image: expected uint8, uint16 or float32 values, got " +
+                          py::str(a.dtype()).cast<std::string>());
+  }
+  const cv::Mat view(static_cast<int>(a.shape(0)), static_cast<int>(a.shape(1)),
+                     CV_MAKETYPE(depth, channels), const_cast<void*>(a.data()));
+  cv::Mat out;
+  if (channels == 3 && depth != CV_32F) {
+    cv::cvtColor(view, out, cv::COLOR_RGB2BGR);
+  } else if (channels == 4 && depth != CV_32F) {
+    cv::cvtColor(view, out, cv::COLOR_RGBA2BGRA);
+  } else {
+    out = view.clone();
+  }
+  return out;
+}
+
+}  // namespace
 
 py::array toNumpy(const cv::Mat& image) {
-  const auto rows = static_cast<py::ssize_t>(image.rows);
-  const auto cols = static_cast<py::ssize_t>(image.cols);
-  switch (image.type()) {
-    case CV_8UC3:
-    case CV_8UC4: {
-      const int channels = image.channels();
-      py::array_t<std::uint8_t> out({rows, cols, static_cast<py::ssize_t>(channels)});
-      cv::Mat view(image.rows, image.cols, image.type(), out.mutable_data());
-      cv::cvtColor(image, view, channels == 3 ? cv::COLOR_BGR2RGB : cv::COLOR_BGRA2RGBA);
-      return std::move(out);
-    }
-    case CV_32FC1: {
-      py::array_t<float> out({rows, cols});
-      image.copyTo(cv::Mat(image.rows, image.cols, CV_32FC1, out.mutable_data()));
-      return std::move(out);
-    }
-    case CV_32FC3: {
-      py::array_t<float> out({rows, cols, py::ssize_t{3}});
-      image.copyTo(cv::Mat(image.rows, image.cols, CV_32FC3, out.mutable_data()));
-      return std::move(out);
-    }
+  switch (image.depth()) {
+    case CV_8U: return copyOut<std::uint8_t>(image);
+    case CV_16U: return copyOut<std::uint16_t>(image);
+    case CV_32F: return copyOut<float>(image);
     default:
-      throw Error("internal: no numpy conversion for an image of OpenCV type " +
+      throw Error("no numpy conversion for an image of OpenCV type " +
                   std::to_string(image.type()));
   }
+}
+
+void bindImages(py::module_& m) {
+  m.def(
+      "write_image",
+      [](const py::object& path, const py::array& image) {
+        const std::string p = py::module_::import("os").attr("fspath")(path).cast<std::string>();
+        const cv::Mat mat = fromNumpy(image);
+        py::gil_scoped_release release;
+        writeImage(p, mat);
+      },
+      py::arg("path"), py::arg("image"), R"doc(
+Writes a numpy image (H x W x 3 RGB or x 4 RGBA, or H x W; uint8, uint16 or
+float32) to a file whose extension names the format (.png, .tiff, .jpg),
+complete or not at all, as pbpr-batch writes its images.)doc");
+  m.def(
+      "read_image",
+      [](const py::object& path) {
+        const std::string p = py::module_::import("os").attr("fspath")(path).cast<std::string>();
+        cv::Mat mat;
+        try {
+          py::gil_scoped_release release;
+          mat = readImage(p);
+        } catch (const Error& e) {
+          raiseIfFileProblem({p}, e);
+          throw;
+        }
+        return toNumpy(mat);
+      },
+      py::arg("path"), "Reads an image file as numpy: RGB(A) channel order, its own depth");
 }
 
 }  // namespace pbpr::python

@@ -23,15 +23,22 @@ namespace py = pybind11;
 void bindCloud(py::module_& m);
 void bindStyle(py::module_& m);
 void bindRenderer(py::module_& m);
+void bindImages(py::module_& m);
 
 /// The cloud a Python PointCloud holds. Shared, so that a Renderer given it
 /// copies it while the GIL is released without the Python object going away.
 using CloudPtr = std::shared_ptr<const PointCloud>;
 
-/// A numpy array of an image: CV_8UC3 (BGR) -> H x W x 3 uint8 RGB, CV_8UC4
-/// (BGRA) -> H x W x 4 uint8 RGBA, CV_32FC1 -> H x W float32, CV_32FC3 ->
-/// H x W x 3 float32 (channels as stored). Needs the GIL.
+/// A numpy array of an image: 8- and 16-bit BGR(A) -> H x W x 3 (4) RGB(A),
+/// one channel -> H x W; float32 channels as stored (an AOV's x, y, z).
+/// Needs the GIL.
 py::array toNumpy(const cv::Mat& image);
+
+/// The library reports a missing or unreadable file as pbpr::Error; Python
+/// code expects OSError. Raises FileNotFoundError, IsADirectoryError or
+/// PermissionError with the library's message when one of `paths` that the
+/// message names is such a file; returns otherwise. Needs the GIL.
+void raiseIfFileProblem(const std::vector<std::string>& paths, const std::exception& e);
 
 /// Style overrides from Python: `overrides` (a dict, or None) and the
 /// keyword arguments (`painterly__layers=2` is "painterly.layers"), as

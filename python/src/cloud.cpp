@@ -121,32 +121,6 @@ std::shared_ptr<PointCloud> cloudFromArrays(const py::object& points, const py::
   return cloud;
 }
 
-// The library reports a missing or unreadable file as pbpr::Error; Python
-// code expects OSError for that. Raises FileNotFoundError, IsADirectoryError
-// or PermissionError with the library's message when one of the inputs it
-// names is such a file; returns otherwise.
-void raiseIfFileProblem(const std::vector<std::string>& inputs, const Error& e) {
-  namespace fs = std::filesystem;
-  const std::string message = e.what();
-  for (const std::string& input : inputs) {
-    if (isBuiltinInput(input) || message.find(input) == std::string::npos) continue;
-    std::error_code ec;
-    const fs::file_status st = fs::status(input, ec);
-    PyObject* type = nullptr;
-    if (!fs::exists(st)) {
-      type = PyExc_FileNotFoundError;
-    } else if (fs::is_directory(st)) {
-      type = PyExc_IsADirectoryError;
-    } else if (::access(input.c_str(), R_OK) != 0) {
-      type = PyExc_PermissionError;
-    }
-    if (type != nullptr) {
-      PyErr_SetString(type, message.c_str());
-      throw py::error_already_set();
-    }
-  }
-}
-
 std::vector<std::string> inputList(const py::object& path) {
   const py::object fspath = py::module_::import("os").attr("fspath");
   std::vector<std::string> inputs;
@@ -214,6 +188,28 @@ std::string cloudRepr(const PointCloud& c) {
 }
 
 }  // namespace
+
+void raiseIfFileProblem(const std::vector<std::string>& inputs, const std::exception& e) {
+  namespace fs = std::filesystem;
+  const std::string message = e.what();
+  for (const std::string& input : inputs) {
+    if (isBuiltinInput(input) || message.find(input) == std::string::npos) continue;
+    std::error_code ec;
+    const fs::file_status st = fs::status(input, ec);
+    PyObject* type = nullptr;
+    if (!fs::exists(st)) {
+      type = PyExc_FileNotFoundError;
+    } else if (fs::is_directory(st)) {
+      type = PyExc_IsADirectoryError;
+    } else if (::access(input.c_str(), R_OK) != 0) {
+      type = PyExc_PermissionError;
+    }
+    if (type != nullptr) {
+      PyErr_SetString(type, message.c_str());
+      throw py::error_already_set();
+    }
+  }
+}
 
 void bindCloud(py::module_& m) {
   py::class_<PointCloud, std::shared_ptr<PointCloud>>(m, "PointCloud", R"doc(

@@ -4,7 +4,7 @@
 // Exceptions keep the library's messages: pbpr::UsageError (a value the
 // caller chose: an unknown style key, a bad size) is ValueError, every other
 // pbpr::Error (input data, GL, no context) RuntimeError. The library has no
-// type of its own for file problems; pbpr.load() raises FileNotFoundError,
+// type of its own for file problems; pbpr.load() and read_image() raise FileNotFoundError,
 // IsADirectoryError or PermissionError (OSError) where the file is missing,
 // a folder or unreadable (cloud.cpp).
 
@@ -29,4 +29,5 @@ PYBIND11_MODULE(_pbpr, m) {
   pbpr::python::bindCloud(m);
   pbpr::python::bindStyle(m);
   pbpr::python::bindRenderer(m);
+  pbpr::python::bindImages(m);
 }

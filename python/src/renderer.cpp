@@ -1,7 +1,8 @@
 // pbpr.Camera and pbpr.Renderer: a GL context (EGL or OSMesa, headless) and
 // libpbpr's renderer behind it. Every call that renders or uploads releases
 // the GIL (other Python threads run meanwhile); a mutex keeps one call at a
-// time on a renderer, since its GL context serves one thread at a time.
+// time on a renderer, and each call makes its GL context current on the
+// calling thread and releases it after, so any thread may use it.
 
 #include <pbpr/context.h>
 #include <pbpr/error.h>
@@ -67,6 +68,24 @@ py::dict statsDict(const FrameStats& st) {
   return d;
 }
 
+/// The context current on the calling thread for one call, released after.
+class CurrentContext {
+ public:
+  explicit CurrentContext(Context& context) : context_(context) { context_.makeCurrent(); }
+  ~CurrentContext() {
+    try {
+      context_.releaseCurrent();
+    } catch (const Error&) {
+      // Still current here: the next call from another thread reports it.
+    }
+  }
+  CurrentContext(const CurrentContext&) = delete;
+  CurrentContext& operator=(const CurrentContext&) = delete;
+
+ private:
+  Context& context_;
+};
+
 /// What Python's Renderer holds: the context, the renderer that draws in it
 /// and the lock that serialises them.
 class PyRenderer {
@@ -78,6 +97,7 @@ class PyRenderer {
     options.backend = resolveBackend(requested);  // None: PBPR_BACKEND, else auto
     py::gil_scoped_release release;
     context_ = createContext(options);
+    const CurrentContext current(*context_);
     renderer_ = std::make_unique<Renderer>(*context_);
     backend_ = context_->info().backend;
   }
@@ -91,15 +111,18 @@ class PyRenderer {
     py::gil_scoped_release release;
     const std::lock_guard<std::mutex> lock(mutex_);
     if (!context_) return;
-    context_->makeCurrent();
-    renderer_.reset();
+    {
+      const CurrentContext current(*context_);
+      renderer_.reset();
+    }
     context_.reset();
   }
 
   void setPointCloud(const std::shared_ptr<PointCloud>& cloud) {
     py::gil_scoped_release release;
     const std::lock_guard<std::mutex> lock(mutex_);
-    Renderer& r = current();
+    Renderer& r = live();
+    const CurrentContext current(*context_);
     r.setPointCloud(*cloud);  // a copy: the Python cloud stays as it was
     hasCloud_ = true;
   }
@@ -146,6 +169,7 @@ class PyRenderer {
       resolve(s, width, height, sets, seedValue);
       const std::lock_guard<std::mutex> lock(mutex_);
       Renderer& r = withCloud();
+      const CurrentContext current(*context_);
       if (effect == "points") {
         PointsSettings p;
         p.width = width;
@@ -174,6 +198,7 @@ class PyRenderer {
       resolve(s, width, height, sets, std::nullopt);
       const std::lock_guard<std::mutex> lock(mutex_);
       Renderer& r = withCloud();
+      const CurrentContext current(*context_);
       Frame frame = r.render(camera, s);  // pass one: the AOVs are its
       lastStats_ = frame.stats;
       image = aov == Aov::Color ? frame.color : r.readAov(aov);
@@ -189,6 +214,7 @@ class PyRenderer {
       py::gil_scoped_release release;
       const std::lock_guard<std::mutex> lock(mutex_);
       live();
+      const CurrentContext current(*context_);
       info = context_->info();
     }
     py::dict d;
@@ -232,13 +258,8 @@ class PyRenderer {
     if (!renderer_) throw Error("this Renderer is closed");
     return *renderer_;
   }
-  Renderer& current() {
-    Renderer& r = live();
-    context_->makeCurrent();  // another renderer's context may be current
-    return r;
-  }
   Renderer& withCloud() {
-    Renderer& r = current();
+    Renderer& r = live();
     if (!hasCloud_) throw Error("the Renderer has no point cloud: call set_point_cloud() first");
     return r;
   }

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <sstream>
 
+#include <pybind11/stl.h>
+
 #include "bindings.h"
 
 namespace pbpr::python {
