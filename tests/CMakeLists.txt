@@ -170,4 +170,9 @@ if(PBPR_PYTHON)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(python PROPERTIES LABELS "gl;python" TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${PBPR_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;PBPR_BATCH=$<TARGET_FILE:pbpr-batch>")
+  add_test(NAME python_install
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/python-install -DPYTHON=${Python3_EXECUTABLE}
+            -DPY_DIR=${PBPR_PYTHON_INSTALL_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/python/install_check.cmake)
+  set_tests_properties(python_install PROPERTIES LABELS "gl;python;install" TIMEOUT 300)
 endif()
