@@ -251,8 +251,9 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
          "Buffer ratio s = screen / buffer size (0: automatic, hole-free for the density)");
   option("--gamma", e.gamma, "Depth threshold, world units (0: gamma-factor x sampling interval)");
   option("--gamma-factor", e.gammaFactor, "Automatic gamma in sampling intervals");
-  option("-k,--neighbourhood", e.neighbourhood,
-         "PCA neighbourhood k x k: 0 chooses it per pixel from the data (default), 1, 3, 5, 7 fix it");
+  option(
+      "-k,--neighbourhood", e.neighbourhood,
+      "PCA neighbourhood k x k: 0 chooses it per pixel from the data (default), 1, 3, 5, 7 fix it");
   option("--tau", e.edgeTau, "Edges: |n.v| below tau get splats");
   option("--ssaa", e.ssaa,
          "Supersampling 1 (off), 2 or 4: drawn N x N larger, reduced in linear light");
@@ -277,6 +278,9 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
          "Point passes: auto, raster (GL 3.3) or compute (GL 4.3)");
   option("--point-budget", e.pointBudget,
          "At most this many points a frame (-1: automatic, from the buffer size; 0: every point)");
+  option("--strokes", render.strokes,
+         "Stroke placement (the style key painterly.placement): anchored (to the points: "
+         "strokes hold still as the camera moves) or pixels (the paper's, one per buffer cell)");
   option("--style", render.style,
          "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file");
   cmd.add_option("--set", render.sets,

@@ -111,6 +111,13 @@ Style resolveStyle(const RenderArgs& args) {
     e.color.values = parsePair(args.colorValues, "--color-values", "MIN,MAX");
   if (given("--elevation-axis")) e.color.elevationAxis = parseElevationAxis(args.elevationAxis);
   if (given("--point-budget")) e.pointBudget = args.eibpr.pointBudget;
+  if (given("--strokes")) {
+    try {
+      style.painterly.placement = parseStrokePlacement(args.strokes);
+    } catch (const UsageError& bad) {
+      throw UsageError(std::string("--strokes: ") + bad.what());
+    }
+  }
   if (given("--width") || !style.hasSize) e.width = args.width;
   if (given("--height") || !style.hasSize) e.height = args.height;
   // The flags' values checked before --set's, so that an error names what

@@ -40,6 +40,7 @@ struct RenderArgs {
   std::string colorRange = "2,98";
   std::string colorValues = "0,0";
   std::string elevationAxis = "z";
+  std::string strokes = "anchored";  ///< --strokes: painterly.placement
   bool stats = false;
 };
 

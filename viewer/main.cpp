@@ -48,6 +48,7 @@ struct Options {
   int width = 1024;
   int height = 768;
   std::string screenshot, saveStyle, saveRender, styleName = "default";
+  std::string strokes;  ///< --strokes: the style's painterly.placement when given
 };
 
 void addOptions(CLI::App& program, Options& o) {
@@ -64,6 +65,11 @@ void addOptions(CLI::App& program, Options& o) {
                      "Scripted: write the rendered view without the UI to this PNG");
   app::addOption(program, "--style", o.styleName,
                  "A built-in style or a JSON preset to start with");
+  program
+      .add_option("--strokes", o.strokes,
+                  "Stroke placement to start with (the style key painterly.placement): anchored "
+                  "or pixels")
+      ->check(CLI::IsMember({"anchored", "pixels"}));
   app::addOption(program, "--width", o.width, "Window width")->check(CLI::Range(64, 16384));
   app::addOption(program, "--height", o.height, "Window height")->check(CLI::Range(64, 16384));
   program.footer(
@@ -158,6 +164,7 @@ int run(const Options& o) {
   const bool scripted = o.frames > 0;
   App app;
   app.style = loadStyle(o.styleName);
+  if (!o.strokes.empty()) app.style.painterly.placement = parseStrokePlacement(o.strokes);
   if (!o.inputs.empty()) app.inputs = o.inputs;
   app.pathField = app.inputs.front();
 

@@ -124,7 +124,11 @@ void passOnePanel(EibprSettings& e) {
   {
     const int factors[] = {1, 2, 4};
     int current = e.ssaa == 4 ? 2 : e.ssaa == 2 ? 1 : 0;
-    if (ImGui::Combo("ssaa", &current, "1 (off)\0" "2\0" "4\0")) e.ssaa = factors[current];
+    if (ImGui::Combo("ssaa", &current,
+                     "1 (off)\0"
+                     "2\0"
+                     "4\0"))
+      e.ssaa = factors[current];
     tooltip(
         "Supersampling: the frame drawn N x N times larger and reduced in linear light "
         "(smoother edges; costs up to N^2)");
@@ -170,8 +174,9 @@ void passOnePanel(EibprSettings& e) {
 
 void strokesPanel(PainterlySettings& p) {
   const StrokePlacement placements[] = {StrokePlacement::Anchored, StrokePlacement::Pixels};
-  combo("placement", p.placement, placements,
-        "anchored to the points (hold still) or one per buffer cell (the paper; swims)");
+  combo("strokes", p.placement, placements,
+        "Placement (--strokes, painterly.placement): anchored to the points (hold still) or "
+        "pixels, one per buffer cell (the paper; swims)");
   static std::vector<std::string> brushes = builtinBrushNames();
   if (ImGui::BeginCombo("brush", p.brush.c_str())) {
     for (const std::string& b : brushes)
@@ -199,8 +204,9 @@ void strokesPanel(PainterlySettings& p) {
   ImGui::SliderFloat("detail threshold", &p.detailThreshold, 0.0f, 1.0f);
   tooltip("Finer layers go where pass one's detail is above this");
   ImGui::SliderFloat("fade", &p.fade, 0.0f, 1.0f);
-  tooltip("Strokes that come and go as the view changes fade over this share of each test's "
-          "range (0: they pop)");
+  tooltip(
+      "Strokes that come and go as the view changes fade over this share of each test's "
+      "range (0: they pop)");
   ImGui::Checkbox("over pass one", &p.overPassOne);
   ImGui::ColorEdit3("canvas", &p.canvas.r);
   int seed = static_cast<int>(p.seed);
