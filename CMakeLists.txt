@@ -23,6 +23,7 @@ include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 include(PbprWarnings)
 include(PbprEmbedFiles)
+include(PbprHelpExports)
 
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(PkgConfig REQUIRED)
@@ -48,3 +49,6 @@ if(PBPR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Last, once every install() rule is known: `make package` (CPack, a .deb).
+include(PbprPackaging)

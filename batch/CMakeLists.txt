@@ -1,4 +1,6 @@
-add_executable(pbpr-batch main.cpp cli_util.cpp compare.cpp render.cpp turntable.cpp turntable_files.cpp)
+add_executable(pbpr-batch main.cpp cli_util.cpp compare.cpp manual.cpp render.cpp turntable.cpp
+  turntable_files.cpp)
 target_link_libraries(pbpr-batch PRIVATE pbpr_app pbpr::pbpr CLI11::CLI11 nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs opencv_videoio opencv_quality)
 pbpr_warnings(pbpr-batch)
 install(TARGETS pbpr-batch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+pbpr_help_exports(pbpr-batch)

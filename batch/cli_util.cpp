@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 
+#include "common/help_export.h"
 #include "common/options.h"
 
 namespace pbpr::cli {
@@ -60,10 +61,12 @@ void addInputOptions(CLI::App& cmd, InputArgs& args) {
                  "Point files (.ply .pcd .las .ptx .obj .xyz .txt .pts .csv), Stanford .conf "
                  "alignments or builtin:NAME (builtin:scene, builtin:sphere, builtin:dense:N); "
                  "several are merged, each file a scan")
-      ->required();
+      ->required()
+      ->check(app::completions(app::builtinInputs(), app::Complete::Files));
   app::addOption(cmd, "--denoise", args.denoise,
                  "Denoising: none, light (sor), strong (sor,ror,mls) or a comma list of sor, ror, "
-                 "voxel, mls");
+                 "voxel, mls")
+      ->check(app::completions({"none", "light", "strong", "sor", "ror", "voxel", "mls"}));
   DenoiseOptions& t = args.tuning;
   app::addOption(cmd, "--sor-k", t.sorNeighbors, "Statistical outlier removal: neighbours k");
   app::addOption(cmd, "--sor-std", t.sorStddevs,

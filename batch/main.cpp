@@ -17,6 +17,7 @@
 #include <pbpr/error.h>
 #include <pbpr/io.h>
 #include <pbpr/renderer.h>
+#include <pbpr/setting_names.h>
 #include <pbpr/style.h>
 
 #include <CLI/CLI.hpp>
@@ -32,12 +33,15 @@
 #include "common/options.h"
 #include "common/timing.h"
 #include "compare.h"
+#include "manual.h"
 #include "render.h"
 #include "turntable.h"
 
 namespace {
 
 using namespace pbpr;
+using app::Complete;
+using app::completions;
 using cli::RenderArgs;
 using cli::TurntableArgs;
 
@@ -246,41 +250,55 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
   option("--fov", render.fov, "Vertical field of view in degrees")
       ->check(CLI::Range(0.01f, 179.0f));
   option("--effect", render.effect,
-         "painterly (strokes over pass one), normal (E-IBPR, shaded) or points (plain GL points)");
+         "painterly (strokes over pass one), normal (E-IBPR, shaded) or points (plain GL points)")
+      ->check(completions({"painterly", "normal", "points"}));
   option("-s,--buffer-ratio", e.bufferRatio,
          "Buffer ratio s = screen / buffer size (0: automatic, hole-free for the density)");
   option("--gamma", e.gamma, "Depth threshold, world units (0: gamma-factor x sampling interval)");
   option("--gamma-factor", e.gammaFactor, "Automatic gamma in sampling intervals");
-  option("-k,--neighbourhood", e.neighbourhood,
-         "PCA neighbourhood k x k: 0 chooses it per pixel from the data (default), 1, 3, 5, 7 fix it");
+  option(
+      "-k,--neighbourhood", e.neighbourhood,
+      "PCA neighbourhood k x k: 0 chooses it per pixel from the data (default), 1, 3, 5, 7 fix it")
+      ->check(completions({"0", "1", "3", "5", "7"}));
   option("--tau", e.edgeTau, "Edges: |n.v| below tau get splats");
   option("--ssaa", e.ssaa,
-         "Supersampling 1 (off), 2 or 4: drawn N x N larger, reduced in linear light");
-  option(
-      "--normals", render.normals,
-      "Normal estimate: pca, average, or file (the cloud's own: PLY nx ny nz, PCD normal_x ...)");
-  option("--surface", render.surface, "hybrid (mesh + edge splats), mesh, or splats (every point)");
+         "Supersampling 1 (off), 2 or 4: drawn N x N larger, reduced in linear light")
+      ->check(completions({"1", "2", "4"}));
+  option("--normals", render.normals,
+         "Normal estimate: pca, average, or file (the cloud's own: PLY nx ny nz, PCD normal_x ...)")
+      ->check(completions(normalModeNames()));
+  option("--surface", render.surface, "hybrid (mesh + edge splats), mesh, or splats (every point)")
+      ->check(completions(surfaceModeNames()));
   option("--light", render.light,
-         "key (a light fixed in the world: shading holds still as the camera moves) or headlight");
+         "key (a light fixed in the world: shading holds still as the camera moves) or headlight")
+      ->check(completions(lightModeNames()));
   option("--color", render.color,
          "What colours the points: auto (rgb, else intensity, else the material), rgb, "
-         "intensity, elevation, classification (ASPRS), scan, normal or material");
+         "intensity, elevation, classification (ASPRS), scan, normal or material")
+      ->check(completions(colorModeNames()));
   option("--colormap", render.colormap,
          "Colour map of intensity and elevation: turbo, viridis, inferno, magma, plasma, "
-         "cividis, grey... (OpenCV's)");
+         "cividis, grey... (OpenCV's)")
+      ->check(completions(colormapNames()));
   option("--color-range", render.colorRange,
-         "The map's range as percentiles LOW,HIGH of the cloud's values (robust to outliers)");
+         "The map's range as percentiles LOW,HIGH of the cloud's values (robust to outliers)")
+      ->check(completions(Complete::Nothing));
   option("--color-values", render.colorValues,
-         "The map's range as absolute values MIN,MAX instead (0,0: the percentiles)");
-  option("--elevation-axis", render.elevationAxis, "The up axis of --color elevation: x, y or z");
+         "The map's range as absolute values MIN,MAX instead (0,0: the percentiles)")
+      ->check(completions(Complete::Nothing));
+  option("--elevation-axis", render.elevationAxis, "The up axis of --color elevation: x, y or z")
+      ->check(completions(elevationAxisNames()));
   option("--point-path", render.pointPath,
-         "Point passes: auto, raster (GL 3.3) or compute (GL 4.3)");
+         "Point passes: auto, raster (GL 3.3) or compute (GL 4.3)")
+      ->check(completions(pointPathNames()));
   option("--point-budget", e.pointBudget,
          "At most this many points a frame (-1: automatic, from the buffer size; 0: every point)");
   option("--style", render.style,
-         "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file");
+         "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file")
+      ->check(completions(builtinStyleNames(), Complete::Files));
   cmd.add_option("--set", render.sets,
-                 "Override a style key: KEY=VALUE, e.g. painterly.layers=3 (repeatable)");
+                 "Override a style key: KEY=VALUE, e.g. painterly.layers=3 (repeatable)")
+      ->check(completions(Complete::Nothing));
   option("--seed", render.seed, "Seed of the strokes' jitter and placement");
   render.cmd = &cmd;
 }
@@ -325,7 +343,8 @@ int main(int argc, char** argv) {
   pbpr::app::addOption(
       *renderCmd, "--aov", render.aov,
       "What -o receives: color, normal (16-bit PNG, RGB = (n+1)/2), depth (32-bit float TIFF), "
-      "e1 (16-bit PNG), count (16-bit PNG)");
+      "e1 (16-bit PNG), count (16-bit PNG)")
+      ->check(pbpr::app::completions(pbpr::aovNames()));
   addFrameOptions(*renderCmd, render);
   renderCmd->add_flag("--stats", render.stats,
                       "Print s, gamma, the point path and the frame time on stderr");
@@ -340,27 +359,36 @@ int main(int argc, char** argv) {
   turntableCmd
       ->add_option("-o,--output", turntable.outputDir,
                    "Output folder (created): frame_0000.png, ..., run.json")
-      ->required();
+      ->required()
+      ->check(pbpr::app::completions(pbpr::app::Complete::Folders));
   pbpr::app::addOption(*turntableCmd, "--frames", turntable.frames, "Frames in one turn");
-  pbpr::app::addOption(*turntableCmd, "--axis", turntable.axis, "Axis of the turn: x, y or z");
+  pbpr::app::addOption(*turntableCmd, "--axis", turntable.axis, "Axis of the turn: x, y or z")
+      ->check(pbpr::app::completions({"x", "y", "z"}));
   pbpr::app::addOption(*turntableCmd, "--elevation", turntable.elevation,
                        "Camera elevation above the turn's plane, degrees");
   pbpr::app::addOption(*turntableCmd, "--distance", turntable.distance,
-                       "Camera distance from the centre: auto (frames the cloud) or D");
-  turntableCmd->add_option(
-      "--aov", turntable.aovs,
-      "Also write AOV sequences: normal, depth, e1, count (repeatable; e.g. depth_0000.tiff)");
+                       "Camera distance from the centre: auto (frames the cloud) or D")
+      ->check(pbpr::app::completions({"auto"}));
+  turntableCmd
+      ->add_option(
+          "--aov", turntable.aovs,
+          "Also write AOV sequences: normal, depth, e1, count (repeatable; e.g. depth_0000.tiff)")
+      ->check(pbpr::app::completions({"normal", "depth", "e1", "count"}));
   turntableCmd->add_option("--video", turntable.video,
                            "Also encode the frames as a video (.mp4 or .avi, OpenCV VideoWriter)");
   pbpr::app::addOption(*turntableCmd, "--fps", turntable.fps, "Frames per second of the video");
   turntableCmd->add_option("--contact-sheet", turntable.contactSheet,
                            "Also write the frames as a grid in one PNG");
-  turntableCmd->add_option("--frames-range", turntable.framesRange,
-                           "Only frames A up to (not including) B: A:B");
-  turntableCmd->add_option(
-      "--shard", turntable.shard,
-      "Shard I/N renders frames f with f mod N = I; auto/N reads I from SLURM_ARRAY_TASK_ID or "
-      "JOB_COMPLETION_INDEX");
+  turntableCmd
+      ->add_option("--frames-range", turntable.framesRange,
+                   "Only frames A up to (not including) B: A:B")
+      ->check(pbpr::app::completions(pbpr::app::Complete::Nothing));
+  turntableCmd
+      ->add_option(
+          "--shard", turntable.shard,
+          "Shard I/N renders frames f with f mod N = I; auto/N reads I from SLURM_ARRAY_TASK_ID or "
+          "JOB_COMPLETION_INDEX")
+      ->check(pbpr::app::completions(pbpr::app::Complete::Nothing));
   turntableCmd->add_flag("--resume", turntable.resume,
                          "Skip frames already complete (same settings), render the rest");
   turntableCmd->add_flag("-q,--quiet", turntable.quiet, "No progress on stderr");
@@ -382,12 +410,13 @@ int main(int argc, char** argv) {
       "compare", "Compare two images: PSNR, SSIM, max and mean absolute difference, a diff image");
   pbpr::cli::addCompareOptions(*compareCmd, compare);
 
-  return pbpr::app::runMain(program, argc, argv, [&] {
+  const auto body = [&] {
     if (*glInfoCmd) return runGlInfo(glInfo);
     if (*infoCmd) return runInfo(info);
     if (*compareCmd) return pbpr::cli::runCompare(compare);
     if (*convertCmd) return runConvert(convert);
     if (*turntableCmd) return pbpr::cli::runTurntable(turn, turntable);
     return pbpr::cli::runRender(render);
-  });
+  };
+  return pbpr::app::runMain(program, argc, argv, body, pbpr::cli::batchManual());
 }

@@ -11,6 +11,7 @@ target_compile_definitions(pbpr-bench PRIVATE PBPR_BENCH_DATA_DIR="${PBPR_DATA_D
                                               PBPR_BENCH_SCRATCH_DIR="${PROJECT_BINARY_DIR}/bench-scratch")
 pbpr_warnings(pbpr-bench)
 install(TARGETS pbpr-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+pbpr_help_exports(pbpr-bench)
 
 find_package(benchmark REQUIRED)
 # The LAS benchmark writes its file with the tests' LAS writer.

@@ -133,8 +133,19 @@ int main(int argc, char** argv) {
   addOptions(program, args);
   ChildArgs child;
   addChildOptions(program, child);
-  return pbpr::app::runMain(program, argc, argv, [&] {
+  pbpr::app::Manual manual;
+  manual.description = {
+      "pbpr-bench measures the paper's timing table on this machine through the public API: "
+      "pass one (E-IBPR) frame times of each model, with the time of each pass, and with "
+      "--scale the rows of large clouds (builtin:dense:N), each measured in a child process. "
+      "It prints a table, or JSON with --json, and plots with --plot.",
+      "The frames it renders are timed, so it is best run on an idle machine."};
+  manual.environment = {{pbpr::app::kBackendVariable.first, pbpr::app::kBackendVariable.second},
+                        {pbpr::app::kGlChecksVariable.first, pbpr::app::kGlChecksVariable.second}};
+  manual.seeAlso = {"pbpr-batch(1)"};
+  const auto body = [&] {
     if (!child.spec.input.empty()) return childMain(child, args.frame);
     return run(args);
-  });
+  };
+  return pbpr::app::runMain(program, argc, argv, body, manual);
 }

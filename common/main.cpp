@@ -15,8 +15,11 @@ void addVersionFlag(CLI::App& app) {
       "--version", app.get_name() + " " + kVersionString + " (libpbpr " + runtimeVersion() + ")");
 }
 
-int runMain(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+int runMain(CLI::App& app, int argc, char** argv, const std::function<int()>& body,
+            const Manual& manual) {
   const std::string& program = app.get_name();
+  if (const int exported = answerHelpExport(app, argc, argv, manual); exported >= 0)
+    return exported;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,6 +2,7 @@
 
 #include "common/options.h"
 
+#include <pbpr/builtin.h>
 #include <pbpr/renderer.h>
 
 #include <cmath>
@@ -37,6 +38,15 @@ CLI::Validator finiteNumber() {
 void addImageSizeOptions(CLI::App& cmd, int& width, int& height) {
   addOption(cmd, "--width", width, "Image width in pixels")->check(CLI::Range(1, kMaxImageSize));
   addOption(cmd, "--height", height, "Image height in pixels")->check(CLI::Range(1, kMaxImageSize));
+}
+
+std::vector<std::string> builtinInputs() {
+  std::vector<std::string> inputs;
+  for (std::string name : builtinNames()) {
+    if (name.size() > 2 && name.compare(name.size() - 2, 2, ":N") == 0) name.pop_back();
+    inputs.push_back("builtin:" + name);
+  }
+  return inputs;
 }
 
 }  // namespace pbpr::app

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 namespace pbpr::app {
 
@@ -33,5 +34,9 @@ CLI::Option* addOption(CLI::App& cmd, const std::string& name, T& value, const s
 
 /// --width and --height of a rendered image, 1 to kMaxImageSize pixels.
 void addImageSizeOptions(CLI::App& cmd, int& width, int& height);
+
+/// builtin:scene, builtin:sphere, builtin:dense: (builtinNames(), as far as
+/// what a name takes after it): the inputs an INPUT completes to.
+std::vector<std::string> builtinInputs();
 
 }  // namespace pbpr::app

@@ -51,8 +51,10 @@ struct Options {
 };
 
 void addOptions(CLI::App& program, Options& o) {
-  program.add_option("INPUT", o.inputs,
-                     "Point files, a .conf or builtin:NAME (default: builtin:scene)");
+  program
+      .add_option("INPUT", o.inputs,
+                  "Point files, a .conf or builtin:NAME (default: builtin:scene)")
+      ->check(app::completions(app::builtinInputs(), app::Complete::Files));
   app::addOption(program, "--frames", o.frames,
                  "Scripted: after loading, draw this many frames, then exit (0: interactive)")
       ->check(CLI::NonNegativeNumber);
@@ -62,13 +64,38 @@ void addOptions(CLI::App& program, Options& o) {
                      "Scripted: save the style (with camera and size) as JSON");
   program.add_option("--save-render", o.saveRender,
                      "Scripted: write the rendered view without the UI to this PNG");
-  app::addOption(program, "--style", o.styleName,
-                 "A built-in style or a JSON preset to start with");
+  app::addOption(program, "--style", o.styleName, "A built-in style or a JSON preset to start with")
+      ->check(app::completions(builtinStyleNames(), app::Complete::Files));
   app::addOption(program, "--width", o.width, "Window width")->check(CLI::Range(64, 16384));
   app::addOption(program, "--height", o.height, "Window height")->check(CLI::Range(64, 16384));
   program.footer(
       "Exit codes: 0 success, 1 runtime error (no display, a scripted load that failed), 2 usage "
       "error.");
+}
+
+// The man page's text beyond the option tables.
+app::Manual viewerManual() {
+  app::Manual m;
+  m.description = {
+      "pbpr-viewer shows a point cloud in a window (GLFW and Dear ImGui) as libpbpr renders it, "
+      "pass one (E-IBPR) and the painterly strokes over it, with panels for every setting of "
+      "both passes, the style presets and the views (colour, normals, depth, the G-buffer's "
+      "AOVs). A style tuned here is saved as the JSON preset pbpr-batch --style reads.",
+      "Mouse: left drag orbits, right or middle drag pans, the wheel zooms. Keys: F frames the "
+      "cloud, 1, 3 and 7 the front, side and top views, T turns a turntable preview, P writes a "
+      "screenshot (pbpr-screenshot-N.png), Escape quits. Files can be dropped on the window.",
+      "With --frames N it runs scripted: it loads, draws N frames, writes --screenshot, "
+      "--save-render and --save-style, and exits; under xvfb-run it needs no display.",
+      "It needs a display (X11 or Wayland): without one it says so and exits 1."};
+  m.environment = {{"DISPLAY", "The X display the window opens on (or WAYLAND_DISPLAY)."},
+                   {app::kGlChecksVariable.first, app::kGlChecksVariable.second}};
+  m.examples = {
+      {"pbpr-viewer", "The built-in scene, in the default style."},
+      {"pbpr-viewer scan.ply --style impasto", "A file, starting from the impasto style."},
+      {"xvfb-run -a pbpr-viewer builtin:sphere --frames 2 --screenshot shot.png",
+       "Two frames without a display, and a screenshot."}};
+  m.seeAlso = {"pbpr-batch(1)", "xvfb-run(1)"};
+  return m;
 }
 
 // Files dropped on the window, from GLFW's callback to the loop.
@@ -245,5 +272,6 @@ int main(int argc, char** argv) {
   pbpr::app::addVersionFlag(program);
   Options options;
   addOptions(program, options);
-  return pbpr::app::runMain(program, argc, argv, [&] { return run(options); });
+  return pbpr::app::runMain(
+      program, argc, argv, [&] { return run(options); }, viewerManual());
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 namespace pbpr::detail {
 
@@ -27,6 +28,13 @@ std::string_view nameOf(E v, const std::pair<const char*, E> (&choices)[N]) {
   for (const auto& [name, value] : choices)
     if (value == v) return name;
   return "unknown";
+}
+
+template <typename E, std::size_t N>
+std::vector<std::string> namesOf(const std::pair<const char*, E> (&choices)[N]) {
+  std::vector<std::string> names;
+  for (const auto& choice : choices) names.emplace_back(choice.first);
+  return names;
 }
 
 }  // namespace pbpr::detail

@@ -5,6 +5,7 @@
 #include <pbpr/coloring.h>
 #include <pbpr/eibpr.h>
 #include <pbpr/painterly.h>
+#include <pbpr/setting_names.h>
 
 #include <string_view>
 #include <utility>
@@ -14,6 +15,7 @@
 namespace pbpr {
 
 using detail::nameOf;
+using detail::namesOf;
 using detail::parseChoice;
 
 namespace {
@@ -108,5 +110,36 @@ StrokePlacement parseStrokePlacement(std::string_view s) {
   return parseChoice(s, "stroke placement", kPlacements);
 }
 SizeUnit parseSizeUnit(std::string_view s) { return parseChoice(s, "size unit", kSizeUnits); }
+
+std::vector<std::string> normalModeNames() {
+  return namesOf(kNormals);
+}
+std::vector<std::string> surfaceModeNames() {
+  return namesOf(kSurfaces);
+}
+std::vector<std::string> pointPathNames() {
+  return namesOf(kPaths);
+}
+std::vector<std::string> aovNames() {
+  return namesOf(kAovs);
+}
+std::vector<std::string> lightModeNames() {
+  return namesOf(kLights);
+}
+std::vector<std::string> colorModeNames() {
+  return namesOf(kColorModes);
+}
+std::vector<std::string> colormapNames() {
+  return namesOf(kColormaps);
+}
+std::vector<std::string> elevationAxisNames() {
+  return namesOf(kAxes);
+}
+std::vector<std::string> strokePlacementNames() {
+  return namesOf(kPlacements);
+}
+std::vector<std::string> sizeUnitNames() {
+  return namesOf(kSizeUnits);
+}
 
 }  // namespace pbpr
