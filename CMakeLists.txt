@@ -24,6 +24,7 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 include(PbprWarnings)
 include(PbprEmbedFiles)
 include(PbprPython)  # PBPR_PYTHON: on when pybind11 and the Python headers are found
+include(PbprHelpExports)
 
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(PkgConfig REQUIRED)
@@ -52,3 +53,6 @@ if(PBPR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Last, once every install() rule is known: `make package` (CPack, a .deb).
+include(PbprPackaging)
