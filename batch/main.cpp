@@ -295,7 +295,8 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
          "At most this many points a frame (-1: automatic, from the buffer size; 0: every point)");
   option("--strokes", render.strokes,
          "Stroke placement (the style key painterly.placement): anchored (to the points: "
-         "strokes hold still as the camera moves) or pixels (the paper's, one per buffer cell)");
+         "strokes hold still as the camera moves) or pixels (the paper's, one per buffer cell)")
+      ->check(completions({"anchored", "pixels"}));
   option("--style", render.style,
          "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file")
       ->check(completions(builtinStyleNames(), Complete::Files));
