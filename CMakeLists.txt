@@ -22,6 +22,7 @@ include(GNUInstallDirs)
 # Installed programs find the installed libpbpr next to them.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 include(PbprWarnings)
+include(PbprSanitizers)
 include(PbprEmbedFiles)
 
 find_package(OpenGL REQUIRED COMPONENTS EGL)
@@ -47,4 +48,9 @@ endif()
 if(PBPR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# The fuzz targets' seeds and replays (ctest fuzz_*), and with PBPR_FUZZ the
+# libFuzzer binaries.
+if(PBPR_BUILD_TESTS OR PBPR_FUZZ)
+  add_subdirectory(fuzz)
 endif()

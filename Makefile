@@ -1,7 +1,11 @@
 # The two commands of the quick start:
 #   make demo   install what is missing, build, render a painterly turntable of the built-in scene to out/demo/
 #   make test   install what is missing, build, run the whole ctest suite
-# Other targets: deps, configure, build, clean.
+# Other targets: deps, configure, build, clean, and the instrumented trees
+# (docs/testing.md):
+#   make sanitize   ASan + UBSan tree in build-asan/, the whole suite in it
+#   make tsan       TSan tree in build-tsan/, the tests that use threads
+#   make fuzz       libFuzzer targets in build-fuzz/ (clang), each run FUZZ_SECONDS
 
 BUILD_DIR ?= build
 BUILD_TYPE ?= Release
@@ -9,7 +13,19 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
 PBPR_BATCH := $(BUILD_DIR)/batch/pbpr-batch
 
-.PHONY: all deps configure build demo test clean
+SANITIZE_DIR ?= build-asan
+TSAN_DIR ?= build-tsan
+FUZZ_DIR ?= build-fuzz
+# Extra ctest arguments for the instrumented trees (e.g. -R io).
+SANITIZE_CTEST_ARGS ?=
+# The tests that start threads of ours: builtin:scene and builtin:dense's
+# workers (unit), the anchors' frames (painterly), the level of detail
+# (scale), pbpr-batch's progress watcher (turntable), the viewer's loader.
+TSAN_TESTS ?= ^(unit|painterly|scale|turntable|viewer)$$
+FUZZ_SECONDS ?= 60
+FUZZ_JOBS ?= 1
+
+.PHONY: all deps configure build demo test clean sanitize tsan fuzz
 
 all: build
 
@@ -34,6 +50,27 @@ demo: build
 test: build
 	@$(PBPR_BATCH) gl-info || true
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# RelWithDebInfo: -O2 keeps the suite's time within CI's budget, -g gives
+# the reports their lines.
+sanitize: deps
+	@cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPBPR_SANITIZE=address $(CMAKE_ARGS)
+	@cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	@cd $(SANITIZE_DIR) && ctest --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
+
+tsan: deps
+	@cmake -S . -B $(TSAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPBPR_SANITIZE=thread $(CMAKE_ARGS)
+	@cmake --build $(TSAN_DIR) -j $(JOBS)
+	@cd $(TSAN_DIR) && ctest --output-on-failure -j $(JOBS) -R '$(TSAN_TESTS)' $(SANITIZE_CTEST_ARGS)
+
+# Only what the targets need is built: the library and fuzz/.
+fuzz:
+	@bash scripts/install-deps.sh build fuzz
+	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPBPR_FUZZ=ON -DPBPR_BUILD_TESTS=OFF \
+	  -DPBPR_BUILD_VIEWER=OFF $(CMAKE_ARGS)
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target pbpr_fuzzers pbpr_fuzz_corpora
+	@bash scripts/run-fuzzers.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(FUZZ_JOBS)
 
 clean:
 	@rm -rf $(BUILD_DIR) out

@@ -2,9 +2,16 @@
 # Installs the Debian 12 packages libpbpr needs, only those that are missing.
 # Idempotent: a second run with everything present does nothing but check.
 # Runs as root, or through sudo when not root.
+#
+#   install-deps.sh [GROUP...]   groups: build (the default: what `make test`
+#                                and `make demo` need), fuzz (clang and
+#                                libFuzzer, for `make fuzz`)
+#
+# The sanitizer trees (`make sanitize`, `make tsan`) use GCC's runtimes,
+# which build-essential already brings: they need no group of their own.
 set -euo pipefail
 
-packages=(
+build_packages=(
   build-essential cmake pkg-config python3
   libpcl-dev
   libopencv-dev libopencv-contrib-dev
@@ -14,6 +21,18 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   xvfb xauth
 )
+fuzz_packages=(clang-14 libfuzzer-14-dev)
+
+groups=("$@")
+[ ${#groups[@]} -eq 0 ] && groups=(build)
+packages=()
+for g in "${groups[@]}"; do
+  case "$g" in
+    build) packages+=("${build_packages[@]}") ;;
+    fuzz) packages+=("${fuzz_packages[@]}") ;;
+    *) echo "install-deps: unknown group '$g' (known: build fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do
@@ -23,7 +42,7 @@ for p in "${packages[@]}"; do
 done
 
 if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps: all ${#packages[@]} packages present" >&2
+  echo "install-deps: all ${#packages[@]} packages present (${groups[*]})" >&2
   exit 0
 fi
 

@@ -159,3 +159,4 @@ add_test(NAME gl_calls_in_gl_layer
 pbpr_test(pbpr_scale_tests GL SOURCES test_scale.cpp test_frame_graph.cpp)
 add_test(NAME scale COMMAND pbpr_scale_tests)
 set_tests_properties(scale PROPERTIES LABELS gl TIMEOUT 600)
+pbpr_sanitizer_test_environment()

@@ -1,0 +1,76 @@
+# Instrumented trees (docs/testing.md, "Sanitizers" and "Fuzzing"). Each is
+# a build folder of its own, configured by the Makefile:
+#
+#   PBPR_SANITIZE=address  ASan + UBSan (make sanitize, build-asan/)
+#   PBPR_SANITIZE=thread   TSan (make tsan, build-tsan/)
+#   PBPR_FUZZ=ON           libFuzzer targets with ASan + UBSan, clang only
+#                          (make fuzz, build-fuzz/)
+#
+# The flags go to every target of the tree, the library included, so that
+# what the tests and targets exercise is instrumented. Prebuilt libraries
+# (PCL, OpenCV, Mesa) are not.
+set(PBPR_SANITIZE "" CACHE STRING "Instrument the whole tree: address (ASan + UBSan), thread (TSan) or empty")
+set_property(CACHE PBPR_SANITIZE PROPERTY STRINGS "" address thread)
+option(PBPR_FUZZ "Build the libFuzzer targets of fuzz/ (clang; make fuzz)" OFF)
+
+if(PBPR_FUZZ AND NOT PBPR_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "PBPR_FUZZ brings its own sanitizers (address, undefined): leave PBPR_SANITIZE empty")
+endif()
+
+# Eigen (in PCL's headers) assumes glibc's malloc is 16-byte aligned and
+# then frees with plain free(), unless __SANITIZE_ADDRESS__ is defined: then
+# it keeps its own aligned blocks (the offset stored before the pointer)
+# and frees them through that. Code compiled under ASan and PCL's prebuilt,
+# uninstrumented library then disagree about the same allocations: a cloud
+# PCL allocated was freed by our code as a handmade block, and ASan reported
+# a heap-buffer-overflow (issue 3, MLS's output cloud). glibc's malloc is
+# 16-byte aligned under ASan too, so the assumption Debian's PCL was built
+# with still holds: state it, and both sides agree again.
+set(_pbpr_eigen_like_pcl EIGEN_MALLOC_ALREADY_ALIGNED=1)
+
+if(PBPR_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(${_pbpr_eigen_like_pcl})
+elseif(PBPR_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT PBPR_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "PBPR_SANITIZE='${PBPR_SANITIZE}': expected address, thread or empty")
+endif()
+
+if(PBPR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PBPR_FUZZ needs clang (libFuzzer): configure with "
+                        "CC=clang-14 CXX=clang++-14 (make fuzz does)")
+  endif()
+  # The library and the targets get coverage instrumentation; libFuzzer's
+  # main is linked into the targets only (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(${_pbpr_eigen_like_pcl})
+endif()
+
+# pbpr_sanitizer_test_environment(): the sanitizers' options for every test
+# of the calling directory (and the processes the tests start), so that a
+# plain `ctest` in an instrumented tree runs as `make sanitize` does. Errors
+# exit 86, which no test expects: a bad-input case that wants exit 1 cannot
+# mistake a report for a clean refusal.
+function(pbpr_sanitizer_test_environment)
+  set(supp "${PROJECT_SOURCE_DIR}/tests/sanitizers")
+  if(PBPR_SANITIZE STREQUAL "address")
+    set(env "ASAN_OPTIONS=detect_leaks=1:exitcode=86:print_summary=1"
+            "LSAN_OPTIONS=suppressions=${supp}/lsan.supp:print_suppressions=0"
+            "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=86")
+  elseif(PBPR_SANITIZE STREQUAL "thread")
+    set(env "TSAN_OPTIONS=halt_on_error=1:exitcode=86:second_deadlock_stack=1:suppressions=${supp}/tsan.supp")
+  else()
+    return()
+  endif()
+  get_property(tests DIRECTORY PROPERTY TESTS)
+  foreach(t IN LISTS tests)
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT ${env})
+  endforeach()
+endfunction()

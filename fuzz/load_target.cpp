@@ -1,0 +1,21 @@
+// The point-file readers' fuzz target, one binary per format: the bytes
+// become scratch file PBPR_FUZZ_FILE_NAME (input.ply, input.pcd, input.xyz,
+// input.las, input.ptx, input.obj: the extension picks the reader, as it
+// does for a user) and go through pbpr::loadInputs. For PLY and PCD that
+// is the header check (ply_header.cpp, pcd_header.cpp), then the body:
+// the fast readers, or PCL's for the files they leave to it (range grids,
+// lists, ascii and compressed PCD); for OBJ, PCL's reader after ours.
+#include <cstddef>
+#include <cstdint>
+
+#include "fuzz_target.h"
+
+#ifndef PBPR_FUZZ_FILE_NAME
+#error "PBPR_FUZZ_FILE_NAME (input.ply, ...) is set by fuzz/CMakeLists.txt"
+#endif
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const pbpr::fuzz::ScratchFile file(PBPR_FUZZ_FILE_NAME, data, size);
+  pbpr::fuzz::loadExpectingOnlyErrors(file.path());
+  return 0;
+}

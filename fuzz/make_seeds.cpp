@@ -1,0 +1,142 @@
+// pbpr_fuzz_seeds DIR: writes the seed corpus of every fuzz target into
+// DIR/TARGET/ and its libFuzzer dictionary into DIR/TARGET.dict, all made
+// here (seed_formats.cpp; the styles from the library's own built-ins and
+// keys). Run by the build (the pbpr_fuzz_corpora target); `make fuzz`
+// copies the seeds into its corpora, the fuzz_* ctest cases replay them.
+#include <pbpr/style.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "seed_formats.h"
+
+namespace fs = std::filesystem;
+using pbpr::fuzz::SeedFile;
+using Json = nlohmann::json;
+
+namespace {
+
+void write(const fs::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+// A dictionary line: "token" with quotes, backslashes and bytes outside
+// printable ASCII as \xNN.
+std::string dictEntry(const std::string& token) {
+  std::string out = "\"";
+  for (unsigned char c : token) {
+    if (c == '"' || c == '\\' || c < 0x20 || c >= 0x7f) {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02X", c);
+      out += hex;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "\"\n";
+}
+
+void writeTarget(const fs::path& dir, const std::string& target, const std::vector<SeedFile>& seeds,
+                 const std::set<std::string>& tokens) {
+  const fs::path folder = dir / target;
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  for (const SeedFile& s : seeds) write(folder / s.name, s.bytes);
+  std::string dict = "# libFuzzer dictionary of the " + target + " target (pbpr_fuzz_seeds)\n";
+  for (const std::string& t : tokens) dict += dictEntry(t);
+  write(dir / (target + ".dict"), dict);
+}
+
+// key=value lines for every leaf of a style's JSON ("painterly.post.saturation=1.3").
+void flatten(const Json& j, const std::string& prefix, std::vector<std::string>& lines,
+             std::set<std::string>& tokens) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    tokens.insert(key);
+    tokens.insert("\"" + it.key() + "\"");
+    if (it->is_object()) {
+      flatten(*it, key, lines, tokens);
+      continue;
+    }
+    if (it->is_string()) tokens.insert(it->get<std::string>());
+    lines.push_back(key + "=" + (it->is_string() ? it->get<std::string>() : it->dump()));
+  }
+}
+
+void writeStyles(const fs::path& dir) {
+  std::vector<SeedFile> styleSeeds = {
+      {"empty.json", "{}"},
+      {"few_keys.json",
+       R"({"name": "few", "painterly": {"stroke_size": 20, "post": {"saturation": 1.3}}})"},
+      {"camera.json",
+       R"({"camera": {"eye": [0, 0, 3], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y_degrees": 40}})"}};
+  std::set<std::string> tokens = {"{",    "}",     "[",    "]",     ":",  ",",
+                                  "true", "false", "null", "1e308", "-0", "\"\\u0000\""};
+  std::vector<std::string> lines;
+  std::set<std::string> setTokens = {"=", ",", "[", "]", "true", "false", "1e308", "nan"};
+  const std::string defaults = pbpr::toJson(pbpr::Style{});
+  styleSeeds.push_back({"default_written.json", defaults});
+  flatten(Json::parse(defaults), "", lines, setTokens);
+  for (const std::string& name : pbpr::builtinStyleNames()) {
+    const std::string text = pbpr::toJson(pbpr::loadStyle(name));
+    styleSeeds.push_back({"builtin_" + name + ".json", text});
+    flatten(Json::parse(text), "", lines, setTokens);
+  }
+  tokens.insert(setTokens.begin(), setTokens.end());
+  writeTarget(dir, "style", styleSeeds, tokens);
+
+  // --set: the default style's keys in groups of 8 lines, and a few by hand.
+  std::vector<SeedFile> setSeeds = {
+      {"flags.txt", "painterly.stroke_size=20\neibpr.normals=average\n"},
+      {"vectors.txt", "eibpr.background=1,1,1\ncamera.eye=0,0,3\ncamera.target=[0,0,0]\n"},
+      {"group.txt", "painterly.post={\"saturation\": 1.3}\n"}};
+  std::set<std::string> unique(lines.begin(), lines.end());
+  std::string group;
+  int inGroup = 0, groups = 0;
+  for (const std::string& line : unique) {
+    group += line + "\n";
+    if (++inGroup == 8) {
+      setSeeds.push_back({"keys_" + std::to_string(groups++) + ".txt", group});
+      group.clear();
+      inGroup = 0;
+    }
+  }
+  if (!group.empty()) setSeeds.push_back({"keys_" + std::to_string(groups) + ".txt", group});
+  writeTarget(dir, "set", setSeeds, setTokens);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: pbpr_fuzz_seeds DIR\n");
+    return 2;
+  }
+  try {
+    const fs::path dir(argv[1]);
+    fs::create_directories(dir);
+    auto tokens = [](const std::string& target) {
+      const std::vector<std::string> t = pbpr::fuzz::formatTokens(target);
+      return std::set<std::string>(t.begin(), t.end());
+    };
+    writeTarget(dir, "ply", pbpr::fuzz::plySeeds(), tokens("ply"));
+    writeTarget(dir, "pcd", pbpr::fuzz::pcdSeeds(), tokens("pcd"));
+    writeTarget(dir, "xyz", pbpr::fuzz::xyzSeeds(), tokens("xyz"));
+    writeTarget(dir, "las", pbpr::fuzz::lasSeeds(), tokens("las"));
+    writeTarget(dir, "ptx", pbpr::fuzz::ptxSeeds(), tokens("ptx"));
+    writeTarget(dir, "obj", pbpr::fuzz::objSeeds(), tokens("obj"));
+    writeTarget(dir, "conf", pbpr::fuzz::confSeeds(), tokens("conf"));
+    writeStyles(dir);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pbpr_fuzz_seeds: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
