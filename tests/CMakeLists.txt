@@ -121,6 +121,13 @@ add_test(NAME bad_input COMMAND pbpr_bad_input_tests)
 set_tests_properties(bad_input PROPERTIES LABELS "cli;io;gl" TIMEOUT 600)
 set_tests_properties(cli PROPERTIES LABELS "gl;cli")
 
+# What the fuzz targets found (fuzz/), as generated files through pbpr-batch.
+pbpr_test(pbpr_fuzz_findings_tests SOURCES test_fuzz_findings.cpp)
+target_compile_definitions(pbpr_fuzz_findings_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_fuzz_findings_tests pbpr-batch)
+add_test(NAME fuzz_findings COMMAND pbpr_fuzz_findings_tests)
+set_tests_properties(fuzz_findings PROPERTIES LABELS "cli;io;fuzz" TIMEOUT 600)
+
 add_test(NAME consumer_project
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
           -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer

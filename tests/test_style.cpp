@@ -513,4 +513,14 @@ TEST(Style, HostileJsonMeetsTheLimitsWithAClearError) {
   Style s = loadStyle("default");
   EXPECT_THROW(applyOverrides(s, {"painterly=" + std::string(40, '[') + std::string(40, ']')}),
                UsageError);
+  // A vector's value without brackets ("1,0,0") is bracketed and parsed again: that parse
+  // meets the limits as well (found by hand beside the set fuzz target: SIGSEGV).
+  try {
+    applyOverrides(s, {"eibpr.background=1," + nested});
+    ADD_FAILURE() << "accepted";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(
+        e.what(),
+        "--set eibpr.background: nested more than 16 levels deep; a style is at most that");
+  }
 }

@@ -216,6 +216,42 @@ void checkPclPlyMemory(const std::string& path, const PlyHeader& header) {
   checkMemory(path, points, pclPathBytes(points, blob, color, intensity, grid));
 }
 
+// PCL's PLY reader takes uchar colour as one packed field that red opens
+// and blue writes: it expects red, green and blue one after another, in that
+// order, alpha (uchar) after them. Any other layout wrote the colour over
+// another property (x y z green blue: x became 3.6e-43, exit 0) or failed
+// an assertion (blue before red, alpha without red: SIGABRT); found by the
+// ply fuzz target. Such files are refused before PCL sees them.
+void checkPclPlyColours(const std::string& path, const PlyHeader& header) {
+  for (const PlyElement& e : header.elements) {
+    if (e.name != "vertex") continue;
+    const auto isColour = [](const PlyProperty& p, const char* channel) {
+      return !p.isList && p.type == PlyType::UInt8 &&
+             (p.name == channel || p.name == std::string("diffuse_") + channel);
+    };
+    std::vector<std::size_t> channels;  // indices of the uchar red, green, blue
+    std::size_t alpha = e.properties.size();
+    for (std::size_t i = 0; i < e.properties.size(); ++i) {
+      const PlyProperty& p = e.properties[i];
+      if (isColour(p, "red") || isColour(p, "green") || isColour(p, "blue")) channels.push_back(i);
+      if (!p.isList && p.type == PlyType::UInt8 && p.name == "alpha" &&
+          alpha == e.properties.size())
+        alpha = i;
+    }
+    if (channels.empty() && alpha == e.properties.size()) return;
+    const auto& ps = e.properties;
+    const bool inOrder = channels.size() == 3 && channels[1] == channels[0] + 1 &&
+                         channels[2] == channels[0] + 2 && isColour(ps[channels[0]], "red") &&
+                         isColour(ps[channels[1]], "green") && isColour(ps[channels[2]], "blue");
+    if (!inOrder || (alpha != ps.size() && alpha < channels[2])) {
+      throw Error(path +
+                  ": the vertex colour must be the uchar properties red, green and blue, one "
+                  "after another in that order (alpha after them); PCL's PLY reader, which reads "
+                  "this file, takes no other layout");
+    }
+  }
+}
+
 void checkPclPcdMemory(const std::string& path, const PcdHeader& header) {
   std::uint64_t blob = header.points * header.pointSize;
   if (header.data == "binary_compressed") blob += header.fileSize;  // and the packed bytes
@@ -229,7 +265,10 @@ void checkPclPcdMemory(const std::string& path, const PcdHeader& header) {
 
 RawScan readPly(const std::string& path) {
   quietPclConsole();
-  checkPclPlyMemory(path, checkPlyFile(path));
+  const PlyHeader header = checkPlyFile(path);
+  checkPclPlyColours(path, header);
+  checkPlyVertexLists(path, header);
+  checkPclPlyMemory(path, header);
   pcl::PCLPointCloud2 blob;
   pcl::PLYReader reader;
   Eigen::Vector4f origin;
@@ -289,7 +328,9 @@ TriangleMesh loadMesh(const std::string& path) {
   int result = -1;
   try {
     if (ext == ".ply") {
-      io::checkPlyFile(path);
+      const io::PlyHeader header = io::checkPlyFile(path);
+      io::checkPclPlyColours(path, header);
+      io::checkPlyVertexLists(path, header);
       result = pcl::io::loadPLYFile(path, mesh);
     } else if (ext == ".obj") {
       pcl::OBJReader reader;

@@ -170,13 +170,26 @@ PlyHeader readPlyHeader(const std::string& path) {
   if (h.gridDimensions) {
     if (h.gridCols == 0 || h.gridRows == 0)
       fail(path, "obj_info gives num_cols or num_rows but not both");
+    const std::uint64_t cells = h.gridCols * h.gridRows;
+    const std::string grid = "a grid of " + std::to_string(h.gridCols) + " x " +
+                             std::to_string(h.gridRows) + " = " + std::to_string(cells);
+    bool rangeGrid = false;
+    std::uint64_t vertices = 0;
     for (const PlyElement& e : h.elements) {
-      if (e.name == "range_grid" && e.count != h.gridCols * h.gridRows)
-        fail(path, "element range_grid has " + std::to_string(e.count) +
-                       " cells, but obj_info gives a grid of " + std::to_string(h.gridCols) +
-                       " x " + std::to_string(h.gridRows) + " = " +
-                       std::to_string(h.gridCols * h.gridRows));
+      if (e.name == "vertex") vertices = e.count;
+      if (e.name == "range_grid") {
+        rangeGrid = true;
+        if (e.count != cells)
+          fail(path, "element range_grid has " + std::to_string(e.count) +
+                         " cells, but obj_info gives " + grid);
+      }
     }
+    // PCL sizes the cloud by the grid: more vertices than cells were written
+    // past it (an assertion, SIGABRT), fewer without a range_grid to place
+    // them left cells at the origin as points (found by the ply fuzz target).
+    if (vertices > cells || (!rangeGrid && vertices != cells))
+      fail(path, std::to_string(vertices) + " vertices, but obj_info gives " + grid +
+                     (rangeGrid ? "" : " and there is no range_grid element to place them"));
   }
   h.dataOffset = static_cast<std::uint64_t>(in.tellg());
   h.headerLines = lineNo;

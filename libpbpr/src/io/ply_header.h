@@ -64,6 +64,11 @@ void checkPlyBody(const std::string& path, const PlyHeader& header);
 /// to report.
 PlyHeader checkPlyFile(const std::string& path);
 
+/// For PCL's reader: every list property of the vertex element has the
+/// first vertex's length in every vertex (ply_vertex_lists.cpp); throws
+/// pbpr::Error naming the file and the first vertex that differs.
+void checkPlyVertexLists(const std::string& path, const PlyHeader& header);
+
 /// Bytes of the fixed-size elements before the first element with a list
 /// (what checkPlyBody requires of a binary body), saturating at 2^64 - 1.
 std::uint64_t plyFixedBytes(const PlyHeader& header);

@@ -258,7 +258,9 @@ void applyOverrides(Style& style, const std::vector<std::string>& overrides) {
       value = Json(text);
       if (f && (f->kind == Kind::Vec2 || f->kind == Kind::Vec3)) {  // also x,y,z without brackets
         try {
-          value = Json::parse("[" + text + "]");
+          // Through the limits too: "1,[[[...]]]" is no JSON, but bracketed it was
+          // 100,000 levels that the error message's dump() recursed into (SIGSEGV).
+          value = parseStyleJson<UsageError>("[" + text + "]", "--set " + key);
         } catch (const Json::parse_error&) {
         }
       }

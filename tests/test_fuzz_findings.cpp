@@ -1,0 +1,124 @@
+// What the fuzz targets (fuzz/, docs/testing.md "Fuzzing") found, as files
+// generated here and run through `pbpr-batch` in a process of their own:
+// each must now fail as the bad-input catalogue's files do (exit 1, one
+// error naming the file, nothing on stdout). (The --set finding, a value of
+// 100,000 nested brackets, is in test_style.cpp: a command line cannot
+// carry it, an argument is at most 128 KiB.) The inputs the fuzzers wrote are in
+// tests/fuzz-regressions/ too, replayed by the fuzz_* cases.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "image_compare.h"
+#include "run_process.h"
+
+namespace fs = std::filesystem;
+using pbpr::test::ProcessResult;
+using pbpr::test::runProcess;
+
+namespace {
+
+std::string write(const std::string& name, const std::string& bytes) {
+  return pbpr::test::writeScratchFile("fuzz_findings", name, bytes);
+}
+
+struct Finding {
+  std::string what;  ///< what the input did before its fix
+  std::string path;
+  std::string mustMention;  ///< besides the file's name
+};
+
+// An ASCII PLY of two vertices with the given vertex properties and a face
+// element: a file PCL's reader reads (the fast reader takes no faces in ASCII).
+std::string plyWithFaces(const std::string& properties, const std::string& body) {
+  return "ply\nformat ascii 1.0\nelement vertex 2\n" + properties +
+         "element face 0\nproperty list uchar int vertex_indices\nend_header\n" + body;
+}
+
+const std::string kXyz = "property float x\nproperty float y\nproperty float z\n";
+
+std::vector<Finding> findings() {
+  std::vector<Finding> f;
+  const std::string layout = "red, green and blue, one after another in that order";
+  // ply target: PCL's reader writes uchar colour where red opened it.
+  f.push_back(
+      {"green and blue without red: x became 3.6e-43, exit 0",
+       write("green_blue.ply", plyWithFaces(kXyz + "property uchar green\nproperty uchar blue\n",
+                                            "0 0 0 1 2\n1 1 1 3 4\n")),
+       layout});
+  f.push_back(
+      {"blue before red: PCL's assertion, SIGABRT",
+       write("blue_first.ply", plyWithFaces(kXyz + "property uchar blue\nproperty uchar red\n"
+                                                   "property uchar green\n",
+                                            "0 0 0 1 2 3\n1 1 1 3 4 5\n")),
+       layout});
+  f.push_back(
+      {"a property between red and blue: written over",
+       write("split_colour.ply", plyWithFaces(kXyz + "property uchar red\nproperty float w\n"
+                                                     "property uchar green\nproperty uchar blue\n",
+                                              "0 0 0 1 9 2 3\n1 1 1 3 9 4 5\n")),
+       layout});
+  f.push_back(
+      {"alpha without colour: PCL's assertion, SIGABRT",
+       write("alpha_only.ply", plyWithFaces(kXyz + "property uchar alpha\n", "0 0 0 1\n1 1 1 3\n")),
+       layout});
+  // ply target: PCL sizes an obj_info cloud by its grid.
+  const std::string grid = "ply\nformat ascii 1.0\nobj_info num_cols 2\nobj_info num_rows ";
+  const std::string fourVertices =
+      "element vertex 4\n" + kXyz + "end_header\n1 1 1\n2 1 1\n1 2 1\n1 1 2\n";
+  f.push_back({"an obj_info grid of 2 cells for 4 vertices: PCL's assertion, SIGABRT",
+               write("grid_too_small.ply", grid + "1\n" + fourVertices),
+               "4 vertices, but obj_info gives a grid of 2 x 1 = 2"});
+  f.push_back({"an obj_info grid of 6 cells, 4 vertices, no range_grid: 2 points at the origin",
+               write("grid_no_range_grid.ply", grid + "3\n" + fourVertices),
+               "no range_grid element"});
+  // ply target: PCL makes room for a vertex list from the first vertex's.
+  const std::string listHeader = "element vertex 3\n" + kXyz +
+                                 "property list uchar float extra\nelement face 0\n"
+                                 "property list uchar int vertex_indices\nend_header\n";
+  f.push_back({"ASCII vertex lists of 1 then 3 items: PCL's assertion, SIGABRT",
+               write("vertex_lists.ply", "ply\nformat ascii 1.0\n" + listHeader +
+                                             "0 0 0 1 5\n1 0 0 1 5\n0 1 0 3 5 6 7\n"),
+               "vertex 2's list 'extra' has 3 items, the first vertex's 1"});
+  std::string binary = "ply\nformat binary_little_endian 1.0\n" + listHeader;
+  for (int v = 0; v < 3; ++v) {
+    const float xyz[3] = {float(v == 1), float(v == 2), 0.0f};
+    binary.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+    const unsigned char n = v == 1 ? 2 : 1;
+    binary += static_cast<char>(n);
+    for (int k = 0; k < n; ++k) binary.append("\0\0\xa0\x40", 4);  // 5.0f
+  }
+  f.push_back({"binary vertex lists of 1, 2, 1 items: written over, or SIGABRT",
+               write("vertex_lists_binary.ply", binary),
+               "vertex 1's list 'extra' has 2 items, the first vertex's 1"});
+  return f;
+}
+
+}  // namespace
+
+TEST(FuzzFindings, EachInputFailsCleanly) {
+  for (const Finding& c : findings()) {
+    SCOPED_TRACE(c.what);
+    const ProcessResult r = runProcess({PBPR_BATCH_EXE, "info", c.path}, {}, 60.0);
+    EXPECT_FALSE(r.timedOut) << "hung";
+    EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal << "\n" << r.err;
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_TRUE(r.out.empty()) << "stdout should stay empty: " << r.out;
+    const std::string file = fs::path(c.path).filename().string();
+    EXPECT_NE(r.err.find(file), std::string::npos) << "should name " << file << ": " << r.err;
+    EXPECT_NE(r.err.find(c.mustMention), std::string::npos) << r.err;
+  }
+}
+
+// The colour layouts PCL does read still load through it, with their colour.
+TEST(FuzzFindings, TheColourLayoutPclTakesStillLoads) {
+  const std::string path =
+      write("rgba.ply", plyWithFaces(kXyz + "property uchar red\nproperty uchar green\n"
+                                            "property uchar blue\nproperty uchar alpha\n",
+                                     "0 0 0 10 20 30 255\n1 1 1 40 50 60 255\n"));
+  const ProcessResult r = runProcess({PBPR_BATCH_EXE, "info", path, "--json"}, {}, 60.0);
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("\"has_color\": true"), std::string::npos) << r.out;
+}
