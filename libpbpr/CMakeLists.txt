@@ -109,6 +109,7 @@ add_library(pbpr SHARED
   src/io/pcd_header.cpp
   src/io/ply_header.cpp
   src/io/ply_vertex_lists.cpp
+  src/io/obj_check.cpp
   src/io/block_file.cpp
   src/io/memory_check.cpp
   src/io/fast_readers.cpp

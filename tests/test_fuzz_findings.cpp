@@ -6,6 +6,7 @@
 // carry it, an argument is at most 128 KiB.) The inputs the fuzzers wrote are in
 // tests/fuzz-regressions/ too, replayed by the fuzz_* cases.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <string>
@@ -93,6 +94,31 @@ std::vector<Finding> findings() {
   f.push_back({"binary vertex lists of 1, 2, 1 items: written over, or SIGABRT",
                write("vertex_lists_binary.ply", binary),
                "vertex 1's list 'extra' has 2 items, the first vertex's 1"});
+  // obj target: PCL's OBJReader indexes a line's words without counting them.
+  const std::string tetra = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
+  f.push_back({"a vertex of two numbers: read past the line's words, SIGSEGV",
+               write("short_vertex.obj", "o tetra\nv 0 0\nvt 0 0\nf 1 2 3\n"),
+               "short_vertex.obj:2: a vertex needs three numbers, the line has 2"});
+  f.push_back({"a normal of one number: read past the line's words",
+               write("short_normal.obj", tetra + "vn 1\n"),
+               "short_normal.obj:5: a normal needs three numbers, the line has 1"});
+  f.push_back({"'v' and a tab: the vertex skipped without a word",
+               write("tab_vertex.obj", "v\t0 0 0\n" + tetra), "tab_vertex.obj:1: 'v' and a tab"});
+  f.push_back({"an MTL colour before any newmtl: SIGSEGV in PCL's MTLReader",
+               (write("colour_first.mtl", "Kd 1 0 0\nnewmtl red\n"),
+                write("colour_first.obj", "mtllib colour_first.mtl\n" + tetra)),
+               "colour_first.obj:1: mtllib"});
+  f.push_back(
+      {"newmtl without a name: read past the line's words",
+       (write("unnamed.mtl", "newmtl\n"), write("unnamed.obj", "mtllib unnamed.mtl\n" + tetra)),
+       "'newmtl' needs a value"});
+  const std::string fifo =
+      (fs::path(pbpr::test::scratchDir("fuzz_findings")) / "fifo.mtl").string();
+  fs::remove(fifo);
+  if (::mkfifo(fifo.c_str(), 0600) == 0) {
+    f.push_back({"mtllib naming a FIFO: PCL's MTLReader blocked for good",
+                 write("fifo.obj", "mtllib fifo.mtl\n" + tetra), "is not a regular file"});
+  }
   return f;
 }
 
@@ -110,6 +136,18 @@ TEST(FuzzFindings, EachInputFailsCleanly) {
     EXPECT_NE(r.err.find(file), std::string::npos) << "should name " << file << ": " << r.err;
     EXPECT_NE(r.err.find(c.mustMention), std::string::npos) << r.err;
   }
+}
+
+// An OBJ with a material library that PCL reads still loads.
+TEST(FuzzFindings, AnObjWithItsMaterialsStillLoads) {
+  write("materials.mtl", "# two\nnewmtl red\nKd 1 0 0\nillum 2\nnewmtl blue\nKd 0 0 1\n");
+  const std::string path =
+      write("materials.obj",
+            "mtllib materials.mtl\nmtllib missing.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+            "vn 0 0 1\nvn 0 0 1\nvn 0 0 1\nusemtl red\nf 1 2 3\n");
+  const ProcessResult r = runProcess({PBPR_BATCH_EXE, "info", path, "--json"}, {}, 60.0);
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("\"points\": 3"), std::string::npos) << r.out;
 }
 
 // The colour layouts PCL does read still load through it, with their colour.

@@ -513,6 +513,18 @@ TEST(Style, HostileJsonMeetsTheLimitsWithAClearError) {
   Style s = loadStyle("default");
   EXPECT_THROW(applyOverrides(s, {"painterly=" + std::string(40, '[') + std::string(40, ']')}),
                UsageError);
+  // A number beyond double's range is no JSON nlohmann parses (out_of_range, which escaped
+  // naming no file; found by the style fuzz target), in a file and in --set.
+  EXPECT_EQ(message(R"({"painterly": {"stroke_size": 1e400}})", "huge.json")
+                .rfind("huge.json: not valid JSON: ", 0),
+            0u)
+      << message(R"({"painterly": {"stroke_size": 1e400}})", "huge.json");
+  try {
+    applyOverrides(s, {"painterly.stroke_size=1e400"});
+    ADD_FAILURE() << "accepted";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("painterly.stroke_size"), std::string::npos) << e.what();
+  }
   // A vector's value without brackets ("1,0,0") is bracketed and parsed again: that parse
   // meets the limits as well (found by hand beside the set fuzz target: SIGSEGV).
   try {

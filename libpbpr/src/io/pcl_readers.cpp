@@ -20,6 +20,7 @@
 #include <mutex>
 
 #include "io/fast_readers.h"
+#include "io/obj_check.h"
 #include "io/pcd_header.h"
 #include "io/ply_header.h"
 #include "io/raw_scan.h"
@@ -302,6 +303,7 @@ RawScan readPcd(const std::string& path) {
 
 RawScan readObj(const std::string& path) {
   quietPclConsole();
+  checkObjFile(path);
   pcl::PCLPointCloud2 blob;
   pcl::OBJReader reader;
   int result = -1;
@@ -333,6 +335,7 @@ TriangleMesh loadMesh(const std::string& path) {
       io::checkPlyVertexLists(path, header);
       result = pcl::io::loadPLYFile(path, mesh);
     } else if (ext == ".obj") {
+      io::checkObjFile(path);
       pcl::OBJReader reader;
       result = reader.read(path, mesh);
     } else {

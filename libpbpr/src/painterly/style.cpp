@@ -46,7 +46,8 @@ constexpr int kMaxStyleDepth = 16;
 constexpr std::size_t kMaxStyleKeys = 1000;
 
 // JSON with the limits above, comments allowed (presets may explain
-// themselves). Throws E naming `source`; Json::parse_error for bad syntax.
+// themselves). Throws E naming `source`; a Json::exception for bad syntax
+// (parse_error) or a number beyond double's range (out_of_range 406).
 template <typename E>
 Json parseStyleJson(const std::string& text, const std::string& source) {
   if (text.size() > kMaxStyleBytes) {
@@ -249,7 +250,7 @@ void applyOverrides(Style& style, const std::vector<std::string>& overrides) {
     bool isJson = true;
     try {
       value = parseStyleJson<UsageError>(text, "--set " + key);
-    } catch (const Json::parse_error&) {
+    } catch (const Json::exception&) {  // bad syntax, or 1e400 (out_of_range)
       isJson = false;
     }
     if (f && (f->kind == Kind::String || f->kind == Kind::Enum)) {
@@ -261,7 +262,7 @@ void applyOverrides(Style& style, const std::vector<std::string>& overrides) {
           // Through the limits too: "1,[[[...]]]" is no JSON, but bracketed it was
           // 100,000 levels that the error message's dump() recursed into (SIGSEGV).
           value = parseStyleJson<UsageError>("[" + text + "]", "--set " + key);
-        } catch (const Json::parse_error&) {
+        } catch (const Json::exception&) {
         }
       }
     }
@@ -296,7 +297,9 @@ Style styleFromJson(const std::string& text, const std::string& source) {
   Json root;
   try {
     root = parseStyleJson<Error>(text, source);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {
+    // 1e400 is out_of_range, not a parse_error: it escaped, naming no file
+    // (found by the style fuzz target).
     throw Error(source + ": not valid JSON: " + e.what());
   }
   Style s;
