@@ -525,6 +525,17 @@ TEST(Style, HostileJsonMeetsTheLimitsWithAClearError) {
   } catch (const UsageError& e) {
     EXPECT_NE(std::string(e.what()).find("painterly.stroke_size"), std::string::npos) << e.what();
   }
+  // Text that is not UTF-8, as a string field's value and as any other: a usage error naming
+  // the key (nlohmann's type_error escaped; found by the set fuzz target).
+  for (const char* key : {"name", "painterly.post.saturation"}) {
+    try {
+      applyOverrides(s, {std::string(key) + "=wat\xe9\xff"});
+      ADD_FAILURE() << key << ": accepted";
+    } catch (const UsageError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                "--set " + std::string(key) + ": the value is not valid UTF-8 text");
+    }
+  }
   // A vector's value without brackets ("1,0,0") is bracketed and parsed again: that parse
   // meets the limits as well (found by hand beside the set fuzz target: SIGSEGV).
   try {

@@ -10,8 +10,13 @@
 
 namespace pbpr::io {
 
-/// Bytes per block the fast readers ask for.
-inline constexpr std::size_t kReadBlockBytes = std::size_t(32) << 20;
+/// Bytes per block the fast readers ask for. The fuzz tree builds with 1 KiB
+/// (PBPR_READ_BLOCK_BYTES): its inputs of a few KiB then cross blocks, and a
+/// fresh 32 MB buffer per input under ASan cost 30 ms of page faults.
+#ifndef PBPR_READ_BLOCK_BYTES
+#define PBPR_READ_BLOCK_BYTES (std::size_t(32) << 20)
+#endif
+inline constexpr std::size_t kReadBlockBytes = PBPR_READ_BLOCK_BYTES;
 
 /// Asks the kernel to back [data, data + bytes) with huge pages where it
 /// can (Linux transparent huge pages in "madvise" mode). Filling a fresh

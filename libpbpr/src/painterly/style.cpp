@@ -243,6 +243,13 @@ void applyOverrides(Style& style, const std::vector<std::string>& overrides) {
                        std::string(isGroup(parent) ? " in " + parent : "") + ": " +
                        keysUnder(isGroup(parent) ? parent : "") + ")");
     }
+    // Text that is not UTF-8 can be no JSON string: the messages and toJson
+    // below threw nlohmann's type_error on it (found by the set fuzz target).
+    try {
+      (void)Json(text).dump();
+    } catch (const Json::type_error&) {
+      throw UsageError("--set " + key + ": the value is not valid UTF-8 text");
+    }
     // The value as JSON when it is JSON (numbers, true/false, [1,0,0],
     // {...}), else the plain text: painterly.brush=dry. A string field takes
     // the text as written (name=2024 is the name "2024").
