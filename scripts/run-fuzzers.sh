@@ -38,9 +38,9 @@ run_one() {
   # -timeout: one input taking longer is a hang; -rss_limit_mb: ASan's
   # shadow included; -max_len stays libFuzzer's guess (4096, or the
   # largest seed).
-  PBPR_FUZZ_SCRATCH="$scratch" nice -n "${FUZZ_NICE:-19}" "$bin" -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-10}" \
-    -rss_limit_mb="${FUZZ_RSS_MB:-2560}" -dict="$seeds/$t.dict" -artifact_prefix="$found/" \
-    -print_final_stats=1 "$corpus" > "$log" 2>&1
+  PBPR_FUZZ_SCRATCH="$scratch" nice -n "${FUZZ_NICE:-19}" "$bin" -max_total_time="$seconds" \
+    -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb="${FUZZ_RSS_MB:-2560}" -dict="$seeds/$t.dict" \
+    -artifact_prefix="$found/" -print_final_stats=1 "$corpus" > "$log" 2>&1
   echo $? > "$build/logs/$t.rc"
   rm -rf "$scratch"
 }
@@ -69,9 +69,10 @@ summary="$build/fuzz-summary.txt"
   for t in $targets; do
     log="$build/logs/$t.log"
     rc=$(cat "$build/logs/$t.rc" 2>/dev/null || echo 1)
-    execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{print $2}' | tail -1)
-    speed=$(grep -o 'stat::average_exec_per_sec: [0-9]*' "$log" | awk '{print $2}' | tail -1)
-    rss=$(grep -o 'stat::peak_rss_mb: [0-9]*' "$log" | awk '{print $2}' | tail -1)
+    final_stat() { grep -oE "stat::$1: +[0-9]+" "$log" | awk '{print $2}' | tail -1; }
+    execs=$(final_stat number_of_executed_units)
+    speed=$(final_stat average_exec_per_sec)
+    rss=$(final_stat peak_rss_mb)
     last=$(grep -E '^#[0-9]+' "$log" | grep -o 'cov: [0-9]* ft: [0-9]* corp: [0-9]*' | tail -1)
     cov=$(echo "$last" | awk '{print $2}')
     ft=$(echo "$last" | awk '{print $4}')
