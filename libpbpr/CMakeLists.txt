@@ -110,6 +110,7 @@ add_library(pbpr SHARED
   src/io/ply_header.cpp
   src/io/ply_vertex_lists.cpp
   src/io/obj_check.cpp
+  src/io/obj_reader.cpp
   src/io/block_file.cpp
   src/io/memory_check.cpp
   src/io/fast_readers.cpp

@@ -124,6 +124,7 @@ set_tests_properties(cli PROPERTIES LABELS "gl;cli")
 # What the fuzz targets found (fuzz/), as generated files through pbpr-batch.
 pbpr_test(pbpr_fuzz_findings_tests SOURCES test_fuzz_findings.cpp)
 target_compile_definitions(pbpr_fuzz_findings_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+target_include_directories(pbpr_fuzz_findings_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
 add_dependencies(pbpr_fuzz_findings_tests pbpr-batch)
 add_test(NAME fuzz_findings COMMAND pbpr_fuzz_findings_tests)
 set_tests_properties(fuzz_findings PROPERTIES LABELS "cli;io;fuzz" TIMEOUT 600)

@@ -12,7 +12,11 @@
 #include <string>
 #include <vector>
 
+#include <pbpr/error.h>
+#include <pbpr/io.h>
+
 #include "image_compare.h"
+#include "io/raw_scan.h"
 #include "run_process.h"
 
 namespace fs = std::filesystem;
@@ -39,6 +43,7 @@ std::string plyWithFaces(const std::string& properties, const std::string& body)
 }
 
 const std::string kXyz = "property float x\nproperty float y\nproperty float z\n";
+const std::string kTetraObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
 
 std::vector<Finding> findings() {
   std::vector<Finding> f;
@@ -94,31 +99,16 @@ std::vector<Finding> findings() {
   f.push_back({"binary vertex lists of 1, 2, 1 items: written over, or SIGABRT",
                write("vertex_lists_binary.ply", binary),
                "vertex 1's list 'extra' has 2 items, the first vertex's 1"});
-  // obj target: PCL's OBJReader indexes a line's words without counting them.
-  const std::string tetra = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
+  // obj target: PCL's OBJReader indexed a line's words without counting them (SIGSEGV);
+  // the points have a reader of their own now.
   f.push_back({"a vertex of two numbers: read past the line's words, SIGSEGV",
                write("short_vertex.obj", "o tetra\nv 0 0\nvt 0 0\nf 1 2 3\n"),
                "short_vertex.obj:2: a vertex needs three numbers, the line has 2"});
   f.push_back({"a normal of one number: read past the line's words",
-               write("short_normal.obj", tetra + "vn 1\n"),
+               write("short_normal.obj", kTetraObj + "vn 1\n"),
                "short_normal.obj:5: a normal needs three numbers, the line has 1"});
-  f.push_back({"'v' and a tab: the vertex skipped without a word",
-               write("tab_vertex.obj", "v\t0 0 0\n" + tetra), "tab_vertex.obj:1: 'v' and a tab"});
-  f.push_back({"an MTL colour before any newmtl: SIGSEGV in PCL's MTLReader",
-               (write("colour_first.mtl", "Kd 1 0 0\nnewmtl red\n"),
-                write("colour_first.obj", "mtllib colour_first.mtl\n" + tetra)),
-               "colour_first.obj:1: mtllib"});
-  f.push_back(
-      {"newmtl without a name: read past the line's words",
-       (write("unnamed.mtl", "newmtl\n"), write("unnamed.obj", "mtllib unnamed.mtl\n" + tetra)),
-       "'newmtl' needs a value"});
-  const std::string fifo =
-      (fs::path(pbpr::test::scratchDir("fuzz_findings")) / "fifo.mtl").string();
-  fs::remove(fifo);
-  if (::mkfifo(fifo.c_str(), 0600) == 0) {
-    f.push_back({"mtllib naming a FIFO: PCL's MTLReader blocked for good",
-                 write("fifo.obj", "mtllib fifo.mtl\n" + tetra), "is not a regular file"});
-  }
+  f.push_back({"a vertex that is not a number", write("word_vertex.obj", "v 0 zero 0\n"),
+               "word_vertex.obj:1: 'zero' is not a number"});
   return f;
 }
 
@@ -138,16 +128,69 @@ TEST(FuzzFindings, EachInputFailsCleanly) {
   }
 }
 
-// An OBJ with a material library that PCL reads still loads.
-TEST(FuzzFindings, AnObjWithItsMaterialsStillLoads) {
-  write("materials.mtl", "# two\nnewmtl red\nKd 1 0 0\nillum 2\nnewmtl blue\nKd 0 0 1\n");
-  const std::string path =
-      write("materials.obj",
-            "mtllib materials.mtl\nmtllib missing.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
-            "vn 0 0 1\nvn 0 0 1\nvn 0 0 1\nusemtl red\nf 1 2 3\n");
+// The OBJ point reader: blank CRLF lines (undefined behaviour in PCL's reader, which crashed
+// on them under the fuzzer), 'v' and a tab (written past PCL's cloud) and normals paired in
+// order read as written; an mtllib is not opened at all (a FIFO blocked PCL's reader).
+TEST(FuzzFindings, ObjPointsReadTheLinesPclMisread) {
+  const std::string fifo =
+      (fs::path(pbpr::test::scratchDir("fuzz_findings")) / "fifo.mtl").string();
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string path = write("crlf.obj",
+                                 "mtllib fifo.mtl\r\n\r\n# tetra\r\nv\t0 0 0\r\n \r\nv 1 0 0\r\n"
+                                 "v 0 1 0\r\nvn 0 0 1\r\nvn 1 0 0\r\n\t\r\nf 1 2 3\r\n");
   const ProcessResult r = runProcess({PBPR_BATCH_EXE, "info", path, "--json"}, {}, 60.0);
+  EXPECT_FALSE(r.timedOut);
   EXPECT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.out.find("\"points\": 3"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"has_normals\": true"), std::string::npos) << r.out;
+  pbpr::io::RawScan scan = pbpr::io::readObj(path);
+  ASSERT_EQ(scan.xyz.size(), 3u);
+  EXPECT_EQ(scan.xyz[0], glm::dvec3(0, 0, 0));
+  EXPECT_EQ(scan.xyz[2], glm::dvec3(0, 1, 0));
+  ASSERT_EQ(scan.normals.size(), 3u);
+  EXPECT_EQ(scan.normals[1], glm::vec3(1, 0, 0));
+  EXPECT_EQ(scan.normals[2], glm::vec3(0, 0, 0));  // past the normals, as through PCL
+}
+
+// Meshes still go through PCL's OBJReader (loadMesh): the file and its MTL are checked first.
+TEST(FuzzFindings, ObjMeshesAreCheckedBeforePcl) {
+  const auto message = [](const std::string& path) {
+    try {
+      pbpr::loadMesh(path);
+    } catch (const pbpr::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string face = "f 1 2 3\n";
+  write("colour_first.mtl", "Kd 1 0 0\nnewmtl red\n");
+  EXPECT_NE(message(write("colour_first.obj", "mtllib colour_first.mtl\n" + kTetraObj + face))
+                .find("colour_first.obj:1: mtllib"),
+            std::string::npos);
+  write("unnamed.mtl", "newmtl\n");
+  EXPECT_NE(message(write("unnamed.obj", "mtllib unnamed.mtl\n" + kTetraObj + face))
+                .find("'newmtl' needs a value"),
+            std::string::npos);
+  EXPECT_NE(message(write("blank.obj", kTetraObj + "\r\n" + face))
+                .find("blank.obj:5: a line of white space"),
+            std::string::npos);
+  EXPECT_NE(
+      message(write("tab.obj", "v\t0 0 0\n" + kTetraObj + face)).find("tab.obj:1: 'v' and a tab"),
+      std::string::npos);
+  const std::string fifo =
+      (fs::path(pbpr::test::scratchDir("fuzz_findings")) / "mesh_fifo.mtl").string();
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(message(write("fifo.obj", "mtllib mesh_fifo.mtl\n" + kTetraObj + face))
+                .find("is not a regular file"),
+            std::string::npos);
+  write("materials.mtl", "# two\nnewmtl red\nKd 1 0 0\nillum 2\nnewmtl blue\nKd 0 0 1\n");
+  const pbpr::TriangleMesh mesh =
+      pbpr::loadMesh(write("materials.obj", "mtllib materials.mtl\nmtllib missing.mtl\n" +
+                                                kTetraObj + "usemtl red\n" + face));
+  EXPECT_EQ(mesh.vertices.size(), 4u);
+  EXPECT_EQ(mesh.triangles.size(), 1u);
 }
 
 // The colour layouts PCL does read still load through it, with their colour.

@@ -76,7 +76,7 @@ io::RawScan readFile(const std::string& path, io::ReadContext& context) {
     return io::readPcd(path);
   }
   if (ext == ".obj") {
-    context.reader = "PCL OBJReader";
+    context.reader = "OBJ";
     return io::readObj(path);
   }
   if (isTextExtension(ext)) {

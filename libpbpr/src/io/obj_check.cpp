@@ -83,6 +83,8 @@ void checkObjFile(const std::string& path) {
   while (std::getline(in, raw)) {
     ++lineNo;
     if (raw.empty()) continue;
+    if (raw.find_first_not_of("\t\r ") == std::string::npos)
+      fail(path, lineNo, "a line of white space alone: PCL's OBJ reader misreads it; remove it");
     const std::string line = trimmed(raw);
     const std::vector<std::string> w = words(line);
     if (w[0] == "v") {
@@ -90,8 +92,8 @@ void checkObjFile(const std::string& path) {
       // reads every line whose first word is "v".
       if (line.size() < 2 || line[1] != ' ')
         fail(path, lineNo,
-             "'v' and a tab: PCL's OBJ reader, which reads this file, would skip the vertex; "
-             "separate 'v' from the numbers with a space");
+             "'v' and a tab: PCL's OBJ reader writes such a vertex past its cloud; separate 'v' "
+             "from the numbers with a space");
       if (w.size() < 4)
         fail(path, lineNo,
              "a vertex needs three numbers, the line has " + std::to_string(w.size() - 1));

@@ -301,21 +301,6 @@ RawScan readPcd(const std::string& path) {
   return fromBlob(blob, path);
 }
 
-RawScan readObj(const std::string& path) {
-  quietPclConsole();
-  checkObjFile(path);
-  pcl::PCLPointCloud2 blob;
-  pcl::OBJReader reader;
-  int result = -1;
-  try {
-    result = reader.read(path, blob);
-  } catch (const std::exception& e) {
-    throw Error(path + ": not a readable OBJ file (" + e.what() + ")");
-  }
-  if (result < 0) throw Error(path + ": not a readable OBJ file (PCL's OBJ reader failed)");
-  return fromBlob(blob, path);
-}
-
 }  // namespace pbpr::io
 
 namespace pbpr {

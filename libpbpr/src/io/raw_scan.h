@@ -32,11 +32,14 @@ struct RawScan {
 /// Silences PCL's console output (once per process).
 void quietPclConsole();
 
-/// PLY (ASCII or binary; Stanford range grids become rows/cols), PCD (after
-/// our own header check: PCL 1.13 crashes on some malformed files) and the
-/// vertices of OBJ files, through PCL. Throws pbpr::Error naming the file.
+/// PLY (ASCII or binary; Stanford range grids become rows/cols) and PCD
+/// (after our own header checks: PCL 1.13 crashes on some malformed files),
+/// through PCL. Throws pbpr::Error naming the file.
 RawScan readPly(const std::string& path);
 RawScan readPcd(const std::string& path);
+
+/// The vertices and `vn` normals of an OBJ file, by a parser of our own
+/// (obj_reader.cpp); throws pbpr::Error naming the file and the line.
 RawScan readObj(const std::string& path);
 
 /// Plain text: one point a line, "x y z" or "x y z r g b" (spaces, tabs or
