@@ -10,7 +10,8 @@
 // R(q)^T p + t, paths relative to the .conf). Several inputs are merged,
 // each file a scan (a PTX file's scans stay scans). Binary PLY, vertex-only
 // ASCII PLY, binary PCD and LAS are read by libpbpr's own readers, in blocks
-// straight into the cloud; the rest through PCL (docs/input.md).
+// straight into the cloud, text, OBJ and PTX by its line parsers; the rest
+// through PCL (docs/input.md).
 
 #include <pbpr/denoise.h>
 #include <pbpr/point_cloud.h>
