@@ -130,6 +130,14 @@ add_test(NAME bad_input_formats COMMAND pbpr_bad_input_format_tests)
 set_tests_properties(bad_input_formats PROPERTIES LABELS "cli;io" TIMEOUT 300)
 set_tests_properties(cli PROPERTIES LABELS "gl;cli")
 
+# What the fuzz targets found (fuzz/), as generated files through pbpr-batch.
+pbpr_test(pbpr_fuzz_findings_tests SOURCES test_fuzz_findings.cpp)
+target_compile_definitions(pbpr_fuzz_findings_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+target_include_directories(pbpr_fuzz_findings_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+add_dependencies(pbpr_fuzz_findings_tests pbpr-batch)
+add_test(NAME fuzz_findings COMMAND pbpr_fuzz_findings_tests)
+set_tests_properties(fuzz_findings PROPERTIES LABELS "cli;io;fuzz" TIMEOUT 600)
+
 add_test(NAME consumer_project
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
           -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
@@ -185,3 +193,5 @@ if(PBPR_PYTHON)
             -DPY_DIR=${PBPR_PYTHON_INSTALL_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/python/install_check.cmake)
   set_tests_properties(python_install PROPERTIES LABELS "gl;python;install" TIMEOUT 300)
 endif()
+
+pbpr_sanitizer_test_environment()

@@ -46,7 +46,8 @@ constexpr int kMaxStyleDepth = 16;
 constexpr std::size_t kMaxStyleKeys = 1000;
 
 // JSON with the limits above, comments allowed (presets may explain
-// themselves). Throws E naming `source`; Json::parse_error for bad syntax.
+// themselves). Throws E naming `source`; a Json::exception for bad syntax
+// (parse_error) or a number beyond double's range (out_of_range 406).
 template <typename E>
 Json parseStyleJson(const std::string& text, const std::string& source) {
   if (text.size() > kMaxStyleBytes) {
@@ -242,6 +243,13 @@ void applyOverrides(Style& style, const std::vector<std::string>& overrides) {
                        std::string(isGroup(parent) ? " in " + parent : "") + ": " +
                        keysUnder(isGroup(parent) ? parent : "") + ")");
     }
+    // Text that is not UTF-8 can be no JSON string: the messages and toJson
+    // below threw nlohmann's type_error on it (found by the set fuzz target).
+    try {
+      (void)Json(text).dump();
+    } catch (const Json::type_error&) {
+      throw UsageError("--set " + key + ": the value is not valid UTF-8 text");
+    }
     // The value as JSON when it is JSON (numbers, true/false, [1,0,0],
     // {...}), else the plain text: painterly.brush=dry. A string field takes
     // the text as written (name=2024 is the name "2024").
@@ -249,7 +257,7 @@ void applyOverrides(Style& style, const std::vector<std::string>& overrides) {
     bool isJson = true;
     try {
       value = parseStyleJson<UsageError>(text, "--set " + key);
-    } catch (const Json::parse_error&) {
+    } catch (const Json::exception&) {  // bad syntax, or 1e400 (out_of_range)
       isJson = false;
     }
     if (f && (f->kind == Kind::String || f->kind == Kind::Enum)) {
@@ -258,8 +266,10 @@ void applyOverrides(Style& style, const std::vector<std::string>& overrides) {
       value = Json(text);
       if (f && (f->kind == Kind::Vec2 || f->kind == Kind::Vec3)) {  // also x,y,z without brackets
         try {
-          value = Json::parse("[" + text + "]");
-        } catch (const Json::parse_error&) {
+          // Through the limits too: "1,[[[...]]]" is no JSON, but bracketed it was
+          // 100,000 levels that the error message's dump() recursed into (SIGSEGV).
+          value = parseStyleJson<UsageError>("[" + text + "]", "--set " + key);
+        } catch (const Json::exception&) {
         }
       }
     }
@@ -294,7 +304,9 @@ Style styleFromJson(const std::string& text, const std::string& source) {
   Json root;
   try {
     root = parseStyleJson<Error>(text, source);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {
+    // 1e400 is out_of_range, not a parse_error: it escaped, naming no file
+    // (found by the style fuzz target).
     throw Error(source + ": not valid JSON: " + e.what());
   }
   Style s;
