@@ -22,6 +22,8 @@ SANITIZE_CTEST_ARGS ?=
 # workers (unit), the anchors' frames (painterly), the level of detail
 # (scale), pbpr-batch's progress watcher (turntable), the viewer's loader.
 TSAN_TESTS ?= ^(unit|painterly|scale|turntable|viewer)$$
+TSAN_TARGETS ?= pbpr_unit_tests pbpr_painterly_tests pbpr_scale_tests pbpr_turntable_tests \
+  pbpr_viewer_tests pbpr-batch pbpr-viewer
 FUZZ_SECONDS ?= 60
 FUZZ_JOBS ?= 1
 
@@ -60,7 +62,7 @@ sanitize: deps
 
 tsan: deps
 	@cmake -S . -B $(TSAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPBPR_SANITIZE=thread $(CMAKE_ARGS)
-	@cmake --build $(TSAN_DIR) -j $(JOBS)
+	@cmake --build $(TSAN_DIR) -j $(JOBS) --target $(TSAN_TARGETS)
 	@cd $(TSAN_DIR) && ctest --output-on-failure -j $(JOBS) -R '$(TSAN_TESTS)' $(SANITIZE_CTEST_ARGS)
 
 # Only what the targets need is built: the library and fuzz/.

@@ -1,5 +1,5 @@
 #pragma once
-// What the fuzz targets share (fuzz/README in docs/testing.md): each target
+// What the fuzz targets share (docs/testing.md, "Fuzzing"): each target
 // is one LLVMFuzzerTestOneInput that hands the bytes to one of the
 // library's parsing entry points. libFuzzer links it with its own main
 // (`make fuzz`, build-fuzz/); replay_main.cpp links it with a main of ours

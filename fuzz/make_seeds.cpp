@@ -54,6 +54,82 @@ void writeTarget(const fs::path& dir, const std::string& target, const std::vect
   write(dir / (target + ".dict"), dict);
 }
 
+// Tokens of each format for libFuzzer's -dict (keywords, type names,
+// property names): `target` is ply, pcd, xyz, las, ptx, obj or conf.
+std::vector<std::string> formatTokens(const std::string& target) {
+  if (target == "ply") {
+    return {"ply",
+            "format",
+            "ascii",
+            "binary_little_endian",
+            "binary_big_endian",
+            "1.0",
+            "element",
+            "vertex",
+            "face",
+            "range_grid",
+            "property",
+            "list",
+            "comment",
+            "obj_info",
+            "num_cols",
+            "num_rows",
+            "end_header",
+            "char",
+            "uchar",
+            "short",
+            "ushort",
+            "int",
+            "uint",
+            "float",
+            "double",
+            "int8",
+            "uint8",
+            "int16",
+            "uint16",
+            "int32",
+            "uint32",
+            "float32",
+            "float64",
+            "x",
+            "y",
+            "z",
+            "nx",
+            "ny",
+            "nz",
+            "red",
+            "green",
+            "blue",
+            "alpha",
+            "intensity",
+            "vertex_indices",
+            "nan",
+            "inf",
+            "\r\n"};
+  }
+  if (target == "pcd") {
+    return {"# .PCD v0.7", "VERSION",    "FIELDS",    "COLUMNS",  "SIZE",
+            "TYPE",        "COUNT",      "WIDTH",     "HEIGHT",   "VIEWPOINT",
+            "POINTS",      "DATA",       "ascii",     "binary",   "binary_compressed",
+            "rgb",         "rgba",       "intensity", "normal_x", "normal_y",
+            "normal_z",    "label",      "F",         "I",        "U",
+            "nan",         "4294967295", "\r\n"};
+  }
+  if (target == "xyz")
+    return {"nan", "inf", "-inf", "1e308", "1e-320", "0x1p3", "255", "#", "\r\n"};
+  if (target == "ptx") return {"0 0 0 0", "1 0 0 0", "0 0 0 1", "nan", "inf", "1e308", "\r\n"};
+  if (target == "obj") {
+    return {"v ", "vn ",     "vt ",     "vp ", "f ", "o ",  "g ",  "s ",
+            "l ", "mtllib ", "usemtl ", "#",   "//", "nan", "\r\n"};
+  }
+  if (target == "conf") {
+    return {"bmesh", "camera", "mesh",       "a.xyz", "b.ply", "c.pcd", "d.ptx",
+            "e.las", "f.obj",  "input.conf", "nan",   "1e308", "\r\n"};
+  }
+  if (target == "las") return {"LASF", "LASF_Projection", "LASF_Spec", "ZNLAS", "\xff\xff\xff\xff"};
+  return {};
+}
+
 // key=value lines for every leaf of a style's JSON ("painterly.post.saturation=1.3").
 void flatten(const Json& j, const std::string& prefix, std::vector<std::string>& lines,
              std::set<std::string>& tokens) {
@@ -123,7 +199,7 @@ int main(int argc, char** argv) {
     const fs::path dir(argv[1]);
     fs::create_directories(dir);
     auto tokens = [](const std::string& target) {
-      const std::vector<std::string> t = pbpr::fuzz::formatTokens(target);
+      const std::vector<std::string> t = formatTokens(target);
       return std::set<std::string>(t.begin(), t.end());
     };
     writeTarget(dir, "ply", pbpr::fuzz::plySeeds(), tokens("ply"));

@@ -26,8 +26,4 @@ std::vector<SeedFile> confSeeds();  ///< bmesh lines naming confScans(), camera 
 /// f.obj), written beside the .conf by its fuzz target.
 std::vector<SeedFile> confScans();
 
-/// Tokens of each format for libFuzzer's -dict (keywords, type names,
-/// property names): `target` is ply, pcd, xyz, las, ptx, obj or conf.
-std::vector<std::string> formatTokens(const std::string& target);
-
 }  // namespace pbpr::fuzz
