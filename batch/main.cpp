@@ -281,6 +281,15 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
   option("--strokes", render.strokes,
          "Stroke placement (the style key painterly.placement): anchored (to the points: "
          "strokes hold still as the camera moves) or pixels (the paper's, one per buffer cell)");
+  cmd.add_option("--background", render.background,
+                 "The colour behind the drawing, R,G,B in 0..1 (pass one's background and the "
+                 "painting's canvas), or transparent: RGBA PNG or TIFF, alpha 0 where nothing is "
+                 "drawn (style key eibpr.transparent_background)")
+      ->check(pbpr::cli::backgroundValidator());
+  option("--tile-size", render.tileSize,
+         "Draw in tiles of N pixels a side (and a margin), stitched; 0: only images beyond the "
+         "GL context's render targets are tiled, as large as they allow")
+      ->check(CLI::Range(0, pbpr::kMaxImageSize));
   option("--style", render.style,
          "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file");
   cmd.add_option("--set", render.sets,

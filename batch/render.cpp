@@ -13,6 +13,7 @@
 #include <iostream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "common/main.h"
 #include "common/options.h"
@@ -79,6 +80,9 @@ void printStats(const FrameStats& st) {
             << st.bufferHeight << "), ssaa " << st.ssaa << ", gamma " << st.gamma << ", point path "
             << toString(st.pointPath) << ", " << st.pointDraws << " point draws ("
             << st.pointSubmissions << " submissions), " << st.totalMs << " ms\n";
+  if (st.tiles > 1)
+    std::cerr << "pbpr-batch: " << st.tiles << " tiles of " << st.tileSize << " pixels (margin "
+              << st.tileMargin << ")\n";
   std::cerr << "pbpr-batch: level of detail: " << st.pointsSelected << " of " << st.pointsInView
             << " points in " << st.chunksInView << " chunks in view, spacing "
             << st.samplingInterval << "; GPU memory " << (st.gpuBytes + (1u << 19)) / (1u << 20)
@@ -86,6 +90,43 @@ void printStats(const FrameStats& st) {
 }
 
 }  // namespace
+
+void checkAlphaOutput(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  if (ext != ".png" && ext != ".tif" && ext != ".tiff") {
+    throw UsageError(path + ": --background transparent writes RGBA (straight alpha), which '" +
+                     ext + "' files cannot hold: use .png or .tiff, or give --background a colour");
+  }
+}
+
+CLI::Validator backgroundValidator() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        if (s == "transparent") return {};
+        try {
+          const glm::dvec3 v = parseVec3(s, "--background");
+          if (glm::all(glm::greaterThanEqual(v, glm::dvec3(0.0))) &&
+              glm::all(glm::lessThanEqual(v, glm::dvec3(1.0))))
+            return {};
+        } catch (const CLI::ValidationError&) {
+        }
+        return "expects R,G,B (three numbers in 0..1) or transparent, got '" + s + "'";
+      },
+      "R,G,B|transparent");
+}
+
+Frame drawFrame(Renderer& renderer, const Camera& camera, const RenderArgs& args,
+                const Style& style, const std::vector<Aov>& aovs) {
+  const EibprSettings& e = args.eibpr;
+  const PainterlySettings* painterly = args.effect == "painterly" ? &style.painterly : nullptr;
+  const int limit = renderer.maxUntiledSize(e.ssaa);
+  if (args.tileSize > 0 || e.width > limit || e.height > limit)
+    return renderer.renderTiled(camera, e, painterly, TileOptions{args.tileSize, aovs});
+  Frame frame =
+      painterly ? renderer.renderPainterly(camera, e, *painterly) : renderer.render(camera, e);
+  for (Aov aov : aovs) frame.aovs.emplace_back(aov, renderer.readAov(aov));
+  return frame;
+}
 
 Style resolveStyle(const RenderArgs& args) {
   Style style = loadStyle(args.style);
@@ -118,6 +159,15 @@ Style resolveStyle(const RenderArgs& args) {
       throw UsageError(std::string("--strokes: ") + bad.what());
     }
   }
+  if (given("--background")) {
+    // The colour behind the drawing: pass one's background and the
+    // painting's canvas; or none.
+    e.transparentBackground = args.background == "transparent";
+    if (!e.transparentBackground) {
+      e.background = glm::vec3(parseVec3(args.background, "--background"));
+      style.painterly.canvas = e.background;
+    }
+  }
   if (given("--width") || !style.hasSize) e.width = args.width;
   if (given("--height") || !style.hasSize) e.height = args.height;
   // The flags' values checked before --set's, so that an error names what
@@ -143,6 +193,7 @@ int runRender(RenderArgs args) {
   args.width = style.eibpr.width;
   args.height = style.eibpr.height;
   checkAovExtension(aov, args.output);
+  if (args.eibpr.transparentBackground && aov == Aov::Color) checkAlphaOutput(args.output);
   checkImageOutputPath(args.output);  // before any work: a bad -o fails at once
   const auto t0 = app::Clock::now();
   PointCloud cloud = loadFromArgs(args.input);
@@ -166,23 +217,27 @@ int runRender(RenderArgs args) {
     settings.height = args.height;
     settings.pointSizePixels = args.pointSize;
     settings.color = args.eibpr.color;
+    settings.background = args.eibpr.background;
+    settings.transparentBackground = args.eibpr.transparentBackground;
     image = renderer.renderPoints(camera, settings);
   } else {
     const bool painterly = args.effect == "painterly";
-    const auto renderFrame = [&] {
-      return painterly ? renderer.renderPainterly(camera, args.eibpr, style.painterly)
-                       : renderer.render(camera, args.eibpr);
-    };
+    const std::vector<Aov> aovs = aov == Aov::Color ? std::vector<Aov>{} : std::vector<Aov>{aov};
     Frame frame;
     {
       const StepProgress step(
           painterly ? "first frame (shaders, anchor frames)" : "first frame (shaders)", false);
-      frame = renderFrame();
+      frame = drawFrame(renderer, camera, args, style, aovs);
     }
-    image = aov == Aov::Color ? frame.color : encodeAov(aov, renderer.readAov(aov));
-    if (args.stats) {
+    image = aov == Aov::Color ? frame.color : encodeAov(aov, frame.aovs.front().second);
+    if (args.stats && frame.stats.tiles > 1) {
+      // Tiled: no second frame (at print sizes it costs as much again);
+      // these figures include the shaders' compilation.
+      printStats(frame.stats);
+    } else if (args.stats) {
       args.eibpr.profile = true;
-      printStats(renderFrame().stats);  // a second, warm frame: shaders compiled, buffers sized
+      // A second, warm frame: shaders compiled, buffers sized.
+      printStats(drawFrame(renderer, camera, args, style, {}).stats);
     }
   }
   writeImage(args.output, image);

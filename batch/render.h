@@ -4,6 +4,7 @@
 // resolve to.
 
 #include <pbpr/eibpr.h>
+#include <pbpr/renderer.h>
 #include <pbpr/style.h>
 
 #include <CLI/CLI.hpp>
@@ -41,6 +42,8 @@ struct RenderArgs {
   std::string colorValues = "0,0";
   std::string elevationAxis = "z";
   std::string strokes = "anchored";  ///< --strokes: painterly.placement
+  std::string background;            ///< --background R,G,B or transparent
+  int tileSize = 0;                  ///< --tile-size: 0, tiles only beyond the GL limits
   bool stats = false;
 };
 
@@ -50,5 +53,19 @@ Style resolveStyle(const RenderArgs& args);
 
 /// Runs `render`; returns the exit code (usage and runtime errors throw).
 int runRender(RenderArgs args);
+
+/// A frame as render and turntable draw it (`args` resolved: its eibpr is
+/// the style's): in one piece, or in tiles when --tile-size asks or the
+/// image is beyond the context's render targets; the colour in
+/// Frame::color, the AOVs asked for in Frame::aovs, in their order.
+Frame drawFrame(Renderer& renderer, const Camera& camera, const RenderArgs& args,
+                const Style& style, const std::vector<Aov>& aovs);
+
+/// --background transparent writes alpha, which only some formats hold:
+/// a usage error for any other output (JPEG, BMP, ...), naming it.
+void checkAlphaOutput(const std::string& path);
+
+/// The --background option's validator: R,G,B in [0, 1] or transparent.
+CLI::Validator backgroundValidator();
 
 }  // namespace pbpr::cli

@@ -222,6 +222,11 @@ Plan planRun(RenderArgs& args, const TurntableArgs& t) {
                                      : parseFrameRange(t.framesRange, t.frames);
   plan.style = resolveStyle(args);
   args.eibpr = plan.style.eibpr;
+  if (args.eibpr.transparentBackground && !t.video.empty()) {
+    throw UsageError(t.video +
+                     ": a video holds no alpha, and --background transparent draws "
+                     "none: drop --video (the frames are RGBA PNG), or give --background a colour");
+  }
   plan.width = plan.style.eibpr.width;
   plan.height = plan.style.eibpr.height;
   for (int f = plan.range.first; f < plan.range.second; ++f) {
@@ -390,12 +395,10 @@ int runTurntable(RenderArgs args, const TurntableArgs& t) {
       const auto f0 = app::Clock::now();
       const Camera camera = app::turntableCamera(renderer.framingSphere(), aspect, plan.orbit,
                                                  app::turntableAngle(f, t.frames));
-      const Frame frame = args.effect == "painterly"
-                              ? renderer.renderPainterly(camera, args.eibpr, plan.style.painterly)
-                              : renderer.render(camera, args.eibpr);
+      const Frame frame = drawFrame(renderer, camera, args, plan.style, plan.aovs);
       writeImage(colorPath(dir, f).string(), frame.color);  // a temporary file, renamed into place
-      for (Aov aov : plan.aovs)
-        writeImage(aovPath(dir, aov, f).string(), encodeAov(aov, renderer.readAov(aov)));
+      for (const auto& [aov, image] : frame.aovs)
+        writeImage(aovPath(dir, aov, f).string(), encodeAov(aov, image));
       manifest["frame_ms"][std::to_string(f)] = app::msSince(f0);
       ++rendered;
     }

@@ -64,12 +64,30 @@ std::string textHash(const std::string& text) {
 
 // Thumbnails of `frames` (image files) in a grid, `columns` wide, each
 // `thumbWidth` pixels wide.
+namespace {
+// A frame as BGR8: one with alpha (--background transparent) over the
+// sheet's white.
+cv::Mat sheetFrame(const std::string& path) {
+  const cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (img.empty() || img.type() != CV_8UC4) return cv::imread(path, cv::IMREAD_COLOR);
+  cv::Mat colour, alpha;
+  cv::cvtColor(img, colour, cv::COLOR_BGRA2BGR);
+  colour.convertTo(colour, CV_32FC3);
+  cv::extractChannel(img, alpha, 3);
+  alpha.convertTo(alpha, CV_32F, 1.0 / 255.0);
+  cv::cvtColor(alpha, alpha, cv::COLOR_GRAY2BGR);
+  cv::Mat out = colour.mul(alpha) + (cv::Scalar::all(1.0) - alpha) * 255.0;
+  out.convertTo(out, CV_8UC3);
+  return out;
+}
+}  // namespace
+
 cv::Mat contactSheet(const std::vector<std::string>& frames, int columns, int thumbWidth) {
   if (frames.empty()) throw Error("contact sheet: no frames");
   std::vector<cv::Mat> thumbs;
   int thumbHeight = 0;
   for (const std::string& f : frames) {
-    const cv::Mat img = cv::imread(f, cv::IMREAD_COLOR);
+    const cv::Mat img = sheetFrame(f);
     if (img.empty()) throw Error(f + ": cannot read this frame for the contact sheet");
     cv::Mat t;
     const int h = std::max(1, img.rows * thumbWidth / std::max(img.cols, 1));

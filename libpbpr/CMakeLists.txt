@@ -64,6 +64,7 @@ add_library(pbpr SHARED
   src/framing.cpp
   src/point_cloud.cpp
   src/renderer.cpp
+  src/tiled_render.cpp
   src/prepared_cloud.cpp
   src/attribute_colors.cpp
   src/context/context.cpp
@@ -87,6 +88,7 @@ add_library(pbpr SHARED
   src/passes/reference_mesh_pass.cpp
   src/passes/downsample_pass.cpp
   src/passes/frame_targets.cpp
+  src/passes/frame_window.cpp
   src/eibpr_settings.cpp
   src/aov.cpp
   src/settings_names.cpp
@@ -117,6 +119,7 @@ add_library(pbpr SHARED
   src/io/fast_las.cpp
   src/io/ptx_reader.cpp
   src/io/denoise_options.cpp
+  src/image/alpha.cpp
   src/image/image_io.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/generated/assets_embedded.cpp"

@@ -156,6 +156,6 @@ add_test(NAME no_direct_gl_calls
 add_test(NAME gl_calls_in_gl_layer
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gl_calls_in_gl_layer.cmake)
 
-pbpr_test(pbpr_scale_tests GL SOURCES test_scale.cpp test_frame_graph.cpp)
+pbpr_test(pbpr_scale_tests GL SOURCES test_scale.cpp test_frame_graph.cpp test_tiles.cpp)
 add_test(NAME scale COMMAND pbpr_scale_tests)
 set_tests_properties(scale PROPERTIES LABELS gl TIMEOUT 600)

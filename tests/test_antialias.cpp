@@ -176,11 +176,13 @@ TEST_F(Antialias, TheBufferAndItsRatioAreTheSameAtAnySsaa) {
   }
 }
 
-TEST_F(Antialias, SizesBeyondTheRenderTargetsAreUsageErrorsNamingThem) {
+TEST_F(Antialias, TilesBeyondTheRenderTargetsAreUsageErrorsNamingThem) {
+  // An image beyond the render targets is drawn in tiles (test_tiles.cpp);
+  // tiles asked for beyond them are a usage error before any drawing.
   EibprSettings e = flatBlack(4);
   e.width = e.height = 16384;  // valid alone, 65536 x 65536 supersampled
   try {
-    renderer->render(camera, e);
+    renderer->renderTiled(camera, e, nullptr, TileOptions{16384, {}});
     FAIL() << "no UsageError";
   } catch (const UsageError& error) {
     const std::string m = error.what();

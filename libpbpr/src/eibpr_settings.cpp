@@ -12,9 +12,9 @@ namespace pbpr {
 
 void EibprSettings::validate() const {
   auto finite = [](float v) { return std::isfinite(v); };
-  if (width < 1 || height < 1 || width > 16384 || height > 16384) {
+  if (width < 1 || height < 1 || width > kMaxImageSize || height > kMaxImageSize) {
     throw UsageError("image size " + std::to_string(width) + " x " + std::to_string(height) +
-                     " is outside 1 .. 16384");
+                     " is outside 1 .. " + std::to_string(kMaxImageSize));
   }
   if (!finite(bufferRatio) || bufferRatio > 1024.0f) {
     throw UsageError("buffer ratio s must be at most 1024 (<= 0: automatic), got " +
@@ -32,7 +32,8 @@ void EibprSettings::validate() const {
     throw UsageError("the PCA neighbourhood k must be 0 (adaptive), 1, 3, 5 or 7, got " +
                      std::to_string(neighbourhood));
   }
-  if (!finite(neighbourhoodPoints) || neighbourhoodPoints < 3.0f || neighbourhoodPoints > 10000.0f) {
+  if (!finite(neighbourhoodPoints) || neighbourhoodPoints < 3.0f ||
+      neighbourhoodPoints > 10000.0f) {
     throw UsageError("the adaptive neighbourhood's points must be in [3, 10000], got " +
                      std::to_string(neighbourhoodPoints));
   }
@@ -41,8 +42,9 @@ void EibprSettings::validate() const {
                      std::to_string(lodPointsPerPixel));
   }
   if (pointBudget < -1) {
-    throw UsageError("the point budget must be -1 (automatic), 0 (no limit) or a point count, got " +
-                     std::to_string(pointBudget));
+    throw UsageError(
+        "the point budget must be -1 (automatic), 0 (no limit) or a point count, got " +
+        std::to_string(pointBudget));
   }
   if (!finite(edgeTau) || edgeTau < 0.0f || edgeTau > 1.0f)
     throw UsageError("edge tau must be in [0, 1]");

@@ -13,89 +13,18 @@
 #include <optional>
 #include <string>
 
-#include "attribute_colors.h"
 #include "gl/check.h"
 #include "gl/state.h"
 #include "image/srgb.h"
-#include "lod/point_lod.h"
-#include "painterly/anchors.h"
-#include "painterly/strokes.h"
-#include "passes/cluster_buffer.h"
 #include "passes/frame_graph.h"
-#include "passes/frame_targets.h"
-#include "passes/gpu_point_cloud.h"
 #include "passes/pass_one_params.h"
-#include "passes/point_accumulation.h"
-#include "passes/point_preview_pass.h"
 #include "passes/profiler.h"
-#include "passes/reference_mesh_pass.h"
-#include "passes/surface_passes.h"
 #include "prepared_cloud.h"
+#include "renderer_impl.h"
 
 namespace pbpr {
 
 using Clock = PassProfiler::Clock;
-
-// ---- the renderer's state ----------------------------------------------------
-
-struct Renderer::Impl {
-  explicit Impl(Context& c) : context(c), info(c.info()), targets(gl::queryTargetLimits()) {}
-  Context& context;
-  GlInfo info;
-
-  // The cloud, reordered by the LOD build, and what was measured of it.
-  PointCloud host;
-  PointLod lod;
-  StrokeAnchors anchors;
-  std::optional<GpuPointCloud> cloud;
-  Bounds bounds;
-  BoundingSphere sphere{glm::vec3(0.0f), 1.0f};  // for an empty renderer: the unit sphere
-  BoundingSphere framing{glm::vec3(0.0f), 1.0f};  // the dense part's (framing.h)
-  double samplingInterval = 0.0;
-  glm::dvec3 origin{0.0};
-  ShownAttributes attributes;  // colour by attribute, the file's normals (attribute_colors.h)
-
-  // The passes, made on first use.
-  std::unique_ptr<PointPreviewPass> preview;
-  std::unique_ptr<RasterPointAccumulation> rasterPoints;
-  std::unique_ptr<ComputePointAccumulation> computePoints;
-  std::unique_ptr<PcaResolvePass> resolve;
-  std::unique_ptr<TopologyPass> topology;
-  std::unique_ptr<SurfacePass> surface;
-  std::unique_ptr<ReferenceMeshPass> referenceMesh;
-  std::unique_ptr<StrokePass> strokes;
-
-  // The targets, made for the size asked: the buffer, the screen and the
-  // canvas at ssaa x the output size and their reductions (frame_targets.h),
-  // the points preview's.
-  std::unique_ptr<ClusterBuffer> buffer;
-  FrameTargets targets;
-  gl::Framebuffer previewTarget{gl::NoCreate};
-
-  template <typename T>
-  static T& made(std::unique_ptr<T>& pass) {
-    if (!pass) pass = std::make_unique<T>();
-    return *pass;
-  }
-  ClusterBuffer& bufferOf(int w, int h) {
-    if (!buffer || buffer->width != w || buffer->height != h)
-      buffer = std::make_unique<ClusterBuffer>(w, h);
-    return *buffer;
-  }
-  /// The compute path when asked and offered (Auto: when offered).
-  PointAccumulation& accumulation(PointPath path, FrameStats& stats);
-  /// The camera in the cloud's local frame, its clip planes set.
-  Camera local(const Camera& camera) const {
-    return camera.relativeTo(origin).withClipPlanesFor(sphere.centre, sphere.radius);
-  }
-  Frame frame(const Camera& camera, const EibprSettings& settings,
-              const PainterlySettings* painterly);
-  /// Throws when points in view reached no buffer pixel.
-  void guardAgainstBlank(const PointAccumulation& points, const PointSelection& selection,
-                         const glm::mat4& viewProjection, PointPath path) const;
-  cv::Mat readAov(Aov aov) const;
-  std::size_t gpuBytes() const;
-};
 
 PointAccumulation& Renderer::Impl::accumulation(PointPath path, FrameStats& stats) {
   if (path == PointPath::Compute && !info.hasCompute) {
@@ -112,11 +41,15 @@ PointAccumulation& Renderer::Impl::accumulation(PointPath path, FrameStats& stat
 // ---- the frame ---------------------------------------------------------------
 
 Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& settings,
-                            const PainterlySettings* painterly) {
+                            const PainterlySettings* painterly, const FrameWindow* window) {
   settings.validate();
   cameraIn.validate();
   if (painterly) painterly->validate();
+  const int maxSide = maxUntiledSize(settings.ssaa);
+  if (!window && (settings.width > maxSide || settings.height > maxSide))
+    return tiledFrame(cameraIn, settings, painterly, TileOptions{});
   context.makeCurrent();
+  lastFrameTiled = false;
   const auto start = Clock::now();
   Frame frame;
   FrameStats& stats = frame.stats;
@@ -124,7 +57,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   const Camera camera = local(cameraIn);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
   const glm::mat4 view = camera.view();
-  const glm::mat4 projection = camera.projection(aspect);
+  const glm::mat4 projection = camera.projection(aspect);  // the whole image's
 
   // What the frame is drawn with: s, the buffer, the LOD's selection, gamma.
   // Planned at the output size, whatever the supersampling: s and the
@@ -148,11 +81,28 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   const bool supersampled = ssaa > 1;
   stats.ssaa = ssaa;
 
+  // The part of the image this frame draws (tiled_render.cpp): its screen,
+  // and its buffer in whole pixels of the image's, a margin wider.
+  const glm::ivec2 whole(settings.width, settings.height);
+  const FrameWindow win = window ? *window : FrameWindow{whole, glm::ivec2(0), whole};
+  const glm::ivec2 frameBuffer(params.bufferWidth, params.bufferHeight);
+  const BufferWindow bw =
+      win.whole() ? BufferWindow{glm::ivec2(0), frameBuffer} : bufferWindow(win, frameBuffer);
+  const glm::dvec2 toImage = 1.0 / glm::dvec2(whole), toBuffer = 1.0 / glm::dvec2(frameBuffer);
+  const glm::mat4 screenProjection =
+      windowProjection(projection, glm::dvec2(win.screenOrigin) * toImage,
+                       glm::dvec2(win.screenOrigin + win.screenSize) * toImage);
+  const glm::mat4 bufferProjection = windowProjection(projection, glm::dvec2(bw.origin) * toBuffer,
+                                                      glm::dvec2(bw.origin + bw.size) * toBuffer);
+  EibprSettings screenSettings = settings;
+  screenSettings.width = win.screenSize.x;
+  screenSettings.height = win.screenSize.y;
+
   if (!cloud) cloud.emplace(PointCloud{});
   attributes.show(settings, host, *cloud, anchors);
   const GpuPointCloud& points = *cloud;
-  ClusterBuffer& buf = bufferOf(params.bufferWidth, params.bufferHeight);
-  ScreenTargets& scr = targets.screenFor(settings);
+  ClusterBuffer& buf = bufferOf(bw.size.x, bw.size.y);
+  ScreenTargets& scr = targets.screenFor(screenSettings);
   PointAccumulation& accumulate = accumulation(settings.pointPath, stats);
   PcaResolvePass& resolvePass = made(resolve);
   TopologyPass& topologyPass = made(topology);
@@ -160,7 +110,8 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
 
   AccumulationParams ap;
   ap.view = view;
-  ap.projection = projection;
+  ap.projection = bufferProjection;
+  ap.frameBufferSize = frameBuffer;
   ap.gamma = gamma;
   // Colours given sRGB-encoded enter shading and blending in linear light.
   const glm::vec3 material = srgbToLinear(settings.materialColor);
@@ -169,7 +120,8 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   const PointInput pointInput{points, selection, ap};
 
   ResolveParams rp;
-  rp.projection = projection;
+  rp.projection = bufferProjection;
+  rp.frameBufferSize = frameBuffer;
   rp.gamma = gamma;
   rp.neighbourhood = settings.neighbourhood;
   rp.neighbourhoodPoints = settings.neighbourhoodPoints;
@@ -179,14 +131,16 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
 
   SurfaceParams sp;
   sp.view = view;
-  sp.projection = projection;
+  sp.projection = screenProjection;
+  sp.bufferProjection = bufferProjection;
   sp.gamma = gamma;
   sp.splatScale = settings.splatScale;
   // The splats baseline draws every point: their own spacing.
   sp.pointRadius = static_cast<float>(settings.splatScale * samplingInterval);
-  sp.fallbackDepth = std::max(glm::length(glm::vec3(camera.eye) - sphere.centre), camera.nearPlane * 2.0f);
+  sp.fallbackDepth =
+      std::max(glm::length(glm::vec3(camera.eye) - sphere.centre), camera.nearPlane * 2.0f);
   sp.pixelScale = static_cast<float>(ssaa);
-  sp.background = srgbToLinear(settings.background);
+  sp.background = clearColorOf(settings);
   sp.materialColor = material;
   sp.lighting =
       glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
@@ -235,7 +189,11 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
     StrokePass& strokePass = made(strokes);
     gl::Framebuffer& canvasTarget = targets.canvas();
     sf.view = view;
-    sf.projection = projection;
+    sf.projection = screenProjection;
+    sf.bufferProjection = bufferProjection;
+    sf.bufferOrigin = bw.origin;
+    sf.frameBufferSize = frameBuffer;
+    sf.transparent = settings.transparentBackground;
     sf.gamma = gamma;
     sf.bufferRatio = params.ratio;
     sf.samplingInterval = samplingInterval;
@@ -267,8 +225,13 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
     // their blur), and it reads the AOVs readAov gives, so the painting's
     // post looks the same at any ssaa. Scaling its radii by ssaa and
     // reducing afterwards would cost ssaa^2 more and change the grain.
+    // A tile leaves it to its tiled frame, which posts the stitched image.
     graph.add("post", {canvasShown, shown}, {R::Image}, [&] {
       const cv::Mat image = targets.readPainted();
+      if (window) {
+        frame.color = image;
+        return;
+      }
       const bool needsAovs = painterly->post.edgeDarkening;
       const cv::Mat depth = needsAovs ? readAov(Aov::Depth) : cv::Mat();
       const cv::Mat normal = needsAovs ? readAov(Aov::Normal) : cv::Mat();
@@ -283,7 +246,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   gl::apply(gl::PipelineState{});
   stats.pointDraws += accumulate.pointDraws();
   stats.pointSubmissions = accumulate.submissions();
-  guardAgainstBlank(accumulate, selection, projection * view, stats.pointPath);
+  guardAgainstBlank(accumulate, selection, bufferProjection * view, stats.pointPath);
   stats.gpuBytes = gpuBytes();
   stats.totalMs = msBetween(start, Clock::now());
   return frame;
@@ -439,7 +402,7 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   SurfaceParams params;
   params.view = camera.view();
   params.projection = camera.projection(aspect);
-  params.background = srgbToLinear(settings.background);
+  params.background = clearColorOf(settings);
   params.materialColor = srgbToLinear(settings.materialColor);
   params.lighting =
       glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
@@ -454,6 +417,10 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
 }
 
 cv::Mat Renderer::readAov(Aov aov) const {
+  if (impl_->lastFrameTiled)
+    throw Error(
+        "readAov: the last frame was drawn in tiles (larger than the context's render "
+        "targets): ask renderTiled for its AOVs (TileOptions::aovs)");
   return impl_->readAov(aov);
 }
 
@@ -471,14 +438,24 @@ cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& set
   settings.validate();
   cameraIn.validate();
   Impl& s = *impl_;
+  const int maxSide = s.maxUntiledSize(1);
+  if (settings.width > maxSide || settings.height > maxSide) {
+    throw UsageError("the points preview draws in one piece, at most " + std::to_string(maxSide) +
+                     " pixels a side here (the context's render targets), not " +
+                     std::to_string(settings.width) + " x " + std::to_string(settings.height) +
+                     ": use --effect normal or painterly, which draw larger images in tiles");
+  }
   s.context.makeCurrent();
+  s.lastFrameTiled = false;
   gl::Framebuffer& target = sizedTarget(s.previewTarget, settings.width, settings.height, true);
   const Camera camera = s.local(cameraIn);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
 
   if (s.cloud) s.attributes.showColors(settings.color, s.host, *s.cloud, s.anchors);
   target.bind();
-  gl::clearColor(0, glm::vec4(settings.background, 1.0f));
+  // Straight colour as drawn: the points are opaque and not blended.
+  gl::clearColor(
+      0, settings.transparentBackground ? glm::vec4(0.0f) : glm::vec4(settings.background, 1.0f));
   gl::clearDepth();
   if (s.cloud && s.cloud->count() > 0) {
     PointPreviewParams params;
@@ -490,6 +467,7 @@ cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& set
     params.depthRange = {std::max(dist - s.sphere.radius, 0.0f), dist + s.sphere.radius};
     Impl::made(s.preview).execute(*s.cloud, params);
   }
+  if (settings.transparentBackground) return target.readColor8(0);
   cv::Mat bgr;
   cv::cvtColor(target.readColor8(0), bgr, cv::COLOR_BGRA2BGR);
   return bgr;

@@ -68,7 +68,7 @@ struct EibprSettings {
   /// points (at most 7 x 7; docs/eibpr.md).
   int neighbourhood = 0;
   float neighbourhoodPoints = 40.0f;  ///< the adaptive neighbourhood's points per fit
-  float edgeTau = 0.3f;   ///< |n.v| below this is an "edge": splats there
+  float edgeTau = 0.3f;               ///< |n.v| below this is an "edge": splats there
   float splatScale =
       1.25f;  ///< splat radius in buffer-pixel footprints (x 0.75: through the corners at 1)
   NormalMode normals = NormalMode::Pca;
@@ -86,6 +86,12 @@ struct EibprSettings {
   /// Colours are sRGB-encoded, as the points' RGB8 are; shading and blending
   /// decode them and work in linear light, and images come out sRGB.
   glm::vec3 background{1.0f, 1.0f, 1.0f};
+  /// A transparent background: alpha 0 where neither the surface nor a
+  /// stroke is drawn, the strokes' own alpha at their edges; images come
+  /// out BGRA (Frame::color CV_8UC4, straight alpha, as PNG stores it)
+  /// and `background` (and the painting's canvas colour) are not drawn
+  /// (docs/eibpr.md, "Transparent backgrounds").
+  bool transparentBackground = false;
   glm::vec3 materialColor{0.80f, 0.62f, 0.42f};  ///< when the points are not coloured
   /// What colours the points (rgb, intensity, elevation, classification,
   /// scan, normal, material; auto by default), with the scalar ones' map
@@ -131,12 +137,18 @@ struct FrameStats {
   int pointSubmissions = 0;       ///< dispatches or draws of the point passes
   float samplingInterval = 0.0f;  ///< the spacing gamma and s refer to (of the selected points)
   std::size_t gpuBytes = 0;       ///< GPU memory the renderer holds (points, buffers, targets)
-  int ssaa = 1;  ///< the supersampling it was drawn with (bufferRatio is in output pixels)
+  int ssaa = 1;        ///< the supersampling it was drawn with (bufferRatio is in output pixels)
+  int tiles = 1;       ///< tiles it was drawn in (Renderer::renderTiled)
+  int tileSize = 0;    ///< their side in output pixels, margin excluded (0: one piece)
+  int tileMargin = 0;  ///< the margin each tile was drawn with, output pixels
 };
 
 /// One frame's outputs, all width x height, top row first.
 struct Frame {
-  cv::Mat color;  ///< CV_8UC3 (BGR)
+  cv::Mat color;  ///< CV_8UC3 (BGR); CV_8UC4 (BGRA, straight alpha) with a transparent background
+  /// Renderer::renderTiled's stitched AOVs (TileOptions::aovs), raw as
+  /// Renderer::readAov gives them.
+  std::vector<std::pair<Aov, cv::Mat>> aovs;
   FrameStats stats;
 };
 

@@ -10,6 +10,7 @@
 #include <pbpr/point_cloud.h>
 #include <pbpr/style.h>
 
+#include <cstddef>
 #include <glm/glm.hpp>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -22,6 +23,7 @@ struct PointsSettings {
   int height = 512;
   float pointSizePixels = 5.0f;
   glm::vec3 background{1.0f, 1.0f, 1.0f};        ///< RGB in [0, 1] as the image gets it (sRGB)
+  bool transparentBackground = false;            ///< alpha 0 around the points; BGRA (CV_8UC4) out
   glm::vec3 materialColor{0.80f, 0.62f, 0.42f};  ///< when the points are not coloured
   /// As EibprSettings::color; Normal draws the material colour here (the
   /// preview fits no normals).
@@ -32,7 +34,23 @@ struct PointsSettings {
   void validate() const;
 };
 
-inline constexpr int kMaxImageSize = 16384;
+/// The largest width or height of an image: beyond the context's render
+/// targets (often 16384) frames are drawn in tiles (Renderer::renderTiled);
+/// a size whose image would not fit in memory is refused when rendered.
+inline constexpr int kMaxImageSize = 65536;
+
+/// How Renderer::renderTiled cuts an image.
+struct TileOptions {
+  /// Output pixels a side of a tile, its margin excluded; 0: as large as
+  /// the context's render targets and kTileTargetBytes allow.
+  int tileSize = 0;
+  /// AOVs stitched as well, into Frame::aovs (raw, as readAov gives them).
+  std::vector<Aov> aovs;
+};
+
+/// The GPU memory (host memory on a software rasterizer) the per-frame
+/// targets of one tile may take; an automatic tile is made smaller to fit.
+inline constexpr std::size_t kTileTargetBytes = std::size_t{1} << 30;
 
 /// A cloud made ready for a Renderer: its sampling interval measured and
 /// its level of detail built (the points binned into chunks and reordered).
@@ -88,7 +106,9 @@ class Renderer {
   Camera defaultCamera(float aspect) const;
 
   /// Draws the cloud as GL_POINTS, depth-tested, with a headlight-style
-  /// depth cue; returns BGR8 (CV_8UC3), top row first, settings.width x height.
+  /// depth cue; returns BGR8 (CV_8UC3; BGRA8 with a transparent
+  /// background), top row first, settings.width x height. In one piece:
+  /// throws UsageError beyond maxUntiledSize().
   cv::Mat renderPoints(const Camera& camera, const PointsSettings& settings);
 
   /// Pass one, E-IBPR: visibility, moments, PCA resolve, surface. Returns
@@ -105,6 +125,23 @@ class Renderer {
   /// The same two, with a style's settings (Style::eibpr, Style::painterly).
   Frame render(const Camera& camera, const Style& style);
   Frame renderPainterly(const Camera& camera, const Style& style);
+
+  /// render() (painterly null) or renderPainterly() in tiles, stitched: the
+  /// same image as in one piece, at sizes up to kMaxImageSize. One camera,
+  /// each tile an off-centre part of its frustum drawn with a margin as
+  /// wide as the largest stroke and the post's filters, then cropped; pass
+  /// one's s, buffer grid, point selection and strokes are the whole
+  /// image's (docs/eibpr.md, "Large images: tiles"). render() and
+  /// renderPainterly() call it themselves for images beyond
+  /// maxUntiledSize(); readAov() then throws: the AOVs of a tiled frame are
+  /// those TileOptions::aovs asks for, in Frame::aovs. Throws Error when
+  /// the image would not fit in memory.
+  Frame renderTiled(const Camera& camera, const EibprSettings& eibpr,
+                    const PainterlySettings* painterly, const TileOptions& tiles = {});
+  /// The largest width and height drawn in one piece at `ssaa` (the
+  /// context's GL_MAX_TEXTURE_SIZE, GL_MAX_RENDERBUFFER_SIZE and
+  /// GL_MAX_VIEWPORT_DIMS over ssaa).
+  int maxUntiledSize(int ssaa = 1) const;
 
   /// Draws a triangle mesh (world coordinates; e.g. loadMesh() of a
   /// reconstruction) with face normals into the same targets and with the

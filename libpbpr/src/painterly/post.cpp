@@ -23,7 +23,9 @@
 #include <string>
 #include <vector>
 
+#include "image/srgb.h"
 #include "painterly/noise.h"
+#include "painterly/post_steps.h"
 #include "random.h"
 
 namespace pbpr {
@@ -69,6 +71,7 @@ using detail::SplitMix64;
 /// 8-bit cvtColor round trip to HSV quantises the hue and shifts colours by a
 /// few levels, the float one costs about eight passes.
 void scaleSaturation(cv::Mat& bgr, float k) {
+  const int step = bgr.channels();  // BGR, or BGRA (straight alpha: the colour alone)
   // k (V - c) for every difference V - c, in 1/16 levels.
   std::array<int, 256> scaled{};
   for (int d = 0; d < 256; ++d)
@@ -76,7 +79,7 @@ void scaleSaturation(cv::Mat& bgr, float k) {
   cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
-      for (int x = 0; x < bgr.cols; ++x, p += 3) {
+      for (int x = 0; x < bgr.cols; ++x, p += step) {
         const int hi = std::max({p[0], p[1], p[2]});
         const int lo = std::min({p[0], p[1], p[2]});
         if (16 * hi >= scaled[static_cast<std::size_t>(hi - lo)]) {
@@ -95,13 +98,19 @@ void scaleSaturation(cv::Mat& bgr, float k) {
   });
 }
 
-/// `levels` evenly spaced values per channel, 0 and 255 included.
+/// `levels` evenly spaced values per colour channel, 0 and 255 included
+/// (a BGRA image's alpha kept).
 void quantize(cv::Mat& bgr, int levels) {
   cv::Mat lut(1, 256, CV_8U);
   const double steps = levels - 1;
   for (int i = 0; i < 256; ++i) {
     lut.at<std::uint8_t>(i) =
         cv::saturate_cast<std::uint8_t>(std::round(std::round(i * steps / 255.0) * 255.0 / steps));
+  }
+  if (bgr.channels() == 4) {
+    cv::Mat identity(1, 256, CV_8U);
+    for (int i = 0; i < 256; ++i) identity.at<std::uint8_t>(i) = static_cast<std::uint8_t>(i);
+    cv::merge(std::vector<cv::Mat>{lut, lut, lut, identity}, lut);
   }
   cv::LUT(bgr, lut, bgr);
 }
@@ -324,6 +333,53 @@ cv::Mat cachedGrain(cv::Size size, std::uint32_t seed, float scale) {
   return e.grain;
 }
 
+/// applyGains on straight-alpha BGRA, composited as the opaque image is:
+/// over any background B the result looks like the opaque post of the
+/// image over B. Edge darkening is a gain g on the composite, which in
+/// linear light is about G = decode(g) times it, so G C + G (1 - a) B:
+/// premultiplied colour G C and alpha 1 - G (1 - a); the darkening outside
+/// a silhouette (a = 0) becomes black at alpha 1 - G. The grain is the
+/// canvas's texture: a transparent image has no canvas, so it grains the
+/// paint alone (its alpha kept). Opaque pixels get exactly the opaque gains.
+void applyGainsWithAlpha(cv::Mat& bgra, const cv::Mat& edges, float edgeScale, const cv::Mat& grain,
+                         float grainStrength) {
+  std::array<float, 256> decoded{}, edgeLinear{};
+  for (int i = 0; i < 256; ++i) {
+    decoded[static_cast<std::size_t>(i)] = srgbToLinear(static_cast<float>(i) / 255.0f);
+    edgeLinear[static_cast<std::size_t>(i)] =
+        srgbToLinear(std::max(1.0f - edgeScale * static_cast<float>(i), 0.0f));
+  }
+  cv::parallel_for_(cv::Range(0, bgra.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      std::uint8_t* p = bgra.ptr<std::uint8_t>(y);
+      const std::uint8_t* e = edges.empty() ? nullptr : edges.ptr<std::uint8_t>(y);
+      const float* g = grain.empty() ? nullptr : grain.ptr<float>(y);
+      for (int x = 0; x < bgra.cols; ++x, p += 4) {
+        const float edgeGain = e ? 1.0f - edgeScale * static_cast<float>(e[x]) : 1.0f;
+        const float gain = edgeGain * (g ? 1.0f + grainStrength * g[x] : 1.0f);
+        if (p[3] == 255) {
+          for (int c = 0; c < 3; ++c) p[c] = cv::saturate_cast<std::uint8_t>(p[c] * gain);
+          continue;
+        }
+        const float a = static_cast<float>(p[3]) / 255.0f;
+        const float linearGain = e ? edgeLinear[e[x]] : 1.0f;
+        const float alpha = 1.0f - linearGain * (1.0f - a);
+        if (alpha * 255.0f < 0.5f) {
+          p[0] = p[1] = p[2] = p[3] = 0;
+          continue;
+        }
+        // Straight colour: the premultiplied a x gained colour over the new alpha.
+        for (int c = 0; c < 3; ++c) {
+          const std::uint8_t gained = cv::saturate_cast<std::uint8_t>(p[c] * gain);
+          const float straight = std::min(decoded[gained] * a / alpha, 1.0f);
+          p[c] = static_cast<std::uint8_t>(std::lround(linearToSrgb(straight) * 255.0f));
+        }
+        p[3] = static_cast<std::uint8_t>(std::lround(alpha * 255.0f));
+      }
+    }
+  });
+}
+
 /// The multiplicative steps in one pass: colour x (1 - edgeStrength x edge)
 /// x (1 + grainStrength x grain), rounded and clamped; either map may be
 /// empty. OpenCV would need the gain as a three-channel float image first
@@ -331,6 +387,10 @@ cv::Mat cachedGrain(cv::Size size, std::uint32_t seed, float scale) {
 void applyGains(cv::Mat& bgr, const cv::Mat& edges, float edgeStrength, const cv::Mat& grain,
                 float grainStrength) {
   const float edgeScale = edgeStrength / 255.0f;
+  if (bgr.channels() == 4) {
+    applyGainsWithAlpha(bgr, edges, edgeScale, grain, grainStrength);
+    return;
+  }
   cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
@@ -346,13 +406,13 @@ void applyGains(cv::Mat& bgr, const cv::Mat& edges, float edgeStrength, const cv
   });
 }
 
-void checkAov(const cv::Mat& aov, const cv::Mat& color, int channels, const char* what) {
+void checkAov(const cv::Mat& aov, cv::Size color, int channels, const char* what) {
   if (aov.empty()) return;
-  if (aov.size() != color.size()) {
+  if (aov.size() != color) {
     throw UsageError(std::string("postProcess: the ") + what + " image is " +
                      std::to_string(aov.cols) + " x " + std::to_string(aov.rows) +
-                     ", the colour image " + std::to_string(color.cols) + " x " +
-                     std::to_string(color.rows));
+                     ", the colour image " + std::to_string(color.width) + " x " +
+                     std::to_string(color.height));
   }
   if (aov.channels() != channels) {
     throw UsageError(std::string("postProcess: the ") + what + " image needs " +
@@ -363,11 +423,26 @@ void checkAov(const cv::Mat& aov, const cv::Mat& color, int channels, const char
 
 }  // namespace
 
-cv::Mat postProcess(const cv::Mat& color, const cv::Mat& depth, const cv::Mat& normal,
-                    const PostSettings& post, std::uint32_t seed) {
-  if (color.empty() || color.type() != CV_8UC3) {
-    throw UsageError("postProcess: the colour image must be a non-empty CV_8UC3 (BGR) image");
+cv::Mat postEdgeMask(const cv::Mat& depth, const cv::Mat& normal, const PostSettings& post,
+                     cv::Size size) {
+  const float edgeStrength = std::clamp(finiteOr(post.edgeStrength, 0.0f), 0.0f, 1.0f);
+  if (!post.edgeDarkening || !(edgeStrength > 0.0f) || (depth.empty() && normal.empty()))
+    return cv::Mat();
+  checkAov(depth, size, 1, "depth");
+  checkAov(normal, size, 3, "normal");
+  Workspace& ws = workspace();
+  edgeMask(depth, normal, ws);
+  return ws.edges;
+}
+
+cv::Mat postProcessWithEdges(const cv::Mat& color, const cv::Mat& edges, const PostSettings& post,
+                             std::uint32_t seed) {
+  if (color.empty() || (color.type() != CV_8UC3 && color.type() != CV_8UC4)) {
+    throw UsageError(
+        "postProcess: the colour image must be a non-empty CV_8UC3 (BGR) or CV_8UC4 (BGRA) image");
   }
+  if (!edges.empty() && (edges.size() != color.size() || edges.type() != CV_8UC1))
+    throw UsageError("postProcess: the edge mask must be CV_8UC1 of the colour image's size");
   cv::Mat out = color.clone();  // a new buffer even when every step is off
 
   const float saturation = std::clamp(finiteOr(post.saturation, 1.0f), 0.0f, 16.0f);
@@ -375,16 +450,7 @@ cv::Mat postProcess(const cv::Mat& color, const cv::Mat& depth, const cv::Mat& n
 
   if (post.quantizeLevels >= 2 && post.quantizeLevels < 256) quantize(out, post.quantizeLevels);
 
-  Workspace& ws = workspace();
-  cv::Mat edges;  // CV_8UC1: edge darkening, when on
   const float edgeStrength = std::clamp(finiteOr(post.edgeStrength, 0.0f), 0.0f, 1.0f);
-  if (post.edgeDarkening && edgeStrength > 0.0f && !(depth.empty() && normal.empty())) {
-    checkAov(depth, color, 1, "depth");
-    checkAov(normal, color, 3, "normal");
-    edgeMask(depth, normal, ws);
-    edges = ws.edges;
-  }
-
   cv::Mat grain;  // CV_32FC1: canvas grain, when on
   const float grainStrength = std::clamp(finiteOr(post.grainStrength, 0.0f), 0.0f, 1.0f);
   if (post.canvasGrain && grainStrength > 0.0f) {
@@ -394,8 +460,17 @@ cv::Mat postProcess(const cv::Mat& color, const cv::Mat& depth, const cv::Mat& n
 
   if (!edges.empty() || !grain.empty()) applyGains(out, edges, edgeStrength, grain, grainStrength);
   // Keep the scratch images for the next frame, unless they are big.
-  if (out.total() > kKeepWorkspacePixels) ws = Workspace{};
+  if (out.total() > kKeepWorkspacePixels) workspace() = Workspace{};
   return out;
+}
+
+cv::Mat postProcess(const cv::Mat& color, const cv::Mat& depth, const cv::Mat& normal,
+                    const PostSettings& post, std::uint32_t seed) {
+  if (color.empty() || (color.type() != CV_8UC3 && color.type() != CV_8UC4)) {
+    throw UsageError(
+        "postProcess: the colour image must be a non-empty CV_8UC3 (BGR) or CV_8UC4 (BGRA) image");
+  }
+  return postProcessWithEdges(color, postEdgeMask(depth, normal, post, color.size()), post, seed);
 }
 
 }  // namespace pbpr

@@ -145,7 +145,9 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
 
   // The canvas: its colour, or pass one's image underneath. Strokes blend
   // in linear light: the canvas is sRGB, written with sRGB writes on (the
-  // clear included, so the canvas colour is decoded first).
+  // clear included, so the canvas colour is decoded first). Transparent,
+  // it starts at 0: Blend::Over accumulates alpha (src + dst (1 - src)), so
+  // the canvas holds premultiplied colour and the strokes' coverage.
   gl::PipelineState paint;
   paint.depthWrite = false;
   paint.blend = gl::Blend::Over;
@@ -157,7 +159,8 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   } else {
     canvas.bind();
     gl::apply(paint);
-    gl::clearColor(0, glm::vec4(srgbToLinear(settings.canvas), 1.0f));
+    gl::clearColor(
+        0, frame.transparent ? glm::vec4(0.0f) : glm::vec4(srgbToLinear(settings.canvas), 1.0f));
   }
 
   const bool pixels = settings.placement == StrokePlacement::Pixels;
@@ -177,9 +180,14 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
     gl::bindTexture(static_cast<unsigned>(i), textures[i].texture);
     p.set(textures[i].name, i);
   }
+  const glm::ivec2 bufferSize(resolved.targets.width(), resolved.targets.height());
+  const glm::ivec2 frameBuffer = frame.frameBufferSize.x > 0 ? frame.frameBufferSize : bufferSize;
   p.set("uView", frame.view);
   p.set("uProjection", frame.projection);
-  p.set("uBufferSize", glm::ivec2(resolved.targets.width(), resolved.targets.height()));
+  p.set("uBufferProjection", frame.bufferProjection);
+  p.set("uBufferSize", bufferSize);
+  p.set("uBufferOrigin", frame.bufferOrigin);
+  p.set("uFrameBufferSize", frameBuffer);
   p.set("uScreenSize", glm::vec2(width, height));
   const float tolerance = settings.depthTolerance * frame.gamma;
   p.set("uDepthTolerance", tolerance);
@@ -245,8 +253,8 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
     if (!pixels) p.set("uSpacing", spacingPx * pixelPerDepth * frame.referenceDepth);
     if (pixels) {
       const int step = std::max(1, static_cast<int>(std::lround(spacingPx / frame.bufferRatio)));
-      const int cols = (resolved.targets.width() + step - 1) / step;
-      const int rows = (resolved.targets.height() + step - 1) / step;
+      const int cols = (frameBuffer.x + step - 1) / step;  // the whole image's grid
+      const int rows = (frameBuffer.y + step - 1) / step;
       p.set("uGridStep", step);
       gl::bind(empty_);
       gl::bindElementBuffer(

@@ -25,7 +25,12 @@ std::uint32_t strokeHash(std::uint32_t id, std::uint32_t seed, std::uint32_t lay
 
 struct StrokeFrame {
   glm::mat4 view{1.0f};
-  glm::mat4 projection{1.0f};
+  glm::mat4 projection{1.0f};  ///< the screen's
+  /// The resolved buffer's, and where that buffer lies in the whole image's
+  /// (a tile's: tiled_render.cpp; else the screen's, at 0, the buffer's size).
+  glm::mat4 bufferProjection{1.0f};
+  glm::ivec2 bufferOrigin{0};
+  glm::ivec2 frameBufferSize{0};  ///< 0: the resolved buffer's own
   float gamma = 0.0f;
   float bufferRatio = 1.0f;  ///< s: screen pixels per buffer pixel
   double samplingInterval = 0.0;
@@ -40,6 +45,9 @@ struct StrokeFrame {
   glm::vec4 light{0.0f, 0.0f, 1.0f, 1.0f};
   glm::vec3 materialColor{0.8f};  ///< sRGB-encoded, as the settings give it (strokes.vert decodes)
   bool normalColor = false;  ///< anchored strokes coloured by their world normal (--color normal)
+  /// No canvas colour: the canvas starts transparent (0, 0, 0, 0) and holds
+  /// premultiplied colour, the strokes' coverage in alpha.
+  bool transparent = false;
 };
 
 /// Called before an anchored layer is drawn with the anchors it submits

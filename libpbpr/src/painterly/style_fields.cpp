@@ -249,9 +249,9 @@ const std::vector<Field>& fields() {
                               hasSize));
 
     add(makeField<Codec<glm::dvec3>>("camera.eye", Group::Camera, camera, cameraW, &Camera::eye,
-                                    hasCamera));
+                                     hasCamera));
     add(makeField<Codec<glm::dvec3>>("camera.target", Group::Camera, camera, cameraW,
-                                    &Camera::target, hasCamera));
+                                     &Camera::target, hasCamera));
     add(makeField<Codec<glm::vec3>>("camera.up", Group::Camera, camera, cameraW, &Camera::up,
                                     hasCamera));
     add(makeField<Codec<float>>("camera.fov_y_degrees", Group::Camera, camera, cameraW,
@@ -280,6 +280,7 @@ const std::vector<Field>& fields() {
     eib("lod_points_per_pixel", &E::lodPointsPerPixel, Codec<float>{});
     eib("point_budget", &E::pointBudget, Codec<std::int64_t>{});
     eib("background", &E::background, Codec<glm::vec3>{});
+    eib("transparent_background", &E::transparentBackground, Codec<bool>{});
     eib("material_color", &E::materialColor, Codec<glm::vec3>{});
     eib("ambient", &E::ambient, Codec<float>{});
     eib("diffuse", &E::diffuse, Codec<float>{});

@@ -20,15 +20,15 @@ ClusterBuffer::ClusterBuffer(int w, int h)
 ScreenTargets::ScreenTargets(int w, int h, bool withDepth)
     : surface(w, h, {GL_SRGB8_ALPHA8, GL_RGBA16F, GL_R32F, GL_RGBA16F, GL_R32F}, withDepth) {}
 
-void ScreenTargets::beginSurface(const glm::vec3& background) {
+void ScreenTargets::beginSurface(const glm::vec4& background) {
   surface.bind();
   gl::PipelineState state;
   state.depthTest = true;
   state.srgbWrites = true;  // the clear too: the background is linear
   gl::apply(state);
-  gl::clearColor(static_cast<int>(ScreenTarget::Color), glm::vec4(background, 1.0f));
-  for (ScreenTarget t : {ScreenTarget::Normal, ScreenTarget::Depth, ScreenTarget::E1,
-                         ScreenTarget::Count})
+  gl::clearColor(static_cast<int>(ScreenTarget::Color), background);
+  for (ScreenTarget t :
+       {ScreenTarget::Normal, ScreenTarget::Depth, ScreenTarget::E1, ScreenTarget::Count})
     gl::clearColor(static_cast<int>(t), glm::vec4(0.0f));
   gl::clearDepth();
 }

@@ -20,6 +20,14 @@
 #include "passes/resources.h"
 
 namespace pbpr {
+/// The coefficients of `projection` that eyeOnPixelRay (shaders/common.glsl)
+/// takes: P[0][0], P[1][1] and the off-centre terms P[2][0], P[2][1].
+inline glm::vec4 pixelRay(const glm::mat4& projection) {
+  return {projection[0][0], projection[1][1], projection[2][0], projection[2][1]};
+}
+}  // namespace pbpr
+
+namespace pbpr {
 
 struct NearestDepth {
   NearestDepth(int w, int h);
@@ -72,9 +80,9 @@ struct ClusterBuffer {
 struct ScreenTargets {
   ScreenTargets(int w, int h, bool withDepth = true);
   /// Binds the targets and clears them for a surface: colour to the
-  /// background (linear), the AOVs to 0, depth to far; depth test on, no
-  /// blending, sRGB writes on.
-  void beginSurface(const glm::vec3& background);
+  /// background (linear, premultiplied: alpha 0 for a transparent one),
+  /// the AOVs to 0, depth to far; depth test on, no blending, sRGB writes on.
+  void beginSurface(const glm::vec4& background);
   const gl::Texture2D& operator[](ScreenTarget t) const {
     return surface.color(static_cast<std::size_t>(t));
   }
@@ -86,7 +94,11 @@ struct ScreenTargets {
 /// What the point passes need about the frame.
 struct AccumulationParams {
   glm::mat4 view{1.0f};
-  glm::mat4 projection{1.0f};
+  glm::mat4 projection{1.0f};  ///< the buffer's (a tile's: its part of the whole frustum)
+  /// The whole image's buffer, pixels (a tile's buffer is part of it; the
+  /// compute path's fixed point is bounded by the whole frame's rays); 0:
+  /// the buffer's own size.
+  glm::vec2 frameBufferSize{0.0f};
   float gamma = 0.0f;
   glm::vec3 materialColor{0.8f};
   bool fileNormals = false;  ///< sum the cloud's own normals too (NormalMode::File)

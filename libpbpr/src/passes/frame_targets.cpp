@@ -6,6 +6,8 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "image/alpha.h"
+
 namespace pbpr {
 
 gl::Framebuffer& sizedTarget(gl::Framebuffer& fb, int width, int height, bool withDepth,
@@ -40,6 +42,7 @@ ScreenTargets& FrameTargets::screenFor(const EibprSettings& settings) {
     downsample_ = std::make_unique<DownsamplePass>();
   }
   factor_ = n;
+  transparent_ = settings.transparentBackground;
   aovsPending_ = false;
   if (!screen_ || screen_->width() != w || screen_->height() != h)
     screen_ = std::make_unique<ScreenTargets>(w, h);
@@ -78,20 +81,26 @@ const ScreenTargets& FrameTargets::aovTargets() const {
 }
 
 namespace {
-cv::Mat bgrOf(const gl::Framebuffer& fb, std::size_t attachment) {
+// BGR8, or straight-alpha BGRA8 (the target holds premultiplied colour).
+cv::Mat imageOf(const gl::Framebuffer& fb, std::size_t attachment, bool alpha) {
+  cv::Mat bgra = fb.readColor8(attachment);
+  if (alpha) {
+    unpremultiplySrgb(bgra);
+    return bgra;
+  }
   cv::Mat bgr;
-  cv::cvtColor(fb.readColor8(attachment), bgr, cv::COLOR_BGRA2BGR);
+  cv::cvtColor(bgra, bgr, cv::COLOR_BGRA2BGR);
   return bgr;
 }
 }  // namespace
 
 cv::Mat FrameTargets::readColor() const {
-  if (factor_ > 1) return bgrOf(outputColor_, 0);  // the frame has reduced it already
-  return bgrOf(screen_->surface, static_cast<std::size_t>(ScreenTarget::Color));
+  if (factor_ > 1) return imageOf(outputColor_, 0, transparent_);  // reduced by the frame already
+  return imageOf(screen_->surface, static_cast<std::size_t>(ScreenTarget::Color), transparent_);
 }
 
 cv::Mat FrameTargets::readPainted() const {
-  return bgrOf(factor_ > 1 ? outputCanvas_ : canvas_, 0);
+  return imageOf(factor_ > 1 ? outputCanvas_ : canvas_, 0, transparent_);
 }
 
 cv::Mat FrameTargets::readAov(Aov aov) const {

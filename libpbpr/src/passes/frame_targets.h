@@ -43,9 +43,12 @@ class FrameTargets {
   void reduceCanvas();
 
   bool empty() const { return screen_ == nullptr; }
-  /// The last frame's image (BGR8): the screen's colour, or its reduction.
+  const gl::TargetLimits& limits() const { return limits_; }
+  /// The last frame's image: the screen's colour, or its reduction; BGR8,
+  /// or BGRA8 with straight alpha when the frame's background was
+  /// transparent (the targets hold premultiplied colour).
   cv::Mat readColor() const;
-  /// The painting (BGR8): the canvas, or its reduction.
+  /// The painting: the canvas, or its reduction; BGR8 or BGRA8 as readColor.
   cv::Mat readPainted() const;
   /// An AOV of the last frame at the output size (Renderer::readAov).
   cv::Mat readAov(Aov aov) const;
@@ -60,7 +63,8 @@ class FrameTargets {
   int outputHeight() const { return screen_->height() / factor_; }
 
   gl::TargetLimits limits_;
-  int factor_ = 1;  ///< the ssaa the screen was last drawn with
+  int factor_ = 1;            ///< the ssaa the screen was last drawn with
+  bool transparent_ = false;  ///< the last frame's background was transparent
   std::unique_ptr<ScreenTargets> screen_;
   gl::Framebuffer canvas_{gl::NoCreate};
   // Supersampled only: the reductions and the pass that makes them.

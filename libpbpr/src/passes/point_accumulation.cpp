@@ -58,7 +58,7 @@ void RasterPointAccumulation::moments(const PointInput& in, const NearestDepth& 
   program.set("uMaterial", params.materialColor);
   program.set("uGamma", params.gamma);
   program.set("uBufferSize", glm::vec2(moments.targets.width(), moments.targets.height()));
-  program.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
+  program.set("uPixelRay", pixelRay(params.projection));
   gl::bindTexture(0, depth.target.color(0));
   program.set("uVisible", 0);
   in.cloud.bind();
@@ -248,7 +248,9 @@ void ComputePointAccumulation::moments(const PointInput& in, const NearestDepth&
   program.set("uBufferSize", glm::ivec2(w, h));
   program.set("uGamma", params.gamma);
   program.set("uFootprintPerDepth", footprint);
-  program.set("uProjScale", glm::vec2(params.projection[0][0], params.projection[1][1]));
+  program.set("uFrameBufferSize",
+              params.frameBufferSize.x > 0.0f ? params.frameBufferSize : glm::vec2(w, h));
+  program.set("uPixelRay", pixelRay(params.projection));
   program.set("uHasColor", in.cloud.hasColor() ? 1 : 0);
   program.set("uMaterial", params.materialColor);
   runOverWindows(program, in.cloud);

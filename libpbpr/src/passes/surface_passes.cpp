@@ -16,9 +16,6 @@ glm::vec2 bufferSize(const ResolvedBuffer& r) {
 glm::ivec2 bufferPixels(const ResolvedBuffer& r) {
   return glm::ivec2(r.targets.width(), r.targets.height());
 }
-glm::vec2 projScale(const glm::mat4& projection) {
-  return glm::vec2(projection[0][0], projection[1][1]);
-}
 }  // namespace
 
 namespace {
@@ -63,6 +60,8 @@ void PcaResolvePass::execute(const NearestDepth& depth, const MomentSums& moment
                                                 2.0f / (params.projection[1][1] * size.y)));
     program.set("uHasColor", params.hasColor ? 1 : 0);
     program.set("uMaterial", params.materialColor);
+    program.set("uFrameBufferSize",
+                params.frameBufferSize.x > 0.0f ? params.frameBufferSize : size);
   } else {
     const char* names[5] = {"uVisible", "uM0", "uM1", "uM2", "uM3"};
     const gl::Texture2D* textures[5] = {&depth.target.color(0), &moments.targets.color(0),
@@ -75,7 +74,7 @@ void PcaResolvePass::execute(const NearestDepth& depth, const MomentSums& moment
   }
   program.set("uGamma", params.gamma);
   program.set("uBufferSize", size);
-  program.set("uProjScale", projScale(params.projection));
+  program.set("uPixelRay", pixelRay(params.projection));
   if (adaptive) {
     program.set("uTargetPoints", params.neighbourhoodPoints);
     program.set("uMaxRadius", 3);  // up to 7 x 7
@@ -186,7 +185,7 @@ void SurfacePass::mesh(const ResolvedBuffer& resolved, const LinkTarget& links,
   gl::bindTexture(kLinksUnit, links.target.color(0));
   program.set("uLinks", static_cast<int>(kLinksUnit));
   program.set("uProjection", params.projection);
-  program.set("uProjScale", projScale(params.projection));
+  program.set("uPixelRay", pixelRay(params.bufferProjection));
   program.set("uFallbackDepth", params.fallbackDepth);
   program.set("uLighting", params.lighting);
   program.set("uLight", params.light);
@@ -213,8 +212,8 @@ void SurfacePass::splats(const ResolvedBuffer& resolved, const LinkTarget& links
   program.set("uProjection", params.projection);
   program.set("uGamma", params.gamma);
   program.set("uAllPixels", 0);
-  program.set("uFootprintScale", glm::vec2(2.0f / (params.projection[0][0] * size.x),
-                                           2.0f / (params.projection[1][1] * size.y)));
+  program.set("uFootprintScale", glm::vec2(2.0f / (params.bufferProjection[0][0] * size.x),
+                                           2.0f / (params.bufferProjection[1][1] * size.y)));
   program.set("uSplatScale", params.splatScale);
   program.set("uLighting", params.lighting);
   program.set("uLight", params.light);
@@ -237,6 +236,7 @@ void SurfacePass::pointSprites(const GpuPointCloud& cloud, const ResolvedBuffer&
   program.set("uBufferSize", bufferPixels(resolved));
   program.set("uView", params.view);
   program.set("uProjection", params.projection);
+  program.set("uBufferProjection", params.bufferProjection);
   program.set("uHasColor", cloud.hasColor() ? 1 : 0);
   program.set("uMaterial", params.materialColor);
   program.set("uRadius", params.pointRadius);

@@ -16,7 +16,8 @@
 namespace pbpr {
 
 struct ResolveParams {
-  glm::mat4 projection{1.0f};
+  glm::mat4 projection{1.0f};       ///< the buffer's
+  glm::vec2 frameBufferSize{0.0f};  ///< the whole image's buffer (AccumulationParams); 0: own
   bool hasColor = false;
   glm::vec3 materialColor{0.8f};
   float gamma = 0.0f;
@@ -56,13 +57,16 @@ class TopologyPass {
 
 struct SurfaceParams {
   glm::mat4 view{1.0f};
-  glm::mat4 projection{1.0f};
+  glm::mat4 projection{1.0f};  ///< the screen's
+  /// The buffer's (the resolved buffer's rays and footprints): the screen's
+  /// but for a tile, whose buffer spans whole pixels of the whole image's.
+  glm::mat4 bufferProjection{1.0f};
   float gamma = 0.0f;
   float splatScale = 1.0f;
   float fallbackDepth = 1.0f;     ///< eye depth for the vertices of empty buffer pixels
   float pointRadius = 0.0f;       ///< world radius of the splats-only baseline's sprites
   float pixelScale = 1.0f;        ///< target pixels per output pixel along x and y (ssaa)
-  glm::vec3 background{1.0f};     ///< linear
+  glm::vec4 background{1.0f};     ///< linear, premultiplied (alpha 0: transparent)
   glm::vec3 materialColor{0.8f};  ///< linear
   glm::vec4 lighting{0.18f, 0.82f, 0.18f, 32.0f};
   glm::vec4 light{0.0f, 0.0f, 1.0f, 0.0f};  ///< eyeSpaceLight(): toward it, 1 key / 0 headlight

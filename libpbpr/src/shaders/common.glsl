@@ -3,10 +3,11 @@
 // down -Z; "depth" is the positive distance along the view axis.
 
 // Eye-space point on the ray through buffer pixel `pixel` (centre) at `depth`.
-// uProjScale = (P[0][0], P[1][1]) of the projection, uBufferSize in pixels.
-vec3 eyeOnPixelRay(vec2 pixelCentre, float depth, vec2 bufferSize, vec2 projScale) {
+// uPixelRay = (P[0][0], P[1][1], P[2][0], P[2][1]) of the projection (the
+// last two 0 but for a tile's off-centre frustum), uBufferSize in pixels.
+vec3 eyeOnPixelRay(vec2 pixelCentre, float depth, vec2 bufferSize, vec4 pixelRay) {
   vec2 ndc = pixelCentre / bufferSize * 2.0 - 1.0;
-  return vec3(ndc.x * depth / projScale.x, ndc.y * depth / projScale.y, -depth);
+  return vec3((ndc + pixelRay.zw) * depth / pixelRay.xy, -depth);
 }
 
 // Whether two neighbouring buffer pixels (centroid p, normal n, eye space)
@@ -32,7 +33,8 @@ int fixedPointBits(uint maxPoints) {
 
 // The bound L on |q| per component for a pixel whose visible depth is
 // `visible`: half a footprint at the far end of the gamma slab, plus the
-// ray's lateral drift over gamma, plus gamma in depth.
+// ray's lateral drift over gamma, plus gamma in depth. `bufferSize` is the
+// whole image's buffer (a tile's rays drift as far as the whole frame's).
 float momentBound(float visible, float gamma, vec2 footprintPerDepth, vec2 bufferSize) {
   float footprint = max(footprintPerDepth.x, footprintPerDepth.y) * (visible + gamma);
   float drift = gamma * (1.0 + max(footprintPerDepth.x * bufferSize.x, footprintPerDepth.y * bufferSize.y));

@@ -12,7 +12,7 @@ uniform sampler2D uE1;
 uniform sampler2D uColor;
 uniform mat4 uProjection;
 uniform ivec2 uBufferSize;
-uniform vec2 uProjScale;
+uniform vec4 uPixelRay;  // eyeOnPixelRay (common.glsl)
 uniform float uFallbackDepth;  // where empty pixels' vertices sit
 
 out vec3 vEye;
@@ -25,7 +25,7 @@ void main() {
   ivec2 p = ivec2(gl_VertexID % uBufferSize.x, gl_VertexID / uBufferSize.x);
   vec4 colour = texelFetch(uColor, p, 0);
   vec4 pos = texelFetch(uPosition, p, 0);
-  if (colour.a < 0.5) pos = vec4(eyeOnPixelRay(vec2(p) + 0.5, uFallbackDepth, vec2(uBufferSize), uProjScale), 0.0);
+  if (colour.a < 0.5) pos = vec4(eyeOnPixelRay(vec2(p) + 0.5, uFallbackDepth, vec2(uBufferSize), uPixelRay), 0.0);
   vEye = pos.xyz;
   vCount = pos.w;
   vNormal = texelFetch(uNormal, p, 0).xyz;

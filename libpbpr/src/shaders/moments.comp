@@ -4,7 +4,8 @@
 // depend on the order the threads run in.
 uniform float uGamma;
 uniform vec2 uFootprintPerDepth;
-uniform vec2 uProjScale;
+uniform vec2 uFrameBufferSize;  // the whole image's buffer (a tile's is part of it)
+uniform vec4 uPixelRay;  // eyeOnPixelRay (common.glsl)
 uniform int uHasColor;
 uniform vec3 uMaterial;  // linear
 
@@ -28,8 +29,8 @@ void main() {
   float visible = uintBitsToFloat(depths[pixel]);
   if (-eye.z > visible + uGamma) return;
   ivec2 px = ivec2(pixel % uBufferSize.x, pixel / uBufferSize.x);
-  vec3 ref = eyeOnPixelRay(vec2(px) + 0.5, visible, vec2(uBufferSize), uProjScale);
-  float bound = momentBound(visible, uGamma, uFootprintPerDepth, vec2(uBufferSize));
+  vec3 ref = eyeOnPixelRay(vec2(px) + 0.5, visible, vec2(uBufferSize), uPixelRay);
+  float bound = momentBound(visible, uGamma, uFootprintPerDepth, uFrameBufferSize);
   vec3 q = clamp((eye - ref) / bound, vec3(-1.0), vec3(1.0));
   float scale = exp2(float(fixedPointBits(2u * maxCount)));
   // Up to 12 bits for colour (at most the moments' bits, so no overflow):

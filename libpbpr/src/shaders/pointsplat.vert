@@ -5,6 +5,7 @@ layout(location = PBPR_ATTRIBUTE_POSITION) in vec3 aPosition;
 layout(location = PBPR_ATTRIBUTE_COLOR) in vec3 aColor;
 uniform mat4 uView;
 uniform mat4 uProjection;
+uniform mat4 uBufferProjection;  // the resolved buffer's (a tile's differs from the screen's)
 uniform int uHasColor;
 uniform vec3 uMaterial;       // linear
 uniform float uRadius;        // world units
@@ -30,7 +31,8 @@ void main() {
   float depth = max(-eye.z, 1e-6);
   gl_PointSize = clamp(2.0 * uRadius * uProjection[1][1] * 0.5 * uViewportHeight / depth,
                        uPixelScale, 64.0 * uPixelScale);
-  vec2 ndc = clip.xy / max(clip.w, 1e-12);
+  vec4 bufferClip = uBufferProjection * eye;
+  vec2 ndc = bufferClip.xy / max(bufferClip.w, 1e-12);
   ivec2 pixel = clamp(ivec2((ndc * 0.5 + 0.5) * vec2(uBufferSize)), ivec2(0), uBufferSize - 1);
   vec3 n = texelFetch(uNormal, pixel, 0).xyz;
   vNormal = length(n) > 0.0 ? n : normalize(-eye.xyz);

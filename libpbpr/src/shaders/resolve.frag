@@ -8,6 +8,7 @@ layout(std430, binding = PBPR_STORAGE_DEPTHS) readonly buffer Depths { uint dept
 layout(std430, binding = PBPR_STORAGE_MAX_COUNT) readonly buffer MaxCount { uint maxCount; };
 layout(std430, binding = PBPR_STORAGE_MOMENTS) readonly buffer Moments { int moments[]; };
 uniform vec2 uFootprintPerDepth;
+uniform vec2 uFrameBufferSize;  // the whole image's buffer (a tile's is part of it)
 uniform int uHasColor;
 uniform vec3 uMaterial;
 #else
@@ -19,7 +20,7 @@ uniform sampler2D uM3;
 #endif
 uniform float uGamma;
 uniform vec2 uBufferSize;
-uniform vec2 uProjScale;
+uniform vec4 uPixelRay;  // eyeOnPixelRay (common.glsl)
 uniform int uRadius;      // (k - 1) / 2 of a fixed k; 0 with a target below
 #if defined(ADAPTIVE)
 // A program of its own (the fixed k's stays as small and as fast as before).
@@ -56,7 +57,7 @@ void momentsAt(ivec2 p, float visible, out vec4 m0, out vec4 m1, out vec4 m2, ou
 #if defined(STORAGE_MOMENTS)
   int base = (p.y * int(uBufferSize.x) + p.x) * PBPR_MOMENTS_PER_PIXEL;
   float n = float(moments[base]);
-  float bound = momentBound(visible, uGamma, uFootprintPerDepth, uBufferSize);
+  float bound = momentBound(visible, uGamma, uFootprintPerDepth, uFrameBufferSize);
   float s1 = bound / exp2(float(fixedPointBits(2u * maxCount)));
   float s2 = bound * s1;
   float sc = 1.0 / exp2(float(min(fixedPointBits(2u * maxCount), 12)));  // as moments.comp
@@ -153,7 +154,7 @@ bool centroidAt(ivec2 p, float referenceDepth, out vec3 result) {
   vec4 m0, m1, m2, m3;
   momentsAt(p, d, m0, m1, m2, m3);
   if (m0.w <= 0.0) return false;
-  result = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uProjScale) + m0.xyz / m0.w;
+  result = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uPixelRay) + m0.xyz / m0.w;
   return true;
 }
 
@@ -174,7 +175,7 @@ float gather(ivec2 c, float depth, vec3 refc, int radius, out vec3 s1, out mat3 
       if (countAt(p) <= 0.0) continue;
       vec4 m0, m1, m2, m3;
       momentsAt(p, d, m0, m1, m2, m3);
-      vec3 delta = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uProjScale) - refc;
+      vec3 delta = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uPixelRay) - refc;
       vec3 S1 = m0.xyz;
       mat3 S2 = mat3(m1.x, m1.w, m2.x, m1.w, m1.y, m2.y, m2.x, m2.y, m1.z);
       s1 += S1 + m0.w * delta;
@@ -206,7 +207,7 @@ float addRing(ivec2 c, int r, float w, float depth, vec3 refc, vec4 plane, vec3 
       ivec2 p = c + ivec2(dx, dy);
       float d = visibleAt(p);
       if (d <= 0.0) continue;
-      vec3 q = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uProjScale);
+      vec3 q = eyeOnPixelRay(vec2(p) + 0.5, d, uBufferSize, uPixelRay);
       if (plane.w > 0.0 ? abs(dot(q - onPlane, plane.xyz)) > uGamma : abs(d - depth) > uGamma)
         continue;
       if (countAt(p) <= 0.0) continue;
@@ -318,7 +319,7 @@ void main() {
   ivec2 c = ivec2(gl_FragCoord.xy);
   float dc = visibleAt(c);
   bool own = dc > 0.0;
-  vec3 refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uProjScale);
+  vec3 refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uPixelRay);
   vec3 s1;
   mat3 s2;
   vec3 colour;
@@ -334,7 +335,7 @@ void main() {
       writeEmpty();
       return;
     }
-    refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uProjScale);
+    refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uPixelRay);
     n = gatherAround(c, dc, refc, 1, s1, s2, colour, fileNormal);
     if (n < kMinSupport) {
       writeEmpty();

@@ -28,7 +28,8 @@ uniform vec4 uLight;                    // toward the light, eye space; w 1: key
 #endif
 
 uniform mat4 uView;
-uniform mat4 uProjection;
+uniform mat4 uProjection;        // the screen's
+uniform mat4 uBufferProjection;  // the resolved buffer's (a tile's differs from the screen's)
 uniform sampler2D uPosition;  // resolved buffer: eye xyz, own count
 uniform sampler2D uNormal;    // normal, surface variation
 uniform sampler2D uE1;        // e1, anisotropy
@@ -36,6 +37,8 @@ uniform sampler2D uEigen;     // eigenvalues, points in the neighbourhood
 uniform sampler2D uColorImage;    // pass one's shaded image (screen; sRGB, read as linear)
 uniform sampler2D uSurfaceDepth;  // pass one's depth (screen)
 uniform ivec2 uBufferSize;
+uniform ivec2 uBufferOrigin;     // PIXELS: this buffer in the whole image's (a tile's; else 0)
+uniform ivec2 uFrameBufferSize;  // PIXELS: the whole image's buffer
 uniform vec2 uScreenSize;
 uniform float uDepthTolerance;
 uniform uint uSeed;
@@ -89,19 +92,24 @@ void main() {
   s.id = 0u;
   float fade = 1.0;
 #if defined(PIXELS)
-  int cols = (uBufferSize.x + uGridStep - 1) / uGridStep;
-  ivec2 p = ivec2(gl_VertexID % cols, gl_VertexID / cols) * uGridStep;
-  if (p.y >= uBufferSize.y) return;
+  // The grid and the ids are the whole image's: a tile draws the
+  // candidates that fall in its buffer, with the ids (so the jitter and the
+  // painting order) they have in the whole image.
+  int cols = (uFrameBufferSize.x + uGridStep - 1) / uGridStep;
+  ivec2 q = ivec2(gl_VertexID % cols, gl_VertexID / cols) * uGridStep;
+  if (q.y >= uFrameBufferSize.y) return;
+  ivec2 p = q - uBufferOrigin;
+  if (any(lessThan(p, ivec2(0))) || any(greaterThanEqual(p, uBufferSize))) return;
   vec4 pos = texelFetch(uPosition, p, 0);
   if (texelFetch(uEigen, p, 0).w <= 0.0) return;
   vec3 eye = pos.xyz;
-  uint id = uint(p.y * uBufferSize.x + p.x);
+  uint id = uint(q.y * uFrameBufferSize.x + q.x);
   vec4 clip = uProjection * vec4(eye, 1.0);
 #else
   vec3 eye = (uView * vec4(aPosition, 1.0)).xyz;
   vec4 clip = uProjection * vec4(eye, 1.0);
   if (clip.w <= 0.0 || any(greaterThan(abs(clip.xyz), vec3(clip.w)))) return;
-  ivec2 p = bufferPixelOf(clip);
+  ivec2 p = bufferPixelOf(uBufferProjection * vec4(eye, 1.0));
   uint id = uint(gl_VertexID);
   if (texelFetch(uEigen, p, 0).w <= 0.0) return;
   // The keep probability that leaves one stroke per spacing^2 of surface,

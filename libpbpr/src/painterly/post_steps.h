@@ -1,0 +1,27 @@
+#pragma once
+// postProcess (pbpr/post.h) in its two parts, for a frame drawn in tiles
+// (tiled_render.cpp): the edge mask needs pass one's AOVs, which a tile
+// has with a margin, so each tile makes its part of the mask; the rest
+// (saturation, quantisation, the edge and grain gains) runs once on the
+// stitched image, so that the grain is the whole image's.
+
+#include <pbpr/painterly.h>
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+
+namespace pbpr {
+
+/// The edge-darkening mask (CV_8UC1, 0..255) of images `size` large from
+/// pass one's depth and normal (as postProcess takes them); empty when edge
+/// darkening is off or both are empty. The result may share a per-thread
+/// buffer that the next call overwrites: copy what is kept.
+cv::Mat postEdgeMask(const cv::Mat& depth, const cv::Mat& normal, const PostSettings& post,
+                     cv::Size size);
+
+/// postProcess with the edge mask made (empty: none). `color` is CV_8UC3
+/// (BGR) or CV_8UC4 (BGRA, straight alpha).
+cv::Mat postProcessWithEdges(const cv::Mat& color, const cv::Mat& edges, const PostSettings& post,
+                             std::uint32_t seed);
+
+}  // namespace pbpr

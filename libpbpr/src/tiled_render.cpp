@@ -1,0 +1,237 @@
+// Images beyond the context's render targets, in tiles (Renderer::
+// renderTiled): one camera for the whole image, each tile a part of its
+// frustum (passes/frame_window.h) drawn with a margin and cropped.
+//
+// What keeps the seams invisible: every tile is planned as the whole image
+// (s, the buffer's grid, the point selection, gamma, the strokes' sizes and
+// spacing come from the whole image's size and projection); a tile's buffer
+// is whole pixels of the whole image's buffer, kBufferMargin wider than its
+// screen, so its clusters and its mesh are the whole image's; its screen
+// reaches `margin` output pixels beyond the tile, as far as a stroke centred
+// outside can paint into it and the edge mask's filters read; pixel strokes
+// keep the whole image's grid and ids, anchored strokes their points' ids,
+// so the jitter and the painting order are the same. The post-processing
+// runs once on the stitched image (the grain is the whole image's), with
+// the edge mask made tile by tile from each tile's AOVs.
+
+#include <pbpr/error.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "io/fast_readers.h"
+#include "painterly/post_steps.h"
+#include "passes/profiler.h"
+#include "renderer_impl.h"
+
+namespace pbpr {
+
+namespace {
+
+using Clock = PassProfiler::Clock;
+
+// The edge mask reads 5 output pixels around a pixel (its 3 x 3 depth
+// range or normal pairs, then a 7 x 7 blur: post.cpp); 3 to spare.
+constexpr int kPostMargin = 8;
+// Pass one alone: the screen is the buffer's mesh and splats, which the
+// buffer's margin covers; a pixel for rounding.
+constexpr int kPassOneMargin = 2;
+// A stroke larger than this (a camera inside the cloud) may be cut at a seam.
+constexpr int kMaxMargin = 512;
+// Bytes a tile's targets take per screen pixel (the screen's five targets
+// and depth, the canvas) and per output pixel (the reductions at ssaa > 1,
+// the AOV readbacks as RGBA32F).
+constexpr double kScreenBytes = 36.0;
+constexpr double kOutputBytes = 72.0;
+
+std::string gigabytes(double bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f GB", bytes / 1e9);
+  return text;
+}
+
+// Output pixels the largest stroke reaches from its centre: the coarse
+// layer's width with its jitter, its length (x 3 stretched), nearer than
+// the cloud's centre by up to the sphere's radius (strokes sized in world
+// terms, or anchored at the size they have at the centre, grow as they
+// come nearer), with a quarter more for the perspective at the frame's edge.
+int strokeReach(const PainterlySettings& p, float pixelPerDepth, float referenceDepth,
+                float nearestDepth, double samplingInterval) {
+  float widthPx = p.strokeSize;
+  if (p.sizeUnit != SizeUnit::Pixels) {
+    const double world = p.strokeSize * (p.sizeUnit == SizeUnit::Samples ? samplingInterval : 1.0);
+    widthPx = static_cast<float>(world / (pixelPerDepth * referenceDepth));
+  }
+  const bool fixedInPixels =
+      p.placement == StrokePlacement::Pixels && p.sizeUnit == SizeUnit::Pixels;
+  const float nearer = fixedInPixels ? 1.0f : referenceDepth / nearestDepth;
+  const float width = widthPx * (1.0f + p.sizeJitter) * nearer;
+  const float length = width * p.aspect * (p.anisotropic ? 3.0f : 1.0f);
+  return static_cast<int>(std::ceil(1.25f * 0.5f * std::hypot(width, length)));
+}
+
+// Copies `part`'s rows and columns [from, from + size) (top row first) to
+// `to` at `at`.
+void paste(const cv::Mat& part, cv::Point from, cv::Size size, cv::Mat& to, cv::Point at) {
+  part(cv::Rect(from, size)).copyTo(to(cv::Rect(at, size)));
+}
+
+// Bytes a pixel of an AOV as readAov gives it.
+double aovBytes(Aov aov) {
+  return aov == Aov::Normal || aov == Aov::E1 ? 12.0 : 4.0;
+}
+
+}  // namespace
+
+int Renderer::Impl::maxUntiledSize(int ssaa) const {
+  const gl::TargetLimits& l = targets.limits();
+  const int side =
+      std::min({l.maxTextureSize, l.maxRenderbufferSize, l.maxViewportWidth, l.maxViewportHeight});
+  return side / std::max(ssaa, 1);
+}
+
+Frame Renderer::Impl::tiledFrame(const Camera& cameraIn, const EibprSettings& settings,
+                                 const PainterlySettings* painterly, const TileOptions& options) {
+  settings.validate();
+  cameraIn.validate();
+  if (painterly) painterly->validate();
+  const auto start = Clock::now();
+  const int width = settings.width, height = settings.height, ssaa = settings.ssaa;
+
+  // The margin: as far as a stroke reaches and the edge mask reads.
+  int margin = kPassOneMargin;
+  if (painterly) {
+    const Camera camera = local(cameraIn);
+    const float referenceDepth =
+        std::max(glm::length(glm::vec3(camera.eye) - sphere.centre), camera.nearPlane);
+    const float nearest = std::max(referenceDepth - sphere.radius, camera.nearPlane);
+    const float aspect = static_cast<float>(width) / static_cast<float>(height);
+    const float pixelPerDepth =
+        2.0f / (camera.projection(aspect)[1][1] * static_cast<float>(height));
+    margin = strokeReach(*painterly, pixelPerDepth, referenceDepth, nearest, samplingInterval) +
+             kPostMargin;
+    margin = std::min(margin, kMaxMargin);
+  }
+
+  // The tile: within the render targets and kTileTargetBytes, its margin included.
+  const int limit = maxUntiledSize(ssaa);
+  const double perOutputPixel = kScreenBytes * ssaa * ssaa + kOutputBytes;
+  const int memorySide =
+      static_cast<int>(std::sqrt(static_cast<double>(kTileTargetBytes) / perOutputPixel));
+  const int largest = std::min(limit, memorySide) - 2 * margin;
+  if (options.tileSize < 0) throw UsageError("the tile size must be positive (0: automatic)");
+  const int side = options.tileSize > 0 ? options.tileSize : largest;
+  // The largest screen a tile draws: the tile and its margin, within the image.
+  const int imageSide = std::max(width, height);
+  const int screenSide = std::min(std::min(side, imageSide) + 2 * margin, imageSide);
+  if (screenSide > limit) {
+    const gl::TargetLimits& l = targets.limits();
+    const std::string drawn = std::to_string(screenSide * ssaa);
+    throw UsageError(
+        "tiles of " + std::to_string(side) + " pixels with their margin of " +
+        std::to_string(margin) + " draw up to " + drawn + " x " + drawn + " at ssaa " +
+        std::to_string(ssaa) + ", beyond this context's render targets (GL_MAX_TEXTURE_SIZE " +
+        std::to_string(l.maxTextureSize) + ", GL_MAX_RENDERBUFFER_SIZE " +
+        std::to_string(l.maxRenderbufferSize) + ", GL_MAX_VIEWPORT_DIMS " +
+        std::to_string(l.maxViewportWidth) + " x " + std::to_string(l.maxViewportHeight) +
+        "): use a tile size of at most " + std::to_string(std::max(limit - 2 * margin, 1)));
+  }
+  if (side < 16) {
+    throw UsageError("the strokes need a tile margin of " + std::to_string(margin) +
+                     " pixels, which leaves tiles of " + std::to_string(side) +
+                     " pixels at most: use smaller strokes or a smaller ssaa");
+  }
+  const int cols = (width + side - 1) / side;
+  const int rows = (height + side - 1) / side;
+
+  // The memory the whole image takes while it is stitched and posted: the
+  // image and the post's copy, the edge mask and the grain (with its two
+  // noise fields while it is made), the AOVs asked for; and a tile's
+  // readbacks. Asked before any work, so that a print size too large for
+  // the machine ends with exit 1 and the sizes, not an out-of-memory kill.
+  const int channels = settings.transparentBackground ? 4 : 3;
+  const double pixels = static_cast<double>(width) * height;
+  double perPixel = 2.0 * channels + (painterly ? 1.0 + 12.0 : 0.0);
+  for (Aov aov : options.aovs) perPixel += aovBytes(aov);
+  const double tilePixels = static_cast<double>(side + 2 * margin) * (side + 2 * margin);
+  const double needed = pixels * perPixel + tilePixels * (kOutputBytes + 16.0);
+  const std::uint64_t available = io::availableMemoryBytes();
+  if (available > 0 && needed > static_cast<double>(available)) {
+    throw Error("an image of " + std::to_string(width) + " x " + std::to_string(height) +
+                " needs about " + gigabytes(needed) + " of memory while it is stitched and " +
+                "post-processed, but only " + gigabytes(static_cast<double>(available)) +
+                " are available: render a smaller image, or free memory");
+  }
+
+  cv::Mat color(height, width, CV_8UC(channels));
+  const bool edges =
+      painterly && painterly->post.edgeDarkening && painterly->post.edgeStrength > 0.0f;
+  cv::Mat edgeMask = edges ? cv::Mat(height, width, CV_8UC1) : cv::Mat();
+  Frame result;
+  for (Aov aov : options.aovs) result.aovs.emplace_back(aov, cv::Mat());
+
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      // The tile (GL's rows, from the bottom), then its screen, a margin
+      // wider within the image.
+      const glm::ivec2 lo(c * width / cols, r * height / rows);
+      const glm::ivec2 hi((c + 1) * width / cols, (r + 1) * height / rows);
+      const glm::ivec2 screenLo = glm::max(lo - margin, glm::ivec2(0));
+      const glm::ivec2 screenHi = glm::min(hi + margin, glm::ivec2(width, height));
+      const FrameWindow window{glm::ivec2(width, height), screenLo, screenHi - screenLo};
+      Frame tile = frame(cameraIn, settings, painterly, &window);
+      // Images are top row first: the tile's rows in its screen's image and in the whole's.
+      const cv::Point from(lo.x - screenLo.x, screenHi.y - hi.y);
+      const cv::Point at(lo.x, height - hi.y);
+      const cv::Size size(hi.x - lo.x, hi.y - lo.y);
+      paste(tile.color, from, size, color, at);
+      if (edges) {
+        const cv::Mat mask = postEdgeMask(readAov(Aov::Depth), readAov(Aov::Normal),
+                                          painterly->post, tile.color.size());
+        paste(mask, from, size, edgeMask, at);
+      }
+      for (auto& [aov, stitched] : result.aovs) {
+        const cv::Mat part = readAov(aov);
+        if (stitched.empty()) stitched.create(height, width, part.type());
+        paste(part, from, size, stitched, at);
+      }
+      // The first tile's figures; the passes' times summed over the tiles.
+      if (r == 0 && c == 0) {
+        result.stats = tile.stats;
+      } else {
+        std::vector<std::pair<std::string, double>>& sum = result.stats.passMs;
+        for (std::size_t i = 0; i < sum.size() && i < tile.stats.passMs.size(); ++i)
+          sum[i].second += tile.stats.passMs[i].second;
+      }
+    }
+  }
+
+  const auto postStart = Clock::now();
+  result.color =
+      painterly ? postProcessWithEdges(color, edgeMask, painterly->post, painterly->seed) : color;
+  FrameStats& stats = result.stats;
+  if (painterly && settings.profile)
+    stats.passMs.emplace_back("post (stitched)", msBetween(postStart, Clock::now()));
+  stats.tiles = rows * cols;
+  stats.tileSize = side;
+  stats.tileMargin = margin;
+  stats.totalMs = msBetween(start, Clock::now());
+  // The targets hold the last tile: readAov has nothing of the whole image.
+  lastFrameTiled = rows * cols > 1;
+  return result;
+}
+
+Frame Renderer::renderTiled(const Camera& camera, const EibprSettings& eibpr,
+                            const PainterlySettings* painterly, const TileOptions& tiles) {
+  return impl_->tiledFrame(camera, eibpr, painterly, tiles);
+}
+
+int Renderer::maxUntiledSize(int ssaa) const {
+  return impl_->maxUntiledSize(ssaa);
+}
+
+}  // namespace pbpr
