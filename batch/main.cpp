@@ -288,7 +288,8 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
       ->check(pbpr::cli::backgroundValidator());
   option("--tile-size", render.tileSize,
          "Draw in tiles of N pixels a side (and a margin), stitched; 0: only images beyond the "
-         "GL context's render targets are tiled, as large as they allow")
+         "GL context's render targets, or whose targets in one piece would take over 1 GiB, "
+         "in tiles as large as those allow")
       ->check(CLI::Range(0, pbpr::kMaxImageSize));
   option("--style", render.style,
          "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file");

@@ -119,8 +119,7 @@ Frame drawFrame(Renderer& renderer, const Camera& camera, const RenderArgs& args
                 const Style& style, const std::vector<Aov>& aovs) {
   const EibprSettings& e = args.eibpr;
   const PainterlySettings* painterly = args.effect == "painterly" ? &style.painterly : nullptr;
-  const int limit = renderer.maxUntiledSize(e.ssaa);
-  if (args.tileSize > 0 || e.width > limit || e.height > limit)
+  if (args.tileSize > 0 || renderer.shouldTile(e))
     return renderer.renderTiled(camera, e, painterly, TileOptions{args.tileSize, aovs});
   Frame frame =
       painterly ? renderer.renderPainterly(camera, e, *painterly) : renderer.render(camera, e);
@@ -223,14 +222,18 @@ int runRender(RenderArgs args) {
   } else {
     const bool painterly = args.effect == "painterly";
     const std::vector<Aov> aovs = aov == Aov::Color ? std::vector<Aov>{} : std::vector<Aov>{aov};
+    // Tiled (print sizes), --stats times the one frame, pass by pass.
+    const bool tiled = args.tileSize > 0 || renderer.shouldTile(args.eibpr);
+    if (tiled && args.stats) args.eibpr.profile = true;
     Frame frame;
     {
-      const StepProgress step(
-          painterly ? "first frame (shaders, anchor frames)" : "first frame (shaders)", false);
+      const std::string what = tiled ? "frame in tiles" : "first frame";
+      const StepProgress step(what + (painterly ? " (shaders, anchor frames)" : " (shaders)"),
+                              false);
       frame = drawFrame(renderer, camera, args, style, aovs);
     }
     image = aov == Aov::Color ? frame.color : encodeAov(aov, frame.aovs.front().second);
-    if (args.stats && frame.stats.tiles > 1) {
+    if (args.stats && tiled) {
       // Tiled: no second frame (at print sizes it costs as much again);
       // these figures include the shaders' compilation.
       printStats(frame.stats);

@@ -238,6 +238,7 @@ TEST(Style, JsonWritesEveryKey) {
                           "\"surface\"",
                           "\"point_path\"",
                           "\"background\"",
+                          "\"transparent_background\"",
                           "\"material_color\"",
                           "\"ambient\"",
                           "\"diffuse\"",

@@ -19,7 +19,8 @@ Camera orbitCamera(const Orbit& orbit, const Renderer& renderer, float aspect) {
   app::TurntableOrbit turn;
   turn.axis = 'y';
   turn.elevationDegrees = orbit.pitch;
-  Camera c = app::turntableCamera({b.centre + glm::dvec3(orbit.pan), b.radius}, aspect, turn, orbit.yaw);
+  Camera c =
+      app::turntableCamera({b.centre + glm::dvec3(orbit.pan), b.radius}, aspect, turn, orbit.yaw);
   c.eye = c.target + (c.eye - c.target) * static_cast<double>(orbit.zoom);
   c.nearPlane = c.farPlane = 0.0f;
   return c;
@@ -110,6 +111,9 @@ cv::Mat bufferImage(const Renderer& renderer, cv::Size size) {
 cv::Mat renderView(App& app, Renderer& renderer, const Camera& camera) {
   EibprSettings e = app.style.eibpr;
   e.profile = true;
+  // The window shows the background: a style's transparent background is
+  // pbpr-batch's (RGBA files); it is kept in the style the viewer saves.
+  e.transparentBackground = false;
   PainterlySettings p = app.style.painterly;
   if (app.view == View::Painting || app.view == View::StrokesAlone) {
     if (app.view == View::StrokesAlone) {

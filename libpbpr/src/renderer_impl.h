@@ -88,8 +88,9 @@ struct Renderer::Impl {
   /// An image in tiles (tiled_render.cpp).
   Frame tiledFrame(const Camera& camera, const EibprSettings& settings,
                    const PainterlySettings* painterly, const TileOptions& options);
-  /// Renderer::maxUntiledSize.
+  /// Renderer::maxUntiledSize, Renderer::shouldTile.
   int maxUntiledSize(int ssaa) const;
+  bool shouldTile(const EibprSettings& settings) const;
   bool lastFrameTiled = false;  ///< readAov has nothing of the whole image
   /// Throws when points in view reached no buffer pixel.
   void guardAgainstBlank(const PointAccumulation& points, const PointSelection& selection,

@@ -48,6 +48,11 @@ constexpr int kMaxMargin = 512;
 constexpr double kScreenBytes = 36.0;
 constexpr double kOutputBytes = 72.0;
 
+// Bytes the per-frame targets of a frame `width` x `height` take.
+double targetBytes(int width, int height, int ssaa) {
+  return (kScreenBytes * ssaa * ssaa + kOutputBytes) * static_cast<double>(width) * height;
+}
+
 std::string gigabytes(double bytes) {
   char text[32];
   std::snprintf(text, sizeof text, "%.1f GB", bytes / 1e9);
@@ -86,6 +91,13 @@ double aovBytes(Aov aov) {
 }
 
 }  // namespace
+
+bool Renderer::Impl::shouldTile(const EibprSettings& settings) const {
+  const int limit = maxUntiledSize(settings.ssaa);
+  return settings.width > limit || settings.height > limit ||
+         targetBytes(settings.width, settings.height, settings.ssaa) >
+             static_cast<double>(kTileTargetBytes);
+}
 
 int Renderer::Impl::maxUntiledSize(int ssaa) const {
   const gl::TargetLimits& l = targets.limits();
@@ -232,6 +244,10 @@ Frame Renderer::renderTiled(const Camera& camera, const EibprSettings& eibpr,
 
 int Renderer::maxUntiledSize(int ssaa) const {
   return impl_->maxUntiledSize(ssaa);
+}
+
+bool Renderer::shouldTile(const EibprSettings& settings) const {
+  return impl_->shouldTile(settings);
 }
 
 }  // namespace pbpr

@@ -142,6 +142,11 @@ class Renderer {
   /// context's GL_MAX_TEXTURE_SIZE, GL_MAX_RENDERBUFFER_SIZE and
   /// GL_MAX_VIEWPORT_DIMS over ssaa).
   int maxUntiledSize(int ssaa = 1) const;
+  /// Whether a frame of `settings` is better drawn by renderTiled: beyond
+  /// maxUntiledSize(), or its per-frame targets in one piece above
+  /// kTileTargetBytes (pbpr-batch asks; render() tiles only beyond the
+  /// render targets, so that readAov keeps reading the frames it can hold).
+  bool shouldTile(const EibprSettings& settings) const;
 
   /// Draws a triangle mesh (world coordinates; e.g. loadMesh() of a
   /// reconstruction) with face normals into the same targets and with the
