@@ -41,7 +41,8 @@ function(pbpr_test name)
 endfunction()
 
 pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp test_builtin_scene.cpp test_builtin_dense.cpp
-  test_brushes.cpp test_post.cpp test_style.cpp test_coherence.cpp test_attributes.cpp)
+  test_brushes.cpp test_post.cpp test_post_alpha.cpp test_style.cpp test_coherence.cpp
+  test_attributes.cpp)
 target_compile_definitions(pbpr_unit_tests PRIVATE PBPR_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 pbpr_test(pbpr_io_tests SOURCES test_io.cpp)

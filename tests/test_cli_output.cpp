@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
@@ -179,4 +180,44 @@ TEST(CliTransparent, AColourBackgroundIsTheBackgroundAndTheCanvas) {
   ASSERT_FALSE(painted.empty());
   EXPECT_EQ(normal.at<cv::Vec3b>(0, 0), cv::Vec3b(255, 0, 0)) << "blue, BGR";
   EXPECT_EQ(painted.at<cv::Vec3b>(0, 0), cv::Vec3b(255, 0, 0));
+}
+
+TEST(CliTiles, SizesBeyondTheLimitAndBeyondMemoryAreRefused) {
+  const ProcessResult tooWide =
+      batch({"render", "builtin:sphere", "-o", out("wide.png"), "--width", "65537"});
+  EXPECT_EQ(tooWide.exitCode, 2) << tooWide.err;
+  // 65536 x 65536, painted and transparent, needs about 90 GB for the
+  // stitched image: refused before any drawing on a machine with less (exit
+  // 1, the sizes named); on one with more it would be drawn, for hours.
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  long long kb = 0;
+  while (meminfo >> key >> kb && key != "MemAvailable:") meminfo.ignore(256, '\n');
+  if (key != "MemAvailable:" || kb > 80LL * 1000 * 1000)
+    GTEST_SKIP() << "memory for it, or unknown";
+  const ProcessResult huge = batch({"render", "builtin:sphere", "-o", out("huge.png"), "--width",
+                                    "65536", "--height", "65536", "--background", "transparent"});
+  EXPECT_EQ(huge.exitCode, 1) << huge.err;
+  EXPECT_NE(huge.err.find("65536 x 65536"), std::string::npos) << huge.err;
+  EXPECT_NE(huge.err.find("memory"), std::string::npos) << huge.err;
+  EXPECT_FALSE(fs::exists(out("huge.png")));
+}
+
+TEST(CliTiles, TileSizeDrawsTheSameImage) {
+  // The library's test (test_tiles.cpp) holds tiles to the frame in one
+  // piece closely; here the flag reaches it, with an AOV stitched too.
+  const cv::Mat whole = paint("tiles_whole.png", {"--effect", "normal"});
+  const cv::Mat tiled = paint("tiles_64.png", {"--effect", "normal", "--tile-size", "64"});
+  ASSERT_EQ(whole.size(), tiled.size());
+  EXPECT_GT(pbpr::test::diffImages(tiled, whole, 8).psnr, 60.0);
+  const ProcessResult depth =
+      batch({"render", "builtin:scene", "-o", out("tiles_depth.tiff"), "--width", "160", "--height",
+             "120", "--tile-size", "64", "--aov", "depth"});
+  ASSERT_EQ(depth.exitCode, 0) << depth.err;
+  const cv::Mat d = cv::imread(out("tiles_depth.tiff"), cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(d.type(), CV_32FC1);
+  EXPECT_EQ(d.size(), whole.size());
+  const ProcessResult bad =
+      batch({"render", "builtin:sphere", "-o", out("t.png"), "--tile-size", "-5"});
+  EXPECT_EQ(bad.exitCode, 2) << bad.err;
 }
