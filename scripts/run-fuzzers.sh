@@ -30,6 +30,7 @@ run_one() {
   local t=$1 bin="$build/fuzz/pbpr_fuzz_$1"
   local corpus="$build/corpus/$t" found="$build/findings/$t" log="$build/logs/$t.log"
   mkdir -p "$corpus" "$found"
+  rm -f "$build/logs/$t.rc"
   # The scratch files the readers are given: memory where there is some.
   local scratch="$build/scratch/$t"
   [ -w /dev/shm ] && scratch="/dev/shm/pbpr-fuzz-$$-$t"

@@ -99,6 +99,17 @@ std::vector<Finding> findings() {
   f.push_back({"binary vertex lists of 1, 2, 1 items: written over, or SIGABRT",
                write("vertex_lists_binary.ply", binary),
                "vertex 1's list 'extra' has 2 items, the first vertex's 1"});
+  // pcd target: PCL's header parser stopped at a line of white space alone, then read the
+  // file without its fields (SIGSEGV).
+  const std::string pcdFields =
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 2 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\n";
+  f.push_back({"a blank CRLF line before an ascii PCD header: SIGSEGV",
+               write("blank_line.pcd", "\r\n# .PCD v0.7\nVERSION 0.7\n" + pcdFields +
+                                           "DATA ascii\n0 0 0 0\n1 1 1 1\n"),
+               "line 1 of the header is white space alone"});
+  f.push_back({"a line of spaces inside a PCD header",
+               write("spaces_line.pcd", "VERSION 0.7\n" + pcdFields + "   \nDATA ascii\n0 0 0 0\n"),
+               "line 9 of the header is white space alone"});
   // obj target: PCL's OBJReader indexed a line's words without counting them (SIGSEGV);
   // the points have a reader of their own now.
   f.push_back({"a vertex of two numbers: read past the line's words, SIGSEGV",
