@@ -78,15 +78,18 @@ summary="$build/fuzz-summary.txt"
     cov=$(echo "$last" | awk '{print $2}')
     ft=$(echo "$last" | awk '{print $4}')
     corp=$(echo "$last" | awk '{print $6}')
-    kinds=$(grep -oE '^(==[0-9]+==ERROR: [A-Za-z]+: [a-z-]+|SUMMARY: [A-Za-z]+: [a-z-]+|pbpr fuzz: .*|ALARM: .*|==[0-9]+== ERROR: libFuzzer: [a-z-]+)' "$log" | head -1)
+    kinds=$(grep -oE '^(==[0-9]+== ?ERROR: [A-Za-z]+: [A-Za-z-]+( on [a-z]+ address)?|pbpr fuzz: .*|ALARM: .*)' "$log" | head -1 | cut -c1-120)
     findings="none"
     if [ "$rc" -ne 0 ]; then
       findings="exit $rc: ${kinds:-see $log}; inputs in $build/findings/$t/"
-      failed=1
     fi
     printf "%-6s %12s %8s %6s %7s %6s %9s  %s\n" "$t" "${execs:-?}" "${speed:-?}" "${cov:-?}" \
       "${ft:-?}" "${corp:-?}" "${rss:-?}" "$findings"
   done
   echo "($seconds s a target, $jobs at a time, $(( $(date +%s) - start )) s in all)"
-} | tee "$summary"
+} > "$summary"
+cat "$summary"
+for t in $targets; do
+  [ "$(cat "$build/logs/$t.rc" 2>/dev/null || echo 1)" -eq 0 ] || failed=1
+done
 exit $failed
