@@ -28,14 +28,19 @@ endif()
 # with still holds: state it, and both sides agree again.
 set(_pbpr_eigen_like_pcl EIGEN_MALLOC_ALREADY_ALIGNED=1)
 
+# PBPR_SANITIZER_FLAGS: what a program linking the instrumented library
+# needs too (the consumer_project test's outside build).
+set(PBPR_SANITIZER_FLAGS "")
 if(PBPR_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(${_pbpr_eigen_like_pcl})
+  set(PBPR_SANITIZER_FLAGS "-fsanitize=address,undefined")
 elseif(PBPR_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+  set(PBPR_SANITIZER_FLAGS "-fsanitize=thread")
 elseif(NOT PBPR_SANITIZE STREQUAL "")
   message(FATAL_ERROR "PBPR_SANITIZE='${PBPR_SANITIZE}': expected address, thread or empty")
 endif()

@@ -133,6 +133,7 @@ add_test(NAME consumer_project
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
           -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+          "-DSANITIZER_FLAGS=${PBPR_SANITIZER_FLAGS}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(consumer_project PROPERTIES LABELS "gl;install" TIMEOUT 600)
 
