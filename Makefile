@@ -1,6 +1,7 @@
 # The two commands of the quick start:
 #   make demo   install what is missing, build, render a painterly turntable of the built-in scene to out/demo/
 #   make test   install what is missing, build, run the whole ctest suite
+#   make package install what is missing, build, write the Debian package build/pbpr_VERSION_ARCH.deb
 # Other targets: deps, configure, build, clean.
 
 BUILD_DIR ?= build
@@ -9,7 +10,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
 PBPR_BATCH := $(BUILD_DIR)/batch/pbpr-batch
 
-.PHONY: all deps configure build demo test clean
+.PHONY: all deps configure build demo test package clean
 
 all: build
 
@@ -34,6 +35,10 @@ demo: build
 test: build
 	@$(PBPR_BATCH) gl-info || true
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+package: build
+	@cmake --build $(BUILD_DIR) --target package
+	@ls -l $(BUILD_DIR)/*.deb
 
 clean:
 	@rm -rf $(BUILD_DIR) out

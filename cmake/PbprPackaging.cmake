@@ -7,7 +7,7 @@
 # library, the headers, the CMake package config, the man pages and the bash
 # completion. Programs find the library through their RUNPATH,
 # $ORIGIN/../lib (CMAKE_INSTALL_RPATH at the top), which holds in the package
-# (/usr/bin -> /usr/lib) as in any other prefix.
+# (/usr/bin -> /usr/lib) as in any other prefix; the library has none.
 #
 # Dependencies: dpkg-shlibdeps reads the ELF files' needs (libc6, OpenCV,
 # PCL, GLFW, Mesa's EGL and OSMesa...). What it cannot see, such as the
@@ -38,9 +38,13 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${PBPR_PACKAGE_MAINTAINER}")
 set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-# The programs need libpbpr.so.0 from this same package.
+# The programs need libpbpr.so.0 from this same package: dpkg-shlibdeps
+# reads it in the build (nothing of the build's path goes into the package).
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS "${PROJECT_BINARY_DIR}/libpbpr")
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
+# Building against it (find_package(pbpr)) also needs what the public
+# headers include: GLM and OpenCV's core (pbprConfig.cmake finds them).
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libglm-dev, libopencv-core-dev")
 get_property(_pbpr_deb_depends GLOBAL PROPERTY PBPR_DEB_DEPENDS)
 if(_pbpr_deb_depends)
   list(REMOVE_DUPLICATES _pbpr_deb_depends)

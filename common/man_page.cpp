@@ -123,11 +123,14 @@ std::vector<std::string> optionFacts(CLI::Option& o) {
   const std::string rangePrefix = t.base + " in ";
   if (t.checks.compare(0, rangePrefix.size(), rangePrefix) == 0) {
     facts.push_back("Range: " + escape(t.checks.substr(rangePrefix.size())) + ".");
+  } else if (t.checks == "NONNEGATIVE" || t.checks == "POSITIVE") {
+    // CLI::NonNegativeNumber and CLI::PositiveNumber.
+    facts.push_back(t.checks == "POSITIVE" ? "Range: above 0." : "Range: 0 or more.");
   } else if (!t.checks.empty() && !(t.checks.front() == '{' && !c.values.empty())) {
     facts.push_back("Form: " + escape(t.checks) + ".");
   }
   if (detail::repeatable(o))
-    facts.push_back(o.nonpositional() ? "Repeatable." : "One or more values.");
+    facts.push_back(o.nonpositional() ? "Repeatable." : "Takes several values.");
   if (!o.get_envname().empty())
     facts.push_back("From $" + escape(o.get_envname()) + " when not given.");
   return facts;
@@ -212,7 +215,7 @@ std::string manPage(CLI::App& app, const Manual& manual) {
   out << ".SH \"EXIT STATUS\"\n"
       << ".TP\n.B 0\nSuccess.\n"
       << ".TP\n.B 1\nA runtime or input-data error: a file that cannot be read or written, bad "
-         "data, no GL context.\n"
+         "data, no GL context or display.\n"
       << ".TP\n.B 2\nA usage error: an unknown option, a bad value, a missing argument.\n"
       << ".PP\nErrors and logs go to standard error; standard output carries only the output "
          "asked for.\n";

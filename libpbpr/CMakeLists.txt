@@ -135,11 +135,14 @@ target_compile_definitions(pbpr_pcl PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(pbpr_pcl PRIVATE glm::glm)
 pbpr_warnings(pbpr_pcl)
 target_sources(pbpr PRIVATE $<TARGET_OBJECTS:pbpr_pcl>)
+# Installed, the library needs no RUNPATH (what it links is the system's);
+# the programs' $ORIGIN/../lib (CMAKE_INSTALL_RPATH) finds it.
 set_target_properties(pbpr PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}
   EXPORT_NAME pbpr
-  OUTPUT_NAME pbpr)
+  OUTPUT_NAME pbpr
+  INSTALL_RPATH "")
 target_include_directories(pbpr
   PUBLIC
     "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"

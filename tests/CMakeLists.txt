@@ -1,5 +1,6 @@
 # The test suite. Labels: `gl` (needs a GL context: ctest -L gl / -LE gl),
-# `cli` (runs the programs), `viewer` (needs Xvfb), `install`.
+# `cli` (runs the programs), `viewer` (needs Xvfb), `install`, `package`
+# (builds the Debian package: ctest -LE package leaves it out).
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs quality)
@@ -159,3 +160,44 @@ add_test(NAME gl_calls_in_gl_layer
 pbpr_test(pbpr_scale_tests GL SOURCES test_scale.cpp test_frame_graph.cpp)
 add_test(NAME scale COMMAND pbpr_scale_tests)
 set_tests_properties(scale PROPERTIES LABELS gl TIMEOUT 600)
+
+# The man pages and the bash completion against --help (common/help_export.h):
+# not stale, every option in both, groff without warnings, completions as
+# bash asks for them.
+find_program(GROFF groff)
+foreach(program pbpr-batch pbpr-viewer pbpr-bench)
+  if(TARGET ${program})
+    add_test(NAME man_${program}
+      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${program}>
+              -DMAN=${PROJECT_BINARY_DIR}/man/${program}.1 -DGROFF=${GROFF}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/check_man_page.cmake)
+    set_tests_properties(man_${program} PROPERTIES LABELS cli TIMEOUT 60)
+  endif()
+endforeach()
+find_program(BASH bash)
+if(BASH)
+  set(viewer_completion "")
+  if(TARGET pbpr-viewer)
+    set(viewer_completion "${PROJECT_BINARY_DIR}/completion/pbpr-viewer")
+  endif()
+  add_test(NAME completion_bash
+    COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/check_bash_completion.sh $<TARGET_FILE:pbpr-batch>
+            ${PROJECT_BINARY_DIR}/completion/pbpr-batch ${CMAKE_CURRENT_BINARY_DIR}/completion_bash
+            ${viewer_completion})
+  set_tests_properties(completion_bash PROPERTIES LABELS cli TIMEOUT 60)
+endif()
+
+# The Debian package (cmake/PbprPackaging.cmake), built by CPack from the
+# install() rules, its files, Depends and RUNPATHs, and a render by the
+# pbpr-batch it holds. Skipped without dpkg-deb.
+find_program(DPKG_DEB dpkg-deb)
+find_program(READELF readelf)
+get_filename_component(_pbpr_cmake_bin "${CMAKE_COMMAND}" DIRECTORY)
+find_program(CPACK_EXECUTABLE cpack HINTS "${_pbpr_cmake_bin}")
+add_test(NAME package
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -DCPACK=${CPACK_EXECUTABLE}
+          -DDPKG_DEB=${DPKG_DEB} -DREADELF=${READELF} -DVIEWER=$<TARGET_EXISTS:pbpr-viewer>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_package.cmake)
+set_tests_properties(package PROPERTIES LABELS "package;install;gl" TIMEOUT 1800
+  SKIP_REGULAR_EXPRESSION "SKIP: ")
