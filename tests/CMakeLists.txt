@@ -192,11 +192,9 @@ endif()
 # pbpr-batch it holds. Skipped without dpkg-deb.
 find_program(DPKG_DEB dpkg-deb)
 find_program(READELF readelf)
-get_filename_component(_pbpr_cmake_bin "${CMAKE_COMMAND}" DIRECTORY)
-find_program(CPACK_EXECUTABLE cpack HINTS "${_pbpr_cmake_bin}")
 add_test(NAME package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
-          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -DCPACK=${CPACK_EXECUTABLE}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -DCPACK=${CMAKE_CPACK_COMMAND}
           -DDPKG_DEB=${DPKG_DEB} -DREADELF=${READELF} -DVIEWER=$<TARGET_EXISTS:pbpr-viewer>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_package.cmake)
 set_tests_properties(package PROPERTIES LABELS "package;install;gl" TIMEOUT 1800
