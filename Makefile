@@ -1,6 +1,7 @@
 # The two commands of the quick start:
 #   make demo   install what is missing, build, render a painterly turntable of the built-in scene to out/demo/
 #   make test   install what is missing, build, run the whole ctest suite
+#   make package   install what is missing, build, write the Debian package build/pbpr_VERSION_ARCH.deb
 # Other targets: deps, configure, build, clean, and the instrumented trees
 # (docs/testing.md):
 #   make sanitize   ASan + UBSan tree in build-asan/, the whole suite in it
@@ -27,7 +28,7 @@ TSAN_TARGETS ?= pbpr_unit_tests pbpr_painterly_tests pbpr_scale_tests pbpr_turnt
 FUZZ_SECONDS ?= 60
 FUZZ_JOBS ?= 1
 
-.PHONY: all deps configure build demo test clean sanitize tsan fuzz
+.PHONY: all deps configure build demo test package clean sanitize tsan fuzz
 
 all: build
 
@@ -52,6 +53,10 @@ demo: build
 test: build
 	@$(PBPR_BATCH) gl-info || true
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+package: build
+	@cmake --build $(BUILD_DIR) --target package
+	@ls -l $(BUILD_DIR)/*.deb
 
 # RelWithDebInfo: -O2 keeps the suite's time within CI's budget, -g gives
 # the reports their lines. Without the Python module: an ASan library
