@@ -296,17 +296,19 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
   option("--strokes", render.strokes,
          "Stroke placement (the style key painterly.placement): anchored (to the points: "
          "strokes hold still as the camera moves) or pixels (the paper's, one per buffer cell)")
-      ->check(completions({"anchored", "pixels"}));
+      ->check(completions(strokePlacementNames()));
   cmd.add_option("--background", render.background,
                  "The colour behind the drawing, R,G,B in 0..1 (pass one's background and the "
                  "painting's canvas), or transparent: RGBA PNG or TIFF, alpha 0 where nothing is "
                  "drawn (style key eibpr.transparent_background)")
-      ->check(pbpr::cli::backgroundValidator());
+      ->check(pbpr::cli::backgroundValidator())
+      ->check(completions({"transparent"}));
   option("--tile-size", render.tileSize,
          "Draw in tiles of N pixels a side (and a margin), stitched; 0: only images beyond the "
          "GL context's render targets, or whose targets in one piece would take over 1 GiB, "
          "in tiles as large as those allow")
-      ->check(CLI::Range(0, pbpr::kMaxImageSize));
+      ->check(CLI::Range(0, pbpr::kMaxImageSize))
+      ->check(completions(Complete::Nothing));
   option("--style", render.style,
          "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file")
       ->check(completions(builtinStyleNames(), Complete::Files));

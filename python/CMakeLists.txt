@@ -40,3 +40,10 @@ add_dependencies(pbpr_python pbpr_python_files)
 
 install(TARGETS pbpr_python LIBRARY DESTINATION "${PBPR_PYTHON_INSTALL_DIR}/pbpr")
 install(FILES ${PBPR_PYTHON_SOURCES} DESTINATION "${PBPR_PYTHON_INSTALL_DIR}/pbpr")
+
+# The Debian package (cmake/PbprPackaging.cmake): dpkg-shlibdeps cannot see
+# that the module needs this python3 (its ABI tag) and numpy.
+math(EXPR _pbpr_python_next_minor "${Python3_VERSION_MINOR} + 1")
+set_property(GLOBAL APPEND PROPERTY PBPR_DEB_DEPENDS
+  "python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}~)"
+  "python3 (<< ${Python3_VERSION_MAJOR}.${_pbpr_python_next_minor})" "python3-numpy")

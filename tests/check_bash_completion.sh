@@ -71,7 +71,11 @@ expect "pbpr-batch render --colormap vir" "viridis"
 expect "pbpr-batch render -k " "0 1 3 5 7"
 expect "pbpr-batch render --width " ""
 expect "pbpr-batch render --eye " ""
-expect "pbpr-batch render -o x.png --st" "--stats --style"
+expect "pbpr-batch render -o x.png --st" "--stats --strokes --style"
+expect "pbpr-batch render --strokes " "anchored pixels"
+expect "pbpr-batch turntable --strokes p" "pixels"
+expect "pbpr-batch render --background t" "transparent"
+expect "pbpr-batch render --tile-size " ""
 expect "pbpr-batch render builtin:sc" "scene"
 expect "pbpr-batch render --stats builtin:sp" "sphere"
 expect "pbpr-batch render scans/cl" "scans/cloud.ply"
@@ -86,6 +90,7 @@ if [[ -n $viewer_completion ]]; then
   expect "pbpr-viewer --style w" "watercolour"
   expect "pbpr-viewer builtin:" "dense: scene sphere"
   expect "pbpr-viewer --width " ""
+  expect "pbpr-viewer --strokes a" "anchored"
 fi
 
 if ((failures > 0)); then

@@ -1,15 +1,18 @@
 cmake_minimum_required(VERSION 3.22)
 # The Debian package (ctest package, label `package`): run with
 # -DBUILD_DIR -DWORK_DIR -DCPACK=cpack -DDPKG_DEB=dpkg-deb -DREADELF=readelf
-# [-DVIEWER=ON].
+# [-DVIEWER=ON] [-DPYTHON=python3 -DPY_DIR=lib/python3/dist-packages].
 #  1. CPack builds it from the build's install() rules into WORK_DIR;
 #  2. its file list (dpkg-deb -c) has the programs, the library, the headers,
-#     the CMake package config, the man pages and the bash completion;
+#     the CMake package config, the man pages, the bash completion and,
+#     with PYTHON, the Python package pbpr;
 #  3. its Depends (dpkg-shlibdeps) name the libraries the programs need;
 #  4. extracted (dpkg-deb -x, not installed), no RUNPATH of a program or the
 #     library points into the build or source tree, and the extracted
 #     pbpr-batch, with no LD_LIBRARY_PATH, loads the extracted libpbpr and
-#     renders builtin:scene.
+#     renders builtin:scene; with PYTHON, the extracted module imports from
+#     the extracted tree alone (its RUNPATH finds the extracted libpbpr) and
+#     renders, and Depends names python3-numpy.
 # Prints SKIP (the test's SKIP_REGULAR_EXPRESSION) without dpkg-deb.
 if(NOT DPKG_DEB)
   message("SKIP: no dpkg-deb: the Debian package is not checked")
@@ -59,6 +62,10 @@ if(VIEWER)
   list(APPEND expected ./usr/bin/pbpr-viewer "./usr/share/man/man1/pbpr-viewer\\.1\\.gz"
        ./usr/share/bash-completion/completions/pbpr-viewer)
 endif()
+if(PYTHON)
+  list(APPEND expected "./usr/${PY_DIR}/pbpr/__init__\\.py"
+       "./usr/${PY_DIR}/pbpr/_pbpr\\.[^ /]*so")
+endif()
 set(missing)
 foreach(path IN LISTS expected)
   if(NOT listing MATCHES " ${path}(\n|$)")
@@ -79,7 +86,11 @@ message(STATUS "dpkg-deb -c: ${entries} entries, each expected one present")
 run(depends "${DPKG_DEB}" -f "${debs}" Depends)
 string(STRIP "${depends}" depends)
 message(STATUS "Depends: ${depends}")
-foreach(needed libc6 libopencv-core)
+set(needs libc6 libopencv-core)
+if(PYTHON)
+  list(APPEND needs python3-numpy "python3 \\(<< ")
+endif()
+foreach(needed IN LISTS needs)
   if(NOT depends MATCHES "${needed}")
     message(FATAL_ERROR "Depends lacks ${needed}: ${depends}")
   endif()
@@ -88,7 +99,8 @@ endforeach()
 # 4. Extracted: RUNPATHs, then a render with the package's own files.
 set(root "${WORK_DIR}/root")
 run(out "${DPKG_DEB}" -x "${debs}" "${root}")
-file(GLOB elves "${root}/usr/bin/*" "${root}/usr/lib/libpbpr.so.*.*.*")
+file(GLOB elves "${root}/usr/bin/*" "${root}/usr/lib/libpbpr.so.*.*.*"
+     "${root}/usr/${PY_DIR}/pbpr/_pbpr*.so")
 get_filename_component(source_dir "${CMAKE_CURRENT_LIST_DIR}" DIRECTORY)
 foreach(elf IN LISTS elves)
   run(dynamic "${READELF}" -d "${elf}")
@@ -103,6 +115,9 @@ foreach(elf IN LISTS elves)
   endif()
   if(name MATCHES "^pbpr-" AND NOT paths STREQUAL "$ORIGIN/../lib")
     message(FATAL_ERROR "${name}'s RUNPATH is '${paths}', not $ORIGIN/../lib")
+  endif()
+  if(name MATCHES "^_pbpr" AND NOT paths MATCHES "^\\$ORIGIN(/\\.\\.)+/?$")
+    message(FATAL_ERROR "${name}'s RUNPATH is '${paths}', not $ORIGIN/../../..")
   endif()
   if(name MATCHES "^libpbpr" AND NOT paths STREQUAL "")
     message(FATAL_ERROR "${name} has a RUNPATH, '${paths}': it needs none")
@@ -122,3 +137,19 @@ if(NOT EXISTS "${WORK_DIR}/scene.png")
   message(FATAL_ERROR "the extracted pbpr-batch wrote no image")
 endif()
 message(STATUS "the extracted pbpr-batch rendered ${WORK_DIR}/scene.png")
+
+if(PYTHON)
+  set(script "import pbpr, sys\n"
+      "assert pbpr.__file__.startswith(sys.argv[1]), pbpr.__file__\n"
+      "r = pbpr.Renderer()\n"
+      "r.set_point_cloud(pbpr.load('builtin:scene'))\n"
+      "image = r.render(r.default_camera(1.0), 48, 48)\n"
+      "assert image.shape == (48, 48, 3) and image.std() > 1, image.shape\n"
+      "print(pbpr.__file__)\n")
+  string(REPLACE ";" "" script "${script}")
+  run(imported "${CMAKE_COMMAND}" -E env --unset=LD_LIBRARY_PATH
+      "PYTHONPATH=${root}/usr/${PY_DIR}" PYTHONDONTWRITEBYTECODE=1
+      "${PYTHON}" -c "${script}" "${root}/usr/${PY_DIR}/pbpr/")
+  string(STRIP "${imported}" imported)
+  message(STATUS "the extracted module imported from ${imported} and rendered")
+endif()

@@ -20,6 +20,7 @@
 #include <pbpr/display.h>
 #include <pbpr/image_io.h>
 #include <pbpr/renderer.h>
+#include <pbpr/setting_names.h>
 #include <pbpr/style.h>
 #include <pbpr/version.h>
 
@@ -71,7 +72,8 @@ void addOptions(CLI::App& program, Options& o) {
       .add_option("--strokes", o.strokes,
                   "Stroke placement to start with (the style key painterly.placement): anchored "
                   "or pixels")
-      ->check(CLI::IsMember({"anchored", "pixels"}));
+      ->check(CLI::IsMember(strokePlacementNames()))
+      ->check(app::completions(strokePlacementNames()));
   app::addOption(program, "--width", o.width, "Window width")->check(CLI::Range(64, 16384));
   app::addOption(program, "--height", o.height, "Window height")->check(CLI::Range(64, 16384));
   program.footer(
