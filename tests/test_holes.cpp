@@ -60,8 +60,11 @@ TEST_F(Holes, NoPinHolesInTheScenesFolds) {
       const glm::vec3 dir(std::sin(glm::radians(a)), elevation, -std::cos(glm::radians(a)));
       const Camera c = Camera::framing(b.centre, b.radius, 1.0f, 40.0f, dir);
       renderer->render(c, s);
+      const cv::Mat depth = renderer->readAov(Aov::Depth);
+      // Not a blank frame (which has no holes): the scene fills a good part.
+      EXPECT_GT(cv::countNonZero(depth > 0.0f), static_cast<int>(depth.total() / 10)) << a;
       cv::Mat mask;
-      const int holes = pinHoles(renderer->readAov(Aov::Depth), 16, &mask);
+      const int holes = pinHoles(depth, 16, &mask);
       std::cout << "builtin:scene from " << a << " deg, elevation " << elevation << ": " << holes
                 << " pin-holes\n";
       if (holes > 0) {
