@@ -80,6 +80,8 @@ void printStats(const FrameStats& st) {
             << st.bufferHeight << "), ssaa " << st.ssaa << ", gamma " << st.gamma << ", point path "
             << toString(st.pointPath) << ", " << st.pointDraws << " point draws ("
             << st.pointSubmissions << " submissions), " << st.totalMs << " ms\n";
+  if (st.strokeSizePx > 0.0f)
+    std::cerr << "pbpr-batch: strokes " << st.strokeSizePx << " pixels wide (coarse layer)\n";
   if (st.tiles > 1)
     std::cerr << "pbpr-batch: " << st.tiles << " tiles of " << st.tileSize << " pixels (margin "
               << st.tileMargin << ")\n";

@@ -15,6 +15,7 @@
 #include <functional>
 #include <iostream>
 #include <glm/gtc/constants.hpp>
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "gl_fixture.h"
@@ -171,6 +172,48 @@ TEST_F(Painterly, ItPaintsOverTheCanvas) {
   EXPECT_NE(painted.at<cv::Vec3b>(128, 128), canvas);
   const test::ImageDiff d = test::diffImages(painted, shaded, 16);
   EXPECT_GT(d.failingFraction, 0.2) << "strokes change the image";
+}
+
+// A cloud too sparse for the style's 14-pixel strokes at this size (the
+// case of a print: builtin:dense:20k at 1024 x 1024 has as few points per
+// pixel as the scene at 9933 x 7016): strokes sized in pixels grow until
+// the points cover them. The share of pass one's surface under paint
+// (alpha over half), measured: anchored 0.905 at the style's 14 pixels,
+// 0.968 at the 27 the points cover; pixel strokes 0.642 at 14, 0.954 at 25
+// (one a buffer pixel, s = 14). At screen sizes the style's size is kept.
+TEST_F(Painterly, StrokesGrowWhereThePointsCannotCoverTheStylesSize) {
+  EibprSettings e;
+  e.width = e.height = 512;
+  PainterlySettings p;
+  renderer->renderPainterly(renderer->defaultCamera(1.0f), e, p);
+  EXPECT_EQ(renderer->renderPainterly(renderer->defaultCamera(1.0f), e, p).stats.strokeSizePx,
+            p.strokeSize)
+      << "builtin:scene at 512 x 512 keeps the style's size";
+
+  DenseSurfaceOptions sparse;
+  sparse.points = 20000;
+  renderer->setPointCloud(makeDenseSurface(sparse));
+  e.width = e.height = 1024;
+  e.transparentBackground = true;
+  p.post.canvasGrain = false;
+  p.post.edgeDarkening = false;
+  const Camera c = renderer->defaultCamera(1.0f);
+  for (StrokePlacement placement : {StrokePlacement::Anchored, StrokePlacement::Pixels}) {
+    p.placement = placement;
+    const Frame painted = renderer->renderPainterly(c, e, p);
+    const cv::Mat surface = renderer->render(c, e).color;  // BGRA: pass one's coverage in alpha
+    ASSERT_EQ(painted.color.type(), CV_8UC4);
+    cv::Mat paintAlpha, surfaceAlpha;
+    cv::extractChannel(painted.color, paintAlpha, 3);
+    cv::extractChannel(surface, surfaceAlpha, 3);
+    const cv::Mat onSurface = surfaceAlpha > 128;
+    const double covered = static_cast<double>(cv::countNonZero((paintAlpha > 128) & onSurface)) /
+                           std::max(cv::countNonZero(onSurface), 1);
+    std::cout << toString(placement) << " strokes " << painted.stats.strokeSizePx
+              << " px wide cover " << covered << " of the surface\n";
+    EXPECT_GT(painted.stats.strokeSizePx, 1.5f * p.strokeSize) << toString(placement);
+    EXPECT_GT(covered, 0.94) << toString(placement);
+  }
 }
 
 TEST_F(Painterly, AnchoredStrokesHoldStillPixelStrokesSwim) {

@@ -71,12 +71,26 @@ Renderer& sceneRenderer() {
   return *r;
 }
 
+// A cloud too sparse for the style's strokes at 600 x 400: they are drawn
+// wider (strokes.h, pixelStrokeWidth), and the margin must follow.
+Renderer& sparseRenderer() {
+  static Renderer* r = [] {
+    auto* renderer = new Renderer(test::glContext());
+    DenseSurfaceOptions o;
+    o.points = 1000;
+    renderer->setPointCloud(makeDenseSurface(o));
+    return renderer;
+  }();
+  return *r;
+}
+
 struct Case {
   const char* name;
   bool painterly;
   StrokePlacement placement;
   bool transparent;
   int ssaa;
+  bool sparse = false;
 };
 
 // PSNR (dB) and the share of pixels differing by more than 8 levels in a
@@ -110,7 +124,6 @@ BandDiff diffWhere(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
 }  // namespace
 
 TEST(TiledRender, EqualsTheFrameInOnePieceAcrossTheSeams) {
-  Renderer& r = sceneRenderer();
   const int width = 600, height = 400, tile = 256;  // 3 x 2 tiles, seams at x 200, 400, y 200
   const Case cases[] = {
       {"normal", false, StrokePlacement::Anchored, false, 1},
@@ -118,9 +131,12 @@ TEST(TiledRender, EqualsTheFrameInOnePieceAcrossTheSeams) {
       {"pixels", true, StrokePlacement::Pixels, false, 1},
       {"transparent", true, StrokePlacement::Anchored, true, 1},
       {"anchored-ssaa2", true, StrokePlacement::Anchored, false, 2},
+      {"anchored-sparse", true, StrokePlacement::Anchored, false, 1, true},
+      {"pixels-sparse", true, StrokePlacement::Pixels, false, 1, true},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
+    Renderer& r = c.sparse ? sparseRenderer() : sceneRenderer();
     EibprSettings e;
     e.width = width;
     e.height = height;
@@ -132,6 +148,16 @@ TEST(TiledRender, EqualsTheFrameInOnePieceAcrossTheSeams) {
     const Frame whole = c.painterly ? r.renderPainterly(camera, e, p) : r.render(camera, e);
     const Frame tiled = r.renderTiled(camera, e, c.painterly ? &p : nullptr, TileOptions{tile, {}});
     EXPECT_EQ(tiled.stats.tiles, 6);
+    EXPECT_NEAR(tiled.stats.strokeSizePx, whole.stats.strokeSizePx, 1e-3f * whole.stats.strokeSizePx);
+    if (c.sparse) {
+      EXPECT_GT(tiled.stats.strokeSizePx, 1.5f * p.strokeSize);
+    }
+    // The margin reaches as far as the strokes drawn (half the coarse
+    // layer's length with its jitter), whichever width they were drawn at.
+    if (c.painterly) {
+      EXPECT_GE(tiled.stats.tileMargin,
+                0.5f * tiled.stats.strokeSizePx * (1.0f + p.sizeJitter) * p.aspect);
+    }
     ASSERT_EQ(tiled.color.size(), whole.color.size());
     ASSERT_EQ(tiled.color.type(), whole.color.type());
     // The whole image: the same but for a few pixels where a stroke's
@@ -153,7 +179,8 @@ TEST(TiledRender, EqualsTheFrameInOnePieceAcrossTheSeams) {
     const BandDiff seams = diffWhere(tiled.color, whole.color, band);
     EXPECT_GT(seams.psnr, 60.0);
     EXPECT_LT(seams.failingFraction, 0.001);
-    std::cerr << c.name << ": " << all.psnr << " dB (" << all.failingFraction * 100.0
+    std::cerr << c.name << " (strokes " << tiled.stats.strokeSizePx << " px, margin "
+              << tiled.stats.tileMargin << "): " << all.psnr << " dB (" << all.failingFraction * 100.0
               << "% off by more than 8), at the seams " << seams.psnr << " dB ("
               << seams.failingFraction * 100.0 << "%)\n";
     // Both, to look at.

@@ -214,6 +214,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
                     [this](const std::vector<GLuint>& ids, std::size_t count) {
                       anchors.ensureFrames(ids, count);
                     });
+                stats.strokeSizePx = strokePass.strokeSizePx();
               });
     const R canvasShown = supersampled ? R::OutputCanvas : R::Canvas;
     if (supersampled) {

@@ -25,6 +25,7 @@
 
 #include "io/fast_readers.h"
 #include "painterly/post_steps.h"
+#include "passes/pass_one_params.h"
 #include "passes/profiler.h"
 #include "renderer_impl.h"
 
@@ -60,13 +61,13 @@ std::string gigabytes(double bytes) {
 }
 
 // Output pixels the largest stroke reaches from its centre: the coarse
-// layer's width with its jitter, its length (x 3 stretched), nearer than
+// layer's width (`pixelWidth` for sizes in pixels) with its jitter, its length (x 3 stretched), nearer than
 // the cloud's centre by up to the sphere's radius (strokes sized in world
 // terms, or anchored at the size they have at the centre, grow as they
 // come nearer), with a quarter more for the perspective at the frame's edge.
-int strokeReach(const PainterlySettings& p, float pixelPerDepth, float referenceDepth,
-                float nearestDepth, double samplingInterval) {
-  float widthPx = p.strokeSize;
+int strokeReach(const PainterlySettings& p, float pixelWidth, float pixelPerDepth,
+                float referenceDepth, float nearestDepth, double samplingInterval) {
+  float widthPx = pixelWidth;
   if (p.sizeUnit != SizeUnit::Pixels) {
     const double world = p.strokeSize * (p.sizeUnit == SizeUnit::Samples ? samplingInterval : 1.0);
     widthPx = static_cast<float>(world / (pixelPerDepth * referenceDepth));
@@ -124,7 +125,13 @@ Frame Renderer::Impl::tiledFrame(const Camera& cameraIn, const EibprSettings& se
     const float aspect = static_cast<float>(width) / static_cast<float>(height);
     const float pixelPerDepth =
         2.0f / (camera.projection(aspect)[1][1] * static_cast<float>(height));
-    margin = strokeReach(*painterly, pixelPerDepth, referenceDepth, nearest, samplingInterval) +
+    // The strokes' width as the frame's stroke pass will have it: s and
+    // the anchors' density are the whole image's.
+    const float ratio = planPassOne(settings, camera, sphere, samplingInterval, lod).params.ratio;
+    const float pixelWidth = pixelStrokeWidth(*painterly, anchors.lowDensity(), ratio,
+                                              pixelPerDepth, referenceDepth);
+    margin = strokeReach(*painterly, pixelWidth, pixelPerDepth, referenceDepth, nearest,
+                         samplingInterval) +
              kPostMargin;
     margin = std::min(margin, kMaxMargin);
   }

@@ -65,6 +65,8 @@ py::dict statsDict(const FrameStats& st) {
   d["points_in_view"] = st.pointsInView;
   d["ssaa"] = st.ssaa;
   d["gpu_bytes"] = st.gpuBytes;
+  d["stroke_size_px"] = st.strokeSizePx;  // 0 for pass one alone
+  d["tiles"] = st.tiles;
   return d;
 }
 

@@ -20,6 +20,9 @@ def test_render_returns_an_rgb_image(renderer):
     corner = image[:10, :10].astype(float)
     assert abs(centre.mean() - corner.mean()) > 20 and centre.std() > 2
     assert renderer.last_stats["total_ms"] > 0
+    # The coarse strokes: the style's 14 pixels or wider (a sparse cloud).
+    assert renderer.last_stats["stroke_size_px"] >= 14
+    assert renderer.last_stats["tiles"] == 1
 
 
 def test_render_matches_pbpr_batch(renderer, sphere_ply, batch, tmp_path):

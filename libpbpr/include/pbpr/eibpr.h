@@ -141,6 +141,10 @@ struct FrameStats {
   int tiles = 1;       ///< tiles it was drawn in (Renderer::renderTiled)
   int tileSize = 0;    ///< their side in output pixels, margin excluded (0: one piece)
   int tileMargin = 0;  ///< the margin each tile was drawn with, output pixels
+  /// Painterly frames: the coarse layer's stroke width in output pixels, the
+  /// style's or, sized in pixels on an image too large for the points to
+  /// cover such strokes (a print), the width they can cover; else 0.
+  float strokeSizePx = 0.0f;
 };
 
 /// One frame's outputs, all width x height, top row first.

@@ -66,6 +66,27 @@ std::vector<GLuint> hashOrder(std::size_t count, std::uint32_t seed, std::uint32
 }
 }  // namespace
 
+// Anchored strokes need a point within each stroke spacing where the cloud
+// is sparsest (the low quantile of the densities; the 1.2 is the fade's
+// widening of the keep probability, strokes.vert, with a margin); pixel
+// strokes need a buffer pixel, s wide, per spacing cell. At screen sizes
+// this lies well below the styles' sizes (builtin:scene at 512 x 512: 1.6
+// px anchored, 6.3 px pixels; anchored strokes reach 14 at about 4,600
+// pixels wide), so the look changes only where strokes would leave gaps.
+float pixelStrokeWidth(const PainterlySettings& settings, float lowDensity, float bufferRatio,
+                       float pixelPerDepth, float referenceDepth) {
+  double spacingPx = 0.0;
+  if (settings.placement == StrokePlacement::Pixels) {
+    spacingPx = static_cast<double>(bufferRatio);
+  } else if (lowDensity > 0.0f) {
+    const double pixelWorld = static_cast<double>(pixelPerDepth) *
+                              std::max(static_cast<double>(referenceDepth), 1e-12);
+    spacingPx = 1.2 / std::sqrt(static_cast<double>(lowDensity)) / pixelWorld;
+  }
+  const double coverable = spacingPx / std::max(static_cast<double>(settings.spacing), 0.05);
+  return std::max(settings.strokeSize, static_cast<float>(coverable));
+}
+
 StrokePass::StrokePass()
     : anchored_({strokeStage(GL_VERTEX_SHADER, "strokes.vert", false),
                  strokeStage(GL_GEOMETRY_SHADER, "strokes.geom", false),
@@ -213,6 +234,13 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   // pixelScale x the output's height).
   const float outputHeight = static_cast<float>(height) / static_cast<float>(frame.pixelScale);
   const float pixelPerDepth = 2.0f / (frame.projection[1][1] * outputHeight);
+  // Sizes in pixels grow where the image outgrows the points (a print of
+  // a cloud sized for the screen): strokeSizePx() is the coarse layer's
+  // width, the style's or the coverable one.
+  const float sizePx = settings.sizeUnit == SizeUnit::Pixels
+                           ? pixelStrokeWidth(settings, frame.lowDensity, frame.bufferRatio,
+                                              pixelPerDepth, frame.referenceDepth)
+                           : settings.strokeSize;
   int submitted = 0;
   for (int layer = 0; layer < settings.layers; ++layer) {
     const float scale = std::ldexp(1.0f, -layer);  // each finer layer halves the size
@@ -225,13 +253,13 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
         // world size that size has at the cloud's distance, so that they
         // stay fixed to the surface as the camera moves.
         if (pixels) {
-          p.set("uWidth", settings.strokeSize * scale * pixelPerDepth);
+          p.set("uWidth", sizePx * scale * pixelPerDepth);
           p.set("uWidthPerDepth", 1);
         } else {
-          p.set("uWidth", settings.strokeSize * scale * pixelPerDepth * frame.referenceDepth);
+          p.set("uWidth", sizePx * scale * pixelPerDepth * frame.referenceDepth);
           p.set("uWidthPerDepth", 0);
         }
-        widthPx = settings.strokeSize * scale;
+        widthPx = sizePx * scale;
         break;
       case SizeUnit::Samples:
       case SizeUnit::World: {
@@ -245,6 +273,7 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
         break;
       }
     }
+    if (layer == 0) strokeSizePx_ = widthPx;
     const float spacingPx = std::max(settings.spacing * widthPx, 0.5f);
     brushTexture.sampleOnlyLevel(
         brushLevel(widthPx * static_cast<float>(frame.pixelScale), settings.aspect, brushTexels_));

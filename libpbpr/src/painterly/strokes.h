@@ -50,6 +50,16 @@ struct StrokeFrame {
   bool transparent = false;
 };
 
+/// The coarse layer's width in output pixels, for strokes sized in pixels:
+/// the style's strokeSize, or wider where the points cannot cover strokes
+/// that fine at this image size (a cloud sized for the screen printed at
+/// 9933 x 7016 has fewer points on screen than 14-pixel strokes need, and
+/// the canvas would show between them). `lowDensity`: StrokeAnchors'
+/// (anchored strokes); `bufferRatio`: s (pixel strokes); `pixelPerDepth`:
+/// an output pixel's eye-space width at unit depth.
+float pixelStrokeWidth(const PainterlySettings& settings, float lowDensity, float bufferRatio,
+                       float pixelPerDepth, float referenceDepth);
+
 /// Called before an anchored layer is drawn with the anchors it submits
 /// (ids[0..count)): their frames must be on the GPU by the time it returns.
 using AnchorFramesNeeded = std::function<void(const std::vector<GLuint>& ids, std::size_t count)>;
@@ -63,6 +73,9 @@ class StrokePass {
   int execute(const GpuPointCloud& cloud, std::size_t pointCount, const ResolvedBuffer& resolved,
               const ScreenTargets& screen, gl::Framebuffer& canvas, const StrokeFrame& frame,
               const PainterlySettings& settings, const AnchorFramesNeeded& framesNeeded = {});
+  /// The last execute()'s coarse-layer stroke width in output pixels: the
+  /// style's, or wider where the points cannot cover strokes that fine.
+  float strokeSizePx() const { return strokeSizePx_; }
 
  private:
   const gl::Buffer& anchorOrder(std::size_t pointCount, std::uint32_t seed, std::uint32_t layer);
@@ -84,6 +97,7 @@ class StrokePass {
   gl::Texture2D brush_{gl::NoCreate};
   glm::vec4 brushRect_{0.0f, 0.0f, 1.0f, 1.0f};  ///< the painted part of the brush (uv min, max)
   glm::vec2 brushTexels_{1.0f};                  ///< its size in texels of the atlas's base level
+  float strokeSizePx_ = 0.0f;
 };
 
 }  // namespace pbpr
