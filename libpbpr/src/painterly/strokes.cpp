@@ -70,9 +70,10 @@ std::vector<GLuint> hashOrder(std::size_t count, std::uint32_t seed, std::uint32
 // is sparsest (the low quantile of the densities; the 1.2 is the fade's
 // widening of the keep probability, strokes.vert, with a margin); pixel
 // strokes need a buffer pixel, s wide, per spacing cell. At screen sizes
-// this lies well below the styles' sizes (builtin:scene at 512 x 512: 1.6
-// px anchored, 6.3 px pixels; anchored strokes reach 14 at about 4,600
-// pixels wide), so the look changes only where strokes would leave gaps.
+// this lies below the styles' sizes (builtin:scene at 512 x 512: 3.9 px
+// anchored, 6.3 px pixels; it grows with the image's height, past the
+// default 14 at about 1,840 pixels high for anchored strokes, 1,150 for
+// pixel strokes), so the look changes only where strokes would leave gaps.
 float pixelStrokeWidth(const PainterlySettings& settings, float lowDensity, float bufferRatio,
                        float pixelPerDepth, float referenceDepth) {
   double spacingPx = 0.0;
