@@ -8,6 +8,11 @@
 #include <vector>
 
 #include "context/backends.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#include <dlfcn.h>
+#include <link.h>
+#endif
 #include "gl/check.h"
 #include "gl/gl.h"
 
@@ -169,3 +174,22 @@ bool glErrorChecks() {
 }
 
 }  // namespace pbpr
+
+namespace pbpr::detail {
+
+void keepLoadedLibrariesMapped() {
+#if defined(__SANITIZE_ADDRESS__)
+  std::vector<std::string> names;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void* out) {
+        if (info->dlpi_name != nullptr && info->dlpi_name[0] != '\0')
+          static_cast<std::vector<std::string>*>(out)->emplace_back(info->dlpi_name);
+        return 0;
+      },
+      &names);
+  for (const std::string& name : names)
+    dlopen(name.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+#endif
+}
+
+}  // namespace pbpr::detail

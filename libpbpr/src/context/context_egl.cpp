@@ -13,34 +13,8 @@
 
 #include "context/backends.h"
 
-#if defined(__SANITIZE_ADDRESS__)
-#include <dlfcn.h>
-#include <link.h>
-#endif
-
 namespace pbpr::detail {
 namespace {
-
-#if defined(__SANITIZE_ADDRESS__)
-// Under AddressSanitizer (make sanitize): keeps every shared object loaded
-// so far (glvnd's EGL vendor library, Mesa's driver, LLVM) mapped to the
-// end of the process. glvnd unloads them at eglTerminate or exit, before
-// LeakSanitizer's check at exit, whose reports of their process-lifetime
-// allocations then name no module ("<unknown module>") and escape
-// tests/sanitizers/lsan.supp, which suppresses the GL stack by module.
-void keepLoadedLibrariesMapped() {
-  std::vector<std::string> names;
-  dl_iterate_phdr(
-      [](dl_phdr_info* info, std::size_t, void* out) {
-        if (info->dlpi_name != nullptr && info->dlpi_name[0] != '\0')
-          static_cast<std::vector<std::string>*>(out)->emplace_back(info->dlpi_name);
-        return 0;
-      },
-      &names);
-  for (const std::string& name : names)
-    dlopen(name.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
-}
-#endif
 
 std::string eglErrorName(EGLint e) {
   switch (e) {
@@ -170,9 +144,7 @@ std::unique_ptr<Context> contextOn(EGLDisplay display, const std::string& platfo
       fail("no surfaceless contexts and no 1 x 1 pbuffer");
     }
   }
-#if defined(__SANITIZE_ADDRESS__)
   keepLoadedLibrariesMapped();
-#endif
   return std::make_unique<EglContext>(display, context, surface, platform);
 }
 

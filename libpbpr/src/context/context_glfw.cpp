@@ -75,6 +75,7 @@ std::unique_ptr<Context> createGlfwContext(const ContextOptions& options) {
     throw ContextError("glfwCreateWindow failed: " +
                        (gLastGlfwError.empty() ? std::string("no reason given") : gLastGlfwError));
   }
+  keepLoadedLibrariesMapped();
   return std::make_unique<GlfwContext>(window);
 }
 
