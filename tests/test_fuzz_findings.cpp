@@ -80,6 +80,13 @@ std::vector<Finding> findings() {
   f.push_back({"an obj_info grid of 6 cells, 4 vertices, no range_grid: 2 points at the origin",
                write("grid_no_range_grid.ply", grid + "3\n" + fourVertices),
                "no range_grid element"});
+  f.push_back({"obj_info num_cols after the vertex element: PCL's assertion, SIGABRT",
+               write("grid_after_element.ply",
+                     "ply\nformat ascii 1.0\nobj_info num_rows 3\nelement vertex 4\n"
+                     "obj_info num_cols 2\n" + kXyz + "element range_grid 6\n"
+                     "property list uchar int vertex_indices\nend_header\n"
+                     "1 1 1\n2 1 1\n1 2 1\n1 1 2\n1 0\n1 1\n1 2\n1 3\n0\n0\n"),
+               "header line 5: obj_info num_cols after 'element vertex'"});
   // ply target: PCL makes room for a vertex list from the first vertex's.
   const std::string listHeader = "element vertex 3\n" + kXyz +
                                  "property list uchar float extra\nelement face 0\n"

@@ -106,6 +106,13 @@ PlyHeader readPlyHeader(const std::string& path) {
       std::string what;
       words >> what;
       if (what == "num_cols" || what == "num_rows") {
+        // PCL sizes the cloud by the grid when the vertex element begins:
+        // a size given after it made it write past the cloud (an
+        // assertion, SIGABRT; found by the ply fuzz target).
+        if (!h.elements.empty())
+          fail(path, "header line " + std::to_string(lineNo) + ": obj_info " + what +
+                         " after 'element " + h.elements.front().name +
+                         "': a grid's size must come before the elements");
         h.gridDimensions = true;
         std::string value;
         words >> value;
