@@ -61,10 +61,11 @@ std::string gigabytes(double bytes) {
 }
 
 // Output pixels the largest stroke reaches from its centre: the coarse
-// layer's width (`pixelWidth` for sizes in pixels) with its jitter, its length (x 3 stretched), nearer than
-// the cloud's centre by up to the sphere's radius (strokes sized in world
-// terms, or anchored at the size they have at the centre, grow as they
-// come nearer), with a quarter more for the perspective at the frame's edge.
+// layer's width (`pixelWidth` for sizes in pixels) with its jitter, its
+// length (x 3 stretched), nearer than the cloud's centre by up to the
+// sphere's radius (strokes sized in world terms, or anchored at the size
+// they have at the centre, grow as they come nearer), with a quarter more
+// for the perspective at the frame's edge.
 int strokeReach(const PainterlySettings& p, float pixelWidth, float pixelPerDepth,
                 float referenceDepth, float nearestDepth, double samplingInterval) {
   float widthPx = pixelWidth;
