@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 #include <pbpr/builtin.h>
 #include <pbpr/denoise.h>
-#include <pbpr/point_frames.h>
 #include <pbpr/error.h>
 #include <pbpr/io.h>
+#include <pbpr/point_frames.h>
 #include <pbpr/renderer.h>
 
 #include <algorithm>
@@ -19,8 +19,8 @@
 #include <utility>
 #include <vector>
 
-#include "gl_fixture.h"
 #include "angle_stats.h"
+#include "gl_fixture.h"
 #include "image_compare.h"
 
 using namespace pbpr;
@@ -28,8 +28,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using test::AngleStats;
 using test::angleDeg;
+using test::AngleStats;
 
 AngleStats stats(std::vector<double> a) {
   return test::angleStats(std::move(a));
@@ -273,10 +273,9 @@ TEST_F(Eibpr, BunnyAgainstTheReconstruction) {
               << f.stats.gamma << "; normal vs mesh median " << m.median << " p95 " << m.p95
               << " deg (" << m.pixels << " px); vs PCL k=16 median " << p.median << " p95 " << p.p95
               << " deg (" << p.pixels << " points); PCL k=16 vs mesh median " << pm.median
-              << " deg; holes hybrid "
-              << holes[SurfaceMode::Hybrid] * 100 << "%, mesh " << holes[SurfaceMode::Mesh] * 100
-              << "%, splats " << holes[SurfaceMode::Splats] * 100 << "%; SSIM vs mesh " << ssim
-              << "\n";
+              << " deg; holes hybrid " << holes[SurfaceMode::Hybrid] * 100 << "%, mesh "
+              << holes[SurfaceMode::Mesh] * 100 << "%, splats " << holes[SurfaceMode::Splats] * 100
+              << "%; SSIM vs mesh " << ssim << "\n";
     cv::imwrite(test::outputDir() + "/bunny_view" + std::to_string(view) + "_eibpr.png", shaded);
     cv::imwrite(test::outputDir() + "/bunny_view" + std::to_string(view) + "_mesh.png", refColor);
     // Thresholds from the measurements in the note, with a margin.
@@ -284,7 +283,10 @@ TEST_F(Eibpr, BunnyAgainstTheReconstruction) {
     // 0.20% and 0.33% before the cells without a joined diagonal got
     // splats and the splats behind occluders reached under them).
     EXPECT_LE(holes[SurfaceMode::Hybrid], 0.001) << "view " << view;
-    EXPECT_LT(m.median, 15.0) << "view " << view;
+    // Against the smooth reconstruction (Renderer::MeshShading::Smooth):
+    // measured 1.8, 2.1 and 1.7 degrees (3.9-4.4 against its facets); the
+    // issue's target is 3.0.
+    EXPECT_LT(m.median, 2.6) << "view " << view;
     EXPECT_GT(ssim, 0.80) << "view " << view;
     ++view;
   }

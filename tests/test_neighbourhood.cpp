@@ -87,7 +87,8 @@ PointCloud sampledSphere(Sampling sampling) {
       const int rows = static_cast<int>(glm::pi<double>() / across);
       for (int j = 0; j < rows; ++j) {
         const double lat = -0.5 * glm::pi<double>() + (j + 0.5) * glm::pi<double>() / rows;
-        const int n = std::max(1, static_cast<int>(2.0 * glm::pi<double>() * std::cos(lat) / along));
+        const int n =
+            std::max(1, static_cast<int>(2.0 * glm::pi<double>() * std::cos(lat) / along));
         for (int i = 0; i < n; ++i) {
           const double lon = 2.0 * glm::pi<double>() * (i + 0.5 * (j % 2)) / n;
           add({std::cos(lat) * std::cos(lon), std::sin(lat), std::cos(lat) * std::sin(lon)});
@@ -134,7 +135,8 @@ double medianSupport(const Renderer& r) {
   std::vector<double> n;
   for (int y = 0; y < resolved[4].rows; ++y)
     for (int x = 0; x < resolved[4].cols; ++x)
-      if (resolved[3].at<cv::Vec4f>(y, x)[3] > 0.0f) n.push_back(resolved[4].at<cv::Vec4f>(y, x)[3]);
+      if (resolved[3].at<cv::Vec4f>(y, x)[3] > 0.0f)
+        n.push_back(resolved[4].at<cv::Vec4f>(y, x)[3]);
   if (n.empty()) return 0.0;
   std::nth_element(n.begin(), n.begin() + static_cast<std::ptrdiff_t>(n.size() / 2), n.end());
   return n[n.size() / 2];
@@ -144,12 +146,13 @@ double medianSupport(const Renderer& r) {
 // (eye 0, 0.11, 0.35 toward the bunny's centre, fov 35): the normal AOV
 // against the mesh's where both show the same surface (depths within 2
 // gamma).
-Errors bunnyError(Renderer& r, const TriangleMesh& mesh, const EibprSettings& s, double* support) {
+Errors bunnyError(Renderer& r, const TriangleMesh& mesh, const EibprSettings& s,
+                  Renderer::MeshShading shading, double* support) {
   Camera cam;
   cam.eye = {0.0, 0.11, 0.35};
   cam.target = r.boundingSphere().centre;
   cam.fovYDegrees = 35.0f;
-  r.renderMesh(mesh, cam, s);
+  r.renderMesh(mesh, cam, s, shading);
   const cv::Mat refNormal = r.readAov(Aov::Normal);
   const cv::Mat refDepth = r.readAov(Aov::Depth);
   const Frame f = r.render(cam, s);
@@ -181,15 +184,16 @@ class Neighbourhood : public ::testing::Test {
 };
 
 TEST_F(Neighbourhood, SpheresSampledFourWays) {
-  for (Sampling sampling : {Sampling::ScanLines, Sampling::Random, Sampling::BlueNoise,
-                            Sampling::Anisotropic}) {
+  for (Sampling sampling :
+       {Sampling::ScanLines, Sampling::Random, Sampling::BlueNoise, Sampling::Anisotropic}) {
     renderer->setPointCloud(sampledSphere(sampling));
     for (int k : {0, 3, 7}) {
       EibprSettings s;
       s.neighbourhood = k;  // 0: adaptive
       const Errors e = sphereError(*renderer, s);
-      std::cout << "support " << medianSupport(*renderer) << "; " << name(sampling) << " k " << (k == 0 ? std::string("adaptive") : std::to_string(k))
-                << ": median " << e.median << " p95 " << e.p95 << " (" << e.pixels << " px)\n";
+      std::cout << "support " << medianSupport(*renderer) << "; " << name(sampling) << " k "
+                << (k == 0 ? std::string("adaptive") : std::to_string(k)) << ": median " << e.median
+                << " p95 " << e.p95 << " (" << e.pixels << " px)\n";
     }
   }
 }
@@ -201,20 +205,35 @@ TEST_F(Neighbourhood, BunnyAgainstItsReconstruction) {
     GTEST_SKIP() << "the bunny scans or mesh are absent (PBPR_DATA_DIR=" PBPR_TEST_DATA_DIR ")";
   renderer->setPointCloud(loadInputs({conf}));
   const TriangleMesh zipper = loadMesh(mesh);
-  for (int k : {0, 3}) {
-    EibprSettings s;
-    s.neighbourhood = k;  // 0: adaptive
-    double support = 0.0;
-    const Errors e = bunnyError(*renderer, zipper, s, &support);
-    if (k == 0) {
-      // The bunny's scans are dense (70 points in the 3 x 3 block), so the
-      // adaptive neighbourhood (the default) stays at 3 x 3: the same 3.9 degrees as k = 3
-      // (the target of 3.0 is not met; docs/eibpr.md says why).
-      EXPECT_LE(e.median, 4.2);
-      EXPECT_GE(support, 40.0);
+  // The reference drawn smooth (the surface its 69,000 triangles
+  // approximate) and flat (the facets: each triangle's normal also carries
+  // the reconstruction's own noise, a few degrees from its neighbours', and
+  // at this distance a triangle covers about 3 pixels). Measured: adaptive
+  // 1.9 / 9.5 smooth, 3.9 / 14.2 flat; k = 5 2.9 smooth, k = 7 4.8.
+  using Shading = Renderer::MeshShading;
+  for (Shading shading : {Shading::Smooth, Shading::Flat})
+    for (int k : {0, 3, 5, 7}) {
+      EibprSettings s;
+      s.neighbourhood = k;  // 0: adaptive
+      double support = 0.0;
+      const Errors e = bunnyError(*renderer, zipper, s, shading, &support);
+      if (k == 0) {
+        // The bunny's scans are dense (70 points in the 3 x 3 block), so the
+        // adaptive neighbourhood (the default) stays at 3 x 3. The issue's
+        // target, a median of 3.0 degrees, holds against the smooth
+        // reconstruction (1.9, margin for drivers); against its facets the
+        // median is 3.9 (docs/eibpr.md).
+        EXPECT_LE(e.median, shading == Shading::Smooth ? 2.3 : 4.2);
+        EXPECT_GE(support, 40.0);
+      }
+      // A fixed large k reaches across the bunny's detail (what the
+      // adaptive choice avoids): the comparison can tell neighbourhoods apart.
+      if (k == 7 && shading == Shading::Smooth) {
+        EXPECT_GT(e.median, 3.5);
+      }
+      std::cout << "support " << support << "; bunny against the "
+                << (shading == Shading::Smooth ? "smooth" : "flat") << " mesh, k "
+                << (k == 0 ? std::string("adaptive") : std::to_string(k)) << ": median " << e.median
+                << " p95 " << e.p95 << " (" << e.pixels << " px)\n";
     }
-    std::cout << "support " << support << "; bunny k "
-              << (k == 0 ? std::string("adaptive") : std::to_string(k)) << ": median " << e.median
-              << " p95 " << e.p95 << " (" << e.pixels << " px)\n";
-  }
 }

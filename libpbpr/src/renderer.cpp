@@ -387,7 +387,7 @@ std::size_t Renderer::gpuBytes() const {
 }
 
 Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
-                           const EibprSettings& settings) {
+                           const EibprSettings& settings, MeshShading shading) {
   settings.validate();
   cameraIn.validate();
   Impl& s = *impl_;
@@ -408,7 +408,8 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   params.lighting =
       glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
   params.light = eyeSpaceLight(settings, params.view);
-  Impl::made(s.referenceMesh).execute(local, mesh.triangles, params, screen);
+  Impl::made(s.referenceMesh)
+      .execute(local, mesh.triangles, shading == MeshShading::Smooth, params, screen);
   s.targets.reduceScreenColor();
   Frame frame;
   frame.color = s.readAov(Aov::Color);

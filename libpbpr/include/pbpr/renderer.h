@@ -148,11 +148,16 @@ class Renderer {
   /// render targets, so that readAov keeps reading the frames it can hold).
   bool shouldTile(const EibprSettings& settings) const;
 
+  /// How renderMesh() shades: Smooth interpolates area-weighted vertex
+  /// normals (the surface the triangles approximate), Flat gives each
+  /// triangle its own normal (the facets themselves).
+  enum class MeshShading { Smooth, Flat };
   /// Draws a triangle mesh (world coordinates; e.g. loadMesh() of a
-  /// reconstruction) with face normals into the same targets and with the
-  /// same camera conventions, lighting and material as render(): the
-  /// reference that pass one is measured against. readAov() then reads it.
-  Frame renderMesh(const TriangleMesh& mesh, const Camera& camera, const EibprSettings& settings);
+  /// reconstruction) into the same targets and with the same camera
+  /// conventions, lighting and material as render(): the reference that
+  /// pass one is measured against. readAov() then reads it.
+  Frame renderMesh(const TriangleMesh& mesh, const Camera& camera, const EibprSettings& settings,
+                   MeshShading shading = MeshShading::Smooth);
 
   /// An AOV of the last render(), width x height, top row first, raw:
   /// Color CV_8UC3 (BGR); Normal and E1 CV_32FC3 eye-space (x, y, z), zero
