@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "image/parallel_rows.h"
 #include "image/srgb.h"
 
 namespace pbpr {
@@ -18,7 +19,7 @@ void unpremultiplySrgb(cv::Mat& bgra) {
     for (int i = 0; i < 256; ++i) t[static_cast<std::size_t>(i)] = srgbToLinear(i / 255.0f);
     return t;
   }();
-  cv::parallel_for_(cv::Range(0, bgra.rows), [&](const cv::Range& rows) {
+  parallelFor(cv::Range(0, bgra.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       std::uint8_t* p = bgra.ptr<std::uint8_t>(y);
       for (int x = 0; x < bgra.cols; ++x, p += 4) {

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "image/parallel_rows.h"
 #include "image/srgb.h"
 #include "painterly/noise.h"
 #include "painterly/post_steps.h"
@@ -76,7 +77,7 @@ void scaleSaturation(cv::Mat& bgr, float k) {
   std::array<int, 256> scaled{};
   for (int d = 0; d < 256; ++d)
     scaled[static_cast<std::size_t>(d)] = static_cast<int>(std::lround(k * 16.0f * d));
-  cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
+  parallelFor(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
       for (int x = 0; x < bgr.cols; ++x, p += step) {
@@ -194,7 +195,7 @@ void normalEdges(const cv::Mat& normalIn, Workspace& ws) {
   // The edge between each pixel and its right / lower neighbour.
   ws.right.create(h, w, CV_32F);
   ws.below.create(h, w, CV_32F);
-  cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+  parallelFor(cv::Range(0, h), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       const cv::Vec3f* n = normal.ptr<cv::Vec3f>(y);
       float* r = ws.right.ptr<float>(y);
@@ -349,7 +350,7 @@ void applyGainsWithAlpha(cv::Mat& bgra, const cv::Mat& edges, float edgeScale, c
     edgeLinear[static_cast<std::size_t>(i)] =
         srgbToLinear(std::max(1.0f - edgeScale * static_cast<float>(i), 0.0f));
   }
-  cv::parallel_for_(cv::Range(0, bgra.rows), [&](const cv::Range& rows) {
+  parallelFor(cv::Range(0, bgra.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       std::uint8_t* p = bgra.ptr<std::uint8_t>(y);
       const std::uint8_t* e = edges.empty() ? nullptr : edges.ptr<std::uint8_t>(y);
@@ -391,7 +392,7 @@ void applyGains(cv::Mat& bgr, const cv::Mat& edges, float edgeStrength, const cv
     applyGainsWithAlpha(bgr, edges, edgeScale, grain, grainStrength);
     return;
   }
-  cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
+  parallelFor(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
       const std::uint8_t* e = edges.empty() ? nullptr : edges.ptr<std::uint8_t>(y);
