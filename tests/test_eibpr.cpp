@@ -279,9 +279,11 @@ TEST_F(Eibpr, BunnyAgainstTheReconstruction) {
     cv::imwrite(test::outputDir() + "/bunny_view" + std::to_string(view) + "_eibpr.png", shaded);
     cv::imwrite(test::outputDir() + "/bunny_view" + std::to_string(view) + "_mesh.png", refColor);
     // Thresholds from the measurements in the note, with a margin.
-    // Issue 12: at most 0.1%. Measured 0.009%, 0.009% and 0.035% (0.14%,
-    // 0.20% and 0.33% before the cells without a joined diagonal got
-    // splats and the splats behind occluders reached under them).
+    // Issue 12: at most 0.1%. Measured 0%, 0% and 0.003% (0.14%, 0.20% and
+    // 0.33% before the cells without a joined diagonal got splats and the
+    // splats behind occluders reached under them; 0.009%, 0.009% and 0.035%
+    // before every corner of such a cell got its splat and filled holes sat
+    // on their own pixel rays).
     EXPECT_LE(holes[SurfaceMode::Hybrid], 0.001) << "view " << view;
     // Against the smooth reconstruction (Renderer::MeshShading::Smooth):
     // measured 1.8, 2.1 and 1.7 degrees (3.9-4.4 against its facets); the

@@ -79,7 +79,35 @@ TEST_F(Holes, NoPinHolesInTheScenesFolds) {
   }
   // Measured 20 in the 8 views before issue 12 (cells whose diagonal did
   // not join had no triangles and no splat; the gap behind an occluder and
-  // one-pixel gaps were wider than the splats), 5 after: 1 to 4 pixels
-  // each, where an empty buffer pixel lies beside a silhouette or a crease.
-  EXPECT_LE(total, 6);
+  // one-pixel gaps were wider than the splats), 5 with those fixed (slits
+  // along the far side of a cell without triangles, which only one corner's
+  // splat covered), 0 since every corner of such a cell has its splat, a
+  // filled hole sits on its own pixel ray and one stray point no longer
+  // empties the pixels around it.
+  EXPECT_EQ(total, 0);
+}
+
+// The views above were the ones the fixes were made on; these 24 (other
+// azimuths and elevations) confirm them. Measured before the fixes: 39
+// pin-holes (35 counting background 8-connected); after: 2 (1), a pixel at
+// a notch of the vase's silhouette that touches the outside diagonally and
+// one beside a stray point at a pumpkin's edge. At 256 x 256 0 (18 before),
+// at 1024 x 1024 3 (67 before).
+TEST_F(Holes, FewPinHolesFromOtherSides) {
+  renderer->setPointCloud(makeScannedScene());
+  EibprSettings s;  // defaults, 512 x 512
+  const WorldSphere b = renderer->framingSphere();
+  int total = 0;
+  for (int a = 15; a < 360; a += 30) {
+    for (float elevation : {-0.3f, -0.5f}) {
+      const glm::vec3 dir(std::sin(glm::radians(float(a))), elevation,
+                          -std::cos(glm::radians(float(a))));
+      renderer->render(Camera::framing(b.centre, b.radius, 1.0f, 40.0f, dir), s);
+      const cv::Mat depth = renderer->readAov(Aov::Depth);
+      EXPECT_GT(cv::countNonZero(depth > 0.0f), static_cast<int>(depth.total() / 10)) << a;
+      total += pinHoles(depth, 16);
+    }
+  }
+  std::cout << "builtin:scene, 24 other views: " << total << " pin-holes\n";
+  EXPECT_LE(total, 4);
 }

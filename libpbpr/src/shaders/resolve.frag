@@ -297,9 +297,10 @@ void writeEmpty() {
   outEigen = vec4(0.0);
 }
 
-// The nearest visible depth among the 8 neighbours, when at least 5 of them
-// have points (0 otherwise): a hole inside a surface, not its silhouette.
-float surroundingDepth(ivec2 c) {
+// The nearest visible depth beyond `beyond` among the 8 neighbours, when
+// at least 5 of them have points (0 otherwise): a hole inside a surface,
+// not its silhouette.
+float surroundingDepth(ivec2 c, float beyond) {
   int valid = 0;
   float nearest = 1e30;
   for (int dy = -1; dy <= 1; ++dy) {
@@ -308,11 +309,11 @@ float surroundingDepth(ivec2 c) {
       float d = visibleAt(c + ivec2(dx, dy));
       if (d > 0.0) {
         ++valid;
-        nearest = min(nearest, d);
+        if (d > beyond) nearest = min(nearest, d);
       }
     }
   }
-  return valid >= 5 ? nearest : 0.0;
+  return valid >= 5 && nearest < 1e30 ? nearest : 0.0;
 }
 
 void main() {
@@ -328,15 +329,20 @@ void main() {
   // Fewer than 3 points around the visible one: a stray point (a scanner
   // outlier in front of the surface, or noise in empty space), not a
   // surface. Treat the pixel as a hole, which the neighbourhood may fill.
+  // The nearest neighbour's depth may itself be a stray point, which
+  // gathers no support: then the next depth beyond it (up to three
+  // surfaces), so that one outlier in front does not empty the pixels
+  // around it (a pin-hole of issue 12).
   if (n < kMinSupport) {
     own = false;
-    dc = surroundingDepth(c);
-    if (dc <= 0.0) {
-      writeEmpty();
-      return;
+    float beyond = 0.0;
+    for (int attempt = 0; attempt < 3 && n < kMinSupport; ++attempt) {
+      dc = surroundingDepth(c, beyond);
+      if (dc <= 0.0) break;
+      refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uPixelRay);
+      n = gatherAround(c, dc, refc, 1, s1, s2, colour, fileNormal);
+      beyond = dc + uGamma;
     }
-    refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uPixelRay);
-    n = gatherAround(c, dc, refc, 1, s1, s2, colour, fileNormal);
     if (n < kMinSupport) {
       writeEmpty();
       return;
@@ -347,7 +353,8 @@ void main() {
   float trace = cov[0][0] + cov[1][1] + cov[2][2];
 
   vec3 ownCentroid;
-  vec3 position = own && centroidAt(c, dc, ownCentroid) ? ownCentroid : refc + mean;
+  bool centred = own && centroidAt(c, dc, ownCentroid);
+  vec3 position = centred ? ownCentroid : refc + mean;
   vec3 toEye = normalize(-position);
 
   vec3 values = vec3(0.0);
@@ -392,6 +399,19 @@ void main() {
   }
 #endif
   if (dot(normal, toEye) < 0.0) normal = -normal;
+  if (!centred) {
+    // A filled hole has no points of its own: the neighbourhood's mean
+    // leans toward the side that has them (5 of 8 neighbours, or one
+    // surface's rows at a step), and a vertex or splat there leaves the
+    // pixel's own square bare (the pin-holes of issue 12). It sits where
+    // its own ray meets the fitted plane instead, within gamma of the mean's
+    // depth (at the mean's depth where the ray grazes the plane).
+    vec3 ray = refc / dc;  // the pixel's ray at depth 1
+    float depthOfMean = -position.z;
+    float facing = dot(normal, ray);
+    float t = abs(facing) > 0.25 * length(ray) ? dot(normal, position) / facing : depthOfMean;
+    position = ray * clamp(t, depthOfMean - uGamma, depthOfMean + uGamma);
+  }
   // e1 has no sign: a canonical one (toward +x, then +y on the eye's
   // screen axes) lets neighbours interpolate without cancelling.
   if (e1.x < 0.0 || (e1.x == 0.0 && e1.y < 0.0)) e1 = -e1;

@@ -33,6 +33,24 @@ bool needsSplat(ivec2 p) {
   int links = linksAt(p);
   return (links & 1) != 0 && (uAllPixels != 0 || (links & 16) != 0);
 }
+// Whether the cell with lower-left corner b has both its triangles
+// (surface.frag, MESH: each exists when its corners join pairwise). A cell
+// beyond the buffer counts as whole: it has no surface to cover.
+bool cellWhole(ivec2 b) {
+  if (any(lessThan(b, ivec2(0))) || any(greaterThanEqual(b, uBufferSize - 1))) return true;
+  int here = linksAt(b);
+  return (here & 14) == 14 && (linksAt(b + ivec2(1, 0)) & 4) != 0 &&
+         (linksAt(b + ivec2(0, 1)) & 2) != 0;
+}
+// The topology flags one corner of a cell without triangles (the one whose
+// diagonal or side did not join), and that corner's splat and the cell's
+// middle one, which sits with the nearer corners, can leave a slit along
+// the cell's far side (a crease or a grazing floor meeting a nearer rim:
+// the pin-holes of issue 12). Every corner of such a cell gets its splat.
+bool besideMissingCell(ivec2 p) {
+  return !(cellWhole(p) && cellWhole(p - ivec2(1, 0)) && cellWhole(p - ivec2(0, 1)) &&
+           cellWhole(p - ivec2(1, 1)));
+}
 
 void main() {
   ivec2 p = ivec2(gl_VertexID % uBufferSize.x, gl_VertexID / uBufferSize.x);
@@ -44,7 +62,7 @@ void main() {
     g.color[kind] = vec3(0.0);
     g.count[kind] = 0.0;
   }
-  if (needsSplat(p)) {
+  if (needsSplat(p) || (validAt(p) && besideMissingCell(p))) {
     vec4 pos = texelFetch(uPosition, p, 0);
     g.eye[0] = pos.xyz;
     g.count[0] = pos.w;
