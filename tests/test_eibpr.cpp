@@ -286,7 +286,7 @@ TEST_F(Eibpr, BunnyAgainstTheReconstruction) {
     // on their own pixel rays).
     EXPECT_LE(holes[SurfaceMode::Hybrid], 0.001) << "view " << view;
     // Against the smooth reconstruction (Renderer::MeshShading::Smooth):
-    // measured 1.8, 2.1 and 1.7 degrees (3.9-4.4 against its facets); the
+    // measured 1.8, 2.1 and 1.7 degrees (3.8-4.1 against its facets); the
     // issue's target is 3.0.
     EXPECT_LT(m.median, 2.6) << "view " << view;
     EXPECT_GT(ssim, 0.80) << "view " << view;
