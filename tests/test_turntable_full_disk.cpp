@@ -48,6 +48,16 @@ std::vector<std::string> withFileSizeLimit(int kib, const std::vector<std::strin
   return a;
 }
 
+// The TSan runtime itself faults (SIGBUS in its own mappings) under a file
+// size limit of 64 KiB (at 1 MiB it starts), before main: the simulation cannot run in
+// the TSan tree (make tsan). The normal and ASan trees run these tests.
+#if defined(__SANITIZE_THREAD__)
+#define SKIP_UNDER_TSAN() \
+  GTEST_SKIP() << "the TSan runtime faults (SIGBUS) under ulimit -f; run in the other trees"
+#else
+#define SKIP_UNDER_TSAN() (void)0
+#endif
+
 fs::path fresh(const std::string& name) {
   const fs::path d = fs::path(pbpr::test::outputDir()) / "turntable_full_disk" / name;
   fs::remove_all(d);
@@ -75,6 +85,7 @@ void touch(const fs::path& p) {
 }  // namespace
 
 TEST(TurntableFullDisk, ManifestThatCannotBeWrittenSaysWhyAndLeavesNoTemporaryFile) {
+  SKIP_UNDER_TSAN();
   // 1 KiB: the 16 x 16 frames would fit, the first manifest (its settings
   // and style, about 3 KB) does not.
   const fs::path d = fresh("first_write");
@@ -90,6 +101,7 @@ TEST(TurntableFullDisk, ManifestThatCannotBeWrittenSaysWhyAndLeavesNoTemporaryFi
 }
 
 TEST(TurntableFullDisk, RunThatCannotRecordItsEndExitsOneAndResumeFinishesIt) {
+  SKIP_UNDER_TSAN();
   // The whole run's manifest, then a limit that lets the first one through
   // but not the manifest of the finished run: the disk fills mid-run.
   constexpr int kFrames = 64;  // each frame's time adds ~30 bytes to the manifest
@@ -135,6 +147,7 @@ TEST(TurntableFullDisk, RunThatCannotRecordItsEndExitsOneAndResumeFinishesIt) {
 }
 
 TEST(TurntableFullDisk, FailedRunRecordsItsError) {
+  SKIP_UNDER_TSAN();
   // Room for the manifest but not for a 64 x 64 frame: the frame's write
   // fails, the manifest says "failed" and why, and nothing half-written stays.
   const fs::path d = fresh("frame_write");
