@@ -10,16 +10,19 @@
 #include <pbpr/renderer.h>
 #include <pbpr/style.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
-#include <iostream>
 #include <glm/gtc/constants.hpp>
+#include <iostream>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "gl_fixture.h"
 #include "image_compare.h"
+#include "painterly/strokes.h"
 
 using namespace pbpr;
 namespace fs = std::filesystem;
@@ -122,8 +125,8 @@ Placements comparePlacements(Renderer& r, const std::string& label,
             << ", pixels " << m.pixels.mean << "; anchored / pixels "
             << m.anchored.mean / m.pixels.mean << ", anchored / pass one "
             << m.anchored.mean / m.passOne.mean << "; jumps " << m.anchored.jumps << " vs "
-            << m.pixels.jumps << " (plain frame difference " << m.anchored.plainDifference
-            << " vs " << m.pixels.plainDifference << ")\n";
+            << m.pixels.jumps << " (plain frame difference " << m.anchored.plainDifference << " vs "
+            << m.pixels.plainDifference << ")\n";
   return m;
 }
 
@@ -240,7 +243,8 @@ TEST_F(Painterly, AnchoredStrokesHoldStillOnTheBunny) {
 }
 
 TEST_F(Painterly, TheHeadlightTurnsWithTheCameraTheKeyLightDoesNot) {
-  const Coherence key = measureOrbit(*renderer, orbitSettings(LightMode::Key), orbitStrokes(), true);
+  const Coherence key =
+      measureOrbit(*renderer, orbitSettings(LightMode::Key), orbitStrokes(), true);
   const Coherence head =
       measureOrbit(*renderer, orbitSettings(LightMode::Headlight), orbitStrokes(), true);
   std::cout << "builtin:scene pass one on the orbit: warping error " << key.mean
@@ -307,3 +311,49 @@ TEST_F(Painterly, BadSettingsAreUsageErrors) {
   EXPECT_THROW(renderer->renderPainterly(renderer->defaultCamera(1.0f), e, p), UsageError);
 }
 
+// The anchors the stroke pass submits (strokes.cpp, strokeCandidates): of a
+// prefix of the hash order, those whose hash lies below the keep
+// probability of their density, in order, with nothing the shader would keep
+// left out. The frames drawn are the same bytes as before the filter (the
+// goldens and SameSeedSameBytes... hold).
+TEST(StrokeCandidates, AreTheAnchorsTheDensityTestCanKeep) {
+  const std::size_t n = 20000;
+  std::vector<GLuint> ids(n);
+  std::vector<float> density(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    ids[i] = static_cast<GLuint>((i * 7919u) % n);          // some order of its own
+    density[i] = 1000.0f * static_cast<float>(1 + i % 50);  // a 50:1 range
+  }
+  density[ids[3]] = std::numeric_limits<float>::quiet_NaN();  // unknown: kept
+  density[ids[5]] = 0.0f;                                     // kept
+  const double spacing = 0.04;  // keep 0.016 to 0.78 over the densities
+  const float fade = 0.4f;
+  const std::uint32_t seed = 7, layer = 1;
+  const std::vector<GLuint> kept = strokeCandidates(ids, n, density, spacing, fade, seed, layer);
+  std::size_t shaderKeeps = 0, next = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const GLuint id = ids[k];
+    // strokes.vert's test, in float as the shader computes it.
+    const float s = static_cast<float>(spacing);
+    const float keep = 1.0f / (s * s * std::max(density[id], 1e-30f)) / (1.0f - 0.5f * fade);
+    const float r = static_cast<float>(strokeHash(id, seed, layer) >> 8u) / 16777216.0f;
+    const bool shader = std::isnan(density[id]) || r < keep;
+    // In order: the next kept id is this one when it is kept.
+    const bool inKept = next < kept.size() && kept[next] == id;
+    if (inKept) ++next;
+    if (shader) {
+      ++shaderKeeps;
+      EXPECT_TRUE(inKept) << "anchor " << id << " passes the shader's test but was not submitted";
+    }
+  }
+  EXPECT_EQ(next, kept.size()) << "kept ids out of the prefix's order";
+  EXPECT_GE(kept.size(), shaderKeeps);
+  EXPECT_LE(kept.size(), shaderKeeps + shaderKeeps / 100 + 2);  // the 0.1% margin only
+  EXPECT_LT(kept.size(), n / 3);                                // it does filter
+  EXPECT_NE(std::find(kept.begin(), kept.end(), ids[3]), kept.end());
+  EXPECT_NE(std::find(kept.begin(), kept.end(), ids[5]), kept.end());
+  // No densities: the whole prefix; a prefix shorter than the order.
+  EXPECT_EQ(strokeCandidates(ids, 100, {}, spacing, fade, seed, layer),
+            std::vector<GLuint>(ids.begin(), ids.begin() + 100));
+  EXPECT_EQ(strokeCandidates(ids, n + 5, {}, spacing, fade, seed, layer).size(), n);
+}

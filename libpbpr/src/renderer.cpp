@@ -211,8 +211,10 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
                     anchored ? anchors.gpu() : points,
                     anchored ? anchors.count() : static_cast<std::size_t>(points.count()),
                     buf.resolved, scr, canvasTarget, sf, *painterly,
-                    [this](const std::vector<GLuint>& ids, std::size_t count) {
+                    [this](const std::vector<GLuint>& ids,
+                           std::size_t count) -> const std::vector<float>& {
                       anchors.ensureFrames(ids, count);
+                      return anchors.densities();
                     });
                 stats.strokeSizePx = strokePass.strokeSizePx();
               });

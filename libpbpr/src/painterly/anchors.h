@@ -46,6 +46,9 @@ class StrokeAnchors {
   const GpuPointCloud& gpu();
   /// Frames for the first `n` of `ids` that lack one, uploaded.
   void ensureFrames(const std::vector<std::uint32_t>& ids, std::size_t n);
+  /// Points per unit area around each anchor, by id; valid where a frame
+  /// was computed (ensureFrames).
+  const std::vector<float>& densities() const { return frames_.density; }
   std::size_t gpuBytes() const { return gpu_ ? gpu_->gpuBytes() : 0; }
   /// The anchors' points: positions, colours and what colour by attribute
   /// reads (intensities, classes, scan ids).
@@ -59,7 +62,7 @@ class StrokeAnchors {
   // of the anchors must not change.
   std::unique_ptr<PointCloud> pool_;
   std::unique_ptr<PointFrameEstimator> estimator_;  // kd-tree over *pool_
-  PointFrames frames_;                               // where hasFrame_ is set
+  PointFrames frames_;                              // where hasFrame_ is set
   std::vector<bool> hasFrame_;
   float lowDensity_ = 1.0f;
   std::optional<GpuPointCloud> gpu_;

@@ -80,12 +80,38 @@ float pixelStrokeWidth(const PainterlySettings& settings, float lowDensity, floa
   if (settings.placement == StrokePlacement::Pixels) {
     spacingPx = static_cast<double>(bufferRatio);
   } else if (lowDensity > 0.0f) {
-    const double pixelWorld = static_cast<double>(pixelPerDepth) *
-                              std::max(static_cast<double>(referenceDepth), 1e-12);
+    const double pixelWorld =
+        static_cast<double>(pixelPerDepth) * std::max(static_cast<double>(referenceDepth), 1e-12);
     spacingPx = 1.2 / std::sqrt(static_cast<double>(lowDensity)) / pixelWorld;
   }
   const double coverable = spacingPx / std::max(static_cast<double>(settings.spacing), 0.05);
   return std::max(settings.strokeSize, static_cast<float>(coverable));
+}
+
+std::vector<GLuint> strokeCandidates(const std::vector<GLuint>& ids, std::size_t count,
+                                     const std::vector<float>& densities, double spacing,
+                                     float fade, std::uint32_t seed, std::uint32_t layer) {
+  count = std::min(count, ids.size());
+  std::vector<GLuint> kept;
+  // strokes.vert's test in float: keep = 1 / (spacing^2 density) / (1 -
+  // fade / 2), r = (hash >> 8) / 2^24. A spacing whose square a float
+  // cannot hold keeps everything (the shader's keep is then infinite).
+  const auto spacing2 = static_cast<float>(spacing) * static_cast<float>(spacing);
+  if (densities.empty() || !(spacing2 > 0.0f) || !std::isfinite(spacing2)) {
+    kept.assign(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(count));
+    return kept;
+  }
+  const double widen = 1.001 / (1.0 - 0.5 * static_cast<double>(fade));
+  for (std::size_t k = 0; k < count; ++k) {
+    const GLuint id = ids[k];
+    // Unknown, zero or NaN: the smallest density, which keeps the anchor.
+    const double d = id < densities.size() ? static_cast<double>(densities[id]) : 0.0;
+    const double density = d > 1e-30 ? d : 1e-30;
+    const double keep = widen / (static_cast<double>(spacing2) * density);
+    const double r = static_cast<double>(strokeHash(id, seed, layer) >> 8u) / 16777216.0;
+    if (r < keep) kept.push_back(id);
+  }
+  return kept;
 }
 
 StrokePass::StrokePass()
@@ -305,17 +331,31 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
       const auto count = static_cast<GLsizei>(
           std::min<double>(static_cast<double>(pointCount),
                            std::ceil(keepMax * static_cast<double>(pointCount)) + 64.0));
-      const gl::Buffer& order =
-          anchorOrder(pointCount, settings.seed, static_cast<std::uint32_t>(layer));
+      const auto l = static_cast<std::uint32_t>(layer);
+      const gl::Buffer& order = anchorOrder(pointCount, settings.seed, l);
       if (framesNeeded) {
-        framesNeeded(anchorOrders_[static_cast<std::uint32_t>(layer)].ids,
-                     static_cast<std::size_t>(count));
+        // Of the prefix, only the anchors that can pass the density test:
+        // where the cloud is denser than its low quantile most of the
+        // prefix fails it (the bunny: 4 in 5), and each candidate costs its
+        // vertex and geometry stages.
+        const std::vector<GLuint>& ids = anchorOrders_[l].ids;
+        const std::vector<float>& densities = framesNeeded(ids, static_cast<std::size_t>(count));
         p.use();  // the hook may upload; the program and its state stay ours
+        const std::vector<GLuint> kept =
+            strokeCandidates(ids, static_cast<std::size_t>(count), densities, spacing,
+                             settings.fade, settings.seed, l);
+        gl::Buffer& buffer = candidates_[l];
+        buffer.setData(GL_ELEMENT_ARRAY_BUFFER, kept.data(), kept.size() * sizeof(GLuint));
+        cloud.bind();
+        gl::bindElementBuffer(buffer);
+        gl::drawElements(GL_POINTS, static_cast<GLsizei>(kept.size()));
+        submitted += static_cast<int>(kept.size());
+      } else {
+        cloud.bind();
+        gl::bindElementBuffer(order);
+        gl::drawElements(GL_POINTS, count);
+        submitted += count;
       }
-      cloud.bind();
-      gl::bindElementBuffer(order);
-      gl::drawElements(GL_POINTS, count);
-      submitted += count;
     }
     PBPR_GL_CHECK("the stroke pass");
   }

@@ -60,9 +60,23 @@ struct StrokeFrame {
 float pixelStrokeWidth(const PainterlySettings& settings, float lowDensity, float bufferRatio,
                        float pixelPerDepth, float referenceDepth);
 
-/// Called before an anchored layer is drawn with the anchors it submits
-/// (ids[0..count)): their frames must be on the GPU by the time it returns.
-using AnchorFramesNeeded = std::function<void(const std::vector<GLuint>& ids, std::size_t count)>;
+/// Called before an anchored layer is drawn with the anchors it may submit
+/// (ids[0..count)): their frames must be on the GPU by the time it returns,
+/// and it returns the anchors' densities by id (valid for those ids at
+/// least), with which the pass submits only the anchors that can pass
+/// strokes.vert's density test.
+using AnchorFramesNeeded =
+    std::function<const std::vector<float>&(const std::vector<GLuint>& ids, std::size_t count)>;
+
+/// The anchors among ids[0..count) (a prefix of the hash order) that can
+/// pass strokes.vert's density test (hash below the keep probability of
+/// their density at `spacing`, widened for the fade), in the same order;
+/// with a margin of 0.1% on the keep probability, so that the shader,
+/// which still tests each one, sees every anchor it would keep. Empty
+/// `densities` keeps all.
+std::vector<GLuint> strokeCandidates(const std::vector<GLuint>& ids, std::size_t count,
+                                     const std::vector<float>& densities, double spacing,
+                                     float fade, std::uint32_t seed, std::uint32_t layer);
 
 class StrokePass {
  public:
@@ -91,8 +105,9 @@ class StrokePass {
     gl::Buffer buffer;
     std::vector<GLuint> ids;  ///< the CPU copy (anchored layers: which frames a prefix needs)
   };
-  std::map<std::uint32_t, Order> anchorOrders_;  // by layer
-  std::map<std::uint32_t, Order> gridOrders_;    // by layer
+  std::map<std::uint32_t, Order> anchorOrders_;     // by layer
+  std::map<std::uint32_t, Order> gridOrders_;       // by layer
+  std::map<std::uint32_t, gl::Buffer> candidates_;  // by layer: this frame's strokeCandidates
   std::string brushName_;
   gl::Texture2D brush_{gl::NoCreate};
   glm::vec4 brushRect_{0.0f, 0.0f, 1.0f, 1.0f};  ///< the painted part of the brush (uv min, max)
