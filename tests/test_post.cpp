@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "image_compare.h"
+#include "post_steps_off.h"
 
 using namespace pbpr;
 using pbpr::test::identical;
@@ -29,15 +30,6 @@ std::string outPath(const std::string& name) {
 
 bool sharesMemory(const cv::Mat& a, const cv::Mat& b) {
   return a.datastart < b.dataend && b.datastart < a.dataend;
-}
-
-PostSettings allOff() {
-  PostSettings p;
-  p.canvasGrain = false;
-  p.edgeDarkening = false;
-  p.quantizeLevels = 0;
-  p.saturation = 1.0f;
-  return p;
 }
 
 /// A colourful test image: hue across x, saturation down y, a grey band.
@@ -60,7 +52,7 @@ cv::Mat colourChart(int w = 96, int h = 64) {
 
 TEST(Post, AllOffReturnsAnIdenticalNewImage) {
   const cv::Mat in = colourChart();
-  const cv::Mat out = postProcess(in, {}, {}, allOff());
+  const cv::Mat out = postProcess(in, {}, {}, test::postStepsOff());
   EXPECT_TRUE(identical(out, in));
   EXPECT_FALSE(sharesMemory(out, in));
 }
@@ -88,14 +80,15 @@ TEST(Post, NeverTouchesOrSharesTheInputs) {
   // A view into a larger image is read through its step.
   cv::Mat big(in.rows + 10, in.cols + 10, CV_8UC3, cv::Scalar(1, 2, 3));
   in.copyTo(big(cv::Rect(5, 5, in.cols, in.rows)));
-  EXPECT_TRUE(identical(postProcess(big(cv::Rect(5, 5, in.cols, in.rows)), {}, {}, allOff()), in));
+  EXPECT_TRUE(identical(
+      postProcess(big(cv::Rect(5, 5, in.cols, in.rows)), {}, {}, test::postStepsOff()), in));
 }
 
 TEST(Post, SaturationScalesHsvSaturationAndNothingElse) {
   const cv::Mat in = colourChart();
   for (float k : {0.0f, 0.5f, 1.08f, 1.6f, 4.0f}) {
     SCOPED_TRACE(k);
-    PostSettings p = allOff();
+    PostSettings p = test::postStepsOff();
     p.saturation = k;
     const cv::Mat out = postProcess(in, {}, {}, p);
     // OpenCV's float HSV as the reference: S scaled and clamped, H and V kept.
@@ -120,7 +113,7 @@ TEST(Post, QuantizeGivesAtMostNLevelsPerChannel) {
   for (int x = 0; x < 256; ++x) ramp.col(x).setTo(cv::Scalar(x, 255 - x, (x * 5) % 256));
   for (int levels : {2, 4, 7}) {
     SCOPED_TRACE(levels);
-    PostSettings p = allOff();
+    PostSettings p = test::postStepsOff();
     p.quantizeLevels = levels;
     const cv::Mat out = postProcess(ramp, {}, {}, p);
     std::vector<cv::Mat> ch;
@@ -137,7 +130,7 @@ TEST(Post, QuantizeGivesAtMostNLevelsPerChannel) {
     EXPECT_LE(cv::norm(diff, cv::NORM_INF), 255.0 / (levels - 1) / 2.0 + 1.0);
   }
   // Quantisation comes after saturation: still only the levels.
-  PostSettings p = allOff();
+  PostSettings p = test::postStepsOff();
   p.quantizeLevels = 4;
   p.saturation = 1.5f;
   const cv::Mat out = postProcess(colourChart(), {}, {}, p);
@@ -154,7 +147,7 @@ TEST(Post, EdgeDarkeningAtADepthStepLeavesFlatAreas) {
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) depth.at<float>(y, x) = (x < 32 ? 2.0f : 3.0f) + 0.002f * y;
   }
-  PostSettings p = allOff();
+  PostSettings p = test::postStepsOff();
   p.edgeDarkening = true;
   p.edgeStrength = 0.5f;
   const cv::Mat out = postProcess(in, depth, {}, p);
@@ -188,7 +181,7 @@ TEST(Post, EdgeDarkeningAtTheSilhouetteAndAtCreases) {
   normal(cv::Rect(8, 8, 12, 48)).setTo(cv::Scalar(0, 0, 1));
   normal(cv::Rect(20, 8, 12, 48)).setTo(cv::Scalar(s10, 0, c10));
   normal(cv::Rect(32, 8, 24, 48)).setTo(cv::Scalar(1, 0, 0));
-  PostSettings p = allOff();
+  PostSettings p = test::postStepsOff();
   p.edgeDarkening = true;
   p.edgeStrength = 0.6f;
 
@@ -227,7 +220,7 @@ TEST(Post, EdgeDarkeningDoesNotDependOnThePixelsColumn) {
   cv::randn(normal, cv::Scalar(0, 0, 1), cv::Scalar(0.35, 0.35, 0.1));
   normal(cv::Rect(30, 0, 9, h)).setTo(cv::Scalar::all(0));  // a background stripe
   const cv::Mat in(h, w, CV_8UC3, cv::Scalar(200, 200, 200));
-  PostSettings p = allOff();
+  PostSettings p = test::postStepsOff();
   p.edgeDarkening = true;
   p.edgeStrength = 1.0f;
   const cv::Mat full = postProcess(in, {}, normal, p);
@@ -242,19 +235,19 @@ TEST(Post, EdgeDarkeningDoesNotDependOnThePixelsColumn) {
 
 TEST(Post, EdgeDarkeningNeedsAovsOfTheImagesSize) {
   const cv::Mat in(32, 32, CV_8UC3, cv::Scalar(100, 100, 100));
-  PostSettings p = allOff();
+  PostSettings p = test::postStepsOff();
   p.edgeDarkening = true;
   // No AOVs: the step is skipped.
   EXPECT_TRUE(identical(postProcess(in, {}, {}, p), in));
   EXPECT_THROW(postProcess(in, cv::Mat(16, 16, CV_32F, cv::Scalar(1)), {}, p), UsageError);
   EXPECT_THROW(postProcess(in, {}, cv::Mat(32, 32, CV_32F, cv::Scalar(1)), p), UsageError);
   // Off, they are not even looked at.
-  EXPECT_NO_THROW(postProcess(in, cv::Mat(16, 16, CV_32F), {}, allOff()));
+  EXPECT_NO_THROW(postProcess(in, cv::Mat(16, 16, CV_32F), {}, test::postStepsOff()));
 }
 
 TEST(Post, GrainIsDeterministicPerSeedAndKeepsTheMean) {
   const cv::Mat in(128, 160, CV_8UC3, cv::Scalar(180, 170, 150));
-  PostSettings p = allOff();
+  PostSettings p = test::postStepsOff();
   p.canvasGrain = true;
   p.grainStrength = 0.1f;
   const cv::Mat a = postProcess(in, {}, {}, p, 1);
@@ -288,7 +281,7 @@ TEST(Post, GrainIsAPeriodicWeave) {
   // At scale 2 the weave repeats every 8 pixels: the grain's correlation
   // with itself shifted by 8 is much higher than by 4 (half a repeat).
   const cv::Mat in(256, 256, CV_8UC3, cv::Scalar(200, 200, 200));
-  PostSettings p = allOff();
+  PostSettings p = test::postStepsOff();
   p.canvasGrain = true;
   p.grainStrength = 0.2f;
   p.grainScale = 2.0f;
@@ -325,7 +318,7 @@ TEST(Post, OddSettingsNeverCrash) {
     }
   }
   // Levels that mean "off" leave the image as it is.
-  PostSettings p = allOff();
+  PostSettings p = test::postStepsOff();
   for (int levels : {-3, 0, 1, 256}) {
     p.quantizeLevels = levels;
     EXPECT_TRUE(identical(postProcess(in, {}, {}, p), in)) << levels;
@@ -333,9 +326,9 @@ TEST(Post, OddSettingsNeverCrash) {
 }
 
 TEST(Post, WrongColourImageIsAUsageError) {
-  EXPECT_THROW(postProcess(cv::Mat(), {}, {}, allOff()), UsageError);
-  EXPECT_THROW(postProcess(cv::Mat(8, 8, CV_8UC1), {}, {}, allOff()), UsageError);
-  EXPECT_THROW(postProcess(cv::Mat(8, 8, CV_32FC3), {}, {}, allOff()), UsageError);
+  EXPECT_THROW(postProcess(cv::Mat(), {}, {}, test::postStepsOff()), UsageError);
+  EXPECT_THROW(postProcess(cv::Mat(8, 8, CV_8UC1), {}, {}, test::postStepsOff()), UsageError);
+  EXPECT_THROW(postProcess(cv::Mat(8, 8, CV_32FC3), {}, {}, test::postStepsOff()), UsageError);
   // One pixel, every step on.
   EXPECT_NO_THROW(postProcess(cv::Mat(1, 1, CV_8UC3, cv::Scalar(9, 9, 9)),
                               cv::Mat(1, 1, CV_32F, cv::Scalar(1)),

@@ -13,18 +13,11 @@
 #include <vector>
 
 #include "image_compare.h"
+#include "post_steps_off.h"
 
 using namespace pbpr;
 
 namespace {
-PostSettings off() {
-  PostSettings p;
-  p.canvasGrain = false;
-  p.edgeDarkening = false;
-  p.quantizeLevels = 0;
-  p.saturation = 1.0f;
-  return p;
-}
 
 // A square object (depth 2, facing the camera) in the middle of `n` x `n`
 // pixels of background (depth 0): its AOVs.
@@ -64,7 +57,7 @@ TEST(PostAlpha, OpaquePixelsGetTheOpaquePost) {
 TEST(PostAlpha, TheColourStepsLeaveAlpha) {
   cv::Mat bgra(16, 64, CV_8UC4);
   cv::randu(bgra, 0, 256);
-  PostSettings p = off();
+  PostSettings p = test::postStepsOff();
   p.quantizeLevels = 4;
   p.saturation = 1.6f;
   const cv::Mat out = postProcess(bgra, {}, {}, p);
@@ -80,7 +73,7 @@ TEST(PostAlpha, TheEdgeLineOutsideASilhouetteIsBlackAtPartialAlpha) {
   bgra(object).setTo(cv::Scalar(200, 180, 160, 255));  // ...but the object
   cv::Mat depth, normal;
   squareObject(n, object, depth, normal);
-  PostSettings p = off();
+  PostSettings p = test::postStepsOff();
   p.edgeDarkening = true;
   p.edgeStrength = 0.6f;
   const cv::Mat out = postProcess(bgra, depth, normal, p);
@@ -118,7 +111,7 @@ TEST(PostAlpha, TheEdgeLineOutsideASilhouetteIsBlackAtPartialAlpha) {
 TEST(PostAlpha, TheGrainLeavesTheBackgroundTransparent) {
   cv::Mat bgra(40, 40, CV_8UC4, cv::Scalar::all(0));
   bgra(cv::Rect(10, 10, 20, 20)).setTo(cv::Scalar(120, 140, 160, 255));
-  PostSettings p = off();
+  PostSettings p = test::postStepsOff();
   p.canvasGrain = true;
   p.grainStrength = 0.5f;
   const cv::Mat out = postProcess(bgra, {}, {}, p, 9);
