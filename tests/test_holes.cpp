@@ -90,8 +90,8 @@ TEST_F(Holes, NoPinHolesInTheScenesFolds) {
 // The views above were the ones the fixes were made on; these 24 (other
 // azimuths and elevations) confirm them. Measured before the fixes: 39
 // pin-holes (35 counting background 8-connected); after: 2 (1), a pixel at
-// a notch of the vase's silhouette that touches the outside diagonally and
-// one beside a stray point at a pumpkin's edge. At 256 x 256 0 (18 before),
+// a notch of the torus's silhouette that touches the outside diagonally and
+// one beside a stray point at the vase's silhouette. At 256 x 256 0 (18 before),
 // at 1024 x 1024 3 (67 before).
 TEST_F(Holes, FewPinHolesFromOtherSides) {
   renderer->setPointCloud(makeScannedScene());
