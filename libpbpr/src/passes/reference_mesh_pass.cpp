@@ -37,17 +37,18 @@ void ReferenceMeshPass::execute(const std::vector<glm::vec3>& vertices,
                                 const SurfaceParams& params, ScreenTargets& screen) const {
   gl::VertexArray vao;
   gl::Buffer positions;
-  gl::Buffer normals;
   gl::Buffer indices;
   gl::bind(vao);
   positions.setData(GL_ARRAY_BUFFER, vertices.data(), vertices.size() * sizeof(glm::vec3));
   gl::vertexAttribute(location(PointAttribute::Position), 3, GL_FLOAT, false, sizeof(glm::vec3), 0);
-  // The flat program ignores the attribute (the fragment stage takes the
-  // face normal from the derivatives of the eye position).
-  const std::vector<glm::vec3> n =
-      smooth ? vertexNormals(vertices, triangles) : std::vector<glm::vec3>(vertices.size());
-  normals.setData(GL_ARRAY_BUFFER, n.data(), n.size() * sizeof(glm::vec3));
-  gl::vertexAttribute(location(PointAttribute::Normal), 3, GL_FLOAT, false, sizeof(glm::vec3), 0);
+  // Flat: no normals (the fragment stage takes the face normal from the
+  // derivatives of the eye position).
+  gl::Buffer normals;
+  if (smooth) {
+    const std::vector<glm::vec3> n = vertexNormals(vertices, triangles);
+    normals.setData(GL_ARRAY_BUFFER, n.data(), n.size() * sizeof(glm::vec3));
+    gl::vertexAttribute(location(PointAttribute::Normal), 3, GL_FLOAT, false, sizeof(glm::vec3), 0);
+  }
   indices.setData(GL_ELEMENT_ARRAY_BUFFER, triangles.data(), triangles.size() * sizeof(glm::uvec3));
 
   screen.beginSurface(params.background);

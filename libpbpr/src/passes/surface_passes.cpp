@@ -132,7 +132,11 @@ glm::vec4 eyeSpaceLight(const EibprSettings& settings, const glm::mat4& view) {
 
 namespace {
 gl::ShaderSource surfaceFragment(const char* kind) {
-  return {GL_FRAGMENT_SHADER, "surface.frag", {{kind, "1"}}, 330, {"color.glsl", "lighting.glsl"}};
+  return {GL_FRAGMENT_SHADER,
+          "surface.frag",
+          {{kind, "1"}},
+          330,
+          {"common.glsl", "color.glsl", "lighting.glsl"}};
 }
 const std::vector<std::string> kSurfaceSwitches{"NORMAL_COLOR"};  // --color normal
 }  // namespace
@@ -140,7 +144,7 @@ const std::vector<std::string> kSurfaceSwitches{"NORMAL_COLOR"};  // --color nor
 SurfacePass::SurfacePass()
     : mesh_({{GL_VERTEX_SHADER, "mesh.vert", {}, 330, {"common.glsl"}}, surfaceFragment("MESH")},
             kSurfaceSwitches),
-      splats_({{GL_VERTEX_SHADER, "splat.vert"},
+      splats_({{GL_VERTEX_SHADER, "splat.vert", {}, 330, {"common.glsl"}},
                {GL_GEOMETRY_SHADER, "splat.geom"},
                surfaceFragment("SPLAT")},
               kSurfaceSwitches),

@@ -23,6 +23,17 @@ bool connectedPixels(vec3 pa, vec3 na, vec3 pb, vec3 nb, float gamma) {
   return abs(dot(na, d)) < gamma && abs(dot(nb, d)) < gamma;
 }
 
+// Whether triangle `which` of the mesh cell whose lower-left buffer pixel
+// has topology bits `here` exists (topology.frag; `plusX`, `plusY`: the
+// bits of the pixels at +x and +y): triangle 0 is (0,0) (1,0) (1,1),
+// triangle 1 is (0,0) (1,1) (0,1), each there when its corners join
+// pairwise. The mesh draws by it (surface.frag), the splats cover the cells
+// it leaves open (splat.vert).
+bool cellTriangleExists(int which, int here, int plusX, int plusY) {
+  return which == 0 ? (here & 2) != 0 && (plusX & 4) != 0 && (here & 8) != 0
+                    : (here & 8) != 0 && (plusY & 2) != 0 && (here & 4) != 0;
+}
+
 // The compute path's fixed point (point_compute.glsl, resolve.frag).
 // The fixed-point scale: every sum of quantities in [-1, 1] over at most
 // maxCount points stays below 2^30, so 32-bit atomics cannot overflow.

@@ -3,7 +3,7 @@
 // vertices' normals interpolated, or flat (FLAT_NORMAL in surface.frag: the
 // face normal from the derivatives of the eye position).
 layout(location = PBPR_ATTRIBUTE_POSITION) in vec3 aPosition;
-layout(location = PBPR_ATTRIBUTE_NORMAL) in vec3 aNormal;  // zero when drawn flat
+layout(location = PBPR_ATTRIBUTE_NORMAL) in vec3 aNormal;  // not read when drawn flat
 uniform mat4 uView;
 uniform mat4 uProjection;
 uniform vec3 uMaterial;

@@ -34,13 +34,12 @@ bool needsSplat(ivec2 p) {
   return (links & 1) != 0 && (uAllPixels != 0 || (links & 16) != 0);
 }
 // Whether the cell with lower-left corner b has both its triangles
-// (surface.frag, MESH: each exists when its corners join pairwise). A cell
-// beyond the buffer counts as whole: it has no surface to cover.
+// (cellTriangleExists, common.glsl). A cell beyond the buffer counts as
+// whole: it has no surface to cover.
 bool cellWhole(ivec2 b) {
   if (any(lessThan(b, ivec2(0))) || any(greaterThanEqual(b, uBufferSize - 1))) return true;
-  int here = linksAt(b);
-  return (here & 14) == 14 && (linksAt(b + ivec2(1, 0)) & 4) != 0 &&
-         (linksAt(b + ivec2(0, 1)) & 2) != 0;
+  int here = linksAt(b), plusX = linksAt(b + ivec2(1, 0)), plusY = linksAt(b + ivec2(0, 1));
+  return cellTriangleExists(0, here, plusX, plusY) && cellTriangleExists(1, here, plusX, plusY);
 }
 // The topology flags one corner of a cell without triangles (the one whose
 // diagonal or side did not join), and that corner's splat and the cell's

@@ -31,16 +31,15 @@ layout(location = PBPR_SCREEN_COUNT) out vec4 outCount;   // cluster count
 
 void main() {
 #if defined(MESH)
-  // Triangle 2c of cell c is (0,0) (1,0) (1,1); 2c + 1 is (0,0) (1,1) (0,1).
-  // It exists when its three corners are joined pairwise.
+  // Triangles 2c and 2c + 1 of cell c (cellTriangleExists, common.glsl).
   int cell = gl_PrimitiveID / 2;
   int cellsPerRow = uBufferSize.x - 1;
   ivec2 base = ivec2(cell % cellsPerRow, cell / cellsPerRow);
+  int which = gl_PrimitiveID & 1;
   int here = int(texelFetch(uLinks, base, 0).r);
-  bool exists = (gl_PrimitiveID & 1) == 0
-                    ? (here & 2) != 0 && (int(texelFetch(uLinks, base + ivec2(1, 0), 0).r) & 4) != 0 && (here & 8) != 0
-                    : (here & 8) != 0 && (int(texelFetch(uLinks, base + ivec2(0, 1), 0).r) & 2) != 0 && (here & 4) != 0;
-  if (!exists) discard;
+  int plusX = which == 0 ? int(texelFetch(uLinks, base + ivec2(1, 0), 0).r) : 0;
+  int plusY = which == 1 ? int(texelFetch(uLinks, base + ivec2(0, 1), 0).r) : 0;
+  if (!cellTriangleExists(which, here, plusX, plusY)) discard;
 #endif
 #if defined(SPLAT)
   if (dot(vDisc, vDisc) > 1.0) discard;

@@ -6,7 +6,8 @@
 //   bit 3  joined to the pixel at +x+y
 //   bit 4  needs a splat: an edge (|n.v| < tau), a silhouette (a
 //          4-neighbour empty or not joined) or a cell without triangles
-//          (its diagonal to +x+y not joined)
+//          (its diagonal to +x+y not joined); splat.vert gives the other
+//          corners of a cell missing a triangle their splats too
 //   bit 5  a larger splat: behind an occluder (a 4-neighbour holds a
 //          nearer surface it is not joined to: the splat reaches under the
 //          occluder) or beside a one-pixel gap, and not on the outer
