@@ -24,8 +24,9 @@ CLI::Validator vec3Validator();
 /// The most frames per second --fps takes: beyond any player's rate.
 inline constexpr double kMaxFps = 1000.0;
 
-/// CLI11 validator for --fps: a number above 0 and at most kMaxFps. OpenCV's
-/// VideoWriter refused 0 only after every frame was rendered (issue 14).
+/// CLI11 validator for --fps: a number above 0 and at most kMaxFps, checked
+/// with the flags (OpenCV's VideoWriter would refuse 0 only after every
+/// frame was rendered).
 CLI::Validator fpsValidator();
 
 /// A path's extension in lower case, with its dot: ".png" for "A.PNG".

@@ -164,7 +164,7 @@ cv::Mat diffImage(const Figures& f) {
 
 void validate(const CompareArgs& args) {
   // The heat map's levels are its message: a lossy format (JPEG) would
-  // smear them, and the help promised FILE.png (issue 14).
+  // smear them, and the help says FILE.png.
   if (!args.diff.empty() && lowerExtension(args.diff) != ".png") {
     throw UsageError(args.diff +
                      ": --diff writes a PNG (lossless, so that equal pixels stay "

@@ -172,7 +172,7 @@ Style resolveStyle(const RenderArgs& args) {
   if (given("--width") || !style.hasSize) e.width = args.width;
   if (given("--height") || !style.hasSize) e.height = args.height;
   // The flags' values checked before --set's, so that an error names what
-  // the user typed (a bad -k said "--set: ...", issue 14).
+  // the user typed (a bad -k is an error about -k, not about --set).
   e.validate();
   style.painterly.validate();
   applyOverrides(style, args.sets);

@@ -365,7 +365,7 @@ void writePlot(const std::string& path, const nlohmann::json& doc) {
                            std::to_string(machine.value("hardware_threads", 0)) + " threads, " +
                            machine.value("date", std::string("?")).substr(0, 10) +
                            "; frame: median of " + std::to_string(frames) + " turntable frames";
-  // The scale issue's target for the file row: 5 x the bunny's whole render.
+  // The target for the file row (docs/benchmarks.md): 5 x the bunny's whole render.
   PlotReference target;
   for (const nlohmann::json& r : rows) {
     if (r.value("kind", "") == "end-to-end") {

@@ -22,8 +22,8 @@ endif()
 # it keeps its own aligned blocks (the offset stored before the pointer)
 # and frees them through that. Code compiled under ASan and PCL's prebuilt,
 # uninstrumented library then disagree about the same allocations: a cloud
-# PCL allocated was freed by our code as a handmade block, and ASan reported
-# a heap-buffer-overflow (issue 3, MLS's output cloud). glibc's malloc is
+# PCL allocates (MLS's output cloud) is freed by our code as a handmade
+# block, which ASan reports as a heap-buffer-overflow. glibc's malloc is
 # 16-byte aligned under ASan too, so the assumption Debian's PCL was built
 # with still holds: state it, and both sides agree again.
 set(_pbpr_eigen_like_pcl EIGEN_MALLOC_ALREADY_ALIGNED=1)

@@ -20,7 +20,7 @@ CLI::Option* addBackendOption(CLI::App& cmd, std::string& backend);
 Backend chosenBackend(const std::string& flag);
 
 /// Refuses nan and inf: a range check lets nan through (every comparison
-/// with it is false), and it failed later, far from the flag (issue 14).
+/// with it is false), and it would fail later, far from the flag.
 CLI::Validator finiteNumber();
 
 /// An option whose --help shows its default value; a floating-point one

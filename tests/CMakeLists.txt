@@ -132,7 +132,7 @@ add_test(NAME bad_input_formats COMMAND pbpr_bad_input_format_tests)
 set_tests_properties(bad_input_formats PROPERTIES LABELS "cli;io" TIMEOUT 300)
 set_tests_properties(cli PROPERTIES LABELS "gl;cli")
 
-# What the fuzz targets found (fuzz/), as generated files through pbpr-batch.
+# Malformed inputs that must fail cleanly, as generated files through pbpr-batch.
 pbpr_test(pbpr_fuzz_findings_tests SOURCES test_fuzz_findings.cpp)
 target_compile_definitions(pbpr_fuzz_findings_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 target_include_directories(pbpr_fuzz_findings_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")

@@ -95,8 +95,8 @@ std::vector<Case> catalogue() {
                write("identical.ply", kPlyAsciiHeader3 + "1 2 3\n1 2 3\n1 2 3\n"),
                "same position"});
   c.push_back({"0-byte PLY", write("zero.ply", ""), "empty"});
-  // Issue 14: a range grid of 0 cells under a 2 x 3 obj_info gave 6 points
-  // for 4 vertices, exit 0.
+  // A range grid of 0 cells under a 2 x 3 obj_info: refused, not read as
+  // 6 points for 4 vertices.
   const std::string gridVertices =
       "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
   c.push_back(
@@ -118,9 +118,9 @@ std::vector<Case> catalogue() {
                write("truncated_be.ply", "ply\nformat binary_big_endian 1.0\n" + binaryXyz +
                                              floats({0, 0, 0, 1, 0, 0, 0, 1})),
                "truncated"});
-  // Issue 14: values of 1e15 to 1e37 among normal ones tripped a FLANN
-  // assertion (SIGABRT), and one far point made the default camera
-  // non-finite (exit 2, no file named).
+  // Values of 1e15 to 1e37 among normal ones (byte-swapped floats) would
+  // trip a FLANN assertion (SIGABRT), and one far point would make the
+  // default camera non-finite: refused, naming the file.
   std::string swapped;  // little-endian floats under a big-endian header
   for (int i = 0; i < 40; ++i)
     swapped +=

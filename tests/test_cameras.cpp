@@ -1,6 +1,6 @@
 // Where the cameras put a cloud: world coordinates far from 0 (the renderer
 // moves cameras into the cloud's frame) and the default camera's framing of
-// the dense part when a few stray points lie far away (issue 12).
+// the dense part when a few stray points lie far away.
 
 #include <gtest/gtest.h>
 #include <pbpr/renderer.h>
@@ -73,8 +73,8 @@ double columnOf(const Camera& camera, const glm::dvec3& p, int width) {
 
 TEST_F(Cameras, StrayPointsNeitherMoveTheObjectNorShowAsDots) {
   // A sphere of 100,000 points at 0 and 48 strays in two clusters 4 and 5
-  // radii to its left (issue 12: the Dragon's stray clusters put it right
-  // of centre at 58% of the image and showed as dots).
+  // radii to its left, as the Dragon's stray clusters lie: framed by all
+  // points, the object would sit right of centre and the strays show as dots.
   EibprSettings s;
   s.width = s.height = 256;
   renderer->setPointCloud(test::sphereWithStrays({}, false));

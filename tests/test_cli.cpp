@@ -88,11 +88,11 @@ TEST(Cli, UsageErrorsExit2) {
       {"render", "builtin:sphere", "-o", out("x.png"), "--width", "abc"},
       {"render", "builtin:sphere", "-o", out("x.png"), "--eye", "1,2"},
       {"render", "builtin:sphere", "-o", out("x.png"), "--fov", "200"},
-      {"render", "builtin:sphere", "-o", out("x.png"), "--fov", "nan"},  // issue 14: failed later
+      {"render", "builtin:sphere", "-o", out("x.png"), "--fov", "nan"},  // refused with the flags
       {"render", "builtin:sphere", "-o", out("x.png"), "--tau", "inf"},
       {"render", "builtin:sphere", "-o", out("x.png"), "--no-such-flag"},
       {"render", "builtin:sphere", "-o", out("x.notaformat")},
-      {"render", "builtin:sphere", "-o", out("x.exr")},  // issue 14: refused after rendering
+      {"render", "builtin:sphere", "-o", out("x.exr")},  // refused before rendering
       {"render", "builtin:teapot", "-o", out("x.png")},
       {"render", "builtin:sphere", "-o", out("x.png"), "--eye=0,0,0", "--target=0,0,0"},
   };
@@ -108,8 +108,8 @@ TEST(Cli, UsageErrorsExit2) {
 }
 
 TEST(Cli, AFlagsBadValueIsNotCalledASetError) {
-  // Issue 14: -k 4 and --tau 5 said "--set: ..." though no --set was given;
-  // a bad --set still says --set.
+  // -k 4 and --tau 5 name their flags, not "--set: ...", though the values
+  // are checked as style keys; a bad --set says --set.
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"-k", "4"}, "neighbourhood k"},
       {{"--tau", "5"}, "tau"},
@@ -274,12 +274,13 @@ TEST(CliRender, AovExtensionMismatchAndBadModesAreUsageErrors) {
   EXPECT_EQ(
       batch({"render", "builtin:sphere", "--point-path", "warp", "-o", out("n.png")}).exitCode, 2);
   EXPECT_EQ(batch({"render", "builtin:sphere", "--light", "sun", "-o", out("n.png")}).exitCode, 2);
-  EXPECT_EQ(batch({"render", "builtin:sphere", "--set", "eibpr.key_light=[0,0,0]", "-o",
-                   out("n.png")}).exitCode,
-            2);
-  EXPECT_EQ(batch({"render", "builtin:sphere", "--set", "painterly.fade=2", "-o", out("n.png")})
-                .exitCode,
-            2);
+  EXPECT_EQ(
+      batch({"render", "builtin:sphere", "--set", "eibpr.key_light=[0,0,0]", "-o", out("n.png")})
+          .exitCode,
+      2);
+  EXPECT_EQ(
+      batch({"render", "builtin:sphere", "--set", "painterly.fade=2", "-o", out("n.png")}).exitCode,
+      2);
 }
 
 TEST(CliRender, TheLightIsAKeyLightOrAHeadlight) {
@@ -294,10 +295,12 @@ TEST(CliRender, TheLightIsAKeyLightOrAHeadlight) {
             0);
   // The key light comes from the upper left: the sphere's upper left is
   // brighter than its lower right; under the headlight they match.
-  const cv::Mat k = cv::imread(key, cv::IMREAD_GRAYSCALE), h = cv::imread(head, cv::IMREAD_GRAYSCALE);
+  const cv::Mat k = cv::imread(key, cv::IMREAD_GRAYSCALE),
+                h = cv::imread(head, cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(k.empty() || h.empty());
   const auto at = [](const cv::Mat& m, double fx, double fy) {
-    return static_cast<int>(m.at<uchar>(static_cast<int>(fy * m.rows), static_cast<int>(fx * m.cols)));
+    return static_cast<int>(
+        m.at<uchar>(static_cast<int>(fy * m.rows), static_cast<int>(fx * m.cols)));
   };
   EXPECT_GT(at(k, 0.38, 0.38), at(k, 0.62, 0.62) + 40);
   EXPECT_NEAR(at(h, 0.38, 0.38), at(h, 0.62, 0.62), 12);
@@ -319,31 +322,42 @@ TEST(CliRender, SsaaTakesOneTwoOrFour) {
 
 TEST(CliPainterly, DefaultEffectStylesSetsAndSeedsAreDeterministic) {
   const std::string a = out("paint_a.png"), b = out("paint_b.png"), c = out("paint_c.png");
-  ASSERT_EQ(batch({"render", "builtin:scene", "-o", a, "--width", "160", "--height", "160"}).exitCode, 0);
-  ASSERT_EQ(batch({"render", "builtin:scene", "-o", b, "--width", "160", "--height", "160"}).exitCode, 0);
+  ASSERT_EQ(
+      batch({"render", "builtin:scene", "-o", a, "--width", "160", "--height", "160"}).exitCode, 0);
+  ASSERT_EQ(
+      batch({"render", "builtin:scene", "-o", b, "--width", "160", "--height", "160"}).exitCode, 0);
   auto bytes = [](const std::string& p) {
     std::ifstream in(p, std::ios::binary);
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   };
   EXPECT_EQ(bytes(a), bytes(b)) << "two runs, identical PNG bytes";
-  ASSERT_EQ(batch({"render", "builtin:scene", "-o", c, "--width", "160", "--height", "160", "--seed", "7"}).exitCode, 0);
+  ASSERT_EQ(batch({"render", "builtin:scene", "-o", c, "--width", "160", "--height", "160",
+                   "--seed", "7"})
+                .exitCode,
+            0);
   EXPECT_NE(bytes(a), bytes(c)) << "another seed, another painting";
-  const ProcessResult styled = batch({"render", "builtin:scene", "-o", out("paint_d.png"), "--width", "96", "--height",
-                                      "96", "--style", "impasto", "--set", "painterly.layers=1", "--set",
-                                      "painterly.brush=dry"});
+  const ProcessResult styled =
+      batch({"render", "builtin:scene", "-o", out("paint_d.png"), "--width", "96", "--height", "96",
+             "--style", "impasto", "--set", "painterly.layers=1", "--set", "painterly.brush=dry"});
   EXPECT_EQ(styled.exitCode, 0) << styled.err;
 }
 
 TEST(CliPainterly, BadStylesAndOverridesAreUsageErrors) {
-  EXPECT_EQ(batch({"render", "builtin:sphere", "-o", out("x.png"), "--style", "cubism"}).exitCode, 2);
-  const ProcessResult badKey = batch({"render", "builtin:sphere", "-o", out("x.png"), "--set", "painterly.nope=1"});
+  EXPECT_EQ(batch({"render", "builtin:sphere", "-o", out("x.png"), "--style", "cubism"}).exitCode,
+            2);
+  const ProcessResult badKey =
+      batch({"render", "builtin:sphere", "-o", out("x.png"), "--set", "painterly.nope=1"});
   EXPECT_EQ(badKey.exitCode, 2);
   EXPECT_NE(badKey.err.find("painterly.nope"), std::string::npos) << badKey.err;
-  EXPECT_EQ(batch({"render", "builtin:sphere", "-o", out("x.png"), "--set", "painterly.layers=9"}).exitCode, 2);
-  EXPECT_EQ(batch({"render", "builtin:sphere", "-o", out("x.png"), "--effect", "cubist"}).exitCode, 2);
+  EXPECT_EQ(batch({"render", "builtin:sphere", "-o", out("x.png"), "--set", "painterly.layers=9"})
+                .exitCode,
+            2);
+  EXPECT_EQ(batch({"render", "builtin:sphere", "-o", out("x.png"), "--effect", "cubist"}).exitCode,
+            2);
   const std::string broken = out("broken_style.json");
   std::ofstream(broken) << "{ \"painterly\": { \"layers\": ";
-  const ProcessResult r = batch({"render", "builtin:sphere", "-o", out("x.png"), "--style", broken});
+  const ProcessResult r =
+      batch({"render", "builtin:sphere", "-o", out("x.png"), "--style", broken});
   EXPECT_EQ(r.exitCode, 1) << r.err;  // a file that cannot be read as a style: an input error
   EXPECT_NE(r.err.find("broken_style.json"), std::string::npos) << r.err;
 }

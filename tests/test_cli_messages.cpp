@@ -1,4 +1,4 @@
-// pbpr-batch's messages for the mistakes of issue 14 item 10: each a clear
+// pbpr-batch's messages for a user's common mistakes: each a clear
 // line naming what was wrong, with the exit code of its kind (2 for a flag,
 // 1 for the data), never a library's internals or a codec's own lines.
 #include <gtest/gtest.h>
@@ -72,7 +72,8 @@ TEST(CliMessages, AFarEyeSaysHowFarNotThatUpIsParallel) {
 }
 
 TEST(CliMessages, FpsIsCheckedBeforeAnyFrame) {
-  // --fps 0 rendered every frame, then OpenCV printed nine lines of errors.
+  // Unchecked, OpenCV's writer would refuse --fps 0 only after every frame,
+  // in nine lines of its own.
   for (const char* fps : {"0", "-2", "nan", "inf", "1e6"}) {
     SCOPED_TRACE(fps);
     const std::string dir = scratch(std::string("fps_") + fps);
@@ -86,8 +87,8 @@ TEST(CliMessages, FpsIsCheckedBeforeAnyFrame) {
 }
 
 TEST(CliMessages, ATruncatedBrushPngIsOneLineNamingIt) {
-  // A PNG cut in its image data: libpng's own "libpng error" line came
-  // before ours.
+  // A PNG cut in its image data: one line of ours, without libpng's own
+  // "libpng error" line before it.
   const std::string whole = scratch("brush.png");
   ASSERT_TRUE(cv::imwrite(whole, cv::Mat(64, 64, CV_8UC4, cv::Scalar(10, 20, 30, 200))));
   std::string bytes;

@@ -1,4 +1,4 @@
-// pbpr-batch's output options (issue 15 item 4), as a user runs them:
+// pbpr-batch's output options, as a user runs them:
 // --strokes means what its style key means; --background transparent writes
 // RGBA that over white is the render on white; bad values and outputs that
 // hold no alpha are usage errors.

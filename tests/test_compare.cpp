@@ -158,7 +158,7 @@ TEST(Compare, MaxDiffMissedExits1AndSaysByHowMuch) {
 }
 
 TEST(Compare, AFolderIsNotAnImage) {
-  // Issue 14: `compare A FOLDER` said "no such file".
+  // `compare A FOLDER` says what FOLDER is, not "no such file".
   const std::string pa = write("folder_a.png", pattern8());
   const ProcessResult r = compare({pa, pbpr::test::outputDir()});
   EXPECT_EQ(r.exitCode, 1) << r.err;
@@ -300,7 +300,7 @@ TEST(Compare, UsageErrorsExit2) {
       {a, a, "--min-ssim=-0.5"},          // negative
       {a, a, "--min-ssim", "nan"},        // not a number
       {a, a, "--diff", out("diff.xyz")},  // OpenCV cannot write it
-      {a, a, "--diff", out("diff.jpg")},  // lossy: the help says FILE.png (issue 14)
+      {a, a, "--diff", out("diff.jpg")},  // lossy: the help says FILE.png
   };
   for (const auto& args : cases) {
     const ProcessResult r = compare(args);
@@ -313,7 +313,7 @@ TEST(Compare, UsageErrorsExit2) {
 }
 
 TEST(Compare, ATruncatedPngIsOneErrorLineNamingIt) {
-  // Issue 14: libpng's own "libpng error" line came before ours.
+  // One line of ours, without libpng's own "libpng error" line before it.
   const std::string a = write("whole.png", pattern8());
   std::string bytes;
   {

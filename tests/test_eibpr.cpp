@@ -161,7 +161,7 @@ TEST_F(Eibpr, NormalsOnAnalyticShapes) {
     s.normals = NormalMode::Average;
     const AngleStats avg = normalError(*renderer, camera, s, shape.truth);
     // Defaults (k = 3). Thresholds: measured (see the printout above and
-    // the issue note) plus a margin for other rasterizers.
+    // docs/eibpr.md, "Measured") plus a margin for other rasterizers.
     EXPECT_LT(pca.median, 4.0) << shape.name;
     EXPECT_LT(pca.p95, 12.0) << shape.name;
     EXPECT_LT(pca.median, 0.7 * avg.median) << shape.name << ": PCA must beat averaging clearly";
@@ -278,16 +278,15 @@ TEST_F(Eibpr, BunnyAgainstTheReconstruction) {
               << "%; SSIM vs mesh " << ssim << "\n";
     cv::imwrite(test::outputDir() + "/bunny_view" + std::to_string(view) + "_eibpr.png", shaded);
     cv::imwrite(test::outputDir() + "/bunny_view" + std::to_string(view) + "_mesh.png", refColor);
-    // Thresholds from the measurements in the note, with a margin.
-    // Issue 12: at most 0.1%. Measured 0%, 0% and 0.003% (0.14%, 0.20% and
-    // 0.33% before the cells without a joined diagonal got splats and the
-    // splats behind occluders reached under them; 0.009%, 0.009% and 0.035%
-    // before every corner of such a cell got its splat and filled holes sat
-    // on their own pixel rays).
+    // Thresholds from the measurements in docs/eibpr.md, with a margin.
+    // Holes: at most 0.1%; measured 0%, 0% and 0.003%. They come back when
+    // a cell without a joined diagonal lacks splats at any corner, when the
+    // splats behind occluders do not reach under them, or when a filled
+    // hole leaves its own pixel ray (0.009% to 0.33%).
     EXPECT_LE(holes[SurfaceMode::Hybrid], 0.001) << "view " << view;
     // Against the smooth reconstruction (Renderer::MeshShading::Smooth):
     // measured 1.8, 2.1 and 1.7 degrees (3.8-4.1 against its facets); the
-    // issue's target is 3.0.
+    // target is 3.0.
     EXPECT_LT(m.median, 2.6) << "view " << view;
     EXPECT_GT(ssim, 0.80) << "view " << view;
     ++view;

@@ -1,10 +1,10 @@
-// What the fuzz targets (fuzz/, docs/testing.md "Fuzzing") found, as files
-// generated here and run through `pbpr-batch` in a process of their own:
-// each must now fail as the bad-input catalogue's files do (exit 1, one
-// error naming the file, nothing on stdout). (The --set finding, a value of
-// 100,000 nested brackets, is in test_style.cpp: a command line cannot
-// carry it, an argument is at most 128 KiB.) The inputs the fuzzers wrote are in
-// tests/fuzz-regressions/ too, replayed by the fuzz_* cases.
+// Malformed files that crash, misread or hang PCL's readers (docs/testing.md
+// "Fuzzing"), generated here and run through `pbpr-batch` in a process of
+// their own: each must fail as the bad-input catalogue's files do (exit 1,
+// one error naming the file, nothing on stdout). (A --set value of 100,000
+// nested brackets is in test_style.cpp: a command line cannot carry it, an
+// argument is at most 128 KiB.) Such inputs are in tests/fuzz-regressions/
+// too, replayed by the fuzz_* cases.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -30,7 +30,7 @@ std::string write(const std::string& name, const std::string& bytes) {
 }
 
 struct Finding {
-  std::string what;  ///< what the input did before its fix
+  std::string what;  ///< what the input does to a reader that does not check it
   std::string path;
   std::string mustMention;  ///< besides the file's name
 };
@@ -48,9 +48,9 @@ const std::string kTetraObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
 std::vector<Finding> findings() {
   std::vector<Finding> f;
   const std::string layout = "red, green and blue, one after another in that order";
-  // ply target: PCL's reader writes uchar colour where red opened it.
+  // PCL's reader writes uchar colour where red opened it.
   f.push_back(
-      {"green and blue without red: x became 3.6e-43, exit 0",
+      {"green and blue without red: x reads as 3.6e-43, exit 0",
        write("green_blue.ply", plyWithFaces(kXyz + "property uchar green\nproperty uchar blue\n",
                                             "0 0 0 1 2\n1 1 1 3 4\n")),
        layout});
@@ -70,7 +70,7 @@ std::vector<Finding> findings() {
       {"alpha without colour: PCL's assertion, SIGABRT",
        write("alpha_only.ply", plyWithFaces(kXyz + "property uchar alpha\n", "0 0 0 1\n1 1 1 3\n")),
        layout});
-  // ply target: PCL sizes an obj_info cloud by its grid.
+  // PCL sizes an obj_info cloud by its grid.
   const std::string grid = "ply\nformat ascii 1.0\nobj_info num_cols 2\nobj_info num_rows ";
   const std::string fourVertices =
       "element vertex 4\n" + kXyz + "end_header\n1 1 1\n2 1 1\n1 2 1\n1 1 2\n";
@@ -83,11 +83,13 @@ std::vector<Finding> findings() {
   f.push_back({"obj_info num_cols after the vertex element: PCL's assertion, SIGABRT",
                write("grid_after_element.ply",
                      "ply\nformat ascii 1.0\nobj_info num_rows 3\nelement vertex 4\n"
-                     "obj_info num_cols 2\n" + kXyz + "element range_grid 6\n"
-                     "property list uchar int vertex_indices\nend_header\n"
-                     "1 1 1\n2 1 1\n1 2 1\n1 1 2\n1 0\n1 1\n1 2\n1 3\n0\n0\n"),
+                     "obj_info num_cols 2\n" +
+                         kXyz +
+                         "element range_grid 6\n"
+                         "property list uchar int vertex_indices\nend_header\n"
+                         "1 1 1\n2 1 1\n1 2 1\n1 1 2\n1 0\n1 1\n1 2\n1 3\n0\n0\n"),
                "header line 5: obj_info num_cols after 'element vertex'"});
-  // ply target: PCL makes room for a vertex list from the first vertex's.
+  // PCL makes room for a vertex list from the first vertex's.
   const std::string listHeader = "element vertex 3\n" + kXyz +
                                  "property list uchar float extra\nelement face 0\n"
                                  "property list uchar int vertex_indices\nend_header\n";
@@ -106,8 +108,8 @@ std::vector<Finding> findings() {
   f.push_back({"binary vertex lists of 1, 2, 1 items: written over, or SIGABRT",
                write("vertex_lists_binary.ply", binary),
                "vertex 1's list 'extra' has 2 items, the first vertex's 1"});
-  // pcd target: PCL's header parser stopped at a line of white space alone, then read the
-  // file without its fields (SIGSEGV).
+  // PCL's header parser stops at a line of white space alone, then reads the file without
+  // its fields (SIGSEGV).
   const std::string pcdFields =
       "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 2 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\n";
   f.push_back({"a blank CRLF line before an ascii PCD header: SIGSEGV",
@@ -117,8 +119,8 @@ std::vector<Finding> findings() {
   f.push_back({"a line of spaces inside a PCD header",
                write("spaces_line.pcd", "VERSION 0.7\n" + pcdFields + "   \nDATA ascii\n0 0 0 0\n"),
                "line 9 of the header is white space alone"});
-  // obj target: PCL's OBJReader indexed a line's words without counting them (SIGSEGV);
-  // the points have a reader of their own now.
+  // PCL's OBJReader indexes a line's words without counting them (SIGSEGV); the points
+  // have a reader of their own.
   f.push_back({"a vertex of two numbers: read past the line's words, SIGSEGV",
                write("short_vertex.obj", "o tetra\nv 0 0\nvt 0 0\nf 1 2 3\n"),
                "short_vertex.obj:2: a vertex needs three numbers, the line has 2"});
@@ -146,9 +148,9 @@ TEST(FuzzFindings, EachInputFailsCleanly) {
   }
 }
 
-// The OBJ point reader: blank CRLF lines (undefined behaviour in PCL's reader, which crashed
-// on them under the fuzzer), 'v' and a tab (written past PCL's cloud) and normals paired in
-// order read as written; an mtllib is not opened at all (a FIFO blocked PCL's reader).
+// The OBJ point reader: blank CRLF lines (undefined behaviour in PCL's reader, a crash),
+// 'v' and a tab (written past PCL's cloud) and normals paired in order read as written; an
+// mtllib is not opened at all (a FIFO blocks PCL's reader).
 TEST(FuzzFindings, ObjPointsReadTheLinesPclMisread) {
   const std::string fifo =
       (fs::path(pbpr::test::scratchDir("fuzz_findings")) / "fifo.mtl").string();
@@ -171,7 +173,7 @@ TEST(FuzzFindings, ObjPointsReadTheLinesPclMisread) {
   EXPECT_EQ(scan.normals[2], glm::vec3(0, 0, 0));  // past the normals, as through PCL
 }
 
-// Meshes still go through PCL's OBJReader (loadMesh): the file and its MTL are checked first.
+// Meshes go through PCL's OBJReader (loadMesh): the file and its MTL are checked first.
 TEST(FuzzFindings, ObjMeshesAreCheckedBeforePcl) {
   const auto message = [](const std::string& path) {
     try {
@@ -211,7 +213,7 @@ TEST(FuzzFindings, ObjMeshesAreCheckedBeforePcl) {
   EXPECT_EQ(mesh.triangles.size(), 1u);
 }
 
-// The colour layouts PCL does read still load through it, with their colour.
+// The colour layouts PCL does read load through it, with their colour.
 TEST(FuzzFindings, TheColourLayoutPclTakesStillLoads) {
   const std::string path =
       write("rgba.ply", plyWithFaces(kXyz + "property uchar red\nproperty uchar green\n"

@@ -1,4 +1,4 @@
-// Explicit cameras at geo-referenced coordinates (issue 14 item 9): a cloud
+// Explicit cameras at geo-referenced coordinates: a cloud
 // at x = 500,000, y = 4,000,000 (UTM-like metres) written in double. 32-bit
 // floats hold such coordinates in steps of 3 cm (x) and 25 cm (y): a float
 // anywhere between the command line and the view matrix makes eyes a few

@@ -1,4 +1,4 @@
-// Holes in pass one's surface (issue 12): pin-holes, small pieces of
+// Holes in pass one's surface: pin-holes, small pieces of
 // background enclosed by surface, on the built-in scene's deep folds (the
 // fluted vase, the pumpkin's ribs, the torus), seen from several sides.
 // The bunny's hole figures against the reconstruction are in test_eibpr.
@@ -77,22 +77,19 @@ TEST_F(Holes, NoPinHolesInTheScenesFolds) {
       total += holes;
     }
   }
-  // Measured 20 in the 8 views before issue 12 (cells whose diagonal did
-  // not join had no triangles and no splat; the gap behind an occluder and
-  // one-pixel gaps were wider than the splats), 5 with those fixed (slits
-  // along the far side of a cell without triangles, which only one corner's
-  // splat covered), 0 since every corner of such a cell has its splat, a
-  // filled hole sits on its own pixel ray and one stray point no longer
-  // empties the pixels around it.
+  // None: the pin-holes in these views come from cells whose diagonal does
+  // not join (they need splats at every corner), gaps behind an occluder
+  // and one-pixel gaps (the splats must reach across them), filled holes
+  // off their own pixel rays and stray points in front (the next depth
+  // beyond them is tried); docs/eibpr.md, "Holes", has the figures.
   EXPECT_EQ(total, 0);
 }
 
-// The views above were the ones the fixes were made on; these 24 (other
-// azimuths and elevations) confirm them. Measured before the fixes: 39
-// pin-holes (35 counting background 8-connected); after: 2 (1), a pixel at
-// a notch of the torus's silhouette that touches the outside diagonally and
-// one beside a stray point at the vase's silhouette. At 256 x 256 0 (18 before),
-// at 1024 x 1024 3 (67 before).
+// 24 other views (other azimuths and elevations) than those above.
+// Measured: 2 pin-holes (1 counting background 8-connected), a pixel at a
+// notch of the torus's silhouette that touches the outside diagonally and
+// one beside a stray point at the vase's silhouette; at 256 x 256 0, at
+// 1024 x 1024 3. docs/eibpr.md, "Holes", has the figures.
 TEST_F(Holes, FewPinHolesFromOtherSides) {
   renderer->setPointCloud(makeScannedScene());
   EibprSettings s;  // defaults, 512 x 512

@@ -102,7 +102,7 @@ PointCloud sampledSphere(Sampling sampling) {
 }
 
 // Normal error (degrees) of the normal AOV against the sphere's radial
-// normal at each covered pixel, from the camera of the issue: (0, 0, 4)
+// normal at each covered pixel, from the camera of docs/eibpr.md: (0, 0, 4)
 // toward the centre, fov 40, 512 x 512.
 Errors sphereError(Renderer& r, const EibprSettings& s) {
   Camera cam;
@@ -142,7 +142,7 @@ double medianSupport(const Renderer& r) {
   return n[n.size() / 2];
 }
 
-// The bunny scans against Stanford's reconstruction, from the issue's view
+// The bunny scans against Stanford's reconstruction, from docs/eibpr.md's view
 // (eye 0, 0.11, 0.35 toward the bunny's centre, fov 35): the normal AOV
 // against the mesh's where both show the same surface (depths within 2
 // gamma).
@@ -219,8 +219,8 @@ TEST_F(Neighbourhood, BunnyAgainstItsReconstruction) {
       const Errors e = bunnyError(*renderer, zipper, s, shading, &support);
       if (k == 0) {
         // The bunny's scans are dense (70 points in the 3 x 3 block), so the
-        // adaptive neighbourhood (the default) stays at 3 x 3. The issue's
-        // target, a median of 3.0 degrees, holds against the smooth
+        // adaptive neighbourhood (the default) stays at 3 x 3. The target,
+        // a median of 3.0 degrees, holds against the smooth
         // reconstruction (1.9, margin for drivers); against its facets the
         // median is 3.9 (docs/eibpr.md).
         EXPECT_LE(e.median, shading == Shading::Smooth ? 2.3 : 4.2);

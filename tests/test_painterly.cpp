@@ -53,7 +53,7 @@ struct Coherence {
   double plainDifference = 0.0;  // without reprojection, for comparison
 };
 
-// The orbit of issue 12: 8 frames 3 degrees apart, 384 x 384, seed 7; no
+// The orbit: 8 frames 3 degrees apart, 384 x 384, seed 7; no
 // canvas grain (a screen-fixed grain would count against every placement).
 constexpr int kOrbitFrames = 8;
 constexpr float kOrbitStep = 3.0f;
@@ -234,7 +234,7 @@ TEST_F(Painterly, AnchoredStrokesHoldStillOnTheBunny) {
     GTEST_SKIP() << "the bunny scans are absent (PBPR_DATA_DIR)";
   renderer->setPointCloud(loadInputs({conf}));
   const Placements m = comparePlacements(*renderer, "bunny");
-  // Issue 12's targets: 0.3 x the pixel strokes', 1.2 x pass one's own.
+  // The targets: 0.3 x the pixel strokes', 1.2 x pass one's own.
   // Measured 0.285 and 1.15 (pass one 2.22, anchored 2.56, pixels 8.99;
   // most of the excess over pass one is at the silhouettes, where the edge
   // darkening's line moves with the view). The limits are the targets.
@@ -314,8 +314,9 @@ TEST_F(Painterly, BadSettingsAreUsageErrors) {
 // The anchors the stroke pass submits (strokes.cpp, strokeCandidates): of a
 // prefix of the hash order, those whose hash lies below the keep
 // probability of their density, in order, with nothing the shader would keep
-// left out. The frames drawn are the same bytes as before the filter (the
-// goldens and SameSeedSameBytes... hold).
+// left out: the filter only skips anchors the shader would drop, so the
+// frames drawn are the same bytes with it as without (the goldens and
+// SameSeedSameBytes... hold).
 TEST(StrokeCandidates, AreTheAnchorsTheDensityTestCanKeep) {
   const std::size_t n = 20000;
   std::vector<GLuint> ids(n);

@@ -1,5 +1,5 @@
-// The post-processing of a transparent image (BGRA, straight alpha; issue
-// 15 item 4): opaque pixels get exactly what the BGR post gives them, the
+// The post-processing of a transparent image (BGRA, straight alpha):
+// opaque pixels get exactly what the BGR post gives them, the
 // colour steps leave alpha alone, the edge darkening outside a silhouette
 // becomes black at partial alpha, the grain leaves the transparent
 // background transparent.
@@ -84,7 +84,7 @@ TEST(PostAlpha, TheEdgeLineOutsideASilhouetteIsBlackAtPartialAlpha) {
   EXPECT_LT(outside[3], 255);
   EXPECT_EQ(outside[0], 0);
   EXPECT_EQ(outside[2], 0);
-  // Far from it: nothing, as before.
+  // Far from it: nothing, fully transparent.
   for (const cv::Point far : {cv::Point(0, 0), cv::Point(4, 32), cv::Point(63, 63)})
     EXPECT_EQ(alpha.at<std::uint8_t>(far), 0) << far;
   // Inside, the opaque post's line: darker than the flat middle.

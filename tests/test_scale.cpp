@@ -194,7 +194,7 @@ TEST(PassOneParams, DenseCloudsGetABufferFromTheBudget) {
   EibprSettings s;
   const BoundingSphere sphere{glm::vec3(0.0f), 1.0f};
   const Camera cam = Camera::framing(sphere.centre, sphere.radius, 1.0f);
-  // A sparse cloud: s from the sampling interval, as before the LOD.
+  // A sparse cloud: s from the sampling interval, without the LOD.
   const PassOneParams sparse = derivePassOneParams(s, cam, sphere, 0.02);
   EXPECT_GT(sparse.ratio, 2.0f);
   // Dense: s would be 1 (a buffer the size of the screen); the LOD chooses

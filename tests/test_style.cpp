@@ -225,54 +225,30 @@ TEST(Style, UnknownNameListsTheBuiltins) {
 
 TEST(Style, JsonWritesEveryKey) {
   const std::string j = toJson(Style{});
-  for (const char* key : {"\"name\"",
-                          "\"eibpr\"",
-                          "\"buffer_ratio\"",
-                          "\"auto_samples\"",
-                          "\"gamma\"",
-                          "\"gamma_factor\"",
-                          "\"neighbourhood\"",
-                          "\"edge_tau\"",
-                          "\"splat_scale\"",
-                          "\"normals\"",
-                          "\"surface\"",
-                          "\"point_path\"",
-                          "\"background\"",
-                          "\"transparent_background\"",
-                          "\"material_color\"",
-                          "\"ambient\"",
-                          "\"diffuse\"",
-                          "\"specular\"",
-                          "\"shininess\"",
-                          "\"profile\"",
-                          "\"ssaa\"",
-                          "\"painterly\"",
-                          "\"placement\"",
-                          "\"layers\"",
-                          "\"stroke_size\"",
-                          "\"size_unit\"",
-                          "\"aspect\"",
-                          "\"anisotropic\"",
-                          "\"spacing\"",
-                          "\"opacity\"",
-                          "\"size_jitter\"",
-                          "\"angle_jitter\"",
-                          "\"hue_jitter\"",
-                          "\"saturation_jitter\"",
-                          "\"value_jitter\"",
-                          "\"detail_threshold\"",
-                          "\"brush\"",
-                          "\"over_pass_one\"",
-                          "\"canvas\"",
-                          "\"depth_tolerance\"",
-                          "\"seed\"",
-                          "\"post\"",
-                          "\"canvas_grain\"",
-                          "\"grain_strength\"",
-                          "\"grain_scale\"",
-                          "\"edge_darkening\"",
-                          "\"edge_strength\"",
-                          "\"quantize_levels\"",
+  for (const char* key : {"\"name\"",           "\"eibpr\"",
+                          "\"buffer_ratio\"",   "\"auto_samples\"",
+                          "\"gamma\"",          "\"gamma_factor\"",
+                          "\"neighbourhood\"",  "\"edge_tau\"",
+                          "\"splat_scale\"",    "\"normals\"",
+                          "\"surface\"",        "\"point_path\"",
+                          "\"background\"",     "\"transparent_background\"",
+                          "\"material_color\"", "\"ambient\"",
+                          "\"diffuse\"",        "\"specular\"",
+                          "\"shininess\"",      "\"profile\"",
+                          "\"ssaa\"",           "\"painterly\"",
+                          "\"placement\"",      "\"layers\"",
+                          "\"stroke_size\"",    "\"size_unit\"",
+                          "\"aspect\"",         "\"anisotropic\"",
+                          "\"spacing\"",        "\"opacity\"",
+                          "\"size_jitter\"",    "\"angle_jitter\"",
+                          "\"hue_jitter\"",     "\"saturation_jitter\"",
+                          "\"value_jitter\"",   "\"detail_threshold\"",
+                          "\"brush\"",          "\"over_pass_one\"",
+                          "\"canvas\"",         "\"depth_tolerance\"",
+                          "\"seed\"",           "\"post\"",
+                          "\"canvas_grain\"",   "\"grain_strength\"",
+                          "\"grain_scale\"",    "\"edge_darkening\"",
+                          "\"edge_strength\"",  "\"quantize_levels\"",
                           "\"saturation\""}) {
     EXPECT_TRUE(contains(j, key)) << key << "\n" << j;
   }
@@ -482,9 +458,9 @@ TEST(Style, BadOverridesAreUsageErrorsNamingTheKey) {
   EXPECT_EQ(s.painterly.layers, before.painterly.layers);
 }
 
-// Issue 14: 100,000 nested arrays crashed (SIGSEGV), 300,000 keys ran for
-// minutes (an ordered object finds its keys one by one). Limits, each with
-// an error naming the source.
+// Hostile JSON: 100,000 nested arrays would overflow the stack, 300,000
+// keys would take minutes (an ordered object finds its keys one by one).
+// Limits, each with an error naming the source.
 TEST(Style, HostileJsonMeetsTheLimitsWithAClearError) {
   const auto message = [](const std::string& text, const std::string& source) {
     try {
@@ -514,8 +490,8 @@ TEST(Style, HostileJsonMeetsTheLimitsWithAClearError) {
   Style s = loadStyle("default");
   EXPECT_THROW(applyOverrides(s, {"painterly=" + std::string(40, '[') + std::string(40, ']')}),
                UsageError);
-  // A number beyond double's range is no JSON nlohmann parses (out_of_range, which escaped
-  // naming no file; found by the style fuzz target), in a file and in --set.
+  // A number beyond double's range is no JSON nlohmann parses (out_of_range, not a
+  // parse_error): an error naming the file, in a file and in --set.
   EXPECT_EQ(message(R"({"painterly": {"stroke_size": 1e400}})", "huge.json")
                 .rfind("huge.json: not valid JSON: ", 0),
             0u)
@@ -527,7 +503,7 @@ TEST(Style, HostileJsonMeetsTheLimitsWithAClearError) {
     EXPECT_NE(std::string(e.what()).find("painterly.stroke_size"), std::string::npos) << e.what();
   }
   // Text that is not UTF-8, as a string field's value and as any other: a usage error naming
-  // the key (nlohmann's type_error escaped; found by the set fuzz target).
+  // the key, not nlohmann's type_error.
   for (const char* key : {"name", "painterly.post.saturation"}) {
     try {
       applyOverrides(s, {std::string(key) + "=wat\xe9\xff"});
@@ -538,7 +514,7 @@ TEST(Style, HostileJsonMeetsTheLimitsWithAClearError) {
     }
   }
   // A vector's value without brackets ("1,0,0") is bracketed and parsed again: that parse
-  // meets the limits as well (found by hand beside the set fuzz target: SIGSEGV).
+  // meets the limits as well (unlimited, it would overflow the stack).
   try {
     applyOverrides(s, {"eibpr.background=1," + nested});
     ADD_FAILURE() << "accepted";

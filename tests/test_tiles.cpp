@@ -1,4 +1,4 @@
-// Tiled rendering (Renderer::renderTiled, issue 15 item 4): the windows'
+// Tiled rendering (Renderer::renderTiled): the windows'
 // arithmetic (passes/frame_window.h, CPU only), then a tiled frame against
 // the same frame in one piece, at a size both can draw: the whole image and
 // a narrow band around every seam, where a tile that saw too little of its
@@ -148,7 +148,8 @@ TEST(TiledRender, EqualsTheFrameInOnePieceAcrossTheSeams) {
     const Frame whole = c.painterly ? r.renderPainterly(camera, e, p) : r.render(camera, e);
     const Frame tiled = r.renderTiled(camera, e, c.painterly ? &p : nullptr, TileOptions{tile, {}});
     EXPECT_EQ(tiled.stats.tiles, 6);
-    EXPECT_NEAR(tiled.stats.strokeSizePx, whole.stats.strokeSizePx, 1e-3f * whole.stats.strokeSizePx);
+    EXPECT_NEAR(tiled.stats.strokeSizePx, whole.stats.strokeSizePx,
+                1e-3f * whole.stats.strokeSizePx);
     if (c.sparse) {
       EXPECT_GT(tiled.stats.strokeSizePx, 1.5f * p.strokeSize);
     }
@@ -180,9 +181,9 @@ TEST(TiledRender, EqualsTheFrameInOnePieceAcrossTheSeams) {
     EXPECT_GT(seams.psnr, 60.0);
     EXPECT_LT(seams.failingFraction, 0.001);
     std::cerr << c.name << " (strokes " << tiled.stats.strokeSizePx << " px, margin "
-              << tiled.stats.tileMargin << "): " << all.psnr << " dB (" << all.failingFraction * 100.0
-              << "% off by more than 8), at the seams " << seams.psnr << " dB ("
-              << seams.failingFraction * 100.0 << "%)\n";
+              << tiled.stats.tileMargin << "): " << all.psnr << " dB ("
+              << all.failingFraction * 100.0 << "% off by more than 8), at the seams " << seams.psnr
+              << " dB (" << seams.failingFraction * 100.0 << "%)\n";
     // Both, to look at.
     const std::string out = test::outputDir() + "/tiles_" + c.name;
     cv::imwrite(out + "_tiled.png", tiled.color);

@@ -186,11 +186,11 @@ TEST(Turntable, UsageAndRuntimeErrors) {
     EXPECT_EQ(r.exitCode, 2) << extra[0] << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one clear line: " << r.err;
   }
-  // Issue 14: a bad --video was refused only after the output folder was made.
+  // A bad --video is refused before the output folder is made.
   const fs::path untouched = d / "never-made";
-  const ProcessResult mkv = runProcess({kBatch, "turntable", "builtin:sphere", "-o",
-                                        untouched.string(), "--frames", "2", "--video",
-                                        (d / "v.mkv").string()});
+  const ProcessResult mkv =
+      runProcess({kBatch, "turntable", "builtin:sphere", "-o", untouched.string(), "--frames", "2",
+                  "--video", (d / "v.mkv").string()});
   EXPECT_EQ(mkv.exitCode, 2) << mkv.err;
   EXPECT_FALSE(fs::exists(untouched)) << "a usage error made the output folder";
   const ProcessResult noEnv =

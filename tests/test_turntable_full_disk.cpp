@@ -1,4 +1,4 @@
-// pbpr-batch turntable on a full disk (issue 14 item 8): the manifest's
+// pbpr-batch turntable on a full disk: the manifest's
 // write fails with its reason and leaves no temporary file, a run that
 // cannot record its end exits 1 and says so, and --resume clears what an
 // earlier run left behind. A full disk is simulated with a file size limit

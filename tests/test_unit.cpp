@@ -166,8 +166,8 @@ TEST(PointCloud, NonFinitePointIsRejected) {
 }
 
 TEST(PointCloud, AppendingManyScansGrowsGeometrically) {
-  // Issue 14: a .conf of 2,000 small scans took 109 s, each append
-  // reallocating the positions to their exact new size (quadratic copying).
+  // Reallocating the positions to their exact new size at each append would
+  // make a .conf of 2,000 small scans quadratic in copying (minutes).
   // Counted, not timed: the positions move O(log n) times, not once a scan.
   PointCloud merged;
   PointCloud scan = makeSphere(10);

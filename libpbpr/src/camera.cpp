@@ -48,8 +48,8 @@ void Camera::validate() const {
     throw UsageError("camera: vertical field of view must be in (0, 180) degrees, got " +
                      std::to_string(fovYDegrees));
   }
-  // In double: a far eye (1e30) overflowed the float lengths and read as
-  // "up parallel" (issue 14).
+  // In double: in float, a far eye (1e30) overflows the lengths and would
+  // read as "up parallel".
   const glm::dvec3 forward = target - eye;
   const double distance = glm::length(forward);
   if (distance <= 1e-12) throw UsageError("camera: eye and target are the same point");

@@ -111,8 +111,7 @@ void PointCloud::append(const PointCloud& other) {
 
   const glm::dvec3 shift = other.origin - origin;
   // Grown geometrically, as push_back would: an exact reserve per append
-  // made a .conf of many scans quadratic (2,000 scans of 1,000 points:
-  // 109 s, issue 14).
+  // would make merging a .conf of many scans quadratic in their count.
   if (positions.capacity() < n0 + n1)
     positions.reserve(std::max(n0 + n1, 2 * positions.capacity()));
   for (const glm::vec3& p : other.positions) positions.push_back(glm::vec3(glm::dvec3(p) + shift));
@@ -136,7 +135,7 @@ void PointCloud::append(const PointCloud& other) {
     scans.insert(scans.end(), other.scans.begin(), other.scans.end());
   }
   name = name.empty() ? other.name : name + " + " + other.name;
-  samplingInterval = 0.0;  // no longer known for the merged set: recompute
+  samplingInterval = 0.0;  // unknown for the merged set: recompute
 }
 
 void PointCloud::validate() const {

@@ -1,7 +1,7 @@
 #pragma once
 // The framing tests' cloud: a dense object (the built-in sphere, radius 1 at
 // the origin) and a few dozen stray points in two small clusters far to one
-// side, as a scan with outliers (issue 12: the Dragon's two stray clusters).
+// side, as a scan with outliers (like the Dragon's two stray clusters).
 
 #include <pbpr/point_cloud.h>
 

@@ -29,7 +29,7 @@
 namespace pbpr {
 
 /// Pca: the paper's, from the moments; Average: central differences of
-/// neighbouring centroids (older IBPR); File: the cloud's own normals
+/// neighbouring centroids (IBPR, the method E-IBPR extends); File: the cloud's own normals
 /// (PointCloud::normals, from the file) averaged over the same
 /// neighbourhood, for comparison with PCA (docs/eibpr.md).
 enum class NormalMode { Pca, Average, File };

@@ -24,7 +24,7 @@ void checkImageOutputPath(const std::string& path);
 /// pbpr::Error naming the file when it cannot be read. A PNG or JPEG file
 /// is checked whole first (a PNG's chunks and their CRCs up to IEND, a
 /// JPEG's end marker), so that a truncated or damaged one is this one
-/// error, without the codec's own lines on stderr (issue 14).
+/// error, without the codec's own lines on stderr.
 cv::Mat readImage(const std::string& path);
 
 /// The same, quietly: an empty image when the file is missing, incomplete

@@ -96,7 +96,7 @@ struct PointCloud {
   /// The sphere around the dense part of the cloud, what default cameras
   /// frame: a few stray points far from the object leave it out. It is
   /// boundingSphere() itself unless that is clearly larger (1.15 x) than
-  /// the dense part's, so a clean cloud is framed as before.
+  /// the dense part's, so a clean cloud is framed by all of its points.
   BoundingSphere framingSphere() const;
   /// World coordinates of point i (origin + position, in double).
   glm::dvec3 world(std::size_t i) const { return origin + glm::dvec3(positions[i]); }

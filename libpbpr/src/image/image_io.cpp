@@ -25,7 +25,7 @@ void checkImageOutputPath(const std::string& path) {
     throw UsageError(path + ": OpenCV cannot write '" + ext + "' files");
   // A writer may exist and still refuse what is written here (8-bit
   // colour; OpenEXR takes floats only): probed on one pixel, so -o x.exr
-  // fails before the rendering rather than after it (issue 14).
+  // fails before the rendering rather than after it.
   bool encodes = false;
   try {
     std::vector<unsigned char> probe;

@@ -52,7 +52,7 @@ constexpr float kMinNormalLength2 = 0.25f;
 // The edge mask is blurred (sigma in pixels) to soften the line, then
 // boosted so that the blurred two-pixel line's peak is dark again (to 0.7
 // of it: a sigma of 1.5 rather than 1 keeps a line that moves by a pixel
-// between frames from flickering; issue 12's coherence figures).
+// between frames from flickering).
 constexpr double kEdgeBlurSigma = 1.5;
 constexpr double kEdgeBoost = 1.4;
 // Scratch images of frames up to this many pixels (26 bytes each) stay

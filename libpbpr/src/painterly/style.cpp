@@ -39,8 +39,9 @@ std::string located(const std::string& where, const std::string& path, const std
 
 // The limits of a style (docs/styles.md): far above any real one (the
 // built-in styles are under 2 KB, 3 levels deep, 20 keys an object), and
-// below what hurts: 100,000 nested arrays crashed the parser's caller, and
-// an ordered object's keys are found one by one (300,000 took minutes).
+// below what hurts: 100,000 nested arrays overflow the stack of the code
+// that walks the parsed value, and an ordered object's keys are found one
+// by one (300,000 keys take minutes).
 constexpr std::size_t kMaxStyleBytes = std::size_t(1) << 20;
 constexpr int kMaxStyleDepth = 16;
 constexpr std::size_t kMaxStyleKeys = 1000;
@@ -244,7 +245,7 @@ void applyOverrides(Style& style, const std::vector<std::string>& overrides) {
                        keysUnder(isGroup(parent) ? parent : "") + ")");
     }
     // Text that is not UTF-8 can be no JSON string: the messages and toJson
-    // below threw nlohmann's type_error on it (found by the set fuzz target).
+    // below would throw nlohmann's type_error on it, so it is refused here.
     try {
       (void)Json(text).dump();
     } catch (const Json::type_error&) {
@@ -266,8 +267,9 @@ void applyOverrides(Style& style, const std::vector<std::string>& overrides) {
       value = Json(text);
       if (f && (f->kind == Kind::Vec2 || f->kind == Kind::Vec3)) {  // also x,y,z without brackets
         try {
-          // Through the limits too: "1,[[[...]]]" is no JSON, but bracketed it was
-          // 100,000 levels that the error message's dump() recursed into (SIGSEGV).
+          // Through the limits too: "1,[[[...]]]" is no JSON, but bracketed it
+          // can be 100,000 levels that an error message's dump() would recurse
+          // into until the stack overflows.
           value = parseStyleJson<UsageError>("[" + text + "]", "--set " + key);
         } catch (const Json::exception&) {
         }
@@ -305,8 +307,8 @@ Style styleFromJson(const std::string& text, const std::string& source) {
   try {
     root = parseStyleJson<Error>(text, source);
   } catch (const Json::exception& e) {
-    // 1e400 is out_of_range, not a parse_error: it escaped, naming no file
-    // (found by the style fuzz target).
+    // Every Json::exception, not only parse_error: 1e400 is out_of_range,
+    // and the message must name the file either way.
     throw Error(source + ": not valid JSON: " + e.what());
   }
   Style s;

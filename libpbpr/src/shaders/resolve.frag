@@ -23,11 +23,11 @@ uniform vec2 uBufferSize;
 uniform vec4 uPixelRay;  // eyeOnPixelRay (common.glsl)
 uniform int uRadius;      // (k - 1) / 2 of a fixed k; 0 with a target below
 #if defined(ADAPTIVE)
-// A program of its own (the fixed k's stays as small and as fast as before).
+// A program of its own, so that the fixed k's stays small and fast.
 uniform float uTargetPoints;  // grow the neighbourhood per pixel to this many points
 uniform int uMaxRadius;       // the largest ring the growth may reach
 #endif
-// The normals: the PCA's; with AVERAGE_NORMALS the older estimate
+// The normals: the PCA's; with AVERAGE_NORMALS IBPR's estimate
 // (differences of neighbouring centroids); with FILE_NORMALS the file's,
 // averaged (moments.vert). Compile-time: a uniform branch costs a software
 // rasterizer both of its sides.
@@ -332,7 +332,7 @@ void main() {
   // The nearest neighbour's depth may itself be a stray point, which
   // gathers no support: then the next depth beyond it (up to three
   // surfaces), so that one outlier in front does not empty the pixels
-  // around it (a pin-hole of issue 12).
+  // around it (a pin-hole).
   if (n < kMinSupport) {
     own = false;
     float beyond = 0.0;
@@ -372,7 +372,7 @@ void main() {
   }
 #if defined(AVERAGE_NORMALS)
   {
-    // The older estimate: central differences of neighbouring centroids.
+    // IBPR's estimate: central differences of neighbouring centroids.
     vec3 l, r, u, d;
     bool hasL = centroidAt(c + ivec2(-1, 0), dc, l);
     bool hasR = centroidAt(c + ivec2(1, 0), dc, r);
@@ -403,7 +403,7 @@ void main() {
     // A filled hole has no points of its own: the neighbourhood's mean
     // leans toward the side that has them (5 of 8 neighbours, or one
     // surface's rows at a step), and a vertex or splat there leaves the
-    // pixel's own square bare (the pin-holes of issue 12). It sits where
+    // pixel's own square bare (a pin-hole). It sits where
     // its own ray meets the fitted plane instead, within gamma of the mean's
     // depth (at the mean's depth where the ray grazes the plane).
     vec3 ray = refc / dc;  // the pixel's ray at depth 1

@@ -45,7 +45,7 @@ bool cellWhole(ivec2 b) {
 // diagonal or side did not join), and that corner's splat and the cell's
 // middle one, which sits with the nearer corners, can leave a slit along
 // the cell's far side (a crease or a grazing floor meeting a nearer rim:
-// the pin-holes of issue 12). Every corner of such a cell gets its splat.
+// a pin-hole). Every corner of such a cell gets its splat.
 bool besideMissingCell(ivec2 p) {
   return !(cellWhole(p) && cellWhole(p - ivec2(1, 0)) && cellWhole(p - ivec2(0, 1)) &&
            cellWhole(p - ivec2(1, 1)));

@@ -55,12 +55,12 @@ void main() {
 #endif
   if (dot(n, v) < 0.0) n = -n;  // interpolation may tip a grazing normal over
   // The shade (lighting.glsl: ambient + diffuse) is a perceptual darkening:
-  // its weights were tuned when shading multiplied sRGB-encoded colours,
-  // and as a linear factor they would wash pass one out (the bunny's
-  // relief, the spread of its grey levels, halved). Decoded, it darkens the
-  // linear colour as much as it used to darken the encoded one, so pass one
-  // keeps its look, while colours mix in linear light (the points' means,
-  // the specular light, the supersampling's reduction, the strokes).
+  // its weights are set for sRGB-encoded colours, and as a linear factor
+  // they would wash pass one out (the bunny's relief, the spread of its
+  // grey levels, halved). Decoded, it darkens the linear colour as much as
+  // the weights darken an encoded one, while colours mix in linear light
+  // (the points' means, the specular light, the supersampling's
+  // reduction, the strokes).
   float shade = srgbToLinearFast(max(diffuseShade(uLighting, uLight, n, v), 0.0));
   float spec = specularShade(uLighting, uLight, n, v);
   // The normal's colour is sRGB-encoded like the points' own, so an
