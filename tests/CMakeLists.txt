@@ -176,6 +176,18 @@ add_test(NAME no_direct_gl_calls
 add_test(NAME gl_calls_in_gl_layer
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gl_calls_in_gl_layer.cmake)
 
+# Rules of the code read from the sources (no build, about a second each;
+# docs/testing.md): no function over 80 lines, no history in the comments.
+find_package(Python3 3.8 QUIET COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME function_length
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-function-length.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME history_comments
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-history-comments.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(function_length history_comments PROPERTIES LABELS source TIMEOUT 60
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+endif()
+
 pbpr_test(pbpr_scale_tests GL SOURCES test_scale.cpp test_frame_graph.cpp test_tiles.cpp)
 add_test(NAME scale COMMAND pbpr_scale_tests)
 set_tests_properties(scale PROPERTIES LABELS gl TIMEOUT 600)

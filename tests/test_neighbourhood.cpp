@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <glm/gtc/constants.hpp>
 #include <iostream>
+#include <map>
 #include <random>
 #include <string>
 #include <utility>
@@ -183,18 +184,49 @@ class Neighbourhood : public ::testing::Test {
   std::unique_ptr<Renderer> renderer;
 };
 
+// The unit sphere's disc seen from (0, 0, 4) at fov 40 and 512 x 512:
+// radius tan(asin(1/4)) / tan(20 deg) x 256 pixels.
+double sphereDiscPixels() {
+  const double r = std::tan(std::asin(0.25)) / std::tan(glm::radians(20.0)) * 256.0;
+  return glm::pi<double>() * r * r;
+}
+
+// The figures of docs/eibpr.md's table, with margins: the adaptive
+// neighbourhood (the default) fits its target of 40 points on every
+// sampling and keeps the error low there (measured at most 1.1 / 4.3
+// degrees, median / p95); the fixed 3 x 3 block, whose points per fit
+// follow the sampling (9 to 26), is worse on each, and far worse on the
+// random and anisotropic ones (4.3 and 6.8 degrees); a fixed 7 x 7 block
+// smooths the sphere more (0.47 degrees on the regular samplings) but blurs
+// the bunny's detail (BunnyAgainstItsReconstruction): the adaptive median
+// stays within twice its.
 TEST_F(Neighbourhood, SpheresSampledFourWays) {
   for (Sampling sampling :
        {Sampling::ScanLines, Sampling::Random, Sampling::BlueNoise, Sampling::Anisotropic}) {
+    SCOPED_TRACE(name(sampling));
     renderer->setPointCloud(sampledSphere(sampling));
+    std::map<int, Errors> error;
+    std::map<int, double> support;
     for (int k : {0, 3, 7}) {
       EibprSettings s;
       s.neighbourhood = k;  // 0: adaptive
-      const Errors e = sphereError(*renderer, s);
-      std::cout << "support " << medianSupport(*renderer) << "; " << name(sampling) << " k "
-                << (k == 0 ? std::string("adaptive") : std::to_string(k)) << ": median " << e.median
-                << " p95 " << e.p95 << " (" << e.pixels << " px)\n";
+      error[k] = sphereError(*renderer, s);
+      support[k] = medianSupport(*renderer);
+      std::cout << "support " << support[k] << "; " << name(sampling) << " k "
+                << (k == 0 ? std::string("adaptive") : std::to_string(k)) << ": median "
+                << error[k].median << " p95 " << error[k].p95 << " (" << error[k].pixels
+                << " px)\n";
+      // The whole disc is surface at every k (splats widen it by a pixel).
+      EXPECT_NEAR(static_cast<double>(error[k].pixels), sphereDiscPixels(),
+                  0.05 * sphereDiscPixels())
+          << "k " << k;
     }
+    EXPECT_GE(support[0], 36.0);
+    EXPECT_LT(error[0].median, 1.5);
+    EXPECT_LT(error[0].p95, 5.0);
+    EXPECT_LT(error[0].median, error[3].median);
+    EXPECT_LT(error[0].p95, error[3].p95);
+    EXPECT_LT(error[0].median, 2.0 * error[7].median);
   }
 }
 
