@@ -15,10 +15,9 @@ install(TARGETS pbpr-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 pbpr_help_exports(pbpr-bench)
 
 find_package(benchmark REQUIRED)
-# The LAS benchmark writes its file with the tests' LAS writer.
-add_executable(pbpr-microbench microbench.cpp ${PROJECT_SOURCE_DIR}/tests/support/las_writer.cpp)
-target_include_directories(pbpr-microbench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-target_link_libraries(pbpr-microbench PRIVATE pbpr::pbpr benchmark::benchmark)
+# The LAS benchmark writes its file with pbpr_las_writer (tools/las_writer).
+add_executable(pbpr-microbench microbench.cpp)
+target_link_libraries(pbpr-microbench PRIVATE pbpr::pbpr pbpr_las_writer benchmark::benchmark)
 pbpr_warnings(pbpr-microbench)
 
 if(PBPR_BUILD_TESTS)

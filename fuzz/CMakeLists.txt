@@ -11,10 +11,9 @@ find_package(nlohmann_json 3 REQUIRED)
 set(PBPR_FUZZ_SEEDS_DIR "${CMAKE_CURRENT_BINARY_DIR}/seeds")
 set(PBPR_FUZZ_REGRESSIONS_DIR "${PROJECT_SOURCE_DIR}/tests/fuzz-regressions")
 
-add_library(pbpr_fuzz_formats STATIC seed_formats.cpp "${PROJECT_SOURCE_DIR}/tests/support/las_writer.cpp")
-target_include_directories(pbpr_fuzz_formats PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}"
-                                                    "${PROJECT_SOURCE_DIR}/tests/support")
-target_link_libraries(pbpr_fuzz_formats PUBLIC glm::glm)
+add_library(pbpr_fuzz_formats STATIC seed_formats.cpp)
+target_include_directories(pbpr_fuzz_formats PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(pbpr_fuzz_formats PUBLIC glm::glm pbpr_las_writer)
 pbpr_warnings(pbpr_fuzz_formats)
 
 add_library(pbpr_fuzz_support STATIC fuzz_support.cpp)

@@ -7,13 +7,12 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs quality)
 
 add_library(pbpr_test_support STATIC
   support/image_compare.cpp
-  support/las_writer.cpp
   support/run_process.cpp
   support/sparse_cloud.cpp
   support/stray_cloud.cpp)
 target_include_directories(pbpr_test_support PUBLIC support)
-target_link_libraries(pbpr_test_support PUBLIC pbpr::pbpr GTest::gtest opencv_imgcodecs opencv_imgproc
-                                               opencv_quality)
+target_link_libraries(pbpr_test_support PUBLIC pbpr::pbpr pbpr_las_writer GTest::gtest opencv_imgcodecs
+                                               opencv_imgproc opencv_quality)
 target_compile_definitions(pbpr_test_support PUBLIC
   PBPR_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines"
   PBPR_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
@@ -64,12 +63,6 @@ add_test(NAME las COMMAND pbpr_scan_format_tests --gtest_filter=Las*:PointCloudL
 add_test(NAME ptx COMMAND pbpr_scan_format_tests --gtest_filter=Ptx*)
 set_tests_properties(las ptx PROPERTIES LABELS "io;cli" TIMEOUT 600)
 
-# Writes a large LAS file with the tests' writer, to time its loading
-# (docs/input.md); not a test.
-add_executable(pbpr_write_las support/write_las_main.cpp support/las_writer.cpp)
-target_include_directories(pbpr_write_las PRIVATE support)
-target_link_libraries(pbpr_write_las PRIVATE glm::glm)
-pbpr_warnings(pbpr_write_las)
 
 pbpr_test(pbpr_context_tests GL SOURCES test_contexts.cpp)
 foreach(backend osmesa egl)

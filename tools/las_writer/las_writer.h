@@ -1,8 +1,9 @@
 #pragma once
-// A small LAS writer for the tests and the micro-benchmark: the public
-// header of LAS 1.0 to 1.4, VLRs, point records of formats 0 to 10 (extra
-// bytes zero-filled) and EVLRs, from points given in world coordinates.
-// Only what the reader is tested on; no PCL, no library internals.
+// A small LAS writer for making test inputs (the test suite's, the
+// micro-benchmark's, the fuzz seeds; hence pbpr::test): the public header
+// of LAS 1.0 to 1.4, VLRs, point records of formats 0 to 10 (extra bytes
+// zero-filled) and EVLRs, from points given in world coordinates. Only what
+// the reader is tested on; no PCL, no library internals.
 
 #include <cstdint>
 #include <functional>

@@ -1,7 +1,7 @@
-// pbpr_write_las: writes a large LAS file with the tests' writer, to time
+// pbpr_write_las: writes a large LAS file with pbpr_las_writer, to time
 // loading it (`pbpr-batch info`) from the command line; not a test.
 //
-//   build/tests/pbpr_write_las POINTS FILE.las [FORMAT]
+//   build/tools/las_writer/pbpr_write_las POINTS FILE.las [FORMAT]
 //
 // The points: a wavy surface over 2 km x 2 km of UTM (x 500 km, y 5,400 km,
 // millimetre scale), with intensity, returns, classes, GPS time and 16-bit
