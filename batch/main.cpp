@@ -26,6 +26,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "cli_util.h"
 #include "common/gl_info_json.h"
@@ -103,61 +104,66 @@ void printLas(const std::string& input, const LasHeaderInfo& las) {
             << (las.waveform ? ", waveform packets (not read)" : "") << "\n";
 }
 
-int runInfo(const InfoArgs& args) {
-  LoadReport report;
-  // --json carries the warnings itself; progress still goes to stderr.
-  const PointCloud cloud = cli::loadFromArgs(args.input, &report, args.json, true);
+/// The cloud's bounds in file coordinates (origin + local bounds).
+std::pair<glm::dvec3, glm::dvec3> worldBounds(const PointCloud& cloud) {
   const Bounds b = cloud.bounds();
-  const glm::dvec3 lo = cloud.origin + glm::dvec3(b.min);
-  const glm::dvec3 hi = cloud.origin + glm::dvec3(b.max);
-  if (args.json) {
-    nlohmann::json j;
-    j["points"] = cloud.size();
-    j["scans"] = cloud.scanCount();
-    j["bounds"] = {{"min", vec3Json(lo)}, {"max", vec3Json(hi)}};
-    j["sampling_interval"] = cloud.samplingInterval;
-    j["has_color"] = cloud.hasColor();
-    j["has_intensity"] = cloud.hasIntensity();
-    j["has_normals"] = cloud.hasNormals();
-    j["has_grid"] = cloud.hasGrid();
-    j["has_classification"] = cloud.hasClassification();
-    j["has_return_number"] = cloud.hasReturnNumber();
-    j["has_gps_time"] = cloud.hasGpsTime();
-    j["origin"] = vec3Json(cloud.origin);
-    j["load_ms"] = report.totalMilliseconds;
-    j["sampling_ms"] = report.samplingMilliseconds;
-    j["inputs"] = nlohmann::json::array();
-    for (const LoadReport::Input& in : report.inputs) {
-      j["inputs"].push_back({{"input", in.input},
-                             {"points", in.points},
-                             {"scans", in.scans},
-                             {"dropped_non_finite", in.droppedNonFinite},
-                             {"reader", in.reader},
-                             {"ms", in.milliseconds}});
-      if (in.las) j["inputs"].back()["las"] = lasJson(*in.las);
-    }
-    j["scan_details"] = nlohmann::json::array();
-    for (const ScanInfo& s : cloud.scans) {
-      j["scan_details"].push_back({{"source", s.source},
-                                   {"points", s.points},
-                                   {"grid", {s.gridWidth, s.gridHeight}},
-                                   {"sampling_interval", s.samplingInterval}});
-    }
-    j["denoise"] = nlohmann::json::array();
-    for (const DenoiseStepReport& d : report.denoise) {
-      j["denoise"].push_back({{"step", d.step},
-                              {"parameters", d.parameters},
-                              {"points_before", d.pointsBefore},
-                              {"points_after", d.pointsAfter},
-                              {"removed", d.pointsBefore - d.pointsAfter},
-                              {"moved", d.moved},
-                              {"mean_displacement", d.meanDisplacement},
-                              {"ms", d.milliseconds}});
-    }
-    j["warnings"] = report.warnings;
-    std::cout << j.dump(2) << "\n";
-    return app::kExitOk;
+  return {cloud.origin + glm::dvec3(b.min), cloud.origin + glm::dvec3(b.max)};
+}
+
+/// `pbpr-batch info --json`: the cloud, its bounds in file coordinates, and
+/// what the load did, input by input and denoise step by step.
+nlohmann::json infoJson(const PointCloud& cloud, const LoadReport& report) {
+  const auto [lo, hi] = worldBounds(cloud);
+  nlohmann::json j;
+  j["points"] = cloud.size();
+  j["scans"] = cloud.scanCount();
+  j["bounds"] = {{"min", vec3Json(lo)}, {"max", vec3Json(hi)}};
+  j["sampling_interval"] = cloud.samplingInterval;
+  j["has_color"] = cloud.hasColor();
+  j["has_intensity"] = cloud.hasIntensity();
+  j["has_normals"] = cloud.hasNormals();
+  j["has_grid"] = cloud.hasGrid();
+  j["has_classification"] = cloud.hasClassification();
+  j["has_return_number"] = cloud.hasReturnNumber();
+  j["has_gps_time"] = cloud.hasGpsTime();
+  j["origin"] = vec3Json(cloud.origin);
+  j["load_ms"] = report.totalMilliseconds;
+  j["sampling_ms"] = report.samplingMilliseconds;
+  j["inputs"] = nlohmann::json::array();
+  for (const LoadReport::Input& in : report.inputs) {
+    j["inputs"].push_back({{"input", in.input},
+                           {"points", in.points},
+                           {"scans", in.scans},
+                           {"dropped_non_finite", in.droppedNonFinite},
+                           {"reader", in.reader},
+                           {"ms", in.milliseconds}});
+    if (in.las) j["inputs"].back()["las"] = lasJson(*in.las);
   }
+  j["scan_details"] = nlohmann::json::array();
+  for (const ScanInfo& s : cloud.scans) {
+    j["scan_details"].push_back({{"source", s.source},
+                                 {"points", s.points},
+                                 {"grid", {s.gridWidth, s.gridHeight}},
+                                 {"sampling_interval", s.samplingInterval}});
+  }
+  j["denoise"] = nlohmann::json::array();
+  for (const DenoiseStepReport& d : report.denoise) {
+    j["denoise"].push_back({{"step", d.step},
+                            {"parameters", d.parameters},
+                            {"points_before", d.pointsBefore},
+                            {"points_after", d.pointsAfter},
+                            {"removed", d.pointsBefore - d.pointsAfter},
+                            {"moved", d.moved},
+                            {"mean_displacement", d.meanDisplacement},
+                            {"ms", d.milliseconds}});
+  }
+  j["warnings"] = report.warnings;
+  return j;
+}
+
+/// `pbpr-batch info`: the same as lines of text.
+void printInfo(const PointCloud& cloud, const LoadReport& report) {
+  const auto [lo, hi] = worldBounds(cloud);
   std::cout << "points: " << cloud.size() << "\n"
             << "scans: " << cloud.scanCount() << "\n";
   // A cloud stored relative to an origin (geo-referenced: millions of
@@ -199,6 +205,17 @@ int runInfo(const InfoArgs& args) {
     std::cout << "denoise " << d.step << " (" << d.parameters << "): removed "
               << (d.pointsBefore - d.pointsAfter) << " of " << d.pointsBefore << ", moved "
               << d.moved << "\n";
+  }
+}
+
+int runInfo(const InfoArgs& args) {
+  LoadReport report;
+  // --json carries the warnings itself; progress still goes to stderr.
+  const PointCloud cloud = cli::loadFromArgs(args.input, &report, args.json, true);
+  if (args.json) {
+    std::cout << infoJson(cloud, report).dump(2) << "\n";
+  } else {
+    printInfo(cloud, report);
   }
   return app::kExitOk;
 }
@@ -319,27 +336,8 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
   render.cmd = &cmd;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App program{"pbpr-batch: headless point-based painterly rendering (libpbpr)", "pbpr-batch"};
-  pbpr::app::addVersionFlag(program);
-  program.require_subcommand(1);
-  program.footer(std::string(pbpr::app::kExitCodesFooter) + "\n" + pbpr::app::kBackendFooter);
-
-  GlInfoArgs glInfo;
-  CLI::App* glInfoCmd =
-      program.add_subcommand("gl-info", "Print the GL backend, vendor, renderer and versions");
-  pbpr::app::addBackendOption(*glInfoCmd, glInfo.backend);
-  glInfoCmd->add_flag("--json", glInfo.json, "One JSON object on stdout");
-
-  InfoArgs info;
-  CLI::App* infoCmd = program.add_subcommand(
-      "info", "Load INPUT... and describe it: points, scans, bounds, sampling interval");
-  pbpr::cli::addInputOptions(*infoCmd, info.input);
-  infoCmd->add_flag("--json", info.json, "One JSON object on stdout");
-
-  RenderArgs render;
+/// `pbpr-batch render`: its options, into `render`.
+CLI::App* addRenderCommand(CLI::App& program, RenderArgs& render) {
   CLI::App* renderCmd =
       program.add_subcommand("render", "Render one frame of INPUT to an image file");
   pbpr::cli::addInputOptions(*renderCmd, render.input);
@@ -366,8 +364,12 @@ int main(int argc, char** argv) {
                       "Print s, gamma, the point path and the frame time on stderr");
   pbpr::app::addBackendOption(*renderCmd, render.backend);
 
-  RenderArgs turn;
-  TurntableArgs turntable;
+  return renderCmd;
+}
+
+/// `pbpr-batch turntable`: its options, into `turn` (a frame's) and
+/// `turntable` (the sequence's).
+CLI::App* addTurntableCommand(CLI::App& program, RenderArgs& turn, TurntableArgs& turntable) {
   CLI::App* turntableCmd = program.add_subcommand(
       "turntable",
       "Render a turntable sequence of INPUT into a folder: frames, manifest, sheet, video");
@@ -412,6 +414,36 @@ int main(int argc, char** argv) {
   turntableCmd->add_flag("-q,--quiet", turntable.quiet, "No progress on stderr");
   addFrameOptions(*turntableCmd, turn);
   pbpr::app::addBackendOption(*turntableCmd, turn.backend);
+
+  return turntableCmd;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App program{"pbpr-batch: headless point-based painterly rendering (libpbpr)", "pbpr-batch"};
+  pbpr::app::addVersionFlag(program);
+  program.require_subcommand(1);
+  program.footer(std::string(pbpr::app::kExitCodesFooter) + "\n" + pbpr::app::kBackendFooter);
+
+  GlInfoArgs glInfo;
+  CLI::App* glInfoCmd =
+      program.add_subcommand("gl-info", "Print the GL backend, vendor, renderer and versions");
+  pbpr::app::addBackendOption(*glInfoCmd, glInfo.backend);
+  glInfoCmd->add_flag("--json", glInfo.json, "One JSON object on stdout");
+
+  InfoArgs info;
+  CLI::App* infoCmd = program.add_subcommand(
+      "info", "Load INPUT... and describe it: points, scans, bounds, sampling interval");
+  pbpr::cli::addInputOptions(*infoCmd, info.input);
+  infoCmd->add_flag("--json", info.json, "One JSON object on stdout");
+
+  RenderArgs render;
+  CLI::App* renderCmd = addRenderCommand(program, render);
+
+  RenderArgs turn;
+  TurntableArgs turntable;
+  CLI::App* turntableCmd = addTurntableCommand(program, turn, turntable);
 
   ConvertArgs convert;
   CLI::App* convertCmd = program.add_subcommand(

@@ -119,6 +119,39 @@ std::optional<double> availableMemoryMb() {
   return std::nullopt;
 }
 
+namespace {
+
+/// The first frame's coverage, from pass one's depth (0 on the background:
+/// the painted canvas has grain everywhere, so its pixels cannot say), and
+/// its times on stderr.
+void describeFirstFrame(const Renderer& renderer, const std::string& who, ChildResult& r) {
+  const cv::Mat depth = renderer.readAov(Aov::Depth);
+  r.coverage =
+      static_cast<double>(cv::countNonZero(depth > 0.0f)) / static_cast<double>(depth.total());
+  std::cerr << who << ": first frame " << fixed(r.firstFrameMs, 1) << " ms after the start (load "
+            << fixed(r.loadMs, 1) << ", set-up " << fixed(r.setupMs, 1) << ", frame "
+            << fixed(r.firstRenderMs, 1) << "), " << toString(r.firstFrame.pointPath)
+            << " path, coverage " << fixed(100.0 * r.coverage, 1) << "%"
+            << (r.coverage <= 0.0 ? ": BLANK (no surface drawn)" : "") << "\n";
+}
+
+/// The warm-up frames (frame 0 again; the first frame counts as one), then
+/// the timed ones: their median and per-pass medians into `r`.
+template <typename RenderFrame>
+void timeFrames(const RenderFrame& renderFrame, const FrameSettings& fs, const std::string& who,
+                ChildResult& r) {
+  for (int i = 1; i < fs.warmup; ++i) renderFrame(0);
+  PassTimes times;
+  for (int i = 0; i < fs.frames; ++i) times.add(renderFrame(i));
+  r.frames = fs.frames;
+  r.medianMs = times.medianTotal();
+  r.passes = times.medians();
+  std::cerr << who << ": median " << fixed(r.medianMs, 1) << " ms over " << fs.frames
+            << " frames\n";
+}
+
+}  // namespace
+
 int childMain(const ChildArgs& args, const FrameSettings& fs) {
   const std::int64_t t0 = args.spawnNs > 0 ? args.spawnNs : steadyNowNs();
   const auto msFromSpawn = [&] { return static_cast<double>(steadyNowNs() - t0) / 1e6; };
@@ -177,30 +210,16 @@ int childMain(const ChildArgs& args, const FrameSettings& fs) {
                 " point path instead");
   }
   r.firstFrame = first.stats;
-  // Blank or not, from pass one's depth (0 on the background): the painted
-  // canvas has grain everywhere, so its pixels cannot say.
-  const cv::Mat depth = renderer.readAov(Aov::Depth);
-  r.coverage =
-      static_cast<double>(cv::countNonZero(depth > 0.0f)) / static_cast<double>(depth.total());
-  std::cerr << who << ": first frame " << fixed(r.firstFrameMs, 1) << " ms after the start (load "
-            << fixed(r.loadMs, 1) << ", set-up " << fixed(r.setupMs, 1) << ", frame "
-            << fixed(r.firstRenderMs, 1) << "), " << toString(r.firstFrame.pointPath)
-            << " path, coverage " << fixed(100.0 * r.coverage, 1) << "%"
-            << (r.coverage <= 0.0 ? ": BLANK (no surface drawn)" : "") << "\n";
+  describeFirstFrame(renderer, who, r);
   if (!spec.saveFrame.empty()) writeImage(spec.saveFrame, first.color);
-
   if (spec.timedFrames) {
-    for (int i = 1; i < fs.warmup; ++i)
-      renderer.renderPainterly(turntableFrame(sphere, aspect, 0, fs.frames), e, painterly);
-    PassTimes times;
-    for (int i = 0; i < fs.frames; ++i)
-      times.add(renderer.renderPainterly(turntableFrame(sphere, aspect, i, fs.frames), e, painterly)
-                    .stats);
-    r.frames = fs.frames;
-    r.medianMs = times.medianTotal();
-    r.passes = times.medians();
-    std::cerr << who << ": median " << fixed(r.medianMs, 1) << " ms over " << fs.frames
-              << " frames\n";
+    timeFrames(
+        [&](int i) {
+          return renderer
+              .renderPainterly(turntableFrame(sphere, aspect, i, fs.frames), e, painterly)
+              .stats;
+        },
+        fs, who, r);
   }
   r.ok = true;
   r.peakRssMb = peakRssMb();
@@ -208,12 +227,11 @@ int childMain(const ChildArgs& args, const FrameSettings& fs) {
   return app::kExitOk;
 }
 
-ChildResult runChild(const ChildSpec& spec, const FrameSettings& fs) {
-  ChildResult failed;
-  const auto fail = [&](const std::string& why) {
-    failed.error = why;
-    return failed;
-  };
+namespace {
+
+/// The child's command line: this program with the --child-* options of
+/// `spec` and the frame settings.
+std::vector<std::string> childArguments(const ChildSpec& spec, const FrameSettings& fs) {
   std::vector<std::string> args = {"/proc/self/exe",
                                    "--child-input",
                                    spec.input,
@@ -242,6 +260,33 @@ ChildResult runChild(const ChildSpec& spec, const FrameSettings& fs) {
     args.push_back("--backend");
     args.push_back(fs.backend);
   }
+  return args;
+}
+
+/// Everything readable from `fd` until its end.
+std::string readAll(int fd) {
+  std::string out;
+  char buffer[4096];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n > 0) {
+      out.append(buffer, static_cast<std::size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      break;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+ChildResult runChild(const ChildSpec& spec, const FrameSettings& fs) {
+  ChildResult failed;
+  const auto fail = [&](const std::string& why) {
+    failed.error = why;
+    return failed;
+  };
+  std::vector<std::string> args = childArguments(spec, fs);
   int pipeFds[2];
   if (::pipe(pipeFds) != 0) return fail(std::string("cannot make a pipe: ") + std::strerror(errno));
   posix_spawn_file_actions_t actions;
@@ -265,16 +310,7 @@ ChildResult runChild(const ChildSpec& spec, const FrameSettings& fs) {
     ::close(pipeFds[0]);
     return fail(std::string("cannot start a child process: ") + std::strerror(spawned));
   }
-  std::string out;
-  char buffer[4096];
-  for (;;) {
-    const ssize_t n = ::read(pipeFds[0], buffer, sizeof buffer);
-    if (n > 0) {
-      out.append(buffer, static_cast<std::size_t>(n));
-    } else if (n == 0 || errno != EINTR) {
-      break;
-    }
-  }
+  const std::string out = readAll(pipeFds[0]);
   ::close(pipeFds[0]);
   int status = 0;
   rusage usage{};

@@ -78,16 +78,11 @@ int positionalCount(CLI::App& app) {
   return n;
 }
 
-}  // namespace
-
-std::string bashCompletion(CLI::App& app) {
+/// The header comment and FN_arg, which sets FN_v (an option's values) and
+/// FN_k (what else completes) for an option of a command.
+void writeArgumentFunction(std::ostream& out, CLI::App& app,
+                           const std::vector<CLI::App*>& subcommands, const std::string& fn) {
   const std::string program = app.get_name();
-  const std::string fn = functionName(program);
-  const std::vector<CLI::App*> subcommands = detail::subcommandsOf(app);
-  std::vector<std::string> subNames;
-  for (CLI::App* sub : subcommands) subNames.push_back(sub->get_name());
-
-  std::ostringstream out;
   out << "# bash completion for " << program << ": written by '" << program
       << " --help-completion bash'\n# from the options --help shows. Needs bash alone, not the "
          "bash-completion package.\n\n"
@@ -99,11 +94,13 @@ std::string bashCompletion(CLI::App& app) {
   writeArgumentArms(out, app, "", fn);
   for (CLI::App* sub : subcommands) writeArgumentArms(out, *sub, sub->get_name(), fn);
   out << "    *) return 1 ;;\n  esac\n}\n\n";
+}
 
-  // The replies for VALUE (the word after PREFIX, e.g. "--effect="); bash
-  // replaces only the part of the word after its last COMP_WORDBREAKS
-  // character (":" of builtin:scene, "=" of --effect=points), so the replies
-  // are cut to that part.
+/// FN_reply: the replies for VALUE (the word after PREFIX, e.g. "--effect="); bash
+/// replaces only the part of the word after its last COMP_WORDBREAKS
+/// character (":" of builtin:scene, "=" of --effect=points), so the replies
+/// are cut to that part.
+void writeReplyFunction(std::ostream& out, const std::string& fn) {
   out << "# COMPREPLY for value $2 of the word $3 ($1: what precedes the value in it).\n"
       << fn << "_reply() {\n"
       << "  local prefix=$1 value=$2 cur=$3 f i k=-1 IFS=$' \\t\\n'\n"
@@ -122,7 +119,14 @@ std::string bashCompletion(CLI::App& app) {
       << "    COMPREPLY[i]=${f:k+1}\n"
       << "  done\n"
       << "  return 0\n}\n\n";
+}
 
+/// FN, the function bash calls: finds the command and the word being
+/// completed, and answers with subcommands, options or an option's values.
+void writeCompletionFunction(std::ostream& out, CLI::App& app,
+                             const std::vector<CLI::App*>& subcommands, const std::string& fn) {
+  std::vector<std::string> subNames;
+  for (CLI::App* sub : subcommands) subNames.push_back(sub->get_name());
   out << fn << "() {\n"
       << "  # The words up to the cursor, split at blanks (COMP_WORDS splits at ':' and '=' too).\n"
       << "  local line=${COMP_LINE-${COMP_WORDS[*]}}\n"
@@ -179,7 +183,18 @@ std::string bashCompletion(CLI::App& app) {
       << "  fi\n"
       << "  " << fn << "_reply \"$prefix\" \"$value\" \"$cur\"\n"
       << "}\n\n"
-      << "complete -F " << fn << " " << program << "\n";
+      << "complete -F " << fn << " " << app.get_name() << "\n";
+}
+
+}  // namespace
+
+std::string bashCompletion(CLI::App& app) {
+  const std::string fn = functionName(app.get_name());
+  const std::vector<CLI::App*> subcommands = detail::subcommandsOf(app);
+  std::ostringstream out;
+  writeArgumentFunction(out, app, subcommands, fn);
+  writeReplyFunction(out, fn);
+  writeCompletionFunction(out, app, subcommands, fn);
   return out.str();
 }
 

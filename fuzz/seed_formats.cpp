@@ -184,8 +184,8 @@ std::string lzfLiterals(const std::string& raw) {
   return out;
 }
 
-std::vector<SeedFile> pcdFiles() {
-  std::vector<SeedFile> seeds;
+// The ASCII PCD seeds: x y z, then packed rgba and intensity.
+void addAsciiPcdFiles(std::vector<SeedFile>& seeds) {
   {
     std::ostringstream s;
     for (const Point& p : kPoints) s << p.x << ' ' << p.y << ' ' << p.z << '\n';
@@ -205,6 +205,10 @@ std::vector<SeedFile> pcdFiles() {
                                                "1 1 1 1 1", kCount, 1, "ascii") +
                                          s.str()});
   }
+}
+
+// The binary PCD seeds: plain, organized with NaN cells, mixed types, compressed.
+void addBinaryPcdFiles(std::vector<SeedFile>& seeds) {
   {
     std::string out = pcdHeader("x y z", "4 4 4", "F F F", "1 1 1", kCount, 1, "binary");
     for (const Point& p : kPoints) {
@@ -264,6 +268,12 @@ std::vector<SeedFile> pcdFiles() {
     put<std::uint32_t>(out, static_cast<std::uint32_t>(raw.size()));
     seeds.push_back({"binary_compressed_rgb.pcd", out + packed});
   }
+}
+
+std::vector<SeedFile> pcdFiles() {
+  std::vector<SeedFile> seeds;
+  addAsciiPcdFiles(seeds);
+  addBinaryPcdFiles(seeds);
   return seeds;
 }
 

@@ -55,9 +55,8 @@ struct Case {
   std::string mustMention;  ///< besides the file name, e.g. ":3" for a .conf line
 };
 
-std::vector<Case> catalogue() {
-  std::vector<Case> c;
-  // PLY
+/// PLY files.
+void addPlyCases(std::vector<Case>& c) {
   c.push_back({"truncated ASCII PLY",
                write("truncated_ascii.ply", kPlyAsciiHeader3 + "0 0 0\n1 0 0\n"), ""});
   c.push_back({"truncated binary PLY",
@@ -111,7 +110,10 @@ std::vector<Case> catalogue() {
        write("grid_half.ply", "ply\nformat ascii 1.0\nobj_info num_cols 2\n" + gridVertices +
                                   "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n"),
        "not both"});
-  // PLY through the fast readers (binary, vertex-only ASCII)
+}
+
+/// PLY through the fast readers (binary, vertex-only ASCII).
+void addFastPlyCases(std::vector<Case>& c) {
   const std::string binaryXyz =
       "element vertex 4\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
   c.push_back({"truncated big-endian binary PLY",
@@ -168,17 +170,23 @@ std::vector<Case> catalogue() {
   c.push_back({"ASCII vertex PLY with a line of too many values",
                write("long_line.ply", kPlyAsciiHeader3 + "0 0 0\n1 1 1\n1 1 1 1\n"),
                "long_line.ply:10"});
-  // PCD
-  const std::string pcdHeader =
-      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
-      "4\nHEIGHT 1\n"
-      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\n";
+}
+
+// A PCD header of 4 float points, up to its DATA line.
+const std::string kPcdHeader4 =
+    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
+    "4\nHEIGHT 1\n"
+    "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\n";
+
+/// PCD files.
+void addPcdCases(std::vector<Case>& c) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
   c.push_back({"truncated binary PCD",
-               write("truncated.pcd", pcdHeader + "DATA binary\n" + floats({0, 0, 0, 1, 1})),
+               write("truncated.pcd", kPcdHeader4 + "DATA binary\n" + floats({0, 0, 0, 1, 1})),
                "truncated"});
   c.push_back(
       {"truncated binary_compressed PCD",
-       write("truncated_compressed.pcd", pcdHeader + "DATA binary_compressed\n" +
+       write("truncated_compressed.pcd", kPcdHeader4 + "DATA binary_compressed\n" +
                                              std::string("\x40\0\0\0\x30\0\0\0", 8) + "abc"),
        "truncated"});
   c.push_back({"PCD whose WIDTH x HEIGHT disagrees with POINTS",
@@ -194,10 +202,10 @@ std::vector<Case> catalogue() {
                      "DATA ascii\n0 0 0\n"),
                "TYPE"});
   c.push_back({"PCD with fewer ascii points than promised",
-               write("short_ascii.pcd", pcdHeader + "DATA ascii\n0 0 0\n1 1 1\n"), ""});
+               write("short_ascii.pcd", kPcdHeader4 + "DATA ascii\n0 0 0\n1 1 1\n"), ""});
   c.push_back(
       {"PCD with NaN coordinates only",
-       write("nan.pcd", pcdHeader + "DATA ascii\nnan nan nan\nnan nan nan\nnan 0 0\n0 nan 0\n"),
+       write("nan.pcd", kPcdHeader4 + "DATA ascii\nnan nan nan\nnan nan nan\nnan 0 0\n0 nan 0\n"),
        ""});
   c.push_back({"PCD with no points",
                write("empty.pcd",
@@ -229,7 +237,10 @@ std::vector<Case> catalogue() {
                      "2\nHEIGHT 1\nPOINTS 2\nDATA binary\n" +
                          floats({nan, 0, 0, 0, 0, nan})),
                "NaN"});
-  // Text
+}
+
+/// Text (XYZ) and .conf files.
+void addTextAndConfCases(std::vector<Case>& c) {
   c.push_back({"text with a word among the numbers", write("word.xyz", "0 0 0\n1 one 1\n"), ":2"});
   c.push_back({"text with a short line", write("short.xyz", "0 0 0\n1 1\n"), ":2"});
   c.push_back({"text with Inf coordinates only", write("inf.xyz", "inf 0 0\n0 -inf 0\n"), ""});
@@ -251,7 +262,10 @@ std::vector<Case> catalogue() {
   c.push_back({".conf whose scan is broken",
                write("brokenscan.conf", "bmesh truncated_ascii.ply 0 0 0 0 0 0 1\n"),
                "brokenscan.conf:1"});
-  // LAS
+}
+
+/// LAS files.
+void addLasCases(std::vector<Case>& c) {
   std::vector<pbpr::test::LasPoint> lasPoints(20);
   for (std::size_t i = 0; i < lasPoints.size(); ++i) lasPoints[i].xyz = {double(i), 0.5 * i, 1.0};
   const std::string las = pbpr::test::lasBytes(pbpr::test::LasSpec{}, lasPoints);
@@ -290,7 +304,10 @@ std::vector<Case> catalogue() {
   c.push_back({"LAZ bytes named .las",
                write("compressed_named.las", pbpr::test::lasBytes(laz, lasPoints)),
                "LAZ-compressed"});
-  // PTX
+}
+
+/// PTX files.
+void addPtxCases(std::vector<Case>& c) {
   const std::string ptxHeader =
       "2\n2\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n";
   c.push_back({"PTX with fewer point lines than its counts",
@@ -315,7 +332,10 @@ std::vector<Case> catalogue() {
   c.push_back({"PTX of missing returns only",
                write("all_missing.ptx", ptxHeader + "0 0 0 0.5\n0 0 0 0.5\n0 0 0 0.5\n0 0 0 0.5\n"),
                "no points"});
-  // Files that are not files, random bytes, unknown types
+}
+
+/// Files that are not files, random bytes, unknown types.
+void addOtherCases(std::vector<Case>& c) {
   fs::create_directories(dir() / "folder.ply");
   c.push_back({"a folder instead of a file", (dir() / "folder.ply").string(), "folder"});
   c.push_back({"an unknown file type", write("points.dat", "not really\n"), ".dat"});
@@ -328,7 +348,19 @@ std::vector<Case> catalogue() {
   }
   c.push_back(
       {"random bytes after a PCD header",
-       write("random_body.pcd", pcdHeader + "DATA binary_compressed\n" + randomBytes(200, 9)), ""});
+       write("random_body.pcd", kPcdHeader4 + "DATA binary_compressed\n" + randomBytes(200, 9)),
+       ""});
+}
+
+std::vector<Case> catalogue() {
+  std::vector<Case> c;
+  addPlyCases(c);
+  addFastPlyCases(c);
+  addPcdCases(c);
+  addTextAndConfCases(c);
+  addLasCases(c);
+  addPtxCases(c);
+  addOtherCases(c);
   return c;
 }
 

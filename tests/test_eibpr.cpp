@@ -197,6 +197,72 @@ std::vector<Camera> bunnyViews(const Renderer& r) {
   }
   return views;
 }
+// The share of the mesh's pixels (its depth > 0) each surface mode leaves
+// empty; `s.surface` is back at Hybrid after.
+std::map<SurfaceMode, double> holesInsideMesh(Renderer& renderer, const Camera& camera,
+                                              EibprSettings& s, const cv::Mat& refDepth) {
+  std::map<SurfaceMode, double> holes;
+  for (SurfaceMode mode : {SurfaceMode::Hybrid, SurfaceMode::Mesh, SurfaceMode::Splats}) {
+    s.surface = mode;
+    renderer.render(camera, s);
+    const cv::Mat depth = renderer.readAov(Aov::Depth);
+    std::size_t inside = 0, missing = 0;
+    for (int y = 0; y < s.height; ++y)
+      for (int x = 0; x < s.width; ++x)
+        if (refDepth.at<float>(y, x) > 0.0f) {
+          ++inside;
+          missing += depth.at<float>(y, x) > 0.0f ? 0 : 1;
+        }
+    holes[mode] = double(missing) / double(inside);
+  }
+  s.surface = SurfaceMode::Hybrid;
+  return holes;
+}
+
+// Pass one's and the mesh's normal and depth AOVs of one view.
+struct ViewAovs {
+  cv::Mat normal, depth, refNormal, refDepth;
+};
+
+// PCL's normals against ours and against the mesh's, in degrees.
+struct PclAngles {
+  std::vector<double> vsOurs, vsMesh;
+};
+
+// PCL's normals of every 7th point seen in the image (on pass one's surface,
+// within gamma), in eye space, against pass one's normal there and, where
+// the mesh shows the same surface, against the mesh's: how near the scans'
+// best local fit comes to the reconstruction at all.
+PclAngles comparePclNormals(const Renderer& renderer, const Camera& camera, const PointCloud& cloud,
+                            const std::vector<glm::vec3>& pclNormals, const ViewAovs& aov,
+                            float gamma) {
+  const Camera cam =
+      camera.withClipPlanesFor(renderer.boundingSphere().centre, renderer.boundingSphere().radius);
+  const glm::mat4 viewM = cam.view();
+  const glm::mat4 proj = cam.projection(1.0f);
+  const int width = aov.depth.cols, height = aov.depth.rows;
+  PclAngles out;
+  for (std::size_t i = 0; i < cloud.size(); i += 7) {
+    const glm::vec3 eye = glm::vec3(viewM * glm::vec4(cloud.positions[i], 1.0f));
+    const glm::vec4 clip = proj * glm::vec4(eye, 1.0f);
+    if (clip.w <= 0.0f) continue;
+    const int x = int((clip.x / clip.w * 0.5f + 0.5f) * float(width));
+    const int y = int((0.5f - clip.y / clip.w * 0.5f) * float(height));
+    if (x < 0 || y < 0 || x >= width || y >= height) continue;
+    const float d = aov.depth.at<float>(y, x);
+    if (d <= 0.0f || std::abs(-eye.z - d) > gamma) continue;  // hidden or off the surface
+    glm::vec3 n = glm::mat3(viewM) * pclNormals[i];
+    if (!std::isfinite(n.x)) continue;
+    if (glm::dot(n, -eye) < 0.0f) n = -n;
+    const cv::Vec3f a = aov.normal.at<cv::Vec3f>(y, x);
+    out.vsOurs.push_back(angleDeg({a[0], a[1], a[2]}, n));
+    const cv::Vec3f r = aov.refNormal.at<cv::Vec3f>(y, x);
+    const float dr = aov.refDepth.at<float>(y, x);
+    if (dr > 0.0f && std::abs(dr - d) < gamma)
+      out.vsMesh.push_back(angleDeg({r[0], r[1], r[2]}, n));
+  }
+  return out;
+}
 }  // namespace
 
 TEST_F(Eibpr, BunnyAgainstTheReconstruction) {
@@ -213,21 +279,7 @@ TEST_F(Eibpr, BunnyAgainstTheReconstruction) {
     const cv::Mat refDepth = renderer->readAov(Aov::Depth);
     const cv::Mat refColor = renderer->readAov(Aov::Color);
 
-    std::map<SurfaceMode, double> holes;
-    for (SurfaceMode mode : {SurfaceMode::Hybrid, SurfaceMode::Mesh, SurfaceMode::Splats}) {
-      s.surface = mode;
-      renderer->render(camera, s);
-      const cv::Mat depth = renderer->readAov(Aov::Depth);
-      std::size_t inside = 0, missing = 0;
-      for (int y = 0; y < s.height; ++y)
-        for (int x = 0; x < s.width; ++x)
-          if (refDepth.at<float>(y, x) > 0.0f) {
-            ++inside;
-            missing += depth.at<float>(y, x) > 0.0f ? 0 : 1;
-          }
-      holes[mode] = double(missing) / double(inside);
-    }
-    s.surface = SurfaceMode::Hybrid;
+    std::map<SurfaceMode, double> holes = holesInsideMesh(*renderer, camera, s, refDepth);
     const Frame f = renderer->render(camera, s);
     const cv::Mat normal = renderer->readAov(Aov::Normal);
     const cv::Mat depth = renderer->readAov(Aov::Depth);
@@ -240,33 +292,9 @@ TEST_F(Eibpr, BunnyAgainstTheReconstruction) {
         const cv::Vec3f a = normal.at<cv::Vec3f>(y, x), r = refNormal.at<cv::Vec3f>(y, x);
         vsMesh.push_back(angleDeg({a[0], a[1], a[2]}, {r[0], r[1], r[2]}));
       }
-    // PCL's normals of the points seen in the image, in eye space.
-    const Camera cam = camera.withClipPlanesFor(renderer->boundingSphere().centre,
-                                                renderer->boundingSphere().radius);
-    const glm::mat4 viewM = cam.view();
-    const glm::mat4 proj = cam.projection(1.0f);
-    std::vector<double> vsPcl, pclVsMesh;
-    for (std::size_t i = 0; i < b.cloud.size(); i += 7) {
-      const glm::vec3 eye = glm::vec3(viewM * glm::vec4(b.cloud.positions[i], 1.0f));
-      const glm::vec4 clip = proj * glm::vec4(eye, 1.0f);
-      if (clip.w <= 0.0f) continue;
-      const int x = int((clip.x / clip.w * 0.5f + 0.5f) * float(s.width));
-      const int y = int((0.5f - clip.y / clip.w * 0.5f) * float(s.height));
-      if (x < 0 || y < 0 || x >= s.width || y >= s.height) continue;
-      const float d = depth.at<float>(y, x);
-      if (d <= 0.0f || std::abs(-eye.z - d) > f.stats.gamma) continue;  // hidden or off the surface
-      glm::vec3 n = glm::mat3(viewM) * pclNormals[i];
-      if (!std::isfinite(n.x)) continue;
-      if (glm::dot(n, -eye) < 0.0f) n = -n;
-      const cv::Vec3f a = normal.at<cv::Vec3f>(y, x);
-      vsPcl.push_back(angleDeg({a[0], a[1], a[2]}, n));
-      // PCL's own normal against the mesh's there: how near the scans'
-      // best local fit comes to the reconstruction at all.
-      const cv::Vec3f r = refNormal.at<cv::Vec3f>(y, x);
-      if (refDepth.at<float>(y, x) > 0.0f && std::abs(refDepth.at<float>(y, x) - d) < f.stats.gamma)
-        pclVsMesh.push_back(angleDeg({r[0], r[1], r[2]}, n));
-    }
-    const AngleStats m = stats(vsMesh), p = stats(vsPcl), pm = stats(pclVsMesh);
+    const PclAngles pcl = comparePclNormals(*renderer, camera, b.cloud, pclNormals,
+                                            {normal, depth, refNormal, refDepth}, f.stats.gamma);
+    const AngleStats m = stats(vsMesh), p = stats(pcl.vsOurs), pm = stats(pcl.vsMesh);
     const cv::Mat shaded = f.color;
     const double ssim = test::diffImages(shaded, refColor, 0).ssim;
     std::cout << "bunny view " << view << ": s " << f.stats.bufferRatio << ", gamma "

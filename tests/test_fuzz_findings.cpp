@@ -45,8 +45,8 @@ std::string plyWithFaces(const std::string& properties, const std::string& body)
 const std::string kXyz = "property float x\nproperty float y\nproperty float z\n";
 const std::string kTetraObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
 
-std::vector<Finding> findings() {
-  std::vector<Finding> f;
+// PLY files that PCL's reader misreads or aborts on.
+void addPlyFindings(std::vector<Finding>& f) {
   const std::string layout = "red, green and blue, one after another in that order";
   // PCL's reader writes uchar colour where red opened it.
   f.push_back(
@@ -108,6 +108,10 @@ std::vector<Finding> findings() {
   f.push_back({"binary vertex lists of 1, 2, 1 items: written over, or SIGABRT",
                write("vertex_lists_binary.ply", binary),
                "vertex 1's list 'extra' has 2 items, the first vertex's 1"});
+}
+
+// PCD and OBJ files that PCL's readers crash on.
+void addPcdAndObjFindings(std::vector<Finding>& f) {
   // PCL's header parser stops at a line of white space alone, then reads the file without
   // its fields (SIGSEGV).
   const std::string pcdFields =
@@ -129,6 +133,12 @@ std::vector<Finding> findings() {
                "short_normal.obj:5: a normal needs three numbers, the line has 1"});
   f.push_back({"a vertex that is not a number", write("word_vertex.obj", "v 0 zero 0\n"),
                "word_vertex.obj:1: 'zero' is not a number"});
+}
+
+std::vector<Finding> findings() {
+  std::vector<Finding> f;
+  addPlyFindings(f);
+  addPcdAndObjFindings(f);
   return f;
 }
 

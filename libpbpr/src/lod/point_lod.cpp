@@ -157,24 +157,31 @@ float chunkDensity(const std::vector<glm::vec3>& positions, const LodChunk& c) {
 
 }  // namespace
 
-PointLod buildPointLod(PointCloud& cloud, const LodBuildOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  PointLod lod;
-  const std::size_t n = cloud.size();
-  lod.points = n;
-  if (n == 0) return lod;
-  if (n >= std::numeric_limits<std::uint32_t>::max()) {
-    throw Error((cloud.name.empty() ? std::string("point cloud") : cloud.name) + ": " +
-                std::to_string(n) + " points; the renderer takes fewer than 2^32");
-  }
-  const Bounds bounds = cloud.bounds();
-  Attributes attrs{cloud};
-  std::vector<std::uint32_t> cellIds;
+namespace {
 
-  // A first grid of about n / target cells, then crowded cells split into
-  // octants until they hold at most maxChunkPoints (or stop shrinking): a
-  // surface meets only some of the first grid's cells, and those it meets
-  // are split where they hold too many points.
+/// Runs `work(begin, end)` over [0, count): split in two halves on two
+/// threads beyond 64 items (a deterministic split), else in one call.
+template <typename Work>
+void overTwoThreads(std::size_t count, const Work& work) {
+  const std::size_t half = count / 2;
+  if (count > 64) {
+    std::thread other(work, half, count);
+    work(0, half);
+    other.join();
+  } else {
+    work(0, count);
+  }
+}
+
+/// The chunks' ranges of the cloud, reordered into them: a first grid of
+/// about n / target cells, then crowded cells split into octants until they
+/// hold at most maxChunkPoints (or stop shrinking). A surface meets only
+/// some of the first grid's cells, and those it meets are split where they
+/// hold too many points. Depth-first, children in cell order: the chunks
+/// come out in spatial order.
+std::vector<Cell> binIntoChunks(Attributes& attrs, const Bounds& bounds, std::size_t n,
+                                const LodBuildOptions& options) {
+  std::vector<std::uint32_t> cellIds;
   Cell root;
   root.begin = 0;
   root.end = static_cast<std::uint32_t>(n);
@@ -187,7 +194,6 @@ PointLod buildPointLod(PointCloud& cloud, const LodBuildOptions& options) {
   std::vector<Cell> pending;
   binRange(attrs, cellIds, root, gridFor(bounds.max - bounds.min, surfaceCells), pending);
   std::vector<Cell> leaves;
-  // Depth-first, children in cell order: chunks come out in spatial order.
   std::reverse(pending.begin(), pending.end());
   while (!pending.empty()) {
     const Cell c = pending.back();
@@ -202,51 +208,54 @@ PointLod buildPointLod(PointCloud& cloud, const LodBuildOptions& options) {
     binRange(attrs, cellIds, c, glm::ivec3(2), children);
     for (auto it = children.rbegin(); it != children.rend(); ++it) pending.push_back(*it);
   }
-  cellIds.clear();
-  cellIds.shrink_to_fit();
+  return leaves;
+}
 
-  // Each chunk in a seeded random order: its prefixes are uniform
-  // subsamples. A chunk is small enough to shuffle in cache.
-  lod.chunks.resize(leaves.size());
-  auto shuffle = [&](std::size_t begin, std::size_t end) {
+/// Each chunk's points in a seeded random order, so that its prefixes are
+/// uniform subsamples (a chunk is small enough to shuffle in cache), and
+/// its range in `chunks`.
+void shuffleChunks(Attributes& attrs, const std::vector<Cell>& leaves, std::uint64_t seed,
+                   std::vector<LodChunk>& chunks) {
+  chunks.resize(leaves.size());
+  overTwoThreads(leaves.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t c = begin; c < end; ++c) {
-      detail::SplitMix64 rng(options.seed ^ (0x9E3779B97F4A7C15ull * (c + 1)));
+      detail::SplitMix64 rng(seed ^ (0x9E3779B97F4A7C15ull * (c + 1)));
       const std::uint32_t b = leaves[c].begin;
       const std::uint32_t count = leaves[c].end - leaves[c].begin;
       for (std::uint32_t k = count; k > 1; --k) {
         const auto j = static_cast<std::uint32_t>(rng.next() % k);
         attrs.swap(b + k - 1, b + j);
       }
-      lod.chunks[c].first = b;
-      lod.chunks[c].count = count;
+      chunks[c].first = b;
+      chunks[c].count = count;
     }
-  };
-  const std::size_t mid = leaves.size() / 2;
-  if (leaves.size() > 64) {
-    std::thread other(shuffle, mid, leaves.size());
-    shuffle(0, mid);
-    other.join();
-  } else {
-    shuffle(0, leaves.size());
-  }
+  });
+}
 
-  // Boxes and densities, over two threads (a deterministic split).
-  auto measure = [&](std::size_t begin, std::size_t end) {
+}  // namespace
+
+PointLod buildPointLod(PointCloud& cloud, const LodBuildOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PointLod lod;
+  const std::size_t n = cloud.size();
+  lod.points = n;
+  if (n == 0) return lod;
+  if (n >= std::numeric_limits<std::uint32_t>::max()) {
+    throw Error((cloud.name.empty() ? std::string("point cloud") : cloud.name) + ": " +
+                std::to_string(n) + " points; the renderer takes fewer than 2^32");
+  }
+  Attributes attrs{cloud};
+  const std::vector<Cell> leaves = binIntoChunks(attrs, cloud.bounds(), n, options);
+  shuffleChunks(attrs, leaves, options.seed, lod.chunks);
+  // Boxes and densities.
+  overTwoThreads(lod.chunks.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t c = begin; c < end; ++c) {
       LodChunk& chunk = lod.chunks[c];
       for (std::uint32_t k = 0; k < chunk.count; ++k)
         chunk.box.extend(cloud.positions[chunk.first + k]);
       chunk.density = chunkDensity(cloud.positions, chunk);
     }
-  };
-  const std::size_t half = lod.chunks.size() / 2;
-  if (lod.chunks.size() > 64) {
-    std::thread other(measure, half, lod.chunks.size());
-    measure(0, half);
-    other.join();
-  } else {
-    measure(0, lod.chunks.size());
-  }
+  });
   lod.buildMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return lod;

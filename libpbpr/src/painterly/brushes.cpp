@@ -139,6 +139,53 @@ struct BristleStyle {
   bool dry;           ///< broken streaks, holes, lighter at the tail
 };
 
+constexpr float kBristleHalfLength = 0.9f;  // of a bristle brush, in its [-1, 1] square
+
+/// One streak of a bristle brush: its place across the width (v), its
+/// Gaussian width, its strength and where it starts and ends along x.
+struct Bristle {
+  float v, sigma, strength, head, tail;
+};
+
+/// The bristles of `style`, drawn from `rng`, and for the dry brush each
+/// one's breaks along the stroke (drawn in the same order).
+std::vector<Bristle> drawBristles(const BristleStyle& style, SplitMix64& rng,
+                                  std::vector<Noise1D>& breaks) {
+  const float h = style.halfWidth;
+  std::vector<Bristle> bristles(static_cast<std::size_t>(style.bristles));
+  for (int i = 0; i < style.bristles; ++i) {
+    Bristle& b = bristles[static_cast<std::size_t>(i)];
+    // Jittered even spacing across the width: dense, irregular streaks.
+    const float slot =
+        (static_cast<float>(i) + rng.uniform(0.1f, 0.9f)) / static_cast<float>(style.bristles);
+    b.v = -h + 2.0f * h * slot;
+    b.sigma = rng.uniform(0.005f, 0.012f);
+    b.strength = rng.uniform(style.minStrength, 1.0f);
+    b.head = -kBristleHalfLength + rng.uniform(0.0f, 0.06f);
+    b.tail = kBristleHalfLength - rng.uniform(0.0f, style.raggedTail);
+    if (style.dry) breaks.emplace_back(14, false, rng);
+  }
+  return bristles;
+}
+
+/// Per bristle and column of an n x n brush: its profile along the stroke
+/// (ends, and the dry brush's breaks), bristle-major.
+std::vector<float> bristleProfiles(const std::vector<Bristle>& bristles,
+                                   const std::vector<Noise1D>& breaks, bool dry, int n) {
+  std::vector<float> along(bristles.size() * static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < bristles.size(); ++i) {
+    const Bristle& b = bristles[i];
+    for (int x = 0; x < n; ++x) {
+      const float u = coord(x, n);
+      float a =
+          smoothstep(b.head, b.head + 0.08f, u) * (1.0f - smoothstep(b.tail - 0.3f, b.tail, u));
+      if (dry) a *= smoothstep(0.3f, 0.45f, breaks[i]((u + 1.0f) * 0.5f));
+      along[i * static_cast<std::size_t>(n) + static_cast<std::size_t>(x)] = a;
+    }
+  }
+  return along;
+}
+
 /// A bristle brush: a rounded rectangle along x, narrowing a little to the
 /// tail, filled with thin streaks along x (one Gaussian line per bristle,
 /// each with its own strength, width and length, hence ragged ends) over a
@@ -148,40 +195,12 @@ struct BristleStyle {
 cv::Mat bristleBrush(int size, const BristleStyle& style) {
   const int n = size * supersampleFactor(size);
   SplitMix64 rng(style.seed);
-  const float halfLength = 0.9f;
+  const float halfLength = kBristleHalfLength;
   const float h = style.halfWidth;
   const float corner = 0.6f * h;
-
-  struct Bristle {
-    float v, sigma, strength, head, tail;
-  };
-  std::vector<Bristle> bristles(static_cast<std::size_t>(style.bristles));
   std::vector<Noise1D> breaks;
-  for (int i = 0; i < style.bristles; ++i) {
-    Bristle& b = bristles[static_cast<std::size_t>(i)];
-    // Jittered even spacing across the width: dense, irregular streaks.
-    const float slot =
-        (static_cast<float>(i) + rng.uniform(0.1f, 0.9f)) / static_cast<float>(style.bristles);
-    b.v = -h + 2.0f * h * slot;
-    b.sigma = rng.uniform(0.005f, 0.012f);
-    b.strength = rng.uniform(style.minStrength, 1.0f);
-    b.head = -halfLength + rng.uniform(0.0f, 0.06f);
-    b.tail = halfLength - rng.uniform(0.0f, style.raggedTail);
-    if (style.dry) breaks.emplace_back(14, false, rng);
-  }
-
-  // Per bristle and column: its profile along the stroke (ends, breaks).
-  std::vector<float> along(bristles.size() * static_cast<std::size_t>(n));
-  for (std::size_t i = 0; i < bristles.size(); ++i) {
-    const Bristle& b = bristles[i];
-    for (int x = 0; x < n; ++x) {
-      const float u = coord(x, n);
-      float a =
-          smoothstep(b.head, b.head + 0.08f, u) * (1.0f - smoothstep(b.tail - 0.3f, b.tail, u));
-      if (style.dry) a *= smoothstep(0.3f, 0.45f, breaks[i]((u + 1.0f) * 0.5f));
-      along[i * static_cast<std::size_t>(n) + static_cast<std::size_t>(x)] = a;
-    }
-  }
+  const std::vector<Bristle> bristles = drawBristles(style, rng, breaks);
+  const std::vector<float> along = bristleProfiles(bristles, breaks, style.dry, n);
 
   // The paint's density varies slowly along x and fast across y (streaks);
   // the dry brush's holes are elongated along x too.

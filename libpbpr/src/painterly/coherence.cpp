@@ -28,12 +28,10 @@ std::string sizeOf(const cv::Mat& m) {
   return std::to_string(m.cols) + " x " + std::to_string(m.rows);
 }
 
-}  // namespace
-
-WarpingError warpingError(const cv::Mat& colorPrev, const cv::Mat& depthPrev,
-                          const Camera& cameraPrev, const cv::Mat& colorNext,
-                          const cv::Mat& depthNext, const Camera& cameraNext,
-                          float depthTolerance) {
+void validateWarpingInputs(const cv::Mat& colorPrev, const cv::Mat& depthPrev,
+                           const Camera& cameraPrev, const cv::Mat& colorNext,
+                           const cv::Mat& depthNext, const Camera& cameraNext,
+                           float depthTolerance) {
   if (colorPrev.empty() || depthPrev.empty() || colorNext.empty() || depthNext.empty()) {
     throw UsageError("warping error: an input image is empty");
   }
@@ -54,7 +52,58 @@ WarpingError warpingError(const cv::Mat& colorPrev, const cv::Mat& depthPrev,
   }
   requireClipPlanes(cameraPrev, "the camera of frame t");
   requireClipPlanes(cameraNext, "the camera of frame t+1");
+}
 
+/// Frame t, the one a pixel of frame t+1 is reprojected into.
+struct PreviousFrame {
+  const cv::Mat& color;
+  const cv::Mat& depth;
+  double tolerance;
+
+  /// Its depth at pixel (x, y) agrees with `d` (> 0, within the tolerance).
+  bool visible(int x, int y, double d) const {
+    const float dp = depth.at<float>(y, x);
+    return dp > 0.0f && std::abs(static_cast<double>(dp) - d) <= tolerance;
+  }
+
+  /// Its colour at (px, py), pixel centres at integers: bilinear between the
+  /// four pixel centres around it, over those taps that see the surface at
+  /// depth `d`, so that at a silhouette the background or an occluder does
+  /// not bleed in. False where no tap does.
+  bool colourAt(double px, double py, double d, double colour[3]) const {
+    const int w = color.cols, h = color.rows;
+    const int x0 = static_cast<int>(std::floor(px));
+    const int y0 = static_cast<int>(std::floor(py));
+    const double fx = px - x0;
+    const double fy = py - y0;
+    colour[0] = colour[1] = colour[2] = 0.0;
+    double weightSum = 0.0;
+    for (int j = 0; j < 2; ++j) {
+      for (int i = 0; i < 2; ++i) {
+        const int sx = x0 + i;
+        const int sy = y0 + j;
+        if (sx < 0 || sy < 0 || sx >= w || sy >= h || !visible(sx, sy, d)) continue;
+        const double wgt = (i ? fx : 1.0 - fx) * (j ? fy : 1.0 - fy);
+        if (wgt <= 0.0) continue;
+        const cv::Vec3b c = color.at<cv::Vec3b>(sy, sx);
+        for (int k = 0; k < 3; ++k) colour[k] += wgt * c[k];
+        weightSum += wgt;
+      }
+    }
+    if (weightSum <= 0.0) return false;
+    for (int k = 0; k < 3; ++k) colour[k] /= weightSum;
+    return true;
+  }
+};
+
+}  // namespace
+
+WarpingError warpingError(const cv::Mat& colorPrev, const cv::Mat& depthPrev,
+                          const Camera& cameraPrev, const cv::Mat& colorNext,
+                          const cv::Mat& depthNext, const Camera& cameraNext,
+                          float depthTolerance) {
+  validateWarpingInputs(colorPrev, depthPrev, cameraPrev, colorNext, depthNext, cameraNext,
+                        depthTolerance);
   const int w = colorNext.cols;
   const int h = colorNext.rows;
   const double aspect = static_cast<double>(w) / static_cast<double>(h);
@@ -68,12 +117,7 @@ WarpingError warpingError(const cv::Mat& colorPrev, const cv::Mat& depthPrev,
   const glm::dmat4 eyeToWorldNext = glm::inverse(glm::dmat4(cameraNext.view(frameOrigin)));
   const glm::dmat4 worldToEyePrev(cameraPrev.view(frameOrigin));
   const glm::dmat4 projPrev(cameraPrev.projection(static_cast<float>(aspect)));
-
-  // Frame t's depth at pixel (x, y) agrees with `d` (> 0, within the tolerance).
-  auto visiblePrev = [&](int x, int y, double d) {
-    const float dp = depthPrev.at<float>(y, x);
-    return dp > 0.0f && std::abs(static_cast<double>(dp) - d) <= depthTolerance;
-  };
+  const PreviousFrame prev{colorPrev, depthPrev, depthTolerance};
 
   double sum = 0.0;
   std::size_t pixels = 0;
@@ -97,34 +141,14 @@ WarpingError warpingError(const cv::Mat& colorPrev, const cv::Mat& depthPrev,
       const int nx = static_cast<int>(std::floor(px + 0.5));
       const int ny = static_cast<int>(std::floor(py + 0.5));
       if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;  // off frame t's image
-      if (!visiblePrev(nx, ny, dPrev)) continue;             // occluded (or background) in frame t
-
-      // Frame t's colour: bilinear between the four pixel centres around
-      // (px, py), over those taps that see the same surface (depth within
-      // the tolerance): at a silhouette the background or an occluder does
-      // not bleed in. The nearest pixel is one of the taps and passed the
-      // test above, with a weight of at least 1/4, so the sum is positive.
-      const int x0 = static_cast<int>(std::floor(px));
-      const int y0 = static_cast<int>(std::floor(py));
-      const double fx = px - x0;
-      const double fy = py - y0;
-      double colour[3] = {0.0, 0.0, 0.0};
-      double weightSum = 0.0;
-      for (int j = 0; j < 2; ++j) {
-        for (int i = 0; i < 2; ++i) {
-          const int sx = x0 + i;
-          const int sy = y0 + j;
-          if (sx < 0 || sy < 0 || sx >= w || sy >= h || !visiblePrev(sx, sy, dPrev)) continue;
-          const double wgt = (i ? fx : 1.0 - fx) * (j ? fy : 1.0 - fy);
-          if (wgt <= 0.0) continue;
-          const cv::Vec3b c = colorPrev.at<cv::Vec3b>(sy, sx);
-          for (int k = 0; k < 3; ++k) colour[k] += wgt * c[k];
-          weightSum += wgt;
-        }
-      }
-      if (weightSum <= 0.0) continue;  // unreachable (see above); kept as a guard
+      if (!prev.visible(nx, ny, dPrev)) continue;            // occluded (or background) in frame t
+      // The nearest pixel is one of the taps and passed the test above, with
+      // a weight of at least 1/4, so colourAt finds a colour; the test stays
+      // as a guard.
+      double colour[3];
+      if (!prev.colourAt(px, py, dPrev, colour)) continue;
       double diff = 0.0;
-      for (int k = 0; k < 3; ++k) diff += std::abs(colour[k] / weightSum - colorRow[x][k]);
+      for (int k = 0; k < 3; ++k) diff += std::abs(colour[k] - colorRow[x][k]);
       sum += diff / 3.0;
       if (diff / 3.0 > kWarpingJump) ++jumps;
       ++pixels;

@@ -213,138 +213,154 @@ bool always(const Style&) {
   return true;
 }
 
+/// A style's own keys (name, size) and its camera's, in that order.
+void addStyleAndCameraFields(std::vector<Field>& t) {
+  auto style = [](auto& s) -> auto& {
+    return s;
+  };
+  auto eibpr = [](auto& s) -> auto& {
+    return s.eibpr;
+  };
+  auto sized = [](Style& s) -> EibprSettings& {
+    s.hasSize = true;
+    return s.eibpr;
+  };
+  auto hasSize = [](const Style& s) { return s.hasSize; };
+  auto camera = [](const Style& s) -> const Camera& { return *s.camera; };
+  auto cameraW = [](Style& s) -> Camera& {
+    if (!s.camera) s.camera.emplace();
+    return *s.camera;
+  };
+  auto hasCamera = [](const Style& s) { return s.camera.has_value(); };
+  auto add = [&t](Field f) { t.push_back(std::move(f)); };
+  add(makeField<Codec<std::string>>("name", Group::None, style, style, &Style::name, always));
+  add(makeField<Codec<int>>("width", Group::Eibpr, eibpr, sized, &EibprSettings::width, hasSize));
+  add(makeField<Codec<int>>("height", Group::Eibpr, eibpr, sized, &EibprSettings::height, hasSize));
+
+  add(makeField<Codec<glm::dvec3>>("camera.eye", Group::Camera, camera, cameraW, &Camera::eye,
+                                   hasCamera));
+  add(makeField<Codec<glm::dvec3>>("camera.target", Group::Camera, camera, cameraW, &Camera::target,
+                                   hasCamera));
+  add(makeField<Codec<glm::vec3>>("camera.up", Group::Camera, camera, cameraW, &Camera::up,
+                                  hasCamera));
+  add(makeField<Codec<float>>("camera.fov_y_degrees", Group::Camera, camera, cameraW,
+                              &Camera::fovYDegrees, hasCamera));
+  add(makeField<Codec<float>>("camera.near", Group::Camera, camera, cameraW, &Camera::nearPlane,
+                              hasCamera));
+  add(makeField<Codec<float>>("camera.far", Group::Camera, camera, cameraW, &Camera::farPlane,
+                              hasCamera));
+}
+
+/// eibpr.*: pass one's settings, colour by attribute among them.
+void addEibprFields(std::vector<Field>& t) {
+  auto eibpr = [](auto& s) -> auto& {
+    return s.eibpr;
+  };
+  auto add = [&t](Field f) { t.push_back(std::move(f)); };
+  using E = EibprSettings;
+  auto eib = [&](const char* key, auto member, auto codec) {
+    using C = decltype(codec);
+    add(makeField<C>(std::string("eibpr.") + key, Group::Eibpr, eibpr, eibpr, member, always));
+  };
+  eib("buffer_ratio", &E::bufferRatio, Codec<float>{});
+  eib("auto_samples", &E::autoSamples, Codec<float>{});
+  eib("gamma", &E::gamma, Codec<float>{});
+  eib("gamma_factor", &E::gammaFactor, Codec<float>{});
+  eib("neighbourhood", &E::neighbourhood, Codec<int>{});
+  eib("neighbourhood_points", &E::neighbourhoodPoints, Codec<float>{});
+  eib("edge_tau", &E::edgeTau, Codec<float>{});
+  eib("splat_scale", &E::splatScale, Codec<float>{});
+  eib("normals", &E::normals, EnumCodec<NormalMode, parseNormalMode>{});
+  eib("surface", &E::surface, EnumCodec<SurfaceMode, parseSurfaceMode>{});
+  eib("point_path", &E::pointPath, EnumCodec<PointPath, parsePointPath>{});
+  eib("lod_points_per_pixel", &E::lodPointsPerPixel, Codec<float>{});
+  eib("point_budget", &E::pointBudget, Codec<std::int64_t>{});
+  eib("background", &E::background, Codec<glm::vec3>{});
+  eib("transparent_background", &E::transparentBackground, Codec<bool>{});
+  eib("material_color", &E::materialColor, Codec<glm::vec3>{});
+  eib("ambient", &E::ambient, Codec<float>{});
+  eib("diffuse", &E::diffuse, Codec<float>{});
+  eib("specular", &E::specular, Codec<float>{});
+  eib("shininess", &E::shininess, Codec<float>{});
+  eib("light", &E::light, EnumCodec<LightMode, parseLightMode>{});
+  eib("key_light", &E::keyLight, Codec<glm::vec3>{});
+  // Colour by attribute: EibprSettings::color's members, under eibpr.
+  using CS = ColorSettings;
+  auto color = [](auto& s) -> auto& {
+    return s.eibpr.color;
+  };
+  auto col = [&](const char* key, auto member, auto codec) {
+    using Co = decltype(codec);
+    add(makeField<Co>(std::string("eibpr.") + key, Group::Eibpr, color, color, member, always));
+  };
+  col("color", &CS::mode, EnumCodec<ColorMode, parseColorMode>{});
+  col("colormap", &CS::colormap, EnumCodec<Colormap, parseColormap>{});
+  col("color_range", &CS::percentiles, Codec<glm::vec2>{});
+  col("color_values", &CS::values, Codec<glm::vec2>{});
+  col("elevation_axis", &CS::elevationAxis, EnumCodec<ElevationAxis, parseElevationAxis>{});
+  eib("ssaa", &E::ssaa, Codec<int>{});
+  eib("profile", &E::profile, Codec<bool>{});
+}
+
+/// painterly.* and painterly.post.*: the strokes' and the post's settings.
+void addPainterlyFields(std::vector<Field>& t) {
+  auto paint = [](auto& s) -> auto& {
+    return s.painterly;
+  };
+  auto post = [](auto& s) -> auto& {
+    return s.painterly.post;
+  };
+  auto add = [&t](Field f) { t.push_back(std::move(f)); };
+  using P = PainterlySettings;
+  auto pnt = [&](const char* key, auto member, auto codec) {
+    using C = decltype(codec);
+    add(makeField<C>(std::string("painterly.") + key, Group::Painterly, paint, paint, member,
+                     always));
+  };
+  pnt("placement", &P::placement, EnumCodec<StrokePlacement, parseStrokePlacement>{});
+  pnt("layers", &P::layers, Codec<int>{});
+  pnt("stroke_size", &P::strokeSize, Codec<float>{});
+  pnt("size_unit", &P::sizeUnit, EnumCodec<SizeUnit, parseSizeUnit>{});
+  pnt("aspect", &P::aspect, Codec<float>{});
+  pnt("anisotropic", &P::anisotropic, Codec<bool>{});
+  pnt("spacing", &P::spacing, Codec<float>{});
+  pnt("opacity", &P::opacity, Codec<float>{});
+  pnt("size_jitter", &P::sizeJitter, Codec<float>{});
+  pnt("angle_jitter", &P::angleJitter, Codec<float>{});
+  pnt("hue_jitter", &P::hueJitter, Codec<float>{});
+  pnt("saturation_jitter", &P::saturationJitter, Codec<float>{});
+  pnt("value_jitter", &P::valueJitter, Codec<float>{});
+  pnt("detail_threshold", &P::detailThreshold, Codec<float>{});
+  pnt("brush", &P::brush, Codec<std::string>{});
+  pnt("over_pass_one", &P::overPassOne, Codec<bool>{});
+  pnt("canvas", &P::canvas, Codec<glm::vec3>{});
+  pnt("depth_tolerance", &P::depthTolerance, Codec<float>{});
+  pnt("fade", &P::fade, Codec<float>{});
+  pnt("seed", &P::seed, Codec<std::uint32_t>{});
+
+  using S = PostSettings;
+  auto pst = [&](const char* key, auto member, auto codec) {
+    using C = decltype(codec);
+    add(makeField<C>(std::string("painterly.post.") + key, Group::Painterly, post, post, member,
+                     always));
+  };
+  pst("canvas_grain", &S::canvasGrain, Codec<bool>{});
+  pst("grain_strength", &S::grainStrength, Codec<float>{});
+  pst("grain_scale", &S::grainScale, Codec<float>{});
+  pst("edge_darkening", &S::edgeDarkening, Codec<bool>{});
+  pst("edge_strength", &S::edgeStrength, Codec<float>{});
+  pst("quantize_levels", &S::quantizeLevels, Codec<int>{});
+  pst("saturation", &S::saturation, Codec<float>{});
+}
+
 }  // namespace
 
 const std::vector<Field>& fields() {
   static const std::vector<Field> table = [] {
     std::vector<Field> t;
-    auto style = [](auto& s) -> auto& {
-      return s;
-    };
-    auto eibpr = [](auto& s) -> auto& {
-      return s.eibpr;
-    };
-    auto sized = [](Style& s) -> EibprSettings& {
-      s.hasSize = true;
-      return s.eibpr;
-    };
-    auto hasSize = [](const Style& s) { return s.hasSize; };
-    auto camera = [](const Style& s) -> const Camera& { return *s.camera; };
-    auto cameraW = [](Style& s) -> Camera& {
-      if (!s.camera) s.camera.emplace();
-      return *s.camera;
-    };
-    auto hasCamera = [](const Style& s) { return s.camera.has_value(); };
-    auto paint = [](auto& s) -> auto& {
-      return s.painterly;
-    };
-    auto post = [](auto& s) -> auto& {
-      return s.painterly.post;
-    };
-
-    auto add = [&t](Field f) { t.push_back(std::move(f)); };
-    add(makeField<Codec<std::string>>("name", Group::None, style, style, &Style::name, always));
-    add(makeField<Codec<int>>("width", Group::Eibpr, eibpr, sized, &EibprSettings::width, hasSize));
-    add(makeField<Codec<int>>("height", Group::Eibpr, eibpr, sized, &EibprSettings::height,
-                              hasSize));
-
-    add(makeField<Codec<glm::dvec3>>("camera.eye", Group::Camera, camera, cameraW, &Camera::eye,
-                                     hasCamera));
-    add(makeField<Codec<glm::dvec3>>("camera.target", Group::Camera, camera, cameraW,
-                                     &Camera::target, hasCamera));
-    add(makeField<Codec<glm::vec3>>("camera.up", Group::Camera, camera, cameraW, &Camera::up,
-                                    hasCamera));
-    add(makeField<Codec<float>>("camera.fov_y_degrees", Group::Camera, camera, cameraW,
-                                &Camera::fovYDegrees, hasCamera));
-    add(makeField<Codec<float>>("camera.near", Group::Camera, camera, cameraW, &Camera::nearPlane,
-                                hasCamera));
-    add(makeField<Codec<float>>("camera.far", Group::Camera, camera, cameraW, &Camera::farPlane,
-                                hasCamera));
-
-    using E = EibprSettings;
-    auto eib = [&](const char* key, auto member, auto codec) {
-      using C = decltype(codec);
-      add(makeField<C>(std::string("eibpr.") + key, Group::Eibpr, eibpr, eibpr, member, always));
-    };
-    eib("buffer_ratio", &E::bufferRatio, Codec<float>{});
-    eib("auto_samples", &E::autoSamples, Codec<float>{});
-    eib("gamma", &E::gamma, Codec<float>{});
-    eib("gamma_factor", &E::gammaFactor, Codec<float>{});
-    eib("neighbourhood", &E::neighbourhood, Codec<int>{});
-    eib("neighbourhood_points", &E::neighbourhoodPoints, Codec<float>{});
-    eib("edge_tau", &E::edgeTau, Codec<float>{});
-    eib("splat_scale", &E::splatScale, Codec<float>{});
-    eib("normals", &E::normals, EnumCodec<NormalMode, parseNormalMode>{});
-    eib("surface", &E::surface, EnumCodec<SurfaceMode, parseSurfaceMode>{});
-    eib("point_path", &E::pointPath, EnumCodec<PointPath, parsePointPath>{});
-    eib("lod_points_per_pixel", &E::lodPointsPerPixel, Codec<float>{});
-    eib("point_budget", &E::pointBudget, Codec<std::int64_t>{});
-    eib("background", &E::background, Codec<glm::vec3>{});
-    eib("transparent_background", &E::transparentBackground, Codec<bool>{});
-    eib("material_color", &E::materialColor, Codec<glm::vec3>{});
-    eib("ambient", &E::ambient, Codec<float>{});
-    eib("diffuse", &E::diffuse, Codec<float>{});
-    eib("specular", &E::specular, Codec<float>{});
-    eib("shininess", &E::shininess, Codec<float>{});
-    eib("light", &E::light, EnumCodec<LightMode, parseLightMode>{});
-    eib("key_light", &E::keyLight, Codec<glm::vec3>{});
-    // Colour by attribute: EibprSettings::color's members, under eibpr.
-    using CS = ColorSettings;
-    auto color = [](auto& s) -> auto& {
-      return s.eibpr.color;
-    };
-    auto col = [&](const char* key, auto member, auto codec) {
-      using Co = decltype(codec);
-      add(makeField<Co>(std::string("eibpr.") + key, Group::Eibpr, color, color, member, always));
-    };
-    col("color", &CS::mode, EnumCodec<ColorMode, parseColorMode>{});
-    col("colormap", &CS::colormap, EnumCodec<Colormap, parseColormap>{});
-    col("color_range", &CS::percentiles, Codec<glm::vec2>{});
-    col("color_values", &CS::values, Codec<glm::vec2>{});
-    col("elevation_axis", &CS::elevationAxis, EnumCodec<ElevationAxis, parseElevationAxis>{});
-    eib("ssaa", &E::ssaa, Codec<int>{});
-    eib("profile", &E::profile, Codec<bool>{});
-
-    using P = PainterlySettings;
-    auto pnt = [&](const char* key, auto member, auto codec) {
-      using C = decltype(codec);
-      add(makeField<C>(std::string("painterly.") + key, Group::Painterly, paint, paint, member,
-                       always));
-    };
-    pnt("placement", &P::placement, EnumCodec<StrokePlacement, parseStrokePlacement>{});
-    pnt("layers", &P::layers, Codec<int>{});
-    pnt("stroke_size", &P::strokeSize, Codec<float>{});
-    pnt("size_unit", &P::sizeUnit, EnumCodec<SizeUnit, parseSizeUnit>{});
-    pnt("aspect", &P::aspect, Codec<float>{});
-    pnt("anisotropic", &P::anisotropic, Codec<bool>{});
-    pnt("spacing", &P::spacing, Codec<float>{});
-    pnt("opacity", &P::opacity, Codec<float>{});
-    pnt("size_jitter", &P::sizeJitter, Codec<float>{});
-    pnt("angle_jitter", &P::angleJitter, Codec<float>{});
-    pnt("hue_jitter", &P::hueJitter, Codec<float>{});
-    pnt("saturation_jitter", &P::saturationJitter, Codec<float>{});
-    pnt("value_jitter", &P::valueJitter, Codec<float>{});
-    pnt("detail_threshold", &P::detailThreshold, Codec<float>{});
-    pnt("brush", &P::brush, Codec<std::string>{});
-    pnt("over_pass_one", &P::overPassOne, Codec<bool>{});
-    pnt("canvas", &P::canvas, Codec<glm::vec3>{});
-    pnt("depth_tolerance", &P::depthTolerance, Codec<float>{});
-    pnt("fade", &P::fade, Codec<float>{});
-    pnt("seed", &P::seed, Codec<std::uint32_t>{});
-
-    using S = PostSettings;
-    auto pst = [&](const char* key, auto member, auto codec) {
-      using C = decltype(codec);
-      add(makeField<C>(std::string("painterly.post.") + key, Group::Painterly, post, post, member,
-                       always));
-    };
-    pst("canvas_grain", &S::canvasGrain, Codec<bool>{});
-    pst("grain_strength", &S::grainStrength, Codec<float>{});
-    pst("grain_scale", &S::grainScale, Codec<float>{});
-    pst("edge_darkening", &S::edgeDarkening, Codec<bool>{});
-    pst("edge_strength", &S::edgeStrength, Codec<float>{});
-    pst("quantize_levels", &S::quantizeLevels, Codec<int>{});
-    pst("saturation", &S::saturation, Codec<float>{});
+    addStyleAndCameraFields(t);
+    addEibprFields(t);
+    addPainterlyFields(t);
     return t;
   }();
   return table;

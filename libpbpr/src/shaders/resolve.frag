@@ -316,6 +316,69 @@ float surroundingDepth(ivec2 c, float beyond) {
   return valid >= 5 && nearest < 1e30 ? nearest : 0.0;
 }
 
+// The PCA of the neighbourhood's covariance (its trace `trace`): the
+// eigenvalues, and where the points spread in two directions (a surface)
+// the normal (least spread) and e1 (most spread).
+void pcaFrame(mat3 cov, float trace, inout vec3 values, inout vec3 normal, inout vec3 e1) {
+  if (trace > 0.0 && !isnan(trace) && !isinf(trace)) {
+    mat3 vectors;
+    eigenSymmetric(cov / trace, values, vectors);  // scale-free: trace 1
+    values = max(values, vec3(0.0));
+    if (values.y > 1e-5 * values.z) {  // a spread in two directions: a surface
+      normal = normalize(vectors[0]);
+      e1 = normalize(vectors[2]);
+    }
+    values *= trace;
+  }
+}
+
+#if defined(AVERAGE_NORMALS)
+// IBPR's estimate: central differences of neighbouring centroids.
+void averageNormal(ivec2 c, float dc, vec3 position, vec3 toEye, inout vec3 normal,
+                   inout vec3 e1) {
+  vec3 l, r, u, d;
+  bool hasL = centroidAt(c + ivec2(-1, 0), dc, l);
+  bool hasR = centroidAt(c + ivec2(1, 0), dc, r);
+  bool hasD = centroidAt(c + ivec2(0, -1), dc, d);
+  bool hasU = centroidAt(c + ivec2(0, 1), dc, u);
+  vec3 dx = (hasR ? r : position) - (hasL ? l : position);
+  vec3 dy = (hasU ? u : position) - (hasD ? d : position);
+  vec3 cr = cross(dx, dy);
+  if ((hasL || hasR) && (hasU || hasD) && length(cr) > 0.0) {
+    normal = normalize(cr);
+    e1 = normalize(dx);
+  } else {
+    normal = toEye;
+  }
+}
+#endif
+
+#if defined(FILE_NORMALS)
+// The file's normals averaged over the neighbourhood the PCA fitted (their
+// sum `fileNormal`, 0 without any); e1 stays the PCA's, made perpendicular
+// to them.
+void useFileNormal(vec3 fileNormal, inout vec3 normal, inout vec3 e1) {
+  if (dot(fileNormal, fileNormal) > 0.0) {
+    normal = normalize(fileNormal);
+    vec3 t = e1 - dot(e1, normal) * normal;
+    e1 = dot(t, t) > 1e-12 ? normalize(t) : anyPerpendicular(normal);
+  }
+}
+#endif
+
+// Where a filled hole sits. It has no points of its own: the
+// neighbourhood's mean `position` leans toward the side that has them (5 of
+// 8 neighbours, or one surface's rows at a step), and a vertex or splat
+// there leaves the pixel's own square bare (a pin-hole). It sits where its
+// own ray (`ray`, at depth 1) meets the fitted plane instead, within gamma
+// of the mean's depth (at the mean's depth where the ray grazes the plane).
+vec3 onOwnRay(vec3 ray, vec3 position, vec3 normal) {
+  float depthOfMean = -position.z;
+  float facing = dot(normal, ray);
+  float t = abs(facing) > 0.25 * length(ray) ? dot(normal, position) / facing : depthOfMean;
+  return ray * clamp(t, depthOfMean - uGamma, depthOfMean + uGamma);
+}
+
 void main() {
   ivec2 c = ivec2(gl_FragCoord.xy);
   float dc = visibleAt(c);
@@ -360,58 +423,15 @@ void main() {
   vec3 values = vec3(0.0);
   vec3 normal = toEye;
   vec3 e1 = anyPerpendicular(toEye);
-  if (trace > 0.0 && !isnan(trace) && !isinf(trace)) {
-    mat3 vectors;
-    eigenSymmetric(cov / trace, values, vectors);  // scale-free: trace 1
-    values = max(values, vec3(0.0));
-    if (values.y > 1e-5 * values.z) {  // a spread in two directions: a surface
-      normal = normalize(vectors[0]);
-      e1 = normalize(vectors[2]);
-    }
-    values *= trace;
-  }
+  pcaFrame(cov, trace, values, normal, e1);
 #if defined(AVERAGE_NORMALS)
-  {
-    // IBPR's estimate: central differences of neighbouring centroids.
-    vec3 l, r, u, d;
-    bool hasL = centroidAt(c + ivec2(-1, 0), dc, l);
-    bool hasR = centroidAt(c + ivec2(1, 0), dc, r);
-    bool hasD = centroidAt(c + ivec2(0, -1), dc, d);
-    bool hasU = centroidAt(c + ivec2(0, 1), dc, u);
-    vec3 dx = (hasR ? r : position) - (hasL ? l : position);
-    vec3 dy = (hasU ? u : position) - (hasD ? d : position);
-    vec3 cr = cross(dx, dy);
-    if ((hasL || hasR) && (hasU || hasD) && length(cr) > 0.0) {
-      normal = normalize(cr);
-      e1 = normalize(dx);
-    } else {
-      normal = toEye;
-    }
-  }
+  averageNormal(c, dc, position, toEye, normal, e1);
 #endif
 #if defined(FILE_NORMALS)
-  if (dot(fileNormal, fileNormal) > 0.0) {
-    // The file's normals averaged over the neighbourhood the PCA fitted;
-    // e1 stays the PCA's, made perpendicular to them.
-    normal = normalize(fileNormal);
-    vec3 t = e1 - dot(e1, normal) * normal;
-    e1 = dot(t, t) > 1e-12 ? normalize(t) : anyPerpendicular(normal);
-  }
+  useFileNormal(fileNormal, normal, e1);
 #endif
   if (dot(normal, toEye) < 0.0) normal = -normal;
-  if (!centred) {
-    // A filled hole has no points of its own: the neighbourhood's mean
-    // leans toward the side that has them (5 of 8 neighbours, or one
-    // surface's rows at a step), and a vertex or splat there leaves the
-    // pixel's own square bare (a pin-hole). It sits where
-    // its own ray meets the fitted plane instead, within gamma of the mean's
-    // depth (at the mean's depth where the ray grazes the plane).
-    vec3 ray = refc / dc;  // the pixel's ray at depth 1
-    float depthOfMean = -position.z;
-    float facing = dot(normal, ray);
-    float t = abs(facing) > 0.25 * length(ray) ? dot(normal, position) / facing : depthOfMean;
-    position = ray * clamp(t, depthOfMean - uGamma, depthOfMean + uGamma);
-  }
+  if (!centred) position = onOwnRay(refc / dc, position, normal);
   // e1 has no sign: a canonical one (toward +x, then +y on the eye's
   // screen axes) lets neighbours interpolate without cancelling.
   if (e1.x < 0.0 || (e1.x == 0.0 && e1.y < 0.0)) e1 = -e1;

@@ -81,6 +81,52 @@ float detailAt(ivec2 p) {
   return clamp(bend * 4.0 + 8.0 * texelFetch(uNormal, p, 0).w, 0.0, 1.0);
 }
 
+// The screen pixel of a clip-space position.
+ivec2 screenPixelOf(vec4 clip) {
+  vec2 screen = (clip.xy / clip.w * 0.5 + 0.5) * uScreenSize;
+  return clamp(ivec2(screen), ivec2(0), ivec2(uScreenSize) - 1);
+}
+
+// A candidate at `eye` (screen pixel sp, buffer pixel p) is drawn on pass
+// one's visible surface, not behind it, and where the detail asks for its
+// layer; `fade` takes the ramps at the margins of both.
+bool onVisibleSurface(vec3 eye, ivec2 sp, ivec2 p, inout float fade) {
+  float surface = texelFetch(uSurfaceDepth, sp, 0).r;
+  float behind = -eye.z - surface;
+  if (surface <= 0.0 || behind > uDepthTolerance) return false;
+  fade *= 1.0 - ramp((1.0 - uFadeBand) * uDepthTolerance, uDepthTolerance, behind);
+  if (uDetailThreshold >= 0.0) {
+    float band = 0.5 * uFadeBand * max(uDetailThreshold, 0.05);
+    float detail = detailAt(p);
+    if (detail < uDetailThreshold - band) return false;
+    fade *= ramp(uDetailThreshold - band, uDetailThreshold + band, detail);
+  }
+  return true;
+}
+
+// The stroke's colour, sRGB-encoded for the geometry stage, where its
+// jitter is perceptual: pass one's colour at the screen pixel sp (PIXELS),
+// or the point's own, shaded.
+vec3 strokeColour(ivec2 sp, vec3 normal, vec3 toEye) {
+#if defined(PIXELS)
+  return linearToSrgb(texelFetch(uColorImage, sp, 0).rgb);
+#else
+  // Pass one's surface.frag multiplies the decoded colour by the decoded
+  // shade; encoded, that is the encoded colour times the shade as
+  // diffuseShade gives it (exactly so for a pure power law, within a level
+  // for sRGB's), without a decode and an encode per candidate.
+#if defined(NORMAL_COLOR)  // the world normal's colour, 0.5 + 0.5 n (as pass one)
+  vec3 worldNormal = transpose(mat3(uView)) * normal;  // the view is rigid
+  vec3 albedo = length(worldNormal) > 0.0 ? 0.5 + 0.5 * normalize(worldNormal)
+                                          : uHasColor != 0 ? aColor : uMaterial;
+#else
+  vec3 albedo = uHasColor != 0 ? aColor : uMaterial;
+#endif
+  vec3 lit = length(normal) > 0.0 ? normalize(normal) : toEye;
+  return clamp(albedo * max(diffuseShade(uLighting, uLight, lit, toEye), 0.0), 0.0, 1.0);
+#endif
+}
+
 void main() {
   s.emit = 0.0;
   s.eye = vec3(0.0);
@@ -123,19 +169,8 @@ void main() {
   if (r >= keep) return;
   fade = 1.0 - ramp((1.0 - uFadeBand) * keep, keep, r);
 #endif
-  // On pass one's visible surface, not behind it.
-  vec2 screen = (clip.xy / clip.w * 0.5 + 0.5) * uScreenSize;
-  ivec2 sp = clamp(ivec2(screen), ivec2(0), ivec2(uScreenSize) - 1);
-  float surface = texelFetch(uSurfaceDepth, sp, 0).r;
-  float behind = -eye.z - surface;
-  if (surface <= 0.0 || behind > uDepthTolerance) return;
-  fade *= 1.0 - ramp((1.0 - uFadeBand) * uDepthTolerance, uDepthTolerance, behind);
-  if (uDetailThreshold >= 0.0) {
-    float band = 0.5 * uFadeBand * max(uDetailThreshold, 0.05);
-    float detail = detailAt(p);
-    if (detail < uDetailThreshold - band) return;
-    fade *= ramp(uDetailThreshold - band, uDetailThreshold + band, detail);
-  }
+  ivec2 sp = screenPixelOf(clip);
+  if (!onVisibleSurface(eye, sp, p, fade)) return;
 
   s.eye = eye;
 #if defined(PIXELS)
@@ -154,25 +189,7 @@ void main() {
   if (fade <= 0.0) return;
   vec4 eig = texelFetch(uEigen, p, 0);
   s.anisotropy = eig.y > 0.0 ? sqrt(eig.z / eig.y) : 1.0;
-  // The colour goes to the geometry stage sRGB-encoded, where its jitter
-  // is perceptual.
-#if defined(PIXELS)
-  s.color = linearToSrgb(texelFetch(uColorImage, sp, 0).rgb);
-#else
-  // Pass one's surface.frag multiplies the decoded colour by the decoded
-  // shade; encoded, that is the encoded colour times the shade as
-  // diffuseShade gives it (exactly so for a pure power law, within a level
-  // for sRGB's), without a decode and an encode per candidate.
-#if defined(NORMAL_COLOR)  // the world normal's colour, 0.5 + 0.5 n (as pass one)
-  vec3 worldNormal = transpose(mat3(uView)) * s.normal;  // the view is rigid
-  vec3 albedo = length(worldNormal) > 0.0 ? 0.5 + 0.5 * normalize(worldNormal)
-                                          : uHasColor != 0 ? aColor : uMaterial;
-#else
-  vec3 albedo = uHasColor != 0 ? aColor : uMaterial;
-#endif
-  vec3 lit = length(s.normal) > 0.0 ? normalize(s.normal) : toEye;
-  s.color = clamp(albedo * max(diffuseShade(uLighting, uLight, lit, toEye), 0.0), 0.0, 1.0);
-#endif
+  s.color = strokeColour(sp, s.normal, toEye);
   s.fade = fade;
   s.id = id;
   s.emit = 1.0;
