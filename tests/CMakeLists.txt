@@ -6,6 +6,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs quality)
 
 add_library(pbpr_test_support STATIC
+  support/bad_input.cpp
   support/image_compare.cpp
   support/run_process.cpp
   support/sparse_cloud.cpp

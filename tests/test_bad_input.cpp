@@ -13,6 +13,7 @@
 #include <random>
 #include <string>
 
+#include "bad_input.h"
 #include "image_compare.h"
 #include "las_writer.h"
 #include "run_process.h"
@@ -39,21 +40,12 @@ std::string randomBytes(std::size_t n, std::uint32_t seed) {
   return s;
 }
 
-std::string floats(std::initializer_list<float> v) {
-  std::string s;
-  for (float f : v) s.append(reinterpret_cast<const char*>(&f), sizeof f);
-  return s;
-}
-
 const std::string kPlyAsciiHeader3 =
     "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
     "z\nend_header\n";
 
-struct Case {
-  std::string what;
-  std::string path;
-  std::string mustMention;  ///< besides the file name, e.g. ":3" for a .conf line
-};
+using Case = pbpr::test::BadInput;
+using pbpr::test::expectCleanFailure;
 
 /// PLY files.
 void addPlyCases(std::vector<Case>& c) {
@@ -64,7 +56,7 @@ void addPlyCases(std::vector<Case>& c) {
                      "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float "
                      "x\nproperty float y\n"
                      "property float z\nend_header\n" +
-                         floats({0, 0, 0, 1, 0, 0, 0, 1})),
+                         pbpr::test::floatBytes({0, 0, 0, 1, 0, 0, 0, 1})),
                ""});
   c.push_back(
       {"PLY header that lies about the count",
@@ -118,15 +110,15 @@ void addFastPlyCases(std::vector<Case>& c) {
       "element vertex 4\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
   c.push_back({"truncated big-endian binary PLY",
                write("truncated_be.ply", "ply\nformat binary_big_endian 1.0\n" + binaryXyz +
-                                             floats({0, 0, 0, 1, 0, 0, 0, 1})),
+                                             pbpr::test::floatBytes({0, 0, 0, 1, 0, 0, 0, 1})),
                "truncated"});
   // Values of 1e15 to 1e37 among normal ones (byte-swapped floats) would
   // trip a FLANN assertion (SIGABRT), and one far point would make the
   // default camera non-finite: refused, naming the file.
   std::string swapped;  // little-endian floats under a big-endian header
   for (int i = 0; i < 40; ++i)
-    swapped +=
-        floats({0.01f * static_cast<float>(i), 0.5f, 0.25f + 0.001f * static_cast<float>(i)});
+    swapped += pbpr::test::floatBytes(
+        {0.01f * static_cast<float>(i), 0.5f, 0.25f + 0.001f * static_cast<float>(i)});
   c.push_back({"binary PLY whose header says big-endian over little-endian data",
                write("swapped_endian.ply",
                      "ply\nformat binary_big_endian 1.0\nelement vertex 40\nproperty float x\n"
@@ -153,14 +145,14 @@ void addFastPlyCases(std::vector<Case>& c) {
                write("int128.ply",
                      "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float "
                      "x\nproperty float y\nproperty float z\nproperty int128 w\nend_header\n" +
-                         floats({0, 0, 0, 0, 0, 0, 0})),
+                         pbpr::test::floatBytes({0, 0, 0, 0, 0, 0, 0})),
                "int128"});
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  c.push_back(
-      {"binary PLY with NaN coordinates only",
-       write("nan_binary.ply", "ply\nformat binary_little_endian 1.0\n" + binaryXyz +
-                                   floats({nan, 0, 0, 0, nan, 0, 0, 0, nan, nan, nan, nan})),
-       "NaN"});
+  c.push_back({"binary PLY with NaN coordinates only",
+               write("nan_binary.ply",
+                     "ply\nformat binary_little_endian 1.0\n" + binaryXyz +
+                         pbpr::test::floatBytes({nan, 0, 0, 0, nan, 0, 0, 0, nan, nan, nan, nan})),
+               "NaN"});
   c.push_back({"ASCII vertex PLY with a word among the numbers",
                write("garbage.ply", kPlyAsciiHeader3 + "0 0 0\n0 garbage 1\n1 1 1\n"),
                "garbage.ply:9"});
@@ -182,7 +174,8 @@ const std::string kPcdHeader4 =
 void addPcdCases(std::vector<Case>& c) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   c.push_back({"truncated binary PCD",
-               write("truncated.pcd", kPcdHeader4 + "DATA binary\n" + floats({0, 0, 0, 1, 1})),
+               write("truncated.pcd",
+                     kPcdHeader4 + "DATA binary\n" + pbpr::test::floatBytes({0, 0, 0, 1, 1})),
                "truncated"});
   c.push_back(
       {"truncated binary_compressed PCD",
@@ -229,13 +222,13 @@ void addPcdCases(std::vector<Case>& c) {
                write("truncated_organized.pcd",
                      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
                      "2\nHEIGHT 2\nPOINTS 4\nDATA binary\n" +
-                         floats({0, 0, 0, 1, 1, 1, 2})),
+                         pbpr::test::floatBytes({0, 0, 0, 1, 1, 1, 2})),
                "truncated"});
   c.push_back({"binary PCD with NaN coordinates only",
                write("nan_binary.pcd",
                      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
                      "2\nHEIGHT 1\nPOINTS 2\nDATA binary\n" +
-                         floats({nan, 0, 0, 0, 0, nan})),
+                         pbpr::test::floatBytes({nan, 0, 0, 0, 0, nan})),
                "NaN"});
 }
 
@@ -364,27 +357,10 @@ std::vector<Case> catalogue() {
   return c;
 }
 
-void expectCleanFailure(const Case& c, const ProcessResult& r) {
-  EXPECT_FALSE(r.timedOut) << c.what << ": hung";
-  EXPECT_EQ(r.signal, 0) << c.what << ": killed by signal " << r.signal << "\n" << r.err;
-  EXPECT_EQ(r.exitCode, 1) << c.what << "\nstderr: " << r.err;
-  EXPECT_TRUE(r.out.empty()) << c.what << ": stdout should stay empty: " << r.out;
-  const std::string file = fs::path(c.path).filename().string();
-  EXPECT_NE(r.err.find(file), std::string::npos)
-      << c.what << ": the error should name " << file << ": " << r.err;
-  if (!c.mustMention.empty()) {
-    EXPECT_NE(r.err.find(c.mustMention), std::string::npos)
-        << c.what << ": expected '" << c.mustMention << "' in: " << r.err;
-  }
-}
-
 }  // namespace
 
 TEST(BadInput, EveryFileOfTheCatalogueFailsCleanly) {
-  for (const Case& c : catalogue()) {
-    SCOPED_TRACE(c.what);
-    expectCleanFailure(c, runProcess({PBPR_BATCH_EXE, "info", c.path}, {}, 60.0));
-  }
+  pbpr::test::expectEachRefusedByInfo(PBPR_BATCH_EXE, catalogue());
 }
 
 TEST(BadInput, RenderFailsCleanlyTooAndWritesNothing) {

@@ -15,6 +15,7 @@
 #include <pbpr/error.h>
 #include <pbpr/io.h>
 
+#include "bad_input.h"
 #include "image_compare.h"
 #include "io/raw_scan.h"
 #include "run_process.h"
@@ -29,11 +30,8 @@ std::string write(const std::string& name, const std::string& bytes) {
   return pbpr::test::writeScratchFile("fuzz_findings", name, bytes);
 }
 
-struct Finding {
-  std::string what;  ///< what the input does to a reader that does not check it
-  std::string path;
-  std::string mustMention;  ///< besides the file's name
-};
+/// `what`: what the input does to a reader that does not check it.
+using Finding = pbpr::test::BadInput;
 
 // An ASCII PLY of two vertices with the given vertex properties and a face
 // element: a file PCL's reader reads (the fast reader takes no faces in ASCII).
@@ -145,17 +143,7 @@ std::vector<Finding> findings() {
 }  // namespace
 
 TEST(FuzzFindings, EachInputFailsCleanly) {
-  for (const Finding& c : findings()) {
-    SCOPED_TRACE(c.what);
-    const ProcessResult r = runProcess({PBPR_BATCH_EXE, "info", c.path}, {}, 60.0);
-    EXPECT_FALSE(r.timedOut) << "hung";
-    EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal << "\n" << r.err;
-    EXPECT_EQ(r.exitCode, 1) << r.err;
-    EXPECT_TRUE(r.out.empty()) << "stdout should stay empty: " << r.out;
-    const std::string file = fs::path(c.path).filename().string();
-    EXPECT_NE(r.err.find(file), std::string::npos) << "should name " << file << ": " << r.err;
-    EXPECT_NE(r.err.find(c.mustMention), std::string::npos) << r.err;
-  }
+  pbpr::test::expectEachRefusedByInfo(PBPR_BATCH_EXE, findings());
 }
 
 // The OBJ point reader: blank CRLF lines (undefined behaviour in PCL's reader, a crash),
