@@ -64,6 +64,8 @@ add_library(pbpr SHARED
   src/framing.cpp
   src/point_cloud.cpp
   src/renderer.cpp
+  src/renderer_moves.cpp
+  src/front_door.cpp
   src/tiled_render.cpp
   src/prepared_cloud.cpp
   src/attribute_colors.cpp

@@ -78,6 +78,11 @@ foreach(backend osmesa egl)
     ENVIRONMENT "PBPR_BACKEND=${backend};PBPR_EXPECT_BACKEND=${backend}")
 endforeach()
 
+# The front door (pbpr/render.h) on its own context, and moving a Renderer.
+pbpr_test(pbpr_front_door_tests GL SOURCES test_front_door.cpp)
+add_test(NAME front_door COMMAND pbpr_front_door_tests)
+set_tests_properties(front_door PROPERTIES LABELS gl TIMEOUT 600)
+
 pbpr_test(pbpr_gl_tests GL SOURCES test_gl_core.cpp test_point_preview_pass.cpp)
 foreach(backend osmesa egl)
   add_test(NAME gl_${backend} COMMAND pbpr_gl_tests)

@@ -19,6 +19,7 @@
 #include <pbpr/context.h>
 #include <pbpr/display.h>
 #include <pbpr/image_io.h>
+#include <pbpr/platform/window.h>
 #include <pbpr/renderer.h>
 #include <pbpr/setting_names.h>
 #include <pbpr/style.h>
@@ -165,10 +166,11 @@ cv::Mat drawView(App& app, Renderer& renderer, DisplayTexture& display, const La
   if (!shown.empty()) {
     display.upload(shown);
     const ImGuiIO& io = ImGui::GetIO();
-    ImGui::GetBackgroundDrawList()->AddImage(reinterpret_cast<ImTextureID>(display.id()),
-                                             ImVec2(float(l.x0) / io.DisplayFramebufferScale.x, 0),
-                                             ImVec2(float(l.fbw) / io.DisplayFramebufferScale.x,
-                                                    float(l.fbh) / io.DisplayFramebufferScale.y));
+    ImGui::GetBackgroundDrawList()->AddImage(
+        reinterpret_cast<ImTextureID>(platform::textureName(display)),
+        ImVec2(float(l.x0) / io.DisplayFramebufferScale.x, 0),
+        ImVec2(float(l.fbw) / io.DisplayFramebufferScale.x,
+               float(l.fbh) / io.DisplayFramebufferScale.y));
   }
   return shown;
 }
@@ -203,7 +205,7 @@ int run(const Options& o) {
   options.windowHeight = o.height;
   options.windowTitle = std::string("pbpr-viewer ") + kVersionString;
   auto context = createContext(options);
-  GLFWwindow* window = context->window();
+  GLFWwindow* window = platform::window(*context);
   std::cerr << "pbpr-viewer: " << context->info().renderer << ", OpenGL " << context->info().version
             << "\n";
   glfwSwapInterval(scripted ? 0 : 1);
@@ -246,7 +248,7 @@ int run(const Options& o) {
       ImGui::End();
     }
     ImGui::Render();
-    context->clearDefaultFramebuffer(0.16f, 0.17f, 0.20f);
+    platform::clearDefaultFramebuffer(*context, 0.16f, 0.17f, 0.20f);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
     if (!ImGui::GetIO().WantCaptureKeyboard && ImGui::IsKeyPressed('P')) {

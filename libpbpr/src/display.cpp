@@ -1,5 +1,6 @@
 #include <pbpr/context.h>
 #include <pbpr/display.h>
+#include <pbpr/platform/window.h>
 
 #include <opencv2/imgproc.hpp>
 
@@ -33,8 +34,12 @@ void DisplayTexture::upload(const cv::Mat& bgr) {
   gl::uploadRgba8(impl_->texture, rgba);
 }
 
-std::uintptr_t DisplayTexture::id() const {
-  return impl_->texture.id();
+struct platform::DisplayTextureAccess {
+  static std::uintptr_t name(const DisplayTexture& texture) { return texture.impl_->texture.id(); }
+};
+
+std::uintptr_t platform::textureName(const DisplayTexture& texture) {
+  return DisplayTextureAccess::name(texture);
 }
 int DisplayTexture::width() const {
   return impl_->texture.width();

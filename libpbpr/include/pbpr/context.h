@@ -7,17 +7,22 @@
 //   GLFW    a window (the viewer); needs a display
 //
 // `Backend::Auto` tries EGL, then OSMesa. Every context is OpenGL 3.3 core
-// or higher; the library's GL loader is fed by the context's own
-// getProcAddress when the context is made current.
+// or higher; the library's GL loader is fed by the context's own entry
+// points when the context is made current. What a program drawing into its
+// own window needs beyond this (the GLFW window, the entry points, the
+// default framebuffer) is in <pbpr/platform/window.h>, which no public
+// header includes.
 
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 
-struct GLFWwindow;
-
 namespace pbpr {
+
+namespace detail {
+class PlatformContext;
+}
 
 enum class Backend { Auto, Egl, OsMesa, Glfw };
 
@@ -58,11 +63,10 @@ struct GlInfo {
   bool hasCompute = false;  ///< GL 4.3 or higher: compute shaders and SSBOs
 };
 
-using GlProc = void (*)();
-
+/// A GL context, made by createContext(). Every context is one of the
+/// library's backends (libpbpr/src/context): only they derive from it.
 class Context {
  public:
-  Context() = default;
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
   virtual ~Context();
@@ -83,19 +87,9 @@ class Context {
   /// Strings and version of the context (makes it current).
   GlInfo info();
 
-  /// Binds the default framebuffer (the window, for GLFW) and clears it to an
-  /// RGB colour in [0, 1].
-  void clearDefaultFramebuffer(float r, float g, float b);
-
-  /// The window, for GLFW contexts; nullptr otherwise.
-  virtual GLFWwindow* window() const { return nullptr; }
-
-  /// Address of a GL function of this context; nullptr when it has none.
-  virtual GlProc getProcAddress(const char* name) const = 0;
-
- protected:
-  virtual void makeCurrentImpl() = 0;
-  virtual void releaseCurrentImpl() = 0;
+ private:
+  friend class detail::PlatformContext;
+  Context() = default;
 };
 
 /// Creates a context; throws ContextError listing what was tried and why

@@ -1,7 +1,8 @@
 #pragma once
 // Showing images in a window (the viewer): a texture that holds a cv::Mat,
 // for a UI toolkit to draw, and a read of the window's pixels. The GL calls
-// stay in the library.
+// stay in the library; the texture's GL name, which the toolkit draws with,
+// is in <pbpr/platform/window.h> (platform::textureName).
 
 #include <cstdint>
 #include <memory>
@@ -10,6 +11,10 @@
 namespace pbpr {
 
 class Context;
+
+namespace platform {
+struct DisplayTextureAccess;  // defined in the library: platform::textureName's way in
+}
 
 class DisplayTexture {
  public:
@@ -21,12 +26,11 @@ class DisplayTexture {
 
   /// Uploads a BGR8 (CV_8UC3) image, top row first; reallocates on a size change.
   void upload(const cv::Mat& bgr);
-  /// The GL texture name, as the integer UI toolkits take (ImTextureID).
-  std::uintptr_t id() const;
   int width() const;
   int height() const;
 
  private:
+  friend struct platform::DisplayTextureAccess;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -14,6 +14,7 @@
 #include <glm/glm.hpp>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <utility>
 #include <vector>
 
 namespace pbpr {
@@ -73,6 +74,36 @@ class PreparedCloud {
   std::unique_ptr<Impl> impl_;
 };
 
+namespace detail {
+
+/// Throws Error: a moved-from Renderer was used.
+[[noreturn]] void throwMovedFromRenderer();
+
+/// The Renderer's implementation pointer: a unique_ptr whose dereference
+/// throws Error, not undefined behaviour, once the Renderer was moved from.
+template <typename Impl>
+class RendererImplPtr {
+ public:
+  RendererImplPtr() = default;
+  RendererImplPtr& operator=(std::unique_ptr<Impl>&& impl) noexcept {
+    ptr_ = std::move(impl);
+    return *this;
+  }
+  Impl& operator*() const { return *checked(); }
+  Impl* operator->() const { return checked(); }
+  Impl* get() const noexcept { return ptr_.get(); }
+  explicit operator bool() const noexcept { return ptr_ != nullptr; }
+
+ private:
+  Impl* checked() const {
+    if (!ptr_) throwMovedFromRenderer();
+    return ptr_.get();
+  }
+  std::unique_ptr<Impl> ptr_;
+};
+
+}  // namespace detail
+
 class Renderer {
  public:
   /// The context must outlive the renderer; it is made current here.
@@ -80,6 +111,13 @@ class Renderer {
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
+  /// Moves take the cloud, the GPU objects and the context with them (the
+  /// context still has to outlive the Renderer that holds them). A
+  /// moved-from Renderer holds nothing: every method but destruction and
+  /// assignment throws Error; assigning a Renderer to it makes it usable.
+  /// Assignment first frees what this one held, in its own context.
+  Renderer(Renderer&& other) noexcept;
+  Renderer& operator=(Renderer&& other) noexcept;
 
   /// Uploads the cloud (validated first); replaces the previous one. The
   /// renderer keeps its own copy, binned into the chunks of its level of
@@ -183,7 +221,7 @@ class Renderer {
 
  private:
   struct Impl;
-  std::unique_ptr<Impl> impl_;
+  detail::RendererImplPtr<Impl> impl_;
 };
 
 }  // namespace pbpr

@@ -22,7 +22,7 @@ namespace {
 // The context the global GL loader currently points at. One process talks
 // to one context at a time; switching contexts reloads the entry points.
 const Context* gLoadedFor = nullptr;
-thread_local const Context* tLoading = nullptr;
+thread_local const detail::PlatformContext* tLoading = nullptr;
 
 GLADapiproc loadThroughContext(const char* name) {
   return reinterpret_cast<GLADapiproc>(tLoading->getProcAddress(name));
@@ -78,9 +78,10 @@ Context::~Context() {
 }
 
 void Context::makeCurrent() {
-  makeCurrentImpl();
+  detail::PlatformContext& platform = detail::platformOf(*this);
+  platform.makeCurrentImpl();
   if (gLoadedFor == this) return;
-  tLoading = this;
+  tLoading = &platform;
   const int version = gladLoadGL(&loadThroughContext);
   tLoading = nullptr;
   if (version == 0) {
@@ -91,7 +92,8 @@ void Context::makeCurrent() {
 }
 
 void Context::releaseCurrent() {
-  releaseCurrentImpl();  // the loader keeps its entry points: they hold for the context
+  detail::platformOf(*this)
+      .releaseCurrentImpl();  // the loader keeps its entry points: they hold for the context
 }
 
 GlInfo Context::info() {
@@ -111,8 +113,16 @@ GlInfo Context::info() {
   return info;
 }
 
-void Context::clearDefaultFramebuffer(float r, float g, float b) {
-  makeCurrent();
+GLFWwindow* platform::window(const Context& context) {
+  return detail::platformOf(context).window();
+}
+
+platform::GlProc platform::getProcAddress(const Context& context, const char* name) {
+  return detail::platformOf(context).getProcAddress(name);
+}
+
+void platform::clearDefaultFramebuffer(Context& context, float r, float g, float b) {
+  context.makeCurrent();
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glClearColor(r, g, b, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -126,7 +136,7 @@ std::unique_ptr<Context> createContext(const ContextOptions& options) {
   }
   struct Attempt {
     Backend backend;
-    std::unique_ptr<Context> (*create)(const ContextOptions&);
+    std::unique_ptr<detail::PlatformContext> (*create)(const ContextOptions&);
   };
   const Attempt egl{Backend::Egl, &detail::createEglContext};
   const Attempt osmesa{Backend::OsMesa, &detail::createOsMesaContext};

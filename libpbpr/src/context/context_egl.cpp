@@ -57,7 +57,7 @@ bool hasExtension(const char* list, const char* name) {
   return false;
 }
 
-class EglContext final : public Context {
+class EglContext final : public PlatformContext {
  public:
   EglContext(EGLDisplay display, EGLContext context, EGLSurface surface, std::string platform)
       : display_(display), context_(context), surface_(surface), platform_(std::move(platform)) {}
@@ -69,11 +69,11 @@ class EglContext final : public Context {
   }
 
   Backend backend() const override { return Backend::Egl; }
-  GlProc getProcAddress(const char* name) const override {
-    return reinterpret_cast<GlProc>(eglGetProcAddress(name));
+  platform::GlProc getProcAddress(const char* name) const override {
+    return reinterpret_cast<platform::GlProc>(eglGetProcAddress(name));
   }
 
- protected:
+ private:
   void makeCurrentImpl() override {
     if (!eglMakeCurrent(display_, surface_, surface_, context_)) {
       throw ContextError("eglMakeCurrent failed: " + eglErrorName(eglGetError()));
@@ -87,7 +87,6 @@ class EglContext final : public Context {
     }
   }
 
- private:
   EGLDisplay display_;
   EGLContext context_;
   EGLSurface surface_;
@@ -95,8 +94,8 @@ class EglContext final : public Context {
 };
 
 // Initialises `display` and makes a core context on it; throws ContextError.
-std::unique_ptr<Context> contextOn(EGLDisplay display, const std::string& platform,
-                                   const ContextOptions& options) {
+std::unique_ptr<PlatformContext> contextOn(EGLDisplay display, const std::string& platform,
+                                           const ContextOptions& options) {
   if (display == EGL_NO_DISPLAY) throw ContextError(platform + ": no display");
   EGLint major = 0;
   EGLint minor = 0;
@@ -150,7 +149,7 @@ std::unique_ptr<Context> contextOn(EGLDisplay display, const std::string& platfo
 
 }  // namespace
 
-std::unique_ptr<Context> createEglContext(const ContextOptions& options) {
+std::unique_ptr<PlatformContext> createEglContext(const ContextOptions& options) {
   const char* clientExtensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
       eglGetProcAddress("eglGetPlatformDisplayEXT"));

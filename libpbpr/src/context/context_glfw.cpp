@@ -23,7 +23,7 @@ void onGlfwError(int code, const char* description) {
   }() + ")";
 }
 
-class GlfwContext final : public Context {
+class GlfwContext final : public PlatformContext {
  public:
   explicit GlfwContext(GLFWwindow* window) : window_(window) {}
   ~GlfwContext() override {
@@ -33,23 +33,22 @@ class GlfwContext final : public Context {
 
   Backend backend() const override { return Backend::Glfw; }
   GLFWwindow* window() const override { return window_; }
-  GlProc getProcAddress(const char* name) const override {
-    return reinterpret_cast<GlProc>(glfwGetProcAddress(name));
+  platform::GlProc getProcAddress(const char* name) const override {
+    return reinterpret_cast<platform::GlProc>(glfwGetProcAddress(name));
   }
 
- protected:
+ private:
   void makeCurrentImpl() override { glfwMakeContextCurrent(window_); }
   void releaseCurrentImpl() override {
     if (glfwGetCurrentContext() == window_) glfwMakeContextCurrent(nullptr);
   }
 
- private:
   GLFWwindow* window_;
 };
 
 }  // namespace
 
-std::unique_ptr<Context> createGlfwContext(const ContextOptions& options) {
+std::unique_ptr<PlatformContext> createGlfwContext(const ContextOptions& options) {
   if (options.windowWidth < 1 || options.windowHeight < 1) {
     throw UsageError("window size must be at least 1 x 1");
   }

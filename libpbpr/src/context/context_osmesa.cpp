@@ -12,17 +12,17 @@
 namespace pbpr::detail {
 namespace {
 
-class OsMesaContext final : public Context {
+class OsMesaContext final : public PlatformContext {
  public:
   explicit OsMesaContext(OSMesaContext ctx) : ctx_(ctx) {}
   ~OsMesaContext() override { OSMesaDestroyContext(ctx_); }
 
   Backend backend() const override { return Backend::OsMesa; }
-  GlProc getProcAddress(const char* name) const override {
-    return reinterpret_cast<GlProc>(OSMesaGetProcAddress(name));
+  platform::GlProc getProcAddress(const char* name) const override {
+    return reinterpret_cast<platform::GlProc>(OSMesaGetProcAddress(name));
   }
 
- protected:
+ private:
   void makeCurrentImpl() override {
     if (!OSMesaMakeCurrent(ctx_, pixel_.data(), GL_UNSIGNED_BYTE, 1, 1)) {
       throw ContextError("OSMesaMakeCurrent failed");
@@ -34,14 +34,13 @@ class OsMesaContext final : public Context {
     if (OSMesaGetCurrentContext() == ctx_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
   }
 
- private:
   OSMesaContext ctx_;
   std::array<unsigned char, 4> pixel_{};
 };
 
 }  // namespace
 
-std::unique_ptr<Context> createOsMesaContext(const ContextOptions& options) {
+std::unique_ptr<PlatformContext> createOsMesaContext(const ContextOptions& options) {
   const int attribs[] = {OSMESA_FORMAT,
                          OSMESA_RGBA,
                          OSMESA_DEPTH_BITS,
