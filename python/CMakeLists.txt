@@ -12,7 +12,8 @@ pybind11_add_module(pbpr_python MODULE NO_EXTRAS
   src/arrays.cpp
   src/cloud.cpp
   src/style.cpp
-  src/renderer.cpp)
+  src/renderer.cpp
+  src/front_door.cpp)
 target_link_libraries(pbpr_python PRIVATE pbpr::pbpr pbpr_app opencv_imgproc)
 pbpr_warnings(pbpr_python)
 # Installed, the module finds libpbpr in the library folder by a path

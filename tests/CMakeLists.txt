@@ -148,7 +148,7 @@ set_tests_properties(fuzz_findings PROPERTIES LABELS "cli;io;fuzz" TIMEOUT 600)
 add_test(NAME consumer_project
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
           -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DDATA_DIR=${PBPR_DATA_DIR}
           "-DSANITIZER_FLAGS=${PBPR_SANITIZER_FLAGS}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(consumer_project PROPERTIES LABELS "gl;install" TIMEOUT 600)
@@ -180,6 +180,8 @@ add_test(NAME no_direct_gl_calls
   COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:pbpr> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_direct_gl.cmake)
 add_test(NAME gl_calls_in_gl_layer
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gl_calls_in_gl_layer.cmake)
+add_test(NAME public_headers_platform_free
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_public_headers.cmake)
 
 pbpr_test(pbpr_scale_tests GL SOURCES test_scale.cpp test_frame_graph.cpp test_tiles.cpp)
 add_test(NAME scale COMMAND pbpr_scale_tests)
@@ -194,7 +196,7 @@ if(PBPR_PYTHON)
             --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python-tmp ${CMAKE_CURRENT_SOURCE_DIR}/python
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(python PROPERTIES LABELS "gl;python" TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${PBPR_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;PBPR_BATCH=$<TARGET_FILE:pbpr-batch>")
+    ENVIRONMENT "PYTHONPATH=${PBPR_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;PBPR_BATCH=$<TARGET_FILE:pbpr-batch>;PBPR_DATA_DIR=${PBPR_DATA_DIR}")
   add_test(NAME python_install
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/python-install -DPYTHON=${Python3_EXECUTABLE}

@@ -50,6 +50,8 @@ set(expected
   "./usr/lib/libpbpr\\.so\\.[0-9]+ -> libpbpr\\.so\\.[0-9]+\\.[0-9]+\\.[0-9]+"
   "./usr/lib/libpbpr\\.so -> libpbpr\\.so\\.[0-9]+"
   ./usr/include/pbpr/renderer.h
+  ./usr/include/pbpr/render.h
+  ./usr/include/pbpr/platform/window.h
   ./usr/include/pbpr/version.h
   ./usr/lib/cmake/pbpr/pbprConfig.cmake
   ./usr/lib/cmake/pbpr/pbprConfigVersion.cmake

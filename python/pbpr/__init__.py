@@ -1,6 +1,11 @@
 """libpbpr from Python: point clouds from numpy arrays or files, painterly
 renders back as numpy images (docs/python.md).
 
+    import pbpr
+    image = pbpr.render("scan.ply", style="impasto", width=800, height=600)  # 600 x 800 x 3 uint8
+
+and the full API, for cameras, AOVs and several frames of one cloud:
+
     import numpy as np, pbpr
     cloud = pbpr.PointCloud(points, colors)        # N x 3 float, N x 3 uint8
     r = pbpr.Renderer()                            # headless: EGL, else OSMesa
@@ -10,11 +15,12 @@ renders back as numpy images (docs/python.md).
 The compiled part is pbpr._pbpr; this file adds turntable().
 """
 
-from ._pbpr import Camera, PointCloud, Renderer, Style, __version__, load, read_image, write_image
+from ._pbpr import (Camera, PointCloud, Renderer, Style, __version__, load, read_image,
+                    release_shared_renderer, render, write_image)
 
 __all__ = [
-    "Camera", "PointCloud", "Renderer", "Style", "load", "read_image", "turntable", "write_image",
-    "__version__"
+    "Camera", "PointCloud", "Renderer", "Style", "load", "read_image", "release_shared_renderer",
+    "render", "turntable", "write_image", "__version__"
 ]
 
 

@@ -1,9 +1,10 @@
 #pragma once
 // The Python module pbpr._pbpr (pybind11): what its parts share. Each part
 // registers its names on the module: cloud.cpp (PointCloud, load), style.cpp
-// (Style), renderer.cpp (Camera, Renderer, the turntable camera);
-// arrays.cpp converts images between cv::Mat and numpy; module.cpp maps the
-// library's exceptions to Python's.
+// (Style), renderer.cpp (Camera, Renderer, the turntable camera),
+// front_door.cpp (render, the one-call front door); arrays.cpp converts
+// images between cv::Mat and numpy; module.cpp maps the library's
+// exceptions to Python's.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -24,6 +25,7 @@ void bindCloud(py::module_& m);
 void bindStyle(py::module_& m);
 void bindRenderer(py::module_& m);
 void bindImages(py::module_& m);
+void bindFrontDoor(py::module_& m);
 
 /// The cloud a Python PointCloud holds. Shared, so that a Renderer given it
 /// copies it while the GIL is released without the Python object going away.

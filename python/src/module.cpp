@@ -30,4 +30,5 @@ PYBIND11_MODULE(_pbpr, m) {
   pbpr::python::bindStyle(m);
   pbpr::python::bindRenderer(m);
   pbpr::python::bindImages(m);
+  pbpr::python::bindFrontDoor(m);
 }

@@ -1,5 +1,8 @@
 # Installs the build into a prefix, builds the consumer project against it
-# with find_package(pbpr), and runs it. Run with -DBUILD_DIR -DSOURCE_DIR -DWORK_DIR.
+# with find_package(pbpr), and runs it; then README.md's first C++ example
+# (readme_example.cpp, which the README must hold as written) from a
+# checkout's place, with the shared data beside it, and checks its image.
+# Run with -DBUILD_DIR -DSOURCE_DIR -DWORK_DIR [-DDATA_DIR=the shared data].
 file(REMOVE_RECURSE "${WORK_DIR}")
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -19,3 +22,24 @@ run(${CMAKE_COMMAND} -S "${SOURCE_DIR}" -B "${WORK_DIR}/build" "-DCMAKE_PREFIX_P
     -DCMAKE_BUILD_TYPE=Release ${flags})
 run(${CMAKE_COMMAND} --build "${WORK_DIR}/build")
 run("${WORK_DIR}/build/consumer")
+
+file(READ "${SOURCE_DIR}/readme_example.cpp" example)
+string(FIND "${example}" "#include <pbpr/render.h>" start)
+string(SUBSTRING "${example}" ${start} -1 example)
+file(READ "${SOURCE_DIR}/../../README.md" readme)
+string(FIND "${readme}" "${example}" at)
+if(start EQUAL -1 OR at EQUAL -1)
+  message(FATAL_ERROR "README.md does not hold readme_example.cpp's example as written:\n${example}")
+endif()
+if(NOT EXISTS "${DATA_DIR}/bunny_scans/bun.conf")
+  message(STATUS "README example not run: no bunny_scans/bun.conf in DATA_DIR '${DATA_DIR}'")
+  return()
+endif()
+file(MAKE_DIRECTORY "${WORK_DIR}/shared" "${WORK_DIR}/libpbpr")
+file(CREATE_LINK "${DATA_DIR}" "${WORK_DIR}/shared/data" SYMBOLIC)
+execute_process(COMMAND "${WORK_DIR}/build/readme_example" WORKING_DIRECTORY "${WORK_DIR}/libpbpr"
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "README.md's example failed (${rc}):\n${err}")
+endif()
+run("${WORK_DIR}/build/consumer" "${WORK_DIR}/libpbpr/bunny.png")
