@@ -2,7 +2,9 @@
 // binary once per backend (osmesa, egl, auto), each in its own process.
 #include <gtest/gtest.h>
 #include <pbpr/context.h>
+#include <pbpr/display.h>
 #include <pbpr/error.h>
+#include <pbpr/platform/window.h>
 #include <pbpr/renderer.h>
 
 #include <cstdlib>
@@ -83,4 +85,24 @@ TEST(Context, AskingForBelow33IsAUsageError) {
   options.glMajor = 2;
   options.glMinor = 1;
   EXPECT_THROW(createContext(options), UsageError);
+}
+
+// The platform layer (pbpr/platform/window.h) of a headless context: no
+// window, the GL entry points the loader takes, and a display texture's name.
+TEST(Platform, AHeadlessContextHasNoWindow) {
+  EXPECT_EQ(platform::window(glContext()), nullptr);
+}
+
+TEST(Platform, TheContextGivesItsEntryPoints) {
+  EXPECT_NE(platform::getProcAddress(glContext(), "glGetString"), nullptr);
+  EXPECT_NE(platform::getProcAddress(glContext(), "glDrawArrays"), nullptr);
+}
+
+TEST(Platform, ADisplayTextureIsNamedOnceUploaded) {
+  DisplayTexture texture(glContext());
+  EXPECT_EQ(platform::textureName(texture), 0u) << "nothing uploaded: no texture";
+  texture.upload(cv::Mat(6, 8, CV_8UC3, cv::Scalar(10, 20, 30)));
+  EXPECT_NE(platform::textureName(texture), 0u);
+  EXPECT_EQ(texture.width(), 8);
+  EXPECT_EQ(texture.height(), 6);
 }
