@@ -92,8 +92,8 @@ void Context::makeCurrent() {
 }
 
 void Context::releaseCurrent() {
-  detail::platformOf(*this)
-      .releaseCurrentImpl();  // the loader keeps its entry points: they hold for the context
+  // The loader keeps its entry points: they hold for the context.
+  detail::platformOf(*this).releaseCurrentImpl();
 }
 
 GlInfo Context::info() {
