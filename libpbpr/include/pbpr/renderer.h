@@ -92,6 +92,7 @@ class RendererImplPtr {
   Impl& operator*() const { return *checked(); }
   Impl* operator->() const { return checked(); }
   Impl* get() const noexcept { return ptr_.get(); }
+  void reset() noexcept { ptr_.reset(); }
   explicit operator bool() const noexcept { return ptr_ != nullptr; }
 
  private:
@@ -111,11 +112,11 @@ class Renderer {
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
-  /// Moves take the cloud, the GPU objects and the context with them (the
-  /// context still has to outlive the Renderer that holds them). A
+  /// A move hands the cloud, its GPU objects and the context they live in
+  /// to the new Renderer (the context still has to outlive it). A
   /// moved-from Renderer holds nothing: every method but destruction and
   /// assignment throws Error; assigning a Renderer to it makes it usable.
-  /// Assignment first frees what this one held, in its own context.
+  /// Assignment frees what this one held, in that one's context.
   Renderer(Renderer&& other) noexcept;
   Renderer& operator=(Renderer&& other) noexcept;
 
