@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -191,14 +192,7 @@ void writeScriptedOutputs(const Options& o, const App& app, const Renderer& rend
             << l.fbw << " x " << l.fbh << ", " << app.points << " points)\n";
 }
 
-int run(const Options& o) {
-  const bool scripted = o.frames > 0;
-  App app;
-  app.style = loadStyle(o.styleName);
-  if (!o.strokes.empty()) app.style.painterly.placement = parseStrokePlacement(o.strokes);
-  if (!o.inputs.empty()) app.inputs = o.inputs;
-  app.pathField = app.inputs.front();
-
+std::unique_ptr<Context> openWindow(const Options& o, bool scripted) {
   ContextOptions options;
   options.backend = Backend::Glfw;
   options.windowWidth = o.width;
@@ -210,14 +204,65 @@ int run(const Options& o) {
             << "\n";
   glfwSwapInterval(scripted ? 0 : 1);
   glfwSetDropCallback(window, &onDrop);
+  return context;
+}
 
+void startImGui(GLFWwindow* window) {
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
   ImGui::StyleColorsDark();
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
+}
 
+void stopImGui() {
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+}
+
+// One frame of the window: the view, the panels, the UI drawn over them, a
+// screenshot on 'P'. Returns the view's image (what --save-render writes).
+cv::Mat drawWindow(App& app, Renderer& renderer, DisplayTexture& display, Context& context,
+                   const Layout& layout) {
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  orbitWithMouse(app, renderer, float(layout.fbw) / float(std::max(layout.fbh, 1)));
+  handleKeys(app, platform::window(context));
+  if (app.turntable) app.orbit.yaw += 2.0f;
+
+  const cv::Mat shown = drawView(app, renderer, display, layout);
+  panels(app, renderer);
+  if (!app.status.empty()) {
+    ImGui::Begin("status");
+    ImGui::TextWrapped("%s", app.status.c_str());
+    ImGui::End();
+  }
+  ImGui::Render();
+  platform::clearDefaultFramebuffer(context, 0.16f, 0.17f, 0.20f);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+
+  if (!ImGui::GetIO().WantCaptureKeyboard && ImGui::IsKeyPressed('P')) {
+    const std::string name = "pbpr-screenshot-" + std::to_string(app.screenshots++) + ".png";
+    writeImage(name, readWindowPixels(context, layout.fbw, layout.fbh));
+    std::cerr << "pbpr-viewer: wrote " << name << "\n";
+  }
+  return shown;
+}
+
+int run(const Options& o) {
+  const bool scripted = o.frames > 0;
+  App app;
+  app.style = loadStyle(o.styleName);
+  if (!o.strokes.empty()) app.style.painterly.placement = parseStrokePlacement(o.strokes);
+  if (!o.inputs.empty()) app.inputs = o.inputs;
+  app.pathField = app.inputs.front();
+
+  auto context = openWindow(o, scripted);
+  GLFWwindow* window = platform::window(*context);
+  startImGui(window);
   Renderer renderer(*context);
   DisplayTexture display(*context);
   startLoad(app, app.inputs);
@@ -233,29 +278,7 @@ int run(const Options& o) {
     Layout layout;
     glfwGetFramebufferSize(window, &layout.fbw, &layout.fbh);
     layout.x0 = std::min(390, layout.fbw / 2);
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui_ImplGlfw_NewFrame();
-    ImGui::NewFrame();
-    orbitWithMouse(app, renderer, float(layout.fbw) / float(std::max(layout.fbh, 1)));
-    handleKeys(app, window);
-    if (app.turntable) app.orbit.yaw += 2.0f;
-
-    const cv::Mat shown = drawView(app, renderer, display, layout);
-    panels(app, renderer);
-    if (!app.status.empty()) {
-      ImGui::Begin("status");
-      ImGui::TextWrapped("%s", app.status.c_str());
-      ImGui::End();
-    }
-    ImGui::Render();
-    platform::clearDefaultFramebuffer(*context, 0.16f, 0.17f, 0.20f);
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-
-    if (!ImGui::GetIO().WantCaptureKeyboard && ImGui::IsKeyPressed('P')) {
-      const std::string name = "pbpr-screenshot-" + std::to_string(app.screenshots++) + ".png";
-      writeImage(name, readWindowPixels(*context, layout.fbw, layout.fbh));
-      std::cerr << "pbpr-viewer: wrote " << name << "\n";
-    }
+    const cv::Mat shown = drawWindow(app, renderer, display, *context, layout);
     if (scripted) {
       if (scriptedFailed) break;
       if (app.hasCloud && !app.loader.busy() && ++drawnAfterLoad >= o.frames) {
@@ -265,9 +288,7 @@ int run(const Options& o) {
     }
     glfwSwapBuffers(window);
   }
-  ImGui_ImplOpenGL3_Shutdown();
-  ImGui_ImplGlfw_Shutdown();
-  ImGui::DestroyContext();
+  stopImGui();
   if (scriptedFailed) {
     std::cerr << "pbpr-viewer: loading failed: " << app.loadError << "\n";
     return app::kExitRuntime;

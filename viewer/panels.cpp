@@ -25,17 +25,29 @@ void tooltip(const char* text) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
 }
 
-template <typename E, std::size_t N>
-bool combo(const char* label, E& value, const E (&values)[N], const char* help) {
+template <typename E>
+bool combo(const char* label, E& value, const E* values, std::size_t count, const char* help) {
   int current = 0;
-  for (std::size_t i = 0; i < N; ++i)
+  for (std::size_t i = 0; i < count; ++i)
     if (values[i] == value) current = static_cast<int>(i);
   std::string names;
-  for (std::size_t i = 0; i < N; ++i) names += std::string(toString(values[i])) + '\0';
+  for (std::size_t i = 0; i < count; ++i) names += std::string(toString(values[i])) + '\0';
   const bool changed = ImGui::Combo(label, &current, names.c_str());
   tooltip(help);
   if (changed) value = values[current];
   return changed;
+}
+
+template <typename E, std::size_t N>
+bool combo(const char* label, E& value, const E (&values)[N], const char* help) {
+  return combo(label, value, values, N, help);
+}
+
+// A slider with its explanation on hover.
+void slider(const char* label, float& value, float lo, float hi, const char* format,
+            const char* help) {
+  ImGui::SliderFloat(label, &value, lo, hi, format);
+  tooltip(help);
 }
 
 void scenePanel(App& app) {
@@ -81,15 +93,12 @@ void colorPanel(ColorSettings& c) {
         "normal: the world normal as colour");
   if (c.mode != ColorMode::Intensity && c.mode != ColorMode::Elevation && c.mode != ColorMode::Auto)
     return;
-  const Colormap maps[] = {Colormap::Turbo,     Colormap::Viridis,  Colormap::Inferno,
-                           Colormap::Magma,     Colormap::Plasma,   Colormap::Cividis,
-                           Colormap::Parula,    Colormap::Jet,      Colormap::Hot,
-                           Colormap::Bone,      Colormap::Autumn,   Colormap::Winter,
-                           Colormap::Rainbow,   Colormap::Ocean,    Colormap::Summer,
-                           Colormap::Spring,    Colormap::Cool,     Colormap::Hsv,
-                           Colormap::Pink,      Colormap::Twilight, Colormap::TwilightShifted,
-                           Colormap::DeepGreen, Colormap::Grey};
-  combo("colormap", c.colormap, maps, "OpenCV's colour map for intensity and elevation");
+  // Every map the enum names, in its order (Grey last).
+  std::vector<Colormap> maps;
+  for (int i = 0; i <= static_cast<int>(Colormap::Grey); ++i)
+    maps.push_back(static_cast<Colormap>(i));
+  combo("colormap", c.colormap, maps.data(), maps.size(),
+        "OpenCV's colour map for intensity and elevation");
   ImGui::DragFloatRange2("range (%)", &c.percentiles.x, &c.percentiles.y, 0.25f, 0.0f, 100.0f,
                          "%.1f", "%.1f", ImGuiSliderFlags_AlwaysClamp);
   if (!(c.percentiles.x < c.percentiles.y)) c.percentiles = ColorSettings{}.percentiles;
@@ -105,21 +114,20 @@ void colorPanel(ColorSettings& c) {
 }
 
 void passOnePanel(EibprSettings& e) {
-  ImGui::SliderFloat("s (buffer ratio)", &e.bufferRatio, 0.0f, 8.0f, "%.2f");
-  tooltip(
-      "Screen / buffer size; 0: automatic (a buffer pixel spans auto-samples sampling "
-      "intervals)");
-  ImGui::SliderFloat("auto samples", &e.autoSamples, 0.5f, 8.0f, "%.2f");
-  tooltip("Sampling intervals per buffer pixel when s is automatic");
-  ImGui::SliderFloat("gamma factor", &e.gammaFactor, 0.5f, 12.0f, "%.2f");
-  tooltip("Depth threshold gamma in sampling intervals (the paper: 1 to 3)");
+  slider("s (buffer ratio)", e.bufferRatio, 0.0f, 8.0f, "%.2f",
+         "Screen / buffer size; 0: automatic (a buffer pixel spans auto-samples sampling "
+         "intervals)");
+  slider("auto samples", e.autoSamples, 0.5f, 8.0f, "%.2f",
+         "Sampling intervals per buffer pixel when s is automatic");
+  slider("gamma factor", e.gammaFactor, 0.5f, 12.0f, "%.2f",
+         "Depth threshold gamma in sampling intervals (the paper: 1 to 3)");
   ImGui::SliderInt("k", &e.neighbourhood, 0, 7);
   if (e.neighbourhood > 0 && e.neighbourhood % 2 == 0) e.neighbourhood += 1;
   tooltip(
       "PCA neighbourhood k x k (odd); 0 chooses it per pixel from the data; 1 is the "
       "paper's cluster");
-  ImGui::SliderFloat("tau", &e.edgeTau, 0.0f, 1.0f, "%.2f");
-  tooltip("Edges, where |n.v| < tau, get splats behind the mesh");
+  slider("tau", e.edgeTau, 0.0f, 1.0f, "%.2f",
+         "Edges, where |n.v| < tau, get splats behind the mesh");
   ImGui::SliderFloat("splat scale", &e.splatScale, 0.25f, 3.0f, "%.2f");
   {
     const int factors[] = {1, 2, 4};
