@@ -56,7 +56,7 @@ if(PBPR_FUZZ)
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(${_pbpr_eigen_like_pcl})
-  # The readers' blocks of 1 KiB instead of 32 MB (io/block_file.h): inputs
+  # The readers' blocks of 1 KiB instead of 32 MB (sys/block_file.h): inputs
   # cross block boundaries, and no 32 MB buffer is mapped per input.
   add_compile_definitions(PBPR_READ_BLOCK_BYTES=1024)
 endif()

@@ -101,31 +101,31 @@ add_library(pbpr SHARED
   src/painterly/style.cpp
   src/painterly/style_fields.cpp
   src/painterly/coherence.cpp
-  src/io/builtin.cpp
-  src/io/builtin_scene.cpp
-  src/io/scene_model.cpp
-  src/io/builtin_dense.cpp
+  src/sys/memory.cpp
+  src/sys/block_file.cpp
   src/io/load.cpp
-  src/io/ply_writer.cpp
-  src/io/text_reader.cpp
-  src/io/pcd_header.cpp
-  src/io/pcd_body.cpp
-  src/io/ply_header.cpp
-  src/io/ply_body.cpp
-  src/io/body_checks.cpp
-  src/io/ply_vertex_lists.cpp
-  src/io/obj_check.cpp
-  src/io/obj_reader.cpp
-  src/io/block_file.cpp
-  src/io/memory_check.cpp
   src/io/fast_readers.cpp
-  src/io/fast_ply.cpp
-  src/io/fast_pcd.cpp
-  src/io/las_header.cpp
-  src/io/fast_las.cpp
-  src/io/ptx_reader.cpp
-  src/io/denoise_options.cpp
-  src/io/voxel_limit.cpp
+  src/io/body_checks.cpp
+  src/io/formats/ply/ply_header.cpp
+  src/io/formats/ply/ply_body.cpp
+  src/io/formats/ply/ply_vertex_lists.cpp
+  src/io/formats/ply/fast_ply.cpp
+  src/io/formats/ply/ply_writer.cpp
+  src/io/formats/pcd/pcd_header.cpp
+  src/io/formats/pcd/pcd_body.cpp
+  src/io/formats/pcd/fast_pcd.cpp
+  src/io/formats/las/las_header.cpp
+  src/io/formats/las/fast_las.cpp
+  src/io/formats/obj/obj_check.cpp
+  src/io/formats/obj/obj_reader.cpp
+  src/io/formats/ptx_reader.cpp
+  src/io/formats/text_reader.cpp
+  src/builtin/builtin.cpp
+  src/builtin/builtin_scene.cpp
+  src/builtin/scene_model.cpp
+  src/builtin/builtin_dense.cpp
+  src/processing/denoise_options.cpp
+  src/processing/voxel_limit.cpp
   src/image/alpha.cpp
   src/image/image_io.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
@@ -137,8 +137,8 @@ add_library(pbpr::pbpr ALIAS pbpr)
 # an object library of their own, so that they build in parallel with the
 # rest and PCL's include paths reach nothing else.
 add_library(pbpr_pcl OBJECT
-  src/io/pcl_readers.cpp
-  src/io/pcl_processing.cpp)
+  src/io/formats/pcl/pcl_readers.cpp
+  src/processing/pcl_processing.cpp)
 target_include_directories(pbpr_pcl PRIVATE include "${CMAKE_CURRENT_BINARY_DIR}/generated" src)
 target_include_directories(pbpr_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(pbpr_pcl PRIVATE ${PCL_DEFINITIONS})

@@ -17,7 +17,7 @@
 #include <random>
 
 #include "gl_fixture.h"
-#include "io/fast_readers.h"
+#include "sys/memory.h"
 #include "lod/point_lod.h"
 #include "passes/pass_one_params.h"
 
@@ -400,7 +400,7 @@ TEST(ScaleGl, PassOneThatDrewNothingIsAnError) {
 
 TEST(ScaleMemory, ABuiltinCloudTooBigForTheMachineIsRefusedBeforeAllocating) {
   const std::uint64_t n = 2000000000;  // the largest builtin:dense takes
-  if (io::availableMemoryBytes() > io::cloudBytes(n, true, false, false))
+  if (sys::availableMemoryBytes() > sys::cloudBytes(n, true, false, false))
     GTEST_SKIP() << "this machine holds 2e9 points: nothing to refuse";
   try {
     loadInputs({"builtin:dense:2000000000"});

@@ -21,7 +21,7 @@
 
 #include "gl_fixture.h"
 #include "image_compare.h"
-#include "io/fast_readers.h"
+#include "sys/memory.h"
 #include "passes/frame_window.h"
 
 using namespace pbpr;
@@ -221,7 +221,7 @@ TEST(TiledRender, AnImageThatWouldNotFitInMemoryIsRefused) {
   e.width = kMaxImageSize;
   e.height = kMaxImageSize;
   const double needs = static_cast<double>(e.width) * e.height * 6.0;  // the image and its copy
-  if (io::availableMemoryBytes() == 0 || needs < static_cast<double>(io::availableMemoryBytes()))
+  if (sys::availableMemoryBytes() == 0 || needs < static_cast<double>(sys::availableMemoryBytes()))
     GTEST_SKIP() << "this machine could hold a " << e.width << " x " << e.height << " image";
   try {
     r.renderTiled(r.defaultCamera(1.0f), e, nullptr);

@@ -5,7 +5,7 @@
 
 #include <pbpr/error.h>
 
-#include "io/block_file.h"
+#include "sys/memory.h"
 #include "painterly/anchors.h"
 #include "passes/gpu_point_cloud.h"
 
@@ -152,7 +152,7 @@ std::vector<glm::u8vec3> attributeColors(const PointCloud& cloud, ColorMode mode
   // Fresh pages are most of the cost at 20 M points (60 MB): huge ones.
   std::vector<glm::u8vec3> out;
   out.reserve(cloud.size());
-  io::adviseHugePages(out.data(), out.capacity() * sizeof(glm::u8vec3));
+  sys::adviseHugePages(out.data(), out.capacity() * sizeof(glm::u8vec3));
   switch (mode) {
     case ColorMode::Classification: {
       glm::u8vec3 table[256];

@@ -23,7 +23,7 @@
 #include <utility>
 #include <vector>
 
-#include "io/fast_readers.h"
+#include "sys/memory.h"
 #include "painterly/post_steps.h"
 #include "passes/pass_one_params.h"
 #include "passes/profiler.h"
@@ -179,7 +179,7 @@ Frame Renderer::Impl::tiledFrame(const Camera& cameraIn, const EibprSettings& se
   for (Aov aov : options.aovs) perPixel += aovBytes(aov);
   const double tilePixels = static_cast<double>(side + 2 * margin) * (side + 2 * margin);
   const double needed = pixels * perPixel + tilePixels * (kOutputBytes + 16.0);
-  const std::uint64_t available = io::availableMemoryBytes();
+  const std::uint64_t available = sys::availableMemoryBytes();
   if (available > 0 && needed > static_cast<double>(available)) {
     throw Error("an image of " + std::to_string(width) + " x " + std::to_string(height) +
                 " needs about " + gigabytes(needed) + " of memory while it is stitched and " +

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "io/block_file.h"
+#include "sys/block_file.h"
 
 namespace pbpr::io {
 namespace {
@@ -23,7 +23,7 @@ bool bodyLooksLikeText(const std::string& path, std::uint64_t offset, std::uint6
   const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(size, kTextProbeBytes));
   if (n == 0) return false;
   std::vector<char> bytes(n);
-  BlockFile file(path, offset);
+  sys::BlockFile file(path, offset);
   const std::size_t got = file.read(bytes.data(), n);
   bytes.resize(got);
   return !bytes.empty() && std::all_of(bytes.begin(), bytes.end(), isNumberTextByte) &&
@@ -41,7 +41,7 @@ void refuseTextBody(const std::string& path, const char* kind, std::uint64_t off
 void refuseTrailingData(const std::string& path, const char* kind, std::uint64_t end,
                         std::uint64_t fileSize) {
   if (fileSize <= end) return;
-  BlockFile file(path, end);
+  sys::BlockFile file(path, end);
   std::vector<char> buf(std::size_t(1) << 16);
   for (std::uint64_t at = end; at < fileSize;) {
     const std::size_t got = file.read(buf.data(), buf.size());

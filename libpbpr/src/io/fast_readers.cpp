@@ -6,7 +6,7 @@
 #include <cctype>
 #include <filesystem>
 
-#include "io/las_header.h"
+#include "io/formats/las/las_header.h"
 #include "io/point_sink.h"
 
 namespace pbpr::io {

@@ -67,22 +67,4 @@ int readPtx(const std::string& path, ReadContext& context,
 /// the coordinates are large next to the extent (geo-referenced scans), else 0.
 glm::dvec3 chooseOrigin(const glm::dvec3& lo, const glm::dvec3& hi);
 
-/// Bytes a cloud of `points` needs in memory: positions (12 B), colours
-/// (3 B), intensities (4 B), grid cells (8 B) as present, plus the
-/// renderer's GPU copy of positions and colours.
-std::uint64_t cloudBytes(std::uint64_t points, bool color, bool intensity, bool grid);
-
-/// Bytes PCL's path needs at its peak: its blob of the file's points
-/// (`blobBytes`), the RawScan in double, then the cloud and its GPU copy.
-std::uint64_t pclPathBytes(std::uint64_t points, std::uint64_t blobBytes, bool color,
-                           bool intensity, bool grid);
-
-/// Bytes free for this process: MemAvailable from /proc/meminfo, lowered to
-/// the cgroup's limit minus its usage where one is set; 0 when unknown.
-std::uint64_t availableMemoryBytes();
-
-/// Throws pbpr::Error naming the file, the point count, the bytes needed and
-/// the bytes available when `bytesNeeded` exceeds availableMemoryBytes().
-void checkMemory(const std::string& path, std::uint64_t points, std::uint64_t bytesNeeded);
-
 }  // namespace pbpr::io

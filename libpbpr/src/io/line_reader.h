@@ -9,7 +9,7 @@
 #include <cstring>
 #include <string>
 
-#include "io/block_file.h"
+#include "sys/block_file.h"
 
 namespace pbpr::io {
 
@@ -18,7 +18,7 @@ class LineReader {
   /// Reads `path` from byte `offset`; `lineNo` is the number of the line
   /// before the first one (the header's lines, for an editor's count).
   LineReader(const std::string& path, std::uint64_t offset, std::uint64_t lineNo = 0)
-      : path_(path), file_(path, offset), buf_(kReadBlockBytes), lineNo_(lineNo) {}
+      : path_(path), file_(path, offset), buf_(sys::kReadBlockBytes), lineNo_(lineNo) {}
 
   /// The next line as [begin, end), without its '\n' (a '\r' before it is
   /// left to the caller); false at the end of the file. A last line without
@@ -63,8 +63,8 @@ class LineReader {
   }
 
   std::string path_;
-  BlockFile file_;
-  BlockBuffer buf_;
+  sys::BlockFile file_;
+  sys::BlockBuffer buf_;
   std::size_t pos_ = 0;   ///< the first byte of buf_ not handed out
   std::size_t have_ = 0;  ///< bytes in buf_
   bool eof_ = false;

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "io/block_file.h"
+#include "sys/block_file.h"
 #include "io/fast_readers.h"
 #include "io/raw_scan.h"
 
@@ -22,7 +22,7 @@ namespace pbpr::io {
 template <typename T>
 void reserve(std::vector<T>& v, std::uint64_t capacity) {
   v.reserve(static_cast<std::size_t>(capacity));
-  adviseHugePages(v.data(), v.capacity() * sizeof(T));
+  sys::adviseHugePages(v.data(), v.capacity() * sizeof(T));
 }
 
 struct SinkAttributes {
@@ -86,7 +86,7 @@ class CloudSink : public AttributeSink<PointCloud> {
 
   /// Bytes this sink will hold for `points` (for the memory check).
   static std::uint64_t bytesFor(std::uint64_t points, const SinkAttributes& a) {
-    return cloudBytes(points, a.color, a.intensity, a.grid) + points * a.extraBytes();
+    return sys::cloudBytes(points, a.color, a.intensity, a.grid) + points * a.extraBytes();
   }
 
   /// `capacity` must be bounded by what the file can hold, never a bare
@@ -184,7 +184,7 @@ class ScanSink : public AttributeSink<RawScan> {
 
   /// The doubles, then the cloud they become.
   static std::uint64_t bytesFor(std::uint64_t points, const SinkAttributes& a) {
-    return points * (24 + a.extraBytes()) + cloudBytes(points, a.color, a.intensity, a.grid);
+    return points * (24 + a.extraBytes()) + sys::cloudBytes(points, a.color, a.intensity, a.grid);
   }
 
   void begin(std::uint64_t capacity, const SinkAttributes& a) {

@@ -1,7 +1,7 @@
 // The LAS public header (LAS 1.4 specification, R15, table 3) and the
 // point record formats (tables 7 to 17), with every check a reader needs
 // before it trusts a size.
-#include "io/las_header.h"
+#include "io/formats/las/las_header.h"
 
 #include <pbpr/error.h>
 

@@ -1,4 +1,4 @@
-#include "io/ply_header.h"
+#include "io/formats/ply/ply_header.h"
 
 #include <pbpr/error.h>
 

@@ -3,7 +3,7 @@
 // their colours and the tracing. Each object is sphere traced only inside
 // its own bounding sphere, which keeps the default scene well under a
 // second.
-#include "io/scene_model.h"
+#include "builtin/scene_model.h"
 
 #include <pbpr/builtin.h>
 

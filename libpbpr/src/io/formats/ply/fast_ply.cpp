@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "io/binary_values.h"
-#include "io/block_file.h"
+#include "sys/block_file.h"
 #include "io/fast_readers.h"
 #include "io/line_reader.h"
-#include "io/ply_header.h"
+#include "io/formats/ply/ply_header.h"
 #include "io/point_sink.h"
 #include "io/text_token.h"
 
@@ -207,9 +207,9 @@ void readBinaryPass(const std::string& path, const PlyHeader& h, const VertexLay
   const std::uint64_t count = h.elements.front().count;
   const std::uint64_t total = h.dataOffset + count * L.stride;
   const bool swap = (h.format == PlyHeader::Format::BinaryBigEndian) != kHostBigEndian;
-  const std::uint64_t perBlock = std::max<std::uint64_t>(1, kReadBlockBytes / L.stride);
-  BlockBuffer block(static_cast<std::size_t>(std::min(count, perBlock) * L.stride));
-  BlockFile file(path, h.dataOffset);
+  const std::uint64_t perBlock = std::max<std::uint64_t>(1, sys::kReadBlockBytes / L.stride);
+  sys::BlockBuffer block(static_cast<std::size_t>(std::min(count, perBlock) * L.stride));
+  sys::BlockFile file(path, h.dataOffset);
   context.report(path, stage, h.dataOffset, total);
   for (std::uint64_t done = 0; done < count;) {
     const std::size_t n = static_cast<std::size_t>(std::min(perBlock, count - done));
@@ -233,7 +233,7 @@ void readBinaryPly(const std::string& path, const PlyHeader& h, const VertexLayo
   checkPlyBinaryLayout(path, h);
   const std::uint64_t count = h.elements.front().count;
   const SinkAttributes a = attributesOf(L);
-  checkMemory(path, count, Sink::bytesFor(count, a));
+  sys::checkMemory(path, count, Sink::bytesFor(count, a));
   context.reader = h.format == PlyHeader::Format::BinaryBigEndian ? "fast binary PLY (big endian)"
                                                                   : "fast binary PLY";
   sink.begin(count, a);
@@ -395,7 +395,7 @@ void readAsciiPly(const std::string& path, const PlyHeader& h, const VertexLayou
   if (count > fits) checkPlyBody(path, h);  // counts the lines, names the truncation
   const std::uint64_t capacity = std::min(count, fits);
   const SinkAttributes a = attributesOf(L);
-  checkMemory(path, capacity, Sink::bytesFor(capacity, a));
+  sys::checkMemory(path, capacity, Sink::bytesFor(capacity, a));
   context.reader = "fast ASCII PLY";
   sink.begin(capacity, a);
   AsciiVertexParser<Sink> parser(path, h, L, sink);

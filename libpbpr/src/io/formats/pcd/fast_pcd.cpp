@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "io/binary_values.h"
-#include "io/block_file.h"
+#include "sys/block_file.h"
 #include "io/fast_readers.h"
-#include "io/pcd_header.h"
+#include "io/formats/pcd/pcd_header.h"
 #include "io/point_sink.h"
 
 namespace pbpr::io {
@@ -130,9 +130,9 @@ void readPass(const std::string& path, const PcdHeader& h, const PcdLayout& L,
               const ReadContext& context, Sink& sink, const char* stage) {
   static_assert(!kHostBigEndian, "binary PCD is the writer's byte order: little endian here");
   const std::uint64_t total = h.dataOffset + h.points * L.stride;
-  const std::uint64_t perBlock = std::max<std::uint64_t>(1, kReadBlockBytes / L.stride);
-  BlockBuffer block(static_cast<std::size_t>(std::min(h.points, perBlock) * L.stride));
-  BlockFile file(path, h.dataOffset);
+  const std::uint64_t perBlock = std::max<std::uint64_t>(1, sys::kReadBlockBytes / L.stride);
+  sys::BlockBuffer block(static_cast<std::size_t>(std::min(h.points, perBlock) * L.stride));
+  sys::BlockFile file(path, h.dataOffset);
   context.report(path, stage, h.dataOffset, total);
   for (std::uint64_t done = 0; done < h.points;) {
     const std::size_t n = static_cast<std::size_t>(std::min(perBlock, h.points - done));
@@ -157,7 +157,7 @@ bool readPcdFast(const std::string& path, ReadContext& context, Sink& sink) {
   a.intensity = L.intensity.has_value();
   a.normals = L.normal[0].has_value();
   a.grid = L.organized;
-  checkMemory(path, h.points, Sink::bytesFor(h.points, a));
+  sys::checkMemory(path, h.points, Sink::bytesFor(h.points, a));
   context.reader = "fast binary PCD";
   sink.begin(h.points, a);
   readPass(path, h, L, context, sink, "reading");

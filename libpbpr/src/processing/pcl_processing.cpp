@@ -24,7 +24,7 @@
 #include <sstream>
 #include <thread>
 
-#include "io/voxel_limit.h"
+#include "processing/voxel_limit.h"
 
 namespace pbpr {
 namespace {

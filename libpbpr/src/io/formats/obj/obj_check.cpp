@@ -1,4 +1,4 @@
-#include "io/obj_check.h"
+#include "io/formats/obj/obj_check.h"
 
 #include <pbpr/error.h>
 

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "io/binary_values.h"
-#include "io/block_file.h"
+#include "sys/block_file.h"
 #include "io/body_checks.h"
 #include "io/line_reader.h"
-#include "io/ply_header.h"
+#include "io/formats/ply/ply_header.h"
 #include "io/text_token.h"
 
 namespace pbpr::io {
@@ -223,7 +223,7 @@ class BinaryCursor {
     return have_ > 0;
   }
 
-  BlockFile file_;
+  sys::BlockFile file_;
   std::vector<char> buf_;
   std::size_t pos_ = 0;
   std::size_t have_ = 0;

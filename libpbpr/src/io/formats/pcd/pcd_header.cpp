@@ -1,4 +1,4 @@
-#include "io/pcd_header.h"
+#include "io/formats/pcd/pcd_header.h"
 
 #include <pbpr/error.h>
 

@@ -8,7 +8,9 @@
 #include <memory>
 #include <string>
 
-namespace pbpr::io {
+#include "sys/memory.h"
+
+namespace pbpr::sys {
 
 /// Bytes per block the fast readers ask for. The fuzz tree builds with 1 KiB
 /// (PBPR_READ_BLOCK_BYTES): its inputs of a few KiB then cross blocks, and a
@@ -17,13 +19,6 @@ namespace pbpr::io {
 #define PBPR_READ_BLOCK_BYTES (std::size_t(32) << 20)
 #endif
 inline constexpr std::size_t kReadBlockBytes = PBPR_READ_BLOCK_BYTES;
-
-/// Asks the kernel to back [data, data + bytes) with huge pages where it
-/// can (Linux transparent huge pages in "madvise" mode). Filling a fresh
-/// array of hundreds of MB costs one page fault per 4 KB otherwise, which
-/// on a virtual machine took more time than decoding the points. Small
-/// arrays are left alone; harmless where huge pages are off.
-void adviseHugePages(const void* data, std::size_t bytes);
 
 /// An uninitialised buffer for blocks: read() fills it, so zeroing it first
 /// (as std::vector does) would only add a pass over 32 MB.
@@ -63,4 +58,4 @@ class BlockFile {
   std::uint64_t position_ = 0;
 };
 
-}  // namespace pbpr::io
+}  // namespace pbpr::sys

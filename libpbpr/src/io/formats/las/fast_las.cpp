@@ -12,9 +12,9 @@
 #include <cmath>
 
 #include "io/binary_values.h"
-#include "io/block_file.h"
+#include "sys/block_file.h"
 #include "io/fast_readers.h"
-#include "io/las_header.h"
+#include "io/formats/las/las_header.h"
 #include "io/point_sink.h"
 
 namespace pbpr::io {
@@ -93,10 +93,10 @@ void readPass(const std::string& path, const LasHeader& h, LasDecoder& decoder,
   const std::uint64_t stride = h.info.recordLength;
   const std::uint64_t count = h.info.headerPoints;
   const std::uint64_t total = h.pointDataOffset + count * stride;
-  const std::uint64_t perBlock = std::max<std::uint64_t>(1, kReadBlockBytes / stride);
-  BlockBuffer block(
+  const std::uint64_t perBlock = std::max<std::uint64_t>(1, sys::kReadBlockBytes / stride);
+  sys::BlockBuffer block(
       static_cast<std::size_t>(std::max<std::uint64_t>(std::min(count, perBlock), 1) * stride));
-  BlockFile file(path, h.pointDataOffset);
+  sys::BlockFile file(path, h.pointDataOffset);
   context.report(path, stage, h.pointDataOffset, total);
   for (std::uint64_t done = 0; done < count;) {
     const std::size_t n = static_cast<std::size_t>(std::min(perBlock, count - done));
@@ -134,7 +134,7 @@ bool readLasFast(const std::string& path, ReadContext& context, Sink& sink) {
   a.intensity = true;
   a.lidar = true;
   a.gpsTime = h.layout.gpsTime >= 0;
-  checkMemory(path, i.headerPoints, Sink::bytesFor(i.headerPoints, a));
+  sys::checkMemory(path, i.headerPoints, Sink::bytesFor(i.headerPoints, a));
   context.reader = "LAS " + std::to_string(i.versionMajor) + "." + std::to_string(i.versionMinor);
   sink.begin(i.headerPoints, a);
   sink.hintOrigin(originFromHeader(i));

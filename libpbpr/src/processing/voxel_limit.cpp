@@ -1,4 +1,4 @@
-#include "io/voxel_limit.h"
+#include "processing/voxel_limit.h"
 
 #include <pbpr/error.h>
 

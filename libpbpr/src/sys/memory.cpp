@@ -2,15 +2,18 @@
 // point count, so that a file too big for the machine ends with exit 1 and
 // the sizes instead of an out-of-memory kill half-way through reading.
 #include <pbpr/error.h>
+#include <sys/mman.h>
+
+#include <cstdint>
 
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
 
-#include "io/fast_readers.h"
+#include "sys/memory.h"
 
-namespace pbpr::io {
+namespace pbpr::sys {
 namespace {
 
 // A number from a one-line file (cgroup files); false for "max" or no file.
@@ -79,4 +82,17 @@ void checkMemory(const std::string& path, std::uint64_t points, std::uint64_t by
               " bytes) are available: free memory, or load a subsampled file");
 }
 
-}  // namespace pbpr::io
+void adviseHugePages(const void* data, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
+  if (data == nullptr || bytes < 16 * kHuge) return;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
+}  // namespace pbpr::sys

@@ -26,7 +26,7 @@
 #include <thread>
 #include <vector>
 
-#include "io/scene_model.h"
+#include "builtin/scene_model.h"
 #include "random.h"
 
 namespace pbpr {

@@ -24,9 +24,9 @@
 #include <random>
 
 #include "io/fast_readers.h"
-#include "io/obj_check.h"
-#include "io/pcd_header.h"
-#include "io/ply_header.h"
+#include "io/formats/obj/obj_check.h"
+#include "io/formats/pcd/pcd_header.h"
+#include "io/formats/ply/ply_header.h"
 #include "io/raw_scan.h"
 #include "io/utf8_bom.h"
 
@@ -259,7 +259,7 @@ void checkPclPlyMemory(const std::string& path, const PlyHeader& header) {
     }
   }
   const std::uint64_t blob = std::max(points, cells) * stride * (grid ? 2 : 1);
-  checkMemory(path, points, pclPathBytes(points, blob, color, intensity, grid));
+  sys::checkMemory(path, points, sys::pclPathBytes(points, blob, color, intensity, grid));
 }
 
 // PCL's PLY reader takes uchar colour as one packed field that red opens
@@ -301,8 +301,8 @@ void checkPclPlyColours(const std::string& path, const PlyHeader& header) {
 void checkPclPcdMemory(const std::string& path, const PcdHeader& header) {
   std::uint64_t blob = header.points * header.pointSize;
   if (header.data == "binary_compressed") blob += header.fileSize;  // and the packed bytes
-  checkMemory(path, header.points,
-              pclPathBytes(header.points, blob,
+  sys::checkMemory(path, header.points,
+              sys::pclPathBytes(header.points, blob,
                            header.find("rgb") != nullptr || header.find("rgba") != nullptr,
                            header.find("intensity") != nullptr, header.height > 1));
 }

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "io/binary_values.h"
-#include "io/ply_header.h"
+#include "io/formats/ply/ply_header.h"
 
 namespace pbpr::io {
 namespace {

@@ -197,7 +197,7 @@ class PtxParser {
     }
     SinkAttributes a;
     a.intensity = a.grid = a.color = true;
-    checkMemory(path_, cells_, ScanSink::bytesFor(cells_, a));
+    sys::checkMemory(path_, cells_, ScanSink::bytesFor(cells_, a));
     scan_ = RawScan{};
     scan_.xyz.reserve(cells_);
     scan_.intensities.reserve(cells_);

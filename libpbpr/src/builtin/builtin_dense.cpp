@@ -16,7 +16,6 @@
 
 #include <pbpr/builtin.h>
 #include <pbpr/error.h>
-#include <sys/mman.h>
 
 #include <algorithm>
 #include <atomic>
@@ -32,8 +31,8 @@
 #include <thread>
 #include <vector>
 
-#include "io/fast_readers.h"
 #include "random.h"
+#include "sys/memory.h"
 
 namespace pbpr {
 
@@ -134,21 +133,11 @@ glm::u8vec3 surfaceColour(const glm::dvec3& u, double radius) {
 
 constexpr std::size_t kBlock = std::size_t{1} << 16;
 
-/// Asks for transparent huge pages under the vector's reserved storage
-/// before anything touches it. Page faults are slow in this project's VMs
-/// (about half the generator's time at 20 M points went to the 4 KiB faults
-/// of first touch); with 2 MiB pages there are 512 times fewer. Best effort:
-/// where the kernel says no, nothing changes but the time.
+/// Transparent huge pages under the vector's reserved storage, asked for
+/// before anything touches it (sys::adviseHugePages).
 template <typename T>
-void adviseHugePages([[maybe_unused]] std::vector<T>& v) {
-#ifdef MADV_HUGEPAGE
-  const std::uintptr_t page = 4096, huge = std::uintptr_t{1} << 21;
-  const auto begin = reinterpret_cast<std::uintptr_t>(v.data());
-  const std::uintptr_t end = begin + v.capacity() * sizeof(T);
-  const std::uintptr_t alignedBegin = (begin + page - 1) & ~(page - 1);
-  if (end > alignedBegin + huge)
-    ::madvise(reinterpret_cast<void*>(alignedBegin), end - alignedBegin, MADV_HUGEPAGE);
-#endif
+void adviseHugePages(std::vector<T>& v) {
+  sys::adviseHugePages(v.data(), v.capacity() * sizeof(T));
 }
 
 }  // namespace
@@ -228,7 +217,7 @@ PointCloud makeDenseSurface(const DenseSurfaceOptions& options) {
 
   // Refused with the sizes before anything is allocated when the machine
   // cannot hold it (with the renderer's copy), as the file readers do.
-  io::checkMemory(name, n, io::cloudBytes(n, true, false, false));
+  sys::checkMemory(name, n, sys::cloudBytes(n, true, false, false));
   PointCloud cloud;
   cloud.name = name;
   try {

@@ -1,29 +1,13 @@
-#include "io/block_file.h"
+#include "sys/block_file.h"
 
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <pbpr/error.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 
-#include "io/fast_readers.h"
-
-namespace pbpr::io {
-
-void adviseHugePages(const void* data, std::size_t bytes) {
-#ifdef MADV_HUGEPAGE
-  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
-  if (data == nullptr || bytes < 16 * kHuge) return;
-  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
-  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#else
-  (void)data;
-  (void)bytes;
-#endif
-}
+namespace pbpr::sys {
 
 BlockFile::BlockFile(const std::string& path, std::uint64_t offset)
     : path_(path), position_(offset) {
@@ -88,4 +72,4 @@ void ReadContext::warn(const std::string& message) const {
   if (warnings != nullptr) warnings->push_back(message);
 }
 
-}  // namespace pbpr::io
+}  // namespace pbpr::sys

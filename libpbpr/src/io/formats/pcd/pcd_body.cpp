@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "io/line_reader.h"
-#include "io/pcd_header.h"
+#include "io/formats/pcd/pcd_header.h"
 #include "io/text_token.h"
 
 namespace pbpr::io {
