@@ -1,9 +1,11 @@
 // pbpr-batch: headless frames from the command line. This file wires the
-// subcommands and holds the small ones (gl-info, info, convert); render is
-// in render.cpp, turntable in turntable.cpp, compare in compare.cpp.
+// subcommands and holds the small ones (gl-info, convert); info and formats
+// are in info.cpp, render in render.cpp, turntable in turntable.cpp,
+// compare in compare.cpp.
 //
 //   pbpr-batch gl-info [--backend auto|egl|osmesa] [--json]
 //   pbpr-batch info INPUT... [--denoise ...] [--json]
+//   pbpr-batch formats [--json]
 //   pbpr-batch render INPUT... -o FILE.png [--width W] [--height H] [--eye x,y,z]
 //                     [--target x,y,z] [--up x,y,z] [--fov DEG] [--backend ...]
 //   pbpr-batch turntable INPUT... -o DIR --frames N [...]
@@ -33,6 +35,7 @@
 #include "common/options.h"
 #include "common/timing.h"
 #include "compare.h"
+#include "info.h"
 #include "manual.h"
 #include "render.h"
 #include "turntable.h"
@@ -66,140 +69,6 @@ int runGlInfo(const GlInfoArgs& args) {
             << "GL_SHADING_LANGUAGE_VERSION: " << info.glslVersion << "\n"
             << "core profile: " << (info.coreProfile ? "yes" : "no") << "\n"
             << "compute shaders (4.3): " << (info.hasCompute ? "yes" : "no") << "\n";
-  return app::kExitOk;
-}
-
-struct InfoArgs {
-  cli::InputArgs input;
-  bool json = false;
-};
-
-nlohmann::json vec3Json(const glm::dvec3& v) {
-  return nlohmann::json::array({v.x, v.y, v.z});
-}
-
-nlohmann::json lasJson(const LasHeaderInfo& las) {
-  return {{"version", std::to_string(las.versionMajor) + "." + std::to_string(las.versionMinor)},
-          {"point_format", las.pointFormat},
-          {"record_length", las.recordLength},
-          {"extra_bytes", las.extraBytes},
-          {"header_points", las.headerPoints},
-          {"vlrs", las.vlrs},
-          {"evlrs", las.evlrs},
-          {"scale", vec3Json(las.scale)},
-          {"offset", vec3Json(las.offset)},
-          {"header_bounds", {{"min", vec3Json(las.boundsMin)}, {"max", vec3Json(las.boundsMax)}}},
-          {"waveform", las.waveform}};
-}
-
-// One line per LAS input: what its header says.
-void printLas(const std::string& input, const LasHeaderInfo& las) {
-  std::cout << "LAS " << las.versionMajor << "." << las.versionMinor << " " << input
-            << ": point format " << las.pointFormat << ", " << las.recordLength << "-byte records ("
-            << las.extraBytes << " extra bytes), " << las.headerPoints << " points in the header, "
-            << las.vlrs << " VLRs, " << las.evlrs << " EVLRs, scale " << las.scale.x << " "
-            << las.scale.y << " " << las.scale.z << ", offset " << las.offset.x << " "
-            << las.offset.y << " " << las.offset.z
-            << (las.waveform ? ", waveform packets (not read)" : "") << "\n";
-}
-
-int runInfo(const InfoArgs& args) {
-  LoadReport report;
-  // --json carries the warnings itself; progress still goes to stderr.
-  const PointCloud cloud = cli::loadFromArgs(args.input, &report, args.json, true);
-  const Bounds b = cloud.bounds();
-  const glm::dvec3 lo = cloud.origin + glm::dvec3(b.min);
-  const glm::dvec3 hi = cloud.origin + glm::dvec3(b.max);
-  if (args.json) {
-    nlohmann::json j;
-    j["points"] = cloud.size();
-    j["scans"] = cloud.scanCount();
-    j["bounds"] = {{"min", vec3Json(lo)}, {"max", vec3Json(hi)}};
-    j["sampling_interval"] = cloud.samplingInterval;
-    j["has_color"] = cloud.hasColor();
-    j["has_intensity"] = cloud.hasIntensity();
-    j["has_normals"] = cloud.hasNormals();
-    j["has_grid"] = cloud.hasGrid();
-    j["has_classification"] = cloud.hasClassification();
-    j["has_return_number"] = cloud.hasReturnNumber();
-    j["has_gps_time"] = cloud.hasGpsTime();
-    j["origin"] = vec3Json(cloud.origin);
-    j["load_ms"] = report.totalMilliseconds;
-    j["sampling_ms"] = report.samplingMilliseconds;
-    j["inputs"] = nlohmann::json::array();
-    for (const LoadReport::Input& in : report.inputs) {
-      j["inputs"].push_back({{"input", in.input},
-                             {"points", in.points},
-                             {"scans", in.scans},
-                             {"dropped_non_finite", in.droppedNonFinite},
-                             {"reader", in.reader},
-                             {"ms", in.milliseconds}});
-      if (in.las) j["inputs"].back()["las"] = lasJson(*in.las);
-    }
-    j["scan_details"] = nlohmann::json::array();
-    for (const ScanInfo& s : cloud.scans) {
-      j["scan_details"].push_back({{"source", s.source},
-                                   {"points", s.points},
-                                   {"grid", {s.gridWidth, s.gridHeight}},
-                                   {"sampling_interval", s.samplingInterval}});
-    }
-    j["denoise"] = nlohmann::json::array();
-    for (const DenoiseStepReport& d : report.denoise) {
-      j["denoise"].push_back({{"step", d.step},
-                              {"parameters", d.parameters},
-                              {"points_before", d.pointsBefore},
-                              {"points_after", d.pointsAfter},
-                              {"removed", d.pointsBefore - d.pointsAfter},
-                              {"moved", d.moved},
-                              {"mean_displacement", d.meanDisplacement},
-                              {"ms", d.milliseconds}});
-    }
-    j["warnings"] = report.warnings;
-    std::cout << j.dump(2) << "\n";
-    return app::kExitOk;
-  }
-  std::cout << "points: " << cloud.size() << "\n"
-            << "scans: " << cloud.scanCount() << "\n";
-  // A cloud stored relative to an origin (geo-referenced: millions of
-  // metres) shows its bounds to the millimetre; others to 6 digits.
-  if (cloud.origin != glm::dvec3(0.0)) {
-    std::cout << std::fixed << std::setprecision(3);
-  } else {
-    std::cout << std::setprecision(6);
-  }
-  std::cout << "bounds: min " << lo.x << " " << lo.y << " " << lo.z << ", max " << hi.x << " "
-            << hi.y << " " << hi.z << "\n";
-  std::cout.unsetf(std::ios::fixed);
-  std::cout << std::setprecision(6) << "sampling interval: " << cloud.samplingInterval << "\n"
-            << "colour: " << (cloud.hasColor() ? "yes" : "no")
-            << ", intensity: " << (cloud.hasIntensity() ? "yes" : "no")
-            << ", normals: " << (cloud.hasNormals() ? "yes" : "no")
-            << ", range grid: " << (cloud.hasGrid() ? "yes" : "no") << "\n"
-            << "classification: " << (cloud.hasClassification() ? "yes" : "no")
-            << ", return number: " << (cloud.hasReturnNumber() ? "yes" : "no")
-            << ", GPS time: " << (cloud.hasGpsTime() ? "yes" : "no") << "\n"
-            << "load time: " << std::fixed << std::setprecision(1) << report.totalMilliseconds
-            << " ms (sampling interval " << report.samplingMilliseconds << " ms)\n";
-  std::cout.unsetf(std::ios::fixed);
-  std::cout << std::setprecision(6);
-  if (cloud.scans.size() > 1) {
-    for (const ScanInfo& s : cloud.scans) {
-      std::cout << "  scan " << s.source << ": " << s.points << " points";
-      if (s.gridWidth > 0) std::cout << ", grid " << s.gridWidth << " x " << s.gridHeight;
-      std::cout << ", sampling interval " << s.samplingInterval << "\n";
-    }
-  }
-  for (const LoadReport::Input& in : report.inputs) {
-    if (in.las) printLas(in.input, *in.las);
-  }
-  if (report.denoise.empty()) {
-    std::cout << "denoise: none\n";
-  }
-  for (const DenoiseStepReport& d : report.denoise) {
-    std::cout << "denoise " << d.step << " (" << d.parameters << "): removed "
-              << (d.pointsBefore - d.pointsAfter) << " of " << d.pointsBefore << ", moved "
-              << d.moved << "\n";
-  }
   return app::kExitOk;
 }
 
@@ -333,11 +202,17 @@ int main(int argc, char** argv) {
   pbpr::app::addBackendOption(*glInfoCmd, glInfo.backend);
   glInfoCmd->add_flag("--json", glInfo.json, "One JSON object on stdout");
 
-  InfoArgs info;
+  cli::InfoArgs info;
   CLI::App* infoCmd = program.add_subcommand(
       "info", "Load INPUT... and describe it: points, scans, bounds, sampling interval");
   pbpr::cli::addInputOptions(*infoCmd, info.input);
   infoCmd->add_flag("--json", info.json, "One JSON object on stdout");
+
+  cli::FormatsArgs formatsArgs;
+  CLI::App* formatsCmd = program.add_subcommand(
+      "formats",
+      "Print the file formats libpbpr knows: extensions, probe, readers, what they hold");
+  formatsCmd->add_flag("--json", formatsArgs.json, "One JSON array on stdout");
 
   RenderArgs render;
   CLI::App* renderCmd =
@@ -430,7 +305,8 @@ int main(int argc, char** argv) {
 
   const auto body = [&] {
     if (*glInfoCmd) return runGlInfo(glInfo);
-    if (*infoCmd) return runInfo(info);
+    if (*infoCmd) return cli::runInfo(info);
+    if (*formatsCmd) return cli::runFormats(formatsArgs);
     if (*compareCmd) return pbpr::cli::runCompare(compare);
     if (*convertCmd) return runConvert(convert);
     if (*turntableCmd) return pbpr::cli::runTurntable(turn, turntable);

@@ -104,7 +104,8 @@ add_library(pbpr SHARED
   src/sys/memory.cpp
   src/sys/block_file.cpp
   src/io/load.cpp
-  src/io/fast_readers.cpp
+  src/io/formats.cpp
+  src/io/read_context.cpp
   src/io/body_checks.cpp
   src/io/formats/ply/ply_header.cpp
   src/io/formats/ply/ply_body.cpp
@@ -120,6 +121,7 @@ add_library(pbpr SHARED
   src/io/formats/obj/obj_reader.cpp
   src/io/formats/ptx_reader.cpp
   src/io/formats/text_reader.cpp
+  src/io/formats/conf_reader.cpp
   src/builtin/builtin.cpp
   src/builtin/builtin_scene.cpp
   src/builtin/scene_model.cpp

@@ -8,7 +8,9 @@
 // XYZ[RGB] (.xyz .txt .pts .csv), the vertices of OBJ files, and Stanford
 // .conf alignment files (`bmesh FILE tx ty tz qx qy qz qw` lines, world =
 // R(q)^T p + t, paths relative to the .conf). Several inputs are merged,
-// each file a scan (a PTX file's scans stay scans). Binary PLY, vertex-only
+// each file a scan (a PTX file's scans stay scans). A file's format comes
+// from one table (formats()): its extension, checked against a probe of its
+// first bytes, which wins when the extension lies. Binary PLY, vertex-only
 // ASCII PLY, binary PCD and LAS are read by libpbpr's own readers, in blocks
 // straight into the cloud, text, OBJ and PTX by its line parsers; the rest
 // through PCL (docs/input.md).
@@ -20,7 +22,7 @@
 #include <cstdint>
 #include <functional>
 #include <glm/glm.hpp>
-#include <optional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -42,33 +44,36 @@ struct LoadProgress {
 struct LoadOptions {
   DenoiseOptions denoise;  ///< off unless asked for
   bool computeSamplingInterval = true;
-  /// Called while each file is read: by the fast readers (binary and
-  /// vertex-only ASCII PLY, binary PCD, LAS, PTX) after every block of about 32 MB,
-  /// by the others when they start; always once with stage "done". On the
-  /// loading thread; keep it cheap.
+  /// Called while each file is read: by libpbpr's block readers (binary and
+  /// vertex-only ASCII PLY, binary PCD, LAS, PTX) after every block of about
+  /// 32 MB, by the others when they start; always once with stage "done".
+  /// On the loading thread; keep it cheap.
   std::function<void(const LoadProgress&)> progress;
-  /// false: every PLY and PCD file goes through PCL's readers, as before the
-  /// fast readers existed (slower, about 3x the memory); for comparisons.
-  /// LAS and PTX files have no other reader and are read by libpbpr's.
-  bool fastReaders = true;
+  /// Which of a format's readers reads it (formats() lists each format's):
+  /// "auto" tries them in the table's order; "pbpr" only libpbpr's own
+  /// (an error names the file when it does not take it); "pcl" PCL's,
+  /// for PLY and PCD. A format without the reader named is read as "auto".
+  std::string reader = "auto";
 };
 
-/// What the public header of a LAS file says (LoadReport::Input::las).
-struct LasHeaderInfo {
-  int versionMajor = 1;
-  int versionMinor = 0;
-  int pointFormat = 0;             ///< point data record format, 0..10
-  int recordLength = 0;            ///< bytes per point record, extra bytes included
-  int extraBytes = 0;              ///< of each record, past the format's own (skipped)
-  std::uint64_t headerPoints = 0;  ///< the header's point count (LAS 1.4: the 64-bit one)
-  std::uint32_t vlrs = 0;          ///< variable length records before the points (skipped)
-  std::uint32_t evlrs = 0;         ///< extended VLRs after the points (LAS 1.4; skipped)
-  glm::dvec3 scale{1.0};           ///< coordinate = record's int32 * scale + offset
-  glm::dvec3 offset{0.0};
-  glm::dvec3 boundsMin{0.0};  ///< as the header states them (file coordinates)
-  glm::dvec3 boundsMax{0.0};
-  bool waveform = false;  ///< formats 4, 5, 9, 10: wave packets, not read (a warning says so)
+/// One row of the format table (pbpr-batch formats, docs/input.md).
+struct FormatInfo {
+  std::string name;                     ///< "ply", "pcd", "las", "laz", "e57", "ptx", ...
+  std::string description;
+  std::vector<std::string> extensions;  ///< lower case, with the dot
+  std::string signature;                ///< what the probe of the first bytes looks for
+  std::vector<std::string> yields;      ///< points, colour, intensity, classes, normals, ...
+  std::vector<std::string> readers;     ///< in the order "auto" tries them
+  bool reads = false;                   ///< false: recognised and refused with the reason
+  bool writes = false;
 };
+
+/// The formats libpbpr knows, in the order their probes are tried.
+std::vector<FormatInfo> formats();
+
+/// The name of the format table's row that reads `path`, from its extension
+/// and its first bytes. Throws pbpr::Error naming the file when none does.
+std::string formatOf(const std::string& path);
 
 struct LoadReport {
   struct Input {
@@ -78,7 +83,10 @@ struct LoadReport {
     std::size_t droppedNonFinite = 0;
     double milliseconds = 0.0;
     std::string reader;  ///< which reader read it, e.g. "fast binary PLY", "PCL PLYReader"
-    std::optional<LasHeaderInfo> las;  ///< a LAS file's header (a .conf's: its last LAS scan)
+    /// The format's own facts, by key: a LAS header's ("las.version",
+    /// "las.point_format", "las.scale": "x y z", ...), a PTX file's scanner
+    /// poses ("ptx.scan.0.scanner_position", ...); a .conf's: its scans'.
+    std::map<std::string, std::string> metadata;
   };
   std::vector<Input> inputs;
   std::vector<std::string> warnings;  ///< e.g. skipped .conf lines, ignored trailing bytes

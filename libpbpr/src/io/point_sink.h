@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "sys/block_file.h"
-#include "io/fast_readers.h"
+#include "io/read_context.h"
 #include "io/raw_scan.h"
 
 namespace pbpr::io {

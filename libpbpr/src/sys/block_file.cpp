@@ -54,22 +54,4 @@ void BlockFile::readExactly(char* dst, std::size_t n) {
   }
 }
 
-void ReadContext::report(const std::string& path, const char* stage, std::uint64_t done,
-                         std::uint64_t total) const {
-  bytesTotal = total;
-  if (progress == nullptr || !*progress) return;
-  LoadProgress p;
-  p.input = path;
-  p.stage = stage;
-  p.bytesDone = static_cast<std::size_t>(done);
-  p.bytesTotal = static_cast<std::size_t>(total);
-  p.fraction = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
-  p.elapsedSeconds = std::chrono::duration<double>(Clock::now() - start).count();
-  (*progress)(p);
-}
-
-void ReadContext::warn(const std::string& message) const {
-  if (warnings != nullptr) warnings->push_back(message);
-}
-
 }  // namespace pbpr::sys

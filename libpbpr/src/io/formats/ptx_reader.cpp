@@ -4,7 +4,8 @@
 //   COLUMNS
 //   ROWS
 //   sx sy sz                scanner position      } read and checked as
-//   ax ay az  (3 lines)     scanner axes          } numbers, not used
+//   ax ay az  (3 lines)     scanner axes          } numbers; the position
+//                                                 } goes into the metadata
 //   m00 m01 m02 0           the registration, row by row: its first three
 //   m10 m11 m12 0           rows hold the rotation's columns, the last the
 //   m20 m21 m22 0           translation: world = R p + t with R's column i
@@ -21,9 +22,10 @@
 #include <filesystem>
 #include <functional>
 
-#include "io/fast_readers.h"
+#include "io/read_context.h"
 #include "io/line_reader.h"
 #include "io/point_sink.h"
+#include "sys/memory.h"
 #include "io/text_token.h"
 
 namespace pbpr::io {
@@ -40,7 +42,7 @@ bool isBlank(char c) {
 
 class PtxParser {
  public:
-  PtxParser(const std::string& path, const ReadContext& context,
+  PtxParser(const std::string& path, ReadContext& context,
             const std::function<void(RawScan&&)>& onScan)
       : path_(path), context_(context), onScan_(onScan), lines_(path, 0) {
     std::error_code ec;
@@ -141,6 +143,7 @@ class PtxParser {
         return;
       case Stage::Position:
         expectCount(n, 3, "the scanner position");
+        context_.setMetadata(poseKey("scanner_position"), exactText(glm::dvec3(v_[0], v_[1], v_[2])));
         stage_ = Stage::Axes;
         headerRow_ = 0;
         return;
@@ -186,8 +189,18 @@ class PtxParser {
     if (det < 0.0) fail("malformed registration matrix: it mirrors (determinant -1)");
   }
 
+  // The scan's pose in the load report: "ptx.scan.K.KEY".
+  std::string poseKey(const char* key) const {
+    return "ptx.scan." + std::to_string(scans_) + "." + key;
+  }
+
   void beginScan() {
     checkMatrix();
+    std::string registration;
+    for (const auto& row : m_) {
+      for (const double v : row) registration += (registration.empty() ? "" : " ") + exactText(v);
+    }
+    context_.setMetadata(poseKey("registration"), registration);
     cells_ = static_cast<std::uint64_t>(rows_) * static_cast<std::uint64_t>(columns_);
     const std::uint64_t rest = fileSize_ - std::min(fileSize_, lines_.position());
     if (cells_ > rest / kShortestPointLine + 1) {
@@ -259,12 +272,13 @@ class PtxParser {
     scan_.gridWidth = columns_;
     scan_.gridHeight = rows_;
     ++scans_;
+    context_.setMetadata("ptx.scans", std::to_string(scans_));
     stage_ = Stage::Columns;
     onScan_(std::move(scan_));
   }
 
   const std::string& path_;
-  const ReadContext& context_;
+  ReadContext& context_;
   const std::function<void(RawScan&&)>& onScan_;
   LineReader lines_;
   std::uint64_t fileSize_ = 0;

@@ -13,9 +13,10 @@
 
 #include "io/binary_values.h"
 #include "sys/block_file.h"
-#include "io/fast_readers.h"
+#include "io/read_context.h"
 #include "io/formats/las/las_header.h"
 #include "io/point_sink.h"
+#include "sys/memory.h"
 
 namespace pbpr::io {
 namespace {
@@ -123,7 +124,7 @@ template <class Sink>
 bool readLasFast(const std::string& path, ReadContext& context, Sink& sink) {
   const LasHeader h = readLasHeader(path);
   const LasHeaderInfo& i = h.info;
-  context.las = i;
+  addLasMetadata(i, context);
   if (i.waveform) {
     context.warn(path + ": point format " + std::to_string(i.pointFormat) +
                  " carries waveform packets, which libpbpr does not use: the points are read, "

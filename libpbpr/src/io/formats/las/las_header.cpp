@@ -38,6 +38,21 @@ std::string versionText(const LasHeaderInfo& i) {
 
 }  // namespace
 
+void addLasMetadata(const LasHeaderInfo& i, ReadContext& context) {
+  context.setMetadata("las.version", versionText(i));
+  context.setMetadata("las.point_format", std::to_string(i.pointFormat));
+  context.setMetadata("las.record_length", std::to_string(i.recordLength));
+  context.setMetadata("las.extra_bytes", std::to_string(i.extraBytes));
+  context.setMetadata("las.header_points", std::to_string(i.headerPoints));
+  context.setMetadata("las.vlrs", std::to_string(i.vlrs));
+  context.setMetadata("las.evlrs", std::to_string(i.evlrs));
+  context.setMetadata("las.scale", exactText(i.scale));
+  context.setMetadata("las.offset", exactText(i.offset));
+  context.setMetadata("las.header_bounds_min", exactText(i.boundsMin));
+  context.setMetadata("las.header_bounds_max", exactText(i.boundsMax));
+  context.setMetadata("las.waveform", i.waveform ? "true" : "false");
+}
+
 LasRecordLayout lasRecordLayout(int pointFormat) {
   LasRecordLayout L;
   if (pointFormat >= 6) {  // the 1.4 formats: a byte more for returns, class on its own

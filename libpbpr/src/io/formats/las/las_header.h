@@ -5,13 +5,31 @@
 // LAZ (LASzip-compressed, COPC included) is recognised and refused with the
 // way to decompress it: Debian packages no LASzip to read it with.
 
-#include <pbpr/io.h>
-
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <string>
 
+#include "io/read_context.h"
+
 namespace pbpr::io {
+
+/// What the public header of a LAS file says (the load report's metadata
+/// holds it as "las.*", addLasMetadata).
+struct LasHeaderInfo {
+  int versionMajor = 1;
+  int versionMinor = 0;
+  int pointFormat = 0;             ///< point data record format, 0..10
+  int recordLength = 0;            ///< bytes per point record, extra bytes included
+  int extraBytes = 0;              ///< of each record, past the format's own (skipped)
+  std::uint64_t headerPoints = 0;  ///< the header's point count (LAS 1.4: the 64-bit one)
+  std::uint32_t vlrs = 0;          ///< variable length records before the points (skipped)
+  std::uint32_t evlrs = 0;         ///< extended VLRs after the points (LAS 1.4; skipped)
+  glm::dvec3 scale{1.0};           ///< coordinate = record's int32 * scale + offset
+  glm::dvec3 offset{0.0};
+  glm::dvec3 boundsMin{0.0};  ///< as the header states them (file coordinates)
+  glm::dvec3 boundsMax{0.0};
+  bool waveform = false;  ///< formats 4, 5, 9, 10: wave packets, not read (a warning says so)
+};
 
 /// Where a point record keeps what the cloud takes (byte offsets; -1: not
 /// in this format).
@@ -29,7 +47,7 @@ struct LasRecordLayout {
 LasRecordLayout lasRecordLayout(int pointFormat);
 
 struct LasHeader {
-  LasHeaderInfo info;                 ///< what `info` shows (io.h)
+  LasHeaderInfo info;                 ///< what `pbpr-batch info` shows
   std::uint64_t pointDataOffset = 0;  ///< where the first record starts
   std::uint64_t fileSize = 0;
   LasRecordLayout layout;
@@ -37,6 +55,10 @@ struct LasHeader {
 
 /// The message for a LAZ (or COPC) file: what it is and how to decompress it.
 std::string lazRefusal(const std::string& path);
+
+/// The header's facts as the load report's metadata ("las.version": "1.2",
+/// "las.scale": "0.01 0.01 0.01", ...; numbers exact, %.17g).
+void addLasMetadata(const LasHeaderInfo& info, ReadContext& context);
 
 /// Reads and checks the header of `path`. Throws pbpr::Error naming the
 /// file and the problem: not a LAS file, a header shorter than its version

@@ -12,11 +12,13 @@
 #include <optional>
 #include <vector>
 
+#include "io/attribute_names.h"
 #include "io/binary_values.h"
 #include "sys/block_file.h"
-#include "io/fast_readers.h"
+#include "io/read_context.h"
 #include "io/formats/pcd/pcd_header.h"
 #include "io/point_sink.h"
+#include "sys/memory.h"
 
 namespace pbpr::io {
 namespace {
@@ -45,6 +47,8 @@ struct Field {
 struct PcdLayout {
   Field x, y, z;
   std::optional<std::uint64_t> rgbOffset;  ///< a packed 0x00RRGGBB word
+  ChannelKind channels = ChannelKind::None;  ///< colour as three fields (no packed word)
+  Field red, green, blue;
   std::optional<Field> intensity;
   std::optional<Field> normal[3];  ///< normal_x, normal_y, normal_z: all or none
   std::uint64_t stride = 0;
@@ -60,9 +64,9 @@ std::optional<PcdLayout> planPoints(const PcdHeader& h) {
   L.organized = h.height > 1;
   if (L.organized && (h.width > 0x7fffffff || h.height > 0x7fffffff)) return std::nullopt;
   Field* coords[3] = {&L.x, &L.y, &L.z};
-  const char* names[3] = {"x", "y", "z"};
+  const char* axes[3] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
-    const PcdField* f = h.find(names[k]);
+    const PcdField* f = h.find(axes[k]);
     if (f == nullptr || f->type != 'F' || f->count != 1) return std::nullopt;
     const auto t = valueType(*f);
     if (!t) return std::nullopt;
@@ -70,23 +74,37 @@ std::optional<PcdLayout> planPoints(const PcdHeader& h) {
   }
   L.floatCoordinates = L.x.type == ValueType::Float32 && L.y.type == ValueType::Float32 &&
                        L.z.type == ValueType::Float32;
-  const PcdField* rgb = h.find("rgb");
-  if (rgb == nullptr) rgb = h.find("rgba");
+  const auto find = [&h](const char* name) { return h.find(name); };
+  const PcdField* rgb = names::firstOf(names::kPackedColor, find);
   if (rgb != nullptr && rgb->size == 4) L.rgbOffset = rgb->offset;
-  if (const PcdField* in = h.find("intensity")) {
+  if (rgb == nullptr) {
+    if (const auto c = names::firstFamily(names::kColorChannels, find)) {
+      const auto t = valueType(*(*c)[0]);
+      for (const PcdField* f : *c) {
+        if (f->count != 1 || valueType(*f) != t) return std::nullopt;
+      }
+      L.channels = t == ValueType::UInt8    ? ChannelKind::UInt8
+                   : t == ValueType::UInt16 ? ChannelKind::UInt16
+                   : t == ValueType::Float32 || t == ValueType::Float64 ? ChannelKind::UnitFloat
+                                                                        : ChannelKind::None;
+      if (L.channels == ChannelKind::None) return std::nullopt;
+      L.red = Field{(*c)[0]->offset, *t};
+      L.green = Field{(*c)[1]->offset, *t};
+      L.blue = Field{(*c)[2]->offset, *t};
+    }
+  }
+  if (const PcdField* in = names::firstOf(names::kIntensity, find)) {
     const auto t = valueType(*in);
     if (!t) return std::nullopt;
     L.intensity = Field{in->offset, *t};
   }
-  const char* normalNames[3] = {"normal_x", "normal_y", "normal_z"};
-  for (int k = 0; k < 3; ++k) {
-    const PcdField* f = h.find(normalNames[k]);
-    if (f == nullptr) break;
-    const auto t = valueType(*f);
-    if (!t) return std::nullopt;
-    L.normal[k] = Field{f->offset, *t};
+  if (const auto n = names::firstFamily(names::kNormals, find)) {
+    for (int k = 0; k < 3; ++k) {
+      const auto t = valueType(*(*n)[k]);
+      if (!t) return std::nullopt;
+      L.normal[k] = Field{(*n)[k]->offset, *t};
+    }
   }
-  if (!L.normal[2]) L.normal[0] = L.normal[1] = std::nullopt;  // all three or none
   return L;
 }
 
@@ -108,6 +126,11 @@ void decode(const char* data, std::uint64_t first, std::size_t count, std::uint6
       std::uint32_t packed = 0;
       std::memcpy(&packed, v + *L.rgbOffset, 4);
       sink.addColor(glm::u8vec3((packed >> 16) & 0xff, (packed >> 8) & 0xff, packed & 0xff));
+    } else if (L.channels != ChannelKind::None) {
+      sink.addColor(
+          glm::u8vec3(channelTo8Bit(loadAsDouble<false>(v + L.red.offset, L.red.type), L.channels),
+                      channelTo8Bit(loadAsDouble<false>(v + L.green.offset, L.green.type), L.channels),
+                      channelTo8Bit(loadAsDouble<false>(v + L.blue.offset, L.blue.type), L.channels)));
     }
     if (L.intensity) {
       sink.addIntensity(
@@ -153,7 +176,7 @@ bool readPcdFast(const std::string& path, ReadContext& context, Sink& sink) {
   if (!layout) return false;
   const PcdLayout& L = *layout;
   SinkAttributes a;
-  a.color = L.rgbOffset.has_value();
+  a.color = L.rgbOffset.has_value() || L.channels != ChannelKind::None;
   a.intensity = L.intensity.has_value();
   a.normals = L.normal[0].has_value();
   a.grid = L.organized;

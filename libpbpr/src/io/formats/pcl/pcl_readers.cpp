@@ -14,6 +14,8 @@
 #include <pcl/exceptions.h>
 #include <unistd.h>
 #include <algorithm>
+#include <array>
+#include <optional>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -23,11 +25,14 @@
 #include <mutex>
 #include <random>
 
-#include "io/fast_readers.h"
+#include "io/attribute_names.h"
+#include "io/binary_values.h"
+#include "io/read_context.h"
 #include "io/formats/obj/obj_check.h"
 #include "io/formats/pcd/pcd_header.h"
 #include "io/formats/ply/ply_header.h"
 #include "io/raw_scan.h"
+#include "sys/memory.h"
 #include "io/utf8_bom.h"
 
 namespace pbpr::io {
@@ -156,6 +161,16 @@ double readAsDouble(const std::uint8_t* p, std::uint8_t type) {
   }
 }
 
+ChannelKind kindOf(std::uint8_t type) {
+  switch (type) {
+    case pcl::PCLPointField::UINT8: return ChannelKind::UInt8;
+    case pcl::PCLPointField::UINT16: return ChannelKind::UInt16;
+    case pcl::PCLPointField::FLOAT32:
+    case pcl::PCLPointField::FLOAT64: return ChannelKind::UnitFloat;
+    default: return ChannelKind::None;
+  }
+}
+
 // The blob's points as a RawScan. `organized` keeps rows and columns.
 RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
   const pcl::PCLPointField* fx = field(blob, "x");
@@ -173,31 +188,33 @@ RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
       throw Error(path + ": field " + f->name + " has an unusable type or offset");
     }
   }
-  // Colour: PCL packs PLY red/green/blue and PCD rgb/rgba into one 32-bit
-  // field, 0x00RRGGBB (float bits or uint32).
-  const pcl::PCLPointField* frgb = field(blob, "rgb");
-  if (frgb == nullptr) frgb = field(blob, "rgba");
-  if (frgb != nullptr && (typeSize(frgb->datatype) != 4 || frgb->offset + 4 > blob.point_step))
-    frgb = nullptr;
-  const pcl::PCLPointField* fint = field(blob, "intensity");
-  if (fint != nullptr && (typeSize(fint->datatype) == 0 ||
-                          fint->offset + typeSize(fint->datatype) > blob.point_step)) {
-    fint = nullptr;
+  // The names of attribute_names.h, as every reader takes them. Colour: PCL
+  // packs PLY's uchar red/green/blue into one 32-bit field, 0x00RRGGBB
+  // (float bits or uint32), as PCD's rgb/rgba are; other channels stay fields.
+  const auto usable = [&blob](const char* name) -> const pcl::PCLPointField* {
+    const pcl::PCLPointField* f = field(blob, name);
+    const std::size_t size = f != nullptr ? typeSize(f->datatype) : 0;
+    return size != 0 && f->offset + size <= blob.point_step ? f : nullptr;
+  };
+  const pcl::PCLPointField* frgb = names::firstOf(names::kPackedColor, usable);
+  if (frgb != nullptr && typeSize(frgb->datatype) != 4) frgb = nullptr;
+  const bool packedField = names::firstOf(names::kPackedColor, [&blob](const char* n) {
+                             return field(blob, n);
+                           }) != nullptr;
+  std::optional<std::array<const pcl::PCLPointField*, 3>> channels;
+  ChannelKind channelKind = ChannelKind::None;
+  if (!packedField) channels = names::firstFamily(names::kColorChannels, usable);
+  if (channels) {
+    channelKind = kindOf((*channels)[0]->datatype);
+    for (const pcl::PCLPointField* f : *channels) {
+      if (f->datatype != (*channels)[0]->datatype) channelKind = ChannelKind::None;
+    }
+    if (channelKind == ChannelKind::None) channels.reset();
   }
-  // Normals: PCD's normal_x .. normal_z, PLY's nx ny nz (PCL's PLY reader
-  // renames them normal_x ...).
-  const pcl::PCLPointField* fn[3] = {field(blob, "normal_x"), field(blob, "normal_y"),
-                                     field(blob, "normal_z")};
-  if (fn[0] == nullptr) {
-    fn[0] = field(blob, "nx");
-    fn[1] = field(blob, "ny");
-    fn[2] = field(blob, "nz");
-  }
-  bool normals = true;
-  for (const pcl::PCLPointField* f : fn) {
-    normals = normals && f != nullptr && typeSize(f->datatype) != 0 &&
-              f->offset + typeSize(f->datatype) <= blob.point_step;
-  }
+  const pcl::PCLPointField* fint = names::firstOf(names::kIntensity, usable);
+  // Normals: PCL's PLY reader renames nx ny nz normal_x ...
+  const auto fn = names::firstFamily(names::kNormals, usable);
+  const bool normals = fn.has_value();
   const bool organized = blob.height > 1;
 
   RawScan scan;
@@ -222,14 +239,21 @@ RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
       std::uint32_t packed = 0;
       std::memcpy(&packed, p + frgb->offset, 4);
       scan.colors.emplace_back((packed >> 16) & 0xff, (packed >> 8) & 0xff, packed & 0xff);
+    } else if (channels) {
+      const auto channel = [&](int k) {
+        const pcl::PCLPointField* f = (*channels)[static_cast<std::size_t>(k)];
+        return channelTo8Bit(readAsDouble(p + f->offset, f->datatype), channelKind);
+      };
+      scan.colors.emplace_back(channel(0), channel(1), channel(2));
     }
     if (fint != nullptr)
       scan.intensities.push_back(
           static_cast<float>(readAsDouble(p + fint->offset, fint->datatype)));
     if (normals) {
-      const glm::dvec3 nv(readAsDouble(p + fn[0]->offset, fn[0]->datatype),
-                          readAsDouble(p + fn[1]->offset, fn[1]->datatype),
-                          readAsDouble(p + fn[2]->offset, fn[2]->datatype));
+      const auto& f = *fn;
+      const glm::dvec3 nv(readAsDouble(p + f[0]->offset, f[0]->datatype),
+                          readAsDouble(p + f[1]->offset, f[1]->datatype),
+                          readAsDouble(p + f[2]->offset, f[2]->datatype));
       const bool finite = std::isfinite(nv.x) && std::isfinite(nv.y) && std::isfinite(nv.z);
       scan.normals.push_back(finite ? glm::vec3(nv) : glm::vec3(0.0f));
     }
@@ -251,8 +275,10 @@ void checkPclPlyMemory(const std::string& path, const PlyHeader& header) {
     if (e.name == "vertex") {
       points = e.count;
       stride = e.fixedSize;
-      color = e.find("red") != nullptr || e.find("diffuse_red") != nullptr;
-      intensity = e.find("intensity") != nullptr;
+      const auto find = [&e](const char* name) { return e.find(name); };
+      color = names::firstFamily(names::kColorChannels, find).has_value() ||
+              names::firstOf(names::kPackedColor, find) != nullptr;
+      intensity = names::firstOf(names::kIntensity, find) != nullptr;
     } else if (e.name == "range_grid") {
       cells = e.count;
       grid = true;

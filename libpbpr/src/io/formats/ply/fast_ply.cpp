@@ -14,30 +14,18 @@
 #include <optional>
 #include <vector>
 
+#include "io/attribute_names.h"
 #include "io/binary_values.h"
 #include "sys/block_file.h"
-#include "io/fast_readers.h"
+#include "io/read_context.h"
 #include "io/line_reader.h"
 #include "io/formats/ply/ply_header.h"
 #include "io/point_sink.h"
+#include "sys/memory.h"
 #include "io/text_token.h"
 
 namespace pbpr::io {
 namespace {
-
-ValueType valueType(PlyType t) {
-  switch (t) {
-    case PlyType::Int8: return ValueType::Int8;
-    case PlyType::UInt8: return ValueType::UInt8;
-    case PlyType::Int16: return ValueType::Int16;
-    case PlyType::UInt16: return ValueType::UInt16;
-    case PlyType::Int32: return ValueType::Int32;
-    case PlyType::UInt32: return ValueType::UInt32;
-    case PlyType::Float32: return ValueType::Float32;
-    case PlyType::Float64: return ValueType::Float64;
-  }
-  return ValueType::Float32;
-}
 
 // One property the readers use: its place in the vertex (byte offset for
 // binary files, column for ASCII ones) and type.
@@ -63,7 +51,7 @@ std::optional<Field> fieldOf(const PlyElement& e, const std::string& name) {
   std::uint32_t offset = 0;
   for (std::uint32_t i = 0; i < e.properties.size(); ++i) {
     const PlyProperty& p = e.properties[i];
-    if (p.name == name) return Field{offset, i, valueType(p.type)};
+    if (p.name == name) return Field{offset, i, plyValueType(p.type)};
     offset += static_cast<std::uint32_t>(plyTypeSize(p.type));
   }
   return std::nullopt;
@@ -107,32 +95,29 @@ std::optional<VertexLayout> planVertices(const PlyHeader& h) {
   L.floatCoordinates = L.x.type == ValueType::Float32 && L.y.type == ValueType::Float32 &&
                        L.z.type == ValueType::Float32;
 
-  // Colour: all three channels of one family, of a type we convert.
-  static const char* const kFamilies[3][3] = {
-      {"red", "green", "blue"}, {"r", "g", "b"}, {"diffuse_red", "diffuse_green", "diffuse_blue"}};
-  for (const auto& family : kFamilies) {
-    const PlyProperty* pr = v.find(family[0]);
-    const PlyProperty* pg = v.find(family[1]);
-    const PlyProperty* pb = v.find(family[2]);
-    const int present = (pr != nullptr) + (pg != nullptr) + (pb != nullptr);
-    if (present == 0) continue;
-    if (present != 3 || pr->type != pg->type || pr->type != pb->type) return std::nullopt;
-    const ChannelKind kind = channelKind(pr->type);
-    if (kind == ChannelKind::None) return std::nullopt;
-    L.color = kind;
-    L.red = *fieldOf(v, family[0]);
-    L.green = *fieldOf(v, family[1]);
-    L.blue = *fieldOf(v, family[2]);
-    break;
+  const auto find = [&v](const char* name) { return fieldOf(v, name); };
+  // Colour: all three channels of one family, of one type we convert.
+  bool partial = false;
+  if (const auto rgb = names::firstFamily(names::kColorChannels, find, &partial)) {
+    const PlyType t = v.properties[(*rgb)[0]->column].type;
+    for (const auto& c : *rgb) {
+      if (v.properties[c->column].type != t) return std::nullopt;
+    }
+    L.color = channelKind(t);
+    if (L.color == ChannelKind::None) return std::nullopt;
+    L.red = *(*rgb)[0];
+    L.green = *(*rgb)[1];
+    L.blue = *(*rgb)[2];
   }
-  L.intensity = fieldOf(v, "intensity");
-  if (!L.intensity) L.intensity = fieldOf(v, "scalar_intensity");
-  const auto nx = fieldOf(v, "nx"), ny = fieldOf(v, "ny"), nz = fieldOf(v, "nz");
-  if (nx && ny && nz) {
+  if (partial) return std::nullopt;  // PCL's path names the problem
+  // A packed colour word: PCL's path reads it as PCD's.
+  if (names::firstOf(names::kPackedColor, find)) return std::nullopt;
+  L.intensity = names::firstOf(names::kIntensity, find);
+  if (const auto n = names::firstFamily(names::kNormals, find)) {
     L.normals = true;
-    L.nx = *nx;
-    L.ny = *ny;
-    L.nz = *nz;
+    L.nx = *(*n)[0];
+    L.ny = *(*n)[1];
+    L.nz = *(*n)[2];
   }
   return L;
 }

@@ -230,20 +230,6 @@ class BinaryCursor {
   std::uint64_t at_ = 0;
 };
 
-ValueType valueTypeOf(PlyType t) {
-  switch (t) {
-    case PlyType::Int8: return ValueType::Int8;
-    case PlyType::UInt8: return ValueType::UInt8;
-    case PlyType::Int16: return ValueType::Int16;
-    case PlyType::UInt16: return ValueType::UInt16;
-    case PlyType::Int32: return ValueType::Int32;
-    case PlyType::UInt32: return ValueType::UInt32;
-    case PlyType::Float32: return ValueType::Float32;
-    case PlyType::Float64: return ValueType::Float64;
-  }
-  return ValueType::UInt8;
-}
-
 // Walks the elements from the first one with a list; returns the byte the
 // body ends at.
 std::uint64_t walkListElements(const std::string& path, const PlyHeader& h,
@@ -267,8 +253,8 @@ std::uint64_t walkListElements(const std::string& path, const PlyHeader& h,
         }
         char raw[8];
         if (!cursor.take(raw, static_cast<std::size_t>(plyTypeSize(p.countType)))) cut();
-        const double n = swap ? loadAsDouble<true>(raw, valueTypeOf(p.countType))
-                              : loadAsDouble<false>(raw, valueTypeOf(p.countType));
+        const double n = swap ? loadAsDouble<true>(raw, plyValueType(p.countType))
+                              : loadAsDouble<false>(raw, plyValueType(p.countType));
         if (!(n >= 0.0 && n <= 4294967295.0) || n != std::floor(n)) {
           fail(path, e.name + " " + std::to_string(i) + ": list " + p.name + " has a count of " +
                          std::to_string(n));

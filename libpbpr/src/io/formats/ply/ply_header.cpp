@@ -44,6 +44,20 @@ bool parseType(const std::string& t, PlyType& out) {
 
 }  // namespace
 
+ValueType plyValueType(PlyType t) {
+  switch (t) {
+    case PlyType::Int8: return ValueType::Int8;
+    case PlyType::UInt8: return ValueType::UInt8;
+    case PlyType::Int16: return ValueType::Int16;
+    case PlyType::UInt16: return ValueType::UInt16;
+    case PlyType::Int32: return ValueType::Int32;
+    case PlyType::UInt32: return ValueType::UInt32;
+    case PlyType::Float32: return ValueType::Float32;
+    case PlyType::Float64: return ValueType::Float64;
+  }
+  return ValueType::Float64;  // not reached: the switch names every PlyType
+}
+
 int plyTypeSize(PlyType t) {
   switch (t) {
     case PlyType::Int8:

@@ -10,12 +10,16 @@
 #include <string>
 #include <vector>
 
+#include "io/binary_values.h"
+
 namespace pbpr::io {
 
 enum class PlyType : std::uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
 
 /// Bytes of one value of `t`.
 int plyTypeSize(PlyType t);
+/// The type tag binary_values.h loads it with.
+ValueType plyValueType(PlyType t);
 /// The header's spelling of `t` (uchar, float, ...).
 const char* plyTypeName(PlyType t);
 

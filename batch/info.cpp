@@ -1,0 +1,222 @@
+// pbpr-batch info (what INPUT... holds) and formats (the format table).
+#include "info.h"
+
+#include <pbpr/io.h>
+
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "common/main.h"
+
+namespace pbpr::cli {
+namespace {
+
+nlohmann::json vec3Json(const glm::dvec3& v) {
+  return nlohmann::json::array({v.x, v.y, v.z});
+}
+
+// The LAS facts of an input's metadata ("las.*", io.h), as the reader wrote them.
+struct LasFacts {
+  const std::map<std::string, std::string>& metadata;
+
+  bool present() const { return metadata.count("las.version") != 0; }
+  const std::string& text(const char* key) const { return metadata.at(std::string("las.") + key); }
+  long long integer(const char* key) const { return std::stoll(text(key)); }
+  glm::dvec3 vec3(const char* key) const {
+    std::istringstream in(text(key));
+    glm::dvec3 v(0.0);
+    in >> v.x >> v.y >> v.z;
+    return v;
+  }
+};
+
+nlohmann::json lasJson(const LasFacts& las) {
+  return {{"version", las.text("version")},
+          {"point_format", las.integer("point_format")},
+          {"record_length", las.integer("record_length")},
+          {"extra_bytes", las.integer("extra_bytes")},
+          {"header_points", std::stoull(las.text("header_points"))},
+          {"vlrs", las.integer("vlrs")},
+          {"evlrs", las.integer("evlrs")},
+          {"scale", vec3Json(las.vec3("scale"))},
+          {"offset", vec3Json(las.vec3("offset"))},
+          {"header_bounds",
+           {{"min", vec3Json(las.vec3("header_bounds_min"))},
+            {"max", vec3Json(las.vec3("header_bounds_max"))}}},
+          {"waveform", las.text("waveform") == "true"}};
+}
+
+// One line per LAS input: what its header says.
+void printLas(const std::string& input, const LasFacts& las) {
+  const glm::dvec3 scale = las.vec3("scale"), offset = las.vec3("offset");
+  std::cout << "LAS " << las.text("version") << " " << input << ": point format "
+            << las.integer("point_format") << ", " << las.integer("record_length")
+            << "-byte records (" << las.integer("extra_bytes") << " extra bytes), "
+            << las.text("header_points") << " points in the header, " << las.integer("vlrs")
+            << " VLRs, " << las.integer("evlrs") << " EVLRs, scale " << scale.x << " " << scale.y
+            << " " << scale.z << ", offset " << offset.x << " " << offset.y << " " << offset.z
+            << (las.text("waveform") == "true" ? ", waveform packets (not read)" : "") << "\n";
+}
+
+// The other formats' facts (a PTX file's scanner poses), one line each.
+void printMetadata(const std::string& input, const std::map<std::string, std::string>& metadata) {
+  for (const auto& [key, value] : metadata) {
+    if (key.rfind("las.", 0) != 0)
+      std::cout << "  " << input << " " << key << ": " << value << "\n";
+  }
+}
+
+void printInfoJson(const PointCloud& cloud, const LoadReport& report, const glm::dvec3& lo,
+                   const glm::dvec3& hi) {
+  nlohmann::json j;
+  j["points"] = cloud.size();
+  j["scans"] = cloud.scanCount();
+  j["bounds"] = {{"min", vec3Json(lo)}, {"max", vec3Json(hi)}};
+  j["sampling_interval"] = cloud.samplingInterval;
+  j["has_color"] = cloud.hasColor();
+  j["has_intensity"] = cloud.hasIntensity();
+  j["has_normals"] = cloud.hasNormals();
+  j["has_grid"] = cloud.hasGrid();
+  j["has_classification"] = cloud.hasClassification();
+  j["has_return_number"] = cloud.hasReturnNumber();
+  j["has_gps_time"] = cloud.hasGpsTime();
+  j["origin"] = vec3Json(cloud.origin);
+  j["load_ms"] = report.totalMilliseconds;
+  j["sampling_ms"] = report.samplingMilliseconds;
+  j["inputs"] = nlohmann::json::array();
+  for (const LoadReport::Input& in : report.inputs) {
+    j["inputs"].push_back({{"input", in.input},
+                           {"points", in.points},
+                           {"scans", in.scans},
+                           {"dropped_non_finite", in.droppedNonFinite},
+                           {"reader", in.reader},
+                           {"ms", in.milliseconds}});
+    if (!in.metadata.empty()) j["inputs"].back()["metadata"] = in.metadata;
+    if (LasFacts las{in.metadata}; las.present()) j["inputs"].back()["las"] = lasJson(las);
+  }
+  j["scan_details"] = nlohmann::json::array();
+  for (const ScanInfo& s : cloud.scans) {
+    j["scan_details"].push_back({{"source", s.source},
+                                 {"points", s.points},
+                                 {"grid", {s.gridWidth, s.gridHeight}},
+                                 {"sampling_interval", s.samplingInterval}});
+  }
+  j["denoise"] = nlohmann::json::array();
+  for (const DenoiseStepReport& d : report.denoise) {
+    j["denoise"].push_back({{"step", d.step},
+                            {"parameters", d.parameters},
+                            {"points_before", d.pointsBefore},
+                            {"points_after", d.pointsAfter},
+                            {"removed", d.pointsBefore - d.pointsAfter},
+                            {"moved", d.moved},
+                            {"mean_displacement", d.meanDisplacement},
+                            {"ms", d.milliseconds}});
+  }
+  j["warnings"] = report.warnings;
+  std::cout << j.dump(2) << "\n";
+}
+
+void printInfoText(const PointCloud& cloud, const LoadReport& report, const glm::dvec3& lo,
+                   const glm::dvec3& hi) {
+  std::cout << "points: " << cloud.size() << "\n"
+            << "scans: " << cloud.scanCount() << "\n";
+  // A cloud stored relative to an origin (geo-referenced: millions of
+  // metres) shows its bounds to the millimetre; others to 6 digits.
+  if (cloud.origin != glm::dvec3(0.0)) {
+    std::cout << std::fixed << std::setprecision(3);
+  } else {
+    std::cout << std::setprecision(6);
+  }
+  std::cout << "bounds: min " << lo.x << " " << lo.y << " " << lo.z << ", max " << hi.x << " "
+            << hi.y << " " << hi.z << "\n";
+  std::cout.unsetf(std::ios::fixed);
+  std::cout << std::setprecision(6) << "sampling interval: " << cloud.samplingInterval << "\n"
+            << "colour: " << (cloud.hasColor() ? "yes" : "no")
+            << ", intensity: " << (cloud.hasIntensity() ? "yes" : "no")
+            << ", normals: " << (cloud.hasNormals() ? "yes" : "no")
+            << ", range grid: " << (cloud.hasGrid() ? "yes" : "no") << "\n"
+            << "classification: " << (cloud.hasClassification() ? "yes" : "no")
+            << ", return number: " << (cloud.hasReturnNumber() ? "yes" : "no")
+            << ", GPS time: " << (cloud.hasGpsTime() ? "yes" : "no") << "\n"
+            << "load time: " << std::fixed << std::setprecision(1) << report.totalMilliseconds
+            << " ms (sampling interval " << report.samplingMilliseconds << " ms)\n";
+  std::cout.unsetf(std::ios::fixed);
+  std::cout << std::setprecision(6);
+  if (cloud.scans.size() > 1) {
+    for (const ScanInfo& s : cloud.scans) {
+      std::cout << "  scan " << s.source << ": " << s.points << " points";
+      if (s.gridWidth > 0) std::cout << ", grid " << s.gridWidth << " x " << s.gridHeight;
+      std::cout << ", sampling interval " << s.samplingInterval << "\n";
+    }
+  }
+  for (const LoadReport::Input& in : report.inputs) {
+    if (LasFacts las{in.metadata}; las.present()) printLas(in.input, las);
+    printMetadata(in.input, in.metadata);
+  }
+  if (report.denoise.empty()) {
+    std::cout << "denoise: none\n";
+  }
+  for (const DenoiseStepReport& d : report.denoise) {
+    std::cout << "denoise " << d.step << " (" << d.parameters << "): removed "
+              << (d.pointsBefore - d.pointsAfter) << " of " << d.pointsBefore << ", moved "
+              << d.moved << "\n";
+  }
+}
+
+}  // namespace
+
+int runInfo(const InfoArgs& args) {
+  LoadReport report;
+  // --json carries the warnings itself; progress still goes to stderr.
+  const PointCloud cloud = cli::loadFromArgs(args.input, &report, args.json, true);
+  const Bounds b = cloud.bounds();
+  const glm::dvec3 lo = cloud.origin + glm::dvec3(b.min);
+  const glm::dvec3 hi = cloud.origin + glm::dvec3(b.max);
+  if (args.json) {
+    printInfoJson(cloud, report, lo, hi);
+  } else {
+    printInfoText(cloud, report, lo, hi);
+  }
+  return app::kExitOk;
+}
+
+std::string joined(const std::vector<std::string>& words, const char* separator) {
+  std::string out;
+  for (const std::string& w : words) out += (out.empty() ? "" : separator) + w;
+  return out;
+}
+
+int runFormats(const FormatsArgs& args) {
+  const std::vector<FormatInfo> table = formats();
+  if (args.json) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const FormatInfo& f : table) {
+      j.push_back({{"name", f.name},
+                   {"description", f.description},
+                   {"extensions", f.extensions},
+                   {"signature", f.signature},
+                   {"yields", f.yields},
+                   {"readers", f.readers},
+                   {"reads", f.reads},
+                   {"writes", f.writes}});
+    }
+    std::cout << j.dump(2) << "\n";
+    return app::kExitOk;
+  }
+  std::cout << std::left << std::setw(6) << "name" << std::setw(22) << "extensions" << std::setw(11)
+            << "readers" << std::setw(7) << "writes"
+            << "yields\n";
+  for (const FormatInfo& f : table) {
+    std::cout << std::setw(6) << f.name << std::setw(22) << joined(f.extensions, " ")
+              << std::setw(11) << (f.reads ? joined(f.readers, ", ") : "(refused)") << std::setw(7)
+              << (f.writes ? "yes" : "no") << joined(f.yields, ", ") << "\n"
+              << "      " << f.description << "; probe: " << f.signature << "\n";
+  }
+  return app::kExitOk;
+}
+
+}  // namespace pbpr::cli
