@@ -51,8 +51,12 @@ add_test(NAME io COMMAND pbpr_io_tests)
 set_tests_properties(io PROPERTIES LABELS io TIMEOUT 600)
 add_test(NAME unit COMMAND pbpr_unit_tests)
 
-pbpr_test(pbpr_fast_reader_tests SOURCES test_fast_ply.cpp test_fast_pcd.cpp fast_readers_common.cpp)
-add_test(NAME fast_readers COMMAND pbpr_fast_reader_tests)
+pbpr_test(pbpr_fast_reader_tests SOURCES test_fast_ply.cpp test_fast_pcd.cpp test_formats.cpp
+  fast_readers_common.cpp)
+add_test(NAME fast_readers COMMAND pbpr_fast_reader_tests --gtest_filter=-Formats.*)
+# The format table: every file of PBPR_DATA_DIR through every reader of its row.
+add_test(NAME formats COMMAND pbpr_fast_reader_tests --gtest_filter=Formats.*)
+set_tests_properties(formats PROPERTIES LABELS io TIMEOUT 600)
 set_tests_properties(fast_readers PROPERTIES LABELS io TIMEOUT 600)
 
 # LAS and PTX: laspy's files under PBPR_DATA_DIR/las, and files written here.

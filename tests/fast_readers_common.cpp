@@ -92,7 +92,7 @@ std::size_t column(const std::vector<Prop>& props, const std::string& name) {
 
 Loaded load(const std::string& path, bool fast) {
   LoadOptions o;
-  o.fastReaders = fast;
+  o.reader = fast ? "auto" : "pcl";
   o.computeSamplingInterval = false;
   Loaded l;
   l.cloud = loadInputs({path}, o, &l.report);
@@ -126,6 +126,9 @@ void expectSameCloud(const PointCloud& fast, const PointCloud& pcl) {
   EXPECT_EQ(fast.normals, pcl.normals);
   EXPECT_EQ(fast.gridRows, pcl.gridRows);
   EXPECT_EQ(fast.gridCols, pcl.gridCols);
+  EXPECT_EQ(fast.classifications, pcl.classifications);
+  EXPECT_EQ(fast.returnNumbers, pcl.returnNumbers);
+  EXPECT_EQ(fast.gpsTimes, pcl.gpsTimes);
   ASSERT_EQ(fast.scans.size(), pcl.scans.size());
   EXPECT_EQ(fast.scans[0].gridWidth, pcl.scans[0].gridWidth);
   EXPECT_EQ(fast.scans[0].gridHeight, pcl.scans[0].gridHeight);

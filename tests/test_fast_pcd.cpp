@@ -254,7 +254,7 @@ TEST(LoadProgress, ReportedPerBlockThenDone) {
   }
   // PCL's path reports its start and its end.
   seen.clear();
-  o.fastReaders = false;
+  o.reader = "pcl";
   loadInputs({path}, o);
   ASSERT_EQ(seen.size(), 2u);
   EXPECT_EQ(seen[0].fraction, 0.0);

@@ -13,6 +13,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <sstream>
 
 #include "image_compare.h"
 #include "las_writer.h"
@@ -131,11 +133,11 @@ TEST(Las, EveryRealFileMatchesItsHeader) {
     EXPECT_EQ(cloud.size(), f.points);
     ASSERT_EQ(report.inputs.size(), 1u);
     EXPECT_EQ(report.inputs[0].reader, "LAS 1." + std::to_string(f.versionMinor));
-    ASSERT_TRUE(report.inputs[0].las.has_value());
-    const LasHeaderInfo& las = *report.inputs[0].las;
-    EXPECT_EQ(las.pointFormat, f.pointFormat);
-    EXPECT_EQ(las.versionMinor, f.versionMinor);
-    EXPECT_EQ(las.headerPoints, f.points);
+    const std::map<std::string, std::string>& las = report.inputs[0].metadata;
+    ASSERT_EQ(las.count("las.version"), 1u);
+    EXPECT_EQ(las.at("las.point_format"), std::to_string(f.pointFormat));
+    EXPECT_EQ(las.at("las.version"), "1." + std::to_string(f.versionMinor));
+    EXPECT_EQ(las.at("las.header_points"), std::to_string(f.points));
     EXPECT_EQ(cloud.hasColor(), f.color);
     EXPECT_TRUE(cloud.hasIntensity());  // every format has it
     EXPECT_TRUE(cloud.hasClassification());
@@ -147,7 +149,10 @@ TEST(Las, EveryRealFileMatchesItsHeader) {
     glm::dvec3 lo, hi;
     headerBounds(readAll(path), lo, hi);
     const Bounds b = cloud.bounds();
-    const glm::dvec3 tolerance = 0.5 * las.scale + 1e-4;
+    glm::dvec3 scale(0.0);
+    std::istringstream(las.at("las.scale")) >> scale.x >> scale.y >> scale.z;
+    EXPECT_GT(scale.x, 0.0);
+    const glm::dvec3 tolerance = 0.5 * scale + 1e-4;
     for (int k = 0; k < 3; ++k) {
       EXPECT_NEAR(cloud.origin[k] + b.min[k], lo[k], tolerance[k]) << "axis " << k;
       EXPECT_NEAR(cloud.origin[k] + b.max[k], hi[k], tolerance[k]) << "axis " << k;
@@ -266,8 +271,8 @@ TEST(Las, EveryPointFormatAndVersionReadsItsKnownPoints) {
       EXPECT_EQ(c.hasColor(), rgb);
       EXPECT_EQ(c.hasGpsTime(), gps);
       EXPECT_EQ(report.warnings.size(), waveform ? 1u : 0u);
-      EXPECT_EQ(report.inputs[0].las->extraBytes, spec.extraBytes);
-      EXPECT_EQ(report.inputs[0].las->vlrs, 2u);
+      EXPECT_EQ(report.inputs[0].metadata.at("las.extra_bytes"), std::to_string(spec.extraBytes));
+      EXPECT_EQ(report.inputs[0].metadata.at("las.vlrs"), "2");
       EXPECT_LT(worstError(c, points), 1e-3);
       for (std::size_t i = 0; i < points.size(); ++i) {
         const test::LasPoint& p = points[i];
