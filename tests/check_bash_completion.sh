@@ -59,7 +59,7 @@ mkdir -p "$work/scans/renders" || exit 1
 cd "$work" || exit 1
 
 expect "pbpr-batch ren" "render"
-expect "pbpr-batch " "compare convert gl-info info render turntable"
+expect "pbpr-batch " "compare convert formats gl-info info render turntable"
 expect "pbpr-batch --v" "--version"
 expect "pbpr-batch render --eff" "--effect"
 expect "pbpr-batch render --effect " "normal painterly points"

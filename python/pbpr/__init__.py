@@ -10,10 +10,11 @@ renders back as numpy images (docs/python.md).
 The compiled part is pbpr._pbpr; this file adds turntable().
 """
 
-from ._pbpr import Camera, PointCloud, Renderer, Style, __version__, load, read_image, write_image
+from ._pbpr import (Camera, PointCloud, Renderer, Style, __version__, formats, load, read_image,
+                    write_image)
 
 __all__ = [
-    "Camera", "PointCloud", "Renderer", "Style", "load", "read_image", "turntable", "write_image",
+    "Camera", "PointCloud", "Renderer", "Style", "formats", "load", "read_image", "turntable", "write_image",
     "__version__"
 ]
 

@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include <pybind11/stl.h>
+
 #include "bindings.h"
 
 namespace pbpr::python {
@@ -271,6 +273,29 @@ A missing file raises FileNotFoundError (a folder IsADirectoryError, an
 unreadable file PermissionError), a file the readers refuse RuntimeError,
 an unknown builtin or denoise step ValueError; the messages name the file.
 The reader's warnings are Python warnings.)doc");
+
+  m.def(
+      "formats",
+      [] {
+        py::list rows;
+        for (const FormatInfo& f : formats()) {
+          py::dict row;
+          row["name"] = f.name;
+          row["description"] = f.description;
+          row["extensions"] = f.extensions;
+          row["signature"] = f.signature;
+          row["yields"] = f.yields;
+          row["readers"] = f.readers;
+          row["reads"] = f.reads;
+          row["writes"] = f.writes;
+          rows.append(row);
+        }
+        return rows;
+      },
+      R"doc(
+The file formats load() knows, one dict per format (as `pbpr-batch formats`
+prints them): name, description, extensions, signature (what the probe of
+the first bytes looks for), yields, readers, reads, writes.)doc");
 }
 
 }  // namespace pbpr::python
