@@ -1,5 +1,5 @@
 #pragma once
-// Checks of a file's body that the PLY and PCD readers share (issue 14):
+// Checks of a file's body that the PLY and PCD readers share:
 // a text body under a header that says binary, and what follows the last
 // element. Trailing whitespace (a newline an editor added) and zero bytes
 // (PCL's own binary_compressed writer leaves a few thousand) are accepted;

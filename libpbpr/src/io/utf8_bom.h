@@ -1,7 +1,7 @@
 #pragma once
 // A UTF-8 byte order mark at the start of a text file (or a text header):
-// editors on Windows write one. Every reader of text accepts it (issue 14:
-// OBJ took it, PLY, PCD, XYZ and .conf did not).
+// editors on Windows write one. Every reader of text accepts it (OBJ, PLY,
+// PCD, XYZ and .conf headers and lines alike).
 
 #include <cstddef>
 #include <fstream>

@@ -376,7 +376,7 @@ std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& 
     const auto t0 = Clock::now();
     const float leaf = static_cast<float>(options.voxelSize * h);
     DenoiseStepReport r{"voxel", "leaf=" + fmt(leaf), cloud.size()};
-    io::refuseVoxelOverflow(cloud, options.voxelSize, leaf);
+    processing::refuseVoxelOverflow(cloud, options.voxelSize, leaf);
     auto input = toPcl(cloud);
     pcl::VoxelGrid<pcl::PointXYZ> f;
     f.setInputCloud(input);

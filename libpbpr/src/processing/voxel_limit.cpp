@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <string>
 
-namespace pbpr::io {
+namespace pbpr::processing {
 
 double voxelCells(const glm::vec3& extent, float leaf) {
   const float inverse = 1.0f / leaf;
@@ -45,4 +45,4 @@ void refuseVoxelOverflow(const PointCloud& cloud, double voxelSize, float leaf) 
   throw Error(cloud.name + text);
 }
 
-}  // namespace pbpr::io
+}  // namespace pbpr::processing

@@ -1,14 +1,14 @@
 #pragma once
 // The largest voxel grid the `voxel` denoising step can make: PCL's
-// VoxelGrid numbers its cells with int, and beyond 2^31 - 1 cells it warned,
-// passed the input through and left nothing to look cells up in, which
-// surfaced as "vector::_M_range_check" (issue 14).
+// VoxelGrid numbers its cells with int, and beyond 2^31 - 1 cells it warns,
+// passes the input through and leaves nothing to look cells up in (a
+// "vector::_M_range_check" exception): such a grid is refused first.
 
 #include <pbpr/point_cloud.h>
 
 #include <glm/glm.hpp>
 
-namespace pbpr::io {
+namespace pbpr::processing {
 
 /// PCL's limit on a voxel grid's cells.
 inline constexpr double kMaxVoxelCells = 2147483647.0;
@@ -23,4 +23,4 @@ double voxelCells(const glm::vec3& extent, float leaf);
 /// has more than kMaxVoxelCells cells (or the leaf is 0 in float).
 void refuseVoxelOverflow(const PointCloud& cloud, double voxelSize, float leaf);
 
-}  // namespace pbpr::io
+}  // namespace pbpr::processing

@@ -4,9 +4,8 @@
 // obj_reader.cpp). PCL 1.13 indexes each line's words without counting
 // them: a line of white space alone (the blank line of a CRLF file) or a
 // vertex or normal line of fewer than three numbers is undefined behaviour
-// (SIGSEGV, bad frees: found by the obj fuzz target through the point
-// reader, which used it then); a 'v' and a tab was read but not counted,
-// so written past its cloud; its material reader opens any file an mtllib
+// (SIGSEGV, bad frees); a 'v' and a tab is read but not counted, so
+// written past its cloud; its material reader opens any file an mtllib
 // line names (a FIFO blocked it for good) and writes colours into
 // materials never declared ('Kd' before 'newmtl': SIGSEGV). Throws
 // pbpr::Error naming the file and the line.

@@ -3,10 +3,10 @@
 // the vertices in order, as PCL's reader paired them). A small parser of
 // our own, like the text reader's: PCL 1.13's OBJReader indexes each line's
 // words without counting them, and a line of white space alone (the blank
-// line of a CRLF file), or 'v 0 0', was undefined behaviour there (SIGSEGV
-// and bad frees under the obj fuzz target); 'v' and a tab was read but not
-// counted, so written past its cloud. It also opened every mtllib file,
-// which a point cloud does not need.
+// line of a CRLF file), or 'v 0 0', is undefined behaviour there (SIGSEGV
+// and bad frees); 'v' and a tab is read but not counted, so written past
+// its cloud. It also opens every mtllib file, which a point cloud does not
+// need.
 #include <pbpr/error.h>
 
 #include <charconv>

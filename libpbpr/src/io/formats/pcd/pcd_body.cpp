@@ -1,7 +1,7 @@
 // The body of an ascii PCD file against its header (pcd_header.h). PCL's
 // reader turns a token that is not a number into 0 (atof), ignores values
 // beyond the fields' and lines beyond POINTS, and throws out_of_range on a
-// short line (issue 14): the file and the line are named here first.
+// short line: the file and the line are named here first.
 #include <pbpr/error.h>
 
 #include <charconv>

@@ -70,7 +70,7 @@ PcdHeader checkPcdFile(const std::string& path) {
     ++lineNo;
     if (line.size() > 65536 || lineNo > 1000) fail(path, "no PCD header found");
     // PCL's header parser ends the header at a line of white space alone ("\r", a blank
-    // line of a CRLF file), then reads the file without fields: SIGSEGV (pcd fuzz target).
+    // line of a CRLF file), then reads the file without fields: SIGSEGV.
     if (!line.empty() && line.find_first_not_of(" \t\r") == std::string::npos)
       fail(path, "line " + std::to_string(lineNo) + " of the header is white space alone");
     if (!line.empty() && line.back() == '\r') line.pop_back();

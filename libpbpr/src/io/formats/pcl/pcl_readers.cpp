@@ -290,10 +290,10 @@ void checkPclPlyMemory(const std::string& path, const PlyHeader& header) {
 
 // PCL's PLY reader takes uchar colour as one packed field that red opens
 // and blue writes: it expects red, green and blue one after another, in that
-// order, alpha (uchar) after them. Any other layout wrote the colour over
-// another property (x y z green blue: x became 3.6e-43, exit 0) or failed
-// an assertion (blue before red, alpha without red: SIGABRT); found by the
-// ply fuzz target. Such files are refused before PCL sees them.
+// order, alpha (uchar) after them. Any other layout writes the colour over
+// another property (x y z green blue: x becomes 3.6e-43, exit 0) or fails
+// an assertion (blue before red, alpha without red: SIGABRT). Such files
+// are refused before PCL sees them.
 void checkPclPlyColours(const std::string& path, const PlyHeader& header) {
   for (const PlyElement& e : header.elements) {
     if (e.name != "vertex") continue;

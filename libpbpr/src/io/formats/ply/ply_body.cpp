@@ -2,7 +2,7 @@
 // reader would take without a word. Its ASCII parser turns a token that is
 // not a number into NaN (an integer into 0) and ignores lines after the
 // last element; neither reader notices bytes after a binary body or a text
-// body under a binary header (issue 14). The fast readers check the parts
+// body under a binary header. The fast readers check the parts
 // they read themselves.
 #include <pbpr/error.h>
 

@@ -121,8 +121,8 @@ PlyHeader readPlyHeader(const std::string& path) {
       words >> what;
       if (what == "num_cols" || what == "num_rows") {
         // PCL sizes the cloud by the grid when the vertex element begins:
-        // a size given after it made it write past the cloud (an
-        // assertion, SIGABRT; found by the ply fuzz target).
+        // a size given after it makes it write past the cloud (an
+        // assertion, SIGABRT).
         if (!h.elements.empty())
           fail(path, "header line " + std::to_string(lineNo) + ": obj_info " + what +
                          " after 'element " + h.elements.front().name +
@@ -207,9 +207,9 @@ PlyHeader readPlyHeader(const std::string& path) {
                          " cells, but obj_info gives " + grid);
       }
     }
-    // PCL sizes the cloud by the grid: more vertices than cells were written
+    // PCL sizes the cloud by the grid: more vertices than cells are written
     // past it (an assertion, SIGABRT), fewer without a range_grid to place
-    // them left cells at the origin as points (found by the ply fuzz target).
+    // them leave cells at the origin as points.
     if (vertices > cells || (!rangeGrid && vertices != cells))
       fail(path, std::to_string(vertices) + " vertices, but obj_info gives " + grid +
                      (rangeGrid ? "" : " and there is no range_grid element to place them"));

@@ -1,8 +1,7 @@
 // PCL's PLY reader makes room for a list property of the vertex element
 // from the first vertex's list alone and writes every vertex's items into
-// that room: a longer list later wrote past its cloud (an assertion,
-// SIGABRT; found by the ply fuzz target), a shorter one shifted the
-// properties after it. Before PCL reads such a file, every vertex's list
+// that room: a longer list later writes past its cloud (an assertion,
+// SIGABRT), a shorter one shifts the properties after it. Before PCL reads such a file, every vertex's list
 // must be as long as the first one's.
 #include <pbpr/error.h>
 
