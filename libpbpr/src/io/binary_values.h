@@ -4,8 +4,10 @@
 // is not the machine's, and the conversions of colour channels to 8 bits.
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <glm/glm.hpp>
 
 namespace pbpr::io {
 
@@ -21,6 +23,23 @@ enum class ValueType : std::uint8_t {
   Float32,
   Float64
 };
+
+/// Bytes of one value of `t`.
+inline constexpr std::size_t valueTypeSize(ValueType t) {
+  switch (t) {
+    case ValueType::Int8:
+    case ValueType::UInt8: return 1;
+    case ValueType::Int16:
+    case ValueType::UInt16: return 2;
+    case ValueType::Int32:
+    case ValueType::UInt32:
+    case ValueType::Float32: return 4;
+    case ValueType::Int64:
+    case ValueType::UInt64:
+    case ValueType::Float64: return 8;
+  }
+  return 0;
+}
 
 inline constexpr bool kHostBigEndian = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
 
@@ -66,6 +85,15 @@ inline double loadAsDouble(const char* p, ValueType t) {
   return 0.0;
 }
 
+/// The values of three fields of the point at `point` (a Field has an
+/// offset and a type).
+template <bool Swap, class Field>
+inline glm::dvec3 loadVec3(const char* point, const Field& a, const Field& b, const Field& c) {
+  return {loadAsDouble<Swap>(point + a.offset, a.type),
+          loadAsDouble<Swap>(point + b.offset, b.type),
+          loadAsDouble<Swap>(point + c.offset, c.type)};
+}
+
 /// How a file stores a colour channel, and its conversion to 0..255.
 enum class ChannelKind : std::uint8_t { None, UInt8, UInt16, UnitFloat };
 
@@ -81,6 +109,34 @@ inline std::uint8_t channelTo8Bit(double v, ChannelKind kind) {
     case ChannelKind::None: break;
   }
   return 0;
+}
+
+/// How a channel of type `t` is read: 8- and 16-bit unsigned integers, or
+/// floats in 0..1; None for the other types (not a colour channel).
+inline constexpr ChannelKind channelKindOf(ValueType t) {
+  switch (t) {
+    case ValueType::UInt8: return ChannelKind::UInt8;
+    case ValueType::UInt16: return ChannelKind::UInt16;
+    case ValueType::Float32:
+    case ValueType::Float64: return ChannelKind::UnitFloat;
+    default: return ChannelKind::None;
+  }
+}
+
+/// A packed colour word at `p` (PCD's rgb/rgba, PCL's packed PLY colour):
+/// 0x00RRGGBB in the machine's order, as float bits or uint32.
+inline glm::u8vec3 loadPackedColor(const char* p) {
+  std::uint32_t packed = 0;
+  std::memcpy(&packed, p, 4);
+  return {(packed >> 16) & 0xff, (packed >> 8) & 0xff, packed & 0xff};
+}
+
+/// Three colour channels of `kind` of the point at `point`, in 8 bits.
+template <bool Swap, class Field>
+inline glm::u8vec3 loadChannels(const char* point, const Field& r, const Field& g, const Field& b,
+                                ChannelKind kind) {
+  const glm::dvec3 v = loadVec3<Swap>(point, r, g, b);
+  return {channelTo8Bit(v.x, kind), channelTo8Bit(v.y, kind), channelTo8Bit(v.z, kind)};
 }
 
 }  // namespace pbpr::io

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "sys/block_file.h"
-#include "io/read_context.h"
 #include "io/raw_scan.h"
+#include "io/read_context.h"
+#include "sys/block_file.h"
 
 namespace pbpr::io {
 

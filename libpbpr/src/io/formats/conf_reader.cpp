@@ -94,7 +94,7 @@ bool readConfIntoCloud(const std::string& path, ReadContext& context, PointCloud
     if (key == "camera") continue;  // the scanner's viewpoint; not needed to place the points
     if (key == "mesh") {
       context.warn(where + ": skipped 'mesh " + (words.size() > 1 ? words[1] : "") +
-                         "' (a scan that was never distributed)");
+                   "' (a scan that was never distributed)");
       continue;
     }
     if (key != "bmesh")
@@ -141,6 +141,5 @@ bool readConfIntoCloud(const std::string& path, ReadContext& context, PointCloud
   merged.name = path;
   return true;
 }
-
 
 }  // namespace pbpr::io

@@ -22,11 +22,11 @@
 #include <filesystem>
 #include <functional>
 
-#include "io/read_context.h"
 #include "io/line_reader.h"
 #include "io/point_sink.h"
-#include "sys/memory.h"
+#include "io/read_context.h"
 #include "io/text_token.h"
+#include "sys/memory.h"
 
 namespace pbpr::io {
 namespace {
@@ -143,7 +143,8 @@ class PtxParser {
         return;
       case Stage::Position:
         expectCount(n, 3, "the scanner position");
-        context_.setMetadata(poseKey("scanner_position"), exactText(glm::dvec3(v_[0], v_[1], v_[2])));
+        context_.setMetadata(poseKey("scanner_position"),
+                             exactText(glm::dvec3(v_[0], v_[1], v_[2])));
         stage_ = Stage::Axes;
         headerRow_ = 0;
         return;

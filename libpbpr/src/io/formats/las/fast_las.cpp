@@ -12,10 +12,10 @@
 #include <cmath>
 
 #include "io/binary_values.h"
-#include "sys/block_file.h"
-#include "io/read_context.h"
 #include "io/formats/las/las_header.h"
 #include "io/point_sink.h"
+#include "io/read_context.h"
+#include "sys/block_file.h"
 #include "sys/memory.h"
 
 namespace pbpr::io {

@@ -14,10 +14,10 @@
 
 #include "io/attribute_names.h"
 #include "io/binary_values.h"
-#include "sys/block_file.h"
-#include "io/read_context.h"
 #include "io/formats/pcd/pcd_header.h"
 #include "io/point_sink.h"
+#include "io/read_context.h"
+#include "sys/block_file.h"
 #include "sys/memory.h"
 
 namespace pbpr::io {
@@ -46,7 +46,7 @@ struct Field {
 
 struct PcdLayout {
   Field x, y, z;
-  std::optional<std::uint64_t> rgbOffset;  ///< a packed 0x00RRGGBB word
+  std::optional<std::uint64_t> rgbOffset;    ///< a packed 0x00RRGGBB word
   ChannelKind channels = ChannelKind::None;  ///< colour as three fields (no packed word)
   Field red, green, blue;
   std::optional<Field> intensity;
@@ -80,13 +80,11 @@ std::optional<PcdLayout> planPoints(const PcdHeader& h) {
   if (rgb == nullptr) {
     if (const auto c = names::firstFamily(names::kColorChannels, find)) {
       const auto t = valueType(*(*c)[0]);
+      if (!t) return std::nullopt;
       for (const PcdField* f : *c) {
         if (f->count != 1 || valueType(*f) != t) return std::nullopt;
       }
-      L.channels = t == ValueType::UInt8    ? ChannelKind::UInt8
-                   : t == ValueType::UInt16 ? ChannelKind::UInt16
-                   : t == ValueType::Float32 || t == ValueType::Float64 ? ChannelKind::UnitFloat
-                                                                        : ChannelKind::None;
+      L.channels = channelKindOf(*t);
       if (L.channels == ChannelKind::None) return std::nullopt;
       L.red = Field{(*c)[0]->offset, *t};
       L.green = Field{(*c)[1]->offset, *t};
@@ -113,9 +111,7 @@ void decode(const char* data, std::uint64_t first, std::size_t count, std::uint6
             const PcdLayout& L, Sink& sink) {
   for (std::size_t k = 0; k < count; ++k) {
     const char* v = data + k * L.stride;
-    const glm::dvec3 p(loadAsDouble<false>(v + L.x.offset, L.x.type),
-                       loadAsDouble<false>(v + L.y.offset, L.y.type),
-                       loadAsDouble<false>(v + L.z.offset, L.z.type));
+    const glm::dvec3 p = loadVec3<false>(v, L.x, L.y, L.z);
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
       // In an organized cloud NaN marks an empty grid cell, not a bad point.
       if (!L.organized) sink.dropNonFinite();
@@ -123,24 +119,15 @@ void decode(const char* data, std::uint64_t first, std::size_t count, std::uint6
     }
     sink.add(p);
     if (L.rgbOffset) {
-      std::uint32_t packed = 0;
-      std::memcpy(&packed, v + *L.rgbOffset, 4);
-      sink.addColor(glm::u8vec3((packed >> 16) & 0xff, (packed >> 8) & 0xff, packed & 0xff));
+      sink.addColor(loadPackedColor(v + *L.rgbOffset));
     } else if (L.channels != ChannelKind::None) {
-      sink.addColor(
-          glm::u8vec3(channelTo8Bit(loadAsDouble<false>(v + L.red.offset, L.red.type), L.channels),
-                      channelTo8Bit(loadAsDouble<false>(v + L.green.offset, L.green.type), L.channels),
-                      channelTo8Bit(loadAsDouble<false>(v + L.blue.offset, L.blue.type), L.channels)));
+      sink.addColor(loadChannels<false>(v, L.red, L.green, L.blue, L.channels));
     }
     if (L.intensity) {
       sink.addIntensity(
           static_cast<float>(loadAsDouble<false>(v + L.intensity->offset, L.intensity->type)));
     }
-    if (L.normal[0]) {
-      sink.addNormal(glm::dvec3(loadAsDouble<false>(v + L.normal[0]->offset, L.normal[0]->type),
-                                loadAsDouble<false>(v + L.normal[1]->offset, L.normal[1]->type),
-                                loadAsDouble<false>(v + L.normal[2]->offset, L.normal[2]->type)));
-    }
+    if (L.normal[0]) sink.addNormal(loadVec3<false>(v, *L.normal[0], *L.normal[1], *L.normal[2]));
     if (L.organized) {
       const std::uint64_t i = first + k;
       sink.addCell(static_cast<std::int32_t>(i / width), static_cast<std::int32_t>(i % width));

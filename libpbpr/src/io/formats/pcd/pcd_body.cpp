@@ -7,8 +7,8 @@
 #include <charconv>
 #include <cmath>
 
-#include "io/line_reader.h"
 #include "io/formats/pcd/pcd_header.h"
+#include "io/line_reader.h"
 #include "io/text_token.h"
 
 namespace pbpr::io {

@@ -15,7 +15,6 @@
 #include <unistd.h>
 #include <algorithm>
 #include <array>
-#include <optional>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -23,17 +22,19 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <random>
 
 #include "io/attribute_names.h"
 #include "io/binary_values.h"
-#include "io/read_context.h"
 #include "io/formats/obj/obj_check.h"
 #include "io/formats/pcd/pcd_header.h"
 #include "io/formats/ply/ply_header.h"
+#include "io/point_sink.h"
 #include "io/raw_scan.h"
-#include "sys/memory.h"
+#include "io/read_context.h"
 #include "io/utf8_bom.h"
+#include "sys/memory.h"
 
 namespace pbpr::io {
 
@@ -93,175 +94,128 @@ const pcl::PCLPointField* field(const pcl::PCLPointCloud2& blob, const char* nam
   return nullptr;
 }
 
+// A blob field's type as binary_values.h loads it; nothing for a type
+// PCL does not define.
+std::optional<ValueType> valueTypeOf(std::uint8_t type) {
+  switch (type) {
+    case pcl::PCLPointField::INT8: return ValueType::Int8;
+    case pcl::PCLPointField::UINT8: return ValueType::UInt8;
+    case pcl::PCLPointField::INT16: return ValueType::Int16;
+    case pcl::PCLPointField::UINT16: return ValueType::UInt16;
+    case pcl::PCLPointField::INT32: return ValueType::Int32;
+    case pcl::PCLPointField::UINT32: return ValueType::UInt32;
+    case pcl::PCLPointField::INT64: return ValueType::Int64;
+    case pcl::PCLPointField::UINT64: return ValueType::UInt64;
+    case pcl::PCLPointField::FLOAT32: return ValueType::Float32;
+    case pcl::PCLPointField::FLOAT64: return ValueType::Float64;
+    default: return std::nullopt;
+  }
+}
+
 std::size_t typeSize(std::uint8_t type) {
-  switch (type) {
-    case pcl::PCLPointField::INT8:
-    case pcl::PCLPointField::UINT8: return 1;
-    case pcl::PCLPointField::INT16:
-    case pcl::PCLPointField::UINT16: return 2;
-    case pcl::PCLPointField::INT32:
-    case pcl::PCLPointField::UINT32:
-    case pcl::PCLPointField::FLOAT32: return 4;
-    case pcl::PCLPointField::INT64:
-    case pcl::PCLPointField::UINT64:
-    case pcl::PCLPointField::FLOAT64: return 8;
-    default: return 0;
-  }
+  const std::optional<ValueType> t = valueTypeOf(type);
+  return t ? valueTypeSize(*t) : 0;
 }
 
-double readAsDouble(const std::uint8_t* p, std::uint8_t type) {
-  switch (type) {
-    case pcl::PCLPointField::INT8: {
-      std::int8_t v;
-      std::memcpy(&v, p, 1);
-      return v;
-    }
-    case pcl::PCLPointField::UINT8: return *p;
-    case pcl::PCLPointField::INT16: {
-      std::int16_t v;
-      std::memcpy(&v, p, 2);
-      return v;
-    }
-    case pcl::PCLPointField::UINT16: {
-      std::uint16_t v;
-      std::memcpy(&v, p, 2);
-      return v;
-    }
-    case pcl::PCLPointField::INT32: {
-      std::int32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case pcl::PCLPointField::UINT32: {
-      std::uint32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case pcl::PCLPointField::FLOAT32: {
-      float v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case pcl::PCLPointField::INT64: {
-      std::int64_t v;
-      std::memcpy(&v, p, 8);
-      return static_cast<double>(v);
-    }
-    case pcl::PCLPointField::UINT64: {
-      std::uint64_t v;
-      std::memcpy(&v, p, 8);
-      return static_cast<double>(v);
-    }
-    case pcl::PCLPointField::FLOAT64: {
-      double v;
-      std::memcpy(&v, p, 8);
-      return v;
-    }
-    default: return std::nan("");
-  }
-}
+// One field of the blob's points: where it is in a point, and its type.
+struct BlobField {
+  std::uint32_t offset = 0;
+  ValueType type = ValueType::Float32;
 
-ChannelKind kindOf(std::uint8_t type) {
-  switch (type) {
-    case pcl::PCLPointField::UINT8: return ChannelKind::UInt8;
-    case pcl::PCLPointField::UINT16: return ChannelKind::UInt16;
-    case pcl::PCLPointField::FLOAT32:
-    case pcl::PCLPointField::FLOAT64: return ChannelKind::UnitFloat;
-    default: return ChannelKind::None;
-  }
-}
+  double at(const char* point) const { return loadAsDouble<false>(point + offset, type); }
+};
 
-// The blob's points as a RawScan. `organized` keeps rows and columns.
-RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
-  const pcl::PCLPointField* fx = field(blob, "x");
-  const pcl::PCLPointField* fy = field(blob, "y");
-  const pcl::PCLPointField* fz = field(blob, "z");
-  if (fx == nullptr || fy == nullptr || fz == nullptr) {
-    throw Error(path + ": the points have no x, y and z fields");
-  }
-  const std::uint64_t n = static_cast<std::uint64_t>(blob.width) * blob.height;
-  if (blob.point_step == 0 || blob.data.size() < n * blob.point_step) {
-    throw Error(path + ": the point data is shorter than its header promises");
-  }
-  for (const pcl::PCLPointField* f : {fx, fy, fz}) {
-    if (typeSize(f->datatype) == 0 || f->offset + typeSize(f->datatype) > blob.point_step) {
-      throw Error(path + ": field " + f->name + " has an unusable type or offset");
-    }
-  }
-  // The names of attribute_names.h, as every reader takes them. Colour: PCL
-  // packs PLY's uchar red/green/blue into one 32-bit field, 0x00RRGGBB
-  // (float bits or uint32), as PCD's rgb/rgba are; other channels stay fields.
-  const auto usable = [&blob](const char* name) -> const pcl::PCLPointField* {
+// Where the blob's points keep what the cloud takes, by the names of
+// attribute_names.h, as every reader takes them.
+struct BlobLayout {
+  BlobField x, y, z;
+  std::optional<std::uint32_t> packedColor;  ///< 0x00RRGGBB, float bits or uint32
+  ChannelKind channels = ChannelKind::None;  ///< colour as three fields
+  BlobField red, green, blue;
+  std::optional<BlobField> intensity;
+  std::optional<std::array<BlobField, 3>> normal;
+};
+
+BlobLayout planBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
+  const auto usable = [&blob](const char* name) -> std::optional<BlobField> {
     const pcl::PCLPointField* f = field(blob, name);
     const std::size_t size = f != nullptr ? typeSize(f->datatype) : 0;
-    return size != 0 && f->offset + size <= blob.point_step ? f : nullptr;
+    if (size == 0 || f->offset + size > blob.point_step) return std::nullopt;
+    return BlobField{f->offset, *valueTypeOf(f->datatype)};
   };
-  const pcl::PCLPointField* frgb = names::firstOf(names::kPackedColor, usable);
-  if (frgb != nullptr && typeSize(frgb->datatype) != 4) frgb = nullptr;
-  const bool packedField = names::firstOf(names::kPackedColor, [&blob](const char* n) {
-                             return field(blob, n);
-                           }) != nullptr;
-  std::optional<std::array<const pcl::PCLPointField*, 3>> channels;
-  ChannelKind channelKind = ChannelKind::None;
-  if (!packedField) channels = names::firstFamily(names::kColorChannels, usable);
-  if (channels) {
-    channelKind = kindOf((*channels)[0]->datatype);
-    for (const pcl::PCLPointField* f : *channels) {
-      if (f->datatype != (*channels)[0]->datatype) channelKind = ChannelKind::None;
-    }
-    if (channelKind == ChannelKind::None) channels.reset();
+  BlobLayout L;
+  BlobField* coords[3] = {&L.x, &L.y, &L.z};
+  for (int k = 0; k < 3; ++k) {
+    const char* name = k == 0 ? "x" : k == 1 ? "y" : "z";
+    if (field(blob, name) == nullptr) throw Error(path + ": the points have no x, y and z fields");
+    const auto f = usable(name);
+    if (!f) throw Error(path + ": field " + name + " has an unusable type or offset");
+    *coords[k] = *f;
   }
-  const pcl::PCLPointField* fint = names::firstOf(names::kIntensity, usable);
-  // Normals: PCL's PLY reader renames nx ny nz normal_x ...
-  const auto fn = names::firstFamily(names::kNormals, usable);
-  const bool normals = fn.has_value();
-  const bool organized = blob.height > 1;
+  // PCL packs PLY's uchar red/green/blue into one 32-bit field "rgb", as
+  // PCD's rgb/rgba are; other channels stay fields of their own.
+  const bool packed = names::firstOf(names::kPackedColor, [&blob](const char* name) {
+                        return field(blob, name);
+                      }) != nullptr;
+  if (const auto f = names::firstOf(names::kPackedColor, usable); f && valueTypeSize(f->type) == 4)
+    L.packedColor = f->offset;
+  if (const auto c = names::firstFamily(names::kColorChannels, usable); c && !packed) {
+    const ValueType t = (*c)[0]->type;
+    const bool same = (*c)[1]->type == t && (*c)[2]->type == t;
+    L.channels = same ? channelKindOf(t) : ChannelKind::None;
+    L.red = *(*c)[0];
+    L.green = *(*c)[1];
+    L.blue = *(*c)[2];
+  }
+  L.intensity = names::firstOf(names::kIntensity, usable);
+  if (const auto n = names::firstFamily(names::kNormals, usable))
+    L.normal = std::array<BlobField, 3>{*(*n)[0], *(*n)[1], *(*n)[2]};
+  return L;
+}
 
+// The blob's points as a RawScan; an organized blob's keep their rows and
+// columns, and its NaN points are empty cells, not dropped points.
+RawScan fromBlob(const pcl::PCLPointCloud2& blob, const std::string& path) {
+  const BlobLayout L = planBlob(blob, path);
+  const std::uint64_t n = static_cast<std::uint64_t>(blob.width) * blob.height;
+  if (blob.point_step == 0 || blob.data.size() < n * blob.point_step)
+    throw Error(path + ": the point data is shorter than its header promises");
+  const bool organized = blob.height > 1;
   RawScan scan;
-  scan.source = path;
-  if (organized) {
-    scan.gridWidth = static_cast<int>(blob.width);
-    scan.gridHeight = static_cast<int>(blob.height);
-  }
+  ScanSink sink(scan);
+  SinkAttributes a;
+  a.color = L.packedColor || L.channels != ChannelKind::None;
+  a.intensity = L.intensity.has_value();
+  a.normals = L.normal.has_value();
+  a.grid = organized;
+  sink.begin(0, a);
   scan.xyz.reserve(n);
   for (std::uint64_t i = 0; i < n; ++i) {
-    const std::uint8_t* p = blob.data.data() + i * blob.point_step;
-    const glm::dvec3 v(readAsDouble(p + fx->offset, fx->datatype),
-                       readAsDouble(p + fy->offset, fy->datatype),
-                       readAsDouble(p + fz->offset, fz->datatype));
+    const char* p = reinterpret_cast<const char*>(blob.data.data()) + i * blob.point_step;
+    const glm::dvec3 v(L.x.at(p), L.y.at(p), L.z.at(p));
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
-      // In an organized cloud NaN marks an empty grid cell, not a bad point.
-      if (!organized) ++scan.droppedNonFinite;
+      if (!organized) sink.dropNonFinite();
       continue;
     }
-    scan.xyz.push_back(v);
-    if (frgb != nullptr) {
-      std::uint32_t packed = 0;
-      std::memcpy(&packed, p + frgb->offset, 4);
-      scan.colors.emplace_back((packed >> 16) & 0xff, (packed >> 8) & 0xff, packed & 0xff);
-    } else if (channels) {
-      const auto channel = [&](int k) {
-        const pcl::PCLPointField* f = (*channels)[static_cast<std::size_t>(k)];
-        return channelTo8Bit(readAsDouble(p + f->offset, f->datatype), channelKind);
-      };
-      scan.colors.emplace_back(channel(0), channel(1), channel(2));
+    sink.add(v);
+    if (L.packedColor) {
+      sink.addColor(loadPackedColor(p + *L.packedColor));
+    } else if (L.channels != ChannelKind::None) {
+      sink.addColor(glm::u8vec3(channelTo8Bit(L.red.at(p), L.channels),
+                                channelTo8Bit(L.green.at(p), L.channels),
+                                channelTo8Bit(L.blue.at(p), L.channels)));
     }
-    if (fint != nullptr)
-      scan.intensities.push_back(
-          static_cast<float>(readAsDouble(p + fint->offset, fint->datatype)));
-    if (normals) {
-      const auto& f = *fn;
-      const glm::dvec3 nv(readAsDouble(p + f[0]->offset, f[0]->datatype),
-                          readAsDouble(p + f[1]->offset, f[1]->datatype),
-                          readAsDouble(p + f[2]->offset, f[2]->datatype));
-      const bool finite = std::isfinite(nv.x) && std::isfinite(nv.y) && std::isfinite(nv.z);
-      scan.normals.push_back(finite ? glm::vec3(nv) : glm::vec3(0.0f));
+    if (L.intensity) sink.addIntensity(static_cast<float>(L.intensity->at(p)));
+    if (L.normal) {
+      const auto& f = *L.normal;
+      sink.addNormal(glm::dvec3(f[0].at(p), f[1].at(p), f[2].at(p)));
     }
-    if (organized) {
-      scan.rows.push_back(static_cast<std::int32_t>(i / blob.width));
-      scan.cols.push_back(static_cast<std::int32_t>(i % blob.width));
-    }
+    if (organized)
+      sink.addCell(static_cast<std::int32_t>(i / blob.width),
+                   static_cast<std::int32_t>(i % blob.width));
   }
+  sink.finish(path, organized ? static_cast<int>(blob.width) : 0,
+              organized ? static_cast<int>(blob.height) : 0);
   return scan;
 }
 
@@ -327,10 +281,11 @@ void checkPclPlyColours(const std::string& path, const PlyHeader& header) {
 void checkPclPcdMemory(const std::string& path, const PcdHeader& header) {
   std::uint64_t blob = header.points * header.pointSize;
   if (header.data == "binary_compressed") blob += header.fileSize;  // and the packed bytes
-  sys::checkMemory(path, header.points,
-              sys::pclPathBytes(header.points, blob,
-                           header.find("rgb") != nullptr || header.find("rgba") != nullptr,
-                           header.find("intensity") != nullptr, header.height > 1));
+  sys::checkMemory(
+      path, header.points,
+      sys::pclPathBytes(header.points, blob,
+                        header.find("rgb") != nullptr || header.find("rgba") != nullptr,
+                        header.find("intensity") != nullptr, header.height > 1));
 }
 
 }  // namespace

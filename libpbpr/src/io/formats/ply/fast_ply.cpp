@@ -16,13 +16,13 @@
 
 #include "io/attribute_names.h"
 #include "io/binary_values.h"
-#include "sys/block_file.h"
-#include "io/read_context.h"
-#include "io/line_reader.h"
 #include "io/formats/ply/ply_header.h"
+#include "io/line_reader.h"
 #include "io/point_sink.h"
-#include "sys/memory.h"
+#include "io/read_context.h"
 #include "io/text_token.h"
+#include "sys/block_file.h"
+#include "sys/memory.h"
 
 namespace pbpr::io {
 namespace {
@@ -55,16 +55,6 @@ std::optional<Field> fieldOf(const PlyElement& e, const std::string& name) {
     offset += static_cast<std::uint32_t>(plyTypeSize(p.type));
   }
   return std::nullopt;
-}
-
-ChannelKind channelKind(PlyType t) {
-  switch (t) {
-    case PlyType::UInt8: return ChannelKind::UInt8;
-    case PlyType::UInt16: return ChannelKind::UInt16;
-    case PlyType::Float32:
-    case PlyType::Float64: return ChannelKind::UnitFloat;
-    default: return ChannelKind::None;
-  }
 }
 
 // The layout the fast readers use for this header, or nothing when the
@@ -103,7 +93,7 @@ std::optional<VertexLayout> planVertices(const PlyHeader& h) {
     for (const auto& c : *rgb) {
       if (v.properties[c->column].type != t) return std::nullopt;
     }
-    L.color = channelKind(t);
+    L.color = channelKindOf(plyValueType(t));
     if (L.color == ChannelKind::None) return std::nullopt;
     L.red = *(*rgb)[0];
     L.green = *(*rgb)[1];
@@ -144,9 +134,7 @@ void decodeBinary(const char* data, std::size_t count, const VertexLayout& L, Si
       p = glm::dvec3(loadRaw<float, Swap>(v + L.x.offset), loadRaw<float, Swap>(v + L.y.offset),
                      loadRaw<float, Swap>(v + L.z.offset));
     } else {
-      p = glm::dvec3(loadAsDouble<Swap>(v + L.x.offset, L.x.type),
-                     loadAsDouble<Swap>(v + L.y.offset, L.y.type),
-                     loadAsDouble<Swap>(v + L.z.offset, L.z.type));
+      p = loadVec3<Swap>(v, L.x, L.y, L.z);
     }
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
       sink.dropNonFinite();
@@ -158,19 +146,14 @@ void decodeBinary(const char* data, std::size_t count, const VertexLayout& L, Si
                                 static_cast<std::uint8_t>(v[L.green.offset]),
                                 static_cast<std::uint8_t>(v[L.blue.offset])));
     } else if (color) {
-      sink.addColor(
-          glm::u8vec3(channelTo8Bit(loadAsDouble<Swap>(v + L.red.offset, L.red.type), L.color),
-                      channelTo8Bit(loadAsDouble<Swap>(v + L.green.offset, L.green.type), L.color),
-                      channelTo8Bit(loadAsDouble<Swap>(v + L.blue.offset, L.blue.type), L.color)));
+      sink.addColor(loadChannels<Swap>(v, L.red, L.green, L.blue, L.color));
     }
     if (L.intensity) {
       sink.addIntensity(
           static_cast<float>(loadAsDouble<Swap>(v + L.intensity->offset, L.intensity->type)));
     }
     if (L.normals) {
-      sink.addNormal(glm::dvec3(loadAsDouble<Swap>(v + L.nx.offset, L.nx.type),
-                                loadAsDouble<Swap>(v + L.ny.offset, L.ny.type),
-                                loadAsDouble<Swap>(v + L.nz.offset, L.nz.type)));
+      sink.addNormal(loadVec3<Swap>(v, L.nx, L.ny, L.nz));
     }
   }
 }

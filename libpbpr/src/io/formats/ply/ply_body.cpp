@@ -12,11 +12,11 @@
 #include <vector>
 
 #include "io/binary_values.h"
-#include "sys/block_file.h"
 #include "io/body_checks.h"
-#include "io/line_reader.h"
 #include "io/formats/ply/ply_header.h"
+#include "io/line_reader.h"
 #include "io/text_token.h"
+#include "sys/block_file.h"
 
 namespace pbpr::io {
 namespace {

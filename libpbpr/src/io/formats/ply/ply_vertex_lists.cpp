@@ -1,8 +1,8 @@
 // PCL's PLY reader makes room for a list property of the vertex element
 // from the first vertex's list alone and writes every vertex's items into
 // that room: a longer list later writes past its cloud (an assertion,
-// SIGABRT), a shorter one shifts the properties after it. Before PCL reads such a file, every vertex's list
-// must be as long as the first one's.
+// SIGABRT), a shorter one shifts the properties after it. Before PCL reads such a file, every
+// vertex's list must be as long as the first one's.
 #include <pbpr/error.h>
 
 #include <algorithm>
