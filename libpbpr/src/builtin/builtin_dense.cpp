@@ -205,18 +205,12 @@ std::size_t parsePointCount(std::string_view text, const std::string& what, std:
   return static_cast<std::size_t>(count);
 }
 
-PointCloud makeDenseSurface(const DenseSurfaceOptions& options) {
-  const std::size_t n = options.points;
-  const std::string name = "builtin:dense:" + std::to_string(n);
-  if (n < 1 || n > kMaxDensePoints) {
-    throw UsageError(name + ": the point count must be 1 to " + std::to_string(kMaxDensePoints));
-  }
-  const SurfaceConstants& constants = surfaceConstants();
-  const double spacing = std::sqrt(constants.area / static_cast<double>(n));
-  const double sigma = kNoise * spacing;
+namespace {
 
-  // Refused with the sizes before anything is allocated when the machine
-  // cannot hold it (with the renderer's copy), as the file readers do.
+// The cloud's positions and colours for `n` points, uninitialised; refused
+// with the sizes before anything is allocated when the machine cannot hold
+// it (with the renderer's copy), as the file readers do.
+PointCloud allocateDense(const std::string& name, std::size_t n) {
   sys::checkMemory(name, n, sys::cloudBytes(n, true, false, false));
   PointCloud cloud;
   cloud.name = name;
@@ -233,6 +227,48 @@ PointCloud makeDenseSurface(const DenseSurfaceOptions& options) {
     need << static_cast<double>(n) * (sizeof(glm::vec3) + sizeof(glm::u8vec3)) / 1e9;
     throw Error(name + ": not enough memory for the points (" + need.str() + " GB)");
   }
+  return cloud;
+}
+
+// Calls makeRange(begin, end) over 0..n in blocks of kBlock, on `threads`
+// threads (0: the hardware's, at most 16); fewer when no more can start.
+template <class MakeRange>
+void inBlocks(std::size_t n, int threads, const MakeRange& makeRange) {
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  std::atomic<std::size_t> nextBlock{0};
+  const auto work = [&] {
+    for (std::size_t b = nextBlock++; b < blocks; b = nextBlock++)
+      makeRange(b * kBlock, std::min(n, (b + 1) * kBlock));
+  };
+  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t wanted =
+      threads > 0 ? static_cast<std::size_t>(threads) : std::min<std::size_t>(hardware, 16);
+  const std::size_t threadCount = std::min(wanted, blocks);
+  std::vector<std::thread> helpers;
+  for (std::size_t t = 1; t < threadCount; ++t) {
+    try {
+      helpers.emplace_back(work);
+    } catch (const std::system_error&) {
+      break;  // fewer threads, same points
+    }
+  }
+  work();
+  for (std::thread& t : helpers) t.join();
+}
+
+}  // namespace
+
+PointCloud makeDenseSurface(const DenseSurfaceOptions& options) {
+  const std::size_t n = options.points;
+  const std::string name = "builtin:dense:" + std::to_string(n);
+  if (n < 1 || n > kMaxDensePoints) {
+    throw UsageError(name + ": the point count must be 1 to " + std::to_string(kMaxDensePoints));
+  }
+  const SurfaceConstants& constants = surfaceConstants();
+  const double spacing = std::sqrt(constants.area / static_cast<double>(n));
+  const double sigma = kNoise * spacing;
+
+  PointCloud cloud = allocateDense(name, n);
 
   // One stream per point: its seed is the point's index hashed with the
   // user's seed (SplitMix64's output function is a bijection, so distinct
@@ -262,26 +298,7 @@ PointCloud makeDenseSurface(const DenseSurfaceOptions& options) {
     }
   };
 
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
-  std::atomic<std::size_t> nextBlock{0};
-  const auto work = [&] {
-    for (std::size_t b = nextBlock++; b < blocks; b = nextBlock++)
-      makeRange(b * kBlock, std::min(n, (b + 1) * kBlock));
-  };
-  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t wanted = options.threads > 0 ? static_cast<std::size_t>(options.threads)
-                                                 : std::min<std::size_t>(hardware, 16);
-  const std::size_t threadCount = std::min(wanted, blocks);
-  std::vector<std::thread> helpers;
-  for (std::size_t t = 1; t < threadCount; ++t) {
-    try {
-      helpers.emplace_back(work);
-    } catch (const std::system_error&) {
-      break;  // fewer threads, same points
-    }
-  }
-  work();
-  for (std::thread& t : helpers) t.join();
+  inBlocks(n, options.threads, makeRange);
 
   // The sampling interval, from the sampling instead of a nearest-neighbour
   // pass over every point (about 25 s at 20 M points here). The library's

@@ -145,6 +145,40 @@ std::uint8_t toByte(double v) {
   return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 255.0)));
 }
 
+// A grid cell of a view and the view's grid.
+struct GridCell {
+  int row, col, width, height;
+};
+
+// The range an outlier return reports instead of `t`: a mixed pixel at a
+// depth edge (between the two depths, as a beam that straddles the edge
+// returns), else a stray return on the ray; kept inside the scene.
+double outlierRange(Random& random, const std::vector<float>& range, const GridCell& cell, float t,
+                    float step, const glm::vec3& eye, const glm::vec3& d) {
+  // A neighbour this many grid steps farther marks a depth edge.
+  constexpr float kEdgeSteps = 6.0f;
+  double tOut = t;
+  float background = -1.0f;
+  const int neighbours[4][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
+  for (const auto& o : neighbours) {
+    const int r = cell.row + o[0], c = cell.col + o[1];
+    if (r < 0 || r >= cell.height || c < 0 || c >= cell.width) continue;
+    const float tn = range[static_cast<std::size_t>(r) * cell.width + c];
+    const float farther = tn == kInfinity ? t + static_cast<float>(random.uniform(0.05, 0.3)) : tn;
+    if (farther - t > kEdgeSteps * step) background = std::max(background, farther);
+  }
+  if (background > 0.0f) {
+    tOut = t + (background - t) * random.uniform(0.15, 0.85);
+  } else {
+    const double sign = random.uniform() < 0.5 ? -1.0 : 1.0;
+    tOut = t + sign * random.uniform(4.0, 30.0) * step;
+  }
+  float tNear, tFar;
+  sceneSpan(eye, d, tNear, tFar);
+  tOut = std::clamp(tOut, static_cast<double>(tNear), static_cast<double>(std::max(tNear, tFar)));
+  return tOut;
+}
+
 ViewPoints scanView(const ScannedSceneOptions& options, int k) {
   const int width = options.gridWidth, height = options.gridHeight;
   const ScanView view = viewFor(k, options.views, width, height);
@@ -173,8 +207,6 @@ ViewPoints scanView(const ScannedSceneOptions& options, int k) {
   Random random(viewSeed(options.seed, k));
   // Real scanners return nothing when the beam grazes the surface.
   constexpr float kMinReturnCosine = 0.06f;
-  // A neighbour this many grid steps farther marks a depth edge.
-  constexpr float kEdgeSteps = 6.0f;
   for (int row = 0; row < height; ++row) {
     for (int col = 0; col < width; ++col) {
       const std::size_t i = static_cast<std::size_t>(row) * width + col;
@@ -190,28 +222,7 @@ ViewPoints scanView(const ScannedSceneOptions& options, int k) {
       double tOut = t + options.noise * step * random.gaussian();
       float strength = cosine;
       if (random.uniform() < options.outlierFraction) {
-        // Mixed pixel at a depth edge (between the two depths, as a beam
-        // that straddles the edge returns), else a stray return on the ray.
-        float background = -1.0f;
-        const int neighbours[4][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
-        for (const auto& o : neighbours) {
-          const int r = row + o[0], c = col + o[1];
-          if (r < 0 || r >= height || c < 0 || c >= width) continue;
-          const float tn = range[static_cast<std::size_t>(r) * width + c];
-          const float farther =
-              tn == kInfinity ? t + static_cast<float>(random.uniform(0.05, 0.3)) : tn;
-          if (farther - t > kEdgeSteps * step) background = std::max(background, farther);
-        }
-        if (background > 0.0f) {
-          tOut = t + (background - t) * random.uniform(0.15, 0.85);
-        } else {
-          const double sign = random.uniform() < 0.5 ? -1.0 : 1.0;
-          tOut = t + sign * random.uniform(4.0, 30.0) * step;
-        }
-        float tNear, tFar;
-        sceneSpan(view.eye, d, tNear, tFar);
-        tOut = std::clamp(tOut, static_cast<double>(tNear),
-                          static_cast<double>(std::max(tNear, tFar)));
+        tOut = outlierRange(random, range, {row, col, width, height}, t, step, view.eye, d);
         strength *= static_cast<float>(random.uniform(0.1, 0.5));
       }
 

@@ -66,7 +66,16 @@ class AttributeSink {
   }
 
  protected:
-  void reserveAttributes(std::uint64_t capacity, const SinkAttributes& a) {
+  // The positions, the grid cells (PointCloud and RawScan name them
+  // differently) and the attributes `a` names.
+  template <class Positions>
+  void reserveArrays(std::uint64_t capacity, const SinkAttributes& a, Positions& positions,
+                     std::vector<std::int32_t>& rows, std::vector<std::int32_t>& cols) {
+    reserve(positions, capacity);
+    if (a.grid) {
+      reserve(rows, capacity);
+      reserve(cols, capacity);
+    }
     if (a.color) reserve(arrays_.colors, capacity);
     if (a.intensity) reserve(arrays_.intensities, capacity);
     if (a.normals) reserve(arrays_.normals, capacity);
@@ -93,12 +102,7 @@ class CloudSink : public AttributeSink<PointCloud> {
   /// header count.
   void begin(std::uint64_t capacity, const SinkAttributes& a) {
     cloud_ = PointCloud{};
-    reserve(cloud_.positions, capacity);
-    reserveAttributes(capacity, a);
-    if (a.grid) {
-      reserve(cloud_.gridRows, capacity);
-      reserve(cloud_.gridCols, capacity);
-    }
+    reserveArrays(capacity, a, cloud_.positions, cloud_.gridRows, cloud_.gridCols);
   }
 
   /// Where the first pass puts the origin (a LAS header's bounds say where
@@ -189,12 +193,7 @@ class ScanSink : public AttributeSink<RawScan> {
 
   void begin(std::uint64_t capacity, const SinkAttributes& a) {
     scan_ = RawScan{};
-    reserve(scan_.xyz, capacity);
-    reserveAttributes(capacity, a);
-    if (a.grid) {
-      reserve(scan_.rows, capacity);
-      reserve(scan_.cols, capacity);
-    }
+    reserveArrays(capacity, a, scan_.xyz, scan_.rows, scan_.cols);
   }
   void hintOrigin(const glm::dvec3& /*origin*/) {}  // doubles need none
   void add(const glm::dvec3& p) { scan_.xyz.push_back(p); }

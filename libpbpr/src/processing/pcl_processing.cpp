@@ -2,8 +2,8 @@
 // neighbours) and the denoising filters. Kept apart from pcl_readers.cpp so
 // that each of the two heavy PCL translation units compiles on its own core.
 #include <pbpr/denoise.h>
-#include <pbpr/point_frames.h>
 #include <pbpr/error.h>
+#include <pbpr/point_frames.h>
 #include <pcl/console/print.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/filters/radius_outlier_removal.h>
@@ -347,6 +347,95 @@ PointFrames computePointFrames(const PointCloud& cloud, int k) {
   return out;
 }
 
+namespace {
+
+// Each occupied voxel of options.voxelSize x h becomes one point at the
+// centroid of its points, with its first point's attributes.
+DenoiseStepReport voxelStep(PointCloud& cloud, const DenoiseOptions& options, double h) {
+  const auto t0 = Clock::now();
+  const float leaf = static_cast<float>(options.voxelSize * h);
+  DenoiseStepReport r{"voxel", "leaf=" + fmt(leaf), cloud.size()};
+  processing::refuseVoxelOverflow(cloud, options.voxelSize, leaf);
+  auto input = toPcl(cloud);
+  pcl::VoxelGrid<pcl::PointXYZ> f;
+  f.setInputCloud(input);
+  f.setLeafSize(leaf, leaf, leaf);
+  pcl::PointCloud<pcl::PointXYZ> centroids;
+  f.filter(centroids);
+  // Each point's cell numbered as PCL numbers it; the centroids come in
+  // ascending cell order, so a point's centroid is its cell's rank. (PCL's
+  // leaf layout gives the same at 4 bytes for every cell of the grid: 8 GB
+  // near its 2^31 cells.)
+  const Eigen::Vector3i minB = f.getMinBoxCoordinates();
+  const Eigen::Vector3i mul = f.getDivisionMultiplier();
+  const float inverse = 1.0f / leaf;  // PCL's inverse_leaf_size_
+  std::vector<std::uint32_t> cellOf(input->size());
+  for (std::size_t i = 0; i < input->size(); ++i) {
+    const pcl::PointXYZ& p = (*input)[i];
+    const auto index = [&](float v, int k) {
+      return static_cast<std::int64_t>(
+          static_cast<int>(std::floor(v * inverse) - static_cast<float>(minB[k])));
+    };
+    cellOf[i] = static_cast<std::uint32_t>(index(p.x, 0) * mul[0] + index(p.y, 1) * mul[1] +
+                                           index(p.z, 2) * mul[2]);
+  }
+  std::vector<std::uint32_t> cells = cellOf;
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  if (centroids.empty() || cells.size() != centroids.size())
+    throw Error(cloud.name + ": the voxel grid of " + fmt(leaf) + " gave " +
+                std::to_string(centroids.size()) + " cells for " + std::to_string(cells.size()) +
+                " occupied ones");
+  // Each cell keeps its first point's attributes (colour, scan, grid cell)
+  // at the cell's centroid.
+  std::vector<std::size_t> representative(centroids.size(), SIZE_MAX);
+  for (std::size_t i = 0; i < input->size(); ++i) {
+    const auto cell = static_cast<std::size_t>(
+        std::lower_bound(cells.begin(), cells.end(), cellOf[i]) - cells.begin());
+    if (representative[cell] == SIZE_MAX) representative[cell] = i;
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> order;  // (input index, cell)
+  for (std::size_t c = 0; c < representative.size(); ++c) {
+    if (representative[c] != SIZE_MAX) order.emplace_back(representative[c], c);
+  }
+  moveTo(cloud, order, centroids, r);
+  r.pointsAfter = cloud.size();
+  r.milliseconds = msSince(t0);
+  return r;
+}
+
+// Moving least squares of radius options.mlsRadius x h: each point moved
+// onto the fitted surface; points it cannot fit are dropped.
+DenoiseStepReport mlsStep(PointCloud& cloud, const DenoiseOptions& options, double h) {
+  const auto t0 = Clock::now();
+  const double radius = options.mlsRadius * h;
+  DenoiseStepReport r{"mls", "radius=" + fmt(radius) + " order=" + std::to_string(options.mlsOrder),
+                      cloud.size()};
+  auto input = toPcl(cloud);
+  pcl::MovingLeastSquares<pcl::PointXYZ, pcl::PointXYZ> f;
+  f.setInputCloud(input);
+  f.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
+  f.setSearchRadius(radius);
+  f.setPolynomialOrder(options.mlsOrder);
+  f.setComputeNormals(false);
+  pcl::PointCloud<pcl::PointXYZ> smoothed;
+  f.process(smoothed);
+  // Output point k came from input point corresponding[k]; points MLS
+  // could not fit (too few neighbours) are dropped.
+  const pcl::PointIndicesPtr corresponding = f.getCorrespondingIndices();
+  std::vector<std::pair<std::size_t, std::size_t>> order;  // (input index, output index)
+  for (std::size_t k = 0; k < smoothed.size() && corresponding && k < corresponding->indices.size();
+       ++k) {
+    order.emplace_back(static_cast<std::size_t>(corresponding->indices[k]), k);
+  }
+  moveTo(cloud, order, smoothed, r);
+  r.pointsAfter = cloud.size();
+  r.milliseconds = msSince(t0);
+  return r;
+}
+
+}  // namespace
+
 std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& options) {
   options.validate();
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
@@ -372,86 +461,8 @@ std::vector<DenoiseStepReport> denoise(PointCloud& cloud, const DenoiseOptions& 
         removeWith(cloud, f, "ror",
                    "radius=" + fmt(radius) + " min=" + std::to_string(options.rorMinNeighbors)));
   }
-  if (options.voxelGrid && !cloud.empty()) {
-    const auto t0 = Clock::now();
-    const float leaf = static_cast<float>(options.voxelSize * h);
-    DenoiseStepReport r{"voxel", "leaf=" + fmt(leaf), cloud.size()};
-    processing::refuseVoxelOverflow(cloud, options.voxelSize, leaf);
-    auto input = toPcl(cloud);
-    pcl::VoxelGrid<pcl::PointXYZ> f;
-    f.setInputCloud(input);
-    f.setLeafSize(leaf, leaf, leaf);
-    pcl::PointCloud<pcl::PointXYZ> centroids;
-    f.filter(centroids);
-    // Each point's cell numbered as PCL numbers it; the centroids come in
-    // ascending cell order, so a point's centroid is its cell's rank. (PCL's
-    // leaf layout gives the same at 4 bytes for every cell of the grid: 8 GB
-    // near its 2^31 cells.)
-    const Eigen::Vector3i minB = f.getMinBoxCoordinates();
-    const Eigen::Vector3i mul = f.getDivisionMultiplier();
-    const float inverse = 1.0f / leaf;  // PCL's inverse_leaf_size_
-    std::vector<std::uint32_t> cellOf(input->size());
-    for (std::size_t i = 0; i < input->size(); ++i) {
-      const pcl::PointXYZ& p = (*input)[i];
-      const auto index = [&](float v, int k) {
-        return static_cast<std::int64_t>(
-            static_cast<int>(std::floor(v * inverse) - static_cast<float>(minB[k])));
-      };
-      cellOf[i] = static_cast<std::uint32_t>(index(p.x, 0) * mul[0] + index(p.y, 1) * mul[1] +
-                                             index(p.z, 2) * mul[2]);
-    }
-    std::vector<std::uint32_t> cells = cellOf;
-    std::sort(cells.begin(), cells.end());
-    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-    if (centroids.empty() || cells.size() != centroids.size())
-      throw Error(cloud.name + ": the voxel grid of " + fmt(leaf) + " gave " +
-                  std::to_string(centroids.size()) + " cells for " + std::to_string(cells.size()) +
-                  " occupied ones");
-    // Each cell keeps its first point's attributes (colour, scan, grid cell)
-    // at the cell's centroid.
-    std::vector<std::size_t> representative(centroids.size(), SIZE_MAX);
-    for (std::size_t i = 0; i < input->size(); ++i) {
-      const auto cell = static_cast<std::size_t>(
-          std::lower_bound(cells.begin(), cells.end(), cellOf[i]) - cells.begin());
-      if (representative[cell] == SIZE_MAX) representative[cell] = i;
-    }
-    std::vector<std::pair<std::size_t, std::size_t>> order;  // (input index, cell)
-    for (std::size_t c = 0; c < representative.size(); ++c) {
-      if (representative[c] != SIZE_MAX) order.emplace_back(representative[c], c);
-    }
-    moveTo(cloud, order, centroids, r);
-    r.pointsAfter = cloud.size();
-    r.milliseconds = msSince(t0);
-    reports.push_back(r);
-  }
-  if (options.movingLeastSquares && !cloud.empty()) {
-    const auto t0 = Clock::now();
-    const double radius = options.mlsRadius * h;
-    DenoiseStepReport r{"mls",
-                        "radius=" + fmt(radius) + " order=" + std::to_string(options.mlsOrder),
-                        cloud.size()};
-    auto input = toPcl(cloud);
-    pcl::MovingLeastSquares<pcl::PointXYZ, pcl::PointXYZ> f;
-    f.setInputCloud(input);
-    f.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
-    f.setSearchRadius(radius);
-    f.setPolynomialOrder(options.mlsOrder);
-    f.setComputeNormals(false);
-    pcl::PointCloud<pcl::PointXYZ> smoothed;
-    f.process(smoothed);
-    // Output point k came from input point corresponding[k]; points MLS
-    // could not fit (too few neighbours) are dropped.
-    const pcl::PointIndicesPtr corresponding = f.getCorrespondingIndices();
-    std::vector<std::pair<std::size_t, std::size_t>> order;  // (input index, output index)
-    for (std::size_t k = 0;
-         k < smoothed.size() && corresponding && k < corresponding->indices.size(); ++k) {
-      order.emplace_back(static_cast<std::size_t>(corresponding->indices[k]), k);
-    }
-    moveTo(cloud, order, smoothed, r);
-    r.pointsAfter = cloud.size();
-    r.milliseconds = msSince(t0);
-    reports.push_back(r);
-  }
+  if (options.voxelGrid && !cloud.empty()) reports.push_back(voxelStep(cloud, options, h));
+  if (options.movingLeastSquares && !cloud.empty()) reports.push_back(mlsStep(cloud, options, h));
   computeSamplingInterval(cloud);
   return reports;
 }

@@ -85,45 +85,14 @@ std::string lazRefusal(const std::string& path) {
          "translate in.laz out.las`";
 }
 
-LasHeader readLasHeader(const std::string& path) {
-  LasHeader h;
-  std::error_code ec;
-  h.fileSize = std::filesystem::file_size(path, ec);
-  if (ec) throw Error(path + ": cannot read the file's size: " + ec.message());
-  char header[kHeaderBytes14] = {};
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open for reading");
-  in.read(header, static_cast<std::streamsize>(sizeof header));
-  const auto got = static_cast<std::uint64_t>(in.gcount());
-  if (got < 4 || std::memcmp(header, "LASF", 4) != 0)
-    throw Error(path + ": not a LAS file: it does not start with the signature 'LASF'");
-  const auto truncated = [&](std::uint64_t needed, const std::string& what) {
-    throw Error(path + ": truncated header: " + what + " needs " + std::to_string(needed) +
-                " bytes, the file has " + std::to_string(h.fileSize));
-  };
-  if (got < kHeaderBytes12) truncated(kHeaderBytes12, "a LAS public header");
+namespace {
 
+// The public header's fields past the version (LAS 1.2 to 1.4 layout).
+void readFields(const char* header, LasHeader& h) {
   LasHeaderInfo& i = h.info;
-  i.versionMajor = static_cast<std::uint8_t>(header[24]);
-  i.versionMinor = static_cast<std::uint8_t>(header[25]);
-  const auto formatByte = static_cast<std::uint8_t>(header[104]);
-  if ((formatByte & 0xc0) != 0) throw Error(lazRefusal(path));
-  if (i.versionMajor != 1 || i.versionMinor > 4)
-    throw Error(path + ": LAS version " + versionText(i) +
-                " is not one libpbpr reads (1.0 to 1.4)");
-  const std::uint64_t headerSize = at<std::uint16_t>(header, 94);
-  const std::uint64_t needed = i.versionMinor >= 4   ? kHeaderBytes14
-                               : i.versionMinor == 3 ? kHeaderBytes13
-                                                     : kHeaderBytes12;
-  if (headerSize < needed) {
-    throw Error(path + ": the header size is " + std::to_string(headerSize) + " bytes; LAS " +
-                versionText(i) + "'s public header has " + std::to_string(needed));
-  }
-  if (h.fileSize < headerSize) truncated(headerSize, "the LAS " + versionText(i) + " header");
-
   h.pointDataOffset = at<std::uint32_t>(header, 96);
   i.vlrs = at<std::uint32_t>(header, 100);
-  i.pointFormat = formatByte;
+  i.pointFormat = static_cast<std::uint8_t>(header[104]);
   i.recordLength = at<std::uint16_t>(header, 105);
   i.headerPoints = at<std::uint32_t>(header, 107);
   i.scale = vec3At(header, 131);
@@ -136,7 +105,12 @@ LasHeader readLasHeader(const std::string& path) {
     const auto count64 = at<std::uint64_t>(header, 247);
     if (count64 != 0 || i.headerPoints == 0) i.headerPoints = count64;
   }
+}
 
+// The point format, the record length, the scales and where the records
+// are, against the format and the file.
+void checkRecords(const std::string& path, std::uint64_t headerSize, LasHeader& h) {
+  LasHeaderInfo& i = h.info;
   if (i.pointFormat > 10) {
     throw Error(path + ": point data record format " + std::to_string(i.pointFormat) +
                 " is not defined (LAS 1.4 has formats 0 to 10)");
@@ -175,6 +149,48 @@ LasHeader readLasHeader(const std::string& path) {
                 std::to_string(h.pointDataOffset) + ", the file ends at byte " +
                 std::to_string(h.fileSize) + " (room for " + std::to_string(room) + ")");
   }
+}
+
+}  // namespace
+
+LasHeader readLasHeader(const std::string& path) {
+  LasHeader h;
+  std::error_code ec;
+  h.fileSize = std::filesystem::file_size(path, ec);
+  if (ec) throw Error(path + ": cannot read the file's size: " + ec.message());
+  char header[kHeaderBytes14] = {};
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open for reading");
+  in.read(header, static_cast<std::streamsize>(sizeof header));
+  const auto got = static_cast<std::uint64_t>(in.gcount());
+  if (got < 4 || std::memcmp(header, "LASF", 4) != 0)
+    throw Error(path + ": not a LAS file: it does not start with the signature 'LASF'");
+  const auto truncated = [&](std::uint64_t needed, const std::string& what) {
+    throw Error(path + ": truncated header: " + what + " needs " + std::to_string(needed) +
+                " bytes, the file has " + std::to_string(h.fileSize));
+  };
+  if (got < kHeaderBytes12) truncated(kHeaderBytes12, "a LAS public header");
+
+  LasHeaderInfo& i = h.info;
+  i.versionMajor = static_cast<std::uint8_t>(header[24]);
+  i.versionMinor = static_cast<std::uint8_t>(header[25]);
+  const auto formatByte = static_cast<std::uint8_t>(header[104]);
+  if ((formatByte & 0xc0) != 0) throw Error(lazRefusal(path));
+  if (i.versionMajor != 1 || i.versionMinor > 4)
+    throw Error(path + ": LAS version " + versionText(i) +
+                " is not one libpbpr reads (1.0 to 1.4)");
+  const std::uint64_t headerSize = at<std::uint16_t>(header, 94);
+  const std::uint64_t needed = i.versionMinor >= 4   ? kHeaderBytes14
+                               : i.versionMinor == 3 ? kHeaderBytes13
+                                                     : kHeaderBytes12;
+  if (headerSize < needed) {
+    throw Error(path + ": the header size is " + std::to_string(headerSize) + " bytes; LAS " +
+                versionText(i) + "'s public header has " + std::to_string(needed));
+  }
+  if (h.fileSize < headerSize) truncated(headerSize, "the LAS " + versionText(i) + " header");
+
+  readFields(header, h);
+  checkRecords(path, headerSize, h);
   return h;
 }
 

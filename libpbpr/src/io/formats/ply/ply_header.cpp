@@ -93,6 +93,105 @@ const PlyProperty* PlyElement::find(const std::string& propertyName) const {
   return nullptr;
 }
 
+namespace {
+
+// obj_info num_cols N / num_rows N: the size of a range grid. PCL sizes the
+// cloud by the grid when the vertex element begins: a size given after it
+// makes it write past the cloud (an assertion, SIGABRT).
+void parseObjInfo(const std::string& path, std::istringstream& words, int lineNo, PlyHeader& h) {
+  std::string what;
+  words >> what;
+  if (what != "num_cols" && what != "num_rows") return;
+  if (!h.elements.empty())
+    fail(path, "header line " + std::to_string(lineNo) + ": obj_info " + what + " after 'element " +
+                   h.elements.front().name + "': a grid's size must come before the elements");
+  h.gridDimensions = true;
+  std::string value;
+  words >> value;
+  if (value.empty() || value.size() > 9 ||
+      value.find_first_not_of("0123456789") != std::string::npos || std::stoull(value) == 0)
+    fail(path, "header line " + std::to_string(lineNo) + ": obj_info " + what +
+                   " needs a positive whole number, not '" + value + "'");
+  (what == "num_cols" ? h.gridCols : h.gridRows) = std::stoull(value);
+}
+
+void parseFormat(const std::string& path, const std::string& where, const std::string& format,
+                 PlyHeader& h) {
+  if (format == "ascii") {
+    h.format = PlyHeader::Format::Ascii;
+  } else if (format == "binary_little_endian") {
+    h.format = PlyHeader::Format::BinaryLittleEndian;
+  } else if (format == "binary_big_endian") {
+    h.format = PlyHeader::Format::BinaryBigEndian;
+  } else {
+    fail(path, where + ": unknown format '" + format + "'");
+  }
+}
+
+void parseElement(const std::string& path, const std::string& where, std::istringstream& words,
+                  PlyHeader& h) {
+  PlyElement e;
+  std::string count;
+  if (!(words >> e.name >> count) || count.empty() || count.size() > 12 ||
+      count.find_first_not_of("0123456789") != std::string::npos) {
+    fail(path, where + ": 'element' needs a name and a non-negative count");
+  }
+  e.count = std::stoull(count);
+  h.elements.push_back(e);
+}
+
+void parseProperty(const std::string& path, const std::string& where, std::istringstream& words,
+                   PlyHeader& h) {
+  if (h.elements.empty()) fail(path, where + ": a property before any element");
+  std::string type;
+  words >> type;
+  PlyElement& e = h.elements.back();
+  PlyProperty p;
+  if (type == "list") {
+    std::string countType, itemType;
+    words >> countType >> itemType;
+    if (!parseType(countType, p.countType) || !parseType(itemType, p.type))
+      fail(path, where + ": list of unknown types '" + countType + " " + itemType + "'");
+    p.isList = true;
+    e.hasList = true;
+  } else {
+    if (!parseType(type, p.type)) fail(path, where + ": unknown property type '" + type + "'");
+    e.fixedSize += static_cast<std::uint64_t>(plyTypeSize(p.type));
+  }
+  words >> p.name;
+  e.properties.push_back(p);
+}
+
+// A range grid's cells, one per obj_info column x row: PCL reads them as
+// an organized cloud, and a count that disagrees (0, say) gives points
+// that are not in the file.
+void checkGrid(const std::string& path, const PlyHeader& h) {
+  if (h.gridCols == 0 || h.gridRows == 0)
+    fail(path, "obj_info gives num_cols or num_rows but not both");
+  const std::uint64_t cells = h.gridCols * h.gridRows;
+  const std::string grid = "a grid of " + std::to_string(h.gridCols) + " x " +
+                           std::to_string(h.gridRows) + " = " + std::to_string(cells);
+  bool rangeGrid = false;
+  std::uint64_t vertices = 0;
+  for (const PlyElement& e : h.elements) {
+    if (e.name == "vertex") vertices = e.count;
+    if (e.name == "range_grid") {
+      rangeGrid = true;
+      if (e.count != cells)
+        fail(path, "element range_grid has " + std::to_string(e.count) +
+                       " cells, but obj_info gives " + grid);
+    }
+  }
+  // PCL sizes the cloud by the grid: more vertices than cells are written
+  // past it (an assertion, SIGABRT), fewer without a range_grid to place
+  // them leave cells at the origin as points.
+  if (vertices > cells || (!rangeGrid && vertices != cells))
+    fail(path, std::to_string(vertices) + " vertices, but obj_info gives " + grid +
+                   (rangeGrid ? "" : " and there is no range_grid element to place them"));
+}
+
+}  // namespace
+
 PlyHeader readPlyHeader(const std::string& path) {
   std::error_code ec;
   PlyHeader h;
@@ -115,105 +214,25 @@ PlyHeader readPlyHeader(const std::string& path) {
     std::string key;
     if (!(words >> key)) continue;
     if (key == "end_header") break;
-    if (key == "comment") continue;
-    if (key == "obj_info") {
-      std::string what;
-      words >> what;
-      if (what == "num_cols" || what == "num_rows") {
-        // PCL sizes the cloud by the grid when the vertex element begins:
-        // a size given after it makes it write past the cloud (an
-        // assertion, SIGABRT).
-        if (!h.elements.empty())
-          fail(path, "header line " + std::to_string(lineNo) + ": obj_info " + what +
-                         " after 'element " + h.elements.front().name +
-                         "': a grid's size must come before the elements");
-        h.gridDimensions = true;
-        std::string value;
-        words >> value;
-        if (value.empty() || value.size() > 9 ||
-            value.find_first_not_of("0123456789") != std::string::npos || std::stoull(value) == 0)
-          fail(path, "header line " + std::to_string(lineNo) + ": obj_info " + what +
-                         " needs a positive whole number, not '" + value + "'");
-        (what == "num_cols" ? h.gridCols : h.gridRows) = std::stoull(value);
-      }
-      continue;
-    }
     const std::string where = "header line " + std::to_string(lineNo);
-    if (key == "format") {
-      std::string version;
-      words >> format >> version;
-      if (format == "ascii") {
-        h.format = PlyHeader::Format::Ascii;
-      } else if (format == "binary_little_endian") {
-        h.format = PlyHeader::Format::BinaryLittleEndian;
-      } else if (format == "binary_big_endian") {
-        h.format = PlyHeader::Format::BinaryBigEndian;
-      } else {
-        fail(path, where + ": unknown format '" + format + "'");
-      }
+    if (key == "obj_info") {
+      parseObjInfo(path, words, lineNo, h);
+    } else if (key == "format") {
+      words >> format;
+      parseFormat(path, where, format, h);
     } else if (key == "element") {
-      PlyElement e;
-      std::string count;
-      if (!(words >> e.name >> count) || count.empty() || count.size() > 12 ||
-          count.find_first_not_of("0123456789") != std::string::npos) {
-        fail(path, where + ": 'element' needs a name and a non-negative count");
-      }
-      e.count = std::stoull(count);
-      h.elements.push_back(e);
+      parseElement(path, where, words, h);
     } else if (key == "property") {
-      if (h.elements.empty()) fail(path, where + ": a property before any element");
-      std::string type;
-      words >> type;
-      PlyElement& e = h.elements.back();
-      PlyProperty p;
-      if (type == "list") {
-        std::string countType, itemType;
-        words >> countType >> itemType;
-        if (!parseType(countType, p.countType) || !parseType(itemType, p.type)) {
-          fail(path, where + ": list of unknown types '" + countType + " " + itemType + "'");
-        }
-        p.isList = true;
-        e.hasList = true;
-      } else {
-        if (!parseType(type, p.type)) fail(path, where + ": unknown property type '" + type + "'");
-        e.fixedSize += static_cast<std::uint64_t>(plyTypeSize(p.type));
-      }
-      words >> p.name;
-      e.properties.push_back(p);
+      parseProperty(path, where, words, h);
     }
-    // Other lines (PCL accepts stray ones, e.g. Stanford's own) are passed on.
+    // Comments and other lines (PCL accepts stray ones, e.g. Stanford's
+    // own) are passed on.
   }
   if (format.empty()) fail(path, "no format line");
   bool anyVertex = false;
   for (const PlyElement& e : h.elements) anyVertex = anyVertex || e.name == "vertex";
   if (!anyVertex) fail(path, "no 'element vertex'");
-  // A range grid's cells, one per obj_info column x row: PCL reads them as
-  // an organized cloud, and a count that disagrees (0, say) gave points
-  // that are not in the file.
-  if (h.gridDimensions) {
-    if (h.gridCols == 0 || h.gridRows == 0)
-      fail(path, "obj_info gives num_cols or num_rows but not both");
-    const std::uint64_t cells = h.gridCols * h.gridRows;
-    const std::string grid = "a grid of " + std::to_string(h.gridCols) + " x " +
-                             std::to_string(h.gridRows) + " = " + std::to_string(cells);
-    bool rangeGrid = false;
-    std::uint64_t vertices = 0;
-    for (const PlyElement& e : h.elements) {
-      if (e.name == "vertex") vertices = e.count;
-      if (e.name == "range_grid") {
-        rangeGrid = true;
-        if (e.count != cells)
-          fail(path, "element range_grid has " + std::to_string(e.count) +
-                         " cells, but obj_info gives " + grid);
-      }
-    }
-    // PCL sizes the cloud by the grid: more vertices than cells are written
-    // past it (an assertion, SIGABRT), fewer without a range_grid to place
-    // them leave cells at the origin as points.
-    if (vertices > cells || (!rangeGrid && vertices != cells))
-      fail(path, std::to_string(vertices) + " vertices, but obj_info gives " + grid +
-                     (rangeGrid ? "" : " and there is no range_grid element to place them"));
-  }
+  if (h.gridDimensions) checkGrid(path, h);
   h.dataOffset = static_cast<std::uint64_t>(in.tellg());
   h.headerLines = lineNo;
   return h;
