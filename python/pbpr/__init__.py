@@ -15,12 +15,12 @@ and the full API, for cameras, AOVs and several frames of one cloud:
 The compiled part is pbpr._pbpr; this file adds turntable().
 """
 
-from ._pbpr import (Camera, PointCloud, Renderer, Style, __version__, load, read_image,
+from ._pbpr import (Camera, PointCloud, Renderer, Style, __version__, formats, load, read_image,
                     release_shared_renderer, render, write_image)
 
 __all__ = [
-    "Camera", "PointCloud", "Renderer", "Style", "load", "read_image", "release_shared_renderer",
-    "render", "turntable", "write_image", "__version__"
+    "Camera", "PointCloud", "Renderer", "Style", "formats", "load", "read_image",
+    "release_shared_renderer", "render", "turntable", "write_image", "__version__"
 ]
 
 

@@ -13,16 +13,16 @@
 #include <string>
 #include <vector>
 
-#include "io/block_file.h"
-#include "io/fast_readers.h"
 #include "io/raw_scan.h"
+#include "io/read_context.h"
+#include "sys/block_file.h"
 
 namespace pbpr::io {
 
 template <typename T>
 void reserve(std::vector<T>& v, std::uint64_t capacity) {
   v.reserve(static_cast<std::size_t>(capacity));
-  adviseHugePages(v.data(), v.capacity() * sizeof(T));
+  sys::adviseHugePages(v.data(), v.capacity() * sizeof(T));
 }
 
 struct SinkAttributes {
@@ -66,7 +66,16 @@ class AttributeSink {
   }
 
  protected:
-  void reserveAttributes(std::uint64_t capacity, const SinkAttributes& a) {
+  // The positions, the grid cells (PointCloud and RawScan name them
+  // differently) and the attributes `a` names.
+  template <class Positions>
+  void reserveArrays(std::uint64_t capacity, const SinkAttributes& a, Positions& positions,
+                     std::vector<std::int32_t>& rows, std::vector<std::int32_t>& cols) {
+    reserve(positions, capacity);
+    if (a.grid) {
+      reserve(rows, capacity);
+      reserve(cols, capacity);
+    }
     if (a.color) reserve(arrays_.colors, capacity);
     if (a.intensity) reserve(arrays_.intensities, capacity);
     if (a.normals) reserve(arrays_.normals, capacity);
@@ -86,19 +95,14 @@ class CloudSink : public AttributeSink<PointCloud> {
 
   /// Bytes this sink will hold for `points` (for the memory check).
   static std::uint64_t bytesFor(std::uint64_t points, const SinkAttributes& a) {
-    return cloudBytes(points, a.color, a.intensity, a.grid) + points * a.extraBytes();
+    return sys::cloudBytes(points, a.color, a.intensity, a.grid) + points * a.extraBytes();
   }
 
   /// `capacity` must be bounded by what the file can hold, never a bare
   /// header count.
   void begin(std::uint64_t capacity, const SinkAttributes& a) {
     cloud_ = PointCloud{};
-    reserve(cloud_.positions, capacity);
-    reserveAttributes(capacity, a);
-    if (a.grid) {
-      reserve(cloud_.gridRows, capacity);
-      reserve(cloud_.gridCols, capacity);
-    }
+    reserveArrays(capacity, a, cloud_.positions, cloud_.gridRows, cloud_.gridCols);
   }
 
   /// Where the first pass puts the origin (a LAS header's bounds say where
@@ -184,17 +188,12 @@ class ScanSink : public AttributeSink<RawScan> {
 
   /// The doubles, then the cloud they become.
   static std::uint64_t bytesFor(std::uint64_t points, const SinkAttributes& a) {
-    return points * (24 + a.extraBytes()) + cloudBytes(points, a.color, a.intensity, a.grid);
+    return points * (24 + a.extraBytes()) + sys::cloudBytes(points, a.color, a.intensity, a.grid);
   }
 
   void begin(std::uint64_t capacity, const SinkAttributes& a) {
     scan_ = RawScan{};
-    reserve(scan_.xyz, capacity);
-    reserveAttributes(capacity, a);
-    if (a.grid) {
-      reserve(scan_.rows, capacity);
-      reserve(scan_.cols, capacity);
-    }
+    reserveArrays(capacity, a, scan_.xyz, scan_.rows, scan_.cols);
   }
   void hintOrigin(const glm::dvec3& /*origin*/) {}  // doubles need none
   void add(const glm::dvec3& p) { scan_.xyz.push_back(p); }
