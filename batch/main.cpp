@@ -364,6 +364,9 @@ int main(int argc, char** argv) {
   addFrameOptions(*renderCmd, render);
   renderCmd->add_flag("--stats", render.stats,
                       "Print s, gamma, the point path and the frame time on stderr");
+  renderCmd->add_flag("--explain", render.explain,
+                      "Print the frame as its graph ran it on stderr: the passes in order, what "
+                      "each read and wrote, its time, what was dropped");
   pbpr::app::addBackendOption(*renderCmd, render.backend);
 
   RenderArgs turn;

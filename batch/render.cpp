@@ -1,5 +1,6 @@
 // pbpr-batch render: loads INPUT, renders one frame (painterly, normal or
-// points; the colour or an AOV) and writes it; --stats times a warm frame.
+// points; the colour or an AOV) and writes it; --stats times a warm frame,
+// --explain prints the frame's graph as it ran.
 
 #include "render.h"
 
@@ -89,6 +90,19 @@ void printStats(const FrameStats& st) {
             << " points in " << st.chunksInView << " chunks in view, spacing "
             << st.samplingInterval << "; GPU memory " << (st.gpuBytes + (1u << 19)) / (1u << 20)
             << " MiB\n";
+}
+
+// --explain: the frame's passes as its graph ran them, a line each.
+void printFrameGraph(const FrameStats& st) {
+  std::cerr << "pbpr-batch: the frame's graph" << (st.tiles > 1 ? " (its first tile)" : "")
+            << ", the passes in order (reads -> writes, time):\n";
+  std::size_t from = 0;
+  while (from < st.frameGraph.size()) {
+    const std::size_t end = st.frameGraph.find('\n', from);
+    const std::size_t to = end == std::string::npos ? st.frameGraph.size() : end;
+    std::cerr << "pbpr-batch:   " << st.frameGraph.substr(from, to - from) << "\n";
+    from = to + 1;
+  }
 }
 
 }  // namespace
@@ -189,6 +203,9 @@ int runRender(RenderArgs args) {
   }
   if (args.effect == "points" && aov != Aov::Color)
     throw UsageError("--aov needs --effect painterly or normal");
+  if (args.effect == "points" && args.explain)
+    throw UsageError(
+        "--explain needs --effect painterly or normal (the points preview has no frame graph)");
   const Style style = resolveStyle(args);
   args.eibpr = style.eibpr;
   args.width = style.eibpr.width;
@@ -226,7 +243,7 @@ int runRender(RenderArgs args) {
     const std::vector<Aov> aovs = aov == Aov::Color ? std::vector<Aov>{} : std::vector<Aov>{aov};
     // Tiled (print sizes), --stats times the one frame, pass by pass.
     const bool tiled = args.tileSize > 0 || renderer.shouldTile(args.eibpr);
-    if (tiled && args.stats) args.eibpr.profile = true;
+    if ((tiled && args.stats) || args.explain) args.eibpr.profile = true;
     Frame frame;
     {
       const std::string what = tiled ? "frame in tiles" : "first frame";
@@ -235,6 +252,7 @@ int runRender(RenderArgs args) {
       frame = drawFrame(renderer, camera, args, style, aovs);
     }
     image = aov == Aov::Color ? frame.color : encodeAov(aov, frame.aovs.front().second);
+    if (args.explain) printFrameGraph(frame.stats);
     if (args.stats && tiled) {
       // Tiled: no second frame (at print sizes it costs as much again);
       // these figures include the shaders' compilation.

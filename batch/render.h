@@ -45,6 +45,7 @@ struct RenderArgs {
   std::string background;            ///< --background R,G,B or transparent
   int tileSize = 0;                  ///< --tile-size: 0, tiles only beyond the GL limits
   bool stats = false;
+  bool explain = false;  ///< --explain: the frame graph as it ran, on stderr
 };
 
 /// The settings of a frame: the style first, then the options given on the

@@ -89,11 +89,13 @@ add_library(pbpr SHARED
   src/passes/downsample_pass.cpp
   src/passes/frame_targets.cpp
   src/passes/frame_window.cpp
+  src/passes/frame_setup.cpp
   src/eibpr_settings.cpp
   src/aov.cpp
   src/settings_names.cpp
   src/painterly/painterly_settings.cpp
   src/painterly/strokes.cpp
+  src/painterly/pass_two.cpp
   src/painterly/anchors.cpp
   src/painterly/brushes.cpp
   src/painterly/post.cpp

@@ -15,7 +15,6 @@
 
 #include "gl/check.h"
 #include "gl/state.h"
-#include "image/srgb.h"
 #include "passes/frame_graph.h"
 #include "passes/pass_one_params.h"
 #include "passes/profiler.h"
@@ -40,6 +39,14 @@ PointAccumulation& Renderer::Impl::accumulation(PointPath path, FrameStats& stat
 
 // ---- the frame ---------------------------------------------------------------
 
+void Renderer::Impl::prepare(const EibprSettings& settings) {
+  settings.validate();
+  context.makeCurrent();
+  if (!cloud) cloud.emplace(PointCloud{});
+  attributes.show(settings, host, *cloud, anchors);
+  shading = shadingOf(settings, attributes.normalColor());
+}
+
 Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& settings,
                             const PainterlySettings* painterly, const FrameWindow* window) {
   settings.validate();
@@ -52,207 +59,60 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   lastFrameTiled = false;
   const auto start = Clock::now();
   Frame frame;
+  PointAccumulation& accumulate = accumulation(settings.pointPath, frame.stats);
+  const FrameSetup setup =
+      planFrame(local(cameraIn), settings, shading, cloudFacts(), window, limits);
+  FrameGraph graph(pool);
+  const FrameResources res = declareResources(graph, setup, *cloud, frame.color);
+  declarePasses(graph, setup, res, accumulate, painterly);
+  PassProfiler profiler(settings.profile, frame.stats.passMs);
+  graph.execute(profiler);
+  finishFrame(frame, setup, graph, res, accumulate, painterly != nullptr);
+  frame.stats.totalMs = msBetween(start, Clock::now());
+  return frame;
+}
+
+void Renderer::Impl::declarePasses(FrameGraph& graph, const FrameSetup& setup,
+                                   const FrameResources& res, PointAccumulation& accumulate,
+                                   const PainterlySettings* painterly) {
+  // The pipeline of design.md, in order. The graph drops what no output
+  // needs (the topology of the splats baseline, pass one's readback under
+  // pass two) and leaves the AOVs' reduction to readAov unless a pass reads
+  // them.
+  declarePointPasses(graph, accumulate, setup, res);
+  declareSurfacePasses(graph, {made(resolve), made(topology), made(surface)}, setup, res);
+  declareScreenReductions(graph, made(downsample), setup.ssaa, res);
+  declareReadback(graph, res, setup.settings.transparentBackground);
+  if (painterly)
+    declarePassTwo(graph, {made(strokes), made(downsample), anchors, *painterly}, setup, res);
+}
+
+void Renderer::Impl::finishFrame(Frame& frame, const FrameSetup& setup, const FrameGraph& graph,
+                                 const FrameResources& res, const PointAccumulation& accumulate,
+                                 bool painterly) {
+  // The default state for whatever draws next (sRGB writes off: a window's
+  // framebuffer, the viewer's UI, must not be encoded).
+  gl::apply(gl::PipelineState{});
+  outputs.keep(setup.ssaa, setup.settings.transparentBackground, graph.deferred(res.outputAovs));
   FrameStats& stats = frame.stats;
-
-  const Camera camera = local(cameraIn);
-  const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-  const glm::mat4 view = camera.view();
-  const glm::mat4 projection = camera.projection(aspect);  // the whole image's
-
-  // What the frame is drawn with: s, the buffer, the LOD's selection, gamma.
-  // Planned at the output size, whatever the supersampling: s and the
-  // buffer are chosen in world terms (a buffer pixel spans so many sampling
-  // intervals), so the buffer and all of steps 1 to 3 are the same at any
-  // ssaa; only the screen and the canvas are drawn ssaa times larger, and s
-  // stays in output pixels.
-  const PassOnePlan plan = planPassOne(settings, camera, sphere, samplingInterval, lod);
-  const PassOneParams& params = plan.params;
-  const PointSelection& selection = plan.selection;
-  const float gamma = plan.gamma;
+  const PassOneParams& params = setup.plan.params;
+  const PointSelection& selection = setup.plan.selection;
   stats.bufferRatio = params.ratio;
-  stats.gamma = gamma;
-  stats.samplingInterval = static_cast<float>(plan.spacing);
+  stats.gamma = setup.plan.gamma;
+  stats.samplingInterval = static_cast<float>(setup.plan.spacing);
   stats.pointsSelected = selection.total;
   stats.pointsInView = selection.inView;
   stats.chunksInView = selection.chunksInView;
   stats.bufferWidth = params.bufferWidth;
   stats.bufferHeight = params.bufferHeight;
-  const int ssaa = settings.ssaa;
-  const bool supersampled = ssaa > 1;
-  stats.ssaa = ssaa;
-
-  // The part of the image this frame draws (tiled_render.cpp): its screen,
-  // and its buffer in whole pixels of the image's, a margin wider.
-  const glm::ivec2 whole(settings.width, settings.height);
-  const FrameWindow win = window ? *window : FrameWindow{whole, glm::ivec2(0), whole};
-  const glm::ivec2 frameBuffer(params.bufferWidth, params.bufferHeight);
-  const BufferWindow bw =
-      win.whole() ? BufferWindow{glm::ivec2(0), frameBuffer} : bufferWindow(win, frameBuffer);
-  const glm::dvec2 toImage = 1.0 / glm::dvec2(whole), toBuffer = 1.0 / glm::dvec2(frameBuffer);
-  const glm::mat4 screenProjection =
-      windowProjection(projection, glm::dvec2(win.screenOrigin) * toImage,
-                       glm::dvec2(win.screenOrigin + win.screenSize) * toImage);
-  const glm::mat4 bufferProjection = windowProjection(projection, glm::dvec2(bw.origin) * toBuffer,
-                                                      glm::dvec2(bw.origin + bw.size) * toBuffer);
-  EibprSettings screenSettings = settings;
-  screenSettings.width = win.screenSize.x;
-  screenSettings.height = win.screenSize.y;
-
-  if (!cloud) cloud.emplace(PointCloud{});
-  attributes.show(settings, host, *cloud, anchors);
-  const GpuPointCloud& points = *cloud;
-  ClusterBuffer& buf = bufferOf(bw.size.x, bw.size.y);
-  ScreenTargets& scr = targets.screenFor(screenSettings);
-  PointAccumulation& accumulate = accumulation(settings.pointPath, stats);
-  PcaResolvePass& resolvePass = made(resolve);
-  TopologyPass& topologyPass = made(topology);
-  SurfacePass& surfacePass = made(surface);
-
-  AccumulationParams ap;
-  ap.view = view;
-  ap.projection = bufferProjection;
-  ap.frameBufferSize = frameBuffer;
-  ap.gamma = gamma;
-  // Colours given sRGB-encoded enter shading and blending in linear light.
-  const glm::vec3 material = srgbToLinear(settings.materialColor);
-  ap.materialColor = material;
-  ap.fileNormals = settings.normals == NormalMode::File;
-  const PointInput pointInput{points, selection, ap};
-
-  ResolveParams rp;
-  rp.projection = bufferProjection;
-  rp.frameBufferSize = frameBuffer;
-  rp.gamma = gamma;
-  rp.neighbourhood = settings.neighbourhood;
-  rp.neighbourhoodPoints = settings.neighbourhoodPoints;
-  rp.normals = settings.normals;
-  rp.hasColor = points.hasColor();
-  rp.materialColor = material;
-
-  SurfaceParams sp;
-  sp.view = view;
-  sp.projection = screenProjection;
-  sp.bufferProjection = bufferProjection;
-  sp.gamma = gamma;
-  sp.splatScale = settings.splatScale;
-  // The splats baseline draws every point: their own spacing.
-  sp.pointRadius = static_cast<float>(settings.splatScale * samplingInterval);
-  sp.fallbackDepth =
-      std::max(glm::length(glm::vec3(camera.eye) - sphere.centre), camera.nearPlane * 2.0f);
-  sp.pixelScale = static_cast<float>(ssaa);
-  sp.background = clearColorOf(settings);
-  sp.materialColor = material;
-  sp.lighting =
-      glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
-  sp.light = eyeSpaceLight(settings, view);
-  sp.normalColor = attributes.normalColor();
-
-  // The pipeline of design.md, in order: each pass, what it reads, what it
-  // writes. The graph drops what no output needs (the topology of the
-  // splats baseline, pass one's readback under pass two). Supersampled,
-  // the screen is reduced to the output size (`shown`: the colour now, the
-  // AOVs when readAov first asks), which the readback and readAov read.
-  using R = Resource;
-  const R shown = supersampled ? R::OutputScreen : R::Screen;
-  FrameGraph graph;
-  graph.import(R::Points).import(R::Selection).output(shown).output(R::Image);
-  graph.add("visibility", {R::Points, R::Selection}, {R::NearestDepth},
-            [&] { accumulate.visibility(pointInput, buf.depth); });
-  graph.add("moments", {R::Points, R::Selection, R::NearestDepth}, {R::MomentSums},
-            [&] { accumulate.moments(pointInput, buf.depth, buf.moments); });
-  graph.add("resolve", {R::NearestDepth, R::MomentSums}, {R::Resolved},
-            [&] { resolvePass.execute(buf.depth, buf.moments, rp, buf.resolved); });
-  graph.add("topology", {R::Resolved}, {R::Links},
-            [&] { topologyPass.execute(buf.resolved, gamma, settings.edgeTau, buf.links); });
-  if (settings.surface == SurfaceMode::Hybrid || settings.surface == SurfaceMode::Mesh) {
-    graph.add("mesh", {R::Resolved, R::Links}, {R::Screen},
-              [&] { surfacePass.mesh(buf.resolved, buf.links, sp, scr); });
-  }
-  if (settings.surface == SurfaceMode::Hybrid) {
-    graph.add("splats", {R::Resolved, R::Links, R::Screen}, {R::Screen},
-              [&] { surfacePass.splats(buf.resolved, buf.links, sp, scr); });
-  }
-  if (settings.surface == SurfaceMode::Splats) {
-    graph.add("point-splats", {R::Points, R::Resolved}, {R::Screen},
-              [&] { surfacePass.pointSprites(points, buf.resolved, sp, scr); });
-    ++stats.pointDraws;
-  }
-  if (supersampled) {
-    graph.add("downsample", {R::Screen}, {R::OutputScreen}, [&] { targets.reduceScreenColor(); });
-  }
-  graph.add("readback", {shown}, {R::Image}, [&] { frame.color = readAov(Aov::Color); });
-
-  // Pass two: strokes over a canvas from pass one's buffers, then the post.
-  StrokeFrame sf;
-  if (painterly) {
-    const bool anchored = painterly->placement == StrokePlacement::Anchored && !anchors.empty();
-    StrokePass& strokePass = made(strokes);
-    gl::Framebuffer& canvasTarget = targets.canvas();
-    sf.view = view;
-    sf.projection = screenProjection;
-    sf.bufferProjection = bufferProjection;
-    sf.bufferOrigin = bw.origin;
-    sf.frameBufferSize = frameBuffer;
-    sf.transparent = settings.transparentBackground;
-    sf.gamma = gamma;
-    sf.bufferRatio = params.ratio;
-    sf.samplingInterval = samplingInterval;
-    sf.referenceDepth = params.referenceDepth;
-    sf.lowDensity = anchors.lowDensity();
-    sf.lighting = sp.lighting;
-    sf.light = sp.light;
-    sf.materialColor = settings.materialColor;
-    sf.normalColor = sp.normalColor;
-    sf.pixelScale = ssaa;
-    if (anchored) graph.import(R::Anchors);
-    graph.add("strokes", {anchored ? R::Anchors : R::Points, R::Resolved, R::Screen}, {R::Canvas},
-              [&, anchored] {
-                strokePass.execute(
-                    anchored ? anchors.gpu() : points,
-                    anchored ? anchors.count() : static_cast<std::size_t>(points.count()),
-                    buf.resolved, scr, canvasTarget, sf, *painterly,
-                    [this](const std::vector<GLuint>& ids,
-                           std::size_t count) -> const std::vector<float>& {
-                      anchors.ensureFrames(ids, count);
-                      return anchors.densities();
-                    });
-                stats.strokeSizePx = strokePass.strokeSizePx();
-              });
-    const R canvasShown = supersampled ? R::OutputCanvas : R::Canvas;
-    if (supersampled) {
-      graph.add("downsample-canvas", {R::Canvas}, {R::OutputCanvas},
-                [&] { targets.reduceCanvas(); });
-    }
-    // The post-processing runs at the output size, after the reduction:
-    // its sizes are output pixels (the grain's weave, the edge lines and
-    // their blur), and it reads the AOVs readAov gives, so the painting's
-    // post looks the same at any ssaa. Scaling its radii by ssaa and
-    // reducing afterwards would cost ssaa^2 more and change the grain.
-    // A tile leaves it to its tiled frame, which posts the stitched image.
-    graph.add("post", {canvasShown, shown}, {R::Image}, [&] {
-      const cv::Mat image = targets.readPainted();
-      if (window) {
-        frame.color = image;
-        return;
-      }
-      const bool needsAovs = painterly->post.edgeDarkening;
-      const cv::Mat depth = needsAovs ? readAov(Aov::Depth) : cv::Mat();
-      const cv::Mat normal = needsAovs ? readAov(Aov::Normal) : cv::Mat();
-      frame.color = postProcess(image, depth, normal, painterly->post, painterly->seed);
-    });
-  }
-
-  PassProfiler profiler(settings.profile, stats.passMs);
-  graph.execute(profiler);
-  // The default state for whatever draws next (sRGB writes off: a window's
-  // framebuffer, the viewer's UI, must not be encoded).
-  gl::apply(gl::PipelineState{});
-  stats.pointDraws += accumulate.pointDraws();
+  stats.ssaa = setup.ssaa;
+  stats.pointDraws =
+      accumulate.pointDraws() + (setup.settings.surface == SurfaceMode::Splats ? 1 : 0);
   stats.pointSubmissions = accumulate.submissions();
-  guardAgainstBlank(accumulate, selection, bufferProjection * view, stats.pointPath);
+  if (painterly) stats.strokeSizePx = strokes->strokeSizePx();
+  stats.frameGraph = graph.describe();
+  guardAgainstBlank(accumulate, selection, setup.bufferProjection * setup.view, stats.pointPath);
   stats.gpuBytes = gpuBytes();
-  stats.totalMs = msBetween(start, Clock::now());
-  return frame;
 }
 
 void Renderer::Impl::guardAgainstBlank(const PointAccumulation& points,
@@ -278,22 +138,29 @@ void Renderer::Impl::guardAgainstBlank(const PointAccumulation& points,
 }
 
 cv::Mat Renderer::Impl::readAov(Aov aov) const {
-  if (targets.empty()) throw Error("readAov: nothing rendered yet");
   context.makeCurrent();
-  return targets.readAov(aov);
+  return outputs.readAov(aov);
 }
 
 std::size_t Renderer::Impl::gpuBytes() const {
-  const Impl& s = *this;
   std::size_t b = 0;
-  if (s.cloud) b += s.cloud->gpuBytes();
-  b += s.anchors.gpuBytes();
-  // The buffer's targets, their formats' bytes a pixel; the screen's and the canvas's.
-  if (s.buffer)
-    b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (4 + 4 + 64 + 80 + 4);
-  if (s.buffer && s.computePoints)
-    b += static_cast<std::size_t>(s.buffer->width) * s.buffer->height * (12 + 52);
-  b += s.targets.gpuBytes();
+  if (cloud) b += cloud->gpuBytes();
+  b += anchors.gpuBytes();
+  // The targets the pool holds, their formats' bytes a pixel: the buffer's
+  // (and the compute path's storage), the screen's (colour, normal, depth,
+  // e1, count and its depth attachment) and its reduction's, the canvas's.
+  const auto pixels = [](int w, int h) { return static_cast<std::size_t>(w) * h; };
+  if (const ResolvedBuffer* r = pool.find<ResolvedBuffer>("resolved")) {
+    const std::size_t n = pixels(r->targets.width(), r->targets.height());
+    b += n * (4 + 4 + 64 + 80 + 4) + (computePoints ? n * (12 + 52) : 0);
+  }
+  if (const ScreenTargets* s = pool.find<ScreenTargets>("screen"))
+    b += pixels(s->width(), s->height()) * (4 + 8 + 4 + 8 + 4 + 4);
+  if (const ScreenTargets* s = pool.find<ScreenTargets>("output-aovs"))
+    b += pixels(s->width(), s->height()) * (4 + 8 + 4 + 8 + 4);
+  for (const char* name : {"canvas", "output-screen", "output-canvas"})
+    if (const gl::Framebuffer* fb = pool.find<gl::Framebuffer>(name))
+      b += pixels(fb->width(), fb->height()) * 4;
   return b;
 }
 
@@ -368,19 +235,23 @@ bool Renderer::computeAvailable() const {
 }
 
 Frame Renderer::render(const Camera& camera, const EibprSettings& settings) {
+  impl_->prepare(settings);
   return impl_->frame(camera, settings, nullptr);
 }
 
 Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr,
                                 const PainterlySettings& painterly) {
+  impl_->prepare(eibpr);
   return impl_->frame(camera, eibpr, &painterly);
 }
 
 Frame Renderer::render(const Camera& camera, const Style& style) {
+  impl_->prepare(style.eibpr);
   return impl_->frame(camera, style.eibpr, nullptr);
 }
 
 Frame Renderer::renderPainterly(const Camera& camera, const Style& style) {
+  impl_->prepare(style.eibpr);
   return impl_->frame(camera, style.eibpr, &style.painterly);
 }
 
@@ -393,28 +264,40 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   settings.validate();
   cameraIn.validate();
   Impl& s = *impl_;
+  const glm::ivec2 size(settings.width, settings.height);
+  checkScreenSize(settings, size, s.limits);  // supersampled as render() is
   s.context.makeCurrent();
   const auto start = Clock::now();
   const Camera camera = s.local(cameraIn);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-  ScreenTargets& screen = s.targets.screenFor(settings);  // supersampled as render() is
   // Into the cloud's local frame, as render() draws.
   std::vector<glm::vec3> local;
   local.reserve(mesh.vertices.size());
   for (const glm::vec3& v : mesh.vertices) local.emplace_back(glm::dvec3(v) - s.origin);
+  const SettingsShading colors = shadingOf(settings, false);
   SurfaceParams params;
   params.view = camera.view();
   params.projection = camera.projection(aspect);
-  params.background = clearColorOf(settings);
-  params.materialColor = srgbToLinear(settings.materialColor);
-  params.lighting =
-      glm::vec4(settings.ambient, settings.diffuse, settings.specular, settings.shininess);
-  params.light = eyeSpaceLight(settings, params.view);
-  Impl::made(s.referenceMesh)
-      .execute(local, mesh.triangles, shading == MeshShading::Smooth, params, screen);
-  s.targets.reduceScreenColor();
+  params.background = colors.background;
+  params.materialColor = colors.material;
+  params.lighting = colors.lighting;
+  params.light = colors.eyeLight(params.view);
   Frame frame;
-  frame.color = s.readAov(Aov::Color);
+  FrameGraph graph(s.pool);
+  FrameResources res;
+  declareScreenResources(graph, size, settings.ssaa, frame.color, res);
+  ReferenceMeshPass& pass = Impl::made(s.referenceMesh);
+  const bool smooth = shading == MeshShading::Smooth;
+  graph.pass(
+      "reference-mesh", [&](Builder& b) { b.write(res.screen); },
+      [&](const Resources& r) {
+        pass.execute(local, mesh.triangles, smooth, params, r.get(res.screen));
+      });
+  declareScreenReductions(graph, Impl::made(s.downsample), settings.ssaa, res);
+  declareReadback(graph, res, settings.transparentBackground);
+  PassProfiler profiler(false, frame.stats.passMs);
+  graph.execute(profiler);
+  s.outputs.keep(settings.ssaa, settings.transparentBackground, graph.deferred(res.outputAovs));
   frame.stats.ssaa = settings.ssaa;
   frame.stats.totalMs = msBetween(start, Clock::now());
   return frame;
@@ -430,11 +313,12 @@ cv::Mat Renderer::readAov(Aov aov) const {
 
 std::vector<cv::Mat> Renderer::readClusterBuffer() const {
   const Impl& s = *impl_;
-  if (!s.buffer) throw Error("readClusterBuffer: nothing rendered yet");
+  const ResolvedBuffer* resolved = s.outputs.resolved();
+  if (!resolved) throw Error("readClusterBuffer: nothing rendered yet");
   s.context.makeCurrent();
   std::vector<cv::Mat> out;
   for (std::size_t i = 0; i < kResolvedTargets; ++i)
-    out.push_back(s.buffer->resolved.targets.readColor32F(i));
+    out.push_back(resolved->targets.readColor32F(i));
   return out;
 }
 
@@ -451,7 +335,9 @@ cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& set
   }
   s.context.makeCurrent();
   s.lastFrameTiled = false;
-  gl::Framebuffer& target = sizedTarget(s.previewTarget, settings.width, settings.height, true);
+  gl::Framebuffer& target = s.previewTarget;
+  if (!target || target.width() != settings.width || target.height() != settings.height)
+    target = gl::Framebuffer(settings.width, settings.height, {GL_RGBA8}, true);
   const Camera camera = s.local(cameraIn);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
 

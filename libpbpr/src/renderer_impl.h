@@ -1,6 +1,6 @@
 #pragma once
 // The renderer's state (Renderer::Impl), shared by the files that make a
-// frame: renderer.cpp (one frame, the passes in order) and tiled_render.cpp
+// frame: renderer.cpp (one frame, its graph of passes) and tiled_render.cpp
 // (an image beyond the context's render targets, frame by frame in tiles).
 
 #include <pbpr/renderer.h>
@@ -9,11 +9,13 @@
 #include <optional>
 
 #include "attribute_colors.h"
-#include "image/srgb.h"
 #include "lod/point_lod.h"
 #include "painterly/anchors.h"
+#include "painterly/pass_two.h"
 #include "painterly/strokes.h"
-#include "passes/cluster_buffer.h"
+#include "passes/downsample_pass.h"
+#include "passes/frame_graph.h"
+#include "passes/frame_setup.h"
 #include "passes/frame_targets.h"
 #include "passes/frame_window.h"
 #include "passes/gpu_point_cloud.h"
@@ -24,15 +26,10 @@
 
 namespace pbpr {
 
-/// What pass one's colour target is cleared to: the background in linear
-/// light, or nothing (alpha 0) when it is transparent.
-inline glm::vec4 clearColorOf(const EibprSettings& settings) {
-  return settings.transparentBackground ? glm::vec4(0.0f)
-                                        : glm::vec4(srgbToLinear(settings.background), 1.0f);
-}
+struct TileStitch;  // tiled_render.cpp
 
 struct Renderer::Impl {
-  explicit Impl(Context& c) : context(c), info(c.info()), targets(gl::queryTargetLimits()) {}
+  explicit Impl(Context& c) : context(c), info(c.info()), limits(gl::queryTargetLimits()) {}
   Context& context;
   GlInfo info;
 
@@ -47,6 +44,7 @@ struct Renderer::Impl {
   double samplingInterval = 0.0;
   glm::dvec3 origin{0.0};
   ShownAttributes attributes;  // colour by attribute, the file's normals (attribute_colors.h)
+  SettingsShading shading;     // the settings' colours and light (frame_setup.h)
 
   // The passes, made on first use.
   std::unique_ptr<PointPreviewPass> preview;
@@ -57,12 +55,15 @@ struct Renderer::Impl {
   std::unique_ptr<SurfacePass> surface;
   std::unique_ptr<ReferenceMeshPass> referenceMesh;
   std::unique_ptr<StrokePass> strokes;
+  std::unique_ptr<DownsamplePass> downsample;
 
-  // The targets, made for the size asked: the buffer, the screen and the
-  // canvas at ssaa x the output size and their reductions (frame_targets.h),
-  // the points preview's.
-  std::unique_ptr<ClusterBuffer> buffer;
-  FrameTargets targets;
+  // The frames' targets, kept by their graphs' pool from frame to frame
+  // (the buffer, the screen and the canvas at ssaa x the output size and
+  // their reductions), what the last frame left for readAov, and the
+  // points preview's target.
+  gl::TargetLimits limits;
+  TargetPool pool;
+  FrameOutputs outputs{pool};
   gl::Framebuffer previewTarget{gl::NoCreate};
 
   template <typename T>
@@ -70,24 +71,40 @@ struct Renderer::Impl {
     if (!pass) pass = std::make_unique<T>();
     return *pass;
   }
-  ClusterBuffer& bufferOf(int w, int h) {
-    if (!buffer || buffer->width != w || buffer->height != h)
-      buffer = std::make_unique<ClusterBuffer>(w, h);
-    return *buffer;
-  }
   /// The compute path when asked and offered (Auto: when offered).
   PointAccumulation& accumulation(PointPath path, FrameStats& stats);
   /// The camera in the cloud's local frame, its clip planes set.
   Camera local(const Camera& camera) const {
     return camera.relativeTo(origin).withClipPlanesFor(sphere.centre, sphere.radius);
   }
-  /// One frame; with a window, the part of a tiled image it names, with
-  /// no post-processing (its tiled frame posts the stitched image).
+  /// What a frame at `settings` draws with that depends on the cloud and
+  /// the settings alone (the shown colours, the file's normals, the
+  /// shading), made again only where they changed: once per call of the
+  /// public interface, before its frame or tiles.
+  void prepare(const EibprSettings& settings);
+  CloudFacts cloudFacts() const {
+    return {sphere, samplingInterval, lod, cloud && cloud->hasColor()};
+  }
+  /// One frame (prepare() first); with a window, the part of a tiled image
+  /// it names, with no post-processing (its tiled frame posts the stitched
+  /// image).
   Frame frame(const Camera& camera, const EibprSettings& settings,
               const PainterlySettings* painterly, const FrameWindow* window = nullptr);
-  /// An image in tiles (tiled_render.cpp).
+  /// The frame's passes into `graph`, in the order of design.md.
+  void declarePasses(FrameGraph& graph, const FrameSetup& setup, const FrameResources& res,
+                     PointAccumulation& accumulate, const PainterlySettings* painterly);
+  /// The frame's figures once its graph ran.
+  void finishFrame(Frame& frame, const FrameSetup& setup, const FrameGraph& graph,
+                   const FrameResources& res, const PointAccumulation& accumulate, bool painterly);
+  /// An image in tiles (tiled_render.cpp): each tile's margin, then each
+  /// tile drawn and stitched.
   Frame tiledFrame(const Camera& camera, const EibprSettings& settings,
                    const PainterlySettings* painterly, const TileOptions& options);
+  int tileMargin(const Camera& camera, const EibprSettings& settings,
+                 const PainterlySettings* painterly) const;
+  void stitchTile(const Camera& camera, const EibprSettings& settings,
+                  const PainterlySettings* painterly, glm::ivec2 lo, glm::ivec2 hi, int margin,
+                  bool first, TileStitch& out);
   /// Renderer::maxUntiledSize, Renderer::shouldTile.
   int maxUntiledSize(int ssaa) const;
   bool shouldTile(const EibprSettings& settings) const;

@@ -102,43 +102,43 @@ bool Renderer::Impl::shouldTile(const EibprSettings& settings) const {
 }
 
 int Renderer::Impl::maxUntiledSize(int ssaa) const {
-  const gl::TargetLimits& l = targets.limits();
+  const gl::TargetLimits& l = limits;
   const int side =
       std::min({l.maxTextureSize, l.maxRenderbufferSize, l.maxViewportWidth, l.maxViewportHeight});
   return side / std::max(ssaa, 1);
 }
 
-Frame Renderer::Impl::tiledFrame(const Camera& cameraIn, const EibprSettings& settings,
-                                 const PainterlySettings* painterly, const TileOptions& options) {
-  settings.validate();
-  cameraIn.validate();
-  if (painterly) painterly->validate();
-  const auto start = Clock::now();
-  const int width = settings.width, height = settings.height, ssaa = settings.ssaa;
+// The margin: as far as a stroke reaches and the edge mask reads.
+int Renderer::Impl::tileMargin(const Camera& cameraIn, const EibprSettings& settings,
+                               const PainterlySettings* painterly) const {
+  if (!painterly) return kPassOneMargin;
+  const Renderer::Impl& s = *this;
+  const Camera camera = s.local(cameraIn);
+  const float referenceDepth =
+      std::max(glm::length(glm::vec3(camera.eye) - s.sphere.centre), camera.nearPlane);
+  const float nearest = std::max(referenceDepth - s.sphere.radius, camera.nearPlane);
+  const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
+  const float pixelPerDepth =
+      2.0f / (camera.projection(aspect)[1][1] * static_cast<float>(settings.height));
+  // The strokes' width as the frame's stroke pass will have it: s and
+  // the anchors' density are the whole image's.
+  const float ratio =
+      planPassOne(settings, camera, s.sphere, s.samplingInterval, s.lod).params.ratio;
+  const float pixelWidth =
+      pixelStrokeWidth(*painterly, s.anchors.lowDensity(), ratio, pixelPerDepth, referenceDepth);
+  const int margin = strokeReach(*painterly, pixelWidth, pixelPerDepth, referenceDepth, nearest,
+                                 s.samplingInterval) +
+                     kPostMargin;
+  return std::min(margin, kMaxMargin);
+}
 
-  // The margin: as far as a stroke reaches and the edge mask reads.
-  int margin = kPassOneMargin;
-  if (painterly) {
-    const Camera camera = local(cameraIn);
-    const float referenceDepth =
-        std::max(glm::length(glm::vec3(camera.eye) - sphere.centre), camera.nearPlane);
-    const float nearest = std::max(referenceDepth - sphere.radius, camera.nearPlane);
-    const float aspect = static_cast<float>(width) / static_cast<float>(height);
-    const float pixelPerDepth =
-        2.0f / (camera.projection(aspect)[1][1] * static_cast<float>(height));
-    // The strokes' width as the frame's stroke pass will have it: s and
-    // the anchors' density are the whole image's.
-    const float ratio = planPassOne(settings, camera, sphere, samplingInterval, lod).params.ratio;
-    const float pixelWidth = pixelStrokeWidth(*painterly, anchors.lowDensity(), ratio,
-                                              pixelPerDepth, referenceDepth);
-    margin = strokeReach(*painterly, pixelWidth, pixelPerDepth, referenceDepth, nearest,
-                         samplingInterval) +
-             kPostMargin;
-    margin = std::min(margin, kMaxMargin);
-  }
+namespace {
 
-  // The tile: within the render targets and kTileTargetBytes, its margin included.
-  const int limit = maxUntiledSize(ssaa);
+// The tile's side: within the render targets and kTileTargetBytes, its
+// margin included; throws UsageError when no tile fits.
+int tileSide(const gl::TargetLimits& l, int limit, const EibprSettings& settings, int margin,
+             const TileOptions& options) {
+  const int ssaa = settings.ssaa;
   const double perOutputPixel = kScreenBytes * ssaa * ssaa + kOutputBytes;
   const int memorySide =
       static_cast<int>(std::sqrt(static_cast<double>(kTileTargetBytes) / perOutputPixel));
@@ -146,10 +146,9 @@ Frame Renderer::Impl::tiledFrame(const Camera& cameraIn, const EibprSettings& se
   if (options.tileSize < 0) throw UsageError("the tile size must be positive (0: automatic)");
   const int side = options.tileSize > 0 ? options.tileSize : largest;
   // The largest screen a tile draws: the tile and its margin, within the image.
-  const int imageSide = std::max(width, height);
+  const int imageSide = std::max(settings.width, settings.height);
   const int screenSide = std::min(std::min(side, imageSide) + 2 * margin, imageSide);
   if (screenSide > limit) {
-    const gl::TargetLimits& l = targets.limits();
     const std::string drawn = std::to_string(screenSide * ssaa);
     throw UsageError(
         "tiles of " + std::to_string(side) + " pixels with their margin of " +
@@ -165,14 +164,17 @@ Frame Renderer::Impl::tiledFrame(const Camera& cameraIn, const EibprSettings& se
                      " pixels, which leaves tiles of " + std::to_string(side) +
                      " pixels at most: use smaller strokes or a smaller ssaa");
   }
-  const int cols = (width + side - 1) / side;
-  const int rows = (height + side - 1) / side;
+  return side;
+}
 
-  // The memory the whole image takes while it is stitched and posted: the
-  // image and the post's copy, the edge mask and the grain (with its two
-  // noise fields while it is made), the AOVs asked for; and a tile's
-  // readbacks. Asked before any work, so that a print size too large for
-  // the machine ends with exit 1 and the sizes, not an out-of-memory kill.
+// The memory the whole image takes while it is stitched and posted: the
+// image and the post's copy, the edge mask and the grain (with its two
+// noise fields while it is made), the AOVs asked for; and a tile's
+// readbacks. Asked before any work, so that a print size too large for
+// the machine ends with exit 1 and the sizes, not an out-of-memory kill.
+void checkStitchMemory(const EibprSettings& settings, bool painterly, const TileOptions& options,
+                       int side, int margin) {
+  const int width = settings.width, height = settings.height;
   const int channels = settings.transparentBackground ? 4 : 3;
   const double pixels = static_cast<double>(width) * height;
   double perPixel = 2.0 * channels + (painterly ? 1.0 + 12.0 : 0.0);
@@ -186,53 +188,86 @@ Frame Renderer::Impl::tiledFrame(const Camera& cameraIn, const EibprSettings& se
                 "post-processed, but only " + gigabytes(static_cast<double>(available)) +
                 " are available: render a smaller image, or free memory");
   }
+}
 
-  cv::Mat color(height, width, CV_8UC(channels));
+// The whole image as its tiles fill it: the colour, the edge mask (from
+// each tile's AOVs), the AOVs asked for, the first tile's figures with the
+// passes' times summed over the tiles.
+}  // namespace
+
+struct TileStitch {
+  cv::Mat color;
+  cv::Mat edgeMask;
+  Frame result;
+};
+
+// The tile [lo, hi) of the image (GL's rows, from the bottom), drawn with
+// its screen a margin wider, `first` for the figures.
+void Renderer::Impl::stitchTile(const Camera& camera, const EibprSettings& settings,
+                                const PainterlySettings* painterly, glm::ivec2 lo, glm::ivec2 hi,
+                                int margin, bool first, TileStitch& out) {
+  Renderer::Impl& s = *this;
+  const glm::ivec2 image(settings.width, settings.height);
+  const glm::ivec2 screenLo = glm::max(lo - margin, glm::ivec2(0));
+  const glm::ivec2 screenHi = glm::min(hi + margin, image);
+  const FrameWindow window{image, screenLo, screenHi - screenLo};
+  Frame tile = s.frame(camera, settings, painterly, &window);
+  // Images are top row first: the tile's rows in its screen's image and in the whole's.
+  const cv::Point from(lo.x - screenLo.x, screenHi.y - hi.y);
+  const cv::Point at(lo.x, image.y - hi.y);
+  const cv::Size size(hi.x - lo.x, hi.y - lo.y);
+  paste(tile.color, from, size, out.color, at);
+  if (!out.edgeMask.empty()) {
+    const cv::Mat mask = postEdgeMask(s.readAov(Aov::Depth), s.readAov(Aov::Normal),
+                                      painterly->post, tile.color.size());
+    paste(mask, from, size, out.edgeMask, at);
+  }
+  for (auto& [aov, stitched] : out.result.aovs) {
+    const cv::Mat part = s.readAov(aov);
+    if (stitched.empty()) stitched.create(image.y, image.x, part.type());
+    paste(part, from, size, stitched, at);
+  }
+  if (first) {
+    out.result.stats = tile.stats;
+    return;
+  }
+  std::vector<std::pair<std::string, double>>& sum = out.result.stats.passMs;
+  for (std::size_t i = 0; i < sum.size() && i < tile.stats.passMs.size(); ++i)
+    sum[i].second += tile.stats.passMs[i].second;
+}
+
+Frame Renderer::Impl::tiledFrame(const Camera& cameraIn, const EibprSettings& settings,
+                                 const PainterlySettings* painterly, const TileOptions& options) {
+  settings.validate();
+  cameraIn.validate();
+  if (painterly) painterly->validate();
+  const auto start = Clock::now();
+  const int width = settings.width, height = settings.height;
+  const int margin = tileMargin(cameraIn, settings, painterly);
+  const int side = tileSide(limits, maxUntiledSize(settings.ssaa), settings, margin, options);
+  const int cols = (width + side - 1) / side;
+  const int rows = (height + side - 1) / side;
+  checkStitchMemory(settings, painterly != nullptr, options, side, margin);
+
+  TileStitch out;
+  out.color.create(height, width, CV_8UC(settings.transparentBackground ? 4 : 3));
   const bool edges =
       painterly && painterly->post.edgeDarkening && painterly->post.edgeStrength > 0.0f;
-  cv::Mat edgeMask = edges ? cv::Mat(height, width, CV_8UC1) : cv::Mat();
-  Frame result;
-  for (Aov aov : options.aovs) result.aovs.emplace_back(aov, cv::Mat());
-
+  if (edges) out.edgeMask.create(height, width, CV_8UC1);
+  for (Aov aov : options.aovs) out.result.aovs.emplace_back(aov, cv::Mat());
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
-      // The tile (GL's rows, from the bottom), then its screen, a margin
-      // wider within the image.
       const glm::ivec2 lo(c * width / cols, r * height / rows);
       const glm::ivec2 hi((c + 1) * width / cols, (r + 1) * height / rows);
-      const glm::ivec2 screenLo = glm::max(lo - margin, glm::ivec2(0));
-      const glm::ivec2 screenHi = glm::min(hi + margin, glm::ivec2(width, height));
-      const FrameWindow window{glm::ivec2(width, height), screenLo, screenHi - screenLo};
-      Frame tile = frame(cameraIn, settings, painterly, &window);
-      // Images are top row first: the tile's rows in its screen's image and in the whole's.
-      const cv::Point from(lo.x - screenLo.x, screenHi.y - hi.y);
-      const cv::Point at(lo.x, height - hi.y);
-      const cv::Size size(hi.x - lo.x, hi.y - lo.y);
-      paste(tile.color, from, size, color, at);
-      if (edges) {
-        const cv::Mat mask = postEdgeMask(readAov(Aov::Depth), readAov(Aov::Normal),
-                                          painterly->post, tile.color.size());
-        paste(mask, from, size, edgeMask, at);
-      }
-      for (auto& [aov, stitched] : result.aovs) {
-        const cv::Mat part = readAov(aov);
-        if (stitched.empty()) stitched.create(height, width, part.type());
-        paste(part, from, size, stitched, at);
-      }
-      // The first tile's figures; the passes' times summed over the tiles.
-      if (r == 0 && c == 0) {
-        result.stats = tile.stats;
-      } else {
-        std::vector<std::pair<std::string, double>>& sum = result.stats.passMs;
-        for (std::size_t i = 0; i < sum.size() && i < tile.stats.passMs.size(); ++i)
-          sum[i].second += tile.stats.passMs[i].second;
-      }
+      stitchTile(cameraIn, settings, painterly, lo, hi, margin, r == 0 && c == 0, out);
     }
   }
 
+  Frame& result = out.result;
   const auto postStart = Clock::now();
   result.color =
-      painterly ? postProcessWithEdges(color, edgeMask, painterly->post, painterly->seed) : color;
+      painterly ? postProcessWithEdges(out.color, out.edgeMask, painterly->post, painterly->seed)
+                : out.color;
   FrameStats& stats = result.stats;
   if (painterly && settings.profile)
     stats.passMs.emplace_back("post (stitched)", msBetween(postStart, Clock::now()));
@@ -242,11 +277,12 @@ Frame Renderer::Impl::tiledFrame(const Camera& cameraIn, const EibprSettings& se
   stats.totalMs = msBetween(start, Clock::now());
   // The targets hold the last tile: readAov has nothing of the whole image.
   lastFrameTiled = rows * cols > 1;
-  return result;
+  return std::move(result);
 }
 
 Frame Renderer::renderTiled(const Camera& camera, const EibprSettings& eibpr,
                             const PainterlySettings* painterly, const TileOptions& tiles) {
+  impl_->prepare(eibpr);
   return impl_->tiledFrame(camera, eibpr, painterly, tiles);
 }
 

@@ -145,6 +145,10 @@ struct FrameStats {
   /// style's or, sized in pixels on an image too large for the points to
   /// cover such strokes (a print), the width they can cover; else 0.
   float strokeSizePx = 0.0f;
+  /// The frame as its graph ran it, a pass a line: what each read and
+  /// wrote, its time when profiling, the passes dropped (a tiled frame's:
+  /// its first tile's). `pbpr-batch render --explain` prints it.
+  std::string frameGraph;
 };
 
 /// One frame's outputs, all width x height, top row first.

@@ -56,21 +56,25 @@ Limits queryLimits(bool compute) {
 }
 
 void bindStorageRange(GLuint index, const Buffer& buffer, std::size_t offset, std::size_t bytes) {
+  recordBinding(ObjectKind::Buffer, buffer.id());
   glBindBufferRange(GL_SHADER_STORAGE_BUFFER, index, buffer.id(), static_cast<GLintptr>(offset),
                     static_cast<GLsizeiptr>(bytes));
   PBPR_GL_CHECK("binding a storage buffer range");
 }
 
 void bindStorage(GLuint index, const Buffer& buffer) {
+  recordBinding(ObjectKind::Buffer, buffer.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, index, buffer.id());
 }
 
 void clearStorage(const Buffer& buffer, std::uint32_t word) {
+  recordBinding(ObjectKind::Buffer, buffer.id());
   glBindBuffer(GL_SHADER_STORAGE_BUFFER, buffer.id());
   glClearBufferData(GL_SHADER_STORAGE_BUFFER, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &word);
 }
 
 std::vector<std::uint32_t> readWords(const Buffer& buffer, std::size_t count) {
+  recordBinding(ObjectKind::Buffer, buffer.id());
   std::vector<std::uint32_t> out(count);
   if (count == 0) return out;
   glBindBuffer(GL_COPY_READ_BUFFER, buffer.id());
@@ -81,6 +85,7 @@ std::vector<std::uint32_t> readWords(const Buffer& buffer, std::size_t count) {
 }
 
 void writeBuffer(const Buffer& buffer, std::size_t offset, const void* data, std::size_t bytes) {
+  recordBinding(ObjectKind::Buffer, buffer.id());
   if (bytes == 0) return;
   glBindBuffer(GL_COPY_WRITE_BUFFER, buffer.id());
   glBufferSubData(GL_COPY_WRITE_BUFFER, static_cast<GLintptr>(offset),

@@ -24,7 +24,24 @@ void countLive(ObjectKind kind, int delta) noexcept {
   gLive[static_cast<int>(kind)].fetch_add(delta, std::memory_order_relaxed);
 }
 
+namespace {
+thread_local BindingRecord* gOpenRecord = nullptr;
+}  // namespace
+
+BindingRecord::BindingRecord() noexcept : outer_(gOpenRecord) {
+  gOpenRecord = this;
+}
+
+BindingRecord::~BindingRecord() {
+  gOpenRecord = outer_;
+}
+
+void recordBinding(ObjectKind kind, GLuint id) {
+  if (gOpenRecord != nullptr && id != 0) gOpenRecord->names_.push_back({kind, id});
+}
+
 void Buffer::setData(GLenum target, const void* data, std::size_t bytes, GLenum usage) {
+  recordBinding(ObjectKind::Buffer, handle_.id());
   glBindBuffer(target, handle_.id());
   glBufferData(target, static_cast<GLsizeiptr>(bytes), data, usage);
   PBPR_GL_CHECK("allocating a buffer");
@@ -75,6 +92,7 @@ Texture2D::Texture2D(int width, int height, GLenum internalFormat)
 }
 
 void Texture2D::sampleOnlyLevel(int level) {
+  recordBinding(ObjectKind::Texture, id());
   GLint bound = 0;
   glGetIntegerv(GL_TEXTURE_BINDING_2D, &bound);
   glBindTexture(GL_TEXTURE_2D, id());
@@ -136,6 +154,7 @@ Framebuffer::Framebuffer(int width, int height, std::initializer_list<GLenum> co
 }
 
 void Framebuffer::bind() const {
+  recordBinding(ObjectKind::Framebuffer, handle_.id());
   glBindFramebuffer(GL_FRAMEBUFFER, handle_.id());
   glViewport(0, 0, width_, height_);
   GLenum buffers[8];
@@ -167,12 +186,14 @@ cv::Mat readPixels(int width, int height, GLenum format, GLenum type, int cvType
 }
 
 cv::Mat Framebuffer::readColor8(std::size_t index) const {
+  recordBinding(ObjectKind::Framebuffer, handle_.id());
   glBindFramebuffer(GL_READ_FRAMEBUFFER, handle_.id());
   glReadBuffer(GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(index));
   return readPixels(width_, height_, GL_BGRA, GL_UNSIGNED_BYTE, CV_8UC4);
 }
 
 cv::Mat Framebuffer::readColor32F(std::size_t index) const {
+  recordBinding(ObjectKind::Framebuffer, handle_.id());
   glBindFramebuffer(GL_READ_FRAMEBUFFER, handle_.id());
   glReadBuffer(GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(index));
   return readPixels(width_, height_, GL_RGBA, GL_FLOAT, CV_32FC4);

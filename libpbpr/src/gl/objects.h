@@ -23,6 +23,35 @@ inline constexpr int kObjectKinds = 7;
 /// Adds `delta` to the live count of `kind` (thread-safe, no GL).
 void countLive(ObjectKind kind, int delta) noexcept;
 
+/// A GL object by kind and name.
+struct ObjectName {
+  ObjectKind kind = ObjectKind::Texture;
+  GLuint id = 0;
+  bool operator==(const ObjectName& o) const { return kind == o.kind && id == o.id; }
+};
+
+/// The objects the GL layer binds (textures, buffers, framebuffers, vertex
+/// arrays; for drawing, reading, writing or copying) on this thread while
+/// the record is open: how the frame graph sees what a pass touches. Open
+/// records nest; the innermost one records. No GL.
+class BindingRecord {
+ public:
+  BindingRecord() noexcept;
+  ~BindingRecord();
+  BindingRecord(const BindingRecord&) = delete;
+  BindingRecord& operator=(const BindingRecord&) = delete;
+  const std::vector<ObjectName>& names() const noexcept { return names_; }
+
+ private:
+  friend void recordBinding(ObjectKind kind, GLuint id);
+  std::vector<ObjectName> names_;
+  BindingRecord* outer_;
+};
+
+/// Adds a bound object to this thread's open record, if any (the GL
+/// layer's binding functions call it; name 0, an unbinding, is left out).
+void recordBinding(ObjectKind kind, GLuint id);
+
 struct NoCreateT {
   explicit constexpr NoCreateT() = default;
 };

@@ -37,15 +37,18 @@ void apply(const PipelineState& s) {
 }
 
 void bind(const VertexArray& vao) {
+  recordBinding(ObjectKind::VertexArray, vao.id());
   glBindVertexArray(vao.id());
 }
 void unbindVertexArray() {
   glBindVertexArray(0);
 }
 void bindArrayBuffer(const Buffer& buffer) {
+  recordBinding(ObjectKind::Buffer, buffer.id());
   glBindBuffer(GL_ARRAY_BUFFER, buffer.id());
 }
 void bindElementBuffer(const Buffer& buffer) {
+  recordBinding(ObjectKind::Buffer, buffer.id());
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffer.id());
 }
 
@@ -60,6 +63,7 @@ void disableVertexAttribute(GLuint index) {
 }
 
 void bindTexture(unsigned unit, const Texture2D& texture) {
+  recordBinding(ObjectKind::Texture, texture.id());
   glActiveTexture(GL_TEXTURE0 + unit);
   glBindTexture(GL_TEXTURE_2D, texture.id());
 }
@@ -82,6 +86,8 @@ void clearDepth() {
 }
 
 void blitColor(const Framebuffer& from, const Framebuffer& to) {
+  recordBinding(ObjectKind::Framebuffer, from.id());
+  recordBinding(ObjectKind::Framebuffer, to.id());
   glDisable(GL_FRAMEBUFFER_SRGB);  // a copy of the encoded values, not a decode and encode
   glBindFramebuffer(GL_READ_FRAMEBUFFER, from.id());
   glReadBuffer(GL_COLOR_ATTACHMENT0);
@@ -98,6 +104,7 @@ void readFromWindow() {
 }
 
 void uploadRgba8(const Texture2D& texture, const cv::Mat& rgba) {
+  recordBinding(ObjectKind::Texture, texture.id());
   CV_Assert(rgba.type() == CV_8UC4 && rgba.isContinuous());
   glBindTexture(GL_TEXTURE_2D, texture.id());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);

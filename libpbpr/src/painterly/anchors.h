@@ -50,6 +50,10 @@ class StrokeAnchors {
   /// was computed (ensureFrames).
   const std::vector<float>& densities() const { return frames_.density; }
   std::size_t gpuBytes() const { return gpu_ ? gpu_->gpuBytes() : 0; }
+  /// The GPU copy's objects, once made (the frame graph's check).
+  void listGlNames(std::vector<gl::ObjectName>& out) const {
+    if (gpu_) gpu_->listGlNames(out);
+  }
   /// The anchors' points: positions, colours and what colour by attribute
   /// reads (intensities, classes, scan ids).
   const PointCloud& pool() const;
@@ -68,5 +72,9 @@ class StrokeAnchors {
   std::optional<GpuPointCloud> gpu_;
   std::optional<std::vector<glm::u8vec3>> shownColors_;  // when set: instead of the pool's
 };
+
+inline void listGlNames(const StrokeAnchors& anchors, std::vector<gl::ObjectName>& out) {
+  anchors.listGlNames(out);
+}
 
 }  // namespace pbpr

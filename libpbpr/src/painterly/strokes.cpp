@@ -183,19 +183,15 @@ gl::Texture2D& StrokePass::brush(const std::string& name) {
   return brush_;
 }
 
-int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
-                        const ResolvedBuffer& resolved, const ScreenTargets& screen,
-                        gl::Framebuffer& canvas, const StrokeFrame& frame,
-                        const PainterlySettings& settings, const AnchorFramesNeeded& framesNeeded) {
-  gl::Texture2D& brushTexture = brush(settings.brush);
-  const int width = canvas.width();
-  const int height = canvas.height();
+namespace {
 
-  // The canvas: its colour, or pass one's image underneath. Strokes blend
-  // in linear light: the canvas is sRGB, written with sRGB writes on (the
-  // clear included, so the canvas colour is decoded first). Transparent,
-  // it starts at 0: Blend::Over accumulates alpha (src + dst (1 - src)), so
-  // the canvas holds premultiplied colour and the strokes' coverage.
+// The canvas: its colour, or pass one's image underneath. Strokes blend
+// in linear light: the canvas is sRGB, written with sRGB writes on (the
+// clear included, so the canvas colour is decoded first). Transparent,
+// it starts at 0: Blend::Over accumulates alpha (src + dst (1 - src)), so
+// the canvas holds premultiplied colour and the strokes' coverage.
+void beginCanvas(const ScreenTargets& screen, gl::Framebuffer& canvas, const StrokeFrame& frame,
+                 const PainterlySettings& settings) {
   gl::PipelineState paint;
   paint.depthWrite = false;
   paint.blend = gl::Blend::Over;
@@ -210,10 +206,10 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
     gl::clearColor(
         0, frame.transparent ? glm::vec4(0.0f) : glm::vec4(srgbToLinear(settings.canvas), 1.0f));
   }
+}
 
-  const bool pixels = settings.placement == StrokePlacement::Pixels;
-  const gl::Program& p = pixels ? pixels_ : anchored_.get(frame.normalColor ? 1u : 0u);
-  p.use();
+void bindInputs(const gl::Program& p, const ResolvedBuffer& resolved, const ScreenTargets& screen,
+                const gl::Texture2D& brush) {
   const struct {
     const char* name;
     const gl::Texture2D& texture;
@@ -223,11 +219,17 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
                   {"uEigen", resolved[ResolvedTarget::Eigen]},
                   {"uColorImage", screen[ScreenTarget::Color]},
                   {"uSurfaceDepth", screen[ScreenTarget::Depth]},
-                  {"uBrush", brushTexture}};
+                  {"uBrush", brush}};
   for (int i = 0; i < 7; ++i) {
     gl::bindTexture(static_cast<unsigned>(i), textures[i].texture);
     p.set(textures[i].name, i);
   }
+}
+
+// The uniforms every layer shares; returns the whole image's buffer size.
+glm::ivec2 setFrameUniforms(const gl::Program& p, const ResolvedBuffer& resolved,
+                            glm::vec2 canvasSize, const StrokeFrame& frame,
+                            const PainterlySettings& settings, bool cloudHasColor, bool pixels) {
   const glm::ivec2 bufferSize(resolved.targets.width(), resolved.targets.height());
   const glm::ivec2 frameBuffer = frame.frameBufferSize.x > 0 ? frame.frameBufferSize : bufferSize;
   p.set("uView", frame.view);
@@ -236,7 +238,7 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   p.set("uBufferSize", bufferSize);
   p.set("uBufferOrigin", frame.bufferOrigin);
   p.set("uFrameBufferSize", frameBuffer);
-  p.set("uScreenSize", glm::vec2(width, height));
+  p.set("uScreenSize", canvasSize);
   const float tolerance = settings.depthTolerance * frame.gamma;
   p.set("uDepthTolerance", tolerance);
   p.set("uSeed", static_cast<unsigned>(settings.seed));
@@ -247,14 +249,63 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   p.set("uHsvJitter",
         glm::vec3(settings.hueJitter, settings.saturationJitter, settings.valueJitter));
   p.set("uOpacity", settings.opacity);
-  p.set("uBrushRect", brushRect_);
   p.set("uFadeBand", settings.fade);
   if (!pixels) {
-    p.set("uHasColor", cloud.hasColor() ? 1 : 0);
+    p.set("uHasColor", cloudHasColor ? 1 : 0);
     p.set("uMaterial", frame.materialColor);
     p.set("uLighting", frame.lighting);
     p.set("uLight", frame.light);
   }
+  return frameBuffer;
+}
+
+// A layer's stroke width in world units (or per unit depth, for pixels)
+// into uWidth; returns it in output pixels at the cloud's centre, which
+// sets the spacing. `sizePx`: the coarse layer's width for sizes in pixels.
+float setLayerWidth(const gl::Program& p, const StrokeFrame& frame,
+                    const PainterlySettings& settings, int layer, float sizePx, float pixelPerDepth,
+                    bool pixels) {
+  const float scale = std::ldexp(1.0f, -layer);  // each finer layer halves the size
+  switch (settings.sizeUnit) {
+    case SizeUnit::Pixels:
+      // Pixel strokes keep their screen size; anchored strokes keep the
+      // world size that size has at the cloud's distance, so that they
+      // stay fixed to the surface as the camera moves.
+      if (pixels) {
+        p.set("uWidth", sizePx * scale * pixelPerDepth);
+        p.set("uWidthPerDepth", 1);
+      } else {
+        p.set("uWidth", sizePx * scale * pixelPerDepth * frame.referenceDepth);
+        p.set("uWidthPerDepth", 0);
+      }
+      return sizePx * scale;
+    case SizeUnit::Samples:
+    case SizeUnit::World: break;
+  }
+  const float world =
+      settings.strokeSize * scale *
+      (settings.sizeUnit == SizeUnit::Samples ? static_cast<float>(frame.samplingInterval) : 1.0f);
+  p.set("uWidth", world);
+  p.set("uWidthPerDepth", 0);
+  return world / (pixelPerDepth * std::max(frame.referenceDepth, 1e-12f));
+}
+
+}  // namespace
+
+int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
+                        const ResolvedBuffer& resolved, const ScreenTargets& screen,
+                        gl::Framebuffer& canvas, const StrokeFrame& frame,
+                        const PainterlySettings& settings, const AnchorFramesNeeded& framesNeeded) {
+  gl::Texture2D& brushTexture = brush(settings.brush);
+  const int height = canvas.height();
+  beginCanvas(screen, canvas, frame, settings);
+  const bool pixels = settings.placement == StrokePlacement::Pixels;
+  const gl::Program& p = pixels ? pixels_ : anchored_.get(frame.normalColor ? 1u : 0u);
+  p.use();
+  bindInputs(p, resolved, screen, brushTexture);
+  p.set("uBrushRect", brushRect_);
+  const glm::ivec2 frameBuffer = setFrameUniforms(p, resolved, glm::vec2(canvas.width(), height),
+                                                  frame, settings, cloud.hasColor(), pixels);
 
   // Width of an output pixel in eye space at unit depth: sizes in pixels
   // mean output pixels, whatever the supersampling (the canvas is
@@ -270,98 +321,76 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
                            : settings.strokeSize;
   int submitted = 0;
   for (int layer = 0; layer < settings.layers; ++layer) {
-    const float scale = std::ldexp(1.0f, -layer);  // each finer layer halves the size
-    // The stroke width in world units (or per unit depth, for pixels) and
-    // in pixels at the cloud's centre, which sets the spacing.
-    float widthPx = 0.0f;
-    switch (settings.sizeUnit) {
-      case SizeUnit::Pixels:
-        // Pixel strokes keep their screen size; anchored strokes keep the
-        // world size that size has at the cloud's distance, so that they
-        // stay fixed to the surface as the camera moves.
-        if (pixels) {
-          p.set("uWidth", sizePx * scale * pixelPerDepth);
-          p.set("uWidthPerDepth", 1);
-        } else {
-          p.set("uWidth", sizePx * scale * pixelPerDepth * frame.referenceDepth);
-          p.set("uWidthPerDepth", 0);
-        }
-        widthPx = sizePx * scale;
-        break;
-      case SizeUnit::Samples:
-      case SizeUnit::World: {
-        const float world =
-            settings.strokeSize * scale *
-            (settings.sizeUnit == SizeUnit::Samples ? static_cast<float>(frame.samplingInterval)
-                                                    : 1.0f);
-        p.set("uWidth", world);
-        p.set("uWidthPerDepth", 0);
-        widthPx = world / (pixelPerDepth * std::max(frame.referenceDepth, 1e-12f));
-        break;
-      }
-    }
+    const float widthPx = setLayerWidth(p, frame, settings, layer, sizePx, pixelPerDepth, pixels);
     if (layer == 0) strokeSizePx_ = widthPx;
     const float spacingPx = std::max(settings.spacing * widthPx, 0.5f);
     brushTexture.sampleOnlyLevel(
         brushLevel(widthPx * static_cast<float>(frame.pixelScale), settings.aspect, brushTexels_));
     p.set("uLayer", static_cast<unsigned>(layer));
     p.set("uDetailThreshold", layer == 0 ? -1.0f : settings.detailThreshold);
-    if (!pixels) p.set("uSpacing", spacingPx * pixelPerDepth * frame.referenceDepth);
-    if (pixels) {
-      const int step = std::max(1, static_cast<int>(std::lround(spacingPx / frame.bufferRatio)));
-      const int cols = (frameBuffer.x + step - 1) / step;  // the whole image's grid
-      const int rows = (frameBuffer.y + step - 1) / step;
-      p.set("uGridStep", step);
-      gl::bind(empty_);
-      gl::bindElementBuffer(
-          gridOrder(cols * rows, settings.seed, static_cast<std::uint32_t>(layer)));
-      gl::drawElements(GL_POINTS, cols * rows);
-      submitted += cols * rows;
-    } else {
-      // Only a prefix of the hash order can pass the density test: the
-      // points whose hash is below the largest keep probability any point
-      // asks for, at a low quantile of the density (1.5: headroom; the
-      // range widened for the strokes that fade, strokes.vert). The spacing
-      // is strokes.vert's: world units at the cloud's distance, whatever a
-      // point's depth.
-      const double spacing = static_cast<double>(spacingPx * pixelPerDepth * frame.referenceDepth);
-      const double keepMax = std::min(
-          1.0, 1.5 / (1.0 - 0.5 * settings.fade) /
-                   (spacing * spacing * std::max(static_cast<double>(frame.lowDensity), 1e-30)));
-      const auto count = static_cast<GLsizei>(
-          std::min<double>(static_cast<double>(pointCount),
-                           std::ceil(keepMax * static_cast<double>(pointCount)) + 64.0));
-      const auto l = static_cast<std::uint32_t>(layer);
-      const gl::Buffer& order = anchorOrder(pointCount, settings.seed, l);
-      if (framesNeeded) {
-        // Of the prefix, only the anchors that can pass the density test:
-        // where the cloud is denser than its low quantile most of the
-        // prefix fails it (the bunny: 4 in 5), and each candidate costs its
-        // vertex and geometry stages.
-        const std::vector<GLuint>& ids = anchorOrders_[l].ids;
-        const std::vector<float>& densities = framesNeeded(ids, static_cast<std::size_t>(count));
-        p.use();  // the hook may upload; the program and its state stay ours
-        const std::vector<GLuint> kept =
-            strokeCandidates(ids, static_cast<std::size_t>(count), densities, spacing,
-                             settings.fade, settings.seed, l);
-        gl::Buffer& buffer = candidates_[l];
-        buffer.setData(GL_ELEMENT_ARRAY_BUFFER, kept.data(), kept.size() * sizeof(GLuint));
-        cloud.bind();
-        gl::bindElementBuffer(buffer);
-        gl::drawElements(GL_POINTS, static_cast<GLsizei>(kept.size()));
-        submitted += static_cast<int>(kept.size());
-      } else {
-        cloud.bind();
-        gl::bindElementBuffer(order);
-        gl::drawElements(GL_POINTS, count);
-        submitted += count;
-      }
-    }
+    // The spacing is strokes.vert's: world units at the cloud's distance,
+    // whatever a point's depth.
+    const float spacing = spacingPx * pixelPerDepth * frame.referenceDepth;
+    if (!pixels) p.set("uSpacing", spacing);
+    submitted += pixels ? drawGridLayer(frameBuffer, spacingPx, frame, settings, layer)
+                        : drawAnchorLayer(p, cloud, pointCount, static_cast<double>(spacing), frame,
+                                          settings, layer, framesNeeded);
     PBPR_GL_CHECK("the stroke pass");
   }
   gl::unbindVertexArray();
   gl::apply(gl::PipelineState{});
   return submitted;
+}
+
+int StrokePass::drawGridLayer(glm::ivec2 frameBuffer, float spacingPx, const StrokeFrame& frame,
+                              const PainterlySettings& settings, int layer) {
+  const int step = std::max(1, static_cast<int>(std::lround(spacingPx / frame.bufferRatio)));
+  const int cols = (frameBuffer.x + step - 1) / step;  // the whole image's grid
+  const int rows = (frameBuffer.y + step - 1) / step;
+  pixels_.set("uGridStep", step);
+  gl::bind(empty_);
+  gl::bindElementBuffer(gridOrder(cols * rows, settings.seed, static_cast<std::uint32_t>(layer)));
+  gl::drawElements(GL_POINTS, cols * rows);
+  return cols * rows;
+}
+
+int StrokePass::drawAnchorLayer(const gl::Program& p, const GpuPointCloud& cloud,
+                                std::size_t pointCount, double spacing, const StrokeFrame& frame,
+                                const PainterlySettings& settings, int layer,
+                                const AnchorFramesNeeded& framesNeeded) {
+  // Only a prefix of the hash order can pass the density test: the points
+  // whose hash is below the largest keep probability any point asks for,
+  // at a low quantile of the density (1.5: headroom; the range widened for
+  // the strokes that fade, strokes.vert).
+  const double keepMax = std::min(
+      1.0, 1.5 / (1.0 - 0.5 * settings.fade) /
+               (spacing * spacing * std::max(static_cast<double>(frame.lowDensity), 1e-30)));
+  const auto count = static_cast<GLsizei>(
+      std::min<double>(static_cast<double>(pointCount),
+                       std::ceil(keepMax * static_cast<double>(pointCount)) + 64.0));
+  const auto l = static_cast<std::uint32_t>(layer);
+  const gl::Buffer& order = anchorOrder(pointCount, settings.seed, l);
+  if (!framesNeeded) {
+    cloud.bind();
+    gl::bindElementBuffer(order);
+    gl::drawElements(GL_POINTS, count);
+    return count;
+  }
+  // Of the prefix, only the anchors that can pass the density test: where
+  // the cloud is denser than its low quantile most of the prefix fails it
+  // (the bunny: 4 in 5), and each candidate costs its vertex and geometry
+  // stages.
+  const std::vector<GLuint>& ids = anchorOrders_[l].ids;
+  const std::vector<float>& densities = framesNeeded(ids, static_cast<std::size_t>(count));
+  p.use();  // the hook may upload; the program and its state stay ours
+  const std::vector<GLuint> kept = strokeCandidates(ids, static_cast<std::size_t>(count), densities,
+                                                    spacing, settings.fade, settings.seed, l);
+  gl::Buffer& buffer = candidates_[l];
+  buffer.setData(GL_ELEMENT_ARRAY_BUFFER, kept.data(), kept.size() * sizeof(GLuint));
+  cloud.bind();
+  gl::bindElementBuffer(buffer);
+  gl::drawElements(GL_POINTS, static_cast<GLsizei>(kept.size()));
+  return static_cast<int>(kept.size());
 }
 
 }  // namespace pbpr

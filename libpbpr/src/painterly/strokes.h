@@ -92,6 +92,13 @@ class StrokePass {
   float strokeSizePx() const { return strokeSizePx_; }
 
  private:
+  // One layer's strokes: on the whole image's buffer grid (pixel strokes),
+  // or on the anchors that can pass the density test; the number submitted.
+  int drawGridLayer(glm::ivec2 frameBuffer, float spacingPx, const StrokeFrame& frame,
+                    const PainterlySettings& settings, int layer);
+  int drawAnchorLayer(const gl::Program& p, const GpuPointCloud& cloud, std::size_t pointCount,
+                      double spacing, const StrokeFrame& frame, const PainterlySettings& settings,
+                      int layer, const AnchorFramesNeeded& framesNeeded);
   const gl::Buffer& anchorOrder(std::size_t pointCount, std::uint32_t seed, std::uint32_t layer);
   const gl::Buffer& gridOrder(int candidates, std::uint32_t seed, std::uint32_t layer);
   gl::Texture2D& brush(const std::string& name);

@@ -11,12 +11,16 @@
 //   LinkTarget     the topology: which neighbours join, which need splats
 //   ScreenTargets  step 4: the shaded surface and its AOVs (ScreenTarget)
 //
+// The frame graph makes each from a TargetDesc (the buffer's or the
+// screen's size) and keeps it across frames (passes/frame_graph.h).
+//
 // The raster path keeps steps 1 and 2 in textures, the compute path in
 // storage buffers; each resource holds both forms and says which is filled.
 
 #include <glm/glm.hpp>
 
 #include "gl/objects.h"
+#include "passes/frame_graph.h"
 #include "passes/resources.h"
 
 namespace pbpr {
@@ -62,17 +66,6 @@ struct LinkTarget {
   gl::Framebuffer target;  ///< R32F topology bits (topology.frag)
 };
 
-/// The reduced buffer of E-IBPR: what steps 1 to 3 and the topology leave.
-struct ClusterBuffer {
-  ClusterBuffer(int w, int h);
-  int width;
-  int height;
-  NearestDepth depth;
-  MomentSums moments;
-  ResolvedBuffer resolved;
-  LinkTarget links;
-};
-
 /// The screen-resolution targets of the surface pass (ScreenTarget):
 /// colour SRGB8_ALPHA8 (linear light stored sRGB-encoded), normal RGBA16F,
 /// depth R32F, e1 RGBA16F, count R32F, and a depth attachment (unless
@@ -90,6 +83,24 @@ struct ScreenTargets {
   int height() const { return surface.height(); }
   gl::Framebuffer surface;
 };
+
+// The graph's side: made from a description (its size; the screen's
+// depth attachment), and the GL objects a pass binds of each.
+template <>
+std::unique_ptr<NearestDepth> makeTarget(const TargetDesc& desc);
+template <>
+std::unique_ptr<MomentSums> makeTarget(const TargetDesc& desc);
+template <>
+std::unique_ptr<ResolvedBuffer> makeTarget(const TargetDesc& desc);
+template <>
+std::unique_ptr<LinkTarget> makeTarget(const TargetDesc& desc);
+template <>
+std::unique_ptr<ScreenTargets> makeTarget(const TargetDesc& desc);
+void listGlNames(const NearestDepth& r, std::vector<gl::ObjectName>& out);
+void listGlNames(const MomentSums& r, std::vector<gl::ObjectName>& out);
+void listGlNames(const ResolvedBuffer& r, std::vector<gl::ObjectName>& out);
+void listGlNames(const LinkTarget& r, std::vector<gl::ObjectName>& out);
+void listGlNames(const ScreenTargets& r, std::vector<gl::ObjectName>& out);
 
 /// What the point passes need about the frame.
 struct AccumulationParams {

@@ -32,6 +32,30 @@ void beginReduction(const gl::Framebuffer& to) {
 
 DownsamplePass::DownsamplePass() = default;
 
+void declareScreenReductions(FrameGraph& graph, const DownsamplePass& downsample, int factor,
+                             const FrameResources& res) {
+  if (factor == 1) return;
+  graph.pass(
+      "downsample",
+      [&](Builder& b) {
+        b.read(res.screen);
+        b.write(res.outputColor);
+      },
+      [&downsample, factor, res](const Resources& r) {
+        downsample.color(r.get(res.screen).surface, factor, r.get(res.outputColor));
+      });
+  graph.pass(
+      "reduce-aovs",
+      [&](Builder& b) {
+        b.read(res.screen);
+        b.write(res.outputAovs);
+      },
+      [&downsample, factor, res](const Resources& r) {
+        downsample.screen(r.get(res.screen), factor, r.get(res.outputAovs));
+      },
+      true);
+}
+
 const gl::Program& DownsamplePass::program(int factor, bool colorOnly) const {
   std::unique_ptr<gl::Program>& p = programs_[factor == 4 ? 1 : 0][colorOnly ? 1 : 0];
   if (!p) {

@@ -10,6 +10,7 @@
 #include "gl/objects.h"
 #include "gl/program.h"
 #include "passes/cluster_buffer.h"
+#include "passes/frame_setup.h"
 
 namespace pbpr {
 
@@ -28,5 +29,12 @@ class DownsamplePass {
   mutable std::unique_ptr<gl::Program> programs_[2][2];
   gl::VertexArray empty_;
 };
+
+/// Supersampled (`factor` > 1), the screen's reductions into `graph`: its
+/// colour ("downsample", for the image) and, on demand, its AOVs
+/// ("reduce-aovs": run in the frame when a later pass reads them, else when
+/// Renderer::readAov first asks).
+void declareScreenReductions(FrameGraph& graph, const DownsamplePass& downsample, int factor,
+                             const FrameResources& res);
 
 }  // namespace pbpr

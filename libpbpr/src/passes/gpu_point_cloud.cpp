@@ -56,6 +56,12 @@ void GpuPointCloud::setColors(const std::vector<glm::u8vec3>& colors) {
   PBPR_GL_CHECK("uploading point colours");
 }
 
+void GpuPointCloud::listGlNames(std::vector<gl::ObjectName>& out) const {
+  out.push_back({gl::ObjectKind::VertexArray, vao_.id()});
+  for (const gl::Buffer* b : {&positions_, &colors_, &frames_, &normals_})
+    if (b->id() != 0) out.push_back({gl::ObjectKind::Buffer, b->id()});
+}
+
 void GpuPointCloud::bind() const {
   gl::bind(vao_);
 }
@@ -94,7 +100,8 @@ void GpuPointCloud::setFrames(const std::vector<glm::vec3>& normals,
   const std::size_t stride = 7 * sizeof(float);
   gl::vertexAttribute(location(PointAttribute::Normal), 3, GL_FLOAT, false, stride, 0);
   gl::vertexAttribute(location(PointAttribute::E1), 3, GL_FLOAT, false, stride, 3 * sizeof(float));
-  gl::vertexAttribute(location(PointAttribute::Density), 1, GL_FLOAT, false, stride, 6 * sizeof(float));
+  gl::vertexAttribute(location(PointAttribute::Density), 1, GL_FLOAT, false, stride,
+                      6 * sizeof(float));
   gl::unbindVertexArray();
   PBPR_GL_CHECK("uploading point frames");
   hasFrames_ = true;

@@ -40,6 +40,9 @@ class GpuPointCloud {
                  const std::vector<float>& density);
   bool hasFrames() const { return hasFrames_; }
 
+  /// Its vertex array and buffers (what a pass that declares it binds).
+  void listGlNames(std::vector<gl::ObjectName>& out) const;
+
   /// Bytes of GPU memory the copy holds.
   std::size_t gpuBytes() const {
     return positions_.size() + colors_.size() + frames_.size() + normals_.size();
@@ -56,5 +59,9 @@ class GpuPointCloud {
   bool hasFrames_ = false;
   bool hasNormals_ = false;
 };
+
+inline void listGlNames(const GpuPointCloud& cloud, std::vector<gl::ObjectName>& out) {
+  cloud.listGlNames(out);
+}
 
 }  // namespace pbpr

@@ -10,6 +10,39 @@
 
 namespace pbpr {
 
+void declarePointPasses(FrameGraph& graph, PointAccumulation& accumulate, const FrameSetup& setup,
+                        const FrameResources& res) {
+  AccumulationParams ap;
+  ap.view = setup.view;
+  ap.projection = setup.bufferProjection;
+  ap.frameBufferSize = setup.frameBuffer;
+  ap.gamma = setup.plan.gamma;
+  ap.materialColor = setup.shading.material;
+  ap.fileNormals = setup.settings.normals == NormalMode::File;
+  graph.pass(
+      "visibility",
+      [&](Builder& b) {
+        b.read(res.points);
+        b.read(res.selection);
+        b.write(res.depth);
+      },
+      [&accumulate, ap, res](const Resources& r) {
+        accumulate.visibility({r.get(res.points), r.get(res.selection), ap}, r.get(res.depth));
+      });
+  graph.pass(
+      "moments",
+      [&](Builder& b) {
+        b.read(res.points);
+        b.read(res.selection);
+        b.read(res.depth);
+        b.write(res.moments);
+      },
+      [&accumulate, ap, res](const Resources& r) {
+        accumulate.moments({r.get(res.points), r.get(res.selection), ap}, r.get(res.depth),
+                           r.get(res.moments));
+      });
+}
+
 RasterPointAccumulation::RasterPointAccumulation()
     : visibility_({{GL_VERTEX_SHADER, "visibility.vert"}, {GL_FRAGMENT_SHADER, "visibility.frag"}}),
       moments_({{GL_VERTEX_SHADER, "moments.vert", {}, 330, {"color.glsl"}},

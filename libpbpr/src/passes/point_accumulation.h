@@ -16,6 +16,7 @@
 #include "gl/program.h"
 #include "lod/point_lod.h"
 #include "passes/cluster_buffer.h"
+#include "passes/frame_setup.h"
 #include "passes/gpu_point_cloud.h"
 
 namespace pbpr {
@@ -95,5 +96,11 @@ class ComputePointAccumulation final : public PointAccumulation {
   std::vector<gl::Buffer> tables_;
   int submissions_ = 2;
 };
+
+/// Steps 1 and 2 into `graph`: visibility (points, selection -> nearest
+/// depth) and moments (and the nearest depth -> moment sums), their
+/// parameters from `setup`.
+void declarePointPasses(FrameGraph& graph, PointAccumulation& accumulate, const FrameSetup& setup,
+                        const FrameResources& res);
 
 }  // namespace pbpr

@@ -18,8 +18,8 @@ class PassProfiler {
   /// nothing and records nothing.
   PassProfiler(bool enabled, std::vector<std::pair<std::string, double>>& out);
   /// Ends a pass: waits for the GPU, records the time since the last mark
-  /// (or since construction) under `name`.
-  void mark(const char* name);
+  /// (or since construction) under `name` and returns it; -1 when disabled.
+  double mark(const char* name);
   bool enabled() const { return enabled_; }
 
  private:

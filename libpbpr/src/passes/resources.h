@@ -32,20 +32,30 @@ enum class StorageSlot : GLuint {
 };
 
 enum class ResolvedTarget : std::size_t {
-  Position = PBPR_RESOLVED_POSITION, Normal = PBPR_RESOLVED_NORMAL, E1 = PBPR_RESOLVED_E1,
-  Color = PBPR_RESOLVED_COLOR, Eigen = PBPR_RESOLVED_EIGEN,
+  Position = PBPR_RESOLVED_POSITION,
+  Normal = PBPR_RESOLVED_NORMAL,
+  E1 = PBPR_RESOLVED_E1,
+  Color = PBPR_RESOLVED_COLOR,
+  Eigen = PBPR_RESOLVED_EIGEN,
 };
 inline constexpr std::size_t kResolvedTargets = 5;
 
 enum class ScreenTarget : std::size_t {
-  Color = PBPR_SCREEN_COLOR, Normal = PBPR_SCREEN_NORMAL, Depth = PBPR_SCREEN_DEPTH,
-  E1 = PBPR_SCREEN_E1, Count = PBPR_SCREEN_COUNT,
+  Color = PBPR_SCREEN_COLOR,
+  Normal = PBPR_SCREEN_NORMAL,
+  Depth = PBPR_SCREEN_DEPTH,
+  E1 = PBPR_SCREEN_E1,
+  Count = PBPR_SCREEN_COUNT,
 };
 inline constexpr std::size_t kScreenTargets = 5;
 
 inline constexpr std::size_t kMomentTargets = 4;  ///< PBPR_MOMENTS_0 .. 3
 
-constexpr GLuint slot(StorageSlot s) { return static_cast<GLuint>(s); }
-constexpr GLuint location(PointAttribute a) { return static_cast<GLuint>(a); }
+constexpr GLuint slot(StorageSlot s) {
+  return static_cast<GLuint>(s);
+}
+constexpr GLuint location(PointAttribute a) {
+  return static_cast<GLuint>(a);
+}
 
 }  // namespace pbpr

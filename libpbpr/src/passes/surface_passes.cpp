@@ -125,9 +125,105 @@ void TopologyPass::execute(const ResolvedBuffer& resolved, float gamma, float ed
   PBPR_GL_CHECK("the topology pass");
 }
 
-glm::vec4 eyeSpaceLight(const EibprSettings& settings, const glm::mat4& view) {
-  if (settings.light == LightMode::Headlight) return {0.0f, 0.0f, 1.0f, 0.0f};
-  return glm::vec4(glm::normalize(glm::mat3(view) * glm::normalize(settings.keyLight)), 1.0f);
+SurfaceParams surfaceParams(const FrameSetup& setup) {
+  const EibprSettings& settings = setup.settings;
+  SurfaceParams sp;
+  sp.view = setup.view;
+  sp.projection = setup.screenProjection;
+  sp.bufferProjection = setup.bufferProjection;
+  sp.gamma = setup.plan.gamma;
+  sp.splatScale = settings.splatScale;
+  // The splats baseline draws every point: their own spacing.
+  sp.pointRadius = static_cast<float>(settings.splatScale * setup.samplingInterval);
+  sp.fallbackDepth = setup.fallbackDepth;
+  sp.pixelScale = static_cast<float>(setup.ssaa);
+  sp.background = setup.shading.background;
+  sp.materialColor = setup.shading.material;
+  sp.lighting = setup.shading.lighting;
+  sp.light = setup.light;
+  sp.normalColor = setup.shading.normalColor;
+  return sp;
+}
+
+namespace {
+void declareResolve(FrameGraph& graph, const PcaResolvePass& resolve, const FrameSetup& setup,
+                    const FrameResources& res) {
+  ResolveParams rp;
+  rp.projection = setup.bufferProjection;
+  rp.frameBufferSize = setup.frameBuffer;
+  rp.gamma = setup.plan.gamma;
+  rp.neighbourhood = setup.settings.neighbourhood;
+  rp.neighbourhoodPoints = setup.settings.neighbourhoodPoints;
+  rp.normals = setup.settings.normals;
+  rp.hasColor = setup.cloudHasColor;
+  rp.materialColor = setup.shading.material;
+  graph.pass(
+      "resolve",
+      [&](Builder& b) {
+        b.read(res.depth);
+        b.read(res.moments);
+        b.write(res.resolved);
+      },
+      [&resolve, rp, res](const Resources& r) {
+        resolve.execute(r.get(res.depth), r.get(res.moments), rp, r.get(res.resolved));
+      });
+}
+}  // namespace
+
+void declareSurfacePasses(FrameGraph& graph, const SurfaceSteps& steps, const FrameSetup& setup,
+                          const FrameResources& res) {
+  declareResolve(graph, steps.resolve, setup, res);
+  const float gamma = setup.plan.gamma, tau = setup.settings.edgeTau;
+  const TopologyPass& topology = steps.topology;
+  graph.pass(
+      "topology",
+      [&](Builder& b) {
+        b.read(res.resolved);
+        b.write(res.links);
+      },
+      [&topology, gamma, tau, res](const Resources& r) {
+        topology.execute(r.get(res.resolved), gamma, tau, r.get(res.links));
+      });
+  const SurfaceMode mode = setup.settings.surface;
+  SurfacePass& surface = steps.surface;
+  const SurfaceParams sp = surfaceParams(setup);
+  if (mode == SurfaceMode::Hybrid || mode == SurfaceMode::Mesh) {
+    graph.pass(
+        "mesh",
+        [&](Builder& b) {
+          b.read(res.resolved);
+          b.read(res.links);
+          b.write(res.screen);
+        },
+        [&surface, sp, res](const Resources& r) {
+          surface.mesh(r.get(res.resolved), r.get(res.links), sp, r.get(res.screen));
+        });
+  }
+  if (mode == SurfaceMode::Hybrid) {
+    graph.pass(
+        "splats",
+        [&](Builder& b) {
+          b.read(res.resolved);
+          b.read(res.links);
+          b.read(res.screen);
+          b.write(res.screen);
+        },
+        [&surface, sp, res](const Resources& r) {
+          surface.splats(r.get(res.resolved), r.get(res.links), sp, r.get(res.screen));
+        });
+  }
+  if (mode == SurfaceMode::Splats) {
+    graph.pass(
+        "point-splats",
+        [&](Builder& b) {
+          b.read(res.points);
+          b.read(res.resolved);
+          b.write(res.screen);
+        },
+        [&surface, sp, res](const Resources& r) {
+          surface.pointSprites(r.get(res.points), r.get(res.resolved), sp, r.get(res.screen));
+        });
+  }
 }
 
 namespace {

@@ -11,6 +11,7 @@
 
 #include "gl/program.h"
 #include "passes/cluster_buffer.h"
+#include "passes/frame_setup.h"
 #include "passes/gpu_point_cloud.h"
 
 namespace pbpr {
@@ -69,13 +70,13 @@ struct SurfaceParams {
   glm::vec4 background{1.0f};     ///< linear, premultiplied (alpha 0: transparent)
   glm::vec3 materialColor{0.8f};  ///< linear
   glm::vec4 lighting{0.18f, 0.82f, 0.18f, 32.0f};
-  glm::vec4 light{0.0f, 0.0f, 1.0f, 0.0f};  ///< eyeSpaceLight(): toward it, 1 key / 0 headlight
+  glm::vec4 light{0.0f, 0.0f, 1.0f,
+                  0.0f};     ///< SettingsShading::eyeLight(): toward it, 1 key / 0 headlight
   bool normalColor = false;  ///< colour = the world normal, 0.5 + 0.5 n (ColorMode::Normal)
 };
 
-/// The light as the shaders take it (lighting.glsl): the unit direction
-/// toward the key light in the eye space of `view`, w = 1; a headlight: w = 0.
-glm::vec4 eyeSpaceLight(const EibprSettings& settings, const glm::mat4& view);
+/// The surface's parameters for a frame.
+SurfaceParams surfaceParams(const FrameSetup& setup);
 
 /// The surface on the screen. mesh() and pointSprites() clear `screen`
 /// first; splats() draws over the mesh.
@@ -105,5 +106,15 @@ class SurfacePass {
   GLsizei gridIndexCount_ = 0;
   glm::ivec2 gridSize_{0, 0};
 };
+
+/// Steps 3 and 4 into `graph`: the resolve, the topology and the surface
+/// the settings ask for (mesh, mesh and splats, or the splats baseline).
+struct SurfaceSteps {
+  PcaResolvePass& resolve;
+  TopologyPass& topology;
+  SurfacePass& surface;
+};
+void declareSurfacePasses(FrameGraph& graph, const SurfaceSteps& steps, const FrameSetup& setup,
+                          const FrameResources& res);
 
 }  // namespace pbpr
