@@ -62,6 +62,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   PointAccumulation& accumulate = accumulation(settings.pointPath, frame.stats);
   const FrameSetup setup =
       planFrame(local(cameraIn), settings, shading, cloudFacts(), window, limits);
+  outputs.forget();
   FrameGraph graph(pool);
   const FrameResources res = declareResources(graph, setup, *cloud, frame.color);
   declarePasses(graph, setup, res, accumulate, painterly);
@@ -283,6 +284,7 @@ Frame Renderer::renderMesh(const TriangleMesh& mesh, const Camera& cameraIn,
   params.lighting = colors.lighting;
   params.light = colors.eyeLight(params.view);
   Frame frame;
+  s.outputs.forget();
   FrameGraph graph(s.pool);
   FrameResources res;
   declareScreenResources(graph, size, settings.ssaa, frame.color, res);

@@ -87,7 +87,7 @@ class Handle {
 
   GLuint id() const noexcept { return id_; }
   explicit operator bool() const noexcept { return id_ != 0; }
-  /// Gives the name up without deleting it (no longer counted).
+  /// Gives the name up without deleting it (and stops counting it).
   GLuint release() noexcept {
     if (id_ != 0) countLive(Traits::kKind, -1);
     return std::exchange(id_, 0);

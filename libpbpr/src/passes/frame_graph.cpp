@@ -174,8 +174,13 @@ std::function<void()> FrameGraph::deferredWriter(std::size_t resource) const {
     if (!contains(p->writes, resource)) continue;
     if (!p->onDemand || !p->culled) return {};
     // Copies: the graph is gone when it runs; the transients' pool is not.
-    return
-        [pass = *p, all = resources_]() mutable { runChecked(pass, resourcesOf(pass, all), all); };
+    // The frame's own imports (its selection, its image) are gone too: of
+    // those, only the pass's own declared ones are kept.
+    std::vector<Resource> all = resources_;
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (all[i].imported && !contains(p->reads, i) && !contains(p->writes, i))
+        all[i].object = nullptr;
+    return [pass = *p, all]() mutable { runChecked(pass, resourcesOf(pass, all), all); };
   }
   return {};
 }

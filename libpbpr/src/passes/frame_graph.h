@@ -26,6 +26,7 @@
 #include <glm/glm.hpp>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <typeindex>
 #include <vector>
 
@@ -171,8 +172,8 @@ class FrameGraph {
   /// declare.
   void execute(PassProfiler& profiler);
   /// The on-demand pass writing `h` that execute() left out, ready to run
-  /// (with the same checks) while the resources it names live: the pool's
-  /// keep until the next frame; an empty function when it ran or none.
+  /// (with the same checks) until the pool's next frame, which may remake
+  /// its targets; an empty function when it ran or there is none.
   template <typename T>
   std::function<void()> deferred(Handle<T> h) const {
     return deferredWriter(h.index);

@@ -33,6 +33,9 @@ class FrameOutputs {
   explicit FrameOutputs(const TargetPool& pool) : pool_(pool) {}
   /// After a frame drawn at `ssaa`: the AOVs' reduction if it was deferred.
   void keep(int ssaa, bool transparent, std::function<void()> reduceAovs);
+  /// Before a frame: the last frame's deferred reduction must not run on
+  /// targets the new frame may remake.
+  void forget() { reduceAovs_ = nullptr; }
   bool empty() const { return screen() == nullptr; }
   /// An AOV of the last frame at the output size.
   cv::Mat readAov(Aov aov) const;
