@@ -146,7 +146,7 @@ void FrameGraph::runChecked(const Pass& pass, const Resources& resources,
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (!all[i].object || contains(resources.declared_, i)) continue;
     names.clear();
-    all[i].glNames(all[i].object, names);
+    all[i].listNames(all[i].object, names);
     for (const gl::ObjectName& bound : record.names()) {
       if (std::find(names.begin(), names.end(), bound) == names.end()) continue;
       throw Error("frame graph: pass '" + pass.name + "' binds " + all[i].name + " (" +

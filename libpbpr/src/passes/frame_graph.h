@@ -206,10 +206,10 @@ class FrameGraph {
     bool imported = false;
     void* object = nullptr;
     std::function<void*()> realise;  ///< transient: from the pool (which outlives the graph)
-    void (*glNames)(const void*, std::vector<gl::ObjectName>&) = nullptr;
+    void (*listNames)(const void*, std::vector<gl::ObjectName>&) = nullptr;
   };
   template <typename T>
-  static void glNamesOf(const void* object, std::vector<gl::ObjectName>& out) {
+  static void namesOf(const void* object, std::vector<gl::ObjectName>& out) {
     listGlNames(*static_cast<const T*>(object), out);
   }
   template <typename T>
@@ -258,7 +258,7 @@ T* TargetPool::find(const std::string& name) const {
 
 template <typename T>
 Handle<T> FrameGraph::add(Resource r) {
-  r.glNames = &glNamesOf<std::remove_const_t<T>>;
+  r.listNames = &namesOf<std::remove_const_t<T>>;
   resources_.push_back(std::move(r));
   return Handle<T>{resources_.size() - 1};
 }
