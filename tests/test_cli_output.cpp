@@ -221,3 +221,26 @@ TEST(CliTiles, TileSizeDrawsTheSameImage) {
       batch({"render", "builtin:sphere", "-o", out("t.png"), "--tile-size", "-5"});
   EXPECT_EQ(bad.exitCode, 2) << bad.err;
 }
+
+TEST(CliRender, ExplainPrintsTheFrameGraphOnStderr) {
+  // Supersampled painting: the reductions run, pass one's readback is
+  // dropped under pass two, the post reads the reduced AOVs; the image
+  // is the only output, stdout stays empty.
+  const std::string path = out("cli_explain.png");
+  const ProcessResult r = batch({"render", "builtin:scene", "-o", path, "--width", "96", "--height",
+                                 "96", "--ssaa", "2", "--explain"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  for (const char* line :
+       {"visibility: points, selection -> nearest-depth (", "downsample: screen -> output-screen (",
+        "reduce-aovs: screen -> output-aovs (", "readback: output-screen -> image (dropped)",
+        "strokes: anchors, resolved, screen -> canvas (",
+        "post: output-canvas, output-aovs -> image ("})
+    EXPECT_NE(r.err.find(line), std::string::npos) << line << "\n" << r.err;
+  // The points preview has no graph to explain.
+  const ProcessResult points =
+      batch({"render", "builtin:scene", "-o", path, "--effect", "points", "--explain"});
+  EXPECT_EQ(points.exitCode, 2) << points.err;
+  EXPECT_NE(points.err.find("--explain needs --effect painterly or normal"), std::string::npos)
+      << points.err;
+}
