@@ -14,7 +14,8 @@ app::Manual batchManual() {
       "pbpr-batch renders point clouds headless, through EGL or OSMesa with no window: pass one "
       "(E-IBPR: a hole-free surface and its normals from the raw points, no mesh and no "
       "precomputed normals) and pass two (painterly brush strokes over it, from a style). It "
-      "describes inputs (info), renders one frame (render) or a turntable sequence (turntable), "
+      "describes inputs (info) and the file formats it reads (formats), renders one frame (render) "
+      "or a turntable sequence (turntable), "
       "converts inputs to binary PLY (convert), compares images (compare) and reports the GL "
       "context (gl-info).",
       "INPUT is a point file (PLY, PCD, LAS 1.0 to 1.4, PTX, OBJ vertices, text XYZ[RGB]), a "
@@ -40,6 +41,7 @@ app::Manual batchManual() {
       {"pbpr-batch turntable builtin:scene -o out --frames 36 --video out/turn.mp4",
        "36 frames of a turn into out/, and a video of them."},
       {"pbpr-batch info cloud.las --json", "What a file holds, as JSON."},
+      {"pbpr-batch formats", "The file formats: extensions, probe, readers, what they hold."},
       {"pbpr-batch compare a.png b.png --diff diff.png", "PSNR, SSIM and a difference image."}};
   m.seeAlso = {"pbpr-viewer(1)", "pbpr-bench(1)"};
   return m;
