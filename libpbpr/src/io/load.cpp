@@ -64,10 +64,14 @@ class FileLoad {
     format_ = &io::formatFor(path, &warnings);
     context_.progress = &options.progress;
     context_.warnings = &warnings;
+    // readMember captures this object: it is neither copied nor moved.
     context_.readMember = [this](const std::string& member) {
       return FileLoad(member, options_, info_, warnings_).scan();
     };
   }
+
+  FileLoad(const FileLoad&) = delete;
+  FileLoad& operator=(const FileLoad&) = delete;
 
   // One file as a RawScan in double (a .conf's scan, to be transformed).
   io::RawScan scan() {
@@ -111,10 +115,13 @@ class FileLoad {
     return std::move(scan);
   }
 
+  // No reader of the choice took the file: one that "auto" would pass on.
   [[noreturn]] void declined() const {
-    throw Error(path_ + ": libpbpr's " + format_->name +
-                " reader does not take this file (reader \"" + options_.reader +
-                "\"); reader \"auto\" reads it through " + format_->readers.back().name);
+    std::string all;
+    for (const io::FormatReader& r : format_->readers)
+      all += (all.empty() ? "" : ", ") + std::string(r.name);
+    throw Error(path_ + ": the " + format_->name + " reader \"" + options_.reader +
+                "\" does not take this file; reader \"auto\" tries " + all + " in turn");
   }
 
   const std::string& path_;
@@ -133,6 +140,7 @@ PointCloud loadOne(const std::string& input, const LoadOptions& options, LoadRep
   }
   return FileLoad(input, options, info, warnings).cloud();
 }
+
 }  // namespace
 
 namespace io {
