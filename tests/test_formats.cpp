@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fast_readers_common.h"
+#include "image_compare.h"
 
 namespace pbpr {
 namespace {
@@ -182,7 +183,12 @@ using test::readers::Format;
 using test::readers::ply;
 using test::readers::Prop;
 using test::readers::rowsFor;
-using test::readers::write;
+
+// This suite's own scratch folder: the fast_readers ctest case runs the
+// same binary at the same time and clears its own.
+std::string write(const std::string& name, const std::string& bytes) {
+  return test::writeScratchFile("formats", name, bytes);
+}
 
 TEST(Formats, AFileWhoseExtensionLiesIsReadByItsContent) {
   const std::vector<Prop> props{{"float", "x"}, {"float", "y"}, {"float", "z"}};
