@@ -104,7 +104,7 @@ add_library(pbpr SHARED
   src/sys/memory.cpp
   src/sys/block_file.cpp
   src/io/load.cpp
-  src/io/formats.cpp
+  src/io/format_table.cpp
   src/io/read_context.cpp
   src/io/body_checks.cpp
   src/io/formats/ply/ply_header.cpp

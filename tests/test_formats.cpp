@@ -1,4 +1,4 @@
-// The format table (pbpr::formats(), io/formats.h): every file of the shared
+// The format table (pbpr::formats(), io/format_table.h): every file of the shared
 // data through every reader its row offers, compared; a file whose
 // extension lies read by its content; one name table for every reader.
 #include <gtest/gtest.h>

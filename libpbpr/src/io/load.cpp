@@ -1,5 +1,5 @@
 // INPUT strings to PointClouds: builtin:NAME, or a file through the format
-// table (io/formats.h), then merging, denoising and the sampling interval.
+// table (io/format_table.h), then merging, denoising and the sampling interval.
 #include <pbpr/builtin.h>
 #include <pbpr/denoise.h>
 #include <pbpr/error.h>
@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "io/formats.h"
+#include "io/format_table.h"
 #include "io/raw_scan.h"
 #include "io/read_context.h"
 

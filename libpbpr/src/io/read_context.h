@@ -1,6 +1,6 @@
 #pragma once
 // What the reading of one file shares with the loader, whichever reader
-// the format table (io/formats.h) hands it to: where progress goes, the
+// the format table (io/format_table.h) hands it to: where progress goes, the
 // warnings it adds, which reader took it, the format's own facts for the
 // load report (LoadReport::Input::metadata), and, for a file that names
 // other files (a .conf), the way to read one of them. No PCL headers here.

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "io/formats.h"
+#include "io/format_table.h"
 #include "io/read_context.h"
 #include "io/utf8_bom.h"
 

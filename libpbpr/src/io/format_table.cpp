@@ -1,6 +1,6 @@
 // The format table and the dispatch through it: a file's row from its
 // extension and its first bytes, then the row's readers in order.
-#include "io/formats.h"
+#include "io/format_table.h"
 
 #include <pbpr/error.h>
 
