@@ -17,9 +17,9 @@
 #include <random>
 
 #include "gl_fixture.h"
-#include "sys/memory.h"
 #include "lod/point_lod.h"
 #include "passes/pass_one_params.h"
+#include "sys/memory.h"
 
 using namespace pbpr;
 

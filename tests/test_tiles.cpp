@@ -21,8 +21,8 @@
 
 #include "gl_fixture.h"
 #include "image_compare.h"
-#include "sys/memory.h"
 #include "passes/frame_window.h"
+#include "sys/memory.h"
 
 using namespace pbpr;
 

@@ -5,9 +5,9 @@
 
 #include <pbpr/error.h>
 
-#include "sys/memory.h"
 #include "painterly/anchors.h"
 #include "passes/gpu_point_cloud.h"
+#include "sys/memory.h"
 
 #include <algorithm>
 #include <cmath>

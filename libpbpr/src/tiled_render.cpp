@@ -23,11 +23,11 @@
 #include <utility>
 #include <vector>
 
-#include "sys/memory.h"
 #include "painterly/post_steps.h"
 #include "passes/pass_one_params.h"
 #include "passes/profiler.h"
 #include "renderer_impl.h"
+#include "sys/memory.h"
 
 namespace pbpr {
 

@@ -58,7 +58,7 @@ struct LoadOptions {
 
 /// One row of the format table (pbpr-batch formats, docs/input.md).
 struct FormatInfo {
-  std::string name;                     ///< "ply", "pcd", "las", "laz", "e57", "ptx", ...
+  std::string name;  ///< "ply", "pcd", "las", "laz", "e57", "ptx", ...
   std::string description;
   std::vector<std::string> extensions;  ///< lower case, with the dot
   std::string signature;                ///< what the probe of the first bytes looks for
