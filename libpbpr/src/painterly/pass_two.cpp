@@ -114,11 +114,7 @@ void declarePassTwo(FrameGraph& graph, const PassTwo& two, const FrameSetup& set
   const DownsamplePass& downsample = two.downsample;
   const int factor = setup.ssaa;
   graph.pass(
-      "downsample-canvas",
-      [&](Builder& b) {
-        b.read(canvas);
-        b.write(reduced);
-      },
+      "downsample-canvas", [&](Builder& b) { b.read(canvas).write(reduced); },
       [&downsample, factor, canvas, reduced](const Resources& r) {
         downsample.color(r.get(canvas), factor, r.get(reduced));
       });

@@ -31,22 +31,6 @@ void ScreenTargets::beginSurface(const glm::vec4& background) {
 }
 
 template <>
-std::unique_ptr<NearestDepth> makeTarget(const TargetDesc& d) {
-  return std::make_unique<NearestDepth>(d.size.x, d.size.y);
-}
-template <>
-std::unique_ptr<MomentSums> makeTarget(const TargetDesc& d) {
-  return std::make_unique<MomentSums>(d.size.x, d.size.y);
-}
-template <>
-std::unique_ptr<ResolvedBuffer> makeTarget(const TargetDesc& d) {
-  return std::make_unique<ResolvedBuffer>(d.size.x, d.size.y);
-}
-template <>
-std::unique_ptr<LinkTarget> makeTarget(const TargetDesc& d) {
-  return std::make_unique<LinkTarget>(d.size.x, d.size.y);
-}
-template <>
 std::unique_ptr<ScreenTargets> makeTarget(const TargetDesc& d) {
   return std::make_unique<ScreenTargets>(d.size.x, d.size.y, d.depth);
 }

@@ -87,14 +87,6 @@ struct ScreenTargets {
 // The graph's side: made from a description (its size; the screen's
 // depth attachment), and the GL objects a pass binds of each.
 template <>
-std::unique_ptr<NearestDepth> makeTarget(const TargetDesc& desc);
-template <>
-std::unique_ptr<MomentSums> makeTarget(const TargetDesc& desc);
-template <>
-std::unique_ptr<ResolvedBuffer> makeTarget(const TargetDesc& desc);
-template <>
-std::unique_ptr<LinkTarget> makeTarget(const TargetDesc& desc);
-template <>
 std::unique_ptr<ScreenTargets> makeTarget(const TargetDesc& desc);
 void listGlNames(const NearestDepth& r, std::vector<gl::ObjectName>& out);
 void listGlNames(const MomentSums& r, std::vector<gl::ObjectName>& out);

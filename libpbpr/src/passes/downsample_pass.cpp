@@ -36,20 +36,12 @@ void declareScreenReductions(FrameGraph& graph, const DownsamplePass& downsample
                              const FrameResources& res) {
   if (factor == 1) return;
   graph.pass(
-      "downsample",
-      [&](Builder& b) {
-        b.read(res.screen);
-        b.write(res.outputColor);
-      },
+      "downsample", [&](Builder& b) { b.read(res.screen).write(res.outputColor); },
       [&downsample, factor, res](const Resources& r) {
         downsample.color(r.get(res.screen).surface, factor, r.get(res.outputColor));
       });
   graph.pass(
-      "reduce-aovs",
-      [&](Builder& b) {
-        b.read(res.screen);
-        b.write(res.outputAovs);
-      },
+      "reduce-aovs", [&](Builder& b) { b.read(res.screen).write(res.outputAovs); },
       [&downsample, factor, res](const Resources& r) {
         downsample.screen(r.get(res.screen), factor, r.get(res.outputAovs));
       },

@@ -63,7 +63,7 @@ bool FrameGraph::provided(std::size_t resource) const {
                      [&](const Pass& p) { return contains(p.writes, resource); });
 }
 
-void Builder::read(std::size_t resource) {
+void Builder::readIndex(std::size_t resource) {
   FrameGraph::Pass& pass = graph_.passes_[pass_];
   if (resource >= graph_.resources_.size())
     throw Error("frame graph: pass '" + pass.name + "' reads a resource of another graph");
@@ -74,7 +74,7 @@ void Builder::read(std::size_t resource) {
   pass.reads.push_back(resource);
 }
 
-void Builder::write(std::size_t resource) {
+void Builder::writeIndex(std::size_t resource) {
   FrameGraph::Pass& pass = graph_.passes_[pass_];
   if (resource >= graph_.resources_.size())
     throw Error("frame graph: pass '" + pass.name + "' writes a resource of another graph");

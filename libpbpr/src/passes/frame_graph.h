@@ -58,10 +58,12 @@ struct Handle {
 
 struct PointSelection;
 
-/// How the graph makes a transient target of type T (specialised for the
-/// targets: here and in passes/cluster_buffer.h).
+/// How the graph makes a transient target of type T: from its size, unless
+/// specialised (here and in passes/cluster_buffer.h).
 template <typename T>
-std::unique_ptr<T> makeTarget(const TargetDesc& desc);
+std::unique_ptr<T> makeTarget(const TargetDesc& desc) {
+  return std::make_unique<T>(desc.size.x, desc.size.y);
+}
 /// A framebuffer of one colour attachment of `desc.format`.
 template <>
 std::unique_ptr<gl::Framebuffer> makeTarget(const TargetDesc& desc);
@@ -102,25 +104,25 @@ class TargetPool {
 
 class FrameGraph;
 
-/// A pass's setup: what it reads and writes.
+/// A pass's setup: what it reads and writes (b.read(a, b).write(c)).
 class Builder {
  public:
-  template <typename T>
-  Handle<T> read(Handle<T> h) {
-    read(h.index);
-    return h;
+  template <typename... T>
+  Builder& read(Handle<T>... h) {
+    (readIndex(h.index), ...);
+    return *this;
   }
-  template <typename T>
-  Handle<T> write(Handle<T> h) {
-    write(h.index);
-    return h;
+  template <typename... T>
+  Builder& write(Handle<T>... h) {
+    (writeIndex(h.index), ...);
+    return *this;
   }
 
  private:
   friend class FrameGraph;
   Builder(FrameGraph& graph, std::size_t pass) : graph_(graph), pass_(pass) {}
-  void read(std::size_t resource);
-  void write(std::size_t resource);
+  void readIndex(std::size_t resource);
+  void writeIndex(std::size_t resource);
   FrameGraph& graph_;
   std::size_t pass_;
 };

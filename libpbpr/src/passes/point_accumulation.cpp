@@ -12,31 +12,19 @@ namespace pbpr {
 
 void declarePointPasses(FrameGraph& graph, PointAccumulation& accumulate, const FrameSetup& setup,
                         const FrameResources& res) {
-  AccumulationParams ap;
-  ap.view = setup.view;
-  ap.projection = setup.bufferProjection;
-  ap.frameBufferSize = setup.frameBuffer;
-  ap.gamma = setup.plan.gamma;
-  ap.materialColor = setup.shading.material;
-  ap.fileNormals = setup.settings.normals == NormalMode::File;
+  // The view, the buffer's projection and the whole image's buffer, gamma,
+  // the material colour, and whether to sum the file's normals.
+  const AccumulationParams ap{
+      setup.view,       setup.bufferProjection, setup.frameBuffer,
+      setup.plan.gamma, setup.shading.material, setup.settings.normals == NormalMode::File};
   graph.pass(
-      "visibility",
-      [&](Builder& b) {
-        b.read(res.points);
-        b.read(res.selection);
-        b.write(res.depth);
-      },
+      "visibility", [&](Builder& b) { b.read(res.points, res.selection).write(res.depth); },
       [&accumulate, ap, res](const Resources& r) {
         accumulate.visibility({r.get(res.points), r.get(res.selection), ap}, r.get(res.depth));
       });
   graph.pass(
       "moments",
-      [&](Builder& b) {
-        b.read(res.points);
-        b.read(res.selection);
-        b.read(res.depth);
-        b.write(res.moments);
-      },
+      [&](Builder& b) { b.read(res.points, res.selection, res.depth).write(res.moments); },
       [&accumulate, ap, res](const Resources& r) {
         accumulate.moments({r.get(res.points), r.get(res.selection), ap}, r.get(res.depth),
                            r.get(res.moments));

@@ -158,12 +158,7 @@ void declareResolve(FrameGraph& graph, const PcaResolvePass& resolve, const Fram
   rp.hasColor = setup.cloudHasColor;
   rp.materialColor = setup.shading.material;
   graph.pass(
-      "resolve",
-      [&](Builder& b) {
-        b.read(res.depth);
-        b.read(res.moments);
-        b.write(res.resolved);
-      },
+      "resolve", [&](Builder& b) { b.read(res.depth, res.moments).write(res.resolved); },
       [&resolve, rp, res](const Resources& r) {
         resolve.execute(r.get(res.depth), r.get(res.moments), rp, r.get(res.resolved));
       });
@@ -176,11 +171,7 @@ void declareSurfacePasses(FrameGraph& graph, const SurfaceSteps& steps, const Fr
   const float gamma = setup.plan.gamma, tau = setup.settings.edgeTau;
   const TopologyPass& topology = steps.topology;
   graph.pass(
-      "topology",
-      [&](Builder& b) {
-        b.read(res.resolved);
-        b.write(res.links);
-      },
+      "topology", [&](Builder& b) { b.read(res.resolved).write(res.links); },
       [&topology, gamma, tau, res](const Resources& r) {
         topology.execute(r.get(res.resolved), gamma, tau, r.get(res.links));
       });
@@ -189,12 +180,7 @@ void declareSurfacePasses(FrameGraph& graph, const SurfaceSteps& steps, const Fr
   const SurfaceParams sp = surfaceParams(setup);
   if (mode == SurfaceMode::Hybrid || mode == SurfaceMode::Mesh) {
     graph.pass(
-        "mesh",
-        [&](Builder& b) {
-          b.read(res.resolved);
-          b.read(res.links);
-          b.write(res.screen);
-        },
+        "mesh", [&](Builder& b) { b.read(res.resolved, res.links).write(res.screen); },
         [&surface, sp, res](const Resources& r) {
           surface.mesh(r.get(res.resolved), r.get(res.links), sp, r.get(res.screen));
         });
@@ -202,24 +188,14 @@ void declareSurfacePasses(FrameGraph& graph, const SurfaceSteps& steps, const Fr
   if (mode == SurfaceMode::Hybrid) {
     graph.pass(
         "splats",
-        [&](Builder& b) {
-          b.read(res.resolved);
-          b.read(res.links);
-          b.read(res.screen);
-          b.write(res.screen);
-        },
+        [&](Builder& b) { b.read(res.resolved, res.links, res.screen).write(res.screen); },
         [&surface, sp, res](const Resources& r) {
           surface.splats(r.get(res.resolved), r.get(res.links), sp, r.get(res.screen));
         });
   }
   if (mode == SurfaceMode::Splats) {
     graph.pass(
-        "point-splats",
-        [&](Builder& b) {
-          b.read(res.points);
-          b.read(res.resolved);
-          b.write(res.screen);
-        },
+        "point-splats", [&](Builder& b) { b.read(res.points, res.resolved).write(res.screen); },
         [&surface, sp, res](const Resources& r) {
           surface.pointSprites(r.get(res.points), r.get(res.resolved), sp, r.get(res.screen));
         });
