@@ -175,6 +175,9 @@ TEST(FrameGraph, TransientTargetsArePooledAcrossFramesOfTheSameSize) {
   frame(32);
   EXPECT_EQ(pool.allocations(), 2);  // another size: made again
   EXPECT_EQ(made.back()->desc.size, glm::ivec2(32));
+  // Supersampling draws targets larger; a multisampled one is refused.
+  FrameGraph g(pool);
+  EXPECT_THROW(g.create<FakeTarget>("screen", TargetDesc{glm::ivec2(8), 0, 4, true}), Error);
 }
 
 TEST(FrameGraph, AnOnDemandPassNobodyReadsIsDeferredUntilAsked) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
 
 #include "gl/check.h"
 
@@ -55,6 +56,11 @@ const char* kindName(gl::ObjectKind kind) {
   return "object";
 }
 }  // namespace
+
+void FrameGraph::throwMultisampled(const std::string& name, int samples) {
+  throw Error("frame graph: target '" + name + "' asks for " + std::to_string(samples) +
+              " samples; the graph's targets are single-sampled (supersampling draws them larger)");
+}
 
 bool FrameGraph::provided(std::size_t resource) const {
   if (resources_[resource].imported) return true;

@@ -37,7 +37,9 @@ namespace pbpr {
 
 /// What the graph makes a transient target from. `format`: the colour
 /// format of a single-target framebuffer (0 for the targets whose formats
-/// their type fixes); `depth`: with a depth attachment.
+/// their type fixes); `samples`: 1, the targets are single-sampled
+/// (supersampling draws them larger, EibprSettings::ssaa); `depth`: with a
+/// depth attachment.
 struct TargetDesc {
   glm::ivec2 size{0};
   GLenum format = 0;
@@ -157,6 +159,7 @@ class FrameGraph {
   template <typename T>
   Handle<T> import(std::string name, T& resource);
   /// A transient target, made from the pool when a pass that runs needs it.
+  /// Throws Error for a description of more than one sample.
   template <typename T>
   Handle<T> create(std::string name, const TargetDesc& desc);
   /// A resource the frame must leave (what the caller reads afterwards):
@@ -222,6 +225,7 @@ class FrameGraph {
   static void runChecked(const Pass& pass, const Resources& resources,
                          const std::vector<Resource>& all);
   std::function<void()> deferredWriter(std::size_t resource) const;
+  [[noreturn]] static void throwMultisampled(const std::string& name, int samples);
 
   TargetPool& pool_;
   std::vector<Resource> resources_;
@@ -276,6 +280,7 @@ Handle<T> FrameGraph::import(std::string name, T& resource) {
 
 template <typename T>
 Handle<T> FrameGraph::create(std::string name, const TargetDesc& desc) {
+  if (desc.samples != 1) throwMultisampled(name, desc.samples);
   Resource r;
   r.name = name;
   r.realise = [pool = &pool_, name, desc]() -> void* { return &pool->acquire<T>(name, desc); };
