@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
 
 #include "gl/check.h"
 
@@ -56,6 +57,11 @@ const char* kindName(gl::ObjectKind kind) {
 }
 }  // namespace
 
+void FrameGraph::throwMultisampled(const std::string& name, int samples) {
+  throw Error("frame graph: target '" + name + "' asks for " + std::to_string(samples) +
+              " samples; the graph's targets are single-sampled (supersampling draws them larger)");
+}
+
 bool FrameGraph::provided(std::size_t resource) const {
   if (resources_[resource].imported) return true;
   // Every pass but the last, the one being declared.
@@ -63,7 +69,7 @@ bool FrameGraph::provided(std::size_t resource) const {
                      [&](const Pass& p) { return contains(p.writes, resource); });
 }
 
-void Builder::read(std::size_t resource) {
+void Builder::readIndex(std::size_t resource) {
   FrameGraph::Pass& pass = graph_.passes_[pass_];
   if (resource >= graph_.resources_.size())
     throw Error("frame graph: pass '" + pass.name + "' reads a resource of another graph");
@@ -74,7 +80,7 @@ void Builder::read(std::size_t resource) {
   pass.reads.push_back(resource);
 }
 
-void Builder::write(std::size_t resource) {
+void Builder::writeIndex(std::size_t resource) {
   FrameGraph::Pass& pass = graph_.passes_[pass_];
   if (resource >= graph_.resources_.size())
     throw Error("frame graph: pass '" + pass.name + "' writes a resource of another graph");

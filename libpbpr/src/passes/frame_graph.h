@@ -37,7 +37,9 @@ namespace pbpr {
 
 /// What the graph makes a transient target from. `format`: the colour
 /// format of a single-target framebuffer (0 for the targets whose formats
-/// their type fixes); `depth`: with a depth attachment.
+/// their type fixes); `samples`: 1, the targets are single-sampled
+/// (supersampling draws them larger, EibprSettings::ssaa); `depth`: with a
+/// depth attachment.
 struct TargetDesc {
   glm::ivec2 size{0};
   GLenum format = 0;
@@ -58,10 +60,12 @@ struct Handle {
 
 struct PointSelection;
 
-/// How the graph makes a transient target of type T (specialised for the
-/// targets: here and in passes/cluster_buffer.h).
+/// How the graph makes a transient target of type T: from its size, unless
+/// specialised (here and in passes/cluster_buffer.h).
 template <typename T>
-std::unique_ptr<T> makeTarget(const TargetDesc& desc);
+std::unique_ptr<T> makeTarget(const TargetDesc& desc) {
+  return std::make_unique<T>(desc.size.x, desc.size.y);
+}
 /// A framebuffer of one colour attachment of `desc.format`.
 template <>
 std::unique_ptr<gl::Framebuffer> makeTarget(const TargetDesc& desc);
@@ -102,25 +106,25 @@ class TargetPool {
 
 class FrameGraph;
 
-/// A pass's setup: what it reads and writes.
+/// A pass's setup: what it reads and writes (b.read(a, b).write(c)).
 class Builder {
  public:
-  template <typename T>
-  Handle<T> read(Handle<T> h) {
-    read(h.index);
-    return h;
+  template <typename... T>
+  Builder& read(Handle<T>... h) {
+    (readIndex(h.index), ...);
+    return *this;
   }
-  template <typename T>
-  Handle<T> write(Handle<T> h) {
-    write(h.index);
-    return h;
+  template <typename... T>
+  Builder& write(Handle<T>... h) {
+    (writeIndex(h.index), ...);
+    return *this;
   }
 
  private:
   friend class FrameGraph;
   Builder(FrameGraph& graph, std::size_t pass) : graph_(graph), pass_(pass) {}
-  void read(std::size_t resource);
-  void write(std::size_t resource);
+  void readIndex(std::size_t resource);
+  void writeIndex(std::size_t resource);
   FrameGraph& graph_;
   std::size_t pass_;
 };
@@ -155,6 +159,7 @@ class FrameGraph {
   template <typename T>
   Handle<T> import(std::string name, T& resource);
   /// A transient target, made from the pool when a pass that runs needs it.
+  /// Throws Error for a description of more than one sample.
   template <typename T>
   Handle<T> create(std::string name, const TargetDesc& desc);
   /// A resource the frame must leave (what the caller reads afterwards):
@@ -220,6 +225,7 @@ class FrameGraph {
   static void runChecked(const Pass& pass, const Resources& resources,
                          const std::vector<Resource>& all);
   std::function<void()> deferredWriter(std::size_t resource) const;
+  [[noreturn]] static void throwMultisampled(const std::string& name, int samples);
 
   TargetPool& pool_;
   std::vector<Resource> resources_;
@@ -274,6 +280,7 @@ Handle<T> FrameGraph::import(std::string name, T& resource) {
 
 template <typename T>
 Handle<T> FrameGraph::create(std::string name, const TargetDesc& desc) {
+  if (desc.samples != 1) throwMultisampled(name, desc.samples);
   Resource r;
   r.name = name;
   r.realise = [pool = &pool_, name, desc]() -> void* { return &pool->acquire<T>(name, desc); };
