@@ -1,10 +1,10 @@
 // The bad-input catalogue, part two (test_bad_input.cpp is part one): files
-// that were accepted with exit 0 though they hold garbage (issue 14 item 6),
-// on the fast readers' paths and on PCL's, and the .conf mistakes. Each must
-// fail in its own `pbpr-batch info` process with exit 1 and one error
-// naming the file (and the line, for text). Beside them, the near misses
-// that must stay accepted: trailing whitespace, PCL's zero padding, a UTF-8
-// byte order mark, a quoted .conf name with a space (issue 14 item 10).
+// that hold garbage a permissive reader would take with exit 0, on the fast
+// readers' paths and on PCL's, and the .conf mistakes. Each must fail in its
+// own `pbpr-batch info` process with exit 1 and one error naming the file
+// (and the line, for text). Beside them, the near misses that must stay
+// accepted: trailing whitespace, PCL's zero padding, a UTF-8 byte order
+// mark, a quoted .conf name with a space.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -86,9 +86,8 @@ struct Case {
   std::string mustMention;  ///< besides the file name
 };
 
-std::vector<Case> catalogue() {
-  std::vector<Case> c;
-  // Item 6.1: a word among the numbers, on PCL's path (the fast reader's is in part one).
+// A word among the numbers, on PCL's path (the fast reader's is in part one).
+void wordsAmongTheNumbers(std::vector<Case>& c) {
   c.push_back({"ASCII PLY with a face element and a word among the numbers",
                write("garbage_face.ply", kAsciiFace + "0 0 0\n0 garbage 1\n0 1 0\n3 0 1 2\n"),
                "garbage_face.ply:11: 'garbage' is not a number"});
@@ -108,7 +107,10 @@ std::vector<Case> catalogue() {
                              .substr(std::string("ply\nformat ascii 1.0\n").size()) +
                          "0 0 0\n1 x 0\n1 0\n1 1\n"),
                "garbage_grid.ply:13: 'x' is not a number"});
-  // Item 6.2: a text body under a binary header.
+}
+
+// A text body under a binary header.
+void textBodiesUnderBinaryHeaders(std::vector<Case>& c) {
   c.push_back({"binary PLY header over an ASCII body",
                write("text_body.ply", plyHeader("binary_little_endian", 2000) + textBody(2000)),
                "the header says binary but the body is text"});
@@ -121,7 +123,10 @@ std::vector<Case> catalogue() {
   c.push_back({"binary PCD header over an ASCII body",
                write("text_body.pcd", pcdHeader("binary", 200) + textBody(400)),
                "the header says binary but the body is text"});
-  // Item 6.3: data after the last element.
+}
+
+// Data after the last element.
+void dataAfterTheLastElement(std::vector<Case>& c) {
   c.push_back({"ASCII vertex PLY with more lines than its vertex count",
                write("extra_lines.ply", kAscii3 + "0 0 0\n1 0 0\n0 1 0\n\n2 2 2\n"),
                "extra_lines.ply:12: more lines than the header's vertex count (3)"});
@@ -149,7 +154,10 @@ std::vector<Case> catalogue() {
   c.push_back({"ascii PCD with a short line",
                write("short_line.pcd", pcdHeader("ascii") + "0.5 0.5 0.5\n1.5 0.5\n0.5 1.5 0.5\n"),
                "short_line.pcd:13: 2 values, the fields need 3"});
-  // Item 6.4: a header line twice.
+}
+
+// A header line twice.
+void headerLinesTwice(std::vector<Case>& c) {
   std::string twoFields = pcdHeader("ascii");
   twoFields.insert(twoFields.find("SIZE"), "FIELDS a b c\n");
   c.push_back({"PCD with two FIELDS lines",
@@ -164,7 +172,10 @@ std::vector<Case> catalogue() {
   columns.insert(columns.find("SIZE"), "COLUMNS x y z\n");
   c.push_back({"PCD with FIELDS and COLUMNS",
                write("columns.pcd", columns + "0 0 0\n1 0 0\n0 1 0\n"), "a second COLUMNS line"});
-  // Item 6.5: VIEWPOINT garbage.
+}
+
+// A VIEWPOINT that is not 7 numbers.
+void viewpointGarbage(std::vector<Case>& c) {
   c.push_back({"PCD whose VIEWPOINT holds a word",
                write("viewpoint_word.pcd",
                      pcdHeader("ascii", 3, "0 0 zero 1 0 0 0") + "0 0 0\n1 0 0\n0 1 0\n"),
@@ -172,7 +183,10 @@ std::vector<Case> catalogue() {
   c.push_back({"PCD whose VIEWPOINT has 6 numbers",
                write("viewpoint_six.pcd", pcdHeader("binary", 3, "0 0 0 1 0 0") + kXyz3),
                "VIEWPOINT on line 9 needs 7 numbers"});
-  // Item 10 d, e: .conf mistakes.
+}
+
+// .conf mistakes.
+void confMistakes(std::vector<Case>& c) {
   write("one.ply", kAscii3 + "0 0 0\n1 0 0\n0 1 0\n");
   write("inner.conf", "bmesh one.ply 0 0 0 0 0 0 1\n");
   c.push_back({".conf naming another .conf",
@@ -185,6 +199,16 @@ std::vector<Case> catalogue() {
                write("unquoted.conf", "bmesh my scan.ply 0 0 0 0 0 0 1\n"),
                "unquoted.conf:1: 'scan.ply' is not a number (a file name with spaces goes in "
                "double quotes"});
+}
+
+std::vector<Case> catalogue() {
+  std::vector<Case> c;
+  wordsAmongTheNumbers(c);
+  textBodiesUnderBinaryHeaders(c);
+  dataAfterTheLastElement(c);
+  headerLinesTwice(c);
+  viewpointGarbage(c);
+  confMistakes(c);
   return c;
 }
 
@@ -238,7 +262,7 @@ TEST(BadInputFormats, TrailingWhitespaceAndZeroPaddingStayAccepted) {
 }
 
 TEST(BadInputFormats, AUtf8ByteOrderMarkIsAcceptedByEveryTextFormat) {
-  // Issue 14: PLY, PCD, XYZ and .conf refused it, OBJ took it.
+  // Editors on Windows write one; every text reader takes it as OBJ's does.
   const std::string ascii = "0 0 0\n1 0 0\n0 1 0\n";
   const std::vector<std::pair<std::string, std::string>> files = {
       {"bom.xyz", kBom + ascii},

@@ -24,86 +24,99 @@ namespace fs = std::filesystem;
 
 // --- binary PLY ----------------------------------------------------------------
 
+namespace {
+
+// Plain; colour, intensity and normals; other properties around x y z in an
+// odd order (nx alone is no normal), then a face element the reader must not
+// need.
+std::vector<std::vector<Prop>> binaryLayouts(const std::string& coord) {
+  return {
+      {{coord, "x"}, {coord, "y"}, {coord, "z"}},
+      {{coord, "x"},
+       {coord, "y"},
+       {coord, "z"},
+       {"uchar", "red"},
+       {"uchar", "green"},
+       {"uchar", "blue"},
+       {"float", "intensity"},
+       {"float", "nx"},
+       {"double", "ny"},
+       {"float", "nz"}},
+      {{"uchar", "flags"},
+       {coord, "z"},
+       {"float", "nx"},
+       {coord, "x"},
+       {"short", "s"},
+       {"uchar", "red"},
+       {"uchar", "green"},
+       {"uchar", "blue"},
+       {"uchar", "alpha"},
+       {"double", "confidence"},
+       {coord, "y"},
+       {"uchar", "intensity"}},
+  };
+}
+
+// Two triangles in the file's byte order.
+std::string binaryFaces(Format f) {
+  std::string faces;
+  for (int k = 0; k < 2; ++k) {
+    faces += '\3';
+    for (std::int32_t v : {0, 1, 2}) appendValue(faces, v, f == Format::BigEndian);
+    faces += '\0';
+  }
+  return faces;
+}
+
+// The cloud holds the values written in layout `l` of binaryLayouts.
+void expectValuesWritten(const PointCloud& cloud, const std::vector<Prop>& props,
+                         const std::vector<std::vector<double>>& rows, std::size_t l) {
+  ASSERT_EQ(cloud.size(), rows.size());
+  const std::size_t cx = column(props, "x"), cy = column(props, "y"), cz = column(props, "z");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    ASSERT_EQ(cloud.positions[i],
+              glm::vec3(float(rows[i][cx]), float(rows[i][cy]), float(rows[i][cz])));
+  }
+  if (l > 0) {
+    ASSERT_TRUE(cloud.hasColor());
+    ASSERT_TRUE(cloud.hasIntensity());
+    const std::size_t cr = column(props, "red"), ci = column(props, "intensity");
+    EXPECT_EQ(cloud.colors[7].r, rows[7][cr]);
+    EXPECT_EQ(cloud.intensities[7], float(rows[7][ci]));
+  } else {
+    EXPECT_FALSE(cloud.hasColor());
+    EXPECT_FALSE(cloud.hasIntensity());
+  }
+  if (l == 1) {
+    ASSERT_TRUE(cloud.hasNormals());
+    const std::size_t nx = column(props, "nx"), ny = column(props, "ny"), nz = column(props, "nz");
+    EXPECT_EQ(cloud.normals[7],
+              glm::vec3(float(rows[7][nx]), float(rows[7][ny]), float(rows[7][nz])));
+  } else {
+    EXPECT_FALSE(cloud.hasNormals());  // none, or nx alone
+  }
+}
+
+}  // namespace
+
 TEST(FastPly, BinaryFilesEqualPclAndTheValuesWritten) {
   const std::string face =
       "element face 2\nproperty list uchar int vertex_indices\nproperty uchar flags\n";
-  std::string faceData;
   for (Format f : {Format::LittleEndian, Format::BigEndian}) {
     for (const std::string coord : {"float", "double"}) {
-      // Plain; colour, intensity and normals; other properties around x y z
-      // in an odd order (nx alone is no normal), then a face element the
-      // reader must not need.
-      const std::vector<std::vector<Prop>> layouts = {
-          {{coord, "x"}, {coord, "y"}, {coord, "z"}},
-          {{coord, "x"},
-           {coord, "y"},
-           {coord, "z"},
-           {"uchar", "red"},
-           {"uchar", "green"},
-           {"uchar", "blue"},
-           {"float", "intensity"},
-           {"float", "nx"},
-           {"double", "ny"},
-           {"float", "nz"}},
-          {{"uchar", "flags"},
-           {coord, "z"},
-           {"float", "nx"},
-           {coord, "x"},
-           {"short", "s"},
-           {"uchar", "red"},
-           {"uchar", "green"},
-           {"uchar", "blue"},
-           {"uchar", "alpha"},
-           {"double", "confidence"},
-           {coord, "y"},
-           {"uchar", "intensity"}},
-      };
+      const std::vector<std::vector<Prop>> layouts = binaryLayouts(coord);
       for (std::size_t l = 0; l < layouts.size(); ++l) {
         const auto& props = layouts[l];
         const auto rows = rowsFor(props, 2000, static_cast<std::uint32_t>(l + 1));
         const bool withFace = l == 2;
-        std::string faces;
-        if (withFace) {
-          for (int k = 0; k < 2; ++k) {
-            faces += '\3';
-            for (std::int32_t v : {0, 1, 2}) appendValue(faces, v, f == Format::BigEndian);
-            faces += '\0';
-          }
-        }
         const std::string name =
             std::string("bin_") + formatName(f) + "_" + coord + "_" + std::to_string(l) + ".ply";
         SCOPED_TRACE(name);
-        const std::string path =
-            write(name, ply(f, props, rows, withFace ? face : std::string(), faces));
+        const std::string path = write(name, ply(f, props, rows, withFace ? face : std::string(),
+                                                 withFace ? binaryFaces(f) : std::string()));
         const Loaded fast = expectFastEqualsPcl(path);
         EXPECT_TRUE(fast.report.warnings.empty()) << fast.report.warnings.at(0);
-        // And the values written.
-        ASSERT_EQ(fast.cloud.size(), rows.size());
-        const std::size_t cx = column(props, "x"), cy = column(props, "y"), cz = column(props, "z");
-        for (std::size_t i = 0; i < rows.size(); ++i) {
-          ASSERT_EQ(fast.cloud.positions[i],
-                    glm::vec3(float(rows[i][cx]), float(rows[i][cy]), float(rows[i][cz])));
-        }
-        if (l > 0) {
-          ASSERT_TRUE(fast.cloud.hasColor());
-          ASSERT_TRUE(fast.cloud.hasIntensity());
-          const std::size_t cr = column(props, "red"), ci = column(props, "intensity");
-          EXPECT_EQ(fast.cloud.colors[7].r, rows[7][cr]);
-          EXPECT_EQ(fast.cloud.intensities[7], float(rows[7][ci]));
-        } else {
-          EXPECT_FALSE(fast.cloud.hasNormals());
-          EXPECT_FALSE(fast.cloud.hasColor());
-          EXPECT_FALSE(fast.cloud.hasIntensity());
-        }
-        if (l == 1) {
-          ASSERT_TRUE(fast.cloud.hasNormals());
-          const std::size_t nx = column(props, "nx"), ny = column(props, "ny"),
-                            nz = column(props, "nz");
-          EXPECT_EQ(fast.cloud.normals[7],
-                    glm::vec3(float(rows[7][nx]), float(rows[7][ny]), float(rows[7][nz])));
-        } else {
-          EXPECT_FALSE(fast.cloud.hasNormals());  // none, or nx alone
-        }
+        expectValuesWritten(fast.cloud, props, rows, l);
       }
     }
   }
@@ -209,7 +222,7 @@ TEST(FastPly, ConfScansAreReadFastInDoubleAndAgreeWithPcl) {
 }
 
 TEST(FastPly, TrailingBytesAreAnErrorNamingThemAndWhitespaceIsNot) {
-  // Issue 14: bytes after the last element were a warning, and ignored.
+  // Bytes after the last element are not a PLY file's: an error, not a warning.
   const std::vector<Prop> props = {{"float", "x"}, {"float", "y"}, {"float", "z"}};
   const std::string e = errorOf(
       write("trailing.ply", ply(Format::LittleEndian, props, rowsFor(props, 10), "", "garbage")));

@@ -213,6 +213,45 @@ void raiseIfFileProblem(const std::vector<std::string>& inputs, const std::excep
   }
 }
 
+namespace {
+
+// pbpr.formats(): the format table, a dict a row.
+py::list formatRows() {
+  py::list rows;
+  for (const FormatInfo& f : formats()) {
+    py::dict row;
+    row["name"] = f.name;
+    row["description"] = f.description;
+    row["extensions"] = f.extensions;
+    row["signature"] = f.signature;
+    row["yields"] = f.yields;
+    row["readers"] = f.readers;
+    row["reads"] = f.reads;
+    row["writes"] = f.writes;
+    rows.append(row);
+  }
+  return rows;
+}
+
+void bindLoading(py::module_& m) {
+  m.def("load", &load, py::arg("path"), py::arg("denoise") = py::none(), R"doc(
+Loads a point file (PLY, PCD, LAS, PTX, XYZ/TXT/PTS/CSV, OBJ vertices,
+Stanford .conf), a list of them (merged, each a scan) or builtin:NAME
+(e.g. "builtin:scene"), as pbpr-batch does. denoise: None, or a spec as
+--denoise takes ("light", "strong", "sor,ror", ...).
+
+A missing file raises FileNotFoundError (a folder IsADirectoryError, an
+unreadable file PermissionError), a file the readers refuse RuntimeError,
+an unknown builtin or denoise step ValueError; the messages name the file.
+The reader's warnings are Python warnings.)doc");
+  m.def("formats", &formatRows, R"doc(
+The file formats load() knows, one dict per format (as `pbpr-batch formats`
+prints them): name, description, extensions, signature (what the probe of
+the first bytes looks for), yields, readers, reads, writes.)doc");
+}
+
+}  // namespace
+
 void bindCloud(py::module_& m) {
   py::class_<PointCloud, std::shared_ptr<PointCloud>>(m, "PointCloud", R"doc(
 A point set: positions (float64 world coordinates in and out; stored as
@@ -262,40 +301,7 @@ non-finite points raise ValueError naming the argument.)doc")
           "sampling_interval", [](const PointCloud& c) { return c.samplingInterval; },
           "Median nearest-neighbour distance (world units)")
       .def_property_readonly("name", [](const PointCloud& c) { return c.name; });
-
-  m.def("load", &load, py::arg("path"), py::arg("denoise") = py::none(), R"doc(
-Loads a point file (PLY, PCD, LAS, PTX, XYZ/TXT/PTS/CSV, OBJ vertices,
-Stanford .conf), a list of them (merged, each a scan) or builtin:NAME
-(e.g. "builtin:scene"), as pbpr-batch does. denoise: None, or a spec as
---denoise takes ("light", "strong", "sor,ror", ...).
-
-A missing file raises FileNotFoundError (a folder IsADirectoryError, an
-unreadable file PermissionError), a file the readers refuse RuntimeError,
-an unknown builtin or denoise step ValueError; the messages name the file.
-The reader's warnings are Python warnings.)doc");
-
-  m.def(
-      "formats",
-      [] {
-        py::list rows;
-        for (const FormatInfo& f : formats()) {
-          py::dict row;
-          row["name"] = f.name;
-          row["description"] = f.description;
-          row["extensions"] = f.extensions;
-          row["signature"] = f.signature;
-          row["yields"] = f.yields;
-          row["readers"] = f.readers;
-          row["reads"] = f.reads;
-          row["writes"] = f.writes;
-          rows.append(row);
-        }
-        return rows;
-      },
-      R"doc(
-The file formats load() knows, one dict per format (as `pbpr-batch formats`
-prints them): name, description, extensions, signature (what the probe of
-the first bytes looks for), yields, readers, reads, writes.)doc");
+  bindLoading(m);
 }
 
 }  // namespace pbpr::python
