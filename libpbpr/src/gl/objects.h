@@ -104,49 +104,37 @@ class Handle {
   GLuint id_ = 0;
 };
 
+/// One name from a glGen* entry point (they all take a count and an array).
+template <typename Gen>
+GLuint generateOne(Gen gen) {
+  GLuint id = 0;
+  gen(1, &id);
+  return id;
+}
+
 struct BufferTraits {
   static constexpr ObjectKind kKind = ObjectKind::Buffer;
-  static GLuint create() {
-    GLuint id = 0;
-    glGenBuffers(1, &id);
-    return id;
-  }
+  static GLuint create() { return generateOne(glGenBuffers); }
   static void destroy(GLuint id) { glDeleteBuffers(1, &id); }
 };
 struct VertexArrayTraits {
   static constexpr ObjectKind kKind = ObjectKind::VertexArray;
-  static GLuint create() {
-    GLuint id = 0;
-    glGenVertexArrays(1, &id);
-    return id;
-  }
+  static GLuint create() { return generateOne(glGenVertexArrays); }
   static void destroy(GLuint id) { glDeleteVertexArrays(1, &id); }
 };
 struct TextureTraits {
   static constexpr ObjectKind kKind = ObjectKind::Texture;
-  static GLuint create() {
-    GLuint id = 0;
-    glGenTextures(1, &id);
-    return id;
-  }
+  static GLuint create() { return generateOne(glGenTextures); }
   static void destroy(GLuint id) { glDeleteTextures(1, &id); }
 };
 struct FramebufferTraits {
   static constexpr ObjectKind kKind = ObjectKind::Framebuffer;
-  static GLuint create() {
-    GLuint id = 0;
-    glGenFramebuffers(1, &id);
-    return id;
-  }
+  static GLuint create() { return generateOne(glGenFramebuffers); }
   static void destroy(GLuint id) { glDeleteFramebuffers(1, &id); }
 };
 struct RenderbufferTraits {
   static constexpr ObjectKind kKind = ObjectKind::Renderbuffer;
-  static GLuint create() {
-    GLuint id = 0;
-    glGenRenderbuffers(1, &id);
-    return id;
-  }
+  static GLuint create() { return generateOne(glGenRenderbuffers); }
   static void destroy(GLuint id) { glDeleteRenderbuffers(1, &id); }
 };
 struct ProgramTraits {
@@ -156,11 +144,7 @@ struct ProgramTraits {
 };
 struct QueryTraits {
   static constexpr ObjectKind kKind = ObjectKind::Query;
-  static GLuint create() {
-    GLuint id = 0;
-    glGenQueries(1, &id);
-    return id;
-  }
+  static GLuint create() { return generateOne(glGenQueries); }
   static void destroy(GLuint id) { glDeleteQueries(1, &id); }
 };
 

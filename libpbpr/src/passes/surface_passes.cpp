@@ -105,6 +105,17 @@ void bindResolvedSamplers(const gl::Program& program, const ResolvedBuffer& reso
   }
   program.set("uBufferSize", bufferPixels(resolved));
 }
+
+// What the mesh and the splats both read: the resolved buffer, the links,
+// the screen's projection.
+void useSurfaceProgram(const gl::Program& program, const ResolvedBuffer& resolved,
+                       const LinkTarget& links, const SurfaceParams& params) {
+  program.use();
+  bindResolvedSamplers(program, resolved);
+  gl::bindTexture(kLinksUnit, links.target.color(0));
+  program.set("uLinks", static_cast<int>(kLinksUnit));
+  program.set("uProjection", params.projection);
+}
 }  // namespace
 
 TopologyPass::TopologyPass()
@@ -256,11 +267,7 @@ void SurfacePass::mesh(const ResolvedBuffer& resolved, const LinkTarget& links,
   }
   screen.beginSurface(params.background);
   const gl::Program& program = mesh_.get(params.normalColor ? 1u : 0u);
-  program.use();
-  bindResolvedSamplers(program, resolved);
-  gl::bindTexture(kLinksUnit, links.target.color(0));
-  program.set("uLinks", static_cast<int>(kLinksUnit));
-  program.set("uProjection", params.projection);
+  useSurfaceProgram(program, resolved, links, params);
   program.set("uPixelRay", pixelRay(params.bufferProjection));
   program.set("uFallbackDepth", params.fallbackDepth);
   program.set("uLighting", params.lighting);
@@ -281,11 +288,7 @@ void SurfacePass::splats(const ResolvedBuffer& resolved, const LinkTarget& links
   state.srgbWrites = true;
   gl::apply(state);
   const gl::Program& program = splats_.get(params.normalColor ? 1u : 0u);
-  program.use();
-  bindResolvedSamplers(program, resolved);
-  gl::bindTexture(kLinksUnit, links.target.color(0));
-  program.set("uLinks", static_cast<int>(kLinksUnit));
-  program.set("uProjection", params.projection);
+  useSurfaceProgram(program, resolved, links, params);
   program.set("uGamma", params.gamma);
   program.set("uAllPixels", 0);
   program.set("uFootprintScale", glm::vec2(2.0f / (params.bufferProjection[0][0] * size.x),
