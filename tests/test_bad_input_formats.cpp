@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bad_input.h"
 #include "image_compare.h"
 #include "run_process.h"
 
@@ -27,9 +28,7 @@ std::string write(const std::string& name, const std::string& bytes) {
 }
 
 std::string floats(std::initializer_list<float> v) {
-  std::string s;
-  for (float f : v) s.append(reinterpret_cast<const char*>(&f), sizeof f);
-  return s;
+  return pbpr::test::floatBytes(v);
 }
 
 const std::string kBom = "\xEF\xBB\xBF";
@@ -80,11 +79,7 @@ std::string textBody(int points) {
   return s;
 }
 
-struct Case {
-  std::string what;
-  std::string path;
-  std::string mustMention;  ///< besides the file name
-};
+using Case = pbpr::test::BadInput;
 
 // A word among the numbers, on PCL's path (the fast reader's is in part one).
 void wordsAmongTheNumbers(std::vector<Case>& c) {
@@ -212,16 +207,9 @@ std::vector<Case> catalogue() {
   return c;
 }
 
-void expectCleanFailure(const Case& c, const ProcessResult& r) {
-  EXPECT_FALSE(r.timedOut) << c.what << ": hung";
-  EXPECT_EQ(r.signal, 0) << c.what << ": killed by signal " << r.signal << "\n" << r.err;
-  EXPECT_EQ(r.exitCode, 1) << c.what << "\nstderr: " << r.err;
-  EXPECT_TRUE(r.out.empty()) << c.what << ": stdout should stay empty: " << r.out;
-  const std::string file = fs::path(c.path).filename().string();
-  EXPECT_NE(r.err.find(file), std::string::npos)
-      << c.what << ": the error should name " << file << ": " << r.err;
-  EXPECT_NE(r.err.find(c.mustMention), std::string::npos)
-      << c.what << ": expected '" << c.mustMention << "' in: " << r.err;
+// A clean refusal (support/bad_input.h) with no warning beside the error.
+void expectRefusedWithoutWarning(const Case& c, const ProcessResult& r) {
+  pbpr::test::expectCleanFailure(c, r);
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << c.what << ": " << r.err;
 }
 
@@ -238,7 +226,7 @@ nlohmann::json infoOf(const std::string& path) {
 TEST(BadInputFormats, EveryFileOfTheCatalogueFailsCleanly) {
   for (const Case& c : catalogue()) {
     SCOPED_TRACE(c.what);
-    expectCleanFailure(c, runProcess({PBPR_BATCH_EXE, "info", c.path}, {}, 60.0));
+    expectRefusedWithoutWarning(c, runProcess({PBPR_BATCH_EXE, "info", c.path}, {}, 60.0));
   }
 }
 
