@@ -71,13 +71,20 @@ void add(FrameGraph& g, const char* name, std::vector<Handle<FakeTarget>> reads,
       },
       [&ran, name](const Resources&) { ran.emplace_back(name); });
 }
+
+// A graph over the fake pipeline's resources, with the names of the passes
+// that ran.
+struct FakeFrame {
+  std::vector<std::string> ran;
+  TargetPool pool;
+  FrameGraph g{pool};
+  Fake f{g};
+};
 }  // namespace
 
 TEST(FrameGraph, RunsPassesInOrderAndDropsWhatNoOutputNeeds) {
-  std::vector<std::string> ran;
-  TargetPool pool;
-  FrameGraph g(pool);
-  Fake f(g);
+  FakeFrame frame;
+  auto& [ran, pool, g, f] = frame;
   g.output(f.screen);
   g.output(f.image);
   add(g, "visibility", {f.points}, {f.depth}, ran);
@@ -101,10 +108,8 @@ TEST(FrameGraph, RunsPassesInOrderAndDropsWhatNoOutputNeeds) {
 TEST(FrameGraph, AWriteSatisfiesTheNeedButAReadKeepsTheWriterBefore) {
   // Pass two overwrites the image: pass one's readback is dropped; the
   // splats read the mesh's screen, so the mesh stays.
-  std::vector<std::string> ran;
-  TargetPool pool;
-  FrameGraph g(pool);
-  Fake f(g);
+  FakeFrame frame;
+  auto& [ran, pool, g, f] = frame;
   g.output(f.screen);
   g.output(f.image);
   add(g, "mesh", {f.points}, {f.screen}, ran);
@@ -118,10 +123,8 @@ TEST(FrameGraph, AWriteSatisfiesTheNeedButAReadKeepsTheWriterBefore) {
 }
 
 TEST(FrameGraph, ReadingWhatNothingWroteIsAnError) {
-  std::vector<std::string> ran;
-  TargetPool pool;
-  FrameGraph g(pool);
-  Fake f(g);
+  FakeFrame frame;
+  auto& [ran, pool, g, f] = frame;
   try {
     add(g, "resolve", {f.moments}, {f.resolved}, ran);
     FAIL() << "no error";
@@ -181,10 +184,8 @@ TEST(FrameGraph, TransientTargetsArePooledAcrossFramesOfTheSameSize) {
 }
 
 TEST(FrameGraph, AnOnDemandPassNobodyReadsIsDeferredUntilAsked) {
-  std::vector<std::string> ran;
-  TargetPool pool;
-  FrameGraph g(pool);
-  Fake f(g);
+  FakeFrame frame;
+  auto& [ran, pool, g, f] = frame;
   g.output(f.screen);
   add(g, "mesh", {f.points}, {f.screen}, ran);
   g.pass(
