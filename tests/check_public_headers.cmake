@@ -2,23 +2,11 @@
 # the platform layer or names a platform type: the public API carries no
 # window, GL entry point or GL name (docs/architecture.md). Run with
 # -DROOT=the source tree.
+include("${CMAKE_CURRENT_LIST_DIR}/find_source_lines.cmake")
 file(GLOB_RECURSE headers "${ROOT}/libpbpr/include/pbpr/*.h")
-set(found "")
-foreach(h ${headers})
-  if(h MATCHES "/include/pbpr/platform/")
-    continue()
-  endif()
-  file(STRINGS "${h}" lines REGEX "pbpr/platform/|GLFW|GlProc|getProcAddress|DefaultFramebuffer|GLuint|GLenum")
-  foreach(line ${lines})
-    string(REGEX REPLACE "//.*" "" code "${line}")  # what comments say is no include
-    if(NOT code MATCHES "pbpr/platform/|GLFW|GlProc|getProcAddress|DefaultFramebuffer|GLuint|GLenum")
-      continue()
-    endif()
-    file(RELATIVE_PATH rel "${ROOT}" "${h}")
-    string(STRIP "${line}" line)
-    string(APPEND found "\n  ${rel}: ${line}")
-  endforeach()
-endforeach()
+list(FILTER headers EXCLUDE REGEX "/include/pbpr/platform/")
+pbpr_find_lines(found ROOT "${ROOT}" FILES ${headers} STRIP_COMMENTS
+  MATCH "pbpr/platform/|GLFW|GlProc|getProcAddress|DefaultFramebuffer|GLuint|GLenum")
 if(found)
   message(FATAL_ERROR "platform details in the public headers:${found}")
 endif()
