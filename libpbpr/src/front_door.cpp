@@ -70,26 +70,6 @@ SharedRenderer& sharedRenderer(FrontDoor& door) {
   return *door.shared;
 }
 
-/// The shared context released from the calling thread at the end of a
-/// call, so that the next call may come from any thread (EGL refuses a
-/// context current on another).
-class ReleasedAfter {
- public:
-  explicit ReleasedAfter(Context& context) : context_(context) {}
-  ~ReleasedAfter() {
-    try {
-      context_.releaseCurrent();
-    } catch (const Error&) {
-      // Still current here: the next call from another thread reports it.
-    }
-  }
-  ReleasedAfter(const ReleasedAfter&) = delete;
-  ReleasedAfter& operator=(const ReleasedAfter&) = delete;
-
- private:
-  Context& context_;
-};
-
 // The style at the output size, checked before any work.
 Style sized(Style style, int width, int height) {
   style.eibpr.width = width;
@@ -105,7 +85,8 @@ cv::Mat paint(PreparedCloud&& prepared, const Style& style) {
   FrontDoor& door = frontDoor();
   const std::lock_guard<std::mutex> lock(door.mutex);
   SharedRenderer& shared = sharedRenderer(door);
-  const ReleasedAfter released(*shared.context);
+  // Released at the end: the next call may come from any thread.
+  const CurrentContext current(*shared.context);
   Renderer& renderer = shared.renderer;
   renderer.setPointCloud(std::move(prepared));
   const EibprSettings& eibpr = style.eibpr;

@@ -70,24 +70,6 @@ py::dict statsDict(const FrameStats& st) {
   return d;
 }
 
-/// The context current on the calling thread for one call, released after.
-class CurrentContext {
- public:
-  explicit CurrentContext(Context& context) : context_(context) { context_.makeCurrent(); }
-  ~CurrentContext() {
-    try {
-      context_.releaseCurrent();
-    } catch (const Error&) {
-      // Still current here: the next call from another thread reports it.
-    }
-  }
-  CurrentContext(const CurrentContext&) = delete;
-  CurrentContext& operator=(const CurrentContext&) = delete;
-
- private:
-  Context& context_;
-};
-
 /// What Python's Renderer holds: the context, the renderer that draws in it
 /// and the lock that serialises them.
 class PyRenderer {

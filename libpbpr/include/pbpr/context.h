@@ -96,6 +96,21 @@ class Context {
 /// each attempt failed, UsageError for an impossible request.
 std::unique_ptr<Context> createContext(const ContextOptions& options = {});
 
+/// `context` current on the calling thread for one scope and released at
+/// its end, so that the next scope may make it current on another thread
+/// (EGL refuses a context current elsewhere). A release that fails leaves
+/// it current; the next makeCurrent() on another thread reports it.
+class CurrentContext {
+ public:
+  explicit CurrentContext(Context& context);
+  ~CurrentContext();
+  CurrentContext(const CurrentContext&) = delete;
+  CurrentContext& operator=(const CurrentContext&) = delete;
+
+ private:
+  Context& context_;
+};
+
 /// Switches GL error checks on or off for this process (off by default;
 /// PBPR_GL_CHECKS=1 in the environment switches them on; tests turn them
 /// on). When on, every checked GL call site throws GlError on a GL error.

@@ -183,6 +183,18 @@ bool glErrorChecks() {
   return gl::gChecksEnabled.load();
 }
 
+CurrentContext::CurrentContext(Context& context) : context_(context) {
+  context_.makeCurrent();
+}
+
+CurrentContext::~CurrentContext() {
+  try {
+    context_.releaseCurrent();
+  } catch (const Error&) {
+    // Still current here: the next makeCurrent() on another thread says so.
+  }
+}
+
 }  // namespace pbpr
 
 namespace pbpr::detail {
