@@ -9,6 +9,8 @@ set(PBPR_PYTHON_BUILD_DIR "${PROJECT_BINARY_DIR}/python" CACHE INTERNAL "")
 # its serial link warns) and no strip (packaging strips).
 pybind11_add_module(pbpr_python MODULE NO_EXTRAS
   src/module.cpp
+  src/arguments.cpp
+  src/gil.cpp
   src/arrays.cpp
   src/cloud.cpp
   src/style.cpp

@@ -15,12 +15,15 @@ and the full API, for cameras, AOVs and several frames of one cloud:
 The compiled part is pbpr._pbpr; this file adds turntable().
 """
 
-from ._pbpr import (Camera, PointCloud, Renderer, Style, __version__, formats, load, read_image,
-                    release_shared_renderer, render, write_image)
+import operator
+
+from ._pbpr import (Camera, ContextError, Error, GlError, PointCloud, Renderer, Style, __version__,
+                    formats, load, read_image, release_shared_renderer, render, write_image)
 
 __all__ = [
-    "Camera", "PointCloud", "Renderer", "Style", "formats", "load", "read_image",
-    "release_shared_renderer", "render", "turntable", "write_image", "__version__"
+    "Camera", "ContextError", "Error", "GlError", "PointCloud", "Renderer", "Style", "formats",
+    "load", "read_image", "release_shared_renderer", "render", "turntable", "write_image",
+    "__version__"
 ]
 
 
@@ -34,16 +37,26 @@ def turntable(renderer, frames=36, width=512, height=512, *, axis="y", elevation
     effect, style, seed, overrides and keywords as Renderer.render.
 
     The arguments are checked here, before the first frame: a bad one raises
-    ValueError at the call, not at the first next().
+    at the call (TypeError, ValueError, as Renderer.render would), not at the
+    first next().
     """
-    if effect not in ("painterly", "normal"):
-        raise ValueError(f"turntable effect must be painterly or normal, got '{effect}'")
-    if not isinstance(frames, int) or frames < 1:
+    if not isinstance(renderer, Renderer):
+        raise TypeError(f"renderer: expected a pbpr.Renderer, got {type(renderer).__name__}")
+    if isinstance(frames, bool) or not hasattr(frames, "__index__"):
+        raise TypeError(f"frames: expected an integer, got {type(frames).__name__}")
+    frames = operator.index(frames)
+    if frames < 1:
         raise ValueError(f"frames must be an integer of at least 1, got {frames!r}")
+    if effect not in ("painterly", "normal"):
+        raise ValueError(f"turntable effect must be painterly or normal, got {effect!r}")
+    # Size, style, seed, overrides and keywords as render() checks them; and
+    # that the renderer has a cloud.
+    renderer._check_render(width, height, effect=effect, style=style, seed=seed,
+                           overrides=overrides, **kwargs)
     if not isinstance(style, Style):
         style = Style.load(style)  # once, not per frame
-    aspect = width / height if height > 0 else 1.0
-    # The first camera checks axis, elevation and distance now.
+    aspect = width / height
+    # The first camera checks axis, elevation, distance and fov now.
     renderer.turntable_camera(0.0, aspect, axis, elevation, distance, fov)
 
     def frames_of_the_turn():

@@ -9,7 +9,13 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <cctype>
+#include <climits>
+
+#include "arguments.h"
 #include "bindings.h"
+#include "gil.h"
 
 namespace pbpr::python {
 namespace {
@@ -31,11 +37,28 @@ py::array copyOut(const cv::Mat& image) {
   return std::move(out);
 }
 
+std::string shapeText(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
 // A numpy image as a cv::Mat in OpenCV's order (RGB(A) -> BGR(A)).
-cv::Mat fromNumpy(const py::array& in) {
+cv::Mat fromNumpy(const py::object& in) {
+  if (!py::isinstance<py::array>(in)) {
+    raise(PyExc_TypeError, "image: expected a numpy array, got " + typeName(in));
+  }
   const py::array a = py::array::ensure(in, py::array::c_style);
-  if (!a || a.ndim() < 2 || a.ndim() > 3)
-    throw py::value_error("image: expected an H x W or H x W x C array");
+  if (!a || a.ndim() < 2 || a.ndim() > 3) {
+    throw py::value_error("image: expected an H x W or H x W x C array, got shape " +
+                          shapeText(py::reinterpret_borrow<py::array>(in)));
+  }
+  if (a.shape(0) == 0 || a.shape(1) == 0 || a.shape(0) > INT_MAX || a.shape(1) > INT_MAX) {
+    throw py::value_error(
+        "image: expected at least one pixel and at most 2147483647 a side, "
+        "got shape " +
+        shapeText(a));
+  }
   const int channels = a.ndim() == 3 ? static_cast<int>(a.shape(2)) : 1;
   if (channels != 1 && channels != 3 && channels != 4)
     throw py::value_error("image: expected 1, 3 or 4 channels, got " + std::to_string(channels));
@@ -60,6 +83,38 @@ cv::Mat fromNumpy(const py::array& in) {
   return out;
 }
 
+// The lower-case extension of `path` (".png"), or "".
+std::string extensionOf(const std::string& path) {
+  const std::size_t dot = path.rfind('.');
+  const std::size_t slash = path.rfind('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// The formats that store an image's depth as it is: uint8 goes anywhere,
+// uint16 into PNG, TIFF and PNM, float32 into TIFF alone (lossless). Any
+// other pair would be converted by the encoder (floats saturated to 0 or 1
+// of 255: black), so it is refused.
+void checkDepthFitsFormat(const std::string& path, int depth, const std::string& dtype) {
+  const std::string ext = extensionOf(path);
+  const bool tiff = ext == ".tif" || ext == ".tiff";
+  if (depth == CV_16U && !(tiff || ext == ".png" || ext == ".pgm" || ext == ".ppm")) {
+    raise(PyExc_ValueError, path + ": " + ext + " cannot hold " + dtype +
+                                " values; .png, .tif/.tiff, .pgm and .ppm do (or convert: "
+                                "(image >> 8).astype(numpy.uint8))");
+  }
+  if (depth == CV_32F && !tiff) {
+    raise(PyExc_ValueError,
+          path + ": " + (ext.empty() ? std::string("a file without an extension") : ext) +
+              " cannot hold " + dtype +
+              " values; .tif/.tiff does (lossless), or convert: 0..1 to 8 bits is "
+              "(image.clip(0, 1) * 255).round().astype(numpy.uint8)");
+  }
+}
+
 }  // namespace
 
 py::array toNumpy(const cv::Mat& image) {
@@ -76,23 +131,28 @@ py::array toNumpy(const cv::Mat& image) {
 void bindImages(py::module_& m) {
   m.def(
       "write_image",
-      [](const py::object& path, const py::array& image) {
-        const std::string p = py::module_::import("os").attr("fspath")(path).cast<std::string>();
+      [](const py::object& path, const py::object& image) {
+        const std::string p = pathArg(path, "path");
         const cv::Mat mat = fromNumpy(image);
-        py::gil_scoped_release release;
+        checkImageOutputPath(p);  // the extension and the folder, before the depth
+        checkDepthFitsFormat(p, mat.depth(), std::string(py::str(image.attr("dtype"))));
+        const GilRelease release;
         writeImage(p, mat);
       },
       py::arg("path"), py::arg("image"), R"doc(
 Writes a numpy image (H x W x 3 RGB or x 4 RGBA, or H x W; uint8, uint16 or
 float32) to a file whose extension names the format (.png, .tiff, .jpg),
-complete or not at all, as pbpr-batch writes its images.)doc");
+complete or not at all, as pbpr-batch writes its images. The values are
+stored as they are: uint8 in any format, uint16 in .png, .tif/.tiff, .pgm
+and .ppm, float32 in .tif/.tiff (lossless); another pair raises ValueError
+(convert first).)doc");
   m.def(
       "read_image",
       [](const py::object& path) {
-        const std::string p = py::module_::import("os").attr("fspath")(path).cast<std::string>();
+        const std::string p = pathArg(path, "path");
         cv::Mat mat;
         try {
-          py::gil_scoped_release release;
+          const GilRelease release;
           mat = readImage(p);
         } catch (const Error& e) {
           raiseIfFileProblem({p}, e);

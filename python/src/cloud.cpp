@@ -13,7 +13,9 @@
 
 #include <pybind11/stl.h>
 
+#include "arguments.h"
 #include "bindings.h"
+#include "gil.h"
 
 namespace pbpr::python {
 namespace {
@@ -41,12 +43,14 @@ std::string dtypeText(const py::array& a) {
   return py::str(a.dtype()).cast<std::string>();
 }
 
-// `obj` as a numpy array (lists too), else a ValueError naming `name`.
+// `obj` as a numpy array (lists too), else a TypeError naming `name`.
 py::array asArray(const py::object& obj, const char* name) {
-  py::array a = py::array::ensure(obj);  // null, the error cleared, when numpy cannot
-  if (a) return a;
-  throw py::value_error(std::string(name) + ": expected a numpy array, got " +
-                        py::str(py::type::of(obj).attr("__name__")).cast<std::string>());
+  const bool text = PyUnicode_Check(obj.ptr()) || PyBytes_Check(obj.ptr());
+  if (!obj.is_none() && !text) {
+    py::array a = py::array::ensure(obj);  // null when numpy cannot
+    if (a && a.dtype().kind() != 'O') return a;
+  }
+  raise(PyExc_TypeError, std::string(name) + ": expected a numpy array, got " + typeName(obj));
 }
 
 bool isReal(const py::array& a) {
@@ -102,7 +106,7 @@ std::shared_ptr<PointCloud> cloudFromArrays(const py::object& points, const py::
   if (!colors.is_none()) cloud->colors = readColors(colors, world.size());
   if (!intensity.is_none()) cloud->intensities = readIntensity(intensity, world.size());
   {
-    py::gil_scoped_release release;
+    const GilRelease release;
     glm::dvec3 lo = world[0], hi = world[0];
     for (const glm::dvec3& p : world) {
       lo = glm::min(lo, p);
@@ -116,21 +120,20 @@ std::shared_ptr<PointCloud> cloudFromArrays(const py::object& points, const py::
   try {
     cloud->validate();
   } catch (const Error& e) {
-    throw py::value_error(e.what());  // a value of the caller's array: not finite, too far
+    raise(PyExc_ValueError, e.what());  // a value of the caller's array: not finite, too far
   }
-  py::gil_scoped_release release;
+  const GilRelease release;
   computeSamplingInterval(*cloud);  // as loadInputs does: pass one's gamma and s depend on it
   return cloud;
 }
 
 std::vector<std::string> inputList(const py::object& path) {
-  const py::object fspath = py::module_::import("os").attr("fspath");
   std::vector<std::string> inputs;
   if (py::isinstance<py::list>(path) || py::isinstance<py::tuple>(path)) {
-    for (const py::handle item : path) inputs.push_back(fspath(item).cast<std::string>());
+    for (const py::handle item : path) inputs.push_back(pathArg(item, "path"));
     if (inputs.empty()) throw py::value_error("path: an empty list of inputs");
   } else {
-    inputs.push_back(fspath(path).cast<std::string>());
+    inputs.push_back(pathArg(path, "path"));
   }
   return inputs;
 }
@@ -139,13 +142,13 @@ std::shared_ptr<PointCloud> load(const py::object& path, const py::object& denoi
   const std::vector<std::string> inputs = inputList(path);
   LoadOptions options;
   if (!denoise.is_none()) {
-    options.denoise = DenoiseOptions::parse(py::str(denoise).cast<std::string>());
+    options.denoise = DenoiseOptions::parse(stringArg(denoise, "denoise"));
     options.denoise.validate();
   }
   auto cloud = std::make_shared<PointCloud>();
   LoadReport report;
   try {
-    py::gil_scoped_release release;
+    const GilRelease release;
     *cloud = loadInputs(inputs, options, &report);
   } catch (const UsageError&) {
     throw;
@@ -206,10 +209,7 @@ void raiseIfFileProblem(const std::vector<std::string>& inputs, const std::excep
     } else if (::access(input.c_str(), R_OK) != 0) {
       type = PyExc_PermissionError;
     }
-    if (type != nullptr) {
-      PyErr_SetString(type, message.c_str());
-      throw py::error_already_set();
-    }
+    if (type != nullptr) raise(type, message);
   }
 }
 

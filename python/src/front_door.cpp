@@ -9,7 +9,9 @@
 #include <utility>
 #include <vector>
 
+#include "arguments.h"
 #include "bindings.h"
+#include "gil.h"
 
 namespace pbpr::python {
 namespace {
@@ -23,18 +25,28 @@ Style styleWithOverrides(const py::object& style, const py::object& overrides,
   return s;
 }
 
-py::array renderInput(const py::object& input, const py::object& style, int width, int height,
+py::array renderInput(const py::object& input, const py::object& style,
+                      const py::object& widthObject, const py::object& heightObject,
                       const py::object& overrides, const py::kwargs& kwargs) {
+  const bool named = PyUnicode_Check(input.ptr()) || PyBytes_Check(input.ptr()) ||
+                     py::hasattr(input, "__fspath__");
+  if (!named && !py::isinstance<PointCloud>(input)) {
+    raise(PyExc_TypeError,
+          "input: expected a file's path, \"builtin:NAME\" or a pbpr.PointCloud, got " +
+              typeName(input));
+  }
+  const std::string path = named ? pathArg(input, "input") : std::string();
+  const int width = intArg(widthObject, "width");
+  const int height = intArg(heightObject, "height");
   const Style s = styleWithOverrides(style, overrides, kwargs);
   cv::Mat image;
-  if (py::isinstance<PointCloud>(input)) {
-    PointCloud cloud = input.cast<const PointCloud&>();  // the Python cloud stays as it was
-    py::gil_scoped_release release;
+  if (!named) {
+    PointCloud cloud = *cloudArg(input, "input");  // a copy: the Python cloud stays as it was
+    const GilRelease release;
     image = render(std::move(cloud), s, width, height);
   } else {
-    const std::string path = py::module_::import("os").attr("fspath")(input).cast<std::string>();
     try {
-      py::gil_scoped_release release;
+      const GilRelease release;
       image = render(path, s, width, height);
     } catch (const UsageError&) {
       throw;
@@ -62,7 +74,7 @@ pbpr.Renderer is the full API (cameras, AOVs, several frames of one cloud).)doc"
   m.def(
       "release_shared_renderer",
       [] {
-        py::gil_scoped_release release;
+        const GilRelease release;
         releaseSharedRenderer();
       },
       "Frees the GL context behind pbpr.render() now (the next call makes a new one)");

@@ -9,25 +9,57 @@
 #include <pbpr/renderer.h>
 
 #include <cmath>
+#include <cstring>
 #include <mutex>
 #include <optional>
 #include <sstream>
 
+#include "arguments.h"
 #include "bindings.h"
 #include "common/turntable_camera.h"
+#include "gil.h"
 
 namespace pbpr::python {
 namespace {
 
-// Three numbers, else a ValueError naming the argument.
+// Three finite numbers: a TypeError for what is no sequence of numbers
+// (None, a str), else a ValueError naming the argument.
 glm::dvec3 vec3From(const py::handle& obj, const char* name) {
-  try {
-    const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-    if (a && a.ndim() == 1 && a.shape(0) == 3) return {a.at(0), a.at(1), a.at(2)};
-  } catch (const py::error_already_set&) {
+  if (obj.is_none() || PyUnicode_Check(obj.ptr()) || PyBytes_Check(obj.ptr()) ||
+      !(PySequence_Check(obj.ptr()) || py::isinstance<py::array>(obj))) {
+    raise(PyExc_TypeError,
+          std::string(name) + ": expected three numbers (x, y, z), got " + typeName(obj));
   }
-  throw py::value_error(std::string(name) + ": expected three numbers (x, y, z), got " +
-                        py::repr(obj).cast<std::string>());
+  const py::array a = py::array::ensure(obj);  // null when numpy cannot
+  const std::string shown = py::repr(obj);
+  if (!a || a.ndim() != 1 || a.shape(0) != 3 || !std::strchr("fiu", a.dtype().kind())) {
+    raise(PyExc_ValueError, std::string(name) + ": expected three numbers (x, y, z), got " + shown);
+  }
+  const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+  const glm::dvec3 v(d.at(0), d.at(1), d.at(2));
+  if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+    raise(PyExc_ValueError, std::string(name) + ": expected finite numbers, got " + shown);
+  }
+  return v;
+}
+
+// A vertical field of view in degrees, in (0, 180).
+float fovFrom(const py::handle& obj) {
+  const float fov = finiteFloatArg(obj, "fov");
+  if (!(fov > 0.0f && fov < 180.0f)) {
+    raise(PyExc_ValueError, "fov: expected degrees in (0, 180), got " + std::string(py::repr(obj)));
+  }
+  return fov;
+}
+
+// An aspect ratio width / height the renderer can frame.
+float aspectFrom(const py::handle& obj) {
+  const float aspect = finiteFloatArg(obj, "aspect");
+  if (!(aspect > 0.0f) || aspect > 1e4f) {
+    raise(PyExc_ValueError,
+          "aspect: expected width / height in (0, 10000], got " + std::string(py::repr(obj)));
+  }
+  return aspect;
 }
 
 py::tuple tupleOf(const glm::dvec3& v) {
@@ -35,12 +67,12 @@ py::tuple tupleOf(const glm::dvec3& v) {
 }
 
 Camera makeCamera(const py::object& eye, const py::object& target, const py::object& up,
-                  float fov) {
+                  const py::object& fov) {
   Camera c;
   c.eye = vec3From(eye, "eye");
   c.target = vec3From(target, "target");
   c.up = glm::vec3(vec3From(up, "up"));
-  c.fovYDegrees = fov;
+  c.fovYDegrees = fovFrom(fov);
   c.validate();
   return c;
 }
@@ -70,29 +102,71 @@ py::dict statsDict(const FrameStats& st) {
   return d;
 }
 
+// A render call's arguments, checked and resolved (the style with the size,
+// the overrides and the seed applied) before any GL work.
+struct RenderRequest {
+  std::string effect;
+  Style style;
+};
+
+// As pbpr-batch resolves a frame's settings: the size, then the overrides
+// (--set), then the seed; checked.
+RenderRequest renderRequest(const py::object& width, const py::object& height,
+                            const std::string& effect, const py::object& style,
+                            const py::object& seed, const py::object& overrides,
+                            const py::kwargs& kwargs) {
+  RenderRequest r{effect, styleFrom(style)};
+  r.style.eibpr.width = intArg(width, "width");
+  r.style.eibpr.height = intArg(height, "height");
+  r.style.eibpr.validate();
+  applyOverrides(r.style, overrideStrings(overrides, kwargs));
+  if (!seed.is_none()) {
+    r.style.painterly.seed = static_cast<std::uint32_t>(integerArg(seed, "seed", 0, 0xffffffffLL));
+  }
+  r.style.eibpr.validate();
+  r.style.painterly.validate();
+  return r;
+}
+
+std::string effectFrom(const py::object& effect) {
+  const std::string e = stringArg(effect, "effect");
+  if (e != "painterly" && e != "normal" && e != "points")
+    throw py::value_error("unknown effect '" + e + "': choose painterly, normal or points");
+  return e;
+}
+
 /// What Python's Renderer holds: the context, the renderer that draws in it
 /// and the lock that serialises them.
 class PyRenderer {
  public:
   explicit PyRenderer(const py::object& backendName) {
     std::optional<Backend> requested;
-    if (!backendName.is_none()) requested = parseBackend(backendName.cast<std::string>());
+    if (!backendName.is_none()) requested = parseBackend(stringArg(backendName, "backend"));
     ContextOptions options;
     options.backend = resolveBackend(requested);  // None: PBPR_BACKEND, else auto
-    py::gil_scoped_release release;
+    const GilRelease release;
     context_ = createContext(options);
     const CurrentContext current(*context_);
     renderer_ = std::make_unique<Renderer>(*context_);
     backend_ = context_->info().backend;
   }
 
-  ~PyRenderer() { close(); }
+  // At shutdown, in another thread than the finalizing one, the context is
+  // left to the process's exit (GilRelease would park the thread).
+  ~PyRenderer() {
+    if (!GilRelease::available()) return;
+    try {
+      close();
+    } catch (const std::exception&) {
+      // A destructor raises nothing; the context goes with the process.
+    }
+  }
   PyRenderer(const PyRenderer&) = delete;
   PyRenderer& operator=(const PyRenderer&) = delete;
 
   // GL objects are deleted in their own context, current first.
   void close() {
-    py::gil_scoped_release release;
+    const GilRelease release;
     const std::lock_guard<std::mutex> lock(mutex_);
     if (!context_) return;
     {
@@ -102,8 +176,9 @@ class PyRenderer {
     context_.reset();
   }
 
-  void setPointCloud(const std::shared_ptr<PointCloud>& cloud) {
-    py::gil_scoped_release release;
+  void setPointCloud(const py::object& cloudObject) {
+    const std::shared_ptr<const PointCloud> cloud = cloudArg(cloudObject, "cloud");
+    const GilRelease release;
     const std::lock_guard<std::mutex> lock(mutex_);
     Renderer& r = live();
     const CurrentContext current(*context_);
@@ -111,58 +186,63 @@ class PyRenderer {
     hasCloud_ = true;
   }
 
-  Camera defaultCamera(float aspect) {
-    if (!(aspect > 0.0f) || aspect > 1e4f) {
-      throw py::value_error("aspect: expected width / height > 0, got " + std::to_string(aspect));
-    }
+  Camera defaultCamera(const py::object& aspect) {
+    const float a = aspectFrom(aspect);
     const std::lock_guard<std::mutex> lock(mutex_);
-    return live().defaultCamera(aspect);
+    return live().defaultCamera(a);
   }
 
-  Camera turntableCamera(float angle, float aspect, const std::string& axis, float elevation,
-                         const py::object& distance, float fov) {
-    if (axis != "x" && axis != "y" && axis != "z")
-      throw py::value_error("axis must be x, y or z, got '" + axis + "'");
-    if (!(elevation > -90.0f && elevation < 90.0f))
-      throw py::value_error("elevation must be in (-90, 90) degrees");
+  Camera turntableCamera(const py::object& angle, const py::object& aspect, const py::object& axis,
+                         const py::object& elevation, const py::object& distance,
+                         const py::object& fov) {
+    const float angleDegrees = finiteFloatArg(angle, "angle");
+    const float a = aspectFrom(aspect);
     app::TurntableOrbit orbit;
-    orbit.axis = axis.front();
-    orbit.elevationDegrees = elevation;
-    orbit.fovDegrees = fov;
+    const std::string axisName = stringArg(axis, "axis");
+    if (axisName != "x" && axisName != "y" && axisName != "z")
+      throw py::value_error("axis must be x, y or z, got '" + axisName + "'");
+    orbit.axis = axisName.front();
+    orbit.elevationDegrees = finiteFloatArg(elevation, "elevation");
+    if (!(orbit.elevationDegrees > -90.0f && orbit.elevationDegrees < 90.0f))
+      throw py::value_error("elevation must be in (-90, 90) degrees");
+    orbit.fovDegrees = fovFrom(fov);
     if (!distance.is_none()) {
-      orbit.distance = distance.cast<float>();
-      if (!(orbit.distance > 0.0f) || !std::isfinite(orbit.distance))
+      orbit.distance = finiteFloatArg(distance, "distance");
+      if (!(orbit.distance > 0.0f))
         throw py::value_error("distance must be None (frames the cloud) or a positive number");
     }
-    const std::lock_guard<std::mutex> lock(mutex_);
-    return app::turntableCamera(live().framingSphere(), aspect, orbit, angle);
+    Camera camera;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      camera = app::turntableCamera(live().framingSphere(), a, orbit, angleDegrees);
+    }
+    camera.validate();  // a camera that render() would refuse is refused here
+    return camera;
   }
 
-  py::array render(const Camera& camera, int width, int height, const std::string& effect,
-                   const py::object& style, const py::object& seed, const py::object& overrides,
-                   const py::kwargs& kwargs) {
-    if (effect != "painterly" && effect != "normal" && effect != "points") {
-      throw py::value_error("unknown effect '" + effect + "': choose painterly, normal or points");
-    }
-    Style s = styleFrom(style);
-    const std::vector<std::string> sets = overrideStrings(overrides, kwargs);
-    const std::optional<std::uint32_t> seedValue = seedFrom(seed);
+  py::array render(const py::object& cameraObject, const py::object& width,
+                   const py::object& height, const py::object& effect, const py::object& style,
+                   const py::object& seed, const py::object& overrides, const py::kwargs& kwargs) {
+    const Camera camera = cameraArg(cameraObject, "camera");
+    const RenderRequest request =
+        renderRequest(width, height, effectFrom(effect), style, seed, overrides, kwargs);
     cv::Mat image;
     {
-      py::gil_scoped_release release;
-      resolve(s, width, height, sets, seedValue);
+      const GilRelease release;
       const std::lock_guard<std::mutex> lock(mutex_);
       Renderer& r = withCloud();
       const CurrentContext current(*context_);
-      if (effect == "points") {
+      const Style& s = request.style;
+      if (request.effect == "points") {
         PointsSettings p;
-        p.width = width;
-        p.height = height;
+        p.width = s.eibpr.width;
+        p.height = s.eibpr.height;
         p.color = s.eibpr.color;
         p.validate();
         image = r.renderPoints(camera, p);
       } else {
-        Frame frame = effect == "painterly" ? r.renderPainterly(camera, s) : r.render(camera, s);
+        Frame frame =
+            request.effect == "painterly" ? r.renderPainterly(camera, s) : r.render(camera, s);
         lastStats_ = frame.stats;
         image = std::move(frame.color);
       }
@@ -170,20 +250,30 @@ class PyRenderer {
     return toNumpy(image);
   }
 
-  py::array renderAov(const Camera& camera, const std::string& name, int width, int height,
-                      const py::object& style, const py::object& overrides,
-                      const py::kwargs& kwargs) {
-    const Aov aov = parseAov(name);
-    Style s = styleFrom(style);
-    const std::vector<std::string> sets = overrideStrings(overrides, kwargs);
+  // render()'s checks alone, no frame: for a generator that must raise at
+  // its call (pbpr.turntable).
+  void checkRender(const py::object& width, const py::object& height, const py::object& effect,
+                   const py::object& style, const py::object& seed, const py::object& overrides,
+                   const py::kwargs& kwargs) {
+    renderRequest(width, height, effectFrom(effect), style, seed, overrides, kwargs);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    withCloud();
+  }
+
+  py::array renderAov(const py::object& cameraObject, const py::object& name,
+                      const py::object& width, const py::object& height, const py::object& style,
+                      const py::object& overrides, const py::kwargs& kwargs) {
+    const Camera camera = cameraArg(cameraObject, "camera");
+    const Aov aov = parseAov(stringArg(name, "name"));
+    const RenderRequest request =
+        renderRequest(width, height, "normal", style, py::none(), overrides, kwargs);
     cv::Mat image;
     {
-      py::gil_scoped_release release;
-      resolve(s, width, height, sets, std::nullopt);
+      const GilRelease release;
       const std::lock_guard<std::mutex> lock(mutex_);
       Renderer& r = withCloud();
       const CurrentContext current(*context_);
-      Frame frame = r.render(camera, s);  // pass one: the AOVs are its
+      Frame frame = r.render(camera, request.style);  // pass one: the AOVs are its
       lastStats_ = frame.stats;
       image = aov == Aov::Color ? frame.color : r.readAov(aov);
     }
@@ -195,7 +285,7 @@ class PyRenderer {
   py::dict glInfo() {
     GlInfo info;
     {
-      py::gil_scoped_release release;
+      const GilRelease release;
       const std::lock_guard<std::mutex> lock(mutex_);
       live();
       const CurrentContext current(*context_);
@@ -217,27 +307,6 @@ class PyRenderer {
   }
 
  private:
-  static std::optional<std::uint32_t> seedFrom(const py::object& seed) {
-    if (seed.is_none()) return std::nullopt;
-    const long long v = seed.cast<long long>();
-    if (v < 0 || v > 0xffffffffLL)
-      throw py::value_error("seed must be in 0 .. 4294967295, got " + std::to_string(v));
-    return static_cast<std::uint32_t>(v);
-  }
-
-  // As pbpr-batch resolves a frame's settings: the size, then the
-  // overrides (--set), then the seed; checked.
-  static void resolve(Style& s, int width, int height, const std::vector<std::string>& sets,
-                      const std::optional<std::uint32_t>& seed) {
-    s.eibpr.width = width;
-    s.eibpr.height = height;
-    s.eibpr.validate();
-    applyOverrides(s, sets);
-    if (seed) s.painterly.seed = *seed;
-    s.eibpr.validate();
-    s.painterly.validate();
-  }
-
   Renderer& live() {
     if (!renderer_) throw Error("this Renderer is closed");
     return *renderer_;
@@ -263,7 +332,7 @@ void bindRenderer(py::module_& m) {
 A camera in world coordinates: eye, target, up and the vertical field of
 view in degrees; eye space looks down -z (OpenGL's convention).)doc")
       .def(py::init(&makeCamera), py::arg("eye"), py::arg("target"),
-           py::arg("up") = py::make_tuple(0.0, 1.0, 0.0), py::arg("fov") = 40.0f)
+           py::arg("up") = py::make_tuple(0.0, 1.0, 0.0), py::arg("fov") = 40.0)
       .def_property(
           "eye", [](const Camera& c) { return tupleOf(c.eye); },
           [](Camera& c, const py::object& v) { c.eye = vec3From(v, "eye"); })
@@ -273,7 +342,9 @@ view in degrees; eye space looks down -z (OpenGL's convention).)doc")
       .def_property(
           "up", [](const Camera& c) { return tupleOf(glm::dvec3(c.up)); },
           [](Camera& c, const py::object& v) { c.up = glm::vec3(vec3From(v, "up")); })
-      .def_readwrite("fov", &Camera::fovYDegrees)
+      .def_property(
+          "fov", [](const Camera& c) { return c.fovYDegrees; },
+          [](Camera& c, const py::object& v) { c.fovYDegrees = fovFrom(v); })
       .def("__repr__", &cameraRepr);
 
   py::class_<PyRenderer>(m, "Renderer", R"doc(
@@ -284,11 +355,11 @@ renderer from one thread at a time (its GL context is bound to a thread).)doc")
       .def(py::init<const py::object&>(), py::arg("backend") = py::none())
       .def("set_point_cloud", &PyRenderer::setPointCloud, py::arg("cloud"),
            "Uploads a copy of the cloud (replacing the previous one)")
-      .def("default_camera", &PyRenderer::defaultCamera, py::arg("aspect") = 1.0f,
+      .def("default_camera", &PyRenderer::defaultCamera, py::arg("aspect") = 1.0,
            "A camera that frames the cloud at the aspect ratio width / height")
       .def("turntable_camera", &PyRenderer::turntableCamera, py::arg("angle"),
-           py::arg("aspect") = 1.0f, py::arg("axis") = "y", py::arg("elevation") = 15.0f,
-           py::arg("distance") = py::none(), py::arg("fov") = 40.0f,
+           py::arg("aspect") = 1.0, py::arg("axis") = "y", py::arg("elevation") = 15.0,
+           py::arg("distance") = py::none(), py::arg("fov") = 40.0,
            "The camera of pbpr-batch turntable at `angle` degrees round the orbit")
       .def("render", &PyRenderer::render, py::arg("camera"), py::arg("width"), py::arg("height"),
            py::arg("effect") = "painterly", py::arg("style") = "default", py::arg("seed") = 1,
@@ -297,6 +368,10 @@ Renders a frame: H x W x 3 uint8 RGB. effect: painterly, normal (pass one,
 shaded) or points. style: a name, a JSON file or a Style. seed: the
 strokes' seed (None: the style's). Style keys as overrides={"painterly.layers": 3}
 or as keywords with __ for the dots: painterly__layers=3.)doc")
+      .def("_check_render", &PyRenderer::checkRender, py::arg("width"), py::arg("height"),
+           py::arg("effect") = "painterly", py::arg("style") = "default", py::arg("seed") = 1,
+           py::arg("overrides") = py::none(),
+           "render()'s argument checks without a frame (pbpr.turntable raises at its call)")
       .def("render_aov", &PyRenderer::renderAov, py::arg("camera"), py::arg("name"),
            py::arg("width"), py::arg("height"), py::arg("style") = "default",
            py::arg("overrides") = py::none(), R"doc(

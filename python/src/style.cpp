@@ -9,6 +9,7 @@
 
 #include <pybind11/stl.h>
 
+#include "arguments.h"
 #include "bindings.h"
 
 namespace pbpr::python {
@@ -17,7 +18,7 @@ namespace {
 // A Python value as --set's VALUE: strings as written, the rest as JSON
 // (numpy scalars and arrays through tolist()).
 std::string valueText(const py::handle& value) {
-  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::isinstance<py::str>(value)) return stringArg(value, "a style value");
   py::object plain = py::reinterpret_borrow<py::object>(value);
   if (py::hasattr(plain, "tolist")) plain = plain.attr("tolist")();
   const py::object dumps = py::module_::import("json").attr("dumps");
@@ -61,7 +62,8 @@ py::object lookup(const Style& style, const std::string& key) {
   }
 }
 
-py::object getItem(const Style& style, const std::string& key) {
+py::object getItem(const Style& style, const py::object& keyObject) {
+  const std::string key = stringArg(keyObject, "key");
   py::object value = lookup(style, key);
   if (!value) {
     // KeyError's text is its argument's repr: say it in the argument.
@@ -70,10 +72,8 @@ py::object getItem(const Style& style, const std::string& key) {
   return value;
 }
 
-void setItem(Style& style, const std::string& key, const py::handle& value) {
-  const std::string item = key + "=" + valueText(value);
-  py::gil_scoped_release release;
-  applyOverrides(style, {item});
+void setItem(Style& style, const py::object& key, const py::handle& value) {
+  applyOverrides(style, {stringArg(key, "key") + "=" + valueText(value)});
 }
 
 std::string styleRepr(const Style& style) {
@@ -96,10 +96,14 @@ std::vector<std::string> overrideStrings(const py::object& overrides, const py::
   };
   if (!overrides.is_none()) {
     if (!py::isinstance<py::dict>(overrides)) {
-      throw py::value_error(
-          "overrides: expected a dict of style keys, e.g. {\"painterly.layers\": 3}");
+      raise(PyExc_TypeError,
+            "overrides: expected a dict of style keys, e.g. {\"painterly.layers\": 3}, or None, "
+            "got " +
+                typeName(overrides));
     }
-    for (const auto item : overrides.cast<py::dict>()) add(py::str(item.first), item.second);
+    for (const auto item : overrides.cast<py::dict>()) {
+      add(stringArg(item.first, "overrides: a key"), item.second);
+    }
   }
   for (const auto item : kwargs) {
     std::string key = item.first.cast<std::string>();
@@ -112,12 +116,14 @@ std::vector<std::string> overrideStrings(const py::object& overrides, const py::
 
 Style styleFrom(const py::object& style) {
   if (py::isinstance<Style>(style)) return style.cast<Style>();
-  if (py::isinstance<py::str>(style) || py::hasattr(style, "__fspath__")) {
-    const std::string name = py::module_::import("os").attr("fspath")(style).cast<std::string>();
-    return loadStyle(name);
+  const bool named = PyUnicode_Check(style.ptr()) || PyBytes_Check(style.ptr()) ||
+                     py::hasattr(style, "__fspath__");
+  if (!named) {
+    raise(
+        PyExc_TypeError,
+        "style: expected a style name, a JSON file's path or a pbpr.Style, got " + typeName(style));
   }
-  throw py::value_error("style: expected a style name, a JSON file's path or a pbpr.Style, got " +
-                        py::str(py::type::of(style).attr("__name__")).cast<std::string>());
+  return loadStyle(pathArg(style, "style"));
 }
 
 void bindStyle(py::module_& m) {
@@ -138,7 +144,9 @@ Style(name_or_path="default") or Style.load(name_or_path): a built-in style
       .def("__getitem__", &getItem, py::arg("key"))
       .def("__setitem__", &setItem, py::arg("key"), py::arg("value"))
       .def("__contains__",
-           [](const Style& s, const std::string& key) { return static_cast<bool>(lookup(s, key)); })
+           [](const Style& s, const py::object& key) {
+             return static_cast<bool>(lookup(s, stringArg(key, "key")));
+           })
       .def(
           "keys",
           [](const Style& s) {

@@ -64,7 +64,6 @@ def test_float64_points_keep_their_precision_far_from_zero(sphere_arrays):
     (np.zeros((0, 3)), "points: the array holds no point"),
     (np.zeros((4, 3), dtype=bool), "points: expected float32 or float64 values, got bool"),
     (np.array([[0, 0, 0], [np.nan, 0, 0]]), "points: point 1 is not finite"),
-    ("not an array", "points: expected an N x 3 array, got shape ()"),
 ])
 def test_bad_points_raise_value_error_naming_the_argument(points, what):
     with pytest.raises(ValueError) as e:

@@ -51,9 +51,17 @@ void writeImage(const std::string& path, const cv::Mat& image) {
   const fs::path p(path);
   const std::string ext = p.extension().string();
 
+  // OpenCV stores a 3-channel float TIFF as SGILOG (LogLuv, about 1% off)
+  // unless a compression is named: LZW, its choice for every other TIFF,
+  // keeps the floats exact.
+  std::vector<int> params;
+  if (image.type() == CV_32FC3 &&
+      (ext == ".tif" || ext == ".tiff" || ext == ".TIF" || ext == ".TIFF"))
+    params = {cv::IMWRITE_TIFF_COMPRESSION, 5};  // COMPRESSION_LZW
   std::vector<unsigned char> bytes;
   try {
-    if (!cv::imencode(ext, image, bytes)) throw UsageError(path + ": OpenCV cannot encode " + ext);
+    if (!cv::imencode(ext, image, bytes, params))
+      throw UsageError(path + ": OpenCV cannot encode " + ext);
   } catch (const cv::Exception& e) {
     throw UsageError(path + ": cannot encode this image as " + ext + " (" + e.err + ")");
   }

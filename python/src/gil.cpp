@@ -1,0 +1,93 @@
+// GilRelease and the shutdown wait (gil.h).
+
+#include "gil.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "arguments.h"
+
+namespace pbpr::python {
+namespace {
+
+// The calls in flight and whether shutdown began. Never destroyed: parked
+// threads and the process's exit must not see it go.
+struct Gate {
+  std::mutex mutex;
+  std::condition_variable idle;
+  int inFlight = 0;
+  bool shuttingDown = false;
+  std::thread::id finalizingThread;
+
+  bool refuses() const { return shuttingDown && std::this_thread::get_id() != finalizingThread; }
+};
+
+Gate& gate() {
+  static Gate* const g = new Gate;
+  return *g;
+}
+
+[[noreturn]] void parkForGood() {
+  for (;;) std::this_thread::sleep_for(std::chrono::hours(24));
+}
+
+// The atexit hook: from now on other threads' calls are refused, and the
+// ones in flight are waited for (with the GIL released, so that a call
+// that ends takes it back and leaves while the interpreter still runs).
+void waitForCallsInFlight() {
+  Gate& g = gate();
+  {
+    const std::lock_guard<std::mutex> lock(g.mutex);
+    g.shuttingDown = true;
+    g.finalizingThread = std::this_thread::get_id();
+  }
+  const py::gil_scoped_release release;
+  std::unique_lock<std::mutex> lock(g.mutex);
+  g.idle.wait(lock, [&] { return g.inFlight == 0; });
+}
+
+}  // namespace
+
+bool GilRelease::available() {
+  Gate& g = gate();
+  const std::lock_guard<std::mutex> lock(g.mutex);
+  return !g.refuses();
+}
+
+GilRelease::GilRelease() {
+  Gate& g = gate();
+  bool refused;
+  {
+    const std::lock_guard<std::mutex> lock(g.mutex);
+    refused = g.refuses();
+    if (!refused) ++g.inFlight;
+  }
+  if (refused)
+    raise(errorTypes().error, "the interpreter is shutting down: pbpr takes no new call");
+  state_ = PyEval_SaveThread();
+}
+
+GilRelease::~GilRelease() {
+  Gate& g = gate();
+  bool park;
+  {
+    const std::lock_guard<std::mutex> lock(g.mutex);
+    park = g.refuses();
+    if (park && --g.inFlight == 0) g.idle.notify_all();
+  }
+  // The interpreter finalizes in another thread: taking the GIL would end
+  // this one mid-destructor. The call is done; the process is ending.
+  if (park) parkForGood();
+  PyEval_RestoreThread(state_);
+  const std::lock_guard<std::mutex> lock(g.mutex);
+  if (--g.inFlight == 0) g.idle.notify_all();
+}
+
+void registerShutdownWait() {
+  py::module_::import("atexit").attr("register")(
+      py::cpp_function(&waitForCallsInFlight, py::name("_wait_for_calls_in_flight")));
+}
+
+}  // namespace pbpr::python
