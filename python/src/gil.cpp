@@ -7,9 +7,9 @@
 #include <mutex>
 #include <thread>
 
-#include "arguments.h"
-
 namespace pbpr::python {
+
+namespace py = pybind11;
 namespace {
 
 // The calls in flight and whether shutdown began. Never destroyed: parked
@@ -33,7 +33,7 @@ Gate& gate() {
   for (;;) std::this_thread::sleep_for(std::chrono::hours(24));
 }
 
-// The atexit hook: from now on other threads' calls are refused, and the
+// The atexit hook: from now on other threads' calls are parked, and the
 // ones in flight are waited for (with the GIL released, so that a call
 // that ends takes it back and leaves while the interpreter still runs).
 void waitForCallsInFlight() {
@@ -64,9 +64,11 @@ GilRelease::GilRelease() {
     refused = g.refuses();
     if (!refused) ++g.inFlight;
   }
-  if (refused)
-    raise(errorTypes().error, "the interpreter is shutting down: pbpr takes no new call");
   state_ = PyEval_SaveThread();
+  // A new call from another thread while the interpreter shuts down: the
+  // thread stops here, as CPython stops a daemon thread that asks for the
+  // GIL then.
+  if (refused) parkForGood();
 }
 
 GilRelease::~GilRelease() {

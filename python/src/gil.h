@@ -6,18 +6,18 @@
 // for the GIL during finalization: std::terminate through a noexcept frame),
 // and the process's exit would destroy the library's state (the shared
 // renderer, the GL driver) under the running call. So: an atexit hook,
-// registered at import, waits for the calls in flight; a call that ends
-// after shutdown began in another thread than the finalizing one parks its
-// thread for good instead of touching Python again (the process is ending);
-// a call that starts then, in another thread, raises pbpr.Error.
+// registered at import, waits for the calls in flight; in another thread
+// than the finalizing one, a call that ends after shutdown began, or one
+// that starts then, parks its thread for good instead of touching Python
+// again (the process is ending).
 
 #include <pybind11/pybind11.h>
 
 namespace pbpr::python {
 
 /// The GIL released for the scope (held on entry, taken back at exit), as
-/// above. Throws pbpr.Error (py::error_already_set) when the interpreter is
-/// shutting down and this is not the finalizing thread.
+/// above: in another thread than the finalizing one once shutdown began,
+/// the constructor or the destructor does not return.
 class GilRelease {
  public:
   GilRelease();

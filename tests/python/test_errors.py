@@ -79,3 +79,88 @@ def test_read_image_of_a_missing_file(tmp_path):
         pbpr.read_image(str(tmp_path / "missing.png"))
     with pytest.raises(ValueError, match="image: expected uint8, uint16 or float32"):
         pbpr.write_image(str(tmp_path / "x.png"), np.zeros((4, 4, 3), np.int64))
+
+
+def test_library_errors_are_pbpr_error_subclasses(tmp_path):
+    assert issubclass(pbpr.Error, RuntimeError)
+    assert issubclass(pbpr.ContextError, pbpr.Error) and issubclass(pbpr.GlError, pbpr.Error)
+    path = tmp_path / "broken.ply"
+    path.write_bytes(b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
+                     b"property float y\nproperty float z\nend_header\n0 0 0\n")
+    with pytest.raises(pbpr.Error, match="broken.ply"):
+        pbpr.load(str(path))
+    if os.environ.get("DISPLAY") is None:  # a window without a display: no context
+        with pytest.raises(pbpr.ContextError, match="no OpenGL 3.3 core context could be created"):
+            pbpr.Renderer(backend="glfw")
+
+
+def test_a_message_with_bytes_that_are_not_utf8_arrives_escaped(tmp_path):
+    ply = tmp_path / "header.ply"
+    ply.write_bytes(b"ply\nformat \xff 1.0\nelement vertex 1\nend_header\n")
+    with pytest.raises(pbpr.Error) as e:
+        pbpr.load(str(ply))
+    assert "header.ply" in str(e.value) and "\\xff" in str(e.value), str(e.value)
+    png = tmp_path / "style.png"
+    png.write_bytes(b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR" + bytes(range(256)))
+    with pytest.raises(pbpr.Error) as e:
+        pbpr.Style.load(str(png))
+    assert "style.png: not valid JSON" in str(e.value) and "\\x89" in str(e.value), str(e.value)
+
+
+def test_a_path_that_is_not_utf8_is_named_whole(tmp_path):
+    raw = os.fsencode(str(tmp_path)) + b"/no\xffsuch.ply"
+    for path in (raw, os.fsdecode(raw)):  # bytes, and str with surrogate escapes
+        with pytest.raises(FileNotFoundError) as e:
+            pbpr.load(path)
+        assert str(e.value).endswith("/no\\xffsuch.ply: no such file"), str(e.value)
+        with pytest.raises(FileNotFoundError, match=r"no\\xffsuch.ply"):
+            pbpr.render(path)
+    real = tmp_path / os.fsdecode(b"sph\xe9re.ply")
+    real.write_bytes(b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                     b"property float z\nend_header\n0 0 0\n1 1 1\n")
+    assert len(pbpr.load(os.fsencode(str(real)))) == 2  # the bytes reach the file system as given
+
+
+def test_a_path_with_a_nul_byte_says_so(tmp_path):
+    path = str(tmp_path / "a\0b.ply")
+    image = np.zeros((2, 2, 3), np.uint8)
+    for call in (lambda: pbpr.load(path), lambda: pbpr.render(path), lambda: pbpr.read_image(path),
+                 lambda: pbpr.write_image(path.replace(".ply", ".png"), image),
+                 lambda: pbpr.Style.load(path.replace(".ply", ".json"))):
+        with pytest.raises(ValueError, match=r"contains a NUL byte") as e:
+            call()
+        assert "a\\x00b" in str(e.value)
+
+
+@pytest.mark.parametrize("ext", [".png", ".jpg", ".bmp", ".webp"])
+def test_float_images_are_refused_by_8_bit_formats_not_written_black(tmp_path, ext):
+    path = tmp_path / ("frame" + ext)
+    with pytest.raises(ValueError, match=r"cannot hold float32 values; \.tif/\.tiff does"):
+        pbpr.write_image(str(path), np.full((4, 4, 3), 0.5, np.float32))
+    assert not path.exists()
+    if ext == ".png":  # a 16-bit format
+        pbpr.write_image(str(path), np.full((4, 4, 3), 40000, np.uint16))
+        assert (pbpr.read_image(str(path)) == 40000).all()
+    else:
+        with pytest.raises(ValueError, match=r"cannot hold uint16 values"):
+            pbpr.write_image(str(path), np.full((4, 4, 3), 40000, np.uint16))
+
+
+@pytest.mark.parametrize("channels", [1, 3, 4])
+def test_float_tiff_round_trips_exactly(tmp_path, channels):
+    rng = np.random.default_rng(7)
+    shape = (5, 6) if channels == 1 else (5, 6, channels)
+    image = rng.normal(size=shape).astype(np.float32)
+    image.flat[0] = 0.1
+    path = str(tmp_path / "aov.tiff")
+    pbpr.write_image(path, image)
+    back = pbpr.read_image(path)
+    assert back.dtype == np.float32
+    np.testing.assert_array_equal(back, image)  # lossless: no 8-bit step, no LogLuv
+
+
+@pytest.mark.parametrize("shape", [(0, 0, 3), (0, 4), (4, 0, 3)])
+def test_an_empty_image_is_a_value_error_naming_the_shape(tmp_path, shape):
+    with pytest.raises(ValueError, match=r"image: expected at least one pixel .* got shape " +
+                       str(shape).replace("(", r"\(").replace(")", r"\)")):
+        pbpr.write_image(str(tmp_path / "empty.png"), np.zeros(shape, np.uint8))

@@ -1,0 +1,53 @@
+"""Renderers survive the interpreter's shutdown in any thread: a script whose
+daemon threads are rendering (their own Renderer, and pbpr.render's shared
+one) when the main thread ends exits 0, without "terminate called"
+(SIGABRT) or a SIGSEGV. Each run is a fresh interpreter; eight, four at a
+time, since a crash shows in some runs only."""
+
+import concurrent.futures
+import os
+import subprocess
+import sys
+
+CHILD = r"""
+import threading
+import numpy as np
+import pbpr
+
+cloud = pbpr.PointCloud(np.random.default_rng(1).normal(size=(3000, 3)))
+rendering = threading.Barrier(3)
+
+def own_renderer():
+    r = pbpr.Renderer()
+    r.set_point_cloud(cloud)
+    camera = r.default_camera()
+    rendering.wait()
+    while True:
+        r.render(camera, 64, 64, effect="normal")
+
+def front_door():
+    pbpr.render(cloud, width=64, height=64)
+    rendering.wait()
+    while True:
+        pbpr.render(cloud, width=64, height=64)
+
+for work in (own_renderer, front_door):
+    threading.Thread(target=work, daemon=True).start()
+rendering.wait()  # both threads render from now on; the interpreter exits
+"""
+
+RUNS = 8
+
+
+def run_child(_):
+    done = subprocess.run([sys.executable, "-c", CHILD], env=dict(os.environ),
+                          capture_output=True, timeout=120)
+    return done.returncode, done.stderr.decode(errors="replace")
+
+
+def test_daemon_threads_inside_render_at_exit():
+    with concurrent.futures.ThreadPoolExecutor(4) as pool:
+        results = list(pool.map(run_child, range(RUNS)))
+    failures = [(code, err[-300:]) for code, err in results
+                if code != 0 or "terminate called" in err]
+    assert not failures, f"{len(failures)} of {RUNS} runs failed: {failures[:3]}"
