@@ -104,15 +104,18 @@ double numberArg(const py::handle& obj, const char* name) {
                        PyNumber_Check(obj.ptr()) && py::hasattr(obj, "__float__"));
   if (!number || PyBool_Check(obj.ptr())) typeError(name, "a number", obj);
   const double v = PyFloat_AsDouble(obj.ptr());
-  if (v == -1.0 && PyErr_Occurred()) throw py::error_already_set();  // an int beyond a double
+  if (v == -1.0 && PyErr_Occurred()) {  // an int beyond a double
+    PyErr_Clear();
+    raise(PyExc_OverflowError, std::string(name) + ": the integer is beyond a 64-bit float");
+  }
   return v;
 }
 
 float finiteFloatArg(const py::handle& obj, const char* name) {
   const double v = numberArg(obj, name);
   if (!std::isfinite(v) || std::abs(v) > std::numeric_limits<float>::max()) {
-    raise(PyExc_ValueError,
-          std::string(name) + ": expected a finite number, got " + std::string(py::repr(obj)));
+    raise(PyExc_ValueError, std::string(name) + ": expected a finite number (at most 3.4e38 in " +
+                                "magnitude), got " + std::string(py::repr(obj)));
   }
   return static_cast<float>(v);
 }

@@ -3,8 +3,8 @@
 // registers its names on the module: cloud.cpp (PointCloud, load), style.cpp
 // (Style), renderer.cpp (Camera, Renderer, the turntable camera),
 // front_door.cpp (render, the one-call front door); arrays.cpp converts
-// images between cv::Mat and numpy; module.cpp maps the library's
-// exceptions to Python's.
+// images between cv::Mat and numpy; arguments.h checks the arguments and
+// maps the library's exceptions to Python's; gil.h releases the GIL.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>

@@ -17,16 +17,17 @@ namespace {
 
 // A Python value as --set's VALUE: strings as written, the rest as JSON
 // (numpy scalars and arrays through tolist()).
-std::string valueText(const py::handle& value) {
-  if (py::isinstance<py::str>(value)) return stringArg(value, "a style value");
+std::string valueText(const std::string& key, const py::handle& value) {
+  if (py::isinstance<py::str>(value)) return stringArg(value, ("style key '" + key + "'").c_str());
   py::object plain = py::reinterpret_borrow<py::object>(value);
   if (py::hasattr(plain, "tolist")) plain = plain.attr("tolist")();
   const py::object dumps = py::module_::import("json").attr("dumps");
   try {
     return dumps(plain).cast<std::string>();
   } catch (const py::error_already_set&) {
-    throw py::value_error("a style value must be a string, a number, a bool or a list, not " +
-                          py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+    raise(PyExc_TypeError, "style key '" + key +
+                               "': expected a str, a number, a bool or a list, got " +
+                               typeName(value));
   }
 }
 
@@ -73,7 +74,8 @@ py::object getItem(const Style& style, const py::object& keyObject) {
 }
 
 void setItem(Style& style, const py::object& key, const py::handle& value) {
-  applyOverrides(style, {stringArg(key, "key") + "=" + valueText(value)});
+  const std::string k = stringArg(key, "key");
+  applyOverrides(style, {k + "=" + valueText(k, value)});
 }
 
 std::string styleRepr(const Style& style) {
@@ -92,7 +94,7 @@ std::vector<std::string> overrideStrings(const py::object& overrides, const py::
     if (std::find(keys.begin(), keys.end(), key) != keys.end())
       throw py::value_error("style key '" + key + "' given twice");
     keys.push_back(key);
-    out.push_back(key + "=" + valueText(value));
+    out.push_back(key + "=" + valueText(key, value));
   };
   if (!overrides.is_none()) {
     if (!py::isinstance<py::dict>(overrides)) {
