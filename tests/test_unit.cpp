@@ -202,6 +202,17 @@ TEST(ImageIo, WritesAtomicallyAndLeavesNoTemporaryFile) {
   EXPECT_EQ(files, 1u);
 }
 
+TEST(ImageIo, ThreeChannelFloatTiffRoundTripsExactly) {
+  // OpenCV's default for CV_32FC3 TIFF is LogLuv (0.1 read back as 0.1025).
+  cv::Mat img(3, 4, CV_32FC3, cv::Scalar(0.1, 0.2, -7.25));
+  img.at<cv::Vec3f>(2, 3) = cv::Vec3f(1e-8f, 3.4e38f, 0.0f);
+  const std::string path = (fs::path(test::outputDir()) / "float3.tiff").string();
+  writeImage(path, img);
+  const cv::Mat back = readImage(path);
+  ASSERT_EQ(back.type(), CV_32FC3);
+  EXPECT_EQ(cv::norm(back, img, cv::NORM_INF), 0.0);
+}
+
 TEST(ImageIo, BadOutputPathsAreClearErrors) {
   cv::Mat img(4, 4, CV_8UC3, cv::Scalar::all(0));
   EXPECT_THROW(writeImage("/no/such/folder/x.png", img), Error);
