@@ -157,7 +157,7 @@ std::shared_ptr<PointCloud> load(const py::object& path, const py::object& denoi
     throw;
   }
   const py::object warn = py::module_::import("warnings").attr("warn");
-  for (const std::string& w : report.warnings) warn(w, py::arg("stacklevel") = 2);
+  for (const std::string& w : report.warnings) warn(textOf(w), py::arg("stacklevel") = 2);
   return cloud;
 }
 
@@ -264,7 +264,7 @@ non-finite points raise ValueError naming the argument.)doc")
       .def(py::init(&cloudFromArrays), py::arg("points"), py::arg("colors") = py::none(),
            py::arg("intensity") = py::none())
       .def("__len__", &PointCloud::size)
-      .def("__repr__", &cloudRepr)
+      .def("__repr__", [](const PointCloud& c) { return textOf(cloudRepr(c)); })
       .def_property_readonly(
           "bounds",
           [](const PointCloud& c) {
@@ -300,7 +300,9 @@ non-finite points raise ValueError naming the argument.)doc")
       .def_property_readonly(
           "sampling_interval", [](const PointCloud& c) { return c.samplingInterval; },
           "Median nearest-neighbour distance (world units)")
-      .def_property_readonly("name", [](const PointCloud& c) { return c.name; });
+      .def_property_readonly(
+          "name", [](const PointCloud& c) { return textOf(c.name); },
+          "The file's name (bytes that are not UTF-8 as \\xNN), or \"points\" for arrays");
   bindLoading(m);
 }
 

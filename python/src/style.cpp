@@ -158,10 +158,11 @@ Style(name_or_path="default") or Style.load(name_or_path): a built-in style
           },
           "Every key, dotted, in the preset's order")
       .def(
-          "to_json", [](const Style& s) { return toJson(s); }, "The style as JSON text (a preset)")
+          "to_json", [](const Style& s) { return textOf(toJson(s)); },
+          "The style as JSON text (a preset)")
       .def("copy", [](const Style& s) { return Style(s); })
-      .def_property_readonly("name", [](const Style& s) { return s.name; })
-      .def("__repr__", &styleRepr);
+      .def_property_readonly("name", [](const Style& s) { return textOf(s.name); })
+      .def("__repr__", [](const Style& s) { return textOf(styleRepr(s)); });
 }
 
 }  // namespace pbpr::python

@@ -118,7 +118,9 @@ def test_a_path_that_is_not_utf8_is_named_whole(tmp_path):
     real = tmp_path / os.fsdecode(b"sph\xe9re.ply")
     real.write_bytes(b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
                      b"property float z\nend_header\n0 0 0\n1 1 1\n")
-    assert len(pbpr.load(os.fsencode(str(real)))) == 2  # the bytes reach the file system as given
+    cloud = pbpr.load(os.fsencode(str(real)))
+    assert len(cloud) == 2  # the bytes reach the file system as given
+    assert "sph\\xe9re.ply" in cloud.name and "sph\\xe9re.ply" in repr(cloud), repr(cloud)
 
 
 def test_a_path_with_a_nul_byte_says_so(tmp_path):

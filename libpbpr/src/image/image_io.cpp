@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 #include <array>
+#include <cctype>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
@@ -55,8 +56,9 @@ void writeImage(const std::string& path, const cv::Mat& image) {
   // unless a compression is named: LZW, its choice for every other TIFF,
   // keeps the floats exact.
   std::vector<int> params;
-  if (image.type() == CV_32FC3 &&
-      (ext == ".tif" || ext == ".tiff" || ext == ".TIF" || ext == ".TIFF"))
+  std::string lower = ext;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (image.type() == CV_32FC3 && (lower == ".tif" || lower == ".tiff"))
     params = {cv::IMWRITE_TIFF_COMPRESSION, 5};  // COMPRESSION_LZW
   std::vector<unsigned char> bytes;
   try {
