@@ -53,7 +53,7 @@ RENDERER_CASES = [
     (lambda r, c: r.default_camera(math.nan), ValueError, r"aspect: expected a finite number"),
     (lambda r, c: r.turntable_camera(0, aspect=0), ValueError,
      r"aspect: expected width / height in \(0, 10000\], got 0"),
-    (lambda r, c: r.turntable_camera(math.nan), ValueError, r"angle: expected a finite number, got nan"),
+    (lambda r, c: r.turntable_camera(math.nan), ValueError, r"angle: expected a finite number .*, got nan"),
     (lambda r, c: r.turntable_camera(None), TypeError, r"angle: expected a number, got NoneType"),
     (lambda r, c: r.turntable_camera(0, fov=0), ValueError, r"fov: expected degrees in \(0, 180\), got 0"),
     (lambda r, c: r.turntable_camera(0, fov=math.inf), ValueError, r"fov: expected a finite number"),
