@@ -1,6 +1,6 @@
 """Renderers survive the interpreter's shutdown in any thread: a script whose
-daemon threads are rendering (their own Renderer, and pbpr.render's shared
-one) when the main thread ends exits 0, without "terminate called"
+daemon threads are rendering (their own Renderer, pbpr.render's shared one)
+or making and dropping renderers when the main thread ends exits 0, without "terminate called"
 (SIGABRT) or a SIGSEGV. Each run is a fresh interpreter; eight, four at a
 time, since a crash shows in some runs only."""
 
@@ -15,7 +15,7 @@ import numpy as np
 import pbpr
 
 cloud = pbpr.PointCloud(np.random.default_rng(1).normal(size=(3000, 3)))
-rendering = threading.Barrier(3)
+rendering = threading.Barrier(4)
 
 def own_renderer():
     r = pbpr.Renderer()
@@ -31,9 +31,17 @@ def front_door():
     while True:
         pbpr.render(cloud, width=64, height=64)
 
-for work in (own_renderer, front_door):
+def renderers_made_and_dropped():
+    rendering.wait()
+    while True:
+        r = pbpr.Renderer()
+        r.set_point_cloud(cloud)
+        del r  # closed by its destructor
+        pbpr.release_shared_renderer()
+
+for work in (own_renderer, front_door, renderers_made_and_dropped):
     threading.Thread(target=work, daemon=True).start()
-rendering.wait()  # both threads render from now on; the interpreter exits
+rendering.wait()  # the threads render from now on; the interpreter exits
 """
 
 RUNS = 8
