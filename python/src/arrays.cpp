@@ -94,7 +94,8 @@ std::string extensionOf(const std::string& path) {
   return ext;
 }
 
-// The formats that store an image's depth as it is: uint8 goes anywhere,
+// The formats that store an image's depth as it is (the extension is
+// checkImageOutputPath's to check first): uint8 goes anywhere,
 // uint16 into PNG, TIFF and PNM, float32 into TIFF alone (lossless). Any
 // other pair would be converted by the encoder (floats saturated to 0 or 1
 // of 255: black), so it is refused.
@@ -107,11 +108,9 @@ void checkDepthFitsFormat(const std::string& path, int depth, const std::string&
                                 "(image >> 8).astype(numpy.uint8))");
   }
   if (depth == CV_32F && !tiff) {
-    raise(PyExc_ValueError,
-          path + ": " + (ext.empty() ? std::string("a file without an extension") : ext) +
-              " cannot hold " + dtype +
-              " values; .tif/.tiff does (lossless), or convert: 0..1 to 8 bits is "
-              "(image.clip(0, 1) * 255).round().astype(numpy.uint8)");
+    raise(PyExc_ValueError, path + ": " + ext + " cannot hold " + dtype +
+                                " values; .tif/.tiff does (lossless), or convert: 0..1 to 8 bits "
+                                "is (image.clip(0, 1) * 255).round().astype(numpy.uint8)");
   }
 }
 
