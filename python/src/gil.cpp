@@ -13,7 +13,9 @@ namespace py = pybind11;
 namespace {
 
 // The calls in flight and whether shutdown began. Never destroyed: parked
-// threads and the process's exit must not see it go.
+// threads and the process's exit must not see it go. A forked child starts
+// a fresh one: the parent's other threads, and their calls, are not in it
+// (and one of them may have held the mutex).
 struct Gate {
   std::mutex mutex;
   std::condition_variable idle;
@@ -24,9 +26,17 @@ struct Gate {
   bool refuses() const { return shuttingDown && std::this_thread::get_id() != finalizingThread; }
 };
 
+Gate*& currentGate() {
+  static Gate* g = new Gate;
+  return g;
+}
+
 Gate& gate() {
-  static Gate* const g = new Gate;
-  return *g;
+  return *currentGate();
+}
+
+void freshGateInForkedChild() {
+  currentGate() = new Gate;
 }
 
 [[noreturn]] void parkForGood() {
@@ -90,6 +100,9 @@ GilRelease::~GilRelease() {
 void registerShutdownWait() {
   py::module_::import("atexit").attr("register")(
       py::cpp_function(&waitForCallsInFlight, py::name("_wait_for_calls_in_flight")));
+  py::module_::import("os").attr("register_at_fork")(
+      py::arg("after_in_child") =
+          py::cpp_function(&freshGateInForkedChild, py::name("_fresh_gate_in_forked_child")));
 }
 
 }  // namespace pbpr::python

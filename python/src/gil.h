@@ -33,7 +33,8 @@ class GilRelease {
   PyThreadState* state_ = nullptr;
 };
 
-/// Registers the atexit hook that waits for the calls in flight.
+/// Registers the atexit hook that waits for the calls in flight, and a
+/// fresh count of them in a forked child.
 void registerShutdownWait();
 
 }  // namespace pbpr::python
