@@ -21,9 +21,23 @@ struct Gate {
   std::condition_variable idle;
   int inFlight = 0;
   bool shuttingDown = false;
-  std::thread::id finalizingThread;
+  // The thread that finalizes: the one that ran the atexit hook, else (the
+  // hook cleared away) the main thread.
+  unsigned long finalizingThread = 0;
 
-  bool refuses() const { return shuttingDown && std::this_thread::get_id() != finalizingThread; }
+  // CPython's own flag too, for a finalization that skipped the hook.
+  bool refuses() const {
+    return (shuttingDown || interpreterFinalizing()) &&
+           PyThread_get_thread_ident() != finalizingThread;
+  }
+
+  static bool interpreterFinalizing() {
+#if PY_VERSION_HEX >= 0x030D0000
+    return Py_IsFinalizing() != 0;
+#else
+    return _Py_IsFinalizing() != 0;
+#endif
+  }
 };
 
 Gate*& currentGate() {
@@ -35,8 +49,14 @@ Gate& gate() {
   return *currentGate();
 }
 
+unsigned long mainThread() {
+  return py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+}
+
+// In the child the forking thread is the main thread.
 void freshGateInForkedChild() {
   currentGate() = new Gate;
+  currentGate()->finalizingThread = PyThread_get_thread_ident();
 }
 
 [[noreturn]] void parkForGood() {
@@ -51,7 +71,7 @@ void waitForCallsInFlight() {
   {
     const std::lock_guard<std::mutex> lock(g.mutex);
     g.shuttingDown = true;
-    g.finalizingThread = std::this_thread::get_id();
+    g.finalizingThread = PyThread_get_thread_ident();
   }
   const py::gil_scoped_release release;
   std::unique_lock<std::mutex> lock(g.mutex);
@@ -98,6 +118,7 @@ GilRelease::~GilRelease() {
 }
 
 void registerShutdownWait() {
+  gate().finalizingThread = mainThread();
   py::module_::import("atexit").attr("register")(
       py::cpp_function(&waitForCallsInFlight, py::name("_wait_for_calls_in_flight")));
   py::module_::import("os").attr("register_at_fork")(
