@@ -108,7 +108,7 @@ std::vector<std::string> overrideStrings(const py::object& overrides, const py::
     }
   }
   for (const auto item : kwargs) {
-    std::string key = item.first.cast<std::string>();
+    std::string key = stringArg(item.first, "a keyword");
     for (std::size_t at = key.find("__"); at != std::string::npos; at = key.find("__", at + 1))
       key.replace(at, 2, ".");
     add(key, item.second);

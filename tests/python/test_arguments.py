@@ -47,6 +47,8 @@ RENDERER_CASES = [
      r"overrides: a key: expected a str, got int"),
     (lambda r, c: r.render(c, 16, 16, painterly__layers=object()), TypeError,
      r"style key 'painterly.layers': expected a str, a number, a bool or a list, got object"),
+    (lambda r, c: r.render(c, 16, 16, **{"\udcff": 1}), ValueError,
+     r"a keyword: '\\udcff' is not valid text"),
     (lambda r, c: r.render_aov(c, None, 16, 16), TypeError, r"name: expected a str, got NoneType"),
     (lambda r, c: r.render_aov(None, "depth", 16, 16), TypeError, r"camera: expected a pbpr.Camera"),
     (lambda r, c: r.default_camera("wide"), TypeError, r"aspect: expected a number, got str"),
