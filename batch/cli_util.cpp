@@ -95,6 +95,9 @@ void addInputOptions(CLI::App& cmd, InputArgs& args) {
   app::addOption(cmd, "--mls-radius", t.mlsRadius,
                  "Moving least squares: radius in sampling intervals");
   app::addOption(cmd, "--mls-order", t.mlsOrder, "Moving least squares: polynomial order");
+  cmd.add_flag("--strict", args.strict,
+               "Make the load's warnings errors (exit 1): a LAS header that its records "
+               "contradict, an extension that lies, NaN intensities, ...");
 }
 
 std::function<void(const LoadProgress&)> loadProgressPrinter() {
@@ -128,6 +131,7 @@ std::function<void(const LoadProgress&)> loadProgressPrinter() {
 PointCloud loadFromArgs(const InputArgs& args, LoadReport* reportOut, bool quiet, bool progress) {
   LoadOptions options;
   options.computeSamplingInterval = args.samplingInterval;
+  options.strict = args.strict;
   if (progress) options.progress = loadProgressPrinter();
   const DenoiseOptions steps = DenoiseOptions::parse(args.denoise);
   options.denoise = args.tuning;

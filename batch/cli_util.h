@@ -41,6 +41,7 @@ struct InputArgs {
   /// Measure the sampling interval (a k-NN pass; denoising does it anyway).
   /// convert turns it off: a file does not store it.
   bool samplingInterval = true;
+  bool strict = false;  ///< --strict: the load's warnings are errors (LoadOptions::strict)
 };
 void addInputOptions(CLI::App& cmd, InputArgs& args);
 

@@ -7,9 +7,12 @@
 // mark, a quoted .conf name with a space.
 #include <gtest/gtest.h>
 
+#include <pbpr/error.h>
+#include <pbpr/io.h>
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -271,6 +274,53 @@ TEST(BadInputFormats, AUtf8ByteOrderMarkIsAcceptedByEveryTextFormat) {
   EXPECT_EQ(conf.at("points").get<int>(), 3);
 }
 
+TEST(BadInputFormats, AUtf8ByteOrderMarkIsAcceptedByEachReaderOfEachTextFormat) {
+  // Each reader of the format's row (LoadOptions::reader), not only the one
+  // "auto" picks: the fast PLY and PCD readers and PCL's.
+  const std::string ascii = "0 0 0\n1 0 0\n0 1 0\n";
+  write("plain3.xyz", ascii);
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"each_bom.xyz", kBom + ascii},
+      {"each_bom.csv", kBom + "0,0,0\n1,0,0\n0,1,0\n"},
+      {"each_bom_ascii.ply", kBom + kAscii3 + ascii},
+      {"each_bom_binary.ply", kBom + kBinary3 + kXyz3},
+      {"each_bom_ascii.pcd", kBom + pcdHeader("ascii") + ascii},
+      {"each_bom_binary.pcd", kBom + pcdHeader("binary") + kXyz3},
+      {"each_bom.obj", kBom + "v 0 0 0\nv 1 0 0\nv 0 1 0\n"},
+      {"each_bom.ptx", kBom + "1\n3\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0 0\n0 0 1 0\n"
+                              "0 0 0 1\n0.5 0 0 1\n1 0 0 1\n0 1 0 1\n"},
+      {"each_bom.conf", kBom + "bmesh plain3.xyz 0 0 0 0 0 0 1\n"},
+  };
+  std::set<std::string> read;  // "format/reader (what the load report calls it)"
+  for (const auto& [name, bytes] : files) {
+    const std::string path = write(name, bytes);
+    const std::string format = pbpr::formatOf(path);
+    for (const pbpr::FormatInfo& f : pbpr::formats()) {
+      if (f.name != format) continue;
+      for (const std::string& reader : f.readers) {
+        SCOPED_TRACE(name + " through " + reader);
+        pbpr::LoadOptions options;
+        options.reader = reader;
+        options.computeSamplingInterval = false;
+        pbpr::LoadReport report;
+        try {
+          EXPECT_EQ(pbpr::loadInputs({path}, options, &report).size(), 3u);
+          EXPECT_TRUE(report.warnings.empty()) << report.warnings.at(0);
+          read.insert(format + "/" + report.inputs.at(0).reader);
+        } catch (const pbpr::Error& e) {
+          // A fast reader may leave a file to the next reader ("auto").
+          EXPECT_NE(std::string(e.what()).find("does not take this file"), std::string::npos)
+              << e.what();
+        }
+      }
+    }
+  }
+  for (const char* wanted :
+       {"text/text", "ply/fast ASCII PLY", "ply/fast binary PLY", "ply/PCL PLYReader",
+        "pcd/fast binary PCD", "pcd/PCL PCDReader", "obj/OBJ", "ptx/PTX", "conf/text"})
+    EXPECT_EQ(read.count(wanted), 1u) << wanted << " did not read a file with a mark";
+}
+
 TEST(BadInputFormats, AQuotedConfNameMayHoldSpaces) {
   write("my scan.xyz", "0 0 0\n1 0 0\n0 1 0\n0 0 1\n");
   const nlohmann::json j =
@@ -282,4 +332,29 @@ TEST(BadInputFormats, AQuotedConfNameMayHoldSpaces) {
   ASSERT_EQ(j.at("warnings").size(), 1u);
   EXPECT_NE(j["warnings"][0].get<std::string>().find("never distributed.ply"), std::string::npos)
       << j["warnings"][0];
+}
+
+TEST(BadInputFormats, AConfScanThatFailsTheCloudsChecksNamesTheConfLineAndTheScan) {
+  // The checks after reading (one position, beyond 1e9 once merged, an origin
+  // past a double's range) name the .conf's line and the scan's file.
+  const std::string near = write("near.xyz", "0 0 0\n1 0 0\n0 1 0\n");
+  const std::string huge = write("huge.xyz", "1.5e308 0 0\n1.6e308 0 0\n1.7e308 1 0\n");
+  write("one_place.xyz", "1 1 1\n1 1 1\n1 1 1\n");
+  const struct {
+    std::string conf;
+    std::string mentions[2];
+  } cases[] = {
+      {write("one_place.conf", "camera 0 0 0 0 0 0 1\nbmesh one_place.xyz 0 0 0 0 0 0 1\n"),
+       {"all 3 points of its 1 scan (", "one_place.conf:2: bmesh one_place.xyz) are at the same"}},
+      {write("far.conf", "bmesh near.xyz 0 0 0 0 0 0 1\nbmesh near.xyz 5e9 0 0 0 0 0 1\n"),
+       {"far.conf:2: " + near + ": point 3 lies at (5e+09, 0, 0)", "beyond the 1e+09"}},
+      {write("past_double.conf", "bmesh huge.xyz 1e308 0 0 0 0 0 1\n"),
+       {"past_double.conf:1: " + huge + ": ", "not finite"}},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.conf);
+    const ProcessResult r = runProcess({PBPR_BATCH_EXE, "info", c.conf});
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    for (const std::string& m : c.mentions) EXPECT_NE(r.err.find(m), std::string::npos) << r.err;
+  }
 }

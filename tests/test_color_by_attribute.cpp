@@ -10,6 +10,7 @@
 #include <pbpr/error.h>
 #include <pbpr/renderer.h>
 
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
@@ -105,6 +106,40 @@ TEST_F(ColorByAttributeRender, KnownIntensitiesGiveKnownColoursInBothPasses) {
     EXPECT_TRUE(nearerTo(colourAt(two, camera(), kLeft, 8), low, high));
     EXPECT_TRUE(nearerTo(colourAt(two, camera(), kRight, 8), high, low));
   }
+}
+
+TEST_F(ColorByAttributeRender, ANanIntensityIsMissingAndDrawnInTheMaterialColour) {
+  // The left half's intensities are NaN: no value, so the material colour,
+  // as a cloud without intensity is drawn, not the map's minimum; the
+  // right half spans the map alone (NaN is left out of the percentiles).
+  const auto halves = [](PointCloud& c, std::size_t i, bool left) {
+    c.intensities.push_back(left ? std::nanf("") : static_cast<float>(i % 7));
+  };
+  PointCloud cloud = square("nan halves", halves);
+  ColorSettings byIntensity;
+  byIntensity.mode = ColorMode::Intensity;
+  const std::vector<glm::u8vec3> cpu = attributeColors(cloud, byIntensity);
+  const glm::u8vec3 defaultMaterial(204, 158, 107);  // EibprSettings::materialColor, sRGB
+  EXPECT_EQ(cpu.front(), defaultMaterial);
+  const glm::u8vec3 mapLow = cpu[cloud.size() - 7], mapHigh = cpu[cloud.size() - 1];
+  EXPECT_NE(mapLow, mapHigh);
+  r->setPointCloud(std::move(cloud));
+  EibprSettings e = flat(ColorMode::Intensity);
+  e.materialColor = {0.2f, 0.6f, 0.4f};
+  const glm::u8vec3 material(51, 153, 102);
+  const cv::Mat one = r->render(camera(), e).color;
+  EXPECT_LT(off(colourAt(one, camera(), kLeft), material), 3.0f);
+  const cv::Mat two = r->renderPainterly(camera(), e, {}).color;
+  const glm::u8vec3 mapMinimum = attributeColors(
+      square(
+          "ends", [](PointCloud& c, std::size_t i, bool) { c.intensities.push_back(i % 2); }, 2),
+      byIntensity)[0];
+  EXPECT_TRUE(nearerTo(colourAt(two, camera(), kLeft, 8), material, mapMinimum))
+      << "under the strokes too";
+  // A new material colour recolours the missing points.
+  e.materialColor = {0.9f, 0.1f, 0.1f};
+  const cv::Mat red = r->render(camera(), e).color;
+  EXPECT_LT(off(colourAt(red, camera(), kLeft), glm::u8vec3(230, 26, 26)), 3.0f);
 }
 
 TEST_F(ColorByAttributeRender, ClassTwoIsTheGroundColourAndNineTheWaters) {

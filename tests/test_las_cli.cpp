@@ -5,6 +5,7 @@
 #include <pbpr/error.h>
 #include <pbpr/point_cloud.h>
 
+#include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -146,4 +147,120 @@ TEST(PointCloudLidar, KeepAppendAndValidateCarryTheNewArrays) {
 
   a.gpsTimes.pop_back();
   EXPECT_THROW(a.validate(), Error);
+}
+
+namespace {
+
+void putDouble(std::string& bytes, std::size_t at, double v) {
+  std::memcpy(&bytes[at], &v, sizeof v);
+}
+
+void putU32(std::string& bytes, std::size_t at, std::uint32_t v) {
+  std::memcpy(&bytes[at], &v, sizeof v);
+}
+
+std::uint16_t headerSizeOf(const std::string& bytes) {
+  std::uint16_t v = 0;
+  std::memcpy(&v, &bytes[test::las_offsets::kHeaderSize], sizeof v);
+  return v;
+}
+
+// A LAS file that its header contradicts, read with exit 0 and a warning
+// naming the file and the field, and refused under --strict.
+struct Contradiction {
+  const char* name;
+  std::string bytes;
+  std::string field;  ///< what the warning says
+};
+
+std::vector<Contradiction> contradictions() {
+  const std::vector<test::LasPoint> points = grid(50, glm::dvec3(10.0, 20.0, 5.0));
+  test::LasSpec v12;
+  test::LasSpec v14;
+  v14.versionMinor = 4;
+  v14.pointFormat = 1;  // formats 0-5 keep the legacy count in LAS 1.4
+  v14.vlrs = 1;
+  v14.evlrs = 1;
+  std::vector<Contradiction> out;
+  std::string bounds = test::lasBytes(v12, points);
+  putDouble(bounds, 179, 123.0);  // max x; the records reach 29.5
+  out.push_back(
+      {"bounds.las", bounds,
+       "the header's bounds disagree with the point records: max x 123 (the records: 29.5)"});
+  std::string evlr = test::lasBytes(v14, points);
+  const std::uint64_t beyond = evlr.size() + 1000;
+  std::memcpy(&evlr[235], &beyond, sizeof beyond);
+  out.push_back(
+      {"evlr_outside.las", evlr,
+       "EVLR 1 of 1 starts at byte " + std::to_string(beyond) + ", past the end of the file"});
+  std::string vlr = test::lasBytes(v14, points);
+  const std::uint16_t longVlr = 5000;  // its 16 bytes said to be 5000
+  std::memcpy(&vlr[headerSizeOf(vlr) + 20], &longVlr, sizeof longVlr);
+  out.push_back(
+      {"vlr_past_points.las", vlr, "VLR 1 of 1 (from byte 375) runs past the point data's start"});
+  std::string legacy = test::lasBytes(v14, points);
+  putU32(legacy, test::las_offsets::kLegacyCount, 40);
+  out.push_back({"legacy_count.las", legacy,
+                 "the legacy point count (40) disagrees with the 64-bit point count (50)"});
+  test::LasSpec newFormat;
+  newFormat.pointFormat = 6;  // a LAS 1.4 format in a 1.2 file
+  out.push_back({"format6_v12.las", test::lasBytes(newFormat, points),
+                 "point data record format 6 is defined from LAS 1.4 on, the header says LAS 1.2"});
+  return out;
+}
+
+}  // namespace
+
+TEST(LasCli, HeaderFieldsTheFileContradictsAreWarningsAndErrorsUnderStrict) {
+  for (const Contradiction& c : contradictions()) {
+    SCOPED_TRACE(c.name);
+    const std::string path = write(c.name, c.bytes);
+    const test::ProcessResult r = info({"--json", path});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["points"], 50);  // what can be read is read
+    ASSERT_EQ(j["warnings"].size(), 1u) << j["warnings"];
+    EXPECT_EQ(j["warnings"][0].get<std::string>().find(path + ": " + c.field), 0u)
+        << j["warnings"][0];
+    const test::ProcessResult text = info({path});
+    EXPECT_NE(text.err.find("warning: " + path + ": " + c.field), std::string::npos) << text.err;
+    const test::ProcessResult strict = info({"--strict", path});
+    EXPECT_EQ(strict.exitCode, 1) << strict.err;
+    EXPECT_TRUE(strict.out.empty()) << strict.out;
+    EXPECT_NE(strict.err.find(path + ": " + c.field), std::string::npos) << strict.err;
+    EXPECT_NE(strict.err.find("strict"), std::string::npos) << strict.err;
+  }
+}
+
+TEST(LasCli, InfoCountsOnlyTheEvlrsInTheFile) {
+  test::LasSpec spec;
+  spec.versionMinor = 4;
+  spec.pointFormat = 6;
+  spec.evlrs = 2;
+  std::string bytes = test::lasBytes(spec, grid(20, glm::dvec3(0.0)));
+  // The second EVLR (the last 76 bytes: a 60-byte header and 16 bytes) cut off.
+  bytes.resize(bytes.size() - 30);
+  const std::string path = write("evlr_cut.las", bytes);
+  const test::ProcessResult r = info({path});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find(" VLRs, 1 EVLRs,"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("EVLR 2 of 2 starts at byte"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1 EVLRs are in the file"), std::string::npos) << r.err;
+}
+
+TEST(LasCli, AScaleThatOverflowsFloatsSaysSo) {
+  // X * 1e30 is a finite double beyond a float's 3.4e38: not "not finite".
+  test::LasSpec spec;
+  spec.scale = glm::dvec3(1.0);
+  std::vector<test::LasPoint> points = grid(10, glm::dvec3(0.0));
+  for (std::size_t i = 0; i < points.size(); ++i)
+    points[i].xyz = glm::dvec3((i % 2 ? 1.0 : -1.0) * 1e9, static_cast<double>(i), 0.0);
+  std::string bytes = test::lasBytes(spec, points);
+  putDouble(bytes, test::las_offsets::kScale, 1e30);
+  const std::string path = write("scale_1e30.las", bytes);
+  const test::ProcessResult r = info({path});
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find(path + ": point 0 lies at (-1e+39, 0, 0)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("overflows 32-bit positions"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("not finite"), std::string::npos) << r.err;
 }

@@ -274,3 +274,81 @@ TEST(Ptx, InfoShowsTheScansAndTheirGrids) {
   EXPECT_EQ(j["scan_details"][0]["grid"], nlohmann::json::array({12, 9}));
   EXPECT_EQ(j["scan_details"][1]["grid"], nlohmann::json::array({7, 15}));
 }
+
+namespace {
+
+// One 2 x 2 scan at the identity, its point lines given.
+std::string identityScan(const std::string& pointLines) {
+  return "2\n2\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n" + pointLines;
+}
+
+const std::string kFourPoints = "1 1 1 0.5\n1 2 1 0.25\n1 1 2 0.75\n2 2 2 1\n";
+
+std::string loadError(const std::string& path) {
+  try {
+    loadPtx(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST(Ptx, AUtf8ByteOrderMarkIsAccepted) {
+  // An editor on Windows writes one before the column count.
+  const PointCloud c = loadPtx(write("bom.ptx", "\xEF\xBB\xBF" + identityScan(kFourPoints)));
+  ASSERT_EQ(c.size(), 4u);
+  EXPECT_EQ(c.scans.at(0).gridWidth, 2);
+  EXPECT_EQ(c.intensities, (std::vector<float>{0.5f, 0.25f, 0.75f, 1.0f}));
+}
+
+TEST(Ptx, ANumberThatUnderflowsADoubleReadsAsZero) {
+  // 1e-400 is a number (strtod gives ERANGE and 0): no "is not a number".
+  const PointCloud c = loadPtx(
+      write("underflow.ptx", identityScan("1e-400 1 1 0.5\n1 2 1 -1e-400\n1 1 2 0.75\n2 2 2 1\n")));
+  ASSERT_EQ(c.size(), 4u);
+  EXPECT_EQ(c.world(0).x, 0.0);
+  EXPECT_EQ(c.intensities[1], 0.0f);
+  const std::string tooLarge =
+      loadError(write("overflow.ptx", identityScan("1e400 1 1 0.5\n1 2 1 0\n1 1 2 0\n2 2 2 1\n")));
+  EXPECT_NE(tooLarge.find("overflow.ptx:11: '1e400' is a number too large for a double"),
+            std::string::npos)
+      << tooLarge;
+}
+
+TEST(Ptx, AFiniteXBeyondAFloatSaysItOverflows32BitPositions) {
+  // 1e39 is a finite double, beyond a float's 3.4e38: not "not finite".
+  const std::string what = loadError(
+      write("float_overflow.ptx", identityScan("1e39 1 1 0.5\n1 2 1 0\n1 1 2 0\n2 2 2 1\n")));
+  EXPECT_NE(what.find("float_overflow.ptx"), std::string::npos) << what;
+  EXPECT_NE(what.find("point 0 lies at (1e+39, 1, 1)"), std::string::npos) << what;
+  EXPECT_NE(what.find("overflows 32-bit positions"), std::string::npos) << what;
+  EXPECT_EQ(what.find("not finite"), std::string::npos) << what;
+}
+
+TEST(Ptx, NanIntensitiesAreMissingAndSaidOnce) {
+  LoadReport report;
+  const PointCloud c = loadPtx(
+      write("nan_intensity.ptx", identityScan("1 1 1 nan\n1 2 1 0.25\n1 1 2 NaN\n2 2 2 1\n")),
+      &report);
+  ASSERT_EQ(c.size(), 4u);  // the points stay: only their intensity is missing
+  EXPECT_TRUE(std::isnan(c.intensities[0]));
+  ASSERT_EQ(report.warnings.size(), 1u);
+  const std::string& w = report.warnings[0];
+  EXPECT_NE(w.find("nan_intensity.ptx: 2 of its 4 points have a NaN intensity"), std::string::npos)
+      << w;
+  // Under --strict (LoadOptions::strict) the warning is the error.
+  LoadOptions strict;
+  strict.computeSamplingInterval = false;
+  strict.strict = true;
+  try {
+    loadInputs({write("nan_strict.ptx", identityScan("1 1 1 nan\n1 2 1 0\n1 1 2 0\n2 2 2 1\n"))},
+               strict);
+    ADD_FAILURE() << "no error under strict loading";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("nan_strict.ptx: 1 of its 4 points have a NaN"),
+              std::string::npos)
+        << e.what();
+  }
+}

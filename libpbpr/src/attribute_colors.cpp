@@ -145,8 +145,15 @@ ScalarRange scalarRange(const PointCloud& cloud, ColorMode mode, const ColorSett
   return r;
 }
 
+glm::u8vec3 rgb8(const glm::vec3& color) {
+  const glm::vec3 c = glm::clamp(color, 0.0f, 1.0f) * 255.0f + 0.5f;
+  return glm::u8vec3(static_cast<std::uint8_t>(c.r), static_cast<std::uint8_t>(c.g),
+                     static_cast<std::uint8_t>(c.b));
+}
+
 std::vector<glm::u8vec3> attributeColors(const PointCloud& cloud, ColorMode mode,
-                                         const ColorSettings& s, const ScalarRange& range) {
+                                         const ColorSettings& s, const ScalarRange& range,
+                                         glm::u8vec3 missing) {
   if (mode == ColorMode::Rgb) return cloud.colors;
   if (mode == ColorMode::Material || mode == ColorMode::Normal) return {};
   // Fresh pages are most of the cost at 20 M points (60 MB): huge ones.
@@ -175,8 +182,12 @@ std::vector<glm::u8vec3> attributeColors(const PointCloud& cloud, ColorMode mode
       const double scale = 255.0 / (range.hi - range.lo);
       out.resize(cloud.size());
       forEachScalar(cloud, mode, s.elevationAxis, 1, [&](std::size_t i, float x) {
+        if (std::isnan(x)) {  // no value: as a cloud without the attribute is drawn
+          out[i] = missing;
+          return;
+        }
         const double t = (static_cast<double>(x) - range.lo) * scale;
-        const int level = t >= 255.0 ? 255 : t > 0.0 ? static_cast<int>(t + 0.5) : 0;  // NaN: 0
+        const int level = t >= 255.0 ? 255 : t > 0.0 ? static_cast<int>(t + 0.5) : 0;
         out[i] = table[static_cast<std::size_t>(level)];
       });
       return out;
@@ -188,10 +199,11 @@ std::vector<glm::u8vec3> attributeColors(const PointCloud& cloud, ColorMode mode
 std::vector<glm::u8vec3> attributeColors(const PointCloud& cloud, const ColorSettings& s) {
   s.validate();
   const ColorMode mode = resolveColorMode(cloud, s.mode);
-  return attributeColors(cloud, mode, s, scalarRange(cloud, mode, s));
+  return attributeColors(cloud, mode, s, scalarRange(cloud, mode, s),
+                         rgb8(EibprSettings{}.materialColor));
 }
 
-ColorKey colorKey(ColorMode mode, const ColorSettings& s) {
+ColorKey colorKey(ColorMode mode, const ColorSettings& s, const glm::vec3& material) {
   ColorKey k;
   k.mode = mode;
   if (isScalarMode(mode)) {
@@ -199,12 +211,14 @@ ColorKey colorKey(ColorMode mode, const ColorSettings& s) {
     k.percentiles = s.percentiles;
     k.values = s.values;
     if (mode == ColorMode::Elevation) k.axis = s.elevationAxis;
+    if (mode == ColorMode::Intensity) k.missing = rgb8(material);
   }
   return k;
 }
 
 void ShownAttributes::reset(const PointCloud& host) {
-  key_ = colorKey(host.hasColor() ? ColorMode::Rgb : ColorMode::Material, ColorSettings{});
+  key_ = colorKey(host.hasColor() ? ColorMode::Rgb : ColorMode::Material, ColorSettings{},
+                  glm::vec3(0.0f));
 }
 
 void ShownAttributes::show(const EibprSettings& settings, const PointCloud& host,
@@ -217,19 +231,20 @@ void ShownAttributes::show(const EibprSettings& settings, const PointCloud& host
     }
     cloud.setNormals(host.normals);
   }
-  showColors(settings.color, host, cloud, anchors);
+  showColors(settings.color, settings.materialColor, host, cloud, anchors);
 }
 
-void ShownAttributes::showColors(const ColorSettings& settings, const PointCloud& host,
-                                 GpuPointCloud& cloud, StrokeAnchors& anchors) {
+void ShownAttributes::showColors(const ColorSettings& settings, const glm::vec3& material,
+                                 const PointCloud& host, GpuPointCloud& cloud,
+                                 StrokeAnchors& anchors) {
   if (host.empty()) return;
   const ColorMode mode = resolveColorMode(host, settings.mode);
-  const ColorKey key = colorKey(mode, settings);
+  const ColorKey key = colorKey(mode, settings, material);
   if (key == key_) return;
   // One range for both: the anchors are a subset of the cloud.
   const ScalarRange range = scalarRange(host, mode, settings);
-  cloud.setColors(attributeColors(host, mode, settings, range));
-  anchors.setColors(attributeColors(anchors.pool(), mode, settings, range));
+  cloud.setColors(attributeColors(host, mode, settings, range, key.missing));
+  anchors.setColors(attributeColors(anchors.pool(), mode, settings, range, key.missing));
   key_ = key;
 }
 

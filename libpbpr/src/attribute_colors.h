@@ -29,9 +29,14 @@ ScalarRange scalarRange(const PointCloud& cloud, ColorMode resolved, const Color
 
 /// The colours of `cloud` for a resolved mode, scalar ones over `range`
 /// (the whole cloud's, when `cloud` is a subset of it in the same local
-/// frame). Empty for Material and Normal.
+/// frame); a point whose intensity is NaN has none and gets `missing` (the
+/// material colour). Empty for Material and Normal.
 std::vector<glm::u8vec3> attributeColors(const PointCloud& cloud, ColorMode resolved,
-                                         const ColorSettings& settings, const ScalarRange& range);
+                                         const ColorSettings& settings, const ScalarRange& range,
+                                         glm::u8vec3 missing);
+
+/// A settings' colour (sRGB-encoded, 0..1) as the points' RGB8.
+glm::u8vec3 rgb8(const glm::vec3& color);
 
 /// What the colours depend on: equal keys, equal colours.
 struct ColorKey {
@@ -40,16 +45,18 @@ struct ColorKey {
   glm::vec2 percentiles{0.0f};
   glm::vec2 values{0.0f};
   ElevationAxis axis = ElevationAxis::Z;
+  glm::u8vec3 missing{0};  ///< Intensity: the colour of a NaN intensity
   bool operator==(const ColorKey& o) const {
     return mode == o.mode && colormap == o.colormap && percentiles == o.percentiles &&
-           values == o.values && axis == o.axis;
+           values == o.values && axis == o.axis && missing == o.missing;
   }
   bool operator!=(const ColorKey& o) const { return !(*this == o); }
 };
 
-/// The key of a resolved mode under `settings` (the map's settings only
-/// where the mode uses them).
-ColorKey colorKey(ColorMode resolved, const ColorSettings& settings);
+/// The key of a resolved mode under `settings` (the map's settings, and
+/// the material colour a NaN intensity takes, only where the mode uses
+/// them).
+ColorKey colorKey(ColorMode resolved, const ColorSettings& settings, const glm::vec3& material);
 
 class GpuPointCloud;
 class StrokeAnchors;
@@ -68,9 +75,10 @@ class ShownAttributes {
   /// colour's attribute or, for NormalMode::File, normals.
   void show(const EibprSettings& settings, const PointCloud& host, GpuPointCloud& cloud,
             StrokeAnchors& anchors);
-  /// The colours alone (the points preview).
-  void showColors(const ColorSettings& settings, const PointCloud& host, GpuPointCloud& cloud,
-                  StrokeAnchors& anchors);
+  /// The colours alone (the points preview); `material` for the points
+  /// whose attribute is missing (a NaN intensity).
+  void showColors(const ColorSettings& settings, const glm::vec3& material, const PointCloud& host,
+                  GpuPointCloud& cloud, StrokeAnchors& anchors);
   /// Whether the colour is the surface normal, chosen per pixel by pass one
   /// and the strokes (ColorMode::Normal): the points then carry none.
   bool normalColor() const { return key_.mode == ColorMode::Normal; }

@@ -1,6 +1,8 @@
 #include <pbpr/error.h>
 #include <pbpr/point_cloud.h>
 
+#include "io/float_positions.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -114,7 +116,11 @@ void PointCloud::append(const PointCloud& other) {
   // would make merging a .conf of many scans quadratic in their count.
   if (positions.capacity() < n0 + n1)
     positions.reserve(std::max(n0 + n1, 2 * positions.capacity()));
-  for (const glm::vec3& p : other.positions) positions.push_back(glm::vec3(glm::dvec3(p) + shift));
+  for (std::size_t i = 0; i < n1; ++i) {
+    const glm::dvec3 local = glm::dvec3(other.positions[i]) + shift;
+    positions.push_back(
+        io::floatPosition(local, (name.empty() ? "" : name + " + ") + other.name, n0 + i));
+  }
 
   appendIn(colors, other.colors, n0, n1, glm::u8vec3(0));
   appendIn(intensities, other.intensities, n0, n1, 0.0f);
@@ -166,21 +172,7 @@ void PointCloud::validate() const {
   if (!std::isfinite(origin.x) || !std::isfinite(origin.y) || !std::isfinite(origin.z)) {
     throw Error(who + ": origin is not finite");
   }
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    const glm::vec3& p = positions[i];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-      throw Error(who + ": point " + std::to_string(i) + " is not finite");
-    }
-    const float far = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
-    if (static_cast<double>(far) > kMaxCoordinate) {
-      std::ostringstream what;
-      what << who << ": point " << i << " lies at (" << p.x << ", " << p.y << ", " << p.z
-           << ") from the cloud's origin, beyond the " << kMaxCoordinate
-           << " that 32-bit positions hold beside the rest (a corrupt file, or binary data "
-              "read with the wrong byte order?)";
-      throw Error(what.str());
-    }
-  }
+  io::checkPositions(*this, 0, who);
 }
 
 }  // namespace pbpr

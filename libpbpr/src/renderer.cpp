@@ -343,7 +343,8 @@ cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& set
   const Camera camera = s.local(cameraIn);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
 
-  if (s.cloud) s.attributes.showColors(settings.color, s.host, *s.cloud, s.anchors);
+  if (s.cloud)
+    s.attributes.showColors(settings.color, settings.materialColor, s.host, *s.cloud, s.anchors);
   target.bind();
   // Straight colour as drawn: the points are opaque and not blended.
   gl::clearColor(

@@ -87,8 +87,10 @@ ColorMode resolveColorMode(const PointCloud& cloud, ColorMode mode);
 
 /// The colours the renderer gives the points under `settings` (RGB8,
 /// sRGB-encoded, one per point), the cloud's own for Rgb; empty for Material
-/// and Normal (the material colour, or the normal chosen per pixel). Throws
-/// as resolveColorMode.
+/// and Normal (the material colour, or the normal chosen per pixel). A NaN
+/// intensity is no value: the point is left out of the percentiles and
+/// gets the material colour (EibprSettings::materialColor's default here;
+/// the renderer's own setting when it draws). Throws as resolveColorMode.
 std::vector<glm::u8vec3> attributeColors(const PointCloud& cloud, const ColorSettings& settings);
 
 /// The ASPRS standard classes' colours (LAS 1.4, table 17; docs/input.md):

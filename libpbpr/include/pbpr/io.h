@@ -54,6 +54,11 @@ struct LoadOptions {
   /// (an error names the file when it does not take it); "pcl" PCL's,
   /// for PLY and PCD. A format without the reader named is read as "auto".
   std::string reader = "auto";
+  /// Warnings are errors: what a load would warn about (LoadReport::warnings:
+  /// a LAS header that its records contradict, an extension that lies
+  /// about the content, NaN intensities, ...) throws pbpr::Error with the
+  /// warning's text instead.
+  bool strict = false;
 };
 
 /// One row of the format table (pbpr-batch formats, docs/input.md).
@@ -89,7 +94,10 @@ struct LoadReport {
     std::map<std::string, std::string> metadata;
   };
   std::vector<Input> inputs;
-  std::vector<std::string> warnings;  ///< e.g. skipped .conf lines, ignored trailing bytes
+  /// Each names its file: e.g. skipped .conf lines, a LAS header's fields
+  /// that its records contradict, NaN intensities (LoadOptions::strict
+  /// makes them errors).
+  std::vector<std::string> warnings;
   std::vector<DenoiseStepReport> denoise;
   double samplingMilliseconds = 0.0;
   double totalMilliseconds = 0.0;

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "io/float_positions.h"
 #include "io/format_table.h"
 #include "io/raw_scan.h"
 #include "io/read_context.h"
@@ -61,9 +62,12 @@ class FileLoad {
            std::vector<std::string>& warnings)
       : path_(path), options_(options), info_(info), warnings_(warnings) {
     checkReadableFile(path);
+    const std::size_t before = warnings.size();
     format_ = &io::formatFor(path, &warnings);
+    if (options.strict && warnings.size() > before) throw io::strictError(warnings.back());
     context_.progress = &options.progress;
     context_.warnings = &warnings;
+    context_.strict = options.strict;
     // readMember captures this object: it is neither copied nor moved.
     context_.readMember = [this](const std::string& member) {
       return FileLoad(member, options_, info_, warnings_).scan();
@@ -132,6 +136,21 @@ class FileLoad {
   io::ReadContext context_;
 };
 
+// NaN intensities are no value: the point has none (attribute_colors.cpp
+// draws it in the material colour). Said once per input, with the count.
+void warnNanIntensities(const std::string& input, const PointCloud& cloud,
+                        const LoadOptions& options, std::vector<std::string>& warnings) {
+  const auto nan = static_cast<std::size_t>(std::count_if(
+      cloud.intensities.begin(), cloud.intensities.end(), [](float v) { return std::isnan(v); }));
+  if (nan == 0) return;
+  const std::string warning =
+      input + ": " + std::to_string(nan) + " of its " + std::to_string(cloud.size()) +
+      " points have a NaN intensity, which counts as none: colour by intensity leaves them out "
+      "of the range and draws them in the material colour";
+  if (options.strict) throw io::strictError(warning);
+  warnings.push_back(warning);
+}
+
 PointCloud loadOne(const std::string& input, const LoadOptions& options, LoadReport::Input& info,
                    std::vector<std::string>& warnings) {
   if (isBuiltinInput(input)) {
@@ -148,7 +167,7 @@ namespace io {
 glm::dvec3 chooseOrigin(const glm::dvec3& lo, const glm::dvec3& hi) {
   // Keep the data's own frame unless its coordinates are large next to its
   // extent (geo-referenced scans): then floats relative to the centre.
-  const glm::dvec3 centre = 0.5 * (lo + hi);
+  const glm::dvec3 centre = 0.5 * lo + 0.5 * hi;  // lo + hi may overflow near 1.8e308
   const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30});
   const double magnitude = std::max({std::abs(centre.x), std::abs(centre.y), std::abs(centre.z)});
   return magnitude > 10.0 * extent && magnitude > 1000.0 ? centre : glm::dvec3(0.0);
@@ -164,7 +183,8 @@ PointCloud toPointCloud(RawScan&& scan) {
   }
   cloud.origin = chooseOrigin(lo, hi);
   cloud.positions.reserve(scan.xyz.size());
-  for (const glm::dvec3& p : scan.xyz) cloud.positions.push_back(glm::vec3(p - cloud.origin));
+  for (const glm::dvec3& p : scan.xyz)
+    cloud.positions.push_back(floatPosition(p - cloud.origin, scan.source, cloud.positions.size()));
   cloud.colors = std::move(scan.colors);
   cloud.intensities = std::move(scan.intensities);
   cloud.normals = std::move(scan.normals);
@@ -200,6 +220,7 @@ PointCloud loadInputs(const std::vector<std::string>& inputs, const LoadOptions&
     info.input = input;
     PointCloud one = loadOne(input, options, info, r.warnings);
     one.validate();  // each input's problems named with its own file
+    warnNanIntensities(input, one, options, r.warnings);
     info.points = one.size();
     info.scans = one.scanCount();
     info.milliseconds = msSince(t1);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "io/float_positions.h"
 #include "io/raw_scan.h"
 #include "io/read_context.h"
 #include "sys/block_file.h"
@@ -115,7 +116,13 @@ class CloudSink : public AttributeSink<PointCloud> {
       lo_ = cloud_.positions.empty() ? p : glm::min(lo_, p);
       hi_ = cloud_.positions.empty() ? p : glm::max(hi_, p);
     }
-    cloud_.positions.push_back(glm::vec3(p - origin_));
+    const glm::vec3 f(p - origin_);
+    if (overflowed(f) && !overflow_) {
+      overflow_ = true;
+      overflowIndex_ = cloud_.positions.size();
+      overflowAt_ = p - origin_;
+    }
+    cloud_.positions.push_back(f);
   }
   void addCell(std::int32_t row, std::int32_t col) {
     cloud_.gridRows.push_back(row);
@@ -147,6 +154,7 @@ class CloudSink : public AttributeSink<PointCloud> {
       cloud_.returnNumbers.clear();
       cloud_.gpsTimes.clear();
       dropped_ = 0;
+      overflow_ = false;
       return true;
     }
     // Floats read from floats with origin 0 (no hint): exact in double.
@@ -154,7 +162,9 @@ class CloudSink : public AttributeSink<PointCloud> {
     return false;
   }
 
+  /// Throws pbpr::Error naming `source` when a point overflowed its float.
   void finish(const std::string& source, int gridWidth, int gridHeight) {
+    if (overflow_) throw Error(overflowMessage(source, overflowIndex_, overflowAt_));
     cloud_.origin = origin_;
     cloud_.name = source;
     cloud_.scans.push_back({source, cloud_.positions.size(), gridWidth, gridHeight, 0.0});
@@ -180,6 +190,9 @@ class CloudSink : public AttributeSink<PointCloud> {
   glm::dvec3 lo_{0.0}, hi_{0.0};
   bool firstPass_ = true;
   std::size_t dropped_ = 0;
+  bool overflow_ = false;  ///< a point of this pass overflowed its float: the first is kept
+  std::size_t overflowIndex_ = 0;
+  glm::dvec3 overflowAt_{0.0};
 };
 
 class ScanSink : public AttributeSink<RawScan> {

@@ -19,7 +19,12 @@ void ReadContext::report(const std::string& path, const char* stage, std::uint64
 }
 
 void ReadContext::warn(const std::string& message) const {
+  if (strict) throw strictError(message);
   if (warnings != nullptr) warnings->push_back(message);
+}
+
+Error strictError(const std::string& warning) {
+  return Error(warning + " (an error under strict loading, which makes warnings errors)");
 }
 
 void ReadContext::setMetadata(const std::string& key, const std::string& value) {

@@ -5,6 +5,7 @@
 // load report (LoadReport::Input::metadata), and, for a file that names
 // other files (a .conf), the way to read one of them. No PCL headers here.
 
+#include <pbpr/error.h>
 #include <pbpr/io.h>
 
 #include <chrono>
@@ -23,7 +24,8 @@ struct ReadContext {
 
   const std::function<void(const LoadProgress&)>* progress = nullptr;  ///< may be null
   std::vector<std::string>* warnings = nullptr;                        ///< may be null
-  std::string reader;  ///< set by the reader that took the file
+  bool strict = false;  ///< LoadOptions::strict: warn() throws
+  std::string reader;   ///< set by the reader that took the file
   /// The format's facts (e.g. "las.version"), set by its reader.
   std::map<std::string, std::string> metadata;
   /// Reads a file a container names (a .conf's scan) as one RawScan in
@@ -36,9 +38,14 @@ struct ReadContext {
   /// Calls the progress callback, if any.
   void report(const std::string& path, const char* stage, std::uint64_t done,
               std::uint64_t total) const;
+  /// Adds a warning naming the file; throws pbpr::Error (strictError)
+  /// instead when strict.
   void warn(const std::string& message) const;
   void setMetadata(const std::string& key, const std::string& value);
 };
+
+/// The error a warning becomes under LoadOptions::strict.
+Error strictError(const std::string& warning);
 
 /// Numbers as metadata values: %.17g, exact when read back with strtod;
 /// several separated by spaces.

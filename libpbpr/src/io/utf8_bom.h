@@ -1,7 +1,7 @@
 #pragma once
 // A UTF-8 byte order mark at the start of a text file (or a text header):
 // editors on Windows write one. Every reader of text accepts it (OBJ, PLY,
-// PCD, XYZ and .conf headers and lines alike).
+// PCD, PTX, XYZ and .conf headers and lines alike).
 
 #include <cstddef>
 #include <fstream>
@@ -17,6 +17,17 @@ inline constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
 inline bool stripUtf8Bom(std::string& line) {
   if (line.compare(0, kUtf8Bom.size(), kUtf8Bom) != 0) return false;
   line.erase(0, kUtf8Bom.size());
+  return true;
+}
+
+/// Moves `begin` past a UTF-8 byte order mark at the start of the line
+/// [begin, end) (a file's first line, read in place); returns whether there
+/// was one.
+inline bool skipUtf8Bom(const char*& begin, const char* end) {
+  if (end - begin < static_cast<std::ptrdiff_t>(kUtf8Bom.size()) ||
+      std::string_view(begin, kUtf8Bom.size()) != kUtf8Bom)
+    return false;
+  begin += kUtf8Bom.size();
   return true;
 }
 

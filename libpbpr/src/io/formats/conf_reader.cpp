@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "io/float_positions.h"
 #include "io/format_table.h"
 #include "io/read_context.h"
 #include "io/utf8_bom.h"
@@ -71,6 +72,21 @@ std::vector<std::string> confWords(const std::string& line, const std::string& w
   return words;
 }
 
+// Every point of every scan at one position leaves no surface: the error
+// names the .conf and its scans' lines (the first three).
+void refuseOnePosition(const std::string& path, const PointCloud& merged,
+                       const std::vector<std::string>& placed) {
+  if (merged.size() < 2) return;
+  const Bounds b = merged.bounds();
+  if (b.min != b.max) return;
+  std::string scans;
+  for (std::size_t k = 0; k < placed.size() && k < 3; ++k) scans += (k ? "; " : "") + placed[k];
+  if (placed.size() > 3) scans += "; ...";
+  throw Error(path + ": all " + std::to_string(merged.size()) + " points of its " +
+              std::to_string(placed.size()) + (placed.size() == 1 ? " scan (" : " scans (") +
+              scans + ") are at the same position: there is no surface to render");
+}
+
 }  // namespace
 
 bool readConfIntoCloud(const std::string& path, ReadContext& context, PointCloud& merged,
@@ -80,6 +96,7 @@ bool readConfIntoCloud(const std::string& path, ReadContext& context, PointCloud
   const fs::path dir = fs::path(path).parent_path();
   merged = PointCloud{};
   dropped = 0;
+  std::vector<std::string> placed;  // "FILE.conf:LINE: bmesh SCAN", one per scan
   std::string line;
   int lineNo = 0;
   while (std::getline(in, line)) {
@@ -134,10 +151,21 @@ bool readConfIntoCloud(const std::string& path, ReadContext& context, PointCloud
     }
     applyConfTransform(scan, glm::dvec3(v[0], v[1], v[2]), q);
     dropped += scan.droppedNonFinite;
-    merged.append(toPointCloud(std::move(scan)));
+    const std::size_t before = merged.size();
+    try {
+      // The scan's own checks, then its points where the merge put them.
+      PointCloud one = toPointCloud(std::move(scan));
+      one.validate();
+      merged.append(one);
+      checkPositions(merged, before, scanPath.string());
+    } catch (const Error& e) {
+      throw Error(where + ": " + e.what());
+    }
+    placed.push_back(where + ": bmesh " + file);
   }
   if (in.bad()) throw Error(path + ": read error");
   if (merged.scans.empty()) throw Error(path + ": no bmesh lines: the .conf names no scan");
+  refuseOnePosition(path, merged, placed);
   merged.name = path;
   return true;
 }

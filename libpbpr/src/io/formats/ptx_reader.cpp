@@ -26,6 +26,7 @@
 #include "io/point_sink.h"
 #include "io/read_context.h"
 #include "io/text_token.h"
+#include "io/utf8_bom.h"
 #include "sys/memory.h"
 
 namespace pbpr::io {
@@ -56,6 +57,7 @@ class PtxParser {
     const char* b = nullptr;
     const char* e = nullptr;
     while (lines_.next(b, e)) {
+      if (lines_.lineNo() == 1) skipUtf8Bom(b, e);
       const int n = numbers(b, e);
       if (n > 0) line(n);
       if (lines_.blocks() != reported) {
@@ -95,12 +97,14 @@ class PtxParser {
       if (q == e) return n;
       if (n == kMaxValues + 1) return n;
       const char* start = q;
-      if (*q == '+') ++q;  // from_chars takes no leading '+'
-      const auto r = std::from_chars(q, e, v_[n]);
+      if (*q == '+') ++q;                           // from_chars takes no leading '+'
+      const auto r = doubleFromChars(q, e, v_[n]);  // 1e-400 reads as 0
       if (r.ec != std::errc() || (r.ptr < e && !isBlank(*r.ptr))) {
         const char* stop = start;
         while (stop < e && !isBlank(*stop)) ++stop;
-        fail("'" + printableToken(start, stop) + "' is not a number");
+        const bool tooLarge = r.ec == std::errc::result_out_of_range && r.ptr == stop;
+        fail("'" + printableToken(start, stop) + "' is " +
+             (tooLarge ? "a number too large for a double (beyond 1.8e308)" : "not a number"));
       }
       q = r.ptr;
       ++n;

@@ -5,7 +5,9 @@
 // floats; intensity (uint16, kept as its value), classification, return
 // number, GPS time and RGB where the format has them. Bytes past the
 // format's own in a record (extra bytes), the VLRs before the points and
-// the EVLRs after them are skipped; waveform packets are not read.
+// the EVLRs after them are skipped; waveform packets are not read. What the
+// header says that the records contradict (its bounds, readLasHeader's
+// inconsistencies) is a warning: the records are what is read.
 #include <pbpr/error.h>
 
 #include <algorithm>
@@ -54,6 +56,8 @@ class LasColor {
 struct LasDecoder {
   const LasHeader& h;
   LasColor color;
+  glm::dvec3 lo{0.0}, hi{0.0};  ///< of the finite points decoded, file coordinates
+  bool any = false;
 
   template <bool Rgb, bool Gps, class Sink>
   void decode(const char* data, std::size_t count, Sink& sink) {
@@ -69,6 +73,9 @@ struct LasDecoder {
         sink.dropNonFinite();
         continue;
       }
+      lo = any ? glm::min(lo, p) : p;
+      hi = any ? glm::max(hi, p) : p;
+      any = true;
       sink.add(p);
       sink.addIntensity(static_cast<float>(u16(r + 12)));
       sink.addLidar(static_cast<std::uint8_t>(r[L.classification] & L.classMask),
@@ -125,6 +132,7 @@ bool readLasFast(const std::string& path, ReadContext& context, Sink& sink) {
   const LasHeader h = readLasHeader(path);
   const LasHeaderInfo& i = h.info;
   addLasMetadata(i, context);
+  for (const std::string& inconsistency : h.inconsistencies) context.warn(inconsistency);
   if (i.waveform) {
     context.warn(path + ": point format " + std::to_string(i.pointFormat) +
                  " carries waveform packets, which libpbpr does not use: the points are read, "
@@ -144,6 +152,10 @@ bool readLasFast(const std::string& path, ReadContext& context, Sink& sink) {
   if (sink.endPass(false)) {
     readPass(path, h, decoder, context, sink, "re-reading");
     sink.endPass(true);
+  }
+  if (decoder.any) {
+    const std::string mismatch = lasBoundsMismatch(path, i, decoder.lo, decoder.hi);
+    if (!mismatch.empty()) context.warn(mismatch);
   }
   sink.finish(path, 0, 0);
   return true;

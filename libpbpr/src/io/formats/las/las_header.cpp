@@ -5,7 +5,9 @@
 
 #include <pbpr/error.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -151,7 +153,116 @@ void checkRecords(const std::string& path, std::uint64_t headerSize, LasHeader& 
   }
 }
 
+constexpr std::uint64_t kVlrHeaderBytes = 54;   // LAS 1.4 R15, table 4
+constexpr std::uint64_t kEvlrHeaderBytes = 60;  // table 5
+
+// Reads `n` bytes at `offset`; false when the file ends first.
+bool readAt(std::ifstream& in, std::uint64_t offset, char* out, std::size_t n) {
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(offset));
+  return static_cast<bool>(in.read(out, static_cast<std::streamsize>(n)));
+}
+
+// A 1.4 point format in an older file, and LAS 1.4's two point counts.
+void checkCounts(const std::string& path, const char* header, LasHeader& h) {
+  const LasHeaderInfo& i = h.info;
+  if (i.pointFormat >= 6 && i.versionMinor < 4) {
+    h.inconsistencies.push_back(
+        path + ": point data record format " + std::to_string(i.pointFormat) +
+        " is defined from LAS 1.4 on, the header says LAS " + versionText(i) +
+        " (the records are read as format " + std::to_string(i.pointFormat) + ")");
+  }
+  if (i.versionMinor < 4) return;
+  const auto legacy = at<std::uint32_t>(header, 107);
+  const auto count64 = at<std::uint64_t>(header, 247);
+  if (legacy != 0 && legacy != count64) {
+    h.inconsistencies.push_back(path + ": the legacy point count (" + std::to_string(legacy) +
+                                ") disagrees with the 64-bit point count (" +
+                                std::to_string(count64) + "); " + std::to_string(i.headerPoints) +
+                                " points are read");
+  }
+}
+
+// The VLRs between the header and the point data: each must end before
+// the points start.
+void checkVlrs(const std::string& path, std::ifstream& in, std::uint64_t headerSize, LasHeader& h) {
+  std::uint64_t start = headerSize;
+  for (std::uint32_t k = 0; k < h.info.vlrs; ++k) {
+    char vlr[kVlrHeaderBytes];
+    std::uint64_t end = start + kVlrHeaderBytes;
+    if (end <= h.pointDataOffset && readAt(in, start, vlr, sizeof vlr))
+      end += at<std::uint16_t>(vlr, 20);  // the record length after the header
+    if (end <= h.pointDataOffset) {
+      start = end;
+      continue;
+    }
+    h.inconsistencies.push_back(
+        path + ": VLR " + std::to_string(k + 1) + " of " + std::to_string(h.info.vlrs) +
+        " (from byte " + std::to_string(start) + ") runs past the point data's start at byte " +
+        std::to_string(h.pointDataOffset) + " (the point data offset or the VLRs are wrong)");
+    return;
+  }
+}
+
+// LAS 1.4's EVLRs after the point data: info.evlrs becomes the number of
+// those that lie whole in the file.
+void checkEvlrs(const std::string& path, std::ifstream& in, const char* header, LasHeader& h) {
+  LasHeaderInfo& i = h.info;
+  if (i.versionMinor < 4 || i.evlrs == 0) return;
+  const std::uint64_t pointsEnd = h.pointDataOffset + i.headerPoints * i.recordLength;
+  const std::uint32_t stated = i.evlrs;
+  std::uint64_t start = at<std::uint64_t>(header, 235);
+  for (std::uint32_t k = 0; k < stated; ++k) {
+    char evlr[kEvlrHeaderBytes];
+    std::string where;
+    if (start < pointsEnd) {
+      where = "inside the point records (they end at byte " + std::to_string(pointsEnd) + ")";
+    } else if (start > h.fileSize || h.fileSize - start < kEvlrHeaderBytes ||
+               !readAt(in, start, evlr, sizeof evlr)) {
+      where = "past the end of the file (" + std::to_string(h.fileSize) + " bytes)";
+    } else if (at<std::uint64_t>(evlr, 20) > h.fileSize - start - kEvlrHeaderBytes) {
+      where = "and holds " + std::to_string(at<std::uint64_t>(evlr, 20)) +
+              " bytes, past the end of the file (" + std::to_string(h.fileSize) + " bytes)";
+    } else {
+      start += kEvlrHeaderBytes + at<std::uint64_t>(evlr, 20);
+      continue;
+    }
+    i.evlrs = k;
+    h.inconsistencies.push_back(path + ": EVLR " + std::to_string(k + 1) + " of " +
+                                std::to_string(stated) + " starts at byte " +
+                                std::to_string(start) + ", " + where + ": " + std::to_string(k) +
+                                " EVLRs are in the file");
+    return;
+  }
+}
+
+// A bound as a message shows it: enough digits to tell a scale's step.
+std::string boundText(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
 }  // namespace
+
+std::string lasBoundsMismatch(const std::string& path, const LasHeaderInfo& info,
+                              const glm::dvec3& lo, const glm::dvec3& hi) {
+  std::string fields;
+  for (int k = 0; k < 3; ++k) {
+    for (const bool isMax : {false, true}) {
+      const double stated = isMax ? info.boundsMax[k] : info.boundsMin[k];
+      const double found = isMax ? hi[k] : lo[k];
+      // A step of the scale, and rounding in the writer's arithmetic.
+      const double tolerance = std::abs(info.scale[k]) + 1e-9 * std::max(1.0, std::abs(found));
+      if (std::abs(stated - found) <= tolerance) continue;  // false for NaN
+      fields += (fields.empty() ? "" : ", ") + std::string(isMax ? "max " : "min ") + "xyz"[k] +
+                " " + boundText(stated) + " (the records: " + boundText(found) + ")";
+    }
+  }
+  if (fields.empty()) return "";
+  return path + ": the header's bounds disagree with the point records: " + fields +
+         "; the records' bounds are used";
+}
 
 LasHeader readLasHeader(const std::string& path) {
   LasHeader h;
@@ -191,6 +302,9 @@ LasHeader readLasHeader(const std::string& path) {
 
   readFields(header, h);
   checkRecords(path, headerSize, h);
+  checkCounts(path, header, h);
+  checkVlrs(path, in, headerSize, h);
+  checkEvlrs(path, in, header, h);
   return h;
 }
 

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <string>
+#include <vector>
 
 #include "io/read_context.h"
 
@@ -51,6 +52,12 @@ struct LasHeader {
   std::uint64_t pointDataOffset = 0;  ///< where the first record starts
   std::uint64_t fileSize = 0;
   LasRecordLayout layout;
+  /// What the header says that the file contradicts but the points can be
+  /// read without: a point format newer than the version, a legacy count
+  /// that disagrees with the 64-bit one, VLRs that run past the point
+  /// data's start, EVLRs outside the file (info.evlrs then counts those in
+  /// it). One message a field, each naming the file.
+  std::vector<std::string> inconsistencies;
 };
 
 /// The message for a LAZ (or COPC) file: what it is and how to decompress it.
@@ -65,7 +72,14 @@ void addLasMetadata(const LasHeaderInfo& info, ReadContext& context);
 /// needs, LAZ compression (lazRefusal), an unknown version or point format,
 /// a record length shorter than the format needs, a scale of 0 or a
 /// non-finite scale or offset, the point data outside the file, more points
-/// than the file holds.
+/// than the file holds. What it can read past goes into
+/// LasHeader::inconsistencies.
 LasHeader readLasHeader(const std::string& path);
+
+/// The header's bounds against the records' (`lo`, `hi`: what the reader
+/// found, in file coordinates): a message naming the file and each bound
+/// that is off by more than a step of its scale, or "" when they agree.
+std::string lasBoundsMismatch(const std::string& path, const LasHeaderInfo& info,
+                              const glm::dvec3& lo, const glm::dvec3& hi);
 
 }  // namespace pbpr::io
