@@ -135,9 +135,10 @@ std::vector<std::string> inputList(const py::object& path) {
   return inputs;
 }
 
-std::shared_ptr<PointCloud> load(const py::object& path, const py::object& denoise) {
+std::shared_ptr<PointCloud> load(const py::object& path, const py::object& denoise, bool strict) {
   const std::vector<std::string> inputs = inputList(path);
   LoadOptions options;
+  options.strict = strict;
   if (!denoise.is_none()) {
     options.denoise = DenoiseOptions::parse(py::str(denoise).cast<std::string>());
     options.denoise.validate();
@@ -234,7 +235,8 @@ py::list formatRows() {
 }
 
 void bindLoading(py::module_& m) {
-  m.def("load", &load, py::arg("path"), py::arg("denoise") = py::none(), R"doc(
+  m.def("load", &load, py::arg("path"), py::arg("denoise") = py::none(), py::arg("strict") = false,
+        R"doc(
 Loads a point file (PLY, PCD, LAS, PTX, XYZ/TXT/PTS/CSV, OBJ vertices,
 Stanford .conf), a list of them (merged, each a scan) or builtin:NAME
 (e.g. "builtin:scene"), as pbpr-batch does. denoise: None, or a spec as
@@ -243,7 +245,7 @@ Stanford .conf), a list of them (merged, each a scan) or builtin:NAME
 A missing file raises FileNotFoundError (a folder IsADirectoryError, an
 unreadable file PermissionError), a file the readers refuse RuntimeError,
 an unknown builtin or denoise step ValueError; the messages name the file.
-The reader's warnings are Python warnings.)doc");
+The reader's warnings are Python warnings; strict=True makes them errors.)doc");
   m.def("formats", &formatRows, R"doc(
 The file formats load() knows, one dict per format (as `pbpr-batch formats`
 prints them): name, description, extensions, signature (what the probe of

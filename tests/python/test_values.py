@@ -39,3 +39,14 @@ def test_nan_intensities_are_drawn_in_the_material_colour():
     np.testing.assert_allclose(left, [51, 153, 102], atol=3)
     right = image[h // 2 - 4:h // 2 + 5, 3 * w // 4 - 4:3 * w // 4 + 5].reshape(-1, 3)
     assert np.abs(right.mean(0) - [51, 153, 102]).max() > 20  # the map's colours
+
+
+def test_a_nan_intensity_in_a_file_is_one_warning_and_an_error_under_strict(tmp_path):
+    path = tmp_path / "nan.ptx"
+    path.write_text("2\n2\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n"
+                    "1 1 1 nan\n1 2 1 0.25\n1 1 2 0.5\n2 2 2 1\n")
+    with pytest.warns(UserWarning, match="1 of its 4 points have a NaN intensity"):
+        cloud = pbpr.load(str(path))
+    assert len(cloud) == 4 and np.isnan(cloud.intensity[0])
+    with pytest.raises(RuntimeError, match="NaN intensity.*strict"):
+        pbpr.load(str(path), strict=True)
