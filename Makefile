@@ -60,12 +60,11 @@ package: build
 	@ls -l $(BUILD_DIR)/*.deb
 
 # RelWithDebInfo: -O2 keeps the suite's time within CI's budget, -g gives
-# the reports their lines. Without the Python module: an ASan library
-# cannot be loaded into an uninstrumented python3 (the ASan runtime must
-# come first), so its tests run in the normal tree only.
+# the reports their lines. The Python module is instrumented too; its tests
+# run python3 with the ASan runtime preloaded (cmake/PbprSanitizers.cmake).
 sanitize: deps
 	@cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPBPR_SANITIZE=address \
-	  -DPBPR_PYTHON=OFF $(CMAKE_ARGS)
+	  $(CMAKE_ARGS)
 	@cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	@cd $(SANITIZE_DIR) && ctest --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
 

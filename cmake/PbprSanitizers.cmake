@@ -66,12 +66,53 @@ endif()
 # plain `ctest` in an instrumented tree runs as `make sanitize` does. Errors
 # exit 86, which no test expects: a bad-input case that wants exit 1 cannot
 # mistake a report for a clean refusal.
+#
+# The tests labelled python run the instrumented module inside Debian's
+# python3, which is not instrumented: the ASan runtime must be the process's
+# first library, so it is preloaded (LD_PRELOAD), and libstdc++ with it: ASan
+# looks up the real __cxa_throw when it starts, and a libstdc++ that arrives
+# later with the module would leave its interceptor without one. Python
+# allocates with malloc (PYTHONMALLOC=malloc), so that ASan sees the bounds
+# of Python's objects and buffers too. Leaks are not reported there
+# (detect_leaks=0): CPython and numpy keep their modules, interned strings
+# and caches to the end of the process by design, thousands of reports a
+# suppression file would have to name one by one, at the price of hiding
+# leaks of ours behind Python's frames; the library's leaks are checked by
+# the C++ cases of the same tree. The fuzz harness runs PBPR_FUZZ_SCALE of
+# its examples (PBPR_SANITIZE_FUZZ_SCALE; test_fuzz.py).
+set(PBPR_SANITIZE_FUZZ_SCALE 0.5 CACHE STRING
+    "Share of test_fuzz.py's examples the ASan tree's python_fuzz case runs")
+
+function(_pbpr_asan_python_preload out)
+  set(paths "")
+  foreach(name libasan.so libstdc++.so)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${name}
+                    OUTPUT_VARIABLE path OUTPUT_STRIP_TRAILING_WHITESPACE)
+    get_filename_component(path "${path}" REALPATH)
+    if(NOT IS_ABSOLUTE "${path}" OR NOT EXISTS "${path}")
+      message(WARNING "PBPR_SANITIZE=address: ${CMAKE_CXX_COMPILER} -print-file-name=${name} "
+                      "names no file: the Python tests cannot preload the ASan runtime (GCC's is needed)")
+      set(${out} "" PARENT_SCOPE)
+      return()
+    endif()
+    list(APPEND paths "${path}")
+  endforeach()
+  string(REPLACE ";" ":" paths "${paths}")
+  set(${out} "${paths}" PARENT_SCOPE)
+endfunction()
+
 function(pbpr_sanitizer_test_environment)
   set(supp "${PROJECT_SOURCE_DIR}/tests/sanitizers")
+  set(python_env "")
   if(PBPR_SANITIZE STREQUAL "address")
+    set(ubsan "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=86")
     set(env "ASAN_OPTIONS=detect_leaks=1:exitcode=86:print_summary=1"
-            "LSAN_OPTIONS=suppressions=${supp}/lsan.supp:print_suppressions=0"
-            "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=86")
+            "LSAN_OPTIONS=suppressions=${supp}/lsan.supp:print_suppressions=0" "${ubsan}")
+    _pbpr_asan_python_preload(preload)
+    if(preload)
+      set(python_env "LD_PRELOAD=${preload}" "ASAN_OPTIONS=detect_leaks=0:exitcode=86:print_summary=1"
+                     "PYTHONMALLOC=malloc" "${ubsan}" "PBPR_FUZZ_SCALE=${PBPR_SANITIZE_FUZZ_SCALE}")
+    endif()
   elseif(PBPR_SANITIZE STREQUAL "thread")
     set(env "TSAN_OPTIONS=halt_on_error=1:exitcode=86:second_deadlock_stack=1:suppressions=${supp}/tsan.supp")
   else()
@@ -79,6 +120,11 @@ function(pbpr_sanitizer_test_environment)
   endif()
   get_property(tests DIRECTORY PROPERTY TESTS)
   foreach(t IN LISTS tests)
-    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT ${env})
+    get_property(labels TEST ${t} PROPERTY LABELS)
+    if(python_env AND "python" IN_LIST labels)
+      set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT ${python_env})
+    else()
+      set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT ${env})
+    endif()
   endforeach()
 endfunction()

@@ -199,14 +199,23 @@ set_tests_properties(scale PROPERTIES LABELS gl TIMEOUT 600)
 
 # The Python bindings (tests/python, pytest) against the module in
 # build/python. No cache and no bytecode: the tests write under the build
-# tree only (pytest's --basetemp).
+# tree only (pytest's --basetemp). python_fuzz: the arguments' fuzzing
+# (test_fuzz.py, hypothesis, a fixed number of derandomized examples).
 if(PBPR_PYTHON)
+  set(_pbpr_pytest ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider)
+  set(_pbpr_python_dir ${CMAKE_CURRENT_SOURCE_DIR}/python)
   add_test(NAME python
-    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-            --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python-tmp ${CMAKE_CURRENT_SOURCE_DIR}/python
+    COMMAND ${_pbpr_pytest} --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python-tmp
+            --ignore=${_pbpr_python_dir}/test_fuzz.py ${_pbpr_python_dir}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(python PROPERTIES LABELS "gl;python" TIMEOUT 600
+  add_test(NAME python_fuzz
+    COMMAND ${_pbpr_pytest} --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python-fuzz-tmp
+            ${_pbpr_python_dir}/test_fuzz.py
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python python_fuzz PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${PBPR_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;PBPR_BATCH=$<TARGET_FILE:pbpr-batch>;PBPR_DATA_DIR=${PBPR_DATA_DIR}")
+  set_tests_properties(python PROPERTIES LABELS "gl;python")
+  set_tests_properties(python_fuzz PROPERTIES LABELS "gl;python;fuzz")
   add_test(NAME python_install
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/python-install -DPYTHON=${Python3_EXECUTABLE}
