@@ -529,9 +529,13 @@ def test_write_image_arguments(tmp_path_factory, data, image, extension, where):
     assert back.shape[:2] == (h, w), f"wrote {image.shape} {image.dtype}, read {back.shape}"
     if image.dtype in (np.uint8, np.uint16) and extension in LOSSLESS:
         assert np.array_equal(back.reshape(image.shape), image), "a lossless format changed values"
-    if image.dtype == np.float32 and np.all(np.isfinite(image)) and image.size \
-            and image.min() >= 0 and image.max() > 0.5 and back.dtype == np.uint8:
-        assert back.max() > 0, "an image of values in 0 .. 1 came back black"
+    if image.dtype != np.float32 or not image.size or not np.all(np.isfinite(image)):
+        return
+    if extension in (".tiff", ".tif") and back.dtype == np.float32:
+        assert np.array_equal(back.reshape(image.shape), image), "a float32 TIFF changed values"
+    if image.min() >= 0 and image.max() <= 1 and image.max() > 0.5 and back.dtype == np.uint8:
+        # 0 .. 1 is 0 .. 255 in 8 bits (JPEG's loss is far below half of it).
+        assert back.max() > 127, f"values in 0 .. 1 up to {image.max()} came back up to {back.max()}"
 
 
 @fuzz_settings(80)
