@@ -79,8 +79,11 @@ endif()
 # suppression file would have to name one by one, at the price of hiding
 # leaks of ours behind Python's frames; the library's leaks are checked by
 # the C++ cases of the same tree. The fuzz harness runs PBPR_FUZZ_SCALE of
-# its examples (PBPR_SANITIZE_FUZZ_SCALE; test_fuzz.py).
-set(PBPR_SANITIZE_FUZZ_SCALE 0.5 CACHE STRING
+# its examples (PBPR_SANITIZE_FUZZ_SCALE; test_fuzz.py). pytest captures
+# sys.stdout and sys.stderr only (--capture=sys), not the file descriptors:
+# a report written by the runtime as the process dies reaches ctest's log
+# instead of a capture buffer that dies with it.
+set(PBPR_SANITIZE_FUZZ_SCALE 1 CACHE STRING
     "Share of test_fuzz.py's examples the ASan tree's python_fuzz case runs")
 
 function(_pbpr_asan_python_preload out)
@@ -111,7 +114,8 @@ function(pbpr_sanitizer_test_environment)
     _pbpr_asan_python_preload(preload)
     if(preload)
       set(python_env "LD_PRELOAD=${preload}" "ASAN_OPTIONS=detect_leaks=0:exitcode=86:print_summary=1"
-                     "PYTHONMALLOC=malloc" "${ubsan}" "PBPR_FUZZ_SCALE=${PBPR_SANITIZE_FUZZ_SCALE}")
+                     "PYTHONMALLOC=malloc" "${ubsan}" "PBPR_FUZZ_SCALE=${PBPR_SANITIZE_FUZZ_SCALE}"
+                     "PYTEST_ADDOPTS=--capture=sys")
     endif()
   elseif(PBPR_SANITIZE STREQUAL "thread")
     set(env "TSAN_OPTIONS=halt_on_error=1:exitcode=86:second_deadlock_stack=1:suppressions=${supp}/tsan.supp")
