@@ -26,6 +26,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
+from hypothesis.control import currently_in_test_context
 from hypothesis.extra import numpy as hnp
 
 import pbpr
@@ -52,6 +53,12 @@ def fuzz_settings(examples):
                                            HealthCheck.filter_too_much])
 
 
+def outcome(text):
+    """A hypothesis event, when a hypothesis test is running."""
+    if currently_in_test_context():
+        event(text)
+
+
 def attempt(call, *args, allowed=ALLOWED_ERRORS, **kwargs):
     """call(*args, **kwargs) under the contract: (True, result), or (False,
     the error) for an allowed error with a message of its own. Anything else
@@ -61,10 +68,10 @@ def attempt(call, *args, allowed=ALLOWED_ERRORS, **kwargs):
     shown = f"{getattr(call, '__qualname__', call)}(*{args!r}, **{kwargs!r})"
     try:
         result = call(*args, **kwargs)
-        event(f"{name}: returned")
+        outcome(f"{name}: returned")
         return True, result
     except allowed as e:
-        event(f"{name}: {type(e).__name__}")
+        outcome(f"{name}: {type(e).__name__}")
         message = str(e).strip()
         assert message, f"{shown} raised {type(e).__name__} with an empty message"
         assert not FOREIGN_MESSAGE.search(message), \
@@ -155,7 +162,7 @@ def degenerate_points(kind, n, rng):
 @st.composite
 def point_arrays(draw):
     """Points of every dtype and shape, valid clouds among them."""
-    n = draw(st.sampled_from([0, 1, 2, 3, 5, 17, 64, 300]))
+    n = draw(st.sampled_from([5, 1, 2, 3, 17, 64, 300, 0]))
     kind = draw(st.sampled_from(["sphere"] * 6 + ["collinear", "flat", "same", "tiny", "huge",
                                  "far", "float32 overflow", "drawn", "shape", "junk"]))
     if kind == "junk":
@@ -270,9 +277,9 @@ def fuzz_renderer():
     r.close()
 
 
-@fuzz_settings(250)
+@fuzz_settings(500)
 @given(data=st.data(), points=point_arrays(), effect=st.sampled_from(["painterly", "normal", "points"]),
-       draw_it=st.booleans())
+       draw_it=mostly(st.just(True), st.just(False), weight=3))
 def test_point_cloud_arguments(fuzz_renderer, data, points, effect, draw_it):
     rows = rows_of(points)
     colors = data.draw(per_point_arrays(rows, 3), "colors")
@@ -288,6 +295,8 @@ def test_point_cloud_arguments(fuzz_renderer, data, points, effect, draw_it):
     ok, _ = attempt(fuzz_renderer.set_point_cloud, cloud)
     if not ok:
         return
+    extent = np.ptp(cloud.points, axis=0) if rows else np.zeros(3)
+    event(f"rendered: {np.count_nonzero(extent > 1e-6 * max(extent.max(), 1e-300))}-dimensional")
     # A cloud the renderer took has a camera that frames it, and that camera renders.
     ok, camera = attempt(fuzz_renderer.default_camera, 1.0)
     assert ok, f"default_camera() of a cloud set_point_cloud took: {camera}"
@@ -296,7 +305,30 @@ def test_point_cloud_arguments(fuzz_renderer, data, points, effect, draw_it):
     check_image(image, 16, 12)
 
 
-@fuzz_settings(60)
+def test_every_degenerate_shape_loads_and_renders_or_is_refused(fuzz_renderer):
+    """The shapes point_arrays() draws from, each at each size and float
+    dtype, without leaving it to the draw: PointCloud refuses the cloud, or
+    the renderer takes it, frames it and renders it."""
+    failures = []
+    for kind in ["sphere", "collinear", "flat", "same", "tiny", "huge", "far", "float32 overflow"]:
+        for n in (1, 2, 3, 5, 64):
+            for dtype in (np.float64, np.float32):
+                with np.errstate(over="ignore"):
+                    points = degenerate_points(kind, n, np.random.default_rng(n)).astype(dtype)
+                ok, cloud = attempt(pbpr.PointCloud, points)
+                if not ok:
+                    continue
+                try:
+                    fuzz_renderer.set_point_cloud(cloud)
+                    image = fuzz_renderer.render(fuzz_renderer.default_camera(1.0), 16, 12,
+                                                 effect="normal")
+                    check_image(image, 16, 12)
+                except (AssertionError, Exception) as e:  # noqa: BLE001: every failure is listed
+                    failures.append(f"{kind}, {n} points, {np.dtype(dtype)}: {type(e).__name__}: {e}")
+    assert not failures, "clouds PointCloud took that do not render:\n" + "\n".join(failures)
+
+
+@fuzz_settings(120)
 @given(cloud=JUNK | st.sampled_from(["builtin:scene", "cloud.ply"]))
 def test_set_point_cloud_arguments(fuzz_renderer, cloud):
     attempt(fuzz_renderer.set_point_cloud, cloud)
@@ -304,7 +336,7 @@ def test_set_point_cloud_arguments(fuzz_renderer, cloud):
 
 # --- Tests: cameras ----------------------------------------------------------
 
-@fuzz_settings(200)
+@fuzz_settings(400)
 @given(eye=VEC3, target=VEC3, up=VEC3, fov=FOV, attribute=st.sampled_from(["eye", "target", "up",
                                                                            "fov", None]),
        value=VEC3 | FOV, width=SIZES, height=SIZES)
@@ -320,7 +352,7 @@ def test_camera_arguments(renderer, eye, target, up, fov, attribute, value, widt
         check_image(image, width, height)
 
 
-@fuzz_settings(200)
+@fuzz_settings(400)
 @given(angle=mostly(st.floats(-720, 720), ANY_FLOAT, JUNK),
        aspect=mostly(st.floats(0.25, 4), ANY_FLOAT, JUNK),
        axis=mostly(st.sampled_from(["x", "y", "z"]), st.sampled_from(["X", "", "xy", "w"]), JUNK),
@@ -359,7 +391,7 @@ def style_strategy(files):
                   weight=3)
 
 
-@fuzz_settings(250)
+@fuzz_settings(500)
 @given(data=st.data(), width=SIZES, height=SIZES,
        effect=mostly(st.sampled_from(["painterly", "normal", "points"]),
                      st.sampled_from(["Painterly", "", "aov"]), JUNK),
@@ -379,7 +411,7 @@ AOV_SHAPES = {"normal": (3, np.float32), "depth": (None, np.float32), "e1": (3, 
               "count": (None, np.float32), "color": (3, np.uint8)}
 
 
-@fuzz_settings(100)
+@fuzz_settings(200)
 @given(name=mostly(st.sampled_from(list(AOV_SHAPES)), st.text(max_size=6), JUNK), width=SIZES,
        height=SIZES, overrides=OVERRIDES)
 def test_render_aov_arguments(renderer, name, width, height, overrides):
@@ -390,7 +422,7 @@ def test_render_aov_arguments(renderer, name, width, height, overrides):
         check_image(image, width, height, None if channels is None else (channels,), dtype)
 
 
-@fuzz_settings(80)
+@fuzz_settings(160)
 @given(data=st.data(), width=SIZES, height=SIZES, overrides=OVERRIDES,
        cloud=st.sampled_from([None, "points", "one point", "collinear"]))
 def test_front_door_arguments(files, data, width, height, overrides, cloud):
@@ -409,7 +441,7 @@ def test_front_door_arguments(files, data, width, height, overrides, cloud):
         check_image(image, width, height)
 
 
-@fuzz_settings(80)
+@fuzz_settings(160)
 @given(frames=mostly(st.integers(1, 2), st.integers(-2, 0), JUNK), width=SIZES, height=SIZES,
        axis=mostly(st.sampled_from(["x", "y", "z"]), st.just("q"), JUNK),
        elevation=mostly(st.floats(-60, 60), ANY_FLOAT), fov=FOV,
@@ -429,7 +461,7 @@ def test_turntable_arguments(renderer, frames, width, height, axis, elevation, d
     check_image(image, width, height)
 
 
-@fuzz_settings(40)
+@fuzz_settings(80)
 @given(backend=st.sampled_from([None, "auto", "egl", "osmesa", "glfw", "", "EGL", "vulkan"]) | JUNK,
        after_close=st.sampled_from(["render", "set_point_cloud", "default_camera", "gl_info",
                                     "close"]))
@@ -449,7 +481,7 @@ def test_renderer_backend_and_close(backend, after_close, sphere_arrays):
 
 # --- Tests: Style ------------------------------------------------------------
 
-@fuzz_settings(250)
+@fuzz_settings(500)
 @given(data=st.data(), key=STYLE_KEY, value=STYLE_VALUE,
        operation=st.sampled_from(["set", "set", "get", "contains", "load"]))
 def test_style_arguments(files, data, key, value, operation):
@@ -501,7 +533,7 @@ def image_arrays(draw):
     return image
 
 
-@fuzz_settings(300)
+@fuzz_settings(600)
 @given(data=st.data(), image=mostly(image_arrays(), JUNK, weight=4), extension=st.sampled_from(EXTENSIONS),
        where=st.sampled_from(["file", "file", "file", "bytes", "pathlib", "other"]))
 def test_write_image_arguments(tmp_path_factory, data, image, extension, where):
@@ -538,7 +570,7 @@ def test_write_image_arguments(tmp_path_factory, data, image, extension, where):
         assert back.max() > 127, f"values in 0 .. 1 up to {image.max()} came back up to {back.max()}"
 
 
-@fuzz_settings(80)
+@fuzz_settings(160)
 @given(data=st.data(), what=st.sampled_from(["read_image", "load"]),
        denoise=st.none() | st.booleans() | st.sampled_from(["statistical", "radius", "x"]) | JUNK)
 def test_reading_paths(files, data, what, denoise):
