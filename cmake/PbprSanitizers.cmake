@@ -67,11 +67,13 @@ endif()
 # exit 86, which no test expects: a bad-input case that wants exit 1 cannot
 # mistake a report for a clean refusal.
 #
-# The tests labelled python run the instrumented module inside Debian's
-# python3, which is not instrumented: the ASan runtime must be the process's
-# first library, so it is preloaded (LD_PRELOAD), and libstdc++ with it: ASan
-# looks up the real __cxa_throw when it starts, and a libstdc++ that arrives
-# later with the module would leave its interceptor without one. Python
+# The tests labelled python, and those named in PYTHON_TESTS (the package's
+# check imports the module it extracts), run the instrumented module inside
+# Debian's python3, which is not instrumented: the ASan runtime must be the
+# process's first library, so it is preloaded (LD_PRELOAD), and libstdc++
+# with it: ASan looks up the real __cxa_throw when it starts, and a
+# libstdc++ that arrives later with the module would leave its interceptor
+# without one (the first C++ exception is then a CHECK failure). Python
 # allocates with malloc (PYTHONMALLOC=malloc), so that ASan sees the bounds
 # of Python's objects and buffers too. Leaks are not reported there
 # (detect_leaks=0): CPython and numpy keep their modules, interned strings
@@ -105,6 +107,7 @@ function(_pbpr_asan_python_preload out)
 endfunction()
 
 function(pbpr_sanitizer_test_environment)
+  cmake_parse_arguments(ARG "" "" "PYTHON_TESTS" ${ARGN})
   set(supp "${PROJECT_SOURCE_DIR}/tests/sanitizers")
   set(python_env "")
   if(PBPR_SANITIZE STREQUAL "address")
@@ -125,7 +128,7 @@ function(pbpr_sanitizer_test_environment)
   get_property(tests DIRECTORY PROPERTY TESTS)
   foreach(t IN LISTS tests)
     get_property(labels TEST ${t} PROPERTY LABELS)
-    if(python_env AND "python" IN_LIST labels)
+    if(python_env AND ("python" IN_LIST labels OR t IN_LIST ARG_PYTHON_TESTS))
       set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT ${python_env})
     else()
       set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT ${env})

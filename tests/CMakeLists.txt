@@ -264,4 +264,4 @@ add_test(NAME package
 set_tests_properties(package PROPERTIES LABELS "package;install;gl" TIMEOUT 1800
   SKIP_REGULAR_EXPRESSION "SKIP: ")
 
-pbpr_sanitizer_test_environment()
+pbpr_sanitizer_test_environment(PYTHON_TESTS package)
