@@ -278,7 +278,8 @@ def fuzz_renderer():
 
 
 @fuzz_settings(500)
-@given(data=st.data(), points=point_arrays(), effect=st.sampled_from(["painterly", "normal", "points"]),
+@given(data=st.data(), points=point_arrays(),
+       effect=st.sampled_from(["painterly", "normal", "points"]),
        draw_it=mostly(st.just(True), st.just(False), weight=3))
 def test_point_cloud_arguments(fuzz_renderer, data, points, effect, draw_it):
     rows = rows_of(points)
@@ -296,7 +297,7 @@ def test_point_cloud_arguments(fuzz_renderer, data, points, effect, draw_it):
     if not ok:
         return
     extent = np.ptp(cloud.points, axis=0) if rows else np.zeros(3)
-    event(f"rendered: {np.count_nonzero(extent > 1e-6 * max(extent.max(), 1e-300))}-dimensional")
+    outcome(f"rendered: {np.count_nonzero(extent > 1e-6 * max(extent.max(), 1e-300))}-dimensional")
     # A cloud the renderer took has a camera that frames it, and that camera renders.
     ok, camera = attempt(fuzz_renderer.default_camera, 1.0)
     assert ok, f"default_camera() of a cloud set_point_cloud took: {camera}"
@@ -323,7 +324,7 @@ def test_every_degenerate_shape_loads_and_renders_or_is_refused(fuzz_renderer):
                     image = fuzz_renderer.render(fuzz_renderer.default_camera(1.0), 16, 12,
                                                  effect="normal")
                     check_image(image, 16, 12)
-                except (AssertionError, Exception) as e:  # noqa: BLE001: every failure is listed
+                except Exception as e:  # noqa: BLE001: every failure is listed
                     failures.append(f"{kind}, {n} points, {np.dtype(dtype)}: {type(e).__name__}: {e}")
     assert not failures, "clouds PointCloud took that do not render:\n" + "\n".join(failures)
 
