@@ -8,9 +8,10 @@ are not UTF-8, image files of every extension).
 
 The contract every call must keep: it returns (a render: an image of the
 size asked for), or it raises TypeError, ValueError, OverflowError, OSError or
-a pbpr.Error, with a message of the library's own: not empty, not pybind11's
-cast message, not a raw C++ or OpenCV one. A crash kills pytest, which fails
-the ctest case (python_fuzz).
+a pbpr.Error (KeyError for a style key that does not exist, as a mapping
+does), with a message of the library's own: not empty, not pybind11's cast
+message or list of overloads, not a raw C++ or OpenCV one. A crash kills
+pytest, which fails the ctest case (python_fuzz).
 
 Bounded and repeatable: derandomized (the same examples every run), no
 example database, each test's max_examples times PBPR_FUZZ_SCALE (1 when
@@ -38,10 +39,11 @@ FUZZ_SCALE = float(os.environ.get("PBPR_FUZZ_SCALE", "1"))
 ALLOWED_ERRORS = (TypeError, ValueError, OverflowError, OSError) + (
     (pbpr.Error,) if hasattr(pbpr, "Error") else ())
 
-# Messages that are not the library's: pybind11's casts and return values,
-# OpenCV's assertions, the C++ standard library's exceptions.
+# Messages that are not the library's: pybind11's casts, overload lists and
+# return values, OpenCV's assertions, the C++ standard library's exceptions.
 FOREIGN_MESSAGE = re.compile(
-    r"Unable to cast|Unable to convert function return value|return_value_policy|"
+    r"Unable to cast|incompatible (function|constructor) arguments|"
+    r"Unable to convert function return value|return_value_policy|"
     r"OpenCV\(|error: \(-\d+|Assertion failed|std::|basic_string|bad_alloc|"
     r"bad_array_new_length|vector::|_M_\w|\bsto(i|l|ul|ll|f|d)\b|what\(\)")
 
