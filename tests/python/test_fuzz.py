@@ -39,6 +39,11 @@ FUZZ_SCALE = float(os.environ.get("PBPR_FUZZ_SCALE", "1"))
 ALLOWED_ERRORS = (TypeError, ValueError, OverflowError, OSError) + (
     (pbpr.Error,) if hasattr(pbpr, "Error") else ())
 
+# What a render with a camera the renderer made may raise: a refusal of the
+# cloud (too few points for a surface, say), never a complaint about its
+# own camera.
+DATA_ERRORS = (pbpr.Error,) if hasattr(pbpr, "Error") else ()
+
 # Messages that are not the library's: pybind11's casts, overload lists and
 # return values, OpenCV's assertions, the C++ standard library's exceptions.
 FOREIGN_MESSAGE = re.compile(
@@ -300,18 +305,22 @@ def test_point_cloud_arguments(fuzz_renderer, data, points, effect, draw_it):
         return
     extent = np.ptp(cloud.points, axis=0) if rows else np.zeros(3)
     outcome(f"rendered: {np.count_nonzero(extent > 1e-6 * max(extent.max(), 1e-300))}-dimensional")
-    # A cloud the renderer took has a camera that frames it, and that camera renders.
+    # A cloud the renderer took has a camera that frames it, and that camera
+    # renders (or the effect refuses the cloud, naming why).
     ok, camera = attempt(fuzz_renderer.default_camera, 1.0)
     assert ok, f"default_camera() of a cloud set_point_cloud took: {camera}"
     ok, image = attempt(fuzz_renderer.render, camera, 16, 12, effect=effect)
-    assert ok, f"render() with the default camera of a cloud the renderer took: {image}"
-    check_image(image, 16, 12)
+    assert ok or isinstance(image, DATA_ERRORS), \
+        f"render() with the default camera of a cloud the renderer took: {image!r}"
+    if ok:
+        check_image(image, 16, 12)
 
 
 def test_every_degenerate_shape_loads_and_renders_or_is_refused(fuzz_renderer):
     """The shapes point_arrays() draws from, each at each size and float
     dtype, without leaving it to the draw: PointCloud refuses the cloud, or
-    the renderer takes it, frames it and renders it."""
+    the renderer takes it and frames it, and the points effect renders it
+    (the surface effects may refuse too few points, with pbpr.Error)."""
     failures = []
     for kind in ["sphere", "collinear", "flat", "same", "tiny", "huge", "far", "float32 overflow"]:
         for n in (1, 2, 3, 5, 64):
@@ -321,13 +330,17 @@ def test_every_degenerate_shape_loads_and_renders_or_is_refused(fuzz_renderer):
                 ok, cloud = attempt(pbpr.PointCloud, points)
                 if not ok:
                     continue
-                try:
-                    fuzz_renderer.set_point_cloud(cloud)
-                    image = fuzz_renderer.render(fuzz_renderer.default_camera(1.0), 16, 12,
-                                                 effect="normal")
-                    check_image(image, 16, 12)
-                except Exception as e:  # noqa: BLE001: every failure is listed
-                    failures.append(f"{kind}, {n} points, {np.dtype(dtype)}: {type(e).__name__}: {e}")
+                for effect in ("points", "normal"):
+                    try:
+                        fuzz_renderer.set_point_cloud(cloud)
+                        camera = fuzz_renderer.default_camera(1.0)
+                        image = fuzz_renderer.render(camera, 16, 12, effect=effect)
+                        check_image(image, 16, 12)
+                    except DATA_ERRORS if effect != "points" else ():
+                        pass
+                    except Exception as e:  # noqa: BLE001: every failure is listed
+                        failures.append(f"{kind}, {n} points, {np.dtype(dtype)}, {effect}: "
+                                        f"{type(e).__name__}: {e}")
     assert not failures, "clouds PointCloud took that do not render:\n" + "\n".join(failures)
 
 
