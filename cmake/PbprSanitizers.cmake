@@ -85,7 +85,7 @@ endif()
 # sys.stdout and sys.stderr only (--capture=sys), not the file descriptors:
 # a report written by the runtime as the process dies reaches ctest's log
 # instead of a capture buffer that dies with it.
-set(PBPR_SANITIZE_FUZZ_SCALE 0.5 CACHE STRING
+set(PBPR_SANITIZE_FUZZ_SCALE 0.25 CACHE STRING
     "Share of test_fuzz.py's examples the ASan tree's python_fuzz case runs")
 
 function(_pbpr_asan_python_preload out)

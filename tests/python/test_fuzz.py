@@ -284,7 +284,7 @@ def fuzz_renderer():
     r.close()
 
 
-@fuzz_settings(500)
+@fuzz_settings(1000)
 @given(data=st.data(), points=point_arrays(),
        effect=st.sampled_from(["painterly", "normal", "points"]),
        draw_it=mostly(st.just(True), st.just(False), weight=3))
@@ -344,7 +344,7 @@ def test_every_degenerate_shape_loads_and_renders_or_is_refused(fuzz_renderer):
     assert not failures, "clouds PointCloud took that do not render:\n" + "\n".join(failures)
 
 
-@fuzz_settings(120)
+@fuzz_settings(240)
 @given(cloud=JUNK | st.sampled_from(["builtin:scene", "cloud.ply"]))
 def test_set_point_cloud_arguments(fuzz_renderer, cloud):
     attempt(fuzz_renderer.set_point_cloud, cloud)
@@ -352,7 +352,7 @@ def test_set_point_cloud_arguments(fuzz_renderer, cloud):
 
 # --- Tests: cameras ----------------------------------------------------------
 
-@fuzz_settings(400)
+@fuzz_settings(800)
 @given(eye=VEC3, target=VEC3, up=VEC3, fov=FOV, attribute=st.sampled_from(["eye", "target", "up",
                                                                            "fov", None]),
        value=VEC3 | FOV, width=SIZES, height=SIZES)
@@ -368,7 +368,7 @@ def test_camera_arguments(renderer, eye, target, up, fov, attribute, value, widt
         check_image(image, width, height)
 
 
-@fuzz_settings(400)
+@fuzz_settings(800)
 @given(angle=mostly(st.floats(-720, 720), ANY_FLOAT, JUNK),
        aspect=mostly(st.floats(0.25, 4), ANY_FLOAT, JUNK),
        axis=mostly(st.sampled_from(["x", "y", "z"]), st.sampled_from(["X", "", "xy", "w"]), JUNK),
@@ -407,7 +407,7 @@ def style_strategy(files):
                   weight=3)
 
 
-@fuzz_settings(500)
+@fuzz_settings(1000)
 @given(data=st.data(), width=SIZES, height=SIZES,
        effect=mostly(st.sampled_from(["painterly", "normal", "points"]),
                      st.sampled_from(["Painterly", "", "aov"]), JUNK),
@@ -427,7 +427,7 @@ AOV_SHAPES = {"normal": (3, np.float32), "depth": (None, np.float32), "e1": (3, 
               "count": (None, np.float32), "color": (3, np.uint8)}
 
 
-@fuzz_settings(200)
+@fuzz_settings(400)
 @given(name=mostly(st.sampled_from(list(AOV_SHAPES)), st.text(max_size=6), JUNK), width=SIZES,
        height=SIZES, overrides=OVERRIDES)
 def test_render_aov_arguments(renderer, name, width, height, overrides):
@@ -438,7 +438,7 @@ def test_render_aov_arguments(renderer, name, width, height, overrides):
         check_image(image, width, height, None if channels is None else (channels,), dtype)
 
 
-@fuzz_settings(160)
+@fuzz_settings(320)
 @given(data=st.data(), width=SIZES, height=SIZES, overrides=OVERRIDES,
        cloud=st.sampled_from([None, "points", "one point", "collinear"]))
 def test_front_door_arguments(files, data, width, height, overrides, cloud):
@@ -457,7 +457,7 @@ def test_front_door_arguments(files, data, width, height, overrides, cloud):
         check_image(image, width, height)
 
 
-@fuzz_settings(160)
+@fuzz_settings(320)
 @given(frames=mostly(st.integers(1, 2), st.integers(-2, 0), JUNK), width=SIZES, height=SIZES,
        axis=mostly(st.sampled_from(["x", "y", "z"]), st.just("q"), JUNK),
        elevation=mostly(st.floats(-60, 60), ANY_FLOAT), fov=FOV,
@@ -477,7 +477,7 @@ def test_turntable_arguments(renderer, frames, width, height, axis, elevation, d
     check_image(image, width, height)
 
 
-@fuzz_settings(80)
+@fuzz_settings(160)
 @given(backend=st.sampled_from([None, "auto", "egl", "osmesa", "glfw", "", "EGL", "vulkan"]) | JUNK,
        after_close=st.sampled_from(["render", "set_point_cloud", "default_camera", "gl_info",
                                     "close"]))
@@ -497,7 +497,7 @@ def test_renderer_backend_and_close(backend, after_close, sphere_arrays):
 
 # --- Tests: Style ------------------------------------------------------------
 
-@fuzz_settings(500)
+@fuzz_settings(1000)
 @given(data=st.data(), key=STYLE_KEY, value=STYLE_VALUE,
        operation=st.sampled_from(["set", "set", "get", "contains", "load"]))
 def test_style_arguments(files, data, key, value, operation):
@@ -549,7 +549,7 @@ def image_arrays(draw):
     return image
 
 
-@fuzz_settings(600)
+@fuzz_settings(1200)
 @given(data=st.data(), image=mostly(image_arrays(), JUNK, weight=4), extension=st.sampled_from(EXTENSIONS),
        where=st.sampled_from(["file", "file", "file", "bytes", "pathlib", "other"]))
 def test_write_image_arguments(tmp_path_factory, data, image, extension, where):
@@ -586,7 +586,7 @@ def test_write_image_arguments(tmp_path_factory, data, image, extension, where):
         assert back.max() > 127, f"values in 0 .. 1 up to {image.max()} came back up to {back.max()}"
 
 
-@fuzz_settings(160)
+@fuzz_settings(320)
 @given(data=st.data(), what=st.sampled_from(["read_image", "load"]),
        denoise=st.none() | st.booleans() | st.sampled_from(["statistical", "radius", "x"]) | JUNK)
 def test_reading_paths(files, data, what, denoise):
