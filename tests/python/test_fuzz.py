@@ -15,7 +15,7 @@ pytest, which fails the ctest case (python_fuzz).
 
 Bounded and repeatable: derandomized (the same examples every run), no
 example database, each test's max_examples times PBPR_FUZZ_SCALE (1 when
-unset; the ASan tree runs fewer, docs/testing.md). Images are at most 32 x 32.
+unset; the ASan tree runs a quarter, docs/testing.md). Images are at most 32 x 32.
 """
 
 import math
