@@ -174,7 +174,8 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
       ->check(pbpr::cli::backgroundValidator())
       ->check(completions({"transparent"}));
   option("--tile-size", render.tileSize,
-         "Draw in tiles of N pixels a side (and a margin), stitched; 0: only images beyond the "
+         "Draw in tiles of N pixels a side (and a margin), stitched; at least 16, at most the "
+         "image's larger side (a larger N is one tile of the image); 0: only images beyond the "
          "GL context's render targets, or whose targets in one piece would take over 1 GiB, "
          "in tiles as large as those allow")
       ->check(CLI::Range(0, pbpr::kMaxImageSize))

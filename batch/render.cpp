@@ -161,10 +161,22 @@ Style resolveStyle(const RenderArgs& args) {
   if (given("--light")) e.light = parseLightMode(args.light);
   if (given("--color")) e.color.mode = parseColorMode(args.color);
   if (given("--colormap")) e.color.colormap = parseColormap(args.colormap);
-  if (given("--color-range"))
+  // Each range checked as it is read, so that its error names its flag.
+  auto checkedColor = [&e](const char* flag) {
+    try {
+      e.color.validate();
+    } catch (const UsageError& bad) {
+      throw UsageError(std::string(flag) + ": " + bad.what());
+    }
+  };
+  if (given("--color-range")) {
     e.color.percentiles = parsePair(args.colorRange, "--color-range", "LOW,HIGH (percent)");
-  if (given("--color-values"))
+    checkedColor("--color-range");
+  }
+  if (given("--color-values")) {
     e.color.values = parsePair(args.colorValues, "--color-values", "MIN,MAX");
+    checkedColor("--color-values");
+  }
   if (given("--elevation-axis")) e.color.elevationAxis = parseElevationAxis(args.elevationAxis);
   if (given("--point-budget")) e.pointBudget = args.eibpr.pointBudget;
   if (given("--strokes")) {

@@ -90,7 +90,9 @@ void ColorSettings::validate() const {
         "got " +
         std::to_string(lo) + "," + std::to_string(hi));
   }
-  if (!std::isfinite(values.x) || !std::isfinite(values.y) || values.x > values.y) {
+  const bool percentilesMeant = values.x == 0.0f && values.y == 0.0f;
+  if (!std::isfinite(values.x) || !std::isfinite(values.y) ||
+      (!percentilesMeant && !(values.x < values.y))) {
     throw UsageError(
         "the colour values must be MIN,MAX with MIN < MAX (or 0,0: the percentiles), "
         "got " +

@@ -10,6 +10,14 @@
 
 namespace pbpr {
 
+namespace {
+
+// The smallest sphere framed as it is: its squares (the moments of the
+// points in eye space) stay well within float's normal range.
+constexpr float kSmallestRadius = 1e-15f;
+
+}  // namespace
+
 glm::mat4 Camera::view(const glm::dvec3& origin) const {
   return glm::lookAt(glm::vec3(eye - origin), glm::vec3(target - origin), up);
 }
@@ -28,8 +36,10 @@ glm::mat4 Camera::projection(float aspect) const {
 Camera Camera::withClipPlanesFor(const glm::dvec3& centre, double radius) const {
   Camera c = *this;
   if (c.nearPlane > 0.0f && c.farPlane > c.nearPlane) return c;
-  const float r = std::max(static_cast<float>(radius), 1e-6f) * 1.05f;
   const auto dist = static_cast<float>(glm::length(eye - centre));
+  // A sphere of no size (one point) still needs planes around it: a
+  // millionth of the distance, which scales with the scene as the rest.
+  const float r = std::max(static_cast<float>(radius), 1e-6f * dist) * 1.05f;
   c.farPlane = dist + r;
   // Inside (or nearly inside) the sphere the near plane cannot hug it; keep
   // a 1:10^4 near/far ratio so 24-bit depth keeps its precision.
@@ -37,7 +47,18 @@ Camera Camera::withClipPlanesFor(const glm::dvec3& centre, double radius) const 
   return c;
 }
 
-void Camera::validate() const {
+double Camera::maxEyeDistance(double sceneRadius) {
+  // Beyond a million radii the clip planes around the scene, in float, can
+  // no longer tell its near side from its far side.
+  constexpr double kEyeReachInRadii = 1e6;
+  // The largest sphere a loaded cloud can have (every coordinate within
+  // kMaxCoordinate of its origin): what a camera checked without its scene
+  // may need.
+  const double radius = sceneRadius > 0.0 ? sceneRadius : std::sqrt(3.0) * kMaxCoordinate;
+  return std::max(kMaxCoordinate, kEyeReachInRadii * radius);
+}
+
+void Camera::validate(double sceneRadius) const {
   auto finite = [](const auto& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
   };
@@ -53,9 +74,10 @@ void Camera::validate() const {
   const glm::dvec3 forward = target - eye;
   const double distance = glm::length(forward);
   if (distance <= 1e-12) throw UsageError("camera: eye and target are the same point");
-  if (!(distance <= kMaxCoordinate)) {
+  const double reach = maxEyeDistance(sceneRadius);
+  if (!(distance <= reach)) {
     char shown[64];
-    std::snprintf(shown, sizeof shown, "%g from the target; at most %g", distance, kMaxCoordinate);
+    std::snprintf(shown, sizeof shown, "%g from the target; at most %g", distance, reach);
     throw UsageError(std::string("camera: the eye is ") + shown +
                      " (the renderer's 32-bit positions hold no more)");
   }
@@ -71,7 +93,11 @@ Camera Camera::framing(const glm::dvec3& centre, double radiusIn, float aspect, 
   Camera c;
   c.fovYDegrees = fovY;
   c.up = upVector;
-  const float radius = std::max(static_cast<float>(radiusIn), 1e-6f);
+  // One point (radius 0) is framed as a unit sphere around it; any other
+  // radius as it is, however small, so that a cloud fills the view at
+  // every scale.
+  const float radius =
+      radiusIn > 0.0 ? std::max(static_cast<float>(radiusIn), kSmallestRadius) : 1.0f;
   const float halfY = glm::radians(fovY) * 0.5f;
   const float halfX = std::atan(std::tan(halfY) * std::max(aspect, 1e-6f));
   const float half = std::min(halfX, halfY);

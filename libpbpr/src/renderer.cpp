@@ -47,10 +47,21 @@ void Renderer::Impl::prepare(const EibprSettings& settings) {
   shading = shadingOf(settings, attributes.normalColor());
 }
 
+void Renderer::Impl::requireSurfacePoints() const {
+  constexpr std::size_t kSurfacePoints = 3;  // resolve.frag's kMinSupport
+  const std::size_t n = host.size();
+  if (n == 0 || n >= kSurfacePoints) return;
+  throw Error((host.name.empty() ? std::string("point cloud") : host.name) + ": " +
+              std::to_string(n) + (n == 1 ? " point" : " points") +
+              ": the surface effects (normal, painterly) fit a surface to at least " +
+              std::to_string(kSurfacePoints) + " points; the points effect draws fewer");
+}
+
 Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& settings,
                             const PainterlySettings* painterly, const FrameWindow* window) {
   settings.validate();
-  cameraIn.validate();
+  cameraIn.validate(sphere.radius);
+  requireSurfacePoints();
   if (painterly) painterly->validate();
   const int maxSide = maxUntiledSize(settings.ssaa);
   if (!window && (settings.width > maxSide || settings.height > maxSide))
@@ -326,7 +337,7 @@ std::vector<cv::Mat> Renderer::readClusterBuffer() const {
 
 cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& settings) {
   settings.validate();
-  cameraIn.validate();
+  cameraIn.validate(impl_->sphere.radius);
   Impl& s = *impl_;
   const int maxSide = s.maxUntiledSize(1);
   if (settings.width > maxSide || settings.height > maxSide) {

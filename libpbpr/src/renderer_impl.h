@@ -85,6 +85,10 @@ struct Renderer::Impl {
   CloudFacts cloudFacts() const {
     return {sphere, samplingInterval, lod, cloud && cloud->hasColor()};
   }
+  /// Throws pbpr::Error naming the cloud when it has points but fewer than
+  /// a surface needs (resolve.frag's kMinSupport, 3): the surface effects
+  /// would draw nothing of it.
+  void requireSurfacePoints() const;
   /// One frame (prepare() first); with a window, the part of a tiled image
   /// it names, with no post-processing (its tiled frame posts the stitched
   /// image).

@@ -134,8 +134,12 @@ int Renderer::Impl::tileMargin(const Camera& cameraIn, const EibprSettings& sett
 
 namespace {
 
+// The smallest tile side asked for or left by the margin.
+constexpr int kMinTileSide = 16;
+
 // The tile's side: within the render targets and kTileTargetBytes, its
-// margin included; throws UsageError when no tile fits.
+// margin included, and no larger than the image (a larger one is the same
+// single tile); throws UsageError when no tile fits.
 int tileSide(const gl::TargetLimits& l, int limit, const EibprSettings& settings, int margin,
              const TileOptions& options) {
   const int ssaa = settings.ssaa;
@@ -144,10 +148,15 @@ int tileSide(const gl::TargetLimits& l, int limit, const EibprSettings& settings
       static_cast<int>(std::sqrt(static_cast<double>(kTileTargetBytes) / perOutputPixel));
   const int largest = std::min(limit, memorySide) - 2 * margin;
   if (options.tileSize < 0) throw UsageError("the tile size must be positive (0: automatic)");
-  const int side = options.tileSize > 0 ? options.tileSize : largest;
-  // The largest screen a tile draws: the tile and its margin, within the image.
+  if (options.tileSize > 0 && options.tileSize < kMinTileSide) {
+    throw UsageError("a tile size of " + std::to_string(options.tileSize) +
+                     " is too small: tiles are at least " + std::to_string(kMinTileSide) +
+                     " pixels a side (0: automatic)");
+  }
   const int imageSide = std::max(settings.width, settings.height);
-  const int screenSide = std::min(std::min(side, imageSide) + 2 * margin, imageSide);
+  const int side = std::min(options.tileSize > 0 ? options.tileSize : largest, imageSide);
+  // The largest screen a tile draws: the tile and its margin, within the image.
+  const int screenSide = std::min(side + 2 * margin, imageSide);
   if (screenSide > limit) {
     const std::string drawn = std::to_string(screenSide * ssaa);
     throw UsageError(
@@ -159,7 +168,7 @@ int tileSide(const gl::TargetLimits& l, int limit, const EibprSettings& settings
         std::to_string(l.maxViewportWidth) + " x " + std::to_string(l.maxViewportHeight) +
         "): use a tile size of at most " + std::to_string(std::max(limit - 2 * margin, 1)));
   }
-  if (side < 16) {
+  if (side < kMinTileSide && side < imageSide) {
     throw UsageError("the strokes need a tile margin of " + std::to_string(margin) +
                      " pixels, which leaves tiles of " + std::to_string(side) +
                      " pixels at most: use smaller strokes or a smaller ssaa");
@@ -239,7 +248,8 @@ void Renderer::Impl::stitchTile(const Camera& camera, const EibprSettings& setti
 Frame Renderer::Impl::tiledFrame(const Camera& cameraIn, const EibprSettings& settings,
                                  const PainterlySettings* painterly, const TileOptions& options) {
   settings.validate();
-  cameraIn.validate();
+  cameraIn.validate(sphere.radius);
+  requireSurfacePoints();
   if (painterly) painterly->validate();
   const auto start = Clock::now();
   const int width = settings.width, height = settings.height;

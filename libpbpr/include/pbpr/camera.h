@@ -32,12 +32,20 @@ struct Camera {
   Camera relativeTo(const glm::dvec3& origin) const;
 
   /// Throws UsageError when the camera cannot form a view (eye at target,
-  /// up parallel to the view direction, fov outside (0, 180)).
-  void validate() const;
+  /// up parallel to the view direction, fov outside (0, 180)) or its eye is
+  /// farther from the target than maxEyeDistance(sceneRadius): the radius
+  /// of the scene's bounding sphere, or 0 for a camera checked without one.
+  void validate(double sceneRadius = 0.0) const;
+
+  /// How far the eye may be from the target for a scene of this bounding
+  /// radius: 1e9 (kMaxCoordinate) or a million radii, the larger; without
+  /// a scene (0), what the largest cloud that loads may need.
+  static double maxEyeDistance(double sceneRadius);
 
   /// Frames a sphere: looks at its centre along `direction` (from the eye
   /// toward the target), far enough that the sphere fills the smaller of the
-  /// two fields of view.
+  /// two fields of view. A sphere of radius 0 (one point) is framed as one
+  /// of radius 1.
   static Camera framing(const glm::dvec3& centre, double radius, float aspect,
                         float fovYDegrees = 40.0f, const glm::vec3& direction = {0.0f, 0.0f, -1.0f},
                         const glm::vec3& up = {0.0f, 1.0f, 0.0f});

@@ -42,8 +42,9 @@ inline constexpr int kMaxImageSize = 65536;
 
 /// How Renderer::renderTiled cuts an image.
 struct TileOptions {
-  /// Output pixels a side of a tile, its margin excluded; 0: as large as
-  /// the context's render targets and kTileTargetBytes allow.
+  /// Output pixels a side of a tile, its margin excluded: at least 16, and
+  /// taken as the image's larger side when larger (one tile); 0: as large
+  /// as the context's render targets and kTileTargetBytes allow.
   int tileSize = 0;
   /// AOVs stitched as well, into Frame::aovs (raw, as readAov gives them).
   std::vector<Aov> aovs;

@@ -28,11 +28,11 @@ void main() {
   vEye = eye.xyz;
   vColor = uHasColor != 0 ? srgbToLinear(aColor) : uMaterial;  // linear light
   vCount = 1.0;
-  float depth = max(-eye.z, 1e-6);
+  float depth = max(-eye.z, 1e-30);
   gl_PointSize = clamp(2.0 * uRadius * uProjection[1][1] * 0.5 * uViewportHeight / depth,
                        uPixelScale, 64.0 * uPixelScale);
   vec4 bufferClip = uBufferProjection * eye;
-  vec2 ndc = bufferClip.xy / max(bufferClip.w, 1e-12);
+  vec2 ndc = bufferClip.xy / max(bufferClip.w, 1e-30);
   ivec2 pixel = clamp(ivec2((ndc * 0.5 + 0.5) * vec2(uBufferSize)), ivec2(0), uBufferSize - 1);
   vec3 n = texelFetch(uNormal, pixel, 0).xyz;
   vNormal = length(n) > 0.0 ? n : normalize(-eye.xyz);
