@@ -26,7 +26,8 @@ glm::dvec3 originFor(const glm::dvec3& lo, const glm::dvec3& hi) {
   const glm::dvec3 centre = 0.5 * (lo + hi);
   const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30});
   const double magnitude = std::max({std::abs(centre.x), std::abs(centre.y), std::abs(centre.z)});
-  return magnitude > 10.0 * extent && magnitude > 1000.0 ? centre : glm::dvec3(0.0);
+  const bool far = magnitude > 10.0 * extent && magnitude > 1000.0;
+  return far || magnitude > 1000.0 * extent ? centre : glm::dvec3(0.0);
 }
 
 std::string shapeText(const py::array& a) {

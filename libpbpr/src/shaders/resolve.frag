@@ -344,6 +344,10 @@ void averageNormal(ivec2 c, float dc, vec3 position, vec3 toEye, inout vec3 norm
   vec3 dx = (hasR ? r : position) - (hasL ? l : position);
   vec3 dy = (hasU ? u : position) - (hasD ? d : position);
   vec3 cr = cross(dx, dy);
+  // In a tiny cloud (1e-9 across) the product's squared length falls out of
+  // float's normal range: the same direction from the unit differences.
+  if (dot(cr, cr) < 1e-30 && dot(dx, dx) > 0.0 && dot(dy, dy) > 0.0)
+    cr = cross(normalize(dx), normalize(dy));
   if ((hasL || hasR) && (hasU || hasD) && length(cr) > 0.0) {
     normal = normalize(cr);
     e1 = normalize(dx);
