@@ -120,6 +120,12 @@ target_compile_definitions(pbpr_cli_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:
 add_dependencies(pbpr_cli_tests pbpr-batch)
 add_test(NAME cli COMMAND pbpr_cli_tests)
 
+pbpr_test(pbpr_degenerate_cloud_tests SOURCES test_degenerate_clouds.cpp)
+target_compile_definitions(pbpr_degenerate_cloud_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_degenerate_cloud_tests pbpr-batch)
+add_test(NAME degenerate_clouds COMMAND pbpr_degenerate_cloud_tests)
+set_tests_properties(degenerate_clouds PROPERTIES LABELS "gl;cli" TIMEOUT 300)
+
 pbpr_test(pbpr_bad_input_tests SOURCES test_bad_input.cpp)
 target_compile_definitions(pbpr_bad_input_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_bad_input_tests pbpr-batch)

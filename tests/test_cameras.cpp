@@ -3,6 +3,8 @@
 // the dense part when a few stray points lie far away.
 
 #include <gtest/gtest.h>
+#include <pbpr/error.h>
+#include <pbpr/point_cloud.h>
 #include <pbpr/renderer.h>
 
 #include <memory>
@@ -116,4 +118,56 @@ TEST_F(Cameras, StrayPointsNeitherMoveTheObjectNorShowAsDots) {
   cv::Mat differs;
   cv::absdiff(painted(strayRegion), cleanPainted(strayRegion), differs);
   EXPECT_EQ(cv::countNonZero(differs.reshape(1) > 8), 0);
+}
+
+TEST(CameraFraming, TheDefaultCameraFramesASphereOfAnySizeAlike) {
+  // A radius of 1e-9 was framed as 1e-6 (the cloud a speck in the middle),
+  // and a cloud 8e8 across had an eye that validate() refused.
+  const Camera unit = Camera::framing(glm::dvec3(0.0), 1.0, 1.0f);
+  const double unitDistance = glm::length(unit.eye - unit.target);
+  for (const double radius : {1e-9, 1e-3, 1.0, 4e8}) {
+    const glm::dvec3 centre(3.0 * radius, -radius, 0.5 * radius);
+    const Camera c = Camera::framing(centre, radius, 1.0f);
+    const double distance = glm::length(c.eye - c.target);
+    EXPECT_NEAR(distance / radius, unitDistance, 1e-4 * unitDistance) << radius;
+    EXPECT_GT(c.nearPlane, 0.0f) << radius;
+    EXPECT_LT(c.nearPlane, distance - radius) << radius;
+    EXPECT_GT(c.farPlane, distance + radius) << radius;
+    EXPECT_NO_THROW(c.validate(radius)) << radius;
+    EXPECT_NO_THROW(c.validate()) << radius << ": without the scene";
+  }
+  // One point (radius 0): a unit sphere round it.
+  const Camera point = Camera::framing(glm::dvec3(1.0, 2.0, 3.0), 0.0, 1.0f);
+  EXPECT_NEAR(glm::length(point.eye - point.target), unitDistance, 1e-5);
+  EXPECT_NO_THROW(point.validate(0.0));
+}
+
+TEST(CameraFraming, TheEyesReachScalesWithTheScene) {
+  Camera c;
+  c.target = glm::dvec3(0.0);
+  c.eye = glm::dvec3(0.0, 0.0, 1.3e9);
+  EXPECT_NO_THROW(c.validate(4e8)) << "a million radii of a cloud 8e8 across";
+  try {
+    c.validate(1.0);
+    FAIL() << "an eye 1.3e9 from a unit scene";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("1.3e+09 from the target; at most 1e+09"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_DOUBLE_EQ(Camera::maxEyeDistance(1.0), kMaxCoordinate);
+  EXPECT_DOUBLE_EQ(Camera::maxEyeDistance(4e8), 4e14);
+  c.eye = glm::dvec3(1e30, 0.0, 0.0);
+  EXPECT_THROW(c.validate(), UsageError) << "beyond what any cloud that loads needs";
+}
+
+TEST_F(Cameras, TheDefaultCameraOfAHugeCloudRenders) {
+  // Points within 4e8 of 0: the default camera 1.3e9 away was refused.
+  PointCloud huge = test::sphereWithStrays({}, false);
+  for (glm::vec3& p : huge.positions) p *= 4e8f;
+  EibprSettings s;
+  s.width = s.height = 64;
+  renderer->setPointCloud(huge);
+  const cv::Mat image = renderer->render(renderer->defaultCamera(1.0f), s).color;
+  EXPECT_GT(cv::countNonZero(cv::Mat(image != 255).reshape(1)), 500);
 }

@@ -6,6 +6,7 @@
 // colours.
 #include <gtest/gtest.h>
 #include <pbpr/coloring.h>
+#include <pbpr/error.h>
 
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
@@ -93,6 +94,28 @@ TEST(ColorCli, BadNamesAndRangesAreUsageErrors) {
   const ProcessResult r =
       batch({"render", "builtin:sphere", "--colormap", "nope", "-o", out("x.png")});
   EXPECT_NE(r.err.find("turbo, viridis, inferno, magma"), std::string::npos) << r.err;
+}
+
+TEST(ColorCli, EqualColorValuesAreRefusedNamingTheOption) {
+  // 5,5 fell back to the percentiles silently (exit 0), though the message
+  // for 5,1 says MIN < MAX; 0,0 is the percentiles.
+  const ProcessResult flag = batch({"render", "builtin:sphere", "--color", "elevation",
+                                    "--color-values", "5,5", "-o", out("never.png")});
+  EXPECT_EQ(flag.exitCode, 2) << flag.err;
+  EXPECT_NE(flag.err.find("--color-values: the colour values must be MIN,MAX with MIN < MAX"),
+            std::string::npos)
+      << flag.err;
+  const ProcessResult key = batch({"render", "builtin:sphere", "--color", "elevation", "--set",
+                                   "eibpr.color_values=5,5", "-o", out("never.png")});
+  EXPECT_EQ(key.exitCode, 2) << key.err;
+  EXPECT_NE(key.err.find("eibpr.color_values: the colour values must be MIN,MAX"),
+            std::string::npos)
+      << key.err;
+  pbpr::ColorSettings percentiles;
+  EXPECT_NO_THROW(percentiles.validate()) << "0,0: the percentiles";
+  pbpr::ColorSettings equal;
+  equal.values = {5.0f, 5.0f};
+  EXPECT_THROW(equal.validate(), pbpr::UsageError);
 }
 
 // A generated LAS "terrain" of ground (class 2) and a building (class 6),

@@ -235,3 +235,38 @@ TEST(TiledRender, AnImageThatWouldNotFitInMemoryIsRefused) {
     EXPECT_NE(what.find("memory"), std::string::npos) << what;
   }
 }
+
+TEST(TiledRender, ATileSizeBeyondTheImageIsTheImageInOneTile) {
+  // 20000 on a 64 x 64 image asked for 35.5 GB (the tile's size, not the
+  // image's) and was refused.
+  Renderer& r = sceneRenderer();
+  EibprSettings e;
+  e.width = 64;
+  e.height = 48;
+  const Camera camera = r.defaultCamera(64.0f / 48.0f);
+  const Frame asked = r.renderTiled(camera, e, nullptr, TileOptions{20000, {}});
+  EXPECT_EQ(asked.stats.tiles, 1);
+  EXPECT_EQ(asked.stats.tileSize, 64) << "the image's larger side";
+  const Frame whole = r.renderTiled(camera, e, nullptr, TileOptions{64, {}});
+  EXPECT_TRUE(test::identical(asked.color, whole.color));
+  EXPECT_NO_THROW(r.renderTiled(camera, e, nullptr, TileOptions{kMaxImageSize, {}}));
+}
+
+TEST(TiledRender, ATileSizeBelowTheSmallestSaysSoWithoutBlamingTheStrokes) {
+  // --tile-size 1 --effect normal said 'the strokes need a tile margin'.
+  Renderer& r = sceneRenderer();
+  EibprSettings e;
+  e.width = 64;
+  e.height = 64;
+  try {
+    r.renderTiled(r.defaultCamera(1.0f), e, nullptr, TileOptions{1, {}});
+    FAIL() << "no error";
+  } catch (const UsageError& error) {
+    const std::string what = error.what();
+    EXPECT_NE(what.find("a tile size of 1 is too small: tiles are at least 16 pixels"),
+              std::string::npos)
+        << what;
+    EXPECT_EQ(what.find("strokes"), std::string::npos) << what;
+  }
+  EXPECT_NO_THROW(r.renderTiled(r.defaultCamera(1.0f), e, nullptr, TileOptions{16, {}}));
+}
