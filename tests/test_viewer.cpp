@@ -1,8 +1,13 @@
 // pbpr-viewer under Xvfb, scripted: the screenshot holds the rendered object
 // and the UI panel; a preset the viewer saves renders the same image in
-// pbpr-batch; a load that fails exits 1.
+// pbpr-batch; clouds 1e-8 in radius and 8e8 across show as at unit size;
+// a load that fails exits 1.
 #include <gtest/gtest.h>
 
+#include <pbpr/io.h>
+#include <pbpr/point_cloud.h>
+
+#include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -97,4 +102,80 @@ TEST(Viewer, FailedLoadExits1) {
       viewer({"/no/such/scan.ply", "--frames", "2", "--screenshot", out("never.png")});
   EXPECT_EQ(r.exitCode, 1) << r.err;
   EXPECT_NE(r.err.find("/no/such/scan.ply"), std::string::npos) << r.err;
+}
+
+namespace {
+
+// A bumpy unit sphere x scale, written with the library's PLY writer.
+std::string sphereFile(const std::string& name, double scale) {
+  pbpr::PointCloud cloud;
+  cloud.name = name;
+  const int n = 6000;
+  for (int i = 0; i < n; ++i) {
+    const double phi = std::acos(1.0 - 2.0 * (i + 0.5) / n);
+    const double theta = M_PI * (1.0 + std::sqrt(5.0)) * (i + 0.5);
+    const double r = scale * (1.0 + 0.08 * std::sin(5.0 * phi) * std::cos(3.0 * theta));
+    cloud.positions.push_back(
+        glm::vec3(r * glm::dvec3(std::cos(theta) * std::sin(phi), std::sin(theta) * std::sin(phi),
+                                 std::cos(phi))));
+  }
+  const std::string path = out(name);
+  pbpr::writePointCloudPly(path, cloud);
+  return path;
+}
+
+cv::Mat viewerRender(const std::string& input, const std::string& png) {
+  const std::string render = out(png);
+  fs::remove(render);
+  const ProcessResult r = viewer(
+      {input, "--frames", "2", "--save-render", render, "--width", "320", "--height", "240"});
+  EXPECT_EQ(r.exitCode, 0) << input << ": " << r.err;
+  return cv::imread(render);
+}
+
+}  // namespace
+
+TEST(Viewer, TinyAndHugeCloudsShowAsTheUnitOne) {
+  // Radius 1e-8 showed the canvas alone; 8e8 across, no image (the camera
+  // refused, the status window said so).
+  const cv::Mat unit = viewerRender(sphereFile("viewer_unit.ply", 1.0), "viewer_unit.png");
+  ASSERT_FALSE(unit.empty());
+  for (const double scale : {1e-8, 4e8}) {
+    const std::string name = scale < 1.0 ? "viewer_tiny" : "viewer_huge";
+    const cv::Mat view = viewerRender(sphereFile(name + ".ply", scale), name + ".png");
+    ASSERT_FALSE(view.empty()) << name;
+    // The same frame up to float rounding at the other scale (the CLI's
+    // renders: under 2 % of the pixels more than 8 levels apart).
+    const pbpr::test::ImageDiff d = pbpr::test::diffImages(view, unit, 8);
+    EXPECT_LT(d.failingFraction, 0.02) << name;
+    EXPECT_GT(d.ssim, 0.98) << name;
+  }
+}
+
+TEST(Viewer, AFlatCloudAndALineShowAndOnePointIsRefusedNamingIt) {
+  pbpr::PointCloud flat, line, one;
+  for (int i = 0; i < 60 * 60; ++i)
+    flat.positions.push_back({i % 60 / 30.0f - 1, i / 60 / 30.0f - 1, 0.5f});
+  for (int i = 0; i < 300; ++i) line.positions.push_back(glm::vec3(1, 2, 3) * (i / 299.0f));
+  one.positions.push_back({1.0f, 2.0f, 3.0f});
+  const std::string flatFile = out("viewer_flat.ply"), lineFile = out("viewer_line.ply"),
+                    oneFile = out("viewer_one.ply");
+  pbpr::writePointCloudPly(flatFile, flat);
+  pbpr::writePointCloudPly(lineFile, line);
+  pbpr::writePointCloudPly(oneFile, one);
+  for (const std::string& input : {flatFile, lineFile}) {
+    const cv::Mat view = viewerRender(input, fs::path(input).stem().string() + ".png");
+    ASSERT_FALSE(view.empty()) << input;
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(view, mean, stddev);
+    EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 15.0) << input << ": not the canvas alone";
+  }
+  // One point rendered the canvas alone; the status window (and a scripted
+  // run's stderr) names the file and what the points effect does.
+  const std::string render = out("viewer_one.png");
+  fs::remove(render);
+  const ProcessResult r = viewer({oneFile, "--frames", "2", "--save-render", render});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find(oneFile + ": 1 point: the surface effects"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(render));
 }

@@ -188,6 +188,9 @@ void writeScriptedOutputs(const Options& o, const App& app, const Renderer& rend
     s.hasSize = true;
     std::ofstream(o.saveStyle) << toJson(s);
   }
+  // What the status window says of the last frame (a refused setting or
+  // cloud), so that a scripted run reports it too.
+  if (!app.status.empty()) std::cerr << "pbpr-viewer: " << app.status << "\n";
   std::cerr << "pbpr-viewer: " << drawnAfterLoad << " frames, last " << app.frameMs << " ms ("
             << l.fbw << " x " << l.fbh << ", " << app.points << " points)\n";
 }
