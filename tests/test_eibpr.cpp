@@ -398,12 +398,23 @@ TEST_F(Eibpr, DegenerateInputNeverGivesNaN) {
   };
   EibprSettings s;
   s.width = s.height = 64;
+  // One or two points fit no surface: refused, naming the cloud (a blank
+  // frame otherwise).
   PointCloud one;
+  one.name = "one.ply";
   one.positions = {{0.0f, 0.0f, 0.0f}};
-  check(one, nullptr, s, "one point");
-  PointCloud two;
-  two.positions = {{0.0f, 0.0f, 0.0f}, {0.1f, 0.0f, 0.0f}};
-  check(two, nullptr, s, "two points");
+  PointCloud two = one;
+  two.positions.push_back({0.1f, 0.0f, 0.0f});
+  for (const PointCloud* few : {&one, &two}) {
+    renderer->setPointCloud(*few);
+    try {
+      renderer->render(renderer->defaultCamera(1.0f), s);
+      ADD_FAILURE() << few->size() << " points: no error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("one.ply: "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("at least 3 points"), std::string::npos) << e.what();
+    }
+  }
   PointCloud line;
   for (int i = 0; i < 500; ++i) line.positions.emplace_back(0.01f * i, 0.0f, 0.0f);
   check(line, nullptr, s, "collinear points");
