@@ -1,7 +1,7 @@
 """Clouds at the extremes of size and shape: default_camera() gives a camera
 that render() and turntable() accept, and the image shows the object as it
 shows at any other scale; a cloud of fewer points than a surface needs is
-refused naming it."""
+refused naming it; equal colour values are refused."""
 
 import numpy as np
 import pytest
@@ -99,3 +99,19 @@ def test_fewer_points_than_a_surface_are_refused_and_drawn_as_points(renderer, p
         next(pbpr.turntable(renderer, 2, W, H))
     dots = renderer.render(camera, W, H, effect="points")
     assert drawn_fraction(dots) > 0.0
+
+
+def test_equal_colour_values_are_refused_as_a_value_error(renderer, sphere):
+    # 5,5 fell back to the percentiles silently; 0,0 is the percentiles.
+    renderer.set_point_cloud(pbpr.PointCloud(sphere))
+    camera = renderer.default_camera(1.0)
+    keys = {"eibpr.color": "elevation"}
+    with pytest.raises(ValueError, match="eibpr.color_values: the colour values must be MIN,MAX"):
+        renderer.render(camera, W, H, effect="normal",
+                        overrides=dict(keys, **{"eibpr.color_values": [5, 5]}))
+    style = pbpr.Style("default")
+    with pytest.raises(ValueError, match="MIN < MAX"):
+        style["eibpr.color_values"] = [5, 5]
+    image = renderer.render(camera, W, H, effect="normal",
+                            overrides=dict(keys, **{"eibpr.color_values": [0, 0]}))
+    assert drawn_fraction(image) > 0.3
