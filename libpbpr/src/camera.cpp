@@ -49,7 +49,7 @@ Camera Camera::withClipPlanesFor(const glm::dvec3& centre, double radius) const 
 
 double Camera::maxEyeDistance(double sceneRadius) {
   // Beyond a million radii the clip planes around the scene, in float, can
-  // no longer tell its near side from its far side.
+  // not tell its near side from its far side.
   constexpr double kEyeReachInRadii = 1e6;
   // The largest sphere a loaded cloud can have (every coordinate within
   // kMaxCoordinate of its origin): what a camera checked without its scene
