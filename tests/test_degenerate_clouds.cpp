@@ -196,3 +196,16 @@ TEST(DegenerateClouds, ALasWhoseScalesAreMinusOneRenders) {
       pbpr::test::writeScratchFile("degenerate_clouds", "minus_one.las", bytes);
   EXPECT_GT(drawnFraction(render(path, "normal", "minus_one.png")), 0.3);
 }
+
+TEST(DegenerateClouds, ATinyImageAndASparseCloudAreNotBlank) {
+  // Their buffers (5 x 5, 2 x 2) are no larger than a stray island, and the
+  // whole object was taken for one: the canvas alone with exit 0.
+  const std::string sphere = writeCloud("small_image_sphere.ply", bumpySphere());
+  const ProcessResult r = batch({"render", sphere, "-o", scratch("sphere_10.png"), "--effect",
+                                 "normal", "--width", "10", "--height", "10"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_GT(drawnFraction(cv::imread(scratch("sphere_10.png"))), 0.2);
+  std::vector<glm::dvec3> grid;
+  for (int i = 0; i < 10; ++i) grid.push_back({i % 3, i / 3, 0.0});
+  EXPECT_GT(drawnFraction(render(writeCloud("ten_points.ply", grid), "normal", "ten.png")), 0.2);
+}

@@ -123,13 +123,14 @@ TopologyPass::TopologyPass()
                 {GL_FRAGMENT_SHADER, "topology.frag", {}, 330, {"common.glsl"}}}) {}
 
 void TopologyPass::execute(const ResolvedBuffer& resolved, float gamma, float edgeTau,
-                           LinkTarget& links) const {
+                           bool removeIslands, LinkTarget& links) const {
   links.target.bind();
   gl::apply(gl::PipelineState{});
   program_.use();
   bindResolvedSamplers(program_, resolved);
   program_.set("uGamma", gamma);
   program_.set("uTau", edgeTau);
+  program_.set("uRemoveIslands", removeIslands ? 1 : 0);
   gl::bind(empty_);
   gl::drawArrays(GL_TRIANGLES, 0, 3);
   gl::unbindVertexArray();
@@ -180,11 +181,14 @@ void declareSurfacePasses(FrameGraph& graph, const SurfaceSteps& steps, const Fr
                           const FrameResources& res) {
   declareResolve(graph, steps.resolve, setup, res);
   const float gamma = setup.plan.gamma, tau = setup.settings.edgeTau;
+  // The whole image's buffer decides, so that its tiles agree.
+  const bool islands =
+      std::min(setup.frameBuffer.x, setup.frameBuffer.y) > PBPR_TOPOLOGY_ISLAND + 2;
   const TopologyPass& topology = steps.topology;
   graph.pass(
       "topology", [&](Builder& b) { b.read(res.resolved).write(res.links); },
-      [&topology, gamma, tau, res](const Resources& r) {
-        topology.execute(r.get(res.resolved), gamma, tau, r.get(res.links));
+      [&topology, gamma, tau, islands, res](const Resources& r) {
+        topology.execute(r.get(res.resolved), gamma, tau, islands, r.get(res.links));
       });
   const SurfaceMode mode = setup.settings.surface;
   SurfacePass& surface = steps.surface;

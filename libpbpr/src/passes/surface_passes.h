@@ -48,8 +48,10 @@ class TopologyPass {
  public:
   TopologyPass();
   /// Reads `resolved`, writes `links`: bit 0 valid, the joins to the
-  /// neighbours, bit 4 "needs a splat" (topology.frag).
-  void execute(const ResolvedBuffer& resolved, float gamma, float edgeTau, LinkTarget& links) const;
+  /// neighbours, bit 4 "needs a splat" (topology.frag); small islands
+  /// (PBPR_TOPOLOGY_ISLAND) left out when `removeIslands`.
+  void execute(const ResolvedBuffer& resolved, float gamma, float edgeTau, bool removeIslands,
+               LinkTarget& links) const;
 
  private:
   gl::Program program_;

@@ -30,6 +30,12 @@
 // (6), colour (3), the file's normal (3).
 #define PBPR_MOMENTS_PER_PIXEL 16
 
+// The topology pass's small islands (topology.frag): a piece of the buffer
+// at most this many pixels across with empty pixels all round is not
+// surface, in a buffer larger on its smaller side than an island and its
+// empty ring (PBPR_TOPOLOGY_ISLAND + 2).
+#define PBPR_TOPOLOGY_ISLAND 8
+
 // The resolved cluster buffer's colour attachments (resolve.frag writes).
 #define PBPR_RESOLVED_POSITION 0  // eye xyz, own cluster count
 #define PBPR_RESOLVED_NORMAL 1    // unit normal, surface variation

@@ -36,8 +36,12 @@ bool joined(ivec2 p, vec3 pos, vec3 n, ivec2 q) {
 // piece, so the bounds of the valid pixels inside it decide, the same way
 // for every pixel of the piece: an island goes whole or stays whole. An
 // object's pixels find no empty ring within kIsland, or one around more
-// than kIsland pixels, and are left as they were.
-const int kIsland = 8;
+// than kIsland pixels, and are left as they were. In a buffer no larger on
+// its smaller side than an island and its ring (a tiny image, or a sparse
+// cloud's 2 x 2 buffer) the framed object is one itself: then no piece is
+// removed (uRemoveIslands 0).
+const int kIsland = PBPR_TOPOLOGY_ISLAND;
+uniform int uRemoveIslands;
 
 bool ringEmpty(ivec2 p, int r) {
   for (int i = -r; i <= r; ++i) {
@@ -65,7 +69,7 @@ bool onSmallIsland(ivec2 p) {
 
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
-  if (!validAt(p) || onSmallIsland(p)) {
+  if (!validAt(p) || (uRemoveIslands != 0 && onSmallIsland(p))) {
     outLinks = vec4(0.0);
     return;
   }
