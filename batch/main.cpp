@@ -302,7 +302,7 @@ int main(int argc, char** argv) {
   formatsCmd->add_flag("--json", formatsArgs.json, "One JSON array on stdout");
 
   RenderArgs render;
-  CLI::App* renderCmd = addRenderCommand(program, render);
+  addRenderCommand(program, render);  // the default command: runRender below
 
   RenderArgs turn;
   TurntableArgs turntable;

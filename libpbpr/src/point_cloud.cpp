@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -144,6 +145,38 @@ void PointCloud::append(const PointCloud& other) {
   samplingInterval = 0.0;  // unknown for the merged set: recompute
 }
 
+namespace {
+
+// Cameras are placed in double world coordinates: far from 0 those are too
+// coarse for an eye near the cloud (a frame's eye sits a few radii from its
+// target and would round onto it, or jitter by whole radii). Refused when the
+// spacing of doubles at the origin exceeds a thousandth of the cloud's
+// half-diagonal (a single point, or points at one place: a unit radius, as
+// Camera::framing frames it).
+void checkOriginResolution(const PointCloud& cloud, const std::string& who) {
+  const double far = std::max({std::abs(cloud.origin.x), std::abs(cloud.origin.y),
+                               std::abs(cloud.origin.z)});
+  if (far < 1e6 || cloud.positions.empty()) return;  // doubles resolve 1e-10 there
+  glm::vec3 lo = cloud.positions[0], hi = lo;
+  for (const glm::vec3& p : cloud.positions) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  const double half = 0.5 * glm::length(glm::dvec3(hi) - glm::dvec3(lo));
+  const double radius = half > 0.0 ? half : 1.0;
+  const double spacing = std::nextafter(far, std::numeric_limits<double>::infinity()) - far;
+  if (spacing <= 1e-3 * radius) return;
+  std::ostringstream m;
+  m.precision(6);
+  m << who << ": the cloud lies at (" << cloud.origin.x << ", " << cloud.origin.y << ", "
+    << cloud.origin.z << "), where double-precision coordinates are " << spacing
+    << " apart, too coarse for a camera near a cloud " << 2.0 * half
+    << " across (move it nearer 0, e.g. subtract its centre)";
+  throw Error(m.str());
+}
+
+}  // namespace
+
 void PointCloud::validate() const {
   const std::string who = name.empty() ? std::string("point cloud") : name;
   auto sameLength = [&](std::size_t n, const char* what) {
@@ -173,6 +206,7 @@ void PointCloud::validate() const {
     throw Error(who + ": origin is not finite");
   }
   io::checkPositions(*this, 0, who);
+  checkOriginResolution(*this, who);
 }
 
 }  // namespace pbpr

@@ -47,6 +47,8 @@ def turntable(renderer, frames=36, width=512, height=512, *, axis="y", elevation
     frames = operator.index(frames)
     if frames < 1:
         raise ValueError(f"frames must be an integer of at least 1, got {frames!r}")
+    if not isinstance(effect, str):
+        raise TypeError(f"effect: expected a str, got {type(effect).__name__}")
     if effect not in ("painterly", "normal"):
         raise ValueError(f"turntable effect must be painterly or normal, got {effect!r}")
     # Size, style, seed, overrides and keywords as render() checks them; and

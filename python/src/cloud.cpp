@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include <pybind11/stl.h>
@@ -99,6 +100,41 @@ std::vector<float> readIntensity(const py::object& obj, std::size_t n) {
   return std::vector<float>(v.data(), v.data() + n);
 }
 
+// The first point whose position relative to `origin` is finite as a
+// double but overflows a float (PointCloud::positions), else world.size().
+std::size_t firstOverflow(const std::vector<glm::dvec3>& world, const glm::dvec3& origin) {
+  constexpr double kMax = std::numeric_limits<float>::max();
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    const glm::dvec3 d = glm::abs(world[i] - origin);
+    const bool finite = std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z);
+    if (finite && (d.x > kMax || d.y > kMax || d.z > kMax)) return i;
+  }
+  return world.size();
+}
+
+std::string overflowText(const glm::dvec3& p, std::size_t index) {
+  std::ostringstream m;
+  m.precision(6);
+  m << "points: point " << index << " (" << p.x << ", " << p.y << ", " << p.z
+    << ") overflows 32-bit positions (a float holds at most "
+    << std::numeric_limits<float>::max() << "; the cloud's positions are float32)";
+  return m.str();
+}
+
+// A NaN intensity counts as none (the point takes the material colour when
+// colouring by intensity): said once, as a Python warning, like a file's.
+void warnNanIntensities(const std::vector<float>& intensities) {
+  const auto nan = std::count_if(intensities.begin(), intensities.end(),
+                                 [](float v) { return std::isnan(v); });
+  if (nan == 0) return;
+  const std::string text = "intensity: " + std::to_string(nan) + " of the " +
+                           std::to_string(intensities.size()) +
+                           " points have a NaN intensity, which counts as none: colour by "
+                           "intensity leaves them out of the range and draws them in the "
+                           "material colour";
+  py::module_::import("warnings").attr("warn")(text, py::arg("stacklevel") = 2);
+}
+
 std::shared_ptr<PointCloud> cloudFromArrays(const py::object& points, const py::object& colors,
                                             const py::object& intensity) {
   const std::vector<glm::dvec3> world = readPoints(points);
@@ -106,6 +142,7 @@ std::shared_ptr<PointCloud> cloudFromArrays(const py::object& points, const py::
   cloud->name = "points";  // what validate() names in its errors
   if (!colors.is_none()) cloud->colors = readColors(colors, world.size());
   if (!intensity.is_none()) cloud->intensities = readIntensity(intensity, world.size());
+  std::size_t overflow = world.size();
   {
     const GilRelease release;
     glm::dvec3 lo = world[0], hi = world[0];
@@ -116,8 +153,11 @@ std::shared_ptr<PointCloud> cloudFromArrays(const py::object& points, const py::
     cloud->origin = originFor(lo, hi);
     cloud->positions.reserve(world.size());
     for (const glm::dvec3& p : world) cloud->positions.emplace_back(p - cloud->origin);
+    overflow = firstOverflow(world, cloud->origin);
     cloud->scans.push_back({"numpy array", world.size(), 0, 0, 0.0});
   }
+  if (overflow < world.size()) raise(PyExc_ValueError, overflowText(world[overflow], overflow));
+  warnNanIntensities(cloud->intensities);
   try {
     cloud->validate();
   } catch (const Error& e) {

@@ -212,11 +212,13 @@ class PyRenderer {
         throw py::value_error("distance must be None (frames the cloud) or a positive number");
     }
     Camera camera;
+    double sceneRadius = 0.0;
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       camera = app::turntableCamera(live().framingSphere(), a, orbit, angleDegrees);
+      sceneRadius = live().boundingSphere().radius;
     }
-    camera.validate();  // a camera that render() would refuse is refused here
+    camera.validate(sceneRadius);  // a camera that render() would refuse is refused here
     return camera;
   }
 

@@ -11,7 +11,7 @@ import pbpr
 
 def test_a_coordinate_beyond_float32_says_it_overflows():
     points = np.array([[0.0, 0.0, 0.0], [1e300, 0.0, 0.0], [0.0, 1.0, 0.0]])
-    with pytest.raises(ValueError, match="point 1 is not finite.*overflows 32-bit positions"):
+    with pytest.raises(ValueError, match=r"point 1 \(1e\+300, 0, 0\) overflows 32-bit positions"):
         pbpr.PointCloud(points)
 
 
@@ -26,7 +26,8 @@ def _square(n=120):
 
 def test_nan_intensities_are_drawn_in_the_material_colour():
     points, intensity = _square()
-    cloud = pbpr.PointCloud(points, intensity=intensity)
+    with pytest.warns(UserWarning, match="7200 of the 14400 points have a NaN intensity"):
+        cloud = pbpr.PointCloud(points, intensity=intensity)
     assert np.isnan(cloud.intensity[0])  # kept as given: missing, not 0
     r = pbpr.Renderer()
     r.set_point_cloud(cloud)
