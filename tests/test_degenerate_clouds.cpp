@@ -208,4 +208,31 @@ TEST(DegenerateClouds, ATinyImageAndASparseCloudAreNotBlank) {
   std::vector<glm::dvec3> grid;
   for (int i = 0; i < 10; ++i) grid.push_back({i % 3, i / 3, 0.0});
   EXPECT_GT(drawnFraction(render(writeCloud("ten_points.ply", grid), "normal", "ten.png")), 0.2);
+  // Three points, each alone in its buffer pixel however large s is: no
+  // mesh joins them, and they are drawn as splats (the canvas alone before).
+  const std::string three = writeCloud("three_points.ply", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+  EXPECT_GT(drawnFraction(render(three, "normal", "three.png")), 0.2);
+}
+
+TEST(DegenerateClouds, ACloudTooFarFromZeroForACameraIsRefusedNamingTheFile) {
+  // At 1e20, doubles are 16384 apart: an eye a few radii from a unit sphere
+  // rounds by thousands of radii (the canvas alone, exit 0).
+  const std::string far = scratch("far_sphere.ply");
+  {
+    const std::vector<glm::dvec3> sphere = bumpySphere(500);
+    std::ofstream ply(far);  // ASCII, by hand: the library's writer refuses such a cloud too
+    ply << "ply\nformat ascii 1.0\nelement vertex " << sphere.size()
+        << "\nproperty double x\nproperty double y\nproperty double z\nend_header\n";
+    ply.precision(17);
+    for (const glm::dvec3& p : sphere) ply << p.x + 1e20 << " " << p.y << " " << p.z << "\n";
+  }
+  const ProcessResult r = batch({"render", far, "-o", scratch("far.png"), "--width", "32",
+                                 "--height", "32"});
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_NE(r.err.find(far), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("too coarse for a camera"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(scratch("far.png")));
+  // At 1e7 (geo-referenced coordinates) the same sphere renders.
+  const std::string geo = writeCloud("geo_sphere.ply", bumpySphere(500), 1.0, {1e7, 0, 0});
+  EXPECT_GT(drawnFraction(render(geo, "normal", "geo.png")), 0.05);
 }

@@ -119,7 +119,7 @@ void Renderer::Impl::finishFrame(Frame& frame, const FrameSetup& setup, const Fr
   stats.bufferHeight = params.bufferHeight;
   stats.ssaa = setup.ssaa;
   stats.pointDraws =
-      accumulate.pointDraws() + (setup.settings.surface == SurfaceMode::Splats ? 1 : 0);
+      accumulate.pointDraws() + (setup.surface == SurfaceMode::Splats ? 1 : 0);
   stats.pointSubmissions = accumulate.submissions();
   if (painterly) stats.strokeSizePx = strokes->strokeSizePx();
   stats.frameGraph = graph.describe();

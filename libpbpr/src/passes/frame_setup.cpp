@@ -64,6 +64,7 @@ FrameSetup planFrame(const Camera& camera, const EibprSettings& settings,
   // ssaa; only the screen and the canvas are drawn ssaa times larger, and s
   // stays in output pixels.
   f.plan = planPassOne(settings, camera, cloud.sphere, cloud.samplingInterval, cloud.lod);
+  f.surface = f.plan.params.tooSparse ? SurfaceMode::Splats : settings.surface;
   f.samplingInterval = cloud.samplingInterval;
   f.cloudHasColor = cloud.hasColor;
   // The part of the image this frame draws (tiled_render.cpp): its screen,

@@ -67,7 +67,10 @@ struct FrameSetup {
   bool tile = false;              ///< a part of a tiled image: no post-processing
   double samplingInterval = 0.0;  ///< the cloud's
   bool cloudHasColor = false;     ///< CloudFacts::hasColor
-  float fallbackDepth = 1.0f;     ///< eye depth for the vertices of empty buffer pixels
+  /// settings.surface; splats of the points for a cloud too sparse for a
+  /// mesh at this size (PassOneParams::tooSparse), which would draw nothing.
+  SurfaceMode surface = SurfaceMode::Hybrid;
+  float fallbackDepth = 1.0f;  ///< eye depth for the vertices of empty buffer pixels
   bool supersampled() const { return ssaa > 1; }
 };
 

@@ -24,8 +24,10 @@ PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& c
         static_cast<float>(settings.autoSamples * samplingInterval) / std::max(screenPixel, 1e-30f);
     if (dense) ratio = std::max(ratio, kDenseMinRatio);
   }
-  p.ratio = std::clamp(
-      ratio, 1.0f, static_cast<float>(std::max(1, std::min(settings.width, settings.height) / 2)));
+  const auto largest =
+      static_cast<float>(std::max(1, std::min(settings.width, settings.height) / 2));
+  p.ratio = std::clamp(ratio, 1.0f, largest);
+  p.tooSparse = settings.bufferRatio <= 0.0f && ratio > largest;
   p.bufferWidth = std::max(2, static_cast<int>(std::lround(settings.width / p.ratio)));
   p.bufferHeight = std::max(2, static_cast<int>(std::lround(settings.height / p.ratio)));
   // The budget: lodPointsPerPixel for every buffer pixel.

@@ -22,6 +22,10 @@ struct PassOneParams {
   std::uint64_t budget = 0;     ///< points a frame may draw (0: no limit)
   LodView lodView;              ///< what selectPoints() needs
   float referenceDepth = 1.0f;  ///< distance from the eye to the cloud's centre
+  /// An automatic s beyond its largest (half the image's smaller side): the
+  /// cloud is too sparse for this image to hold the points a buffer pixel
+  /// needs, and no mesh can join its pixels (planFrame draws it as splats).
+  bool tooSparse = false;
 };
 
 /// s, the buffer and the LOD view. `camera` has its clip planes set.

@@ -190,7 +190,7 @@ void declareSurfacePasses(FrameGraph& graph, const SurfaceSteps& steps, const Fr
       [&topology, gamma, tau, islands, res](const Resources& r) {
         topology.execute(r.get(res.resolved), gamma, tau, islands, r.get(res.links));
       });
-  const SurfaceMode mode = setup.settings.surface;
+  const SurfaceMode mode = setup.surface;
   SurfacePass& surface = steps.surface;
   const SurfaceParams sp = surfaceParams(setup);
   if (mode == SurfaceMode::Hybrid || mode == SurfaceMode::Mesh) {
