@@ -105,6 +105,7 @@ TEST(ColorCli, EqualColorValuesAreRefusedNamingTheOption) {
   EXPECT_NE(flag.err.find("--color-values: the colour values must be MIN,MAX with MIN < MAX"),
             std::string::npos)
       << flag.err;
+  EXPECT_NE(flag.err.find("got 5,5"), std::string::npos) << flag.err;  // as typed
   const ProcessResult key = batch({"render", "builtin:sphere", "--color", "elevation", "--set",
                                    "eibpr.color_values=5,5", "-o", out("never.png")});
   EXPECT_EQ(key.exitCode, 2) << key.err;

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 #include <string>
 
 namespace pbpr {
@@ -82,13 +83,24 @@ void forEachScalar(const PointCloud& cloud, ColorMode mode, ElevationAxis axis, 
 
 }  // namespace
 
+namespace {
+
+// "A,B" as the user would type it (5,5 rather than 5.000000,5.000000).
+std::string pairText(float a, float b) {
+  std::ostringstream s;
+  s << a << "," << b;
+  return s.str();
+}
+
+}  // namespace
+
 void ColorSettings::validate() const {
   const float lo = percentiles.x, hi = percentiles.y;
   if (!std::isfinite(lo) || !std::isfinite(hi) || lo < 0.0f || hi > 100.0f || !(lo < hi)) {
     throw UsageError(
         "the colour range's percentiles must be LOW,HIGH with 0 <= LOW < HIGH <= 100, "
         "got " +
-        std::to_string(lo) + "," + std::to_string(hi));
+        pairText(lo, hi));
   }
   const bool percentilesMeant = values.x == 0.0f && values.y == 0.0f;
   if (!std::isfinite(values.x) || !std::isfinite(values.y) ||
@@ -96,7 +108,7 @@ void ColorSettings::validate() const {
     throw UsageError(
         "the colour values must be MIN,MAX with MIN < MAX (or 0,0: the percentiles), "
         "got " +
-        std::to_string(values.x) + "," + std::to_string(values.y));
+        pairText(values.x, values.y));
   }
 }
 
