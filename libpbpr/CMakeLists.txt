@@ -61,6 +61,8 @@ add_library(pbpr SHARED
   src/version.cpp
   src/display.cpp
   src/camera.cpp
+  src/camera_path.cpp
+  src/camera_path_json.cpp
   src/framing.cpp
   src/point_cloud.cpp
   src/renderer.cpp

@@ -43,8 +43,9 @@ endfunction()
 
 pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp test_builtin_scene.cpp test_builtin_dense.cpp
   test_brushes.cpp test_post.cpp test_post_alpha.cpp test_style.cpp test_coherence.cpp
-  test_attributes.cpp)
-target_compile_definitions(pbpr_unit_tests PRIVATE PBPR_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+  test_attributes.cpp test_camera_path.cpp)
+target_compile_definitions(pbpr_unit_tests PRIVATE PBPR_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+  PBPR_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 
 pbpr_test(pbpr_io_tests SOURCES test_io.cpp)
 add_test(NAME io COMMAND pbpr_io_tests)
