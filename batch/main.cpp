@@ -1,7 +1,8 @@
 // pbpr-batch: headless frames from the command line. This file wires the
 // subcommands and holds the small ones (gl-info, convert); info and formats
-// are in info.cpp, render in render.cpp, turntable in turntable.cpp,
-// compare in compare.cpp.
+// are in info.cpp, render in render.cpp, turntable in turntable.cpp, path
+// and paths in path.cpp and path_templates.cpp (both sequences rendered by
+// sequence.cpp), compare in compare.cpp.
 //
 //   pbpr-batch gl-info [--backend auto|egl|osmesa] [--json]
 //   pbpr-batch info INPUT... [--denoise ...] [--json]
@@ -9,6 +10,8 @@
 //   pbpr-batch render INPUT... -o FILE.png [--width W] [--height H] [--eye x,y,z]
 //                     [--target x,y,z] [--up x,y,z] [--fov DEG] [--backend ...]
 //   pbpr-batch turntable INPUT... -o DIR --frames N [...]
+//   pbpr-batch path INPUT... --camera-path P.json -o DIR [--fps F] [--frames N | --duration S]
+//   pbpr-batch paths turntable|dolly|crane|flyover INPUT... -o P.json
 //   pbpr-batch convert INPUT... -o FILE.ply [--denoise ...]
 //   pbpr-batch compare A.png B.png [...]
 //
@@ -38,6 +41,7 @@
 #include "compare.h"
 #include "info.h"
 #include "manual.h"
+#include "path.h"
 #include "render.h"
 #include "turntable.h"
 
@@ -224,6 +228,31 @@ CLI::App* addRenderCommand(CLI::App& program, RenderArgs& render) {
   return renderCmd;
 }
 
+/// The options of a sequence (turntable and path), into `sequence`.
+void addSequenceOptions(CLI::App& cmd, pbpr::cli::SequenceArgs& sequence,
+                        const std::string& fpsHelp) {
+  cmd.add_option("--aov", sequence.aovs,
+                 "Also write AOV sequences: normal, depth, e1, count (repeatable; e.g. "
+                 "depth_0000.tiff)")
+      ->check(pbpr::app::completions({"normal", "depth", "e1", "count"}));
+  cmd.add_option("--video", sequence.video,
+                 "Also encode the frames as a video (.mp4 or .avi, OpenCV VideoWriter)");
+  pbpr::app::addOption(cmd, "--fps", sequence.fps, fpsHelp)->check(pbpr::cli::fpsValidator());
+  cmd.add_option("--contact-sheet", sequence.contactSheet,
+                 "Also write the frames as a grid in one PNG");
+  cmd.add_option("--frames-range", sequence.framesRange,
+                 "Only frames A up to (not including) B: A:B")
+      ->check(pbpr::app::completions(pbpr::app::Complete::Nothing));
+  cmd.add_option(
+         "--shard", sequence.shard,
+         "Shard I/N renders frames f with f mod N = I; auto/N reads I from SLURM_ARRAY_TASK_ID or "
+         "JOB_COMPLETION_INDEX")
+      ->check(pbpr::app::completions(pbpr::app::Complete::Nothing));
+  cmd.add_flag("--resume", sequence.resume,
+               "Skip frames already complete (same settings), render the rest");
+  cmd.add_flag("-q,--quiet", sequence.quiet, "No progress on stderr");
+}
+
 /// `pbpr-batch turntable`: its options, into `turn` (a frame's) and
 /// `turntable` (the sequence's).
 CLI::App* addTurntableCommand(CLI::App& program, RenderArgs& turn, TurntableArgs& turntable) {
@@ -232,7 +261,7 @@ CLI::App* addTurntableCommand(CLI::App& program, RenderArgs& turn, TurntableArgs
       "Render a turntable sequence of INPUT into a folder: frames, manifest, sheet, video");
   pbpr::cli::addInputOptions(*turntableCmd, turn.input);
   turntableCmd
-      ->add_option("-o,--output", turntable.outputDir,
+      ->add_option("-o,--output", turntable.sequence.outputDir,
                    "Output folder (created): frame_0000.png, ..., run.json")
       ->required()
       ->check(pbpr::app::completions(pbpr::app::Complete::Folders));
@@ -244,35 +273,71 @@ CLI::App* addTurntableCommand(CLI::App& program, RenderArgs& turn, TurntableArgs
   pbpr::app::addOption(*turntableCmd, "--distance", turntable.distance,
                        "Camera distance from the centre: auto (frames the cloud) or D")
       ->check(pbpr::app::completions({"auto"}));
-  turntableCmd
-      ->add_option(
-          "--aov", turntable.aovs,
-          "Also write AOV sequences: normal, depth, e1, count (repeatable; e.g. depth_0000.tiff)")
-      ->check(pbpr::app::completions({"normal", "depth", "e1", "count"}));
-  turntableCmd->add_option("--video", turntable.video,
-                           "Also encode the frames as a video (.mp4 or .avi, OpenCV VideoWriter)");
-  pbpr::app::addOption(*turntableCmd, "--fps", turntable.fps,
-                       "Frames per second of the video (above 0, at most 1000)")
-      ->check(pbpr::cli::fpsValidator());
-  turntableCmd->add_option("--contact-sheet", turntable.contactSheet,
-                           "Also write the frames as a grid in one PNG");
-  turntableCmd
-      ->add_option("--frames-range", turntable.framesRange,
-                   "Only frames A up to (not including) B: A:B")
-      ->check(pbpr::app::completions(pbpr::app::Complete::Nothing));
-  turntableCmd
-      ->add_option(
-          "--shard", turntable.shard,
-          "Shard I/N renders frames f with f mod N = I; auto/N reads I from SLURM_ARRAY_TASK_ID or "
-          "JOB_COMPLETION_INDEX")
-      ->check(pbpr::app::completions(pbpr::app::Complete::Nothing));
-  turntableCmd->add_flag("--resume", turntable.resume,
-                         "Skip frames already complete (same settings), render the rest");
-  turntableCmd->add_flag("-q,--quiet", turntable.quiet, "No progress on stderr");
+  addSequenceOptions(*turntableCmd, turntable.sequence,
+                     "Frames per second of the video (above 0, at most 1000)");
   addFrameOptions(*turntableCmd, turn);
   pbpr::app::addBackendOption(*turntableCmd, turn.backend);
 
   return turntableCmd;
+}
+
+/// `pbpr-batch path`: its options, into `frame` (a frame's) and `path`
+/// (the sequence's and the path's).
+CLI::App* addPathCommand(CLI::App& program, RenderArgs& frame, pbpr::cli::PathArgs& path) {
+  CLI::App* pathCmd = program.add_subcommand(
+      "path",
+      "Render INPUT along a camera path (a JSON file of keyframes, docs/camera-paths.md) into a "
+      "folder: frames, manifest, sheet, video");
+  pbpr::cli::addInputOptions(*pathCmd, frame.input);
+  pathCmd->add_option("--camera-path", path.cameraPath, "The camera path file (.json)")
+      ->required()
+      ->check(pbpr::app::completions(pbpr::app::Complete::Files));
+  pathCmd
+      ->add_option("-o,--output", path.sequence.outputDir,
+                   "Output folder (created): frame_0000.png, ..., run.json")
+      ->required()
+      ->check(pbpr::app::completions(pbpr::app::Complete::Folders));
+  path.sequence.fps = 24.0;
+  CLI::Option* frames = pathCmd->add_option(
+      "--frames", path.frames,
+      "Frames along the whole path (default: round(duration x fps)); the first is the first "
+      "key, the last the last key");
+  frames->check(pbpr::app::completions(pbpr::app::Complete::Nothing));
+  pathCmd
+      ->add_option("--duration", path.duration,
+                   "Seconds of the sequence at --fps (default: the path's own duration)")
+      ->excludes(frames)
+      ->check(pbpr::app::completions(pbpr::app::Complete::Nothing));
+  addSequenceOptions(*pathCmd, path.sequence,
+                     "Frames per second of the video and of the path: round(duration x fps) "
+                     "frames (above 0, at most 1000)");
+  addFrameOptions(*pathCmd, frame);
+  pbpr::app::addBackendOption(*pathCmd, frame.backend);
+  return pathCmd;
+}
+
+/// `pbpr-batch paths`: its options, into `templ`.
+CLI::App* addPathsCommand(CLI::App& program, pbpr::cli::PathTemplateArgs& templ) {
+  CLI::App* pathsCmd = program.add_subcommand(
+      "paths",
+      "Write a camera path of INPUT to start from: turntable, dolly, crane or flyover "
+      "(docs/camera-paths.md)");
+  pathsCmd->add_option("kind", templ.kind, "turntable, dolly, crane or flyover")
+      ->required()
+      ->check(CLI::IsMember(pbpr::cli::pathTemplateKinds()));
+  pbpr::cli::addInputOptions(*pathsCmd, templ.input);
+  pathsCmd->add_option("-o,--output", templ.output, "The camera path file to write (.json)")
+      ->required();
+  pbpr::app::addOption(*pathsCmd, "--keys", templ.keys,
+                       "Keys of the path (0: the kind's own: 9, 2, 5 and 3)");
+  pbpr::app::addOption(*pathsCmd, "--duration", templ.duration,
+                       "Seconds from the first key to "
+                       "the last");
+  pbpr::app::addOption(*pathsCmd, "--fov", templ.fov, "Vertical field of view of the keys, degrees")
+      ->check(CLI::Range(0.01f, 179.0f));
+  pbpr::app::addOption(*pathsCmd, "--aspect", templ.aspect,
+                       "Width / height of the frames the path is for (framing distance)");
+  return pathsCmd;
 }
 
 }  // namespace
@@ -308,6 +373,12 @@ int main(int argc, char** argv) {
   TurntableArgs turntable;
   CLI::App* turntableCmd = addTurntableCommand(program, turn, turntable);
 
+  RenderArgs pathFrame;
+  cli::PathArgs path;
+  CLI::App* pathCmd = addPathCommand(program, pathFrame, path);
+  cli::PathTemplateArgs pathTemplate;
+  CLI::App* pathsCmd = addPathsCommand(program, pathTemplate);
+
   ConvertArgs convert;
   CLI::App* convertCmd = program.add_subcommand(
       "convert", "Load INPUT... (merged, optionally denoised) and write one binary PLY file");
@@ -330,6 +401,8 @@ int main(int argc, char** argv) {
     if (*compareCmd) return pbpr::cli::runCompare(compare);
     if (*convertCmd) return runConvert(convert);
     if (*turntableCmd) return pbpr::cli::runTurntable(turn, turntable);
+    if (*pathCmd) return pbpr::cli::runPath(pathFrame, path);
+    if (*pathsCmd) return pbpr::cli::runPathTemplate(pathTemplate);
     return pbpr::cli::runRender(render);
   };
   return pbpr::app::runMain(program, argc, argv, body, pbpr::cli::batchManual());

@@ -144,7 +144,8 @@ Frame drawFrame(Renderer& renderer, const Camera& camera, const RenderArgs& args
 }
 
 Style resolveStyle(const RenderArgs& args) {
-  Style style = loadStyle(args.style);
+  Style style = args.styleJson.empty() ? loadStyle(args.style)
+                                       : styleFromJson(args.styleJson, args.styleSource);
   EibprSettings& e = style.eibpr;
   auto given = [&](const char* option) {
     return args.cmd != nullptr && args.cmd->count(option) > 0;

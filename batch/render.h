@@ -28,6 +28,10 @@ struct RenderArgs {
   std::string effect = "painterly";
   std::string aov = "color";
   std::string style = "default";
+  /// A style object's JSON text that stands for `style` when it is set (a
+  /// camera path's own style); `styleSource` names it in errors.
+  std::string styleJson;
+  std::string styleSource;
   std::vector<std::string> sets;
   std::uint32_t seed = 1;
   const CLI::App* cmd = nullptr;  ///< to tell options given from defaults

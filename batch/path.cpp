@@ -1,0 +1,81 @@
+// pbpr-batch path and paths (path.h): a camera path file made into a
+// FrameSource for the sequence engine, and the paths a cloud starts from.
+
+#include "path.h"
+
+#include <pbpr/camera_path.h>
+#include <pbpr/error.h>
+#include <pbpr/style.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include "common/main.h"
+#include "common/turntable_camera.h"
+#include "turntable_files.h"
+
+namespace pbpr::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// How many frames the run renders: --frames, else --duration (or the
+// path's) at --fps.
+int frameCount(const CameraPath& path, const PathArgs& p) {
+  if (p.frames != 0) {
+    if (p.frames < 1) throw UsageError("--frames must be at least 1");
+    return p.frames;
+  }
+  if (p.duration != 0.0) {
+    if (!(p.duration > 0.0) || !std::isfinite(p.duration))
+      throw UsageError("--duration must be above 0 seconds");
+    return std::max(1, static_cast<int>(std::lround(p.duration * p.sequence.fps)));
+  }
+  return path.frameCount(p.sequence.fps);
+}
+
+// The path's style stands for --style when --style is not given: a name,
+// a preset file (relative to the path file when it is there), or an object.
+void applyPathStyle(RenderArgs& args, const CameraPath& path, const std::string& file) {
+  if (args.cmd != nullptr && args.cmd->count("--style") > 0) return;
+  if (!path.styleJson.empty()) {
+    args.styleJson = path.styleJson;
+    args.styleSource = file + ": style";
+  } else if (!path.styleName.empty()) {
+    const fs::path beside = fs::path(file).parent_path() / path.styleName;
+    std::error_code ec;
+    args.style = fs::path(path.styleName).is_relative() && fs::is_regular_file(beside, ec)
+                     ? beside.string()
+                     : path.styleName;
+  }
+}
+
+}  // namespace
+
+int runPath(RenderArgs args, PathArgs p) {
+  if (args.cmd != nullptr && args.cmd->count("--fov") > 0) {
+    throw UsageError("path: --fov: the path's keys give the field of view (their \"fov\")");
+  }
+  if (!(p.sequence.fps > 0.0 && p.sequence.fps <= kMaxFps))
+    throw UsageError("--fps must be above 0 and at most 1000, got " +
+                     std::to_string(p.sequence.fps));
+  const CameraPath path = CameraPath::load(p.cameraPath);
+  applyPathStyle(args, path, p.cameraPath);
+  FrameSource source;
+  source.frames = frameCount(path, p);
+  const std::string hash = "fnv1a64:" + textHash(path.toJson());
+  source.settings = {{"frames", source.frames}, {"camera_path", {{"hash", hash}}}};
+  const int frames = source.frames;
+  source.camera = [path, frames](const WorldSphere&, float, int frame) {
+    return path.cameraAt(path.frameTime(frame, frames));
+  };
+  if (!p.sequence.quiet) {
+    std::cerr << "pbpr-batch: " << p.cameraPath << ": " << path.keys.size() << " key"
+              << (path.keys.size() == 1 ? "" : "s") << ", " << path.duration() << " s, " << frames
+              << " frame" << (frames == 1 ? "" : "s") << "\n";
+  }
+  return runSequence(std::move(args), p.sequence, source, "path");
+}
+
+}  // namespace pbpr::cli

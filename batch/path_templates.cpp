@@ -1,0 +1,123 @@
+// pbpr-batch paths (path.h): a turntable, dolly, crane or fly-over of a
+// cloud, placed against its framing sphere and written as a camera path.
+
+#include <pbpr/camera_path.h>
+#include <pbpr/error.h>
+
+#include <cmath>
+#include <glm/gtc/constants.hpp>
+#include <iostream>
+
+#include "common/main.h"
+#include "common/turntable_camera.h"
+#include "path.h"
+
+namespace pbpr::cli {
+namespace {
+
+CameraKey keyOf(const Camera& c, double time) {
+  CameraKey k;
+  k.time = time;
+  k.eye = c.eye;
+  k.target = c.target;
+  k.up = glm::dvec3(c.up);
+  k.fovYDegrees = c.fovYDegrees;
+  return k;
+}
+
+// `keys` keys about y, a whole turn: the last key is the first's place.
+std::vector<CameraKey> turntableKeys(const WorldSphere& s, const PathTemplateArgs& a, int keys) {
+  app::TurntableOrbit orbit;
+  orbit.elevationDegrees = 15.0f;
+  orbit.fovDegrees = a.fov;
+  std::vector<CameraKey> out;
+  for (int i = 0; i < keys; ++i) {
+    const float angle = 360.0f * static_cast<float>(i) / static_cast<float>(keys - 1);
+    out.push_back(keyOf(app::turntableCamera(s, a.aspect, orbit, angle), 0.0));
+  }
+  return out;
+}
+
+// From the default framing on (0, 0.35, 1) to a quarter of its distance.
+std::vector<CameraKey> dollyKeys(const WorldSphere& s, const PathTemplateArgs& a) {
+  const Camera start = Camera::framing(s.centre, s.radius, a.aspect, a.fov,
+                                       -glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f)));
+  Camera end = start;
+  end.eye = s.centre + 0.25 * (start.eye - s.centre);
+  return {keyOf(start, 0.0), keyOf(end, 0.0)};
+}
+
+// At the framing distance, from the side (elevation 0) up to 80 degrees.
+std::vector<CameraKey> craneKeys(const WorldSphere& s, const PathTemplateArgs& a, int keys) {
+  std::vector<CameraKey> out;
+  app::TurntableOrbit orbit;
+  orbit.fovDegrees = a.fov;
+  for (int i = 0; i < keys; ++i) {
+    orbit.elevationDegrees = 80.0f * static_cast<float>(i) / static_cast<float>(keys - 1);
+    out.push_back(keyOf(app::turntableCamera(s, a.aspect, orbit, 0.0f), 0.0));
+  }
+  return out;
+}
+
+// Across the cloud along -z at 0.8 radii above its centre, looking ahead
+// and down at the ground in front.
+std::vector<CameraKey> flyoverKeys(const WorldSphere& s, const PathTemplateArgs& a, int keys) {
+  std::vector<CameraKey> out;
+  const double r = s.radius > 0.0 ? s.radius : 1.0;
+  for (int i = 0; i < keys; ++i) {
+    const double along = 1.6 - 3.2 * static_cast<double>(i) / static_cast<double>(keys - 1);
+    CameraKey k;
+    k.eye = s.centre + glm::dvec3(0.0, 0.8 * r, along * r);
+    k.target = k.eye + glm::dvec3(0.0, -0.8 * r, -0.8 * r);
+    k.fovYDegrees = a.fov;
+    out.push_back(k);
+  }
+  return out;
+}
+
+}  // namespace
+
+const std::vector<std::string>& pathTemplateKinds() {
+  static const std::vector<std::string> kinds = {"turntable", "dolly", "crane", "flyover"};
+  return kinds;
+}
+
+int runPathTemplate(const PathTemplateArgs& a) {
+  if (a.keys != 0 && a.keys < 2)
+    throw UsageError("--keys must be at least 2, got " + std::to_string(a.keys));
+  if (!(a.duration > 0.0) || !std::isfinite(a.duration))
+    throw UsageError("--duration must be above 0 seconds");
+  if (!(a.aspect > 0.0f) || !std::isfinite(a.aspect))
+    throw UsageError("--aspect must be above 0 (width / height)");
+  InputArgs input = a.input;
+  input.samplingInterval = false;  // only the framing sphere is needed
+  const PointCloud cloud = loadFromArgs(input, nullptr, false, true);
+  const BoundingSphere framing = cloud.framingSphere();
+  const WorldSphere sphere{cloud.origin + glm::dvec3(framing.centre), framing.radius};
+  CameraPath path;
+  path.speed = PathSpeed::Constant;
+  if (a.kind == "turntable") {
+    path.keys = turntableKeys(sphere, a, a.keys != 0 ? a.keys : 9);
+    path.easeIn = path.easeOut = 0.0;  // a turn that loops
+  } else if (a.kind == "dolly") {
+    if (a.keys != 0 && a.keys != 2) throw UsageError("paths dolly: a dolly has 2 keys");
+    path.keys = dollyKeys(sphere, a);
+  } else if (a.kind == "crane") {
+    path.keys = craneKeys(sphere, a, a.keys != 0 ? a.keys : 5);
+  } else if (a.kind == "flyover") {
+    path.keys = flyoverKeys(sphere, a, a.keys != 0 ? a.keys : 3);
+  } else {
+    throw UsageError("paths: unknown kind '" + a.kind + "': turntable, dolly, crane or flyover");
+  }
+  for (std::size_t i = 0; i < path.keys.size(); ++i) {
+    path.keys[i].time =
+        a.duration * static_cast<double>(i) / static_cast<double>(path.keys.size() - 1);
+  }
+  path.validate();
+  path.save(a.output);
+  std::cerr << "pbpr-batch: wrote " << a.output << " (" << a.kind << ", " << path.keys.size()
+            << " keys, " << a.duration << " s)\n";
+  return app::kExitOk;
+}
+
+}  // namespace pbpr::cli
