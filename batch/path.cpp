@@ -22,12 +22,13 @@ namespace fs = std::filesystem;
 
 // How many frames the run renders: --frames, else --duration (or the
 // path's) at --fps.
-int frameCount(const CameraPath& path, const PathArgs& p) {
-  if (p.frames != 0) {
+int frameCount(const CameraPath& path, const PathArgs& p, const CLI::App* cmd) {
+  const auto given = [cmd](const char* option) { return cmd != nullptr && cmd->count(option) > 0; };
+  if (given("--frames")) {
     if (p.frames < 1) throw UsageError("--frames must be at least 1");
     return p.frames;
   }
-  if (p.duration != 0.0) {
+  if (given("--duration")) {
     if (!(p.duration > 0.0) || !std::isfinite(p.duration))
       throw UsageError("--duration must be above 0 seconds");
     return std::max(1, static_cast<int>(std::lround(p.duration * p.sequence.fps)));
@@ -63,7 +64,7 @@ int runPath(RenderArgs args, PathArgs p) {
   const CameraPath path = CameraPath::load(p.cameraPath);
   applyPathStyle(args, path, p.cameraPath);
   FrameSource source;
-  source.frames = frameCount(path, p);
+  source.frames = frameCount(path, p, args.cmd);
   const std::string hash = "fnv1a64:" + textHash(path.toJson());
   source.settings = {{"frames", source.frames}, {"camera_path", {{"hash", hash}}}};
   const int frames = source.frames;

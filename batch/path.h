@@ -14,8 +14,8 @@ namespace pbpr::cli {
 struct PathArgs {
   SequenceArgs sequence;
   std::string cameraPath;  ///< --camera-path P.json
-  int frames = 0;          ///< --frames N; 0: from the duration and --fps
-  double duration = 0.0;   ///< --duration S; 0: the path's
+  int frames = 0;          ///< --frames N, when given
+  double duration = 0.0;   ///< --duration S, when given (else the path's)
 };
 
 /// Runs `path` with the frame options of `args`; returns the exit code as

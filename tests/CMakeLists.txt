@@ -107,7 +107,8 @@ add_dependencies(pbpr_compare_tests pbpr-batch)
 add_test(NAME compare COMMAND pbpr_compare_tests)
 set_tests_properties(compare PROPERTIES LABELS cli)
 
-pbpr_test(pbpr_turntable_tests SOURCES test_turntable.cpp test_turntable_full_disk.cpp)
+pbpr_test(pbpr_turntable_tests SOURCES test_turntable.cpp test_turntable_full_disk.cpp
+          test_path_cli.cpp)
 target_link_libraries(pbpr_turntable_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(pbpr_turntable_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_turntable_tests pbpr-batch)

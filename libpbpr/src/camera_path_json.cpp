@@ -41,10 +41,6 @@ glm::dvec3 vec3(const Json& value, const std::string& what) {
   return {number(value[0], what), number(value[1], what), number(value[2], what)};
 }
 
-Json vec3Json(const glm::dvec3& v) {
-  return Json::array({v.x, v.y, v.z});
-}
-
 // The keys; times left out are 0 for the first key, spread evenly between
 // the given ones, and `spacing` seconds apart after the last given one (or
 // up to `duration` when the last key has none and the path gives one).
@@ -165,22 +161,29 @@ CameraPath readPath(const Json& root, const std::string& source) {
 }  // namespace
 
 std::string CameraPath::toJson() const {
-  Json keysJson = Json::array();
-  for (const CameraKey& k : keys) {
-    keysJson.push_back({{"time", k.time},
-                        {"eye", vec3Json(k.eye)},
-                        {"target", vec3Json(k.target)},
-                        {"up", vec3Json(k.up)},
-                        {"fov", k.fovYDegrees}});
+  // Members in the order of the doc, a key a line.
+  using Ordered = nlohmann::ordered_json;
+  const auto vec = [](const glm::dvec3& v) { return Ordered::array({v.x, v.y, v.z}); };
+  std::ostringstream out;
+  out << "{\n  \"version\": " << kPathVersion << ",\n  \"interpolation\": \""
+      << toString(interpolation) << "\",\n  \"speed\": \"" << toString(speed) << "\",\n";
+  if (speed == PathSpeed::Constant) {
+    out << "  \"ease\": " << Ordered({{"in", easeIn}, {"out", easeOut}}).dump() << ",\n";
   }
-  Json root = {{"version", kPathVersion},
-               {"interpolation", toString(interpolation)},
-               {"speed", toString(speed)},
-               {"keys", keysJson}};
-  if (speed == PathSpeed::Constant) root["ease"] = {{"in", easeIn}, {"out", easeOut}};
-  if (!styleName.empty()) root["style"] = styleName;
-  if (!styleJson.empty()) root["style"] = Json::parse(styleJson);
-  return root.dump(2) + "\n";
+  if (!styleName.empty()) out << "  \"style\": " << Json(styleName).dump() << ",\n";
+  if (!styleJson.empty()) out << "  \"style\": " << Json::parse(styleJson).dump() << ",\n";
+  out << "  \"keys\": [\n";
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const CameraKey& k = keys[i];
+    const Ordered key = {{"time", k.time},
+                         {"eye", vec(k.eye)},
+                         {"target", vec(k.target)},
+                         {"up", vec(k.up)},
+                         {"fov", k.fovYDegrees}};
+    out << "    " << key.dump() << (i + 1 < keys.size() ? ",\n" : "\n");
+  }
+  out << "  ]\n}\n";
+  return out.str();
 }
 
 CameraPath CameraPath::fromJson(const std::string& text, const std::string& source) {

@@ -1,0 +1,231 @@
+// pbpr-batch path and paths: a short path on builtin:scene (its first frame
+// is `render` at the first key), shards whose union is the single run byte
+// for byte, --resume refusing a changed path, the path's style in force, the
+// paths templates, and errors with their exit codes.
+#include <gtest/gtest.h>
+#include <pbpr/camera_path.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "image_compare.h"
+#include "run_process.h"
+
+namespace fs = std::filesystem;
+using pbpr::test::ProcessResult;
+using pbpr::test::runProcess;
+
+namespace {
+
+const std::string kBatch = PBPR_BATCH_EXE;
+constexpr int kFrames = 4;
+
+fs::path fresh(const std::string& name) {
+  const fs::path d = fs::path(pbpr::test::outputDir()) / "path" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void writeText(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+// Three keys round builtin:scene (radius about 1.2 about (0, 0.86, 0)).
+const char* kPath = R"({"speed": "constant", "keys": [
+  {"time": 0, "eye": [0.5, 1.6, 3.6], "target": [0, 0.85, 0], "fov": 40},
+  {"time": 1, "eye": [2.4, 1.2, 2.2], "target": [0, 0.8, 0], "fov": 35},
+  {"time": 2, "eye": [2.0, 1.0, 0.6], "target": [0, 0.9, 0], "up": [0, 1, 0.1], "fov": 45}]})";
+
+std::vector<std::string> pathArgs(const fs::path& pathFile, const fs::path& dir,
+                                  std::vector<std::string> extra = {}) {
+  std::vector<std::string> a = {kBatch,
+                                "path",
+                                "builtin:scene",
+                                "--camera-path",
+                                pathFile.string(),
+                                "-o",
+                                dir.string(),
+                                "--frames",
+                                std::to_string(kFrames),
+                                "--width",
+                                "64",
+                                "--height",
+                                "64",
+                                "-q"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+std::string frame(int f) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "frame_%04d.png", f);
+  return buf;
+}
+
+// One single run of kPath, shared by the tests that compare against it.
+const fs::path& singleRun() {
+  static const fs::path d = [] {
+    const fs::path dir = fresh("single");
+    writeText(dir / "p.json", kPath);
+    const ProcessResult r = runProcess(pathArgs(dir / "p.json", dir / "out"));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return dir;
+  }();
+  return d;
+}
+
+TEST(PathCli, RendersEveryFrameWithThePathsHashInTheManifest) {
+  const fs::path out = singleRun() / "out";
+  for (int f = 0; f < kFrames; ++f) EXPECT_TRUE(fs::exists(out / frame(f))) << f;
+  EXPECT_FALSE(fs::exists(out / frame(kFrames)));
+  EXPECT_NE(bytes(out / frame(0)), bytes(out / frame(1)));  // the camera moves
+  const nlohmann::json m = nlohmann::json::parse(bytes(out / "run.json"));
+  EXPECT_EQ(m["status"], "complete");
+  EXPECT_EQ(m["settings"]["frames"], kFrames);
+  EXPECT_EQ(m["settings"]["camera_path"]["hash"].get<std::string>().rfind("fnv1a64:", 0), 0u);
+}
+
+TEST(PathCli, ItsFirstAndLastFramesAreRenderAtTheFirstAndLastKeys) {
+  const fs::path dir = singleRun();
+  const ProcessResult first = runProcess(
+      {kBatch, "render", "builtin:scene", "-o", (dir / "key0.png").string(), "--eye", "0.5,1.6,3.6",
+       "--target", "0,0.85,0", "--fov", "40", "--width", "64", "--height", "64"});
+  ASSERT_EQ(first.exitCode, 0) << first.err;
+  EXPECT_EQ(bytes(dir / "key0.png"), bytes(dir / "out" / frame(0)));
+  const ProcessResult last = runProcess(
+      {kBatch, "render", "builtin:scene", "-o", (dir / "key2.png").string(), "--eye", "2,1,0.6",
+       "--target", "0,0.9,0", "--up", "0,1,0.1", "--fov", "45", "--width", "64", "--height", "64"});
+  ASSERT_EQ(last.exitCode, 0) << last.err;
+  // --up is made unit by the path (a float rounding of the view at most).
+  const cv::Mat a = cv::imread((dir / "key2.png").string());
+  const cv::Mat b = cv::imread((dir / "out" / frame(kFrames - 1)).string());
+  ASSERT_FALSE(a.empty());
+  ASSERT_FALSE(b.empty());
+  EXPECT_LT(cv::norm(a, b, cv::NORM_L1) / static_cast<double>(a.total() * 3), 2.0);
+}
+
+TEST(PathCli, ShardsUnionIsTheSingleRunByteForByte) {
+  const fs::path dir = fresh("shards");
+  writeText(dir / "p.json", kPath);
+  for (const char* shard : {"0/2", "1/2"}) {
+    const ProcessResult r = runProcess(pathArgs(dir / "p.json", dir / "out", {"--shard", shard}));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+  }
+  const ProcessResult automatic =
+      runProcess(pathArgs(dir / "p.json", dir / "auto", {"--shard", "auto/2"}),
+                 {{"SLURM_ARRAY_TASK_ID", "1"}});
+  ASSERT_EQ(automatic.exitCode, 0) << automatic.err;
+  for (int f = 0; f < kFrames; ++f) {
+    EXPECT_EQ(bytes(dir / "out" / frame(f)), bytes(singleRun() / "out" / frame(f))) << f;
+    EXPECT_EQ(fs::exists(dir / "auto" / frame(f)), f % 2 == 1) << f;
+  }
+  EXPECT_TRUE(fs::exists(dir / "out" / "run-0-of-2.json"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "run-1-of-2.json"));
+}
+
+TEST(PathCli, ResumeRendersTheRestAndRefusesAChangedPath) {
+  const fs::path dir = fresh("resume");
+  writeText(dir / "p.json", kPath);
+  ProcessResult r = runProcess(pathArgs(dir / "p.json", dir / "out", {"--frames-range", "0:2"}));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  r = runProcess(pathArgs(dir / "p.json", dir / "out", {"--resume"}));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  for (int f = 0; f < kFrames; ++f) {
+    EXPECT_EQ(bytes(dir / "out" / frame(f)), bytes(singleRun() / "out" / frame(f))) << f;
+  }
+  // The same path with its middle key moved: other frames, refused.
+  std::string moved = kPath;
+  moved.replace(moved.find("[2.4, 1.2, 2.2]"), 15, "[2.4, 1.3, 2.2]");
+  writeText(dir / "p.json", moved);
+  r = runProcess(pathArgs(dir / "p.json", dir / "out", {"--resume"}));
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_NE(r.err.find("rendered with other settings"), std::string::npos) << r.err;
+}
+
+TEST(PathCli, ThePathsStyleIsInForceUnlessStyleIsGiven) {
+  const fs::path dir = fresh("style");
+  std::string styled = kPath;
+  styled.insert(1, R"("style": "sketch", )");
+  writeText(dir / "p.json", styled);
+  const auto styleOf = [&](const std::string& name, std::vector<std::string> extra) {
+    extra.insert(extra.end(), {"--frames-range", "0:1"});
+    const ProcessResult r = runProcess(pathArgs(dir / "p.json", dir / name, extra));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return nlohmann::json::parse(bytes(dir / name / "run-frames-0-1.json"))["settings"]["style"];
+  };
+  const nlohmann::json fromPath = styleOf("path", {});
+  EXPECT_EQ(fromPath, styleOf("flag", {"--style", "sketch"}));
+  const nlohmann::json unstyled = nlohmann::json::parse(bytes(singleRun() / "out" / "run.json"));
+  EXPECT_NE(fromPath, unstyled["settings"]["style"]);
+}
+
+TEST(PathCli, PathsWritesEachKindAsAPathThatLoads) {
+  const fs::path dir = fresh("templates");
+  for (const char* kind : {"turntable", "dolly", "crane", "flyover"}) {
+    const fs::path file = dir / (std::string(kind) + ".json");
+    const ProcessResult r = runProcess(
+        {kBatch, "paths", kind, "builtin:scene", "-o", file.string(), "--duration", "3"});
+    ASSERT_EQ(r.exitCode, 0) << kind << ": " << r.err;
+    const pbpr::CameraPath path = pbpr::CameraPath::load(file.string());
+    EXPECT_DOUBLE_EQ(path.duration(), 3.0) << kind;
+    EXPECT_GE(path.keys.size(), 2u) << kind;
+  }
+  // The turntable's keys lie on its circle: all at one distance from the target.
+  const pbpr::CameraPath turn = pbpr::CameraPath::load((dir / "turntable.json").string());
+  const double radius = glm::length(turn.keys[0].eye - turn.keys[0].target);
+  for (const pbpr::CameraKey& k : turn.keys) {
+    EXPECT_NEAR(glm::length(k.eye - k.target), radius, 1e-4 * radius);
+  }
+}
+
+TEST(PathCli, ErrorsNameTheFileOrOptionWithTheirExitCodes) {
+  const fs::path dir = fresh("errors");
+  writeText(dir / "p.json", kPath);
+  writeText(dir / "bad.json", R"({"keys": [{"time": 0, "eye": [0, 0, 5], "target": [0, 0, 0]},
+                                            {"time": 0, "eye": [0, 0, 4], "target": [0, 0, 0]}]})");
+  struct Case {
+    std::vector<std::string> args;
+    int exitCode;
+    std::string message;
+  };
+  const std::string bad = (dir / "bad.json").string();
+  const std::string missing = (dir / "missing.json").string();
+  const std::vector<Case> cases = {
+      {pathArgs(bad, dir / "o1"), 1, bad + ": key 1: its time (0.000000 s) must be after key 0's"},
+      {pathArgs(missing, dir / "o2"), 1, missing + ": cannot open the camera path file"},
+      {pathArgs(dir / "p.json", dir / "o3", {"--duration", "2"}), 2,
+       "--frames excludes --duration"},
+      {pathArgs(dir / "p.json", dir / "o4", {"--fov", "30"}), 2, "path: --fov: the path's keys"},
+      {pathArgs(dir / "p.json", dir / "o5", {"--frames-range", "7:9"}), 2,
+       "--frames-range 7:9 holds no frame of 0..3"},
+      {pathArgs(dir / "p.json", dir / "o6", {"--effect", "points"}), 2,
+       "path --effect must be painterly or normal"},
+      {{kBatch, "path", "builtin:scene", "--camera-path", (dir / "p.json").string(), "-o",
+        (dir / "o7").string(), "--frames", "0"},
+       2,
+       "--frames must be at least 1"},
+      {{kBatch, "path", "builtin:scene", "--camera-path", (dir / "p.json").string(), "-o",
+        (dir / "o8").string(), "--duration", "0"},
+       2,
+       "--duration must be above 0 seconds"},
+      {{kBatch, "paths", "spiral", "builtin:scene", "-o", (dir / "t.json").string()}, 2, "spiral"},
+      {{kBatch, "paths", "crane", "builtin:scene", "-o", (dir / "t.json").string(), "--keys", "1"},
+       2,
+       "--keys must be at least 2"},
+  };
+  for (const Case& c : cases) {
+    const ProcessResult r = runProcess(c.args);
+    EXPECT_EQ(r.exitCode, c.exitCode) << c.message << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+  }
+}
+
+}  // namespace
