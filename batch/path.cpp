@@ -68,8 +68,17 @@ int runPath(RenderArgs args, PathArgs p) {
   const std::string hash = "fnv1a64:" + textHash(path.toJson());
   source.settings = {{"frames", source.frames}, {"camera_path", {{"hash", hash}}}};
   const int frames = source.frames;
-  source.camera = [path, frames](const WorldSphere&, float, int frame) {
-    return path.cameraAt(path.frameTime(frame, frames));
+  const std::string file = p.cameraPath;
+  source.camera = [path, frames, file](const WorldSphere& framing, float, int frame) {
+    const double t = path.frameTime(frame, frames);
+    const Camera camera = path.cameraAt(t);
+    try {
+      camera.validate(framing.radius);
+    } catch (const UsageError& bad) {
+      throw Error(file + ": frame " + std::to_string(frame) + " (" + std::to_string(t) +
+                  " s): " + bad.what());
+    }
+    return camera;
   };
   if (!p.sequence.quiet) {
     std::cerr << "pbpr-batch: " << p.cameraPath << ": " << path.keys.size() << " key"

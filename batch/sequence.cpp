@@ -364,6 +364,9 @@ int renderSequence(const RenderArgs& args, const SequenceArgs& t, const FrameSou
     renderer.setPointCloud(std::move(cloud));
   }
   const float aspect = static_cast<float>(plan.width) / static_cast<float>(plan.height);
+  // Every camera of this run first: a source that refuses one (a path whose
+  // eye meets its target between keys) fails before any frame is drawn.
+  for (int f : plan.mine) source.camera(renderer.framingSphere(), aspect, f);
 
   installStopHandlers();
   Progress progress(static_cast<int>(plan.mine.size()), t.quiet);

@@ -19,7 +19,7 @@ build_packages=(
   libglfw3-dev libglm-dev libimgui-dev python3-glad
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
-  python3-dev pybind11-dev python3-numpy python3-pytest python3-hypothesis
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-hypothesis python3-jsonschema
   xvfb xauth
 )
 fuzz_packages=(clang-14 libfuzzer-14-dev)

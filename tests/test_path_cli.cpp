@@ -198,7 +198,7 @@ TEST(PathCli, ErrorsNameTheFileOrOptionWithTheirExitCodes) {
   };
   const std::string bad = (dir / "bad.json").string();
   const std::string missing = (dir / "missing.json").string();
-  const std::vector<Case> cases = {
+  std::vector<Case> cases = {
       {pathArgs(bad, dir / "o1"), 1, bad + ": key 1: its time (0.000000 s) must be after key 0's"},
       {pathArgs(missing, dir / "o2"), 1, missing + ": cannot open the camera path file"},
       {pathArgs(dir / "p.json", dir / "o3", {"--duration", "2"}), 2,
@@ -221,6 +221,15 @@ TEST(PathCli, ErrorsNameTheFileOrOptionWithTheirExitCodes) {
        2,
        "--keys must be at least 2"},
   };
+  // Between its keys this path's eye passes through its target (frame 1 of 3).
+  const std::string through = (dir / "through.json").string();
+  writeText(through, R"({"interpolation": "linear", "keys": [
+      {"time": 0, "eye": [0, 0.8, 5], "target": [0, 0.8, 0]},
+      {"time": 2, "eye": [0, 0.8, -5], "target": [0, 0.8, 0]}]})");
+  cases.push_back({{kBatch, "path", "builtin:scene", "--camera-path", through, "-o",
+                    (dir / "o9").string(), "--frames", "3", "-q"},
+                   1,
+                   through + ": frame 1 (1.000000 s): camera: eye and target are the same point"});
   for (const Case& c : cases) {
     const ProcessResult r = runProcess(c.args);
     EXPECT_EQ(r.exitCode, c.exitCode) << c.message << "\n" << r.err;
