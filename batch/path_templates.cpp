@@ -59,16 +59,17 @@ std::vector<CameraKey> craneKeys(const WorldSphere& s, const PathTemplateArgs& a
   return out;
 }
 
-// Across the cloud along -z at 0.8 radii above its centre, looking ahead
-// and down at the ground in front.
+// Over the cloud along -z, 1.2 radii above its centre, looking ahead and
+// 45 degrees down: the view's ground sweeps from the near edge of the
+// framing sphere to its far side.
 std::vector<CameraKey> flyoverKeys(const WorldSphere& s, const PathTemplateArgs& a, int keys) {
   std::vector<CameraKey> out;
   const double r = s.radius > 0.0 ? s.radius : 1.0;
   for (int i = 0; i < keys; ++i) {
-    const double along = 1.6 - 3.2 * static_cast<double>(i) / static_cast<double>(keys - 1);
+    const double along = 2.6 - 2.4 * static_cast<double>(i) / static_cast<double>(keys - 1);
     CameraKey k;
-    k.eye = s.centre + glm::dvec3(0.0, 0.8 * r, along * r);
-    k.target = k.eye + glm::dvec3(0.0, -0.8 * r, -0.8 * r);
+    k.eye = s.centre + glm::dvec3(0.0, 1.2 * r, along * r);
+    k.target = k.eye + glm::dvec3(0.0, -1.2 * r, -1.2 * r);
     k.fovYDegrees = a.fov;
     out.push_back(k);
   }
