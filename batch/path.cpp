@@ -49,6 +49,11 @@ void applyPathStyle(RenderArgs& args, const CameraPath& path, const std::string&
     args.style = fs::path(path.styleName).is_relative() && fs::is_regular_file(beside, ec)
                      ? beside.string()
                      : path.styleName;
+    try {
+      loadStyle(args.style);  // an unknown name is the file's error (exit 1), not a usage one
+    } catch (const Error& bad) {
+      throw Error(file + ": style: " + bad.what());
+    }
   }
 }
 

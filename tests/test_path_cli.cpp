@@ -230,6 +230,9 @@ TEST(PathCli, ErrorsNameTheFileOrOptionWithTheirExitCodes) {
                     (dir / "o9").string(), "--frames", "3", "-q"},
                    1,
                    through + ": frame 1 (1.000000 s): camera: eye and target are the same point"});
+  const std::string unknownStyle = (dir / "style.json").string();
+  writeText(unknownStyle, std::string(kPath).insert(1, R"("style": "oils", )"));
+  cases.push_back({pathArgs(unknownStyle, dir / "o10"), 1, unknownStyle + ": style: "});
   for (const Case& c : cases) {
     const ProcessResult r = runProcess(c.args);
     EXPECT_EQ(r.exitCode, c.exitCode) << c.message << "\n" << r.err;
