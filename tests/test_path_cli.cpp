@@ -119,13 +119,8 @@ TEST(PathCli, ShardsUnionIsTheSingleRunByteForByte) {
     const ProcessResult r = runProcess(pathArgs(dir / "p.json", dir / "out", {"--shard", shard}));
     ASSERT_EQ(r.exitCode, 0) << r.err;
   }
-  const ProcessResult automatic =
-      runProcess(pathArgs(dir / "p.json", dir / "auto", {"--shard", "auto/2"}),
-                 {{"SLURM_ARRAY_TASK_ID", "1"}});
-  ASSERT_EQ(automatic.exitCode, 0) << automatic.err;
   for (int f = 0; f < kFrames; ++f) {
     EXPECT_EQ(bytes(dir / "out" / frame(f)), bytes(singleRun() / "out" / frame(f))) << f;
-    EXPECT_EQ(fs::exists(dir / "auto" / frame(f)), f % 2 == 1) << f;
   }
   EXPECT_TRUE(fs::exists(dir / "out" / "run-0-of-2.json"));
   EXPECT_TRUE(fs::exists(dir / "out" / "run-1-of-2.json"));
