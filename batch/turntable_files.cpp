@@ -1,4 +1,4 @@
-// The turntable's files besides its frames (turntable_files.h).
+// A sequence's files besides its frames (turntable_files.h).
 
 #include "turntable_files.h"
 

@@ -1,7 +1,7 @@
 #pragma once
-// The files pbpr-batch turntable writes besides its frames, and how: content
-// hashes for the manifest, the manifest replaced atomically, the contact
-// sheet, the video. Each is written under a temporary name and renamed into
+// The files a pbpr-batch sequence (turntable, path) writes besides its
+// frames, and how: content hashes for the manifest, the manifest replaced
+// atomically, the contact sheet, the video. Each is written under a temporary name and renamed into
 // place, so that shards sharing a folder never see half a file.
 
 #include <filesystem>
