@@ -43,8 +43,9 @@ endfunction()
 
 pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp test_builtin_scene.cpp test_builtin_dense.cpp
   test_brushes.cpp test_post.cpp test_post_alpha.cpp test_style.cpp test_coherence.cpp
-  test_attributes.cpp)
-target_compile_definitions(pbpr_unit_tests PRIVATE PBPR_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+  test_attributes.cpp test_camera_path.cpp)
+target_compile_definitions(pbpr_unit_tests PRIVATE PBPR_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+  PBPR_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 
 pbpr_test(pbpr_io_tests SOURCES test_io.cpp)
 add_test(NAME io COMMAND pbpr_io_tests)
@@ -106,7 +107,8 @@ add_dependencies(pbpr_compare_tests pbpr-batch)
 add_test(NAME compare COMMAND pbpr_compare_tests)
 set_tests_properties(compare PROPERTIES LABELS cli)
 
-pbpr_test(pbpr_turntable_tests SOURCES test_turntable.cpp test_turntable_full_disk.cpp)
+pbpr_test(pbpr_turntable_tests SOURCES test_turntable.cpp test_turntable_full_disk.cpp
+          test_path_cli.cpp)
 target_link_libraries(pbpr_turntable_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(pbpr_turntable_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_turntable_tests pbpr-batch)
