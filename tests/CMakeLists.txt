@@ -1,6 +1,7 @@
 # The test suite. Labels: `gl` (needs a GL context: ctest -L gl / -LE gl),
 # `cli` (runs the programs), `viewer` (needs Xvfb), `install`, `package`
-# (builds the Debian package: ctest -LE package leaves it out).
+# (builds the Debian package: ctest -LE package leaves it out), `scheduler`
+# (starts a Slurm of its own: ctest -L scheduler).
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs quality)
@@ -254,6 +255,17 @@ if(BASH)
             ${PROJECT_BINARY_DIR}/completion/pbpr-batch ${CMAKE_CURRENT_BINARY_DIR}/completion_bash
             ${viewer_completion})
   set_tests_properties(completion_bash PROPERTIES LABELS cli TIMEOUT 60)
+endif()
+
+# pbpr-batch's shards under a real scheduler: a single-node Slurm started and
+# stopped by the test runs examples/slurm/path.sbatch as a job array, with a
+# task cancelled and resubmitted, against a single run (about 40 s on two
+# busy cores). Skipped (exit 77) only without Slurm's and Munge's programs.
+if(BASH)
+  add_test(NAME slurm
+    COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/check_slurm.sh $<TARGET_FILE:pbpr-batch>
+            ${PROJECT_SOURCE_DIR}/examples/slurm/path.sbatch ${CMAKE_CURRENT_BINARY_DIR}/slurm)
+  set_tests_properties(slurm PROPERTIES LABELS "scheduler;cli;gl" TIMEOUT 170 SKIP_RETURN_CODE 77)
 endif()
 
 # The Debian package (cmake/PbprPackaging.cmake), built by CPack from the
