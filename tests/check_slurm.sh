@@ -47,21 +47,20 @@ for program in "$(command -v munged)" "$(command -v slurmd)"; do
 done
 
 # Unix socket paths are limited to 108 bytes: munged's socket and slurmd's
-# step sockets live in a short folder when WORK_DIR's path is long.
+# step sockets live in a short folder when WORK_DIR's path is long. Its
+# name is kept in WORK_DIR/run-dir, so that a run killed before its trap
+# (ctest's TIMEOUT) has its daemons stopped by the next.
 mkdir -p "$work"
 work=$(realpath "$work")
-run_dir=$work/run
-if ((${#run_dir} > 60)); then
-  run_dir=$(mktemp -d /tmp/pbpr-slurm.XXXXXX)
-fi
 
-# Daemons a killed earlier run left (their pid files are ours).
+# Stops the daemons whose pid files are in $run_dir (this run's or a killed
+# earlier run's), each only while its pid is still that program.
 stop_daemons() {
   local name pid
   for name in slurmd slurmctld munged; do
     [[ -f $run_dir/$name.pid ]] || continue
     pid=$(< "$run_dir/$name.pid")
-    if kill -0 "$pid" 2> /dev/null; then
+    if [[ $(cat "/proc/$pid/comm" 2> /dev/null) == "$name" ]]; then
       kill -TERM "$pid" 2> /dev/null || true
       for _ in $(seq 50); do kill -0 "$pid" 2> /dev/null || break; sleep 0.1; done
       kill -KILL "$pid" 2> /dev/null || true
@@ -69,8 +68,17 @@ stop_daemons() {
     rm -f "$run_dir/$name.pid"
   done
 }
-stop_daemons
-rm -rf "$run_dir" "$work/single" "$work/array" "$work/logs"
+if [[ -f $work/run-dir ]]; then
+  run_dir=$(< "$work/run-dir")
+  stop_daemons
+  [[ $run_dir != /tmp/pbpr-slurm.* ]] || rm -rf "$run_dir"
+fi
+run_dir=$work/run
+if ((${#run_dir} > 60)); then
+  run_dir=$(mktemp -d /tmp/pbpr-slurm.XXXXXX)
+fi
+echo "$run_dir" > "$work/run-dir"
+rm -rf "$work/run" "$work/single" "$work/array" "$work/logs"
 mkdir -p "$run_dir"/{state,spool} "$work/logs"
 chmod 700 "$run_dir"
 
@@ -87,7 +95,7 @@ cleanup() {
       tail -n 15 "$log" >&2
     done
   fi
-  [[ $run_dir == "$work/run" ]] || rm -rf "$run_dir"
+  [[ $run_dir != /tmp/pbpr-slurm.* ]] || rm -rf "$run_dir"
   echo "slurm test: $(elapsed)" >&2
 }
 trap cleanup EXIT
@@ -176,7 +184,7 @@ wait_for_array() {
 
 submit() {
   sbatch --parsable --cpus-per-task=1 --mem=200M "--output=$work/logs/%A_%a.log" \
-    --export=ALL,PBPR_BATCH="$batch",RENDER_OUT="$work/array" "$@" "$sbatch_script"
+    "--export=ALL,PBPR_BATCH=$batch,RENDER_OUT=$work/array" "$@" "$sbatch_script"
 }
 
 start_munge
@@ -216,11 +224,22 @@ print(f"slurm: cancelled task 2: status {m['status']}, {m['complete']} of {frame
 sys.exit(0 if m["status"] == "interrupted" and m["complete"] < frames else 1)
 PY
 
-# 2. Task 2 again, alone: it renders what it had not finished.
+# 2. Task 2 again, alone: it renders what it had not finished and leaves the
+# frames it had (the same files, not rewritten).
+shard2_frames() {
+  find "$work/array" -name 'frame_*.png' -printf '%f\n' | sort | while read -r name; do
+    f=${name#frame_}
+    if ((10#${f%.png} % shards == 2)); then stat -c '%n %i %y' "$work/array/$name"; fi
+  done
+}
+before=$(shard2_frames)
 rc=0
 job2=$(submit --array=2 --wait) || rc=$?
 ((rc == 0)) || fail "the resubmitted task 2 exited $rc: $(array_tasks "${job2%%;*}" | tr '\n' ';')"
 echo "slurm: task 2 resubmitted as job $job2, done in $(elapsed)"
+kept=$(shard2_frames | grep -cxF -f <(echo "$before") || true)
+((kept == $(echo "$before" | wc -l))) ||
+  fail "the resubmitted task 2 rewrote frames it had finished (--resume): kept $kept of: $before"
 
 # 3. The union of the shards against the single run.
 for ((f = 0; f < RENDER_FRAMES; f++)); do
