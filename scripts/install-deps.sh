@@ -6,7 +6,8 @@
 #   install-deps.sh [GROUP...]   groups: build (the default: what `make test`
 #                                and `make demo` need; Slurm and Munge for
 #                                the scheduler test, which starts daemons of
-#                                its own), fuzz (clang and
+#                                its own, and yaml for the Kubernetes
+#                                example's), fuzz (clang and
 #                                libFuzzer, for `make fuzz`)
 #
 # The sanitizer trees (`make sanitize`, `make tsan`) use GCC's runtimes,
@@ -23,7 +24,7 @@ build_packages=(
   libcli11-dev nlohmann-json3-dev
   python3-dev pybind11-dev python3-numpy python3-pytest python3-hypothesis
   xvfb xauth
-  slurm-wlm munge
+  slurm-wlm munge python3-yaml
 )
 fuzz_packages=(clang-14 libfuzzer-14-dev)
 

@@ -267,6 +267,16 @@ if(BASH)
             ${PROJECT_SOURCE_DIR}/examples/slurm/path.sbatch ${CMAKE_CURRENT_BINARY_DIR}/slurm)
   set_tests_properties(slurm PROPERTIES LABELS "scheduler;cli;gl" TIMEOUT 170 SKIP_RETURN_CODE 77)
 endif()
+# The Kubernetes Indexed Job beside it: its completions, claim and mounts,
+# and the same command and backend as the Slurm script (under a second).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME kubernetes_example
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_kubernetes_example.py
+            ${PROJECT_SOURCE_DIR}/examples/kubernetes/path-job.yaml
+            ${PROJECT_SOURCE_DIR}/examples/slurm/path.sbatch)
+  set_tests_properties(kubernetes_example PROPERTIES LABELS scheduler TIMEOUT 60 SKIP_RETURN_CODE 77
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+endif()
 
 # The Debian package (cmake/PbprPackaging.cmake), built by CPack from the
 # install() rules, its files, Depends and RUNPATHs, and a render by the
