@@ -22,11 +22,9 @@ shards=4
 export RENDER_INPUT=builtin:scene RENDER_FRAMES=64 RENDER_WIDTH=128 RENDER_HEIGHT=128 \
   RENDER_STYLE=default RENDER_SEED=7 RENDER_SHARDS=$shards
 export PBPR_BACKEND=osmesa LP_NUM_THREADS=1
-render_single() {
-  "$batch" turntable --frames "$RENDER_FRAMES" "$RENDER_INPUT" -o "$1" \
-    --width "$RENDER_WIDTH" --height "$RENDER_HEIGHT" --style "$RENDER_STYLE" \
-    --seed "$RENDER_SEED" --quiet
-}
+# The single run's sequence: the SEQUENCE line of the Slurm script.
+sequence=(turntable --frames "$RENDER_FRAMES")
+single_pid=""
 
 started=$(date +%s)
 deadline=$((started + 150)) # inside ctest's TIMEOUT, so that the trap runs
@@ -84,8 +82,18 @@ chmod 700 "$run_dir"
 
 cleanup() {
   local rc=$?
+  # Jobs still running are cancelled first, so that no slurmstepd outlives
+  # slurmd (10 s at most).
   if [[ -f $run_dir/slurmctld.pid ]]; then
     scancel --quiet "--user=$(id -un)" 2> /dev/null || true
+    for _ in $(seq 50); do
+      scontrol -o show jobs 2> /dev/null |
+        grep -Eq 'JobState=(PENDING|RUNNING|CONFIGURING|COMPLETING|SUSPENDED) ' || break
+      sleep 0.2
+    done
+  fi
+  if [[ -n $single_pid ]] && kill -TERM "$single_pid" 2> /dev/null; then
+    wait "$single_pid" 2> /dev/null || true
   fi
   stop_daemons
   if ((rc != 0 && rc != 77)); then
@@ -99,6 +107,8 @@ cleanup() {
   echo "slurm test: $(elapsed)" >&2
 }
 trap cleanup EXIT
+trap 'exit 143' TERM
+trap 'exit 130' INT
 
 free_port() {
   python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
@@ -194,7 +204,11 @@ echo "slurm: up in $(elapsed) (munged, slurmctld, slurmd on $(grep -o 'Slurmctld
 
 # 1. The array, with task 2 cancelled once it has started rendering.
 job=$(submit "--array=0-$((shards - 1))")
-render_single "$work/single" & # beside the array, on the machine's other CPUs
+# The same sequence without Slurm, beside the array on the machine's other
+# CPUs (its pid is pbpr-batch's, which the trap stops).
+"$batch" "${sequence[@]}" "$RENDER_INPUT" -o "$work/single" \
+  --width "$RENDER_WIDTH" --height "$RENDER_HEIGHT" --style "$RENDER_STYLE" \
+  --seed "$RENDER_SEED" --quiet &
 single_pid=$!
 # pbpr-batch stops between frames on SIGTERM once it renders; task 2 is
 # cancelled after its first frame, so that it stops part-way.
@@ -206,7 +220,10 @@ while [[ ! -f $first2 ]]; do
 done
 scancel "${job}_2"
 wait_for_array "$job"
-wait "$single_pid" || fail "the single run failed"
+rc=0
+wait "$single_pid" || rc=$?
+single_pid=""
+((rc == 0)) || fail "the single run exited $rc"
 echo "slurm: array job $job done in $(elapsed):"
 array_tasks "$job" | sed 's/^/  task /'
 for ((i = 0; i < shards; i++)); do
