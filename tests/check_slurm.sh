@@ -233,7 +233,7 @@ for ((i = 0; i < shards; i++)); do
     fail "task $i of job $job: $(array_tasks "$job" | grep "^$i " || echo none), expected $expected"
 done
 
-python3 - "$manifest2" << 'PY' || fail "the cancelled task did not stop part-way: nothing was left to resubmit"
+python3 - "$manifest2" << 'PY' || fail "task 2 did not stop part-way with its manifest interrupted (done before the cancel reached it, or killed)"
 import json, sys
 m = json.load(open(sys.argv[1]))
 frames = len(m["frames_of_this_run"])
