@@ -22,8 +22,6 @@ shards=4
 export RENDER_INPUT=builtin:scene RENDER_FRAMES=64 RENDER_WIDTH=128 RENDER_HEIGHT=128 \
   RENDER_STYLE=default RENDER_SEED=7 RENDER_SHARDS=$shards
 export PBPR_BACKEND=osmesa LP_NUM_THREADS=1
-# The single run's sequence: the SEQUENCE line of the Slurm script.
-sequence=(turntable --frames "$RENDER_FRAMES")
 single_pid=""
 
 started=$(date +%s)
@@ -50,6 +48,13 @@ done
 # (ctest's TIMEOUT) has its daemons stopped by the next.
 mkdir -p "$work"
 work=$(realpath "$work")
+
+# The camera path every run renders (an orbit written by pbpr-batch paths),
+# and the single run's sequence: the SEQUENCE line of the Slurm script.
+export RENDER_CAMERA_PATH=$work/orbit.json
+"$batch" paths turntable "$RENDER_INPUT" -o "$RENDER_CAMERA_PATH" ||
+  fail "pbpr-batch paths could not write $RENDER_CAMERA_PATH"
+sequence=(path --camera-path "$RENDER_CAMERA_PATH" --frames "$RENDER_FRAMES")
 
 # Stops the daemons whose pid files are in $run_dir (this run's or a killed
 # earlier run's), each only while its pid is still that program.

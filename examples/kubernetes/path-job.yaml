@@ -52,7 +52,8 @@ spec:
           # The sequence and its frame count: the two arguments after pbpr-batch.
           args:
             - pbpr-batch
-            - turntable
+            - path
+            - --camera-path=/out/bunny.json   # pbpr-batch paths ... -o, or saved from pbpr-viewer
             - --frames=360
             - /data/bunny_scans/bun.conf
             - --output=/out/bunny

@@ -28,6 +28,9 @@ set -euo pipefail
 PBPR_BATCH=${PBPR_BATCH:-pbpr-batch}
 RENDER_INPUT=${RENDER_INPUT:-/shared/data/bunny_scans/bun.conf}
 RENDER_OUT=${RENDER_OUT:-/shared/renders/bunny}   # on a file system every node mounts
+# The camera path: saved from pbpr-viewer's Path panel, or written by
+# `pbpr-batch paths turntable|dolly|crane|flyover INPUT -o PATH.json`.
+RENDER_CAMERA_PATH=${RENDER_CAMERA_PATH:-/shared/paths/bunny.json}
 RENDER_FRAMES=${RENDER_FRAMES:-360}
 RENDER_WIDTH=${RENDER_WIDTH:-1024}
 RENDER_HEIGHT=${RENDER_HEIGHT:-1024}
@@ -45,7 +48,7 @@ export LP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}
 mkdir -p "$RENDER_OUT"
 
 # The sequence and its frame count: the one line that says what is rendered.
-SEQUENCE=(turntable --frames "$RENDER_FRAMES")
+SEQUENCE=(path --camera-path "$RENDER_CAMERA_PATH" --frames "$RENDER_FRAMES")
 
 srun "$PBPR_BATCH" "${SEQUENCE[@]}" "$RENDER_INPUT" -o "$RENDER_OUT" \
     --width "$RENDER_WIDTH" --height "$RENDER_HEIGHT" --style "$RENDER_STYLE" \
