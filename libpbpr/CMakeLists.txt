@@ -80,6 +80,7 @@ add_library(pbpr SHARED
   src/gl/state.cpp
   src/lod/point_lod.cpp
   src/passes/pass_one_params.cpp
+  src/passes/seen_points.cpp
   src/passes/gpu_point_cloud.cpp
   src/passes/point_preview_pass.cpp
   src/passes/cluster_buffer.cpp

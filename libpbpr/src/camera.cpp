@@ -41,9 +41,18 @@ Camera Camera::withClipPlanesFor(const glm::dvec3& centre, double radius) const 
   // millionth of the distance, which scales with the scene as the rest.
   const float r = std::max(static_cast<float>(radius), 1e-6f * dist) * 1.05f;
   c.farPlane = dist + r;
+  // The near plane cuts at an eye depth, along the view axis: the sphere's
+  // nearest depth is the centre's depth on that axis less r, which is the
+  // distance less r only when the camera looks at the centre (a camera
+  // looking past it would clip the near side). A view within 1e-4 r of the
+  // centre keeps the distance (the margin in r covers it).
+  const glm::dvec3 toCentre = centre - eye;
+  const glm::dvec3 forward = glm::normalize(target - eye);
+  const auto axisDepth = static_cast<float>(glm::dot(toCentre, forward));
+  const float centreDepth = dist - axisDepth > 1e-4f * r ? axisDepth : dist;
   // Inside (or nearly inside) the sphere the near plane cannot hug it; keep
   // a 1:10^4 near/far ratio so 24-bit depth keeps its precision.
-  c.nearPlane = std::max(dist - r, c.farPlane * 1e-4f);
+  c.nearPlane = std::max(centreDepth - r, c.farPlane * 1e-4f);
   return c;
 }
 

@@ -57,6 +57,14 @@ void Renderer::Impl::requireSurfacePoints() const {
               std::to_string(kSurfacePoints) + " points; the points effect draws fewer");
 }
 
+Camera Renderer::Impl::frameCamera(const Camera& camera, const EibprSettings& settings) const {
+  const Camera c = local(camera);
+  // Planes given with the camera are kept.
+  if (camera.nearPlane > 0.0f && camera.farPlane > camera.nearPlane) return c;
+  const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
+  return clipPlanesForChunksInView(c, sphere, lod, aspect);
+}
+
 Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& settings,
                             const PainterlySettings* painterly, const FrameWindow* window) {
   settings.validate();
@@ -72,7 +80,7 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   Frame frame;
   PointAccumulation& accumulate = accumulation(settings.pointPath, frame.stats);
   const FrameSetup setup =
-      planFrame(local(cameraIn), settings, shading, cloudFacts(), window, limits);
+      planFrame(frameCamera(cameraIn, settings), settings, shading, cloudFacts(), window, limits);
   outputs.forget();
   FrameGraph graph(pool);
   const FrameResources res = declareResources(graph, setup, *cloud, frame.color);

@@ -77,13 +77,17 @@ struct Renderer::Impl {
   Camera local(const Camera& camera) const {
     return camera.relativeTo(origin).withClipPlanesFor(sphere.centre, sphere.radius);
   }
+  /// local(), and for a camera inside the cloud whose clip planes were
+  /// left to the renderer, planes around the chunks it sees
+  /// (clipPlanesForChunksInView).
+  Camera frameCamera(const Camera& camera, const EibprSettings& settings) const;
   /// What a frame at `settings` draws with that depends on the cloud and
   /// the settings alone (the shown colours, the file's normals, the
   /// shading), made again only where they changed: once per call of the
   /// public interface, before its frame or tiles.
   void prepare(const EibprSettings& settings);
   CloudFacts cloudFacts() const {
-    return {sphere, samplingInterval, lod, cloud && cloud->hasColor()};
+    return {sphere, samplingInterval, lod, host.positions, cloud && cloud->hasColor()};
   }
   /// Throws pbpr::Error naming the cloud when it has points but fewer than
   /// a surface needs (resolve.frag's kMinSupport, 3): the surface effects

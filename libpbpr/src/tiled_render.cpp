@@ -113,21 +113,24 @@ int Renderer::Impl::tileMargin(const Camera& cameraIn, const EibprSettings& sett
                                const PainterlySettings* painterly) const {
   if (!painterly) return kPassOneMargin;
   const Renderer::Impl& s = *this;
-  const Camera camera = s.local(cameraIn);
-  const float referenceDepth =
-      std::max(glm::length(glm::vec3(camera.eye) - s.sphere.centre), camera.nearPlane);
+  const Camera camera = s.frameCamera(cameraIn, settings);
+  SeenPoints seen;
+  if (eyeInsideSphere(camera, s.sphere))
+    seen = measureSeenPoints(camera, settings.width, settings.height, s.lod, s.host.positions);
+  const PassOnePlan plan =
+      planPassOne(settings, camera, s.sphere, s.samplingInterval, s.lod, &seen);
+  const float referenceDepth = plan.params.referenceDepth;
   const float nearest = std::max(referenceDepth - s.sphere.radius, camera.nearPlane);
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
   const float pixelPerDepth =
       2.0f / (camera.projection(aspect)[1][1] * static_cast<float>(settings.height));
   // The strokes' width as the frame's stroke pass will have it: s and
   // the anchors' density are the whole image's.
-  const float ratio =
-      planPassOne(settings, camera, s.sphere, s.samplingInterval, s.lod).params.ratio;
+  const float ratio = plan.params.ratio;
   const float pixelWidth =
       pixelStrokeWidth(*painterly, s.anchors.lowDensity(), ratio, pixelPerDepth, referenceDepth);
   const int margin = strokeReach(*painterly, pixelWidth, pixelPerDepth, referenceDepth, nearest,
-                                 s.samplingInterval) +
+                                 plannedInterval(s.samplingInterval, &seen)) +
                      kPostMargin;
   return std::min(margin, kMaxMargin);
 }

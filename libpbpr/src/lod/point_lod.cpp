@@ -261,8 +261,7 @@ PointLod buildPointLod(PointCloud& cloud, const LodBuildOptions& options) {
   return lod;
 }
 
-namespace {
-bool boxOutside(const Bounds& box, const glm::mat4& vp) {
+bool boxOutsideView(const Bounds& box, const glm::mat4& vp) {
   std::array<glm::vec4, 8> c;
   for (int k = 0; k < 8; ++k) {
     const glm::vec3 p((k & 1) ? box.max.x : box.min.x, (k & 2) ? box.max.y : box.min.y,
@@ -281,6 +280,7 @@ bool boxOutside(const Bounds& box, const glm::mat4& vp) {
   return false;
 }
 
+namespace {
 float distanceToBox(const Bounds& box, const glm::vec3& p) {
   const glm::vec3 d = glm::max(glm::max(box.min - p, p - box.max), glm::vec3(0.0f));
   return glm::length(d);
@@ -294,7 +294,7 @@ PointSelection selectPoints(const PointLod& lod, const LodView& view) {
   double wanted = 0.0;
   for (std::size_t c = 0; c < lod.chunks.size(); ++c) {
     const LodChunk& chunk = lod.chunks[c];
-    if (chunk.count == 0 || boxOutside(chunk.box, view.viewProjection)) continue;
+    if (chunk.count == 0 || boxOutsideView(chunk.box, view.viewProjection)) continue;
     ++s.chunksInView;
     s.inView += chunk.count;
     double keep = chunk.count;

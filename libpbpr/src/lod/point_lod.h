@@ -75,6 +75,10 @@ struct PointSelection {
 
 PointSelection selectPoints(const PointLod& lod, const LodView& view);
 
+/// True when `box` (local frame) lies wholly outside one of the clip
+/// volume's planes under `viewProjection`.
+bool boxOutsideView(const Bounds& box, const glm::mat4& viewProjection);
+
 /// A few points of the selection, spread over its ranges (at most `max`):
 /// enough to tell whether any selected point is in view.
 std::vector<std::uint32_t> sampleSelection(const PointSelection& selection, std::size_t max);

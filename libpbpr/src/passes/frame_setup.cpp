@@ -63,9 +63,15 @@ FrameSetup planFrame(const Camera& camera, const EibprSettings& settings,
   // intervals), so the buffer and all of steps 1 to 3 are the same at any
   // ssaa; only the screen and the canvas are drawn ssaa times larger, and s
   // stays in output pixels.
-  f.plan = planPassOne(settings, camera, cloud.sphere, cloud.samplingInterval, cloud.lod);
+  // A camera inside the cloud is planned from the points it sees: the
+  // sphere's centre may be at the eye or behind it.
+  SeenPoints seen;
+  if (eyeInsideSphere(camera, cloud.sphere))
+    seen = measureSeenPoints(camera, whole.x, whole.y, cloud.lod, cloud.positions);
+  f.plan =
+      planPassOne(settings, camera, cloud.sphere, cloud.samplingInterval, cloud.lod, &seen);
   f.surface = f.plan.params.tooSparse ? SurfaceMode::Splats : settings.surface;
-  f.samplingInterval = cloud.samplingInterval;
+  f.samplingInterval = plannedInterval(cloud.samplingInterval, &seen);
   f.cloudHasColor = cloud.hasColor;
   // The part of the image this frame draws (tiled_render.cpp): its screen,
   // and its buffer in whole pixels of the image's, a margin wider.
@@ -78,8 +84,9 @@ FrameSetup planFrame(const Camera& camera, const EibprSettings& settings,
                        glm::dvec2(f.window.screenOrigin + f.window.screenSize) * toImage);
   f.bufferProjection = windowProjection(f.projection, glm::dvec2(f.buffer.origin) * toBuffer,
                                         glm::dvec2(f.buffer.origin + f.buffer.size) * toBuffer);
-  f.fallbackDepth =
-      std::max(glm::length(glm::vec3(camera.eye) - cloud.sphere.centre), camera.nearPlane * 2.0f);
+  const float toCentre = seen.measured ? seen.depth
+                                       : glm::length(glm::vec3(camera.eye) - cloud.sphere.centre);
+  f.fallbackDepth = std::max(toCentre, camera.nearPlane * 2.0f);
   return f;
 }
 

@@ -44,6 +44,7 @@ struct CloudFacts {
   const BoundingSphere& sphere;
   double samplingInterval;
   const PointLod& lod;
+  const std::vector<glm::vec3>& positions;  ///< in the LOD's order
   bool hasColor;  ///< the GPU copy shows colours (else the material colour)
 };
 
@@ -65,7 +66,7 @@ struct FrameSetup {
   glm::ivec2 screenSize{0};   ///< drawn: ssaa x the window's screen
   int ssaa = 1;
   bool tile = false;              ///< a part of a tiled image: no post-processing
-  double samplingInterval = 0.0;  ///< the cloud's
+  double samplingInterval = 0.0;  ///< the cloud's, or the seen spacing (plannedInterval)
   bool cloudHasColor = false;     ///< CloudFacts::hasColor
   /// settings.surface; splats of the points for a cloud too sparse for a
   /// mesh at this size (PassOneParams::tooSparse), which would draw nothing.

@@ -7,14 +7,17 @@ namespace pbpr {
 
 PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& camera,
                                   const BoundingSphere& sphere, double samplingInterval,
-                                  bool dense) {
+                                  bool dense, const SeenPoints* seen) {
   PassOneParams p;
-  const float dist = std::max(glm::length(glm::vec3(camera.eye) - sphere.centre), camera.nearPlane);
+  const bool inside = seen != nullptr && seen->measured;
+  const float toCentre = inside ? seen->depth : glm::length(glm::vec3(camera.eye) - sphere.centre);
+  const float dist = std::max(toCentre, camera.nearPlane);
+  samplingInterval = plannedInterval(samplingInterval, seen);
   p.referenceDepth = dist;
   const float tanHalf = std::tan(glm::radians(camera.fovYDegrees) * 0.5f);
   const float screenPixel = 2.0f * dist * tanHalf / static_cast<float>(settings.height);
 
-  // s: a buffer pixel at the cloud's centre spans `autoSamples` sampling
+  // s: a buffer pixel at the reference depth spans `autoSamples` sampling
   // intervals, which leaves a few points in each (hole-free), unless given;
   // a dense cloud's at least kDenseMinRatio (planPassOne).
   const float t = std::max(0.0f, settings.lodPointsPerPixel);
@@ -30,12 +33,14 @@ PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& c
   p.tooSparse = settings.bufferRatio <= 0.0f && ratio > largest;
   p.bufferWidth = std::max(2, static_cast<int>(std::lround(settings.width / p.ratio)));
   p.bufferHeight = std::max(2, static_cast<int>(std::lround(settings.height / p.ratio)));
-  // The budget: lodPointsPerPixel for every buffer pixel.
+  // The budget: lodPointsPerPixel for every buffer pixel, of the points
+  // inside the view volume (every prefix shrinks by the same factor, so
+  // the part of the chunks outside it takes its share).
+  const double share = inside ? std::max(seen->shareInView, 1e-6) : 1.0;
   if (settings.pointBudget < 0)
-    p.budget =
-        t > 0.0f
-            ? static_cast<std::uint64_t>(t * static_cast<double>(p.bufferWidth) * p.bufferHeight)
-            : 0;
+    p.budget = t > 0.0f ? static_cast<std::uint64_t>(
+                              t * static_cast<double>(p.bufferWidth) * p.bufferHeight / share)
+                        : 0;
   else
     p.budget = static_cast<std::uint64_t>(settings.pointBudget);
 
@@ -51,21 +56,27 @@ PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& c
 
 PassOnePlan planPassOne(const EibprSettings& settings, const Camera& camera,
                         const BoundingSphere& sphere, double samplingInterval,
-                        const PointLod& lod) {
+                        const PointLod& lod, const SeenPoints* seen) {
   PassOnePlan plan;
-  plan.params = derivePassOneParams(settings, camera, sphere, samplingInterval, false);
+  plan.params = derivePassOneParams(settings, camera, sphere, samplingInterval, false, seen);
   plan.selection = selectPoints(lod, plan.params.lodView);
   // Dense: the LOD would leave out more than half the points in view.
   if (settings.bufferRatio <= 0.0f && settings.lodPointsPerPixel > 0.0f &&
       settings.pointBudget != 0 && plan.params.ratio < kDenseMinRatio &&
       plan.selection.wanted < kDenseKeptShare * static_cast<double>(plan.selection.inView)) {
-    plan.params = derivePassOneParams(settings, camera, sphere, samplingInterval, true);
+    plan.params = derivePassOneParams(settings, camera, sphere, samplingInterval, true, seen);
     plan.selection = selectPoints(lod, plan.params.lodView);
   }
-  plan.spacing = selectedSpacing(plan.params, plan.selection, samplingInterval);
+  plan.spacing =
+      selectedSpacing(plan.params, plan.selection, plannedInterval(samplingInterval, seen));
   plan.gamma = settings.gamma > 0.0f ? settings.gamma
                                      : static_cast<float>(settings.gammaFactor * plan.spacing);
   return plan;
+}
+
+double plannedInterval(double samplingInterval, const SeenPoints* seen) {
+  if (seen == nullptr || !seen->measured) return samplingInterval;
+  return std::max(samplingInterval, seen->spacing);
 }
 
 double selectedSpacing(const PassOneParams& params, const PointSelection& selection,

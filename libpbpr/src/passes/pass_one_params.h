@@ -12,6 +12,7 @@
 #include <cstdint>
 
 #include "lod/point_lod.h"
+#include "passes/seen_points.h"
 
 namespace pbpr {
 
@@ -21,7 +22,10 @@ struct PassOneParams {
   int bufferHeight = 2;
   std::uint64_t budget = 0;     ///< points a frame may draw (0: no limit)
   LodView lodView;              ///< what selectPoints() needs
-  float referenceDepth = 1.0f;  ///< distance from the eye to the cloud's centre
+  /// The depth the frame is planned at: the distance from the eye to the
+  /// cloud's centre, or, for a camera inside the cloud, the median depth
+  /// of the points it sees (SeenPoints).
+  float referenceDepth = 1.0f;
   /// An automatic s beyond its largest (half the image's smaller side): the
   /// cloud is too sparse for this image to hold the points a buffer pixel
   /// needs, and no mesh can join its pixels (planFrame draws it as splats).
@@ -31,10 +35,12 @@ struct PassOneParams {
 /// s, the buffer and the LOD view. `camera` has its clip planes set.
 /// `dense`: the cloud is denser than the automatic s's buffer needs (see
 /// planPassOne), so an automatic s is at least kDenseMinRatio. The
-/// automatic budget is lodPointsPerPixel x the buffer's pixels.
+/// automatic budget is lodPointsPerPixel x the buffer's pixels. `seen`
+/// (measured): the frame is planned at the depth and the spacing of the
+/// points in view instead of the sphere's centre and the sampling interval.
 PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& camera,
                                   const BoundingSphere& sphere, double samplingInterval,
-                                  bool dense = false);
+                                  bool dense = false, const SeenPoints* seen = nullptr);
 
 /// The parameters and the LOD's selection of a frame. A cloud of which the
 /// LOD would draw less than kDenseKeptShare of the points in view at the
@@ -48,8 +54,15 @@ struct PassOnePlan {
   double spacing = 0.0;  ///< selectedSpacing(): what gamma and the splats refer to
   float gamma = 0.0f;    ///< settings.gamma, or gammaFactor x spacing
 };
+/// `seen`: what a camera inside the cloud sees (null or not measured: a
+/// camera outside, planned from the sphere).
 PassOnePlan planPassOne(const EibprSettings& settings, const Camera& camera,
-                        const BoundingSphere& sphere, double samplingInterval, const PointLod& lod);
+                        const BoundingSphere& sphere, double samplingInterval, const PointLod& lod,
+                        const SeenPoints* seen = nullptr);
+
+/// The sampling interval a frame is planned with: the cloud's, or, for a
+/// camera inside it, the spacing of the points it sees where that is wider.
+double plannedInterval(double samplingInterval, const SeenPoints* seen);
 
 inline constexpr float kDenseMinRatio = 2.0f;
 inline constexpr double kDenseKeptShare = 0.5;

@@ -1,0 +1,117 @@
+#include "passes/seen_points.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+
+namespace pbpr {
+
+namespace {
+
+// The screen is measured in kCells x kCells cells: coarse enough that a
+// cell holds many samples, fine enough to tell a wall from the room's far
+// end.
+constexpr int kCells = 16;
+// The share of the points in view that lie in cells sparser than the one
+// the spacing is taken from: the sparse parts (the near walls of a
+// corridor, a floor at a grazing angle) decide, so they get no holes.
+constexpr double kSparseShare = 0.25;
+
+// The value below which `share` of the weight lies; `values` is sorted
+// by its first member.
+template <typename T>
+T weightedPercentile(std::vector<std::pair<T, double>>& values, double share) {
+  std::sort(values.begin(), values.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  double total = 0.0;
+  for (const auto& v : values) total += v.second;
+  double below = 0.0;
+  for (const auto& v : values) {
+    below += v.second;
+    if (below >= share * total) return v.first;
+  }
+  return values.back().first;
+}
+
+}  // namespace
+
+bool eyeInsideSphere(const Camera& camera, const BoundingSphere& sphere) {
+  const double dist = glm::length(camera.eye - glm::dvec3(sphere.centre));
+  return dist < 1.01 * static_cast<double>(sphere.radius);
+}
+
+SeenPoints measureSeenPoints(const Camera& camera, int width, int height, const PointLod& lod,
+                             const std::vector<glm::vec3>& positions) {
+  const float aspect = static_cast<float>(width) / static_cast<float>(height);
+  const glm::mat4 vp = camera.projection(aspect) * camera.view();
+  std::vector<double> cells(kCells * kCells, 0.0);
+  std::vector<std::pair<float, double>> depths;  // eye depth, points it stands for
+  double inChunks = 0.0, inView = 0.0;
+  for (const LodChunk& chunk : lod.chunks) {
+    if (chunk.count == 0 || boxOutsideView(chunk.box, vp)) continue;
+    inChunks += chunk.count;
+    const std::uint32_t n = std::min(chunk.count, kSeenSamplesPerChunk);
+    const double weight = static_cast<double>(chunk.count) / n;
+    for (std::uint32_t i = chunk.first; i < chunk.first + n && i < positions.size(); ++i) {
+      const glm::vec4 clip = vp * glm::vec4(positions[i], 1.0f);
+      // In a perspective projection w is the eye depth.
+      if (!(clip.w > camera.nearPlane && clip.w < camera.farPlane)) continue;
+      const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+      if (std::abs(ndc.x) > 1.0f || std::abs(ndc.y) > 1.0f) continue;
+      const int cx = std::min(static_cast<int>((ndc.x + 1.0f) * 0.5f * kCells), kCells - 1);
+      const int cy = std::min(static_cast<int>((ndc.y + 1.0f) * 0.5f * kCells), kCells - 1);
+      cells[static_cast<std::size_t>(cy * kCells + cx)] += weight;
+      depths.emplace_back(clip.w, weight);
+      inView += weight;
+    }
+  }
+  SeenPoints seen;
+  if (depths.empty()) return seen;
+  seen.measured = true;
+  seen.shareInView = std::min(1.0, inView / inChunks);
+  seen.depth = weightedPercentile(depths, 0.5);
+  // Points per screen pixel in each cell that has any, weighted by its points.
+  const double cellPixels = static_cast<double>(width) * height / (kCells * kCells);
+  std::vector<std::pair<double, double>> density;
+  for (double c : cells)
+    if (c > 0.0) density.emplace_back(c / cellPixels, c);
+  const double perPixel = weightedPercentile(density, kSparseShare);
+  const double tanHalf = std::tan(glm::radians(static_cast<double>(camera.fovYDegrees)) * 0.5);
+  const double screenPixel = 2.0 * seen.depth * tanHalf / height;
+  seen.spacing = screenPixel / std::sqrt(perPixel);
+  return seen;
+}
+
+Camera clipPlanesForChunksInView(const Camera& camera, const BoundingSphere& sphere,
+                                 const PointLod& lod, float aspect) {
+  if (!eyeInsideSphere(camera, sphere)) return camera;
+  const glm::mat4 vp = camera.projection(aspect) * camera.view();
+  const glm::vec3 eye(camera.eye);
+  const glm::vec3 forward = glm::normalize(glm::vec3(camera.target - camera.eye));
+  float nearest = camera.farPlane, farthest = 0.0f;
+  bool any = false;
+  for (const LodChunk& chunk : lod.chunks) {
+    if (chunk.count == 0 || boxOutsideView(chunk.box, vp)) continue;
+    any = true;
+    // Depth along the view axis is linear: its extremes over a box are at
+    // its corners.
+    for (int k = 0; k < 8; ++k) {
+      const glm::vec3 p((k & 1) ? chunk.box.max.x : chunk.box.min.x,
+                        (k & 2) ? chunk.box.max.y : chunk.box.min.y,
+                        (k & 4) ? chunk.box.max.z : chunk.box.min.z);
+      const float depth = glm::dot(p - eye, forward);
+      nearest = std::min(nearest, depth);
+      farthest = std::max(farthest, depth);
+    }
+  }
+  if (!any || !(farthest > 0.0f)) return camera;
+  Camera c = camera;
+  // A margin as the sphere's planes have, so that the farthest points are
+  // not on the plane.
+  c.farPlane = std::min(camera.farPlane, farthest * 1.05f);
+  c.nearPlane = std::max(std::min(nearest * 0.95f, c.farPlane * 0.5f), c.farPlane * 1e-4f);
+  return c;
+}
+
+}  // namespace pbpr
