@@ -92,6 +92,12 @@ pbpr_test(pbpr_eibpr_tests GL SOURCES test_eibpr.cpp test_neighbourhood.cpp test
 add_test(NAME eibpr COMMAND pbpr_eibpr_tests)
 set_tests_properties(eibpr PROPERTIES LABELS gl TIMEOUT 900)
 
+# Cameras that move into the scene: inside a scanned room, along a
+# corridor, a dolly toward a surface.
+pbpr_test(pbpr_flythrough_tests GL SOURCES test_flythrough.cpp)
+add_test(NAME flythrough COMMAND pbpr_flythrough_tests)
+set_tests_properties(flythrough PROPERTIES LABELS gl TIMEOUT 300)
+
 pbpr_test(pbpr_antialias_tests GL SOURCES test_antialias.cpp)
 add_test(NAME antialias COMMAND pbpr_antialias_tests)
 set_tests_properties(antialias PROPERTIES LABELS gl TIMEOUT 600)

@@ -13,9 +13,10 @@ namespace {
 // cell holds many samples, fine enough to tell a wall from the room's far
 // end.
 constexpr int kCells = 16;
-// The share of the points in view that lie in cells sparser than the one
-// the spacing is taken from: the sparse parts (the near walls of a
-// corridor, a floor at a grazing angle) decide, so they get no holes.
+// The share of the screen's covered cells sparser than the one the spacing
+// is taken from. By area, not by points: the near walls of a corridor
+// cover most of the screen with few points, its far end little with many;
+// the sparse parts decide, so they get no holes.
 constexpr double kSparseShare = 0.25;
 
 // The value below which `share` of the weight lies; `values` is sorted
@@ -71,11 +72,11 @@ SeenPoints measureSeenPoints(const Camera& camera, int width, int height, const 
   seen.measured = true;
   seen.shareInView = std::min(1.0, inView / inChunks);
   seen.depth = weightedPercentile(depths, 0.5);
-  // Points per screen pixel in each cell that has any, weighted by its points.
+  // Points per screen pixel in each cell that has any.
   const double cellPixels = static_cast<double>(width) * height / (kCells * kCells);
   std::vector<std::pair<double, double>> density;
   for (double c : cells)
-    if (c > 0.0) density.emplace_back(c / cellPixels, c);
+    if (c > 0.0) density.emplace_back(c / cellPixels, 1.0);
   const double perPixel = weightedPercentile(density, kSparseShare);
   const double tanHalf = std::tan(glm::radians(static_cast<double>(camera.fovYDegrees)) * 0.5);
   const double screenPixel = 2.0 * seen.depth * tanHalf / height;

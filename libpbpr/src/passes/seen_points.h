@@ -24,9 +24,9 @@ struct SeenPoints {
   /// their chunk's sample stands for).
   float depth = 1.0f;
   /// The spacing of the points in view at `depth`, in world units: the
-  /// screen's points per pixel, where the points are (a low percentile of
-  /// the screen cells' density, so that the sparse parts get no holes),
-  /// taken back to world units at `depth`.
+  /// screen's points per pixel where there are points (a low percentile of
+  /// the covered screen cells' densities, so that the sparse parts get no
+  /// holes), taken back to world units at `depth`.
   double spacing = 0.0;
   /// Of the points of the chunks in view, the share inside the view volume
   /// (an inside view's chunks reach around the eye): the automatic budget,
