@@ -64,12 +64,12 @@ double castRay(const glm::dvec3& o, const glm::dvec3& d, const Box& room,
 // One scan from `station`: columns of azimuth, rows of elevation, as a
 // terrestrial scanner sweeps (denser near the station), in PTX with the
 // station as its registration.
-void appendScan(std::string& out, const glm::dvec3& station, int columns, int rows,
-                const Box& room, const std::vector<Box>& solids) {
+void appendScan(std::string& out, const glm::dvec3& station, int columns, int rows, const Box& room,
+                const std::vector<Box>& solids) {
   char line[160];
   out += std::to_string(columns) + "\n" + std::to_string(rows) + "\n";
-  std::snprintf(line, sizeof line, "%.6f %.6f %.6f\n1 0 0\n0 1 0\n0 0 1\n", station.x,
-                station.y, station.z);
+  std::snprintf(line, sizeof line, "%.6f %.6f %.6f\n1 0 0\n0 1 0\n0 0 1\n", station.x, station.y,
+                station.z);
   out += line;
   std::snprintf(line, sizeof line, "1 0 0 0\n0 1 0 0\n0 0 1 0\n%.6f %.6f %.6f 1\n", station.x,
                 station.y, station.z);
@@ -105,8 +105,10 @@ fs::path scannedRoom(bool strayBehind) {
   const std::vector<Box> furniture{{{6, 0, 1}, {7.5, 0.8, 2}}, {{1, 0, 6.5}, {2.5, 2.0, 7.5}}};
   std::string text;
   appendScan(text, {5, 2, 4}, 240, 120, room, furniture);
-  if (strayBehind) text += "1\n1\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n"
-                           "5 2 30 0.5 200 200 200\n";
+  if (strayBehind)
+    text +=
+        "1\n1\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n"
+        "5 2 30 0.5 200 200 200\n";
   return writeFile(strayBehind ? "room_stray.ptx" : "room.ptx", text);
 }
 

@@ -126,8 +126,7 @@ void Renderer::Impl::finishFrame(Frame& frame, const FrameSetup& setup, const Fr
   stats.bufferWidth = params.bufferWidth;
   stats.bufferHeight = params.bufferHeight;
   stats.ssaa = setup.ssaa;
-  stats.pointDraws =
-      accumulate.pointDraws() + (setup.surface == SurfaceMode::Splats ? 1 : 0);
+  stats.pointDraws = accumulate.pointDraws() + (setup.surface == SurfaceMode::Splats ? 1 : 0);
   stats.pointSubmissions = accumulate.submissions();
   if (painterly) stats.strokeSizePx = strokes->strokeSizePx();
   stats.frameGraph = graph.describe();

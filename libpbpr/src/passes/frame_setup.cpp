@@ -68,8 +68,7 @@ FrameSetup planFrame(const Camera& camera, const EibprSettings& settings,
   SeenPoints seen;
   if (eyeInsideSphere(camera, cloud.sphere))
     seen = measureSeenPoints(camera, whole.x, whole.y, cloud.lod, cloud.positions);
-  f.plan =
-      planPassOne(settings, camera, cloud.sphere, cloud.samplingInterval, cloud.lod, &seen);
+  f.plan = planPassOne(settings, camera, cloud.sphere, cloud.samplingInterval, cloud.lod, &seen);
   f.surface = f.plan.params.tooSparse ? SurfaceMode::Splats : settings.surface;
   f.samplingInterval = plannedInterval(cloud.samplingInterval, &seen);
   f.cloudHasColor = cloud.hasColor;
@@ -84,8 +83,8 @@ FrameSetup planFrame(const Camera& camera, const EibprSettings& settings,
                        glm::dvec2(f.window.screenOrigin + f.window.screenSize) * toImage);
   f.bufferProjection = windowProjection(f.projection, glm::dvec2(f.buffer.origin) * toBuffer,
                                         glm::dvec2(f.buffer.origin + f.buffer.size) * toBuffer);
-  const float toCentre = seen.measured ? seen.depth
-                                       : glm::length(glm::vec3(camera.eye) - cloud.sphere.centre);
+  const float toCentre =
+      seen.measured ? seen.depth : glm::length(glm::vec3(camera.eye) - cloud.sphere.centre);
   f.fallbackDepth = std::max(toCentre, camera.nearPlane * 2.0f);
   return f;
 }

@@ -6,8 +6,8 @@
 namespace pbpr {
 
 PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& camera,
-                                  const BoundingSphere& sphere, double samplingInterval,
-                                  bool dense, const SeenPoints* seen) {
+                                  const BoundingSphere& sphere, double samplingInterval, bool dense,
+                                  const SeenPoints* seen) {
   PassOneParams p;
   const bool inside = seen != nullptr && seen->measured;
   const float toCentre = inside ? seen->depth : glm::length(glm::vec3(camera.eye) - sphere.centre);
@@ -38,8 +38,8 @@ PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& c
   // the part of the chunks outside it takes its share).
   const double share = inside ? std::max(seen->shareInView, 1e-6) : 1.0;
   if (settings.pointBudget < 0)
-    p.budget = t > 0.0f ? static_cast<std::uint64_t>(
-                              t * static_cast<double>(p.bufferWidth) * p.bufferHeight / share)
+    p.budget = t > 0.0f ? static_cast<std::uint64_t>(t * static_cast<double>(p.bufferWidth) *
+                                                     p.bufferHeight / share)
                         : 0;
   else
     p.budget = static_cast<std::uint64_t>(settings.pointBudget);
@@ -55,8 +55,8 @@ PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& c
 }
 
 PassOnePlan planPassOne(const EibprSettings& settings, const Camera& camera,
-                        const BoundingSphere& sphere, double samplingInterval,
-                        const PointLod& lod, const SeenPoints* seen) {
+                        const BoundingSphere& sphere, double samplingInterval, const PointLod& lod,
+                        const SeenPoints* seen) {
   PassOnePlan plan;
   plan.params = derivePassOneParams(settings, camera, sphere, samplingInterval, false, seen);
   plan.selection = selectPoints(lod, plan.params.lodView);

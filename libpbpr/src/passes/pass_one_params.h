@@ -20,8 +20,8 @@ struct PassOneParams {
   float ratio = 1.0f;  ///< s
   int bufferWidth = 2;
   int bufferHeight = 2;
-  std::uint64_t budget = 0;     ///< points a frame may draw (0: no limit)
-  LodView lodView;              ///< what selectPoints() needs
+  std::uint64_t budget = 0;  ///< points a frame may draw (0: no limit)
+  LodView lodView;           ///< what selectPoints() needs
   /// The depth the frame is planned at: the distance from the eye to the
   /// cloud's centre, or, for a camera inside the cloud, the median depth
   /// of the points it sees (SeenPoints).
