@@ -9,10 +9,11 @@ namespace pbpr {
 
 namespace {
 
-// The screen is measured in kCells x kCells cells: coarse enough that a
-// cell holds many samples, fine enough to tell a wall from the room's far
-// end.
+// The screen is measured in at most kCells x kCells cells of at least
+// kCellPixels a side: coarse enough that a cell holds many samples (and
+// many pixels), fine enough to tell a wall from the room's far end.
 constexpr int kCells = 16;
+constexpr int kCellPixels = 16;
 // The share of the screen's covered cells sparser than the one the spacing
 // is taken from. By area, not by points: the near walls of a corridor
 // cover most of the screen with few points, its far end little with many;
@@ -46,13 +47,21 @@ SeenPoints measureSeenPoints(const Camera& camera, int width, int height, const 
                              const std::vector<glm::vec3>& positions) {
   const float aspect = static_cast<float>(width) / static_cast<float>(height);
   const glm::mat4 vp = camera.projection(aspect) * camera.view();
-  std::vector<double> cells(kCells * kCells, 0.0);
+  const int cellsOnSide = std::clamp(std::min(width, height) / kCellPixels, 1, kCells);
+  std::vector<double> cells(static_cast<std::size_t>(cellsOnSide * cellsOnSide), 0.0);
   std::vector<std::pair<float, double>> depths;  // eye depth, points it stands for
+  std::vector<const LodChunk*> chunks;
   double inChunks = 0.0, inView = 0.0;
-  for (const LodChunk& chunk : lod.chunks) {
-    if (chunk.count == 0 || boxOutsideView(chunk.box, vp)) continue;
-    inChunks += chunk.count;
-    const std::uint32_t n = std::min(chunk.count, kSeenSamplesPerChunk);
+  for (const LodChunk& chunk : lod.chunks)
+    if (chunk.count > 0 && !boxOutsideView(chunk.box, vp)) {
+      chunks.push_back(&chunk);
+      inChunks += chunk.count;
+    }
+  for (const LodChunk* chunkIn : chunks) {
+    const LodChunk& chunk = *chunkIn;
+    // Each chunk's share of kSeenSamples, at least kSeenSamplesPerChunk.
+    const auto share = static_cast<std::uint32_t>(std::ceil(kSeenSamples * chunk.count / inChunks));
+    const std::uint32_t n = std::min(chunk.count, std::max(share, kSeenSamplesPerChunk));
     const double weight = static_cast<double>(chunk.count) / n;
     for (std::uint32_t i = chunk.first; i < chunk.first + n && i < positions.size(); ++i) {
       const glm::vec4 clip = vp * glm::vec4(positions[i], 1.0f);
@@ -60,9 +69,10 @@ SeenPoints measureSeenPoints(const Camera& camera, int width, int height, const 
       if (!(clip.w > camera.nearPlane && clip.w < camera.farPlane)) continue;
       const glm::vec2 ndc = glm::vec2(clip) / clip.w;
       if (std::abs(ndc.x) > 1.0f || std::abs(ndc.y) > 1.0f) continue;
-      const int cx = std::min(static_cast<int>((ndc.x + 1.0f) * 0.5f * kCells), kCells - 1);
-      const int cy = std::min(static_cast<int>((ndc.y + 1.0f) * 0.5f * kCells), kCells - 1);
-      cells[static_cast<std::size_t>(cy * kCells + cx)] += weight;
+      const auto cell = [&](float v) {
+        return std::min(static_cast<int>((v + 1.0f) * 0.5f * cellsOnSide), cellsOnSide - 1);
+      };
+      cells[static_cast<std::size_t>(cell(ndc.y) * cellsOnSide + cell(ndc.x))] += weight;
       depths.emplace_back(clip.w, weight);
       inView += weight;
     }
@@ -73,7 +83,7 @@ SeenPoints measureSeenPoints(const Camera& camera, int width, int height, const 
   seen.shareInView = std::min(1.0, inView / inChunks);
   seen.depth = weightedPercentile(depths, 0.5);
   // Points per screen pixel in each cell that has any.
-  const double cellPixels = static_cast<double>(width) * height / (kCells * kCells);
+  const double cellPixels = static_cast<double>(width) * height / static_cast<double>(cells.size());
   std::vector<std::pair<double, double>> density;
   for (double c : cells)
     if (c > 0.0) density.emplace_back(c / cellPixels, 1.0);

@@ -38,14 +38,16 @@ struct SeenPoints {
 /// of its radius of it): the frame is planned from what it sees.
 bool eyeInsideSphere(const Camera& camera, const BoundingSphere& sphere);
 
-/// Samples every chunk in view (its first kSeenSamplesPerChunk points: a
-/// uniform subsample, as the LOD shuffled each chunk) and measures what the
-/// camera, its clip planes set, sees of them in a width x height image.
-/// `positions`: the cloud in the LOD's order.
+/// Samples the chunks in view (about kSeenSamples points in all, shared by
+/// their points, at least kSeenSamplesPerChunk of each: a chunk's first
+/// points, a uniform subsample, as the LOD shuffled each chunk) and
+/// measures what the camera, its clip planes set, sees of them in a
+/// width x height image. `positions`: the cloud in the LOD's order.
 SeenPoints measureSeenPoints(const Camera& camera, int width, int height, const PointLod& lod,
                              const std::vector<glm::vec3>& positions);
 
-inline constexpr std::uint32_t kSeenSamplesPerChunk = 512;
+inline constexpr double kSeenSamples = 65536.0;
+inline constexpr std::uint32_t kSeenSamplesPerChunk = 64;
 
 /// A camera inside the sphere with its clip planes around the chunks in
 /// the view, not the sphere: the far plane at the farthest of them, the
