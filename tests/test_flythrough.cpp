@@ -24,6 +24,9 @@
 #include <vector>
 
 #include "gl_fixture.h"
+#include "lod/point_lod.h"
+#include "passes/pass_one_params.h"
+#include "passes/seen_points.h"
 
 using namespace pbpr;
 namespace fs = std::filesystem;
@@ -247,4 +250,42 @@ TEST_F(Flythrough, TheNearPlaneClipsNothingOnADollyThatLooksPastTheCentre) {
     std::printf("dolly frame %d: %.4f of the near side lost\n", k, lost);
     EXPECT_LT(lost, 0.002) << "frame " << k;
   }
+}
+
+TEST(FlythroughPlan, ACameraFlyingIntoTheCloudSeesNoStepInS) {
+  // A dolly from outside the room's bounding sphere to its middle: outside
+  // the plan is the sphere's, deep inside the points', and in between s
+  // moves by small steps (the blend over the last tenth of the radius:
+  // at most 10% a step of a hundredth of the radius, where the measure of
+  // the points seen moves too), never by the jump between the two plans
+  // (26% at once without the blend).
+  PointCloud room = loadInput(scannedRoom(false).string());
+  const PointLod lod = buildPointLod(room);
+  const BoundingSphere sphere = room.boundingSphere();
+  EibprSettings settings;
+  settings.width = settings.height = 256;
+  const glm::dvec3 centre(sphere.centre), away(0.0, 0.0, 1.0);
+  const auto planAt = [&](double radii) {
+    Camera c = looking(centre + away * (radii * sphere.radius), centre - away);
+    c = c.withClipPlanesFor(centre, sphere.radius);
+    const SeenPoints seen = planningView(c, settings.width, settings.height, sphere,
+                                         room.samplingInterval, lod, room.positions);
+    return planPassOne(settings, c, sphere, room.samplingInterval, lod, &seen).params;
+  };
+  // At the surface and beyond: the sphere's plan, as an outside camera.
+  const PassOneParams atSurface = planAt(1.0);
+  EXPECT_FLOAT_EQ(atSurface.referenceDepth, sphere.radius);
+  float previous = atSurface.ratio;
+  for (int k = 1; k <= 20; ++k) {
+    const double radii = 1.0 - 0.01 * k;  // to 0.8 radii
+    const float ratio = planAt(radii).ratio;
+    EXPECT_LT(std::abs(std::log(ratio / previous)), 0.1) << radii << " radii";
+    previous = ratio;
+  }
+  // Deep inside, the points' plan: a wall 4 away, not the sphere's centre
+  // (the eye) at the near plane.
+  const PassOneParams middle = planAt(0.0);
+  EXPECT_GT(middle.referenceDepth, 2.0f);
+  EXPECT_LT(middle.ratio, 0.25f * static_cast<float>(settings.height));
+  EXPECT_FALSE(middle.tooSparse);
 }

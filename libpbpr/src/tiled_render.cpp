@@ -114,9 +114,8 @@ int Renderer::Impl::tileMargin(const Camera& cameraIn, const EibprSettings& sett
   if (!painterly) return kPassOneMargin;
   const Renderer::Impl& s = *this;
   const Camera camera = s.frameCamera(cameraIn, settings);
-  SeenPoints seen;
-  if (eyeInsideSphere(camera, s.sphere))
-    seen = measureSeenPoints(camera, settings.width, settings.height, s.lod, s.host.positions);
+  const SeenPoints seen = planningView(camera, settings.width, settings.height, s.sphere,
+                                       s.samplingInterval, s.lod, s.host.positions);
   const PassOnePlan plan =
       planPassOne(settings, camera, s.sphere, s.samplingInterval, s.lod, &seen);
   const float referenceDepth = plan.params.referenceDepth;

@@ -65,9 +65,8 @@ FrameSetup planFrame(const Camera& camera, const EibprSettings& settings,
   // stays in output pixels.
   // A camera inside the cloud is planned from the points it sees: the
   // sphere's centre may be at the eye or behind it.
-  SeenPoints seen;
-  if (eyeInsideSphere(camera, cloud.sphere))
-    seen = measureSeenPoints(camera, whole.x, whole.y, cloud.lod, cloud.positions);
+  const SeenPoints seen = planningView(camera, whole.x, whole.y, cloud.sphere,
+                                       cloud.samplingInterval, cloud.lod, cloud.positions);
   f.plan = planPassOne(settings, camera, cloud.sphere, cloud.samplingInterval, cloud.lod, &seen);
   f.surface = f.plan.params.tooSparse ? SurfaceMode::Splats : settings.surface;
   f.samplingInterval = plannedInterval(cloud.samplingInterval, &seen);

@@ -94,6 +94,27 @@ SeenPoints measureSeenPoints(const Camera& camera, int width, int height, const 
   return seen;
 }
 
+SeenPoints planningView(const Camera& camera, int width, int height, const BoundingSphere& sphere,
+                        double samplingInterval, const PointLod& lod,
+                        const std::vector<glm::vec3>& positions) {
+  // The blend runs from 0.9 radii (all seen) to the surface (all sphere).
+  constexpr double kBlendWidth = 0.1;
+  const auto toCentre = static_cast<double>(glm::length(glm::vec3(camera.eye) - sphere.centre));
+  const double w =
+      std::clamp((1.0 - toCentre / static_cast<double>(sphere.radius)) / kBlendWidth, 0.0, 1.0);
+  if (!(w > 0.0)) return {};
+  SeenPoints seen = measureSeenPoints(camera, width, height, lod, positions);
+  if (!seen.measured || w >= 1.0) return seen;
+  const auto mix = [w](double sphereValue, double seenValue) {
+    return std::exp((1.0 - w) * std::log(std::max(sphereValue, 1e-30)) +
+                    w * std::log(std::max(seenValue, 1e-30)));
+  };
+  seen.depth = static_cast<float>(mix(toCentre, seen.depth));
+  seen.spacing = mix(samplingInterval, seen.spacing);
+  seen.shareInView = mix(1.0, seen.shareInView);
+  return seen;
+}
+
 Camera clipPlanesForChunksInView(const Camera& camera, const BoundingSphere& sphere,
                                  const PointLod& lod, float aspect) {
   if (!eyeInsideSphere(camera, sphere)) return camera;

@@ -35,7 +35,7 @@ struct SeenPoints {
 };
 
 /// True when the eye is inside the bounding sphere (or within a hundredth
-/// of its radius of it): the frame is planned from what it sees.
+/// of its radius of it): the clip planes fit the chunks in view.
 bool eyeInsideSphere(const Camera& camera, const BoundingSphere& sphere);
 
 /// Samples the chunks in view (about kSeenSamples points in all, shared by
@@ -45,6 +45,15 @@ bool eyeInsideSphere(const Camera& camera, const BoundingSphere& sphere);
 /// width x height image. `positions`: the cloud in the LOD's order.
 SeenPoints measureSeenPoints(const Camera& camera, int width, int height, const PointLod& lod,
                              const std::vector<glm::vec3>& positions);
+
+/// What a frame is planned from: for an eye inside the sphere, the points
+/// it sees (measureSeenPoints); for one outside, nothing (not measured: the
+/// sphere). Between 0.9 of the radius and the sphere's surface, a mix of
+/// the two (geometric: depth, spacing and share), from all seen to all
+/// sphere, so that a camera flying into the cloud sees no step in s.
+SeenPoints planningView(const Camera& camera, int width, int height, const BoundingSphere& sphere,
+                        double samplingInterval, const PointLod& lod,
+                        const std::vector<glm::vec3>& positions);
 
 inline constexpr double kSeenSamples = 65536.0;
 inline constexpr std::uint32_t kSeenSamplesPerChunk = 64;
