@@ -289,3 +289,34 @@ TEST(FlythroughPlan, ACameraFlyingIntoTheCloudSeesNoStepInS) {
   EXPECT_LT(middle.ratio, 0.25f * static_cast<float>(settings.height));
   EXPECT_FALSE(middle.tooSparse);
 }
+
+TEST(FlythroughPlan, InsideTheClipPlanesHoldEveryPointInViewAndKeepDepthPrecision) {
+  // Down the corridor from near its end: the sphere's planes put the near
+  // plane at 1e-4 of the far one (24-bit depth then tells surfaces apart
+  // only metres apart at the corridor's far end); the planes fitted to the
+  // chunks in view sit at half the nearest point's depth and at the
+  // farthest chunk, and every point in view lies between them.
+  PointCloud corridor = loadInput(scannedCorridor().string());
+  const PointLod lod = buildPointLod(corridor);
+  const BoundingSphere sphere = corridor.boundingSphere();
+  const Camera sphereCamera =
+      looking({1, 1.5, 22}, {1, 1.3, 17}).withClipPlanesFor(sphere.centre, sphere.radius);
+  EXPECT_LT(sphereCamera.nearPlane / sphereCamera.farPlane, 2e-4f);
+  const Camera c = clipPlanesForChunksInView(sphereCamera, sphere, lod, corridor.positions, 1.0f);
+  std::printf("corridor's clip planes: sphere %.4g to %.4g, fitted %.4g to %.4g\n",
+              sphereCamera.nearPlane, sphereCamera.farPlane, c.nearPlane, c.farPlane);
+  EXPECT_GT(c.nearPlane / c.farPlane, 1e-2f);
+  const glm::mat4 view = c.view();
+  const float tanHalf = std::tan(glm::radians(c.fovYDegrees) * 0.5f);
+  int inView = 0, outside = 0;
+  for (const glm::vec3& p : corridor.positions) {
+    const glm::vec3 v(view * glm::vec4(p, 1.0f));
+    const float depth = -v.z;
+    if (!(depth > 0.0f) || std::abs(v.x) > depth * tanHalf || std::abs(v.y) > depth * tanHalf)
+      continue;
+    ++inView;
+    if (depth < c.nearPlane || depth > c.farPlane) ++outside;
+  }
+  EXPECT_GT(inView, 1000);
+  EXPECT_EQ(outside, 0);
+}

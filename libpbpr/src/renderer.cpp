@@ -62,7 +62,7 @@ Camera Renderer::Impl::frameCamera(const Camera& camera, const EibprSettings& se
   // Planes given with the camera are kept.
   if (camera.nearPlane > 0.0f && camera.farPlane > camera.nearPlane) return c;
   const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-  return clipPlanesForChunksInView(c, sphere, lod, aspect);
+  return clipPlanesForChunksInView(c, sphere, lod, host.positions, aspect);
 }
 
 Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& settings,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace pbpr {
@@ -115,34 +116,71 @@ SeenPoints planningView(const Camera& camera, int width, int height, const Bound
   return seen;
 }
 
+namespace {
+
+// The least and the largest eye depth of `box`: depth along the view axis
+// is linear, so its extremes over a box are at its corners.
+std::pair<float, float> boxDepths(const Bounds& box, const glm::vec3& eye,
+                                  const glm::vec3& forward) {
+  float lo = std::numeric_limits<float>::max(), hi = -lo;
+  for (int k = 0; k < 8; ++k) {
+    const glm::vec3 p((k & 1) ? box.max.x : box.min.x, (k & 2) ? box.max.y : box.min.y,
+                      (k & 4) ? box.max.z : box.min.z);
+    const float depth = glm::dot(p - eye, forward);
+    lo = std::min(lo, depth);
+    hi = std::max(hi, depth);
+  }
+  return {lo, hi};
+}
+
+// The least eye depth of the chunk's points in front of the eye and inside
+// the view's sides (a point outside them is not drawn); `tanX`, `tanY`: the
+// half field of view's tangents, with a margin.
+float nearestInView(const LodChunk& chunk, const std::vector<glm::vec3>& positions,
+                    const glm::mat4& view, float tanX, float tanY) {
+  float nearest = std::numeric_limits<float>::max();
+  const std::size_t end = std::min<std::size_t>(positions.size(), chunk.first + chunk.count);
+  for (std::size_t i = chunk.first; i < end; ++i) {
+    const glm::vec3 v(view * glm::vec4(positions[i], 1.0f));
+    const float depth = -v.z;
+    if (depth > 0.0f && std::abs(v.x) <= depth * tanX && std::abs(v.y) <= depth * tanY)
+      nearest = std::min(nearest, depth);
+  }
+  return nearest;
+}
+
+}  // namespace
+
 Camera clipPlanesForChunksInView(const Camera& camera, const BoundingSphere& sphere,
-                                 const PointLod& lod, float aspect) {
+                                 const PointLod& lod, const std::vector<glm::vec3>& positions,
+                                 float aspect) {
   if (!eyeInsideSphere(camera, sphere)) return camera;
-  const glm::mat4 vp = camera.projection(aspect) * camera.view();
+  const glm::mat4 view = camera.view();
+  const glm::mat4 vp = camera.projection(aspect) * view;
   const glm::vec3 eye(camera.eye);
   const glm::vec3 forward = glm::normalize(glm::vec3(camera.target - camera.eye));
-  float nearest = camera.farPlane, farthest = 0.0f;
+  const float tanY = std::tan(glm::radians(camera.fovYDegrees) * 0.5f) * 1.05f;
+  const float tanX = tanY * aspect;
+  float nearest = std::numeric_limits<float>::max(), farthest = 0.0f;
   bool any = false;
   for (const LodChunk& chunk : lod.chunks) {
     if (chunk.count == 0 || boxOutsideView(chunk.box, vp)) continue;
     any = true;
-    // Depth along the view axis is linear: its extremes over a box are at
-    // its corners.
-    for (int k = 0; k < 8; ++k) {
-      const glm::vec3 p((k & 1) ? chunk.box.max.x : chunk.box.min.x,
-                        (k & 2) ? chunk.box.max.y : chunk.box.min.y,
-                        (k & 4) ? chunk.box.max.z : chunk.box.min.z);
-      const float depth = glm::dot(p - eye, forward);
-      nearest = std::min(nearest, depth);
-      farthest = std::max(farthest, depth);
-    }
+    const auto [lo, hi] = boxDepths(chunk.box, eye, forward);
+    farthest = std::max(farthest, hi);
+    // A chunk around the eye's plane: its points in view decide.
+    nearest = std::min(nearest, lo > 0.0f ? lo : nearestInView(chunk, positions, view, tanX, tanY));
   }
   if (!any || !(farthest > 0.0f)) return camera;
   Camera c = camera;
   // A margin as the sphere's planes have, so that the farthest points are
   // not on the plane.
   c.farPlane = std::min(camera.farPlane, farthest * 1.05f);
-  c.nearPlane = std::max(std::min(nearest * 0.95f, c.farPlane * 0.5f), c.farPlane * 1e-4f);
+  // Half the nearest point's depth: the surface's fits (means of a pixel's
+  // neighbourhood) and splats (discs) may come a little nearer than their
+  // points. Never nearer than 1e-4 of the far plane (24-bit depth keeps its
+  // precision), never beyond half of it.
+  c.nearPlane = std::clamp(nearest * 0.5f, c.farPlane * 1e-4f, c.farPlane * 0.5f);
   return c;
 }
 

@@ -60,11 +60,14 @@ inline constexpr std::uint32_t kSeenSamplesPerChunk = 64;
 
 /// A camera inside the sphere with its clip planes around the chunks in
 /// the view, not the sphere: the far plane at the farthest of them, the
-/// near plane at the nearest (never nearer than 1e-4 of the far plane).
-/// `camera` has the sphere's clip planes (Camera::withClipPlanesFor), which
-/// choose the chunks; outside the sphere, or with no chunk in view, it is
-/// returned as it is.
+/// near plane at half the depth of the nearest point in view (the nearest
+/// chunk's box where it lies wholly in front; never nearer than 1e-4 of
+/// the far plane), so that depth keeps its precision far away. `camera` has
+/// the sphere's clip planes (Camera::withClipPlanesFor), which choose the
+/// chunks; outside the sphere, or with no chunk in view, it is returned as
+/// it is. `positions`: the cloud in the LOD's order.
 Camera clipPlanesForChunksInView(const Camera& camera, const BoundingSphere& sphere,
-                                 const PointLod& lod, float aspect);
+                                 const PointLod& lod, const std::vector<glm::vec3>& positions,
+                                 float aspect);
 
 }  // namespace pbpr
