@@ -67,8 +67,7 @@ endif()
 # exit 86, which no test expects: a bad-input case that wants exit 1 cannot
 # mistake a report for a clean refusal.
 #
-# The tests labelled python, and those named in PYTHON_TESTS (the package's
-# check imports the module it extracts), run the instrumented module inside
+# The tests labelled python run the instrumented module inside
 # Debian's python3, which is not instrumented: the ASan runtime must be the
 # process's first library, so it is preloaded (LD_PRELOAD), and libstdc++
 # with it: ASan looks up the real __cxa_throw when it starts, and a
@@ -106,20 +105,32 @@ function(_pbpr_asan_python_preload out)
   set(${out} "${paths}" PARENT_SCOPE)
 endfunction()
 
-function(pbpr_sanitizer_test_environment)
-  cmake_parse_arguments(ARG "" "" "PYTHON_TESTS" ${ARGN})
-  set(supp "${PROJECT_SOURCE_DIR}/tests/sanitizers")
+# pbpr_sanitizer_python_environment(out): that environment (a list of
+# NAME=VALUE), empty outside the ASan tree. A test that runs python3 among
+# other programs (the package's check imports the module it extracts) sets
+# it for the python3 command alone: preloaded into cpack, the ASan runtime
+# deadlocks it in setlocale.
+function(pbpr_sanitizer_python_environment out)
   set(python_env "")
+  if(PBPR_SANITIZE STREQUAL "address")
+    _pbpr_asan_python_preload(preload)
+    if(preload)
+      set(python_env "LD_PRELOAD=${preload}" "ASAN_OPTIONS=detect_leaks=0:exitcode=86:print_summary=1"
+                     "PYTHONMALLOC=malloc"
+                     "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=86"
+                     "PBPR_FUZZ_SCALE=${PBPR_SANITIZE_FUZZ_SCALE}" "PYTEST_ADDOPTS=--capture=sys")
+    endif()
+  endif()
+  set(${out} "${python_env}" PARENT_SCOPE)
+endfunction()
+
+function(pbpr_sanitizer_test_environment)
+  set(supp "${PROJECT_SOURCE_DIR}/tests/sanitizers")
+  pbpr_sanitizer_python_environment(python_env)
   if(PBPR_SANITIZE STREQUAL "address")
     set(ubsan "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=86")
     set(env "ASAN_OPTIONS=detect_leaks=1:exitcode=86:print_summary=1"
             "LSAN_OPTIONS=suppressions=${supp}/lsan.supp:print_suppressions=0" "${ubsan}")
-    _pbpr_asan_python_preload(preload)
-    if(preload)
-      set(python_env "LD_PRELOAD=${preload}" "ASAN_OPTIONS=detect_leaks=0:exitcode=86:print_summary=1"
-                     "PYTHONMALLOC=malloc" "${ubsan}" "PBPR_FUZZ_SCALE=${PBPR_SANITIZE_FUZZ_SCALE}"
-                     "PYTEST_ADDOPTS=--capture=sys")
-    endif()
   elseif(PBPR_SANITIZE STREQUAL "thread")
     set(env "TSAN_OPTIONS=halt_on_error=1:exitcode=86:second_deadlock_stack=1:suppressions=${supp}/tsan.supp")
   else()
@@ -128,7 +139,7 @@ function(pbpr_sanitizer_test_environment)
   get_property(tests DIRECTORY PROPERTY TESTS)
   foreach(t IN LISTS tests)
     get_property(labels TEST ${t} PROPERTY LABELS)
-    if(python_env AND ("python" IN_LIST labels OR t IN_LIST ARG_PYTHON_TESTS))
+    if(python_env AND "python" IN_LIST labels)
       set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT ${python_env})
     else()
       set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT ${env})

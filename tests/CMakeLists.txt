@@ -261,13 +261,18 @@ endif()
 # pbpr-batch it holds. Skipped without dpkg-deb.
 find_program(DPKG_DEB dpkg-deb)
 find_program(READELF readelf)
+# The environment of its python3 import (in the ASan tree, the runtime
+# preloaded: pbpr_sanitizer_python_environment), '|'-separated.
+pbpr_sanitizer_python_environment(package_python_env)
+string(REPLACE ";" "|" package_python_env "${package_python_env}")
 add_test(NAME package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -DCPACK=${CMAKE_CPACK_COMMAND}
           -DDPKG_DEB=${DPKG_DEB} -DREADELF=${READELF} -DVIEWER=$<TARGET_EXISTS:pbpr-viewer>
           -DPYTHON=$<$<BOOL:${PBPR_PYTHON}>:${Python3_EXECUTABLE}> -DPY_DIR=${PBPR_PYTHON_INSTALL_DIR}
+          "-DPYTHON_ENV=${package_python_env}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_package.cmake)
 set_tests_properties(package PROPERTIES LABELS "package;install;gl" TIMEOUT 1800
   SKIP_REGULAR_EXPRESSION "SKIP: ")
 
-pbpr_sanitizer_test_environment(PYTHON_TESTS package)
+pbpr_sanitizer_test_environment()

@@ -1,7 +1,8 @@
 cmake_minimum_required(VERSION 3.22)
 # The Debian package (ctest package, label `package`): run with
 # -DBUILD_DIR -DWORK_DIR -DCPACK=cpack -DDPKG_DEB=dpkg-deb -DREADELF=readelf
-# [-DVIEWER=ON] [-DPYTHON=python3 -DPY_DIR=lib/python3/dist-packages].
+# [-DVIEWER=ON] [-DPYTHON=python3 -DPY_DIR=lib/python3/dist-packages]
+# [-DPYTHON_ENV=NAME=VALUE|...] (the environment of the python3 import alone).
 #  1. CPack builds it from the build's install() rules into WORK_DIR;
 #  2. its file list (dpkg-deb -c) has the programs, the library, the headers,
 #     the CMake package config, the man pages, the bash completion and,
@@ -149,7 +150,8 @@ if(PYTHON)
       "assert image.shape == (48, 48, 3) and image.std() > 1, image.shape\n"
       "print(pbpr.__file__)\n")
   string(REPLACE ";" "" script "${script}")
-  run(imported "${CMAKE_COMMAND}" -E env --unset=LD_LIBRARY_PATH
+  string(REPLACE "|" ";" python_env "${PYTHON_ENV}")
+  run(imported "${CMAKE_COMMAND}" -E env --unset=LD_LIBRARY_PATH ${python_env}
       "PYTHONPATH=${root}/usr/${PY_DIR}" PYTHONDONTWRITEBYTECODE=1
       "${PYTHON}" -c "${script}" "${root}/usr/${PY_DIR}/pbpr/")
   string(STRIP "${imported}" imported)
