@@ -32,11 +32,14 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-std::vector<std::string> linesOf(const std::string& text) {
+// The lines of stderr that are not progress: a load that takes over two
+// seconds (a loaded machine, a sanitizer build) reports "preparing ..."
+// lines before the error, which is still one line of its own.
+std::vector<std::string> messageLinesOf(const std::string& text) {
   std::vector<std::string> lines;
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);)
-    if (!line.empty()) lines.push_back(line);
+    if (!line.empty() && line.rfind("pbpr-batch: preparing ", 0) != 0) lines.push_back(line);
   return lines;
 }
 
@@ -101,7 +104,7 @@ TEST(CliMessages, ATruncatedBrushPngIsOneLineNamingIt) {
   const ProcessResult r = batch({"render", "builtin:sphere", "--set", "painterly.brush=" + cut,
                                  "-o", scratch("brushed.png")});
   EXPECT_EQ(r.exitCode, 1) << r.err;
-  const std::vector<std::string> lines = linesOf(r.err);
+  const std::vector<std::string> lines = messageLinesOf(r.err);
   ASSERT_EQ(lines.size(), 1u) << r.err;
   EXPECT_TRUE(contains(lines[0], "cut_brush.png")) << lines[0];
   EXPECT_TRUE(contains(lines[0], "truncated")) << lines[0];
