@@ -1,8 +1,8 @@
 #pragma once
 // pbpr-viewer's state (App): the style being tuned, the view and the orbit,
-// the loaded cloud's figures, the loads running off the render thread, and
-// what the panels say. panels.cpp edits it, views.cpp renders from it,
-// main.cpp runs the loop around both.
+// the loaded cloud's figures, the loads running off the render thread, the
+// camera path being recorded, and what the panels say. panels.cpp edits it, views.cpp renders from
+// it, main.cpp runs the loop around both.
 
 #include <pbpr/renderer.h>
 #include <pbpr/style.h>
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/timing.h"
+#include "path_player.h"
 
 namespace pbpr::viewer {
 
@@ -71,6 +72,7 @@ struct App {
   FrameStats stats;
   double frameMs = 0.0;
   int screenshots = 0;
+  PathEditor path;  ///< the camera path recorded and played (the Path panel)
 };
 
 /// Starts loading `inputs` (with app.denoise) on a thread of its own, unless

@@ -3,14 +3,17 @@
 // the panels are in panels.cpp, the views and the orbit camera in
 // views.cpp, the state and the loads in app.h / app.cpp.
 //
-//   pbpr-viewer [INPUT...] [--width W] [--height H]
+//   pbpr-viewer [INPUT...] [--width W] [--height H] [--camera-path P.json]
+//               [--add-key YAW,PITCH,ZOOM ...] [--key-spacing S] [--path-time T]
+//               [--save-path P.json]
 //               [--frames N --screenshot FILE.png [--save-style FILE.json] [--save-render
 //               FILE.png]]
 //
 // Mouse: left drag orbits, right or middle drag pans, the wheel zooms.
 // Keys: F frames the cloud, 1 / 3 / 7 front / side / top view, T turntable
-// preview, P screenshot (pbpr-screenshot-N.png), Escape quits. Files can be
-// dropped on the window. Loading and denoising run off the render thread.
+// preview, K adds the view to the camera path, space plays or pauses it, P
+// screenshot (pbpr-screenshot-N.png), Escape quits. Files can be dropped on
+// the window. Loading and denoising run off the render thread.
 
 #include <GLFW/glfw3.h>
 #include <backends/imgui_impl_glfw.h>
@@ -25,12 +28,16 @@
 #include <pbpr/style.h>
 #include <pbpr/version.h>
 
+#include <pbpr/error.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -38,6 +45,7 @@
 #include "common/main.h"
 #include "common/options.h"
 #include "panels.h"
+#include "path_panel.h"
 #include "views.h"
 
 namespace {
@@ -51,8 +59,36 @@ struct Options {
   int width = 1024;
   int height = 768;
   std::string screenshot, saveStyle, saveRender, styleName = "default";
-  std::string strokes;  ///< --strokes: the style's painterly.placement when given
+  std::string strokes;               ///< --strokes: the style's painterly.placement when given
+  std::string cameraPath;            ///< --camera-path: a path to start with
+  std::string savePath;              ///< --save-path: where the path is written at the end
+  std::vector<std::string> addKeys;  ///< --add-key YAW,PITCH,ZOOM, in order
+  double keySpacing = 1.0;
+  double pathTime = 0.0;
+  const CLI::Option* pathTimeOption = nullptr;  ///< given: the view at the path's time
+  const CLI::Option* styleOption = nullptr;     ///< given: the path's style does not replace it
 };
+
+// The camera path options (docs/viewer.md, "Camera paths").
+void addPathOptions(CLI::App& program, Options& o) {
+  program.add_option("--camera-path", o.cameraPath,
+                     "A camera path (JSON, docs/camera-paths.md) to start with; its style "
+                     "replaces the starting one unless --style is given");
+  program.add_option("--save-path", o.savePath,
+                     "Write the camera path (with the style in force) to this JSON file at the "
+                     "end of the run");
+  program.add_option("--add-key", o.addKeys,
+                     "After loading: place the orbit at YAW,PITCH,ZOOM (degrees, degrees, "
+                     "distance factor; the F view is 0,12,1) and add the view as a key, as K "
+                     "does; repeat it for more keys");
+  app::addOption(program, "--key-spacing", o.keySpacing,
+                 "Seconds between a key that is added and the one before it")
+      ->check(CLI::Range(0.01, 3600.0));
+  o.pathTimeOption = program.add_option(
+      "--path-time", o.pathTime,
+      "The view follows the camera path at this time (seconds) once the keys are added: "
+      "with --save-render it is the frame pbpr-batch path renders at that time");
+}
 
 void addOptions(CLI::App& program, Options& o) {
   program
@@ -68,8 +104,9 @@ void addOptions(CLI::App& program, Options& o) {
                      "Scripted: save the style (with camera and size) as JSON");
   program.add_option("--save-render", o.saveRender,
                      "Scripted: write the rendered view without the UI to this PNG");
-  app::addOption(program, "--style", o.styleName, "A built-in style or a JSON preset to start with")
-      ->check(app::completions(builtinStyleNames(), app::Complete::Files));
+  o.styleOption = app::addOption(program, "--style", o.styleName,
+                                 "A built-in style or a JSON preset to start with")
+                      ->check(app::completions(builtinStyleNames(), app::Complete::Files));
   program
       .add_option("--strokes", o.strokes,
                   "Stroke placement to start with (the style key painterly.placement): anchored "
@@ -78,6 +115,7 @@ void addOptions(CLI::App& program, Options& o) {
       ->check(app::completions(strokePlacementNames()));
   app::addOption(program, "--width", o.width, "Window width")->check(CLI::Range(64, 16384));
   app::addOption(program, "--height", o.height, "Window height")->check(CLI::Range(64, 16384));
+  addPathOptions(program, o);
   program.footer(
       "Exit codes: 0 success, 1 runtime error (no display, a scripted load that failed), 2 usage "
       "error.");
@@ -94,8 +132,14 @@ app::Manual viewerManual() {
       "Mouse: left drag orbits, right or middle drag pans, the wheel zooms. Keys: F frames the "
       "cloud, 1, 3 and 7 the front, side and top views, T turns a turntable preview, P writes a "
       "screenshot (pbpr-screenshot-N.png), Escape quits. Files can be dropped on the window.",
-      "With --frames N it runs scripted: it loads, draws N frames, writes --screenshot, "
-      "--save-render and --save-style, and exits; under xvfb-run it needs no display.",
+      "The Path window records a camera path: K (or its button) adds the view as a key, the "
+      "list selects a key and jumps to it, moves, deletes and re-times it; Play, the space bar "
+      "and the time slider play and scrub the path in the window; the path is drawn over the "
+      "view; Save path writes the JSON file pbpr-batch path renders (docs/camera-paths.md). "
+      "--camera-path loads one at the start, --save-path writes it at the end.",
+      "With --frames N it runs scripted: it loads, adds the --add-key keys, follows the path to "
+      "--path-time, draws N frames, writes --screenshot, --save-render, --save-style and "
+      "--save-path, and exits; under xvfb-run it needs no display.",
       "It needs a display (X11 or Wayland): without one it says so and exits 1."};
   m.environment = {{"DISPLAY", "The X display the window opens on (or WAYLAND_DISPLAY)."},
                    {app::kGlChecksVariable.first, app::kGlChecksVariable.second}};
@@ -103,7 +147,10 @@ app::Manual viewerManual() {
       {"pbpr-viewer", "The built-in scene, in the default style."},
       {"pbpr-viewer scan.ply --style impasto", "A file, starting from the impasto style."},
       {"xvfb-run -a pbpr-viewer builtin:sphere --frames 2 --screenshot shot.png",
-       "Two frames without a display, and a screenshot."}};
+       "Two frames without a display, and a screenshot."},
+      {"xvfb-run -a pbpr-viewer --add-key 0,12,1 --add-key 60,20,0.7 --add-key 120,30,0.5 "
+       "--frames 1 --save-path path.json",
+       "Records a path of three keys a second apart, without a display."}};
   m.seeAlso = {"pbpr-batch(1)", "xvfb-run(1)"};
   return m;
 }
@@ -126,16 +173,38 @@ void loadDropped(App& app) {
   }
 }
 
-// Escape quits; F, 1, 3, 7 place the orbit; T turns the turntable preview.
-void handleKeys(App& app, GLFWwindow* window) {
+// Escape quits; F, 1, 3, 7 place the orbit (and leave the path's view); T
+// turns the turntable preview; K adds the view as a key, space plays or
+// pauses the path.
+void handleKeys(App& app, const Renderer& renderer, GLFWwindow* window, float aspect) {
   if (ImGui::GetIO().WantCaptureKeyboard) return;
   if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)))
     glfwSetWindowShouldClose(window, GLFW_TRUE);
-  if (ImGui::IsKeyPressed('F')) app.orbit = Orbit{};
-  if (ImGui::IsKeyPressed('1')) app.orbit = Orbit{0.0f, 0.0f, 1.0f, {}};
-  if (ImGui::IsKeyPressed('3')) app.orbit = Orbit{90.0f, 0.0f, 1.0f, {}};
-  if (ImGui::IsKeyPressed('7')) app.orbit = Orbit{0.0f, 89.0f, 1.0f, {}};
+  static const std::pair<int, Orbit> places[] = {{'F', Orbit{}},
+                                                 {'1', Orbit{0.0f, 0.0f, 1.0f, {}}},
+                                                 {'3', Orbit{90.0f, 0.0f, 1.0f, {}}},
+                                                 {'7', Orbit{0.0f, 89.0f, 1.0f, {}}}};
+  bool placed = false;
+  for (const auto& [key, orbit] : places) {
+    if (!ImGui::IsKeyPressed(key)) continue;
+    app.orbit = orbit;
+    placed = true;
+  }
   if (ImGui::IsKeyPressed('T')) app.turntable = !app.turntable;
+  if (placed || app.turntable) {
+    app.path.view.reset();
+    app.path.playing = false;
+  }
+  if (ImGui::IsKeyPressed('K') && app.hasCloud) addViewAsKey(app, renderer, aspect);
+  if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space)) && !app.path.path.keys.empty()) {
+    try {
+      app.path.playing = !app.path.playing;
+      showPathAt(app.path, app.path.playhead);
+    } catch (const std::exception& e) {
+      app.path.message = e.what();
+      app.path.playing = false;
+    }
+  }
 }
 
 // The window's framebuffer and the view in it, right of the panel.
@@ -144,6 +213,11 @@ struct Layout {
   int fbh = 0;
   int x0 = 0;  ///< the view's left edge
   float viewAspect() const { return float(std::max(fbw - x0, 1)) / float(std::max(fbh, 1)); }
+  /// The view in ImGui's coordinates.
+  ViewRect viewRect() const {
+    const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+    return ViewRect{float(x0) / scale.x, 0.0f, float(fbw) / scale.x, float(fbh) / scale.y};
+  }
 };
 
 // Renders the chosen view at the view's size and puts it behind the UI;
@@ -158,7 +232,7 @@ cv::Mat drawView(App& app, Renderer& renderer, DisplayTexture& display, const La
   try {
     app.style.eibpr.validate();
     app.style.painterly.validate();
-    shown = renderView(app, renderer, orbitCamera(app.orbit, renderer, l.viewAspect()));
+    shown = renderView(app, renderer, viewCamera(app, renderer, l.viewAspect()));
     app.status.clear();
   } catch (const std::exception& e) {
     app.status = e.what();
@@ -166,12 +240,10 @@ cv::Mat drawView(App& app, Renderer& renderer, DisplayTexture& display, const La
   app.frameMs = msSince(t0);
   if (!shown.empty()) {
     display.upload(shown);
-    const ImGuiIO& io = ImGui::GetIO();
+    const ViewRect r = l.viewRect();
     ImGui::GetBackgroundDrawList()->AddImage(
-        reinterpret_cast<ImTextureID>(platform::textureName(display)),
-        ImVec2(float(l.x0) / io.DisplayFramebufferScale.x, 0),
-        ImVec2(float(l.fbw) / io.DisplayFramebufferScale.x,
-               float(l.fbh) / io.DisplayFramebufferScale.y));
+        reinterpret_cast<ImTextureID>(platform::textureName(display)), ImVec2(r.x0, r.y0),
+        ImVec2(r.x1, r.y1));
   }
   return shown;
 }
@@ -184,9 +256,14 @@ void writeScriptedOutputs(const Options& o, const App& app, const Renderer& rend
   if (!o.saveRender.empty() && !shown.empty()) writeImage(o.saveRender, shown);
   if (!o.saveStyle.empty()) {
     Style s = app.style;
-    s.camera = orbitCamera(app.orbit, renderer, l.viewAspect());
+    s.camera = viewCamera(app, renderer, l.viewAspect());
     s.hasSize = true;
     std::ofstream(o.saveStyle) << toJson(s);
+  }
+  if (!o.savePath.empty()) {
+    savePathFile(app, o.savePath);
+    std::cerr << "pbpr-viewer: wrote " << o.savePath << " (" << app.path.path.keys.size()
+              << " keys, " << app.path.path.duration() << " s)\n";
   }
   // What the status window says of the last frame (a refused setting or
   // cloud), so that a scripted run reports it too.
@@ -232,12 +309,20 @@ cv::Mat drawWindow(App& app, Renderer& renderer, DisplayTexture& display, Contex
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
-  orbitWithMouse(app, renderer, float(layout.fbw) / float(std::max(layout.fbh, 1)));
-  handleKeys(app, platform::window(context));
+  orbitWithMouse(app, renderer, layout.viewAspect());
+  handleKeys(app, renderer, platform::window(context), layout.viewAspect());
   if (app.turntable) app.orbit.yaw += 2.0f;
+  try {
+    advancePlayhead(app.path, ImGui::GetIO().DeltaTime);
+  } catch (const std::exception& e) {
+    app.path.message = e.what();
+    app.path.playing = false;
+  }
 
   const cv::Mat shown = drawView(app, renderer, display, layout);
+  drawPathOverlay(app, renderer, layout.viewRect());
   panels(app, renderer);
+  pathPanel(app, renderer, layout.viewRect());
   if (!app.status.empty()) {
     ImGui::Begin("status");
     ImGui::TextWrapped("%s", app.status.c_str());
@@ -255,10 +340,66 @@ cv::Mat drawWindow(App& app, Renderer& renderer, DisplayTexture& display, Contex
   return shown;
 }
 
+// --add-key YAW,PITCH,ZOOM as orbits; a malformed one is a usage error.
+std::vector<Orbit> keyOrbits(const std::vector<std::string>& texts) {
+  std::vector<Orbit> orbits;
+  for (const std::string& text : texts) {
+    std::istringstream in(text);
+    Orbit orbit;
+    char comma1 = 0, comma2 = 0;
+    in >> orbit.yaw >> comma1 >> orbit.pitch >> comma2 >> orbit.zoom;
+    const bool read = in && comma1 == ',' && comma2 == ',' && (in >> std::ws).eof();
+    if (!read || !std::isfinite(orbit.yaw) || !(std::abs(orbit.pitch) <= 89.0f) ||
+        !(orbit.zoom >= 0.05f && orbit.zoom <= 20.0f)) {
+      throw UsageError(
+          "--add-key expects YAW,PITCH,ZOOM (degrees, -89 to 89 degrees, 0.05 to 20), "
+          "got '" +
+          text + "'");
+    }
+    orbits.push_back(orbit);
+  }
+  return orbits;
+}
+
+// The path options checked before the window opens: the path file read
+// (its style taken unless --style), and --path-time within the path that
+// the keys will make.
+void startPath(App& app, const Options& o, std::size_t addedKeys) {
+  app.path.keySpacing = o.keySpacing;
+  if (!o.cameraPath.empty()) loadPathFile(app, o.cameraPath, o.styleOption->count() > 0);
+  if (o.pathTimeOption->count() == 0) return;
+  const std::vector<CameraKey>& keys = app.path.path.keys;
+  if (keys.empty() && addedKeys == 0)
+    throw UsageError("--path-time needs a path: --camera-path or --add-key");
+  const double first = keys.empty() ? 0.0 : keys.front().time;
+  const double last = (keys.empty() ? -o.keySpacing : keys.back().time) +
+                      o.keySpacing * static_cast<double>(addedKeys);
+  if (!(o.pathTime >= first && o.pathTime <= last)) {
+    std::ostringstream m;
+    m << "--path-time " << o.pathTime << " is outside the path (" << first << " to " << last
+      << " s)";
+    throw UsageError(m.str());
+  }
+}
+
+// Once the cloud is loaded: each --add-key's orbit added as a key, then the
+// view at --path-time.
+void runPathScript(App& app, const Renderer& renderer, const Options& o,
+                   const std::vector<Orbit>& orbits, float aspect) {
+  for (const Orbit& orbit : orbits) {
+    app.orbit = orbit;
+    app.path.view.reset();
+    addViewAsKey(app, renderer, aspect);
+  }
+  if (o.pathTimeOption->count() > 0) showPathAt(app.path, o.pathTime);
+}
+
 int run(const Options& o) {
   const bool scripted = o.frames > 0;
   App app;
   app.style = loadStyle(o.styleName);
+  const std::vector<Orbit> orbits = keyOrbits(o.addKeys);
+  startPath(app, o, orbits.size());
   if (!o.strokes.empty()) app.style.painterly.placement = parseStrokePlacement(o.strokes);
   if (!o.inputs.empty()) app.inputs = o.inputs;
   app.pathField = app.inputs.front();
@@ -271,16 +412,30 @@ int run(const Options& o) {
   startLoad(app, app.inputs);
   int drawnAfterLoad = 0;
   bool scriptedFailed = false;
+  bool scriptRan = false;
+  std::string failure;
 
   while (!glfwWindowShouldClose(window)) {
     glfwPollEvents();
     loadDropped(app);
     // A finished load replaces the scene; a failed one keeps it and says why.
-    if (!takeFinishedLoads(app, renderer) && scripted) scriptedFailed = true;
-
+    if (!takeFinishedLoads(app, renderer) && scripted) {
+      scriptedFailed = true;
+      failure = "loading failed: " + app.loadError;
+    }
     Layout layout;
     glfwGetFramebufferSize(window, &layout.fbw, &layout.fbh);
     layout.x0 = std::min(390, layout.fbw / 2);
+    if (!scriptRan && app.hasCloud && !app.loader.busy()) {
+      scriptRan = true;
+      try {
+        runPathScript(app, renderer, o, orbits, layout.viewAspect());
+      } catch (const std::exception& e) {
+        scriptedFailed = true;
+        failure = std::string("camera path: ") + e.what();
+        break;
+      }
+    }
     const cv::Mat shown = drawWindow(app, renderer, display, *context, layout);
     if (scripted) {
       if (scriptedFailed) break;
@@ -293,8 +448,12 @@ int run(const Options& o) {
   }
   stopImGui();
   if (scriptedFailed) {
-    std::cerr << "pbpr-viewer: loading failed: " << app.loadError << "\n";
+    std::cerr << "pbpr-viewer: " << failure << "\n";
     return app::kExitRuntime;
+  }
+  if (!scripted && !o.savePath.empty()) {
+    savePathFile(app, o.savePath);
+    std::cerr << "pbpr-viewer: wrote " << o.savePath << "\n";
   }
   return app::kExitOk;
 }

@@ -26,9 +26,36 @@ Camera orbitCamera(const Orbit& orbit, const Renderer& renderer, float aspect) {
   return c;
 }
 
+Camera viewCamera(const App& app, const Renderer& renderer, float aspect) {
+  return app.path.view ? *app.path.view : orbitCamera(app.orbit, renderer, aspect);
+}
+
+Orbit orbitFromCamera(const Camera& camera, const Renderer& renderer, float aspect) {
+  const WorldSphere b = renderer.framingSphere();
+  const glm::dvec3 offset = camera.eye - camera.target;
+  const double distance = glm::length(offset);
+  Orbit orbit;
+  orbit.pan = glm::vec3(camera.target - b.centre);
+  orbit.yaw = static_cast<float>(glm::degrees(std::atan2(offset.x, offset.z)));
+  orbit.pitch =
+      std::clamp(static_cast<float>(glm::degrees(std::asin(offset.y / distance))), -89.0f, 89.0f);
+  const Camera framed = orbitCamera(Orbit{0.0f, orbit.pitch, 1.0f, orbit.pan}, renderer, aspect);
+  const double framing = glm::length(framed.eye - framed.target);
+  orbit.zoom = std::clamp(static_cast<float>(distance / framing), 0.05f, 20.0f);
+  return orbit;
+}
+
 void orbitWithMouse(App& app, const Renderer& renderer, float aspect) {
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantCaptureMouse) return;
+  const bool moves = ImGui::IsMouseDragging(ImGuiMouseButton_Left) ||
+                     ImGui::IsMouseDragging(ImGuiMouseButton_Right) ||
+                     ImGui::IsMouseDragging(ImGuiMouseButton_Middle) || io.MouseWheel != 0.0f;
+  if (moves && app.path.view && app.hasCloud) {
+    app.orbit = orbitFromCamera(*app.path.view, renderer, aspect);
+    app.path.view.reset();
+    app.path.playing = false;
+  }
   if (ImGui::IsMouseDragging(ImGuiMouseButton_Left)) {
     app.orbit.yaw -= io.MouseDelta.x * 0.4f;
     app.orbit.pitch = std::clamp(app.orbit.pitch + io.MouseDelta.y * 0.4f, -89.0f, 89.0f);

@@ -16,8 +16,18 @@ namespace pbpr::viewer {
 /// pitch, the zoom scaling its distance; clip planes left to the renderer.
 Camera orbitCamera(const Orbit& orbit, const Renderer& renderer, float aspect);
 
+/// The camera the window shows: the path's while the view follows it
+/// (app.path.view), else the orbit's.
+Camera viewCamera(const App& app, const Renderer& renderer, float aspect);
+
+/// The orbit nearest to `camera`: its target as the pan, its direction as
+/// yaw and pitch, its distance as the zoom (the orbit keeps its own field
+/// of view and +y up), so that dragging from a path's view goes on from it.
+Orbit orbitFromCamera(const Camera& camera, const Renderer& renderer, float aspect);
+
 /// Moves the orbit with the mouse: left drag orbits, right or middle drag
 /// pans (with a cloud shown), the wheel zooms. `aspect` is the window's.
+/// A view that follows the path becomes the orbit nearest to it first.
 void orbitWithMouse(App& app, const Renderer& renderer, float aspect);
 
 /// The chosen view through `camera`, as a BGR image of the frame's size;
