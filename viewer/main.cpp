@@ -71,16 +71,25 @@ struct Options {
 
 // The camera path options (docs/viewer.md, "Camera paths").
 void addPathOptions(CLI::App& program, Options& o) {
-  program.add_option("--camera-path", o.cameraPath,
-                     "A camera path (JSON, docs/camera-paths.md) to start with; its style "
-                     "replaces the starting one unless --style is given");
-  program.add_option("--save-path", o.savePath,
-                     "Write the camera path (with the style in force) to this JSON file at the "
-                     "end of the run");
-  program.add_option("--add-key", o.addKeys,
-                     "After loading: place the orbit at YAW,PITCH,ZOOM (degrees, degrees, "
-                     "distance factor; the F view is 0,12,1) and add the view as a key, as K "
-                     "does; repeat it for more keys");
+  program
+      .add_option("--camera-path", o.cameraPath,
+                  "A camera path (JSON, docs/camera-paths.md) to start with; its style "
+                  "replaces the starting one unless --style is given")
+      ->check(app::completions(app::Complete::Files));
+  program
+      .add_option("--save-path", o.savePath,
+                  "Write the camera path (with the style in force) to this JSON file at the "
+                  "end of the run")
+      ->check(app::completions(app::Complete::Files));
+  program
+      .add_option("--add-key", o.addKeys,
+                  "After loading: place the orbit at YAW,PITCH,ZOOM (degrees, degrees, "
+                  "distance factor; the F view is 0,12,1) and add the view as a key, as K "
+                  "does; repeat it for more keys")
+      ->type_name("YAW,PITCH,ZOOM")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app::addOption(program, "--key-spacing", o.keySpacing,
                  "Seconds between a key that is added and the one before it")
       ->check(CLI::Range(0.01, 3600.0));
