@@ -235,8 +235,11 @@ void addViewAsKey(App& app, const Renderer& renderer, float aspect) {
 
 void pathPanel(App& app, const Renderer& renderer, const ViewRect& view) {
   PathEditor& editor = app.path;
-  ImGui::SetNextWindowPos(ImVec2(view.x0 + 10, view.y1 - 380), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(430, 0), ImGuiCond_FirstUseEver);
+  // At the view's bottom right, below the timing overlay.
+  const ImVec2 size(440, 380);
+  ImGui::SetNextWindowPos(ImVec2(std::max(view.x0, view.x1 - size.x - 10), view.y1 - size.y - 10),
+                          ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(size, ImGuiCond_FirstUseEver);
   ImGui::Begin("Path");
   if (ImGui::Button("Add view as key (K)") && app.hasCloud)
     addViewAsKey(app, renderer, view.aspect());
@@ -278,8 +281,14 @@ void drawPathOverlay(const App& app, const Renderer& renderer, const ViewRect& v
     const ImVec2 at = project.toScreen(project.toEye(k.eye));
     draw->AddCircleFilled(at, selected ? 7.0f : 5.0f,
                           selected ? IM_COL32(255, 80, 60, 255) : IM_COL32(255, 210, 60, 255));
-    draw->AddText(ImVec2(at.x + 8, at.y - 8), IM_COL32(255, 255, 255, 230),
-                  std::to_string(i).c_str());
+    // The key's number on a dark label, readable on light and dark canvases.
+    const std::string number = std::to_string(i);
+    const ImVec2 textAt(at.x + 9, at.y - 9);
+    const ImVec2 textSize = ImGui::CalcTextSize(number.c_str());
+    draw->AddRectFilled(ImVec2(textAt.x - 2, textAt.y - 1),
+                        ImVec2(textAt.x + textSize.x + 2, textAt.y + textSize.y + 1),
+                        IM_COL32(30, 30, 30, 200), 3.0f);
+    draw->AddText(textAt, IM_COL32(255, 255, 255, 240), number.c_str());
   }
   draw->PopClipRect();
 }
