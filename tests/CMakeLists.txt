@@ -172,7 +172,10 @@ if(TARGET pbpr-viewer)
     add_test(NAME viewer_window
       COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:pbpr-viewer> builtin:sphere --frames 2)
     set_tests_properties(viewer_window PROPERTIES LABELS "gl;viewer" TIMEOUT 120 RUN_SERIAL TRUE)
-    pbpr_test(pbpr_viewer_tests SOURCES test_viewer.cpp test_viewer_path.cpp)
+    # The viewer's path editing (no ImGui, no GL) is compiled in and tested directly.
+    pbpr_test(pbpr_viewer_tests SOURCES test_viewer.cpp test_viewer_path.cpp
+      ${PROJECT_SOURCE_DIR}/viewer/path_player.cpp)
+    target_include_directories(pbpr_viewer_tests PRIVATE ${PROJECT_SOURCE_DIR}/viewer)
     target_link_libraries(pbpr_viewer_tests PRIVATE opencv_videoio nlohmann_json::nlohmann_json)
     target_compile_definitions(pbpr_viewer_tests PRIVATE PBPR_VIEWER_EXE="$<TARGET_FILE:pbpr-viewer>"
       PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>" PBPR_XVFB_RUN="${XVFB_RUN}")

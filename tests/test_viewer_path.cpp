@@ -1,10 +1,12 @@
 // pbpr-viewer's camera paths under Xvfb, scripted: the keys it adds are the
 // views it showed and the path file it saves loads; pbpr-batch path renders
 // that recorded path (frames, manifest, video); and the viewer's view at a
-// path time is batch's frame at that time, pixel for pixel.
+// path time is batch's frame at that time, pixel for pixel; the Path panel's
+// edits (moving, deleting, re-timing keys, playing) hold the path valid.
 #include <gtest/gtest.h>
 
 #include <pbpr/camera_path.h>
+#include <pbpr/error.h>
 #include <pbpr/style.h>
 
 #include <filesystem>
@@ -15,6 +17,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "image_compare.h"
+#include "path_player.h"
 #include "run_process.h"
 
 namespace fs = std::filesystem;
@@ -189,4 +192,97 @@ TEST(ViewerPath, BadPathOptionsAreRefusedNamingThem) {
   EXPECT_EQ(late.exitCode, 2) << late.err;
   EXPECT_NE(late.err.find("--path-time 1.5 is outside the path (0 to 1 s)"), std::string::npos)
       << late.err;
+}
+
+// The Path panel's edits (viewer/path_player.h), without a window.
+namespace {
+
+pbpr::Camera cameraAt(double x) {
+  pbpr::Camera c;
+  c.eye = {x, 1.0, 5.0};
+  c.target = {0.0, 0.5, 0.0};
+  return c;
+}
+
+pbpr::viewer::PathEditor threeKeys() {
+  pbpr::viewer::PathEditor editor;
+  editor.keySpacing = 2.0;
+  for (double x : {0.0, 1.0, 2.0}) pbpr::viewer::addKey(editor, cameraAt(x));
+  return editor;
+}
+
+}  // namespace
+
+TEST(ViewerPathEditor, KeysAreAddedAtTheSpacingAndMovedDeletedRetimedInOrder) {
+  using namespace pbpr::viewer;
+  PathEditor editor = threeKeys();
+  ASSERT_EQ(editor.path.keys.size(), 3u);
+  EXPECT_EQ(editor.path.keys[2].time, 4.0);
+  EXPECT_EQ(editor.selected, 2);
+  // Moving swaps the views; the times stay in increasing order.
+  editor.selected = 0;
+  moveSelectedKey(editor, +1);
+  EXPECT_EQ(editor.selected, 1);
+  EXPECT_EQ(editor.path.keys[0].eye.x, 1.0);
+  EXPECT_EQ(editor.path.keys[1].eye.x, 0.0);
+  EXPECT_EQ(editor.path.keys[0].time, 0.0);
+  EXPECT_EQ(editor.path.keys[1].time, 2.0);
+  moveSelectedKey(editor, -5);  // beyond the ends: nothing
+  EXPECT_EQ(editor.selected, 1);
+  // A time between the neighbours is taken; one past a neighbour is refused.
+  EXPECT_TRUE(retimeSelectedKey(editor, 3.5));
+  EXPECT_EQ(editor.path.keys[1].time, 3.5);
+  EXPECT_FALSE(retimeSelectedKey(editor, 4.0));
+  EXPECT_NE(editor.message.find("key 1"), std::string::npos) << editor.message;
+  EXPECT_EQ(editor.path.keys[1].time, 3.5);
+  EXPECT_NO_THROW(editor.path.validate());
+  deleteSelectedKey(editor);
+  ASSERT_EQ(editor.path.keys.size(), 2u);
+  EXPECT_EQ(editor.path.keys[1].eye.x, 2.0);
+  EXPECT_EQ(editor.selected, 1);
+}
+
+TEST(ViewerPathEditor, JumpingAndPlayingShowThePathsCamera) {
+  using namespace pbpr::viewer;
+  PathEditor editor = threeKeys();
+  jumpToKey(editor, 1);
+  ASSERT_TRUE(editor.view.has_value());
+  EXPECT_EQ(editor.playhead, 2.0);
+  EXPECT_EQ(editor.view->eye, editor.path.cameraAt(2.0).eye);
+  // Playing moves the playhead by wall time; past the end it loops, or
+  // stops at the last key.
+  editor.playing = true;
+  advancePlayhead(editor, 1.25);
+  EXPECT_DOUBLE_EQ(editor.playhead, 3.25);
+  EXPECT_EQ(editor.view->eye, editor.path.cameraAt(3.25).eye);
+  advancePlayhead(editor, 1.0);
+  EXPECT_DOUBLE_EQ(editor.playhead, 0.25);
+  EXPECT_TRUE(editor.playing);
+  editor.loop = false;
+  advancePlayhead(editor, 10.0);
+  EXPECT_EQ(editor.playhead, 4.0);
+  EXPECT_FALSE(editor.playing);
+  // The line drawn over the view runs through the keys' eyes.
+  const std::vector<glm::dvec3> line = pathLine(editor.path, 8);
+  ASSERT_EQ(line.size(), 17u);
+  EXPECT_LT(glm::length(line.front() - editor.path.keys[0].eye), 1e-12);
+  EXPECT_LT(glm::length(line[8] - editor.path.keys[1].eye), 1e-9);
+  EXPECT_LT(glm::length(line.back() - editor.path.keys[2].eye), 1e-12);
+}
+
+TEST(ViewerPathEditor, SavingAPathWithoutKeysOrWithAStyleSaysSo) {
+  using namespace pbpr::viewer;
+  const std::string file = scratch("editor.json");
+  PathEditor empty;
+  try {
+    savePath(empty, file, "");
+    FAIL() << "a path without keys was saved";
+  } catch (const pbpr::Error& e) {
+    EXPECT_NE(std::string(e.what()).find(file + ": the path has no key"), std::string::npos);
+  }
+  savePath(threeKeys(), file, pbpr::toJson(pbpr::loadStyle("watercolour")));
+  PathEditor loaded;
+  loadPath(loaded, file);
+  EXPECT_EQ(loaded.path.keys.size(), 3u);
+  EXPECT_EQ(pbpr::styleFromJson(loaded.path.styleJson, file).name, "watercolour");
 }

@@ -199,8 +199,9 @@ void handleKeys(App& app, const Renderer& renderer, GLFWwindow* window, float as
     app.orbit = orbit;
     placed = true;
   }
-  if (ImGui::IsKeyPressed('T')) app.turntable = !app.turntable;
-  if (placed || app.turntable) {
+  const bool turning = ImGui::IsKeyPressed('T');
+  if (turning) app.turntable = !app.turntable;
+  if (placed || (turning && app.turntable)) {
     app.path.view.reset();
     app.path.playing = false;
   }
@@ -320,7 +321,7 @@ cv::Mat drawWindow(App& app, Renderer& renderer, DisplayTexture& display, Contex
   ImGui::NewFrame();
   orbitWithMouse(app, renderer, layout.viewAspect());
   handleKeys(app, renderer, platform::window(context), layout.viewAspect());
-  if (app.turntable) app.orbit.yaw += 2.0f;
+  if (app.turntable && !app.path.view) app.orbit.yaw += 2.0f;
   try {
     advancePlayhead(app.path, ImGui::GetIO().DeltaTime);
   } catch (const std::exception& e) {
