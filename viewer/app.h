@@ -1,8 +1,9 @@
 #pragma once
 // pbpr-viewer's state (App): the style being tuned, the view and the orbit,
 // the loaded cloud's figures, the loads running off the render thread, the
-// camera path being recorded, and what the panels say. panels.cpp edits it, views.cpp renders from
-// it, main.cpp runs the loop around both.
+// camera path being recorded, and what the panels say. panels.cpp and
+// path_panel.cpp edit it, views.cpp renders from it, main.cpp runs the loop
+// around them.
 
 #include <pbpr/renderer.h>
 #include <pbpr/style.h>

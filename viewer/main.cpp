@@ -1,7 +1,8 @@
 // pbpr-viewer: live tuning of libpbpr's two passes, in a GLFW window with
 // Dear ImGui panels. This file holds the command line and the main loop;
-// the panels are in panels.cpp, the views and the orbit camera in
-// views.cpp, the state and the loads in app.h / app.cpp.
+// the panels are in panels.cpp, the Path window and the path drawn over
+// the view in path_panel.cpp (its edits in path_player.cpp), the views and
+// the orbit camera in views.cpp, the state and the loads in app.h / app.cpp.
 //
 //   pbpr-viewer [INPUT...] [--width W] [--height H] [--camera-path P.json]
 //               [--add-key YAW,PITCH,ZOOM ...] [--key-spacing S] [--path-time T]
