@@ -1,5 +1,6 @@
 #include <pbpr/error.h>
 #include <pbpr/point_cloud.h>
+#include <pbpr/world_points.h>
 
 #include "io/float_positions.h"
 
@@ -19,6 +20,37 @@ void Bounds::extend(const glm::vec3& p) {
     min = glm::min(min, p);
     max = glm::max(max, p);
   }
+}
+
+glm::dvec3 chooseOrigin(const glm::dvec3& lo, const glm::dvec3& hi) {
+  // Keep the data's own frame unless its coordinates are large next to its
+  // extent (geo-referenced scans): then floats relative to the centre.
+  const glm::dvec3 centre = 0.5 * lo + 0.5 * hi;  // lo + hi may overflow near 1.8e308
+  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30});
+  const double magnitude = std::max({std::abs(centre.x), std::abs(centre.y), std::abs(centre.z)});
+  // A cloud tiny next to its distance from 0 is centred too (at any
+  // magnitude): float positions far from 0 would not tell its points apart.
+  const bool far = magnitude > 10.0 * extent && magnitude > 1000.0;
+  return far || magnitude > 1000.0 * extent ? centre : glm::dvec3(0.0);
+}
+
+PositionOverflowError::PositionOverflowError(const std::string& who, std::size_t index,
+                                             const glm::dvec3& local)
+    : Error(io::overflowMessage(who, index, local)), index(index), local(local) {}
+
+PointCloud cloudFromWorld(const std::vector<glm::dvec3>& world, const std::string& name) {
+  PointCloud cloud;
+  cloud.name = name;
+  glm::dvec3 lo(0.0), hi(0.0);
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    lo = i == 0 ? world[i] : glm::min(lo, world[i]);
+    hi = i == 0 ? world[i] : glm::max(hi, world[i]);
+  }
+  cloud.origin = chooseOrigin(lo, hi);
+  cloud.positions.reserve(world.size());
+  for (std::size_t i = 0; i < world.size(); ++i)
+    cloud.positions.push_back(io::floatPosition(world[i] - cloud.origin, name, i));
+  return cloud;
 }
 
 float Bounds::radius() const {
@@ -152,17 +184,13 @@ namespace {
 // target and would round onto it, or jitter by whole radii). Refused when the
 // spacing of doubles at the origin exceeds a thousandth of the cloud's
 // half-diagonal (a single point, or points at one place: a unit radius, as
-// Camera::framing frames it).
-void checkOriginResolution(const PointCloud& cloud, const std::string& who) {
-  const double far = std::max({std::abs(cloud.origin.x), std::abs(cloud.origin.y),
-                               std::abs(cloud.origin.z)});
-  if (far < 1e6 || cloud.positions.empty()) return;  // doubles resolve 1e-10 there
-  glm::vec3 lo = cloud.positions[0], hi = lo;
-  for (const glm::vec3& p : cloud.positions) {
-    lo = glm::min(lo, p);
-    hi = glm::max(hi, p);
-  }
-  const double half = 0.5 * glm::length(glm::dvec3(hi) - glm::dvec3(lo));
+// Camera::framing frames it); `bounds` are the positions' (checkPositions
+// finds them in its pass).
+void checkOriginResolution(const PointCloud& cloud, const Bounds& bounds, const std::string& who) {
+  const double far =
+      std::max({std::abs(cloud.origin.x), std::abs(cloud.origin.y), std::abs(cloud.origin.z)});
+  if (far < 1e6 || bounds.empty) return;  // doubles resolve 1e-10 there
+  const double half = 0.5 * glm::length(glm::dvec3(bounds.max) - glm::dvec3(bounds.min));
   const double radius = half > 0.0 ? half : 1.0;
   const double spacing = std::nextafter(far, std::numeric_limits<double>::infinity()) - far;
   if (spacing <= 1e-3 * radius) return;
@@ -205,8 +233,7 @@ void PointCloud::validate() const {
   if (!std::isfinite(origin.x) || !std::isfinite(origin.y) || !std::isfinite(origin.z)) {
     throw Error(who + ": origin is not finite");
   }
-  io::checkPositions(*this, 0, who);
-  checkOriginResolution(*this, who);
+  checkOriginResolution(*this, io::checkPositions(*this, 0, who), who);
 }
 
 }  // namespace pbpr

@@ -5,11 +5,13 @@
 #include <pbpr/denoise.h>
 #include <pbpr/error.h>
 #include <pbpr/io.h>
+#include <pbpr/world_points.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include <pybind11/stl.h>
@@ -20,18 +22,6 @@
 
 namespace pbpr::python {
 namespace {
-
-// The origin the library's readers give a cloud with these bounds (io's
-// chooseOrigin, private to the library): the centre when the coordinates
-// are large next to the extent (geo-referenced data), else 0, so that the
-// float positions keep the detail of float64 input.
-glm::dvec3 originFor(const glm::dvec3& lo, const glm::dvec3& hi) {
-  const glm::dvec3 centre = 0.5 * (lo + hi);
-  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30});
-  const double magnitude = std::max({std::abs(centre.x), std::abs(centre.y), std::abs(centre.z)});
-  const bool far = magnitude > 10.0 * extent && magnitude > 1000.0;
-  return far || magnitude > 1000.0 * extent ? centre : glm::dvec3(0.0);
-}
 
 std::string shapeText(const py::array& a) {
   std::ostringstream s;
@@ -100,32 +90,22 @@ std::vector<float> readIntensity(const py::object& obj, std::size_t n) {
   return std::vector<float>(v.data(), v.data() + n);
 }
 
-// The first point whose position relative to `origin` is finite as a
-// double but overflows a float (PointCloud::positions), else world.size().
-std::size_t firstOverflow(const std::vector<glm::dvec3>& world, const glm::dvec3& origin) {
-  constexpr double kMax = std::numeric_limits<float>::max();
-  for (std::size_t i = 0; i < world.size(); ++i) {
-    const glm::dvec3 d = glm::abs(world[i] - origin);
-    const bool finite = std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z);
-    if (finite && (d.x > kMax || d.y > kMax || d.z > kMax)) return i;
-  }
-  return world.size();
-}
-
+// The caller's point `index` (at `p`) overflows its float position: said
+// in the array's own coordinates.
 std::string overflowText(const glm::dvec3& p, std::size_t index) {
   std::ostringstream m;
   m.precision(6);
   m << "points: point " << index << " (" << p.x << ", " << p.y << ", " << p.z
-    << ") overflows 32-bit positions (a float holds at most "
-    << std::numeric_limits<float>::max() << "; the cloud's positions are float32)";
+    << ") overflows 32-bit positions (a float holds at most " << std::numeric_limits<float>::max()
+    << "; the cloud's positions are float32)";
   return m.str();
 }
 
 // A NaN intensity counts as none (the point takes the material colour when
 // colouring by intensity): said once, as a Python warning, like a file's.
 void warnNanIntensities(const std::vector<float>& intensities) {
-  const auto nan = std::count_if(intensities.begin(), intensities.end(),
-                                 [](float v) { return std::isnan(v); });
+  const auto nan =
+      std::count_if(intensities.begin(), intensities.end(), [](float v) { return std::isnan(v); });
   if (nan == 0) return;
   const std::string text = "intensity: " + std::to_string(nan) + " of the " +
                            std::to_string(intensities.size()) +
@@ -138,25 +118,25 @@ void warnNanIntensities(const std::vector<float>& intensities) {
 std::shared_ptr<PointCloud> cloudFromArrays(const py::object& points, const py::object& colors,
                                             const py::object& intensity) {
   const std::vector<glm::dvec3> world = readPoints(points);
+  std::vector<glm::u8vec3> colorValues;
+  std::vector<float> intensityValues;
+  if (!colors.is_none()) colorValues = readColors(colors, world.size());
+  if (!intensity.is_none()) intensityValues = readIntensity(intensity, world.size());
   auto cloud = std::make_shared<PointCloud>();
-  cloud->name = "points";  // what validate() names in its errors
-  if (!colors.is_none()) cloud->colors = readColors(colors, world.size());
-  if (!intensity.is_none()) cloud->intensities = readIntensity(intensity, world.size());
-  std::size_t overflow = world.size();
+  std::optional<std::size_t> overflow;
   {
     const GilRelease release;
-    glm::dvec3 lo = world[0], hi = world[0];
-    for (const glm::dvec3& p : world) {
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
+    try {
+      // "points": what validate() names in its errors.
+      *cloud = cloudFromWorld(world, "points");
+    } catch (const PositionOverflowError& e) {
+      overflow = e.index;
     }
-    cloud->origin = originFor(lo, hi);
-    cloud->positions.reserve(world.size());
-    for (const glm::dvec3& p : world) cloud->positions.emplace_back(p - cloud->origin);
-    overflow = firstOverflow(world, cloud->origin);
     cloud->scans.push_back({"numpy array", world.size(), 0, 0, 0.0});
   }
-  if (overflow < world.size()) raise(PyExc_ValueError, overflowText(world[overflow], overflow));
+  if (overflow) raise(PyExc_ValueError, overflowText(world[*overflow], *overflow));
+  cloud->colors = std::move(colorValues);
+  cloud->intensities = std::move(intensityValues);
   warnNanIntensities(cloud->intensities);
   try {
     cloud->validate();

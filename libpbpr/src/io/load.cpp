@@ -4,6 +4,7 @@
 #include <pbpr/denoise.h>
 #include <pbpr/error.h>
 #include <pbpr/io.h>
+#include <pbpr/world_points.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -13,7 +14,6 @@
 #include <filesystem>
 #include <fstream>
 
-#include "io/float_positions.h"
 #include "io/format_table.h"
 #include "io/raw_scan.h"
 #include "io/read_context.h"
@@ -164,30 +164,8 @@ PointCloud loadOne(const std::string& input, const LoadOptions& options, LoadRep
 
 namespace io {
 
-glm::dvec3 chooseOrigin(const glm::dvec3& lo, const glm::dvec3& hi) {
-  // Keep the data's own frame unless its coordinates are large next to its
-  // extent (geo-referenced scans): then floats relative to the centre.
-  const glm::dvec3 centre = 0.5 * lo + 0.5 * hi;  // lo + hi may overflow near 1.8e308
-  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30});
-  const double magnitude = std::max({std::abs(centre.x), std::abs(centre.y), std::abs(centre.z)});
-  // A cloud tiny next to its distance from 0 is centred too (at any
-  // magnitude): float positions far from 0 would not tell its points apart.
-  const bool far = magnitude > 10.0 * extent && magnitude > 1000.0;
-  return far || magnitude > 1000.0 * extent ? centre : glm::dvec3(0.0);
-}
-
 PointCloud toPointCloud(RawScan&& scan) {
-  PointCloud cloud;
-  cloud.name = scan.source;
-  glm::dvec3 lo(0.0), hi(0.0);
-  for (std::size_t i = 0; i < scan.xyz.size(); ++i) {
-    lo = i == 0 ? scan.xyz[i] : glm::min(lo, scan.xyz[i]);
-    hi = i == 0 ? scan.xyz[i] : glm::max(hi, scan.xyz[i]);
-  }
-  cloud.origin = chooseOrigin(lo, hi);
-  cloud.positions.reserve(scan.xyz.size());
-  for (const glm::dvec3& p : scan.xyz)
-    cloud.positions.push_back(floatPosition(p - cloud.origin, scan.source, cloud.positions.size()));
+  PointCloud cloud = cloudFromWorld(scan.xyz, scan.source);
   cloud.colors = std::move(scan.colors);
   cloud.intensities = std::move(scan.intensities);
   cloud.normals = std::move(scan.normals);

@@ -65,9 +65,4 @@ int readPtx(const std::string& path, ReadContext& context,
 bool readConfIntoCloud(const std::string& path, ReadContext& context, PointCloud& cloud,
                        std::size_t& dropped);
 
-/// The origin toPointCloud gives a scan with these bounds: the centre when
-/// the coordinates are large next to the extent (geo-referenced scans, or a
-/// cloud a thousandth of its distance from 0 across), else 0.
-glm::dvec3 chooseOrigin(const glm::dvec3& lo, const glm::dvec3& hi);
-
 }  // namespace pbpr::io
