@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "common/main.h"
 #include "common/turntable_camera.h"
@@ -21,19 +22,17 @@ namespace {
 namespace fs = std::filesystem;
 
 // How many frames the run renders: --frames, else --duration (or the
-// path's) at --fps.
+// path's) at --fps; the library's rule, its errors named by their options.
 int frameCount(const CameraPath& path, const PathArgs& p, const CLI::App* cmd) {
   const auto given = [cmd](const char* option) { return cmd != nullptr && cmd->count(option) > 0; };
-  if (given("--frames")) {
-    if (p.frames < 1) throw UsageError("--frames must be at least 1");
-    return p.frames;
+  const std::optional<int> frames = given("--frames") ? std::optional<int>(p.frames) : std::nullopt;
+  const std::optional<double> seconds =
+      given("--duration") ? std::optional<double>(p.duration) : std::nullopt;
+  try {
+    return path.frameCount(p.sequence.fps, frames, seconds);
+  } catch (const UsageError& bad) {
+    throw UsageError(std::string("--") + bad.what());
   }
-  if (given("--duration")) {
-    if (!(p.duration > 0.0) || !std::isfinite(p.duration))
-      throw UsageError("--duration must be above 0 seconds");
-    return std::max(1, static_cast<int>(std::lround(p.duration * p.sequence.fps)));
-  }
-  return path.frameCount(p.sequence.fps);
 }
 
 // The path's style stands for --style when --style is not given: a name,

@@ -31,6 +31,7 @@
 #include "common/gl_info_json.h"
 #include "common/main.h"
 #include "common/options.h"
+#include "common/sequence_names.h"
 #include "common/timing.h"
 #include "step_progress.h"
 #include "turntable_files.h"
@@ -154,20 +155,14 @@ void installStopHandlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-std::string frameName(const char* prefix, int frame, const char* ext) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%s_%04d%s", prefix, frame, ext);
-  return buf;
-}
-
 fs::path colorPath(const fs::path& dir, int frame) {
-  return dir / frameName("frame", frame, ".png");
+  return dir / app::sequenceFrameName(frame);
 }
 
 // An AOV's frame: depth_0000.tiff, normal_0000.png, ...
 fs::path aovPath(const fs::path& dir, Aov aov, int frame) {
-  return dir /
-         frameName(std::string(toString(aov)).c_str(), frame, aov == Aov::Depth ? ".tiff" : ".png");
+  return dir / app::sequenceFileName(std::string(toString(aov)).c_str(), frame,
+                                     aov == Aov::Depth ? ".tiff" : ".png");
 }
 
 // A frame counts as complete when it is an image OpenCV reads at the right size.

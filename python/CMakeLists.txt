@@ -15,6 +15,7 @@ pybind11_add_module(pbpr_python MODULE NO_EXTRAS
   src/cloud.cpp
   src/style.cpp
   src/renderer.cpp
+  src/camera_path.cpp
   src/front_door.cpp)
 target_link_libraries(pbpr_python PRIVATE pbpr::pbpr pbpr_app opencv_imgproc)
 pbpr_warnings(pbpr_python)

@@ -233,6 +233,21 @@ int CameraPath::frameCount(double fps) const {
   return std::max(1, static_cast<int>(std::lround(duration() * fps)));
 }
 
+int CameraPath::frameCount(double fps, std::optional<int> frames,
+                           std::optional<double> seconds) const {
+  if (frames && seconds) throw UsageError("give the frames or the duration, not both");
+  if (frames) {
+    if (*frames < 1) throw UsageError("frames must be at least 1");
+    return *frames;
+  }
+  if (seconds) {
+    if (!(*seconds > 0.0) || !std::isfinite(*seconds))
+      throw UsageError("duration must be above 0 seconds");
+    return std::max(1, static_cast<int>(std::lround(*seconds * fps)));
+  }
+  return frameCount(fps);
+}
+
 double CameraPath::frameTime(int frame, int frames) const {
   const double start = keys.empty() ? 0.0 : keys.front().time;
   if (frames <= 1) return start;

@@ -41,9 +41,7 @@ glm::dvec3 vec3(const Json& value, const std::string& what) {
   return {number(value[0], what), number(value[1], what), number(value[2], what)};
 }
 
-// The keys; times left out are 0 for the first key, spread evenly between
-// the given ones, and `spacing` seconds apart after the last given one (or
-// up to `duration` when the last key has none and the path gives one).
+// The keys; times left out as CameraPath::fillTimes gives them.
 std::vector<CameraKey> readKeys(const Json& keys, const Json& root) {
   if (!keys.is_array()) throw UsageError("keys must be an array of key objects");
   if (keys.empty()) throw UsageError("keys: a camera path needs at least one key");
@@ -66,27 +64,8 @@ std::vector<CameraKey> readKeys(const Json& keys, const Json& root) {
       timed[i] = true;
     }
   }
-  if (!timed[0]) {
-    out[0].time = 0.0;
-    timed[0] = true;
-  }
-  if (!timed.back() && out.size() > 1 && root.contains("duration")) {
-    out.back().time = out.front().time + number(root["duration"], "duration");
-    timed.back() = true;
-  }
-  for (std::size_t i = 1; i < out.size(); ++i) {
-    if (timed[i]) continue;
-    std::size_t next = i;
-    while (next < out.size() && !timed[next]) ++next;
-    const std::size_t before = i - 1;
-    const double step =
-        next < out.size() ? (out[next].time - out[before].time) / static_cast<double>(next - before)
-                          : 1.0;
-    for (std::size_t j = i; j < next; ++j) {
-      out[j].time = out[before].time + step * static_cast<double>(j - before);
-    }
-    i = next;
-  }
+  CameraPath::fillTimes(out, timed,
+                        root.contains("duration") ? number(root["duration"], "duration") : 0.0);
   return out;
 }
 
@@ -184,6 +163,32 @@ std::string CameraPath::toJson() const {
   }
   out << "  ]\n}\n";
   return out.str();
+}
+
+void CameraPath::fillTimes(std::vector<CameraKey>& keys, std::vector<bool> timed, double duration) {
+  if (keys.empty()) return;
+  timed.resize(keys.size(), false);
+  if (!timed[0]) {
+    keys[0].time = 0.0;
+    timed[0] = true;
+  }
+  if (!timed.back() && keys.size() > 1 && duration > 0.0) {
+    keys.back().time = keys.front().time + duration;
+    timed.back() = true;
+  }
+  for (std::size_t i = 1; i < keys.size(); ++i) {
+    if (timed[i]) continue;
+    std::size_t next = i;
+    while (next < keys.size() && !timed[next]) ++next;
+    const std::size_t before = i - 1;
+    const double step = next < keys.size() ? (keys[next].time - keys[before].time) /
+                                                 static_cast<double>(next - before)
+                                           : 1.0;
+    for (std::size_t j = i; j < next; ++j) {
+      keys[j].time = keys[before].time + step * static_cast<double>(j - before);
+    }
+    i = next;
+  }
 }
 
 CameraPath CameraPath::fromJson(const std::string& text, const std::string& source) {

@@ -12,18 +12,25 @@ and the full API, for cameras, AOVs and several frames of one cloud:
     r.set_point_cloud(cloud)
     image = r.render(r.default_camera(4 / 3), 640, 480, style="impasto")  # 480 x 640 x 3 uint8
 
+and camera paths (docs/camera-paths.md) rendered as pbpr-batch path renders them:
+
+    path = pbpr.CameraPath.load("dolly.json")      # or pbpr.CameraPath([{"eye": ..., "target": ...}, ...])
+    for frame in r.render_path(path, fps=24, width=640, height=480):
+        ...                                        # 480 x 640 x 3 uint8, one at a time
+
 The compiled part is pbpr._pbpr; this file adds turntable().
 """
 
 import operator
 
-from ._pbpr import (Camera, ContextError, Error, GlError, PointCloud, Renderer, Style, __version__,
-                    formats, load, read_image, release_shared_renderer, render, write_image)
+from ._pbpr import (Camera, CameraKey, CameraPath, ContextError, Error, GlError, PathFrames,
+                    PointCloud, Renderer, Style, __version__, formats, load, read_image,
+                    release_shared_renderer, render, write_image)
 
 __all__ = [
-    "Camera", "ContextError", "Error", "GlError", "PointCloud", "Renderer", "Style", "formats",
-    "load", "read_image", "release_shared_renderer", "render", "turntable", "write_image",
-    "__version__"
+    "Camera", "CameraKey", "CameraPath", "ContextError", "Error", "GlError", "PathFrames",
+    "PointCloud", "Renderer", "Style", "formats", "load", "read_image", "release_shared_renderer",
+    "render", "turntable", "write_image", "__version__"
 ]
 
 

@@ -5,8 +5,11 @@
 
 #include <pbpr/error.h>
 
+#include <pybind11/numpy.h>
+
 #include <climits>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <new>
 
@@ -168,6 +171,33 @@ std::string pathArg(const py::handle& obj, const char* name) {
   }
   if (path.empty()) raise(PyExc_ValueError, std::string(name) + ": the path is empty");
   return path;
+}
+
+glm::dvec3 vec3Arg(const py::handle& obj, const std::string& name) {
+  if (obj.is_none() || PyUnicode_Check(obj.ptr()) || PyBytes_Check(obj.ptr()) ||
+      !(PySequence_Check(obj.ptr()) || py::isinstance<py::array>(obj))) {
+    raise(PyExc_TypeError, name + ": expected three numbers (x, y, z), got " + typeName(obj));
+  }
+  const py::array a = py::array::ensure(obj);  // null when numpy cannot
+  const std::string shown = py::repr(obj);
+  if (!a || a.ndim() != 1 || a.shape(0) != 3 || !std::strchr("fiu", a.dtype().kind())) {
+    raise(PyExc_ValueError, name + ": expected three numbers (x, y, z), got " + shown);
+  }
+  const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+  const glm::dvec3 v(d.at(0), d.at(1), d.at(2));
+  if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+    raise(PyExc_ValueError, name + ": expected finite numbers, got " + shown);
+  }
+  return v;
+}
+
+float fovArg(const py::handle& obj, const std::string& name) {
+  const float fov = finiteFloatArg(obj, name.c_str());
+  if (!(fov > 0.0f && fov < 180.0f)) {
+    raise(PyExc_ValueError,
+          name + ": expected degrees in (0, 180), got " + std::string(py::repr(obj)));
+  }
+  return fov;
 }
 
 Camera cameraArg(const py::handle& obj, const char* name) {

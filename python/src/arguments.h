@@ -69,6 +69,14 @@ std::string stringArg(const py::handle& obj, const char* name);
 /// ValueError.
 std::string pathArg(const py::handle& obj, const char* name);
 
+/// Three finite numbers (a sequence or a numpy array of 3): a TypeError for
+/// what is no sequence of numbers (None, a str), else a ValueError naming
+/// the argument.
+glm::dvec3 vec3Arg(const py::handle& obj, const std::string& name);
+
+/// A vertical field of view in degrees, in (0, 180).
+float fovArg(const py::handle& obj, const std::string& name);
+
 /// A pbpr.Camera (a copy).
 Camera cameraArg(const py::handle& obj, const char* name);
 

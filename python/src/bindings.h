@@ -2,6 +2,7 @@
 // The Python module pbpr._pbpr (pybind11): what its parts share. Each part
 // registers its names on the module: cloud.cpp (PointCloud, load), style.cpp
 // (Style), renderer.cpp (Camera, Renderer, the turntable camera),
+// camera_path.cpp (CameraKey, CameraPath, Renderer.render_path),
 // front_door.cpp (render, the one-call front door); arrays.cpp converts
 // images between cv::Mat and numpy; arguments.h checks the arguments and
 // maps the library's exceptions to Python's; gil.h releases the GIL.
@@ -24,6 +25,7 @@ namespace py = pybind11;
 void bindCloud(py::module_& m);
 void bindStyle(py::module_& m);
 void bindRenderer(py::module_& m);
+void bindCameraPath(py::module_& m);
 void bindImages(py::module_& m);
 void bindFrontDoor(py::module_& m);
 

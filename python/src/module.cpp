@@ -25,6 +25,7 @@ PYBIND11_MODULE(_pbpr, m) {
   pbpr::python::bindCloud(m);
   pbpr::python::bindStyle(m);
   pbpr::python::bindRenderer(m);
+  pbpr::python::bindCameraPath(m);  // after Renderer: adds Renderer.render_path
   pbpr::python::bindImages(m);
   pbpr::python::bindFrontDoor(m);
 }

@@ -18,49 +18,10 @@
 #include "bindings.h"
 #include "common/turntable_camera.h"
 #include "gil.h"
+#include "renderer.h"
 
 namespace pbpr::python {
 namespace {
-
-// Three finite numbers: a TypeError for what is no sequence of numbers
-// (None, a str), else a ValueError naming the argument.
-glm::dvec3 vec3From(const py::handle& obj, const char* name) {
-  if (obj.is_none() || PyUnicode_Check(obj.ptr()) || PyBytes_Check(obj.ptr()) ||
-      !(PySequence_Check(obj.ptr()) || py::isinstance<py::array>(obj))) {
-    raise(PyExc_TypeError,
-          std::string(name) + ": expected three numbers (x, y, z), got " + typeName(obj));
-  }
-  const py::array a = py::array::ensure(obj);  // null when numpy cannot
-  const std::string shown = py::repr(obj);
-  if (!a || a.ndim() != 1 || a.shape(0) != 3 || !std::strchr("fiu", a.dtype().kind())) {
-    raise(PyExc_ValueError, std::string(name) + ": expected three numbers (x, y, z), got " + shown);
-  }
-  const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
-  const glm::dvec3 v(d.at(0), d.at(1), d.at(2));
-  if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
-    raise(PyExc_ValueError, std::string(name) + ": expected finite numbers, got " + shown);
-  }
-  return v;
-}
-
-// A vertical field of view in degrees, in (0, 180).
-float fovFrom(const py::handle& obj) {
-  const float fov = finiteFloatArg(obj, "fov");
-  if (!(fov > 0.0f && fov < 180.0f)) {
-    raise(PyExc_ValueError, "fov: expected degrees in (0, 180), got " + std::string(py::repr(obj)));
-  }
-  return fov;
-}
-
-// An aspect ratio width / height the renderer can frame.
-float aspectFrom(const py::handle& obj) {
-  const float aspect = finiteFloatArg(obj, "aspect");
-  if (!(aspect > 0.0f) || aspect > 1e4f) {
-    raise(PyExc_ValueError,
-          "aspect: expected width / height in (0, 10000], got " + std::string(py::repr(obj)));
-  }
-  return aspect;
-}
 
 py::tuple tupleOf(const glm::dvec3& v) {
   return py::make_tuple(v.x, v.y, v.z);
@@ -69,10 +30,10 @@ py::tuple tupleOf(const glm::dvec3& v) {
 Camera makeCamera(const py::object& eye, const py::object& target, const py::object& up,
                   const py::object& fov) {
   Camera c;
-  c.eye = vec3From(eye, "eye");
-  c.target = vec3From(target, "target");
-  c.up = glm::vec3(vec3From(up, "up"));
-  c.fovYDegrees = fovFrom(fov);
+  c.eye = vec3Arg(eye, "eye");
+  c.target = vec3Arg(target, "target");
+  c.up = glm::vec3(vec3Arg(up, "up"));
+  c.fovYDegrees = fovArg(fov, "fov");
   c.validate();
   return c;
 }
@@ -84,6 +45,18 @@ std::string cameraRepr(const Camera& c) {
     << c.target.x << ", " << c.target.y << ", " << c.target.z << "), up=(" << c.up.x << ", "
     << c.up.y << ", " << c.up.z << "), fov=" << c.fovYDegrees << ")";
   return s.str();
+}
+
+}  // namespace
+
+// An aspect ratio width / height the renderer can frame.
+float aspectFrom(const py::handle& obj) {
+  const float aspect = finiteFloatArg(obj, "aspect");
+  if (!(aspect > 0.0f) || aspect > 1e4f) {
+    raise(PyExc_ValueError,
+          "aspect: expected width / height in (0, 10000], got " + std::string(py::repr(obj)));
+  }
+  return aspect;
 }
 
 py::dict statsDict(const FrameStats& st) {
@@ -102,15 +75,6 @@ py::dict statsDict(const FrameStats& st) {
   return d;
 }
 
-// A render call's arguments, checked and resolved (the style with the size,
-// the overrides and the seed applied) before any GL work.
-struct RenderRequest {
-  std::string effect;
-  Style style;
-};
-
-// As pbpr-batch resolves a frame's settings: the size, then the overrides
-// (--set), then the seed; checked.
 RenderRequest renderRequest(const py::object& width, const py::object& height,
                             const std::string& effect, const py::object& style,
                             const py::object& seed, const py::object& overrides,
@@ -135,200 +99,6 @@ std::string effectFrom(const py::object& effect) {
   return e;
 }
 
-/// What Python's Renderer holds: the context, the renderer that draws in it
-/// and the lock that serialises them.
-class PyRenderer {
- public:
-  explicit PyRenderer(const py::object& backendName) {
-    std::optional<Backend> requested;
-    if (!backendName.is_none()) requested = parseBackend(stringArg(backendName, "backend"));
-    ContextOptions options;
-    options.backend = resolveBackend(requested);  // None: PBPR_BACKEND, else auto
-    const GilRelease release;
-    context_ = createContext(options);
-    const CurrentContext current(*context_);
-    renderer_ = std::make_unique<Renderer>(*context_);
-    backend_ = context_->info().backend;
-  }
-
-  // At shutdown, in another thread than the finalizing one, the context is
-  // left to the process's exit (GilRelease would park the thread).
-  ~PyRenderer() {
-    if (!GilRelease::available()) return;
-    try {
-      close();
-    } catch (const std::exception&) {
-      // A destructor raises nothing; the context goes with the process.
-    }
-  }
-  PyRenderer(const PyRenderer&) = delete;
-  PyRenderer& operator=(const PyRenderer&) = delete;
-
-  // GL objects are deleted in their own context, current first.
-  void close() {
-    const GilRelease release;
-    const std::lock_guard<std::mutex> lock(mutex_);
-    if (!context_) return;
-    {
-      const CurrentContext current(*context_);
-      renderer_.reset();
-    }
-    context_.reset();
-  }
-
-  void setPointCloud(const py::object& cloudObject) {
-    const std::shared_ptr<const PointCloud> cloud = cloudArg(cloudObject, "cloud");
-    const GilRelease release;
-    const std::lock_guard<std::mutex> lock(mutex_);
-    Renderer& r = live();
-    const CurrentContext current(*context_);
-    r.setPointCloud(*cloud);  // a copy: the Python cloud stays as it was
-    hasCloud_ = true;
-  }
-
-  Camera defaultCamera(const py::object& aspect) {
-    const float a = aspectFrom(aspect);
-    const std::lock_guard<std::mutex> lock(mutex_);
-    return live().defaultCamera(a);
-  }
-
-  Camera turntableCamera(const py::object& angle, const py::object& aspect, const py::object& axis,
-                         const py::object& elevation, const py::object& distance,
-                         const py::object& fov) {
-    const float angleDegrees = finiteFloatArg(angle, "angle");
-    const float a = aspectFrom(aspect);
-    app::TurntableOrbit orbit;
-    const std::string axisName = stringArg(axis, "axis");
-    if (axisName != "x" && axisName != "y" && axisName != "z")
-      throw py::value_error("axis must be x, y or z, got '" + axisName + "'");
-    orbit.axis = axisName.front();
-    orbit.elevationDegrees = finiteFloatArg(elevation, "elevation");
-    if (!(orbit.elevationDegrees > -90.0f && orbit.elevationDegrees < 90.0f))
-      throw py::value_error("elevation must be in (-90, 90) degrees");
-    orbit.fovDegrees = fovFrom(fov);
-    if (!distance.is_none()) {
-      orbit.distance = finiteFloatArg(distance, "distance");
-      if (!(orbit.distance > 0.0f))
-        throw py::value_error("distance must be None (frames the cloud) or a positive number");
-    }
-    Camera camera;
-    double sceneRadius = 0.0;
-    {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      camera = app::turntableCamera(live().framingSphere(), a, orbit, angleDegrees);
-      sceneRadius = live().boundingSphere().radius;
-    }
-    camera.validate(sceneRadius);  // a camera that render() would refuse is refused here
-    return camera;
-  }
-
-  py::array render(const py::object& cameraObject, const py::object& width,
-                   const py::object& height, const py::object& effect, const py::object& style,
-                   const py::object& seed, const py::object& overrides, const py::kwargs& kwargs) {
-    const Camera camera = cameraArg(cameraObject, "camera");
-    const RenderRequest request =
-        renderRequest(width, height, effectFrom(effect), style, seed, overrides, kwargs);
-    cv::Mat image;
-    {
-      const GilRelease release;
-      const std::lock_guard<std::mutex> lock(mutex_);
-      Renderer& r = withCloud();
-      const CurrentContext current(*context_);
-      const Style& s = request.style;
-      if (request.effect == "points") {
-        PointsSettings p;
-        p.width = s.eibpr.width;
-        p.height = s.eibpr.height;
-        p.color = s.eibpr.color;
-        p.validate();
-        image = r.renderPoints(camera, p);
-      } else {
-        Frame frame =
-            request.effect == "painterly" ? r.renderPainterly(camera, s) : r.render(camera, s);
-        lastStats_ = frame.stats;
-        image = std::move(frame.color);
-      }
-    }
-    return toNumpy(image);
-  }
-
-  // render()'s checks alone, no frame: for a generator that must raise at
-  // its call (pbpr.turntable).
-  void checkRender(const py::object& width, const py::object& height, const py::object& effect,
-                   const py::object& style, const py::object& seed, const py::object& overrides,
-                   const py::kwargs& kwargs) {
-    renderRequest(width, height, effectFrom(effect), style, seed, overrides, kwargs);
-    const std::lock_guard<std::mutex> lock(mutex_);
-    withCloud();
-  }
-
-  py::array renderAov(const py::object& cameraObject, const py::object& name,
-                      const py::object& width, const py::object& height, const py::object& style,
-                      const py::object& overrides, const py::kwargs& kwargs) {
-    const Camera camera = cameraArg(cameraObject, "camera");
-    const Aov aov = parseAov(stringArg(name, "name"));
-    const RenderRequest request =
-        renderRequest(width, height, "normal", style, py::none(), overrides, kwargs);
-    cv::Mat image;
-    {
-      const GilRelease release;
-      const std::lock_guard<std::mutex> lock(mutex_);
-      Renderer& r = withCloud();
-      const CurrentContext current(*context_);
-      Frame frame = r.render(camera, request.style);  // pass one: the AOVs are its
-      lastStats_ = frame.stats;
-      image = aov == Aov::Color ? frame.color : r.readAov(aov);
-    }
-    return toNumpy(image);
-  }
-
-  const std::string& backend() const { return backend_; }
-
-  py::dict glInfo() {
-    GlInfo info;
-    {
-      const GilRelease release;
-      const std::lock_guard<std::mutex> lock(mutex_);
-      live();
-      const CurrentContext current(*context_);
-      info = context_->info();
-    }
-    py::dict d;
-    d["backend"] = info.backend;
-    d["vendor"] = info.vendor;
-    d["renderer"] = info.renderer;
-    d["version"] = info.version;
-    d["glsl_version"] = info.glslVersion;
-    d["compute"] = info.hasCompute;
-    return d;
-  }
-
-  py::object lastStats() const {
-    if (!lastStats_) return py::none();
-    return statsDict(*lastStats_);
-  }
-
- private:
-  Renderer& live() {
-    if (!renderer_) throw Error("this Renderer is closed");
-    return *renderer_;
-  }
-  Renderer& withCloud() {
-    Renderer& r = live();
-    if (!hasCloud_) throw Error("the Renderer has no point cloud: call set_point_cloud() first");
-    return r;
-  }
-
-  std::unique_ptr<Context> context_;
-  std::unique_ptr<Renderer> renderer_;
-  std::mutex mutex_;
-  bool hasCloud_ = false;
-  std::string backend_;
-  std::optional<FrameStats> lastStats_;
-};
-
-}  // namespace
-
 void bindRenderer(py::module_& m) {
   py::class_<Camera>(m, "Camera", R"doc(
 A camera in world coordinates: eye, target, up and the vertical field of
@@ -337,16 +107,16 @@ view in degrees; eye space looks down -z (OpenGL's convention).)doc")
            py::arg("up") = py::make_tuple(0.0, 1.0, 0.0), py::arg("fov") = 40.0)
       .def_property(
           "eye", [](const Camera& c) { return tupleOf(c.eye); },
-          [](Camera& c, const py::object& v) { c.eye = vec3From(v, "eye"); })
+          [](Camera& c, const py::object& v) { c.eye = vec3Arg(v, "eye"); })
       .def_property(
           "target", [](const Camera& c) { return tupleOf(c.target); },
-          [](Camera& c, const py::object& v) { c.target = vec3From(v, "target"); })
+          [](Camera& c, const py::object& v) { c.target = vec3Arg(v, "target"); })
       .def_property(
           "up", [](const Camera& c) { return tupleOf(glm::dvec3(c.up)); },
-          [](Camera& c, const py::object& v) { c.up = glm::vec3(vec3From(v, "up")); })
+          [](Camera& c, const py::object& v) { c.up = glm::vec3(vec3Arg(v, "up")); })
       .def_property(
           "fov", [](const Camera& c) { return c.fovYDegrees; },
-          [](Camera& c, const py::object& v) { c.fovYDegrees = fovFrom(v); })
+          [](Camera& c, const py::object& v) { c.fovYDegrees = fovArg(v, "fov"); })
       .def("__repr__", &cameraRepr);
 
   py::class_<PyRenderer>(m, "Renderer", R"doc(

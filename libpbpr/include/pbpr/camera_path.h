@@ -13,6 +13,7 @@
 #include <pbpr/camera.h>
 
 #include <glm/glm.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,11 +62,25 @@ class CameraPath {
   /// Frames of the path at `fps` frames a second: round(duration x fps),
   /// at least 1. Throws UsageError for an fps that is not above 0.
   int frameCount(double fps) const;
+  /// Frames of a render at `fps` that asks for `frames` (when given, at
+  /// least 1) or for `seconds` of film (when given, above 0: the path is
+  /// spread over round(seconds x fps) frames, at least 1), else
+  /// frameCount(fps). Throws UsageError: "frames must be at least 1",
+  /// "duration must be above 0 seconds", both given, or frameCount's.
+  int frameCount(double fps, std::optional<int> frames, std::optional<double> seconds) const;
   /// The time of frame `frame` of `frames` spread over the whole path: the
   /// first frame is the first key, the last frame the last key.
   double frameTime(int frame, int frames) const;
   /// The cameras of frameCount(fps) frames (frameTime of each).
   std::vector<Camera> cameras(double fps) const;
+
+  /// Times for keys given without one, as the JSON form reads them
+  /// (docs/camera-paths.md): 0 for the first key, spread evenly between
+  /// given ones, 1 s apart after the last given one, or up to the first
+  /// key's time + `duration` (when above 0) for a last key without one.
+  /// `timed[i]` says whether key i has its time; the others' are set.
+  static void fillTimes(std::vector<CameraKey>& keys, std::vector<bool> timed,
+                        double duration = 0.0);
 
   /// The path as JSON text (version 1, every member, the times resolved).
   std::string toJson() const;
