@@ -351,6 +351,9 @@ int renderSequence(const RenderArgs& args, const SequenceArgs& t, const FrameSou
   options.backend = app::chosenBackend(args.backend);
   auto context = createContext(options);
   manifest["renderer"] = app::toJson(context->info());
+  // From the manifest's first "running" on, a stop signal ends the run
+  // with the manifest "interrupted", during the preparation too.
+  installStopHandlers();
   writeJsonAtomically(manifestPath, manifest);
   Renderer renderer(*context);
   {
@@ -363,11 +366,25 @@ int renderSequence(const RenderArgs& args, const SequenceArgs& t, const FrameSou
   // eye meets its target between keys) fails before any frame is drawn.
   for (int f : plan.mine) source.camera(renderer.framingSphere(), aspect, f);
 
-  installStopHandlers();
   Progress progress(static_cast<int>(plan.mine.size()), t.quiet);
   const auto t0 = app::Clock::now();
   int done = 0;
   int rendered = 0;
+  // A stop signal ends the run between frames (or before the first): the
+  // manifest says "interrupted", every written frame is whole.
+  const auto stopped = [&]() -> int {
+    const int stopSignal = gStopSignal.load();
+    if (stopSignal == 0) return 0;
+    manifest["status"] = "interrupted";
+    writeJsonAtomically(manifestPath, manifest);
+    progress.finish(done, rendered, app::msSince(t0) / 1000.0);
+    std::cerr << "pbpr-batch: stopped by " << (stopSignal == SIGTERM ? "SIGTERM" : "SIGINT")
+              << " after " << done << " of " << plan.mine.size()
+              << " frames (every written frame is complete); run the same command with --resume "
+                 "to render the rest\n";
+    return 128 + stopSignal;
+  };
+  if (const int code = stopped(); code != 0) return code;
   for (int f : plan.mine) {
     bool complete = t.resume && frameComplete(colorPath(dir, f), plan.width, plan.height);
     for (Aov aov : plan.aovs) {
@@ -388,16 +405,7 @@ int renderSequence(const RenderArgs& args, const SequenceArgs& t, const FrameSou
     manifest["complete"] = done;
     writeJsonAtomically(manifestPath, manifest);
     progress.update(done, rendered, app::msSince(t0) / 1000.0);
-    if (const int stopSignal = gStopSignal.load(); stopSignal != 0) {
-      manifest["status"] = "interrupted";
-      writeJsonAtomically(manifestPath, manifest);
-      progress.finish(done, rendered, app::msSince(t0) / 1000.0);
-      std::cerr << "pbpr-batch: stopped by " << (stopSignal == SIGTERM ? "SIGTERM" : "SIGINT")
-                << " after " << done << " of " << plan.mine.size()
-                << " frames (every written frame is complete); run the same command with --resume "
-                   "to render the rest\n";
-      return 128 + stopSignal;
-    }
+    if (const int code = stopped(); code != 0) return code;
   }
   manifest["status"] = "complete";
   writeJsonAtomically(manifestPath, manifest);

@@ -1,14 +1,20 @@
 // pbpr-batch path and paths: a short path on builtin:scene (its first frame
 // is `render` at the first key), shards whose union is the single run byte
 // for byte, --resume refusing a changed path, the path's style in force, the
-// paths templates, and errors with their exit codes.
+// paths templates, errors with their exit codes, and SIGTERM while the run
+// prepares.
 #include <gtest/gtest.h>
 #include <pbpr/camera_path.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <thread>
 
 #include "image_compare.h"
 #include "run_process.h"
@@ -233,6 +239,40 @@ TEST(PathCli, ErrorsNameTheFileOrOptionWithTheirExitCodes) {
     EXPECT_EQ(r.exitCode, c.exitCode) << c.message << "\n" << r.err;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
   }
+}
+
+// SIGTERM after the manifest's first "running" but before the first frame
+// (while the cloud is prepared: its level of detail, its upload) stops the
+// run as between frames: exit 143, the manifest "interrupted", no frame.
+TEST(PathCli, SigtermWhileThePointsArePreparedLeavesTheManifestInterrupted) {
+  const fs::path d = fresh("sigterm-preparing");
+  writeText(d / "p.json", kPath);
+  const fs::path out = d / "out";
+  std::vector<std::string> args = pathArgs(d / "p.json", out);
+  args[2] = "builtin:dense:300k";  // about a second of preparation on two busy cores
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(out / "run.json") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by SIGTERM instead of stopping cleanly";
+  if (WEXITSTATUS(status) == 0) GTEST_SKIP() << "the run finished before SIGTERM arrived";
+  EXPECT_EQ(WEXITSTATUS(status), 143);
+  std::ifstream in(out / "run.json");
+  const nlohmann::json manifest = nlohmann::json::parse(in);
+  EXPECT_EQ(manifest.value("status", std::string()), "interrupted");
+  EXPECT_FALSE(fs::exists(out / frame(kFrames - 1)));
 }
 
 }  // namespace
