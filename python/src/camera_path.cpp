@@ -239,6 +239,16 @@ std::vector<Camera> camerasOf(const CameraPath& path, int frames) {
   return out;
 }
 
+py::list keysOf(const PyCameraPath& p) {
+  py::list keys;
+  for (const CameraKey& k : p.path.keys) keys.append(PyCameraKey{k, true});
+  return keys;
+}
+
+py::object toDict(const PyCameraPath& p) {
+  return py::module_::import("json").attr("loads")(p.path.toJson());
+}
+
 std::string keyRepr(const PyCameraKey& k) {
   std::ostringstream s;
   s.precision(9);
@@ -410,7 +420,9 @@ py::object renderPath(const py::object& rendererObject, const py::object& pathOb
 
 }  // namespace
 
-void bindCameraPath(py::module_& m) {
+namespace {
+
+void bindCameraKey(py::module_& m) {
   py::class_<PyCameraKey>(m, "CameraKey", R"doc(
 A key of a camera path: eye, target, up and the vertical field of view in
 degrees, at `time` seconds (None: left to the path, which spreads untimed
@@ -428,7 +440,9 @@ apart after the last).)doc")
                                return k.timed ? py::object(py::float_(k.key.time)) : py::none();
                              })
       .def("__repr__", &keyRepr);
+}
 
+void bindCameraPathClass(py::module_& m) {
   py::class_<PyCameraPath>(m, "CameraPath", R"doc(
 A camera path (docs/camera-paths.md): keys (pbpr.CameraKey or dicts of a
 path file's key members: time, eye, target, up, fov), interpolation
@@ -446,23 +460,12 @@ key is a ValueError naming its index.)doc")
       .def(
           "to_json", [](const PyCameraPath& p) { return p.path.toJson(); },
           "The path as a path file's JSON text (the times resolved)")
-      .def(
-          "to_dict",
-          [](const PyCameraPath& p) {
-            return py::module_::import("json").attr("loads")(p.path.toJson());
-          },
-          "The path as a dict of a path file's members")
+      .def("to_dict", &toDict, "The path as a dict of a path file's members")
       .def(
           "save",
           [](const PyCameraPath& p, const py::object& file) { p.path.save(pathArg(file, "path")); },
           py::arg("path"), "Writes the path file")
-      .def_property_readonly("keys",
-                             [](const PyCameraPath& p) {
-                               py::list keys;
-                               for (const CameraKey& k : p.path.keys)
-                                 keys.append(PyCameraKey{k, true});
-                               return keys;
-                             })
+      .def_property_readonly("keys", &keysOf)
       .def_property_readonly("interpolation",
                              [](const PyCameraPath& p) { return toString(p.path.interpolation); })
       .def_property_readonly("speed", [](const PyCameraPath& p) { return toString(p.path.speed); })
@@ -509,7 +512,13 @@ spread over them), else round(path's duration x fps); at least 1.)doc")
           "The camera of each frame (frame_count and frame_time), as pbpr-batch path places them")
       .def("__len__", [](const PyCameraPath& p) { return p.path.keys.size(); })
       .def("__repr__", &pathRepr);
+}
 
+}  // namespace
+
+void bindCameraPath(py::module_& m) {
+  bindCameraKey(m);
+  bindCameraPathClass(m);
   py::class_<PathFrames>(m, "PathFrames", R"doc(
 The frames of Renderer.render_path as an iterator of numpy images (H x W x 3
 uint8 RGB), each drawn when next() asks for it. len() is the number of

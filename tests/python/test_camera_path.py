@@ -250,3 +250,15 @@ def test_render_path_checks_its_arguments_before_any_frame(scene_renderer, tmp_p
         scene_renderer.render_path(through, frames=3, width=32, height=24,
                                    output_dir=tmp_path / "none")
     assert not (tmp_path / "none").exists()
+
+
+def test_the_paths_style_is_in_force_unless_style_is_given(scene_renderer):
+    sketch = pbpr.CameraPath(KEYS, style="sketch")
+    plain = pbpr.CameraPath(KEYS)
+    size = dict(frames=2, frame_range=(1, 2), width=48, height=36)
+    own = next(scene_renderer.render_path(sketch, **size))
+    np.testing.assert_array_equal(own, next(scene_renderer.render_path(plain, style="sketch", **size)))
+    default = next(scene_renderer.render_path(plain, **size))
+    assert np.abs(own.astype(int) - default).mean() > 1
+    np.testing.assert_array_equal(default,
+                                  next(scene_renderer.render_path(sketch, style="default", **size)))

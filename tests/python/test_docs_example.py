@@ -31,6 +31,11 @@ def test_the_docs_example_runs(tmp_path):
     picture = pbpr.read_image(tmp_path / "python-example.png")
     assert picture.shape == (384, 1024, 3)
     assert ns["image"].shape == (384, 512, 3)
+    # The camera path cells: the path file, the frames in memory and on disk.
+    assert pbpr.CameraPath.load(tmp_path / "fly.json").to_json() == ns["fly"].to_json()
+    assert ns["done"] == [0, 1, 2, 3]
+    assert [os.path.basename(f) for f in ns["files"]] == [f"frame_{f:04d}.png" for f in range(4)]
+    assert pbpr.read_image(tmp_path / "fly" / "frame_0003.png").shape == (192, 256, 3)
 
 
 if __name__ == "__main__":
