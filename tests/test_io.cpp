@@ -5,6 +5,7 @@
 #include <pbpr/denoise.h>
 #include <pbpr/error.h>
 #include <pbpr/io.h>
+#include <pbpr/world_points.h>
 
 #include <cmath>
 #include <cstring>
@@ -109,6 +110,37 @@ TEST(Loader, LargeCoordinatesKeepTheirPrecision) {
   }
   // Small coordinates stay in their own frame.
   EXPECT_EQ(loadInput(write("small.xyz", "0 0 0\n1 0 0\n")).origin, glm::dvec3(0.0));
+}
+
+// The readers and the Python module's arrays make clouds through
+// cloudFromWorld: a file's points and the same points in memory get the
+// same origin and positions, and an overflow names the point.
+TEST(Loader, AFilesPointsAndTheSamePointsInMemoryGetTheSameCloud) {
+  std::vector<glm::dvec3> world;
+  std::ostringstream s;
+  s.precision(17);
+  for (int i = 0; i < 10; ++i) {
+    world.emplace_back(500000.0 + 0.001 * i, 4000000.0 + 0.002 * i, 100.0 - 0.5 * i);
+    s << world.back().x << " " << world.back().y << " " << world.back().z << "\n";
+  }
+  const PointCloud file = loadInput(write("same.xyz", s.str()));
+  const PointCloud memory = cloudFromWorld(world, "memory");
+  EXPECT_EQ(memory.origin, chooseOrigin(glm::dvec3(500000.0, 4000000.0, 95.5),
+                                        glm::dvec3(500000.009, 4000000.018, 100.0)));
+  EXPECT_EQ(file.origin, memory.origin);
+  EXPECT_EQ(file.positions, memory.positions);
+  EXPECT_EQ(memory.name, "memory");
+  try {
+    cloudFromWorld({{0.0, 0.0, 0.0}, {0.0, 1e300, 0.0}, {1.0, 0.0, 0.0}}, "far");
+    FAIL() << "a position beyond a float was taken";
+  } catch (const PositionOverflowError& e) {
+    EXPECT_EQ(e.index, 1u);
+    EXPECT_EQ(e.local, glm::dvec3(0.0, 1e300, 0.0));
+    EXPECT_NE(std::string(e.what()).find("far: point 1 lies at (0, 1e+300, 0) from the cloud's "
+                                         "origin, which overflows 32-bit positions"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Loader, SeveralInputsAreMergedEachFileAScan) {
