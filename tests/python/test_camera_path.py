@@ -171,11 +171,15 @@ W, H, FRAMES = 96, 72, 5
 
 
 def test_a_key_frame_is_pbpr_batch_paths_frame(scene_renderer, dolly_file, batch, tmp_path):
-    # The dolly's last frame (its last key), at the same size, style, seed,
-    # post steps (the style's), frame count and backend as pbpr-batch path's:
-    # the same frame is drawn by the same library code from the same camera
-    # (cameraAt of frameTime), so the pixels are equal, not merely close, and
-    # the PNG written by render_path is pbpr-batch's byte for byte.
+    # The dolly's last frame (its last key). What must agree for the same
+    # pixels: the cloud (builtin:scene, loaded by the same loader, no
+    # denoising), the size, the style with its post steps (default: the
+    # path names none, and --style says so), the seed (pbpr-batch's default
+    # is the style's, Python's 1: both given), the frame count (it sets the
+    # frame's time: frameTime(4, 5), the last key) and the backend (EGL and
+    # OSMesa may round differently). Then the same library code draws the
+    # frame from the same camera, so the pixels are equal, not merely
+    # close, and render_path's PNG is pbpr-batch's byte for byte.
     last = FRAMES - 1
     out = tmp_path / "batch"
     subprocess.run([batch, "path", "builtin:scene", "--camera-path", str(dolly_file), "-o",
