@@ -14,7 +14,7 @@ and the full API, for cameras, AOVs and several frames of one cloud:
 
 and camera paths (docs/camera-paths.md) rendered as pbpr-batch path renders them:
 
-    path = pbpr.CameraPath.load("dolly.json")      # or pbpr.CameraPath([{"eye": ..., "target": ...}, ...])
+    path = pbpr.CameraPath.load("dolly.json")      # or CameraPath([{"eye": ..., "target": ...}])
     for frame in r.render_path(path, fps=24, width=640, height=480):
         ...                                        # 480 x 640 x 3 uint8, one at a time
 

@@ -251,7 +251,8 @@ def test_render_path_checks_its_arguments_before_any_frame(scene_renderer, tmp_p
     # A camera the renderer would refuse (the eye on its target between
     # keys) is refused at the call, naming the frame.
     through = pbpr.CameraPath([{"eye": [0, 0.8, 3], "target": [0, 0.8, 0]},
-                               {"eye": [0, 0.8, -3], "target": [0, 0.8, 0]}], interpolation="linear")
+                               {"eye": [0, 0.8, -3], "target": [0, 0.8, 0]}],
+                              interpolation="linear")
     with pytest.raises(ValueError, match=r"frame 1 \(0\.500000 s\)"):
         scene_renderer.render_path(through, frames=3, width=32, height=24,
                                    output_dir=tmp_path / "none")
@@ -263,7 +264,8 @@ def test_the_paths_style_is_in_force_unless_style_is_given(scene_renderer):
     plain = pbpr.CameraPath(KEYS)
     size = dict(frames=2, frame_range=(1, 2), width=48, height=36)
     own = next(scene_renderer.render_path(sketch, **size))
-    np.testing.assert_array_equal(own, next(scene_renderer.render_path(plain, style="sketch", **size)))
+    named = next(scene_renderer.render_path(plain, style="sketch", **size))
+    np.testing.assert_array_equal(own, named)
     default = next(scene_renderer.render_path(plain, **size))
     assert np.abs(own.astype(int) - default).mean() > 1
     np.testing.assert_array_equal(default,
