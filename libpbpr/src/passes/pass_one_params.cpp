@@ -5,6 +5,20 @@
 
 namespace pbpr {
 
+double budgetPixels(const EibprSettings& settings, const PassOneParams& params) {
+  // As the camera approaches, s grows (a buffer pixel spans so many
+  // sampling intervals of a nearer surface) and the buffer shrinks, but
+  // each of its pixels must still hold a few points on every surface layer
+  // it sees (the object's far side, what lies behind it), so the budget
+  // keeps following the screen: a close-up's buffer of 52 x 52 on
+  // builtin:scene at 384 x 384 would draw 40% of the points the density
+  // rule asks for, and holes open where the far surface shows through.
+  const double buffer = static_cast<double>(params.bufferWidth) * params.bufferHeight;
+  const double screen = static_cast<double>(settings.width) * settings.height /
+                        (static_cast<double>(kDenseMinRatio) * kDenseMinRatio);
+  return std::max(buffer, screen);
+}
+
 PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& camera,
                                   const BoundingSphere& sphere, double samplingInterval, bool dense,
                                   const SeenPoints* seen) {
@@ -35,12 +49,11 @@ PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& c
   p.bufferHeight = std::max(2, static_cast<int>(std::lround(settings.height / p.ratio)));
   // The budget: lodPointsPerPixel for every buffer pixel, of the points
   // inside the view volume (every prefix shrinks by the same factor, so
-  // the part of the chunks outside it takes its share).
+  // the part of the chunks outside it takes its share); never fewer than a
+  // buffer at s = kDenseMinRatio would get (budgetPixels).
   const double share = inside ? std::max(seen->shareInView, 1e-6) : 1.0;
   if (settings.pointBudget < 0)
-    p.budget = t > 0.0f ? static_cast<std::uint64_t>(t * static_cast<double>(p.bufferWidth) *
-                                                     p.bufferHeight / share)
-                        : 0;
+    p.budget = t > 0.0f ? static_cast<std::uint64_t>(t * budgetPixels(settings, p) / share) : 0;
   else
     p.budget = static_cast<std::uint64_t>(settings.pointBudget);
 

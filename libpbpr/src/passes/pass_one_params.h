@@ -35,7 +35,7 @@ struct PassOneParams {
 /// s, the buffer and the LOD view. `camera` has its clip planes set.
 /// `dense`: the cloud is denser than the automatic s's buffer needs (see
 /// planPassOne), so an automatic s is at least kDenseMinRatio. The
-/// automatic budget is lodPointsPerPixel x the buffer's pixels. `seen`
+/// automatic budget is lodPointsPerPixel x budgetPixels(). `seen`
 /// (measured): the frame is planned at the depth and the spacing of the
 /// points in view instead of the sphere's centre and the sampling interval.
 PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& camera,
@@ -66,6 +66,12 @@ double plannedInterval(double samplingInterval, const SeenPoints* seen);
 
 inline constexpr float kDenseMinRatio = 2.0f;
 inline constexpr double kDenseKeptShare = 0.5;
+
+/// The pixels the automatic point budget counts (lodPointsPerPixel a
+/// pixel): the buffer's, and at least those of a buffer at s =
+/// kDenseMinRatio, so that a close-up's coarse buffer keeps the points its
+/// surface layers need.
+double budgetPixels(const EibprSettings& settings, const PassOneParams& params);
 
 /// The spacing that gamma and the splats refer to: the cloud's sampling
 /// interval, or, where the LOD thinned the cloud, the spacing of
