@@ -18,6 +18,7 @@ StrokeFrame strokeFrame(const FrameSetup& setup, float lowDensity) {
   sf.bufferRatio = setup.plan.params.ratio;
   sf.samplingInterval = setup.samplingInterval;
   sf.referenceDepth = setup.plan.params.referenceDepth;
+  sf.nearPlane = setup.camera.nearPlane;
   sf.lowDensity = lowDensity;
   sf.lighting = setup.shading.lighting;
   sf.light = setup.light;

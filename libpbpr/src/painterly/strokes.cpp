@@ -88,9 +88,17 @@ float pixelStrokeWidth(const PainterlySettings& settings, float lowDensity, floa
   return std::max(settings.strokeSize, static_cast<float>(coverable));
 }
 
+double nearStrokeBoost(const StrokeFrame& frame) {
+  if (!(frame.nearPlane > 0.0f)) return 1.0;
+  const double growth = static_cast<double>(frame.referenceDepth) / frame.nearPlane;
+  const double shrink = growth / static_cast<double>(kMaxNearStrokeGrowth);
+  return shrink > 1.0 ? shrink * shrink : 1.0;
+}
+
 std::vector<GLuint> strokeCandidates(const std::vector<GLuint>& ids, std::size_t count,
                                      const std::vector<float>& densities, double spacing,
-                                     float fade, std::uint32_t seed, std::uint32_t layer) {
+                                     float fade, std::uint32_t seed, std::uint32_t layer,
+                                     double boost) {
   count = std::min(count, ids.size());
   std::vector<GLuint> kept;
   // strokes.vert's test in float: keep = 1 / (spacing^2 density) / (1 -
@@ -101,7 +109,7 @@ std::vector<GLuint> strokeCandidates(const std::vector<GLuint>& ids, std::size_t
     kept.assign(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(count));
     return kept;
   }
-  const double widen = 1.001 / (1.0 - 0.5 * static_cast<double>(fade));
+  const double widen = 1.001 * std::max(boost, 1.0) / (1.0 - 0.5 * static_cast<double>(fade));
   for (std::size_t k = 0; k < count; ++k) {
     const GLuint id = ids[k];
     // Unknown, zero or NaN: the smallest density, which keeps the anchor.
@@ -252,6 +260,8 @@ glm::ivec2 setFrameUniforms(const gl::Program& p, const ResolvedBuffer& resolved
   p.set("uFadeBand", settings.fade);
   if (!pixels) {
     p.set("uHasColor", cloudHasColor ? 1 : 0);
+    p.set("uReferenceDepth", frame.referenceDepth);
+    p.set("uMaxGrowth", kMaxNearStrokeGrowth);
     p.set("uMaterial", frame.materialColor);
     p.set("uLighting", frame.lighting);
     p.set("uLight", frame.light);
@@ -362,8 +372,10 @@ int StrokePass::drawAnchorLayer(const gl::Program& p, const GpuPointCloud& cloud
   // whose hash is below the largest keep probability any point asks for,
   // at a low quantile of the density (1.5: headroom; the range widened for
   // the strokes that fade, strokes.vert).
+  // Strokes near the eye shrink and are kept more densely (strokes.vert).
+  const double boost = nearStrokeBoost(frame);
   const double keepMax = std::min(
-      1.0, 1.5 / (1.0 - 0.5 * settings.fade) /
+      1.0, 1.5 * boost / (1.0 - 0.5 * settings.fade) /
                (spacing * spacing * std::max(static_cast<double>(frame.lowDensity), 1e-30)));
   const auto count = static_cast<GLsizei>(
       std::min<double>(static_cast<double>(pointCount),
@@ -383,8 +395,9 @@ int StrokePass::drawAnchorLayer(const gl::Program& p, const GpuPointCloud& cloud
   const std::vector<GLuint>& ids = anchorOrders_[l].ids;
   const std::vector<float>& densities = framesNeeded(ids, static_cast<std::size_t>(count));
   p.use();  // the hook may upload; the program and its state stay ours
-  const std::vector<GLuint> kept = strokeCandidates(ids, static_cast<std::size_t>(count), densities,
-                                                    spacing, settings.fade, settings.seed, l);
+  const std::vector<GLuint> kept =
+      strokeCandidates(ids, static_cast<std::size_t>(count), densities, spacing, settings.fade,
+                       settings.seed, l, boost);
   gl::Buffer& buffer = candidates_[l];
   buffer.setData(GL_ELEMENT_ARRAY_BUFFER, kept.data(), kept.size() * sizeof(GLuint));
   cloud.bind();

@@ -35,7 +35,10 @@ struct StrokeFrame {
   float bufferRatio = 1.0f;  ///< s: screen pixels per buffer pixel
   double samplingInterval = 0.0;
   float referenceDepth =
-      1.0f;                 ///< eye depth of the cloud's centre (sizes in samples/world -> pixels)
+      1.0f;  ///< eye depth of the cloud's centre (sizes in samples/world -> pixels)
+  /// The camera's near plane: no anchor is nearer (the most a stroke can
+  /// grow, nearStrokeBoost()).
+  float nearPlane = 0.0f;
   float lowDensity = 1.0f;  ///< a low quantile of the points' densities (points per unit area)
   /// Canvas pixels per output pixel along x and y (EibprSettings::ssaa):
   /// sizes in pixels are output pixels, the canvas is this much larger.
@@ -60,6 +63,19 @@ struct StrokeFrame {
 float pixelStrokeWidth(const PainterlySettings& settings, float lowDensity, float bufferRatio,
                        float pixelPerDepth, float referenceDepth);
 
+/// Anchored strokes keep their world size, so a stroke at depth d is
+/// referenceDepth / d times its layer's width at the reference depth. Near
+/// the eye that growth is capped at kMaxNearStrokeGrowth: a stroke nearer
+/// than referenceDepth / kMaxNearStrokeGrowth is drawn smaller by the
+/// factor that keeps it there, and its density test keeps more strokes in
+/// proportion (its spacing shrinks with its width), down to what the
+/// anchors can cover (every anchor kept). strokes.vert applies it per
+/// stroke; the CPU's pre-selection widens the keep probability by
+/// nearStrokeBoost(), the square of the most any stroke in front of the
+/// near plane shrinks.
+inline constexpr float kMaxNearStrokeGrowth = 2.0f;
+double nearStrokeBoost(const StrokeFrame& frame);
+
 /// Called before an anchored layer is drawn with the anchors it may submit
 /// (ids[0..count)): their frames must be on the GPU by the time it returns,
 /// and it returns the anchors' densities by id (valid for those ids at
@@ -73,10 +89,13 @@ using AnchorFramesNeeded =
 /// their density at `spacing`, widened for the fade), in the same order;
 /// with a margin of 0.1% on the keep probability, so that the shader,
 /// which still tests each one, sees every anchor it would keep. Empty
-/// `densities` keeps all.
+/// `densities` keeps all. `boost` (>= 1) widens every keep probability by
+/// that factor (nearStrokeBoost(): strokes near the eye are kept more
+/// densely).
 std::vector<GLuint> strokeCandidates(const std::vector<GLuint>& ids, std::size_t count,
                                      const std::vector<float>& densities, double spacing,
-                                     float fade, std::uint32_t seed, std::uint32_t layer);
+                                     float fade, std::uint32_t seed, std::uint32_t layer,
+                                     double boost = 1.0);
 
 class StrokePass {
  public:

@@ -13,6 +13,7 @@ in Stroke {
   float anisotropy;
   float emit;
   float fade;
+  float size;  // the share of the layer's width drawn
   flat uint id;
 } s[];
 
@@ -52,7 +53,7 @@ void main() {
   vec3 along = cos(angle) * e1 + sin(angle) * e2;
   vec3 across = cross(n, along);
 
-  float width = uWidth * (uWidthPerDepth != 0 ? -centre.z : 1.0) * (1.0 + uSizeJitter * (r0 * 2.0 - 1.0));
+  float width = uWidth * s[0].size * (uWidthPerDepth != 0 ? -centre.z : 1.0) * (1.0 + uSizeJitter * (r0 * 2.0 - 1.0));
   float length = width * uAspect * (uAnisotropic != 0 ? clamp(s[0].anisotropy, 1.0, 3.0) : 1.0);
 
   // The jitter is perceptual: on the sRGB-encoded colour, then decoded

@@ -21,6 +21,8 @@ layout(location = PBPR_ATTRIBUTE_E1) in vec3 aE1;       // k nearest neighbours,
 layout(location = PBPR_ATTRIBUTE_DENSITY) in float aDensity; // points per unit area around it
 layout(location = PBPR_ATTRIBUTE_COLOR) in vec3 aColor;
 uniform float uSpacing;                 // stroke spacing, world units (at the cloud's distance)
+uniform float uReferenceDepth;          // the eye depth the strokes' sizes are set at
+uniform float uMaxGrowth;               // the most a stroke grows as it comes nearer than that
 uniform int uHasColor;                  // 0: the points have no colour, uMaterial instead
 uniform vec3 uMaterial;
 uniform vec4 uLighting;                 // pass one's: ambient, diffuse, specular, shininess
@@ -54,6 +56,7 @@ out Stroke {
   float anisotropy;
   float emit;
   float fade;
+  float size;  // the share of the layer's width drawn (near the eye, below 1)
   flat uint id;
 } s;
 
@@ -135,6 +138,7 @@ void main() {
   s.color = vec3(0.0);
   s.anisotropy = 1.0;
   s.fade = 1.0;
+  s.size = 1.0;
   s.id = 0u;
   float fade = 1.0;
 #if defined(PIXELS)
@@ -164,7 +168,17 @@ void main() {
   // grows or shrinks at its margin as it moves in or out, where strokes
   // fade (the range widened so that the strokes' mean cover stays one per
   // spacing^2).
-  float keep = 1.0 / (uSpacing * uSpacing * max(aDensity, 1e-30)) / (1.0 - 0.5 * uFadeBand);
+  // Near the eye a stroke grows at most uMaxGrowth times its width at the
+  // reference depth: nearer, it is drawn smaller and more strokes are kept
+  // (the spacing shrinks with the width), down to what the anchors cover.
+  float growth = uReferenceDepth / max(-eye.z, 1e-30);
+  float size = 1.0;
+  if (growth > uMaxGrowth) {
+    float covered = min(1.0, 1.0 / (uSpacing * sqrt(max(aDensity, 1e-30))));
+    size = max(uMaxGrowth / growth, covered);
+  }
+  float spacing = uSpacing * size;
+  float keep = 1.0 / (spacing * spacing * max(aDensity, 1e-30)) / (1.0 - 0.5 * uFadeBand);
   float r = unitRandom(strokeHash(id, uSeed, uLayer));
   if (r >= keep) return;
   fade = 1.0 - ramp((1.0 - uFadeBand) * keep, keep, r);
@@ -191,6 +205,9 @@ void main() {
   s.anisotropy = eig.y > 0.0 ? sqrt(eig.z / eig.y) : 1.0;
   s.color = strokeColour(sp, s.normal, toEye);
   s.fade = fade;
+#if !defined(PIXELS)
+  s.size = size;
+#endif
   s.id = id;
   s.emit = 1.0;
 }
