@@ -37,6 +37,7 @@
 #include "common/main.h"
 #include "common/options.h"
 #include "measure.h"
+#include "popping.h"
 #include "report.h"
 #include "scale.h"
 #include "soak.h"
@@ -134,7 +135,7 @@ int runSoakOnly(const Args& args, const SoakArgs& soak) {
   return r.failures.empty() ? app::kExitOk : app::kExitRuntime;
 }
 
-int run(const Args& args, const SoakArgs& soak) {
+int run(const Args& args, const SoakArgs& soak, const PoppingArgs& popping) {
   if (soak.frames > 0) return runSoakOnly(args, soak);
   if (!args.plotFrom.empty()) {
     replot(args);
@@ -143,12 +144,15 @@ int run(const Args& args, const SoakArgs& soak) {
   // Every option is checked before anything is measured.
   const ScalePlan plan = planScale(args);
   const Measurements m = measure(args, plan);
-  const nlohmann::json j = reportJson(m, args, plan);
+  const std::vector<Popping> pops = measurePopping(popping, args);
+  nlohmann::json j = reportJson(m, args, plan);
+  j["popping"] = poppingJson(pops);
   if (!args.plot.empty()) writePlot(args.plot, j);
   if (args.json) {
     std::cout << j.dump(2) << "\n";
   } else {
     printReport(m, args, std::cout);
+    printPopping(pops, std::cout);
   }
   return m.scale.errors.empty() ? app::kExitOk : app::kExitRuntime;
 }
@@ -166,6 +170,8 @@ int main(int argc, char** argv) {
   Args args;
   SoakArgs soak;
   addOptions(program, args, soak);
+  PoppingArgs popping;
+  addPoppingOptions(program, popping);
   ChildArgs child;
   addChildOptions(program, child);
   pbpr::app::Manual manual;
@@ -180,7 +186,7 @@ int main(int argc, char** argv) {
   manual.seeAlso = {"pbpr-batch(1)"};
   const auto body = [&] {
     if (!child.spec.input.empty()) return childMain(child, args.frame);
-    return run(args, soak);
+    return run(args, soak, popping);
   };
   return pbpr::app::runMain(program, argc, argv, body, manual);
 }

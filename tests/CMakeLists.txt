@@ -96,7 +96,7 @@ set_tests_properties(eibpr PROPERTIES LABELS gl TIMEOUT 900)
 
 # Cameras that move into the scene: inside a scanned room, along a
 # corridor, a dolly toward a surface.
-pbpr_test(pbpr_flythrough_tests GL SOURCES test_flythrough.cpp)
+pbpr_test(pbpr_flythrough_tests GL SOURCES test_flythrough.cpp test_close_up.cpp)
 add_test(NAME flythrough COMMAND pbpr_flythrough_tests)
 set_tests_properties(flythrough PROPERTIES LABELS gl TIMEOUT 300)
 

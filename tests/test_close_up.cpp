@@ -1,0 +1,182 @@
+// A camera that comes close. On a dolly from the default distance to a
+// quarter of it, pass one's surface stays closed (the last frame has no
+// more holes inside the object than the first), and strokes near the eye
+// stay strokes: an anchored stroke far nearer than the frame's reference
+// depth grows at most kMaxNearStrokeGrowth times its width there.
+
+#include <gtest/gtest.h>
+#include <pbpr/builtin.h>
+#include <pbpr/painterly.h>
+#include <pbpr/point_cloud.h>
+#include <pbpr/renderer.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <vector>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "gl_fixture.h"
+#include "painterly/strokes.h"
+
+using namespace pbpr;
+
+namespace {
+
+struct Holes {
+  int count = 0;   ///< components
+  int pixels = 0;  ///< their area
+};
+
+// Holes inside the object in pass one's depth (CV_32FC1, 0 background):
+// pixels that see the background or a surface more than 15% farther than
+// the surface around them (a grey closing of the nearness 1 / depth over a
+// 9 x 9 square, which fills what is narrower than that and keeps a
+// silhouette's step), in 4-connected components that do not touch the
+// image's border. A hole in a close-up is the plate or the background
+// showing through the vase.
+Holes holesInside(const cv::Mat& depth, cv::Mat* mask = nullptr) {
+  cv::Mat nearness(depth.size(), CV_32F);
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x) {
+      const float d = depth.at<float>(y, x);
+      nearness.at<float>(y, x) = d > 0.0f ? 1.0f / d : 0.0f;
+    }
+  cv::Mat closed;
+  cv::morphologyEx(nearness, closed, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_RECT, {9, 9}));
+  const cv::Mat candidates = closed > 1.15f * nearness;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(candidates, labels, stats, centroids, 4);
+  Holes h;
+  if (mask) *mask = cv::Mat::zeros(depth.size(), CV_8U);
+  for (int i = 1; i < n; ++i) {
+    const int x = stats.at<int>(i, cv::CC_STAT_LEFT), y = stats.at<int>(i, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH), hh = stats.at<int>(i, cv::CC_STAT_HEIGHT);
+    if (x == 0 || y == 0 || x + w == depth.cols || y + hh == depth.rows) continue;
+    ++h.count;
+    h.pixels += stats.at<int>(i, cv::CC_STAT_AREA);
+    if (mask) mask->setTo(255, labels == i);
+  }
+  return h;
+}
+
+// Frame k of n of the dolly from the default distance to a quarter of it,
+// toward the framing sphere's centre along (0, 0.35, 1).
+Camera dollyFrame(const Renderer& renderer, int k, int n) {
+  const WorldSphere sphere = renderer.framingSphere();
+  const double distance = glm::length(renderer.defaultCamera(1.0f).eye - sphere.centre);
+  Camera c;
+  c.target = sphere.centre;
+  c.eye = sphere.centre + glm::normalize(glm::dvec3(0.0, 0.35, 1.0)) * distance *
+                              (1.0 - 0.75 * static_cast<double>(k) / (n - 1));
+  return c;
+}
+
+std::filesystem::path outputDir() {
+  const std::filesystem::path dir = std::filesystem::path(PBPR_TEST_BINARY_DIR) / "close_up";
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace
+
+class CloseUp : public ::testing::Test {
+ protected:
+  void SetUp() override { renderer = std::make_unique<Renderer>(test::glContext()); }
+  std::unique_ptr<Renderer> renderer;
+};
+
+TEST_F(CloseUp, TheDollysLastFrameHasNoMoreHolesInsideTheObjectThanItsFirst) {
+  // builtin:scene from the default distance to a quarter of it, where the
+  // vase fills the frame. A close-up's buffer is coarse (s follows the
+  // sampling interval's screen size), and the point budget must still
+  // leave each of its pixels the points of every surface layer it sees.
+  renderer->setPointCloud(makeScannedScene());
+  EibprSettings s;
+  s.width = s.height = 256;
+  Holes first, last;
+  for (int k : {0, 7}) {
+    renderer->render(dollyFrame(*renderer, k, 8), s);
+    cv::Mat mask;
+    const Holes h = holesInside(renderer->readAov(Aov::Depth), &mask);
+    cv::imwrite((outputDir() / ("dolly_holes_" + std::to_string(k) + ".png")).string(), mask);
+    std::printf("dolly frame %d: %d holes, %d pixels\n", k, h.count, h.pixels);
+    (k == 0 ? first : last) = h;
+  }
+  EXPECT_LE(last.pixels, first.pixels);
+  EXPECT_LE(last.count, first.count);
+}
+
+namespace {
+
+// A wall (8 x 8 at z = 0, 160,000 points) and a patch in front of it (1.4
+// x 1.4 at z = 8.5, 40,000 points) that hides it from the camera at z =
+// 10. The eye is inside the bounding sphere, so the reference depth is the
+// median depth of the points in view: the wall's, 10. On the patch, 1.5
+// from the eye, world-sized strokes would be 6.7 times as wide.
+PointCloud wallAndNearPatch() {
+  PointCloud cloud;
+  for (int i = 0; i < 400; ++i)
+    for (int j = 0; j < 400; ++j)
+      cloud.positions.emplace_back(-4.0f + 8.0f * (i + 0.5f) / 400.0f,
+                                   -4.0f + 8.0f * (j + 0.5f) / 400.0f, 0.0f);
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 200; ++j)
+      cloud.positions.emplace_back(-0.7f + 1.4f * (i + 0.5f) / 200.0f,
+                                   -0.7f + 1.4f * (j + 0.5f) / 200.0f, 8.5f);
+  return cloud;
+}
+
+// The pieces of paint (non-white, 8-connected): their areas in pixels,
+// from the smallest.
+std::vector<int> paintedPieces(const cv::Mat& bgr) {
+  cv::Mat grey;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  const cv::Mat paint = grey < 250;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(paint, labels, stats, centroids, 8);
+  std::vector<int> areas;
+  for (int i = 1; i < n; ++i) areas.push_back(stats.at<int>(i, cv::CC_STAT_AREA));
+  std::sort(areas.begin(), areas.end());
+  return areas;
+}
+
+}  // namespace
+
+TEST_F(CloseUp, StrokesNearTheEyeGrowAtMostTwiceTheirWidthAtTheReferenceDepth) {
+  renderer->setPointCloud(wallAndNearPatch());
+  EibprSettings s;
+  s.width = s.height = 192;
+  Camera c;
+  c.eye = {0.0, 0.0, 10.0};
+  c.target = {0.0, 0.0, 0.0};
+  // One layer of square strokes spaced 2.5 widths apart, without jitter,
+  // edges or grain, on a white canvas: each stroke is a piece of paint of
+  // its own, at most width x width pixels.
+  PainterlySettings p;
+  p.layers = 1;
+  p.spacing = 2.5f;
+  p.aspect = 1.0f;
+  p.sizeJitter = 0.0f;
+  p.angleJitter = 0.0f;
+  p.fade = 0.0f;
+  p.canvas = glm::vec3(1.0f);
+  p.post.canvasGrain = false;
+  p.post.edgeDarkening = false;
+  const Frame f = renderer->renderPainterly(c, s, p);
+  cv::imwrite((outputDir() / "near_patch.png").string(), f.color);
+  // Strokes that touch make one piece: the median piece is one stroke.
+  const std::vector<int> pieces = paintedPieces(f.color);
+  ASSERT_GE(pieces.size(), 3u) << "too few strokes to measure";
+  const int median = pieces[pieces.size() / 2];
+  const double width = p.strokeSize * kMaxNearStrokeGrowth;
+  const double bound = 1.5 * width * width;  // the brush's square, and room for its edge
+  std::printf("strokes %.0f px wide at the reference depth; near the eye %zu pieces of paint, "
+              "the median %d px (bound %.0f)\n",
+              p.strokeSize, pieces.size(), median, bound);
+  EXPECT_LE(median, bound);
+}
