@@ -1,11 +1,14 @@
 // A camera that comes close. On a dolly from the default distance to a
 // quarter of it, pass one's surface stays closed (the last frame has no
-// more holes inside the object than the first), and strokes near the eye
-// stay strokes: an anchored stroke far nearer than the frame's reference
-// depth grows at most kMaxNearStrokeGrowth times its width there.
+// more holes inside the object than the first) and the level of detail
+// adds no popping (jumps between frames beyond those of every point drawn);
+// strokes near the eye stay strokes: an anchored stroke far nearer than the
+// frame's reference depth grows at most kMaxNearStrokeGrowth times its
+// width there.
 
 #include <gtest/gtest.h>
 #include <pbpr/builtin.h>
+#include <pbpr/coherence.h>
 #include <pbpr/painterly.h>
 #include <pbpr/point_cloud.h>
 #include <pbpr/renderer.h>
@@ -14,10 +17,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <vector>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "gl_fixture.h"
 #include "painterly/strokes.h"
@@ -111,6 +114,50 @@ TEST_F(CloseUp, TheDollysLastFrameHasNoMoreHolesInsideTheObjectThanItsFirst) {
   EXPECT_LE(last.count, first.count);
 }
 
+TEST_F(CloseUp, TheLevelOfDetailAddsNoPoppingOnADolly) {
+  // Pass one at the default level of detail and with every point (on the
+  // same s and gamma, so that only the points differ), along the dolly into
+  // the scene's scans; pbpr-bench --popping-frames measures the same.
+  renderer->setPointCloud(makeScannedScene());
+  EibprSettings lod;
+  lod.width = lod.height = 128;
+  EibprSettings all = lod;
+  all.pointBudget = 0;
+  all.lodPointsPerPixel = 0.0f;
+  const WorldSphere sphere = renderer->boundingSphere();
+  cv::Mat prev[2][2];
+  Camera prevCamera;
+  double largest = 0.0;
+  const int frames = 6;
+  for (int k = 0; k < frames; ++k) {
+    const Camera c = dollyFrame(*renderer, k, frames);
+    const Camera warped = c.withClipPlanesFor(sphere.centre, sphere.radius);
+    double jump[2] = {0.0, 0.0};
+    for (int i = 0; i < 2; ++i) {
+      const Frame f = renderer->render(c, i == 0 ? lod : all);
+      if (i == 0) {
+        all.bufferRatio = f.stats.bufferRatio;
+        all.gamma = f.stats.gamma;
+      }
+      const cv::Mat depth = renderer->readAov(Aov::Depth).clone();
+      if (k > 0)
+        jump[i] = warpingError(prev[i][0], prev[i][1], prevCamera, f.color, depth, warped,
+                               3.0f * f.stats.gamma)
+                      .jumpFraction;
+      prev[i][0] = f.color.clone();
+      prev[i][1] = depth;
+    }
+    prevCamera = warped;
+    if (k == 0) continue;
+    std::printf("dolly frames %d-%d: jumps %.5f with the LOD, %.5f with every point\n", k - 1, k,
+                jump[0], jump[1]);
+    largest = std::max(largest, jump[0] - jump[1]);
+  }
+  // A chunk's points enter as a prefix that grows with the approach: no
+  // step. A loose bound, well above the noise of the two samplings.
+  EXPECT_LT(largest, 0.005);
+}
+
 namespace {
 
 // A wall (8 x 8 at z = 0, 160,000 points) and a patch in front of it (1.4
@@ -175,8 +222,9 @@ TEST_F(CloseUp, StrokesNearTheEyeGrowAtMostTwiceTheirWidthAtTheReferenceDepth) {
   const int median = pieces[pieces.size() / 2];
   const double width = p.strokeSize * kMaxNearStrokeGrowth;
   const double bound = 1.5 * width * width;  // the brush's square, and room for its edge
-  std::printf("strokes %.0f px wide at the reference depth; near the eye %zu pieces of paint, "
-              "the median %d px (bound %.0f)\n",
-              p.strokeSize, pieces.size(), median, bound);
+  std::printf(
+      "strokes %.0f px wide at the reference depth; near the eye %zu pieces of paint, "
+      "the median %d px (bound %.0f)\n",
+      p.strokeSize, pieces.size(), median, bound);
   EXPECT_LE(median, bound);
 }
