@@ -5,6 +5,15 @@
 
 namespace pbpr {
 
+float denseMinRatio(double keptShare) {
+  // Geometric between the two shares: as a camera approaches a dense cloud
+  // the share the LOD keeps grows smoothly, and so does s (a switch at one
+  // share stepped s from 2 to 1 between two frames of a dolly).
+  const double t =
+      std::clamp((kDenseKeptShare - keptShare) / (kDenseKeptShare - kDenseFullShare), 0.0, 1.0);
+  return static_cast<float>(std::pow(static_cast<double>(kDenseMinRatio), t));
+}
+
 double budgetPixels(const EibprSettings& settings, const PassOneParams& params) {
   // As the camera approaches, s grows (a buffer pixel spans so many
   // sampling intervals of a nearer surface) and the buffer shrinks, but
@@ -21,7 +30,7 @@ double budgetPixels(const EibprSettings& settings, const PassOneParams& params) 
 
 PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& camera,
                                   const BoundingSphere& sphere, double samplingInterval, bool dense,
-                                  const SeenPoints* seen) {
+                                  const SeenPoints* seen, double keptShare) {
   PassOneParams p;
   const bool inside = seen != nullptr && seen->measured;
   const float toCentre = inside ? seen->depth : glm::length(glm::vec3(camera.eye) - sphere.centre);
@@ -39,7 +48,7 @@ PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& c
   if (ratio <= 0.0f) {
     ratio =
         static_cast<float>(settings.autoSamples * samplingInterval) / std::max(screenPixel, 1e-30f);
-    if (dense) ratio = std::max(ratio, kDenseMinRatio);
+    if (dense) ratio = std::max(ratio, denseMinRatio(keptShare));
   }
   const auto largest =
       static_cast<float>(std::max(1, std::min(settings.width, settings.height) / 2));
@@ -74,10 +83,11 @@ PassOnePlan planPassOne(const EibprSettings& settings, const Camera& camera,
   plan.params = derivePassOneParams(settings, camera, sphere, samplingInterval, false, seen);
   plan.selection = selectPoints(lod, plan.params.lodView);
   // Dense: the LOD would leave out more than half the points in view.
+  const double kept =
+      plan.selection.wanted / std::max(static_cast<double>(plan.selection.inView), 1.0);
   if (settings.bufferRatio <= 0.0f && settings.lodPointsPerPixel > 0.0f &&
-      settings.pointBudget != 0 && plan.params.ratio < kDenseMinRatio &&
-      plan.selection.wanted < kDenseKeptShare * static_cast<double>(plan.selection.inView)) {
-    plan.params = derivePassOneParams(settings, camera, sphere, samplingInterval, true, seen);
+      settings.pointBudget != 0 && plan.params.ratio < kDenseMinRatio && kept < kDenseKeptShare) {
+    plan.params = derivePassOneParams(settings, camera, sphere, samplingInterval, true, seen, kept);
     plan.selection = selectPoints(lod, plan.params.lodView);
   }
   plan.spacing =

@@ -34,20 +34,24 @@ struct PassOneParams {
 
 /// s, the buffer and the LOD view. `camera` has its clip planes set.
 /// `dense`: the cloud is denser than the automatic s's buffer needs (see
-/// planPassOne), so an automatic s is at least kDenseMinRatio. The
+/// planPassOne), so an automatic s is at least denseMinRatio(keptShare),
+/// keptShare the share of the points in view the LOD keeps at the
+/// undense s (0: kDenseMinRatio). The
 /// automatic budget is lodPointsPerPixel x budgetPixels(). `seen`
 /// (measured): the frame is planned at the depth and the spacing of the
 /// points in view instead of the sphere's centre and the sampling interval.
 PassOneParams derivePassOneParams(const EibprSettings& settings, const Camera& camera,
                                   const BoundingSphere& sphere, double samplingInterval,
-                                  bool dense = false, const SeenPoints* seen = nullptr);
+                                  bool dense = false, const SeenPoints* seen = nullptr,
+                                  double keptShare = 0.0);
 
 /// The parameters and the LOD's selection of a frame. A cloud of which the
 /// LOD would draw less than kDenseKeptShare of the points in view at the
 /// automatic s is denser than that buffer needs: its sampling interval no
 /// longer describes what is drawn, so it is drawn with s of at least
-/// kDenseMinRatio (a 20 M-point scan gets 2 instead of 1; the bunny, of
-/// which the LOD keeps about 80%, keeps its s).
+/// denseMinRatio() of the share kept: kDenseMinRatio at a quarter or less
+/// (a 20 M-point scan gets 2 instead of 1; the bunny, of which the LOD
+/// keeps about 80%, keeps its s), less toward a half.
 struct PassOnePlan {
   PassOneParams params;
   PointSelection selection;
@@ -66,6 +70,12 @@ double plannedInterval(double samplingInterval, const SeenPoints* seen);
 
 inline constexpr float kDenseMinRatio = 2.0f;
 inline constexpr double kDenseKeptShare = 0.5;
+inline constexpr double kDenseFullShare = 0.25;
+
+/// The least automatic s of a dense cloud of which the LOD keeps
+/// `keptShare` of the points in view: kDenseMinRatio up to kDenseFullShare,
+/// 1 from kDenseKeptShare on, geometric between.
+float denseMinRatio(double keptShare);
 
 /// The pixels the automatic point budget counts (lodPointsPerPixel a
 /// pixel): the buffer's, and at least those of a buffer at s =
