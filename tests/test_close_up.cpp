@@ -14,6 +14,7 @@
 #include <pbpr/renderer.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -156,6 +157,24 @@ TEST_F(CloseUp, TheLevelOfDetailAddsNoPoppingOnADolly) {
   // A chunk's points enter as a prefix that grows with the approach: no
   // step. A loose bound, well above the noise of the two samplings.
   EXPECT_LT(largest, 0.005);
+}
+
+TEST_F(CloseUp, TheBufferOfADenseCloudRefinesBySmallStepsOnADolly) {
+  // builtin:dense:1M at 128 x 128: from the default distance the LOD keeps
+  // about a third of the points in view, nearer more. Its least s follows
+  // that share (2 at a quarter, 1 at a half): a switch at a half stepped s
+  // from 2 to 1 between two frames, the whole image's buffer at once.
+  renderer->setPointCloud(makeBuiltin("dense:1M"));
+  EibprSettings s;
+  s.width = s.height = 128;
+  double largest = 0.0, previous = 0.0;
+  for (int k = 0; k < 12; ++k) {
+    const double ratio = renderer->render(dollyFrame(*renderer, k, 12), s).stats.bufferRatio;
+    if (k > 0) largest = std::max(largest, std::abs(std::log(ratio / previous)));
+    previous = ratio;
+  }
+  std::printf("s moves by at most %.1f%% a frame\n", 100.0 * (std::exp(largest) - 1.0));
+  EXPECT_LT(std::exp(largest), 1.35);
 }
 
 namespace {
