@@ -130,6 +130,19 @@ vec3 strokeColour(ivec2 sp, vec3 normal, vec3 toEye) {
 #endif
 }
 
+#if !defined(PIXELS)
+// The share of its layer's width a stroke at `eye` is drawn with. Near the
+// eye a stroke grows at most uMaxGrowth times its width at the reference
+// depth: nearer, it is drawn smaller and more strokes are kept (the spacing
+// shrinks with the width), down to what the anchors cover.
+float nearSize(vec3 eye) {
+  float growth = uReferenceDepth / max(-eye.z, 1e-30);
+  if (growth <= uMaxGrowth) return 1.0;
+  float covered = min(1.0, 1.0 / (uSpacing * sqrt(max(aDensity, 1e-30))));
+  return max(uMaxGrowth / growth, covered);
+}
+#endif
+
 void main() {
   s.emit = 0.0;
   s.eye = vec3(0.0);
@@ -168,15 +181,7 @@ void main() {
   // grows or shrinks at its margin as it moves in or out, where strokes
   // fade (the range widened so that the strokes' mean cover stays one per
   // spacing^2).
-  // Near the eye a stroke grows at most uMaxGrowth times its width at the
-  // reference depth: nearer, it is drawn smaller and more strokes are kept
-  // (the spacing shrinks with the width), down to what the anchors cover.
-  float growth = uReferenceDepth / max(-eye.z, 1e-30);
-  float size = 1.0;
-  if (growth > uMaxGrowth) {
-    float covered = min(1.0, 1.0 / (uSpacing * sqrt(max(aDensity, 1e-30))));
-    size = max(uMaxGrowth / growth, covered);
-  }
+  float size = nearSize(eye);
   float spacing = uSpacing * size;
   float keep = 1.0 / (spacing * spacing * max(aDensity, 1e-30)) / (1.0 - 0.5 * uFadeBand);
   float r = unitRandom(strokeHash(id, uSeed, uLayer));
