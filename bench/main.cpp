@@ -7,6 +7,7 @@
 //              [--json]
 //              [--scale LIST [--scale-raster]] [--scale-file] [--scale-only] [--plot FILE.png]
 //              [--save-frames DIR] [--plot-from SAVED.json]
+//              [--popping-frames 4 [--popping-input M]...]
 //   pbpr-bench --soak N [INPUT] [--soak-rss-growth MIB] [--width W] [--height H] [--json]
 //
 // For each model (builtin:scene, the Stanford bunny from DIR/bunny_scans/bun.conf
@@ -19,6 +20,9 @@
 // Scale rows (--scale 1M,5M,20M, --scale-file; scale.h): builtin:dense:N,
 // painterly, each in a child process of its own: the median frame, the
 // first frame from the child's start, the peak RSS.
+//
+// --popping-frames N (popping.h): the level of detail's popping share on a
+// dolly into builtin:dense:1M and the bunny (or --popping-input models).
 //
 // --soak N (soak.h): N painterly turntable frames of one model (builtin:scene
 // or INPUT), RSS and live GL objects at the start, middle and end; exit 1
