@@ -111,7 +111,15 @@ void addPoppingOptions(CLI::App& program, PoppingArgs& popping) {
   app::addOption(program, "--popping-frames", popping.frames,
                  "Dolly frames of the level of detail's popping measure, pass one at the "
                  "default level of detail against every point (0: skip)")
-      ->check(CLI::Range(0, 3600));
+      ->check(CLI::Range(0, 3600))
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            return v == "1" ? std::string(
+                                  "the measure compares consecutive frames: give 2 or "
+                                  "more, or 0 to skip it")
+                            : std::string();
+          },
+          "0 or 2 and more"));
   program.add_option("--popping-input", popping.inputs,
                      "Models of the popping measure (default: builtin:dense:1M and the bunny)");
 }

@@ -46,8 +46,8 @@ struct Popping {
 void addPoppingOptions(CLI::App& program, PoppingArgs& popping);
 
 /// The dolly of each model at the frame size of `args`; none when
-/// popping.frames < 2. The bunny is left out with --no-data or where
-/// args.dataDir holds no bunny_scans/bun.conf.
+/// popping.frames is below 2 (the option refuses 1). The bunny is left out with
+/// --no-data or where args.dataDir holds no bunny_scans/bun.conf.
 std::vector<Popping> measurePopping(const PoppingArgs& popping, const Args& args);
 
 nlohmann::json poppingJson(const std::vector<Popping>& rows);
