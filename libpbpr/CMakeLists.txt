@@ -26,6 +26,7 @@ set(PBPR_SHADERS
   src/shaders/strokes.vert
   src/shaders/strokes.geom
   src/shaders/strokes.frag
+  src/shaders/underpaint.frag
   src/shaders/refmesh.vert
   src/shaders/point_compute.glsl
   src/shaders/visibility.comp

@@ -247,3 +247,46 @@ TEST_F(CloseUp, StrokesNearTheEyeGrowAtMostTwiceTheirWidthAtTheReferenceDepth) {
       p.strokeSize, pieces.size(), median, bound);
   EXPECT_LE(median, bound);
 }
+
+TEST_F(CloseUp, StrokesOverSparseAnchorsAreCappedAndPaintedOverPassOne) {
+  // A wall of 40 x 40 points 0.1 apart, seen from 0.6 away at 256 x 256:
+  // the anchors lie about 35 pixels apart, and strokes that cover them
+  // alone would be screen-sized smears (about 80 pixels wide). The coarse
+  // layer keeps an eighth of the image, 32 pixels, with pass one's image
+  // under it.
+  PointCloud wall;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j)
+      wall.positions.emplace_back(0.1f * i - 2.0f, 0.1f * j - 2.0f, 0.0f);
+  renderer->setPointCloud(wall);
+  EibprSettings s;
+  s.width = s.height = 256;
+  Camera c;
+  c.eye = {0.0, 0.0, 0.6};
+  c.target = {0.0, 0.0, 0.0};
+  PainterlySettings p;
+  p.canvas = glm::vec3(1.0f);
+  p.post.canvasGrain = false;
+  const Frame f = renderer->renderPainterly(c, s, p);
+  cv::imwrite((outputDir() / "sparse_wall.png").string(), f.color);
+  cv::Mat grey;
+  cv::cvtColor(f.color, grey, cv::COLOR_BGR2GRAY);
+  const double painted = cv::countNonZero(grey < 245) / static_cast<double>(grey.total());
+  std::printf("coarse strokes %.1f px wide, %.3f of the image painted\n", f.stats.strokeSizePx,
+              painted);
+  EXPECT_LE(f.stats.strokeSizePx, 256.0f * kMaxCoarseShare + 0.01f);
+  EXPECT_GT(painted, 0.95);  // the wall fills the view: no canvas between strokes
+}
+
+TEST(CoarseWidth, CappedAtAShareOfTheImageWithAnUnderpaintThatComesInByDegrees) {
+  // Below the cap nothing changes; above it the width stays at the cap and
+  // the underpaint grows from 0 to 1 at twice the cap.
+  EXPECT_EQ(cappedCoarseWidth(20.0f, 14.0f, 512).widthPx, 20.0f);
+  EXPECT_EQ(cappedCoarseWidth(20.0f, 14.0f, 512).underpaint, 0.0f);
+  EXPECT_EQ(cappedCoarseWidth(64.0f, 14.0f, 512).underpaint, 0.0f);
+  EXPECT_FLOAT_EQ(cappedCoarseWidth(96.0f, 14.0f, 512).widthPx, 64.0f);
+  EXPECT_FLOAT_EQ(cappedCoarseWidth(96.0f, 14.0f, 512).underpaint, 0.5f);
+  EXPECT_FLOAT_EQ(cappedCoarseWidth(400.0f, 14.0f, 512).underpaint, 1.0f);
+  // A style wider than the cap keeps its own width.
+  EXPECT_FLOAT_EQ(cappedCoarseWidth(40.0f, 30.0f, 96).widthPx, 30.0f);
+}

@@ -2,6 +2,8 @@
 
 #include <pbpr/post.h>
 
+#include <algorithm>
+
 #include "passes/frame_targets.h"
 
 namespace pbpr {
@@ -19,6 +21,7 @@ StrokeFrame strokeFrame(const FrameSetup& setup, float lowDensity) {
   sf.samplingInterval = setup.samplingInterval;
   sf.referenceDepth = setup.plan.params.referenceDepth;
   sf.nearPlane = setup.camera.nearPlane;
+  sf.imageSide = std::min(setup.settings.width, setup.settings.height);
   sf.lowDensity = lowDensity;
   sf.lighting = setup.shading.lighting;
   sf.light = setup.light;

@@ -88,6 +88,12 @@ float pixelStrokeWidth(const PainterlySettings& settings, float lowDensity, floa
   return std::max(settings.strokeSize, static_cast<float>(coverable));
 }
 
+CoarseWidth cappedCoarseWidth(float coverablePx, float strokeSizePx, int imageSide) {
+  const float cap = std::max(strokeSizePx, kMaxCoarseShare * static_cast<float>(imageSide));
+  if (imageSide <= 0 || coverablePx <= cap) return {coverablePx, 0.0f};
+  return {cap, std::clamp(coverablePx / cap - 1.0f, 0.0f, 1.0f)};
+}
+
 double nearStrokeBoost(const StrokeFrame& frame) {
   if (!(frame.nearPlane > 0.0f)) return 1.0;
   const double growth = static_cast<double>(frame.referenceDepth) / frame.nearPlane;
@@ -129,7 +135,9 @@ StrokePass::StrokePass()
                 {"NORMAL_COLOR"}),
       pixels_({strokeStage(GL_VERTEX_SHADER, "strokes.vert", true),
                strokeStage(GL_GEOMETRY_SHADER, "strokes.geom", true),
-               {GL_FRAGMENT_SHADER, "strokes.frag"}}) {
+               {GL_FRAGMENT_SHADER, "strokes.frag"}}),
+      underpaint_(
+          {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "underpaint.frag"}}) {
   anchored_.get(0);  // at once: a shader error shows on construction
 }
 
@@ -308,7 +316,23 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
                         const PainterlySettings& settings, const AnchorFramesNeeded& framesNeeded) {
   gl::Texture2D& brushTexture = brush(settings.brush);
   const int height = canvas.height();
+  // Width of an output pixel in eye space at unit depth: sizes in pixels
+  // mean output pixels, whatever the supersampling (the canvas is
+  // pixelScale x the output's height).
+  const float outputHeight = static_cast<float>(height) / static_cast<float>(frame.pixelScale);
+  const float pixelPerDepth = 2.0f / (frame.projection[1][1] * outputHeight);
+  // Sizes in pixels grow where the image outgrows the points (a print of
+  // a cloud sized for the screen), up to a share of the image, beyond which
+  // pass one's image is painted under them: strokeSizePx() is the coarse
+  // layer's width, the style's, the coverable one or the cap.
+  CoarseWidth coarse{settings.strokeSize, 0.0f};
+  if (settings.sizeUnit == SizeUnit::Pixels)
+    coarse = cappedCoarseWidth(pixelStrokeWidth(settings, frame.lowDensity, frame.bufferRatio,
+                                                pixelPerDepth, frame.referenceDepth),
+                               settings.strokeSize, frame.imageSide);
+  const float sizePx = coarse.widthPx;
   beginCanvas(screen, canvas, frame, settings);
+  if (coarse.underpaint > 0.0f && !settings.overPassOne) drawUnderpaint(screen, coarse.underpaint);
   const bool pixels = settings.placement == StrokePlacement::Pixels;
   const gl::Program& p = pixels ? pixels_ : anchored_.get(frame.normalColor ? 1u : 0u);
   p.use();
@@ -316,19 +340,6 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   p.set("uBrushRect", brushRect_);
   const glm::ivec2 frameBuffer = setFrameUniforms(p, resolved, glm::vec2(canvas.width(), height),
                                                   frame, settings, cloud.hasColor(), pixels);
-
-  // Width of an output pixel in eye space at unit depth: sizes in pixels
-  // mean output pixels, whatever the supersampling (the canvas is
-  // pixelScale x the output's height).
-  const float outputHeight = static_cast<float>(height) / static_cast<float>(frame.pixelScale);
-  const float pixelPerDepth = 2.0f / (frame.projection[1][1] * outputHeight);
-  // Sizes in pixels grow where the image outgrows the points (a print of
-  // a cloud sized for the screen): strokeSizePx() is the coarse layer's
-  // width, the style's or the coverable one.
-  const float sizePx = settings.sizeUnit == SizeUnit::Pixels
-                           ? pixelStrokeWidth(settings, frame.lowDensity, frame.bufferRatio,
-                                              pixelPerDepth, frame.referenceDepth)
-                           : settings.strokeSize;
   int submitted = 0;
   for (int layer = 0; layer < settings.layers; ++layer) {
     const float widthPx = setLayerWidth(p, frame, settings, layer, sizePx, pixelPerDepth, pixels);
@@ -350,6 +361,17 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   gl::unbindVertexArray();
   gl::apply(gl::PipelineState{});
   return submitted;
+}
+
+void StrokePass::drawUnderpaint(const ScreenTargets& screen, float opacity) {
+  underpaint_.use();
+  gl::bindTexture(0, screen[ScreenTarget::Color]);
+  gl::bindTexture(1, screen[ScreenTarget::Depth]);
+  underpaint_.set("uColorImage", 0);
+  underpaint_.set("uSurfaceDepth", 1);
+  underpaint_.set("uUnderpaint", opacity);
+  gl::bind(empty_);
+  gl::drawArrays(GL_TRIANGLES, 0, 3);
 }
 
 int StrokePass::drawGridLayer(glm::ivec2 frameBuffer, float spacingPx, const StrokeFrame& frame,

@@ -39,6 +39,9 @@ struct StrokeFrame {
   /// The camera's near plane: no anchor is nearer (the most a stroke can
   /// grow, nearStrokeBoost()).
   float nearPlane = 0.0f;
+  /// The whole image's smaller side in output pixels (a tile's frame too):
+  /// the coarse layer's width is capped at kMaxCoarseShare of it.
+  int imageSide = 0;
   float lowDensity = 1.0f;  ///< a low quantile of the points' densities (points per unit area)
   /// Canvas pixels per output pixel along x and y (EibprSettings::ssaa):
   /// sizes in pixels are output pixels, the canvas is this much larger.
@@ -74,6 +77,20 @@ float pixelStrokeWidth(const PainterlySettings& settings, float lowDensity, floa
 /// nearStrokeBoost(), the square of the most any stroke in front of the
 /// near plane shrinks.
 inline constexpr float kMaxNearStrokeGrowth = 2.0f;
+
+/// Where the anchors lie so far apart on screen that only strokes wider
+/// than kMaxCoarseShare of the image's smaller side would cover them (a
+/// camera a metre from the wall of a room scanned from its middle), the
+/// coarse layer keeps that width (or the style's, if larger) and pass one's
+/// image is painted under the strokes, at an opacity that grows from 0
+/// where the cap just binds to 1 where the anchors would need twice its
+/// width, so that it comes in by degrees along a path.
+inline constexpr float kMaxCoarseShare = 1.0f / 8.0f;
+struct CoarseWidth {
+  float widthPx = 0.0f;     ///< the coarse layer's width, output pixels
+  float underpaint = 0.0f;  ///< opacity of pass one's image under the strokes
+};
+CoarseWidth cappedCoarseWidth(float coverablePx, float strokeSizePx, int imageSide);
 double nearStrokeBoost(const StrokeFrame& frame);
 
 /// Called before an anchored layer is drawn with the anchors it may submit
@@ -113,6 +130,9 @@ class StrokePass {
  private:
   // One layer's strokes: on the whole image's buffer grid (pixel strokes),
   // or on the anchors that can pass the density test; the number submitted.
+  // Pass one's image over the canvas at `opacity`, on its surface
+  // (cappedCoarseWidth).
+  void drawUnderpaint(const ScreenTargets& screen, float opacity);
   int drawGridLayer(glm::ivec2 frameBuffer, float spacingPx, const StrokeFrame& frame,
                     const PainterlySettings& settings, int layer);
   int drawAnchorLayer(const gl::Program& p, const GpuPointCloud& cloud, std::size_t pointCount,
@@ -124,6 +144,7 @@ class StrokePass {
 
   gl::ProgramVariants anchored_;  // switch NORMAL_COLOR
   gl::Program pixels_;
+  gl::Program underpaint_;
   gl::VertexArray empty_;
   struct Order {
     std::size_t count = 0;
