@@ -79,8 +79,10 @@ struct EibprSettings {
   /// cloud there); <= 0: every point of the chunks in view.
   float lodPointsPerPixel = 8.0f;
   /// At most this many points a frame. -1: automatic (lodPointsPerPixel x
-  /// the buffer's pixels); 0: no limit. With an automatic s, a cloud with
-  /// more points than the buffer can use is drawn with s of at least 2.
+  /// the buffer's pixels, and at least x a quarter of the image's); 0: no
+  /// limit. With an automatic s, a cloud with more points than the buffer
+  /// can use is drawn with a larger s, 2 where the level of detail keeps a
+  /// quarter of the points in view or fewer.
   std::int64_t pointBudget = -1;
 
   /// Colours are sRGB-encoded, as the points' RGB8 are; shading and blending
