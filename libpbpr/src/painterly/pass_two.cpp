@@ -2,6 +2,8 @@
 
 #include <pbpr/post.h>
 
+#include <algorithm>
+
 #include "passes/frame_targets.h"
 
 namespace pbpr {
@@ -18,6 +20,8 @@ StrokeFrame strokeFrame(const FrameSetup& setup, float lowDensity) {
   sf.bufferRatio = setup.plan.params.ratio;
   sf.samplingInterval = setup.samplingInterval;
   sf.referenceDepth = setup.plan.params.referenceDepth;
+  sf.nearPlane = setup.camera.nearPlane;
+  sf.imageSide = std::min(setup.settings.width, setup.settings.height);
   sf.lowDensity = lowDensity;
   sf.lighting = setup.shading.lighting;
   sf.light = setup.light;

@@ -88,9 +88,23 @@ float pixelStrokeWidth(const PainterlySettings& settings, float lowDensity, floa
   return std::max(settings.strokeSize, static_cast<float>(coverable));
 }
 
+CoarseWidth cappedCoarseWidth(float coverablePx, float strokeSizePx, int imageSide) {
+  const float cap = std::max(strokeSizePx, kMaxCoarseShare * static_cast<float>(imageSide));
+  if (imageSide <= 0 || coverablePx <= cap) return {coverablePx, 0.0f};
+  return {cap, std::clamp(coverablePx / cap - 1.0f, 0.0f, 1.0f)};
+}
+
+double nearStrokeBoost(const StrokeFrame& frame) {
+  if (!(frame.nearPlane > 0.0f)) return 1.0;
+  const double growth = static_cast<double>(frame.referenceDepth) / frame.nearPlane;
+  const double shrink = growth / static_cast<double>(kMaxNearStrokeGrowth);
+  return shrink > 1.0 ? shrink * shrink : 1.0;
+}
+
 std::vector<GLuint> strokeCandidates(const std::vector<GLuint>& ids, std::size_t count,
                                      const std::vector<float>& densities, double spacing,
-                                     float fade, std::uint32_t seed, std::uint32_t layer) {
+                                     float fade, std::uint32_t seed, std::uint32_t layer,
+                                     double boost) {
   count = std::min(count, ids.size());
   std::vector<GLuint> kept;
   // strokes.vert's test in float: keep = 1 / (spacing^2 density) / (1 -
@@ -101,7 +115,7 @@ std::vector<GLuint> strokeCandidates(const std::vector<GLuint>& ids, std::size_t
     kept.assign(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(count));
     return kept;
   }
-  const double widen = 1.001 / (1.0 - 0.5 * static_cast<double>(fade));
+  const double widen = 1.001 * std::max(boost, 1.0) / (1.0 - 0.5 * static_cast<double>(fade));
   for (std::size_t k = 0; k < count; ++k) {
     const GLuint id = ids[k];
     // Unknown, zero or NaN: the smallest density, which keeps the anchor.
@@ -121,7 +135,9 @@ StrokePass::StrokePass()
                 {"NORMAL_COLOR"}),
       pixels_({strokeStage(GL_VERTEX_SHADER, "strokes.vert", true),
                strokeStage(GL_GEOMETRY_SHADER, "strokes.geom", true),
-               {GL_FRAGMENT_SHADER, "strokes.frag"}}) {
+               {GL_FRAGMENT_SHADER, "strokes.frag"}}),
+      underpaint_(
+          {{GL_VERTEX_SHADER, "fullscreen.vert"}, {GL_FRAGMENT_SHADER, "underpaint.frag"}}) {
   anchored_.get(0);  // at once: a shader error shows on construction
 }
 
@@ -252,6 +268,8 @@ glm::ivec2 setFrameUniforms(const gl::Program& p, const ResolvedBuffer& resolved
   p.set("uFadeBand", settings.fade);
   if (!pixels) {
     p.set("uHasColor", cloudHasColor ? 1 : 0);
+    p.set("uReferenceDepth", frame.referenceDepth);
+    p.set("uMaxGrowth", kMaxNearStrokeGrowth);
     p.set("uMaterial", frame.materialColor);
     p.set("uLighting", frame.lighting);
     p.set("uLight", frame.light);
@@ -298,7 +316,23 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
                         const PainterlySettings& settings, const AnchorFramesNeeded& framesNeeded) {
   gl::Texture2D& brushTexture = brush(settings.brush);
   const int height = canvas.height();
+  // Width of an output pixel in eye space at unit depth: sizes in pixels
+  // mean output pixels, whatever the supersampling (the canvas is
+  // pixelScale x the output's height).
+  const float outputHeight = static_cast<float>(height) / static_cast<float>(frame.pixelScale);
+  const float pixelPerDepth = 2.0f / (frame.projection[1][1] * outputHeight);
+  // Sizes in pixels grow where the image outgrows the points (a print of
+  // a cloud sized for the screen), up to a share of the image, beyond which
+  // pass one's image is painted under them: strokeSizePx() is the coarse
+  // layer's width, the style's, the coverable one or the cap.
+  CoarseWidth coarse{settings.strokeSize, 0.0f};
+  if (settings.sizeUnit == SizeUnit::Pixels)
+    coarse = cappedCoarseWidth(pixelStrokeWidth(settings, frame.lowDensity, frame.bufferRatio,
+                                                pixelPerDepth, frame.referenceDepth),
+                               settings.strokeSize, frame.imageSide);
+  const float sizePx = coarse.widthPx;
   beginCanvas(screen, canvas, frame, settings);
+  if (coarse.underpaint > 0.0f && !settings.overPassOne) drawUnderpaint(screen, coarse.underpaint);
   const bool pixels = settings.placement == StrokePlacement::Pixels;
   const gl::Program& p = pixels ? pixels_ : anchored_.get(frame.normalColor ? 1u : 0u);
   p.use();
@@ -306,19 +340,6 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   p.set("uBrushRect", brushRect_);
   const glm::ivec2 frameBuffer = setFrameUniforms(p, resolved, glm::vec2(canvas.width(), height),
                                                   frame, settings, cloud.hasColor(), pixels);
-
-  // Width of an output pixel in eye space at unit depth: sizes in pixels
-  // mean output pixels, whatever the supersampling (the canvas is
-  // pixelScale x the output's height).
-  const float outputHeight = static_cast<float>(height) / static_cast<float>(frame.pixelScale);
-  const float pixelPerDepth = 2.0f / (frame.projection[1][1] * outputHeight);
-  // Sizes in pixels grow where the image outgrows the points (a print of
-  // a cloud sized for the screen): strokeSizePx() is the coarse layer's
-  // width, the style's or the coverable one.
-  const float sizePx = settings.sizeUnit == SizeUnit::Pixels
-                           ? pixelStrokeWidth(settings, frame.lowDensity, frame.bufferRatio,
-                                              pixelPerDepth, frame.referenceDepth)
-                           : settings.strokeSize;
   int submitted = 0;
   for (int layer = 0; layer < settings.layers; ++layer) {
     const float widthPx = setLayerWidth(p, frame, settings, layer, sizePx, pixelPerDepth, pixels);
@@ -342,6 +363,17 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   return submitted;
 }
 
+void StrokePass::drawUnderpaint(const ScreenTargets& screen, float opacity) {
+  underpaint_.use();
+  gl::bindTexture(0, screen[ScreenTarget::Color]);
+  gl::bindTexture(1, screen[ScreenTarget::Depth]);
+  underpaint_.set("uColorImage", 0);
+  underpaint_.set("uSurfaceDepth", 1);
+  underpaint_.set("uUnderpaint", opacity);
+  gl::bind(empty_);
+  gl::drawArrays(GL_TRIANGLES, 0, 3);
+}
+
 int StrokePass::drawGridLayer(glm::ivec2 frameBuffer, float spacingPx, const StrokeFrame& frame,
                               const PainterlySettings& settings, int layer) {
   const int step = std::max(1, static_cast<int>(std::lround(spacingPx / frame.bufferRatio)));
@@ -362,8 +394,10 @@ int StrokePass::drawAnchorLayer(const gl::Program& p, const GpuPointCloud& cloud
   // whose hash is below the largest keep probability any point asks for,
   // at a low quantile of the density (1.5: headroom; the range widened for
   // the strokes that fade, strokes.vert).
+  // Strokes near the eye shrink and are kept more densely (strokes.vert).
+  const double boost = nearStrokeBoost(frame);
   const double keepMax = std::min(
-      1.0, 1.5 / (1.0 - 0.5 * settings.fade) /
+      1.0, 1.5 * boost / (1.0 - 0.5 * settings.fade) /
                (spacing * spacing * std::max(static_cast<double>(frame.lowDensity), 1e-30)));
   const auto count = static_cast<GLsizei>(
       std::min<double>(static_cast<double>(pointCount),
@@ -383,8 +417,9 @@ int StrokePass::drawAnchorLayer(const gl::Program& p, const GpuPointCloud& cloud
   const std::vector<GLuint>& ids = anchorOrders_[l].ids;
   const std::vector<float>& densities = framesNeeded(ids, static_cast<std::size_t>(count));
   p.use();  // the hook may upload; the program and its state stay ours
-  const std::vector<GLuint> kept = strokeCandidates(ids, static_cast<std::size_t>(count), densities,
-                                                    spacing, settings.fade, settings.seed, l);
+  const std::vector<GLuint> kept =
+      strokeCandidates(ids, static_cast<std::size_t>(count), densities, spacing, settings.fade,
+                       settings.seed, l, boost);
   gl::Buffer& buffer = candidates_[l];
   buffer.setData(GL_ELEMENT_ARRAY_BUFFER, kept.data(), kept.size() * sizeof(GLuint));
   cloud.bind();

@@ -35,7 +35,13 @@ struct StrokeFrame {
   float bufferRatio = 1.0f;  ///< s: screen pixels per buffer pixel
   double samplingInterval = 0.0;
   float referenceDepth =
-      1.0f;                 ///< eye depth of the cloud's centre (sizes in samples/world -> pixels)
+      1.0f;  ///< eye depth of the cloud's centre (sizes in samples/world -> pixels)
+  /// The camera's near plane: no anchor is nearer (the most a stroke can
+  /// grow, nearStrokeBoost()).
+  float nearPlane = 0.0f;
+  /// The whole image's smaller side in output pixels (a tile's frame too):
+  /// the coarse layer's width is capped at kMaxCoarseShare of it.
+  int imageSide = 0;
   float lowDensity = 1.0f;  ///< a low quantile of the points' densities (points per unit area)
   /// Canvas pixels per output pixel along x and y (EibprSettings::ssaa):
   /// sizes in pixels are output pixels, the canvas is this much larger.
@@ -60,6 +66,33 @@ struct StrokeFrame {
 float pixelStrokeWidth(const PainterlySettings& settings, float lowDensity, float bufferRatio,
                        float pixelPerDepth, float referenceDepth);
 
+/// Anchored strokes keep their world size, so a stroke at depth d is
+/// referenceDepth / d times its layer's width at the reference depth. Near
+/// the eye that growth is capped at kMaxNearStrokeGrowth: a stroke nearer
+/// than referenceDepth / kMaxNearStrokeGrowth is drawn smaller by the
+/// factor that keeps it there, and its density test keeps more strokes in
+/// proportion (its spacing shrinks with its width), down to what the
+/// anchors can cover (every anchor kept). strokes.vert applies it per
+/// stroke; the CPU's pre-selection widens the keep probability by
+/// nearStrokeBoost(), the square of the most any stroke in front of the
+/// near plane shrinks.
+inline constexpr float kMaxNearStrokeGrowth = 2.0f;
+
+/// Where the anchors lie so far apart on screen that only strokes wider
+/// than kMaxCoarseShare of the image's smaller side would cover them (a
+/// camera a metre from the wall of a room scanned from its middle), the
+/// coarse layer keeps that width (or the style's, if larger) and pass one's
+/// image is painted under the strokes, at an opacity that grows from 0
+/// where the cap just binds to 1 where the anchors would need twice its
+/// width, so that it comes in by degrees along a path.
+inline constexpr float kMaxCoarseShare = 1.0f / 8.0f;
+struct CoarseWidth {
+  float widthPx = 0.0f;     ///< the coarse layer's width, output pixels
+  float underpaint = 0.0f;  ///< opacity of pass one's image under the strokes
+};
+CoarseWidth cappedCoarseWidth(float coverablePx, float strokeSizePx, int imageSide);
+double nearStrokeBoost(const StrokeFrame& frame);
+
 /// Called before an anchored layer is drawn with the anchors it may submit
 /// (ids[0..count)): their frames must be on the GPU by the time it returns,
 /// and it returns the anchors' densities by id (valid for those ids at
@@ -73,10 +106,13 @@ using AnchorFramesNeeded =
 /// their density at `spacing`, widened for the fade), in the same order;
 /// with a margin of 0.1% on the keep probability, so that the shader,
 /// which still tests each one, sees every anchor it would keep. Empty
-/// `densities` keeps all.
+/// `densities` keeps all. `boost` (>= 1) widens every keep probability by
+/// that factor (nearStrokeBoost(): strokes near the eye are kept more
+/// densely).
 std::vector<GLuint> strokeCandidates(const std::vector<GLuint>& ids, std::size_t count,
                                      const std::vector<float>& densities, double spacing,
-                                     float fade, std::uint32_t seed, std::uint32_t layer);
+                                     float fade, std::uint32_t seed, std::uint32_t layer,
+                                     double boost = 1.0);
 
 class StrokePass {
  public:
@@ -94,6 +130,9 @@ class StrokePass {
  private:
   // One layer's strokes: on the whole image's buffer grid (pixel strokes),
   // or on the anchors that can pass the density test; the number submitted.
+  // Pass one's image over the canvas at `opacity`, on its surface
+  // (cappedCoarseWidth).
+  void drawUnderpaint(const ScreenTargets& screen, float opacity);
   int drawGridLayer(glm::ivec2 frameBuffer, float spacingPx, const StrokeFrame& frame,
                     const PainterlySettings& settings, int layer);
   int drawAnchorLayer(const gl::Program& p, const GpuPointCloud& cloud, std::size_t pointCount,
@@ -105,6 +144,7 @@ class StrokePass {
 
   gl::ProgramVariants anchored_;  // switch NORMAL_COLOR
   gl::Program pixels_;
+  gl::Program underpaint_;
   gl::VertexArray empty_;
   struct Order {
     std::size_t count = 0;
