@@ -63,6 +63,14 @@ void addOptions(CLI::App& program, Args& args, SoakArgs& soak) {
   app::addOption(program, "--coherence-frames", args.coherenceFrames,
                  "Turntable frames of the painterly warping-error measurement (0: skip)")
       ->check(CLI::Range(0, 3600));
+  app::addOption(program, "--path-frames", args.pathFrames,
+                 "Frames of the camera path measurement: the warping error of pass one, anchored "
+                 "and pixel strokes along --path-kind (0: skip)")
+      ->check(CLI::Range(0, 3600));
+  app::addOption(program, "--path-kind", args.pathKind,
+                 "The measured path: dolly (the framing distance to a quarter of it) or orbit (3 "
+                 "degrees a frame)")
+      ->check(CLI::IsMember(pathKinds()));
   app::addOption(program, "--warmup", frame.warmup, "Untimed frames per row before the timed ones")
       ->check(CLI::Range(0, 100000));
   app::addBackendOption(program, frame.backend);

@@ -6,6 +6,7 @@
 
 #include <pbpr/builtin.h>
 #include <pbpr/camera.h>
+#include <pbpr/camera_path.h>
 #include <pbpr/coherence.h>
 #include <pbpr/error.h>
 #include <pbpr/image_io.h>
@@ -13,8 +14,10 @@
 #include <pbpr/point_cloud.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <glm/glm.hpp>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -131,6 +134,87 @@ Coherence measureCoherence(Renderer& renderer, const Model& model, const Args& a
     }
     (placement == StrokePlacement::Anchored ? c.anchored : c.pixels) = sum / (c.frames - 1);
   }
+  return c;
+}
+
+// The cameras of the path measurement (PathCoherence), their clip planes
+// left to the renderer (which sets them per frame, as pbpr-batch path does).
+std::vector<Camera> pathCameras(const WorldSphere& sphere, float aspect, const Args& args) {
+  std::vector<Camera> cameras;
+  if (args.pathKind == "orbit") {
+    for (int i = 0; i < args.pathFrames; ++i) {
+      const float a = glm::radians(3.0f * static_cast<float>(i));
+      cameras.push_back(Camera::framing(sphere.centre, sphere.radius, aspect, 40.0f,
+                                        {-std::sin(a), -0.35f, -std::cos(a)}));
+    }
+  } else {
+    // pbpr-batch paths dolly: its two keys, constant speed, easing in and out.
+    const Camera start = Camera::framing(sphere.centre, sphere.radius, aspect, 40.0f,
+                                         -glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f)));
+    CameraPath path;
+    path.speed = PathSpeed::Constant;
+    for (int k = 0; k < 2; ++k) {
+      CameraKey key;
+      key.time = k;
+      key.eye = k == 0 ? start.eye : sphere.centre + 0.25 * (start.eye - sphere.centre);
+      key.target = start.target;
+      key.up = glm::dvec3(start.up);
+      key.fovYDegrees = start.fovYDegrees;
+      path.keys.push_back(key);
+    }
+    for (int i = 0; i < args.pathFrames; ++i)
+      cameras.push_back(path.cameraAt(path.frameTime(i, args.pathFrames)));
+  }
+  return cameras;
+}
+
+// The mean warping error over consecutive frames of `cameras`: pass one
+// alone without `painterly`, else the painting. The error needs clip
+// planes; pass one's depth is linear, so any that hold the scene give the
+// same figure.
+double meanWarpingError(Renderer& renderer, const std::vector<Camera>& cameras,
+                        const EibprSettings& e, const PainterlySettings* painterly) {
+  const WorldSphere sphere = renderer.framingSphere();
+  const auto planes = [&](std::size_t i) {
+    return cameras[i].withClipPlanesFor(sphere.centre, sphere.radius);
+  };
+  cv::Mat prevColor, prevDepth;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    const Frame f = painterly ? renderer.renderPainterly(cameras[i], e, *painterly)
+                              : renderer.render(cameras[i], e);
+    const cv::Mat depth = renderer.readAov(Aov::Depth).clone();
+    if (i > 0) {
+      sum += warpingError(prevColor, prevDepth, planes(i - 1), f.color, depth, planes(i),
+                          3.0f * f.stats.gamma)
+                 .meanAbsDiff;
+    }
+    prevColor = f.color.clone();
+    prevDepth = depth;
+  }
+  return cameras.size() > 1 ? sum / static_cast<double>(cameras.size() - 1) : 0.0;
+}
+
+// The warping error along the path: pass one, anchored and pixel strokes.
+PathCoherence measurePathCoherence(Renderer& renderer, const Model& model, const Args& args) {
+  PathCoherence c;
+  c.model = model.name;
+  c.path = args.pathKind;
+  c.frames = args.pathFrames;
+  // The automatic s, as pbpr-batch path takes it: a path that comes close
+  // needs the buffer that keeps the surface closed there.
+  EibprSettings e = args.frame.eibpr;
+  e.bufferRatio = 0.0f;
+  const float aspect = static_cast<float>(e.width) / static_cast<float>(e.height);
+  const std::vector<Camera> cameras = pathCameras(renderer.framingSphere(), aspect, args);
+  std::cerr << kProgram << ": " << model.name << ": warping error along a " << c.frames << "-frame "
+            << c.path << "\n";
+  c.passOne = meanWarpingError(renderer, cameras, e, nullptr);
+  PainterlySettings p;
+  p.seed = 7;
+  c.anchored = meanWarpingError(renderer, cameras, e, &p);
+  p.placement = StrokePlacement::Pixels;
+  c.pixels = meanWarpingError(renderer, cameras, e, &p);
   return c;
 }
 
@@ -397,6 +481,11 @@ ScalePlan planScale(const Args& args) {
   return plan;
 }
 
+const std::vector<std::string>& pathKinds() {
+  static const std::vector<std::string> kinds = {"dolly", "orbit"};
+  return kinds;
+}
+
 Measurements measure(const Args& args, const ScalePlan& plan) {
   ContextOptions options;
   options.backend = app::chosenBackend(args.frame.backend);
@@ -426,6 +515,7 @@ Measurements measure(const Args& args, const ScalePlan& plan) {
           m.rows.push_back(std::move(*row));
       }
       if (args.coherenceFrames > 1) m.coherence.push_back(measureCoherence(renderer, model, args));
+      if (args.pathFrames > 1) m.paths.push_back(measurePathCoherence(renderer, model, args));
     }
   }  // the models' clouds and GL objects are gone before the children start
 

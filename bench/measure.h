@@ -62,8 +62,10 @@ struct Args {
   std::vector<std::string> inputs;
   std::string dataDir = PBPR_BENCH_DATA_DIR;
   bool noData = false;
-  FrameSettings frame;       ///< size, s, frames, warm-up, backend: every row's
-  int coherenceFrames = 36;  ///< turntable frames of the coherence measurement; 0: skip it
+  FrameSettings frame;             ///< size, s, frames, warm-up, backend: every row's
+  int coherenceFrames = 36;        ///< turntable frames of the coherence measurement; 0: skip it
+  int pathFrames = 24;             ///< frames of the camera path measurement; 0: skip it
+  std::string pathKind = "dolly";  ///< its path: dolly or orbit (PathCoherence)
   bool json = false;
 
   // Scale rows (scale.h), each in a child process.
@@ -127,6 +129,30 @@ struct Coherence {
   double ratio() const { return pixels > 0.0 ? anchored / pixels : 0.0; }
 };
 
+/// Temporal coherence along a camera path, default style (canvas grain
+/// on), seed 7 (the painterly tests'): the mean warping error between
+/// consecutive frames of pass one alone, of anchored and of pixel strokes.
+/// The path is a dolly (the framing distance on the direction (0, 0.35, 1)
+/// to a quarter of it, constant speed easing in and out: `pbpr-batch paths
+/// dolly`) or an orbit (3 degrees a frame about y, 0.35 above the plane,
+/// at the framing distance). Untimed.
+struct PathCoherence {
+  std::string model;
+  std::string path;  ///< dolly or orbit
+  int frames = 0;
+  double passOne = 0.0;
+  double anchored = 0.0;
+  double pixels = 0.0;
+
+  /// anchored / pass one: 1 would be strokes and canvas adding nothing.
+  double anchoredOverPassOne() const { return passOne > 0.0 ? anchored / passOne : 0.0; }
+  /// anchored / pixels: below 1, anchored strokes hold stiller.
+  double anchoredOverPixels() const { return pixels > 0.0 ? anchored / pixels : 0.0; }
+};
+
+/// The paths PathCoherence measures.
+const std::vector<std::string>& pathKinds();
+
 /// What the scale part found besides its rows.
 struct ScaleReport {
   std::vector<std::string> errors;         ///< children that failed: the run exits 1
@@ -140,6 +166,7 @@ struct Measurements {
   GlInfo info;
   std::vector<Row> rows;
   std::vector<Coherence> coherence;
+  std::vector<PathCoherence> paths;
   ScaleReport scale;
 };
 

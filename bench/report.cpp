@@ -273,6 +273,17 @@ nlohmann::json reportJson(const Measurements& m, const Args& args, const ScalePl
                               {"warping_error_pixels", c.pixels},
                               {"ratio", c.ratio()}});
   }
+  j["paths"] = nlohmann::json::array();
+  for (const PathCoherence& c : m.paths) {
+    j["paths"].push_back({{"model", c.model},
+                          {"path", c.path},
+                          {"frames", c.frames},
+                          {"warping_error_pass_one", c.passOne},
+                          {"warping_error_anchored", c.anchored},
+                          {"warping_error_pixels", c.pixels},
+                          {"anchored_over_pass_one", c.anchoredOverPassOne()},
+                          {"anchored_over_pixels", c.anchoredOverPixels()}});
+  }
   if (plan.any()) {
     nlohmann::json sj = {{"sizes", plan.sizes},
                          {"errors", m.scale.errors},
@@ -306,6 +317,13 @@ void printReport(const Measurements& m, const Args& args, std::ostream& out) {
     out << c.model << ": warping error over a " << c.frames
         << "-frame turntable (painterly, grain off): anchored " << fixed(c.anchored, 2)
         << ", pixels " << fixed(c.pixels, 2) << ", ratio " << fixed(c.ratio(), 2) << "\n";
+  }
+  for (const PathCoherence& c : m.paths) {
+    out << c.model << ": warping error along a " << c.frames << "-frame " << c.path
+        << " (painterly, default style): pass one " << fixed(c.passOne, 2) << ", anchored "
+        << fixed(c.anchored, 2) << " (" << fixed(c.anchoredOverPassOne(), 2)
+        << "x pass one), pixels " << fixed(c.pixels, 2) << " (anchored / pixels "
+        << fixed(c.anchoredOverPixels(), 2) << ")\n";
   }
   for (const std::string& e : m.scale.errors) out << "not measured: " << e << "\n";
   for (const std::string& e : m.scale.skipped) out << "skipped: " << e << "\n";

@@ -11,7 +11,7 @@
 
 namespace pbpr::bench {
 
-/// The JSON document: {"rows", "machine", "paper", "coherence"} and, with
+/// The JSON document: {"rows", "machine", "paper", "coherence", "paths"} and, with
 /// scale rows, "scale". Printed with --json, drawn with --plot.
 nlohmann::json reportJson(const Measurements& m, const Args& args, const ScalePlan& plan);
 
