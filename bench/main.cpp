@@ -29,6 +29,7 @@
 // carries only the table (or, with --json, one JSON object).
 
 #include <pbpr/error.h>
+#include <pbpr/setting_names.h>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -71,6 +72,12 @@ void addOptions(CLI::App& program, Args& args, SoakArgs& soak) {
                  "The measured path: dolly (the framing distance to a quarter of it) or orbit (3 "
                  "degrees a frame)")
       ->check(CLI::IsMember(pathKinds()));
+  std::vector<std::string> grains = grainSpaceNames();
+  grains.push_back("none");
+  app::addOption(program, "--path-grain", args.pathGrain,
+                 "The canvas grain of the path measurement's paintings: a grain space (screen, "
+                 "dynamic, surface) or none")
+      ->check(CLI::IsMember(grains));
   app::addOption(program, "--warmup", frame.warmup, "Untimed frames per row before the timed ones")
       ->check(CLI::Range(0, 100000));
   app::addBackendOption(program, frame.backend);

@@ -200,6 +200,7 @@ PathCoherence measurePathCoherence(Renderer& renderer, const Model& model, const
   PathCoherence c;
   c.model = model.name;
   c.path = args.pathKind;
+  c.grain = args.pathGrain;
   c.frames = args.pathFrames;
   // The automatic s, as pbpr-batch path takes it: a path that comes close
   // needs the buffer that keeps the surface closed there.
@@ -212,6 +213,8 @@ PathCoherence measurePathCoherence(Renderer& renderer, const Model& model, const
   c.passOne = meanWarpingError(renderer, cameras, e, nullptr);
   PainterlySettings p;
   p.seed = 7;
+  p.post.canvasGrain = c.grain != "none";
+  if (p.post.canvasGrain) p.post.grainSpace = parseGrainSpace(c.grain);
   c.anchored = meanWarpingError(renderer, cameras, e, &p);
   p.placement = StrokePlacement::Pixels;
   c.pixels = meanWarpingError(renderer, cameras, e, &p);

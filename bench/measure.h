@@ -7,6 +7,7 @@
 #include <pbpr/camera.h>
 #include <pbpr/context.h>
 #include <pbpr/eibpr.h>
+#include <pbpr/painterly.h>
 #include <pbpr/point_cloud.h>
 #include <pbpr/renderer.h>
 
@@ -62,10 +63,11 @@ struct Args {
   std::vector<std::string> inputs;
   std::string dataDir = PBPR_BENCH_DATA_DIR;
   bool noData = false;
-  FrameSettings frame;             ///< size, s, frames, warm-up, backend: every row's
-  int coherenceFrames = 36;        ///< turntable frames of the coherence measurement; 0: skip it
-  int pathFrames = 24;             ///< frames of the camera path measurement; 0: skip it
-  std::string pathKind = "dolly";  ///< its path: dolly or orbit (PathCoherence)
+  FrameSettings frame;                ///< size, s, frames, warm-up, backend: every row's
+  int coherenceFrames = 36;           ///< turntable frames of the coherence measurement; 0: skip it
+  int pathFrames = 24;                ///< frames of the camera path measurement; 0: skip it
+  std::string pathKind = "dolly";     ///< its path: dolly or orbit (PathCoherence)
+  std::string pathGrain = "dynamic";  ///< the paintings' grain along it: a GrainSpace, or none
   bool json = false;
 
   // Scale rows (scale.h), each in a child process.
@@ -138,7 +140,8 @@ struct Coherence {
 /// at the framing distance). Untimed.
 struct PathCoherence {
   std::string model;
-  std::string path;  ///< dolly or orbit
+  std::string path;   ///< dolly or orbit
+  std::string grain;  ///< the grain space (painterly.post.grain_space), or none: grain off
   int frames = 0;
   double passOne = 0.0;
   double anchored = 0.0;

@@ -277,6 +277,7 @@ nlohmann::json reportJson(const Measurements& m, const Args& args, const ScalePl
   for (const PathCoherence& c : m.paths) {
     j["paths"].push_back({{"model", c.model},
                           {"path", c.path},
+                          {"grain", c.grain},
                           {"frames", c.frames},
                           {"warping_error_pass_one", c.passOne},
                           {"warping_error_anchored", c.anchored},
@@ -320,8 +321,8 @@ void printReport(const Measurements& m, const Args& args, std::ostream& out) {
   }
   for (const PathCoherence& c : m.paths) {
     out << c.model << ": warping error along a " << c.frames << "-frame " << c.path
-        << " (painterly, default style): pass one " << fixed(c.passOne, 2) << ", anchored "
-        << fixed(c.anchored, 2) << " (" << fixed(c.anchoredOverPassOne(), 2)
+        << " (painterly, default style, grain " << c.grain << "): pass one " << fixed(c.passOne, 2)
+        << ", anchored " << fixed(c.anchored, 2) << " (" << fixed(c.anchoredOverPassOne(), 2)
         << "x pass one), pixels " << fixed(c.pixels, 2) << " (anchored / pixels "
         << fixed(c.anchoredOverPixels(), 2) << ")\n";
   }

@@ -103,6 +103,7 @@ add_library(pbpr SHARED
   src/painterly/pass_two.cpp
   src/painterly/anchors.cpp
   src/painterly/brushes.cpp
+  src/painterly/canvas_grain.cpp
   src/painterly/post.cpp
   src/painterly/noise.cpp
   src/painterly/style.cpp

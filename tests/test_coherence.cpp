@@ -6,10 +6,13 @@
 #include <pbpr/camera.h>
 #include <pbpr/coherence.h>
 #include <pbpr/error.h>
+#include <pbpr/post.h>
 
 #include <cmath>
 #include <glm/glm.hpp>
+#include <iostream>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 using namespace pbpr;
 
@@ -183,5 +186,128 @@ TEST(WarpingError, BadInputsAreUsageErrors) {
   EXPECT_THROW(warpingError(f.color, f.depth, noClip, f.color, f.depth, kCamPrev, kTolerance),
                UsageError);
   EXPECT_THROW(warpingError(cv::Mat(), f.depth, kCamPrev, f.color, f.depth, kCamPrev, kTolerance),
+               UsageError);
+}
+
+// The canvas grain as the camera moves (PostSettings::grainSpace): a grey
+// plane with only the grain on it, so that the warping error is the
+// grain's own, through a small orbit, a turn of the camera and a dolly.
+namespace {
+
+constexpr int kGrainSize = 160;
+
+// Only the grain: edge darkening and saturation off, a plain grey surface
+// (the traced plane's depth) and white background.
+PostSettings grainOnly(GrainSpace space) {
+  PostSettings post;
+  post.edgeDarkening = false;
+  post.saturation = 1.0f;
+  post.grainSpace = space;
+  post.grainStrength = 0.2f;  // strong, so that the grain's error dominates the rounding
+  return post;
+}
+
+// The plane seen from `cam`, grained in `space`; the anchor is the plane's
+// centre, the nominal size at 3 units.
+TestFrame grainedPlane(const Camera& cam, GrainSpace space) {
+  TestFrame f = traceFrame(cam);
+  f.color.setTo(cv::Scalar::all(150), f.depth > 0.0f);
+  const CanvasView view{cam, glm::dvec3(0.0), 3.0};
+  const cv::Mat noNormal;
+  f.color = postProcess(f.color, f.depth, noNormal, grainOnly(space), 7, &view);
+  return f;
+}
+
+double grainError(const Camera& a, const Camera& b, GrainSpace space) {
+  const TestFrame fa = grainedPlane(a, space), fb = grainedPlane(b, space);
+  return warpingError(fa.color, fa.depth, a, fb.color, fb.depth, b, kTolerance).meanAbsDiff;
+}
+
+double grainContrast(GrainSpace space) {
+  const TestFrame f = grainedPlane(kCamPrev, space);
+  cv::Scalar mean, dev;
+  cv::meanStdDev(f.color, mean, dev, f.depth > 0.0f);
+  return dev[0];
+}
+
+}  // namespace
+
+TEST(CanvasGrain, EverySpaceHasTheScreenCanvasContrast) {
+  const double screen = grainContrast(GrainSpace::Screen);
+  for (GrainSpace space : {GrainSpace::Dynamic, GrainSpace::Surface}) {
+    const double moving = grainContrast(space);
+    std::cout << toString(space) << " grain: standard deviation " << moving << " levels, screen "
+              << screen << "\n";
+    // Measured 0.58 (dynamic: one octave at 2 pixels a texel, whose weave
+    // the pixel grid filters less than the screen's) and 0.87 (surface).
+    EXPECT_GT(moving, 0.45 * screen);
+    EXPECT_LT(moving, 1.6 * screen);
+  }
+}
+
+TEST(CanvasGrain, MovingSpacesFollowTheCamera) {
+  // From 3 units before the plane: a turn of the camera by 2 degrees about
+  // its eye, a sideways move of 0.06 units (about 3 pixels), a dolly 5%
+  // nearer. A screen-fixed grain slides over the plane in each; the dynamic
+  // canvas follows the turn and the move (the plane is at the anchor's
+  // distance) and most of the dolly; the surface grain stays on the plane.
+  const Camera start = testCamera({0.0f, 0.0f, 3.0f}, {0.0f, 0.0f, 0.0f});
+  const float t = glm::radians(2.0f);
+  const Camera turned =
+      testCamera({0.0f, 0.0f, 3.0f}, {3.0f * std::sin(t), 0.0f, 3.0f - 3.0f * std::cos(t)});
+  const Camera moved = testCamera({0.06f, 0.0f, 3.0f}, {0.06f, 0.0f, 0.0f});
+  const Camera dollied = testCamera({0.0f, 0.0f, 2.85f}, {0.0f, 0.0f, 0.0f});
+  struct Case {
+    const char* name;
+    Camera next;
+    double bound;  // of the moving spaces' error over the screen grain's
+  };
+  // Measured: turn 0.44 (dynamic) and 0.53 (surface) of the screen grain's
+  // error, move 0.3 and 0.5, dolly 0.7 and 0.62; what remains is the
+  // resampling of the weave between the frames (the error's bilinear taps).
+  for (const Case& c :
+       {Case{"turn", turned, 0.75}, Case{"move", moved, 0.75}, Case{"dolly", dollied, 0.9}}) {
+    const double screen = grainError(start, c.next, GrainSpace::Screen);
+    const double dynamic = grainError(start, c.next, GrainSpace::Dynamic);
+    const double surface = grainError(start, c.next, GrainSpace::Surface);
+    std::cout << c.name << ": grain warping error screen " << screen << ", dynamic " << dynamic
+              << ", surface " << surface << "\n";
+    EXPECT_LT(dynamic, c.bound * screen) << c.name;
+    EXPECT_LT(surface, c.bound * screen) << c.name;
+  }
+}
+
+TEST(CanvasGrain, AFramesGrainIsAFunctionOfItsCameraAlone) {
+  // Frame 2 of a dolly made alone equals frame 2 made after frames 0 and 1
+  // (no state carries from frame to frame: shards and --resume hold), and
+  // differs from frame 1 (the grain does move).
+  const auto camera = [](int i) {
+    return testCamera({0.0f, 0.0f, 3.0f - 0.2f * static_cast<float>(i)}, {0.0f, 0.0f, 0.0f});
+  };
+  for (GrainSpace space : {GrainSpace::Dynamic, GrainSpace::Surface}) {
+    const cv::Mat alone = grainedPlane(camera(2), space).color;
+    grainedPlane(camera(0), space);
+    const cv::Mat first = grainedPlane(camera(1), space).color;
+    const cv::Mat inSequence = grainedPlane(camera(2), space).color;
+    EXPECT_EQ(cv::norm(alone, inSequence, cv::NORM_INF), 0.0) << toString(space);
+    EXPECT_GT(cv::norm(alone, first, cv::NORM_L1), 0.0) << toString(space);
+  }
+}
+
+TEST(CanvasGrain, ScreenSpaceIgnoresTheViewAndMovingSpacesNeedIt) {
+  const TestFrame f = traceFrame(kCamPrev);
+  const cv::Mat noNormal;
+  const CanvasView view{kCamNext, glm::dvec3(0.0), 3.0};
+  const cv::Mat without = postProcess(f.color, f.depth, noNormal, grainOnly(GrainSpace::Screen), 7);
+  const cv::Mat with =
+      postProcess(f.color, f.depth, noNormal, grainOnly(GrainSpace::Screen), 7, &view);
+  EXPECT_EQ(cv::norm(without, with, cv::NORM_INF), 0.0);
+  for (GrainSpace space : {GrainSpace::Dynamic, GrainSpace::Surface}) {
+    EXPECT_THROW(postProcess(f.color, f.depth, noNormal, grainOnly(space), 7), UsageError)
+        << toString(space);
+  }
+  CanvasView bad = view;
+  bad.referenceDistance = 0.0;
+  EXPECT_THROW(postProcess(f.color, f.depth, noNormal, grainOnly(GrainSpace::Dynamic), 7, &bad),
                UsageError);
 }

@@ -104,7 +104,9 @@ void Renderer::Impl::declarePasses(FrameGraph& graph, const FrameSetup& setup,
   declareScreenReductions(graph, made(downsample), setup.ssaa, res);
   declareReadback(graph, res, setup.settings.transparentBackground);
   if (painterly)
-    declarePassTwo(graph, {made(strokes), made(downsample), anchors, *painterly}, setup, res);
+    declarePassTwo(graph,
+                   {made(strokes), made(downsample), anchors, *painterly, canvasView(setup.camera)},
+                   setup, res);
 }
 
 void Renderer::Impl::finishFrame(Frame& frame, const FrameSetup& setup, const FrameGraph& graph,

@@ -3,8 +3,10 @@
 // frame: renderer.cpp (one frame, its graph of passes) and tiled_render.cpp
 // (an image beyond the context's render targets, frame by frame in tiles).
 
+#include <pbpr/post.h>
 #include <pbpr/renderer.h>
 
+#include <cmath>
 #include <memory>
 #include <optional>
 
@@ -86,6 +88,13 @@ struct Renderer::Impl {
   /// shading), made again only where they changed: once per call of the
   /// public interface, before its frame or tiles.
   void prepare(const EibprSettings& settings);
+  /// The grain's placement (post.h) for a frame of `local` (the cloud's
+  /// frame): pinned to the scene's centre, its nominal size at the default
+  /// framing distance (Camera::framing at 40 degrees).
+  CanvasView canvasView(const Camera& local) const {
+    const double radius = sphere.radius > 0.0f ? sphere.radius : 1.0;
+    return {local, glm::dvec3(sphere.centre), radius / std::sin(glm::radians(20.0))};
+  }
   CloudFacts cloudFacts() const {
     return {sphere, samplingInterval, lod, host.positions, cloud && cloud->hasColor()};
   }

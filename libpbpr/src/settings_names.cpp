@@ -70,22 +70,43 @@ constexpr std::pair<const char*, ElevationAxis> kAxes[] = {
     {"x", ElevationAxis::X}, {"y", ElevationAxis::Y}, {"z", ElevationAxis::Z}};
 constexpr std::pair<const char*, StrokePlacement> kPlacements[] = {
     {"anchored", StrokePlacement::Anchored}, {"pixels", StrokePlacement::Pixels}};
+constexpr std::pair<const char*, GrainSpace> kGrainSpaces[] = {{"screen", GrainSpace::Screen},
+                                                               {"dynamic", GrainSpace::Dynamic},
+                                                               {"surface", GrainSpace::Surface}};
 constexpr std::pair<const char*, SizeUnit> kSizeUnits[] = {
     {"pixels", SizeUnit::Pixels}, {"samples", SizeUnit::Samples}, {"world", SizeUnit::World}};
 }  // namespace
 
-std::string_view toString(NormalMode m) { return nameOf(m, kNormals); }
-std::string_view toString(SurfaceMode m) { return nameOf(m, kSurfaces); }
-std::string_view toString(PointPath m) { return nameOf(m, kPaths); }
-std::string_view toString(Aov a) { return nameOf(a, kAovs); }
-std::string_view toString(LightMode m) { return nameOf(m, kLights); }
-NormalMode parseNormalMode(std::string_view s) { return parseChoice(s, "normal mode", kNormals); }
+std::string_view toString(NormalMode m) {
+  return nameOf(m, kNormals);
+}
+std::string_view toString(SurfaceMode m) {
+  return nameOf(m, kSurfaces);
+}
+std::string_view toString(PointPath m) {
+  return nameOf(m, kPaths);
+}
+std::string_view toString(Aov a) {
+  return nameOf(a, kAovs);
+}
+std::string_view toString(LightMode m) {
+  return nameOf(m, kLights);
+}
+NormalMode parseNormalMode(std::string_view s) {
+  return parseChoice(s, "normal mode", kNormals);
+}
 SurfaceMode parseSurfaceMode(std::string_view s) {
   return parseChoice(s, "surface mode", kSurfaces);
 }
-PointPath parsePointPath(std::string_view s) { return parseChoice(s, "point path", kPaths); }
-Aov parseAov(std::string_view s) { return parseChoice(s, "AOV", kAovs); }
-LightMode parseLightMode(std::string_view s) { return parseChoice(s, "light", kLights); }
+PointPath parsePointPath(std::string_view s) {
+  return parseChoice(s, "point path", kPaths);
+}
+Aov parseAov(std::string_view s) {
+  return parseChoice(s, "AOV", kAovs);
+}
+LightMode parseLightMode(std::string_view s) {
+  return parseChoice(s, "light", kLights);
+}
 std::string_view toString(ColorMode m) {
   return nameOf(m, kColorModes);
 }
@@ -104,12 +125,26 @@ Colormap parseColormap(std::string_view s) {
 ElevationAxis parseElevationAxis(std::string_view s) {
   return parseChoice(s, "elevation axis", kAxes);
 }
-std::string_view toString(StrokePlacement p) { return nameOf(p, kPlacements); }
-std::string_view toString(SizeUnit u) { return nameOf(u, kSizeUnits); }
+std::string_view toString(StrokePlacement p) {
+  return nameOf(p, kPlacements);
+}
+std::string_view toString(SizeUnit u) {
+  return nameOf(u, kSizeUnits);
+}
 StrokePlacement parseStrokePlacement(std::string_view s) {
   return parseChoice(s, "stroke placement", kPlacements);
 }
-SizeUnit parseSizeUnit(std::string_view s) { return parseChoice(s, "size unit", kSizeUnits); }
+
+std::string_view toString(GrainSpace g) {
+  return nameOf(g, kGrainSpaces);
+}
+
+GrainSpace parseGrainSpace(std::string_view s) {
+  return parseChoice(s, "grain space", kGrainSpaces);
+}
+SizeUnit parseSizeUnit(std::string_view s) {
+  return parseChoice(s, "size unit", kSizeUnits);
+}
 
 std::vector<std::string> normalModeNames() {
   return namesOf(kNormals);
@@ -137,6 +172,10 @@ std::vector<std::string> elevationAxisNames() {
 }
 std::vector<std::string> strokePlacementNames() {
   return namesOf(kPlacements);
+}
+
+std::vector<std::string> grainSpaceNames() {
+  return namesOf(kGrainSpaces);
 }
 std::vector<std::string> sizeUnitNames() {
   return namesOf(kSizeUnits);

@@ -209,6 +209,7 @@ void checkStitchMemory(const EibprSettings& settings, bool painterly, const Tile
 struct TileStitch {
   cv::Mat color;
   cv::Mat edgeMask;
+  cv::Mat grain;  ///< the surface grain space's, from each tile's AOVs
   Frame result;
 };
 
@@ -232,6 +233,15 @@ void Renderer::Impl::stitchTile(const Camera& camera, const EibprSettings& setti
     const cv::Mat mask = postEdgeMask(s.readAov(Aov::Depth), s.readAov(Aov::Normal),
                                       painterly->post, tile.color.size());
     paste(mask, from, size, out.edgeMask, at);
+  }
+  if (!out.grain.empty()) {
+    // The tile's screen, top row first, in the whole image.
+    const cv::Rect screen(screenLo.x, image.y - screenHi.y, tile.color.cols, tile.color.rows);
+    const CanvasView view = s.canvasView(s.frameCamera(camera, settings));
+    const cv::Mat grain =
+        postGrain(painterly->post, painterly->seed, screen, cv::Size(image.x, image.y), &view,
+                  s.readAov(Aov::Depth), s.readAov(Aov::Normal));
+    paste(grain, from, size, out.grain, at);
   }
   for (auto& [aov, stitched] : out.result.aovs) {
     const cv::Mat part = s.readAov(aov);
@@ -266,6 +276,9 @@ Frame Renderer::Impl::tiledFrame(const Camera& cameraIn, const EibprSettings& se
   const bool edges =
       painterly && painterly->post.edgeDarkening && painterly->post.edgeStrength > 0.0f;
   if (edges) out.edgeMask.create(height, width, CV_8UC1);
+  const bool surfaceGrain =
+      painterly && painterly->post.canvasGrain && painterly->post.grainSpace == GrainSpace::Surface;
+  if (surfaceGrain) out.grain.create(height, width, CV_32FC1);
   for (Aov aov : options.aovs) out.result.aovs.emplace_back(aov, cv::Mat());
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
@@ -277,9 +290,15 @@ Frame Renderer::Impl::tiledFrame(const Camera& cameraIn, const EibprSettings& se
 
   Frame& result = out.result;
   const auto postStart = Clock::now();
-  result.color =
-      painterly ? postProcessWithEdges(out.color, out.edgeMask, painterly->post, painterly->seed)
-                : out.color;
+  if (painterly && !surfaceGrain) {
+    const CanvasView view = canvasView(frameCamera(cameraIn, settings));
+    const cv::Size whole(width, height);
+    out.grain = postGrain(painterly->post, painterly->seed, cv::Rect(cv::Point(0, 0), whole), whole,
+                          &view, cv::Mat(), cv::Mat());
+  }
+  result.color = painterly
+                     ? postProcessWithEdges(out.color, out.edgeMask, out.grain, painterly->post)
+                     : out.color;
   FrameStats& stats = result.stats;
   if (painterly && settings.profile)
     stats.passMs.emplace_back("post (stitched)", msBetween(postStart, Clock::now()));

@@ -15,7 +15,8 @@
 namespace pbpr {
 
 enum class StrokePlacement {
-  Anchored,  ///< a seeded subset of the points, stable ids: strokes stay on the surface as the camera moves
+  Anchored,  ///< a seeded subset of the points, stable ids: strokes stay on the surface as the
+             ///< camera moves
   Pixels,    ///< the paper: one stroke per buffer pixel (or spacing cell), in screen space
 };
 enum class SizeUnit {
@@ -24,43 +25,55 @@ enum class SizeUnit {
   World,    ///< world units
 };
 
+/// Where the canvas grain lies (PostSettings::grainSpace).
+enum class GrainSpace {
+  Screen,   ///< fixed to the image: the same weave on every frame
+  Dynamic,  ///< a canvas that follows the camera's turns, sideways moves and zoom (post.h)
+  Surface,  ///< on pass one's surface, its octaves chosen by depth; dynamic on the background
+};
+
 std::string_view toString(StrokePlacement p);
 std::string_view toString(SizeUnit u);
 StrokePlacement parseStrokePlacement(std::string_view s);  ///< throws UsageError
-SizeUnit parseSizeUnit(std::string_view s);                ///< throws UsageError
+std::string_view toString(GrainSpace g);
+GrainSpace parseGrainSpace(std::string_view s);  ///< throws UsageError
+SizeUnit parseSizeUnit(std::string_view s);      ///< throws UsageError
 
 /// Post-processing of the painted image (OpenCV), each step switchable.
 struct PostSettings {
-  bool canvasGrain = true;       ///< procedural canvas/paper texture
-  float grainStrength = 0.06f;   ///< 0..1
-  float grainScale = 1.0f;       ///< weave size in multiples of 4 pixels
-  bool edgeDarkening = true;     ///< darken depth and normal discontinuities
-  float edgeStrength = 0.45f;    ///< 0..1
-  int quantizeLevels = 0;        ///< colour levels per channel; 0: off
-  float saturation = 1.08f;      ///< 1: unchanged
+  bool canvasGrain = true;                     ///< procedural canvas/paper texture
+  float grainStrength = 0.06f;                 ///< 0..1
+  float grainScale = 1.0f;                     ///< weave size in multiples of 4 pixels
+  GrainSpace grainSpace = GrainSpace::Screen;  ///< where the grain lies as the camera moves
+  bool edgeDarkening = true;                   ///< darken depth and normal discontinuities
+  float edgeStrength = 0.45f;                  ///< 0..1
+  int quantizeLevels = 0;                      ///< colour levels per channel; 0: off
+  float saturation = 1.08f;                    ///< 1: unchanged
 
   void validate() const;  ///< throws UsageError
 };
 
 struct PainterlySettings {
   StrokePlacement placement = StrokePlacement::Anchored;
-  int layers = 2;                 ///< 1 to 3, coarse to fine; each finer layer halves the size
-  float strokeSize = 14.0f;       ///< width of the coarse layer's strokes, in `sizeUnit`
+  int layers = 2;            ///< 1 to 3, coarse to fine; each finer layer halves the size
+  float strokeSize = 14.0f;  ///< width of the coarse layer's strokes, in `sizeUnit`
   SizeUnit sizeUnit = SizeUnit::Pixels;
-  float aspect = 2.2f;            ///< length / width, along e1
-  bool anisotropic = false;       ///< stretch the length by the eigenvalue ratio (the paper's future work)
-  float spacing = 0.55f;          ///< stroke spacing on screen, as a fraction of the stroke width
-  float opacity = 0.9f;           ///< 0..1
-  float sizeJitter = 0.25f;       ///< relative, 0..1
-  float angleJitter = 12.0f;      ///< degrees
-  float hueJitter = 0.015f;       ///< fraction of the hue circle
-  float saturationJitter = 0.06f; ///< relative
-  float valueJitter = 0.06f;      ///< relative
-  float detailThreshold = 0.12f;  ///< finer layers go where pass one's detail is above this (0..1)
-  std::string brush = "flat";     ///< a built-in brush (round, flat, dry) or a PNG file
-  bool overPassOne = false;       ///< paint over pass one's image instead of the canvas
+  float aspect = 2.2f;  ///< length / width, along e1
+  bool anisotropic =
+      false;              ///< stretch the length by the eigenvalue ratio (the paper's future work)
+  float spacing = 0.55f;  ///< stroke spacing on screen, as a fraction of the stroke width
+  float opacity = 0.9f;   ///< 0..1
+  float sizeJitter = 0.25f;        ///< relative, 0..1
+  float angleJitter = 12.0f;       ///< degrees
+  float hueJitter = 0.015f;        ///< fraction of the hue circle
+  float saturationJitter = 0.06f;  ///< relative
+  float valueJitter = 0.06f;       ///< relative
+  float detailThreshold = 0.12f;   ///< finer layers go where pass one's detail is above this (0..1)
+  std::string brush = "flat";      ///< a built-in brush (round, flat, dry) or a PNG file
+  bool overPassOne = false;        ///< paint over pass one's image instead of the canvas
   glm::vec3 canvas{0.95f, 0.93f, 0.87f};  ///< sRGB-encoded 0..1 (strokes blend in linear light)
-  float depthTolerance = 3.0f;    ///< a stroke is hidden where pass one is nearer by more than this x gamma
+  float depthTolerance =
+      3.0f;  ///< a stroke is hidden where pass one is nearer by more than this x gamma
   /// Strokes that come and go as the view changes fade over this share of
   /// each test's range (density margin, depth tolerance, facing, detail)
   /// instead of popping; 0: they pop, as in the paper. 0..1.

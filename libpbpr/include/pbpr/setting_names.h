@@ -17,6 +17,7 @@ std::vector<std::string> colorModeNames();        ///< parseColorMode (coloring.
 std::vector<std::string> colormapNames();         ///< parseColormap, "gray" included
 std::vector<std::string> elevationAxisNames();    ///< parseElevationAxis
 std::vector<std::string> strokePlacementNames();  ///< parseStrokePlacement (painterly.h)
+std::vector<std::string> grainSpaceNames();       ///< parseGrainSpace (painterly.h)
 std::vector<std::string> sizeUnitNames();         ///< parseSizeUnit
 
 }  // namespace pbpr

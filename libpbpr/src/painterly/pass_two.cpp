@@ -75,10 +75,14 @@ void declareStrokes(FrameGraph& graph, const PassTwo& two, const FrameSetup& set
 // to its tiled frame, which posts the stitched image.
 void declarePost(FrameGraph& graph, const PassTwo& two, const FrameSetup& setup,
                  const FrameResources& res, Handle<gl::Framebuffer> painted) {
-  const bool needsAovs = !setup.tile && two.settings.post.edgeDarkening;
+  const PostSettings& post = two.settings.post;
+  const bool needsAovs =
+      !setup.tile &&
+      (post.edgeDarkening || (post.canvasGrain && post.grainSpace == GrainSpace::Surface));
   const bool transparent = setup.settings.transparentBackground, tile = setup.tile;
   const Handle<ScreenTargets> aovs = res.aovs();
   const PainterlySettings& settings = two.settings;
+  const CanvasView canvas = two.canvas;  // by value: `two` is gone when the graph runs
   graph.pass(
       "post",
       [&](Builder& b) {
@@ -86,7 +90,7 @@ void declarePost(FrameGraph& graph, const PassTwo& two, const FrameSetup& setup,
         if (needsAovs) b.read(aovs);
         b.write(res.image);
       },
-      [&settings, needsAovs, transparent, tile, aovs, painted, res](const Resources& r) {
+      [&settings, canvas, needsAovs, transparent, tile, aovs, painted, res](const Resources& r) {
         const cv::Mat image = readImage(r.get(painted), 0, transparent);
         if (tile) {
           r.get(res.image) = image;
@@ -94,7 +98,7 @@ void declarePost(FrameGraph& graph, const PassTwo& two, const FrameSetup& setup,
         }
         const cv::Mat depth = needsAovs ? readScreenAov(r.get(aovs), Aov::Depth) : cv::Mat();
         const cv::Mat normal = needsAovs ? readScreenAov(r.get(aovs), Aov::Normal) : cv::Mat();
-        r.get(res.image) = postProcess(image, depth, normal, settings.post, settings.seed);
+        r.get(res.image) = postProcess(image, depth, normal, settings.post, settings.seed, &canvas);
       });
 }
 

@@ -4,6 +4,7 @@
 // post-processing, which writes the frame's image.
 
 #include <pbpr/painterly.h>
+#include <pbpr/post.h>
 
 #include "painterly/anchors.h"
 #include "painterly/strokes.h"
@@ -18,6 +19,7 @@ struct PassTwo {
   const DownsamplePass& downsample;
   StrokeAnchors& anchors;
   const PainterlySettings& settings;
+  CanvasView canvas;  ///< the frame's camera and the scene's anchor, for a grain that moves
 };
 
 /// The strokes' parameters for a frame.

@@ -25,6 +25,7 @@
 
 #include "image/parallel_rows.h"
 #include "image/srgb.h"
+#include "painterly/canvas_grain.h"
 #include "painterly/noise.h"
 #include "painterly/post_steps.h"
 #include "random.h"
@@ -436,14 +437,39 @@ cv::Mat postEdgeMask(const cv::Mat& depth, const cv::Mat& normal, const PostSett
   return ws.edges;
 }
 
-cv::Mat postProcessWithEdges(const cv::Mat& color, const cv::Mat& edges, const PostSettings& post,
-                             std::uint32_t seed) {
+cv::Mat postGrain(const PostSettings& post, std::uint32_t seed, const cv::Rect& window,
+                  cv::Size whole, const CanvasView* view, const cv::Mat& depth,
+                  const cv::Mat& normal) {
+  const float grainStrength = std::clamp(finiteOr(post.grainStrength, 0.0f), 0.0f, 1.0f);
+  if (!post.canvasGrain || !(grainStrength > 0.0f)) return cv::Mat();
+  const float scale = std::clamp(finiteOr(post.grainScale, 1.0f), 0.25f, 64.0f);
+  if (post.grainSpace == GrainSpace::Screen) return cachedGrain(whole, seed, scale);
+  if (!view) {
+    throw UsageError(std::string("postProcess: painterly.post.grain_space ") +
+                     std::string(toString(post.grainSpace)) +
+                     " needs the frame's camera (a CanvasView)");
+  }
+  if (!(view->referenceDistance > 0.0) || !std::isfinite(view->referenceDistance))
+    throw UsageError("postProcess: the CanvasView's reference distance must be above 0");
+  view->camera.validate();
+  if (post.grainSpace == GrainSpace::Surface) {
+    checkAov(depth, window.size(), 1, "depth");
+    checkAov(normal, window.size(), 3, "normal");
+  }
+  return detail::movingGrain(window.size(), window, whole, seed, scale, post.grainSpace, *view,
+                             depth, normal);
+}
+
+cv::Mat postProcessWithEdges(const cv::Mat& color, const cv::Mat& edges, const cv::Mat& grain,
+                             const PostSettings& post) {
   if (color.empty() || (color.type() != CV_8UC3 && color.type() != CV_8UC4)) {
     throw UsageError(
         "postProcess: the colour image must be a non-empty CV_8UC3 (BGR) or CV_8UC4 (BGRA) image");
   }
   if (!edges.empty() && (edges.size() != color.size() || edges.type() != CV_8UC1))
     throw UsageError("postProcess: the edge mask must be CV_8UC1 of the colour image's size");
+  if (!grain.empty() && (grain.size() != color.size() || grain.type() != CV_32FC1))
+    throw UsageError("postProcess: the grain must be CV_32FC1 of the colour image's size");
   cv::Mat out = color.clone();  // a new buffer even when every step is off
 
   const float saturation = std::clamp(finiteOr(post.saturation, 1.0f), 0.0f, 16.0f);
@@ -452,13 +478,7 @@ cv::Mat postProcessWithEdges(const cv::Mat& color, const cv::Mat& edges, const P
   if (post.quantizeLevels >= 2 && post.quantizeLevels < 256) quantize(out, post.quantizeLevels);
 
   const float edgeStrength = std::clamp(finiteOr(post.edgeStrength, 0.0f), 0.0f, 1.0f);
-  cv::Mat grain;  // CV_32FC1: canvas grain, when on
   const float grainStrength = std::clamp(finiteOr(post.grainStrength, 0.0f), 0.0f, 1.0f);
-  if (post.canvasGrain && grainStrength > 0.0f) {
-    const float scale = std::clamp(finiteOr(post.grainScale, 1.0f), 0.25f, 64.0f);
-    grain = cachedGrain(out.size(), seed, scale);
-  }
-
   if (!edges.empty() || !grain.empty()) applyGains(out, edges, edgeStrength, grain, grainStrength);
   // Keep the scratch images for the next frame, unless they are big.
   if (out.total() > kKeepWorkspacePixels) workspace() = Workspace{};
@@ -466,12 +486,16 @@ cv::Mat postProcessWithEdges(const cv::Mat& color, const cv::Mat& edges, const P
 }
 
 cv::Mat postProcess(const cv::Mat& color, const cv::Mat& depth, const cv::Mat& normal,
-                    const PostSettings& post, std::uint32_t seed) {
+                    const PostSettings& post, std::uint32_t seed, const CanvasView* view) {
   if (color.empty() || (color.type() != CV_8UC3 && color.type() != CV_8UC4)) {
     throw UsageError(
         "postProcess: the colour image must be a non-empty CV_8UC3 (BGR) or CV_8UC4 (BGRA) image");
   }
-  return postProcessWithEdges(color, postEdgeMask(depth, normal, post, color.size()), post, seed);
+  const cv::Size size = color.size();
+  // The grain first: the edge mask may share the per-thread workspace.
+  const cv::Mat grain =
+      postGrain(post, seed, cv::Rect(cv::Point(0, 0), size), size, view, depth, normal);
+  return postProcessWithEdges(color, postEdgeMask(depth, normal, post, size), grain, post);
 }
 
 }  // namespace pbpr

@@ -6,6 +6,7 @@
 // stitched image, so that the grain is the whole image's.
 
 #include <pbpr/painterly.h>
+#include <pbpr/post.h>
 
 #include <cstdint>
 #include <opencv2/core.hpp>
@@ -19,9 +20,21 @@ namespace pbpr {
 cv::Mat postEdgeMask(const cv::Mat& depth, const cv::Mat& normal, const PostSettings& post,
                      cv::Size size);
 
-/// postProcess with the edge mask made (empty: none). `color` is CV_8UC3
-/// (BGR) or CV_8UC4 (BGRA, straight alpha).
-cv::Mat postProcessWithEdges(const cv::Mat& color, const cv::Mat& edges, const PostSettings& post,
-                             std::uint32_t seed);
+/// The canvas grain (CV_32FC1, mean about 0, largest |value| about 1) of
+/// the part `window` of an image `whole` large, in post.grainSpace (`view`
+/// required by the dynamic and surface spaces; the surface space reads
+/// `depth` and `normal`, pass one's AOVs of the window, `normal` may be
+/// empty); empty when the grain is off. The screen space's grain is of the
+/// whole image only (window = whole). Throws UsageError when `view` is
+/// missing.
+cv::Mat postGrain(const PostSettings& post, std::uint32_t seed, const cv::Rect& window,
+                  cv::Size whole, const CanvasView* view, const cv::Mat& depth,
+                  const cv::Mat& normal);
+
+/// postProcess with the edge mask and the grain made (empty: none; the
+/// grain of the colour image's size). `color` is CV_8UC3 (BGR) or CV_8UC4
+/// (BGRA, straight alpha).
+cv::Mat postProcessWithEdges(const cv::Mat& color, const cv::Mat& edges, const cv::Mat& grain,
+                             const PostSettings& post);
 
 }  // namespace pbpr

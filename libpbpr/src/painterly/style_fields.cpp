@@ -347,6 +347,7 @@ void addPainterlyFields(std::vector<Field>& t) {
   pst("canvas_grain", &S::canvasGrain, Codec<bool>{});
   pst("grain_strength", &S::grainStrength, Codec<float>{});
   pst("grain_scale", &S::grainScale, Codec<float>{});
+  pst("grain_space", &S::grainSpace, EnumCodec<GrainSpace, parseGrainSpace>{});
   pst("edge_darkening", &S::edgeDarkening, Codec<bool>{});
   pst("edge_strength", &S::edgeStrength, Codec<float>{});
   pst("quantize_levels", &S::quantizeLevels, Codec<int>{});
