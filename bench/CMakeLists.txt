@@ -24,9 +24,9 @@ if(PBPR_BUILD_TESTS)
   # The top level calls enable_testing() after add_subdirectory(bench); a
   # directory's tests are only written when testing is on in that directory.
   enable_testing()
-  add_test(NAME bench_smoke COMMAND pbpr-bench --frames 3 --warmup 1 --coherence-frames 3 --width 128 --height 128 --no-data --json)
+  add_test(NAME bench_smoke COMMAND pbpr-bench --frames 3 --warmup 1 --coherence-frames 3 --path-frames 3 --width 128 --height 128 --no-data --json)
   set_tests_properties(bench_smoke PROPERTIES
-    PASS_REGULAR_EXPRESSION "\"rows\""
+    PASS_REGULAR_EXPRESSION "\"anchored_over_pass_one\""
     LABELS gl
     TIMEOUT 300)
   # A few soak frames: the sampling and the leak verdict run (the 10,000-frame

@@ -67,7 +67,7 @@ struct Args {
   int coherenceFrames = 36;           ///< turntable frames of the coherence measurement; 0: skip it
   int pathFrames = 24;                ///< frames of the camera path measurement; 0: skip it
   std::string pathKind = "dolly";     ///< its path: dolly or orbit (PathCoherence)
-  std::string pathGrain = "dynamic";  ///< the paintings' grain along it: a GrainSpace, or none
+  std::string pathGrain = "surface";  ///< the paintings' grain along it: a GrainSpace, or none
   bool json = false;
 
   // Scale rows (scale.h), each in a child process.
