@@ -40,8 +40,8 @@ constexpr double kReferenceHalfFov = 20.0 * kPi / 180.0;
 // A texel of the nominal scale spans 2^kMovingOctaveShift pixels: the
 // screen canvas's threads, 2 pixels a period, sit at the pixel grid's
 // limit, where a pattern moved by a fraction of a pixel changes its
-// sampled contrast from full to none; at 2 to 4 pixels a thread (2 to 4
-// times the screen canvas's weave) it moves without flickering.
+// sampled contrast from full to none; at 4 to 8 pixels a thread it moves
+// without flickering.
 constexpr double kMovingOctaveShift = 1.0;
 
 std::uint64_t mix(std::uint64_t z) {
