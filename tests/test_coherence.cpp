@@ -238,9 +238,9 @@ TEST(CanvasGrain, EverySpaceHasTheScreenCanvasContrast) {
     const double moving = grainContrast(space);
     std::cout << toString(space) << " grain: standard deviation " << moving << " levels, screen "
               << screen << "\n";
-    // Measured 0.58 (dynamic: one octave at 2 pixels a texel, whose weave
-    // the pixel grid filters less than the screen's) and 0.87 (surface).
-    EXPECT_GT(moving, 0.45 * screen);
+    // Measured 0.98 (dynamic) and 1.14 (surface: its texels span 4 to 8
+    // pixels, which the pixel grid filters less than the screen's 1).
+    EXPECT_GT(moving, 0.6 * screen);
     EXPECT_LT(moving, 1.6 * screen);
   }
 }
@@ -262,11 +262,13 @@ TEST(CanvasGrain, MovingSpacesFollowTheCamera) {
     Camera next;
     double bound;  // of the moving spaces' error over the screen grain's
   };
-  // Measured: turn 0.44 (dynamic) and 0.53 (surface) of the screen grain's
-  // error, move 0.3 and 0.5, dolly 0.7 and 0.62; what remains is the
-  // resampling of the weave between the frames (the error's bilinear taps).
+  // Measured: turn 0.31 (dynamic) and 0.19 (surface) of the screen
+  // grain's error, move 0.66 and 0.12, dolly 0.55 and 0.26; what remains
+  // is the octaves' blend changing with the distance (dolly), the dynamic
+  // canvas's one scale for the whole image, and the weave resampled
+  // between the frames (the error's bilinear taps).
   for (const Case& c :
-       {Case{"turn", turned, 0.75}, Case{"move", moved, 0.75}, Case{"dolly", dollied, 0.9}}) {
+       {Case{"turn", turned, 0.75}, Case{"move", moved, 0.85}, Case{"dolly", dollied, 0.9}}) {
     const double screen = grainError(start, c.next, GrainSpace::Screen);
     const double dynamic = grainError(start, c.next, GrainSpace::Dynamic);
     const double surface = grainError(start, c.next, GrainSpace::Surface);

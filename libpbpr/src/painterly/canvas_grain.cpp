@@ -15,8 +15,10 @@
 // "Dynamic solid textures", 2009, on a 2D weave): where pass one sees a
 // surface, the same weave is projected on it from the three world axes
 // (weighted by the normal), so it stays on the surface as the camera
-// moves; its octaves are chosen per pixel by the pixel's depth, so it keeps
-// about its screen size. The background takes the dynamic space.
+// moves; its octaves are chosen per pixel by the pixel's depth, so that
+// its texels keep between 4 and 8 pixels at any distance (coarser than
+// the screen canvas's: kSurfaceOctaveShift). The background takes the
+// dynamic space.
 #include "painterly/canvas_grain.h"
 
 #include <algorithm>
@@ -37,12 +39,16 @@ constexpr double kPi = 3.14159265358979323846;
 // field of view (Camera::framing): a still framed by default has the
 // weave's nominal size.
 constexpr double kReferenceHalfFov = 20.0 * kPi / 180.0;
-// A texel of the nominal scale spans 2^kMovingOctaveShift pixels: the
-// screen canvas's threads, 2 pixels a period, sit at the pixel grid's
-// limit, where a pattern moved by a fraction of a pixel changes its
-// sampled contrast from full to none; at 4 to 8 pixels a thread it moves
-// without flickering.
-constexpr double kMovingOctaveShift = 1.0;
+// The octaves drawn span 2^shift to 2^(shift + 1) pixels a texel. The
+// dynamic canvas keeps the screen canvas's size (1 to 2 pixels a texel,
+// threads of 2 to 4). On the surface the texels span 4 to 8 pixels: a
+// weave held to a moving surface is drawn at new sub-pixel positions every
+// frame, and at the screen canvas's size the pixel grid changes its
+// sampled contrast from frame to frame (the bunny's orbit: the surface
+// grain adds 0.74 to the warping error at 1 to 2 pixels a texel, 0.21 at 4
+// to 8).
+constexpr double kDynamicOctaveShift = 0.0;
+constexpr double kSurfaceOctaveShift = 2.0;
 
 std::uint64_t mix(std::uint64_t z) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -159,16 +165,17 @@ CameraFrame frameOf(const CanvasView& view, cv::Size whole) {
   f.tanHalf = std::tan(static_cast<double>(c.fovYDegrees) * kPi / 360.0);
   f.focal = whole.height / (2.0 * f.tanHalf);
   const double referenceFocal = whole.height / (2.0 * std::tan(kReferenceHalfFov));
-  f.reference = kMovingOctaveShift +
-                std::log2(std::max(view.referenceDistance, 1e-12) * f.focal / referenceFocal);
+  f.reference = std::log2(std::max(view.referenceDistance, 1e-12) * f.focal / referenceFocal);
   return f;
 }
 
-/// The blend of the two octaves about log2 scale `level` (pixels a texel,
-/// log2) at canvas point `c` (texels at octave 0), plane `plane`.
-double octaveBlend(const CanvasPattern& p, glm::dvec2 c, double level, int plane) {
-  const double o0 = std::floor(level);
-  const double t = level - o0;
+/// The blend of the two octaves about log2 scale `level` (pixels a texel
+/// of octave 0, log2) at canvas point `c` (texels of octave 0), plane
+/// `plane`, drawn at 2^shift to 2^(shift + 1) pixels a texel.
+double octaveBlend(const CanvasPattern& p, glm::dvec2 c, double level, double shift, int plane) {
+  // The two octaves whose texels span 2^shift to 2^(shift + 1) pixels.
+  const double o0 = std::floor(level - shift);
+  const double t = level - shift - o0;
   const std::array<double, 2> weight{1.0 - t, t};
   double sum = 0.0, norm = 0.0;
   for (int k = 0; k < 2; ++k) {
@@ -216,7 +223,8 @@ double surfaceGrain(const CanvasPattern& p, const CameraFrame& f, double ex, dou
   double sum = 0.0, norm = 0.0;
   for (int i = 0; i < 3; ++i) {
     if (w[i] < 0.02) continue;
-    sum += w[i] * octaveBlend(p, planes[static_cast<std::size_t>(i)] / texelWorld, level, i);
+    sum += w[i] * octaveBlend(p, planes[static_cast<std::size_t>(i)] / texelWorld, level,
+                              kSurfaceOctaveShift, i);
     norm += w[i] * w[i];
   }
   return sum / std::sqrt(norm);
@@ -251,8 +259,8 @@ cv::Mat movingGrain(cv::Size size, const cv::Rect& window, cv::Size whole, std::
           continue;
         }
         const glm::dvec2 c = (glm::dvec2(px, py) - placement.anchor);
-        out[x] = static_cast<float>(
-            octaveBlend(pattern, c / std::exp2(placement.level), placement.level, 3));
+        out[x] = static_cast<float>(octaveBlend(pattern, c / std::exp2(placement.level),
+                                                placement.level, kDynamicOctaveShift, 3));
       }
     }
   });
