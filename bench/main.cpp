@@ -33,6 +33,7 @@
 // carries only the table (or, with --json, one JSON object).
 
 #include <pbpr/error.h>
+#include <pbpr/setting_names.h>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -68,6 +69,20 @@ void addOptions(CLI::App& program, Args& args, SoakArgs& soak) {
   app::addOption(program, "--coherence-frames", args.coherenceFrames,
                  "Turntable frames of the painterly warping-error measurement (0: skip)")
       ->check(CLI::Range(0, 3600));
+  app::addOption(program, "--path-frames", args.pathFrames,
+                 "Frames of the camera path measurement: the warping error of pass one, anchored "
+                 "and pixel strokes along --path-kind (0: skip)")
+      ->check(CLI::Range(0, 3600));
+  app::addOption(program, "--path-kind", args.pathKind,
+                 "The measured path: dolly (the framing distance to a quarter of it) or orbit (3 "
+                 "degrees a frame)")
+      ->check(CLI::IsMember(pathKinds()));
+  std::vector<std::string> grains = grainSpaceNames();
+  grains.push_back("none");
+  app::addOption(program, "--path-grain", args.pathGrain,
+                 "The canvas grain of the path measurement's paintings: a grain space (screen, "
+                 "dynamic, surface) or none")
+      ->check(CLI::IsMember(grains));
   app::addOption(program, "--warmup", frame.warmup, "Untimed frames per row before the timed ones")
       ->check(CLI::Range(0, 100000));
   app::addBackendOption(program, frame.backend);
