@@ -203,6 +203,8 @@ Plan planRun(RenderArgs& args, const SequenceArgs& t, const FrameSource& source,
   plan.range = t.framesRange.empty() ? std::pair<int, int>{0, plan.frames}
                                      : parseFrameRange(t.framesRange, plan.frames);
   plan.style = resolveStyle(args);
+  // Every frame of a sequence, alone or in a shard, resolves the grain alike.
+  plan.style.painterly.post = plan.style.painterly.post.resolvedForSequence();
   args.eibpr = plan.style.eibpr;
   if (args.eibpr.transparentBackground && !t.video.empty()) {
     throw UsageError(t.video +

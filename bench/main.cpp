@@ -80,8 +80,8 @@ void addOptions(CLI::App& program, Args& args, SoakArgs& soak) {
   std::vector<std::string> grains = grainSpaceNames();
   grains.push_back("none");
   app::addOption(program, "--path-grain", args.pathGrain,
-                 "The canvas grain of the path measurement's paintings: a grain space (screen, "
-                 "dynamic, surface) or none")
+                 "The canvas grain of the path measurement's paintings: a grain space (auto: "
+                 "surface on a path, screen, dynamic, surface) or none")
       ->check(CLI::IsMember(grains));
   app::addOption(program, "--warmup", frame.warmup, "Untimed frames per row before the timed ones")
       ->check(CLI::Range(0, 100000));

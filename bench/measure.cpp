@@ -215,6 +215,7 @@ PathCoherence measurePathCoherence(Renderer& renderer, const Model& model, const
   p.seed = 7;
   p.post.canvasGrain = c.grain != "none";
   if (p.post.canvasGrain) p.post.grainSpace = parseGrainSpace(c.grain);
+  p.post = p.post.resolvedForSequence();  // a path's frames, as pbpr-batch path draws them
   c.anchored = meanWarpingError(renderer, cameras, e, &p);
   p.placement = StrokePlacement::Pixels;
   c.pixels = meanWarpingError(renderer, cameras, e, &p);

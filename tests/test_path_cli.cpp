@@ -1,5 +1,6 @@
 // pbpr-batch path and paths: a short path on builtin:scene (its first frame
-// is `render` at the first key), shards whose union is the single run byte
+// is `render` at the first key), the default grain (surface on a path,
+// screen in a still), shards whose union is the single run byte
 // for byte, --resume refusing a changed path, the path's style in force, the
 // paths templates, errors with their exit codes, and SIGTERM while the run
 // prepares.
@@ -99,16 +100,30 @@ TEST(PathCli, RendersEveryFrameWithThePathsHashInTheManifest) {
   EXPECT_EQ(m["settings"]["camera_path"]["hash"].get<std::string>().rfind("fnv1a64:", 0), 0u);
 }
 
+// `render` at the first key, a still; `extra` after its options.
+ProcessResult renderKey0(const fs::path& png, std::vector<std::string> extra = {}) {
+  std::vector<std::string> a = {
+      kBatch,     "render",   "builtin:scene", "-o", png.string(), "--eye", "0.5,1.6,3.6",
+      "--target", "0,0.85,0", "--fov",         "40", "--width",    "64",    "--height",
+      "64"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return runProcess(a);
+}
+
+const char* kSurfaceGrain = "painterly.post.grain_space=surface";
+
+// A path's frames take the grain of a sequence (the default grain space,
+// auto, is surface there): its frames are `render` at the keys with the
+// surface grain set.
 TEST(PathCli, ItsFirstAndLastFramesAreRenderAtTheFirstAndLastKeys) {
   const fs::path dir = singleRun();
-  const ProcessResult first = runProcess(
-      {kBatch, "render", "builtin:scene", "-o", (dir / "key0.png").string(), "--eye", "0.5,1.6,3.6",
-       "--target", "0,0.85,0", "--fov", "40", "--width", "64", "--height", "64"});
+  const ProcessResult first = renderKey0(dir / "key0.png", {"--set", kSurfaceGrain});
   ASSERT_EQ(first.exitCode, 0) << first.err;
   EXPECT_EQ(bytes(dir / "key0.png"), bytes(dir / "out" / frame(0)));
-  const ProcessResult last = runProcess(
-      {kBatch, "render", "builtin:scene", "-o", (dir / "key2.png").string(), "--eye", "2,1,0.6",
-       "--target", "0,0.9,0", "--up", "0,1,0.1", "--fov", "45", "--width", "64", "--height", "64"});
+  const ProcessResult last =
+      runProcess({kBatch, "render", "builtin:scene", "-o", (dir / "key2.png").string(), "--eye",
+                  "2,1,0.6", "--target", "0,0.9,0", "--up", "0,1,0.1", "--fov", "45", "--width",
+                  "64", "--height", "64", "--set", kSurfaceGrain});
   ASSERT_EQ(last.exitCode, 0) << last.err;
   // --up is made unit by the path (a float rounding of the view at most).
   const cv::Mat a = cv::imread((dir / "key2.png").string());
@@ -116,6 +131,35 @@ TEST(PathCli, ItsFirstAndLastFramesAreRenderAtTheFirstAndLastKeys) {
   ASSERT_FALSE(a.empty());
   ASSERT_FALSE(b.empty());
   EXPECT_LT(cv::norm(a, b, cv::NORM_L1) / static_cast<double>(a.total() * 3), 2.0);
+}
+
+// The default grain space (auto) resolves to surface on every frame of a
+// path and to screen in a still; a grain space set explicitly is kept by
+// both.
+TEST(PathCli, TheDefaultGrainIsSurfaceOnAPathAndScreenInAStill) {
+  const fs::path dir = fresh("grain");
+  writeText(dir / "p.json", kPath);
+  const auto pathFrame = [&](const std::string& name, std::vector<std::string> extra) {
+    extra.insert(extra.end(), {"--frames-range", "1:2"});
+    const ProcessResult r = runProcess(pathArgs(dir / "p.json", dir / name, extra));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return bytes(dir / name / frame(1));
+  };
+  const std::string byDefault = bytes(singleRun() / "out" / frame(1));
+  EXPECT_EQ(pathFrame("surface", {"--set", kSurfaceGrain}), byDefault);
+  EXPECT_NE(pathFrame("screen", {"--set", "painterly.post.grain_space=screen"}), byDefault);
+  const nlohmann::json m = nlohmann::json::parse(bytes(singleRun() / "out" / "run.json"));
+  EXPECT_EQ(m["settings"]["style"]["painterly"]["post"]["grain_space"], "surface");
+
+  for (const char* still : {"default", "screen", "surface"}) {
+    std::vector<std::string> extra;
+    if (std::string(still) != "default")
+      extra = {"--set", std::string("painterly.post.grain_space=") + still};
+    const ProcessResult r = renderKey0(dir / (std::string(still) + ".png"), extra);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+  }
+  EXPECT_EQ(bytes(dir / "default.png"), bytes(dir / "screen.png"));
+  EXPECT_NE(bytes(dir / "default.png"), bytes(dir / "surface.png"));
 }
 
 TEST(PathCli, ShardsUnionIsTheSingleRunByteForByte) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <pbpr/error.h>
 #include <pbpr/painterly.h>
+#include <pbpr/setting_names.h>
 #include <pbpr/style.h>
 
 #include <algorithm>
@@ -75,6 +76,34 @@ TEST(PainterlyNames, RoundTripAndListTheChoices) {
 TEST(PainterlySettings, DefaultsAreValid) {
   EXPECT_NO_THROW(PainterlySettings{}.validate());
   EXPECT_NO_THROW(PostSettings{}.validate());
+}
+
+// The default grain space is auto: the surface grain for a frame of a
+// sequence, the screen grain for a still; a grain space written out is
+// kept by both, and the style dump writes "auto".
+TEST(PainterlySettings, AutoGrainIsSurfaceForASequenceAndScreenForAStill) {
+  const PostSettings byDefault;
+  EXPECT_EQ(byDefault.grainSpace, GrainSpace::Auto);
+  EXPECT_EQ(byDefault.resolvedForSequence().grainSpace, GrainSpace::Surface);
+  EXPECT_EQ(byDefault.resolvedForStill().grainSpace, GrainSpace::Screen);
+  for (GrainSpace g : {GrainSpace::Screen, GrainSpace::Dynamic, GrainSpace::Surface}) {
+    PostSettings set;
+    set.grainSpace = g;
+    EXPECT_EQ(set.resolvedForSequence().grainSpace, g) << toString(g);
+    EXPECT_EQ(set.resolvedForStill().grainSpace, g) << toString(g);
+  }
+  PostSettings other;
+  other.grainStrength = 0.5f;
+  other.edgeDarkening = false;
+  EXPECT_EQ(other.resolvedForSequence().grainStrength, 0.5f);  // the rest is kept
+  EXPECT_FALSE(other.resolvedForSequence().edgeDarkening);
+  EXPECT_EQ(toString(GrainSpace::Auto), "auto");
+  EXPECT_EQ(parseGrainSpace("auto"), GrainSpace::Auto);
+  EXPECT_EQ(grainSpaceNames().front(), "auto");
+  EXPECT_TRUE(contains(toJson(Style{}), "\"grain_space\": \"auto\"")) << toJson(Style{});
+  Style screen;
+  applyOverrides(screen, {"painterly.post.grain_space=screen"});
+  EXPECT_EQ(screen.painterly.post.resolvedForSequence().grainSpace, GrainSpace::Screen);
 }
 
 TEST(PainterlySettings, ValidateCatchesEachBadField) {

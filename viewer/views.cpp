@@ -142,6 +142,8 @@ cv::Mat renderView(App& app, Renderer& renderer, const Camera& camera) {
   // pbpr-batch's (RGBA files); it is kept in the style the viewer saves.
   e.transparentBackground = false;
   PainterlySettings p = app.style.painterly;
+  // A view that follows a path draws a frame of it, as pbpr-batch path does.
+  p.post = app.path.view ? p.post.resolvedForSequence() : p.post.resolvedForStill();
   if (app.view == View::Painting || app.view == View::StrokesAlone) {
     if (app.view == View::StrokesAlone) {
       p.overPassOne = false;

@@ -70,7 +70,8 @@ constexpr std::pair<const char*, ElevationAxis> kAxes[] = {
     {"x", ElevationAxis::X}, {"y", ElevationAxis::Y}, {"z", ElevationAxis::Z}};
 constexpr std::pair<const char*, StrokePlacement> kPlacements[] = {
     {"anchored", StrokePlacement::Anchored}, {"pixels", StrokePlacement::Pixels}};
-constexpr std::pair<const char*, GrainSpace> kGrainSpaces[] = {{"screen", GrainSpace::Screen},
+constexpr std::pair<const char*, GrainSpace> kGrainSpaces[] = {{"auto", GrainSpace::Auto},
+                                                               {"screen", GrainSpace::Screen},
                                                                {"dynamic", GrainSpace::Dynamic},
                                                                {"surface", GrainSpace::Surface}};
 constexpr std::pair<const char*, SizeUnit> kSizeUnits[] = {

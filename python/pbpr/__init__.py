@@ -72,7 +72,9 @@ def turntable(renderer, frames=36, width=512, height=512, *, axis="y", elevation
         for f in range(frames):
             camera = renderer.turntable_camera(360.0 * f / frames, aspect, axis, elevation,
                                                distance, fov)
-            yield renderer.render(camera, width, height, effect=effect, style=style, seed=seed,
-                                  overrides=overrides, **kwargs)
+            # A frame of a sequence: the style's grain space auto is surface.
+            yield renderer._render_sequence_frame(camera, width, height, effect=effect,
+                                                  style=style, seed=seed, overrides=overrides,
+                                                  **kwargs)
 
     return frames_of_the_turn()

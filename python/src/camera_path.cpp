@@ -408,8 +408,10 @@ py::object renderPath(const py::object& rendererObject, const py::object& pathOb
   if (!py::isinstance<PyCameraPath>(pathObject))
     raise(PyExc_TypeError, "path: expected a pbpr.CameraPath, got " + typeName(pathObject));
   const PyCameraPath& p = pathObject.cast<const PyCameraPath&>();
-  const RenderRequest request = renderRequest(width, height, effectFrom(effect),
-                                              renderStyle(p, style), seed, overrides, kwargs);
+  RenderRequest request = renderRequest(width, height, effectFrom(effect), renderStyle(p, style),
+                                        seed, overrides, kwargs);
+  // The frames of a path, as pbpr-batch path resolves them.
+  request.style.painterly.post = request.style.painterly.post.resolvedForSequence();
   std::optional<std::string> dir;
   if (!outputDir.is_none()) dir = pathArg(outputDir, "output_dir");
   PathRender render =

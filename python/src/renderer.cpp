@@ -140,6 +140,10 @@ Renders a frame: H x W x 3 uint8 RGB. effect: painterly, normal (pass one,
 shaded) or points. style: a name, a JSON file or a Style. seed: the
 strokes' seed (None: the style's). Style keys as overrides={"painterly.layers": 3}
 or as keywords with __ for the dots: painterly__layers=3.)doc")
+      .def("_render_sequence_frame", &PyRenderer::renderSequenceFrame, py::arg("camera"),
+           py::arg("width"), py::arg("height"), py::arg("effect") = "painterly",
+           py::arg("style") = "default", py::arg("seed") = 1, py::arg("overrides") = py::none(),
+           "render() for a frame of a sequence (pbpr.turntable): grain space auto is surface")
       .def("_check_render", &PyRenderer::checkRender, py::arg("width"), py::arg("height"),
            py::arg("effect") = "painterly", py::arg("style") = "default", py::arg("seed") = 1,
            py::arg("overrides") = py::none(),

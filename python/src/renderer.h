@@ -145,6 +145,19 @@ class PyRenderer {
     return toNumpy(drawColor(camera, request));
   }
 
+  // render() for a frame of a sequence (pbpr.turntable): the style's
+  // settings resolved as pbpr-batch turntable resolves them.
+  py::array renderSequenceFrame(const py::object& cameraObject, const py::object& width,
+                                const py::object& height, const py::object& effect,
+                                const py::object& style, const py::object& seed,
+                                const py::object& overrides, const py::kwargs& kwargs) {
+    const Camera camera = cameraArg(cameraObject, "camera");
+    RenderRequest request =
+        renderRequest(width, height, effectFrom(effect), style, seed, overrides, kwargs);
+    request.style.painterly.post = request.style.painterly.post.resolvedForSequence();
+    return toNumpy(drawColor(camera, request));
+  }
+
   // A frame's colour as render() returns it, BGR(A) as the library draws
   // it. Releases the GIL.
   cv::Mat drawColor(const Camera& camera, const RenderRequest& request) {

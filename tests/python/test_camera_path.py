@@ -1,8 +1,9 @@
 """pbpr.CameraPath and Renderer.render_path: paths from keys and from files
 (a file pbpr-batch paths wrote, round trips), the cameras at the keys equal
 to the keys (the library's cameraAt), frame counts and times as pbpr-batch
-path counts them, errors naming the key, and a key frame rendered in Python
-the same pixels and the same PNG bytes as pbpr-batch path's frame."""
+path counts them, errors naming the key, a key frame rendered in Python
+the same pixels and the same PNG bytes as pbpr-batch path's frame, and the
+default grain (surface on a path's frame, screen in a still)."""
 
 import json
 import os
@@ -201,6 +202,28 @@ def test_a_key_frame_is_pbpr_batch_paths_frame(scene_renderer, dolly_file, batch
     assert [os.path.basename(f) for f in written] == [expected_file.name]
     with open(written[0], "rb") as f:
         assert f.read() == expected_file.read_bytes()
+
+
+def test_a_path_frame_has_the_surface_grain_and_a_still_the_screen_grain(scene_renderer):
+    # The default grain space, auto, is surface on a frame of a path and
+    # screen in a still (render), as in pbpr-batch; one written out is kept.
+    path = pbpr.CameraPath(KEYS)
+    camera = path.camera_at(path.frame_time(2, 5))
+    size = dict(width=48, height=36, seed=7)
+    (frame,) = list(scene_renderer.render_path(path, frames=5, frame_range=(2, 3), **size))
+    surface = {"painterly.post.grain_space": "surface"}
+    screen = {"painterly.post.grain_space": "screen"}
+    np.testing.assert_array_equal(frame, scene_renderer.render(camera, overrides=surface, **size))
+    still = scene_renderer.render(camera, **size)
+    np.testing.assert_array_equal(still, scene_renderer.render(camera, overrides=screen, **size))
+    assert not np.array_equal(frame, still)
+    (kept,) = list(scene_renderer.render_path(path, frames=5, frame_range=(2, 3),
+                                              overrides=screen, **size))
+    np.testing.assert_array_equal(kept, still)
+    # pbpr.turntable's frames are a sequence's too, as in pbpr-batch turntable.
+    turn = list(pbpr.turntable(scene_renderer, 4, **size))[1]
+    side = scene_renderer.turntable_camera(90.0, 48 / 36)
+    np.testing.assert_array_equal(turn, scene_renderer.render(side, overrides=surface, **size))
 
 
 def test_render_path_yields_frames_one_at_a_time_with_progress(scene_renderer):

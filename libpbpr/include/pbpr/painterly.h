@@ -27,6 +27,11 @@ enum class SizeUnit {
 
 /// Where the canvas grain lies (PostSettings::grainSpace).
 enum class GrainSpace {
+  /// Surface for a frame of a sequence (a camera path, a turntable, the
+  /// viewer following a path), Screen for a still: the program that knows
+  /// which it draws resolves it (PostSettings::resolvedForSequence); a frame
+  /// drawn with Auto unresolved takes Screen.
+  Auto,
   Screen,   ///< fixed to the image: the same weave on every frame
   Dynamic,  ///< a canvas that follows the camera's turns, sideways moves and zoom (post.h)
   Surface,  ///< on pass one's surface, its octaves chosen by depth; dynamic on the background
@@ -41,16 +46,24 @@ SizeUnit parseSizeUnit(std::string_view s);      ///< throws UsageError
 
 /// Post-processing of the painted image (OpenCV), each step switchable.
 struct PostSettings {
-  bool canvasGrain = true;                     ///< procedural canvas/paper texture
-  float grainStrength = 0.06f;                 ///< 0..1
-  float grainScale = 1.0f;                     ///< weave size in multiples of 4 pixels
-  GrainSpace grainSpace = GrainSpace::Screen;  ///< where the grain lies as the camera moves
-  bool edgeDarkening = true;                   ///< darken depth and normal discontinuities
-  float edgeStrength = 0.45f;                  ///< 0..1
-  int quantizeLevels = 0;                      ///< colour levels per channel; 0: off
-  float saturation = 1.08f;                    ///< 1: unchanged
+  bool canvasGrain = true;                   ///< procedural canvas/paper texture
+  float grainStrength = 0.06f;               ///< 0..1
+  float grainScale = 1.0f;                   ///< weave size in multiples of 4 pixels
+  GrainSpace grainSpace = GrainSpace::Auto;  ///< where the grain lies as the camera moves
+  bool edgeDarkening = true;                 ///< darken depth and normal discontinuities
+  float edgeStrength = 0.45f;                ///< 0..1
+  int quantizeLevels = 0;                    ///< colour levels per channel; 0: off
+  float saturation = 1.08f;                  ///< 1: unchanged
 
   void validate() const;  ///< throws UsageError
+
+  /// These settings for a frame of a sequence: grain space Auto becomes
+  /// Surface (the grain that follows the moving camera best,
+  /// docs/painterly.md); any other grain space is kept.
+  PostSettings resolvedForSequence() const;
+  /// These settings for a still: grain space Auto becomes Screen; any other
+  /// grain space is kept.
+  PostSettings resolvedForStill() const;
 };
 
 struct PainterlySettings {

@@ -46,6 +46,18 @@ void PostSettings::validate() const {
   requireRange("painterly.post.saturation", saturation, 0.0, 4.0);
 }
 
+PostSettings PostSettings::resolvedForSequence() const {
+  PostSettings resolved = *this;
+  if (resolved.grainSpace == GrainSpace::Auto) resolved.grainSpace = GrainSpace::Surface;
+  return resolved;
+}
+
+PostSettings PostSettings::resolvedForStill() const {
+  PostSettings resolved = *this;
+  if (resolved.grainSpace == GrainSpace::Auto) resolved.grainSpace = GrainSpace::Screen;
+  return resolved;
+}
+
 void PainterlySettings::validate() const {
   if (toString(placement) == "unknown") {
     throw UsageError("painterly.placement must be one of anchored, pixels");

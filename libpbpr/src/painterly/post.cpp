@@ -443,21 +443,21 @@ cv::Mat postGrain(const PostSettings& post, std::uint32_t seed, const cv::Rect& 
   const float grainStrength = std::clamp(finiteOr(post.grainStrength, 0.0f), 0.0f, 1.0f);
   if (!post.canvasGrain || !(grainStrength > 0.0f)) return cv::Mat();
   const float scale = std::clamp(finiteOr(post.grainScale, 1.0f), 0.25f, 64.0f);
-  if (post.grainSpace == GrainSpace::Screen) return cachedGrain(whole, seed, scale);
+  const GrainSpace space = post.resolvedForStill().grainSpace;  // Auto unresolved: a still's
+  if (space == GrainSpace::Screen) return cachedGrain(whole, seed, scale);
   if (!view) {
     throw UsageError(std::string("postProcess: painterly.post.grain_space ") +
-                     std::string(toString(post.grainSpace)) +
-                     " needs the frame's camera (a CanvasView)");
+                     std::string(toString(space)) + " needs the frame's camera (a CanvasView)");
   }
   if (!(view->referenceDistance > 0.0) || !std::isfinite(view->referenceDistance))
     throw UsageError("postProcess: the CanvasView's reference distance must be above 0");
   view->camera.validate();
-  if (post.grainSpace == GrainSpace::Surface) {
+  if (space == GrainSpace::Surface) {
     checkAov(depth, window.size(), 1, "depth");
     checkAov(normal, window.size(), 3, "normal");
   }
-  return detail::movingGrain(window.size(), window, whole, seed, scale, post.grainSpace, *view,
-                             depth, normal);
+  return detail::movingGrain(window.size(), window, whole, seed, scale, space, *view, depth,
+                             normal);
 }
 
 cv::Mat postProcessWithEdges(const cv::Mat& color, const cv::Mat& edges, const cv::Mat& grain,
