@@ -34,6 +34,7 @@
 
 #include <pbpr/error.h>
 #include <pbpr/setting_names.h>
+#include <pbpr/style.h>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -83,6 +84,9 @@ void addOptions(CLI::App& program, Args& args, SoakArgs& soak) {
                  "The canvas grain of the path measurement's paintings: a grain space (screen, "
                  "dynamic, surface) or none")
       ->check(CLI::IsMember(grains));
+  program.add_option("--path-set", args.pathSets,
+                     "A style override of the path measurement's paintings, KEY=VALUE as "
+                     "pbpr-batch --set takes it (repeatable; applied after --path-grain)");
   app::addOption(program, "--warmup", frame.warmup, "Untimed frames per row before the timed ones")
       ->check(CLI::Range(0, 100000));
   app::addBackendOption(program, frame.backend);
@@ -154,6 +158,22 @@ int runSoakOnly(const Args& args, const SoakArgs& soak) {
   return r.failures.empty() ? app::kExitOk : app::kExitRuntime;
 }
 
+// --path-set's overrides checked on the default style, the error naming
+// --path-set where the style's names --set.
+void checkPathSets(const std::vector<std::string>& sets) {
+  try {
+    Style style;
+    applyOverrides(style, sets);
+    style.painterly.validate();
+    style.eibpr.validate();
+  } catch (const UsageError& e) {
+    const std::string what = e.what();
+    const std::string set = "--set";
+    throw UsageError(what.rfind(set, 0) == 0 ? "--path-set" + what.substr(set.size())
+                                             : "--path-set: " + what);
+  }
+}
+
 int run(const Args& args, const SoakArgs& soak, const PoppingArgs& popping) {
   if (soak.frames > 0) return runSoakOnly(args, soak);
   if (!args.plotFrom.empty()) {
@@ -161,6 +181,7 @@ int run(const Args& args, const SoakArgs& soak, const PoppingArgs& popping) {
     return app::kExitOk;
   }
   // Every option is checked before anything is measured.
+  checkPathSets(args.pathSets);
   const ScalePlan plan = planScale(args);
   const Measurements m = measure(args, plan);
   const std::vector<Popping> pops = measurePopping(popping, args);

@@ -12,6 +12,7 @@
 #include <pbpr/image_io.h>
 #include <pbpr/io.h>
 #include <pbpr/point_cloud.h>
+#include <pbpr/style.h>
 
 #include <algorithm>
 #include <cmath>
@@ -210,11 +211,21 @@ PathCoherence measurePathCoherence(Renderer& renderer, const Model& model, const
   const std::vector<Camera> cameras = pathCameras(renderer.framingSphere(), aspect, args);
   std::cerr << kProgram << ": " << model.name << ": warping error along a " << c.frames << "-frame "
             << c.path << "\n";
-  c.passOne = meanWarpingError(renderer, cameras, e, nullptr);
   PainterlySettings p;
   p.seed = 7;
   p.post.canvasGrain = c.grain != "none";
   if (p.post.canvasGrain) p.post.grainSpace = parseGrainSpace(c.grain);
+  // --path-set overrides, on the default style as --path-grain leaves it.
+  c.sets = args.pathSets;
+  Style style;
+  style.eibpr = e;
+  style.painterly = p;
+  applyOverrides(style, c.sets);
+  style.eibpr.validate();
+  style.painterly.validate();
+  e = style.eibpr;
+  p = style.painterly;
+  c.passOne = meanWarpingError(renderer, cameras, e, nullptr);
   c.anchored = meanWarpingError(renderer, cameras, e, &p);
   p.placement = StrokePlacement::Pixels;
   c.pixels = meanWarpingError(renderer, cameras, e, &p);

@@ -68,6 +68,7 @@ struct Args {
   int pathFrames = 24;                ///< frames of the camera path measurement; 0: skip it
   std::string pathKind = "dolly";     ///< its path: dolly or orbit (PathCoherence)
   std::string pathGrain = "surface";  ///< the paintings' grain along it: a GrainSpace, or none
+  std::vector<std::string> pathSets;  ///< style overrides of its paintings (KEY=VALUE, as --set)
   bool json = false;
 
   // Scale rows (scale.h), each in a child process.
@@ -142,6 +143,7 @@ struct PathCoherence {
   std::string model;
   std::string path;   ///< dolly or orbit
   std::string grain;  ///< the grain space (painterly.post.grain_space), or none: grain off
+  std::vector<std::string> sets;  ///< style overrides (KEY=VALUE) on the default style
   int frames = 0;
   double passOne = 0.0;
   double anchored = 0.0;

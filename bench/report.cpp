@@ -245,6 +245,13 @@ std::string comparisonLine(const ScaleReport& report) {
          "x (target: at most 5x: " + (ratio <= 5.0 ? "met" : "not met") + ")";
 }
 
+// ", with K=V, K2=V2" for a path row's --path-set overrides; empty without.
+std::string setsText(const std::vector<std::string>& sets) {
+  std::string text;
+  for (const std::string& set : sets) text += (text.empty() ? ", with " : ", ") + set;
+  return text;
+}
+
 }  // namespace
 
 nlohmann::json reportJson(const Measurements& m, const Args& args, const ScalePlan& plan) {
@@ -284,6 +291,7 @@ nlohmann::json reportJson(const Measurements& m, const Args& args, const ScalePl
                           {"warping_error_pixels", c.pixels},
                           {"anchored_over_pass_one", c.anchoredOverPassOne()},
                           {"anchored_over_pixels", c.anchoredOverPixels()}});
+    if (!c.sets.empty()) j["paths"].back()["sets"] = c.sets;
   }
   if (plan.any()) {
     nlohmann::json sj = {{"sizes", plan.sizes},
@@ -321,10 +329,10 @@ void printReport(const Measurements& m, const Args& args, std::ostream& out) {
   }
   for (const PathCoherence& c : m.paths) {
     out << c.model << ": warping error along a " << c.frames << "-frame " << c.path
-        << " (painterly, default style, grain " << c.grain << "): pass one " << fixed(c.passOne, 2)
-        << ", anchored " << fixed(c.anchored, 2) << " (" << fixed(c.anchoredOverPassOne(), 2)
-        << "x pass one), pixels " << fixed(c.pixels, 2) << " (anchored / pixels "
-        << fixed(c.anchoredOverPixels(), 2) << ")\n";
+        << " (painterly, default style" << setsText(c.sets) << ", grain " << c.grain
+        << "): pass one " << fixed(c.passOne, 2) << ", anchored " << fixed(c.anchored, 2) << " ("
+        << fixed(c.anchoredOverPassOne(), 2) << "x pass one), pixels " << fixed(c.pixels, 2)
+        << " (anchored / pixels " << fixed(c.anchoredOverPixels(), 2) << ")\n";
   }
   for (const std::string& e : m.scale.errors) out << "not measured: " << e << "\n";
   for (const std::string& e : m.scale.skipped) out << "skipped: " << e << "\n";
