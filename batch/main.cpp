@@ -337,6 +337,13 @@ CLI::App* addPathsCommand(CLI::App& program, pbpr::cli::PathTemplateArgs& templ)
       ->check(CLI::Range(0.01f, 179.0f));
   pbpr::app::addOption(*pathsCmd, "--aspect", templ.aspect,
                        "Width / height of the frames the path is for (framing distance)");
+  pathsCmd
+      ->add_option("--style", templ.style,
+                   "The style the path file names: a built-in style (" +
+                       joinNames(builtinStyleNames()) +
+                       ") or a JSON preset file (default: film for dolly, crane and flyover, "
+                       "none for a turntable)")
+      ->check(pbpr::app::completions(builtinStyleNames(), pbpr::app::Complete::Files));
   return pathsCmd;
 }
 

@@ -31,6 +31,9 @@ struct PathTemplateArgs {
   double duration = 4.0;  ///< seconds
   float fov = 40.0f;
   float aspect = 1.0f;  ///< width / height of the frames it will be rendered at
+  /// The style the path names (a built-in name or a preset file); empty:
+  /// "film" for the kinds that move into the scene, none for a turntable.
+  std::string style;
 };
 
 /// Names of the kinds `paths` writes.

@@ -3,6 +3,7 @@
 
 #include <pbpr/camera_path.h>
 #include <pbpr/error.h>
+#include <pbpr/style.h>
 
 #include <cmath>
 #include <glm/gtc/constants.hpp>
@@ -76,6 +77,17 @@ std::vector<CameraKey> flyoverKeys(const WorldSphere& s, const PathTemplateArgs&
   return out;
 }
 
+// The style the path file names: the one given, else "film" for a path
+// that moves into the scene (its strokes keep their world size as the
+// camera approaches, docs/styles.md); a turntable names none.
+std::string templateStyle(const PathTemplateArgs& a) {
+  if (!a.style.empty()) {
+    loadStyle(a.style);  // an unknown name or a bad preset fails before the file is written
+    return a.style;
+  }
+  return a.kind == "turntable" ? std::string() : std::string("film");
+}
+
 }  // namespace
 
 const std::vector<std::string>& pathTemplateKinds() {
@@ -110,6 +122,7 @@ int runPathTemplate(const PathTemplateArgs& a) {
   } else {
     throw UsageError("paths: unknown kind '" + a.kind + "': turntable, dolly, crane or flyover");
   }
+  path.styleName = templateStyle(a);
   for (std::size_t i = 0; i < path.keys.size(); ++i) {
     path.keys[i].time =
         a.duration * static_cast<double>(i) / static_cast<double>(path.keys.size() - 1);

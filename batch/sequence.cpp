@@ -367,6 +367,11 @@ int renderSequence(const RenderArgs& args, const SequenceArgs& t, const FrameSou
   // Every camera of this run first: a source that refuses one (a path whose
   // eye meets its target between keys) fails before any frame is drawn.
   for (int f : plan.mine) source.camera(renderer.framingSphere(), aspect, f);
+  // Sizes in first_frame units from frame 0 of the whole run, not of this
+  // shard or range: every shard draws its frames as a whole run does.
+  Style style = plan.style;
+  style.painterly = style.painterly.resolvedForFirstFrame(
+      source.camera(renderer.framingSphere(), aspect, 0), plan.height);
 
   Progress progress(static_cast<int>(plan.mine.size()), t.quiet);
   const auto t0 = app::Clock::now();
@@ -396,7 +401,7 @@ int renderSequence(const RenderArgs& args, const SequenceArgs& t, const FrameSou
     if (!complete) {
       const auto f0 = app::Clock::now();
       const Camera camera = source.camera(renderer.framingSphere(), aspect, f);
-      const Frame frame = drawFrame(renderer, camera, args, plan.style, plan.aovs);
+      const Frame frame = drawFrame(renderer, camera, args, style, plan.aovs);
       writeImage(colorPath(dir, f).string(), frame.color);  // a temporary file, renamed into place
       for (const auto& [aov, image] : frame.aovs)
         writeImage(aovPath(dir, aov, f).string(), encodeAov(aov, image));

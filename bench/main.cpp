@@ -87,6 +87,9 @@ void addOptions(CLI::App& program, Args& args, SoakArgs& soak) {
   program.add_option("--path-set", args.pathSets,
                      "A style override of the path measurement's paintings, KEY=VALUE as "
                      "pbpr-batch --set takes it (repeatable; applied after --path-grain)");
+  app::addOption(program, "--path-style", args.pathStyle,
+                 "The style of the path measurement's paintings, a built-in style or a preset "
+                 "file (default: the default style; --path-grain and --path-set apply on it)");
   app::addOption(program, "--warmup", frame.warmup, "Untimed frames per row before the timed ones")
       ->check(CLI::Range(0, 100000));
   app::addBackendOption(program, frame.backend);
@@ -182,6 +185,11 @@ int run(const Args& args, const SoakArgs& soak, const PoppingArgs& popping) {
   }
   // Every option is checked before anything is measured.
   checkPathSets(args.pathSets);
+  try {
+    loadStyle(args.pathStyle);
+  } catch (const Error& e) {
+    throw UsageError(std::string("--path-style: ") + e.what());
+  }
   const ScalePlan plan = planScale(args);
   const Measurements m = measure(args, plan);
   const std::vector<Popping> pops = measurePopping(popping, args);

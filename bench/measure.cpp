@@ -211,12 +211,14 @@ PathCoherence measurePathCoherence(Renderer& renderer, const Model& model, const
   const std::vector<Camera> cameras = pathCameras(renderer.framingSphere(), aspect, args);
   std::cerr << kProgram << ": " << model.name << ": warping error along a " << c.frames << "-frame "
             << c.path << "\n";
-  PainterlySettings p;
+  PainterlySettings p = loadStyle(args.pathStyle).painterly;
   p.seed = 7;
   p.post.canvasGrain = c.grain != "none";
   if (p.post.canvasGrain) p.post.grainSpace = parseGrainSpace(c.grain);
   // --path-set overrides, on the default style as --path-grain leaves it.
   c.sets = args.pathSets;
+  // The report names a style other than the default among the overrides.
+  if (args.pathStyle != "default") c.sets.insert(c.sets.begin(), "style " + args.pathStyle);
   Style style;
   style.eibpr = e;
   style.painterly = p;
@@ -226,6 +228,7 @@ PathCoherence measurePathCoherence(Renderer& renderer, const Model& model, const
   e = style.eibpr;
   p = style.painterly;
   p.post = p.post.resolvedForSequence();  // a path's frames, as pbpr-batch path draws them
+  p = p.resolvedForFirstFrame(cameras.front(), e.height);
   c.passOne = meanWarpingError(renderer, cameras, e, nullptr);
   c.anchored = meanWarpingError(renderer, cameras, e, &p);
   p.placement = StrokePlacement::Pixels;

@@ -69,6 +69,7 @@ struct Args {
   std::string pathKind = "dolly";     ///< its path: dolly or orbit (PathCoherence)
   std::string pathGrain = "surface";  ///< the paintings' grain along it: a GrainSpace, or none
   std::vector<std::string> pathSets;  ///< style overrides of its paintings (KEY=VALUE, as --set)
+  std::string pathStyle = "default";  ///< the style of its paintings, before the overrides
   bool json = false;
 
   // Scale rows (scale.h), each in a child process.

@@ -50,6 +50,7 @@ set(PBPR_ASSETS
   styles/watercolour.json
   styles/pointillist.json
   styles/sketch.json
+  styles/film.json
 )
 pbpr_embed_files(
   OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/generated/assets_embedded.cpp"

@@ -1,8 +1,9 @@
 // pbpr-batch path and paths: a short path on builtin:scene (its first frame
 // is `render` at the first key), the default grain (surface on a path,
 // screen in a still), shards whose union is the single run byte
-// for byte, --resume refusing a changed path, the path's style in force, the
-// paths templates, errors with their exit codes, and SIGTERM while the run
+// for byte, sizes in first_frame units from frame 0 of the whole run,
+// --resume refusing a changed path, the path's style in force, the paths
+// templates and their style, errors with their exit codes, and SIGTERM while the run
 // prepares.
 #include <gtest/gtest.h>
 #include <pbpr/camera_path.h>
@@ -162,6 +163,31 @@ TEST(PathCli, TheDefaultGrainIsSurfaceOnAPathAndScreenInAStill) {
   EXPECT_NE(bytes(dir / "default.png"), bytes(dir / "surface.png"));
 }
 
+// Sizes in first_frame units come from frame 0 of the whole run: frame 2
+// alone (--frames-range 2:3, its camera nearer than frame 0's) is frame 2 of
+// the whole run, and frame 0 is a still at the first key, which resolves
+// the unit with its own camera; the last frame's strokes, fixed in the
+// world, differ from a still's there.
+TEST(PathCli, FirstFrameSizesComeFromFrameZeroOfTheWholeRun) {
+  const fs::path dir = fresh("first_frame");
+  writeText(dir / "p.json", kPath);
+  const std::vector<std::string> film = {"--style", "film", "--set", kSurfaceGrain};
+  const auto run = [&](const std::string& name, std::vector<std::string> extra) {
+    extra.insert(extra.begin(), film.begin(), film.end());
+    const ProcessResult r = runProcess(pathArgs(dir / "p.json", dir / name, extra));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+  };
+  run("whole", {});
+  run("alone", {"--frames-range", "2:3"});
+  EXPECT_EQ(bytes(dir / "alone" / frame(2)), bytes(dir / "whole" / frame(2)));
+  EXPECT_FALSE(fs::exists(dir / "alone" / frame(1)));
+  const ProcessResult still = renderKey0(dir / "key0.png", film);
+  ASSERT_EQ(still.exitCode, 0) << still.err;
+  EXPECT_EQ(bytes(dir / "key0.png"), bytes(dir / "whole" / frame(0)));
+  // Pixel sizes (the default style) give another frame 2.
+  EXPECT_NE(bytes(dir / "whole" / frame(2)), bytes(singleRun() / "out" / frame(2)));
+}
+
 TEST(PathCli, ShardsUnionIsTheSingleRunByteForByte) {
   const fs::path dir = fresh("shards");
   writeText(dir / "p.json", kPath);
@@ -222,7 +248,20 @@ TEST(PathCli, PathsWritesEachKindAsAPathThatLoads) {
     const pbpr::CameraPath path = pbpr::CameraPath::load(file.string());
     EXPECT_DOUBLE_EQ(path.duration(), 3.0) << kind;
     EXPECT_GE(path.keys.size(), 2u) << kind;
+    // The paths that move into the scene name the film style (strokes fixed
+    // in the world from the first frame); a turntable names none.
+    EXPECT_EQ(path.styleName, std::string(kind) == "turntable" ? "" : "film") << kind;
   }
+  const fs::path sketch = dir / "sketch.json";
+  const ProcessResult given = runProcess(
+      {kBatch, "paths", "dolly", "builtin:scene", "-o", sketch.string(), "--style", "sketch"});
+  ASSERT_EQ(given.exitCode, 0) << given.err;
+  EXPECT_EQ(pbpr::CameraPath::load(sketch.string()).styleName, "sketch");
+  const ProcessResult unknown = runProcess({kBatch, "paths", "dolly", "builtin:scene", "-o",
+                                            (dir / "oils.json").string(), "--style", "oils"});
+  EXPECT_EQ(unknown.exitCode, 1);
+  EXPECT_NE(unknown.err.find("oils"), std::string::npos) << unknown.err;
+  EXPECT_FALSE(fs::exists(dir / "oils.json"));
   // The turntable's keys lie on its circle: all at one distance from the target.
   const pbpr::CameraPath turn = pbpr::CameraPath::load((dir / "turntable.json").string());
   const double radius = glm::length(turn.keys[0].eye - turn.keys[0].target);

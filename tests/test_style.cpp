@@ -1,6 +1,7 @@
 // Styles (JSON presets, the built-ins in assets/styles/, overrides) and the
 // painterly settings' names and ranges. No GL context.
 #include <gtest/gtest.h>
+#include <pbpr/camera.h>
 #include <pbpr/error.h>
 #include <pbpr/painterly.h>
 #include <pbpr/setting_names.h>
@@ -106,6 +107,62 @@ TEST(PainterlySettings, AutoGrainIsSurfaceForASequenceAndScreenForAStill) {
   EXPECT_EQ(screen.painterly.post.resolvedForSequence().grainSpace, GrainSpace::Screen);
 }
 
+// first_frame: the world width that strokeSize pixels have at the first
+// camera's target distance, strokeSize * 2 d tan(fov / 2) / H; the other
+// units are kept as they are.
+TEST(PainterlySettings, FirstFrameSizeResolvesToTheWorldSizeAtTheFirstCamera) {
+  PainterlySettings p;
+  p.sizeUnit = parseSizeUnit("first_frame");
+  EXPECT_EQ(toString(p.sizeUnit), "first_frame");
+  p.strokeSize = 14.0f;
+  p.layers = 3;
+  EXPECT_NO_THROW(p.validate());
+  Camera first;
+  first.eye = {1.0, 2.0, 6.0};
+  first.target = {1.0, 2.0, 2.0};  // d = 4
+  first.fovYDegrees = 40.0f;
+  const PainterlySettings world = p.resolvedForFirstFrame(first, 384);
+  EXPECT_EQ(world.sizeUnit, SizeUnit::World);
+  const double expected = 14.0 * 2.0 * 4.0 * std::tan(glm::radians(20.0)) / 384.0;
+  EXPECT_NEAR(world.strokeSize, expected, 1e-6);
+  EXPECT_NEAR(world.strokeSize, 0.106, 0.001);  // the world size measured on builtin:scene
+  EXPECT_EQ(world.layers, 3);                   // the rest is kept
+  // Twice the distance, twice the size; twice the height, half.
+  Camera farther = first;
+  farther.eye = {1.0, 2.0, 10.0};
+  EXPECT_NEAR(p.resolvedForFirstFrame(farther, 384).strokeSize, 2.0 * expected, 1e-6);
+  EXPECT_NEAR(p.resolvedForFirstFrame(first, 768).strokeSize, 0.5 * expected, 1e-6);
+  EXPECT_THROW(p.resolvedForFirstFrame(first, 0), UsageError);
+  for (SizeUnit u : {SizeUnit::Pixels, SizeUnit::Samples, SizeUnit::World}) {
+    PainterlySettings other;
+    other.sizeUnit = u;
+    other.strokeSize = 3.0f;
+    const PainterlySettings kept = other.resolvedForFirstFrame(first, 384);
+    EXPECT_EQ(kept.sizeUnit, u) << toString(u);
+    EXPECT_EQ(kept.strokeSize, 3.0f) << toString(u);
+  }
+  const std::vector<std::string> names = sizeUnitNames();
+  EXPECT_NE(std::find(names.begin(), names.end(), "first_frame"), names.end());
+}
+
+// The film style: the default with sizes fixed in the world from the first
+// frame, three layers, lighter edges, the grain auto (surface on a path).
+TEST(Style, FilmIsTheDefaultWithFirstFrameSizes) {
+  const Style film = loadStyle("film");
+  EXPECT_EQ(film.name, "film");
+  EXPECT_NO_THROW(film.painterly.validate());
+  EXPECT_EQ(film.painterly.sizeUnit, SizeUnit::FirstFrame);
+  EXPECT_EQ(film.painterly.strokeSize, PainterlySettings{}.strokeSize);
+  EXPECT_EQ(film.painterly.layers, 3);
+  EXPECT_EQ(film.painterly.post.edgeStrength, 0.2f);
+  EXPECT_EQ(film.painterly.post.grainSpace, GrainSpace::Auto);
+  Style fromDefault = loadStyle("default");
+  applyOverrides(fromDefault, {"painterly.size_unit=first_frame", "painterly.layers=3",
+                               "painterly.post.edge_strength=0.2"});
+  fromDefault.name = "film";
+  EXPECT_EQ(toJson(film), toJson(fromDefault));  // nothing else differs from the default
+}
+
 TEST(PainterlySettings, ValidateCatchesEachBadField) {
   struct Case {
     const char* key;  // named in the message
@@ -174,7 +231,8 @@ TEST(PainterlySettings, ValidateCatchesEachBadField) {
 
 TEST(Style, BuiltinsLoadAndValidate) {
   const std::vector<std::string> names = builtinStyleNames();
-  for (const char* required : {"default", "impasto", "watercolour", "pointillist", "sketch"}) {
+  for (const char* required :
+       {"default", "impasto", "watercolour", "pointillist", "sketch", "film"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), required), names.end()) << required;
   }
   for (const std::string& name : names) {

@@ -195,8 +195,11 @@ void strokesPanel(PainterlySettings& p) {
   ImGui::SliderInt("layers", &p.layers, 1, 3);
   tooltip("Coarse to fine; each finer layer halves the size and goes where detail is high");
   ImGui::SliderFloat("size", &p.strokeSize, 2.0f, 60.0f, "%.1f");
-  const SizeUnit units[] = {SizeUnit::Pixels, SizeUnit::Samples, SizeUnit::World};
-  combo("size unit", p.sizeUnit, units, "pixels, sampling intervals or world units");
+  const SizeUnit units[] = {SizeUnit::Pixels, SizeUnit::Samples, SizeUnit::World,
+                            SizeUnit::FirstFrame};
+  combo("size unit", p.sizeUnit, units,
+        "pixels, sampling intervals, world units, or the world size pixels have at the first "
+        "frame");
   ImGui::SliderFloat("aspect", &p.aspect, 0.5f, 8.0f);
   tooltip("Length / width, along the principal direction e1");
   ImGui::Checkbox("anisotropic", &p.anisotropic);

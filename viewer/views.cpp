@@ -144,6 +144,10 @@ cv::Mat renderView(App& app, Renderer& renderer, const Camera& camera) {
   PainterlySettings p = app.style.painterly;
   // A view that follows a path draws a frame of it, as pbpr-batch path does.
   p.post = app.path.view ? p.post.resolvedForSequence() : p.post.resolvedForStill();
+  // Sizes in first_frame units: from the path's first key while following
+  // it; a still (the orbit) takes its own camera in the renderer.
+  if (app.path.view && !app.path.path.keys.empty())
+    p = p.resolvedForFirstFrame(app.path.path.cameraAt(app.path.path.frameTime(0, 1)), e.height);
   if (app.view == View::Painting || app.view == View::StrokesAlone) {
     if (app.view == View::StrokesAlone) {
       p.overPassOne = false;

@@ -71,6 +71,12 @@ Frame Renderer::Impl::frame(const Camera& cameraIn, const EibprSettings& setting
   cameraIn.validate(sphere.radius);
   requireSurfacePoints();
   if (painterly) painterly->validate();
+  // A size unit first_frame left unresolved: the frame's own camera, as for a still.
+  PainterlySettings stillSizes;
+  if (painterly && painterly->sizeUnit == SizeUnit::FirstFrame) {
+    stillSizes = painterly->resolvedForFirstFrame(cameraIn, settings.height);
+    painterly = &stillSizes;
+  }
   const int maxSide = maxUntiledSize(settings.ssaa);
   if (!window && (settings.width > maxSide || settings.height > maxSide))
     return tiledFrame(cameraIn, settings, painterly, TileOptions{});

@@ -74,8 +74,10 @@ constexpr std::pair<const char*, GrainSpace> kGrainSpaces[] = {{"auto", GrainSpa
                                                                {"screen", GrainSpace::Screen},
                                                                {"dynamic", GrainSpace::Dynamic},
                                                                {"surface", GrainSpace::Surface}};
-constexpr std::pair<const char*, SizeUnit> kSizeUnits[] = {
-    {"pixels", SizeUnit::Pixels}, {"samples", SizeUnit::Samples}, {"world", SizeUnit::World}};
+constexpr std::pair<const char*, SizeUnit> kSizeUnits[] = {{"pixels", SizeUnit::Pixels},
+                                                           {"samples", SizeUnit::Samples},
+                                                           {"world", SizeUnit::World},
+                                                           {"first_frame", SizeUnit::FirstFrame}};
 }  // namespace
 
 std::string_view toString(NormalMode m) {

@@ -263,6 +263,12 @@ Frame Renderer::Impl::tiledFrame(const Camera& cameraIn, const EibprSettings& se
   cameraIn.validate(sphere.radius);
   requireSurfacePoints();
   if (painterly) painterly->validate();
+  // A size unit first_frame left unresolved: the frame's own camera, as for a still.
+  PainterlySettings stillSizes;
+  if (painterly && painterly->sizeUnit == SizeUnit::FirstFrame) {
+    stillSizes = painterly->resolvedForFirstFrame(cameraIn, settings.height);
+    painterly = &stillSizes;
+  }
   const auto start = Clock::now();
   const int width = settings.width, height = settings.height;
   const int margin = tileMargin(cameraIn, settings, painterly);

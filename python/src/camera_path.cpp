@@ -347,6 +347,10 @@ PathRender planPathRender(const py::object& rendererObject, const PyCameraPath& 
     r.frames.push_back(f);
     r.cameras.push_back(camera);
   }
+  // Sizes in first_frame units from the path's frame 0, whatever the range,
+  // as pbpr-batch path resolves them.
+  r.request.style.painterly = r.request.style.painterly.resolvedForFirstFrame(
+      p.path.cameraAt(p.path.frameTime(0, r.total)), r.request.style.eibpr.height);
   return r;
 }
 

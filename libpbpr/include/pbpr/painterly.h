@@ -14,6 +14,8 @@
 
 namespace pbpr {
 
+struct Camera;
+
 enum class StrokePlacement {
   Anchored,  ///< a seeded subset of the points, stable ids: strokes stay on the surface as the
              ///< camera moves
@@ -23,6 +25,12 @@ enum class SizeUnit {
   Pixels,   ///< on screen, at the stroke's distance: size in pixels
   Samples,  ///< multiples of the cloud's sampling interval
   World,    ///< world units
+  /// The world size that `strokeSize` pixels have at the first frame's
+  /// target distance, then fixed in the world (strokes grow as the camera
+  /// approaches): the program that knows the sequence's first camera
+  /// resolves it (PainterlySettings::resolvedForFirstFrame); a frame drawn
+  /// with it unresolved takes its own camera, as a still does.
+  FirstFrame,
 };
 
 /// Where the canvas grain lies (PostSettings::grainSpace).
@@ -95,6 +103,13 @@ struct PainterlySettings {
   PostSettings post;
 
   void validate() const;  ///< throws UsageError
+
+  /// These settings with a size unit FirstFrame turned into World: the
+  /// width `strokeSize` pixels have at `first`'s target distance d in an
+  /// image `outputHeight` pixels high (strokeSize * 2 d tan(fov / 2) /
+  /// outputHeight). `first` is the sequence's frame 0 (of the whole run, not
+  /// of a shard or range), or a still's own camera. Any other unit is kept.
+  PainterlySettings resolvedForFirstFrame(const Camera& first, int outputHeight) const;
 };
 
 }  // namespace pbpr

@@ -3,6 +3,7 @@
 // also what `--set` takes), so one message serves the C++ API, the JSON
 // presets and the command line.
 
+#include <pbpr/camera.h>
 #include <pbpr/error.h>
 #include <pbpr/painterly.h>
 
@@ -58,6 +59,22 @@ PostSettings PostSettings::resolvedForStill() const {
   return resolved;
 }
 
+PainterlySettings PainterlySettings::resolvedForFirstFrame(const Camera& first,
+                                                           int outputHeight) const {
+  PainterlySettings resolved = *this;
+  if (sizeUnit != SizeUnit::FirstFrame) return resolved;
+  if (outputHeight <= 0) {
+    throw UsageError("painterly.size_unit first_frame needs an image height above 0, got " +
+                     std::to_string(outputHeight));
+  }
+  const double distance = glm::length(first.target - first.eye);
+  const double halfFov = glm::radians(static_cast<double>(first.fovYDegrees)) * 0.5;
+  resolved.strokeSize = static_cast<float>(strokeSize * 2.0 * distance * std::tan(halfFov) /
+                                           static_cast<double>(outputHeight));
+  resolved.sizeUnit = SizeUnit::World;
+  return resolved;
+}
+
 void PainterlySettings::validate() const {
   if (toString(placement) == "unknown") {
     throw UsageError("painterly.placement must be one of anchored, pixels");
@@ -70,7 +87,7 @@ void PainterlySettings::validate() const {
                      std::string(toString(sizeUnit)) + "), got " + str(strokeSize));
   }
   if (toString(sizeUnit) == "unknown") {
-    throw UsageError("painterly.size_unit must be one of pixels, samples, world");
+    throw UsageError("painterly.size_unit must be one of pixels, samples, world, first_frame");
   }
   requireRange("painterly.aspect", aspect, 0.2, 20.0);
   requireRange("painterly.spacing", spacing, 0.05, 10.0);

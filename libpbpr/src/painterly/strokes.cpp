@@ -298,7 +298,8 @@ float setLayerWidth(const gl::Program& p, const StrokeFrame& frame,
       }
       return sizePx * scale;
     case SizeUnit::Samples:
-    case SizeUnit::World: break;
+    case SizeUnit::World:
+    case SizeUnit::FirstFrame: break;  // world units by here: the renderer resolves it
   }
   const float world =
       settings.strokeSize * scale *
