@@ -53,23 +53,8 @@ namespace {
 using namespace pbpr;
 using namespace pbpr::bench;
 
-void addOptions(CLI::App& program, Args& args, SoakArgs& soak) {
-  FrameSettings& frame = args.frame;
-  program.add_option("INPUT", args.inputs, "Further models: a file path or builtin:NAME each");
-  app::addOption(program, "--data-dir", args.dataDir, "Folder with bunny_scans/bun.conf");
-  program.add_flag("--no-data", args.noData,
-                   "Skip the bunny (measure builtin:scene and INPUTs only)");
-  app::addImageSizeOptions(program, frame.eibpr.width, frame.eibpr.height);
-  app::addOption(program, "--s", frame.eibpr.bufferRatio,
-                 "Buffer ratio s = screen / buffer size, every row (0: automatic)")
-      ->check(CLI::Range(0.0f, 1000.0f));
-  app::addOption(program, "--ssaa", frame.eibpr.ssaa, "Supersampling 1, 2 or 4, every row")
-      ->check(CLI::IsMember({1, 2, 4}));
-  app::addOption(program, "--frames", frame.frames, "Timed frames per row (one turntable turn)")
-      ->check(CLI::Range(1, 100000));
-  app::addOption(program, "--coherence-frames", args.coherenceFrames,
-                 "Turntable frames of the painterly warping-error measurement (0: skip)")
-      ->check(CLI::Range(0, 3600));
+// The camera path measurement's options.
+void addPathOptions(CLI::App& program, Args& args) {
   app::addOption(program, "--path-frames", args.pathFrames,
                  "Frames of the camera path measurement: the warping error of pass one, anchored "
                  "and pixel strokes along --path-kind (0: skip)")
@@ -90,6 +75,26 @@ void addOptions(CLI::App& program, Args& args, SoakArgs& soak) {
   app::addOption(program, "--path-style", args.pathStyle,
                  "The style of the path measurement's paintings, a built-in style or a preset "
                  "file (default: the default style; --path-grain and --path-set apply on it)");
+}
+
+void addOptions(CLI::App& program, Args& args, SoakArgs& soak) {
+  FrameSettings& frame = args.frame;
+  program.add_option("INPUT", args.inputs, "Further models: a file path or builtin:NAME each");
+  app::addOption(program, "--data-dir", args.dataDir, "Folder with bunny_scans/bun.conf");
+  program.add_flag("--no-data", args.noData,
+                   "Skip the bunny (measure builtin:scene and INPUTs only)");
+  app::addImageSizeOptions(program, frame.eibpr.width, frame.eibpr.height);
+  app::addOption(program, "--s", frame.eibpr.bufferRatio,
+                 "Buffer ratio s = screen / buffer size, every row (0: automatic)")
+      ->check(CLI::Range(0.0f, 1000.0f));
+  app::addOption(program, "--ssaa", frame.eibpr.ssaa, "Supersampling 1, 2 or 4, every row")
+      ->check(CLI::IsMember({1, 2, 4}));
+  app::addOption(program, "--frames", frame.frames, "Timed frames per row (one turntable turn)")
+      ->check(CLI::Range(1, 100000));
+  app::addOption(program, "--coherence-frames", args.coherenceFrames,
+                 "Turntable frames of the painterly warping-error measurement (0: skip)")
+      ->check(CLI::Range(0, 3600));
+  addPathOptions(program, args);
   app::addOption(program, "--warmup", frame.warmup, "Untimed frames per row before the timed ones")
       ->check(CLI::Range(0, 100000));
   app::addBackendOption(program, frame.backend);

@@ -217,12 +217,11 @@ PathCoherence measurePathCoherence(Renderer& renderer, const Model& model, const
   if (p.post.canvasGrain) p.post.grainSpace = parseGrainSpace(c.grain);
   // --path-set overrides, on --path-style's style as --path-grain leaves it.
   c.sets = args.pathSets;
+  c.style = args.pathStyle;
   Style style;
   style.eibpr = e;
   style.painterly = p;
   applyOverrides(style, c.sets);
-  // The report names a style other than the default among the overrides.
-  if (args.pathStyle != "default") c.sets.insert(c.sets.begin(), "style " + args.pathStyle);
   style.eibpr.validate();
   style.painterly.validate();
   e = style.eibpr;

@@ -144,7 +144,8 @@ struct PathCoherence {
   std::string model;
   std::string path;   ///< dolly or orbit
   std::string grain;  ///< the grain space (painterly.post.grain_space), or none: grain off
-  std::vector<std::string> sets;  ///< style overrides (KEY=VALUE) on the default style
+  std::string style = "default";  ///< the style of its paintings (--path-style)
+  std::vector<std::string> sets;  ///< style overrides (KEY=VALUE) on that style
   int frames = 0;
   double passOne = 0.0;
   double anchored = 0.0;

@@ -291,6 +291,7 @@ nlohmann::json reportJson(const Measurements& m, const Args& args, const ScalePl
                           {"warping_error_pixels", c.pixels},
                           {"anchored_over_pass_one", c.anchoredOverPassOne()},
                           {"anchored_over_pixels", c.anchoredOverPixels()}});
+    if (c.style != "default") j["paths"].back()["style"] = c.style;
     if (!c.sets.empty()) j["paths"].back()["sets"] = c.sets;
   }
   if (plan.any()) {
@@ -329,7 +330,7 @@ void printReport(const Measurements& m, const Args& args, std::ostream& out) {
   }
   for (const PathCoherence& c : m.paths) {
     out << c.model << ": warping error along a " << c.frames << "-frame " << c.path
-        << " (painterly, default style" << setsText(c.sets) << ", grain " << c.grain
+        << " (painterly, " << c.style << " style" << setsText(c.sets) << ", grain " << c.grain
         << "): pass one " << fixed(c.passOne, 2) << ", anchored " << fixed(c.anchored, 2) << " ("
         << fixed(c.anchoredOverPassOne(), 2) << "x pass one), pixels " << fixed(c.pixels, 2)
         << " (anchored / pixels " << fixed(c.anchoredOverPixels(), 2) << ")\n";

@@ -12,6 +12,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -186,6 +188,50 @@ TEST(PathCli, FirstFrameSizesComeFromFrameZeroOfTheWholeRun) {
   EXPECT_EQ(bytes(dir / "key0.png"), bytes(dir / "whole" / frame(0)));
   // Pixel sizes (the default style) give another frame 2.
   EXPECT_NE(bytes(dir / "whole" / frame(2)), bytes(singleRun() / "out" / frame(2)));
+
+  // The last frame (the last key, nearer and wider than the first) keeps
+  // the first key's world size, 14 px x 2 d tan(20 deg) / 64 at d = |eye -
+  // target| of key 0: it is a still at the last key with that world size,
+  // not a still there in first_frame units (its own camera's size).
+  const double d = std::sqrt(0.5 * 0.5 + 0.75 * 0.75 + 3.6 * 3.6);
+  char world[64];
+  std::snprintf(world, sizeof world, "painterly.stroke_size=%.9g",
+                14.0 * 2.0 * d * std::tan(20.0 * 3.14159265358979 / 180.0) / 64.0);
+  const auto lastKey = [&](const std::string& name, const std::vector<std::string>& extra) {
+    std::vector<std::string> a = {kBatch,
+                                  "render",
+                                  "builtin:scene",
+                                  "-o",
+                                  (dir / name).string(),
+                                  "--eye",
+                                  "2,1,0.6",
+                                  "--target",
+                                  "0,0.9,0",
+                                  "--up",
+                                  "0,1,0.1",
+                                  "--fov",
+                                  "45",
+                                  "--width",
+                                  "64",
+                                  "--height",
+                                  "64"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    const ProcessResult r = runProcess(a);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return cv::imread((dir / name).string());
+  };
+  const cv::Mat last = cv::imread((dir / "whole" / frame(kFrames - 1)).string());
+  const cv::Mat fixedInWorld = lastKey(
+      "world.png", {"--set", kSurfaceGrain, "--set", "painterly.size_unit=world", "--set", world,
+                    "--set", "painterly.layers=3", "--set", "painterly.post.edge_strength=0.2"});
+  const cv::Mat ownCamera = lastKey("own.png", film);
+  ASSERT_FALSE(last.empty() || fixedInWorld.empty() || ownCamera.empty());
+  const auto meanDiff = [](const cv::Mat& a, const cv::Mat& b) {
+    return cv::norm(a, b, cv::NORM_L1) / static_cast<double>(a.total() * 3);
+  };
+  // --up is made unit by the path (a float rounding of the view at most).
+  EXPECT_LT(meanDiff(last, fixedInWorld), 2.0);
+  EXPECT_GT(meanDiff(last, ownCamera), 2.0 * meanDiff(last, fixedInWorld) + 0.5);
 }
 
 TEST(PathCli, ShardsUnionIsTheSingleRunByteForByte) {
@@ -259,7 +305,7 @@ TEST(PathCli, PathsWritesEachKindAsAPathThatLoads) {
   EXPECT_EQ(pbpr::CameraPath::load(sketch.string()).styleName, "sketch");
   const ProcessResult unknown = runProcess({kBatch, "paths", "dolly", "builtin:scene", "-o",
                                             (dir / "oils.json").string(), "--style", "oils"});
-  EXPECT_EQ(unknown.exitCode, 1);
+  EXPECT_EQ(unknown.exitCode, 2);  // as render --style takes an unknown name
   EXPECT_NE(unknown.err.find("oils"), std::string::npos) << unknown.err;
   EXPECT_FALSE(fs::exists(dir / "oils.json"));
   // The turntable's keys lie on its circle: all at one distance from the target.
