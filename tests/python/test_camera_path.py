@@ -174,8 +174,9 @@ W, H, FRAMES = 96, 72, 5
 def test_a_key_frame_is_pbpr_batch_paths_frame(scene_renderer, dolly_file, batch, tmp_path):
     # The dolly's last frame (its last key). What must agree for the same
     # pixels: the cloud (builtin:scene, loaded by the same loader, no
-    # denoising), the size, the style with its post steps (default: the
-    # path names none, and --style says so), the seed (pbpr-batch's default
+    # denoising), the size, the style with its post steps (the file's: the
+    # dolly names film, whose sizes both take from frame 0, not from the
+    # range's first frame), the seed (pbpr-batch's default
     # is the style's, Python's 1: both given), the frame count (it sets the
     # frame's time: frameTime(4, 5), the last key) and the backend (EGL and
     # OSMesa may round differently). Then the same library code draws the
@@ -185,7 +186,7 @@ def test_a_key_frame_is_pbpr_batch_paths_frame(scene_renderer, dolly_file, batch
     out = tmp_path / "batch"
     subprocess.run([batch, "path", "builtin:scene", "--camera-path", str(dolly_file), "-o",
                     str(out), "--frames", str(FRAMES), "--frames-range", f"{last}:{FRAMES}",
-                    "--width", str(W), "--height", str(H), "--seed", "7", "--style", "default",
+                    "--width", str(W), "--height", str(H), "--seed", "7",
                     "--backend", scene_renderer.backend, "--quiet"], check=True,
                    capture_output=True)
     expected_file = out / f"frame_{last:04d}.png"
@@ -280,6 +281,22 @@ def test_render_path_checks_its_arguments_before_any_frame(scene_renderer, tmp_p
         scene_renderer.render_path(through, frames=3, width=32, height=24,
                                    output_dir=tmp_path / "none")
     assert not (tmp_path / "none").exists()
+
+
+def test_first_frame_sizes_come_from_the_paths_frame_0_whatever_the_range(scene_renderer):
+    # size_unit first_frame (the film style): frame 2 alone is frame 2 of
+    # the whole path, drawn with frame 0's world size, not with a still's
+    # at its own camera (nearer than frame 0's: smaller strokes).
+    path = pbpr.CameraPath(KEYS)
+    size = dict(width=48, height=36, seed=7, style="film")
+    whole = list(scene_renderer.render_path(path, frames=5, **size))
+    (alone,) = list(scene_renderer.render_path(path, frames=5, frame_range=(2, 3), **size))
+    np.testing.assert_array_equal(alone, whole[2])
+    surface = {"painterly.post.grain_space": "surface"}
+    first = scene_renderer.render(path.camera_at(path.frame_time(0, 5)), overrides=surface, **size)
+    np.testing.assert_array_equal(whole[0], first)
+    own = scene_renderer.render(path.camera_at(path.frame_time(2, 5)), overrides=surface, **size)
+    assert not np.array_equal(alone, own)
 
 
 def test_the_paths_style_is_in_force_unless_style_is_given(scene_renderer):
