@@ -16,16 +16,6 @@
 namespace pbpr::cli {
 namespace {
 
-CameraKey keyOf(const Camera& c, double time) {
-  CameraKey k;
-  k.time = time;
-  k.eye = c.eye;
-  k.target = c.target;
-  k.up = glm::dvec3(c.up);
-  k.fovYDegrees = c.fovYDegrees;
-  return k;
-}
-
 // `keys` keys about y, a whole turn: the last key is the first's place.
 std::vector<CameraKey> turntableKeys(const WorldSphere& s, const PathTemplateArgs& a, int keys) {
   app::TurntableOrbit orbit;

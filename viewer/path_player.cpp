@@ -25,20 +25,10 @@ std::string secondsText(double seconds) {
 
 }  // namespace
 
-CameraKey keyFromCamera(const Camera& camera, double time) {
-  CameraKey key;
-  key.time = time;
-  key.eye = camera.eye;
-  key.target = camera.target;
-  key.up = glm::dvec3(camera.up);
-  key.fovYDegrees = camera.fovYDegrees;
-  return key;
-}
-
 void addKey(PathEditor& editor, const Camera& camera) {
   std::vector<CameraKey>& keys = editor.path.keys;
   const double time = keys.empty() ? 0.0 : keys.back().time + editor.keySpacing;
-  keys.push_back(keyFromCamera(camera, time));
+  keys.push_back(keyOf(camera, time));
   editor.selected = static_cast<int>(keys.size()) - 1;
   editor.playhead = time;
   editor.message = "key " + std::to_string(editor.selected) + " at " + secondsText(time);

@@ -31,9 +31,6 @@ struct PathEditor {
   int revision = 0;         ///< counts the edits (the drawn line is cached by it)
 };
 
-/// A key of `camera` at `time` (its clip planes are not part of a key).
-CameraKey keyFromCamera(const Camera& camera, double time);
-
 /// Appends `camera` as a key, keySpacing seconds after the last (at 0 for
 /// the first) and selects it.
 void addKey(PathEditor& editor, const Camera& camera);

@@ -185,6 +185,16 @@ double CameraPath::duration() const {
   return keys.size() < 2 ? 0.0 : keys.back().time - keys.front().time;
 }
 
+CameraKey keyOf(const Camera& camera, double time) {
+  CameraKey key;
+  key.time = time;
+  key.eye = camera.eye;
+  key.target = camera.target;
+  key.up = glm::dvec3(camera.up);
+  key.fovYDegrees = camera.fovYDegrees;
+  return key;
+}
+
 Camera CameraPath::cameraAt(double seconds) const {
   if (keys.empty()) throw UsageError("a camera path needs at least one key");
   const auto keyCamera = [this](const CameraKey& k) {

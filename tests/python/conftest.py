@@ -3,6 +3,8 @@ PYTHONPATH=build/python and PBPR_BATCH naming pbpr-batch; files only under
 pytest's --basetemp, in the build tree)."""
 
 import os
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -21,6 +23,33 @@ def bumpy_sphere(n=30000, seed=3):
     points = d * r[:, None] + rng.normal(scale=0.002, size=(n, 3))
     colors = np.clip((d * 0.5 + 0.5) * 255, 0, 255).astype(np.uint8)
     return points, colors
+
+
+def count_during(work):
+    """Runs work() while a Python thread counts as fast as it can: (the
+    seconds work took, the counts made meanwhile). A call that holds the GIL
+    leaves the counter standing still (give or take one switch interval, 5
+    ms, at either end)."""
+    count = [0]
+    stop = threading.Event()
+
+    def counter():
+        while not stop.is_set():
+            count[0] += 1
+
+    thread = threading.Thread(target=counter)
+    thread.start()
+    try:
+        time.sleep(0.05)
+        before = count[0]
+        start = time.perf_counter()
+        work()
+        seconds = time.perf_counter() - start
+        during = count[0] - before
+    finally:
+        stop.set()
+        thread.join()
+    return seconds, during
 
 
 def write_ply(path, points, colors=None, intensity=None):

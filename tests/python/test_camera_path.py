@@ -8,13 +8,12 @@ default grain (surface on a path's frame, screen in a still)."""
 import json
 import os
 import subprocess
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import pbpr
+from conftest import count_during
 
 KEYS = [
     {"time": 0.0, "eye": [0.5, 1.6, 3.6], "target": [0, 0.85, 0], "fov": 40},
@@ -315,26 +314,8 @@ def test_the_paths_style_is_in_force_unless_style_is_given(scene_renderer):
 def test_a_thread_counts_while_path_frames_render(scene_renderer, tmp_path):
     # The GIL is released while each frame is drawn and while it is written.
     path = pbpr.CameraPath(KEYS)
-    count = [0]
-    stop = threading.Event()
-
-    def counter():
-        while not stop.is_set():
-            count[0] += 1
-
-    thread = threading.Thread(target=counter)
-    thread.start()
-    try:
-        time.sleep(0.05)
-        before = count[0]
-        start = time.perf_counter()
-        scene_renderer.render_path(path, frames=2, width=128, height=96, style="impasto",
-                                   output_dir=tmp_path / "gil")
-        seconds = time.perf_counter() - start
-        during = count[0] - before
-    finally:
-        stop.set()
-        thread.join()
+    seconds, during = count_during(lambda: scene_renderer.render_path(
+        path, frames=2, width=128, height=96, style="impasto", output_dir=tmp_path / "gil"))
     # Held for the frames, the counter would stand still (give or take a
     # switch interval, 5 ms, at each end): it runs through them.
     assert seconds > 0.02

@@ -1,33 +1,15 @@
 """The GIL is released while the library works: a Python thread runs on."""
 
 import threading
-import time
 
 import pbpr
+from conftest import count_during
 
 
 def test_a_thread_counts_while_a_frame_renders(renderer):
     camera = renderer.default_camera(1.0)
     renderer.render(camera, 256, 256)  # warm: shaders compiled
-    count = [0]
-    stop = threading.Event()
-
-    def counter():
-        while not stop.is_set():
-            count[0] += 1
-
-    thread = threading.Thread(target=counter)
-    thread.start()
-    try:
-        time.sleep(0.05)
-        before = count[0]
-        start = time.perf_counter()
-        renderer.render(camera, 256, 256, style="impasto")
-        seconds = time.perf_counter() - start
-        during = count[0] - before
-    finally:
-        stop.set()
-        thread.join()
+    seconds, during = count_during(lambda: renderer.render(camera, 256, 256, style="impasto"))
     # With the GIL held for the whole frame the counter would stand still
     # (give or take one switch interval, 5 ms, at either end). It runs
     # through the frame: at least a few thousand increments.

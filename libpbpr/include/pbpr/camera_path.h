@@ -28,6 +28,9 @@ struct CameraKey {
   double fovYDegrees = 40.0;
 };
 
+/// A key of `camera` at `time` (its clip planes are not part of a key).
+CameraKey keyOf(const Camera& camera, double time);
+
 enum class PathInterpolation { Centripetal, Linear };
 enum class PathSpeed { Keyed, Constant };
 
