@@ -12,7 +12,7 @@
 //   pbpr-batch turntable INPUT... -o DIR --frames N [...]
 //   pbpr-batch path INPUT... --camera-path P.json -o DIR [--fps F] [--frames N | --duration S]
 //   pbpr-batch paths turntable|dolly|crane|flyover INPUT... -o P.json
-//   pbpr-batch convert INPUT... -o FILE.ply [--denoise ...]
+//   pbpr-batch convert INPUT... -o FILE.ply|FILE.las|FILE.laz [--point-format N] [--denoise ...]
 //   pbpr-batch compare A.png B.png [...]
 //
 // Exit codes: 0 success, 1 runtime or input-data error, 2 usage error. Logs
@@ -30,6 +30,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -80,13 +81,58 @@ int runGlInfo(const GlInfoArgs& args) {
 struct ConvertArgs {
   cli::InputArgs input;
   std::string output;
+  std::string pointFormat = "auto";  ///< LAS/LAZ: auto, 1, 3, 6 or 7
 };
 
-// Loads (and, when asked, denoises) the inputs and writes them as one binary
-// PLY: e.g. a large builtin:dense cloud as a file, to time reading it back.
+bool endsWithLower(const std::string& path, const std::string& end) {
+  std::string name = std::filesystem::path(path).filename().string();
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return name.size() >= end.size() && name.compare(name.size() - end.size(), end.size(), end) == 0;
+}
+
+// The scale and offset of a single LAS or LAZ input, kept in the output
+// when the cloud's positions hold them (its records' integers come back).
+void keepLasQuantization(const LoadReport& report, LasWriteOptions& options) {
+  if (report.inputs.size() != 1) return;
+  const auto& meta = report.inputs.front().metadata;
+  const auto scale = meta.find("las.scale"), offset = meta.find("las.offset");
+  if (scale == meta.end() || offset == meta.end()) return;
+  std::istringstream s(scale->second), o(offset->second);
+  glm::dvec3 sc, of;
+  if (!(s >> sc.x >> sc.y >> sc.z) || !(o >> of.x >> of.y >> of.z)) return;
+  options.keepQuantization = true;
+  options.scale = sc;
+  options.offset = of;
+}
+
+// Writes the cloud as the output's extension asks: binary PLY, LAS or LAZ.
+// Returns what the log line says of the format.
+std::string writeConverted(const ConvertArgs& args, const PointCloud& cloud,
+                           const LoadReport& report) {
+  if (endsWithLower(args.output, ".ply")) {
+    writePointCloudPly(args.output, cloud);
+    return "binary PLY";
+  }
+  LasWriteOptions options;
+  options.pointFormat = args.pointFormat == "auto" ? 0 : std::stoi(args.pointFormat);
+  keepLasQuantization(report, options);
+  writePointCloudLas(args.output, cloud, options);
+  return endsWithLower(args.output, ".laz") ? "LAZ" : "LAS";
+}
+
+// Loads (and, when asked, denoises) the inputs and writes them as one file:
+// binary PLY (e.g. a large builtin:dense cloud as a file, to time reading
+// it back), LAS, or LAZ (any input compressed).
 int runConvert(ConvertArgs args) {
-  if (cli::lowerExtension(args.output) != ".ply")
-    throw UsageError(args.output + ": convert writes binary PLY: use .ply");
+  const bool ply = endsWithLower(args.output, ".ply");
+  if (endsWithLower(args.output, ".copc.laz"))
+    throw UsageError(args.output + ": convert does not write COPC: use .laz, .las or .ply");
+  if (!ply && !endsWithLower(args.output, ".las") && !endsWithLower(args.output, ".laz"))
+    throw UsageError(args.output +
+                     ": convert writes binary PLY, LAS or LAZ: use .ply, .las or .laz");
+  if (ply && args.pointFormat != "auto")
+    throw UsageError("--point-format " + args.pointFormat + ": PLY output has no point format " +
+                     "(it is for .las and .laz)");
   // The folder is checked before the work: a bad -o fails at once.
   const std::filesystem::path out(args.output);
   const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : ".";
@@ -94,17 +140,18 @@ int runConvert(ConvertArgs args) {
   if (!std::filesystem::is_directory(dir, ec))
     throw Error(args.output + ": folder " + dir.string() + " does not exist");
   const auto t0 = app::Clock::now();
-  args.input.samplingInterval = false;  // a PLY file does not keep it
-  const PointCloud cloud = cli::loadFromArgs(args.input);
+  args.input.samplingInterval = false;  // a point file does not keep it
+  LoadReport report;
+  const PointCloud cloud = cli::loadFromArgs(args.input, &report);
   const double loadMs = app::msSince(t0);
-  writePointCloudPly(args.output, cloud);
+  const std::string format = writeConverted(args, cloud, report);
   std::error_code sizeError;
   const auto bytes = std::filesystem::file_size(args.output, sizeError);
-  std::cerr << "pbpr-batch: wrote " << args.output << " (" << cloud.size() << " points"
-            << (cloud.hasColor() ? ", colour" : "") << (cloud.hasIntensity() ? ", intensity" : "")
-            << ", " << (sizeError ? 0 : bytes / 1000000) << " MB; loading "
-            << static_cast<long>(loadMs) << " ms, writing "
-            << static_cast<long>(app::msSince(t0) - loadMs) << " ms)\n";
+  std::cerr << "pbpr-batch: wrote " << args.output << " (" << format << ", " << cloud.size()
+            << " points" << (cloud.hasColor() ? ", colour" : "")
+            << (cloud.hasIntensity() ? ", intensity" : "") << ", "
+            << (sizeError ? 0 : bytes / 1000000) << " MB; loading " << static_cast<long>(loadMs)
+            << " ms, writing " << static_cast<long>(app::msSince(t0) - loadMs) << " ms)\n";
   return app::kExitOk;
 }
 
@@ -388,13 +435,21 @@ int main(int argc, char** argv) {
 
   ConvertArgs convert;
   CLI::App* convertCmd = program.add_subcommand(
-      "convert", "Load INPUT... (merged, optionally denoised) and write one binary PLY file");
+      "convert",
+      "Load INPUT... (merged, optionally denoised) and write one binary PLY, LAS or LAZ file");
   pbpr::cli::addInputOptions(*convertCmd, convert.input);
   convertCmd
       ->add_option("-o,--output", convert.output,
-                   "Output file (.ply): binary little-endian, x y z (float, or double for "
-                   "geo-referenced clouds), red green blue and intensity when present")
+                   "Output file: .ply (binary little-endian, x y z float, or double for "
+                   "geo-referenced clouds, red green blue and intensity when present), .las or "
+                   ".laz (LASzip-compressed)")
       ->required();
+  convertCmd
+      ->add_option("--point-format", convert.pointFormat,
+                   "LAS/LAZ point format: auto (3 with colour, 1 without; 7 or 6 for classes "
+                   "above 31), 1, 3 (LAS 1.2), 6 or 7 (LAS 1.4)")
+      ->check(CLI::IsMember({"auto", "1", "3", "6", "7"}))
+      ->check(completions({"auto", "1", "3", "6", "7"}));
 
   pbpr::cli::CompareArgs compare;
   CLI::App* compareCmd = program.add_subcommand(

@@ -137,4 +137,35 @@ PointCloud loadInput(const std::string& input);
 /// place. Throws pbpr::Error naming the file when it cannot be written.
 void writePointCloudPly(const std::string& path, const PointCloud& cloud);
 
+/// How writePointCloudLas writes.
+struct LasWriteOptions {
+  /// The point data record format: 1 or 3 (LAS 1.2), 6 or 7 (LAS 1.4); 0
+  /// chooses 3 for a cloud with colour and 1 without, or 7 and 6 when a
+  /// class is above 31 or a return number above 7 (what 1 and 3 hold).
+  int pointFormat = 0;
+  /// A scale and offset to keep (a LAS input's own, so that its records'
+  /// integers come back unchanged): used when the cloud's float positions
+  /// are finer than half the scale and its extent fits in int32 steps;
+  /// otherwise, and when false, they are chosen from the cloud (the
+  /// smallest power of ten not below the positions' float resolution, the
+  /// minimum rounded down to a whole unit; docs/input.md).
+  bool keepQuantization = false;
+  glm::dvec3 scale{0.001};
+  glm::dvec3 offset{0.0};
+  /// Threads that encode LAZ chunks (0: every core).
+  unsigned threads = 0;
+};
+
+/// Writes the cloud as LAS, or as LAZ (LASzip-compressed, chunks of 50,000
+/// points) when `path` ends in .laz: per point X Y Z (world coordinates,
+/// quantized), intensity (LAS's whole values as they are, other ranges
+/// mapped onto 0..65535), classification, return number, GPS time and RGB
+/// (16 bits a channel) where the format has them; 0 for what the cloud
+/// does not hold. A .copc.laz is refused (UsageError): COPC is its own
+/// layout. The bytes go to a temporary file in the same folder that is
+/// renamed into place. Throws pbpr::Error naming the file when it cannot be
+/// written or the cloud does not fit the format asked for.
+void writePointCloudLas(const std::string& path, const PointCloud& cloud,
+                        const LasWriteOptions& options = {});
+
 }  // namespace pbpr

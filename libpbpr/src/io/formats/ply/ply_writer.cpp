@@ -5,7 +5,6 @@
 #include <pbpr/error.h>
 #include <pbpr/io.h>
 #include <pbpr/version.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -13,10 +12,11 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <random>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "sys/temporary_file.h"
 
 namespace pbpr {
 
@@ -40,48 +40,6 @@ unsigned char* put(unsigned char* out, T v, bool swap) {
   }
   return out + sizeof v;
 }
-
-/// A temporary file beside the target, removed unless it was renamed into
-/// place: readers see the whole file or none.
-class TemporaryFile {
- public:
-  explicit TemporaryFile(const fs::path& target) {
-    std::random_device entropy;  // unique among processes sharing the folder
-    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-    path_ = dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                   std::to_string(entropy()));
-  }
-  ~TemporaryFile() {
-    if (file_ != nullptr) std::fclose(file_);
-    if (!renamed_) {
-      std::error_code ec;
-      fs::remove(path_, ec);
-    }
-  }
-  TemporaryFile(const TemporaryFile&) = delete;
-  TemporaryFile& operator=(const TemporaryFile&) = delete;
-
-  /// nullptr and errno set when it cannot be created.
-  std::FILE* open() {
-    file_ = std::fopen(path_.c_str(), "wb");
-    return file_;
-  }
-  /// Closes the file; false (errno set) when the last bytes could not be written.
-  bool close() {
-    std::FILE* f = file_;
-    file_ = nullptr;
-    return std::fclose(f) == 0;
-  }
-  void renameTo(const fs::path& target, std::error_code& ec) {
-    fs::rename(path_, target, ec);
-    renamed_ = !ec;
-  }
-
- private:
-  fs::path path_;
-  std::FILE* file_ = nullptr;
-  bool renamed_ = false;
-};
 
 }  // namespace
 
@@ -110,7 +68,7 @@ void writePointCloudPly(const std::string& path, const PointCloud& cloud) {
   if (normals) header += "property float nx\nproperty float ny\nproperty float nz\n";
   header += "end_header\n";
 
-  TemporaryFile tmp(target);
+  sys::TemporaryFile tmp(target);
   std::FILE* out = tmp.open();
   if (out == nullptr)
     throw Error(path + ": cannot write in " + dir.string() + ": " + std::strerror(errno));
