@@ -68,7 +68,14 @@ target_compile_definitions(pbpr_scan_format_tests PRIVATE PBPR_BATCH_EXE="$<TARG
 add_dependencies(pbpr_scan_format_tests pbpr-batch)
 add_test(NAME las COMMAND pbpr_scan_format_tests --gtest_filter=Las*:PointCloudLidar*)
 add_test(NAME ptx COMMAND pbpr_scan_format_tests --gtest_filter=Ptx*)
-set_tests_properties(las ptx PROPERTIES LABELS "io;cli" TIMEOUT 600)
+# Writing LAS and LAZ: the shared LAS files and built-in clouds written and
+# read back, the header, the round trip through LAZ, convert's options.
+pbpr_test(pbpr_las_writing_tests SOURCES test_las_writing.cpp las_writing_common.cpp)
+target_include_directories(pbpr_las_writing_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+target_compile_definitions(pbpr_las_writing_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_las_writing_tests pbpr-batch)
+add_test(NAME las_writing COMMAND pbpr_las_writing_tests)
+set_tests_properties(las ptx las_writing PROPERTIES LABELS "io;cli" TIMEOUT 600)
 
 
 pbpr_test(pbpr_context_tests GL SOURCES test_contexts.cpp)
