@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 
-#include "io/formats/las/las_header.h"
 #include "io/point_sink.h"
 #include "io/utf8_bom.h"
 
@@ -36,6 +35,12 @@ struct LasFast {
   template <class Sink>
   static bool read(const std::string& p, ReadContext& c, Sink& s) {
     return readLasFast(p, c, s);
+  }
+};
+struct LazFast {
+  template <class Sink>
+  static bool read(const std::string& p, ReadContext& c, Sink& s) {
+    return readLazFast(p, c, s);
   }
 };
 
@@ -183,8 +188,16 @@ bool probePcd(std::string_view h) {
   const auto lines = contentLines(h, 1);
   return !lines.empty() && (startsWith(lines[0], "VERSION") || startsWith(lines[0], "FIELDS"));
 }
+// LAS and LAZ share the signature; LAZ sets bit 7 or 6 of the point
+// format byte (104). A header too short to hold it is LAS's to refuse.
+bool lasCompressed(std::string_view h) {
+  return h.size() > 104 && (static_cast<unsigned char>(h[104]) & 0xc0) != 0;
+}
 bool probeLas(std::string_view h) {
-  return startsWith(h, "LASF");
+  return startsWith(h, "LASF") && !lasCompressed(h);
+}
+bool probeLaz(std::string_view h) {
+  return startsWith(h, "LASF") && lasCompressed(h);
 }
 bool probeE57(std::string_view h) {
   return startsWith(h, "ASTM-E57");
@@ -233,9 +246,9 @@ const FormatReader kPbprPcd{"pbpr", "DATA binary, in blocks into the cloud", sin
 const FormatReader kPclPcd{"pcl", "PCL's PCDReader: ascii, binary, binary_compressed",
                            rawIntoCloud<PclPcd>, rawIntoScan<PclPcd>};
 
-// In the order content probes are tried: magic numbers first, LAS before
-// LAZ (a LAZ file named .las is refused by the LAS reader, which reads its
-// compression bits).
+// In the order content probes are tried: magic numbers first (LAS and LAZ
+// tell each other apart by the compression bits, so a LAZ file named .las
+// is read as LAZ, with a warning).
 const std::vector<Format> kFormats = {
     {"ply",
      "Stanford PLY (ASCII or binary; range grids keep rows and columns)",
@@ -262,7 +275,7 @@ const std::vector<Format> kFormats = {
     {"las",
      "ASPRS LAS 1.0 to 1.4, point formats 0 to 10",
      {".las"},
-     "'LASF'",
+     "'LASF', no compression bit",
      probeLas,
      true,
      kPoints | kColor | kIntensity | kClasses | kMetadata,
@@ -272,14 +285,15 @@ const std::vector<Format> kFormats = {
      false,
      false},
     {"laz",
-     "LASzip-compressed LAS (and COPC): refused, with the way to decompress it",
+     "LASzip-compressed LAS 1.0 to 1.4 (COPC files read whole), point formats 0 to 10",
      {".laz"},
-     "'LASF'",
-     probeLas,
+     "'LASF', compression bit in the point format",
+     probeLaz,
      true,
-     kPoints,
-     {},
-     lazRefusal,
+     kPoints | kColor | kIntensity | kClasses | kMetadata,
+     {{"pbpr", "every LAZ file, chunks decoded in parallel into the cloud", sinkIntoCloud<LazFast>,
+       sinkIntoScan<LazFast>}},
+     nullptr,
      false,
      false},
     {"e57",

@@ -226,14 +226,17 @@ class ScanSink : public AttributeSink<RawScan> {
   RawScan& scan_;
 };
 
-/// The readers of fast_ply.cpp, fast_pcd.cpp and fast_las.cpp,
-/// instantiated for both sinks: false when the file is not one they take
-/// (nothing read). The LAS reader takes every LAS file or throws.
+/// The readers of fast_ply.cpp, fast_pcd.cpp, fast_las.cpp and
+/// fast_laz.cpp, instantiated for both sinks: false when the file is not
+/// one they take (nothing read). The LAS and LAZ readers take every LAS
+/// (LAZ) file or throw.
 template <class Sink>
 bool readPlyFast(const std::string& path, ReadContext& context, Sink& sink);
 template <class Sink>
 bool readPcdFast(const std::string& path, ReadContext& context, Sink& sink);
 template <class Sink>
 bool readLasFast(const std::string& path, ReadContext& context, Sink& sink);
+template <class Sink>
+bool readLazFast(const std::string& path, ReadContext& context, Sink& sink);
 
 }  // namespace pbpr::io

@@ -80,13 +80,6 @@ LasRecordLayout lasRecordLayout(int pointFormat) {
   return L;
 }
 
-std::string lazRefusal(const std::string& path) {
-  return path +
-         ": the file is LAZ-compressed (LASzip; COPC files are LAZ too), which libpbpr does not "
-         "read: decompress it to LAS first, e.g. `laszip -i in.laz -o out.las` or `pdal "
-         "translate in.laz out.las`";
-}
-
 namespace {
 
 // The public header's fields past the version (LAS 1.2 to 1.4 layout).
@@ -94,7 +87,7 @@ void readFields(const char* header, LasHeader& h) {
   LasHeaderInfo& i = h.info;
   h.pointDataOffset = at<std::uint32_t>(header, 96);
   i.vlrs = at<std::uint32_t>(header, 100);
-  i.pointFormat = static_cast<std::uint8_t>(header[104]);
+  i.pointFormat = static_cast<std::uint8_t>(header[104]) & 0x3f;  // bits 6-7: LAZ
   i.recordLength = at<std::uint16_t>(header, 105);
   i.headerPoints = at<std::uint32_t>(header, 107);
   i.scale = vec3At(header, 131);
@@ -103,6 +96,7 @@ void readFields(const char* header, LasHeader& h) {
   i.boundsMax = {at<double>(header, 179), at<double>(header, 195), at<double>(header, 211)};
   i.boundsMin = {at<double>(header, 187), at<double>(header, 203), at<double>(header, 219)};
   if (i.versionMinor >= 4) {
+    h.evlrOffset = at<std::uint64_t>(header, 235);
     i.evlrs = at<std::uint32_t>(header, 243);
     const auto count64 = at<std::uint64_t>(header, 247);
     if (count64 != 0 || i.headerPoints == 0) i.headerPoints = count64;
@@ -144,6 +138,7 @@ void checkRecords(const std::string& path, std::uint64_t headerSize, LasHeader& 
                 std::to_string(h.pointDataOffset) + ", the file ends at byte " +
                 std::to_string(h.fileSize));
   }
+  if (h.storage == LasStorage::Laz) return;  // the chunk table says where the records are
   const std::uint64_t room = (h.fileSize - h.pointDataOffset) / i.recordLength;
   if (i.headerPoints > room) {
     throw Error(path + ": truncated: the header promises " + std::to_string(i.headerPoints) +
@@ -209,7 +204,9 @@ void checkVlrs(const std::string& path, std::ifstream& in, std::uint64_t headerS
 void checkEvlrs(const std::string& path, std::ifstream& in, const char* header, LasHeader& h) {
   LasHeaderInfo& i = h.info;
   if (i.versionMinor < 4 || i.evlrs == 0) return;
-  const std::uint64_t pointsEnd = h.pointDataOffset + i.headerPoints * i.recordLength;
+  // LAZ: the compressed records' end is the chunk table's to say.
+  const std::uint64_t pointsEnd =
+      h.pointDataOffset + (h.storage == LasStorage::Raw ? i.headerPoints * i.recordLength : 0);
   const std::uint32_t stated = i.evlrs;
   std::uint64_t start = at<std::uint64_t>(header, 235);
   for (std::uint32_t k = 0; k < stated; ++k) {
@@ -243,6 +240,21 @@ std::string boundText(double v) {
   return buf;
 }
 
+// The compression bits against the storage the caller reads.
+void checkStorage(const std::string& path, std::uint8_t formatByte, LasStorage storage) {
+  const bool compressed = (formatByte & 0xc0) != 0;
+  if (compressed && storage == LasStorage::Raw) {
+    throw Error(path +
+                ": the point records are LAZ-compressed (the point format byte has its "
+                "compression bit set): the LAZ reader reads them, not the LAS one");
+  }
+  if (!compressed && storage == LasStorage::Laz) {
+    throw Error(path +
+                ": not LAZ: the point format byte has no compression bit set, the records are "
+                "plain LAS");
+  }
+}
+
 }  // namespace
 
 std::string lasBoundsMismatch(const std::string& path, const LasHeaderInfo& info,
@@ -264,8 +276,9 @@ std::string lasBoundsMismatch(const std::string& path, const LasHeaderInfo& info
          "; the records' bounds are used";
 }
 
-LasHeader readLasHeader(const std::string& path) {
+LasHeader readLasHeader(const std::string& path, LasStorage storage) {
   LasHeader h;
+  h.storage = storage;
   std::error_code ec;
   h.fileSize = std::filesystem::file_size(path, ec);
   if (ec) throw Error(path + ": cannot read the file's size: " + ec.message());
@@ -286,7 +299,7 @@ LasHeader readLasHeader(const std::string& path) {
   i.versionMajor = static_cast<std::uint8_t>(header[24]);
   i.versionMinor = static_cast<std::uint8_t>(header[25]);
   const auto formatByte = static_cast<std::uint8_t>(header[104]);
-  if ((formatByte & 0xc0) != 0) throw Error(lazRefusal(path));
+  checkStorage(path, formatByte, storage);
   if (i.versionMajor != 1 || i.versionMinor > 4)
     throw Error(path + ": LAS version " + versionText(i) +
                 " is not one libpbpr reads (1.0 to 1.4)");
@@ -299,6 +312,7 @@ LasHeader readLasHeader(const std::string& path) {
                 versionText(i) + "'s public header has " + std::to_string(needed));
   }
   if (h.fileSize < headerSize) truncated(headerSize, "the LAS " + versionText(i) + " header");
+  h.headerSize = headerSize;
 
   readFields(header, h);
   checkRecords(path, headerSize, h);

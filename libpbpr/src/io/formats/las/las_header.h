@@ -2,8 +2,9 @@
 // The public header of a LAS file (versions 1.0 to 1.4) and the layout of
 // its point records (formats 0 to 10), checked before any point is read:
 // every size and count against the file, so that a reader can trust them.
-// LAZ (LASzip-compressed, COPC included) is recognised and refused with the
-// way to decompress it: Debian packages no LASzip to read it with.
+// LAZ (LASzip-compressed, COPC included) has the same header with a
+// compression bit in the point format byte; its records are checked by the
+// LAZ container (formats/laz/laz_file.h).
 
 #include <cstdint>
 #include <glm/glm.hpp>
@@ -47,10 +48,18 @@ struct LasRecordLayout {
 /// The standard layout of point data record format 0..10.
 LasRecordLayout lasRecordLayout(int pointFormat);
 
+/// How a file's point records are stored: as they are (LAS), or
+/// LASzip-compressed (LAZ: the point format byte's bit 7 or 6 set).
+enum class LasStorage { Raw, Laz };
+
 struct LasHeader {
-  LasHeaderInfo info;                 ///< what `pbpr-batch info` shows
-  std::uint64_t pointDataOffset = 0;  ///< where the first record starts
+  LasHeaderInfo info;            ///< what `pbpr-batch info` shows
+  std::uint64_t headerSize = 0;  ///< where the VLRs start
+  std::uint64_t pointDataOffset =
+      0;                         ///< where the first record (LAZ: the chunk table's offset) starts
+  std::uint64_t evlrOffset = 0;  ///< where the first EVLR starts (LAS 1.4; 0: none)
   std::uint64_t fileSize = 0;
+  LasStorage storage = LasStorage::Raw;
   LasRecordLayout layout;
   /// What the header says that the file contradicts but the points can be
   /// read without: a point format newer than the version, a legacy count
@@ -60,21 +69,19 @@ struct LasHeader {
   std::vector<std::string> inconsistencies;
 };
 
-/// The message for a LAZ (or COPC) file: what it is and how to decompress it.
-std::string lazRefusal(const std::string& path);
-
 /// The header's facts as the load report's metadata ("las.version": "1.2",
 /// "las.scale": "0.01 0.01 0.01", ...; numbers exact, %.17g).
 void addLasMetadata(const LasHeaderInfo& info, ReadContext& context);
 
-/// Reads and checks the header of `path`. Throws pbpr::Error naming the
-/// file and the problem: not a LAS file, a header shorter than its version
-/// needs, LAZ compression (lazRefusal), an unknown version or point format,
-/// a record length shorter than the format needs, a scale of 0 or a
-/// non-finite scale or offset, the point data outside the file, more points
-/// than the file holds. What it can read past goes into
+/// Reads and checks the header of `path`, whose records are stored as
+/// `storage` says. Throws pbpr::Error naming the file and the problem: not
+/// a LAS file, a header shorter than its version needs, compression bits
+/// that disagree with `storage`, an unknown version or point format, a
+/// record length shorter than the format needs, a scale of 0 or a
+/// non-finite scale or offset, the point data outside the file, more raw
+/// records than the file holds. What it can read past goes into
 /// LasHeader::inconsistencies.
-LasHeader readLasHeader(const std::string& path);
+LasHeader readLasHeader(const std::string& path, LasStorage storage = LasStorage::Raw);
 
 /// The header's bounds against the records' (`lo`, `hi`: what the reader
 /// found, in file coordinates): a message naming the file and each bound
