@@ -62,10 +62,37 @@ void printLas(const std::string& input, const LasFacts& las) {
             << (las.text("waveform") == "true" ? ", waveform packets (not read)" : "") << "\n";
 }
 
+// The LAZ container's facts of an input's metadata ("laz.*"), beside its LAS ones.
+bool hasLaz(const std::map<std::string, std::string>& metadata) {
+  return metadata.count("laz.compressor") != 0;
+}
+
+nlohmann::json lazJson(const std::map<std::string, std::string>& m) {
+  const std::string& size = m.at("laz.chunk_size");
+  nlohmann::json chunkSize = size;
+  if (size != "variable" && size != "none") chunkSize = std::stoull(size);
+  return {{"compressor", m.at("laz.compressor")},
+          {"laszip_version", m.at("laz.version")},
+          {"chunk_size", chunkSize},
+          {"chunks", std::stoull(m.at("laz.chunks"))},
+          {"items", m.at("laz.items")}};
+}
+
+// One line per LAZ input: how its points are compressed.
+void printLaz(const std::string& input, const std::map<std::string, std::string>& m) {
+  const std::string& size = m.at("laz.chunk_size");
+  std::cout << "LAZ " << input << ": LASzip " << m.at("laz.version") << ", "
+            << m.at("laz.compressor") << ", " << m.at("laz.chunks") << " chunks ("
+            << (size == "variable" ? "of variable size"
+                : size == "none"   ? "one stream, no chunk table"
+                                   : "of " + size + " points")
+            << "), items " << m.at("laz.items") << "\n";
+}
+
 // The other formats' facts (a PTX file's scanner poses), one line each.
 void printMetadata(const std::string& input, const std::map<std::string, std::string>& metadata) {
   for (const auto& [key, value] : metadata) {
-    if (key.rfind("las.", 0) != 0)
+    if (key.rfind("las.", 0) != 0 && key.rfind("laz.", 0) != 0)
       std::cout << "  " << input << " " << key << ": " << value << "\n";
   }
 }
@@ -97,6 +124,7 @@ void printInfoJson(const PointCloud& cloud, const LoadReport& report, const glm:
                            {"ms", in.milliseconds}});
     if (!in.metadata.empty()) j["inputs"].back()["metadata"] = in.metadata;
     if (LasFacts las{in.metadata}; las.present()) j["inputs"].back()["las"] = lasJson(las);
+    if (hasLaz(in.metadata)) j["inputs"].back()["laz"] = lazJson(in.metadata);
   }
   j["scan_details"] = nlohmann::json::array();
   for (const ScanInfo& s : cloud.scans) {
@@ -155,6 +183,7 @@ void printInfoText(const PointCloud& cloud, const LoadReport& report, const glm:
   }
   for (const LoadReport::Input& in : report.inputs) {
     if (LasFacts las{in.metadata}; las.present()) printLas(in.input, las);
+    if (hasLaz(in.metadata)) printLaz(in.input, in.metadata);
     printMetadata(in.input, in.metadata);
   }
   if (report.denoise.empty()) {

@@ -21,8 +21,9 @@ target_link_libraries(pbpr_fuzz_support PUBLIC pbpr::pbpr pbpr_fuzz_formats)
 pbpr_warnings(pbpr_fuzz_support)
 
 # The seeds and dictionaries, written into the build tree by the build.
-add_executable(pbpr_fuzz_seeds make_seeds.cpp)
-target_link_libraries(pbpr_fuzz_seeds PRIVATE pbpr_fuzz_formats pbpr::pbpr nlohmann_json::nlohmann_json)
+add_executable(pbpr_fuzz_seeds make_seeds.cpp laz_seeds.cpp)
+target_link_libraries(pbpr_fuzz_seeds PRIVATE pbpr_fuzz_formats pbpr_laz_bytes pbpr::pbpr
+                                              nlohmann_json::nlohmann_json)
 pbpr_warnings(pbpr_fuzz_seeds)
 add_custom_command(
   OUTPUT "${PBPR_FUZZ_SEEDS_DIR}/.stamp"
@@ -65,7 +66,7 @@ function(pbpr_fuzz_target name source)
 endfunction()
 
 # The point-file readers: one source, the extension picks the reader.
-foreach(format ply pcd xyz las ptx obj)
+foreach(format ply pcd xyz las laz ptx obj)
   pbpr_fuzz_target(${format} load_target.cpp FILE_NAME input.${format})
 endforeach()
 pbpr_fuzz_target(conf conf_target.cpp)

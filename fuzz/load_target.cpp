@@ -1,11 +1,12 @@
 // The point-file readers' fuzz target, one binary per format: the bytes
 // become scratch file PBPR_FUZZ_FILE_NAME (input.ply, input.pcd, input.xyz,
-// input.las, input.ptx, input.obj) and go through pbpr::loadInputs, which
+// input.las, input.laz, input.ptx, input.obj) and go through pbpr::loadInputs, which
 // picks the reader as it does for a user: the extension's format, or the
 // one whose magic number the first bytes hold (io/format_table.h). For PLY and
 // PCD that is the header check (ply_header.cpp, pcd_header.cpp), then the
 // body: libpbpr's readers, or PCL's for the files they leave to it (range
-// grids, lists, ascii and compressed PCD); for OBJ, libpbpr's reader.
+// grids, lists, ascii and compressed PCD); for OBJ, libpbpr's reader; for
+// LAZ, the container's checks (laz_file.h), then each chunk's decoding.
 #include <cstddef>
 #include <cstdint>
 

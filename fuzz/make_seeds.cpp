@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "laz_seeds.h"
 #include "seed_formats.h"
 
 namespace fs = std::filesystem;
@@ -127,6 +128,15 @@ std::vector<std::string> formatTokens(const std::string& target) {
             "e.las", "f.obj",  "input.conf", "nan",   "1e308", "\r\n"};
   }
   if (target == "las") return {"LASF", "LASF_Projection", "LASF_Spec", "ZNLAS", "\xff\xff\xff\xff"};
+  if (target == "laz") {
+    // The laszip VLR's user id and record id (22204), the item types' numbers.
+    return {"LASF",
+            "laszip encoded",
+            "\xbc\x56",
+            "\xff\xff\xff\xff",
+            "\x06\x00\x14\x00\x02\x00",
+            "\x0a\x00\x1e\x00\x03\x00"};
+  }
   return {};
 }
 
@@ -206,6 +216,7 @@ int main(int argc, char** argv) {
     writeTarget(dir, "pcd", pbpr::fuzz::pcdSeeds(), tokens("pcd"));
     writeTarget(dir, "xyz", pbpr::fuzz::xyzSeeds(), tokens("xyz"));
     writeTarget(dir, "las", pbpr::fuzz::lasSeeds(), tokens("las"));
+    writeTarget(dir, "laz", pbpr::fuzz::lazSeeds(), tokens("laz"));
     writeTarget(dir, "ptx", pbpr::fuzz::ptxSeeds(), tokens("ptx"));
     writeTarget(dir, "obj", pbpr::fuzz::objSeeds(), tokens("obj"));
     writeTarget(dir, "conf", pbpr::fuzz::confSeeds(), tokens("conf"));

@@ -70,6 +70,16 @@ add_test(NAME las COMMAND pbpr_scan_format_tests --gtest_filter=Las*:PointCloudL
 add_test(NAME ptx COMMAND pbpr_scan_format_tests --gtest_filter=Ptx*)
 set_tests_properties(las ptx PROPERTIES LABELS "io;cli" TIMEOUT 600)
 
+# LAZ: the shared .laz files against their .las twins, files compressed
+# here (tools/laz_bytes), damaged files through the library and the CLI.
+pbpr_test(pbpr_laz_tests SOURCES test_laz_reader.cpp test_laz_damaged.cpp)
+target_include_directories(pbpr_laz_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+target_link_libraries(pbpr_laz_tests PRIVATE pbpr_laz_bytes)
+target_compile_definitions(pbpr_laz_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_laz_tests pbpr-batch)
+add_test(NAME laz COMMAND pbpr_laz_tests)
+set_tests_properties(laz PROPERTIES LABELS "io;cli" TIMEOUT 600)
+
 
 pbpr_test(pbpr_context_tests GL SOURCES test_contexts.cpp)
 foreach(backend osmesa egl)

@@ -292,11 +292,10 @@ void addLasCases(std::vector<Case>& c) {
                write("format11.las", patched(at::kPointFormat, std::uint8_t(11))), "format 11"});
   pbpr::test::LasSpec laz;
   laz.formatByteFlags = 0x80;
-  c.push_back({"LAZ (compressed)", write("compressed.laz", pbpr::test::lasBytes(laz, lasPoints)),
-               "laszip -i"});
-  c.push_back({"LAZ bytes named .las",
-               write("compressed_named.las", pbpr::test::lasBytes(laz, lasPoints)),
-               "LAZ-compressed"});
+  c.push_back({"LAZ without its laszip VLR",
+               write("compressed.laz", pbpr::test::lasBytes(laz, lasPoints)), "laszip VLR"});
+  c.push_back({"LAZ bytes without a laszip VLR named .las",
+               write("compressed_named.las", pbpr::test::lasBytes(laz, lasPoints)), "laszip VLR"});
 }
 
 /// PTX files.

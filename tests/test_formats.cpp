@@ -155,12 +155,12 @@ TEST(Formats, RefusedFilesSayWhatTheyAre) {
   if (files.empty()) GTEST_SKIP() << "real data not found (PBPR_DATA_DIR=" PBPR_TEST_DATA_DIR ")";
   for (const std::string& path : files) {
     const std::string ext = lower(fs::path(path).extension().string());
-    if (ext != ".laz" && ext != ".e57") continue;
+    if (ext != ".e57") continue;
     SCOPED_TRACE(path);
     EXPECT_EQ(formatOf(path), ext.substr(1));
     const Outcome o = loadWith(path, "auto");
     ASSERT_FALSE(o.read);
-    EXPECT_NE(o.error.find(ext == ".laz" ? "LAZ" : "E57"), std::string::npos) << o.error;
+    EXPECT_NE(o.error.find("E57"), std::string::npos) << o.error;
   }
 }
 

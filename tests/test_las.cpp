@@ -1,6 +1,6 @@
 // The LAS reader: every file of the real data (laspy's test files: counts and
 // bounds against their headers, colour and intensity where the format has
-// them, the LAZ file refused), every point format 0 to 10 written here from
+// them), every point format 0 to 10 written here from
 // known points, geo-referenced coordinates to the millimetre, colour depth,
 // waveform formats, the per-point LiDAR arrays through keep() and append().
 #include <gtest/gtest.h>
@@ -233,18 +233,6 @@ TEST(Las, GeoReferencedRealFileKeepsItsMicrometres) {
   EXPECT_LT(worst, 2e-5) << "float offsets of a few hundred metres: tens of micrometres";
 }
 
-TEST(Las, TheLazFileIsRefusedWithTheWayToDecompressIt) {
-  REAL_LAS_OR_SKIP(path, "simple.laz");
-  const std::string e = errorOf(path);
-  EXPECT_NE(e.find("simple.laz"), std::string::npos) << e;
-  EXPECT_NE(e.find("LAZ-compressed"), std::string::npos) << e;
-  EXPECT_NE(e.find("laszip -i"), std::string::npos) << e;
-  EXPECT_NE(e.find("pdal translate"), std::string::npos) << e;
-  // The same file named .las: the compression bits of its format byte say so.
-  const std::string renamed = write("compressed.las", readAll(path));
-  EXPECT_NE(errorOf(renamed).find("LAZ-compressed"), std::string::npos) << errorOf(renamed);
-}
-
 TEST(Las, EveryPointFormatAndVersionReadsItsKnownPoints) {
   for (int format = 0; format <= 10; ++format) {
     for (int minor : {0, 2, 3, 4}) {
@@ -377,19 +365,23 @@ TEST(Las, NonFinitePointsAreDroppedAndCounted) {
   EXPECT_EQ(report.inputs[0].droppedNonFinite, 5u);
 }
 
-TEST(Las, CompressionBitsAndTheLazExtensionAreRefused) {
+TEST(Las, CompressionBitsGoToTheLazReaderAndPlainRecordsToTheLasOne) {
   test::LasSpec spec;
   spec.formatByteFlags = 0x80;
   const std::string bytes = test::lasBytes(spec, knownPoints(10));
+  // Compression bits without the laszip VLR that says how: LAZ's error.
   for (const char* name : {"flagged.las", "flagged.LAZ"}) {
     const std::string e = errorOf(write(name, bytes));
     EXPECT_NE(e.find(name), std::string::npos) << e;
-    EXPECT_NE(e.find("LAZ-compressed"), std::string::npos) << e;
+    EXPECT_NE(e.find("laszip VLR"), std::string::npos) << e;
   }
-  // A .laz is refused by its name even when its bytes are plain LAS.
+  // Plain LAS named .laz is read as LAS, with a warning.
   spec.formatByteFlags = 0;
-  const std::string e = errorOf(write("plain.laz", test::lasBytes(spec, knownPoints(10))));
-  EXPECT_NE(e.find("laszip"), std::string::npos) << e;
+  LoadReport report;
+  const PointCloud c = loadLas(write("plain.laz", test::lasBytes(spec, knownPoints(10))), &report);
+  EXPECT_EQ(c.size(), 10u);
+  ASSERT_FALSE(report.warnings.empty());
+  EXPECT_NE(report.warnings[0].find("read as las"), std::string::npos) << report.warnings[0];
 }
 
 TEST(Las, AConfPlacesALasScanWithItsAttributes) {

@@ -1,5 +1,5 @@
 // LAS through `pbpr-batch info` (the header's facts, the attributes, bounds
-// in the file's coordinates, the LAZ refusal, the waveform warning once),
+// in the file's coordinates, LAS bytes flagged as LAZ, the waveform warning once),
 // and the LiDAR arrays of PointCloud through keep(), append() and validate().
 #include <gtest/gtest.h>
 #include <pbpr/error.h>
@@ -109,7 +109,7 @@ TEST(LasCli, WaveformPacketsAreReadWithOneWarning) {
   EXPECT_NE(r.err.find("warning: " + path), std::string::npos) << r.err;
 }
 
-TEST(LasCli, LazIsExitOneWithTheDecompressHint) {
+TEST(LasCli, CompressionBitsWithoutALaszipVlrAreExitOne) {
   test::LasSpec spec;
   spec.formatByteFlags = 0x80;
   const std::string path = write("squeezed.laz", test::lasBytes(spec, grid(10, glm::dvec3(0.0))));
@@ -117,7 +117,7 @@ TEST(LasCli, LazIsExitOneWithTheDecompressHint) {
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_NE(r.err.find("squeezed.laz"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("laszip -i in.laz -o out.las"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("laszip VLR"), std::string::npos) << r.err;
 }
 
 TEST(PointCloudLidar, KeepAppendAndValidateCarryTheNewArrays) {

@@ -13,7 +13,10 @@ def test_formats_lists_each_format_once_with_its_readers():
     assert ply["readers"] == ["pbpr", "pcl"]
     assert ply["reads"] and ply["writes"]
     laz = next(r for r in rows if r["name"] == "laz")
-    assert not laz["reads"] and laz["readers"] == []
+    assert laz["reads"] and laz["readers"] == ["pbpr"]
+    assert laz["extensions"] == [".laz"]
+    e57 = next(r for r in rows if r["name"] == "e57")
+    assert not e57["reads"] and e57["readers"] == []
     for r in rows:
         assert r["signature"], r["name"]
         assert "points" in r["yields"], r["name"]

@@ -1,0 +1,15 @@
+#pragma once
+// The LAZ fuzz target's seeds: the LAS seeds (seed_formats.h) compressed
+// with the library's codec (tools/laz_bytes), in chunks of a few points,
+// fixed and variable, point10 v1 and v2, the chunk table's offset at the
+// end. Library code, so apart from the bytes-only seed_formats.
+
+#include <vector>
+
+#include "seed_formats.h"
+
+namespace pbpr::fuzz {
+
+std::vector<SeedFile> lazSeeds();
+
+}  // namespace pbpr::fuzz
