@@ -127,6 +127,9 @@ add_library(pbpr SHARED
   src/io/formats/pcd/fast_pcd.cpp
   src/io/formats/las/las_header.cpp
   src/io/formats/las/fast_las.cpp
+  src/io/formats/laz/models.cpp
+  src/io/formats/laz/arithmetic_encoder.cpp
+  src/io/formats/laz/integer_compressor.cpp
   src/io/formats/obj/obj_check.cpp
   src/io/formats/obj/obj_reader.cpp
   src/io/formats/ptx_reader.cpp

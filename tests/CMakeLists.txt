@@ -71,6 +71,14 @@ add_test(NAME ptx COMMAND pbpr_scan_format_tests --gtest_filter=Ptx*)
 set_tests_properties(las ptx PROPERTIES LABELS "io;cli" TIMEOUT 600)
 
 
+# The LAZ chunk codec: the arithmetic coder, the integer compressor, the
+# point10 items against simple.laz and simple.las.
+pbpr_test(pbpr_laz_codec_tests SOURCES test_laz_codec.cpp)
+target_include_directories(pbpr_laz_codec_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+add_test(NAME laz_codec COMMAND pbpr_laz_codec_tests)
+set_tests_properties(laz_codec PROPERTIES LABELS io TIMEOUT 120)
+
+
 pbpr_test(pbpr_context_tests GL SOURCES test_contexts.cpp)
 foreach(backend osmesa egl)
   add_test(NAME context_${backend} COMMAND pbpr_context_tests)

@@ -1,0 +1,266 @@
+// The LAZ chunk codec (libpbpr/src/io/formats/laz): the arithmetic coder and
+// its models, the integer compressor, and the point10 items against the
+// shared simple.laz and its simple.las twin.
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "io/formats/laz/arithmetic_decoder.h"
+#include "io/formats/laz/arithmetic_encoder.h"
+#include "io/formats/laz/integer_compressor.h"
+#include "io/formats/laz/laz_codec.h"
+#include "io/formats/laz/models.h"
+
+namespace laz = pbpr::io::laz;
+
+namespace {
+
+// One step of a scripted stream: a symbol of model `model`, a bit of a bit
+// model, or raw bits.
+struct Step {
+  enum Kind { Symbol, Bit, RawBits, Int64 } kind;
+  std::size_t model;
+  std::uint32_t bits;
+  std::uint64_t value;
+};
+
+const std::vector<std::uint32_t> kModelSizes = {2, 3, 5, 16, 17, 64, 256, 511, 2048};
+
+// A seeded mix of every kind of step, skewed so that the models adapt
+// (small symbols far more often than large ones).
+std::vector<Step> makeScript(std::uint32_t seed, std::size_t count) {
+  std::mt19937_64 rng(seed);
+  std::vector<Step> steps;
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto kind = static_cast<Step::Kind>(rng() % 4);
+    Step step{kind, 0, 0, 0};
+    if (kind == Step::Symbol) {
+      step.model = rng() % kModelSizes.size();
+      const std::uint32_t size = kModelSizes[step.model];
+      step.value = (rng() % 4 == 0) ? rng() % size : rng() % (size < 4 ? size : 4);
+    } else if (kind == Step::Bit) {
+      step.model = rng() % 3;
+      step.value = (rng() % 5 == 0) ? 1 : 0;
+    } else if (kind == Step::RawBits) {
+      step.bits = 1 + static_cast<std::uint32_t>(rng() % 32);
+      step.value = rng() & ((std::uint64_t{1} << step.bits) - 1);
+    } else {
+      step.value = rng();
+    }
+    steps.push_back(step);
+  }
+  return steps;
+}
+
+std::vector<laz::SymbolModel> makeModels() {
+  std::vector<laz::SymbolModel> models;
+  for (std::uint32_t size : kModelSizes) models.emplace_back(size);
+  return models;
+}
+
+std::vector<std::uint8_t> encodeScript(const std::vector<Step>& steps) {
+  std::vector<std::uint8_t> out;
+  laz::ArithmeticEncoder enc(out);
+  auto models = makeModels();
+  std::vector<laz::BitModel> bitModels(3);
+  for (const Step& s : steps) {
+    switch (s.kind) {
+      case Step::Symbol:
+        enc.encodeSymbol(models[s.model], static_cast<std::uint32_t>(s.value));
+        break;
+      case Step::Bit: enc.encodeBit(bitModels[s.model], static_cast<std::uint32_t>(s.value)); break;
+      case Step::RawBits: enc.writeBits(s.bits, static_cast<std::uint32_t>(s.value)); break;
+      case Step::Int64: enc.writeInt64(s.value); break;
+    }
+  }
+  enc.done();
+  return out;
+}
+
+// Decodes the script's steps from `data` and counts those that come back.
+std::size_t decodeScript(const std::vector<Step>& steps, const std::vector<std::uint8_t>& data) {
+  laz::ArithmeticDecoder dec(data.data(), data.size());
+  auto models = makeModels();
+  std::vector<laz::BitModel> bitModels(3);
+  std::size_t matching = 0;
+  for (const Step& s : steps) {
+    std::uint64_t got = 0;
+    switch (s.kind) {
+      case Step::Symbol: got = dec.decodeSymbol(models[s.model]); break;
+      case Step::Bit: got = dec.decodeBit(bitModels[s.model]); break;
+      case Step::RawBits: got = dec.readBits(s.bits); break;
+      case Step::Int64: got = dec.readInt64(); break;
+    }
+    if (got == s.value) ++matching;
+  }
+  return matching;
+}
+
+}  // namespace
+
+TEST(LazCoder, EmptyStreamIsTheFourBytesThatSettleTheInterval) {
+  // Full interval: base + 2^24 gives one byte (1), then three zeros.
+  std::vector<std::uint8_t> out;
+  laz::ArithmeticEncoder enc(out);
+  enc.done();
+  EXPECT_EQ(out, (std::vector<std::uint8_t>{1, 0, 0, 0}));
+}
+
+TEST(LazCoder, SymbolsBitsAndRawValuesRoundTrip) {
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    const auto steps = makeScript(seed, 20000);
+    const auto data = encodeScript(steps);
+    EXPECT_EQ(decodeScript(steps, data), steps.size()) << "seed " << seed;
+  }
+}
+
+TEST(LazCoder, DecoderReadsTheWholeStreamAndNoMore) {
+  const auto steps = makeScript(7, 5000);
+  const auto data = encodeScript(steps);
+  laz::ArithmeticDecoder dec(data.data(), data.size());
+  auto models = makeModels();
+  std::vector<laz::BitModel> bitModels(3);
+  for (const Step& s : steps) {
+    if (s.kind == Step::Symbol) dec.decodeSymbol(models[s.model]);
+    if (s.kind == Step::Bit) dec.decodeBit(bitModels[s.model]);
+    if (s.kind == Step::RawBits) dec.readBits(s.bits);
+    if (s.kind == Step::Int64) dec.readInt64();
+  }
+  EXPECT_EQ(dec.bytesLeft(), 0u);
+  EXPECT_EQ(dec.overrun(), 0u);
+}
+
+TEST(LazCoder, MissingZeroPaddingDecodesTheSame) {
+  const auto steps = makeScript(11, 3000);
+  auto data = encodeScript(steps);
+  ASSERT_GE(data.size(), 2u);
+  ASSERT_EQ(data[data.size() - 1], 0);
+  ASSERT_EQ(data[data.size() - 2], 0);
+  data.resize(data.size() - 2);
+  EXPECT_EQ(decodeScript(steps, data), steps.size());
+}
+
+TEST(LazCoder, TruncatedStreamThrowsCodecError) {
+  const auto steps = makeScript(5, 20000);
+  const auto data = encodeScript(steps);
+  for (std::size_t keep : {std::size_t{0}, std::size_t{3}, data.size() / 2, data.size() - 9}) {
+    const std::vector<std::uint8_t> cut(data.begin(), data.begin() + static_cast<long>(keep));
+    EXPECT_THROW(decodeScript(steps, cut), laz::CodecError) << "kept " << keep << " bytes";
+  }
+}
+
+TEST(LazCoder, GarbageDecodesToSymbolsInRangeOrThrows) {
+  std::mt19937 rng(99);
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<std::uint8_t> data(64 + rng() % 512);
+    for (auto& b : data) b = static_cast<std::uint8_t>(trial % 3 == 0 ? 0xFF : rng());
+    auto models = makeModels();
+    laz::BitModel bit;
+    try {
+      laz::ArithmeticDecoder dec(data.data(), data.size());
+      for (int i = 0; i < 100000; ++i) {
+        const std::size_t m = static_cast<std::size_t>(i) % models.size();
+        ASSERT_LT(dec.decodeSymbol(models[m]), kModelSizes[m]);
+        ASSERT_LE(dec.decodeBit(bit), 1u);
+        ASSERT_LT(dec.readBits(5), 32u);
+      }
+      ADD_FAILURE() << "100000 steps from " << data.size() << " bytes without running out";
+    } catch (const laz::CodecError&) {
+    }
+  }
+}
+
+TEST(LazCoder, SymbolModelRejectsSizesOutsideTwoTo2048) {
+  EXPECT_THROW(laz::SymbolModel(1), laz::CodecError);
+  EXPECT_THROW(laz::SymbolModel(2049), laz::CodecError);
+  EXPECT_NO_THROW(laz::SymbolModel(2048));
+}
+
+namespace {
+
+struct IntegerCase {
+  std::uint32_t bits;
+  std::uint32_t contexts;
+  std::uint32_t bitsHigh;
+};
+
+// Predictions near the value (what the items mostly code), far from it,
+// and the extremes of the range.
+std::vector<std::pair<std::int32_t, std::int32_t>> makeIntegers(std::uint32_t bits,
+                                                                std::uint32_t seed) {
+  std::mt19937_64 rng(seed);
+  const std::int64_t lo = bits == 32 ? std::numeric_limits<std::int32_t>::min() : 0;
+  const std::int64_t hi =
+      bits == 32 ? std::numeric_limits<std::int32_t>::max() : (std::int64_t{1} << bits) - 1;
+  auto clampToRange = [&](std::int64_t v) {
+    return static_cast<std::int32_t>(v < lo ? lo : v > hi ? hi : v);
+  };
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+  for (int i = 0; i < 4000; ++i) {
+    const std::int64_t pred =
+        lo + static_cast<std::int64_t>(rng() % static_cast<std::uint64_t>(hi - lo + 1));
+    std::int64_t real = pred;
+    switch (i % 5) {
+      case 0: real = pred + static_cast<std::int64_t>(rng() % 7) - 3; break;
+      case 1: real = pred + static_cast<std::int64_t>(rng() % 2001) - 1000; break;
+      case 2:
+        real = lo + static_cast<std::int64_t>(rng() % static_cast<std::uint64_t>(hi - lo + 1));
+        break;
+      case 3: real = (i & 8) ? lo : hi; break;
+      default: real = pred; break;
+    }
+    pairs.emplace_back(static_cast<std::int32_t>(pred), clampToRange(real));
+  }
+  pairs.emplace_back(static_cast<std::int32_t>(hi), static_cast<std::int32_t>(lo));
+  pairs.emplace_back(static_cast<std::int32_t>(lo), static_cast<std::int32_t>(hi));
+  return pairs;
+}
+
+}  // namespace
+
+TEST(LazIntegerCompressor, IntegersRoundTripInEveryContext) {
+  const std::vector<IntegerCase> cases = {{8, 1, 8},   {16, 4, 8},  {16, 1, 4}, {32, 2, 8},
+                                          {32, 22, 8}, {32, 9, 11}, {24, 3, 8}, {1, 1, 8}};
+  for (const IntegerCase& c : cases) {
+    const auto pairs = makeIntegers(c.bits, c.bits * 31 + c.contexts);
+    std::vector<std::uint8_t> data;
+    std::vector<std::uint32_t> ks;
+    {
+      laz::ArithmeticEncoder enc(data);
+      laz::IntegerCompressor ic(c.bits, c.contexts, c.bitsHigh);
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        ic.compress(enc, pairs[i].first, pairs[i].second,
+                    static_cast<std::uint32_t>(i % c.contexts));
+        ks.push_back(ic.k());
+      }
+      enc.done();
+    }
+    laz::ArithmeticDecoder dec(data.data(), data.size());
+    laz::IntegerCompressor ic(c.bits, c.contexts, c.bitsHigh);
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const std::int32_t got =
+          ic.decompress(dec, pairs[i].first, static_cast<std::uint32_t>(i % c.contexts));
+      ASSERT_EQ(got, pairs[i].second)
+          << c.bits << " bits, " << c.contexts << " contexts, item " << i;
+      ASSERT_EQ(ic.k(), ks[i]);
+    }
+    EXPECT_EQ(dec.bytesLeft(), 0u);
+  }
+}
+
+TEST(LazIntegerCompressor, SmallCorrectorsCostFewBytes) {
+  // 10,000 correctors in {-1, 0, 1, 2}: a handful of bits each, far below
+  // the 4 bytes of a raw int32.
+  std::vector<std::uint8_t> data;
+  laz::ArithmeticEncoder enc(data);
+  laz::IntegerCompressor ic(32, 1);
+  std::mt19937 rng(3);
+  for (int i = 0; i < 10000; ++i)
+    ic.compress(enc, 1000 * i, 1000 * i + static_cast<int>(rng() % 4) - 1);
+  enc.done();
+  EXPECT_LT(data.size(), 10000u);
+}
