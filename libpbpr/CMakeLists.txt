@@ -130,6 +130,9 @@ add_library(pbpr SHARED
   src/io/formats/laz/models.cpp
   src/io/formats/laz/arithmetic_encoder.cpp
   src/io/formats/laz/integer_compressor.cpp
+  src/io/formats/laz/laz_codec.cpp
+  src/io/formats/laz/point10_items.cpp
+  src/io/formats/laz/point10_v2.cpp
   src/io/formats/obj/obj_check.cpp
   src/io/formats/obj/obj_reader.cpp
   src/io/formats/ptx_reader.cpp

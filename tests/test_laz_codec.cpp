@@ -4,9 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "io/formats/laz/arithmetic_decoder.h"
@@ -263,4 +269,175 @@ TEST(LazIntegerCompressor, SmallCorrectorsCostFewBytes) {
     ic.compress(enc, 1000 * i, 1000 * i + static_cast<int>(rng() % 4) - 1);
   enc.done();
   EXPECT_LT(data.size(), 10000u);
+}
+
+namespace {
+
+std::vector<std::uint8_t> readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+template <class T>
+T readLe(const std::vector<std::uint8_t>& d, std::size_t at) {
+  T v{};
+  if (at + sizeof(T) > d.size()) throw std::runtime_error("read past the end of the file");
+  std::memcpy(&v, d.data() + at, sizeof(T));
+  return v;
+}
+
+// Just enough of a LAZ file to reach its chunks: the laszip VLR's items and
+// chunk size, the chunk table, where the chunks lie.
+struct LazLayout {
+  std::vector<laz::Item> items;
+  std::uint32_t chunkSize = 0;
+  std::uint64_t points = 0;
+  std::size_t firstChunk = 0;
+  std::size_t tableOffset = 0;
+  std::uint32_t chunks = 0;
+};
+
+LazLayout parseLaz(const std::vector<std::uint8_t>& d) {
+  LazLayout l;
+  const auto headerSize = readLe<std::uint16_t>(d, 94);
+  const auto pointData = readLe<std::uint32_t>(d, 96);
+  const auto vlrs = readLe<std::uint32_t>(d, 100);
+  l.points = readLe<std::uint32_t>(d, 107);
+  std::size_t at = headerSize;
+  for (std::uint32_t v = 0; v < vlrs; ++v) {
+    const std::string user(reinterpret_cast<const char*>(d.data() + at + 2), 14);
+    const auto recordId = readLe<std::uint16_t>(d, at + 18);
+    const auto length = readLe<std::uint16_t>(d, at + 20);
+    if (user == "laszip encoded" && recordId == 22204) {
+      const std::size_t p = at + 54;
+      l.chunkSize = readLe<std::uint32_t>(d, p + 12);
+      const auto count = readLe<std::uint16_t>(d, p + 32);
+      for (std::uint16_t i = 0; i < count; ++i) {
+        laz::Item item;
+        item.type = static_cast<laz::ItemType>(readLe<std::uint16_t>(d, p + 34 + 6 * i));
+        item.size = readLe<std::uint16_t>(d, p + 36 + 6 * i);
+        item.version = readLe<std::uint16_t>(d, p + 38 + 6 * i);
+        l.items.push_back(item);
+      }
+    }
+    at += 54 + length;
+  }
+  l.tableOffset = static_cast<std::size_t>(readLe<std::int64_t>(d, pointData));
+  l.firstChunk = pointData + 8;
+  l.chunks = readLe<std::uint32_t>(d, l.tableOffset + 4);
+  return l;
+}
+
+struct LasRecords {
+  std::vector<std::uint8_t> bytes;
+  std::size_t recordLength = 0;
+  std::uint64_t points = 0;
+};
+
+LasRecords readLasRecords(const std::vector<std::uint8_t>& d) {
+  LasRecords r;
+  const auto pointData = readLe<std::uint32_t>(d, 96);
+  r.recordLength = readLe<std::uint16_t>(d, 105);
+  r.points = readLe<std::uint32_t>(d, 107);
+  const auto begin = d.begin() + static_cast<long>(pointData);
+  r.bytes.assign(begin, begin + static_cast<long>(r.points * r.recordLength));
+  return r;
+}
+
+const std::string kDataDir = PBPR_TEST_DATA_DIR;
+
+// simple.laz and simple.las, or a skip.
+bool loadSimple(std::vector<std::uint8_t>& laz, std::vector<std::uint8_t>& las) {
+  laz = readFile(kDataDir + "/las/simple.laz");
+  las = readFile(kDataDir + "/las/simple.las");
+  return !laz.empty() && !las.empty();
+}
+
+}  // namespace
+
+TEST(LazPoint10, SimpleLazChunksDecodeToSimpleLasRecords) {
+  std::vector<std::uint8_t> lazFile, lasFile;
+  if (!loadSimple(lazFile, lasFile)) GTEST_SKIP() << "simple.laz/.las not under " << kDataDir;
+  const LazLayout l = parseLaz(lazFile);
+  const LasRecords las = readLasRecords(lasFile);
+  ASSERT_EQ(laz::recordLength(l.items), las.recordLength);
+  ASSERT_EQ(l.points, las.points);
+  const auto table = laz::decodeChunkTable(lazFile.data() + l.tableOffset + 8,
+                                           lazFile.size() - l.tableOffset - 8, l.chunks, false);
+  ASSERT_EQ(table.size(), l.chunks);
+  std::vector<std::uint8_t> decoded(las.bytes.size());
+  std::size_t at = l.firstChunk;
+  std::uint64_t done = 0;
+  for (const laz::ChunkEntry& chunk : table) {
+    const auto count =
+        static_cast<std::uint32_t>(std::min<std::uint64_t>(l.chunkSize, l.points - done));
+    laz::decodeChunk(l.items, lazFile.data() + at, chunk.bytes, count,
+                     decoded.data() + done * las.recordLength);
+    at += chunk.bytes;
+    done += count;
+  }
+  EXPECT_EQ(at, l.tableOffset) << "the chunks end where the chunk table starts";
+  ASSERT_EQ(done, las.points);
+  for (std::uint64_t i = 0; i < las.points; ++i) {
+    const std::size_t o = i * las.recordLength;
+    ASSERT_EQ(0, std::memcmp(decoded.data() + o, las.bytes.data() + o, las.recordLength))
+        << "record " << i;
+  }
+}
+
+TEST(LazPoint10, EncodingSimpleLasGivesSimpleLazChunkBytes) {
+  std::vector<std::uint8_t> lazFile, lasFile;
+  if (!loadSimple(lazFile, lasFile)) GTEST_SKIP() << "simple.laz/.las not under " << kDataDir;
+  const LazLayout l = parseLaz(lazFile);
+  const LasRecords las = readLasRecords(lasFile);
+  ASSERT_LE(las.points, l.chunkSize) << "one chunk expected";
+  std::vector<std::uint8_t> encoded;
+  laz::encodeChunk(l.items, las.bytes.data(), static_cast<std::uint32_t>(las.points), encoded);
+  const std::vector<std::uint8_t> original(lazFile.begin() + static_cast<long>(l.firstChunk),
+                                           lazFile.begin() + static_cast<long>(l.tableOffset));
+  EXPECT_EQ(encoded.size(), original.size());
+  EXPECT_TRUE(encoded == original) << "LASzip's encoder is deterministic: same bytes expected";
+  std::vector<std::uint8_t> decoded(las.bytes.size());
+  laz::decodeChunk(l.items, encoded.data(), encoded.size(), static_cast<std::uint32_t>(las.points),
+                   decoded.data());
+  EXPECT_TRUE(decoded == las.bytes);
+}
+
+TEST(LazChunkTable, SimpleLazTableReencodesToItsBytes) {
+  std::vector<std::uint8_t> lazFile, lasFile;
+  if (!loadSimple(lazFile, lasFile)) GTEST_SKIP() << "simple.laz/.las not under " << kDataDir;
+  const LazLayout l = parseLaz(lazFile);
+  const std::size_t begin = l.tableOffset + 8;
+  const auto table =
+      laz::decodeChunkTable(lazFile.data() + begin, lazFile.size() - begin, l.chunks, false);
+  std::vector<std::uint8_t> encoded;
+  laz::encodeChunkTable(table, false, encoded);
+  EXPECT_EQ(encoded,
+            std::vector<std::uint8_t>(lazFile.begin() + static_cast<long>(begin), lazFile.end()));
+}
+
+TEST(LazChunkTable, EntriesRoundTripFixedAndVariable) {
+  std::mt19937_64 rng(5);
+  std::vector<laz::ChunkEntry> entries;
+  for (int i = 0; i < 300; ++i) {
+    laz::ChunkEntry e;
+    e.points = (i % 7 == 0) ? 0xFFFFFFFFu : rng() % 100000;
+    e.bytes = (i % 11 == 0) ? 0xFFFFFFFEu : 1000 + rng() % 2000000;
+    entries.push_back(e);
+  }
+  for (bool variable : {false, true}) {
+    std::vector<std::uint8_t> data;
+    laz::encodeChunkTable(entries, variable, data);
+    const auto back = laz::decodeChunkTable(data.data(), data.size(),
+                                            static_cast<std::uint32_t>(entries.size()), variable);
+    ASSERT_EQ(back.size(), entries.size());
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      EXPECT_EQ(back[i].bytes, entries[i].bytes);
+      EXPECT_EQ(back[i].points, variable ? entries[i].points : 0u);
+    }
+  }
+  // A count larger than the table holds runs out of bytes.
+  std::vector<std::uint8_t> data;
+  laz::encodeChunkTable(entries, true, data);
+  EXPECT_THROW(laz::decodeChunkTable(data.data(), data.size(), 100000000u, true), laz::CodecError);
 }
