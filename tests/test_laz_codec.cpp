@@ -441,3 +441,166 @@ TEST(LazChunkTable, EntriesRoundTripFixedAndVariable) {
   laz::encodeChunkTable(entries, true, data);
   EXPECT_THROW(laz::decodeChunkTable(data.data(), data.size(), 100000000u, true), laz::CodecError);
 }
+
+namespace {
+
+laz::Item item(laz::ItemType type, std::uint16_t size, std::uint16_t version = 2) {
+  laz::Item i;
+  i.type = type;
+  i.size = size;
+  i.version = version;
+  return i;
+}
+
+// Records of `items` (point10 first) that look like a scan: coordinates
+// that walk, returns of pulses, times that step regularly with jumps,
+// repeats and returns to earlier flight lines, colours mostly grey with
+// some colour; `noise` makes every field uniformly random instead.
+std::vector<std::uint8_t> syntheticRecords(const std::vector<laz::Item>& items, std::uint32_t count,
+                                           bool noise, std::uint32_t seed) {
+  std::mt19937_64 rng(seed);
+  const std::size_t length = laz::recordLength(items);
+  std::vector<std::uint8_t> records(length * count);
+  std::int32_t x = 100000, y = -5000, z = 300;
+  double times[2] = {1.0e5, 3.0e8};
+  for (std::uint32_t i = 0; i < count; ++i) {
+    std::uint8_t* r = records.data() + static_cast<std::size_t>(i) * length;
+    if (noise) {
+      for (std::size_t b = 0; b < length; ++b) r[b] = static_cast<std::uint8_t>(rng());
+      continue;
+    }
+    x += static_cast<std::int32_t>(rng() % 200) - 50;
+    y += (i % 100 == 0) ? 1000000 : static_cast<std::int32_t>(rng() % 7) - 3;
+    z = (i % 500 == 0) ? static_cast<std::int32_t>(rng())
+                       : z + static_cast<std::int32_t>(rng() % 21) - 10;
+    const std::uint8_t returns = 1 + static_cast<std::uint8_t>(rng() % 3);
+    const std::uint8_t returnNumber = 1 + static_cast<std::uint8_t>(rng() % returns);
+    const std::uint16_t intensity =
+        static_cast<std::uint16_t>(rng() % 4 ? 200 + rng() % 50 : rng());
+    std::memcpy(r, &x, 4);
+    std::memcpy(r + 4, &y, 4);
+    std::memcpy(r + 8, &z, 4);
+    std::memcpy(r + 12, &intensity, 2);
+    r[14] = static_cast<std::uint8_t>(returnNumber | (returns << 3) | ((i / 300 % 2) << 6) |
+                                      ((i % 997 == 0) << 7));
+    r[15] = static_cast<std::uint8_t>(rng() % 10 ? 2 : rng() % 32);
+    r[16] = static_cast<std::uint8_t>(static_cast<std::int8_t>(static_cast<int>(i % 60) - 30));
+    r[17] = static_cast<std::uint8_t>(i / 1000);
+    const std::uint16_t source = static_cast<std::uint16_t>(i / 700 + 1);
+    std::memcpy(r + 18, &source, 2);
+    std::size_t at = 20;
+    for (std::size_t k = 1; k < items.size(); ++k) {
+      std::uint8_t* f = r + at;
+      if (items[k].type == laz::ItemType::GpsTime11) {
+        const int line = (i / 250) % 2;
+        if (rng() % 3 != 0)
+          times[line] += (rng() % 50 == 0) ? 1.0e-5 * static_cast<double>(rng() % 5000) : 1.0e-5;
+        if (i % 1500 == 1499) times[line] = -times[line] * 7.0;
+        std::memcpy(f, &times[line], 8);
+      } else if (items[k].type == laz::ItemType::Rgb12) {
+        const std::uint16_t grey = static_cast<std::uint16_t>(256 * (i % 256) + rng() % 3);
+        for (int c = 0; c < 3; ++c) {
+          const std::uint16_t v = (i % 5 == 0) ? static_cast<std::uint16_t>(rng()) : grey;
+          std::memcpy(f + 2 * c, &v, 2);
+        }
+      } else {
+        for (std::size_t b = 0; b < items[k].size; ++b)
+          f[b] = static_cast<std::uint8_t>(b == 0 ? i : rng() % 4);
+      }
+      at += items[k].size;
+    }
+  }
+  return records;
+}
+
+const std::vector<std::vector<laz::Item>>& point10ItemLists() {
+  using T = laz::ItemType;
+  static const std::vector<std::vector<laz::Item>> lists = {
+      {item(T::Point10, 20)},                                            // format 0
+      {item(T::Point10, 20), item(T::GpsTime11, 8)},                     // format 1
+      {item(T::Point10, 20), item(T::Rgb12, 6)},                         // format 2
+      {item(T::Point10, 20), item(T::GpsTime11, 8), item(T::Rgb12, 6)},  // format 3
+      {item(T::Point10, 20), item(T::Byte, 1)},                          // format 0 + 1 extra byte
+      {item(T::Point10, 20), item(T::GpsTime11, 8), item(T::Rgb12, 6), item(T::Byte, 27)},
+  };
+  return lists;
+}
+
+}  // namespace
+
+TEST(LazPoint10, EveryItemCombinationRoundTrips) {
+  for (const auto& items : point10ItemLists()) {
+    for (bool noise : {false, true}) {
+      for (std::uint32_t count : {1u, 2u, 3u, 6000u}) {
+        const auto records = syntheticRecords(items, count, noise, count + items.size());
+        std::vector<std::uint8_t> chunk;
+        laz::encodeChunk(items, records.data(), count, chunk);
+        std::vector<std::uint8_t> back(records.size());
+        laz::decodeChunk(items, chunk.data(), chunk.size(), count, back.data());
+        ASSERT_TRUE(back == records)
+            << items.size() << " items, " << count << " points, noise " << noise;
+        if (!noise && count == 6000) {
+          EXPECT_LT(chunk.size(), records.size() / 2);
+        }
+      }
+    }
+  }
+}
+
+TEST(LazPoint10, ChunksAppendToWhatTheOutputHolds) {
+  const auto& items = point10ItemLists()[3];
+  const auto records = syntheticRecords(items, 100, false, 1);
+  std::vector<std::uint8_t> alone;
+  laz::encodeChunk(items, records.data(), 100, alone);
+  std::vector<std::uint8_t> after = {0xFF, 0xFF, 0xFF};
+  laz::encodeChunk(items, records.data(), 100, after);
+  EXPECT_TRUE(std::equal(alone.begin(), alone.end(), after.begin() + 3));
+}
+
+TEST(LazPoint10, DamagedChunksThrowCodecError) {
+  const auto& items = point10ItemLists()[3];
+  const std::uint32_t count = 2000;
+  const auto records = syntheticRecords(items, count, false, 9);
+  std::vector<std::uint8_t> chunk;
+  laz::encodeChunk(items, records.data(), count, chunk);
+  std::vector<std::uint8_t> out(records.size() + 34 * 10);
+  // Truncated anywhere past the first record.
+  for (std::size_t keep :
+       {std::size_t{0}, std::size_t{20}, std::size_t{40}, chunk.size() / 2, chunk.size() - 6}) {
+    EXPECT_THROW(laz::decodeChunk(items, chunk.data(), keep, count, out.data()), laz::CodecError)
+        << keep;
+  }
+  // A point count that disagrees with the chunk, either way.
+  EXPECT_THROW(laz::decodeChunk(items, chunk.data(), chunk.size(), count + 10, out.data()),
+               laz::CodecError);
+  EXPECT_THROW(laz::decodeChunk(items, chunk.data(), chunk.size(), count - 10, out.data()),
+               laz::CodecError);
+  // Flipped bytes: an error or records, never a crash (ASan builds check the reads).
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 30; ++trial) {
+    auto bad = chunk;
+    bad[40 + rng() % (bad.size() - 40)] ^= static_cast<std::uint8_t>(1 + rng() % 255);
+    try {
+      laz::decodeChunk(items, bad.data(), bad.size(), count, out.data());
+    } catch (const laz::CodecError&) {
+    }
+  }
+}
+
+TEST(LazItems, RecordLengthChecksTheItemList) {
+  using T = laz::ItemType;
+  EXPECT_EQ(laz::recordLength(point10ItemLists()[3]), 34u);
+  EXPECT_EQ(laz::recordLength(point10ItemLists()[5]), 61u);
+  EXPECT_THROW(laz::recordLength({}), laz::CodecError);
+  EXPECT_THROW(laz::recordLength({item(T::Point10, 20, 3)}), laz::CodecError);
+  EXPECT_THROW(laz::recordLength({item(T::Point10, 21)}), laz::CodecError);
+  EXPECT_THROW(laz::recordLength({item(T::Point10, 20), item(T::Byte, 0)}), laz::CodecError);
+  EXPECT_THROW(laz::recordLength({item(static_cast<T>(99), 4)}), laz::CodecError);
+  EXPECT_THROW(laz::recordLength({item(T::Point10, 20), item(T::Rgb14, 6, 3)}), laz::CodecError);
+  std::uint8_t record[34] = {};
+  std::vector<std::uint8_t> out;
+  // Out of the family's order.
+  EXPECT_THROW(laz::encodeChunk({item(T::Point10, 20), item(T::Rgb12, 6), item(T::GpsTime11, 8)},
+                                record, 1, out),
+               laz::CodecError);
+}
