@@ -127,6 +127,12 @@ add_library(pbpr SHARED
   src/io/formats/pcd/fast_pcd.cpp
   src/io/formats/las/las_header.cpp
   src/io/formats/las/fast_las.cpp
+  src/io/formats/laz/models.cpp
+  src/io/formats/laz/arithmetic_encoder.cpp
+  src/io/formats/laz/integer_compressor.cpp
+  src/io/formats/laz/laz_codec.cpp
+  src/io/formats/laz/point10_items.cpp
+  src/io/formats/laz/point10_v2.cpp
   src/io/formats/laz/laz_file.cpp
   src/io/formats/laz/laz_chunk_reader.cpp
   src/io/formats/laz/fast_laz.cpp
