@@ -129,6 +129,7 @@ add_library(pbpr SHARED
   src/io/formats/las/fast_las.cpp
   src/io/formats/las/las_writer.cpp
   src/io/formats/las/las_file_writer.cpp
+  src/io/formats/laz/laz_writer.cpp
   src/io/formats/laz/models.cpp
   src/io/formats/laz/arithmetic_encoder.cpp
   src/io/formats/laz/integer_compressor.cpp

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "io/formats/las/las_writer.h"
+#include "io/formats/laz/laz_writer.h"
 #include "sys/temporary_file.h"
 
 namespace pbpr {
@@ -76,6 +77,42 @@ io::LasRecordStats writeRecords(Output& out, const PointCloud& cloud,
   return stats;
 }
 
+// The LAZ point data: the chunk table's offset, the chunks, the table.
+io::LasRecordStats writeChunks(Output& out, const PointCloud& cloud, const io::LasRecordPlan& plan,
+                               unsigned threads) {
+  const std::vector<io::laz::Item> items = io::laz::itemsForPointFormat(plan.pointFormat);
+  const std::uint64_t tableOffsetAt = out.position();
+  const std::int64_t unknown = -1;
+  out.write(&unknown, sizeof unknown);
+  const std::size_t perChunk = io::laz::kDefaultChunkPoints;
+  const std::size_t chunks = (cloud.size() + perChunk - 1) / perChunk;
+  std::vector<io::LasRecordStats> stats(chunks);
+  std::vector<io::laz::ChunkEntry> table(chunks);
+  const auto pack = [&](std::size_t k, std::vector<std::uint8_t>& records) {
+    const std::size_t begin = k * perChunk, end = std::min(cloud.size(), begin + perChunk);
+    records.resize((end - begin) * plan.recordLength);
+    stats[k] = io::packLasRecords(cloud, plan, begin, end, records.data());
+    return static_cast<std::uint32_t>(end - begin);
+  };
+  const auto take = [&](std::size_t k, std::uint32_t points, const std::vector<std::uint8_t>& b) {
+    out.write(b);
+    table[k] = {points, b.size()};
+  };
+  try {
+    io::laz::encodeChunksInOrder(items, chunks, pack, take, threads);
+  } catch (const io::laz::CodecError& e) {
+    throw Error(out.path() + ": LAZ encoding failed: " + e.what());
+  }
+  const std::int64_t tableOffset = static_cast<std::int64_t>(out.position());
+  out.write(io::laz::chunkTableBytes(table, false));
+  std::vector<std::uint8_t> offsetBytes(sizeof tableOffset);
+  std::memcpy(offsetBytes.data(), &tableOffset, sizeof tableOffset);
+  out.patch(tableOffsetAt, offsetBytes);
+  io::LasRecordStats all;
+  for (const io::LasRecordStats& s : stats) all.merge(s);
+  return all;
+}
+
 void checkTarget(const std::string& path) {
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
@@ -113,7 +150,10 @@ void writePointCloudLas(const std::string& path, const PointCloud& cloud,
   header.compressed = laz;
   header.quantization = plan.quantization;
   std::vector<std::uint8_t> vlrs;
-  if (laz) throw UsageError(path + ": LAZ output is not available in this build: write .las");
+  if (laz) {
+    vlrs = io::laz::laszipVlr(io::laz::itemsForPointFormat(format), io::laz::kDefaultChunkPoints);
+    header.vlrCount = 1;
+  }
   const std::size_t headerSize = io::lasHeaderSize(header.versionMinor);
   header.pointDataOffset = static_cast<std::uint32_t>(headerSize + vlrs.size());
 
@@ -126,7 +166,8 @@ void writePointCloudLas(const std::string& path, const PointCloud& cloud,
   Output out(path, file);
   out.write(std::vector<std::uint8_t>(headerSize, 0));
   out.write(vlrs);
-  header.stats = writeRecords(out, cloud, plan);
+  header.stats =
+      laz ? writeChunks(out, cloud, plan, options.threads) : writeRecords(out, cloud, plan);
   out.patch(0, io::lasHeaderBytes(path, header));
   errno = 0;
   if (!tmp.close()) out.fail("writing failed");
