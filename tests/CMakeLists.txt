@@ -70,7 +70,8 @@ add_test(NAME las COMMAND pbpr_scan_format_tests --gtest_filter=Las*:PointCloudL
 add_test(NAME ptx COMMAND pbpr_scan_format_tests --gtest_filter=Ptx*)
 # Writing LAS and LAZ: the shared LAS files and built-in clouds written and
 # read back, the header, the round trip through LAZ, convert's options.
-pbpr_test(pbpr_las_writing_tests SOURCES test_las_writing.cpp las_writing_common.cpp)
+pbpr_test(pbpr_las_writing_tests SOURCES test_las_writing.cpp test_laz_writing.cpp
+  las_writing_common.cpp)
 target_include_directories(pbpr_las_writing_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
 target_compile_definitions(pbpr_las_writing_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_las_writing_tests pbpr-batch)
