@@ -130,6 +130,11 @@ add_library(pbpr SHARED
   src/io/formats/laz/models.cpp
   src/io/formats/laz/arithmetic_encoder.cpp
   src/io/formats/laz/integer_compressor.cpp
+  src/io/formats/laz/point14_fields.cpp
+  src/io/formats/laz/point14_decoder.cpp
+  src/io/formats/laz/point14_encoder.cpp
+  src/io/formats/laz/extra14_coders.cpp
+  src/io/formats/laz/point14_items.cpp
   src/io/formats/obj/obj_check.cpp
   src/io/formats/obj/obj_reader.cpp
   src/io/formats/ptx_reader.cpp
