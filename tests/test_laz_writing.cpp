@@ -65,20 +65,6 @@ std::vector<std::uint8_t> lazRecords(const std::string& path) {
   return records;
 }
 
-// The formats the codec encodes here: point10's (1, 3), point14's (6, 7)
-// when the point14 items are built in.
-std::vector<int> lazFormats() {
-  std::vector<int> formats = {0, 1, 3};
-  std::vector<std::uint8_t> out;
-  const std::vector<std::uint8_t> record(30, 0);
-  try {
-    io::laz::encodeChunk(io::laz::itemsForPointFormat(6), record.data(), 1, out);
-    formats.insert(formats.end(), {6, 7});
-  } catch (const io::laz::CodecError&) {
-  }
-  return formats;
-}
-
 }  // namespace
 
 // LAS -> cloud -> LAZ and LAS: the LAZ file's records are the LAS file's,
@@ -90,7 +76,7 @@ TEST(LazWriting, SharedFilesRoundTripRecordForRecord) {
     const std::string input = realLas(name);
     if (input.empty()) GTEST_SKIP() << "shared LAS data not found";
     const PointCloud cloud = loadQuiet(input);
-    for (int format : lazFormats()) {
+    for (int format : {0, 1, 3, 6, 7}) {
       const bool legacyHolds = io::chooseLasPointFormat(name, cloud, 0) < 6;
       if ((format == 1 || format == 3) && !legacyHolds) continue;  // classes above 31
       SCOPED_TRACE(std::string(name) + " format " + std::to_string(format));
@@ -104,6 +90,33 @@ TEST(LazWriting, SharedFilesRoundTripRecordForRecord) {
       const double step = io::chooseLasQuantization(cloud).scale.x;
       expectSameCloud(cloud, fromLaz, 0.5 * step + floatResolution(fromLaz), colour);
     }
+  }
+}
+
+// The shared .las twins' own records, encoded here, against LASzip's
+// chunks in the .laz files (one chunk each): the same bytes, so a LASzip
+// decoder reads what we write. simple (format 3, point10 items) and
+// 1_4_w_evlr (format 6, layered point14 items).
+TEST(LazWriting, EncodingTheTwinsRecordsGivesLaszipsChunkBytes) {
+  for (const char* stem : {"simple", "1_4_w_evlr"}) {
+    SCOPED_TRACE(stem);
+    const std::string las = realLas((std::string(stem) + ".las").c_str());
+    const std::string laz = realLas((std::string(stem) + ".laz").c_str());
+    if (las.empty() || laz.empty()) GTEST_SKIP() << "shared LAS data not found";
+    const io::laz::LazFile theirs = io::laz::openLazFile(laz);
+    ASSERT_EQ(theirs.chunks.size(), 1u);
+    const std::vector<std::uint8_t> lazBytes = readBytes(laz);
+    const io::laz::Chunk& chunk = theirs.chunks.front();
+    const std::vector<std::uint8_t> laszips(lazBytes.begin() + chunk.offset,
+                                            lazBytes.begin() + chunk.offset + chunk.bytes);
+    const std::vector<std::uint8_t> b = readBytes(las);
+    std::uint32_t at = 0;
+    std::memcpy(&at, b.data() + 96, 4);
+    std::vector<std::uint8_t> ours;
+    io::laz::encodeChunk(theirs.laszip.items, b.data() + at,
+                         static_cast<std::uint32_t>(chunk.points), ours);
+    EXPECT_EQ(ours.size(), laszips.size());
+    EXPECT_TRUE(ours == laszips);
   }
 }
 
