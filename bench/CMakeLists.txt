@@ -2,8 +2,10 @@
 # pbpr-microbench: Google Benchmark timings of library functions without GL.
 # Neither is part of the test suite; bench_smoke only proves pbpr-bench runs,
 # bench_scale_smoke that a scale row (a child process) reports its figures,
+# bench_load_smoke that the LAS and LAZ load rows report theirs,
 # bench_soak_smoke that a short --soak reports no growth.
-add_executable(pbpr-bench main.cpp measure.cpp report.cpp scale.cpp plot.cpp soak.cpp popping.cpp)
+add_executable(pbpr-bench main.cpp measure.cpp report.cpp scale.cpp plot.cpp soak.cpp popping.cpp
+                          load.cpp)
 target_link_libraries(pbpr-bench PRIVATE pbpr_app pbpr::pbpr CLI11::CLI11 nlohmann_json::nlohmann_json
                                          opencv_imgproc)
 # The --scale-file PLY (300 MB at 20 M points) lives in the build tree, where
@@ -41,4 +43,9 @@ if(PBPR_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:pbpr-bench>
             -P ${CMAKE_CURRENT_SOURCE_DIR}/scale_smoke.cmake)
   set_tests_properties(bench_scale_smoke PROPERTIES LABELS gl TIMEOUT 60)
+  # The load rows of a 100k-point cloud: LAS and LAZ written, loaded, drawn.
+  add_test(NAME bench_load_smoke
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:pbpr-bench>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/load_smoke.cmake)
+  set_tests_properties(bench_load_smoke PROPERTIES LABELS gl TIMEOUT 120)
 endif()

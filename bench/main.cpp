@@ -24,6 +24,9 @@
 // --popping-frames N (popping.h): the level of detail's popping share on a
 // dolly into builtin:dense:1M and the bunny (or --popping-input models).
 //
+// --load-input INPUT (load.h): INPUT written once as LAS and as LAZ, each
+// loaded (M points/s) and its first frame drawn in a child process.
+//
 // --soak N (soak.h): N painterly turntable frames of one model (builtin:scene
 // or INPUT), RSS and live GL objects at the start, middle and end; exit 1
 // when GL objects or (beyond the bound) RSS grow from the middle to the end.
@@ -42,6 +45,7 @@
 
 #include "common/main.h"
 #include "common/options.h"
+#include "load.h"
 #include "measure.h"
 #include "popping.h"
 #include "report.h"
@@ -182,7 +186,7 @@ void checkPathSets(const std::vector<std::string>& sets) {
   }
 }
 
-int run(const Args& args, const SoakArgs& soak, const PoppingArgs& popping) {
+int run(const Args& args, const SoakArgs& soak, const PoppingArgs& popping, const LoadArgs& load) {
   if (soak.frames > 0) return runSoakOnly(args, soak);
   if (!args.plotFrom.empty()) {
     replot(args);
@@ -195,19 +199,23 @@ int run(const Args& args, const SoakArgs& soak, const PoppingArgs& popping) {
   } catch (const Error& e) {
     throw UsageError(std::string("--path-style: ") + e.what());
   }
-  const ScalePlan plan = planScale(args);
+  const ScalePlan plan = planScale(args, !load.input.empty());
   const Measurements m = measure(args, plan);
+  const std::optional<LoadComparison> loads = measureLoad(load, args);
   const std::vector<Popping> pops = measurePopping(popping, args);
   nlohmann::json j = reportJson(m, args, plan);
   j["popping"] = poppingJson(pops);
+  j["load"] = loadJson(loads);
   if (!args.plot.empty()) writePlot(args.plot, j);
   if (args.json) {
     std::cout << j.dump(2) << "\n";
   } else {
     printReport(m, args, std::cout);
     printPopping(pops, std::cout);
+    printLoad(loads, std::cout);
   }
-  return m.scale.errors.empty() ? app::kExitOk : app::kExitRuntime;
+  const bool loadFailed = loads && !loads->errors.empty();
+  return m.scale.errors.empty() && !loadFailed ? app::kExitOk : app::kExitRuntime;
 }
 
 }  // namespace
@@ -225,6 +233,8 @@ int main(int argc, char** argv) {
   addOptions(program, args, soak);
   PoppingArgs popping;
   addPoppingOptions(program, popping);
+  LoadArgs load;
+  addLoadOptions(program, load);
   ChildArgs child;
   addChildOptions(program, child);
   pbpr::app::Manual manual;
@@ -239,7 +249,7 @@ int main(int argc, char** argv) {
   manual.seeAlso = {"pbpr-batch(1)"};
   const auto body = [&] {
     if (!child.spec.input.empty()) return childMain(child, args.frame);
-    return run(args, soak, popping);
+    return run(args, soak, popping, load);
   };
   return pbpr::app::runMain(program, argc, argv, body, manual);
 }

@@ -462,7 +462,7 @@ std::string shortCount(std::size_t n) {
   return std::to_string(n);
 }
 
-ScalePlan planScale(const Args& args) {
+ScalePlan planScale(const Args& args, bool loadRows) {
   ScalePlan plan;
   std::string item;
   std::istringstream list(args.scale);
@@ -482,8 +482,8 @@ ScalePlan planScale(const Args& args) {
     plan.filePoints =
         parsePointCount(args.scaleFilePoints, "--scale-file-points " + args.scaleFilePoints);
   }
-  if (args.scaleOnly && plan.sizes.empty() && !args.scaleFile)
-    throw UsageError("--scale-only needs --scale LIST or --scale-file");
+  if (args.scaleOnly && plan.sizes.empty() && !args.scaleFile && !loadRows)
+    throw UsageError("--scale-only needs --scale LIST, --scale-file or --load-input");
   if (!args.plot.empty()) {
     if (plan.sizes.empty()) throw UsageError("--plot draws the --scale rows: give --scale");
     checkImageOutputPath(args.plot);

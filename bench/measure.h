@@ -100,7 +100,8 @@ struct ScalePlan {
 };
 
 /// Checks the scale options (and --plot, --save-frames); throws UsageError.
-ScalePlan planScale(const Args& args);
+/// `loadRows`: --load-input is given (--scale-only may then stand alone).
+ScalePlan planScale(const Args& args, bool loadRows = false);
 
 struct Row {
   std::string model;

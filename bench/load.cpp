@@ -1,0 +1,139 @@
+// pbpr-bench's load rows (load.h): LAS against LAZ of one cloud.
+#include "load.h"
+
+#include <pbpr/builtin.h>
+#include <pbpr/error.h>
+#include <pbpr/io.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <thread>
+
+#include "common/options.h"
+#include "common/timing.h"
+
+namespace pbpr::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The median of `runs` loads of `path`, in ms; the points of the last.
+double timeLoads(const std::string& path, int runs, std::size_t& points) {
+  LoadOptions options;
+  options.computeSamplingInterval = false;
+  std::vector<double> ms;
+  for (int r = 0; r < runs; ++r) {
+    const auto t0 = app::Clock::now();
+    const PointCloud cloud = loadInputs({path}, options);
+    ms.push_back(app::msSince(t0));
+    points = cloud.size();
+  }
+  return median(ms);
+}
+
+LoadRow writeRow(const PointCloud& cloud, const fs::path& dir, const std::string& format) {
+  LoadRow row;
+  row.format = format;
+  row.path = (dir / ("cloud." + format)).string();
+  const auto t0 = app::Clock::now();
+  writePointCloudLas(row.path, cloud);
+  row.writeMs = app::msSince(t0);
+  row.bytes = fs::file_size(row.path);
+  std::cerr << kProgram << ": wrote " << row.path << " (" << row.bytes / 1000000 << " MB) in "
+            << fixed(row.writeMs / 1000.0, 1) << " s\n";
+  return row;
+}
+
+}  // namespace
+
+double LoadComparison::firstFrameRatio() const {
+  if (rows.size() != 2 || !rows[0].firstFrame || !rows[1].firstFrame) return 0.0;
+  const double las = rows[0].firstFrame->firstFrameMs;
+  return las > 0.0 ? rows[1].firstFrame->firstFrameMs / las : 0.0;
+}
+
+void addLoadOptions(CLI::App& program, LoadArgs& load) {
+  app::addOption(program, "--load-input", load.input,
+                 "Load rows: INPUT (e.g. builtin:dense:20M) written once as LAS and as LAZ, each "
+                 "loaded (M points/s) and its first frame drawn in a child process");
+  app::addOption(program, "--load-runs", load.runs, "Loads of each file for the load rows (median)")
+      ->check(CLI::Range(1, 100));
+  program.add_flag("--load-keep", load.keep,
+                   "Keep the load rows' LAS and LAZ files (in --scratch-dir) after the run");
+}
+
+std::optional<LoadComparison> measureLoad(const LoadArgs& load, const Args& args) {
+  if (load.input.empty()) return std::nullopt;
+  LoadComparison report;
+  report.input = load.input;
+  report.threads = std::max(1u, std::thread::hardware_concurrency());
+  const fs::path dir = fs::path(args.scratchDir) / ("load-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    std::cerr << kProgram << ": load rows: making " << load.input << "\n";
+    LoadOptions options;
+    options.computeSamplingInterval = false;
+    const PointCloud cloud = loadInputs({load.input}, options);
+    report.pointFormat = cloud.hasColor() ? 3 : 1;
+    report.rows.push_back(writeRow(cloud, dir, "las"));
+    report.rows.push_back(writeRow(cloud, dir, "laz"));
+  }  // the cloud is gone before the files are timed
+  for (LoadRow& row : report.rows) {
+    row.loadMs = timeLoads(row.path, load.runs, row.points);
+    std::cerr << kProgram << ": loaded " << row.path << ": " << fixed(row.mpps(), 1)
+              << " M points/s\n";
+  }
+  for (LoadRow& row : report.rows) {
+    const ChildSpec spec{row.path, "load " + row.format + " first frame", PointPath::Auto, false,
+                         ""};
+    ChildResult c = runChild(spec, args.frame);
+    if (c.ok) {
+      row.firstFrame = c;
+    } else {
+      report.errors.push_back(spec.label + ": " + c.error);
+    }
+  }
+  if (!load.keep) {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  return report;
+}
+
+nlohmann::json loadJson(const std::optional<LoadComparison>& report) {
+  if (!report) return nullptr;
+  nlohmann::json rows = nlohmann::json::array();
+  for (const LoadRow& r : report->rows) {
+    nlohmann::json j = {{"format", r.format},    {"points", r.points},  {"bytes", r.bytes},
+                        {"write_ms", r.writeMs}, {"load_ms", r.loadMs}, {"mpps", r.mpps()}};
+    if (r.firstFrame) j["first_frame_ms"] = r.firstFrame->firstFrameMs;
+    rows.push_back(j);
+  }
+  return {{"input", report->input},
+          {"point_format", report->pointFormat},
+          {"threads", report->threads},
+          {"rows", rows},
+          {"laz_over_las_first_frame", report->firstFrameRatio()},
+          {"errors", report->errors}};
+}
+
+void printLoad(const std::optional<LoadComparison>& report, std::ostream& out) {
+  if (!report) return;
+  out << "\nLoad: " << report->input << ", point format " << report->pointFormat << ", "
+      << report->threads << " cores\n";
+  out << "  format      MB   write s   load ms   M points/s   first frame ms\n";
+  for (const LoadRow& r : report->rows) {
+    out << "  " << r.format << "    " << std::setw(8) << r.bytes / 1000000 << std::setw(10)
+        << fixed(r.writeMs / 1000.0, 1) << std::setw(10) << fixed(r.loadMs, 0) << std::setw(13)
+        << fixed(r.mpps(), 1) << std::setw(17)
+        << (r.firstFrame ? fixed(r.firstFrame->firstFrameMs, 0) : std::string("-")) << "\n";
+  }
+  if (report->firstFrameRatio() > 0.0)
+    out << "  first frame LAZ / LAS: " << fixed(report->firstFrameRatio(), 2) << "\n";
+  for (const std::string& e : report->errors) out << "  failed: " << e << "\n";
+}
+
+}  // namespace pbpr::bench
