@@ -82,7 +82,8 @@ nlohmann::json lazJson(const std::map<std::string, std::string>& m) {
 void printLaz(const std::string& input, const std::map<std::string, std::string>& m) {
   const std::string& size = m.at("laz.chunk_size");
   std::cout << "LAZ " << input << ": LASzip " << m.at("laz.version") << ", "
-            << m.at("laz.compressor") << ", " << m.at("laz.chunks") << " chunks ("
+            << m.at("laz.compressor") << ", " << m.at("laz.chunks")
+            << (m.at("laz.chunks") == "1" ? " chunk (" : " chunks (")
             << (size == "variable" ? "of variable size"
                 : size == "none"   ? "one stream, no chunk table"
                                    : "of " + size + " points")

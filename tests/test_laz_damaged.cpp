@@ -45,6 +45,7 @@ struct Damage {
   std::string file;  ///< its name in the scratch folder
   std::string bytes;
   std::vector<std::string> says;  ///< in the error, besides the file's path
+  bool cli = false;               ///< also through `pbpr-batch info` (a process each: 0.7 s)
 };
 
 // The first chunk cut short by `cut` bytes, the chunk table saying so.
@@ -68,7 +69,8 @@ void addPoint10Cases(const std::string& laz, std::vector<Damage>& c) {
   c.push_back({"a chunk cut short (the table agreeing)",
                "truncated_chunk.laz",
                truncatedChunk(laz, 2000),
-               {"chunk 1 of 1"}});
+               {"chunk 1 of 1"},
+               true});
   c.push_back({"the file cut in the middle of its chunk",
                "cut_file.laz",
                laz.substr(0, laz.size() / 2),
@@ -76,7 +78,8 @@ void addPoint10Cases(const std::string& laz, std::vector<Damage>& c) {
   c.push_back({"the chunk table's offset past the end",
                "table_past_end.laz",
                patched<std::int64_t>(laz, p.pointData, static_cast<std::int64_t>(laz.size()) + 999),
-               {"chunk table's offset", "past the end of the file"}});
+               {"chunk table's offset", "past the end of the file"},
+               true});
   c.push_back({"a chunk the table puts past the end",
                "chunk_past_end.laz",
                test::withChunkTable(laz, {laz.size() * 2}, {}),
@@ -88,11 +91,13 @@ void addPoint10Cases(const std::string& laz, std::vector<Damage>& c) {
   c.push_back({"an unknown item version",
                "item_version.laz",
                patched<std::uint16_t>(laz, p.laszipVlr + 34 + 4, 7),
-               {"laszip VLR", "point10 v7"}});
+               {"laszip VLR", "point10 v7"},
+               true});
   c.push_back({"the laszip VLR counting an item it does not hold",
                "vlr_items.laz",
                patched<std::uint16_t>(laz, p.laszipVlr + 32, 4),
-               {"laszip VLR", "4 items"}});
+               {"laszip VLR", "4 items"},
+               true});
   c.push_back({"an item size that is not the record's",
                "item_size.laz",
                patched<std::uint16_t>(laz, p.laszipVlr + 34 + 2 * 6 + 2, 8),
@@ -129,7 +134,8 @@ void addPoint14Cases(const std::string& laz, std::vector<Damage>& c) {
   c.push_back({"a point count the layered chunk disagrees with",
                "fewer_points.laz",
                patched<std::uint64_t>(laz, 247, get<std::uint64_t>(laz, 247) - 1),
-               {"chunk 1 of 1"}});
+               {"chunk 1 of 1"},
+               true});
   c.push_back({"an unknown point14 version",
                "point14_version.laz",
                patched<std::uint16_t>(laz, p.laszipVlr + 34 + 4, 9),
@@ -167,11 +173,14 @@ TEST(LazDamaged, EachFailsNamingTheFileAndTheChunk) {
   }
 }
 
-TEST(LazDamaged, EachIsExitOneFromTheCli) {
+// One of each kind of damage: the chunk's bytes, the chunk table, the
+// laszip VLR, the points.
+TEST(LazDamaged, EachKindIsExitOneFromTheCli) {
   const std::vector<Damage> cases = damagedFiles();
   if (cases.empty())
     GTEST_SKIP() << "shared LAZ files not found (PBPR_DATA_DIR=" PBPR_TEST_DATA_DIR ")";
   for (const Damage& d : cases) {
+    if (!d.cli) continue;
     SCOPED_TRACE(d.what);
     const std::string path = test::writeScratchFile("laz_damaged_cli", d.file, d.bytes);
     const test::ProcessResult r = test::runProcess({PBPR_BATCH_EXE, "info", path}, {}, 60.0);

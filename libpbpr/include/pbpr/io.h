@@ -3,8 +3,8 @@
 //
 // Files: PLY (ASCII or binary; Stanford range scans keep their grid rows and
 // columns), PCD (ascii, binary, binary_compressed; packed rgb/rgba), LAS 1.0
-// to 1.4 (point formats 0 to 10; LAZ is refused with the way to decompress
-// it), PTX (one or more registered scans, each with its grid), plain text
+// to 1.4 and LAZ (point formats 0 to 10; LASzip's chunks decoded in
+// parallel), PTX (one or more registered scans, each with its grid), plain text
 // XYZ[RGB] (.xyz .txt .pts .csv), the vertices of OBJ files, and Stanford
 // .conf alignment files (`bmesh FILE tx ty tz qx qy qz qw` lines, world =
 // R(q)^T p + t, paths relative to the .conf). Several inputs are merged,

@@ -85,20 +85,30 @@ void ChunkReader::shutdown() {
   fd_ = -1;
 }
 
+std::uint8_t* ChunkReader::Buffer::reserve(std::size_t bytes) {
+  if (bytes > capacity) {
+    data.reset();
+    data.reset(new std::uint8_t[bytes]);
+    capacity = bytes;
+  }
+  return data.get();
+}
+
 void ChunkReader::decodeInto(std::size_t index, Slot& slot) {
   const Chunk& c = file_.chunks[index];
   try {
-    slot.bytes.resize(static_cast<std::size_t>(c.bytes));
-    const std::string missing = readExactlyAt(fd_, c.offset, slot.bytes.data(), slot.bytes.size());
+    std::uint8_t* bytes = slot.bytes.reserve(static_cast<std::size_t>(c.bytes));
+    const std::string missing =
+        readExactlyAt(fd_, c.offset, bytes, static_cast<std::size_t>(c.bytes));
     if (!missing.empty()) {
       slot.error = file_.path + ": " + chunkName(file_, index) + ": " + missing;
       return;
     }
-    // Zeroed: the layers a decode skips stay zero.
-    slot.records.assign(
-        static_cast<std::size_t>(c.points) * static_cast<std::size_t>(file_.las.info.recordLength),
-        0);
-    decodeFileChunk(file_, index, slot.bytes.data(), slot.records.data(), skip_);
+    // The bytes of the layers a decode skips are left as they are: the
+    // record decoder does not read them.
+    std::uint8_t* records = slot.records.reserve(
+        static_cast<std::size_t>(c.points) * static_cast<std::size_t>(file_.las.info.recordLength));
+    decodeFileChunk(file_, index, bytes, records, skip_);
   } catch (const std::bad_alloc&) {
     slot.error = file_.path + ": " + chunkName(file_, index) + ": out of memory for its records";
   } catch (const std::exception& e) {
@@ -132,7 +142,7 @@ const std::uint8_t* ChunkReader::records(std::size_t index) {
     slot.error.clear();
     decodeInto(index, slot);
     if (!slot.error.empty()) throw Error(slot.error);
-    return slot.records.data();
+    return slot.records.data.get();
   }
   Slot& slot = slots_[index % slots_.size()];
   {
@@ -142,7 +152,7 @@ const std::uint8_t* ChunkReader::records(std::size_t index) {
     chunkDone_.wait(lock, [&] { return slot.chunk == index && slot.ready; });
   }
   if (!slot.error.empty()) throw Error(slot.error);
-  return slot.records.data();
+  return slot.records.data.get();
 }
 
 }  // namespace pbpr::io::laz

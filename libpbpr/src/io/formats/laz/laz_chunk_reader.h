@@ -12,6 +12,7 @@
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -44,12 +45,20 @@ class ChunkReader {
   static unsigned threadsFor(const LazFile& file, unsigned threads);
 
  private:
+  // A buffer that is not zeroed: a chunk's records are written by its
+  // decoding, page by page, so a chunk that claims more points than its
+  // bytes hold fails before it has touched the memory it claimed.
+  struct Buffer {
+    std::unique_ptr<std::uint8_t[]> data;
+    std::size_t capacity = 0;
+    std::uint8_t* reserve(std::size_t bytes);
+  };
   struct Slot {
     std::size_t chunk = 0;  ///< the chunk it holds or is decoding
     bool ready = false;     ///< decoded (or failed: `error` says why)
     std::string error;
-    std::vector<std::uint8_t> bytes;
-    std::vector<std::uint8_t> records;
+    Buffer bytes;
+    Buffer records;
   };
 
   void work();

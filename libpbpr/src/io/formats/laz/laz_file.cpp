@@ -115,11 +115,9 @@ bool isPoint14Family(const std::vector<Item>& items) {
 }
 
 std::string chunkLabel(std::size_t index, std::size_t count, const Chunk& c) {
-  std::string label = "chunk " + std::to_string(index + 1) + " of " + std::to_string(count) +
-                      " (points " + std::to_string(c.firstPoint) + " to " +
-                      std::to_string(c.firstPoint + c.points) + ", bytes " +
-                      std::to_string(c.offset) + " to " + std::to_string(c.offset + c.bytes) + ")";
-  return label;
+  return "chunk " + std::to_string(index + 1) + " of " + std::to_string(count) + " (" +
+         std::to_string(c.points) + " points from point " + std::to_string(c.firstPoint) + ", " +
+         std::to_string(c.bytes) + " bytes from byte " + std::to_string(c.offset) + ")";
 }
 
 }  // namespace
@@ -325,6 +323,10 @@ void checkChunkCount(const std::string& path, const LazFile& f, std::uint32_t ch
     if (chunks != expected) {
       throw Error(listed + "; the header's " + std::to_string(points) + " points in chunks of " +
                   std::to_string(size) + " make " + std::to_string(expected));
+    }
+    if (chunks > room) {
+      throw Error(listed + " in " + std::to_string(room) +
+                  " bytes: the chunks cannot fit between the point data's start and the table");
     }
   } else if (chunks == 0 || chunks > points || chunks > room) {
     throw Error(listed + " of variable size for the header's " + std::to_string(points) +

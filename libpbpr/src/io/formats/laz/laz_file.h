@@ -92,8 +92,8 @@ LaszipVlr parseLaszipVlr(const std::string& path, const std::uint8_t* data, std:
 /// the record length. Throws pbpr::Error naming the file.
 void checkLaszipVlr(const std::string& path, const LaszipVlr& vlr, const LasHeader& h);
 
-/// "chunk 3 of 10 (points 100000 to 149999, bytes 4567 to 9876)": how
-/// messages name a chunk.
+/// "chunk 3 of 10 (50000 points from point 100000, 5309 bytes from byte
+/// 4567)": how messages name a chunk.
 std::string chunkName(const LazFile& file, std::size_t index);
 
 /// Decodes chunk `index` from its bytes (`data`, chunks[index].bytes long)
