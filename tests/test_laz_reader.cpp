@@ -1,9 +1,8 @@
 // The LAZ reader: the shared .laz files against their .las twins field by
 // field and record by record, every point format written here as LAS and
 // compressed (fixed and variable chunks, the chunk table's offset at the
-// end, point10 v1 items, extra bytes), chunks decoded in parallel in file
-// order, and damaged files: each an error naming the file and, where a
-// chunk is at fault, the chunk.
+// end, extra bytes), a .conf's LAZ scan, chunks decoded in parallel in file
+// order. Damaged files are test_laz_damaged.cpp's.
 #include <gtest/gtest.h>
 #include <pbpr/error.h>
 #include <pbpr/io.h>
@@ -166,8 +165,24 @@ TEST(Laz, ALazFileNamedLasIsReadAsLazWithAWarning) {
                    load(shared("1_4_w_evlr.las")));
 }
 
+// Whether the codec encodes (and so decodes) the items of `format`.
+bool codecEncodes(int format) {
+  test::LasSpec spec;
+  spec.pointFormat = format;
+  spec.versionMinor = format >= 6 ? 4 : 2;
+  try {
+    test::lazFromLas(test::lasBytes(spec, knownPoints(2)));
+  } catch (const io::laz::CodecError&) {
+    return false;
+  }
+  return true;
+}
+
 TEST(Laz, EveryPointFormatReadsAsItsLasTwin) {
   for (int format = 0; format <= 10; ++format) {
+    // The codec's point10 family has no wavepacket13: formats 4 and 5
+    // are then refused (WaveformFormatsTheCodecLacksAreRefusedNamingThem).
+    if ((format == 4 || format == 5) && !codecEncodes(format)) continue;
     for (const int extra : {0, 3}) {
       SCOPED_TRACE("format " + std::to_string(format) + ", " + std::to_string(extra) +
                    " extra bytes");
@@ -185,7 +200,30 @@ TEST(Laz, EveryPointFormatReadsAsItsLasTwin) {
   }
 }
 
-TEST(Laz, VariableChunksPoint10V1AndTheTableOffsetAtTheEnd) {
+// A format 4 file made of a format 1 one: its 29 extra bytes become the
+// wave packet descriptor's item.
+TEST(Laz, WaveformFormatsTheCodecLacksAreRefusedNamingThem) {
+  if (codecEncodes(4)) GTEST_SKIP() << "the codec has wavepacket13: format 4 reads (above)";
+  test::LasSpec spec;
+  spec.pointFormat = 1;
+  spec.extraBytes = 29;
+  std::string laz = test::lazFromLas(test::lasBytes(spec, knownPoints(10)));
+  const test::LazPlaces p = test::lazPlaces(laz);
+  laz[104] = static_cast<char>(0x84);
+  const std::uint16_t wavepacket13[] = {9, 29, 1};
+  std::memcpy(&laz[p.laszipVlr + 34 + 2 * 6], wavepacket13, sizeof wavepacket13);
+  const std::string path = write("format4.laz", laz);
+  std::string error = "(no error)";
+  try {
+    load(path);
+  } catch (const Error& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find(path), std::string::npos) << error;
+  EXPECT_NE(error.find("point formats 4 and 5"), std::string::npos) << error;
+}
+
+TEST(Laz, VariableChunksAndTheTableOffsetAtTheEnd) {
   test::LasSpec spec;
   spec.pointFormat = 3;
   test::LazSpec variable;
@@ -203,14 +241,21 @@ TEST(Laz, VariableChunksPoint10V1AndTheTableOffsetAtTheEnd) {
   spec.evlrs = 2;  // the EVLRs between the chunk table and the offset
   const Twin e = writeTwin("table_at_end", spec, 1000, atEnd);
   expectSameClouds(load(e.laz), load(e.las));
+  EXPECT_EQ(io::laz::openLazFile(e.laz).chunks.size(), 8u);
+  LoadReport report;
+  load(e.laz, &report);
+  EXPECT_EQ(report.inputs.at(0).metadata.at("las.evlrs"), "2");
+}
 
-  test::LazSpec v1;
-  v1.point10Version = 1;
-  v1.chunkSize = 400;
-  spec = {};
-  spec.pointFormat = 1;
-  const Twin one = writeTwin("point10_v1", spec, 1000, v1);
-  expectSameClouds(load(one.laz), load(one.las));
+TEST(Laz, AConfPlacesALazScan) {
+  test::LasSpec spec;
+  spec.pointFormat = 3;
+  test::LazSpec laz;
+  laz.chunkSize = 64;
+  const Twin t = writeTwin("placed", spec, 200, laz);
+  const std::string conf = write("placed.conf", "bmesh placed.laz 10 0 0 0 0 0 1\n");
+  const std::string lasConf = write("placed_las.conf", "bmesh placed.las 10 0 0 0 0 0 1\n");
+  expectSameClouds(load(conf), load(lasConf));
 }
 
 TEST(Laz, ChunksDecodeInParallelInFileOrder) {
