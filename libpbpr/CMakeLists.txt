@@ -132,6 +132,7 @@ add_library(pbpr SHARED
   src/io/formats/laz/integer_compressor.cpp
   src/io/formats/laz/laz_codec.cpp
   src/io/formats/laz/point10_items.cpp
+  src/io/formats/laz/point10_v1.cpp
   src/io/formats/laz/point10_v2.cpp
   src/io/formats/obj/obj_check.cpp
   src/io/formats/obj/obj_reader.cpp

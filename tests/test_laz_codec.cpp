@@ -463,6 +463,7 @@ std::vector<std::uint8_t> syntheticRecords(const std::vector<laz::Item>& items, 
   std::vector<std::uint8_t> records(length * count);
   std::int32_t x = 100000, y = -5000, z = 300;
   double times[2] = {1.0e5, 3.0e8};
+  std::uint64_t waveOffset = 60000;
   for (std::uint32_t i = 0; i < count; ++i) {
     std::uint8_t* r = records.data() + static_cast<std::size_t>(i) * length;
     if (noise) {
@@ -497,6 +498,17 @@ std::vector<std::uint8_t> syntheticRecords(const std::vector<laz::Item>& items, 
           times[line] += (rng() % 50 == 0) ? 1.0e-5 * static_cast<double>(rng() % 5000) : 1.0e-5;
         if (i % 1500 == 1499) times[line] = -times[line] * 7.0;
         std::memcpy(f, &times[line], 8);
+      } else if (items[k].type == laz::ItemType::Wavepacket13) {
+        // Packets one after another, now and then a jump or a repeat.
+        f[0] = static_cast<std::uint8_t>(1 + i % 3);
+        const std::uint32_t packet =
+            (i % 40 == 0) ? static_cast<std::uint32_t>(rng() % 100000) : 256;
+        waveOffset += (i % 90 == 0) ? (std::uint64_t{1} << 40) : (i % 7 == 0 ? 0 : packet);
+        const float params[4] = {static_cast<float>(i % 17), 1e-3f * static_cast<float>(i % 5),
+                                 -2e-3f, 0.5f};
+        std::memcpy(f + 1, &waveOffset, 8);
+        std::memcpy(f + 9, &packet, 4);
+        std::memcpy(f + 13, params, 16);
       } else if (items[k].type == laz::ItemType::Rgb12) {
         const std::uint16_t grey = static_cast<std::uint16_t>(256 * (i % 256) + rng() % 3);
         for (int c = 0; c < 3; ++c) {
@@ -513,23 +525,32 @@ std::vector<std::uint8_t> syntheticRecords(const std::vector<laz::Item>& items, 
   return records;
 }
 
-const std::vector<std::vector<laz::Item>>& point10ItemLists() {
+// The item lists of point formats 0-5 (and two with extra bytes), at
+// `version`; wavepacket13 is version 1 in files of either version.
+std::vector<std::vector<laz::Item>> point10ItemLists(std::uint16_t version = 2) {
   using T = laz::ItemType;
-  static const std::vector<std::vector<laz::Item>> lists = {
-      {item(T::Point10, 20)},                                            // format 0
-      {item(T::Point10, 20), item(T::GpsTime11, 8)},                     // format 1
-      {item(T::Point10, 20), item(T::Rgb12, 6)},                         // format 2
-      {item(T::Point10, 20), item(T::GpsTime11, 8), item(T::Rgb12, 6)},  // format 3
-      {item(T::Point10, 20), item(T::Byte, 1)},                          // format 0 + 1 extra byte
-      {item(T::Point10, 20), item(T::GpsTime11, 8), item(T::Rgb12, 6), item(T::Byte, 27)},
+  const laz::Item point = item(T::Point10, 20, version);
+  const laz::Item gps = item(T::GpsTime11, 8, version);
+  const laz::Item rgb = item(T::Rgb12, 6, version);
+  const laz::Item wave = item(T::Wavepacket13, 29, 1);
+  return {
+      {point},                                        // format 0
+      {point, gps},                                   // format 1
+      {point, rgb},                                   // format 2
+      {point, gps, rgb},                              // format 3
+      {point, gps, wave},                             // format 4
+      {point, gps, rgb, wave},                        // format 5
+      {point, item(T::Byte, 1, version)},             // format 0 + 1 extra byte
+      {point, gps, rgb, item(T::Byte, 27, version)},  // format 3 + 27 extra bytes
   };
-  return lists;
 }
 
 }  // namespace
 
-TEST(LazPoint10, EveryItemCombinationRoundTrips) {
-  for (const auto& items : point10ItemLists()) {
+TEST(LazPoint10, EveryItemCombinationOfBothVersionsRoundTrips) {
+  auto point10Lists = point10ItemLists(2);
+  for (const auto& items : point10ItemLists(1)) point10Lists.push_back(items);
+  for (const auto& items : point10Lists) {
     for (bool noise : {false, true}) {
       for (std::uint32_t count : {1u, 2u, 3u, 6000u}) {
         const auto records = syntheticRecords(items, count, noise, count + items.size());
@@ -548,7 +569,7 @@ TEST(LazPoint10, EveryItemCombinationRoundTrips) {
 }
 
 TEST(LazPoint10, ChunksAppendToWhatTheOutputHolds) {
-  const auto& items = point10ItemLists()[3];
+  const auto items = point10ItemLists()[3];
   const auto records = syntheticRecords(items, 100, false, 1);
   std::vector<std::uint8_t> alone;
   laz::encodeChunk(items, records.data(), 100, alone);
@@ -558,7 +579,7 @@ TEST(LazPoint10, ChunksAppendToWhatTheOutputHolds) {
 }
 
 TEST(LazPoint10, DamagedChunksThrowCodecError) {
-  const auto& items = point10ItemLists()[3];
+  const auto items = point10ItemLists()[3];
   const std::uint32_t count = 2000;
   const auto records = syntheticRecords(items, count, false, 9);
   std::vector<std::uint8_t> chunk;
@@ -590,17 +611,23 @@ TEST(LazPoint10, DamagedChunksThrowCodecError) {
 TEST(LazItems, RecordLengthChecksTheItemList) {
   using T = laz::ItemType;
   EXPECT_EQ(laz::recordLength(point10ItemLists()[3]), 34u);
-  EXPECT_EQ(laz::recordLength(point10ItemLists()[5]), 61u);
+  EXPECT_EQ(laz::recordLength(point10ItemLists()[5]), 63u);
+  EXPECT_EQ(laz::recordLength(point10ItemLists()[7]), 61u);
   EXPECT_THROW(laz::recordLength({}), laz::CodecError);
   EXPECT_THROW(laz::recordLength({item(T::Point10, 20, 3)}), laz::CodecError);
+  EXPECT_THROW(laz::recordLength({item(T::Point10, 20), item(T::Wavepacket13, 29, 2)}),
+               laz::CodecError);
   EXPECT_THROW(laz::recordLength({item(T::Point10, 21)}), laz::CodecError);
   EXPECT_THROW(laz::recordLength({item(T::Point10, 20), item(T::Byte, 0)}), laz::CodecError);
   EXPECT_THROW(laz::recordLength({item(static_cast<T>(99), 4)}), laz::CodecError);
   EXPECT_THROW(laz::recordLength({item(T::Point10, 20), item(T::Rgb14, 6, 3)}), laz::CodecError);
   std::uint8_t record[34] = {};
   std::vector<std::uint8_t> out;
-  // Out of the family's order.
+  // Out of the family's order, and versions mixed.
   EXPECT_THROW(laz::encodeChunk({item(T::Point10, 20), item(T::Rgb12, 6), item(T::GpsTime11, 8)},
                                 record, 1, out),
                laz::CodecError);
+  EXPECT_THROW(
+      laz::encodeChunk({item(T::Point10, 20, 1), item(T::GpsTime11, 8, 2)}, record, 1, out),
+      laz::CodecError);
 }

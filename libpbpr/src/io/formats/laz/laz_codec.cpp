@@ -31,7 +31,7 @@ constexpr ItemRule kItemRules[] = {
     {ItemType::Point10, Family::Point10, 20, 1, 2},
     {ItemType::GpsTime11, Family::Point10, 8, 1, 2},
     {ItemType::Rgb12, Family::Point10, 6, 1, 2},
-    {ItemType::Wavepacket13, Family::Point10, 29, 1, 2},
+    {ItemType::Wavepacket13, Family::Point10, 29, 1, 1},
     {ItemType::Point14, Family::Point14, 30, 3, 4},
     {ItemType::Rgb14, Family::Point14, 6, 3, 4},
     {ItemType::RgbNir14, Family::Point14, 8, 3, 4},

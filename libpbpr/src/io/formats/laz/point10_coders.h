@@ -137,4 +137,107 @@ class ByteV2 {
   std::vector<SymbolModel> models_;
 };
 
+// Version 1 (LASzip 1.x files): simpler predictions, the same coder.
+class Point10V1 {
+ public:
+  explicit Point10V1(const std::uint8_t* first);
+  void decode(ArithmeticDecoder& dec, std::uint8_t* item);
+  void encode(ArithmeticEncoder& enc, const std::uint8_t* item);
+
+ private:
+  std::int32_t medianX() const;
+  std::int32_t medianY() const;
+  void decodeChangedFields(ArithmeticDecoder& dec, std::uint32_t changed, std::uint32_t k);
+  void remember(std::int32_t dx, std::int32_t dy);
+
+  Point10Fields last_;
+  std::array<std::int32_t, 3> lastXDiff_{};
+  std::array<std::int32_t, 3> lastYDiff_{};
+  std::uint32_t nextDiff_ = 0;
+  IntegerCompressor dx_{32};
+  IntegerCompressor dy_{32, 20};
+  IntegerCompressor z_{32, 20};
+  IntegerCompressor intensity_{16};
+  IntegerCompressor scanAngle_{8, 2};
+  IntegerCompressor pointSource_{16};
+  SymbolModel changedValues_{64};
+  ModelsByPreviousByte returnByte_;
+  ModelsByPreviousByte classification_;
+  ModelsByPreviousByte userData_;
+};
+
+class GpsTime11V1 {
+ public:
+  explicit GpsTime11V1(const std::uint8_t* first);
+  void decode(ArithmeticDecoder& dec, std::uint8_t* item);
+  void encode(ArithmeticEncoder& enc, const std::uint8_t* item);
+
+ private:
+  void decodeMultiple(ArithmeticDecoder& dec, std::int32_t multi);
+  void encodeMultiple(ArithmeticEncoder& enc, std::int32_t diff);
+  void countExtreme(std::int32_t diff);
+
+  std::uint64_t lastTime_ = 0;
+  std::int32_t lastDiff_ = 0;
+  std::int32_t extremeCount_ = 0;
+  SymbolModel multi_{512};
+  SymbolModel zeroDiff_{3};
+  IntegerCompressor time_{32, 6};
+};
+
+class Rgb12V1 {
+ public:
+  explicit Rgb12V1(const std::uint8_t* first);
+  void decode(ArithmeticDecoder& dec, std::uint8_t* item);
+  void encode(ArithmeticEncoder& enc, const std::uint8_t* item);
+
+ private:
+  std::array<std::uint8_t, 6> last_{};
+  SymbolModel byteUsed_{64};
+  IntegerCompressor bytes_{8, 6};
+};
+
+class ByteV1 {
+ public:
+  ByteV1(const std::uint8_t* first, std::size_t count);
+  void decode(ArithmeticDecoder& dec, std::uint8_t* item);
+  void encode(ArithmeticEncoder& enc, const std::uint8_t* item);
+
+ private:
+  std::vector<std::uint8_t> last_;
+  IntegerCompressor bytes_;
+};
+
+/// wavepacket13 (point formats 4 and 5; version 1 in files of either
+/// version): the packet index, the waveform's offset and size, the return
+/// point and the x, y, z parameters.
+class Wavepacket13V1 {
+ public:
+  explicit Wavepacket13V1(const std::uint8_t* first);
+  void decode(ArithmeticDecoder& dec, std::uint8_t* item);
+  void encode(ArithmeticEncoder& enc, const std::uint8_t* item);
+
+ private:
+  struct Fields {
+    std::uint64_t offset = 0;
+    std::uint32_t packetSize = 0;
+    std::int32_t returnPoint = 0;
+    std::int32_t x = 0;
+    std::int32_t y = 0;
+    std::int32_t z = 0;
+    void load(const std::uint8_t* p);
+    void store(std::uint8_t* p) const;
+  };
+
+  Fields last_;
+  std::int32_t lastOffsetDiff_ = 0;
+  std::uint32_t lastOffsetKind_ = 0;
+  SymbolModel packetIndex_{256};
+  SymbolModel offsetKind_[4] = {SymbolModel(4), SymbolModel(4), SymbolModel(4), SymbolModel(4)};
+  IntegerCompressor offsetDiff_{32};
+  IntegerCompressor packetSize_{32};
+  IntegerCompressor returnPoint_{32};
+  IntegerCompressor xyz_{32, 3};
+};
+
 }  // namespace pbpr::io::laz

@@ -5,6 +5,7 @@
 
 #include "io/formats/laz/laz_codec.h"
 #include "io/formats/laz/point10_coders.h"
+#include "io/formats/laz/record_bytes.h"
 
 namespace pbpr::io::laz {
 namespace {
@@ -23,16 +24,6 @@ constexpr std::uint8_t kReturnLevel[8][8] = {{0, 1, 2, 3, 4, 5, 6, 7}, {1, 0, 1,
                                              {4, 3, 2, 1, 0, 1, 2, 3}, {5, 4, 3, 2, 1, 0, 1, 2},
                                              {6, 5, 4, 3, 2, 1, 0, 1}, {7, 6, 5, 4, 3, 2, 1, 0}};
 
-std::uint32_t wrappingAdd(std::int32_t a, std::int32_t b) {
-  return static_cast<std::uint32_t>(a) + static_cast<std::uint32_t>(b);
-}
-std::int32_t wrappingSub(std::int32_t a, std::int32_t b) {
-  return static_cast<std::int32_t>(static_cast<std::uint32_t>(a) - static_cast<std::uint32_t>(b));
-}
-std::int32_t wrappingMul(std::int32_t a, std::int32_t b) {
-  return static_cast<std::int32_t>(static_cast<std::uint32_t>(a) * static_cast<std::uint32_t>(b));
-}
-
 // The y context from the x corrector's class, the z context from the mean of both.
 std::uint32_t yContext(std::uint32_t kx, std::uint32_t n) {
   return (n == 1) + (kx < 20 ? (kx & ~1u) : 20u);
@@ -40,19 +31,6 @@ std::uint32_t yContext(std::uint32_t kx, std::uint32_t n) {
 std::uint32_t zContext(std::uint32_t kx, std::uint32_t ky, std::uint32_t n) {
   const std::uint32_t k = (kx + ky) / 2;
   return (n == 1) + (k < 18 ? (k & ~1u) : 18u);
-}
-
-std::uint16_t loadU16(const std::uint8_t* p) {
-  return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
-}
-void storeU16(std::uint8_t* p, std::uint16_t v) {
-  p[0] = static_cast<std::uint8_t>(v);
-  p[1] = static_cast<std::uint8_t>(v >> 8);
-}
-std::uint64_t loadU64(const std::uint8_t* p) {
-  std::uint64_t v;
-  std::memcpy(&v, p, 8);
-  return v;  // little-endian host (as the LAS reader assumes)
 }
 
 }  // namespace
@@ -128,10 +106,10 @@ void Point10V2::decodeChangedFields(ArithmeticDecoder& dec, std::uint32_t change
 void Point10V2::decodeCoordinates(ArithmeticDecoder& dec, std::uint32_t m, std::uint32_t l,
                                   std::uint32_t n) {
   const std::int32_t dx = dx_.decompress(dec, lastXDiff_[m].get(), n == 1);
-  last_.x = static_cast<std::int32_t>(wrappingAdd(last_.x, dx));
+  last_.x = wrappingAdd(last_.x, dx);
   lastXDiff_[m].add(dx);
   const std::int32_t dy = dy_.decompress(dec, lastYDiff_[m].get(), yContext(dx_.k(), n));
-  last_.y = static_cast<std::int32_t>(wrappingAdd(last_.y, dy));
+  last_.y = wrappingAdd(last_.y, dy);
   lastYDiff_[m].add(dy);
   last_.z = z_.decompress(dec, lastHeight_[l], zContext(dx_.k(), dy_.k(), n));
   lastHeight_[l] = last_.z;
@@ -193,12 +171,9 @@ constexpr std::uint32_t kMultiUnchanged = kMultiMax - kMultiMin + 1;    // 511
 constexpr std::uint32_t kMultiNewSequence = kMultiMax - kMultiMin + 2;  // 512
 constexpr std::uint32_t kMultiSymbols = kMultiMax - kMultiMin + 6;  // 516: 513-515 switch sequence
 
-// The reference's float multiplier rounded half away from zero; a value out
-// of int32's range becomes INT32_MIN, as the x86 conversion gives.
+// The reference's multiplier: the float ratio rounded half away from zero.
 std::int32_t quantizeMultiplier(float f) {
-  const float rounded = f >= 0 ? f + 0.5f : f - 0.5f;
-  if (!(rounded < 2147483648.0f) || rounded < -2147483648.0f) return INT32_MIN;
-  return static_cast<std::int32_t>(rounded);
+  return truncateToInt32(f >= 0 ? f + 0.5f : f - 0.5f);
 }
 
 // The difference `time - from` when it fits 32 bits.
@@ -228,7 +203,7 @@ bool GpsTime11V2::decodeStep(ArithmeticDecoder& dec) {
     const std::uint32_t sym = dec.decodeSymbol(zeroDiff_);
     if (sym == 1) {
       lastDiff_[last_] = time_.decompress(dec, 0, 0);
-      lastTime_[last_] += static_cast<std::uint64_t>(static_cast<std::int64_t>(lastDiff_[last_]));
+      lastTime_[last_] = addDifference(lastTime_[last_], lastDiff_[last_]);
       extremeCount_[last_] = 0;
     } else if (sym == 2) {
       decodeNewSequence(dec);
@@ -241,7 +216,7 @@ bool GpsTime11V2::decodeStep(ArithmeticDecoder& dec) {
   const std::uint32_t sym = dec.decodeSymbol(multi_);
   if (sym == 1) {
     const std::int32_t diff = time_.decompress(dec, lastDiff_[last_], 1);
-    lastTime_[last_] += static_cast<std::uint64_t>(static_cast<std::int64_t>(diff));
+    lastTime_[last_] = addDifference(lastTime_[last_], diff);
     extremeCount_[last_] = 0;
   } else if (sym < kMultiUnchanged) {
     decodeMultiple(dec, static_cast<std::int32_t>(sym));
@@ -274,7 +249,7 @@ void GpsTime11V2::decodeMultiple(ArithmeticDecoder& dec, std::int32_t multi) {
       countExtreme(diff);
     }
   }
-  lastTime_[last_] += static_cast<std::uint64_t>(static_cast<std::int64_t>(diff));
+  lastTime_[last_] = addDifference(lastTime_[last_], diff);
 }
 
 // After four differences in a row out of the multipliers' reach, the last
