@@ -1,7 +1,7 @@
 // The LAZ reader: the shared .laz files against their .las twins field by
 // field and record by record, every point format written here as LAS and
 // compressed (fixed and variable chunks, the chunk table's offset at the
-// end, extra bytes), a .conf's LAZ scan, chunks decoded in parallel in file
+// end, extra bytes, point10 v1 items), a .conf's LAZ scan, chunks decoded in parallel in file
 // order. Damaged files are test_laz_damaged.cpp's.
 #include <gtest/gtest.h>
 #include <pbpr/error.h>
@@ -165,24 +165,10 @@ TEST(Laz, ALazFileNamedLasIsReadAsLazWithAWarning) {
                    load(shared("1_4_w_evlr.las")));
 }
 
-// Whether the codec encodes (and so decodes) the items of `format`.
-bool codecEncodes(int format) {
-  test::LasSpec spec;
-  spec.pointFormat = format;
-  spec.versionMinor = format >= 6 ? 4 : 2;
-  try {
-    test::lazFromLas(test::lasBytes(spec, knownPoints(2)));
-  } catch (const io::laz::CodecError&) {
-    return false;
-  }
-  return true;
-}
-
 TEST(Laz, EveryPointFormatReadsAsItsLasTwin) {
   for (int format = 0; format <= 10; ++format) {
-    // The codec's point10 family has no wavepacket13: formats 4 and 5
-    // are then refused (WaveformFormatsTheCodecLacksAreRefusedNamingThem).
-    if ((format == 4 || format == 5) && !codecEncodes(format)) continue;
+    // Formats 4, 5, 9 and 10 carry wave packet descriptors: the items
+    // decode, the cloud does not keep them.
     for (const int extra : {0, 3}) {
       SCOPED_TRACE("format " + std::to_string(format) + ", " + std::to_string(extra) +
                    " extra bytes");
@@ -198,29 +184,6 @@ TEST(Laz, EveryPointFormatReadsAsItsLasTwin) {
       expectSameRecords(t.laz, t.lasBytes, 2);
     }
   }
-}
-
-// A format 4 file made of a format 1 one: its 29 extra bytes become the
-// wave packet descriptor's item.
-TEST(Laz, WaveformFormatsTheCodecLacksAreRefusedNamingThem) {
-  if (codecEncodes(4)) GTEST_SKIP() << "the codec has wavepacket13: format 4 reads (above)";
-  test::LasSpec spec;
-  spec.pointFormat = 1;
-  spec.extraBytes = 29;
-  std::string laz = test::lazFromLas(test::lasBytes(spec, knownPoints(10)));
-  const test::LazPlaces p = test::lazPlaces(laz);
-  laz[104] = static_cast<char>(0x84);
-  const std::uint16_t wavepacket13[] = {9, 29, 1};
-  std::memcpy(&laz[p.laszipVlr + 34 + 2 * 6], wavepacket13, sizeof wavepacket13);
-  const std::string path = write("format4.laz", laz);
-  std::string error = "(no error)";
-  try {
-    load(path);
-  } catch (const Error& e) {
-    error = e.what();
-  }
-  EXPECT_NE(error.find(path), std::string::npos) << error;
-  EXPECT_NE(error.find("point formats 4 and 5"), std::string::npos) << error;
 }
 
 TEST(Laz, VariableChunksAndTheTableOffsetAtTheEnd) {
@@ -245,6 +208,23 @@ TEST(Laz, VariableChunksAndTheTableOffsetAtTheEnd) {
   LoadReport report;
   load(e.laz, &report);
   EXPECT_EQ(report.inputs.at(0).metadata.at("las.evlrs"), "2");
+}
+
+TEST(Laz, Point10Version1Items) {
+  test::LasSpec spec;
+  test::LazSpec v1;
+  v1.point10Version = 1;
+  v1.chunkSize = 400;
+  for (const int format : {1, 3}) {
+    SCOPED_TRACE(format);
+    spec.pointFormat = format;
+    spec.extraBytes = format == 3 ? 2 : 0;
+    const Twin t = writeTwin("point10_v1_" + std::to_string(format), spec, 1000, v1);
+    expectSameClouds(load(t.laz), load(t.las));
+    expectSameRecords(t.laz, t.lasBytes, 2);
+    EXPECT_NE(io::laz::itemsText(io::laz::openLazFile(t.laz).laszip.items).find("point10 v1"),
+              std::string::npos);
+  }
 }
 
 TEST(Laz, AConfPlacesALazScan) {
