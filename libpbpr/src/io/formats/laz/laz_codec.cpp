@@ -10,6 +10,7 @@
 #include "io/formats/laz/arithmetic_encoder.h"
 #include "io/formats/laz/integer_compressor.h"
 #include "io/formats/laz/point10_items.h"
+#include "io/formats/laz/point14_items.h"
 
 namespace pbpr::io::laz {
 namespace {
@@ -78,16 +79,14 @@ void decodeChunk(const std::vector<Item>& items, const std::uint8_t* data, std::
                  std::uint32_t count, std::uint8_t* records, const LayerSkip& skip) {
   recordLength(items);
   if (isPoint10Family(items)) return decodePoint10Chunk(items, data, size, count, records);
-  // The point14 family (point formats 6-10) is decoded by point14_items.h.
-  (void)skip;
-  throw CodecError("point14-family chunks are not decoded");
+  return decodeLayeredChunk(items, data, size, count, records, skip);
 }
 
 void encodeChunk(const std::vector<Item>& items, const std::uint8_t* records, std::uint32_t count,
                  std::vector<std::uint8_t>& out) {
   recordLength(items);
   if (isPoint10Family(items)) return encodePoint10Chunk(items, records, count, out);
-  throw CodecError("point14-family chunks are not encoded");
+  return encodeLayeredChunk(items, records, count, out);
 }
 
 // The entries are coded by one integer compressor of 32 bits, each
