@@ -32,7 +32,7 @@ constexpr ItemRule kItemRules[] = {
     {ItemType::Point10, Family::Point10, 20, 1, 2},
     {ItemType::GpsTime11, Family::Point10, 8, 1, 2},
     {ItemType::Rgb12, Family::Point10, 6, 1, 2},
-    {ItemType::Wavepacket13, Family::Point10, 29, 1, 2},
+    {ItemType::Wavepacket13, Family::Point10, 29, 1, 1},
     {ItemType::Point14, Family::Point14, 30, 3, 4},
     {ItemType::Rgb14, Family::Point14, 6, 3, 4},
     {ItemType::RgbNir14, Family::Point14, 8, 3, 4},
@@ -79,14 +79,14 @@ void decodeChunk(const std::vector<Item>& items, const std::uint8_t* data, std::
                  std::uint32_t count, std::uint8_t* records, const LayerSkip& skip) {
   recordLength(items);
   if (isPoint10Family(items)) return decodePoint10Chunk(items, data, size, count, records);
-  decodeLayeredChunk(items, data, size, count, records, skip);  // point formats 6-10
+  return decodeLayeredChunk(items, data, size, count, records, skip);
 }
 
 void encodeChunk(const std::vector<Item>& items, const std::uint8_t* records, std::uint32_t count,
                  std::vector<std::uint8_t>& out) {
   recordLength(items);
   if (isPoint10Family(items)) return encodePoint10Chunk(items, records, count, out);
-  encodeLayeredChunk(items, records, count, out);
+  return encodeLayeredChunk(items, records, count, out);
 }
 
 // The entries are coded by one integer compressor of 32 bits, each
