@@ -247,6 +247,12 @@ TEST(LasWriting, FailedWriteLeavesNoFile) {
   EXPECT_TRUE(temporaryFilesIn(dir).empty());
 }
 
+TEST(LasWriting, FormatTableSaysLasAndLazAreWritten) {
+  for (const FormatInfo& f : formats()) {
+    if (f.name == "las" || f.name == "laz") EXPECT_TRUE(f.writes) << f.name;
+  }
+}
+
 TEST(LasWritingCli, ConvertWritesLasAndRefusesWhatItCannot) {
   const std::string out = scratch("cli-sphere.las");
   fs::remove(out);
