@@ -4,6 +4,7 @@
 #include <pbpr/builtin.h>
 #include <pbpr/error.h>
 #include <pbpr/io.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -20,18 +21,30 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The median of `runs` loads of `path`, in ms; the points of the last.
-double timeLoads(const std::string& path, int runs, std::size_t& points) {
+// This process's CPU time (user and system, every thread), in ms.
+double cpuMs() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  const auto ms = [](const timeval& t) { return t.tv_sec * 1000.0 + t.tv_usec / 1000.0; };
+  return ms(u.ru_utime) + ms(u.ru_stime);
+}
+
+// `runs` loads of `path` into `row`: the median wall and CPU times, the
+// points of the last.
+void timeLoads(const std::string& path, int runs, LoadRow& row) {
   LoadOptions options;
   options.computeSamplingInterval = false;
-  std::vector<double> ms;
+  std::vector<double> wall, cpu;
   for (int r = 0; r < runs; ++r) {
     const auto t0 = app::Clock::now();
+    const double c0 = cpuMs();
     const PointCloud cloud = loadInputs({path}, options);
-    ms.push_back(app::msSince(t0));
-    points = cloud.size();
+    wall.push_back(app::msSince(t0));
+    cpu.push_back(cpuMs() - c0);
+    row.points = cloud.size();
   }
-  return median(ms);
+  row.loadMs = median(wall);
+  row.loadCpuMs = median(cpu);
 }
 
 LoadRow writeRow(const PointCloud& cloud, const fs::path& dir, const std::string& format) {
@@ -82,7 +95,7 @@ std::optional<LoadComparison> measureLoad(const LoadArgs& load, const Args& args
     report.rows.push_back(writeRow(cloud, dir, "laz"));
   }  // the cloud is gone before the files are timed
   for (LoadRow& row : report.rows) {
-    row.loadMs = timeLoads(row.path, load.runs, row.points);
+    timeLoads(row.path, load.runs, row);
     std::cerr << kProgram << ": loaded " << row.path << ": " << fixed(row.mpps(), 1)
               << " M points/s\n";
   }
@@ -124,11 +137,11 @@ void printLoad(const std::optional<LoadComparison>& report, std::ostream& out) {
   if (!report) return;
   out << "\nLoad: " << report->input << ", point format " << report->pointFormat << ", "
       << report->threads << " cores\n";
-  out << "  format      MB   write s   load ms   M points/s   first frame ms\n";
+  out << "  format      MB   write s   load ms   CPU ms   M points/s   first frame ms\n";
   for (const LoadRow& r : report->rows) {
     out << "  " << r.format << "    " << std::setw(8) << r.bytes / 1000000 << std::setw(10)
-        << fixed(r.writeMs / 1000.0, 1) << std::setw(10) << fixed(r.loadMs, 0) << std::setw(13)
-        << fixed(r.mpps(), 1) << std::setw(17)
+        << fixed(r.writeMs / 1000.0, 1) << std::setw(10) << fixed(r.loadMs, 0) << std::setw(9)
+        << fixed(r.loadCpuMs, 0) << std::setw(13) << fixed(r.mpps(), 1) << std::setw(17)
         << (r.firstFrame ? fixed(r.firstFrame->firstFrameMs, 0) : std::string("-")) << "\n";
   }
   if (report->firstFrameRatio() > 0.0)

@@ -2,7 +2,8 @@
 // pbpr-bench's load rows (--load-input): one cloud written once as LAS and
 // as LAZ (the automatic point format: 3 with colour, 1 without) into a
 // folder of the scratch directory, then each file loaded in this process
-// (the median of --load-runs loads, no sampling interval): M points/s; and
+// (the median of --load-runs loads, no sampling interval): M points/s and
+// the CPU time it took; and
 // each file's first painterly frame in a child process (scale.h), from the
 // child's start, so that LAZ's first frame is compared with LAS's.
 
@@ -33,6 +34,9 @@ struct LoadRow {
   std::uint64_t bytes = 0;
   double writeMs = 0.0;  ///< writePointCloudLas, once
   double loadMs = 0.0;   ///< the median load
+  /// The median load's CPU time, every thread (on a busy machine the wall
+  /// time waits for the cores; this does not).
+  double loadCpuMs = 0.0;
   double mpps() const { return loadMs > 0.0 ? points / (loadMs * 1000.0) : 0.0; }
   std::size_t points = 0;
   std::optional<ChildResult> firstFrame;  ///< none when the child failed (errors say why)
