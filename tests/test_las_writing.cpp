@@ -194,6 +194,24 @@ TEST(LasWriting, HeaderAgreesWithTheRecords) {
   }
 }
 
+// Records packed from an index list are those of the range, picked.
+TEST(LasWriting, RecordsOfAnIndexListAreTheRangesPicked) {
+  const PointCloud cloud = makeBuiltin("scene");
+  const io::LasRecordPlan plan = io::planLasRecords(cloud, 7, io::chooseLasQuantization(cloud));
+  const std::size_t n = 1000, length = plan.recordLength;
+  std::vector<std::uint8_t> all(n * length), picked(3 * length);
+  const io::LasRecordStats whole = io::packLasRecords(cloud, plan, 0, n, all.data());
+  const std::size_t indices[] = {917, 3, 400};
+  const io::LasRecordStats some = io::packLasRecordsOf(cloud, plan, indices, 3, picked.data());
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(0, std::memcmp(picked.data() + k * length, all.data() + indices[k] * length, length))
+        << k;
+  }
+  EXPECT_EQ(some.points, 3u);
+  EXPECT_EQ(whole.points, n);
+  EXPECT_TRUE(glm::all(glm::greaterThanEqual(some.min, whole.min)));
+}
+
 TEST(LasWriting, PointFormatFollowsTheCloud) {
   PointCloud cloud = makeSphere();
   const std::string path = "x.las";
@@ -249,7 +267,9 @@ TEST(LasWriting, FailedWriteLeavesNoFile) {
 
 TEST(LasWriting, FormatTableSaysLasAndLazAreWritten) {
   for (const FormatInfo& f : formats()) {
-    if (f.name == "las" || f.name == "laz") EXPECT_TRUE(f.writes) << f.name;
+    if (f.name == "las" || f.name == "laz") {
+      EXPECT_TRUE(f.writes) << f.name;
+    }
   }
 }
 

@@ -140,6 +140,16 @@ TEST(LazWriting, ChunksEncodedInParallelGiveTheBytesOfOneThread) {
                   cloud.hasColor());
 }
 
+// No points: a header, the laszip VLR and an empty chunk table, which the
+// reader opens.
+TEST(LazWriting, EmptyCloudGivesAnEmptyTable) {
+  const PointCloud empty;
+  writePointCloudLas(scratch("empty.laz"), empty);
+  const io::laz::LazFile file = io::laz::openLazFile(scratch("empty.laz"));
+  EXPECT_EQ(file.las.info.headerPoints, 0u);
+  EXPECT_TRUE(file.chunks.empty());
+}
+
 // Our laszip VLR against LASzip's in simple.laz (format 3): compressor,
 // coder, chunk size and items.
 TEST(LazWriting, LaszipVlrIsLaszipsForTheFormat) {

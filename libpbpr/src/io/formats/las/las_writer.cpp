@@ -151,44 +151,74 @@ void LasRecordStats::merge(const LasRecordStats& other) {
   for (std::size_t r = 0; r < byReturn.size(); ++r) byReturn[r] += other.byReturn[r];
 }
 
+namespace {
+
+// Where a plan's records keep what the cloud gives.
+struct RecordLayout {
+  bool extended = false;  ///< formats 6-10
+  bool rgb = false;
+  std::size_t gpsAt = 20, rgbAt = 28;
+
+  explicit RecordLayout(int pointFormat)
+      : extended(pointFormat >= 6),
+        rgb(pointFormat == 3 || pointFormat == 7),
+        gpsAt(extended ? 22 : 20),
+        rgbAt(extended ? 30 : 28) {}
+};
+
+// Point i of the cloud as one record at `out` (zeroed before), counted in `stats`.
+void packRecord(const PointCloud& cloud, const LasRecordPlan& plan, const RecordLayout& L,
+                std::size_t i, std::uint8_t* out, LasRecordStats& stats) {
+  const LasQuantization& q = plan.quantization;
+  const glm::dvec3 w = cloud.world(i);
+  const glm::ivec3 xyz(quantize(w.x, q.offset.x, q.scale.x), quantize(w.y, q.offset.y, q.scale.y),
+                       quantize(w.z, q.offset.z, q.scale.z));
+  stats.min = stats.points == 0 ? xyz : glm::min(stats.min, xyz);
+  stats.max = stats.points == 0 ? xyz : glm::max(stats.max, xyz);
+  ++stats.points;
+  put(out, 0, xyz.x);
+  put(out, 4, xyz.y);
+  put(out, 8, xyz.z);
+  if (cloud.hasIntensity()) put(out, 12, intensityOf(cloud.intensities[i], plan.intensityScale));
+  const std::uint8_t ret = cloud.hasReturnNumber() ? cloud.returnNumbers[i] : 1;
+  const std::uint8_t cls = cloud.hasClassification() ? cloud.classifications[i] : 0;
+  if (ret >= 1 && ret <= 15) ++stats.byReturn[ret - 1];
+  // The number of returns is not kept: the point's own return number.
+  if (L.extended) {
+    out[14] = static_cast<std::uint8_t>((ret & 0x0f) | ((ret & 0x0f) << 4));
+    out[16] = cls;
+  } else {
+    out[14] = static_cast<std::uint8_t>((ret & 0x07) | ((ret & 0x07) << 3));
+    out[15] = static_cast<std::uint8_t>(cls & 0x1f);
+  }
+  put(out, L.gpsAt, cloud.hasGpsTime() ? cloud.gpsTimes[i] : 0.0);
+  if (L.rgb && cloud.hasColor()) {
+    const glm::u8vec3 c = cloud.colors[i];
+    put(out, L.rgbAt, channel16(c.r));
+    put(out, L.rgbAt + 2, channel16(c.g));
+    put(out, L.rgbAt + 4, channel16(c.b));
+  }
+}
+
+}  // namespace
+
 LasRecordStats packLasRecords(const PointCloud& cloud, const LasRecordPlan& plan, std::size_t begin,
                               std::size_t end, std::uint8_t* out) {
-  const bool extended = plan.pointFormat >= 6;
-  const bool rgb = plan.pointFormat == 3 || plan.pointFormat == 7;
-  const std::size_t gpsAt = extended ? 22 : 20, rgbAt = extended ? 30 : 28;
-  const LasQuantization& q = plan.quantization;
+  const RecordLayout layout(plan.pointFormat);
   LasRecordStats stats;
   std::memset(out, 0, (end - begin) * plan.recordLength);
-  for (std::size_t i = begin; i < end; ++i, out += plan.recordLength) {
-    const glm::dvec3 w = cloud.world(i);
-    const glm::ivec3 xyz(quantize(w.x, q.offset.x, q.scale.x), quantize(w.y, q.offset.y, q.scale.y),
-                         quantize(w.z, q.offset.z, q.scale.z));
-    stats.min = stats.points == 0 ? xyz : glm::min(stats.min, xyz);
-    stats.max = stats.points == 0 ? xyz : glm::max(stats.max, xyz);
-    ++stats.points;
-    put(out, 0, xyz.x);
-    put(out, 4, xyz.y);
-    put(out, 8, xyz.z);
-    if (cloud.hasIntensity()) put(out, 12, intensityOf(cloud.intensities[i], plan.intensityScale));
-    const std::uint8_t ret = cloud.hasReturnNumber() ? cloud.returnNumbers[i] : 1;
-    const std::uint8_t cls = cloud.hasClassification() ? cloud.classifications[i] : 0;
-    if (ret >= 1 && ret <= 15) ++stats.byReturn[ret - 1];
-    // The number of returns is not kept: the point's own return number.
-    if (extended) {
-      out[14] = static_cast<std::uint8_t>((ret & 0x0f) | ((ret & 0x0f) << 4));
-      out[16] = cls;
-    } else {
-      out[14] = static_cast<std::uint8_t>((ret & 0x07) | ((ret & 0x07) << 3));
-      out[15] = static_cast<std::uint8_t>(cls & 0x1f);
-    }
-    put(out, gpsAt, cloud.hasGpsTime() ? cloud.gpsTimes[i] : 0.0);
-    if (rgb && cloud.hasColor()) {
-      const glm::u8vec3 c = cloud.colors[i];
-      put(out, rgbAt, channel16(c.r));
-      put(out, rgbAt + 2, channel16(c.g));
-      put(out, rgbAt + 4, channel16(c.b));
-    }
-  }
+  for (std::size_t i = begin; i < end; ++i, out += plan.recordLength)
+    packRecord(cloud, plan, layout, i, out, stats);
+  return stats;
+}
+
+LasRecordStats packLasRecordsOf(const PointCloud& cloud, const LasRecordPlan& plan,
+                                const std::size_t* indices, std::size_t count, std::uint8_t* out) {
+  const RecordLayout layout(plan.pointFormat);
+  LasRecordStats stats;
+  std::memset(out, 0, count * plan.recordLength);
+  for (std::size_t k = 0; k < count; ++k, out += plan.recordLength)
+    packRecord(cloud, plan, layout, indices[k], out, stats);
   return stats;
 }
 

@@ -82,6 +82,10 @@ struct LasRecordStats {
 /// ((end - begin) * plan.recordLength bytes), little endian.
 LasRecordStats packLasRecords(const PointCloud& cloud, const LasRecordPlan& plan, std::size_t begin,
                               std::size_t end, std::uint8_t* out);
+/// The same for the points `indices[0, count)` in that order (a node of an
+/// octree, say), into count * plan.recordLength bytes.
+LasRecordStats packLasRecordsOf(const PointCloud& cloud, const LasRecordPlan& plan,
+                                const std::size_t* indices, std::size_t count, std::uint8_t* out);
 
 /// The public header's fields a writer decides.
 struct LasHeaderFields {
