@@ -120,8 +120,10 @@ nlohmann::json loadJson(const std::optional<LoadComparison>& report) {
   if (!report) return nullptr;
   nlohmann::json rows = nlohmann::json::array();
   for (const LoadRow& r : report->rows) {
-    nlohmann::json j = {{"format", r.format},    {"points", r.points},  {"bytes", r.bytes},
-                        {"write_ms", r.writeMs}, {"load_ms", r.loadMs}, {"mpps", r.mpps()}};
+    nlohmann::json j = {{"format", r.format},  {"points", r.points},
+                        {"bytes", r.bytes},    {"write_ms", r.writeMs},
+                        {"load_ms", r.loadMs}, {"load_cpu_ms", r.loadCpuMs},
+                        {"mpps", r.mpps()}};
     if (r.firstFrame) j["first_frame_ms"] = r.firstFrame->firstFrameMs;
     rows.push_back(j);
   }
