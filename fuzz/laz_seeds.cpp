@@ -47,4 +47,13 @@ std::vector<SeedFile> lazSeeds() {
   return seeds;
 }
 
+std::vector<std::string> lazTokens() {
+  return {"LASF",
+          "laszip encoded",
+          "\xbc\x56",
+          "\xff\xff\xff\xff",
+          std::string("\x06\x00\x14\x00\x02\x00", 6),
+          std::string("\x0a\x00\x1e\x00\x03\x00", 6)};
+}
+
 }  // namespace pbpr::fuzz

@@ -128,15 +128,7 @@ std::vector<std::string> formatTokens(const std::string& target) {
             "e.las", "f.obj",  "input.conf", "nan",   "1e308", "\r\n"};
   }
   if (target == "las") return {"LASF", "LASF_Projection", "LASF_Spec", "ZNLAS", "\xff\xff\xff\xff"};
-  if (target == "laz") {
-    // The laszip VLR's user id and record id (22204), the item types' numbers.
-    return {"LASF",
-            "laszip encoded",
-            "\xbc\x56",
-            "\xff\xff\xff\xff",
-            "\x06\x00\x14\x00\x02\x00",
-            "\x0a\x00\x1e\x00\x03\x00"};
-  }
+  if (target == "laz") return pbpr::fuzz::lazTokens();
   return {};
 }
 
