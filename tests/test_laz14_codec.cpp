@@ -145,3 +145,296 @@ TEST(Laz14Codec, DecodesTheSharedFileAsItsLasTwin) {
   laz::decodeLayeredChunk(c.items, c.chunk.data(), c.chunk.size(), count, decoded.data(), {});
   EXPECT_EQ(firstDifference(decoded, expected, length), "");
 }
+
+TEST(Laz14Codec, EncoderWritesLaszipsChunkBytes) {
+  LAZ14_OR_SKIP(lazPath, lasPath);
+  const LazChunk c = onlyChunkOf(readFile(lazPath));
+  std::size_t length = 0;
+  std::uint32_t count = 0;
+  const Bytes records = lasRecords(readFile(lasPath), length, count);
+  Bytes encoded;
+  laz::encodeLayeredChunk(c.items, records.data(), count, encoded);
+  ASSERT_EQ(encoded.size(), c.chunk.size());
+  std::size_t firstDiff = encoded.size();
+  for (std::size_t i = 0; i < encoded.size(); ++i) {
+    if (encoded[i] != c.chunk[i]) {
+      firstDiff = i;
+      break;
+    }
+  }
+  EXPECT_EQ(firstDiff, encoded.size()) << "first differing byte of the chunk";
+}
+
+TEST(Laz14Codec, SkippedGpsTimeIsZeroAndTheRestAsTheTwin) {
+  LAZ14_OR_SKIP(lazPath, lasPath);
+  const LazChunk c = onlyChunkOf(readFile(lazPath));
+  std::size_t length = 0;
+  std::uint32_t count = 0;
+  Bytes expected = lasRecords(readFile(lasPath), length, count);
+  for (std::size_t i = 0; i < count; ++i) std::memset(&expected[i * length + 22], 0, 8);
+  laz::LayerSkip skip;
+  skip.gpsTime = true;
+  Bytes decoded(expected.size(), 0xcd);
+  laz::decodeLayeredChunk(c.items, c.chunk.data(), c.chunk.size(), count, decoded.data(), skip);
+  EXPECT_EQ(firstDifference(decoded, expected, length), "");
+}
+
+// The GPS time layer is the last of the chunk (point14 alone): overwriting
+// its bytes changes what a full decode gives, and nothing a decode that
+// skips it gives, so the skipping decode never read them.
+TEST(Laz14Codec, SkippedLayerBytesAreNeverRead) {
+  LAZ14_OR_SKIP(lazPath, lasPath);
+  LazChunk c = onlyChunkOf(readFile(lazPath));
+  const std::uint32_t gpsBytes = at<std::uint32_t>(c.chunk, 30 + 4 + 8 * 4);
+  ASSERT_GT(gpsBytes, 8u);
+  const std::size_t gpsStart = c.chunk.size() - gpsBytes;
+  Bytes clean(30 * c.points), garbled(30 * c.points);
+  laz::LayerSkip skip;
+  skip.gpsTime = true;
+  laz::decodeLayeredChunk(c.items, c.chunk.data(), c.chunk.size(), c.points, clean.data(), skip);
+  Bytes damaged = c.chunk;
+  for (std::size_t i = gpsStart; i < damaged.size(); ++i) damaged[i] ^= 0x5a;
+  laz::decodeLayeredChunk(c.items, damaged.data(), damaged.size(), c.points, garbled.data(), skip);
+  EXPECT_EQ(firstDifference(garbled, clean, 30), "");
+  Bytes full(30 * c.points);
+  try {
+    laz::decodeLayeredChunk(c.items, damaged.data(), damaged.size(), c.points, full.data(), {});
+    EXPECT_NE(firstDifference(full, clean, 30), "") << "a full decode reads the GPS layer";
+  } catch (const laz::CodecError&) {
+    SUCCEED() << "a full decode reads the GPS layer (and finds it damaged)";
+  }
+}
+
+namespace {
+
+// The items LASzip writes for a layered point format, with `extra` bytes.
+std::vector<laz::Item> itemsOf(int format, std::uint16_t extra) {
+  std::vector<laz::Item> items{{laz::ItemType::Point14, 30, 3}};
+  if (format == 7) items.push_back({laz::ItemType::Rgb14, 6, 3});
+  if (format == 8 || format == 10) items.push_back({laz::ItemType::RgbNir14, 8, 3});
+  if (format == 9 || format == 10) items.push_back({laz::ItemType::Wavepacket14, 29, 3});
+  if (extra) items.push_back({laz::ItemType::Byte14, extra, 3});
+  return items;
+}
+
+template <class T>
+void put(Bytes& b, std::size_t offset, T v) {
+  std::memcpy(b.data() + offset, &v, sizeof v);
+}
+
+// A scan as the coder meets it: pulses of several returns sharing a GPS
+// time, four scanner channels taking turns, times that jump to a new
+// sequence and come back to an old one (NaN, 0.0 and -0.0 among them),
+// coordinates that wrap, classes and flags that change now and then, grey
+// and coloured points, wave packets stored back to back or not.
+class SyntheticScan {
+ public:
+  SyntheticScan(const std::vector<laz::Item>& items, std::uint32_t seed) : rng_(seed) {
+    for (const laz::Item& item : items) {
+      if (item.type == laz::ItemType::Rgb14 || item.type == laz::ItemType::RgbNir14) {
+        color_ = static_cast<int>(length_);
+        nir_ = item.type == laz::ItemType::RgbNir14;
+      }
+      if (item.type == laz::ItemType::Wavepacket14) wave_ = static_cast<int>(length_);
+      if (item.type == laz::ItemType::Byte14) {
+        bytes_ = static_cast<int>(length_);
+        byteCount_ = item.size;
+      }
+      length_ += item.size;
+    }
+    for (int c = 0; c < 4; ++c) time_[c] = 3.0e5 + 10.0 * c;
+  }
+
+  std::size_t length() const { return length_; }
+
+  Bytes records(std::uint32_t count) {
+    Bytes r(count * length_);
+    for (std::uint32_t i = 0; i < count; ++i) record(r, i * length_);
+    return r;
+  }
+
+ private:
+  std::uint32_t below(std::uint32_t n) { return static_cast<std::uint32_t>(rng_() % n); }
+  bool chance(std::uint32_t percent) { return below(100) < percent; }
+
+  void nextPulse() {
+    if (chance(8)) channel_ = below(4);
+    returns_ = chance(5) ? 6 + below(10) : 1 + below(5);
+    returnNumber_ = 0;
+    double& t = time_[channel_];
+    if (chance(2)) {
+      old_ = t;
+      t += 1.0e5 + below(1000);  // a new sequence
+    } else if (chance(2)) {
+      std::swap(t, old_);  // back to the old one
+    } else if (chance(1)) {
+      t = chance(50) ? std::numeric_limits<double>::quiet_NaN() : (chance(50) ? 0.0 : -0.0);
+    } else {
+      t += 1.0e-5 * (chance(80) ? 1 : below(700)) * (chance(3) ? -1 : 1);
+    }
+    if (std::isnan(t) && chance(50)) t = 3.0e5;
+  }
+
+  void point(Bytes& r, std::size_t o) {
+    if (returnNumber_ >= returns_) nextPulse();
+    ++returnNumber_;
+    auto walk = [&](std::int32_t& v, std::uint32_t step) {
+      v = static_cast<std::int32_t>(static_cast<std::uint32_t>(v) + below(2 * step + 1) - step);
+      if (chance(1)) v = static_cast<std::int32_t>(rng_());
+    };
+    walk(x_[channel_], 1000);
+    walk(y_[channel_], 1000);
+    walk(z_[channel_], 50);
+    put(r, o, x_[channel_]);
+    put(r, o + 4, y_[channel_]);
+    put(r, o + 8, z_[channel_]);
+    put(r, o + 12, static_cast<std::uint16_t>(chance(10) ? rng_() : 400 + below(20)));
+    std::uint32_t rn = returnNumber_, n = returns_;
+    if (chance(1)) rn = below(16);  // numbered from 0, or past the count
+    r[o + 14] = static_cast<std::uint8_t>(rn | (n << 4));
+    if (chance(3)) flags_ = below(16) | (below(4) << 6);
+    r[o + 15] = static_cast<std::uint8_t>(flags_ | (channel_ << 4));
+    const std::uint8_t kClasses[] = {2, 2, 2, 1, 6, 200};
+    r[o + 16] = chance(20) ? kClasses[below(6)] : 2;
+    r[o + 17] = chance(2) ? static_cast<std::uint8_t>(rng_()) : 7;
+    if (chance(30)) angle_ = static_cast<std::int16_t>(angle_ + below(61) - 30);
+    put(r, o + 18, angle_);
+    if (chance(1)) source_ = static_cast<std::uint16_t>(rng_());
+    put(r, o + 20, source_);
+    put(r, o + 22, time_[channel_]);
+  }
+
+  void color(Bytes& r, std::size_t o) {
+    if (chance(40)) {
+      for (auto& c : rgb_) c = static_cast<std::uint16_t>(c + below(513) - 256);
+    }
+    if (chance(30)) rgb_[1] = rgb_[2] = rgb_[0];  // grey
+    for (int i = 0; i < 3; ++i) put(r, o + 2 * i, rgb_[i]);
+    if (nir_) put(r, o + 6, static_cast<std::uint16_t>(chance(50) ? rng_() : 900));
+  }
+
+  void wavepacket(Bytes& r, std::size_t o) {
+    if (chance(5)) waveIndex_ = static_cast<std::uint8_t>(1 + below(3));
+    r[o] = waveIndex_;
+    const std::uint32_t size = chance(90) ? 256 : below(5000);
+    if (chance(70)) {
+      waveOffset_ += lastWaveSize_;
+    } else if (chance(30)) {
+      waveOffset_ = chance(50) ? (std::uint64_t{1} << 40) + rng_() : rng_() % 100000;
+    } else if (chance(50)) {
+      waveOffset_ += below(100000);
+    }
+    lastWaveSize_ = size;
+    put(r, o + 1, waveOffset_);
+    put(r, o + 9, size);
+    put(r, o + 13, chance(50) ? 12.5f : static_cast<float>(below(1000)));
+    for (int i = 0; i < 3; ++i) put(r, o + 17 + 4 * i, static_cast<float>(rng_() % 100) * 1e-3f);
+  }
+
+  void extraBytes(Bytes& r, std::size_t o) {
+    for (std::size_t i = 0; i < byteCount_; ++i) {
+      // byte 0 never changes (its layer is left out), byte 1 counts, the rest vary
+      r[o + i] = i == 0 ? 42
+                        : (i == 1 ? static_cast<std::uint8_t>(counter_++)
+                                  : static_cast<std::uint8_t>(rng_()));
+    }
+  }
+
+  void record(Bytes& r, std::size_t o) {
+    point(r, o);
+    if (color_ >= 0) color(r, o + color_);
+    if (wave_ >= 0) wavepacket(r, o + wave_);
+    if (bytes_ >= 0) extraBytes(r, o + bytes_);
+  }
+
+  std::mt19937_64 rng_;
+  std::size_t length_ = 0;
+  int color_ = -1, wave_ = -1, bytes_ = -1;
+  bool nir_ = false;
+  std::size_t byteCount_ = 0;
+  std::uint32_t channel_ = 0, returns_ = 0, returnNumber_ = 0, flags_ = 0, counter_ = 0;
+  double time_[4] = {};
+  double old_ = 1.0e4;
+  std::int32_t x_[4] = {}, y_[4] = {}, z_[4] = {};
+  std::int16_t angle_ = 0;
+  std::uint16_t source_ = 11;
+  std::uint16_t rgb_[3] = {30000, 20000, 10000};
+  std::uint8_t waveIndex_ = 1;
+  std::uint64_t waveOffset_ = 0;
+  std::uint32_t lastWaveSize_ = 0;
+};
+
+// Which bytes of a record a skip leaves zero.
+std::vector<bool> skippedBytes(const std::vector<laz::Item>& items, const laz::LayerSkip& s) {
+  std::vector<bool> zero;
+  for (const laz::Item& item : items) {
+    for (std::uint16_t b = 0; b < item.size; ++b) {
+      bool z = false;
+      switch (item.type) {
+        case laz::ItemType::Point14: z = s.gpsTime && b >= 22; break;
+        case laz::ItemType::Rgb14: z = s.rgb; break;
+        case laz::ItemType::RgbNir14: z = b < 6 ? s.rgb : s.nir; break;
+        case laz::ItemType::Wavepacket14: z = s.wavepacket; break;
+        default: z = s.extraBytes; break;
+      }
+      zero.push_back(z);
+    }
+  }
+  return zero;
+}
+
+Bytes withSkipped(Bytes records, const std::vector<bool>& zero) {
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    if (zero[i % zero.size()]) records[i] = 0;
+  }
+  return records;
+}
+
+Bytes decode(const std::vector<laz::Item>& items, const Bytes& chunk, std::uint32_t count,
+             std::size_t length, const laz::LayerSkip& skip = {}) {
+  Bytes out(count * length, 0xcd);
+  laz::decodeLayeredChunk(items, chunk.data(), chunk.size(), count, out.data(), skip);
+  return out;
+}
+
+}  // namespace
+
+TEST(Laz14Codec, RoundTripsEveryLayeredFormat) {
+  for (const int format : {6, 7, 8, 9, 10}) {
+    for (const std::uint16_t extra : {0, 3}) {
+      SCOPED_TRACE("format " + std::to_string(format) + ", " + std::to_string(extra) +
+                   " extra bytes");
+      const std::vector<laz::Item> items = itemsOf(format, extra);
+      SyntheticScan scan(items, static_cast<std::uint32_t>(format * 10 + extra));
+      const std::uint32_t count = 4000;
+      const Bytes records = scan.records(count);
+      Bytes chunk;
+      laz::encodeLayeredChunk(items, records.data(), count, chunk);
+      EXPECT_LT(chunk.size(), records.size());
+      EXPECT_EQ(firstDifference(decode(items, chunk, count, scan.length()), records, scan.length()),
+                "");
+    }
+  }
+}
+
+TEST(Laz14Codec, SkipsEachLayerAlone) {
+  const std::vector<laz::Item> items = itemsOf(10, 4);
+  SyntheticScan scan(items, 77);
+  const std::uint32_t count = 2000;
+  const Bytes records = scan.records(count);
+  Bytes chunk;
+  laz::encodeLayeredChunk(items, records.data(), count, chunk);
+  for (int which = 0; which < 6; ++which) {
+    laz::LayerSkip skip;
+    skip.gpsTime = which == 0 || which == 5;
+    skip.rgb = which == 1 || which == 5;
+    skip.nir = which == 2 || which == 5;
+    skip.wavepacket = which == 3 || which == 5;
+    skip.extraBytes = which == 4 || which == 5;
+    SCOPED_TRACE("skip " + std::to_string(which));
+    const Bytes expected = withSkipped(records, skippedBytes(items, skip));
+    EXPECT_EQ(
+        firstDifference(decode(items, chunk, count, scan.length(), skip), expected, scan.length()),
+        "");
+  }
+}

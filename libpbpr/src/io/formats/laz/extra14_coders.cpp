@@ -19,17 +19,17 @@ std::int32_t clamp8(std::int32_t n) {
   return n <= 0 ? 0 : (n >= 255 ? 255 : n);
 }
 
-// Where a channel's coding of one item starts: LASzip's rule (see the
-// header) for which last item a point is coded against.
+// The last item a point is coded against in `context`: LASzip's rule (see
+// the header).
 template <class State>
-typename State::Last* enterChannel(std::array<std::unique_ptr<State>, 4>& channels,
-                                   std::uint32_t& current, std::uint32_t channel) {
-  typename State::Last* last = &channels[current]->last;
-  if (channel == current) return last;
-  current = channel;
-  if (!channels[channel]) {
-    channels[channel] = std::make_unique<State>(*last);
-    last = &channels[channel]->last;
+typename State::Last* enterContext(std::array<std::unique_ptr<State>, 4>& contexts,
+                                   std::uint32_t& current, std::uint32_t context) {
+  typename State::Last* last = &contexts[current]->last;
+  if (context == current) return last;
+  current = context;
+  if (!contexts[context]) {
+    contexts[context] = std::make_unique<State>(*last);
+    last = &contexts[context]->last;
   }
   return last;
 }
@@ -53,7 +53,7 @@ struct ColorState {
   using Last = std::array<std::uint16_t, 4>;
   explicit ColorState(const Last& from) : last(from) {}
   Last last;
-  std::optional<RgbModels> rgb;  ///< made on the channel's first coded colour
+  std::optional<RgbModels> rgb;  ///< made on the context's first coded colour
   std::optional<NirModels> nir;
 };
 
@@ -176,24 +176,24 @@ ColorState::Last loadColor(const std::uint8_t* item, bool nir) {
 
 }  // namespace
 
-ColorDecoder::ColorDecoder(const std::uint8_t* first, std::uint32_t channel, bool nir,
+ColorDecoder::ColorDecoder(const std::uint8_t* first, std::uint32_t context, bool nir,
                            const std::array<LayerBytes, 2>& layers, bool skipRgb, bool skipNir)
     : nir_(nir),
       keepRgb_(!skipRgb),
       keepNir_(nir && !skipNir),
       decodeRgb_(!skipRgb && layers[0].size != 0),
       decodeNir_(nir && !skipNir && layers[1].size != 0),
-      current_(channel) {
+      current_(context) {
   if (decodeRgb_) layers_[0].start(layers[0].data, layers[0].size);
   if (decodeNir_) layers_[1].start(layers[1].data, layers[1].size);
-  channels_[channel] = std::make_unique<ColorState>(loadColor(first, nir));
+  contexts_[context] = std::make_unique<ColorState>(loadColor(first, nir));
 }
 
 ColorDecoder::~ColorDecoder() = default;
 
-void ColorDecoder::decode(std::uint8_t* item, std::uint32_t channel) {
-  ColorState::Last* last = enterChannel(channels_, current_, channel);
-  ColorState& s = *channels_[current_];
+void ColorDecoder::decode(std::uint8_t* item, std::uint32_t context) {
+  ColorState::Last* last = enterContext(contexts_, current_, context);
+  ColorState& s = *contexts_[current_];
   ColorState::Last c = *last;
   if (decodeRgb_) {
     if (!s.rgb) s.rgb.emplace();
@@ -211,16 +211,16 @@ void ColorDecoder::decode(std::uint8_t* item, std::uint32_t channel) {
   if (keepNir_) storeLe(item + 6, c[3]);
 }
 
-ColorEncoder::ColorEncoder(const std::uint8_t* first, std::uint32_t channel, bool nir)
-    : nir_(nir), current_(channel) {
-  channels_[channel] = std::make_unique<ColorState>(loadColor(first, nir));
+ColorEncoder::ColorEncoder(const std::uint8_t* first, std::uint32_t context, bool nir)
+    : nir_(nir), current_(context) {
+  contexts_[context] = std::make_unique<ColorState>(loadColor(first, nir));
 }
 
 ColorEncoder::~ColorEncoder() = default;
 
-void ColorEncoder::encode(const std::uint8_t* item, std::uint32_t channel) {
-  ColorState::Last* last = enterChannel(channels_, current_, channel);
-  ColorState& s = *channels_[current_];
+void ColorEncoder::encode(const std::uint8_t* item, std::uint32_t context) {
+  ColorState::Last* last = enterContext(contexts_, current_, context);
+  ColorState& s = *contexts_[current_];
   const ColorState::Last c = loadColor(item, nir_);
   if (!s.rgb) s.rgb.emplace();
   layers_[0].changed |= encodeRgb(layers_[0].encoder, *s.rgb, last->data(), c.data());
@@ -296,20 +296,20 @@ WavepacketState::Last loadWavepacket(const std::uint8_t* item) {
 
 }  // namespace
 
-WavepacketDecoder::WavepacketDecoder(const std::uint8_t* first, std::uint32_t channel,
+WavepacketDecoder::WavepacketDecoder(const std::uint8_t* first, std::uint32_t context,
                                      LayerBytes layer)
-    : decoded_(layer.size != 0), current_(channel) {
+    : decoded_(layer.size != 0), current_(context) {
   if (decoded_) layer_.start(layer.data, layer.size);
-  channels_[channel] = std::make_unique<WavepacketState>(loadWavepacket(first));
+  contexts_[context] = std::make_unique<WavepacketState>(loadWavepacket(first));
 }
 
 WavepacketDecoder::~WavepacketDecoder() = default;
 
 // The offset is the last one (0), the one after the last packet (1), the
 // last plus a coded difference (2), or a raw 64-bit value (3).
-void WavepacketDecoder::decode(std::uint8_t* item, std::uint32_t channel) {
-  WavepacketState::Last* last = enterChannel(channels_, current_, channel);
-  WavepacketState& s = *channels_[current_];
+void WavepacketDecoder::decode(std::uint8_t* item, std::uint32_t context) {
+  WavepacketState::Last* last = enterContext(contexts_, current_, context);
+  WavepacketState& s = *contexts_[current_];
   if (!decoded_) {
     std::memcpy(item, last->data(), kWavepacketBytes);
     return;
@@ -337,16 +337,16 @@ void WavepacketDecoder::decode(std::uint8_t* item, std::uint32_t channel) {
   std::memcpy(last->data(), item, kWavepacketBytes);
 }
 
-WavepacketEncoder::WavepacketEncoder(const std::uint8_t* first, std::uint32_t channel)
-    : current_(channel) {
-  channels_[channel] = std::make_unique<WavepacketState>(loadWavepacket(first));
+WavepacketEncoder::WavepacketEncoder(const std::uint8_t* first, std::uint32_t context)
+    : current_(context) {
+  contexts_[context] = std::make_unique<WavepacketState>(loadWavepacket(first));
 }
 
 WavepacketEncoder::~WavepacketEncoder() = default;
 
-void WavepacketEncoder::encode(const std::uint8_t* item, std::uint32_t channel) {
-  WavepacketState::Last* last = enterChannel(channels_, current_, channel);
-  WavepacketState& s = *channels_[current_];
+void WavepacketEncoder::encode(const std::uint8_t* item, std::uint32_t context) {
+  WavepacketState::Last* last = enterContext(contexts_, current_, context);
+  WavepacketState& s = *contexts_[current_];
   layer_.changed |= std::memcmp(item, last->data(), kWavepacketBytes) != 0;
   ArithmeticEncoder& out = layer_.encoder;
   out.encodeSymbol(s.packetIndex, item[0]);
@@ -385,21 +385,21 @@ struct BytesState {
   std::vector<LazyModel> models;  ///< one per byte
 };
 
-BytesDecoder::BytesDecoder(const std::uint8_t* first, std::uint32_t channel,
+BytesDecoder::BytesDecoder(const std::uint8_t* first, std::uint32_t context,
                            const std::vector<LayerBytes>& layers)
-    : layers_(layers.size()), decoded_(layers.size()), current_(channel) {
+    : layers_(layers.size()), decoded_(layers.size()), current_(context) {
   for (std::size_t i = 0; i < layers.size(); ++i) {
     decoded_[i] = layers[i].size != 0;
     if (decoded_[i]) layers_[i].start(layers[i].data, layers[i].size);
   }
-  channels_[channel] = std::make_unique<BytesState>(BytesState::Last(first, first + layers.size()));
+  contexts_[context] = std::make_unique<BytesState>(BytesState::Last(first, first + layers.size()));
 }
 
 BytesDecoder::~BytesDecoder() = default;
 
-void BytesDecoder::decode(std::uint8_t* item, std::uint32_t channel) {
-  BytesState::Last* last = enterChannel(channels_, current_, channel);
-  BytesState& s = *channels_[current_];
+void BytesDecoder::decode(std::uint8_t* item, std::uint32_t context) {
+  BytesState::Last* last = enterContext(contexts_, current_, context);
+  BytesState& s = *contexts_[current_];
   std::uint8_t* l = last->data();
   for (std::size_t i = 0; i < layers_.size(); ++i) {
     if (decoded_[i]) {
@@ -409,18 +409,18 @@ void BytesDecoder::decode(std::uint8_t* item, std::uint32_t channel) {
   }
 }
 
-BytesEncoder::BytesEncoder(const std::uint8_t* first, std::uint32_t channel, std::uint16_t count)
-    : current_(channel) {
+BytesEncoder::BytesEncoder(const std::uint8_t* first, std::uint32_t context, std::uint16_t count)
+    : current_(context) {
   layers_.reserve(count);
   for (std::uint16_t i = 0; i < count; ++i) layers_.push_back(std::make_unique<EncodedLayer>());
-  channels_[channel] = std::make_unique<BytesState>(BytesState::Last(first, first + count));
+  contexts_[context] = std::make_unique<BytesState>(BytesState::Last(first, first + count));
 }
 
 BytesEncoder::~BytesEncoder() = default;
 
-void BytesEncoder::encode(const std::uint8_t* item, std::uint32_t channel) {
-  BytesState::Last* last = enterChannel(channels_, current_, channel);
-  BytesState& s = *channels_[current_];
+void BytesEncoder::encode(const std::uint8_t* item, std::uint32_t context) {
+  BytesState::Last* last = enterContext(contexts_, current_, context);
+  BytesState& s = *contexts_[current_];
   std::uint8_t* l = last->data();
   for (std::size_t i = 0; i < layers_.size(); ++i) {
     const std::uint32_t diff = fold8(std::int32_t(item[i]) - l[i]);

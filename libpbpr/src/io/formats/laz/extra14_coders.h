@@ -2,13 +2,14 @@
 // The items that follow point14 in a layered chunk (version 3): rgb14 and
 // rgbnir14 (colour, and near infrared as a layer of its own), wavepacket14
 // (formats 9 and 10's wave packet descriptor) and byte14 (the extra bytes,
-// one layer per byte). Each keeps per scanner channel its models and last
-// item, switching channel with the point14 item (its channel() after each
-// point). LASzip's rule for the last item on a switch is kept as the
-// bitstream needs it: on a switch to a channel that has begun, the point
-// is still coded against the previous channel's last item (and that item
-// is what the point then overwrites); a channel that begins starts from the
-// previous channel's last item.
+// one layer per byte). Each keeps per context its models and last item; the
+// context is the point14 item's itemContext() (the scanner channel at a
+// channel switch, else 0: LASzip's rule, which its files follow). LASzip's
+// rule for the last item on a context switch is kept as the bitstream
+// needs it: on a switch to a context that has begun, the point is still
+// coded against the previous context's last item (and that item is what
+// the point then overwrites); a context that begins starts from the
+// previous context's last item.
 
 #include <array>
 #include <cstdint>
@@ -30,25 +31,25 @@ class ColorDecoder {
  public:
   /// `layers[0]` RGB, `layers[1]` NIR (rgbnir14 only). A skipped part is
   /// not read and stays zero in the records.
-  ColorDecoder(const std::uint8_t* first, std::uint32_t channel, bool nir,
+  ColorDecoder(const std::uint8_t* first, std::uint32_t context, bool nir,
                const std::array<LayerBytes, 2>& layers, bool skipRgb, bool skipNir);
   ~ColorDecoder();
-  void decode(std::uint8_t* item, std::uint32_t channel);
+  void decode(std::uint8_t* item, std::uint32_t context);
 
  private:
   std::array<ArithmeticDecoder, 2> layers_;
   bool nir_;
   bool keepRgb_, keepNir_;      ///< written to the records (not skipped)
   bool decodeRgb_, decodeNir_;  ///< read from a layer (not skipped, not empty)
-  std::array<std::unique_ptr<ColorState>, 4> channels_;
+  std::array<std::unique_ptr<ColorState>, 4> contexts_;
   std::uint32_t current_;
 };
 
 class ColorEncoder {
  public:
-  ColorEncoder(const std::uint8_t* first, std::uint32_t channel, bool nir);
+  ColorEncoder(const std::uint8_t* first, std::uint32_t context, bool nir);
   ~ColorEncoder();
-  void encode(const std::uint8_t* item, std::uint32_t channel);
+  void encode(const std::uint8_t* item, std::uint32_t context);
   void finish();
   void appendSizes(std::vector<std::uint8_t>& out) const;
   void appendBytes(std::vector<std::uint8_t>& out) const;
@@ -56,66 +57,66 @@ class ColorEncoder {
  private:
   std::array<EncodedLayer, 2> layers_;
   bool nir_;
-  std::array<std::unique_ptr<ColorState>, 4> channels_;
+  std::array<std::unique_ptr<ColorState>, 4> contexts_;
   std::uint32_t current_;
 };
 
 /// wavepacket14 (29 bytes: descriptor index, offset, size, return point, x, y, z).
 class WavepacketDecoder {
  public:
-  WavepacketDecoder(const std::uint8_t* first, std::uint32_t channel, LayerBytes layer);
+  WavepacketDecoder(const std::uint8_t* first, std::uint32_t context, LayerBytes layer);
   ~WavepacketDecoder();
-  void decode(std::uint8_t* item, std::uint32_t channel);
+  void decode(std::uint8_t* item, std::uint32_t context);
 
  private:
   ArithmeticDecoder layer_;
   bool decoded_;
-  std::array<std::unique_ptr<WavepacketState>, 4> channels_;
+  std::array<std::unique_ptr<WavepacketState>, 4> contexts_;
   std::uint32_t current_;
 };
 
 class WavepacketEncoder {
  public:
-  WavepacketEncoder(const std::uint8_t* first, std::uint32_t channel);
+  WavepacketEncoder(const std::uint8_t* first, std::uint32_t context);
   ~WavepacketEncoder();
-  void encode(const std::uint8_t* item, std::uint32_t channel);
+  void encode(const std::uint8_t* item, std::uint32_t context);
   void finish() { layer_.finish(); }
   void appendSizes(std::vector<std::uint8_t>& out) const { layer_.appendSize(out); }
   void appendBytes(std::vector<std::uint8_t>& out) const { layer_.appendBytes(out); }
 
  private:
   EncodedLayer layer_;
-  std::array<std::unique_ptr<WavepacketState>, 4> channels_;
+  std::array<std::unique_ptr<WavepacketState>, 4> contexts_;
   std::uint32_t current_;
 };
 
 /// byte14: `count` extra bytes, each byte a layer.
 class BytesDecoder {
  public:
-  BytesDecoder(const std::uint8_t* first, std::uint32_t channel,
+  BytesDecoder(const std::uint8_t* first, std::uint32_t context,
                const std::vector<LayerBytes>& layers);
   ~BytesDecoder();
-  void decode(std::uint8_t* item, std::uint32_t channel);
+  void decode(std::uint8_t* item, std::uint32_t context);
 
  private:
   std::vector<ArithmeticDecoder> layers_;
   std::vector<bool> decoded_;
-  std::array<std::unique_ptr<BytesState>, 4> channels_;
+  std::array<std::unique_ptr<BytesState>, 4> contexts_;
   std::uint32_t current_;
 };
 
 class BytesEncoder {
  public:
-  BytesEncoder(const std::uint8_t* first, std::uint32_t channel, std::uint16_t count);
+  BytesEncoder(const std::uint8_t* first, std::uint32_t context, std::uint16_t count);
   ~BytesEncoder();
-  void encode(const std::uint8_t* item, std::uint32_t channel);
+  void encode(const std::uint8_t* item, std::uint32_t context);
   void finish();
   void appendSizes(std::vector<std::uint8_t>& out) const;
   void appendBytes(std::vector<std::uint8_t>& out) const;
 
  private:
   std::vector<std::unique_ptr<EncodedLayer>> layers_;  ///< EncodedLayer does not move
-  std::array<std::unique_ptr<BytesState>, 4> channels_;
+  std::array<std::unique_ptr<BytesState>, 4> contexts_;
   std::uint32_t current_;
 };
 

@@ -8,8 +8,8 @@
 // layers code the fields themselves, so that a reader may leave a layer
 // undecoded. Each scanner channel has its own models and last point,
 // started when the channel first appears in the chunk from the point
-// before it. The other items of the record follow the channel this item
-// decodes (channel()).
+// before it. The other items of the record take their context from this
+// item (itemContext()).
 
 #include <array>
 #include <cstddef>
@@ -61,8 +61,11 @@ class PointDecoder {
 
   /// Decodes the next point into `record`'s first 30 bytes.
   void decode(std::uint8_t* record);
-  /// The scanner channel of the last point decoded (the other items' context).
-  std::uint32_t channel() const { return current_; }
+  /// The context of the other items for the last point: its scanner channel
+  /// where it switched channel, else 0 (and for the chunk's first point its
+  /// channel). LASzip hands the items a context that every point starts at
+  /// 0 and only a switch sets, and its files are coded so.
+  std::uint32_t itemContext() const { return itemContext_; }
 
  private:
   ChannelState& switchTo(std::uint32_t channel, const Fields& from);
@@ -75,6 +78,7 @@ class PointDecoder {
   std::array<bool, kLayerCount> decoded_{};  ///< the layer has bytes and is read
   std::array<std::unique_ptr<ChannelState>, 4> channels_;
   std::uint32_t current_ = 0;
+  std::uint32_t itemContext_ = 0;
 };
 
 /// Encodes the point14 item of a chunk's points after the first.
@@ -86,7 +90,8 @@ class PointEncoder {
   PointEncoder& operator=(const PointEncoder&) = delete;
 
   void encode(const std::uint8_t* record);
-  std::uint32_t channel() const { return current_; }
+  /// As PointDecoder::itemContext().
+  std::uint32_t itemContext() const { return itemContext_; }
 
   /// Ends the layers' streams; then the sizes and bytes may be appended
   /// (the XY and Z layers always go into the chunk).
@@ -105,6 +110,7 @@ class PointEncoder {
   std::array<EncodedLayer, kLayerCount> layers_;
   std::array<std::unique_ptr<ChannelState>, 4> channels_;
   std::uint32_t current_ = 0;
+  std::uint32_t itemContext_ = 0;
 };
 
 }  // namespace pbpr::io::laz::point14

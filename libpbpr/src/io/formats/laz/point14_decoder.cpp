@@ -14,7 +14,7 @@ PointDecoder::PointDecoder(const std::uint8_t* first,
   }
   Fields f = unpack(first);
   if (skipGpsTime) f.gpsTime = 0;
-  current_ = f.channel;
+  current_ = itemContext_ = f.channel;
   channels_[current_] = std::make_unique<ChannelState>(f);
 }
 
@@ -35,9 +35,11 @@ void PointDecoder::decode(std::uint8_t* record) {
       returnPosition(prev.returnNumber, prev.numberOfReturns) + (prev.gpsTimeChanged ? 4u : 0u);
   ArithmeticDecoder& xy = layers_[kXy];
   const std::uint32_t changed = xy.decodeSymbol(c->changedValues[lpr]);
+  itemContext_ = 0;
   if (changed & (1u << 6)) {
     const std::uint32_t step = xy.decodeSymbol(c->scannerChannel);  // next = last + step + 1
     c = &switchTo((current_ + step + 1) % 4, c->last);
+    itemContext_ = current_;
   }
   decodeReturns(*c, changed);
   const bool gpsChanged = (changed & (1u << 4)) != 0;

@@ -17,7 +17,7 @@ PointEncoder::PointEncoder(const std::uint8_t* first) {
   layers_[kXy].changed = true;
   layers_[kZ].changed = true;
   const Fields f = unpack(first);
-  current_ = f.channel;
+  current_ = itemContext_ = f.channel;
   channels_[current_] = std::make_unique<ChannelState>(f);
 }
 
@@ -54,7 +54,11 @@ void PointEncoder::encode(const std::uint8_t* record) {
       (p.numberOfReturns != last.numberOfReturns ? 1u << 2 : 0u) |
       returnNumberChange(last.returnNumber, p.returnNumber);
   layers_[kXy].encoder.encodeSymbol(c->changedValues[lpr], changed);
-  if (changed & (1u << 6)) c = &switchTo(channel);
+  itemContext_ = 0;
+  if (changed & (1u << 6)) {
+    c = &switchTo(channel);
+    itemContext_ = channel;
+  }
   const Fields before = c->last;
   encodeReturns(*c, before, p, changed);
   encodeCoordinates(*c, before, p, gpsChanged);

@@ -152,19 +152,19 @@ struct ChunkDecoders {
   ChunkDecoders(const Layout& layout, const std::uint8_t* first,
                 const std::vector<LayerBytes>& layers, const LayerSkip& skip)
       : layout_(layout), point(first, pointLayers(layers), skip.gpsTime) {
-    const std::uint32_t channel = point.channel();
+    const std::uint32_t context = point.itemContext();
     if (layout.color >= 0 && (!skip.rgb || (layout.nir && !skip.nir))) {
       const std::size_t at = layout.colorLayer;
       const std::array<LayerBytes, 2> colorLayers{layers[at],
                                                   layout.nir ? layers[at + 1] : LayerBytes{}};
-      color.emplace(first + layout.color, channel, layout.nir, colorLayers, skip.rgb, skip.nir);
+      color.emplace(first + layout.color, context, layout.nir, colorLayers, skip.rgb, skip.nir);
     }
     if (layout.wavepacket >= 0 && !skip.wavepacket) {
-      wavepacket.emplace(first + layout.wavepacket, channel, layers[layout.wavepacketLayer]);
+      wavepacket.emplace(first + layout.wavepacket, context, layers[layout.wavepacketLayer]);
     }
     if (layout.bytes >= 0 && !skip.extraBytes) {
       const auto from = layers.begin() + static_cast<std::ptrdiff_t>(layout.bytesLayer);
-      bytes.emplace(first + layout.bytes, channel,
+      bytes.emplace(first + layout.bytes, context,
                     std::vector<LayerBytes>(from, from + layout.byteCount));
     }
   }
@@ -178,10 +178,10 @@ struct ChunkDecoders {
 
   void decode(std::uint8_t* record) {
     point.decode(record);
-    const std::uint32_t channel = point.channel();
-    if (color) color->decode(record + layout_.color, channel);
-    if (wavepacket) wavepacket->decode(record + layout_.wavepacket, channel);
-    if (bytes) bytes->decode(record + layout_.bytes, channel);
+    const std::uint32_t context = point.itemContext();
+    if (color) color->decode(record + layout_.color, context);
+    if (wavepacket) wavepacket->decode(record + layout_.wavepacket, context);
+    if (bytes) bytes->decode(record + layout_.bytes, context);
   }
 
   const Layout& layout_;
@@ -242,18 +242,18 @@ namespace {
 // The encoders of one chunk's items; sizes and bytes go out in item order.
 struct ChunkEncoders {
   ChunkEncoders(const Layout& layout, const std::uint8_t* first) : layout_(layout), point(first) {
-    const std::uint32_t channel = point.channel();
-    if (layout.color >= 0) color.emplace(first + layout.color, channel, layout.nir);
-    if (layout.wavepacket >= 0) wavepacket.emplace(first + layout.wavepacket, channel);
-    if (layout.bytes >= 0) bytes.emplace(first + layout.bytes, channel, layout.byteCount);
+    const std::uint32_t context = point.itemContext();
+    if (layout.color >= 0) color.emplace(first + layout.color, context, layout.nir);
+    if (layout.wavepacket >= 0) wavepacket.emplace(first + layout.wavepacket, context);
+    if (layout.bytes >= 0) bytes.emplace(first + layout.bytes, context, layout.byteCount);
   }
 
   void encode(const std::uint8_t* record) {
     point.encode(record);
-    const std::uint32_t channel = point.channel();
-    if (color) color->encode(record + layout_.color, channel);
-    if (wavepacket) wavepacket->encode(record + layout_.wavepacket, channel);
-    if (bytes) bytes->encode(record + layout_.bytes, channel);
+    const std::uint32_t context = point.itemContext();
+    if (color) color->encode(record + layout_.color, context);
+    if (wavepacket) wavepacket->encode(record + layout_.wavepacket, context);
+    if (bytes) bytes->encode(record + layout_.bytes, context);
   }
 
   void finish(const std::vector<Item>& items, std::vector<std::uint8_t>& out) {
