@@ -70,11 +70,9 @@ class ArithmeticDecoder {
       std::uint32_t n = m.table[t + 1] + 1;
       while (n > sym + 1) {
         const std::uint32_t k = (sym + n) >> 1;
-        if (distribution[k] > dv) {
-          n = k;
-        } else {
-          sym = k;
-        }
+        const bool above = distribution[k] > dv;
+        n = above ? k : n;
+        sym = above ? sym : k;
       }
       x = distribution[sym] * length_;
       if (sym != m.lastSymbol) y = distribution[sym + 1] * length_;

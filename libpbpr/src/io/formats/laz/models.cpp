@@ -1,5 +1,6 @@
 #include "io/formats/laz/models.h"
 
+#include <algorithm>
 #include <string>
 
 #include "io/formats/laz/laz_codec.h"
@@ -34,9 +35,13 @@ SymbolModel::SymbolModel(std::uint32_t symbols) : symbolCount(symbols) {
                      " symbols (models have 2 to 2048)");
   }
   lastSymbol = symbols - 1;
-  if (symbols > 16) {
-    std::uint32_t tableBits = 3;
-    while (symbols > (1u << (tableBits + 2))) ++tableBits;
+  if (symbols > 4) {
+    // Four slots per symbol or more (LASzip's table has a quarter slot per
+    // symbol): the search within a slot, the decoder's costliest step, is
+    // then rare. Any resolution finds the same symbol.
+    std::uint32_t tableBits = 2;
+    while ((1u << tableBits) < symbols) ++tableBits;
+    tableBits = std::min(tableBits + 2, kSymbolModelLengthShift);
     tableSize = 1u << tableBits;
     tableShift = kSymbolModelLengthShift - tableBits;
     table.assign(tableSize + 2, 0);
@@ -72,12 +77,12 @@ void SymbolModel::update() {
     sum += counts[k];
     if (tableSize != 0) {
       const std::uint32_t w = distribution[k] >> tableShift;
-      while (slot < w) table[++slot] = k - 1;
+      while (slot < w) table[++slot] = static_cast<std::uint16_t>(k - 1);
     }
   }
   if (tableSize != 0) {
     table[0] = 0;
-    while (slot <= tableSize) table[++slot] = symbolCount - 1;
+    while (slot <= tableSize) table[++slot] = static_cast<std::uint16_t>(symbolCount - 1);
   }
   updateCycle = (5 * updateCycle) >> 2;
   const std::uint32_t maxCycle = (symbolCount + 6) << 3;

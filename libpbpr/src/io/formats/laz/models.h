@@ -34,7 +34,7 @@ struct BitModel {
 };
 
 /// An adaptive model of `symbols` symbols (2 to 2048). Models of more than
-/// 16 symbols keep a table that narrows the decoder's search.
+/// 4 symbols keep a table that narrows the decoder's search.
 class SymbolModel {
  public:
   /// Throws CodecError for a symbol count outside [2, 2048].
@@ -47,14 +47,14 @@ class SymbolModel {
 
   std::uint32_t symbolCount = 0;  ///< 2 to 2048
   std::uint32_t lastSymbol = 0;
-  std::uint32_t tableSize = 0;   ///< 0: no table (16 symbols or fewer)
+  std::uint32_t tableSize = 0;   ///< 0: no table (4 symbols or fewer)
   std::uint32_t tableShift = 0;  ///< distribution value >> tableShift = table index
   std::uint32_t totalCount = 0;
   std::uint32_t updateCycle = 0;
   std::uint32_t symbolsUntilUpdate = 0;
   std::vector<std::uint32_t> distribution;  ///< cumulative, in units of 2^-15
   std::vector<std::uint32_t> counts;
-  std::vector<std::uint32_t> table;  ///< tableSize + 2 entries: first symbol per table slot
+  std::vector<std::uint16_t> table;  ///< tableSize + 2 entries: first symbol per table slot
 };
 
 }  // namespace pbpr::io::laz
