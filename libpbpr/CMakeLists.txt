@@ -130,6 +130,10 @@ add_library(pbpr SHARED
   src/io/formats/laz/models.cpp
   src/io/formats/laz/arithmetic_encoder.cpp
   src/io/formats/laz/integer_compressor.cpp
+  src/io/formats/laz/laz_codec.cpp
+  src/io/formats/laz/point10_items.cpp
+  src/io/formats/laz/point10_v1.cpp
+  src/io/formats/laz/point10_v2.cpp
   src/io/formats/laz/point14_fields.cpp
   src/io/formats/laz/point14_decoder.cpp
   src/io/formats/laz/point14_encoder.cpp

@@ -102,10 +102,10 @@ void PointEncoder::encodeCoordinates(ChannelState& c, const Fields& last, const 
   const std::uint32_t r = p.returnNumber;
   const std::uint32_t m = (std::uint32_t(kReturnMap6[n][r]) << 1) | (gpsChanged ? 1u : 0u);
   ArithmeticEncoder& xy = layers_[kXy].encoder;
-  std::int32_t diff = wrapSub(p.x, last.x);
+  std::int32_t diff = wrappingSub(p.x, last.x);
   c.dx.compress(xy, c.xMedian[m].get(), diff, n == 1 ? 1u : 0u);
   c.xMedian[m].add(diff);
-  diff = wrapSub(p.y, last.y);
+  diff = wrappingSub(p.y, last.y);
   c.dy.compress(xy, c.yMedian[m].get(), diff, yContext(c.dx.k(), n));
   c.yMedian[m].add(diff);
   const std::uint32_t l = kReturnLevel8[n][r];
@@ -178,14 +178,14 @@ Multiplier multiplierOf(std::int32_t diff, std::int32_t d) {
   const std::int32_t multi = quantize(static_cast<float>(diff) / static_cast<float>(d));
   if (multi == 1) return {1, d, 1, false};
   if (multi > 0 && multi < kGpsMulti) {
-    return {std::uint32_t(multi), wrapMul(multi, d), multi < 10 ? 2u : 3u, false};
+    return {std::uint32_t(multi), wrappingMul(multi, d), multi < 10 ? 2u : 3u, false};
   }
-  if (multi >= kGpsMulti) return {std::uint32_t(kGpsMulti), wrapMul(kGpsMulti, d), 4, true};
+  if (multi >= kGpsMulti) return {std::uint32_t(kGpsMulti), wrappingMul(kGpsMulti, d), 4, true};
   if (multi < 0 && multi > kGpsMultiMinus) {
-    return {std::uint32_t(kGpsMulti - multi), wrapMul(multi, d), 5, false};
+    return {std::uint32_t(kGpsMulti - multi), wrappingMul(multi, d), 5, false};
   }
   if (multi < 0) {
-    return {std::uint32_t(kGpsMulti - kGpsMultiMinus), wrapMul(kGpsMultiMinus, d), 6, true};
+    return {std::uint32_t(kGpsMulti - kGpsMultiMinus), wrappingMul(kGpsMultiMinus, d), 6, true};
   }
   return {0, 0, 7, true};
 }
