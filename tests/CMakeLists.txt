@@ -77,6 +77,12 @@ pbpr_test(pbpr_laz_codec_tests SOURCES test_laz_codec.cpp)
 target_include_directories(pbpr_laz_codec_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
 add_test(NAME laz_codec COMMAND pbpr_laz_codec_tests)
 set_tests_properties(laz_codec PROPERTIES LABELS io TIMEOUT 120)
+# The point14 family (layered chunks, formats 6-10) against 1_4_w_evlr.laz
+# and its .las twin, layer skipping, round trips, damaged chunks.
+pbpr_test(pbpr_laz14_codec_tests SOURCES test_laz14_codec.cpp)
+target_include_directories(pbpr_laz14_codec_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+add_test(NAME laz14_codec COMMAND pbpr_laz14_codec_tests)
+set_tests_properties(laz14_codec PROPERTIES LABELS io TIMEOUT 120)
 
 
 pbpr_test(pbpr_context_tests GL SOURCES test_contexts.cpp)

@@ -47,20 +47,22 @@ fs::path sharedFile(const char* name) {
 }
 
 // What the test needs of a LAZ file, found with the least parsing: the
-// laszip VLR's items, and the single chunk (between the chunk table's
-// offset, the first 8 bytes of the point data, and the table).
-struct LazChunk {
+// laszip VLR's items and chunk size, and the chunks (the chunk table's
+// offset is the point data's first 8 bytes; its entries give each chunk's
+// bytes).
+struct LazChunks {
   std::vector<laz::Item> items;
-  std::uint32_t points = 0;
-  Bytes chunk;
+  std::uint32_t chunkSize = 0;
+  std::uint64_t points = 0;
+  std::vector<Bytes> chunks;
 };
 
-LazChunk onlyChunkOf(const Bytes& f) {
-  LazChunk c;
+LazChunks chunksOf(const Bytes& f) {
+  LazChunks c;
   const auto headerSize = at<std::uint16_t>(f, 94);
   const auto pointData = at<std::uint32_t>(f, 96);
   const auto vlrs = at<std::uint32_t>(f, 100);
-  c.points = static_cast<std::uint32_t>(at<std::uint64_t>(f, 247));
+  c.points = at<std::uint64_t>(f, 247);
   std::size_t p = headerSize;
   for (std::uint32_t i = 0; i < vlrs; ++i) {
     const std::string user(reinterpret_cast<const char*>(f.data() + p + 2));
@@ -69,6 +71,7 @@ LazChunk onlyChunkOf(const Bytes& f) {
     if (user == "laszip encoded" && record == 22204) {
       const std::size_t v = p + 54;
       EXPECT_EQ(at<std::uint16_t>(f, v), 3) << "compressor: layered chunks";
+      c.chunkSize = at<std::uint32_t>(f, v + 12);
       const auto count = at<std::uint16_t>(f, v + 32);
       for (std::uint16_t k = 0; k < count; ++k) {
         c.items.push_back({static_cast<laz::ItemType>(at<std::uint16_t>(f, v + 34 + 6 * k)),
@@ -79,9 +82,31 @@ LazChunk onlyChunkOf(const Bytes& f) {
     p += 54 + length;
   }
   const auto table = static_cast<std::size_t>(at<std::int64_t>(f, pointData));
-  EXPECT_EQ(at<std::uint32_t>(f, table + 4), 1u) << "chunks in the table";
-  c.chunk.assign(f.begin() + pointData + 8, f.begin() + static_cast<std::ptrdiff_t>(table));
+  const auto chunks = at<std::uint32_t>(f, table + 4);
+  const bool variable = c.chunkSize == 0xffffffffu;
+  std::size_t start = pointData + 8;
+  for (const laz::ChunkEntry& e :
+       laz::decodeChunkTable(f.data() + table + 8, f.size() - table - 8, chunks, variable)) {
+    c.chunks.emplace_back(f.begin() + static_cast<std::ptrdiff_t>(start),
+                          f.begin() + static_cast<std::ptrdiff_t>(start + e.bytes));
+    start += e.bytes;
+  }
+  EXPECT_EQ(start, table) << "the chunks end where the table starts";
   return c;
+}
+
+// The shared file's single chunk (1,000 points in one chunk of 50,000).
+struct LazChunk {
+  std::vector<laz::Item> items;
+  std::uint32_t points = 0;
+  Bytes chunk;
+};
+
+LazChunk onlyChunkOf(const Bytes& f) {
+  LazChunks all = chunksOf(f);
+  EXPECT_EQ(all.chunks.size(), 1u);
+  if (all.chunks.empty()) return {};
+  return {all.items, static_cast<std::uint32_t>(all.points), all.chunks.front()};
 }
 
 // The .las twin's point records.
@@ -141,8 +166,9 @@ TEST(Laz14Codec, DecodesTheSharedFileAsItsLasTwin) {
   ASSERT_EQ(length, 30u);
   ASSERT_EQ(count, c.points);
   ASSERT_EQ(count, 1000u);
+  EXPECT_EQ(laz::recordLength(c.items), 30u);
   Bytes decoded(expected.size(), 0xcd);
-  laz::decodeLayeredChunk(c.items, c.chunk.data(), c.chunk.size(), count, decoded.data(), {});
+  laz::decodeChunk(c.items, c.chunk.data(), c.chunk.size(), count, decoded.data());
   EXPECT_EQ(firstDifference(decoded, expected, length), "");
 }
 
@@ -153,7 +179,7 @@ TEST(Laz14Codec, EncoderWritesLaszipsChunkBytes) {
   std::uint32_t count = 0;
   const Bytes records = lasRecords(readFile(lasPath), length, count);
   Bytes encoded;
-  laz::encodeLayeredChunk(c.items, records.data(), count, encoded);
+  laz::encodeChunk(c.items, records.data(), count, encoded);
   ASSERT_EQ(encoded.size(), c.chunk.size());
   std::size_t firstDiff = encoded.size();
   for (std::size_t i = 0; i < encoded.size(); ++i) {
@@ -437,4 +463,142 @@ TEST(Laz14Codec, SkipsEachLayerAlone) {
         firstDifference(decode(items, chunk, count, scan.length(), skip), expected, scan.length()),
         "");
   }
+}
+
+namespace {
+
+// A layer byte count of the chunk's header (after the raw first record and
+// the point count), by its index in item order.
+std::uint32_t layerSize(const Bytes& chunk, std::size_t recordLength, std::size_t layer) {
+  return at<std::uint32_t>(chunk, recordLength + 4 + 4 * layer);
+}
+
+}  // namespace
+
+TEST(Laz14Codec, LeavesOutTheLayersOfFieldsThatNeverChange) {
+  const std::vector<laz::Item> items = itemsOf(7, 2);
+  SyntheticScan scan(items, 5);
+  const std::uint32_t count = 500;
+  Bytes records = scan.records(count);
+  for (std::uint32_t i = 0; i < count; ++i) {
+    std::uint8_t* r = &records[i * scan.length()];
+    r[15] &= 0x30;                 // flags 0 (the channel kept)
+    r[16] = 2;                     // classification
+    std::memset(r + 30, 0x11, 6);  // grey, constant colour
+  }
+  Bytes chunk;
+  laz::encodeChunk(items, records.data(), count, chunk);
+  const std::size_t length = scan.length();
+  EXPECT_GT(layerSize(chunk, length, 0), 0u) << "XY";
+  EXPECT_GT(layerSize(chunk, length, 1), 0u) << "Z";
+  EXPECT_EQ(layerSize(chunk, length, 2), 0u) << "classification";
+  EXPECT_EQ(layerSize(chunk, length, 3), 0u) << "flags";
+  EXPECT_GT(layerSize(chunk, length, 8), 0u) << "GPS time";
+  EXPECT_EQ(layerSize(chunk, length, 9), 0u) << "RGB";
+  EXPECT_EQ(layerSize(chunk, length, 10), 0u) << "extra byte 0 (constant)";
+  EXPECT_GT(layerSize(chunk, length, 11), 0u) << "extra byte 1 (a counter)";
+  EXPECT_EQ(firstDifference(decode(items, chunk, count, length), records, length), "");
+}
+
+TEST(Laz14Codec, ChunksOfOneAndNoPoints) {
+  const std::vector<laz::Item> items = itemsOf(8, 1);
+  SyntheticScan scan(items, 9);
+  const Bytes one = scan.records(1);
+  Bytes chunk;
+  laz::encodeChunk(items, one.data(), 1, chunk);
+  EXPECT_EQ(firstDifference(decode(items, chunk, 1, scan.length()), one, scan.length()), "");
+  Bytes none;
+  laz::encodeChunk(items, one.data(), 0, none);
+  EXPECT_TRUE(none.empty());
+  EXPECT_NO_THROW(laz::decodeChunk(items, none.data(), 0, 0, nullptr));
+}
+
+TEST(Laz14Codec, RefusesItemListsLaszipDoesNotWrite) {
+  using T = laz::ItemType;
+  const std::vector<std::vector<laz::Item>> bad = {
+      {{T::Point14, 30, 2}},                                         // version
+      {{T::Point14, 31, 3}},                                         // size
+      {{T::Point14, 30, 3}, {T::Rgb14, 8, 3}},                       // rgb14 of 8 bytes
+      {{T::Point14, 30, 3}, {T::Rgb14, 6, 3}, {T::RgbNir14, 8, 3}},  // two colours
+      {{T::Point14, 30, 3}, {T::Byte14, 2, 3}, {T::Byte14, 2, 3}},   // two byte14
+      {{T::Rgb14, 6, 3}, {T::Point14, 30, 3}},                       // point14 not first
+      {{T::Point14, 30, 3}, {T::Point14, 30, 3}},                    // two point14
+      {{T::Point14, 30, 3}, {T::Rgb12, 6, 2}},                       // a point10-family item
+  };
+  Bytes records(100, 0), out;
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    SCOPED_TRACE("item list " + std::to_string(i));
+    EXPECT_THROW(laz::layeredRecordLength(bad[i]), laz::CodecError);
+    EXPECT_THROW(laz::decodeChunk(bad[i], records.data(), records.size(), 1, records.data()),
+                 laz::CodecError);
+    EXPECT_THROW(laz::encodeChunk(bad[i], records.data(), 1, out), laz::CodecError);
+  }
+}
+
+TEST(Laz14Codec, TruncatedChunksThrow) {
+  const std::vector<laz::Item> items = itemsOf(8, 2);
+  SyntheticScan scan(items, 21);
+  const std::uint32_t count = 200;
+  const Bytes records = scan.records(count);
+  Bytes chunk;
+  laz::encodeChunk(items, records.data(), count, chunk);
+  Bytes out(records.size());
+  for (std::size_t cut = 0; cut < chunk.size(); ++cut) {
+    EXPECT_THROW(laz::decodeChunk(items, chunk.data(), cut, count, out.data()), laz::CodecError)
+        << "cut at " << cut << " of " << chunk.size();
+  }
+}
+
+TEST(Laz14Codec, APointCountThatDisagreesThrows) {
+  const std::vector<laz::Item> items = itemsOf(6, 0);
+  SyntheticScan scan(items, 3);
+  const Bytes records = scan.records(300);
+  Bytes chunk;
+  laz::encodeChunk(items, records.data(), 300, chunk);
+  Bytes out(records.size() + scan.length());
+  EXPECT_THROW(laz::decodeChunk(items, chunk.data(), chunk.size(), 299, out.data()),
+               laz::CodecError);
+  EXPECT_THROW(laz::decodeChunk(items, chunk.data(), chunk.size(), 301, out.data()),
+               laz::CodecError);
+}
+
+// Damaged layers (flipped bytes, byte counts that shift the layers or
+// point past the end) decode to some records or throw CodecError; the
+// decoder never reads or writes outside its buffers (the sanitizer builds
+// check that part).
+TEST(Laz14Codec, DamagedLayersDecodeOrThrowCodecError) {
+  const std::vector<laz::Item> items = itemsOf(10, 3);
+  SyntheticScan scan(items, 99);
+  const std::uint32_t count = 300;
+  const Bytes records = scan.records(count);
+  Bytes chunk;
+  laz::encodeChunk(items, records.data(), count, chunk);
+  const std::size_t length = scan.length();
+  const std::size_t layers = 9 + 2 + 1 + 3;
+  std::mt19937 rng(7);
+  int threw = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    Bytes damaged = chunk;
+    if (trial % 3 == 0) {
+      const std::size_t layer = rng() % layers;
+      const std::size_t at = length + 4 + 4 * layer;
+      const std::uint32_t size = layerSize(damaged, length, layer);
+      const std::uint32_t lies[] = {0, size + 1, size > 0 ? size - 1 : 7, 0xffffffffu,
+                                    static_cast<std::uint32_t>(rng() % 64)};
+      std::memcpy(&damaged[at], &lies[rng() % 5], 4);
+    } else {
+      const std::size_t first = length + 4 + 4 * layers;
+      for (int k = 0; k < 1 + trial % 8; ++k) {
+        damaged[first + rng() % (damaged.size() - first)] ^=
+            static_cast<std::uint8_t>(1 + rng() % 255);
+      }
+    }
+    Bytes out(records.size());
+    try {
+      laz::decodeChunk(items, damaged.data(), damaged.size(), count, out.data());
+    } catch (const laz::CodecError&) {
+      ++threw;
+    }
+  }
+  EXPECT_GT(threw, 0) << "some damage is found";
 }
