@@ -602,3 +602,31 @@ TEST(Laz14Codec, DamagedLayersDecodeOrThrowCodecError) {
   }
   EXPECT_GT(threw, 0) << "some damage is found";
 }
+
+// GPS times come back as the bits they were: 0.0 and -0.0 in turn, NaNs of
+// different payloads, the largest and smallest doubles, times far apart
+// in all four sequences and back.
+TEST(Laz14Codec, GpsTimesKeepTheirBits) {
+  const std::vector<laz::Item> items = itemsOf(6, 0);
+  const std::uint64_t kBits[] = {0x0000000000000000ull, 0x8000000000000000ull,
+                                 0x8000000000000000ull, 0x0000000000000000ull,
+                                 0x7ff8000000000000ull, 0x7ff8000000000000ull,
+                                 0x7ff8000000000123ull, 0xfff0000000000000ull,
+                                 0x7fefffffffffffffull, 0x0000000000000001ull,
+                                 0x41124f8000000000ull, 0x41124f8000001000ull,
+                                 0x4212345600000000ull, 0x41124f8000002000ull,
+                                 0xc1124f8000000000ull, 0x4212345600001000ull};
+  const std::size_t n = std::size(kBits);
+  Bytes records(n * 30 * 3, 0);
+  for (std::size_t i = 0; i < n * 3; ++i) {
+    // in turn on channel 0, then interleaved on channels 0-2
+    const bool inTurn = i < n;
+    records[i * 30 + 14] = 0x11;  // return 1 of 1
+    records[i * 30 + 15] = static_cast<std::uint8_t>((inTurn ? 0 : i % 3) << 4);
+    put(records, i * 30 + 22, kBits[inTurn ? i : (i * 7) % n]);
+  }
+  const auto count = static_cast<std::uint32_t>(n * 3);
+  Bytes chunk;
+  laz::encodeChunk(items, records.data(), count, chunk);
+  EXPECT_EQ(firstDifference(decode(items, chunk, count, 30), records, 30), "");
+}

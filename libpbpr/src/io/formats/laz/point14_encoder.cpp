@@ -1,6 +1,8 @@
 #include "io/formats/laz/point14_channel.h"
 #include "io/formats/laz/point14_coder.h"
 
+#include <cstring>
+
 namespace pbpr::io::laz::point14 {
 
 void EncodedLayer::appendSize(std::vector<std::uint8_t>& out) const {
@@ -25,6 +27,12 @@ PointEncoder::~PointEncoder() = default;
 
 namespace {
 
+double asDouble(std::uint64_t bits) {
+  double d;
+  std::memcpy(&d, &bits, sizeof d);
+  return d;
+}
+
 // The changed-values symbol's return-number part: 0 same, 1 plus one, 2
 // minus one (both mod 16), 3 another change (coded on its own).
 std::uint32_t returnNumberChange(std::uint32_t lastR, std::uint32_t r) {
@@ -46,8 +54,10 @@ void PointEncoder::encode(const std::uint8_t* record) {
   const std::uint32_t channel = p.channel;
   const Fields& last =
       (channel != current_ && channels_[channel]) ? channels_[channel]->last : c->last;
-  // GPS times compare as bits: a change between 0.0 and -0.0 is kept.
-  const bool gpsChanged = p.gpsTime != last.gpsTime;
+  // GPS times compare as doubles, as LASzip's encoder compares them (a NaN
+  // always changes), and as bits, so that 0.0 after -0.0 is kept too.
+  const bool gpsChanged =
+      p.gpsTime != last.gpsTime || asDouble(p.gpsTime) != asDouble(last.gpsTime);
   const std::uint32_t changed =
       (channel != current_ ? 1u << 6 : 0u) | (p.pointSource != last.pointSource ? 1u << 5 : 0u) |
       (gpsChanged ? 1u << 4 : 0u) | (p.scanAngle != last.scanAngle ? 1u << 3 : 0u) |
