@@ -81,6 +81,8 @@ set_tests_properties(laz_codec PROPERTIES LABELS io TIMEOUT 120)
 # and its .las twin, layer skipping, round trips, damaged chunks.
 pbpr_test(pbpr_laz14_codec_tests SOURCES test_laz14_codec.cpp)
 target_include_directories(pbpr_laz14_codec_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+target_compile_definitions(pbpr_laz14_codec_tests PRIVATE
+  PBPR_LAZ14_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/laz14")
 add_test(NAME laz14_codec COMMAND pbpr_laz14_codec_tests)
 set_tests_properties(laz14_codec PROPERTIES LABELS io TIMEOUT 120)
 

@@ -608,14 +608,11 @@ TEST(Laz14Codec, DamagedLayersDecodeOrThrowCodecError) {
 // in all four sequences and back.
 TEST(Laz14Codec, GpsTimesKeepTheirBits) {
   const std::vector<laz::Item> items = itemsOf(6, 0);
-  const std::uint64_t kBits[] = {0x0000000000000000ull, 0x8000000000000000ull,
-                                 0x8000000000000000ull, 0x0000000000000000ull,
-                                 0x7ff8000000000000ull, 0x7ff8000000000000ull,
-                                 0x7ff8000000000123ull, 0xfff0000000000000ull,
-                                 0x7fefffffffffffffull, 0x0000000000000001ull,
-                                 0x41124f8000000000ull, 0x41124f8000001000ull,
-                                 0x4212345600000000ull, 0x41124f8000002000ull,
-                                 0xc1124f8000000000ull, 0x4212345600001000ull};
+  const std::uint64_t kBits[] = {
+      0x0000000000000000ull, 0x8000000000000000ull, 0x8000000000000000ull, 0x0000000000000000ull,
+      0x7ff8000000000000ull, 0x7ff8000000000000ull, 0x7ff8000000000123ull, 0xfff0000000000000ull,
+      0x7fefffffffffffffull, 0x0000000000000001ull, 0x41124f8000000000ull, 0x41124f8000001000ull,
+      0x4212345600000000ull, 0x41124f8000002000ull, 0xc1124f8000000000ull, 0x4212345600001000ull};
   const std::size_t n = std::size(kBits);
   Bytes records(n * 30 * 3, 0);
   for (std::size_t i = 0; i < n * 3; ++i) {
@@ -629,4 +626,25 @@ TEST(Laz14Codec, GpsTimesKeepTheirBits) {
   Bytes chunk;
   laz::encodeChunk(items, records.data(), count, chunk);
   EXPECT_EQ(firstDifference(decode(items, chunk, count, 30), records, 30), "");
+}
+
+// A format 8 chunk with 3 extra bytes whose points change scanner channel
+// (10 switches, 214 points off channel 0, a return to a channel that had
+// begun), and its records: written by this encoder from
+// SyntheticScan(itemsOf(8, 3), 2024).records(600), and decoded to the very
+// records by an independent decoder (laz-perf's ChunkDecoder, its
+// WebAssembly build from npm). It holds the rule by which rgbnir14 and
+// byte14 follow the channel (the item context: the channel at a switch,
+// else 0), which a round trip alone cannot tell from another.
+TEST(Laz14Codec, DecodesAChunkCheckedByLazPerf) {
+  const fs::path dir = PBPR_LAZ14_FIXTURES;
+  const Bytes chunk = readFile(dir / "format8_channels.chunk");
+  const Bytes records = readFile(dir / "format8_channels.records");
+  ASSERT_EQ(records.size(), 600u * 41u);
+  const std::vector<laz::Item> items = itemsOf(8, 3);
+  EXPECT_EQ(firstDifference(decode(items, chunk, 600, 41), records, 41), "");
+  Bytes encoded;
+  laz::encodeChunk(items, records.data(), 600, encoded);
+  EXPECT_TRUE(encoded == chunk) << "the encoder writes other bytes: check them with an "
+                                   "independent decoder before taking them";
 }
