@@ -648,3 +648,22 @@ TEST(Laz14Codec, DecodesAChunkCheckedByLazPerf) {
   EXPECT_TRUE(encoded == chunk) << "the encoder writes other bytes: check them with an "
                                    "independent decoder before taking them";
 }
+
+// Version 4 items differ from version 3 only in the last item a point is
+// coded against after a switch to a context that has begun: the same
+// records make other bytes (these switch channel), and each version
+// decodes its own.
+TEST(Laz14Codec, Version4ItemsRoundTripAndDifferFromVersion3) {
+  std::vector<laz::Item> v3 = itemsOf(10, 3);
+  std::vector<laz::Item> v4 = v3;
+  for (laz::Item& item : v4) item.version = 4;
+  SyntheticScan scan(v3, 2024);
+  const std::uint32_t count = 1500;
+  const Bytes records = scan.records(count);
+  Bytes chunk3, chunk4;
+  laz::encodeChunk(v3, records.data(), count, chunk3);
+  laz::encodeChunk(v4, records.data(), count, chunk4);
+  EXPECT_NE(chunk3, chunk4);
+  EXPECT_EQ(firstDifference(decode(v4, chunk4, count, scan.length()), records, scan.length()), "");
+  EXPECT_EQ(firstDifference(decode(v3, chunk3, count, scan.length()), records, scan.length()), "");
+}

@@ -19,19 +19,18 @@ std::int32_t clamp8(std::int32_t n) {
   return n <= 0 ? 0 : (n >= 255 ? 255 : n);
 }
 
-// The last item a point is coded against in `context`: LASzip's rule (see
-// the header).
+// The last item a point is coded against in `context` (see SwitchRule).
 template <class State>
 typename State::Last* enterContext(std::array<std::unique_ptr<State>, 4>& contexts,
-                                   std::uint32_t& current, std::uint32_t context) {
+                                   std::uint32_t& current, std::uint32_t context, SwitchRule rule) {
   typename State::Last* last = &contexts[current]->last;
   if (context == current) return last;
   current = context;
   if (!contexts[context]) {
     contexts[context] = std::make_unique<State>(*last);
-    last = &contexts[context]->last;
+    return &contexts[context]->last;
   }
-  return last;
+  return rule == SwitchRule::Version3 ? last : &contexts[context]->last;
 }
 
 }  // namespace
@@ -177,13 +176,15 @@ ColorState::Last loadColor(const std::uint8_t* item, bool nir) {
 }  // namespace
 
 ColorDecoder::ColorDecoder(const std::uint8_t* first, std::uint32_t context, bool nir,
-                           const std::array<LayerBytes, 2>& layers, bool skipRgb, bool skipNir)
+                           const std::array<LayerBytes, 2>& layers, bool skipRgb, bool skipNir,
+                           SwitchRule rule)
     : nir_(nir),
       keepRgb_(!skipRgb),
       keepNir_(nir && !skipNir),
       decodeRgb_(!skipRgb && layers[0].size != 0),
       decodeNir_(nir && !skipNir && layers[1].size != 0),
-      current_(context) {
+      current_(context),
+      rule_(rule) {
   if (decodeRgb_) layers_[0].start(layers[0].data, layers[0].size);
   if (decodeNir_) layers_[1].start(layers[1].data, layers[1].size);
   contexts_[context] = std::make_unique<ColorState>(loadColor(first, nir));
@@ -192,7 +193,7 @@ ColorDecoder::ColorDecoder(const std::uint8_t* first, std::uint32_t context, boo
 ColorDecoder::~ColorDecoder() = default;
 
 void ColorDecoder::decode(std::uint8_t* item, std::uint32_t context) {
-  ColorState::Last* last = enterContext(contexts_, current_, context);
+  ColorState::Last* last = enterContext(contexts_, current_, context, rule_);
   ColorState& s = *contexts_[current_];
   ColorState::Last c = *last;
   if (decodeRgb_) {
@@ -211,15 +212,16 @@ void ColorDecoder::decode(std::uint8_t* item, std::uint32_t context) {
   if (keepNir_) storeLe(item + 6, c[3]);
 }
 
-ColorEncoder::ColorEncoder(const std::uint8_t* first, std::uint32_t context, bool nir)
-    : nir_(nir), current_(context) {
+ColorEncoder::ColorEncoder(const std::uint8_t* first, std::uint32_t context, bool nir,
+                           SwitchRule rule)
+    : nir_(nir), current_(context), rule_(rule) {
   contexts_[context] = std::make_unique<ColorState>(loadColor(first, nir));
 }
 
 ColorEncoder::~ColorEncoder() = default;
 
 void ColorEncoder::encode(const std::uint8_t* item, std::uint32_t context) {
-  ColorState::Last* last = enterContext(contexts_, current_, context);
+  ColorState::Last* last = enterContext(contexts_, current_, context, rule_);
   ColorState& s = *contexts_[current_];
   const ColorState::Last c = loadColor(item, nir_);
   if (!s.rgb) s.rgb.emplace();
@@ -297,8 +299,8 @@ WavepacketState::Last loadWavepacket(const std::uint8_t* item) {
 }  // namespace
 
 WavepacketDecoder::WavepacketDecoder(const std::uint8_t* first, std::uint32_t context,
-                                     LayerBytes layer)
-    : decoded_(layer.size != 0), current_(context) {
+                                     LayerBytes layer, SwitchRule rule)
+    : decoded_(layer.size != 0), current_(context), rule_(rule) {
   if (decoded_) layer_.start(layer.data, layer.size);
   contexts_[context] = std::make_unique<WavepacketState>(loadWavepacket(first));
 }
@@ -308,7 +310,7 @@ WavepacketDecoder::~WavepacketDecoder() = default;
 // The offset is the last one (0), the one after the last packet (1), the
 // last plus a coded difference (2), or a raw 64-bit value (3).
 void WavepacketDecoder::decode(std::uint8_t* item, std::uint32_t context) {
-  WavepacketState::Last* last = enterContext(contexts_, current_, context);
+  WavepacketState::Last* last = enterContext(contexts_, current_, context, rule_);
   WavepacketState& s = *contexts_[current_];
   if (!decoded_) {
     std::memcpy(item, last->data(), kWavepacketBytes);
@@ -337,15 +339,16 @@ void WavepacketDecoder::decode(std::uint8_t* item, std::uint32_t context) {
   std::memcpy(last->data(), item, kWavepacketBytes);
 }
 
-WavepacketEncoder::WavepacketEncoder(const std::uint8_t* first, std::uint32_t context)
-    : current_(context) {
+WavepacketEncoder::WavepacketEncoder(const std::uint8_t* first, std::uint32_t context,
+                                     SwitchRule rule)
+    : current_(context), rule_(rule) {
   contexts_[context] = std::make_unique<WavepacketState>(loadWavepacket(first));
 }
 
 WavepacketEncoder::~WavepacketEncoder() = default;
 
 void WavepacketEncoder::encode(const std::uint8_t* item, std::uint32_t context) {
-  WavepacketState::Last* last = enterContext(contexts_, current_, context);
+  WavepacketState::Last* last = enterContext(contexts_, current_, context, rule_);
   WavepacketState& s = *contexts_[current_];
   layer_.changed |= std::memcmp(item, last->data(), kWavepacketBytes) != 0;
   ArithmeticEncoder& out = layer_.encoder;
@@ -386,8 +389,8 @@ struct BytesState {
 };
 
 BytesDecoder::BytesDecoder(const std::uint8_t* first, std::uint32_t context,
-                           const std::vector<LayerBytes>& layers)
-    : layers_(layers.size()), decoded_(layers.size()), current_(context) {
+                           const std::vector<LayerBytes>& layers, SwitchRule rule)
+    : layers_(layers.size()), decoded_(layers.size()), current_(context), rule_(rule) {
   for (std::size_t i = 0; i < layers.size(); ++i) {
     decoded_[i] = layers[i].size != 0;
     if (decoded_[i]) layers_[i].start(layers[i].data, layers[i].size);
@@ -398,7 +401,7 @@ BytesDecoder::BytesDecoder(const std::uint8_t* first, std::uint32_t context,
 BytesDecoder::~BytesDecoder() = default;
 
 void BytesDecoder::decode(std::uint8_t* item, std::uint32_t context) {
-  BytesState::Last* last = enterContext(contexts_, current_, context);
+  BytesState::Last* last = enterContext(contexts_, current_, context, rule_);
   BytesState& s = *contexts_[current_];
   std::uint8_t* l = last->data();
   for (std::size_t i = 0; i < layers_.size(); ++i) {
@@ -409,8 +412,9 @@ void BytesDecoder::decode(std::uint8_t* item, std::uint32_t context) {
   }
 }
 
-BytesEncoder::BytesEncoder(const std::uint8_t* first, std::uint32_t context, std::uint16_t count)
-    : current_(context) {
+BytesEncoder::BytesEncoder(const std::uint8_t* first, std::uint32_t context, std::uint16_t count,
+                           SwitchRule rule)
+    : current_(context), rule_(rule) {
   layers_.reserve(count);
   for (std::uint16_t i = 0; i < count; ++i) layers_.push_back(std::make_unique<EncodedLayer>());
   contexts_[context] = std::make_unique<BytesState>(BytesState::Last(first, first + count));
@@ -419,7 +423,7 @@ BytesEncoder::BytesEncoder(const std::uint8_t* first, std::uint32_t context, std
 BytesEncoder::~BytesEncoder() = default;
 
 void BytesEncoder::encode(const std::uint8_t* item, std::uint32_t context) {
-  BytesState::Last* last = enterContext(contexts_, current_, context);
+  BytesState::Last* last = enterContext(contexts_, current_, context, rule_);
   BytesState& s = *contexts_[current_];
   std::uint8_t* l = last->data();
   for (std::size_t i = 0; i < layers_.size(); ++i) {

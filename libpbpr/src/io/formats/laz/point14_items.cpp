@@ -25,6 +25,7 @@ struct Layout {
   int bytes = -1;
   std::uint16_t byteCount = 0;
   std::size_t colorLayer = 0, wavepacketLayer = 0, bytesLayer = 0;
+  point14::SwitchRule colorRule{}, wavepacketRule{}, bytesRule{};
 };
 
 const char* itemName(ItemType t) {
@@ -74,6 +75,8 @@ void placeItem(const Item& item, Layout& layout) {
     if (taken) throw CodecError("a layered item list with a second " + describe(item));
   };
   const int at = static_cast<int>(layout.recordLength);
+  const auto rule =
+      item.version == 3 ? point14::SwitchRule::Version3 : point14::SwitchRule::Version4;
   switch (item.type) {
     case ItemType::Rgb14:
     case ItemType::RgbNir14:
@@ -81,17 +84,20 @@ void placeItem(const Item& item, Layout& layout) {
       layout.color = at;
       layout.nir = item.type == ItemType::RgbNir14;
       layout.colorLayer = layout.layers;
+      layout.colorRule = rule;
       break;
     case ItemType::Wavepacket14:
       once(layout.wavepacket >= 0);
       layout.wavepacket = at;
       layout.wavepacketLayer = layout.layers;
+      layout.wavepacketRule = rule;
       break;
     default:
       once(layout.bytes >= 0);
       layout.bytes = at;
       layout.byteCount = item.size;
       layout.bytesLayer = layout.layers;
+      layout.bytesRule = rule;
       break;
   }
 }
@@ -107,7 +113,9 @@ Layout layoutOf(const std::vector<Item>& items) {
     if (size < 0 || (i > 0 && item.type == ItemType::Point14)) {
       throw CodecError("a layered item list with " + describe(item));
     }
-    if (item.version != 3) throw CodecError("unknown item version: " + describe(item));
+    if (item.version != 3 && item.version != 4) {
+      throw CodecError("unknown item version: " + describe(item));
+    }
     if ((size > 0 && item.size != size) || item.size == 0) {
       throw CodecError("a wrong item size: " + describe(item));
     }
@@ -157,15 +165,17 @@ struct ChunkDecoders {
       const std::size_t at = layout.colorLayer;
       const std::array<LayerBytes, 2> colorLayers{layers[at],
                                                   layout.nir ? layers[at + 1] : LayerBytes{}};
-      color.emplace(first + layout.color, context, layout.nir, colorLayers, skip.rgb, skip.nir);
+      color.emplace(first + layout.color, context, layout.nir, colorLayers, skip.rgb, skip.nir,
+                    layout.colorRule);
     }
     if (layout.wavepacket >= 0 && !skip.wavepacket) {
-      wavepacket.emplace(first + layout.wavepacket, context, layers[layout.wavepacketLayer]);
+      wavepacket.emplace(first + layout.wavepacket, context, layers[layout.wavepacketLayer],
+                         layout.wavepacketRule);
     }
     if (layout.bytes >= 0 && !skip.extraBytes) {
       const auto from = layers.begin() + static_cast<std::ptrdiff_t>(layout.bytesLayer);
       bytes.emplace(first + layout.bytes, context,
-                    std::vector<LayerBytes>(from, from + layout.byteCount));
+                    std::vector<LayerBytes>(from, from + layout.byteCount), layout.bytesRule);
     }
   }
 
@@ -243,9 +253,14 @@ namespace {
 struct ChunkEncoders {
   ChunkEncoders(const Layout& layout, const std::uint8_t* first) : layout_(layout), point(first) {
     const std::uint32_t context = point.itemContext();
-    if (layout.color >= 0) color.emplace(first + layout.color, context, layout.nir);
-    if (layout.wavepacket >= 0) wavepacket.emplace(first + layout.wavepacket, context);
-    if (layout.bytes >= 0) bytes.emplace(first + layout.bytes, context, layout.byteCount);
+    if (layout.color >= 0)
+      color.emplace(first + layout.color, context, layout.nir, layout.colorRule);
+    if (layout.wavepacket >= 0) {
+      wavepacket.emplace(first + layout.wavepacket, context, layout.wavepacketRule);
+    }
+    if (layout.bytes >= 0) {
+      bytes.emplace(first + layout.bytes, context, layout.byteCount, layout.bytesRule);
+    }
   }
 
   void encode(const std::uint8_t* record) {

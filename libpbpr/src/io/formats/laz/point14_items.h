@@ -1,5 +1,5 @@
 #pragma once
-// LASzip's layered chunks (compressor 3, items of version 3): point formats
+// LASzip's layered chunks (compressor 3, items of version 3 or 4): point formats
 // 6-10 as the point14 item, then rgb14 or rgbnir14, wavepacket14 and byte14
 // as the record has them. A chunk is
 //
@@ -26,8 +26,8 @@ bool isLayered(const std::vector<Item>& items);
 
 /// Bytes per record of a layered item list. Throws CodecError unless it is
 /// point14 (30 bytes), then at most one of rgb14 (6) or rgbnir14 (8), at
-/// most one wavepacket14 (29) and at most one byte14 (1 or more bytes), all
-/// of version 3.
+/// most one wavepacket14 (29) and at most one byte14 (1 or more bytes), of
+/// version 3 or 4 (extra14_coders.h's SwitchRule: the one difference).
 std::size_t layeredRecordLength(const std::vector<Item>& items);
 
 /// Decodes one layered chunk (decodeChunk's contract). The layers `skip`
