@@ -1,7 +1,7 @@
 #pragma once
-// The point14 item of LASzip's layered chunks (version 3): the first 30
-// bytes of a format 6-10 record, coded as nine layers, each its own
-// arithmetic-coded stream (layer order: point14_fields.h's Layer). The XY
+// The point14 item of LASzip's layered chunks (versions 3 and 4 code it
+// alike): the first 30 bytes of a format 6-10 record, as nine layers, each
+// its own arithmetic-coded stream (layer order: point14_fields.h's Layer). The XY
 // layer carries, per point, which fields changed from the last point of the
 // same scanner channel (the "changed values" symbol: channel, point source,
 // GPS time, scan angle, number of returns, return number); the other
