@@ -77,8 +77,6 @@ void BM_LazDecodeChunkFormat3(benchmark::State& state) {
   }
   if (out != records) state.SkipWithError("the decoded records differ from the encoded ones");
   state.counters["bytes_per_point"] = static_cast<double>(chunk.size()) / kChunkPoints;
-  state.counters["points_per_s"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * kChunkPoints, benchmark::Counter::kIsRate);
   state.SetItemsProcessed(state.iterations() * kChunkPoints);
 }
 BENCHMARK(BM_LazDecodeChunkFormat3)->Unit(benchmark::kMillisecond);
@@ -92,8 +90,6 @@ void BM_LazEncodeChunkFormat3(benchmark::State& state) {
     laz::encodeChunk(items, records.data(), kChunkPoints, chunk);
     benchmark::DoNotOptimize(chunk.data());
   }
-  state.counters["points_per_s"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * kChunkPoints, benchmark::Counter::kIsRate);
   state.SetItemsProcessed(state.iterations() * kChunkPoints);
 }
 BENCHMARK(BM_LazEncodeChunkFormat3)->Unit(benchmark::kMillisecond);
