@@ -61,13 +61,15 @@ struct LayerSkip {
 };
 
 /// Bytes per record of `items` (their sizes' sum). Throws CodecError for an
-/// empty list, an unknown type or version, or a size the type does not have.
+/// empty list, an unknown type or version, a size the type does not have,
+/// or items of both families.
 std::size_t recordLength(const std::vector<Item>& items);
 
 /// Decodes one chunk of `count` points from `data[0, size)` into `records`
 /// (count * recordLength(items) bytes). Throws CodecError when the bytes
-/// run out or disagree with `count`; never reads outside `data` nor writes
-/// outside `records`.
+/// run out or disagree with `count` (a point10 chunk's stream must end at
+/// `size`), or for an item list the family does not code; never reads
+/// outside `data` nor writes outside `records`.
 void decodeChunk(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
                  std::uint32_t count, std::uint8_t* records, const LayerSkip& skip = {});
 
