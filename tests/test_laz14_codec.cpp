@@ -233,14 +233,8 @@ TEST(Laz14Codec, SkippedLayerBytesAreNeverRead) {
 
 namespace {
 
-// The items LASzip writes for a layered point format, with `extra` bytes.
 std::vector<laz::Item> itemsOf(int format, std::uint16_t extra) {
-  std::vector<laz::Item> items{{laz::ItemType::Point14, 30, 3}};
-  if (format == 7) items.push_back({laz::ItemType::Rgb14, 6, 3});
-  if (format == 8 || format == 10) items.push_back({laz::ItemType::RgbNir14, 8, 3});
-  if (format == 9 || format == 10) items.push_back({laz::ItemType::Wavepacket14, 29, 3});
-  if (extra) items.push_back({laz::ItemType::Byte14, extra, 3});
-  return items;
+  return laz::layeredItems(format, extra);
 }
 
 template <class T>
@@ -511,6 +505,26 @@ TEST(Laz14Codec, ChunksOfOneAndNoPoints) {
   laz::encodeChunk(items, one.data(), 0, none);
   EXPECT_TRUE(none.empty());
   EXPECT_NO_THROW(laz::decodeChunk(items, none.data(), 0, 0, nullptr));
+}
+
+TEST(Laz14Codec, ItemsOfEachLayeredFormat) {
+  using T = laz::ItemType;
+  auto types = [](int format, std::uint16_t extra) {
+    std::vector<T> t;
+    for (const laz::Item& item : laz::layeredItems(format, extra)) {
+      EXPECT_EQ(item.version, 3);
+      t.push_back(item.type);
+    }
+    return t;
+  };
+  EXPECT_EQ(types(6, 0), (std::vector<T>{T::Point14}));
+  EXPECT_EQ(types(7, 0), (std::vector<T>{T::Point14, T::Rgb14}));
+  EXPECT_EQ(types(8, 2), (std::vector<T>{T::Point14, T::RgbNir14, T::Byte14}));
+  EXPECT_EQ(types(9, 0), (std::vector<T>{T::Point14, T::Wavepacket14}));
+  EXPECT_EQ(types(10, 1), (std::vector<T>{T::Point14, T::RgbNir14, T::Wavepacket14, T::Byte14}));
+  EXPECT_EQ(laz::recordLength(laz::layeredItems(10, 5)), 67u + 5u);
+  EXPECT_EQ(laz::recordLength(laz::layeredItems(8, 0)), 38u);
+  EXPECT_THROW(laz::layeredItems(3, 0), laz::CodecError);
 }
 
 TEST(Laz14Codec, RefusesItemListsLaszipDoesNotWrite) {

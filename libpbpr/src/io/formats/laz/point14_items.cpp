@@ -218,6 +218,20 @@ bool skipsAny(const LayerSkip& s) {
 
 }  // namespace
 
+std::vector<Item> layeredItems(int pointFormat, std::uint16_t extraBytes) {
+  if (pointFormat < 6 || pointFormat > 10) {
+    throw CodecError("point format " + std::to_string(pointFormat) + " has no layered items");
+  }
+  std::vector<Item> items{{ItemType::Point14, point14::kPointBytes, 3}};
+  if (pointFormat == 7) items.push_back({ItemType::Rgb14, point14::kRgbBytes, 3});
+  if (pointFormat == 8 || pointFormat == 10) {
+    items.push_back({ItemType::RgbNir14, point14::kRgbNirBytes, 3});
+  }
+  if (pointFormat >= 9) items.push_back({ItemType::Wavepacket14, point14::kWavepacketBytes, 3});
+  if (extraBytes != 0) items.push_back({ItemType::Byte14, extraBytes, 3});
+  return items;
+}
+
 bool isLayered(const std::vector<Item>& items) {
   return !items.empty() && items.front().type == ItemType::Point14;
 }

@@ -21,6 +21,12 @@
 
 namespace pbpr::io::laz {
 
+/// The items LASzip writes for point format 6-10 records with `extraBytes`
+/// bytes past the format's own: point14, rgb14 (7) or rgbnir14 (8, 10),
+/// wavepacket14 (9, 10), byte14 (with extra bytes), all of version 3.
+/// Throws CodecError for another format.
+std::vector<Item> layeredItems(int pointFormat, std::uint16_t extraBytes);
+
 /// Whether `items` is a layered item list (its first item is point14).
 bool isLayered(const std::vector<Item>& items);
 
