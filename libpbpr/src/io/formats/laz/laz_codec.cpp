@@ -79,14 +79,14 @@ void decodeChunk(const std::vector<Item>& items, const std::uint8_t* data, std::
                  std::uint32_t count, std::uint8_t* records, const LayerSkip& skip) {
   recordLength(items);
   if (isPoint10Family(items)) return decodePoint10Chunk(items, data, size, count, records);
-  return decodeLayeredChunk(items, data, size, count, records, skip);
+  decodeLayeredChunk(items, data, size, count, records, skip);
 }
 
 void encodeChunk(const std::vector<Item>& items, const std::uint8_t* records, std::uint32_t count,
                  std::vector<std::uint8_t>& out) {
   recordLength(items);
   if (isPoint10Family(items)) return encodePoint10Chunk(items, records, count, out);
-  return encodeLayeredChunk(items, records, count, out);
+  encodeLayeredChunk(items, records, count, out);
 }
 
 // The entries are coded by one integer compressor of 32 bits, each

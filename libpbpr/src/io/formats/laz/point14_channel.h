@@ -14,6 +14,7 @@
 #include "io/formats/laz/integer_compressor.h"
 #include "io/formats/laz/models.h"
 #include "io/formats/laz/point14_fields.h"
+#include "io/formats/laz/streaming_median.h"
 
 namespace pbpr::io::laz::point14 {
 

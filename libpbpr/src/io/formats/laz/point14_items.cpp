@@ -25,6 +25,7 @@ struct Layout {
   int bytes = -1;
   std::uint16_t byteCount = 0;
   std::size_t colorLayer = 0, wavepacketLayer = 0, bytesLayer = 0;
+  point14::SwitchRule colorRule{}, wavepacketRule{}, bytesRule{};
 };
 
 const char* itemName(ItemType t) {
@@ -74,6 +75,8 @@ void placeItem(const Item& item, Layout& layout) {
     if (taken) throw CodecError("a layered item list with a second " + describe(item));
   };
   const int at = static_cast<int>(layout.recordLength);
+  const auto rule =
+      item.version == 3 ? point14::SwitchRule::Version3 : point14::SwitchRule::Version4;
   switch (item.type) {
     case ItemType::Rgb14:
     case ItemType::RgbNir14:
@@ -81,17 +84,20 @@ void placeItem(const Item& item, Layout& layout) {
       layout.color = at;
       layout.nir = item.type == ItemType::RgbNir14;
       layout.colorLayer = layout.layers;
+      layout.colorRule = rule;
       break;
     case ItemType::Wavepacket14:
       once(layout.wavepacket >= 0);
       layout.wavepacket = at;
       layout.wavepacketLayer = layout.layers;
+      layout.wavepacketRule = rule;
       break;
     default:
       once(layout.bytes >= 0);
       layout.bytes = at;
       layout.byteCount = item.size;
       layout.bytesLayer = layout.layers;
+      layout.bytesRule = rule;
       break;
   }
 }
@@ -107,7 +113,9 @@ Layout layoutOf(const std::vector<Item>& items) {
     if (size < 0 || (i > 0 && item.type == ItemType::Point14)) {
       throw CodecError("a layered item list with " + describe(item));
     }
-    if (item.version != 3) throw CodecError("unknown item version: " + describe(item));
+    if (item.version != 3 && item.version != 4) {
+      throw CodecError("unknown item version: " + describe(item));
+    }
     if ((size > 0 && item.size != size) || item.size == 0) {
       throw CodecError("a wrong item size: " + describe(item));
     }
@@ -152,20 +160,22 @@ struct ChunkDecoders {
   ChunkDecoders(const Layout& layout, const std::uint8_t* first,
                 const std::vector<LayerBytes>& layers, const LayerSkip& skip)
       : layout_(layout), point(first, pointLayers(layers), skip.gpsTime) {
-    const std::uint32_t channel = point.channel();
+    const std::uint32_t context = point.itemContext();
     if (layout.color >= 0 && (!skip.rgb || (layout.nir && !skip.nir))) {
       const std::size_t at = layout.colorLayer;
       const std::array<LayerBytes, 2> colorLayers{layers[at],
                                                   layout.nir ? layers[at + 1] : LayerBytes{}};
-      color.emplace(first + layout.color, channel, layout.nir, colorLayers, skip.rgb, skip.nir);
+      color.emplace(first + layout.color, context, layout.nir, colorLayers, skip.rgb, skip.nir,
+                    layout.colorRule);
     }
     if (layout.wavepacket >= 0 && !skip.wavepacket) {
-      wavepacket.emplace(first + layout.wavepacket, channel, layers[layout.wavepacketLayer]);
+      wavepacket.emplace(first + layout.wavepacket, context, layers[layout.wavepacketLayer],
+                         layout.wavepacketRule);
     }
     if (layout.bytes >= 0 && !skip.extraBytes) {
       const auto from = layers.begin() + static_cast<std::ptrdiff_t>(layout.bytesLayer);
-      bytes.emplace(first + layout.bytes, channel,
-                    std::vector<LayerBytes>(from, from + layout.byteCount));
+      bytes.emplace(first + layout.bytes, context,
+                    std::vector<LayerBytes>(from, from + layout.byteCount), layout.bytesRule);
     }
   }
 
@@ -178,10 +188,10 @@ struct ChunkDecoders {
 
   void decode(std::uint8_t* record) {
     point.decode(record);
-    const std::uint32_t channel = point.channel();
-    if (color) color->decode(record + layout_.color, channel);
-    if (wavepacket) wavepacket->decode(record + layout_.wavepacket, channel);
-    if (bytes) bytes->decode(record + layout_.bytes, channel);
+    const std::uint32_t context = point.itemContext();
+    if (color) color->decode(record + layout_.color, context);
+    if (wavepacket) wavepacket->decode(record + layout_.wavepacket, context);
+    if (bytes) bytes->decode(record + layout_.bytes, context);
   }
 
   const Layout& layout_;
@@ -207,6 +217,20 @@ bool skipsAny(const LayerSkip& s) {
 }
 
 }  // namespace
+
+std::vector<Item> layeredItems(int pointFormat, std::uint16_t extraBytes) {
+  if (pointFormat < 6 || pointFormat > 10) {
+    throw CodecError("point format " + std::to_string(pointFormat) + " has no layered items");
+  }
+  std::vector<Item> items{{ItemType::Point14, point14::kPointBytes, 3}};
+  if (pointFormat == 7) items.push_back({ItemType::Rgb14, point14::kRgbBytes, 3});
+  if (pointFormat == 8 || pointFormat == 10) {
+    items.push_back({ItemType::RgbNir14, point14::kRgbNirBytes, 3});
+  }
+  if (pointFormat >= 9) items.push_back({ItemType::Wavepacket14, point14::kWavepacketBytes, 3});
+  if (extraBytes != 0) items.push_back({ItemType::Byte14, extraBytes, 3});
+  return items;
+}
 
 bool isLayered(const std::vector<Item>& items) {
   return !items.empty() && items.front().type == ItemType::Point14;
@@ -242,18 +266,23 @@ namespace {
 // The encoders of one chunk's items; sizes and bytes go out in item order.
 struct ChunkEncoders {
   ChunkEncoders(const Layout& layout, const std::uint8_t* first) : layout_(layout), point(first) {
-    const std::uint32_t channel = point.channel();
-    if (layout.color >= 0) color.emplace(first + layout.color, channel, layout.nir);
-    if (layout.wavepacket >= 0) wavepacket.emplace(first + layout.wavepacket, channel);
-    if (layout.bytes >= 0) bytes.emplace(first + layout.bytes, channel, layout.byteCount);
+    const std::uint32_t context = point.itemContext();
+    if (layout.color >= 0)
+      color.emplace(first + layout.color, context, layout.nir, layout.colorRule);
+    if (layout.wavepacket >= 0) {
+      wavepacket.emplace(first + layout.wavepacket, context, layout.wavepacketRule);
+    }
+    if (layout.bytes >= 0) {
+      bytes.emplace(first + layout.bytes, context, layout.byteCount, layout.bytesRule);
+    }
   }
 
   void encode(const std::uint8_t* record) {
     point.encode(record);
-    const std::uint32_t channel = point.channel();
-    if (color) color->encode(record + layout_.color, channel);
-    if (wavepacket) wavepacket->encode(record + layout_.wavepacket, channel);
-    if (bytes) bytes->encode(record + layout_.bytes, channel);
+    const std::uint32_t context = point.itemContext();
+    if (color) color->encode(record + layout_.color, context);
+    if (wavepacket) wavepacket->encode(record + layout_.wavepacket, context);
+    if (bytes) bytes->encode(record + layout_.bytes, context);
   }
 
   void finish(const std::vector<Item>& items, std::vector<std::uint8_t>& out) {
