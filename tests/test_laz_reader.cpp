@@ -227,6 +227,25 @@ TEST(Laz, Point10Version1Items) {
   }
 }
 
+// Early LASzip's pointwise compressor: one stream from the point data's
+// start, no chunk table. Made of a one-chunk file: the table's offset and
+// the table cut off, the compressor set to 1.
+TEST(Laz, APointwiseFileIsOneStream) {
+  test::LasSpec spec;
+  spec.pointFormat = 1;
+  const Twin t = writeTwin("chunked_once", spec, 700, {});
+  std::string laz = readAll(t.laz);
+  const test::LazPlaces p = test::lazPlaces(laz);
+  laz = laz.substr(0, p.pointData) + laz.substr(p.pointData + 8, p.chunkTable - p.pointData - 8);
+  const std::uint16_t pointwise = 1;
+  std::memcpy(&laz[p.laszipVlr], &pointwise, 2);
+  const std::string path = write("pointwise.laz", laz);
+  LoadReport report;
+  expectSameClouds(load(path, &report), load(t.las));
+  EXPECT_EQ(report.inputs.at(0).metadata.at("laz.compressor"), "pointwise");
+  EXPECT_EQ(report.inputs.at(0).metadata.at("laz.chunks"), "1");
+}
+
 TEST(Laz, AConfPlacesALazScan) {
   test::LasSpec spec;
   spec.pointFormat = 3;
