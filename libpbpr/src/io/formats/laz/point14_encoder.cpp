@@ -1,6 +1,8 @@
 #include "io/formats/laz/point14_channel.h"
 #include "io/formats/laz/point14_coder.h"
 
+#include <cstring>
+
 namespace pbpr::io::laz::point14 {
 
 void EncodedLayer::appendSize(std::vector<std::uint8_t>& out) const {
@@ -17,13 +19,19 @@ PointEncoder::PointEncoder(const std::uint8_t* first) {
   layers_[kXy].changed = true;
   layers_[kZ].changed = true;
   const Fields f = unpack(first);
-  current_ = f.channel;
+  current_ = itemContext_ = f.channel;
   channels_[current_] = std::make_unique<ChannelState>(f);
 }
 
 PointEncoder::~PointEncoder() = default;
 
 namespace {
+
+double asDouble(std::uint64_t bits) {
+  double d;
+  std::memcpy(&d, &bits, sizeof d);
+  return d;
+}
 
 // The changed-values symbol's return-number part: 0 same, 1 plus one, 2
 // minus one (both mod 16), 3 another change (coded on its own).
@@ -46,15 +54,21 @@ void PointEncoder::encode(const std::uint8_t* record) {
   const std::uint32_t channel = p.channel;
   const Fields& last =
       (channel != current_ && channels_[channel]) ? channels_[channel]->last : c->last;
-  // GPS times compare as bits: a change between 0.0 and -0.0 is kept.
-  const bool gpsChanged = p.gpsTime != last.gpsTime;
+  // GPS times compare as doubles, as LASzip's encoder compares them (a NaN
+  // always changes), and as bits, so that 0.0 after -0.0 is kept too.
+  const bool gpsChanged =
+      p.gpsTime != last.gpsTime || asDouble(p.gpsTime) != asDouble(last.gpsTime);
   const std::uint32_t changed =
       (channel != current_ ? 1u << 6 : 0u) | (p.pointSource != last.pointSource ? 1u << 5 : 0u) |
       (gpsChanged ? 1u << 4 : 0u) | (p.scanAngle != last.scanAngle ? 1u << 3 : 0u) |
       (p.numberOfReturns != last.numberOfReturns ? 1u << 2 : 0u) |
       returnNumberChange(last.returnNumber, p.returnNumber);
   layers_[kXy].encoder.encodeSymbol(c->changedValues[lpr], changed);
-  if (changed & (1u << 6)) c = &switchTo(channel);
+  itemContext_ = 0;
+  if (changed & (1u << 6)) {
+    c = &switchTo(channel);
+    itemContext_ = channel;
+  }
   const Fields before = c->last;
   encodeReturns(*c, before, p, changed);
   encodeCoordinates(*c, before, p, gpsChanged);
@@ -98,10 +112,10 @@ void PointEncoder::encodeCoordinates(ChannelState& c, const Fields& last, const 
   const std::uint32_t r = p.returnNumber;
   const std::uint32_t m = (std::uint32_t(kReturnMap6[n][r]) << 1) | (gpsChanged ? 1u : 0u);
   ArithmeticEncoder& xy = layers_[kXy].encoder;
-  std::int32_t diff = wrapSub(p.x, last.x);
+  std::int32_t diff = wrappingSub(p.x, last.x);
   c.dx.compress(xy, c.xMedian[m].get(), diff, n == 1 ? 1u : 0u);
   c.xMedian[m].add(diff);
-  diff = wrapSub(p.y, last.y);
+  diff = wrappingSub(p.y, last.y);
   c.dy.compress(xy, c.yMedian[m].get(), diff, yContext(c.dx.k(), n));
   c.yMedian[m].add(diff);
   const std::uint32_t l = kReturnLevel8[n][r];
@@ -174,14 +188,14 @@ Multiplier multiplierOf(std::int32_t diff, std::int32_t d) {
   const std::int32_t multi = quantize(static_cast<float>(diff) / static_cast<float>(d));
   if (multi == 1) return {1, d, 1, false};
   if (multi > 0 && multi < kGpsMulti) {
-    return {std::uint32_t(multi), wrapMul(multi, d), multi < 10 ? 2u : 3u, false};
+    return {std::uint32_t(multi), wrappingMul(multi, d), multi < 10 ? 2u : 3u, false};
   }
-  if (multi >= kGpsMulti) return {std::uint32_t(kGpsMulti), wrapMul(kGpsMulti, d), 4, true};
+  if (multi >= kGpsMulti) return {std::uint32_t(kGpsMulti), wrappingMul(kGpsMulti, d), 4, true};
   if (multi < 0 && multi > kGpsMultiMinus) {
-    return {std::uint32_t(kGpsMulti - multi), wrapMul(multi, d), 5, false};
+    return {std::uint32_t(kGpsMulti - multi), wrappingMul(multi, d), 5, false};
   }
   if (multi < 0) {
-    return {std::uint32_t(kGpsMulti - kGpsMultiMinus), wrapMul(kGpsMultiMinus, d), 6, true};
+    return {std::uint32_t(kGpsMulti - kGpsMultiMinus), wrappingMul(kGpsMultiMinus, d), 6, true};
   }
   return {0, 0, 7, true};
 }

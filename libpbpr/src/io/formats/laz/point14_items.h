@@ -1,5 +1,5 @@
 #pragma once
-// LASzip's layered chunks (compressor 3, items of version 3): point formats
+// LASzip's layered chunks (compressor 3, items of version 3 or 4): point formats
 // 6-10 as the point14 item, then rgb14 or rgbnir14, wavepacket14 and byte14
 // as the record has them. A chunk is
 //
@@ -21,13 +21,19 @@
 
 namespace pbpr::io::laz {
 
+/// The items LASzip writes for point format 6-10 records with `extraBytes`
+/// bytes past the format's own: point14, rgb14 (7) or rgbnir14 (8, 10),
+/// wavepacket14 (9, 10), byte14 (with extra bytes), all of version 3.
+/// Throws CodecError for another format.
+std::vector<Item> layeredItems(int pointFormat, std::uint16_t extraBytes);
+
 /// Whether `items` is a layered item list (its first item is point14).
 bool isLayered(const std::vector<Item>& items);
 
 /// Bytes per record of a layered item list. Throws CodecError unless it is
 /// point14 (30 bytes), then at most one of rgb14 (6) or rgbnir14 (8), at
-/// most one wavepacket14 (29) and at most one byte14 (1 or more bytes), all
-/// of version 3.
+/// most one wavepacket14 (29) and at most one byte14 (1 or more bytes), of
+/// version 3 or 4 (extra14_coders.h's SwitchRule: the one difference).
 std::size_t layeredRecordLength(const std::vector<Item>& items);
 
 /// Decodes one layered chunk (decodeChunk's contract). The layers `skip`
