@@ -549,7 +549,7 @@ TEST(Laz14Codec, RefusesItemListsLaszipDoesNotWrite) {
   }
 }
 
-TEST(Laz14Codec, TruncatedChunksThrow) {
+TEST(Laz14Codec, TruncatedAndOverlongChunksThrow) {
   const std::vector<laz::Item> items = itemsOf(8, 2);
   SyntheticScan scan(items, 21);
   const std::uint32_t count = 200;
@@ -561,6 +561,12 @@ TEST(Laz14Codec, TruncatedChunksThrow) {
     EXPECT_THROW(laz::decodeChunk(items, chunk.data(), cut, count, out.data()), laz::CodecError)
         << "cut at " << cut << " of " << chunk.size();
   }
+  // and a chunk that the table makes longer than its layers
+  Bytes longer = chunk;
+  longer.push_back(0);
+  EXPECT_THROW(laz::decodeChunk(items, longer.data(), longer.size(), count, out.data()),
+               laz::CodecError);
+  EXPECT_NO_THROW(laz::decodeChunk(items, chunk.data(), chunk.size(), count, out.data()));
 }
 
 TEST(Laz14Codec, APointCountThatDisagreesThrows) {

@@ -141,6 +141,7 @@ class ChunkReader {
     return p;
   }
   std::uint32_t u32(const char* what) { return point14::loadLe<std::uint32_t>(take(4, what)); }
+  std::size_t left() const { return left_; }
 
  private:
   const std::uint8_t* data_;
@@ -253,6 +254,12 @@ void decodeLayeredChunk(const std::vector<Item>& items, const std::uint8_t* data
                      std::to_string(count));
   }
   const std::vector<LayerBytes> layers = readLayers(layout, in);
+  // LASzip writes the chunks back to back: bytes past the layers are the
+  // next chunk's, so the chunk table's size for this one is wrong.
+  if (in.left() != 0) {
+    throw CodecError("the chunk's layers end " + std::to_string(in.left()) +
+                     " bytes before the chunk does");
+  }
   if (skipsAny(skip)) std::memset(records, 0, length * count);
   std::memcpy(records, first, length);
   zeroSkipped(layout, skip, records);

@@ -36,7 +36,8 @@ bool isLayered(const std::vector<Item>& items);
 /// version 3 or 4 (extra14_coders.h's SwitchRule: the one difference).
 std::size_t layeredRecordLength(const std::vector<Item>& items);
 
-/// Decodes one layered chunk (decodeChunk's contract). The layers `skip`
+/// Decodes one layered chunk (decodeChunk's contract; its layers end at
+/// `size`, as they do when chunks lie back to back). The layers `skip`
 /// names are stepped over unread (the GPS time layer of point14, rgb14's or
 /// rgbnir14's RGB layer, rgbnir14's NIR layer, wavepacket14's layer, every
 /// byte14 layer) and their fields are zero in every record, the first
