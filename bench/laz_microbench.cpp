@@ -1,8 +1,12 @@
 // pbpr-microbench's LAZ rows: one chunk of 50,000 format-3 records (the
 // chunk size LASzip writes) decoded and encoded by the chunk codec, in
-// points per second.
+// points per second: synthetic airborne-like records, and the first points
+// of builtin:dense as the pbpr-bench load row writes them.
 //
 //   build/bench/pbpr-microbench --benchmark_filter=Laz
+
+#include <pbpr/builtin.h>
+#include <pbpr/point_cloud.h>
 
 #include <benchmark/benchmark.h>
 
@@ -65,9 +69,31 @@ std::vector<std::uint8_t> format3Records(std::uint32_t count) {
   return records;
 }
 
-void BM_LazDecodeChunkFormat3(benchmark::State& state) {
+// The first chunk of builtin:dense:2M as format-3 records at pbpr-batch
+// convert's scale for it (1e-6: the cloud spans a few units), as the
+// pbpr-bench load row writes it: one return, no GPS time, its colours.
+std::vector<std::uint8_t> denseRecords(std::uint32_t count) {
+  pbpr::DenseSurfaceOptions options;
+  options.points = 2000000;
+  const pbpr::PointCloud cloud = pbpr::makeDenseSurface(options);
+  std::vector<std::uint8_t> records(34 * static_cast<std::size_t>(count));
+  for (std::uint32_t i = 0; i < count; ++i) {
+    std::uint8_t* r = records.data() + 34 * static_cast<std::size_t>(i);
+    for (int c = 0; c < 3; ++c) {
+      const auto v = static_cast<std::int32_t>(std::lround(cloud.positions[i][c] / 1e-6));
+      std::memcpy(r + 4 * c, &v, 4);
+    }
+    r[14] = 1 | (1 << 3);
+    for (int c = 0; c < 3 && !cloud.colors.empty(); ++c) {
+      const auto v = static_cast<std::uint16_t>(cloud.colors[i][c] * 257);
+      std::memcpy(r + 28 + 2 * c, &v, 2);
+    }
+  }
+  return records;
+}
+
+void decodeChunkBenchmark(benchmark::State& state, const std::vector<std::uint8_t>& records) {
   const auto items = format3Items();
-  const auto records = format3Records(kChunkPoints);
   std::vector<std::uint8_t> chunk;
   laz::encodeChunk(items, records.data(), kChunkPoints, chunk);
   std::vector<std::uint8_t> out(records.size());
@@ -79,7 +105,16 @@ void BM_LazDecodeChunkFormat3(benchmark::State& state) {
   state.counters["bytes_per_point"] = static_cast<double>(chunk.size()) / kChunkPoints;
   state.SetItemsProcessed(state.iterations() * kChunkPoints);
 }
+
+void BM_LazDecodeChunkFormat3(benchmark::State& state) {
+  decodeChunkBenchmark(state, format3Records(kChunkPoints));
+}
 BENCHMARK(BM_LazDecodeChunkFormat3)->Unit(benchmark::kMillisecond);
+
+void BM_LazDecodeChunkDense(benchmark::State& state) {
+  decodeChunkBenchmark(state, denseRecords(kChunkPoints));
+}
+BENCHMARK(BM_LazDecodeChunkDense)->Unit(benchmark::kMillisecond);
 
 void BM_LazEncodeChunkFormat3(benchmark::State& state) {
   const auto items = format3Items();
