@@ -1,6 +1,9 @@
 #include "io/formats/laz/models.h"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
+#include <memory>
 #include <string>
 
 #include "io/formats/laz/laz_codec.h"
@@ -29,11 +32,28 @@ void BitModel::update() {
   bitsUntilUpdate = updateCycle;
 }
 
-SymbolModel::SymbolModel(std::uint32_t symbols) : symbolCount(symbols) {
+SymbolModel::SymbolModel(std::uint32_t symbols) : SymbolModel(fresh(symbols)) {}
+
+// Every chunk starts some two hundred models afresh, and a fresh model of n
+// symbols is always the same: each size is computed once, then copied.
+const SymbolModel& SymbolModel::fresh(std::uint32_t symbols) {
   if (symbols < 2 || symbols > (1u << 11)) {
     throw CodecError("a symbol model of " + std::to_string(symbols) +
                      " symbols (models have 2 to 2048)");
   }
+  // Zero-initialised (static storage); filled once per size, kept to exit.
+  static std::array<std::atomic<const SymbolModel*>, (1u << 11) + 1> models;
+  std::atomic<const SymbolModel*>& slot = models[symbols];
+  const SymbolModel* model = slot.load(std::memory_order_acquire);
+  if (model != nullptr) return *model;
+  auto made = std::unique_ptr<SymbolModel>(new SymbolModel(symbols, Computed{}));
+  if (slot.compare_exchange_strong(model, made.get(), std::memory_order_acq_rel)) {
+    return *made.release();
+  }
+  return *model;  // another thread stored its copy first
+}
+
+SymbolModel::SymbolModel(std::uint32_t symbols, Computed) : symbolCount(symbols) {
   lastSymbol = symbols - 1;
   if (symbols > 4) {
     // Four slots per symbol or more (LASzip's table has a quarter slot per

@@ -37,7 +37,7 @@ struct BitModel {
 /// 4 symbols keep a table that narrows the decoder's search.
 class SymbolModel {
  public:
-  /// Throws CodecError for a symbol count outside [2, 2048].
+  /// A fresh model. Throws CodecError for a symbol count outside [2, 2048].
   explicit SymbolModel(std::uint32_t symbols);
   /// Back to equiprobable counts.
   void reset();
@@ -55,6 +55,11 @@ class SymbolModel {
   std::vector<std::uint32_t> distribution;  ///< cumulative, in units of 2^-15
   std::vector<std::uint32_t> counts;
   std::vector<std::uint16_t> table;  ///< tableSize + 2 entries: first symbol per table slot
+
+ private:
+  struct Computed {};
+  SymbolModel(std::uint32_t symbols, Computed);
+  static const SymbolModel& fresh(std::uint32_t symbols);
 };
 
 }  // namespace pbpr::io::laz
