@@ -13,6 +13,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "io/formats/laz/arithmetic_decoder.h"
@@ -630,4 +631,21 @@ TEST(LazItems, RecordLengthChecksTheItemList) {
   EXPECT_THROW(
       laz::encodeChunk({item(T::Point10, 20, 1), item(T::GpsTime11, 8, 2)}, record, 1, out),
       laz::CodecError);
+}
+
+TEST(LazPoint10, ChunksDecodeOnManyThreadsAtOnce) {
+  // The models' shared fresh copies are made by whichever thread asks first.
+  const auto items = point10ItemLists(1)[5];
+  const std::uint32_t count = 3000;
+  const auto records = syntheticRecords(items, count, false, 21);
+  std::vector<std::uint8_t> chunk;
+  laz::encodeChunk(items, records.data(), count, chunk);
+  std::vector<std::vector<std::uint8_t>> outs(4, std::vector<std::uint8_t>(records.size()));
+  std::vector<std::thread> threads;
+  for (auto& out : outs) {
+    threads.emplace_back(
+        [&] { laz::decodeChunk(items, chunk.data(), chunk.size(), count, out.data()); });
+  }
+  for (auto& t : threads) t.join();
+  for (const auto& out : outs) EXPECT_TRUE(out == records);
 }
