@@ -170,6 +170,15 @@ TEST(LazWriting, LaszipVlrIsLaszipsForTheFormat) {
   }
   EXPECT_EQ(io::laz::itemsForPointFormat(6).front().type, io::laz::ItemType::Point14);
   EXPECT_EQ(io::laz::itemsForPointFormat(7).back().type, io::laz::ItemType::Rgb14);
+  // Every format's items make its record, and extra bytes one item more.
+  for (int format = 0; format <= 10; ++format) {
+    EXPECT_EQ(io::laz::recordLength(io::laz::itemsForPointFormat(format)),
+              io::lasRecordLayout(format).size)
+        << format;
+    EXPECT_EQ(io::laz::recordLength(io::laz::itemsForPointFormat(format, 5)),
+              io::lasRecordLayout(format).size + 5u)
+        << format;
+  }
 }
 
 // A built-in scene through convert: to LAZ, then on to PLY; the PLY holds

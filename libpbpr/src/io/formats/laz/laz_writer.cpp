@@ -4,6 +4,7 @@
 #include "io/formats/laz/laz_writer.h"
 
 #include "io/formats/las/las_writer.h"
+#include "io/formats/laz/point14_items.h"
 
 #include <algorithm>
 #include <atomic>
@@ -55,12 +56,7 @@ std::vector<Item> itemsForPointFormat(int pointFormat, int extraBytes) {
     if (extraBytes > 0)
       items.push_back({ItemType::Byte, static_cast<std::uint16_t>(extraBytes), 2});
   } else if (pointFormat <= 10) {
-    items.push_back({ItemType::Point14, 30, 3});
-    if (pointFormat == 7 || pointFormat == 10) items.push_back({ItemType::Rgb14, 6, 3});
-    if (pointFormat == 8) items.push_back({ItemType::RgbNir14, 8, 3});
-    if (pointFormat == 9 || pointFormat == 10) items.push_back({ItemType::Wavepacket14, 29, 3});
-    if (extraBytes > 0)
-      items.push_back({ItemType::Byte14, static_cast<std::uint16_t>(extraBytes), 3});
+    items = layeredItems(pointFormat, static_cast<std::uint16_t>(std::max(extraBytes, 0)));
   } else {
     throw CodecError("point format " + std::to_string(pointFormat) + " has no LAZ items");
   }
