@@ -1,5 +1,6 @@
 #pragma once
-// Reading point sets. An INPUT string is a file path or builtin:NAME.
+// Reading point sets, and writing them (binary PLY, LAS, LAZ). An INPUT
+// string is a file path or builtin:NAME.
 //
 // Files: PLY (ASCII or binary; Stanford range scans keep their grid rows and
 // columns), PCD (ascii, binary, binary_compressed; packed rgb/rgba), LAS 1.0
