@@ -120,6 +120,34 @@ TEST(LazWriting, EncodingTheTwinsRecordsGivesLaszipsChunkBytes) {
   }
 }
 
+// LAS -> LAZ as convert does it, the input's scale and offset kept: every
+// record's X Y Z integers are the input's (and the cloud read back is the
+// input's, bit for bit).
+TEST(LazWriting, KeptScaleGivesBackTheInputsIntegers) {
+  for (const char* name : {"simple.las", "autzen.las", "extrabytes.las"}) {
+    SCOPED_TRACE(name);
+    const std::string input = realLas(name);
+    if (input.empty()) GTEST_SKIP() << "shared LAS data not found";
+    const PointCloud cloud = loadQuiet(input);
+    LasWriteOptions options;
+    options.keepQuantization = true;
+    options.scale = glm::dvec3(0.01);  // these files' own (their README)
+    options.offset = glm::dvec3(0.0);
+    const std::string out = scratch(std::string("kept-") + name + ".laz");
+    writePointCloudLas(out, cloud, options);
+    const std::vector<std::uint8_t> ours = lazRecords(out), theirs = lasRecords(input);
+    const std::size_t ourLength = io::laz::openLazFile(out).las.info.recordLength;
+    std::uint16_t theirLength = 0;
+    std::memcpy(&theirLength, readBytes(input).data() + 105, 2);
+    ASSERT_EQ(ours.size() / ourLength, cloud.size());
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      ASSERT_EQ(0, std::memcmp(ours.data() + i * ourLength, theirs.data() + i * theirLength, 12))
+          << "record " << i;
+    }
+    expectSameCloud(cloud, loadQuiet(out), 0.0, cloud.hasColor());
+  }
+}
+
 // Several chunks, the last one short: the table's counts, and the same
 // bytes from one thread and from four.
 TEST(LazWriting, ChunksEncodedInParallelGiveTheBytesOfOneThread) {
