@@ -27,7 +27,7 @@ typename State::Last* enterContext(std::array<std::unique_ptr<State>, 4>& contex
   if (context == current) return last;
   current = context;
   if (!contexts[context]) {
-    contexts[context] = std::make_unique<State>(*last);
+    contexts[context] = State::start(*last);
     return &contexts[context]->last;
   }
   return rule == SwitchRule::Version3 ? last : &contexts[context]->last;
@@ -51,6 +51,9 @@ struct NirModels {
 struct ColorState {
   using Last = std::array<std::uint16_t, 4>;
   explicit ColorState(const Last& from) : last(from) {}
+  static std::unique_ptr<ColorState> start(const Last& from) {
+    return std::make_unique<ColorState>(from);
+  }
   Last last;
   std::optional<RgbModels> rgb;  ///< made on the context's first coded colour
   std::optional<NirModels> nir;
@@ -187,7 +190,7 @@ ColorDecoder::ColorDecoder(const std::uint8_t* first, std::uint32_t context, boo
       rule_(rule) {
   if (decodeRgb_) layers_[0].start(layers[0].data, layers[0].size);
   if (decodeNir_) layers_[1].start(layers[1].data, layers[1].size);
-  contexts_[context] = std::make_unique<ColorState>(loadColor(first, nir));
+  contexts_[context] = ColorState::start(loadColor(first, nir));
 }
 
 ColorDecoder::~ColorDecoder() = default;
@@ -215,7 +218,7 @@ void ColorDecoder::decode(std::uint8_t* item, std::uint32_t context) {
 ColorEncoder::ColorEncoder(const std::uint8_t* first, std::uint32_t context, bool nir,
                            SwitchRule rule)
     : nir_(nir), current_(context), rule_(rule) {
-  contexts_[context] = std::make_unique<ColorState>(loadColor(first, nir));
+  contexts_[context] = ColorState::start(loadColor(first, nir));
 }
 
 ColorEncoder::~ColorEncoder() = default;
@@ -252,8 +255,14 @@ void ColorEncoder::appendBytes(std::vector<std::uint8_t>& out) const {
 
 struct WavepacketState {
   using Last = std::array<std::uint8_t, kWavepacketBytes>;
-  explicit WavepacketState(const Last& from) : last(from) {}
-  Last last;
+  /// Copied from fresh models made once (as ChannelState::start).
+  static std::unique_ptr<WavepacketState> start(const Last& from) {
+    static const WavepacketState fresh;
+    auto s = std::make_unique<WavepacketState>(fresh);
+    s->last = from;
+    return s;
+  }
+  Last last{};
   SymbolModel packetIndex{256};
   std::array<SymbolModel, 4> offsetDiff{SymbolModel(4), SymbolModel(4), SymbolModel(4),
                                         SymbolModel(4)};
@@ -302,7 +311,7 @@ WavepacketDecoder::WavepacketDecoder(const std::uint8_t* first, std::uint32_t co
                                      LayerBytes layer, SwitchRule rule)
     : decoded_(layer.size != 0), current_(context), rule_(rule) {
   if (decoded_) layer_.start(layer.data, layer.size);
-  contexts_[context] = std::make_unique<WavepacketState>(loadWavepacket(first));
+  contexts_[context] = WavepacketState::start(loadWavepacket(first));
 }
 
 WavepacketDecoder::~WavepacketDecoder() = default;
@@ -342,7 +351,7 @@ void WavepacketDecoder::decode(std::uint8_t* item, std::uint32_t context) {
 WavepacketEncoder::WavepacketEncoder(const std::uint8_t* first, std::uint32_t context,
                                      SwitchRule rule)
     : current_(context), rule_(rule) {
-  contexts_[context] = std::make_unique<WavepacketState>(loadWavepacket(first));
+  contexts_[context] = WavepacketState::start(loadWavepacket(first));
 }
 
 WavepacketEncoder::~WavepacketEncoder() = default;
@@ -384,6 +393,9 @@ void WavepacketEncoder::encode(const std::uint8_t* item, std::uint32_t context) 
 struct BytesState {
   using Last = std::vector<std::uint8_t>;
   explicit BytesState(const Last& from) : last(from), models(from.size()) {}
+  static std::unique_ptr<BytesState> start(const Last& from) {
+    return std::make_unique<BytesState>(from);
+  }
   Last last;
   std::vector<LazyModel> models;  ///< one per byte
 };
@@ -395,7 +407,7 @@ BytesDecoder::BytesDecoder(const std::uint8_t* first, std::uint32_t context,
     decoded_[i] = layers[i].size != 0;
     if (decoded_[i]) layers_[i].start(layers[i].data, layers[i].size);
   }
-  contexts_[context] = std::make_unique<BytesState>(BytesState::Last(first, first + layers.size()));
+  contexts_[context] = BytesState::start(BytesState::Last(first, first + layers.size()));
 }
 
 BytesDecoder::~BytesDecoder() = default;
@@ -417,7 +429,7 @@ BytesEncoder::BytesEncoder(const std::uint8_t* first, std::uint32_t context, std
     : current_(context), rule_(rule) {
   layers_.reserve(count);
   for (std::uint16_t i = 0; i < count; ++i) layers_.push_back(std::make_unique<EncodedLayer>());
-  contexts_[context] = std::make_unique<BytesState>(BytesState::Last(first, first + count));
+  contexts_[context] = BytesState::start(BytesState::Last(first, first + count));
 }
 
 BytesEncoder::~BytesEncoder() = default;

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -36,8 +37,6 @@ class LazyModel {
 /// multiple of its sequence's difference plus a corrector, or a switch to
 /// another sequence, or a new sequence with the full 64-bit time.
 struct GpsSequences {
-  explicit GpsSequences(std::uint64_t firstTime) { time[0] = firstTime; }
-
   SymbolModel multi{kGpsMultiSymbols};  ///< multiplier of the last difference, or escapes
   SymbolModel zeroDiff{5};              ///< after a zero difference: 32-bit, new, or switch
   IntegerCompressor diff{32, 9};
@@ -49,10 +48,18 @@ struct GpsSequences {
 };
 
 struct ChannelState {
-  explicit ChannelState(const Fields& from) : last(from), gps(from.gpsTime) {
-    last.gpsTimeChanged = false;
-    lastZ.fill(from.z);
-    lastIntensity.fill(from.intensity);
+  /// A channel starting from `from`. Its models are copied from fresh ones
+  /// made once: making the ~250 models anew for each channel of each chunk
+  /// costs about four times the copy.
+  static std::unique_ptr<ChannelState> start(const Fields& from) {
+    static const ChannelState fresh;
+    auto c = std::make_unique<ChannelState>(fresh);
+    c->last = from;
+    c->last.gpsTimeChanged = false;
+    c->lastZ.fill(from.z);
+    c->lastIntensity.fill(from.intensity);
+    c->gps.time[0] = from.gpsTime;
+    return c;
   }
 
   Fields last;  ///< the channel's last point

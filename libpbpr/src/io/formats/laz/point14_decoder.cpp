@@ -15,13 +15,13 @@ PointDecoder::PointDecoder(const std::uint8_t* first,
   Fields f = unpack(first);
   if (skipGpsTime) f.gpsTime = 0;
   current_ = itemContext_ = f.channel;
-  channels_[current_] = std::make_unique<ChannelState>(f);
+  channels_[current_] = ChannelState::start(f);
 }
 
 PointDecoder::~PointDecoder() = default;
 
 ChannelState& PointDecoder::switchTo(std::uint32_t channel, const Fields& from) {
-  if (!channels_[channel]) channels_[channel] = std::make_unique<ChannelState>(from);
+  if (!channels_[channel]) channels_[channel] = ChannelState::start(from);
   current_ = channel;
   ChannelState& c = *channels_[channel];
   c.last.channel = static_cast<std::uint8_t>(channel);

@@ -20,7 +20,7 @@ PointEncoder::PointEncoder(const std::uint8_t* first) {
   layers_[kZ].changed = true;
   const Fields f = unpack(first);
   current_ = itemContext_ = f.channel;
-  channels_[current_] = std::make_unique<ChannelState>(f);
+  channels_[current_] = ChannelState::start(f);
 }
 
 PointEncoder::~PointEncoder() = default;
@@ -85,7 +85,7 @@ ChannelState& PointEncoder::switchTo(std::uint32_t channel) {
   const std::uint32_t up = (channel + 4 - current_) % 4;  // 1..3: next = last + sym + 1
   layers_[kXy].encoder.encodeSymbol(channels_[current_]->scannerChannel, up - 1);
   if (!channels_[channel]) {
-    channels_[channel] = std::make_unique<ChannelState>(channels_[current_]->last);
+    channels_[channel] = ChannelState::start(channels_[current_]->last);
   }
   current_ = channel;
   return *channels_[channel];
