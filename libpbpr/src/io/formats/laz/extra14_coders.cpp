@@ -255,10 +255,8 @@ void ColorEncoder::appendBytes(std::vector<std::uint8_t>& out) const {
 
 struct WavepacketState {
   using Last = std::array<std::uint8_t, kWavepacketBytes>;
-  /// Copied from fresh models made once (as ChannelState::start).
   static std::unique_ptr<WavepacketState> start(const Last& from) {
-    static const WavepacketState fresh;
-    auto s = std::make_unique<WavepacketState>(fresh);
+    auto s = std::make_unique<WavepacketState>();
     s->last = from;
     return s;
   }

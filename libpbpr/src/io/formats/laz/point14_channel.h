@@ -48,12 +48,9 @@ struct GpsSequences {
 };
 
 struct ChannelState {
-  /// A channel starting from `from`. Its models are copied from fresh ones
-  /// made once: making the ~250 models anew for each channel of each chunk
-  /// costs about four times the copy.
+  /// A channel starting from `from`, with fresh models.
   static std::unique_ptr<ChannelState> start(const Fields& from) {
-    static const ChannelState fresh;
-    auto c = std::make_unique<ChannelState>(fresh);
+    auto c = std::make_unique<ChannelState>();
     c->last = from;
     c->last.gpsTimeChanged = false;
     c->lastZ.fill(from.z);
