@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <glm/glm.hpp>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,10 @@ class NodeSource {
   virtual const std::string& name() const = 0;
   /// World = origin() + local position, for every node's points.
   virtual glm::dvec3 origin() const = 0;
+  /// The box around every point of the file (the LAS header's bounds), in
+  /// the local frame: the cloud's sphere, which the clip planes and the
+  /// default camera are placed by, before any node is read.
+  virtual Bounds bounds() const = 0;
   /// The nodes, parents before children (nodes()[0] is the root).
   virtual const std::vector<NodeInfo>& nodes() const = 0;
   virtual NodeAttributes attributes() const = 0;
@@ -54,5 +59,9 @@ class NodeSource {
   /// threads at once. Throws pbpr::Error naming the file and the node.
   virtual PointCloud load(std::size_t index) const = 0;
 };
+
+/// Opens a COPC file (a .copc.laz) as a NodeSource: its header, info VLR and
+/// hierarchy, no point. Throws pbpr::Error naming the file and the problem.
+std::unique_ptr<NodeSource> openCopc(const std::string& path);
 
 }  // namespace pbpr::stream
