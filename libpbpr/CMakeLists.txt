@@ -127,6 +127,10 @@ add_library(pbpr SHARED
   src/io/formats/pcd/fast_pcd.cpp
   src/io/formats/las/las_header.cpp
   src/io/formats/las/fast_las.cpp
+  src/io/formats/laz/copc_format.cpp
+  src/io/formats/laz/copc_octree.cpp
+  src/io/formats/laz/copc_source.cpp
+  src/io/formats/laz/copc_writer.cpp
   src/io/formats/obj/obj_check.cpp
   src/io/formats/obj/obj_reader.cpp
   src/io/formats/ptx_reader.cpp

@@ -70,6 +70,13 @@ add_test(NAME las COMMAND pbpr_scan_format_tests --gtest_filter=Las*:PointCloudL
 add_test(NAME ptx COMMAND pbpr_scan_format_tests --gtest_filter=Ptx*)
 set_tests_properties(las ptx PROPERTIES LABELS "io;cli" TIMEOUT 600)
 
+# COPC: the octree build, writing and reading back, damaged files. The
+# reader's internals (hierarchy, node source) are tested directly.
+pbpr_test(pbpr_copc_tests SOURCES test_copc.cpp)
+target_include_directories(pbpr_copc_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+add_test(NAME copc COMMAND pbpr_copc_tests)
+set_tests_properties(copc PROPERTIES LABELS io TIMEOUT 600)
+
 
 pbpr_test(pbpr_context_tests GL SOURCES test_contexts.cpp)
 foreach(backend osmesa egl)

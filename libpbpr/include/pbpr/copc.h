@@ -1,0 +1,53 @@
+#pragma once
+// Writing a cloud as COPC 1.0 (copc.io): a LAZ 1.4 file whose chunks are
+// the nodes of an octree, so that a renderer reads only the nodes a view
+// needs (`pbpr-batch convert -o out.copc.laz`). Each node holds a uniform
+// subsample of its cell (as the renderer's level-of-detail chunks do);
+// the points its children refine it with lie in them. The build holds at
+// most `memoryLimit` bytes of points: a larger cloud is sorted into the
+// octree's cells through temporary files first, then each cell's subtree
+// is built on its own.
+
+#include <pbpr/point_cloud.h>
+
+#include <cstdint>
+#include <string>
+
+namespace pbpr {
+
+struct CopcWriteOptions {
+  /// Bytes of points the build may hold at once; 0: half the memory
+  /// available (sys::availableMemoryBytes), at least 64 MiB.
+  std::uint64_t memoryLimit = 0;
+  /// Points a node above the leaves holds, on average.
+  std::uint32_t nodePoints = 50000;
+  /// A cell with at most this many points left is a leaf and holds them all.
+  std::uint32_t leafPoints = 100000;
+  /// Where the temporary files go: "" for a folder beside the output.
+  std::string tempDir;
+};
+
+struct CopcWriteReport {
+  std::uint64_t points = 0;
+  std::uint64_t nodes = 0;      ///< nodes with points
+  int depth = 0;                ///< of the deepest node
+  int pointFormat = 6;          ///< 7 with colour
+  int bucketPasses = 0;         ///< passes through temporary files (0: built in memory)
+  std::uint64_t tempBytes = 0;  ///< written to temporary files, all passes
+  std::uint64_t fileBytes = 0;
+};
+
+/// Writes `cloud` to `path` as COPC (point format 7 with colour, else 6;
+/// intensity, class, return number and GPS time kept where the cloud has
+/// them). Written to a temporary beside `path`, renamed when complete; the
+/// temporary files are removed on success and on failure. Throws
+/// pbpr::Error naming the file.
+CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& cloud,
+                                    const CopcWriteOptions& options = {});
+
+/// "2G", "512M", "64k", "1.5G" or a plain number of bytes (suffixes are
+/// powers of 1024, upper or lower case, an optional trailing B). Throws
+/// pbpr::UsageError for anything else or for 0.
+std::uint64_t parseByteSize(const std::string& text);
+
+}  // namespace pbpr
