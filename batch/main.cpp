@@ -12,7 +12,7 @@
 //   pbpr-batch turntable INPUT... -o DIR --frames N [...]
 //   pbpr-batch path INPUT... --camera-path P.json -o DIR [--fps F] [--frames N | --duration S]
 //   pbpr-batch paths turntable|dolly|crane|flyover INPUT... -o P.json
-//   pbpr-batch convert INPUT... -o FILE.ply [--denoise ...]
+//   pbpr-batch convert INPUT... -o FILE.ply|FILE.copc.laz [--memory-limit 2G] [--denoise ...]
 //   pbpr-batch compare A.png B.png [...]
 //
 // Exit codes: 0 success, 1 runtime or input-data error, 2 usage error. Logs
@@ -39,6 +39,7 @@
 #include "common/options.h"
 #include "common/timing.h"
 #include "compare.h"
+#include "convert_copc.h"
 #include "info.h"
 #include "manual.h"
 #include "path.h"
@@ -80,11 +81,14 @@ int runGlInfo(const GlInfoArgs& args) {
 struct ConvertArgs {
   cli::InputArgs input;
   std::string output;
+  std::string memoryLimit;  ///< COPC output: the octree build's limit (convert_copc.h)
 };
 
 // Loads (and, when asked, denoises) the inputs and writes them as one binary
 // PLY: e.g. a large builtin:dense cloud as a file, to time reading it back.
 int runConvert(ConvertArgs args) {
+  if (cli::isCopcOutput(args.output))
+    return cli::runConvertCopc(args.input, args.output, args.memoryLimit);
   if (cli::lowerExtension(args.output) != ".ply")
     throw UsageError(args.output + ": convert writes binary PLY: use .ply");
   // The folder is checked before the work: a bad -o fails at once.
@@ -388,13 +392,19 @@ int main(int argc, char** argv) {
 
   ConvertArgs convert;
   CLI::App* convertCmd = program.add_subcommand(
-      "convert", "Load INPUT... (merged, optionally denoised) and write one binary PLY file");
+      "convert",
+      "Load INPUT... (merged, optionally denoised) and write one file: binary PLY or COPC");
   pbpr::cli::addInputOptions(*convertCmd, convert.input);
   convertCmd
       ->add_option("-o,--output", convert.output,
-                   "Output file (.ply): binary little-endian, x y z (float, or double for "
-                   "geo-referenced clouds), red green blue and intensity when present")
+                   "Output file: .ply (binary little-endian, x y z as float, or double for "
+                   "geo-referenced clouds, red green blue and intensity when present) or .copc.laz "
+                   "(COPC 1.0: an octree of LAZ chunks, docs/input.md)")
       ->required();
+  convertCmd->add_option("--memory-limit", convert.memoryLimit,
+                         "COPC output (.copc.laz): memory the octree build may hold (2G, 512M; "
+                         "default half the memory available); beyond it, it sorts the points "
+                         "through temporary files beside the output");
 
   pbpr::cli::CompareArgs compare;
   CLI::App* compareCmd = program.add_subcommand(
