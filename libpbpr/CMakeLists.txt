@@ -127,6 +127,8 @@ add_library(pbpr SHARED
   src/io/formats/pcd/fast_pcd.cpp
   src/io/formats/las/las_header.cpp
   src/io/formats/las/fast_las.cpp
+  src/io/formats/las/las_writer.cpp
+  src/io/formats/las/las_file_writer.cpp
   src/io/formats/laz/copc_format.cpp
   src/io/formats/laz/copc_octree.cpp
   src/io/formats/laz/copc_source.cpp
