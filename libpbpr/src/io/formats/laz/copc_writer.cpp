@@ -1,11 +1,11 @@
-// Writing COPC: the cloud quantised into LAS 1.4 records (format 7 with
-// colour, else 6), each given a rank, the octree built (copc_octree.h) and
-// each node encoded as one LAZ chunk as it comes; then the chunk table,
-// the hierarchy (one page, an EVLR) and the header, patched with what the
-// nodes held. The file is written under a temporary name and renamed.
+// Writing COPC: the cloud packed into LAS 1.4 records by the LAS writer
+// (format 7 with colour, else 6), each given a rank, the octree built
+// (copc_octree.h) and each node encoded as one LAZ chunk as it comes; then
+// the chunk table, the hierarchy (one page, an EVLR) and the header and
+// info VLR, patched with what the nodes held. The file is written under a
+// temporary name and renamed into place.
 #include <pbpr/copc.h>
 #include <pbpr/error.h>
-#include <pbpr/version.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,10 +17,12 @@
 #include <limits>
 #include <random>
 
+#include "io/formats/las/las_writer.h"
 #include "io/formats/laz/copc_format.h"
 #include "io/formats/laz/copc_octree.h"
 #include "random.h"
 #include "sys/memory.h"
+#include "sys/temporary_file.h"
 
 namespace pbpr {
 namespace fs = std::filesystem;
@@ -60,115 +62,79 @@ class TemporaryFolder {
   fs::path path_;
 };
 
-// What the file's records are and where its cube lies.
+// What the file's records are (the LAS writer's plan: format 7 with
+// colour, else 6; its quantization and intensity rule) and where the cube
+// lies.
 struct CopcLayout {
-  int pointFormat = 6;
-  std::size_t recordLength = 30;
+  io::LasRecordPlan plan;
   std::vector<io::laz::Item> items;
-  glm::dvec3 scale{0.001};
-  glm::dvec3 offset{0.0};
   CopcInfo info;
   OctreeFrame frame;
 };
 
-// A power of ten as fine as a millionth of the extent, no finer than a
-// millimetre-like 0.001 needs for large extents, and coarse enough that
-// the extent fits int32 steps.
-double scaleFor(double extent) {
-  if (!(extent > 0.0)) return 0.001;
-  double s = std::min(0.001, std::pow(10.0, std::floor(std::log10(extent / 1e6))));
-  return std::max(s, std::pow(10.0, std::ceil(std::log10(extent / 2e9))));
-}
-
 CopcLayout planLayout(const PointCloud& cloud) {
   CopcLayout L;
-  const bool color = cloud.hasColor();
-  L.pointFormat = color ? 7 : 6;
-  L.recordLength = color ? 36 : 30;
+  const int format = cloud.hasColor() ? 7 : 6;
+  L.plan = io::planLasRecords(cloud, format, io::chooseLasQuantization(cloud));
   L.items.push_back({io::laz::ItemType::Point14, 30, 3});
-  if (color) L.items.push_back({io::laz::ItemType::Rgb14, 6, 3});
+  if (format == 7) L.items.push_back({io::laz::ItemType::Rgb14, 6, 3});
   const Bounds b = cloud.bounds();
   const glm::dvec3 lo = cloud.origin + glm::dvec3(b.min), hi = cloud.origin + glm::dvec3(b.max);
   const glm::dvec3 extent = hi - lo;
   const double largest = std::max({extent.x, extent.y, extent.z});
-  L.scale = glm::dvec3(scaleFor(largest));
-  L.offset = 0.5 * (lo + hi);
-  L.info.centre = L.offset;
+  const glm::dvec3 scale = L.plan.quantization.scale;
+  L.info.centre = 0.5 * (lo + hi);
   // Half a step of rounding and a margin keep every quantised point inside.
-  L.info.halfSize = 0.5 * largest * (1.0 + 1e-9) + 2.0 * L.scale.x;
-  L.frame.scale = L.scale;
-  L.frame.offset = L.offset;
+  L.info.halfSize = 0.5 * largest * (1.0 + 1e-9) + 2.0 * std::max({scale.x, scale.y, scale.z});
+  L.frame.scale = scale;
+  L.frame.offset = L.plan.quantization.offset;
   L.frame.cubeMin = L.info.centre - glm::dvec3(L.info.halfSize);
   L.frame.edge = 2.0 * L.info.halfSize;
   return L;
 }
 
-// The cloud's points as build items, packed a block at a time: records of
-// format 6 or 7 (positions quantised, intensity rounded into 0..65535, the
-// return number as its count too, colour widened to 16 bits) and a rank
-// from the point's index.
+// The cloud's points as build items, a block at a time: the LAS writer's
+// records, each followed by a rank hashed from the point's index. The
+// first pass also gathers the header's statistics.
 class CloudItems : public ItemSource {
  public:
   CloudItems(const PointCloud& cloud, const CopcLayout& layout) : c_(cloud), L_(layout) {}
   std::uint64_t count() const override { return c_.size(); }
   void forEach(const std::function<void(const std::uint8_t*, std::size_t)>& batch) const override {
     constexpr std::size_t kBlock = 1 << 16;
-    const std::size_t S = itemBytes(L_.recordLength);
-    std::vector<std::uint8_t> block(kBlock * S);
+    const std::size_t R = L_.plan.recordLength, S = itemBytes(R);
+    std::vector<std::uint8_t> records(kBlock * R), items(kBlock * S);
+    const bool first = !counted_;
     for (std::size_t begin = 0; begin < c_.size(); begin += kBlock) {
       const std::size_t n = std::min(kBlock, c_.size() - begin);
-      std::fill(block.begin(), block.begin() + std::ptrdiff_t(n * S), std::uint8_t(0));
-      for (std::size_t i = 0; i < n; ++i) pack(begin + i, block.data() + i * S);
-      batch(block.data(), n);
+      const io::LasRecordStats s =
+          io::packLasRecords(c_, L_.plan, begin, begin + n, records.data());
+      if (first) stats_.merge(s);
+      for (std::size_t i = 0; i < n; ++i) {
+        std::memcpy(&items[i * S], &records[i * R], R);
+        detail::SplitMix64 random(0x434f5043ull ^
+                                  (std::uint64_t(begin + i) * 0x9E3779B97F4A7C15ull));
+        putAt(&items[i * S + R], static_cast<std::uint32_t>(random.next() >> 32));
+      }
+      batch(items.data(), n);
     }
+    counted_ = true;
   }
+  const io::LasRecordStats& stats() const { return stats_; }
 
  private:
-  void pack(std::size_t i, std::uint8_t* r) const {
-    const glm::dvec3 q = glm::round((c_.world(i) - L_.offset) / L_.scale);
-    for (int k = 0; k < 3; ++k) putAt(r + 4 * k, static_cast<std::int32_t>(q[k]));
-    if (c_.hasIntensity()) {
-      const float v = c_.intensities[i];
-      putAt(r + 12, static_cast<std::uint16_t>(v > 0.0f ? std::min(std::lround(v), 65535l) : 0));
-    }
-    const std::uint8_t ret =
-        c_.hasReturnNumber() ? std::min<std::uint8_t>(c_.returnNumbers[i], 15) : 1;
-    r[14] = static_cast<std::uint8_t>(ret | (ret << 4));
-    if (c_.hasClassification()) r[16] = c_.classifications[i];
-    if (c_.hasGpsTime()) putAt(r + 22, c_.gpsTimes[i]);
-    if (L_.pointFormat == 7) {
-      for (int k = 0; k < 3; ++k) putAt(r + 30 + 2 * k, std::uint16_t(c_.colors[i][k] * 257u));
-    }
-    detail::SplitMix64 random(0x434f5043ull ^ std::uint64_t(i) * 0x9E3779B97F4A7C15ull);
-    putAt(r + L_.recordLength, static_cast<std::uint32_t>(random.next() >> 32));
-  }
-
   const PointCloud& c_;
   const CopcLayout& L_;
+  mutable io::LasRecordStats stats_;
+  mutable bool counted_ = false;
 };
 
-// What the header reports, gathered from the records as the nodes pass.
-struct RecordStats {
-  std::uint64_t points = 0;
-  std::uint64_t byReturn[15] = {};
-  glm::ivec3 lo{std::numeric_limits<int>::max()}, hi{std::numeric_limits<int>::min()};
+// What the info VLR and the report need beyond the LAS statistics.
+struct NodeStats {
   double gpsMin = std::numeric_limits<double>::infinity();
   double gpsMax = -std::numeric_limits<double>::infinity();
+  std::uint64_t points = 0;
   int depth = 0;
-
-  void add(const std::uint8_t* r) {
-    glm::ivec3 q;
-    std::memcpy(&q, r, 12);
-    lo = glm::min(lo, q);
-    hi = glm::max(hi, q);
-    const int ret = r[14] & 0x0f;
-    if (ret >= 1) ++byReturn[ret - 1];
-    double gps;
-    std::memcpy(&gps, r + 22, 8);
-    gpsMin = std::min(gpsMin, gps);
-    gpsMax = std::max(gpsMax, gps);
-    ++points;
-  }
 };
 
 // The COPC file under construction: the header's room and the VLRs first,
@@ -176,46 +142,37 @@ struct RecordStats {
 class CopcFileWriter {
  public:
   CopcFileWriter(const std::string& target, const CopcLayout& layout)
-      : target_(target), L_(layout) {
-    const fs::path t(target);
-    tmp_ = (t.has_parent_path() ? t.parent_path() : fs::path(".")) /
-           ("." + t.filename().string() + ".tmp-" + uniqueSuffix());
-    file_ = std::fopen(tmp_.c_str(), "wb");
+      : target_(target), L_(layout), tmp_(fs::path(target)) {
+    file_ = tmp_.open();
     if (!file_) throw Error(target + ": cannot write: " + std::strerror(errno));
-    std::vector<std::uint8_t> start;
-    start.reserve(1024);
-    start.resize(kLasHeaderBytes, 0);
-    appendVlrHeader(start, "copc", kInfoRecordId, kInfoBytes, "COPC info");
-    appendInfo(L_.info, start);
-    std::vector<std::uint8_t> laszip;
+    std::vector<std::uint8_t> start(io::lasHeaderSize(4), 0);
+    std::vector<std::uint8_t> info, laszip;
+    appendInfo(L_.info, info);
     appendLaszipVlr(L_.items, laszip);
-    appendVlrHeader(start, "laszip encoded", kLaszipRecordId, laszip.size(), "LASzip by libpbpr");
-    start.insert(start.end(), laszip.begin(), laszip.end());
+    for (const auto& vlr :
+         {io::lasVlrBytes("copc", kInfoRecordId, "COPC info", info),
+          io::lasVlrBytes("laszip encoded", kLaszipRecordId, "LASzip by libpbpr", laszip)})
+      start.insert(start.end(), vlr.begin(), vlr.end());
     pointDataOffset_ = start.size();
     start.resize(start.size() + 8, 0);  // the chunk table's offset, set at finish()
     write(start);
   }
-  ~CopcFileWriter() {
-    if (file_) std::fclose(file_);
-    if (!renamed_) {
-      std::error_code ec;
-      fs::remove(tmp_, ec);
-    }
-  }
-  CopcFileWriter(const CopcFileWriter&) = delete;
-  CopcFileWriter& operator=(const CopcFileWriter&) = delete;
 
   void addNode(const stream::NodeKey& key, const std::uint8_t* items, std::size_t n) {
     HierarchyEntry e;
     e.key = key;
     stats_.depth = std::max(stats_.depth, key.depth);
     if (n > 0) {
-      const std::size_t S = itemBytes(L_.recordLength);
-      records_.resize(n * L_.recordLength);
+      const std::size_t R = L_.plan.recordLength, S = itemBytes(R);
+      records_.resize(n * R);
       for (std::size_t i = 0; i < n; ++i) {
-        std::memcpy(&records_[i * L_.recordLength], items + i * S, L_.recordLength);
-        stats_.add(items + i * S);
+        std::memcpy(&records_[i * R], items + i * S, R);
+        double gps;
+        std::memcpy(&gps, items + i * S + 22, 8);
+        stats_.gpsMin = std::min(stats_.gpsMin, gps);
+        stats_.gpsMax = std::max(stats_.gpsMax, gps);
       }
+      stats_.points += n;
       chunk_.clear();
       io::laz::encodeChunk(L_.items, records_.data(), static_cast<std::uint32_t>(n), chunk_);
       e.offset = position_;
@@ -227,113 +184,94 @@ class CopcFileWriter {
     entries_.push_back(e);
   }
 
-  CopcWriteReport finish();
+  CopcWriteReport finish(const io::LasRecordStats& records);
 
  private:
-  static void appendVlrHeader(std::vector<std::uint8_t>& out, const char* user,
-                              std::uint16_t record, std::uint64_t length, const char* what) {
-    std::uint8_t h[kVlrHeaderBytes] = {};
-    std::strncpy(reinterpret_cast<char*>(h + 2), user, 16);
-    putAt(h + 18, record);
-    putAt(h + 20, static_cast<std::uint16_t>(length));
-    std::strncpy(reinterpret_cast<char*>(h + 22), what, 32);
-    out.insert(out.end(), h, h + kVlrHeaderBytes);
+  [[noreturn]] void failed() const {
+    throw Error(target_ + ": writing failed: " + std::strerror(errno != 0 ? errno : EIO));
   }
   void write(const std::vector<std::uint8_t>& bytes) {
-    if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size())
-      throw Error(target_ + ": writing failed: " + std::strerror(errno != 0 ? errno : EIO));
+    if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) failed();
     position_ += bytes.size();
   }
   void patch(std::uint64_t at, const std::vector<std::uint8_t>& bytes) {
     if (std::fseek(file_, long(at), SEEK_SET) != 0 ||
         std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size())
-      throw Error(target_ + ": writing failed: " + std::strerror(errno != 0 ? errno : EIO));
+      failed();
   }
-  std::vector<std::uint8_t> headerBytes(std::uint64_t evlrStart) const;
+  std::vector<std::uint8_t> hierarchyEvlr() const;
+  CopcInfo finalInfo(std::uint64_t evlrStart) const;
 
   std::string target_;
   const CopcLayout& L_;
-  fs::path tmp_;
+  sys::TemporaryFile tmp_;
   std::FILE* file_ = nullptr;
-  bool renamed_ = false;
   std::uint64_t position_ = 0;
   std::uint64_t pointDataOffset_ = 0;
   std::vector<std::uint8_t> records_, chunk_;
   std::vector<io::laz::ChunkEntry> chunks_;
   std::vector<HierarchyEntry> entries_;
-  RecordStats stats_;
-  CopcInfo info_;
+  NodeStats stats_;
 };
 
-std::vector<std::uint8_t> CopcFileWriter::headerBytes(std::uint64_t evlrStart) const {
-  std::vector<std::uint8_t> h(kLasHeaderBytes, 0);
-  std::memcpy(h.data(), "LASF", 4);
-  putAt(h.data() + 6, std::uint16_t(0x10));  // global encoding: WKT (LAS 1.4 formats 6-10)
-  h[24] = 1;
-  h[25] = 4;
-  std::strncpy(reinterpret_cast<char*>(h.data() + 26), "libpbpr", 32);
-  std::strncpy(reinterpret_cast<char*>(h.data() + 58),
-               (std::string("libpbpr ") + kVersionString).c_str(), 31);
-  putAt(h.data() + 94, std::uint16_t(kLasHeaderBytes));
-  putAt(h.data() + 96, static_cast<std::uint32_t>(pointDataOffset_));
-  putAt(h.data() + 100, std::uint32_t(2));
-  h[104] = static_cast<std::uint8_t>(L_.pointFormat | 0x80);
-  putAt(h.data() + 105, static_cast<std::uint16_t>(L_.recordLength));
-  const bool any = stats_.points > 0;
-  for (int k = 0; k < 3; ++k) {
-    putAt(h.data() + 131 + 8 * k, L_.scale[k]);
-    putAt(h.data() + 155 + 8 * k, L_.offset[k]);
-    putAt(h.data() + 179 + 16 * k, any ? stats_.hi[k] * L_.scale[k] + L_.offset[k] : 0.0);
-    putAt(h.data() + 187 + 16 * k, any ? stats_.lo[k] * L_.scale[k] + L_.offset[k] : 0.0);
-  }
-  putAt(h.data() + 235, evlrStart);
-  putAt(h.data() + 243, std::uint32_t(1));
-  putAt(h.data() + 247, stats_.points);
-  for (int r = 0; r < 15; ++r) putAt(h.data() + 255 + 8 * r, stats_.byReturn[r]);
-  return h;
-}
-
-CopcWriteReport CopcFileWriter::finish() {
-  const std::uint64_t tableOffset = position_;
-  std::vector<std::uint8_t> table(8, 0);
-  putAt(table.data() + 4, static_cast<std::uint32_t>(chunks_.size()));
-  io::laz::encodeChunkTable(chunks_, true, table);
-  write(table);
-  const std::uint64_t evlrStart = position_;
+std::vector<std::uint8_t> CopcFileWriter::hierarchyEvlr() const {
   std::vector<std::uint8_t> evlr(kEvlrHeaderBytes, 0);
   std::strncpy(reinterpret_cast<char*>(evlr.data() + 2), "copc", 16);
   putAt(evlr.data() + 18, kHierarchyRecordId);
   putAt(evlr.data() + 20, std::uint64_t(entries_.size() * kEntryBytes));
   std::strncpy(reinterpret_cast<char*>(evlr.data() + 28), "EPT hierarchy", 32);
   for (const HierarchyEntry& e : entries_) appendEntry(e, evlr);
-  write(evlr);
+  return evlr;
+}
+
+CopcInfo CopcFileWriter::finalInfo(std::uint64_t evlrStart) const {
   CopcInfo info = L_.info;
   info.rootPageOffset = evlrStart + kEvlrHeaderBytes;
   info.rootPageSize = entries_.size() * kEntryBytes;
   const bool any = stats_.points > 0;
   info.gpsTimeMin = any ? stats_.gpsMin : 0.0;
   info.gpsTimeMax = any ? stats_.gpsMax : 0.0;
-  const auto rootPoints = entries_.empty() ? 0 : std::max(entries_.front().pointCount, 1);
-  info.spacing = 2.0 * info.halfSize / std::sqrt(double(rootPoints));
-  patch(0, headerBytes(evlrStart));
-  std::vector<std::uint8_t> infoBytes;
-  appendInfo(info, infoBytes);
-  patch(kLasHeaderBytes + kVlrHeaderBytes, infoBytes);
-  std::vector<std::uint8_t> offset(8);
+  // The root's spacing: its points over the cube's face, as on a surface.
+  const double rootPoints = entries_.empty() ? 1.0 : std::max(entries_.front().pointCount, 1);
+  info.spacing = 2.0 * info.halfSize / std::sqrt(rootPoints);
+  return info;
+}
+
+CopcWriteReport CopcFileWriter::finish(const io::LasRecordStats& records) {
+  const std::uint64_t tableOffset = position_;
+  std::vector<std::uint8_t> table(8, 0);  // version 0, then the chunk count
+  putAt(table.data() + 4, static_cast<std::uint32_t>(chunks_.size()));
+  io::laz::encodeChunkTable(chunks_, true, table);
+  write(table);
+  const std::uint64_t evlrStart = position_;
+  write(hierarchyEvlr());
+  io::LasHeaderFields fields;
+  fields.versionMinor = 4;
+  fields.pointFormat = L_.plan.pointFormat;
+  fields.recordLength = L_.plan.recordLength;
+  fields.compressed = true;
+  fields.quantization = L_.plan.quantization;
+  fields.stats = records;
+  fields.vlrCount = 2;
+  fields.pointDataOffset = static_cast<std::uint32_t>(pointDataOffset_);
+  fields.evlrOffset = evlrStart;
+  fields.evlrCount = 1;
+  patch(0, io::lasHeaderBytes(target_, fields));
+  std::vector<std::uint8_t> info, offset(8);
+  appendInfo(finalInfo(evlrStart), info);
+  patch(kLasHeaderBytes + kVlrHeaderBytes, info);
   putAt(offset.data(), tableOffset);
   patch(pointDataOffset_, offset);
-  std::FILE* f = file_;
   file_ = nullptr;
-  if (std::fclose(f) != 0) throw Error(target_ + ": writing failed: " + std::strerror(errno));
+  if (!tmp_.close()) failed();
   std::error_code ec;
-  fs::rename(tmp_, target_, ec);
+  tmp_.renameTo(fs::path(target_), ec);
   if (ec) throw Error(target_ + ": cannot move the finished file into place: " + ec.message());
-  renamed_ = true;
   CopcWriteReport report;
   report.points = stats_.points;
   report.nodes = chunks_.size();
   report.depth = stats_.depth;
-  report.pointFormat = L_.pointFormat;
+  report.pointFormat = L_.plan.pointFormat;
   report.fileBytes = position_;
   return report;
 }
@@ -361,21 +299,22 @@ CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& c
   const TemporaryFolder temp((options.tempDir.empty() ? dir : fs::path(options.tempDir)) /
                              ("." + target.filename().string() + ".build-" + uniqueSuffix()));
   OctreeBuildParams params;
-  params.recordLength = layout.recordLength;
+  params.recordLength = layout.plan.recordLength;
   params.nodePoints = options.nodePoints;
   params.leafPoints = options.leafPoints;
   params.memoryLimit = options.memoryLimit ? options.memoryLimit : defaultMemoryLimit();
   params.tempDir = temp.string();
   params.outputName = path;
   CopcFileWriter writer(path, layout);
+  const CloudItems items(cloud, layout);
   OctreeBuildStats stats;
   buildOctree(
-      CloudItems(cloud, layout), layout.frame, params,
-      [&](const stream::NodeKey& key, const std::uint8_t* items, std::size_t n) {
-        writer.addNode(key, items, n);
+      items, layout.frame, params,
+      [&](const stream::NodeKey& key, const std::uint8_t* data, std::size_t n) {
+        writer.addNode(key, data, n);
       },
       stats);
-  CopcWriteReport report = writer.finish();
+  CopcWriteReport report = writer.finish(items.stats());
   report.bucketPasses = stats.passes;
   report.tempBytes = stats.tempBytes;
   return report;
