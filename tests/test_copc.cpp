@@ -209,3 +209,297 @@ TEST(CopcOctree, NodesAreUniformSubsamplesOfTheirCells) {
     EXPECT_NEAR(double(crowded) / double(root.size()), 0.5, 0.08) << "limit " << limit;
   }
 }
+
+// ---- Files written by writePointCloudCopc, read back -----------------------
+
+namespace {
+
+PointCloud loadBuiltin(const std::string& name) {
+  LoadOptions options;
+  options.computeSamplingInterval = false;
+  return loadInputs({name}, options);
+}
+
+CopcWriteOptions smallNodes() {
+  CopcWriteOptions o;
+  o.nodePoints = 1000;
+  o.leafPoints = 3000;
+  return o;
+}
+
+// A point as the file keeps it: its record's integers (from the world
+// position, the file's scale and offset), its colour and intensity.
+using FilePoint = std::tuple<std::int64_t, std::int64_t, std::int64_t, int, int, int, int>;
+
+FilePoint filePoint(const PointCloud& c, std::size_t i, const CopcHeader& h,
+                    double intensityScale) {
+  const glm::dvec3 q = glm::round((c.world(i) - h.offset) / h.scale);
+  const glm::u8vec3 rgb = c.hasColor() ? c.colors[i] : glm::u8vec3(0);
+  const int intensity =
+      c.hasIntensity() ? int(std::lround(std::min(65535.0, c.intensities[i] * intensityScale))) : 0;
+  return {std::int64_t(q.x), std::int64_t(q.y), std::int64_t(q.z), rgb.r, rgb.g, rgb.b, intensity};
+}
+
+std::vector<FilePoint> filePoints(const PointCloud& c, const CopcHeader& h,
+                                  double intensityScale) {
+  std::vector<FilePoint> points(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) points[i] = filePoint(c, i, h, intensityScale);
+  std::sort(points.begin(), points.end());
+  return points;
+}
+
+// Every node of `source` loaded (half of them on a second thread), each
+// point checked against its node's box; the points as the file keeps them.
+std::vector<FilePoint> readAllNodes(const CopcSource& source) {
+  const auto& nodes = source.nodes();
+  std::vector<PointCloud> loaded(nodes.size());
+  std::thread other([&] {
+    for (std::size_t i = 1; i < nodes.size(); i += 2) loaded[i] = source.load(i);
+  });
+  for (std::size_t i = 0; i < nodes.size(); i += 2) loaded[i] = source.load(i);
+  other.join();
+  std::vector<FilePoint> points;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const PointCloud& c = loaded[i];
+    EXPECT_EQ(c.size(), nodes[i].points) << keyText(nodes[i].key);
+    EXPECT_EQ(c.origin, source.origin());
+    const glm::vec3 slack(1e-4f * (nodes[0].box.max.x - nodes[0].box.min.x));
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      const glm::vec3 p = c.positions[k];
+      const bool inside = glm::all(glm::greaterThanEqual(p, nodes[i].box.min - slack)) &&
+                          glm::all(glm::lessThanEqual(p, nodes[i].box.max + slack));
+      if (!inside) ADD_FAILURE() << "a point outside node " << keyText(nodes[i].key);
+      points.push_back(filePoint(c, k, source.header(), 1.0));
+    }
+  }
+  std::sort(points.begin(), points.end());
+  return points;
+}
+
+void expectHierarchyConsistent(const CopcSource& source) {
+  const auto& nodes = source.nodes();
+  ASSERT_FALSE(nodes.empty());
+  EXPECT_EQ(keyText(nodes[0].key), "0-0-0-0");
+  EXPECT_EQ(nodes[0].parent, -1);
+  for (std::size_t i = 1; i < nodes.size(); ++i) {
+    ASSERT_GE(nodes[i].parent, 0);
+    ASSERT_LT(std::size_t(nodes[i].parent), i) << "parents come first";
+    const stream::NodeKey& k = nodes[i].key;
+    const stream::NodeKey& p = nodes[std::size_t(nodes[i].parent)].key;
+    EXPECT_EQ(tupleOf(p), KeyTuple(k.depth - 1, k.x / 2, k.y / 2, k.z / 2));
+  }
+}
+
+double intensityScaleOf(const PointCloud& cloud, const CopcHeader& h) {
+  io::LasQuantization q;
+  q.scale = h.scale;
+  q.offset = h.offset;
+  return io::planLasRecords(cloud, h.pointFormat, q).intensityScale;
+}
+
+}  // namespace
+
+TEST(CopcWrite, DenseCloudEveryPointExactlyOnce) {
+  const PointCloud cloud = loadBuiltin("builtin:dense:30000");
+  const fs::path file = testDir("dense") / "dense.copc.laz";
+  const CopcWriteReport report = writePointCloudCopc(file.string(), cloud, smallNodes());
+  EXPECT_EQ(report.points, 30000u);
+  EXPECT_EQ(report.pointFormat, 7);
+  EXPECT_EQ(report.bucketPasses, 0);
+  const CopcSource source(file.string());
+  EXPECT_EQ(source.header().points, 30000u);
+  EXPECT_TRUE(source.attributes().color);
+  EXPECT_GT(source.nodes().size(), 9u);
+  EXPECT_NEAR(double(source.nodes()[0].points), 1000.0, 200.0);
+  expectHierarchyConsistent(source);
+  EXPECT_EQ(readAllNodes(source), filePoints(cloud, source.header(), 1.0));
+  // The shuffle is seeded: a node reads the same twice.
+  EXPECT_EQ(source.load(1).positions, source.load(1).positions);
+  for (const auto& entry : fs::directory_iterator(file.parent_path()))
+    EXPECT_EQ(entry.path().filename(), "dense.copc.laz") << "left behind: " << entry.path();
+}
+
+// Under a memory limit far below the cloud's 40 bytes a point the build
+// goes through temporary files, and the file holds the same points.
+TEST(CopcWrite, MemoryLimitPassesKeepEveryPoint) {
+  const PointCloud cloud = loadBuiltin("builtin:dense:30000");
+  const fs::path dir = testDir("passes");
+  CopcWriteOptions options = smallNodes();
+  options.memoryLimit = 256 << 10;
+  const CopcWriteReport report =
+      writePointCloudCopc((dir / "passes.copc.laz").string(), cloud, options);
+  EXPECT_GE(report.bucketPasses, 1);
+  EXPECT_GT(report.tempBytes, 0u);
+  const CopcSource source((dir / "passes.copc.laz").string());
+  expectHierarchyConsistent(source);
+  EXPECT_EQ(readAllNodes(source), filePoints(cloud, source.header(), 1.0));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1)
+      << "the temporary folder is removed";
+}
+
+// The built-in scene: colour, intensity (0..1, spread over the uint16
+// range as the LAS writer does), several scans merged.
+TEST(CopcWrite, SceneKeepsColourAndIntensity) {
+  const PointCloud cloud = loadBuiltin("builtin:scene");
+  const fs::path file = testDir("scene") / "scene.copc.laz";
+  writePointCloudCopc(file.string(), cloud, smallNodes());
+  const CopcSource source(file.string());
+  EXPECT_TRUE(source.attributes().intensity);
+  EXPECT_EQ(readAllNodes(source),
+            filePoints(cloud, source.header(), intensityScaleOf(cloud, source.header())));
+}
+
+TEST(CopcWrite, CloudWithoutColourIsFormat6) {
+  PointCloud cloud = loadBuiltin("builtin:dense:5000");
+  cloud.colors.clear();
+  const fs::path file = testDir("format6") / "plain.copc.laz";
+  EXPECT_EQ(writePointCloudCopc(file.string(), cloud, smallNodes()).pointFormat, 6);
+  const CopcSource source(file.string());
+  EXPECT_EQ(source.header().pointFormat, 6);
+  EXPECT_FALSE(source.attributes().color);
+  EXPECT_EQ(readAllNodes(source), filePoints(cloud, source.header(), 1.0));
+}
+
+TEST(CopcWrite, ByteSizesParse) {
+  EXPECT_EQ(parseByteSize("2G"), 2ull << 30);
+  EXPECT_EQ(parseByteSize("512M"), 512ull << 20);
+  EXPECT_EQ(parseByteSize("64kB"), 64ull << 10);
+  EXPECT_EQ(parseByteSize("1.5G"), 3ull << 29);
+  EXPECT_EQ(parseByteSize("1000"), 1000u);
+  for (const char* bad : {"", "G", "2X", "-1G", "0", "nan", "2 G"})
+    EXPECT_THROW(parseByteSize(bad), UsageError) << bad;
+}
+
+// ---- Damaged files ----------------------------------------------------------
+
+namespace {
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void writeFile(const fs::path& p, const std::string& bytes) {
+  std::ofstream(p, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+}
+
+template <typename T>
+void poke(std::string& bytes, std::size_t at, T v) {
+  std::memcpy(&bytes[at], &v, sizeof v);
+}
+
+// A small COPC file, its bytes and where its root page is.
+struct DamageFixture {
+  fs::path dir = testDir("damaged");
+  fs::path good = dir / "good.copc.laz";
+  std::string bytes;
+  std::uint64_t rootOffset = 0, rootSize = 0;
+
+  DamageFixture() {
+    CopcWriteOptions o;
+    o.nodePoints = 500;
+    o.leafPoints = 1500;
+    writePointCloudCopc(good.string(), loadBuiltin("builtin:dense:8000"), o);
+    bytes = readFile(good);
+    const CopcHeader h = readCopcHeader(good.string());
+    rootOffset = h.info.rootPageOffset;
+    rootSize = h.info.rootPageSize;
+  }
+  static constexpr std::size_t kInfoAt = kLasHeaderBytes + kVlrHeaderBytes;
+  std::size_t entryAt(std::size_t i) const { return std::size_t(rootOffset) + i * kEntryBytes; }
+  std::size_t entries() const { return std::size_t(rootSize / kEntryBytes); }
+  std::string damaged(const std::string& name, const std::string& b) const {
+    writeFile(dir / name, b);
+    return (dir / name).string();
+  }
+};
+
+// The message of what opening (and loading every node of) `path` throws.
+std::string failure(const std::string& path) {
+  try {
+    const CopcSource source(path);
+    for (std::size_t i = 0; i < source.nodes().size(); ++i) source.load(i);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST(CopcDamaged, RootPagePastTheEnd) {
+  const DamageFixture f;
+  std::string b = f.bytes;
+  poke<std::uint64_t>(b, f.kInfoAt + 40, b.size() + 100);
+  const std::string path = f.damaged("past_end.copc.laz", b);
+  const std::string message = failure(path);
+  EXPECT_NE(message.find(path + ": hierarchy page at"), std::string::npos) << message;
+  EXPECT_NE(message.find("past the end of the file"), std::string::npos) << message;
+}
+
+TEST(CopcDamaged, ChildPageThatLeadsBackIsACycle) {
+  const DamageFixture f;
+  std::string b = f.bytes;
+  const std::size_t last = f.entryAt(f.entries() - 1);
+  poke<std::uint64_t>(b, last + 16, f.rootOffset);
+  poke<std::int32_t>(b, last + 24, std::int32_t(f.rootSize));
+  poke<std::int32_t>(b, last + 28, -1);
+  const std::string message = failure(f.damaged("cycle.copc.laz", b));
+  EXPECT_NE(message.find("cycle"), std::string::npos) << message;
+  EXPECT_NE(message.find("cycle.copc.laz"), std::string::npos) << message;
+}
+
+// A node whose entry gives fewer bytes than its chunk has: the codec runs
+// out and the error names the node.
+TEST(CopcDamaged, NodeSizeThatLiesNamesTheNode) {
+  const DamageFixture f;
+  std::string b = f.bytes;
+  std::int32_t size;
+  std::memcpy(&size, &b[f.entryAt(1) + 24], 4);
+  poke<std::int32_t>(b, f.entryAt(1) + 24, size / 4);
+  const std::string path = f.damaged("short_node.copc.laz", b);
+  const CopcSource source(path);
+  const std::string key = keyText(source.entries()[1].key);
+  const std::string message = failure(path);
+  EXPECT_NE(message.find(path + ": node " + key), std::string::npos) << message;
+}
+
+TEST(CopcDamaged, NodeChunkOutsideTheFile) {
+  const DamageFixture f;
+  std::string b = f.bytes;
+  poke<std::int32_t>(b, f.entryAt(2) + 24, std::int32_t(b.size()));
+  const std::string message = failure(f.damaged("big_node.copc.laz", b));
+  EXPECT_NE(message.find(": node "), std::string::npos) << message;
+  EXPECT_NE(message.find("lies outside the point data"), std::string::npos) << message;
+}
+
+TEST(CopcDamaged, KeysOutsideTheCubeOrWithoutAParent) {
+  const DamageFixture f;
+  std::string b = f.bytes;
+  poke<std::int32_t>(b, f.entryAt(f.entries() - 1) + 4, 1 << 20);  // x beyond 2^depth
+  std::string message = failure(f.damaged("outside.copc.laz", b));
+  EXPECT_NE(message.find("lies outside the octree"), std::string::npos) << message;
+  b = f.bytes;
+  const std::size_t last = f.entryAt(f.entries() - 1);
+  for (std::size_t k = 0; k < 4; ++k) poke<std::int32_t>(b, last + 4 * k, k == 0 ? 20 : 1);
+  message = failure(f.damaged("orphan.copc.laz", b));
+  EXPECT_NE(message.find("node 20-1-1-1 has no parent"), std::string::npos) << message;
+}
+
+TEST(CopcDamaged, CountsThatDisagreeWithTheHeader) {
+  const DamageFixture f;
+  std::string b = f.bytes;
+  poke<std::uint64_t>(b, 247, 8001);
+  const std::string message = failure(f.damaged("count.copc.laz", b));
+  EXPECT_NE(message.find("hold 8000 points, the header says 8001"), std::string::npos) << message;
+}
+
+TEST(CopcDamaged, NotCopc) {
+  const DamageFixture f;
+  std::string b = f.bytes;
+  b[kLasHeaderBytes + 2] = 'x';  // the info VLR's user id
+  const std::string message = failure(f.damaged("no_info.copc.laz", b));
+  EXPECT_NE(message.find("no copc info VLR"), std::string::npos) << message;
+  EXPECT_FALSE(looksLikeCopc(b));
+  EXPECT_TRUE(looksLikeCopc(f.bytes));
+}
