@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <iostream>
 
 #include "common/main.h"
@@ -27,6 +28,12 @@ int runConvertCopc(const InputArgs& input, const std::string& output,
                    const std::string& memoryLimit) {
   CopcWriteOptions options;
   if (!memoryLimit.empty()) options.memoryLimit = parseByteSize(memoryLimit);
+  // The folder is checked before the work: a bad -o fails at once.
+  const std::filesystem::path out(output);
+  const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw Error(output + ": folder " + dir.string() + " does not exist");
   const auto t0 = app::Clock::now();
   InputArgs args = input;
   args.samplingInterval = false;  // a COPC file does not keep it

@@ -74,8 +74,10 @@ set_tests_properties(las ptx PROPERTIES LABELS "io;cli" TIMEOUT 600)
 # reader's internals (hierarchy, node source) are tested directly.
 pbpr_test(pbpr_copc_tests SOURCES test_copc.cpp)
 target_include_directories(pbpr_copc_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+target_compile_definitions(pbpr_copc_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_copc_tests pbpr-batch)
 add_test(NAME copc COMMAND pbpr_copc_tests)
-set_tests_properties(copc PROPERTIES LABELS io TIMEOUT 600)
+set_tests_properties(copc PROPERTIES LABELS "io;cli" TIMEOUT 600)
 
 
 # The LAZ chunk codec: the arithmetic coder, the integer compressor, the

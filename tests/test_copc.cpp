@@ -19,10 +19,12 @@
 #include <thread>
 #include <tuple>
 
+#include "io/formats/las/las_writer.h"
 #include "io/formats/laz/copc_format.h"
 #include "io/formats/laz/copc_octree.h"
 #include "io/formats/laz/copc_source.h"
 #include "random.h"
+#include "run_process.h"
 
 namespace fs = std::filesystem;
 using namespace pbpr;
@@ -240,8 +242,7 @@ FilePoint filePoint(const PointCloud& c, std::size_t i, const CopcHeader& h,
   return {std::int64_t(q.x), std::int64_t(q.y), std::int64_t(q.z), rgb.r, rgb.g, rgb.b, intensity};
 }
 
-std::vector<FilePoint> filePoints(const PointCloud& c, const CopcHeader& h,
-                                  double intensityScale) {
+std::vector<FilePoint> filePoints(const PointCloud& c, const CopcHeader& h, double intensityScale) {
   std::vector<FilePoint> points(c.size());
   for (std::size_t i = 0; i < c.size(); ++i) points[i] = filePoint(c, i, h, intensityScale);
   std::sort(points.begin(), points.end());
@@ -320,11 +321,14 @@ TEST(CopcWrite, DenseCloudEveryPointExactlyOnce) {
 }
 
 // Under a memory limit far below the cloud's 40 bytes a point the build
-// goes through temporary files, and the file holds the same points.
+// goes through temporary files (nodes small enough that the cells three
+// levels down are not leaves yet), and the file holds the same points.
 TEST(CopcWrite, MemoryLimitPassesKeepEveryPoint) {
   const PointCloud cloud = loadBuiltin("builtin:dense:30000");
   const fs::path dir = testDir("passes");
-  CopcWriteOptions options = smallNodes();
+  CopcWriteOptions options;
+  options.nodePoints = 100;
+  options.leafPoints = 300;
   options.memoryLimit = 256 << 10;
   const CopcWriteReport report =
       writePointCloudCopc((dir / "passes.copc.laz").string(), cloud, options);
@@ -502,4 +506,28 @@ TEST(CopcDamaged, NotCopc) {
   EXPECT_NE(message.find("no copc info VLR"), std::string::npos) << message;
   EXPECT_FALSE(looksLikeCopc(b));
   EXPECT_TRUE(looksLikeCopc(f.bytes));
+}
+
+// ---- pbpr-batch convert -o OUT.copc.laz ----------------------------------
+
+TEST(CopcCli, ConvertWritesCopcWithinAMemoryLimit) {
+  const fs::path dir = testDir("cli");
+  const std::string out = (dir / "cli.copc.laz").string();
+  const auto ok = test::runProcess(
+      {PBPR_BATCH_EXE, "convert", "builtin:dense:20000", "-o", out, "--memory-limit", "256k"});
+  EXPECT_EQ(ok.exitCode, 0) << ok.err;
+  EXPECT_NE(ok.err.find("COPC, point format 7, 20000 points"), std::string::npos) << ok.err;
+  EXPECT_TRUE(ok.out.empty());
+  EXPECT_EQ(CopcSource(out).header().points, 20000u);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+
+  const auto badSize = test::runProcess(
+      {PBPR_BATCH_EXE, "convert", "builtin:dense:1000", "-o", out, "--memory-limit", "2X"});
+  EXPECT_EQ(badSize.exitCode, 2) << badSize.err;
+  EXPECT_NE(badSize.err.find("'2X' is not a size"), std::string::npos) << badSize.err;
+  const std::string noFolder = (dir / "missing" / "x.copc.laz").string();
+  const auto badFolder =
+      test::runProcess({PBPR_BATCH_EXE, "convert", "builtin:dense:1000", "-o", noFolder});
+  EXPECT_EQ(badFolder.exitCode, 1) << badFolder.err;
+  EXPECT_NE(badFolder.err.find(noFolder + ": folder"), std::string::npos) << badFolder.err;
 }
