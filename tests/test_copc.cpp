@@ -23,6 +23,7 @@
 #include "io/formats/laz/copc_format.h"
 #include "io/formats/laz/copc_octree.h"
 #include "io/formats/laz/copc_source.h"
+#include "io/formats/laz/laz_file.h"
 #include "random.h"
 #include "run_process.h"
 
@@ -137,7 +138,7 @@ void expectParentsFirst(const BuiltTree& tree) {
 
 }  // namespace
 
-TEST(CopcFormat, InfoEntriesAndLaszipItemsRoundTrip) {
+TEST(CopcFormat, InfoEntriesAndLaszipVlrRoundTrip) {
   CopcInfo info;
   info.centre = {1.5, -2.25, 1e6};
   info.halfSize = 12.5;
@@ -168,10 +169,11 @@ TEST(CopcFormat, InfoEntriesAndLaszipItemsRoundTrip) {
   std::vector<std::uint8_t> vlr;
   appendLaszipVlr({{io::laz::ItemType::Point14, 30, 3}, {io::laz::ItemType::Rgb14, 6, 3}}, vlr);
   EXPECT_EQ(vlr.size(), 34u + 12u);
-  const auto items = parseLaszipItems(vlr.data(), vlr.size());
-  ASSERT_EQ(items.size(), 2u);
-  EXPECT_EQ(items[1].type, io::laz::ItemType::Rgb14);
-  EXPECT_THROW(parseLaszipItems(vlr.data(), 40), io::laz::CodecError);
+  const io::laz::LaszipVlr parsed = io::laz::parseLaszipVlr("test", vlr.data(), vlr.size());
+  EXPECT_EQ(parsed.compressor, io::laz::Compressor::LayeredChunked);
+  EXPECT_TRUE(parsed.variableChunks());
+  ASSERT_EQ(parsed.items.size(), 2u);
+  EXPECT_EQ(parsed.items[1].type, io::laz::ItemType::Rgb14);
 }
 
 TEST(CopcOctree, EveryPointInExactlyOneNodeInMemory) {
@@ -530,4 +532,16 @@ TEST(CopcCli, ConvertWritesCopcWithinAMemoryLimit) {
       test::runProcess({PBPR_BATCH_EXE, "convert", "builtin:dense:1000", "-o", noFolder});
   EXPECT_EQ(badFolder.exitCode, 1) << badFolder.err;
   EXPECT_NE(badFolder.err.find(noFolder + ": folder"), std::string::npos) << badFolder.err;
+}
+
+// The LAZ reader loads a COPC file whole, as any LAZ file: the same points
+// as the nodes give, with the same colour and intensity.
+TEST(CopcRead, TheLazReaderGivesTheSamePoints) {
+  const PointCloud cloud = loadBuiltin("builtin:dense:20000");
+  const fs::path file = testDir("laz_reader") / "whole.copc.laz";
+  writePointCloudCopc(file.string(), cloud, smallNodes());
+  const CopcSource source(file.string());
+  const PointCloud whole = loadBuiltin(file.string());
+  EXPECT_EQ(whole.size(), 20000u);
+  EXPECT_EQ(filePoints(whole, source.header(), 1.0), readAllNodes(source));
 }

@@ -14,6 +14,9 @@
 #include <set>
 #include <tuple>
 
+#include "io/formats/las/las_header.h"
+#include "io/formats/laz/laz_file.h"
+
 namespace pbpr::io::copc {
 namespace {
 
@@ -42,11 +45,6 @@ std::vector<std::uint8_t> readBytes(std::ifstream& in, const std::string& path,
   return bytes;
 }
 
-std::string userId(const std::uint8_t* p) {
-  const char* c = reinterpret_cast<const char*>(p);
-  return std::string(c, strnlen(c, 16));
-}
-
 using KeyTuple = std::tuple<std::int32_t, std::int32_t, std::int32_t, std::int32_t>;
 
 KeyTuple tupleOf(const stream::NodeKey& k) {
@@ -59,82 +57,14 @@ bool keyInCube(const stream::NodeKey& k) {
   return k.x >= 0 && k.y >= 0 && k.z >= 0 && k.x < cells && k.y < cells && k.z < cells;
 }
 
-void readHeaderFields(const std::uint8_t* h, CopcHeader& c, std::uint16_t& headerSize,
-                      std::uint32_t& vlrs) {
-  headerSize = get<std::uint16_t>(h + 94);
-  c.pointDataOffset = get<std::uint32_t>(h + 96);
-  vlrs = get<std::uint32_t>(h + 100);
-  c.pointFormat = h[104] & 0x3f;
-  c.recordLength = get<std::uint16_t>(h + 105);
-  for (int k = 0; k < 3; ++k) {
-    c.scale[k] = get<double>(h + 131 + 8 * k);
-    c.offset[k] = get<double>(h + 155 + 8 * k);
-    c.boundsMax[k] = get<double>(h + 179 + 16 * k);
-    c.boundsMin[k] = get<double>(h + 187 + 16 * k);
+// The copc info VLR among the VLRs the LAZ container found.
+CopcInfo findInfo(const std::string& path, std::ifstream& in, const std::vector<laz::Vlr>& vlrs) {
+  for (const laz::Vlr& v : vlrs) {
+    if (v.userId != "copc" || v.recordId != kInfoRecordId) continue;
+    if (v.size < kInfoBytes) throw Error(path + ": the copc info VLR is shorter than 160 bytes");
+    return parseInfo(readBytes(in, path, v.offset, kInfoBytes, "the copc info VLR").data());
   }
-  c.evlrStart = get<std::uint64_t>(h + 235);
-  c.evlrs = get<std::uint32_t>(h + 243);
-  c.points = get<std::uint64_t>(h + 247);
-}
-
-void checkHeader(const std::string& path, const std::uint8_t* h, const CopcHeader& c,
-                 std::uint16_t headerSize) {
-  if (std::memcmp(h, "LASF", 4) != 0) throw Error(path + ": not a LAS file (no LASF signature)");
-  if (h[24] != 1 || h[25] != 4) {
-    throw Error(path + ": COPC needs LAS 1.4, the header says " + std::to_string(h[24]) + "." +
-                std::to_string(h[25]));
-  }
-  if (!(h[104] & 0x80)) throw Error(path + ": not LAZ-compressed, so not COPC");
-  if (c.pointFormat < 6 || c.pointFormat > 8) {
-    throw Error(path + ": COPC holds point formats 6, 7 or 8, the header says " +
-                std::to_string(c.pointFormat));
-  }
-  if (headerSize < kLasHeaderBytes || c.pointDataOffset > c.fileSize ||
-      c.pointDataOffset < headerSize) {
-    throw Error(path + ": header size " + std::to_string(headerSize) + " or point data offset " +
-                std::to_string(c.pointDataOffset) + " does not fit the file's " +
-                std::to_string(c.fileSize) + " bytes");
-  }
-  for (int k = 0; k < 3; ++k) {
-    if (!std::isfinite(c.scale[k]) || c.scale[k] == 0.0 || !std::isfinite(c.offset[k]))
-      throw Error(path + ": the header's scale or offset is 0 or not finite");
-  }
-}
-
-// Walks the VLRs between the header and the point data for the laszip and
-// copc ones.
-void readVlrs(std::ifstream& in, const std::string& path, std::uint16_t headerSize,
-              std::uint32_t vlrs, CopcHeader& c) {
-  std::uint64_t at = headerSize;
-  bool laszip = false, info = false;
-  for (std::uint32_t i = 0; i < vlrs; ++i) {
-    if (at + kVlrHeaderBytes > c.pointDataOffset)
-      throw Error(path + ": VLR " + std::to_string(i) + " runs past the point data");
-    const auto head = readBytes(in, path, at, kVlrHeaderBytes, "a VLR header");
-    const std::string user = userId(head.data() + 2);
-    const auto record = get<std::uint16_t>(head.data() + 18);
-    const auto length = get<std::uint16_t>(head.data() + 20);
-    const std::uint64_t data = at + kVlrHeaderBytes;
-    if (data + length > c.pointDataOffset)
-      throw Error(path + ": VLR " + std::to_string(i) + " runs past the point data");
-    if (user == "laszip encoded" && record == kLaszipRecordId) {
-      const auto bytes = readBytes(in, path, data, length, "the laszip VLR");
-      try {
-        c.items = parseLaszipItems(bytes.data(), bytes.size());
-        c.recordLength = static_cast<int>(laz::recordLength(c.items));
-      } catch (const laz::CodecError& e) {
-        throw Error(path + ": laszip VLR: " + e.what());
-      }
-      laszip = true;
-    } else if (user == "copc" && record == kInfoRecordId) {
-      if (length < kInfoBytes) throw Error(path + ": the copc info VLR is shorter than 160 bytes");
-      c.info = parseInfo(readBytes(in, path, data, kInfoBytes, "the copc info VLR").data());
-      info = true;
-    }
-    at = data + length;
-  }
-  if (!info) throw Error(path + ": no copc info VLR (user \"copc\", record 1): not a COPC file");
-  if (!laszip) throw Error(path + ": no laszip VLR: not a LAZ file");
+  throw Error(path + ": no copc info VLR (user \"copc\", record 1): not a COPC file");
 }
 
 struct Walk {
@@ -266,21 +196,6 @@ void appendEntry(const HierarchyEntry& e, std::vector<std::uint8_t>& out) {
   put(out, e.pointCount);
 }
 
-std::vector<laz::Item> parseLaszipItems(const std::uint8_t* data, std::size_t size) {
-  if (size < 34) throw laz::CodecError("shorter than its 34 fixed bytes");
-  const auto count = get<std::uint16_t>(data + 32);
-  if (size < 34 + 6 * std::size_t(count))
-    throw laz::CodecError(std::to_string(count) + " items do not fit its " + std::to_string(size) +
-                          " bytes");
-  std::vector<laz::Item> items(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::uint8_t* p = data + 34 + 6 * i;
-    items[i] = {static_cast<laz::ItemType>(get<std::uint16_t>(p)), get<std::uint16_t>(p + 2),
-                get<std::uint16_t>(p + 4)};
-  }
-  return items;
-}
-
 void appendLaszipVlr(const std::vector<laz::Item>& items, std::vector<std::uint8_t>& out) {
   put<std::uint16_t>(out, 3);  // compressor: layered and chunked (point14)
   put<std::uint16_t>(out, 0);  // coder: arithmetic
@@ -300,19 +215,36 @@ void appendLaszipVlr(const std::vector<laz::Item>& items, std::vector<std::uint8
 }
 
 CopcHeader readCopcHeader(const std::string& path) {
+  const LasHeader las = readLasHeader(path, LasStorage::Laz);
+  const LasHeaderInfo& i = las.info;
+  if (i.versionMajor != 1 || i.versionMinor != 4)
+    throw Error(path + ": COPC needs LAS 1.4, the header says " + std::to_string(i.versionMajor) +
+                "." + std::to_string(i.versionMinor));
+  if (i.pointFormat < 6 || i.pointFormat > 8)
+    throw Error(path + ": COPC holds point formats 6, 7 or 8, the header says " +
+                std::to_string(i.pointFormat));
+  const std::vector<laz::Vlr> vlrs = laz::readVlrs(path, las);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open");
   CopcHeader c;
-  std::error_code ec;
-  c.fileSize = std::filesystem::file_size(path, ec);
-  if (ec || c.fileSize < kLasHeaderBytes)
-    throw Error(path + ": shorter than a LAS 1.4 header (375 bytes)");
-  const auto h = readBytes(in, path, 0, kLasHeaderBytes, "the header");
-  std::uint16_t headerSize = 0;
-  std::uint32_t vlrs = 0;
-  readHeaderFields(h.data(), c, headerSize, vlrs);
-  checkHeader(path, h.data(), c, headerSize);
-  readVlrs(in, path, headerSize, vlrs, c);
+  c.info = findInfo(path, in, vlrs);
+  const auto laszip = std::find_if(vlrs.begin(), vlrs.end(), [](const laz::Vlr& v) {
+    return v.userId == "laszip encoded" && v.recordId == kLaszipRecordId;
+  });
+  if (laszip == vlrs.end()) throw Error(path + ": no laszip VLR: not a LAZ file");
+  const auto bytes = readBytes(in, path, laszip->offset, laszip->size, "the laszip VLR");
+  const laz::LaszipVlr vlr = laz::parseLaszipVlr(path, bytes.data(), bytes.size());
+  laz::checkLaszipVlr(path, vlr, las);
+  c.items = vlr.items;
+  c.pointFormat = i.pointFormat;
+  c.recordLength = i.recordLength;
+  c.pointDataOffset = las.pointDataOffset;
+  c.points = i.headerPoints;
+  c.fileSize = las.fileSize;
+  c.scale = i.scale;
+  c.offset = i.offset;
+  c.boundsMin = i.boundsMin;
+  c.boundsMax = i.boundsMax;
   if (!(c.info.halfSize > 0.0) || !std::isfinite(c.info.halfSize) ||
       !std::isfinite(c.info.centre.x + c.info.centre.y + c.info.centre.z))
     throw Error(path + ": the copc info VLR's cube (half size " + std::to_string(c.info.halfSize) +

@@ -62,8 +62,6 @@ struct CopcHeader {
   glm::dvec3 offset{0.0};
   glm::dvec3 boundsMin{0.0};
   glm::dvec3 boundsMax{0.0};
-  std::uint64_t evlrStart = 0;
-  std::uint32_t evlrs = 0;
   std::vector<laz::Item> items;  ///< of the laszip VLR
   CopcInfo info;
 };
@@ -82,14 +80,14 @@ void appendInfo(const CopcInfo& info, std::vector<std::uint8_t>& out);
 std::vector<HierarchyEntry> parsePage(const std::uint8_t* data, std::size_t size);
 void appendEntry(const HierarchyEntry& entry, std::vector<std::uint8_t>& out);
 
-/// The laszip VLR's item list (LASzip's specification: 34 bytes, then 6 a
-/// item) and a whole laszip VLR payload for `items` with variable chunks.
-std::vector<laz::Item> parseLaszipItems(const std::uint8_t* data, std::size_t size);
+/// A laszip VLR payload (LASzip's specification: 34 bytes, then 6 an item)
+/// for `items`, layered (point14) with variable-sized chunks.
 void appendLaszipVlr(const std::vector<laz::Item>& items, std::vector<std::uint8_t>& out);
 
-/// Reads and checks the header and VLRs of `path`. Throws pbpr::Error
-/// naming the file: not LAS 1.4, not LAZ, a point format other than 6-8,
-/// no laszip or copc VLR, fields outside the file.
+/// Reads and checks the header and VLRs of `path` (the LAZ container's
+/// checks: readLasHeader, the laszip VLR against the point format), then
+/// COPC's. Throws pbpr::Error naming the file: not LAS 1.4, not LAZ, a
+/// point format other than 6-8, no laszip or copc VLR, an unusable cube.
 CopcHeader readCopcHeader(const std::string& path);
 
 /// Reads the hierarchy from the root page down: every page inside the
