@@ -133,6 +133,7 @@ add_library(pbpr SHARED
   src/io/formats/laz/copc_octree.cpp
   src/io/formats/laz/copc_source.cpp
   src/io/formats/laz/copc_writer.cpp
+  src/io/formats/laz/laz_writer.cpp
   src/io/formats/laz/models.cpp
   src/io/formats/laz/arithmetic_encoder.cpp
   src/io/formats/laz/integer_compressor.cpp
@@ -142,6 +143,11 @@ add_library(pbpr SHARED
   src/io/formats/laz/laz_file.cpp
   src/io/formats/laz/laz_chunk_reader.cpp
   src/io/formats/laz/fast_laz.cpp
+  src/io/formats/laz/point14_fields.cpp
+  src/io/formats/laz/point14_decoder.cpp
+  src/io/formats/laz/point14_encoder.cpp
+  src/io/formats/laz/extra14_coders.cpp
+  src/io/formats/laz/point14_items.cpp
   src/io/formats/obj/obj_check.cpp
   src/io/formats/obj/obj_reader.cpp
   src/io/formats/ptx_reader.cpp
