@@ -440,7 +440,7 @@ TEST(CopcDamaged, RootPagePastTheEnd) {
   const std::string path = f.damaged("past_end.copc.laz", b);
   const std::string message = failure(path);
   EXPECT_NE(message.find(path + ": hierarchy page at"), std::string::npos) << message;
-  EXPECT_NE(message.find("past the end of the file"), std::string::npos) << message;
+  EXPECT_NE(message.find("bytes run past the end of the file"), std::string::npos) << message;
 }
 
 TEST(CopcDamaged, ChildPageThatLeadsBackIsACycle) {

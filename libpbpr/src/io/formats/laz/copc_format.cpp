@@ -100,8 +100,9 @@ void readPage(Walk& w, std::uint64_t offset, std::uint64_t size, const std::stri
     throw Error(w.path + ": " + page + ": size " + std::to_string(size) +
                 " is not a multiple of 32 bytes");
   if (offset > w.header.fileSize || size > w.header.fileSize - offset)
-    throw Error(w.path + ": " + page + ": " + std::to_string(size) +
-                " bytes past the end of the file (" + std::to_string(w.header.fileSize) + ")");
+    throw Error(w.path + ": " + page + ": its " + std::to_string(size) +
+                " bytes run past the end of the file (" + std::to_string(w.header.fileSize) +
+                " bytes)");
   if (!w.pages.insert(offset).second)
     throw Error(w.path + ": " + page + " is reached twice: the hierarchy has a cycle");
   const auto bytes = readBytes(w.in, w.path, offset, size, "a hierarchy page");
