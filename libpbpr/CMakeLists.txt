@@ -68,6 +68,7 @@ add_library(pbpr SHARED
   src/framing.cpp
   src/point_cloud.cpp
   src/renderer.cpp
+  src/renderer_stream.cpp
   src/renderer_moves.cpp
   src/front_door.cpp
   src/tiled_render.cpp
@@ -112,6 +113,10 @@ add_library(pbpr SHARED
   src/painterly/style_fields.cpp
   src/painterly/coherence.cpp
   src/sys/memory.cpp
+  src/stream/copc_placeholder.cpp
+  src/stream/node_cache.cpp
+  src/stream/node_selection.cpp
+  src/stream/streamed_cloud.cpp
   src/sys/block_file.cpp
   src/io/load.cpp
   src/io/format_table.cpp

@@ -217,6 +217,9 @@ void Renderer::setPointCloud(PreparedCloud&& prepared) {
   PreparedCloud::Impl& p = *prepared.impl_;
   s.context.makeCurrent();
   s.cloud.reset();
+  s.stream.reset();
+  s.streamShown.clear();
+  s.streamRoot = {};
   s.host = std::move(p.cloud);
   s.lod = std::move(p.lod);
   s.anchors = std::move(p.anchors);
@@ -262,22 +265,26 @@ bool Renderer::computeAvailable() const {
 }
 
 Frame Renderer::render(const Camera& camera, const EibprSettings& settings) {
+  impl_->followStream(camera, settings);
   impl_->prepare(settings);
   return impl_->frame(camera, settings, nullptr);
 }
 
 Frame Renderer::renderPainterly(const Camera& camera, const EibprSettings& eibpr,
                                 const PainterlySettings& painterly) {
+  impl_->followStream(camera, eibpr);
   impl_->prepare(eibpr);
   return impl_->frame(camera, eibpr, &painterly);
 }
 
 Frame Renderer::render(const Camera& camera, const Style& style) {
+  impl_->followStream(camera, style.eibpr);
   impl_->prepare(style.eibpr);
   return impl_->frame(camera, style.eibpr, nullptr);
 }
 
 Frame Renderer::renderPainterly(const Camera& camera, const Style& style) {
+  impl_->followStream(camera, style.eibpr);
   impl_->prepare(style.eibpr);
   return impl_->frame(camera, style.eibpr, &style.painterly);
 }
@@ -354,6 +361,13 @@ cv::Mat Renderer::renderPoints(const Camera& cameraIn, const PointsSettings& set
   settings.validate();
   cameraIn.validate(impl_->sphere.radius);
   Impl& s = *impl_;
+  if (s.stream) {
+    // The nodes a shaded frame of this size would select.
+    EibprSettings sized;
+    sized.width = settings.width;
+    sized.height = settings.height;
+    s.followStream(cameraIn, sized);
+  }
   const int maxSide = s.maxUntiledSize(1);
   if (settings.width > maxSide || settings.height > maxSide) {
     throw UsageError("the points preview draws in one piece, at most " + std::to_string(maxSide) +

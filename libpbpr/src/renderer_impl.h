@@ -25,6 +25,7 @@
 #include "passes/point_preview_pass.h"
 #include "passes/reference_mesh_pass.h"
 #include "passes/surface_passes.h"
+#include "stream/streamed_cloud.h"
 
 namespace pbpr {
 
@@ -47,6 +48,31 @@ struct Renderer::Impl {
   glm::dvec3 origin{0.0};
   ShownAttributes attributes;  // colour by attribute, the file's normals (attribute_colors.h)
   SettingsShading shading;     // the settings' colours and light (frame_setup.h)
+
+  // A streamed cloud (renderer_stream.cpp): host and lod then hold the
+  // nodes a frame selected, one chunk each; streamRoot the root alone,
+  // where every waiting frame's selection starts.
+  struct StreamedNodes {
+    PointCloud host;
+    PointLod lod;
+    std::vector<std::uint32_t> shown;
+  };
+  std::shared_ptr<StreamedCloud::Impl> stream;
+  std::vector<std::uint32_t> streamShown;  // the nodes in host, key order
+  StreamedNodes streamRoot;
+  /// Before a frame of a streamed cloud: the nodes its camera and settings
+  /// select, in host, lod and the GPU copy (made again only when they
+  /// change). A waiting stream selects from the root up, each round
+  /// planned on the nodes the last one selected, until the selection
+  /// repeats (at most kStreamRounds), and waits for the nodes; else one
+  /// round on what is drawn, with the nodes in memory.
+  void followStream(const Camera& camera, const EibprSettings& settings);
+  /// The level-of-detail view a frame of `settings` plans over the
+  /// chunks `chunks` of `positions` (frameCamera, planningView,
+  /// planPassOne).
+  LodView streamView(const Camera& camera, const EibprSettings& settings, const PointLod& chunks,
+                     const std::vector<glm::vec3>& positions) const;
+  static constexpr int kStreamRounds = 4;
 
   // The passes, made on first use.
   std::unique_ptr<PointPreviewPass> preview;

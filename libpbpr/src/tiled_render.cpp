@@ -319,6 +319,7 @@ Frame Renderer::Impl::tiledFrame(const Camera& cameraIn, const EibprSettings& se
 
 Frame Renderer::renderTiled(const Camera& camera, const EibprSettings& eibpr,
                             const PainterlySettings* painterly, const TileOptions& tiles) {
+  impl_->followStream(camera, eibpr);
   impl_->prepare(eibpr);
   return impl_->tiledFrame(camera, eibpr, painterly, tiles);
 }

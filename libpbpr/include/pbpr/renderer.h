@@ -8,6 +8,7 @@
 #include <pbpr/io.h>
 #include <pbpr/painterly.h>
 #include <pbpr/point_cloud.h>
+#include <pbpr/stream.h>
 #include <pbpr/style.h>
 
 #include <cstddef>
@@ -128,6 +129,12 @@ class Renderer {
   void setPointCloud(const PointCloud& cloud);
   void setPointCloud(PointCloud&& cloud);
   void setPointCloud(PreparedCloud&& prepared);
+  /// Draws a cloud streamed from disk (pbpr/stream.h), replacing the
+  /// previous cloud: its root node now, then before each frame the nodes
+  /// that frame selects (waiting for them where the stream's options say
+  /// so). The renderer shares the cloud with the caller, who may ask it
+  /// for its status while frames are drawn.
+  void setStreamedCloud(const std::shared_ptr<StreamedCloud>& cloud);
   /// The cloud's origin: world = origin + local position.
   const glm::dvec3& origin() const;
   /// The cloud's bounds in its local frame (relative to origin()).

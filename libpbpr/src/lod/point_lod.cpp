@@ -123,6 +123,8 @@ glm::ivec3 gridFor(const glm::vec3& extent, double cells) {
   return d;
 }
 
+}  // namespace
+
 // Points per unit area of a chunk: from the distance r to the 8th nearest
 // neighbour of a few query points among a prefix of the chunk (a uniform
 // subsample of it), k / (pi r^2), scaled by the chunk's size over the
@@ -154,8 +156,6 @@ float chunkDensity(const std::vector<glm::vec3>& positions, const LodChunk& c) {
                    est.end());
   return est[est.size() / 2] * static_cast<float>(c.count) / static_cast<float>(m);
 }
-
-}  // namespace
 
 namespace {
 
@@ -296,7 +296,7 @@ PointSelection selectPoints(const PointLod& lod, const LodView& view) {
     const LodChunk& chunk = lod.chunks[c];
     if (chunk.count == 0 || boxOutsideView(chunk.box, view.viewProjection)) continue;
     ++s.chunksInView;
-    s.inView += chunk.count;
+    s.inView += chunk.count + chunk.beyond;
     double keep = chunk.count;
     if (view.pointsPerPixel > 0.0f && chunk.density > 0.0f) {
       // Footprint of a buffer pixel at the chunk's nearest point: the near

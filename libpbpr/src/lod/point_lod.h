@@ -28,6 +28,11 @@ struct LodChunk {
   std::uint32_t first = 0;  ///< first point of the chunk in the reordered cloud
   std::uint32_t count = 0;
   float density = 0.0f;  ///< points per unit area; 0: unknown (the chunk is always whole)
+  /// Points of the cloud in the chunk's region that the chunk stands for
+  /// but does not hold (a streamed node's descendants not in memory): they
+  /// count among the points in view, so that the frame is planned for the
+  /// whole cloud (PointSelection::inView).
+  std::uint64_t beyond = 0;
 };
 
 struct PointLod {
@@ -66,7 +71,7 @@ struct PointSelection {
   std::vector<std::uint32_t> first;
   std::vector<std::uint32_t> count;
   std::uint64_t total = 0;       ///< points selected
-  std::uint64_t inView = 0;      ///< points of the chunks in view
+  std::uint64_t inView = 0;      ///< points of the chunks in view (with those they stand for)
   std::size_t chunksInView = 0;  ///< chunks that intersect the view volume
   bool thinned = false;          ///< fewer points than the chunks in view hold
   double budgetScale = 1.0;      ///< < 1 when the budget shrank the prefixes (by this factor)
@@ -74,6 +79,11 @@ struct PointSelection {
 };
 
 PointSelection selectPoints(const PointLod& lod, const LodView& view);
+
+/// Points per unit area of a chunk of `positions` whose points come in a
+/// random order: from the 8th nearest neighbours of a few of its points
+/// among its first 1024, scaled by its count over theirs.
+float chunkDensity(const std::vector<glm::vec3>& positions, const LodChunk& chunk);
 
 /// True when `box` (local frame) lies wholly outside one of the clip
 /// volume's planes under `viewProjection`.
