@@ -100,6 +100,11 @@ pbpr_test(pbpr_flythrough_tests GL SOURCES test_flythrough.cpp test_close_up.cpp
 add_test(NAME flythrough COMMAND pbpr_flythrough_tests)
 set_tests_properties(flythrough PROPERTIES LABELS gl TIMEOUT 300)
 
+# Streamed clouds over an octree in memory (pbpr/stream.h).
+pbpr_test(pbpr_stream_tests GL SOURCES test_stream.cpp)
+add_test(NAME stream COMMAND pbpr_stream_tests)
+set_tests_properties(stream PROPERTIES LABELS gl TIMEOUT 300)
+
 pbpr_test(pbpr_antialias_tests GL SOURCES test_antialias.cpp)
 add_test(NAME antialias COMMAND pbpr_antialias_tests)
 set_tests_properties(antialias PROPERTIES LABELS gl TIMEOUT 600)

@@ -72,7 +72,7 @@ struct Renderer::Impl {
   /// planPassOne).
   LodView streamView(const Camera& camera, const EibprSettings& settings, const PointLod& chunks,
                      const std::vector<glm::vec3>& positions) const;
-  static constexpr int kStreamRounds = 4;
+  static constexpr int kStreamRounds = 12;
 
   // The passes, made on first use.
   std::unique_ptr<PointPreviewPass> preview;

@@ -69,6 +69,12 @@ class StreamedCloud {
     std::uint64_t bytes = 0;      ///< the nodes' bytes in memory
     std::uint64_t peakBytes = 0;  ///< the most they took
     std::uint64_t memoryLimit = 0;
+    /// Of the limit: what the frame's copies of its nodes take (its cloud
+    /// and its GPU copy) and what is set aside for the strokes' anchors,
+    /// the frame's targets and the program. bytes + frameBytes stays
+    /// within memoryLimit - reservedBytes.
+    std::uint64_t frameBytes = 0;
+    std::uint64_t reservedBytes = 0;
     std::size_t loads = 0;      ///< nodes read so far
     std::size_t evictions = 0;  ///< nodes dropped so far
     bool capped = false;        ///< the last frame's view wanted more than the limit holds

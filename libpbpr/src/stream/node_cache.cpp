@@ -117,8 +117,8 @@ void NodeCache::throwIfFailedLocked() const {
   if (!error_.empty()) throw Error(error_);
 }
 
-void NodeCache::evictLocked() {
-  while (bytes_ > byteLimit_) {
+void NodeCache::evictLocked(std::uint64_t incoming) {
+  while (bytes_ + incoming > byteLimit_) {
     auto victim = resident_.end();
     for (auto it = resident_.begin(); it != resident_.end(); ++it) {
       if (wanted_[it->first]) continue;
@@ -157,11 +157,13 @@ void NodeCache::work() {
       if (error_.empty()) error_ = failure;
       queue_.clear();
     } else {
+      // Room made before the node goes in: the cache holds no more than
+      // its limit unless every node in it is wanted.
+      evictLocked(node->bytes);
       bytes_ += node->bytes;
       peakBytes_ = std::max(peakBytes_, bytes_);
       resident_[n] = Entry{std::move(node), tick_};
       ++loads_;
-      evictLocked();
     }
     arrived_.notify_all();
   }

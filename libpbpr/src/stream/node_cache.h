@@ -68,7 +68,9 @@ class NodeCache {
     std::uint64_t lastUsed = 0;
   };
   void work();
-  void evictLocked();
+  /// Evicts unwanted nodes, least recently used first, until `incoming`
+  /// more bytes fit under the limit (or every node left is wanted).
+  void evictLocked(std::uint64_t incoming = 0);
   void queueLocked(std::uint32_t node);
   void throwIfFailedLocked() const;
 

@@ -105,10 +105,11 @@ StreamedCloud::Impl::~Impl() = default;
 
 namespace {
 
-// The coarse levels' points, root first, at most kAnchorPoolPoints: whole
-// levels while they fit, then the same share of each node of the next
-// (a prefix of each, a uniform subsample of it).
-PointCloud anchorPoolOf(const std::vector<stream::NodeFacts>& facts, stream::NodeCache& cache) {
+// The coarse levels' points, root first, at most `most` (the root's
+// whole): whole levels while they fit, then the same share of each node
+// of the next (a prefix of each, a uniform subsample of it).
+PointCloud anchorPoolOf(const std::vector<stream::NodeFacts>& facts, stream::NodeCache& cache,
+                        std::uint64_t most) {
   std::vector<std::uint32_t> order(facts.size());
   for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
@@ -122,10 +123,9 @@ PointCloud anchorPoolOf(const std::vector<stream::NodeFacts>& facts, stream::Nod
     std::uint64_t level = 0;
     while (end < order.size() && facts[order[end]].key.depth == facts[order[k]].key.depth)
       level += facts[order[end++]].points;
-    const double f =
-        held + level <= kAnchorPoolPoints
-            ? 1.0
-            : static_cast<double>(kAnchorPoolPoints - held) / static_cast<double>(level);
+    const double f = held + level <= most || held == 0
+                         ? 1.0
+                         : static_cast<double>(most - held) / static_cast<double>(level);
     for (std::size_t j = k; j < end; ++j) {
       take.push_back(order[j]);
       share.push_back(f);
@@ -180,7 +180,12 @@ StreamedCloud::Impl::Impl(std::unique_ptr<stream::NodeSource> src, const StreamO
   samplingInterval = stream::estimatedSamplingInterval(facts);
   if (!(samplingInterval > 0.0))
     samplingInterval = sphere.radius > 0.0f ? sphere.radius * 1e-2 : 1e-2;
-  anchorPool = anchorPoolOf(facts, *cache);
+  // kAnchorPoolPoints, as a cloud loaded whole has, within a sixteenth of
+  // the limit (the pool, its kd-tree and its GPU copy take about three
+  // times its points' bytes).
+  anchorPool = anchorPoolOf(
+      facts, *cache,
+      std::min<std::uint64_t>(kAnchorPoolPoints, memoryLimit / (16 * nodeBytesPerPoint)));
   framing = anchorPool.empty() ? sphere : framingSphere(anchorPool.positions, sphere);
   // The anchors' pool, its kd-tree and GPU copy; the frame's targets and
   // the program: a quarter of the limit, at most 512 MiB.
@@ -204,8 +209,8 @@ stream::NodeSelection StreamedCloud::Impl::select(const LodView& view) {
 
 void StreamedCloud::Impl::reserveFrameCopies(std::uint64_t points) {
   const std::uint64_t room = memoryLimit - reservedBytes;
-  const std::uint64_t frame = points * (nodeBytesPerPoint + gpuBytesPerPoint);
-  cache->setByteLimit(room > frame ? room - frame : 0);
+  frameBytes = points * (nodeBytesPerPoint + gpuBytesPerPoint);
+  cache->setByteLimit(room > frameBytes ? room - frameBytes : 0);
 }
 
 void StreamedCloud::Impl::assemble(const stream::NodeSelection& selection, bool wait,
@@ -279,6 +284,8 @@ StreamedCloud::Status StreamedCloud::status() const {
   s.bytes = c.bytes;
   s.peakBytes = c.peakBytes;
   s.memoryLimit = impl_->memoryLimit;
+  s.frameBytes = impl_->frameBytes;
+  s.reservedBytes = impl_->reservedBytes;
   s.loads = c.loads;
   s.evictions = c.evictions;
   s.capped = impl_->last.capped;

@@ -44,6 +44,7 @@ struct StreamedCloud::Impl {
   std::uint64_t gpuBytesPerPoint = 0;   ///< the renderer's GPU copy
   std::uint64_t reservedBytes = 0;      ///< anchors, frame targets, the rest of the program
   std::uint64_t maxWorkingPoints = 0;   ///< the selection's cap
+  std::uint64_t frameBytes = 0;         ///< reserveFrameCopies()
   Bounds bounds;
   BoundingSphere sphere;
   BoundingSphere framing;
