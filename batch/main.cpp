@@ -191,6 +191,11 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
                  "Override a style key: KEY=VALUE, e.g. painterly.layers=3 (repeatable)")
       ->check(completions(Complete::Nothing));
   option("--seed", render.seed, "Seed of the strokes' jitter and placement");
+  cmd.add_option("--memory-limit", render.memoryLimit,
+                 "A streamed input's memory (one .copc.laz: its nodes are read as frames need "
+                 "them): what the nodes in memory and the frame's copies may take, e.g. 2G or "
+                 "512M (default: half the memory available)")
+      ->check(completions(Complete::Nothing));
   render.cmd = &cmd;
 }
 

@@ -3,6 +3,7 @@
 
 #include <pbpr/camera_path.h>
 #include <pbpr/error.h>
+#include <pbpr/stream.h>
 #include <pbpr/style.h>
 
 #include <cmath>
@@ -85,6 +86,21 @@ const std::vector<std::string>& pathTemplateKinds() {
   return kinds;
 }
 
+namespace {
+
+// What the frames of INPUT are framed by: a streamed COPC file's sphere
+// from its coarse levels (as its renderer frames it), else the whole
+// cloud's.
+WorldSphere framingSphereOf(InputArgs input) {
+  if (streamsInputs(input.inputs)) return StreamedCloud(input.inputs.front()).framingSphere();
+  input.samplingInterval = false;  // only the framing sphere is needed
+  const PointCloud cloud = loadFromArgs(input, nullptr, false, true);
+  const BoundingSphere framing = cloud.framingSphere();
+  return {cloud.origin + glm::dvec3(framing.centre), framing.radius};
+}
+
+}  // namespace
+
 int runPathTemplate(const PathTemplateArgs& a) {
   if (a.keys != 0 && a.keys < 2)
     throw UsageError("--keys must be at least 2, got " + std::to_string(a.keys));
@@ -92,11 +108,7 @@ int runPathTemplate(const PathTemplateArgs& a) {
     throw UsageError("--duration must be above 0 seconds");
   if (!(a.aspect > 0.0f) || !std::isfinite(a.aspect))
     throw UsageError("--aspect must be above 0 (width / height)");
-  InputArgs input = a.input;
-  input.samplingInterval = false;  // only the framing sphere is needed
-  const PointCloud cloud = loadFromArgs(input, nullptr, false, true);
-  const BoundingSphere framing = cloud.framingSphere();
-  const WorldSphere sphere{cloud.origin + glm::dvec3(framing.centre), framing.radius};
+  const WorldSphere sphere = framingSphereOf(a.input);
   CameraPath path;
   path.speed = PathSpeed::Constant;
   if (a.kind == "turntable") {

@@ -143,6 +143,36 @@ Frame drawFrame(Renderer& renderer, const Camera& camera, const RenderArgs& args
   return frame;
 }
 
+void InputCloud::into(Renderer& renderer) {
+  if (streamed)
+    renderer.setStreamedCloud(streamed);
+  else
+    renderer.setPointCloud(std::move(whole));
+}
+
+InputCloud loadInputCloud(const RenderArgs& args, bool quiet, bool progress) {
+  InputCloud cloud;
+  if (!streamsInputs(args.input.inputs)) {
+    cloud.whole = loadFromArgs(args.input, nullptr, quiet, progress);
+    return cloud;
+  }
+  if (DenoiseOptions::parse(args.input.denoise).any()) {
+    throw UsageError("--denoise needs the cloud loaded whole; " + args.input.inputs.front() +
+                     " is streamed (a COPC file): convert it to .laz or .las to denoise it");
+  }
+  StreamOptions options;
+  if (!args.memoryLimit.empty())
+    options.memoryLimit = parseMemorySize(args.memoryLimit, "--memory-limit");
+  cloud.streamed = std::make_shared<StreamedCloud>(args.input.inputs.front(), options);
+  if (!quiet) {
+    const StreamedCloud::Status s = cloud.streamed->status();
+    std::cerr << "pbpr-batch: streaming " << cloud.streamed->name() << " ("
+              << cloud.streamed->points() << " points in " << cloud.streamed->nodes()
+              << " nodes) within " << (s.memoryLimit + (1u << 19)) / (1u << 20) << " MiB\n";
+  }
+  return cloud;
+}
+
 Style resolveStyle(const RenderArgs& args) {
   Style style = args.styleJson.empty() ? loadStyle(args.style)
                                        : styleFromJson(args.styleJson, args.styleSource);
@@ -227,8 +257,8 @@ int runRender(RenderArgs args) {
   if (args.eibpr.transparentBackground && aov == Aov::Color) checkAlphaOutput(args.output);
   checkImageOutputPath(args.output);  // before any work: a bad -o fails at once
   const auto t0 = app::Clock::now();
-  PointCloud cloud = loadFromArgs(args.input);
-  const std::size_t points = cloud.size();
+  InputCloud cloud = loadInputCloud(args, false, true);
+  const std::uint64_t points = cloud.points();
 
   ContextOptions options;
   options.backend = app::chosenBackend(args.backend);
@@ -236,8 +266,11 @@ int runRender(RenderArgs args) {
   Renderer renderer(*context);
   {
     const StepProgress step(
-        "preparing " + std::to_string(points) + " points (level of detail, upload)", false);
-    renderer.setPointCloud(std::move(cloud));  // the renderer keeps it: no copy
+        cloud.streamed
+            ? std::string("preparing the streamed cloud (its root node, upload)")
+            : "preparing " + std::to_string(points) + " points (level of detail, upload)",
+        false);
+    cloud.into(renderer);  // the renderer keeps it: no copy
   }
 
   const Camera camera = placeCamera(args, style, renderer);

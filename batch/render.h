@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -49,8 +50,21 @@ struct RenderArgs {
   std::string background;            ///< --background R,G,B or transparent
   int tileSize = 0;                  ///< --tile-size: 0, tiles only beyond the GL limits
   bool stats = false;
-  bool explain = false;  ///< --explain: the frame graph as it ran, on stderr
+  bool explain = false;     ///< --explain: the frame graph as it ran, on stderr
+  std::string memoryLimit;  ///< --memory-limit: a streamed input's (empty: the default)
 };
+
+/// INPUT as the frames take it: one .copc.laz is streamed (each frame waits
+/// for the nodes it selects, within --memory-limit), anything else is
+/// loaded whole.
+struct InputCloud {
+  PointCloud whole;
+  std::shared_ptr<StreamedCloud> streamed;
+  std::uint64_t points() const { return streamed ? streamed->points() : whole.size(); }
+  /// Hands it to the renderer (the whole cloud moved in: no copy).
+  void into(Renderer& renderer);
+};
+InputCloud loadInputCloud(const RenderArgs& args, bool quiet, bool progress);
 
 /// The settings of a frame: the style first, then the options given on the
 /// command line, then --set overrides, then --seed; validated.

@@ -348,7 +348,7 @@ void writeSequence(const SequenceArgs& t, const Plan& plan) {
 int renderSequence(const RenderArgs& args, const SequenceArgs& t, const FrameSource& source,
                    const Plan& plan, const fs::path& manifestPath, nlohmann::json& manifest) {
   const fs::path dir(t.outputDir);
-  PointCloud cloud = loadFromArgs(args.input, nullptr, t.quiet, !t.quiet);
+  InputCloud cloud = loadInputCloud(args, t.quiet, !t.quiet);
   ContextOptions options;
   options.backend = app::chosenBackend(args.backend);
   auto context = createContext(options);
@@ -360,8 +360,11 @@ int renderSequence(const RenderArgs& args, const SequenceArgs& t, const FrameSou
   Renderer renderer(*context);
   {
     const StepProgress step(
-        "preparing " + std::to_string(cloud.size()) + " points (level of detail, upload)", t.quiet);
-    renderer.setPointCloud(std::move(cloud));
+        cloud.streamed
+            ? std::string("preparing the streamed cloud (its root node, upload)")
+            : "preparing " + std::to_string(cloud.points()) + " points (level of detail, upload)",
+        t.quiet);
+    cloud.into(renderer);
   }
   const float aspect = static_cast<float>(plan.width) / static_cast<float>(plan.height);
   // Every camera of this run first: a source that refuses one (a path whose

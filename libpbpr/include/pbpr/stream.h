@@ -61,6 +61,10 @@ class StreamedCloud {
   const std::string& name() const;
   std::uint64_t points() const;  ///< of the whole file
   std::size_t nodes() const;     ///< of the hierarchy
+  /// The sphere a renderer of this cloud frames by default, world
+  /// coordinates (Renderer::framingSphere): around the dense part of its
+  /// coarse levels' points.
+  WorldSphere framingSphere() const;
 
   struct Status {
     std::size_t wanted = 0;       ///< nodes the last frame selected

@@ -186,7 +186,7 @@ StreamedCloud::Impl::Impl(std::unique_ptr<stream::NodeSource> src, const StreamO
   anchorPool = anchorPoolOf(
       facts, *cache,
       std::min<std::uint64_t>(kAnchorPoolPoints, memoryLimit / (16 * nodeBytesPerPoint)));
-  framing = anchorPool.empty() ? sphere : framingSphere(anchorPool.positions, sphere);
+  framing = anchorPool.empty() ? sphere : pbpr::framingSphere(anchorPool.positions, sphere);
   // The anchors' pool, its kd-tree and GPU copy; the frame's targets and
   // the program: a quarter of the limit, at most 512 MiB.
   reservedBytes = std::min(memoryLimit / 4, 512 * kMiB) + 3 * stream::pointBytes(anchorPool);
@@ -273,6 +273,10 @@ std::uint64_t StreamedCloud::points() const {
 }
 std::size_t StreamedCloud::nodes() const {
   return impl_->facts.size();
+}
+
+WorldSphere StreamedCloud::framingSphere() const {
+  return {impl_->source->origin() + glm::dvec3(impl_->framing.centre), impl_->framing.radius};
 }
 
 StreamedCloud::Status StreamedCloud::status() const {
