@@ -113,7 +113,6 @@ add_library(pbpr SHARED
   src/painterly/style_fields.cpp
   src/painterly/coherence.cpp
   src/sys/memory.cpp
-  src/stream/copc_placeholder.cpp
   src/stream/node_cache.cpp
   src/stream/node_selection.cpp
   src/stream/streamed_cloud.cpp
