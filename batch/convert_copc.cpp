@@ -44,8 +44,8 @@ int runConvertCopc(const InputArgs& input, const std::string& output,
             << r.points << " points in " << r.nodes << " nodes, depth " << r.depth << ", "
             << r.fileBytes / 1000000 << " MB";
   if (r.bucketPasses > 0)
-    std::cerr << "; " << r.bucketPasses << " passes through " << r.tempBytes / 1000000
-              << " MB of temporary files";
+    std::cerr << "; " << r.bucketPasses << (r.bucketPasses == 1 ? " pass" : " passes")
+              << " through " << r.tempBytes / 1000000 << " MB of temporary files";
   std::cerr << "; loading " << static_cast<long>(loadMs) << " ms, writing "
             << static_cast<long>(app::msSince(t0) - loadMs) << " ms)\n";
   return app::kExitOk;

@@ -48,6 +48,7 @@ class FileItems : public ItemSource {
       : path_(std::move(path)), itemSize_(itemSize), count_(count) {}
   std::uint64_t count() const override { return count_; }
   void forEach(const std::function<void(const std::uint8_t*, std::size_t)>& batch) const override {
+    if (count_ == 0) return;
     FilePtr f(std::fopen(path_.c_str(), "rb"));
     if (!f) throw Error(path_ + ": cannot reopen the temporary file: " + std::strerror(errno));
     const std::size_t perBlock = std::max<std::size_t>(1, (4u << 20) / itemSize_);
@@ -65,6 +66,59 @@ class FileItems : public ItemSource {
   std::string path_;
   std::size_t itemSize_;
   std::uint64_t count_;
+};
+
+// Temporary files of items, one per index, opened when first written to;
+// each read back as an ItemSource once closed.
+class ItemFiles {
+ public:
+  ItemFiles(std::string prefix, std::size_t n, std::size_t itemSize, std::string outputName)
+      : prefix_(std::move(prefix)),
+        itemSize_(itemSize),
+        outputName_(std::move(outputName)),
+        files_(n),
+        counts_(n, 0) {}
+
+  void write(std::size_t i, const std::uint8_t* item) {
+    if (!files_[i]) {
+      files_[i].reset(std::fopen(path(i).c_str(), "wb"));
+      if (!files_[i])
+        throw Error(path(i) + ": cannot create a temporary file for " + outputName_ + ": " +
+                    std::strerror(errno));
+      std::setvbuf(files_[i].get(), nullptr, _IOFBF, kFileBufferBytes);
+    }
+    if (std::fwrite(item, itemSize_, 1, files_[i].get()) != 1) failed(i);
+    ++counts_[i];
+  }
+  void close() {
+    for (std::size_t i = 0; i < files_.size(); ++i) {
+      if (files_[i] && std::fclose(files_[i].release()) != 0) failed(i);
+    }
+  }
+  std::uint64_t count(std::size_t i) const { return counts_[i]; }
+  std::uint64_t total() const {
+    std::uint64_t n = 0;
+    for (std::uint64_t c : counts_) n += c;
+    return n;
+  }
+  FileItems source(std::size_t i) const { return FileItems(path(i), itemSize_, counts_[i]); }
+  void remove(std::size_t i) const {
+    std::error_code ec;
+    if (counts_[i] > 0) std::filesystem::remove(path(i), ec);
+  }
+
+ private:
+  std::string path(std::size_t i) const { return prefix_ + std::to_string(i); }
+  [[noreturn]] void failed(std::size_t i) const {
+    throw Error(path(i) + ": cannot write the temporary file (disk full?) for " + outputName_ +
+                ": " + std::strerror(errno != 0 ? errno : EIO));
+  }
+
+  std::string prefix_;
+  std::size_t itemSize_;
+  std::string outputName_;
+  std::vector<FilePtr> files_;
+  std::vector<std::uint64_t> counts_;
 };
 
 // The thresholds of one bucketing pass: per cell of each level above the
@@ -120,8 +174,7 @@ class Builder {
   void bucketPass(const stream::NodeKey& key, const ItemSource& source, double a);
   PassPlan planPass(const stream::NodeKey& key, const ItemSource& source, double a) const;
   std::size_t fineCell(const stream::NodeKey& key, const std::uint8_t* item) const;
-  void emitTopNodes(const stream::NodeKey& key, const PassPlan& plan,
-                    std::array<std::vector<std::vector<std::uint8_t>>, kBucketLevels>& top);
+  void emitTopNodes(const stream::NodeKey& key, const PassPlan& plan, ItemFiles& top);
 
   const OctreeFrame& frame_;
   const OctreeBuildParams& p_;
@@ -138,19 +191,26 @@ void Builder::inMemory(const stream::NodeKey& key, std::vector<std::uint8_t> ite
     sink_(key, items.data(), n);
     return;
   }
+  // Where each item goes (8: this node, else the child), counted first so
+  // that every list is allocated once.
   const double b = keepThreshold(a, double(n));
-  std::vector<std::uint8_t> mine;
-  std::array<std::vector<std::uint8_t>, 8> children;
+  std::vector<std::uint8_t> to(n);
+  std::array<std::size_t, 9> sizes{};
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint8_t* item = items.data() + i * S_;
-    std::vector<std::uint8_t>& to =
-        below(item, b) ? mine : children[childIndex(frame_.cellOf(item, key.depth + 1))];
-    to.insert(to.end(), item, item + S_);
+    to[i] = below(item, b) ? 8 : std::uint8_t(childIndex(frame_.cellOf(item, key.depth + 1)));
+    ++sizes[to[i]];
+  }
+  std::array<std::vector<std::uint8_t>, 9> lists;
+  for (int c = 0; c < 9; ++c) lists[c].resize(sizes[c] * S_);
+  std::array<std::size_t, 9> filled{};
+  for (std::size_t i = 0; i < n; ++i) {
+    std::memcpy(&lists[to[i]][filled[to[i]]++ * S_], items.data() + i * S_, S_);
   }
   std::vector<std::uint8_t>().swap(items);
-  sink_(key, mine.data(), mine.size() / S_);
-  std::vector<std::uint8_t>().swap(mine);
-  for (int c = 0; c < 8; ++c) inMemory(childKey(key, c), std::move(children[c]), b);
+  sink_(key, lists[8].data(), sizes[8]);
+  std::vector<std::uint8_t>().swap(lists[8]);
+  for (int c = 0; c < 8; ++c) inMemory(childKey(key, c), std::move(lists[c]), b);
 }
 
 std::size_t Builder::fineCell(const stream::NodeKey& key, const std::uint8_t* item) const {
@@ -203,8 +263,15 @@ PassPlan Builder::planPass(const stream::NodeKey& key, const ItemSource& source,
   return plan;
 }
 
-void Builder::emitTopNodes(const stream::NodeKey& key, const PassPlan& plan,
-                           std::array<std::vector<std::vector<std::uint8_t>>, kBucketLevels>& top) {
+// The cells above the buckets, all levels in one index: level r's cells
+// follow the 8^0 + ... + 8^(r-1) of the levels above.
+std::size_t topIndex(int level, std::size_t cell) {
+  std::size_t first = 0;
+  for (int r = 0; r < level; ++r) first += std::size_t(1) << (3 * r);
+  return first + cell;
+}
+
+void Builder::emitTopNodes(const stream::NodeKey& key, const PassPlan& plan, ItemFiles& top) {
   for (int r = 0; r < kBucketLevels; ++r) {
     const std::int32_t side = 1 << r;
     for (std::int32_t z = 0; z < side; ++z)
@@ -212,10 +279,13 @@ void Builder::emitTopNodes(const stream::NodeKey& key, const PassPlan& plan,
         for (std::int32_t x = 0; x < side; ++x) {
           const std::size_t i = cellIndex(r, x, y, z);
           if (plan.inherited[r][i] >= 1.0 || plan.counts[r][i] == 0) continue;
-          std::vector<std::uint8_t>& items = top[r][i];
+          std::vector<std::uint8_t> items;
+          top.source(topIndex(r, i)).forEach([&](const std::uint8_t* d, std::size_t k) {
+            items.insert(items.end(), d, d + k * S_);
+          });
           sink_({key.depth + r, key.x * side + x, key.y * side + y, key.z * side + z}, items.data(),
                 items.size() / S_);
-          std::vector<std::uint8_t>().swap(items);
+          top.remove(topIndex(r, i));
         }
   }
 }
@@ -223,28 +293,14 @@ void Builder::emitTopNodes(const stream::NodeKey& key, const PassPlan& plan,
 void Builder::bucketPass(const stream::NodeKey& key, const ItemSource& source, double a) {
   ++stats_.passes;
   const PassPlan plan = planPass(key, source, a);
-  const int pass = files_++;
-  std::vector<std::string> paths(kFineCells);
-  std::vector<FilePtr> files(kFineCells);
-  std::vector<std::uint64_t> written(kFineCells, 0);
-  std::array<std::vector<std::vector<std::uint8_t>>, kBucketLevels> top;
-  for (int r = 0; r < kBucketLevels; ++r) top[r].resize(std::size_t(1) << (3 * r));
-  const auto bucketFile = [&](std::size_t cell) -> std::FILE* {
-    if (!files[cell]) {
-      paths[cell] = p_.tempDir + "/pass" + std::to_string(pass) + "-cell" + std::to_string(cell);
-      files[cell].reset(std::fopen(paths[cell].c_str(), "wb"));
-      if (!files[cell])
-        throw Error(paths[cell] + ": cannot create a temporary file for " + p_.outputName + ": " +
-                    std::strerror(errno));
-      std::setvbuf(files[cell].get(), nullptr, _IOFBF, kFileBufferBytes);
-    }
-    return files[cell].get();
-  };
+  const std::string prefix = p_.tempDir + "/pass" + std::to_string(files_++);
+  ItemFiles buckets(prefix + "-cell", kFineCells, S_, p_.outputName);
+  ItemFiles top(prefix + "-node", topIndex(kBucketLevels, 0), S_, p_.outputName);
+  constexpr std::int32_t side = 1 << kBucketLevels;
   source.forEach([&](const std::uint8_t* d, std::size_t k) {
     for (std::size_t i = 0; i < k; ++i) {
       const std::uint8_t* item = d + i * S_;
       const std::size_t fine = fineCell(key, item);
-      const std::int32_t side = 1 << kBucketLevels;
       const std::int32_t fx = std::int32_t(fine % side), fy = std::int32_t((fine / side) % side),
                          fz = std::int32_t(fine / (side * side));
       bool kept = false;
@@ -252,34 +308,26 @@ void Builder::bucketPass(const stream::NodeKey& key, const ItemSource& source, d
         const int up = kBucketLevels - r;
         const std::size_t c = cellIndex(r, fx >> up, fy >> up, fz >> up);
         if (below(item, plan.keep[r][c])) {
-          top[r][c].insert(top[r][c].end(), item, item + S_);
+          top.write(topIndex(r, c), item);
           kept = true;
         }
       }
-      if (kept) continue;
-      if (std::fwrite(item, S_, 1, bucketFile(fine)) != 1)
-        throw Error(paths[fine] + ": cannot write the temporary file (disk full?) for " +
-                    p_.outputName);
-      ++written[fine];
+      if (!kept) buckets.write(fine, item);
     }
   });
-  for (std::size_t c = 0; c < files.size(); ++c) {
-    if (files[c] && std::fclose(files[c].release()) != 0)
-      throw Error(paths[c] + ": cannot write the temporary file (disk full?) for " + p_.outputName);
-    stats_.tempBytes += written[c] * S_;
-  }
+  buckets.close();
+  top.close();
+  stats_.tempBytes += (buckets.total() + top.total()) * S_;
   emitTopNodes(key, plan, top);
-  const std::int32_t side = 1 << kBucketLevels;
   for (std::int32_t z = 0; z < side; ++z)
     for (std::int32_t y = 0; y < side; ++y)
       for (std::int32_t x = 0; x < side; ++x) {
         const std::size_t c = cellIndex(kBucketLevels, x, y, z);
-        if (written[c] == 0) continue;
+        if (buckets.count(c) == 0) continue;
         const stream::NodeKey cell{key.depth + kBucketLevels, key.x * side + x, key.y * side + y,
                                    key.z * side + z};
-        fromSource(cell, FileItems(paths[c], S_, written[c]), plan.inherited[kBucketLevels][c]);
-        std::error_code ec;
-        std::filesystem::remove(paths[c], ec);
+        fromSource(cell, buckets.source(c), plan.inherited[kBucketLevels][c]);
+        buckets.remove(c);
       }
 }
 

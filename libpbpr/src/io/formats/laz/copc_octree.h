@@ -9,9 +9,10 @@
 //
 // What fits the memory limit is built in memory. A larger set is read
 // twice: once to count its points in the cells three levels down, once to
-// keep the nodes of the three levels above them (thresholds from those
-// counts) and to write the rest into one temporary file per cell; each
-// file is then built the same way, on its own.
+// write the points of the nodes of the three levels above them
+// (thresholds from those counts) into a temporary file per node and the
+// rest into one per cell. The nodes are then handed on one at a time, and
+// each cell's file is built the same way, on its own.
 
 #include <cstddef>
 #include <cstdint>
