@@ -9,13 +9,17 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <limits>
+#include <mutex>
 #include <random>
+#include <thread>
 
 #include "io/formats/las/las_writer.h"
 #include "io/formats/laz/copc_format.h"
@@ -158,30 +162,27 @@ class CopcFileWriter {
     write(start);
   }
 
+  /// Takes a node's records; nodes are encoded a batch at a time on every
+  /// core and written in the order they came, so the file's bytes do not
+  /// depend on the threads.
   void addNode(const stream::NodeKey& key, const std::uint8_t* items, std::size_t n) {
-    HierarchyEntry e;
-    e.key = key;
     stats_.depth = std::max(stats_.depth, key.depth);
-    if (n > 0) {
-      const std::size_t R = L_.plan.recordLength, S = itemBytes(R);
-      records_.resize(n * R);
-      for (std::size_t i = 0; i < n; ++i) {
-        std::memcpy(&records_[i * R], items + i * S, R);
-        double gps;
-        std::memcpy(&gps, items + i * S + 22, 8);
-        stats_.gpsMin = std::min(stats_.gpsMin, gps);
-        stats_.gpsMax = std::max(stats_.gpsMax, gps);
-      }
-      stats_.points += n;
-      chunk_.clear();
-      io::laz::encodeChunk(L_.items, records_.data(), static_cast<std::uint32_t>(n), chunk_);
-      e.offset = position_;
-      e.byteSize = static_cast<std::int32_t>(chunk_.size());
-      e.pointCount = static_cast<std::int32_t>(n);
-      chunks_.push_back({n, chunk_.size()});
-      write(chunk_);
+    Pending node;
+    node.entry.key = key;
+    node.entry.pointCount = static_cast<std::int32_t>(n);
+    const std::size_t R = L_.plan.recordLength, S = itemBytes(R);
+    node.records.resize(n * R);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::memcpy(&node.records[i * R], items + i * S, R);
+      double gps;
+      std::memcpy(&gps, items + i * S + 22, 8);
+      stats_.gpsMin = std::min(stats_.gpsMin, gps);
+      stats_.gpsMax = std::max(stats_.gpsMax, gps);
     }
-    entries_.push_back(e);
+    stats_.points += n;
+    pendingPoints_ += n;
+    pending_.push_back(std::move(node));
+    if (pending_.size() >= 4 * threads_ || pendingPoints_ >= kBatchPoints) flush();
   }
 
   CopcWriteReport finish(const io::LasRecordStats& records);
@@ -201,6 +202,14 @@ class CopcFileWriter {
   }
   std::vector<std::uint8_t> hierarchyEvlr() const;
   CopcInfo finalInfo(std::uint64_t evlrStart) const;
+  void flush();
+
+  struct Pending {
+    HierarchyEntry entry;
+    std::vector<std::uint8_t> records, chunk;
+  };
+  /// Points held for encoding at most (about 40 MB of records).
+  static constexpr std::size_t kBatchPoints = 1 << 20;
 
   std::string target_;
   const CopcLayout& L_;
@@ -208,11 +217,59 @@ class CopcFileWriter {
   std::FILE* file_ = nullptr;
   std::uint64_t position_ = 0;
   std::uint64_t pointDataOffset_ = 0;
-  std::vector<std::uint8_t> records_, chunk_;
+  std::size_t threads_ = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<Pending> pending_;
+  std::size_t pendingPoints_ = 0;
   std::vector<io::laz::ChunkEntry> chunks_;
   std::vector<HierarchyEntry> entries_;
   NodeStats stats_;
 };
+
+void CopcFileWriter::flush() {
+  std::atomic<std::size_t> next{0};
+  const auto encode = [&] {
+    for (std::size_t i; (i = next++) < pending_.size();) {
+      Pending& p = pending_[i];
+      if (p.entry.pointCount > 0)
+        io::laz::encodeChunk(L_.items, p.records.data(), std::uint32_t(p.entry.pointCount),
+                             p.chunk);
+    }
+  };
+  std::vector<std::thread> helpers;
+  std::exception_ptr failure;
+  std::mutex failureMutex;
+  const auto fail = [&] {
+    const std::lock_guard<std::mutex> lock(failureMutex);
+    if (!failure) failure = std::current_exception();
+    next = pending_.size();
+  };
+  for (std::size_t t = 1; t < std::min(threads_, pending_.size()); ++t)
+    helpers.emplace_back([&] {
+      try {
+        encode();
+      } catch (...) {
+        fail();
+      }
+    });
+  try {
+    encode();
+  } catch (...) {
+    fail();
+  }
+  for (std::thread& t : helpers) t.join();
+  if (failure) std::rethrow_exception(failure);
+  for (Pending& p : pending_) {
+    if (p.entry.pointCount > 0) {
+      p.entry.offset = position_;
+      p.entry.byteSize = static_cast<std::int32_t>(p.chunk.size());
+      chunks_.push_back({std::uint64_t(p.entry.pointCount), p.chunk.size()});
+      write(p.chunk);
+    }
+    entries_.push_back(p.entry);
+  }
+  pending_.clear();
+  pendingPoints_ = 0;
+}
 
 std::vector<std::uint8_t> CopcFileWriter::hierarchyEvlr() const {
   std::vector<std::uint8_t> evlr(kEvlrHeaderBytes, 0);
@@ -238,6 +295,7 @@ CopcInfo CopcFileWriter::finalInfo(std::uint64_t evlrStart) const {
 }
 
 CopcWriteReport CopcFileWriter::finish(const io::LasRecordStats& records) {
+  flush();
   const std::uint64_t tableOffset = position_;
   std::vector<std::uint8_t> table(8, 0);  // version 0, then the chunk count
   putAt(table.data() + 4, static_cast<std::uint32_t>(chunks_.size()));
