@@ -4,6 +4,7 @@
 
 #include <pbpr/copc.h>
 #include <pbpr/error.h>
+#include <pbpr/stream.h>
 
 #include <algorithm>
 #include <cctype>
@@ -27,7 +28,7 @@ bool isCopcOutput(const std::string& path) {
 int runConvertCopc(const InputArgs& input, const std::string& output,
                    const std::string& memoryLimit) {
   CopcWriteOptions options;
-  if (!memoryLimit.empty()) options.memoryLimit = parseByteSize(memoryLimit);
+  if (!memoryLimit.empty()) options.memoryLimit = parseMemorySize(memoryLimit, "--memory-limit");
   // The folder is checked before the work: a bad -o fails at once.
   const std::filesystem::path out(output);
   const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : ".";

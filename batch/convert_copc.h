@@ -12,7 +12,8 @@ namespace pbpr::cli {
 bool isCopcOutput(const std::string& path);
 
 /// Loads the inputs and writes `output` as COPC, building the octree within
-/// `memoryLimit` ("" or a size such as 2G, 512M: parseByteSize). Prints
+/// `memoryLimit` ("" for the default, or a size such as 2G, 512M:
+/// parseMemorySize). Prints
 /// what it wrote on stderr. Returns the exit code.
 int runConvertCopc(const InputArgs& input, const std::string& output,
                    const std::string& memoryLimit);

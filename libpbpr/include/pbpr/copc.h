@@ -16,8 +16,8 @@
 namespace pbpr {
 
 struct CopcWriteOptions {
-  /// Bytes of points the build may hold at once; 0: half the memory
-  /// available (sys::availableMemoryBytes), at least 64 MiB.
+  /// Bytes of points the build may hold at once; 0: defaultMemoryLimit()
+  /// (pbpr/stream.h: half the memory available, at least 256 MiB).
   std::uint64_t memoryLimit = 0;
   /// Points a node above the leaves holds, on average.
   std::uint32_t nodePoints = 50000;
@@ -44,10 +44,5 @@ struct CopcWriteReport {
 /// pbpr::Error naming the file.
 CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& cloud,
                                     const CopcWriteOptions& options = {});
-
-/// "2G", "512M", "64k", "1.5G" or a plain number of bytes (suffixes are
-/// powers of 1024, upper or lower case, an optional trailing B). Throws
-/// pbpr::UsageError for anything else or for 0.
-std::uint64_t parseByteSize(const std::string& text);
 
 }  // namespace pbpr

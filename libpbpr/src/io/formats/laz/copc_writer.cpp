@@ -6,6 +6,7 @@
 // temporary name and renamed into place.
 #include <pbpr/copc.h>
 #include <pbpr/error.h>
+#include <pbpr/stream.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -25,7 +26,6 @@
 #include "io/formats/laz/copc_format.h"
 #include "io/formats/laz/copc_octree.h"
 #include "random.h"
-#include "sys/memory.h"
 #include "sys/temporary_file.h"
 
 namespace pbpr {
@@ -334,12 +334,6 @@ CopcWriteReport CopcFileWriter::finish(const io::LasRecordStats& records) {
   return report;
 }
 
-std::uint64_t defaultMemoryLimit() {
-  const std::uint64_t available = sys::availableMemoryBytes();
-  if (available == 0) return 1ull << 30;
-  return std::max<std::uint64_t>(available / 2, 64ull << 20);
-}
-
 }  // namespace
 
 CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& cloud,
@@ -360,7 +354,7 @@ CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& c
   params.recordLength = layout.plan.recordLength;
   params.nodePoints = options.nodePoints;
   params.leafPoints = options.leafPoints;
-  params.memoryLimit = options.memoryLimit ? options.memoryLimit : defaultMemoryLimit();
+  params.memoryLimit = options.memoryLimit ? options.memoryLimit : pbpr::defaultMemoryLimit();
   params.tempDir = temp.string();
   params.outputName = path;
   CopcFileWriter writer(path, layout);
@@ -376,35 +370,6 @@ CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& c
   report.bucketPasses = stats.passes;
   report.tempBytes = stats.tempBytes;
   return report;
-}
-
-std::uint64_t parseByteSize(const std::string& text) {
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  std::string unit = text.substr(used);
-  if (!unit.empty() && (unit.back() == 'B' || unit.back() == 'b') && unit.size() > 1)
-    unit.pop_back();
-  double factor = 1.0;
-  if (unit == "k" || unit == "K")
-    factor = 1024.0;
-  else if (unit == "m" || unit == "M")
-    factor = 1024.0 * 1024.0;
-  else if (unit == "g" || unit == "G")
-    factor = 1024.0 * 1024.0 * 1024.0;
-  else if (unit == "t" || unit == "T")
-    factor = 1024.0 * 1024.0 * 1024.0 * 1024.0;
-  else if (!unit.empty() && unit != "B" && unit != "b")
-    used = 0;
-  const double bytes = value * factor;
-  if (used == 0 || !(bytes >= 1.0) || bytes > 1.8e19)
-    throw UsageError("'" + text +
-                     "' is not a size: use bytes or a number with K, M, G or T (2G, 512M)");
-  return static_cast<std::uint64_t>(bytes);
 }
 
 }  // namespace pbpr
