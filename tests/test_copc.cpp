@@ -535,3 +535,37 @@ TEST(CopcRead, TheLazReaderGivesTheSamePoints) {
   EXPECT_EQ(whole.size(), 20000u);
   EXPECT_EQ(filePoints(whole, source.header(), 1.0), readAllNodes(source));
 }
+
+// A file whose nodes keep their points sorted along x (as a writer that
+// sorts would): the node source's order makes every prefix a uniform
+// subsample all the same. The first fifth of the root's points spreads
+// over its x range as the whole root does (sorted, it would be the lowest
+// fifth).
+TEST(CopcRead, EveryPrefixOfANodeIsAUniformSubsample) {
+  PointCloud cloud = loadBuiltin("builtin:dense:20000");
+  std::vector<std::size_t> order(cloud.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return cloud.positions[a].x < cloud.positions[b].x;
+  });
+  PointCloud sorted;
+  sorted.origin = cloud.origin;
+  for (std::size_t i : order) {
+    sorted.positions.push_back(cloud.positions[i]);
+    sorted.colors.push_back(cloud.colors[i]);
+  }
+  const fs::path file = testDir("prefix") / "sorted.copc.laz";
+  writePointCloudCopc(file.string(), sorted, smallNodes());
+  const CopcSource source(file.string());
+  const PointCloud root = source.load(0);
+  ASSERT_GT(root.size(), 500u);
+  const auto meanX = [&](std::size_t n) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) sum += root.positions[i].x;
+    return sum / double(n);
+  };
+  const Bounds box = root.bounds();
+  const double spread = double(box.max.x - box.min.x);
+  // A uniform fifth's mean is within a few standard errors (spread / sqrt(12 n)) of the whole's.
+  EXPECT_NEAR(meanX(root.size() / 5), meanX(root.size()), 0.1 * spread);
+}
