@@ -1,5 +1,6 @@
-// convert's COPC output: the inputs loaded as for every command, then the
-// octree built and written by writePointCloudCopc.
+// convert's COPC output: one input (or several to denoise) loaded as for
+// every command and written by writePointCloudCopc; several files written
+// by writeInputsCopc, which loads them one at a time.
 #include "convert_copc.h"
 
 #include <pbpr/copc.h>
@@ -36,19 +37,36 @@ int runConvertCopc(const InputArgs& input, const std::string& output,
   if (!std::filesystem::is_directory(dir, ec))
     throw Error(output + ": folder " + dir.string() + " does not exist");
   const auto t0 = app::Clock::now();
-  InputArgs args = input;
-  args.samplingInterval = false;  // a COPC file does not keep it
-  const PointCloud cloud = loadFromArgs(args);
-  const double loadMs = app::msSince(t0);
-  const CopcWriteReport r = writePointCloudCopc(output, cloud, options);
+  CopcWriteReport r;
+  std::string how;
+  if (input.inputs.size() > 1 && !DenoiseOptions::parse(input.denoise).any()) {
+    // Several files (tiles): each loaded on its own while the octree is
+    // built, never all at once.
+    LoadOptions load;
+    load.computeSamplingInterval = false;
+    load.strict = input.strict;
+    load.progress = loadProgressPrinter();
+    LoadReport report;
+    r = writeInputsCopc(output, input.inputs, load, options, &report);
+    for (const std::string& w : report.warnings) std::cerr << "warning: " << w << "\n";
+    how =
+        "inputs read one at a time, " + std::to_string(static_cast<long>(app::msSince(t0))) + " ms";
+  } else {
+    InputArgs args = input;
+    args.samplingInterval = false;  // a COPC file does not keep it
+    const PointCloud cloud = loadFromArgs(args);
+    const double loadMs = app::msSince(t0);
+    r = writePointCloudCopc(output, cloud, options);
+    how = "loading " + std::to_string(static_cast<long>(loadMs)) + " ms, writing " +
+          std::to_string(static_cast<long>(app::msSince(t0) - loadMs)) + " ms";
+  }
   std::cerr << "pbpr-batch: wrote " << output << " (COPC, point format " << r.pointFormat << ", "
             << r.points << " points in " << r.nodes << " nodes, depth " << r.depth << ", "
             << r.fileBytes / 1000000 << " MB";
   if (r.bucketPasses > 0)
     std::cerr << "; " << r.bucketPasses << (r.bucketPasses == 1 ? " pass" : " passes")
               << " through " << r.tempBytes / 1000000 << " MB of temporary files";
-  std::cerr << "; loading " << static_cast<long>(loadMs) << " ms, writing "
-            << static_cast<long>(app::msSince(t0) - loadMs) << " ms)\n";
+  std::cerr << "; " << how << ")\n";
   return app::kExitOk;
 }
 

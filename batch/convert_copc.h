@@ -11,7 +11,8 @@ namespace pbpr::cli {
 /// True for an output name ending in .copc.laz (any case).
 bool isCopcOutput(const std::string& path);
 
-/// Loads the inputs and writes `output` as COPC, building the octree within
+/// Writes the inputs to `output` as COPC (several files without denoising:
+/// loaded one at a time, never merged), building the octree within
 /// `memoryLimit` ("" for the default, or a size such as 2G, 512M:
 /// parseMemorySize). Prints
 /// what it wrote on stderr. Returns the exit code.

@@ -569,3 +569,71 @@ TEST(CopcRead, EveryPrefixOfANodeIsAUniformSubsample) {
   // A uniform fifth's mean is within a few standard errors (spread / sqrt(12 n)) of the whole's.
   EXPECT_NEAR(meanX(root.size() / 5), meanX(root.size()), 0.1 * spread);
 }
+
+// ---- Several inputs, never merged -----------------------------------------
+
+namespace {
+
+// builtin:dense:N cut into three PLY tiles by x; the last without colour.
+std::vector<std::string> writeTiles(const fs::path& dir, std::size_t n) {
+  const PointCloud cloud = loadBuiltin("builtin:dense:" + std::to_string(n));
+  std::vector<std::string> paths;
+  for (int t = 0; t < 3; ++t) {
+    std::vector<std::size_t> keep;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      const float x = cloud.positions[i].x;
+      if ((t == 0 && x < -0.3f) || (t == 1 && x >= -0.3f && x < 0.3f) || (t == 2 && x >= 0.3f))
+        keep.push_back(i);
+    }
+    PointCloud tile = cloud;
+    tile.keep(keep);
+    if (t == 2) tile.colors.clear();
+    paths.push_back((dir / ("tile" + std::to_string(t) + ".ply")).string());
+    writePointCloudPly(paths.back(), tile);
+  }
+  return paths;
+}
+
+}  // namespace
+
+// Three tiles written without ever being merged, under a memory limit
+// that sends the build through temporary files: the file holds the
+// points the merged tiles have (black where a tile had no colour).
+TEST(CopcInputs, TilesConvertOneAtATime) {
+  const fs::path dir = testDir("tiles");
+  const std::vector<std::string> tiles = writeTiles(dir, 30000);
+  LoadOptions load;
+  load.computeSamplingInterval = false;
+  CopcWriteOptions options = smallNodes();
+  options.nodePoints = 100;
+  options.leafPoints = 300;
+  options.memoryLimit = 256 << 10;
+  const fs::path out = dir / "tiles.copc.laz";
+  LoadReport report;
+  const CopcWriteReport r = writeInputsCopc(out.string(), tiles, load, options, &report);
+  EXPECT_EQ(r.points, 30000u);
+  EXPECT_EQ(r.pointFormat, 7);
+  EXPECT_GE(r.bucketPasses, 1);
+  EXPECT_EQ(report.inputs.size(), 3u);
+  const CopcSource source(out.string());
+  expectHierarchyConsistent(source);
+  const PointCloud merged = loadInputs(tiles, load);
+  EXPECT_EQ(readAllNodes(source), filePoints(merged, source.header(), 1.0));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 4)
+      << "the tiles and the output, no temporary left";
+
+  load.denoise = DenoiseOptions::parse("sor");
+  EXPECT_THROW(writeInputsCopc(out.string(), tiles, load, options), UsageError);
+}
+
+TEST(CopcCli, ConvertTilesReadsThemOneAtATime) {
+  const fs::path dir = testDir("cli_tiles");
+  const std::vector<std::string> tiles = writeTiles(dir, 20000);
+  const std::string out = (dir / "tiles.copc.laz").string();
+  const auto r =
+      test::runProcess({PBPR_BATCH_EXE, "convert", tiles[0], tiles[1], tiles[2], "-o", out});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("20000 points"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("inputs read one at a time"), std::string::npos) << r.err;
+  EXPECT_EQ(CopcSource(out).header().points, 20000u);
+}

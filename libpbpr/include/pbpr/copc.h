@@ -8,10 +8,12 @@
 // octree's cells through temporary files first, then each cell's subtree
 // is built on its own.
 
+#include <pbpr/io.h>
 #include <pbpr/point_cloud.h>
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace pbpr {
 
@@ -44,5 +46,18 @@ struct CopcWriteReport {
 /// pbpr::Error naming the file.
 CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& cloud,
                                     const CopcWriteOptions& options = {});
+
+/// Writes the points of `inputs` as one COPC file without ever holding
+/// them merged: each input is loaded on its own (as loadInputs({input},
+/// load) loads it) once to learn the bounds, then again each time the
+/// build reads its points (once when they fit the memory limit, twice
+/// more a bucketing pass), so tiles that together exceed memory convert.
+/// Colour where any input has it (black for those without), intensity as
+/// writePointCloudCopc. The loads' reports go into `report`. Throws
+/// UsageError when `load` asks for denoising (it needs the merged cloud),
+/// pbpr::Error naming the file otherwise.
+CopcWriteReport writeInputsCopc(const std::string& path, const std::vector<std::string>& inputs,
+                                const LoadOptions& load, const CopcWriteOptions& options = {},
+                                LoadReport* report = nullptr);
 
 }  // namespace pbpr

@@ -6,7 +6,9 @@
 // temporary name and renamed into place.
 #include <pbpr/copc.h>
 #include <pbpr/error.h>
+#include <pbpr/io.h>
 #include <pbpr/stream.h>
+#include <pbpr/world_points.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -97,41 +99,123 @@ CopcLayout planLayout(const PointCloud& cloud) {
   return L;
 }
 
-// The cloud's points as build items, a block at a time: the LAS writer's
-// records, each followed by a rank hashed from the point's index. The
-// first pass also gathers the header's statistics.
-class CloudItems : public ItemSource {
+// Build items from clouds, a block at a time: the LAS writer's records,
+// each followed by a rank hashed from the point's index among all the
+// points. The first pass also gathers the header's statistics.
+class PackedItems : public ItemSource {
  public:
-  CloudItems(const PointCloud& cloud, const CopcLayout& layout) : c_(cloud), L_(layout) {}
-  std::uint64_t count() const override { return c_.size(); }
-  void forEach(const std::function<void(const std::uint8_t*, std::size_t)>& batch) const override {
+  explicit PackedItems(const CopcLayout& layout) : L_(layout) {}
+  const io::LasRecordStats& stats() const { return stats_; }
+
+ protected:
+  // Points [0, size) of `cloud`, the first of them point `first` of all.
+  void pack(const PointCloud& cloud, std::uint64_t first,
+            const std::function<void(const std::uint8_t*, std::size_t)>& batch) const {
     constexpr std::size_t kBlock = 1 << 16;
     const std::size_t R = L_.plan.recordLength, S = itemBytes(R);
     std::vector<std::uint8_t> records(kBlock * R), items(kBlock * S);
-    const bool first = !counted_;
-    for (std::size_t begin = 0; begin < c_.size(); begin += kBlock) {
-      const std::size_t n = std::min(kBlock, c_.size() - begin);
+    for (std::size_t begin = 0; begin < cloud.size(); begin += kBlock) {
+      const std::size_t n = std::min(kBlock, cloud.size() - begin);
       const io::LasRecordStats s =
-          io::packLasRecords(c_, L_.plan, begin, begin + n, records.data());
-      if (first) stats_.merge(s);
+          io::packLasRecords(cloud, L_.plan, begin, begin + n, records.data());
+      if (!counted_) stats_.merge(s);
       for (std::size_t i = 0; i < n; ++i) {
         std::memcpy(&items[i * S], &records[i * R], R);
-        detail::SplitMix64 random(0x434f5043ull ^
-                                  (std::uint64_t(begin + i) * 0x9E3779B97F4A7C15ull));
+        const std::uint64_t index = first + begin + i;
+        detail::SplitMix64 random(0x434f5043ull ^ (index * 0x9E3779B97F4A7C15ull));
         putAt(&items[i * S + R], static_cast<std::uint32_t>(random.next() >> 32));
       }
       batch(items.data(), n);
     }
-    counted_ = true;
   }
-  const io::LasRecordStats& stats() const { return stats_; }
+  void passDone() const { counted_ = true; }
+
+  const CopcLayout& L_;
 
  private:
-  const PointCloud& c_;
-  const CopcLayout& L_;
   mutable io::LasRecordStats stats_;
   mutable bool counted_ = false;
 };
+
+// A cloud in memory.
+class CloudItems : public PackedItems {
+ public:
+  CloudItems(const PointCloud& cloud, const CopcLayout& layout) : PackedItems(layout), c_(cloud) {}
+  std::uint64_t count() const override { return c_.size(); }
+  void forEach(const std::function<void(const std::uint8_t*, std::size_t)>& batch) const override {
+    pack(c_, 0, batch);
+    passDone();
+  }
+
+ private:
+  const PointCloud& c_;
+};
+
+// Input files loaded one at a time, each time the build reads its points:
+// the merged cloud is never held.
+class InputItems : public PackedItems {
+ public:
+  InputItems(const std::vector<std::string>& inputs, const LoadOptions& load,
+             const CopcLayout& layout, std::vector<std::uint64_t> counts)
+      : PackedItems(layout), inputs_(inputs), load_(load), counts_(std::move(counts)) {}
+  std::uint64_t count() const override {
+    std::uint64_t n = 0;
+    for (std::uint64_t c : counts_) n += c;
+    return n;
+  }
+  void forEach(const std::function<void(const std::uint8_t*, std::size_t)>& batch) const override {
+    std::uint64_t first = 0;
+    for (std::size_t k = 0; k < inputs_.size(); ++k) {
+      PointCloud cloud = loadInputs({inputs_[k]}, load_);
+      if (cloud.size() != counts_[k])
+        throw Error(inputs_[k] + ": gave " + std::to_string(cloud.size()) + " points, " +
+                    std::to_string(counts_[k]) + " before: it changed while being converted");
+      if (L_.plan.pointFormat == 7 && !cloud.hasColor())
+        cloud.colors.assign(cloud.size(), glm::u8vec3(0));  // as merging fills them
+      pack(cloud, first, batch);
+      first += cloud.size();
+    }
+    passDone();
+  }
+
+ private:
+  const std::vector<std::string>& inputs_;
+  LoadOptions load_;
+  std::vector<std::uint64_t> counts_;
+};
+
+// What the layout needs of the inputs, from each loaded in turn: a cloud
+// of their bounds' two corners, with colour when any has it and two
+// intensities that give the merged cloud's intensity rule.
+PointCloud summarizeInputs(const std::vector<std::string>& inputs, const LoadOptions& load,
+                           std::vector<std::uint64_t>& counts, LoadReport& report) {
+  glm::dvec3 lo(0.0), hi(0.0);
+  bool any = false, color = false, intensity = false, whole = true;
+  float largest = 0.0f;
+  for (const std::string& input : inputs) {
+    LoadReport one;
+    const PointCloud cloud = loadInputs({input}, load, &one);
+    report.inputs.insert(report.inputs.end(), one.inputs.begin(), one.inputs.end());
+    report.warnings.insert(report.warnings.end(), one.warnings.begin(), one.warnings.end());
+    counts.push_back(cloud.size());
+    if (cloud.empty()) continue;
+    const Bounds b = cloud.bounds();
+    const glm::dvec3 cl = cloud.origin + glm::dvec3(b.min), ch = cloud.origin + glm::dvec3(b.max);
+    lo = any ? glm::min(lo, cl) : cl;
+    hi = any ? glm::max(hi, ch) : ch;
+    any = true;
+    color = color || cloud.hasColor();
+    intensity = intensity || cloud.hasIntensity();
+    for (float v : cloud.intensities) {
+      largest = std::max(largest, v);
+      whole = whole && v >= 0.0f && v <= 65535.0f && v == std::floor(v);
+    }
+  }
+  PointCloud standIn = cloudFromWorld({lo, hi}, "the inputs");
+  if (color) standIn.colors.assign(2, glm::u8vec3(0));
+  if (intensity) standIn.intensities = {whole ? 0.0f : 0.5f, largest};
+  return standIn;
+}
 
 // What the info VLR and the report need beyond the LAS statistics.
 struct NodeStats {
@@ -334,20 +418,11 @@ CopcWriteReport CopcFileWriter::finish(const io::LasRecordStats& records) {
   return report;
 }
 
-}  // namespace
-
-CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& cloud,
-                                    const CopcWriteOptions& options) {
-  cloud.validate();
+// The octree of `items` written to `path` in `layout`.
+CopcWriteReport writeCopc(const std::string& path, const CopcLayout& layout,
+                          const PackedItems& items, const CopcWriteOptions& options) {
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw Error(path + ": folder " + dir.string() + " does not exist");
-  if (fs::is_directory(target, ec)) throw Error(path + ": is a folder");
-  if (options.nodePoints == 0 || options.leafPoints < options.nodePoints)
-    throw UsageError(path + ": COPC nodes need nodePoints > 0 and leafPoints >= nodePoints");
-  const CopcLayout layout = planLayout(cloud);
   const TemporaryFolder temp((options.tempDir.empty() ? dir : fs::path(options.tempDir)) /
                              ("." + target.filename().string() + ".build-" + uniqueSuffix()));
   OctreeBuildParams params;
@@ -358,7 +433,6 @@ CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& c
   params.tempDir = temp.string();
   params.outputName = path;
   CopcFileWriter writer(path, layout);
-  const CloudItems items(cloud, layout);
   OctreeBuildStats stats;
   buildOctree(
       items, layout.frame, params,
@@ -370,6 +444,42 @@ CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& c
   report.bucketPasses = stats.passes;
   report.tempBytes = stats.tempBytes;
   return report;
+}
+
+void checkOutput(const std::string& path, const CopcWriteOptions& options) {
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw Error(path + ": folder " + dir.string() + " does not exist");
+  if (fs::is_directory(target, ec)) throw Error(path + ": is a folder");
+  if (options.nodePoints == 0 || options.leafPoints < options.nodePoints)
+    throw UsageError(path + ": COPC nodes need nodePoints > 0 and leafPoints >= nodePoints");
+}
+
+}  // namespace
+
+CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& cloud,
+                                    const CopcWriteOptions& options) {
+  cloud.validate();
+  checkOutput(path, options);
+  const CopcLayout layout = planLayout(cloud);
+  return writeCopc(path, layout, CloudItems(cloud, layout), options);
+}
+
+CopcWriteReport writeInputsCopc(const std::string& path, const std::vector<std::string>& inputs,
+                                const LoadOptions& load, const CopcWriteOptions& options,
+                                LoadReport* report) {
+  checkOutput(path, options);
+  if (load.denoise.any())
+    throw UsageError(path + ": denoising needs the inputs merged: use writePointCloudCopc");
+  LoadReport local;
+  std::vector<std::uint64_t> counts;
+  const PointCloud standIn = summarizeInputs(inputs, load, counts, report ? *report : local);
+  const CopcLayout layout = planLayout(standIn);
+  LoadOptions quiet = load;
+  quiet.progress = nullptr;
+  return writeCopc(path, layout, InputItems(inputs, quiet, layout, std::move(counts)), options);
 }
 
 }  // namespace pbpr
