@@ -1,13 +1,13 @@
 #pragma once
 // What the point14 family's decoder and encoder share: the fields of a LAS
 // 1.4 point record (formats 6-10) unpacked from its 30 bytes and packed
-// back, the context tables LASzip chooses models by, and the wrapping
-// arithmetic the bitstream is defined with (LASzip computes in 32-bit and
-// 64-bit two's complement; C++ leaves signed overflow undefined, so the
-// sums go through unsigned types).
+// back, and the context tables and constants LASzip's coder chooses models
+// by.
 
 #include <cstdint>
 #include <cstring>
+
+#include "io/formats/laz/record_bytes.h"
 
 namespace pbpr::io::laz::point14 {
 
@@ -109,16 +109,6 @@ inline void pack(const Fields& f, std::uint8_t* r) {
 /// Where the GPS time lies in a point14 record.
 constexpr int kGpsTimeOffset = 22;
 
-inline std::int32_t wrapAdd(std::int32_t a, std::int32_t b) {
-  return std::int32_t(std::uint32_t(a) + std::uint32_t(b));
-}
-inline std::int32_t wrapSub(std::int32_t a, std::int32_t b) {
-  return std::int32_t(std::uint32_t(a) - std::uint32_t(b));
-}
-inline std::int32_t wrapMul(std::int32_t a, std::int32_t b) {
-  return std::int32_t(std::uint32_t(a) * std::uint32_t(b));
-}
-
 /// The (number of returns, return number) -> context maps of LASzip's
 /// point14 coder: 6 contexts for X and Y, 8 return levels for Z. They also
 /// give contexts to the combinations the specification does not allow
@@ -134,24 +124,10 @@ constexpr std::int32_t kGpsMultiMinus = -10;
 constexpr std::int32_t kGpsMultiCodeFull = kGpsMulti - kGpsMultiMinus + 1;
 constexpr std::uint32_t kGpsMultiSymbols = kGpsMulti - kGpsMultiMinus + 5;
 
-/// LASzip's I32_QUANTIZE of a float, with its x86 result (INT32_MIN) for a
-/// value out of int32's range instead of C++'s undefined conversion.
+/// LASzip's I32_QUANTIZE: a float rounded half away from zero to int32
+/// (out of range: the reference's x86 result, see truncateToInt32).
 inline std::int32_t quantize(float f) {
-  const float rounded = f >= 0.0f ? f + 0.5f : f - 0.5f;
-  if (!(rounded > -2147483648.0f && rounded < 2147483648.0f)) return INT32_MIN;
-  return std::int32_t(rounded);
+  return truncateToInt32(f >= 0.0f ? f + 0.5f : f - 0.5f);
 }
-
-/// The median of the last five values, kept by insertion (LASzip's
-/// StreamingMedian5: the prediction of a coordinate difference).
-class StreamingMedian5 {
- public:
-  std::int32_t get() const { return v_[2]; }
-  void add(std::int32_t x);
-
- private:
-  std::int32_t v_[5] = {0, 0, 0, 0, 0};
-  bool high_ = true;
-};
 
 }  // namespace pbpr::io::laz::point14
