@@ -3,6 +3,7 @@
 
 #include "app.h"
 
+#include <pbpr/error.h>
 #include <pbpr/io.h>
 
 #include <chrono>
@@ -24,7 +25,11 @@ bool ready(const std::future<Loaded>& f) {
 }
 
 void show(App& app, Renderer& renderer, Loaded loaded, bool firstLevel) {
-  renderer.setPointCloud(std::move(loaded.cloud));
+  if (loaded.streamed)
+    renderer.setStreamedCloud(loaded.streamed);
+  else
+    renderer.setPointCloud(std::move(loaded.cloud));
+  app.streamed = loaded.streamed;
   app.hasCloud = true;
   app.points = loaded.points;
   app.scans = loaded.scans;
@@ -41,6 +46,19 @@ void startLoad(App& app, const std::vector<std::string>& inputs) {
   app.loader.inputs = inputs;
   app.loader.started = Clock::now();
   const std::string denoise = app.denoise;
+  if (streamsInputs(inputs)) {
+    StreamOptions options;
+    options.waitForNodes = false;  // frames draw what is in
+    options.memoryLimit = app.memoryLimit;
+    app.loader.job = std::async(std::launch::async, [inputs, denoise, options] {
+      if (DenoiseOptions::parse(denoise).any())
+        throw Error(inputs.front() + ": a streamed COPC file is not denoised (denoise: none)");
+      auto cloud = std::make_shared<StreamedCloud>(inputs.front(), options);
+      const auto points = static_cast<std::size_t>(cloud->points());
+      return Loaded{PreparedCloud(PointCloud{}), points, 1, std::move(cloud)};
+    });
+    return;
+  }
   auto first = std::make_shared<std::promise<Loaded>>();
   app.loader.firstLevel = first->get_future();
   app.loader.showingFirstLevel = false;
@@ -73,12 +91,12 @@ void startLoad(App& app, const std::vector<std::string>& inputs) {
         take(coarse.scanIds, cloud.scanIds, i);
       }
       try {
-        first->set_value(Loaded{PreparedCloud(std::move(coarse)), points, scans});
+        first->set_value(Loaded{PreparedCloud(std::move(coarse)), points, scans, nullptr});
       } catch (...) {
         first->set_exception(std::current_exception());
       }
     }
-    return Loaded{PreparedCloud(std::move(cloud)), points, scans};
+    return Loaded{PreparedCloud(std::move(cloud)), points, scans, nullptr};
   });
 }
 
@@ -108,6 +126,16 @@ bool takeFinishedLoads(App& app, Renderer& renderer) {
     app.loader.firstLevel = {};
   }
   return ok;
+}
+
+std::string streamingStatus(const App& app) {
+  if (!app.streamed) return {};
+  const StreamedCloud::Status s = app.streamed->status();
+  const std::string nodes = std::to_string(s.resident) + " of " + std::to_string(s.wanted);
+  const std::string memory = " (" + std::to_string((s.bytes + (1u << 19)) >> 20) + " of " +
+                             std::to_string(s.memoryLimit >> 20) + " MiB)";
+  if (s.resident < s.wanted) return "streaming " + nodes + " nodes" + memory;
+  return nodes + " nodes in memory" + memory;
 }
 
 }  // namespace pbpr::viewer

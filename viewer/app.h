@@ -6,11 +6,13 @@
 // around them.
 
 #include <pbpr/renderer.h>
+#include <pbpr/stream.h>
 #include <pbpr/style.h>
 
 #include <cstddef>
 #include <future>
 #include <glm/glm.hpp>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -40,6 +42,9 @@ struct Loaded {
   PreparedCloud cloud;
   std::size_t points = 0;  ///< of the whole cloud (a first level holds fewer)
   std::size_t scans = 0;
+  /// A COPC file, streamed: its nodes come as frames need them (`cloud`
+  /// is then empty).
+  std::shared_ptr<StreamedCloud> streamed;
 };
 
 struct Loader {
@@ -66,6 +71,8 @@ struct App {
   std::string pathField = "builtin:scene";
   std::string stylePath = "style.json";
   std::string denoise = "none";
+  std::uint64_t memoryLimit = 0;            ///< --memory-limit of a streamed cloud (0: the default)
+  std::shared_ptr<StreamedCloud> streamed;  ///< the cloud shown, when streamed
   bool hasCloud = false;
   std::size_t points = 0;
   std::size_t scans = 0;
@@ -77,12 +84,18 @@ struct App {
 };
 
 /// Starts loading `inputs` (with app.denoise) on a thread of its own, unless
-/// a load is running.
+/// a load is running; one COPC file is opened for streaming instead (its
+/// hierarchy and root node; frames draw while its nodes arrive).
 void startLoad(App& app, const std::vector<std::string>& inputs);
 
 /// Hands a finished first level or load to the renderer: it replaces the
 /// scene (a refinement keeps the view); a failed load keeps the scene and
 /// sets app.loadError. Returns false when a load failed.
 bool takeFinishedLoads(App& app, Renderer& renderer);
+
+/// "streaming 12 of 40 nodes" while a streamed cloud's nodes arrive,
+/// "40 of 40 nodes in memory" once they are in; empty for a cloud loaded
+/// whole.
+std::string streamingStatus(const App& app);
 
 }  // namespace pbpr::viewer

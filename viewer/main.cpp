@@ -64,6 +64,7 @@ struct Options {
   std::string cameraPath;            ///< --camera-path: a path to start with
   std::string savePath;              ///< --save-path: where the path is written at the end
   std::vector<std::string> addKeys;  ///< --add-key YAW,PITCH,ZOOM, in order
+  std::string memoryLimit;           ///< --memory-limit of a streamed COPC file
   double keySpacing = 1.0;
   double pathTime = 0.0;
   const CLI::Option* pathTimeOption = nullptr;  ///< given: the view at the path's time
@@ -123,6 +124,9 @@ void addOptions(CLI::App& program, Options& o) {
                   "or pixels")
       ->check(CLI::IsMember(strokePlacementNames()))
       ->check(app::completions(strokePlacementNames()));
+  program.add_option("--memory-limit", o.memoryLimit,
+                     "A streamed COPC file's memory (one .copc.laz input: its nodes are read as "
+                     "the view needs them): e.g. 2G or 512M (default: half the memory available)");
   app::addOption(program, "--width", o.width, "Window width")->check(CLI::Range(64, 16384));
   app::addOption(program, "--height", o.height, "Window height")->check(CLI::Range(64, 16384));
   addPathOptions(program, o);
@@ -281,6 +285,8 @@ void writeScriptedOutputs(const Options& o, const App& app, const Renderer& rend
   if (!app.status.empty()) std::cerr << "pbpr-viewer: " << app.status << "\n";
   std::cerr << "pbpr-viewer: " << drawnAfterLoad << " frames, last " << app.frameMs << " ms ("
             << l.fbw << " x " << l.fbh << ", " << app.points << " points)\n";
+  const std::string streaming = streamingStatus(app);
+  if (!streaming.empty()) std::cerr << "pbpr-viewer: " << streaming << "\n";
 }
 
 std::unique_ptr<Context> openWindow(const Options& o, bool scripted) {
@@ -414,6 +420,7 @@ int run(const Options& o) {
   if (!o.strokes.empty()) app.style.painterly.placement = parseStrokePlacement(o.strokes);
   if (!o.inputs.empty()) app.inputs = o.inputs;
   app.pathField = app.inputs.front();
+  if (!o.memoryLimit.empty()) app.memoryLimit = parseMemorySize(o.memoryLimit, "--memory-limit");
 
   auto context = openWindow(o, scripted);
   GLFWwindow* window = platform::window(*context);

@@ -68,6 +68,8 @@ void scenePanel(App& app) {
   }
   ImGui::Text("%zu points, %zu scans, sampling interval %.4g", app.points, app.scans,
               app.samplingInterval);
+  const std::string streaming = streamingStatus(app);
+  if (!streaming.empty()) ImGui::Text("%s", streaming.c_str());
 }
 
 void viewPanel(App& app) {
