@@ -22,10 +22,10 @@ SANITIZE_CTEST_ARGS ?=
 # The tests that start threads of ours: builtin:scene and builtin:dense's
 # workers (unit), the anchors' frames (painterly), the level of detail
 # (scale), pbpr-batch's progress watcher (turntable), the viewer's loader,
-# the front door's calls from several threads.
-TSAN_TESTS ?= ^(unit|painterly|scale|turntable|viewer|front_door)$$
+# the front door's calls from several threads, the streamed cloud's node loaders.
+TSAN_TESTS ?= ^(unit|painterly|scale|turntable|viewer|front_door|stream)$$
 TSAN_TARGETS ?= pbpr_unit_tests pbpr_painterly_tests pbpr_scale_tests pbpr_turntable_tests \
-  pbpr_front_door_tests pbpr_viewer_tests pbpr-batch pbpr-viewer
+  pbpr_front_door_tests pbpr_viewer_tests pbpr_stream_tests pbpr-batch pbpr-viewer
 FUZZ_SECONDS ?= 60
 FUZZ_JOBS ?= 1
 
