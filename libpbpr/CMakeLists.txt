@@ -113,7 +113,6 @@ add_library(pbpr SHARED
   src/painterly/style_fields.cpp
   src/painterly/coherence.cpp
   src/sys/memory.cpp
-  src/stream/copc_placeholder.cpp
   src/stream/node_cache.cpp
   src/stream/node_selection.cpp
   src/stream/streamed_cloud.cpp
@@ -132,6 +131,27 @@ add_library(pbpr SHARED
   src/io/formats/pcd/fast_pcd.cpp
   src/io/formats/las/las_header.cpp
   src/io/formats/las/fast_las.cpp
+  src/io/formats/las/las_writer.cpp
+  src/io/formats/las/las_file_writer.cpp
+  src/io/formats/laz/copc_format.cpp
+  src/io/formats/laz/copc_octree.cpp
+  src/io/formats/laz/copc_source.cpp
+  src/io/formats/laz/copc_writer.cpp
+  src/io/formats/laz/laz_writer.cpp
+  src/io/formats/laz/models.cpp
+  src/io/formats/laz/arithmetic_encoder.cpp
+  src/io/formats/laz/integer_compressor.cpp
+  src/io/formats/laz/laz_codec.cpp
+  src/io/formats/laz/point10_items.cpp
+  src/io/formats/laz/point10_v2.cpp
+  src/io/formats/laz/laz_file.cpp
+  src/io/formats/laz/laz_chunk_reader.cpp
+  src/io/formats/laz/fast_laz.cpp
+  src/io/formats/laz/point14_fields.cpp
+  src/io/formats/laz/point14_decoder.cpp
+  src/io/formats/laz/point14_encoder.cpp
+  src/io/formats/laz/extra14_coders.cpp
+  src/io/formats/laz/point14_items.cpp
   src/io/formats/obj/obj_check.cpp
   src/io/formats/obj/obj_reader.cpp
   src/io/formats/ptx_reader.cpp

@@ -68,7 +68,42 @@ target_compile_definitions(pbpr_scan_format_tests PRIVATE PBPR_BATCH_EXE="$<TARG
 add_dependencies(pbpr_scan_format_tests pbpr-batch)
 add_test(NAME las COMMAND pbpr_scan_format_tests --gtest_filter=Las*:PointCloudLidar*)
 add_test(NAME ptx COMMAND pbpr_scan_format_tests --gtest_filter=Ptx*)
-set_tests_properties(las ptx PROPERTIES LABELS "io;cli" TIMEOUT 600)
+# Writing LAS and LAZ: the shared LAS files and built-in clouds written and
+# read back, the header, the round trip through LAZ, convert's options.
+pbpr_test(pbpr_las_writing_tests SOURCES test_las_writing.cpp test_laz_writing.cpp
+  las_writing_common.cpp)
+target_include_directories(pbpr_las_writing_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+target_compile_definitions(pbpr_las_writing_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_las_writing_tests pbpr-batch)
+add_test(NAME las_writing COMMAND pbpr_las_writing_tests)
+set_tests_properties(las ptx las_writing PROPERTIES LABELS "io;cli" TIMEOUT 600)
+
+# LAZ: the shared .laz files against their .las twins, files compressed
+# here (tools/laz_bytes), damaged files through the library and the CLI.
+pbpr_test(pbpr_laz_tests SOURCES test_laz_reader.cpp test_laz_damaged.cpp)
+target_include_directories(pbpr_laz_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+target_link_libraries(pbpr_laz_tests PRIVATE pbpr_laz_bytes)
+target_compile_definitions(pbpr_laz_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_laz_tests pbpr-batch)
+add_test(NAME laz COMMAND pbpr_laz_tests)
+set_tests_properties(laz PROPERTIES LABELS "io;cli" TIMEOUT 600)
+
+# COPC: the octree build, writing and reading back, damaged files. The
+# reader's internals (hierarchy, node source) are tested directly.
+pbpr_test(pbpr_copc_tests SOURCES test_copc.cpp)
+target_include_directories(pbpr_copc_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+target_compile_definitions(pbpr_copc_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_copc_tests pbpr-batch)
+add_test(NAME copc COMMAND pbpr_copc_tests)
+set_tests_properties(copc PROPERTIES LABELS "io;cli" TIMEOUT 600)
+
+
+# The LAZ chunk codec: the arithmetic coder, the integer compressor, the
+# point10 items against simple.laz and simple.las.
+pbpr_test(pbpr_laz_codec_tests SOURCES test_laz_codec.cpp)
+target_include_directories(pbpr_laz_codec_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+add_test(NAME laz_codec COMMAND pbpr_laz_codec_tests)
+set_tests_properties(laz_codec PROPERTIES LABELS io TIMEOUT 120)
 
 
 pbpr_test(pbpr_context_tests GL SOURCES test_contexts.cpp)
