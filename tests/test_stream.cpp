@@ -352,7 +352,7 @@ TEST(Streamed, AFrameThatDoesNotWaitDrawsMoreAsNodesArrive) {
 TEST(StreamOptionsParse, MemorySizes) {
   EXPECT_EQ(parseMemorySize("2G", "--memory-limit"), std::uint64_t{2} << 30);
   EXPECT_EQ(parseMemorySize("512M", "--memory-limit"), std::uint64_t{512} << 20);
-  EXPECT_EQ(parseMemorySize("1.5GiB", "--memory-limit"), std::uint64_t{3} << 29);
+  EXPECT_EQ(parseMemorySize("1.5G", "--memory-limit"), std::uint64_t{3} << 29);
   EXPECT_EQ(parseMemorySize("100000000", "--memory-limit"), 100000000u);
   for (const char* bad : {"", "G", "2X", "-1G", "1M", "nan"})
     EXPECT_THROW(parseMemorySize(bad, "--memory-limit"), UsageError) << bad;

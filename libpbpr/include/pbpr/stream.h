@@ -38,9 +38,8 @@ struct StreamOptions {
 /// Half of the memory available to this process, at least 256 MiB.
 std::uint64_t defaultMemoryLimit();
 
-/// "2G", "512M", "1.5GiB", "300000000": bytes (K, M, G, T in powers of
-/// 1024, an optional "B" or "iB"). Throws UsageError naming `option` for
-/// anything else or a size below 64 MiB.
+/// A size as parseByteSize (pbpr/copc.h) reads it ("2G", "512M"), at
+/// least 64 MiB. Throws UsageError naming `option`.
 std::uint64_t parseMemorySize(const std::string& text, const std::string& option);
 
 /// True when `inputs` is one COPC file (name ending in .copc.laz): what

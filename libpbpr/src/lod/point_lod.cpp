@@ -285,6 +285,17 @@ float distanceToBox(const Bounds& box, const glm::vec3& p) {
   const glm::vec3 d = glm::max(glm::max(box.min - p, p - box.max), glm::vec3(0.0f));
   return glm::length(d);
 }
+
+// What the density rule asks of a chunk over its points, unclamped: above
+// 1 where it asks for more than the chunk holds.
+double wantedShare(const LodChunk& chunk, const LodView& view) {
+  if (!(view.pointsPerPixel > 0.0f) || !(chunk.density > 0.0f))
+    return std::numeric_limits<double>::infinity();
+  const double d = std::max(distanceToBox(chunk.box, view.eye), view.nearPlane);
+  const double fp = d * view.footprintPerDistance;
+  const double perPixel = static_cast<double>(chunk.density) * fp * fp;
+  return perPixel > 0.0 ? view.pointsPerPixel / perPixel : std::numeric_limits<double>::infinity();
+}
 }  // namespace
 
 PointSelection selectPoints(const PointLod& lod, const LodView& view) {
@@ -292,6 +303,7 @@ PointSelection selectPoints(const PointLod& lod, const LodView& view) {
   std::vector<std::pair<std::size_t, double>> kept;  // chunk, points wanted
   kept.reserve(lod.chunks.size());
   double wanted = 0.0;
+  double asked = 0.0;  // with what the chunks stand for beyond their points
   for (std::size_t c = 0; c < lod.chunks.size(); ++c) {
     const LodChunk& chunk = lod.chunks[c];
     if (chunk.count == 0 || boxOutsideView(chunk.box, view.viewProjection)) continue;
@@ -308,11 +320,17 @@ PointSelection selectPoints(const PointLod& lod, const LodView& view) {
     }
     kept.emplace_back(c, keep);
     wanted += keep;
+    // The rule over the region the chunk stands for: count + beyond points
+    // at its density times (count + beyond) / count.
+    asked += chunk.beyond == 0
+                 ? keep
+                 : std::min(static_cast<double>(chunk.count) + static_cast<double>(chunk.beyond),
+                            chunk.count * wantedShare(chunk, view));
   }
   const double scale =
       view.budget > 0 && wanted > static_cast<double>(view.budget) ? view.budget / wanted : 1.0;
   s.budgetScale = scale;
-  s.wanted = wanted;
+  s.wanted = asked;
   bool previousWhole = false;
   for (const auto& [c, keep] : kept) {
     const LodChunk& chunk = lod.chunks[c];

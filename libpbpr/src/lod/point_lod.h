@@ -75,7 +75,9 @@ struct PointSelection {
   std::size_t chunksInView = 0;  ///< chunks that intersect the view volume
   bool thinned = false;          ///< fewer points than the chunks in view hold
   double budgetScale = 1.0;      ///< < 1 when the budget shrank the prefixes (by this factor)
-  double wanted = 0.0;           ///< points the density rule asked for, before the budget
+  /// Points the density rule asked for, before the budget (of the chunks'
+  /// regions: with what they stand for beyond their points).
+  double wanted = 0.0;
 };
 
 PointSelection selectPoints(const PointLod& lod, const LodView& view);

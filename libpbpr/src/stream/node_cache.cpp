@@ -146,6 +146,16 @@ void NodeCache::work() {
     std::string failure;
     try {
       node->points = source_.load(n);
+      // What no frame draws (colour by attribute reads colours, intensities
+      // and classes) is not held.
+      node->points.returnNumbers = {};
+      node->points.gpsTimes = {};
+      node->points.normals = {};
+      // What no frame draws (colour by attribute reads colours, intensities
+      // and classes) is not held.
+      node->points.returnNumbers = {};
+      node->points.gpsTimes = {};
+      node->points.normals = {};
       for (const glm::vec3& p : node->points.positions) node->box.extend(p);
       node->bytes = pointBytes(node->points);
     } catch (const std::exception& e) {

@@ -3,6 +3,7 @@
 
 #include "stream/streamed_cloud.h"
 
+#include <pbpr/copc.h>
 #include <pbpr/error.h>
 
 #include <algorithm>
@@ -63,34 +64,15 @@ std::uint64_t defaultMemoryLimit() {
 }
 
 std::uint64_t parseMemorySize(const std::string& text, const std::string& option) {
-  const auto bad = [&](const std::string& why) {
-    return UsageError(option + " expects a size such as 2G, 512M or 1.5GiB, got '" + text + "'" +
-                      why);
-  };
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || !std::isfinite(value) || value <= 0.0) throw bad("");
-  std::string unit(end);
-  for (char& ch : unit) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  if (unit.size() >= 2 && unit.compare(unit.size() - 2, 2, "IB") == 0)
-    unit.resize(unit.size() - 2);
-  else if (unit.size() == 2 && unit.back() == 'B')
-    unit.pop_back();
-  double scale = 1.0;
-  if (unit == "K")
-    scale = 1024.0;
-  else if (unit == "M")
-    scale = 1024.0 * 1024.0;
-  else if (unit == "G")
-    scale = 1024.0 * 1024.0 * 1024.0;
-  else if (unit == "T")
-    scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
-  else if (!unit.empty() && unit != "B")
-    throw bad(" (unknown unit)");
-  const double bytes = value * scale;
-  if (bytes < 64.0 * kMiB) throw bad(": at least 64M");
-  if (bytes > 1e18) throw bad(": too large");
-  return static_cast<std::uint64_t>(bytes);
+  std::uint64_t bytes = 0;
+  try {
+    bytes = parseByteSize(text);
+  } catch (const UsageError& e) {
+    throw UsageError(option + ": " + e.what());
+  }
+  if (bytes < 64 * kMiB)
+    throw UsageError(option + ": at least 64M (the coarse levels and a frame), got '" + text + "'");
+  return bytes;
 }
 
 bool streamsInputs(const std::vector<std::string>& inputs) {
@@ -102,6 +84,21 @@ bool streamsInputs(const std::vector<std::string>& inputs) {
 }
 
 StreamedCloud::Impl::~Impl() = default;
+
+namespace {
+
+// The sphere around the bounds' centre through the farthest point of the
+// coarse levels (all of the cloud when they hold it), never beyond the
+// bounds' corners.
+BoundingSphere sphereOf(const Bounds& bounds, const PointCloud& coarse) {
+  if (bounds.empty) return {glm::vec3(0.0f), 1.0f};
+  const glm::vec3 centre = bounds.centre();
+  float r2 = 0.0f;
+  for (const glm::vec3& p : coarse.positions) r2 = std::max(r2, glm::dot(p - centre, p - centre));
+  return {centre, coarse.empty() ? bounds.radius() : std::min(bounds.radius(), std::sqrt(r2))};
+}
+
+}  // namespace
 
 namespace {
 
@@ -158,8 +155,8 @@ StreamedCloud::Impl::Impl(std::unique_ptr<stream::NodeSource> src, const StreamO
   if (source->nodes().empty()) throw Error(name + ": the hierarchy has no node");
   memoryLimit = options.memoryLimit > 0 ? options.memoryLimit : defaultMemoryLimit();
   const stream::NodeAttributes a = source->attributes();
-  nodeBytesPerPoint =
-      12 + (a.color ? 3 : 0) + (a.intensity ? 4 : 0) + (a.lidar ? 2 : 0) + (a.gpsTime ? 8 : 0);
+  // Positions, colours, intensities and classes: what the cache keeps.
+  nodeBytesPerPoint = 12 + (a.color ? 3 : 0) + (a.intensity ? 4 : 0) + (a.lidar ? 1 : 0);
   gpuBytesPerPoint = 12 + (a.color ? 4 : 0);
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const int threads =
@@ -186,7 +183,13 @@ StreamedCloud::Impl::Impl(std::unique_ptr<stream::NodeSource> src, const StreamO
   anchorPool = anchorPoolOf(
       facts, *cache,
       std::min<std::uint64_t>(kAnchorPoolPoints, memoryLimit / (16 * nodeBytesPerPoint)));
-  framing = anchorPool.empty() ? sphere : pbpr::framingSphere(anchorPool.positions, sphere);
+  // Framed as the coarse levels' points would be; the sphere 2% wider for
+  // the points they leave out (the clip planes must hold every point).
+  const BoundingSphere coarse = sphereOf(bounds, anchorPool);
+  framing = anchorPool.empty() ? coarse : pbpr::framingSphere(anchorPool.positions, coarse);
+  sphere = coarse;
+  if (anchorPool.size() < totalPoints)
+    sphere.radius = std::min(bounds.radius(), coarse.radius * 1.02f);
   // The anchors' pool, its kd-tree and GPU copy; the frame's targets and
   // the program: a quarter of the limit, at most 512 MiB.
   reservedBytes = std::min(memoryLimit / 4, 512 * kMiB) + 3 * stream::pointBytes(anchorPool);
