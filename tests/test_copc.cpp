@@ -366,6 +366,17 @@ TEST(CopcWrite, CloudWithoutColourIsFormat6) {
   EXPECT_EQ(readAllNodes(source), filePoints(cloud, source.header(), 1.0));
 }
 
+TEST(CopcWrite, ByteSizesParse) {
+  EXPECT_EQ(parseByteSize("2G"), 2ull << 30);
+  EXPECT_EQ(parseByteSize("512M"), 512ull << 20);
+  EXPECT_EQ(parseByteSize("64kB"), 64ull << 10);
+  EXPECT_EQ(parseByteSize("1.5G"), 3ull << 29);
+  EXPECT_EQ(parseByteSize("2GiB"), 2ull << 30);
+  EXPECT_EQ(parseByteSize("1000"), 1000u);
+  for (const char* bad : {"", "G", "2X", "-1G", "0", "nan", "2 G", "2GG", "2MiBs"})
+    EXPECT_THROW(parseByteSize(bad), UsageError) << bad;
+}
+
 // ---- Damaged files ----------------------------------------------------------
 
 namespace {
@@ -516,7 +527,8 @@ TEST(CopcCli, ConvertWritesCopcWithinAMemoryLimit) {
   const auto badSize = test::runProcess(
       {PBPR_BATCH_EXE, "convert", "builtin:dense:1000", "-o", out, "--memory-limit", "2X"});
   EXPECT_EQ(badSize.exitCode, 2) << badSize.err;
-  EXPECT_NE(badSize.err.find("--memory-limit expects a size"), std::string::npos) << badSize.err;
+  EXPECT_NE(badSize.err.find("--memory-limit: '2X' is not a size"), std::string::npos)
+      << badSize.err;
   const std::string noFolder = (dir / "missing" / "x.copc.laz").string();
   const auto badFolder =
       test::runProcess({PBPR_BATCH_EXE, "convert", "builtin:dense:1000", "-o", noFolder});

@@ -60,4 +60,9 @@ CopcWriteReport writeInputsCopc(const std::string& path, const std::vector<std::
                                 const LoadOptions& load, const CopcWriteOptions& options = {},
                                 LoadReport* report = nullptr);
 
+/// "2G", "512M", "64k", "1.5GiB" or a plain number of bytes (K, M, G, T:
+/// powers of 1024, upper or lower case, an optional B or iB). Throws
+/// pbpr::UsageError for anything else or for less than a byte.
+std::uint64_t parseByteSize(const std::string& text);
+
 }  // namespace pbpr

@@ -482,4 +482,33 @@ CopcWriteReport writeInputsCopc(const std::string& path, const std::vector<std::
   return writeCopc(path, layout, InputItems(inputs, quiet, layout, std::move(counts)), options);
 }
 
+std::uint64_t parseByteSize(const std::string& text) {
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  std::string unit = text.substr(used);
+  if (unit.size() == 3 && (unit.substr(1) == "iB" || unit.substr(1) == "ib")) unit.resize(1);
+  if (unit.size() == 2 && (unit.back() == 'B' || unit.back() == 'b')) unit.pop_back();
+  double factor = 1.0;
+  if (unit == "k" || unit == "K")
+    factor = 1024.0;
+  else if (unit == "m" || unit == "M")
+    factor = 1024.0 * 1024.0;
+  else if (unit == "g" || unit == "G")
+    factor = 1024.0 * 1024.0 * 1024.0;
+  else if (unit == "t" || unit == "T")
+    factor = 1024.0 * 1024.0 * 1024.0 * 1024.0;
+  else if (!unit.empty() && unit != "B" && unit != "b")
+    used = 0;
+  const double bytes = value * factor;
+  if (used == 0 || !(bytes >= 1.0) || bytes > 1.8e19)
+    throw UsageError("'" + text +
+                     "' is not a size: use bytes or a number with K, M, G or T (2G, 512M)");
+  return static_cast<std::uint64_t>(bytes);
+}
+
 }  // namespace pbpr
