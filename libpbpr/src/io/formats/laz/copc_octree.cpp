@@ -181,7 +181,7 @@ class Builder {
   const NodeSink& sink_;
   OctreeBuildStats& stats_;
   std::size_t S_;
-  int files_ = 0;
+  int passFiles_ = 0;  ///< bucketing passes begun (their files' prefix)
 };
 
 void Builder::inMemory(const stream::NodeKey& key, std::vector<std::uint8_t> items, double a) {
@@ -293,7 +293,7 @@ void Builder::emitTopNodes(const stream::NodeKey& key, const PassPlan& plan, Ite
 void Builder::bucketPass(const stream::NodeKey& key, const ItemSource& source, double a) {
   ++stats_.passes;
   const PassPlan plan = planPass(key, source, a);
-  const std::string prefix = p_.tempDir + "/pass" + std::to_string(files_++);
+  const std::string prefix = p_.tempDir + "/pass" + std::to_string(passFiles_++);
   ItemFiles buckets(prefix + "-cell", kFineCells, S_, p_.outputName);
   ItemFiles top(prefix + "-node", topIndex(kBucketLevels, 0), S_, p_.outputName);
   constexpr std::int32_t side = 1 << kBucketLevels;
