@@ -16,6 +16,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <thread>
 #include <tuple>
 
@@ -648,4 +649,29 @@ TEST(CopcCli, ConvertTilesReadsThemOneAtATime) {
   EXPECT_NE(r.err.find("20000 points"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("inputs read one at a time"), std::string::npos) << r.err;
   EXPECT_EQ(CopcSource(out).header().points, 20000u);
+}
+
+// A LAS input's own scale and offset are kept when the cloud's positions
+// hold them: the records' integers come back unchanged (laspy's
+// simple.las, format 3, colour).
+TEST(CopcWrite, KeepsALasInputsQuantization) {
+  const fs::path las = fs::path(PBPR_TEST_DATA_DIR) / "las" / "simple.las";
+  if (!fs::exists(las))
+    GTEST_SKIP() << "real LAS data not found (PBPR_DATA_DIR=" PBPR_TEST_DATA_DIR ")";
+  LoadOptions load;
+  load.computeSamplingInterval = false;
+  LoadReport report;
+  const PointCloud cloud = loadInputs({las.string()}, load, &report);
+  CopcWriteOptions options = smallNodes();
+  options.keepQuantization = true;
+  std::istringstream(report.inputs[0].metadata.at("las.scale")) >> options.scale.x >>
+      options.scale.y >> options.scale.z;
+  std::istringstream(report.inputs[0].metadata.at("las.offset")) >> options.offset.x >>
+      options.offset.y >> options.offset.z;
+  const fs::path file = testDir("keep") / "simple.copc.laz";
+  writePointCloudCopc(file.string(), cloud, options);
+  const CopcSource source(file.string());
+  EXPECT_EQ(source.header().scale, options.scale);
+  EXPECT_EQ(source.header().offset, options.offset);
+  EXPECT_EQ(readAllNodes(source), filePoints(cloud, source.header(), 1.0));
 }

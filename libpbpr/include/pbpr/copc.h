@@ -12,6 +12,7 @@
 #include <pbpr/point_cloud.h>
 
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,11 @@ struct CopcWriteOptions {
   std::uint32_t leafPoints = 100000;
   /// Where the temporary files go: "" for a folder beside the output.
   std::string tempDir;
+  /// A scale and offset to keep (a LAS or LAZ input's own), used when they
+  /// hold the cloud's positions, as LasWriteOptions::keepQuantization.
+  bool keepQuantization = false;
+  glm::dvec3 scale{0.001};
+  glm::dvec3 offset{0.0};
 };
 
 struct CopcWriteReport {

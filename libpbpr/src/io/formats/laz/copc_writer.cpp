@@ -78,10 +78,12 @@ struct CopcLayout {
   OctreeFrame frame;
 };
 
-CopcLayout planLayout(const PointCloud& cloud) {
+CopcLayout planLayout(const PointCloud& cloud, const CopcWriteOptions& options) {
   CopcLayout L;
   const int format = cloud.hasColor() ? 7 : 6;
-  L.plan = io::planLasRecords(cloud, format, io::chooseLasQuantization(cloud));
+  const io::LasQuantization kept{options.scale, options.offset};
+  const bool keep = options.keepQuantization && io::lasQuantizationFits(kept, cloud);
+  L.plan = io::planLasRecords(cloud, format, keep ? kept : io::chooseLasQuantization(cloud));
   L.items.push_back({io::laz::ItemType::Point14, 30, 3});
   if (format == 7) L.items.push_back({io::laz::ItemType::Rgb14, 6, 3});
   const Bounds b = cloud.bounds();
@@ -463,7 +465,7 @@ CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& c
                                     const CopcWriteOptions& options) {
   cloud.validate();
   checkOutput(path, options);
-  const CopcLayout layout = planLayout(cloud);
+  const CopcLayout layout = planLayout(cloud, options);
   return writeCopc(path, layout, CloudItems(cloud, layout), options);
 }
 
@@ -476,7 +478,7 @@ CopcWriteReport writeInputsCopc(const std::string& path, const std::vector<std::
   LoadReport local;
   std::vector<std::uint64_t> counts;
   const PointCloud standIn = summarizeInputs(inputs, load, counts, report ? *report : local);
-  const CopcLayout layout = planLayout(standIn);
+  const CopcLayout layout = planLayout(standIn, options);
   LoadOptions quiet = load;
   quiet.progress = nullptr;
   return writeCopc(path, layout, InputItems(inputs, quiet, layout, std::move(counts)), options);
