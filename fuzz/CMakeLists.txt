@@ -21,7 +21,7 @@ target_link_libraries(pbpr_fuzz_support PUBLIC pbpr::pbpr pbpr_fuzz_formats)
 pbpr_warnings(pbpr_fuzz_support)
 
 # The seeds and dictionaries, written into the build tree by the build.
-add_executable(pbpr_fuzz_seeds make_seeds.cpp laz_seeds.cpp)
+add_executable(pbpr_fuzz_seeds make_seeds.cpp laz_seeds.cpp copc_seeds.cpp)
 target_link_libraries(pbpr_fuzz_seeds PRIVATE pbpr_fuzz_formats pbpr_laz_bytes pbpr::pbpr
                                               nlohmann_json::nlohmann_json)
 pbpr_warnings(pbpr_fuzz_seeds)
@@ -68,6 +68,13 @@ endfunction()
 # The point-file readers: one source, the extension picks the reader.
 foreach(format ply pcd xyz las laz ptx obj)
   pbpr_fuzz_target(${format} load_target.cpp FILE_NAME input.${format})
+endforeach()
+# The COPC reader (its hierarchy and nodes), on its own internals.
+pbpr_fuzz_target(copc copc_target.cpp)
+foreach(b pbpr_fuzz_replay_copc pbpr_fuzz_copc)
+  if(TARGET ${b})
+    target_include_directories(${b} PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+  endif()
 endforeach()
 pbpr_fuzz_target(conf conf_target.cpp)
 pbpr_fuzz_target(style style_target.cpp)

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "copc_seeds.h"
 #include "laz_seeds.h"
 #include "seed_formats.h"
 
@@ -209,6 +210,7 @@ int main(int argc, char** argv) {
     writeTarget(dir, "xyz", pbpr::fuzz::xyzSeeds(), tokens("xyz"));
     writeTarget(dir, "las", pbpr::fuzz::lasSeeds(), tokens("las"));
     writeTarget(dir, "laz", pbpr::fuzz::lazSeeds(), tokens("laz"));
+    writeTarget(dir, "copc", pbpr::fuzz::copcSeeds(), {"copc", "laszip encoded", "LASF"});
     writeTarget(dir, "ptx", pbpr::fuzz::ptxSeeds(), tokens("ptx"));
     writeTarget(dir, "obj", pbpr::fuzz::objSeeds(), tokens("obj"));
     writeTarget(dir, "conf", pbpr::fuzz::confSeeds(), tokens("conf"));

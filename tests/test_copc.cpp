@@ -675,3 +675,19 @@ TEST(CopcWrite, KeepsALasInputsQuantization) {
   EXPECT_EQ(source.header().offset, options.offset);
   EXPECT_EQ(readAllNodes(source), filePoints(cloud, source.header(), 1.0));
 }
+
+// The root page's last entry made a child page holding that node (as
+// writers of large files split the hierarchy): the same nodes and points.
+TEST(CopcRead, ChildPagesAreFollowed) {
+  const DamageFixture f;
+  std::string b = f.bytes;
+  const std::size_t last = f.entryAt(f.entries() - 1);
+  const std::string entry = b.substr(last, kEntryBytes);
+  poke<std::uint64_t>(b, last + 16, b.size());
+  poke<std::int32_t>(b, last + 24, std::int32_t(kEntryBytes));
+  poke<std::int32_t>(b, last + 28, -1);
+  const std::string path = f.damaged("child_page.copc.laz", b + entry);
+  const CopcSource split(path), whole(f.good.string());
+  ASSERT_EQ(split.nodes().size(), whole.nodes().size());
+  EXPECT_EQ(readAllNodes(split), readAllNodes(whole));
+}

@@ -18,6 +18,7 @@
 #include "io/binary_values.h"
 #include "io/formats/las/las_header.h"
 #include "random.h"
+#include "sys/memory.h"
 
 namespace pbpr::io::copc {
 namespace {
@@ -143,8 +144,12 @@ PointCloud CopcSource::load(std::size_t index) const {
   cloud.name = path_;
   const HierarchyEntry& e = entries_[index];
   if (e.pointCount <= 0) return cloud;
-  const std::vector<std::uint8_t> chunk = readChunk(index);
   const auto count = static_cast<std::uint32_t>(e.pointCount);
+  // A count the chunk's bytes cannot be checked against before decoding:
+  // its records and points must fit in memory first.
+  sys::checkMemory(path_ + " (node " + keyText(e.key) + ")", count,
+                   std::uint64_t(count) * (std::uint64_t(header_.recordLength) + 40));
+  const std::vector<std::uint8_t> chunk = readChunk(index);
   std::vector<std::uint8_t> records(std::size_t(count) * std::size_t(header_.recordLength));
   try {
     laz::decodeChunk(header_.items, chunk.data(), chunk.size(), count, records.data());
