@@ -140,6 +140,16 @@ TEST(LazWriting, ChunksEncodedInParallelGiveTheBytesOfOneThread) {
                   cloud.hasColor());
 }
 
+// No points: a header, the laszip VLR and an empty chunk table, which the
+// reader opens.
+TEST(LazWriting, EmptyCloudGivesAnEmptyTable) {
+  const PointCloud empty;
+  writePointCloudLas(scratch("empty.laz"), empty);
+  const io::laz::LazFile file = io::laz::openLazFile(scratch("empty.laz"));
+  EXPECT_EQ(file.las.info.headerPoints, 0u);
+  EXPECT_TRUE(file.chunks.empty());
+}
+
 // Our laszip VLR against LASzip's in simple.laz (format 3): compressor,
 // coder, chunk size and items.
 TEST(LazWriting, LaszipVlrIsLaszipsForTheFormat) {
@@ -160,6 +170,15 @@ TEST(LazWriting, LaszipVlrIsLaszipsForTheFormat) {
   }
   EXPECT_EQ(io::laz::itemsForPointFormat(6).front().type, io::laz::ItemType::Point14);
   EXPECT_EQ(io::laz::itemsForPointFormat(7).back().type, io::laz::ItemType::Rgb14);
+  // Every format's items make its record, and extra bytes one item more.
+  for (int format = 0; format <= 10; ++format) {
+    EXPECT_EQ(io::laz::recordLength(io::laz::itemsForPointFormat(format)),
+              io::lasRecordLayout(format).size)
+        << format;
+    EXPECT_EQ(io::laz::recordLength(io::laz::itemsForPointFormat(format, 5)),
+              io::lasRecordLayout(format).size + 5u)
+        << format;
+  }
 }
 
 // A built-in scene through convert: to LAZ, then on to PLY; the PLY holds

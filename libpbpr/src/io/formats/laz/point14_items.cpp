@@ -141,6 +141,7 @@ class ChunkReader {
     return p;
   }
   std::uint32_t u32(const char* what) { return point14::loadLe<std::uint32_t>(take(4, what)); }
+  std::size_t left() const { return left_; }
 
  private:
   const std::uint8_t* data_;
@@ -218,6 +219,20 @@ bool skipsAny(const LayerSkip& s) {
 
 }  // namespace
 
+std::vector<Item> layeredItems(int pointFormat, std::uint16_t extraBytes) {
+  if (pointFormat < 6 || pointFormat > 10) {
+    throw CodecError("point format " + std::to_string(pointFormat) + " has no layered items");
+  }
+  std::vector<Item> items{{ItemType::Point14, point14::kPointBytes, 3}};
+  if (pointFormat == 7) items.push_back({ItemType::Rgb14, point14::kRgbBytes, 3});
+  if (pointFormat == 8 || pointFormat == 10) {
+    items.push_back({ItemType::RgbNir14, point14::kRgbNirBytes, 3});
+  }
+  if (pointFormat >= 9) items.push_back({ItemType::Wavepacket14, point14::kWavepacketBytes, 3});
+  if (extraBytes != 0) items.push_back({ItemType::Byte14, extraBytes, 3});
+  return items;
+}
+
 bool isLayered(const std::vector<Item>& items) {
   return !items.empty() && items.front().type == ItemType::Point14;
 }
@@ -239,6 +254,12 @@ void decodeLayeredChunk(const std::vector<Item>& items, const std::uint8_t* data
                      std::to_string(count));
   }
   const std::vector<LayerBytes> layers = readLayers(layout, in);
+  // LASzip writes the chunks back to back: bytes past the layers are the
+  // next chunk's, so the chunk table's size for this one is wrong.
+  if (in.left() != 0) {
+    throw CodecError("the chunk's layers end " + std::to_string(in.left()) +
+                     " bytes before the chunk does");
+  }
   if (skipsAny(skip)) std::memset(records, 0, length * count);
   std::memcpy(records, first, length);
   zeroSkipped(layout, skip, records);

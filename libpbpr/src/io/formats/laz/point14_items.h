@@ -21,6 +21,12 @@
 
 namespace pbpr::io::laz {
 
+/// The items LASzip writes for point format 6-10 records with `extraBytes`
+/// bytes past the format's own: point14, rgb14 (7) or rgbnir14 (8, 10),
+/// wavepacket14 (9, 10), byte14 (with extra bytes), all of version 3.
+/// Throws CodecError for another format.
+std::vector<Item> layeredItems(int pointFormat, std::uint16_t extraBytes);
+
 /// Whether `items` is a layered item list (its first item is point14).
 bool isLayered(const std::vector<Item>& items);
 
@@ -30,7 +36,8 @@ bool isLayered(const std::vector<Item>& items);
 /// version 3 or 4 (extra14_coders.h's SwitchRule: the one difference).
 std::size_t layeredRecordLength(const std::vector<Item>& items);
 
-/// Decodes one layered chunk (decodeChunk's contract). The layers `skip`
+/// Decodes one layered chunk (decodeChunk's contract; its layers end at
+/// `size`, as they do when chunks lie back to back). The layers `skip`
 /// names are stepped over unread (the GPS time layer of point14, rgb14's or
 /// rgbnir14's RGB layer, rgbnir14's NIR layer, wavepacket14's layer, every
 /// byte14 layer) and their fields are zero in every record, the first
