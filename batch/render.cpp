@@ -152,6 +152,9 @@ void InputCloud::into(Renderer& renderer) {
 
 InputCloud loadInputCloud(const RenderArgs& args, bool quiet, bool progress) {
   InputCloud cloud;
+  StreamOptions options;
+  if (!args.memoryLimit.empty())
+    options.memoryLimit = parseMemorySize(args.memoryLimit, "--memory-limit");
   if (!streamsInputs(args.input.inputs)) {
     cloud.whole = loadFromArgs(args.input, nullptr, quiet, progress);
     return cloud;
@@ -160,9 +163,6 @@ InputCloud loadInputCloud(const RenderArgs& args, bool quiet, bool progress) {
     throw UsageError("--denoise needs the cloud loaded whole; " + args.input.inputs.front() +
                      " is streamed (a COPC file): convert it to .laz or .las to denoise it");
   }
-  StreamOptions options;
-  if (!args.memoryLimit.empty())
-    options.memoryLimit = parseMemorySize(args.memoryLimit, "--memory-limit");
   cloud.streamed = std::make_shared<StreamedCloud>(args.input.inputs.front(), options);
   if (!quiet) {
     const StreamedCloud::Status s = cloud.streamed->status();
