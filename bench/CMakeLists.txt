@@ -3,7 +3,8 @@
 # Neither is part of the test suite; bench_smoke only proves pbpr-bench runs,
 # bench_scale_smoke that a scale row (a child process) reports its figures,
 # bench_soak_smoke that a short --soak reports no growth.
-add_executable(pbpr-bench main.cpp measure.cpp report.cpp scale.cpp plot.cpp soak.cpp popping.cpp)
+add_executable(pbpr-bench main.cpp measure.cpp report.cpp scale.cpp scale_copc.cpp plot.cpp soak.cpp
+  popping.cpp)
 target_link_libraries(pbpr-bench PRIVATE pbpr_app pbpr::pbpr CLI11::CLI11 nlohmann_json::nlohmann_json
                                          opencv_imgproc)
 # The --scale-file PLY (300 MB at 20 M points) lives in the build tree, where

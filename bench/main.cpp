@@ -46,6 +46,7 @@
 #include "popping.h"
 #include "report.h"
 #include "scale.h"
+#include "scale_copc.h"
 #include "soak.h"
 
 namespace {
@@ -142,6 +143,16 @@ void addOptions(CLI::App& program, Args& args, SoakArgs& soak) {
   soakFrames->excludes(plotFrom);
 }
 
+// --scale-copc: the COPC rows instead of the table (scale_copc.h).
+void addScaleCopcOptions(CLI::App& program, CopcScaleArgs& copc) {
+  program.add_option("--scale-copc", copc.sizes,
+                     "COPC rows instead of the table: builtin:dense:N for each N of the list "
+                     "(e.g. 20M,200M) written once as COPC into --scratch-dir, then streamed in a "
+                     "child process within --memory-limit: first frame, median frame, peak RSS");
+  app::addOption(program, "--memory-limit", copc.memoryLimit,
+                 "With --scale-copc: the streamed render's memory limit (2G, 512M, ...)");
+}
+
 // A scale row's child process: pbpr-bench run again with these (hidden).
 void addChildOptions(CLI::App& program, ChildArgs& child) {
   child.spec.timedFrames = false;  // --child-timed turns the timed frames on
@@ -151,6 +162,20 @@ void addChildOptions(CLI::App& program, ChildArgs& child) {
   program.add_flag("--child-timed", child.spec.timedFrames)->group("");
   program.add_option("--child-save", child.spec.saveFrame)->group("");
   program.add_option("--child-spawn-ns", child.spawnNs)->group("");
+  program.add_option("--child-memory-limit", child.spec.memoryLimit)->group("");
+}
+
+int runScaleCopcOnly(const Args& args, CopcScaleArgs copc) {
+  copc.scratchDir = args.scratchDir;
+  const std::vector<CopcScaleRow> rows = measureScaleCopc(copc, args.frame);
+  if (args.json) {
+    std::cout << nlohmann::json{{"scale_copc", scaleCopcJson(rows)}}.dump(2) << "\n";
+  } else {
+    printScaleCopc(rows, std::cout);
+  }
+  for (const CopcScaleRow& r : rows)
+    if (!r.child.ok) return app::kExitRuntime;
+  return app::kExitOk;
 }
 
 int runSoakOnly(const Args& args, const SoakArgs& soak) {
@@ -182,8 +207,10 @@ void checkPathSets(const std::vector<std::string>& sets) {
   }
 }
 
-int run(const Args& args, const SoakArgs& soak, const PoppingArgs& popping) {
+int run(const Args& args, const SoakArgs& soak, const PoppingArgs& popping,
+        const CopcScaleArgs& copc) {
   if (soak.frames > 0) return runSoakOnly(args, soak);
+  if (!copc.sizes.empty()) return runScaleCopcOnly(args, copc);
   if (!args.plotFrom.empty()) {
     replot(args);
     return app::kExitOk;
@@ -227,6 +254,8 @@ int main(int argc, char** argv) {
   addPoppingOptions(program, popping);
   ChildArgs child;
   addChildOptions(program, child);
+  CopcScaleArgs copc;
+  addScaleCopcOptions(program, copc);
   pbpr::app::Manual manual;
   manual.description = {
       "pbpr-bench measures the paper's timing table on this machine through the public API: "
@@ -239,7 +268,7 @@ int main(int argc, char** argv) {
   manual.seeAlso = {"pbpr-batch(1)"};
   const auto body = [&] {
     if (!child.spec.input.empty()) return childMain(child, args.frame);
-    return run(args, soak, popping);
+    return run(args, soak, popping, copc);
   };
   return pbpr::app::runMain(program, argc, argv, body, manual);
 }

@@ -8,6 +8,7 @@
 #include <pbpr/image_io.h>
 #include <pbpr/io.h>
 #include <pbpr/renderer.h>
+#include <pbpr/stream.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/time.h>
@@ -19,6 +20,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <sstream>
@@ -163,21 +165,37 @@ int childMain(const ChildArgs& args, const FrameSettings& fs) {
 
   auto t = Clock::now();
   // What a user's command does: loadInputs with its defaults (a file gets
-  // its sampling interval measured; builtin:dense carries its own). The
-  // cloud stays alive for the whole run, as in pbpr-batch render.
-  const PointCloud cloud = loadInputs({spec.input});
+  // its sampling interval measured; builtin:dense carries its own), or a
+  // COPC file opened for streaming. The cloud stays alive for the whole
+  // run, as in pbpr-batch render.
+  PointCloud cloud;
+  std::shared_ptr<StreamedCloud> streamed;
+  if (streamsInputs({spec.input})) {
+    StreamOptions stream;
+    if (!spec.memoryLimit.empty())
+      stream.memoryLimit = parseMemorySize(spec.memoryLimit, "--memory-limit");
+    streamed = std::make_shared<StreamedCloud>(spec.input, stream);
+    r.points = streamed->points();
+  } else {
+    cloud = loadInputs({spec.input});
+    r.points = cloud.size();
+    r.samplingInterval = cloud.samplingInterval;
+  }
   r.loadMs = msSince(t);
-  r.points = cloud.size();
-  r.samplingInterval = cloud.samplingInterval;
-  std::cerr << who << ": " << cloud.size() << " points loaded in " << fixed(r.loadMs, 1) << " ms\n";
+  std::cerr << who << ": " << r.points << (streamed ? " points opened" : " points loaded") << " in "
+            << fixed(r.loadMs, 1) << " ms\n";
 
   t = Clock::now();
   ContextOptions options;
   options.backend = app::chosenBackend(fs.backend);
   auto context = createContext(options);
   Renderer renderer(*context);
-  renderer.setPointCloud(cloud);
+  if (streamed)
+    renderer.setStreamedCloud(streamed);
+  else
+    renderer.setPointCloud(cloud);
   r.setupMs = msSince(t);
+  if (streamed) r.samplingInterval = renderer.samplingInterval();
 
   EibprSettings e = fs.eibpr;
   e.surface = SurfaceMode::Hybrid;
@@ -252,6 +270,10 @@ std::vector<std::string> childArguments(const ChildSpec& spec, const FrameSettin
                                    "--warmup",
                                    std::to_string(fs.warmup)};
   if (spec.timedFrames) args.push_back("--child-timed");
+  if (!spec.memoryLimit.empty()) {
+    args.push_back("--child-memory-limit");
+    args.push_back(spec.memoryLimit);
+  }
   if (!spec.saveFrame.empty()) {
     args.push_back("--child-save");
     args.push_back(spec.saveFrame);

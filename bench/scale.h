@@ -38,6 +38,10 @@ struct ChildSpec {
   PointPath path = PointPath::Auto;
   bool timedFrames = true;  ///< false: the first frame only
   std::string saveFrame;    ///< a PNG for the first frame; empty: none
+  /// A COPC input is streamed (pbpr/stream.h) within this size (empty:
+  /// the default limit); loadMs is then the open (hierarchy, root node,
+  /// anchors' levels).
+  std::string memoryLimit;
 };
 
 struct ChildResult {
