@@ -4,8 +4,8 @@
 # bench_scale_smoke that a scale row (a child process) reports its figures,
 # bench_load_smoke that the LAS and LAZ load rows report theirs,
 # bench_soak_smoke that a short --soak reports no growth.
-add_executable(pbpr-bench main.cpp measure.cpp report.cpp scale.cpp plot.cpp soak.cpp popping.cpp
-                          load.cpp)
+add_executable(pbpr-bench main.cpp measure.cpp report.cpp scale.cpp scale_copc.cpp plot.cpp soak.cpp
+                          popping.cpp load.cpp)
 target_link_libraries(pbpr-bench PRIVATE pbpr_app pbpr::pbpr CLI11::CLI11 nlohmann_json::nlohmann_json
                                          opencv_imgproc)
 # The --scale-file PLY (300 MB at 20 M points) lives in the build tree, where
