@@ -17,8 +17,8 @@ app::Manual batchManual() {
       "describes inputs (info) and the file formats it reads (formats), renders one frame (render) "
       "or a sequence: a turntable (turntable) or along a camera path (path; paths writes a "
       "turntable, dolly, crane or fly-over of a cloud as a path file to start from), "
-      "converts inputs to binary PLY (convert), compares images (compare) and reports the GL "
-      "context (gl-info).",
+      "converts inputs to binary PLY, LAS, LAZ or COPC (convert), compares images (compare) and "
+      "reports the GL context (gl-info).",
       "INPUT is a point file (PLY, PCD, LAS 1.0 to 1.4, PTX, OBJ vertices, text XYZ[RGB]), a "
       "Stanford .conf alignment, or builtin:scene, builtin:sphere or builtin:dense:N (a scanned "
       "surface of N points, e.g. builtin:dense:20M); several INPUTs are merged, each file a scan. "
