@@ -691,3 +691,29 @@ TEST(CopcRead, ChildPagesAreFollowed) {
   ASSERT_EQ(split.nodes().size(), whole.nodes().size());
   EXPECT_EQ(readAllNodes(split), readAllNodes(whole));
 }
+
+// A chain of 100,000 child pages, each of one entry pointing to the next:
+// walked without recursion, the last page's entry then a node outside the
+// file (the chain is read to its end, no stack runs out).
+TEST(CopcDamaged, ALongChainOfPagesDoesNotExhaustTheStack) {
+  const DamageFixture f;
+  std::string b = f.bytes;
+  const std::size_t first = b.size(), pages = 100000;
+  poke<std::uint64_t>(b, f.entryAt(0) + 16, first);
+  poke<std::int32_t>(b, f.entryAt(0) + 24, std::int32_t(kEntryBytes));
+  poke<std::int32_t>(b, f.entryAt(0) + 28, -1);
+  std::string chain;
+  for (std::size_t i = 0; i < pages; ++i) {
+    HierarchyEntry e;
+    e.key = {1, 0, 0, 0};
+    e.offset = first + (i + 1) * kEntryBytes;
+    e.byteSize = std::int32_t(kEntryBytes);
+    e.pointCount = i + 1 < pages ? -1 : 5;
+    if (i + 1 == pages) e.offset = 1ull << 40;
+    std::vector<std::uint8_t> entry;
+    appendEntry(e, entry);
+    chain.append(entry.begin(), entry.end());
+  }
+  const std::string message = failure(f.damaged("chain.copc.laz", b + chain));
+  EXPECT_NE(message.find("lies outside the point data"), std::string::npos) << message;
+}

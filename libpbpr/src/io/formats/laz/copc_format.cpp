@@ -73,6 +73,11 @@ struct Walk {
   std::ifstream& in;
   std::set<std::uint64_t> pages;
   std::map<KeyTuple, HierarchyEntry> nodes;
+  struct Page {
+    std::uint64_t offset = 0, size = 0;
+    std::string from;
+  };
+  std::vector<Page> toRead;
 };
 
 void checkNode(const Walk& w, const HierarchyEntry& e) {
@@ -94,6 +99,9 @@ void checkNode(const Walk& w, const HierarchyEntry& e) {
   }
 }
 
+// Reads one page: its nodes into w.nodes, its child pages onto w.toRead
+// (a list, not recursion: a chain of pages as long as the file allows
+// does not run out of stack).
 void readPage(Walk& w, std::uint64_t offset, std::uint64_t size, const std::string& from) {
   const std::string page = "hierarchy page at " + std::to_string(offset) + " (" + from + ")";
   if (size == 0 || size % kEntryBytes != 0)
@@ -113,7 +121,8 @@ void readPage(Walk& w, std::uint64_t offset, std::uint64_t size, const std::stri
       if (e.byteSize <= 0)
         throw Error(w.path + ": child page of node " + keyText(e.key) + ": size " +
                     std::to_string(e.byteSize));
-      readPage(w, e.offset, std::uint64_t(e.byteSize), "child page of node " + keyText(e.key));
+      w.toRead.push_back(
+          {e.offset, std::uint64_t(e.byteSize), "child page of node " + keyText(e.key)});
       continue;
     }
     checkNode(w, e);
@@ -258,8 +267,13 @@ std::vector<stream::NodeInfo> readHierarchy(const std::string& path, const CopcH
                                             std::vector<HierarchyEntry>& entries) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open");
-  Walk w{path, header, in, {}, {}};
-  readPage(w, header.info.rootPageOffset, header.info.rootPageSize, "the root page");
+  Walk w{path, header, in, {}, {}, {}};
+  w.toRead.push_back({header.info.rootPageOffset, header.info.rootPageSize, "the root page"});
+  while (!w.toRead.empty()) {
+    const Walk::Page page = std::move(w.toRead.back());
+    w.toRead.pop_back();
+    readPage(w, page.offset, page.size, page.from);
+  }
   if (!w.nodes.count({0, 0, 0, 0})) throw Error(path + ": the hierarchy has no root node 0-0-0-0");
   std::uint64_t total = 0;
   std::map<KeyTuple, std::int64_t> index;
