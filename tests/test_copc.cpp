@@ -717,3 +717,14 @@ TEST(CopcDamaged, ALongChainOfPagesDoesNotExhaustTheStack) {
   const std::string message = failure(f.damaged("chain.copc.laz", b + chain));
   EXPECT_NE(message.find("lies outside the point data"), std::string::npos) << message;
 }
+
+// An empty cloud makes a valid file: the root alone, of no points.
+TEST(CopcWrite, EmptyCloud) {
+  PointCloud empty;
+  const fs::path file = testDir("empty") / "empty.copc.laz";
+  EXPECT_EQ(writePointCloudCopc(file.string(), empty).points, 0u);
+  const CopcSource source(file.string());
+  ASSERT_EQ(source.nodes().size(), 1u);
+  EXPECT_EQ(source.nodes()[0].points, 0u);
+  EXPECT_TRUE(source.load(0).empty());
+}

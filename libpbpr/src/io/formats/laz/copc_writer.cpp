@@ -382,6 +382,7 @@ CopcInfo CopcFileWriter::finalInfo(std::uint64_t evlrStart) const {
 
 CopcWriteReport CopcFileWriter::finish(const io::LasRecordStats& records) {
   flush();
+  if (entries_.empty()) entries_.push_back({});  // an empty cloud: the root alone, of no points
   const std::uint64_t tableOffset = position_;
   std::vector<std::uint8_t> table(8, 0);  // version 0, then the chunk count
   putAt(table.data() + 4, static_cast<std::uint32_t>(chunks_.size()));
