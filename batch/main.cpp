@@ -12,7 +12,8 @@
 //   pbpr-batch turntable INPUT... -o DIR --frames N [...]
 //   pbpr-batch path INPUT... --camera-path P.json -o DIR [--fps F] [--frames N | --duration S]
 //   pbpr-batch paths turntable|dolly|crane|flyover INPUT... -o P.json
-//   pbpr-batch convert INPUT... -o FILE.ply|FILE.las|FILE.laz [--point-format N] [--denoise ...]
+//   pbpr-batch convert INPUT... -o FILE.ply|FILE.las|FILE.laz|FILE.copc.laz [--point-format N]
+//                      [--memory-limit 2G] [--denoise ...]
 //   pbpr-batch compare A.png B.png [...]
 //
 // Exit codes: 0 success, 1 runtime or input-data error, 2 usage error. Logs
@@ -40,6 +41,7 @@
 #include "common/options.h"
 #include "common/timing.h"
 #include "compare.h"
+#include "convert_copc.h"
 #include "info.h"
 #include "manual.h"
 #include "path.h"
@@ -82,6 +84,7 @@ struct ConvertArgs {
   cli::InputArgs input;
   std::string output;
   std::string pointFormat = "auto";  ///< LAS/LAZ: auto, 1, 3, 6 or 7
+  std::string memoryLimit;           ///< COPC output: the octree build's limit (convert_copc.h)
 };
 
 bool endsWithLower(const std::string& path, const std::string& end) {
@@ -125,8 +128,8 @@ std::string writeConverted(const ConvertArgs& args, const PointCloud& cloud,
 // it back), LAS, or LAZ (any input compressed).
 int runConvert(ConvertArgs args) {
   const bool ply = endsWithLower(args.output, ".ply");
-  if (endsWithLower(args.output, ".copc.laz"))
-    throw UsageError(args.output + ": convert does not write COPC: use .laz, .las or .ply");
+  if (cli::isCopcOutput(args.output))
+    return cli::runConvertCopc(args.input, args.output, args.memoryLimit);
   if (!ply && !endsWithLower(args.output, ".las") && !endsWithLower(args.output, ".laz"))
     throw UsageError(args.output +
                      ": convert writes binary PLY, LAS or LAZ: use .ply, .las or .laz");
@@ -238,6 +241,11 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
                  "Override a style key: KEY=VALUE, e.g. painterly.layers=3 (repeatable)")
       ->check(completions(Complete::Nothing));
   option("--seed", render.seed, "Seed of the strokes' jitter and placement");
+  cmd.add_option("--memory-limit", render.memoryLimit,
+                 "A streamed input's memory (one .copc.laz: its nodes are read as frames need "
+                 "them): what the nodes in memory and the frame's copies may take, e.g. 2G or "
+                 "512M (default: half the memory available)")
+      ->check(completions(Complete::Nothing));
   render.cmd = &cmd;
 }
 
@@ -434,15 +442,16 @@ int main(int argc, char** argv) {
   CLI::App* pathsCmd = addPathsCommand(program, pathTemplate);
 
   ConvertArgs convert;
-  CLI::App* convertCmd = program.add_subcommand(
-      "convert",
-      "Load INPUT... (merged, optionally denoised) and write one binary PLY, LAS or LAZ file");
+  CLI::App* convertCmd = program.add_subcommand("convert",
+                                                "Load INPUT... (merged, optionally denoised) and "
+                                                "write one binary PLY, LAS, LAZ or COPC file");
   pbpr::cli::addInputOptions(*convertCmd, convert.input);
   convertCmd
       ->add_option("-o,--output", convert.output,
                    "Output file: .ply (binary little-endian, x y z float, or double for "
                    "geo-referenced clouds, red green blue and intensity when present), .las or "
-                   ".laz (LASzip-compressed)")
+                   ".laz (LASzip-compressed), .copc.laz (COPC 1.0: an octree of LAZ chunks, "
+                   "docs/input.md)")
       ->required();
   convertCmd
       ->add_option("--point-format", convert.pointFormat,
@@ -450,6 +459,10 @@ int main(int argc, char** argv) {
                    "above 31), 1, 3 (LAS 1.2), 6 or 7 (LAS 1.4)")
       ->check(CLI::IsMember({"auto", "1", "3", "6", "7"}))
       ->check(completions({"auto", "1", "3", "6", "7"}));
+  convertCmd->add_option("--memory-limit", convert.memoryLimit,
+                         "COPC output (.copc.laz): memory the octree build may hold (2G, 512M; "
+                         "default half the memory available); beyond it, it sorts the points "
+                         "through temporary files beside the output");
 
   pbpr::cli::CompareArgs compare;
   CLI::App* compareCmd = program.add_subcommand(

@@ -68,6 +68,7 @@ add_library(pbpr SHARED
   src/framing.cpp
   src/point_cloud.cpp
   src/renderer.cpp
+  src/renderer_stream.cpp
   src/renderer_moves.cpp
   src/front_door.cpp
   src/tiled_render.cpp
@@ -112,6 +113,9 @@ add_library(pbpr SHARED
   src/painterly/style_fields.cpp
   src/painterly/coherence.cpp
   src/sys/memory.cpp
+  src/stream/node_cache.cpp
+  src/stream/node_selection.cpp
+  src/stream/streamed_cloud.cpp
   src/sys/block_file.cpp
   src/io/load.cpp
   src/io/format_table.cpp
@@ -129,6 +133,10 @@ add_library(pbpr SHARED
   src/io/formats/las/fast_las.cpp
   src/io/formats/las/las_writer.cpp
   src/io/formats/las/las_file_writer.cpp
+  src/io/formats/laz/copc_format.cpp
+  src/io/formats/laz/copc_octree.cpp
+  src/io/formats/laz/copc_source.cpp
+  src/io/formats/laz/copc_writer.cpp
   src/io/formats/laz/laz_writer.cpp
   src/io/formats/laz/models.cpp
   src/io/formats/laz/arithmetic_encoder.cpp

@@ -88,6 +88,15 @@ add_dependencies(pbpr_laz_tests pbpr-batch)
 add_test(NAME laz COMMAND pbpr_laz_tests)
 set_tests_properties(laz PROPERTIES LABELS "io;cli" TIMEOUT 600)
 
+# COPC: the octree build, writing and reading back, damaged files. The
+# reader's internals (hierarchy, node source) are tested directly.
+pbpr_test(pbpr_copc_tests SOURCES test_copc.cpp)
+target_include_directories(pbpr_copc_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+target_compile_definitions(pbpr_copc_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_copc_tests pbpr-batch)
+add_test(NAME copc COMMAND pbpr_copc_tests)
+set_tests_properties(copc PROPERTIES LABELS "io;cli" TIMEOUT 600)
+
 
 # The LAZ chunk codec: the arithmetic coder, the integer compressor, the
 # point10 items against simple.laz and simple.las.
@@ -133,6 +142,16 @@ set_tests_properties(eibpr PROPERTIES LABELS gl TIMEOUT 900)
 pbpr_test(pbpr_flythrough_tests GL SOURCES test_flythrough.cpp test_close_up.cpp)
 add_test(NAME flythrough COMMAND pbpr_flythrough_tests)
 set_tests_properties(flythrough PROPERTIES LABELS gl TIMEOUT 300)
+
+# Streamed clouds over an octree in memory (pbpr/stream.h).
+pbpr_test(pbpr_stream_tests GL SOURCES test_stream.cpp)
+add_test(NAME stream COMMAND pbpr_stream_tests)
+set_tests_properties(stream PROPERTIES LABELS gl TIMEOUT 300)
+pbpr_test(pbpr_stream_cli_tests SOURCES test_stream_cli.cpp)
+target_compile_definitions(pbpr_stream_cli_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+add_dependencies(pbpr_stream_cli_tests pbpr-batch)
+add_test(NAME stream_cli COMMAND pbpr_stream_cli_tests)
+set_tests_properties(stream_cli PROPERTIES LABELS "gl;cli" TIMEOUT 300)
 
 pbpr_test(pbpr_antialias_tests GL SOURCES test_antialias.cpp)
 add_test(NAME antialias COMMAND pbpr_antialias_tests)
