@@ -49,9 +49,11 @@ bool readLasFast(const std::string& path, ReadContext& context, Sink& sink) {
   const LasHeaderInfo& i = h.info;
   const std::string reader =
       "LAS " + std::to_string(i.versionMajor) + "." + std::to_string(i.versionMinor);
-  readLasPoints(path, h, reader, context, sink, [&](LasDecoder& decoder, const char* stage) {
-    readPass(path, h, decoder, context, sink, stage);
-  });
+  // The header's count is checked against the file's size.
+  readLasPoints(path, h, i.headerPoints, reader, context, sink,
+                [&](LasDecoder& decoder, const char* stage) {
+                  readPass(path, h, decoder, context, sink, stage);
+                });
   return true;
 }
 

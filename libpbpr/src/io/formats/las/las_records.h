@@ -113,13 +113,16 @@ inline SinkAttributes lasSinkAttributes(const LasHeader& h) {
 }
 
 /// Reads the points of a LAS (or LAZ) file whose header is `h` into
-/// `sink`: the header's facts and warnings, the memory check, then
+/// `sink`, reserving room for `capacity` of them (what the file can hold,
+/// at most the header's count): the header's facts and warnings, the memory
+/// check, then
 /// `readPass(decoder, stage)`, which hands every record to the decoder in
 /// file order, once, or twice when the first pass calls for another
 /// origin; the records' bounds against the header's.
 template <class Sink, class ReadPass>
-void readLasPoints(const std::string& path, const LasHeader& h, const std::string& reader,
-                   ReadContext& context, Sink& sink, ReadPass&& readPass) {
+void readLasPoints(const std::string& path, const LasHeader& h, std::uint64_t capacity,
+                   const std::string& reader, ReadContext& context, Sink& sink,
+                   ReadPass&& readPass) {
   const LasHeaderInfo& i = h.info;
   addLasMetadata(i, context);
   for (const std::string& inconsistency : h.inconsistencies) context.warn(inconsistency);
@@ -131,7 +134,7 @@ void readLasPoints(const std::string& path, const LasHeader& h, const std::strin
   const SinkAttributes a = lasSinkAttributes(h);
   sys::checkMemory(path, i.headerPoints, Sink::bytesFor(i.headerPoints, a));
   context.reader = reader;
-  sink.begin(i.headerPoints, a);
+  sink.begin(std::min(capacity, i.headerPoints), a);
   sink.hintOrigin(originFromHeader(i));
   LasDecoder decoder{h, {}};
   readPass(decoder, "reading");

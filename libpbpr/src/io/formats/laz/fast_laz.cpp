@@ -6,6 +6,8 @@
 // wave packets, extra bytes) are skipped unread.
 #include <pbpr/error.h>
 
+#include <algorithm>
+
 #include "io/formats/las/las_header.h"
 #include "io/formats/las/las_records.h"
 #include "io/formats/laz/laz_chunk_reader.h"
@@ -43,6 +45,18 @@ void readChunks(const laz::LazFile& f, const laz::LayerSkip& skip, LasDecoder& d
   }
 }
 
+// Compressed points can be very small (a cloud of equal points codes in
+// a fraction of a bit each), so the header's count is only bounded by the
+// chunks' bytes at a generous ratio, never trusted for the reservation: a
+// lying count then costs the sink's arrays nothing, and a real one past the
+// ratio only grows them as it is read.
+std::uint64_t reservation(const laz::LazFile& f) {
+  constexpr std::uint64_t kPointsPerByte = 64;  // real LAZ: 0.1 to 0.5 points a byte
+  std::uint64_t bytes = 0;
+  for (const laz::Chunk& c : f.chunks) bytes += c.bytes;
+  return std::min(f.las.info.headerPoints, bytes * kPointsPerByte);
+}
+
 }  // namespace
 
 template <class Sink>
@@ -55,9 +69,10 @@ bool readLazFast(const std::string& path, ReadContext& context, Sink& sink) {
   const std::string reader =
       "LAZ " + std::to_string(i.versionMajor) + "." + std::to_string(i.versionMinor) + " (" +
       context.metadata["laz.compressor"] + ", LASzip " + context.metadata["laz.version"] + ")";
-  readLasPoints(path, f.las, reader, context, sink, [&](LasDecoder& decoder, const char* stage) {
-    readChunks(f, skip, decoder, context, sink, stage);
-  });
+  readLasPoints(path, f.las, reservation(f), reader, context, sink,
+                [&](LasDecoder& decoder, const char* stage) {
+                  readChunks(f, skip, decoder, context, sink, stage);
+                });
   return true;
 }
 

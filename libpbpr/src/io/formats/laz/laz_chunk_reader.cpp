@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <pbpr/error.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -94,6 +95,26 @@ std::uint8_t* ChunkReader::Buffer::reserve(std::size_t bytes) {
   return data.get();
 }
 
+ChunkReader::RecordSpace::~RecordSpace() {
+  if (data_ != nullptr) ::munmap(data_, capacity_);
+}
+
+std::uint8_t* ChunkReader::RecordSpace::reserve(std::size_t bytes, const std::string& what) {
+  if (bytes <= capacity_ && data_ != nullptr) return data_;
+  if (data_ != nullptr) ::munmap(data_, capacity_);
+  data_ = nullptr;
+  capacity_ = 0;
+  void* p = ::mmap(nullptr, std::max<std::size_t>(bytes, 1), PROT_READ | PROT_WRITE,
+                   MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  if (p == MAP_FAILED) {
+    throw Error(what + ": cannot map " + std::to_string(bytes) +
+                " bytes for its records: " + std::strerror(errno));
+  }
+  data_ = static_cast<std::uint8_t*>(p);
+  capacity_ = std::max<std::size_t>(bytes, 1);
+  return data_;
+}
+
 void ChunkReader::decodeInto(std::size_t index, Slot& slot) {
   const Chunk& c = file_.chunks[index];
   try {
@@ -107,10 +128,11 @@ void ChunkReader::decodeInto(std::size_t index, Slot& slot) {
     // The bytes of the layers a decode skips are left as they are: the
     // record decoder does not read them.
     std::uint8_t* records = slot.records.reserve(
-        static_cast<std::size_t>(c.points) * static_cast<std::size_t>(file_.las.info.recordLength));
+        static_cast<std::size_t>(c.points) * static_cast<std::size_t>(file_.las.info.recordLength),
+        file_.path + ": " + chunkName(file_, index));
     decodeFileChunk(file_, index, bytes, records, skip_);
   } catch (const std::bad_alloc&) {
-    slot.error = file_.path + ": " + chunkName(file_, index) + ": out of memory for its records";
+    slot.error = file_.path + ": " + chunkName(file_, index) + ": out of memory for its bytes";
   } catch (const std::exception& e) {
     slot.error = e.what();
   }
@@ -142,7 +164,7 @@ const std::uint8_t* ChunkReader::records(std::size_t index) {
     slot.error.clear();
     decodeInto(index, slot);
     if (!slot.error.empty()) throw Error(slot.error);
-    return slot.records.data.get();
+    return slot.records.data();
   }
   Slot& slot = slots_[index % slots_.size()];
   {
@@ -152,7 +174,7 @@ const std::uint8_t* ChunkReader::records(std::size_t index) {
     chunkDone_.wait(lock, [&] { return slot.chunk == index && slot.ready; });
   }
   if (!slot.error.empty()) throw Error(slot.error);
-  return slot.records.data.get();
+  return slot.records.data();
 }
 
 }  // namespace pbpr::io::laz

@@ -16,6 +16,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "io/formats/laz/laz_file.h"
@@ -45,20 +46,40 @@ class ChunkReader {
   static unsigned threadsFor(const LazFile& file, unsigned threads);
 
  private:
-  // A buffer that is not zeroed: a chunk's records are written by its
-  // decoding, page by page, so a chunk that claims more points than its
-  // bytes hold fails before it has touched the memory it claimed.
+  // The compressed bytes: as many as the file holds for the chunk.
   struct Buffer {
     std::unique_ptr<std::uint8_t[]> data;
     std::size_t capacity = 0;
     std::uint8_t* reserve(std::size_t bytes);
+  };
+  // The records: address space mapped for the points the chunk table
+  // claims, whose pages the kernel provides as the decoding writes them, so
+  // a chunk that claims more points than its bytes hold fails before it has
+  // used the memory it claimed.
+  class RecordSpace {
+   public:
+    RecordSpace() = default;
+    ~RecordSpace();
+    RecordSpace(const RecordSpace&) = delete;
+    RecordSpace& operator=(const RecordSpace&) = delete;
+    RecordSpace(RecordSpace&& other) noexcept
+        : data_(std::exchange(other.data_, nullptr)),
+          capacity_(std::exchange(other.capacity_, 0)) {}
+    RecordSpace& operator=(RecordSpace&&) = delete;
+    /// Throws pbpr::Error naming `what` when the space cannot be mapped.
+    std::uint8_t* reserve(std::size_t bytes, const std::string& what);
+    std::uint8_t* data() const { return data_; }
+
+   private:
+    std::uint8_t* data_ = nullptr;
+    std::size_t capacity_ = 0;
   };
   struct Slot {
     std::size_t chunk = 0;  ///< the chunk it holds or is decoding
     bool ready = false;     ///< decoded (or failed: `error` says why)
     std::string error;
     Buffer bytes;
-    Buffer records;
+    RecordSpace records;
   };
 
   void work();
