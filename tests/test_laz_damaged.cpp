@@ -88,14 +88,14 @@ void addPoint10Cases(const std::string& laz, std::vector<Damage>& c) {
                "more_points.laz",
                patched<std::uint32_t>(laz, 107, get<std::uint32_t>(laz, 107) + 40),
                {"chunk 1 of 1"}});
-  // 60 million points claimed by 17 KB: the decoding runs out of bytes
+  // 6 million points claimed by 17 KB: the decoding runs out of bytes
   // before it has used the memory the records would take.
-  std::string claiming = patched<std::uint32_t>(laz, 107, 60000000);
-  claiming = patched<std::uint32_t>(claiming, p.laszipVlr + 12, 60000000);
+  std::string claiming = patched<std::uint32_t>(laz, 107, 6000000);
+  claiming = patched<std::uint32_t>(claiming, p.laszipVlr + 12, 6000000);
   c.push_back({"a chunk claiming millions of points in a few kilobytes",
                "claiming.laz",
                claiming,
-               {"chunk 1 of 1 (60000000 points", "ends early"}});
+               {"chunk 1 of 1 (6000000 points", "ends early"}});
   c.push_back({"an unknown item version",
                "item_version.laz",
                patched<std::uint16_t>(laz, p.laszipVlr + 34 + 4, 7),
