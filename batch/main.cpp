@@ -164,6 +164,15 @@ std::string joinNames(const std::vector<std::string>& names) {
   return out;
 }
 
+// --memory-limit: a streamed input's (pbpr/stream.h).
+void addMemoryLimitOption(CLI::App& cmd, RenderArgs& render) {
+  cmd.add_option("--memory-limit", render.memoryLimit,
+                 "A streamed input's memory (one .copc.laz: its nodes are read as frames need "
+                 "them): what the nodes in memory and the frame's copies may take, e.g. 2G or "
+                 "512M (default: half the memory available)")
+      ->check(completions(Complete::Nothing));
+}
+
 // Options that mean the same in render and turntable.
 void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
   const auto option = [&cmd](const std::string& name, auto& value, const std::string& help) {
@@ -241,11 +250,7 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
                  "Override a style key: KEY=VALUE, e.g. painterly.layers=3 (repeatable)")
       ->check(completions(Complete::Nothing));
   option("--seed", render.seed, "Seed of the strokes' jitter and placement");
-  cmd.add_option("--memory-limit", render.memoryLimit,
-                 "A streamed input's memory (one .copc.laz: its nodes are read as frames need "
-                 "them): what the nodes in memory and the frame's copies may take, e.g. 2G or "
-                 "512M (default: half the memory available)")
-      ->check(completions(Complete::Nothing));
+  addMemoryLimitOption(cmd, render);
   render.cmd = &cmd;
 }
 

@@ -369,12 +369,8 @@ ScaleReport measureScale(const Args& args, const ScalePlan& plan, std::vector<Ro
       const std::string model = "builtin:dense:" + shortCount(n);
       const std::string pathName(toString(path));
       if (!fits(n, model + " " + pathName)) continue;
-      const ChildSpec spec{model,
-                           model + " " + pathName,
-                           path,
-                           true,
-                           framePath("scale-dense-" + shortCount(n) + "-" + pathName),
-                           {}};
+      const ChildSpec spec{model, model + " " + pathName, path, true,
+                           framePath("scale-dense-" + shortCount(n) + "-" + pathName)};
       if (auto c = measureChild(spec)) rows.push_back(rowFromChild(model, "scale", *c, true));
     }
   }
@@ -384,8 +380,8 @@ ScaleReport measureScale(const Args& args, const ScalePlan& plan, std::vector<Ro
     // bunny's whole render": both through the same child, on the path a
     // user's command gets (auto), one after the other.
     if (const std::optional<std::string> conf = bunnyConf(args)) {
-      const ChildSpec spec{*conf, "bunny end to end",       PointPath::Auto,
-                           false, framePath("bunny-first"), {}};
+      const ChildSpec spec{*conf, "bunny end to end", PointPath::Auto, false,
+                           framePath("bunny-first")};
       if (auto c = measureChild(spec)) {
         rows.push_back(rowFromChild("bunny", "end-to-end", *c, false));
         report.bunny = c;
@@ -394,12 +390,8 @@ ScaleReport measureScale(const Args& args, const ScalePlan& plan, std::vector<Ro
     report.plyPath = densePly(args, plan.filePoints);
     const std::string name = std::filesystem::path(report.plyPath).filename().string();
     if (fits(plan.filePoints, name)) {
-      const ChildSpec spec{report.plyPath,
-                           name,
-                           PointPath::Auto,
-                           false,
-                           framePath("file-" + std::filesystem::path(name).stem().string()),
-                           {}};
+      const ChildSpec spec{report.plyPath, name, PointPath::Auto, false,
+                           framePath("file-" + std::filesystem::path(name).stem().string())};
       if (auto c = measureChild(spec)) {
         rows.push_back(rowFromChild(name, "file", *c, false));
         report.file = c;

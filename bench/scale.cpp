@@ -154,6 +154,39 @@ void timeFrames(const RenderFrame& renderFrame, const FrameSettings& fs, const s
 
 }  // namespace
 
+namespace {
+
+// What a child draws: the cloud loaded whole, or a COPC file opened for
+// streaming. It stays alive for the whole run, as in pbpr-batch render.
+struct ChildInput {
+  PointCloud cloud;
+  std::shared_ptr<StreamedCloud> streamed;
+};
+
+// What a user's command does: loadInputs with its defaults (a file gets
+// its sampling interval measured; builtin:dense carries its own), or a
+// COPC file opened for streaming within the spec's memory limit.
+ChildInput openChildInput(const ChildSpec& spec, const std::string& who, ChildResult& r) {
+  ChildInput in;
+  const auto t = Clock::now();
+  if (streamsInputs({spec.input})) {
+    StreamOptions stream;
+    if (!spec.memoryLimit.empty())
+      stream.memoryLimit = parseMemorySize(spec.memoryLimit, "--memory-limit");
+    in.streamed = std::make_shared<StreamedCloud>(spec.input, stream);
+    r.points = in.streamed->points();
+  } else {
+    in.cloud = loadInputs({spec.input});
+    r.points = in.cloud.size();
+    r.samplingInterval = in.cloud.samplingInterval;
+  }
+  std::cerr << who << ": " << r.points << (in.streamed ? " points opened" : " points loaded")
+            << " in " << fixed(msSince(t), 1) << " ms\n";
+  return in;
+}
+
+}  // namespace
+
 int childMain(const ChildArgs& args, const FrameSettings& fs) {
   const std::int64_t t0 = args.spawnNs > 0 ? args.spawnNs : steadyNowNs();
   const auto msFromSpawn = [&] { return static_cast<double>(steadyNowNs() - t0) / 1e6; };
@@ -164,38 +197,20 @@ int childMain(const ChildArgs& args, const FrameSettings& fs) {
   const PointPath path = parsePointPath(args.path);
 
   auto t = Clock::now();
-  // What a user's command does: loadInputs with its defaults (a file gets
-  // its sampling interval measured; builtin:dense carries its own), or a
-  // COPC file opened for streaming. The cloud stays alive for the whole
-  // run, as in pbpr-batch render.
-  PointCloud cloud;
-  std::shared_ptr<StreamedCloud> streamed;
-  if (streamsInputs({spec.input})) {
-    StreamOptions stream;
-    if (!spec.memoryLimit.empty())
-      stream.memoryLimit = parseMemorySize(spec.memoryLimit, "--memory-limit");
-    streamed = std::make_shared<StreamedCloud>(spec.input, stream);
-    r.points = streamed->points();
-  } else {
-    cloud = loadInputs({spec.input});
-    r.points = cloud.size();
-    r.samplingInterval = cloud.samplingInterval;
-  }
+  ChildInput input = openChildInput(spec, who, r);
   r.loadMs = msSince(t);
-  std::cerr << who << ": " << r.points << (streamed ? " points opened" : " points loaded") << " in "
-            << fixed(r.loadMs, 1) << " ms\n";
 
   t = Clock::now();
   ContextOptions options;
   options.backend = app::chosenBackend(fs.backend);
   auto context = createContext(options);
   Renderer renderer(*context);
-  if (streamed)
-    renderer.setStreamedCloud(streamed);
+  if (input.streamed)
+    renderer.setStreamedCloud(input.streamed);
   else
-    renderer.setPointCloud(cloud);
+    renderer.setPointCloud(input.cloud);
   r.setupMs = msSince(t);
-  if (streamed) r.samplingInterval = renderer.samplingInterval();
+  if (input.streamed) r.samplingInterval = renderer.samplingInterval();
 
   EibprSettings e = fs.eibpr;
   e.surface = SurfaceMode::Hybrid;

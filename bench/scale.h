@@ -41,7 +41,7 @@ struct ChildSpec {
   /// A COPC input is streamed (pbpr/stream.h) within this size (empty:
   /// the default limit); loadMs is then the open (hierarchy, root node,
   /// anchors' levels).
-  std::string memoryLimit;
+  std::string memoryLimit{};
 };
 
 struct ChildResult {
