@@ -20,6 +20,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -40,7 +41,21 @@ namespace {
 using app::Clock;
 using app::msSince;
 
+// The child's own peak: VmHWM of /proc/self/status, the high-water mark
+// of this address space. getrusage's ru_maxrss also counts the parent's
+// before the exec (posix_spawn starts the child in the parent's memory),
+// which a parent that just wrote a large file would dominate.
 double peakRssMb() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      double kb = 0.0;
+      if (status >> kb) return kb * 1024.0 / 1e6;
+      break;
+    }
+    status.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return static_cast<double>(usage.ru_maxrss) * 1024.0 / 1e6;  // Linux: ru_maxrss in KiB
