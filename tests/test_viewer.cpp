@@ -1,7 +1,7 @@
 // pbpr-viewer under Xvfb, scripted: the screenshot holds the rendered object
 // and the UI panel; a preset the viewer saves renders the same image in
 // pbpr-batch; clouds 1e-8 in radius and 8e8 across show as at unit size;
-// a load that fails exits 1.
+// a load that fails exits 1; a COPC file streams.
 #include <gtest/gtest.h>
 
 #include <pbpr/io.h>
@@ -73,6 +73,29 @@ TEST(Viewer, ALargeCloudShowsAFirstLevelThenTheWhole) {
   ASSERT_FALSE(img.empty());
   cv::Scalar mean, stddev;
   cv::meanStdDev(img(cv::Rect(400, 0, 240, 480)), mean, stddev);
+  EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 30.0) << "the cloud should be drawn";
+}
+
+TEST(Viewer, ACopcFileStreamsWithItsNodeCount) {
+  // One .copc.laz is streamed: frames draw while its nodes arrive, and the
+  // scripted run's last line says how many of the wanted nodes are in.
+  const std::string copc = out("viewer_stream.copc.laz"), shot = out("viewer_stream.png");
+  const ProcessResult made =
+      runProcess({PBPR_BATCH_EXE, "convert", "builtin:dense:300000", "-o", copc});
+  ASSERT_EQ(made.exitCode, 0) << made.err;
+  fs::remove(shot);
+  const ProcessResult r = viewer({copc, "--frames", "20", "--save-render", shot, "--width", "640",
+                                  "--height", "480", "--memory-limit", "256M"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("300000 points)"), std::string::npos) << r.err;
+  const bool counted = r.err.find("pbpr-viewer: streaming ") != std::string::npos ||
+                       r.err.find(" nodes in memory (") != std::string::npos;
+  EXPECT_TRUE(counted) << r.err;
+  EXPECT_NE(r.err.find(" of 256 MiB)"), std::string::npos) << r.err;
+  cv::Mat img = cv::imread(shot);
+  ASSERT_FALSE(img.empty());
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(img, mean, stddev);
   EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 30.0) << "the cloud should be drawn";
 }
 
