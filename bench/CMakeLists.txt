@@ -2,9 +2,10 @@
 # pbpr-microbench: Google Benchmark timings of library functions without GL.
 # Neither is part of the test suite; bench_smoke only proves pbpr-bench runs,
 # bench_scale_smoke that a scale row (a child process) reports its figures,
+# bench_load_smoke that the LAS and LAZ load rows report theirs,
 # bench_soak_smoke that a short --soak reports no growth.
 add_executable(pbpr-bench main.cpp measure.cpp report.cpp scale.cpp scale_copc.cpp plot.cpp soak.cpp
-  popping.cpp)
+                          popping.cpp load.cpp)
 target_link_libraries(pbpr-bench PRIVATE pbpr_app pbpr::pbpr CLI11::CLI11 nlohmann_json::nlohmann_json
                                          opencv_imgproc)
 # The --scale-file PLY (300 MB at 20 M points) lives in the build tree, where
@@ -17,8 +18,10 @@ pbpr_help_exports(pbpr-bench)
 
 find_package(benchmark REQUIRED)
 # The LAS benchmark writes its file with pbpr_las_writer (tools/las_writer).
-add_executable(pbpr-microbench microbench.cpp)
+# The LAZ rows time the chunk codec, a private part of the library.
+add_executable(pbpr-microbench microbench.cpp laz_microbench.cpp laz14_microbench.cpp)
 target_link_libraries(pbpr-microbench PRIVATE pbpr::pbpr pbpr_las_writer benchmark::benchmark)
+target_include_directories(pbpr-microbench PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
 pbpr_warnings(pbpr-microbench)
 
 if(PBPR_BUILD_TESTS)
@@ -42,4 +45,9 @@ if(PBPR_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:pbpr-bench>
             -P ${CMAKE_CURRENT_SOURCE_DIR}/scale_smoke.cmake)
   set_tests_properties(bench_scale_smoke PROPERTIES LABELS gl TIMEOUT 60)
+  # The load rows of a 100k-point cloud: LAS and LAZ written, loaded, drawn.
+  add_test(NAME bench_load_smoke
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:pbpr-bench>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/load_smoke.cmake)
+  set_tests_properties(bench_load_smoke PROPERTIES LABELS gl TIMEOUT 120)
 endif()

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <thread>
 #include <tuple>
 
@@ -371,8 +372,9 @@ TEST(CopcWrite, ByteSizesParse) {
   EXPECT_EQ(parseByteSize("512M"), 512ull << 20);
   EXPECT_EQ(parseByteSize("64kB"), 64ull << 10);
   EXPECT_EQ(parseByteSize("1.5G"), 3ull << 29);
+  EXPECT_EQ(parseByteSize("2GiB"), 2ull << 30);
   EXPECT_EQ(parseByteSize("1000"), 1000u);
-  for (const char* bad : {"", "G", "2X", "-1G", "0", "nan", "2 G"})
+  for (const char* bad : {"", "G", "2X", "-1G", "0", "nan", "2 G", "2GG", "2MiBs"})
     EXPECT_THROW(parseByteSize(bad), UsageError) << bad;
 }
 
@@ -516,7 +518,7 @@ TEST(CopcCli, ConvertWritesCopcWithinAMemoryLimit) {
   const fs::path dir = testDir("cli");
   const std::string out = (dir / "cli.copc.laz").string();
   const auto ok = test::runProcess(
-      {PBPR_BATCH_EXE, "convert", "builtin:dense:20000", "-o", out, "--memory-limit", "256k"});
+      {PBPR_BATCH_EXE, "convert", "builtin:dense:20000", "-o", out, "--memory-limit", "64M"});
   EXPECT_EQ(ok.exitCode, 0) << ok.err;
   EXPECT_NE(ok.err.find("COPC, point format 7, 20000 points"), std::string::npos) << ok.err;
   EXPECT_TRUE(ok.out.empty());
@@ -526,7 +528,8 @@ TEST(CopcCli, ConvertWritesCopcWithinAMemoryLimit) {
   const auto badSize = test::runProcess(
       {PBPR_BATCH_EXE, "convert", "builtin:dense:1000", "-o", out, "--memory-limit", "2X"});
   EXPECT_EQ(badSize.exitCode, 2) << badSize.err;
-  EXPECT_NE(badSize.err.find("'2X' is not a size"), std::string::npos) << badSize.err;
+  EXPECT_NE(badSize.err.find("--memory-limit: '2X' is not a size"), std::string::npos)
+      << badSize.err;
   const std::string noFolder = (dir / "missing" / "x.copc.laz").string();
   const auto badFolder =
       test::runProcess({PBPR_BATCH_EXE, "convert", "builtin:dense:1000", "-o", noFolder});
@@ -544,4 +547,184 @@ TEST(CopcRead, TheLazReaderGivesTheSamePoints) {
   const PointCloud whole = loadBuiltin(file.string());
   EXPECT_EQ(whole.size(), 20000u);
   EXPECT_EQ(filePoints(whole, source.header(), 1.0), readAllNodes(source));
+}
+
+// A file whose nodes keep their points sorted along x (as a writer that
+// sorts would): the node source's order makes every prefix a uniform
+// subsample all the same. The first fifth of the root's points spreads
+// over its x range as the whole root does (sorted, it would be the lowest
+// fifth).
+TEST(CopcRead, EveryPrefixOfANodeIsAUniformSubsample) {
+  PointCloud cloud = loadBuiltin("builtin:dense:20000");
+  std::vector<std::size_t> order(cloud.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return cloud.positions[a].x < cloud.positions[b].x;
+  });
+  PointCloud sorted;
+  sorted.origin = cloud.origin;
+  for (std::size_t i : order) {
+    sorted.positions.push_back(cloud.positions[i]);
+    sorted.colors.push_back(cloud.colors[i]);
+  }
+  const fs::path file = testDir("prefix") / "sorted.copc.laz";
+  writePointCloudCopc(file.string(), sorted, smallNodes());
+  const CopcSource source(file.string());
+  const PointCloud root = source.load(0);
+  ASSERT_GT(root.size(), 500u);
+  const auto meanX = [&](std::size_t n) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) sum += root.positions[i].x;
+    return sum / double(n);
+  };
+  const Bounds box = root.bounds();
+  const double spread = double(box.max.x - box.min.x);
+  // A uniform fifth's mean is within a few standard errors (spread / sqrt(12 n)) of the whole's.
+  EXPECT_NEAR(meanX(root.size() / 5), meanX(root.size()), 0.1 * spread);
+}
+
+// ---- Several inputs, never merged -----------------------------------------
+
+namespace {
+
+// builtin:dense:N cut into three PLY tiles by x; the last without colour.
+std::vector<std::string> writeTiles(const fs::path& dir, std::size_t n) {
+  const PointCloud cloud = loadBuiltin("builtin:dense:" + std::to_string(n));
+  std::vector<std::string> paths;
+  for (int t = 0; t < 3; ++t) {
+    std::vector<std::size_t> keep;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      const float x = cloud.positions[i].x;
+      if ((t == 0 && x < -0.3f) || (t == 1 && x >= -0.3f && x < 0.3f) || (t == 2 && x >= 0.3f))
+        keep.push_back(i);
+    }
+    PointCloud tile = cloud;
+    tile.keep(keep);
+    if (t == 2) tile.colors.clear();
+    paths.push_back((dir / ("tile" + std::to_string(t) + ".ply")).string());
+    writePointCloudPly(paths.back(), tile);
+  }
+  return paths;
+}
+
+}  // namespace
+
+// Three tiles written without ever being merged, under a memory limit
+// that sends the build through temporary files: the file holds the
+// points the merged tiles have (black where a tile had no colour).
+TEST(CopcInputs, TilesConvertOneAtATime) {
+  const fs::path dir = testDir("tiles");
+  const std::vector<std::string> tiles = writeTiles(dir, 30000);
+  LoadOptions load;
+  load.computeSamplingInterval = false;
+  CopcWriteOptions options = smallNodes();
+  options.nodePoints = 100;
+  options.leafPoints = 300;
+  options.memoryLimit = 256 << 10;
+  const fs::path out = dir / "tiles.copc.laz";
+  LoadReport report;
+  const CopcWriteReport r = writeInputsCopc(out.string(), tiles, load, options, &report);
+  EXPECT_EQ(r.points, 30000u);
+  EXPECT_EQ(r.pointFormat, 7);
+  EXPECT_GE(r.bucketPasses, 1);
+  EXPECT_EQ(report.inputs.size(), 3u);
+  const CopcSource source(out.string());
+  expectHierarchyConsistent(source);
+  const PointCloud merged = loadInputs(tiles, load);
+  EXPECT_EQ(readAllNodes(source), filePoints(merged, source.header(), 1.0));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 4)
+      << "the tiles and the output, no temporary left";
+
+  load.denoise = DenoiseOptions::parse("sor");
+  EXPECT_THROW(writeInputsCopc(out.string(), tiles, load, options), UsageError);
+}
+
+TEST(CopcCli, ConvertTilesReadsThemOneAtATime) {
+  const fs::path dir = testDir("cli_tiles");
+  const std::vector<std::string> tiles = writeTiles(dir, 20000);
+  const std::string out = (dir / "tiles.copc.laz").string();
+  const auto r =
+      test::runProcess({PBPR_BATCH_EXE, "convert", tiles[0], tiles[1], tiles[2], "-o", out});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("20000 points"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("inputs read one at a time"), std::string::npos) << r.err;
+  EXPECT_EQ(CopcSource(out).header().points, 20000u);
+}
+
+// A LAS input's own scale and offset are kept when the cloud's positions
+// hold them: the records' integers come back unchanged (laspy's
+// simple.las, format 3, colour).
+TEST(CopcWrite, KeepsALasInputsQuantization) {
+  const fs::path las = fs::path(PBPR_TEST_DATA_DIR) / "las" / "simple.las";
+  if (!fs::exists(las))
+    GTEST_SKIP() << "real LAS data not found (PBPR_DATA_DIR=" PBPR_TEST_DATA_DIR ")";
+  LoadOptions load;
+  load.computeSamplingInterval = false;
+  LoadReport report;
+  const PointCloud cloud = loadInputs({las.string()}, load, &report);
+  CopcWriteOptions options = smallNodes();
+  options.keepQuantization = true;
+  std::istringstream(report.inputs[0].metadata.at("las.scale")) >> options.scale.x >>
+      options.scale.y >> options.scale.z;
+  std::istringstream(report.inputs[0].metadata.at("las.offset")) >> options.offset.x >>
+      options.offset.y >> options.offset.z;
+  const fs::path file = testDir("keep") / "simple.copc.laz";
+  writePointCloudCopc(file.string(), cloud, options);
+  const CopcSource source(file.string());
+  EXPECT_EQ(source.header().scale, options.scale);
+  EXPECT_EQ(source.header().offset, options.offset);
+  EXPECT_EQ(readAllNodes(source), filePoints(cloud, source.header(), 1.0));
+}
+
+// The root page's last entry made a child page holding that node (as
+// writers of large files split the hierarchy): the same nodes and points.
+TEST(CopcRead, ChildPagesAreFollowed) {
+  const DamageFixture f;
+  std::string b = f.bytes;
+  const std::size_t last = f.entryAt(f.entries() - 1);
+  const std::string entry = b.substr(last, kEntryBytes);
+  poke<std::uint64_t>(b, last + 16, b.size());
+  poke<std::int32_t>(b, last + 24, std::int32_t(kEntryBytes));
+  poke<std::int32_t>(b, last + 28, -1);
+  const std::string path = f.damaged("child_page.copc.laz", b + entry);
+  const CopcSource split(path), whole(f.good.string());
+  ASSERT_EQ(split.nodes().size(), whole.nodes().size());
+  EXPECT_EQ(readAllNodes(split), readAllNodes(whole));
+}
+
+// A chain of 100,000 child pages, each of one entry pointing to the next:
+// walked without recursion, the last page's entry then a node outside the
+// file (the chain is read to its end, no stack runs out).
+TEST(CopcDamaged, ALongChainOfPagesDoesNotExhaustTheStack) {
+  const DamageFixture f;
+  std::string b = f.bytes;
+  const std::size_t first = b.size(), pages = 100000;
+  poke<std::uint64_t>(b, f.entryAt(0) + 16, first);
+  poke<std::int32_t>(b, f.entryAt(0) + 24, std::int32_t(kEntryBytes));
+  poke<std::int32_t>(b, f.entryAt(0) + 28, -1);
+  std::string chain;
+  for (std::size_t i = 0; i < pages; ++i) {
+    HierarchyEntry e;
+    e.key = {1, 0, 0, 0};
+    e.offset = first + (i + 1) * kEntryBytes;
+    e.byteSize = std::int32_t(kEntryBytes);
+    e.pointCount = i + 1 < pages ? -1 : 5;
+    if (i + 1 == pages) e.offset = 1ull << 40;
+    std::vector<std::uint8_t> entry;
+    appendEntry(e, entry);
+    chain.append(entry.begin(), entry.end());
+  }
+  const std::string message = failure(f.damaged("chain.copc.laz", b + chain));
+  EXPECT_NE(message.find("lies outside the point data"), std::string::npos) << message;
+}
+
+// An empty cloud makes a valid file: the root alone, of no points.
+TEST(CopcWrite, EmptyCloud) {
+  PointCloud empty;
+  const fs::path file = testDir("empty") / "empty.copc.laz";
+  EXPECT_EQ(writePointCloudCopc(file.string(), empty).points, 0u);
+  const CopcSource source(file.string());
+  ASSERT_EQ(source.nodes().size(), 1u);
+  EXPECT_EQ(source.nodes()[0].points, 0u);
+  EXPECT_TRUE(source.load(0).empty());
 }

@@ -1,9 +1,8 @@
 // The LAZ reader: the shared .laz files against their .las twins field by
 // field and record by record, every point format written here as LAS and
 // compressed (fixed and variable chunks, the chunk table's offset at the
-// end, point10 v1 items, extra bytes), chunks decoded in parallel in file
-// order, and damaged files: each an error naming the file and, where a
-// chunk is at fault, the chunk.
+// end, extra bytes, point10 v1 items), a .conf's LAZ scan, chunks decoded in parallel in file
+// order. Damaged files are test_laz_damaged.cpp's.
 #include <gtest/gtest.h>
 #include <pbpr/error.h>
 #include <pbpr/io.h>
@@ -168,6 +167,8 @@ TEST(Laz, ALazFileNamedLasIsReadAsLazWithAWarning) {
 
 TEST(Laz, EveryPointFormatReadsAsItsLasTwin) {
   for (int format = 0; format <= 10; ++format) {
+    // Formats 4, 5, 9 and 10 carry wave packet descriptors: the items
+    // decode, the cloud does not keep them.
     for (const int extra : {0, 3}) {
       SCOPED_TRACE("format " + std::to_string(format) + ", " + std::to_string(extra) +
                    " extra bytes");
@@ -185,7 +186,7 @@ TEST(Laz, EveryPointFormatReadsAsItsLasTwin) {
   }
 }
 
-TEST(Laz, VariableChunksPoint10V1AndTheTableOffsetAtTheEnd) {
+TEST(Laz, VariableChunksAndTheTableOffsetAtTheEnd) {
   test::LasSpec spec;
   spec.pointFormat = 3;
   test::LazSpec variable;
@@ -203,14 +204,57 @@ TEST(Laz, VariableChunksPoint10V1AndTheTableOffsetAtTheEnd) {
   spec.evlrs = 2;  // the EVLRs between the chunk table and the offset
   const Twin e = writeTwin("table_at_end", spec, 1000, atEnd);
   expectSameClouds(load(e.laz), load(e.las));
+  EXPECT_EQ(io::laz::openLazFile(e.laz).chunks.size(), 8u);
+  LoadReport report;
+  load(e.laz, &report);
+  EXPECT_EQ(report.inputs.at(0).metadata.at("las.evlrs"), "2");
+}
 
+TEST(Laz, Point10Version1Items) {
+  test::LasSpec spec;
   test::LazSpec v1;
   v1.point10Version = 1;
   v1.chunkSize = 400;
-  spec = {};
+  for (const int format : {1, 3}) {
+    SCOPED_TRACE(format);
+    spec.pointFormat = format;
+    spec.extraBytes = format == 3 ? 2 : 0;
+    const Twin t = writeTwin("point10_v1_" + std::to_string(format), spec, 1000, v1);
+    expectSameClouds(load(t.laz), load(t.las));
+    expectSameRecords(t.laz, t.lasBytes, 2);
+    EXPECT_NE(io::laz::itemsText(io::laz::openLazFile(t.laz).laszip.items).find("point10 v1"),
+              std::string::npos);
+  }
+}
+
+// Early LASzip's pointwise compressor: one stream from the point data's
+// start, no chunk table. Made of a one-chunk file: the table's offset and
+// the table cut off, the compressor set to 1.
+TEST(Laz, APointwiseFileIsOneStream) {
+  test::LasSpec spec;
   spec.pointFormat = 1;
-  const Twin one = writeTwin("point10_v1", spec, 1000, v1);
-  expectSameClouds(load(one.laz), load(one.las));
+  const Twin t = writeTwin("chunked_once", spec, 700, {});
+  std::string laz = readAll(t.laz);
+  const test::LazPlaces p = test::lazPlaces(laz);
+  laz = laz.substr(0, p.pointData) + laz.substr(p.pointData + 8, p.chunkTable - p.pointData - 8);
+  const std::uint16_t pointwise = 1;
+  std::memcpy(&laz[p.laszipVlr], &pointwise, 2);
+  const std::string path = write("pointwise.laz", laz);
+  LoadReport report;
+  expectSameClouds(load(path, &report), load(t.las));
+  EXPECT_EQ(report.inputs.at(0).metadata.at("laz.compressor"), "pointwise");
+  EXPECT_EQ(report.inputs.at(0).metadata.at("laz.chunks"), "1");
+}
+
+TEST(Laz, AConfPlacesALazScan) {
+  test::LasSpec spec;
+  spec.pointFormat = 3;
+  test::LazSpec laz;
+  laz.chunkSize = 64;
+  const Twin t = writeTwin("placed", spec, 200, laz);
+  const std::string conf = write("placed.conf", "bmesh placed.laz 10 0 0 0 0 0 1\n");
+  const std::string lasConf = write("placed_las.conf", "bmesh placed.las 10 0 0 0 0 0 1\n");
+  expectSameClouds(load(conf), load(lasConf));
 }
 
 TEST(Laz, ChunksDecodeInParallelInFileOrder) {

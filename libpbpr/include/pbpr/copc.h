@@ -8,16 +8,19 @@
 // octree's cells through temporary files first, then each cell's subtree
 // is built on its own.
 
+#include <pbpr/io.h>
 #include <pbpr/point_cloud.h>
 
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <string>
+#include <vector>
 
 namespace pbpr {
 
 struct CopcWriteOptions {
-  /// Bytes of points the build may hold at once; 0: half the memory
-  /// available (sys::availableMemoryBytes), at least 64 MiB.
+  /// Bytes of points the build may hold at once; 0: defaultMemoryLimit()
+  /// (pbpr/stream.h: half the memory available, at least 256 MiB).
   std::uint64_t memoryLimit = 0;
   /// Points a node above the leaves holds, on average.
   std::uint32_t nodePoints = 50000;
@@ -25,6 +28,11 @@ struct CopcWriteOptions {
   std::uint32_t leafPoints = 100000;
   /// Where the temporary files go: "" for a folder beside the output.
   std::string tempDir;
+  /// A scale and offset to keep (a LAS or LAZ input's own), used when they
+  /// hold the cloud's positions, as LasWriteOptions::keepQuantization.
+  bool keepQuantization = false;
+  glm::dvec3 scale{0.001};
+  glm::dvec3 offset{0.0};
 };
 
 struct CopcWriteReport {
@@ -45,9 +53,22 @@ struct CopcWriteReport {
 CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& cloud,
                                     const CopcWriteOptions& options = {});
 
-/// "2G", "512M", "64k", "1.5G" or a plain number of bytes (suffixes are
-/// powers of 1024, upper or lower case, an optional trailing B). Throws
-/// pbpr::UsageError for anything else or for 0.
+/// Writes the points of `inputs` as one COPC file without ever holding
+/// them merged: each input is loaded on its own (as loadInputs({input},
+/// load) loads it) once to learn the bounds, then again each time the
+/// build reads its points (once when they fit the memory limit, twice
+/// more a bucketing pass), so tiles that together exceed memory convert.
+/// Colour where any input has it (black for those without), intensity as
+/// writePointCloudCopc. The loads' reports go into `report`. Throws
+/// UsageError when `load` asks for denoising (it needs the merged cloud),
+/// pbpr::Error naming the file otherwise.
+CopcWriteReport writeInputsCopc(const std::string& path, const std::vector<std::string>& inputs,
+                                const LoadOptions& load, const CopcWriteOptions& options = {},
+                                LoadReport* report = nullptr);
+
+/// "2G", "512M", "64k", "1.5GiB" or a plain number of bytes (K, M, G, T:
+/// powers of 1024, upper or lower case, an optional B or iB). Throws
+/// pbpr::UsageError for anything else or for less than a byte.
 std::uint64_t parseByteSize(const std::string& text);
 
 }  // namespace pbpr

@@ -6,22 +6,28 @@
 // temporary name and renamed into place.
 #include <pbpr/copc.h>
 #include <pbpr/error.h>
+#include <pbpr/io.h>
+#include <pbpr/stream.h>
+#include <pbpr/world_points.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <limits>
+#include <mutex>
 #include <random>
+#include <thread>
 
 #include "io/formats/las/las_writer.h"
 #include "io/formats/laz/copc_format.h"
 #include "io/formats/laz/copc_octree.h"
 #include "random.h"
-#include "sys/memory.h"
 #include "sys/temporary_file.h"
 
 namespace pbpr {
@@ -72,10 +78,12 @@ struct CopcLayout {
   OctreeFrame frame;
 };
 
-CopcLayout planLayout(const PointCloud& cloud) {
+CopcLayout planLayout(const PointCloud& cloud, const CopcWriteOptions& options) {
   CopcLayout L;
   const int format = cloud.hasColor() ? 7 : 6;
-  L.plan = io::planLasRecords(cloud, format, io::chooseLasQuantization(cloud));
+  const io::LasQuantization kept{options.scale, options.offset};
+  const bool keep = options.keepQuantization && io::lasQuantizationFits(kept, cloud);
+  L.plan = io::planLasRecords(cloud, format, keep ? kept : io::chooseLasQuantization(cloud));
   L.items.push_back({io::laz::ItemType::Point14, 30, 3});
   if (format == 7) L.items.push_back({io::laz::ItemType::Rgb14, 6, 3});
   const Bounds b = cloud.bounds();
@@ -93,41 +101,123 @@ CopcLayout planLayout(const PointCloud& cloud) {
   return L;
 }
 
-// The cloud's points as build items, a block at a time: the LAS writer's
-// records, each followed by a rank hashed from the point's index. The
-// first pass also gathers the header's statistics.
-class CloudItems : public ItemSource {
+// Build items from clouds, a block at a time: the LAS writer's records,
+// each followed by a rank hashed from the point's index among all the
+// points. The first pass also gathers the header's statistics.
+class PackedItems : public ItemSource {
  public:
-  CloudItems(const PointCloud& cloud, const CopcLayout& layout) : c_(cloud), L_(layout) {}
-  std::uint64_t count() const override { return c_.size(); }
-  void forEach(const std::function<void(const std::uint8_t*, std::size_t)>& batch) const override {
+  explicit PackedItems(const CopcLayout& layout) : L_(layout) {}
+  const io::LasRecordStats& stats() const { return stats_; }
+
+ protected:
+  // Points [0, size) of `cloud`, the first of them point `first` of all.
+  void pack(const PointCloud& cloud, std::uint64_t first,
+            const std::function<void(const std::uint8_t*, std::size_t)>& batch) const {
     constexpr std::size_t kBlock = 1 << 16;
     const std::size_t R = L_.plan.recordLength, S = itemBytes(R);
     std::vector<std::uint8_t> records(kBlock * R), items(kBlock * S);
-    const bool first = !counted_;
-    for (std::size_t begin = 0; begin < c_.size(); begin += kBlock) {
-      const std::size_t n = std::min(kBlock, c_.size() - begin);
+    for (std::size_t begin = 0; begin < cloud.size(); begin += kBlock) {
+      const std::size_t n = std::min(kBlock, cloud.size() - begin);
       const io::LasRecordStats s =
-          io::packLasRecords(c_, L_.plan, begin, begin + n, records.data());
-      if (first) stats_.merge(s);
+          io::packLasRecords(cloud, L_.plan, begin, begin + n, records.data());
+      if (!counted_) stats_.merge(s);
       for (std::size_t i = 0; i < n; ++i) {
         std::memcpy(&items[i * S], &records[i * R], R);
-        detail::SplitMix64 random(0x434f5043ull ^
-                                  (std::uint64_t(begin + i) * 0x9E3779B97F4A7C15ull));
+        const std::uint64_t index = first + begin + i;
+        detail::SplitMix64 random(0x434f5043ull ^ (index * 0x9E3779B97F4A7C15ull));
         putAt(&items[i * S + R], static_cast<std::uint32_t>(random.next() >> 32));
       }
       batch(items.data(), n);
     }
-    counted_ = true;
   }
-  const io::LasRecordStats& stats() const { return stats_; }
+  void passDone() const { counted_ = true; }
+
+  const CopcLayout& L_;
 
  private:
-  const PointCloud& c_;
-  const CopcLayout& L_;
   mutable io::LasRecordStats stats_;
   mutable bool counted_ = false;
 };
+
+// A cloud in memory.
+class CloudItems : public PackedItems {
+ public:
+  CloudItems(const PointCloud& cloud, const CopcLayout& layout) : PackedItems(layout), c_(cloud) {}
+  std::uint64_t count() const override { return c_.size(); }
+  void forEach(const std::function<void(const std::uint8_t*, std::size_t)>& batch) const override {
+    pack(c_, 0, batch);
+    passDone();
+  }
+
+ private:
+  const PointCloud& c_;
+};
+
+// Input files loaded one at a time, each time the build reads its points:
+// the merged cloud is never held.
+class InputItems : public PackedItems {
+ public:
+  InputItems(const std::vector<std::string>& inputs, const LoadOptions& load,
+             const CopcLayout& layout, std::vector<std::uint64_t> counts)
+      : PackedItems(layout), inputs_(inputs), load_(load), counts_(std::move(counts)) {}
+  std::uint64_t count() const override {
+    std::uint64_t n = 0;
+    for (std::uint64_t c : counts_) n += c;
+    return n;
+  }
+  void forEach(const std::function<void(const std::uint8_t*, std::size_t)>& batch) const override {
+    std::uint64_t first = 0;
+    for (std::size_t k = 0; k < inputs_.size(); ++k) {
+      PointCloud cloud = loadInputs({inputs_[k]}, load_);
+      if (cloud.size() != counts_[k])
+        throw Error(inputs_[k] + ": gave " + std::to_string(cloud.size()) + " points, " +
+                    std::to_string(counts_[k]) + " before: it changed while being converted");
+      if (L_.plan.pointFormat == 7 && !cloud.hasColor())
+        cloud.colors.assign(cloud.size(), glm::u8vec3(0));  // as merging fills them
+      pack(cloud, first, batch);
+      first += cloud.size();
+    }
+    passDone();
+  }
+
+ private:
+  const std::vector<std::string>& inputs_;
+  LoadOptions load_;
+  std::vector<std::uint64_t> counts_;
+};
+
+// What the layout needs of the inputs, from each loaded in turn: a cloud
+// of their bounds' two corners, with colour when any has it and two
+// intensities that give the merged cloud's intensity rule.
+PointCloud summarizeInputs(const std::vector<std::string>& inputs, const LoadOptions& load,
+                           std::vector<std::uint64_t>& counts, LoadReport& report) {
+  glm::dvec3 lo(0.0), hi(0.0);
+  bool any = false, color = false, intensity = false, whole = true;
+  float largest = 0.0f;
+  for (const std::string& input : inputs) {
+    LoadReport one;
+    const PointCloud cloud = loadInputs({input}, load, &one);
+    report.inputs.insert(report.inputs.end(), one.inputs.begin(), one.inputs.end());
+    report.warnings.insert(report.warnings.end(), one.warnings.begin(), one.warnings.end());
+    counts.push_back(cloud.size());
+    if (cloud.empty()) continue;
+    const Bounds b = cloud.bounds();
+    const glm::dvec3 cl = cloud.origin + glm::dvec3(b.min), ch = cloud.origin + glm::dvec3(b.max);
+    lo = any ? glm::min(lo, cl) : cl;
+    hi = any ? glm::max(hi, ch) : ch;
+    any = true;
+    color = color || cloud.hasColor();
+    intensity = intensity || cloud.hasIntensity();
+    for (float v : cloud.intensities) {
+      largest = std::max(largest, v);
+      whole = whole && v >= 0.0f && v <= 65535.0f && v == std::floor(v);
+    }
+  }
+  PointCloud standIn = cloudFromWorld({lo, hi}, "the inputs");
+  if (color) standIn.colors.assign(2, glm::u8vec3(0));
+  if (intensity) standIn.intensities = {whole ? 0.0f : 0.5f, largest};
+  return standIn;
+}
 
 // What the info VLR and the report need beyond the LAS statistics.
 struct NodeStats {
@@ -158,30 +248,27 @@ class CopcFileWriter {
     write(start);
   }
 
+  /// Takes a node's records; nodes are encoded a batch at a time on every
+  /// core and written in the order they came, so the file's bytes do not
+  /// depend on the threads.
   void addNode(const stream::NodeKey& key, const std::uint8_t* items, std::size_t n) {
-    HierarchyEntry e;
-    e.key = key;
     stats_.depth = std::max(stats_.depth, key.depth);
-    if (n > 0) {
-      const std::size_t R = L_.plan.recordLength, S = itemBytes(R);
-      records_.resize(n * R);
-      for (std::size_t i = 0; i < n; ++i) {
-        std::memcpy(&records_[i * R], items + i * S, R);
-        double gps;
-        std::memcpy(&gps, items + i * S + 22, 8);
-        stats_.gpsMin = std::min(stats_.gpsMin, gps);
-        stats_.gpsMax = std::max(stats_.gpsMax, gps);
-      }
-      stats_.points += n;
-      chunk_.clear();
-      io::laz::encodeChunk(L_.items, records_.data(), static_cast<std::uint32_t>(n), chunk_);
-      e.offset = position_;
-      e.byteSize = static_cast<std::int32_t>(chunk_.size());
-      e.pointCount = static_cast<std::int32_t>(n);
-      chunks_.push_back({n, chunk_.size()});
-      write(chunk_);
+    Pending node;
+    node.entry.key = key;
+    node.entry.pointCount = static_cast<std::int32_t>(n);
+    const std::size_t R = L_.plan.recordLength, S = itemBytes(R);
+    node.records.resize(n * R);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::memcpy(&node.records[i * R], items + i * S, R);
+      double gps;
+      std::memcpy(&gps, items + i * S + 22, 8);
+      stats_.gpsMin = std::min(stats_.gpsMin, gps);
+      stats_.gpsMax = std::max(stats_.gpsMax, gps);
     }
-    entries_.push_back(e);
+    stats_.points += n;
+    pendingPoints_ += n;
+    pending_.push_back(std::move(node));
+    if (pending_.size() >= 4 * threads_ || pendingPoints_ >= kBatchPoints) flush();
   }
 
   CopcWriteReport finish(const io::LasRecordStats& records);
@@ -201,6 +288,14 @@ class CopcFileWriter {
   }
   std::vector<std::uint8_t> hierarchyEvlr() const;
   CopcInfo finalInfo(std::uint64_t evlrStart) const;
+  void flush();
+
+  struct Pending {
+    HierarchyEntry entry;
+    std::vector<std::uint8_t> records, chunk;
+  };
+  /// Points held for encoding at most (about 40 MB of records).
+  static constexpr std::size_t kBatchPoints = 1 << 20;
 
   std::string target_;
   const CopcLayout& L_;
@@ -208,11 +303,59 @@ class CopcFileWriter {
   std::FILE* file_ = nullptr;
   std::uint64_t position_ = 0;
   std::uint64_t pointDataOffset_ = 0;
-  std::vector<std::uint8_t> records_, chunk_;
+  std::size_t threads_ = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<Pending> pending_;
+  std::size_t pendingPoints_ = 0;
   std::vector<io::laz::ChunkEntry> chunks_;
   std::vector<HierarchyEntry> entries_;
   NodeStats stats_;
 };
+
+void CopcFileWriter::flush() {
+  std::atomic<std::size_t> next{0};
+  const auto encode = [&] {
+    for (std::size_t i; (i = next++) < pending_.size();) {
+      Pending& p = pending_[i];
+      if (p.entry.pointCount > 0)
+        io::laz::encodeChunk(L_.items, p.records.data(), std::uint32_t(p.entry.pointCount),
+                             p.chunk);
+    }
+  };
+  std::vector<std::thread> helpers;
+  std::exception_ptr failure;
+  std::mutex failureMutex;
+  const auto fail = [&] {
+    const std::lock_guard<std::mutex> lock(failureMutex);
+    if (!failure) failure = std::current_exception();
+    next = pending_.size();
+  };
+  for (std::size_t t = 1; t < std::min(threads_, pending_.size()); ++t)
+    helpers.emplace_back([&] {
+      try {
+        encode();
+      } catch (...) {
+        fail();
+      }
+    });
+  try {
+    encode();
+  } catch (...) {
+    fail();
+  }
+  for (std::thread& t : helpers) t.join();
+  if (failure) std::rethrow_exception(failure);
+  for (Pending& p : pending_) {
+    if (p.entry.pointCount > 0) {
+      p.entry.offset = position_;
+      p.entry.byteSize = static_cast<std::int32_t>(p.chunk.size());
+      chunks_.push_back({std::uint64_t(p.entry.pointCount), p.chunk.size()});
+      write(p.chunk);
+    }
+    entries_.push_back(p.entry);
+  }
+  pending_.clear();
+  pendingPoints_ = 0;
+}
 
 std::vector<std::uint8_t> CopcFileWriter::hierarchyEvlr() const {
   std::vector<std::uint8_t> evlr(kEvlrHeaderBytes, 0);
@@ -238,6 +381,8 @@ CopcInfo CopcFileWriter::finalInfo(std::uint64_t evlrStart) const {
 }
 
 CopcWriteReport CopcFileWriter::finish(const io::LasRecordStats& records) {
+  flush();
+  if (entries_.empty()) entries_.push_back({});  // an empty cloud: the root alone, of no points
   const std::uint64_t tableOffset = position_;
   std::vector<std::uint8_t> table(8, 0);  // version 0, then the chunk count
   putAt(table.data() + 4, static_cast<std::uint32_t>(chunks_.size()));
@@ -276,37 +421,21 @@ CopcWriteReport CopcFileWriter::finish(const io::LasRecordStats& records) {
   return report;
 }
 
-std::uint64_t defaultMemoryLimit() {
-  const std::uint64_t available = sys::availableMemoryBytes();
-  if (available == 0) return 1ull << 30;
-  return std::max<std::uint64_t>(available / 2, 64ull << 20);
-}
-
-}  // namespace
-
-CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& cloud,
-                                    const CopcWriteOptions& options) {
-  cloud.validate();
+// The octree of `items` written to `path` in `layout`.
+CopcWriteReport writeCopc(const std::string& path, const CopcLayout& layout,
+                          const PackedItems& items, const CopcWriteOptions& options) {
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw Error(path + ": folder " + dir.string() + " does not exist");
-  if (fs::is_directory(target, ec)) throw Error(path + ": is a folder");
-  if (options.nodePoints == 0 || options.leafPoints < options.nodePoints)
-    throw UsageError(path + ": COPC nodes need nodePoints > 0 and leafPoints >= nodePoints");
-  const CopcLayout layout = planLayout(cloud);
   const TemporaryFolder temp((options.tempDir.empty() ? dir : fs::path(options.tempDir)) /
                              ("." + target.filename().string() + ".build-" + uniqueSuffix()));
   OctreeBuildParams params;
   params.recordLength = layout.plan.recordLength;
   params.nodePoints = options.nodePoints;
   params.leafPoints = options.leafPoints;
-  params.memoryLimit = options.memoryLimit ? options.memoryLimit : defaultMemoryLimit();
+  params.memoryLimit = options.memoryLimit ? options.memoryLimit : pbpr::defaultMemoryLimit();
   params.tempDir = temp.string();
   params.outputName = path;
   CopcFileWriter writer(path, layout);
-  const CloudItems items(cloud, layout);
   OctreeBuildStats stats;
   buildOctree(
       items, layout.frame, params,
@@ -320,6 +449,42 @@ CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& c
   return report;
 }
 
+void checkOutput(const std::string& path, const CopcWriteOptions& options) {
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw Error(path + ": folder " + dir.string() + " does not exist");
+  if (fs::is_directory(target, ec)) throw Error(path + ": is a folder");
+  if (options.nodePoints == 0 || options.leafPoints < options.nodePoints)
+    throw UsageError(path + ": COPC nodes need nodePoints > 0 and leafPoints >= nodePoints");
+}
+
+}  // namespace
+
+CopcWriteReport writePointCloudCopc(const std::string& path, const PointCloud& cloud,
+                                    const CopcWriteOptions& options) {
+  cloud.validate();
+  checkOutput(path, options);
+  const CopcLayout layout = planLayout(cloud, options);
+  return writeCopc(path, layout, CloudItems(cloud, layout), options);
+}
+
+CopcWriteReport writeInputsCopc(const std::string& path, const std::vector<std::string>& inputs,
+                                const LoadOptions& load, const CopcWriteOptions& options,
+                                LoadReport* report) {
+  checkOutput(path, options);
+  if (load.denoise.any())
+    throw UsageError(path + ": denoising needs the inputs merged: use writePointCloudCopc");
+  LoadReport local;
+  std::vector<std::uint64_t> counts;
+  const PointCloud standIn = summarizeInputs(inputs, load, counts, report ? *report : local);
+  const CopcLayout layout = planLayout(standIn, options);
+  LoadOptions quiet = load;
+  quiet.progress = nullptr;
+  return writeCopc(path, layout, InputItems(inputs, quiet, layout, std::move(counts)), options);
+}
+
 std::uint64_t parseByteSize(const std::string& text) {
   std::size_t used = 0;
   double value = 0.0;
@@ -329,8 +494,8 @@ std::uint64_t parseByteSize(const std::string& text) {
     used = 0;
   }
   std::string unit = text.substr(used);
-  if (!unit.empty() && (unit.back() == 'B' || unit.back() == 'b') && unit.size() > 1)
-    unit.pop_back();
+  if (unit.size() == 3 && (unit.substr(1) == "iB" || unit.substr(1) == "ib")) unit.resize(1);
+  if (unit.size() == 2 && (unit.back() == 'B' || unit.back() == 'b')) unit.pop_back();
   double factor = 1.0;
   if (unit == "k" || unit == "K")
     factor = 1024.0;

@@ -32,7 +32,7 @@ constexpr ItemRule kItemRules[] = {
     {ItemType::Point10, Family::Point10, 20, 1, 2},
     {ItemType::GpsTime11, Family::Point10, 8, 1, 2},
     {ItemType::Rgb12, Family::Point10, 6, 1, 2},
-    {ItemType::Wavepacket13, Family::Point10, 29, 1, 2},
+    {ItemType::Wavepacket13, Family::Point10, 29, 1, 1},
     {ItemType::Point14, Family::Point14, 30, 3, 4},
     {ItemType::Rgb14, Family::Point14, 6, 3, 4},
     {ItemType::RgbNir14, Family::Point14, 8, 3, 4},
@@ -79,7 +79,7 @@ void decodeChunk(const std::vector<Item>& items, const std::uint8_t* data, std::
                  std::uint32_t count, std::uint8_t* records, const LayerSkip& skip) {
   recordLength(items);
   if (isPoint10Family(items)) return decodePoint10Chunk(items, data, size, count, records);
-  decodeLayeredChunk(items, data, size, count, records, skip);  // point formats 6-10
+  decodeLayeredChunk(items, data, size, count, records, skip);
 }
 
 void encodeChunk(const std::vector<Item>& items, const std::uint8_t* records, std::uint32_t count,

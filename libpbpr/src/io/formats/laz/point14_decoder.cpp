@@ -14,14 +14,14 @@ PointDecoder::PointDecoder(const std::uint8_t* first,
   }
   Fields f = unpack(first);
   if (skipGpsTime) f.gpsTime = 0;
-  current_ = f.channel;
-  channels_[current_] = std::make_unique<ChannelState>(f);
+  current_ = itemContext_ = f.channel;
+  channels_[current_] = ChannelState::start(f);
 }
 
 PointDecoder::~PointDecoder() = default;
 
 ChannelState& PointDecoder::switchTo(std::uint32_t channel, const Fields& from) {
-  if (!channels_[channel]) channels_[channel] = std::make_unique<ChannelState>(from);
+  if (!channels_[channel]) channels_[channel] = ChannelState::start(from);
   current_ = channel;
   ChannelState& c = *channels_[channel];
   c.last.channel = static_cast<std::uint8_t>(channel);
@@ -35,9 +35,11 @@ void PointDecoder::decode(std::uint8_t* record) {
       returnPosition(prev.returnNumber, prev.numberOfReturns) + (prev.gpsTimeChanged ? 4u : 0u);
   ArithmeticDecoder& xy = layers_[kXy];
   const std::uint32_t changed = xy.decodeSymbol(c->changedValues[lpr]);
+  itemContext_ = 0;
   if (changed & (1u << 6)) {
     const std::uint32_t step = xy.decodeSymbol(c->scannerChannel);  // next = last + step + 1
     c = &switchTo((current_ + step + 1) % 4, c->last);
+    itemContext_ = current_;
   }
   decodeReturns(*c, changed);
   const bool gpsChanged = (changed & (1u << 4)) != 0;
@@ -82,10 +84,10 @@ void PointDecoder::decodeCoordinates(ChannelState& c, bool gpsChanged) {
   const std::uint32_t m = (std::uint32_t(kReturnMap6[n][r]) << 1) | (gpsChanged ? 1u : 0u);
   ArithmeticDecoder& xy = layers_[kXy];
   std::int32_t diff = c.dx.decompress(xy, c.xMedian[m].get(), n == 1 ? 1u : 0u);
-  p.x = wrapAdd(p.x, diff);
+  p.x = wrappingAdd(p.x, diff);
   c.xMedian[m].add(diff);
   diff = c.dy.decompress(xy, c.yMedian[m].get(), yContext(c.dx.k(), n));
-  p.y = wrapAdd(p.y, diff);
+  p.y = wrappingAdd(p.y, diff);
   c.yMedian[m].add(diff);
   if (decoded_[kZ]) {
     const std::uint32_t l = kReturnLevel8[n][r];
@@ -157,7 +159,7 @@ void PointDecoder::decodeGpsTime(ChannelState& c) {
       const std::uint32_t sym = in.decodeSymbol(g.zeroDiff);
       if (sym == 0) {
         g.lastDiff[last] = g.diff.decompress(in, 0, 0);
-        g.time[last] += static_cast<std::uint64_t>(static_cast<std::int64_t>(g.lastDiff[last]));
+        g.time[last] = addDifference(g.time[last], g.lastDiff[last]);
         g.extremeCount[last] = 0;
         return;
       }
@@ -181,21 +183,21 @@ void PointDecoder::decodeGpsTime(ChannelState& c) {
       diff = g.diff.decompress(in, 0, 7);
       extreme = true;
     } else if (multi < kGpsMulti) {
-      diff = g.diff.decompress(in, wrapMul(multi, d), multi < 10 ? 2 : 3);
+      diff = g.diff.decompress(in, wrappingMul(multi, d), multi < 10 ? 2 : 3);
     } else if (multi == kGpsMulti) {
-      diff = g.diff.decompress(in, wrapMul(kGpsMulti, d), 4);
+      diff = g.diff.decompress(in, wrappingMul(kGpsMulti, d), 4);
       extreme = true;
     } else if (kGpsMulti - multi > kGpsMultiMinus) {
-      diff = g.diff.decompress(in, wrapMul(kGpsMulti - multi, d), 5);
+      diff = g.diff.decompress(in, wrappingMul(kGpsMulti - multi, d), 5);
     } else {
-      diff = g.diff.decompress(in, wrapMul(kGpsMultiMinus, d), 6);
+      diff = g.diff.decompress(in, wrappingMul(kGpsMultiMinus, d), 6);
       extreme = true;
     }
     if (extreme && ++g.extremeCount[last] > 3) {
       g.lastDiff[last] = diff;
       g.extremeCount[last] = 0;
     }
-    g.time[last] += static_cast<std::uint64_t>(static_cast<std::int64_t>(diff));
+    g.time[last] = addDifference(g.time[last], diff);
     return;
   }
   throw CodecError("a GPS time switches between its sequences without end");
