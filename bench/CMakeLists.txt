@@ -45,6 +45,15 @@ if(PBPR_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:pbpr-bench>
             -P ${CMAKE_CURRENT_SOURCE_DIR}/scale_smoke.cmake)
   set_tests_properties(bench_scale_smoke PROPERTIES LABELS gl TIMEOUT 60)
+  # One streamed COPC row: a 200k-point file written, streamed within 256M.
+  add_test(NAME bench_copc_smoke
+    COMMAND pbpr-bench --scale-copc 200k --memory-limit 256M --frames 2 --warmup 1 --width 128
+            --height 128 --json --scratch-dir ${PROJECT_BINARY_DIR}/bench-scratch/copc-smoke)
+  set_tests_properties(bench_copc_smoke PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"ok\": true"
+    FAIL_REGULAR_EXPRESSION "\"ok\": false"
+    LABELS gl
+    TIMEOUT 120)
   # The load rows of a 100k-point cloud: LAS and LAZ written, loaded, drawn.
   add_test(NAME bench_load_smoke
     COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:pbpr-bench>
