@@ -25,10 +25,10 @@ struct NodeKey {
 
 struct NodeInfo {
   NodeKey key;
-  Bounds box;                 ///< the node's cell, in the source's local frame (origin())
-  std::uint64_t points = 0;   ///< points the node holds (0: an empty cell)
-  std::int64_t parent = -1;   ///< index into nodes(); -1 for the root
-  std::uint64_t bytes = 0;    ///< compressed size on disk: the cost of reading it
+  Bounds box;                ///< the node's cell, in the source's local frame (origin())
+  std::uint64_t points = 0;  ///< points the node holds (0: an empty cell)
+  std::int64_t parent = -1;  ///< index into nodes(); -1 for the root
+  std::uint64_t bytes = 0;   ///< compressed size on disk: the cost of reading it
 };
 
 /// What every node's points carry (as PointCloud's optional arrays).
