@@ -83,8 +83,8 @@ int runConvertCopc(const InputArgs& input, const std::string& output,
           std::to_string(static_cast<long>(app::msSince(t0) - loadMs)) + " ms";
   }
   std::cerr << "pbpr-batch: wrote " << output << " (COPC, point format " << r.pointFormat << ", "
-            << r.points << " points in " << r.nodes << " nodes, depth " << r.depth << ", "
-            << r.fileBytes / 1000000 << " MB";
+            << r.points << " points in " << r.nodes << (r.nodes == 1 ? " node" : " nodes")
+            << ", depth " << r.depth << ", " << r.fileBytes / 1000000 << " MB";
   if (r.bucketPasses > 0)
     std::cerr << "; " << r.bucketPasses << (r.bucketPasses == 1 ? " pass" : " passes")
               << " through " << r.tempBytes / 1000000 << " MB of temporary files";

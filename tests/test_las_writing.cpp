@@ -289,7 +289,6 @@ TEST(LasWritingCli, ConvertWritesLasAndRefusesWhatItCannot) {
   for (const std::vector<std::string>& bad :
        std::vector<std::vector<std::string>>{{"-o", scratch("x.las"), "--point-format", "5"},
                                              {"-o", scratch("x.ply"), "--point-format", "6"},
-                                             {"-o", scratch("x.copc.laz")},
                                              {"-o", scratch("x.e57")}}) {
     const test::ProcessResult r = convert(bad);
     EXPECT_EQ(r.exitCode, 2) << bad[1] << ": " << r.err;
