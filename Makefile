@@ -23,9 +23,10 @@ SANITIZE_CTEST_ARGS ?=
 # workers (unit), the anchors' frames (painterly), the level of detail
 # (scale), pbpr-batch's progress watcher (turntable), the viewer's loader,
 # the front door's calls from several threads, the streamed cloud's node loaders.
-TSAN_TESTS ?= ^(unit|painterly|scale|turntable|viewer|front_door|stream)$$
+TSAN_TESTS ?= ^(unit|painterly|scale|turntable|viewer|front_door|stream|laz|copc)$$
 TSAN_TARGETS ?= pbpr_unit_tests pbpr_painterly_tests pbpr_scale_tests pbpr_turntable_tests \
-  pbpr_front_door_tests pbpr_viewer_tests pbpr_stream_tests pbpr-batch pbpr-viewer
+  pbpr_front_door_tests pbpr_viewer_tests pbpr_stream_tests pbpr_laz_tests pbpr_copc_tests \
+  pbpr-batch pbpr-viewer
 FUZZ_SECONDS ?= 60
 FUZZ_JOBS ?= 1
 
