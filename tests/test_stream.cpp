@@ -268,6 +268,17 @@ TEST(Streamed, LooksLikeTheCloudLoadedWhole) {
   EXPECT_LT(cv::mean(diff)[0], 6.0);
 }
 
+TEST(Streamed, SamplingIntervalMatchesTheCloudLoadedWhole) {
+  Renderer whole(test::glContext());
+  whole.setPointCloud(testCloud());
+  Renderer streamed(test::glContext());
+  streamed.setStreamedCloud(open({}));
+  // From the coarse levels' points, scaled to the whole cloud's count: the
+  // splats' and the buffer's size follow it.
+  EXPECT_NEAR(streamed.samplingInterval() / whole.samplingInterval(), 1.0, 0.1)
+      << "streamed " << streamed.samplingInterval() << ", whole " << whole.samplingInterval();
+}
+
 TEST(Streamed, StaysWithinTheMemoryLimitAndEvicts) {
   StreamOptions options;
   options.memoryLimit = kSmallLimit;

@@ -4,6 +4,7 @@
 #include "stream/streamed_cloud.h"
 
 #include <pbpr/copc.h>
+#include <pbpr/denoise.h>
 #include <pbpr/error.h>
 
 #include <algorithm>
@@ -146,6 +147,20 @@ PointCloud anchorPoolOf(const std::vector<stream::NodeFacts>& facts, stream::Nod
   return pool;
 }
 
+// The whole cloud's sampling interval from a subsample of it (the anchors'
+// pool, drawn from the coarse levels): the subsample's median neighbour
+// distance, shrunk as the points of a surface are when their number grows
+// from the subsample's to the whole's (spacing ~ 1 / sqrt(density)). 0 for
+// an empty pool.
+double sampledInterval(const PointCloud& pool, std::uint64_t totalPoints) {
+  if (pool.size() < 2 || totalPoints == 0) return 0.0;
+  PointCloud positions;
+  positions.positions = pool.positions;
+  const double interval = computeSamplingInterval(positions);
+  const double share = static_cast<double>(pool.size()) / static_cast<double>(totalPoints);
+  return interval * std::sqrt(std::min(share, 1.0));
+}
+
 }  // namespace
 
 StreamedCloud::Impl::Impl(std::unique_ptr<stream::NodeSource> src, const StreamOptions& opts)
@@ -174,15 +189,16 @@ StreamedCloud::Impl::Impl(std::unique_ptr<stream::NodeSource> src, const StreamO
   if (bounds.empty) bounds = root->box;
   sphere = bounds.empty ? BoundingSphere{glm::vec3(0.0f), 1.0f}
                         : BoundingSphere{bounds.centre(), bounds.radius()};
-  samplingInterval = stream::estimatedSamplingInterval(facts);
-  if (!(samplingInterval > 0.0))
-    samplingInterval = sphere.radius > 0.0f ? sphere.radius * 1e-2 : 1e-2;
   // kAnchorPoolPoints, as a cloud loaded whole has, within a sixteenth of
   // the limit (the pool, its kd-tree and its GPU copy take about three
   // times its points' bytes).
   anchorPool = anchorPoolOf(
       facts, *cache,
       std::min<std::uint64_t>(kAnchorPoolPoints, memoryLimit / (16 * nodeBytesPerPoint)));
+  samplingInterval = sampledInterval(anchorPool, totalPoints);
+  if (!(samplingInterval > 0.0)) samplingInterval = stream::estimatedSamplingInterval(facts);
+  if (!(samplingInterval > 0.0))
+    samplingInterval = sphere.radius > 0.0f ? sphere.radius * 1e-2 : 1e-2;
   // Framed as the coarse levels' points would be; the sphere 2% wider for
   // the points they leave out (the clip planes must hold every point).
   const BoundingSphere coarse = sphereOf(bounds, anchorPool);
