@@ -161,4 +161,14 @@ PointCloud loadFromArgs(const InputArgs& args, LoadReport* reportOut, bool quiet
   return cloud;
 }
 
+bool lasQuantizationOf(const LoadReport& report, glm::dvec3& scale, glm::dvec3& offset) {
+  if (report.inputs.size() != 1) return false;
+  const auto& meta = report.inputs.front().metadata;
+  const auto s = meta.find("las.scale"), o = meta.find("las.offset");
+  if (s == meta.end() || o == meta.end()) return false;
+  std::istringstream ss(s->second), os(o->second);
+  return static_cast<bool>(ss >> scale.x >> scale.y >> scale.z) &&
+         static_cast<bool>(os >> offset.x >> offset.y >> offset.z);
+}
+
 }  // namespace pbpr::cli

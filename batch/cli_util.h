@@ -57,4 +57,21 @@ PointCloud loadFromArgs(const InputArgs& args, LoadReport* report = nullptr, boo
 /// of a load that took over 2 s.
 std::function<void(const LoadProgress&)> loadProgressPrinter();
 
+/// The scale and offset of a single LAS or LAZ input (its metadata's
+/// las.scale and las.offset); false when the load had several inputs or
+/// other formats.
+bool lasQuantizationOf(const LoadReport& report, glm::dvec3& scale, glm::dvec3& offset);
+
+/// A LAS, LAZ or COPC writer's options keep the single LAS or LAZ input's
+/// scale and offset, used when the cloud's positions hold them (its
+/// records' integers come back unchanged).
+template <class WriteOptions>
+void keepLasQuantization(const LoadReport& report, WriteOptions& options) {
+  glm::dvec3 scale(1.0), offset(0.0);
+  if (!lasQuantizationOf(report, scale, offset)) return;
+  options.keepQuantization = true;
+  options.scale = scale;
+  options.offset = offset;
+}
+
 }  // namespace pbpr::cli

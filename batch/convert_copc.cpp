@@ -11,7 +11,6 @@
 #include <cctype>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 
 #include "common/main.h"
 #include "common/timing.h"
@@ -26,25 +25,6 @@ bool isCopcOutput(const std::string& path) {
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return tail == suffix;
 }
-
-namespace {
-
-// The scale and offset of a single LAS or LAZ input, kept when the cloud's
-// positions hold them (its records' integers come back unchanged).
-void keepLasQuantization(const LoadReport& report, CopcWriteOptions& options) {
-  if (report.inputs.size() != 1) return;
-  const auto& meta = report.inputs.front().metadata;
-  const auto scale = meta.find("las.scale"), offset = meta.find("las.offset");
-  if (scale == meta.end() || offset == meta.end()) return;
-  std::istringstream s(scale->second), o(offset->second);
-  glm::dvec3 sc, of;
-  if (!(s >> sc.x >> sc.y >> sc.z) || !(o >> of.x >> of.y >> of.z)) return;
-  options.keepQuantization = true;
-  options.scale = sc;
-  options.offset = of;
-}
-
-}  // namespace
 
 int runConvertCopc(const InputArgs& input, const std::string& output,
                    const std::string& memoryLimit) {
@@ -76,7 +56,7 @@ int runConvertCopc(const InputArgs& input, const std::string& output,
     args.samplingInterval = false;  // a COPC file does not keep it
     LoadReport report;
     const PointCloud cloud = loadFromArgs(args, &report);
-    keepLasQuantization(report, options);
+    cli::keepLasQuantization(report, options);
     const double loadMs = app::msSince(t0);
     r = writePointCloudCopc(output, cloud, options);
     how = "loading " + std::to_string(static_cast<long>(loadMs)) + " ms, writing " +

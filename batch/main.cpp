@@ -93,21 +93,6 @@ bool endsWithLower(const std::string& path, const std::string& end) {
   return name.size() >= end.size() && name.compare(name.size() - end.size(), end.size(), end) == 0;
 }
 
-// The scale and offset of a single LAS or LAZ input, kept in the output
-// when the cloud's positions hold them (its records' integers come back).
-void keepLasQuantization(const LoadReport& report, LasWriteOptions& options) {
-  if (report.inputs.size() != 1) return;
-  const auto& meta = report.inputs.front().metadata;
-  const auto scale = meta.find("las.scale"), offset = meta.find("las.offset");
-  if (scale == meta.end() || offset == meta.end()) return;
-  std::istringstream s(scale->second), o(offset->second);
-  glm::dvec3 sc, of;
-  if (!(s >> sc.x >> sc.y >> sc.z) || !(o >> of.x >> of.y >> of.z)) return;
-  options.keepQuantization = true;
-  options.scale = sc;
-  options.offset = of;
-}
-
 // Writes the cloud as the output's extension asks: binary PLY, LAS or LAZ.
 // Returns what the log line says of the format.
 std::string writeConverted(const ConvertArgs& args, const PointCloud& cloud,
@@ -118,7 +103,7 @@ std::string writeConverted(const ConvertArgs& args, const PointCloud& cloud,
   }
   LasWriteOptions options;
   options.pointFormat = args.pointFormat == "auto" ? 0 : std::stoi(args.pointFormat);
-  keepLasQuantization(report, options);
+  cli::keepLasQuantization(report, options);
   writePointCloudLas(args.output, cloud, options);
   return endsWithLower(args.output, ".laz") ? "LAZ" : "LAS";
 }
