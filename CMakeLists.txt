@@ -36,6 +36,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio quality
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(pugixml 1.11 REQUIRED)  # E57's XML section
 find_package(PCL 1.12 REQUIRED COMPONENTS common io kdtree search filters surface features)
 
 add_subdirectory(third_party/glad)

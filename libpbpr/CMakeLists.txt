@@ -208,6 +208,7 @@ target_link_libraries(pbpr
     opencv_imgproc
     opencv_imgcodecs
     nlohmann_json::nlohmann_json
+    pugixml::pugixml
     OpenGL::EGL
     PkgConfig::OSMesa
     glfw

@@ -21,7 +21,7 @@ build_packages=(
   libosmesa6-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libglfw3-dev libglm-dev libimgui-dev python3-glad
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev nlohmann-json3-dev
+  libcli11-dev nlohmann-json3-dev libpugixml-dev
   python3-dev pybind11-dev python3-numpy python3-pytest python3-hypothesis python3-jsonschema
   xvfb xauth
   slurm-wlm munge python3-yaml

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,18 @@ struct PointCloud {
   /// Empty, or one per point: the LAS GPS time (seconds, as the file's
   /// global encoding defines them). 0 where a merged scan had none.
   std::vector<double> gpsTimes;
+  /// Empty, or one per point: a Gaussian splat's opacity in [0, 1] (3D
+  /// Gaussian splat captures: sigmoid of the file's logit). 1 where a
+  /// merged scan had none.
+  std::vector<float> opacities;
+  /// Empty, or one per point: a Gaussian splat's standard deviations along
+  /// its own three axes (world units: exp of the file's log scales). (0, 0,
+  /// 0) where a merged scan had none.
+  std::vector<glm::vec3> splatScales;
+  /// Empty, or one per point: a Gaussian splat's rotation (unit quaternion;
+  /// its axes are the columns of the rotation matrix, splatScales[i][k]
+  /// the extent along column k). Identity where a merged scan had none.
+  std::vector<glm::quat> splatRotations;
   std::vector<std::uint16_t> scanIds;  ///< empty (all scan 0), or one per point: index into scans
   std::vector<std::int32_t> gridRows;  ///< empty, or one per point (-1: not from a grid)
   std::vector<std::int32_t> gridCols;  ///< empty, or one per point (-1: not from a grid)
@@ -87,6 +100,8 @@ struct PointCloud {
   bool hasClassification() const { return !classifications.empty(); }
   bool hasReturnNumber() const { return !returnNumbers.empty(); }
   bool hasGpsTime() const { return !gpsTimes.empty(); }
+  bool hasOpacity() const { return !opacities.empty(); }
+  bool hasSplats() const { return !splatScales.empty(); }
   std::size_t scanCount() const { return scans.empty() ? (empty() ? 0 : 1) : scans.size(); }
 
   /// Bounds of the positions (local frame).
