@@ -120,6 +120,38 @@ std::uint64_t writeE57Cartesian(const std::string& path, std::uint64_t count,
 /// A cartesian double scan's three fields from points (the common case).
 std::vector<E57Field> e57CartesianFields(const std::vector<glm::dvec3>& points);
 
+/// A file with every kind of field and scan, for round trips: scan 0
+/// cartesian double with cartesianInvalidState (0, 1 and 2), intensity as
+/// ScaledInteger with intensityLimits, colour as 8-bit Integer with
+/// colorLimits, returnIndex, and a pose; scan 1 spherical (range as
+/// ScaledInteger, azimuth single, elevation double) with
+/// sphericalInvalidState, a rowIndex x columnIndex grid and its
+/// indexBounds, Integer intensity, another pose, packets of an odd record
+/// count (bit-packed records cut between packets); scan 2 cartesian as
+/// ScaledInteger, single Float and Integer with Float colour in [0, 1], no
+/// pose; scan 3 with no points; scan 4 (records / 10 points, one packet)
+/// with constant (zero-bit) intensity and returnIndex and a translation
+/// alone. `records` points a scan (scan 1's grid rounds it to whole rows).
+E57Spec e57EveryKindSpec(std::size_t records = 5000);
+
+/// A point as the standard defines it from a spec's records: the scan's
+/// pose applied to its cartesian coordinates (or to its spherical ones
+/// converted: x = r cos(elevation) cos(azimuth), y = r cos(elevation)
+/// sin(azimuth), z = r sin(elevation)); colour and intensity normalised to
+/// [0, 1] by colorLimits and intensityLimits (by the field's own range
+/// where the scan states none). What a reader's output is compared with.
+struct E57ExpectedPoint {
+  std::size_t scan = 0;
+  std::size_t record = 0;
+  glm::dvec3 position{0.0};
+  std::optional<glm::dvec3> colour;
+  std::optional<double> intensity;
+  std::optional<std::int64_t> returnIndex, row, column;
+};
+/// The points whose invalid state is 0 (or absent), scan by scan, in record
+/// order.
+std::vector<E57ExpectedPoint> e57ExpectedPoints(const E57Spec& spec);
+
 /// CRC-32C (Castagnoli, reflected 0x82F63B78), as each page's last 4 bytes
 /// store it, most significant byte first.
 std::uint32_t e57Crc32c(const void* data, std::size_t bytes);
