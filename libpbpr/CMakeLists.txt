@@ -153,6 +153,11 @@ add_library(pbpr SHARED
   src/io/formats/laz/point14_encoder.cpp
   src/io/formats/laz/extra14_coders.cpp
   src/io/formats/laz/point14_items.cpp
+  src/io/formats/e57/e57_crc32c.cpp
+  src/io/formats/e57/e57_pages.cpp
+  src/io/formats/e57/e57_xml.cpp
+  src/io/formats/e57/e57_records.cpp
+  src/io/formats/e57/e57_file.cpp
   src/io/formats/obj/obj_check.cpp
   src/io/formats/obj/obj_reader.cpp
   src/io/formats/ptx_reader.cpp

@@ -80,13 +80,17 @@ set_tests_properties(las ptx las_writing PROPERTIES LABELS "io;cli" TIMEOUT 600)
 
 # LAZ: the shared .laz files against their .las twins, files compressed
 # here (tools/laz_bytes), damaged files through the library and the CLI.
-pbpr_test(pbpr_laz_tests SOURCES test_laz_reader.cpp test_laz_damaged.cpp)
+# E57's file layer (pages, CRC-32C, the XML, compressed vectors) shares the
+# binary: the shared .e57 files, damaged copies made here.
+pbpr_test(pbpr_laz_tests SOURCES test_laz_reader.cpp test_laz_damaged.cpp test_e57_file.cpp)
 target_include_directories(pbpr_laz_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
 target_link_libraries(pbpr_laz_tests PRIVATE pbpr_laz_bytes)
 target_compile_definitions(pbpr_laz_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_laz_tests pbpr-batch)
-add_test(NAME laz COMMAND pbpr_laz_tests)
+add_test(NAME laz COMMAND pbpr_laz_tests --gtest_filter=-E57*)
 set_tests_properties(laz PROPERTIES LABELS "io;cli" TIMEOUT 600)
+add_test(NAME e57_file COMMAND pbpr_laz_tests --gtest_filter=E57*)
+set_tests_properties(e57_file PROPERTIES LABELS io TIMEOUT 120)
 
 # COPC: the octree build, writing and reading back, damaged files. The
 # reader's internals (hierarchy, node source) are tested directly.

@@ -76,11 +76,14 @@ struct Scan {
 
   /// The prototype's field of that name, or null.
   const Field* field(const std::string& fieldName) const;
+  /// The index of the prototype's field of that name, or -1.
+  int fieldIndex(const std::string& fieldName) const;
 };
 
 /// A run of consecutive records of one scan, as decoded from its data
 /// packets: values[k] holds `count` values of prototype field k, already
 /// scaled (ScaledInteger: raw * scale + offset; Integer: the integer).
+/// The arrays are valid during the callback only.
 struct RecordBlock {
   std::uint64_t first = 0;  ///< index of the block's first record in the scan
   std::size_t count = 0;
@@ -91,6 +94,7 @@ struct RecordBlock {
 /// page it touches CRC-checked) and parsed with pugixml. Throws pbpr::Error
 /// naming the file and what is wrong (the page whose CRC fails, the XML
 /// parser's message and offset, a prototype field of an unknown type, ...).
+/// The const members may be called from several threads at once.
 class File {
  public:
   explicit File(const std::string& path);
