@@ -159,7 +159,11 @@ FieldStream streamOf(const Field& f) {
   return s;
 }
 
-// Bit-unpacks up to `limit` values from `n` bytes; returns how many.
+// Bit-unpacks up to `limit` values from `n` bytes; returns how many. Every
+// byte goes into the accumulator, so that the first bits of a value the
+// packet's end cuts wait there for the next packet; only once `limit`
+// values are out while whole ones remain (the scan's last record reached)
+// is the rest left: it is padding.
 template <class Acc>
 std::size_t unpack(FieldStream& s, const std::uint8_t* p, std::size_t n, double* out,
                    std::size_t limit) {
@@ -167,7 +171,7 @@ std::size_t unpack(FieldStream& s, const std::uint8_t* p, std::size_t n, double*
   int held = s.held;
   const int bits = s.bits;
   std::size_t k = 0;
-  for (std::size_t i = 0; i < n && k < limit; ++i) {
+  for (std::size_t i = 0; i < n && !(k == limit && held >= bits); ++i) {
     acc |= static_cast<Acc>(p[i]) << held;
     held += 8;
     while (held >= bits && k < limit) {
@@ -222,10 +226,11 @@ std::size_t copyFloats(FieldStream& s, const std::uint8_t* p, std::size_t n, dou
 // Decodes one packet's byte stream of a field, at most `limit` values.
 void decodeStream(FieldStream& s, const std::uint8_t* p, std::size_t n, std::size_t limit) {
   if (n == 0 || limit == 0 || s.coding == Coding::Constant) return;
-  const std::size_t most = s.coding == Coding::Double ? n / 8 + 1
-                           : s.coding == Coding::Single
-                               ? n / 4 + 1
-                               : n * 8 / static_cast<std::size_t>(s.bits) + 1;
+  const std::size_t most =
+      s.coding == Coding::Double ? n / 8 + 1
+      : s.coding == Coding::Single
+          ? n / 4 + 1
+          : (n * 8 + static_cast<std::size_t>(s.held)) / static_cast<std::size_t>(s.bits);
   const std::size_t room = std::min(most, limit);
   double* out = s.pending.extend(room);
   std::size_t got = 0;
