@@ -132,22 +132,31 @@ class FieldSource : public RecordSource {
   std::size_t first_ = 0;
 };
 
-// Points made on demand, a packet's worth at a time.
-class CartesianSource : public RecordSource {
+// Records made on demand, a packet's worth at a time.
+class FilledSource : public RecordSource {
  public:
-  explicit CartesianSource(const std::function<glm::dvec3(std::uint64_t)>& point) : point_(point) {}
+  FilledSource(const E57Scan& layout, const E57RecordFill& fill)
+      : fields_(layout.fields), fill_(fill) {}
   void load(std::uint64_t first, std::size_t count) override {
-    points_.resize(count);
-    for (std::size_t i = 0; i < count; ++i) points_[i] = point_(first + i);
+    fill_(first, count, fields_);
+    for (const E57Field& f : fields_) {
+      if (f.recordCount() != count) {
+        throw std::invalid_argument("e57_writer: the fill gave " + f.name + " " +
+                                    std::to_string(f.recordCount()) + " values for " +
+                                    std::to_string(count) + " records");
+      }
+    }
   }
   double floatAt(std::size_t field, std::size_t i) const override {
-    return points_[i][static_cast<int>(field)];
+    return fields_[field].floats[i];
   }
-  std::int64_t rawAt(std::size_t, std::size_t) const override { return 0; }
+  std::int64_t rawAt(std::size_t field, std::size_t i) const override {
+    return fields_[field].integers[i];
+  }
 
  private:
-  const std::function<glm::dvec3(std::uint64_t)>& point_;
-  std::vector<glm::dvec3> points_;
+  std::vector<E57Field> fields_;
+  const E57RecordFill& fill_;
 };
 
 struct SectionJob {
@@ -213,16 +222,29 @@ std::uint64_t writeE57(const std::string& path, const E57Spec& spec) {
   return writeSpec(io, spec);
 }
 
-std::uint64_t writeE57Cartesian(const std::string& path, std::uint64_t count,
-                                const std::function<glm::dvec3(std::uint64_t)>& point) {
+std::uint64_t writeE57Streamed(const std::string& path, const E57Scan& layout, std::uint64_t count,
+                               const E57RecordFill& fill) {
   E57Spec spec;
-  spec.scans.emplace_back();
-  E57Scan& layout = spec.scans.back();
-  layout.name = "generated";
-  layout.fields = e57CartesianFields({});
-  CartesianSource source(point);
+  FilledSource source(layout, fill);
   std::fstream io = openForWriting(path);
   return writeFile(io, spec, {{&layout, count, &source}});
+}
+
+std::uint64_t writeE57Cartesian(const std::string& path, std::uint64_t count,
+                                const std::function<glm::dvec3(std::uint64_t)>& point) {
+  E57Scan layout;
+  layout.name = "generated";
+  layout.fields = e57CartesianFields({});
+  return writeE57Streamed(path, layout, count,
+                          [&](std::uint64_t first, std::size_t n, std::vector<E57Field>& fields) {
+                            for (E57Field& f : fields) f.floats.resize(n);
+                            for (std::size_t i = 0; i < n; ++i) {
+                              const glm::dvec3 p = point(first + i);
+                              fields[0].floats[i] = p.x;
+                              fields[1].floats[i] = p.y;
+                              fields[2].floats[i] = p.z;
+                            }
+                          });
 }
 
 }  // namespace pbpr::test

@@ -111,6 +111,17 @@ std::string e57Bytes(const E57Spec& spec);
 /// std::runtime_error when it cannot write.
 std::uint64_t writeE57(const std::string& path, const E57Spec& spec);
 
+/// A large one-scan file written packet by packet (files of millions of
+/// points, none of them held): `layout` gives the scan's facts and fields
+/// (their values unused), and `fill(first, n, fields)` sets each field's
+/// `floats` or `integers` to the values of records [first, first + n).
+/// Returns the file's size in bytes; throws std::runtime_error when it
+/// cannot write.
+using E57RecordFill =
+    std::function<void(std::uint64_t first, std::size_t n, std::vector<E57Field>& fields)>;
+std::uint64_t writeE57Streamed(const std::string& path, const E57Scan& layout, std::uint64_t count,
+                               const E57RecordFill& fill);
+
 /// A large one-scan file of `count` double-precision cartesian points made
 /// by `point(i)`, written packet by packet (files of millions of points),
 /// with its cartesianBounds. Returns the file's size in bytes.
