@@ -81,10 +81,12 @@ set_tests_properties(las ptx las_writing PROPERTIES LABELS "io;cli" TIMEOUT 600)
 # LAZ: the shared .laz files against their .las twins, files compressed
 # here (tools/laz_bytes), damaged files through the library and the CLI.
 # E57's file layer (pages, CRC-32C, the XML, compressed vectors) shares the
-# binary: the shared .e57 files, damaged copies made here.
-pbpr_test(pbpr_laz_tests SOURCES test_laz_reader.cpp test_laz_damaged.cpp test_e57_file.cpp)
+# binary: the shared .e57 files, damaged copies made here, files written by
+# tools/e57_writer.
+pbpr_test(pbpr_laz_tests SOURCES test_laz_reader.cpp test_laz_damaged.cpp test_e57_file.cpp
+  test_e57_written.cpp)
 target_include_directories(pbpr_laz_tests PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
-target_link_libraries(pbpr_laz_tests PRIVATE pbpr_laz_bytes)
+target_link_libraries(pbpr_laz_tests PRIVATE pbpr_laz_bytes pbpr_e57_writer)
 target_compile_definitions(pbpr_laz_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_laz_tests pbpr-batch)
 add_test(NAME laz COMMAND pbpr_laz_tests --gtest_filter=-E57*)

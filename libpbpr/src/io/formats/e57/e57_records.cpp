@@ -219,24 +219,25 @@ std::size_t copyFloats(FieldStream& s, const std::uint8_t* p, std::size_t n, dou
   return k;
 }
 
-// Decodes one packet's byte stream of a field, at most `limit` values.
+// Decodes one packet's byte stream of a field, at most `limit` values (the
+// records the scan still needs): bytes past the last of those are padding.
 void decodeStream(FieldStream& s, const std::uint8_t* p, std::size_t n, std::size_t limit) {
   if (n == 0 || limit == 0 || s.coding == Coding::Constant) return;
-  const std::size_t most = s.coding == Coding::Double ? n / 8 + 1
+  // The values these bytes and those carried from the last packet hold.
+  const std::size_t most = s.coding == Coding::Double ? (s.partialBytes + n) / 8
                            : s.coding == Coding::Single
-                               ? n / 4 + 1
-                               : n * 8 / static_cast<std::size_t>(s.bits) + 1;
-  const std::size_t room = std::min(most, limit);
-  double* out = s.pending.extend(room);
+                               ? (s.partialBytes + n) / 4
+                               : (s.held + n * 8) / static_cast<std::size_t>(s.bits);
+  double* out = s.pending.extend(std::min(most, limit));
   std::size_t got = 0;
   if (s.coding == Coding::Double)
-    got = copyFloats<double>(s, p, n, out, room);
+    got = copyFloats<double>(s, p, n, out, limit);
   else if (s.coding == Coding::Single)
-    got = copyFloats<float>(s, p, n, out, room);
+    got = copyFloats<float>(s, p, n, out, limit);
   else if (s.bits <= 56)
-    got = unpack<std::uint64_t>(s, p, n, out, room);
+    got = unpack<std::uint64_t>(s, p, n, out, limit);
   else
-    got = unpack<Wide>(s, p, n, out, room);
+    got = unpack<Wide>(s, p, n, out, limit);
   s.pending.grow(got);
   s.produced += got;
 }

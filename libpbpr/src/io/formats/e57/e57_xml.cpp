@@ -117,7 +117,7 @@ std::int64_t integerAttribute(const Where& where, pugi::xml_node node, const cha
 
 Field readField(const Where& where, pugi::xml_node node) {
   Field f;
-  f.name = localName(node.name());
+  f.name = node.name();  // an extension field keeps its prefix (nor:normalX)
   const std::string element = "prototype field '" + f.name + "'";
   const std::string type = node.attribute("type").value();
   if (type == "Float") {
