@@ -21,9 +21,9 @@ target_link_libraries(pbpr_fuzz_support PUBLIC pbpr::pbpr pbpr_fuzz_formats)
 pbpr_warnings(pbpr_fuzz_support)
 
 # The seeds and dictionaries, written into the build tree by the build.
-add_executable(pbpr_fuzz_seeds make_seeds.cpp laz_seeds.cpp copc_seeds.cpp)
-target_link_libraries(pbpr_fuzz_seeds PRIVATE pbpr_fuzz_formats pbpr_laz_bytes pbpr::pbpr
-                                              nlohmann_json::nlohmann_json)
+add_executable(pbpr_fuzz_seeds make_seeds.cpp laz_seeds.cpp copc_seeds.cpp e57_seeds.cpp)
+target_link_libraries(pbpr_fuzz_seeds PRIVATE pbpr_fuzz_formats pbpr_laz_bytes pbpr_e57_writer
+                                              pbpr::pbpr nlohmann_json::nlohmann_json)
 pbpr_warnings(pbpr_fuzz_seeds)
 add_custom_command(
   OUTPUT "${PBPR_FUZZ_SEEDS_DIR}/.stamp"
@@ -72,6 +72,13 @@ endforeach()
 # The COPC reader (its hierarchy and nodes), on its own internals.
 pbpr_fuzz_target(copc copc_target.cpp)
 foreach(b pbpr_fuzz_replay_copc pbpr_fuzz_copc)
+  if(TARGET ${b})
+    target_include_directories(${b} PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+  endif()
+endforeach()
+# The E57 file layer (pages, XML, compressed vectors), then the loader.
+pbpr_fuzz_target(e57 e57_target.cpp)
+foreach(b pbpr_fuzz_replay_e57 pbpr_fuzz_e57)
   if(TARGET ${b})
     target_include_directories(${b} PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
   endif()

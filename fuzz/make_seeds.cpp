@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "copc_seeds.h"
+#include "e57_seeds.h"
 #include "laz_seeds.h"
 #include "seed_formats.h"
 
@@ -211,6 +212,8 @@ int main(int argc, char** argv) {
     writeTarget(dir, "las", pbpr::fuzz::lasSeeds(), tokens("las"));
     writeTarget(dir, "laz", pbpr::fuzz::lazSeeds(), tokens("laz"));
     writeTarget(dir, "copc", pbpr::fuzz::copcSeeds(), {"copc", "laszip encoded", "LASF"});
+    const std::vector<std::string> e57 = pbpr::fuzz::e57Tokens();
+    writeTarget(dir, "e57", pbpr::fuzz::e57Seeds(), {e57.begin(), e57.end()});
     writeTarget(dir, "ptx", pbpr::fuzz::ptxSeeds(), tokens("ptx"));
     writeTarget(dir, "obj", pbpr::fuzz::objSeeds(), tokens("obj"));
     writeTarget(dir, "conf", pbpr::fuzz::confSeeds(), tokens("conf"));
