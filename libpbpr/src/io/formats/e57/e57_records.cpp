@@ -31,8 +31,12 @@ constexpr std::size_t kWindowPages = 1088;  // 1 MiB and a largest packet
 constexpr std::size_t kBlockRecords = std::size_t{1} << 16;
 // How many records a field's stream may run ahead of the slowest one: a
 // writer interleaves its streams packet by packet, so even a 1-bit field
-// is at most a packet's 524288 values ahead.
-constexpr std::size_t kMaxAhead = std::size_t{1} << 22;
+// is at most a packet's 524288 values ahead. The decoded values held for
+// all the fields together are bounded too (256 MiB of doubles), so that a
+// file of many fields whose streams do not keep pace cannot take the
+// memory.
+constexpr std::size_t kMaxAhead = std::size_t{1} << 21;
+constexpr std::size_t kMaxHeld = std::size_t{1} << 25;
 constexpr std::size_t kSectionHeaderBytes = 32;
 
 std::uint64_t readU64(const std::uint8_t* p) {
@@ -373,13 +377,25 @@ class RecordDecoder {
       decodeStream(s, p + offset, n, static_cast<std::size_t>(scan_.recordCount - s.produced));
       offset += n;
     }
+    checkPace(which);
+  }
+
+  // Refuses streams that run too far ahead of the slowest (kMaxAhead).
+  void checkPace(const std::string& which) const {
     const std::size_t slowest = available();
-    for (std::size_t k = 0; k < count; ++k)
-      if (streams_[k].coding != Coding::Constant &&
-          streams_[k].pending.size() - slowest > kMaxAhead)
+    std::size_t held = 0;
+    for (std::size_t k = 0; k < streams_.size(); ++k) {
+      const std::size_t ahead = streams_[k].pending.size() - slowest;
+      held += streams_[k].pending.size();
+      if (streams_[k].coding != Coding::Constant && ahead > kMaxAhead)
         throw Error(which + ": the byte stream of '" + scan_.prototype[k].name + "' runs " +
-                    std::to_string(streams_[k].pending.size() - slowest) +
+                    std::to_string(ahead) +
                     " records ahead of the slowest: the streams are not interleaved");
+    }
+    if (held > kMaxHeld)
+      throw Error(which + ": its " + std::to_string(streams_.size()) + " byte streams hold " +
+                  std::to_string(held) +
+                  " values of records not yet complete: the streams are not interleaved");
   }
 
   // Records decoded in every stream and not yet handed out.
