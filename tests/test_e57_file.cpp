@@ -155,6 +155,8 @@ TEST(E57File, BunnyMatchesItsXml) {
   EXPECT_EQ(file.header().pageSize, 1024u);
   EXPECT_EQ(file.header().physicalLength, fs::file_size(path));
   EXPECT_EQ(file.guid(), "{19AA90ED-145E-4B3B-922C-80BC00648844}");
+  EXPECT_EQ(file.formatName(), "ASTM E57 3D Imaging Data File");
+  EXPECT_EQ(file.creationDateTime(), "9.8736938080498075e+008");
   ASSERT_EQ(file.scans().size(), 1u);
   const Scan& scan = file.scans()[0];
   EXPECT_EQ(scan.name, "bunny");

@@ -198,3 +198,29 @@ TEST(E57Written, TheXmlFactsOfSeveralScans) {
     expectValuesWritten(w, values);
   }
 }
+
+TEST(E57Written, SphericalScanAndItsBounds) {
+  E57Scan scan;
+  scan.name = "spherical";
+  const std::vector<double> range = {1.5, 2.25, 40.0, 3.0};
+  const std::vector<double> azimuth = {-3.0, 0.0, 1.25, 3.1};
+  const std::vector<double> elevation = {-1.5, 0.5, 0.0, 1.0};
+  scan.fields = {e57Scaled("sphericalRange", range, 0.001, 0.0, 0, 100000),
+                 e57Scaled("sphericalAzimuth", azimuth, 0.0001, 0.0, -31416, 31416),
+                 e57Single("sphericalElevation", elevation),
+                 e57Integer("sphericalInvalidState", {0, 0, 1, 0}, 0, 2)};
+  E57Spec spec;
+  spec.scans.push_back(scan);
+  const std::string path = writtenPath("spherical.e57");
+  writeE57(path, spec);
+  const File file(path);
+  const Scan& read = file.scans()[0];
+  EXPECT_FALSE(read.hasCartesianBounds);
+  ASSERT_TRUE(read.hasSphericalBounds);
+  // The writer's bounds come from the valid points (state 0): 40 m is not one.
+  EXPECT_DOUBLE_EQ(read.rangeLimits.minimum, 1.5);
+  EXPECT_DOUBLE_EQ(read.rangeLimits.maximum, 3.0);
+  EXPECT_DOUBLE_EQ(read.azimuthLimits.minimum, -3.0);
+  EXPECT_DOUBLE_EQ(read.elevationLimits.maximum, 1.0);
+  expectValuesWritten(spec.scans[0], decodeAll(file, 0));
+}

@@ -61,8 +61,14 @@ const std::vector<Scan>& File::scans() const {
 const std::string& File::guid() const {
   return impl_->facts.guid;
 }
+const std::string& File::formatName() const {
+  return impl_->facts.formatName;
+}
 const std::string& File::libraryVersion() const {
   return impl_->facts.libraryVersion;
+}
+const std::string& File::creationDateTime() const {
+  return impl_->facts.creationDateTime;
 }
 
 void File::readLogical(std::uint64_t physicalOffset, void* out, std::size_t bytes) const {

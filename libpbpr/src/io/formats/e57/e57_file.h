@@ -68,6 +68,9 @@ struct Scan {
   bool hasCartesianBounds = false;
   glm::dvec3 boundsMin{0.0};
   glm::dvec3 boundsMax{0.0};
+  /// sphericalBounds: range, elevation and azimuth (azimuthStart..End).
+  bool hasSphericalBounds = false;
+  Limits rangeLimits, elevationLimits, azimuthLimits;
   Limits intensityLimits;
   Limits colorRedLimits, colorGreenLimits, colorBlueLimits;
   /// indexBounds: rowMaximum + 1 and columnMaximum + 1 (0: none given).
@@ -108,7 +111,9 @@ class File {
   /// The root's own facts: guid, formatName, e57LibraryVersion,
   /// creationDateTime (as text, empty when absent).
   const std::string& guid() const;
+  const std::string& formatName() const;
   const std::string& libraryVersion() const;
+  const std::string& creationDateTime() const;  ///< dateTimeValue: GPS seconds, as written
 
   /// Reads `bytes` logical bytes starting at a physical offset, across
   /// pages, each page's CRC checked once. Throws naming the page.

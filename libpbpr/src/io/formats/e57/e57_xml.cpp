@@ -212,6 +212,11 @@ Scan readScan(const std::string& path, pugi::xml_node node, std::size_t index) {
   readBounds(where, child(node, "cartesianBounds"), scan);
   scan.intensityLimits =
       readLimits(where, child(node, "intensityLimits"), "intensityMinimum", "intensityMaximum");
+  const pugi::xml_node spherical = child(node, "sphericalBounds");
+  scan.hasSphericalBounds = static_cast<bool>(spherical);
+  scan.rangeLimits = readLimits(where, spherical, "rangeMinimum", "rangeMaximum");
+  scan.elevationLimits = readLimits(where, spherical, "elevationMinimum", "elevationMaximum");
+  scan.azimuthLimits = readLimits(where, spherical, "azimuthStart", "azimuthEnd");
   const pugi::xml_node colors = child(node, "colorLimits");
   scan.colorRedLimits = readLimits(where, colors, "colorRedMinimum", "colorRedMaximum");
   scan.colorGreenLimits = readLimits(where, colors, "colorGreenMinimum", "colorGreenMaximum");
