@@ -31,8 +31,12 @@ constexpr std::size_t kWindowPages = 1088;  // 1 MiB and a largest packet
 constexpr std::size_t kBlockRecords = std::size_t{1} << 16;
 // How many records a field's stream may run ahead of the slowest one: a
 // writer interleaves its streams packet by packet, so even a 1-bit field
-// is at most a packet's 524288 values ahead.
-constexpr std::size_t kMaxAhead = std::size_t{1} << 22;
+// is at most a packet's 524288 values ahead. The decoded values held for
+// all the fields together are bounded too (256 MiB of doubles), so that a
+// file of many fields whose streams do not keep pace cannot take the
+// memory.
+constexpr std::size_t kMaxAhead = std::size_t{1} << 21;
+constexpr std::size_t kMaxHeld = std::size_t{1} << 25;
 constexpr std::size_t kSectionHeaderBytes = 32;
 
 std::uint64_t readU64(const std::uint8_t* p) {
@@ -159,11 +163,7 @@ FieldStream streamOf(const Field& f) {
   return s;
 }
 
-// Bit-unpacks up to `limit` values from `n` bytes; returns how many. Every
-// byte goes into the accumulator, so that the first bits of a value the
-// packet's end cuts wait there for the next packet; only once `limit`
-// values are out while whole ones remain (the scan's last record reached)
-// is the rest left: it is padding.
+// Bit-unpacks up to `limit` values from `n` bytes; returns how many.
 template <class Acc>
 std::size_t unpack(FieldStream& s, const std::uint8_t* p, std::size_t n, double* out,
                    std::size_t limit) {
@@ -171,7 +171,7 @@ std::size_t unpack(FieldStream& s, const std::uint8_t* p, std::size_t n, double*
   int held = s.held;
   const int bits = s.bits;
   std::size_t k = 0;
-  for (std::size_t i = 0; i < n && !(k == limit && held >= bits); ++i) {
+  for (std::size_t i = 0; i < n && k < limit; ++i) {
     acc |= static_cast<Acc>(p[i]) << held;
     held += 8;
     while (held >= bits && k < limit) {
@@ -223,25 +223,25 @@ std::size_t copyFloats(FieldStream& s, const std::uint8_t* p, std::size_t n, dou
   return k;
 }
 
-// Decodes one packet's byte stream of a field, at most `limit` values.
+// Decodes one packet's byte stream of a field, at most `limit` values (the
+// records the scan still needs): bytes past the last of those are padding.
 void decodeStream(FieldStream& s, const std::uint8_t* p, std::size_t n, std::size_t limit) {
   if (n == 0 || limit == 0 || s.coding == Coding::Constant) return;
-  const std::size_t most =
-      s.coding == Coding::Double ? n / 8 + 1
-      : s.coding == Coding::Single
-          ? n / 4 + 1
-          : (n * 8 + static_cast<std::size_t>(s.held)) / static_cast<std::size_t>(s.bits);
-  const std::size_t room = std::min(most, limit);
-  double* out = s.pending.extend(room);
+  // The values these bytes and those carried from the last packet hold.
+  const std::size_t most = s.coding == Coding::Double ? (s.partialBytes + n) / 8
+                           : s.coding == Coding::Single
+                               ? (s.partialBytes + n) / 4
+                               : (s.held + n * 8) / static_cast<std::size_t>(s.bits);
+  double* out = s.pending.extend(std::min(most, limit));
   std::size_t got = 0;
   if (s.coding == Coding::Double)
-    got = copyFloats<double>(s, p, n, out, room);
+    got = copyFloats<double>(s, p, n, out, limit);
   else if (s.coding == Coding::Single)
-    got = copyFloats<float>(s, p, n, out, room);
+    got = copyFloats<float>(s, p, n, out, limit);
   else if (s.bits <= 56)
-    got = unpack<std::uint64_t>(s, p, n, out, room);
+    got = unpack<std::uint64_t>(s, p, n, out, limit);
   else
-    got = unpack<Wide>(s, p, n, out, room);
+    got = unpack<Wide>(s, p, n, out, limit);
   s.pending.grow(got);
   s.produced += got;
 }
@@ -377,13 +377,25 @@ class RecordDecoder {
       decodeStream(s, p + offset, n, static_cast<std::size_t>(scan_.recordCount - s.produced));
       offset += n;
     }
+    checkPace(which);
+  }
+
+  // Refuses streams that run too far ahead of the slowest (kMaxAhead).
+  void checkPace(const std::string& which) const {
     const std::size_t slowest = available();
-    for (std::size_t k = 0; k < count; ++k)
-      if (streams_[k].coding != Coding::Constant &&
-          streams_[k].pending.size() - slowest > kMaxAhead)
+    std::size_t held = 0;
+    for (std::size_t k = 0; k < streams_.size(); ++k) {
+      const std::size_t ahead = streams_[k].pending.size() - slowest;
+      held += streams_[k].pending.size();
+      if (streams_[k].coding != Coding::Constant && ahead > kMaxAhead)
         throw Error(which + ": the byte stream of '" + scan_.prototype[k].name + "' runs " +
-                    std::to_string(streams_[k].pending.size() - slowest) +
+                    std::to_string(ahead) +
                     " records ahead of the slowest: the streams are not interleaved");
+    }
+    if (held > kMaxHeld)
+      throw Error(which + ": its " + std::to_string(streams_.size()) + " byte streams hold " +
+                  std::to_string(held) +
+                  " values of records not yet complete: the streams are not interleaved");
   }
 
   // Records decoded in every stream and not yet handed out.
