@@ -211,14 +211,30 @@ TEST(E57Writer, PacketsStayWithinTheirLimitsAndHoldEveryRecord) {
   for (std::size_t s = 0; s < offsets.size(); ++s) {
     const E57Scan& spec = everyKind().scans[s];
     std::vector<std::size_t> streamBytes(spec.fields.size(), 0);
+    std::vector<E57IndexEntry> dataPackets;
+    std::size_t floatField = 0;
+    while (spec.fields[floatField].bits() % 8 != 0 || spec.fields[floatField].bits() < 32)
+      ++floatField;
     int indexPackets = 0;
     for (const E57Packet& p : e57Packets(bytes, offsets[s])) {
       EXPECT_LE(p.length, 65536u);
       EXPECT_EQ(p.length % 4, 0u);
       if (p.type == 0) {
         ++indexPackets;
+        // One entry a data packet here (fewer than 2048): its first record and offset.
+        const std::vector<E57IndexEntry> entries = e57IndexEntries(bytes, p.logical);
+        ASSERT_EQ(entries.size(), dataPackets.size()) << "scan " << s;
+        for (std::size_t k = 0; k < entries.size(); ++k) {
+          EXPECT_EQ(entries[k].physical, dataPackets[k].physical) << "scan " << s << " entry " << k;
+          EXPECT_EQ(entries[k].record, dataPackets[k].record) << "scan " << s << " entry " << k;
+        }
         continue;
       }
+      // The packet's first record: the records of a Float field (whole
+      // bytes a value) in the packets before it.
+      const std::uint64_t physical = p.logical / 1020 * 1024 + p.logical % 1020;
+      dataPackets.push_back(
+          {streamBytes[floatField] * 8 / spec.fields[floatField].bits(), physical});
       ASSERT_EQ(p.type, 1);
       EXPECT_EQ(indexPackets, 0) << "scan " << s << ": a data packet after the index packet";
       ASSERT_EQ(p.streams.size(), spec.fields.size());
@@ -237,6 +253,22 @@ TEST(E57Writer, PacketsStayWithinTheirLimitsAndHoldEveryRecord) {
       EXPECT_EQ(streamBytes[k], (bits + 7) / 8) << "scan " << s << " " << spec.fields[k].name;
     }
   }
+}
+
+TEST(E57Writer, RefusesWhatItCannotWrite) {
+  E57Spec spec;
+  spec.scans.emplace_back();
+  spec.scans[0].fields = e57CartesianFields({{1.0, 2.0, 3.0}});
+  spec.scans[0].fields[2].floats.push_back(4.0);  // z longer than x and y
+  EXPECT_THROW(e57Bytes(spec), std::invalid_argument);
+  spec.scans[0].fields = {e57Integer("rowIndex", {0, 5}, 0, 4)};  // 5 outside 0..4
+  EXPECT_THROW(e57Bytes(spec), std::invalid_argument);
+  EXPECT_THROW(e57Scaled("intensity", {2.0}, 0.5, 0.0, 0, 3), std::invalid_argument);
+  spec.scans[0].fields = {e57Double("cartesianX", {1.0})};
+  spec.scans[0].maxPacketBytes = 12;  // not even the packet's header and one value
+  EXPECT_THROW(e57Bytes(spec), std::invalid_argument);
+  spec.scans[0].maxPacketBytes = 65536;
+  EXPECT_THROW(writeE57("/nonexistent-folder/x.e57", spec), std::runtime_error);
 }
 
 TEST(E57Writer, DamagedFilesHaveOneThingWrong) {

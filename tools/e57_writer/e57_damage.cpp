@@ -223,6 +223,19 @@ std::vector<E57Packet> e57Packets(const std::string& file, std::uint64_t section
   return packets;
 }
 
+std::vector<E57IndexEntry> e57IndexEntries(const std::string& file, std::uint64_t logical) {
+  const std::string bytes = e57Logical(file);
+  if (getLe<std::uint8_t>(bytes, logical) != 0)
+    throw std::runtime_error("e57 bytes: not an index packet");
+  const std::uint16_t count = getLe<std::uint16_t>(bytes, logical + 4);
+  std::vector<E57IndexEntry> entries;
+  for (std::uint16_t k = 0; k < count; ++k) {
+    const std::uint64_t at = logical + 16 + 16 * std::uint64_t{k};
+    entries.push_back({getLe<std::uint64_t>(bytes, at), getLe<std::uint64_t>(bytes, at + 8)});
+  }
+  return entries;
+}
+
 const char* e57DamageName(E57Damage damage) {
   switch (damage) {
     case E57Damage::BadPageCrc: return "bad page CRC";

@@ -51,6 +51,15 @@ struct E57Packet {
 /// not laid out as the writer lays it out.
 std::vector<E57Packet> e57Packets(const std::string& file, std::uint64_t sectionPhysical);
 
+/// One entry of an index packet: a data packet's first record and its
+/// physical offset.
+struct E57IndexEntry {
+  std::uint64_t record = 0;
+  std::uint64_t physical = 0;
+};
+/// The entries of the index packet at logical offset `logical`.
+std::vector<E57IndexEntry> e57IndexEntries(const std::string& file, std::uint64_t logical);
+
 enum class E57Damage {
   BadPageCrc,             ///< a byte of the first scan's data changed, its page's CRC not
   XmlUnparseable,         ///< the XML's closing </e57Root> tag cut short
