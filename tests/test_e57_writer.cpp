@@ -269,6 +269,13 @@ TEST(E57Writer, RefusesWhatItCannotWrite) {
   EXPECT_THROW(e57Bytes(spec), std::invalid_argument);
   spec.scans[0].maxPacketBytes = 65536;
   EXPECT_THROW(writeE57("/nonexistent-folder/x.e57", spec), std::runtime_error);
+  // A file it cannot finish is not left behind.
+  const std::string path =
+      (fs::path(PBPR_TEST_BINARY_DIR) / "e57_writer" / "unfinished.e57").string();
+  fs::create_directories(fs::path(path).parent_path());
+  spec.scans[0].fields = {e57Integer("rowIndex", {0, 5}, 0, 4)};
+  EXPECT_THROW(writeE57(path, spec), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(path));
 }
 
 TEST(E57Writer, DamagedFilesHaveOneThingWrong) {

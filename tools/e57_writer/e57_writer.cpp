@@ -1,6 +1,7 @@
 #include "e57_writer.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -203,10 +204,19 @@ std::uint64_t writeSpec(std::iostream& io, const E57Spec& spec) {
   return writeFile(io, spec, jobs);
 }
 
-std::fstream openForWriting(const std::string& path) {
+// Writes a file through `write(io)`; a file it could not finish is removed.
+std::uint64_t writeToFile(const std::string& path,
+                          const std::function<std::uint64_t(std::iostream&)>& write) {
   std::fstream io(path, std::ios::in | std::ios::out | std::ios::binary | std::ios::trunc);
   if (!io) throw std::runtime_error("e57_writer: cannot open " + path + " for writing");
-  return io;
+  try {
+    return write(io);
+  } catch (...) {
+    io.close();
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+    throw;
+  }
 }
 
 }  // namespace
@@ -218,16 +228,16 @@ std::string e57Bytes(const E57Spec& spec) {
 }
 
 std::uint64_t writeE57(const std::string& path, const E57Spec& spec) {
-  std::fstream io = openForWriting(path);
-  return writeSpec(io, spec);
+  return writeToFile(path, [&](std::iostream& io) { return writeSpec(io, spec); });
 }
 
 std::uint64_t writeE57Streamed(const std::string& path, const E57Scan& layout, std::uint64_t count,
                                const E57RecordFill& fill) {
   E57Spec spec;
   FilledSource source(layout, fill);
-  std::fstream io = openForWriting(path);
-  return writeFile(io, spec, {{&layout, count, &source}});
+  return writeToFile(path, [&](std::iostream& io) {
+    return writeFile(io, spec, {{&layout, count, &source}});
+  });
 }
 
 std::uint64_t writeE57Cartesian(const std::string& path, std::uint64_t count,
