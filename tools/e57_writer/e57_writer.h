@@ -150,7 +150,9 @@ E57Spec e57EveryKindSpec(std::size_t records = 5000);
 /// converted: x = r cos(elevation) cos(azimuth), y = r cos(elevation)
 /// sin(azimuth), z = r sin(elevation)); colour and intensity normalised to
 /// [0, 1] by colorLimits and intensityLimits (by the field's own range
-/// where the scan states none). What a reader's output is compared with.
+/// where the scan states none; a range of one value gives 0, a Float's
+/// without minimum and maximum is 0..1). What a reader's output is compared
+/// with.
 struct E57ExpectedPoint {
   std::size_t scan = 0;
   std::size_t record = 0;
