@@ -205,6 +205,83 @@ TEST(E57Writer, XmlHasTheStructureOfLibE57FormatsFiles) {
                   ourScan.child("points").child("prototype"), "prototype");
 }
 
+namespace {
+
+// A shared file's scans as a spec: the same prototype (kinds, ranges,
+// scales), records, limits and pose, as the library's reader decodes them.
+E57Spec specOf(const e57::File& file) {
+  E57Spec spec;
+  for (std::size_t s = 0; s < file.scans().size(); ++s) {
+    const e57::Scan& scan = file.scans()[s];
+    E57Scan out;
+    out.guid = scan.guid;
+    out.name = scan.name;
+    for (const e57::Field& f : scan.prototype) {
+      E57Field field;
+      field.name = f.name;
+      field.kind = f.type == e57::FieldType::Float
+                       ? (f.doublePrecision ? E57FieldKind::FloatDouble : E57FieldKind::FloatSingle)
+                   : f.type == e57::FieldType::Integer ? E57FieldKind::Integer
+                                                       : E57FieldKind::ScaledInteger;
+      field.minimum = f.minimum;
+      field.maximum = f.maximum;
+      field.scale = f.scale;
+      field.offset = f.offset;
+      out.fields.push_back(field);
+    }
+    file.readRecords(s, [&](const e57::RecordBlock& block) {
+      for (std::size_t k = 0; k < out.fields.size(); ++k) {
+        E57Field& f = out.fields[k];
+        for (std::size_t i = 0; i < block.count; ++i) {
+          const double v = block.values[k][i];
+          if (f.kind == E57FieldKind::FloatDouble || f.kind == E57FieldKind::FloatSingle) {
+            f.floats.push_back(v);
+          } else {
+            f.integers.push_back(std::llround((v - f.offset) / f.scale));
+          }
+        }
+      }
+    });
+    if (scan.colorRedLimits.present) {
+      out.colorLimits = E57Limits{scan.colorRedLimits.minimum, scan.colorRedLimits.maximum, true};
+    }
+    if (scan.hasPose) {
+      out.rotation = scan.rotation;
+      out.translation = scan.translation;
+    }
+    spec.scans.push_back(std::move(out));
+  }
+  return spec;
+}
+
+}  // namespace
+
+// libE57Format's files written again: the same records, bounds and limits.
+// (By hand, web-e57 prints the same points for both: scripts/e57-web-check.mjs.)
+TEST(E57Writer, SharedFilesWrittenAgainReadBackTheSame) {
+  for (const char* name :
+       {"bunnyDouble.e57", "ColouredCubeDouble.e57", "ColouredCubeFloat.e57", "ZeroPoints.e57"}) {
+    SCOPED_TRACE(name);
+    const fs::path shared = fs::path(PBPR_TEST_DATA_DIR) / "e57" / name;
+    if (!fs::exists(shared)) GTEST_SKIP() << shared << " not found";
+    const e57::File original(shared.string());
+    const E57Spec spec = specOf(original);
+    const std::string path = writeTestFile(std::string("again_") + name, e57Bytes(spec));
+    expectReadsBack(spec, path);
+    const e57::File again(path);
+    for (std::size_t s = 0; s < spec.scans.size(); ++s) {
+      const e57::Scan &a = original.scans()[s], &b = again.scans()[s];
+      if (a.hasCartesianBounds && a.recordCount > 0) {  // ZeroPoints.e57 states +-DBL_MAX
+        ASSERT_TRUE(b.hasCartesianBounds);
+        EXPECT_EQ(b.boundsMin, a.boundsMin);
+        EXPECT_EQ(b.boundsMax, a.boundsMax);
+      }
+      EXPECT_EQ(b.colorBlueLimits.present, a.colorBlueLimits.present);
+      EXPECT_EQ(b.colorBlueLimits.maximum, a.colorBlueLimits.maximum);
+    }
+  }
+}
+
 TEST(E57Writer, PacketsStayWithinTheirLimitsAndHoldEveryRecord) {
   const std::string& bytes = everyKindBytes();
   const std::vector<std::uint64_t> offsets = e57SectionOffsets(bytes);
