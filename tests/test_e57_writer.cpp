@@ -293,9 +293,15 @@ TEST(E57Writer, PacketsStayWithinTheirLimitsAndHoldEveryRecord) {
     while (spec.fields[floatField].bits() % 8 != 0 || spec.fields[floatField].bits() < 32)
       ++floatField;
     int indexPackets = 0;
+    std::size_t emptyPackets = 0;
     for (const E57Packet& p : e57Packets(bytes, offsets[s])) {
       EXPECT_LE(p.length, 65536u);
       EXPECT_EQ(p.length % 4, 0u);
+      if (p.type == 2) {
+        ++emptyPackets;
+        EXPECT_EQ(p.length, spec.emptyPacketBytes) << "scan " << s;
+        continue;
+      }
       if (p.type == 0) {
         ++indexPackets;
         // One entry a data packet here (fewer than 2048): its first record and offset.
@@ -324,6 +330,7 @@ TEST(E57Writer, PacketsStayWithinTheirLimitsAndHoldEveryRecord) {
       EXPECT_GT(used + 4, p.length) << "scan " << s << ": more padding than alignment needs";
     }
     EXPECT_EQ(indexPackets, spec.indexPacket ? 1 : 0) << "scan " << s;
+    EXPECT_EQ(emptyPackets, spec.emptyPacketBytes > 0 ? dataPackets.size() : 0) << "scan " << s;
     for (std::size_t k = 0; k < spec.fields.size(); ++k) {
       const std::uint64_t bits =
           static_cast<std::uint64_t>(spec.fields[k].bits()) * spec.recordCount();
@@ -380,8 +387,9 @@ TEST(E57Writer, ReaderReadsBackEveryFieldKind) {
   expectReadsBack(everyKind(), writeTestFile("every_kind.e57", everyKindBytes()));
 }
 
-// Small packets (records and zero-bit fields cut across many), integers of
-// the widest ranges, negative minimums, scales and offsets.
+// Small packets (records and zero-bit fields cut across many) with an
+// empty packet after each, integers of the widest ranges, negative
+// minimums, scales and offsets.
 TEST(E57Writer, ReaderReadsBackIntegersOfEveryWidth) {
   E57Spec spec;
   E57Scan scan;
@@ -402,7 +410,9 @@ TEST(E57Writer, ReaderReadsBackIntegersOfEveryWidth) {
   scan.fields.push_back(e57Integer("oneBit", oneBit, 0, 1));
   scan.fields.push_back(e57Scaled("scaled", scaled, 0.25, -12.5, 0, 400));
   scan.recordsPerPacket = 7;
+  scan.emptyPacketBytes = 16;
   spec.scans.push_back(scan);
+  ASSERT_EQ(e57Packets(e57Bytes(spec), 48).at(1).type, 2);
   ASSERT_EQ(spec.scans[0].fields[0].bits(), 64);
   ASSERT_EQ(spec.scans[0].fields[1].bits(), 20);
   ASSERT_EQ(spec.scans[0].fields[2].bits(), 0);

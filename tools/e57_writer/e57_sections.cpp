@@ -186,6 +186,19 @@ std::uint64_t writeDataPacket(PagedWriter& out, const E57Scan& layout,
   return at;
 }
 
+// An empty packet: its type, a reserved byte, its length - 1, zeros.
+void writeEmptyPacket(PagedWriter& out, std::size_t bytes) {
+  if (bytes < 4 || bytes > 65536 || bytes % 4 != 0) {
+    throw std::invalid_argument("e57_writer: an empty packet is 4 to 65536 bytes, a multiple of 4");
+  }
+  std::string packet;
+  packet.push_back(2);  // empty packet
+  packet.push_back(0);
+  putLe<std::uint16_t>(packet, static_cast<std::uint16_t>(bytes - 1));
+  packet.resize(bytes, '\0');
+  out.write(packet);
+}
+
 struct IndexEntry {
   std::uint64_t record;
   std::uint64_t physical;
@@ -238,6 +251,7 @@ ScanSummary writeSection(PagedWriter& out, const E57Scan& layout, std::uint64_t 
       for (BitStream& s : streams) s.flush();
     }
     packets.push_back({first, physicalOffset(writeDataPacket(out, layout, streams))});
+    if (layout.emptyPacketBytes > 0) writeEmptyPacket(out, layout.emptyPacketBytes);
     first += count;
   } while (first < recordCount);
   std::uint64_t indexPhysical = 0;

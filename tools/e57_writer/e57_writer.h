@@ -89,6 +89,9 @@ struct E57Scan {
   std::size_t recordsPerPacket = 0;  ///< 0: as many as fit maxPacketBytes
   std::size_t maxPacketBytes = 65536;
   bool indexPacket = true;  ///< an index packet after the data packets
+  /// An empty packet (type 2, `bytes` long, a multiple of 4 from 4 to
+  /// 65536) after every data packet, which readers skip; 0: none.
+  std::size_t emptyPacketBytes = 0;
   /// Overrides the recordCount attribute (a scan whose XML claims more
   /// records than its section holds).
   std::optional<std::uint64_t> recordCountOverride;
