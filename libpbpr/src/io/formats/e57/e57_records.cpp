@@ -163,7 +163,10 @@ FieldStream streamOf(const Field& f) {
   return s;
 }
 
-// Bit-unpacks up to `limit` values from `n` bytes; returns how many.
+// Bit-unpacks up to `limit` values from `n` bytes; returns how many. The
+// bits of a value the packet's end cuts wait in the accumulator for the
+// next packet; once `limit` values are out (the scan's last record) the
+// rest is padding.
 template <class Acc>
 std::size_t unpack(FieldStream& s, const std::uint8_t* p, std::size_t n, double* out,
                    std::size_t limit) {
