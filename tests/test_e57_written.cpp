@@ -9,11 +9,15 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "e57_damage.h"
 #include "e57_writer.h"
 #include "io/formats/e57/e57_file.h"
 
@@ -223,4 +227,44 @@ TEST(E57Written, SphericalScanAndItsBounds) {
   EXPECT_DOUBLE_EQ(read.azimuthLimits.minimum, -3.0);
   EXPECT_DOUBLE_EQ(read.elevationLimits.maximum, 1.0);
   expectValuesWritten(spec.scans[0], decodeAll(file, 0));
+}
+
+TEST(E57Written, EveryDamageOfTheWriterIsRefusedNamingTheProblem) {
+  // What each damage of tools/e57_writer/e57_damage.h must be called.
+  const std::pair<E57Damage, std::vector<std::string>> expected[] = {
+      {E57Damage::BadPageCrc, {"page ", "fails its CRC-32C check"}},
+      {E57Damage::XmlUnparseable, {"the XML section does not parse", "at byte"}},
+      {E57Damage::UnknownFieldType, {"scan 0", "type 'Complex'"}},
+      {E57Damage::RecordCountHuge, {"scan 0", "claims 1000000000000 records"}},
+      {E57Damage::SectionIdWrong, {"scan 0", "section id 7, not 1"}},
+      {E57Damage::SectionLengthPastEnd, {"scan 0", "logical bytes; the file holds"}},
+      {E57Damage::DataOffsetPastSection,
+       {"scan 0", "its first data packet", "outside the section"}},
+      // The section ends halfway through its last packet: too short for the
+      // records before a packet is read.
+      {E57Damage::PacketPastSectionEnd, {"scan 0", "claims 500 records", "section hold"}},
+      {E57Damage::UnknownPacketType, {"scan 0", "packet 0 ", "has type 9"}},
+      {E57Damage::StreamsPastPacket, {"scan 0", "data packet 0's header and byte streams"}},
+  };
+  ASSERT_EQ(std::size(expected), std::size(kAllE57Damages));
+  const std::string good = e57Bytes(e57EveryKindSpec(500));
+  for (const auto& [damage, words] : expected) {
+    SCOPED_TRACE(e57DamageName(damage));
+    const std::string path = writtenPath(std::string("damage_") + e57DamageName(damage) + ".e57");
+    {
+      std::ofstream out(path, std::ios::binary | std::ios::trunc);
+      const std::string bytes = e57Damaged(good, damage);
+      out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    }
+    std::string message;
+    try {
+      const File file(path);
+      for (std::size_t s = 0; s < file.scans().size(); ++s) decodeAll(file, s);
+    } catch (const Error& e) {
+      message = e.what();
+    }
+    ASSERT_FALSE(message.empty()) << "read without an error";
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    for (const std::string& w : words) EXPECT_NE(message.find(w), std::string::npos) << message;
+  }
 }
