@@ -144,7 +144,7 @@ TEST(E57Crc, MatchesTheCheckValueAndTheTable) {
   std::mt19937 random(57);
   std::vector<std::uint8_t> bytes(2048);
   for (auto& b : bytes) b = static_cast<std::uint8_t>(random());
-  for (std::size_t n : {0, 1, 7, 8, 9, 1020, 1021, 2047})
+  for (std::size_t n : {0, 1, 7, 8, 9, 1007, 1008, 1009, 1020, 1021, 2047})
     EXPECT_EQ(crc32c(bytes.data() + 1, n), crc32cByTable(bytes.data() + 1, n)) << n << " bytes";
 }
 
