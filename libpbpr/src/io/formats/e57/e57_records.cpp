@@ -1,19 +1,20 @@
 // A scan's compressed-vector section decoded into record blocks
 // (e57_sections.h). The section: a 32-byte header (section id 1, its
-// logical length, the physical offsets of its first data packet and of its
-// index packet), then packets, each a multiple of 4 bytes and at most
-// 64 KiB: data packets (type 1: one byte stream per prototype field, their
-// lengths in the packet's header), index packets (type 0) and empty ones
-// (type 2), which are skipped. A field's byte stream runs on across the
-// data packets: doubles or floats as little-endian IEEE values, integers
-// as (value - minimum) in bits() bits each, least significant bit first.
-// The packets are decoded straight from a window of CRC-checked pages, one
-// tight loop per field and packet.
+// logical length, the physical offsets of its first data packet and of
+// its index packet), then packets of at most 64 KiB (their length minus
+// one in bytes 2-3): data packets (type 1: one byte stream per prototype
+// field, their lengths in the packet's header), index packets (type 0)
+// and empty ones (type 2), which are skipped. A field's byte stream runs
+// on across the data packets: doubles or floats as little-endian IEEE
+// values, integers as (value - minimum) in bits() bits each, least
+// significant bit first. The packets are decoded straight from a window
+// of CRC-checked pages, one tight loop per field and packet.
 #include <pbpr/error.h>
 
 #include <algorithm>
 #include <cstring>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "io/formats/e57/e57_sections.h"
