@@ -18,9 +18,12 @@ pbpr_help_exports(pbpr-bench)
 
 find_package(benchmark REQUIRED)
 # The LAS benchmark writes its file with pbpr_las_writer (tools/las_writer).
-# The LAZ rows time the chunk codec, a private part of the library.
-add_executable(pbpr-microbench microbench.cpp laz_microbench.cpp laz14_microbench.cpp)
-target_link_libraries(pbpr-microbench PRIVATE pbpr::pbpr pbpr_las_writer benchmark::benchmark)
+# The LAZ rows time the chunk codec, the E57 rows the E57 file layer (on
+# files written by tools/e57_writer): private parts of the library.
+add_executable(pbpr-microbench microbench.cpp laz_microbench.cpp laz14_microbench.cpp
+  e57_microbench.cpp)
+target_link_libraries(pbpr-microbench PRIVATE pbpr::pbpr pbpr_las_writer pbpr_e57_writer
+  benchmark::benchmark)
 target_include_directories(pbpr-microbench PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
 pbpr_warnings(pbpr-microbench)
 
