@@ -56,9 +56,10 @@ class SectionWindow {
  public:
   SectionWindow(const PagedFile& file, std::uint64_t logicalBegin, std::uint64_t logicalEnd)
       : file_(file),
-        buffer_(new std::uint8_t[kWindowPages * kPageBytes]),
         nextPage_(logicalBegin / kPagePayload),
         endPage_((logicalEnd + kPagePayload - 1) / kPagePayload),
+        capacityPages_(std::min<std::uint64_t>(kWindowPages, endPage_ - nextPage_)),
+        buffer_(new std::uint8_t[capacityPages_ * kPageBytes]),
         bufferLogical_(nextPage_ * kPagePayload) {}
 
   /// `bytes` (at most 64 KiB) at logical offset `logical`, which never
@@ -79,7 +80,7 @@ class SectionWindow {
       if (nextPage_ >= endPage_)
         throw Error(file_.path() + ": logical bytes " + std::to_string(logical) + ".." +
                     std::to_string(logical + bytes - 1) + " are past the section's last page");
-      const std::uint64_t room = (kWindowPages * kPageBytes - filled_) / kPageBytes;
+      const std::uint64_t room = (capacityPages_ * kPageBytes - filled_) / kPageBytes;
       const std::uint64_t pages = std::min(room, endPage_ - nextPage_);
       file_.readPages(nextPage_, pages, buffer_.get() + filled_);
       filled_ += static_cast<std::size_t>(pages * kPagePayload);
@@ -90,9 +91,10 @@ class SectionWindow {
 
  private:
   const PagedFile& file_;
-  std::unique_ptr<std::uint8_t[]> buffer_;
   std::uint64_t nextPage_;
   std::uint64_t endPage_;
+  std::uint64_t capacityPages_;  // the section's pages, up to kWindowPages
+  std::unique_ptr<std::uint8_t[]> buffer_;
   std::uint64_t bufferLogical_;  // the logical offset of buffer_[0]
   std::size_t filled_ = 0;
 };
