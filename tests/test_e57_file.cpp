@@ -15,6 +15,7 @@
 #include <iterator>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "io/formats/e57/e57_file.h"
@@ -355,4 +356,31 @@ TEST_F(E57Damaged, ByteStreamsOverrunTheirPacket) {
   LogicalBytes l(bunny);
   l.setU16(kFirstPacket + 6, 0xF000);
   expectRefused("stream_overrun.e57", l.paged(), {"data packet 0's header and byte streams"});
+}
+
+TEST(E57File, ReadLogicalSkipsTheCrcs) {
+  REQUIRE_SHARED(path, "bunnyDouble.e57");
+  const File file(path);
+  // The XML section starts at byte 740736 and crosses into the next page.
+  std::string xml(static_cast<std::size_t>(file.header().xmlLogicalLength), '\0');
+  file.readLogical(file.header().xmlPhysicalOffset, xml.data(), xml.size());
+  EXPECT_EQ(xml.rfind("<?xml", 0), 0u);
+  EXPECT_NE(xml.find("recordCount=\"30571\""), std::string::npos);
+  EXPECT_NE(xml.find("</e57Root>"), std::string::npos);
+  EXPECT_NE(errorOf([&] { file.readLogical(1020, xml.data(), 4); }).find("inside page 0's CRC"),
+            std::string::npos);
+  EXPECT_NE(
+      errorOf([&] { file.readLogical(743000, xml.data(), 4096); }).find("past the file's end"),
+      std::string::npos);
+}
+
+TEST(E57File, ScansDecodeOnSeveralThreadsAtOnce) {
+  REQUIRE_SHARED(path, "bunnyDouble.e57");
+  const File file(path);
+  const auto expected = decodeAll(file, 0);
+  std::vector<std::vector<std::vector<double>>> decoded(4);
+  std::vector<std::thread> threads;
+  for (auto& d : decoded) threads.emplace_back([&] { d = decodeAll(file, 0); });
+  for (auto& t : threads) t.join();
+  for (const auto& d : decoded) EXPECT_EQ(d, expected);
 }
