@@ -23,8 +23,9 @@ SANITIZE_CTEST_ARGS ?=
 # workers (unit), the anchors' frames (painterly), the level of detail
 # (scale), pbpr-batch's progress watcher (turntable), the viewer's loader,
 # the front door's calls from several threads, the streamed cloud's node loaders,
-# the LAZ reader's chunk decoders and the COPC writer's node encoders.
-TSAN_TESTS ?= ^(unit|painterly|scale|turntable|viewer|front_door|stream|laz|copc)$$
+# the LAZ reader's chunk decoders, the COPC writer's node encoders, and an
+# E57 file's scans decoded on several threads at once.
+TSAN_TESTS ?= ^(unit|painterly|scale|turntable|viewer|front_door|stream|laz|copc|e57_file)$$
 TSAN_TARGETS ?= pbpr_unit_tests pbpr_painterly_tests pbpr_scale_tests pbpr_turntable_tests \
   pbpr_front_door_tests pbpr_viewer_tests pbpr_stream_tests pbpr_laz_tests pbpr_copc_tests \
   pbpr-batch pbpr-viewer
