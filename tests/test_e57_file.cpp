@@ -15,6 +15,7 @@
 #include <iterator>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "io/formats/e57/e57_file.h"
@@ -144,7 +145,7 @@ TEST(E57Crc, MatchesTheCheckValueAndTheTable) {
   std::mt19937 random(57);
   std::vector<std::uint8_t> bytes(2048);
   for (auto& b : bytes) b = static_cast<std::uint8_t>(random());
-  for (std::size_t n : {0, 1, 7, 8, 9, 1020, 1021, 2047})
+  for (std::size_t n : {0, 1, 7, 8, 9, 1007, 1008, 1009, 1020, 1021, 2047})
     EXPECT_EQ(crc32c(bytes.data() + 1, n), crc32cByTable(bytes.data() + 1, n)) << n << " bytes";
 }
 
@@ -355,4 +356,31 @@ TEST_F(E57Damaged, ByteStreamsOverrunTheirPacket) {
   LogicalBytes l(bunny);
   l.setU16(kFirstPacket + 6, 0xF000);
   expectRefused("stream_overrun.e57", l.paged(), {"data packet 0's header and byte streams"});
+}
+
+TEST(E57File, ReadLogicalSkipsTheCrcs) {
+  REQUIRE_SHARED(path, "bunnyDouble.e57");
+  const File file(path);
+  // The XML section starts at byte 740736 and crosses into the next page.
+  std::string xml(static_cast<std::size_t>(file.header().xmlLogicalLength), '\0');
+  file.readLogical(file.header().xmlPhysicalOffset, xml.data(), xml.size());
+  EXPECT_EQ(xml.rfind("<?xml", 0), 0u);
+  EXPECT_NE(xml.find("recordCount=\"30571\""), std::string::npos);
+  EXPECT_NE(xml.find("</e57Root>"), std::string::npos);
+  EXPECT_NE(errorOf([&] { file.readLogical(1020, xml.data(), 4); }).find("inside page 0's CRC"),
+            std::string::npos);
+  EXPECT_NE(
+      errorOf([&] { file.readLogical(743000, xml.data(), 4096); }).find("past the file's end"),
+      std::string::npos);
+}
+
+TEST(E57File, ScansDecodeOnSeveralThreadsAtOnce) {
+  REQUIRE_SHARED(path, "bunnyDouble.e57");
+  const File file(path);
+  const auto expected = decodeAll(file, 0);
+  std::vector<std::vector<std::vector<double>>> decoded(4);
+  std::vector<std::thread> threads;
+  for (auto& d : decoded) threads.emplace_back([&] { d = decodeAll(file, 0); });
+  for (auto& t : threads) t.join();
+  for (const auto& d : decoded) EXPECT_EQ(d, expected);
 }
