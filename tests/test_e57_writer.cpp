@@ -419,6 +419,19 @@ TEST(E57Writer, ReaderReadsBackIntegersOfEveryWidth) {
   expectReadsBack(spec, writeTestFile("integers.e57", e57Bytes(spec)));
 }
 
+// Scans of random make-up (kinds, widths, offsets, packet sizes, invalid
+// states, poses): every value read back. By hand, web-e57 agrees with
+// e57ExpectedPoints on the first 200 seeds (scripts/e57-web-check.mjs).
+TEST(E57Writer, ReaderReadsBackRandomScans) {
+  for (std::uint64_t seed = 1; seed <= 25; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const E57Spec spec = e57RandomSpec(seed);
+    const std::string bytes = e57Bytes(spec);
+    ASSERT_TRUE(e57BadCrcPages(bytes).empty());
+    expectReadsBack(spec, writeTestFile("random_" + std::to_string(seed) + ".e57", bytes));
+  }
+}
+
 TEST(E57Writer, LargeFileWrittenPacketByPacketReadsBack) {
   const std::string path = (fs::path(PBPR_TEST_BINARY_DIR) / "e57_writer" / "large.e57").string();
   fs::create_directories(fs::path(path).parent_path());

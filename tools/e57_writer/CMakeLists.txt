@@ -5,7 +5,7 @@
 # The library reads E57 and does not write it, so none of the installed
 # programs link this.
 add_library(pbpr_e57_writer STATIC e57_paged.cpp e57_sections.cpp e57_xml.cpp e57_writer.cpp
-  e57_samples.cpp e57_expected.cpp e57_damage.cpp)
+  e57_samples.cpp e57_random.cpp e57_expected.cpp e57_damage.cpp)
 target_include_directories(pbpr_e57_writer PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(pbpr_e57_writer PUBLIC glm::glm)
 pbpr_warnings(pbpr_e57_writer)

@@ -1,4 +1,4 @@
-// e57EveryKindSpec: four scans that between them hold every field kind,
+// e57EveryKindSpec: five scans that between them hold every field kind,
 // coordinate system, invalid state, limit and index the reader handles.
 #include <cmath>
 

@@ -148,6 +148,15 @@ std::vector<E57Field> e57CartesianFields(const std::vector<glm::dvec3>& points);
 /// alone. `records` points a scan (scan 1's grid rounds it to whole rows).
 E57Spec e57EveryKindSpec(std::size_t records = 5000);
 
+/// One to three scans of random make-up, the same for a seed everywhere:
+/// cartesian (each axis Float double or single, ScaledInteger or Integer)
+/// or spherical coordinates, an invalid state, intensity, colour and
+/// returnIndex as bit-packed Integers of 1 to 16 bits or Floats in [0, 1],
+/// poses, 0 to 4000 records, packets of 1 to 700 records or as many as
+/// fit, an index packet or none. No zero-bit field and no limits beyond
+/// the fields' own ranges, so that a reader normalising by either agrees.
+E57Spec e57RandomSpec(std::uint64_t seed);
+
 /// A point as the standard defines it from a spec's records: the scan's
 /// pose applied to its cartesian coordinates (or to its spherical ones
 /// converted: x = r cos(elevation) cos(azimuth), y = r cos(elevation)

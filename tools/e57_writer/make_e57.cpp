@@ -3,6 +3,7 @@
 //
 //   build/tools/e57_writer/pbpr_make_e57 POINTS FILE.e57
 //   build/tools/e57_writer/pbpr_make_e57 --every-kind FILE.e57 [RECORDS [POINTS.txt]]
+//   build/tools/e57_writer/pbpr_make_e57 --random SEED FILE.e57 [POINTS.txt]
 //   build/tools/e57_writer/pbpr_make_e57 --damaged N FILE.e57
 //
 // POINTS: one scan of POINTS double-precision cartesian points (the case
@@ -11,7 +12,8 @@
 // 5000 unless given), and in POINTS.txt its valid points as a reader should
 // make them (e57ExpectedPoints): "x y z r g b" a line, pose applied, colour
 // (or intensity as grey) in 0..255; scripts/e57-web-check.mjs compares an
-// independent reader's output with it. --damaged: that file with damage N of
+// independent reader's output with it. --random: e57RandomSpec(SEED), the
+// same way. --damaged: that file with damage N of
 // kAllE57Damages (0 to 9, listed by --damaged without N).
 #include <cmath>
 #include <cstdio>
@@ -31,8 +33,9 @@ int usage(const char* program) {
   std::fprintf(stderr,
                "usage: %s POINTS FILE.e57\n"
                "       %s --every-kind FILE.e57 [RECORDS [POINTS.txt]]\n"
+               "       %s --random SEED FILE.e57 [POINTS.txt]\n"
                "       %s --damaged N FILE.e57\n",
-               program, program, program);
+               program, program, program, program);
   return 2;
 }
 
@@ -96,6 +99,12 @@ int main(int argc, char** argv) {
       writeBytes(argv[2], bytes);
       if (argc == 5) writeExpectedPoints(argv[4], spec);
       std::printf("%s: %zu scans, %zu bytes\n", argv[2], spec.scans.size(), bytes.size());
+    } else if (mode == "--random" && (argc == 4 || argc == 5) && parseCount(argv[2], n)) {
+      const pbpr::test::E57Spec spec = pbpr::test::e57RandomSpec(n);
+      const std::string bytes = pbpr::test::e57Bytes(spec);
+      writeBytes(argv[3], bytes);
+      if (argc == 5) writeExpectedPoints(argv[4], spec);
+      std::printf("%s: %zu scans, %zu bytes\n", argv[3], spec.scans.size(), bytes.size());
     } else if (mode == "--damaged" && argc == 2) {
       listDamages();
     } else if (mode == "--damaged" && argc == 4 && parseCount(argv[2], n) &&
