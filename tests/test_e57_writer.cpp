@@ -205,20 +205,113 @@ TEST(E57Writer, XmlHasTheStructureOfLibE57FormatsFiles) {
                   ourScan.child("points").child("prototype"), "prototype");
 }
 
+namespace {
+
+// A shared file's scans as a spec: the same prototype (kinds, ranges,
+// scales), records, limits and pose, as the library's reader decodes them.
+E57Spec specOf(const e57::File& file) {
+  E57Spec spec;
+  for (std::size_t s = 0; s < file.scans().size(); ++s) {
+    const e57::Scan& scan = file.scans()[s];
+    E57Scan out;
+    out.guid = scan.guid;
+    out.name = scan.name;
+    for (const e57::Field& f : scan.prototype) {
+      E57Field field;
+      field.name = f.name;
+      field.kind = f.type == e57::FieldType::Float
+                       ? (f.doublePrecision ? E57FieldKind::FloatDouble : E57FieldKind::FloatSingle)
+                   : f.type == e57::FieldType::Integer ? E57FieldKind::Integer
+                                                       : E57FieldKind::ScaledInteger;
+      field.minimum = f.minimum;
+      field.maximum = f.maximum;
+      field.scale = f.scale;
+      field.offset = f.offset;
+      out.fields.push_back(field);
+    }
+    file.readRecords(s, [&](const e57::RecordBlock& block) {
+      for (std::size_t k = 0; k < out.fields.size(); ++k) {
+        E57Field& f = out.fields[k];
+        for (std::size_t i = 0; i < block.count; ++i) {
+          const double v = block.values[k][i];
+          if (f.kind == E57FieldKind::FloatDouble || f.kind == E57FieldKind::FloatSingle) {
+            f.floats.push_back(v);
+          } else {
+            f.integers.push_back(std::llround((v - f.offset) / f.scale));
+          }
+        }
+      }
+    });
+    if (scan.colorRedLimits.present) {
+      out.colorLimits = E57Limits{scan.colorRedLimits.minimum, scan.colorRedLimits.maximum, true};
+    }
+    if (scan.hasPose) {
+      out.rotation = scan.rotation;
+      out.translation = scan.translation;
+    }
+    spec.scans.push_back(std::move(out));
+  }
+  return spec;
+}
+
+}  // namespace
+
+// libE57Format's files written again: the same records, bounds and limits.
+// (By hand, web-e57 prints the same points for both: scripts/e57-web-check.mjs.)
+TEST(E57Writer, SharedFilesWrittenAgainReadBackTheSame) {
+  for (const char* name :
+       {"bunnyDouble.e57", "ColouredCubeDouble.e57", "ColouredCubeFloat.e57", "ZeroPoints.e57"}) {
+    SCOPED_TRACE(name);
+    const fs::path shared = fs::path(PBPR_TEST_DATA_DIR) / "e57" / name;
+    if (!fs::exists(shared)) GTEST_SKIP() << shared << " not found";
+    const e57::File original(shared.string());
+    const E57Spec spec = specOf(original);
+    const std::string path = writeTestFile(std::string("again_") + name, e57Bytes(spec));
+    expectReadsBack(spec, path);
+    const e57::File again(path);
+    for (std::size_t s = 0; s < spec.scans.size(); ++s) {
+      const e57::Scan &a = original.scans()[s], &b = again.scans()[s];
+      if (a.hasCartesianBounds && a.recordCount > 0) {  // ZeroPoints.e57 states +-DBL_MAX
+        ASSERT_TRUE(b.hasCartesianBounds);
+        EXPECT_EQ(b.boundsMin, a.boundsMin);
+        EXPECT_EQ(b.boundsMax, a.boundsMax);
+      }
+      EXPECT_EQ(b.colorBlueLimits.present, a.colorBlueLimits.present);
+      EXPECT_EQ(b.colorBlueLimits.maximum, a.colorBlueLimits.maximum);
+    }
+  }
+}
+
 TEST(E57Writer, PacketsStayWithinTheirLimitsAndHoldEveryRecord) {
   const std::string& bytes = everyKindBytes();
   const std::vector<std::uint64_t> offsets = e57SectionOffsets(bytes);
   for (std::size_t s = 0; s < offsets.size(); ++s) {
     const E57Scan& spec = everyKind().scans[s];
     std::vector<std::size_t> streamBytes(spec.fields.size(), 0);
+    std::vector<E57IndexEntry> dataPackets;
+    std::size_t floatField = 0;
+    while (spec.fields[floatField].bits() % 8 != 0 || spec.fields[floatField].bits() < 32)
+      ++floatField;
     int indexPackets = 0;
     for (const E57Packet& p : e57Packets(bytes, offsets[s])) {
       EXPECT_LE(p.length, 65536u);
       EXPECT_EQ(p.length % 4, 0u);
       if (p.type == 0) {
         ++indexPackets;
+        // One entry a data packet here (fewer than 2048): its first record and offset.
+        const std::vector<E57IndexEntry> entries = e57IndexEntries(bytes, p.logical);
+        ASSERT_EQ(entries.size(), dataPackets.size()) << "scan " << s;
+        for (std::size_t k = 0; k < entries.size(); ++k) {
+          EXPECT_EQ(entries[k].physical, dataPackets[k].physical) << "scan " << s << " entry " << k;
+          EXPECT_EQ(entries[k].record, dataPackets[k].record) << "scan " << s << " entry " << k;
+        }
         continue;
       }
+      // The packet's first record: the records of a Float field (whole
+      // bytes a value) in the packets before it.
+      const std::uint64_t physical = p.logical / 1020 * 1024 + p.logical % 1020;
+      dataPackets.push_back(
+          {streamBytes[floatField] * 8 / spec.fields[floatField].bits(), physical});
       ASSERT_EQ(p.type, 1);
       EXPECT_EQ(indexPackets, 0) << "scan " << s << ": a data packet after the index packet";
       ASSERT_EQ(p.streams.size(), spec.fields.size());
@@ -237,6 +330,29 @@ TEST(E57Writer, PacketsStayWithinTheirLimitsAndHoldEveryRecord) {
       EXPECT_EQ(streamBytes[k], (bits + 7) / 8) << "scan " << s << " " << spec.fields[k].name;
     }
   }
+}
+
+TEST(E57Writer, RefusesWhatItCannotWrite) {
+  E57Spec spec;
+  spec.scans.emplace_back();
+  spec.scans[0].fields = e57CartesianFields({{1.0, 2.0, 3.0}});
+  spec.scans[0].fields[2].floats.push_back(4.0);  // z longer than x and y
+  EXPECT_THROW(e57Bytes(spec), std::invalid_argument);
+  spec.scans[0].fields = {e57Integer("rowIndex", {0, 5}, 0, 4)};  // 5 outside 0..4
+  EXPECT_THROW(e57Bytes(spec), std::invalid_argument);
+  EXPECT_THROW(e57Scaled("intensity", {2.0}, 0.5, 0.0, 0, 3), std::invalid_argument);
+  spec.scans[0].fields = {e57Double("cartesianX", {1.0})};
+  spec.scans[0].maxPacketBytes = 12;  // not even the packet's header and one value
+  EXPECT_THROW(e57Bytes(spec), std::invalid_argument);
+  spec.scans[0].maxPacketBytes = 65536;
+  EXPECT_THROW(writeE57("/nonexistent-folder/x.e57", spec), std::runtime_error);
+  // A file it cannot finish is not left behind.
+  const std::string path =
+      (fs::path(PBPR_TEST_BINARY_DIR) / "e57_writer" / "unfinished.e57").string();
+  fs::create_directories(fs::path(path).parent_path());
+  spec.scans[0].fields = {e57Integer("rowIndex", {0, 5}, 0, 4)};
+  EXPECT_THROW(writeE57(path, spec), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(path));
 }
 
 TEST(E57Writer, DamagedFilesHaveOneThingWrong) {

@@ -1,6 +1,7 @@
 #include "e57_writer.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -132,22 +133,31 @@ class FieldSource : public RecordSource {
   std::size_t first_ = 0;
 };
 
-// Points made on demand, a packet's worth at a time.
-class CartesianSource : public RecordSource {
+// Records made on demand, a packet's worth at a time.
+class FilledSource : public RecordSource {
  public:
-  explicit CartesianSource(const std::function<glm::dvec3(std::uint64_t)>& point) : point_(point) {}
+  FilledSource(const E57Scan& layout, const E57RecordFill& fill)
+      : fields_(layout.fields), fill_(fill) {}
   void load(std::uint64_t first, std::size_t count) override {
-    points_.resize(count);
-    for (std::size_t i = 0; i < count; ++i) points_[i] = point_(first + i);
+    fill_(first, count, fields_);
+    for (const E57Field& f : fields_) {
+      if (f.recordCount() != count) {
+        throw std::invalid_argument("e57_writer: the fill gave " + f.name + " " +
+                                    std::to_string(f.recordCount()) + " values for " +
+                                    std::to_string(count) + " records");
+      }
+    }
   }
   double floatAt(std::size_t field, std::size_t i) const override {
-    return points_[i][static_cast<int>(field)];
+    return fields_[field].floats[i];
   }
-  std::int64_t rawAt(std::size_t, std::size_t) const override { return 0; }
+  std::int64_t rawAt(std::size_t field, std::size_t i) const override {
+    return fields_[field].integers[i];
+  }
 
  private:
-  const std::function<glm::dvec3(std::uint64_t)>& point_;
-  std::vector<glm::dvec3> points_;
+  std::vector<E57Field> fields_;
+  const E57RecordFill& fill_;
 };
 
 struct SectionJob {
@@ -194,10 +204,19 @@ std::uint64_t writeSpec(std::iostream& io, const E57Spec& spec) {
   return writeFile(io, spec, jobs);
 }
 
-std::fstream openForWriting(const std::string& path) {
+// Writes a file through `write(io)`; a file it could not finish is removed.
+std::uint64_t writeToFile(const std::string& path,
+                          const std::function<std::uint64_t(std::iostream&)>& write) {
   std::fstream io(path, std::ios::in | std::ios::out | std::ios::binary | std::ios::trunc);
   if (!io) throw std::runtime_error("e57_writer: cannot open " + path + " for writing");
-  return io;
+  try {
+    return write(io);
+  } catch (...) {
+    io.close();
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+    throw;
+  }
 }
 
 }  // namespace
@@ -209,20 +228,33 @@ std::string e57Bytes(const E57Spec& spec) {
 }
 
 std::uint64_t writeE57(const std::string& path, const E57Spec& spec) {
-  std::fstream io = openForWriting(path);
-  return writeSpec(io, spec);
+  return writeToFile(path, [&](std::iostream& io) { return writeSpec(io, spec); });
+}
+
+std::uint64_t writeE57Streamed(const std::string& path, const E57Scan& layout, std::uint64_t count,
+                               const E57RecordFill& fill) {
+  E57Spec spec;
+  FilledSource source(layout, fill);
+  return writeToFile(path, [&](std::iostream& io) {
+    return writeFile(io, spec, {{&layout, count, &source}});
+  });
 }
 
 std::uint64_t writeE57Cartesian(const std::string& path, std::uint64_t count,
                                 const std::function<glm::dvec3(std::uint64_t)>& point) {
-  E57Spec spec;
-  spec.scans.emplace_back();
-  E57Scan& layout = spec.scans.back();
+  E57Scan layout;
   layout.name = "generated";
   layout.fields = e57CartesianFields({});
-  CartesianSource source(point);
-  std::fstream io = openForWriting(path);
-  return writeFile(io, spec, {{&layout, count, &source}});
+  return writeE57Streamed(path, layout, count,
+                          [&](std::uint64_t first, std::size_t n, std::vector<E57Field>& fields) {
+                            for (E57Field& f : fields) f.floats.resize(n);
+                            for (std::size_t i = 0; i < n; ++i) {
+                              const glm::dvec3 p = point(first + i);
+                              fields[0].floats[i] = p.x;
+                              fields[1].floats[i] = p.y;
+                              fields[2].floats[i] = p.z;
+                            }
+                          });
 }
 
 }  // namespace pbpr::test
