@@ -35,7 +35,7 @@ class PagedFile {
  public:
   /// Opens `path` and reads its header from page 0 (CRC-checked): the
   /// signature, version 1, 1024-byte pages, a physical length that is a
-  /// whole number of pages and no longer than the file.
+  /// whole number of pages and not longer than the file.
   explicit PagedFile(const std::string& path);
   ~PagedFile();
   PagedFile(const PagedFile&) = delete;
