@@ -158,6 +158,15 @@ void addMemoryLimitOption(CLI::App& cmd, RenderArgs& render) {
       ->check(completions(Complete::Nothing));
 }
 
+// --up-axis: which world axis the default camera shows up (render,
+// turntable, paths).
+void addUpAxisOption(CLI::App& cmd, std::string& upAxis) {
+  app::addOption(cmd, "--up-axis", upAxis,
+                 "The world axis up on screen: auto (the data's: a Gaussian splat capture's is "
+                 "found from its surfaces, else +y), +x, -x, +y, -y, +z or -z")
+      ->check(completions(upAxisNames()));
+}
+
 // Options that mean the same in render and turntable.
 void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
   const auto option = [&cmd](const std::string& name, auto& value, const std::string& help) {
@@ -254,6 +263,7 @@ CLI::App* addRenderCommand(CLI::App& program, RenderArgs& render) {
       ->check(pbpr::cli::vec3Validator());
   renderCmd->add_option("--up", render.up, "Up vector x,y,z (default: 0,1,0)")
       ->check(pbpr::cli::vec3Validator());
+  addUpAxisOption(*renderCmd, render.upAxis);
   pbpr::app::addOption(*renderCmd, "--point-size", render.pointSize,
                        "Point size in pixels (--effect points)")
       ->check(CLI::Range(0.1f, 256.0f));
@@ -311,8 +321,10 @@ CLI::App* addTurntableCommand(CLI::App& program, RenderArgs& turn, TurntableArgs
       ->required()
       ->check(pbpr::app::completions(pbpr::app::Complete::Folders));
   pbpr::app::addOption(*turntableCmd, "--frames", turntable.frames, "Frames in one turn");
-  pbpr::app::addOption(*turntableCmd, "--axis", turntable.axis, "Axis of the turn: x, y or z")
+  pbpr::app::addOption(*turntableCmd, "--axis", turntable.axis,
+                       "Axis of the turn: x, y or z (up on screen; default: the up axis)")
       ->check(pbpr::app::completions({"x", "y", "z"}));
+  addUpAxisOption(*turntableCmd, turntable.upAxis);
   pbpr::app::addOption(*turntableCmd, "--elevation", turntable.elevation,
                        "Camera elevation above the turn's plane, degrees");
   pbpr::app::addOption(*turntableCmd, "--distance", turntable.distance,
@@ -382,6 +394,7 @@ CLI::App* addPathsCommand(CLI::App& program, pbpr::cli::PathTemplateArgs& templ)
       ->check(CLI::Range(0.01f, 179.0f));
   pbpr::app::addOption(*pathsCmd, "--aspect", templ.aspect,
                        "Width / height of the frames the path is for (framing distance)");
+  addUpAxisOption(*pathsCmd, templ.upAxis);
   pathsCmd
       ->add_option("--style", templ.style,
                    "The style the path file names: a built-in style (" +

@@ -73,7 +73,7 @@ int runPath(RenderArgs args, PathArgs p) {
   source.settings = {{"frames", source.frames}, {"camera_path", {{"hash", hash}}}};
   const int frames = source.frames;
   const std::string file = p.cameraPath;
-  source.camera = [path, frames, file](const WorldSphere& framing, float, int frame) {
+  source.camera = [path, frames, file](const WorldSphere& framing, UpAxis, float, int frame) {
     const double t = path.frameTime(frame, frames);
     const Camera camera = path.cameraAt(t);
     try {

@@ -30,7 +30,8 @@ struct PathTemplateArgs {
   int keys = 0;           ///< 0: the kind's own count
   double duration = 4.0;  ///< seconds
   float fov = 40.0f;
-  float aspect = 1.0f;  ///< width / height of the frames it will be rendered at
+  float aspect = 1.0f;          ///< width / height of the frames it will be rendered at
+  std::string upAxis = "auto";  ///< --up-axis: the keys' up and where they look from
   /// The style the path names (a built-in name or a preset file); empty:
   /// "film" for the kinds that move into the scene, none for a turntable.
   std::string style;

@@ -54,12 +54,16 @@ glm::vec2 parsePair(const std::string& text, const char* option, const char* for
   return {v[0], v[1]};
 }
 
-// The camera: framing the cloud's dense part (Renderer::framingSphere),
-// unless --eye/--target/--up or the style place it.
+// The camera: framing the cloud's dense part (Renderer::framingSphere)
+// with the up axis up (--up-axis, else the cloud's), unless
+// --eye/--target/--up or the style place it.
 Camera placeCamera(const RenderArgs& args, const Style& style, const Renderer& renderer) {
   const float aspect = static_cast<float>(args.width) / static_cast<float>(args.height);
   const WorldSphere sphere = renderer.framingSphere();
-  Camera camera = Camera::framing(sphere.centre, sphere.radius, aspect, args.fov);
+  UpAxis up = parseUpAxis(args.upAxis);
+  if (up == UpAxis::Auto) up = renderer.upAxis();
+  Camera camera = Camera::framing(sphere.centre, sphere.radius, aspect, args.fov, viewDirection(up),
+                                  upVector(up));
   if (!args.eye.empty() || !args.target.empty() || !args.up.empty()) {
     // Explicit placement overrides the framing; clip planes follow it.
     // World coordinates, as the renderer takes them.

@@ -369,12 +369,12 @@ int renderSequence(const RenderArgs& args, const SequenceArgs& t, const FrameSou
   const float aspect = static_cast<float>(plan.width) / static_cast<float>(plan.height);
   // Every camera of this run first: a source that refuses one (a path whose
   // eye meets its target between keys) fails before any frame is drawn.
-  for (int f : plan.mine) source.camera(renderer.framingSphere(), aspect, f);
+  for (int f : plan.mine) source.camera(renderer.framingSphere(), renderer.upAxis(), aspect, f);
   // Sizes in first_frame units from frame 0 of the whole run, not of this
   // shard or range: every shard draws its frames as a whole run does.
   Style style = plan.style;
   style.painterly = style.painterly.resolvedForFirstFrame(
-      source.camera(renderer.framingSphere(), aspect, 0), plan.height);
+      source.camera(renderer.framingSphere(), renderer.upAxis(), aspect, 0), plan.height);
 
   Progress progress(static_cast<int>(plan.mine.size()), t.quiet);
   const auto t0 = app::Clock::now();
@@ -403,7 +403,7 @@ int renderSequence(const RenderArgs& args, const SequenceArgs& t, const FrameSou
     }
     if (!complete) {
       const auto f0 = app::Clock::now();
-      const Camera camera = source.camera(renderer.framingSphere(), aspect, f);
+      const Camera camera = source.camera(renderer.framingSphere(), renderer.upAxis(), aspect, f);
       const Frame frame = drawFrame(renderer, camera, args, style, plan.aovs);
       writeImage(colorPath(dir, f).string(), frame.color);  // a temporary file, renamed into place
       for (const auto& [aov, image] : frame.aovs)

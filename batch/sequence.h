@@ -6,6 +6,7 @@
 
 #include <pbpr/camera.h>
 #include <pbpr/point_cloud.h>
+#include <pbpr/splats.h>
 
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -36,7 +37,9 @@ struct SequenceArgs {
 struct FrameSource {
   int frames = 1;
   nlohmann::json settings = nlohmann::json::object();
-  std::function<Camera(const WorldSphere& framing, float aspect, int frame)> camera;
+  /// Frame `frame`'s camera, for a cloud of this framing sphere and up axis
+  /// (Renderer::upAxis).
+  std::function<Camera(const WorldSphere& framing, UpAxis up, float aspect, int frame)> camera;
 };
 
 /// Renders `source`'s frames with the frame options of `args`; `command`

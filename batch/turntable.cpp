@@ -4,6 +4,7 @@
 #include "turntable.h"
 
 #include <pbpr/error.h>
+#include <pbpr/splats.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -14,12 +15,13 @@ namespace pbpr::cli {
 
 int runTurntable(RenderArgs args, const TurntableArgs& t) {
   if (t.frames < 1) throw UsageError("--frames must be at least 1");
-  if (t.axis != "x" && t.axis != "y" && t.axis != "z")
+  if (!t.axis.empty() && t.axis != "x" && t.axis != "y" && t.axis != "z")
     throw UsageError("--axis must be x, y or z, got '" + t.axis + "'");
+  const UpAxis up = parseUpAxis(t.upAxis);
   if (!(t.elevation > -90.0f && t.elevation < 90.0f))
     throw UsageError("--elevation must be in (-90, 90) degrees");
   app::TurntableOrbit orbit;
-  orbit.axis = t.axis.front();
+  if (!t.axis.empty()) orbit.axis = t.axis.front();
   orbit.elevationDegrees = t.elevation;
   orbit.fovDegrees = args.fov;
   if (t.distance != "auto") {
@@ -34,13 +36,22 @@ int runTurntable(RenderArgs args, const TurntableArgs& t) {
   FrameSource source;
   source.frames = t.frames;
   source.settings = {{"frames", t.frames},
-                     {"axis", t.axis},
+                     {"axis", t.axis.empty() ? t.upAxis : t.axis},
                      {"elevation", t.elevation},
                      {"distance", t.distance},
                      {"fov", args.fov}};
   const int frames = t.frames;
-  source.camera = [orbit, frames](const WorldSphere& framing, float aspect, int frame) {
-    return app::turntableCamera(framing, aspect, orbit, app::turntableAngle(frame, frames));
+  // Without --axis the turn is about the up axis: --up-axis, else the cloud's.
+  const bool aboutUp = t.axis.empty();
+  source.camera = [orbit, frames, up, aboutUp](const WorldSphere& framing, UpAxis cloudUp,
+                                               float aspect, int frame) {
+    app::TurntableOrbit turn = orbit;
+    if (aboutUp) {
+      const app::TurntableOrbit about = app::orbitAbout(up == UpAxis::Auto ? cloudUp : up);
+      turn.axis = about.axis;
+      turn.negative = about.negative;
+    }
+    return app::turntableCamera(framing, aspect, turn, app::turntableAngle(frame, frames));
   };
   return runSequence(std::move(args), t.sequence, source, "turntable");
 }

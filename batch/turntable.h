@@ -12,7 +12,8 @@ namespace pbpr::cli {
 struct TurntableArgs {
   SequenceArgs sequence;
   int frames = 36;
-  std::string axis = "y";
+  std::string axis;             ///< --axis; empty: the up axis's
+  std::string upAxis = "auto";  ///< --up-axis
   float elevation = 15.0f;
   std::string distance = "auto";
 };

@@ -7,6 +7,15 @@
 
 namespace pbpr::app {
 
+TurntableOrbit orbitAbout(UpAxis up) {
+  TurntableOrbit orbit;
+  const glm::vec3 v = upVector(up);
+  const int k = v.x != 0.0f ? 0 : (v.y != 0.0f ? 1 : 2);
+  orbit.axis = "xyz"[k];
+  orbit.negative = v[k] < 0.0f;
+  return orbit;
+}
+
 Camera turntableCamera(const WorldSphere& sphere, float aspect, const TurntableOrbit& orbit,
                        float angleDegrees) {
   // a: the axis; u, w: the plane of the turn, u where the angle is 0.
@@ -19,6 +28,11 @@ Camera turntableCamera(const WorldSphere& sphere, float aspect, const TurntableO
     a = {0, 0, 1};
     u = {1, 0, 0};
     w = {0, 1, 0};
+  }
+  if (orbit.negative) {
+    // a and u reversed, w kept: at 0 the camera looks along viewDirection.
+    a = -a;
+    u = -u;
   }
   const float theta = glm::radians(angleDegrees);
   const float e = glm::radians(orbit.elevationDegrees);

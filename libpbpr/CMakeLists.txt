@@ -164,6 +164,7 @@ add_library(pbpr SHARED
   src/builtin/builtin_dense.cpp
   src/processing/denoise_options.cpp
   src/processing/voxel_limit.cpp
+  src/processing/splat_scene.cpp
   src/image/alpha.cpp
   src/image/image_io.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"

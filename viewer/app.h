@@ -63,6 +63,7 @@ struct App {
   View view = View::Painting;
   bool turntable = false;
   Orbit orbit;
+  UpAxis upAxis = UpAxis::Auto;  ///< --up-axis: the orbit's axis (Auto: the cloud's)
   Loader loader;
   std::string loadError;
   std::string styleError;

@@ -65,6 +65,7 @@ struct Options {
   std::string savePath;              ///< --save-path: where the path is written at the end
   std::vector<std::string> addKeys;  ///< --add-key YAW,PITCH,ZOOM, in order
   std::string memoryLimit;           ///< --memory-limit of a streamed COPC file
+  std::string upAxis = "auto";       ///< --up-axis: the orbit's axis
   double keySpacing = 1.0;
   double pathTime = 0.0;
   const CLI::Option* pathTimeOption = nullptr;  ///< given: the view at the path's time
@@ -127,6 +128,11 @@ void addOptions(CLI::App& program, Options& o) {
   program.add_option("--memory-limit", o.memoryLimit,
                      "A streamed COPC file's memory (one .copc.laz input: its nodes are read as "
                      "the view needs them): e.g. 2G or 512M (default: half the memory available)");
+  app::addOption(program, "--up-axis", o.upAxis,
+                 "The world axis up on screen, the orbit's axis: auto (the data's: a Gaussian "
+                 "splat capture's is found from its surfaces, else +y), +x, -x, +y, -y, +z or -z")
+      ->check(CLI::IsMember(upAxisNames()))
+      ->check(app::completions(upAxisNames()));
   app::addOption(program, "--width", o.width, "Window width")->check(CLI::Range(64, 16384));
   app::addOption(program, "--height", o.height, "Window height")->check(CLI::Range(64, 16384));
   addPathOptions(program, o);
@@ -421,6 +427,7 @@ int run(const Options& o) {
   if (!o.inputs.empty()) app.inputs = o.inputs;
   app.pathField = app.inputs.front();
   if (!o.memoryLimit.empty()) app.memoryLimit = parseMemorySize(o.memoryLimit, "--memory-limit");
+  app.upAxis = parseUpAxis(o.upAxis);
 
   auto context = openWindow(o, scripted);
   GLFWwindow* window = platform::window(*context);

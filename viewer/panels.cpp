@@ -131,6 +131,8 @@ void passOnePanel(EibprSettings& e) {
   slider("tau", e.edgeTau, 0.0f, 1.0f, "%.2f",
          "Edges, where |n.v| < tau, get splats behind the mesh");
   ImGui::SliderFloat("splat scale", &e.splatScale, 0.25f, 3.0f, "%.2f");
+  slider("min opacity", e.minOpacity, 0.0f, 1.0f, "%.2f",
+         "A Gaussian splat scene's Gaussians below this opacity are not painted");
   {
     const int factors[] = {1, 2, 4};
     int current = e.ssaa == 4 ? 2 : e.ssaa == 2 ? 1 : 0;
@@ -252,7 +254,7 @@ void styleFilePanel(App& app, const Renderer& renderer) {
   if (ImGui::Button("Save")) {
     try {
       Style s = app.style;
-      s.camera = orbitCamera(app.orbit, renderer, float(e.width) / float(e.height));
+      s.camera = orbitCamera(app.orbit, renderer, float(e.width) / float(e.height), app.upAxis);
       s.hasSize = true;
       std::ofstream(app.stylePath) << toJson(s);
       app.styleError = "saved " + app.stylePath;

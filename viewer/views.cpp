@@ -14,10 +14,9 @@
 
 namespace pbpr::viewer {
 
-Camera orbitCamera(const Orbit& orbit, const Renderer& renderer, float aspect) {
+Camera orbitCamera(const Orbit& orbit, const Renderer& renderer, float aspect, UpAxis up) {
   const WorldSphere b = renderer.framingSphere();
-  app::TurntableOrbit turn;
-  turn.axis = 'y';
+  app::TurntableOrbit turn = app::orbitAbout(up == UpAxis::Auto ? renderer.upAxis() : up);
   turn.elevationDegrees = orbit.pitch;
   Camera c =
       app::turntableCamera({b.centre + glm::dvec3(orbit.pan), b.radius}, aspect, turn, orbit.yaw);
@@ -27,19 +26,25 @@ Camera orbitCamera(const Orbit& orbit, const Renderer& renderer, float aspect) {
 }
 
 Camera viewCamera(const App& app, const Renderer& renderer, float aspect) {
-  return app.path.view ? *app.path.view : orbitCamera(app.orbit, renderer, aspect);
+  return app.path.view ? *app.path.view : orbitCamera(app.orbit, renderer, aspect, app.upAxis);
 }
 
-Orbit orbitFromCamera(const Camera& camera, const Renderer& renderer, float aspect) {
+Orbit orbitFromCamera(const Camera& camera, const Renderer& renderer, float aspect, UpAxis up) {
   const WorldSphere b = renderer.framingSphere();
   const glm::dvec3 offset = camera.eye - camera.target;
   const double distance = glm::length(offset);
+  // The offset in the orbit's frame: its axis, and where yaw 0 and 90 lie
+  // (the eye of orbitCamera at pitch 0).
+  const UpAxis axis = up == UpAxis::Auto ? renderer.upAxis() : up;
+  const glm::dvec3 a(upVector(axis)), u(-viewDirection(axis)), w = glm::cross(a, u);
   Orbit orbit;
   orbit.pan = glm::vec3(camera.target - b.centre);
-  orbit.yaw = static_cast<float>(glm::degrees(std::atan2(offset.x, offset.z)));
-  orbit.pitch =
-      std::clamp(static_cast<float>(glm::degrees(std::asin(offset.y / distance))), -89.0f, 89.0f);
-  const Camera framed = orbitCamera(Orbit{0.0f, orbit.pitch, 1.0f, orbit.pan}, renderer, aspect);
+  orbit.yaw =
+      static_cast<float>(glm::degrees(std::atan2(glm::dot(offset, w), glm::dot(offset, u))));
+  orbit.pitch = std::clamp(
+      static_cast<float>(glm::degrees(std::asin(glm::dot(offset, a) / distance))), -89.0f, 89.0f);
+  const Camera framed =
+      orbitCamera(Orbit{0.0f, orbit.pitch, 1.0f, orbit.pan}, renderer, aspect, axis);
   const double framing = glm::length(framed.eye - framed.target);
   orbit.zoom = std::clamp(static_cast<float>(distance / framing), 0.05f, 20.0f);
   return orbit;
@@ -52,7 +57,7 @@ void orbitWithMouse(App& app, const Renderer& renderer, float aspect) {
                      ImGui::IsMouseDragging(ImGuiMouseButton_Right) ||
                      ImGui::IsMouseDragging(ImGuiMouseButton_Middle) || io.MouseWheel != 0.0f;
   if (moves && app.path.view && app.hasCloud) {
-    app.orbit = orbitFromCamera(*app.path.view, renderer, aspect);
+    app.orbit = orbitFromCamera(*app.path.view, renderer, aspect, app.upAxis);
     app.path.view.reset();
     app.path.playing = false;
   }
@@ -62,7 +67,7 @@ void orbitWithMouse(App& app, const Renderer& renderer, float aspect) {
   }
   if (app.hasCloud && (ImGui::IsMouseDragging(ImGuiMouseButton_Right) ||
                        ImGui::IsMouseDragging(ImGuiMouseButton_Middle))) {
-    const Camera c = orbitCamera(app.orbit, renderer, aspect);
+    const Camera c = orbitCamera(app.orbit, renderer, aspect, app.upAxis);
     const glm::vec3 fwd = glm::normalize(c.target - c.eye);
     const glm::vec3 right = glm::normalize(glm::cross(fwd, c.up));
     const glm::vec3 up = glm::cross(right, fwd);

@@ -12,9 +12,10 @@
 namespace pbpr::viewer {
 
 /// The orbit's camera: a turntable camera (common/turntable_camera.h) about
-/// +y through the cloud's centre moved by the pan, at the orbit's yaw and
-/// pitch, the zoom scaling its distance; clip planes left to the renderer.
-Camera orbitCamera(const Orbit& orbit, const Renderer& renderer, float aspect);
+/// the up axis (`up`; Auto: the cloud's, Renderer::upAxis) through the
+/// cloud's centre moved by the pan, at the orbit's yaw and pitch, the zoom
+/// scaling its distance; clip planes left to the renderer.
+Camera orbitCamera(const Orbit& orbit, const Renderer& renderer, float aspect, UpAxis up);
 
 /// The camera the window shows: the path's while the view follows it
 /// (app.path.view), else the orbit's.
@@ -22,8 +23,9 @@ Camera viewCamera(const App& app, const Renderer& renderer, float aspect);
 
 /// The orbit nearest to `camera`: its target as the pan, its direction as
 /// yaw and pitch, its distance as the zoom (the orbit keeps its own field
-/// of view and +y up), so that dragging from a path's view goes on from it.
-Orbit orbitFromCamera(const Camera& camera, const Renderer& renderer, float aspect);
+/// of view and its up axis `up`, as orbitCamera's), so that dragging from
+/// a path's view goes on from it.
+Orbit orbitFromCamera(const Camera& camera, const Renderer& renderer, float aspect, UpAxis up);
 
 /// Moves the orbit with the mouse: left drag orbits, right or middle drag
 /// pans (with a cloud shown), the wheel zooms. `aspect` is the window's.

@@ -50,6 +50,8 @@ void EibprSettings::validate() const {
     throw UsageError("edge tau must be in [0, 1]");
   if (!finite(splatScale) || splatScale <= 0.0f || splatScale > 16.0f)
     throw UsageError("splat scale must be in (0, 16]");
+  if (!finite(minOpacity) || minOpacity < 0.0f || minOpacity > 1.0f)
+    throw UsageError("the minimum opacity must be in [0, 1], got " + std::to_string(minOpacity));
   for (float v : {background.r, background.g, background.b, materialColor.r, materialColor.g,
                   materialColor.b}) {
     if (!finite(v) || v < 0.0f || v > 1.0f) throw UsageError("colours must be in [0, 1]");

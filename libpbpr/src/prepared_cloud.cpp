@@ -5,13 +5,25 @@
 #include "prepared_cloud.h"
 
 #include <pbpr/denoise.h>
+#include <pbpr/splats.h>
 
 #include "framing.h"
 
 namespace pbpr {
 
-PreparedCloud::PreparedCloud(PointCloud&& cloud) : impl_(std::make_unique<Impl>()) {
+PreparedCloud::PreparedCloud(PointCloud&& cloud)
+    : PreparedCloud(std::move(cloud), kDefaultMinOpacity) {}
+
+PreparedCloud::PreparedCloud(PointCloud&& cloud, float minOpacity)
+    : impl_(std::make_unique<Impl>()) {
   cloud.validate();
+  if (cloud.hasOpacity() || cloud.hasSplats()) {
+    // The scene is kept whole, so that another threshold can choose again.
+    impl_->splatScene = cloud;
+    impl_->minOpacity = minOpacity;
+    const SplatSelection painted = selectPaintedSplats(cloud, minOpacity);
+    if (painted.kept.size() < cloud.size()) cloud.keep(painted.kept);
+  }
   if (cloud.samplingInterval <= 0.0 && cloud.size() >= 2) computeSamplingInterval(cloud);
   // The anchors keep the input's order (a cloud's strokes do not depend on
   // how the level of detail binned its points) up to kAnchorPoolPoints.
@@ -33,6 +45,7 @@ PreparedCloud::PreparedCloud(PointCloud&& cloud) : impl_(std::make_unique<Impl>(
   impl_->bounds = c.bounds();
   impl_->sphere = c.empty() ? BoundingSphere{glm::vec3(0.0f), 1.0f} : c.boundingSphere();
   impl_->framing = c.empty() ? impl_->sphere : framingSphere(c.positions, impl_->sphere);
+  impl_->up = detectUpAxis(c);
 }
 PreparedCloud::~PreparedCloud() = default;
 PreparedCloud::PreparedCloud(PreparedCloud&&) noexcept = default;

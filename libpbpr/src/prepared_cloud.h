@@ -5,6 +5,9 @@
 // takes them over in setPointCloud.
 
 #include <pbpr/renderer.h>
+#include <pbpr/splats.h>
+
+#include <optional>
 
 #include "lod/point_lod.h"
 #include "painterly/anchors.h"
@@ -12,7 +15,12 @@
 namespace pbpr {
 
 struct PreparedCloud::Impl {
-  PointCloud cloud;
+  PointCloud cloud;  ///< a splat scene's painted Gaussians alone
+  /// A splat scene whole (opacities or splatScales), for choosing again at
+  /// another minimum opacity (Renderer::Impl::prepare); empty otherwise.
+  std::optional<PointCloud> splatScene;
+  float minOpacity = kDefaultMinOpacity;  ///< what `cloud` was chosen at
+  UpAxis up = UpAxis::PosY;               ///< detectUpAxis of `cloud`
   PointLod lod;
   StrokeAnchors anchors;
   Bounds bounds;

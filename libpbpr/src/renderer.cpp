@@ -42,6 +42,7 @@ PointAccumulation& Renderer::Impl::accumulation(PointPath path, FrameStats& stat
 void Renderer::Impl::prepare(const EibprSettings& settings) {
   settings.validate();
   context.makeCurrent();
+  if (splatScene && settings.minOpacity != splatMinOpacity) chooseSplats(settings.minOpacity);
   if (!cloud) cloud.emplace(PointCloud{});
   attributes.show(settings, host, *cloud, anchors);
   shading = shadingOf(settings, attributes.normalColor());
@@ -213,8 +214,17 @@ void Renderer::setPointCloud(PointCloud&& cloud) {
 
 void Renderer::setPointCloud(PreparedCloud&& prepared) {
   if (!prepared.impl_) throw Error("setPointCloud: a moved-from PreparedCloud");
-  Impl& s = *impl_;
-  PreparedCloud::Impl& p = *prepared.impl_;
+  impl_->install(*prepared.impl_);
+  prepared.impl_.reset();
+}
+
+void Renderer::Impl::chooseSplats(float minOpacity) {
+  PreparedCloud again(std::move(*splatScene), minOpacity);
+  install(*again.impl_);
+}
+
+void Renderer::Impl::install(PreparedCloud::Impl& p) {
+  Impl& s = *this;
   s.context.makeCurrent();
   s.cloud.reset();
   s.stream.reset();
@@ -228,7 +238,9 @@ void Renderer::setPointCloud(PreparedCloud&& prepared) {
   s.framing = p.framing;
   s.origin = s.host.origin;
   s.samplingInterval = s.host.samplingInterval;
-  prepared.impl_.reset();
+  s.up = p.up;
+  s.splatScene = std::move(p.splatScene);
+  s.splatMinOpacity = p.minOpacity;
   s.cloud.emplace(s.host);
   s.attributes.reset(s.host);
   if (s.samplingInterval <= 0.0) {
@@ -251,9 +263,14 @@ WorldSphere Renderer::framingSphere() const {
   return {impl_->origin + glm::dvec3(impl_->framing.centre), impl_->framing.radius};
 }
 
-Camera Renderer::defaultCamera(float aspect) const {
+Camera Renderer::defaultCamera(float aspect, UpAxis up) const {
   const WorldSphere s = framingSphere();
-  return Camera::framing(s.centre, s.radius, aspect);
+  if (up == UpAxis::Auto) up = impl_->up;
+  return Camera::framing(s.centre, s.radius, aspect, 40.0f, viewDirection(up), upVector(up));
+}
+
+UpAxis Renderer::upAxis() const {
+  return impl_->up;
 }
 
 double Renderer::samplingInterval() const {

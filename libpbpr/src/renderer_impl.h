@@ -46,6 +46,11 @@ struct Renderer::Impl {
   BoundingSphere framing{glm::vec3(0.0f), 1.0f};  // the dense part's (framing.h)
   double samplingInterval = 0.0;
   glm::dvec3 origin{0.0};
+  UpAxis up = UpAxis::PosY;  // detectUpAxis of host
+  // A Gaussian splat scene whole, and the minimum opacity host's Gaussians
+  // were chosen at (PreparedCloud): a frame at another chooses again.
+  std::optional<PointCloud> splatScene;
+  float splatMinOpacity = kDefaultMinOpacity;
   ShownAttributes attributes;  // colour by attribute, the file's normals (attribute_colors.h)
   SettingsShading shading;     // the settings' colours and light (frame_setup.h)
 
@@ -60,6 +65,11 @@ struct Renderer::Impl {
   std::shared_ptr<StreamedCloud::Impl> stream;
   std::vector<std::uint32_t> streamShown;  // the nodes in host, key order
   StreamedNodes streamRoot;
+  /// Takes a prepared cloud's parts (Renderer::setPointCloud).
+  void install(PreparedCloud::Impl& prepared);
+  /// Before a frame of a splat scene whose Gaussians were chosen at
+  /// another minimum opacity: chooses them again, at `minOpacity`.
+  void chooseSplats(float minOpacity);
   /// Before a frame of a streamed cloud: the nodes its camera and settings
   /// select, in host, lod and the GPU copy (made again only when they
   /// change). A waiting stream selects from the root up, each round

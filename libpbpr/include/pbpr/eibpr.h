@@ -16,6 +16,7 @@
 // 32-bit fixed point, order-independent).
 
 #include <pbpr/coloring.h>
+#include <pbpr/splats.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -72,6 +73,10 @@ struct EibprSettings {
   float splatScale =
       1.25f;  ///< splat radius in buffer-pixel footprints (x 0.75: through the corners at 1)
   NormalMode normals = NormalMode::Pca;
+  /// A Gaussian splat scene's Gaussians below this opacity are not painted
+  /// (pbpr/splats.h: selectPaintedSplats, which also leaves out the
+  /// floaters); [0, 1]. Clouds without opacities are drawn whole.
+  float minOpacity = kDefaultMinOpacity;
   SurfaceMode surface = SurfaceMode::Hybrid;
   PointPath pointPath = PointPath::Auto;
   /// Level of detail: where the cloud is denser than the buffer needs, each

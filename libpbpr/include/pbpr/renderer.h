@@ -8,6 +8,7 @@
 #include <pbpr/io.h>
 #include <pbpr/painterly.h>
 #include <pbpr/point_cloud.h>
+#include <pbpr/splats.h>
 #include <pbpr/stream.h>
 #include <pbpr/style.h>
 
@@ -62,8 +63,13 @@ inline constexpr std::size_t kTileTargetBytes = std::size_t{1} << 30;
 /// large cloud on its loading thread and keeps drawing meanwhile).
 class PreparedCloud {
  public:
-  /// Validates (throws Error naming the cloud) and prepares.
+  /// Validates (throws Error naming the cloud) and prepares. A Gaussian
+  /// splat scene (opacities or splatScales) keeps the Gaussians that
+  /// selectPaintedSplats chooses at `minOpacity` (pbpr/splats.h); the
+  /// renderer chooses again when a frame's EibprSettings::minOpacity
+  /// differs, from a copy of the whole scene it holds beside them.
   explicit PreparedCloud(PointCloud&& cloud);
+  PreparedCloud(PointCloud&& cloud, float minOpacity);
   ~PreparedCloud();
   PreparedCloud(PreparedCloud&&) noexcept;
   PreparedCloud& operator=(PreparedCloud&&) noexcept;
@@ -148,9 +154,13 @@ class Renderer {
   WorldSphere framingSphere() const;
 
   /// A camera, world coordinates, that frames the current cloud (its
-  /// framingSphere()) at the given aspect ratio. Every camera the renderer takes is in world
+  /// framingSphere()) at the given aspect ratio, looking along
+  /// viewDirection(up) with `up` up (Auto: upAxis()). Every camera the renderer takes is in world
   /// coordinates: it moves it into the cloud's frame itself.
-  Camera defaultCamera(float aspect) const;
+  Camera defaultCamera(float aspect, UpAxis up = UpAxis::Auto) const;
+  /// The cloud's up axis (detectUpAxis, pbpr/splats.h): +y but for a
+  /// Gaussian splat scene; a streamed cloud's is +y.
+  UpAxis upAxis() const;
 
   /// Draws the cloud as GL_POINTS, depth-tested, with a headlight-style
   /// depth cue; returns BGR8 (CV_8UC3; BGRA8 with a transparent

@@ -271,6 +271,7 @@ void addEibprFields(std::vector<Field>& t) {
   eib("edge_tau", &E::edgeTau, Codec<float>{});
   eib("splat_scale", &E::splatScale, Codec<float>{});
   eib("normals", &E::normals, EnumCodec<NormalMode, parseNormalMode>{});
+  eib("min_opacity", &E::minOpacity, Codec<float>{});
   eib("surface", &E::surface, EnumCodec<SurfaceMode, parseSurfaceMode>{});
   eib("point_path", &E::pointPath, EnumCodec<PointPath, parsePointPath>{});
   eib("lod_points_per_pixel", &E::lodPointsPerPixel, Codec<float>{});
