@@ -126,6 +126,8 @@ add_library(pbpr SHARED
   src/io/formats/ply/ply_vertex_lists.cpp
   src/io/formats/ply/fast_ply.cpp
   src/io/formats/ply/ply_writer.cpp
+  src/io/formats/splat/gaussian.cpp
+  src/io/formats/splat/splat_reader.cpp
   src/io/formats/pcd/pcd_header.cpp
   src/io/formats/pcd/pcd_body.cpp
   src/io/formats/pcd/fast_pcd.cpp

@@ -114,6 +114,9 @@ void PointCloud::keep(const std::vector<std::size_t>& indices) {
   keepIn(classifications, indices);
   keepIn(returnNumbers, indices);
   keepIn(gpsTimes, indices);
+  keepIn(opacities, indices);
+  keepIn(splatScales, indices);
+  keepIn(splatRotations, indices);
   keepIn(scanIds, indices);
   keepIn(gridRows, indices);
   keepIn(gridCols, indices);
@@ -161,6 +164,9 @@ void PointCloud::append(const PointCloud& other) {
   appendIn(classifications, other.classifications, n0, n1, std::uint8_t(0));
   appendIn(returnNumbers, other.returnNumbers, n0, n1, std::uint8_t(0));
   appendIn(gpsTimes, other.gpsTimes, n0, n1, 0.0);
+  appendIn(opacities, other.opacities, n0, n1, 1.0f);
+  appendIn(splatScales, other.splatScales, n0, n1, glm::vec3(0.0f));
+  appendIn(splatRotations, other.splatRotations, n0, n1, glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
   appendIn(gridRows, other.gridRows, n0, n1, std::int32_t(-1));
   appendIn(gridCols, other.gridCols, n0, n1, std::int32_t(-1));
   scanIds.resize(n0, 0);
@@ -219,6 +225,11 @@ void PointCloud::validate() const {
   sameLength(classifications.size(), "classifications");
   sameLength(returnNumbers.size(), "return numbers");
   sameLength(gpsTimes.size(), "GPS times");
+  sameLength(opacities.size(), "opacities");
+  sameLength(splatScales.size(), "splat scales");
+  sameLength(splatRotations.size(), "splat rotations");
+  if (splatScales.size() != splatRotations.size())
+    throw Error(who + ": splat scales and rotations disagree");
   sameLength(scanIds.size(), "scan ids");
   sameLength(gridRows.size(), "grid rows");
   sameLength(gridCols.size(), "grid columns");

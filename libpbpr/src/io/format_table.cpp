@@ -43,6 +43,12 @@ struct LazFast {
     return readLazFast(p, c, s);
   }
 };
+struct SplatFast {
+  template <class Sink>
+  static bool read(const std::string& p, ReadContext& c, Sink& s) {
+    return readSplatFast(p, c, s);
+  }
+};
 
 template <class Reader>
 bool sinkIntoCloud(const std::string& path, ReadContext& context, PointCloud& cloud,
@@ -227,6 +233,11 @@ bool probeText(std::string_view h) {
   const auto lines = contentLines(h, 1);
   return !lines.empty() && numbersOn(lines[0]) >= 3;
 }
+// A .splat has no header: nothing in its first bytes says what it is, so
+// only its extension names it.
+bool probeSplat(std::string_view /*head*/) {
+  return false;
+}
 
 std::string e57Refusal(const std::string& path) {
   return path +
@@ -351,6 +362,19 @@ const std::vector<Format> kFormats = {
      nullptr,
      false,
      false},
+    {"splat",
+     "Gaussian splats as the web viewers store them: 32-byte records (position, scales, RGBA, "
+     "rotation)",
+     {".splat"},
+     "none (no header): the extension",
+     probeSplat,
+     false,
+     kPoints | kColor | kNormals | kSplats,
+     {{"pbpr", "32-byte records, in blocks into the cloud", sinkIntoCloud<SplatFast>,
+       sinkIntoScan<SplatFast>}},
+     nullptr,
+     false,
+     false},
 };
 
 }  // namespace
@@ -453,8 +477,8 @@ void validateReaderChoice(const std::string& choice) {
 namespace pbpr {
 
 std::vector<FormatInfo> formats() {
-  static const char* const kYieldNames[] = {"points",  "colour", "intensity", "classes",
-                                            "normals", "scans",  "grids",     "metadata"};
+  static const char* const kYieldNames[] = {"points", "colour", "intensity", "classes", "normals",
+                                            "scans",  "grids",  "metadata",  "splats"};
   std::vector<FormatInfo> out;
   for (const io::Format& f : io::formatTable()) {
     FormatInfo info;
@@ -462,7 +486,7 @@ std::vector<FormatInfo> formats() {
     info.description = f.description;
     info.extensions = f.extensions;
     info.signature = f.signature;
-    for (int k = 0; k < 8; ++k) {
+    for (int k = 0; k < 9; ++k) {
       if ((f.yields & (1u << k)) != 0) info.yields.push_back(kYieldNames[k]);
     }
     for (const io::FormatReader& r : f.readers) info.readers.push_back(r.name);

@@ -41,6 +41,7 @@ enum Yield : unsigned {
   kScans = 1u << 5,  ///< several scans in one file
   kGrids = 1u << 6,  ///< a scan's row and column per point
   kMetadata = 1u << 7,
+  kSplats = 1u << 8,  ///< Gaussians: opacity, scales, rotation (3D Gaussian splat captures)
 };
 
 struct Format {

@@ -172,6 +172,9 @@ PointCloud toPointCloud(RawScan&& scan) {
   cloud.classifications = std::move(scan.classifications);
   cloud.returnNumbers = std::move(scan.returnNumbers);
   cloud.gpsTimes = std::move(scan.gpsTimes);
+  cloud.opacities = std::move(scan.opacities);
+  cloud.splatScales = std::move(scan.splatScales);
+  cloud.splatRotations = std::move(scan.splatRotations);
   cloud.gridRows = std::move(scan.rows);
   cloud.gridCols = std::move(scan.cols);
   cloud.scans.push_back(

@@ -33,13 +33,22 @@ struct SinkAttributes {
   bool grid = false;     ///< rows and columns (organized PCD)
   bool lidar = false;    ///< classification and return number (LAS)
   bool gpsTime = false;  ///< LAS
+  bool splats = false;   ///< a Gaussian's opacity, scales and rotation (3DGS PLY, .splat)
 
-  /// The bytes a point's LiDAR arrays and normals take (cloudBytes counts
-  /// the rest).
+  /// The bytes a point's LiDAR arrays, normals and Gaussian take
+  /// (cloudBytes counts the rest).
   std::uint64_t extraBytes() const {
-    return (lidar ? 2 : 0) + (gpsTime ? 8 : 0) + (normals ? 12 : 0);
+    return (lidar ? 2 : 0) + (gpsTime ? 8 : 0) + (normals ? 12 : 0) +
+           (splats ? sizeof(float) + sizeof(glm::vec3) + sizeof(glm::quat) : 0);
   }
 };
+
+/// Forgets the normals when every one is of zero length: a file that
+/// writes zeros in its normal fields (3D Gaussian splat PLYs do) has none.
+inline void dropZeroNormals(std::vector<glm::vec3>& normals) {
+  const auto zero = [](const glm::vec3& n) { return glm::dot(n, n) == 0.0f; };
+  if (std::all_of(normals.begin(), normals.end(), zero)) normals = {};
+}
 
 // The calls both sinks answer alike, on the arrays that PointCloud and
 // RawScan name the same.
@@ -60,6 +69,14 @@ class AttributeSink {
     arrays_.returnNumbers.push_back(returnNumber);
   }
   void addGpsTime(double t) { arrays_.gpsTimes.push_back(t); }
+  /// A Gaussian: opacity in [0, 1], standard deviations along its axes,
+  /// unit rotation (the readers convert the file's values).
+  void addSplat(float opacity, const glm::vec3& scale, const glm::quat& rotation) {
+    arrays_.opacities.push_back(opacity);
+    arrays_.splatScales.push_back(scale);
+    arrays_.splatRotations.push_back(rotation);
+  }
+  void dropZeroNormals() { io::dropZeroNormals(arrays_.normals); }
   /// Rewrites the colours added so far (LAS: 8-bit values turn out 16-bit).
   template <typename F>
   void mapColors(F f) {
@@ -85,6 +102,11 @@ class AttributeSink {
       reserve(arrays_.returnNumbers, capacity);
     }
     if (a.gpsTime) reserve(arrays_.gpsTimes, capacity);
+    if (a.splats) {
+      reserve(arrays_.opacities, capacity);
+      reserve(arrays_.splatScales, capacity);
+      reserve(arrays_.splatRotations, capacity);
+    }
   }
 
   Arrays& arrays_;
@@ -153,6 +175,9 @@ class CloudSink : public AttributeSink<PointCloud> {
       cloud_.classifications.clear();
       cloud_.returnNumbers.clear();
       cloud_.gpsTimes.clear();
+      cloud_.opacities.clear();
+      cloud_.splatScales.clear();
+      cloud_.splatRotations.clear();
       dropped_ = 0;
       overflow_ = false;
       return true;
@@ -226,10 +251,10 @@ class ScanSink : public AttributeSink<RawScan> {
   RawScan& scan_;
 };
 
-/// The readers of fast_ply.cpp, fast_pcd.cpp, fast_las.cpp and
-/// fast_laz.cpp, instantiated for both sinks: false when the file is not
-/// one they take (nothing read). The LAS and LAZ readers take every LAS
-/// (LAZ) file or throw.
+/// The readers of fast_ply.cpp, fast_pcd.cpp, fast_las.cpp,
+/// fast_laz.cpp and splat_reader.cpp, instantiated for both sinks: false
+/// when the file is not one they take (nothing read). The LAS, LAZ and
+/// .splat readers take every file of their format or throw.
 template <class Sink>
 bool readPlyFast(const std::string& path, ReadContext& context, Sink& sink);
 template <class Sink>
@@ -238,5 +263,7 @@ template <class Sink>
 bool readLasFast(const std::string& path, ReadContext& context, Sink& sink);
 template <class Sink>
 bool readLazFast(const std::string& path, ReadContext& context, Sink& sink);
+template <class Sink>
+bool readSplatFast(const std::string& path, ReadContext& context, Sink& sink);
 
 }  // namespace pbpr::io

@@ -21,6 +21,9 @@ struct RawScan {
   std::vector<std::uint8_t> classifications;  ///< empty or one per point (LAS)
   std::vector<std::uint8_t> returnNumbers;    ///< empty or one per point (LAS)
   std::vector<double> gpsTimes;               ///< empty or one per point (LAS)
+  std::vector<float> opacities;               ///< empty or one per point (Gaussian splats)
+  std::vector<glm::vec3> splatScales;         ///< empty or one per point (Gaussian splats)
+  std::vector<glm::quat> splatRotations;      ///< empty or one per point (Gaussian splats)
   std::vector<std::int32_t> rows;             ///< empty or one per point
   std::vector<std::int32_t> cols;
   int gridWidth = 0;

@@ -42,6 +42,9 @@ struct Attributes {
     f(c.classifications);
     f(c.returnNumbers);
     f(c.gpsTimes);
+    f(c.opacities);
+    f(c.splatScales);
+    f(c.splatRotations);
     f(c.scanIds);
     f(c.gridRows);
     f(c.gridCols);

@@ -15,7 +15,8 @@ std::uint64_t pointBytes(const PointCloud& c) {
   };
   return bytes(c.positions) + bytes(c.colors) + bytes(c.intensities) + bytes(c.normals) +
          bytes(c.classifications) + bytes(c.returnNumbers) + bytes(c.gpsTimes) + bytes(c.scanIds) +
-         bytes(c.gridRows) + bytes(c.gridCols);
+         bytes(c.gridRows) + bytes(c.gridCols) + bytes(c.opacities) + bytes(c.splatScales) +
+         bytes(c.splatRotations);
 }
 
 NodeCache::NodeCache(const NodeSource& source, std::uint64_t byteLimit, int threads)

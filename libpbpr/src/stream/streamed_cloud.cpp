@@ -41,6 +41,9 @@ void appendPoints(PointCloud& to, const PointCloud& from, std::size_t count) {
   take(to.classifications, from.classifications);
   take(to.returnNumbers, from.returnNumbers);
   take(to.gpsTimes, from.gpsTimes);
+  take(to.opacities, from.opacities);
+  take(to.splatScales, from.splatScales);
+  take(to.splatRotations, from.splatRotations);
 }
 
 // Throws naming the node when an attribute array disagrees with its points.
@@ -48,7 +51,8 @@ void checkNode(const stream::NodeSource& source, std::size_t index, const PointC
   const std::size_t n = c.size();
   const auto fits = [n](const auto& v) { return v.empty() || v.size() == n; };
   if (fits(c.colors) && fits(c.intensities) && fits(c.normals) && fits(c.classifications) &&
-      fits(c.returnNumbers) && fits(c.gpsTimes))
+      fits(c.returnNumbers) && fits(c.gpsTimes) && fits(c.opacities) && fits(c.splatScales) &&
+      fits(c.splatRotations))
     return;
   const stream::NodeKey k = source.nodes()[index].key;
   throw Error(source.name() + ": node " + std::to_string(k.depth) + "-" + std::to_string(k.x) +

@@ -41,6 +41,9 @@ void applyConfTransform(RawScan& scan, const glm::dvec3& t, glm::dvec4 q) {
                   r[0][1] * m.x + r[1][1] * m.y + r[2][1] * m.z,
                   r[0][2] * m.x + r[1][2] * m.y + r[2][2] * m.z);
   }
+  // So do the Gaussians' axes: world = R^T local, R^T the conjugate of q.
+  const glm::dquat turn = glm::conjugate(glm::dquat(w, x, y, z));
+  for (glm::quat& g : scan.splatRotations) g = glm::quat(glm::normalize(turn * glm::dquat(g)));
 }
 
 // The words of a .conf line: split at blanks, except that a word in double

@@ -310,7 +310,9 @@ RawScan readPly(const std::string& path) {
   }
   if (result < 0)
     throw Error(path + ": not a readable PLY file (PCL's PLY reader rejected its contents)");
-  return fromBlob(blob, path);
+  RawScan scan = fromBlob(blob, path);
+  dropZeroNormals(scan.normals);
+  return scan;
 }
 
 RawScan readPcd(const std::string& path) {

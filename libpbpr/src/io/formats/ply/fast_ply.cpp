@@ -1,6 +1,8 @@
 // The fast PLY readers: binary PLY (little or big endian) whose first
 // element is `vertex` with scalar properties only, and ASCII PLY whose only
-// element is `vertex`. Anything else, a range grid (Stanford's scans, which
+// element is `vertex`. A 3D Gaussian splat capture (the INRIA layout: f_dc_*,
+// opacity, scale_*, rot_*, properties found by name) yields its Gaussians as
+// points (gaussian.h). Anything else, a range grid (Stanford's scans, which
 // PCL turns into an organized cloud), `obj_info num_cols` (the same), lists
 // in the vertex element, x y z that are not float or double in a binary
 // file, colour channels of other types, is declined and read by PCL.
@@ -17,6 +19,7 @@
 #include "io/attribute_names.h"
 #include "io/binary_values.h"
 #include "io/formats/ply/ply_header.h"
+#include "io/formats/splat/gaussian.h"
 #include "io/line_reader.h"
 #include "io/point_sink.h"
 #include "io/read_context.h"
@@ -35,8 +38,21 @@ struct Field {
   ValueType type = ValueType::Float32;
 };
 
+// A 3DGS vertex's Gaussian: its degree-0 colour, opacity, scales and
+// rotation (rot_0 is w), and how many higher-degree coefficients (f_rest_*,
+// not read) it has.
+struct GaussianFields {
+  Field dc[3];
+  Field opacity;
+  Field scale[3];
+  Field rot[4];
+  int restCount = 0;
+};
+
 struct VertexLayout {
   Field x, y, z;
+  std::optional<GaussianFields> gaussian;
+  std::string gaussianMissing;  ///< some but not all Gaussian properties: the ones missing
   ChannelKind color = ChannelKind::None;
   Field red, green, blue;
   std::optional<Field> intensity;
@@ -55,6 +71,43 @@ std::optional<Field> fieldOf(const PlyElement& e, const std::string& name) {
     offset += static_cast<std::uint32_t>(plyTypeSize(p.type));
   }
   return std::nullopt;
+}
+
+// The Gaussian's fields, when the vertex has every one of them (by name,
+// in any order); the names missing when it has an f_dc_* but not all.
+void planGaussian(const PlyElement& v, VertexLayout& L) {
+  static const char* const kNames[] = {"f_dc_0",  "f_dc_1",  "f_dc_2",  "opacity",
+                                       "scale_0", "scale_1", "scale_2", "rot_0",
+                                       "rot_1",   "rot_2",   "rot_3"};
+  std::optional<Field> found[11];
+  std::string missing;
+  int present = 0;
+  for (int k = 0; k < 11; ++k) {
+    found[k] = fieldOf(v, kNames[k]);
+    if (found[k]) {
+      ++present;
+    } else {
+      missing += (missing.empty() ? "" : " ") + std::string(kNames[k]);
+    }
+  }
+  if (!found[0] && !found[1] && !found[2]) return;  // no colour coefficient: no Gaussian
+  if (present < 11) {
+    L.gaussianMissing = missing;
+    return;
+  }
+  GaussianFields g;
+  for (int k = 0; k < 3; ++k) {
+    g.dc[k] = *found[k];
+    g.scale[k] = *found[4 + k];
+  }
+  g.opacity = *found[3];
+  for (int k = 0; k < 4; ++k) g.rot[k] = *found[7 + k];
+  for (const PlyProperty& p : v.properties) {
+    if (p.name.rfind("f_rest_", 0) == 0) ++g.restCount;
+  }
+  L.gaussian = g;
+  L.color = ChannelKind::None;  // the Gaussian's colour is its f_dc
+  L.normals = false;            // and its normal its shortest axis
 }
 
 // The layout the fast readers use for this header, or nothing when the
@@ -109,15 +162,26 @@ std::optional<VertexLayout> planVertices(const PlyHeader& h) {
     L.ny = *(*n)[1];
     L.nz = *(*n)[2];
   }
+  planGaussian(v, L);
   return L;
 }
 
 SinkAttributes attributesOf(const VertexLayout& L) {
   SinkAttributes a;
-  a.color = L.color != ChannelKind::None;
+  a.color = L.color != ChannelKind::None || L.gaussian.has_value();
   a.intensity = L.intensity.has_value();
-  a.normals = L.normals;
+  a.normals = L.normals || L.gaussian.has_value();
+  a.splats = L.gaussian.has_value();
   return a;
+}
+
+// The spherical-harmonic degree that `rest` higher coefficients (three
+// colour channels) stand for: 0 to 3, or -1 for a count no degree gives.
+int shDegreeOf(int rest) {
+  for (int degree = 0; degree <= 3; ++degree) {
+    if (rest == 3 * ((degree + 1) * (degree + 1) - 1)) return degree;
+  }
+  return -1;
 }
 
 // --- binary ------------------------------------------------------------------
@@ -141,7 +205,14 @@ void decodeBinary(const char* data, std::size_t count, const VertexLayout& L, Si
       continue;
     }
     sink.add(p);
-    if constexpr (ByteColor) {
+    if (L.gaussian) {
+      const GaussianFields& g = *L.gaussian;
+      const auto at = [v](const Field& f) { return loadAsDouble<Swap>(v + f.offset, f.type); };
+      addGaussian(sink, gaussianFrom3dgs(
+                            loadVec3<Swap>(v, g.dc[0], g.dc[1], g.dc[2]), at(g.opacity),
+                            loadVec3<Swap>(v, g.scale[0], g.scale[1], g.scale[2]),
+                            glm::dvec4(at(g.rot[0]), at(g.rot[1]), at(g.rot[2]), at(g.rot[3]))));
+    } else if constexpr (ByteColor) {
       sink.addColor(glm::u8vec3(static_cast<std::uint8_t>(v[L.red.offset]),
                                 static_cast<std::uint8_t>(v[L.green.offset]),
                                 static_cast<std::uint8_t>(v[L.blue.offset])));
@@ -297,6 +368,13 @@ class AsciiVertexParser {
     return r.ptr;
   }
 
+  Gaussian gaussianOf(const GaussianFields& g) const {
+    const auto at = [this](const Field& f) { return values_[f.column]; };
+    return gaussianFrom3dgs(glm::dvec3(at(g.dc[0]), at(g.dc[1]), at(g.dc[2])), at(g.opacity),
+                            glm::dvec3(at(g.scale[0]), at(g.scale[1]), at(g.scale[2])),
+                            glm::dvec4(at(g.rot[0]), at(g.rot[1]), at(g.rot[2]), at(g.rot[3])));
+  }
+
   std::uint8_t channel(const Field& f) const {
     const double v = values_[f.column];
     if (L_.color == ChannelKind::UInt8 || L_.color == ChannelKind::UInt16) {
@@ -334,6 +412,7 @@ class AsciiVertexParser {
       return;
     }
     sink_.add(p);
+    if (L_.gaussian) addGaussian(sink_, gaussianOf(*L_.gaussian));
     if (L_.color != ChannelKind::None)
       sink_.addColor(glm::u8vec3(channel(L_.red), channel(L_.green), channel(L_.blue)));
     if (L_.intensity) sink_.addIntensity(static_cast<float>(values_[L_.intensity->column]));
@@ -379,6 +458,26 @@ void readAsciiPly(const std::string& path, const PlyHeader& h, const VertexLayou
   }
 }
 
+// The load report's facts of a Gaussian splat capture ("splat.*"), and a
+// warning for a vertex with only some of a Gaussian's properties.
+void describeGaussians(const std::string& path, const VertexLayout& L, ReadContext& context) {
+  if (!L.gaussianMissing.empty()) {
+    context.warn(path + ": its vertices have some of a 3D Gaussian splat's properties but not " +
+                 L.gaussianMissing + ": read as plain points");
+  }
+  if (!L.gaussian) return;
+  const int rest = L.gaussian->restCount;
+  const int degree = shDegreeOf(rest);
+  context.setMetadata("splat.format", "3DGS PLY");
+  context.setMetadata("splat.sh_rest", std::to_string(rest));
+  context.setMetadata("splat.sh_degree", degree < 0 ? "unknown" : std::to_string(degree));
+  if (degree < 0) {
+    context.warn(path + ": " + std::to_string(rest) +
+                 " f_rest_* properties, which no spherical-harmonic degree has (0, 9, 24 or 45): "
+                 "colours from f_dc_* alone, as always");
+  }
+}
+
 }  // namespace
 
 template <class Sink>
@@ -391,7 +490,9 @@ bool readPlyFast(const std::string& path, ReadContext& context, Sink& sink) {
   } else {
     readBinaryPly(path, h, *layout, context, sink);
   }
+  sink.dropZeroNormals();
   sink.finish(path, 0, 0);
+  describeGaussians(path, *layout, context);
   return true;
 }
 
