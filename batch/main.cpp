@@ -158,12 +158,14 @@ void addMemoryLimitOption(CLI::App& cmd, RenderArgs& render) {
       ->check(completions(Complete::Nothing));
 }
 
-// --up-axis: which world axis the default camera shows up (render,
-// turntable, paths).
+// --up-axis: which world axis is up on screen (render, turntable and path:
+// the default camera, the turn, the key light; paths: the keys).
 void addUpAxisOption(CLI::App& cmd, std::string& upAxis) {
   app::addOption(cmd, "--up-axis", upAxis,
-                 "The world axis up on screen: auto (the data's: a Gaussian splat capture's is "
-                 "found from its surfaces, else +y), +x, -x, +y, -y, +z or -z")
+                 "The world axis up on screen (the default camera's, the turn's, the key "
+                 "light's): auto (the data's: a Gaussian splat capture's is found from its "
+                 "surfaces, else +y), +x, -x, +y, -y, +z or -z")
+      ->check(CLI::IsMember(upAxisNames()))
       ->check(completions(upAxisNames()));
 }
 
@@ -245,6 +247,7 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
       ->check(completions(Complete::Nothing));
   option("--seed", render.seed, "Seed of the strokes' jitter and placement");
   addMemoryLimitOption(cmd, render);
+  addUpAxisOption(cmd, render.upAxis);
   render.cmd = &cmd;
 }
 
@@ -263,7 +266,6 @@ CLI::App* addRenderCommand(CLI::App& program, RenderArgs& render) {
       ->check(pbpr::cli::vec3Validator());
   renderCmd->add_option("--up", render.up, "Up vector x,y,z (default: 0,1,0)")
       ->check(pbpr::cli::vec3Validator());
-  addUpAxisOption(*renderCmd, render.upAxis);
   pbpr::app::addOption(*renderCmd, "--point-size", render.pointSize,
                        "Point size in pixels (--effect points)")
       ->check(CLI::Range(0.1f, 256.0f));
@@ -324,7 +326,6 @@ CLI::App* addTurntableCommand(CLI::App& program, RenderArgs& turn, TurntableArgs
   pbpr::app::addOption(*turntableCmd, "--axis", turntable.axis,
                        "Axis of the turn: x, y or z (up on screen; default: the up axis)")
       ->check(pbpr::app::completions({"x", "y", "z"}));
-  addUpAxisOption(*turntableCmd, turntable.upAxis);
   pbpr::app::addOption(*turntableCmd, "--elevation", turntable.elevation,
                        "Camera elevation above the turn's plane, degrees");
   pbpr::app::addOption(*turntableCmd, "--distance", turntable.distance,

@@ -55,13 +55,12 @@ glm::vec2 parsePair(const std::string& text, const char* option, const char* for
 }
 
 // The camera: framing the cloud's dense part (Renderer::framingSphere)
-// with the up axis up (--up-axis, else the cloud's), unless
+// with its up axis up (Renderer::upAxis), unless
 // --eye/--target/--up or the style place it.
 Camera placeCamera(const RenderArgs& args, const Style& style, const Renderer& renderer) {
   const float aspect = static_cast<float>(args.width) / static_cast<float>(args.height);
   const WorldSphere sphere = renderer.framingSphere();
-  UpAxis up = parseUpAxis(args.upAxis);
-  if (up == UpAxis::Auto) up = renderer.upAxis();
+  const UpAxis up = renderer.upAxis();  // --up-axis, else the cloud's
   Camera camera = Camera::framing(sphere.centre, sphere.radius, aspect, args.fov, viewDirection(up),
                                   upVector(up));
   if (!args.eye.empty() || !args.target.empty() || !args.up.empty()) {
@@ -276,6 +275,7 @@ int runRender(RenderArgs args) {
         false);
     cloud.into(renderer);  // the renderer keeps it: no copy
   }
+  renderer.setUpAxis(parseUpAxis(args.upAxis));
 
   const Camera camera = placeCamera(args, style, renderer);
   cv::Mat image;

@@ -23,7 +23,7 @@ struct RenderArgs {
   int width = 512;
   int height = 512;
   std::string eye, target, up;
-  std::string upAxis = "auto";  ///< --up-axis (render): the default camera's up
+  std::string upAxis = "auto";  ///< --up-axis: Renderer::setUpAxis
   float fov = 40.0f;
   float pointSize = 5.0f;
   std::string backend;

@@ -366,6 +366,7 @@ int renderSequence(const RenderArgs& args, const SequenceArgs& t, const FrameSou
         t.quiet);
     cloud.into(renderer);
   }
+  renderer.setUpAxis(parseUpAxis(args.upAxis));
   const float aspect = static_cast<float>(plan.width) / static_cast<float>(plan.height);
   // Every camera of this run first: a source that refuses one (a path whose
   // eye meets its target between keys) fails before any frame is drawn.

@@ -17,7 +17,6 @@ int runTurntable(RenderArgs args, const TurntableArgs& t) {
   if (t.frames < 1) throw UsageError("--frames must be at least 1");
   if (!t.axis.empty() && t.axis != "x" && t.axis != "y" && t.axis != "z")
     throw UsageError("--axis must be x, y or z, got '" + t.axis + "'");
-  const UpAxis up = parseUpAxis(t.upAxis);
   if (!(t.elevation > -90.0f && t.elevation < 90.0f))
     throw UsageError("--elevation must be in (-90, 90) degrees");
   app::TurntableOrbit orbit;
@@ -36,18 +35,19 @@ int runTurntable(RenderArgs args, const TurntableArgs& t) {
   FrameSource source;
   source.frames = t.frames;
   source.settings = {{"frames", t.frames},
-                     {"axis", t.axis.empty() ? t.upAxis : t.axis},
+                     {"axis", t.axis.empty() ? args.upAxis : t.axis},
                      {"elevation", t.elevation},
                      {"distance", t.distance},
                      {"fov", args.fov}};
   const int frames = t.frames;
-  // Without --axis the turn is about the up axis: --up-axis, else the cloud's.
+  // Without --axis the turn is about the up axis (Renderer::upAxis:
+  // --up-axis, else the cloud's).
   const bool aboutUp = t.axis.empty();
-  source.camera = [orbit, frames, up, aboutUp](const WorldSphere& framing, UpAxis cloudUp,
-                                               float aspect, int frame) {
+  source.camera = [orbit, frames, aboutUp](const WorldSphere& framing, UpAxis up, float aspect,
+                                           int frame) {
     app::TurntableOrbit turn = orbit;
     if (aboutUp) {
-      const app::TurntableOrbit about = app::orbitAbout(up == UpAxis::Auto ? cloudUp : up);
+      const app::TurntableOrbit about = app::orbitAbout(up);
       turn.axis = about.axis;
       turn.negative = about.negative;
     }

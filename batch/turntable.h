@@ -12,8 +12,7 @@ namespace pbpr::cli {
 struct TurntableArgs {
   SequenceArgs sequence;
   int frames = 36;
-  std::string axis;             ///< --axis; empty: the up axis's
-  std::string upAxis = "auto";  ///< --up-axis
+  std::string axis;  ///< --axis; empty: the up axis's (--up-axis, else the cloud's)
   float elevation = 15.0f;
   std::string distance = "auto";
 };

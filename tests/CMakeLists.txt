@@ -133,7 +133,8 @@ foreach(backend osmesa egl)
 endforeach()
 
 pbpr_test(pbpr_eibpr_tests GL SOURCES test_eibpr.cpp test_neighbourhood.cpp test_cameras.cpp
-          test_holes.cpp test_file_normals.cpp)
+          test_holes.cpp test_file_normals.cpp test_splat_scenes.cpp)
+target_link_libraries(pbpr_eibpr_tests PRIVATE pbpr_splat_scene)
 add_test(NAME eibpr COMMAND pbpr_eibpr_tests)
 set_tests_properties(eibpr PROPERTIES LABELS gl TIMEOUT 900)
 

@@ -29,6 +29,7 @@ void show(App& app, Renderer& renderer, Loaded loaded, bool firstLevel) {
     renderer.setStreamedCloud(loaded.streamed);
   else
     renderer.setPointCloud(std::move(loaded.cloud));
+  renderer.setUpAxis(app.upAxis);
   app.streamed = loaded.streamed;
   app.hasCloud = true;
   app.points = loaded.points;

@@ -46,6 +46,7 @@ void Renderer::Impl::prepare(const EibprSettings& settings) {
   if (!cloud) cloud.emplace(PointCloud{});
   attributes.show(settings, host, *cloud, anchors);
   shading = shadingOf(settings, attributes.normalColor());
+  if (!shading.headlight) shading.keyLight = turnedToUpAxis(up, shading.keyLight);
 }
 
 void Renderer::Impl::requireSurfacePoints() const {
@@ -219,8 +220,11 @@ void Renderer::setPointCloud(PreparedCloud&& prepared) {
 }
 
 void Renderer::Impl::chooseSplats(float minOpacity) {
+  // The same scene: it keeps the up axis it is shown with.
+  const UpAxis shown = up;
   PreparedCloud again(std::move(*splatScene), minOpacity);
   install(*again.impl_);
+  up = shown;
 }
 
 void Renderer::Impl::install(PreparedCloud::Impl& p) {
@@ -238,7 +242,7 @@ void Renderer::Impl::install(PreparedCloud::Impl& p) {
   s.framing = p.framing;
   s.origin = s.host.origin;
   s.samplingInterval = s.host.samplingInterval;
-  s.up = p.up;
+  s.up = s.detectedUp = p.up;
   s.splatScene = std::move(p.splatScene);
   s.splatMinOpacity = p.minOpacity;
   s.cloud.emplace(s.host);
@@ -271,6 +275,10 @@ Camera Renderer::defaultCamera(float aspect, UpAxis up) const {
 
 UpAxis Renderer::upAxis() const {
   return impl_->up;
+}
+
+void Renderer::setUpAxis(UpAxis up) {
+  impl_->up = up == UpAxis::Auto ? impl_->detectedUp : up;
 }
 
 double Renderer::samplingInterval() const {

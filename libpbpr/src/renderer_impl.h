@@ -46,7 +46,8 @@ struct Renderer::Impl {
   BoundingSphere framing{glm::vec3(0.0f), 1.0f};  // the dense part's (framing.h)
   double samplingInterval = 0.0;
   glm::dvec3 origin{0.0};
-  UpAxis up = UpAxis::PosY;  // detectUpAxis of host
+  UpAxis up = UpAxis::PosY;          // shown with: setUpAxis's, else detectedUp
+  UpAxis detectedUp = UpAxis::PosY;  // detectUpAxis of host
   // A Gaussian splat scene whole, and the minimum opacity host's Gaussians
   // were chosen at (PreparedCloud): a frame at another chooses again.
   std::optional<PointCloud> splatScene;

@@ -85,7 +85,7 @@ void Renderer::setStreamedCloud(const std::shared_ptr<StreamedCloud>& streamed) 
   s.framing = st.framing;
   s.origin = st.source->origin();
   s.samplingInterval = st.samplingInterval;
-  s.up = UpAxis::PosY;
+  s.up = s.detectedUp = UpAxis::PosY;
   s.splatScene.reset();
   s.anchors = StrokeAnchors(PointCloud(st.anchorPool));
   stream::NodeSelection root;

@@ -111,7 +111,8 @@ struct EibprSettings {
   LightMode light = LightMode::Key;
   /// Direction toward the key light in world coordinates (any length > 0):
   /// by default from the upper left, in front of the default view (which
-  /// looks down -z with y up). Surfaces that face away from it get a fill
+  /// looks down -z with y up); for a cloud shown with another up axis
+  /// (Renderer::upAxis) turned with it (turnedToUpAxis). Surfaces that face away from it get a fill
   /// from the opposite side (docs/eibpr.md).
   glm::vec3 keyLight{-0.4f, 0.5f, 0.77f};
 

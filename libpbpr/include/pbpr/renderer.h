@@ -158,9 +158,13 @@ class Renderer {
   /// viewDirection(up) with `up` up (Auto: upAxis()). Every camera the renderer takes is in world
   /// coordinates: it moves it into the cloud's frame itself.
   Camera defaultCamera(float aspect, UpAxis up = UpAxis::Auto) const;
-  /// The cloud's up axis (detectUpAxis, pbpr/splats.h): +y but for a
-  /// Gaussian splat scene; a streamed cloud's is +y.
+  /// The cloud's up axis: setUpAxis's, else detectUpAxis's (pbpr/splats.h):
+  /// +y but for a Gaussian splat scene; a streamed cloud's is +y.
   UpAxis upAxis() const;
+  /// Shows the cloud with `up` up (Auto: detectUpAxis's, the default),
+  /// until the next cloud: upAxis(), defaultCamera() and the key light,
+  /// which turns with it (turnedToUpAxis), follow it.
+  void setUpAxis(UpAxis up);
 
   /// Draws the cloud as GL_POINTS, depth-tested, with a headlight-style
   /// depth cue; returns BGR8 (CV_8UC3; BGRA8 with a transparent

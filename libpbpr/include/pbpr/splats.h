@@ -20,18 +20,18 @@ inline constexpr float kDefaultMinOpacity = 0.25f;
 /// Which Gaussians of a splat scene are painted: those whose opacity
 /// (PointCloud::opacities) is at least `minOpacity`, less the floaters: a
 /// Gaussian whose largest standard deviation is kFloaterSize times the
-/// cloud's median or more and that has no painted, ordinary-sized Gaussian
-/// within kFloaterReach of its own largest standard deviation (a large
-/// flat splat in empty space, as optimisation leaves them before the
-/// cameras). A cloud without opacities keeps every point to the first test,
-/// one without splatScales to the second.
+/// painted Gaussians' median or more and that has no painted Gaussian of
+/// ordinary size within kFloaterReach times its own largest standard
+/// deviation (a large flat splat in empty space, as optimisation leaves
+/// them in front of the cameras). A cloud without opacities keeps every
+/// point to the first test, one without splatScales to the second.
 struct SplatSelection {
   std::vector<std::size_t> kept;  ///< ascending indices, for PointCloud::keep
   std::size_t faint = 0;          ///< below the opacity threshold
   std::size_t floaters = 0;       ///< dropped as floaters
 };
 inline constexpr float kFloaterSize = 8.0f;
-inline constexpr float kFloaterReach = 3.0f;
+inline constexpr float kFloaterReach = 2.0f;
 SplatSelection selectPaintedSplats(const PointCloud& cloud, float minOpacity);
 
 /// The world axis that is up on screen: Auto asks detectUpAxis.
@@ -51,6 +51,12 @@ glm::vec3 upVector(UpAxis a);
 /// The turntable's first frame, the viewer's home view and
 /// Renderer::defaultCamera look this way.
 glm::vec3 viewDirection(UpAxis a);
+
+/// A direction given in the default view's frame of +y up (x right, y up,
+/// looking down -z) turned into the frame of `a` (right, upVector(a),
+/// -viewDirection(a)): how the key light (EibprSettings::keyLight) follows
+/// a cloud's up axis. The identity for +y and Auto.
+glm::vec3 turnedToUpAxis(UpAxis a, const glm::vec3& v);
 
 /// The up axis of a cloud, never Auto. A cloud that is not a splat scene
 /// (no splatScales) is +y, as every default camera had it. A splat scene's
