@@ -326,3 +326,71 @@ TEST(SplatScenes, TheGaussiansNormalsShadeTheSurfaceTheyWereMadeFrom) {
   ASSERT_GT(file.pixels, 1000u);
   EXPECT_LT(file.median, 2.0);
 }
+
+namespace {
+
+// The generated scene with its ground in few large Gaussians: one in 8
+// kept, its two longer axes sqrt(8) x longer (the same cover), as a
+// capture's textureless floor beside detailed objects.
+gen::Scene sparseGround() {
+  gen::SceneOptions o;
+  o.surfaceGaussians = 12000;
+  const gen::Scene dense = only(gen::makeScene(o), gen::Kind::Surface);
+  gen::Scene s = dense;
+  s.gaussians.clear();
+  int k = 0;
+  for (const gen::Gaussian& g : dense.gaussians) {
+    const bool ground = std::abs(glm::dot(g.surfaceNormal, dense.up)) > 0.999f &&
+                        std::abs(glm::dot(g.position, dense.up) + 0.5f) < 0.01f;
+    if (!ground) {
+      s.gaussians.push_back(g);
+    } else if (k++ % 8 == 0) {
+      gen::Gaussian large = g;
+      glm::vec3 scale = g.scale();
+      const float thin = std::min(scale.x, std::min(scale.y, scale.z));
+      for (int i = 0; i < 3; ++i)
+        if (scale[i] != thin) scale[i] *= std::sqrt(8.0f);
+      large.logScale = glm::log(scale);
+      s.gaussians.push_back(large);
+    }
+  }
+  return s;
+}
+
+// The share of the middle of the image (where the ground fills the view
+// from above) that is drawn.
+double coveredMiddle(const cv::Mat& bgr) {
+  const cv::Mat middle = bgr(cv::Rect(bgr.cols / 4, bgr.rows / 4, bgr.cols / 2, bgr.rows / 2));
+  cv::Mat white;
+  cv::inRange(middle, cv::Scalar(255, 255, 255), cv::Scalar(255, 255, 255), white);
+  return 1.0 - static_cast<double>(cv::countNonZero(white)) / static_cast<double>(white.total());
+}
+
+}  // namespace
+
+TEST(SplatScenes, LargeGaussiansArePaintedOverTheirFootprint) {
+  // The ground's few large Gaussians as points alone are islands in a
+  // floor of holes; painted as points over their footprints
+  // (spreadLargeSplats) they close it.
+  const PointCloud cloud = loadScene(sparseGround(), "splat_sparse_ground");
+  PointCloud centres;  // the same points, no longer Gaussians
+  centres.positions = cloud.positions;
+  centres.colors = cloud.colors;
+  Camera above;  // 5.5 above the ground's middle: the ground fills the view
+  above.eye = {0.0, -5.0, 4.0};
+  above.target = {0.0, 0.5, 4.0};
+  above.up = {0.0f, 0.0f, 1.0f};
+  const EibprSettings s = small(256);
+  Renderer renderer(test::glContext());
+  renderer.setPointCloud(centres);
+  const cv::Mat islands = renderer.render(above, s).color;
+  renderer.setPointCloud(cloud);
+  const cv::Mat spread = renderer.render(above, s).color;
+  cv::imwrite(test::outputDir() + "/splat_sparse_ground_centres.png", islands);
+  cv::imwrite(test::outputDir() + "/splat_sparse_ground_spread.png", spread);
+  const double before = coveredMiddle(islands), after = coveredMiddle(spread);
+  std::printf("the ground from above: %.1f%% covered by the centres, %.1f%% spread\n",
+              100.0 * before, 100.0 * after);
+  EXPECT_LT(before, 0.75);
+  EXPECT_GT(after, 0.95);
+}

@@ -8,6 +8,7 @@
 #include <pbpr/splats.h>
 
 #include "framing.h"
+#include "processing/splat_points.h"
 
 namespace pbpr {
 
@@ -22,7 +23,16 @@ PreparedCloud::PreparedCloud(PointCloud&& cloud, float minOpacity)
     impl_->splatScene = cloud;
     impl_->minOpacity = minOpacity;
     const SplatSelection painted = selectPaintedSplats(cloud, minOpacity);
-    if (painted.kept.size() < cloud.size()) cloud.keep(painted.kept);
+    const bool dropped = painted.kept.size() < cloud.size();
+    if (dropped) cloud.keep(painted.kept);
+    impl_->up = detectUpAxis(cloud);
+    // Measured again below on the points painted: the faint Gaussians,
+    // near the surfaces, made the spacing look finer than it is, and the
+    // large ones' points fill what their few centres would leave open.
+    if (spreadLargeSplats(cloud) > 0 || dropped) {
+      cloud.samplingInterval = 0.0;
+      for (ScanInfo& scan : cloud.scans) scan.samplingInterval = 0.0;
+    }
   }
   if (cloud.samplingInterval <= 0.0 && cloud.size() >= 2) computeSamplingInterval(cloud);
   // The anchors keep the input's order (a cloud's strokes do not depend on
@@ -45,7 +55,6 @@ PreparedCloud::PreparedCloud(PointCloud&& cloud, float minOpacity)
   impl_->bounds = c.bounds();
   impl_->sphere = c.empty() ? BoundingSphere{glm::vec3(0.0f), 1.0f} : c.boundingSphere();
   impl_->framing = c.empty() ? impl_->sphere : framingSphere(c.positions, impl_->sphere);
-  impl_->up = detectUpAxis(c);
 }
 PreparedCloud::~PreparedCloud() = default;
 PreparedCloud::PreparedCloud(PreparedCloud&&) noexcept = default;

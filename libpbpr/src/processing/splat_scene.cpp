@@ -8,9 +8,11 @@
 #include <cmath>
 #include <cstdint>
 #include <glm/gtc/quaternion.hpp>
-#include <unordered_set>
+#include <unordered_map>
+#include <utility>
 
 #include "choices.h"
+#include "splat_points.h"
 
 namespace pbpr {
 
@@ -42,19 +44,53 @@ glm::ivec3 cellOf(const glm::vec3& p, float cell) {
   return glm::ivec3(glm::clamp(c, glm::vec3(-(1 << 20) + 1), glm::vec3((1 << 20) - 2)));
 }
 
-// Whether a grid of occupied cells has one within `reach` cells of `c`.
-bool anyNear(const std::unordered_set<std::uint64_t>& cells, const glm::ivec3& c, int reach) {
-  for (int z = -reach; z <= reach; ++z)
-    for (int y = -reach; y <= reach; ++y)
-      for (int x = -reach; x <= reach; ++x)
-        if (cells.count(cellKey(c + glm::ivec3(x, y, z))) != 0) return true;
+// The ordinary Gaussians by cell of a uniform grid: their indices sorted by
+// cell, and where each cell's run starts and ends.
+struct CellIndex {
+  float cell = 1.0f;
+  std::vector<std::size_t> points;
+  std::unordered_map<std::uint64_t, std::pair<std::size_t, std::size_t>> runs;
+};
+
+CellIndex indexCells(const PointCloud& cloud, const std::vector<std::size_t>& ids, float cell) {
+  CellIndex index;
+  index.cell = cell;
+  std::vector<std::pair<std::uint64_t, std::size_t>> keyed;
+  keyed.reserve(ids.size());
+  for (std::size_t i : ids) keyed.emplace_back(cellKey(cellOf(cloud.positions[i], cell)), i);
+  std::sort(keyed.begin(), keyed.end());
+  index.points.reserve(keyed.size());
+  for (std::size_t k = 0; k < keyed.size(); ++k) {
+    if (k == 0 || keyed[k].first != keyed[k - 1].first) index.runs[keyed[k].first] = {k, k};
+    index.runs[keyed[k].first].second = k + 1;
+    index.points.push_back(keyed[k].second);
+  }
+  return index;
+}
+
+// Whether an indexed Gaussian lies within `reach` of `p` (the cells
+// around p's, at most 16 rings of them: a reach beyond is as good as far).
+bool anyWithin(const PointCloud& cloud, const CellIndex& index, const glm::vec3& p, float reach) {
+  const int rings = static_cast<int>(std::min(16.0f, std::ceil(reach / index.cell)));
+  const glm::ivec3 c = cellOf(p, index.cell);
+  const float reach2 = reach * reach;
+  for (int z = -rings; z <= rings; ++z)
+    for (int y = -rings; y <= rings; ++y)
+      for (int x = -rings; x <= rings; ++x) {
+        const auto run = index.runs.find(cellKey(c + glm::ivec3(x, y, z)));
+        if (run == index.runs.end()) continue;
+        for (std::size_t k = run->second.first; k < run->second.second; ++k) {
+          const glm::vec3 d = cloud.positions[index.points[k]] - p;
+          if (glm::dot(d, d) <= reach2) return true;
+        }
+      }
   return false;
 }
 
-// Marks the floaters among `painted` (kept[i] true), pbpr/splats.h's rule:
-// large, with no painted ordinary Gaussian within kFloaterReach of their
-// size. The ordinary ones are hashed into cells of the smallest reach a
-// floater can have, so a floater looks at a few cells around its own.
+// Marks the floaters among the painted Gaussians (kept[i] true), by
+// pbpr/splats.h's rule: large, with no painted ordinary Gaussian within
+// kFloaterReach of their largest standard deviation. The ordinary ones
+// are indexed in cells of the smallest reach a floater can have.
 std::size_t dropFloaters(const PointCloud& cloud, std::vector<char>& kept) {
   std::vector<float> sizes;
   sizes.reserve(cloud.size());
@@ -62,23 +98,17 @@ std::size_t dropFloaters(const PointCloud& cloud, std::vector<char>& kept) {
     if (kept[i]) sizes.push_back(largest(cloud.splatScales[i]));
   const float big = kFloaterSize * medianOf(sizes);
   if (!(big > 0.0f) || !std::isfinite(big)) return 0;
-  const float cell = kFloaterReach * big;
-  std::unordered_set<std::uint64_t> ordinary;
-  std::vector<std::size_t> candidates;
+  std::vector<std::size_t> ordinary, candidates;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     if (!kept[i]) continue;
-    if (largest(cloud.splatScales[i]) >= big)
-      candidates.push_back(i);
-    else
-      ordinary.insert(cellKey(cellOf(cloud.positions[i], cell)));
+    (largest(cloud.splatScales[i]) >= big ? candidates : ordinary).push_back(i);
   }
+  if (candidates.empty()) return 0;
+  const CellIndex index = indexCells(cloud, ordinary, kFloaterReach * big);
   std::size_t dropped = 0;
   for (std::size_t i : candidates) {
-    // Cells within the floater's reach (a few: its size over the cell's),
-    // capped so that a huge one costs no more than a 33^3 block.
     const float reach = kFloaterReach * largest(cloud.splatScales[i]);
-    const int rings = static_cast<int>(std::min(16.0f, std::ceil(reach / cell)));
-    if (!anyNear(ordinary, cellOf(cloud.positions[i], cell), rings)) {
+    if (!anyWithin(cloud, index, cloud.positions[i], reach)) {
       kept[i] = 0;
       ++dropped;
     }
@@ -116,7 +146,76 @@ int floorSide(const PointCloud& cloud, int axis, const std::vector<float>& facin
   return 0;
 }
 
+// Appends to `v` (when it holds one value a point) a copy of v[i] for each i
+// of `from`.
+template <typename T>
+void appendCopies(std::vector<T>& v, const std::vector<std::size_t>& from, std::size_t n) {
+  if (v.size() != n) return;
+  v.reserve(n + from.size());
+  for (std::size_t i : from) v.push_back(v[i]);
+}
+
+// The two longer axes of a Gaussian, each times its standard deviation.
+void longerAxes(const glm::quat& q, const glm::vec3& s, glm::vec3& a, glm::vec3& b) {
+  const glm::mat3 r = glm::mat3_cast(q);
+  const int k = s.x <= s.y && s.x <= s.z ? 0 : (s.y <= s.z ? 1 : 2);
+  a = r[(k + 1) % 3] * s[(k + 1) % 3];
+  b = r[(k + 2) % 3] * s[(k + 2) % 3];
+}
+
+float footprint(const glm::vec3& s) {
+  return s.x * s.y * s.z / std::max(std::min(s.x, std::min(s.y, s.z)), 1e-30f);
+}
+
 }  // namespace
+
+std::size_t spreadLargeSplats(PointCloud& cloud) {
+  const std::size_t n = cloud.size();
+  if (!cloud.hasSplats() || n == 0) return 0;
+  std::vector<float> footprints(n);
+  for (std::size_t i = 0; i < n; ++i) footprints[i] = footprint(cloud.splatScales[i]);
+  const float typical = medianOf(footprints);
+  if (!(typical > 0.0f) || !std::isfinite(typical)) return 0;
+  // The added points, each a copy of its Gaussian, on a sunflower spiral
+  // (Vogel's: even over the disc, no two alike) over the 1-sigma ellipse.
+  constexpr float kGoldenAngle = 2.39996323f;
+  std::vector<std::size_t> from;
+  std::vector<glm::vec3> added;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float ratio = std::min(footprints[i] / typical, float(kMaxPointsPerSplat));
+    const std::size_t m = static_cast<std::size_t>(std::lround(ratio));
+    if (m < 2) continue;
+    glm::vec3 a, b;
+    longerAxes(cloud.splatRotations[i], cloud.splatScales[i], a, b);
+    for (std::size_t j = 1; j < m; ++j) {
+      const float r = std::sqrt((static_cast<float>(j) + 0.5f) / static_cast<float>(m));
+      const float t = kGoldenAngle * static_cast<float>(j);
+      added.push_back(cloud.positions[i] + r * (std::cos(t) * a + std::sin(t) * b));
+      from.push_back(i);
+    }
+  }
+  if (from.empty()) return 0;
+  cloud.positions.insert(cloud.positions.end(), added.begin(), added.end());
+  appendCopies(cloud.colors, from, n);
+  appendCopies(cloud.intensities, from, n);
+  appendCopies(cloud.normals, from, n);
+  appendCopies(cloud.classifications, from, n);
+  appendCopies(cloud.returnNumbers, from, n);
+  appendCopies(cloud.gpsTimes, from, n);
+  appendCopies(cloud.opacities, from, n);
+  appendCopies(cloud.splatScales, from, n);
+  appendCopies(cloud.splatRotations, from, n);
+  appendCopies(cloud.scanIds, from, n);
+  appendCopies(cloud.gridRows, from, n);
+  appendCopies(cloud.gridCols, from, n);
+  if (!cloud.scans.empty()) {
+    if (cloud.scanIds.empty())
+      cloud.scans[0].points = cloud.size();
+    else
+      for (std::size_t i : from) ++cloud.scans[cloud.scanIds[i]].points;
+  }
+  return from.size();
+}
 
 SplatSelection selectPaintedSplats(const PointCloud& cloud, float minOpacity) {
   SplatSelection s;
@@ -171,6 +270,12 @@ glm::vec3 viewDirection(UpAxis a) {
     case UpAxis::NegZ: return {1.0f, 0.0f, 0.0f};
     default: return {0.0f, 0.0f, -1.0f};
   }
+}
+
+glm::vec3 turnedToUpAxis(UpAxis a, const glm::vec3& v) {
+  if (a == UpAxis::Auto || a == UpAxis::PosY) return v;
+  const glm::vec3 up = upVector(a), view = viewDirection(a);
+  return v.x * glm::cross(view, up) + v.y * up - v.z * view;
 }
 
 UpAxis detectUpAxis(const PointCloud& cloud) {
