@@ -3,6 +3,7 @@
 
 #include <pbpr/io.h>
 
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -90,10 +91,77 @@ void printLaz(const std::string& input, const std::map<std::string, std::string>
             << "), items " << m.at("laz.items") << "\n";
 }
 
+// What a cloud's Gaussians (3D Gaussian splat captures) span: those with
+// a known shape (scales above 0; a merged scan without Gaussians has none).
+struct SplatStats {
+  std::size_t count = 0;
+  float opacityMin = 0, opacityMax = 0, opacityMedian = 0;
+  float scaleMin = 0, scaleMax = 0;
+  float largestMedian = 0;  ///< the median of each Gaussian's largest scale
+};
+
+float median(std::vector<float>& v) {
+  if (v.empty()) return 0.0f;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+SplatStats splatStats(const PointCloud& cloud) {
+  SplatStats s;
+  std::vector<float> opacities, largest;
+  for (std::size_t i = 0; i < cloud.splatScales.size(); ++i) {
+    const glm::vec3& g = cloud.splatScales[i];
+    if (!(g.x > 0.0f)) continue;
+    const float lo = std::min({g.x, g.y, g.z}), hi = std::max({g.x, g.y, g.z});
+    const float o = cloud.hasOpacity() ? cloud.opacities[i] : 1.0f;
+    s.scaleMin = s.count == 0 ? lo : std::min(s.scaleMin, lo);
+    s.scaleMax = s.count == 0 ? hi : std::max(s.scaleMax, hi);
+    s.opacityMin = s.count == 0 ? o : std::min(s.opacityMin, o);
+    s.opacityMax = s.count == 0 ? o : std::max(s.opacityMax, o);
+    opacities.push_back(o);
+    largest.push_back(hi);
+    ++s.count;
+  }
+  s.opacityMedian = median(opacities);
+  s.largestMedian = median(largest);
+  return s;
+}
+
+nlohmann::json splatJson(const SplatStats& s) {
+  return {
+      {"count", s.count},
+      {"opacity", {{"min", s.opacityMin}, {"max", s.opacityMax}, {"median", s.opacityMedian}}},
+      {"scale", {{"min", s.scaleMin}, {"max", s.scaleMax}, {"median_largest", s.largestMedian}}}};
+}
+
+void printSplats(const SplatStats& s) {
+  std::cout << "Gaussian splats: " << s.count << ", opacity " << s.opacityMin << " to "
+            << s.opacityMax << " (median " << s.opacityMedian << "), scale " << s.scaleMin << " to "
+            << s.scaleMax << " (median of the largest axes " << s.largestMedian << ")\n";
+}
+
+// A splat input's facts ("splat.*"): its format and spherical-harmonic degree.
+void printSplatInput(const std::string& input, const std::map<std::string, std::string>& m) {
+  if (m.count("splat.format") == 0) return;
+  std::cout << m.at("splat.format") << " " << input << ": spherical harmonics of degree "
+            << m.at("splat.sh_degree");
+  if (m.count("splat.sh_rest") != 0)
+    std::cout << " (" << m.at("splat.sh_rest") << " f_rest_* coefficients, not read)";
+  std::cout << ", colours from degree 0\n";
+}
+
+nlohmann::json splatInputJson(const std::map<std::string, std::string>& m) {
+  nlohmann::json j = {{"format", m.at("splat.format")}};
+  const std::string& degree = m.at("splat.sh_degree");
+  j["sh_degree"] = degree == "unknown" ? nlohmann::json() : nlohmann::json(std::stoi(degree));
+  if (m.count("splat.sh_rest") != 0) j["sh_rest"] = std::stoi(m.at("splat.sh_rest"));
+  return j;
+}
+
 // The other formats' facts (a PTX file's scanner poses), one line each.
 void printMetadata(const std::string& input, const std::map<std::string, std::string>& metadata) {
   for (const auto& [key, value] : metadata) {
-    if (key.rfind("las.", 0) != 0 && key.rfind("laz.", 0) != 0)
+    if (key.rfind("las.", 0) != 0 && key.rfind("laz.", 0) != 0 && key.rfind("splat.", 0) != 0)
       std::cout << "  " << input << " " << key << ": " << value << "\n";
   }
 }
@@ -112,6 +180,10 @@ void printInfoJson(const PointCloud& cloud, const LoadReport& report, const glm:
   j["has_classification"] = cloud.hasClassification();
   j["has_return_number"] = cloud.hasReturnNumber();
   j["has_gps_time"] = cloud.hasGpsTime();
+  if (cloud.hasSplats()) {
+    j["has_splats"] = true;
+    j["splats"] = splatJson(splatStats(cloud));
+  }
   j["origin"] = vec3Json(cloud.origin);
   j["load_ms"] = report.totalMilliseconds;
   j["sampling_ms"] = report.samplingMilliseconds;
@@ -126,6 +198,8 @@ void printInfoJson(const PointCloud& cloud, const LoadReport& report, const glm:
     if (!in.metadata.empty()) j["inputs"].back()["metadata"] = in.metadata;
     if (LasFacts las{in.metadata}; las.present()) j["inputs"].back()["las"] = lasJson(las);
     if (hasLaz(in.metadata)) j["inputs"].back()["laz"] = lazJson(in.metadata);
+    if (in.metadata.count("splat.format") != 0)
+      j["inputs"].back()["splat"] = splatInputJson(in.metadata);
   }
   j["scan_details"] = nlohmann::json::array();
   for (const ScanInfo& s : cloud.scans) {
@@ -175,6 +249,7 @@ void printInfoText(const PointCloud& cloud, const LoadReport& report, const glm:
             << " ms (sampling interval " << report.samplingMilliseconds << " ms)\n";
   std::cout.unsetf(std::ios::fixed);
   std::cout << std::setprecision(6);
+  if (cloud.hasSplats()) printSplats(splatStats(cloud));
   if (cloud.scans.size() > 1) {
     for (const ScanInfo& s : cloud.scans) {
       std::cout << "  scan " << s.source << ": " << s.points << " points";
@@ -185,6 +260,7 @@ void printInfoText(const PointCloud& cloud, const LoadReport& report, const glm:
   for (const LoadReport::Input& in : report.inputs) {
     if (LasFacts las{in.metadata}; las.present()) printLas(in.input, las);
     if (hasLaz(in.metadata)) printLaz(in.input, in.metadata);
+    printSplatInput(in.input, in.metadata);
     printMetadata(in.input, in.metadata);
   }
   if (report.denoise.empty()) {

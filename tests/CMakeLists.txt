@@ -54,7 +54,8 @@ set_tests_properties(io PROPERTIES LABELS io TIMEOUT 600)
 add_test(NAME unit COMMAND pbpr_unit_tests)
 
 pbpr_test(pbpr_fast_reader_tests SOURCES test_fast_ply.cpp test_fast_pcd.cpp test_formats.cpp
-  fast_readers_common.cpp)
+  test_splat_reader.cpp fast_readers_common.cpp)
+target_link_libraries(pbpr_fast_reader_tests PRIVATE pbpr_splat_scene)
 add_test(NAME fast_readers COMMAND pbpr_fast_reader_tests --gtest_filter=-Formats.*)
 # The format table: every file of PBPR_DATA_DIR through every reader of its row.
 add_test(NAME formats COMMAND pbpr_fast_reader_tests --gtest_filter=Formats.*)

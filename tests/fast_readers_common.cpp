@@ -129,6 +129,9 @@ void expectSameCloud(const PointCloud& fast, const PointCloud& pcl) {
   EXPECT_EQ(fast.classifications, pcl.classifications);
   EXPECT_EQ(fast.returnNumbers, pcl.returnNumbers);
   EXPECT_EQ(fast.gpsTimes, pcl.gpsTimes);
+  EXPECT_EQ(fast.opacities, pcl.opacities);
+  EXPECT_EQ(fast.splatScales, pcl.splatScales);
+  EXPECT_EQ(fast.splatRotations, pcl.splatRotations);
   ASSERT_EQ(fast.scans.size(), pcl.scans.size());
   EXPECT_EQ(fast.scans[0].gridWidth, pcl.scans[0].gridWidth);
   EXPECT_EQ(fast.scans[0].gridHeight, pcl.scans[0].gridHeight);

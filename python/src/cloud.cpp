@@ -204,12 +204,27 @@ py::object vectorArray(const std::vector<glm::vec<N, T>>& v) {
   return std::move(out);
 }
 
+// The Gaussians' rotations as rows of w x y z.
+py::object splatRotations(const PointCloud& c) {
+  if (c.splatRotations.empty()) return py::none();
+  py::array_t<float> out({static_cast<py::ssize_t>(c.size()), py::ssize_t{4}});
+  float* p = out.mutable_data();
+  for (const glm::quat& q : c.splatRotations) {
+    *p++ = q.w;
+    *p++ = q.x;
+    *p++ = q.y;
+    *p++ = q.z;
+  }
+  return std::move(out);
+}
+
 std::string cloudRepr(const PointCloud& c) {
   std::ostringstream s;
   s << "<pbpr.PointCloud " << c.name << ": " << c.size() << " points";
   if (c.hasColor()) s << ", colours";
   if (c.hasIntensity()) s << ", intensity";
   if (c.hasNormals()) s << ", normals";
+  if (c.hasSplats()) s << ", Gaussian splats";
   s << ", sampling interval " << c.samplingInterval << ">";
   return s.str();
 }
@@ -315,7 +330,19 @@ non-finite points raise ValueError naming the argument.)doc")
           "N float32, or None")
       .def_property_readonly(
           "normals", [](const PointCloud& c) { return vectorArray(c.normals); },
-          "N x 3 float32, the file's own normals, or None")
+          "N x 3 float32, the file's own normals (a Gaussian splat's: its shortest axis), or None")
+      .def_property_readonly(
+          "opacities",
+          [](const PointCloud& c) -> py::object {
+            if (c.opacities.empty()) return py::none();
+            return py::array_t<float>(static_cast<py::ssize_t>(c.size()), c.opacities.data());
+          },
+          "N float32 in [0, 1], a Gaussian splat capture's opacities, or None")
+      .def_property_readonly(
+          "splat_scales", [](const PointCloud& c) { return vectorArray(c.splatScales); },
+          "N x 3 float32, a Gaussian's standard deviations along its own axes, or None")
+      .def_property_readonly("splat_rotations", &splatRotations,
+                             "N x 4 float32, a Gaussian's unit rotation as w x y z, or None")
       .def_property_readonly(
           "origin",
           [](const PointCloud& c) { return py::make_tuple(c.origin.x, c.origin.y, c.origin.z); },
