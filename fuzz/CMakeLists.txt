@@ -21,9 +21,9 @@ target_link_libraries(pbpr_fuzz_support PUBLIC pbpr::pbpr pbpr_fuzz_formats)
 pbpr_warnings(pbpr_fuzz_support)
 
 # The seeds and dictionaries, written into the build tree by the build.
-add_executable(pbpr_fuzz_seeds make_seeds.cpp laz_seeds.cpp copc_seeds.cpp)
+add_executable(pbpr_fuzz_seeds make_seeds.cpp laz_seeds.cpp copc_seeds.cpp splat_seeds.cpp)
 target_link_libraries(pbpr_fuzz_seeds PRIVATE pbpr_fuzz_formats pbpr_laz_bytes pbpr::pbpr
-                                              nlohmann_json::nlohmann_json)
+                                              pbpr_splat_scene nlohmann_json::nlohmann_json)
 pbpr_warnings(pbpr_fuzz_seeds)
 add_custom_command(
   OUTPUT "${PBPR_FUZZ_SEEDS_DIR}/.stamp"
@@ -76,6 +76,8 @@ foreach(b pbpr_fuzz_replay_copc pbpr_fuzz_copc)
     target_include_directories(${b} PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
   endif()
 endforeach()
+# The Gaussian splat readers: 3DGS PLYs and .splat records.
+pbpr_fuzz_target(splat splat_target.cpp)
 pbpr_fuzz_target(conf conf_target.cpp)
 pbpr_fuzz_target(style style_target.cpp)
 pbpr_fuzz_target(set set_target.cpp)

@@ -16,6 +16,7 @@
 #include "copc_seeds.h"
 #include "laz_seeds.h"
 #include "seed_formats.h"
+#include "splat_seeds.h"
 
 namespace fs = std::filesystem;
 using pbpr::fuzz::SeedFile;
@@ -57,7 +58,7 @@ void writeTarget(const fs::path& dir, const std::string& target, const std::vect
 }
 
 // Tokens of each format for libFuzzer's -dict (keywords, type names,
-// property names): `target` is ply, pcd, xyz, las, ptx, obj or conf.
+// property names): `target` is ply, pcd, xyz, las, laz, ptx, obj, conf or splat.
 std::vector<std::string> formatTokens(const std::string& target) {
   if (target == "ply") {
     return {"ply",
@@ -130,6 +131,7 @@ std::vector<std::string> formatTokens(const std::string& target) {
   }
   if (target == "las") return {"LASF", "LASF_Projection", "LASF_Spec", "ZNLAS", "\xff\xff\xff\xff"};
   if (target == "laz") return pbpr::fuzz::lazTokens();
+  if (target == "splat") return pbpr::fuzz::splatTokens();
   return {};
 }
 
@@ -214,6 +216,7 @@ int main(int argc, char** argv) {
     writeTarget(dir, "ptx", pbpr::fuzz::ptxSeeds(), tokens("ptx"));
     writeTarget(dir, "obj", pbpr::fuzz::objSeeds(), tokens("obj"));
     writeTarget(dir, "conf", pbpr::fuzz::confSeeds(), tokens("conf"));
+    writeTarget(dir, "splat", pbpr::fuzz::splatSeeds(), tokens("splat"));
     writeStyles(dir);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pbpr_fuzz_seeds: %s\n", e.what());
