@@ -145,7 +145,7 @@ void printSplatInput(const std::string& input, const std::map<std::string, std::
   if (m.count("splat.format") == 0) return;
   std::cout << m.at("splat.format") << " " << input << ": spherical harmonics of degree "
             << m.at("splat.sh_degree");
-  if (m.count("splat.sh_rest") != 0)
+  if (m.count("splat.sh_rest") != 0 && m.at("splat.sh_rest") != "0")
     std::cout << " (" << m.at("splat.sh_rest") << " f_rest_* coefficients, not read)";
   std::cout << ", colours from degree 0\n";
 }
@@ -154,7 +154,8 @@ nlohmann::json splatInputJson(const std::map<std::string, std::string>& m) {
   nlohmann::json j = {{"format", m.at("splat.format")}};
   const std::string& degree = m.at("splat.sh_degree");
   j["sh_degree"] = degree == "unknown" ? nlohmann::json() : nlohmann::json(std::stoi(degree));
-  if (m.count("splat.sh_rest") != 0) j["sh_rest"] = std::stoi(m.at("splat.sh_rest"));
+  if (m.count("splat.sh_rest") != 0 && m.at("splat.sh_rest") != "0")
+    j["sh_rest"] = std::stoi(m.at("splat.sh_rest"));
   return j;
 }
 

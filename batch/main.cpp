@@ -439,7 +439,8 @@ int main(int argc, char** argv) {
   convertCmd
       ->add_option("-o,--output", convert.output,
                    "Output file: .ply (binary little-endian, x y z float, or double for "
-                   "geo-referenced clouds, red green blue and intensity when present), .las or "
+                   "geo-referenced clouds, red green blue, intensity and normals when present, "
+                   "a splat capture's Gaussians as 3DGS properties), .las or "
                    ".laz (LASzip-compressed), .copc.laz (COPC 1.0: an octree of LAZ chunks, "
                    "docs/input.md)")
       ->required();

@@ -308,3 +308,38 @@ TEST(SplatReader, TheSplatArraysGoThroughKeepAppendAndValidate) {
 
 }  // namespace
 }  // namespace pbpr
+
+namespace pbpr {
+namespace {
+
+TEST(SplatReader, AConfTurnsTheGaussiansWithTheirNormals) {
+  gen::SceneOptions o;
+  o.surfaceGaussians = 500;
+  o.transparentGaussians = 0;
+  o.floaters = 0;
+  const gen::Scene scene = gen::makeScene(o);
+  test::readers::write("placed.ply", gen::write3dgsPly(scene));
+  // world = R(q)^T p + t, q = (x, y, z, w): a third of a turn about (1, 1, 1).
+  const std::string conf =
+      test::readers::write("placed.conf", "bmesh placed.ply 1 2 3 0.5 0.5 0.5 0.5\n");
+  const PointCloud alone = read(test::readers::write("alone.ply", gen::write3dgsPly(scene))).cloud;
+  const PointCloud placed = read(conf).cloud;
+  ASSERT_EQ(placed.size(), alone.size());
+  ASSERT_TRUE(placed.hasSplats() && placed.hasNormals());
+  const glm::mat3 turn = glm::transpose(glm::mat3_cast(glm::quat(0.5f, 0.5f, 0.5f, 0.5f)));
+  double worstTurned = 0.0, worstAxis = 0.0;
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    worstTurned =
+        std::max(worstTurned, axisAngleDegrees(placed.normals[i], turn * alone.normals[i]));
+    // The placed Gaussian's own shortest axis is still its normal.
+    const glm::vec3& s = placed.splatScales[i];
+    const int k = s.x < s.y ? (s.x < s.z ? 0 : 2) : (s.y < s.z ? 1 : 2);
+    const glm::vec3 axis = glm::mat3_cast(placed.splatRotations[i])[k];
+    worstAxis = std::max(worstAxis, axisAngleDegrees(placed.normals[i], axis));
+  }
+  EXPECT_LT(worstTurned, 1e-3);
+  EXPECT_LT(worstAxis, 1e-3);
+}
+
+}  // namespace
+}  // namespace pbpr
