@@ -161,10 +161,13 @@ TEST(SplatReader, SplatRecordsFollowTheFormulasWithinTheirBytes) {
   // The bytes hold 255 (color * 255) truncated: within one step of the formula.
   EXPECT_LT(worstColour, 1.0);
   EXPECT_LT(worstOpacity, 1.0 / 255.0);
-  // Eight bits per quaternion component turn an axis by up to about 1.8 degrees.
+  // Eight bits per quaternion component, cut by the writer: read at the
+  // middle of each byte's bin the axes are within a degree (the median 0.2;
+  // reading the bytes' own values gives 0.75 and up to 1.6).
   std::sort(normalErrors.begin(), normalErrors.end());
   worstNormal = normalErrors.back();
   EXPECT_LE(worstNormal, 2.0);
+  EXPECT_LT(normalErrors[normalErrors.size() / 2], 0.4);
   std::cout << ".splat: normals from 8-bit rotations, median "
             << normalErrors[normalErrors.size() / 2] << ", worst " << worstNormal
             << " degrees from their surfaces\n";

@@ -66,7 +66,7 @@ Gaussian gaussianFromSplat(const std::uint8_t rgba[4], const glm::vec3& scale,
   g.color = glm::u8vec3(rgba[0], rgba[1], rgba[2]);
   g.opacity = static_cast<float>(rgba[3]) / 255.0f;
   g.scale = knownScale(glm::dvec3(scale));
-  const auto unit = [](std::uint8_t b) { return (static_cast<double>(b) - 128.0) / 128.0; };
+  const auto unit = [](std::uint8_t b) { return (static_cast<double>(b) - 127.5) / 128.0; };
   bool known = false;
   g.rotation = unitRotation(unit(wxyz[0]), unit(wxyz[1]), unit(wxyz[2]), unit(wxyz[3]), known);
   if (known) g.normal = shortestAxis(g.scale, g.rotation);

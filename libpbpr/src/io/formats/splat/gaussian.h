@@ -47,7 +47,10 @@ Gaussian gaussianFrom3dgs(const glm::dvec3& dc, double opacityLogit, const glm::
                           const glm::dvec4& wxyz);
 
 /// A .splat record's values: colour and opacity as bytes (opacity / 255),
-/// linear scales, the quaternion's bytes (w x y z, (b - 128) / 128).
+/// linear scales, the quaternion's bytes (w x y z). Writers store a
+/// component q as q * 128 + 128 cut to a whole number, so byte b stands for
+/// [b, b + 1): it is read as the middle, (b + 0.5 - 128) / 128, which halves
+/// the axes' error against reading b itself (tests/test_splat_reader.cpp).
 Gaussian gaussianFromSplat(const std::uint8_t rgba[4], const glm::vec3& scale,
                            const std::uint8_t wxyz[4]);
 
