@@ -71,8 +71,8 @@ def test_a_splat_file_loads_as_gaussians(tmp_path):
     assert abs(cloud.opacities[5] - 60 / 255) < 1e-6
     assert np.allclose(cloud.splat_scales[0], [0.01, 0.02, 0.001])
     # Bytes 255 128 128 128: w near 1, and x, y, z in [0, 1/128), read at
-X
-    assert np.all(np.abs(cloud.normals[:, 2]) > math.cos(math.radians(0.5)))
+    # the bins' middles: the shortest axis 0.64 degrees from z.
+    assert np.all(np.abs(cloud.normals[:, 2]) > math.cos(math.radians(0.7)))
 
 
 def test_plain_points_have_no_gaussians(tmp_path):
