@@ -2,7 +2,8 @@
 // The library's point set: float positions relative to a double-precision
 // origin (so scans in large coordinates, such as UTM, keep their precision),
 // optional per-point colour and intensity, what LiDAR files carry besides
-// (classification, return number, GPS time), a scan id per point, the
+// (classification, return number, GPS time), what a Gaussian splat capture
+// knows of each Gaussian (opacity, size, rotation), a scan id per point, the
 // range-grid cell a point came from, and the sampling interval.
 
 #include <cstdint>
@@ -57,10 +58,12 @@ struct PointCloud {
   /// (typically 0..1), PLY's and PCD's field converted to float.
   std::vector<float> intensities;
   /// Empty, or one per point: the normal the file gives (PLY `nx ny nz`,
-  /// PCD `normal_x normal_y normal_z`), world axes, as written (normally
-  /// unit length; not oriented by the library). (0, 0, 0) where a merged
-  /// scan had none or the file's value was not finite: such a point adds
-  /// nothing to pass one's average (NormalMode::File).
+  /// PCD `normal_x normal_y normal_z`; a Gaussian splat's shortest axis),
+  /// world axes, as written (normally unit length; not oriented by the
+  /// library). (0, 0, 0) where a merged scan had none, the file's value was
+  /// not finite or a Gaussian has no distinct shortest axis: such a point
+  /// adds nothing to pass one's average (NormalMode::File). A file whose
+  /// normals are all (0, 0, 0) has none.
   std::vector<glm::vec3> normals;
   /// Empty, or one per point: the LAS class (ASPRS codes: 2 ground, 6
   /// building...; 5 bits in point formats 0-5, 8 in 6-10). 0 where a
