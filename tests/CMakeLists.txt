@@ -54,7 +54,8 @@ set_tests_properties(io PROPERTIES LABELS io TIMEOUT 600)
 add_test(NAME unit COMMAND pbpr_unit_tests)
 
 pbpr_test(pbpr_fast_reader_tests SOURCES test_fast_ply.cpp test_fast_pcd.cpp test_formats.cpp
-  fast_readers_common.cpp)
+  test_splat_reader.cpp fast_readers_common.cpp)
+target_link_libraries(pbpr_fast_reader_tests PRIVATE pbpr_splat_scene)
 add_test(NAME fast_readers COMMAND pbpr_fast_reader_tests --gtest_filter=-Formats.*)
 # The format table: every file of PBPR_DATA_DIR through every reader of its row.
 add_test(NAME formats COMMAND pbpr_fast_reader_tests --gtest_filter=Formats.*)
@@ -62,12 +63,15 @@ set_tests_properties(formats PROPERTIES LABELS io TIMEOUT 600)
 set_tests_properties(fast_readers PROPERTIES LABELS io TIMEOUT 600)
 
 # LAS and PTX: laspy's files under PBPR_DATA_DIR/las, and files written here.
-pbpr_test(pbpr_scan_format_tests SOURCES test_las.cpp test_las_cli.cpp test_ptx.cpp)
-target_link_libraries(pbpr_scan_format_tests PRIVATE nlohmann_json::nlohmann_json)
+pbpr_test(pbpr_scan_format_tests SOURCES test_las.cpp test_las_cli.cpp test_ptx.cpp
+  test_splat_cli.cpp)
+target_link_libraries(pbpr_scan_format_tests PRIVATE nlohmann_json::nlohmann_json pbpr_splat_scene)
 target_compile_definitions(pbpr_scan_format_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_scan_format_tests pbpr-batch)
 add_test(NAME las COMMAND pbpr_scan_format_tests --gtest_filter=Las*:PointCloudLidar*)
 add_test(NAME ptx COMMAND pbpr_scan_format_tests --gtest_filter=Ptx*)
+# Gaussian splat scenes through info and convert (the readers' tests are in fast_readers).
+add_test(NAME splat_cli COMMAND pbpr_scan_format_tests --gtest_filter=SplatCli*)
 # Writing LAS and LAZ: the shared LAS files and built-in clouds written and
 # read back, the header, the round trip through LAZ, convert's options.
 pbpr_test(pbpr_las_writing_tests SOURCES test_las_writing.cpp test_laz_writing.cpp
@@ -76,7 +80,7 @@ target_include_directories(pbpr_las_writing_tests PRIVATE "${PROJECT_SOURCE_DIR}
 target_compile_definitions(pbpr_las_writing_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_las_writing_tests pbpr-batch)
 add_test(NAME las_writing COMMAND pbpr_las_writing_tests)
-set_tests_properties(las ptx las_writing PROPERTIES LABELS "io;cli" TIMEOUT 600)
+set_tests_properties(las ptx splat_cli las_writing PROPERTIES LABELS "io;cli" TIMEOUT 600)
 
 # LAZ: the shared .laz files against their .las twins, files compressed
 # here (tools/laz_bytes), damaged files through the library and the CLI.
@@ -177,7 +181,7 @@ add_test(NAME turntable COMMAND pbpr_turntable_tests)
 set_tests_properties(turntable PROPERTIES LABELS "gl;cli" TIMEOUT 600)
 
 pbpr_test(pbpr_cli_tests SOURCES test_cli.cpp test_color_cli.cpp test_cli_messages.cpp
-          test_geo_cameras_cli.cpp test_cli_output.cpp test_splat_cli.cpp)
+          test_geo_cameras_cli.cpp test_cli_output.cpp test_splat_up_axis_cli.cpp)
 target_link_libraries(pbpr_cli_tests PRIVATE nlohmann_json::nlohmann_json pbpr_splat_scene)
 target_compile_definitions(pbpr_cli_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_cli_tests pbpr-batch)
