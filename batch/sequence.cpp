@@ -279,6 +279,7 @@ nlohmann::json startManifest(const fs::path& path, const RenderArgs& args, const
                    {"width", plan.width},
                    {"height", plan.height},
                    {"effect", args.effect},
+                   {"up_axis", args.upAxis},
                    {"aovs", t.aovs},
                    {"style", nlohmann::json::parse(toJson(plan.style))}});
   const std::string settingsHash = textHash(settings.dump());
