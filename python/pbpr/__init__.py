@@ -34,12 +34,13 @@ __all__ = [
 ]
 
 
-def turntable(renderer, frames=36, width=512, height=512, *, axis="y", elevation=15.0,
+def turntable(renderer, frames=36, width=512, height=512, *, axis="up", elevation=15.0,
               distance=None, fov=40.0, effect="painterly", style="default", seed=1,
               overrides=None, **kwargs):
     """The frames of a turn round the renderer's cloud, as pbpr-batch turntable
     renders them: a generator of `frames` images (H x W x 3 uint8 RGB), frame f
-    seen from 360 f / frames degrees about `axis` ("x", "y" or "z"), `elevation`
+    seen from 360 f / frames degrees about `axis` ("up": the renderer's
+    up_axis, +y but for a Gaussian splat capture; or "x", "y", "z"), `elevation`
     degrees above the turn's plane, at `distance` (None: framing the cloud).
     effect, style, seed, overrides and keywords as Renderer.render.
 

@@ -129,8 +129,11 @@ renderer from one thread at a time (its GL context is bound to a thread).)doc")
            "Uploads a copy of the cloud (replacing the previous one)")
       .def("default_camera", &PyRenderer::defaultCamera, py::arg("aspect") = 1.0,
            "A camera that frames the cloud at the aspect ratio width / height")
+      .def_property("up_axis", &PyRenderer::upAxis, &PyRenderer::setUpAxis,
+                    "The world axis up on screen: '+y', or the one a Gaussian splat capture's "
+                    "surfaces give ('-y' for most); set it to one of auto, +x, -x, +y, -y, +z, -z")
       .def("turntable_camera", &PyRenderer::turntableCamera, py::arg("angle"),
-           py::arg("aspect") = 1.0, py::arg("axis") = "y", py::arg("elevation") = 15.0,
+           py::arg("aspect") = 1.0, py::arg("axis") = "up", py::arg("elevation") = 15.0,
            py::arg("distance") = py::none(), py::arg("fov") = 40.0,
            "The camera of pbpr-batch turntable at `angle` degrees round the orbit")
       .def("render", &PyRenderer::render, py::arg("camera"), py::arg("width"), py::arg("height"),

@@ -106,6 +106,23 @@ class PyRenderer {
     return live().defaultCamera(a);
   }
 
+  std::string upAxis() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return std::string(toString(live().upAxis()));
+  }
+
+  void setUpAxis(const py::object& axis) {
+    const std::string name = stringArg(axis, "up_axis");
+    UpAxis up = UpAxis::Auto;
+    try {
+      up = parseUpAxis(name);
+    } catch (const UsageError& e) {
+      throw py::value_error(e.what());
+    }
+    const std::lock_guard<std::mutex> lock(mutex_);
+    live().setUpAxis(up);
+  }
+
   Camera turntableCamera(const py::object& angle, const py::object& aspect, const py::object& axis,
                          const py::object& elevation, const py::object& distance,
                          const py::object& fov) {
@@ -113,9 +130,15 @@ class PyRenderer {
     const float a = aspectFrom(aspect);
     app::TurntableOrbit orbit;
     const std::string axisName = stringArg(axis, "axis");
-    if (axisName != "x" && axisName != "y" && axisName != "z")
-      throw py::value_error("axis must be x, y or z, got '" + axisName + "'");
-    orbit.axis = axisName.front();
+    if (axisName != "up" && axisName != "x" && axisName != "y" && axisName != "z")
+      throw py::value_error("axis must be x, y or z (or up: the up axis), got '" + axisName + "'");
+    if (axisName == "up") {
+      // The cloud's up axis (Renderer.up_axis), up on screen.
+      const std::lock_guard<std::mutex> lock(mutex_);
+      orbit = app::orbitAbout(live().upAxis());
+    } else {
+      orbit.axis = axisName.front();
+    }
     orbit.elevationDegrees = finiteFloatArg(elevation, "elevation");
     if (!(orbit.elevationDegrees > -90.0f && orbit.elevationDegrees < 90.0f))
       throw py::value_error("elevation must be in (-90, 90) degrees");
