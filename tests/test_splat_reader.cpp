@@ -280,6 +280,23 @@ TEST(SplatReader, ASplatFileOfPartRecordsIsRefusedNamingTheFile) {
   }
 }
 
+TEST(SplatReader, ACompressedSplatPlyIsRefusedSayingWhatItIs) {
+  std::string bytes =
+      "ply\nformat binary_little_endian 1.0\nelement chunk 1\nproperty float min_x\n"
+      "element vertex 2\nproperty uint packed_position\nproperty uint packed_rotation\n"
+      "end_header\n";
+  bytes += std::string(4 + 2 * 8, '\0');
+  const std::string path = test::readers::write("capture.compressed.ply", bytes);
+  try {
+    read(path);
+    FAIL() << "read a compressed splat PLY";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path), std::string::npos) << m;
+    EXPECT_NE(m.find("compressed Gaussian splat PLY"), std::string::npos) << m;
+  }
+}
+
 TEST(SplatReader, TheSplatArraysGoThroughKeepAppendAndValidate) {
   PointCloud a;
   a.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};

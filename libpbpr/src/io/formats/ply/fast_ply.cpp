@@ -478,11 +478,27 @@ void describeGaussians(const std::string& path, const VertexLayout& L, ReadConte
   }
 }
 
+// A compressed splat PLY (PlayCanvas's: an `element chunk` of bounds, then
+// vertices of `packed_position`, `packed_rotation` ... words) holds no x y z
+// a reader could take: refused with what it is.
+void refuseCompressedSplats(const std::string& path, const PlyHeader& h) {
+  if (h.elements.empty() || h.elements.front().name != "chunk") return;
+  for (const PlyElement& e : h.elements) {
+    if (e.name == "vertex" && e.find("packed_position") != nullptr) {
+      throw Error(path +
+                  ": a compressed Gaussian splat PLY (an element chunk, then vertices of "
+                  "packed_position words), which libpbpr does not read: write it out as a 3DGS "
+                  "PLY first (e.g. with splat-transform)");
+    }
+  }
+}
+
 }  // namespace
 
 template <class Sink>
 bool readPlyFast(const std::string& path, ReadContext& context, Sink& sink) {
   const PlyHeader h = readPlyHeader(path);
+  refuseCompressedSplats(path, h);
   const std::optional<VertexLayout> layout = planVertices(h);
   if (!layout) return false;
   if (h.format == PlyHeader::Format::Ascii) {
