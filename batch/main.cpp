@@ -158,6 +158,17 @@ void addMemoryLimitOption(CLI::App& cmd, RenderArgs& render) {
       ->check(completions(Complete::Nothing));
 }
 
+// --up-axis: which world axis is up on screen (render, turntable and path:
+// the default camera, the turn, the key light; paths: the keys).
+void addUpAxisOption(CLI::App& cmd, std::string& upAxis) {
+  app::addOption(cmd, "--up-axis", upAxis,
+                 "The world axis up on screen (the default camera's, the turn's, the key "
+                 "light's): auto (the data's: a Gaussian splat capture's is found from its "
+                 "surfaces, else +y), +x, -x, +y, -y, +z or -z")
+      ->check(CLI::IsMember(upAxisNames()))
+      ->check(completions(upAxisNames()));
+}
+
 // Options that mean the same in render and turntable.
 void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
   const auto option = [&cmd](const std::string& name, auto& value, const std::string& help) {
@@ -236,6 +247,7 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
       ->check(completions(Complete::Nothing));
   option("--seed", render.seed, "Seed of the strokes' jitter and placement");
   addMemoryLimitOption(cmd, render);
+  addUpAxisOption(cmd, render.upAxis);
   render.cmd = &cmd;
 }
 
@@ -311,7 +323,8 @@ CLI::App* addTurntableCommand(CLI::App& program, RenderArgs& turn, TurntableArgs
       ->required()
       ->check(pbpr::app::completions(pbpr::app::Complete::Folders));
   pbpr::app::addOption(*turntableCmd, "--frames", turntable.frames, "Frames in one turn");
-  pbpr::app::addOption(*turntableCmd, "--axis", turntable.axis, "Axis of the turn: x, y or z")
+  pbpr::app::addOption(*turntableCmd, "--axis", turntable.axis,
+                       "Axis of the turn: x, y or z (up on screen; default: the up axis)")
       ->check(pbpr::app::completions({"x", "y", "z"}));
   pbpr::app::addOption(*turntableCmd, "--elevation", turntable.elevation,
                        "Camera elevation above the turn's plane, degrees");
@@ -382,6 +395,7 @@ CLI::App* addPathsCommand(CLI::App& program, pbpr::cli::PathTemplateArgs& templ)
       ->check(CLI::Range(0.01f, 179.0f));
   pbpr::app::addOption(*pathsCmd, "--aspect", templ.aspect,
                        "Width / height of the frames the path is for (framing distance)");
+  addUpAxisOption(*pathsCmd, templ.upAxis);
   pathsCmd
       ->add_option("--style", templ.style,
                    "The style the path file names: a built-in style (" +
@@ -439,7 +453,8 @@ int main(int argc, char** argv) {
   convertCmd
       ->add_option("-o,--output", convert.output,
                    "Output file: .ply (binary little-endian, x y z float, or double for "
-                   "geo-referenced clouds, red green blue and intensity when present), .las or "
+                   "geo-referenced clouds, red green blue, intensity and normals when present, "
+                   "a splat capture's Gaussians as 3DGS properties), .las or "
                    ".laz (LASzip-compressed), .copc.laz (COPC 1.0: an octree of LAZ chunks, "
                    "docs/input.md)")
       ->required();

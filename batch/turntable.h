@@ -12,7 +12,7 @@ namespace pbpr::cli {
 struct TurntableArgs {
   SequenceArgs sequence;
   int frames = 36;
-  std::string axis = "y";
+  std::string axis;  ///< --axis; empty: the up axis's (--up-axis, else the cloud's)
   float elevation = 15.0f;
   std::string distance = "auto";
 };

@@ -126,6 +126,8 @@ add_library(pbpr SHARED
   src/io/formats/ply/ply_vertex_lists.cpp
   src/io/formats/ply/fast_ply.cpp
   src/io/formats/ply/ply_writer.cpp
+  src/io/formats/splat/gaussian.cpp
+  src/io/formats/splat/splat_reader.cpp
   src/io/formats/pcd/pcd_header.cpp
   src/io/formats/pcd/pcd_body.cpp
   src/io/formats/pcd/fast_pcd.cpp
@@ -169,6 +171,7 @@ add_library(pbpr SHARED
   src/builtin/builtin_dense.cpp
   src/processing/denoise_options.cpp
   src/processing/voxel_limit.cpp
+  src/processing/splat_scene.cpp
   src/image/alpha.cpp
   src/image/image_io.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"

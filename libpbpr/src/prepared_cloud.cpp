@@ -5,13 +5,35 @@
 #include "prepared_cloud.h"
 
 #include <pbpr/denoise.h>
+#include <pbpr/splats.h>
 
 #include "framing.h"
+#include "processing/splat_points.h"
 
 namespace pbpr {
 
-PreparedCloud::PreparedCloud(PointCloud&& cloud) : impl_(std::make_unique<Impl>()) {
+PreparedCloud::PreparedCloud(PointCloud&& cloud)
+    : PreparedCloud(std::move(cloud), kDefaultMinOpacity) {}
+
+PreparedCloud::PreparedCloud(PointCloud&& cloud, float minOpacity)
+    : impl_(std::make_unique<Impl>()) {
   cloud.validate();
+  if (cloud.hasOpacity() || cloud.hasSplats()) {
+    // The scene is kept whole, so that another threshold can choose again.
+    impl_->splatScene = cloud;
+    impl_->minOpacity = minOpacity;
+    const SplatSelection painted = selectPaintedSplats(cloud, minOpacity);
+    const bool dropped = painted.kept.size() < cloud.size();
+    if (dropped) cloud.keep(painted.kept);
+    impl_->up = detectUpAxis(cloud);
+    // Measured again below on the points painted: the faint Gaussians,
+    // near the surfaces, made the spacing look finer than it is, and the
+    // large ones' points fill what their few centres would leave open.
+    if (spreadLargeSplats(cloud) > 0 || dropped) {
+      cloud.samplingInterval = 0.0;
+      for (ScanInfo& scan : cloud.scans) scan.samplingInterval = 0.0;
+    }
+  }
   if (cloud.samplingInterval <= 0.0 && cloud.size() >= 2) computeSamplingInterval(cloud);
   // The anchors keep the input's order (a cloud's strokes do not depend on
   // how the level of detail binned its points) up to kAnchorPoolPoints.

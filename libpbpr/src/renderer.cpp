@@ -42,9 +42,11 @@ PointAccumulation& Renderer::Impl::accumulation(PointPath path, FrameStats& stat
 void Renderer::Impl::prepare(const EibprSettings& settings) {
   settings.validate();
   context.makeCurrent();
+  if (splatScene && settings.minOpacity != splatMinOpacity) chooseSplats(settings.minOpacity);
   if (!cloud) cloud.emplace(PointCloud{});
   attributes.show(settings, host, *cloud, anchors);
   shading = shadingOf(settings, attributes.normalColor());
+  if (!shading.headlight) shading.keyLight = turnedToUpAxis(up, shading.keyLight);
 }
 
 void Renderer::Impl::requireSurfacePoints() const {
@@ -213,8 +215,20 @@ void Renderer::setPointCloud(PointCloud&& cloud) {
 
 void Renderer::setPointCloud(PreparedCloud&& prepared) {
   if (!prepared.impl_) throw Error("setPointCloud: a moved-from PreparedCloud");
-  Impl& s = *impl_;
-  PreparedCloud::Impl& p = *prepared.impl_;
+  impl_->install(*prepared.impl_);
+  prepared.impl_.reset();
+}
+
+void Renderer::Impl::chooseSplats(float minOpacity) {
+  // The same scene: it keeps the up axis it is shown with.
+  const UpAxis shown = up;
+  PreparedCloud again(std::move(*splatScene), minOpacity);
+  install(*again.impl_);
+  up = shown;
+}
+
+void Renderer::Impl::install(PreparedCloud::Impl& p) {
+  Impl& s = *this;
   s.context.makeCurrent();
   s.cloud.reset();
   s.stream.reset();
@@ -228,7 +242,9 @@ void Renderer::setPointCloud(PreparedCloud&& prepared) {
   s.framing = p.framing;
   s.origin = s.host.origin;
   s.samplingInterval = s.host.samplingInterval;
-  prepared.impl_.reset();
+  s.up = s.detectedUp = p.up;
+  s.splatScene = std::move(p.splatScene);
+  s.splatMinOpacity = p.minOpacity;
   s.cloud.emplace(s.host);
   s.attributes.reset(s.host);
   if (s.samplingInterval <= 0.0) {
@@ -251,9 +267,18 @@ WorldSphere Renderer::framingSphere() const {
   return {impl_->origin + glm::dvec3(impl_->framing.centre), impl_->framing.radius};
 }
 
-Camera Renderer::defaultCamera(float aspect) const {
+Camera Renderer::defaultCamera(float aspect, UpAxis up) const {
   const WorldSphere s = framingSphere();
-  return Camera::framing(s.centre, s.radius, aspect);
+  if (up == UpAxis::Auto) up = impl_->up;
+  return Camera::framing(s.centre, s.radius, aspect, 40.0f, viewDirection(up), upVector(up));
+}
+
+UpAxis Renderer::upAxis() const {
+  return impl_->up;
+}
+
+void Renderer::setUpAxis(UpAxis up) {
+  impl_->up = up == UpAxis::Auto ? impl_->detectedUp : up;
 }
 
 double Renderer::samplingInterval() const {

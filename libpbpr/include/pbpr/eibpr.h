@@ -16,6 +16,7 @@
 // 32-bit fixed point, order-independent).
 
 #include <pbpr/coloring.h>
+#include <pbpr/splats.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -72,6 +73,10 @@ struct EibprSettings {
   float splatScale =
       1.25f;  ///< splat radius in buffer-pixel footprints (x 0.75: through the corners at 1)
   NormalMode normals = NormalMode::Pca;
+  /// A Gaussian splat scene's Gaussians below this opacity are not painted
+  /// (pbpr/splats.h: selectPaintedSplats, which also leaves out the
+  /// floaters); [0, 1]. Clouds without opacities are drawn whole.
+  float minOpacity = kDefaultMinOpacity;
   SurfaceMode surface = SurfaceMode::Hybrid;
   PointPath pointPath = PointPath::Auto;
   /// Level of detail: where the cloud is denser than the buffer needs, each
@@ -106,7 +111,8 @@ struct EibprSettings {
   LightMode light = LightMode::Key;
   /// Direction toward the key light in world coordinates (any length > 0):
   /// by default from the upper left, in front of the default view (which
-  /// looks down -z with y up). Surfaces that face away from it get a fill
+  /// looks down -z with y up); for a cloud shown with another up axis
+  /// (Renderer::upAxis) turned with it (turnedToUpAxis). Surfaces that face away from it get a fill
   /// from the opposite side (docs/eibpr.md).
   glm::vec3 keyLight{-0.4f, 0.5f, 0.77f};
 
