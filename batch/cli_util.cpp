@@ -74,7 +74,7 @@ std::string lowerExtension(const std::string& path) {
 
 void addInputOptions(CLI::App& cmd, InputArgs& args) {
   cmd.add_option("INPUT", args.inputs,
-                 "Point files (.ply .pcd .las .ptx .obj .xyz .txt .pts .csv), Stanford .conf "
+                 "Point files (.ply .pcd .las .ptx .e57 .obj .xyz .txt .pts .csv), Stanford .conf "
                  "alignments or builtin:NAME (builtin:scene, builtin:sphere, builtin:dense:N); "
                  "several are merged, each file a scan")
       ->required()

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "common/main.h"
 
@@ -90,10 +91,100 @@ void printLaz(const std::string& input, const std::map<std::string, std::string>
             << "), items " << m.at("laz.items") << "\n";
 }
 
+// The E57 facts of an input's metadata ("e57.*", written by the E57
+// reader): the file's, then one entry per data3D scan.
+struct E57Facts {
+  const std::map<std::string, std::string>& metadata;
+
+  bool present() const { return metadata.count("e57.version") != 0; }
+  std::string text(const std::string& key) const {
+    const auto it = metadata.find("e57." + key);
+    return it == metadata.end() ? std::string() : it->second;
+  }
+  std::size_t scans() const { return std::stoul(text("scans")); }
+  std::string scan(std::size_t k, const char* key) const {
+    return text("scan." + std::to_string(k) + "." + key);
+  }
+  std::vector<double> numbers(std::size_t k, const char* key) const {
+    std::istringstream in(scan(k, key));
+    std::vector<double> v;
+    for (double x = 0.0; in >> x;) v.push_back(x);
+    return v;
+  }
+};
+
+nlohmann::json e57ScanJson(const E57Facts& e57, std::size_t k) {
+  nlohmann::json s = {{"index", k},
+                      {"name", e57.scan(k, "name")},
+                      {"guid", e57.scan(k, "guid")},
+                      {"coordinates", e57.scan(k, "coordinates")},
+                      {"records", std::stoull(e57.scan(k, "records"))},
+                      {"points", std::stoull(e57.scan(k, "points"))},
+                      {"invalid", std::stoull(e57.scan(k, "invalid"))},
+                      {"fields", e57.scan(k, "fields")}};
+  if (!e57.scan(k, "rotation").empty()) {
+    s["rotation"] = e57.numbers(k, "rotation");
+    s["translation"] = e57.numbers(k, "translation");
+  }
+  for (const char* key : {"description", "sensor_vendor", "sensor_model", "sensor_serial"}) {
+    if (!e57.scan(k, key).empty()) s[key] = e57.scan(k, key);
+  }
+  if (!e57.scan(k, "bounds_min").empty()) {
+    s["bounds"] = {{"min", e57.numbers(k, "bounds_min")}, {"max", e57.numbers(k, "bounds_max")}};
+  }
+  if (!e57.scan(k, "grid").empty()) s["grid"] = e57.numbers(k, "grid");
+  return s;
+}
+
+nlohmann::json e57Json(const E57Facts& e57) {
+  nlohmann::json j = {{"version", e57.text("version")},
+                      {"guid", e57.text("guid")},
+                      {"library", e57.text("library")},
+                      {"scans", nlohmann::json::array()}};
+  for (std::size_t k = 0; k < e57.scans(); ++k) {
+    // A scan the reader did not reach (an error stopped it) has no counts.
+    if (e57.scan(k, "points").empty()) continue;
+    j["scans"].push_back(e57ScanJson(e57, k));
+  }
+  return j;
+}
+
+// What an E57 input holds: a line for the file, two per scan.
+void printE57(const std::string& input, const E57Facts& e57) {
+  const std::size_t n = e57.scans();
+  std::cout << "E57 " << e57.text("version") << " " << input << ": " << n
+            << (n == 1 ? " scan" : " scans");
+  if (!e57.text("library").empty()) std::cout << ", written by " << e57.text("library");
+  std::cout << "\n";
+  for (std::size_t k = 0; k < n; ++k) {
+    std::cout << "  scan " << k;
+    if (!e57.scan(k, "name").empty()) std::cout << " '" << e57.scan(k, "name") << "'";
+    std::cout << ": " << e57.scan(k, "records") << " records, " << e57.scan(k, "points")
+              << " points (" << e57.scan(k, "invalid") << " invalid), "
+              << e57.scan(k, "coordinates");
+    if (!e57.scan(k, "grid").empty()) {
+      const std::vector<double> g = e57.numbers(k, "grid");
+      std::cout << ", grid " << g.at(0) << " x " << g.at(1);
+    }
+    if (e57.scan(k, "rotation").empty()) {
+      std::cout << ", no pose";
+    } else {
+      std::cout << ", rotation (w x y z) " << e57.scan(k, "rotation") << ", translation "
+                << e57.scan(k, "translation");
+    }
+    std::string sensor;
+    for (const char* key : {"sensor_vendor", "sensor_model", "sensor_serial"}) {
+      if (!e57.scan(k, key).empty()) sensor += (sensor.empty() ? "" : " ") + e57.scan(k, key);
+    }
+    if (!sensor.empty()) std::cout << ", sensor " << sensor;
+    std::cout << "\n    fields: " << e57.scan(k, "fields") << "\n";
+  }
+}
+
 // The other formats' facts (a PTX file's scanner poses), one line each.
 void printMetadata(const std::string& input, const std::map<std::string, std::string>& metadata) {
   for (const auto& [key, value] : metadata) {
-    if (key.rfind("las.", 0) != 0 && key.rfind("laz.", 0) != 0)
+    if (key.rfind("las.", 0) != 0 && key.rfind("laz.", 0) != 0 && key.rfind("e57.", 0) != 0)
       std::cout << "  " << input << " " << key << ": " << value << "\n";
   }
 }
@@ -126,6 +217,7 @@ void printInfoJson(const PointCloud& cloud, const LoadReport& report, const glm:
     if (!in.metadata.empty()) j["inputs"].back()["metadata"] = in.metadata;
     if (LasFacts las{in.metadata}; las.present()) j["inputs"].back()["las"] = lasJson(las);
     if (hasLaz(in.metadata)) j["inputs"].back()["laz"] = lazJson(in.metadata);
+    if (E57Facts e57{in.metadata}; e57.present()) j["inputs"].back()["e57"] = e57Json(e57);
   }
   j["scan_details"] = nlohmann::json::array();
   for (const ScanInfo& s : cloud.scans) {
@@ -185,6 +277,7 @@ void printInfoText(const PointCloud& cloud, const LoadReport& report, const glm:
   for (const LoadReport::Input& in : report.inputs) {
     if (LasFacts las{in.metadata}; las.present()) printLas(in.input, las);
     if (hasLaz(in.metadata)) printLaz(in.input, in.metadata);
+    if (E57Facts e57{in.metadata}; e57.present()) printE57(in.input, e57);
     printMetadata(in.input, in.metadata);
   }
   if (report.denoise.empty()) {

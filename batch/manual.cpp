@@ -19,7 +19,7 @@ app::Manual batchManual() {
       "turntable, dolly, crane or fly-over of a cloud as a path file to start from), "
       "converts inputs to binary PLY, LAS, LAZ or COPC (convert), compares images (compare) and "
       "reports the GL context (gl-info).",
-      "INPUT is a point file (PLY, PCD, LAS 1.0 to 1.4, PTX, OBJ vertices, text XYZ[RGB]), a "
+      "INPUT is a point file (PLY, PCD, LAS 1.0 to 1.4, PTX, E57, OBJ vertices, text XYZ[RGB]), a "
       "Stanford .conf alignment, or builtin:scene, builtin:sphere or builtin:dense:N (a scanned "
       "surface of N points, e.g. builtin:dense:20M); several INPUTs are merged, each file a scan. "
       "Write negative coordinates with '=': --eye=-1,0,3.",

@@ -2,12 +2,13 @@
 # pbpr-microbench: Google Benchmark timings of library functions without GL.
 # Neither is part of the test suite; bench_smoke only proves pbpr-bench runs,
 # bench_scale_smoke that a scale row (a child process) reports its figures,
-# bench_load_smoke that the LAS and LAZ load rows report theirs,
+# bench_load_smoke that the LAS, LAZ and E57 load rows report theirs,
 # bench_soak_smoke that a short --soak reports no growth.
 add_executable(pbpr-bench main.cpp measure.cpp report.cpp scale.cpp scale_copc.cpp plot.cpp soak.cpp
                           popping.cpp load.cpp)
+# The E57 load row writes its file with pbpr_e57_writer (tools/e57_writer).
 target_link_libraries(pbpr-bench PRIVATE pbpr_app pbpr::pbpr CLI11::CLI11 nlohmann_json::nlohmann_json
-                                         opencv_imgproc)
+                                         opencv_imgproc pbpr_e57_writer)
 # The --scale-file PLY (300 MB at 20 M points) lives in the build tree, where
 # later runs find it.
 target_compile_definitions(pbpr-bench PRIVATE PBPR_BENCH_DATA_DIR="${PBPR_DATA_DIR}"
@@ -54,7 +55,7 @@ if(PBPR_BUILD_TESTS)
     FAIL_REGULAR_EXPRESSION "\"ok\": false"
     LABELS gl
     TIMEOUT 120)
-  # The load rows of a 100k-point cloud: LAS and LAZ written, loaded, drawn.
+  # The load rows of a 100k-point cloud: LAS, LAZ and E57 written, loaded, drawn.
   add_test(NAME bench_load_smoke
     COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:pbpr-bench>
             -P ${CMAKE_CURRENT_SOURCE_DIR}/load_smoke.cmake)

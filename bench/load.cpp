@@ -1,4 +1,4 @@
-// pbpr-bench's load rows (load.h): LAS against LAZ of one cloud.
+// pbpr-bench's load rows (load.h): LAS against LAZ of one cloud, and E57.
 #include "load.h"
 
 #include <pbpr/builtin.h>
@@ -15,6 +15,7 @@
 
 #include "common/options.h"
 #include "common/timing.h"
+#include "e57_writer.h"
 
 namespace pbpr::bench {
 namespace {
@@ -47,12 +48,21 @@ void timeLoads(const std::string& path, int runs, LoadRow& row) {
   row.loadCpuMs = median(cpu);
 }
 
+// The cloud as `format`: LAS or LAZ by the library's writer, E57 (its
+// coordinates alone, double cartesian: the case the row is to time) by
+// tools/e57_writer.
 LoadRow writeRow(const PointCloud& cloud, const fs::path& dir, const std::string& format) {
   LoadRow row;
   row.format = format;
   row.path = (dir / ("cloud." + format)).string();
   const auto t0 = app::Clock::now();
-  writePointCloudLas(row.path, cloud);
+  if (format == "e57") {
+    test::writeE57Cartesian(row.path, cloud.size(), [&](std::uint64_t i) {
+      return cloud.world(static_cast<std::size_t>(i));
+    });
+  } else {
+    writePointCloudLas(row.path, cloud);
+  }
   row.writeMs = app::msSince(t0);
   row.bytes = fs::file_size(row.path);
   std::cerr << kProgram << ": wrote " << row.path << " (" << row.bytes / 1000000 << " MB) in "
@@ -63,19 +73,20 @@ LoadRow writeRow(const PointCloud& cloud, const fs::path& dir, const std::string
 }  // namespace
 
 double LoadComparison::firstFrameRatio() const {
-  if (rows.size() != 2 || !rows[0].firstFrame || !rows[1].firstFrame) return 0.0;
+  if (rows.size() < 2 || !rows[0].firstFrame || !rows[1].firstFrame) return 0.0;
   const double las = rows[0].firstFrame->firstFrameMs;
   return las > 0.0 ? rows[1].firstFrame->firstFrameMs / las : 0.0;
 }
 
 void addLoadOptions(CLI::App& program, LoadArgs& load) {
   app::addOption(program, "--load-input", load.input,
-                 "Load rows: INPUT (e.g. builtin:dense:20M) written once as LAS and as LAZ, each "
-                 "loaded (M points/s) and its first frame drawn in a child process");
+                 "Load rows: INPUT (e.g. builtin:dense:20M) written once as LAS, as LAZ and as "
+                 "E57 (double cartesian), each loaded (M points/s) and its first frame drawn in a "
+                 "child process");
   app::addOption(program, "--load-runs", load.runs, "Loads of each file for the load rows (median)")
       ->check(CLI::Range(1, 100));
   program.add_flag("--load-keep", load.keep,
-                   "Keep the load rows' LAS and LAZ files (in --scratch-dir) after the run");
+                   "Keep the load rows' LAS, LAZ and E57 files (in --scratch-dir) after the run");
 }
 
 std::optional<LoadComparison> measureLoad(const LoadArgs& load, const Args& args) {
@@ -93,6 +104,7 @@ std::optional<LoadComparison> measureLoad(const LoadArgs& load, const Args& args
     report.pointFormat = cloud.hasColor() ? 3 : 1;
     report.rows.push_back(writeRow(cloud, dir, "las"));
     report.rows.push_back(writeRow(cloud, dir, "laz"));
+    report.rows.push_back(writeRow(cloud, dir, "e57"));
   }  // the cloud is gone before the files are timed
   for (LoadRow& row : report.rows) {
     timeLoads(row.path, load.runs, row);

@@ -1,6 +1,7 @@
 #pragma once
 // pbpr-bench's load rows (--load-input): one cloud written once as LAS and
-// as LAZ (the automatic point format: 3 with colour, 1 without) into a
+// as LAZ (the automatic point format: 3 with colour, 1 without) and as E57
+// (one scan of double cartesian coordinates, tools/e57_writer) into a
 // folder of the scratch directory, then each file loaded in this process
 // (the median of --load-runs loads, no sampling interval): M points/s and
 // the CPU time it took; and
@@ -29,10 +30,10 @@ struct LoadArgs {
 
 /// One file of the comparison.
 struct LoadRow {
-  std::string format;  ///< "las" or "laz"
+  std::string format;  ///< "las", "laz" or "e57"
   std::string path;
   std::uint64_t bytes = 0;
-  double writeMs = 0.0;  ///< writePointCloudLas, once
+  double writeMs = 0.0;  ///< writePointCloudLas (or the E57 writer), once
   double loadMs = 0.0;   ///< the median load
   /// The median load's CPU time, every thread (on a busy machine the wall
   /// time waits for the cores; this does not).
@@ -46,7 +47,7 @@ struct LoadComparison {
   std::string input;
   int pointFormat = 0;
   unsigned threads = 0;       ///< the machine's cores (what LAZ decodes on)
-  std::vector<LoadRow> rows;  ///< LAS, then LAZ
+  std::vector<LoadRow> rows;  ///< LAS, LAZ, E57
   std::vector<std::string> errors;
   /// LAZ's first frame / LAS's; 0 without both.
   double firstFrameRatio() const;

@@ -1,5 +1,5 @@
 # bench_load_smoke: the load rows of a small cloud must come back with a
-# load rate and a first frame for LAS and LAZ, and their ratio.
+# load rate and a first frame for LAS, LAZ and E57, and LAZ's ratio to LAS.
 #   cmake -DBENCH=path/to/pbpr-bench -P load_smoke.cmake
 execute_process(
   COMMAND "${BENCH}" --load-input builtin:dense:100k --load-runs 1 --scale-only --no-data
@@ -11,10 +11,10 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "pbpr-bench exited with ${rc}:\n${err}")
 endif()
 string(JSON rows ERROR_VARIABLE jsonError LENGTH "${out}" load rows)
-if(jsonError OR NOT rows EQUAL 2)
-  message(FATAL_ERROR "expected two load rows in the JSON (${jsonError}):\n${out}\n${err}")
+if(jsonError OR NOT rows EQUAL 3)
+  message(FATAL_ERROR "expected three load rows in the JSON (${jsonError}):\n${out}\n${err}")
 endif()
-foreach(i 0 1)
+foreach(i 0 1 2)
   string(JSON format GET "${out}" load rows ${i} format)
   foreach(key points mpps load_cpu_ms first_frame_ms)
     string(JSON value ERROR_VARIABLE jsonError GET "${out}" load rows ${i} ${key})

@@ -158,6 +158,7 @@ add_library(pbpr SHARED
   src/io/formats/e57/e57_xml.cpp
   src/io/formats/e57/e57_records.cpp
   src/io/formats/e57/e57_file.cpp
+  src/io/formats/e57/e57_reader.cpp
   src/io/formats/obj/obj_check.cpp
   src/io/formats/obj/obj_reader.cpp
   src/io/formats/ptx_reader.cpp

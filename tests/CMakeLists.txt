@@ -61,13 +61,16 @@ add_test(NAME formats COMMAND pbpr_fast_reader_tests --gtest_filter=Formats.*)
 set_tests_properties(formats PROPERTIES LABELS io TIMEOUT 600)
 set_tests_properties(fast_readers PROPERTIES LABELS io TIMEOUT 600)
 
-# LAS and PTX: laspy's files under PBPR_DATA_DIR/las, and files written here.
-pbpr_test(pbpr_scan_format_tests SOURCES test_las.cpp test_las_cli.cpp test_ptx.cpp)
-target_link_libraries(pbpr_scan_format_tests PRIVATE nlohmann_json::nlohmann_json)
+# LAS, PTX and E57: laspy's files under PBPR_DATA_DIR/las, the E57 files of
+# PBPR_DATA_DIR/e57, and files written here (tools/las_writer, tools/e57_writer).
+pbpr_test(pbpr_scan_format_tests SOURCES test_las.cpp test_las_cli.cpp test_ptx.cpp
+  test_e57_points.cpp)
+target_link_libraries(pbpr_scan_format_tests PRIVATE nlohmann_json::nlohmann_json pbpr_e57_writer)
 target_compile_definitions(pbpr_scan_format_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_scan_format_tests pbpr-batch)
 add_test(NAME las COMMAND pbpr_scan_format_tests --gtest_filter=Las*:PointCloudLidar*)
 add_test(NAME ptx COMMAND pbpr_scan_format_tests --gtest_filter=Ptx*)
+add_test(NAME e57_points COMMAND pbpr_scan_format_tests --gtest_filter=E57Points*)
 # Writing LAS and LAZ: the shared LAS files and built-in clouds written and
 # read back, the header, the round trip through LAZ, convert's options.
 pbpr_test(pbpr_las_writing_tests SOURCES test_las_writing.cpp test_laz_writing.cpp
@@ -76,7 +79,7 @@ target_include_directories(pbpr_las_writing_tests PRIVATE "${PROJECT_SOURCE_DIR}
 target_compile_definitions(pbpr_las_writing_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_las_writing_tests pbpr-batch)
 add_test(NAME las_writing COMMAND pbpr_las_writing_tests)
-set_tests_properties(las ptx las_writing PROPERTIES LABELS "io;cli" TIMEOUT 600)
+set_tests_properties(las ptx e57_points las_writing PROPERTIES LABELS "io;cli" TIMEOUT 600)
 
 # LAZ: the shared .laz files against their .las twins, files compressed
 # here (tools/laz_bytes), damaged files through the library and the CLI.

@@ -67,11 +67,20 @@ std::string lower(std::string s) {
   return s;
 }
 
+// The shared data's E57 files that no reader may take (e57/README.md): two
+// damaged, two without points.
+bool refusedE57(const std::string& path) {
+  const std::string name = fs::path(path).filename().string();
+  return name == "bad-crc.e57" || name == "InvalidCVHeader.e57" || name == "ZeroPoints.e57" ||
+         name == "empty.e57";
+}
+
 // Whether the shared data's file is a point file the table must read: its
-// extension's row reads, except the .txt files, which are licences.
+// extension's row reads, except the .txt files, which are licences, and
+// the E57 files made to be refused.
 bool mustBeRead(const std::string& path) {
   const std::string ext = lower(fs::path(path).extension().string());
-  if (ext == ".txt") return false;
+  if (ext == ".txt" || refusedE57(path)) return false;
   for (const FormatInfo& f : formats()) {
     if (std::find(f.extensions.begin(), f.extensions.end(), ext) != f.extensions.end())
       return f.reads;
@@ -150,18 +159,23 @@ TEST(Formats, EverySharedFileThroughEveryReaderYieldsTheSame) {
   EXPECT_GT(comparedPaths, 0u) << "no file of the shared data was read by two readers";
 }
 
+// The E57 files made to be refused are E57 files by their content, and
+// their errors name the file (tests/test_e57_points.cpp checks the rest of
+// each message).
 TEST(Formats, RefusedFilesSayWhatTheyAre) {
   const std::vector<std::string> files = sharedDataFiles();
   if (files.empty()) GTEST_SKIP() << "real data not found (PBPR_DATA_DIR=" PBPR_TEST_DATA_DIR ")";
+  std::size_t refused = 0;
   for (const std::string& path : files) {
-    const std::string ext = lower(fs::path(path).extension().string());
-    if (ext != ".e57") continue;
+    if (!refusedE57(path)) continue;
     SCOPED_TRACE(path);
-    EXPECT_EQ(formatOf(path), ext.substr(1));
+    EXPECT_EQ(formatOf(path), "e57");
     const Outcome o = loadWith(path, "auto");
     ASSERT_FALSE(o.read);
-    EXPECT_NE(o.error.find("E57"), std::string::npos) << o.error;
+    EXPECT_NE(o.error.find(path), std::string::npos) << o.error;
+    ++refused;
   }
+  EXPECT_EQ(refused, 4u);
 }
 
 TEST(Formats, TheTableNamesEachExtensionOnce) {
@@ -204,11 +218,12 @@ TEST(Formats, AFileWhoseExtensionLiesIsReadByItsContent) {
     ASSERT_EQ(o.report.warnings.size(), 1u);
     EXPECT_NE(o.report.warnings[0].find("read as ply"), std::string::npos) << o.report.warnings[0];
   }
-  // An E57 signature under a .ply name: refused, naming both.
+  // An E57 signature under a .ply name: read as E57 (a warning says so),
+  // whose reader refuses the 48 bytes that follow, naming the file.
   const std::string e57 = write("really.ply", std::string("ASTM-E57") + std::string(40, '\0'));
   const Outcome o = loadWith(e57, "auto");
   ASSERT_FALSE(o.read);
-  EXPECT_NE(o.error.find("named .ply"), std::string::npos) << o.error;
+  EXPECT_NE(o.error.find(e57), std::string::npos) << o.error;
   EXPECT_NE(o.error.find("E57"), std::string::npos) << o.error;
   // Unknown extension and content: refused, with the known extensions.
   const Outcome junk = loadWith(write("junk.dat", "nothing a reader knows\n"), "auto");

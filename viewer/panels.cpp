@@ -53,7 +53,7 @@ void slider(const char* label, float& value, float lo, float hi, const char* for
 void scenePanel(App& app) {
   ImGui::InputText("input", &app.pathField);
   tooltip(
-      "A point file (.ply .pcd .las .ptx .obj .xyz), a Stanford .conf or builtin:scene / "
+      "A point file (.ply .pcd .las .ptx .e57 .obj .xyz), a Stanford .conf or builtin:scene / "
       "builtin:sphere; or drop files on the window");
   ImGui::SameLine();
   if (ImGui::Button("Load") && !app.loader.busy()) startLoad(app, {app.pathField});

@@ -258,7 +258,7 @@ py::list formatRows() {
 void bindLoading(py::module_& m) {
   m.def("load", &load, py::arg("path"), py::arg("denoise") = py::none(), py::arg("strict") = false,
         R"doc(
-Loads a point file (PLY, PCD, LAS, PTX, XYZ/TXT/PTS/CSV, OBJ vertices,
+Loads a point file (PLY, PCD, LAS, PTX, E57, XYZ/TXT/PTS/CSV, OBJ vertices,
 Stanford .conf), a list of them (merged, each a scan) or builtin:NAME
 (e.g. "builtin:scene"), as pbpr-batch does. denoise: None, or a spec as
 --denoise takes ("light", "strong", "sor,ror", ...).

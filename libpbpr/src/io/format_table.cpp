@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "io/formats/e57/e57_reader.h"
 #include "io/point_sink.h"
 #include "io/utf8_bom.h"
 
@@ -228,12 +229,6 @@ bool probeText(std::string_view h) {
   return !lines.empty() && numbersOn(lines[0]) >= 3;
 }
 
-std::string e57Refusal(const std::string& path) {
-  return path +
-         ": an E57 file (ASTM E2807), which libpbpr recognises but does not read: convert it to "
-         "PLY, PCD or LAS first (e.g. with CloudCompare, or PDAL's readers.e57)";
-}
-
 // --- the table ---------------------------------------------------------------
 
 const FormatReader kPbprPly{"pbpr",
@@ -297,14 +292,14 @@ const std::vector<Format> kFormats = {
      true,
      false},
     {"e57",
-     "ASTM E57: recognised, not read",
+     "ASTM E57: every data3D scan, registered by its pose (cartesian or spherical)",
      {".e57"},
      "'ASTM-E57'",
      probeE57,
      true,
-     kPoints,
-     {},
-     e57Refusal,
+     kPoints | kColor | kIntensity | kNormals | kScans | kGrids | kMetadata,
+     {{"pbpr", "every E57 file, scan by scan", readE57IntoCloud, readE57IntoScan}},
+     nullptr,
      false,
      false},
     {"ptx",

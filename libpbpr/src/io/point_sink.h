@@ -29,15 +29,16 @@ void reserve(std::vector<T>& v, std::uint64_t capacity) {
 struct SinkAttributes {
   bool color = false;
   bool intensity = false;
-  bool normals = false;  ///< nx ny nz (PLY), normal_x ... (PCD)
-  bool grid = false;     ///< rows and columns (organized PCD)
-  bool lidar = false;    ///< classification and return number (LAS)
-  bool gpsTime = false;  ///< LAS
+  bool normals = false;       ///< nx ny nz (PLY), normal_x ... (PCD)
+  bool grid = false;          ///< rows and columns (organized PCD)
+  bool lidar = false;         ///< classification and return number (LAS)
+  bool returnNumber = false;  ///< a return number alone (E57's returnIndex)
+  bool gpsTime = false;       ///< LAS
 
   /// The bytes a point's LiDAR arrays and normals take (cloudBytes counts
   /// the rest).
   std::uint64_t extraBytes() const {
-    return (lidar ? 2 : 0) + (gpsTime ? 8 : 0) + (normals ? 12 : 0);
+    return (lidar ? 2 : returnNumber ? 1 : 0) + (gpsTime ? 8 : 0) + (normals ? 12 : 0);
   }
 };
 
@@ -59,6 +60,7 @@ class AttributeSink {
     arrays_.classifications.push_back(classification);
     arrays_.returnNumbers.push_back(returnNumber);
   }
+  void addReturnNumber(std::uint8_t returnNumber) { arrays_.returnNumbers.push_back(returnNumber); }
   void addGpsTime(double t) { arrays_.gpsTimes.push_back(t); }
   /// Rewrites the colours added so far (LAS: 8-bit values turn out 16-bit).
   template <typename F>
@@ -82,6 +84,8 @@ class AttributeSink {
     if (a.normals) reserve(arrays_.normals, capacity);
     if (a.lidar) {
       reserve(arrays_.classifications, capacity);
+      reserve(arrays_.returnNumbers, capacity);
+    } else if (a.returnNumber) {
       reserve(arrays_.returnNumbers, capacity);
     }
     if (a.gpsTime) reserve(arrays_.gpsTimes, capacity);
