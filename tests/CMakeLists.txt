@@ -71,6 +71,8 @@ add_dependencies(pbpr_scan_format_tests pbpr-batch)
 add_test(NAME las COMMAND pbpr_scan_format_tests --gtest_filter=Las*:PointCloudLidar*)
 add_test(NAME ptx COMMAND pbpr_scan_format_tests --gtest_filter=Ptx*)
 add_test(NAME e57_points COMMAND pbpr_scan_format_tests --gtest_filter=E57Points*)
+add_test(NAME e57_render COMMAND pbpr_scan_format_tests --gtest_filter=E57Render*)
+set_tests_properties(e57_render PROPERTIES LABELS "gl;cli" TIMEOUT 120)
 # Writing LAS and LAZ: the shared LAS files and built-in clouds written and
 # read back, the header, the round trip through LAZ, convert's options.
 pbpr_test(pbpr_las_writing_tests SOURCES test_las_writing.cpp test_laz_writing.cpp

@@ -4,7 +4,8 @@
 // tools/e57_writer from known points: scans placed by their poses,
 // spherical coordinates converted, invalid records left out, intensity and
 // colour through their limits, return indices, grids, `pbpr-batch info`,
-// `convert` to PLY and LAZ, a .conf placing an E57 scan.
+// `convert` to PLY and LAZ, a .conf placing an E57 scan, `render` and
+// `turntable` drawing one.
 #include <gtest/gtest.h>
 #include <pbpr/error.h>
 #include <pbpr/io.h>
@@ -15,6 +16,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -493,4 +495,34 @@ TEST(E57Points, AConfPlacesAOneScanFile) {
   std::ofstream(conf2) << "bmesh conf_two.e57 0 0 0 0 0 0 1\n";
   const std::string e = loadError(conf2);
   EXPECT_NE(e.find("holds 2 scans"), std::string::npos) << e;
+}
+
+// --- the programs on an E57 file (GL: ctest e57_render) ----------------------
+
+// pass one of the bunny fills a good part of the frame (the normal effect
+// draws on white); a two-frame turntable writes both frames.
+TEST(E57Render, RenderAndTurntableDrawTheBunny) {
+  SHARED_E57_OR_SKIP(path, "bunnyDouble.e57");
+  const std::string png = scratch("bunny-normal.png");
+  const test::ProcessResult r =
+      batch({"render", path, "--effect", "normal", "-o", png, "--width", "96", "--height", "96"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const cv::Mat image = cv::imread(png, cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty()) << png;
+  int drawn = 0;
+  for (int y = 0; y < image.rows; ++y) {
+    for (int x = 0; x < image.cols; ++x) {
+      const cv::Vec3b c = image.at<cv::Vec3b>(y, x);
+      if (c[0] < 240 || c[1] < 240 || c[2] < 240) ++drawn;
+    }
+  }
+  EXPECT_GT(drawn, image.rows * image.cols / 5) << "the bunny covers a fifth of the frame or more";
+  const std::string dir = scratch("turntable");
+  const test::ProcessResult t =
+      batch({"turntable", path, "-o", dir, "--frames", "2", "--width", "64", "--height", "64"});
+  ASSERT_EQ(t.exitCode, 0) << t.err;
+  std::size_t frames = 0;
+  for (const auto& entry : fs::directory_iterator(dir))
+    frames += entry.path().extension() == ".png" ? 1 : 0;
+  EXPECT_EQ(frames, 2u);
 }

@@ -1,7 +1,8 @@
 // pbpr-viewer under Xvfb, scripted: the screenshot holds the rendered object
 // and the UI panel; a preset the viewer saves renders the same image in
 // pbpr-batch; clouds 1e-8 in radius and 8e8 across show as at unit size;
-// a load that fails exits 1; a COPC file streams.
+// a load that fails exits 1; a COPC file streams; an E57 file shows as
+// its points written as PLY do.
 #include <gtest/gtest.h>
 
 #include <pbpr/io.h>
@@ -173,6 +174,26 @@ TEST(Viewer, TinyAndHugeCloudsShowAsTheUnitOne) {
     EXPECT_LT(d.failingFraction, 0.02) << name;
     EXPECT_GT(d.ssim, 0.98) << name;
   }
+}
+
+// An E57 file loads in the viewer as a file dropped on it does (startLoad):
+// the same frame as its points written as PLY.
+TEST(Viewer, AnE57FileShowsAsItsPointsDo) {
+  const std::string e57 = pbpr::test::dataDir() + "/e57/bunnyDouble.e57";
+  if (pbpr::test::dataDir().empty() || !fs::exists(e57)) GTEST_SKIP() << "shared data not found";
+  pbpr::LoadOptions options;
+  options.computeSamplingInterval = false;
+  const std::string ply = out("viewer_e57_twin.ply");
+  pbpr::writePointCloudPly(ply, pbpr::loadInputs({e57}, options));
+  const cv::Mat fromE57 = viewerRender(e57, "viewer_e57.png");
+  const cv::Mat fromPly = viewerRender(ply, "viewer_e57_twin.png");
+  ASSERT_FALSE(fromE57.empty());
+  ASSERT_FALSE(fromPly.empty());
+  // The same points: the same frame, up to the software rasterizer's
+  // threads (under 2 % of the pixels more than 8 levels apart).
+  const pbpr::test::ImageDiff d = pbpr::test::diffImages(fromE57, fromPly, 8);
+  EXPECT_LT(d.failingFraction, 0.02);
+  EXPECT_GT(d.ssim, 0.98);
 }
 
 TEST(Viewer, AFlatCloudAndALineShowAndOnePointIsRefusedNamingIt) {
