@@ -144,7 +144,7 @@ TEST(E57Crc, MatchesTheCheckValueAndTheTable) {
   std::mt19937 random(57);
   std::vector<std::uint8_t> bytes(2048);
   for (auto& b : bytes) b = static_cast<std::uint8_t>(random());
-  for (std::size_t n : {0, 1, 7, 8, 9, 1020, 1021, 2047})
+  for (std::size_t n : {0, 1, 7, 8, 9, 1007, 1008, 1009, 1020, 1021, 2047})
     EXPECT_EQ(crc32c(bytes.data() + 1, n), crc32cByTable(bytes.data() + 1, n)) << n << " bytes";
 }
 
@@ -155,6 +155,8 @@ TEST(E57File, BunnyMatchesItsXml) {
   EXPECT_EQ(file.header().pageSize, 1024u);
   EXPECT_EQ(file.header().physicalLength, fs::file_size(path));
   EXPECT_EQ(file.guid(), "{19AA90ED-145E-4B3B-922C-80BC00648844}");
+  EXPECT_EQ(file.formatName(), "ASTM E57 3D Imaging Data File");
+  EXPECT_EQ(file.creationDateTime(), "9.8736938080498075e+008");
   ASSERT_EQ(file.scans().size(), 1u);
   const Scan& scan = file.scans()[0];
   EXPECT_EQ(scan.name, "bunny");
