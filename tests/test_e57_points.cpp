@@ -472,6 +472,50 @@ TEST(E57Points, CoordinatesOfEveryFieldKindAreRead) {
     EXPECT_LT(glm::length(cloud.world(i) - p[i]), 1e-6) << i;
 }
 
+// tools/e57_writer's file of every kind of scan (cartesian and spherical,
+// poses, invalid states, every field kind, limits, a grid, a scan without
+// points, zero-bit fields) against what the writer computes from its own
+// values as the standard defines the points.
+TEST(E57Points, EveryKindOfScanIsReadAsTheStandardDefinesIt) {
+  const test::E57Spec spec = test::e57EveryKindSpec(2000);
+  const std::vector<test::E57ExpectedPoint> expected = test::e57ExpectedPoints(spec);
+  const PointCloud cloud = load(written("every_kind.e57", spec));
+  ASSERT_EQ(cloud.size(), expected.size());
+  ASSERT_EQ(cloud.scans.size(), spec.scans.size());  // the scan without points stays a scan
+  std::size_t colours = 0, intensities = 0, returns = 0, cells = 0;
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const test::E57ExpectedPoint& e = expected[i];
+    ASSERT_EQ(cloud.scanIds.at(i), e.scan) << i;
+    const double far = glm::length(e.position) + 1.0;
+    ASSERT_LT(glm::length(cloud.world(i) - e.position), 1e-6 * far) << i << " scan " << e.scan;
+    if (e.colour) {
+      for (int c = 0; c < 3; ++c) {
+        const double want = std::clamp(std::round((*e.colour)[c] * 255.0), 0.0, 255.0);
+        ASSERT_EQ(cloud.colors.at(i)[c], want) << i << " channel " << c;
+      }
+      ++colours;
+    }
+    if (e.intensity) {
+      ASSERT_NEAR(cloud.intensities.at(i), *e.intensity, 1e-6) << i;
+      ++intensities;
+    }
+    if (e.returnIndex) {
+      ASSERT_EQ(cloud.returnNumbers.at(i), *e.returnIndex + 1) << i;
+      ++returns;
+    }
+    if (e.row && e.column) {
+      ASSERT_EQ(cloud.gridRows.at(i), *e.row) << i;
+      ASSERT_EQ(cloud.gridCols.at(i), *e.column) << i;
+      ++cells;
+    }
+  }
+  // Each attribute was there to compare somewhere.
+  EXPECT_GT(colours, 0u);
+  EXPECT_GT(intensities, 0u);
+  EXPECT_GT(returns, 0u);
+  EXPECT_GT(cells, 0u);
+}
+
 // A .conf places an E57 file of one scan (its pose, then the line's); one of
 // several scans is refused there, as the file registers them itself.
 TEST(E57Points, AConfPlacesAOneScanFile) {

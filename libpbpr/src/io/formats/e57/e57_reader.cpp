@@ -48,9 +48,9 @@ struct UnitMap {
 };
 
 // The range a field's values span: an integer's minimum to maximum (a
-// ScaledInteger's scaled), false for a Float, which states none.
+// ScaledInteger's scaled); false for a Float, which states none.
 bool fieldRange(const e57::Field& f, double& lo, double& hi) {
-  if (f.type == e57::FieldType::Float || f.maximum <= f.minimum) return false;
+  if (f.type == e57::FieldType::Float) return false;
   const bool scaled = f.type == e57::FieldType::ScaledInteger;
   const double a =
       static_cast<double>(f.minimum) * (scaled ? f.scale : 1.0) + (scaled ? f.offset : 0.0);
@@ -58,21 +58,22 @@ bool fieldRange(const e57::Field& f, double& lo, double& hi) {
       static_cast<double>(f.maximum) * (scaled ? f.scale : 1.0) + (scaled ? f.offset : 0.0);
   lo = std::min(a, b);
   hi = std::max(a, b);
-  return hi > lo;
+  return true;
 }
 
-// The map of a field onto 0..1: the XML's limits when they span a range,
-// else the field's own range, else (a Float without limits) 0..1.
+// The map of a field onto 0..1: the XML's limits, else the field's own
+// range, else (a Float without limits) 0..1. A range of one value maps
+// every value to 0 (what v - minimum gives; there is nothing to spread).
 UnitMap unitMap(const e57::Limits& limits, const e57::Field& field) {
   double lo = 0.0, hi = 1.0;
-  if (limits.present && limits.maximum > limits.minimum) {
+  if (limits.present) {
     lo = limits.minimum;
     hi = limits.maximum;
   } else if (!fieldRange(field, lo, hi)) {
     lo = 0.0;
     hi = 1.0;
   }
-  return {lo, 1.0 / (hi - lo)};
+  return {lo, hi > lo ? 1.0 / (hi - lo) : 0.0};
 }
 
 // Where the fields the points use sit in a scan's prototype (-1: absent),
