@@ -472,6 +472,29 @@ TEST(E57Points, CoordinatesOfEveryFieldKindAreRead) {
     EXPECT_LT(glm::length(cloud.world(i) - p[i]), 1e-6) << i;
 }
 
+// The normals extension's nor:normalX/Y/Z are the file's normals, turned
+// by the pose's rotation as the points are.
+TEST(E57Points, NormalsOfTheExtensionAreTurnedByThePose) {
+  const std::vector<glm::dvec3> p = patch(3, 1.0);
+  std::vector<double> nx(p.size(), 1.0), ny(p.size(), 0.0), nz(p.size(), 0.0);
+  ny[4] = 1.0;
+  nx[4] = 0.0;
+  test::E57Scan s = cartesianScan(p);
+  s.fields.push_back(test::e57Double("nor:normalX", nx));
+  s.fields.push_back(test::e57Double("nor:normalY", ny));
+  s.fields.push_back(test::e57Double("nor:normalZ", nz));
+  const double h = std::sqrt(0.5);
+  s.rotation = glm::dquat(h, 0.0, 0.0, h);  // 90 degrees about z: x -> y, y -> -x
+  test::E57Spec spec;
+  spec.scans.push_back(s);
+  const PointCloud cloud = load(written("normals.e57", spec));
+  ASSERT_TRUE(cloud.hasNormals());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const glm::vec3 want = i == 4 ? glm::vec3(-1.0f, 0.0f, 0.0f) : glm::vec3(0.0f, 1.0f, 0.0f);
+    EXPECT_LT(glm::length(cloud.normals[i] - want), 1e-6f) << i;
+  }
+}
+
 // tools/e57_writer's file of every kind of scan (cartesian and spherical,
 // poses, invalid states, every field kind, limits, a grid, a scan without
 // points, zero-bit fields) against what the writer computes from its own
