@@ -103,10 +103,7 @@ struct ScanLayout {
 };
 
 int slot(const e57::Scan& scan, const char* name) {
-  for (std::size_t k = 0; k < scan.prototype.size(); ++k) {
-    if (scan.prototype[k].name == name) return static_cast<int>(k);
-  }
-  return -1;
+  return scan.fieldIndex(name);
 }
 
 // The three fields of a family, or {-1, -1, -1} when not all three are there
@@ -310,17 +307,27 @@ class ScanDecoder {
 };
 
 // Where the first pass should put the cloud's origin: the centre the
-// cartesianBounds (placed by the pose) call for; endPass checks it. None
-// for floats kept as they are (endPass re-expresses those from 0) and for
-// bounds no scan has (writers leave +-1.8e308 for "not computed").
+// bounds (placed by the pose) call for; endPass checks it. A cartesian
+// scan's cartesianBounds, a spherical one's sphericalBounds (a cube of the
+// largest range around the scanner). None for floats kept as they are
+// (endPass re-expresses those from 0) and for bounds no scan has (writers
+// leave +-1.8e308 for "not computed").
 glm::dvec3 originHint(const e57::Scan& scan, const ScanLayout& L) {
   constexpr double kFarthest = 1e12;
-  if (!scan.hasCartesianBounds || L.spherical || L.floats) return glm::dvec3(0.0);
+  glm::dvec3 boxMin(0.0), boxMax(0.0);
+  if (L.spherical && scan.hasSphericalBounds && scan.rangeLimits.present) {
+    boxMax = glm::dvec3(scan.rangeLimits.maximum);
+    boxMin = -boxMax;
+  } else if (!L.spherical && scan.hasCartesianBounds && !L.floats) {
+    boxMin = scan.boundsMin;
+    boxMax = scan.boundsMax;
+  } else {
+    return glm::dvec3(0.0);
+  }
   glm::dvec3 lo(kFarthest), hi(-kFarthest);
   for (int corner = 0; corner < 8; ++corner) {
-    const glm::dvec3 c((corner & 1) ? scan.boundsMax.x : scan.boundsMin.x,
-                       (corner & 2) ? scan.boundsMax.y : scan.boundsMin.y,
-                       (corner & 4) ? scan.boundsMax.z : scan.boundsMin.z);
+    const glm::dvec3 c((corner & 1) ? boxMax.x : boxMin.x, (corner & 2) ? boxMax.y : boxMin.y,
+                       (corner & 4) ? boxMax.z : boxMin.z);
     const glm::dvec3 w = L.rotation * c + L.translation;
     if (!(glm::all(glm::lessThan(glm::abs(w), glm::dvec3(kFarthest))))) return glm::dvec3(0.0);
     lo = glm::min(lo, w);
