@@ -1,19 +1,20 @@
 // A scan's compressed-vector section decoded into record blocks
 // (e57_sections.h). The section: a 32-byte header (section id 1, its
-// logical length, the physical offsets of its first data packet and of its
-// index packet), then packets, each a multiple of 4 bytes and at most
-// 64 KiB: data packets (type 1: one byte stream per prototype field, their
-// lengths in the packet's header), index packets (type 0) and empty ones
-// (type 2), which are skipped. A field's byte stream runs on across the
-// data packets: doubles or floats as little-endian IEEE values, integers
-// as (value - minimum) in bits() bits each, least significant bit first.
-// The packets are decoded straight from a window of CRC-checked pages, one
-// tight loop per field and packet.
+// logical length, the physical offsets of its first data packet and of
+// its index packet), then packets of at most 64 KiB (their length minus
+// one in bytes 2-3): data packets (type 1: one byte stream per prototype
+// field, their lengths in the packet's header), index packets (type 0)
+// and empty ones (type 2), which are skipped. A field's byte stream runs
+// on across the data packets: doubles or floats as little-endian IEEE
+// values, integers as (value - minimum) in bits() bits each, least
+// significant bit first. The packets are decoded straight from a window
+// of CRC-checked pages, one tight loop per field and packet.
 #include <pbpr/error.h>
 
 #include <algorithm>
 #include <cstring>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "io/formats/e57/e57_sections.h"
@@ -55,9 +56,10 @@ class SectionWindow {
  public:
   SectionWindow(const PagedFile& file, std::uint64_t logicalBegin, std::uint64_t logicalEnd)
       : file_(file),
-        buffer_(new std::uint8_t[kWindowPages * kPageBytes]),
         nextPage_(logicalBegin / kPagePayload),
         endPage_((logicalEnd + kPagePayload - 1) / kPagePayload),
+        capacityPages_(std::min<std::uint64_t>(kWindowPages, endPage_ - nextPage_)),
+        buffer_(new std::uint8_t[capacityPages_ * kPageBytes]),
         bufferLogical_(nextPage_ * kPagePayload) {}
 
   /// `bytes` (at most 64 KiB) at logical offset `logical`, which never
@@ -78,7 +80,7 @@ class SectionWindow {
       if (nextPage_ >= endPage_)
         throw Error(file_.path() + ": logical bytes " + std::to_string(logical) + ".." +
                     std::to_string(logical + bytes - 1) + " are past the section's last page");
-      const std::uint64_t room = (kWindowPages * kPageBytes - filled_) / kPageBytes;
+      const std::uint64_t room = (capacityPages_ * kPageBytes - filled_) / kPageBytes;
       const std::uint64_t pages = std::min(room, endPage_ - nextPage_);
       file_.readPages(nextPage_, pages, buffer_.get() + filled_);
       filled_ += static_cast<std::size_t>(pages * kPagePayload);
@@ -89,9 +91,10 @@ class SectionWindow {
 
  private:
   const PagedFile& file_;
-  std::unique_ptr<std::uint8_t[]> buffer_;
   std::uint64_t nextPage_;
   std::uint64_t endPage_;
+  std::uint64_t capacityPages_;  // the section's pages, up to kWindowPages
+  std::unique_ptr<std::uint8_t[]> buffer_;
   std::uint64_t bufferLogical_;  // the logical offset of buffer_[0]
   std::size_t filled_ = 0;
 };
