@@ -62,16 +62,22 @@ add_test(NAME formats COMMAND pbpr_fast_reader_tests --gtest_filter=Formats.*)
 set_tests_properties(formats PROPERTIES LABELS io TIMEOUT 600)
 set_tests_properties(fast_readers PROPERTIES LABELS io TIMEOUT 600)
 
-# LAS and PTX: laspy's files under PBPR_DATA_DIR/las, and files written here.
+# LAS, PTX and E57: laspy's files under PBPR_DATA_DIR/las, the E57 files of
+# PBPR_DATA_DIR/e57, and files written here (tools/las_writer, tools/e57_writer);
+# Gaussian splat scenes through the programs (tools/splat_scene).
 pbpr_test(pbpr_scan_format_tests SOURCES test_las.cpp test_las_cli.cpp test_ptx.cpp
-  test_splat_cli.cpp)
-target_link_libraries(pbpr_scan_format_tests PRIVATE nlohmann_json::nlohmann_json pbpr_splat_scene)
+  test_e57_points.cpp test_splat_cli.cpp)
+target_link_libraries(pbpr_scan_format_tests PRIVATE nlohmann_json::nlohmann_json pbpr_e57_writer
+  pbpr_splat_scene)
 target_compile_definitions(pbpr_scan_format_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_scan_format_tests pbpr-batch)
 add_test(NAME las COMMAND pbpr_scan_format_tests --gtest_filter=Las*:PointCloudLidar*)
 add_test(NAME ptx COMMAND pbpr_scan_format_tests --gtest_filter=Ptx*)
 # Gaussian splat scenes through info and convert (the readers' tests are in fast_readers).
 add_test(NAME splat_cli COMMAND pbpr_scan_format_tests --gtest_filter=SplatCli*)
+add_test(NAME e57_points COMMAND pbpr_scan_format_tests --gtest_filter=E57Points*)
+add_test(NAME e57_render COMMAND pbpr_scan_format_tests --gtest_filter=E57Render*)
+set_tests_properties(e57_render PROPERTIES LABELS "gl;cli" TIMEOUT 120)
 # Writing LAS and LAZ: the shared LAS files and built-in clouds written and
 # read back, the header, the round trip through LAZ, convert's options.
 pbpr_test(pbpr_las_writing_tests SOURCES test_las_writing.cpp test_laz_writing.cpp
@@ -80,7 +86,7 @@ target_include_directories(pbpr_las_writing_tests PRIVATE "${PROJECT_SOURCE_DIR}
 target_compile_definitions(pbpr_las_writing_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_las_writing_tests pbpr-batch)
 add_test(NAME las_writing COMMAND pbpr_las_writing_tests)
-set_tests_properties(las ptx splat_cli las_writing PROPERTIES LABELS "io;cli" TIMEOUT 600)
+set_tests_properties(las ptx e57_points splat_cli las_writing PROPERTIES LABELS "io;cli" TIMEOUT 600)
 
 # LAZ: the shared .laz files against their .las twins, files compressed
 # here (tools/laz_bytes), damaged files through the library and the CLI.

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "io/formats/e57/e57_reader.h"
 #include "io/point_sink.h"
 #include "io/utf8_bom.h"
 
@@ -239,12 +240,6 @@ bool probeSplat(std::string_view /*head*/) {
   return false;
 }
 
-std::string e57Refusal(const std::string& path) {
-  return path +
-         ": an E57 file (ASTM E2807), which libpbpr recognises but does not read: convert it to "
-         "PLY, PCD or LAS first (e.g. with CloudCompare, or PDAL's readers.e57)";
-}
-
 // --- the table ---------------------------------------------------------------
 
 const FormatReader kPbprPly{"pbpr",
@@ -308,14 +303,14 @@ const std::vector<Format> kFormats = {
      true,
      false},
     {"e57",
-     "ASTM E57: recognised, not read",
+     "ASTM E57: every data3D scan, registered by its pose (cartesian or spherical)",
      {".e57"},
      "'ASTM-E57'",
      probeE57,
      true,
-     kPoints,
-     {},
-     e57Refusal,
+     kPoints | kColor | kIntensity | kNormals | kScans | kGrids | kMetadata,
+     {{"pbpr", "every E57 file, scan by scan", readE57IntoCloud, readE57IntoScan}},
+     nullptr,
      false,
      false},
     {"ptx",
