@@ -212,7 +212,9 @@ std::size_t copyFloats(FieldStream& s, const std::uint8_t* p, std::size_t n, dou
   }
   const std::size_t whole = std::min((n - i) / kBytes, limit - k);
   if constexpr (kBytes == 8) {
-    std::memcpy(out + k, p + i, whole * kBytes);
+    // memcpy wants valid pointers even for 0 bytes, and `out` is null
+    // for a field that holds no values yet.
+    if (whole > 0) std::memcpy(out + k, p + i, whole * kBytes);
   } else {
     for (std::size_t j = 0; j < whole; ++j) {
       Real v;
