@@ -570,7 +570,10 @@ TEST(E57Points, AConfPlacesAOneScanFile) {
 // draws on white); a two-frame turntable writes both frames.
 TEST(E57Render, RenderAndTurntableDrawTheBunny) {
   SHARED_E57_OR_SKIP(path, "bunnyDouble.e57");
-  const std::string png = scratch("bunny-normal.png");
+  // Its own folder: ctest runs e57_points beside it, whose first scratch()
+  // empties e57_points/.
+  const std::string out = test::scratchDir("e57_render");
+  const std::string png = out + "/bunny-normal.png";
   const test::ProcessResult r =
       batch({"render", path, "--effect", "normal", "-o", png, "--width", "96", "--height", "96"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -584,7 +587,7 @@ TEST(E57Render, RenderAndTurntableDrawTheBunny) {
     }
   }
   EXPECT_GT(drawn, image.rows * image.cols / 5) << "the bunny covers a fifth of the frame or more";
-  const std::string dir = scratch("turntable");
+  const std::string dir = out + "/turntable";
   const test::ProcessResult t =
       batch({"turntable", path, "-o", dir, "--frames", "2", "--width", "64", "--height", "64"});
   ASSERT_EQ(t.exitCode, 0) << t.err;
