@@ -9,9 +9,10 @@
 #include "splat_scene.h"
 
 int main(int argc, char** argv) {
-  if (argc < 2 || argc > 4) {
+  // A first argument starting with '-' (--help) is not a file to write.
+  if (argc < 2 || argc > 4 || argv[1][0] == '-') {
     std::fprintf(stderr, "usage: pbpr_make_splats FILE.ply|FILE.splat [GAUSSIANS [SEED]]\n");
-    return 2;
+    return argc >= 2 && std::string(argv[1]) == "--help" ? 0 : 2;
   }
   const std::string path = argv[1];
   pbpr::splatgen::SceneOptions options;
