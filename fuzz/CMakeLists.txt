@@ -36,10 +36,11 @@ add_custom_command(
 add_custom_target(pbpr_fuzz_corpora ALL DEPENDS "${PBPR_FUZZ_SEEDS_DIR}/.stamp")
 
 set(PBPR_FUZZ_TARGET_NAMES)
-# pbpr_fuzz_target(NAME SOURCE [FILE_NAME input.ext]): the replay binary and
-# its ctest case, and with PBPR_FUZZ the libFuzzer binary.
+# pbpr_fuzz_target(NAME SOURCE [FILE_NAME input.ext] [INTERNALS]): the replay binary and
+# its ctest case, and with PBPR_FUZZ the libFuzzer binary (INTERNALS: it includes
+# libpbpr/src headers).
 function(pbpr_fuzz_target name source)
-  cmake_parse_arguments(ARG "" "FILE_NAME" "" ${ARGN})
+  cmake_parse_arguments(ARG "INTERNALS" "FILE_NAME" "" ${ARGN})
   set(binaries)
   if(PBPR_BUILD_TESTS)
     add_executable(pbpr_fuzz_replay_${name} ${source} replay_main.cpp)
@@ -60,6 +61,9 @@ function(pbpr_fuzz_target name source)
     if(ARG_FILE_NAME)
       target_compile_definitions(${b} PRIVATE PBPR_FUZZ_FILE_NAME="${ARG_FILE_NAME}")
     endif()
+    if(ARG_INTERNALS)  # a target that calls the library's own headers
+      target_include_directories(${b} PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
+    endif()
     add_dependencies(${b} pbpr_fuzz_corpora)
     pbpr_warnings(${b})
   endforeach()
@@ -71,19 +75,9 @@ foreach(format ply pcd xyz las laz ptx obj)
   pbpr_fuzz_target(${format} load_target.cpp FILE_NAME input.${format})
 endforeach()
 # The COPC reader (its hierarchy and nodes), on its own internals.
-pbpr_fuzz_target(copc copc_target.cpp)
-foreach(b pbpr_fuzz_replay_copc pbpr_fuzz_copc)
-  if(TARGET ${b})
-    target_include_directories(${b} PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
-  endif()
-endforeach()
+pbpr_fuzz_target(copc copc_target.cpp INTERNALS)
 # The E57 file layer (pages, XML, compressed vectors), then the loader.
-pbpr_fuzz_target(e57 e57_target.cpp)
-foreach(b pbpr_fuzz_replay_e57 pbpr_fuzz_e57)
-  if(TARGET ${b})
-    target_include_directories(${b} PRIVATE "${PROJECT_SOURCE_DIR}/libpbpr/src")
-  endif()
-endforeach()
+pbpr_fuzz_target(e57 e57_target.cpp INTERNALS)
 # The Gaussian splat readers: 3DGS PLYs and .splat records.
 pbpr_fuzz_target(splat splat_target.cpp)
 pbpr_fuzz_target(conf conf_target.cpp)

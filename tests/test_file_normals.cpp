@@ -61,10 +61,7 @@ NormalImage renderNormals(Renderer& r, const Camera& camera, const EibprSettings
     for (int x = 0; x < s.width; ++x) {
       const float d = depth.at<float>(y, x);
       if (d <= 0.0f) continue;
-      const float ndcX = (static_cast<float>(x) + 0.5f) / static_cast<float>(s.width) * 2.0f - 1.0f;
-      const float ndcY =
-          1.0f - (static_cast<float>(y) + 0.5f) / static_cast<float>(s.height) * 2.0f;
-      const glm::vec3 eye(ndcX * d / proj[0][0], ndcY * d / proj[1][1], -d);
+      const glm::vec3 eye = test::eyePointOfPixel(proj, x, y, s.width, s.height, d);
       const glm::vec3 world = glm::vec3(toWorld * glm::vec4(eye, 1.0f));
       glm::vec3 t = glm::mat3(view) * glm::normalize(world);  // the sphere's centre is 0
       if (glm::dot(t, -eye) < 0.0f) t = -t;

@@ -282,10 +282,7 @@ test::AngleStats normalError(const Renderer& r, const Camera& camera, const Eibp
     for (int x = 0; x < s.width; ++x) {
       const float d = depth.at<float>(y, x);
       if (d <= 0.0f) continue;
-      const float ndcX = (static_cast<float>(x) + 0.5f) / static_cast<float>(s.width) * 2.0f - 1.0f;
-      const float ndcY =
-          1.0f - (static_cast<float>(y) + 0.5f) / static_cast<float>(s.height) * 2.0f;
-      const glm::vec3 eye(ndcX * d / proj[0][0], ndcY * d / proj[1][1], -d);
+      const glm::vec3 eye = test::eyePointOfPixel(proj, x, y, s.width, s.height, d);
       const glm::vec3 world = glm::vec3(toWorld * glm::vec4(eye, 1.0f));
       if (std::abs(glm::length(world - sphere.centre) - sphere.radius) > 0.03f * sphere.radius)
         continue;
