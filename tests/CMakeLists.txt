@@ -6,6 +6,17 @@ find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs quality)
 
+# The painting's defect measures (issue 29), and a program that prints them
+# for images on disk.
+add_library(pbpr_paint_measures STATIC support/paint_measures.cpp)
+target_include_directories(pbpr_paint_measures PUBLIC support)
+target_link_libraries(pbpr_paint_measures PUBLIC opencv_core opencv_imgproc)
+pbpr_warnings(pbpr_paint_measures)
+add_executable(pbpr_paint_measures_tool tools/paint_measures_main.cpp)
+set_target_properties(pbpr_paint_measures_tool PROPERTIES OUTPUT_NAME pbpr_paint_measures)
+target_link_libraries(pbpr_paint_measures_tool PRIVATE pbpr_paint_measures opencv_imgcodecs)
+pbpr_warnings(pbpr_paint_measures_tool)
+
 add_library(pbpr_test_support STATIC
   support/bad_input.cpp
   support/image_compare.cpp
@@ -13,7 +24,7 @@ add_library(pbpr_test_support STATIC
   support/sparse_cloud.cpp
   support/stray_cloud.cpp)
 target_include_directories(pbpr_test_support PUBLIC support)
-target_link_libraries(pbpr_test_support PUBLIC pbpr::pbpr pbpr_las_writer GTest::gtest opencv_imgcodecs
+target_link_libraries(pbpr_test_support PUBLIC pbpr::pbpr pbpr_las_writer pbpr_paint_measures GTest::gtest opencv_imgcodecs
                                                opencv_imgproc opencv_quality)
 target_compile_definitions(pbpr_test_support PUBLIC
   PBPR_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines"
@@ -47,6 +58,12 @@ pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp test_builtin_scene.cpp test_buil
   test_attributes.cpp test_camera_path.cpp)
 target_compile_definitions(pbpr_unit_tests PRIVATE PBPR_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
   PBPR_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
+
+# The painting's defects (issue 29): the measures' own tests, then each
+# defect measured on rendered frames.
+pbpr_test(pbpr_painting_defects_tests GL SOURCES test_paint_measures.cpp)
+add_test(NAME painting_defects COMMAND pbpr_painting_defects_tests)
+set_tests_properties(painting_defects PROPERTIES LABELS gl TIMEOUT 900)
 
 pbpr_test(pbpr_io_tests SOURCES test_io.cpp)
 add_test(NAME io COMMAND pbpr_io_tests)
