@@ -6,7 +6,7 @@ find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs quality)
 
-# The painting's defect measures (issue 29), and a program that prints them
+# The painting's defect measures, and a program that prints them
 # for images on disk.
 add_library(pbpr_paint_measures STATIC support/paint_measures.cpp)
 target_include_directories(pbpr_paint_measures PUBLIC support)
@@ -59,7 +59,7 @@ pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp test_builtin_scene.cpp test_buil
 target_compile_definitions(pbpr_unit_tests PRIVATE PBPR_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
   PBPR_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 
-# The painting's defects (issue 29): the measures' own tests, then each
+# The painting's defects: the measures' own tests, then each
 # defect measured on rendered frames.
 pbpr_test(pbpr_painting_defects_tests GL SOURCES test_paint_measures.cpp)
 add_test(NAME painting_defects COMMAND pbpr_painting_defects_tests)

@@ -1,6 +1,6 @@
 #pragma once
 // The painting's defects measured as CPU functions over rendered images
-// (issue 29; docs/painterly.md, "Defects, measured"): edge lines drawn by
+// (docs/painterly.md, "Defects, measured"): edge lines drawn by
 // sampling noise, dark and light speckle, canvas between strokes, and the
 // framing of the object's box. Every figure is a share of a mask of pass
 // one's surface (its depth AOV > 0), luminance in sRGB levels 0..255
