@@ -22,11 +22,13 @@
 #include <pbpr/context.h>
 #include <pbpr/error.h>
 #include <pbpr/io.h>
+#include <pbpr/palette.h>
 #include <pbpr/renderer.h>
 #include <pbpr/setting_names.h>
 #include <pbpr/style.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -143,6 +145,12 @@ int runConvert(ConvertArgs args) {
   return app::kExitOk;
 }
 
+std::string shortNumber(float v) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", static_cast<double>(v));
+  return text;
+}
+
 std::string joinNames(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
@@ -167,6 +175,27 @@ void addUpAxisOption(CLI::App& cmd, std::string& upAxis) {
                  "surfaces, else +y), +x, -x, +y, -y, +z or -z")
       ->check(CLI::IsMember(upAxisNames()))
       ->check(completions(upAxisNames()));
+}
+
+// The style and what changes it: --style, --palette-from, --set.
+void addStyleOptions(CLI::App& cmd, RenderArgs& render) {
+  const auto option = [&cmd](const std::string& name, auto& value, const std::string& help) {
+    return app::addOption(cmd, name, value, help);
+  };
+  option("--style", render.style,
+         "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file")
+      ->check(completions(builtinStyleNames(), Complete::Files));
+  option("--palette-from", render.paletteFrom,
+         "Pull the strokes' colours toward the main colours of this image (a painting; or a "
+         "built-in exemplar: " +
+             joinNames(builtinPaletteNames()) +
+             "): the style key painterly.palette.image, with strength " +
+             shortNumber(cli::kPaletteFromStrength) +
+             " unless the style sets one (painterly.palette.strength, .colors, .keep_value)")
+      ->check(completions(builtinPaletteNames(), Complete::Files));
+  cmd.add_option("--set", render.sets,
+                 "Override a style key: KEY=VALUE, e.g. painterly.layers=3 (repeatable)")
+      ->check(completions(Complete::Nothing));
 }
 
 // Options that mean the same in render and turntable.
@@ -239,12 +268,7 @@ void addFrameOptions(CLI::App& cmd, RenderArgs& render) {
          "in tiles as large as those allow")
       ->check(CLI::Range(0, pbpr::kMaxImageSize))
       ->check(completions(Complete::Nothing));
-  option("--style", render.style,
-         "A built-in style (" + joinNames(builtinStyleNames()) + ") or a JSON preset file")
-      ->check(completions(builtinStyleNames(), Complete::Files));
-  cmd.add_option("--set", render.sets,
-                 "Override a style key: KEY=VALUE, e.g. painterly.layers=3 (repeatable)")
-      ->check(completions(Complete::Nothing));
+  addStyleOptions(cmd, render);
   option("--seed", render.seed, "Seed of the strokes' jitter and placement");
   addMemoryLimitOption(cmd, render);
   addUpAxisOption(cmd, render.upAxis);

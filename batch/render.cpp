@@ -7,6 +7,7 @@
 #include <pbpr/context.h>
 #include <pbpr/error.h>
 #include <pbpr/image_io.h>
+#include <pbpr/palette.h>
 #include <pbpr/renderer.h>
 
 #include <cmath>
@@ -220,6 +221,12 @@ Style resolveStyle(const RenderArgs& args) {
       throw UsageError(std::string("--strokes: ") + bad.what());
     }
   }
+  if (given("--palette-from")) {
+    // The style's strength stays when it has one (a preset, a file); else
+    // the flag's own, which --set may still change.
+    style.painterly.palette.image = args.paletteFrom;
+    if (!style.painterly.palette.active()) style.painterly.palette.strength = kPaletteFromStrength;
+  }
   if (given("--background")) {
     // The colour behind the drawing: pass one's background and the
     // painting's canvas; or none.
@@ -239,6 +246,7 @@ Style resolveStyle(const RenderArgs& args) {
   if (given("--seed")) style.painterly.seed = args.seed;
   e.validate();
   style.painterly.validate();
+  resolvePalette(style.painterly.palette);  // a missing or unreadable image fails before any work
   return style;
 }
 

@@ -49,11 +49,15 @@ struct RenderArgs {
   std::string elevationAxis = "z";
   std::string strokes = "anchored";  ///< --strokes: painterly.placement
   std::string background;            ///< --background R,G,B or transparent
+  std::string paletteFrom;           ///< --palette-from: painterly.palette.image
   int tileSize = 0;                  ///< --tile-size: 0, tiles only beyond the GL limits
   bool stats = false;
   bool explain = false;     ///< --explain: the frame graph as it ran, on stderr
   std::string memoryLimit;  ///< --memory-limit: a streamed input's (empty: the default)
 };
+
+/// The palette strength --palette-from gives a style that has none.
+constexpr float kPaletteFromStrength = 0.75f;
 
 /// INPUT as the frames take it: one .copc.laz is streamed (each frame waits
 /// for the nodes it selects, within --memory-limit), anything else is

@@ -23,6 +23,7 @@ set(PBPR_SHADERS
   src/shaders/surface.frag
   src/shaders/topology.frag
   src/shaders/stroke_common.glsl
+  src/shaders/palette.glsl
   src/shaders/strokes.vert
   src/shaders/strokes.geom
   src/shaders/strokes.frag
@@ -42,7 +43,9 @@ pbpr_embed_files(
 
 # The data the library ships, from assets/ at the top level, embedded the
 # same way (src/assets.h): the built-in styles (docs/styles.md), in the
-# order builtinStyleNames() lists them. A test checks that every file in
+# order builtinStyleNames() lists them, and the palette exemplars as
+# plain-text PPM images (builtinPaletteNames(), pbpr/palette.h; made by
+# scripts/make-palette-exemplars.py). A test checks that every file in
 # assets/styles/ is listed here.
 set(PBPR_ASSETS
   styles/default.json
@@ -51,6 +54,10 @@ set(PBPR_ASSETS
   styles/pointillist.json
   styles/sketch.json
   styles/film.json
+  styles/nocturne.json
+  styles/harvest.json
+  palettes/nocturne.ppm
+  palettes/harvest.ppm
 )
 pbpr_embed_files(
   OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/generated/assets_embedded.cpp"
@@ -106,6 +113,7 @@ add_library(pbpr SHARED
   src/painterly/pass_two.cpp
   src/painterly/anchors.cpp
   src/painterly/brushes.cpp
+  src/painterly/palette.cpp
   src/painterly/canvas_grain.cpp
   src/painterly/post.cpp
   src/painterly/noise.cpp

@@ -74,6 +74,22 @@ struct PostSettings {
   PostSettings resolvedForStill() const;
 };
 
+/// A palette taken from an exemplar image (a painting): its K main colours
+/// (k-means in CIELAB, pbpr/palette.h), toward which each stroke's colour is
+/// pulled, in linear light, by `strength`.
+struct PaletteSettings {
+  std::string image;      ///< a built-in exemplar (builtinPaletteNames()) or an image file
+  int colors = 8;         ///< K, the palette's colours: 1..32
+  float strength = 0.0f;  ///< 0: off, the strokes' own colours; 1: only palette colours
+  /// Keep the stroke's lightness (the scan's value structure): the palette
+  /// colour is scaled in linear light to the stroke's luminance before the
+  /// pull; false: the palette colour as it is.
+  bool keepValue = true;
+
+  void validate() const;  ///< throws UsageError
+  bool active() const { return strength > 0.0f; }
+};
+
 struct PainterlySettings {
   StrokePlacement placement = StrokePlacement::Anchored;
   int layers = 2;            ///< 1 to 3, coarse to fine; each finer layer halves the size
@@ -100,6 +116,7 @@ struct PainterlySettings {
   /// instead of popping; 0: they pop, as in the paper. 0..1.
   float fade = 0.5f;
   std::uint32_t seed = 1;
+  PaletteSettings palette;
   PostSettings post;
 
   void validate() const;  ///< throws UsageError

@@ -127,6 +127,9 @@ void Program::set(const char* name, const glm::ivec2& v) const {
 void Program::set(const char* name, const glm::vec3& v) const {
   glUniform3fv(uniform(name), 1, glm::value_ptr(v));
 }
+void Program::set(const char* name, const glm::vec3* v, int count) const {
+  if (count > 0) glUniform3fv(uniform(name), count, glm::value_ptr(v[0]));
+}
 void Program::set(const char* name, const glm::vec4& v) const {
   glUniform4fv(uniform(name), 1, glm::value_ptr(v));
 }

@@ -52,6 +52,8 @@ class Program {
   void set(const char* name, const glm::vec3& v) const;
   void set(const char* name, const glm::vec4& v) const;
   void set(const char* name, const glm::mat4& v) const;
+  /// A uniform array of `count` vec3s from `v`.
+  void set(const char* name, const glm::vec3* v, int count) const;
 
  private:
   Handle<ProgramTraits> handle_;

@@ -47,6 +47,13 @@ void PostSettings::validate() const {
   requireRange("painterly.post.saturation", saturation, 0.0, 4.0);
 }
 
+void PaletteSettings::validate() const {
+  if (colors < 1 || colors > 32) {
+    throw UsageError("painterly.palette.colors must be 1..32, got " + std::to_string(colors));
+  }
+  requireRange("painterly.palette.strength", strength, 0.0, 1.0);
+}
+
 PostSettings PostSettings::resolvedForSequence() const {
   PostSettings resolved = *this;
   if (resolved.grainSpace == GrainSpace::Auto) resolved.grainSpace = GrainSpace::Surface;
@@ -113,6 +120,7 @@ void PainterlySettings::validate() const {
     throw UsageError("painterly.depth_tolerance must be > 0 (multiples of gamma), got " +
                      str(depthTolerance));
   }
+  palette.validate();
   post.validate();
 }
 

@@ -29,8 +29,10 @@ std::uint32_t strokeHash(std::uint32_t id, std::uint32_t seed, std::uint32_t lay
 
 namespace {
 gl::ShaderSource strokeStage(GLenum stage, const char* file, bool pixels) {
-  gl::ShaderSource s{
-      stage, file, {}, 330, {"hash.h", "color.glsl", "lighting.glsl", "stroke_common.glsl"}};
+  std::vector<std::string> includes = {"hash.h", "color.glsl", "lighting.glsl",
+                                       "stroke_common.glsl"};
+  if (stage == GL_GEOMETRY_SHADER) includes.emplace_back("palette.glsl");
+  gl::ShaderSource s{stage, file, {}, 330, includes};
   if (pixels) s.defines.emplace_back("PIXELS", "1");
   return s;
 }
@@ -164,6 +166,16 @@ const gl::Buffer& StrokePass::gridOrder(int candidates, std::uint32_t seed, std:
   return o.buffer;
 }
 
+const Palette& StrokePass::palette(const PaletteSettings& settings) {
+  if (!settings.active()) return palette_;
+  const std::string key = std::to_string(settings.colors) + "|" + settings.image;
+  if (key != paletteKey_) {
+    palette_ = resolvePalette(settings);
+    paletteKey_ = key;
+  }
+  return palette_;
+}
+
 gl::Texture2D& StrokePass::brush(const std::string& name) {
   if (brush_.id() == 0 || brushName_ != name) {
     // One atlas holds the built-in brushes and, when asked for, the user's;
@@ -277,6 +289,21 @@ glm::ivec2 setFrameUniforms(const gl::Program& p, const ResolvedBuffer& resolved
   return frameBuffer;
 }
 
+// The palette's uniforms (palette.glsl); a size of 0 leaves the strokes'
+// colours as they are.
+void setPaletteUniforms(const gl::Program& p, const Palette& palette,
+                        const PaletteSettings& settings) {
+  const int size = static_cast<int>(palette.colors.size());
+  p.set("uPaletteSize", settings.active() ? size : 0);
+  if (!settings.active() || size == 0) return;
+  std::vector<glm::vec3> linear;
+  for (const glm::vec3& c : palette.colors) linear.push_back(srgbToLinear(c));
+  p.set("uPalette", linear.data(), size);
+  p.set("uPaletteLab", palette.lab.data(), size);
+  p.set("uPaletteStrength", settings.strength);
+  p.set("uPaletteKeepValue", settings.keepValue ? 1 : 0);
+}
+
 // A layer's stroke width in world units (or per unit depth, for pixels)
 // into uWidth; returns it in output pixels at the cloud's centre, which
 // sets the spacing. `sizePx`: the coarse layer's width for sizes in pixels.
@@ -339,6 +366,7 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   p.use();
   bindInputs(p, resolved, screen, brushTexture);
   p.set("uBrushRect", brushRect_);
+  setPaletteUniforms(p, palette(settings.palette), settings.palette);
   const glm::ivec2 frameBuffer = setFrameUniforms(p, resolved, glm::vec2(canvas.width(), height),
                                                   frame, settings, cloud.hasColor(), pixels);
   int submitted = 0;

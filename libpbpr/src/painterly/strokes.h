@@ -4,6 +4,7 @@
 // and screen targets, the camera, the settings. Output: the canvas target.
 
 #include <pbpr/painterly.h>
+#include <pbpr/palette.h>
 
 #include <cstdint>
 #include <functional>
@@ -141,6 +142,9 @@ class StrokePass {
   const gl::Buffer& anchorOrder(std::size_t pointCount, std::uint32_t seed, std::uint32_t layer);
   const gl::Buffer& gridOrder(int candidates, std::uint32_t seed, std::uint32_t layer);
   gl::Texture2D& brush(const std::string& name);
+  // The palette `settings` ask for (empty when off), read once per image
+  // and K.
+  const Palette& palette(const PaletteSettings& settings);
 
   gl::ProgramVariants anchored_;  // switch NORMAL_COLOR
   gl::Program pixels_;
@@ -160,6 +164,8 @@ class StrokePass {
   glm::vec4 brushRect_{0.0f, 0.0f, 1.0f, 1.0f};  ///< the painted part of the brush (uv min, max)
   glm::vec2 brushTexels_{1.0f};                  ///< its size in texels of the atlas's base level
   float strokeSizePx_ = 0.0f;
+  std::string paletteKey_;  ///< the image and K of palette_; empty: none read
+  Palette palette_;
 };
 
 }  // namespace pbpr

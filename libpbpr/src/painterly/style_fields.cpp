@@ -26,7 +26,8 @@ namespace {
 
 // The groups (JSON objects) of the format, parents before children.
 const std::vector<std::string>& groupPaths() {
-  static const std::vector<std::string> groups = {"camera", "eibpr", "painterly", "painterly.post"};
+  static const std::vector<std::string> groups = {"camera", "eibpr", "painterly",
+                                                  "painterly.palette", "painterly.post"};
   return groups;
 }
 
@@ -338,6 +339,20 @@ void addPainterlyFields(std::vector<Field>& t) {
   pnt("depth_tolerance", &P::depthTolerance, Codec<float>{});
   pnt("fade", &P::fade, Codec<float>{});
   pnt("seed", &P::seed, Codec<std::uint32_t>{});
+
+  auto palette = [](auto& s) -> auto& {
+    return s.painterly.palette;
+  };
+  using L = PaletteSettings;
+  auto pal = [&](const char* key, auto member, auto codec) {
+    using C = decltype(codec);
+    add(makeField<C>(std::string("painterly.palette.") + key, Group::Painterly, palette, palette,
+                     member, always));
+  };
+  pal("image", &L::image, Codec<std::string>{});
+  pal("colors", &L::colors, Codec<int>{});
+  pal("strength", &L::strength, Codec<float>{});
+  pal("keep_value", &L::keepValue, Codec<bool>{});
 
   using S = PostSettings;
   auto pst = [&](const char* key, auto member, auto codec) {

@@ -1,7 +1,8 @@
 // Expands a stroke into a textured billboard in 3D: centred on the
 // surface, in the tangent plane spanned by e1 (the stroke's length) and
 // n x e1 (its width), with the seeded jitter of its id: size, angle in the
-// plane, colour in HSV.
+// plane, colour in HSV; then, when a palette is set, the colour pulled
+// toward it (palette.glsl).
 layout(points) in;
 layout(triangle_strip, max_vertices = 4) out;
 
@@ -63,6 +64,7 @@ void main() {
   hsv.y = clamp(hsv.y * (1.0 + uHsvJitter.y * (r3 * 2.0 - 1.0)), 0.0, 1.0);
   hsv.z = clamp(hsv.z * (1.0 + uHsvJitter.z * (r4 * 2.0 - 1.0)), 0.0, 1.0);
   vec4 colour = vec4(srgbToLinear(hsvToRgb(hsv)), s[0].fade);
+  if (uPaletteSize > 0) colour.rgb = towardPalette(colour.rgb);
 
   const vec2 kCorners[4] = vec2[4](vec2(-1.0, -1.0), vec2(1.0, -1.0), vec2(-1.0, 1.0), vec2(1.0, 1.0));
   for (int i = 0; i < 4; ++i) {
