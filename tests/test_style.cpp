@@ -201,6 +201,11 @@ TEST(PainterlySettings, ValidateCatchesEachBadField) {
       {"painterly.post.quantize_levels", [](auto& p) { p.post.quantizeLevels = -2; }},
       {"painterly.post.saturation", [](auto& p) { p.post.saturation = 4.5f; }},
       {"painterly.post.saturation", [](auto& p) { p.post.saturation = -1.0f; }},
+      {"painterly.palette.colors", [](auto& p) { p.palette.colors = 0; }},
+      {"painterly.palette.colors", [](auto& p) { p.palette.colors = 33; }},
+      {"painterly.palette.strength", [](auto& p) { p.palette.strength = -0.1f; }},
+      {"painterly.palette.strength", [](auto& p) { p.palette.strength = 1.01f; }},
+      {"painterly.palette.strength", [nan](auto& p) { p.palette.strength = nan; }},
   };
   for (const Case& c : cases) {
     PainterlySettings p;
@@ -218,6 +223,8 @@ TEST(PainterlySettings, ValidateCatchesEachBadField) {
   p.post.quantizeLevels = 2;
   p.post.grainScale = 16.0f;
   p.post.saturation = 0.0f;
+  p.palette.colors = 32;
+  p.palette.strength = 1.0f;  // validate() reads no image: resolvePalette does
   EXPECT_NO_THROW(p.validate());
   p.post.quantizeLevels = 256;
   EXPECT_NO_THROW(p.validate());
@@ -274,6 +281,46 @@ TEST(Style, BuiltinsLoadAndValidate) {
   EXPECT_GT(dots.painterly.post.saturation, 1.2f);
 
   EXPECT_EQ(loadStyle("sketch").painterly.brush, "dry");
+
+  // The palette presets name a built-in exemplar and pull by a strength.
+  for (const char* name : {"nocturne", "harvest"}) {
+    const Style s = loadStyle(name);
+    EXPECT_EQ(s.painterly.palette.image, name);
+    EXPECT_GT(s.painterly.palette.strength, 0.5f) << name;
+    EXPECT_EQ(s.painterly.palette.colors, 8) << name;
+  }
+  EXPECT_TRUE(loadStyle("nocturne").painterly.palette.keepValue);
+  EXPECT_FALSE(loadStyle("harvest").painterly.palette.keepValue);
+  // Every other built-in has none.
+  for (const std::string& name : names) {
+    if (name != "nocturne" && name != "harvest") {
+      EXPECT_FALSE(loadStyle(name).painterly.palette.active()) << name;
+    }
+  }
+}
+
+TEST(Style, PaletteKeysReadWriteAndOverride) {
+  Style s = styleFromJson(
+      R"({"painterly": {"palette": {"image": "my painting.jpg", "colors": 5, "strength": 0.3,
+                                    "keep_value": false}}})",
+      "palette.json");
+  EXPECT_EQ(s.painterly.palette.image, "my painting.jpg");
+  EXPECT_EQ(s.painterly.palette.colors, 5);
+  EXPECT_FLOAT_EQ(s.painterly.palette.strength, 0.3f);
+  EXPECT_FALSE(s.painterly.palette.keepValue);
+  EXPECT_EQ(toJson(styleFromJson(toJson(s), "round-trip")), toJson(s));
+  applyOverrides(s, {"painterly.palette.strength=1", "painterly.palette.image=harvest"});
+  EXPECT_EQ(s.painterly.palette.image, "harvest");
+  EXPECT_FLOAT_EQ(s.painterly.palette.strength, 1.0f);
+  const std::string k =
+      messageOf<UsageError>([&] { applyOverrides(s, {"painterly.palette.colors=40"}); });
+  EXPECT_TRUE(contains(k, "painterly.palette.colors must be 1..32")) << k;
+  EXPECT_EQ(s.painterly.palette.colors, 5);  // unchanged: all or nothing
+  const std::string unknown =
+      messageOf<Error>([] { styleFromJson(R"({"painterly": {"palette": {"k": 3}}})", "k.json"); });
+  EXPECT_TRUE(contains(unknown, "k.json") &&
+              contains(unknown, "image, colors, strength, keep_value"))
+      << unknown;
 }
 
 // The built-ins are the files of assets/styles/, embedded at build time.
@@ -336,7 +383,9 @@ TEST(Style, JsonWritesEveryKey) {
                           "\"canvas_grain\"",   "\"grain_strength\"",
                           "\"grain_scale\"",    "\"edge_darkening\"",
                           "\"edge_strength\"",  "\"quantize_levels\"",
-                          "\"saturation\""}) {
+                          "\"saturation\"",     "\"palette\"",
+                          "\"image\"",          "\"colors\"",
+                          "\"strength\"",       "\"keep_value\""}) {
     EXPECT_TRUE(contains(j, key)) << key << "\n" << j;
   }
   EXPECT_TRUE(contains(j, "\"normals\": \"pca\"")) << j;
