@@ -190,7 +190,7 @@ void addStyleOptions(CLI::App& cmd, RenderArgs& render) {
          "built-in exemplar: " +
              joinNames(builtinPaletteNames()) +
              "): the style key painterly.palette.image, with strength " +
-             shortNumber(cli::kPaletteFromStrength) +
+             shortNumber(kPaletteFromStrength) +
              " unless the style sets one (painterly.palette.strength, .colors, .keep_value)")
       ->check(completions(builtinPaletteNames(), Complete::Files));
   cmd.add_option("--set", render.sets,

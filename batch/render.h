@@ -56,9 +56,6 @@ struct RenderArgs {
   std::string memoryLimit;  ///< --memory-limit: a streamed input's (empty: the default)
 };
 
-/// The palette strength --palette-from gives a style that has none.
-constexpr float kPaletteFromStrength = 0.75f;
-
 /// INPUT as the frames take it: one .copc.laz is streamed (each frame waits
 /// for the nodes it selects, within --memory-limit), anything else is
 /// loaded whole.

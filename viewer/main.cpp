@@ -23,6 +23,7 @@
 #include <pbpr/context.h>
 #include <pbpr/display.h>
 #include <pbpr/image_io.h>
+#include <pbpr/palette.h>
 #include <pbpr/platform/window.h>
 #include <pbpr/renderer.h>
 #include <pbpr/setting_names.h>
@@ -60,6 +61,7 @@ struct Options {
   int width = 1024;
   int height = 768;
   std::string screenshot, saveStyle, saveRender, styleName = "default";
+  std::string paletteFrom;           ///< --palette-from: painterly.palette.image
   std::string strokes;               ///< --strokes: the style's painterly.placement when given
   std::string cameraPath;            ///< --camera-path: a path to start with
   std::string savePath;              ///< --save-path: where the path is written at the end
@@ -125,6 +127,12 @@ void addOptions(CLI::App& program, Options& o) {
                   "or pixels")
       ->check(CLI::IsMember(strokePlacementNames()))
       ->check(app::completions(strokePlacementNames()));
+  program
+      .add_option("--palette-from", o.paletteFrom,
+                  "Pull the strokes' colours toward the main colours of this image (a painting, "
+                  "or a built-in exemplar): the style key painterly.palette.image, with the "
+                  "strength pbpr-batch gives it unless the style sets one")
+      ->check(app::completions(builtinPaletteNames(), app::Complete::Files));
   program.add_option("--memory-limit", o.memoryLimit,
                      "A streamed COPC file's memory (one .copc.laz input: its nodes are read as "
                      "the view needs them): e.g. 2G or 512M (default: half the memory available)");
@@ -424,6 +432,12 @@ int run(const Options& o) {
   const std::vector<Orbit> orbits = keyOrbits(o.addKeys);
   startPath(app, o, orbits.size());
   if (!o.strokes.empty()) app.style.painterly.placement = parseStrokePlacement(o.strokes);
+  if (!o.paletteFrom.empty()) {
+    app.style.painterly.palette.image = o.paletteFrom;
+    if (!app.style.painterly.palette.active())
+      app.style.painterly.palette.strength = kPaletteFromStrength;
+    resolvePalette(app.style.painterly.palette);  // a bad image fails here, naming it
+  }
   if (!o.inputs.empty()) app.inputs = o.inputs;
   app.pathField = app.inputs.front();
   if (!o.memoryLimit.empty()) app.memoryLimit = parseMemorySize(o.memoryLimit, "--memory-limit");

@@ -1,12 +1,13 @@
 // pbpr-viewer's ImGui panels (panels.h): one function a section of the
-// settings window (Scene, View, Pass one, Strokes, Post, Style file) and
-// the timing overlay.
+// settings window (Scene, View, Pass one, Strokes, Palette, Post, Style
+// file) and the timing overlay.
 
 #include "panels.h"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
 #include <pbpr/brush.h>
+#include <pbpr/palette.h>
 
 #include <algorithm>
 #include <cmath>
@@ -228,6 +229,67 @@ void strokesPanel(PainterlySettings& p) {
   if (ImGui::InputInt("seed", &seed)) p.seed = static_cast<std::uint32_t>(std::max(seed, 0));
 }
 
+// The palette of `settings` as the strokes take it, read again only when its
+// image or K change; `error` says why there is none.
+const Palette& shownPalette(const PaletteSettings& settings, std::string& error) {
+  static std::string key;
+  static Palette palette;
+  static std::string failure;
+  const std::string wanted = std::to_string(settings.colors) + "|" + settings.image;
+  if (wanted != key) {
+    key = wanted;
+    palette = {};
+    failure.clear();
+    try {
+      if (!settings.image.empty()) palette = extractPalette(settings.image, settings.colors);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+  }
+  error = failure;
+  return palette;
+}
+
+// The palette from an exemplar (painterly.palette): the image, K, the
+// strength, whether the scan's lightness stays, and its colours as swatches
+// (each as wide as its share of the exemplar).
+void palettePanel(PaletteSettings& p) {
+  static std::vector<std::string> exemplars = builtinPaletteNames();
+  if (ImGui::BeginCombo("exemplar", p.image.empty() ? "(none)" : p.image.c_str())) {
+    for (const std::string& name : exemplars)
+      if (ImGui::Selectable(name.c_str(), name == p.image)) p.image = name;
+    ImGui::EndCombo();
+  }
+  tooltip("A built-in exemplar; or type an image file below (a painting: PNG, JPEG, ...)");
+  ImGui::InputText("image", &p.image);
+  ImGui::SliderInt("colours (K)", &p.colors, 1, 32);
+  tooltip("The palette's colours: k-means in CIELAB over the exemplar");
+  slider("strength", p.strength, 0.0f, 1.0f, "%.2f",
+         "How far the strokes' colours move to their nearest palette colour (0: off)");
+  ImGui::Checkbox("keep value", &p.keepValue);
+  tooltip("Keep the scan's lightness and take the palette's hue and chroma");
+  std::string error;
+  const Palette& palette = shownPalette(p, error);
+  if (!error.empty()) {
+    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.35f, 1.0f), "%s", error.c_str());
+    return;
+  }
+  const float width = ImGui::GetContentRegionAvail().x;
+  for (std::size_t i = 0; i < palette.colors.size(); ++i) {
+    const glm::vec3& c = palette.colors[i];
+    const std::string id = "##swatch" + std::to_string(i);
+    const float w = std::max(6.0f, width * palette.shares[i] - ImGui::GetStyle().ItemSpacing.x);
+    if (i > 0) ImGui::SameLine();
+    ImGui::ColorButton(id.c_str(), ImVec4(c.r, c.g, c.b, 1.0f), ImGuiColorEditFlags_NoTooltip,
+                       ImVec2(w, 22.0f));
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip(
+          "#%02x%02x%02x, %.0f%% of the exemplar", static_cast<int>(c.r * 255.0f + 0.5f),
+          static_cast<int>(c.g * 255.0f + 0.5f), static_cast<int>(c.b * 255.0f + 0.5f),
+          100.0 * static_cast<double>(palette.shares[i]));
+  }
+}
+
 void postPanel(PostSettings& post) {
   ImGui::Checkbox("canvas grain", &post.canvasGrain);
   ImGui::SliderFloat("grain strength", &post.grainStrength, 0.0f, 1.0f);
@@ -309,6 +371,10 @@ void panels(App& app, const Renderer& renderer) {
     passOnePanel(app.style.eibpr);
   if (ImGui::CollapsingHeader("Strokes", ImGuiTreeNodeFlags_DefaultOpen))
     strokesPanel(app.style.painterly);
+  if (ImGui::CollapsingHeader("Palette", app.style.painterly.palette.active()
+                                             ? ImGuiTreeNodeFlags_DefaultOpen
+                                             : ImGuiTreeNodeFlags_None))
+    palettePanel(app.style.painterly.palette);
   if (ImGui::CollapsingHeader("Post")) postPanel(app.style.painterly.post);
   if (ImGui::CollapsingHeader("Style file")) styleFilePanel(app, renderer);
   ImGui::End();

@@ -12,6 +12,10 @@ namespace pbpr {
 
 struct PaletteSettings;
 
+/// The strength the programs' --palette-from (and the viewer's, and
+/// Python's palette_from) give a style whose palette is off.
+constexpr float kPaletteFromStrength = 0.75f;
+
 /// The built-in exemplars (assets/palettes/, embedded into the library), in
 /// the order docs/styles.md lists them.
 std::vector<std::string> builtinPaletteNames();
