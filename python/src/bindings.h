@@ -51,6 +51,13 @@ void raiseIfFileProblem(const std::vector<std::string>& paths, const std::except
 /// both is a ValueError. Needs the GIL.
 std::vector<std::string> overrideStrings(const py::object& overrides, const py::kwargs& kwargs);
 
+/// Applies the keyword `palette_from=IMAGE` (pbpr-batch's --palette-from:
+/// painterly.palette.image, and kPaletteFromStrength when the style's
+/// palette is off), then `overrides` and the other keywords
+/// (overrideStrings), to `style`: all or nothing. Reads the palette's image,
+/// so that a missing or unreadable one fails here. Needs the GIL.
+void applyStyleKeywords(Style& style, const py::object& overrides, const py::kwargs& kwargs);
+
 /// A style from Python: a Style object (copied), or a built-in name or a
 /// JSON file's path, loaded with loadStyle(). Needs the GIL.
 Style styleFrom(const py::object& style);

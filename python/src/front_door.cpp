@@ -21,7 +21,7 @@ namespace {
 Style styleWithOverrides(const py::object& style, const py::object& overrides,
                          const py::kwargs& kwargs) {
   Style s = styleFrom(style);
-  applyOverrides(s, overrideStrings(overrides, kwargs));
+  applyStyleKeywords(s, overrides, kwargs);
   return s;
 }
 

@@ -83,7 +83,7 @@ RenderRequest renderRequest(const py::object& width, const py::object& height,
   r.style.eibpr.width = intArg(width, "width");
   r.style.eibpr.height = intArg(height, "height");
   r.style.eibpr.validate();
-  applyOverrides(r.style, overrideStrings(overrides, kwargs));
+  applyStyleKeywords(r.style, overrides, kwargs);
   if (!seed.is_none()) {
     r.style.painterly.seed = static_cast<std::uint32_t>(integerArg(seed, "seed", 0, 0xffffffffLL));
   }

@@ -3,6 +3,7 @@
 // (toJson to read, applyOverrides to write: the rules of --set).
 
 #include <pbpr/error.h>
+#include <pbpr/palette.h>
 
 #include <algorithm>
 #include <sstream>
@@ -114,6 +115,23 @@ std::vector<std::string> overrideStrings(const py::object& overrides, const py::
     add(key, item.second);
   }
   return out;
+}
+
+void applyStyleKeywords(Style& style, const py::object& overrides, const py::kwargs& kwargs) {
+  py::kwargs rest;
+  Style changed = style;
+  for (const auto item : kwargs) {
+    if (stringArg(item.first, "a keyword") != "palette_from") {
+      rest[item.first] = item.second;
+      continue;
+    }
+    changed.painterly.palette.image = pathArg(item.second, "palette_from");
+    if (!changed.painterly.palette.active())
+      changed.painterly.palette.strength = kPaletteFromStrength;
+  }
+  applyOverrides(changed, overrideStrings(overrides, rest));
+  resolvePalette(changed.painterly.palette);
+  style = changed;
 }
 
 Style styleFrom(const py::object& style) {
