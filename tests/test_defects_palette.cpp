@@ -43,7 +43,14 @@ struct ColourFigures {
   // at the scan's lightness).
   double toPaletteAtValue = 0.0;
   double lightness = 0.0;  // mean L*
+  // The share of the pixels within 10 (CIELAB) of a palette colour (at the
+  // pixel's lightness with keep_value): how much of the colours'
+  // histogram lies on the palette.
+  double onPalette = 0.0;
+  double onPaletteAtValue = 0.0;
 };
+
+constexpr double kOnPalette = 10.0;
 
 float luminanceOf(const glm::vec3& linear) {
   return glm::dot(linear, glm::vec3(0.2126729f, 0.7151522f, 0.0721750f));
@@ -83,12 +90,16 @@ ColourFigures colourFigures(const cv::Mat& color, const cv::Mat& surface, const 
       }
       f.toPalette += nearest;
       f.toPaletteAtValue += nearestAtValue;
+      f.onPalette += nearest < kOnPalette ? 1.0 : 0.0;
+      f.onPaletteAtValue += nearestAtValue < kOnPalette ? 1.0 : 0.0;
       f.lightness += lab.x;
       ++n;
     }
   }
   f.toPalette /= static_cast<double>(std::max<std::size_t>(n, 1));
   f.toPaletteAtValue /= static_cast<double>(std::max<std::size_t>(n, 1));
+  f.onPalette /= static_cast<double>(std::max<std::size_t>(n, 1));
+  f.onPaletteAtValue /= static_cast<double>(std::max<std::size_t>(n, 1));
   f.lightness /= static_cast<double>(std::max<std::size_t>(n, 1));
   return f;
 }
@@ -187,13 +198,15 @@ TEST_F(PaletteDefects, StrokesComeNearerThePaletteAsTheStrengthGrows) {
         mask = surface();
       }
       figures.push_back(colourFigures(color, mask, palette));
+      const ColourFigures& f = figures.back();
       std::printf(
           "palette %s, %s strokes, keep_value %d, strength %.2f: mean CIELAB distance "
-          "to the palette %.2f (to the palette at the pixel's lightness %.2f), mean L* "
-          "%.2f, mean |dL*| from strength 0 %.2f\n",
+          "to the palette %.2f (at the pixel's lightness %.2f), within %.0f of it "
+          "%.1f%% (%.1f%%), mean L* %.2f, mean |dL*| from strength 0 %.2f\n",
           c.image, std::string(toString(c.placement)).c_str(), c.keepValue ? 1 : 0,
-          static_cast<double>(strength), figures.back().toPalette, figures.back().toPaletteAtValue,
-          figures.back().lightness, meanLightnessChange(color, first, mask));
+          static_cast<double>(strength), f.toPalette, f.toPaletteAtValue, kOnPalette,
+          100.0 * f.onPalette, 100.0 * f.onPaletteAtValue, f.lightness,
+          meanLightnessChange(color, first, mask));
     }
     // The distance that the pull shortens: to the palette's colours as they
     // are, or, keeping the value, to them at the pixel's lightness (the
@@ -201,9 +214,13 @@ TEST_F(PaletteDefects, StrokesComeNearerThePaletteAsTheStrengthGrows) {
     auto pulled = [&](const ColourFigures& f) {
       return c.keepValue ? f.toPaletteAtValue : f.toPalette;
     };
+    auto on = [&](const ColourFigures& f) {
+      return c.keepValue ? f.onPaletteAtValue : f.onPalette;
+    };
     for (std::size_t i = 1; i < figures.size(); ++i) {
       EXPECT_LT(figures[i].toPalette, figures[i - 1].toPalette) << c.image << " step " << i;
       EXPECT_LT(pulled(figures[i]), pulled(figures[i - 1])) << c.image << " step " << i;
+      EXPECT_GT(on(figures[i]), on(figures[i - 1])) << c.image << " step " << i;
     }
     // At full strength more than half the way: what stays is the canvas
     // between the strokes and under their opacity (0.9), and the mix where

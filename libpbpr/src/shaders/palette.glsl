@@ -1,8 +1,11 @@
 // A palette taken from an exemplar image (pbpr/palette.h): a stroke's
 // colour, in linear light, pulled toward the palette colour nearest it in
 // CIELAB, by uPaletteStrength (0: unchanged, 1: the palette colour).
-// With uPaletteKeepValue the palette colour is first scaled to the stroke's
-// luminance (CIE Y, so L*), so that the scan's light and shade stay.
+// With uPaletteKeepValue the palette's colours are first brought to the
+// stroke's luminance (CIE Y, so L*), and the nearest of those taken: the
+// scan's light and shade stay, and a stroke goes to the hue nearest its own
+// at its lightness (a dark red to the palette's red, not to its darkest
+// colour).
 
 #define PBPR_MAX_PALETTE 32
 uniform int uPaletteSize;  // 0: no palette
@@ -39,17 +42,22 @@ vec3 withLuminance(vec3 target, float y) {
 
 vec3 towardPalette(vec3 linearColour) {
   vec3 lab = labFromLinear(linearColour);
-  int nearest = 0;
+  float y = luminance(linearColour);
+  vec3 target = uPalette[0];
   float best = 1e30;
   for (int i = 0; i < uPaletteSize; ++i) {
-    vec3 d = lab - uPaletteLab[i];
+    vec3 candidate = uPalette[i];
+    vec3 candidateLab = uPaletteLab[i];
+    if (uPaletteKeepValue != 0) {
+      candidate = withLuminance(candidate, y);
+      candidateLab = labFromLinear(candidate);
+    }
+    vec3 d = lab - candidateLab;
     float d2 = dot(d, d);
     if (d2 < best) {
       best = d2;
-      nearest = i;
+      target = candidate;
     }
   }
-  vec3 target = uPalette[nearest];
-  if (uPaletteKeepValue != 0) target = withLuminance(target, luminance(linearColour));
   return mix(linearColour, target, uPaletteStrength);
 }
