@@ -356,6 +356,17 @@ TEST(PaletteCli, FlagKeysAndErrors) {
     return batch(args);
   };
   EXPECT_EQ(with({"--palette-from", "nocturne"}).exitCode, 0);
+  // A painting of the user's, as a file: two flat colours.
+  cv::Mat painting(20, 40, CV_8UC3, cv::Scalar(160, 60, 30));
+  painting(cv::Rect(20, 0, 20, 20)).setTo(cv::Scalar(40, 180, 220));
+  const std::string paintingFile = scratchFile("two-colours.jpg");
+  ASSERT_TRUE(cv::imwrite(paintingFile, painting));
+  const ProcessResult file =
+      with({"--palette-from", paintingFile, "--set", "painterly.palette.colors=2"});
+  EXPECT_EQ(file.exitCode, 0) << file.err;
+  fs::remove(scratchFile("no-such-painting.png"));
+  std::ofstream(scratchFile("empty.png")).close();
+  std::ofstream(scratchFile("not-an-image.png")) << "a painting, in words";
   const ProcessResult missing = with({"--palette-from", scratchFile("no-such-painting.png")});
   EXPECT_EQ(missing.exitCode, 1) << missing.err;
   EXPECT_TRUE(contains(missing.err, "no-such-painting.png: no such file")) << missing.err;
@@ -376,9 +387,10 @@ TEST(PaletteCli, FlagKeysAndErrors) {
   // A style file whose K is out of range: the file's error, exit 1.
   const std::string style = scratchFile("bad-k.json");
   std::ofstream(style) << R"({"painterly": {"palette": {"image": "nocturne", "colors": 0}}})";
-  const ProcessResult file = with({"--style", style});
-  EXPECT_EQ(file.exitCode, 1) << file.err;
-  EXPECT_TRUE(contains(file.err, "bad-k.json") && contains(file.err, "palette.colors")) << file.err;
+  const ProcessResult badStyle = with({"--style", style});
+  EXPECT_EQ(badStyle.exitCode, 1) << badStyle.err;
+  EXPECT_TRUE(contains(badStyle.err, "bad-k.json") && contains(badStyle.err, "palette.colors"))
+      << badStyle.err;
 }
 
 }  // namespace
