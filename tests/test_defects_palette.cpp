@@ -324,6 +324,8 @@ TEST(Palette, BadImagesAndSettingsAreClearErrors) {
   const std::string text = scratchFile("not-an-image.png");
   std::ofstream(text) << "a painting, in words";
   EXPECT_TRUE(contains(messageOf<Error>([&] { extractPalette(text, 8); }), "not an image"));
+  const std::string folder = scratchDir("defects_palette");
+  EXPECT_TRUE(contains(messageOf<Error>([&] { extractPalette(folder, 8); }), "is a folder"));
   const std::string tiny = scratchFile("two-pixels.png");
   ASSERT_TRUE(cv::imwrite(tiny, cv::Mat(1, 2, CV_8UC3, cv::Scalar(1, 2, 3))));
   EXPECT_TRUE(contains(messageOf<Error>([&] { extractPalette(tiny, 3); }), "fewer than"));

@@ -61,6 +61,9 @@ cv::Mat readExemplar(const std::string& image) {
                 ": no such file (nor a built-in exemplar: " + builtinList() + ")");
   }
   if (fs::is_directory(image, ec)) throw Error("palette image " + image + ": is a folder");
+  if (!fs::is_regular_file(image, ec)) {
+    throw Error("palette image " + image + ": not a regular file (a device or a pipe?)");
+  }
   if (fs::file_size(image, ec) == 0 && !ec) throw Error("palette image " + image + ": empty file");
   cv::Mat bgr = cv::imread(image, cv::IMREAD_COLOR);
   if (bgr.empty()) {
