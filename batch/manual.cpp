@@ -38,6 +38,8 @@ app::Manual batchManual() {
        "A painterly frame of the built-in scene, 512 x 512, in the default style."},
       {"pbpr-batch render scan.ply -o scan.png --style impasto --width 1920 --height 1080",
        "A file, in the impasto style, at 1920 x 1080."},
+      {"pbpr-batch render scan.ply -o scan.png --palette-from painting.jpg",
+       "A file, its strokes pulled toward the 8 main colours of a painting."},
       {"pbpr-batch render bun.conf -o normals.png --effect normal --denoise light",
        "Pass one alone (shaded E-IBPR) of aligned scans, lightly denoised."},
       {"pbpr-batch turntable builtin:scene -o out --frames 36 --video out/turn.mp4",
