@@ -2,7 +2,8 @@
 // and the UI panel; a preset the viewer saves renders the same image in
 // pbpr-batch; clouds 1e-8 in radius and 8e8 across show as at unit size;
 // a load that fails exits 1; a COPC file streams; an E57 file shows as
-// its points written as PLY do.
+// its points written as PLY do; a palette from a painting is saved with the
+// style.
 #include <gtest/gtest.h>
 
 #include <pbpr/io.h>
@@ -119,6 +120,30 @@ TEST(Viewer, SavedPresetRendersTheSameInPbprBatch) {
             << d.ssim << "\n";
   EXPECT_LT(d.failingFraction, 0.01);
   EXPECT_GT(d.ssim, 0.98);
+}
+
+// --palette-from: the style the viewer saves carries the palette and paints
+// as pbpr-batch does; an image that is not there exits 1 naming it.
+TEST(Viewer, PaletteFromAPaintingIsSavedAndPaintsAsInPbprBatch) {
+  const std::string style = out("viewer_palette_style.json"),
+                    render = out("viewer_palette_render.png"),
+                    batch = out("viewer_palette_batch.png");
+  const ProcessResult r =
+      viewer({"builtin:scene", "--frames", "2", "--save-style", style, "--save-render", render,
+              "--width", "480", "--height", "360", "--palette-from", "harvest"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const ProcessResult b =
+      runProcess({PBPR_BATCH_EXE, "render", "builtin:scene", "--style", style, "-o", batch});
+  ASSERT_EQ(b.exitCode, 0) << b.err;
+  const pbpr::test::ImageDiff d = pbpr::test::diffImages(cv::imread(render), cv::imread(batch), 8);
+  std::cout << "viewer vs batch with a palette: " << d.failingFraction * 100
+            << "% of pixels over 8 levels, SSIM " << d.ssim << "\n";
+  EXPECT_LT(d.failingFraction, 0.01);
+  EXPECT_GT(d.ssim, 0.98);
+  const ProcessResult bad =
+      viewer({"builtin:scene", "--frames", "2", "--palette-from", "/no/such/painting.png"});
+  EXPECT_EQ(bad.exitCode, 1) << bad.err;
+  EXPECT_NE(bad.err.find("/no/such/painting.png: no such file"), std::string::npos) << bad.err;
 }
 
 TEST(Viewer, FailedLoadExits1) {
