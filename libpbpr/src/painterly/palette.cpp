@@ -159,9 +159,14 @@ Palette extractPalette(const std::string& image, int k) {
   });
   Palette palette;
   for (int i : order) {
-    const glm::vec3 lab(centres.at<float>(i, 0), centres.at<float>(i, 1), centres.at<float>(i, 2));
-    palette.lab.push_back(lab);
-    palette.colors.push_back(linearToSrgb(linearFromLab(lab)));  // clamped into the gamut
+    const glm::vec3 centre(centres.at<float>(i, 0), centres.at<float>(i, 1),
+                           centres.at<float>(i, 2));
+    // A mean in CIELAB may lie a little outside sRGB: the colour is clamped
+    // into it, and its CIELAB is the clamped colour's, so that the strokes
+    // are matched against the colour they are pulled to.
+    const glm::vec3 srgb = linearToSrgb(linearFromLab(centre));
+    palette.colors.push_back(srgb);
+    palette.lab.push_back(labFromLinear(srgbToLinear(srgb)));
     palette.shares.push_back(static_cast<float>(counts[static_cast<std::size_t>(i)]) /
                              static_cast<float>(labels.rows));
   }
