@@ -49,6 +49,7 @@ struct RenderArgs {
   std::string elevationAxis = "z";
   std::string strokes = "anchored";  ///< --strokes: painterly.placement
   std::string background;            ///< --background R,G,B or transparent
+  std::string paletteFrom;           ///< --palette-from: painterly.palette.image
   int tileSize = 0;                  ///< --tile-size: 0, tiles only beyond the GL limits
   bool stats = false;
   bool explain = false;     ///< --explain: the frame graph as it ran, on stderr
