@@ -54,15 +54,13 @@ glm::vec2 parsePair(const std::string& text, const char* option, const char* for
   return {v[0], v[1]};
 }
 
-// The camera: framing the cloud's dense part (Renderer::framingSphere)
-// with its up axis up (Renderer::upAxis), unless
+// The camera: the default camera fitting the cloud's dense part
+// (Renderer::defaultCamera) with its up axis up (Renderer::upAxis), unless
 // --eye/--target/--up or the style place it.
 Camera placeCamera(const RenderArgs& args, const Style& style, const Renderer& renderer) {
   const float aspect = static_cast<float>(args.width) / static_cast<float>(args.height);
-  const WorldSphere sphere = renderer.framingSphere();
   const UpAxis up = renderer.upAxis();  // --up-axis, else the cloud's
-  Camera camera = Camera::framing(sphere.centre, sphere.radius, aspect, args.fov, viewDirection(up),
-                                  upVector(up));
+  Camera camera = renderer.defaultCamera(aspect, up, args.fov);
   if (!args.eye.empty() || !args.target.empty() || !args.up.empty()) {
     // Explicit placement overrides the framing; clip planes follow it.
     // World coordinates, as the renderer takes them.

@@ -54,7 +54,13 @@ PreparedCloud::PreparedCloud(PointCloud&& cloud, float minOpacity)
   const PointCloud& c = impl_->cloud;
   impl_->bounds = c.bounds();
   impl_->sphere = c.empty() ? BoundingSphere{glm::vec3(0.0f), 1.0f} : c.boundingSphere();
-  impl_->framing = c.empty() ? impl_->sphere : framingSphere(c.positions, impl_->sphere);
+  if (!c.empty()) {
+    DensePart dense = densePart(c.positions, impl_->sphere);
+    impl_->framing = dense.sphere;
+    impl_->framingOutline = std::move(dense.outline);
+  } else {
+    impl_->framing = impl_->sphere;
+  }
 }
 PreparedCloud::~PreparedCloud() = default;
 PreparedCloud::PreparedCloud(PreparedCloud&&) noexcept = default;

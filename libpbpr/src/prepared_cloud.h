@@ -25,7 +25,8 @@ struct PreparedCloud::Impl {
   StrokeAnchors anchors;
   Bounds bounds;
   BoundingSphere sphere;   ///< around every point (clip planes, pass one's plan)
-  BoundingSphere framing;  ///< around the dense part (framing.h: default cameras)
+  BoundingSphere framing;  ///< around the dense part (framing.h: orbits, clip planes)
+  std::vector<glm::vec3> framingOutline;  ///< the dense part's points the default camera fits
 };
 
 }  // namespace pbpr

@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 
+#include "framing.h"
 #include "gl/check.h"
 #include "gl/state.h"
 #include "passes/frame_graph.h"
@@ -240,6 +241,7 @@ void Renderer::Impl::install(PreparedCloud::Impl& p) {
   s.bounds = p.bounds;
   s.sphere = p.sphere;
   s.framing = p.framing;
+  s.framingOutline = std::move(p.framingOutline);
   s.origin = s.host.origin;
   s.samplingInterval = s.host.samplingInterval;
   s.up = s.detectedUp = p.up;
@@ -267,10 +269,10 @@ WorldSphere Renderer::framingSphere() const {
   return {impl_->origin + glm::dvec3(impl_->framing.centre), impl_->framing.radius};
 }
 
-Camera Renderer::defaultCamera(float aspect, UpAxis up) const {
-  const WorldSphere s = framingSphere();
+Camera Renderer::defaultCamera(float aspect, UpAxis up, float fovYDegrees) const {
   if (up == UpAxis::Auto) up = impl_->up;
-  return Camera::framing(s.centre, s.radius, aspect, 40.0f, viewDirection(up), upVector(up));
+  return fitDensePart(impl_->framingOutline, impl_->framing, impl_->origin, aspect, fovYDegrees,
+                      viewDirection(up), upVector(up));
 }
 
 UpAxis Renderer::upAxis() const {

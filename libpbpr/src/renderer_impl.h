@@ -44,6 +44,7 @@ struct Renderer::Impl {
   Bounds bounds;
   BoundingSphere sphere{glm::vec3(0.0f), 1.0f};   // for an empty renderer: the unit sphere
   BoundingSphere framing{glm::vec3(0.0f), 1.0f};  // the dense part's (framing.h)
+  std::vector<glm::vec3> framingOutline;          // its points the default camera fits
   double samplingInterval = 0.0;
   glm::dvec3 origin{0.0};
   UpAxis up = UpAxis::PosY;          // shown with: setUpAxis's, else detectedUp

@@ -83,6 +83,7 @@ void Renderer::setStreamedCloud(const std::shared_ptr<StreamedCloud>& streamed) 
   s.bounds = st.bounds;
   s.sphere = st.sphere;
   s.framing = st.framing;
+  s.framingOutline = st.framingOutline;
   s.origin = st.source->origin();
   s.samplingInterval = st.samplingInterval;
   s.up = s.detectedUp = UpAxis::PosY;

@@ -20,3 +20,34 @@ struct StrayCloudOptions {
 PointCloud sphereWithStrays(const StrayCloudOptions& options = {}, bool strays = true);
 
 }  // namespace pbpr::test
+
+namespace pbpr::test {
+
+/// The framing defects' objects (test_defects_framing.cpp): surfaces sampled
+/// uniformly at random over their area, centred at 0.
+enum class FramingShape {
+  Sphere,  ///< radius 1
+  Rod,     ///< a closed cylinder along x, 2.4 long, radius 0.2: wide
+  Slab,    ///< a box 0.7 x 2 x 0.3 (x, y, z): tall and flat
+};
+const char* toString(FramingShape shape);
+
+/// Where the strays lie: none, one cluster (radius 0.03 radii) to the left,
+/// a little above and behind the object, or each on its own in a random
+/// direction.
+enum class StrayLayout { None, Cluster, Spread };
+const char* toString(StrayLayout layout);
+
+struct FramingCloudOptions {
+  std::size_t objectPoints = 60000;
+  int strays = 30;  ///< 0.05% of the default object
+  /// The strays' distance from the object's bounding-sphere centre, in
+  /// that sphere's radii (a spread stray up to 5% farther).
+  float strayRadii = 2.0f;
+  StrayLayout layout = StrayLayout::Cluster;
+};
+
+/// The shape and its strays, deterministic.
+PointCloud shapeWithStrays(FramingShape shape, const FramingCloudOptions& options);
+
+}  // namespace pbpr::test

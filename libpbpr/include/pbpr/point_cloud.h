@@ -111,10 +111,10 @@ struct PointCloud {
   Bounds bounds() const;
   /// The sphere around bounds().centre() through the farthest point.
   BoundingSphere boundingSphere() const;
-  /// The sphere around the dense part of the cloud, what default cameras
-  /// frame: a few stray points far from the object leave it out. It is
-  /// boundingSphere() itself unless that is clearly larger (1.15 x) than
-  /// the dense part's, so a clean cloud is framed by all of its points.
+  /// The sphere around the dense part of the cloud, what orbits frame: a
+  /// few stray points (parts of the cloud apart from the rest that hold
+  /// together at most a thousandth of it), near the object or far, are left
+  /// out. It is boundingSphere() itself when no point is left out.
   BoundingSphere framingSphere() const;
   /// World coordinates of point i (origin + position, in double).
   glm::dvec3 world(std::size_t i) const { return origin + glm::dvec3(positions[i]); }

@@ -150,14 +150,18 @@ class Renderer {
   WorldSphere boundingSphere() const;
   /// The sphere around the cloud's dense part, world coordinates
   /// (PointCloud::framingSphere: the bounding sphere unless a few stray
-  /// points make that clearly larger): what default cameras frame.
+  /// points, under a thousandth of the cloud, are left out): what orbits
+  /// (turntables, the viewer) frame, at one distance all round.
   WorldSphere framingSphere() const;
 
-  /// A camera, world coordinates, that frames the current cloud (its
-  /// framingSphere()) at the given aspect ratio, looking along
-  /// viewDirection(up) with `up` up (Auto: upAxis()). Every camera the renderer takes is in world
-  /// coordinates: it moves it into the cloud's frame itself.
-  Camera defaultCamera(float aspect, UpAxis up = UpAxis::Auto) const;
+  /// A camera, world coordinates, that frames the current cloud's dense
+  /// part at the given aspect ratio and vertical field of view, looking
+  /// along viewDirection(up) with `up` up (Auto: upAxis()): the dense
+  /// part's projected box spans 90% of the image along the axis it fills
+  /// first, centred on both axes (docs/cameras.md). Every camera the
+  /// renderer takes is in world coordinates: it moves it into the cloud's
+  /// frame itself.
+  Camera defaultCamera(float aspect, UpAxis up = UpAxis::Auto, float fovYDegrees = 40.0f) const;
   /// The cloud's up axis: setUpAxis's, else detectUpAxis's (pbpr/splats.h):
   /// +y but for a Gaussian splat scene; a streamed cloud's is +y.
   UpAxis upAxis() const;

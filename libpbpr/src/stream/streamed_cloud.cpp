@@ -206,7 +206,12 @@ StreamedCloud::Impl::Impl(std::unique_ptr<stream::NodeSource> src, const StreamO
   // Framed as the coarse levels' points would be; the sphere 2% wider for
   // the points they leave out (the clip planes must hold every point).
   const BoundingSphere coarse = sphereOf(bounds, anchorPool);
-  framing = anchorPool.empty() ? coarse : pbpr::framingSphere(anchorPool.positions, coarse);
+  framing = coarse;
+  if (!anchorPool.empty()) {
+    DensePart dense = densePart(anchorPool.positions, coarse);
+    framing = dense.sphere;
+    framingOutline = std::move(dense.outline);
+  }
   sphere = coarse;
   if (anchorPool.size() < totalPoints)
     sphere.radius = std::min(bounds.radius(), coarse.radius * 1.02f);

@@ -48,6 +48,7 @@ struct StreamedCloud::Impl {
   Bounds bounds;
   BoundingSphere sphere;
   BoundingSphere framing;
+  std::vector<glm::vec3> framingOutline;  ///< the dense part's points (framing.h)
   double samplingInterval = 0.0;
   PointCloud anchorPool;  ///< the coarse levels' points (StrokeAnchors' pool)
   stream::NodeSelection last;

@@ -1,0 +1,135 @@
+// The default framing measured on rendered frames (objectBox of pass one's
+// depth): a handful of stray points, near the object or far from it, in one
+// cluster or spread all round, neither moves nor shrinks the object's box,
+// which the default camera centres and fits to the image's aspect
+// (kFramingFill, 0.9 of the image along the axis the box fills first), on a
+// sphere, a wide rod and a tall slab. The orbits' framing sphere (the dense
+// part's) is the same with and without the strays.
+
+#include <gtest/gtest.h>
+#include <pbpr/io.h>
+#include <pbpr/renderer.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+
+#include "gl_fixture.h"
+#include "image_compare.h"
+#include "paint_measures.h"
+#include "stray_cloud.h"
+
+namespace pbpr::test {
+namespace {
+
+// 4:3 frames: the fit follows the image's aspect, not the smaller field.
+constexpr int kWidth = 320;
+constexpr int kHeight = 240;
+// The box's larger side is kFramingFill (0.9) of the image by construction;
+// pass one's splats reach a pixel or two past the points (0.006 of 320) and
+// the fit's outline is a sample of the dense part.
+constexpr double kFill = 0.9;
+constexpr double kFillTolerance = 0.02;
+// Centred within 0.02 of the image (the target); measured within
+// 0.004.
+constexpr double kOffCentre = 0.02;
+// With and without the strays, the same camera within a thousandth of the
+// object's radius (measured: to 1e-6) and the same framing sphere within a
+// hundredth of it. The box itself can differ where a stray cluster in view
+// touches the object's outline in the image: its pixels join the object's
+// part (a cluster 1.5 radii left of the sphere and behind it).
+constexpr double kSameCamera = 1e-3;
+constexpr double kSameSphere = 0.01;
+
+class DefectsFraming : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { renderer = std::make_unique<Renderer>(glContext()); }
+  static void TearDownTestSuite() { renderer.reset(); }
+
+  // The object's box in the default camera's frame of `cloud`, the frame
+  // written as framing_NAME.png (and the cloud as NAME.ply under
+  // $PBPR_FRAMING_CLOUDS, for pbpr-batch to render the same clouds).
+  static ObjectBox boxOf(const PointCloud& cloud, const std::string& name, int width = kWidth,
+                         int height = kHeight, Camera* used = nullptr) {
+    if (const char* dir = std::getenv("PBPR_FRAMING_CLOUDS"))
+      writePointCloudPly(std::string(dir) + "/" + name + ".ply", cloud);
+    renderer->setPointCloud(cloud);
+    EibprSettings s;
+    s.width = width;
+    s.height = height;
+    const Camera camera = renderer->defaultCamera(float(width) / float(height));
+    if (used) *used = camera;
+    const Frame frame = renderer->render(camera, s);
+    cv::imwrite(outputDir() + "/framing_" + name + ".png", frame.color);
+    return objectBox(surfaceMask(renderer->readAov(Aov::Depth)));
+  }
+
+  static std::unique_ptr<Renderer> renderer;
+};
+
+std::unique_ptr<Renderer> DefectsFraming::renderer;
+
+void print(const std::string& name, const ObjectBox& b) {
+  std::printf("framing %-22s box %.3f x %.3f (larger %.3f), off centre %+.4f %+.4f\n", name.c_str(),
+              b.sideX, b.sideY, b.largerSide(), b.offsetX, b.offsetY);
+}
+
+TEST_F(DefectsFraming, StraysNearOrFarNeitherMoveNorShrinkTheObjectsBox) {
+  for (const FramingShape shape : {FramingShape::Sphere, FramingShape::Rod, FramingShape::Slab}) {
+    FramingCloudOptions o;
+    o.layout = StrayLayout::None;
+    const PointCloud clean = shapeWithStrays(shape, o);
+    const BoundingSphere cleanSphere = clean.framingSphere();
+    Camera cleanCamera;
+    const ObjectBox cleanBox = boxOf(clean, toString(shape), kWidth, kHeight, &cleanCamera);
+    print(toString(shape), cleanBox);
+    EXPECT_NEAR(cleanBox.largerSide(), kFill, kFillTolerance) << toString(shape);
+    EXPECT_LE(cleanBox.offCentre(), kOffCentre) << toString(shape);
+    for (const StrayLayout layout : {StrayLayout::Cluster, StrayLayout::Spread}) {
+      for (const float radii : {1.2f, 1.5f, 2.0f, 5.0f}) {
+        o.layout = layout;
+        o.strayRadii = radii;
+        const PointCloud cloud = shapeWithStrays(shape, o);
+        char name[64];
+        std::snprintf(name, sizeof name, "%s_%s_%.1f", toString(shape), toString(layout), radii);
+        Camera camera;
+        const ObjectBox b = boxOf(cloud, name, kWidth, kHeight, &camera);
+        const double moved = std::max(glm::length(camera.eye - cleanCamera.eye),
+                                      glm::length(camera.target - cleanCamera.target));
+        print(name, b);
+        std::printf("framing %-22s camera moved %.2g radii\n", name, moved / cleanSphere.radius);
+        EXPECT_LE(b.offCentre(), kOffCentre) << name;
+        EXPECT_NEAR(b.largerSide(), kFill, kFillTolerance) << name;
+        EXPECT_LE(moved, kSameCamera * cleanSphere.radius) << name;
+        // What orbits frame: the same sphere.
+        const BoundingSphere f = cloud.framingSphere();
+        EXPECT_LE(glm::length(f.centre - cleanSphere.centre), kSameSphere * cleanSphere.radius)
+            << name;
+        EXPECT_NEAR(f.radius, cleanSphere.radius, kSameSphere * cleanSphere.radius) << name;
+      }
+    }
+  }
+}
+
+TEST_F(DefectsFraming, TheBoxFitsTheImagesAspect) {
+  // Portrait frames: the wide rod fills the width, the tall slab the height,
+  // each centred.
+  for (const FramingShape shape : {FramingShape::Sphere, FramingShape::Rod, FramingShape::Slab}) {
+    FramingCloudOptions o;
+    o.layout = StrayLayout::Spread;
+    o.strayRadii = 1.5f;
+    const std::string name = std::string(toString(shape)) + "_portrait";
+    const ObjectBox b = boxOf(shapeWithStrays(shape, o), name, kHeight, kWidth);
+    print(name, b);
+    EXPECT_NEAR(b.largerSide(), kFill, kFillTolerance) << name;
+    EXPECT_LE(b.offCentre(), kOffCentre) << name;
+    if (shape == FramingShape::Rod) EXPECT_GT(b.sideX, b.sideY);
+    if (shape == FramingShape::Slab) EXPECT_GT(b.sideY, b.sideX);
+  }
+}
+
+}  // namespace
+}  // namespace pbpr::test
