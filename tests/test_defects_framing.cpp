@@ -7,10 +7,12 @@
 // part's) is the same with and without the strays.
 
 #include <gtest/gtest.h>
+#include <pbpr/builtin.h>
 #include <pbpr/io.h>
 #include <pbpr/renderer.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -134,6 +136,32 @@ TEST_F(DefectsFraming, TheBoxFitsTheImagesAspect) {
     if (shape == FramingShape::Rod) EXPECT_GT(b.sideX, b.sideY);
     if (shape == FramingShape::Slab) EXPECT_GT(b.sideY, b.sideX);
   }
+}
+
+TEST(DefectsFramingCost, TheDensePartOfAMillionPoints) {
+  // What preparing a cloud spends on its framing, printed: the clean
+  // surface (the sample's grid and parts), then with 500 strays (0.05%; a
+  // pass over every point as well).
+  DenseSurfaceOptions o;
+  o.points = 1000000;
+  PointCloud c = makeDenseSurface(o);
+  auto timed = [](const PointCloud& cloud) {
+    const auto start = std::chrono::steady_clock::now();
+    const BoundingSphere f = cloud.framingSphere();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return std::make_pair(f, ms);
+  };
+  const float allRadius = c.boundingSphere().radius;
+  const auto [clean, cleanMs] = timed(c);
+  for (int i = 0; i < 500; ++i)
+    c.positions.push_back(glm::vec3(-1.5f - 0.001f * float(i % 7), 0.2f, 0.001f * float(i)));
+  const auto [withStrays, straysMs] = timed(c);
+  std::printf("framing cost: 1M points %.1f ms clean, %.1f ms with 500 strays\n", cleanMs,
+              straysMs);
+  EXPECT_EQ(clean.radius, allRadius);  // nothing left out
+  EXPECT_GT(c.boundingSphere().radius, 1.1f * allRadius);
+  EXPECT_NEAR(withStrays.radius, clean.radius, 0.01f * clean.radius);
 }
 
 }  // namespace

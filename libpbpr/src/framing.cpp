@@ -4,6 +4,7 @@
 #include "framing.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -88,19 +89,37 @@ std::uint32_t typicalCount(const CellGrid& g, std::size_t samplePoints) {
 }
 
 // The finest grid whose typical cell holds kFramingPointsPerCell sample
-// points (the coarsest tried when none does).
+// points (the coarsest tried when none does). Cells from a quarter of the
+// distance down to about 1/10^4 of it, each step 1/sqrt(2) of the last: a
+// surface's typical count halves at each step, which places the first
+// guess; the steps from there find the finest dense level.
 CellGrid finestDenseGrid(const std::vector<glm::vec3>& sample, const glm::vec3& centre,
                          double quantileDistance) {
-  // Cells from a quarter of the distance down to about 1/10^4 of it, each step
-  // 1/sqrt(2) of the last (a surface's cells hold half the points).
   constexpr int kLevels = 24;
-  CellGrid best = gridOf(sample, centre, 0.25 * quantileDistance);
-  for (int level = 1; level < kLevels; ++level) {
-    CellGrid finer = gridOf(sample, centre, best.cell * std::sqrt(0.5));
-    if (typicalCount(finer, sample.size()) < std::uint32_t(kFramingPointsPerCell)) break;
-    best = std::move(finer);
+  const auto dense = [&](const CellGrid& g) {
+    return typicalCount(g, sample.size()) >= std::uint32_t(kFramingPointsPerCell);
+  };
+  const auto gridAt = [&](int level) {
+    return gridOf(sample, centre, 0.25 * quantileDistance * std::pow(std::sqrt(0.5), level));
+  };
+  CellGrid coarsest = gridAt(0);
+  if (!dense(coarsest)) return coarsest;
+  const double ratio = double(typicalCount(coarsest, sample.size())) / kFramingPointsPerCell;
+  int level = std::clamp(static_cast<int>(std::floor(std::log2(ratio))), 0, kLevels - 1);
+  CellGrid g = level == 0 ? coarsest : gridAt(level);
+  if (dense(g)) {
+    for (; level + 1 < kLevels; ++level) {
+      CellGrid finer = gridAt(level + 1);
+      if (!dense(finer)) break;
+      g = std::move(finer);
+    }
+    return g;
   }
-  return best;
+  while (--level > 0) {
+    g = gridAt(level);
+    if (dense(g)) return g;
+  }
+  return coarsest;
 }
 
 std::size_t rootOf(std::vector<std::size_t>& parent, std::size_t i) {
@@ -149,11 +168,54 @@ std::size_t keepDenseParts(CellGrid& g, std::size_t samplePoints) {
   return left;
 }
 
+// The cells of the dense part and their neighbours, as bits over their
+// bounds in cells (empty when those would take more than 16 MiB): a point of
+// the dense part lies in one of them.
+struct DenseCells {
+  std::int64_t low[3] = {0, 0, 0};
+  std::int64_t size[3] = {0, 0, 0};
+  std::vector<bool> bits;
+
+  explicit DenseCells(const CellGrid& g) {
+    const CellKey field = (CellKey(1) << 21) - 1;
+    std::int64_t high[3] = {-kCellReach, -kCellReach, -kCellReach};
+    for (int a = 0; a < 3; ++a) low[a] = kCellReach;
+    std::vector<std::array<std::int64_t, 3>> kept;
+    for (std::size_t i = 0; i < g.keys.size(); ++i) {
+      if (!g.kept[i]) continue;
+      kept.push_back({std::int64_t(g.keys[i] >> 42) - kCellReach - 1,
+                      std::int64_t((g.keys[i] >> 21) & field) - kCellReach - 1,
+                      std::int64_t(g.keys[i] & field) - kCellReach - 1});
+      for (int a = 0; a < 3; ++a) {
+        low[a] = std::min(low[a], kept.back()[a] - 1);
+        high[a] = std::max(high[a], kept.back()[a] + 1);
+      }
+    }
+    double cells = 1.0;
+    for (int a = 0; a < 3; ++a) cells *= double(size[a] = high[a] - low[a] + 1);
+    if (kept.empty() || cells > double(std::int64_t(1) << 27)) return;
+    bits.assign(static_cast<std::size_t>(cells), false);
+    for (const auto& c : kept)
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) bits[index(c[0] + dx, c[1] + dy, c[2] + dz)] = true;
+  }
+  std::size_t index(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return static_cast<std::size_t>(((x - low[0]) * size[1] + (y - low[1])) * size[2] +
+                                    (z - low[2]));
+  }
+  bool holds(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    if (x < low[0] || y < low[1] || z < low[2] || x >= low[0] + size[0] || y >= low[1] + size[1] ||
+        z >= low[2] + size[2])
+      return false;
+    return bits[index(x, y, z)];
+  }
+};
+
 // A point of the dense part: its cell, or one next to it, is kept.
-bool inDensePart(const CellGrid& g, const glm::vec3& p) {
+bool inDensePart(const CellGrid& g, const DenseCells& cells, const glm::vec3& p) {
   const std::int64_t x = g.coordinates(p, 0), y = g.coordinates(p, 1), z = g.coordinates(p, 2);
-  const std::size_t own = g.find(x, y, z);
-  if (own < g.keys.size() && g.kept[own]) return true;
+  if (!cells.bits.empty()) return cells.holds(x, y, z);
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
@@ -229,7 +291,9 @@ DensePart densePart(const std::vector<glm::vec3>& positions, const BoundingSpher
   part.outline = strided(kept, kFramingOutlinePoints);
   // The sphere from every point (the sample decides the cells), so points
   // the stride passed over, next to the kept cells, count.
-  part.sphere = sphereOf(positions, [&](const glm::vec3& p) { return inDensePart(grid, p); });
+  const DenseCells cells(grid);
+  part.sphere =
+      sphereOf(positions, [&](const glm::vec3& p) { return inDensePart(grid, cells, p); });
   return part;
 }
 

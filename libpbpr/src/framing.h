@@ -24,7 +24,7 @@ namespace pbpr {
 /// At most this many points (a deterministic stride through the cloud)
 /// decide the dense part's cells; its sphere is then a pass over every
 /// point, as the bounding sphere is.
-inline constexpr std::size_t kFramingSamplePoints = std::size_t(1) << 18;
+inline constexpr std::size_t kFramingSamplePoints = std::size_t(1) << 16;
 /// The parts of the cloud that together hold at most this share of it are
 /// left out of the framing.
 inline constexpr double kFramingStrayShare = 0.001;
