@@ -158,7 +158,7 @@ class Renderer {
   /// part at the given aspect ratio and vertical field of view, looking
   /// along viewDirection(up) with `up` up (Auto: upAxis()): the dense
   /// part's projected box spans 90% of the image along the axis it fills
-  /// first, centred on both axes (docs/cameras.md). Every camera the
+  /// first, centred on both axes (docs/eibpr.md). Every camera the
   /// renderer takes is in world coordinates: it moves it into the cloud's
   /// frame itself.
   Camera defaultCamera(float aspect, UpAxis up = UpAxis::Auto, float fovYDegrees = 40.0f) const;
