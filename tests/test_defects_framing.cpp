@@ -136,8 +136,12 @@ TEST_F(DefectsFraming, TheBoxFitsTheImagesAspect) {
     EXPECT_GE(b.largerSide(), kFillLow) << name;
     EXPECT_LE(b.largerSide(), kFillHigh) << name;
     EXPECT_LE(b.offCentre(), kOffCentre) << name;
-    if (shape == FramingShape::Rod) EXPECT_GT(b.sideX, b.sideY);
-    if (shape == FramingShape::Slab) EXPECT_GT(b.sideY, b.sideX);
+    if (shape == FramingShape::Rod) {
+      EXPECT_GT(b.sideX, b.sideY);
+    }
+    if (shape == FramingShape::Slab) {
+      EXPECT_GT(b.sideY, b.sideX);
+    }
   }
 }
 
