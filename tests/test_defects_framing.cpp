@@ -179,6 +179,21 @@ TEST_F(DefectsFraming, TheBunnyWithTheIssuesStrays) {
   EXPECT_LE(moved, kSameCamera * sphere.radius);
 }
 
+TEST_F(DefectsFraming, ALineSeenEndOnKeepsTheEyeOutsideIt) {
+  // Points along the view axis project to one pixel from any distance: the
+  // eye stays 1.5 radii behind the centre (kFramingNearestEye), looking at
+  // the line.
+  PointCloud line;
+  for (int i = 0; i < 2000; ++i) line.positions.emplace_back(0.0f, 0.0f, -1.0f + 0.001f * float(i));
+  renderer->setPointCloud(line);
+  const Camera c = renderer->defaultCamera(1.0f);
+  const WorldSphere s = renderer->framingSphere();
+  EXPECT_NEAR(glm::length(c.eye - s.centre), 1.5 * s.radius, 1e-3 * s.radius);
+  EXPECT_NEAR(c.eye.x, s.centre.x, 1e-6);
+  EXPECT_NEAR(c.eye.y, s.centre.y, 1e-6);
+  EXPECT_GT(c.eye.z, s.centre.z);
+}
+
 TEST(DefectsFramingCost, TheDensePartOfAMillionPoints) {
   // What preparing a cloud spends on its framing, printed: the clean
   // surface (the sample's grid and parts), then with 500 strays (0.05%; a

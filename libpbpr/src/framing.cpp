@@ -368,8 +368,14 @@ Camera fitDensePart(const std::vector<glm::vec3>& outline, const BoundingSphere&
   // The axis that needs the farther eye fills kFramingFill; the other is
   // centred at that distance.
   const int fills = back[0] >= back[1] ? 0 : 1;
-  const double distance = back[fills];
+  double distance = back[fills];
   if (!(distance > 1e-6 * std::max(double(sphere.radius), 1e-30))) return bySphere;
+  // A line or a plane seen edge-on projects to almost nothing from any
+  // distance: the eye stays kFramingNearestEye radii behind the centre.
+  if (distance < kFramingNearestEye * double(sphere.radius)) {
+    distance = kFramingNearestEye * double(sphere.radius);
+    offset[fills] = centringOffset(lateral[fills], depth, distance);
+  }
   offset[1 - fills] = centringOffset(lateral[1 - fills], depth, distance);
   Camera c = bySphere;
   c.target = centre + offset[0] * r + offset[1] * u;

@@ -40,6 +40,9 @@ inline constexpr std::size_t kFramingOutlinePoints = std::size_t(1) << 16;
 /// of the image along the axis the box fills first (a margin of 5% each
 /// side), centred on both axes.
 inline constexpr double kFramingFill = 0.9;
+/// ... but the eye no nearer than this many of the dense part's radii
+/// behind its centre (a line seen end-on fits from any distance).
+inline constexpr double kFramingNearestEye = 1.5;
 
 struct DensePart {
   /// Around the dense part (around its bounds' centre, through its farthest
