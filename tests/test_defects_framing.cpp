@@ -2,7 +2,7 @@
 // depth): a handful of stray points, near the object or far from it, in one
 // cluster or spread all round, neither moves nor shrinks the object's box,
 // which the default camera centres and fits to the image's aspect
-// (kFramingFill, 0.9 of the image along the axis the box fills first), on a
+// (kFramingFill, 0.85 of the image along the axis the box fills first), on a
 // sphere, a wide rod and a tall slab. The orbits' framing sphere (the dense
 // part's) is the same with and without the strays.
 
@@ -32,15 +32,14 @@ namespace {
 // 4:3 frames: the fit follows the image's aspect, not the smaller field.
 constexpr int kWidth = 320;
 constexpr int kHeight = 240;
-// The box's larger side is kFramingFill (0.9) of the image by construction
+// The box's larger side is kFramingFill (0.85) of the image by construction
 // (the fit's points are a sample of the dense part); pass one's splats reach
-// a pixel or two past the points each side (0.017 of 240 on the 60,000-point
-// sphere: 0.917), and a stray's pixels may touch the outline: 0.88 to 0.94,
-// well above the 0.8.
-constexpr double kFillLow = 0.88;
-constexpr double kFillHigh = 0.94;
+// a pixel or two past the points each side (measured 0.856 to 0.871), and a
+// stray's pixels may touch the outline: 0.83 to 0.89, above the 0.8.
+constexpr double kFillLow = 0.83;
+constexpr double kFillHigh = 0.89;
 // Centred within 0.02 of the image (the target); measured within
-// 0.004.
+// 0.013 (0.003 but where a stray cluster's pixels touch the outline).
 constexpr double kOffCentre = 0.02;
 // With and without the strays, the same eye within 5e-3 of the object's
 // radius (measured: under 5e-4 on the shapes, 2e-3 on the bunny, whose own

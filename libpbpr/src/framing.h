@@ -37,9 +37,10 @@ inline constexpr int kFramingPointsPerCell = 4;
 /// sample's dense points).
 inline constexpr std::size_t kFramingOutlinePoints = std::size_t(1) << 16;
 /// The default camera fits the dense part's projected box to this share
-/// of the image along the axis the box fills first (a margin of 5% each
-/// side), centred on both axes.
-inline constexpr double kFramingFill = 0.9;
+/// of the image along the axis the box fills first (a margin of 7.5% each
+/// side: room for the strokes, which reach past pass one's surface, at
+/// small sizes), centred on both axes.
+inline constexpr double kFramingFill = 0.85;
 /// ... but the eye no nearer than this many of the dense part's radii
 /// behind its centre (a line seen end-on fits from any distance).
 inline constexpr double kFramingNearestEye = 1.5;

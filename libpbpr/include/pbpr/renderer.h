@@ -157,7 +157,7 @@ class Renderer {
   /// A camera, world coordinates, that frames the current cloud's dense
   /// part at the given aspect ratio and vertical field of view, looking
   /// along viewDirection(up) with `up` up (Auto: upAxis()): the dense
-  /// part's projected box spans 90% of the image along the axis it fills
+  /// part's projected box spans 85% of the image along the axis it fills
   /// first, centred on both axes (docs/eibpr.md). Every camera the
   /// renderer takes is in world coordinates: it moves it into the cloud's
   /// frame itself.
