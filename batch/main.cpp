@@ -259,10 +259,11 @@ CLI::App* addRenderCommand(CLI::App& program, RenderArgs& render) {
   renderCmd->add_option("-o,--output", render.output, "Output image (.png)")->required();
   renderCmd
       ->add_option("--eye", render.eye,
-                   "Camera position x,y,z (default: frames the cloud's framing sphere)")
+                   "Camera position x,y,z (default: the cloud's dense part fitted to the image)")
       ->check(pbpr::cli::vec3Validator());
   renderCmd
-      ->add_option("--target", render.target, "Point looked at x,y,z (default: the bounds' centre)")
+      ->add_option("--target", render.target,
+                   "Point looked at x,y,z (default: the framing sphere's centre)")
       ->check(pbpr::cli::vec3Validator());
   renderCmd->add_option("--up", render.up, "Up vector x,y,z (default: 0,1,0)")
       ->check(pbpr::cli::vec3Validator());

@@ -62,8 +62,12 @@ Camera placeCamera(const RenderArgs& args, const Style& style, const Renderer& r
   const UpAxis up = renderer.upAxis();  // --up-axis, else the cloud's
   Camera camera = renderer.defaultCamera(aspect, up, args.fov);
   if (!args.eye.empty() || !args.target.empty() || !args.up.empty()) {
-    // Explicit placement overrides the framing; clip planes follow it.
-    // World coordinates, as the renderer takes them.
+    // Explicit placement overrides the framing, from the camera on the
+    // framing sphere (looking at its centre); clip planes follow it. World
+    // coordinates, as the renderer takes them.
+    const WorldSphere sphere = renderer.framingSphere();
+    camera = Camera::framing(sphere.centre, sphere.radius, aspect, args.fov, viewDirection(up),
+                             upVector(up));
     if (!args.eye.empty()) camera.eye = parseVec3(args.eye, "--eye");
     if (!args.target.empty()) camera.target = parseVec3(args.target, "--target");
     if (!args.up.empty()) camera.up = glm::vec3(parseVec3(args.up, "--up"));
