@@ -316,6 +316,38 @@ float surroundingDepth(ivec2 c, float beyond) {
   return valid >= 5 && nearest < 1e30 ? nearest : 0.0;
 }
 
+// The depth of a nearer surface that pixel c (visible depth dc) is seen
+// through, 0 where there is none. A random sampling leaves buffer pixels
+// without a point of the front surface (about e^-m of them at a mean of m
+// points a pixel: a third where a surface faces the eye at s near 1, in runs
+// of a few pixels), and there the depth test lets the surface behind win.
+// Such a pixel has the nearer surface (a point nearer than dc - gamma) all
+// round it: along each of the four axis directions, or along each of the
+// four diagonals, within kGapReach pixels. The far side of a silhouette has
+// it on one side only (a straight outline, a concave corner's tip) and a
+// slit between two nearer surfaces on two, so they stay. The depth returned
+// is the nearest of those nearer points.
+const int kGapReach = 3;
+float depthSeenThrough(ivec2 c, float dc) {
+  const ivec2 kRays[8] = ivec2[8](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1), ivec2(1, 1),
+                                  ivec2(-1, -1), ivec2(1, -1), ivec2(-1, 1));
+  float nearest[8];
+  for (int r = 0; r < 8; ++r) {
+    nearest[r] = 0.0;
+    for (int step = 1; step <= kGapReach && nearest[r] == 0.0; ++step) {
+      float d = visibleAt(c + step * kRays[r]);
+      if (d > 0.0 && d < dc - uGamma) nearest[r] = d;
+    }
+  }
+  float found = 0.0;
+  for (int set = 0; set < 2; ++set) {
+    float least = 1e30;
+    for (int r = 4 * set; r < 4 * set + 4; ++r) least = nearest[r] > 0.0 ? min(least, nearest[r]) : 0.0;
+    if (least > 0.0) found = found > 0.0 ? min(found, least) : least;
+  }
+  return found;
+}
+
 // The PCA of the neighbourhood's covariance (its trace `trace`): the
 // eigenvalues, and where the points spread in two directions (a surface)
 // the normal (least spread) and e1 (most spread).
@@ -392,6 +424,10 @@ void main() {
   mat3 s2;
   vec3 colour;
   vec3 fileNormal;  // the sum of the file's normals (FILE_NORMALS), else 0
+  // A pixel seen through a gap in a nearer surface is a hole of that one.
+  float through = own ? depthSeenThrough(c, dc) : 0.0;
+  float behind = dc;  // the surface a hole seen through must not be filled from
+  if (through > 0.0) own = false;
   float n = own ? gatherAround(c, dc, refc, 0, s1, s2, colour, fileNormal) : 0.0;
   // Fewer than 3 points around the visible one: a stray point (a scanner
   // outlier in front of the surface, or noise in empty space), not a
@@ -399,13 +435,14 @@ void main() {
   // The nearest neighbour's depth may itself be a stray point, which
   // gathers no support: then the next depth beyond it (up to three
   // surfaces), so that one outlier in front does not empty the pixels
-  // around it (a pin-hole).
+  // around it (a pin-hole). A hole seen through is filled from the nearer
+  // surface or left empty, never from the surface behind it.
   if (n < kMinSupport) {
     own = false;
     float beyond = 0.0;
     for (int attempt = 0; attempt < 3 && n < kMinSupport; ++attempt) {
-      dc = surroundingDepth(c, beyond);
-      if (dc <= 0.0) break;
+      dc = attempt == 0 && through > 0.0 ? through : surroundingDepth(c, beyond);
+      if (dc <= 0.0 || (through > 0.0 && dc >= behind - uGamma)) break;
       refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uPixelRay);
       n = gatherAround(c, dc, refc, 1, s1, s2, colour, fileNormal);
       beyond = dc + uGamma;
