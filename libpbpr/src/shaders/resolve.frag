@@ -316,36 +316,33 @@ float surroundingDepth(ivec2 c, float beyond) {
   return valid >= 5 && nearest < 1e30 ? nearest : 0.0;
 }
 
-// The depth of a nearer surface that pixel c (visible depth dc) is seen
-// through, 0 where there is none. A random sampling leaves buffer pixels
-// without a point of the front surface (about e^-m of them at a mean of m
-// points a pixel: a third where a surface faces the eye at s near 1, in runs
-// of a few pixels), and there the depth test lets the surface behind win.
-// Such a pixel has the nearer surface (a point nearer than dc - gamma) all
-// round it: along each of the four axis directions, or along each of the
-// four diagonals, within kGapReach pixels. The far side of a silhouette has
-// it on one side only (a straight outline, a concave corner's tip) and a
-// slit between two nearer surfaces on two, so they stay. The depth returned
-// is the nearest of those nearer points.
-const int kGapReach = 3;
-float depthSeenThrough(ivec2 c, float dc) {
+// The depths of a nearer surface that pixel c (visible depth dc) is seen
+// through: the farthest and the nearest of the points it is enclosed by,
+// 0 where there is none. A random sampling leaves buffer pixels without a
+// point of the front surface (about e^-m of them at a mean of m points a
+// pixel: a third where a surface faces the eye at s near 1, in runs of a
+// few pixels), and there the depth test lets the surface behind win. Such
+// a pixel is enclosed by the nearer surface (a point nearer than
+// dc - gamma) on every side: each of the 8 rays from c along the axes and
+// the diagonals meets it within kGapReach pixels. Where the far surface
+// shows past a silhouette, or through a slit or an opening more than
+// kGapReach pixels long in any of those directions, some ray meets none,
+// and the pixel stays.
+const int kGapReach = 4;
+vec2 depthSeenThrough(ivec2 c, float dc) {
   const ivec2 kRays[8] = ivec2[8](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1), ivec2(1, 1),
                                   ivec2(-1, -1), ivec2(1, -1), ivec2(-1, 1));
-  float nearest[8];
+  vec2 range = vec2(0.0, 1e30);
   for (int r = 0; r < 8; ++r) {
-    nearest[r] = 0.0;
-    for (int step = 1; step <= kGapReach && nearest[r] == 0.0; ++step) {
+    float met = 0.0;
+    for (int step = 1; step <= kGapReach && met == 0.0; ++step) {
       float d = visibleAt(c + step * kRays[r]);
-      if (d > 0.0 && d < dc - uGamma) nearest[r] = d;
+      if (d > 0.0 && d < dc - uGamma) met = d;
     }
+    if (met == 0.0) return vec2(0.0);
+    range = vec2(max(range.x, met), min(range.y, met));
   }
-  float found = 0.0;
-  for (int set = 0; set < 2; ++set) {
-    float least = 1e30;
-    for (int r = 4 * set; r < 4 * set + 4; ++r) least = nearest[r] > 0.0 ? min(least, nearest[r]) : 0.0;
-    if (least > 0.0) found = found > 0.0 ? min(found, least) : least;
-  }
-  return found;
+  return range;
 }
 
 // The PCA of the neighbourhood's covariance (its trace `trace`): the
@@ -425,9 +422,8 @@ void main() {
   vec3 colour;
   vec3 fileNormal;  // the sum of the file's normals (FILE_NORMALS), else 0
   // A pixel seen through a gap in a nearer surface is a hole of that one.
-  float through = own ? depthSeenThrough(c, dc) : 0.0;
-  float behind = dc;  // the surface a hole seen through must not be filled from
-  if (through > 0.0) own = false;
+  vec2 through = own ? depthSeenThrough(c, dc) : vec2(0.0);
+  if (through.x > 0.0) own = false;
   float n = own ? gatherAround(c, dc, refc, 0, s1, s2, colour, fileNormal) : 0.0;
   // Fewer than 3 points around the visible one: a stray point (a scanner
   // outlier in front of the surface, or noise in empty space), not a
@@ -436,13 +432,18 @@ void main() {
   // gathers no support: then the next depth beyond it (up to three
   // surfaces), so that one outlier in front does not empty the pixels
   // around it (a pin-hole). A hole seen through is filled from the nearer
-  // surface or left empty, never from the surface behind it.
+  // surface (at the farthest of its enclosing points' depths, then at the
+  // nearest) or left empty, never from the surface behind it.
   if (n < kMinSupport) {
     own = false;
     float beyond = 0.0;
     for (int attempt = 0; attempt < 3 && n < kMinSupport; ++attempt) {
-      dc = attempt == 0 && through > 0.0 ? through : surroundingDepth(c, beyond);
-      if (dc <= 0.0 || (through > 0.0 && dc >= behind - uGamma)) break;
+      if (through.x > 0.0) {
+        dc = attempt == 0 ? through.y : attempt == 1 ? through.x : 0.0;
+      } else {
+        dc = surroundingDepth(c, beyond);
+      }
+      if (dc <= 0.0) break;
       refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uPixelRay);
       n = gatherAround(c, dc, refc, 1, s1, s2, colour, fileNormal);
       beyond = dc + uGamma;
