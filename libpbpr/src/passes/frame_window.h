@@ -26,9 +26,10 @@ struct BufferWindow {
 };
 
 /// Buffer pixels a window's buffer reaches beyond its screen on each side:
-/// the adaptive PCA neighbourhood (3), the topology's and the mesh's
+/// the resolve's reads (4: its test for a pixel seen through a gap; the
+/// adaptive PCA neighbourhood reaches 3), the topology's and the mesh's
 /// neighbours (1), the strokes' detail test (2), and 2 to spare.
-inline constexpr int kBufferMargin = 8;
+inline constexpr int kBufferMargin = 9;
 
 /// The buffer pixels (of the whole image's buffer, `buffer` pixels) the
 /// window's screen covers, kBufferMargin more on each side, within the buffer.
