@@ -317,11 +317,11 @@ float surroundingDepth(ivec2 c, float beyond) {
 }
 
 // The depths of a nearer surface that pixel c (visible depth dc) is seen
-// through: the farthest and the nearest of the points it is enclosed by,
+// through: x the farthest, y the nearest of the points it is enclosed by,
 // 0 where there is none. A random sampling leaves buffer pixels without a
 // point of the front surface (about e^-m of them at a mean of m points a
-// pixel: a third where a surface faces the eye at s near 1, in runs of a
-// few pixels), and there the depth test lets the surface behind win. Such
+// pixel: up to 40% where a surface faces the eye at s near 1, in runs of
+// a few pixels), and there the depth test lets the surface behind win. Such
 // a pixel is enclosed by the nearer surface (a point nearer than
 // dc - gamma) on every side: each of the 8 rays from c along the axes and
 // the diagonals meets it within kGapReach pixels. Where the far surface
@@ -432,8 +432,8 @@ void main() {
   // gathers no support: then the next depth beyond it (up to three
   // surfaces), so that one outlier in front does not empty the pixels
   // around it (a pin-hole). A hole seen through is filled from the nearer
-  // surface (at the farthest of its enclosing points' depths, then at the
-  // nearest) or left empty, never from the surface behind it.
+  // surface (at the nearest of its enclosing points' depths, then at the
+  // farthest) or left empty, never from the surface behind it.
   if (n < kMinSupport) {
     own = false;
     float beyond = 0.0;
