@@ -114,7 +114,7 @@ TEST_F(PassOneSpeckle, TheDenseCloudHasNoDarkDots) {
               dense->stats.bufferRatio, dense->stats.bufferWidth, dense->stats.bufferHeight,
               dense->stats.gamma);
   printShare("pass one dark speckle", dark);
-  // The target; 1.35% when the far side won the empty pixels.
+  // The target; 1.35% where the far side wins the empty pixels (no fill).
   EXPECT_LE(dark.share, 0.0015);
 }
 
@@ -124,31 +124,28 @@ TEST_F(PassOneSpeckle, TheFarSideWinsNoPixelInsideTheSurface) {
   // median is the far side seen through the near one.
   const Share far = farSideInside(dense->depth, 0.5f);
   printShare("builtin:dense:2M far side inside the surface", far);
-  // 1.68% when the far side won the empty pixels (almost every dot); the
-  // few left are single pixels beside the outline of the fill.
+  // 1.68% where the far side wins the empty pixels (no fill: almost every
+  // dot); the few left lie where a run of empty pixels is longer than the
+  // fill's reach in some direction.
   EXPECT_LE(far.share, 0.001);
 }
 
 TEST_F(PassOneSpeckle, NoWorseOnTheBunnyAndTheScene) {
   const std::string conf = dataPath("bunny_scans/bun.conf");
-  struct Input {
-    const char* name;
-    double today;  // dark speckle of the same frame before the fill, a share
-  };
   // A separate renderer: the suite's keeps the dense cloud.
   Renderer other(glContext());
   other.setPointCloud(makeScannedScene());
   const PassOneFrame scene = renderPassOne(other, 768);
   const Share sceneDark = speckle(scene.color, surfaceMask(scene.depth), Speckle::Dark);
   printShare("builtin:scene at 768 pass one dark speckle", sceneDark);
-  EXPECT_LE(sceneDark.share, 0.0034);  // 0.340% before the fill, 0.334% with it
+  EXPECT_LE(sceneDark.share, 0.0034);  // 0.340% without the fill, 0.334% with it
   if (conf.empty() || !std::filesystem::exists(conf))
     GTEST_SKIP() << "the bunny scans are absent (PBPR_DATA_DIR=" PBPR_TEST_DATA_DIR ")";
   other.setPointCloud(loadInputs({conf}));
   const PassOneFrame bunny = renderPassOne(other, 768);
   const Share bunnyDark = speckle(bunny.color, surfaceMask(bunny.depth), Speckle::Dark);
   printShare("bunny at 768 pass one dark speckle", bunnyDark);
-  EXPECT_LE(bunnyDark.share, 0.0014);  // 0.137% before the fill and with it (no pixel moves)
+  EXPECT_LE(bunnyDark.share, 0.0014);  // 0.137% with and without the fill (no pixel moves)
 }
 
 namespace {
@@ -261,7 +258,7 @@ TEST(PassOneGaps, TheWallShowsThroughOpeningsAndPastTheOutlineNotThroughTheSampl
       notchAll);
   EXPECT_GT(plate, 20000);  // of the plate's 176 x 176
   // A third of the plate's pixels have no plate point (e^-1 of them), in
-  // runs: the wall won 7.3% of the interior's pixels before the fill, 0.63%
+  // runs: the wall wins 7.3% of the interior's pixels without the fill, 0.63%
   // with it (where a run of empty pixels longer than the fill's reach of 4
   // left a ray without the plate, and no splat covered it).
   EXPECT_LE(wallOnPlate, plate / 100);
