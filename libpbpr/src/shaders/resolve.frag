@@ -316,6 +316,35 @@ float surroundingDepth(ivec2 c, float beyond) {
   return valid >= 5 && nearest < 1e30 ? nearest : 0.0;
 }
 
+// The depths of a nearer surface that pixel c (visible depth dc) is seen
+// through: x the farthest, y the nearest of the points it is enclosed by,
+// 0 where there is none. A random sampling leaves buffer pixels without a
+// point of the front surface (about e^-m of them at a mean of m points a
+// pixel: up to 40% where a surface faces the eye at s near 1, in runs of
+// a few pixels), and there the depth test lets the surface behind win. Such
+// a pixel is enclosed by the nearer surface (a point nearer than
+// dc - gamma) on every side: each of the 8 rays from c along the axes and
+// the diagonals meets it within kGapReach pixels. Where the far surface
+// shows past a silhouette, or through a slit or an opening more than
+// kGapReach pixels long in any of those directions, some ray meets none,
+// and the pixel stays.
+const int kGapReach = 4;
+vec2 depthSeenThrough(ivec2 c, float dc) {
+  const ivec2 kRays[8] = ivec2[8](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1), ivec2(1, 1),
+                                  ivec2(-1, -1), ivec2(1, -1), ivec2(-1, 1));
+  vec2 range = vec2(0.0, 1e30);
+  for (int r = 0; r < 8; ++r) {
+    float met = 0.0;
+    for (int step = 1; step <= kGapReach && met == 0.0; ++step) {
+      float d = visibleAt(c + step * kRays[r]);
+      if (d > 0.0 && d < dc - uGamma) met = d;
+    }
+    if (met == 0.0) return vec2(0.0);
+    range = vec2(max(range.x, met), min(range.y, met));
+  }
+  return range;
+}
+
 // The PCA of the neighbourhood's covariance (its trace `trace`): the
 // eigenvalues, and where the points spread in two directions (a surface)
 // the normal (least spread) and e1 (most spread).
@@ -392,6 +421,9 @@ void main() {
   mat3 s2;
   vec3 colour;
   vec3 fileNormal;  // the sum of the file's normals (FILE_NORMALS), else 0
+  // A pixel seen through a gap in a nearer surface is a hole of that one.
+  vec2 through = own ? depthSeenThrough(c, dc) : vec2(0.0);
+  if (through.x > 0.0) own = false;
   float n = own ? gatherAround(c, dc, refc, 0, s1, s2, colour, fileNormal) : 0.0;
   // Fewer than 3 points around the visible one: a stray point (a scanner
   // outlier in front of the surface, or noise in empty space), not a
@@ -399,12 +431,18 @@ void main() {
   // The nearest neighbour's depth may itself be a stray point, which
   // gathers no support: then the next depth beyond it (up to three
   // surfaces), so that one outlier in front does not empty the pixels
-  // around it (a pin-hole).
+  // around it (a pin-hole). A hole seen through is filled from the nearer
+  // surface (at the nearest of its enclosing points' depths, then at the
+  // farthest) or left empty, never from the surface behind it.
   if (n < kMinSupport) {
     own = false;
     float beyond = 0.0;
     for (int attempt = 0; attempt < 3 && n < kMinSupport; ++attempt) {
-      dc = surroundingDepth(c, beyond);
+      if (through.x > 0.0) {
+        dc = attempt == 0 ? through.y : attempt == 1 ? through.x : 0.0;
+      } else {
+        dc = surroundingDepth(c, beyond);
+      }
       if (dc <= 0.0) break;
       refc = eyeOnPixelRay(vec2(c) + 0.5, dc, uBufferSize, uPixelRay);
       n = gatherAround(c, dc, refc, 1, s1, s2, colour, fileNormal);
