@@ -231,7 +231,7 @@ void Renderer::Impl::stitchTile(const Camera& camera, const EibprSettings& setti
   paste(tile.color, from, size, out.color, at);
   if (!out.edgeMask.empty()) {
     const cv::Mat mask = postEdgeMask(s.readAov(Aov::Depth), s.readAov(Aov::Normal),
-                                      painterly->post, tile.color.size());
+                                      painterly->post, tile.color.size(), tile.stats.bufferRatio);
     paste(mask, from, size, out.edgeMask, at);
   }
   if (!out.grain.empty()) {

@@ -45,10 +45,14 @@ struct CanvasView {
 /// be empty when edge darkening is off). `seed` keeps the grain fixed for a
 /// given run. `view` places the grain of the dynamic and surface grain
 /// spaces (required by them: UsageError without it; the surface space also
-/// needs `depth`); the screen space ignores it. Returns a new image; never
-/// modifies the inputs.
+/// needs `depth`); the screen space ignores it. `bufferPixel` is the size
+/// of pass one's buffer pixel in output pixels (the frame's s,
+/// FrameStats::bufferRatio; 1 or less: the output's pixel): the edges are
+/// found at that scale, so that a sample unlike its neighbours draws none
+/// and the silhouette is the surface's smoothed outline. Returns a new
+/// image; never modifies the inputs.
 cv::Mat postProcess(const cv::Mat& color, const cv::Mat& depth, const cv::Mat& normal,
                     const PostSettings& post, std::uint32_t seed = 1,
-                    const CanvasView* view = nullptr);
+                    const CanvasView* view = nullptr, float bufferPixel = 1.0f);
 
 }  // namespace pbpr

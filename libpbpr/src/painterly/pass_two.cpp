@@ -87,6 +87,7 @@ void declarePost(FrameGraph& graph, const PassTwo& two, const FrameSetup& setup,
   const Handle<ScreenTargets> aovs = res.aovs();
   const PainterlySettings& settings = two.settings;
   const CanvasView canvas = two.canvas;  // by value: `two` is gone when the graph runs
+  const float bufferPixel = setup.plan.params.ratio;
   graph.pass(
       "post",
       [&](Builder& b) {
@@ -94,7 +95,8 @@ void declarePost(FrameGraph& graph, const PassTwo& two, const FrameSetup& setup,
         if (needsAovs) b.read(aovs);
         b.write(res.image);
       },
-      [&settings, canvas, needsAovs, transparent, tile, aovs, painted, res](const Resources& r) {
+      [&settings, canvas, bufferPixel, needsAovs, transparent, tile, aovs, painted,
+       res](const Resources& r) {
         const cv::Mat image = readImage(r.get(painted), 0, transparent);
         if (tile) {
           r.get(res.image) = image;
@@ -102,7 +104,8 @@ void declarePost(FrameGraph& graph, const PassTwo& two, const FrameSetup& setup,
         }
         const cv::Mat depth = needsAovs ? readScreenAov(r.get(aovs), Aov::Depth) : cv::Mat();
         const cv::Mat normal = needsAovs ? readScreenAov(r.get(aovs), Aov::Normal) : cv::Mat();
-        r.get(res.image) = postProcess(image, depth, normal, settings.post, settings.seed, &canvas);
+        r.get(res.image) =
+            postProcess(image, depth, normal, settings.post, settings.seed, &canvas, bufferPixel);
       });
 }
 

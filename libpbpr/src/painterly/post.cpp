@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <mutex>
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
@@ -36,16 +37,31 @@ namespace {
 
 constexpr float kPi = 3.14159265358979f;
 
-// Depth edges: the depth range over a pixel's 3 x 3 neighbourhood relative
-// to its farthest depth. A plane seen at 85 degrees from its normal spans up
-// to about 5% over such a window at 512 x 512 and a 45 degree field of view;
-// an occlusion jumps by more. 0 at 6%, full at 14%. A background neighbour
-// (depth 0) gives 1: that is the silhouette, on both sides of it.
+// The edge mask is made of the surface's structure at the scale of pass
+// one's buffer, not of its samples: outliers (a pixel unlike its whole
+// neighbourhood) are replaced by the neighbourhood's median first, the
+// silhouette is the outline of the coverage smoothed at the buffer's scale,
+// and depth and normal edges are taken between surface pixels only.
+//
+// Depth edges: the depth range over a pixel's 3 x 3 neighbourhood of
+// surface pixels relative to its farthest depth. A plane seen at 85
+// degrees from its normal spans up to about 5% over such a window at
+// 512 x 512 and a 45 degree field of view; an occlusion jumps by more. 0 at
+// 6%, full at 14%.
 constexpr double kDepthEdgeStart = 0.06;
 constexpr double kDepthEdgeFull = 0.14;
+// A depth this far (relative) from its window's median is an outlier: the
+// depth edges' start, so that what is left of an outlier draws no edge.
+constexpr float kOutlierDepth = static_cast<float>(kDepthEdgeStart);
+constexpr int kOutlierWindow = 5;  // pixels a side (cv::medianBlur of floats: 3 or 5)
+// The coverage's blur (sigma half a buffer pixel) is left out below this
+// sigma (pixels), where it would move the outline by less than a pixel, and
+// runs on an image reduced to make its sigma this many pixels above it.
+constexpr double kCoverageMinSigma = 1.0;
+constexpr double kCoverageReducedSigma = 2.0;
 // Normal edges: the angle to a 4-neighbour's normal, 0 at 30 degrees, full
-// at 60 (creases; the smooth curvature of a surface stays below). A valid
-// normal next to background counts as full.
+// at 60 (creases; the smooth curvature of a surface stays below). A normal
+// next to background gives none (the silhouette is the coverage's).
 constexpr float kNormalEdgeStartCos = 0.8660254f;  // cos 30
 constexpr float kNormalEdgeFullCos = 0.5f;         // cos 60
 // A normal is valid (not background) when its length is above 0.5.
@@ -121,9 +137,11 @@ void quantize(cv::Mat& bgr, int levels) {
 /// post-processes every frame at the same size, and fresh buffers of that
 /// size cost more in page faults than the arithmetic on them.
 struct Workspace {
-  cv::Mat depth, far, near;                  // depth edges
-  cv::Mat right, below, pairs, normalEdges;  // normal edges
-  cv::Mat edges;                             // the edge mask
+  cv::Mat depth, median, normal, medianNormal;  // the outliers' filter
+  cv::Mat covered, coverage, silhouette;        // the silhouette
+  cv::Mat far, near, surfaceOnly;               // depth edges
+  cv::Mat right, below, pairs, normalEdges;     // normal edges
+  cv::Mat edges;                                // the edge mask
 };
 
 Workspace& workspace() {
@@ -131,24 +149,113 @@ Workspace& workspace() {
   return ws;
 }
 
-/// Depth edges into ws.edges, CV_8UC1 0..255 (see kDepthEdgeStart).
-void depthEdges(const cv::Mat& depthIn, Workspace& ws) {
-  cv::max(depthIn, 0.0, ws.depth);  // a copy; negative depth: background
-  if (ws.depth.depth() != CV_32F) ws.depth.convertTo(ws.depth, CV_32F);
-  cv::patchNaNs(ws.depth, 0.0);  // NaN depth: background
+/// `depth` and `normal` with their outliers at the buffer's scale replaced
+/// by the median of their neighbourhood, into ws.depth and ws.normal: a
+/// pixel whose depth lies more than kOutlierDepth (relative) from the
+/// median of its window, or whose normal turns more than the normal edges'
+/// start from the window's median normal, is a sample (a point of the back
+/// surface that won a buffer pixel, a fit of too few points), not a break in
+/// the surface. The window is 5 x 5 pixels: it removes blobs of up to 12
+/// pixels, a few neighbouring buffer pixels at s near 1 (where back-surface
+/// points win several of them side by side) or one up to s = 3.5.
+void filterOutliers(const cv::Mat& depthIn, const cv::Mat& normalIn, Workspace& ws) {
+  if (!depthIn.empty()) {
+    cv::max(depthIn, 0.0, ws.depth);  // a copy; negative depth: background
+    if (ws.depth.depth() != CV_32F) ws.depth.convertTo(ws.depth, CV_32F);
+    cv::patchNaNs(ws.depth, 0.0);  // NaN depth: background
+    cv::medianBlur(ws.depth, ws.median, kOutlierWindow);
+    parallelFor(cv::Range(0, ws.depth.rows), [&](const cv::Range& rows) {
+      for (int y = rows.start; y < rows.end; ++y) {
+        float* d = ws.depth.ptr<float>(y);
+        const float* m = ws.median.ptr<float>(y);
+        for (int x = 0; x < ws.depth.cols; ++x) {
+          if (std::abs(d[x] - m[x]) > kOutlierDepth * std::max(d[x], m[x])) d[x] = m[x];
+        }
+      }
+    });
+  }
+  if (normalIn.empty()) return;
+  normalIn.convertTo(ws.normal, CV_32F);
+  cv::patchNaNs(ws.normal, 0.0);
+  cv::medianBlur(ws.normal, ws.medianNormal, kOutlierWindow);
+  parallelFor(cv::Range(0, ws.normal.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      cv::Vec3f* n = ws.normal.ptr<cv::Vec3f>(y);
+      const cv::Vec3f* m = ws.medianNormal.ptr<cv::Vec3f>(y);
+      for (int x = 0; x < ws.normal.cols; ++x) {
+        const float ln = n[x].dot(n[x]), lm = m[x].dot(m[x]);
+        const bool valid = ln > kMinNormalLength2, medianValid = lm > kMinNormalLength2;
+        if (valid != medianValid ||
+            (valid && n[x].dot(m[x]) < kNormalEdgeStartCos * std::sqrt(ln * lm)))
+          n[x] = m[x];
+      }
+    }
+  });
+}
+
+/// The surface's coverage at the buffer's scale into ws.covered (CV_8UC1,
+/// 255 where the surface is): the pixels with a depth (or, without depth, a
+/// normal) blurred with a sigma of half a buffer pixel and cut at a half, so
+/// that the silhouette is the outline of the surface, not the chain of arcs
+/// that the splats of its edge pixels draw on a screen much finer than the
+/// buffer. A wide blur runs on a reduced image (its sigma there 2 pixels),
+/// which costs the same at any scale.
+void surfaceCoverage(float bufferPixel, Workspace& ws) {
+  const cv::Mat& source = ws.depth.empty() ? ws.normal : ws.depth;
+  if (source.channels() == 1) {
+    cv::compare(source, 0.0, ws.covered, cv::CMP_GT);
+  } else {
+    cv::Mat length2;
+    cv::transform(source.mul(source), length2, cv::Matx13f(1.0f, 1.0f, 1.0f));
+    cv::compare(length2, kMinNormalLength2, ws.covered, cv::CMP_GT);
+  }
+  const double sigma = 0.5 * bufferPixel;
+  if (sigma < kCoverageMinSigma) return;
+  ws.covered.convertTo(ws.coverage, CV_32F, 1.0 / 255.0);
+  const cv::Size size = ws.covered.size();
+  const double reduce = std::max(1.0, sigma / kCoverageReducedSigma);
+  if (reduce > 1.0) {
+    const cv::Size small(std::max(1, static_cast<int>(std::lround(size.width / reduce))),
+                         std::max(1, static_cast<int>(std::lround(size.height / reduce))));
+    cv::resize(ws.coverage, ws.coverage, small, 0.0, 0.0, cv::INTER_AREA);
+  }
+  const double smallSigma = sigma / reduce;
+  cv::GaussianBlur(ws.coverage, ws.coverage, cv::Size(), smallSigma, smallSigma,
+                   cv::BORDER_REPLICATE);
+  if (reduce > 1.0) cv::resize(ws.coverage, ws.coverage, size, 0.0, 0.0, cv::INTER_LINEAR);
+  cv::compare(ws.coverage, 0.5, ws.covered, cv::CMP_GT);
+}
+
+/// The silhouette into ws.silhouette (CV_8UC1 0 or 255): the pixels whose
+/// 3 x 3 window holds both covered and uncovered pixels, a line two pixels
+/// wide on the coverage's outline.
+void silhouetteEdges(Workspace& ws) {
+  cv::dilate(ws.covered, ws.far, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+  cv::erode(ws.covered, ws.near, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+  cv::subtract(ws.far, ws.near, ws.silhouette);
+}
+
+/// Depth edges between surface pixels into ws.edges, CV_8UC1 0..255 (see
+/// kDepthEdgeStart), from ws.depth: the background takes no part (the
+/// silhouette is silhouetteEdges').
+void depthEdges(Workspace& ws) {
   cv::dilate(ws.depth, ws.far, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
-  cv::erode(ws.depth, ws.near, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+  // The background as the farthest depth there is, so that erode skips it.
+  ws.depth.copyTo(ws.surfaceOnly);
+  ws.surfaceOnly.setTo(std::numeric_limits<float>::max(), ws.depth <= 0.0f);
+  cv::erode(ws.surfaceOnly, ws.near, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
   cv::Mat& range = ws.near;
+  cv::min(ws.near, ws.far, ws.near);  // all-background windows: range 0
   cv::subtract(ws.far, ws.near, range);
-  cv::max(ws.far, 1e-30, ws.far);  // all-background windows: range 0, so 0
+  cv::max(ws.far, 1e-30, ws.far);
   cv::divide(range, ws.far, range);
   const double scale = 255.0 / (kDepthEdgeFull - kDepthEdgeStart);
   range.convertTo(ws.edges, CV_8U, scale, -kDepthEdgeStart * scale);  // saturates to 0..255
 }
 
 /// Normal edges 0..1 of `count` pairs a[i], b[i] into out[i] (see
-/// kNormalEdgeStartCos): a valid normal next to an invalid one (background,
-/// NaN) is the silhouette, 1; two invalid ones are no edge. Branch-free and
+/// kNormalEdgeStartCos): a pair with an invalid normal (background, NaN) is
+/// no edge. Branch-free and
 /// in OpenCV's universal intrinsics, four or more pairs at a time: several
 /// times faster than per-pair branches, or than whole-image OpenCV
 /// arithmetic (products, channel sums, validity masks).
@@ -171,7 +278,7 @@ void normalEdgeRow(const cv::Vec3f* a, const cv::Vec3f* b, float* out, int count
     const cv::v_float32 c = d / cv::v_sqrt(cv::v_max(la * lb, tiny));
     const cv::v_float32 e = cv::v_min(cv::v_max((startCos - c) * scale, zero), one);
     const cv::v_float32 va = la > minLength2, vb = lb > minLength2;
-    cv::v_store(out + x, cv::v_select(va & vb, e, (va ^ vb) & one));
+    cv::v_store(out + x, cv::v_select(va & vb, e, zero));
   }
   cv::vx_cleanup();
 #endif
@@ -182,16 +289,16 @@ void normalEdgeRow(const cv::Vec3f* a, const cv::Vec3f* b, float* out, int count
       const float c = a[x].dot(b[x]) / std::sqrt(std::max(la * lb, 1e-30f));
       out[x] = std::clamp((kNormalEdgeStartCos - c) * kScale, 0.0f, 1.0f);
     } else {
-      out[x] = va != vb ? 1.0f : 0.0f;
+      out[x] = 0.0f;
     }
   }
 }
 
-/// Normal edges into ws.normalEdges, CV_8UC1 0..255: per pixel the strongest
-/// edge to one of its 4-neighbours, each neighbouring pair computed once.
-void normalEdges(const cv::Mat& normalIn, Workspace& ws) {
-  cv::Mat normal = normalIn;
-  if (normal.depth() != CV_32F) normalIn.convertTo(normal, CV_32F);
+/// Normal edges into ws.normalEdges, CV_8UC1 0..255, from ws.normal: per
+/// pixel the strongest edge to one of its 4-neighbours, each neighbouring
+/// pair computed once.
+void normalEdges(Workspace& ws) {
+  const cv::Mat& normal = ws.normal;
   const int w = normal.cols, h = normal.rows;
   // The edge between each pixel and its right / lower neighbour.
   ws.right.create(h, w, CV_32F);
@@ -224,15 +331,23 @@ void normalEdges(const cv::Mat& normalIn, Workspace& ws) {
 }
 
 /// The edge mask into ws.edges (CV_8UC1 0..255), from depth and normals
-/// (either may be empty, not both), softened and boosted.
-void edgeMask(const cv::Mat& depth, const cv::Mat& normal, Workspace& ws) {
-  if (!normal.empty()) normalEdges(normal, ws);
+/// (either may be empty, not both) at a buffer pixel of `bufferPixel`
+/// output pixels: the silhouette, depth and normal edges, softened and
+/// boosted.
+void edgeMask(const cv::Mat& depth, const cv::Mat& normal, float bufferPixel, Workspace& ws) {
+  ws.depth.release();
+  ws.normal.release();
+  filterOutliers(depth, normal, ws);
+  surfaceCoverage(bufferPixel, ws);
+  silhouetteEdges(ws);
+  if (!normal.empty()) normalEdges(ws);
   if (depth.empty()) {
     ws.normalEdges.copyTo(ws.edges);
   } else {
-    depthEdges(depth, ws);
+    depthEdges(ws);
     if (!normal.empty()) cv::max(ws.edges, ws.normalEdges, ws.edges);
   }
+  cv::max(ws.edges, ws.silhouette, ws.edges);
   cv::GaussianBlur(ws.edges, ws.edges, cv::Size(7, 7), kEdgeBlurSigma, kEdgeBlurSigma,
                    cv::BORDER_REPLICATE);
   ws.edges.convertTo(ws.edges, CV_8U, kEdgeBoost);  // saturates at 255
@@ -426,14 +541,15 @@ void checkAov(const cv::Mat& aov, cv::Size color, int channels, const char* what
 }  // namespace
 
 cv::Mat postEdgeMask(const cv::Mat& depth, const cv::Mat& normal, const PostSettings& post,
-                     cv::Size size) {
+                     cv::Size size, float bufferPixel) {
   const float edgeStrength = std::clamp(finiteOr(post.edgeStrength, 0.0f), 0.0f, 1.0f);
   if (!post.edgeDarkening || !(edgeStrength > 0.0f) || (depth.empty() && normal.empty()))
     return cv::Mat();
   checkAov(depth, size, 1, "depth");
   checkAov(normal, size, 3, "normal");
   Workspace& ws = workspace();
-  edgeMask(depth, normal, ws);
+  const float scale = std::clamp(finiteOr(bufferPixel, 1.0f), 1.0f, 1024.0f);
+  edgeMask(depth, normal, scale, ws);
   return ws.edges;
 }
 
@@ -486,7 +602,8 @@ cv::Mat postProcessWithEdges(const cv::Mat& color, const cv::Mat& edges, const c
 }
 
 cv::Mat postProcess(const cv::Mat& color, const cv::Mat& depth, const cv::Mat& normal,
-                    const PostSettings& post, std::uint32_t seed, const CanvasView* view) {
+                    const PostSettings& post, std::uint32_t seed, const CanvasView* view,
+                    float bufferPixel) {
   if (color.empty() || (color.type() != CV_8UC3 && color.type() != CV_8UC4)) {
     throw UsageError(
         "postProcess: the colour image must be a non-empty CV_8UC3 (BGR) or CV_8UC4 (BGRA) image");
@@ -495,7 +612,8 @@ cv::Mat postProcess(const cv::Mat& color, const cv::Mat& depth, const cv::Mat& n
   // The grain first: the edge mask may share the per-thread workspace.
   const cv::Mat grain =
       postGrain(post, seed, cv::Rect(cv::Point(0, 0), size), size, view, depth, normal);
-  return postProcessWithEdges(color, postEdgeMask(depth, normal, post, size), grain, post);
+  return postProcessWithEdges(color, postEdgeMask(depth, normal, post, size, bufferPixel), grain,
+                              post);
 }
 
 }  // namespace pbpr

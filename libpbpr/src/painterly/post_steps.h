@@ -14,11 +14,11 @@
 namespace pbpr {
 
 /// The edge-darkening mask (CV_8UC1, 0..255) of images `size` large from
-/// pass one's depth and normal (as postProcess takes them); empty when edge
-/// darkening is off or both are empty. The result may share a per-thread
-/// buffer that the next call overwrites: copy what is kept.
+/// pass one's depth and normal (as postProcess takes them, with its
+/// `bufferPixel`); empty when edge darkening is off or both are empty. The result may share a
+/// per-thread buffer that the next call overwrites: copy what is kept.
 cv::Mat postEdgeMask(const cv::Mat& depth, const cv::Mat& normal, const PostSettings& post,
-                     cv::Size size);
+                     cv::Size size, float bufferPixel = 1.0f);
 
 /// The canvas grain (CV_32FC1, mean about 0, largest |value| about 1) of
 /// the part `window` of an image `whole` large, in post.grainSpace (`view`
