@@ -59,6 +59,11 @@ constexpr int kOutlierWindow = 5;  // pixels a side (cv::medianBlur of floats: 3
 // runs on an image reduced to make its sigma this many pixels above it.
 constexpr double kCoverageMinSigma = 1.0;
 constexpr double kCoverageReducedSigma = 2.0;
+// The smoothed coverage is cut at this level: one sigma (half a buffer
+// pixel) inside the covered pixels' outline on a straight edge, where the
+// strokes end (pass one's splats reach about that far beyond the outermost
+// points).
+constexpr double kCoverageLevel = 0.8413;  // the normal distribution's at 1 sigma
 // Normal edges: the angle to a 4-neighbour's normal, 0 at 30 degrees, full
 // at 60 (creases; the smooth curvature of a surface stays below). A normal
 // next to background gives none (the silhouette is the coverage's).
@@ -223,7 +228,7 @@ void surfaceCoverage(float bufferPixel, Workspace& ws) {
   cv::GaussianBlur(ws.coverage, ws.coverage, cv::Size(), smallSigma, smallSigma,
                    cv::BORDER_REPLICATE);
   if (reduce > 1.0) cv::resize(ws.coverage, ws.coverage, size, 0.0, 0.0, cv::INTER_LINEAR);
-  cv::compare(ws.coverage, 0.5, ws.covered, cv::CMP_GT);
+  cv::compare(ws.coverage, kCoverageLevel, ws.covered, cv::CMP_GT);
 }
 
 /// The silhouette into ws.silhouette (CV_8UC1 0 or 255): the pixels whose
