@@ -89,7 +89,7 @@ TEST_F(DefectsEdges, ASmoothRandomCloudDrawsNoEdgesInside) {
 
 TEST_F(DefectsEdges, TheBunnyAndTheSceneKeepTheirEdges) {
   // Today's figures before the edge step found structure (main, the same
-  // measures): the bunny's 8,788 darkened pixels at 768, the scene's 4,466
+  // measures): the bunny's 8,788 darkened pixels at 768, the scene's 4,445
   // darkened pixels inside its objects (its folds, the vase over the
   // plate). At most 20% fewer of each; the bunny's silhouette line lies
   // on the strokes instead of beside them, over paint that is darker than
@@ -113,7 +113,7 @@ TEST_F(DefectsEdges, TheBunnyAndTheSceneKeepTheirEdges) {
   printShare("builtin:scene at 768, interior darkened", inside);
   printShare("builtin:scene at 768, darkened pixels",
              test::darkenedPixels(f.withEdges, f.withoutEdges));
-  EXPECT_GE(inside.hits, static_cast<std::size_t>(0.8 * 4466));
+  EXPECT_GE(inside.hits, static_cast<std::size_t>(0.8 * 4445));
 }
 
 /// A 1024 x 1024 crop of an A1 print (7016 x 9933, the default camera at

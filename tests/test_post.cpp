@@ -227,9 +227,9 @@ TEST(Post, EdgeDarkeningDoesNotDependOnThePixelsColumn) {
   const cv::Mat full = postProcess(in, {}, normal, p);
   const cv::Rect shifted(1, 0, w - 1, h);
   const cv::Mat part = postProcess(in(shifted), {}, normal(shifted), p);
-  // Away from the left border, which moved (the outliers' 5 x 5 median and
-  // the blur replicate it: 2 + 1 + 3 columns), and up to the right one,
-  // where the scalar tails are.
+  // Away from the left border, which moved (the outlier filter's median
+  // and the blur replicate it), and up to the right one, where the scalar
+  // tails are.
   const cv::Mat a = full(cv::Rect(7, 0, w - 7, h)), b = part(cv::Rect(6, 0, w - 7, h));
   EXPECT_LE(cv::norm(a, b, cv::NORM_INF), 1.0);
   EXPECT_LT(cv::mean(a)[0], 190.0);  // and there were edges to compare

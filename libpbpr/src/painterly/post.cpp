@@ -53,7 +53,8 @@ constexpr double kDepthEdgeFull = 0.14;
 // A depth this far (relative) from its window's median is an outlier: the
 // depth edges' start, so that what is left of an outlier draws no edge.
 constexpr float kOutlierDepth = static_cast<float>(kDepthEdgeStart);
-constexpr int kOutlierWindow = 5;  // pixels a side (cv::medianBlur of floats: 3 or 5)
+constexpr int kOutlierDepthWindow = 5;   // pixels a side (cv::medianBlur of floats: 3 or 5)
+constexpr int kOutlierNormalWindow = 3;  // pixels a side
 // The coverage's blur (sigma half a buffer pixel) is left out below this
 // sigma (pixels), where it would move the outline by less than a pixel, and
 // runs on an image reduced to make its sigma this many pixels above it.
@@ -160,15 +161,18 @@ Workspace& workspace() {
 /// median of its window, or whose normal turns more than the normal edges'
 /// start from the window's median normal, is a sample (a point of the back
 /// surface that won a buffer pixel, a fit of too few points), not a break in
-/// the surface. The window is 5 x 5 pixels: it removes blobs of up to 12
-/// pixels, a few neighbouring buffer pixels at s near 1 (where back-surface
-/// points win several of them side by side) or one up to s = 3.5.
+/// the surface. The depth's window is 5 x 5 pixels: it removes blobs of up
+/// to 12 pixels, a few neighbouring buffer pixels at s near 1 (where
+/// back-surface points win several of them side by side) or one up to
+/// s = 3.5. The normals' is 3 x 3 (a 5 x 5 median of three channels costs
+/// six times as much; on builtin:dense:2M at 768 x 768 it takes the interior
+/// darkened from 0.23% to 0.01%, without it 6.1%).
 void filterOutliers(const cv::Mat& depthIn, const cv::Mat& normalIn, Workspace& ws) {
   if (!depthIn.empty()) {
     cv::max(depthIn, 0.0, ws.depth);  // a copy; negative depth: background
     if (ws.depth.depth() != CV_32F) ws.depth.convertTo(ws.depth, CV_32F);
     cv::patchNaNs(ws.depth, 0.0);  // NaN depth: background
-    cv::medianBlur(ws.depth, ws.median, kOutlierWindow);
+    cv::medianBlur(ws.depth, ws.median, kOutlierDepthWindow);
     parallelFor(cv::Range(0, ws.depth.rows), [&](const cv::Range& rows) {
       for (int y = rows.start; y < rows.end; ++y) {
         float* d = ws.depth.ptr<float>(y);
@@ -182,7 +186,7 @@ void filterOutliers(const cv::Mat& depthIn, const cv::Mat& normalIn, Workspace& 
   if (normalIn.empty()) return;
   normalIn.convertTo(ws.normal, CV_32F);
   cv::patchNaNs(ws.normal, 0.0);
-  cv::medianBlur(ws.normal, ws.medianNormal, kOutlierWindow);
+  cv::medianBlur(ws.normal, ws.medianNormal, kOutlierNormalWindow);
   parallelFor(cv::Range(0, ws.normal.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       cv::Vec3f* n = ws.normal.ptr<cv::Vec3f>(y);
