@@ -35,9 +35,9 @@ namespace {
 
 using Clock = PassProfiler::Clock;
 
-// The edge mask reads 5 output pixels around a pixel (its 3 x 3 depth
-// range or normal pairs, then a 7 x 7 blur: post.cpp); 3 to spare.
-constexpr int kPostMargin = 8;
+// The edge mask reads postEdgeReach(s) output pixels around a pixel (at
+// least 6: its filters, 3 x 3 windows and 7 x 7 blur, post.cpp); 2 to spare.
+constexpr int kPostSpare = 2;
 // Pass one alone: the screen is the buffer's mesh and splats, which the
 // buffer's margin covers; a pixel for rounding.
 constexpr int kPassOneMargin = 2;
@@ -128,9 +128,10 @@ int Renderer::Impl::tileMargin(const Camera& cameraIn, const EibprSettings& sett
   const float ratio = plan.params.ratio;
   const float pixelWidth =
       pixelStrokeWidth(*painterly, s.anchors.lowDensity(), ratio, pixelPerDepth, referenceDepth);
+  const int postReach = painterly->post.edgeDarkening ? postEdgeReach(ratio) : postEdgeReach(1.0f);
   const int margin = strokeReach(*painterly, pixelWidth, pixelPerDepth, referenceDepth, nearest,
                                  plannedInterval(s.samplingInterval, &seen)) +
-                     kPostMargin;
+                     postReach + kPostSpare;
   return std::min(margin, kMaxMargin);
 }
 

@@ -56,10 +56,14 @@ constexpr float kOutlierDepth = static_cast<float>(kDepthEdgeStart);
 constexpr int kOutlierDepthWindow = 5;   // pixels a side (cv::medianBlur of floats: 3 or 5)
 constexpr int kOutlierNormalWindow = 3;  // pixels a side
 // The coverage's blur (sigma half a buffer pixel) is left out below this
-// sigma (pixels), where it would move the outline by less than a pixel, and
-// runs on an image reduced to make its sigma this many pixels above it.
+// sigma (pixels), where it would move the outline by less than a pixel; a
+// Gaussian up to kCoverageBoxSigma, three box filters above (the same
+// variance at a cost that does not grow with it). Both are the same at
+// every pixel, so that tiles of an image (tiled_render.cpp) join without a
+// seam.
 constexpr double kCoverageMinSigma = 1.0;
-constexpr double kCoverageReducedSigma = 2.0;
+constexpr double kCoverageBoxSigma = 4.0;
+constexpr int kCoverageBoxes = 3;
 // The smoothed coverage is cut at this level: one sigma (half a buffer
 // pixel) inside the covered pixels' outline on a straight edge, where the
 // strokes end (pass one's splats reach about that far beyond the outermost
@@ -202,13 +206,27 @@ void filterOutliers(const cv::Mat& depthIn, const cv::Mat& normalIn, Workspace& 
   });
 }
 
+/// The coverage blur's box width (odd) for `sigma`: kCoverageBoxes boxes
+/// of width w have the variance kCoverageBoxes (w^2 - 1) / 12.
+int coverageBoxWidth(double sigma) {
+  const double w = std::sqrt(12.0 * sigma * sigma / kCoverageBoxes + 1.0);
+  return 2 * static_cast<int>(std::lround(0.5 * (w - 1.0))) + 1;
+}
+
+/// How far (pixels) the coverage's blur reads around a pixel.
+int coverageReach(double sigma) {
+  if (sigma < kCoverageMinSigma) return 0;
+  // GaussianBlur's own kernel for CV_32F: 4 sigma each side.
+  if (sigma < kCoverageBoxSigma) return static_cast<int>(std::ceil(4.0 * sigma));
+  return kCoverageBoxes * (coverageBoxWidth(sigma) / 2);
+}
+
 /// The surface's coverage at the buffer's scale into ws.covered (CV_8UC1,
 /// 255 where the surface is): the pixels with a depth (or, without depth, a
-/// normal) blurred with a sigma of half a buffer pixel and cut at a half, so
-/// that the silhouette is the outline of the surface, not the chain of arcs
-/// that the splats of its edge pixels draw on a screen much finer than the
-/// buffer. A wide blur runs on a reduced image (its sigma there 2 pixels),
-/// which costs the same at any scale.
+/// normal) blurred with a sigma of half a buffer pixel and cut at
+/// kCoverageLevel, so that the silhouette is the outline of the surface,
+/// not the chain of arcs that the splats of its edge pixels draw on a
+/// screen much finer than the buffer.
 void surfaceCoverage(float bufferPixel, Workspace& ws) {
   const cv::Mat& source = ws.depth.empty() ? ws.normal : ws.depth;
   if (source.channels() == 1) {
@@ -221,17 +239,13 @@ void surfaceCoverage(float bufferPixel, Workspace& ws) {
   const double sigma = 0.5 * bufferPixel;
   if (sigma < kCoverageMinSigma) return;
   ws.covered.convertTo(ws.coverage, CV_32F, 1.0 / 255.0);
-  const cv::Size size = ws.covered.size();
-  const double reduce = std::max(1.0, sigma / kCoverageReducedSigma);
-  if (reduce > 1.0) {
-    const cv::Size small(std::max(1, static_cast<int>(std::lround(size.width / reduce))),
-                         std::max(1, static_cast<int>(std::lround(size.height / reduce))));
-    cv::resize(ws.coverage, ws.coverage, small, 0.0, 0.0, cv::INTER_AREA);
+  if (sigma < kCoverageBoxSigma) {
+    cv::GaussianBlur(ws.coverage, ws.coverage, cv::Size(), sigma, sigma, cv::BORDER_REPLICATE);
+  } else {
+    const int w = coverageBoxWidth(sigma);
+    for (int i = 0; i < kCoverageBoxes; ++i)
+      cv::blur(ws.coverage, ws.coverage, cv::Size(w, w), cv::Point(-1, -1), cv::BORDER_REPLICATE);
   }
-  const double smallSigma = sigma / reduce;
-  cv::GaussianBlur(ws.coverage, ws.coverage, cv::Size(), smallSigma, smallSigma,
-                   cv::BORDER_REPLICATE);
-  if (reduce > 1.0) cv::resize(ws.coverage, ws.coverage, size, 0.0, 0.0, cv::INTER_LINEAR);
   cv::compare(ws.coverage, kCoverageLevel, ws.covered, cv::CMP_GT);
 }
 
@@ -560,6 +574,12 @@ cv::Mat postEdgeMask(const cv::Mat& depth, const cv::Mat& normal, const PostSett
   const float scale = std::clamp(finiteOr(bufferPixel, 1.0f), 1.0f, 1024.0f);
   edgeMask(depth, normal, scale, ws);
   return ws.edges;
+}
+
+int postEdgeReach(float bufferPixel) {
+  const float scale = std::clamp(finiteOr(bufferPixel, 1.0f), 1.0f, 1024.0f);
+  // The depth's median, a 3 x 3 window, the line's 7 x 7 blur, the coverage's.
+  return kOutlierDepthWindow / 2 + 1 + 3 + coverageReach(0.5 * scale);
 }
 
 cv::Mat postGrain(const PostSettings& post, std::uint32_t seed, const cv::Rect& window,

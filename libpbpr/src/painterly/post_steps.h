@@ -20,6 +20,11 @@ namespace pbpr {
 cv::Mat postEdgeMask(const cv::Mat& depth, const cv::Mat& normal, const PostSettings& post,
                      cv::Size size, float bufferPixel = 1.0f);
 
+/// How far (output pixels) postEdgeMask reads the AOVs around a pixel at a
+/// buffer pixel of `bufferPixel` output pixels: a tile's margin must hold
+/// it for the tiles' masks to join.
+int postEdgeReach(float bufferPixel);
+
 /// The canvas grain (CV_32FC1, mean about 0, largest |value| about 1) of
 /// the part `window` of an image `whole` large, in post.grainSpace (`view`
 /// required by the dynamic and surface spaces; the surface space reads
