@@ -165,7 +165,10 @@ Workspace& workspace() {
 /// median of its window, or whose normal turns more than the normal edges'
 /// start from the window's median normal, is a sample (a point of the back
 /// surface that won a buffer pixel, a fit of too few points), not a break in
-/// the surface. The depth's window is 5 x 5 pixels: it removes blobs of up
+/// the surface. A hole in the surface (background where the median is
+/// surface) is filled the same way; a pixel of surface where most of the
+/// window is background is kept (the outline is surfaceCoverage's). The
+/// depth's window is 5 x 5 pixels: it removes blobs of up
 /// to 12 pixels, a few neighbouring buffer pixels at s near 1 (where
 /// back-surface points win several of them side by side) or one up to
 /// s = 3.5. The normals' is 3 x 3 (a 5 x 5 median of three channels costs
@@ -182,7 +185,8 @@ void filterOutliers(const cv::Mat& depthIn, const cv::Mat& normalIn, Workspace& 
         float* d = ws.depth.ptr<float>(y);
         const float* m = ws.median.ptr<float>(y);
         for (int x = 0; x < ws.depth.cols; ++x) {
-          if (std::abs(d[x] - m[x]) > kOutlierDepth * std::max(d[x], m[x])) d[x] = m[x];
+          if (m[x] > 0.0f && std::abs(d[x] - m[x]) > kOutlierDepth * std::max(d[x], m[x]))
+            d[x] = m[x];
         }
       }
     });
@@ -198,8 +202,7 @@ void filterOutliers(const cv::Mat& depthIn, const cv::Mat& normalIn, Workspace& 
       for (int x = 0; x < ws.normal.cols; ++x) {
         const float ln = n[x].dot(n[x]), lm = m[x].dot(m[x]);
         const bool valid = ln > kMinNormalLength2, medianValid = lm > kMinNormalLength2;
-        if (valid != medianValid ||
-            (valid && n[x].dot(m[x]) < kNormalEdgeStartCos * std::sqrt(ln * lm)))
+        if (medianValid && (!valid || n[x].dot(m[x]) < kNormalEdgeStartCos * std::sqrt(ln * lm)))
           n[x] = m[x];
       }
     }
