@@ -169,7 +169,7 @@ TEST_F(DefectsEdges, AtAPrintsScaleTheOutlineFollowsTheStrokes) {
   const test::Share away = linePixelsAwayFromPaint(f, 8.0f);
   printShare("bunny, A1 crop at s = 47, line pixels over 8 px from paint", away);
   EXPECT_GT(away.pixels, 2000u) << "the outline is drawn";
-  EXPECT_LT(away.share, 0.35);
+  EXPECT_LT(away.share, 0.1);
 }
 
 }  // namespace

@@ -64,11 +64,12 @@ constexpr int kOutlierNormalWindow = 3;  // pixels a side
 constexpr double kCoverageMinSigma = 1.0;
 constexpr double kCoverageBoxSigma = 4.0;
 constexpr int kCoverageBoxes = 3;
-// The smoothed coverage is cut at this level: one sigma (half a buffer
-// pixel) inside the covered pixels' outline on a straight edge, where the
-// strokes end (pass one's splats reach about that far beyond the outermost
-// points).
-constexpr double kCoverageLevel = 0.8413;  // the normal distribution's at 1 sigma
+// The smoothed coverage is cut at this level: 1.5 sigma (three quarters of
+// a buffer pixel) inside the covered pixels' outline on a straight edge,
+// where the strokes end (pass one's splats reach about that far beyond the
+// outermost points; looked at on the bunny and builtin:scene at s = 47,
+// where one sigma left the line on the canvas beside the strokes).
+constexpr double kCoverageLevel = 0.9332;  // the normal distribution's at 1.5 sigma
 // Normal edges: the angle to a 4-neighbour's normal, 0 at 30 degrees, full
 // at 60 (creases; the smooth curvature of a surface stays below). A normal
 // next to background gives none (the silhouette is the coverage's).
@@ -364,7 +365,16 @@ void edgeMask(const cv::Mat& depth, const cv::Mat& normal, float bufferPixel, Wo
   ws.depth.release();
   ws.normal.release();
   filterOutliers(depth, normal, ws);
+  // On a large frame (a print's tiles) the filters' scratch goes as soon as
+  // it is used, so that the mask's peak memory is its inputs' and a few
+  // byte images more.
+  const bool large = ws.depth.total() + ws.normal.total() > kKeepWorkspacePixels;
+  if (large) {
+    ws.median.release();
+    ws.medianNormal.release();
+  }
   surfaceCoverage(bufferPixel, ws);
+  if (large) ws.coverage.release();
   silhouetteEdges(ws);
   if (!normal.empty()) normalEdges(ws);
   if (depth.empty()) {
