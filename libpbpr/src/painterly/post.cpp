@@ -55,6 +55,10 @@ constexpr double kDepthEdgeFull = 0.14;
 constexpr float kOutlierDepth = static_cast<float>(kDepthEdgeStart);
 constexpr int kOutlierDepthWindow = 5;   // pixels a side (cv::medianBlur of floats: 3 or 5)
 constexpr int kOutlierNormalWindow = 3;  // pixels a side
+// Above this s (output pixels a buffer pixel: prints, close-ups) one buffer
+// pixel's outlier covers more than twice the depth's window, which removes
+// none of it; there the filter, the edge step's largest cost, is left out.
+constexpr float kOutlierMaxScale = 8.0f;
 // The coverage's blur (sigma half a buffer pixel) is left out below this
 // sigma (pixels), where it would move the outline by less than a pixel; a
 // Gaussian up to kCoverageBoxSigma, three box filters above (the same
@@ -174,12 +178,20 @@ Workspace& workspace() {
 /// back-surface points win several of them side by side) or one up to
 /// s = 3.5. The normals' is 3 x 3 (a 5 x 5 median of three channels costs
 /// six times as much; on builtin:dense:2M at 768 x 768 it takes the interior
-/// darkened from 0.23% to 0.01%, without it 6.1%).
-void filterOutliers(const cv::Mat& depthIn, const cv::Mat& normalIn, Workspace& ws) {
+/// darkened from 0.23% to 0.01%, without it 6.1%). With `filter` false
+/// the inputs are only copied.
+void filterOutliers(const cv::Mat& depthIn, const cv::Mat& normalIn, bool filter, Workspace& ws) {
   if (!depthIn.empty()) {
     cv::max(depthIn, 0.0, ws.depth);  // a copy; negative depth: background
     if (ws.depth.depth() != CV_32F) ws.depth.convertTo(ws.depth, CV_32F);
     cv::patchNaNs(ws.depth, 0.0);  // NaN depth: background
+  }
+  if (!normalIn.empty()) {
+    normalIn.convertTo(ws.normal, CV_32F);
+    cv::patchNaNs(ws.normal, 0.0);
+  }
+  if (!filter) return;
+  if (!depthIn.empty()) {
     cv::medianBlur(ws.depth, ws.median, kOutlierDepthWindow);
     parallelFor(cv::Range(0, ws.depth.rows), [&](const cv::Range& rows) {
       for (int y = rows.start; y < rows.end; ++y) {
@@ -193,8 +205,6 @@ void filterOutliers(const cv::Mat& depthIn, const cv::Mat& normalIn, Workspace& 
     });
   }
   if (normalIn.empty()) return;
-  normalIn.convertTo(ws.normal, CV_32F);
-  cv::patchNaNs(ws.normal, 0.0);
   cv::medianBlur(ws.normal, ws.medianNormal, kOutlierNormalWindow);
   parallelFor(cv::Range(0, ws.normal.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
@@ -268,8 +278,15 @@ void silhouetteEdges(Workspace& ws) {
 void depthEdges(Workspace& ws) {
   cv::dilate(ws.depth, ws.far, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
   // The background as the farthest depth there is, so that erode skips it.
-  ws.depth.copyTo(ws.surfaceOnly);
-  ws.surfaceOnly.setTo(std::numeric_limits<float>::max(), ws.depth <= 0.0f);
+  ws.surfaceOnly.create(ws.depth.size(), CV_32F);
+  parallelFor(cv::Range(0, ws.depth.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const float* d = ws.depth.ptr<float>(y);
+      float* out = ws.surfaceOnly.ptr<float>(y);
+      for (int x = 0; x < ws.depth.cols; ++x)
+        out[x] = d[x] > 0.0f ? d[x] : std::numeric_limits<float>::max();
+    }
+  });
   cv::erode(ws.surfaceOnly, ws.near, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
   cv::Mat& range = ws.near;
   cv::min(ws.near, ws.far, ws.near);  // all-background windows: range 0
@@ -364,7 +381,7 @@ void normalEdges(Workspace& ws) {
 void edgeMask(const cv::Mat& depth, const cv::Mat& normal, float bufferPixel, Workspace& ws) {
   ws.depth.release();
   ws.normal.release();
-  filterOutliers(depth, normal, ws);
+  filterOutliers(depth, normal, bufferPixel <= kOutlierMaxScale, ws);
   // On a large frame (a print's tiles) the filters' scratch goes as soon as
   // it is used, so that the mask's peak memory is its inputs' and a few
   // byte images more.
