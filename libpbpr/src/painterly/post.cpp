@@ -74,6 +74,13 @@ constexpr int kCoverageBoxes = 3;
 // outermost points; looked at on the bunny and builtin:scene at s = 47,
 // where one sigma left the line on the canvas beside the strokes).
 constexpr double kCoverageLevel = 0.9332;  // the normal distribution's at 1.5 sigma
+// Above s = kSplatArcScale normal edges count only this far inside (3
+// sigma, a buffer pixel and a half): nearer the outline the surface turns
+// away and the splats of neighbouring buffer pixels, tens of pixels wide,
+// meet at angles that draw their own arcs beside the silhouette's line. At
+// smaller s those arcs lie within the line.
+constexpr double kInteriorLevel = 0.99865;  // the normal distribution's at 3 sigma
+constexpr float kSplatArcScale = 8.0f;
 // Normal edges: the angle to a 4-neighbour's normal, 0 at 30 degrees, full
 // at 60 (creases; the smooth curvature of a surface stays below). A normal
 // next to background gives none (the silhouette is the coverage's).
@@ -152,11 +159,11 @@ void quantize(cv::Mat& bgr, int levels) {
 /// post-processes every frame at the same size, and fresh buffers of that
 /// size cost more in page faults than the arithmetic on them.
 struct Workspace {
-  cv::Mat depth, median, normal, medianNormal;  // the outliers' filter
-  cv::Mat covered, coverage, silhouette;        // the silhouette
-  cv::Mat far, near, surfaceOnly;               // depth edges
-  cv::Mat right, below, pairs, normalEdges;     // normal edges
-  cv::Mat edges;                                // the edge mask
+  cv::Mat depth, median, normal, medianNormal;      // the outliers' filter
+  cv::Mat covered, coverage, interior, silhouette;  // the silhouette
+  cv::Mat far, near, surfaceOnly;                   // depth edges
+  cv::Mat right, below, pairs, normalEdges;         // normal edges
+  cv::Mat edges;                                    // the edge mask
 };
 
 Workspace& workspace() {
@@ -250,7 +257,17 @@ void surfaceCoverage(float bufferPixel, Workspace& ws) {
     cv::transform(source.mul(source), length2, cv::Matx13f(1.0f, 1.0f, 1.0f));
     cv::compare(length2, kMinNormalLength2, ws.covered, cv::CMP_GT);
   }
+  // Where the outliers' filter is left out, the holes it would fill (a few
+  // pixels between splats at the outline, far below a buffer pixel) are
+  // closed here, so that they do not pull the cut inward.
+  if (bufferPixel > kOutlierMaxScale) {
+    const cv::Mat window = cv::getStructuringElement(
+        cv::MORPH_RECT, cv::Size(kOutlierDepthWindow, kOutlierDepthWindow));
+    cv::morphologyEx(ws.covered, ws.covered, cv::MORPH_CLOSE, window, cv::Point(-1, -1), 1,
+                     cv::BORDER_REPLICATE);
+  }
   const double sigma = 0.5 * bufferPixel;
+  ws.interior.release();
   if (sigma < kCoverageMinSigma) return;
   ws.covered.convertTo(ws.coverage, CV_32F, 1.0 / 255.0);
   if (sigma < kCoverageBoxSigma) {
@@ -261,6 +278,8 @@ void surfaceCoverage(float bufferPixel, Workspace& ws) {
       cv::blur(ws.coverage, ws.coverage, cv::Size(w, w), cv::Point(-1, -1), cv::BORDER_REPLICATE);
   }
   cv::compare(ws.coverage, kCoverageLevel, ws.covered, cv::CMP_GT);
+  if (bufferPixel > kSplatArcScale)
+    cv::compare(ws.coverage, kInteriorLevel, ws.interior, cv::CMP_GT);
 }
 
 /// The silhouette into ws.silhouette (CV_8UC1 0 or 255): the pixels whose
@@ -393,7 +412,10 @@ void edgeMask(const cv::Mat& depth, const cv::Mat& normal, float bufferPixel, Wo
   surfaceCoverage(bufferPixel, ws);
   if (large) ws.coverage.release();
   silhouetteEdges(ws);
-  if (!normal.empty()) normalEdges(ws);
+  if (!normal.empty()) {
+    normalEdges(ws);
+    if (!ws.interior.empty()) cv::bitwise_and(ws.normalEdges, ws.interior, ws.normalEdges);
+  }
   if (depth.empty()) {
     ws.normalEdges.copyTo(ws.edges);
   } else {
