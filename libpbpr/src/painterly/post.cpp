@@ -630,8 +630,11 @@ cv::Mat postEdgeMask(const cv::Mat& depth, const cv::Mat& normal, const PostSett
 
 int postEdgeReach(float bufferPixel) {
   const float scale = std::clamp(finiteOr(bufferPixel, 1.0f), 1.0f, 1024.0f);
-  // The depth's median, a 3 x 3 window, the line's 7 x 7 blur, the coverage's.
-  return kOutlierDepthWindow / 2 + 1 + 3 + coverageReach(0.5 * scale);
+  // The depth's median or (above kOutlierMaxScale) the coverage's closing,
+  // a 3 x 3 window, the line's 7 x 7 blur, the coverage's blur.
+  const int filter =
+      scale > kOutlierMaxScale ? 2 * (kOutlierDepthWindow / 2) : kOutlierDepthWindow / 2;
+  return filter + 1 + 3 + coverageReach(0.5 * scale);
 }
 
 cv::Mat postGrain(const PostSettings& post, std::uint32_t seed, const cv::Rect& window,
