@@ -43,6 +43,9 @@ uniform ivec2 uBufferOrigin;     // PIXELS: this buffer in the whole image's (a 
 uniform ivec2 uFrameBufferSize;  // PIXELS: the whole image's buffer
 uniform vec2 uScreenSize;
 uniform float uDepthTolerance;
+uniform float uWidth;        // as strokes.geom: world width at unit depth (uWidthPerDepth) or absolute
+uniform int uWidthPerDepth;
+uniform float uAspect;
 uniform uint uSeed;
 uniform uint uLayer;
 uniform float uDetailThreshold;  // < 0: no detail test (the first layer)
@@ -90,13 +93,58 @@ ivec2 screenPixelOf(vec4 clip) {
   return clamp(ivec2(screen), ivec2(0), ivec2(uScreenSize) - 1);
 }
 
-// A candidate at `eye` (screen pixel sp, buffer pixel p) is drawn on pass
-// one's visible surface, not behind it, and where the detail asks for its
-// layer; `fade` takes the ramps at the margins of both.
-bool onVisibleSurface(vec3 eye, ivec2 sp, ivec2 p, inout float fade) {
-  float surface = texelFetch(uSurfaceDepth, sp, 0).r;
-  float behind = -eye.z - surface;
-  if (surface <= 0.0 || behind > uDepthTolerance) return false;
+// The eye depth at which the ray through the centre of screen pixel q meets
+// the plane through `eye` with normal n (both eye space); <= 0 where it
+// misses the plane in front of the eye.
+float planeDepthAt(ivec2 q, vec3 eye, vec3 n) {
+  vec2 ndc = (vec2(q) + 0.5) / uScreenSize * 2.0 - 1.0;
+  vec3 ray = vec3((ndc.x + uProjection[2][0]) / uProjection[0][0],
+                  (ndc.y + uProjection[2][1]) / uProjection[1][1], -1.0);
+  float along = dot(n, ray);
+  return abs(along) > 1e-12 ? dot(n, eye) / along : -1.0;
+}
+
+// How far the stroke's plane lies behind pass one's surface at the screen
+// pixel of `at` (a point of the plane), compared at the pixel's centre, as
+// the stroke's fragments are: a point's own depth differs from its pixel
+// centre's by the surface's slope, many tolerances on a surface seen at a
+// grazing angle. A large value where that pixel has no surface.
+float behindAt(vec3 at, vec3 eye, vec3 n) {
+  ivec2 q = screenPixelOf(uProjection * vec4(at, 1.0));
+  float surface = texelFetch(uSurfaceDepth, q, 0).r;
+  float depth = planeDepthAt(q, eye, n);
+  return surface > 0.0 && depth > 0.0 ? depth - surface : 1e30;
+}
+
+// The stroke's world width and length before the jitter (strokes.geom).
+vec2 strokeExtent(vec3 eye, float size) {
+  float width = uWidth * size * (uWidthPerDepth != 0 ? -eye.z : 1.0);
+  return vec2(width, width * uAspect);
+}
+
+// A candidate at `eye` (screen pixel sp, buffer pixel p; normal n and
+// principal direction e1 in eye space) is drawn where its centre lies on
+// pass one's surface and some of it lies on the visible surface: its
+// centre or one of four points halfway to the ends of its axes within the
+// depth tolerance. A stroke whose centre a nearer surface hides but whose
+// side reaches past that surface's outline paints the visible part
+// (strokes.frag hides the rest), so the surface beside an occluder is as
+// covered as anywhere; one hidden all over is not drawn. `fade` takes the
+// ramp at the tolerance's margin, at the least hidden point, and the
+// detail's.
+bool onVisibleSurface(vec3 eye, vec3 n, vec3 e1, vec2 extent, ivec2 sp, ivec2 p,
+                      inout float fade) {
+  if (texelFetch(uSurfaceDepth, sp, 0).r <= 0.0) return false;
+  vec3 along = e1 - dot(e1, n) * n;
+  along = length(along) > 1e-6 ? normalize(along) : vec3(0.0);
+  vec3 across = cross(n, along);
+  vec2 reach = 0.25 * extent;  // halfway to the ends of the axes
+  float behind = behindAt(eye, eye, n);
+  behind = min(behind, behindAt(eye + along * reach.y, eye, n));
+  behind = min(behind, behindAt(eye - along * reach.y, eye, n));
+  behind = min(behind, behindAt(eye + across * reach.x, eye, n));
+  behind = min(behind, behindAt(eye - across * reach.x, eye, n));
+  if (behind > uDepthTolerance) return false;
   fade *= 1.0 - ramp((1.0 - uFadeBand) * uDepthTolerance, uDepthTolerance, behind);
   if (uDetailThreshold >= 0.0) {
     float band = 0.5 * uFadeBand * max(uDetailThreshold, 0.05);
@@ -188,19 +236,24 @@ void main() {
   if (r >= keep) return;
   fade = 1.0 - ramp((1.0 - uFadeBand) * keep, keep, r);
 #endif
-  ivec2 sp = screenPixelOf(clip);
-  if (!onVisibleSurface(eye, sp, p, fade)) return;
-
-  s.eye = eye;
 #if defined(PIXELS)
-  s.normal = texelFetch(uNormal, p, 0).xyz;
-  s.e1 = texelFetch(uE1, p, 0).xyz;
+  vec3 normal = texelFetch(uNormal, p, 0).xyz;
+  vec3 e1 = texelFetch(uE1, p, 0).xyz;
+  float size = 1.0;
 #else
   // The point's own frame: it turns with the object, not with the view.
-  vec3 n = mat3(uView) * aNormal;
-  s.normal = dot(n, -eye) < 0.0 ? -n : n;
-  s.e1 = mat3(uView) * aE1;
+  vec3 normal = mat3(uView) * aNormal;
+  normal = dot(normal, -eye) < 0.0 ? -normal : normal;
+  vec3 e1 = mat3(uView) * aE1;
 #endif
+  // Without a normal, the plane the visibility test takes faces the eye.
+  vec3 plane = length(normal) > 0.0 ? normalize(normal) : normalize(-eye);
+  ivec2 sp = screenPixelOf(clip);
+  if (!onVisibleSurface(eye, plane, e1, strokeExtent(eye, size), sp, p, fade)) return;
+
+  s.eye = eye;
+  s.normal = normal;
+  s.e1 = e1;
   vec3 toEye = normalize(-eye);
   // Edge-on strokes fade as they turn away.
   float facing = length(s.normal) > 0.0 ? abs(dot(normalize(s.normal), toEye)) : 1.0;
