@@ -61,7 +61,7 @@ target_compile_definitions(pbpr_unit_tests PRIVATE PBPR_ASSETS_DIR="${PROJECT_SO
 
 # The painting's defects (issue 29): the measures' own tests, then each
 # defect measured on rendered frames.
-pbpr_test(pbpr_painting_defects_tests GL SOURCES test_paint_measures.cpp)
+pbpr_test(pbpr_painting_defects_tests GL SOURCES test_paint_measures.cpp test_defects_cover.cpp)
 add_test(NAME painting_defects COMMAND pbpr_painting_defects_tests)
 set_tests_properties(painting_defects PROPERTIES LABELS gl TIMEOUT 900)
 

@@ -92,6 +92,11 @@ struct PainterlySettings {
   float detailThreshold = 0.12f;   ///< finer layers go where pass one's detail is above this (0..1)
   std::string brush = "flat";      ///< a built-in brush (round, flat, dry) or a PNG file
   bool overPassOne = false;        ///< paint over pass one's image instead of the canvas
+  /// Opacity of pass one's image painted over the canvas under the strokes,
+  /// on pass one's surface only: where the strokes leave a gap (their random
+  /// spacing, pass one's outline beyond the outermost strokes) the surface
+  /// shows instead of the canvas. 0: the canvas between the strokes. 0..1.
+  float underpaint = 1.0f;
   glm::vec3 canvas{0.95f, 0.93f, 0.87f};  ///< sRGB-encoded 0..1 (strokes blend in linear light)
   float depthTolerance =
       3.0f;  ///< a stroke is hidden where pass one is nearer by more than this x gamma

@@ -99,6 +99,7 @@ void PainterlySettings::validate() const {
   requireRange("painterly.value_jitter", valueJitter, 0.0, 1.0);
   requireRange("painterly.detail_threshold", detailThreshold, 0.0, 1.0);
   requireRange("painterly.fade", fade, 0.0, 1.0);
+  requireRange("painterly.underpaint", underpaint, 0.0, 1.0);
   if (brush.empty()) {
     throw UsageError(
         "painterly.brush must not be empty: a built-in brush (round, flat, dry) or a "

@@ -325,7 +325,8 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
   // Sizes in pixels grow where the image outgrows the points (a print of
   // a cloud sized for the screen), up to a share of the image, beyond which
   // pass one's image is painted under them: strokeSizePx() is the coarse
-  // layer's width, the style's, the coverable one or the cap.
+  // layer's width, the style's, the coverable one or the cap. The style's
+  // underpaint paints it there too, at its own opacity.
   CoarseWidth coarse{settings.strokeSize, 0.0f};
   if (settings.sizeUnit == SizeUnit::Pixels)
     coarse = cappedCoarseWidth(pixelStrokeWidth(settings, frame.lowDensity, frame.bufferRatio,
@@ -333,7 +334,8 @@ int StrokePass::execute(const GpuPointCloud& cloud, std::size_t pointCount,
                                settings.strokeSize, frame.imageSide);
   const float sizePx = coarse.widthPx;
   beginCanvas(screen, canvas, frame, settings);
-  if (coarse.underpaint > 0.0f && !settings.overPassOne) drawUnderpaint(screen, coarse.underpaint);
+  const float underpaint = std::max(settings.underpaint, coarse.underpaint);
+  if (underpaint > 0.0f && !settings.overPassOne) drawUnderpaint(screen, underpaint);
   const bool pixels = settings.placement == StrokePlacement::Pixels;
   const gl::Program& p = pixels ? pixels_ : anchored_.get(frame.normalColor ? 1u : 0u);
   p.use();

@@ -130,8 +130,8 @@ class StrokePass {
  private:
   // One layer's strokes: on the whole image's buffer grid (pixel strokes),
   // or on the anchors that can pass the density test; the number submitted.
-  // Pass one's image over the canvas at `opacity`, on its surface
-  // (cappedCoarseWidth).
+  // Pass one's image over the canvas at `opacity`, on its surface (the
+  // style's underpaint, or cappedCoarseWidth's where that is more).
   void drawUnderpaint(const ScreenTargets& screen, float opacity);
   int drawGridLayer(glm::ivec2 frameBuffer, float spacingPx, const StrokeFrame& frame,
                     const PainterlySettings& settings, int layer);

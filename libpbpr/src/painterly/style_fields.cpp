@@ -334,6 +334,7 @@ void addPainterlyFields(std::vector<Field>& t) {
   pnt("detail_threshold", &P::detailThreshold, Codec<float>{});
   pnt("brush", &P::brush, Codec<std::string>{});
   pnt("over_pass_one", &P::overPassOne, Codec<bool>{});
+  pnt("underpaint", &P::underpaint, Codec<float>{});
   pnt("canvas", &P::canvas, Codec<glm::vec3>{});
   pnt("depth_tolerance", &P::depthTolerance, Codec<float>{});
   pnt("fade", &P::fade, Codec<float>{});

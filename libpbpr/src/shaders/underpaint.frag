@@ -1,7 +1,7 @@
-// Pass one's image under the strokes, where the anchors lie too far apart
-// on screen to cover strokes of the coarse layer's capped width
-// (strokes.cpp): blended over the canvas at uUnderpaint's opacity, on pass
-// one's surface only.
+// Pass one's image under the strokes (the style's `underpaint`, or more
+// where the anchors lie too far apart on screen to cover strokes of the
+// coarse layer's capped width, strokes.cpp): blended over the canvas at
+// uUnderpaint's opacity, on pass one's surface only.
 uniform sampler2D uColorImage;    // pass one's shaded image (sRGB texture: read linear)
 uniform sampler2D uSurfaceDepth;  // pass one's depth; 0: no surface
 uniform float uUnderpaint;
