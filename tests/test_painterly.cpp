@@ -102,6 +102,9 @@ PainterlySettings orbitStrokes(StrokePlacement placement = StrokePlacement::Anch
   PainterlySettings p;
   p.seed = 7;
   p.post.canvasGrain = false;
+  // The strokes alone: pass one's image painted under them would fill the
+  // gaps between the pixel strokes, which swim, with its own steady surface.
+  p.underpaint = 0.0f;
   p.placement = placement;
   return p;
 }
