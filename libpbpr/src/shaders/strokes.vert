@@ -135,15 +135,19 @@ vec2 strokeExtent(vec3 eye, float size) {
 bool onVisibleSurface(vec3 eye, vec3 n, vec3 e1, vec2 extent, ivec2 sp, ivec2 p,
                       inout float fade) {
   if (texelFetch(uSurfaceDepth, sp, 0).r <= 0.0) return false;
-  vec3 along = e1 - dot(e1, n) * n;
-  along = length(along) > 1e-6 ? normalize(along) : vec3(0.0);
-  vec3 across = cross(n, along);
-  vec2 reach = 0.25 * extent;  // halfway to the ends of the axes
   float behind = behindAt(eye, eye, n);
-  behind = min(behind, behindAt(eye + along * reach.y, eye, n));
-  behind = min(behind, behindAt(eye - along * reach.y, eye, n));
-  behind = min(behind, behindAt(eye + across * reach.x, eye, n));
-  behind = min(behind, behindAt(eye - across * reach.x, eye, n));
+  // The footprint matters only where the centre is not wholly visible (the
+  // fade's ramp starts there): elsewhere its least is the same fade of 1.
+  if (behind > (1.0 - uFadeBand) * uDepthTolerance) {
+    vec3 along = e1 - dot(e1, n) * n;
+    along = length(along) > 1e-6 ? normalize(along) : vec3(0.0);
+    vec3 across = cross(n, along);
+    vec2 reach = 0.25 * extent;  // halfway to the ends of the axes
+    behind = min(behind, behindAt(eye + along * reach.y, eye, n));
+    behind = min(behind, behindAt(eye - along * reach.y, eye, n));
+    behind = min(behind, behindAt(eye + across * reach.x, eye, n));
+    behind = min(behind, behindAt(eye - across * reach.x, eye, n));
+  }
   if (behind > uDepthTolerance) return false;
   fade *= 1.0 - ramp((1.0 - uFadeBand) * uDepthTolerance, uDepthTolerance, behind);
   if (uDetailThreshold >= 0.0) {
