@@ -221,7 +221,7 @@ TEST_F(CloseUp, StrokesNearTheEyeGrowAtMostTwiceTheirWidthAtTheReferenceDepth) {
   c.eye = {0.0, 0.0, 10.0};
   c.target = {0.0, 0.0, 0.0};
   // One layer of square strokes spaced 2.5 widths apart, without jitter,
-  // edges or grain, on a white canvas: each stroke is a piece of paint of
+  // edges, grain or underpaint, on a white canvas: each stroke is a piece of paint of
   // its own, at most width x width pixels.
   PainterlySettings p;
   p.layers = 1;
@@ -231,6 +231,7 @@ TEST_F(CloseUp, StrokesNearTheEyeGrowAtMostTwiceTheirWidthAtTheReferenceDepth) {
   p.angleJitter = 0.0f;
   p.fade = 0.0f;
   p.canvas = glm::vec3(1.0f);
+  p.underpaint = 0.0f;  // the strokes alone on the canvas
   p.post.canvasGrain = false;
   p.post.edgeDarkening = false;
   const Frame f = renderer->renderPainterly(c, s, p);
