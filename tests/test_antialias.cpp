@@ -219,6 +219,7 @@ TEST(LinearLight, HalfOpaqueWhiteOverBlackIsSrgb188) {
   p.sizeJitter = p.angleJitter = 0.0f;
   p.hueJitter = p.saturationJitter = p.valueJitter = 0.0f;
   p.canvas = glm::vec3(0.0f);
+  p.underpaint = 0.0f;  // the strokes alone over the black canvas
   p.post.canvasGrain = false;
   p.post.edgeDarkening = false;
   p.post.saturation = 1.0f;
