@@ -223,6 +223,8 @@ void strokesPanel(PainterlySettings& p) {
       "Strokes that come and go as the view changes fade over this share of each test's "
       "range (0: they pop)");
   ImGui::Checkbox("over pass one", &p.overPassOne);
+  ImGui::SliderFloat("underpaint", &p.underpaint, 0.0f, 1.0f);
+  tooltip("Pass one's image painted under the strokes on its surface (0: the canvas between them)");
   ImGui::ColorEdit3("canvas", &p.canvas.r);
   int seed = static_cast<int>(p.seed);
   if (ImGui::InputInt("seed", &seed)) p.seed = static_cast<std::uint32_t>(std::max(seed, 0));

@@ -156,6 +156,7 @@ cv::Mat renderView(App& app, Renderer& renderer, const Camera& camera) {
   if (app.view == View::Painting || app.view == View::StrokesAlone) {
     if (app.view == View::StrokesAlone) {
       p.overPassOne = false;
+      p.underpaint = 0.0f;
       p.post = PostSettings{};
       p.post.canvasGrain = false;
       p.post.edgeDarkening = false;
