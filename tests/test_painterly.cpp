@@ -224,7 +224,7 @@ TEST_F(Painterly, StrokesGrowWhereThePointsCannotCoverTheStylesSize) {
 
 TEST_F(Painterly, AnchoredStrokesHoldStillPixelStrokesSwim) {
   const Placements m = comparePlacements(*renderer, "builtin:scene");
-  // Measured: pass one 3.67, anchored 4.12, pixels 9.12 (the scene's pixel
+  // Measured: pass one 3.60, anchored 3.83, pixels 9.00 (the scene's pixel
   // strokes swim less than the bunny's: its surfaces are evenly coloured).
   // Limits with a small margin for another CPU or Mesa.
   EXPECT_LT(m.anchored.mean, 0.5 * m.pixels.mean);
@@ -238,7 +238,7 @@ TEST_F(Painterly, AnchoredStrokesHoldStillOnTheBunny) {
   renderer->setPointCloud(loadInputs({conf}));
   const Placements m = comparePlacements(*renderer, "bunny");
   // The targets: 0.3 x the pixel strokes', 1.2 x pass one's own.
-  // Measured 0.285 and 1.15 (pass one 2.22, anchored 2.56, pixels 8.99;
+  // Measured 0.295 and 1.18 (pass one 2.23, anchored 2.62, pixels 8.90;
   // most of the excess over pass one is at the silhouettes, where the edge
   // darkening's line moves with the view). The limits are the targets.
   EXPECT_LT(m.anchored.mean, 0.3 * m.pixels.mean);
