@@ -62,7 +62,7 @@ target_compile_definitions(pbpr_unit_tests PRIVATE PBPR_ASSETS_DIR="${PROJECT_SO
 # The painting's defects: the measures' own tests, then each
 # defect measured on rendered frames.
 pbpr_test(pbpr_painting_defects_tests GL SOURCES test_paint_measures.cpp test_defects_palette.cpp
-  test_defects_framing.cpp test_defects_speckle.cpp test_defects_edges.cpp)
+  test_defects_framing.cpp test_defects_speckle.cpp test_defects_edges.cpp test_defects_cover.cpp)
 target_compile_definitions(pbpr_painting_defects_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
 add_dependencies(pbpr_painting_defects_tests pbpr-batch)
 add_test(NAME painting_defects COMMAND pbpr_painting_defects_tests)
