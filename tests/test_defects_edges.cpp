@@ -50,6 +50,16 @@ EdgeFrames paint(Renderer& renderer, const Camera& camera, Style style, const st
   return f;
 }
 
+/// The camera the figures before the edge step found structure were
+/// measured at: the bounding sphere framed along the default view (the
+/// default camera of that code), so that they stay comparable whatever
+/// the default framing does.
+Camera sphereCamera(const Renderer& renderer, float aspect) {
+  const WorldSphere s = renderer.boundingSphere();
+  const UpAxis up = renderer.upAxis();
+  return Camera::framing(s.centre, s.radius, aspect, 40.0f, viewDirection(up), upVector(up));
+}
+
 Style defaultStyle(int side) {
   Style style = loadStyle("default");
   style.eibpr.width = style.eibpr.height = side;
@@ -88,32 +98,39 @@ TEST_F(DefectsEdges, ASmoothRandomCloudDrawsNoEdgesInside) {
 }
 
 TEST_F(DefectsEdges, TheBunnyAndTheSceneKeepTheirEdges) {
-  // Today's figures before the edge step found structure (main, the same
-  // measures): the bunny's 8,788 darkened pixels at 768, the scene's 4,445
-  // darkened pixels inside its objects (its folds, the vase over the
-  // plate). At most 20% fewer of each; the bunny's silhouette line lies
-  // on the strokes instead of beside them, over paint that is darker than
-  // the canvas, which accounts for most of what it loses.
+  // The figures before the edge step found structure (the same measures,
+  // the same camera, the code without it): the bunny's 8,526 edge pixels
+  // at 768 (15% darker than without edges, anywhere), the scene's 6,350
+  // inside its objects (its folds, the vase over the plate). At most 20%
+  // fewer of each. The count is relative, not in levels: before, the
+  // canvas showed between strokes, and a line over the bright canvas took
+  // more levels than over paint (in levels the bunny counted 8,788 and
+  // the scene's interior 4,445, which the canvas's flecks decided).
   const std::string conf = bunnyConf();
   if (!conf.empty()) {
     renderer->setPointCloud(loadInputs({conf}));
     const EdgeFrames f =
-        paint(*renderer, renderer->defaultCamera(1.0f), defaultStyle(768), "bunny");
-    const test::Share edges = test::darkenedPixels(f.withEdges, f.withoutEdges);
-    printShare("bunny at 768, darkened pixels", edges);
+        paint(*renderer, sphereCamera(*renderer, 1.0f), defaultStyle(768), "bunny");
+    const test::Share edges = test::edgePixels(f.withEdges, f.withoutEdges);
+    printShare("bunny at 768, edge pixels (15% darker)", edges);
+    printShare("bunny at 768, darkened pixels (20 levels)",
+               test::darkenedPixels(f.withEdges, f.withoutEdges));
     printShare("bunny at 768, interior darkened",
                test::interiorDarkened(f.withEdges, f.withoutEdges, f.surface));
-    EXPECT_GE(edges.hits, static_cast<std::size_t>(0.8 * 8788));
+    EXPECT_GE(edges.hits, static_cast<std::size_t>(0.8 * 8526));
   } else {
     std::printf("[ edges    ] the bunny scans are absent (PBPR_DATA_DIR): bunny skipped\n");
   }
   renderer->setPointCloud(loadInput("builtin:scene"));
-  const EdgeFrames f = paint(*renderer, renderer->defaultCamera(1.0f), defaultStyle(768), "scene");
-  const test::Share inside = test::interiorDarkened(f.withEdges, f.withoutEdges, f.surface);
-  printShare("builtin:scene at 768, interior darkened", inside);
+  const EdgeFrames f = paint(*renderer, sphereCamera(*renderer, 1.0f), defaultStyle(768), "scene");
+  const test::Share inside =
+      test::edgePixels(f.withEdges, f.withoutEdges, test::insetMask(f.surface, 7));
+  printShare("builtin:scene at 768, interior edge pixels (15% darker)", inside);
+  printShare("builtin:scene at 768, interior darkened (20 levels)",
+             test::interiorDarkened(f.withEdges, f.withoutEdges, f.surface));
   printShare("builtin:scene at 768, darkened pixels",
              test::darkenedPixels(f.withEdges, f.withoutEdges));
-  EXPECT_GE(inside.hits, static_cast<std::size_t>(0.8 * 4445));
+  EXPECT_GE(inside.hits, static_cast<std::size_t>(0.8 * 6350));
 }
 
 /// A 1024 x 1024 crop of an A1 print (7016 x 9933, the default camera at
@@ -121,7 +138,7 @@ TEST_F(DefectsEdges, TheBunnyAndTheSceneKeepTheirEdges) {
 /// narrowed to the crop's, turned toward it.
 Camera printCrop(const Renderer& renderer, glm::dvec2 pixel, int cropSide) {
   const glm::dvec2 print(7016.0, 9933.0);
-  const Camera whole = renderer.defaultCamera(static_cast<float>(print.x / print.y));
+  const Camera whole = sphereCamera(renderer, static_cast<float>(print.x / print.y));
   const double halfTan = std::tan(glm::radians(0.5 * whole.fovYDegrees));
   const glm::dvec3 forward = glm::normalize(whole.target - whole.eye);
   const glm::dvec3 right = glm::normalize(glm::cross(forward, glm::dvec3(whole.up)));

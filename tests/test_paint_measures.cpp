@@ -43,6 +43,14 @@ TEST(PaintMeasures, InteriorDarkenedCountsDropsInsideOnly) {
   EXPECT_EQ(s.hits, 100u);
   EXPECT_EQ(s.pixels, static_cast<std::size_t>(cv::countNonZero(insetMask(surface, 7))));
   EXPECT_EQ(darkenedPixels(with, without).hits, 149u);
+  // Relative: -50 of 200 and the black square are over 15%, -15 is not;
+  // 30 levels off a dark 60 are.
+  EXPECT_EQ(edgePixels(with, without).hits, 149u);
+  cv::Mat darkWithout(100, 100, CV_8UC3, cv::Scalar(60, 60, 60)), darkWith = darkWithout.clone();
+  darkWith(cv::Rect(30, 30, 10, 10)).setTo(cv::Scalar(45, 45, 45));
+  EXPECT_EQ(darkenedPixels(darkWith, darkWithout).hits, 0u);
+  EXPECT_EQ(edgePixels(darkWith, darkWithout).hits, 100u);
+  EXPECT_EQ(edgePixels(darkWith, darkWithout, insetMask(surface, 7)).hits, 100u);
 }
 
 TEST(PaintMeasures, SpeckleFindsIsolatedDotsNotGradients) {
@@ -60,7 +68,8 @@ TEST(PaintMeasures, SpeckleFindsIsolatedDotsNotGradients) {
 
 TEST(PaintMeasures, CanvasShownByTheDifferenceOfTwoCanvases) {
   const cv::Mat surface = surfaceMask(squareDepth());
-  cv::Mat a(100, 100, CV_8UC3, cv::Scalar(255, 0, 255)), b(100, 100, CV_8UC3, cv::Scalar(0, 255, 0));
+  cv::Mat a(100, 100, CV_8UC3, cv::Scalar(255, 0, 255)),
+      b(100, 100, CV_8UC3, cv::Scalar(0, 255, 0));
   // Strokes over the whole surface but a 5 x 5 gap and a half-covered 5 x 5.
   const cv::Rect all(20, 20, 60, 60), gap(40, 40, 5, 5), half(60, 60, 5, 5);
   a(all).setTo(cv::Scalar(30, 90, 120));

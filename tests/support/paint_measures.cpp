@@ -26,7 +26,9 @@ Share shareOf(const cv::Mat& hits, const cv::Mat& of) {
 
 }  // namespace
 
-double ObjectBox::offCentre() const { return std::max(std::abs(offsetX), std::abs(offsetY)); }
+double ObjectBox::offCentre() const {
+  return std::max(std::abs(offsetX), std::abs(offsetY));
+}
 
 cv::Mat luminance(const cv::Mat& image) {
   if (image.depth() != CV_8U) throw std::invalid_argument("luminance: an 8-bit image is needed");
@@ -78,6 +80,15 @@ Share darkenedPixels(const cv::Mat& withEdges, const cv::Mat& withoutEdges, doub
   requireSameSize(withEdges, withoutEdges, "darkenedPixels");
   const cv::Mat drop = luminance(withoutEdges) - luminance(withEdges);
   return shareOf(drop > levels, cv::Mat(withEdges.size(), CV_8U, cv::Scalar(255)));
+}
+
+Share edgePixels(const cv::Mat& withEdges, const cv::Mat& withoutEdges, const cv::Mat& of,
+                 double minDrop) {
+  requireSameSize(withEdges, withoutEdges, "edgePixels");
+  const cv::Mat without = luminance(withoutEdges);
+  const cv::Mat drop = without - luminance(withEdges);
+  const cv::Mat all(withEdges.size(), CV_8U, cv::Scalar(255));
+  return shareOf(drop > minDrop * without, of.empty() ? all : of);
 }
 
 Share speckle(const cv::Mat& image, const cv::Mat& surface, Speckle kind, double levels,

@@ -46,8 +46,15 @@ Share interiorDarkened(const cv::Mat& withEdges, const cv::Mat& withoutEdges,
 /// The pixels the edge step darkens by more than `levels` anywhere on the
 /// image (the edge pixels the bunny must keep), as a count in Share::hits of
 /// all the image's pixels.
-Share darkenedPixels(const cv::Mat& withEdges, const cv::Mat& withoutEdges,
-                     double levels = 20.0);
+Share darkenedPixels(const cv::Mat& withEdges, const cv::Mat& withoutEdges, double levels = 20.0);
+
+/// The edge step's line wherever it lies, on paint or on canvas: of the
+/// pixels of `of` (every pixel when empty), the share `withEdges` shows at
+/// least `minDrop` darker than `withoutEdges` in relative luminance (a
+/// line's gain is a ratio: over dark paint it takes fewer levels than over
+/// the canvas, so a count in levels follows the canvas under it).
+Share edgePixels(const cv::Mat& withEdges, const cv::Mat& withoutEdges, const cv::Mat& of = {},
+                 double minDrop = 0.15);
 
 enum class Speckle { Dark, Light };
 

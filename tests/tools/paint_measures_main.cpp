@@ -51,10 +51,14 @@ int main(int argc, char** argv) {
   const std::string what = argv[1];
   try {
     if (what == "darkened" && argc == 5) {
-      const cv::Mat with = load(argv[2], cv::IMREAD_COLOR), without = load(argv[3], cv::IMREAD_COLOR);
+      const cv::Mat with = load(argv[2], cv::IMREAD_COLOR),
+                    without = load(argv[3], cv::IMREAD_COLOR);
       const cv::Mat surface = surfaceOf(argv[4]);
       print("interior darkened", interiorDarkened(with, without, surface));
       print("darkened pixels", darkenedPixels(with, without));
+      print("edge pixels (15% darker)", edgePixels(with, without));
+      print("interior edge pixels (15% darker, 7 px inside)",
+            edgePixels(with, without, insetMask(surface, 7)));
     } else if (what == "speckle" && argc == 4) {
       const cv::Mat image = load(argv[2], cv::IMREAD_COLOR);
       const cv::Mat surface = surfaceOf(argv[3]);
