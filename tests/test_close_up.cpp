@@ -276,7 +276,11 @@ TEST_F(CloseUp, StrokesOverSparseAnchorsAreCappedAndPaintedOverPassOne) {
   std::printf("coarse strokes %.1f px wide, %.3f of the image painted\n", f.stats.strokeSizePx,
               painted);
   EXPECT_LE(f.stats.strokeSizePx, 256.0f * kMaxCoarseShare + 0.01f);
-  EXPECT_GT(painted, 0.95);  // the wall fills the view: no canvas between strokes
+  // The wall fills the view: no canvas between strokes but in the
+  // star-shaped gaps pass one's splats leave between the points of its
+  // 2 x 2 buffer (s = 128), where there is no surface to paint: 8% of the
+  // image (0.92 painted; the edge line outlined them, which counted 0.97).
+  EXPECT_GT(painted, 0.9);
 }
 
 TEST(CoarseWidth, CappedAtAShareOfTheImageWithAnUnderpaintThatComesInByDegrees) {

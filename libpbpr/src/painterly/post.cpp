@@ -66,6 +66,12 @@ constexpr float kOutlierMaxScale = 8.0f;
 // every pixel, so that tiles of an image (tiled_render.cpp) join without a
 // seam.
 constexpr double kCoverageMinSigma = 1.0;
+// From this s on, the coverage's holes smaller than a buffer pixel (both
+// sides and the area under a buffer pixel's) are filled before its blur:
+// they are the gaps the splats of a coarse buffer leave between its points
+// (a sparse wall seen close up), not structure pass one could resolve, and
+// blurred they would pull the cut inward into a ring across the surface.
+constexpr float kHoleFillMinScale = 2.0f;
 constexpr double kCoverageBoxSigma = 4.0;
 constexpr int kCoverageBoxes = 3;
 // The smoothed coverage is cut at this level: 1.5 sigma (three quarters of
@@ -159,11 +165,12 @@ void quantize(cv::Mat& bgr, int levels) {
 /// post-processes every frame at the same size, and fresh buffers of that
 /// size cost more in page faults than the arithmetic on them.
 struct Workspace {
-  cv::Mat depth, median, normal, medianNormal;      // the outliers' filter
-  cv::Mat covered, coverage, interior, silhouette;  // the silhouette
-  cv::Mat far, near, surfaceOnly;                   // depth edges
-  cv::Mat right, below, pairs, normalEdges;         // normal edges
-  cv::Mat edges;                                    // the edge mask
+  cv::Mat depth, median, normal, medianNormal;        // the outliers' filter
+  cv::Mat covered, coverage, interior, silhouette;    // the silhouette
+  cv::Mat holes, holeLabels, holeStats, holeCentres;  // the coverage's small holes
+  cv::Mat far, near, surfaceOnly;                     // depth edges
+  cv::Mat right, below, pairs, normalEdges;           // normal edges
+  cv::Mat edges;                                      // the edge mask
 };
 
 Workspace& workspace() {
@@ -242,6 +249,33 @@ int coverageReach(double sigma) {
   return kCoverageBoxes * (coverageBoxWidth(sigma) / 2);
 }
 
+/// The holes of ws.covered smaller than a buffer pixel filled (see
+/// kHoleFillMinScale). A hole a tile cuts is smaller in the tile, and filled
+/// there as in the whole image, where it is under a buffer pixel too.
+void fillHolesBelowABufferPixel(float bufferPixel, Workspace& ws) {
+  if (!(bufferPixel >= kHoleFillMinScale)) return;
+  cv::compare(ws.covered, 0, ws.holes, cv::CMP_EQ);
+  const int n = cv::connectedComponentsWithStats(ws.holes, ws.holeLabels, ws.holeStats,
+                                                 ws.holeCentres, 4, CV_32S);
+  const double areaBelow = static_cast<double>(bufferPixel) * bufferPixel;
+  std::vector<std::uint8_t> fill(static_cast<std::size_t>(std::max(n, 1)), 0);
+  bool any = false;
+  for (int i = 1; i < n; ++i) {
+    const int* st = ws.holeStats.ptr<int>(i);
+    fill[static_cast<std::size_t>(i)] = st[cv::CC_STAT_AREA] < areaBelow &&
+                                        st[cv::CC_STAT_WIDTH] < bufferPixel &&
+                                        st[cv::CC_STAT_HEIGHT] < bufferPixel;
+    any = any || fill[static_cast<std::size_t>(i)];
+  }
+  if (!any) return;
+  for (int y = 0; y < ws.covered.rows; ++y) {
+    const int* label = ws.holeLabels.ptr<int>(y);
+    std::uint8_t* c = ws.covered.ptr<std::uint8_t>(y);
+    for (int x = 0; x < ws.covered.cols; ++x)
+      if (fill[static_cast<std::size_t>(label[x])]) c[x] = 255;
+  }
+}
+
 /// The surface's coverage at the buffer's scale into ws.covered (CV_8UC1,
 /// 255 where the surface is): the pixels with a depth (or, without depth, a
 /// normal) blurred with a sigma of half a buffer pixel and cut at
@@ -266,6 +300,7 @@ void surfaceCoverage(float bufferPixel, Workspace& ws) {
     cv::morphologyEx(ws.covered, ws.covered, cv::MORPH_CLOSE, window, cv::Point(-1, -1), 1,
                      cv::BORDER_REPLICATE);
   }
+  fillHolesBelowABufferPixel(bufferPixel, ws);
   const double sigma = 0.5 * bufferPixel;
   ws.interior.release();
   if (sigma < kCoverageMinSigma) return;
@@ -410,7 +445,11 @@ void edgeMask(const cv::Mat& depth, const cv::Mat& normal, float bufferPixel, Wo
     ws.medianNormal.release();
   }
   surfaceCoverage(bufferPixel, ws);
-  if (large) ws.coverage.release();
+  if (large) {
+    ws.coverage.release();
+    ws.holes.release();
+    ws.holeLabels.release();
+  }
   silhouetteEdges(ws);
   if (!normal.empty()) {
     normalEdges(ws);
