@@ -66,12 +66,6 @@ constexpr float kOutlierMaxScale = 8.0f;
 // every pixel, so that tiles of an image (tiled_render.cpp) join without a
 // seam.
 constexpr double kCoverageMinSigma = 1.0;
-// From this s on, the coverage's holes smaller than a buffer pixel (both
-// sides and the area under a buffer pixel's) are filled before its blur:
-// they are the gaps the splats of a coarse buffer leave between its points
-// (a sparse wall seen close up), not structure pass one could resolve, and
-// blurred they would pull the cut inward into a ring across the surface.
-constexpr float kHoleFillMinScale = 2.0f;
 constexpr double kCoverageBoxSigma = 4.0;
 constexpr int kCoverageBoxes = 3;
 // The smoothed coverage is cut at this level: 1.5 sigma (three quarters of
@@ -249,11 +243,16 @@ int coverageReach(double sigma) {
   return kCoverageBoxes * (coverageBoxWidth(sigma) / 2);
 }
 
-/// The holes of ws.covered smaller than a buffer pixel filled (see
-/// kHoleFillMinScale). A hole a tile cuts is smaller in the tile, and filled
-/// there as in the whole image, where it is under a buffer pixel too.
+/// Above kOutlierMaxScale, where the outliers' filter (whose medians fill a
+/// one-pixel hole) is left out, the holes of ws.covered smaller than a
+/// buffer pixel (both sides and the area under a buffer pixel's) filled
+/// before its blur: they are the gaps the splats of a coarse buffer leave
+/// between its points (a sparse wall seen close up), not structure pass one
+/// could resolve, and blurred they would pull the cut inward into a ring
+/// across the surface. A hole a tile cuts is smaller in the tile, and
+/// filled there as in the whole image, where it is under a buffer pixel too.
 void fillHolesBelowABufferPixel(float bufferPixel, Workspace& ws) {
-  if (!(bufferPixel >= kHoleFillMinScale)) return;
+  if (!(bufferPixel > kOutlierMaxScale)) return;
   cv::compare(ws.covered, 0, ws.holes, cv::CMP_EQ);
   const int n = cv::connectedComponentsWithStats(ws.holes, ws.holeLabels, ws.holeStats,
                                                  ws.holeCentres, 4, CV_32S);
