@@ -161,7 +161,7 @@ void quantize(cv::Mat& bgr, int levels) {
 struct Workspace {
   cv::Mat depth, median, normal, medianNormal;        // the outliers' filter
   cv::Mat covered, coverage, interior, silhouette;    // the silhouette
-  cv::Mat holes, holeLabels, holeStats, holeCentres;  // the coverage's small holes
+  cv::Mat holes;  // the coverage's holes, labelled one by one
   cv::Mat far, near, surfaceOnly;                     // depth edges
   cv::Mat right, below, pairs, normalEdges;           // normal edges
   cv::Mat edges;                                      // the edge mask
@@ -253,25 +253,39 @@ int coverageReach(double sigma) {
 /// filled there as in the whole image, where it is under a buffer pixel too.
 void fillHolesBelowABufferPixel(float bufferPixel, Workspace& ws) {
   if (!(bufferPixel > kOutlierMaxScale)) return;
+  // The holes labelled one by one with cv::floodFill (4-connected), not
+  // cv::connectedComponentsWithStats: OpenCV's labelling runs in parallel
+  // stripes whose buffers its workers allocate and the caller frees, edges
+  // of TBB's own that ThreadSanitizer cannot see (make tsan reported them).
+  // A component is filled with kVisiting, then, when it is small, its
+  // bounding box is walked (under a buffer pixel a side) and its pixels
+  // marked covered; a large one is filled once more as kVisited from the
+  // same seed, so every pixel is visited a bounded number of times.
+  constexpr std::uint8_t kHole = 255, kVisiting = 128, kVisited = 64;
   cv::compare(ws.covered, 0, ws.holes, cv::CMP_EQ);
-  const int n = cv::connectedComponentsWithStats(ws.holes, ws.holeLabels, ws.holeStats,
-                                                 ws.holeCentres, 4, CV_32S);
   const double areaBelow = static_cast<double>(bufferPixel) * bufferPixel;
-  std::vector<std::uint8_t> fill(static_cast<std::size_t>(std::max(n, 1)), 0);
-  bool any = false;
-  for (int i = 1; i < n; ++i) {
-    const int* st = ws.holeStats.ptr<int>(i);
-    fill[static_cast<std::size_t>(i)] = st[cv::CC_STAT_AREA] < areaBelow &&
-                                        st[cv::CC_STAT_WIDTH] < bufferPixel &&
-                                        st[cv::CC_STAT_HEIGHT] < bufferPixel;
-    any = any || fill[static_cast<std::size_t>(i)];
-  }
-  if (!any) return;
-  for (int y = 0; y < ws.covered.rows; ++y) {
-    const int* label = ws.holeLabels.ptr<int>(y);
-    std::uint8_t* c = ws.covered.ptr<std::uint8_t>(y);
-    for (int x = 0; x < ws.covered.cols; ++x)
-      if (fill[static_cast<std::size_t>(label[x])]) c[x] = 255;
+  for (int y = 0; y < ws.holes.rows; ++y) {
+    for (int x = 0; x < ws.holes.cols; ++x) {
+      if (ws.holes.at<std::uint8_t>(y, x) != kHole) continue;
+      cv::Rect box;
+      const int area = cv::floodFill(ws.holes, cv::Point(x, y), cv::Scalar(kVisiting), &box,
+                                     cv::Scalar(), cv::Scalar(), 4);
+      const bool small = area < areaBelow && box.width < bufferPixel && box.height < bufferPixel;
+      if (!small) {
+        cv::floodFill(ws.holes, cv::Point(x, y), cv::Scalar(kVisited), nullptr, cv::Scalar(),
+                      cv::Scalar(), 4);
+        continue;
+      }
+      for (int v = box.y; v < box.y + box.height; ++v) {
+        std::uint8_t* h = ws.holes.ptr<std::uint8_t>(v);
+        std::uint8_t* c = ws.covered.ptr<std::uint8_t>(v);
+        for (int u = box.x; u < box.x + box.width; ++u) {
+          if (h[u] != kVisiting) continue;
+          h[u] = kVisited;
+          c[u] = 255;
+        }
+      }
+    }
   }
 }
 
@@ -447,7 +461,6 @@ void edgeMask(const cv::Mat& depth, const cv::Mat& normal, float bufferPixel, Wo
   if (large) {
     ws.coverage.release();
     ws.holes.release();
-    ws.holeLabels.release();
   }
   silhouetteEdges(ws);
   if (!normal.empty()) {
