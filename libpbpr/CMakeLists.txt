@@ -187,6 +187,10 @@ add_library(pbpr SHARED
   "${CMAKE_CURRENT_BINARY_DIR}/generated/assets_embedded.cpp"
 )
 add_library(pbpr::pbpr ALIAS pbpr)
+if(PBPR_SANITIZE STREQUAL "address")
+  # LeakSanitizer's check before oneTBB's clean-up (the file says why).
+  target_sources(pbpr PRIVATE src/sys/early_leak_check.cpp)
+endif()
 
 # PCL stays behind two translation units (its headers are slow to compile):
 # an object library of their own, so that they build in parallel with the
