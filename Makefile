@@ -62,8 +62,8 @@ package: build
 	@cmake --build $(BUILD_DIR) --target package
 	@ls -l $(BUILD_DIR)/*.deb
 
-# RelWithDebInfo: -O2 keeps the suite's time within CI's budget, -g gives
-# the reports their lines. The Python module is instrumented too; its tests
+# RelWithDebInfo: -O2 keeps the suite's time within CI's budget; line
+# tables (-g1, cmake/PbprSanitizers.cmake) give the reports their lines. The Python module is instrumented too; its tests
 # run python3 with the ASan runtime preloaded (cmake/PbprSanitizers.cmake).
 sanitize: deps
 	@cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPBPR_SANITIZE=address \

@@ -61,6 +61,15 @@ if(PBPR_FUZZ)
   add_compile_definitions(PBPR_READ_BLOCK_BYTES=1024)
 endif()
 
+# The instrumented trees are built RelWithDebInfo (the Makefile): -O2 keeps
+# their suites within CI's budget, and line tables alone (-g1, after the
+# configuration's -g) give the reports their files and lines. Measured on
+# pcl_processing.cpp under ASan: 15.9 s of compiler time and a 4.4 MB
+# object with -g1, 21.4 s and 16 MB with -g; post.cpp 4.1 s against 5.3 s.
+if(NOT PBPR_SANITIZE STREQUAL "" OR PBPR_FUZZ)
+  add_compile_options(-g1)
+endif()
+
 # pbpr_sanitizer_test_environment(): the sanitizers' options for every test
 # of the calling directory (and the processes the tests start), so that a
 # plain `ctest` in an instrumented tree runs as `make sanitize` does. Errors

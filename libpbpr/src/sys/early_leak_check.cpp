@@ -4,7 +4,8 @@
 // LSan checks for leaks from an exit handler that the ASan runtime
 // registers before any library starts, so it runs last. By then oneTBB
 // (OpenCV's parallel_for_ runs on it) has asked its workers to end without
-// waiting for them (its static clean-up does not join), and LSan's tracer
+// waiting for them (only tbb::finalize waits, and OpenCV does not call
+// it), and LSan's tracer
 // stops and reads threads that are half torn down: now and then it dies
 // with "Tracer caught signal 11" after every test of the binary passed.
 // This handler is registered when the library starts, after libtbb has, so
