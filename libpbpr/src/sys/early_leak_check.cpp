@@ -5,9 +5,9 @@
 // registers before any library starts, so it runs last. By then oneTBB
 // (OpenCV's parallel_for_ runs on it) has asked its workers to end without
 // waiting for them (only tbb::finalize waits, and OpenCV does not call
-// it), and LSan's tracer
-// stops and reads threads that are half torn down: now and then it dies
-// with "Tracer caught signal 11" after every test of the binary passed.
+// it), and LSan's tracer stops and reads threads that are half torn
+// down: now and then it dies with "Tracer caught signal 11" after every
+// test of the binary passed.
 // This handler is registered when the library starts, after libtbb has, so
 // it runs before oneTBB's clean-up and after the program's own statics
 // (the GL contexts of the test binaries among them) are gone: the check
