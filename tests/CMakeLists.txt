@@ -42,11 +42,16 @@ target_link_libraries(pbpr_gl_test_support PUBLIC pbpr_test_support)
 add_dependencies(pbpr_gl_test_support pbpr_glad)
 pbpr_warnings(pbpr_gl_test_support)
 
+# A test binary: GL takes the GL tests' main (a context, its renderer printed),
+# DISPLAY the display tests' main (an Xvfb of the binary's own), neither
+# GoogleTest's.
 function(pbpr_test name)
-  cmake_parse_arguments(ARG "GL" "" "SOURCES;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "GL;DISPLAY" "" "SOURCES;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   if(ARG_GL)
     target_link_libraries(${name} PRIVATE pbpr_gl_test_support)
+  elseif(ARG_DISPLAY)
+    target_link_libraries(${name} PRIVATE pbpr_display_test_support)
   else()
     target_link_libraries(${name} PRIVATE pbpr_test_support GTest::gtest_main)
   endif()
@@ -257,30 +262,34 @@ add_test(NAME consumer_project
 set_tests_properties(consumer_project PROPERTIES LABELS "gl;install" TIMEOUT 600)
 
 if(TARGET pbpr-viewer)
-  find_program(XVFB_RUN xvfb-run)
-  if(XVFB_RUN)
-    add_test(NAME viewer_window
-      COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:pbpr-viewer> builtin:sphere --frames 2)
-    set_tests_properties(viewer_window PROPERTIES LABELS "gl;viewer" TIMEOUT 120 RUN_SERIAL TRUE)
+  find_program(XVFB Xvfb)
+  if(XVFB)
+    # One Xvfb of the test binary's own (support/display.h: -displayfd, no
+    # xvfb-run), so each ctest below has its server and may run beside others.
+    add_library(pbpr_display_test_support STATIC support/display.cpp support/display_test_main.cpp)
+    target_link_libraries(pbpr_display_test_support PUBLIC pbpr_test_support)
+    target_compile_definitions(pbpr_display_test_support PRIVATE PBPR_XVFB="${XVFB}")
+    pbpr_warnings(pbpr_display_test_support)
     # The viewer's path editing (no ImGui, no GL) is compiled in and tested directly.
-    pbpr_test(pbpr_viewer_tests SOURCES test_viewer.cpp test_viewer_path.cpp
-      ${PROJECT_SOURCE_DIR}/viewer/path_player.cpp)
+    pbpr_test(pbpr_viewer_tests DISPLAY SOURCES test_viewer.cpp test_viewer_path.cpp
+      test_viewer_window.cpp ${PROJECT_SOURCE_DIR}/viewer/path_player.cpp)
     target_include_directories(pbpr_viewer_tests PRIVATE ${PROJECT_SOURCE_DIR}/viewer)
     target_link_libraries(pbpr_viewer_tests PRIVATE opencv_videoio nlohmann_json::nlohmann_json)
     target_compile_definitions(pbpr_viewer_tests PRIVATE PBPR_VIEWER_EXE="$<TARGET_FILE:pbpr-viewer>"
-      PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>" PBPR_XVFB_RUN="${XVFB_RUN}")
+      PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>" PBPR_XVFB="${XVFB}")
     add_dependencies(pbpr_viewer_tests pbpr-viewer pbpr-batch)
-    add_test(NAME viewer COMMAND pbpr_viewer_tests)
-    set_tests_properties(viewer PROPERTIES LABELS "gl;viewer" TIMEOUT 600 RUN_SERIAL TRUE)
+    add_test(NAME viewer_window COMMAND pbpr_viewer_tests --gtest_filter=ViewerWindow.*)
+    set_tests_properties(viewer_window PROPERTIES LABELS "gl;viewer" TIMEOUT 120)
+    add_test(NAME viewer COMMAND pbpr_viewer_tests --gtest_filter=-ViewerWindow.*)
+    set_tests_properties(viewer PROPERTIES LABELS "gl;viewer" TIMEOUT 600)
   else()
-    message(STATUS "xvfb-run not found: the viewer window test is left out")
+    message(STATUS "Xvfb not found: the viewer's window tests are left out")
   endif()
-  # Without a display the viewer says why and exits 1.
+  # Without a display the viewer says why (naming xvfb-run) and exits 1.
   add_test(NAME viewer_no_display
-    COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
-            $<TARGET_FILE:pbpr-viewer> --frames 1)
-  set_tests_properties(viewer_no_display PROPERTIES LABELS viewer
-    PASS_REGULAR_EXPRESSION "xvfb-run")
+    COMMAND ${CMAKE_COMMAND} -DVIEWER=$<TARGET_FILE:pbpr-viewer>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_viewer_no_display.cmake)
+  set_tests_properties(viewer_no_display PROPERTIES LABELS viewer TIMEOUT 60)
 endif()
 
 add_test(NAME no_direct_gl_calls

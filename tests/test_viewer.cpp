@@ -1,9 +1,10 @@
-// pbpr-viewer under Xvfb, scripted: the screenshot holds the rendered object
-// and the UI panel; a preset the viewer saves renders the same image in
-// pbpr-batch; clouds 1e-8 in radius and 8e8 across show as at unit size;
-// a load that fails exits 1; a COPC file streams; an E57 file shows as
-// its points written as PLY do; a palette from a painting is saved with the
-// style.
+// pbpr-viewer on the test binary's own Xvfb (display_test_main.cpp),
+// scripted and run directly, so each exit code is the viewer's: the
+// screenshot holds the rendered object and the UI panel; a preset the viewer
+// saves renders the same image in pbpr-batch; clouds 1e-8 in radius and 8e8
+// across show as at unit size; a load that fails exits 1; a COPC file
+// streams; an E57 file shows as its points written as PLY do; a palette from
+// a painting is saved with the style.
 #include <gtest/gtest.h>
 
 #include <pbpr/io.h>
@@ -27,7 +28,8 @@ std::string out(const std::string& n) {
 }
 
 ProcessResult viewer(std::vector<std::string> args) {
-  args.insert(args.begin(), {PBPR_XVFB_RUN, "-a", "-s", "-screen 0 1280x1024x24", PBPR_VIEWER_EXE});
+  // Run directly: the exit code and the output are pbpr-viewer's own.
+  args.insert(args.begin(), PBPR_VIEWER_EXE);
   return runProcess(args, {}, 300.0);
 }
 }  // namespace

@@ -1,8 +1,9 @@
-// pbpr-viewer's camera paths under Xvfb, scripted: the keys it adds are the
-// views it showed and the path file it saves loads; pbpr-batch path renders
-// that recorded path (frames, manifest, video); and the viewer's view at a
-// path time is batch's frame at that time, pixel for pixel; the Path panel's
-// edits (moving, deleting, re-timing keys, playing) hold the path valid.
+// pbpr-viewer's camera paths on the test binary's own Xvfb, scripted: the
+// keys it adds are the views it showed and the path file it saves loads;
+// pbpr-batch path renders that recorded path (frames, manifest, video); and
+// the viewer's view at a path time is batch's frame at that time, pixel for
+// pixel; the Path panel's edits (moving, deleting, re-timing keys, playing)
+// hold the path valid.
 #include <gtest/gtest.h>
 
 #include <pbpr/camera_path.h>
@@ -31,7 +32,8 @@ std::string scratch(const std::string& name) {
 }
 
 ProcessResult viewer(std::vector<std::string> args) {
-  args.insert(args.begin(), {PBPR_XVFB_RUN, "-a", "-s", "-screen 0 1280x1024x24", PBPR_VIEWER_EXE});
+  // Run directly: the exit code and the output are pbpr-viewer's own.
+  args.insert(args.begin(), PBPR_VIEWER_EXE);
   return runProcess(args, {}, 300.0);
 }
 
