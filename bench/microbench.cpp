@@ -1,14 +1,17 @@
 // pbpr-microbench: Google Benchmark timings of library functions that need
 // no GL context: the built-in scanner, the sampling-interval estimate (exact
-// and sampled), bounds, preparing a large cloud (the level of detail), and
-// reading a text point file and a LAS file.
+// and sampled), bounds, preparing a large cloud (the level of detail),
+// reading a text point file and a LAS file, colour by attribute and the
+// post-processing of a frame.
 //
 //   build/bench/pbpr-microbench [--benchmark_filter=REGEX] [--benchmark_format=json]
 
 #include <pbpr/builtin.h>
+#include <pbpr/coloring.h>
 #include <pbpr/denoise.h>
 #include <pbpr/io.h>
 #include <pbpr/point_cloud.h>
+#include <pbpr/post.h>
 #include <pbpr/renderer.h>
 
 #include <benchmark/benchmark.h>
@@ -215,6 +218,52 @@ void BM_LoadLas(benchmark::State& state) {
   benchmarkLoad(state, lasFile(static_cast<std::size_t>(state.range(0))));
 }
 BENCHMARK(BM_LoadLas)->Arg(100000)->Arg(2000000)->Unit(benchmark::kMillisecond);
+
+// attributeColors() in intensity mode (turbo, the 2nd and 98th
+// percentiles, of a subsample above two million points) on intensities
+// of a scattered order; the argument is the point count.
+void BM_AttributeColors(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  pbpr::PointCloud cloud;
+  cloud.name = "intensities";
+  cloud.positions.assign(n, glm::vec3(0.0f));
+  cloud.intensities.resize(n);
+  std::uint32_t x = 1;
+  for (float& v : cloud.intensities) {
+    x = x * 1664525u + 1013904223u;
+    v = static_cast<float>(x >> 16);
+  }
+  pbpr::ColorSettings settings;
+  settings.mode = pbpr::ColorMode::Intensity;
+  for (auto _ : state) {
+    const std::vector<glm::u8vec3> colors = pbpr::attributeColors(cloud, settings);
+    benchmark::DoNotOptimize(colors.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_AttributeColors)->Arg(2000000)->Arg(20000000)->Unit(benchmark::kMillisecond);
+
+// postProcess() of an N x N frame (512) with every step on (random colour, a
+// background strip, two depths), after a first call that builds the grain.
+void BM_PostProcess(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  cv::Mat color(n, n, CV_8UC3);
+  cv::randu(color, 0, 256);
+  cv::Mat depth(n, n, CV_32F, cv::Scalar(2.0f));
+  depth(cv::Rect(n / 3, n / 3, n / 3, n / 3)).setTo(1.5f);
+  depth(cv::Rect(0, 0, n / 4, n)).setTo(0.0f);
+  cv::Mat normal(n, n, CV_32FC3, cv::Scalar(0, 0, 1));
+  normal(cv::Rect(0, 0, n / 4, n)).setTo(cv::Scalar::all(0));
+  pbpr::PostSettings post;
+  post.quantizeLevels = 6;
+  benchmark::DoNotOptimize(pbpr::postProcess(color, depth, normal, post, 1).data);
+  for (auto _ : state) {
+    const cv::Mat out = pbpr::postProcess(color, depth, normal, post, 1);
+    benchmark::DoNotOptimize(out.data);
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0) * state.range(0));
+}
+BENCHMARK(BM_PostProcess)->Arg(512)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

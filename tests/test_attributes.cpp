@@ -2,7 +2,8 @@
 // keep(), append(), validate(), the level of detail's reordering, a .conf's
 // rotation and the PLY writer; colour by attribute (pbpr/coloring.h): which
 // mode auto picks, the missing-attribute errors, colour maps and robust
-// ranges, the class and scan colours, the style keys and their errors.
+// ranges, the class and scan colours, the style keys and their errors, a
+// large cloud coloured by its own percentiles through the subsample.
 #include <gtest/gtest.h>
 #include <pbpr/coloring.h>
 #include <pbpr/error.h>
@@ -10,9 +11,7 @@
 #include <pbpr/renderer.h>
 #include <pbpr/style.h>
 
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <glm/gtc/constants.hpp>
 #include <map>
 #include <opencv2/imgproc.hpp>
@@ -278,28 +277,42 @@ TEST(ColorByAttribute, StyleKeysRoundTripAndBadValuesAreErrors) {
   }
 }
 
-// The cost of the percentiles and the mapping on 20 M points (printed; the
-// bound only catches a cost gone wrong by an order of magnitude).
-TEST(ColorByAttribute, TwentyMillionPointsAreColouredQuickly) {
+// Above two million points the range comes from an even subsample of the
+// values; every point's colour is still the map's level at the whole
+// cloud's 2nd and 98th percentiles, but for a value on the edge of a level
+// (the level beside it). Intensities 0 .. n-1, each once, in a scattered
+// order (i x 7919 mod n). The cost is pbpr-microbench's BM_AttributeColors.
+TEST(ColorByAttribute, ALargeCloudIsColouredByTheWholeCloudsPercentiles) {
   PointCloud c;
-  c.name = "20M";
-  const std::size_t n = 20000000;
+  c.name = "2.4M";
+  const std::size_t n = 2400000;
   c.positions.assign(n, glm::vec3(0.0f));
   c.intensities.resize(n);
-  std::uint32_t x = 1;
-  for (float& v : c.intensities) {
-    x = x * 1664525u + 1013904223u;
-    v = static_cast<float>(x >> 16);
-  }
-  ColorSettings s = mode(ColorMode::Intensity);
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<glm::u8vec3> colors = attributeColors(c, s);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  std::printf(
-      "[ figures  ] intensity colours of 20 M points (percentiles of a 1 M sample, "
-      "turbo): %.0f ms\n",
-      ms);
+  for (std::size_t i = 0; i < n; ++i) c.intensities[i] = static_cast<float>(i * 7919 % n);
+  const std::vector<glm::u8vec3> colors = attributeColors(c, mode(ColorMode::Intensity));
   ASSERT_EQ(colors.size(), n);
-  EXPECT_LT(ms, 5000.0);
+  std::vector<glm::u8vec3> turbo(256);
+  for (int level = 0; level < 256; ++level)
+    turbo[static_cast<std::size_t>(level)] = cvColor(cv::COLORMAP_TURBO, level);
+  const double lo = 0.02 * double(n - 1), hi = 0.98 * double(n - 1);
+  std::size_t exact = 0, beside = 0, clippedLow = 0, clippedHigh = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = (double(c.intensities[i]) - lo) * 255.0 / (hi - lo);
+    const int level = t >= 255.0 ? 255 : t > 0.0 ? int(t + 0.5) : 0;
+    clippedLow += colors[i] == turbo[0];
+    clippedHigh += colors[i] == turbo[255];
+    const std::size_t l = static_cast<std::size_t>(level);
+    if (colors[i] == turbo[l]) {
+      ++exact;
+    } else if ((l > 0 && colors[i] == turbo[l - 1]) || (l < 255 && colors[i] == turbo[l + 1])) {
+      ++beside;
+    }
+  }
+  EXPECT_EQ(exact + beside, n) << "a point coloured off its level";
+  EXPECT_GT(exact, n - n / 1000) << beside << " points a level off";
+  // The end levels' colours: the 2 % each percentile clips, and the half
+  // level (of 255 over the 96 % between them) that rounds to the end.
+  const double endShare = 0.02 + 0.96 / 255.0 / 2.0;
+  EXPECT_NEAR(double(clippedLow) / double(n), endShare, 0.0005);
+  EXPECT_NEAR(double(clippedHigh) / double(n), endShare, 0.0005);
 }

@@ -7,7 +7,6 @@
 #include <pbpr/post.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -369,16 +368,11 @@ TEST(Post, GoldenImageOfTheDefaults) {
   EXPECT_IMAGE_MATCHES(out, "post_defaults", (test::ImageTolerance{2, 0.0, 0.99}));
 }
 
-// postProcess at 512 x 512 with every step on, 20 frames. Its speed is
-// pbpr-bench's to measure (docs/benchmarks.md and docs/painterly.md: the
-// post of a 512 x 512 painterly frame, 4.7 to 8 ms on a 2-core VM); this
-// test runs on loaded CI machines and in sanitizer trees, so the time it
-// prints is held to sanity only: finite, above 0, under 1 s a frame (over
-// 100 x those figures; an accidental per-pixel allocation or a step run
-// once per row would pass it, a hang would not). What it asserts is the
-// output: the same bytes every frame, although the grain is built by the
-// first call and the scratch images are kept between calls.
-TEST(Post, At512EveryFrameIsTheSameBytesInSaneTime) {
+// postProcess at 512 x 512 with every step on, 20 frames: the same bytes
+// every frame, although the grain is built by the first call and the
+// scratch images are kept between calls. Its speed is measured by
+// pbpr-bench and pbpr-microbench's BM_PostProcess, not here.
+TEST(Post, At512EveryFrameIsTheSameBytes) {
   const int n = 512;
   cv::Mat color(n, n, CV_8UC3);
   cv::randu(color, 0, 256);
@@ -395,17 +389,8 @@ TEST(Post, At512EveryFrameIsTheSameBytesInSaneTime) {
   EXPECT_FALSE(identical(first, color)) << "every step is on";
   const int frames = 20;
   std::vector<cv::Mat> out(frames);
-  const auto t0 = std::chrono::steady_clock::now();
   for (cv::Mat& frame : out) frame = postProcess(color, depth, normal, p, 1);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
-      frames;
   const auto differing =
       std::count_if(out.begin(), out.end(), [&](const cv::Mat& m) { return !identical(m, first); });
-  std::cout << "[ timing   ] postProcess 512 x 512, every step on: " << ms << " ms per frame\n";
-  RecordProperty("post_ms_512", std::to_string(ms));
   EXPECT_EQ(differing, 0) << "of " << frames << " frames";
-  EXPECT_TRUE(std::isfinite(ms));
-  EXPECT_GT(ms, 0.0);
-  EXPECT_LT(ms, 1000.0) << "a frame's post at 512 x 512";
 }

@@ -322,7 +322,6 @@ TEST(Streamed, TheLoadersStopWhileNodesAreQueued) {
   options.loaderThreads = 2;
   options.memoryLimit = kSmallLimit;
   OctreeSource* source = nullptr;
-  const auto started = std::chrono::steady_clock::now();
   {
     Renderer renderer(test::glContext());
     auto cloud = open(options, OctreeSource::Faults{-1, 5}, &source);
@@ -335,10 +334,10 @@ TEST(Streamed, TheLoadersStopWhileNodesAreQueued) {
       s = cloud->status();
     }
     EXPECT_LT(s.resident, s.wanted);
+    // Leaving the scope destroys the cloud with nodes still queued (each
+    // load 5 ms): its loaders must stop and be joined, or the test never
+    // ends (ctest's timeout catches that, no clock here).
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  EXPECT_LT(seconds, 20.0);
 }
 
 TEST(Streamed, AFrameThatDoesNotWaitDrawsMoreAsNodesArrive) {
