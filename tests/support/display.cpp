@@ -108,9 +108,9 @@ VirtualDisplay::~VirtualDisplay() {
 }
 
 void VirtualDisplay::spawn(int displayFd) {
-  // The write end is handed to the server as a descriptor without
-  // FD_CLOEXEC (dup2 onto another number clears it), so no other
-  // descriptor of this process is left open across the exec by accident.
+  // The pipe is close-on-exec, so that no other program this process
+  // starts inherits it; the server's copy of the write end is dup2'd onto
+  // another number, which clears the flag there alone.
   const int serverFd = displayFd == 3 ? 4 : 3;
   const std::string serverFdText = std::to_string(serverFd);
   // -terminate: the server exits once its last client (the connection this
