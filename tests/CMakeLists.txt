@@ -408,4 +408,21 @@ add_test(NAME package
 set_tests_properties(package PROPERTIES LABELS "package;install;gl" TIMEOUT 1800
   SKIP_REGULAR_EXPRESSION "SKIP: ")
 
+# ctest -j starts the costliest cases first (COST) when it has no timings of
+# its own yet, as on a clean clone (CI's three trees): otherwise it starts
+# them in the order above and the longest, started last, run alone at the
+# end. The figures are the seconds each took in one Release suite under
+# ctest -j2 on the 2-core machine; only their order matters, and a tree's
+# own timings (Testing/Temporary/CTestCostData.txt) replace them after its
+# first run.
+set(_pbpr_test_costs cli 186 bad_input 132 turntable 105 viewer 97 painting_defects 94
+    python_fuzz 65 eibpr 58 python 56 slurm 42 bad_input_formats 40 degenerate_clouds 37
+    scale 35 painterly 32 package 28 consumer_project 22 las 20 io 16 compare 15)
+while(_pbpr_test_costs)
+  list(POP_FRONT _pbpr_test_costs _name _cost)
+  if(TEST ${_name})
+    set_tests_properties(${_name} PROPERTIES COST ${_cost})
+  endif()
+endwhile()
+
 pbpr_sanitizer_test_environment()
