@@ -164,7 +164,8 @@ struct Workspace {
   cv::Mat holes;  // the coverage's holes, labelled one by one
   cv::Mat far, near, surfaceOnly;                     // depth edges
   cv::Mat right, below, pairs, normalEdges;           // normal edges
-  cv::Mat edges;                                      // the edge mask
+  cv::Mat edges;                                      // the edge mask (of the box)
+  cv::Mat mask;                                       // the edge mask (whole image)
 };
 
 Workspace& workspace() {
@@ -445,7 +446,7 @@ void normalEdges(Workspace& ws) {
 /// (either may be empty, not both) at a buffer pixel of `bufferPixel`
 /// output pixels: the silhouette, depth and normal edges, softened and
 /// boosted.
-void edgeMask(const cv::Mat& depth, const cv::Mat& normal, float bufferPixel, Workspace& ws) {
+void edgeMaskOf(const cv::Mat& depth, const cv::Mat& normal, float bufferPixel, Workspace& ws) {
   ws.depth.release();
   ws.normal.release();
   filterOutliers(depth, normal, bufferPixel <= kOutlierMaxScale, ws);
@@ -477,6 +478,89 @@ void edgeMask(const cv::Mat& depth, const cv::Mat& normal, float bufferPixel, Wo
   cv::GaussianBlur(ws.edges, ws.edges, cv::Size(7, 7), kEdgeBlurSigma, kEdgeBlurSigma,
                    cv::BORDER_REPLICATE);
   ws.edges.convertTo(ws.edges, CV_8U, kEdgeBoost);  // saturates at 255
+}
+
+/// The columns [first, last] of row y that are not background (a positive
+/// depth, a normal with a non-zero channel, as filterOutliers reads them);
+/// first > last when there are none.
+void surfaceColumns(const cv::Mat& depth, const cv::Mat& normal, int y, int& first, int& last) {
+  const int w = depth.empty() ? normal.cols : depth.cols;
+  first = w;
+  last = -1;
+  const float* d = depth.empty() ? nullptr : depth.ptr<float>(y);
+  const float* n = normal.empty() ? nullptr : normal.ptr<float>(y);
+  auto surface = [&](int x) {
+    if (d && d[x] > 0.0f) return true;
+    return n && (n[3 * x] != 0.0f || n[3 * x + 1] != 0.0f || n[3 * x + 2] != 0.0f);
+  };
+  for (int x = 0; x < w; ++x) {
+    if (surface(x)) {
+      first = x;
+      break;
+    }
+  }
+  for (int x = w - 1; x > first; --x) {
+    if (surface(x)) {
+      last = x;
+      break;
+    }
+  }
+  if (first < w && last < first) last = first;
+}
+
+/// The part of an image `size` large where the edge mask can be other than
+/// 0: the box around the surface's pixels (background: no positive depth,
+/// a zero normal) grown by what the mask reads around a pixel and one pixel
+/// more, so that the replicated border of every step in the box is
+/// background as in the whole image; empty when there is no surface. The
+/// whole image when the coverage is box-filtered (running sums, whose
+/// rounding depends on where a row starts).
+cv::Rect surfaceBox(const cv::Mat& depth, const cv::Mat& normal, cv::Size size,
+                    float bufferPixel) {
+  const cv::Rect whole(cv::Point(0, 0), size);
+  if (!(0.5 * bufferPixel < kCoverageBoxSigma)) return whole;
+  if ((!depth.empty() && depth.type() != CV_32FC1) || (!normal.empty() && normal.type() != CV_32FC3))
+    return whole;
+  std::vector<int> first(static_cast<std::size_t>(size.height)),
+      last(static_cast<std::size_t>(size.height));
+  parallelFor(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const auto k = static_cast<std::size_t>(y);
+      surfaceColumns(depth, normal, y, first[k], last[k]);
+    }
+  });
+  int x0 = size.width, x1 = -1, y0 = size.height, y1 = -1;
+  for (int y = 0; y < size.height; ++y) {
+    const auto k = static_cast<std::size_t>(y);
+    if (first[k] > last[k]) continue;
+    x0 = std::min(x0, first[k]);
+    x1 = std::max(x1, last[k]);
+    y0 = std::min(y0, y);
+    y1 = y;
+  }
+  if (x1 < x0) return cv::Rect();
+  const int grow = postEdgeReach(bufferPixel) + 1;
+  return cv::Rect(cv::Point(x0 - grow, y0 - grow), cv::Point(x1 + 1 + grow, y1 + 1 + grow)) & whole;
+}
+
+/// The edge mask into ws.mask (CV_8UC1 0..255, `size`): edgeMaskOf on the
+/// surface's box, 0 around it (where the whole image's steps give 0: no
+/// coverage, no depth range, no normals).
+void edgeMask(const cv::Mat& depth, const cv::Mat& normal, cv::Size size, float bufferPixel,
+              Workspace& ws) {
+  const cv::Rect box = surfaceBox(depth, normal, size, bufferPixel);
+  if (box.size() == size) {
+    edgeMaskOf(depth, normal, bufferPixel, ws);
+    ws.mask = ws.edges;
+    return;
+  }
+  if (!box.empty()) {
+    edgeMaskOf(depth.empty() ? depth : depth(box), normal.empty() ? normal : normal(box),
+               bufferPixel, ws);
+  }
+  ws.mask.create(size, CV_8UC1);  // the last whole-image frame's ws.edges: scratch as well
+  ws.mask.setTo(0);
+  if (!box.empty()) ws.edges.copyTo(ws.mask(box));
 }
 
 /// Box-filtered thread profile across a thread: 0.5 - 0.5 cos(2 pi t) (0 in
@@ -675,8 +759,8 @@ cv::Mat postEdgeMask(const cv::Mat& depth, const cv::Mat& normal, const PostSett
   checkAov(normal, size, 3, "normal");
   Workspace& ws = workspace();
   const float scale = std::clamp(finiteOr(bufferPixel, 1.0f), 1.0f, 1024.0f);
-  edgeMask(depth, normal, scale, ws);
-  return ws.edges;
+  edgeMask(depth, normal, size, scale, ws);
+  return ws.mask;
 }
 
 int postEdgeReach(float bufferPixel) {
