@@ -94,7 +94,7 @@ constexpr float kMinNormalLength2 = 0.25f;
 // between frames from flickering).
 constexpr double kEdgeBlurSigma = 1.5;
 constexpr double kEdgeBoost = 1.4;
-// Scratch images of frames up to this many pixels (26 bytes each) stay
+// Scratch images of frames up to this many pixels (about 70 bytes each) stay
 // allocated per thread.
 constexpr std::size_t kKeepWorkspacePixels = 2560u * 1440u;
 
@@ -173,6 +173,24 @@ Workspace& workspace() {
   return ws;
 }
 
+/// `in` (CV_32F, any channels) into `out` with NaN as 0 and, when
+/// `clampNegative`, negative values as 0: cv::max(in, 0) then
+/// cv::patchNaNs in one pass.
+void copyFinite(const cv::Mat& in, cv::Mat& out, bool clampNegative) {
+  out.create(in.size(), in.type());
+  const int n = in.cols * in.channels();
+  parallelFor(cv::Range(0, in.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const float* a = in.ptr<float>(y);
+      float* b = out.ptr<float>(y);
+      for (int x = 0; x < n; ++x) {
+        const float v = clampNegative && a[x] < 0.0f ? 0.0f : a[x];
+        b[x] = std::isnan(v) ? 0.0f : v;
+      }
+    }
+  });
+}
+
 /// `depth` and `normal` with their outliers at the buffer's scale replaced
 /// by the median of their neighbourhood, into ws.depth and ws.normal: a
 /// pixel whose depth lies more than kOutlierDepth (relative) from the
@@ -190,12 +208,16 @@ Workspace& workspace() {
 /// darkened from 0.23% to 0.01%, without it 6.1%). With `filter` false
 /// the inputs are only copied.
 void filterOutliers(const cv::Mat& depthIn, const cv::Mat& normalIn, bool filter, Workspace& ws) {
-  if (!depthIn.empty()) {
+  if (depthIn.type() == CV_32FC1) {
+    copyFinite(depthIn, ws.depth, true);  // negative or NaN depth: background
+  } else if (!depthIn.empty()) {
     cv::max(depthIn, 0.0, ws.depth);  // a copy; negative depth: background
     if (ws.depth.depth() != CV_32F) ws.depth.convertTo(ws.depth, CV_32F);
     cv::patchNaNs(ws.depth, 0.0);  // NaN depth: background
   }
-  if (!normalIn.empty()) {
+  if (normalIn.depth() == CV_32F) {
+    copyFinite(normalIn, ws.normal, false);
+  } else if (!normalIn.empty()) {
     normalIn.convertTo(ws.normal, CV_32F);
     cv::patchNaNs(ws.normal, 0.0);
   }
