@@ -502,37 +502,44 @@ void edgeMaskOf(const cv::Mat& depth, const cv::Mat& normal, float bufferPixel, 
   ws.edges.convertTo(ws.edges, CV_8U, kEdgeBoost);  // saturates at 255
 }
 
-/// The columns [first, last] of row y that are not background (a positive
-/// depth, a normal with a non-zero channel, as filterOutliers reads them);
-/// first > last when there are none.
+/// Whether pixel x of the rows `depth` and `normal` (either may be null)
+/// may be surface: a value with any bit but the sign set. That holds every
+/// pixel filterOutliers reads as surface (a positive depth, a normal with a
+/// non-zero channel) and a few it does not (NaN, negative depth).
+std::uint32_t maySurface(const std::uint32_t* depth, const std::uint32_t* normal, int x) {
+  constexpr std::uint32_t kMagnitude = 0x7fffffffu;
+  std::uint32_t bits = depth ? depth[x] : 0u;
+  if (normal) bits |= normal[3 * x] | normal[3 * x + 1] | normal[3 * x + 2];
+  return bits & kMagnitude;
+}
+
+/// The columns [first, last] of row y that may be surface (maySurface);
+/// first > last when there are none. Whole blocks of background are
+/// skipped a block at a time.
 void surfaceColumns(const cv::Mat& depth, const cv::Mat& normal, int y, int& first, int& last) {
   const int w = depth.empty() ? normal.cols : depth.cols;
-  first = w;
-  last = -1;
-  const float* d = depth.empty() ? nullptr : depth.ptr<float>(y);
-  const float* n = normal.empty() ? nullptr : normal.ptr<float>(y);
-  auto surface = [&](int x) {
-    if (d && d[x] > 0.0f) return true;
-    return n && (n[3 * x] != 0.0f || n[3 * x + 1] != 0.0f || n[3 * x + 2] != 0.0f);
+  const auto* d = depth.empty() ? nullptr : depth.ptr<std::uint32_t>(y);
+  const auto* n = normal.empty() ? nullptr : normal.ptr<std::uint32_t>(y);
+  constexpr int kBlock = 16;
+  auto blockBits = [&](int x0) {
+    std::uint32_t bits = 0;
+    for (int x = x0; x < x0 + kBlock; ++x) bits |= maySurface(d, n, x);
+    return bits;
   };
-  for (int x = 0; x < w; ++x) {
-    if (surface(x)) {
-      first = x;
-      break;
-    }
-  }
-  for (int x = w - 1; x > first; --x) {
-    if (surface(x)) {
-      last = x;
-      break;
-    }
-  }
-  if (first < w && last < first) last = first;
+  int x = 0;
+  while (x + kBlock <= w && blockBits(x) == 0) x += kBlock;
+  while (x < w && maySurface(d, n, x) == 0) ++x;
+  first = x;
+  last = -1;
+  if (first == w) return;
+  x = w - 1;
+  while (x - kBlock + 1 > first && blockBits(x - kBlock + 1) == 0) x -= kBlock;
+  while (maySurface(d, n, x) == 0) --x;
+  last = x;
 }
 
 /// The part of an image `size` large where the edge mask can be other than
-/// 0: the box around the surface's pixels (background: no positive depth,
-/// a zero normal) grown by what the mask reads around a pixel and one pixel
+/// 0: the box around the pixels that may be surface (maySurface) grown by what the mask reads around a pixel and one pixel
 /// more, so that the replicated border of every step in the box is
 /// background as in the whole image; empty when there is no surface. The
 /// whole image when the coverage is box-filtered (running sums, whose
