@@ -1,18 +1,22 @@
 // pbpr-microbench: Google Benchmark timings of library functions that need
 // no GL context: the built-in scanner, the sampling-interval estimate (exact
-// and sampled), bounds, preparing a large cloud (the level of detail), and
-// reading a text point file and a LAS file.
+// and sampled), bounds, preparing a large cloud (the level of detail),
+// reading a text point file and a LAS file, and the painterly post-process.
 //
 //   build/bench/pbpr-microbench [--benchmark_filter=REGEX] [--benchmark_format=json]
 
 #include <pbpr/builtin.h>
 #include <pbpr/denoise.h>
 #include <pbpr/io.h>
+#include <pbpr/painterly.h>
 #include <pbpr/point_cloud.h>
+#include <pbpr/post.h>
 #include <pbpr/renderer.h>
 
 #include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
 #include <unistd.h>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -215,6 +219,56 @@ void BM_LoadLas(benchmark::State& state) {
   benchmarkLoad(state, lasFile(static_cast<std::size_t>(state.range(0))));
 }
 BENCHMARK(BM_LoadLas)->Arg(100000)->Arg(2000000)->Unit(benchmark::kMillisecond);
+
+// A painted frame side x side and its AOVs as the post-process takes them:
+// a sphere (depth and normals of its surface) filling about half the
+// image's height, a box in front of its lower half (a depth edge and a
+// crease), one pixel in 97 of the sphere a back-surface outlier, and a
+// colour gradient.
+struct PostFrame {
+  cv::Mat color, depth, normal;
+};
+
+PostFrame postFrame(int side) {
+  PostFrame f{cv::Mat(side, side, CV_8UC3), cv::Mat(side, side, CV_32F, cv::Scalar(0.0f)),
+              cv::Mat(side, side, CV_32FC3, cv::Scalar(0.0f, 0.0f, 0.0f))};
+  const float radius = 0.25f * static_cast<float>(side), centre = 0.5f * static_cast<float>(side);
+  for (int y = 0; y < side; ++y) {
+    for (int x = 0; x < side; ++x) {
+      f.color.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<std::uint8_t>(x * 255 / side),
+                                              static_cast<std::uint8_t>(y * 255 / side), 128);
+      const float u = (static_cast<float>(x) - centre) / radius;
+      const float v = (static_cast<float>(y) - centre) / radius;
+      const bool box = u > -0.6f && u < 0.6f && v > 0.3f && v < 1.2f;
+      if (box) {
+        f.depth.at<float>(y, x) = 1.5f;
+        f.normal.at<cv::Vec3f>(y, x) = u < 0.0f ? cv::Vec3f(-0.6f, 0.0f, 0.8f) : cv::Vec3f(0.6f, 0.0f, 0.8f);
+      } else if (u * u + v * v < 1.0f) {
+        const float w = std::sqrt(1.0f - u * u - v * v);
+        const bool outlier = (y * side + x) % 97 == 0;
+        f.depth.at<float>(y, x) = outlier ? 3.0f + w : 3.0f - w;
+        f.normal.at<cv::Vec3f>(y, x) = outlier ? cv::Vec3f(-u, -v, w) : cv::Vec3f(u, -v, w);
+      }
+    }
+  }
+  return f;
+}
+
+// pbpr::postProcess of postFrame(side) with the default style's post
+// (edge darkening's outlier filter, coverage and edges; saturation; the
+// grain in screen space, cached after the first frame) at s = 2.72, as
+// pbpr-bench's painterly rows run it.
+void BM_PostProcess(benchmark::State& state) {
+  const PostFrame f = postFrame(static_cast<int>(state.range(0)));
+  pbpr::PostSettings post = pbpr::PainterlySettings{}.post;
+  post.grainSpace = pbpr::GrainSpace::Screen;
+  for (auto _ : state) {
+    cv::Mat out = pbpr::postProcess(f.color, f.depth, f.normal, post, 7, nullptr, 2.72f);
+    benchmark::DoNotOptimize(out.data);
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0) * state.range(0));
+}
+BENCHMARK(BM_PostProcess)->Arg(512)->Arg(768)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
