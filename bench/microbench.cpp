@@ -14,12 +14,12 @@
 #include <pbpr/renderer.h>
 
 #include <benchmark/benchmark.h>
-#include <opencv2/core.hpp>
 #include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/core.hpp>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -242,7 +242,8 @@ PostFrame postFrame(int side) {
       const bool box = u > -0.6f && u < 0.6f && v > 0.3f && v < 1.2f;
       if (box) {
         f.depth.at<float>(y, x) = 1.5f;
-        f.normal.at<cv::Vec3f>(y, x) = u < 0.0f ? cv::Vec3f(-0.6f, 0.0f, 0.8f) : cv::Vec3f(0.6f, 0.0f, 0.8f);
+        f.normal.at<cv::Vec3f>(y, x) =
+            u < 0.0f ? cv::Vec3f(-0.6f, 0.0f, 0.8f) : cv::Vec3f(0.6f, 0.0f, 0.8f);
       } else if (u * u + v * v < 1.0f) {
         const float w = std::sqrt(1.0f - u * u - v * v);
         const bool outlier = (y * side + x) % 97 == 0;

@@ -159,13 +159,13 @@ void quantize(cv::Mat& bgr, int levels) {
 /// post-processes every frame at the same size, and fresh buffers of that
 /// size cost more in page faults than the arithmetic on them.
 struct Workspace {
-  cv::Mat depth, median, normal, medianNormal;        // the outliers' filter
-  cv::Mat covered, coverage, interior, silhouette;    // the silhouette
-  cv::Mat holes;  // the coverage's holes, labelled one by one
-  cv::Mat far, near, surfaceOnly;                     // depth edges
-  cv::Mat right, below, pairs, normalEdges;           // normal edges
-  cv::Mat edges;                                      // the edge mask (of the box)
-  cv::Mat mask;                                       // the edge mask (whole image)
+  cv::Mat depth, median, normal, medianNormal;      // the outliers' filter
+  cv::Mat covered, coverage, interior, silhouette;  // the silhouette
+  cv::Mat holes;                                    // the coverage's holes, labelled one by one
+  cv::Mat far, near, surfaceOnly;                   // depth edges
+  cv::Mat right, below, pairs, normalEdges;         // normal edges
+  cv::Mat edges;                                    // the edge mask (of the box)
+  cv::Mat mask;                                     // the edge mask (whole image)
 };
 
 Workspace& workspace() {
@@ -539,16 +539,17 @@ void surfaceColumns(const cv::Mat& depth, const cv::Mat& normal, int y, int& fir
 }
 
 /// The part of an image `size` large where the edge mask can be other than
-/// 0: the box around the pixels that may be surface (maySurface) grown by what the mask reads around a pixel and one pixel
-/// more, so that the replicated border of every step in the box is
-/// background as in the whole image; empty when there is no surface. The
-/// whole image when the coverage is box-filtered (running sums, whose
-/// rounding depends on where a row starts).
-cv::Rect surfaceBox(const cv::Mat& depth, const cv::Mat& normal, cv::Size size,
-                    float bufferPixel) {
+/// 0: the box around the pixels that may be surface (maySurface), grown by
+/// what the mask reads around a pixel and one pixel more, so that the
+/// replicated border of every step in the box is background as in the
+/// whole image; empty when there is no surface. The whole image when the
+/// coverage is box-filtered (running sums, whose rounding depends on where
+/// a row starts).
+cv::Rect surfaceBox(const cv::Mat& depth, const cv::Mat& normal, cv::Size size, float bufferPixel) {
   const cv::Rect whole(cv::Point(0, 0), size);
   if (!(0.5 * bufferPixel < kCoverageBoxSigma)) return whole;
-  if ((!depth.empty() && depth.type() != CV_32FC1) || (!normal.empty() && normal.type() != CV_32FC3))
+  if ((!depth.empty() && depth.type() != CV_32FC1) ||
+      (!normal.empty() && normal.type() != CV_32FC3))
     return whole;
   std::vector<int> first(static_cast<std::size_t>(size.height)),
       last(static_cast<std::size_t>(size.height));
