@@ -2,7 +2,7 @@
 // no GL context: the built-in scanner, the sampling-interval estimate (exact
 // and sampled), bounds, preparing a large cloud (the level of detail),
 // reading a text point file and a LAS file, colour by attribute and the
-// post-processing of a frame.
+// painterly post-process.
 //
 //   build/bench/pbpr-microbench [--benchmark_filter=REGEX] [--benchmark_format=json]
 
@@ -10,15 +10,18 @@
 #include <pbpr/coloring.h>
 #include <pbpr/denoise.h>
 #include <pbpr/io.h>
+#include <pbpr/painterly.h>
 #include <pbpr/point_cloud.h>
 #include <pbpr/post.h>
 #include <pbpr/renderer.h>
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/core.hpp>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -243,27 +246,56 @@ void BM_AttributeColors(benchmark::State& state) {
 }
 BENCHMARK(BM_AttributeColors)->Arg(2000000)->Arg(20000000)->Unit(benchmark::kMillisecond);
 
-// postProcess() of an N x N frame (512) with every step on (random colour, a
-// background strip, two depths), after a first call that builds the grain.
+// A painted frame side x side and its AOVs as the post-process takes them:
+// a sphere (depth and normals of its surface) filling about half the
+// image's height, a box in front of its lower half (a depth edge and a
+// crease), one pixel in 97 of the sphere a back-surface outlier, and a
+// colour gradient.
+struct PostFrame {
+  cv::Mat color, depth, normal;
+};
+
+PostFrame postFrame(int side) {
+  PostFrame f{cv::Mat(side, side, CV_8UC3), cv::Mat(side, side, CV_32F, cv::Scalar(0.0f)),
+              cv::Mat(side, side, CV_32FC3, cv::Scalar(0.0f, 0.0f, 0.0f))};
+  const float radius = 0.25f * static_cast<float>(side), centre = 0.5f * static_cast<float>(side);
+  for (int y = 0; y < side; ++y) {
+    for (int x = 0; x < side; ++x) {
+      f.color.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<std::uint8_t>(x * 255 / side),
+                                              static_cast<std::uint8_t>(y * 255 / side), 128);
+      const float u = (static_cast<float>(x) - centre) / radius;
+      const float v = (static_cast<float>(y) - centre) / radius;
+      const bool box = u > -0.6f && u < 0.6f && v > 0.3f && v < 1.2f;
+      if (box) {
+        f.depth.at<float>(y, x) = 1.5f;
+        f.normal.at<cv::Vec3f>(y, x) =
+            u < 0.0f ? cv::Vec3f(-0.6f, 0.0f, 0.8f) : cv::Vec3f(0.6f, 0.0f, 0.8f);
+      } else if (u * u + v * v < 1.0f) {
+        const float w = std::sqrt(1.0f - u * u - v * v);
+        const bool outlier = (y * side + x) % 97 == 0;
+        f.depth.at<float>(y, x) = outlier ? 3.0f + w : 3.0f - w;
+        f.normal.at<cv::Vec3f>(y, x) = outlier ? cv::Vec3f(-u, -v, w) : cv::Vec3f(u, -v, w);
+      }
+    }
+  }
+  return f;
+}
+
+// pbpr::postProcess of postFrame(side) with the default style's post
+// (edge darkening's outlier filter, coverage and edges; saturation; the
+// grain in screen space, cached after the first frame) at s = 2.72, as
+// pbpr-bench's painterly rows run it.
 void BM_PostProcess(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  cv::Mat color(n, n, CV_8UC3);
-  cv::randu(color, 0, 256);
-  cv::Mat depth(n, n, CV_32F, cv::Scalar(2.0f));
-  depth(cv::Rect(n / 3, n / 3, n / 3, n / 3)).setTo(1.5f);
-  depth(cv::Rect(0, 0, n / 4, n)).setTo(0.0f);
-  cv::Mat normal(n, n, CV_32FC3, cv::Scalar(0, 0, 1));
-  normal(cv::Rect(0, 0, n / 4, n)).setTo(cv::Scalar::all(0));
-  pbpr::PostSettings post;
-  post.quantizeLevels = 6;
-  benchmark::DoNotOptimize(pbpr::postProcess(color, depth, normal, post, 1).data);
+  const PostFrame f = postFrame(static_cast<int>(state.range(0)));
+  pbpr::PostSettings post = pbpr::PainterlySettings{}.post;
+  post.grainSpace = pbpr::GrainSpace::Screen;
   for (auto _ : state) {
-    const cv::Mat out = pbpr::postProcess(color, depth, normal, post, 1);
+    cv::Mat out = pbpr::postProcess(f.color, f.depth, f.normal, post, 7, nullptr, 2.72f);
     benchmark::DoNotOptimize(out.data);
   }
   state.SetItemsProcessed(state.iterations() * state.range(0) * state.range(0));
 }
-BENCHMARK(BM_PostProcess)->Arg(512)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PostProcess)->Arg(512)->Arg(768)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

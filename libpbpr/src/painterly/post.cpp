@@ -94,7 +94,7 @@ constexpr float kMinNormalLength2 = 0.25f;
 // between frames from flickering).
 constexpr double kEdgeBlurSigma = 1.5;
 constexpr double kEdgeBoost = 1.4;
-// Scratch images of frames up to this many pixels (26 bytes each) stay
+// Scratch images of frames up to this many pixels (about 70 bytes each) stay
 // allocated per thread.
 constexpr std::size_t kKeepWorkspacePixels = 2560u * 1440u;
 
@@ -159,17 +159,36 @@ void quantize(cv::Mat& bgr, int levels) {
 /// post-processes every frame at the same size, and fresh buffers of that
 /// size cost more in page faults than the arithmetic on them.
 struct Workspace {
-  cv::Mat depth, median, normal, medianNormal;        // the outliers' filter
-  cv::Mat covered, coverage, interior, silhouette;    // the silhouette
-  cv::Mat holes;  // the coverage's holes, labelled one by one
-  cv::Mat far, near, surfaceOnly;                     // depth edges
-  cv::Mat right, below, pairs, normalEdges;           // normal edges
-  cv::Mat edges;                                      // the edge mask
+  cv::Mat depth, median, normal, medianNormal;      // the outliers' filter
+  cv::Mat covered, coverage, interior, silhouette;  // the silhouette
+  cv::Mat holes;                                    // the coverage's holes, labelled one by one
+  cv::Mat far, near, surfaceOnly;                   // depth edges
+  cv::Mat right, below, pairs, normalEdges;         // normal edges
+  cv::Mat edges;                                    // the edge mask (of the box)
+  cv::Mat mask;                                     // the edge mask (whole image)
 };
 
 Workspace& workspace() {
   thread_local Workspace ws;
   return ws;
+}
+
+/// `in` (CV_32F, any channels) into `out` with NaN as 0 and, when
+/// `clampNegative`, negative values as 0: cv::max(in, 0) then
+/// cv::patchNaNs in one pass.
+void copyFinite(const cv::Mat& in, cv::Mat& out, bool clampNegative) {
+  out.create(in.size(), in.type());
+  const int n = in.cols * in.channels();
+  parallelFor(cv::Range(0, in.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const float* a = in.ptr<float>(y);
+      float* b = out.ptr<float>(y);
+      for (int x = 0; x < n; ++x) {
+        const float v = clampNegative && a[x] < 0.0f ? 0.0f : a[x];
+        b[x] = std::isnan(v) ? 0.0f : v;
+      }
+    }
+  });
 }
 
 /// `depth` and `normal` with their outliers at the buffer's scale replaced
@@ -189,12 +208,16 @@ Workspace& workspace() {
 /// darkened from 0.23% to 0.01%, without it 6.1%). With `filter` false
 /// the inputs are only copied.
 void filterOutliers(const cv::Mat& depthIn, const cv::Mat& normalIn, bool filter, Workspace& ws) {
-  if (!depthIn.empty()) {
+  if (depthIn.type() == CV_32FC1) {
+    copyFinite(depthIn, ws.depth, true);  // negative or NaN depth: background
+  } else if (!depthIn.empty()) {
     cv::max(depthIn, 0.0, ws.depth);  // a copy; negative depth: background
     if (ws.depth.depth() != CV_32F) ws.depth.convertTo(ws.depth, CV_32F);
     cv::patchNaNs(ws.depth, 0.0);  // NaN depth: background
   }
-  if (!normalIn.empty()) {
+  if (normalIn.depth() == CV_32F) {
+    copyFinite(normalIn, ws.normal, false);
+  } else if (!normalIn.empty()) {
     normalIn.convertTo(ws.normal, CV_32F);
     cv::patchNaNs(ws.normal, 0.0);
   }
@@ -445,7 +468,7 @@ void normalEdges(Workspace& ws) {
 /// (either may be empty, not both) at a buffer pixel of `bufferPixel`
 /// output pixels: the silhouette, depth and normal edges, softened and
 /// boosted.
-void edgeMask(const cv::Mat& depth, const cv::Mat& normal, float bufferPixel, Workspace& ws) {
+void edgeMaskOf(const cv::Mat& depth, const cv::Mat& normal, float bufferPixel, Workspace& ws) {
   ws.depth.release();
   ws.normal.release();
   filterOutliers(depth, normal, bufferPixel <= kOutlierMaxScale, ws);
@@ -477,6 +500,97 @@ void edgeMask(const cv::Mat& depth, const cv::Mat& normal, float bufferPixel, Wo
   cv::GaussianBlur(ws.edges, ws.edges, cv::Size(7, 7), kEdgeBlurSigma, kEdgeBlurSigma,
                    cv::BORDER_REPLICATE);
   ws.edges.convertTo(ws.edges, CV_8U, kEdgeBoost);  // saturates at 255
+}
+
+/// Whether pixel x of the rows `depth` and `normal` (either may be null)
+/// may be surface: a value with any bit but the sign set. That holds every
+/// pixel filterOutliers reads as surface (a positive depth, a normal with a
+/// non-zero channel) and a few it does not (NaN, negative depth).
+std::uint32_t maySurface(const std::uint32_t* depth, const std::uint32_t* normal, int x) {
+  constexpr std::uint32_t kMagnitude = 0x7fffffffu;
+  std::uint32_t bits = depth ? depth[x] : 0u;
+  if (normal) bits |= normal[3 * x] | normal[3 * x + 1] | normal[3 * x + 2];
+  return bits & kMagnitude;
+}
+
+/// The columns [first, last] of row y that may be surface (maySurface);
+/// first > last when there are none. Whole blocks of background are
+/// skipped a block at a time.
+void surfaceColumns(const cv::Mat& depth, const cv::Mat& normal, int y, int& first, int& last) {
+  const int w = depth.empty() ? normal.cols : depth.cols;
+  const auto* d = depth.empty() ? nullptr : depth.ptr<std::uint32_t>(y);
+  const auto* n = normal.empty() ? nullptr : normal.ptr<std::uint32_t>(y);
+  constexpr int kBlock = 16;
+  auto blockBits = [&](int x0) {
+    std::uint32_t bits = 0;
+    for (int x = x0; x < x0 + kBlock; ++x) bits |= maySurface(d, n, x);
+    return bits;
+  };
+  int x = 0;
+  while (x + kBlock <= w && blockBits(x) == 0) x += kBlock;
+  while (x < w && maySurface(d, n, x) == 0) ++x;
+  first = x;
+  last = -1;
+  if (first == w) return;
+  x = w - 1;
+  while (x - kBlock + 1 > first && blockBits(x - kBlock + 1) == 0) x -= kBlock;
+  while (maySurface(d, n, x) == 0) --x;
+  last = x;
+}
+
+/// The part of an image `size` large where the edge mask can be other than
+/// 0: the box around the pixels that may be surface (maySurface), grown by
+/// what the mask reads around a pixel and one pixel more, so that the
+/// replicated border of every step in the box is background as in the
+/// whole image; empty when there is no surface. The whole image when the
+/// coverage is box-filtered (running sums, whose rounding depends on where
+/// a row starts).
+cv::Rect surfaceBox(const cv::Mat& depth, const cv::Mat& normal, cv::Size size, float bufferPixel) {
+  const cv::Rect whole(cv::Point(0, 0), size);
+  if (!(0.5 * bufferPixel < kCoverageBoxSigma)) return whole;
+  if ((!depth.empty() && depth.type() != CV_32FC1) ||
+      (!normal.empty() && normal.type() != CV_32FC3))
+    return whole;
+  std::vector<int> first(static_cast<std::size_t>(size.height)),
+      last(static_cast<std::size_t>(size.height));
+  parallelFor(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const auto k = static_cast<std::size_t>(y);
+      surfaceColumns(depth, normal, y, first[k], last[k]);
+    }
+  });
+  int x0 = size.width, x1 = -1, y0 = size.height, y1 = -1;
+  for (int y = 0; y < size.height; ++y) {
+    const auto k = static_cast<std::size_t>(y);
+    if (first[k] > last[k]) continue;
+    x0 = std::min(x0, first[k]);
+    x1 = std::max(x1, last[k]);
+    y0 = std::min(y0, y);
+    y1 = y;
+  }
+  if (x1 < x0) return cv::Rect();
+  const int grow = postEdgeReach(bufferPixel) + 1;
+  return cv::Rect(cv::Point(x0 - grow, y0 - grow), cv::Point(x1 + 1 + grow, y1 + 1 + grow)) & whole;
+}
+
+/// The edge mask into ws.mask (CV_8UC1 0..255, `size`): edgeMaskOf on the
+/// surface's box, 0 around it (where the whole image's steps give 0: no
+/// coverage, no depth range, no normals).
+void edgeMask(const cv::Mat& depth, const cv::Mat& normal, cv::Size size, float bufferPixel,
+              Workspace& ws) {
+  const cv::Rect box = surfaceBox(depth, normal, size, bufferPixel);
+  if (box.size() == size) {
+    edgeMaskOf(depth, normal, bufferPixel, ws);
+    ws.mask = ws.edges;
+    return;
+  }
+  if (!box.empty()) {
+    edgeMaskOf(depth.empty() ? depth : depth(box), normal.empty() ? normal : normal(box),
+               bufferPixel, ws);
+  }
+  ws.mask.create(size, CV_8UC1);  // the last whole-image frame's ws.edges: scratch as well
+  ws.mask.setTo(0);
+  if (!box.empty()) ws.edges.copyTo(ws.mask(box));
 }
 
 /// Box-filtered thread profile across a thread: 0.5 - 0.5 cos(2 pi t) (0 in
@@ -675,8 +789,8 @@ cv::Mat postEdgeMask(const cv::Mat& depth, const cv::Mat& normal, const PostSett
   checkAov(normal, size, 3, "normal");
   Workspace& ws = workspace();
   const float scale = std::clamp(finiteOr(bufferPixel, 1.0f), 1.0f, 1024.0f);
-  edgeMask(depth, normal, scale, ws);
-  return ws.edges;
+  edgeMask(depth, normal, size, scale, ws);
+  return ws.mask;
 }
 
 int postEdgeReach(float bufferPixel) {
