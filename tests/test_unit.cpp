@@ -7,9 +7,11 @@
 #include <pbpr/image_io.h>
 #include <pbpr/io.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <random>
 #include <opencv2/imgcodecs.hpp>
 
 #include "image_compare.h"
@@ -140,6 +142,41 @@ TEST(Framing, CleanCloudsAreFramedByTheirBoundingSphere) {
   const PointCloud bunny = loadInputs({(fs::path(data) / "bunny_scans/bun.conf").string()});
   EXPECT_EQ(bunny.framingSphere().centre, bunny.boundingSphere().centre);
   EXPECT_EQ(bunny.framingSphere().radius, bunny.boundingSphere().radius);
+}
+
+// The cloud's points in another order (a fixed shuffle), attributes left
+// out: the framing reads positions only.
+PointCloud shuffled(const PointCloud& c, unsigned seed) {
+  PointCloud out;
+  out.name = c.name + " shuffled";
+  out.positions = c.positions;
+  std::mt19937 random(seed);
+  std::shuffle(out.positions.begin(), out.positions.end(), random);
+  return out;
+}
+
+TEST(Framing, AnyOrderOfTheCloudFramesItAlike) {
+  // The renderer frames the level of detail's reordered copy of a cloud, a
+  // program the cloud as loaded: the dense part's sample is chosen by the
+  // points' coordinates, so both get the same sphere to the bit. Clouds
+  // above the sample's 65,536 points, with strays near and far and without.
+  test::StrayCloudOptions options;
+  options.objectPoints = 300000;
+  test::StrayCloudOptions near = options;
+  near.strayDistance = 1.2f;
+  std::vector<PointCloud> clouds = {test::sphereWithStrays(options),
+                                    test::sphereWithStrays(near),
+                                    test::sphereWithStrays(options, false), makeScannedScene()};
+  const std::string data = test::dataDir();
+  if (!data.empty()) clouds.push_back(loadInputs({(fs::path(data) / "bunny_scans/bun.conf").string()}));
+  for (const PointCloud& c : clouds) {
+    const BoundingSphere f = c.framingSphere();
+    for (unsigned seed : {1u, 2u}) {
+      const BoundingSphere g = shuffled(c, seed).framingSphere();
+      EXPECT_EQ(g.centre, f.centre) << c.name << ", shuffle " << seed;
+      EXPECT_EQ(g.radius, f.radius) << c.name << ", shuffle " << seed;
+    }
+  }
 }
 
 TEST(Builtin, UnknownNameIsAUsageErrorListingTheNames) {

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numeric>
 #include <vector>
 
@@ -225,12 +226,26 @@ bool inDensePart(const CellGrid& g, const DenseCells& cells, const glm::vec3& p)
   return false;
 }
 
-// Every `stride`-th point, at most `most` of them.
-std::vector<glm::vec3> strided(const std::vector<glm::vec3>& points, std::size_t most) {
-  const std::size_t stride = std::max<std::size_t>(1, (points.size() + most - 1) / most);
+// About `most` of the points, chosen by a hash of their coordinates' bits:
+// the same set of points in whatever order a cloud holds them, so that a
+// cloud as loaded and the level of detail's reordered copy of it (the
+// renderer's) are framed alike. Every point when there are no more.
+std::vector<glm::vec3> hashSampled(const std::vector<glm::vec3>& points, std::size_t most) {
+  if (points.size() <= most) return points;
+  const double share = double(most) / double(points.size());
+  const auto threshold = static_cast<std::uint64_t>(share * 0x1p64);
   std::vector<glm::vec3> out;
-  out.reserve(points.size() / stride + 1);
-  for (std::size_t i = 0; i < points.size(); i += stride) out.push_back(points[i]);
+  out.reserve(most + most / 8);
+  for (const glm::vec3& p : points) {
+    std::array<std::uint32_t, 3> bits;
+    std::memcpy(bits.data(), &p, sizeof(bits));
+    std::uint64_t h = (std::uint64_t(bits[0]) << 32 | bits[1]) ^ (std::uint64_t(bits[2]) << 16);
+    // splitmix64's finaliser: every input bit reaches every output bit.
+    h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
+    h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
+    h ^= h >> 31;
+    if (h < threshold) out.push_back(p);
+  }
   return out;
 }
 
@@ -260,12 +275,12 @@ BoundingSphere sphereOf(const std::vector<glm::vec3>& positions, const Dense& de
 }  // namespace
 
 DensePart densePart(const std::vector<glm::vec3>& positions, const BoundingSphere& all) {
-  DensePart part{all, strided(positions, kFramingOutlinePoints), 0};
+  DensePart part{all, hashSampled(positions, kFramingOutlinePoints), 0};
   // Fewer points than a share of kFramingStrayShare can leave out.
   if (double(positions.size()) * kFramingStrayShare < 1.0) return part;
-  // A deterministic stride: every point of a small cloud, an even spread of
-  // a large one (the level of detail's order mixes the chunks through it).
-  const std::vector<glm::vec3> sample = strided(positions, kFramingSamplePoints);
+  // Every point of a small cloud, a hashed share of a large one: the same
+  // points in any order of the cloud.
+  const std::vector<glm::vec3> sample = hashSampled(positions, kFramingSamplePoints);
   // A centre and a size that strays cannot drag: the per-axis median, and
   // the 99th percentile of the distances to it.
   glm::vec3 centre;
@@ -288,9 +303,9 @@ DensePart densePart(const std::vector<glm::vec3>& positions, const BoundingSpher
         grid.find(grid.coordinates(p, 0), grid.coordinates(p, 1), grid.coordinates(p, 2));
     if (grid.kept[cell]) kept.push_back(p);
   }
-  part.outline = strided(kept, kFramingOutlinePoints);
+  part.outline = hashSampled(kept, kFramingOutlinePoints);
   // The sphere from every point (the sample decides the cells), so points
-  // the stride passed over, next to the kept cells, count.
+  // the sample passed over, next to the kept cells, count.
   const DenseCells cells(grid);
   part.sphere =
       sphereOf(positions, [&](const glm::vec3& p) { return inDensePart(grid, cells, p); });

@@ -5,7 +5,7 @@
 // default camera that fits the dense part's projected box to the image.
 // The bounding sphere around every point stays what clip planes use.
 //
-// The dense part: the points of a strided sample binned into cells of a
+// The dense part: the points of a hashed sample binned into cells of a
 // grid fine enough to part the object from its strays (a typical sample
 // point's cell holds kFramingPointsPerCell of them or more), the
 // cells joined into parts where they touch (26 neighbours); the smallest
@@ -21,8 +21,8 @@
 
 namespace pbpr {
 
-/// At most this many points (a deterministic stride through the cloud)
-/// decide the dense part's cells; its sphere is then a pass over every
+/// About this many points (chosen by a hash of their coordinates, so the
+/// same points in any order of the cloud) decide the dense part's cells; its sphere is then a pass over every
 /// point, as the bounding sphere is.
 inline constexpr std::size_t kFramingSamplePoints = std::size_t(1) << 16;
 /// The parts of the cloud that together hold at most this share of it are
@@ -33,8 +33,8 @@ inline constexpr double kFramingStrayShare = 0.001;
 /// in which the median sample point's cell holds at least this many sample
 /// points.
 inline constexpr int kFramingPointsPerCell = 4;
-/// The dense part's points the default camera fits (a stride through the
-/// sample's dense points).
+/// About this many of the dense part's points the default camera fits (a
+/// hashed share of the sample's dense points).
 inline constexpr std::size_t kFramingOutlinePoints = std::size_t(1) << 16;
 /// The default camera fits the dense part's projected box to this share
 /// of the image along the axis the box fills first (a margin of 7.5% each
