@@ -169,8 +169,20 @@ TEST(Framing, AnyOrderOfTheCloudFramesItAlike) {
                                     test::sphereWithStrays(options, false), makeScannedScene()};
   const std::string data = test::dataDir();
   if (!data.empty()) clouds.push_back(loadInputs({(fs::path(data) / "bunny_scans/bun.conf").string()}));
+  // Above the sample's size, a few positions repeated: the hash keeps each
+  // position with its copies or drops them all, and may leave no sample.
+  PointCloud repeated;
+  repeated.name = "three positions";
+  for (int i = 0; i < 100000; ++i)
+    repeated.positions.push_back(glm::vec3(float(i % 3), 0.0f, 1.0f));
+  clouds.push_back(repeated);
+  PointCloud one;
+  one.name = "one position";
+  one.positions.assign(100000, glm::vec3(2.0f, 3.0f, 4.0f));
+  clouds.push_back(one);
   for (const PointCloud& c : clouds) {
     const BoundingSphere f = c.framingSphere();
+    EXPECT_TRUE(std::isfinite(f.radius)) << c.name;
     for (unsigned seed : {1u, 2u}) {
       const BoundingSphere g = shuffled(c, seed).framingSphere();
       EXPECT_EQ(g.centre, f.centre) << c.name << ", shuffle " << seed;

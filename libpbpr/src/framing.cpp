@@ -281,6 +281,9 @@ DensePart densePart(const std::vector<glm::vec3>& positions, const BoundingSpher
   // Every point of a small cloud, a hashed share of a large one: the same
   // points in any order of the cloud.
   const std::vector<glm::vec3> sample = hashSampled(positions, kFramingSamplePoints);
+  // A cloud of a few positions, each repeated (a hash keeps a position with
+  // all its copies or none), can leave no sample: framed by its sphere.
+  if (sample.empty()) return part;
   // A centre and a size that strays cannot drag: the per-axis median, and
   // the 99th percentile of the distances to it.
   glm::vec3 centre;
