@@ -1,5 +1,5 @@
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
-add_executable(pbpr-viewer main.cpp app.cpp panels.cpp views.cpp path_panel.cpp path_player.cpp)
+add_executable(pbpr-viewer main.cpp app.cpp panels.cpp views.cpp path_panel.cpp path_player.cpp motion.cpp)
 target_link_libraries(pbpr-viewer PRIVATE pbpr_app pbpr::pbpr glfw CLI11::CLI11 PkgConfig::IMGUI opencv_imgproc ${CMAKE_DL_LIBS})
 pbpr_warnings(pbpr-viewer)
 install(TARGETS pbpr-viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

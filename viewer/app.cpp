@@ -32,6 +32,7 @@ void show(App& app, Renderer& renderer, Loaded loaded, bool firstLevel) {
   renderer.setUpAxis(app.upAxis);
   app.streamed = loaded.streamed;
   app.hasCloud = true;
+  ++app.sceneRevision;
   app.points = loaded.points;
   app.scans = loaded.scans;
   app.samplingInterval = renderer.samplingInterval();

@@ -12,11 +12,13 @@
 #include <cstddef>
 #include <future>
 #include <glm/glm.hpp>
+#include <opencv2/core.hpp>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "common/timing.h"
+#include "motion.h"
 #include "path_player.h"
 
 namespace pbpr::viewer {
@@ -82,6 +84,15 @@ struct App {
   double frameMs = 0.0;
   int screenshots = 0;
   PathEditor path;  ///< the camera path recorded and played (the Path panel)
+  MotionSettings motion;  ///< the moving frames (--no-motion, --motion-scale, --motion-set)
+  MotionPolicy policy;    ///< moving, full or kept, frame by frame
+  FrameKind lastKind = FrameKind::Kept;
+  int sceneRevision = 0;  ///< counts the clouds handed to the renderer
+  /// The last full frame at the view's size (what --save-render writes);
+  /// empty when none is shown.
+  cv::Mat lastFull;
+  bool displayValid = false;  ///< the display texture holds the last render
+  bool everyFrame = false;    ///< render every frame (scripted --frames), none kept
 };
 
 /// Starts loading `inputs` (with app.denoise) on a thread of its own, unless

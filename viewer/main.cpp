@@ -33,7 +33,9 @@
 #include <pbpr/error.h>
 
 #include <CLI/CLI.hpp>
+#include <opencv2/imgproc.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -72,7 +74,41 @@ struct Options {
   double pathTime = 0.0;
   const CLI::Option* pathTimeOption = nullptr;  ///< given: the view at the path's time
   const CLI::Option* styleOption = nullptr;     ///< given: the path's style does not replace it
+  int benchmarkMotion = 0;                      ///< --benchmark-motion N: orbit frames
+  const CLI::Option* benchmarkOption = nullptr;
+  bool noMotion = false;                        ///< --no-motion: every frame in full
+  float motionScale = MotionSettings{}.scale;   ///< --motion-scale
+  std::vector<std::string> motionSet;           ///< --motion-set KEY=VALUE: the moving frames' keys
 };
+
+// The moving frames and their measurement (docs/viewer.md, "While the
+// camera moves").
+void addMotionOptions(CLI::App& program, Options& o) {
+  o.benchmarkOption = program.add_option(
+      "--benchmark-motion", o.benchmarkMotion,
+      "Scripted: after loading, N frames turning the orbit as a drag does, then still until the "
+      "full frame; prints the moving frames' times, the time to the full frame and the frame's "
+      "settings on stdout (3 lines), writes --screenshot/--save-render/--save-style of the "
+      "full frame and exits");
+  program.add_flag("--no-motion", o.noMotion,
+                   "Draw every frame at full quality, also while the camera moves");
+  app::addOption(program, "--motion-scale", o.motionScale,
+                 "While the camera moves, render this fraction of the view's width and height and "
+                 "scale it up")
+      ->check(CLI::Range(0.05f, 1.0f));
+  program
+      .add_option("--motion-set", o.motionSet,
+                  "A style key set in the frames drawn while the camera moves, KEY=VALUE as "
+                  "pbpr-batch --set (repeatable; given, it replaces the default list: " +
+                      [] {
+                        std::string all;
+                        for (const std::string& k : MotionSettings::defaultMotionOverrides())
+                          all += (all.empty() ? "" : " ") + k;
+                        return all;
+                      }() +
+                      ")")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
 
 // The camera path options (docs/viewer.md, "Camera paths").
 void addPathOptions(CLI::App& program, Options& o) {
@@ -144,6 +180,7 @@ void addOptions(CLI::App& program, Options& o) {
   app::addOption(program, "--width", o.width, "Window width")->check(CLI::Range(64, 16384));
   app::addOption(program, "--height", o.height, "Window height")->check(CLI::Range(64, 16384));
   addPathOptions(program, o);
+  addMotionOptions(program, o);
   program.footer(
       "Exit codes: 0 success, 1 runtime error (no display, a scripted load that failed), 2 usage "
       "error.");
@@ -249,32 +286,64 @@ struct Layout {
   }
 };
 
-// Renders the chosen view at the view's size and puts it behind the UI;
-// returns it (empty without a cloud or when the settings are refused: the
-// status window says why).
-cv::Mat drawView(App& app, Renderer& renderer, DisplayTexture& display, const Layout& l) {
-  app.style.eibpr.width = std::max(l.fbw - l.x0, 1);
-  app.style.eibpr.height = std::max(l.fbh, 1);
-  cv::Mat shown;
-  if (!app.hasCloud) return shown;
+// What a render depends on besides the camera (MotionPolicy's scene key):
+// the style with the view's size, the view, the cloud, whether the path is
+// followed (its frames' post steps and first key), a streamed cloud's nodes.
+std::string sceneKey(const App& app) {
+  return toJson(app.style) + "|" + std::to_string(static_cast<int>(app.view)) + "|" +
+         std::to_string(app.sceneRevision) + "|" + (app.path.view ? "path " : "orbit ") +
+         std::to_string(app.path.revision) + "|" + streamingStatus(app);
+}
+
+double steadySeconds() {
+  return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
+
+// Renders a moving or the full frame into the display texture (a moving
+// one, smaller, scaled up to the view's size); keeps the full one in
+// app.lastFull.
+void renderFrame(App& app, Renderer& renderer, DisplayTexture& display, const Camera& camera) {
+  const bool moving = app.lastKind == FrameKind::Moving;
   const auto t0 = Clock::now();
+  cv::Mat shown;
   try {
     app.style.eibpr.validate();
     app.style.painterly.validate();
-    shown = renderView(app, renderer, viewCamera(app, renderer, l.viewAspect()));
+    const Style style = moving ? movingStyle(app.style, app.motion) : app.style;
+    shown = renderView(app, renderer, camera, style, !moving);
+    if (moving && !shown.empty())
+      cv::resize(shown, shown, cv::Size(app.style.eibpr.width, app.style.eibpr.height), 0, 0,
+                 cv::INTER_LINEAR);
     app.status.clear();
   } catch (const std::exception& e) {
     app.status = e.what();
   }
   app.frameMs = msSince(t0);
-  if (!shown.empty()) {
-    display.upload(shown);
+  app.displayValid = !shown.empty();
+  app.lastFull = moving ? cv::Mat() : shown;
+  if (!shown.empty()) display.upload(shown);
+}
+
+// Draws the chosen view at the view's size behind the UI: a moving frame,
+// the full one, or the one shown kept (MotionPolicy); returns the last full
+// frame (empty without a cloud, while moving, or when the settings are
+// refused: the status window says why).
+cv::Mat drawView(App& app, Renderer& renderer, DisplayTexture& display, const Layout& l,
+                 bool everyFrame) {
+  app.style.eibpr.width = std::max(l.fbw - l.x0, 1);
+  app.style.eibpr.height = std::max(l.fbh, 1);
+  if (!app.hasCloud) return {};
+  const Camera camera = viewCamera(app, renderer, l.viewAspect());
+  app.lastKind = app.policy.next(steadySeconds(), cameraKey(camera), sceneKey(app));
+  if (everyFrame && app.lastKind == FrameKind::Kept) app.lastKind = FrameKind::Full;
+  if (app.lastKind != FrameKind::Kept) renderFrame(app, renderer, display, camera);
+  if (app.displayValid) {
     const ViewRect r = l.viewRect();
     ImGui::GetBackgroundDrawList()->AddImage(
         reinterpret_cast<ImTextureID>(platform::textureName(display)), ImVec2(r.x0, r.y0),
         ImVec2(r.x1, r.y1));
   }
-  return shown;
+  return app.lastFull;
 }
 
 // The scripted run's outputs, after its last frame.
@@ -350,7 +419,7 @@ cv::Mat drawWindow(App& app, Renderer& renderer, DisplayTexture& display, Contex
     app.path.playing = false;
   }
 
-  const cv::Mat shown = drawView(app, renderer, display, layout);
+  const cv::Mat shown = drawView(app, renderer, display, layout, app.everyFrame);
   drawPathOverlay(app, renderer, layout.viewRect());
   panels(app, renderer);
   pathPanel(app, renderer, layout.viewRect());
@@ -425,12 +494,14 @@ void runPathScript(App& app, const Renderer& renderer, const Options& o,
   if (o.pathTimeOption->count() > 0) showPathAt(app.path, o.pathTime);
 }
 
-int run(const Options& o) {
-  const bool scripted = o.frames > 0;
-  App app;
+// The starting state from the options (style, path, motion, inputs); a
+// bad value is a usage error.
+void configure(App& app, const Options& o, std::size_t addedKeys) {
+  if (o.benchmarkOption->count() > 0 && o.benchmarkMotion < 1)
+    throw UsageError("--benchmark-motion N needs N >= 1 frames of orbit, got " +
+                     std::to_string(o.benchmarkMotion));
   app.style = loadStyle(o.styleName);
-  const std::vector<Orbit> orbits = keyOrbits(o.addKeys);
-  startPath(app, o, orbits.size());
+  startPath(app, o, addedKeys);
   if (!o.strokes.empty()) app.style.painterly.placement = parseStrokePlacement(o.strokes);
   if (!o.paletteFrom.empty()) {
     app.style.painterly.palette.image = o.paletteFrom;
@@ -442,52 +513,115 @@ int run(const Options& o) {
   app.pathField = app.inputs.front();
   if (!o.memoryLimit.empty()) app.memoryLimit = parseMemorySize(o.memoryLimit, "--memory-limit");
   app.upAxis = parseUpAxis(o.upAxis);
+  app.motion.enabled = !o.noMotion;
+  app.motion.scale = o.motionScale;
+  if (!o.motionSet.empty()) app.motion.overrides = o.motionSet;
+  app.motion.validate();
+  // --frames draws each frame in full: its frames are the ones asked for.
+  app.everyFrame = o.frames > 0;
+  app.policy = MotionPolicy(app.motion.enabled && !app.everyFrame, app.motion.settleSeconds);
+}
 
+// --benchmark-motion's third line: the sizes and the moving frames' settings.
+std::string benchmarkSettingsLine(const App& app, const Layout& l) {
+  std::ostringstream line;
+  line << "frame: view " << app.style.eibpr.width << " x " << app.style.eibpr.height
+       << " (window " << l.fbw << " x " << l.fbh << "), ";
+  if (app.motion.enabled) {
+    const Style moving = movingStyle(app.style, app.motion);
+    line << "moving " << moving.eibpr.width << " x " << moving.eibpr.height << " (scale "
+         << app.motion.scale;
+    for (const std::string& key : app.motion.overrides) line << ", " << key;
+    line << ")";
+  } else {
+    line << "moving frames in full (--no-motion)";
+  }
+  line << ", " << app.points << " points";
+  return line.str();
+}
+
+// Where a scripted run stands after a frame (--frames, --benchmark-motion).
+struct Script {
+  int drawnAfterLoad = 0;
+  bool failed = false;
+  bool ran = false;  ///< the path script ran (once loaded)
+  bool benchmarkDone = false;
+  std::string failure;
+  std::unique_ptr<MotionBenchmark> benchmark;
+};
+
+// After a scripted frame: true when it was the last (its outputs written).
+bool lastScriptedFrame(const Options& o, App& app, const Renderer& renderer, Context& context,
+                       const Layout& l, const cv::Mat& shown, Script& script) {
+  if (!app.hasCloud || app.loader.busy()) return false;
+  ++script.drawnAfterLoad;
+  if (script.benchmark ? !script.benchmarkDone : script.drawnAfterLoad < o.frames) return false;
+  writeScriptedOutputs(o, app, renderer, context, l, shown, script.drawnAfterLoad);
+  if (script.benchmark) {
+    std::cout << script.benchmark->movingLine() << "\n"
+              << script.benchmark->fullFrameLine() << "\n"
+              << benchmarkSettingsLine(app, l) << std::endl;
+  }
+  return true;
+}
+
+// One turn of the loop before the frame: dropped files, finished loads, the
+// path script once loaded, the benchmark's orbit.
+void beforeFrame(const Options& o, App& app, Renderer& renderer, const std::vector<Orbit>& orbits,
+                 const Layout& layout, Script& script, bool scripted) {
+  loadDropped(app);
+  // A finished load replaces the scene; a failed one keeps it and says why.
+  if (!takeFinishedLoads(app, renderer) && scripted) {
+    script.failed = true;
+    script.failure = "loading failed: " + app.loadError;
+  }
+  if (!script.ran && app.hasCloud && !app.loader.busy()) {
+    script.ran = true;
+    try {
+      runPathScript(app, renderer, o, orbits, layout.viewAspect());
+    } catch (const std::exception& e) {
+      script.failed = true;
+      script.failure = std::string("camera path: ") + e.what();
+    }
+  }
+  if (script.benchmark && script.ran) app.orbit.yaw -= script.benchmark->step();
+}
+
+int run(const Options& o) {
+  const bool scripted = o.frames > 0 || o.benchmarkOption->count() > 0;
+  App app;
+  const std::vector<Orbit> orbits = keyOrbits(o.addKeys);
+  configure(app, o, orbits.size());
   auto context = openWindow(o, scripted);
   GLFWwindow* window = platform::window(*context);
   startImGui(window);
   Renderer renderer(*context);
   DisplayTexture display(*context);
   startLoad(app, app.inputs);
-  int drawnAfterLoad = 0;
-  bool scriptedFailed = false;
-  bool scriptRan = false;
-  std::string failure;
+  Script script;
+  if (o.benchmarkOption->count() > 0)
+    script.benchmark = std::make_unique<MotionBenchmark>(o.benchmarkMotion);
 
   while (!glfwWindowShouldClose(window)) {
-    glfwPollEvents();
-    loadDropped(app);
-    // A finished load replaces the scene; a failed one keeps it and says why.
-    if (!takeFinishedLoads(app, renderer) && scripted) {
-      scriptedFailed = true;
-      failure = "loading failed: " + app.loadError;
-    }
+    // Waits for input while the shown frame is kept and nothing is pending.
+    const bool idle = !scripted && app.lastKind == FrameKind::Kept && !app.policy.refining() &&
+                      !app.loader.busy() && !app.streamed;
+    idle ? glfwWaitEventsTimeout(0.05) : glfwPollEvents();
     Layout layout;
     glfwGetFramebufferSize(window, &layout.fbw, &layout.fbh);
     layout.x0 = std::min(390, layout.fbw / 2);
-    if (!scriptRan && app.hasCloud && !app.loader.busy()) {
-      scriptRan = true;
-      try {
-        runPathScript(app, renderer, o, orbits, layout.viewAspect());
-      } catch (const std::exception& e) {
-        scriptedFailed = true;
-        failure = std::string("camera path: ") + e.what();
-        break;
-      }
-    }
+    beforeFrame(o, app, renderer, orbits, layout, script, scripted);
+    if (script.failed) break;
     const cv::Mat shown = drawWindow(app, renderer, display, *context, layout);
-    if (scripted) {
-      if (scriptedFailed) break;
-      if (app.hasCloud && !app.loader.busy() && ++drawnAfterLoad >= o.frames) {
-        writeScriptedOutputs(o, app, renderer, *context, layout, shown, drawnAfterLoad);
-        break;
-      }
-    }
+    if (scripted && lastScriptedFrame(o, app, renderer, *context, layout, shown, script)) break;
     glfwSwapBuffers(window);
+    if (script.benchmark && script.ran && app.hasCloud && !app.loader.busy())
+      script.benchmarkDone =
+          script.benchmark->frameDone(app.lastKind, steadySeconds(), app.policy.lastMove());
   }
   stopImGui();
-  if (scriptedFailed) {
-    std::cerr << "pbpr-viewer: " << failure << "\n";
+  if (script.failed) {
+    std::cerr << "pbpr-viewer: " << script.failure << "\n";
     return app::kExitRuntime;
   }
   if (!scripted && !o.savePath.empty()) {

@@ -140,13 +140,14 @@ cv::Mat bufferImage(const Renderer& renderer, cv::Size size) {
 
 }  // namespace
 
-cv::Mat renderView(App& app, Renderer& renderer, const Camera& camera) {
-  EibprSettings e = app.style.eibpr;
-  e.profile = true;
+cv::Mat renderView(App& app, Renderer& renderer, const Camera& camera, const Style& style,
+                   bool profile) {
+  EibprSettings e = style.eibpr;
+  e.profile = profile;
   // The window shows the background: a style's transparent background is
   // pbpr-batch's (RGBA files); it is kept in the style the viewer saves.
   e.transparentBackground = false;
-  PainterlySettings p = app.style.painterly;
+  PainterlySettings p = style.painterly;
   // A view that follows a path draws a frame of it, as pbpr-batch path does.
   p.post = app.path.view ? p.post.resolvedForSequence() : p.post.resolvedForStill();
   // Sizes in first_frame units: from the path's first key while following

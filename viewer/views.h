@@ -32,8 +32,10 @@ Orbit orbitFromCamera(const Camera& camera, const Renderer& renderer, float aspe
 /// A view that follows the path becomes the orbit nearest to it first.
 void orbitWithMouse(App& app, const Renderer& renderer, float aspect);
 
-/// The chosen view through `camera`, as a BGR image of the frame's size;
-/// sets app.stats.
-cv::Mat renderView(App& app, Renderer& renderer, const Camera& camera);
+/// The chosen view through `camera` with `style` (app.style, or a moving
+/// frame's), as a BGR image of the style's size; sets app.stats. `profile`:
+/// per-pass times in the stats (which change no pixel).
+cv::Mat renderView(App& app, Renderer& renderer, const Camera& camera, const Style& style,
+                   bool profile);
 
 }  // namespace pbpr::viewer
