@@ -48,6 +48,16 @@ void Buffer::setData(GLenum target, const void* data, std::size_t bytes, GLenum 
   size_ = bytes;
 }
 
+void Buffer::setSubData(GLenum target, std::size_t offset, const void* data, std::size_t bytes) {
+  if (offset + bytes > size_)
+    throw Error("updating a buffer: bytes " + std::to_string(offset) + " to " +
+                std::to_string(offset + bytes) + " of " + std::to_string(size_));
+  recordBinding(ObjectKind::Buffer, handle_.id());
+  glBindBuffer(target, handle_.id());
+  glBufferSubData(target, static_cast<GLintptr>(offset), static_cast<GLsizeiptr>(bytes), data);
+  PBPR_GL_CHECK("updating a buffer");
+}
+
 namespace {
 void formatOf(GLenum internalFormat, GLenum& format, GLenum& type) {
   switch (internalFormat) {

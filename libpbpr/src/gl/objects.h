@@ -162,6 +162,8 @@ class Buffer {
 
   /// (Re)allocates and fills the buffer through `target`.
   void setData(GLenum target, const void* data, std::size_t bytes, GLenum usage = GL_STATIC_DRAW);
+  /// Overwrites `bytes` at `offset` (within the allocated size) through `target`.
+  void setSubData(GLenum target, std::size_t offset, const void* data, std::size_t bytes);
 
  private:
   Handle<BufferTraits> handle_;

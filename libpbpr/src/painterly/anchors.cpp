@@ -83,8 +83,10 @@ void StrokeAnchors::ensureFrames(const std::vector<std::uint32_t>& ids, std::siz
   if (missing.empty()) return;
   estimator_->compute(missing.data(), missing.size(), frames_);
   for (std::uint32_t i : missing) hasFrame_[i] = true;
+  // A GPU copy made now takes every frame; one made before takes the new.
+  const bool made = gpu_.has_value();
   gpu();
-  gpu_->setFrames(frames_.normals, frames_.e1, frames_.density);
+  if (made) gpu_->updateFrames(missing, frames_.normals, frames_.e1, frames_.density);
 }
 
 }  // namespace pbpr

@@ -3,6 +3,7 @@
 
 #include <pbpr/error.h>
 
+#include <algorithm>
 #include <limits>
 #include <string>
 #include <vector>
@@ -105,6 +106,30 @@ void GpuPointCloud::setFrames(const std::vector<glm::vec3>& normals,
   gl::unbindVertexArray();
   PBPR_GL_CHECK("uploading point frames");
   hasFrames_ = true;
+}
+
+void GpuPointCloud::updateFrames(const std::vector<std::uint32_t>& ids,
+                                 const std::vector<glm::vec3>& normals,
+                                 const std::vector<glm::vec3>& e1,
+                                 const std::vector<float>& density) {
+  if (!hasFrames_) return setFrames(normals, e1, density);
+  std::vector<std::uint32_t> sorted = ids;
+  std::sort(sorted.begin(), sorted.end());
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  // One upload a run of consecutive ids, interleaved as setFrames has them.
+  std::vector<float> run;
+  for (std::size_t k = 0; k < sorted.size();) {
+    const std::uint32_t first = sorted[k];
+    run.clear();
+    for (std::uint32_t next = first; k < sorted.size() && sorted[k] == next; ++k, ++next) {
+      const std::uint32_t i = sorted[k];
+      run.insert(run.end(), {normals[i].x, normals[i].y, normals[i].z, e1[i].x, e1[i].y, e1[i].z,
+                             density[i]});
+    }
+    frames_.setSubData(GL_ARRAY_BUFFER, std::size_t(first) * 7 * sizeof(float), run.data(),
+                       run.size() * sizeof(float));
+  }
+  PBPR_GL_CHECK("uploading point frames");
 }
 
 }  // namespace pbpr

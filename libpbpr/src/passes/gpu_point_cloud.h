@@ -39,6 +39,11 @@ class GpuPointCloud {
   void setFrames(const std::vector<glm::vec3>& normals, const std::vector<glm::vec3>& e1,
                  const std::vector<float>& density);
   bool hasFrames() const { return hasFrames_; }
+  /// Uploads the frames of the points `ids` alone (sorted or not; those
+  /// set before keep theirs), after a setFrames of the same arrays:
+  /// a frame's new anchors, without sending every point's again.
+  void updateFrames(const std::vector<std::uint32_t>& ids, const std::vector<glm::vec3>& normals,
+                    const std::vector<glm::vec3>& e1, const std::vector<float>& density);
 
   /// Its vertex array and buffers (what a pass that declares it binds).
   void listGlNames(std::vector<gl::ObjectName>& out) const;
