@@ -558,6 +558,7 @@ bool lastScriptedFrame(const Options& o, App& app, const Renderer& renderer, Con
   if (script.benchmark ? !script.benchmarkDone : script.drawnAfterLoad < o.frames) return false;
   writeScriptedOutputs(o, app, renderer, context, l, shown, script.drawnAfterLoad);
   if (script.benchmark) {
+    std::cerr << "pbpr-viewer: " << script.benchmark->renderLine() << "\n";
     std::cout << script.benchmark->movingLine() << "\n"
               << script.benchmark->fullFrameLine() << "\n"
               << benchmarkSettingsLine(app, l) << std::endl;
@@ -617,7 +618,8 @@ int run(const Options& o) {
     glfwSwapBuffers(window);
     if (script.benchmark && script.ran && app.hasCloud && !app.loader.busy())
       script.benchmarkDone =
-          script.benchmark->frameDone(app.lastKind, steadySeconds(), app.policy.lastMove());
+          script.benchmark->frameDone(app.lastKind, steadySeconds(), app.policy.lastMove(),
+                                      app.frameMs);
   }
   stopImGui();
   if (script.failed) {

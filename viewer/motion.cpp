@@ -99,13 +99,16 @@ float MotionBenchmark::step() {
   return degrees_;
 }
 
-bool MotionBenchmark::frameDone(FrameKind kind, double end, double lastMove) {
+bool MotionBenchmark::frameDone(FrameKind kind, double end, double lastMove, double renderMs) {
   if (!started_) {
     started_ = true;
     previousEnd_ = end;
     return false;
   }
-  if (turning_) movingMs_.push_back((end - previousEnd_) * 1e3);
+  if (turning_) {
+    movingMs_.push_back((end - previousEnd_) * 1e3);
+    renderMs_.push_back(renderMs);
+  }
   previousEnd_ = end;
   if (turned_ < frames_ || kind != FrameKind::Full) return false;
   fullAfter_ = end - lastMove;
@@ -124,6 +127,15 @@ std::string MotionBenchmark::movingLine() const {
   char text[160];
   std::snprintf(text, sizeof text, "moving: mean %.1f ms, p95 %.1f ms, fps %.1f (%zu frames)",
                 mean, p95, mean > 0.0 ? 1000.0 / mean : 0.0, sorted.size());
+  return text;
+}
+
+std::string MotionBenchmark::renderLine() const {
+  double sum = 0.0;
+  for (double ms : renderMs_) sum += ms;
+  char text[96];
+  std::snprintf(text, sizeof text, "render: mean %.1f ms of the moving frames",
+                renderMs_.empty() ? 0.0 : sum / double(renderMs_.size()));
   return text;
 }
 

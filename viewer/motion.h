@@ -29,7 +29,7 @@ const char* toString(FrameKind kind);
 /// The moving frames' settings (--no-motion, --motion-scale, --motion-set).
 struct MotionSettings {
   bool enabled = true;   ///< false: every render is a full frame
-  float scale = 0.4f;    ///< the moving frame's target, a fraction of the view's width and height
+  float scale = 0.3f;    ///< the moving frame's target, a fraction of the view's width and height
   double settleSeconds = 0.15;  ///< the full frame comes this long after the camera last moved
   /// Style keys set in moving frames ("key=value", as pbpr-batch --set).
   std::vector<std::string> overrides = defaultMotionOverrides();
@@ -95,12 +95,16 @@ class MotionBenchmark {
   /// After each frame: its kind, when it ended and when the camera last
   /// moved (seconds on one steady clock). True once the full frame after
   /// the orbit has been shown.
-  bool frameDone(FrameKind kind, double end, double lastMove);
+  bool frameDone(FrameKind kind, double end, double lastMove, double renderMs);
 
   /// "moving: mean X ms, p95 Y ms, fps Z (N frames)"
   std::string movingLine() const;
   /// "full frame: T s after the input stopped"
   std::string fullFrameLine() const;
+
+  /// The moving frames' renders alone (the rest of the frame time is the
+  /// UI, the upload and the swap), for the log: "render: mean X ms".
+  std::string renderLine() const;
 
   const std::vector<double>& movingMs() const { return movingMs_; }
 
@@ -113,6 +117,7 @@ class MotionBenchmark {
   double previousEnd_ = 0.0;
   double fullAfter_ = -1.0;
   std::vector<double> movingMs_;
+  std::vector<double> renderMs_;
 };
 
 }  // namespace pbpr::viewer
