@@ -272,7 +272,8 @@ if(TARGET pbpr-viewer)
     pbpr_warnings(pbpr_display_test_support)
     # The viewer's path editing (no ImGui, no GL) is compiled in and tested directly.
     pbpr_test(pbpr_viewer_tests DISPLAY SOURCES test_viewer.cpp test_viewer_path.cpp
-      test_viewer_window.cpp ${PROJECT_SOURCE_DIR}/viewer/path_player.cpp)
+      test_viewer_window.cpp test_viewer_motion.cpp ${PROJECT_SOURCE_DIR}/viewer/path_player.cpp
+      ${PROJECT_SOURCE_DIR}/viewer/motion.cpp)
     target_include_directories(pbpr_viewer_tests PRIVATE ${PROJECT_SOURCE_DIR}/viewer)
     target_link_libraries(pbpr_viewer_tests PRIVATE opencv_videoio nlohmann_json::nlohmann_json)
     target_compile_definitions(pbpr_viewer_tests PRIVATE PBPR_VIEWER_EXE="$<TARGET_FILE:pbpr-viewer>"
