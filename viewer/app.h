@@ -86,7 +86,8 @@ struct App {
   PathEditor path;  ///< the camera path recorded and played (the Path panel)
   MotionSettings motion;  ///< the moving frames (--no-motion, --motion-scale, --motion-set)
   MotionPolicy policy;    ///< moving, full or kept, frame by frame
-  FrameKind lastKind = FrameKind::Kept;
+  FrameKind lastKind = FrameKind::Kept;   ///< the last frame's
+  FrameKind shownKind = FrameKind::Full;  ///< the render on screen: moving or full
   int sceneRevision = 0;  ///< counts the clouds handed to the renderer
   /// The last full frame at the view's size (what --save-render writes);
   /// empty when none is shown.

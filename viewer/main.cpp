@@ -9,6 +9,11 @@
 //               [--save-path P.json]
 //               [--frames N --screenshot FILE.png [--save-style FILE.json] [--save-render
 //               FILE.png]]
+//               [--no-motion] [--motion-scale F] [--motion-set KEY=VALUE ...]
+//               [--benchmark-motion N]
+//
+// While the camera moves the view is drawn cheaply and scaled up; once it
+// holds still the full frame follows (motion.h).
 //
 // Mouse: left drag orbits, right or middle drag pans, the wheel zooms.
 // Keys: F frames the cloud, 1 / 3 / 7 front / side / top view, T turntable
@@ -205,6 +210,13 @@ app::Manual viewerManual() {
       "With --frames N it runs scripted: it loads, adds the --add-key keys, follows the path to "
       "--path-time, draws N frames, writes --screenshot, --save-render, --save-style and "
       "--save-path, and exits; under xvfb-run it needs no display.",
+      "While the camera moves (a drag, the wheel, a path playing, the turntable) the view is "
+      "rendered at --motion-scale of its size with the --motion-set keys and scaled up; 0.15 s "
+      "after it stops the full frame follows, the frame pbpr-batch renders. --no-motion draws "
+      "every frame in full. --benchmark-motion N orbits N frames as a drag does, waits for the "
+      "full frame and prints three lines: the moving frames' mean and 95th percentile times and "
+      "frames a second, the time from the last move to the full frame, and the sizes and "
+      "settings.",
       "It needs a display (X11 or Wayland): without one it says so and exits 1."};
   m.environment = {{"DISPLAY", "The X display the window opens on (or WAYLAND_DISPLAY)."},
                    {app::kGlChecksVariable.first, app::kGlChecksVariable.second}};
@@ -321,6 +333,7 @@ void renderFrame(App& app, Renderer& renderer, DisplayTexture& display, const Ca
   app.frameMs = msSince(t0);
   app.displayValid = !shown.empty();
   app.lastFull = moving ? cv::Mat() : shown;
+  app.shownKind = app.lastKind;
   if (!shown.empty()) display.upload(shown);
 }
 

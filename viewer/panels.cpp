@@ -350,6 +350,9 @@ void timingOverlay(const App& app) {
       ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove);
   ImGui::Text("%.1f ms a frame (%.1f fps)", app.frameMs,
               app.frameMs > 0 ? 1000.0 / app.frameMs : 0.0);
+  ImGui::Text("%s", app.shownKind == FrameKind::Moving
+                        ? "moving frame (smaller, scaled up); the full one follows"
+                        : "full frame");
   ImGui::Text("%s path, %d point draws, s %.2f", std::string(toString(app.stats.pointPath)).c_str(),
               app.stats.pointDraws, app.stats.bufferRatio);
   ImGui::Text("buffer %d x %d, gamma %.3g", app.stats.bufferWidth, app.stats.bufferHeight,
