@@ -34,7 +34,14 @@ void MotionSettings::validate() const {
   if (!(settleSeconds >= 0.0))
     throw UsageError("the full frame's delay must be 0 s or more");
   Style probe;
-  applyOverrides(probe, overrides);  // names a key that is not the style's
+  try {
+    applyOverrides(probe, overrides);
+  } catch (const UsageError& e) {
+    // Named as the viewer's option, not pbpr-batch's --set.
+    std::string what = e.what();
+    if (what.rfind("--set", 0) == 0) what = "--motion-set" + what.substr(5);
+    throw UsageError(what);
+  }
 }
 
 MotionPolicy::MotionPolicy(bool enabled, double settleSeconds)
