@@ -154,8 +154,8 @@ TEST(Viewer, BenchmarkMotionPrintsMovingAndFullFrameLines) {
     args.insert(args.begin(), PBPR_VIEWER_EXE);
     return pbpr::test::runProcess(args, {}, 300.0);
   };
-  const std::vector<std::string> common{"builtin:sphere", "--benchmark-motion", "3", "--width",
-                                        "320",            "--height",           "240"};
+  const std::vector<std::string> common{
+      "builtin:sphere", "--benchmark-motion", "3", "--width", "320", "--height", "240"};
   std::vector<std::string> moving = common, full = common;
   moving.insert(moving.end(), {"--save-render", render, "--save-style", style});
   full.insert(full.end(), {"--no-motion", "--save-render", still});

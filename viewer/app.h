@@ -12,8 +12,8 @@
 #include <cstddef>
 #include <future>
 #include <glm/glm.hpp>
-#include <opencv2/core.hpp>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -83,12 +83,12 @@ struct App {
   FrameStats stats;
   double frameMs = 0.0;
   int screenshots = 0;
-  PathEditor path;  ///< the camera path recorded and played (the Path panel)
+  PathEditor path;        ///< the camera path recorded and played (the Path panel)
   MotionSettings motion;  ///< the moving frames (--no-motion, --motion-scale, --motion-set)
   MotionPolicy policy;    ///< moving, full or kept, frame by frame
   FrameKind lastKind = FrameKind::Kept;   ///< the last frame's
   FrameKind shownKind = FrameKind::Full;  ///< the render on screen: moving or full
-  int sceneRevision = 0;  ///< counts the clouds handed to the renderer
+  int sceneRevision = 0;                  ///< counts the clouds handed to the renderer
   /// The last full frame at the view's size (what --save-render writes);
   /// empty when none is shown.
   cv::Mat lastFull;

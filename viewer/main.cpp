@@ -38,7 +38,6 @@
 #include <pbpr/error.h>
 
 #include <CLI/CLI.hpp>
-#include <opencv2/imgproc.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -46,6 +45,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -81,9 +81,9 @@ struct Options {
   const CLI::Option* styleOption = nullptr;     ///< given: the path's style does not replace it
   int benchmarkMotion = 0;                      ///< --benchmark-motion N: orbit frames
   const CLI::Option* benchmarkOption = nullptr;
-  bool noMotion = false;                        ///< --no-motion: every frame in full
-  float motionScale = MotionSettings{}.scale;   ///< --motion-scale
-  std::vector<std::string> motionSet;           ///< --motion-set KEY=VALUE: the moving frames' keys
+  bool noMotion = false;                       ///< --no-motion: every frame in full
+  float motionScale = MotionSettings{}.scale;  ///< --motion-scale
+  std::vector<std::string> motionSet;          ///< --motion-set KEY=VALUE: the moving frames' keys
 };
 
 // The moving frames and their measurement (docs/viewer.md, "While the
@@ -102,16 +102,17 @@ void addMotionOptions(CLI::App& program, Options& o) {
                  "scale it up")
       ->check(CLI::Range(0.05f, 1.0f));
   program
-      .add_option("--motion-set", o.motionSet,
-                  "A style key set in the frames drawn while the camera moves, KEY=VALUE as "
-                  "pbpr-batch --set (repeatable; given, it replaces the default list: " +
-                      [] {
-                        std::string all;
-                        for (const std::string& k : MotionSettings::defaultMotionOverrides())
-                          all += (all.empty() ? "" : " ") + k;
-                        return all;
-                      }() +
-                      ")")
+      .add_option(
+          "--motion-set", o.motionSet,
+          "A style key set in the frames drawn while the camera moves, KEY=VALUE as "
+          "pbpr-batch --set (repeatable; given, it replaces the default list: " +
+              [] {
+                std::string all;
+                for (const std::string& k : MotionSettings::defaultMotionOverrides())
+                  all += (all.empty() ? "" : " ") + k;
+                return all;
+              }() +
+              ")")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
@@ -538,8 +539,8 @@ void configure(App& app, const Options& o, std::size_t addedKeys) {
 // --benchmark-motion's third line: the sizes and the moving frames' settings.
 std::string benchmarkSettingsLine(const App& app, const Layout& l) {
   std::ostringstream line;
-  line << "frame: view " << app.style.eibpr.width << " x " << app.style.eibpr.height
-       << " (window " << l.fbw << " x " << l.fbh << "), ";
+  line << "frame: view " << app.style.eibpr.width << " x " << app.style.eibpr.height << " (window "
+       << l.fbw << " x " << l.fbh << "), ";
   if (app.motion.enabled) {
     const Style moving = movingStyle(app.style, app.motion);
     line << "moving " << moving.eibpr.width << " x " << moving.eibpr.height << " (scale "
@@ -630,9 +631,8 @@ int run(const Options& o) {
     if (scripted && lastScriptedFrame(o, app, renderer, *context, layout, shown, script)) break;
     glfwSwapBuffers(window);
     if (script.benchmark && script.ran && app.hasCloud && !app.loader.busy())
-      script.benchmarkDone =
-          script.benchmark->frameDone(app.lastKind, steadySeconds(), app.policy.lastMove(),
-                                      app.frameMs);
+      script.benchmarkDone = script.benchmark->frameDone(app.lastKind, steadySeconds(),
+                                                         app.policy.lastMove(), app.frameMs);
   }
   stopImGui();
   if (script.failed) {

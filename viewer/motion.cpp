@@ -31,8 +31,7 @@ std::vector<std::string> MotionSettings::defaultMotionOverrides() {
 void MotionSettings::validate() const {
   if (!(scale > 0.0f && scale <= 1.0f))
     throw UsageError("--motion-scale must be in (0, 1], got " + std::to_string(scale));
-  if (!(settleSeconds >= 0.0))
-    throw UsageError("the full frame's delay must be 0 s or more");
+  if (!(settleSeconds >= 0.0)) throw UsageError("the full frame's delay must be 0 s or more");
   Style probe;
   try {
     applyOverrides(probe, overrides);
@@ -72,9 +71,9 @@ FrameKind MotionPolicy::next(double now, const std::string& cameraKey,
 
 std::string cameraKey(const Camera& c) {
   char text[512];
-  std::snprintf(text, sizeof text, "%a %a %a|%a %a %a|%a %a %a|%a|%a %a", c.eye.x, c.eye.y,
-                c.eye.z, c.target.x, c.target.y, c.target.z, double(c.up.x), double(c.up.y),
-                double(c.up.z), double(c.fovYDegrees), double(c.nearPlane), double(c.farPlane));
+  std::snprintf(text, sizeof text, "%a %a %a|%a %a %a|%a %a %a|%a|%a %a", c.eye.x, c.eye.y, c.eye.z,
+                c.target.x, c.target.y, c.target.z, double(c.up.x), double(c.up.y), double(c.up.z),
+                double(c.fovYDegrees), double(c.nearPlane), double(c.farPlane));
   return text;
 }
 
@@ -82,8 +81,8 @@ Style movingStyle(const Style& full, const MotionSettings& motion) {
   Style s = full;
   applyOverrides(s, motion.overrides);
   const int w = full.eibpr.width, h = full.eibpr.height;
-  const float scale = std::max({motion.scale, 16.0f / float(std::max(w, 1)),
-                                16.0f / float(std::max(h, 1))});
+  const float scale =
+      std::max({motion.scale, 16.0f / float(std::max(w, 1)), 16.0f / float(std::max(h, 1))});
   s.eibpr.width = std::max(1, std::min(w, static_cast<int>(std::lround(w * scale))));
   s.eibpr.height = std::max(1, std::min(h, static_cast<int>(std::lround(h * scale))));
   // Strokes sized in pixels keep their size on screen once scaled up.
@@ -132,8 +131,8 @@ std::string MotionBenchmark::movingLine() const {
       sorted.empty() ? 0 : static_cast<std::size_t>(std::ceil(0.95 * double(sorted.size()))) - 1;
   const double p95 = sorted.empty() ? 0.0 : sorted[rank];
   char text[160];
-  std::snprintf(text, sizeof text, "moving: mean %.1f ms, p95 %.1f ms, fps %.1f (%zu frames)",
-                mean, p95, mean > 0.0 ? 1000.0 / mean : 0.0, sorted.size());
+  std::snprintf(text, sizeof text, "moving: mean %.1f ms, p95 %.1f ms, fps %.1f (%zu frames)", mean,
+                p95, mean > 0.0 ? 1000.0 / mean : 0.0, sorted.size());
   return text;
 }
 

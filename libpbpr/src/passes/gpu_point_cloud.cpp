@@ -123,8 +123,8 @@ void GpuPointCloud::updateFrames(const std::vector<std::uint32_t>& ids,
     run.clear();
     for (std::uint32_t next = first; k < sorted.size() && sorted[k] == next; ++k, ++next) {
       const std::uint32_t i = sorted[k];
-      run.insert(run.end(), {normals[i].x, normals[i].y, normals[i].z, e1[i].x, e1[i].y, e1[i].z,
-                             density[i]});
+      run.insert(run.end(),
+                 {normals[i].x, normals[i].y, normals[i].z, e1[i].x, e1[i].y, e1[i].z, density[i]});
     }
     frames_.setSubData(GL_ARRAY_BUFFER, std::size_t(first) * 7 * sizeof(float), run.data(),
                        run.size() * sizeof(float));
