@@ -23,6 +23,7 @@ include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 include(PbprWarnings)
 include(PbprSanitizers)
+include(PbprBuildTime)
 include(PbprEmbedFiles)
 include(PbprPython)  # PBPR_PYTHON: on when pybind11 and the Python headers are found
 include(PbprHelpExports)

@@ -14,6 +14,7 @@ target_link_libraries(pbpr-bench PRIVATE pbpr_app pbpr::pbpr CLI11::CLI11 nlohma
 target_compile_definitions(pbpr-bench PRIVATE PBPR_BENCH_DATA_DIR="${PBPR_DATA_DIR}"
                                               PBPR_BENCH_SCRATCH_DIR="${PROJECT_BINARY_DIR}/bench-scratch")
 pbpr_warnings(pbpr-bench)
+pbpr_one_unit(pbpr-bench)
 install(TARGETS pbpr-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 pbpr_help_exports(pbpr-bench)
 

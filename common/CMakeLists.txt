@@ -8,3 +8,4 @@ add_library(pbpr_app STATIC main.cpp options.cpp gl_info_json.cpp turntable_came
 target_include_directories(pbpr_app PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(pbpr_app PUBLIC pbpr::pbpr CLI11::CLI11 nlohmann_json::nlohmann_json)
 pbpr_warnings(pbpr_app)
+pbpr_one_unit(pbpr_app)

@@ -19,6 +19,7 @@ pybind11_add_module(pbpr_python MODULE NO_EXTRAS
   src/front_door.cpp)
 target_link_libraries(pbpr_python PRIVATE pbpr::pbpr pbpr_app opencv_imgproc)
 pbpr_warnings(pbpr_python)
+pbpr_one_unit(pbpr_python)
 # Installed, the module finds libpbpr in the library folder by a path
 # relative to its own folder (the programs do the same with theirs).
 file(RELATIVE_PATH _pbpr_module_to_lib

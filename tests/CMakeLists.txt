@@ -56,6 +56,7 @@ function(pbpr_test name)
     target_link_libraries(${name} PRIVATE pbpr_test_support GTest::gtest_main)
   endif()
   pbpr_warnings(${name})
+  pbpr_test_code_options(${name})
 endfunction()
 
 pbpr_test(pbpr_unit_tests SOURCES test_unit.cpp test_builtin_scene.cpp test_builtin_dense.cpp

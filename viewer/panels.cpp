@@ -20,11 +20,12 @@
 #include "views.h"
 
 namespace pbpr::viewer {
-namespace {
 
 void tooltip(const char* text) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
 }
+
+namespace {
 
 template <typename E>
 bool combo(const char* label, E& value, const E* values, std::size_t count, const char* help) {

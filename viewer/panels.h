@@ -12,4 +12,7 @@ namespace pbpr::viewer {
 /// Draws the panels for this frame (between ImGui::NewFrame and Render).
 void panels(App& app, const Renderer& renderer);
 
+/// The text shown while the mouse rests on the last ImGui item.
+void tooltip(const char* text);
+
 }  // namespace pbpr::viewer

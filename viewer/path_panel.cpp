@@ -15,14 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "panels.h"
 #include "views.h"
 
 namespace pbpr::viewer {
 namespace {
-
-void tooltip(const char* text) {
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
-}
 
 // Runs an edit that may throw; its error goes to the panel's message.
 template <typename F>

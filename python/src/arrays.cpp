@@ -37,12 +37,6 @@ py::array copyOut(const cv::Mat& image) {
   return std::move(out);
 }
 
-std::string shapeText(const py::array& a) {
-  std::string s = "(";
-  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
-  return s + (a.ndim() == 1 ? ",)" : ")");
-}
-
 // A numpy image as a cv::Mat in OpenCV's order (RGB(A) -> BGR(A)).
 cv::Mat fromNumpy(const py::object& in) {
   if (!py::isinstance<py::array>(in)) {
@@ -115,6 +109,16 @@ void checkDepthFitsFormat(const std::string& path, int depth, const std::string&
 }
 
 }  // namespace
+
+std::string shapeText(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+py::tuple tupleOf(const glm::dvec3& v) {
+  return py::make_tuple(v.x, v.y, v.z);
+}
 
 py::array toNumpy(const cv::Mat& image) {
   switch (image.depth()) {

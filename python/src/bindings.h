@@ -13,6 +13,7 @@
 #include <pbpr/point_cloud.h>
 #include <pbpr/style.h>
 
+#include <glm/vec3.hpp>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
@@ -37,6 +38,12 @@ using CloudPtr = std::shared_ptr<const PointCloud>;
 /// one channel -> H x W; float32 channels as stored (an AOV's x, y, z).
 /// Needs the GIL.
 py::array toNumpy(const cv::Mat& image);
+
+/// A numpy array's shape as Python writes a tuple: "(3,)", "(10, 3)".
+std::string shapeText(const py::array& a);
+
+/// A vector as a Python tuple (x, y, z).
+py::tuple tupleOf(const glm::dvec3& v);
 
 /// The library reports a missing or unreadable file as pbpr::Error; Python
 /// code expects OSError. Raises FileNotFoundError, IsADirectoryError or

@@ -42,10 +42,6 @@ struct PyCameraPath {
   std::string file;
 };
 
-py::tuple tupleOf(const glm::dvec3& v) {
-  return py::make_tuple(v.x, v.y, v.z);
-}
-
 // Degrees of a key's field of view, kept in double as a path file's are.
 double keyFovArg(const py::handle& obj, const std::string& name) {
   const double fov = numberArg(obj, name.c_str());

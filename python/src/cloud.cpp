@@ -23,14 +23,6 @@
 namespace pbpr::python {
 namespace {
 
-std::string shapeText(const py::array& a) {
-  std::ostringstream s;
-  s << "(";
-  for (py::ssize_t i = 0; i < a.ndim(); ++i) s << (i ? ", " : "") << a.shape(i);
-  s << (a.ndim() == 1 ? ",)" : ")");
-  return s.str();
-}
-
 std::string dtypeText(const py::array& a) {
   return py::str(a.dtype()).cast<std::string>();
 }

@@ -23,10 +23,6 @@
 namespace pbpr::python {
 namespace {
 
-py::tuple tupleOf(const glm::dvec3& v) {
-  return py::make_tuple(v.x, v.y, v.z);
-}
-
 Camera makeCamera(const py::object& eye, const py::object& target, const py::object& up,
                   const py::object& fov) {
   Camera c;
