@@ -165,7 +165,7 @@ TEST(Viewer, BenchmarkMotionPrintsMovingAndFullFrameLines) {
   const std::regex lines(
       "moving: mean [0-9.]+ ms, p95 [0-9.]+ ms, fps [0-9.]+ \\(3 frames\\)\n"
       "full frame: [0-9]+\\.[0-9]{3} s after the input stopped\n"
-      "frame: view 160 x 240 \\(window 320 x 240\\), moving 48 x 72 \\(scale 0.3, "
+      "frame: view 160 x 240 \\(window 320 x 240\\), moving 32 x 48 \\(scale 0.2, "
       "painterly.layers=1, [^)]*\\), 100000 points\n");
   EXPECT_TRUE(std::regex_match(r.out, lines)) << r.out;
   const pbpr::test::ProcessResult s = viewer(full);

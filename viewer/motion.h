@@ -29,7 +29,7 @@ const char* toString(FrameKind kind);
 /// The moving frames' settings (--no-motion, --motion-scale, --motion-set).
 struct MotionSettings {
   bool enabled = true;  ///< false: every render is a full frame
-  float scale = 0.3f;   ///< the moving frame's target, a fraction of the view's width and height
+  float scale = 0.2f;   ///< the moving frame's target, a fraction of the view's width and height
   double settleSeconds = 0.15;  ///< the full frame comes this long after the camera last moved
   /// Style keys set in moving frames ("key=value", as pbpr-batch --set).
   std::vector<std::string> overrides = defaultMotionOverrides();
