@@ -17,28 +17,19 @@
 
 #include "image_compare.h"
 #include "run_process.h"
+#include "viewer_process.h"
 
 namespace fs = std::filesystem;
+using pbpr::test::outputPath;
 using pbpr::test::ProcessResult;
 using pbpr::test::runProcess;
-
-namespace {
-std::string out(const std::string& n) {
-  return (fs::path(pbpr::test::outputDir()) / n).string();
-}
-
-ProcessResult viewer(std::vector<std::string> args) {
-  // Run directly: the exit code and the output are pbpr-viewer's own.
-  args.insert(args.begin(), PBPR_VIEWER_EXE);
-  return runProcess(args, {}, 300.0);
-}
-}  // namespace
+using pbpr::test::runViewer;
 
 TEST(Viewer, ScreenshotShowsTheObjectAndThePanel) {
-  const std::string shot = out("viewer_shot.png");
+  const std::string shot = outputPath("viewer_shot.png");
   fs::remove(shot);
-  const ProcessResult r = viewer({"builtin:scene", "--frames", "3", "--screenshot", shot, "--width",
-                                  "800", "--height", "600"});
+  const ProcessResult r = runViewer({"builtin:scene", "--frames", "3", "--screenshot", shot,
+                                     "--width", "800", "--height", "600"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const cv::Mat img = cv::imread(shot);
   ASSERT_FALSE(img.empty());
@@ -66,10 +57,10 @@ TEST(Viewer, ALargeCloudShowsAFirstLevelThenTheWhole) {
   // Above 2 M points the loading thread hands over a first level (every
   // k-th point) before the whole cloud is prepared; the scripted
   // screenshot waits for the whole one.
-  const std::string shot = out("viewer_large.png");
+  const std::string shot = outputPath("viewer_large.png");
   fs::remove(shot);
-  const ProcessResult r = viewer({"builtin:dense:2500000", "--frames", "2", "--screenshot", shot,
-                                  "--width", "640", "--height", "480"});
+  const ProcessResult r = runViewer({"builtin:dense:2500000", "--frames", "2", "--screenshot", shot,
+                                     "--width", "640", "--height", "480"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.err.find("first level of"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("2500000 points)"), std::string::npos) << r.err;
@@ -83,13 +74,14 @@ TEST(Viewer, ALargeCloudShowsAFirstLevelThenTheWhole) {
 TEST(Viewer, ACopcFileStreamsWithItsNodeCount) {
   // One .copc.laz is streamed: frames draw while its nodes arrive, and the
   // scripted run's last line says how many of the wanted nodes are in.
-  const std::string copc = out("viewer_stream.copc.laz"), shot = out("viewer_stream.png");
+  const std::string copc = outputPath("viewer_stream.copc.laz"),
+                    shot = outputPath("viewer_stream.png");
   const ProcessResult made =
       runProcess({PBPR_BATCH_EXE, "convert", "builtin:dense:300000", "-o", copc});
   ASSERT_EQ(made.exitCode, 0) << made.err;
   fs::remove(shot);
-  const ProcessResult r = viewer({copc, "--frames", "20", "--save-render", shot, "--width", "640",
-                                  "--height", "480", "--memory-limit", "256M"});
+  const ProcessResult r = runViewer({copc, "--frames", "20", "--save-render", shot, "--width",
+                                     "640", "--height", "480", "--memory-limit", "256M"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.err.find("300000 points)"), std::string::npos) << r.err;
   const bool counted = r.err.find("pbpr-viewer: streaming ") != std::string::npos ||
@@ -104,11 +96,12 @@ TEST(Viewer, ACopcFileStreamsWithItsNodeCount) {
 }
 
 TEST(Viewer, SavedPresetRendersTheSameInPbprBatch) {
-  const std::string style = out("viewer_style.json"), render = out("viewer_render.png"),
-                    batch = out("viewer_batch.png");
+  const std::string style = outputPath("viewer_style.json"),
+                    render = outputPath("viewer_render.png"),
+                    batch = outputPath("viewer_batch.png");
   const ProcessResult r =
-      viewer({"builtin:scene", "--frames", "2", "--save-style", style, "--save-render", render,
-              "--width", "480", "--height", "360", "--style", "impasto"});
+      runViewer({"builtin:scene", "--frames", "2", "--save-style", style, "--save-render", render,
+                 "--width", "480", "--height", "360", "--style", "impasto"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const ProcessResult b =
       runProcess({PBPR_BATCH_EXE, "render", "builtin:scene", "--style", style, "-o", batch});
@@ -127,12 +120,12 @@ TEST(Viewer, SavedPresetRendersTheSameInPbprBatch) {
 // --palette-from: the style the viewer saves carries the palette and paints
 // as pbpr-batch does; an image that is not there exits 1 naming it.
 TEST(Viewer, PaletteFromAPaintingIsSavedAndPaintsAsInPbprBatch) {
-  const std::string style = out("viewer_palette_style.json"),
-                    render = out("viewer_palette_render.png"),
-                    batch = out("viewer_palette_batch.png");
+  const std::string style = outputPath("viewer_palette_style.json"),
+                    render = outputPath("viewer_palette_render.png"),
+                    batch = outputPath("viewer_palette_batch.png");
   const ProcessResult r =
-      viewer({"builtin:scene", "--frames", "2", "--save-style", style, "--save-render", render,
-              "--width", "480", "--height", "360", "--palette-from", "harvest"});
+      runViewer({"builtin:scene", "--frames", "2", "--save-style", style, "--save-render", render,
+                 "--width", "480", "--height", "360", "--palette-from", "harvest"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const ProcessResult b =
       runProcess({PBPR_BATCH_EXE, "render", "builtin:scene", "--style", style, "-o", batch});
@@ -143,14 +136,14 @@ TEST(Viewer, PaletteFromAPaintingIsSavedAndPaintsAsInPbprBatch) {
   EXPECT_LT(d.failingFraction, 0.01);
   EXPECT_GT(d.ssim, 0.98);
   const ProcessResult bad =
-      viewer({"builtin:scene", "--frames", "2", "--palette-from", "/no/such/painting.png"});
+      runViewer({"builtin:scene", "--frames", "2", "--palette-from", "/no/such/painting.png"});
   EXPECT_EQ(bad.exitCode, 1) << bad.err;
   EXPECT_NE(bad.err.find("/no/such/painting.png: no such file"), std::string::npos) << bad.err;
 }
 
 TEST(Viewer, FailedLoadExits1) {
   const ProcessResult r =
-      viewer({"/no/such/scan.ply", "--frames", "2", "--screenshot", out("never.png")});
+      runViewer({"/no/such/scan.ply", "--frames", "2", "--screenshot", outputPath("never.png")});
   EXPECT_EQ(r.exitCode, 1) << r.err;
   EXPECT_NE(r.err.find("/no/such/scan.ply"), std::string::npos) << r.err;
 }
@@ -170,15 +163,15 @@ std::string sphereFile(const std::string& name, double scale) {
         glm::vec3(r * glm::dvec3(std::cos(theta) * std::sin(phi), std::sin(theta) * std::sin(phi),
                                  std::cos(phi))));
   }
-  const std::string path = out(name);
+  const std::string path = outputPath(name);
   pbpr::writePointCloudPly(path, cloud);
   return path;
 }
 
 cv::Mat viewerRender(const std::string& input, const std::string& png) {
-  const std::string render = out(png);
+  const std::string render = outputPath(png);
   fs::remove(render);
-  const ProcessResult r = viewer(
+  const ProcessResult r = runViewer(
       {input, "--frames", "2", "--save-render", render, "--width", "320", "--height", "240"});
   EXPECT_EQ(r.exitCode, 0) << input << ": " << r.err;
   return cv::imread(render);
@@ -210,7 +203,7 @@ TEST(Viewer, AnE57FileShowsAsItsPointsDo) {
   if (pbpr::test::dataDir().empty() || !fs::exists(e57)) GTEST_SKIP() << "shared data not found";
   pbpr::LoadOptions options;
   options.computeSamplingInterval = false;
-  const std::string ply = out("viewer_e57_twin.ply");
+  const std::string ply = outputPath("viewer_e57_twin.ply");
   pbpr::writePointCloudPly(ply, pbpr::loadInputs({e57}, options));
   const cv::Mat fromE57 = viewerRender(e57, "viewer_e57.png");
   const cv::Mat fromPly = viewerRender(ply, "viewer_e57_twin.png");
@@ -229,8 +222,9 @@ TEST(Viewer, AFlatCloudAndALineShowAndOnePointIsRefusedNamingIt) {
     flat.positions.push_back({i % 60 / 30.0f - 1, i / 60 / 30.0f - 1, 0.5f});
   for (int i = 0; i < 300; ++i) line.positions.push_back(glm::vec3(1, 2, 3) * (i / 299.0f));
   one.positions.push_back({1.0f, 2.0f, 3.0f});
-  const std::string flatFile = out("viewer_flat.ply"), lineFile = out("viewer_line.ply"),
-                    oneFile = out("viewer_one.ply");
+  const std::string flatFile = outputPath("viewer_flat.ply"),
+                    lineFile = outputPath("viewer_line.ply"),
+                    oneFile = outputPath("viewer_one.ply");
   pbpr::writePointCloudPly(flatFile, flat);
   pbpr::writePointCloudPly(lineFile, line);
   pbpr::writePointCloudPly(oneFile, one);
@@ -243,9 +237,9 @@ TEST(Viewer, AFlatCloudAndALineShowAndOnePointIsRefusedNamingIt) {
   }
   // One point rendered the canvas alone; the status window (and a scripted
   // run's stderr) names the file and what the points effect does.
-  const std::string render = out("viewer_one.png");
+  const std::string render = outputPath("viewer_one.png");
   fs::remove(render);
-  const ProcessResult r = viewer({oneFile, "--frames", "2", "--save-render", render});
+  const ProcessResult r = runViewer({oneFile, "--frames", "2", "--save-render", render});
   EXPECT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.err.find(oneFile + ": 1 point: the surface effects"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(render));

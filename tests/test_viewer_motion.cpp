@@ -11,7 +11,6 @@
 #include <pbpr/style.h>
 
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
@@ -20,18 +19,11 @@
 #include "image_compare.h"
 #include "motion.h"
 #include "run_process.h"
+#include "viewer_process.h"
 
-namespace fs = std::filesystem;
+using pbpr::test::outputPath;
 using pbpr::viewer::FrameKind;
 using pbpr::viewer::MotionPolicy;
-
-namespace {
-
-std::string out(const std::string& n) {
-  return (fs::path(pbpr::test::outputDir()) / n).string();
-}
-
-}  // namespace
 
 TEST(ViewerMotion, TheFirstFrameIsFullAndAStillOneIsKept) {
   MotionPolicy policy(true, 0.15);
@@ -148,18 +140,15 @@ TEST(ViewerMotion, TheBenchmarkTimesTheMovingFramesAndTheWaitForTheFullOne) {
 // viewer saved, and a --no-motion run's, pixel for pixel (one pipeline on
 // one driver: no tolerance).
 TEST(Viewer, BenchmarkMotionPrintsMovingAndFullFrameLines) {
-  const std::string render = out("motion_full.png"), style = out("motion_style.json"),
-                    still = out("motion_no_motion.png"), batch = out("motion_batch.png");
-  const auto viewer = [](std::vector<std::string> args) {
-    args.insert(args.begin(), PBPR_VIEWER_EXE);
-    return pbpr::test::runProcess(args, {}, 300.0);
-  };
+  const std::string render = outputPath("motion_full.png"), style = outputPath("motion_style.json"),
+                    still = outputPath("motion_no_motion.png"),
+                    batch = outputPath("motion_batch.png");
   const std::vector<std::string> common{
       "builtin:sphere", "--benchmark-motion", "3", "--width", "320", "--height", "240"};
   std::vector<std::string> moving = common, full = common;
   moving.insert(moving.end(), {"--save-render", render, "--save-style", style});
   full.insert(full.end(), {"--no-motion", "--save-render", still});
-  const pbpr::test::ProcessResult r = viewer(moving);
+  const pbpr::test::ProcessResult r = pbpr::test::runViewer(moving);
   ASSERT_EQ(r.exitCode, 0) << r.err;
   std::cout << r.out;
   const std::regex lines(
@@ -168,7 +157,7 @@ TEST(Viewer, BenchmarkMotionPrintsMovingAndFullFrameLines) {
       "frame: view 160 x 240 \\(window 320 x 240\\), moving 32 x 48 \\(scale 0.2, "
       "painterly.layers=1, [^)]*\\), 100000 points\n");
   EXPECT_TRUE(std::regex_match(r.out, lines)) << r.out;
-  const pbpr::test::ProcessResult s = viewer(full);
+  const pbpr::test::ProcessResult s = pbpr::test::runViewer(full);
   ASSERT_EQ(s.exitCode, 0) << s.err;
   EXPECT_NE(s.out.find("moving frames in full (--no-motion)"), std::string::npos) << s.out;
   const pbpr::test::ProcessResult b = pbpr::test::runProcess(

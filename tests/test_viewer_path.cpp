@@ -20,21 +20,17 @@
 #include "image_compare.h"
 #include "path_player.h"
 #include "run_process.h"
+#include "viewer_process.h"
 
 namespace fs = std::filesystem;
 using pbpr::test::ProcessResult;
 using pbpr::test::runProcess;
+using pbpr::test::runViewer;
 
 namespace {
 
 std::string scratch(const std::string& name) {
   return (fs::path(pbpr::test::scratchDir("viewer_path")) / name).string();
-}
-
-ProcessResult viewer(std::vector<std::string> args) {
-  // Run directly: the exit code and the output are pbpr-viewer's own.
-  args.insert(args.begin(), PBPR_VIEWER_EXE);
-  return runProcess(args, {}, 300.0);
 }
 
 // Three keys from the scripted viewer, 1.5 s apart, in the impasto style
@@ -49,27 +45,27 @@ const Recorded& recordedPath() {
   if (!r.path.empty()) return r;
   r.path = scratch("recorded.json");
   r.lastView = scratch("recorded_last_view.json");
-  const ProcessResult p = viewer({"builtin:scene",
-                                  "--style",
-                                  "impasto",
-                                  "--add-key",
-                                  "0,12,1",
-                                  "--add-key",
-                                  "50,25,0.8",
-                                  "--add-key",
-                                  "110,35,0.65",
-                                  "--key-spacing",
-                                  "1.5",
-                                  "--frames",
-                                  "1",
-                                  "--save-path",
-                                  r.path,
-                                  "--save-style",
-                                  r.lastView,
-                                  "--width",
-                                  "480",
-                                  "--height",
-                                  "320"});
+  const ProcessResult p = runViewer({"builtin:scene",
+                                     "--style",
+                                     "impasto",
+                                     "--add-key",
+                                     "0,12,1",
+                                     "--add-key",
+                                     "50,25,0.8",
+                                     "--add-key",
+                                     "110,35,0.65",
+                                     "--key-spacing",
+                                     "1.5",
+                                     "--frames",
+                                     "1",
+                                     "--save-path",
+                                     r.path,
+                                     "--save-style",
+                                     r.lastView,
+                                     "--width",
+                                     "480",
+                                     "--height",
+                                     "320"});
   EXPECT_EQ(p.exitCode, 0) << p.err;
   EXPECT_NE(p.err.find("wrote " + r.path + " (3 keys, 3 s)"), std::string::npos) << p.err;
   return r;
@@ -152,8 +148,8 @@ TEST(ViewerPath, ViewerAtAPathTimeIsBatchFramePixelForPixel) {
   for (const auto& [time, frame] : cases) {
     const std::string render = scratch("viewer_at_" + time + ".png");
     const ProcessResult v =
-        viewer({"builtin:scene", "--camera-path", r.path, "--path-time", time, "--frames", "2",
-                "--save-render", render, "--width", "480", "--height", "320"});
+        runViewer({"builtin:scene", "--camera-path", r.path, "--path-time", time, "--frames", "2",
+                   "--save-render", render, "--width", "480", "--height", "320"});
     ASSERT_EQ(v.exitCode, 0) << v.err;
     views.push_back(cv::imread(render));
     ASSERT_FALSE(views.back().empty()) << render;
@@ -177,20 +173,22 @@ TEST(ViewerPath, ViewerAtAPathTimeIsBatchFramePixelForPixel) {
 }
 
 TEST(ViewerPath, BadPathOptionsAreRefusedNamingThem) {
-  const ProcessResult noPath = viewer({"builtin:sphere", "--path-time", "1", "--frames", "1"});
+  const ProcessResult noPath = runViewer({"builtin:sphere", "--path-time", "1", "--frames", "1"});
   EXPECT_EQ(noPath.exitCode, 2) << noPath.err;
   EXPECT_NE(noPath.err.find("--path-time needs a path"), std::string::npos) << noPath.err;
-  const ProcessResult badKey = viewer({"builtin:sphere", "--add-key", "10,95,1", "--frames", "1"});
+  const ProcessResult badKey =
+      runViewer({"builtin:sphere", "--add-key", "10,95,1", "--frames", "1"});
   EXPECT_EQ(badKey.exitCode, 2) << badKey.err;
   EXPECT_NE(badKey.err.find("--add-key expects YAW,PITCH,ZOOM"), std::string::npos) << badKey.err;
   const std::string bad = scratch("bad_path.json");
   std::ofstream(bad) << R"({"keys": [{"eye": [0, 0, 0], "target": [0, 0, 0]}]})";
-  const ProcessResult badFile = viewer({"builtin:sphere", "--camera-path", bad, "--frames", "1"});
+  const ProcessResult badFile =
+      runViewer({"builtin:sphere", "--camera-path", bad, "--frames", "1"});
   EXPECT_EQ(badFile.exitCode, 1) << badFile.err;
   EXPECT_NE(badFile.err.find(bad), std::string::npos) << badFile.err;
   EXPECT_NE(badFile.err.find("key 0"), std::string::npos) << badFile.err;
-  const ProcessResult late = viewer({"builtin:sphere", "--add-key", "0,12,1", "--add-key",
-                                     "40,12,1", "--path-time", "1.5", "--frames", "1"});
+  const ProcessResult late = runViewer({"builtin:sphere", "--add-key", "0,12,1", "--add-key",
+                                        "40,12,1", "--path-time", "1.5", "--frames", "1"});
   EXPECT_EQ(late.exitCode, 2) << late.err;
   EXPECT_NE(late.err.find("--path-time 1.5 is outside the path (0 to 1 s)"), std::string::npos)
       << late.err;

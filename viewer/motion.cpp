@@ -91,10 +91,6 @@ Style movingStyle(const Style& full, const MotionSettings& motion) {
   return s;
 }
 
-}  // namespace pbpr::viewer
-
-namespace pbpr::viewer {
-
 MotionBenchmark::MotionBenchmark(int movingFrames, float degreesPerFrame)
     : frames_(movingFrames), degrees_(degreesPerFrame) {}
 

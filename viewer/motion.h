@@ -76,10 +76,6 @@ std::string cameraKey(const Camera& camera);
 /// times the scale (at least 16 pixels a side, the aspect kept).
 Style movingStyle(const Style& full, const MotionSettings& motion);
 
-}  // namespace pbpr::viewer
-
-namespace pbpr::viewer {
-
 /// --benchmark-motion N: after a first, still frame, N frames each turning
 /// the orbit as a drag does, then still frames until the full frame is
 /// shown. It times each moving frame from the end of the frame before it

@@ -45,6 +45,10 @@ std::string outputDir() {
   return d.string();
 }
 
+std::string outputPath(const std::string& name) {
+  return (fs::path(outputDir()) / name).string();
+}
+
 std::string scratchDir(const std::string& name) {
   static std::mutex mutex;
   static std::map<std::string, std::string> made;

@@ -50,6 +50,9 @@ ImageDiff diffImages(const cv::Mat& actual, const cv::Mat& expected, int pixelTh
 /// Where tests write what they make: <build>/tests/output (created).
 std::string outputDir();
 
+/// The file NAME in outputDir().
+std::string outputPath(const std::string& name);
+
 /// An empty folder <build>/tests/output/NAME, made anew on first use in
 /// this process (later calls return the same one).
 std::string scratchDir(const std::string& name);
