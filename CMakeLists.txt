@@ -31,6 +31,16 @@ include(PbprHelpExports)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET osmesa)
+# libOSMesa is loaded when the first OSMesa context is made
+# (context_osmesa.cpp), by its soname: the library's real file name cut after
+# its major version (libOSMesa.so.8.0.0 -> libOSMesa.so.8).
+get_filename_component(_pbpr_osmesa_file "${pkgcfg_lib_OSMesa_OSMesa}" REALPATH)
+get_filename_component(_pbpr_osmesa_file "${_pbpr_osmesa_file}" NAME)
+string(REGEX MATCH "^lib[^.]+\\.so\\.[0-9]+" PBPR_OSMESA_LIBRARY "${_pbpr_osmesa_file}")
+if(NOT PBPR_OSMESA_LIBRARY)
+  set(PBPR_OSMESA_LIBRARY "${_pbpr_osmesa_file}")
+endif()
+message(STATUS "OSMesa, loaded at the first OSMesa context: ${PBPR_OSMESA_LIBRARY}")
 find_package(glfw3 3.3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio quality)

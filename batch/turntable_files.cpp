@@ -14,9 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <random>
 
 #include "cli_util.h"
@@ -108,41 +106,6 @@ cv::Mat contactSheet(const std::vector<std::string>& frames, int columns, int th
         sheet(cv::Rect(c * thumbWidth, r * thumbHeight, thumbs[i].cols, thumbs[i].rows)));
   }
   return sheet;
-}
-
-// The frames as a video through OpenCV's VideoWriter (mp4v for .mp4, MJPG
-// for .avi), written under a temporary name and renamed into place.
-void writeVideo(const std::vector<std::string>& frames, const std::string& path, double fps) {
-  if (frames.empty()) throw Error(path + ": no frames for the video");
-  const cv::Mat first = tryReadImage(frames.front(), cv::IMREAD_COLOR);
-  if (first.empty()) throw Error(frames.front() + ": cannot read this frame for the video");
-  const std::string ext = lowerExtension(path);
-  const int fourcc = ext == ".avi" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
-                                   : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-  const fs::path tmp = temporaryBeside(path).string() + ext;  // the encoder goes by the extension
-  cv::VideoWriter writer(tmp.string(), fourcc, fps, first.size());
-  if (!writer.isOpened()) {
-    throw Error(
-        path + ": OpenCV's VideoWriter could not open an encoder for " + ext +
-        " (this OpenCV build may lack FFmpeg; use --contact-sheet or encode the PNGs yourself)");
-  }
-  std::error_code ec;
-  for (const std::string& f : frames) {
-    const cv::Mat img = tryReadImage(f, cv::IMREAD_COLOR);
-    if (img.empty() || img.size() != first.size()) {
-      writer.release();
-      fs::remove(tmp, ec);
-      throw Error(f + ": cannot add this frame to the video");
-    }
-    writer.write(img);
-  }
-  writer.release();
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    const std::string why = ec.message();
-    fs::remove(tmp, ec);
-    throw Error(path + ": cannot move the finished video into place: " + why);
-  }
 }
 
 void writeFileAtomically(const fs::path& path, const std::string& bytes, const std::string& what) {

@@ -38,8 +38,4 @@ std::vector<std::filesystem::path> removeTemporaryFiles(const std::filesystem::p
 /// `thumbWidth` pixels wide; throws pbpr::Error naming a frame it cannot read.
 cv::Mat contactSheet(const std::vector<std::string>& frames, int columns, int thumbWidth);
 
-/// The frames as a video through OpenCV's VideoWriter (mp4v for .mp4,
-/// MJPG for .avi); throws pbpr::Error when no encoder opens.
-void writeVideo(const std::vector<std::string>& frames, const std::string& path, double fps);
-
 }  // namespace pbpr::cli

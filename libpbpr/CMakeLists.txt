@@ -121,6 +121,8 @@ add_library(pbpr SHARED
   src/painterly/style_fields.cpp
   src/painterly/coherence.cpp
   src/sys/memory.cpp
+  src/sys/module.cpp
+  src/modules/pcl_calls.cpp
   src/stream/node_cache.cpp
   src/stream/node_selection.cpp
   src/stream/streamed_cloud.cpp
@@ -186,18 +188,16 @@ add_library(pbpr SHARED
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/generated/assets_embedded.cpp"
 )
-add_library(pbpr::pbpr ALIAS pbpr)
 if(PBPR_SANITIZE STREQUAL "address")
   # LeakSanitizer's check before oneTBB's clean-up (the file says why).
   target_sources(pbpr PRIVATE src/sys/early_leak_check.cpp)
 endif()
 
-# PCL stays behind two translation units (its headers are slow to compile):
-# an object library of their own, so that they build in parallel with the
-# rest and PCL's include paths reach nothing else.
-add_library(pbpr_pcl OBJECT
-  src/io/formats/pcl/pcl_readers.cpp
-  src/processing/pcl_processing.cpp)
+# PCL stays behind a few translation units (its headers are slow to
+# compile): the kd-tree work the library does itself in an object library of
+# its own, so that it builds in parallel with the rest and PCL's include
+# paths reach nothing else, and the rest in the PCL module below.
+add_library(pbpr_pcl OBJECT src/processing/pcl_neighbours.cpp)
 target_include_directories(pbpr_pcl PRIVATE include "${CMAKE_CURRENT_BINARY_DIR}/generated" src)
 target_include_directories(pbpr_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(pbpr_pcl PRIVATE ${PCL_DEFINITIONS})
@@ -225,17 +225,63 @@ target_link_libraries(pbpr
     opencv_core
   PRIVATE
     pbpr_glad
-    ${PCL_LIBRARIES}
+    pcl_common
+    pcl_kdtree
     opencv_imgproc
-    opencv_imgcodecs
     nlohmann_json::nlohmann_json
     pugixml::pugixml
     OpenGL::EGL
-    PkgConfig::OSMesa
     glfw
     Threads::Threads
     ${CMAKE_DL_LIBS})
 pbpr_warnings(pbpr)
+# OSMesa's header only: the library is loaded at run time (context_osmesa.cpp).
+target_include_directories(pbpr SYSTEM PRIVATE ${OSMesa_INCLUDE_DIRS})
+set_property(SOURCE src/context/context_osmesa.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  "PBPR_OSMESA_LIBRARY=\"${PBPR_OSMESA_LIBRARY}\"")
+
+# The modules (src/sys/module.h): the parts with the heaviest dependencies,
+# shared objects loaded at their first use from pbpr/ beside libpbpr, in the
+# build tree as installed. Each links the library it is loaded into.
+function(pbpr_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;LIBRARIES;SYSTEM_INCLUDES;DEFINITIONS" ${ARGN})
+  add_library(pbpr_module_${name} MODULE ${M_SOURCES})
+  set_target_properties(pbpr_module_${name} PROPERTIES
+    PREFIX "lib"
+    OUTPUT_NAME "pbpr_${name}"
+    LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/pbpr"
+    INSTALL_RPATH "")
+  target_include_directories(pbpr_module_${name} PRIVATE src)
+  target_include_directories(pbpr_module_${name} SYSTEM PRIVATE ${M_SYSTEM_INCLUDES})
+  target_compile_definitions(pbpr_module_${name} PRIVATE ${M_DEFINITIONS})
+  target_link_libraries(pbpr_module_${name} PRIVATE pbpr ${M_LIBRARIES})
+  pbpr_warnings(pbpr_module_${name})
+  install(TARGETS pbpr_module_${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/pbpr)
+  set_property(GLOBAL APPEND PROPERTY PBPR_MODULES pbpr_module_${name})
+endfunction()
+
+# PLY, PCD and OBJ meshes through PCL, denoising, PCL's normals: pcl_io
+# brings VTK (~60 libraries), the filters and features their own.
+pbpr_module(pcl
+  SOURCES src/modules/pcl_module.cpp src/io/formats/pcl/pcl_readers.cpp
+          src/processing/pcl_denoise.cpp
+  LIBRARIES ${PCL_LIBRARIES}
+  SYSTEM_INCLUDES ${PCL_INCLUDE_DIRS}
+  DEFINITIONS ${PCL_DEFINITIONS})
+# OpenCV's image codecs (GDAL, GDCM and ~130 libraries) and video writer
+# (FFmpeg).
+pbpr_module(codecs
+  SOURCES src/modules/codecs_module.cpp
+  LIBRARIES opencv_imgcodecs opencv_videoio)
+
+# What builds with the library for a program to run: the library and its
+# modules. Everything in the project links pbpr::pbpr, this target, so that
+# building any one of them (the fuzz tree builds only its targets) builds
+# the modules it loads.
+add_library(pbpr_with_modules INTERFACE)
+target_link_libraries(pbpr_with_modules INTERFACE pbpr)
+add_dependencies(pbpr_with_modules pbpr_module_pcl pbpr_module_codecs)
+add_library(pbpr::pbpr ALIAS pbpr_with_modules)
 
 # Installation and the exported CMake package: find_package(pbpr) then link
 # pbpr::pbpr.

@@ -219,9 +219,11 @@ add_test(NAME turntable COMMAND pbpr_turntable_tests)
 set_tests_properties(turntable PROPERTIES LABELS "gl;cli" TIMEOUT 600)
 
 pbpr_test(pbpr_cli_tests SOURCES test_cli.cpp test_color_cli.cpp test_cli_messages.cpp
-          test_geo_cameras_cli.cpp test_cli_output.cpp test_splat_up_axis_cli.cpp)
+          test_geo_cameras_cli.cpp test_cli_output.cpp test_splat_up_axis_cli.cpp
+          test_modules.cpp)
 target_link_libraries(pbpr_cli_tests PRIVATE nlohmann_json::nlohmann_json pbpr_splat_scene)
-target_compile_definitions(pbpr_cli_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>")
+target_compile_definitions(pbpr_cli_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>"
+  PBPR_LIBRARY_FILE="$<TARGET_FILE:pbpr>" PBPR_LIBRARY_SONAME="$<TARGET_SONAME_FILE_NAME:pbpr>")
 add_dependencies(pbpr_cli_tests pbpr-batch)
 add_test(NAME cli COMMAND pbpr_cli_tests)
 

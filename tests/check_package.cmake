@@ -50,6 +50,8 @@ set(expected
   "./usr/lib/libpbpr\\.so\\.[0-9]+\\.[0-9]+\\.[0-9]+"
   "./usr/lib/libpbpr\\.so\\.[0-9]+ -> libpbpr\\.so\\.[0-9]+\\.[0-9]+\\.[0-9]+"
   "./usr/lib/libpbpr\\.so -> libpbpr\\.so\\.[0-9]+"
+  ./usr/lib/pbpr/libpbpr_pcl.so
+  ./usr/lib/pbpr/libpbpr_codecs.so
   ./usr/include/pbpr/renderer.h
   ./usr/include/pbpr/render.h
   ./usr/include/pbpr/platform/window.h
@@ -102,7 +104,7 @@ endforeach()
 # 4. Extracted: RUNPATHs, then a render with the package's own files.
 set(root "${WORK_DIR}/root")
 run(out "${DPKG_DEB}" -x "${debs}" "${root}")
-file(GLOB elves "${root}/usr/bin/*" "${root}/usr/lib/libpbpr.so.*.*.*"
+file(GLOB elves "${root}/usr/bin/*" "${root}/usr/lib/libpbpr.so.*.*.*" "${root}/usr/lib/pbpr/*.so"
      "${root}/usr/${PY_DIR}/pbpr/_pbpr*.so")
 get_filename_component(source_dir "${CMAKE_CURRENT_LIST_DIR}" DIRECTORY)
 foreach(elf IN LISTS elves)

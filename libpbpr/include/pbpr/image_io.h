@@ -1,10 +1,12 @@
 #pragma once
 // Writing images. Images leave the library as cv::Mat, top row first, in
-// OpenCV's channel order (BGR/BGRA).
+// OpenCV's channel order (BGR/BGRA). The codecs are OpenCV's, loaded at the
+// first image read or written (libpbpr_codecs.so, beside the library).
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
+#include <vector>
 
 namespace pbpr {
 
@@ -30,5 +32,12 @@ cv::Mat readImage(const std::string& path);
 /// The same, quietly: an empty image when the file is missing, incomplete
 /// or unreadable. `flags` as cv::imread's.
 cv::Mat tryReadImage(const std::string& path, int flags = cv::IMREAD_UNCHANGED);
+
+/// Encodes the image files `frames` (all of one size) as a video at `path`
+/// through OpenCV's VideoWriter: mp4v for .mp4, MJPG for .avi, `fps`
+/// frames a second. Written under a temporary name and renamed into place;
+/// throws pbpr::Error naming the frame or the file when a frame cannot be
+/// read or no encoder opens.
+void writeVideo(const std::vector<std::string>& frames, const std::string& path, double fps);
 
 }  // namespace pbpr

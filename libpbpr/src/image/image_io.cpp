@@ -14,28 +14,60 @@
 #include <random>
 #include <vector>
 
+#include "modules/codecs_module.h"
+
 namespace pbpr {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+std::string lowercase(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// The formats every OpenCV build writes in 8 bits (its own PNG, JPEG and
+// TIFF codecs): not probed.
+bool alwaysWritten(const std::string& ext) {
+  const std::string e = lowercase(ext);
+  return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".tif" || e == ".tiff";
+}
+
+// A name beside `path` no other process sharing the folder uses (shards on
+// other hosts, containers that all run as PID 1): the pid and a random
+// token, ending in `ext` (the codecs go by the extension).
+fs::path temporaryBeside(const fs::path& path, const std::string& ext) {
+  std::random_device entropy;
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  return dir / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                std::to_string(entropy()) + ext);
+}
+
+}  // namespace
 
 void checkImageOutputPath(const std::string& path) {
   const fs::path p(path);
   const std::string ext = p.extension().string();
   if (ext.empty()) throw UsageError(path + ": the file name needs an extension (.png, .tiff, ...)");
-  if (!cv::haveImageWriter(path))
-    throw UsageError(path + ": OpenCV cannot write '" + ext + "' files");
-  // A writer may exist and still refuse what is written here (8-bit
-  // colour; OpenEXR takes floats only): probed on one pixel, so -o x.exr
-  // fails before the rendering rather than after it.
-  bool encodes = false;
-  try {
-    std::vector<unsigned char> probe;
-    encodes = cv::imencode(ext, cv::Mat(1, 1, CV_8UC3, cv::Scalar::all(0)), probe);
-  } catch (const cv::Exception&) {
+  // Loaded here, so that an installation without it fails before the rendering.
+  const modules::CodecsModule& codecs = modules::codecs();
+  if (!alwaysWritten(ext)) {
+    if (!codecs.haveImageWriter(path))
+      throw UsageError(path + ": OpenCV cannot write '" + ext + "' files");
+    // A writer may exist and still refuse what is written here (8-bit
+    // colour; OpenEXR takes floats only): probed on one pixel, so -o x.exr
+    // fails before the rendering rather than after it.
+    bool encodes = false;
+    try {
+      std::vector<unsigned char> probe;
+      encodes = codecs.encode(ext, cv::Mat(1, 1, CV_8UC3, cv::Scalar::all(0)), probe, {});
+    } catch (const cv::Exception&) {
+    }
+    if (!encodes)
+      throw UsageError(path + ": OpenCV cannot write 8-bit images as '" + ext +
+                       "' (use .png or .tiff)");
   }
-  if (!encodes)
-    throw UsageError(path + ": OpenCV cannot write 8-bit images as '" + ext +
-                     "' (use .png or .tiff)");
   const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
@@ -56,13 +88,12 @@ void writeImage(const std::string& path, const cv::Mat& image) {
   // unless a compression is named: LZW, its choice for every other TIFF,
   // keeps the floats exact.
   std::vector<int> params;
-  std::string lower = ext;
-  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string lower = lowercase(ext);
   if (image.type() == CV_32FC3 && (lower == ".tif" || lower == ".tiff"))
     params = {cv::IMWRITE_TIFF_COMPRESSION, 5};  // COMPRESSION_LZW
   std::vector<unsigned char> bytes;
   try {
-    if (!cv::imencode(ext, image, bytes, params))
+    if (!modules::codecs().encode(ext, image, bytes, params))
       throw UsageError(path + ": OpenCV cannot encode " + ext);
   } catch (const cv::Exception& e) {
     throw UsageError(path + ": cannot encode this image as " + ext + " (" + e.err + ")");
@@ -72,11 +103,7 @@ void writeImage(const std::string& path, const cv::Mat& image) {
   std::error_code ec;
 
   // Write beside the target, then rename: readers see the whole file or none.
-  // Unique among processes that share the folder (shards on other hosts,
-  // containers that all run as PID 1): the pid and a random token.
-  std::random_device entropy;
-  const fs::path tmp = dir / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid()) +
-                              "-" + std::to_string(entropy()) + ext);
+  const fs::path tmp = temporaryBeside(p, ext);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw Error(path + ": cannot write in " + dir.string() + ": " + std::strerror(errno));
@@ -201,7 +228,7 @@ cv::Mat decodeFile(const std::string& path, int flags, std::string& why) {
   }
   cv::Mat m;
   try {
-    m = cv::imdecode(bytes, flags);
+    m = modules::codecs().decode(cv::Mat(bytes), flags);
   } catch (const cv::Exception& e) {
     why = "not an image OpenCV can read (" + e.err + ")";
     return {};
@@ -223,5 +250,46 @@ cv::Mat tryReadImage(const std::string& path, int flags) {
   std::string why;
   return decodeFile(path, flags, why);
 }
+
+void writeVideo(const std::vector<std::string>& frames, const std::string& path, double fps) {
+  if (frames.empty()) throw Error(path + ": no frames for the video");
+  const cv::Mat first = tryReadImage(frames.front(), cv::IMREAD_COLOR);
+  if (first.empty()) throw Error(frames.front() + ": cannot read this frame for the video");
+  const std::string ext = lowercase(fs::path(path).extension().string());
+  const fs::path tmp = temporaryBeside(path, ext);
+  std::unique_ptr<modules::VideoEncoder> video =
+      modules::codecs().openVideo(tmp.string(), ext == ".avi", fps, first.size());
+  if (!video) {
+    throw Error(
+        path + ": OpenCV's VideoWriter could not open an encoder for " + ext +
+        " (this OpenCV build may lack FFmpeg; use --contact-sheet or encode the PNGs yourself)");
+  }
+  std::error_code ec;
+  for (const std::string& f : frames) {
+    const cv::Mat img = tryReadImage(f, cv::IMREAD_COLOR);
+    if (img.empty() || img.size() != first.size()) {
+      video->release();
+      fs::remove(tmp, ec);
+      throw Error(f + ": cannot add this frame to the video");
+    }
+    video->write(img);
+  }
+  video->release();
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    fs::remove(tmp, ec);
+    throw Error(path + ": cannot move the finished video into place: " + why);
+  }
+}
+
+namespace modules {
+
+const CodecsModule& codecs() {
+  return sys::module<CodecsModule>("codecs", kCodecsModuleEntry,
+                                   "OpenCV codecs (images read or written, videos)");
+}
+
+}  // namespace modules
 
 }  // namespace pbpr

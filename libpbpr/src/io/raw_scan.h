@@ -32,12 +32,10 @@ struct RawScan {
   std::size_t droppedNonFinite = 0;
 };
 
-/// Silences PCL's console output (once per process).
-void quietPclConsole();
-
 /// PLY (ASCII or binary; Stanford range grids become rows/cols) and PCD
 /// (after our own header checks: PCL 1.13 crashes on some malformed files),
-/// through PCL. Throws pbpr::Error naming the file.
+/// through PCL, in its module (modules/pcl_module.h, loaded at the first
+/// call). Throws pbpr::Error naming the file.
 RawScan readPly(const std::string& path);
 RawScan readPcd(const std::string& path);
 

@@ -17,6 +17,7 @@
 
 #include "../assets.h"
 #include "../image/srgb.h"
+#include "../modules/codecs_module.h"
 
 namespace pbpr {
 
@@ -52,7 +53,7 @@ cv::Mat readExemplar(const std::string& image) {
   if (!embedded.empty()) {
     const cv::Mat bytes(1, static_cast<int>(embedded.size()), CV_8U,
                         const_cast<char*>(embedded.data()));
-    return cv::imdecode(bytes, cv::IMREAD_COLOR);
+    return modules::codecs().decode(bytes, cv::IMREAD_COLOR);
   }
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -65,7 +66,7 @@ cv::Mat readExemplar(const std::string& image) {
     throw Error("palette image " + image + ": not a regular file (a device or a pipe?)");
   }
   if (fs::file_size(image, ec) == 0 && !ec) throw Error("palette image " + image + ": empty file");
-  cv::Mat bgr = cv::imread(image, cv::IMREAD_COLOR);
+  cv::Mat bgr = modules::codecs().read(image, cv::IMREAD_COLOR);
   if (bgr.empty()) {
     throw Error("palette image " + image +
                 ": not an image that can be read (PNG, JPEG, TIFF, BMP, PPM, ...)");

@@ -1,7 +1,9 @@
 // The PCL side of reading scans: PLY, PCD and OBJ into pcl::PCLPointCloud2,
 // whose fields keep their file types (doubles stay doubles), then into a
 // RawScan. This is the one translation unit that includes PCL's io headers
-// (they take ~10 s to compile).
+// (they take ~10 s to compile). Part of the PCL module (libpbpr_pcl.so,
+// modules/pcl_module.h): pcl_io brings VTK, which only a process that reads
+// through PCL loads.
 #include <pbpr/error.h>
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
@@ -34,9 +36,12 @@
 #include "io/raw_scan.h"
 #include "io/read_context.h"
 #include "io/utf8_bom.h"
+#include "modules/pcl_module.h"
 #include "sys/memory.h"
 
 namespace pbpr::io {
+
+namespace {
 
 // PCL prints to the console; the library reports through exceptions and the
 // load report instead.
@@ -44,8 +49,6 @@ void quietPclConsole() {
   static std::once_flag once;
   std::call_once(once, [] { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); });
 }
-
-namespace {
 
 // PCL's readers take a path, and a file that starts with a UTF-8 byte order
 // mark is refused (PLY: "does not start with ply") or misread by them: they
@@ -290,7 +293,7 @@ void checkPclPcdMemory(const std::string& path, const PcdHeader& header) {
 
 }  // namespace
 
-RawScan readPly(const std::string& path) {
+RawScan readPlyWithPcl(const std::string& path) {
   quietPclConsole();
   const PlyHeader header = checkPlyFile(path);
   checkPclPlyColours(path, header);
@@ -315,7 +318,7 @@ RawScan readPly(const std::string& path) {
   return scan;
 }
 
-RawScan readPcd(const std::string& path) {
+RawScan readPcdWithPcl(const std::string& path) {
   quietPclConsole();
   checkPclPcdMemory(path, checkPcdFile(path));
   pcl::PCLPointCloud2 blob;
@@ -335,7 +338,7 @@ RawScan readPcd(const std::string& path) {
 
 namespace pbpr {
 
-TriangleMesh loadMesh(const std::string& path) {
+TriangleMesh loadMeshWithPcl(const std::string& path) {
   io::quietPclConsole();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such file");
