@@ -17,3 +17,17 @@ endfunction()
 function(pbpr_test_code_options target)
   target_compile_options(${target} PRIVATE -O1)
 endfunction()
+
+# pbpr_unity_batches(target SIZE n [SEPARATE file ...]): the target's
+# sources compile in batches of n files each (CMake's unity build): the
+# library's files share most of their headers (the standard library, glm,
+# OpenCV's core, nlohmann::json), parsed and instantiated once a batch
+# instead of once a file. The SEPARATE files compile on their own: the GL
+# layer and the contexts (the loader's header must come first in each), and
+# files whose file-local names would meet another file's in a batch.
+function(pbpr_unity_batches target)
+  cmake_parse_arguments(U "" "SIZE" "SEPARATE" ${ARGN})
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${U_SIZE})
+  set_source_files_properties(${U_SEPARATE} TARGET_DIRECTORY ${target}
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endfunction()

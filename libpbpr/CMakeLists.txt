@@ -188,6 +188,21 @@ add_library(pbpr SHARED
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/generated/assets_embedded.cpp"
 )
+# In batches (cmake/PbprBuildTime.cmake): a clean build of the library
+# compiles in about 0.6 of the time. PBPR_UNITY=OFF compiles file by file
+# (a change to one file then recompiles only it).
+option(PBPR_UNITY "Compile the library's files in batches" ON)
+if(PBPR_UNITY)
+  file(GLOB _pbpr_gl_files CONFIGURE_DEPENDS src/gl/*.cpp src/context/*.cpp)
+  # point14_items.cpp and e57_records.cpp: file-local helpers named as
+  # laz_file.cpp's and e57_pages.cpp's are.
+  pbpr_unity_batches(pbpr SIZE 16 SEPARATE
+    ${_pbpr_gl_files}
+    src/io/formats/laz/point14_items.cpp
+    src/io/formats/e57/e57_records.cpp
+    "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
+    "${CMAKE_CURRENT_BINARY_DIR}/generated/assets_embedded.cpp")
+endif()
 if(PBPR_SANITIZE STREQUAL "address")
   # LeakSanitizer's check before oneTBB's clean-up (the file says why).
   target_sources(pbpr PRIVATE src/sys/early_leak_check.cpp)

@@ -117,7 +117,7 @@ double discPoint(detail::SplitMix64& random, double& a, double& b) {
   }
 }
 
-std::uint8_t toByte(double v) {
+std::uint8_t unitToByte(double v) {
   return static_cast<std::uint8_t>(std::clamp(v, 0.0, 1.0) * 255.0 + 0.5);
 }
 
@@ -128,7 +128,7 @@ glm::u8vec3 surfaceColour(const glm::dvec3& u, double radius) {
   const glm::dvec3 low(0.80, 0.42, 0.25), high(0.22, 0.55, 0.62);
   glm::dvec3 c = low + (high - low) * t + 0.16 * u.z * glm::dvec3(0.9, 0.7, -0.4);
   c *= 0.85 + 1.2 * (radius - 1.0);
-  return {toByte(c.r), toByte(c.g), toByte(c.b)};
+  return {unitToByte(c.r), unitToByte(c.g), unitToByte(c.b)};
 }
 
 constexpr std::size_t kBlock = std::size_t{1} << 16;

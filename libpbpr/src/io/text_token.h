@@ -10,6 +10,16 @@
 
 namespace pbpr::io {
 
+/// Blank inside a line: every white space but '\n' (space, tab, CR, VT, FF).
+inline bool isBlank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
+
+/// Space, tab or CR: what separates the tokens of a PLY or PTX line.
+inline bool isSpaceTabOrReturn(char c) {
+  return c == ' ' || c == '\t' || c == '\r';
+}
+
 inline std::string printableToken(const char* begin, const char* end) {
   std::string out;
   for (const char* p = begin; p < end && out.size() < 24; ++p) {

@@ -269,7 +269,7 @@ constexpr std::array<Builtin, 3> kBuiltins{{
     {"dry", dryBrush},
 }};
 
-std::string builtinList() {
+std::string builtinBrushList() {
   std::string s;
   for (const Builtin& b : kBuiltins) s += (s.empty() ? "" : ", ") + std::string(b.name);
   return s;
@@ -348,7 +348,7 @@ cv::Mat makeBrush(const std::string& nameOrPath, int size) {
   const bool looksLikePath =
       nameOrPath.find('/') != std::string::npos || p.has_extension() || fs::exists(p, ec);
   if (nameOrPath.empty() || !looksLikePath) {
-    throw UsageError("unknown brush '" + nameOrPath + "': use one of " + builtinList() +
+    throw UsageError("unknown brush '" + nameOrPath + "': use one of " + builtinBrushList() +
                      " or the path of a PNG file");
   }
   return fileBrush(nameOrPath, size);

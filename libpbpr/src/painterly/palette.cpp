@@ -40,7 +40,7 @@ float labFInverse(float f) {
   return f > d ? f * f * f : 3.0f * d * d * (f - 4.0f / 29.0f);
 }
 
-std::string builtinList() {
+std::string builtinPaletteList() {
   std::string list;
   for (const std::string& n : builtinPaletteNames()) list += (list.empty() ? "" : ", ") + n;
   return list;
@@ -59,7 +59,7 @@ cv::Mat readExemplar(const std::string& image) {
   std::error_code ec;
   if (!fs::exists(image, ec)) {
     throw Error("palette image " + image +
-                ": no such file (nor a built-in exemplar: " + builtinList() + ")");
+                ": no such file (nor a built-in exemplar: " + builtinPaletteList() + ")");
   }
   if (fs::is_directory(image, ec)) throw Error("palette image " + image + ": is a folder");
   if (!fs::is_regular_file(image, ec)) {
@@ -179,8 +179,8 @@ Palette resolvePalette(const PaletteSettings& settings) {
   if (!settings.active()) return {};
   if (settings.image.empty()) {
     throw UsageError("painterly.palette.strength " + std::to_string(settings.strength) +
-                     " needs painterly.palette.image: a built-in exemplar (" + builtinList() +
-                     ") or an image file (--palette-from)");
+                     " needs painterly.palette.image: a built-in exemplar (" +
+                     builtinPaletteList() + ") or an image file (--palette-from)");
   }
   return extractPalette(settings.image, settings.colors);
 }

@@ -35,8 +35,6 @@ namespace pbpr {
 
 namespace {
 
-constexpr float kPi = 3.14159265358979f;
-
 // The edge mask is made of the surface's structure at the scale of pass
 // one's buffer, not of its samples: outliers (a pixel unlike its whole
 // neighbourhood) are replaced by the neighbourhood's median first, the
@@ -597,9 +595,10 @@ void edgeMask(const cv::Mat& depth, const cv::Mat& normal, cv::Size size, float 
 /// the gap between threads, 1 at the thread's middle) averaged over a pixel
 /// that is `footprint` threads wide, so fine weaves do not alias.
 float threadProfile(float t, float footprint) {
-  const float a = kPi * footprint;
+  constexpr float pi = 3.14159265358979f;
+  const float a = pi * footprint;
   const float sinc = a > 1e-6f ? std::sin(a) / a : 1.0f;
-  return 0.5f - 0.5f * std::cos(2.0f * kPi * t) * sinc;
+  return 0.5f - 0.5f * std::cos(2.0f * pi * t) * sinc;
 }
 
 /// Smooth value noise about 0..1 with features about `feature` pixels wide.

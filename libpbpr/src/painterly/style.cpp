@@ -158,7 +158,7 @@ std::string trim(const std::string& s) {
 constexpr std::string_view kStylesDir = "styles/";
 constexpr std::string_view kStyleExtension = ".json";
 
-std::string builtinList() {
+std::string builtinStyleList() {
   std::string list;
   for (const std::string& name : builtinStyleNames()) list += (list.empty() ? "" : ", ") + name;
   return list;
@@ -217,7 +217,7 @@ Style loadStyle(const std::string& nameOrPath) {
   std::error_code ec;
   if (!fs::is_regular_file(nameOrPath, ec)) {
     throw UsageError("unknown style '" + nameOrPath + "': neither a built-in style (" +
-                     builtinList() + ") nor a file");
+                     builtinStyleList() + ") nor a file");
   }
   std::ifstream in(nameOrPath, std::ios::binary);
   std::ostringstream text;

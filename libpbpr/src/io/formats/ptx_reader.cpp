@@ -37,10 +37,6 @@ constexpr int kMaxValues = 8;  // a point line has 4 or 7; one more says "too ma
 // the rest of the file could hold is refused before anything is reserved.
 constexpr std::uint64_t kShortestPointLine = 8;
 
-bool isBlank(char c) {
-  return c == ' ' || c == '\t' || c == '\r';
-}
-
 class PtxParser {
  public:
   PtxParser(const std::string& path, ReadContext& context,
@@ -93,15 +89,15 @@ class PtxParser {
   int numbers(const char* q, const char* e) {
     int n = 0;
     for (;;) {
-      while (q < e && isBlank(*q)) ++q;
+      while (q < e && isSpaceTabOrReturn(*q)) ++q;
       if (q == e) return n;
       if (n == kMaxValues + 1) return n;
       const char* start = q;
       if (*q == '+') ++q;                           // from_chars takes no leading '+'
       const auto r = doubleFromChars(q, e, v_[n]);  // 1e-400 reads as 0
-      if (r.ec != std::errc() || (r.ptr < e && !isBlank(*r.ptr))) {
+      if (r.ec != std::errc() || (r.ptr < e && !isSpaceTabOrReturn(*r.ptr))) {
         const char* stop = start;
-        while (stop < e && !isBlank(*stop)) ++stop;
+        while (stop < e && !isSpaceTabOrReturn(*stop)) ++stop;
         const bool tooLarge = r.ec == std::errc::result_out_of_range && r.ptr == stop;
         fail("'" + printableToken(start, stop) + "' is " +
              (tooLarge ? "a number too large for a double (beyond 1.8e308)" : "not a number"));

@@ -21,10 +21,6 @@
 namespace pbpr::io {
 namespace {
 
-bool isBlank(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
-
 // The next word of [p, end), advancing p past it.
 std::string_view word(const char*& p, const char* end) {
   while (p < end && isBlank(*p)) ++p;

@@ -14,10 +14,6 @@
 namespace pbpr::io {
 namespace {
 
-bool isBlank(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
-
 // Whether [b, e) is a value of field `f`.
 bool isValueOf(const PcdField& f, const char* b, const char* e) {
   if (*b == '+') ++b;  // from_chars takes no leading '+'

@@ -18,7 +18,7 @@
 namespace pbpr::io {
 namespace {
 
-[[noreturn]] void fail(const std::string& path, const std::string& why) {
+[[noreturn]] void failPcd(const std::string& path, const std::string& why) {
   throw Error(path + ": not a valid PCD file: " + why);
 }
 
@@ -57,13 +57,13 @@ struct HeaderEntries {
 // control or non-ASCII bytes. Returns the line without its '\r' or BOM.
 std::string headerLine(const std::string& path, std::string line, int lineNo) {
   if (!line.empty() && line.find_first_not_of(" \t\r") == std::string::npos)
-    fail(path, "line " + std::to_string(lineNo) + " of the header is white space alone");
+    failPcd(path, "line " + std::to_string(lineNo) + " of the header is white space alone");
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (lineNo == 1) stripUtf8Bom(line);
   for (char c : line) {
     const auto u = static_cast<unsigned char>(c);
     if (u < 0x09 || (u > 0x0d && u < 0x20) || u >= 0x7f)
-      fail(path, "line " + std::to_string(lineNo) + " of the header is not text");
+      failPcd(path, "line " + std::to_string(lineNo) + " of the header is not text");
   }
   return line;
 }
@@ -74,7 +74,7 @@ std::vector<std::uint64_t> parseSizes(const std::string& path,
   for (const std::string& v : values) {
     std::uint64_t s = 0;
     if (!parseCount(v, s) || (s != 1 && s != 2 && s != 4 && s != 8))
-      fail(path, "SIZE '" + v + "' is not 1, 2, 4 or 8");
+      failPcd(path, "SIZE '" + v + "' is not 1, 2, 4 or 8");
     sizes.push_back(s);
   }
   return sizes;
@@ -84,7 +84,7 @@ std::vector<char> parseTypes(const std::string& path, const std::vector<std::str
   std::vector<char> types;
   for (const std::string& v : values) {
     if (v.size() != 1 || (v[0] != 'F' && v[0] != 'I' && v[0] != 'U'))
-      fail(path, "TYPE '" + v + "' is not F, I or U");
+      failPcd(path, "TYPE '" + v + "' is not F, I or U");
     types.push_back(v[0]);
   }
   return types;
@@ -96,7 +96,7 @@ std::vector<std::uint64_t> parseCounts(const std::string& path,
   for (const std::string& v : values) {
     std::uint64_t c = 0;
     if (!parseCount(v, c) || c == 0 || c > 100000)
-      fail(path, "COUNT '" + v + "' is not a positive integer");
+      failPcd(path, "COUNT '" + v + "' is not a positive integer");
     counts.push_back(c);
   }
   return counts;
@@ -111,8 +111,8 @@ void checkViewpoint(const std::string& path, const std::vector<std::string>& val
     numbers = numbers && !v.empty() && end == v.c_str() + v.size() && std::isfinite(x);
   }
   if (!numbers) {
-    fail(path, "VIEWPOINT on line " + std::to_string(lineNo) +
-                   " needs 7 numbers (tx ty tz qw qx qy qz), got '" + joined(values) + "'");
+    failPcd(path, "VIEWPOINT on line " + std::to_string(lineNo) +
+                      " needs 7 numbers (tx ty tz qw qx qy qz), got '" + joined(values) + "'");
   }
 }
 
@@ -121,7 +121,8 @@ void parseEntry(const std::string& path, const std::string& key,
                 const std::vector<std::string>& values, HeaderEntries& e) {
   const auto one = [&](std::uint64_t& out, bool& have) {
     if (values.size() != 1 || !parseCount(values[0], out))
-      fail(path, key + " on line " + std::to_string(e.lineNo) + " needs one non-negative integer");
+      failPcd(path,
+              key + " on line " + std::to_string(e.lineNo) + " needs one non-negative integer");
     have = true;
   };
   if (key == "VERSION") return;
@@ -142,12 +143,12 @@ void parseEntry(const std::string& path, const std::string& key,
   } else if (key == "VIEWPOINT") {
     checkViewpoint(path, values, e.lineNo);
   } else if (key == "DATA") {
-    if (values.size() != 1) fail(path, "DATA needs one word");
+    if (values.size() != 1) failPcd(path, "DATA needs one word");
     e.data = values[0];
     if (e.data != "ascii" && e.data != "binary" && e.data != "binary_compressed")
-      fail(path, "DATA '" + e.data + "' is not ascii, binary or binary_compressed");
+      failPcd(path, "DATA '" + e.data + "' is not ascii, binary or binary_compressed");
   } else {
-    fail(path, "unknown header entry '" + key + "' on line " + std::to_string(e.lineNo));
+    failPcd(path, "unknown header entry '" + key + "' on line " + std::to_string(e.lineNo));
   }
 }
 
@@ -157,9 +158,9 @@ HeaderEntries readEntries(const std::string& path, std::istream& in) {
   HeaderEntries e;
   std::string line;
   while (e.data.empty()) {
-    if (!std::getline(in, line)) fail(path, "the header ends before its DATA line");
+    if (!std::getline(in, line)) failPcd(path, "the header ends before its DATA line");
     ++e.lineNo;
-    if (line.size() > 65536 || e.lineNo > 1000) fail(path, "no PCD header found");
+    if (line.size() > 65536 || e.lineNo > 1000) failPcd(path, "no PCD header found");
     std::istringstream words(headerLine(path, line, e.lineNo));
     std::string key;
     if (!(words >> key) || key[0] == '#') continue;
@@ -167,8 +168,8 @@ HeaderEntries readEntries(const std::string& path, std::istream& in) {
     for (std::string w; words >> w;) values.push_back(w);
     const std::string entry = key == "COLUMNS" ? "FIELDS" : key;
     if (const auto [first, fresh] = e.seen.emplace(entry, e.lineNo); !fresh) {
-      fail(path, "line " + std::to_string(e.lineNo) + ": a second " + key +
-                     " line (the first is line " + std::to_string(first->second) + ")");
+      failPcd(path, "line " + std::to_string(e.lineNo) + ": a second " + key +
+                        " line (the first is line " + std::to_string(first->second) + ")");
     }
     parseEntry(path, key, values, e);
   }
@@ -179,10 +180,11 @@ HeaderEntries readEntries(const std::string& path, std::istream& in) {
 // WIDTH x HEIGHT = POINTS. Fills in the defaults (HEIGHT 1, COUNT 1).
 void checkEntries(const std::string& path, HeaderEntries& e) {
   const std::size_t n = e.fields.size();
-  if (n == 0) fail(path, "no FIELDS line");
+  if (n == 0) failPcd(path, "no FIELDS line");
   const auto sameCount = [&](std::size_t k, const char* what) {
     if (k != n)
-      fail(path, std::to_string(n) + " FIELDS but " + std::to_string(k) + " " + what + " entries");
+      failPcd(path,
+              std::to_string(n) + " FIELDS but " + std::to_string(k) + " " + what + " entries");
   };
   sameCount(e.sizes.size(), "SIZE");
   sameCount(e.types.size(), "TYPE");
@@ -190,14 +192,14 @@ void checkEntries(const std::string& path, HeaderEntries& e) {
   sameCount(e.counts.size(), "COUNT");
   for (std::size_t i = 0; i < n; ++i) {
     if (e.types[i] == 'F' && e.sizes[i] != 4 && e.sizes[i] != 8)
-      fail(path, "field " + e.fields[i] + " is F with SIZE " + std::to_string(e.sizes[i]));
+      failPcd(path, "field " + e.fields[i] + " is F with SIZE " + std::to_string(e.sizes[i]));
   }
-  if (!e.haveWidth) fail(path, "no WIDTH line");
+  if (!e.haveWidth) failPcd(path, "no WIDTH line");
   if (!e.haveHeight) e.height = 1;
   if (!e.havePoints) e.points = e.width * e.height;
   if (e.width * e.height != e.points) {
-    fail(path, "WIDTH x HEIGHT = " + std::to_string(e.width * e.height) +
-                   " but POINTS = " + std::to_string(e.points));
+    failPcd(path, "WIDTH x HEIGHT = " + std::to_string(e.width * e.height) +
+                      " but POINTS = " + std::to_string(e.points));
   }
 }
 
@@ -229,10 +231,10 @@ void checkAsciiRoom(const std::string& path, const HeaderEntries& e, std::uint64
   std::uint64_t values = 0;
   for (std::uint64_t c : e.counts) values += c;
   if (values > 0 && e.points > (remaining + 1) / (2 * values)) {
-    fail(path, "truncated: " + std::to_string(e.points) + " points of " + std::to_string(values) +
-                   " values need at least " + std::to_string(e.points) + " x " +
-                   std::to_string(2 * values) + " bytes of text, the file has " +
-                   std::to_string(remaining));
+    failPcd(path, "truncated: " + std::to_string(e.points) + " points of " +
+                      std::to_string(values) + " values need at least " + std::to_string(e.points) +
+                      " x " + std::to_string(2 * values) + " bytes of text, the file has " +
+                      std::to_string(remaining));
   }
 }
 
@@ -242,18 +244,18 @@ void checkCompressedBody(const std::string& path, std::istream& in, const PcdHea
   const std::uint64_t remaining = h.fileSize - h.dataOffset;
   std::uint32_t sizesWord[2] = {0, 0};
   if (remaining < 8 || !in.read(reinterpret_cast<char*>(sizesWord), 8))
-    fail(path, "truncated before the compressed sizes");
+    failPcd(path, "truncated before the compressed sizes");
   const std::uint64_t compressed = sizesWord[0];
   const std::uint64_t uncompressed = sizesWord[1];
   if (compressed > remaining - 8) {
-    fail(path, "truncated: compressed data of " + std::to_string(compressed) +
-                   " bytes, the file has " + std::to_string(remaining - 8));
+    failPcd(path, "truncated: compressed data of " + std::to_string(compressed) +
+                      " bytes, the file has " + std::to_string(remaining - 8));
   }
   if (uncompressed != dataBytes) {
-    fail(path, "the compressed data unpacks to " + std::to_string(uncompressed) +
-                   " bytes, the header promises " + std::to_string(dataBytes));
+    failPcd(path, "the compressed data unpacks to " + std::to_string(uncompressed) +
+                      " bytes, the header promises " + std::to_string(dataBytes));
   }
-  if (h.points > 0 && compressed == 0) fail(path, "no compressed data");
+  if (h.points > 0 && compressed == 0) failPcd(path, "no compressed data");
   refuseTrailingData(path, "PCD", h.dataOffset + 8 + compressed, h.fileSize);
 }
 
@@ -262,16 +264,16 @@ void checkCompressedBody(const std::string& path, std::istream& in, const PcdHea
 void checkBody(const std::string& path, std::istream& in, const HeaderEntries& e,
                const PcdHeader& h) {
   if (h.points > 0 && h.pointSize > std::numeric_limits<std::uint64_t>::max() / h.points)
-    fail(path, "POINTS is absurdly large");
+    failPcd(path, "POINTS is absurdly large");
   const std::uint64_t dataBytes = h.points * h.pointSize;
   const std::uint64_t remaining = h.fileSize > h.dataOffset ? h.fileSize - h.dataOffset : 0;
   if (h.data == "binary" && remaining < dataBytes) {
-    fail(path, "truncated: " + std::to_string(h.points) + " points of " +
-                   std::to_string(h.pointSize) + " bytes need " + std::to_string(dataBytes) +
-                   " bytes, the file has " + std::to_string(remaining));
+    failPcd(path, "truncated: " + std::to_string(h.points) + " points of " +
+                      std::to_string(h.pointSize) + " bytes need " + std::to_string(dataBytes) +
+                      " bytes, the file has " + std::to_string(remaining));
   }
   if (h.data == "ascii" && h.points > 0) checkAsciiRoom(path, e, remaining);
-  if (dataBytes > (std::uint64_t(1) << 34)) fail(path, "the data would take more than 16 GiB");
+  if (dataBytes > (std::uint64_t(1) << 34)) failPcd(path, "the data would take more than 16 GiB");
   if (h.data == "binary_compressed") checkCompressedBody(path, in, h, dataBytes);
   if (h.data == "binary") {
     refuseTextBody(path, "PCD", h.dataOffset, remaining);

@@ -285,10 +285,6 @@ void readBinaryPly(const std::string& path, const PlyHeader& h, const VertexLayo
 
 // --- ASCII -------------------------------------------------------------------
 
-bool isBlank(char c) {
-  return c == ' ' || c == '\t' || c == '\r';
-}
-
 // The ASCII body, line by line, in blocks. `lineNo` counts the file's own
 // lines (the header's included), as an editor shows them.
 template <class Sink>
@@ -331,10 +327,10 @@ class AsciiVertexParser {
   [[noreturn]] void wrongCount(const char* q, const char* e, std::size_t parsed) const {
     std::size_t n = parsed;
     while (q < e) {
-      while (q < e && isBlank(*q)) ++q;
+      while (q < e && isSpaceTabOrReturn(*q)) ++q;
       if (q == e) break;
       ++n;
-      while (q < e && !isBlank(*q)) ++q;
+      while (q < e && !isSpaceTabOrReturn(*q)) ++q;
     }
     fail(std::to_string(n) + " values, the vertex element has " +
          std::to_string(L_.properties.size()) + " properties (" + propertyList() + ")");
@@ -358,9 +354,9 @@ class AsciiVertexParser {
     } else {
       r = std::from_chars(q, e, v);
     }
-    if (r.ec != std::errc() || (r.ptr < e && !isBlank(*r.ptr))) {
+    if (r.ec != std::errc() || (r.ptr < e && !isSpaceTabOrReturn(*r.ptr))) {
       const char* stop = start;
-      while (stop < e && !isBlank(*stop)) ++stop;
+      while (stop < e && !isSpaceTabOrReturn(*stop)) ++stop;
       fail("'" + printableToken(start, stop) + "' is not a number (property " +
            L_.properties[k].name + ")");
     }
@@ -391,7 +387,7 @@ class AsciiVertexParser {
 
   void line(const char* b, const char* e) {
     const char* q = b;
-    while (q < e && isBlank(*q)) ++q;
+    while (q < e && isSpaceTabOrReturn(*q)) ++q;
     if (q == e) return;  // blank lines are not vertices
     if (vertices_ == h_.elements.front().count) {
       fail("more lines than the header's vertex count (" + std::to_string(vertices_) + "): '" +
@@ -399,11 +395,11 @@ class AsciiVertexParser {
     }
     const std::size_t n = values_.size();
     for (std::size_t k = 0; k < n; ++k) {
-      while (q < e && isBlank(*q)) ++q;
+      while (q < e && isSpaceTabOrReturn(*q)) ++q;
       if (q == e) wrongCount(q, e, k);
       q = parse(q, e, k);
     }
-    while (q < e && isBlank(*q)) ++q;
+    while (q < e && isSpaceTabOrReturn(*q)) ++q;
     if (q != e) wrongCount(q, e, n);
     ++vertices_;
     const glm::dvec3 p(values_[L_.x.column], values_[L_.y.column], values_[L_.z.column]);

@@ -21,14 +21,6 @@
 namespace pbpr::io {
 namespace {
 
-[[noreturn]] void fail(const std::string& path, const std::string& why) {
-  throw Error(path + ": not a valid PLY file: " + why);
-}
-
-bool isBlank(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
-
 bool isFloatType(PlyType t) {
   return t == PlyType::Float32 || t == PlyType::Float64;
 }
@@ -62,9 +54,9 @@ class AsciiBodyCheck {
     for (const PlyElement& e : h_.elements) {
       for (std::uint64_t i = 0; i < e.count; ++i) {
         if (!nextDataLine(lines)) {
-          fail(path_, "truncated: the header promises " + std::to_string(expected) +
-                          " data lines (" + elementCounts(h_) + "), the file has " +
-                          std::to_string(seen));
+          failPly(path_, "truncated: the header promises " + std::to_string(expected) +
+                             " data lines (" + elementCounts(h_) + "), the file has " +
+                             std::to_string(seen));
         }
         ++seen;
         element(e);
@@ -243,9 +235,9 @@ std::uint64_t walkListElements(const std::string& path, const PlyHeader& h,
     for (std::uint64_t i = 0; i < e.count; ++i) {
       for (const PlyProperty& p : e.properties) {
         const auto cut = [&] {
-          fail(path, "truncated: the file ends at byte " + std::to_string(cursor.position()) +
-                         ", in " + e.name + " " + std::to_string(i) + " of " +
-                         std::to_string(e.count) + " (property " + p.name + ")");
+          failPly(path, "truncated: the file ends at byte " + std::to_string(cursor.position()) +
+                            ", in " + e.name + " " + std::to_string(i) + " of " +
+                            std::to_string(e.count) + " (property " + p.name + ")");
         };
         if (!p.isList) {
           if (!cursor.skip(static_cast<std::uint64_t>(plyTypeSize(p.type)))) cut();
@@ -256,8 +248,8 @@ std::uint64_t walkListElements(const std::string& path, const PlyHeader& h,
         const double n = swap ? loadAsDouble<true>(raw, plyValueType(p.countType))
                               : loadAsDouble<false>(raw, plyValueType(p.countType));
         if (!(n >= 0.0 && n <= 4294967295.0) || n != std::floor(n)) {
-          fail(path, e.name + " " + std::to_string(i) + ": list " + p.name + " has a count of " +
-                         std::to_string(n));
+          failPly(path, e.name + " " + std::to_string(i) + ": list " + p.name + " has a count of " +
+                            std::to_string(n));
         }
         if (!cursor.skip(static_cast<std::uint64_t>(n) *
                          static_cast<std::uint64_t>(plyTypeSize(p.type))))
@@ -284,13 +276,13 @@ void checkPlyBinaryLayout(const std::string& path, const PlyHeader& header) {
   const std::uint64_t have =
       header.fileSize > header.dataOffset ? header.fileSize - header.dataOffset : 0;
   if (have < need) {
-    fail(path, "truncated: the header promises " +
-                   (need == std::numeric_limits<std::uint64_t>::max() ? std::string("over 2^64")
-                                                                      : std::to_string(need)) +
-                   " bytes of " + header.elements.front().name + " data, the file has " +
-                   std::to_string(have));
+    failPly(path, "truncated: the header promises " +
+                      (need == std::numeric_limits<std::uint64_t>::max() ? std::string("over 2^64")
+                                                                         : std::to_string(need)) +
+                      " bytes of " + header.elements.front().name + " data, the file has " +
+                      std::to_string(have));
   }
-  if (need > (std::uint64_t(1) << 40)) fail(path, "the element counts are absurdly large");
+  if (need > (std::uint64_t(1) << 40)) failPly(path, "the element counts are absurdly large");
   refuseTextBody(path, "PLY", header.dataOffset, have);
   if (!anyList(header)) refuseTrailingData(path, "PLY", header.dataOffset + need, header.fileSize);
 }

@@ -12,11 +12,12 @@
 #include "io/utf8_bom.h"
 
 namespace pbpr::io {
-namespace {
 
-[[noreturn]] void fail(const std::string& path, const std::string& why) {
+void failPly(const std::string& path, const std::string& why) {
   throw Error(path + ": not a valid PLY file: " + why);
 }
+
+namespace {
 
 // The scalar type a PLY header names; false when unknown.
 bool parseType(const std::string& t, PlyType& out) {
@@ -103,15 +104,16 @@ void parseObjInfo(const std::string& path, std::istringstream& words, int lineNo
   words >> what;
   if (what != "num_cols" && what != "num_rows") return;
   if (!h.elements.empty())
-    fail(path, "header line " + std::to_string(lineNo) + ": obj_info " + what + " after 'element " +
-                   h.elements.front().name + "': a grid's size must come before the elements");
+    failPly(path, "header line " + std::to_string(lineNo) + ": obj_info " + what +
+                      " after 'element " + h.elements.front().name +
+                      "': a grid's size must come before the elements");
   h.gridDimensions = true;
   std::string value;
   words >> value;
   if (value.empty() || value.size() > 9 ||
       value.find_first_not_of("0123456789") != std::string::npos || std::stoull(value) == 0)
-    fail(path, "header line " + std::to_string(lineNo) + ": obj_info " + what +
-                   " needs a positive whole number, not '" + value + "'");
+    failPly(path, "header line " + std::to_string(lineNo) + ": obj_info " + what +
+                      " needs a positive whole number, not '" + value + "'");
   (what == "num_cols" ? h.gridCols : h.gridRows) = std::stoull(value);
 }
 
@@ -124,7 +126,7 @@ void parseFormat(const std::string& path, const std::string& where, const std::s
   } else if (format == "binary_big_endian") {
     h.format = PlyHeader::Format::BinaryBigEndian;
   } else {
-    fail(path, where + ": unknown format '" + format + "'");
+    failPly(path, where + ": unknown format '" + format + "'");
   }
 }
 
@@ -134,7 +136,7 @@ void parseElement(const std::string& path, const std::string& where, std::istrin
   std::string count;
   if (!(words >> e.name >> count) || count.empty() || count.size() > 12 ||
       count.find_first_not_of("0123456789") != std::string::npos) {
-    fail(path, where + ": 'element' needs a name and a non-negative count");
+    failPly(path, where + ": 'element' needs a name and a non-negative count");
   }
   e.count = std::stoull(count);
   h.elements.push_back(e);
@@ -142,7 +144,7 @@ void parseElement(const std::string& path, const std::string& where, std::istrin
 
 void parseProperty(const std::string& path, const std::string& where, std::istringstream& words,
                    PlyHeader& h) {
-  if (h.elements.empty()) fail(path, where + ": a property before any element");
+  if (h.elements.empty()) failPly(path, where + ": a property before any element");
   std::string type;
   words >> type;
   PlyElement& e = h.elements.back();
@@ -151,11 +153,11 @@ void parseProperty(const std::string& path, const std::string& where, std::istri
     std::string countType, itemType;
     words >> countType >> itemType;
     if (!parseType(countType, p.countType) || !parseType(itemType, p.type))
-      fail(path, where + ": list of unknown types '" + countType + " " + itemType + "'");
+      failPly(path, where + ": list of unknown types '" + countType + " " + itemType + "'");
     p.isList = true;
     e.hasList = true;
   } else {
-    if (!parseType(type, p.type)) fail(path, where + ": unknown property type '" + type + "'");
+    if (!parseType(type, p.type)) failPly(path, where + ": unknown property type '" + type + "'");
     e.fixedSize += static_cast<std::uint64_t>(plyTypeSize(p.type));
   }
   words >> p.name;
@@ -167,7 +169,7 @@ void parseProperty(const std::string& path, const std::string& where, std::istri
 // that are not in the file.
 void checkGrid(const std::string& path, const PlyHeader& h) {
   if (h.gridCols == 0 || h.gridRows == 0)
-    fail(path, "obj_info gives num_cols or num_rows but not both");
+    failPly(path, "obj_info gives num_cols or num_rows but not both");
   const std::uint64_t cells = h.gridCols * h.gridRows;
   const std::string grid = "a grid of " + std::to_string(h.gridCols) + " x " +
                            std::to_string(h.gridRows) + " = " + std::to_string(cells);
@@ -178,16 +180,16 @@ void checkGrid(const std::string& path, const PlyHeader& h) {
     if (e.name == "range_grid") {
       rangeGrid = true;
       if (e.count != cells)
-        fail(path, "element range_grid has " + std::to_string(e.count) +
-                       " cells, but obj_info gives " + grid);
+        failPly(path, "element range_grid has " + std::to_string(e.count) +
+                          " cells, but obj_info gives " + grid);
     }
   }
   // PCL sizes the cloud by the grid: more vertices than cells are written
   // past it (an assertion, SIGABRT), fewer without a range_grid to place
   // them leave cells at the origin as points.
   if (vertices > cells || (!rangeGrid && vertices != cells))
-    fail(path, std::to_string(vertices) + " vertices, but obj_info gives " + grid +
-                   (rangeGrid ? "" : " and there is no range_grid element to place them"));
+    failPly(path, std::to_string(vertices) + " vertices, but obj_info gives " + grid +
+                      (rangeGrid ? "" : " and there is no range_grid element to place them"));
 }
 
 }  // namespace
@@ -202,13 +204,13 @@ PlyHeader readPlyHeader(const std::string& path) {
 
   std::string line;
   if (std::getline(in, line)) stripUtf8Bom(line);
-  if (!in || (line != "ply" && line != "ply\r")) fail(path, "it does not start with 'ply'");
+  if (!in || (line != "ply" && line != "ply\r")) failPly(path, "it does not start with 'ply'");
   std::string format;
   int lineNo = 1;
   for (;;) {
-    if (!std::getline(in, line)) fail(path, "the header has no end_header line");
+    if (!std::getline(in, line)) failPly(path, "the header has no end_header line");
     ++lineNo;
-    if (line.size() > 4096 || lineNo > 10000) fail(path, "the header has no end_header line");
+    if (line.size() > 4096 || lineNo > 10000) failPly(path, "the header has no end_header line");
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream words(line);
     std::string key;
@@ -228,10 +230,10 @@ PlyHeader readPlyHeader(const std::string& path) {
     // Comments and other lines (PCL accepts stray ones, e.g. Stanford's
     // own) are passed on.
   }
-  if (format.empty()) fail(path, "no format line");
+  if (format.empty()) failPly(path, "no format line");
   bool anyVertex = false;
   for (const PlyElement& e : h.elements) anyVertex = anyVertex || e.name == "vertex";
-  if (!anyVertex) fail(path, "no 'element vertex'");
+  if (!anyVertex) failPly(path, "no 'element vertex'");
   if (h.gridDimensions) checkGrid(path, h);
   h.dataOffset = static_cast<std::uint64_t>(in.tellg());
   h.headerLines = lineNo;

@@ -55,6 +55,9 @@ struct PlyHeader {
   std::uint64_t gridRows = 0;  ///< obj_info num_rows (0: none given)
 };
 
+/// Throws pbpr::Error "PATH: not a valid PLY file: WHY".
+[[noreturn]] void failPly(const std::string& path, const std::string& why);
+
 /// The header alone, with its checks (format, element counts, property
 /// types, an 'element vertex'); does not look at the body.
 PlyHeader readPlyHeader(const std::string& path);

@@ -21,10 +21,6 @@
 namespace pbpr::io {
 namespace {
 
-[[noreturn]] void fail(const std::string& path, const std::string& why) {
-  throw Error(path + ": not a valid PLY file: " + why);
-}
-
 bool isInteger(PlyType t) {
   return t != PlyType::Float32 && t != PlyType::Float64;
 }
@@ -39,10 +35,10 @@ class ListLengths {
     if (index == 0) {
       first_[property] = length;
     } else if (first_[property] != length) {
-      fail(path_, "vertex " + std::to_string(index) + "'s list '" +
-                      vertex_.properties[property].name + "' has " + std::to_string(length) +
-                      " items, the first vertex's " + std::to_string(*first_[property]) +
-                      "; PCL's PLY reader, which reads this file, needs one length for all");
+      failPly(path_, "vertex " + std::to_string(index) + "'s list '" +
+                         vertex_.properties[property].name + "' has " + std::to_string(length) +
+                         " items, the first vertex's " + std::to_string(*first_[property]) +
+                         "; PCL's PLY reader, which reads this file, needs one length for all");
     }
   }
 
@@ -81,8 +77,8 @@ void checkAscii(const std::string& path, const PlyHeader& header, std::size_t ve
       const auto r = std::from_chars(t.data(), t.data() + t.size(), n);
       if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size() ||
           n >= (std::uint64_t(1) << (8 * plyTypeSize(prop.countType))))
-        fail(path, "vertex " + std::to_string(index) + ": '" + std::string(t) +
-                       "' is not a length of list '" + prop.name + "'");
+        failPly(path, "vertex " + std::to_string(index) + ": '" + std::string(t) +
+                          "' is not a length of list '" + prop.name + "'");
       lengths.add(i, n, index);
       for (std::uint64_t k = 0; k < n; ++k) token();
     }
@@ -115,8 +111,8 @@ void checkBinary(const std::string& path, const PlyHeader& header, std::size_t v
   const bool swap = (header.format == PlyHeader::Format::BinaryBigEndian) != kHostBigEndian;
   std::uint64_t at = header.dataOffset;
   const auto truncated = [&] {
-    fail(path, "truncated: the file ends inside its " + header.elements[vertexIndex].name +
-                   " data (list lengths)");
+    failPly(path, "truncated: the file ends inside its " + header.elements[vertexIndex].name +
+                      " data (list lengths)");
   };
   for (std::size_t e = 0; e <= vertexIndex; ++e) {
     const PlyElement& element = header.elements[e];
@@ -140,8 +136,8 @@ void checkBinary(const std::string& path, const PlyHeader& header, std::size_t v
         const std::int64_t count = readCount(in, prop.countType, swap);
         if (!in) truncated();
         if (count < 0)
-          fail(path, element.name + " " + std::to_string(r) + ": list '" + prop.name +
-                         "' has a negative length");
+          failPly(path, element.name + " " + std::to_string(r) + ": list '" + prop.name +
+                            "' has a negative length");
         const auto n = static_cast<std::uint64_t>(count);
         at += static_cast<std::uint64_t>(plyTypeSize(prop.countType));
         if (e == vertexIndex) lengths.add(i, n, r);
@@ -161,8 +157,8 @@ void checkPlyVertexLists(const std::string& path, const PlyHeader& header) {
     if (!vertex.hasList) return;
     for (const PlyProperty& p : vertex.properties) {
       if (p.isList && !isInteger(p.countType))
-        fail(path, "list '" + p.name + "' has a count of type " + plyTypeName(p.countType) +
-                       "; a list's count is an integer type");
+        failPly(path, "list '" + p.name + "' has a count of type " + plyTypeName(p.countType) +
+                          "; a list's count is an integer type");
     }
     if (header.format == PlyHeader::Format::Ascii) {
       checkAscii(path, header, e);
