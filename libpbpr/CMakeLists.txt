@@ -289,6 +289,22 @@ pbpr_module(codecs
   SOURCES src/modules/codecs_module.cpp
   LIBRARIES opencv_imgcodecs opencv_videoio)
 
+# Under a sanitizer the modules' libraries, and libOSMesa, are linked into
+# the library as well, so that they load when the program starts, as the
+# sanitizers' runtime expects: it follows each thread's dynamic TLS blocks,
+# and glibc moves a thread's table of them when more than 14 libraries with
+# TLS are loaded after the start (GDAL's dependencies alone are more), which
+# LeakSanitizer's scan at exit then reads stale ("Tracer caught signal 11").
+# The modules are still loaded by dlopen there, and find their libraries
+# loaded.
+if(PBPR_SANITIZE OR PBPR_FUZZ)
+  target_link_libraries(pbpr PRIVATE ${PCL_LIBRARIES} opencv_imgcodecs opencv_videoio
+                                     PkgConfig::OSMesa)
+  set(PBPR_MODULES_PRELINKED ON CACHE INTERNAL "")
+else()
+  set(PBPR_MODULES_PRELINKED OFF CACHE INTERNAL "")
+endif()
+
 # What builds with the library for a program to run: the library and its
 # modules. Everything in the project links pbpr::pbpr, this target, so that
 # building any one of them (the fuzz tree builds only its targets) builds

@@ -223,7 +223,8 @@ pbpr_test(pbpr_cli_tests SOURCES test_cli.cpp test_color_cli.cpp test_cli_messag
           test_modules.cpp)
 target_link_libraries(pbpr_cli_tests PRIVATE nlohmann_json::nlohmann_json pbpr_splat_scene)
 target_compile_definitions(pbpr_cli_tests PRIVATE PBPR_BATCH_EXE="$<TARGET_FILE:pbpr-batch>"
-  PBPR_LIBRARY_FILE="$<TARGET_FILE:pbpr>" PBPR_LIBRARY_SONAME="$<TARGET_SONAME_FILE_NAME:pbpr>")
+  PBPR_LIBRARY_FILE="$<TARGET_FILE:pbpr>" PBPR_LIBRARY_SONAME="$<TARGET_SONAME_FILE_NAME:pbpr>"
+  PBPR_MODULES_PRELINKED=$<BOOL:${PBPR_MODULES_PRELINKED}>)
 add_dependencies(pbpr_cli_tests pbpr-batch)
 add_test(NAME cli COMMAND pbpr_cli_tests)
 

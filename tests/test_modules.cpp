@@ -43,9 +43,18 @@ const std::vector<std::string> kHeavy = {
     "libpbpr_pcl.so",    "libpcl_io",           "libpcl_features",   "libvtk",
     "libOSMesa"};
 
+// The instrumented trees link the modules' libraries into libpbpr
+// (libpbpr/CMakeLists.txt says why): what loads at the start is not what
+// these tests look for there.
+#define PBPR_SKIP_WHEN_PRELINKED()                                                      \
+  if (PBPR_MODULES_PRELINKED)                                                           \
+  GTEST_SKIP() << "this tree links the modules' libraries into libpbpr (a sanitizer's " \
+                  "tree)"
+
 }  // namespace
 
 TEST(Modules, AProcessThatReadsNoFileThroughPclAndWritesNoImageLoadsNone) {
+  PBPR_SKIP_WHEN_PRELINKED();
   const ProcessResult r = batchLoading({"info", "builtin:sphere"});
   ASSERT_EQ(r.exitCode, 0) << r.err.substr(r.err.size() > 4000 ? r.err.size() - 4000 : 0);
   ASSERT_TRUE(loads(r, "libpbpr.so")) << "LD_DEBUG gave no log of the objects loaded";
@@ -53,12 +62,14 @@ TEST(Modules, AProcessThatReadsNoFileThroughPclAndWritesNoImageLoadsNone) {
 }
 
 TEST(Modules, AUsageErrorLoadsNone) {
+  PBPR_SKIP_WHEN_PRELINKED();
   const ProcessResult r = batchLoading({"render", "builtin:sphere", "-o", "x.png", "--width", "0"});
   EXPECT_EQ(r.exitCode, 2);
   for (const std::string& heavy : kHeavy) EXPECT_FALSE(loads(r, heavy)) << heavy << " was loaded";
 }
 
 TEST(Modules, WritingAnImageLoadsTheCodecsModuleAndRenderingWithEglNoOsMesa) {
+  PBPR_SKIP_WHEN_PRELINKED();
   const std::string png = pbpr::test::outputPath("modules_render.png");
   const ProcessResult r = batchLoading({"render", "builtin:sphere", "-o", png, "--width", "48",
                                         "--height", "48", "--backend", "egl"});
@@ -71,6 +82,7 @@ TEST(Modules, WritingAnImageLoadsTheCodecsModuleAndRenderingWithEglNoOsMesa) {
 }
 
 TEST(Modules, DenoisingLoadsThePclModuleAndOsMesaLoadsForItsContext) {
+  PBPR_SKIP_WHEN_PRELINKED();
   const ProcessResult denoised = batchLoading({"info", "builtin:sphere", "--denoise", "sor"});
   ASSERT_EQ(denoised.exitCode, 0) << denoised.err.substr(0, 2000);
   EXPECT_TRUE(loads(denoised, "libpbpr_pcl.so"));

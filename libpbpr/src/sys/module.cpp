@@ -3,25 +3,12 @@
 #include <pbpr/error.h>
 #include <pbpr/version.h>
 
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
 #include <mutex>
 
 #include "sys/module.h"
-
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define PBPR_ASAN 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__)
-#define PBPR_ASAN 1
-#endif
-#ifdef PBPR_ASAN
-#include <sanitizer/lsan_interface.h>
-#endif
 
 namespace pbpr::sys {
 
@@ -53,13 +40,6 @@ const void* load(const char* name, const char* entry, const char* what) {
     throw Error(problem + ": it is from libpbpr " + (version ? version : "?") + ", this is " +
                 kVersionString);
   }
-#ifdef PBPR_ASAN
-  // The leak check again (sys/early_leak_check.cpp says why it runs early):
-  // exit handlers run last registered first, and the module's libraries
-  // registered theirs now, after the library's. The check must run before
-  // they tear anything down; it runs once, the first time it is called.
-  std::atexit([] { __lsan_do_leak_check(); });
-#endif
   return table;  // never unloaded: its code may be on a stack until exit
 }
 
