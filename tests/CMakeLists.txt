@@ -420,9 +420,9 @@ set_tests_properties(package PROPERTIES LABELS "package;install;gl" TIMEOUT 1800
 # ctest -j2 on the 2-core machine; only their order matters, and a tree's
 # own timings (Testing/Temporary/CTestCostData.txt) replace them after its
 # first run.
-set(_pbpr_test_costs cli 186 bad_input 132 turntable 105 viewer 97 painting_defects 94
-    python_fuzz 65 eibpr 58 python 56 slurm 42 bad_input_formats 40 degenerate_clouds 37
-    scale 35 painterly 32 package 28 consumer_project 22 las 20 io 16 compare 15)
+set(_pbpr_test_costs cli 71 painting_defects 70 turntable 57 eibpr 56 viewer 53
+    python_fuzz 40 slurm 37 python 31 painterly 28 package 24 scale 19 degenerate_clouds 14
+    io 11 front_door 10 consumer_project 9 unit 8 flythrough 7 bad_input_formats 7)
 while(_pbpr_test_costs)
   list(POP_FRONT _pbpr_test_costs _name _cost)
   if(TEST ${_name})
