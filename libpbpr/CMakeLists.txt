@@ -188,8 +188,8 @@ add_library(pbpr SHARED
   "${CMAKE_CURRENT_BINARY_DIR}/generated/shaders_embedded.cpp"
   "${CMAKE_CURRENT_BINARY_DIR}/generated/assets_embedded.cpp"
 )
-# In batches (cmake/PbprBuildTime.cmake): a clean build of the library
-# compiles in about 0.6 of the time. PBPR_UNITY=OFF compiles file by file
+# In batches (cmake/PbprBuildTime.cmake): a clean Release build of the
+# library takes under half the compiler time (102 s against 227 s). PBPR_UNITY=OFF compiles file by file
 # (a change to one file then recompiles only it).
 option(PBPR_UNITY "Compile the library's files in batches" ON)
 if(PBPR_UNITY)
@@ -272,7 +272,6 @@ function(pbpr_module name)
   target_link_libraries(pbpr_module_${name} PRIVATE pbpr ${M_LIBRARIES})
   pbpr_warnings(pbpr_module_${name})
   install(TARGETS pbpr_module_${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/pbpr)
-  set_property(GLOBAL APPEND PROPERTY PBPR_MODULES pbpr_module_${name})
 endfunction()
 
 # PLY, PCD and OBJ meshes through PCL, denoising, PCL's normals: pcl_io
@@ -290,11 +289,11 @@ pbpr_module(codecs
   LIBRARIES opencv_imgcodecs opencv_videoio)
 
 # Under a sanitizer the modules' libraries, and libOSMesa, are linked into
-# the library as well, so that they load when the program starts, as the
-# sanitizers' runtime expects: it follows each thread's dynamic TLS blocks,
-# and glibc moves a thread's table of them when more than 14 libraries with
-# TLS are loaded after the start (GDAL's dependencies alone are more), which
-# LeakSanitizer's scan at exit then reads stale ("Tracer caught signal 11").
+# the library as well, so that they load when the program starts. Loaded
+# late, the ~25 libraries with thread-local storage behind GDAL gave the
+# sanitizer runtime's record of dynamic TLS blocks a bogus one, which
+# LeakSanitizer's scan at exit then read ("Tracer caught signal 11", each
+# run of PathCli.FirstFrameSizesComeFromFrameZeroOfTheWholeRun under ASan).
 # The modules are still loaded by dlopen there, and find their libraries
 # loaded.
 if(PBPR_SANITIZE OR PBPR_FUZZ)
