@@ -14,6 +14,7 @@
 #include <random>
 #include <vector>
 
+#include "io/format_table.h"
 #include "modules/codecs_module.h"
 
 namespace pbpr {
@@ -22,15 +23,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string lowercase(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 // The formats every OpenCV build writes in 8 bits (its own PNG, JPEG and
-// TIFF codecs): not probed.
-bool alwaysWritten(const std::string& ext) {
-  const std::string e = lowercase(ext);
+// TIFF codecs): not probed. `e` in lower case.
+bool alwaysWritten(const std::string& e) {
   return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".tif" || e == ".tiff";
 }
 
@@ -52,7 +47,7 @@ void checkImageOutputPath(const std::string& path) {
   if (ext.empty()) throw UsageError(path + ": the file name needs an extension (.png, .tiff, ...)");
   // Loaded here, so that an installation without it fails before the rendering.
   const modules::CodecsModule& codecs = modules::codecs();
-  if (!alwaysWritten(ext)) {
+  if (!alwaysWritten(io::lowerExtension(path))) {
     if (!codecs.haveImageWriter(path))
       throw UsageError(path + ": OpenCV cannot write '" + ext + "' files");
     // A writer may exist and still refuse what is written here (8-bit
@@ -88,7 +83,7 @@ void writeImage(const std::string& path, const cv::Mat& image) {
   // unless a compression is named: LZW, its choice for every other TIFF,
   // keeps the floats exact.
   std::vector<int> params;
-  const std::string lower = lowercase(ext);
+  const std::string lower = io::lowerExtension(path);
   if (image.type() == CV_32FC3 && (lower == ".tif" || lower == ".tiff"))
     params = {cv::IMWRITE_TIFF_COMPRESSION, 5};  // COMPRESSION_LZW
   std::vector<unsigned char> bytes;
@@ -255,7 +250,7 @@ void writeVideo(const std::vector<std::string>& frames, const std::string& path,
   if (frames.empty()) throw Error(path + ": no frames for the video");
   const cv::Mat first = tryReadImage(frames.front(), cv::IMREAD_COLOR);
   if (first.empty()) throw Error(frames.front() + ": cannot read this frame for the video");
-  const std::string ext = lowercase(fs::path(path).extension().string());
+  const std::string ext = io::lowerExtension(path);
   const fs::path tmp = temporaryBeside(path, ext);
   std::unique_ptr<modules::VideoEncoder> video =
       modules::codecs().openVideo(tmp.string(), ext == ".avi", fps, first.size());
